@@ -1,0 +1,1 @@
+"""The dfhunt block library (installed as :mod:`dfhunt.nonlinearities`)."""

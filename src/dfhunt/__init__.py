@@ -1,0 +1,33 @@
+"""dfhunt — describing-function analysis of nonlinear feedback systems and wheelset hunting.
+
+Layout (each layer uses only the ones above it):
+
+* :mod:`dfhunt.engine` — generic describing-function engine: blocks, sinusoidal
+  and dual-input describing functions, limit cycles, periodic orbits;
+* :mod:`dfhunt.nonlinearities` — the block library, built on the engine's block contract;
+* :mod:`dfhunt.wheelset` — the railway application (parameters, plant, profiles,
+  the report's closed form, linear stability, hunting analysis, time domain);
+* :mod:`dfhunt.geometry` — real wheel-rail geometry (profiles, contact, EN 15302);
+* :mod:`dfhunt.plotting` — all drawing (matplotlib imported lazily);
+* :mod:`dfhunt.cli` — the ``dfhunt`` command.
+"""
+
+__version__ = "0.1.0"
+
+from .units import SI, US_CUSTOMARY, UnitSystem
+from .wheelset import (
+    CriticalSpeedCurve,
+    LinearStability,
+    PolynomialProfile,
+    Wheelset,
+    WheelsetParameters,
+    critical_speed_curve,
+    get_preset,
+    get_profile,
+    linear_stability,
+)
+
+# -- engine (describing functions, blocks, registry) --------------------------
+# -- limit cycles ---------------------------------------------------------------
+# -- ground truth (time domain, periodic orbits) ----------------------------------
+# -- geometry (profiles, contact, conicity) ----------------------------------------

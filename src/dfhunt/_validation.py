@@ -1,0 +1,74 @@
+"""Argument validation shared by every public function.
+
+Errors say what is wrong, why, and how to fix it, and name the parameter.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["as_amplitudes", "check_positive", "check_finite", "check_kwargs"]
+
+
+def as_amplitudes(amplitude, name: str = "amplitude", unit: str = "", *, allow_zero: bool = True):
+    """Return ``amplitude`` as a float ndarray after checking it is finite and >= 0.
+
+    Raises
+    ------
+    ValueError
+        If any entry is negative, NaN or infinite (or zero when ``allow_zero`` is False).
+    """
+    arr = np.asarray(amplitude, dtype=float)
+    u = f" ({unit})" if unit else ""
+    if arr.size and not np.all(np.isfinite(arr)):
+        bad = arr[~np.isfinite(arr)].ravel()[0]
+        raise ValueError(
+            f"`{name}` must be finite{u}; got {bad!r}. Remove NaN/inf entries from the input."
+        )
+    if arr.size and np.any(arr < 0):
+        bad = arr[arr < 0].ravel()[0]
+        raise ValueError(
+            f"`{name}` must be >= 0{u}; got {bad!r}. Amplitudes are magnitudes of a sinusoid; "
+            "pass their absolute value."
+        )
+    if not allow_zero and arr.size and np.any(arr == 0):
+        raise ValueError(f"`{name}` must be > 0{u}; got 0.")
+    return arr
+
+
+def check_finite(value, name: str, unit: str = "") -> float:
+    """Return ``value`` as float after checking that it is a finite number."""
+    u = f" ({unit})" if unit else ""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"`{name}` must be a number{u}; got {value!r}.") from None
+    if not math.isfinite(v):
+        raise ValueError(f"`{name}` must be finite{u}; got {v!r}.")
+    return v
+
+
+def check_positive(value, name: str, unit: str = "", *, allow_inf: bool = False) -> float:
+    """Return ``value`` as float after checking it is > 0 (and finite unless ``allow_inf``)."""
+    u = f" ({unit})" if unit else ""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"`{name}` must be a positive number{u}; got {value!r}.") from None
+    if math.isnan(v):
+        raise ValueError(f"`{name}` must be a positive number{u}; got nan.")
+    if math.isinf(v) and not (allow_inf and v > 0):
+        hint = " (only +inf is allowed, meaning rigid)" if allow_inf else ""
+        raise ValueError(f"`{name}` must be finite and > 0{u}{hint}; got {v!r}.")
+    if v <= 0:
+        raise ValueError(f"`{name}` must be > 0{u}; got {v!r}. Physical parameters are positive.")
+    return v
+
+
+def check_kwargs(kwargs: dict, func: str) -> None:
+    """Raise ``TypeError`` for unknown keyword arguments instead of swallowing them."""
+    if kwargs:
+        names = ", ".join(sorted(kwargs))
+        raise TypeError(f"{func}() got unexpected keyword argument(s): {names}")

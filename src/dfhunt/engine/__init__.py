@@ -1,0 +1,1 @@
+"""Generic describing-function engine: knows nothing about railways."""

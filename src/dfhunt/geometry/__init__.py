@@ -1,0 +1,1 @@
+"""Real wheel-rail geometry: profile data, fitting, rigid contact, EN 15302 conicity."""

@@ -1,0 +1,124 @@
+"""Unit systems.
+
+The report works in US customary engineering units (ft, lbf, slug, s); EN 15302
+works in mm.  Every parameter set and every result in dfhunt carries the unit
+system it is expressed in, so that numbers never travel without their units.
+
+A :class:`UnitSystem` names the base units of length, force, mass and time and
+knows the factor that converts each to SI.  Derived quantities are described by
+their *dimension*: a mapping from base dimension to exponent, e.g. a stiffness
+is ``{"force": 1, "length": -1}``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping
+
+__all__ = ["UnitSystem", "US_CUSTOMARY", "SI", "MM_N_KG_S", "UNIT_SYSTEMS", "get_unit_system"]
+
+#: Base dimensions understood by :class:`UnitSystem`.
+BASE_DIMENSIONS = ("length", "force", "mass", "time")
+
+
+@dataclass(frozen=True)
+class UnitSystem:
+    """A coherent set of base units.
+
+    Parameters
+    ----------
+    name : str
+        Short identifier, e.g. ``"us-customary"``.
+    length, force, mass, time : str
+        Unit symbols of the base quantities.
+    to_si : Mapping[str, float]
+        Factor converting one base unit to the SI unit (m, N, kg, s).
+
+    Examples
+    --------
+    >>> US_CUSTOMARY.unit({"force": 1, "length": -1})
+    'lbf/ft'
+    >>> round(US_CUSTOMARY.factor_to_si({"length": 1}), 4)
+    0.3048
+    """
+
+    name: str
+    length: str
+    force: str
+    mass: str
+    time: str
+    to_si: Mapping[str, float]
+
+    def factor_to_si(self, dimension: Mapping[str, int]) -> float:
+        """Factor that converts a quantity of ``dimension`` from this system to SI."""
+        factor = 1.0
+        for base, power in dimension.items():
+            if base not in BASE_DIMENSIONS:
+                raise ValueError(
+                    f"unknown base dimension {base!r}; expected one of {BASE_DIMENSIONS}"
+                )
+            factor *= self.to_si[base] ** power
+        return factor
+
+    def unit(self, dimension: Mapping[str, int]) -> str:
+        """Human-readable unit string of ``dimension`` in this system (``'1'`` if dimensionless)."""
+        num, den = [], []
+        for base in BASE_DIMENSIONS:
+            power = dimension.get(base, 0)
+            if power == 0:
+                continue
+            sym = getattr(self, base)
+            target = num if power > 0 else den
+            p = abs(power)
+            target.append(sym if p == 1 else f"{sym}^{p}")
+        if not num and not den:
+            return "1"
+        text = " ".join(num) if num else "1"
+        if den:
+            text += "/" + ("/".join(den))
+        return text
+
+
+US_CUSTOMARY = UnitSystem(
+    name="us-customary",
+    length="ft",
+    force="lbf",
+    mass="slug",
+    time="s",
+    to_si={"length": 0.3048, "force": 4.4482216152605, "mass": 14.593902937206364, "time": 1.0},
+)
+"""The report's units: foot, pound-force, slug, second."""
+
+SI = UnitSystem(
+    name="si",
+    length="m",
+    force="N",
+    mass="kg",
+    time="s",
+    to_si={"length": 1.0, "force": 1.0, "mass": 1.0, "time": 1.0},
+)
+"""SI units: metre, newton, kilogram, second."""
+
+MM_N_KG_S = UnitSystem(
+    name="mm",
+    length="mm",
+    force="N",
+    mass="kg",
+    time="s",
+    to_si={"length": 1e-3, "force": 1.0, "mass": 1.0, "time": 1.0},
+)
+"""EN 15302 geometry units: millimetre (force, mass and time in SI)."""
+
+UNIT_SYSTEMS = {u.name: u for u in (US_CUSTOMARY, SI, MM_N_KG_S)}
+
+
+def get_unit_system(name: str | UnitSystem) -> UnitSystem:
+    """Return the unit system called ``name`` (or ``name`` itself if already one)."""
+    if isinstance(name, UnitSystem):
+        return name
+    try:
+        return UNIT_SYSTEMS[name]
+    except KeyError:
+        raise ValueError(
+            f"unknown unit system {name!r}; available: {sorted(UNIT_SYSTEMS)}"
+        ) from None

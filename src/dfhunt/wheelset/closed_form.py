@@ -1,0 +1,328 @@
+"""The report's closed-form hunting condition and its computational scheme (Section 4).
+
+With the (effective) conicity ``alpha``, ``beta^2 = r0 l / alpha`` and
+
+* ``w_psi^2 = (k_psi - K_a)/C``,  ``w_T^2 = 2 f_T l^2/(C beta)``,
+* ``w_L^2 = 2 f_L/(m beta)``,     ``w_g^2 = (k_y + K_g)/m``,
+
+the kinematic frequency at the stability boundary is (errata item 2: the
+printed formula drops the square in ``Z``)
+
+.. math::
+
+    \\omega_k^2 = \\frac{X}{S Z},\\quad X = \\omega_\\psi^2 + \\frac{\\omega_T^2}{\\omega_L^2}\\omega_g^2,
+    \\quad S = 1 + \\frac{\\omega_T^2}{\\omega_L^2},
+    \\quad Z = 1 - \\frac{(\\omega_\\psi^2 - \\omega_g^2)^2}{(\\omega_L^2 + \\omega_T^2)^2},
+
+and the critical speed is ``V_cr = beta omega_k``.  This is exactly the
+Routh-Hurwitz boundary of the quasi-linear 4th-order model.  Replacing the
+profile terms by their describing functions at amplitude ``Y1`` gives the
+report's ``V_cr(Y1)`` curve: :func:`critical_speed_curve`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import ClassVar, Mapping
+
+import numpy as np
+
+from .._validation import as_amplitudes, check_kwargs
+from ..results import TabularResult
+from .parameters import WheelsetParameters
+from .profile import PolynomialProfile
+from .report_df import (
+    CONICITY_DF_VARIANTS,
+    conicity_df as _conicity_df,
+    gravitational_stiffness_df,
+    yaw_gravitational_stiffness_df,
+)
+
+__all__ = ["hunting_condition", "critical_speed_curve", "CriticalSpeedCurve"]
+
+
+def _sqrt_or_nan(x):
+    x = np.asarray(x, dtype=float)
+    with np.errstate(invalid="ignore"):
+        return np.where(x >= 0, np.sqrt(np.where(x >= 0, x, 0.0)), np.nan)
+
+
+def hunting_condition(params: WheelsetParameters, conicity, lateral_stiffness=0.0,
+                      yaw_stiffness=0.0) -> dict:
+    """Evaluate the closed-form hunting boundary (vectorized over all array arguments).
+
+    Parameters
+    ----------
+    params : WheelsetParameters
+    conicity : array_like
+        (Effective) conicity ``alpha`` (dimensionless), > 0 for a boundary to exist.
+    lateral_stiffness : array_like, default 0
+        ``K_g`` (+ ``K_f``) added to ``k_y`` (force/length).
+    yaw_stiffness : array_like, default 0
+        ``K_a`` subtracted from ``k_psi`` (force length/rad).
+
+    Returns
+    -------
+    dict of ndarray
+        Squared frequencies ``w_psi2, w_T2, w_L2, w_Y2, w_g2, w_k2`` (rad^2/s^2),
+        ``beta`` (length), ``critical_speed`` (length/s, NaN where ``w_k2 <= 0``),
+        ``omega_k = V_cr / beta`` and ``frequency`` — the frequency of the
+        oscillation at the boundary, ``sqrt(a1/a3)`` of the characteristic
+        polynomial (rad/s).  Entries that need the square root of a negative
+        number are NaN; :func:`critical_speed_curve` flags them with a reason.
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset.parameters import get_preset
+    >>> hc = hunting_condition(get_preset("garg-base"), 0.05)
+    >>> round(float(hc["critical_speed"]), 3), round(float(hc["frequency"]), 3)
+    (184.16, 21.146)
+    """
+    p = params
+    alpha = np.asarray(conicity, dtype=float)
+    kg = np.asarray(lateral_stiffness, dtype=float)
+    ka = np.asarray(yaw_stiffness, dtype=float)
+    alpha, kg, ka = np.broadcast_arrays(alpha, kg, ka)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        beta = _sqrt_or_nan(np.where(alpha > 0, p.r0 * p.l / np.where(alpha > 0, alpha, 1.0), -1.0))
+        w_psi2 = (p.k_psi - ka) / p.C
+        w_T2 = 2.0 * p.f_T * p.l**2 / (p.C * beta)
+        w_L2 = 2.0 * p.f_L / (p.m * beta)
+        w_Y2 = np.full_like(w_psi2, p.k_y / p.m)
+        w_g2 = (p.k_y + kg) / p.m
+        ratio = w_T2 / w_L2
+        X = w_psi2 + ratio * w_g2
+        S = 1.0 + ratio
+        Z = 1.0 - (w_psi2 - w_g2) ** 2 / (w_L2 + w_T2) ** 2
+        w_k2 = X / (S * Z)
+        omega_k = _sqrt_or_nan(w_k2)
+        V = beta * omega_k
+        # Oscillation frequency at the boundary: omega^2 = a1/a3 (independent of V).
+        cL = 2.0 * p.f_L / p.m
+        cT = 2.0 * p.f_T * p.l**2 / p.C
+        freq2 = (cL * w_psi2 + cT * w_g2) / (cL + cT)
+        freq = _sqrt_or_nan(freq2)
+    return {
+        "beta": beta, "w_psi2": w_psi2, "w_T2": w_T2, "w_L2": w_L2, "w_Y2": w_Y2,
+        "w_g2": w_g2, "w_k2": w_k2, "omega_k": omega_k, "critical_speed": V,
+        "frequency": freq, "X": X, "S": S, "Z": Z,
+    }
+
+
+@dataclass(frozen=True)
+class CriticalSpeedCurve(TabularResult):
+    """Result of :func:`critical_speed_curve`: the report's ``V_cr(Y1)`` scheme, one row per amplitude.
+
+    All arrays have the shape of the amplitude grid.  Units are those of the
+    parameter set (report: ft, lbf, slug, s); :attr:`units` maps every column
+    to its unit.
+
+    Attributes
+    ----------
+    Y1 : ndarray
+        Lateral amplitude of the limit cycle (length).
+    omega_psi_e, omega_T, omega_L, omega_Y, omega_g : ndarray
+        The report's frequency parameters (rad/s).
+    omega_k : ndarray
+        Kinematic frequency at the stability boundary, ``V_cr / beta_e`` (rad/s).
+    frequency : ndarray
+        Frequency of the hunting oscillation itself at the boundary (rad/s) —
+        not the same as ``omega_k`` (errata item 3).
+    alpha_e, beta_e : ndarray
+        Effective conicity describing function (1) and ``sqrt(r0 l/alpha_e)`` (length).
+    K_a, K_g : ndarray
+        Yaw (force length/rad) and lateral (force/length) gravitational stiffness
+        describing functions; ``K_g`` includes the series track stiffness.
+    V_cr : ndarray
+        Critical speed (length/s).
+    psi : ndarray
+        Yaw amplitude from the lateral equation, with ``omega = omega_k`` as in the
+        Appendix C program (rad).
+    xi_T, xi_L : ndarray
+        Longitudinal and lateral creepage amplitudes (1).
+    F_cT, F_cL : ndarray
+        Creep force amplitudes ``f_T xi_T``, ``f_L xi_L`` (force).
+    F_g : ndarray
+        Gravitational force at ``y = Y1`` (force).
+    valid : ndarray of bool
+        False where the row is outside the profile's validity interval or needs
+        the square root of a negative number.
+    reason : ndarray of str
+        Why a row is invalid ('' if valid).
+    conicity_df : str
+        ``'report'`` or ``'sidf'``.
+    params, profile
+        Inputs, for the record.
+    units : Mapping[str, str]
+    """
+
+    Y1: np.ndarray
+    omega_psi_e: np.ndarray
+    omega_T: np.ndarray
+    omega_L: np.ndarray
+    omega_Y: np.ndarray
+    omega_g: np.ndarray
+    omega_k: np.ndarray
+    frequency: np.ndarray
+    alpha_e: np.ndarray
+    beta_e: np.ndarray
+    K_a: np.ndarray
+    K_g: np.ndarray
+    V_cr: np.ndarray
+    psi: np.ndarray
+    xi_T: np.ndarray
+    F_cT: np.ndarray
+    xi_L: np.ndarray
+    F_cL: np.ndarray
+    F_g: np.ndarray
+    valid: np.ndarray
+    reason: np.ndarray
+    conicity_df: str
+    params: WheelsetParameters = field(repr=False)
+    profile: PolynomialProfile = field(repr=False)
+    units: Mapping[str, str] = field(default_factory=dict)
+
+    _columns: ClassVar[tuple[str, ...]] = (
+        "Y1", "omega_psi_e", "omega_T", "omega_L", "omega_Y", "omega_g", "omega_k",
+        "frequency", "alpha_e", "beta_e", "K_a", "K_g", "V_cr", "psi", "xi_T", "F_cT",
+        "xi_L", "F_cL", "F_g", "valid", "reason",
+    )
+
+    def _metadata(self):
+        return {
+            "conicity_df": self.conicity_df,
+            "params": self.params.to_dict(),
+            "profile": self.profile.to_dict(),
+        }
+
+    @property
+    def peak(self) -> tuple[float, float]:
+        """``(Y1, V_cr)`` of the highest valid critical speed on the grid."""
+        v = np.where(self.valid, self.V_cr, -np.inf).ravel()
+        if not np.any(np.isfinite(v)):
+            raise ValueError("no valid row in this curve; see `reason`.")
+        i = int(np.argmax(v))
+        return float(self.Y1.ravel()[i]), float(v[i])
+
+    @property
+    def minimum(self) -> tuple[float, float]:
+        """``(Y1, V_cr)`` of the lowest valid critical speed on the grid."""
+        v = np.where(self.valid, self.V_cr, np.inf).ravel()
+        if not np.any(np.isfinite(v)):
+            raise ValueError("no valid row in this curve; see `reason`.")
+        i = int(np.argmin(v))
+        return float(self.Y1.ravel()[i]), float(v[i])
+
+    def plot(self, quantity: str = "V_cr", ax=None, **kwargs):
+        """Plot a column against ``Y1``; see :func:`dfhunt.plotting.curves.critical_speed_plot`."""
+        from ..plotting.curves import critical_speed_plot
+
+        return critical_speed_plot(self, quantity=quantity, ax=ax, **kwargs)
+
+
+def critical_speed_curve(params: WheelsetParameters, profile: PolynomialProfile, amplitudes,
+                         *, conicity_df: str = "report", lateral_blocks=(), **kwargs
+                         ) -> CriticalSpeedCurve:
+    """The report's computational scheme: critical speed against limit-cycle amplitude.
+
+    For every amplitude ``Y1`` the describing functions ``alpha_e*``, ``K_g*``
+    (in series with ``params.k_track``), ``K_a*`` are evaluated and the
+    closed-form hunting condition (:func:`hunting_condition`) gives ``V_cr``.
+
+    Parameters
+    ----------
+    params : WheelsetParameters
+    profile : PolynomialProfile
+        In the length unit of ``params``.
+    amplitudes : array_like
+        ``Y1`` values (length), any shape, >= 0.
+    conicity_df : {'report', 'sidf'}, default 'report'
+        Effective-conicity describing function (errata item 5).
+    lateral_blocks : sequence, default ()
+        Extra lateral-force blocks (e.g. a flange deadband spring) whose
+        describing functions ``N(Y1)`` (force/length) add to the lateral
+        stiffness: ``w_g^2 = (k_y + K_g* + sum N)/m``.  Each must provide
+        ``describing_function(amplitude)``.
+
+    Returns
+    -------
+    CriticalSpeedCurve
+
+    Raises
+    ------
+    ValueError
+        Bad amplitudes, unknown ``conicity_df``, or a profile in another length unit.
+
+    References
+    ----------
+    Garg, Section 4 (computational scheme) and Appendix C (program and output).
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset.parameters import get_preset
+    >>> from dfhunt.wheelset.profile import get_profile
+    >>> c = critical_speed_curve(get_preset("garg-base"), get_profile("garg-conical-new"),
+    ...                          [0.005, 0.195])
+    >>> round(float(c.V_cr[0]), 1), bool(c.valid[1])
+    (181.1, False)
+    """
+    check_kwargs(kwargs, "critical_speed_curve")
+    p = params
+    if profile.length_unit != p.units.length:
+        raise ValueError(
+            f"profile length unit {profile.length_unit!r} differs from the parameters' "
+            f"{p.units.length!r}; convert with profile.to_length_unit({p.units.length!r})."
+        )
+    if conicity_df not in CONICITY_DF_VARIANTS:
+        _conicity_df(profile, 0.0, conicity_df)  # raises the documented error
+    Y = as_amplitudes(amplitudes, "amplitudes", p.units.length)
+    alpha_e = _conicity_df(profile, Y, conicity_df)
+    K_g = gravitational_stiffness_df(profile, Y, p.W, p.l, p.k_track)
+    extra = np.zeros_like(Y)
+    for blk in lateral_blocks:
+        extra = extra + np.real(np.asarray(blk.describing_function(Y)))
+    K_a = yaw_gravitational_stiffness_df(profile, Y, p.W, p.l)
+    hc = hunting_condition(p, alpha_e, K_g + extra, K_a)
+    beta = hc["beta"]
+    omega_k = hc["omega_k"]
+    V = hc["critical_speed"]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        psi = np.sqrt(((K_g + extra + p.k_y) - p.m * hc["w_k2"]) ** 2 + (2.0 * p.f_L / beta) ** 2) / (
+            2.0 * p.f_L) * Y
+        xi_T = np.sqrt((alpha_e * Y / p.r0) ** 2 + (psi * p.l / beta) ** 2)
+        xi_L = np.sqrt((Y / beta) ** 2 + psi**2)
+    F_g = profile.gravitational_force(Y, p.W, p.l)
+
+    reasons = np.full(Y.shape, "", dtype=object)
+
+    def flag(mask, text):
+        mask = np.broadcast_to(mask, Y.shape)
+        reasons[mask] = np.where(reasons[mask] == "", text, reasons[mask] + "; " + text)
+
+    L = p.units.length
+    flag(~profile.in_domain(Y), f"outside the profile's validity interval |y| <= {profile.max_amplitude:g} {L}")
+    flag(~(alpha_e > 0), "effective conicity <= 0: beta_e undefined")
+    flag(hc["w_psi2"] < 0, "negative squared frequency omega_psi_e^2 (K_a* > k_psi)")
+    flag(hc["w_g2"] < 0, "negative squared frequency omega_g^2 (k_y + K_g* < 0)")
+    flag(~(hc["w_k2"] > 0), "negative squared frequency omega_k^2: no stability boundary")
+    valid = reasons == ""
+    reason = reasons.astype(str)
+
+    T = p.units.time
+    F = p.units.force
+    units = {
+        "Y1": L, "omega_psi_e": f"rad/{T}", "omega_T": f"rad/{T}", "omega_L": f"rad/{T}",
+        "omega_Y": f"rad/{T}", "omega_g": f"rad/{T}", "omega_k": f"rad/{T}",
+        "frequency": f"rad/{T}", "alpha_e": "1", "beta_e": L, "K_a": p.unit_of("k_psi"),
+        "K_g": p.unit_of("k_y"), "V_cr": f"{L}/{T}", "psi": "rad", "xi_T": "1",
+        "F_cT": F, "xi_L": "1", "F_cL": F, "F_g": F, "valid": "", "reason": "",
+    }
+    return CriticalSpeedCurve(
+        Y1=Y, omega_psi_e=_sqrt_or_nan(hc["w_psi2"]), omega_T=_sqrt_or_nan(hc["w_T2"]),
+        omega_L=_sqrt_or_nan(hc["w_L2"]), omega_Y=_sqrt_or_nan(hc["w_Y2"]),
+        omega_g=_sqrt_or_nan(hc["w_g2"]), omega_k=omega_k, frequency=hc["frequency"],
+        alpha_e=alpha_e, beta_e=beta, K_a=K_a, K_g=K_g, V_cr=V, psi=psi, xi_T=xi_T,
+        F_cT=p.f_T * xi_T, xi_L=xi_L, F_cL=p.f_L * xi_L, F_g=F_g, valid=valid, reason=reason,
+        conicity_df=conicity_df, params=p, profile=profile, units=units,
+    )
