@@ -32,12 +32,7 @@ from .._validation import as_amplitudes, check_kwargs
 from ..results import TabularResult
 from .parameters import WheelsetParameters
 from .profile import PolynomialProfile
-from .report_df import (
-    CONICITY_DF_VARIANTS,
-    conicity_df as _conicity_df,
-    gravitational_stiffness_df,
-    yaw_gravitational_stiffness_df,
-)
+from .report_df import CONICITY_DF_VARIANTS, series_stiffness
 
 __all__ = ["hunting_condition", "critical_speed_curve", "CriticalSpeedCurve"]
 
@@ -233,8 +228,8 @@ def critical_speed_curve(params: WheelsetParameters, profile: PolynomialProfile,
     Parameters
     ----------
     params : WheelsetParameters
-    profile : PolynomialProfile
-        In the length unit of ``params``.
+    profile : PolynomialProfile or any object of the profile protocol
+        In the length unit of ``params`` (see :mod:`dfhunt.wheelset.profile`).
     amplitudes : array_like
         ``Y1`` values (length), any shape, >= 0.
     conicity_df : {'report', 'sidf'}, default 'report'
@@ -275,14 +270,16 @@ def critical_speed_curve(params: WheelsetParameters, profile: PolynomialProfile,
             f"{p.units.length!r}; convert with profile.to_length_unit({p.units.length!r})."
         )
     if conicity_df not in CONICITY_DF_VARIANTS:
-        _conicity_df(profile, 0.0, conicity_df)  # raises the documented error
+        raise ValueError(
+            f"`conicity_df` must be one of {CONICITY_DF_VARIANTS}; got {conicity_df!r}."
+        )
     Y = as_amplitudes(amplitudes, "amplitudes", p.units.length)
-    alpha_e = _conicity_df(profile, Y, conicity_df)
-    K_g = gravitational_stiffness_df(profile, Y, p.W, p.l, p.k_track)
+    alpha_e = np.asarray(profile.conicity_df(Y, conicity_df), dtype=float)
+    K_g = series_stiffness(profile.gravitational_stiffness_df(Y, p.W, p.l), p.k_track)
     extra = np.zeros_like(Y)
     for blk in lateral_blocks:
         extra = extra + np.real(np.asarray(blk.describing_function(Y)))
-    K_a = yaw_gravitational_stiffness_df(profile, Y, p.W, p.l)
+    K_a = np.asarray(profile.yaw_gravitational_stiffness_df(Y, p.W, p.l), dtype=float)
     hc = hunting_condition(p, alpha_e, K_g + extra, K_a)
     beta = hc["beta"]
     omega_k = hc["omega_k"]

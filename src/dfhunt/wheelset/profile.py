@@ -16,6 +16,15 @@ three wheelset nonlinearities of Section 2:
 * yaw gravitational stiffness ``K_a(y) = (W l / 2) (g'(y) + g'(-y))``, the
   coefficient of ``psi`` in the destabilising yaw moment ``M_N``.
 
+The *profile protocol* — what every wheelset analysis asks of a profile, so that
+tabulated or fitted real profiles (:mod:`dfhunt.geometry`) work everywhere a
+polynomial does — is: ``name``, ``length_unit``, ``max_amplitude``,
+``in_domain(y)``, the maps ``delta_r(y)``, ``conicity_map(y)``,
+``gravitational_force(y, W, l)``, ``yaw_gravitational_stiffness(y, W, l)``, the
+describing functions ``conicity_df(Y, variant)``,
+``gravitational_stiffness_df(Y, W, l)`` (rigid track),
+``yaw_gravitational_stiffness_df(Y, W, l)``, and ``to_dict()``.
+
 A profile carries the interval of ``v`` on which its fit is valid: the report's
 18th-degree fit of the new conical wheel dives beyond the flange tip (errata
 item 10), so amplitudes outside the interval must be refused or flagged.
@@ -175,6 +184,25 @@ class PolynomialProfile:
     def yaw_gravitational_stiffness(self, y, W: float, l: float):
         """``K_a(y) = (W l/2)(g'(y) + g'(-y))`` (force x length per rad), the coefficient of psi in M_N."""
         return 0.5 * W * l * self.delta_r_slope(y)
+
+    # -- describing functions (profile protocol) ---------------------------------
+    def conicity_df(self, amplitude, variant: str = "report"):
+        """Effective conicity describing function ``alpha_e*(Y)`` (1); see :mod:`.report_df`."""
+        from .report_df import conicity_df
+
+        return conicity_df(self, amplitude, variant)
+
+    def gravitational_stiffness_df(self, amplitude, W: float, l: float):
+        """First-harmonic describing function ``K_g*(Y)`` of ``F_g`` (force/length), rigid track."""
+        from .report_df import gravitational_stiffness_df
+
+        return gravitational_stiffness_df(self, amplitude, W, l)
+
+    def yaw_gravitational_stiffness_df(self, amplitude, W: float, l: float):
+        """Cycle mean ``K_a*(Y)`` of ``K_a(y)`` (force x length / rad)."""
+        from .report_df import yaw_gravitational_stiffness_df
+
+        return yaw_gravitational_stiffness_df(self, amplitude, W, l)
 
     def to_length_unit(self, unit: str) -> "PolynomialProfile":
         """The same physical profile with ``v`` and ``g`` in another length unit."""

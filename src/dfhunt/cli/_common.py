@@ -1,0 +1,188 @@
+"""Option parsing shared by the sub-commands: model, profiles, amplitude ranges, output."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from decimal import Decimal, InvalidOperation
+from pathlib import Path
+
+import numpy as np
+
+from ..results import to_jsonable
+from ..wheelset.parameters import WheelsetParameters, available_presets, get_preset
+from ..wheelset.profile import PolynomialProfile, get_profile
+
+__all__ = [
+    "add_model_options", "params_from_args", "parse_range", "parse_amplitudes",
+    "add_profile_options", "profile_from_args", "parse_profile", "print_json", "print_table",
+    "parse_float",
+]
+
+DEFAULT_PRESET = "garg-base"
+DEFAULT_PROFILE = "garg-conical-new"
+
+
+def parse_float(text: str, name: str) -> float:
+    """A finite float from ``text`` (``inf`` allowed), with an error naming ``name``."""
+    try:
+        v = float(text)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: {text!r} is not a number") from None
+    if math.isnan(v):
+        raise ValueError(f"{name}: NaN is not allowed")
+    return v
+
+
+def add_model_options(parser) -> None:
+    """``--preset P`` and repeatable ``--set NAME=VALUE``."""
+    parser.add_argument("--preset", default=DEFAULT_PRESET,
+                        help=f"parameter preset ({', '.join(available_presets())}; default {DEFAULT_PRESET})")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a parameter in the preset's units, e.g. --set k_y=2e4 or "
+                             "--set k_track=inf (repeatable)")
+
+
+def params_from_args(args) -> WheelsetParameters:
+    """The preset of ``args.preset`` with ``args.overrides`` applied (validated)."""
+    params = get_preset(args.preset)
+    changes = {}
+    for item in args.overrides:
+        if "=" not in item:
+            raise ValueError(f"--set expects NAME=VALUE; got {item!r}")
+        name, value = (s.strip() for s in item.split("=", 1))
+        if name not in WheelsetParameters.DIMENSIONS:
+            raise ValueError(
+                f"--set: unknown parameter {name!r}; available: {', '.join(WheelsetParameters.DIMENSIONS)}"
+            )
+        changes[name] = parse_float(value, f"--set {name}")
+    return params.replace(**changes) if changes else params
+
+
+def parse_range(text: str, name: str = "--amplitudes") -> np.ndarray:
+    """Parse ``START:STOP:STEP`` (STOP included when on the grid) or a comma list.
+
+    Grid points are computed in decimal arithmetic, so ``0.005:0.195:0.01`` is
+    exactly 20 points.
+    """
+    text = text.strip()
+    if not text:
+        raise ValueError(f"{name}: empty value; use START:STOP:STEP or a comma list")
+    if ":" in text:
+        parts = text.split(":")
+        if len(parts) != 3:
+            raise ValueError(f"{name}: {text!r} must be START:STOP:STEP (three numbers)")
+        try:
+            start, stop, step = (Decimal(p.strip()) for p in parts)
+        except InvalidOperation:
+            raise ValueError(f"{name}: {text!r} must be START:STOP:STEP with numbers") from None
+        if not all(d.is_finite() for d in (start, stop, step)):
+            raise ValueError(f"{name}: {text!r} must contain finite numbers")
+        if step <= 0:
+            raise ValueError(f"{name}: STEP must be > 0; got {step}")
+        if stop < start:
+            raise ValueError(f"{name}: STOP ({stop}) must be >= START ({start})")
+        n = int((stop - start) / step)
+        if n > 1_000_000:
+            raise ValueError(f"{name}: {text!r} gives more than 1,000,000 points")
+        values = [start + i * step for i in range(n + 1)]
+        return np.array([float(v) for v in values])
+    vals = [parse_float(p.strip(), name) for p in text.split(",") if p.strip()]
+    if not vals:
+        raise ValueError(f"{name}: {text!r} holds no numbers")
+    arr = np.array(vals)
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name}: values must be finite; got {text!r}")
+    return arr
+
+
+def parse_amplitudes(text: str, name: str = "--amplitudes") -> np.ndarray:
+    """An amplitude grid (>= 0) from ``START:STOP:STEP`` or a comma list."""
+    arr = parse_range(text, name)
+    if np.any(arr < 0):
+        raise ValueError(f"{name}: amplitudes must be >= 0; got {arr[arr < 0][0]}")
+    return arr
+
+
+def add_profile_options(parser, *, default: str | None = DEFAULT_PROFILE) -> None:
+    """``--profile PROF`` and ``--max-amplitude`` (validity of poly:/cone: profiles)."""
+    parser.add_argument("--profile", default=default, required=default is None,
+                        help="built-in name (garg-conical-new), cone:ALPHA, poly:a0,a1,a2,... "
+                             "(coefficients in the preset's length unit) or a JSON file "
+                             f"{{'coefficients': [...], 'validity': [lo, hi]}}"
+                             + (f" (default {default})" if default else ""))
+    parser.add_argument("--max-amplitude", type=float, default=None, metavar="YMAX",
+                        help="validity limit |y| <= YMAX of a cone:/poly: profile (length unit); "
+                             "default: unlimited, which the output states")
+
+
+def parse_profile(text: str, length_unit: str, max_amplitude: float | None = None) -> PolynomialProfile:
+    """A profile from a built-in name, ``cone:ALPHA``, ``poly:a0,a1,...`` or a JSON file."""
+    lim = math.inf if max_amplitude is None else parse_float(str(max_amplitude), "--max-amplitude")
+    if not lim > 0:
+        raise ValueError(f"--max-amplitude must be > 0; got {lim}")
+    if text.startswith("cone:"):
+        alpha = parse_float(text[5:], "--profile cone:ALPHA")
+        return PolynomialProfile.cone(alpha, max_amplitude=lim, length_unit=length_unit, name=text)
+    if text.startswith("poly:"):
+        body = text[5:]
+        coeffs = [parse_float(c.strip(), "--profile poly:") for c in body.split(",") if c.strip()]
+        if len(coeffs) < 2:
+            raise ValueError("--profile poly: needs at least a0,a1")
+        if not all(math.isfinite(c) for c in coeffs):
+            raise ValueError("--profile poly: coefficients must be finite")
+        return PolynomialProfile(tuple(coeffs), (-lim, lim), length_unit, text)
+    path = Path(text)
+    if path.suffix.lower() == ".json" or (path.exists() and path.is_file()):
+        if not path.exists():
+            raise ValueError(f"--profile: file {text!r} not found")
+        try:
+            data = json.loads(path.read_text())
+        except json.JSONDecodeError as exc:
+            raise ValueError(f"--profile: {text!r} is not valid JSON ({exc.msg} at line {exc.lineno})") from None
+        if not isinstance(data, dict) or "coefficients" not in data:
+            raise ValueError(f"--profile: {text!r} must hold an object with 'coefficients'")
+        validity = data.get("validity") or [-lim, lim]
+        validity = [(-math.inf if i == 0 else math.inf) if v is None else v for i, v in enumerate(validity)]
+        unit = data.get("length_unit", length_unit)
+        prof = PolynomialProfile(tuple(data["coefficients"]), tuple(validity), unit, data.get("name", path.stem))
+        return prof.to_length_unit(length_unit) if unit != length_unit else prof
+    prof = get_profile(text)
+    if prof.length_unit != length_unit:
+        prof = prof.to_length_unit(length_unit)
+    return prof
+
+
+def profile_from_args(args, params: WheelsetParameters) -> PolynomialProfile:
+    """The profile named by ``args.profile`` in the parameters' length unit."""
+    return parse_profile(args.profile, params.units.length, getattr(args, "max_amplitude", None))
+
+
+def print_json(data, stream=None) -> None:
+    """Print ``data`` as indented JSON (NaN/inf as null)."""
+    stream = stream or sys.stdout
+    stream.write(json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n")
+
+
+def print_table(columns: dict, units: dict, stream=None, *, floatfmt: str = "{:.6g}") -> None:
+    """Print columns as an aligned text table with a units row."""
+    stream = stream or sys.stdout
+    names = list(columns)
+    rows = []
+    n = len(next(iter(columns.values()))) if columns else 0
+    for i in range(n):
+        row = []
+        for k in names:
+            v = columns[k][i]
+            if isinstance(v, (bool, np.bool_)):
+                row.append("yes" if v else "no")
+            elif isinstance(v, (float, np.floating)):
+                row.append(floatfmt.format(float(v)))
+            else:
+                row.append(str(v))
+        rows.append(row)
+    head = [names, [f"[{units.get(k, '')}]" if units.get(k) else "" for k in names]]
+    widths = [max(len(r[j]) for r in head + rows) for j in range(len(names))]
+    for r in head + rows:
+        stream.write("  ".join(c.rjust(w) for c, w in zip(r, widths)).rstrip() + "\n")
