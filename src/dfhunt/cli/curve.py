@@ -1,0 +1,84 @@
+"""``dfhunt curve``: the report's V_cr(Y1) scheme, one row per amplitude."""
+
+from __future__ import annotations
+
+import math
+import sys
+
+from ..results import write_text_safely
+from ..wheelset.closed_form import critical_speed_curve
+from ..wheelset.report_df import CONICITY_DF_VARIANTS
+from ._common import (
+    add_model_options,
+    add_profile_options,
+    params_from_args,
+    parse_amplitudes,
+    print_json,
+    print_table,
+    profile_from_args,
+)
+
+DEFAULT_AMPLITUDES = "0.005:0.195:0.01"
+TABLE_COLUMNS = ("Y1", "alpha_e", "beta_e", "K_a", "K_g", "omega_k", "frequency", "V_cr", "psi", "F_g",
+                 "valid", "reason")
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "curve", help="critical speed against limit-cycle amplitude (report Section 4)",
+        description="The report's describing-function scheme: for every amplitude Y1 the describing "
+                    "functions alpha_e*, K_g*, K_a* and the closed-form critical speed V_cr.")
+    add_model_options(p)
+    add_profile_options(p)
+    p.add_argument("--amplitudes", default=DEFAULT_AMPLITUDES, metavar="START:STOP:STEP",
+                   help="amplitude grid in the preset's length unit, STOP included when on the grid, "
+                        f"or a comma list (default {DEFAULT_AMPLITUDES}, the Appendix C grid)")
+    p.add_argument("--conicity-df", choices=CONICITY_DF_VARIANTS, default="report",
+                   help="effective-conicity describing function: the report's cycle mean or the true "
+                        "first-harmonic one (default report)")
+    p.add_argument("--format", choices=("csv", "json", "table"), default="table")
+    p.add_argument("--output", metavar="FILE", help="write to FILE instead of standard output")
+    p.add_argument("--force", action="store_true", help="allow --output to replace an existing file")
+    p.set_defaults(func=run)
+
+
+def profile_note(profile) -> str:
+    """A sentence stating the profile's validity interval (or that it has none)."""
+    if math.isinf(profile.max_amplitude):
+        return (f"profile {profile.name}: no validity interval given; the caller is responsible for "
+                "the amplitudes (use --max-amplitude)")
+    return f"profile {profile.name}: valid for |y| <= {profile.max_amplitude:g} {profile.length_unit}"
+
+
+def run(args) -> int:
+    params = params_from_args(args)
+    profile = profile_from_args(args, params)
+    amps = parse_amplitudes(args.amplitudes)
+    curve = critical_speed_curve(params, profile, amps, conicity_df=args.conicity_df)
+    note = profile_note(profile)
+    if args.format == "csv":
+        text = curve.to_csv()
+        lines = text.split("\n", 1)
+        text = lines[0] + "\n" + f"# {note}; conicity DF: {args.conicity_df}; preset: {params.name}\n" + lines[1]
+    elif args.format == "json":
+        import io
+
+        buf = io.StringIO()
+        data = curve.to_dict()
+        data["note"] = note
+        print_json(data, buf)
+        text = buf.getvalue()
+    else:
+        import io
+
+        buf = io.StringIO()
+        buf.write(f"# {note}; conicity DF: {args.conicity_df}; preset: {params.name}\n")
+        cols = {k: curve.columns()[k] for k in TABLE_COLUMNS}
+        print_table(cols, curve.units, buf)
+        text = buf.getvalue()
+    if args.output:
+        write_text_safely(args.output, text, overwrite=args.force)
+        print(f"wrote {args.output}", file=sys.stderr)
+    else:
+        sys.stdout.write(text)
+    return 0

@@ -1,0 +1,182 @@
+"""``dfhunt report``: reproduce the report's analysis (Sections 3, 4 and Appendix C).
+
+On the built-in default (``garg-base`` wheelset, ``garg-conical-new`` profile)
+it prints the linear critical speed and a summary of the ``V_cr(Y1)`` curve for
+both conicity describing functions, and writes PNG figures and CSV tables into
+``--out`` (default ``./dfhunt-report``), refusing a non-empty directory unless
+``--force``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from ..results import to_jsonable, write_text_safely
+from ..wheelset.appendix_c import APPENDIX_C
+from ..wheelset.closed_form import critical_speed_curve
+from ..wheelset.linear import LINEAR_METHODS, linear_stability
+from ..wheelset.report_df import CONICITY_DF_VARIANTS
+from . import CLIError
+from ._common import (
+    DEFAULT_PRESET,
+    DEFAULT_PROFILE,
+    add_model_options,
+    add_profile_options,
+    params_from_args,
+    parse_amplitudes,
+    parse_float,
+    profile_from_args,
+)
+from .curve import DEFAULT_AMPLITUDES, profile_note
+
+DEFAULT_OUT = "dfhunt-report"
+#: Points of the fine amplitude grid used for the figures.
+FIGURE_POINTS = 400
+FIGURES = ("V_cr", "alpha_e", "K_g", "K_a", "psi")
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "report", help="reproduce the report's analysis and write figures and tables",
+        description="Linear critical speed and the describing-function V_cr(Y1) curve for both "
+                    "conicity describing functions (the report's and the true first-harmonic one), "
+                    "with figures (PNG) and tables (CSV).")
+    add_model_options(p)
+    add_profile_options(p)
+    p.add_argument("--amplitudes", default=DEFAULT_AMPLITUDES, metavar="START:STOP:STEP",
+                   help=f"amplitude grid of the tables (default {DEFAULT_AMPLITUDES}, Appendix C's)")
+    p.add_argument("--conicity", default="0.05", metavar="ALPHA",
+                   help="cone conicity of the linear analysis (default 0.05)")
+    p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR",
+                   help=f"output directory (default ./{DEFAULT_OUT})")
+    p.add_argument("--force", action="store_true", help="write into a non-empty DIR, replacing dfhunt's files")
+    p.set_defaults(func=run)
+
+
+def _prepare_out(path: Path, force: bool) -> None:
+    if path.exists() and not path.is_dir():
+        raise CLIError(f"--out {str(path)!r} exists and is not a directory")
+    if path.is_dir() and any(path.iterdir()) and not force:
+        raise CLIError(
+            f"output directory {str(path)!r} is not empty; refusing to write into it "
+            "(use --force to replace dfhunt's files there, or choose another --out)"
+        )
+    path.mkdir(parents=True, exist_ok=True)
+
+
+def _is_report_default(args) -> bool:
+    return args.preset == DEFAULT_PRESET and not args.overrides and args.profile == DEFAULT_PROFILE
+
+
+def run(args) -> int:
+    params = params_from_args(args)
+    profile = profile_from_args(args, params)
+    amps = parse_amplitudes(args.amplitudes)
+    alpha = parse_float(args.conicity, "--conicity")
+    out = Path(args.out)
+    _prepare_out(out, args.force)
+
+    L, T = params.units.length, params.units.time
+    lin = {m: linear_stability(params, alpha, method=m) for m in LINEAR_METHODS}
+    lin0 = lin["eigenvalues"]
+    curves = {v: critical_speed_curve(params, profile, amps, conicity_df=v) for v in CONICITY_DF_VARIANTS}
+
+    print(f"dfhunt report — wheelset {params.name or 'custom'} ({params.units.name}: "
+          f"{L}, {params.units.force}, {params.units.mass}, {T}); {profile_note(profile)}")
+    print()
+    print(f"Linear analysis, cone conicity {alpha:g} (report Section 3):")
+    if lin0.stable_at_all_speeds:
+        print("  stable at every speed")
+    else:
+        spread = max(abs(r.critical_speed - lin0.critical_speed) for r in lin.values()) / lin0.critical_speed
+        print(f"  critical speed        {lin0.critical_speed:10.3f} {L}/{T}")
+        print(f"  oscillation frequency {lin0.oscillation_frequency:10.3f} rad/{T}   (imaginary eigenvalue)")
+        print(f"  kinematic frequency   {lin0.kinematic_frequency:10.3f} rad/{T}   (V_cr / beta)")
+        print(f"  eigenvalues, Routh-Hurwitz and the closed form agree to {spread:.1e} (relative)")
+    print()
+    print(f"Describing-function critical speed V_cr(Y1), {amps.size} amplitudes "
+          f"{amps.min():g} .. {amps.max():g} {L}:")
+    print(f"  {'conicity DF':<12} {'peak V_cr':>14} {'at Y1':>8} {'lowest V_cr':>14} {'at Y1':>8}  invalid rows")
+    for v, c in curves.items():
+        try:
+            (yp, vp), (ym, vm) = c.peak, c.minimum
+            peak = f"{vp:10.3f} {L}/{T}"
+            low = f"{vm:10.3f} {L}/{T}"
+        except ValueError:
+            yp = ym = float("nan")
+            peak = low = "—"
+        bad = [f"Y1={y:g}: {r}" for y, r in zip(c.Y1[~c.valid], c.reason[~c.valid])]
+        print(f"  {v:<12} {peak:>14} {yp:8.4g} {low:>14} {ym:8.4g}  {len(bad)}")
+        for b in bad:
+            print(f"      {b}")
+    reference = None
+    if _is_report_default(args):
+        ref_y, ref_v = APPENDIX_C["Y"], APPENDIX_C["VCR"]
+        c = curves["report"]
+        on_grid = np.isin(np.round(ref_y, 10), np.round(c.Y1, 10)) & (ref_y <= profile.max_amplitude)
+        if np.any(on_grid):
+            idx = np.searchsorted(c.Y1, ref_y[on_grid])
+            rel = np.abs(c.V_cr[idx] / ref_v[on_grid] - 1.0)
+            print()
+            print(f"Against the report's Appendix C output (conicity DF 'report', A4 corrected per errata 8): "
+                  f"max |dV_cr|/V_cr = {rel.max():.1e} over {on_grid.sum()} printed rows with Y1 <= "
+                  f"{profile.max_amplitude:g} {L}")
+        reference = (ref_y, ref_v)
+
+    written = []
+    for v, c in curves.items():
+        path = out / f"curve_{v}.csv"
+        c.to_csv(path, overwrite=True)
+        written.append(path)
+    summary = {
+        "parameters": params.to_dict(),
+        "profile": profile.to_dict(),
+        "linear": {m: r.to_dict() for m, r in lin.items()},
+        "curves": {v: {"peak": c.peak if np.any(c.valid) else None,
+                       "minimum": c.minimum if np.any(c.valid) else None,
+                       "invalid": [{"Y1": y, "reason": r} for y, r in zip(c.Y1[~c.valid], c.reason[~c.valid])]}
+                   for v, c in curves.items()},
+        "units": {"speed": f"{L}/{T}", "amplitude": L, "frequency": f"rad/{T}"},
+    }
+    path = out / "summary.json"
+    write_text_safely(path, json.dumps(to_jsonable(summary), indent=2) + "\n", overwrite=True)
+    written.append(path)
+
+    # Figures on a fine grid inside the validity interval (plus the table's rows).
+    top = min(float(amps.max()), profile.max_amplitude) if np.isfinite(profile.max_amplitude) else float(amps.max())
+    fine = np.linspace(top / FIGURE_POINTS, top, FIGURE_POINTS)
+    fine_curves = [critical_speed_curve(params, profile, fine, conicity_df=v) for v in CONICITY_DF_VARIANTS]
+    import matplotlib
+
+    if os.environ.get("MPLBACKEND") is None:
+        matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..plotting.curves import critical_speed_plot
+
+    ref_cols = {"V_cr": "VCR", "alpha_e": "ALPHA_E", "K_g": "KG_STAR", "K_a": "KA_STAR", "psi": "SI"}
+    for q in FIGURES:
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        ref = None
+        if reference is not None:
+            ok = APPENDIX_C["Y"] <= profile.max_amplitude
+            ref = (APPENDIX_C["Y"][ok], APPENDIX_C[ref_cols[q]][ok])
+        h = critical_speed_plot(fine_curves, q, ax=ax, reference=ref,
+                                reference_label="report Appendix C (printed)", show_invalid=False)
+        if q == "V_cr" and not lin0.stable_at_all_speeds:
+            ax.axhline(lin0.critical_speed, color="gray", ls="--", lw=1,
+                       label=f"linear, cone {alpha:g}: {lin0.critical_speed:.2f} {L}/{T}")
+            ax.legend(fontsize="small")
+        ax.set_title(f"{params.name or 'custom'} / {profile.name}")
+        path = out / f"{q}.png"
+        h.savefig(path, overwrite=True)
+        plt.close(fig)
+        written.append(path)
+    print()
+    print(f"wrote {len(written)} files to {out}/: " + ", ".join(p.name for p in written))
+    return 0
