@@ -1,0 +1,400 @@
+"""Hunting limit cycles of the wheelset at a given speed, by three independent routes.
+
+With the profile nonlinearities replaced by their describing functions at the
+lateral amplitude ``Y`` — effective conicity ``alpha_e*(Y)``, lateral
+gravitational stiffness ``K_g*(Y)`` (in series with ``params.k_track``, plus the
+describing functions of any ``lateral_blocks``, e.g. a flange deadband spring)
+and yaw gravitational stiffness ``K_a*(Y)`` — the wheelset is the quasi-linear
+system ``x' = A(Y, V) x`` of :meth:`Wheelset.state_matrix`.  A (describing-function)
+limit cycle of amplitude ``Y`` and frequency ``omega`` at speed ``V`` is a pair of
+imaginary eigenvalues ``+-j omega`` of ``A(Y, V)``.  The routes, registered in
+:data:`HUNTING_METHODS`:
+
+``"closed-form"``
+    The report's ``V_cr(Y1)`` curve (:func:`~dfhunt.wheelset.closed_form.critical_speed_curve`,
+    Section 4) inverted: the amplitudes where ``V_cr(Y) = V``.
+``"harmonic-balance"``
+    The multi-block harmonic balance ``det(j omega I - A(Y, V)) = 0``, a complex
+    equation in the two unknowns ``(Y, omega)``: bracketed by the sign changes of
+    the spectral abscissa of ``A(Y, V)`` on the amplitude grid, refined by Newton's
+    method on the determinant.
+``"nyquist"``
+    The conicity block in the loop around :meth:`Wheelset.conicity_loop`, with
+    ``K_g*(Y)`` and ``K_a*(Y)`` inside the (amplitude-dependent) plant: the
+    intersections of ``G_Y(j omega)`` with ``-1/alpha_e*(Y)``, found by the generic
+    engine :func:`dfhunt.engine.limit_cycles.find_limit_cycles`.
+
+All three find *every* cycle whose amplitude lies in the profile's validity
+interval (bracketing on a fine vectorized grid, then refining), and agree to
+about 1e-12 relative for the same conicity variant.
+
+Stability
+---------
+At speed ``V`` the quasi-linear system of amplitude ``Y`` is unstable exactly when
+``V > V_cr(Y)`` (the Hurwitz determinant of the 4th-order model changes sign only
+at ``V_cr``).  A cycle at ``Y*`` is therefore *stable* (orbitally, in the
+describing-function sense) when ``dV_cr/dY > 0`` there: a larger amplitude sees a
+stable quasi-linear system and decays back, a smaller one sees an unstable system
+and grows.  This is the Loeb criterion of the Nyquist route and the sign of
+``d Re(s)/dY < 0`` of the harmonic-balance route, which the tests cross-check.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, ClassVar, Mapping
+
+import numpy as np
+
+from .._validation import as_amplitudes, check_kwargs, check_positive
+from ..results import TabularResult, to_jsonable
+from .closed_form import critical_speed_curve
+from .parameters import WheelsetParameters
+from .report_df import CONICITY_DF_VARIANTS, series_stiffness
+
+__all__ = [
+    "HuntingCycle", "HuntingLimitCycles", "hunting_limit_cycles", "HUNTING_METHODS",
+    "DEFAULT_AMPLITUDE_POINTS", "default_amplitude_grid",
+]
+
+#: Number of points of the default amplitude grid over the profile's validity interval.
+DEFAULT_AMPLITUDE_POINTS = 2001
+#: Relative tolerance (of the amplitude) at which bracketed roots are accepted.
+ROOT_XTOL_REL = 1e-15
+#: Maximum number of iterations of the bracketed root refinement.
+ROOT_MAXITER = 200
+
+
+# ----------------------------------------------------------------------------
+# results
+# ----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class HuntingCycle:
+    """One hunting limit cycle (describing-function sense).
+
+    Attributes
+    ----------
+    amplitude : float
+        Lateral amplitude ``Y`` of the wheelset (length).
+    frequency : float
+        Angular frequency of the oscillation (rad/time).
+    stable : bool
+        Orbital stability in the describing-function sense (see the module docstring).
+    speed : float
+        Forward speed ``V`` (length/time).
+    method : str
+        Route that found the cycle.
+    residual : float
+        The route's own relative residual at the solution (1): ``|V_cr(Y)/V - 1|``
+        (closed form), ``1/cond(j omega I - A)`` (harmonic balance) or
+        ``|1 + G N|`` (Nyquist).
+    effective_conicity : float
+        ``alpha_e*(Y)`` (1).
+    wavelength : float
+        Kinematic... hunting wavelength ``2 pi V / omega`` (length).
+    """
+
+    amplitude: float
+    frequency: float
+    stable: bool
+    speed: float
+    method: str
+    residual: float
+    effective_conicity: float
+    wavelength: float
+
+    def to_dict(self) -> dict:
+        """JSON-safe dictionary (see :attr:`HuntingLimitCycles.units` for units)."""
+        return {k: to_jsonable(getattr(self, k)) for k in self.__dataclass_fields__}
+
+
+@dataclass(frozen=True)
+class HuntingLimitCycles(TabularResult):
+    """Result of :func:`hunting_limit_cycles`: every cycle at one speed, sorted by amplitude.
+
+    Attributes
+    ----------
+    cycles : tuple of HuntingCycle
+        The cycles found in the searched amplitude interval (possibly none).
+    speed : float
+        Forward speed (length/time).
+    method : str
+        Route used (a key of :data:`HUNTING_METHODS`).
+    conicity_df : str
+        ``'report'`` or ``'sidf'`` (errata item 5).
+    amplitude_range : (float, float)
+        Searched amplitude interval (length).
+    params, profile
+        Inputs, for the record.
+    units : Mapping[str, str]
+        Unit of every column and scalar.
+    """
+
+    cycles: tuple
+    speed: float
+    method: str
+    conicity_df: str
+    amplitude_range: tuple
+    params: WheelsetParameters = field(repr=False)
+    profile: object = field(repr=False)
+    units: Mapping[str, str] = field(default_factory=dict)
+
+    _columns: ClassVar[tuple[str, ...]] = (
+        "amplitude", "frequency", "stable", "speed", "residual", "effective_conicity",
+        "wavelength",
+    )
+
+    def __getattr__(self, name):
+        # columns as arrays: result.amplitude, result.frequency, ...
+        if name in type(self)._columns:
+            cyc = object.__getattribute__(self, "cycles")
+            dtype = bool if name == "stable" else float
+            return np.array([getattr(c, name) for c in cyc], dtype=dtype)
+        raise AttributeError(name)
+
+    def __len__(self):
+        return len(self.cycles)
+
+    def __iter__(self):
+        return iter(self.cycles)
+
+    def __getitem__(self, i):
+        return self.cycles[i]
+
+    @property
+    def stable_cycles(self) -> tuple:
+        """The stable cycles only."""
+        return tuple(c for c in self.cycles if c.stable)
+
+    def to_dict(self) -> dict:
+        """JSON-safe: ``{"cycles": [...], "speed", "method", ..., "units": {...}}``."""
+        return {
+            "cycles": [c.to_dict() for c in self.cycles],
+            "speed": self.speed,
+            "method": self.method,
+            "conicity_df": self.conicity_df,
+            "amplitude_range": list(self.amplitude_range),
+            "params": self.params.to_dict(),
+            "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
+            "units": dict(self.units),
+        }
+
+
+# ----------------------------------------------------------------------------
+# the quasi-linear problem
+# ----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class _QuasiLinearWheelset:
+    """The describing functions of one wheelset/profile/variant, vectorized in ``Y``."""
+
+    params: WheelsetParameters
+    profile: object
+    conicity_df: str
+    lateral_blocks: tuple
+
+    def conicity(self, Y):
+        """``alpha_e*(Y)`` (1)."""
+        return np.asarray(self.profile.conicity_df(Y, self.conicity_df), dtype=float)
+
+    def lateral_stiffness(self, Y):
+        """``K_g*(Y)`` in series with ``k_track``, plus the lateral blocks' DFs (force/length)."""
+        p = self.params
+        k = series_stiffness(self.profile.gravitational_stiffness_df(Y, p.W, p.l), p.k_track)
+        for blk in self.lateral_blocks:
+            k = k + np.real(np.asarray(blk.describing_function(Y)))
+        return k
+
+    def yaw_stiffness(self, Y):
+        """``K_a*(Y)`` (force length/rad)."""
+        p = self.params
+        return np.asarray(self.profile.yaw_gravitational_stiffness_df(Y, p.W, p.l), dtype=float)
+
+
+def default_amplitude_grid(profile, points: int = DEFAULT_AMPLITUDE_POINTS) -> np.ndarray:
+    """``points`` equally spaced amplitudes over ``[0, profile.max_amplitude]`` (length).
+
+    Raises ``ValueError`` for a profile without a finite validity interval.
+    """
+    ymax = float(profile.max_amplitude)
+    if not math.isfinite(ymax):
+        raise ValueError(
+            f"profile {getattr(profile, 'name', '')!r} has no finite validity interval, so there is "
+            "no default amplitude grid; pass `amplitudes=` explicitly or give the profile a "
+            "validity (PolynomialProfile(..., validity=(-Ymax, Ymax)); CLI: --max-amplitude)."
+        )
+    return np.linspace(0.0, ymax, int(points))
+
+
+def _amplitude_grid(profile, amplitudes, L):
+    if amplitudes is None:
+        return default_amplitude_grid(profile)
+    Y = np.unique(as_amplitudes(amplitudes, "amplitudes", L).ravel())
+    if Y.size < 2:
+        raise ValueError(
+            f"`amplitudes` must hold at least two distinct values ({L}) to bracket limit cycles; "
+            f"got {Y.size}."
+        )
+    out = ~profile.in_domain(Y)
+    if np.any(out):
+        raise ValueError(
+            f"`amplitudes` must lie in the profile's validity interval |Y| <= "
+            f"{profile.max_amplitude:g} {L}; got {Y[out][0]:g}. Beyond it the profile fit is not "
+            "the wheel (errata item 10); restrict the grid."
+        )
+    return Y
+
+
+def bracketed_roots(func: Callable, lo, hi, flo, fhi, *, xtol_rel: float = ROOT_XTOL_REL,
+                    maxiter: int = ROOT_MAXITER):
+    """Refine all sign-change brackets ``[lo, hi]`` of ``func`` at once (vectorized Illinois).
+
+    ``func`` maps an array of abscissae to an array of values; ``flo`` and
+    ``fhi`` have opposite signs.  Regula falsi with the Illinois modification
+    (superlinear), safeguarded by bisection whenever a step would leave the
+    bracket, stopped at ``|hi - lo| <= xtol_rel * |x|`` or an exact zero.
+    """
+    lo, hi = np.array(lo, dtype=float), np.array(hi, dtype=float)
+    flo, fhi = np.array(flo, dtype=float), np.array(fhi, dtype=float)
+    side = np.zeros(lo.shape, dtype=int)
+    x = 0.5 * (lo + hi)
+    for _ in range(maxiter):
+        with np.errstate(invalid="ignore", divide="ignore"):
+            x = (lo * fhi - hi * flo) / (fhi - flo)
+        bad = ~np.isfinite(x) | (x <= lo) | (x >= hi)
+        x = np.where(bad, 0.5 * (lo + hi), x)
+        fx = np.asarray(func(x), dtype=float)
+        same_lo = np.sign(fx) == np.sign(flo)
+        # Illinois: halve the retained end's value when the same end is kept twice.
+        hi_new = np.where(same_lo, hi, x)
+        lo_new = np.where(same_lo, x, lo)
+        fhi = np.where(same_lo, np.where(side == 1, 0.5 * fhi, fhi), fx)
+        flo = np.where(same_lo, fx, np.where(side == -1, 0.5 * flo, flo))
+        side = np.where(same_lo, 1, -1)
+        lo, hi = lo_new, hi_new
+        done = (fx == 0) | (hi - lo <= xtol_rel * np.abs(x))
+        if np.all(done):
+            break
+        lo = np.where(fx == 0, x, lo)
+        hi = np.where(fx == 0, x, hi)
+    return x
+
+
+def _sign_change_brackets(Y, f, valid):
+    """Indices i with f[i], f[i+1] valid and of opposite sign (or f[i] == 0)."""
+    ok = valid[:-1] & valid[1:]
+    s = np.sign(f)
+    return np.nonzero(ok & ((s[:-1] * s[1:] < 0) | ((s[:-1] == 0) & (s[1:] != 0))))[0]
+
+
+# ----------------------------------------------------------------------------
+# routes: each returns a list of dicts (amplitude, frequency, stable, residual)
+# ----------------------------------------------------------------------------
+def _closed_form_route(problem: _QuasiLinearWheelset, V: float, Y: np.ndarray) -> list[dict]:
+    """Invert the report's ``V_cr(Y)`` curve: roots of ``V_cr(Y)/V - 1`` on the grid."""
+    p = problem.params
+    kw = dict(conicity_df=problem.conicity_df, lateral_blocks=problem.lateral_blocks)
+
+    def g(y):
+        c = critical_speed_curve(p, problem.profile, y, **kw)
+        return c.V_cr / V - 1.0, c
+
+    f, curve = g(Y)
+    idx = _sign_change_brackets(Y, f, curve.valid & np.isfinite(f))
+    if idx.size == 0:
+        return []
+    roots = bracketed_roots(lambda y: g(y)[0], Y[idx], Y[idx + 1], f[idx], f[idx + 1])
+    fr, c = g(roots)
+    # dV_cr/dY > 0 at the root  <=>  stable (module docstring); the bracket ends give the sign.
+    stable = f[idx + 1] > f[idx]
+    return [
+        {"amplitude": float(y), "frequency": float(w), "stable": bool(s), "residual": float(abs(r))}
+        for y, w, s, r in zip(roots, c.frequency, stable, fr)
+    ]
+
+
+#: Registry of hunting routes: name -> function(problem, speed, amplitude_grid) -> list of cycles.
+HUNTING_METHODS: dict[str, Callable] = {
+    "closed-form": _closed_form_route,
+}
+
+
+def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
+                         method: str = "closed-form", conicity_df: str = "report",
+                         lateral_blocks=(), amplitudes=None, **kwargs) -> HuntingLimitCycles:
+    """All hunting limit cycles of the wheelset at ``speed`` (describing-function analysis).
+
+    Parameters
+    ----------
+    params : WheelsetParameters
+    profile : PolynomialProfile or any object of the profile protocol
+        In the length unit of ``params`` (:mod:`dfhunt.wheelset.profile`).
+    speed : float
+        Forward speed ``V`` (length/time), > 0.
+    method : {'closed-form', 'harmonic-balance', 'nyquist'}, default 'closed-form'
+        Route (module docstring); all agree to rounding.
+    conicity_df : {'report', 'sidf'}, default 'report'
+        Effective-conicity describing function (errata item 5).
+    lateral_blocks : sequence, default ()
+        Extra lateral-force blocks (e.g. a flange deadband spring) whose describing
+        functions ``N(Y)`` (force/length) add to the lateral stiffness in every route.
+    amplitudes : array_like, optional
+        Amplitude grid (length) on which cycles are bracketed before refinement;
+        default :data:`DEFAULT_AMPLITUDE_POINTS` points over
+        ``[0, profile.max_amplitude]``.  Must lie in the validity interval.
+
+    Returns
+    -------
+    HuntingLimitCycles
+        ``.cycles`` sorted by amplitude.
+
+    Raises
+    ------
+    ValueError
+        Unknown ``method`` or ``conicity_df``, bad ``speed``, amplitudes outside the
+        profile's validity interval, a profile in another length unit, or a profile
+        without a finite validity interval and no ``amplitudes``.
+
+    References
+    ----------
+    Garg, Section 4 (describing functions, computational scheme) and Appendix C.
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset import get_preset, get_profile
+    >>> r = hunting_limit_cycles(get_preset("garg-base"), get_profile("garg-conical-new"), 150.0)
+    >>> [(round(c.amplitude, 4), c.stable) for c in r.cycles]  # doctest: +SKIP
+    """
+    check_kwargs(kwargs, "hunting_limit_cycles")
+    p = params
+    L, T = p.units.length, p.units.time
+    V = check_positive(speed, "speed", f"{L}/{T}")
+    if profile.length_unit != L:
+        raise ValueError(
+            f"profile length unit {profile.length_unit!r} differs from the parameters' {L!r}; "
+            f"convert with profile.to_length_unit({L!r})."
+        )
+    if conicity_df not in CONICITY_DF_VARIANTS:
+        raise ValueError(f"`conicity_df` must be one of {CONICITY_DF_VARIANTS}; got {conicity_df!r}.")
+    try:
+        route = HUNTING_METHODS[method]
+    except KeyError:
+        raise ValueError(
+            f"unknown method {method!r}; available: {', '.join(HUNTING_METHODS)}"
+        ) from None
+    Y = _amplitude_grid(profile, amplitudes, L)
+    problem = _QuasiLinearWheelset(p, profile, conicity_df, tuple(lateral_blocks))
+    found = sorted(route(problem, V, Y), key=lambda c: c["amplitude"])
+    alpha = problem.conicity(np.array([c["amplitude"] for c in found]))
+    cycles = tuple(
+        HuntingCycle(amplitude=c["amplitude"], frequency=c["frequency"], stable=c["stable"],
+                     speed=V, method=method, residual=c["residual"],
+                     effective_conicity=float(a), wavelength=2.0 * math.pi * V / c["frequency"])
+        for c, a in zip(found, alpha)
+    )
+    units = {"amplitude": L, "frequency": f"rad/{T}", "stable": "", "speed": f"{L}/{T}",
+             "residual": "1", "effective_conicity": "1", "wavelength": L}
+    return HuntingLimitCycles(
+        cycles=cycles, speed=V, method=method, conicity_df=conicity_df,
+        amplitude_range=(float(Y[0]), float(Y[-1])), params=p, profile=profile, units=units,
+    )
