@@ -18,7 +18,7 @@ from typing import Mapping
 __all__ = ["UnitSystem", "US_CUSTOMARY", "SI", "MM_N_KG_S", "UNIT_SYSTEMS", "get_unit_system"]
 
 #: Base dimensions understood by :class:`UnitSystem`.
-BASE_DIMENSIONS = ("length", "force", "mass", "time")
+BASE_DIMENSIONS = ("mass", "force", "length", "time")
 
 
 @dataclass(frozen=True)

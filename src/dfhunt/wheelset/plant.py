@@ -156,7 +156,7 @@ class Wheelset:
         Cm[1, 2] = 1.0
         return control.ss(A, B, Cm, np.zeros((2, 4)), states=list(STATE_NAMES),
                           inputs=list(INPUT_NAMES), outputs=list(OUTPUT_NAMES),
-                          name=f"wheelset(V={V:g})")
+                          name="wheelset")
 
     def conicity_loop(self, speed: float, lateral_stiffness: float = 0.0,
                       yaw_stiffness: float = 0.0) -> control.StateSpace:
@@ -176,7 +176,7 @@ class Wheelset:
         Cm = np.array([[1.0, 0.0, 0.0, 0.0]])
         return control.ss(A, B, Cm, np.zeros((1, 1)), states=list(STATE_NAMES),
                           inputs=["minus_delta_r_half"], outputs=["y"],
-                          name=f"conicity_loop(V={V:g})")
+                          name="conicity_loop")
 
     def kinematic_wavelength_parameter(self, conicity):
         """``beta = sqrt(r0 l / alpha)`` (length): the kinematic frequency is ``V / beta``."""

@@ -136,7 +136,7 @@ def conicity_df(profile: PolynomialProfile, amplitude, variant: str = "report"):
     Examples
     --------
     >>> p = PolynomialProfile((0.0, 0.05, 0.0, 2.0))
-    >>> float(conicity_df(p, 0.1, "report")), float(conicity_df(p, 0.1, "sidf"))
+    >>> round(float(conicity_df(p, 0.1, "report")), 12), round(float(conicity_df(p, 0.1, "sidf")), 12)
     (0.06, 0.065)
     """
     Y = as_amplitudes(amplitude, "amplitude", profile.length_unit)
