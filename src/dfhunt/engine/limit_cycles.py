@@ -1,0 +1,610 @@
+"""Limit cycles of SISO loops: intersections of ``G(j omega)`` with ``-1/N(A)``.
+
+The loop is a linear plant ``G`` in negative feedback with a nonlinear block of
+describing function ``N(A)`` (or ``N(A, omega)``).  A describing-function limit
+cycle of amplitude ``A`` (at the block's input) and frequency ``omega`` solves the
+harmonic-balance equation
+
+.. math:: 1 + G(j\\omega)\\,N(A, \\omega) = 0 .
+
+Method (:func:`find_limit_cycles`)
+---------------------------------
+1. With ``G = num/den``, the harmonic-balance function is replaced by the
+   *entire* function ``F(A, omega) = den(j omega) + num(j omega) N(A, omega)``:
+   it has the same zeros, but stays finite at poles of ``G`` on the imaginary
+   axis, and equals ``den`` (never zero away from those poles) wherever ``N = 0``
+   — so dead-zone, backlash-below-width or relay-below-threshold segments cannot
+   create intersections.
+2. ``F`` is evaluated on an amplitude x frequency grid (vectorized; amplitudes
+   are restricted to the block's domain, where its describing function is
+   defined).  Every grid cell around which the phase of ``F`` winds (a nonzero
+   topological degree) contains a zero: no magnitude threshold is involved.
+3. Each candidate is refined by Newton's method on ``r = 1 + G N`` in the two
+   real unknowns ``(A, omega)`` until ``|r| <= tol`` (default 1e-12); candidates
+   that do not converge are reported in ``unconverged``, never silently used.
+4. Stability by the Loeb criterion: with ``F = U + jV`` (any analytic multiple
+   of ``1 + G N``), the cycle is stable when
+   ``dU/dA dV/domega - dU/domega dV/dA > 0``; the value is kept as ``loeb``.
+
+The plant may depend on the amplitude (:class:`ParametricPlant`): the railway
+wheelset, whose gravitational stiffness sits inside the plant, uses that.
+
+References
+----------
+Gelb & Vander Velde, *Multiple-input describing functions and nonlinear system
+design* (1968), ch. 2 (harmonic balance, Loeb's criterion).
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Mapping
+
+import numpy as np
+
+from .._validation import as_amplitudes, check_kwargs, check_positive
+from ..results import TabularResult, to_jsonable
+
+__all__ = [
+    "ParametricPlant", "LimitCycle", "LimitCycles", "find_limit_cycles",
+    "DEFAULT_AMPLITUDE_POINTS", "DEFAULT_OMEGA_POINTS", "RESIDUAL_TOL",
+]
+
+#: Points of the default (log-spaced) amplitude grid.
+DEFAULT_AMPLITUDE_POINTS = 600
+#: Points of the default (log-spaced) frequency grid.
+DEFAULT_OMEGA_POINTS = 1200
+#: The default amplitude grid spans [min breakpoint / SPAN, max breakpoint * SPAN].
+AMPLITUDE_SPAN = 1e3
+#: The default frequency grid spans [min |pole, zero| / SPAN, max |pole, zero| * SPAN].
+OMEGA_SPAN = 1e3
+#: Extra frequency nodes around each lightly damped pole/zero: omega_p + t |Re p|, |t| <= this.
+RESONANCE_HALF_WIDTH = 8.0
+#: Number of extra nodes around each lightly damped pole/zero.
+RESONANCE_POINTS = 33
+#: Required |1 + G N| at a refined limit cycle.
+RESIDUAL_TOL = 1e-12
+#: Maximum Newton iterations per candidate.
+NEWTON_MAXITER = 60
+#: Relative step of the central finite differences of the Newton Jacobian (~ cbrt(eps)).
+FD_REL_STEP = 6e-6
+#: Two refined cycles closer than this (relative, in A and omega) are the same cycle.
+DEDUP_REL = 1e-7
+
+
+# ----------------------------------------------------------------------------
+# plants
+# ----------------------------------------------------------------------------
+def _horner(coeffs, s):
+    """Evaluate polynomials (highest power first, coefficients on the last axis) at ``s``."""
+    coeffs = np.asarray(coeffs)
+    acc = np.zeros(np.broadcast_shapes(coeffs.shape[:-1], np.shape(s)), dtype=complex)
+    for k in range(coeffs.shape[-1]):
+        acc = acc * s + coeffs[..., k]
+    return acc
+
+
+def _charpoly(A):
+    """Characteristic polynomial coefficients of a stack of matrices (Faddeev-LeVerrier), highest first."""
+    A = np.asarray(A, dtype=float)
+    n = A.shape[-1]
+    c = np.zeros(A.shape[:-2] + (n + 1,))
+    c[..., 0] = 1.0
+    M = np.zeros_like(A)
+    eye = np.broadcast_to(np.eye(n), A.shape)
+    for k in range(1, n + 1):
+        M = A @ M + c[..., k - 1, None, None] * eye
+        c[..., k] = -np.trace(A @ M, axis1=-2, axis2=-1) / k
+    return c
+
+
+class ParametricPlant:
+    """A SISO plant whose transfer function may depend on the amplitude ``A``.
+
+    ``G(s; A) = num(s; A) / den(s; A)`` with polynomial coefficients (highest
+    power first, python-control's convention) returned by ``coefficients(A)``
+    for an amplitude array of any shape: arrays of shape ``A.shape + (k,)``, or
+    1-D arrays when the plant does not depend on ``A``.
+
+    Parameters
+    ----------
+    coefficients : callable
+        ``coefficients(A) -> (num, den)``.
+    name : str, default ''
+
+    Examples
+    --------
+    >>> import control
+    >>> G = ParametricPlant.from_lti(control.tf(8, [1, 2, 2, 1]))
+    >>> complex(G.frequency_response(1.0, 2 ** 0.5)).real.__round__(12)
+    -2.666666666667
+    """
+
+    def __init__(self, coefficients: Callable, name: str = ""):
+        if not callable(coefficients):
+            raise TypeError("`coefficients` must be callable: coefficients(A) -> (num, den).")
+        self._coefficients = coefficients
+        self.name = name
+
+    # -- construction ---------------------------------------------------------
+    @classmethod
+    def from_lti(cls, sys) -> "ParametricPlant":
+        """A constant plant from a continuous-time SISO python-control ``tf`` or ``ss``."""
+        import control
+
+        if not isinstance(sys, control.LTI):
+            raise TypeError(
+                f"`G` must be a python-control LTI system (tf or ss) or a ParametricPlant; "
+                f"got {type(sys).__name__}."
+            )
+        if sys.ninputs != 1 or sys.noutputs != 1:
+            raise ValueError(
+                f"`G` must be SISO; got {sys.ninputs} inputs and {sys.noutputs} outputs. "
+                "Select the loop's channel, e.g. G[0, 0]."
+            )
+        if not control.isctime(sys, strict=False) or (sys.dt not in (0, None)):
+            raise ValueError(f"`G` must be continuous time (dt = 0); got dt = {sys.dt}.")
+        tf = control.tf(sys)
+        num = np.atleast_1d(np.asarray(tf.num[0][0], dtype=float))
+        den = np.atleast_1d(np.asarray(tf.den[0][0], dtype=float))
+        lead = den[0]
+        num, den = num / lead, den / lead
+        return cls(lambda A: (num, den), name=getattr(sys, "name", ""))
+
+    @classmethod
+    def from_state_space(cls, state_matrix: Callable, B, C, D=0.0, name: str = "") -> "ParametricPlant":
+        """``G(s; A) = C (sI - state_matrix(A))^-1 B + D``, vectorized in ``A``.
+
+        ``state_matrix(A)`` returns shape ``A.shape + (n, n)``; ``B`` is ``(n, 1)``,
+        ``C`` is ``(1, n)``.  The numerator follows from the matrix determinant
+        lemma: ``C adj(sI - M) B = det(sI - M + B C) - det(sI - M)``.
+        """
+        B = np.asarray(B, dtype=float).reshape(-1, 1)
+        C = np.asarray(C, dtype=float).reshape(1, -1)
+        D = float(np.asarray(D, dtype=float).reshape(()))
+        BC = B @ C
+
+        def coefficients(A):
+            M = np.asarray(state_matrix(A), dtype=float)
+            den = _charpoly(M)
+            num = _charpoly(M - BC) - den + D * den
+            return num, den
+
+        return cls(coefficients, name=name)
+
+    # -- evaluation -----------------------------------------------------------
+    def polynomials(self, A):
+        """``(num, den)`` coefficient arrays at amplitude(s) ``A``."""
+        num, den = self._coefficients(np.asarray(A, dtype=float))
+        return np.asarray(num, dtype=float), np.asarray(den, dtype=float)
+
+    def parts(self, A, omega):
+        """``(num(j omega; A), den(j omega; A))`` broadcast over ``A`` and ``omega``."""
+        A = np.asarray(A, dtype=float)
+        num, den = self.polynomials(A)
+        s = 1j * np.asarray(omega, dtype=float)
+        return _horner(num, s), _horner(den, s)
+
+    def frequency_response(self, A, omega):
+        """``G(j omega; A)`` (complex), broadcast over ``A`` and ``omega``."""
+        n, d = self.parts(A, omega)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return n / d
+
+    def at(self, A: float):
+        """The plant at one amplitude as a python-control ``TransferFunction``."""
+        import control
+
+        num, den = self.polynomials(float(A))
+        return control.tf(np.trim_zeros(num, "f") if np.any(num) else [0.0], den)
+
+    def poles_and_zeros(self, A) -> np.ndarray:
+        """Poles and zeros at amplitudes ``A`` (flattened array, for frequency grids)."""
+        out = []
+        for a in np.atleast_1d(np.asarray(A, dtype=float)).ravel():
+            num, den = self.polynomials(a)
+            out.append(np.roots(den))
+            nz = np.trim_zeros(num, "f")
+            if nz.size > 1:
+                out.append(np.roots(nz))
+        return np.concatenate(out) if out else np.zeros(0, dtype=complex)
+
+
+# ----------------------------------------------------------------------------
+# blocks
+# ----------------------------------------------------------------------------
+class _DescribingFunction:
+    """Uniform access to a block's describing function: ``evaluate(A, omega)`` broadcast."""
+
+    def __init__(self, block):
+        self.block = block
+        self.name = getattr(block, "name", None) or getattr(block, "__name__", type(block).__name__)
+        self.vectorized = hasattr(block, "in_domain")  # the dfhunt Block contract
+        if hasattr(block, "describing_function"):
+            fn = block.describing_function
+            self.frequency_dependent = bool(getattr(block, "frequency_dependent", False))
+        elif callable(block):
+            fn = block
+            self.frequency_dependent = _positional_arity(block) >= 2
+            self.vectorized = True
+        else:
+            raise TypeError(
+                "`block` must have a describing_function(A[, omega]) method (a dfhunt block or a "
+                "python-control DescribingFunctionNonlinearity) or be a callable N(A) / N(A, omega); "
+                f"got {type(block).__name__}."
+            )
+        self._fn = fn
+        self.breakpoints = tuple(float(b) for b in getattr(block, "breakpoints", ()) or ()
+                                 if np.isfinite(b) and b > 0)
+        dom = getattr(block, "domain", None)
+        self.domain = (0.0, math.inf) if dom is None else (float(dom[0]), float(dom[1]))
+
+    def in_domain(self, A):
+        A = np.asarray(A, dtype=float)
+        if hasattr(self.block, "in_domain"):
+            return np.asarray(self.block.in_domain(A), dtype=bool) & (A > 0)
+        lo, hi = self.domain
+        return (A >= lo) & (A <= hi) & (A > 0)
+
+    def evaluate(self, A, omega=None):
+        A = np.asarray(A, dtype=float)
+        if self.frequency_dependent:
+            w = np.asarray(omega, dtype=float)
+            A, w = np.broadcast_arrays(A, w)
+            if self.vectorized:
+                return np.asarray(self._fn(A, w), dtype=complex) * np.ones(A.shape)
+            f = np.frompyfunc(lambda a, b: complex(self._fn(float(a), float(b))), 2, 1)
+            return f(A, w).astype(complex)
+        if self.vectorized:
+            out = np.asarray(self._fn(A), dtype=complex)
+        else:  # python-control blocks are scalar-only: adapt (not a dfhunt hot path)
+            out = np.frompyfunc(lambda a: complex(self._fn(float(a))), 1, 1)(A).astype(complex)
+        out = out * np.ones(A.shape)
+        if omega is not None:
+            out = out * np.ones(np.shape(omega))
+        return out
+
+
+def _positional_arity(fn) -> int:
+    try:
+        sig = inspect.signature(fn)
+    except (TypeError, ValueError):
+        return 1
+    n = 0
+    for p in sig.parameters.values():
+        if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD):
+            n += 1
+        elif p.kind == p.VAR_POSITIONAL:
+            return 2
+    return n
+
+
+# ----------------------------------------------------------------------------
+# results
+# ----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class LimitCycle:
+    """One describing-function limit cycle of a SISO loop.
+
+    Attributes
+    ----------
+    amplitude : float
+        Amplitude ``A`` of the sinusoid at the block's input (unit of the block input).
+    frequency : float
+        Angular frequency ``omega`` (rad per time unit of ``G``).
+    stable : bool
+        Loeb criterion (module docstring).
+    residual : float
+        ``|1 + G(j omega) N(A, omega)|`` at the solution (1).
+    loeb : float
+        ``dU/dA dV/domega - dU/domega dV/dA`` of ``U + jV = 1 + G N`` (> 0: stable).
+    gain : complex
+        ``N(A, omega)``.
+    plant_response : complex
+        ``G(j omega)`` (at amplitude ``A`` for a parametric plant).
+    """
+
+    amplitude: float
+    frequency: float
+    stable: bool
+    residual: float
+    loeb: float
+    gain: complex
+    plant_response: complex
+
+    def to_dict(self) -> dict:
+        return {k: to_jsonable(getattr(self, k)) for k in self.__dataclass_fields__}
+
+
+@dataclass(frozen=True)
+class LimitCycles(TabularResult):
+    """Result of :func:`find_limit_cycles`.
+
+    Attributes
+    ----------
+    cycles : tuple of LimitCycle
+        Every refined intersection, sorted by amplitude.
+    unconverged : tuple of (float, float)
+        ``(A, omega)`` of grid candidates whose Newton iteration did not reach
+        ``tol`` (empty when all converged).
+    amplitudes, omega : ndarray
+        The search grids (block input unit; rad/time).
+    plant : ParametricPlant
+    block : object
+        The block (or callable) searched.
+    tol : float
+    units : Mapping[str, str]
+    """
+
+    cycles: tuple
+    unconverged: tuple
+    amplitudes: np.ndarray = field(repr=False)
+    omega: np.ndarray = field(repr=False)
+    plant: ParametricPlant = field(repr=False)
+    block: object = field(repr=False)
+    tol: float = RESIDUAL_TOL
+    units: Mapping[str, str] = field(default_factory=dict)
+
+    _columns = ("amplitude", "frequency", "stable", "residual", "loeb", "gain")
+
+    def __getattr__(self, name):
+        if name in type(self)._columns:
+            cyc = object.__getattribute__(self, "cycles")
+            dtype = bool if name == "stable" else (complex if name == "gain" else float)
+            return np.array([getattr(c, name) for c in cyc], dtype=dtype)
+        raise AttributeError(name)
+
+    def __len__(self):
+        return len(self.cycles)
+
+    def __iter__(self):
+        return iter(self.cycles)
+
+    def __getitem__(self, i):
+        return self.cycles[i]
+
+    def to_dict(self) -> dict:
+        """JSON-safe: ``{"cycles": [...], "unconverged": [...], "tol", "units"}``."""
+        return {
+            "cycles": [c.to_dict() for c in self.cycles],
+            "unconverged": [list(u) for u in self.unconverged],
+            "tol": self.tol,
+            "units": dict(self.units),
+        }
+
+    def plot(self, ax=None, **kwargs):
+        """Nyquist curve, ``-1/N`` locus and intersections; see :func:`dfhunt.plotting.nyquist.limit_cycle_plot`."""
+        from ..plotting.nyquist import limit_cycle_plot
+
+        return limit_cycle_plot(self, ax=ax, **kwargs)
+
+
+# ----------------------------------------------------------------------------
+# grids
+# ----------------------------------------------------------------------------
+def _default_amplitudes(df: _DescribingFunction) -> np.ndarray:
+    lo_d, hi_d = df.domain
+    if not df.breakpoints:
+        raise ValueError(
+            f"block {df.name!r} declares no `breakpoints`, so no default amplitude grid can be "
+            "chosen; pass `amplitudes=` (e.g. np.geomspace(1e-3, 1e3, 600))."
+        )
+    b = np.array(df.breakpoints)
+    lo, hi = b.min() / AMPLITUDE_SPAN, b.max() * AMPLITUDE_SPAN
+    lo = max(lo, lo_d) if lo_d > 0 else lo
+    hi = min(hi, hi_d)
+    grid = np.concatenate([np.geomspace(lo, hi, DEFAULT_AMPLITUDE_POINTS), b,
+                           [lo_d] if lo_d > 0 else []])
+    return grid
+
+
+def _default_omega(plant: ParametricPlant, amplitudes) -> np.ndarray:
+    A = np.asarray(amplitudes)
+    ref = np.unique(A[[0, A.size // 2, -1]])
+    pz = plant.poles_and_zeros(ref)
+    mags = np.abs(pz)
+    mags = mags[mags > 0]
+    if mags.size == 0:
+        mags = np.array([1.0])
+    grid = [np.geomspace(mags.min() / OMEGA_SPAN, mags.max() * OMEGA_SPAN, DEFAULT_OMEGA_POINTS)]
+    # resolve lightly damped poles/zeros: nodes omega_p + t |Re p| around each
+    for p in pz:
+        if p.imag > 0 and abs(p.real) < abs(p.imag):
+            t = np.linspace(-RESONANCE_HALF_WIDTH, RESONANCE_HALF_WIDTH, RESONANCE_POINTS)
+            grid.append(p.imag + t * abs(p.real))
+    w = np.concatenate(grid)
+    return w[w > 0]
+
+
+# ----------------------------------------------------------------------------
+# the solver
+# ----------------------------------------------------------------------------
+def _winding_cells(F):
+    """Winding number of ``F`` around each grid cell (shape ``(nA-1, nw-1)``)."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        dA = np.angle(F[1:, :] / F[:-1, :])   # along A at fixed omega
+        dw = np.angle(F[:, 1:] / F[:, :-1])   # along omega at fixed A
+    # counter-clockwise in the (A, omega) plane: bottom (A up), right (omega up), top (A down), left (omega down)
+    total = dA[:, :-1] + dw[1:, :] - dA[:, 1:] - dw[:-1, :]
+    return np.rint(total / (2 * np.pi))
+
+
+class _Residual:
+    """``r(A, omega) = 1 + G N`` and its parts, vectorized."""
+
+    def __init__(self, plant, df):
+        self.plant, self.df = plant, df
+
+    def __call__(self, A, w):
+        G = self.plant.frequency_response(A, w)
+        N = self.df.evaluate(A, w)
+        return 1.0 + G * N, G, N
+
+
+def _newton(res: _Residual, df, A, w, tol, maxiter):
+    """Vectorized damped Newton on (A, omega); returns A, w, |r|, loeb, converged."""
+    A = np.array(A, dtype=float)
+    w = np.array(w, dtype=float)
+    lo, hi = df.domain
+    r = res(A, w)[0]
+    active = np.ones(A.shape, dtype=bool)
+    loeb = np.full(A.shape, np.nan)
+    for _ in range(maxiter):
+        hA = FD_REL_STEP * A
+        hw = FD_REL_STEP * w
+        Ap = np.minimum(A + hA, hi) if math.isfinite(hi) else A + hA
+        Am = np.maximum(A - hA, max(lo, 0.0))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            rA = (res(Ap, w)[0] - res(Am, w)[0]) / (Ap - Am)
+            rw = (res(A, w + hw)[0] - res(A, w - hw)[0]) / (2 * hw)
+        # 2x2 real Jacobian [[U_A, U_w], [V_A, V_w]]
+        det = rA.real * rw.imag - rw.real * rA.imag
+        loeb = np.where(active | np.isnan(loeb), det, loeb)
+        conv = np.abs(r) <= tol
+        active = active & ~conv & np.isfinite(det) & (det != 0)
+        if not np.any(active):
+            break
+        with np.errstate(invalid="ignore", divide="ignore"):
+            dA = -(rw.imag * r.real - rw.real * r.imag) / det
+            dw = -(-rA.imag * r.real + rA.real * r.imag) / det
+        # damping: halve the step until |r| decreases, staying in the domain and omega > 0
+        step = np.ones(A.shape)
+        accepted = np.zeros(A.shape, dtype=bool)
+        newA, neww, newr = A.copy(), w.copy(), r.copy()
+        for _k in range(30):
+            tryA = A + step * dA
+            tryw = w + step * dw
+            okdom = (tryA > 0) & (tryA >= lo) & (tryA <= hi) & (tryw > 0) & np.isfinite(tryA) & np.isfinite(tryw)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                tr = np.where(okdom, res(np.where(okdom, tryA, A), np.where(okdom, tryw, w))[0], np.inf)
+            good = active & ~accepted & okdom & (np.abs(tr) < np.abs(r))
+            newA = np.where(good, tryA, newA)
+            neww = np.where(good, tryw, neww)
+            newr = np.where(good, tr, newr)
+            accepted |= good
+            if np.all(accepted | ~active):
+                break
+            step = np.where(accepted, step, 0.5 * step)
+        stalled = active & ~accepted
+        active = active & ~stalled
+        A, w, r = newA, neww, newr
+    return A, w, np.abs(r), loeb, np.abs(r) <= tol
+
+
+def find_limit_cycles(G, block, amplitudes=None, omega=None, *, tol: float = RESIDUAL_TOL,
+                      maxiter: int = NEWTON_MAXITER, **kwargs) -> LimitCycles:
+    """All describing-function limit cycles of the loop ``G`` / ``block`` (negative feedback).
+
+    Solves ``1 + G(j omega) N(A, omega) = 0`` for every ``(A, omega)`` in the
+    searched region (module docstring: entire-function reformulation, winding
+    numbers on a grid, Newton refinement, Loeb stability).
+
+    Parameters
+    ----------
+    G : control.TransferFunction, control.StateSpace or ParametricPlant
+        Continuous-time SISO plant (poles on the imaginary axis allowed).
+    block : dfhunt block, python-control DescribingFunctionNonlinearity, or callable
+        Anything with ``describing_function(A[, omega])`` (a dfhunt block is
+        vectorized and declares ``breakpoints``/``domain``; python-control's
+        scalar blocks are adapted element-wise) or a callable ``N(A)`` /
+        ``N(A, omega)`` vectorized over arrays.
+    amplitudes : array_like, optional
+        Amplitude grid (block input unit, > 0).  Default: log-spaced around the
+        block's ``breakpoints``, inside its ``domain``.  Amplitudes outside the
+        domain are dropped (the describing function is undefined there).
+    omega : array_like, optional
+        Frequency grid (rad/time, > 0).  Default: log-spaced over the plant's
+        pole/zero magnitudes with extra nodes at lightly damped resonances.
+    tol : float, default 1e-12
+        Required ``|1 + G N|`` at a cycle.
+    maxiter : int, default 60
+        Newton iterations per candidate.
+
+    Returns
+    -------
+    LimitCycles
+        ``.cycles`` (each with amplitude, frequency, stable, residual).
+
+    Raises
+    ------
+    ValueError
+        Non-SISO or discrete-time plant, bad grids, or no default amplitude grid
+        (block without breakpoints) and ``amplitudes`` not given.
+    TypeError
+        Unknown keyword arguments or a block of the wrong kind.
+
+    Examples
+    --------
+    >>> import control, numpy as np
+    >>> sat = control.saturation_nonlinearity(1.0)
+    >>> res = find_limit_cycles(control.tf(8, [1, 2, 2, 1]), sat, np.geomspace(1.01, 100, 200))
+    >>> [(round(c.amplitude, 6), round(c.frequency, 6), c.stable) for c in res.cycles]
+    [(3.343999, 1.414214, True)]
+    """
+    check_kwargs(kwargs, "find_limit_cycles")
+    tol = check_positive(tol, "tol")
+    plant = G if isinstance(G, ParametricPlant) else ParametricPlant.from_lti(G)
+    df = _DescribingFunction(block)
+    if amplitudes is None:
+        A = _default_amplitudes(df)
+    else:
+        A = as_amplitudes(amplitudes, "amplitudes").ravel()
+    A = np.unique(A[df.in_domain(A)])
+    if A.size < 2:
+        raise ValueError(
+            "`amplitudes` must hold at least two distinct values inside the block's domain "
+            f"{df.domain}; got {A.size}. Widen the grid."
+        )
+    if omega is None:
+        w = _default_omega(plant, A)
+    else:
+        w = np.asarray(omega, dtype=float).ravel()
+        if w.size < 2 or not np.all(np.isfinite(w)) or np.any(w <= 0):
+            raise ValueError(
+                "`omega` must hold at least two finite frequencies > 0 (rad/time); "
+                "limit cycles have omega > 0."
+            )
+    w = np.unique(w)
+
+    # 1-2: the entire function F = den + num N on the grid, winding numbers per cell
+    num, den = plant.parts(A[:, None], w[None, :])
+    N = df.evaluate(A[:, None], w[None, :])
+    F = den + num * N
+    wind = _winding_cells(F)
+    # cells touching a node where N is undefined (NaN from a scalar third-party block) are
+    # outside the block's domain: no intersection can be claimed there
+    bad = ~np.isfinite(F)
+    wind[bad[:-1, :-1] | bad[1:, :-1] | bad[:-1, 1:] | bad[1:, 1:]] = 0
+    i, j = np.nonzero(wind != 0)
+    zi, zj = np.nonzero(F == 0)  # exact zeros on nodes
+    cA = np.concatenate([np.sqrt(A[i] * A[i + 1]), A[zi]])
+    cw = np.concatenate([np.sqrt(w[j] * w[j + 1]), w[zj]])
+
+    res = _Residual(plant, df)
+    cycles, unconverged = [], []
+    if cA.size:
+        rA, rw, rabs, loeb, conv = _newton(res, df, cA, cw, tol, maxiter)
+        order = np.lexsort((rw, rA))
+        kept = []
+        for k in order:
+            if not conv[k]:
+                unconverged.append((float(cA[k]), float(cw[k])))
+                continue
+            if any(abs(rA[k] - a) <= DEDUP_REL * a and abs(rw[k] - b) <= DEDUP_REL * b for a, b, _ in kept):
+                continue
+            kept.append((rA[k], rw[k], k))
+        if kept:
+            ka = np.array([k for *_, k in kept])
+            r, Gv, Nv = res(rA[ka], rw[ka])
+            for n, k in enumerate(ka):
+                cycles.append(LimitCycle(
+                    amplitude=float(rA[k]), frequency=float(rw[k]), stable=bool(loeb[k] > 0),
+                    residual=float(abs(r[n])), loeb=float(loeb[k]), gain=complex(Nv[n]),
+                    plant_response=complex(Gv[n]),
+                ))
+    units = {"amplitude": "block input", "frequency": "rad/time", "stable": "", "residual": "1",
+             "loeb": "1/(amplitude rad/time)", "gain": "block output/input"}
+    return LimitCycles(cycles=tuple(cycles), unconverged=tuple(unconverged), amplitudes=A, omega=w,
+                       plant=plant, block=block, tol=tol, units=units)
