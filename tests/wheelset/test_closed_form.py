@@ -220,3 +220,14 @@ def test_errors():
         critical_speed_curve(p, get_profile("garg-conical-new"), [-0.01])
     with pytest.raises(TypeError, match="unexpected"):
         critical_speed_curve(p, get_profile("garg-conical-new"), [0.01], flange=3)
+
+
+def test_finding_K_g_at_0015(printed, curve):
+    # K_g* agrees with the printed table to ~1e-5 on the tread, except the row Y = 0.015, printed
+    # -56.0355 where the scheme gives -56.0854 (0.09 %): most likely another misprint (V_cr and psi
+    # of that row, which depend on K_g*, agree to 1e-7 and 2e-4).
+    Y = printed["Y"]
+    tread = (Y <= 0.125) & ~np.isclose(Y, 0.015)
+    np.testing.assert_allclose(curve.K_g[tread], printed["KG_STAR"][tread], rtol=3e-5)
+    i = int(np.argmin(np.abs(Y - 0.015)))
+    assert abs(curve.K_g[i] / printed["KG_STAR"][i] - 1) > 5e-4
