@@ -48,3 +48,113 @@ def test_closed_form_cycles_are_imaginary_eigenvalues(speed, variant):
         below = spectral_abscissa(BASE, CONICAL, c.amplitude - h, speed, variant)
         assert c.stable == bool(above < 0 < below)
         assert c.stable != bool(below < 0 < above)
+
+
+def count_crossings(params, profile, V, variant, n=4001):
+    """Number of sign changes of the spectral abscissa over the validity interval (numpy only)."""
+    Y = np.linspace(0.0, profile.max_amplitude, n)
+    s = spectral_abscissa(params, profile, Y, V, variant)
+    return int(np.sum(np.sign(s[:-1]) * np.sign(s[1:]) < 0))
+
+
+def law_brand_profile(a3):
+    # Appendix B: a1 = 0.05, a3 in ft^-2, Y up to 0.1 ft (errata item 12)
+    return PolynomialProfile((0.0, 0.05, 0.0, a3), (-0.1, 0.1), "ft", f"law-brand a3={a3}")
+
+
+CASES = [(BASE, CONICAL, V) for V in (120.0, 150.0, 182.0, 183.5, 184.5)] + [
+    (LAW_BRAND, law_brand_profile(a3), V) for a3 in A3_VALUES for V in (118.0, 124.0)
+]
+
+
+@pytest.mark.parametrize("variant", ["report", "sidf"])
+@pytest.mark.parametrize("params,profile,speed", CASES,
+                         ids=[f"{p.name}-{pr.name}-{V}" for p, pr, V in CASES])
+def test_three_routes_agree_and_find_every_cycle(params, profile, speed, variant):
+    results = {m: hunting_limit_cycles(params, profile, speed, method=m, conicity_df=variant)
+               for m in HUNTING_METHODS}
+    ref = results["closed-form"]
+    assert len(ref.cycles) == count_crossings(params, profile, speed, variant)
+    for m, r in results.items():
+        assert len(r.cycles) == len(ref.cycles), m
+        for c, c0 in zip(r.cycles, ref.cycles):
+            assert c.amplitude == pytest.approx(c0.amplitude, rel=1e-8, abs=0), m
+            assert c.frequency == pytest.approx(c0.frequency, rel=1e-8, abs=0), m
+            # Loeb (Nyquist), d Re(s)/dY (harmonic balance) and dV_cr/dY (closed form) agree
+            assert c.stable == c0.stable, m
+            assert c.method == m and c.speed == speed
+    for c in results["nyquist"].cycles:
+        assert c.residual <= 1e-12
+
+
+def test_nyquist_plant_is_the_conicity_loop():
+    # the Nyquist route's amplitude-dependent plant equals Wheelset.conicity_loop evaluated
+    # by python-control with the same K_g*, K_a*
+    from dfhunt.wheelset.hunting import _QuasiLinearWheelset
+
+    prob = _QuasiLinearWheelset(BASE, CONICAL, "report", ())
+    V = 150.0
+    plant = prob.nyquist_plant(V)
+    for Y in (0.01, 0.1, 0.17):
+        kg = series_stiffness(CONICAL.gravitational_stiffness_df(Y, BASE.W, BASE.l), BASE.k_track)
+        ka = CONICAL.yaw_gravitational_stiffness_df(Y, BASE.W, BASE.l)
+        loop = Wheelset(BASE).conicity_loop(V, float(kg), float(ka))
+        for w in (5.0, 21.0, 80.0):
+            assert complex(plant.frequency_response(Y, w)) == pytest.approx(
+                complex(loop(1j * w)), rel=1e-11)
+
+
+def test_above_all_critical_speeds_no_cycle_and_cone_has_none():
+    # a straight cone: constant DFs -> a cycle only at exactly V_cr; none elsewhere
+    cone = PolynomialProfile.cone(0.05, max_amplitude=0.2)
+    for m in HUNTING_METHODS:
+        assert hunting_limit_cycles(BASE, cone, 150.0, method=m).cycles == ()
+    assert hunting_limit_cycles(BASE, CONICAL, 190.0, method="harmonic-balance").cycles == ()
+
+
+def test_lateral_blocks_flow_through_every_route():
+    class Spring:  # a linear extra lateral stiffness: N(Y) = k (force/length)
+        def __init__(self, k):
+            self.k = k
+
+        def describing_function(self, Y):
+            return np.full(np.shape(Y), self.k)
+
+    blocks = (Spring(2e4),)
+    out = {m: hunting_limit_cycles(BASE, CONICAL, 150.0, method=m, lateral_blocks=blocks)
+           for m in HUNTING_METHODS}
+    ref = out["closed-form"].cycles
+    base = hunting_limit_cycles(BASE, CONICAL, 150.0).cycles
+    assert ref and ref[0].amplitude != pytest.approx(base[0].amplitude, rel=1e-3)
+    for m, r in out.items():
+        assert [c.amplitude for c in r.cycles] == pytest.approx([c.amplitude for c in ref], rel=1e-8)
+    # independent: the spring is the same as a larger k_y
+    stiffer = BASE.replace(k_y=BASE.k_y + 2e4)
+    alt = hunting_limit_cycles(stiffer, CONICAL, 150.0, method="harmonic-balance").cycles
+    assert [c.amplitude for c in alt] == pytest.approx([c.amplitude for c in ref], rel=1e-10)
+
+
+def test_errors_and_result_api(tmp_path):
+    with pytest.raises(ValueError, match="unknown method"):
+        hunting_limit_cycles(BASE, CONICAL, 150.0, method="magic")
+    with pytest.raises(ValueError, match="conicity_df"):
+        hunting_limit_cycles(BASE, CONICAL, 150.0, conicity_df="nope")
+    with pytest.raises(ValueError, match="speed"):
+        hunting_limit_cycles(BASE, CONICAL, -1.0)
+    with pytest.raises(ValueError, match="validity interval"):
+        hunting_limit_cycles(BASE, CONICAL, 150.0, amplitudes=[0.01, 0.19])
+    with pytest.raises(ValueError, match="no finite validity"):
+        hunting_limit_cycles(BASE, PolynomialProfile((0, 0.05, 0, 1.0)), 150.0)
+    with pytest.raises(TypeError, match="unexpected"):
+        hunting_limit_cycles(BASE, CONICAL, 150.0, bogus=1)
+    r = hunting_limit_cycles(BASE, CONICAL, 182.0)
+    d = r.to_dict()
+    assert set(d["cycles"][0]) >= {"amplitude", "frequency", "stable", "speed", "method", "residual"}
+    assert d["units"]["amplitude"] == "ft" and d["units"]["frequency"] == "rad/s"
+    import json
+    json.dumps(d, allow_nan=False)
+    text = r.to_csv(tmp_path / "c.csv")
+    assert text.startswith("# units:") and len(text.strip().splitlines()) == 2 + len(r.cycles)
+    with pytest.raises(FileExistsError):
+        r.to_csv(tmp_path / "c.csv")
+    assert r.amplitude.shape == (2,) and r.stable.dtype == bool

@@ -242,9 +242,10 @@ class _DescribingFunction:
         self.domain = (0.0, math.inf) if dom is None else (float(dom[0]), float(dom[1]))
 
     def in_domain(self, A):
+        """The block's own ``in_domain`` if it has one, else ``lo <= A <= hi`` and ``A > 0``."""
         A = np.asarray(A, dtype=float)
         if hasattr(self.block, "in_domain"):
-            return np.asarray(self.block.in_domain(A), dtype=bool) & (A > 0)
+            return np.asarray(self.block.in_domain(A), dtype=bool) & (A >= 0)
         lo, hi = self.domain
         return (A >= lo) & (A <= hi) & (A > 0)
 
@@ -421,6 +422,18 @@ def _default_omega(plant: ParametricPlant, amplitudes) -> np.ndarray:
 # ----------------------------------------------------------------------------
 # the solver
 # ----------------------------------------------------------------------------
+def _grid_parts(plant, A, w):
+    """``num, den`` on the (A, omega) grid as matrix products with the powers of ``j omega``."""
+    s = 1j * w
+    out = []
+    for c in plant.polynomials(A):
+        c = np.asarray(c, dtype=float)
+        powers = s[:, None] ** np.arange(c.shape[-1] - 1, -1, -1)  # (nw, k)
+        v = c.reshape(-1, c.shape[-1]) @ powers.T                   # (1 or nA, nw)
+        out.append(np.broadcast_to(v, (A.size, w.size)))
+    return out
+
+
 def _winding_cells(F):
     """Winding number of ``F`` around each grid cell (shape ``(nA-1, nw-1)``)."""
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -447,23 +460,22 @@ def _newton(res: _Residual, df, A, w, tol, maxiter):
     """Vectorized damped Newton on (A, omega); returns A, w, |r|, loeb, converged."""
     A = np.array(A, dtype=float)
     w = np.array(w, dtype=float)
-    lo, hi = df.domain
     r = res(A, w)[0]
     active = np.ones(A.shape, dtype=bool)
     loeb = np.full(A.shape, np.nan)
     for _ in range(maxiter):
         hA = FD_REL_STEP * A
         hw = FD_REL_STEP * w
-        Ap = np.minimum(A + hA, hi) if math.isfinite(hi) else A + hA
-        Am = np.maximum(A - hA, max(lo, 0.0))
+        Ap = np.where(df.in_domain(A + hA), A + hA, A)  # one-sided at the domain's ends
+        Am = np.where(df.in_domain(A - hA), A - hA, A)
         with np.errstate(invalid="ignore", divide="ignore"):
             rA = (res(Ap, w)[0] - res(Am, w)[0]) / (Ap - Am)
             rw = (res(A, w + hw)[0] - res(A, w - hw)[0]) / (2 * hw)
         # 2x2 real Jacobian [[U_A, U_w], [V_A, V_w]]
         det = rA.real * rw.imag - rw.real * rA.imag
         loeb = np.where(active | np.isnan(loeb), det, loeb)
-        conv = np.abs(r) <= tol
-        active = active & ~conv & np.isfinite(det) & (det != 0)
+        # converged candidates keep iterating while |r| still decreases (polish to rounding)
+        active = active & np.isfinite(det) & (det != 0)
         if not np.any(active):
             break
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -476,7 +488,8 @@ def _newton(res: _Residual, df, A, w, tol, maxiter):
         for _k in range(30):
             tryA = A + step * dA
             tryw = w + step * dw
-            okdom = (tryA > 0) & (tryA >= lo) & (tryA <= hi) & (tryw > 0) & np.isfinite(tryA) & np.isfinite(tryw)
+            okdom = np.isfinite(tryA) & np.isfinite(tryw) & (tryw > 0)
+            okdom &= df.in_domain(np.where(okdom, tryA, A)) & (tryA > 0)
             with np.errstate(invalid="ignore", divide="ignore"):
                 tr = np.where(okdom, res(np.where(okdom, tryA, A), np.where(okdom, tryw, w))[0], np.inf)
             good = active & ~accepted & okdom & (np.abs(tr) < np.abs(r))
@@ -569,7 +582,7 @@ def find_limit_cycles(G, block, amplitudes=None, omega=None, *, tol: float = RES
     w = np.unique(w)
 
     # 1-2: the entire function F = den + num N on the grid, winding numbers per cell
-    num, den = plant.parts(A[:, None], w[None, :])
+    num, den = _grid_parts(plant, A, w)
     N = df.evaluate(A[:, None], w[None, :])
     F = den + num * N
     wind = _winding_cells(F)
@@ -579,7 +592,7 @@ def find_limit_cycles(G, block, amplitudes=None, omega=None, *, tol: float = RES
     wind[bad[:-1, :-1] | bad[1:, :-1] | bad[:-1, 1:] | bad[1:, 1:]] = 0
     i, j = np.nonzero(wind != 0)
     zi, zj = np.nonzero(F == 0)  # exact zeros on nodes
-    cA = np.concatenate([np.sqrt(A[i] * A[i + 1]), A[zi]])
+    cA = np.concatenate([0.5 * (A[i] + A[i + 1]), A[zi]])
     cw = np.concatenate([np.sqrt(w[j] * w[j + 1]), w[zj]])
 
     res = _Residual(plant, df)

@@ -49,8 +49,10 @@ import numpy as np
 
 from .._validation import as_amplitudes, check_kwargs, check_positive
 from ..results import TabularResult, to_jsonable
+from ..engine.limit_cycles import ParametricPlant, find_limit_cycles
 from .closed_form import critical_speed_curve
 from .parameters import WheelsetParameters
+from .plant import Wheelset
 from .report_df import CONICITY_DF_VARIANTS, series_stiffness
 
 __all__ = [
@@ -64,6 +66,12 @@ DEFAULT_AMPLITUDE_POINTS = 2001
 ROOT_XTOL_REL = 1e-15
 #: Maximum number of iterations of the bracketed root refinement.
 ROOT_MAXITER = 200
+#: Relative step of central finite differences in Newton Jacobians (~ cbrt(eps)).
+FD_REL_STEP = 6e-6
+#: Newton iterations polishing a bracketed harmonic-balance root.
+NEWTON_MAXITER = 30
+#: Newton stops when the relative update of both unknowns is below this.
+NEWTON_XTOL_REL = 1e-14
 
 
 # ----------------------------------------------------------------------------
@@ -141,7 +149,7 @@ class HuntingLimitCycles(TabularResult):
     units: Mapping[str, str] = field(default_factory=dict)
 
     _columns: ClassVar[tuple[str, ...]] = (
-        "amplitude", "frequency", "stable", "speed", "residual", "effective_conicity",
+        "amplitude", "frequency", "stable", "residual", "effective_conicity",
         "wavelength",
     )
 
@@ -209,6 +217,65 @@ class _QuasiLinearWheelset:
         """``K_a*(Y)`` (force length/rad)."""
         p = self.params
         return np.asarray(self.profile.yaw_gravitational_stiffness_df(Y, p.W, p.l), dtype=float)
+
+    def state_matrix(self, Y, V):
+        """Quasi-linear ``A(Y, V)``, shape ``broadcast(Y, V) + (4, 4)``."""
+        return Wheelset(self.params).state_matrix(
+            V, self.conicity(Y), self.lateral_stiffness(Y), self.yaw_stiffness(Y))
+
+    def characteristic_determinant(self, Y, V, omega):
+        """``det(j omega I - A(Y, V))`` (complex), broadcast over all arguments."""
+        M = -self.state_matrix(Y, V).astype(complex)
+        w = np.asarray(omega, dtype=float)
+        shape = np.broadcast_shapes(M.shape[:-2], w.shape)
+        M = np.broadcast_to(M, shape + (4, 4)).copy()
+        idx = np.arange(4)
+        M[..., idx, idx] += 1j * np.broadcast_to(w, shape)[..., None]
+        return np.linalg.det(M)
+
+    def inverse_condition(self, Y, V, omega):
+        """``1 / cond(j omega I - A(Y, V))`` (1): zero exactly at a harmonic-balance solution."""
+        M = -self.state_matrix(Y, V).astype(complex)
+        w = np.broadcast_to(np.asarray(omega, dtype=float), M.shape[:-2])
+        M = M + 1j * w[..., None, None] * np.eye(4)
+        sv = np.linalg.svd(M, compute_uv=False)
+        return sv[..., -1] / sv[..., 0]
+
+    def conicity_block(self):
+        """The conicity block of the Nyquist route: ``N(Y) = alpha_e*(Y)`` on the validity interval."""
+        return _ConicityBlock(self)
+
+    def nyquist_plant(self, V):
+        """``G_Y(s)`` from ``-delta_r_half`` to ``y`` with ``K_g*(Y)``, ``K_a*(Y)`` inside (parametric in Y).
+
+        ``B`` and ``C`` are those of :meth:`Wheelset.conicity_loop`; the state matrix
+        is :meth:`Wheelset.state_matrix` with the amplitude's stiffnesses.
+        """
+        ws = Wheelset(self.params)
+        loop = ws.conicity_loop(V)
+        return ParametricPlant.from_state_space(
+            lambda Y: ws.state_matrix(V, 0.0, self.lateral_stiffness(Y), self.yaw_stiffness(Y)),
+            loop.B, loop.C, loop.D, name=f"conicity loop, V={V:g}")
+
+
+class _ConicityBlock:
+    """Duck-typed engine block ``N(Y) = alpha_e*(Y)`` (memoryless, frequency independent)."""
+
+    frequency_dependent = False
+    memory = False
+    breakpoints = ()
+
+    def __init__(self, problem):
+        self.problem = problem
+        self.name = f"alpha_e* ({problem.conicity_df})"
+        self.domain = (0.0, float(problem.profile.max_amplitude))
+
+    def in_domain(self, Y):
+        Y = np.asarray(Y, dtype=float)
+        return (Y >= 0) & np.asarray(self.problem.profile.in_domain(Y), dtype=bool)
+
+    def describing_function(self, Y, omega=None):
+        return self.problem.conicity(Y)
 
 
 def default_amplitude_grid(profile, points: int = DEFAULT_AMPLITUDE_POINTS) -> np.ndarray:
@@ -313,9 +380,78 @@ def _closed_form_route(problem: _QuasiLinearWheelset, V: float, Y: np.ndarray) -
     ]
 
 
+def _newton2(fun, x, y, *, xtol_rel=NEWTON_XTOL_REL, maxiter=NEWTON_MAXITER):
+    """Vectorized Newton on a complex residual ``fun(x, y)`` in two real unknowns.
+
+    Central finite-difference Jacobian; returns ``x, y`` and the Loeb-type
+    determinant ``U_x V_y - U_y V_x`` at the last iterate.
+    """
+    x = np.array(x, dtype=float)
+    y = np.array(y, dtype=float)
+    jac = np.full(x.shape, np.nan)
+    for _ in range(maxiter):
+        hx = FD_REL_STEP * np.abs(x)
+        hy = FD_REL_STEP * np.abs(y)
+        r = fun(x, y)
+        rx = (fun(x + hx, y) - fun(x - hx, y)) / (2 * hx)
+        ry = (fun(x, y + hy) - fun(x, y - hy)) / (2 * hy)
+        jac = rx.real * ry.imag - ry.real * rx.imag
+        with np.errstate(invalid="ignore", divide="ignore"):
+            dx = -(ry.imag * r.real - ry.real * r.imag) / jac
+            dy = -(-rx.imag * r.real + rx.real * r.imag) / jac
+        dx = np.where(np.isfinite(dx), dx, 0.0)
+        dy = np.where(np.isfinite(dy), dy, 0.0)
+        x, y = x + dx, y + dy
+        if np.all((np.abs(dx) <= xtol_rel * np.abs(x)) & (np.abs(dy) <= xtol_rel * np.abs(y))):
+            break
+    return x, y, jac
+
+
+def _harmonic_balance_route(problem: _QuasiLinearWheelset, V: float, Y: np.ndarray) -> list[dict]:
+    """``det(j omega I - A(Y, V)) = 0``: bracket on the spectral abscissa, polish by Newton."""
+
+    def critical(y):
+        ev = np.linalg.eigvals(problem.state_matrix(y, V))
+        k = np.argmax(ev.real, axis=-1)
+        lam = np.take_along_axis(ev, k[..., None], axis=-1)[..., 0]
+        return lam.real, np.abs(lam.imag)
+
+    sig, om = critical(Y)
+    # a Hopf crossing needs a complex pair (a real eigenvalue through 0 is a static divergence)
+    idx = _sign_change_brackets(Y, sig, np.isfinite(sig))
+    idx = idx[(om[idx] > 0) & (om[idx + 1] > 0)]
+    if idx.size == 0:
+        return []
+    y0 = bracketed_roots(lambda y: critical(y)[0], Y[idx], Y[idx + 1], sig[idx], sig[idx + 1])
+    w0 = critical(y0)[1]
+    y1, w1, loeb = _newton2(lambda y, w: problem.characteristic_determinant(y, V, w), y0, w0)
+    res = problem.inverse_condition(y1, V, w1)
+    return [
+        {"amplitude": float(y), "frequency": float(w), "stable": bool(lb > 0), "residual": float(r)}
+        for y, w, lb, r in zip(y1, w1, loeb, res)
+    ]
+
+
+def _nyquist_route(problem: _QuasiLinearWheelset, V: float, Y: np.ndarray) -> list[dict]:
+    """Intersections of ``G_Y(j omega)`` with ``-1/alpha_e*(Y)`` by the generic SISO engine."""
+    res = find_limit_cycles(problem.nyquist_plant(V), problem.conicity_block(), amplitudes=Y)
+    if res.unconverged:
+        raise RuntimeError(
+            f"the Nyquist route left {len(res.unconverged)} candidate(s) unconverged at V = {V:g}: "
+            f"{res.unconverged[:3]}; refine the amplitude grid or use method='harmonic-balance'."
+        )
+    return [
+        {"amplitude": c.amplitude, "frequency": c.frequency, "stable": c.stable,
+         "residual": c.residual}
+        for c in res.cycles
+    ]
+
+
 #: Registry of hunting routes: name -> function(problem, speed, amplitude_grid) -> list of cycles.
 HUNTING_METHODS: dict[str, Callable] = {
     "closed-form": _closed_form_route,
+    "harmonic-balance": _harmonic_balance_route,
+    "nyquist": _nyquist_route,
 }
 
 
