@@ -1,0 +1,550 @@
+"""Equivalent conicity ``tan gamma_e`` from a rolling-radius-difference table ``Delta_r(y)``.
+
+Two methods, kept in one registry (:data:`CONICITY_METHODS`):
+
+``'en15302'`` — the EN 15302 integration method.
+    Klingel's nonlinear kinematic equation of a free wheelset,
+    ``d^2y/dx^2 = -Delta_r(y) / (2 r0 e)``, has the first integral
+    ``(dy/dx)^2 = (F(y_hi) - F(y)) / (r0 e)`` with ``F(y) = int_{y_eq}^y Delta_r``.
+    A cycle between the turning points ``y_lo < y_eq < y_hi`` (``F(y_lo) =
+    F(y_hi)``, amplitude ``A = (y_hi - y_lo)/2``) has the kinematic wavelength
+
+    .. math:: \\lambda = 2\\sqrt{r_0 e}\\int_{y_{lo}}^{y_{hi}} \\frac{dy}{\\sqrt{F(y_{hi}) - F(y)}}
+
+    and the equivalent conicity is the conicity of the cone with the same
+    wavelength (Klingel's formula ``lambda = 2 pi sqrt(r0 e / tan gamma_e)``):
+    ``tan gamma_e = (2 pi)^2 r0 e / lambda^2`` — independent of ``r0`` and ``e``.
+    The integral is computed with the substitution ``y = y_eq + (y_end - y_eq)
+    sin(theta)``, which removes the inverse-square-root singularities at the
+    turning points, and composite Gauss-Legendre quadrature; ``F`` is the exact
+    integral of the linearly interpolated table.  ``y_eq`` is the zero of
+    ``Delta_r`` nearest ``y = 0``, so asymmetric tables (unequal wheel radii,
+    different left and right profiles) are handled.
+
+``'harmonic'`` — harmonic linearisation.
+    The (dual-input) describing function of ``Delta_r/2``: for
+    ``y = B + A sin(theta)``,
+    ``tan gamma_e = (1/(pi A)) int_0^{2 pi} Delta_r(B + A sin theta)/2 sin(theta) dtheta``
+    with the bias ``B`` solving ``<Delta_r(B + A sin theta)> = 0`` (the cycle
+    mean of the rolling-radius difference vanishes on a straight track).  For
+    an odd ``Delta_r`` ``B = 0`` and this is the sinusoidal-input describing
+    function, the report's ``'sidf'`` conicity (errata item 5).
+
+Amplitudes whose cycle needs ``Delta_r`` outside the table are *out of range*:
+their conicity is NaN with ``valid = False`` and a reason — the table is never
+extrapolated.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, ClassVar, Mapping
+
+import numpy as np
+
+from .._validation import as_amplitudes, check_kwargs, check_positive
+from ..results import TabularResult
+
+__all__ = [
+    "DeltaRTable",
+    "read_delta_r_table",
+    "EquivalentConicity",
+    "equivalent_conicity",
+    "CONICITY_METHODS",
+    "EN15302_TOLERANCE_ABS",
+    "EN15302_TOLERANCE_REL",
+    "en15302_tolerance",
+]
+
+#: EN 15302 acceptance tolerance on tan(gamma_e): |error| <= min(ABS, REL * reference).
+EN15302_TOLERANCE_ABS = 0.05
+EN15302_TOLERANCE_REL = 0.5
+#: Gauss-Legendre panels x nodes per quarter cycle of the EN 15302 integral.
+EN15302_PANELS = 48
+EN15302_NODES_PER_PANEL = 8
+#: Uniform nodes per cycle of the harmonic-linearisation quadrature.
+HARMONIC_NODES = 2048
+#: Bisection steps (energy level / bias); 2^-60 of the bracket is below rounding.
+BISECTION_STEPS = 60
+
+
+def en15302_tolerance(reference):
+    """EN 15302 acceptance band ``min(0.05, 0.5 * reference)`` on ``tan gamma_e``.
+
+    >>> float(en15302_tolerance(0.06)), float(en15302_tolerance(0.3))
+    (0.03, 0.05)
+    """
+    ref = np.asarray(reference, dtype=float)
+    return np.minimum(EN15302_TOLERANCE_ABS, EN15302_TOLERANCE_REL * ref)
+
+
+@dataclass(frozen=True)
+class DeltaRTable:
+    """A rolling-radius-difference function ``Delta_r(y)`` on a grid.
+
+    Between grid points ``Delta_r`` is interpolated linearly; outside the grid
+    it is undefined.
+
+    Parameters
+    ----------
+    y : array_like
+        Lateral displacement of the wheelset (length unit), strictly increasing.
+    delta_r : array_like
+        ``Delta_r = r_right - r_left`` (length unit) at ``y``.
+    length_unit : str, default 'mm'
+    name : str, default ''
+
+    Examples
+    --------
+    >>> t = DeltaRTable.cone(0.2, 8.0)          # Delta_r = 2 * 0.2 * y on |y| <= 8 mm
+    >>> float(t(2.5)), t.y_range
+    (1.0, (-8.0, 8.0))
+    """
+
+    y: np.ndarray
+    delta_r: np.ndarray
+    length_unit: str = "mm"
+    name: str = ""
+
+    def __post_init__(self):
+        y = np.array(self.y, dtype=float).ravel()
+        d = np.array(self.delta_r, dtype=float).ravel()
+        if y.shape != d.shape:
+            raise ValueError(f"`y` and `delta_r` must have the same length; got {y.size} and {d.size}.")
+        if y.size < 3:
+            raise ValueError(f"a Delta_r table needs at least 3 points; got {y.size}.")
+        if not (np.all(np.isfinite(y)) and np.all(np.isfinite(d))):
+            raise ValueError("`y` and `delta_r` must be finite; remove NaN/inf rows from the table.")
+        dy = np.diff(y)
+        if np.any(dy <= 0):
+            i = int(np.flatnonzero(dy <= 0)[0]) + 1
+            what = "repeats" if dy[i - 1] == 0 else "is smaller than"
+            raise ValueError(
+                f"`y` must be strictly increasing; y[{i}] = {y[i]:g} {what} y[{i - 1}] = {y[i - 1]:g}. "
+                "Sort the table and remove duplicate rows."
+            )
+        y.flags.writeable = False
+        d.flags.writeable = False
+        object.__setattr__(self, "y", y)
+        object.__setattr__(self, "delta_r", d)
+
+    @classmethod
+    def cone(cls, conicity: float, half_range: float, step: float = 0.1, *,
+             length_unit: str = "mm") -> "DeltaRTable":
+        """The table of two cones of conicity ``conicity``: ``Delta_r = 2 conicity y``."""
+        g = check_positive(conicity, "conicity")
+        h = check_positive(half_range, "half_range", length_unit)
+        s = check_positive(step, "step", length_unit)
+        n = int(round(h / s))
+        y = np.linspace(-n * s, n * s, 2 * n + 1)
+        return cls(y, 2.0 * g * y, length_unit, f"cone:{g:g}")
+
+    @property
+    def y_range(self) -> tuple[float, float]:
+        """``(min y, max y)`` of the table (length unit)."""
+        return float(self.y[0]), float(self.y[-1])
+
+    def __call__(self, y):
+        """``Delta_r`` at ``y`` by linear interpolation; NaN outside the table."""
+        yq = np.asarray(y, dtype=float)
+        out = np.interp(yq, self.y, self.delta_r)
+        return np.where((yq < self.y[0]) | (yq > self.y[-1]), np.nan, out)
+
+    def to_length_unit(self, unit: str) -> "DeltaRTable":
+        """The same table in another length unit (``'mm'``, ``'m'``, ``'ft'``, ``'in'``)."""
+        from ..wheelset.profile import _LENGTH_TO_M
+
+        for u, nm in ((unit, "unit"), (self.length_unit, "length_unit")):
+            if u not in _LENGTH_TO_M:
+                raise ValueError(f"`{nm}` must be one of {sorted(_LENGTH_TO_M)}; got {u!r}.")
+        s = _LENGTH_TO_M[self.length_unit] / _LENGTH_TO_M[unit]
+        return DeltaRTable(self.y * s, self.delta_r * s, unit, self.name)
+
+    def to_dict(self) -> dict:
+        """JSON-safe description."""
+        return {"name": self.name, "y": self.y.tolist(), "delta_r": self.delta_r.tolist(),
+                "units": {"y": self.length_unit, "delta_r": self.length_unit}}
+
+    # -- the exact integral of the linear interpolant --------------------------------
+    def _with_node(self, y0: float):
+        """Grid with ``y0`` inserted (if not already a node): ``(y, d)``."""
+        y, d = self.y, self.delta_r
+        if np.any(y == y0):
+            return y.copy(), d.copy()
+        i = int(np.searchsorted(y, y0))
+        return np.insert(y, i, y0), np.insert(d, i, float(np.interp(y0, y, d)))
+
+
+def read_delta_r_table(path, *, unit: str = "mm", name: str | None = None) -> DeltaRTable:
+    """Read a two-column ``y, delta_r`` file (mm by default).
+
+    ``#`` lines are comments; one non-numeric header line (e.g. ``y_mm,delta_r_mm``)
+    is skipped; separators may be commas, semicolons or whitespace — the format of
+    the EN 15302 reference files.
+
+    Raises
+    ------
+    ValueError
+        Missing file, a malformed line (line number given), unsorted or duplicate ``y``.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"Delta_r file {str(path)!r} not found.")
+    if unit not in ("mm", "m"):
+        raise ValueError(f"`unit` must be 'mm' or 'm'; got {unit!r}.")
+    rows = []
+    header_seen = False
+    num = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+    for lineno, raw in enumerate(path.read_text(errors="replace").splitlines(), 1):
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        parts = [p for p in re.split(r"[\s,;]+", line) if p]
+        if len(parts) < 2 or not all(re.fullmatch(num, p) for p in parts[:2]):
+            if not header_seen and not rows:
+                header_seen = True
+                continue
+            raise ValueError(f"{path}: line {lineno} is not two numbers 'y, delta_r': {line[:60]!r}.")
+        rows.append((float(parts[0]), float(parts[1])))
+    if not rows:
+        raise ValueError(f"{path}: no data rows found (expected two columns y, delta_r).")
+    arr = np.asarray(rows)
+    f = 1000.0 if unit == "m" else 1.0
+    return DeltaRTable(arr[:, 0] * f, arr[:, 1] * f, "mm", name if name is not None else path.stem)
+
+
+def _as_table(delta_r) -> DeltaRTable:
+    if isinstance(delta_r, DeltaRTable):
+        return delta_r
+    if hasattr(delta_r, "delta_r_table"):
+        return delta_r.delta_r_table()
+    if isinstance(delta_r, (tuple, list)) and len(delta_r) == 2:
+        return DeltaRTable(delta_r[0], delta_r[1])
+    raise ValueError(
+        "`delta_r` must be a DeltaRTable, a (y, delta_r) pair of arrays (mm), or an object with "
+        f"delta_r_table() (ContactGeometry, TabulatedProfile); got {type(delta_r).__name__}."
+    )
+
+
+@dataclass(frozen=True)
+class EquivalentConicity(TabularResult):
+    """Equivalent conicity against amplitude.
+
+    Attributes
+    ----------
+    amplitude : ndarray
+        Lateral amplitude ``A`` (length unit): half the peak-to-peak motion.
+    conicity : ndarray
+        ``tan gamma_e`` (dimensionless); NaN where ``valid`` is False.
+    wavelength : ndarray
+        Kinematic wavelength ``lambda`` (length unit) for ``r0``, ``e``
+        (``'en15302'``: from the integral; ``'harmonic'``: Klingel's formula
+        with the harmonic conicity).
+    y_min, y_max : ndarray
+        Extremes of the wheelset's lateral cycle (length unit).
+    bias : ndarray
+        Centre of the cycle (``'harmonic'``: the bias ``B``; ``'en15302'``: the
+        equilibrium ``y_eq``) (length unit).
+    valid : ndarray of bool
+    reason : ndarray of str
+        Why an entry is invalid ('' if valid), e.g. out of the table's range.
+    method : str
+    r0, e : float
+        Nominal rolling radius and half the distance between the contact
+        points used for ``wavelength`` (length unit).
+    table : DeltaRTable
+    units : Mapping[str, str]
+    """
+
+    amplitude: np.ndarray
+    conicity: np.ndarray
+    wavelength: np.ndarray
+    y_min: np.ndarray
+    y_max: np.ndarray
+    bias: np.ndarray
+    valid: np.ndarray
+    reason: np.ndarray
+    method: str
+    r0: float
+    e: float
+    table: DeltaRTable = field(repr=False)
+    units: Mapping[str, str] = field(default_factory=dict)
+
+    _columns: ClassVar[tuple[str, ...]] = (
+        "amplitude", "conicity", "valid", "reason", "wavelength", "y_min", "y_max", "bias",
+    )
+
+    def _metadata(self):
+        return {"method": self.method, "r0": self.r0, "e": self.e, "table": self.table.name,
+                "table_range": list(self.table.y_range)}
+
+    @property
+    def max_valid_amplitude(self) -> float:
+        """Largest amplitude of the grid with a valid result (NaN if none)."""
+        a = self.amplitude[self.valid]
+        return float(a.max()) if a.size else math.nan
+
+    def plot(self, ax=None, **kwargs):
+        """Plot ``tan gamma_e`` against amplitude; see :func:`dfhunt.plotting.geometry.conicity_plot`."""
+        from ..plotting.geometry import conicity_plot
+
+        return conicity_plot(self, ax=ax, **kwargs)
+
+
+# -- helpers on the piecewise-quadratic F ------------------------------------------------
+class _PotentialF:
+    """``F(y) = int_{y_eq}^{y} Delta_r`` of the linearly interpolated table, exact."""
+
+    def __init__(self, table: DeltaRTable, y_eq: float):
+        y, d = table._with_node(y_eq)
+        self.y, self.d = y, d
+        self.h = np.diff(y)
+        self.s = np.diff(d) / self.h
+        seg = 0.5 * (d[:-1] + d[1:]) * self.h
+        F = np.concatenate([[0.0], np.cumsum(seg)])
+        i0 = int(np.flatnonzero(y == y_eq)[0])
+        self.F = F - F[i0]
+        self.i0 = i0
+        self.y_eq = y_eq
+
+    def __call__(self, yq):
+        i = np.clip(np.searchsorted(self.y, yq, side="right") - 1, 0, self.y.size - 2)
+        t = yq - self.y[i]
+        return self.F[i] + self.d[i] * t + 0.5 * self.s[i] * t * t
+
+    def branch(self, side: int):
+        """Limit of the monotone branch on ``side`` (+1 right, -1 left) and its F."""
+        d, i0 = self.d, self.i0
+        if side > 0:
+            bad = np.flatnonzero(d[i0 + 1:] <= 0)
+            j = self.y.size - 1 if bad.size == 0 else i0 + 1 + int(bad[0]) - 1
+        else:
+            bad = np.flatnonzero(d[:i0][::-1] >= 0)
+            j = 0 if bad.size == 0 else i0 - 1 - int(bad[0]) + 1
+        return j
+
+    def inverse(self, E, side: int, j_end: int):
+        """``y`` on the branch ``side`` with ``F(y) = E`` (``0 <= E <= F[j_end]``)."""
+        i0 = self.i0
+        if side > 0:
+            Fn = self.F[i0:j_end + 1]
+            k = np.clip(np.searchsorted(Fn, E, side="left") - 1, 0, max(Fn.size - 2, 0)) + i0
+            c = E - self.F[k]
+            di = self.d[k]
+            disc = np.maximum(di * di + 2.0 * self.s[k] * c, 0.0)
+            den = di + np.sqrt(disc)
+            t = np.where(den > 0, 2.0 * c / np.where(den > 0, den, 1.0), 0.0)
+            return self.y[k] + np.minimum(t, self.h[k])
+        Fn = self.F[j_end:i0 + 1][::-1]  # increasing as y decreases from y_eq
+        m = np.clip(np.searchsorted(Fn, E, side="left") - 1, 0, max(Fn.size - 2, 0))
+        k = i0 - m - 1  # segment [y_k, y_{k+1}], F decreasing in y
+        c = E - self.F[k + 1]  # >= 0, measured from the right end of the segment going left
+        # on the segment from its right end going left by u: F = F_{k+1} - d_{k+1} u + 0.5 s u^2
+        dk = -self.d[k + 1]
+        disc = np.maximum(dk * dk + 2.0 * self.s[k] * c, 0.0)
+        den = dk + np.sqrt(disc)
+        u = np.where(den > 0, 2.0 * c / np.where(den > 0, den, 1.0), 0.0)
+        return self.y[k + 1] - np.minimum(u, self.h[k])
+
+
+def _equilibrium(table: DeltaRTable):
+    """Zero of Delta_r nearest y = 0, or None."""
+    y, d = table.y, table.delta_r
+    roots = list(y[d == 0])
+    sc = np.flatnonzero(d[:-1] * d[1:] < 0)
+    roots += list(y[sc] - d[sc] * (y[sc + 1] - y[sc]) / (d[sc + 1] - d[sc]))
+    if not roots:
+        return None
+    roots = np.asarray(roots)
+    return float(roots[np.argmin(np.abs(roots))])
+
+
+def _gauss_quarter():
+    """Composite Gauss-Legendre nodes and weights on [0, pi/2]."""
+    x, w = np.polynomial.legendre.leggauss(EN15302_NODES_PER_PANEL)
+    edges = np.linspace(0.0, 0.5 * math.pi, EN15302_PANELS + 1)
+    a, b = edges[:-1, None], edges[1:, None]
+    nodes = (0.5 * (b - a) * x[None, :] + 0.5 * (a + b)).ravel()
+    weights = (0.5 * (b - a) * w[None, :]).ravel()
+    return nodes, weights
+
+
+def _en15302(table: DeltaRTable, A: np.ndarray):
+    shape = A.shape
+    A = A.ravel()
+    n = A.size
+    nan = np.full(n, np.nan)
+    reasons = np.full(n, "", dtype=object)
+    y_eq = _equilibrium(table)
+    if y_eq is None:
+        reasons[:] = "Delta_r has no zero in the table: no equilibrium, no oscillation"
+        return (nan, nan.copy(), nan.copy(), np.full(n, np.nan), reasons, shape)
+    P = _PotentialF(table, y_eq)
+    jr, jl = P.branch(+1), P.branch(-1)
+    E_r, E_l = P.F[jr], P.F[jl]
+    E_max = min(E_r, E_l)
+    y_hi_max = P.inverse(np.array([E_max]), +1, jr)[0]
+    y_lo_min = P.inverse(np.array([E_max]), -1, jl)[0]
+    A_max = 0.5 * (y_hi_max - y_lo_min)
+    # energy level by bisection on G(E) = y_hi - y_lo = 2A (increasing in E)
+    lo = np.zeros(n)
+    hi = np.full(n, E_max)
+    target = 2.0 * np.minimum(A, A_max)
+    for _ in range(BISECTION_STEPS):
+        mid = 0.5 * (lo + hi)
+        G = P.inverse(mid, +1, jr) - P.inverse(mid, -1, jl)
+        big = G > target
+        hi = np.where(big, mid, hi)
+        lo = np.where(big, lo, mid)
+    E = 0.5 * (lo + hi)
+    y_hi = P.inverse(E, +1, jr)
+    y_lo = P.inverse(E, -1, jl)
+    th, w = _gauss_quarter()
+    s, c = np.sin(th), np.cos(th)
+    integral = np.zeros(n)
+    for y_end in (y_hi, y_lo):
+        L = (y_end - y_eq)[:, None]
+        yq = y_eq + L * s[None, :]
+        gap = E[:, None] - P(yq)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            f = np.abs(L) * c[None, :] / np.sqrt(np.where(gap > 0, gap, np.nan))
+        integral = integral + np.sum(np.where(np.isfinite(f), f, 0.0) * w[None, :], axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tan_ge = (math.pi / integral) ** 2  # (2 pi)^2 / (2 I)^2
+    lim = "" if table.y.size == 0 else None
+    out_r = A > A_max * (1.0 + 1e-12)
+    side = "right" if E_r <= E_l else "left"
+    end = P.y[jr] if side == "right" else P.y[jl]
+    stop = ("the table's end" if end in (table.y[0], table.y[-1])
+            else "a sign change of Delta_r (another equilibrium)")
+    reasons[out_r] = (f"out of range: the cycle needs Delta_r beyond y = {end:g} {table.length_unit} "
+                      f"({stop}); largest supported amplitude {A_max:.6g} {table.length_unit}")
+    zero = A == 0
+    reasons[zero] = "amplitude 0: no cycle"
+    del lim
+    bad = reasons != ""
+    tan_ge = np.where(bad, np.nan, tan_ge)
+    y_lo = np.where(out_r, np.nan, y_lo)
+    y_hi = np.where(out_r, np.nan, y_hi)
+    return tan_ge, y_lo, y_hi, np.full(n, y_eq), reasons, shape
+
+
+def _harmonic(table: DeltaRTable, A: np.ndarray):
+    shape = A.shape
+    A = A.ravel()
+    n = A.size
+    K = HARMONIC_NODES
+    th = (np.arange(K) + 0.5) * (2.0 * math.pi / K)
+    s = np.sin(th)
+    ya, yb = table.y_range
+    reasons = np.full(n, "", dtype=object)
+    fits = 2.0 * A <= (yb - ya)
+    lo = np.where(fits, ya + A, 0.0)
+    hi = np.where(fits, yb - A, 0.0)
+
+    def mean_dr(B):
+        return np.mean(np.interp(B[:, None] + A[:, None] * s[None, :], table.y, table.delta_r), axis=1)
+
+    m0 = mean_dr(np.zeros(n))
+    m_lo, m_hi = mean_dr(lo), mean_dr(hi)
+    bracket = fits & (m_lo <= 0) & (m_hi >= 0)
+    # symmetric (odd) tables: B = 0 exactly when the mean vanishes there
+    exact0 = fits & (lo <= 0) & (hi >= 0) & (np.abs(m0) <= 1e-14 * (1.0 + np.max(np.abs(table.delta_r))))
+    a, b = lo.copy(), hi.copy()
+    for _ in range(BISECTION_STEPS):
+        mid = 0.5 * (a + b)
+        pos = mean_dr(mid) > 0
+        b = np.where(pos, mid, b)
+        a = np.where(pos, a, mid)
+    B = np.where(exact0, 0.0, 0.5 * (a + b))
+    yq = B[:, None] + A[:, None] * s[None, :]
+    f = 0.5 * np.interp(yq, table.y, table.delta_r)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        N = 2.0 * np.mean(f * s[None, :], axis=1) / A
+    span = f"[{ya:g}, {yb:g}] {table.length_unit}"
+    reasons[~fits] = f"out of range: the cycle is wider than the table {span}"
+    reasons[fits & ~bracket & ~exact0] = (
+        f"out of range: no bias keeps the cycle inside the table {span} with zero mean Delta_r")
+    reasons[A == 0] = "amplitude 0: no cycle"
+    bad = reasons != ""
+    N = np.where(bad, np.nan, N)
+    B = np.where(bad, np.nan, B)
+    return N, B - A, B + A, B, reasons, shape
+
+
+#: Equivalent-conicity methods: name -> function(table, amplitudes) -> (tan_ge, y_min, y_max, bias, reasons, shape).
+CONICITY_METHODS: dict[str, Callable] = {"en15302": _en15302, "harmonic": _harmonic}
+
+
+def equivalent_conicity(delta_r, amplitudes, method: str = "en15302", *, r0: float = 460.0,
+                        e: float = 750.0, **kwargs) -> EquivalentConicity:
+    """Equivalent conicity ``tan gamma_e`` against amplitude (vectorized).
+
+    Parameters
+    ----------
+    delta_r : DeltaRTable, (y, delta_r) pair, or object with ``delta_r_table()``
+        The rolling-radius-difference function (mm unless the table says otherwise).
+    amplitudes : array_like
+        Lateral amplitudes (table's length unit), any shape, >= 0.
+    method : {'en15302', 'harmonic'}, default 'en15302'
+        See the module docstring and :data:`CONICITY_METHODS`.
+    r0 : float, default 460
+        Nominal rolling radius (length unit), for the reported wavelength only.
+    e : float, default 750
+        Half the distance between the contact points (length unit), for the
+        reported wavelength only.
+
+    Returns
+    -------
+    EquivalentConicity
+        ``conicity`` has the shape of ``amplitudes``; out-of-range amplitudes are
+        NaN with ``valid = False`` and a reason.
+
+    Raises
+    ------
+    ValueError
+        Unknown method, negative or non-finite amplitudes, a malformed table.
+
+    References
+    ----------
+    EN 15302 (integration method); W. Klingel (1883); Garg, Section 4 and errata
+    item 5 (describing function of ``Delta_r/2``).
+
+    Examples
+    --------
+    >>> t = DeltaRTable.cone(0.15, 8.0)
+    >>> r = equivalent_conicity(t, [1.0, 4.0, 9.0])
+    >>> [round(float(v), 6) for v in r.conicity[:2]], bool(r.valid[2])
+    ([0.15, 0.15], False)
+    >>> cubic = DeltaRTable(np.linspace(-5, 5, 1001), 2 * (0.1 * np.linspace(-5, 5, 1001) ** 3))
+    >>> round(float(equivalent_conicity(cubic, 2.0, "harmonic").conicity), 4)   # 3/4 * 0.1 * 2^2
+    0.3
+    """
+    check_kwargs(kwargs, "equivalent_conicity")
+    try:
+        impl = CONICITY_METHODS[method]
+    except (KeyError, TypeError):
+        raise ValueError(
+            f"`method` must be one of {sorted(CONICITY_METHODS)}; got {method!r}. 'en15302' is the "
+            "standard's integration method, 'harmonic' the describing function of Delta_r/2."
+        ) from None
+    table = _as_table(delta_r)
+    unit = table.length_unit
+    r0 = check_positive(r0, "r0", unit)
+    e = check_positive(e, "e", unit)
+    A = as_amplitudes(amplitudes, "amplitudes", unit)
+    tan_ge, y_min, y_max, bias, reasons, shape = impl(table, A)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lam = 2.0 * math.pi * np.sqrt(r0 * e / tan_ge)
+    valid = (reasons == "")
+    return EquivalentConicity(
+        amplitude=A, conicity=tan_ge.reshape(shape), wavelength=lam.reshape(shape),
+        y_min=y_min.reshape(shape), y_max=y_max.reshape(shape), bias=bias.reshape(shape),
+        valid=valid.reshape(shape), reason=reasons.astype(str).reshape(shape), method=method,
+        r0=r0, e=e, table=table,
+        units={"amplitude": unit, "conicity": "1", "valid": "", "reason": "", "wavelength": unit,
+               "y_min": unit, "y_max": unit, "bias": unit},
+    )
