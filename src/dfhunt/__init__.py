@@ -30,5 +30,6 @@ from .wheelset import (
 # -- engine (describing functions, blocks, registry) --------------------------
 # -- limit cycles ---------------------------------------------------------------
 from .engine.limit_cycles import LimitCycle, LimitCycles, ParametricPlant, find_limit_cycles
+from .wheelset.hunting import bifurcation_diagram, hunting_limit_cycles
 # -- ground truth (time domain, periodic orbits) ----------------------------------
 # -- geometry (profiles, contact, conicity) ----------------------------------------

@@ -158,3 +158,92 @@ def test_errors_and_result_api(tmp_path):
     with pytest.raises(FileExistsError):
         r.to_csv(tmp_path / "c.csv")
     assert r.amplitude.shape == (2,) and r.stable.dtype == bool
+
+
+# -- bifurcation diagram ---------------------------------------------------------
+from dfhunt.wheelset import linear_stability  # noqa: E402
+from dfhunt.wheelset.hunting import SPEED_METHODS, bifurcation_diagram  # noqa: E402
+
+
+@pytest.fixture(scope="module", params=["report", "sidf"])
+def diagrams(request):
+    return {m: bifurcation_diagram(BASE, CONICAL, conicity_df=request.param, method=m)
+            for m in SPEED_METHODS}
+
+
+def test_bifurcation_routes_agree(diagrams):
+    ref = diagrams["closed-form"]
+    assert ref.amplitude.size >= 2000 and ref.valid.all()
+    for m, d in diagrams.items():
+        assert d.speed == pytest.approx(ref.speed, rel=1e-10)
+        assert d.frequency == pytest.approx(ref.frequency, rel=1e-10)
+        assert np.array_equal(d.stable, ref.stable)
+        assert len(d.folds) == len(ref.folds) == 1
+        assert d.folds[0].speed == pytest.approx(ref.folds[0].speed, rel=1e-12)
+        assert d.folds[0].amplitude == pytest.approx(ref.folds[0].amplitude, rel=1e-6)
+
+
+def test_hopf_is_the_linear_critical_speed(diagrams):
+    d = diagrams["closed-form"]
+    a1 = CONICAL.coefficients[1]
+    kg0 = float(series_stiffness(CONICAL.gravitational_stiffness_df(0.0, BASE.W, BASE.l), BASE.k_track))
+    ka0 = float(CONICAL.yaw_gravitational_stiffness_df(0.0, BASE.W, BASE.l))
+    lin = linear_stability(BASE, a1, method="eigenvalues", lateral_stiffness=kg0, yaw_stiffness=ka0)
+    assert d.hopf_speed == pytest.approx(lin.critical_speed, rel=1e-11)
+    assert d.hopf_frequency == pytest.approx(lin.oscillation_frequency, rel=1e-9)
+    assert d.hopf_kind == "supercritical"
+
+
+def test_fold_and_lowest_speed_bound_the_cycle_counts(diagrams):
+    d = diagrams["closed-form"]
+    variant = d.conicity_df
+    fold = d.folds[0]
+    assert fold.kind == "maximum"
+    # independent counts from the spectral abscissa of the quasi-linear matrix
+    assert count_crossings(BASE, CONICAL, fold.speed * (1 - 1e-5), variant) == 2
+    assert count_crossings(BASE, CONICAL, fold.speed * (1 + 1e-5), variant) == 0
+    assert d.lowest_speed_at == "validity limit"
+    assert d.lowest_speed_amplitude == pytest.approx(CONICAL.max_amplitude)
+    assert count_crossings(BASE, CONICAL, d.lowest_speed * (1 - 1e-6), variant) == 0
+    assert count_crossings(BASE, CONICAL, d.lowest_speed * (1 + 1e-6), variant) == 1
+    # branches: stable from the Hopf point to the fold, unstable beyond it
+    br = d.branches
+    assert [b[2] for b in br] == [True, False]
+    assert br[0][0].max() < fold.amplitude < br[1][0].min()
+
+
+def test_diagram_cycles_match_hunting_limit_cycles(diagrams):
+    d = diagrams["harmonic-balance"]
+    r = hunting_limit_cycles(BASE, CONICAL, 182.0, conicity_df=d.conicity_df)
+    for c in r.cycles:
+        k = np.argmin(np.abs(d.amplitude - c.amplitude))
+        assert d.stable[k] == c.stable
+
+
+def test_law_brand_cubic_is_subcritical_without_folds():
+    d = bifurcation_diagram(LAW_BRAND, law_brand_profile(2.5344), method="harmonic-balance")
+    assert d.hopf_kind == "subcritical" and d.folds == ()
+    assert d.lowest_speed_at == "validity limit" and not d.stable.any()
+    lin = linear_stability(LAW_BRAND, 0.05, lateral_stiffness=2 * 0.05 * LAW_BRAND.W / LAW_BRAND.l,
+                           yaw_stiffness=0.05 * LAW_BRAND.W * LAW_BRAND.l)
+    assert d.hopf_speed == pytest.approx(lin.critical_speed, rel=1e-11)
+
+
+def test_diagram_outputs(diagrams, tmp_path):
+    import json
+
+    import matplotlib.pyplot as plt
+
+    d = diagrams["closed-form"]
+    text = d.to_csv(tmp_path / "b.csv")
+    lines = text.splitlines()
+    assert lines[0].startswith("# units:") and "speed=ft/s" in lines[0]
+    assert len(lines) == 2 + d.amplitude.size
+    js = d.to_dict()
+    json.dumps(js, allow_nan=False)
+    assert js["units"]["speed"] == "ft/s" and js["folds"][0]["kind"] == "maximum"
+    h = d.plot()
+    assert h.figure is not None
+    plt.close(h.figure)
+    with pytest.raises(ValueError, match="start at 0"):
+        bifurcation_diagram(BASE, CONICAL, amplitudes=[0.01, 0.1])

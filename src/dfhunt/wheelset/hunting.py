@@ -534,3 +534,398 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
         cycles=cycles, speed=V, method=method, conicity_df=conicity_df,
         amplitude_range=(float(Y[0]), float(Y[-1])), params=p, profile=profile, units=units,
     )
+
+
+# ----------------------------------------------------------------------------
+# the speed at an amplitude (continuation in speed)
+# ----------------------------------------------------------------------------
+#: Speed grid for the starting brackets, as multiples of ``beta_e sqrt(k_psi / C)``.
+SPEED_BRACKET_FACTORS = np.geomspace(1e-2, 1e2, 41)
+
+
+def _speed_brackets(problem: _QuasiLinearWheelset, Y: np.ndarray):
+    """Lowest stable->unstable crossing of the spectral abscissa in speed, refined; per amplitude.
+
+    Returns ``V, omega`` (NaN where the quasi-linear system never loses stability on
+    the bracket grid).  Used as starting values; each route then solves its own equation.
+    """
+    p = problem.params
+    alpha = problem.conicity(Y)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        scale = np.sqrt(p.r0 * p.l / alpha) * math.sqrt(p.k_psi / p.C)
+    ok = np.isfinite(scale) & (alpha > 0)
+    scale = np.where(ok, scale, 1.0)
+    Vg = scale[:, None] * SPEED_BRACKET_FACTORS[None, :]
+
+    def critical(y, v):
+        ev = np.linalg.eigvals(problem.state_matrix(y, v))
+        k = np.argmax(ev.real, axis=-1)
+        lam = np.take_along_axis(ev, k[..., None], axis=-1)[..., 0]
+        return lam.real, np.abs(lam.imag)
+
+    sig, _ = critical(Y[:, None], Vg)
+    cross = (sig[:, :-1] < 0) & (sig[:, 1:] >= 0)
+    has = ok & cross.any(axis=1)
+    j = np.argmax(cross, axis=1)
+    rows = np.nonzero(has)[0]
+    V = np.full(Y.shape, np.nan)
+    W = np.full(Y.shape, np.nan)
+    if rows.size:
+        jr = j[rows]
+        yr = Y[rows]
+        v = bracketed_roots(lambda vv: critical(yr, vv)[0], Vg[rows, jr], Vg[rows, jr + 1],
+                            sig[rows, jr], sig[rows, jr + 1], xtol_rel=1e-12)
+        V[rows] = v
+        W[rows] = critical(yr, v)[1]
+    return V, W
+
+
+def _speed_closed_form(problem, Y):
+    c = critical_speed_curve(problem.params, problem.profile, Y, conicity_df=problem.conicity_df,
+                             lateral_blocks=problem.lateral_blocks)
+    return c.V_cr, c.frequency, c.valid, c.reason
+
+
+def _flag_missing(problem, Y, V, W):
+    valid = np.isfinite(V) & np.isfinite(W) & (W > 0) & np.asarray(problem.profile.in_domain(Y))
+    reason = np.where(valid, "", "no stability boundary of the quasi-linear system at this amplitude")
+    reason = np.where(np.asarray(problem.profile.in_domain(Y)), reason,
+                      "outside the profile's validity interval")
+    return valid, reason.astype(str)
+
+
+def _speed_harmonic_balance(problem, Y):
+    V0, W0 = _speed_brackets(problem, Y)
+    V, W = V0.copy(), W0.copy()
+    m = np.isfinite(V0)
+    if np.any(m):
+        v, w, _ = _newton2(lambda vv, ww: problem.characteristic_determinant(Y[m], vv, ww), V0[m], W0[m])
+        V[m], W[m] = v, w
+    return (V, W) + _flag_missing(problem, Y, V, W)
+
+
+def _speed_nyquist(problem, Y):
+    """``1 + alpha_e*(Y) G_{Y,V}(j omega) = 0`` for ``(V, omega)``; G from the conicity loop."""
+    p = problem.params
+    V0, W0 = _speed_brackets(problem, Y)
+    V, W = V0.copy(), W0.copy()
+    m = np.isfinite(V0)
+    if np.any(m):
+        ws = Wheelset(p)
+        loop = ws.conicity_loop(float(np.nanmedian(V0)))  # B and C do not depend on V
+        B = np.asarray(loop.B, dtype=complex)
+        C = np.asarray(loop.C, dtype=complex)
+        ym = Y[m]
+        alpha = problem.conicity(ym)
+        kg = problem.lateral_stiffness(ym)
+        ka = problem.yaw_stiffness(ym)
+
+        def residual(vv, ww):
+            M = -ws.state_matrix(vv, 0.0, kg, ka).astype(complex)
+            M = M + 1j * ww[..., None, None] * np.eye(4)
+            x = np.linalg.solve(M, np.broadcast_to(B, M.shape[:-2] + B.shape))
+            G = (C @ x)[..., 0, 0]
+            return 1.0 + alpha * G
+
+        v, w, _ = _newton2(residual, V0[m], W0[m])
+        V[m], W[m] = v, w
+    return (V, W) + _flag_missing(problem, Y, V, W)
+
+
+#: Registry of speed-at-amplitude routes: name -> f(problem, Y) -> (V, omega, valid, reason).
+SPEED_METHODS: dict[str, Callable] = {
+    "closed-form": _speed_closed_form,
+    "harmonic-balance": _speed_harmonic_balance,
+    "nyquist": _speed_nyquist,
+}
+
+
+def critical_speed_at_amplitude(params: WheelsetParameters, profile, amplitudes, *,
+                                method: str = "harmonic-balance", conicity_df: str = "report",
+                                lateral_blocks=(), **kwargs):
+    """Speed ``V(Y)`` at which a cycle of amplitude ``Y`` exists, by any route (vectorized).
+
+    Parameters
+    ----------
+    params, profile, conicity_df, lateral_blocks
+        As in :func:`hunting_limit_cycles`.
+    amplitudes : array_like
+        Lateral amplitudes ``Y`` (length), any shape, inside the validity interval.
+    method : {'closed-form', 'harmonic-balance', 'nyquist'}
+        ``'harmonic-balance'`` solves ``det(j omega I - A(Y, V)) = 0`` for ``(V, omega)``;
+        ``'nyquist'`` solves ``1 + alpha_e*(Y) G_{Y,V}(j omega) = 0``; both start
+        from the spectral abscissa's sign change on a speed grid.
+
+    Returns
+    -------
+    dict
+        ``speed`` (length/time), ``frequency`` (rad/time), ``valid`` (bool) and
+        ``reason`` (str), each of the amplitudes' shape.
+    """
+    check_kwargs(kwargs, "critical_speed_at_amplitude")
+    problem, route = _setup(params, profile, conicity_df, lateral_blocks, method, SPEED_METHODS)
+    Y = as_amplitudes(amplitudes, "amplitudes", params.units.length)
+    shape = Y.shape
+    V, W, valid, reason = route(problem, Y.ravel())
+    return {"speed": V.reshape(shape), "frequency": W.reshape(shape),
+            "valid": np.asarray(valid).reshape(shape), "reason": np.asarray(reason).reshape(shape)}
+
+
+def _setup(params, profile, conicity_df, lateral_blocks, method, registry):
+    L = params.units.length
+    if profile.length_unit != L:
+        raise ValueError(
+            f"profile length unit {profile.length_unit!r} differs from the parameters' {L!r}; "
+            f"convert with profile.to_length_unit({L!r})."
+        )
+    if conicity_df not in CONICITY_DF_VARIANTS:
+        raise ValueError(f"`conicity_df` must be one of {CONICITY_DF_VARIANTS}; got {conicity_df!r}.")
+    try:
+        route = registry[method]
+    except KeyError:
+        raise ValueError(f"unknown method {method!r}; available: {', '.join(registry)}") from None
+    return _QuasiLinearWheelset(params, profile, conicity_df, tuple(lateral_blocks)), route
+
+
+# ----------------------------------------------------------------------------
+# the bifurcation diagram
+# ----------------------------------------------------------------------------
+#: Relative step (of the amplitude span) of the central difference locating folds.
+FOLD_FD_REL_STEP = 1e-6
+#: Relative amplitude tolerance of fold locations.
+FOLD_XTOL_REL = 1e-10
+
+
+@dataclass(frozen=True)
+class Fold:
+    """A fold (saddle-node of cycles) of the bifurcation diagram: ``dV/dY = 0``.
+
+    Attributes
+    ----------
+    amplitude : float
+        Lateral amplitude (length).
+    speed : float
+        Speed (length/time): a local maximum or minimum of ``V(Y)``.
+    frequency : float
+        Cycle frequency there (rad/time).
+    kind : str
+        ``'maximum'`` (cycles exist only below this speed nearby) or ``'minimum'``.
+    """
+
+    amplitude: float
+    speed: float
+    frequency: float
+    kind: str
+
+    def to_dict(self) -> dict:
+        return {k: to_jsonable(getattr(self, k)) for k in self.__dataclass_fields__}
+
+
+@dataclass(frozen=True)
+class BifurcationDiagram(TabularResult):
+    """Result of :func:`bifurcation_diagram`: limit-cycle amplitude against speed.
+
+    One row per amplitude of the grid; the branch through the rows is the curve
+    ``V(Y)`` (the speed at which a cycle of amplitude ``Y`` exists).
+
+    Attributes
+    ----------
+    amplitude : ndarray
+        Lateral amplitude ``Y`` (length).
+    speed : ndarray
+        Speed ``V(Y)`` (length/time); NaN where ``valid`` is False.
+    frequency : ndarray
+        Cycle frequency (rad/time).
+    stable : ndarray of bool
+        ``dV/dY > 0`` (module docstring).
+    branch : ndarray of int
+        Index of the branch (maximal run of valid rows of one stability), -1 if invalid.
+    valid : ndarray of bool
+    reason : ndarray of str
+    hopf_speed : float
+        ``V(0)``: the linear critical speed of the quasi-linear model at zero amplitude
+        (length/time), where the cycles are born (Hopf bifurcation).
+    hopf_frequency : float
+        Frequency there (rad/time).
+    hopf_kind : str
+        ``'supercritical'`` (stable small cycles above ``hopf_speed``) or ``'subcritical'``.
+    folds : tuple of Fold
+    lowest_speed : float
+        Lowest speed at which a limit cycle exists with amplitude inside the grid's
+        valid range (length/time) — below it the wheelset has no hunting cycle.
+    lowest_speed_amplitude : float
+        Its amplitude (length).
+    lowest_speed_at : str
+        ``'hopf'``, ``'fold'`` or ``'validity limit'``.
+    method, conicity_df : str
+    params, profile
+    units : Mapping[str, str]
+    """
+
+    amplitude: np.ndarray
+    speed: np.ndarray
+    frequency: np.ndarray
+    stable: np.ndarray
+    branch: np.ndarray
+    valid: np.ndarray
+    reason: np.ndarray
+    hopf_speed: float
+    hopf_frequency: float
+    hopf_kind: str
+    folds: tuple
+    lowest_speed: float
+    lowest_speed_amplitude: float
+    lowest_speed_at: str
+    method: str
+    conicity_df: str
+    params: WheelsetParameters = field(repr=False)
+    profile: object = field(repr=False)
+    units: Mapping[str, str] = field(default_factory=dict)
+
+    _columns: ClassVar[tuple[str, ...]] = (
+        "amplitude", "speed", "frequency", "stable", "branch", "valid", "reason",
+    )
+
+    @property
+    def branches(self) -> tuple:
+        """``(amplitude, speed, stable)`` arrays of every branch, in amplitude order."""
+        out = []
+        for b in range(int(self.branch.max()) + 1 if self.branch.size else 0):
+            m = self.branch == b
+            out.append((self.amplitude[m], self.speed[m], bool(self.stable[m][0])))
+        return tuple(out)
+
+    def _metadata(self):
+        return {
+            "hopf_speed": to_jsonable(self.hopf_speed), "hopf_frequency": to_jsonable(self.hopf_frequency),
+            "hopf_kind": self.hopf_kind, "folds": [f.to_dict() for f in self.folds],
+            "lowest_speed": to_jsonable(self.lowest_speed),
+            "lowest_speed_amplitude": to_jsonable(self.lowest_speed_amplitude),
+            "lowest_speed_at": self.lowest_speed_at, "method": self.method,
+            "conicity_df": self.conicity_df, "params": self.params.to_dict(),
+            "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
+        }
+
+    def plot(self, ax=None, **kwargs):
+        """Amplitude against speed; see :func:`dfhunt.plotting.bifurcation.bifurcation_plot`."""
+        from ..plotting.bifurcation import bifurcation_plot
+
+        return bifurcation_plot(self, ax=ax, **kwargs)
+
+
+def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df: str = "report",
+                        method: str = "closed-form", amplitudes=None, speeds=None,
+                        lateral_blocks=(), **kwargs) -> BifurcationDiagram:
+    """Continuation in speed: the hunting limit cycles' amplitude against speed.
+
+    Every amplitude ``Y`` of the grid gives the speed ``V(Y)`` at which a cycle of
+    that amplitude exists (:func:`critical_speed_at_amplitude`); the curve is cut
+    into stable (``dV/dY > 0``) and unstable branches at the folds
+    (``dV/dY = 0``, located by a bracketed root of the centred derivative).
+
+    Parameters
+    ----------
+    params, profile, conicity_df, lateral_blocks
+        As in :func:`hunting_limit_cycles`.
+    method : {'closed-form', 'harmonic-balance', 'nyquist'}, default 'closed-form'
+    amplitudes : array_like, optional
+        Amplitude grid (length), default :data:`DEFAULT_AMPLITUDE_POINTS` points over
+        ``[0, profile.max_amplitude]``; it must start at 0 for the Hopf point.
+    speeds : (float, float), optional
+        Speed window (length/time) of the plot; no effect on the computation.
+
+    Returns
+    -------
+    BifurcationDiagram
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset import get_preset, get_profile
+    >>> d = bifurcation_diagram(get_preset("garg-base"), get_profile("garg-conical-new"))
+    >>> round(d.hopf_speed, 2), d.hopf_kind, [f.kind for f in d.folds]
+    (181.12, 'supercritical', ['maximum'])
+    """
+    check_kwargs(kwargs, "bifurcation_diagram")
+    problem, route = _setup(params, profile, conicity_df, lateral_blocks, method, SPEED_METHODS)
+    L, T = params.units.length, params.units.time
+    Y = _amplitude_grid(profile, amplitudes, L)
+    if Y[0] != 0.0:
+        raise ValueError(
+            f"`amplitudes` must start at 0 ({L}) so that the diagram contains the Hopf point; "
+            f"got {Y[0]:g}."
+        )
+    if speeds is not None:
+        speeds = tuple(float(s) for s in speeds)
+        if len(speeds) != 2 or not speeds[0] < speeds[1]:
+            raise ValueError(f"`speeds` must be a window (lo, hi) with lo < hi ({L}/{T}); got {speeds}.")
+    V, W, valid, reason = route(problem, Y)
+    valid = np.asarray(valid, dtype=bool) & np.isfinite(V)
+    V = np.where(valid, V, np.nan)
+    W = np.where(valid, W, np.nan)
+
+    dV = np.diff(V)
+    # stability of each row: sign of the slope of V(Y) (forward difference at Y = 0, where
+    # V is even in Y; centred elsewhere through the neighbouring differences)
+    slope = np.empty_like(V)
+    slope[0] = dV[0] if dV.size else np.nan
+    slope[-1] = dV[-1] if dV.size else np.nan
+    slope[1:-1] = np.where(np.isfinite(dV[:-1] + dV[1:]), dV[:-1] + dV[1:],
+                           np.where(np.isfinite(dV[1:]), dV[1:], dV[:-1]))
+    stable = valid & (slope > 0)
+
+    # folds: sign changes of consecutive differences (interior rows)
+    fin = np.isfinite(dV[:-1]) & np.isfinite(dV[1:])
+    fidx = np.nonzero(fin & (np.sign(dV[:-1]) * np.sign(dV[1:]) < 0))[0] + 1
+    folds = []
+    if fidx.size:
+        span = float(Y[-1] - Y[0])
+        h = FOLD_FD_REL_STEP * span
+
+        def deriv(y):
+            return (route(problem, y + h)[0] - route(problem, y - h)[0]) / (2 * h)
+
+        lo, hi = Y[fidx - 1], Y[fidx + 1]
+        lo = np.maximum(lo, h)
+        yf = bracketed_roots(deriv, lo, hi, deriv(lo), deriv(hi), xtol_rel=FOLD_XTOL_REL)
+        vf, wf = route(problem, yf)[:2]
+        for y, v, w, k in zip(yf, vf, wf, fidx):
+            folds.append(Fold(float(y), float(v), float(w), "maximum" if dV[k - 1] > 0 else "minimum"))
+
+    # branches: maximal runs of valid rows with one stability
+    branch = np.full(Y.shape, -1)
+    b = -1
+    for k in np.nonzero(valid)[0]:  # one pass over grid rows to label runs (bookkeeping only)
+        if k == 0 or not valid[k - 1] or stable[k] != stable[k - 1]:
+            b += 1
+        branch[k] = b
+
+    hopf_v = float(V[0]) if valid[0] else math.nan
+    hopf_w = float(W[0]) if valid[0] else math.nan
+    hopf_kind = "supercritical" if (valid[0] and stable[0]) else ("subcritical" if valid[0] else "none")
+
+    cand = []
+    if valid[0]:
+        cand.append((hopf_v, 0.0, "hopf"))
+    cand += [(f.speed, f.amplitude, "fold") for f in folds if f.kind == "minimum"]
+    last = np.nonzero(valid)[0]
+    if last.size:
+        k = last[-1]
+        cand.append((float(V[k]), float(Y[k]), "validity limit"))
+    if cand:
+        low = min(cand, key=lambda c: c[0])
+    else:
+        low = (math.nan, math.nan, "none")
+    units = {"amplitude": L, "speed": f"{L}/{T}", "frequency": f"rad/{T}", "stable": "",
+             "branch": "", "valid": "", "reason": "", "hopf_speed": f"{L}/{T}",
+             "hopf_frequency": f"rad/{T}", "lowest_speed": f"{L}/{T}",
+             "lowest_speed_amplitude": L}
+    d = BifurcationDiagram(
+        amplitude=Y, speed=V, frequency=W, stable=stable, branch=branch, valid=valid,
+        reason=np.asarray(reason).astype(str), hopf_speed=hopf_v, hopf_frequency=hopf_w,
+        hopf_kind=hopf_kind, folds=tuple(folds), lowest_speed=float(low[0]),
+        lowest_speed_amplitude=float(low[1]), lowest_speed_at=low[2], method=method,
+        conicity_df=conicity_df, params=params, profile=profile, units=units,
+    )
+    if speeds is not None:
+        object.__setattr__(d, "_speed_window", speeds)
+    return d
