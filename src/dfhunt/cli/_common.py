@@ -186,3 +186,25 @@ def print_table(columns: dict, units: dict, stream=None, *, floatfmt: str = "{:.
     widths = [max(len(r[j]) for r in head + rows) for j in range(len(names))]
     for r in head + rows:
         stream.write("  ".join(c.rjust(w) for c, w in zip(r, widths)).rstrip() + "\n")
+
+
+def add_flange_option(parser) -> None:
+    """``--flange CLEARANCE:STIFFNESS[:SERIES]`` (preset units): the flange deadband spring."""
+    parser.add_argument("--flange", default=None, metavar="CLEARANCE:STIFFNESS",
+                        help="flange contact as a deadband spring: clearance (length) and flange/rail "
+                             "lateral stiffness (force/length) in the preset's units, optionally "
+                             ":SERIES for a track stiffness in series, e.g. --flange 0.03:2e5")
+
+
+def flange_from_args(args, params) -> tuple:
+    """The lateral blocks named by ``--flange`` (empty tuple without the option)."""
+    text = getattr(args, "flange", None)
+    if not text:
+        return ()
+    parts = text.split(":")
+    if len(parts) not in (2, 3):
+        raise ValueError(f"--flange expects CLEARANCE:STIFFNESS[:SERIES]; got {text!r}")
+    values = [parse_float(p, "--flange") for p in parts]
+    from ..wheelset.flange import flange_contact
+
+    return (flange_contact(*values, params=params),)

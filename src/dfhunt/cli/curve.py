@@ -9,7 +9,9 @@ from ..results import write_text_safely
 from ..wheelset.closed_form import critical_speed_curve
 from ..wheelset.report_df import CONICITY_DF_VARIANTS
 from ._common import (
+    add_flange_option,
     add_model_options,
+    flange_from_args,
     add_profile_options,
     params_from_args,
     parse_amplitudes,
@@ -30,6 +32,7 @@ def register(subparsers) -> None:
                     "functions alpha_e*, K_g*, K_a* and the closed-form critical speed V_cr.")
     add_model_options(p)
     add_profile_options(p)
+    add_flange_option(p)
     p.add_argument("--amplitudes", default=DEFAULT_AMPLITUDES, metavar="START:STOP:STEP",
                    help="amplitude grid in the preset's length unit, STOP included when on the grid, "
                         f"or a comma list (default {DEFAULT_AMPLITUDES}, the Appendix C grid)")
@@ -54,7 +57,9 @@ def run(args) -> int:
     params = params_from_args(args)
     profile = profile_from_args(args, params)
     amps = parse_amplitudes(args.amplitudes)
-    curve = critical_speed_curve(params, profile, amps, conicity_df=args.conicity_df)
+    flange = flange_from_args(args, params)
+    curve = critical_speed_curve(params, profile, amps, conicity_df=args.conicity_df,
+                                 lateral_blocks=flange)
     note = profile_note(profile)
     if args.format == "csv":
         text = curve.to_csv()

@@ -24,6 +24,8 @@ from ..wheelset.report_df import CONICITY_DF_VARIANTS
 from . import CLIError
 from ._common import (
     DEFAULT_PRESET,
+    add_flange_option,
+    flange_from_args,
     DEFAULT_PROFILE,
     add_model_options,
     add_profile_options,
@@ -48,6 +50,7 @@ def register(subparsers) -> None:
                     "with figures (PNG) and tables (CSV).")
     add_model_options(p)
     add_profile_options(p)
+    add_flange_option(p)
     p.add_argument("--amplitudes", default=DEFAULT_AMPLITUDES, metavar="START:STOP:STEP",
                    help=f"amplitude grid of the tables (default {DEFAULT_AMPLITUDES}, Appendix C's)")
     p.add_argument("--conicity", default="0.05", metavar="ALPHA",
@@ -70,7 +73,8 @@ def _prepare_out(path: Path, force: bool) -> None:
 
 
 def _is_report_default(args) -> bool:
-    return args.preset == DEFAULT_PRESET and not args.overrides and args.profile == DEFAULT_PROFILE
+    return (args.preset == DEFAULT_PRESET and not args.overrides and args.profile == DEFAULT_PROFILE
+            and not args.flange)
 
 
 def run(args) -> int:
@@ -84,10 +88,15 @@ def run(args) -> int:
     L, T = params.units.length, params.units.time
     lin = {m: linear_stability(params, alpha, method=m) for m in LINEAR_METHODS}
     lin0 = lin["eigenvalues"]
-    curves = {v: critical_speed_curve(params, profile, amps, conicity_df=v) for v in CONICITY_DF_VARIANTS}
+    flange = flange_from_args(args, params)
+    curves = {v: critical_speed_curve(params, profile, amps, conicity_df=v, lateral_blocks=flange)
+              for v in CONICITY_DF_VARIANTS}
 
     print(f"dfhunt report — wheelset {params.name or 'custom'} ({params.units.name}: "
           f"{L}, {params.units.force}, {params.units.mass}, {T}); {profile_note(profile)}")
+    for blk in flange:
+        print(f"flange contact: clearance {blk.clearance:g} {L}, stiffness {blk.stiffness:g} "
+              f"{params.unit_of('k_y')}, series track stiffness {blk.series_stiffness:g} {params.unit_of('k_y')}")
     print()
     print(f"Linear analysis, cone conicity {alpha:g} (report Section 3):")
     if lin0.stable_at_all_speeds:
@@ -150,7 +159,8 @@ def run(args) -> int:
     # Figures on a fine grid inside the validity interval (plus the table's rows).
     top = min(float(amps.max()), profile.max_amplitude) if np.isfinite(profile.max_amplitude) else float(amps.max())
     fine = np.linspace(top / FIGURE_POINTS, top, FIGURE_POINTS)
-    fine_curves = [critical_speed_curve(params, profile, fine, conicity_df=v) for v in CONICITY_DF_VARIANTS]
+    fine_curves = [critical_speed_curve(params, profile, fine, conicity_df=v, lateral_blocks=flange)
+                   for v in CONICITY_DF_VARIANTS]
     import matplotlib
 
     if os.environ.get("MPLBACKEND") is None:

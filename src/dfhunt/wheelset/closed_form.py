@@ -129,6 +129,9 @@ class CriticalSpeedCurve(TabularResult):
     K_a, K_g : ndarray
         Yaw (force length/rad) and lateral (force/length) gravitational stiffness
         describing functions; ``K_g`` includes the series track stiffness.
+    K_f : ndarray
+        Sum of the describing functions of the extra lateral blocks, e.g. the
+        flange deadband spring (force/length); zero without them.
     V_cr : ndarray
         Critical speed (length/s).
     psi : ndarray
@@ -164,6 +167,7 @@ class CriticalSpeedCurve(TabularResult):
     beta_e: np.ndarray
     K_a: np.ndarray
     K_g: np.ndarray
+    K_f: np.ndarray
     V_cr: np.ndarray
     psi: np.ndarray
     xi_T: np.ndarray
@@ -174,19 +178,21 @@ class CriticalSpeedCurve(TabularResult):
     valid: np.ndarray
     reason: np.ndarray
     conicity_df: str
-    params: WheelsetParameters = field(repr=False)
-    profile: PolynomialProfile = field(repr=False)
+    lateral_blocks: tuple = field(default=(), repr=False)
+    params: WheelsetParameters = field(default=None, repr=False)
+    profile: PolynomialProfile = field(default=None, repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
 
     _columns: ClassVar[tuple[str, ...]] = (
         "Y1", "omega_psi_e", "omega_T", "omega_L", "omega_Y", "omega_g", "omega_k",
-        "frequency", "alpha_e", "beta_e", "K_a", "K_g", "V_cr", "psi", "xi_T", "F_cT",
+        "frequency", "alpha_e", "beta_e", "K_a", "K_g", "K_f", "V_cr", "psi", "xi_T", "F_cT",
         "xi_L", "F_cL", "F_g", "valid", "reason",
     )
 
     def _metadata(self):
         return {
             "conicity_df": self.conicity_df,
+            "lateral_blocks": [getattr(b, "name", type(b).__name__) for b in self.lateral_blocks],
             "params": self.params.to_dict(),
             "profile": self.profile.to_dict(),
         }
@@ -312,14 +318,15 @@ def critical_speed_curve(params: WheelsetParameters, profile: PolynomialProfile,
         "Y1": L, "omega_psi_e": f"rad/{T}", "omega_T": f"rad/{T}", "omega_L": f"rad/{T}",
         "omega_Y": f"rad/{T}", "omega_g": f"rad/{T}", "omega_k": f"rad/{T}",
         "frequency": f"rad/{T}", "alpha_e": "1", "beta_e": L, "K_a": p.unit_of("k_psi"),
-        "K_g": p.unit_of("k_y"), "V_cr": f"{L}/{T}", "psi": "rad", "xi_T": "1",
+        "K_g": p.unit_of("k_y"), "K_f": p.unit_of("k_y"), "V_cr": f"{L}/{T}", "psi": "rad", "xi_T": "1",
         "F_cT": F, "xi_L": "1", "F_cL": F, "F_g": F, "valid": "", "reason": "",
     }
     return CriticalSpeedCurve(
         Y1=Y, omega_psi_e=_sqrt_or_nan(hc["w_psi2"]), omega_T=_sqrt_or_nan(hc["w_T2"]),
         omega_L=_sqrt_or_nan(hc["w_L2"]), omega_Y=_sqrt_or_nan(hc["w_Y2"]),
         omega_g=_sqrt_or_nan(hc["w_g2"]), omega_k=omega_k, frequency=hc["frequency"],
-        alpha_e=alpha_e, beta_e=beta, K_a=K_a, K_g=K_g, V_cr=V, psi=psi, xi_T=xi_T,
+        alpha_e=alpha_e, beta_e=beta, K_a=K_a, K_g=K_g, K_f=extra, V_cr=V, psi=psi, xi_T=xi_T,
         F_cT=p.f_T * xi_T, xi_L=xi_L, F_cL=p.f_L * xi_L, F_g=F_g, valid=valid, reason=reason,
-        conicity_df=conicity_df, params=p, profile=profile, units=units,
+        conicity_df=conicity_df, lateral_blocks=tuple(lateral_blocks), params=p, profile=profile,
+        units=units,
     )
