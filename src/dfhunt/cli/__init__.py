@@ -19,6 +19,8 @@ COMMAND_MODULES = (
     "report",
     "linear",
     "curve",
+    "limit_cycles",
+    "bifurcation",
 )
 
 

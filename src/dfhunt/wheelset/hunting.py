@@ -100,7 +100,7 @@ class HuntingCycle:
     effective_conicity : float
         ``alpha_e*(Y)`` (1).
     wavelength : float
-        Kinematic... hunting wavelength ``2 pi V / omega`` (length).
+        Hunting wavelength ``2 pi V / omega`` (length).
     """
 
     amplitude: float
@@ -499,7 +499,8 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
     --------
     >>> from dfhunt.wheelset import get_preset, get_profile
     >>> r = hunting_limit_cycles(get_preset("garg-base"), get_profile("garg-conical-new"), 150.0)
-    >>> [(round(c.amplitude, 4), c.stable) for c in r.cycles]  # doctest: +SKIP
+    >>> [(round(c.amplitude, 4), round(c.frequency, 3), c.stable) for c in r.cycles]
+    [(0.1359, 22.949, False)]
     """
     check_kwargs(kwargs, "hunting_limit_cycles")
     p = params

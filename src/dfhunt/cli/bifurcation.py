@@ -1,0 +1,111 @@
+"""``dfhunt bifurcation``: the hunting bifurcation diagram (PNG) and its branches (CSV)."""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+from pathlib import Path
+
+from ..results import to_jsonable, write_text_safely
+from ..wheelset.hunting import SPEED_METHODS, bifurcation_diagram
+from ..wheelset.report_df import CONICITY_DF_VARIANTS
+from . import CLIError
+from ._common import (
+    add_flange_option,
+    add_model_options,
+    add_profile_options,
+    flange_from_args,
+    params_from_args,
+    parse_amplitudes,
+    parse_float,
+    profile_from_args,
+)
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "bifurcation", help="bifurcation diagram: limit-cycle amplitude against speed (PNG + CSV)",
+        description="Continuation in speed of the hunting limit cycles: stable and unstable branches, "
+                    "the linear critical speed (Hopf), the folds and the lowest speed with a limit "
+                    "cycle inside the profile's validity interval. Writes bifurcation.png, "
+                    "branches_<variant>.csv and summary.json into --out DIR.")
+    add_model_options(p)
+    add_profile_options(p)
+    add_flange_option(p)
+    p.add_argument("--method", choices=tuple(SPEED_METHODS), default="closed-form",
+                   help="route for the speed at each amplitude (default closed-form)")
+    p.add_argument("--conicity-df", choices=CONICITY_DF_VARIANTS + ("both",), default="both",
+                   help="effective-conicity describing function(s) drawn (default both)")
+    p.add_argument("--amplitudes", default=None, metavar="START:STOP:STEP",
+                   help="amplitude grid from 0 (length unit); default 2001 points over the "
+                        "validity interval")
+    p.add_argument("--speeds", default=None, metavar="LO:HI", help="speed window of the plot")
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory (created if absent)")
+    p.add_argument("--force", action="store_true",
+                   help="write into a non-empty DIR, replacing files of the same names")
+    p.set_defaults(func=run)
+
+
+def _check_out(path: Path, force: bool) -> None:
+    if path.exists() and not path.is_dir():
+        raise CLIError(f"--out {str(path)!r} exists and is not a directory; choose a directory")
+    if path.is_dir() and any(path.iterdir()) and not force:
+        raise CLIError(f"--out {str(path)!r} is not empty; refusing to write into it without --force "
+                       "(or choose an empty/new directory)")
+
+
+def run(args) -> int:
+    params = params_from_args(args)
+    profile = profile_from_args(args, params)
+    amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
+    speeds = None
+    if args.speeds:
+        parts = args.speeds.split(":")
+        if len(parts) != 2:
+            raise ValueError(f"--speeds expects LO:HI; got {args.speeds!r}")
+        speeds = tuple(parse_float(s, "--speeds") for s in parts)
+    out = Path(args.out)
+    _check_out(out, args.force)
+    variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)
+    blocks = flange_from_args(args, params)
+    diagrams = []
+    for v in variants:
+        print(f"dfhunt bifurcation: {v} conicity DF ({args.method}) ...", file=sys.stderr)
+        diagrams.append(bifurcation_diagram(params, profile, conicity_df=v, method=args.method,
+                                            amplitudes=amps, speeds=speeds, lateral_blocks=blocks))
+    os.makedirs(out, exist_ok=True)
+    written = []
+    for d in diagrams:
+        path = out / f"branches_{d.conicity_df}.csv"
+        d.to_csv(path, overwrite=args.force)
+        written.append(path)
+    summary = {d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}
+    path = out / "summary.json"
+    write_text_safely(path, json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n",
+                      overwrite=args.force)
+    written.append(path)
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for d in diagrams:
+        d.plot(ax=ax, speeds=speeds)
+    path = out / "bifurcation.png"
+    if path.exists() and not args.force:
+        raise FileExistsError(f"{str(path)!r} exists; pass --force to replace it")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    written.append(path)
+    for d in diagrams:
+        L, T = params.units.length, params.units.time
+        folds = ", ".join(f"{f.kind} {f.speed:.4f} {L}/{T} at Y = {f.amplitude:.5g} {L}" for f in d.folds)
+        print(f"{d.conicity_df}: Hopf {d.hopf_speed:.4f} {L}/{T} ({d.hopf_kind}); folds: "
+              f"{folds or 'none'}; lowest speed with a limit cycle {d.lowest_speed:.4f} {L}/{T} "
+              f"({d.lowest_speed_at}, Y = {d.lowest_speed_amplitude:.5g} {L})")
+    for p in written:
+        print(f"wrote {p}", file=sys.stderr)
+    return 0

@@ -1,0 +1,68 @@
+"""``dfhunt limit-cycles``: every hunting limit cycle of the wheelset at one speed."""
+
+from __future__ import annotations
+
+import sys
+
+from ..wheelset.hunting import HUNTING_METHODS, hunting_limit_cycles
+from ..wheelset.report_df import CONICITY_DF_VARIANTS
+from ._common import (
+    add_flange_option,
+    add_model_options,
+    add_profile_options,
+    flange_from_args,
+    params_from_args,
+    parse_amplitudes,
+    parse_float,
+    print_json,
+    print_table,
+    profile_from_args,
+)
+
+TABLE_COLUMNS = ("amplitude", "frequency", "stable", "wavelength", "effective_conicity", "residual")
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "limit-cycles", help="hunting limit cycles at one speed (amplitude, frequency, stability)",
+        description="All describing-function limit cycles of the wheelset at speed V whose amplitude "
+                    "lies in the profile's validity interval, by one of three routes that agree to "
+                    "rounding: the report's closed-form V_cr(Y) inverted, the multi-block harmonic "
+                    "balance det(jwI - A(Y, V)) = 0, or the Nyquist intersection of the conicity "
+                    "loop with -1/alpha_e*(Y).")
+    add_model_options(p)
+    add_profile_options(p)
+    add_flange_option(p)
+    p.add_argument("--speed", required=True, metavar="V",
+                   help="forward speed in the preset's units (length/time)")
+    p.add_argument("--method", choices=tuple(HUNTING_METHODS), default="closed-form",
+                   help="route (default closed-form)")
+    p.add_argument("--conicity-df", choices=CONICITY_DF_VARIANTS, default="report",
+                   help="effective-conicity describing function: the report's cycle mean or the true "
+                        "first-harmonic one (default report)")
+    p.add_argument("--amplitudes", default=None, metavar="START:STOP:STEP",
+                   help="bracketing grid (length unit); default 2001 points over the profile's "
+                        "validity interval")
+    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    params = params_from_args(args)
+    profile = profile_from_args(args, params)
+    speed = parse_float(args.speed, "--speed")
+    amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
+    result = hunting_limit_cycles(params, profile, speed, method=args.method,
+                                  conicity_df=args.conicity_df,
+                                  lateral_blocks=flange_from_args(args, params), amplitudes=amps)
+    if args.json:
+        print_json(result.to_dict())
+        return 0
+    L, T = params.units.length, params.units.time
+    lo, hi = result.amplitude_range
+    sys.stdout.write(f"# {len(result.cycles)} limit cycle(s) at V = {speed:g} {L}/{T} "
+                     f"({args.method}, {args.conicity_df} conicity DF), amplitudes searched "
+                     f"{lo:g}..{hi:g} {L}\n")
+    if result.cycles:
+        print_table({k: result.columns()[k] for k in TABLE_COLUMNS}, result.units)
+    return 0
