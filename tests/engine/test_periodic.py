@@ -1,0 +1,173 @@
+"""Shooting, monodromy, Floquet multipliers and continuation on systems with known orbits.
+
+Expected values are exact formulas: the Hopf normal form r' = r (mu - r^2),
+theta' = omega has the orbit r = sqrt(mu), period 2 pi/omega and non-trivial
+multiplier exp(-2 mu T); the quintic normal form r' = r (mu + r^2 - r^4) has
+orbits on mu = r^4 - r^2 with a fold at r^2 = 1/2 and multiplier
+exp(T (2 r^2 - 4 r^4)); linear flows have monodromy expm(A T).
+"""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.linalg import expm
+
+from dfhunt.engine.periodic import (
+    CONTINUATION_METHODS,
+    continue_periodic_orbits,
+    floquet_multipliers,
+    monodromy_matrix,
+    shoot_periodic_orbit,
+)
+
+
+def hopf(t, x, mu, w):
+    r2 = x[0] ** 2 + x[1] ** 2
+    return np.array([(mu - r2) * x[0] - w * x[1], w * x[0] + (mu - r2) * x[1]])
+
+
+def hopf_jac(t, x, mu, w):
+    r2 = x[0] ** 2 + x[1] ** 2
+    return np.array([[mu - r2 - 2 * x[0] ** 2, -w - 2 * x[0] * x[1]],
+                     [w - 2 * x[0] * x[1], mu - r2 - 2 * x[1] ** 2]])
+
+
+def quintic(t, x, mu, w=1.5):
+    r2 = x[0] ** 2 + x[1] ** 2
+    g = mu + r2 - r2 * r2
+    return np.array([g * x[0] - w * x[1], w * x[0] + g * x[1]])
+
+
+@pytest.mark.parametrize("mu,w", [(0.25, 2.0), (1.0, 1.0), (0.04, 3.0)])
+@pytest.mark.parametrize("analytic", [True, False])
+@pytest.mark.parametrize("phase", ["extremum", "hyperplane"])
+def test_hopf_normal_form_orbit_period_and_multipliers(mu, w, analytic, phase):
+    r = math.sqrt(mu)
+    orb = shoot_periodic_orbit(hopf, [1.1 * r, 0.05 * r], 2 * math.pi / w * 1.03, args=(mu, w),
+                               jac=hopf_jac if analytic else None, phase_condition=phase)
+    T = 2 * math.pi / w
+    assert orb.converged
+    assert orb.period == pytest.approx(T, rel=1e-10)
+    assert orb.max_abs(0) == pytest.approx(r, rel=1e-9)
+    assert np.allclose(np.hypot(*orb.states), r, rtol=1e-9)
+    tol = 1e-9 if analytic else 1e-6
+    assert orb.trivial_multiplier_error < tol
+    assert abs(orb.floquet_multipliers[1] - math.exp(-2 * mu * T)) < tol
+    assert orb.stable
+    assert orb.floquet_exponents[1].real == pytest.approx(-2 * mu, rel=1e-5)
+    if phase == "extremum":  # f_0(x0) = 0 puts t = 0 at an extremum of x_0
+        assert abs(hopf(0, orb.initial_state, mu, w)[0]) < 1e-10
+
+
+def test_hyperplane_phase_condition_converges_from_a_poor_guess():
+    # 20 % off in radius, 5 % in period: the extremum condition (nonlinear off the orbit)
+    # fails from here, the hyperplane through the guess does not
+    for guess in ([1.2, 0.1], [1.3, 0.2], [0.8, 0.1], [1.1, 0.3]):
+        orb = shoot_periodic_orbit(hopf, guess, 2 * math.pi * 1.05, args=(1.0, 1.0),
+                                   phase_condition="hyperplane")
+        assert orb.converged and orb.max_abs(0) == pytest.approx(1.0, rel=1e-9)
+        assert orb.period == pytest.approx(2 * math.pi, rel=1e-10)
+    with pytest.raises(ValueError, match="extremum, hyperplane"):
+        shoot_periodic_orbit(hopf, [1.5, 0.3], 6.0, args=(1.0, 1.0), phase_condition="poincare")
+
+
+def test_unstable_orbit_of_the_quintic_normal_form():
+    mu = -0.16  # orbits at r^2 = 0.2 (unstable) and 0.8 (stable)
+    for r2, stable in ((0.2, False), (0.8, True)):
+        orb = shoot_periodic_orbit(quintic, [math.sqrt(r2) * 1.03, 0.0], 4.0, args=(mu,))
+        T = 2 * math.pi / 1.5
+        assert orb.max_abs(0) == pytest.approx(math.sqrt(r2), rel=1e-9)
+        assert orb.period == pytest.approx(T, rel=1e-10)
+        expected = math.exp(T * (2 * r2 - 4 * r2 * r2))
+        assert abs(orb.floquet_multipliers[1] - expected) < 1e-6 * max(1.0, expected)
+        assert orb.stable is stable
+
+
+def test_decoupled_stable_direction_gives_its_multiplier():
+    lam = 0.7
+
+    def f(t, x):
+        return np.concatenate([hopf(t, x[:2], 0.5, 2.0), [-lam * x[2]]])
+
+    orb = shoot_periodic_orbit(f, [0.8, 0.0, 0.05], 3.0)
+    T = math.pi
+    mults = sorted(abs(m) for m in orb.nontrivial_multipliers)
+    assert mults == pytest.approx(sorted([math.exp(-lam * T), math.exp(-1.0 * T)]), rel=1e-6)
+    assert abs(orb.initial_state[2]) < 1e-10
+
+
+def test_monodromy_of_a_linear_flow_is_the_matrix_exponential():
+    A = np.array([[0.1, -2.0, 0.0], [2.0, -0.3, 0.5], [0.0, 0.4, -1.0]])
+    xT, M = monodromy_matrix(lambda t, x: A @ x, [1.0, -0.5, 0.2], 1.7, jac=lambda t, x: A)
+    E = expm(1.7 * A)
+    assert np.allclose(M, E, rtol=1e-9, atol=1e-11)
+    assert np.allclose(xT, E @ np.array([1.0, -0.5, 0.2]), rtol=1e-9, atol=1e-11)
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4), st.floats(0.1, 2.0))
+def test_monodromy_matches_expm_for_random_2x2(entries, T):
+    A = np.array(entries).reshape(2, 2)
+    _, M = monodromy_matrix(lambda t, x: A @ x, [1.0, 0.0], T)  # finite-difference Jacobian
+    assert np.allclose(M, expm(T * A), rtol=1e-6, atol=1e-7)
+
+
+def test_floquet_multipliers_order_trivial_first():
+    mu = floquet_multipliers(np.diag([0.3, -1.5, 0.999999, 0.9]))
+    assert mu[0] == pytest.approx(0.999999)
+    assert [abs(m) for m in mu[1:]] == pytest.approx([1.5, 0.9, 0.3])
+
+
+def test_pseudo_arclength_passes_the_fold_of_the_quintic_normal_form():
+    mu0 = -0.16
+    orb = shoot_periodic_orbit(quintic, [math.sqrt(0.8), 0.0], 4.2, args=(mu0,))
+    br = continue_periodic_orbits(quintic, orb, mu0, step=0.05, method="pseudo-arclength",
+                                  direction=[-1.0, 0.0, 0.0, 0.0], max_points=60,
+                                  stop=lambda o: "small" if o.max_abs(0) ** 2 < 0.15 else None)
+    r2 = np.array([o.max_abs(0) ** 2 for o in br.orbits])
+    mu = br.parameters
+    assert np.allclose(mu, r2 ** 2 - r2, atol=1e-8)  # every point is on the exact branch
+    assert r2.max() >= 0.8 - 1e-9 and r2.min() < 0.2  # went round the fold r^2 = 1/2
+    assert mu.min() == pytest.approx(-0.25, abs=5e-3)
+    for o, s in zip(br.orbits, r2):
+        if abs(s - 0.5) > 0.02:
+            assert o.stable is bool(s > 0.5)
+
+
+def test_natural_continuation_follows_the_hopf_branch_and_stops_at_a_fold():
+    orb = shoot_periodic_orbit(hopf, [0.5, 0.0], math.pi, args=(0.25, 2.0))
+    br = continue_periodic_orbits(lambda t, x, mu: hopf(t, x, mu, 2.0), orb, 0.25,
+                                  stop_parameter=1.0, step=0.1, method="natural")
+    assert br.parameters[-1] == pytest.approx(1.0)
+    assert [o.max_abs(0) for o in br.orbits] == pytest.approx(np.sqrt(br.parameters), rel=1e-9)
+    orb = shoot_periodic_orbit(quintic, [math.sqrt(0.8), 0.0], 4.2, args=(-0.16,))
+    br = continue_periodic_orbits(quintic, orb, -0.16, stop_parameter=-0.3, step=0.02,
+                                  method="natural")
+    assert br.parameters.min() > -0.25
+    assert "min_step" in br.stop_reason
+
+
+def test_errors_name_the_problem():
+    with pytest.raises(TypeError, match="bogus"):
+        shoot_periodic_orbit(hopf, [0.5, 0], 3.0, args=(0.25, 2.0), bogus=1)
+    with pytest.raises(ValueError, match="phase_index"):
+        shoot_periodic_orbit(hopf, [0.5, 0], 3.0, args=(0.25, 2.0), phase_index=5)
+    with pytest.raises(ValueError, match="period"):
+        shoot_periodic_orbit(hopf, [0.5, 0], -3.0, args=(0.25, 2.0))
+    orb = shoot_periodic_orbit(hopf, [0.5, 0.0], math.pi, args=(0.25, 2.0))
+    f = lambda t, x, mu: hopf(t, x, mu, 2.0)  # noqa: E731
+    with pytest.raises(ValueError, match="natural, pseudo-arclength"):
+        continue_periodic_orbits(f, orb, 0.25, method="shooting-star")
+    with pytest.raises(ValueError, match="scales"):
+        continue_periodic_orbits(f, orb, 0.25, scales=[1.0, 2.0])
+    assert set(CONTINUATION_METHODS) == {"natural", "pseudo-arclength"}
+
+
+def test_collapse_onto_the_equilibrium_is_reported():
+    # below the Hopf point (mu < 0) there is no orbit: Newton must not claim one
+    orb = shoot_periodic_orbit(hopf, [0.3, 0.0], math.pi, args=(-0.2, 2.0), max_iterations=15)
+    assert not orb.converged and orb.reason
+    assert not orb.stable
