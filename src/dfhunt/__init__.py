@@ -28,6 +28,7 @@ from .wheelset import (
 )
 
 # -- engine (describing functions, blocks, registry) --------------------------
+from .engine import Block, available_blocks, describing_function, dual_input_describing_function, get_block
 # -- limit cycles ---------------------------------------------------------------
 from .engine.limit_cycles import LimitCycle, LimitCycles, ParametricPlant, find_limit_cycles
 from .wheelset.hunting import bifurcation_diagram, hunting_limit_cycles
