@@ -1,0 +1,509 @@
+"""The nonlinear equations of motion of the wheelset and their time-domain simulation.
+
+The ground truth against which every describing-function prediction is judged
+(report Section 2, linear creep, knife-edge rail, same sign conventions as
+:mod:`dfhunt.wheelset.plant`):
+
+.. math::
+
+    m \\ddot y + \\frac{2 f_L}{V}\\dot y - 2 f_L \\psi + k_y y + F_g(y)
+        + \\sum_i F_i(y) = 0
+
+    C \\ddot\\psi + \\frac{2 f_T l^2}{V}\\dot\\psi + k_\\psi \\psi - K_a(y)\\,\\psi
+        + \\frac{2 f_T l}{r_0}\\,\\frac{\\Delta r(y)}{2} = 0
+
+with the profile maps of the *profile protocol* (:mod:`dfhunt.wheelset.profile`):
+``conicity_map(y) = Delta_r/2``, ``gravitational_force(y, W, l) = F_g`` and
+``yaw_gravitational_stiffness(y, W, l) = K_a`` — the same maps whose describing
+functions the harmonic-balance analysis uses, so ground truth and describing
+function describe one model.  ``F_i`` are optional extra lateral blocks
+(``lateral_blocks``: any vectorized callable ``y -> force``, e.g. a flange
+deadband spring).  There is no series track spring in the time domain: compare
+with describing-function results computed with ``params.replace(k_track=inf)``.
+
+States are ``x = (y, y_dot, psi, psi_dot)`` (length, length/time, rad, rad/time).
+:class:`WheelsetEquations` holds the right-hand side, its Jacobian and its
+derivative with respect to the speed (for shooting and continuation,
+:mod:`dfhunt.wheelset.orbits`); :func:`simulate` integrates the equations with
+:func:`scipy.integrate.solve_ivp` and stops with a terminal event when ``|y|``
+leaves the profile's validity interval (the flange region: the fit of the
+report's new conical wheel is meaningless beyond it, errata item 10).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import ClassVar, Mapping
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from .._validation import check_finite, check_kwargs, check_positive
+from ..results import TabularResult
+from .parameters import WheelsetParameters
+from .plant import STATE_NAMES
+
+__all__ = ["WheelsetEquations", "Simulation", "simulate", "profile_maps", "TERMINATIONS",
+           "SIMULATION_RTOL", "SIMULATION_ATOL"]
+
+#: Default relative tolerance of :func:`simulate`.
+SIMULATION_RTOL = 1e-10
+#: Default absolute tolerance of :func:`simulate` (state units).
+SIMULATION_ATOL = 1e-12
+#: Default number of uniformly spaced output samples of :func:`simulate`.
+SIMULATION_SAMPLES = 4001
+#: Step of the 5-point finite-difference slope of a map without an analytic derivative,
+#: as a fraction of the map's length scale (profile validity limit, else 1 length unit).
+MAP_FD_FRACTION = 1e-3
+
+#: Termination reasons of a :class:`Simulation`.
+TERMINATIONS = {
+    "completed": "reached the end of the time span",
+    "left-profile": "|y| reached the profile's validity limit (flange region): the model ends there",
+    "failed": "the integrator failed",
+}
+
+
+# -- the profile maps -----------------------------------------------------------------------
+class _PolynomialMaps:
+    """``Delta_r/2``, ``F_g``, ``K_a`` and their slopes for a polynomial profile, exactly.
+
+    The monomial coefficients are those of the profile's own formulas
+    (``odd_coefficients``, ``gravitational_force_coefficients``, ``K_a = W l sum_odd
+    n a_n y^(n-1)``); a scalar evaluation costs two small matrix-vector products.
+    """
+
+    def __init__(self, profile, W, l):
+        a = np.array(profile.coefficients, dtype=float)
+        N = len(a) - 1
+        cm = np.zeros(N + 2)
+        cm[: N + 1] = profile.odd_coefficients
+        fg = np.zeros(N + 2)
+        c = profile.gravitational_force_coefficients(W, l)
+        fg[: len(c)] = c
+        ka = np.zeros(N + 2)
+        for n in range(1, N + 1, 2):
+            ka[n - 1] = W * l * n * a[n]
+        self._C = np.vstack([cm, fg, ka])
+        k = np.arange(1, N + 2)
+        self._D = self._C[:, 1:] * k[None, :]  # coefficients of the slopes
+        self._powers = np.arange(N + 2)
+
+    def __call__(self, y: float):
+        pw = y ** self._powers
+        v = self._C @ pw
+        d = self._D @ pw[:-1]
+        return v[0], d[0], v[1], d[1], v[2], d[2]
+
+    def values(self, y):
+        y = np.asarray(y, dtype=float)
+        pw = y[..., None] ** self._powers
+        v = pw @ self._C.T
+        return v[..., 0], v[..., 1], v[..., 2]
+
+
+def _five_point(fn, y, h):
+    """Value and 4th-order central-difference slope of a vectorized map at scalar ``y``."""
+    pts = np.array([y, y + h, y - h, y + 2 * h, y - 2 * h])
+    f = np.asarray(fn(pts), dtype=float)
+    slope = (8.0 * (f[1] - f[2]) - (f[3] - f[4])) / (12.0 * h)
+    return float(f[0]), float(slope)
+
+
+class _GenericMaps:
+    """The profile protocol's maps (any profile), slopes by 5-point differences."""
+
+    def __init__(self, profile, W, l):
+        self._maps = (profile.conicity_map,
+                      lambda y: profile.gravitational_force(y, W, l),
+                      lambda y: profile.yaw_gravitational_stiffness(y, W, l))
+        scale = profile.max_amplitude if math.isfinite(profile.max_amplitude) else 1.0
+        self._h = MAP_FD_FRACTION * scale
+
+    def __call__(self, y: float):
+        out = []
+        for fn in self._maps:
+            out.extend(_five_point(fn, y, self._h))
+        return tuple(out)
+
+    def values(self, y):
+        return tuple(np.asarray(fn(y), dtype=float) for fn in self._maps)
+
+
+def profile_maps(profile, W: float, l: float):
+    """The three profile maps of the equations of motion, with their slopes.
+
+    The one place that decides how the profile enters the time domain: a
+    :class:`~dfhunt.wheelset.profile.PolynomialProfile` is evaluated exactly from
+    its coefficients, any other object of the profile protocol through its maps
+    ``conicity_map``, ``gravitational_force`` and ``yaw_gravitational_stiffness``.
+
+    Returns
+    -------
+    callable
+        ``maps(y) -> (Delta_r/2, d(Delta_r/2)/dy, F_g, dF_g/dy, K_a, dK_a/dy)`` at a
+        scalar ``y``; ``maps.values(y)`` gives ``(Delta_r/2, F_g, K_a)`` for an array.
+    """
+    if hasattr(profile, "coefficients") and hasattr(profile, "gravitational_force_coefficients"):
+        return _PolynomialMaps(profile, W, l)
+    return _GenericMaps(profile, W, l)
+
+
+class _LateralBlock:
+    """A vectorized lateral-force map with its slope (``derivative`` if offered, else differences)."""
+
+    def __init__(self, block, index, scale):
+        if not callable(block):
+            raise ValueError(
+                f"`lateral_blocks[{index}]` must be a vectorized callable y -> lateral force; "
+                f"got {type(block).__name__}."
+            )
+        self.block = block
+        self._deriv = getattr(block, "derivative", None)
+        self._h = MAP_FD_FRACTION * scale * 1e-2
+
+    def __call__(self, y: float):
+        if callable(self._deriv):
+            return float(np.asarray(self.block(np.array([y])))[0]), float(
+                np.asarray(self._deriv(np.array([y])))[0])
+        return _five_point(self.block, y, self._h)
+
+
+@dataclass(frozen=True)
+class WheelsetEquations:
+    """Right-hand side of the nonlinear wheelset equations (report Section 2).
+
+    Parameters
+    ----------
+    params : WheelsetParameters
+        ``k_track`` is ignored: the time-domain model has no series track spring.
+    profile : PolynomialProfile or any object of the profile protocol
+        In the length unit of ``params``.
+    lateral_blocks : sequence of callables, default ()
+        Extra lateral forces ``F_i(y)`` (force), vectorized maps of ``y``; an
+        optional ``derivative(y)`` attribute gives their slope.
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset import get_preset, PolynomialProfile
+    >>> eq = WheelsetEquations(get_preset("garg-base"), PolynomialProfile.cone(0.05))
+    >>> eq.rhs(0.0, np.array([0.01, 0.0, 0.0, 0.0]), 100.0).round(6).tolist()
+    [0.0, -5.568436, 0.0, -1.851852]
+    """
+
+    params: WheelsetParameters
+    profile: object
+    lateral_blocks: tuple = ()
+    _maps: object = field(default=None, repr=False, compare=False)
+    _blocks: tuple = field(default=(), repr=False, compare=False)
+
+    def __post_init__(self):
+        p = self.params
+        if not isinstance(p, WheelsetParameters):
+            raise ValueError(f"`params` must be a WheelsetParameters; got {type(p).__name__}.")
+        if self.profile.length_unit != p.units.length:
+            raise ValueError(
+                f"profile length unit {self.profile.length_unit!r} differs from the parameters' "
+                f"{p.units.length!r}; convert with profile.to_length_unit({p.units.length!r})."
+            )
+        blocks = tuple(self.lateral_blocks)
+        object.__setattr__(self, "lateral_blocks", blocks)
+        object.__setattr__(self, "_maps", profile_maps(self.profile, p.W, p.l))
+        scale = self.profile.max_amplitude if math.isfinite(self.profile.max_amplitude) else 1.0
+        object.__setattr__(self, "_blocks", tuple(_LateralBlock(b, i, scale) for i, b in enumerate(blocks)))
+
+    # -- pieces ---------------------------------------------------------------------------
+    def _terms(self, y):
+        c, dc, fg, dfg, ka, dka = self._maps(y)
+        for blk in self._blocks:
+            f, df = blk(y)
+            fg += f
+            dfg += df
+        return c, dc, fg, dfg, ka, dka
+
+    def rhs(self, t, x, speed):
+        """``dx/dt`` at state ``x`` (4,) and speed ``V`` (length/time)."""
+        p = self.params
+        y, yd, psi, psid = x
+        c, _, fg, _, ka, _ = self._terms(float(y))
+        V = speed
+        return np.array([
+            yd,
+            (-2.0 * p.f_L / V * yd + 2.0 * p.f_L * psi - p.k_y * y - fg) / p.m,
+            psid,
+            (-2.0 * p.f_T * p.l**2 / V * psid - p.k_psi * psi + ka * psi
+             - 2.0 * p.f_T * p.l / p.r0 * c) / p.C,
+        ])
+
+    def jacobian(self, t, x, speed):
+        """``d rhs / d x`` (4 x 4)."""
+        p = self.params
+        y, yd, psi, psid = x
+        _, dc, _, dfg, ka, dka = self._terms(float(y))
+        V = speed
+        J = np.zeros((4, 4))
+        J[0, 1] = 1.0
+        J[1, 0] = -(p.k_y + dfg) / p.m
+        J[1, 1] = -2.0 * p.f_L / (V * p.m)
+        J[1, 2] = 2.0 * p.f_L / p.m
+        J[2, 3] = 1.0
+        J[3, 0] = (dka * psi - 2.0 * p.f_T * p.l / p.r0 * dc) / p.C
+        J[3, 2] = (ka - p.k_psi) / p.C
+        J[3, 3] = -2.0 * p.f_T * p.l**2 / (V * p.C)
+        return J
+
+    def speed_derivative(self, t, x, speed):
+        """``d rhs / d V`` (4,), for continuation in the speed."""
+        p = self.params
+        V = speed
+        return np.array([0.0, 2.0 * p.f_L / (p.m * V * V) * x[1], 0.0,
+                         2.0 * p.f_T * p.l**2 / (p.C * V * V) * x[3]])
+
+    def forces(self, y) -> dict:
+        """The nonlinear terms at lateral positions ``y`` (array): ``Delta_r/2`` (length),
+        ``F_g`` (force, lateral blocks included), ``K_a`` (force length/rad)."""
+        c, fg, ka = self._maps.values(y)
+        for blk in self.lateral_blocks:
+            fg = fg + np.asarray(blk(np.asarray(y, dtype=float)), dtype=float)
+        return {"delta_r_half": c, "F_g": fg, "K_a": ka}
+
+
+# -- simulation -------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Simulation(TabularResult):
+    """Result of :func:`simulate`: the wheelset's motion in time.
+
+    Attributes
+    ----------
+    t : ndarray
+        Time (time unit), uniformly sampled (plus the event time, if any).
+    y, y_dot, psi, psi_dot : ndarray
+        Lateral displacement (length), lateral velocity (length/time), yaw
+        angle (rad) and yaw rate (rad/time) at ``t``.
+    speed : float
+        Forward speed ``V`` (length/time).
+    termination : str
+        A key of :data:`TERMINATIONS`: ``'completed'``, ``'left-profile'`` or ``'failed'``.
+    message : str
+        Human-readable termination message.
+    event_time : float or None
+        Time at which ``|y|`` reached the profile's validity limit (None if it did not).
+    extremum_times, extremum_values : ndarray
+        Times and values of the extrema of ``y`` (zeros of ``y_dot``, located by
+        the integrator's event root finder), in order.
+    max_amplitude : float
+        Validity limit of the profile (length).
+    rtol, atol : float
+        Integration tolerances.
+    params, profile, lateral_blocks
+        Inputs, for the record.
+    units : Mapping[str, str]
+    """
+
+    t: np.ndarray
+    y: np.ndarray
+    y_dot: np.ndarray
+    psi: np.ndarray
+    psi_dot: np.ndarray
+    speed: float
+    termination: str
+    message: str
+    event_time: float | None
+    extremum_times: np.ndarray
+    extremum_values: np.ndarray
+    max_amplitude: float
+    rtol: float
+    atol: float
+    params: WheelsetParameters = field(repr=False)
+    profile: object = field(repr=False)
+    lateral_blocks: tuple = field(default=(), repr=False)
+    units: Mapping[str, str] = field(default_factory=dict)
+
+    _columns: ClassVar[tuple[str, ...]] = ("t", "y", "y_dot", "psi", "psi_dot")
+
+    def _metadata(self):
+        from ..results import to_jsonable
+
+        return {
+            "speed": self.speed, "termination": self.termination, "message": self.message,
+            "event_time": to_jsonable(self.event_time),
+            "extremum_times": to_jsonable(self.extremum_times),
+            "extremum_values": to_jsonable(self.extremum_values),
+            "final_amplitude": to_jsonable(self.final_amplitude),
+            "amplitude_trend": self.amplitude_trend,
+            "max_amplitude": to_jsonable(self.max_amplitude),
+            "rtol": self.rtol, "atol": self.atol,
+            "params": self.params.to_dict(), "profile": self.profile.to_dict(),
+        }
+
+    @property
+    def final_amplitude(self) -> float:
+        """``|y|`` amplitude of the last cycle: the larger of the last two extrema (length).
+
+        NaN if the motion has fewer than two extrema (see :attr:`extremum_values`).
+        """
+        v = np.abs(self.extremum_values)
+        return float(np.max(v[-2:])) if v.size >= 2 else math.nan
+
+    @property
+    def amplitude_trend(self) -> str:
+        """``'growing'``, ``'decaying'`` or ``'steady'`` over the last full cycle, from the
+        extrema of ``y`` one period apart; ``'left-profile'`` if the motion left the profile,
+        ``'unknown'`` with fewer than four extrema."""
+        if self.termination == "left-profile":
+            return "left-profile"
+        v = np.abs(self.extremum_values)
+        if v.size < 4:
+            return "unknown"
+        ratio = v[-1] / v[-3]
+        if abs(ratio - 1.0) <= STEADY_RATIO_TOL:
+            return "steady"
+        return "growing" if ratio > 1.0 else "decaying"
+
+    def plot(self, ax=None, **kwargs):
+        """Plot ``y`` and ``psi`` against time; see :func:`dfhunt.plotting.time_domain.simulation_plot`."""
+        from ..plotting.time_domain import simulation_plot
+
+        return simulation_plot(self, ax=ax, **kwargs)
+
+
+#: Relative change of the extremum of ``y`` over one cycle below which a motion is 'steady'.
+STEADY_RATIO_TOL = 1e-6
+
+
+def _initial_state(initial_state, L):
+    if isinstance(initial_state, Mapping):
+        unknown = set(initial_state) - set(STATE_NAMES)
+        if unknown:
+            raise ValueError(
+                f"`initial_state` has unknown key(s) {sorted(unknown)}; use {list(STATE_NAMES)} "
+                "(missing ones are 0)."
+            )
+        x = [initial_state.get(k, 0.0) for k in STATE_NAMES]
+    else:
+        x = list(np.asarray(initial_state, dtype=float).ravel())
+        if len(x) != 4:
+            raise ValueError(
+                f"`initial_state` must hold 4 values (y, y_dot, psi, psi_dot) or be a mapping; "
+                f"got {len(x)} values."
+            )
+    units = (L, f"{L}/s", "rad", "rad/s")
+    return np.array([check_finite(v, f"initial_state[{k!r}]", u)
+                     for v, k, u in zip(x, STATE_NAMES, units)])
+
+
+def simulate(params: WheelsetParameters, profile, speed: float, initial_state, t_span, *,
+             lateral_blocks=(), rtol: float = SIMULATION_RTOL, atol: float = SIMULATION_ATOL,
+             max_step: float | None = None, method: str = "DOP853", t_eval=None,
+             samples: int = SIMULATION_SAMPLES, **kwargs) -> Simulation:
+    """Integrate the nonlinear wheelset equations (report Section 2) in time.
+
+    Parameters
+    ----------
+    params : WheelsetParameters
+        ``k_track`` is not used (no series track spring in the time domain).
+    profile : PolynomialProfile or any object of the profile protocol
+        In the length unit of ``params``.
+    speed : float
+        Forward speed ``V`` (length/time), > 0.
+    initial_state : mapping or sequence of 4 floats
+        ``y`` (length), ``y_dot`` (length/time), ``psi`` (rad), ``psi_dot``
+        (rad/time); a mapping may omit states (0).  ``|y|`` must lie inside the
+        profile's validity interval.
+    t_span : (float, float) or float
+        Time interval (time unit); a single number means ``(0, t_span)``.
+    lateral_blocks : sequence of callables, default ()
+        Extra lateral forces (see :class:`WheelsetEquations`).
+    rtol, atol : float
+        Tolerances of :func:`scipy.integrate.solve_ivp` (``atol`` in state units).
+    max_step : float, optional
+        Largest integration step (time unit); default unbounded.
+    method : str, default 'DOP853'
+        ``solve_ivp`` method.
+    t_eval : array_like, optional
+        Output times; default ``samples`` uniform points over the time span
+        (truncated at the event, which is appended).
+    samples : int, default 4001
+
+    Returns
+    -------
+    Simulation
+        ``termination == 'left-profile'`` when ``|y|`` reached
+        ``profile.max_amplitude`` (terminal event, time in ``event_time``).
+
+    Raises
+    ------
+    ValueError
+        Bad speed, time span or initial state, or an initial ``|y|`` outside the
+        profile's validity interval.
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset import get_preset, get_profile
+    >>> p, prof = get_preset("garg-base"), get_profile("garg-conical-new")
+    >>> s = simulate(p, prof, 150.0, {"y": 0.02}, 2.0)
+    >>> s.termination, s.amplitude_trend
+    ('completed', 'decaying')
+    >>> simulate(p, prof, 150.0, {"y": 0.16}, 5.0).termination
+    'left-profile'
+    """
+    check_kwargs(kwargs, "simulate")
+    L, T = params.units.length, params.units.time
+    V = check_positive(speed, "speed", f"{L}/{T}")
+    span = np.atleast_1d(np.asarray(t_span, dtype=float))
+    if span.size == 1:
+        span = np.array([0.0, span[0]])
+    if span.size != 2 or not np.all(np.isfinite(span)) or not span[1] > span[0]:
+        raise ValueError(f"`t_span` must be (t0, t1) with t1 > t0 ({T}), or t1 > 0; got {t_span!r}.")
+    x0 = _initial_state(initial_state, L)
+    ymax = float(profile.max_amplitude)
+    if abs(x0[0]) > ymax:
+        raise ValueError(
+            f"initial |y| = {abs(x0[0]):g} {L} lies outside the profile's validity interval "
+            f"|y| <= {ymax:g} {L}; start closer to the track centre."
+        )
+    eq = WheelsetEquations(params, profile, tuple(lateral_blocks))
+    fun = lambda t, x: eq.rhs(t, x, V)  # noqa: E731
+
+    def leave_profile(t, x):
+        return ymax - abs(x[0])
+
+    leave_profile.terminal = True
+    leave_profile.direction = -1
+
+    def extremum(t, x):
+        return x[1]
+
+    events = [extremum] + ([leave_profile] if math.isfinite(ymax) else [])
+    if t_eval is None:
+        t_out = np.linspace(span[0], span[1], int(samples))
+    else:
+        t_out = np.asarray(t_eval, dtype=float)
+    sol = solve_ivp(fun, tuple(span), x0, method=method, rtol=rtol, atol=atol,
+                    max_step=math.inf if max_step is None else float(max_step),
+                    dense_output=True, events=events)
+    event_time = None
+    if sol.status == 1:
+        termination = "left-profile"
+        event_time = float(sol.t_events[1][0])
+        t_out = np.concatenate([t_out[t_out < event_time], [event_time]])
+        message = (f"|y| reached the profile's validity limit {ymax:g} {L} at t = {event_time:.6g} {T} "
+                   "(flange region); the model ends there")
+    elif sol.status == 0:
+        termination = "completed"
+        message = TERMINATIONS["completed"]
+    else:
+        termination = "failed"
+        message = f"integration failed: {sol.message}"
+        t_out = t_out[t_out <= sol.t[-1]]
+    X = sol.sol(t_out) if t_out.size else np.zeros((4, 0))
+    ext_t = np.asarray(sol.t_events[0], dtype=float)
+    ext_y = np.asarray(sol.y_events[0][:, 0], dtype=float) if ext_t.size else np.zeros(0)
+    units = {"t": T, "y": L, "y_dot": f"{L}/{T}", "psi": "rad", "psi_dot": f"rad/{T}"}
+    return Simulation(
+        t=t_out, y=X[0], y_dot=X[1], psi=X[2], psi_dot=X[3], speed=V, termination=termination,
+        message=message, event_time=event_time, extremum_times=ext_t, extremum_values=ext_y,
+        max_amplitude=ymax, rtol=rtol, atol=atol, params=params, profile=profile,
+        lateral_blocks=tuple(lateral_blocks), units=units,
+    )
