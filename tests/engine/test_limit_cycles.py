@@ -187,3 +187,65 @@ def test_plot_returns_handle():
     assert any("3.344" in t for t in texts)
     import matplotlib.pyplot as plt
     plt.close(cplt.figure)
+
+
+# -- with the dfhunt block library ------------------------------------------------
+def _blocks():
+    pytest.importorskip("dfhunt.nonlinearities.relay")
+    from dfhunt.nonlinearities.backlash import backlash
+    from dfhunt.nonlinearities.dead_zone import dead_zone
+    from dfhunt.nonlinearities.relay import relay
+    from dfhunt.nonlinearities.saturation import saturation
+
+    return saturation, dead_zone, relay, backlash
+
+
+def test_dfhunt_saturation_default_grid():
+    saturation, *_ = _blocks()
+    res = find_limit_cycles(TEXTBOOK, saturation(1.0))
+    assert len(res.cycles) == 1
+    assert res.cycles[0].amplitude == pytest.approx(saturation_amplitude(3.0 / 8.0), rel=1e-12)
+    assert res.cycles[0].stable
+
+
+def test_dfhunt_dead_zone_unstable_cycle():
+    # N_dz(A) = 1 - N_sat-shape(d/A); G(j sqrt2) = -8/3 -> N_dz = 3/8, N increasing: unstable
+    _, dead_zone, *_ = _blocks()
+    d = 0.5
+    n_dz = lambda A: 1.0 - float(n_saturation(A / d))
+    A0 = brentq(lambda a: n_dz(a) - 3.0 / 8.0, d * (1 + 1e-12), 1e6 * d, xtol=1e-15, rtol=1e-15)
+    res = find_limit_cycles(TEXTBOOK, dead_zone(d))
+    assert len(res.cycles) == 1 and res.unconverged == ()
+    assert res.cycles[0].amplitude == pytest.approx(A0, rel=1e-11)
+    assert not res.cycles[0].stable
+
+
+def test_dfhunt_relays():
+    *_, relay, _ = _blocks()
+    K, M, d = 4.0, 1.0, 0.2
+    c = 6.0 / K
+    k = (4 * M / (np.pi * c)) ** 2
+    roots = np.sqrt((k + np.array([-1, 1]) * math.sqrt(k * k - 4 * k * d * d)) / 2)
+    res = find_limit_cycles(control.tf(K, [1, 3, 2, 0]), relay(M, dead_zone=d))
+    assert res.amplitude == pytest.approx(roots, rel=1e-11)
+    assert list(res.stable) == [False, True]
+    # hysteresis (memory block, no declared breakpoints: documented wide default grid)
+    G = control.tf(1.0, [1, 3, 2, 0])
+    b, hc = 1.0, 0.1
+    w = brentq(lambda x: TEXTBOOK_IM(G, x) + math.pi * hc / (4 * b), 0.3, 10.0, xtol=1e-15, rtol=1e-15)
+    A = math.hypot(4 * b * (-complex(G(1j * w)).real) / math.pi, hc)
+    res = find_limit_cycles(G, relay(b, hysteresis=hc))
+    assert len(res.cycles) == 1
+    assert res.cycles[0].amplitude == pytest.approx(A, rel=1e-10)
+    assert res.cycles[0].frequency == pytest.approx(w, rel=1e-10)
+
+
+def test_dfhunt_backlash_checked_with_python_control_df():
+    *_, backlash = _blocks()
+    res = find_limit_cycles(TEXTBOOK, backlash(0.4))
+    assert len(res.cycles) == 1 and res.unconverged == ()
+    c = res.cycles[0]
+    ref = control.friction_backlash_nonlinearity(0.4)  # independent implementation of N
+    assert abs(1 + complex(TEXTBOOK(1j * c.frequency)) * ref.describing_function(c.amplitude)) < 1e-10
+    pc = control.describing_function_response(TEXTBOOK, ref, np.geomspace(0.21, 100, 300)).intersections
+    assert len(pc) == 1 and pc[0][0] == pytest.approx(c.amplitude, rel=1e-4)

@@ -58,6 +58,10 @@ DEFAULT_AMPLITUDE_POINTS = 600
 DEFAULT_OMEGA_POINTS = 1200
 #: The default amplitude grid spans [min breakpoint / SPAN, max breakpoint * SPAN].
 AMPLITUDE_SPAN = 1e3
+#: Default amplitude range for a vectorized block that declares no breakpoints (block input unit).
+FALLBACK_AMPLITUDE_RANGE = (1e-6, 1e6)
+#: Points of that grid (200 per decade).
+FALLBACK_AMPLITUDE_POINTS = 2401
 #: The default frequency grid spans [min |pole, zero| / SPAN, max |pole, zero| * SPAN].
 OMEGA_SPAN = 1e3
 #: Extra frequency nodes around each lightly damped pole/zero: omega_p + t |Re p|, |t| <= this.
@@ -236,8 +240,8 @@ class _DescribingFunction:
                 f"got {type(block).__name__}."
             )
         self._fn = fn
-        self.breakpoints = tuple(float(b) for b in getattr(block, "breakpoints", ()) or ()
-                                 if np.isfinite(b) and b > 0)
+        bps = np.asarray(getattr(block, "breakpoints", ()), dtype=float).ravel()
+        self.breakpoints = tuple(float(b) for b in bps if np.isfinite(b) and b > 0)
         dom = getattr(block, "domain", None)
         self.domain = (0.0, math.inf) if dom is None else (float(dom[0]), float(dom[1]))
 
@@ -388,10 +392,16 @@ class LimitCycles(TabularResult):
 def _default_amplitudes(df: _DescribingFunction) -> np.ndarray:
     lo_d, hi_d = df.domain
     if not df.breakpoints:
-        raise ValueError(
-            f"block {df.name!r} declares no `breakpoints`, so no default amplitude grid can be "
-            "chosen; pass `amplitudes=` (e.g. np.geomspace(1e-3, 1e3, 600))."
-        )
+        if not hasattr(df.block, "in_domain"):  # not a dfhunt block: no scale known at all
+            raise ValueError(
+                f"block {df.name!r} declares no `breakpoints`, so no default amplitude grid can be "
+                "chosen; pass `amplitudes=` (e.g. np.geomspace(1e-3, 1e3, 600))."
+            )
+        # a dfhunt block without declared breakpoints (memory blocks): a wide documented range
+        lo, hi = FALLBACK_AMPLITUDE_RANGE
+        lo = max(lo, lo_d) if lo_d > 0 else lo
+        hi = min(hi, hi_d)
+        return np.concatenate([np.geomspace(lo, hi, FALLBACK_AMPLITUDE_POINTS), [lo_d] if lo_d > 0 else []])
     b = np.array(df.breakpoints)
     lo, hi = b.min() / AMPLITUDE_SPAN, b.max() * AMPLITUDE_SPAN
     lo = max(lo, lo_d) if lo_d > 0 else lo
