@@ -242,8 +242,16 @@ class _QuasiLinearWheelset:
         return sv[..., -1] / sv[..., 0]
 
     def conicity_block(self):
-        """The conicity block of the Nyquist route: ``N(Y) = alpha_e*(Y)`` on the validity interval."""
-        return _ConicityBlock(self)
+        """The conicity block of the Nyquist route: ``N(Y) = alpha_e*(Y)`` on the validity interval.
+
+        The block library's :func:`dfhunt.nonlinearities.profile_terms.conicity_block`
+        when available (a :class:`dfhunt.engine.block.Block`), else a minimal duck type.
+        """
+        try:
+            from dfhunt.nonlinearities.profile_terms import conicity_block
+        except ImportError:  # pragma: no cover - the block library is part of the distribution
+            return _ConicityBlock(self)
+        return conicity_block(self.profile, variant=self.conicity_df)
 
     def nyquist_plant(self, V):
         """``G_Y(s)`` from ``-delta_r_half`` to ``y`` with ``K_g*(Y)``, ``K_a*(Y)`` inside (parametric in Y).
