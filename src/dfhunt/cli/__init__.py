@@ -21,6 +21,7 @@ COMMAND_MODULES = (
     "curve",
     "limit_cycles",
     "bifurcation",
+    "orbit",
 )
 
 

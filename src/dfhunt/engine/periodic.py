@@ -528,7 +528,7 @@ def _newton(fun, jacf, x, T, args, *, phase, rtol, atol, method, max_iterations,
                 if not (np.all(np.isfinite(A)) and np.all(np.isfinite(R))):
                     bad = "non-finite Newton system (the orbit diverged)"
             except _IntegrationFailure as exc:
-                bad = f"integration failed: {exc}"
+                bad = f"the trajectory could not be integrated over one period ({exc})"
         if bad is None and base is not None and np.max(np.abs(R)) > BACKTRACK_GROWTH * base[4]:
             bad = "the residual grew"
         if bad is not None:
@@ -641,8 +641,8 @@ def shoot_periodic_orbit(fun, initial_state, period, *, args=(), jac=None, phase
                            residual=resid, phase=phase)
     except _IntegrationFailure as exc:
         raise ValueError(
-            f"shooting failed: {reason or 'the final orbit integration failed'} ({exc}); "
-            "start from a better guess."
+            f"shooting failed: {reason or f'the final orbit integration failed ({exc})'}; "
+            "start from a better guess"
         ) from None
 
 

@@ -362,12 +362,15 @@ def periodic_orbit(params: WheelsetParameters, profile, speed: float, *, guess=N
     blocks = tuple(lateral_blocks)
     eq = WheelsetEquations(p, profile, blocks)
     x, Tg, label = _as_guess(guess, p, profile, V, conicity_df, blocks)
-    orbit = _shoot(eq, V, x, Tg, rtol=rtol, atol=atol, max_iterations=max_iterations)
-    why = _check_orbit(orbit, profile, L, V, label)
+    try:
+        orbit = _shoot(eq, V, x, Tg, rtol=rtol, atol=atol, max_iterations=max_iterations)
+        why = _check_orbit(orbit, profile, L, V, label)
+    except ValueError as exc:  # the engine could not integrate the final iterate
+        why = str(exc).rstrip(".")
     if why:
         raise ValueError(
             f"no periodic orbit found at V={V:g} {L}/{T} from the guess {label}: {why}. "
-            "Try another guess (e.g. the other conicity_df variant or a nearby orbit)."
+            "Try another guess (the other conicity_df variant, or a nearby orbit)."
         )
     return _wrap(orbit, V, p, profile, blocks, label)
 

@@ -1,0 +1,84 @@
+"""``dfhunt orbit``: exact periodic orbits (hunting limit cycles) of the nonlinear equations."""
+
+from __future__ import annotations
+
+import math
+import sys
+
+from ..wheelset.orbits import periodic_orbits
+from ..wheelset.report_df import CONICITY_DF_VARIANTS
+from ._common import (
+    add_flange_option,
+    add_model_options,
+    add_profile_options,
+    flange_from_args,
+    params_from_args,
+    parse_range,
+    print_json,
+    print_table,
+    profile_from_args,
+)
+
+TABLE_COLUMNS = ("speed", "amplitude", "yaw_amplitude", "frequency", "stable",
+                 "max_nontrivial_modulus", "trivial_multiplier_error", "guess")
+#: Largest number of speeds one call accepts (each costs a few shootings).
+MAX_SPEEDS = 500
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "orbit", help="exact periodic orbits with Floquet stability (ground truth for the DF)",
+        description="Exact periodic orbits of the nonlinear wheelset equations (report Section 2) "
+                    "at speed V, by shooting with Floquet multipliers, started from the "
+                    "describing-function limit cycles. The time-domain model has no series track "
+                    "spring: k_track is taken as inf.")
+    add_model_options(p)
+    add_profile_options(p)
+    add_flange_option(p)
+    p.add_argument("--speed", required=True, metavar="V",
+                   help="forward speed (length/time), or START:STOP:STEP / a comma list for a sweep "
+                        "(progress on stderr)")
+    p.add_argument("--conicity-df", choices=CONICITY_DF_VARIANTS + ("both",), default="both",
+                   help="describing-function variant whose limit cycles start the shooting "
+                        "(default both)")
+    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    params = params_from_args(args)
+    profile = profile_from_args(args, params)
+    speeds = parse_range(args.speed, "--speed")
+    if speeds.size > MAX_SPEEDS:
+        raise ValueError(f"--speed: {speeds.size} speeds requested; at most {MAX_SPEEDS} per call")
+    blocks = flange_from_args(args, params)
+    L, T = params.units.length, params.units.time
+    orbits, failures = [], []
+    for i, V in enumerate(speeds):
+        res = periodic_orbits(params, profile, float(V), conicity_df=args.conicity_df,
+                              lateral_blocks=blocks)
+        orbits += list(res.orbits)
+        failures += [f"V={V:g}: {f}" for f in res.failures]
+        if speeds.size > 1:
+            print(f"dfhunt orbit: V = {V:g} {L}/{T} ({i + 1}/{speeds.size}): "
+                  f"{len(res.orbits)} orbit(s)", file=sys.stderr, flush=True)
+    note = "time-domain model: no series track spring (k_track = inf)"
+    if not math.isinf(params.k_track):
+        note += f"; the preset's k_track = {params.k_track:g} {params.unit_of('k_track')} is ignored"
+    if args.json:
+        units = dict(orbits[0].units) if orbits else res.units
+        units = {k: units[k] for k in ("speed", "amplitude", "yaw_amplitude", "frequency", "period",
+                                       "floquet_multipliers", "max_nontrivial_modulus",
+                                       "trivial_multiplier_error")}
+        print_json({"orbits": [o.summary() for o in orbits], "speeds": speeds,
+                    "conicity_df": args.conicity_df, "failures": failures, "note": note,
+                    "params": params.to_dict(), "profile": profile.to_dict(), "units": units})
+        return 0
+    sys.stdout.write(f"# {len(orbits)} periodic orbit(s); {note}; guesses from the "
+                     f"{args.conicity_df} describing function(s)\n")
+    if orbits:
+        cols = {k: [getattr(o, k) for o in orbits] for k in TABLE_COLUMNS}
+        print_table(cols, orbits[0].units)
+    for f in failures:
+        sys.stdout.write(f"# not converged: {f}\n")
+    return 0
