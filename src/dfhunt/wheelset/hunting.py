@@ -550,6 +550,8 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
 # ----------------------------------------------------------------------------
 #: Speed grid for the starting brackets, as multiples of ``beta_e sqrt(k_psi / C)``.
 SPEED_BRACKET_FACTORS = np.geomspace(1e-2, 1e2, 41)
+#: Relative accuracy of the starting speeds; each route's Newton iteration then converges.
+SPEED_START_XTOL_REL = 1e-4
 
 
 def _speed_brackets(problem: _QuasiLinearWheelset, Y: np.ndarray):
@@ -583,7 +585,7 @@ def _speed_brackets(problem: _QuasiLinearWheelset, Y: np.ndarray):
         jr = j[rows]
         yr = Y[rows]
         v = bracketed_roots(lambda vv: critical(yr, vv)[0], Vg[rows, jr], Vg[rows, jr + 1],
-                            sig[rows, jr], sig[rows, jr + 1], xtol_rel=1e-12)
+                            sig[rows, jr], sig[rows, jr + 1], xtol_rel=SPEED_START_XTOL_REL)
         V[rows] = v
         W[rows] = critical(yr, v)[1]
     return V, W
