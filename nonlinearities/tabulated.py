@@ -65,9 +65,13 @@ class Tabulated(Block):
         return float((self._map(u1) - self._map(-u1)) / (2 * u1))
 
     def _describing_function(self, A, omega):
-        amax = A.max()
+        # segments between the knots of the odd part, from the table itself (never from
+        # interpolated values near 0, where np.interp loses digits to cancellation)
+        umax = min(self.x[-1], -self.x[0])
         u = np.unique(np.concatenate([[0.0], np.abs(self.x)]))
-        u = np.concatenate([u[u < amax], [amax]])
+        u = u[u <= umax]
+        if u[-1] < umax:
+            u = np.append(u, umax)
         fo = 0.5 * (self._map(u) - self._map(-u))
         beta = np.diff(fo) / np.diff(u)
         alpha = fo[:-1] - beta * u[:-1]

@@ -1,0 +1,213 @@
+"""Invariants checked on every built-in block (parametrized over the registry).
+
+* closed form = numeric engine (independent routes through the math);
+* a brute-force route: drive the block with a sampled sinusoid for several
+  periods and Fourier-project the last one (independent of the engine);
+* static first-harmonic blocks have Im N = 0, also through the full-cycle route;
+* N(0) and N(tiny A) equal the slope at the origin;
+* blocks that are a linear gain k give N = k;
+* shapes, scalar input, python-control's describing_function agree.
+"""
+
+import importlib.metadata
+import math
+
+import control
+import numpy as np
+import pytest
+
+from dfhunt.engine import registry
+from dfhunt.engine.block import Block
+from dfhunt.wheelset import PolynomialProfile, get_profile
+
+GARG = get_profile("garg-conical-new")
+CUBIC = PolynomialProfile((0.0, 0.05, 0.0, 2.0), validity=(-0.15, 0.15), name="cubic")
+W, L = 32.2 * 90, 2.5
+
+#: Example parameter sets for every built-in block (a new built-in must add one here).
+EXAMPLES = {
+    "saturation": [dict(upper=1.0), dict(upper=2.0, lower=-0.5, slope=3.0)],
+    "dead_zone": [dict(half_width=0.5, slope=2.0)],
+    "deadband_spring": [dict(clearance=0.03, stiffness=1e6, series_stiffness=2e6)],
+    "relay": [dict(output=1.0, dead_zone=0.2), dict(output=2.0, dead_zone=0.3),
+              dict(output=1.0, hysteresis=0.4), dict(output=1.5, hysteresis=0.1, dead_zone=0.3)],
+    "backlash": [dict(width=0.6)],
+    "polynomial": [dict(coefficients=[0.0, 1.0, 0.5, -2.0, 0.0, 3.0])],
+    "tabulated": [dict(x=[-3.0, -1.2, -0.2, 0.0, 0.5, 1.0, 2.5, 3.0], y=[-2.0, -1.5, -0.3, 0.0, 0.4, 1.1, 1.2, 2.6])],
+    "conicity": [dict(profile=GARG), dict(profile=GARG, variant="report"), dict(profile=CUBIC)],
+    "gravitational_force": [dict(profile=GARG, W=W, l=L), dict(profile=GARG, W=W, l=L, k_track=1e6)],
+    "yaw_gravitational_stiffness": [dict(profile=GARG, W=W, l=L), dict(profile=CUBIC, W=W, l=L)],
+}
+
+CASES = [(name, i) for name, sets in EXAMPLES.items() for i in range(len(sets))]
+IDS = [f"{n}[{i}]" for n, i in CASES]
+
+
+def make(name, i):
+    return registry.get_block(name, **EXAMPLES[name][i])
+
+
+def amplitudes(block, n=40):
+    lo, hi = block.domain
+    amax = min(hi, -lo)
+    if math.isfinite(amax):
+        return np.linspace(amax / n, amax, n)
+    bp = block.breakpoints
+    scale = float(bp.max()) if bp.size and bp.max() > 0 else 1.0
+    if hasattr(block, "hysteresis"):
+        scale = max(scale, block.switch_on)
+    if hasattr(block, "width"):
+        scale = block.width
+    return scale * np.logspace(-1.5, 1.5, n)
+
+
+def test_every_builtin_entry_point_has_examples():
+    dist = importlib.metadata.distribution("dfhunt")
+    names = {ep.name for ep in dist.entry_points if ep.group == registry.ENTRY_POINT_GROUP}
+    assert names == set(EXAMPLES)
+
+
+@pytest.mark.parametrize("name,i", CASES, ids=IDS)
+def test_closed_form_equals_numeric(name, i):
+    blk = make(name, i)
+    if not blk.has_closed_form:
+        pytest.skip("no closed form")
+    A = amplitudes(blk)
+    Nc = blk.describing_function(A, method="closed_form")
+    Nn = blk.describing_function(A, method="numeric")
+    scale = np.max(np.abs(Nc))
+    assert np.max(np.abs(Nc - Nn)) <= 1e-12 * scale
+
+
+def brute_force(blk, A, M=8192, periods=3):
+    """Sample the block's own response to A sin(theta) and project the last period (uniform grid)."""
+    theta = 2 * np.pi * (np.arange(periods * M) + 0.5) / M
+    x = A[:, None] * np.sin(theta)[None, :]
+    kind = blk.describing_function_kind
+    if kind == "cycle-mean":
+        y = blk(x[:, -M:])
+        if getattr(blk, "variant", None) == "report":
+            y = y / x[:, -M:]
+        return y.mean(axis=1)
+    y = blk(x)[:, -M:]
+    t = theta[-M:]
+    N = (2 / M) * (y @ np.sin(t) + 1j * (y @ np.cos(t))) / A
+    if kind == "first-harmonic-series":
+        k = blk.k_track
+        N = N.real * k / (N.real + k)
+    return N
+
+
+@pytest.mark.parametrize("name,i", CASES, ids=IDS)
+def test_against_brute_force_simulation(name, i):
+    blk = make(name, i)
+    A = amplitudes(blk, 12)
+    N = blk.describing_function(A)
+    ref = brute_force(blk, A)
+    scale = max(np.max(np.abs(ref)), 1e-300)
+    # a uniform grid is O(h^2) at a kink and O(h) at a jump (relays): h = 2 pi / 8192
+    tol = 5e-3 if name == "relay" else 1e-6
+    assert np.max(np.abs(N - ref)) <= tol * scale
+
+
+class _AsMemoryBlock(Block):
+    """Wrap a static block so that the engine's full-cycle (memory) route computes its N."""
+
+    memory = True
+
+    def __init__(self, inner):
+        super().__init__(name=f"cycle:{inner.name}")
+        self.inner = inner
+
+    def _initial_state(self, x0):
+        return np.zeros(np.shape(x0))
+
+    def _step(self, x, s):
+        return self.inner._map(x), s
+
+    def _cycle_breakpoints(self, A, omega):
+        bp = self.inner.breakpoints
+        if not bp.size:
+            return None
+        u = np.arcsin(np.minimum(bp[None, :] / A[:, None], 1.0))
+        return np.concatenate([u, np.pi - u, np.pi + u, 2 * np.pi - u], axis=1)
+
+    def _domain(self):
+        return self.inner.domain
+
+
+@pytest.mark.parametrize("name,i", CASES, ids=IDS)
+def test_static_first_harmonic_blocks_have_no_imaginary_part(name, i):
+    blk = make(name, i)
+    if blk.memory or blk.describing_function_kind == "cycle-mean":
+        pytest.skip("memory block or cycle-mean gain")
+    A = amplitudes(blk, 15)
+    for method in ("auto", "numeric"):
+        assert np.all(blk.describing_function(A, method=method).imag == 0)
+    if blk.describing_function_kind != "first-harmonic":
+        return
+    full = _AsMemoryBlock(blk).describing_function(A)
+    scale = np.max(np.abs(full))
+    assert np.max(np.abs(full.imag)) <= 1e-12 * scale
+    assert np.max(np.abs(full - blk.describing_function(A))) <= 1e-11 * scale
+
+
+@pytest.mark.parametrize("name,i", CASES, ids=IDS)
+def test_small_amplitude_limit_is_the_slope_at_origin(name, i):
+    blk = make(name, i)
+    s0 = blk.slope_at_origin
+    if math.isinf(s0):
+        with pytest.raises(ValueError, match="unbounded"):
+            blk.describing_function(0.0)
+        return
+    N0 = complex(blk.describing_function(0.0))
+    assert N0 == s0
+    A = amplitudes(blk)
+    tiny = 1e-7 * A[0]
+    assert abs(complex(blk.describing_function(tiny)) - s0) <= 1e-9 * max(abs(s0), np.max(np.abs(blk.describing_function(A))))
+
+
+LINEAR = [
+    ("polynomial", dict(coefficients=[0.0, 2.5])),
+    ("polynomial", dict(coefficients=[7.0, 2.5, 1.0])),          # constant and even terms: no fundamental
+    ("saturation", dict(upper=1e9, slope=2.5)),
+    ("tabulated", dict(x=[-10.0, 3.0, 10.0], y=[-25.0, 7.5, 25.0])),
+    ("conicity", dict(profile=PolynomialProfile.cone(2.5, max_amplitude=10.0))),
+]
+
+
+@pytest.mark.parametrize("name,params", LINEAR, ids=[n for n, _ in LINEAR])
+def test_linear_gain_gives_constant_n(name, params):
+    blk = registry.get_block(name, **params)
+    A = np.linspace(0.0, 9.0, 19)
+    for method in ("auto", "numeric"):
+        np.testing.assert_allclose(blk.describing_function(A, method=method), 2.5, rtol=1e-13, atol=0)
+
+
+@pytest.mark.parametrize("name,i", CASES, ids=IDS)
+def test_shapes_scalars_and_python_control(name, i):
+    blk = make(name, i)
+    A = amplitudes(blk, 12)
+    N = blk.describing_function(A.reshape(3, 4))
+    assert N.shape == (3, 4) and N.dtype == complex
+    np.testing.assert_array_equal(N.ravel(), blk.describing_function(A))
+    assert blk.describing_function(float(A[3])).shape == ()
+    np.testing.assert_allclose(control.describing_function(blk, A[:4]), N.ravel()[:4], rtol=1e-14, atol=0)
+    with pytest.raises(ValueError, match="amplitude"):
+        blk.describing_function(-A[0])
+    with pytest.raises(ValueError, match="amplitude"):
+        blk.describing_function([A[0], np.nan])
+
+
+@pytest.mark.parametrize("name,i", CASES, ids=IDS)
+def test_block_metadata(name, i):
+    blk = make(name, i)
+    assert isinstance(blk, Block) and isinstance(blk.name, str) and blk.name
+    assert set(blk.units) == {"input", "output"}
+    bp = blk.breakpoints
+    assert bp.ndim == 1 and np.all(bp >= 0)
+    lo, hi = blk.domain
+    assert lo < 0 < hi
+    if math.isfinite(hi):
+        with pytest.raises(ValueError, match="validity domain"):
+            blk.describing_function(1.01 * min(hi, -lo))
