@@ -738,11 +738,12 @@ def describing_function_accuracy(params: WheelsetParameters, profile, speeds, *,
         ``k_track`` is replaced by ``inf`` (no track spring in the time domain).
     profile : PolynomialProfile or any object of the profile protocol
     speeds : array_like
-        Speeds (length/time), any order (processed in increasing order).
+        Speeds (length/time), any order (processed from the fastest down, each
+        speed's exact orbits seeding the next).
     variants : sequence of {'report', 'sidf'}
     lateral_blocks : sequence of callables
     progress : callable ``progress(i, n, speed, orbits)``, optional
-        Called after every speed.
+        Called after every speed (``i`` counts the speeds done).
     rtol, atol : float
         Shooting tolerances.
 
@@ -767,7 +768,9 @@ def describing_function_accuracy(params: WheelsetParameters, profile, speeds, *,
     spurious = []
     all_orbits = []
     previous = ()
-    for i, V in enumerate(V_all):
+    # From the fastest speed down: the exact orbits of one speed are good guesses for the next
+    # (the unstable large cycles are hard to reach from a describing-function guess alone).
+    for i, V in enumerate(V_all[::-1]):
         predicted = {v: describing_function_guesses(p, profile, V, conicity_df=v, lateral_blocks=blocks)
                      for v in variants}
         guesses = list(previous) + [c for v in variants for c in predicted[v]]
@@ -803,6 +806,8 @@ def describing_function_accuracy(params: WheelsetParameters, profile, speeds, *,
                     spurious.append((v, float(V), float(c.amplitude), bool(c.stable)))
         if progress is not None:
             progress(i + 1, V_all.size, float(V), exact)
+    rows.sort(key=lambda r: (r["speed"], r["amplitude"]))
+    spurious.sort(key=lambda s: (s[1], s[2]))
     col = lambda k, dtype=float: np.array([r[k] for r in rows], dtype=dtype)  # noqa: E731
     amp, freq = col("amplitude"), col("frequency")
     pa = {v: np.array([r[v][0] for r in rows], dtype=float) for v in variants}
