@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from dfhunt.wheelset import PolynomialProfile, Wheelset, get_preset, get_profile
 from dfhunt.wheelset.hunting import HUNTING_METHODS, hunting_limit_cycles
@@ -247,3 +248,47 @@ def test_diagram_outputs(diagrams, tmp_path):
     plt.close(h.figure)
     with pytest.raises(ValueError, match="start at 0"):
         bifurcation_diagram(BASE, CONICAL, amplitudes=[0.01, 0.1])
+
+
+def test_flange_contact_flows_through_every_route():
+    from dfhunt.wheelset.flange import flange_contact
+
+    prof = law_brand_profile(2.5344)
+    fl = (flange_contact(0.03, 2e5, params=LAW_BRAND),)
+    out = {m: hunting_limit_cycles(LAW_BRAND, prof, 126.0, method=m, lateral_blocks=fl)
+           for m in HUNTING_METHODS}
+    ref = out["closed-form"].cycles
+    # without the flange: one unstable cycle; with it a second, stable one beyond the clearance
+    assert [c.stable for c in hunting_limit_cycles(LAW_BRAND, prof, 126.0).cycles] == [False]
+    assert [c.stable for c in ref] == [False, True] and ref[1].amplitude > 0.03 > ref[0].amplitude
+    for m, r in out.items():
+        assert [c.amplitude for c in r.cycles] == pytest.approx([c.amplitude for c in ref], rel=1e-8)
+        assert [c.stable for c in r.cycles] == [c.stable for c in ref]
+    # independent: imaginary eigenvalues with K_f*(Y) from the dead-zone formula written out here
+    for c in ref:
+        Y, d, k = c.amplitude, 0.03, 2e5
+        x = d / Y
+        kf = k * (1 - (2 / np.pi) * (np.arcsin(x) + x * np.sqrt(1 - x * x))) if Y > d else 0.0
+        alpha = prof.conicity_df(Y, "report")
+        kg = prof.gravitational_stiffness_df(Y, LAW_BRAND.W, LAW_BRAND.l) + kf
+        ka = prof.yaw_gravitational_stiffness_df(Y, LAW_BRAND.W, LAW_BRAND.l)
+        ev = np.linalg.eigvals(Wheelset(LAW_BRAND).state_matrix(126.0, alpha, kg, ka))
+        assert np.min(np.abs(ev.real)) < 1e-9 * np.max(np.abs(ev))
+    d = bifurcation_diagram(LAW_BRAND, prof, lateral_blocks=fl, method="harmonic-balance")
+    assert [f.kind for f in d.folds] == ["minimum"] and d.lowest_speed_at == "fold"
+    assert d.folds[0].amplitude == pytest.approx(0.03, rel=1e-3)
+
+
+@settings(max_examples=12, deadline=None)
+@given(speed=st.floats(95.0, 186.0), variant=st.sampled_from(["report", "sidf"]))
+def test_routes_agree_at_random_speeds(speed, variant):
+    res = [hunting_limit_cycles(BASE, CONICAL, speed, method=m, conicity_df=variant).cycles
+           for m in HUNTING_METHODS]
+    n = count_crossings(BASE, CONICAL, speed, variant)
+    for cycles in res:
+        assert len(cycles) == n
+        assert [c.amplitude for c in cycles] == pytest.approx([c.amplitude for c in res[0]], rel=1e-8)
+        assert [c.stable for c in cycles] == [c.stable for c in res[0]]
+    # stability alternates along the amplitude axis (stable, unstable, ...)
+    if len(res[0]) == 2:
+        assert [c.stable for c in res[0]] == [True, False]

@@ -903,12 +903,8 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df: str
             folds.append(Fold(float(y), float(v), float(w), "maximum" if dV[k - 1] > 0 else "minimum"))
 
     # branches: maximal runs of valid rows with one stability
-    branch = np.full(Y.shape, -1)
-    b = -1
-    for k in np.nonzero(valid)[0]:  # one pass over grid rows to label runs (bookkeeping only)
-        if k == 0 or not valid[k - 1] or stable[k] != stable[k - 1]:
-            b += 1
-        branch[k] = b
+    starts = valid & np.concatenate([[True], ~valid[:-1] | (stable[1:] != stable[:-1])])
+    branch = np.where(valid, np.cumsum(starts) - 1, -1)
 
     hopf_v = float(V[0]) if valid[0] else math.nan
     hopf_w = float(W[0]) if valid[0] else math.nan
