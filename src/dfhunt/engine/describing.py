@@ -33,8 +33,9 @@ are located **once** on ``[0, max(A)]`` and shared by every amplitude:
 2. *Quadrature in theta.*  Each piece edge ``x_k < A`` becomes the breakpoint
    ``theta_k = arcsin(x_k/A)``; on each segment the integrand is smooth and a
    Gauss-Legendre rule of ``GAUSS_BASE_NODES + GAUSS_NODES_PER_DEGREE * degree``
-   nodes (degree = highest Chebyshev degree needed by any piece) integrates it
-   to rounding.  All amplitudes are done in one array operation.
+   nodes (degree = the Chebyshev degree its piece needed) integrates it to
+   rounding.  Only non-empty (amplitude, segment) pairs are evaluated, all
+   amplitudes in one array operation per rule size.
 
 Why not a fine uniform grid with Richardson extrapolation?  For a kinked map the
 trapezoidal error of a uniform theta-grid is ``O(h^2)`` with a coefficient that
@@ -375,11 +376,27 @@ def _merge(f, edges, degrees, protected, rtol, span):
 # ---------------------------------------------------------------------------
 # static sinusoidal-input describing function
 # ---------------------------------------------------------------------------
+def _piece_nodes(resolved: ResolvedMap, xk, gauss_nodes):
+    """Gauss order for each piece [xk_j, xk_j+1] from the resolved degree of the piece holding it."""
+    if gauss_nodes:
+        return np.full(xk.size - 1, int(gauss_nodes))
+    edges, degrees = resolved.edges, resolved.degrees
+    span = edges[-1] - edges[0]
+    deg = np.where(np.diff(edges) > NARROW_PIECE_FRACTION * span, degrees, 0)  # kink holders: any rule
+    mid = 0.5 * (xk[:-1] + xk[1:])
+    idx = np.clip(np.searchsorted(edges, mid, side="right") - 1, 0, deg.size - 1)
+    return GAUSS_BASE_NODES + GAUSS_NODES_PER_DEGREE * deg[idx]
+
+
 def _static_sidf(f_odd, A, resolved: ResolvedMap, gauss_nodes=None, on_nonfinite=None,
                  cycle_mean=False):
-    """N(A) of the odd map f_odd for positive amplitudes A (1-D), one array operation.
+    """N(A) of the odd map f_odd for positive amplitudes A (1-D), without a loop over amplitudes.
 
-    With ``cycle_mean`` the even map's cycle mean ``<g(A sin theta)>`` instead.
+    Every (amplitude, piece) pair whose theta-segment is not empty is integrated
+    with the Gauss rule its piece needs; pairs are grouped by rule (a loop over
+    at most ``RESOLVE_DEGREE + 1`` rule sizes) and summed per amplitude with
+    ``np.bincount``.  With ``cycle_mean`` the even map's cycle mean
+    ``<g(A sin theta)>`` instead.
     """
     edges = resolved.edges
     amax = A.max()
@@ -390,21 +407,29 @@ def _static_sidf(f_odd, A, resolved: ResolvedMap, gauss_nodes=None, on_nonfinite
     th = np.arcsin(s)
     th[:, -1] = 0.5 * np.pi
     h = np.diff(th, axis=1)
-    n = gauss_nodes or _gauss_nodes_for_degree(resolved.degree)
-    u, w = _gauss01(n)
-    t = th[:, :-1, None] + h[..., None] * u
-    st = np.sin(t)
-    x = A[:, None, None] * st
-    y = np.asarray(f_odd(x), dtype=float)
-    if not np.all(np.isfinite(y)):
-        bad = ~np.isfinite(y)
-        i = np.nonzero(bad.any(axis=(1, 2)))[0][0]
-        if on_nonfinite is not None:
-            on_nonfinite(x[bad], A[i])
-        raise BlockEvaluationError(f"non-finite output at amplitude {A[i]!r}")
+    nodes = _piece_nodes(resolved, xk, gauss_nodes)
+    ia, jp = np.nonzero(h > 0)
+    total = np.zeros(A.size)
+    for n in np.unique(nodes[jp]):
+        sel = nodes[jp] == n
+        i, j = ia[sel], jp[sel]
+        u, w = _gauss01(int(n))
+        hh = h[i, j]
+        t = th[i, j][:, None] + hh[:, None] * u
+        st = np.sin(t)
+        x = A[i][:, None] * st
+        y = np.asarray(f_odd(x), dtype=float)
+        if not np.all(np.isfinite(y)):
+            bad = ~np.isfinite(y)
+            k = i[np.nonzero(bad.any(axis=1))[0][0]]
+            if on_nonfinite is not None:
+                on_nonfinite(x[bad], A[k])
+            raise BlockEvaluationError(f"non-finite output at amplitude {A[k]!r}")
+        integrand = y if cycle_mean else y * st
+        total += np.bincount(i, weights=(integrand @ w) * hh, minlength=A.size)
     if cycle_mean:
-        return (2.0 / np.pi) * np.einsum("ijk,ij,k->i", y, h, w)
-    return (4.0 / np.pi) * np.einsum("ijk,ijk,ij,k->i", y, st, h, w) / A
+        return (2.0 / np.pi) * total
+    return (4.0 / np.pi) * total / A
 
 
 def cycle_mean(g, amplitude, *, breakpoints=(), name="map"):
