@@ -104,5 +104,21 @@ def test_bifurcation_errors(tmp_path, capsys):
     f.write_text("x")
     code, _, err = run(["bifurcation", "--out", str(f)], capsys)
     assert code == 2 and "not a directory" in err
-    code, _, err = run(["bifurcation", "--out", str(tmp_path / "n"), "--speeds", "1"], capsys)
+    code, _, err = run(["bifurcation", "--out", str(tmp_path / "n"), "--speeds", "1:2"], capsys)
     assert code == 2 and "--speeds" in err and "Traceback" not in err
+    code, _, err = run(["bifurcation", "--out", str(tmp_path / "n"), "--speeds", "-5,100"], capsys)
+    assert code == 2 and "--speeds" in err and "Traceback" not in err
+
+
+def test_bifurcation_speed_table(tmp_path, capsys):
+    code, _, err = run(["bifurcation", "--out", str(tmp_path / "d"), "--conicity-df", "report",
+                        "--speeds", "150,182"], capsys)
+    assert code == 0, err
+    table = json.loads((tmp_path / "d" / "summary.json").read_text())["report"]["speed_table"]
+    assert [row["speed"] for row in table] == [150.0, 182.0]
+    assert [len(row["amplitude"]) for row in table] == [1, 2]
+    assert table[1]["stable"] == [True, False]
+    for row in table:
+        for Y, w in zip(row["amplitude"], row["frequency"]):
+            lam = imaginary_pair(Y, row["speed"], "report")
+            assert abs(lam.real) < 1e-9 * abs(lam) and abs(abs(lam.imag) - w) < 1e-9 * w

@@ -292,3 +292,17 @@ def test_routes_agree_at_random_speeds(speed, variant):
     # stability alternates along the amplitude axis (stable, unstable, ...)
     if len(res[0]) == 2:
         assert [c.stable for c in res[0]] == [True, False]
+
+
+@pytest.mark.parametrize("method", ["closed-form", "harmonic-balance"])
+def test_speed_table_matches_hunting_limit_cycles(method):
+    speeds = [120.0, 150.0, 182.0, 183.5, 190.0]
+    d = bifurcation_diagram(BASE, CONICAL, method=method, speeds=speeds)
+    assert [row["speed"] for row in d.speed_table] == speeds and d.speed_window == (120.0, 190.0)
+    for row in d.speed_table:
+        cyc = hunting_limit_cycles(BASE, CONICAL, row["speed"], method="harmonic-balance").cycles
+        assert row["amplitude"] == pytest.approx([c.amplitude for c in cyc], rel=1e-10)
+        assert row["frequency"] == pytest.approx([c.frequency for c in cyc], rel=1e-10)
+        assert row["stable"] == [c.stable for c in cyc]
+    with pytest.raises(ValueError, match="speeds"):
+        bifurcation_diagram(BASE, CONICAL, speeds=[-1.0])

@@ -7,6 +7,8 @@ import os
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from ..results import to_jsonable, write_text_safely
 from ..wheelset.hunting import SPEED_METHODS, bifurcation_diagram
 from ..wheelset.report_df import CONICITY_DF_VARIANTS
@@ -18,7 +20,7 @@ from ._common import (
     flange_from_args,
     params_from_args,
     parse_amplitudes,
-    parse_float,
+    parse_range,
     profile_from_args,
 )
 
@@ -40,7 +42,9 @@ def register(subparsers) -> None:
     p.add_argument("--amplitudes", default=None, metavar="START:STOP:STEP",
                    help="amplitude grid from 0 (length unit); default 2001 points over the "
                         "validity interval")
-    p.add_argument("--speeds", default=None, metavar="LO:HI", help="speed window of the plot")
+    p.add_argument("--speeds", default=None, metavar="START:STOP:STEP",
+                   help="speeds (preset units) at which the cycles are tabulated in summary.json "
+                        "(START:STOP:STEP or a comma list); their range is the plot's speed window")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created if absent)")
     p.add_argument("--force", action="store_true",
                    help="write into a non-empty DIR, replacing files of the same names")
@@ -59,12 +63,9 @@ def run(args) -> int:
     params = params_from_args(args)
     profile = profile_from_args(args, params)
     amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
-    speeds = None
-    if args.speeds:
-        parts = args.speeds.split(":")
-        if len(parts) != 2:
-            raise ValueError(f"--speeds expects LO:HI; got {args.speeds!r}")
-        speeds = tuple(parse_float(s, "--speeds") for s in parts)
+    speeds = parse_range(args.speeds, "--speeds") if args.speeds else None
+    if speeds is not None and np.any(speeds <= 0):
+        raise ValueError(f"--speeds: speeds must be > 0; got {args.speeds!r}")
     out = Path(args.out)
     _check_out(out, args.force)
     variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)
@@ -93,7 +94,7 @@ def run(args) -> int:
 
     fig, ax = plt.subplots(figsize=(7, 5))
     for d in diagrams:
-        d.plot(ax=ax, speeds=speeds)
+        d.plot(ax=ax)
     path = out / "bifurcation.png"
     if path.exists() and not args.force:
         raise FileExistsError(f"{str(path)!r} exists; pass --force to replace it")

@@ -80,7 +80,7 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
             ax.annotate(f"lowest {diagram.lowest_speed:.2f} {S}\n({diagram.lowest_speed_at})",
                         (diagram.lowest_speed, diagram.lowest_speed_amplitude),
                         textcoords="offset points", xytext=(4, -24), fontsize=8, color=c)
-    window = speeds if speeds is not None else getattr(diagram, "_speed_window", None)
+    window = speeds if speeds is not None else diagram.speed_window
     if window is not None:
         ax.set_xlim(*window)
     ax.set_xlabel(f"speed V [{S}]")

@@ -768,6 +768,10 @@ class BifurcationDiagram(TabularResult):
         Its amplitude (length).
     lowest_speed_at : str
         ``'hopf'``, ``'fold'`` or ``'validity limit'``.
+    speed_table : tuple of dict
+        For each requested speed (``speeds=``): ``{"speed", "amplitude", "frequency",
+        "stable"}`` with one entry per cycle at that speed (amplitudes ascending),
+        refined on the route's own equation; empty without ``speeds``.
     method, conicity_df : str
     params, profile
     units : Mapping[str, str]
@@ -791,11 +795,20 @@ class BifurcationDiagram(TabularResult):
     conicity_df: str
     params: WheelsetParameters = field(repr=False)
     profile: object = field(repr=False)
+    speed_table: tuple = ()
     units: Mapping[str, str] = field(default_factory=dict)
 
     _columns: ClassVar[tuple[str, ...]] = (
         "amplitude", "speed", "frequency", "stable", "branch", "valid", "reason",
     )
+
+    @property
+    def speed_window(self):
+        """``(min, max)`` of the requested speeds (length/time), or None."""
+        if not self.speed_table:
+            return None
+        v = [row["speed"] for row in self.speed_table]
+        return (min(v), max(v))
 
     @property
     def branches(self) -> tuple:
@@ -813,7 +826,8 @@ class BifurcationDiagram(TabularResult):
             "lowest_speed": to_jsonable(self.lowest_speed),
             "lowest_speed_amplitude": to_jsonable(self.lowest_speed_amplitude),
             "lowest_speed_at": self.lowest_speed_at, "method": self.method,
-            "conicity_df": self.conicity_df, "params": self.params.to_dict(),
+            "conicity_df": self.conicity_df, "speed_table": to_jsonable(list(self.speed_table)),
+            "params": self.params.to_dict(),
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
         }
 
@@ -842,8 +856,10 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df: str
     amplitudes : array_like, optional
         Amplitude grid (length), default :data:`DEFAULT_AMPLITUDE_POINTS` points over
         ``[0, profile.max_amplitude]``; it must start at 0 for the Hopf point.
-    speeds : (float, float), optional
-        Speed window (length/time) of the plot; no effect on the computation.
+    speeds : array_like, optional
+        Speeds (length/time) at which the cycles are tabulated in
+        :attr:`BifurcationDiagram.speed_table` (all brackets of all speeds refined
+        at once); their range is also the plot's speed window.
 
     Returns
     -------
@@ -866,9 +882,9 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df: str
             f"got {Y[0]:g}."
         )
     if speeds is not None:
-        speeds = tuple(float(s) for s in speeds)
-        if len(speeds) != 2 or not speeds[0] < speeds[1]:
-            raise ValueError(f"`speeds` must be a window (lo, hi) with lo < hi ({L}/{T}); got {speeds}.")
+        S = np.asarray(speeds, dtype=float).ravel()
+        if S.size == 0 or not np.all(np.isfinite(S)) or np.any(S <= 0):
+            raise ValueError(f"`speeds` must hold finite speeds > 0 ({L}/{T}); got {speeds!r}.")
     V, W, valid, reason = route(problem, Y)
     valid = np.asarray(valid, dtype=bool) & np.isfinite(V)
     V = np.where(valid, V, np.nan)
@@ -926,13 +942,32 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df: str
              "branch": "", "valid": "", "reason": "", "hopf_speed": f"{L}/{T}",
              "hopf_frequency": f"rad/{T}", "lowest_speed": f"{L}/{T}",
              "lowest_speed_amplitude": L}
+    table = () if speeds is None else _speed_table(problem, route, Y, V, valid, S)
     d = BifurcationDiagram(
         amplitude=Y, speed=V, frequency=W, stable=stable, branch=branch, valid=valid,
         reason=np.asarray(reason).astype(str), hopf_speed=hopf_v, hopf_frequency=hopf_w,
         hopf_kind=hopf_kind, folds=tuple(folds), lowest_speed=float(low[0]),
         lowest_speed_amplitude=float(low[1]), lowest_speed_at=low[2], method=method,
-        conicity_df=conicity_df, params=params, profile=profile, units=units,
+        conicity_df=conicity_df, params=params, profile=profile, speed_table=table, units=units,
     )
-    if speeds is not None:
-        object.__setattr__(d, "_speed_window", speeds)
     return d
+
+
+def _speed_table(problem, route, Y, V, valid, S):
+    """Cycles at each speed of ``S``: all sign changes of ``V(Y) - S_k`` refined at once."""
+    f = V[None, :] - S[:, None]
+    ok = valid[None, :-1] & valid[None, 1:]
+    sk, i = np.nonzero(ok & (np.sign(f[:, :-1]) * np.sign(f[:, 1:]) < 0))
+    rows = [{"speed": float(v), "amplitude": [], "frequency": [], "stable": []} for v in S]
+    if sk.size:
+        target = S[sk]
+        y = bracketed_roots(lambda yy: route(problem, yy)[0] - target, Y[i], Y[i + 1],
+                            f[sk, i], f[sk, i + 1])
+        w = route(problem, y)[1]
+        order = np.lexsort((y, sk))
+        for k in order:  # bookkeeping over the (few) cycles found
+            r = rows[sk[k]]
+            r["amplitude"].append(float(y[k]))
+            r["frequency"].append(float(w[k]))
+            r["stable"].append(bool(f[sk[k], i[k] + 1] > f[sk[k], i[k]]))
+    return tuple(rows)
