@@ -45,3 +45,18 @@ from .wheelset.orbits import (
 )
 from .wheelset.time_domain import Simulation, WheelsetEquations, simulate
 # -- geometry (profiles, contact, conicity) ----------------------------------------
+from .geometry import (  # noqa: E402
+    ContactGeometry,
+    ContactSetup,
+    DeltaRTable,
+    EquivalentConicity,
+    ProfileData,
+    ProfileFit,
+    TabulatedProfile,
+    contact_geometry,
+    equivalent_conicity,
+    fit_profile,
+    fit_profile_spline,
+    read_delta_r_table,
+    read_profile,
+)

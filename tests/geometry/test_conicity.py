@@ -133,7 +133,7 @@ def test_errors_name_the_parameter(tmp_path):
 def test_no_equilibrium_is_flagged():
     y = np.linspace(-5, 5, 11)
     r = equivalent_conicity(DeltaRTable(y, y + 10.0), [1.0, 2.0])
-    assert not r.valid.any() and "no zero" in r.reason[0]
+    assert not r.valid.any() and "no rising zero" in r.reason[0]
 
 
 def test_result_exports(tmp_path):

@@ -22,6 +22,8 @@ COMMAND_MODULES = (
     "limit_cycles",
     "bifurcation",
     "orbit",
+    "contact",
+    "conicity",
 )
 
 

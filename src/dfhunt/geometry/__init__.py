@@ -1,1 +1,41 @@
-"""Real wheel-rail geometry: profile data, fitting, rigid contact, EN 15302 conicity."""
+"""Real wheel-rail geometry: profile data, fitting, rigid contact, EN 15302 conicity.
+
+* :mod:`.profiles` — point data I/O (SIMPACK ``.prw``/``.prr``, two-column text) in one frame;
+* :mod:`.fitting` — the report's FITIT step (stable-basis least squares, degree selection) and
+  a smoothing-spline alternative;
+* :mod:`.contact` — rigid contact geometry of a wheelset on two rails (``Delta_r(y)``, contact
+  angles, jumps), defaults reproducing the EN 15302 reference set-up;
+* :mod:`.conicity` — equivalent conicity (EN 15302 integration method, harmonic linearisation);
+* :mod:`.tabulated` — tabulated wheel-rail pairs as profile-protocol objects for the wheelset
+  analyses.
+"""
+
+from .conicity import (
+    CONICITY_METHODS,
+    DeltaRTable,
+    EquivalentConicity,
+    en15302_tolerance,
+    equivalent_conicity,
+    read_delta_r_table,
+)
+from .contact import EN15302_SETUP, ContactGeometry, ContactSetup, contact_geometry, gauge_point
+from .fitting import FIT_BASES, ProfileFit, SplineFit, fit_profile, fit_profile_spline
+from .profiles import (
+    MEASURING_DISTANCE_MM,
+    ProfileData,
+    profile_from_points,
+    read_profile,
+    read_simpack_profile,
+    read_xy_profile,
+)
+from .tabulated import GRAVITY_MODELS, TabulatedProfile
+
+__all__ = [
+    "CONICITY_METHODS", "DeltaRTable", "EquivalentConicity", "en15302_tolerance",
+    "equivalent_conicity", "read_delta_r_table",
+    "EN15302_SETUP", "ContactGeometry", "ContactSetup", "contact_geometry", "gauge_point",
+    "FIT_BASES", "ProfileFit", "SplineFit", "fit_profile", "fit_profile_spline",
+    "MEASURING_DISTANCE_MM", "ProfileData", "profile_from_points", "read_profile",
+    "read_simpack_profile", "read_xy_profile",
+    "GRAVITY_MODELS", "TabulatedProfile",
+]

@@ -296,69 +296,81 @@ class EquivalentConicity(TabularResult):
 
 # -- helpers on the piecewise-quadratic F ------------------------------------------------
 class _PotentialF:
-    """``F(y) = int_{y_eq}^{y} Delta_r`` of the linearly interpolated table, exact."""
+    """``F(y) = int_{y_eq}^{y} Delta_r`` of the linearly interpolated table, exact.
+
+    The zeros of ``Delta_r`` inside segments are inserted as nodes, so that ``F``
+    is monotone on every segment.
+    """
 
     def __init__(self, table: DeltaRTable, y_eq: float):
-        y, d = table._with_node(y_eq)
-        self.y, self.d = y, d
-        self.h = np.diff(y)
-        self.s = np.diff(d) / self.h
-        seg = 0.5 * (d[:-1] + d[1:]) * self.h
-        F = np.concatenate([[0.0], np.cumsum(seg)])
-        i0 = int(np.flatnonzero(y == y_eq)[0])
+        y, d = table.y, table.delta_r
+        sc = np.flatnonzero(d[:-1] * d[1:] < 0)
+        z = y[sc] - d[sc] * (y[sc + 1] - y[sc]) / (d[sc + 1] - d[sc])
+        extra = np.concatenate([z, [y_eq]])
+        extra = extra[~np.isin(extra, y)]
+        yy = np.concatenate([y, extra])
+        order = np.argsort(yy, kind="stable")
+        yy = yy[order]
+        dd = np.interp(yy, y, d)
+        dd[np.isin(yy, z)] = 0.0
+        keep = np.r_[True, np.diff(yy) > 0]
+        yy, dd = yy[keep], dd[keep]
+        self.y, self.d = yy, dd
+        self.h = np.diff(yy)
+        self.s = np.diff(dd) / self.h
+        F = np.concatenate([[0.0], np.cumsum(0.5 * (dd[:-1] + dd[1:]) * self.h)])
+        i0 = int(np.argmin(np.abs(yy - y_eq)))
         self.F = F - F[i0]
         self.i0 = i0
-        self.y_eq = y_eq
+        self.y_eq = float(yy[i0])
+        # running maxima of F walking outwards from y_eq (non-decreasing): first crossings
+        self.run_r = np.maximum.accumulate(self.F[i0:])
+        self.run_l = np.maximum.accumulate(self.F[:i0 + 1][::-1])
 
     def __call__(self, yq):
         i = np.clip(np.searchsorted(self.y, yq, side="right") - 1, 0, self.y.size - 2)
         t = yq - self.y[i]
         return self.F[i] + self.d[i] * t + 0.5 * self.s[i] * t * t
 
-    def branch(self, side: int):
-        """Limit of the monotone branch on ``side`` (+1 right, -1 left) and its F."""
-        d, i0 = self.d, self.i0
-        if side > 0:
-            bad = np.flatnonzero(d[i0 + 1:] <= 0)
-            j = self.y.size - 1 if bad.size == 0 else i0 + 1 + int(bad[0]) - 1
-        else:
-            bad = np.flatnonzero(d[:i0][::-1] >= 0)
-            j = 0 if bad.size == 0 else i0 - 1 - int(bad[0]) + 1
-        return j
+    @property
+    def energy_limit(self) -> float:
+        """Largest level whose turning points both lie inside the table."""
+        return float(min(self.run_r[-1], self.run_l[-1]))
 
-    def inverse(self, E, side: int, j_end: int):
-        """``y`` on the branch ``side`` with ``F(y) = E`` (``0 <= E <= F[j_end]``)."""
+    def turning_point(self, E, side: int):
+        """First ``y`` from ``y_eq`` towards ``side`` (+1 right, -1 left) with ``F(y) = E``."""
         i0 = self.i0
         if side > 0:
-            Fn = self.F[i0:j_end + 1]
-            k = np.clip(np.searchsorted(Fn, E, side="left") - 1, 0, max(Fn.size - 2, 0)) + i0
+            j = np.clip(np.searchsorted(self.run_r, E, side="left"), 1, self.run_r.size - 1) + i0
+            k = j - 1  # segment [y_k, y_j], F increasing there
             c = E - self.F[k]
             di = self.d[k]
             disc = np.maximum(di * di + 2.0 * self.s[k] * c, 0.0)
             den = di + np.sqrt(disc)
             t = np.where(den > 0, 2.0 * c / np.where(den > 0, den, 1.0), 0.0)
-            return self.y[k] + np.minimum(t, self.h[k])
-        Fn = self.F[j_end:i0 + 1][::-1]  # increasing as y decreases from y_eq
-        m = np.clip(np.searchsorted(Fn, E, side="left") - 1, 0, max(Fn.size - 2, 0))
-        k = i0 - m - 1  # segment [y_k, y_{k+1}], F decreasing in y
-        c = E - self.F[k + 1]  # >= 0, measured from the right end of the segment going left
-        # on the segment from its right end going left by u: F = F_{k+1} - d_{k+1} u + 0.5 s u^2
+            return self.y[k] + np.clip(t, 0.0, self.h[k])
+        m = np.clip(np.searchsorted(self.run_l, E, side="left"), 1, self.run_l.size - 1)
+        k = i0 - m  # segment [y_k, y_{k+1}], F decreasing in y there
+        c = E - self.F[k + 1]
         dk = -self.d[k + 1]
         disc = np.maximum(dk * dk + 2.0 * self.s[k] * c, 0.0)
         den = dk + np.sqrt(disc)
         u = np.where(den > 0, 2.0 * c / np.where(den > 0, den, 1.0), 0.0)
-        return self.y[k + 1] - np.minimum(u, self.h[k])
+        return self.y[k + 1] - np.clip(u, 0.0, self.h[k])
 
 
 def _equilibrium(table: DeltaRTable):
-    """Zero of Delta_r nearest y = 0, or None."""
+    """Stable equilibrium nearest y = 0: a zero where Delta_r rises through 0, or None."""
     y, d = table.y, table.delta_r
-    roots = list(y[d == 0])
-    sc = np.flatnonzero(d[:-1] * d[1:] < 0)
-    roots += list(y[sc] - d[sc] * (y[sc + 1] - y[sc]) / (d[sc + 1] - d[sc]))
+    roots = []
+    for i in range(y.size - 1):
+        if d[i] < 0 < d[i + 1] or (d[i] < 0 and d[i + 1] == 0 and (i + 2 >= y.size or d[i + 2] > 0)):
+            roots.append(y[i] - d[i] * (y[i + 1] - y[i]) / (d[i + 1] - d[i]))
+        elif d[i] == 0 and (i == 0 or d[i - 1] < 0) and d[i + 1] > 0:
+            roots.append(y[i])
     if not roots:
         return None
-    roots = np.asarray(roots)
+    roots = np.unique(np.asarray(roots, dtype=float))
     return float(roots[np.argmin(np.abs(roots))])
 
 
@@ -372,6 +384,10 @@ def _gauss_quarter():
     return nodes, weights
 
 
+#: Relative mismatch of the cycle width above which an amplitude has no cycle (gap between wells).
+CYCLE_WIDTH_RTOL = 1e-6
+
+
 def _en15302(table: DeltaRTable, A: np.ndarray):
     shape = A.shape
     A = A.ravel()
@@ -380,56 +396,52 @@ def _en15302(table: DeltaRTable, A: np.ndarray):
     reasons = np.full(n, "", dtype=object)
     y_eq = _equilibrium(table)
     if y_eq is None:
-        reasons[:] = "Delta_r has no zero in the table: no equilibrium, no oscillation"
-        return (nan, nan.copy(), nan.copy(), np.full(n, np.nan), reasons, shape)
+        reasons[:] = ("Delta_r has no rising zero in the table: no stable equilibrium, "
+                      "no oscillation")
+        return nan, nan.copy(), nan.copy(), nan.copy(), reasons, shape
     P = _PotentialF(table, y_eq)
-    jr, jl = P.branch(+1), P.branch(-1)
-    E_r, E_l = P.F[jr], P.F[jl]
-    E_max = min(E_r, E_l)
-    y_hi_max = P.inverse(np.array([E_max]), +1, jr)[0]
-    y_lo_min = P.inverse(np.array([E_max]), -1, jl)[0]
-    A_max = 0.5 * (y_hi_max - y_lo_min)
-    # energy level by bisection on G(E) = y_hi - y_lo = 2A (increasing in E)
+    E_max = P.energy_limit
+    A_max = 0.5 * float(P.turning_point(np.array([E_max]), +1)[0] - P.turning_point(np.array([E_max]), -1)[0])
+    # energy level by bisection on G(E) = y_hi - y_lo = 2A (non-decreasing in E)
     lo = np.zeros(n)
     hi = np.full(n, E_max)
     target = 2.0 * np.minimum(A, A_max)
     for _ in range(BISECTION_STEPS):
         mid = 0.5 * (lo + hi)
-        G = P.inverse(mid, +1, jr) - P.inverse(mid, -1, jl)
+        G = P.turning_point(mid, +1) - P.turning_point(mid, -1)
         big = G > target
         hi = np.where(big, mid, hi)
         lo = np.where(big, lo, mid)
     E = 0.5 * (lo + hi)
-    y_hi = P.inverse(E, +1, jr)
-    y_lo = P.inverse(E, -1, jl)
+    y_hi = P.turning_point(E, +1)
+    y_lo = P.turning_point(E, -1)
+    width_ok = np.abs((y_hi - y_lo) - target) <= CYCLE_WIDTH_RTOL * np.maximum(target, 1.0) + 1e-9
     th, w = _gauss_quarter()
     s, c = np.sin(th), np.cos(th)
     integral = np.zeros(n)
+    # the quarter-cycle substitution needs a point of the well inside the cycle: y_eq
     for y_end in (y_hi, y_lo):
-        L = (y_end - y_eq)[:, None]
-        yq = y_eq + L * s[None, :]
+        L = (y_end - P.y_eq)[:, None]
+        yq = P.y_eq + L * s[None, :]
         gap = E[:, None] - P(yq)
         with np.errstate(divide="ignore", invalid="ignore"):
             f = np.abs(L) * c[None, :] / np.sqrt(np.where(gap > 0, gap, np.nan))
         integral = integral + np.sum(np.where(np.isfinite(f), f, 0.0) * w[None, :], axis=1)
     with np.errstate(divide="ignore", invalid="ignore"):
         tan_ge = (math.pi / integral) ** 2  # (2 pi)^2 / (2 I)^2
-    lim = "" if table.y.size == 0 else None
     out_r = A > A_max * (1.0 + 1e-12)
-    side = "right" if E_r <= E_l else "left"
-    end = P.y[jr] if side == "right" else P.y[jl]
-    stop = ("the table's end" if end in (table.y[0], table.y[-1])
-            else "a sign change of Delta_r (another equilibrium)")
+    reasons[~width_ok & ~out_r] = ("no cycle of this amplitude: the turning point jumps across a "
+                                   "neighbouring equilibrium of Delta_r")
+    end_r = P.run_r[-1] <= P.run_l[-1]
+    end = table.y[-1] if end_r else table.y[0]
     reasons[out_r] = (f"out of range: the cycle needs Delta_r beyond y = {end:g} {table.length_unit} "
-                      f"({stop}); largest supported amplitude {A_max:.6g} {table.length_unit}")
-    zero = A == 0
-    reasons[zero] = "amplitude 0: no cycle"
-    del lim
+                      f"(the table's end); largest supported amplitude {A_max:.6g} {table.length_unit}")
+    reasons[A == 0] = "amplitude 0: no cycle"
     bad = reasons != ""
     tan_ge = np.where(bad, np.nan, tan_ge)
-    y_lo = np.where(out_r, np.nan, y_lo)
-    y_hi = np.where(out_r, np.nan, y_hi)
-    return tan_ge, y_lo, y_hi, np.full(n, y_eq), reasons, shape
+    y_lo = np.where(bad, np.nan, y_lo)
+    y_hi = np.where(bad, np.nan, y_hi)
+    return tan_ge, y_lo, y_hi, np.full(n, P.y_eq), reasons, shape
 
 
 def _harmonic(table: DeltaRTable, A: np.ndarray):

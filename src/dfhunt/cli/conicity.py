@@ -1,0 +1,58 @@
+"""``dfhunt conicity``: equivalent conicity against amplitude (EN 15302 integration or harmonic)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..geometry.conicity import CONICITY_METHODS, equivalent_conicity, read_delta_r_table
+from ._common import parse_amplitudes
+from .contact import add_geometry_options, contact_from_args, emit
+from . import CLIError
+
+DEFAULT_AMPLITUDES = "1:7.5:0.1"
+TABLE_COLUMNS = ("amplitude", "conicity", "valid", "reason", "wavelength")
+#: Lateral grid (mm) of the contact computation when conicity starts from profiles.
+CONTACT_Y = np.round(np.arange(-120, 121) * 0.1, 10)
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "conicity", help="equivalent conicity tan(gamma_e) against amplitude (EN 15302)",
+        description="Equivalent conicity from a Delta_r table (--delta-r FILE: columns y, delta_r in "
+                    "mm) or from wheel and rail profiles (--wheel ... --rail ...). Amplitudes whose "
+                    "cycle needs Delta_r outside the table are reported invalid, never extrapolated.")
+    p.add_argument("--delta-r", metavar="FILE", help="two-column y, delta_r file (mm)")
+    add_geometry_options(p, wheel_required=False)
+    p.add_argument("--amplitudes", default=DEFAULT_AMPLITUDES, metavar="START:STOP:STEP",
+                   help=f"amplitudes [mm], STOP included, or a comma list (default {DEFAULT_AMPLITUDES})")
+    p.add_argument("--method", choices=sorted(CONICITY_METHODS), default="en15302",
+                   help="en15302: the standard's integration method (Klingel); harmonic: describing "
+                        "function of Delta_r/2 with bias (default en15302)")
+    p.add_argument("--format", choices=("csv", "json", "table"), default="table")
+    p.add_argument("--output", metavar="FILE", help="write to FILE instead of standard output")
+    p.add_argument("--force", action="store_true", help="allow --output to replace an existing file")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    amps = parse_amplitudes(args.amplitudes)
+    if args.delta_r and (args.wheel or args.rail):
+        raise CLIError("give either --delta-r FILE or --wheel/--rail profiles, not both")
+    if args.delta_r:
+        table = read_delta_r_table(args.delta_r)
+        source = f"Delta_r table {args.delta_r}"
+        kw = {}
+    elif args.wheel and args.rail:
+        g = contact_from_args(args, CONTACT_Y)
+        table = g.delta_r_table()
+        source = f"contact of {g.wheel_right} on {g.rail_right} (gauge {g.setup.gauge:g} mm)"
+        kw = {"r0": 0.5 * (g.setup.radius_right + g.setup.radius_left),
+              "e": 0.5 * g.setup.measuring_circle_spacing}
+    else:
+        raise CLIError("give --delta-r FILE, or both --wheel FILE and --rail FILE")
+    res = equivalent_conicity(table, amps, args.method, **kw)
+    lo, hi = table.y_range
+    note = (f"{source}; method {args.method}; table y in [{lo:g}, {hi:g}] mm; "
+            f"{int(np.sum(~res.valid))} of {res.valid.size} amplitudes out of range")
+    emit(res, args, note, TABLE_COLUMNS)
+    return 0

@@ -1,0 +1,138 @@
+"""``dfhunt contact``: rigid contact geometry of a wheelset on two rails, one row per lateral displacement."""
+
+from __future__ import annotations
+
+import io
+import math
+import re
+import sys
+
+from ..geometry.contact import DEFAULT_Y_GRID, ContactSetup, contact_geometry
+from ..geometry.profiles import read_profile
+from ..results import write_text_safely
+from ._common import parse_float, parse_range, print_json, print_table
+
+DEFAULT_Y = "-8:8:0.1"
+TABLE_COLUMNS = ("y", "delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle_left",
+                 "y_wheel_right", "y_wheel_left", "valid", "reason")
+_DEFAULTS = ContactSetup()
+
+
+def parse_inclination(text: str) -> float:
+    """Rail inclination: ``1:40`` (ratio), ``0`` or an angle in rad."""
+    t = text.strip()
+    if ":" in t:
+        a, b = t.split(":", 1)
+        num, den = parse_float(a, "--rail-inclination"), parse_float(b, "--rail-inclination")
+        if den == 0:
+            raise ValueError("--rail-inclination: the ratio's denominator must not be 0 (e.g. 1:40)")
+        return math.atan(num / den)
+    return parse_float(t, "--rail-inclination")
+
+
+def add_geometry_options(p, *, wheel_required: bool = True) -> None:
+    """Profile files and the contact set-up (shared with ``dfhunt conicity``)."""
+    p.add_argument("--wheel", required=wheel_required, metavar="FILE",
+                   help="right (and left) wheel profile: SIMPACK .prw or two-column y z text (mm)")
+    p.add_argument("--left-wheel", metavar="FILE", help="left wheel profile if different")
+    p.add_argument("--rail", required=wheel_required, metavar="FILE",
+                   help="rail profile (both rails): SIMPACK .prr or two-column y z text (mm)")
+    p.add_argument("--left-rail", metavar="FILE", help="left rail profile if different")
+    p.add_argument("--profile-unit", choices=("mm", "m"), default="mm",
+                   help="unit of two-column text profiles (default mm)")
+    p.add_argument("--normalize-wheel", action="store_true",
+                   help="move the wheel profile(s) into the standard frame: flange inboard, origin "
+                        "70 mm from the flange back, z(0) = 0 (e.g. for measured wheels)")
+    p.add_argument("--drop-duplicates", action="store_true", help="drop repeated profile points")
+    g = p.add_argument_group("contact set-up (defaults: EN 15302 reference set-up)")
+    g.add_argument("--gauge", type=float, default=_DEFAULTS.gauge, help="track gauge [mm] (default %(default)s)")
+    g.add_argument("--gauge-depth", type=float, default=_DEFAULTS.gauge_depth,
+                   help="depth of the gauge points below the top of rail [mm] (default %(default)s)")
+    g.add_argument("--flange-back-spacing", type=float, default=_DEFAULTS.flange_back_spacing,
+                   help="distance between the flange backs [mm] (default %(default)s)")
+    g.add_argument("--wheel-radius", type=float, default=_DEFAULTS.radius_right,
+                   help="wheel radius on the measuring circle, both wheels [mm] (default %(default)s)")
+    g.add_argument("--left-wheel-radius", type=float, default=None,
+                   help="left wheel radius if different [mm]")
+    g.add_argument("--rail-inclination", default="0",
+                   help="cant added to the rail data: 1:40 or an angle in rad; 0 takes the data as "
+                        "installed (default 0)")
+    g.add_argument("--roll", action="store_true", help="solve the wheelset roll angle")
+    g.add_argument("--knife-edge", action="store_true", help="knife-edge rails (the report's assumption)")
+
+
+def contact_from_args(args, y=None):
+    """The ContactGeometry of the files and set-up named in ``args``."""
+    kw = {"unit": args.profile_unit, "duplicates": "drop" if args.drop_duplicates else "raise"}
+
+    def wheel(path):
+        w = read_profile(path, kind="wheel", **kw)
+        return w.normalized_wheel() if args.normalize_wheel else w
+
+    right_w = wheel(args.wheel)
+    left_w = wheel(args.left_wheel) if args.left_wheel else None
+    rail = read_profile(args.rail, kind="rail", **kw)
+    left_rail = read_profile(args.left_rail, kind="rail", **kw) if args.left_rail else None
+    setup = ContactSetup(
+        gauge=args.gauge, gauge_depth=args.gauge_depth, flange_back_spacing=args.flange_back_spacing,
+        radius_right=args.wheel_radius,
+        radius_left=args.wheel_radius if args.left_wheel_radius is None else args.left_wheel_radius,
+        rail_inclination=parse_inclination(args.rail_inclination), roll=args.roll,
+        knife_edge=args.knife_edge,
+    )
+    return contact_geometry(right_w, rail, DEFAULT_Y_GRID if y is None else y, left_wheel=left_w,
+                            left_rail=left_rail, setup=setup)
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "contact", help="rigid wheel-rail contact geometry: Delta_r(y), rolling radii, contact angles",
+        description="Rigid contact geometry of a wheelset on two rails for every lateral displacement "
+                    "y (mm): rolling radii, Delta_r = r_right - r_left, contact angles, contact "
+                    "points and their jumps. Defaults reproduce the EN 15302 reference set-up.")
+    add_geometry_options(p)
+    # let "--y -8:8:0.1" through: values starting with "-<digit>" are values, not options
+    # (argparse's own matcher accepts only plain negative numbers; no option here looks like one)
+    p._negative_number_matcher = re.compile(r"^-\d|^-\.\d")
+    p.add_argument("--y", default=DEFAULT_Y, metavar="START:STOP:STEP",
+                   help=f"lateral displacements [mm], STOP included, or a comma list (default {DEFAULT_Y})")
+    p.add_argument("--format", choices=("csv", "json", "table"), default="table")
+    p.add_argument("--output", metavar="FILE", help="write to FILE instead of standard output")
+    p.add_argument("--force", action="store_true", help="allow --output to replace an existing file")
+    p.set_defaults(func=run)
+
+
+def emit(result, args, note: str, table_columns) -> None:
+    """Write ``result`` as csv/json/table to stdout or ``--output``."""
+    if args.format == "csv":
+        text = result.to_csv()
+        head, rest = text.split("\n", 1)
+        text = head + "\n" + f"# {note}\n" + rest
+    elif args.format == "json":
+        buf = io.StringIO()
+        data = result.to_dict()
+        data["note"] = note
+        print_json(data, buf)
+        text = buf.getvalue()
+    else:
+        buf = io.StringIO()
+        buf.write(f"# {note}\n")
+        cols = result.columns()
+        print_table({k: cols[k] for k in table_columns}, result.units, buf)
+        text = buf.getvalue()
+    if args.output:
+        write_text_safely(args.output, text, overwrite=args.force)
+        print(f"wrote {args.output}", file=sys.stderr)
+    else:
+        sys.stdout.write(text)
+
+
+def run(args) -> int:
+    y = parse_range(args.y, "--y")
+    g = contact_from_args(args, y)
+    jumps = ", ".join(f"{j['side']} {j['y_from']:g}->{j['y_to']:g} mm" for j in g.jumps) or "none"
+    note = (f"wheel {g.wheel_right}/{g.wheel_left} on rail {g.rail_right}; gauge {g.setup.gauge:g} mm; "
+            f"roll {'on' if g.setup.roll else 'off'}; knife edge {'on' if g.setup.knife_edge else 'off'}; "
+            f"contact-point jumps: {jumps}")
+    emit(g, args, note, TABLE_COLUMNS)
+    return 0

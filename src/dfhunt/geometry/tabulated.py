@@ -1,0 +1,300 @@
+"""Tabulated wheel-rail pairs as objects of the wheelset *profile protocol*.
+
+A :class:`TabulatedProfile` holds ``Delta_r(y)`` on a grid — from a contact
+computation (:func:`dfhunt.geometry.contact_geometry`), a measured or
+published table, or a fitted profile — and gives the wheelset analyses
+(:func:`dfhunt.wheelset.critical_speed_curve` and the others) what they ask of
+a profile (see :mod:`dfhunt.wheelset.profile`): ``delta_r``,
+``conicity_map``, ``gravitational_force``, ``yaw_gravitational_stiffness`` and
+their describing functions, vectorized over amplitudes.
+
+Gravitational terms of a real wheel-rail pair
+---------------------------------------------
+The report derives (Section 2, virtual work, knife-edge rail)
+
+.. math::
+
+    F_g(y) = \\frac{W}{2l}\\,(\\Delta r + y\\,\\Delta r') + \\frac{W}{2}\\,(r_1' + r_2'),\\qquad
+    K_a(y) = \\frac{W l}{2}\\,(r_1' - r_2'),
+
+where ``r1' = g'(y)`` and ``r2' = -g'(-y)`` are the wheel slopes at the
+knife-edge contact points.  For a real pair the slopes at the contact points
+are the tangents of the **contact angles** ``delta_R``, ``delta_L`` (the
+common tangent of wheel and rail), so ``r1' -> tan(delta_R)`` and
+``r2' -> -tan(delta_L)``:
+
+* ``gravity='contact-angles'`` (default when the table carries contact
+  angles, i.e. from :func:`contact_geometry`):
+  ``F_g = W/(2l)(Delta_r + y Delta_r') + W/2 (tan delta_R - tan delta_L)``,
+  ``K_a = (W l/2)(tan delta_R + tan delta_L)``.  With knife-edge rails this is
+  exactly the report's expression.  It is an approximation for real rails in
+  that it keeps the report's rigid, roll-free virtual-work model (no
+  rail-curvature term in ``K_a``);
+* ``gravity='delta-r-only'`` (the only choice for a bare ``Delta_r`` table,
+  and recorded as such in :meth:`TabulatedProfile.to_dict` and
+  :attr:`gravity_note`): the contact angles are not known, and the
+  symmetric-pair approximation ``tan delta_R - tan delta_L ~ 0``,
+  ``tan delta_R + tan delta_L ~ Delta_r'`` is used (exact for a cone), i.e.
+  ``F_g ~ W/(2l)(Delta_r + y Delta_r')``, ``K_a ~ (W l/2) Delta_r'``.
+
+``Delta_r'`` is the central-difference slope of the table.  Between grid
+points everything is interpolated linearly; beyond the grid nothing is
+extrapolated: maps return NaN there and :meth:`in_domain` is False, so the
+wheelset analyses flag those amplitudes with a reason.
+
+Describing functions (numerical, uniform midpoint rule over one cycle of
+:data:`DF_NODES` points — spectrally accurate for smooth tables, second order
+across kinks):
+
+* ``conicity_df(Y, 'report')`` — cycle mean of ``Delta_r(y)/(2y)``;
+* ``conicity_df(Y, 'sidf')`` — first harmonic of ``Delta_r/2``;
+* ``gravitational_stiffness_df`` — first harmonic of ``F_g`` (rigid track);
+* ``yaw_gravitational_stiffness_df`` — cycle mean of ``K_a``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validation import as_amplitudes, check_positive
+from .conicity import DeltaRTable
+
+__all__ = ["TabulatedProfile", "GRAVITY_MODELS", "DF_NODES"]
+
+#: Quadrature nodes per cycle of the describing functions.
+DF_NODES = 1024
+#: Ways of obtaining F_g and K_a; see the module docstring.
+GRAVITY_MODELS = {
+    "contact-angles": "report's virtual-work F_g, K_a with the knife-edge wheel slopes replaced by "
+                      "the tangents of the contact angles",
+    "delta-r-only": "APPROXIMATION: contact angles unknown; tan(delta_R) - tan(delta_L) ~ 0 and "
+                    "tan(delta_R) + tan(delta_L) ~ dDelta_r/dy (exact for a cone)",
+}
+
+_LENGTH_TO_M = {"ft": 0.3048, "m": 1.0, "mm": 1e-3, "in": 0.0254}
+
+
+def _interp_nan(x, xp, fp):
+    x = np.asarray(x, dtype=float)
+    out = np.interp(x, xp, fp)
+    return np.where((x < xp[0]) | (x > xp[-1]), np.nan, out)
+
+
+@dataclass(frozen=True)
+class TabulatedProfile:
+    """A wheel-rail pair given by tables over the lateral displacement: the profile protocol.
+
+    Parameters
+    ----------
+    y_grid : array_like
+        Lateral displacement grid (length unit), strictly increasing, around 0.
+    delta_r_grid : array_like
+        ``Delta_r = r_right - r_left`` (length unit) on ``y_grid``.
+    tan_delta_right, tan_delta_left : array_like, optional
+        Tangents of the contact angles (dimensionless); both or neither.
+    length_unit : {'mm', 'm', 'ft', 'in'}, default 'mm'
+    name : str, default ''
+    gravity : {'contact-angles', 'delta-r-only'}, optional
+        How ``F_g`` and ``K_a`` are obtained (module docstring).  Default:
+        ``'contact-angles'`` when they are given, else ``'delta-r-only'``.
+
+    Examples
+    --------
+    >>> y = np.linspace(-8, 8, 161)
+    >>> p = TabulatedProfile(y, 2 * 0.2 * y, name="cone 0.2")       # mm
+    >>> round(float(p.conicity_df(3.0, "sidf")), 12), p.max_amplitude, p.gravity
+    (0.2, 8.0, 'delta-r-only')
+    >>> q = p.to_length_unit("ft")
+    >>> q.length_unit, round(q.max_amplitude, 6)
+    ('ft', 0.026247)
+    """
+
+    y_grid: np.ndarray
+    delta_r_grid: np.ndarray
+    tan_delta_right: np.ndarray | None = None
+    tan_delta_left: np.ndarray | None = None
+    length_unit: str = "mm"
+    name: str = ""
+    gravity: str | None = None
+
+    def __post_init__(self):
+        table = DeltaRTable(self.y_grid, self.delta_r_grid, self.length_unit, self.name)
+        y, d = np.array(table.y), np.array(table.delta_r)
+        if not y[0] < 0 < y[-1]:
+            raise ValueError(
+                f"`y` must extend on both sides of the centred position 0; got [{y[0]:g}, {y[-1]:g}]."
+            )
+        if self.length_unit not in _LENGTH_TO_M:
+            raise ValueError(f"`length_unit` must be one of {sorted(_LENGTH_TO_M)}; got {self.length_unit!r}.")
+        given = [self.tan_delta_right is not None, self.tan_delta_left is not None]
+        if any(given) and not all(given):
+            raise ValueError("give both `tan_delta_right` and `tan_delta_left`, or neither.")
+        for nm in ("tan_delta_right", "tan_delta_left"):
+            v = getattr(self, nm)
+            if v is not None:
+                a = np.array(v, dtype=float).ravel()
+                if a.shape != y.shape or not np.all(np.isfinite(a)):
+                    raise ValueError(f"`{nm}` must be finite and as long as `y` ({y.size}).")
+                a.flags.writeable = False
+                object.__setattr__(self, nm, a)
+        gravity = self.gravity
+        if gravity is None:
+            gravity = "contact-angles" if all(given) else "delta-r-only"
+        if gravity not in GRAVITY_MODELS:
+            raise ValueError(f"`gravity` must be one of {sorted(GRAVITY_MODELS)}; got {gravity!r}.")
+        if gravity == "contact-angles" and not all(given):
+            raise ValueError(
+                "gravity='contact-angles' needs `tan_delta_right` and `tan_delta_left`; build the "
+                "profile from a contact computation (TabulatedProfile.from_contact) or choose "
+                "gravity='delta-r-only' (an approximation)."
+            )
+        y.flags.writeable = False
+        d.flags.writeable = False
+        object.__setattr__(self, "y_grid", y)
+        object.__setattr__(self, "delta_r_grid", d)
+        object.__setattr__(self, "gravity", gravity)
+        slope = np.gradient(d, y)
+        slope.flags.writeable = False
+        object.__setattr__(self, "_slope", slope)
+
+    # -- construction ---------------------------------------------------------------
+    @classmethod
+    def from_contact(cls, contact, *, name: str | None = None) -> "TabulatedProfile":
+        """From a :class:`~dfhunt.geometry.contact.ContactGeometry` (its valid range around 0), mm."""
+        lo, hi = contact.valid_range()
+        m = (contact.y >= lo) & (contact.y <= hi)
+        nm = name if name is not None else f"{contact.wheel_right}/{contact.wheel_left} on {contact.rail_right}"
+        return cls(contact.y[m], contact.delta_r[m], np.tan(contact.contact_angle_right[m]),
+                   np.tan(contact.contact_angle_left[m]), "mm", nm, "contact-angles")
+
+    @classmethod
+    def from_delta_r(cls, table, *, name: str | None = None) -> "TabulatedProfile":
+        """From a :class:`~dfhunt.geometry.conicity.DeltaRTable` (``gravity='delta-r-only'``)."""
+        return cls(table.y, table.delta_r, length_unit=table.length_unit,
+                   name=table.name if name is None else name, gravity="delta-r-only")
+
+    # -- protocol: validity ---------------------------------------------------------------
+    @property
+    def max_amplitude(self) -> float:
+        """Largest amplitude ``Y`` with ``[-Y, Y]`` inside the table (length unit)."""
+        return float(min(self.y_grid[-1], -self.y_grid[0]))
+
+    def in_domain(self, y) -> np.ndarray:
+        """Boolean mask ``|y| <= max_amplitude``."""
+        return np.abs(np.asarray(y, dtype=float)) <= self.max_amplitude
+
+    @property
+    def gravity_note(self) -> str:
+        """How ``F_g`` and ``K_a`` are obtained (states any approximation)."""
+        return GRAVITY_MODELS[self.gravity]
+
+    def delta_r_table(self) -> DeltaRTable:
+        """The ``Delta_r`` table (for :func:`~dfhunt.geometry.equivalent_conicity`)."""
+        return DeltaRTable(self.y_grid, self.delta_r_grid, self.length_unit, self.name)
+
+    # -- protocol: maps -----------------------------------------------------------------------
+    def delta_r(self, y):
+        """``Delta_r(y)`` (length unit) by linear interpolation; NaN outside the table."""
+        return _interp_nan(y, self.y_grid, self.delta_r_grid)
+
+    def conicity_map(self, y):
+        """``Delta_r(y)/2`` (length unit); NaN outside the table."""
+        return 0.5 * self.delta_r(y)
+
+    def delta_r_slope(self, y):
+        """``dDelta_r/dy`` (dimensionless), central differences of the table, interpolated."""
+        return _interp_nan(y, self.y_grid, self._slope)
+
+    def _tan_sum_diff(self, y):
+        if self.gravity == "contact-angles":
+            tr = _interp_nan(y, self.y_grid, self.tan_delta_right)
+            tl = _interp_nan(y, self.y_grid, self.tan_delta_left)
+            return tr + tl, tr - tl
+        s = self.delta_r_slope(y)
+        return s, np.zeros_like(s)
+
+    def gravitational_force(self, y, W: float, l: float):
+        """Lateral gravitational force ``F_g(y)`` (force unit of ``W``); see the module docstring."""
+        y = np.asarray(y, dtype=float)
+        _, diff = self._tan_sum_diff(y)
+        return (W / (2.0 * l)) * (self.delta_r(y) + y * self.delta_r_slope(y)) + 0.5 * W * diff
+
+    def yaw_gravitational_stiffness(self, y, W: float, l: float):
+        """``K_a(y)`` (force x length / rad); see the module docstring."""
+        s, _ = self._tan_sum_diff(np.asarray(y, dtype=float))
+        return 0.5 * W * l * s
+
+    # -- protocol: describing functions --------------------------------------------------------
+    @staticmethod
+    def _nodes():
+        th = (np.arange(DF_NODES) + 0.5) * (2.0 * math.pi / DF_NODES)
+        return np.sin(th)
+
+    def _sample(self, amplitude):
+        Y = as_amplitudes(amplitude, "amplitude", self.length_unit)
+        s = self._nodes()
+        yq = Y[..., None] * s
+        outside = Y > self.max_amplitude
+        return Y, s, yq, outside
+
+    def conicity_df(self, amplitude, variant: str = "report"):
+        """Effective conicity describing function ``alpha_e*(Y)`` (dimensionless).
+
+        ``'report'``: cycle mean of ``Delta_r(y)/(2y)``; ``'sidf'``: first
+        harmonic of ``Delta_r/2`` (errata item 5).  ``Y = 0`` gives the centred
+        slope ``Delta_r'(0)/2`` for both; ``Y > max_amplitude`` gives NaN (the
+        callers flag it through :meth:`in_domain`).
+        """
+        from ..wheelset.report_df import CONICITY_DF_VARIANTS
+
+        if variant not in CONICITY_DF_VARIANTS:
+            raise ValueError(f"`variant` must be one of {CONICITY_DF_VARIANTS}; got {variant!r}.")
+        Y, s, yq, outside = self._sample(amplitude)
+        f = 0.5 * np.interp(yq, self.y_grid, self.delta_r_grid)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if variant == "report":
+                val = np.mean(f / yq, axis=-1)
+            else:
+                val = 2.0 * np.mean(f * s, axis=-1) / Y
+        val = np.where(Y == 0, 0.5 * float(np.interp(0.0, self.y_grid, self._slope)), val)
+        return np.where(outside, np.nan, val)
+
+    def gravitational_stiffness_df(self, amplitude, W: float, l: float):
+        """First-harmonic describing function ``K_g*(Y)`` of ``F_g`` (force/length), rigid track."""
+        Y, s, yq, outside = self._sample(amplitude)
+        yc = np.clip(yq, self.y_grid[0], self.y_grid[-1])
+        Fg = self.gravitational_force(yc, W, l)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            val = 2.0 * np.mean(Fg * s, axis=-1) / Y
+        y0 = np.array([-1e-9, 1e-9]) * max(1.0, self.max_amplitude)
+        k0 = float(np.diff(self.gravitational_force(y0, W, l))[0] / np.diff(y0)[0])
+        val = np.where(Y == 0, k0, val)
+        return np.where(outside, np.nan, val)
+
+    def yaw_gravitational_stiffness_df(self, amplitude, W: float, l: float):
+        """Cycle mean ``K_a*(Y)`` of ``K_a(y)`` (force x length / rad)."""
+        Y, s, yq, outside = self._sample(amplitude)
+        yc = np.clip(yq, self.y_grid[0], self.y_grid[-1])
+        val = np.mean(self.yaw_gravitational_stiffness(yc, W, l), axis=-1)
+        return np.where(outside, np.nan, val)
+
+    # -- units and export ---------------------------------------------------------------------
+    def to_length_unit(self, unit: str) -> "TabulatedProfile":
+        """The same pair with ``y`` and ``Delta_r`` in another length unit (``'ft'`` for the report's presets)."""
+        if unit not in _LENGTH_TO_M:
+            raise ValueError(f"`unit` must be one of {sorted(_LENGTH_TO_M)}; got {unit!r}.")
+        f = _LENGTH_TO_M[self.length_unit] / _LENGTH_TO_M[unit]
+        return TabulatedProfile(self.y_grid * f, self.delta_r_grid * f, self.tan_delta_right,
+                                self.tan_delta_left, unit, self.name, self.gravity)
+
+    def to_dict(self) -> dict:
+        """JSON-safe description, including how the gravitational terms are obtained."""
+        return {
+            "name": self.name, "kind": "tabulated", "length_unit": self.length_unit,
+            "validity": [float(self.y_grid[0]), float(self.y_grid[-1])], "max_amplitude": self.max_amplitude,
+            "n_points": int(self.y_grid.size), "gravity_model": self.gravity,
+            "gravity_note": self.gravity_note,
+        }

@@ -1,0 +1,123 @@
+"""Plots of wheel-rail geometry: profiles, contact tables (Delta_r, angles), equivalent conicity, fits."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._handle import PlotHandle, get_axes
+
+__all__ = ["profile_plot", "contact_plot", "conicity_plot", "fit_plot", "CONTACT_LABELS"]
+
+#: Axis labels of the columns of a ContactGeometry.
+CONTACT_LABELS = {
+    "delta_r": r"rolling-radius difference $\Delta r$",
+    "r_right": "right rolling radius", "r_left": "left rolling radius",
+    "contact_angle_right": "right contact angle", "contact_angle_left": "left contact angle",
+    "y_wheel_right": "right contact point on wheel", "y_wheel_left": "left contact point on wheel",
+    "y_rail_right": "right contact point on rail", "y_rail_left": "left contact point on rail",
+    "roll": "wheelset roll",
+}
+
+
+def profile_plot(profiles, ax=None, *, labels=None, **kwargs) -> PlotHandle:
+    """Draw one or more :class:`~dfhunt.geometry.profiles.ProfileData` (z against y, mm)."""
+    if hasattr(profiles, "graph"):
+        profiles = [profiles]
+    profiles = list(profiles)
+    if not profiles:
+        raise ValueError("`profiles` is empty.")
+    fig, ax = get_axes(ax)
+    lines = []
+    for i, p in enumerate(profiles):
+        lab = labels[i] if labels is not None else (p.name or p.kind)
+        lines.append(ax.plot(p.y, p.z, label=lab, **kwargs))
+    ax.set_xlabel("lateral coordinate y [mm] (negative: towards track centre)")
+    ax.set_ylabel("height z [mm]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    leg = ax.legend()
+    return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, leg)
+
+
+def contact_plot(contacts, quantity: str = "delta_r", ax=None, *, labels=None, reference=None,
+                 reference_label: str = "reference", mark_jumps: bool = True, **kwargs) -> PlotHandle:
+    """Plot a column of one or more :class:`~dfhunt.geometry.contact.ContactGeometry` against ``y``.
+
+    ``reference`` : optional ``(y, values)`` drawn as points (e.g. the EN 15302 reference Delta_r).
+    Contact-point jumps are marked with vertical dotted lines when ``mark_jumps``.
+    """
+    if hasattr(contacts, "delta_r_table"):
+        contacts = [contacts]
+    contacts = list(contacts)
+    if not contacts:
+        raise ValueError("`contacts` is empty.")
+    if quantity not in CONTACT_LABELS:
+        raise ValueError(f"unknown quantity {quantity!r}; available: {', '.join(CONTACT_LABELS)}")
+    fig, ax = get_axes(ax)
+    lines = []
+    for i, c in enumerate(contacts):
+        lab = labels[i] if labels is not None else f"{c.wheel_right} on {c.rail_right}"
+        v = np.where(c.valid, getattr(c, quantity), np.nan)
+        lines.append(ax.plot(c.y, v, label=lab, **kwargs))
+        if mark_jumps:
+            for j in c.jumps:
+                if j["side"] == "right":
+                    ax.axvline(0.5 * (j["y_from"] + j["y_to"]), ls=":", lw=0.8,
+                               color=lines[-1][0].get_color())
+    if reference is not None:
+        lines.append(ax.plot(reference[0], reference[1], ".", ms=3, color="k", label=reference_label))
+    unit = contacts[0].units.get(quantity, "")
+    ax.set_xlabel("lateral displacement y [mm]")
+    ax.set_ylabel(f"{CONTACT_LABELS[quantity]} [{unit}]")
+    ax.grid(True, alpha=0.3)
+    leg = ax.legend()
+    return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, leg)
+
+
+def conicity_plot(results, ax=None, *, labels=None, reference=None,
+                  reference_label: str = "EN 15302 reference", tolerance_band: bool = True,
+                  **kwargs) -> PlotHandle:
+    """Plot ``tan gamma_e`` against amplitude for one or more :class:`EquivalentConicity`.
+
+    ``reference`` : optional ``(amplitude, tan_gamma_e)``; with ``tolerance_band`` the EN 15302
+    acceptance band ``+-min(0.05, 0.5 ref)`` is shaded around it.
+    """
+    from ..geometry.conicity import en15302_tolerance
+
+    if hasattr(results, "conicity"):
+        results = [results]
+    results = list(results)
+    if not results:
+        raise ValueError("`results` is empty.")
+    fig, ax = get_axes(ax)
+    lines = []
+    for i, r in enumerate(results):
+        lab = labels[i] if labels is not None else f"{r.method} ({r.table.name})"
+        lines.append(ax.plot(r.amplitude, np.where(r.valid, r.conicity, np.nan), label=lab, **kwargs))
+    if reference is not None:
+        a, ref = (np.asarray(v, dtype=float) for v in reference)
+        if tolerance_band:
+            tol = en15302_tolerance(ref)
+            ax.fill_between(a, ref - tol, ref + tol, color="0.85", label="EN 15302 tolerance")
+        lines.append(ax.plot(a, ref, "k.", ms=3, label=reference_label))
+    ax.set_xlabel("amplitude [mm]")
+    ax.set_ylabel(r"equivalent conicity $\tan\gamma_e$")
+    ax.grid(True, alpha=0.3)
+    leg = ax.legend()
+    return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, leg)
+
+
+def fit_plot(fit, ax=None, **kwargs) -> PlotHandle:
+    """Residuals (rms, max) and design-matrix condition number against degree of a :class:`ProfileFit`."""
+    fig, ax = get_axes(ax)
+    l1 = ax.semilogy(fit.degrees, fit.rms_by_degree, "o-", label="rms residual [mm]", **kwargs)
+    l2 = ax.semilogy(fit.degrees, fit.max_by_degree, "s-", label="max residual [mm]", **kwargs)
+    ax2 = ax.twinx()
+    l3 = ax2.semilogy(fit.degrees, fit.condition_by_degree, "k:", label="condition number")
+    ax.axvline(fit.degree, color="0.5", lw=0.8)
+    ax.set_xlabel(f"degree ({fit.basis} basis)")
+    ax.set_ylabel("residual [mm]")
+    ax2.set_ylabel("condition number")
+    ax.grid(True, alpha=0.3)
+    leg = ax.legend(handles=[l1[0], l2[0], l3[0]])
+    return PlotHandle(np.array([l1, l2, l3], dtype=object), np.array([[ax, ax2]]), fig, leg)

@@ -1,0 +1,174 @@
+"""Rigid contact geometry: reproduction of the EN 15302 reference Delta_r from the reference profiles."""
+
+import math
+
+import numpy as np
+import pytest
+
+from dfhunt.geometry.conicity import en15302_tolerance, read_delta_r_table
+from dfhunt.geometry.contact import ContactSetup, contact_geometry, gauge_point
+from dfhunt.geometry.profiles import ProfileData, read_profile
+from dfhunt.wheelset.profile import PolynomialProfile
+
+CASES = {"E1": "RUIC519A", "E2": "RUIC519B"}
+#: Achieved agreement with the reference Delta_r (mm) on |y| <= 6.2 mm (max, rms) and the lateral
+#: offset (mm) of the steep flange part beyond: measured 0.166/0.046, 0.055/0.017; 0.104, 0.075.
+TOLERANCE = {"E1": (0.17, 0.05, 0.11), "E2": (0.06, 0.02, 0.08)}
+TREAD = 6.2
+
+
+@pytest.fixture(scope="module")
+def en(shared_dir):
+    d = shared_dir / "en15302"
+    rail = read_profile(d / "SUIC519A.dat", kind="rail")
+    out = {}
+    for case, wheel in CASES.items():
+        w = read_profile(d / f"{wheel}.dat", kind="wheel")
+        ref = read_delta_r_table(d / f"en15302_{case}_delta_r.csv")
+        con = np.loadtxt(d / f"en15302_{case}_conicity.csv", delimiter=",", skiprows=2)
+        out[case] = (w, rail, ref, con)
+    return out
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_reproduces_reference_delta_r(en, case):
+    w, rail, ref, _ = en[case]
+    g = contact_geometry(w, rail, ref.y)
+    assert g.valid.all()
+    tread = np.abs(ref.y) <= TREAD
+    err = np.abs(g.delta_r - ref.delta_r)[tread]
+    max_tol, rms_tol, lat_tol = TOLERANCE[case]
+    assert err.max() <= max_tol
+    assert math.sqrt(np.mean(err**2)) <= rms_tol
+    # beyond, on the flange, Delta_r rises up to 17 mm per mm of y: compare laterally instead
+    yf = np.round(np.arange(6.0, 7.0001, 0.01), 10)
+    gf = contact_geometry(w, rail, yf)
+    flange = ref.y > TREAD
+    y_at = np.interp(ref.delta_r[flange], np.maximum.accumulate(gf.delta_r), yf)
+    assert np.max(np.abs(y_at - ref.y[flange])) <= lat_tol
+    # antisymmetry of the symmetric set-up
+    np.testing.assert_allclose(g.delta_r, -g.delta_r[::-1], atol=1e-9)
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_conicity_from_own_delta_r_within_en15302_tolerance(en, case):
+    w, rail, ref, con = en[case]
+    g = contact_geometry(w, rail, ref.y)
+    amp, tref = con[:, 0], con[:, 1]
+    r = g.equivalent_conicity(amp)
+    supported = amp <= 6.8 + 1e-12
+    assert r.valid[supported].all() and not r.valid[~supported].any()
+    err = np.abs(r.conicity[supported] - tref[supported])
+    assert np.all(err <= en15302_tolerance(tref[supported]))
+
+
+def test_documented_conventions_are_the_ones_that_fit(en):
+    # The conventions were established from the data: alternatives do markedly worse on E2.
+    w, rail, ref, _ = en["E2"]
+    tread = np.abs(ref.y) <= TREAD
+
+    def err(**kw):
+        return np.abs(contact_geometry(w, rail, ref.y, **kw).delta_r - ref.delta_r)[tread].max()
+
+    base = err()
+    assert err(rail_inclination=math.atan(1 / 40)) > 5 * base  # cant is already in the rail data
+    assert err(rail_inclination=-math.atan(1 / 40), gauge_depth=13.0) > 5 * base
+    assert err(gauge=1435.16 - 0.2) > 5 * base  # gauge point 14 mm below the top of rail
+    assert err(flange_back_spacing=1360.4) > 5 * base
+
+
+def test_gauge_point_of_reference_rail(en):
+    _, rail, _, _ = en["E1"]
+    y, z = gauge_point(rail)
+    assert z == pytest.approx(rail.z.max() - 14.0, abs=2e-3)  # spline top vs data top
+    assert -32.5 < y < -32.3
+
+
+def test_knife_edge_reproduces_report_polynomial_map():
+    # the report's knife-edge model: r_right = r0 + g(y) - g(0), Delta_r = g(y) - g(-y)
+    prof = PolynomialProfile((0.0, 0.05, 2e-4, 3e-5, 0.0, 1e-7), length_unit="mm")
+    yw = np.linspace(-60, 60, 2401)
+    wheel = ProfileData(yw, -prof.g(-yw), "wheel", "poly")  # dfhunt frame: z(y_w) = -g(-y_w)
+    y = np.linspace(-10, 10, 41)
+    g = contact_geometry(wheel, None, y, knife_edge=True, radius_right=450, radius_left=450)
+    np.testing.assert_allclose(g.delta_r, prof.delta_r(y), atol=1e-9)
+    np.testing.assert_allclose(g.r_right, 450 + prof.g(y), atol=1e-9)
+    np.testing.assert_allclose(np.tan(g.contact_angle_right), prof.dg(y), atol=1e-6)
+    np.testing.assert_allclose(np.tan(g.contact_angle_left), prof.dg(-y), atol=1e-6)
+
+
+def test_cone_on_circular_head_exact():
+    # a 1:20 cone on a rail head that is a circle of radius 40 mm (not canted, no roll): contact
+    # where the rail slope equals the cone's, so r_right - r_left = 2 * 0.05 * y exactly and the
+    # rail contact point is fixed at y = -0.05 R / sqrt(1 + 0.05^2)
+    R = 40.0
+    yw = np.linspace(-70, 60, 2601)
+    cone = ProfileData(yw, 0.05 * yw, "wheel", "cone")
+    yr = np.linspace(-36, 36, 1441)
+    rail = ProfileData(yr, np.sqrt(R**2 - yr**2) - R, "rail", "circle")
+    y = np.linspace(-5, 5, 21)
+    g = contact_geometry(cone, rail, y)
+    np.testing.assert_allclose(g.delta_r, 0.1 * y, atol=2e-6)
+    np.testing.assert_allclose(g.contact_angle_right, math.atan(0.05), atol=1e-6)
+    np.testing.assert_allclose(g.y_rail_right, -0.05 * R / math.sqrt(1 + 0.05**2), atol=2e-3)
+
+
+def test_asymmetric_radii_shift_delta_r(en):
+    w, rail, ref, _ = en["E2"]
+    g = contact_geometry(w, rail, [0.0, 1.0], radius_right=460.5)
+    np.testing.assert_allclose(g.delta_r, [0.5, 0.5 + 0.05], atol=1e-6)
+
+
+def test_roll_option_runs_and_is_small(en):
+    w, rail, ref, _ = en["E1"]
+    g = contact_geometry(w, rail, ref.y[::10], roll=True)
+    assert g.valid.all()
+    assert np.all(np.abs(g.roll) < 1e-2) and np.all(np.sign(g.roll[ref.y[::10] != 0]) ==
+                                                    np.sign(ref.y[::10][ref.y[::10] != 0]))
+
+
+def test_jumps_reported(en):
+    w, rail, ref, _ = en["E2"]
+    g = contact_geometry(w, rail, ref.y)
+    j = [x for x in g.jumps if x["side"] == "right"]
+    assert j and j[0]["y_from"] == pytest.approx(2.9) and j[0]["wheel_to"] < -10
+
+
+def test_setup_validation():
+    with pytest.raises(ValueError, match="gauge"):
+        ContactSetup(gauge=-1)
+    with pytest.raises(ValueError, match="rail_inclination"):
+        ContactSetup(rail_inclination=2.5)
+    with pytest.raises(TypeError, match="wheel_base"):
+        ContactSetup().replace(wheel_base=2)
+    yw = np.linspace(-70, 60, 131)
+    cone = ProfileData(yw, -0.05 * yw, "wheel")
+    with pytest.raises(TypeError, match="bogus"):
+        contact_geometry(cone, cone, [0.0], bogus=1)
+    with pytest.raises(ValueError, match="rail profile is needed|a rail is needed"):
+        contact_geometry(cone, cone, [0.0])
+    with pytest.raises(ValueError, match="increasing"):
+        contact_geometry(cone, cone, [1.0, 0.0], knife_edge=True)
+
+
+def test_real_profiles_s1002_uic60_and_worn(shared_dir):
+    d = shared_dir / "profiles"
+    rail = read_profile(d / "MBench_UIC60_v3.prr")
+    s1002 = read_profile(d / "MBench_S1002_v3.prw")
+    worn = read_profile(d / "worn_high_mileage.prw").normalized_wheel()
+    y = np.round(np.arange(-80, 81) * 0.1, 10)
+    for w in (s1002, worn):
+        g = contact_geometry(w, rail, y)
+        lo, hi = g.valid_range()
+        assert lo <= -8 and hi >= 8
+        np.testing.assert_allclose(g.delta_r, -g.delta_r[::-1], atol=1e-9)
+        # flange contact: Delta_r at 8 mm well above the tread's
+        assert g.delta_r[-1] > 3.0
+        # the two conicity definitions agree to the EN tolerance's order on the tread
+        amp = np.array([2.0, 3.0, 4.0])
+        a = g.equivalent_conicity(amp, "en15302").conicity
+        b = g.equivalent_conicity(amp, "harmonic").conicity
+        assert np.all(np.abs(a - b) < 0.05)
+    # S1002 on UIC60 1:40: tan(gamma_e) at 3 mm in the range known for this pair (0.1 .. 0.3)
+    r = contact_geometry(s1002, rail, y).equivalent_conicity([3.0])
+    assert 0.1 < float(r.conicity[0]) < 0.3

@@ -1,0 +1,108 @@
+"""Tabulated wheel-rail pairs as profile-protocol objects feeding the wheelset analyses."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from dfhunt.geometry.contact import contact_geometry
+from dfhunt.geometry.profiles import ProfileData, read_profile
+from dfhunt.geometry.tabulated import GRAVITY_MODELS, TabulatedProfile
+from dfhunt.wheelset.closed_form import critical_speed_curve
+from dfhunt.wheelset.parameters import get_preset
+from dfhunt.wheelset.profile import PolynomialProfile, get_profile
+
+
+@pytest.fixture(scope="module")
+def garg_tabulated():
+    # the report's polynomial sampled as a knife-edge contact table: independent exact DFs exist
+    pp = get_profile("garg-conical-new")
+    y = np.linspace(-0.19, 0.19, 3801)
+    return pp, TabulatedProfile(y, pp.delta_r(y), pp.dg(y), pp.dg(-y), "ft", "garg tab")
+
+
+def test_describing_functions_match_exact_polynomial_ones(garg_tabulated):
+    pp, tp = garg_tabulated
+    p = get_preset("garg-base")
+    Y = np.linspace(0.005, 0.185, 10).reshape(2, 5)
+    for variant in ("report", "sidf"):
+        got = tp.conicity_df(Y, variant)
+        assert got.shape == (2, 5)
+        np.testing.assert_allclose(got, pp.conicity_df(Y, variant), rtol=1e-5)
+    kg = pp.gravitational_stiffness_df(Y, p.W, p.l)  # crosses zero: compare to its scale
+    np.testing.assert_allclose(tp.gravitational_stiffness_df(Y, p.W, p.l), kg, rtol=1e-4,
+                               atol=1e-4 * np.abs(kg).max())
+    np.testing.assert_allclose(tp.yaw_gravitational_stiffness_df(Y, p.W, p.l),
+                               pp.yaw_gravitational_stiffness_df(Y, p.W, p.l), rtol=3e-4)
+    yy = np.linspace(-0.18, 0.18, 7)
+    np.testing.assert_allclose(tp.gravitational_force(yy, p.W, p.l), pp.gravitational_force(yy, p.W, p.l),
+                               rtol=1e-3, atol=1e-3 * p.W * 0.01)
+
+
+def test_critical_speed_curve_runs_on_tabulated_and_matches_polynomial(garg_tabulated):
+    pp, tp = garg_tabulated
+    p = get_preset("garg-base")
+    Y = np.linspace(0.005, 0.185, 19)
+    a = critical_speed_curve(p, tp, Y)
+    b = critical_speed_curve(p, pp, Y)
+    np.testing.assert_allclose(a.V_cr, b.V_cr, rtol=1e-5)
+    c = critical_speed_curve(p, tp, [0.1, 0.25])
+    assert c.valid.tolist() == [True, False] and "validity" in c.reason[1]
+
+
+def test_cone_table_delta_r_only_model_is_exact_for_a_cone():
+    y = np.linspace(-10, 10, 201)
+    cone = TabulatedProfile(y, 2 * 0.1 * y)
+    assert cone.gravity == "delta-r-only" and "APPROXIMATION" in cone.to_dict()["gravity_note"]
+    ref = PolynomialProfile.cone(0.1, length_unit="mm")
+    Y = np.array([1.0, 5.0])
+    np.testing.assert_allclose(cone.gravitational_stiffness_df(Y, 100.0, 750.0),
+                               ref.gravitational_stiffness_df(Y, 100.0, 750.0), rtol=1e-9)
+    np.testing.assert_allclose(cone.yaw_gravitational_stiffness_df(Y, 100.0, 750.0),
+                               ref.yaw_gravitational_stiffness_df(Y, 100.0, 750.0), rtol=1e-9)
+
+
+@settings(max_examples=25, deadline=None)
+@given(a1=st.floats(0.01, 0.3), a3=st.floats(0, 1e-3), Y=st.floats(0.5, 9.5))
+def test_property_sidf_of_cubic(a1, a3, Y):
+    y = np.linspace(-10, 10, 2001)
+    t = TabulatedProfile(y, 2 * (a1 * y + a3 * y**3))
+    assert float(t.conicity_df(Y, "sidf")) == pytest.approx(a1 + 0.75 * a3 * Y**2, rel=1e-5)
+    assert float(t.conicity_df(Y, "report")) == pytest.approx(a1 + 0.5 * a3 * Y**2, rel=1e-5)
+
+
+def test_unit_conversion_and_domain():
+    y = np.linspace(-8, 8, 161)
+    t = TabulatedProfile(y, 2 * 0.2 * y)
+    f = t.to_length_unit("ft")
+    assert f.length_unit == "ft" and f.max_amplitude == pytest.approx(8e-3 / 0.3048)
+    assert float(f.conicity_df(3e-3 / 0.3048, "sidf")) == pytest.approx(0.2)
+    assert np.isnan(t.conicity_df(9.0)) and not t.in_domain(9.0)
+    assert np.isnan(t.delta_r(9.0))
+    with pytest.raises(ValueError, match="variant"):
+        t.conicity_df(1.0, "mean")
+    with pytest.raises(ValueError, match="both"):
+        TabulatedProfile(y, y, tan_delta_right=y)
+    with pytest.raises(ValueError, match="contact-angles"):
+        TabulatedProfile(y, y, gravity="contact-angles")
+    with pytest.raises(ValueError, match="unit"):
+        t.to_length_unit("furlong")
+    assert set(GRAVITY_MODELS) == {"contact-angles", "delta-r-only"}
+
+
+def test_s1002_and_worn_wheel_critical_speed(shared_dir):
+    d = shared_dir / "profiles"
+    rail = read_profile(d / "MBench_UIC60_v3.prr")
+    params = get_preset("garg-base").replace(r0=0.46 / 0.3048 * 1.0, l=0.75 / 0.3048)
+    y = np.round(np.arange(-100, 101) * 0.1, 10)
+    for wheel in (read_profile(d / "MBench_S1002_v3.prw"),
+                  read_profile(d / "worn_high_mileage.prw").normalized_wheel()):
+        prof = contact_geometry(wheel, rail, y).to_profile().to_length_unit("ft")
+        assert prof.gravity == "contact-angles"
+        Y = np.linspace(1, 12, 12) * 1e-3 / 0.3048
+        c = critical_speed_curve(params, prof, Y)
+        inside = Y <= prof.max_amplitude
+        assert not c.valid[~inside].any()
+        ok = c.valid & inside
+        assert ok.sum() >= 6
+        assert np.all(c.V_cr[ok] > 0) and np.all(np.isfinite(c.V_cr[ok]))
