@@ -249,3 +249,14 @@ def test_dfhunt_backlash_checked_with_python_control_df():
     assert abs(1 + complex(TEXTBOOK(1j * c.frequency)) * ref.describing_function(c.amplitude)) < 1e-10
     pc = control.describing_function_response(TEXTBOOK, ref, np.geomspace(0.21, 100, 300)).intersections
     assert len(pc) == 1 and pc[0][0] == pytest.approx(c.amplitude, rel=1e-4)
+
+
+def test_dfhunt_ideal_relay_scale_free():
+    # N = 4M/(pi A) (unbounded at 0, no breakpoint); G(j sqrt2) = -K/6 -> A = 4 M K / (6 pi)
+    *_, relay, _ = _blocks()
+    K, M = 3.0, 0.5
+    res = find_limit_cycles(control.tf(K, [1, 3, 2, 0]), relay(M))
+    assert len(res.cycles) == 1 and res.unconverged == ()
+    assert res.cycles[0].amplitude == pytest.approx(4 * M * K / (6 * math.pi), rel=1e-11)
+    assert res.cycles[0].frequency == pytest.approx(math.sqrt(2), rel=1e-12)
+    assert res.cycles[0].stable

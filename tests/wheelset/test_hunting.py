@@ -306,3 +306,26 @@ def test_speed_table_matches_hunting_limit_cycles(method):
         assert row["stable"] == [c.stable for c in cyc]
     with pytest.raises(ValueError, match="speeds"):
         bifurcation_diagram(BASE, CONICAL, speeds=[-1.0])
+
+
+def test_critical_speed_at_amplitude_every_route_keeps_shape():
+    from dfhunt.wheelset import critical_speed_curve
+    from dfhunt.wheelset.hunting import critical_speed_at_amplitude
+
+    Y = np.array([[0.0, 0.05, 0.1], [0.12, 0.15, 0.18]])
+    ref = critical_speed_curve(BASE, CONICAL, Y.ravel(), conicity_df="sidf")
+    for m in SPEED_METHODS:
+        out = critical_speed_at_amplitude(BASE, CONICAL, Y, method=m, conicity_df="sidf")
+        assert out["speed"].shape == Y.shape and out["valid"].all()
+        assert out["speed"].ravel() == pytest.approx(ref.V_cr, rel=1e-11)
+        assert out["frequency"].ravel() == pytest.approx(ref.frequency, rel=1e-11)
+
+
+def test_hunting_result_plot():
+    import matplotlib.pyplot as plt
+
+    r = hunting_limit_cycles(BASE, CONICAL, 183.5)
+    h = r.plot()
+    ax = h.axes[0, 0]
+    assert sum("stable" in t.get_text() for t in ax.texts) == 2
+    plt.close(h.figure)

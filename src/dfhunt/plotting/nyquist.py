@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["limit_cycle_plot"]
+__all__ = ["limit_cycle_plot", "hunting_nyquist_plot"]
 
 #: Curves are hidden beyond this multiple of the region of interest (poles on the axis).
 CLIP_FACTOR = 20.0
@@ -123,3 +123,47 @@ def limit_cycle_plot(result, ax=None, *, amplitude_ticks: int = 6, label_cycles:
     ax.set_title(title if title is not None else "Nyquist plot and −1/N locus")
     ax.legend(loc="best", fontsize=8)
     return _handle(lines, ax, fig)
+
+
+def hunting_nyquist_plot(result, ax=None, *, zoom: bool = True, **kwargs):
+    """Nyquist picture of a :class:`~dfhunt.wheelset.hunting.HuntingLimitCycles` result.
+
+    The conicity loop ``G_Y(j omega)`` at each cycle's amplitude and the locus
+    ``-1/alpha_e*(Y)``, with the result's cycles marked (filled: stable).
+
+    Parameters
+    ----------
+    result : HuntingLimitCycles
+    ax : matplotlib Axes, optional
+    zoom : bool, default True
+        Centre the view on the cycles (the loop's values there are ~ -1/alpha_e, far from -1).
+    **kwargs
+        Passed to :func:`limit_cycle_plot`.
+
+    Returns
+    -------
+    control.ControlPlot
+    """
+    from ..engine.limit_cycles import LimitCycle, LimitCycles
+
+    plant, block, Y = result.nyquist_problem()
+    cycles = []
+    for c in result.cycles:
+        G = complex(plant.frequency_response(c.amplitude, c.frequency))
+        N = complex(np.asarray(block.describing_function(c.amplitude)))
+        cycles.append(LimitCycle(c.amplitude, c.frequency, c.stable, abs(1 + G * N), float("nan"), N, G))
+    w = np.geomspace(1.0, 1e3, 800)
+    res = LimitCycles(cycles=tuple(cycles), unconverged=(), amplitudes=Y[Y > 0], omega=w, plant=plant,
+                      block=block)
+    kwargs.setdefault("title", f"V = {result.speed:g} {result.units.get('speed', '')} "
+                               f"({result.conicity_df} conicity DF, {result.method})")
+    h = limit_cycle_plot(res, ax=ax, **kwargs)
+    if zoom:
+        axis = h.axes[0, 0]
+        pts = [c.plant_response for c in cycles] or [complex(-1.0 / float(np.real(
+            np.asarray(block.describing_function(Y[len(Y) // 2])))))]
+        x0 = float(np.mean([p.real for p in pts]))
+        half = 0.25 * abs(x0)
+        axis.set_xlim(x0 - half, x0 + half)
+        axis.set_ylim(-half, half)
+    return h

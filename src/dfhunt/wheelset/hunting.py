@@ -133,8 +133,8 @@ class HuntingLimitCycles(TabularResult):
         ``'report'`` or ``'sidf'`` (errata item 5).
     amplitude_range : (float, float)
         Searched amplitude interval (length).
-    params, profile
-        Inputs, for the record.
+    params, profile, lateral_blocks
+        Inputs, for the record (and for :meth:`plot`).
     units : Mapping[str, str]
         Unit of every column and scalar.
     """
@@ -146,7 +146,22 @@ class HuntingLimitCycles(TabularResult):
     amplitude_range: tuple
     params: WheelsetParameters = field(repr=False)
     profile: object = field(repr=False)
+    lateral_blocks: tuple = field(default=(), repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
+
+    def plot(self, ax=None, **kwargs):
+        """Nyquist picture of the conicity loop at this speed; see
+        :func:`dfhunt.plotting.nyquist.hunting_nyquist_plot`."""
+        from ..plotting.nyquist import hunting_nyquist_plot
+
+        return hunting_nyquist_plot(self, ax=ax, **kwargs)
+
+    def nyquist_problem(self):
+        """``(plant, block, amplitudes)`` of the Nyquist route at this speed (for plotting)."""
+        prob = _QuasiLinearWheelset(self.params, self.profile, self.conicity_df,
+                                    tuple(self.lateral_blocks))
+        lo, hi = self.amplitude_range
+        return prob.nyquist_plant(self.speed), prob.conicity_block(), np.linspace(lo, hi, 401)
 
     _columns: ClassVar[tuple[str, ...]] = (
         "amplitude", "frequency", "stable", "residual", "effective_conicity",
@@ -541,7 +556,8 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
              "residual": "1", "effective_conicity": "1", "wavelength": L}
     return HuntingLimitCycles(
         cycles=cycles, speed=V, method=method, conicity_df=conicity_df,
-        amplitude_range=(float(Y[0]), float(Y[-1])), params=p, profile=profile, units=units,
+        amplitude_range=(float(Y[0]), float(Y[-1])), params=p, profile=profile,
+        lateral_blocks=tuple(lateral_blocks), units=units,
     )
 
 
