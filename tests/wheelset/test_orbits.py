@@ -137,7 +137,7 @@ def test_near_the_hopf_point_amplitude_and_frequency_tend_to_the_linear_values()
 
 
 def test_branch_through_the_fold_and_towards_the_hopf_point():
-    br = orbit_branch(P, PROF, (150.0, 190.0), start_speed=182.0, max_points=12)
+    br = orbit_branch(P, PROF, (150.0, 190.0), start_speed=182.0, max_points=12, step=0.08)
     assert np.all(np.diff(br.amplitude) > 0)
     st = br.stable
     flips = np.nonzero(st[1:] != st[:-1])[0]
@@ -152,6 +152,7 @@ def test_branch_through_the_fold_and_towards_the_hopf_point():
         assert again.amplitude == pytest.approx(o.amplitude, rel=1e-7)
     hopf = critical_speed_curve(P, PROF, [0.0]).V_cr[0]
     assert br.speed[0] - hopf < 0.5 and br.speed[0] > hopf
+    assert np.all(br.orbits[0].initial_state[0] * np.array([o.initial_state[0] for o in br.orbits]) > 0)
 
 
 def test_accuracy_table_pairs_predictions_with_exact_orbits(tmp_path):

@@ -496,13 +496,16 @@ class SpeedBranch(TabularResult):
 #: First continuation step, in the scaled arclength (y scaled by the profile's validity limit,
 #: speed by itself).
 BRANCH_STEP = 0.04
+#: Default largest continuation step, as a multiple of the first one.
+BRANCH_MAX_STEP_FACTOR = 2.5
 #: Smallest amplitude followed towards the Hopf point, as a fraction of the validity limit.
 BRANCH_MIN_AMPLITUDE_FRACTION = 0.02
 
 
 def orbit_branch(params: WheelsetParameters, profile, speed_range, *, start=None,
                  start_speed: float | None = None, conicity_df: str = "sidf", lateral_blocks=(),
-                 step: float = BRANCH_STEP, max_points: int = 200, min_amplitude: float | None = None,
+                 step: float = BRANCH_STEP, max_step: float | None = None, max_points: int = 200,
+                 min_amplitude: float | None = None,
                  progress: Callable | None = None, rtol: float = ORBIT_RTOL, atol: float = ORBIT_ATOL,
                  **kwargs) -> SpeedBranch:
     """Follow the hunting orbits in the speed by pseudo-arclength continuation.
@@ -526,7 +529,11 @@ def orbit_branch(params: WheelsetParameters, profile, speed_range, *, start=None
     start_speed : float, optional
         Default: the middle of ``speed_range``.
     step : float
-        First step in the scaled arclength.
+        First step in the scaled arclength (``y`` scaled by the profile's
+        validity limit, the speed by the starting speed).
+    max_step : float, optional
+        Largest step (default ``BRANCH_MAX_STEP_FACTOR * step``), which sets how
+        finely the fold is resolved.
     max_points : int
         Largest number of orbits per direction.
     min_amplitude : float, optional
@@ -574,8 +581,14 @@ def orbit_branch(params: WheelsetParameters, profile, speed_range, *, start=None
     ratio = yscale / max(first.amplitude, 1e-300)
     scales = np.concatenate([np.maximum(smax * ratio, 1e-300), [orb0.period, first.speed]])
 
+    sign = math.copysign(1.0, first.initial_state[0])
+
     def stop(o):
         amp = o.max_abs(0)
+        if math.copysign(1.0, o.initial_state[0]) != sign:
+            # y(0) changed sign: the orbit shrank through the Hopf point and re-emerged
+            # half a period out of phase (the same family traced again)
+            return f"passed through the Hopf point near V = {o.parameter:.6g} {L}/{T}"
         if not lo <= o.parameter <= hi:
             return f"speed {o.parameter:.6g} {L}/{T} left the range [{lo:g}, {hi:g}]"
         if amp > ymax:
@@ -585,13 +598,14 @@ def orbit_branch(params: WheelsetParameters, profile, speed_range, *, start=None
         return None
 
     halves, reasons = [], []
-    sign = math.copysign(1.0, first.initial_state[0])
     for d in (-1.0, 1.0):
         direction = np.zeros(6)
         direction[0] = d * sign
         br = continue_periodic_orbits(eq.rhs, orb0, first.speed, step=step, method="pseudo-arclength",
                                       jac=eq.jacobian, parameter_derivative=eq.speed_derivative,
                                       scales=scales, max_points=max_points, stop=stop,
+                                      max_step=BRANCH_MAX_STEP_FACTOR * step if max_step is None
+                                      else float(max_step),
                                       progress=progress, direction=direction)
         pts = [o for o in br.orbits[1:] if stop(o) is None]
         halves.append(pts)
