@@ -26,7 +26,11 @@ imaginary eigenvalues ``+-j omega`` of ``A(Y, V)``.  The routes, registered in
 
 All three find *every* cycle whose amplitude lies in the profile's validity
 interval (bracketing on a fine vectorized grid, then refining), and agree to
-about 1e-12 relative for the same conicity variant.
+about 1e-12 relative for the same conicity variant.  Two cycles closer together
+than the grid spacing — within about 1e-8 (relative) of the speed of a fold — share
+one grid cell and are not bracketed; refine ``amplitudes`` there.  Near the Hopf
+point the amplitude is ill-conditioned (``V(Y) - V(0) ~ Y^2``), so the routes agree
+only to ``eps / (Y dV/dY)`` relative.
 
 Stability
 ---------
@@ -459,7 +463,7 @@ def _nyquist_route(problem: _QuasiLinearWheelset, V: float, Y: np.ndarray) -> li
     """Intersections of ``G_Y(j omega)`` with ``-1/alpha_e*(Y)`` by the generic SISO engine."""
     res = find_limit_cycles(problem.nyquist_plant(V), problem.conicity_block(), amplitudes=Y)
     if res.unconverged:
-        raise RuntimeError(
+        raise ValueError(
             f"the Nyquist route left {len(res.unconverged)} candidate(s) unconverged at V = {V:g}: "
             f"{res.unconverged[:3]}; refine the amplitude grid or use method='harmonic-balance'."
         )
