@@ -260,3 +260,16 @@ def test_dfhunt_ideal_relay_scale_free():
     assert res.cycles[0].amplitude == pytest.approx(4 * M * K / (6 * math.pi), rel=1e-11)
     assert res.cycles[0].frequency == pytest.approx(math.sqrt(2), rel=1e-12)
     assert res.cycles[0].stable
+
+
+def test_result_outputs(tmp_path):
+    import json
+
+    res = find_limit_cycles(TEXTBOOK, n_saturation, np.geomspace(1e-2, 1e3, 300))
+    d = res.to_dict()
+    json.dumps(d, allow_nan=False)
+    assert d["cycles"][0]["gain"]["imag"] == 0.0 and d["units"]["frequency"] == "rad/time"
+    text = res.to_csv(tmp_path / "lc.csv")
+    assert text.startswith("# units:") and "gain_real,gain_imag" in text.splitlines()[1]
+    with pytest.raises(FileExistsError):
+        res.to_csv(tmp_path / "lc.csv")
