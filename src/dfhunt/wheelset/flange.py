@@ -47,7 +47,7 @@ def flange_contact(clearance: float, stiffness: float, series_stiffness: float =
     Examples
     --------
     >>> fl = flange_contact(0.03, 2e5)
-    >>> float(fl(0.05)), float(fl.describing_function(0.02).real)
+    >>> round(float(fl(0.05)), 9), float(fl.describing_function(0.02).real)
     (4000.0, 0.0)
     """
     from dfhunt.nonlinearities.deadband_spring import deadband_spring
