@@ -99,9 +99,23 @@ def bench_siso():
         ("dead zone 0.5, 8/(s^3+2s^2+2s+1)", control.tf(8, [1, 2, 2, 1]), dead_zone(0.5),
          dead_zone(0.5), np.geomspace(0.5, 500, 300)),
     ]
+    # the wheelset's conicity loop at 150 ft/s with K_g*, K_a* frozen at the cycle's amplitude
+    from dfhunt.nonlinearities.profile_terms import conicity_block
+    from dfhunt.wheelset import Wheelset
+    from dfhunt.wheelset.report_df import series_stiffness
+
+    params, profile = get_preset("garg-base"), get_profile("garg-conical-new")
+    Y0 = hunting_limit_cycles(params, profile, 150.0).cycles[0].amplitude
+    kg = float(series_stiffness(profile.gravitational_stiffness_df(Y0, params.W, params.l), params.k_track))
+    ka = float(profile.yaw_gravitational_stiffness_df(Y0, params.W, params.l))
+    loop = Wheelset(params).conicity_loop(150.0, kg, ka)
+    cb = conicity_block(profile, "report")
+    cases.append((f"wheelset conicity loop, V=150 ft/s, K frozen at Y={Y0:.6f} ft", loop, cb, cb,
+                  np.linspace(0.001, 0.185, 300)))
     rows = []
     for name, G, blk, pc_blk, A in cases:
-        t_df, res = best_time(lambda: dfhunt.find_limit_cycles(G, blk))
+        grid = A if name.startswith("wheelset") else None  # the profile block needs its validity grid
+        t_df, res = best_time(lambda: dfhunt.find_limit_cycles(G, blk, grid))
         N = lambda a: complex(np.asarray(blk.describing_function(a)))
         ours = [{"amplitude": c.amplitude, "frequency": c.frequency, "stable": c.stable,
                  "residual": _residual(G, N, c.amplitude, c.frequency)} for c in res.cycles]

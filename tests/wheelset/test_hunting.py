@@ -329,3 +329,25 @@ def test_hunting_result_plot():
     ax = h.axes[0, 0]
     assert sum("stable" in t.get_text() for t in ax.texts) == 2
     plt.close(h.figure)
+
+
+@pytest.mark.parametrize("variant", ["report", "sidf"])
+def test_frozen_conicity_loop_through_python_control_has_the_same_cycle(variant):
+    # Freeze K_g*, K_a* at a cycle's amplitude: Wheelset.conicity_loop is then an ordinary
+    # python-control ss, and the conicity block alone must intersect it at the same (Y, omega).
+    from dfhunt.engine.limit_cycles import find_limit_cycles
+    from dfhunt.nonlinearities.profile_terms import conicity_block
+
+    V = 150.0
+    c0 = hunting_limit_cycles(BASE, CONICAL, V, conicity_df=variant).cycles[0]
+    Y = c0.amplitude
+    kg = float(series_stiffness(CONICAL.gravitational_stiffness_df(Y, BASE.W, BASE.l), BASE.k_track))
+    ka = float(CONICAL.yaw_gravitational_stiffness_df(Y, BASE.W, BASE.l))
+    loop = Wheelset(BASE).conicity_loop(V, kg, ka)
+    res = find_limit_cycles(loop, conicity_block(CONICAL, variant), np.linspace(0.0, 0.185, 801))
+    match = [c for c in res.cycles if abs(c.amplitude - Y) < 1e-3]
+    assert len(match) == 1
+    assert match[0].amplitude == pytest.approx(Y, rel=1e-10)
+    assert match[0].frequency == pytest.approx(c0.frequency, rel=1e-10)
+    assert abs(1 + complex(loop(1j * match[0].frequency)) * conicity_block(CONICAL, variant)
+               .describing_function(Y).real) < 1e-10
