@@ -49,7 +49,7 @@ from .time_domain import WheelsetEquations
 __all__ = [
     "WheelsetOrbit", "WheelsetOrbits", "SpeedBranch", "DFAccuracyTable",
     "periodic_orbit", "periodic_orbits", "orbit_branch", "describing_function_accuracy",
-    "describing_function_guesses", "ORBIT_RTOL", "ORBIT_ATOL",
+    "describing_function_guesses", "guess_state", "ORBIT_RTOL", "ORBIT_ATOL",
 ]
 
 #: Relative tolerance of the orbit integration: amplitudes converge to ~1e-9 relative.
@@ -243,8 +243,22 @@ def describing_function_guesses(params: WheelsetParameters, profile, speed: floa
                                       lateral_blocks=tuple(lateral_blocks)).cycles)
 
 
-def _guess_state(params, profile, speed, amplitude, frequency, blocks):
-    """``y = Y cos(w t)`` and ``psi`` from the quasi-linear lateral equation, at ``t = 0``."""
+def guess_state(params: WheelsetParameters, profile, speed: float, amplitude: float,
+                frequency: float, lateral_blocks=()):
+    """The state on a describing-function cycle at ``t = 0``, and its period.
+
+    ``y = Y cos(omega t)``, so ``y(0) = Y``, ``y_dot(0) = 0``, and ``psi`` from the
+    quasi-linear lateral equation
+    ``psi = ((k_y + K_g*(Y) - m omega^2) y + (2 f_L/V) y') / (2 f_L)`` (rigid track).
+
+    Returns
+    -------
+    state : ndarray, shape (4,)
+        ``(y, y_dot, psi, psi_dot)`` (length, length/time, rad, rad/time).
+    period : float
+        ``2 pi / omega`` (time).
+    """
+    blocks = tuple(lateral_blocks)
     p = params
     Y, w, V = float(amplitude), float(frequency), float(speed)
     kg = float(np.asarray(profile.gravitational_stiffness_df(Y, p.W, p.l)))
@@ -264,14 +278,14 @@ def _as_guess(guess, params, profile, speed, conicity_df, blocks):
     if isinstance(guess, PeriodicOrbit):
         return guess.initial_state.copy(), guess.period, "periodic orbit"
     if hasattr(guess, "amplitude") and hasattr(guess, "frequency"):
-        x, T = _guess_state(params, profile, speed, guess.amplitude, guess.frequency, blocks)
+        x, T = guess_state(params, profile, speed, guess.amplitude, guess.frequency, blocks)
         kind = "stable" if getattr(guess, "stable", False) else "unstable"
         return x, T, f"describing-function cycle Y={guess.amplitude:.6g} ({kind})"
     if isinstance(guess, (tuple, list)) and len(guess) == 2:
         Y, w = (float(v) for v in guess)
         check_positive(Y, "guess amplitude", params.units.length)
         check_positive(w, "guess frequency", f"rad/{params.units.time}")
-        x, T = _guess_state(params, profile, speed, Y, w, blocks)
+        x, T = guess_state(params, profile, speed, Y, w, blocks)
         return x, T, f"(Y, omega) = ({Y:.6g}, {w:.6g})"
     if guess is None:
         cycles = describing_function_guesses(params, profile, speed, conicity_df=conicity_df,

@@ -55,7 +55,7 @@ SIMULATION_ATOL = 1e-12
 SIMULATION_SAMPLES = 4001
 #: Step of the 5-point finite-difference slope of a map without an analytic derivative,
 #: as a fraction of the map's length scale (profile validity limit, else 1 length unit).
-MAP_FD_FRACTION = 1e-3
+MAP_FD_FRACTION = 1e-4
 
 #: Termination reasons of a :class:`Simulation`.
 TERMINATIONS = {
@@ -161,7 +161,7 @@ class _LateralBlock:
             )
         self.block = block
         self._deriv = getattr(block, "derivative", None)
-        self._h = MAP_FD_FRACTION * scale * 1e-2
+        self._h = MAP_FD_FRACTION * scale
 
     def __call__(self, y: float):
         if callable(self._deriv):
