@@ -465,13 +465,17 @@ def _harmonic(table: DeltaRTable, A: np.ndarray):
     bracket = fits & (m_lo <= 0) & (m_hi >= 0)
     # symmetric (odd) tables: B = 0 exactly when the mean vanishes there
     exact0 = fits & (lo <= 0) & (hi >= 0) & (np.abs(m0) <= 1e-14 * (1.0 + np.max(np.abs(table.delta_r))))
-    a, b = lo.copy(), hi.copy()
-    for _ in range(BISECTION_STEPS):
-        mid = 0.5 * (a + b)
-        pos = mean_dr(mid) > 0
-        b = np.where(pos, mid, b)
-        a = np.where(pos, a, mid)
-    B = np.where(exact0, 0.0, 0.5 * (a + b))
+    B = np.zeros(n)
+    todo = np.flatnonzero(bracket & ~exact0)  # only asymmetric cycles need a bias search
+    if todo.size:
+        a, b, At = lo[todo], hi[todo], A[todo]
+        for _ in range(BISECTION_STEPS):
+            mid = 0.5 * (a + b)
+            pos = np.mean(np.interp(mid[:, None] + At[:, None] * s[None, :], table.y,
+                                    table.delta_r), axis=1) > 0
+            b = np.where(pos, mid, b)
+            a = np.where(pos, a, mid)
+        B[todo] = 0.5 * (a + b)
     yq = B[:, None] + A[:, None] * s[None, :]
     f = 0.5 * np.interp(yq, table.y, table.delta_r)
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -42,9 +42,9 @@ points everything is interpolated linearly; beyond the grid nothing is
 extrapolated: maps return NaN there and :meth:`in_domain` is False, so the
 wheelset analyses flag those amplitudes with a reason.
 
-Describing functions (numerical, uniform midpoint rule over one cycle of
-:data:`DF_NODES` points — spectrally accurate for smooth tables, second order
-across kinks):
+Describing functions (numerical, vectorized over amplitudes; by default the
+engine's breakpoint-exact integration of the interpolated table, see
+:data:`DF_QUADRATURES`):
 
 * ``conicity_df(Y, 'report')`` — cycle mean of ``Delta_r(y)/(2y)``;
 * ``conicity_df(Y, 'sidf')`` — first harmonic of ``Delta_r/2``;
@@ -62,7 +62,7 @@ import numpy as np
 from .._validation import as_amplitudes, check_positive
 from .conicity import DeltaRTable
 
-__all__ = ["TabulatedProfile", "GRAVITY_MODELS", "DF_NODES"]
+__all__ = ["TabulatedProfile", "GRAVITY_MODELS", "DF_NODES", "DF_QUADRATURES"]
 
 #: Quadrature nodes per cycle of the describing functions.
 DF_NODES = 1024
@@ -75,6 +75,44 @@ GRAVITY_MODELS = {
 }
 
 _LENGTH_TO_M = {"ft": 0.3048, "m": 1.0, "mm": 1e-3, "in": 0.0254}
+
+
+def _engine_first_harmonic(f, Y, breakpoints):
+    from ..engine.describing import describing_function
+
+    return describing_function(f, Y, breakpoints=breakpoints, name="tabulated map").real
+
+
+def _engine_cycle_mean(g, Y, breakpoints):
+    from ..engine.describing import cycle_mean
+
+    return cycle_mean(g, Y, breakpoints=breakpoints, name="tabulated map")
+
+
+def _midpoint_samples(Y):
+    s = np.sin((np.arange(DF_NODES) + 0.5) * (2.0 * math.pi / DF_NODES))
+    return s, Y[:, None] * s[None, :]
+
+
+def _midpoint_first_harmonic(f, Y, breakpoints):
+    s, yq = _midpoint_samples(Y)
+    return 2.0 * np.mean(f(yq) * s[None, :], axis=-1) / Y
+
+
+def _midpoint_cycle_mean(g, Y, breakpoints):
+    _, yq = _midpoint_samples(Y)
+    return np.mean(g(yq), axis=-1)
+
+
+#: Quadratures of the describing functions: name -> {'first_harmonic', 'cycle_mean'}.
+#: 'engine' — :func:`dfhunt.engine.describing.describing_function` / ``cycle_mean`` with every
+#: table node declared a breakpoint: each linear piece integrated to rounding (exact for the
+#: interpolated table).  'midpoint' — the uniform midpoint rule with :data:`DF_NODES` nodes per
+#: cycle (second order across the table's kinks; 1e-4 relative on 200-node tables), faster.
+DF_QUADRATURES = {
+    "engine": {"first_harmonic": _engine_first_harmonic, "cycle_mean": _engine_cycle_mean},
+    "midpoint": {"first_harmonic": _midpoint_first_harmonic, "cycle_mean": _midpoint_cycle_mean},
+}
 
 
 def _interp_nan(x, xp, fp):
@@ -100,6 +138,8 @@ class TabulatedProfile:
     gravity : {'contact-angles', 'delta-r-only'}, optional
         How ``F_g`` and ``K_a`` are obtained (module docstring).  Default:
         ``'contact-angles'`` when they are given, else ``'delta-r-only'``.
+    quadrature : {'engine', 'midpoint'}, default 'engine'
+        How the describing functions are integrated (:data:`DF_QUADRATURES`).
 
     Examples
     --------
@@ -119,6 +159,7 @@ class TabulatedProfile:
     length_unit: str = "mm"
     name: str = ""
     gravity: str | None = None
+    quadrature: str = "engine"
 
     def __post_init__(self):
         table = DeltaRTable(self.y_grid, self.delta_r_grid, self.length_unit, self.name)
@@ -143,6 +184,8 @@ class TabulatedProfile:
         gravity = self.gravity
         if gravity is None:
             gravity = "contact-angles" if all(given) else "delta-r-only"
+        if self.quadrature not in DF_QUADRATURES:
+            raise ValueError(f"`quadrature` must be one of {sorted(DF_QUADRATURES)}; got {self.quadrature!r}.")
         if gravity not in GRAVITY_MODELS:
             raise ValueError(f"`gravity` must be one of {sorted(GRAVITY_MODELS)}; got {gravity!r}.")
         if gravity == "contact-angles" and not all(given):
@@ -228,17 +271,23 @@ class TabulatedProfile:
         return 0.5 * W * l * s
 
     # -- protocol: describing functions --------------------------------------------------------
-    @staticmethod
-    def _nodes():
-        th = (np.arange(DF_NODES) + 0.5) * (2.0 * math.pi / DF_NODES)
-        return np.sin(th)
-
-    def _sample(self, amplitude):
+    def _df(self, kind: str, fn, amplitude, at_zero: float):
+        """Run the chosen quadrature on the in-table, non-zero amplitudes; NaN beyond the table."""
         Y = as_amplitudes(amplitude, "amplitude", self.length_unit)
-        s = self._nodes()
-        yq = Y[..., None] * s
-        outside = Y > self.max_amplitude
-        return Y, s, yq, outside
+        out = np.full(Y.shape, np.nan)
+        out[Y == 0] = at_zero
+        live = (Y > 0) & (Y <= self.max_amplitude)
+        if np.any(live):
+            Yl = Y[live]
+            bp = np.unique(np.abs(self.y_grid))
+            bp = bp[bp <= Yl.max()]
+            lo, hi = float(self.y_grid[0]), float(self.y_grid[-1])
+
+            def inside(x):  # quadratures may sample the end point A a rounding error beyond it
+                return fn(np.clip(x, lo, hi))
+
+            out[live] = DF_QUADRATURES[self.quadrature][kind](inside, Yl, bp)
+        return out
 
     def conicity_df(self, amplitude, variant: str = "report"):
         """Effective conicity describing function ``alpha_e*(Y)`` (dimensionless).
@@ -252,34 +301,28 @@ class TabulatedProfile:
 
         if variant not in CONICITY_DF_VARIANTS:
             raise ValueError(f"`variant` must be one of {CONICITY_DF_VARIANTS}; got {variant!r}.")
-        Y, s, yq, outside = self._sample(amplitude)
-        f = 0.5 * np.interp(yq, self.y_grid, self.delta_r_grid)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            if variant == "report":
-                val = np.mean(f / yq, axis=-1)
-            else:
-                val = 2.0 * np.mean(f * s, axis=-1) / Y
-        val = np.where(Y == 0, 0.5 * float(np.interp(0.0, self.y_grid, self._slope)), val)
-        return np.where(outside, np.nan, val)
+        slope0 = 0.5 * float(np.interp(0.0, self.y_grid, self._slope))
+        yg, dg = self.y_grid, self.delta_r_grid
+        if variant == "sidf":
+            return self._df("first_harmonic", lambda x: 0.5 * np.interp(x, yg, dg), amplitude, slope0)
+
+        def secant(x):
+            x = np.asarray(x, dtype=float)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                return np.where(x == 0, slope0, 0.5 * np.interp(x, yg, dg) / np.where(x == 0, 1.0, x))
+
+        return self._df("cycle_mean", secant, amplitude, slope0)
 
     def gravitational_stiffness_df(self, amplitude, W: float, l: float):
         """First-harmonic describing function ``K_g*(Y)`` of ``F_g`` (force/length), rigid track."""
-        Y, s, yq, outside = self._sample(amplitude)
-        yc = np.clip(yq, self.y_grid[0], self.y_grid[-1])
-        Fg = self.gravitational_force(yc, W, l)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            val = 2.0 * np.mean(Fg * s, axis=-1) / Y
         y0 = np.array([-1e-9, 1e-9]) * max(1.0, self.max_amplitude)
         k0 = float(np.diff(self.gravitational_force(y0, W, l))[0] / np.diff(y0)[0])
-        val = np.where(Y == 0, k0, val)
-        return np.where(outside, np.nan, val)
+        return self._df("first_harmonic", lambda x: self.gravitational_force(x, W, l), amplitude, k0)
 
     def yaw_gravitational_stiffness_df(self, amplitude, W: float, l: float):
         """Cycle mean ``K_a*(Y)`` of ``K_a(y)`` (force x length / rad)."""
-        Y, s, yq, outside = self._sample(amplitude)
-        yc = np.clip(yq, self.y_grid[0], self.y_grid[-1])
-        val = np.mean(self.yaw_gravitational_stiffness(yc, W, l), axis=-1)
-        return np.where(outside, np.nan, val)
+        k0 = float(self.yaw_gravitational_stiffness(0.0, W, l))
+        return self._df("cycle_mean", lambda x: self.yaw_gravitational_stiffness(x, W, l), amplitude, k0)
 
     # -- units and export ---------------------------------------------------------------------
     def to_length_unit(self, unit: str) -> "TabulatedProfile":
@@ -288,7 +331,7 @@ class TabulatedProfile:
             raise ValueError(f"`unit` must be one of {sorted(_LENGTH_TO_M)}; got {unit!r}.")
         f = _LENGTH_TO_M[self.length_unit] / _LENGTH_TO_M[unit]
         return TabulatedProfile(self.y_grid * f, self.delta_r_grid * f, self.tan_delta_right,
-                                self.tan_delta_left, unit, self.name, self.gravity)
+                                self.tan_delta_left, unit, self.name, self.gravity, self.quadrature)
 
     def to_dict(self) -> dict:
         """JSON-safe description, including how the gravitational terms are obtained."""
