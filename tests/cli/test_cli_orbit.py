@@ -61,3 +61,16 @@ def test_no_cycle_means_an_empty_list(capsys):
     d = json.loads(out)
     assert d["orbits"] == [] and d["failures"] == []
     assert math.isfinite(d["speeds"][0])
+
+
+def test_flange_option_flows_through(capsys):
+    code, out, _ = run(["orbit", "--speed", "150", "--conicity-df", "sidf", "--flange", "0.1:2e5",
+                        "--json"], capsys)
+    assert code == 0
+    (o,) = json.loads(out)["orbits"]
+    from dfhunt.wheelset.flange import flange_contact
+
+    params = get_preset("garg-base")
+    ref = periodic_orbit(params, get_profile("garg-conical-new"), 150.0,
+                         lateral_blocks=(flange_contact(0.1, 2e5, params=params),))
+    assert o["amplitude"] == pytest.approx(ref.amplitude, rel=1e-12) and o["amplitude"] > 0.1

@@ -205,3 +205,18 @@ def test_orbit_outputs_and_errors(unstable150, tmp_path):
     with pytest.raises(TypeError, match="bogus"):
         periodic_orbit(P, PROF, 150.0, bogus=1)
     assert periodic_orbit(BASE, PROF, 150.0).params.k_track == math.inf
+
+
+def test_orbit_with_a_flange_deadband_spring():
+    from dfhunt.nonlinearities.deadband_spring import deadband_spring
+
+    flange = deadband_spring(0.1, 2e5)  # clearance 0.1 ft, 2e5 lbf/ft
+    (cycle,) = hunting_limit_cycles(P, PROF, 150.0, conicity_df="sidf", lateral_blocks=(flange,)).cycles
+    o = periodic_orbit(P, PROF, 150.0, guess=cycle, lateral_blocks=(flange,))
+    assert o.amplitude > 0.1  # the orbit reaches the flange ...
+    free = periodic_orbit(P, PROF, 150.0, guess=(0.1228, 22.18))
+    assert o.amplitude > free.amplitude  # ... which pushes the unstable cycle outwards
+    # a lateral force depending on y only leaves the Jacobian's trace, hence det M, unchanged
+    det = np.prod(o.floquet_multipliers).real
+    assert det == pytest.approx(liouville_det(P, o.speed, o.period), rel=1e-5)
+    assert o.trivial_multiplier_error < 1e-6  # the kink costs accuracy

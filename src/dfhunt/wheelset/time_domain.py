@@ -138,6 +138,10 @@ def profile_maps(profile, W: float, l: float):
     :class:`~dfhunt.wheelset.profile.PolynomialProfile` is evaluated exactly from
     its coefficients, any other object of the profile protocol through its maps
     ``conicity_map``, ``gravitational_force`` and ``yaw_gravitational_stiffness``.
+    These are the maps the blocks of :mod:`dfhunt.nonlinearities.profile_terms`
+    wrap; the blocks themselves are not called because they refuse inputs
+    outside the validity interval, which an integrator's trial stages may visit
+    just before the terminal event of :func:`simulate` stops the motion there.
 
     Returns
     -------
