@@ -609,6 +609,21 @@ def find_limit_cycles(G, block, amplitudes=None, omega=None, *, tol: float = RES
     cycles, unconverged = [], []
     if cA.size:
         rA, rw, rabs, loeb, conv = _newton(res, df, cA, cw, tol, maxiter)
+        # a start at the cell centre can sit on a flat piece of N (e.g. below a saturation's
+        # knee, where dN/dA = 0): retry those from the cell's four corners
+        nc = i.size
+        bad = np.nonzero(~conv[:nc])[0]
+        if bad.size:
+            ii, jj = i[bad], j[bad]
+            sA = np.concatenate([A[ii], A[ii + 1], A[ii], A[ii + 1]])
+            sw = np.concatenate([w[jj], w[jj], w[jj + 1], w[jj + 1]])
+            owner = np.tile(bad, 4)
+            keep = df.in_domain(sA) & (sA > 0)
+            if np.any(keep):
+                qA, qw, _, qloeb, qconv = _newton(res, df, sA[keep], sw[keep], tol, maxiter)
+                for o, a, b, lb, ok in zip(owner[keep], qA, qw, qloeb, qconv):
+                    if ok and not conv[o]:
+                        rA[o], rw[o], loeb[o], conv[o] = a, b, lb, True
         order = np.lexsort((rw, rA))
         kept = []
         for k in order:
