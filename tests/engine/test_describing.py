@@ -54,6 +54,17 @@ def test_kink_anywhere_is_located(kink):
     assert np.max(np.abs(N - sat_exact(A, kink))) <= 1e-13
 
 
+@pytest.mark.parametrize("d", [0.37, 0.45, 5.0])
+def test_map_vanishing_beside_its_kink_dead_zone(d):
+    """A dead zone is self-similar at its kink (zero on one side); it must still resolve."""
+    A = np.logspace(-1, 2, 300)
+    N = describing_function(lambda x: x - np.clip(x, -d, d), A)
+    np.testing.assert_allclose(N.real, 1 - sat_exact(A, d), rtol=0, atol=1e-14)
+    f = lambda y: np.sign(y) * (0.2 * np.maximum(np.abs(y) - d, 0) + np.maximum(np.abs(y) - d, 0) ** 3)
+    r = resolve_map(f, 0.0, 4 * d)
+    assert r.edges.size <= 6 and r.certified
+
+
 def test_declared_breakpoints_give_the_same_answer():
     A = np.logspace(-1, 2, 200)
     f = lambda x: np.clip(x, -1, 1)

@@ -105,6 +105,10 @@ NARROW_PIECE_FRACTION = 1e-8
 #: width and a jump's stays large, so neither is mistaken for noise.
 NOISE_RTOL = 1e-9
 NOISE_PLATEAU = 0.5
+#: A piece's scale is at least this fraction of the map's largest value (see ``_resolution``).
+VSCALE_FLOOR = 1e-3
+#: Rounds of pairwise merging of adjacent pieces (each round can halve their number).
+MAX_MERGE_ROUNDS = 16
 #: Safety cap on the number of pieces (a noisy map would otherwise split without end).
 MAX_PIECES = 4096
 #: Gauss-Legendre nodes per theta-segment: base + per_degree * (Chebyshev degree of the map).
@@ -217,9 +221,15 @@ def _cheb_fit(f, a, b, n):
     return x, y, c
 
 
-def _resolution(c, y, rtol):
-    """(resolved mask, degree per row) from Chebyshev coefficients."""
-    vscale = np.max(np.abs(y), axis=1)
+def _resolution(c, y, rtol, floor=0.0):
+    """(resolved mask, degree, relative tail) per row from Chebyshev coefficients.
+
+    The scale of a piece is its own largest sample, but never less than
+    ``floor`` (``VSCALE_FLOOR`` times the largest sample of the whole map): a map
+    that vanishes beside a kink (a dead zone) is otherwise self-similar there and
+    would never resolve.
+    """
+    vscale = np.maximum(np.max(np.abs(y), axis=1), floor)
     small = np.abs(c) <= rtol * vscale[:, None]
     resolved = small[:, -3:].all(axis=1)
     big = ~small
@@ -263,8 +273,10 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
     out_a, out_b, out_deg, out_sing = [], [], [], []
     certified = True
     first_c = None
+    vmax = 0.0
+    n_done = 0
     while a.size:
-        if a.size > MAX_PIECES:
+        if a.size + n_done > MAX_PIECES:
             certified = False
             warnings.warn(
                 f"describing function: the map did not resolve into fewer than {MAX_PIECES} smooth "
@@ -284,7 +296,8 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
             if on_nonfinite is not None:
                 on_nonfinite(bad)
             raise BlockEvaluationError(f"the map returned non-finite output at x = {bad.ravel()[0]!r}")
-        resolved, deg, rel_tail = _resolution(c, y, rtol)
+        vmax = max(vmax, float(np.max(np.abs(y))))
+        resolved, deg, rel_tail = _resolution(c, y, rtol, VSCALE_FLOOR * vmax)
         tiny = (b - a) <= min_width
         # rounding noise in the map's evaluation: the tail stopped shrinking at a tiny level
         noisy = (rel_tail <= NOISE_RTOL) & (rel_tail > NOISE_PLATEAU * parent_tail)
@@ -297,6 +310,7 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
         out_b.append(b[done])
         out_deg.append(deg[done])
         out_sing.append(tiny[done] & ~resolved[done])
+        n_done += int(done.sum())
         ua, ub = a[~done], b[~done]
         cuts = ua[:, None] + (ub - ua)[:, None] * (np.arange(SPLIT_FACTOR + 1) / SPLIT_FACTOR)
         cuts[:, -1] = ub
@@ -325,7 +339,7 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
         edges = np.unique(new_edges)
         D = _degrees_on(edges, A, B, D)
         protected = np.isin(edges, np.concatenate([[lo, hi], seeds, mids]))
-    edges, D = _merge(f, edges, D, protected, rtol, hi - lo)
+    edges, D = _merge(f, edges, D, protected, rtol, hi - lo, VSCALE_FLOOR * vmax)
     # narrow pieces left after merging hold a kink: report their midpoints
     narrow = np.diff(edges) <= NARROW_PIECE_FRACTION * (hi - lo)
     singular.extend((0.5 * (edges[:-1] + edges[1:]))[narrow].tolist())
@@ -339,18 +353,20 @@ def _degrees_on(edges, A, B, D):
     return D[idx]
 
 
-def _merge(f, edges, degrees, protected, rtol, span):
+def _merge(f, edges, degrees, protected, rtol, span, floor):
     """Merge adjacent pieces whose union is resolved without raising the quadrature degree."""
     wide = np.diff(edges) > NARROW_PIECE_FRACTION * span
     dmax = int(degrees[wide].max()) if wide.any() else int(degrees.max(initial=0))
     n = RESOLVE_DEGREE
-    while edges.size > 2:
+    for _ in range(MAX_MERGE_ROUNDS):
+        if edges.size <= 2:
+            break
         cand = np.nonzero(~protected[1:-1])[0]  # left piece index of each removable interior edge
         if cand.size == 0:
             break
         a, b = edges[cand], edges[cand + 2]
         _, y, c = _cheb_fit(f, a, b, n)
-        ok, deg, _ = _resolution(c, y, rtol)
+        ok, deg, _ = _resolution(c, y, rtol, floor)
         ok &= (deg <= dmax) & np.all(np.isfinite(y), axis=1)
         if not ok.any():
             break
