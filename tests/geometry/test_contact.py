@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from dfhunt.geometry.conicity import en15302_tolerance, read_delta_r_table
 from dfhunt.geometry.contact import ContactSetup, contact_geometry, gauge_point
@@ -172,3 +174,36 @@ def test_real_profiles_s1002_uic60_and_worn(shared_dir):
     # S1002 on UIC60 1:40: tan(gamma_e) at 3 mm in the range known for this pair (0.1 .. 0.3)
     r = contact_geometry(s1002, rail, y).equivalent_conicity([3.0])
     assert 0.1 < float(r.conicity[0]) < 0.3
+
+
+@settings(max_examples=12, deadline=None)
+@given(lam=st.floats(0.01, 0.1), R=st.floats(30.0, 60.0), cant=st.floats(-0.03, 0.03))
+def test_property_cone_on_any_convex_head(lam, R, cant):
+    # whatever the head radius and cant, a cone touches where the slopes match: Delta_r = 2 lam y
+    yw = np.linspace(-70, 60, 1301)
+    cone = ProfileData(yw, lam * yw, "wheel")
+    yr = np.linspace(-0.99 * R, 0.99 * R, 801)
+    rail = ProfileData(yr, np.sqrt(R**2 - yr**2) - R, "rail")
+    y = np.array([-3.0, -1.0, 0.5, 2.0])
+    g = contact_geometry(cone, rail, y, rail_inclination=cant, gauge_depth=0.3 * R)
+    assert g.valid.all()
+    np.testing.assert_allclose(g.delta_r, 2 * lam * y, atol=1e-5)
+
+
+def test_left_wheel_different_and_exports(en, tmp_path):
+    wA, rail, _, _ = en["E1"]
+    wB, _, _, _ = en["E2"]
+    y = np.linspace(-3, 3, 13)
+    g = contact_geometry(wA, rail, y, left_wheel=wB)
+    gA = contact_geometry(wA, rail, y)
+    gB = contact_geometry(wB, rail, y)
+    # each side is independent without roll: right radii from A, left radii from B
+    np.testing.assert_allclose(g.r_right, gA.r_right, atol=1e-12)
+    np.testing.assert_allclose(g.r_left, gB.r_left, atol=1e-12)
+    assert g.wheel_left == "RUIC519B"
+    d = g.to_dict()
+    assert d["units"]["delta_r"] == "mm" and d["setup"]["gauge"] == 1435.16
+    assert g.to_csv(tmp_path / "g.csv").startswith("# units: y=mm, delta_r=mm")
+    # asymmetric Delta_r: the EN 15302 cycle is centred on the equilibrium, not on y = 0
+    r = g.equivalent_conicity([1.0, 2.0])
+    assert r.valid.all() and np.all(r.bias != 0)
