@@ -122,3 +122,15 @@ def test_bifurcation_speed_table(tmp_path, capsys):
         for Y, w in zip(row["amplitude"], row["frequency"]):
             lam = imaginary_pair(Y, row["speed"], "report")
             assert abs(lam.real) < 1e-9 * abs(lam) and abs(abs(lam.imag) - w) < 1e-9 * w
+
+
+def test_limit_cycles_with_flange(capsys):
+    argv = ["limit-cycles", "--preset", "law-brand", "--profile", "poly:0,0.05,0,2.5344",
+            "--max-amplitude", "0.1", "--speed", "126", "--json"]
+    code, out, err = run(argv, capsys)
+    assert code == 0, err
+    assert [c["stable"] for c in json.loads(out)["cycles"]] == [False]
+    code, out, err = run(argv + ["--flange", "0.03:2e5", "--method", "harmonic-balance"], capsys)
+    assert code == 0, err
+    cycles = json.loads(out)["cycles"]
+    assert [c["stable"] for c in cycles] == [False, True] and cycles[1]["amplitude"] > 0.03
