@@ -74,3 +74,16 @@ def test_flange_option_flows_through(capsys):
     ref = periodic_orbit(params, get_profile("garg-conical-new"), 150.0,
                          lateral_blocks=(flange_contact(0.1, 2e5, params=params),))
     assert o["amplitude"] == pytest.approx(ref.amplitude, rel=1e-12) and o["amplitude"] > 0.1
+
+
+def test_branch_continuation_with_progress(capsys):
+    code, out, err = run(["orbit", "--speed", "182", "--branch", "181.5:183", "--json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    V = [o["speed"] for o in d["orbits"]]
+    assert min(V) >= 181.5 and max(V) <= 183 and len(V) >= 3
+    assert all(o["stable"] for o in d["orbits"])  # below the fold, above the Hopf point
+    assert len(d["stop_reasons"]) == 2
+    assert "continuation point" in err
+    code, _, err = run(["orbit", "--speed", "182,183", "--branch", "181:183"], capsys)
+    assert code == 2 and "single --speed" in err

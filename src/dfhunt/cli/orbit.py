@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import sys
 
-from ..wheelset.orbits import periodic_orbits
+from ..wheelset.orbits import orbit_branch, periodic_orbits
 from ..wheelset.report_df import CONICITY_DF_VARIANTS
 from ._common import (
     add_flange_option,
@@ -41,8 +41,31 @@ def register(subparsers) -> None:
     p.add_argument("--conicity-df", choices=CONICITY_DF_VARIANTS + ("both",), default="both",
                    help="describing-function variant whose limit cycles start the shooting "
                         "(default both)")
+    p.add_argument("--branch", default=None, metavar="VMIN:VMAX",
+                   help="continue the orbit family in speed (pseudo-arclength, through the fold) "
+                        "from the smallest orbit at --speed, within VMIN..VMAX; progress on stderr")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(func=run)
+
+
+def _branch(args, params, profile, blocks, L, T):
+    if "," in args.speed or ":" in args.speed:
+        raise ValueError("--branch needs a single --speed (the starting speed of the continuation)")
+    parts = args.branch.split(":")
+    if len(parts) != 2:
+        raise ValueError(f"--branch expects VMIN:VMAX ({L}/{T}); got {args.branch!r}")
+    lo, hi = (parse_range(x, "--branch")[0] for x in parts)
+    if not 0 < lo < hi:
+        raise ValueError(f"--branch: need 0 < VMIN < VMAX; got {lo:g}:{hi:g}")
+    V0 = parse_range(args.speed, "--speed")[0]
+
+    def progress(count, orbit):
+        print(f"dfhunt orbit: continuation point {count}: V = {orbit.parameter:.6g} {L}/{T}, "
+              f"amplitude {orbit.max_abs(0):.5g} {L}", file=sys.stderr, flush=True)
+
+    variant = "sidf" if args.conicity_df == "both" else args.conicity_df
+    return orbit_branch(params, profile, (lo, hi), start_speed=V0, conicity_df=variant,
+                        lateral_blocks=blocks, progress=progress)
 
 
 def run(args) -> int:
@@ -53,8 +76,13 @@ def run(args) -> int:
         raise ValueError(f"--speed: {speeds.size} speeds requested; at most {MAX_SPEEDS} per call")
     blocks = flange_from_args(args, params)
     L, T = params.units.length, params.units.time
-    orbits, failures = [], []
-    for i, V in enumerate(speeds):
+    orbits, failures, extra = [], [], {}
+    if args.branch:
+        br = _branch(args, params, profile, blocks, L, T)
+        orbits = list(br.orbits)
+        extra = {"stop_reasons": list(br.stop_reasons)}
+        speeds = br.speed
+    for i, V in enumerate(speeds if not args.branch else ()):
         res = periodic_orbits(params, profile, float(V), conicity_df=args.conicity_df,
                               lateral_blocks=blocks)
         orbits += list(res.orbits)
@@ -66,19 +94,22 @@ def run(args) -> int:
     if not math.isinf(params.k_track):
         note += f"; the preset's k_track = {params.k_track:g} {params.unit_of('k_track')} is ignored"
     if args.json:
-        units = dict(orbits[0].units) if orbits else res.units
+        units = dict(orbits[0].units) if orbits else res.units  # noqa: F821 (a sweep ran)
         units = {k: units[k] for k in ("speed", "amplitude", "yaw_amplitude", "frequency", "period",
                                        "floquet_multipliers", "max_nontrivial_modulus",
                                        "trivial_multiplier_error")}
         print_json({"orbits": [o.summary() for o in orbits], "speeds": speeds,
-                    "conicity_df": args.conicity_df, "failures": failures, "note": note,
+                    "conicity_df": args.conicity_df, "failures": failures, "note": note, **extra,
                     "params": params.to_dict(), "profile": profile.to_dict(), "units": units})
         return 0
-    sys.stdout.write(f"# {len(orbits)} periodic orbit(s); {note}; guesses from the "
-                     f"{args.conicity_df} describing function(s)\n")
+    source = ("both describing functions" if args.conicity_df == "both"
+              else f"the '{args.conicity_df}' describing function")
+    sys.stdout.write(f"# {len(orbits)} periodic orbit(s); {note}; started from {source}\n")
     if orbits:
         cols = {k: [getattr(o, k) for o in orbits] for k in TABLE_COLUMNS}
         print_table(cols, orbits[0].units)
     for f in failures:
         sys.stdout.write(f"# not converged: {f}\n")
+    for r in extra.get("stop_reasons", ()):
+        sys.stdout.write(f"# continuation ended: {r}\n")
     return 0
