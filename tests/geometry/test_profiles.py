@@ -88,3 +88,16 @@ def test_transformations_roundtrip():
     # a 1:40 cant lowers the gauge side (negative y)
     assert p.rotated(a).z[0] < p.z[0]
     np.testing.assert_allclose(p.mirrored().mirrored().y, p.y)
+
+
+def test_points_out_of_order_raise():
+    rng = np.random.default_rng(0)
+    y = np.linspace(-30, 30, 61)
+    i = rng.permutation(61)
+    p = profile_from_points(y[i], y[i] ** 2 / 100, kind="rail")
+    with pytest.raises(ValueError, match="not in order"):
+        p.graph()
+    # reversed order is fine: the graph is returned in increasing y
+    q = profile_from_points(y[::-1], y[::-1] ** 2 / 100, kind="rail")
+    gy, gz = q.graph()
+    assert np.all(np.diff(gy) > 0) and gz[0] == pytest.approx(9.0)

@@ -205,10 +205,11 @@ class ContactGeometry(TabularResult):
     r_right, r_left : ndarray
         Rolling radii (mm).
     contact_angle_right, contact_angle_left : ndarray
-        Contact angles (rad): inclination of the common tangent at the contact
-        point, positive when the contact normal points towards the track centre
-        (flange side), as for the tread cone; ``tan`` of them equals the wheel
-        profile slope at the contact point.
+        Contact angles (rad) in the track frame: inclination of the common
+        tangent at the contact point, positive when the contact normal points
+        towards the track centre (flange side), as for the tread cone; without
+        roll ``tan`` of them is the wheel profile slope at the contact point,
+        with roll the slope turned by ``+roll`` (right) / ``-roll`` (left).
     y_wheel_right, y_wheel_left : ndarray
         Contact point on each wheel profile (mm, wheel coordinates).
     y_rail_right, y_rail_left : ndarray
@@ -362,6 +363,7 @@ class _Side:
         n_u = u.size
         out_y = np.empty(n_u)
         out_gap = np.empty(n_u)
+        out_yr = np.empty(n_u)
         edge = np.zeros(n_u, dtype=bool)
         M = self.yw.size
         step = max(1, BLOCK_ELEMENTS // M)
@@ -385,11 +387,11 @@ class _Side:
                 off = np.where(np.isfinite(den) & (den > 0), 0.5 * (g0 - g2) / den, 0.0)
             off = np.clip(off, -0.5, 0.5)
             out_y[sl] = self.yw[km] + off * self.h
+            yr_k, yr_n = yr[rows, km], yr[rows, np.where(off >= 0, km + 1, km - 1)]
+            out_yr[sl] = yr_k + np.abs(off) * (yr_n - yr_k)
             out_gap[sl] = np.where(np.isfinite(den) & (den > 0), g1 - 0.125 * (g0 - g2) * off * 2, g1)
             edge[sl] = (k == 0) | (k == M - 1) | ~np.isfinite(g0) | ~np.isfinite(g2)
-        # rail contact point: wheel point mapped into rail coordinates (roll neglected in the map
-        # back only through cos(phi) ~ 1 - 1e-8)
-        y_rail = out_y + self.dw + u
+        y_rail = out_yr
         reason = np.where(edge, "contact at the end of the wheel or rail profile data "
                                 "(flange climbing or profile data too short)", "")
         return out_y, y_rail, out_gap, reason
@@ -466,9 +468,10 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
     ywL, yrL, _, reasonL = left.solve(-yq, phi, -1.0)
     rR = setup.radius_right - right.zw(ywR)
     rL = setup.radius_left - left.zw(ywL)
-    # contact angle: slope of the wheel at the contact point, positive on the flange side
-    aR = np.arctan(right.dzw(ywR))
-    aL = np.arctan(left.dzw(ywL))
+    # contact angle in the track frame: slope of the wheel at the contact point (positive on the
+    # flange side), turned by the roll (which raises the right wheel's outer side)
+    aR = np.arctan(right.dzw(ywR)) + phi
+    aL = np.arctan(left.dzw(ywL)) - phi
     jR = np.r_[False, np.abs(np.diff(ywR)) > setup.jump_threshold]
     jL = np.r_[False, np.abs(np.diff(ywL)) > setup.jump_threshold]
     reason = np.array([("right: " + a if a else "") + ("; " if a and b else "") + ("left: " + b if b else "")

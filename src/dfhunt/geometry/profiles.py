@@ -64,6 +64,8 @@ PROFILE_KINDS = ("wheel", "rail")
 LENGTH_UNITS_TO_MM = {"mm": 1.0, "m": 1000.0}
 #: Fewest points a profile may have.
 MIN_POINTS = 4
+#: Share of the lateral extent the graph z(y) must cover (else the points are out of order).
+GRAPH_MIN_COVERAGE = 0.8
 #: Plausible lateral extent of a wheel or rail profile (mm): outside, the unit is suspect.
 PLAUSIBLE_EXTENT_MM = (5.0, 1000.0)
 
@@ -147,7 +149,9 @@ class ProfileData:
         Vertical segments (repeated ``y``, e.g. the vertical sides of a rail
         head or a wheel's flange back) cannot be part of a graph; the longest
         run of points whose ``y`` changes strictly in one direction is kept,
-        which always holds the running surface.
+        which always holds the running surface.  Points out of order raise:
+        the run must hold half the points and cover :data:`GRAPH_MIN_COVERAGE`
+        of the lateral extent.
 
         Returns
         -------
@@ -156,20 +160,27 @@ class ProfileData:
         y, z = self.y, self.z
         dy = np.diff(y)
         direction = 1.0 if np.sum(dy > 0) >= np.sum(dy < 0) else -1.0
-        good = (dy * direction) > 0  # step i -> i+1 keeps the direction
-        # longest run of consecutive good steps
-        best_len, best_start, run_start = 0, 0, None
-        for i, g in enumerate(np.append(good, False)):
-            if g and run_start is None:
-                run_start = i
-            elif not g and run_start is not None:
-                if i - run_start > best_len:
-                    best_len, best_start = i - run_start, run_start
-                run_start = None
+        good = np.r_[False, (dy * direction) > 0, False]  # step i -> i+1 keeps the direction
+        edges = np.flatnonzero(np.diff(good.astype(np.int8)))
+        starts, stops = edges[0::2], edges[1::2]  # runs of good steps [start, stop)
+        if starts.size == 0:
+            best_len, best_start = 0, 0
+        else:
+            j = int(np.argmax(stops - starts))
+            best_len, best_start = int(stops[j] - starts[j]), int(starts[j])
         if best_len + 1 < MIN_POINTS:
             raise ValueError(
                 f"profile {self.name!r} has no monotone run of at least {MIN_POINTS} points in y; "
                 "it cannot be used as a graph z(y)."
+            )
+        span = float(y.max() - y.min())
+        covered = abs(float(y[best_start + best_len] - y[best_start]))
+        if covered < GRAPH_MIN_COVERAGE * span or best_len + 1 < 0.5 * y.size:
+            raise ValueError(
+                f"profile {self.name!r}: its points are not in order along the profile (the longest "
+                f"run monotone in y has {best_len + 1} of {y.size} points and covers {covered:.3g} of "
+                f"{span:.3g} mm); sort the points along "
+                "the profile or fix the file."
             )
         sl = slice(best_start, best_start + best_len + 1)
         ys, zs = y[sl], z[sl]
