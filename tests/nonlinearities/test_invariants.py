@@ -33,11 +33,15 @@ EXAMPLES = {
               dict(output=1.0, hysteresis=0.4), dict(output=1.5, hysteresis=0.1, dead_zone=0.3)],
     "backlash": [dict(width=0.6)],
     "polynomial": [dict(coefficients=[0.0, 1.0, 0.5, -2.0, 0.0, 3.0])],
+    "relief_damper": [dict(damping=2.0, relief_force=1.0), dict(damping=0.5)],
     "tabulated": [dict(x=[-3.0, -1.2, -0.2, 0.0, 0.5, 1.0, 2.5, 3.0], y=[-2.0, -1.5, -0.3, 0.0, 0.4, 1.1, 1.2, 2.6])],
     "conicity": [dict(profile=GARG), dict(profile=GARG, variant="report"), dict(profile=CUBIC)],
     "gravitational_force": [dict(profile=GARG, W=W, l=L), dict(profile=GARG, W=W, l=L, k_track=1e6)],
     "yaw_gravitational_stiffness": [dict(profile=GARG, W=W, l=L), dict(profile=CUBIC, W=W, l=L)],
 }
+
+#: Frequency (rad/s) used for frequency-dependent blocks.
+OMEGA = 1.7
 
 CASES = [(name, i) for name, sets in EXAMPLES.items() for i in range(len(sets))]
 IDS = [f"{n}[{i}]" for n, i in CASES]
@@ -45,6 +49,13 @@ IDS = [f"{n}[{i}]" for n, i in CASES]
 
 def make(name, i):
     return registry.get_block(name, **EXAMPLES[name][i])
+
+
+def df(blk, A, **kw):
+    """N(A), at OMEGA for frequency-dependent blocks."""
+    if blk.frequency_dependent:
+        return blk.describing_function(A, omega=OMEGA, **kw)
+    return blk.describing_function(A, **kw)
 
 
 def amplitudes(block, n=40):
@@ -58,6 +69,8 @@ def amplitudes(block, n=40):
         scale = max(scale, block.switch_on)
     if hasattr(block, "width"):
         scale = block.width
+    if block.frequency_dependent and math.isfinite(getattr(block, "relief_force", math.inf)):
+        scale = block.relief_force / (block.damping * OMEGA)
     return scale * np.logspace(-1.5, 1.5, n)
 
 
@@ -73,8 +86,8 @@ def test_closed_form_equals_numeric(name, i):
     if not blk.has_closed_form:
         pytest.skip("no closed form")
     A = amplitudes(blk)
-    Nc = blk.describing_function(A, method="closed_form")
-    Nn = blk.describing_function(A, method="numeric")
+    Nc = df(blk, A, method="closed_form")
+    Nn = df(blk, A, method="numeric")
     scale = np.max(np.abs(Nc))
     assert np.max(np.abs(Nc - Nn)) <= 1e-12 * scale
 
@@ -89,7 +102,11 @@ def brute_force(blk, A, M=8192, periods=3):
         if getattr(blk, "variant", None) == "report":
             y = y / x[:, -M:]
         return y.mean(axis=1)
-    y = blk(x)[:, -M:]
+    if blk.frequency_dependent:
+        xdot = OMEGA * A[:, None] * np.cos(theta)[None, :]
+        y = blk.response(x, xdot)[:, -M:]
+    else:
+        y = blk(x)[:, -M:]
     t = theta[-M:]
     N = (2 / M) * (y @ np.sin(t) + 1j * (y @ np.cos(t))) / A
     if kind == "first-harmonic-series":
@@ -102,7 +119,7 @@ def brute_force(blk, A, M=8192, periods=3):
 def test_against_brute_force_simulation(name, i):
     blk = make(name, i)
     A = amplitudes(blk, 12)
-    N = blk.describing_function(A)
+    N = df(blk, A)
     ref = brute_force(blk, A)
     scale = max(np.max(np.abs(ref)), 1e-300)
     # a uniform grid is O(h^2) at a kink and O(h) at a jump (relays): h = 2 pi / 8192
@@ -139,8 +156,8 @@ class _AsMemoryBlock(Block):
 @pytest.mark.parametrize("name,i", CASES, ids=IDS)
 def test_static_first_harmonic_blocks_have_no_imaginary_part(name, i):
     blk = make(name, i)
-    if blk.memory or blk.describing_function_kind == "cycle-mean":
-        pytest.skip("memory block or cycle-mean gain")
+    if blk.memory or blk.frequency_dependent or blk.describing_function_kind == "cycle-mean":
+        pytest.skip("memory or frequency-dependent block, or cycle-mean gain")
     A = amplitudes(blk, 15)
     for method in ("auto", "numeric"):
         assert np.all(blk.describing_function(A, method=method).imag == 0)
@@ -155,6 +172,12 @@ def test_static_first_harmonic_blocks_have_no_imaginary_part(name, i):
 @pytest.mark.parametrize("name,i", CASES, ids=IDS)
 def test_small_amplitude_limit_is_the_slope_at_origin(name, i):
     blk = make(name, i)
+    if blk.frequency_dependent:
+        w = np.array([0.5, OMEGA, 4.0])
+        N0 = blk.describing_function(np.zeros(3), omega=w)
+        tiny = 1e-7 * amplitudes(blk)[0]
+        np.testing.assert_allclose(blk.describing_function(tiny, omega=w), N0, rtol=1e-9)
+        return
     s0 = blk.slope_at_origin
     if math.isinf(s0):
         with pytest.raises(ValueError, match="unbounded"):
@@ -188,15 +211,16 @@ def test_linear_gain_gives_constant_n(name, params):
 def test_shapes_scalars_and_python_control(name, i):
     blk = make(name, i)
     A = amplitudes(blk, 12)
-    N = blk.describing_function(A.reshape(3, 4))
+    N = df(blk, A.reshape(3, 4))
     assert N.shape == (3, 4) and N.dtype == complex
-    np.testing.assert_array_equal(N.ravel(), blk.describing_function(A))
-    assert blk.describing_function(float(A[3])).shape == ()
-    np.testing.assert_allclose(control.describing_function(blk, A[:4]), N.ravel()[:4], rtol=1e-14, atol=0)
+    np.testing.assert_array_equal(N.ravel(), df(blk, A))
+    assert df(blk, float(A[3])).shape == ()
+    if not blk.frequency_dependent:
+        np.testing.assert_allclose(control.describing_function(blk, A[:4]), N.ravel()[:4], rtol=1e-14, atol=0)
     with pytest.raises(ValueError, match="amplitude"):
-        blk.describing_function(-A[0])
+        df(blk, -A[0])
     with pytest.raises(ValueError, match="amplitude"):
-        blk.describing_function([A[0], np.nan])
+        df(blk, [A[0], np.nan])
 
 
 @pytest.mark.parametrize("name,i", CASES, ids=IDS)
@@ -210,4 +234,69 @@ def test_block_metadata(name, i):
     assert lo < 0 < hi
     if math.isfinite(hi):
         with pytest.raises(ValueError, match="validity domain"):
-            blk.describing_function(1.01 * min(hi, -lo))
+            df(blk, 1.01 * min(hi, -lo))
+
+
+# -- properties over block parameters (hypothesis) -----------------------------------------
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+from dfhunt.nonlinearities.backlash import backlash  # noqa: E402
+from dfhunt.nonlinearities.dead_zone import dead_zone  # noqa: E402
+from dfhunt.nonlinearities.relay import relay  # noqa: E402
+from dfhunt.nonlinearities.relief_damper import relief_damper  # noqa: E402
+from dfhunt.nonlinearities.saturation import saturation  # noqa: E402
+from dfhunt.nonlinearities.tabulated import tabulated  # noqa: E402
+
+pos = st.floats(0.05, 5.0)
+
+
+def _agree(blk, A, scale=0.0, **kw):
+    """Closed form = numeric to 1e-12 of max|N| (or of ``scale`` where N may vanish)."""
+    Nc = blk.describing_function(A, method="closed_form", **kw)
+    Nn = blk.describing_function(A, method="numeric", **kw)
+    return np.max(np.abs(Nc - Nn)) <= 1e-12 * max(np.max(np.abs(Nc)), scale, 1e-300)
+
+
+@settings(max_examples=25, deadline=None)
+@given(u=pos, l=pos, k=pos, A=st.lists(st.floats(0.01, 50.0), min_size=1, max_size=5))
+def test_saturation_closed_form_property(u, l, k, A):
+    assert _agree(saturation(u, -l, k), np.array(A))
+
+
+@settings(max_examples=25, deadline=None)
+@given(d=pos, k=pos, A=st.lists(st.floats(0.01, 50.0), min_size=1, max_size=5))
+def test_dead_zone_closed_form_property(d, k, A):
+    assert _agree(dead_zone(d, k), np.array(A))
+
+
+@settings(max_examples=25, deadline=None)
+@given(b=pos, h=st.floats(0.0, 2.0), d=st.floats(0.0, 2.0), A=st.lists(st.floats(0.01, 20.0), min_size=1, max_size=4))
+def test_relay_closed_form_property(b, h, d, A):
+    blk = relay(b, hysteresis=h, dead_zone=d)
+    A = np.array(A)
+    if h == 0 and d == 0:
+        A = A[A > 0]
+    # below switching the output is constant (N = 0): compare on the scale b / A
+    assert _agree(blk, A, scale=b / A.min())
+
+
+@settings(max_examples=25, deadline=None)
+@given(w=pos, A=st.lists(st.floats(0.01, 50.0), min_size=1, max_size=5))
+def test_backlash_closed_form_property(w, A):
+    assert _agree(backlash(w), np.array(A))
+
+
+@settings(max_examples=25, deadline=None)
+@given(c=pos, F=pos, A=st.lists(st.floats(0.01, 20.0), min_size=1, max_size=4), w=st.floats(0.1, 10.0))
+def test_relief_damper_closed_form_property(c, F, A, w):
+    assert _agree(relief_damper(c, F), np.array(A), omega=w)
+
+
+@settings(max_examples=25, deadline=None)
+@given(y=st.lists(st.floats(-3.0, 3.0), min_size=3, max_size=8), A=st.floats(0.01, 1.0))
+def test_tabulated_closed_form_property(y, A):
+    x = np.linspace(-1.0, 1.0, len(y))
+    blk = tabulated(x, y)
+    Nc = complex(blk.describing_function(A))
+    Nn = complex(blk.describing_function(A, method="numeric"))
+    assert abs(Nc - Nn) <= 1e-12 * (1 + max(abs(v) for v in y) / A)

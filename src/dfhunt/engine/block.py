@@ -84,6 +84,9 @@ class Block(control.DescribingFunctionNonlinearity):
         ``"cycle-mean"`` for a gain such as the report's ``K_a*``): the
         numeric route that the closed form is checked against.  Same arguments
         as ``_describing_function``.  Default: the first-harmonic engine.
+    ``_small_amplitude_limit(omega)``
+        Frequency-dependent blocks: ``lim_{A -> 0} N(A, omega)`` for an array of
+        frequencies (used for ``A = 0``; default: :attr:`slope_at_origin`).
     ``_gauss_nodes()``
         Gauss-Legendre nodes per theta-segment on the static path (default
         None: chosen from the map's resolved Chebyshev degree).
@@ -142,6 +145,9 @@ class Block(control.DescribingFunctionNonlinearity):
 
     def _gauss_nodes(self):
         return None
+
+    def _small_amplitude_limit(self, omega):
+        return np.full(np.shape(omega), self.slope_at_origin, dtype=complex)
 
     def _slope_at_origin(self):
         if self.memory or self.frequency_dependent:
@@ -351,7 +357,15 @@ class Block(control.DescribingFunctionNonlinearity):
             )
         out = np.empty(a.shape, dtype=complex)
         pos = a > 0
-        if (~pos).any():
+        if (~pos).any() and self.frequency_dependent:
+            s0 = np.asarray(self._small_amplitude_limit(W.ravel()[~pos]), dtype=complex)
+            if not np.all(np.isfinite(s0)):
+                raise ValueError(
+                    f"the describing function of block {self.name!r} has no declared "
+                    "small-amplitude limit (hook _small_amplitude_limit); pass amplitudes > 0."
+                )
+            out[~pos] = s0
+        elif (~pos).any():
             s0 = self.slope_at_origin
             if not math.isfinite(s0):
                 why = ("is unbounded as A -> 0" if math.isinf(s0)
