@@ -106,3 +106,18 @@ def test_s1002_and_worn_wheel_critical_speed(shared_dir):
         ok = c.valid & inside
         assert ok.sum() >= 6
         assert np.all(c.V_cr[ok] > 0) and np.all(np.isfinite(c.V_cr[ok]))
+
+
+def test_knife_edge_contact_of_report_wheel_reproduces_report_curve():
+    # end to end: the report's Appendix C wheel drawn as a profile (mm), knife-edge contact,
+    # tabulated, converted to ft — the report's own critical-speed curve comes back
+    pp = get_profile("garg-conical-new")
+    g_mm = pp.to_length_unit("mm")
+    yw = np.linspace(-57.0, 57.0, 11401)
+    wheel = ProfileData(yw, -g_mm.g(-yw), "wheel", "garg conical new")
+    y = np.round(np.linspace(-56.0, 56.0, 1121), 10)
+    prof = contact_geometry(wheel, None, y, knife_edge=True).to_profile().to_length_unit("ft")
+    params = get_preset("garg-base")
+    Y = np.array([0.005, 0.05, 0.1, 0.15])
+    np.testing.assert_allclose(critical_speed_curve(params, prof, Y).V_cr,
+                               critical_speed_curve(params, pp, Y).V_cr, rtol=2e-4)
