@@ -35,3 +35,15 @@ def test_geometry_plots():
     with pytest.raises(ValueError, match="quantity"):
         contact_plot(g, "nonsense")
     plt.close("all")
+
+
+def test_label_keyword_accepted():
+    import matplotlib.pyplot as plt
+
+    yw = np.linspace(-70, 60, 261)
+    g = contact_geometry(ProfileData(yw, 0.05 * yw, "wheel"), None, [-1.0, 0.0, 1.0], knife_edge=True)
+    h = g.plot(label="cone")
+    assert h.lines[0][0].get_label() == "cone"
+    with pytest.raises(ValueError, match="one entry per curve"):
+        contact_plot([g, g], labels=["a"])
+    plt.close("all")

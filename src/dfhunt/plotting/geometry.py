@@ -19,11 +19,23 @@ CONTACT_LABELS = {
 }
 
 
+def _labels(labels, kwargs, n):
+    """``labels`` or a single matplotlib ``label=`` (one curve) — never both."""
+    if "label" in kwargs:
+        if labels is not None:
+            raise ValueError("give `labels` (one per curve) or `label`, not both.")
+        labels = [kwargs.pop("label")] * n
+    if labels is not None and len(labels) != n:
+        raise ValueError(f"`labels` needs one entry per curve ({n}); got {len(labels)}.")
+    return labels
+
+
 def profile_plot(profiles, ax=None, *, labels=None, **kwargs) -> PlotHandle:
     """Draw one or more :class:`~dfhunt.geometry.profiles.ProfileData` (z against y, mm)."""
     if hasattr(profiles, "graph"):
         profiles = [profiles]
     profiles = list(profiles)
+    labels = _labels(labels, kwargs, len(profiles))
     if not profiles:
         raise ValueError("`profiles` is empty.")
     fig, ax = get_axes(ax)
@@ -49,6 +61,7 @@ def contact_plot(contacts, quantity: str = "delta_r", ax=None, *, labels=None, r
     if hasattr(contacts, "delta_r_table"):
         contacts = [contacts]
     contacts = list(contacts)
+    labels = _labels(labels, kwargs, len(contacts))
     if not contacts:
         raise ValueError("`contacts` is empty.")
     if quantity not in CONTACT_LABELS:
@@ -87,6 +100,7 @@ def conicity_plot(results, ax=None, *, labels=None, reference=None,
     if hasattr(results, "conicity"):
         results = [results]
     results = list(results)
+    labels = _labels(labels, kwargs, len(results))
     if not results:
         raise ValueError("`results` is empty.")
     fig, ax = get_axes(ax)
