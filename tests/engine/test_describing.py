@@ -131,8 +131,15 @@ def test_bad_amplitudes_raise(bad):
 
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")
 def test_non_finite_output_names_the_block_and_amplitude():
-    with pytest.raises(BlockEvaluationError, match=r"'logmap'.*amplitude|amplitude.*'logmap'"):
-        describing_function(lambda x: np.log1p(x), [0.5, 2.0], name="logmap")
+    with pytest.raises(BlockEvaluationError, match=r"'logmap'.*x = -1\.0.*amplitude A = 1\.5"):
+        describing_function(lambda x: np.log1p(x), [0.5, 1.5, 2.0], name="logmap")
+
+
+def test_odd_part_of_an_even_map_is_rounding_noise_and_resolves(recwarn):
+    x, y = [-1.0, 0.0, 1.0], [0.0, 3.0, 0.0]
+    N = describing_function(lambda v: np.interp(v, x, y), [0.3, 1.0])
+    assert np.max(np.abs(N)) < 1e-14
+    assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]
 
 
 def test_scalar_only_callable_is_reported():

@@ -107,6 +107,8 @@ NOISE_RTOL = 1e-9
 NOISE_PLATEAU = 0.5
 #: A piece's scale is at least this fraction of the map's largest value (see ``_resolution``).
 VSCALE_FLOOR = 1e-3
+#: Samples of the map on [-max(A), max(A)] that measure its magnitude (see ``resolve_map(scale=)``).
+SCALE_SAMPLES = 33
 #: Rounds of pairwise merging of adjacent pieces (each round can halve their number).
 MAX_MERGE_ROUNDS = 16
 #: Safety cap on the number of pieces (a noisy map would otherwise split without end).
@@ -242,7 +244,7 @@ def _resolution(c, y, rtol, floor=0.0):
 
 
 def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL,
-                on_nonfinite=None) -> ResolvedMap:
+                scale: float = 0.0, on_nonfinite=None) -> ResolvedMap:
     """Split ``[lo, hi]`` into pieces on which the vectorized map ``f`` is smooth.
 
     Parameters
@@ -255,6 +257,11 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
         Known breakpoints (kinks, jumps): they start as piece edges and are never merged away.
     rtol : float
         Resolution tolerance (see :data:`RESOLVE_RTOL`).
+    scale : float, optional
+        Typical magnitude of the quantity ``f`` is derived from (e.g. of the map
+        whose odd part ``f`` is): piece scales are floored at ``VSCALE_FLOOR``
+        times it, so an ``f`` that is rounding noise (the odd part of an even
+        map) resolves at once instead of splitting without end.
     on_nonfinite : callable, optional
         Called with the offending input values when ``f`` returns NaN/inf; must raise.
 
@@ -273,7 +280,7 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
     out_a, out_b, out_deg, out_sing = [], [], [], []
     certified = True
     first_c = None
-    vmax = 0.0
+    vmax = float(scale)
     n_done = 0
     while a.size:
         if a.size + n_done > MAX_PIECES:
@@ -490,7 +497,8 @@ def cycle_mean(g, amplitude, *, breakpoints=(), name="map"):
                 f"{name!r} produced non-finite output at input x = {np.ravel(x)[0]!r}."
             )
 
-        res = resolve_map(g_even, 0.0, float(ap.max()), seeds=breakpoints, on_nonfinite=nonfinite)
+        res = resolve_map(g_even, 0.0, float(ap.max()), seeds=breakpoints, on_nonfinite=nonfinite,
+                          scale=_map_scale(g, float(ap.max()), nonfinite))
         out[~zero] = _static_sidf(g_even, ap, res, on_nonfinite=nonfinite, cycle_mean=True)
     return out.reshape(shape)
 
@@ -674,6 +682,15 @@ def describing_function(block_or_callable, amplitude, *, omega=None, method: str
     return block.describing_function(amplitude, omega, method=method)
 
 
+def _map_scale(f, amax, on_nonfinite):
+    """Largest |f| on a coarse grid of [-amax, amax]: the magnitude of the map itself."""
+    x = np.linspace(-amax, amax, SCALE_SAMPLES)
+    y = np.asarray(f(x), dtype=float)
+    if not np.all(np.isfinite(y)):
+        on_nonfinite(x[~np.isfinite(y)])
+    return float(np.max(np.abs(y)))
+
+
 def _numeric_sidf(block, A, omega):
     """Numeric N for positive in-domain amplitudes A (1-D) and omega (1-D or None)."""
     if block._numeric_describing_function is not None:
@@ -693,13 +710,20 @@ def _first_harmonic(block, A, omega):
         return 0.5 * (block._map(x) - block._map(-x))
 
     def nonfinite_x(x, *amp):
-        at = f" for the sinusoid of amplitude A = {amp[0]!r}" if amp else ""
+        xs = np.ravel(x)
+        x0 = float(xs[np.argmin(np.abs(xs))])  # the smallest offending input
+        if amp:
+            at = f" for the sinusoid of amplitude A = {amp[0]!r}"
+        else:  # found while scanning the map: every amplitude >= |x0| reaches it
+            bad = A[A >= abs(x0)]
+            at = f", reached by the amplitude A = {float(bad.min()) if bad.size else amax!r} and above"
         raise BlockEvaluationError(
-            f"block {block.name!r} produced non-finite output at input x = {np.ravel(x)[0]!r}{at}"
-            f" (amplitudes up to {amax!r}); check the block's map or restrict the amplitudes."
+            f"block {block.name!r} produced non-finite output at input x = {x0!r}{at}; check the "
+            "block's map or restrict the amplitudes."
         )
 
-    resolved = resolve_map(f_odd, 0.0, amax, seeds=block.breakpoints, on_nonfinite=nonfinite_x)
+    resolved = resolve_map(f_odd, 0.0, amax, seeds=block.breakpoints, on_nonfinite=nonfinite_x,
+                           scale=_map_scale(block._map, amax, nonfinite_x))
     return _static_sidf(f_odd, A, resolved, block._gauss_nodes(), on_nonfinite=nonfinite_x)
 
 
