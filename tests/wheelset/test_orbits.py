@@ -144,8 +144,11 @@ def test_branch_through_the_fold_and_towards_the_hopf_point():
     assert len(flips) == 1 and st[0] and not st[-1]  # stable below the fold, unstable above
     i = flips[0]
     assert br.speed[i:i + 2].max() >= br.speed.max() - 1e-9 * br.speed.max() or i + 1 < len(st)
-    V_fold = br.fold()[1]
+    Y_fold, V_fold = br.fold()
     assert V_fold > 184.5  # two orbits still exist at 184.5 (see the accuracy test)
+    # the fastest orbit is below the fold: fixed-speed shooting finds two orbits there
+    below = periodic_orbits(P, PROF, V_fold - 0.01, conicity_df="sidf")
+    assert len(below) == 2 and below[0].amplitude < Y_fold < below[1].amplitude
     # each point is an orbit at its own speed: fixed-speed shooting agrees
     for o in br.orbits[::4]:
         again = periodic_orbit(P, PROF, o.speed, guess=(o.amplitude, o.frequency))

@@ -496,7 +496,12 @@ class SpeedBranch(TabularResult):
         return len(self.orbits)
 
     def fold(self) -> tuple[float, float]:
-        """``(amplitude, speed)`` of the fastest orbit of the branch (the fold, if inside)."""
+        """``(amplitude, speed)`` of the fastest orbit of the branch (length, length/time).
+
+        When the branch turns (stable below, unstable above) this brackets the fold:
+        its speed is a lower bound of the fold speed, tighter for a smaller
+        continuation step (continue around it with a small ``step`` for more digits).
+        """
         i = int(np.argmax(self.speed))
         return float(self.amplitude[i]), float(self.speed[i])
 
