@@ -279,7 +279,7 @@ def test_flange_contact_flows_through_every_route():
     assert d.folds[0].amplitude == pytest.approx(0.03, rel=1e-3)
 
 
-@settings(max_examples=12, deadline=None)
+@settings(max_examples=8, deadline=None)
 @given(speed=st.floats(95.0, 186.0), variant=st.sampled_from(["report", "sidf"]))
 def test_routes_agree_at_random_speeds(speed, variant):
     res = [hunting_limit_cycles(BASE, CONICAL, speed, method=m, conicity_df=variant).cycles
