@@ -6,7 +6,14 @@
 """
 
 from .block import Block, FunctionBlock
-from .describing import BlockEvaluationError, describing_function, dual_input_describing_function
+from .describing import (
+    BlockEvaluationError,
+    DescribingFunctionCurve,
+    cycle_mean,
+    describing_function,
+    describing_function_curve,
+    dual_input_describing_function,
+)
 from .registry import available_blocks, get_block, get_block_factory, register_block, unregister_block
 
 __all__ = [
@@ -14,6 +21,9 @@ __all__ = [
     "FunctionBlock",
     "BlockEvaluationError",
     "describing_function",
+    "describing_function_curve",
+    "DescribingFunctionCurve",
+    "cycle_mean",
     "dual_input_describing_function",
     "available_blocks",
     "get_block",
