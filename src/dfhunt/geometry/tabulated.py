@@ -252,12 +252,8 @@ class TabulatedProfile:
         return _interp_nan(y, self.y_grid, self._slope)
 
     def _tan_sum_diff(self, y):
-        if self.gravity == "contact-angles":
-            tr = _interp_nan(y, self.y_grid, self.tan_delta_right)
-            tl = _interp_nan(y, self.y_grid, self.tan_delta_left)
-            return tr + tl, tr - tl
-        s = self.delta_r_slope(y)
-        return s, np.zeros_like(s)
+        """``(tan dR + tan dL, tan dR - tan dL)`` at ``y`` by the profile's gravity model."""
+        return _GRAVITY_SLOPES[self.gravity](self, y)
 
     def gravitational_force(self, y, W: float, l: float):
         """Lateral gravitational force ``F_g(y)`` (force unit of ``W``); see the module docstring."""
@@ -341,3 +337,19 @@ class TabulatedProfile:
             "n_points": int(self.y_grid.size), "gravity_model": self.gravity,
             "gravity_note": self.gravity_note,
         }
+
+
+def _slopes_from_contact_angles(p: TabulatedProfile, y):
+    tr = _interp_nan(y, p.y_grid, p.tan_delta_right)
+    tl = _interp_nan(y, p.y_grid, p.tan_delta_left)
+    return tr + tl, tr - tl
+
+
+def _slopes_from_delta_r(p: TabulatedProfile, y):
+    s = p.delta_r_slope(y)
+    return s, np.zeros_like(s)
+
+
+#: The gravity models' slope sums and differences (keys of :data:`GRAVITY_MODELS`).
+_GRAVITY_SLOPES = {"contact-angles": _slopes_from_contact_angles,
+                   "delta-r-only": _slopes_from_delta_r}
