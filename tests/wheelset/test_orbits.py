@@ -223,3 +223,28 @@ def test_orbit_with_a_flange_deadband_spring():
     det = np.prod(o.floquet_multipliers).real
     assert det == pytest.approx(liouville_det(P, o.speed, o.period), rel=1e-5)
     assert o.trivial_multiplier_error < 1e-6  # the kink costs accuracy
+
+
+def test_the_orbit_does_not_depend_on_the_unit_system(unstable150):
+    """The same physical wheelset in SI: amplitude scales by 0.3048, frequency and multipliers stay."""
+    si = periodic_orbit(P.to_si(), PROF.to_length_unit("m"), 150.0 * 0.3048)
+    assert si.amplitude == pytest.approx(unstable150.amplitude * 0.3048, rel=1e-10)
+    assert si.frequency == pytest.approx(unstable150.frequency, rel=1e-10)
+    assert np.allclose(np.abs(si.floquet_multipliers[:2]), np.abs(unstable150.floquet_multipliers[:2]),
+                       rtol=1e-7)
+    assert si.units["amplitude"] == "m"
+
+
+def test_results_are_json_safe_and_plot(unstable150, orbits183):
+    import json
+
+    import matplotlib.pyplot as plt
+
+    json.dumps(unstable150.to_dict(), allow_nan=False)
+    json.dumps(orbits183.to_dict(), allow_nan=False)
+    tab = describing_function_accuracy(P, PROF, [184.5], variants=("report",))
+    json.dumps(tab.to_dict(), allow_nan=False)  # NaN predictions become null
+    assert tab.to_dict()["columns"]["amplitude_report"] == [None, None]
+    h = orbits183.plot()
+    assert len(h.lines) == 2
+    plt.close("all")

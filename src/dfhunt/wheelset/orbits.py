@@ -760,8 +760,9 @@ def describing_function_accuracy(params: WheelsetParameters, profile, speeds, *,
                                  atol: float = ORBIT_ATOL, **kwargs) -> DFAccuracyTable:
     """How well each describing-function variant predicts the exact hunting orbits.
 
-    At every speed the exact orbits are found by shooting from every variant's
-    describing-function cycles and from the exact orbits of the previous speed;
+    At every speed the exact orbits are found by shooting from the cycles of
+    every conicity variant (not only those compared) and from the exact orbits
+    of the previous speed;
     each exact orbit is paired, per variant, with the predicted cycle of the
     same stability nearest in amplitude.
 
@@ -804,9 +805,11 @@ def describing_function_accuracy(params: WheelsetParameters, profile, speeds, *,
     # From the fastest speed down: the exact orbits of one speed are good guesses for the next
     # (the unstable large cycles are hard to reach from a describing-function guess alone).
     for i, V in enumerate(V_all[::-1]):
+        # every variant's cycles seed the search, whichever variants are compared: the exact
+        # orbits must not depend on the choice
         predicted = {v: describing_function_guesses(p, profile, V, conicity_df=v, lateral_blocks=blocks)
-                     for v in variants}
-        guesses = list(previous) + [c for v in variants for c in predicted[v]]
+                     for v in CONICITY_DF_VARIANTS}
+        guesses = list(previous) + [c for v in CONICITY_DF_VARIANTS for c in predicted[v]]
         found = []
         for g in guesses:
             try:

@@ -376,7 +376,7 @@ class Simulation(TabularResult):
 STEADY_RATIO_TOL = 1e-6
 
 
-def _initial_state(initial_state, L):
+def _initial_state(initial_state, L, T):
     if isinstance(initial_state, Mapping):
         unknown = set(initial_state) - set(STATE_NAMES)
         if unknown:
@@ -392,7 +392,7 @@ def _initial_state(initial_state, L):
                 f"`initial_state` must hold 4 values (y, y_dot, psi, psi_dot) or be a mapping; "
                 f"got {len(x)} values."
             )
-    units = (L, f"{L}/s", "rad", "rad/s")
+    units = (L, f"{L}/{T}", "rad", f"rad/{T}")
     return np.array([check_finite(v, f"initial_state[{k!r}]", u)
                      for v, k, u in zip(x, STATE_NAMES, units)])
 
@@ -460,7 +460,7 @@ def simulate(params: WheelsetParameters, profile, speed: float, initial_state, t
         span = np.array([0.0, span[0]])
     if span.size != 2 or not np.all(np.isfinite(span)) or not span[1] > span[0]:
         raise ValueError(f"`t_span` must be (t0, t1) with t1 > t0 ({T}), or t1 > 0; got {t_span!r}.")
-    x0 = _initial_state(initial_state, L)
+    x0 = _initial_state(initial_state, L, T)
     ymax = float(profile.max_amplitude)
     if abs(x0[0]) > ymax:
         raise ValueError(
