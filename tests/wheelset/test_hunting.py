@@ -351,3 +351,15 @@ def test_frozen_conicity_loop_through_python_control_has_the_same_cycle(variant)
     assert match[0].frequency == pytest.approx(c0.frequency, rel=1e-10)
     assert abs(1 + complex(loop(1j * match[0].frequency)) * conicity_block(CONICAL, variant)
                .describing_function(Y).real) < 1e-10
+
+
+def test_yaw_amplitude_and_phase_are_the_mode_shape():
+    # independent: the null vector of (j w I - A(Y, V)) from the SVD
+    r = hunting_limit_cycles(BASE, CONICAL, 182.0, method="harmonic-balance")
+    for c in r.cycles:
+        M = 1j * c.frequency * np.eye(4) - quasi_linear_matrix(BASE, CONICAL, c.amplitude, 182.0, "report")
+        x = np.linalg.svd(M)[2][-1].conj()
+        q = x[2] / x[0]
+        assert c.yaw_amplitude == pytest.approx(abs(q) * c.amplitude, rel=1e-9)
+        assert c.yaw_phase == pytest.approx(np.angle(q), abs=1e-9)
+    assert r.to_dict()["units"]["yaw_amplitude"] == "rad"

@@ -19,7 +19,8 @@ from ._common import (
     profile_from_args,
 )
 
-TABLE_COLUMNS = ("amplitude", "frequency", "stable", "wavelength", "effective_conicity", "residual")
+TABLE_COLUMNS = ("amplitude", "frequency", "stable", "yaw_amplitude", "wavelength", "effective_conicity",
+                 "residual")
 
 
 def register(subparsers) -> None:

@@ -105,6 +105,12 @@ class HuntingCycle:
         ``alpha_e*(Y)`` (1).
     wavelength : float
         Hunting wavelength ``2 pi V / omega`` (length).
+    yaw_amplitude : float
+        Amplitude of the yaw angle ``psi`` in the cycle (rad), from the lateral equation
+        of the quasi-linear model: ``psi = (k_y + K - m w^2 + j w 2 f_L/V) y / (2 f_L)``
+        with ``K`` the lateral stiffness describing functions.
+    yaw_phase : float
+        Phase of ``psi`` relative to ``y`` (rad, in ``(-pi, pi]``; > 0: yaw leads).
     """
 
     amplitude: float
@@ -115,6 +121,8 @@ class HuntingCycle:
     residual: float
     effective_conicity: float
     wavelength: float
+    yaw_amplitude: float = math.nan
+    yaw_phase: float = math.nan
 
     def to_dict(self) -> dict:
         """JSON-safe dictionary (see :attr:`HuntingLimitCycles.units` for units)."""
@@ -169,7 +177,7 @@ class HuntingLimitCycles(TabularResult):
 
     _columns: ClassVar[tuple[str, ...]] = (
         "amplitude", "frequency", "stable", "residual", "effective_conicity",
-        "wavelength",
+        "wavelength", "yaw_amplitude", "yaw_phase",
     )
 
     def __getattr__(self, name):
@@ -549,15 +557,20 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
     Y = _amplitude_grid(profile, amplitudes, L)
     problem = _QuasiLinearWheelset(p, profile, conicity_df, tuple(lateral_blocks))
     found = sorted(route(problem, V, Y), key=lambda c: c["amplitude"])
-    alpha = problem.conicity(np.array([c["amplitude"] for c in found]))
+    Yc = np.array([c["amplitude"] for c in found])
+    wc = np.array([c["frequency"] for c in found])
+    alpha = problem.conicity(Yc)
+    ratio = (p.k_y + problem.lateral_stiffness(Yc) - p.m * wc**2 + 1j * wc * 2.0 * p.f_L / V) / (2.0 * p.f_L)
     cycles = tuple(
         HuntingCycle(amplitude=c["amplitude"], frequency=c["frequency"], stable=c["stable"],
                      speed=V, method=method, residual=c["residual"],
-                     effective_conicity=float(a), wavelength=2.0 * math.pi * V / c["frequency"])
-        for c, a in zip(found, alpha)
+                     effective_conicity=float(a), wavelength=2.0 * math.pi * V / c["frequency"],
+                     yaw_amplitude=float(abs(q) * c["amplitude"]), yaw_phase=float(np.angle(q)))
+        for c, a, q in zip(found, alpha, ratio)
     )
     units = {"amplitude": L, "frequency": f"rad/{T}", "stable": "", "speed": f"{L}/{T}",
-             "residual": "1", "effective_conicity": "1", "wavelength": L}
+             "residual": "1", "effective_conicity": "1", "wavelength": L, "yaw_amplitude": "rad",
+             "yaw_phase": "rad"}
     return HuntingLimitCycles(
         cycles=cycles, speed=V, method=method, conicity_df=conicity_df,
         amplitude_range=(float(Y[0]), float(Y[-1])), params=p, profile=profile,
