@@ -62,3 +62,18 @@ def test_errors_and_spline(tmp_path):
     assert s.max_abs < 1e-2 and s.to_dict()["units"]["rms"] == "mm"
     f = fit_profile(y, y**2, degree=[1, 2, 3])
     assert f.to_csv(tmp_path / "fit.csv").startswith("# units: degrees=")
+
+
+def test_smoothed_profiles_feed_the_contact(shared_dir):
+    from dfhunt.geometry.contact import contact_geometry
+
+    d = shared_dir / "en15302"
+    wheel = read_profile(d / "RUIC519B.dat", kind="wheel")
+    rail = read_profile(d / "SUIC519A.dat", kind="rail")
+    smooth = fit_profile_spline(wheel, lam=1e-3).to_profile_data("wheel", step=0.1)
+    assert smooth.kind == "wheel" and "resampled" in smooth.notes[0]
+    y = np.linspace(-2, 2, 9)
+    # R-UIC519-B is a 1:40 cone around the measuring circle: the smoothed wheel keeps Delta_r = 0.05 y
+    np.testing.assert_allclose(contact_geometry(smooth, rail, y).delta_r, 0.05 * y, atol=2e-3)
+    poly = fit_profile(wheel, degree=12, domain=(-20, 40)).to_profile_data(step=0.5)
+    assert poly.extent == (-20.0, 40.0)

@@ -59,6 +59,17 @@ def _points(profile, z):
     return y, z, ""
 
 
+def _resample(fit, kind: str, step: float, name: str):
+    from .profiles import ProfileData
+
+    st = check_positive(step, "step", "mm")
+    a, b = fit.domain
+    n = max(int(math.floor((b - a) / st)), 3)
+    y = np.linspace(a, b, n + 1)
+    return ProfileData(y, fit(y), kind, name or fit.name,
+                       notes=(f"resampled from a {type(fit).__name__} every {(b - a) / n:g} mm",))
+
+
 @dataclass(frozen=True)
 class ProfileFit(TabularResult):
     """A least-squares polynomial fit of a profile, with the table of candidate degrees.
@@ -157,6 +168,11 @@ class ProfileFit(TabularResult):
         a, b = self.domain
         prof = PolynomialProfile(tuple(g), (-b, -a), "mm", name if name is not None else self.name)
         return prof.to_length_unit(length_unit) if length_unit != "mm" else prof
+
+    def to_profile_data(self, kind: str = "wheel", *, step: float = 0.1, name: str = ""):
+        """The fitted curve resampled every ``step`` mm as :class:`ProfileData` (e.g. a smoothed
+        wheel for :func:`~dfhunt.geometry.contact_geometry`)."""
+        return _resample(self, kind, step, name)
 
     def plot(self, ax=None, **kwargs):
         """Residual/conditioning plot; see :func:`dfhunt.plotting.geometry.fit_plot`."""
@@ -289,6 +305,11 @@ class SplineFit:
     def slope(self, y):
         """Fitted slope (dimensionless)."""
         return self.spline.derivative()(np.asarray(y, dtype=float))
+
+    def to_profile_data(self, kind: str = "wheel", *, step: float = 0.1, name: str = ""):
+        """The fitted curve resampled every ``step`` mm as :class:`ProfileData` (e.g. a smoothed
+        wheel for :func:`~dfhunt.geometry.contact_geometry`)."""
+        return _resample(self, kind, step, name)
 
     def to_dict(self) -> dict:
         """JSON-safe summary."""
