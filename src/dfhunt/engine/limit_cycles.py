@@ -534,9 +534,12 @@ def find_limit_cycles(G, block, amplitudes=None, omega=None, *, tol: float = RES
         scalar blocks are adapted element-wise) or a callable ``N(A)`` /
         ``N(A, omega)`` vectorized over arrays.
     amplitudes : array_like, optional
-        Amplitude grid (block input unit, > 0).  Default: log-spaced around the
-        block's ``breakpoints``, inside its ``domain``.  Amplitudes outside the
-        domain are dropped (the describing function is undefined there).
+        Amplitude grid (block input unit, > 0).  Default for a dfhunt block:
+        :data:`DEFAULT_AMPLITUDE_POINTS` log-spaced points over
+        ``[min breakpoint / AMPLITUDE_SPAN, max breakpoint * AMPLITUDE_SPAN]`` inside
+        its ``domain``, or :data:`FALLBACK_AMPLITUDE_RANGE` when it declares no
+        breakpoints.  Amplitudes outside the domain are dropped (the describing
+        function is undefined there), as are grid nodes where ``N`` is not finite.
     omega : array_like, optional
         Frequency grid (rad/time, > 0).  Default: log-spaced over the plant's
         pole/zero magnitudes with extra nodes at lightly damped resonances.
@@ -553,8 +556,8 @@ def find_limit_cycles(G, block, amplitudes=None, omega=None, *, tol: float = RES
     Raises
     ------
     ValueError
-        Non-SISO or discrete-time plant, bad grids, or no default amplitude grid
-        (block without breakpoints) and ``amplitudes`` not given.
+        Non-SISO or discrete-time plant, bad grids, or ``amplitudes`` not given for a
+        block that is not a dfhunt block and declares no ``breakpoints``.
     TypeError
         Unknown keyword arguments or a block of the wrong kind.
 
