@@ -105,3 +105,16 @@ def test_bad_rail_inclination_and_subprocess(shared_dir, tmp_path):
     p = subprocess.run([sys.executable, "-m", "dfhunt.cli", "contact", "--wheel", str(bad),
                         "--rail", str(en / "SUIC519A.dat")], capture_output=True, text=True)
     assert p.returncode == 2 and "--drop-duplicates" in p.stderr
+
+
+def test_conicity_from_profiles_on_the_reference_grid(shared_dir, capsys):
+    en = shared_dir / "en15302"
+    code, out, _ = run(["conicity", "--wheel", str(en / "RUIC519A.dat"), "--rail", str(en / "SUIC519A.dat"),
+                        "--y", "-6.8:6.8:0.1", "--amplitudes", "3,6.8,7", "--format", "csv"], capsys)
+    assert code == 0
+    r = rows(out)
+    ref = np.loadtxt(en / "en15302_E1_conicity.csv", delimiter=",", skiprows=2)
+    for x in r[:2]:
+        t = ref[np.isclose(ref[:, 0], float(x["amplitude"])), 1][0]
+        assert abs(float(x["conicity"]) - t) <= en15302_tolerance(t)
+    assert r[2]["valid"] == "false" and "beyond y = 6.8 mm" in r[2]["reason"]

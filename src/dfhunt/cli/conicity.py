@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 from ..geometry.conicity import CONICITY_METHODS, equivalent_conicity, read_delta_r_table
-from ._common import parse_amplitudes
+from ._common import parse_amplitudes, parse_range
 from .contact import add_geometry_options, contact_from_args, emit
 from . import CLIError
 
@@ -23,6 +25,10 @@ def register(subparsers) -> None:
                     "cycle needs Delta_r outside the table are reported invalid, never extrapolated.")
     p.add_argument("--delta-r", metavar="FILE", help="two-column y, delta_r file (mm)")
     add_geometry_options(p, wheel_required=False)
+    p._negative_number_matcher = re.compile(r"^-\d|^-\.\d")  # "--y -12:12:0.1" is a value
+    p.add_argument("--y", default=None, metavar="START:STOP:STEP",
+                   help="lateral grid [mm] of the contact computation when starting from profiles "
+                        "(default -12:12:0.1)")
     p.add_argument("--amplitudes", default=DEFAULT_AMPLITUDES, metavar="START:STOP:STEP",
                    help=f"amplitudes [mm], STOP included, or a comma list (default {DEFAULT_AMPLITUDES})")
     p.add_argument("--method", choices=sorted(CONICITY_METHODS), default="en15302",
@@ -36,6 +42,8 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     amps = parse_amplitudes(args.amplitudes)
+    if args.y is not None and args.delta_r:
+        raise CLIError("--y applies to --wheel/--rail input; a --delta-r table brings its own grid")
     if args.delta_r and (args.wheel or args.rail):
         raise CLIError("give either --delta-r FILE or --wheel/--rail profiles, not both")
     if args.delta_r:
@@ -43,7 +51,7 @@ def run(args) -> int:
         source = f"Delta_r table {args.delta_r}"
         kw = {}
     elif args.wheel and args.rail:
-        g = contact_from_args(args, CONTACT_Y)
+        g = contact_from_args(args, CONTACT_Y if args.y is None else parse_range(args.y, "--y"))
         table = g.delta_r_table()
         source = f"contact of {g.wheel_right} on {g.rail_right} (gauge {g.setup.gauge:g} mm)"
         kw = {"r0": 0.5 * (g.setup.radius_right + g.setup.radius_left),
