@@ -40,7 +40,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Callable, Mapping, Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -79,6 +79,8 @@ FD_REL_STEP = float(np.finfo(float).eps) ** (1.0 / 3.0)
 FD_VARIATIONAL_TOL = 1e-8
 #: Number of samples per period kept in a :class:`PeriodicOrbit`.
 ORBIT_SAMPLES = 513
+#: Natural continuation has reached ``stop_parameter`` within this relative distance.
+PARAMETER_END_RTOL = 1e-12
 #: A Newton step whose residual grows by more than this factor is halved (damping).
 BACKTRACK_GROWTH = 2.0
 #: Largest number of successive step halvings before Newton's method gives up.
@@ -690,7 +692,7 @@ def _natural(cfg: _Settings, orbit, p0, step, stop_p, scales, n_max, stop, progr
         u = np.concatenate([cur.initial_state, [cur.period]])
         p_new = cur.parameter + direction * h
         if stop_p is not None and (p_new - stop_p) * direction > 0:
-            if abs(cur.parameter - stop_p) <= 1e-12 * max(abs(stop_p), 1.0):
+            if abs(cur.parameter - stop_p) <= PARAMETER_END_RTOL * max(abs(stop_p), 1.0):
                 return orbits, "reached the end of the parameter range"
             p_new = stop_p
         guess = u if prev is None else u + (u - prev[0]) * (p_new - cur.parameter) / (cur.parameter - prev[1])
