@@ -273,3 +273,26 @@ def test_result_outputs(tmp_path):
     assert text.startswith("# units:") and "gain_real,gain_imag" in text.splitlines()[1]
     with pytest.raises(FileExistsError):
         res.to_csv(tmp_path / "lc.csv")
+
+
+def test_lightly_damped_fifth_order_plant_all_phase_crossovers():
+    # For a real N (memoryless block) the cycles sit at the phase crossovers (Im G = 0) with
+    # Re G < -1: N_sat(A) = -1/Re G.  Crossovers found here by a dense scan + Brent.
+    den = np.polymul(np.polymul([1, 0.02, 1], [1, 0.04, 4]), [1, 1])
+    G = control.tf(30.0, den)
+    im = lambda w: complex(G(1j * w)).imag
+    ws = np.linspace(1e-3, 20, 200001)
+    vals = np.array([complex(v).imag for v in G(1j * ws)])
+    idx = np.nonzero(np.sign(vals[:-1]) * np.sign(vals[1:]) < 0)[0]
+    expected = []
+    for k in idx:
+        w = brentq(im, ws[k], ws[k + 1], xtol=1e-15, rtol=1e-15)
+        re = complex(G(1j * w)).real
+        if abs(re) < 1e6 and re < -1:  # skip sign changes through the poles (|G| -> inf)
+            expected.append((saturation_amplitude(-1 / re), w))
+    assert len(expected) >= 1
+    res = find_limit_cycles(G, n_saturation, np.geomspace(1e-2, 1e5, 600))
+    got = sorted((c.amplitude, c.frequency) for c in res.cycles)
+    assert len(got) == len(expected) and res.unconverged == ()
+    for (a, w), (a0, w0) in zip(got, sorted(expected)):
+        assert a == pytest.approx(a0, rel=1e-9) and w == pytest.approx(w0, rel=1e-10)
