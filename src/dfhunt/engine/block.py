@@ -69,7 +69,8 @@ class Block(control.DescribingFunctionNonlinearity):
         (switching instants), shape ``amplitude.shape + (k,)``; NaN for
         "none at this amplitude".  With them the full-cycle quadrature is exact
         to rounding; without them it uses :data:`~dfhunt.engine.describing.CYCLE_SUBSEGMENTS`
-        segments per quarter cycle (accuracy about ``1e-4`` for a jump).
+        segments per quarter cycle: measured errors about ``1e-2 * |N|`` at an
+        output jump (a relay) and ``1e-5`` at a kink (backlash) — declare them.
     ``_domain()``
         ``(lo, hi)``: input values for which the map is defined (default the
         whole line).  Amplitude ``A`` is admissible when ``[-A, A]`` lies in it.
@@ -438,7 +439,7 @@ class FunctionBlock(Block):
         super().__init__(name=name if name is not None else getattr(func, "__name__", "function"),
                          units=units)
         self._func = func
-        self._bp = tuple(float(b) for b in np.ravel(breakpoints))
+        self._bp = () if breakpoints is None else tuple(float(b) for b in np.ravel(breakpoints))
         try:
             lo, hi = (float(v) for v in domain)
         except (TypeError, ValueError):
