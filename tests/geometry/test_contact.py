@@ -207,3 +207,38 @@ def test_left_wheel_different_and_exports(en, tmp_path):
     # asymmetric Delta_r: the EN 15302 cycle is centred on the equilibrium, not on y = 0
     r = g.equivalent_conicity([1.0, 2.0])
     assert r.valid.all() and np.all(r.bias != 0)
+
+
+def test_roll_with_rail_level_displacement_close_to_reference(en):
+    # with the roll solved and y measured at rail level, the reference Delta_r is also reproduced
+    # (a little less closely than without roll: measured 0.195 / 0.099 mm max on the tread)
+    for case, tol in (("E1", 0.2), ("E2", 0.1)):
+        w, rail, ref, con = en[case]
+        g = contact_geometry(w, rail, ref.y, roll=True, lateral_reference="rail")
+        tread = np.abs(ref.y) <= TREAD
+        assert np.abs(g.delta_r - ref.delta_r)[tread].max() <= tol
+        r = g.equivalent_conicity(con[:, 0])
+        v = r.valid
+        assert v.sum() == 59
+        assert np.all(np.abs(r.conicity[v] - con[v, 1]) <= en15302_tolerance(con[v, 1]))
+
+
+def test_roll_kinematics_cone_on_circular_heads():
+    # cones (lam) on circular heads (R): the roll is ~ Delta_r / (2 e), and rotating the wheel by
+    # the roll relative to the rail moves the rail contact point by R phi / (1 + lam^2)^(3/2), which
+    # adds 2 lam times that to Delta_r (y at rail level); with y at the axle the wheels also shift
+    # by r0 phi at rail level, adding 2 lam r0 phi
+    lam, R = 0.05, 20.0
+    yw = np.linspace(-70, 60, 2601)
+    cone = ProfileData(yw, lam * yw, "wheel")
+    yr = np.linspace(-0.99 * R, 0.99 * R, 2001)
+    rail = ProfileData(yr, np.sqrt(R**2 - yr**2) - R, "rail")
+    y = np.array([1.0, 3.0, 5.0])
+    kw = dict(roll=True, gauge_depth=0.3 * R)
+    g = contact_geometry(cone, rail, y, lateral_reference="rail", **kw)
+    np.testing.assert_allclose(g.roll, g.delta_r / 1500.0, rtol=0.05)
+    extra = (g.delta_r - 2 * lam * y) / (2 * lam)
+    np.testing.assert_allclose(extra, R * g.roll / (1 + lam**2) ** 1.5, rtol=0.1)
+    a = contact_geometry(cone, rail, y, lateral_reference="axle", **kw)
+    extra_a = (a.delta_r - 2 * lam * y) / (2 * lam)
+    np.testing.assert_allclose(extra_a, (R / (1 + lam**2) ** 1.5 + 460.0) * a.roll, rtol=0.05)

@@ -25,11 +25,15 @@ reference ``Delta_r`` from the reference profiles (``docs/geometry.md``):
   and Manchester-benchmark rails are already canted 1:40); give ``atan(1/40)``
   for an upright rail drawing;
 * **no wheelset roll** (``roll=False``): each wheel is lowered onto its rail
-  independently, as in the reference computation.  ``roll=True`` solves the
+  independently, which reproduces the reference best.  ``roll=True`` solves the
   rigid-body roll angle for which both wheels touch (Newton iterations on the
-  difference of the two minimum gaps) — physically more complete, but it does
-  not reproduce the reference ``Delta_r`` (the conformal worn profiles make the
-  contact point sensitive to the 1e-4 rad roll).
+  difference of the two minimum gaps).  Then it matters where ``y`` is
+  measured: at the axle centre (``lateral_reference='axle'``, the default) the
+  wheels' rail-level points move by ``y + r0 sin(roll)``, which raises
+  ``Delta_r`` by about ``2 tan(gamma) r0 roll`` (2 mm on the reference flanks);
+  at rail level (``'rail'``) the reference is reproduced within 0.2 / 0.1 mm
+  (E1 / E2) — the remaining difference is the relative rotation of wheel and
+  rail, to which the conformal worn profiles are sensitive.
 
 With ``knife_edge=True`` each rail is the report's knife edge (Garg,
 Section 4): contact at a fixed lateral position in the track, the wheel's
@@ -51,12 +55,20 @@ from ..results import TabularResult
 from .profiles import MEASURING_DISTANCE_MM, ProfileData
 
 __all__ = ["ContactSetup", "ContactGeometry", "contact_geometry", "gauge_point",
-           "DEFAULT_Y_GRID", "EN15302_SETUP"]
+           "DEFAULT_Y_GRID", "EN15302_SETUP", "LATERAL_REFERENCES"]
 
 #: Default lateral displacements (mm): -8 .. 8 mm in 0.1 mm steps.
 DEFAULT_Y_GRID = np.round(np.arange(-80, 81) * 0.1, 10)
 #: Elements per vectorized block of the contact search (y values x wheel samples).
 BLOCK_ELEMENTS = 2_000_000
+#: Where the lateral displacement ``y`` is measured when the wheelset rolls: name ->
+#: ``f(y, roll, r0) = lateral displacement of the axle centre`` (mm).  'axle': ``y`` is the axle
+#: centre's; 'rail': ``y`` is that of the wheelset's points at rail level, ``r0`` below the axle,
+#: so the axle moves by ``y - r0 sin(roll)``.  Without roll both are the same.
+LATERAL_REFERENCES = {
+    "axle": lambda y, phi, r0: y,
+    "rail": lambda y, phi, r0: y - r0 * np.sin(phi),
+}
 #: Newton iterations and tolerance (rad) of the wheelset roll angle.
 ROLL_ITERATIONS = 40
 ROLL_TOLERANCE = 1e-12
@@ -94,6 +106,9 @@ class ContactSetup:
     jump_threshold : float, default 3.0
         A move of the wheel contact point larger than this (mm) between two
         consecutive ``y`` is reported as a contact-point jump.
+    lateral_reference : {'axle', 'rail'}, default 'axle'
+        With ``roll``: whether ``y`` is the lateral displacement of the axle
+        centre or of the wheelset at rail level (:data:`LATERAL_REFERENCES`).
     """
 
     gauge: float = 1435.16
@@ -108,8 +123,14 @@ class ContactSetup:
     knife_edge_position: float = 0.0
     resolution: float = 0.01
     jump_threshold: float = 3.0
+    lateral_reference: str = "axle"
 
     def __post_init__(self):
+        if self.lateral_reference not in LATERAL_REFERENCES:
+            raise ValueError(
+                f"`lateral_reference` must be one of {sorted(LATERAL_REFERENCES)}; got "
+                f"{self.lateral_reference!r}."
+            )
         for name in ("gauge", "gauge_depth", "flange_back_spacing", "measuring_distance",
                      "radius_right", "radius_left", "resolution", "jump_threshold"):
             object.__setattr__(self, name, check_positive(getattr(self, name), name, "mm"))
@@ -455,17 +476,23 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
     left = _Side(left_wheel if left_wheel is not None else wheel,
                  left_rail if left_rail is not None else rail, setup, setup.radius_left)
     phi = np.zeros_like(yq)
+    r_mean = 0.5 * (setup.radius_right + setup.radius_left)
+    to_axle = LATERAL_REFERENCES[setup.lateral_reference]
     if setup.roll and not setup.knife_edge:
+        def gap_difference(ph):
+            ya = to_axle(yq, ph, r_mean)
+            return right.solve(ya, ph, 1.0)[2] - left.solve(-ya, ph, -1.0)[2]
+
         for _ in range(ROLL_ITERATIONS):
-            f = right.solve(yq, phi, 1.0)[2] - left.solve(-yq, phi, -1.0)[2]
-            f2 = right.solve(yq, phi + ROLL_STEP, 1.0)[2] - left.solve(-yq, phi + ROLL_STEP, -1.0)[2]
-            df = (f2 - f) / ROLL_STEP
+            f = gap_difference(phi)
+            df = (gap_difference(phi + ROLL_STEP) - f) / ROLL_STEP
             dphi = np.where(df != 0, -f / np.where(df != 0, df, 1.0), 0.0)
             phi = phi + dphi
             if np.max(np.abs(dphi)) < ROLL_TOLERANCE:
                 break
-    ywR, yrR, _, reasonR = right.solve(yq, phi, 1.0)
-    ywL, yrL, _, reasonL = left.solve(-yq, phi, -1.0)
+    y_axle = to_axle(yq, phi, r_mean)
+    ywR, yrR, _, reasonR = right.solve(y_axle, phi, 1.0)
+    ywL, yrL, _, reasonL = left.solve(-y_axle, phi, -1.0)
     rR = setup.radius_right - right.zw(ywR)
     rL = setup.radius_left - left.zw(ywL)
     # contact angle in the track frame: slope of the wheel at the contact point (positive on the
