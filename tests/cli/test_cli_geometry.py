@@ -59,7 +59,8 @@ def test_contact_csv_and_table(shared_dir, capsys):
     # the R-UIC519-B tread is a 1:40 cone near the measuring circle: Delta_r = 0.05 y
     np.testing.assert_allclose([float(x["delta_r"]) for x in r], 0.05 * np.linspace(-2, 2, 9), atol=1e-6)
     code, out, _ = run(["contact", "--wheel", str(en / "RUIC519B.dat"), "--rail", str(en / "SUIC519A.dat"),
-                        "--y", "0,3", "--format", "table", "--roll"], capsys)
+                        "--y", "0,3", "--format", "table", "--roll", "--lateral-reference", "rail"],
+                       capsys)
     assert code == 0 and "delta_r" in out and "[mm]" in out
 
 

@@ -7,7 +7,7 @@ import math
 import re
 import sys
 
-from ..geometry.contact import DEFAULT_Y_GRID, ContactSetup, contact_geometry
+from ..geometry.contact import DEFAULT_Y_GRID, LATERAL_REFERENCES, ContactSetup, contact_geometry
 from ..geometry.profiles import read_profile
 from ..results import write_text_safely
 from ._common import parse_float, parse_range, print_json, print_table
@@ -58,6 +58,9 @@ def add_geometry_options(p, *, wheel_required: bool = True) -> None:
                    help="cant added to the rail data: 1:40 or an angle in rad; 0 takes the data as "
                         "installed (default 0)")
     g.add_argument("--roll", action="store_true", help="solve the wheelset roll angle")
+    g.add_argument("--lateral-reference", choices=sorted(LATERAL_REFERENCES), default="axle",
+                   help="with --roll: y is the axle centre's displacement or that at rail level "
+                        "(default axle)")
     g.add_argument("--knife-edge", action="store_true", help="knife-edge rails (the report's assumption)")
 
 
@@ -78,7 +81,7 @@ def contact_from_args(args, y=None):
         radius_right=args.wheel_radius,
         radius_left=args.wheel_radius if args.left_wheel_radius is None else args.left_wheel_radius,
         rail_inclination=parse_inclination(args.rail_inclination), roll=args.roll,
-        knife_edge=args.knife_edge,
+        knife_edge=args.knife_edge, lateral_reference=args.lateral_reference,
     )
     return contact_geometry(right_w, rail, DEFAULT_Y_GRID if y is None else y, left_wheel=left_w,
                             left_rail=left_rail, setup=setup)
