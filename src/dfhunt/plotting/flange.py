@@ -1,0 +1,170 @@
+"""Plots of the flange-contact study (:mod:`dfhunt.wheelset.law_brand`); matplotlib imported lazily."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._handle import PlotHandle
+
+__all__ = ["flange_study_plot", "flange_accuracy_plot"]
+
+_KINDS = ("bifurcation", "curves")
+_VARIANT_COLORS = {"report": "tab:blue", "sidf": "tab:red"}
+
+
+def _panels(n, ax, figsize):
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        cols = 2 if n > 1 else 1
+        rows = int(math.ceil(n / cols))
+        fig, axes = plt.subplots(rows, cols, figsize=figsize or (5.5 * cols, 4.2 * rows),
+                                 squeeze=False)
+        axes = np.ravel(axes)
+        for a in axes[n:]:
+            a.set_visible(False)
+        return fig, axes[:n]
+    axes = np.ravel(np.asarray(ax, dtype=object))
+    if axes.size != n:
+        raise ValueError(f"`ax` must hold {n} axes (one per a3); got {axes.size}.")
+    return axes[0].figure, axes
+
+
+def flange_study_plot(study, kind: str = "bifurcation", ax=None, *, exact=None, speeds=None,
+                      figsize=None) -> PlotHandle:
+    """One panel per cubic ``a3``: every conicity variant with (solid) and without (grey) flange.
+
+    Parameters
+    ----------
+    study : FlangeStudy
+    kind : {'bifurcation', 'curves'}
+        ``'bifurcation'``: amplitude (ft) against speed (ft/s), stable branches solid,
+        unstable dashed, the contact (triangle up) and loss (triangle down) points of
+        the flange branch marked; ``'curves'``: the closed form's ``V_cr`` against ``Y1``.
+    ax : sequence of matplotlib Axes, optional
+        One per ``a3``; default a new 2-column grid.
+    exact : mapping a3 -> DFAccuracyTable or SpeedBranch, optional
+        Exact periodic orbits to overlay (``'bifurcation'`` only): filled circles
+        Floquet-stable, open circles unstable.
+    speeds : (float, float), optional
+        Speed window (ft/s) of the bifurcation panels.
+    figsize : (float, float), optional
+
+    Returns
+    -------
+    PlotHandle
+        ``lines[i]`` the artists of panel ``i``, ``axes`` the panels.
+    """
+    if kind not in _KINDS:
+        raise ValueError(f"`kind` must be one of {_KINDS}; got {kind!r}.")
+    a3s = study.a3_values
+    fig, axes = _panels(len(a3s), ax, figsize)
+    L = study.units.get("contact_amplitude", "ft")
+    S = study.units.get("contact_speed", "ft/s")
+    lines = []
+    for a, a3 in zip(axes, a3s):
+        arts = []
+        for c in study.cases:
+            if c.a3 != a3:
+                continue
+            col = _VARIANT_COLORS.get(c.conicity_df, None) if c.flange else "0.6"
+            lw = 1.5 if c.flange else 1.0
+            tag = f"{c.conicity_df}" + (", flange" if c.flange else ", no flange")
+            if kind == "curves":
+                ok = c.curve.valid
+                arts += a.plot(c.curve.Y1[ok], c.curve.V_cr[ok], color=col, lw=lw,
+                               ls="-" if c.flange else "--", label=tag)
+                continue
+            branches = c.diagram.branches
+            # the legend entry goes on a stable branch when there is one (solid = stable)
+            labelled = next((k for k, b in enumerate(branches) if b[2]), 0)
+            for k, (Yb, Vb, stable) in enumerate(branches):
+                arts += a.plot(Vb, Yb, color=col, lw=lw, ls="-" if stable else "--",
+                               label=tag if k == labelled else None)
+            if c.flange and math.isfinite(c.contact_speed):
+                arts += a.plot([c.contact_speed], [c.contact_amplitude], "^", color=col, ms=6)
+                arts += a.plot([c.climb_speed], [c.climb_amplitude], "v", color=col, ms=6)
+        if kind == "bifurcation":
+            arts.append(a.axhline(study.clearance, color="k", lw=0.7, ls=":"))
+            arts.append(a.axhline(study.max_amplitude, color="k", lw=0.7, ls="-."))
+            if exact is not None and a3 in exact:
+                t = exact[a3]
+                for flag, mfc, name in ((True, "k", "exact, Floquet-stable"),
+                                        (False, "none", "exact, Floquet-unstable")):
+                    m = np.asarray(t.stable) == flag
+                    if m.any():
+                        arts += a.plot(np.asarray(t.speed)[m], np.asarray(t.amplitude)[m], "o",
+                                       color="k", mfc=mfc, ms=4, label=name)
+            if speeds is not None:
+                a.set_xlim(*speeds)
+            a.set_ylim(0.0, 1.05 * study.max_amplitude)
+            a.set_xlabel(f"speed V [{S}]")
+            a.set_ylabel(f"limit-cycle amplitude Y [{L}]")
+        else:
+            arts.append(a.axvline(study.clearance, color="k", lw=0.7, ls=":"))
+            a.set_xlabel(f"amplitude Y1 [{L}]")
+            a.set_ylabel(f"critical speed V_cr [{S}]")
+        a.set_title(f"a3 = {a3:g} ft^-2 (clearance {study.clearance:g} {L})", fontsize=9)
+        a.legend(fontsize="x-small", loc="best")
+        lines.append(arts)
+    arr = np.empty(len(lines), dtype=object)
+    for i, arts in enumerate(lines):
+        arr[i] = arts
+    return PlotHandle(lines=arr, axes=np.asarray(axes, dtype=object), figure=fig)
+
+
+def flange_accuracy_plot(tables, ax=None, *, figsize=None) -> PlotHandle:
+    """Describing-function errors along the flange branch against the exact orbits.
+
+    Parameters
+    ----------
+    tables : mapping a3 -> DFAccuracyTable
+        E.g. from :func:`dfhunt.wheelset.law_brand.flange_branch_accuracy`.
+    ax : sequence of two matplotlib Axes, optional
+        Amplitude-error and frequency-error axes.
+    figsize : (float, float), optional
+
+    Returns
+    -------
+    PlotHandle
+        Relative amplitude error (%) and relative frequency error (%) against speed:
+        one colour per variant, one marker per ``a3``, filled = stable orbit, open = unstable.
+    """
+    import matplotlib.pyplot as plt
+
+    if not tables:
+        raise ValueError("`tables` is empty; pass {a3: DFAccuracyTable, ...}.")
+    if ax is None:
+        fig, axes = plt.subplots(2, 1, sharex=True, figsize=figsize or (7, 6))
+    else:
+        axes = np.ravel(ax)
+        if axes.size != 2:
+            raise ValueError(f"`ax` must hold two axes; got {axes.size}.")
+        fig = axes[0].figure
+    markers = "osD^vP*X"
+    lines = []
+    S = "ft/s"
+    for k, (a3, t) in enumerate(tables.items()):
+        S = t.units.get("speed", S)
+        mk = markers[k % len(markers)]
+        for v in t.variants:
+            col = _VARIANT_COLORS.get(v)
+            for flag in (True, False):
+                m = t.stable == flag
+                if not m.any():
+                    continue
+                kw = dict(color=col, marker=mk, ls="none", mfc=col if flag else "none", ms=5)
+                name = f"{v}, a3={a3:g} ({'stable' if flag else 'unstable'})"
+                lines += axes[0].plot(t.speed[m], 100 * t.amplitude_error[v][m], label=name, **kw)
+                lines += axes[1].plot(t.speed[m], 100 * t.frequency_error[v][m], **kw)
+    for a in axes:
+        a.axhline(0.0, color="0.5", lw=0.8)
+    axes[0].set_ylabel("amplitude error (DF - exact)/exact [%]")
+    axes[1].set_ylabel("frequency error [%]")
+    axes[1].set_xlabel(f"speed V [{S}]")
+    axes[0].set_title("Describing function along the flange branch", fontsize=9)
+    legend = axes[0].legend(fontsize="xx-small", ncol=2)
+    return PlotHandle(lines=np.asarray(lines, dtype=object), axes=np.asarray(axes), figure=fig,
+                      legend=legend)
