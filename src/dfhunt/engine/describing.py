@@ -61,7 +61,6 @@ cycle with ``x = A sin(theta)``, ``xdot = A omega cos(theta)``.
 
 from __future__ import annotations
 
-import math
 import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
