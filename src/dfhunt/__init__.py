@@ -33,12 +33,18 @@ from .engine import Block, available_blocks, describing_function, dual_input_des
 from .engine.limit_cycles import LimitCycle, LimitCycles, ParametricPlant, find_limit_cycles
 from .wheelset.hunting import bifurcation_diagram, hunting_limit_cycles
 # -- ground truth (time domain, periodic orbits) ----------------------------------
-from .engine.periodic import PeriodicOrbit, continue_periodic_orbits, shoot_periodic_orbit
+from .engine.periodic import (
+    PeriodicOrbit,
+    continue_periodic_orbits,
+    shoot_periodic_orbit,
+    shoot_with_free_parameter,
+)
 from .wheelset.orbits import (
     DFAccuracyTable,
     SpeedBranch,
     WheelsetOrbit,
     describing_function_accuracy,
+    fold_orbit,
     orbit_branch,
     periodic_orbit,
     periodic_orbits,

@@ -21,6 +21,7 @@ from dfhunt.engine.periodic import (
     floquet_multipliers,
     monodromy_matrix,
     shoot_periodic_orbit,
+    shoot_with_free_parameter,
 )
 
 
@@ -171,3 +172,17 @@ def test_collapse_onto_the_equilibrium_is_reported():
     orb = shoot_periodic_orbit(hopf, [0.3, 0.0], math.pi, args=(-0.2, 2.0), max_iterations=15)
     assert not orb.converged and orb.reason
     assert not orb.stable
+
+
+@pytest.mark.parametrize("r2", [0.36, 0.5, 0.7])
+def test_free_parameter_shooting_fixes_the_amplitude_even_at_the_fold(r2):
+    # quintic normal form: the orbit of radius r exists at mu = r^4 - r^2 (fold at r^2 = 1/2)
+    orb = shoot_periodic_orbit(quintic, [math.sqrt(0.8), 0.0], 4.2, args=(-0.16,))
+    got = shoot_with_free_parameter(quintic, orb, -0.16, [1.0, 0.0, 0.0, 0.0], math.sqrt(r2))
+    assert got.converged
+    assert got.parameter == pytest.approx(r2 * r2 - r2, abs=1e-10)
+    assert got.max_abs(0) == pytest.approx(math.sqrt(r2), rel=1e-10)
+    expected = math.exp(got.period * (2 * r2 - 4 * r2 * r2))  # = 1 at the fold
+    assert abs(got.floquet_multipliers[1] - expected) < 1e-6
+    with pytest.raises(ValueError, match="constraint"):
+        shoot_with_free_parameter(quintic, orb, -0.16, [0.0, 0.0, 0.0, 0.0], 0.5)

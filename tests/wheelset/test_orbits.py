@@ -28,6 +28,7 @@ from dfhunt.wheelset import (
 from dfhunt.wheelset.hunting import hunting_limit_cycles
 from dfhunt.wheelset.orbits import (
     describing_function_accuracy,
+    fold_orbit,
     orbit_branch,
     periodic_orbit,
     periodic_orbits,
@@ -155,6 +156,14 @@ def test_branch_through_the_fold_and_towards_the_hopf_point():
         assert again.amplitude == pytest.approx(o.amplitude, rel=1e-7)
     hopf = critical_speed_curve(P, PROF, [0.0]).V_cr[0]
     assert br.speed[0] - hopf < 0.5 and br.speed[0] > hopf
+    # the fold: a saddle-node of cycles, where a second Floquet multiplier reaches 1
+    fold = fold_orbit(P, PROF, br)
+    assert fold.speed >= br.speed.max()
+    assert np.sort(np.abs(fold.floquet_multipliers - 1.0))[1] < 1e-5
+    with pytest.raises(ValueError, match="no periodic orbit"):
+        periodic_orbit(P, PROF, fold.speed + 0.01, guess=fold, max_iterations=15)
+    with pytest.raises(ValueError, match="no fold inside"):
+        fold_orbit(P, PROF, orbit_branch(P, PROF, (181.5, 183.0), start_speed=182.0))
     assert np.all(br.orbits[0].initial_state[0] * np.array([o.initial_state[0] for o in br.orbits]) > 0)
 
 

@@ -55,6 +55,7 @@ __all__ = [
     "monodromy_matrix",
     "floquet_multipliers",
     "continue_periodic_orbits",
+    "shoot_with_free_parameter",
     "CONTINUATION_METHODS",
     "PHASE_CONDITIONS",
     "DEFAULT_RTOL",
@@ -896,3 +897,78 @@ def continue_periodic_orbits(fun, orbit: PeriodicOrbit, parameter: float, *, sto
     orbits, why = driver(cfg, orbit, p0, step, None if stop_parameter is None else float(stop_parameter),
                          scales, int(max_points), stop, progress, min_step, max_step, direction)
     return OrbitBranch(orbits=tuple(orbits), method=method, stop_reason=why)
+
+
+def shoot_with_free_parameter(fun, orbit: PeriodicOrbit, parameter: float, constraint, value: float,
+                              *, args=(), jac=None, parameter_derivative=None,
+                              max_iterations: int = NEWTON_MAX_ITERATIONS, xtol=None,
+                              **kwargs) -> PeriodicOrbit:
+    """A periodic orbit of ``x' = fun(t, x, p, *args)`` with the parameter ``p`` unknown.
+
+    The extra unknown ``p`` is fixed by one linear condition on ``u = (x0, T, p)``:
+    ``constraint . u = value`` — e.g. ``constraint = e_j`` fixes ``x0[j]``, so that
+    the family is parametrized by an amplitude instead of the parameter (useful
+    at a fold, where ``p`` is not a good parameter).
+
+    Parameters
+    ----------
+    fun : callable ``fun(t, x, p, *args) -> (n,)``
+    orbit : PeriodicOrbit
+        A nearby orbit: the starting guess (its tolerances and phase condition are reused).
+    parameter : float
+        The parameter value of ``orbit`` (the guess for ``p``).
+    constraint : array_like of n + 2 floats
+    value : float
+    args, jac, parameter_derivative, max_iterations, xtol
+        As in :func:`continue_periodic_orbits`.
+
+    Returns
+    -------
+    PeriodicOrbit
+        With ``parameter`` set; ``converged`` False with a ``reason`` if Newton failed.
+
+    Examples
+    --------
+    The Hopf normal form's orbit of radius 0.8 exists at ``mu = 0.64``:
+
+    >>> def hopf(t, x, mu, w=2.0):
+    ...     r2 = x[0]**2 + x[1]**2
+    ...     return np.array([(mu - r2) * x[0] - w * x[1], w * x[0] + (mu - r2) * x[1]])
+    >>> o = shoot_periodic_orbit(hopf, [0.5, 0.0], np.pi, args=(0.25,))
+    >>> o2 = shoot_with_free_parameter(hopf, o, 0.25, [1.0, 0.0, 0.0, 0.0], 0.8)
+    >>> round(o2.parameter, 10), round(o2.max_abs(0), 10)
+    (0.64, 0.8)
+    """
+    check_kwargs(kwargs, "shoot_with_free_parameter")
+    n = orbit.initial_state.size
+    c = np.asarray(constraint, dtype=float).ravel()
+    if c.shape != (n + 2,) or not np.any(c != 0):
+        raise ValueError(
+            f"`constraint` must hold n + 2 = {n + 2} numbers (x0, T, p), not all zero; got {c}."
+        )
+    norm = float(np.linalg.norm(c))
+    c = c / norm
+    jacf = _make_jac(fun, jac)
+    dfdp = _make_dfdp(fun, parameter_derivative)
+    args = tuple(args)
+    p0 = float(parameter)
+    phase = _make_phase(orbit.phase_condition, fun, jacf, orbit.phase_index, orbit.initial_state,
+                        (p0,) + args)
+    # _newton's arclength row is  (t / s) . (u - anchor) = 0; with t = c s it is c . u = value,
+    # while the scales s (the orbit's size, its period, the parameter) measure convergence
+    sx = np.max(np.abs(orbit.states), axis=1)
+    scales = np.concatenate([np.where(sx > 0, sx, 1.0), [orbit.period, max(abs(p0), 1.0)]])
+    anchor = c * (float(value) / norm)
+    xtol = NEWTON_XTOL_FACTOR * orbit.rtol if xtol is None else float(xtol)
+    x, T, p, it, resid, ok, reason = _newton(
+        fun, jacf, orbit.initial_state.copy(), orbit.period, args, phase=phase, rtol=orbit.rtol,
+        atol=orbit.atol, method=DEFAULT_METHOD, max_iterations=max_iterations, xtol=xtol, p=p0,
+        tangent=c * scales, anchor=anchor, scales=scales, dfdp=dfdp)
+    if not (T > 0 and np.all(np.isfinite(x)) and math.isfinite(p)):
+        raise ValueError(f"shooting failed: {reason}; start from a nearer orbit.")
+    try:
+        return _orbit_from(fun, jacf, x, T, (p,) + args, rtol=orbit.rtol, atol=orbit.atol,
+                           method=DEFAULT_METHOD, parameter=p, converged=ok, reason=reason,
+                           iterations=it, residual=resid, phase=phase)
+    except _IntegrationFailure as exc:
+        raise ValueError(f"shooting failed: {reason or exc}; start from a nearer orbit") from None

@@ -48,7 +48,7 @@ from .time_domain import WheelsetEquations
 
 __all__ = [
     "WheelsetOrbit", "WheelsetOrbits", "SpeedBranch", "DFAccuracyTable",
-    "periodic_orbit", "periodic_orbits", "orbit_branch", "describing_function_accuracy",
+    "periodic_orbit", "periodic_orbits", "orbit_branch", "fold_orbit", "describing_function_accuracy",
     "describing_function_guesses", "guess_state", "ORBIT_RTOL", "ORBIT_ATOL",
 ]
 
@@ -644,6 +644,92 @@ def orbit_branch(params: WheelsetParameters, profile, speed_range, *, start=None
         trivial_multiplier_error=col("trivial_multiplier_error"), stop_reasons=tuple(reasons),
         orbits=orbits, params=p, profile=profile, units=units,
     )
+
+
+#: Relative amplitude tolerance of the fold maximization in :func:`fold_orbit`.
+FOLD_XTOL_REL = 1e-7
+
+
+def fold_orbit(params: WheelsetParameters, profile, branch: SpeedBranch | None = None, *,
+               speed_range=None, start_speed: float | None = None, lateral_blocks=(),
+               **kwargs) -> WheelsetOrbit:
+    """The orbit at the fold of the hunting branch: the highest speed with a limit cycle.
+
+    Above this speed no hunting cycle exists inside the profile's validity: every
+    motion grows to the flange.  The fold is the maximum of the speed along the
+    branch; it is found by maximizing ``V(Y)`` over the amplitude ``Y = |y(0)|`` with
+    the orbits parametrized by amplitude (shooting with the speed free,
+    :func:`dfhunt.engine.periodic.shoot_with_free_parameter`), bracketed by the
+    fastest orbit of ``branch`` and its neighbours.
+
+    Parameters
+    ----------
+    params, profile, lateral_blocks
+        As in :func:`periodic_orbit`.
+    branch : SpeedBranch, optional
+        A branch through the fold (:func:`orbit_branch`); computed from
+        ``speed_range`` and ``start_speed`` if omitted.
+    speed_range : (float, float), optional
+        Needed when ``branch`` is omitted.
+    start_speed : float, optional
+
+    Returns
+    -------
+    WheelsetOrbit
+        Its ``speed`` is the fold speed (length/time); one non-trivial Floquet
+        multiplier is 1 there (a saddle-node of cycles), up to the tolerances.
+
+    Raises
+    ------
+    ValueError
+        If the branch has no interior speed maximum (no fold inside it).
+    """
+    from scipy.optimize import minimize_scalar
+
+    from ..engine.periodic import shoot_with_free_parameter
+
+    check_kwargs(kwargs, "fold_orbit")
+    p = _rigid(params)
+    L, T = p.units.length, p.units.time
+    blocks = tuple(lateral_blocks)
+    if branch is None:
+        if speed_range is None:
+            raise ValueError("pass `branch` (from orbit_branch) or a `speed_range` (V_min, V_max) to "
+                             "compute one.")
+        branch = orbit_branch(p, profile, speed_range, start_speed=start_speed,
+                              lateral_blocks=blocks)
+    i = int(np.argmax(branch.speed))
+    if not 0 < i < len(branch) - 1:
+        raise ValueError(
+            f"the branch has no fold inside it: its fastest orbit (V = {branch.speed[i]:.6g} {L}/{T}) "
+            "is an end point; widen the speed range of orbit_branch."
+        )
+    eq = WheelsetEquations(p, profile, blocks)
+    seeds = [branch.orbits[k] for k in (i - 1, i, i + 1)]
+    sign = math.copysign(1.0, seeds[1].initial_state[0])
+    bounds = sorted(abs(s.initial_state[0]) for s in (seeds[0], seeds[2]))
+    cache = {}
+    e0 = np.zeros(6)
+    e0[0] = 1.0
+
+    known = [(s.orbit, s.speed) for s in seeds]  # (orbit, speed) pairs to start Newton from
+
+    def solve(Y):
+        if Y in cache:
+            return cache[Y]
+        near, V_near = min(known, key=lambda ov: abs(abs(ov[0].initial_state[0]) - Y))
+        orb = shoot_with_free_parameter(eq.rhs, near, V_near, e0, sign * Y, jac=eq.jacobian,
+                                        parameter_derivative=eq.speed_derivative)
+        if not orb.converged:
+            raise ValueError(f"fold search failed at amplitude {Y:.6g} {L}: {orb.reason}")
+        cache[Y] = orb
+        known.append((orb, orb.parameter))
+        return orb
+
+    res = minimize_scalar(lambda Y: -solve(Y).parameter, bounds=tuple(bounds), method="bounded",
+                          options={"xatol": FOLD_XTOL_REL * bounds[1]})
+    orb = solve(res.x)
+    return _wrap(orb, orb.parameter, p, profile, blocks, "fold of the branch")
 
 
 # -- describing-function accuracy ----------------------------------------------------------------
