@@ -242,3 +242,19 @@ def test_roll_kinematics_cone_on_circular_heads():
     a = contact_geometry(cone, rail, y, lateral_reference="axle", **kw)
     extra_a = (a.delta_r - 2 * lam * y) / (2 * lam)
     np.testing.assert_allclose(extra_a, (R / (1 + lam**2) ** 1.5 + 460.0) * a.roll, rtol=0.05)
+
+
+def test_competing_contact_closes_at_the_reference_jump(en):
+    # E2's reference Delta_r jumps between y = 2.9 and 3.0 mm; the separation at the competing
+    # (flange-root) contact point falls to zero there and reopens on the other side
+    w, rail, ref, _ = en["E2"]
+    y = np.round(np.arange(25, 36) * 0.1, 10)
+    g = contact_geometry(w, rail, y)
+    before = y <= 2.9
+    sep = g.second_gap_right
+    assert np.all(np.diff(sep[before]) < 0) and np.all(sep > 0)
+    # linear extrapolation of the closing separation crosses zero inside the reference's jump step
+    i = int(np.flatnonzero(before)[-1])
+    y0 = y[i] - sep[i] * (y[i] - y[i - 1]) / (sep[i] - sep[i - 1])
+    assert 2.9 < y0 < 3.0
+    assert g.y_wheel2_right[i] < -10 and g.y_wheel_right[i] > 5  # tread contact, flange-root competitor

@@ -240,6 +240,13 @@ class ContactGeometry(TabularResult):
     jump_right, jump_left : ndarray of bool
         True where the wheel contact point moved by more than
         ``setup.jump_threshold`` since the previous ``y``.
+    second_gap_right, second_gap_left : ndarray
+        Separation (mm) at the competing contact point: the lowest other local
+        minimum of the wheel-rail gap farther than ``setup.jump_threshold`` along
+        the wheel from the contact point (NaN if there is none).  Near 0 means (near) two-point contact, where the contact point is
+        about to jump; NaN with knife-edge rails.
+    y_wheel2_right, y_wheel2_left : ndarray
+        Wheel coordinate (mm) of that competing point.
     valid : ndarray of bool
     reason : ndarray of str
         E.g. contact at the end of the profile data (flange climbing, data too short).
@@ -262,6 +269,10 @@ class ContactGeometry(TabularResult):
     roll: np.ndarray
     jump_right: np.ndarray
     jump_left: np.ndarray
+    second_gap_right: np.ndarray
+    second_gap_left: np.ndarray
+    y_wheel2_right: np.ndarray
+    y_wheel2_left: np.ndarray
     valid: np.ndarray
     reason: np.ndarray
     setup: ContactSetup
@@ -274,7 +285,8 @@ class ContactGeometry(TabularResult):
     _columns: ClassVar[tuple[str, ...]] = (
         "y", "delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle_left",
         "y_wheel_right", "y_wheel_left", "y_rail_right", "y_rail_left", "roll",
-        "jump_right", "jump_left", "valid", "reason",
+        "jump_right", "jump_left", "second_gap_right", "second_gap_left", "y_wheel2_right",
+        "y_wheel2_left", "valid", "reason",
     )
 
     def _metadata(self):
@@ -357,6 +369,7 @@ class _Side:
         self.zeta = self.zw(self.yw) - radius  # wheel surface below the axle (wheelset frame)
         self.radius = radius
         self.h = setup.resolution
+        self.jump_threshold = setup.jump_threshold
         d = 0.5 * setup.measuring_circle_spacing  # wheel origin from the track centre
         if setup.knife_edge:
             self.knife = True
@@ -380,11 +393,14 @@ class _Side:
             ok = (yc >= self.yw[0]) & (yc <= self.yw[-1])
             ycc = np.clip(yc, self.yw[0], self.yw[-1])
             gap = np.zeros_like(u)
-            return ycc, ycc + u, gap, np.where(ok, "", "knife edge outside the wheel profile data")
+            reason = np.where(ok, "", "knife edge outside the wheel profile data")
+            return ycc, ycc + u, gap, reason, np.full(u.shape, np.nan), np.full(u.shape, np.nan)
         n_u = u.size
         out_y = np.empty(n_u)
         out_gap = np.empty(n_u)
         out_yr = np.empty(n_u)
+        out_sep = np.empty(n_u)
+        out_y2 = np.empty(n_u)
         edge = np.zeros(n_u, dtype=bool)
         M = self.yw.size
         step = max(1, BLOCK_ELEMENTS // M)
@@ -412,10 +428,19 @@ class _Side:
             out_yr[sl] = yr_k + np.abs(off) * (yr_n - yr_k)
             out_gap[sl] = np.where(np.isfinite(den) & (den > 0), g1 - 0.125 * (g0 - g2) * off * 2, g1)
             edge[sl] = (k == 0) | (k == M - 1) | ~np.isfinite(g0) | ~np.isfinite(g2)
+            # competing contact: the lowest gap farther than jump_threshold from the contact point
+            far = np.abs(self.yw[None, :] - self.yw[k][:, None]) > self.jump_threshold
+            local_min = np.zeros(g.shape, dtype=bool)
+            local_min[:, 1:-1] = (g[:, 1:-1] < g[:, :-2]) & (g[:, 1:-1] <= g[:, 2:])
+            g_far = np.where(far & local_min, g, np.inf)
+            k2 = np.argmin(g_far, axis=1)
+            sep = g_far[rows, k2] - g[rows, k]
+            out_sep[sl] = np.where(np.isfinite(sep), sep, np.nan)
+            out_y2[sl] = np.where(np.isfinite(sep), self.yw[k2], np.nan)
         y_rail = out_yr
         reason = np.where(edge, "contact at the end of the wheel or rail profile data "
                                 "(flange climbing or profile data too short)", "")
-        return out_y, y_rail, out_gap, reason
+        return out_y, y_rail, out_gap, reason, out_sep, out_y2
 
 
 def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
@@ -491,8 +516,8 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
             if np.max(np.abs(dphi)) < ROLL_TOLERANCE:
                 break
     y_axle = to_axle(yq, phi, r_mean)
-    ywR, yrR, _, reasonR = right.solve(y_axle, phi, 1.0)
-    ywL, yrL, _, reasonL = left.solve(-y_axle, phi, -1.0)
+    ywR, yrR, _, reasonR, sepR, y2R = right.solve(y_axle, phi, 1.0)
+    ywL, yrL, _, reasonL, sepL, y2L = left.solve(-y_axle, phi, -1.0)
     rR = setup.radius_right - right.zw(ywR)
     rL = setup.radius_left - left.zw(ywL)
     # contact angle in the track frame: slope of the wheel at the contact point (positive on the
@@ -508,11 +533,13 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
     units = {"y": "mm", "delta_r": "mm", "r_right": "mm", "r_left": "mm",
              "contact_angle_right": ang, "contact_angle_left": ang, "y_wheel_right": "mm",
              "y_wheel_left": "mm", "y_rail_right": "mm", "y_rail_left": "mm", "roll": ang,
-             "jump_right": "", "jump_left": "", "valid": "", "reason": ""}
+             "jump_right": "", "jump_left": "", "second_gap_right": "mm", "second_gap_left": "mm",
+             "y_wheel2_right": "mm", "y_wheel2_left": "mm", "valid": "", "reason": ""}
     return ContactGeometry(
         y=yq, delta_r=rR - rL, r_right=rR, r_left=rL, contact_angle_right=aR,
         contact_angle_left=aL, y_wheel_right=ywR, y_wheel_left=ywL, y_rail_right=yrR,
-        y_rail_left=yrL, roll=phi, jump_right=jR, jump_left=jL, valid=valid,
+        y_rail_left=yrL, roll=phi, jump_right=jR, jump_left=jL, second_gap_right=sepR,
+        second_gap_left=sepL, y_wheel2_right=y2R, y_wheel2_left=y2L, valid=valid,
         reason=reason.astype(str), setup=setup, wheel_right=right.wheel.name,
         wheel_left=left.wheel.name,
         rail_right="knife edge" if setup.knife_edge else right.rail.name,
