@@ -121,3 +121,24 @@ def test_knife_edge_contact_of_report_wheel_reproduces_report_curve():
     Y = np.array([0.005, 0.05, 0.1, 0.15])
     np.testing.assert_allclose(critical_speed_curve(params, prof, Y).V_cr,
                                critical_speed_curve(params, pp, Y).V_cr, rtol=2e-4)
+
+
+def test_limit_cycles_on_real_pairs_two_routes_agree(shared_dir):
+    from dfhunt.wheelset.hunting import hunting_limit_cycles
+
+    d = shared_dir / "profiles"
+    rail = read_profile(d / "MBench_UIC60_v3.prr")
+    params = get_preset("garg-base").replace(r0=0.46 / 0.3048, l=0.75 / 0.3048)
+    y = np.round(np.arange(-100, 101) * 0.1, 10)
+    # speeds inside each pair's V_cr(Y) range (S1002: 73..154 km/h, worn: 101..157 km/h)
+    for wheel, kmh in ((read_profile(d / "MBench_S1002_v3.prw"), 100.0),
+                       (read_profile(d / "worn_high_mileage.prw").normalized_wheel(), 130.0)):
+        V = kmh / 3.6 / 0.3048  # ft/s
+        prof = contact_geometry(wheel, rail, y).to_profile().to_length_unit("ft")
+        grid = np.linspace(0, prof.max_amplitude, 60)
+        a = hunting_limit_cycles(params, prof, V, amplitudes=grid)
+        b = hunting_limit_cycles(params, prof, V, amplitudes=grid, method="harmonic-balance")
+        assert len(a.cycles) >= 1 and len(a.cycles) == len(b.cycles)
+        np.testing.assert_allclose([c.amplitude for c in a.cycles], [c.amplitude for c in b.cycles],
+                                   rtol=1e-6)
+        assert all(0 < c.amplitude <= prof.max_amplitude for c in a.cycles)
