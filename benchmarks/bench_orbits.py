@@ -88,10 +88,11 @@ def main():
     speed_err = {v: critical_speed_curve(params, profile, branch.amplitude, conicity_df=v).V_cr
                  - branch.speed for v in VARIANTS}
     Yf, Vf = fold_estimate(branch.speed, branch.amplitude)
-    # the fold to more digits: a fine continuation across it (not part of the timing)
+    # the fold to more digits: a fine continuation across it, and fold_orbit's maximization
     fine = dfhunt.orbit_branch(params, profile, (185.0, 190.0), start_speed=185.05, step=0.003,
                                max_step=0.003)
     Yf_fine, Vf_fine = fold_estimate(fine.speed, fine.amplitude)
+    t_fold, fold = timed(lambda: dfhunt.fold_orbit(params, profile, branch))
     hopf_exact = float(critical_speed_curve(params, profile, [0.0]).V_cr[0])  # linear: DF at Y=0
     comparison = {}
     for v in VARIANTS:
@@ -115,6 +116,9 @@ def main():
         "fold_amplitude_ft (same)": Yf,
         "fold_speed_ft_s (fine continuation, step 0.003)": Vf_fine,
         "fold_amplitude_ft (fine continuation)": Yf_fine,
+        "fold_speed_ft_s (fold_orbit)": fold.speed, "fold_amplitude_ft (fold_orbit)": fold.amplitude,
+        "fold_orbit_time_s": t_fold,
+        "fold_multipliers_minus_1": [abs(complex(m) - 1) for m in fold.floquet_multipliers],
         "hopf_speed_ft_s (linear, exact)": hopf_exact,
         "speed_range_ft_s": [float(branch.speed.min()), float(branch.speed.max())],
         "amplitude_range_ft": [float(branch.amplitude.min()), float(branch.amplitude.max())],

@@ -835,6 +835,29 @@ class DFAccuracyTable(TabularResult):
         return accuracy_plot(self, ax=ax, **kwargs)
 
 
+#: Number of natural-continuation steps :func:`describing_function_accuracy` starts with when
+#: it follows an orbit from one speed of its grid to the next.
+SWEEP_CONTINUATION_STEPS = 4
+
+
+def _continue_to(eq, orbit: WheelsetOrbit, V, params, profile, blocks):
+    """``orbit`` followed in speed to ``V`` by natural continuation, or None if it cannot be."""
+    step = abs(V - orbit.speed) / SWEEP_CONTINUATION_STEPS
+    if step == 0:
+        return None
+    start = orbit.orbit
+    br = continue_periodic_orbits(eq.rhs, start, orbit.speed, stop_parameter=V, step=step,
+                                  method="natural", jac=eq.jacobian,
+                                  parameter_derivative=eq.speed_derivative, max_points=50)
+    last = br.orbits[-1]
+    if len(br) < 2 or abs(last.parameter - V) > 1e-9 * V:
+        return None
+    out = _wrap(last, V, params, profile, blocks, f"continued from the orbit at V={orbit.speed:g}")
+    if _check_orbit(last, profile, params.units.length, V, ""):
+        return None
+    return out
+
+
 #: A describing-function cycle matches an exact orbit of the same stability when their
 #: amplitudes differ by less than this fraction of the exact amplitude.
 MATCH_RTOL = 0.5
@@ -884,6 +907,7 @@ def describing_function_accuracy(params: WheelsetParameters, profile, speeds, *,
     if V_all.size == 0 or not np.all(np.isfinite(V_all)) or np.any(V_all <= 0):
         raise ValueError(f"`speeds` must be finite and > 0 ({L}/{T}); got {speeds!r}.")
     blocks = tuple(lateral_blocks)
+    eq = WheelsetEquations(p, profile, blocks)
     rows = []
     spurious = []
     all_orbits = []
@@ -904,6 +928,14 @@ def describing_function_accuracy(params: WheelsetParameters, profile, speeds, *,
             except ValueError:
                 pass
         exact = _distinct(found)
+        if len(exact) < len(previous):
+            # an orbit of the previous speed was not reached by shooting at this one (a large
+            # unstable cycle, say): follow it there by natural continuation in speed instead
+            for o in previous:
+                got = _continue_to(eq, o, V, p, profile, blocks)
+                if got is not None:
+                    found.append(got)
+            exact = _distinct(found)
         all_orbits.extend(exact)
         previous = tuple(exact)
         used = {v: set() for v in variants}
