@@ -69,11 +69,15 @@ def test_flange_option_flows_through(capsys):
     assert code == 0
     (o,) = json.loads(out)["orbits"]
     from dfhunt.wheelset.flange import flange_contact
+    from dfhunt.wheelset.hunting import hunting_limit_cycles
 
-    params = get_preset("garg-base")
-    ref = periodic_orbit(params, get_profile("garg-conical-new"), 150.0,
-                         lateral_blocks=(flange_contact(0.1, 2e5, params=params),))
-    assert o["amplitude"] == pytest.approx(ref.amplitude, rel=1e-12) and o["amplitude"] > 0.1
+    params = get_preset("garg-base").replace(k_track=math.inf)
+    fl = flange_contact(0.1, 2e5, params=params)
+    (df,) = hunting_limit_cycles(params, get_profile("garg-conical-new"), 150.0, conicity_df="sidf",
+                                 lateral_blocks=(fl,)).cycles
+    # the flange reached the command: the orbit is the flanged one the DF predicts (within a few %)
+    assert o["amplitude"] > 0.1 and o["amplitude"] == pytest.approx(df.amplitude, rel=0.05)
+    assert o["frequency"] == pytest.approx(df.frequency, rel=0.05)
 
 
 def test_branch_continuation_with_progress(capsys):

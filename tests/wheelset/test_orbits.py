@@ -224,7 +224,8 @@ def test_orbit_with_a_flange_deadband_spring():
 
     flange = deadband_spring(0.1, 2e5)  # clearance 0.1 ft, 2e5 lbf/ft
     (cycle,) = hunting_limit_cycles(P, PROF, 150.0, conicity_df="sidf", lateral_blocks=(flange,)).cycles
-    o = periodic_orbit(P, PROF, 150.0, guess=cycle, lateral_blocks=(flange,))
+    # the kinks slow the step control down: looser tolerances keep the test fast
+    o = periodic_orbit(P, PROF, 150.0, guess=cycle, lateral_blocks=(flange,), rtol=1e-9, atol=1e-11)
     assert o.amplitude > 0.1  # the orbit reaches the flange ...
     free = periodic_orbit(P, PROF, 150.0, guess=(0.1228, 22.18))
     assert o.amplitude > free.amplitude  # ... which pushes the unstable cycle outwards
