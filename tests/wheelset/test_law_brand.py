@@ -277,3 +277,14 @@ def test_study_plots(study):
     with pytest.raises(ValueError, match="empty"):
         flange_accuracy_plot({})
     plt.close("all")
+
+
+@pytest.mark.parametrize("method", ["harmonic-balance", "nyquist"])
+def test_study_by_the_other_routes(study, method):
+    s = flange_study(a3_values=[2.5344], variants=["sidf"], method=method,
+                     amplitudes=np.linspace(0.0, 0.3, 301))
+    ref = study.case(2.5344)
+    c = s.case(2.5344)
+    assert c.climb_at == "fold" and s.method == method
+    assert c.climb_speed == pytest.approx(ref.climb_speed, rel=1e-9)
+    assert c.contact_speed == pytest.approx(ref.contact_speed, rel=1e-7)
