@@ -53,7 +53,8 @@ from .report_df import CONICITY_DF_VARIANTS
 __all__ = [
     "LAW_BRAND_A1", "LAW_BRAND_A3", "LAW_BRAND_MAX_AMPLITUDE", "LAW_BRAND_CLEARANCE",
     "LAW_BRAND_FLANGE_STIFFNESS", "law_brand_profile", "FlangeCase", "FlangeStudy",
-    "flange_study", "flange_branch_speeds", "flange_branch_accuracy",
+    "flange_study", "flange_branch_speeds", "flange_branch_accuracy", "FlangeBranchComparison",
+    "compare_flange_branch", "exact_flange_branch",
 ]
 
 #: Linear coefficient (conicity) of the Law & Brand cubics, ``a1`` (1); report Appendix B.
@@ -72,6 +73,9 @@ LAW_BRAND_FLANGE_STIFFNESS = 2e5
 #: Fraction of the contact-to-loss speed interval kept clear of its ends by
 #: :func:`flange_branch_speeds` (the exact orbits are ill-conditioned at the folds).
 BRANCH_SPEED_MARGIN = 0.1
+#: A describing-function cycle is paired with an exact orbit of the same stability when their
+#: amplitudes differ by less than this fraction of the exact amplitude.
+PAIRING_RTOL = 0.5
 
 
 def law_brand_profile(a3: float, *, a1: float = LAW_BRAND_A1,
@@ -480,3 +484,228 @@ def flange_branch_accuracy(study: FlangeStudy, a3: float, speeds=None, *, count:
     return describing_function_accuracy(study.params, case.profile, speeds,
                                         variants=study.variants, lateral_blocks=study.lateral_blocks,
                                         progress=progress, rtol=rtol, atol=atol)
+
+
+@dataclass(frozen=True)
+class FlangeBranchComparison(TabularResult):
+    """Exact orbits along a branch against the describing-function cycles at the same speeds.
+
+    One row per exact orbit (result of :func:`compare_flange_branch`), in branch order.
+
+    Attributes
+    ----------
+    speed, amplitude, frequency : ndarray
+        Exact orbit: speed (ft/s), ``max |y|`` (ft), ``2 pi / T`` (rad/s).
+    stable : ndarray of bool
+        Floquet stability of the exact orbit.
+    max_nontrivial_modulus : ndarray
+        Largest non-trivial Floquet multiplier modulus (1).
+    predicted_amplitude, predicted_frequency : Mapping[str, ndarray]
+        Per conicity variant: the describing-function cycle at the same speed and of the same
+        stability nearest in amplitude (ft, rad/s); NaN where the variant predicts none
+        within :data:`PAIRING_RTOL` (see ``reason``).
+    amplitude_error, frequency_error : Mapping[str, ndarray]
+        ``(predicted - exact) / exact`` (1).
+    reason : ndarray of str
+        Why a prediction is missing ('' if every variant has one).
+    variants : tuple of str
+    a3, clearance : float
+        The cubic (ft^-2) and the flange clearance (ft).
+    stop_reasons : tuple of str
+        Why the exact continuation ended at either end.
+    units : Mapping[str, str]
+    """
+
+    speed: np.ndarray
+    amplitude: np.ndarray
+    frequency: np.ndarray
+    stable: np.ndarray
+    max_nontrivial_modulus: np.ndarray
+    predicted_amplitude: Mapping[str, np.ndarray]
+    predicted_frequency: Mapping[str, np.ndarray]
+    amplitude_error: Mapping[str, np.ndarray]
+    frequency_error: Mapping[str, np.ndarray]
+    reason: np.ndarray
+    variants: tuple
+    a3: float
+    clearance: float
+    stop_reasons: tuple = ()
+    units: Mapping[str, str] = field(default_factory=dict)
+
+    def columns(self) -> dict:
+        cols = {"speed": self.speed, "amplitude": self.amplitude, "frequency": self.frequency,
+                "stable": self.stable, "max_nontrivial_modulus": self.max_nontrivial_modulus}
+        for v in self.variants:
+            cols[f"amplitude_{v}"] = self.predicted_amplitude[v]
+            cols[f"frequency_{v}"] = self.predicted_frequency[v]
+            cols[f"amplitude_error_{v}"] = self.amplitude_error[v]
+            cols[f"frequency_error_{v}"] = self.frequency_error[v]
+        cols["reason"] = self.reason
+        return cols
+
+    def _metadata(self):
+        return {"a3": self.a3, "clearance": self.clearance, "variants": list(self.variants),
+                "stop_reasons": list(self.stop_reasons), "summary": to_jsonable(self.summary()),
+                "exact_loss": to_jsonable(self.exact_loss())}
+
+    def summary(self) -> dict:
+        """Per variant and stability, over the rows beyond the clearance: RMS and max
+        ``|relative error|`` of amplitude and frequency, rows compared and rows missed."""
+        out = {}
+        on_flange = self.amplitude > self.clearance
+        for v in self.variants:
+            out[v] = {}
+            for flag, kind in ((True, "stable"), (False, "unstable")):
+                m = on_flange & (self.stable == flag)
+                ea, ef = self.amplitude_error[v][m], self.frequency_error[v][m]
+                ok = np.isfinite(ea)
+                stat = lambda e, f: float(f(np.abs(e[ok]))) if ok.any() else math.nan  # noqa: E731
+                out[v][kind] = {
+                    "rms_amplitude_error": float(np.sqrt(np.mean(ea[ok] ** 2))) if ok.any() else math.nan,
+                    "max_amplitude_error": stat(ea, np.max),
+                    "rms_frequency_error": float(np.sqrt(np.mean(ef[ok] ** 2))) if ok.any() else math.nan,
+                    "max_frequency_error": stat(ef, np.max),
+                    "compared": int(ok.sum()), "missed": int((~ok).sum()),
+                }
+        return out
+
+    def exact_loss(self) -> tuple:
+        """``(speed, amplitude, where)`` of the fastest exact orbit beyond the clearance.
+
+        ``where`` is ``'fold'`` when the fastest orbit is interior to the branch (then
+        refined by the parabola ``V(Y)`` through it and its two neighbours: an estimate
+        whose error is set by the continuation's step) and ``'end of branch'`` otherwise
+        (e.g. the cone, whose branch reaches the validity limit first).
+        """
+        m = np.nonzero(self.amplitude > self.clearance)[0]
+        if m.size == 0:
+            return (math.nan, math.nan, "none")
+        i = int(m[np.argmax(self.speed[m])])
+        if i in (0, self.speed.size - 1) or i - 1 not in m or i + 1 not in m:
+            return (float(self.speed[i]), float(self.amplitude[i]), "end of branch")
+        c = np.polyfit(self.amplitude[i - 1:i + 2], self.speed[i - 1:i + 2], 2)
+        if not c[0] < 0:
+            return (float(self.speed[i]), float(self.amplitude[i]), "fold")
+        y = -c[1] / (2 * c[0])
+        return (float(np.polyval(c, y)), float(y), "fold")
+
+    def plot(self, ax=None, **kwargs):
+        """Errors against speed; see :func:`dfhunt.plotting.flange.flange_accuracy_plot`."""
+        from ..plotting.flange import flange_accuracy_plot
+
+        return flange_accuracy_plot({self.a3: self}, ax=ax, **kwargs)
+
+
+def compare_flange_branch(study: FlangeStudy, a3: float, branch, **kwargs) -> FlangeBranchComparison:
+    """Pair every exact orbit of ``branch`` with the describing-function cycles at its speed.
+
+    The cycles of every variant at all the branch's speeds come from one call of
+    :func:`~dfhunt.wheelset.hunting.bifurcation_diagram` with ``speeds=`` (refined at once
+    on the closed form); each exact orbit is paired with the cycle of the same stability
+    nearest in amplitude (within :data:`PAIRING_RTOL`).
+
+    Parameters
+    ----------
+    study : FlangeStudy
+    a3 : float
+        Cubic of the study (ft^-2) the branch belongs to.
+    branch : SpeedBranch or sequence of WheelsetOrbit
+        Exact orbits, e.g. from :func:`exact_flange_branch` or
+        :func:`~dfhunt.wheelset.orbits.orbit_branch` with the study's flange.
+
+    Returns
+    -------
+    FlangeBranchComparison
+    """
+    check_kwargs(kwargs, "compare_flange_branch")
+    orbits = tuple(getattr(branch, "orbits", branch))
+    if not orbits:
+        raise ValueError("`branch` holds no orbit; pass a SpeedBranch or a list of WheelsetOrbit.")
+    case = study.case(a3, flange=True, conicity_df=study.variants[0])
+    V = np.array([o.speed for o in orbits], dtype=float)
+    Y = np.array([o.amplitude for o in orbits], dtype=float)
+    W = np.array([o.frequency for o in orbits], dtype=float)
+    st = np.array([o.stable for o in orbits], dtype=bool)
+    mu = np.array([o.max_nontrivial_modulus for o in orbits], dtype=float)
+    pa, pf, reasons = {}, {}, [[] for _ in orbits]
+    for v in study.variants:  # two variants
+        table = bifurcation_diagram(study.params, case.profile, conicity_df=v, method=study.method,
+                                    lateral_blocks=study.lateral_blocks, speeds=V).speed_table
+        a = np.full(V.shape, np.nan)
+        w = np.full(V.shape, np.nan)
+        for i, row in enumerate(table):  # bookkeeping over the few cycles of each row
+            amp, fr, sb = (np.asarray(row[k], dtype=float) for k in ("amplitude", "frequency", "stable"))
+            err = np.where(sb.astype(bool) == st[i], np.abs(amp - Y[i]), np.inf)
+            if err.size and np.min(err) < PAIRING_RTOL * Y[i]:
+                k = int(np.argmin(err))
+                a[i], w[i] = amp[k], fr[k]
+            else:
+                reasons[i].append(f"no {v} cycle of this stability")
+        pa[v], pf[v] = a, w
+    L, S = "ft", f"{study.params.units.length}/{study.params.units.time}"
+    F = f"rad/{study.params.units.time}"
+    units = {"speed": S, "amplitude": L, "frequency": F, "stable": "", "max_nontrivial_modulus": "1",
+             "reason": ""}
+    for v in study.variants:
+        units.update({f"amplitude_{v}": L, f"frequency_{v}": F, f"amplitude_error_{v}": "1",
+                      f"frequency_error_{v}": "1"})
+    return FlangeBranchComparison(
+        speed=V, amplitude=Y, frequency=W, stable=st, max_nontrivial_modulus=mu,
+        predicted_amplitude=pa, predicted_frequency=pf,
+        amplitude_error={v: (pa[v] - Y) / Y for v in study.variants},
+        frequency_error={v: (pf[v] - W) / W for v in study.variants},
+        reason=np.array(["; ".join(r) for r in reasons], dtype=str), variants=study.variants,
+        a3=float(a3), clearance=study.clearance,
+        stop_reasons=tuple(getattr(branch, "stop_reasons", ())), units=units,
+    )
+
+
+def exact_flange_branch(study: FlangeStudy, a3: float, *, start_speed: float = 200.0,
+                        speed_range=None, rtol: float = 1e-8, atol: float = 1e-10, **kwargs):
+    """The exact orbit family through the stable flange cycle at ``start_speed``.
+
+    Shoots the stable flange-contact orbit from the SIDF (or first variant's) cycle at
+    ``start_speed`` and continues it in speed with
+    :func:`~dfhunt.wheelset.orbits.orbit_branch` both ways: down to the contact fold and the
+    tread branch, up through the loss fold and back along the unstable flange branch to the
+    validity limit.  Expensive: 1-2 s per orbit, 35-65 orbits per cubic of the study.
+
+    Parameters
+    ----------
+    study : FlangeStudy
+    a3 : float
+        Cubic of the study (ft^-2).
+    start_speed : float, default 200
+        Speed (ft/s) on the stable flange branch.
+    speed_range : (float, float), optional
+        Default ``(0.8 contact_speed, 1.2 climb_speed)`` of the case.
+    rtol, atol : float
+        Shooting tolerances.
+    **kwargs
+        Passed to :func:`~dfhunt.wheelset.orbits.orbit_branch` (``step``, ``max_points``,
+        ``progress``, ...).
+
+    Returns
+    -------
+    SpeedBranch
+    """
+    from .hunting import hunting_limit_cycles
+    from .orbits import orbit_branch, periodic_orbit
+
+    variant = "sidf" if "sidf" in study.variants else study.variants[0]
+    case = study.case(a3, flange=True, conicity_df=variant)
+    V0 = check_positive(start_speed, "start_speed", "ft/s")
+    cyc = [c for c in hunting_limit_cycles(study.params, case.profile, V0, conicity_df=variant,
+                                           lateral_blocks=study.lateral_blocks)
+           if c.stable and c.amplitude > study.clearance]
+    if not cyc:
+        raise ValueError(
+            f"no stable flange-contact cycle at start_speed={V0:g} ft/s for a3={a3:g}; choose a "
+            f"speed between {case.contact_speed:.5g} and {case.climb_speed:.5g} ft/s."
+        )
+    first = periodic_orbit(study.params, case.profile, V0, guess=cyc[0],
+                           lateral_blocks=study.lateral_blocks, rtol=rtol, atol=atol)
+    if speed_range is None:
+        speed_range = (0.8 * case.contact_speed, 1.2 * case.climb_speed)
+    return orbit_branch(study.params, case.profile, speed_range, start=first,
+                        lateral_blocks=study.lateral_blocks, rtol=rtol, atol=atol, **kwargs)
