@@ -327,6 +327,14 @@ def test_compare_flange_branch(params, study, short_branch, fl):
     assert c.exact_loss()[2] == "end of branch"  # the fold is not on this short stretch
     json.dumps(c.to_dict())
     assert c.to_csv().startswith("# units: speed=ft/s")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    h = c.plot()
+    assert h.axes.size == 2 and len(h.lines) == 4  # 2 variants x (amplitude, frequency), stable only
+    plt.close("all")
 
 
 def test_exact_loss_is_the_parabola_vertex(study):
