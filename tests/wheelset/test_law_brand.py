@@ -210,6 +210,18 @@ def test_simulation_converges_to_the_stable_flange_cycle(params, fl, exact_stabl
     assert s.final_amplitude == pytest.approx(exact_stable.amplitude, rel=1e-3)
 
 
+def test_the_unstable_flange_orbit_separates_return_from_climb(params, fl):
+    """Just inside (0.21 ft) and just outside (0.225 ft) the exact unstable orbit (0.2173 ft)."""
+    prof = law_brand_profile(2.5344)
+    unstable = periodic_orbit(params, prof, 200.0, guess=(0.2216, 36.15), lateral_blocks=[fl], **ORB)
+    assert not unstable.stable and 0.21 < unstable.amplitude < 0.225
+    kw = dict(lateral_blocks=[fl], rtol=1e-7, atol=1e-10, samples=201)
+    inside = simulate(params, prof, 200.0, {"y": 0.21}, 4.0, **kw)
+    outside = simulate(params, prof, 200.0, {"y": 0.225}, 4.0, **kw)
+    assert inside.termination == "completed" and inside.final_amplitude < 0.06
+    assert outside.termination == "left-profile"
+
+
 def test_disturbance_beyond_the_unstable_cycle_climbs_the_flange(params, fl):
     prof = law_brand_profile(2.5344)
     s = simulate(params, prof, 200.0, {"y": 0.25}, 5.0, lateral_blocks=[fl], rtol=1e-6,
