@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 from scipy.optimize import minimize_scalar
 
 from dfhunt.wheelset.flange import flange_contact
@@ -28,6 +29,7 @@ from dfhunt.wheelset.law_brand import (
     flange_study,
     law_brand_profile,
 )
+from dfhunt.wheelset.closed_form import critical_speed_curve
 from dfhunt.wheelset.linear import linear_stability
 from dfhunt.wheelset.orbits import periodic_orbit
 from dfhunt.wheelset.parameters import get_preset
@@ -369,3 +371,29 @@ def test_exact_flange_branch_refuses_a_speed_without_flange_cycle(study):
 
     with pytest.raises(ValueError, match="no stable flange-contact cycle at start_speed=100"):
         exact_flange_branch(study, 2.5344, start_speed=100.0)
+
+
+# -- property: any cubic, any clearance ---------------------------------------------------------
+@settings(max_examples=12, deadline=None)
+@given(a3=st.floats(0.2, 3.0), delta=st.floats(0.01, 0.08), frac=st.floats(0.05, 0.95),
+       variant=st.sampled_from(["report", "sidf"]))
+def test_flange_branch_property(params, a3, delta, frac, variant):
+    """For any cubic and clearance: the branch appears within 1e-3 ft above the clearance, below
+    the Hopf speed, and every point of the stable flange branch is on the eigenvalue route."""
+    s = flange_study(params, [a3], clearance=delta, variants=[variant],
+                     amplitudes=np.linspace(0.0, 0.3, 601))
+    c = s.case(a3, conicity_df=variant)
+    assert delta - 1e-6 <= c.contact_amplitude <= delta + 1e-3
+    assert c.contact_speed < c.diagram.hopf_speed < c.climb_speed
+    assert c.climb_at in ("fold", "validity limit")
+    y = c.contact_amplitude + frac * (c.climb_amplitude - c.contact_amplitude)
+    W, l = params.W, params.l
+    r = delta / y
+    kf = KF * (1 - 2 / math.pi * (math.asin(r) + r * math.sqrt(1 - r * r)))
+    alpha = A1 + (0.75 if variant == "sidf" else 0.5) * a3 * y * y
+    ref = linear_stability(params, alpha, lateral_stiffness=W / l * (2 * A1 + 3 * a3 * y * y) + kf,
+                           yaw_stiffness=W * l * (A1 + 1.5 * a3 * y * y)).critical_speed
+    v = float(critical_speed_curve(params, c.profile, [y], conicity_df=variant,
+                                   lateral_blocks=s.lateral_blocks).V_cr[0])
+    assert v == pytest.approx(ref, rel=1e-10)
+    assert c.contact_speed <= v * (1 + 1e-12) and v <= c.climb_speed * (1 + 1e-12)
