@@ -33,7 +33,7 @@ def _panels(n, ax, figsize):
 
 
 def flange_study_plot(study, kind: str = "bifurcation", ax=None, *, exact=None, speeds=None,
-                      figsize=None) -> PlotHandle:
+                      annotate: bool = True, figsize=None) -> PlotHandle:
     """One panel per cubic ``a3``: every conicity variant with (solid) and without (grey) flange.
 
     Parameters
@@ -45,11 +45,13 @@ def flange_study_plot(study, kind: str = "bifurcation", ax=None, *, exact=None, 
         the flange branch marked; ``'curves'``: the closed form's ``V_cr`` against ``Y1``.
     ax : sequence of matplotlib Axes, optional
         One per ``a3``; default a new 2-column grid.
-    exact : mapping a3 -> DFAccuracyTable or SpeedBranch, optional
+    exact : mapping a3 -> DFAccuracyTable, SpeedBranch or FlangeBranchComparison, optional
         Exact periodic orbits to overlay (``'bifurcation'`` only): filled circles
         Floquet-stable, open circles unstable.
     speeds : (float, float), optional
         Speed window (ft/s) of the bifurcation panels.
+    annotate : bool, default True
+        Write the loss speed of every flange branch beside its marker.
     figsize : (float, float), optional
 
     Returns
@@ -86,6 +88,10 @@ def flange_study_plot(study, kind: str = "bifurcation", ax=None, *, exact=None, 
             if c.flange and math.isfinite(c.contact_speed):
                 arts += a.plot([c.contact_speed], [c.contact_amplitude], "^", color=col, ms=6)
                 arts += a.plot([c.climb_speed], [c.climb_amplitude], "v", color=col, ms=6)
+                if annotate:
+                    arts.append(a.annotate(f"lost {c.climb_speed:.1f}", (c.climb_speed, c.climb_amplitude),
+                                           textcoords="offset points", xytext=(-50, 6), fontsize=7,
+                                           color=col))
         if kind == "bifurcation":
             arts.append(a.axhline(study.clearance, color="k", lw=0.7, ls=":"))
             arts.append(a.axhline(study.max_amplitude, color="k", lw=0.7, ls="-."))
