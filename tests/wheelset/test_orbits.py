@@ -258,3 +258,11 @@ def test_results_are_json_safe_and_plot(unstable150, orbits183):
     h = orbits183.plot()
     assert len(h.lines) == 2
     plt.close("all")
+
+
+def test_a_guess_outside_an_unstable_cycle_is_moved_inwards(unstable150):
+    (cycle,) = hunting_limit_cycles(P, PROF, 150.0, conicity_df="report").cycles
+    assert cycle.amplitude > 1.1 * unstable150.amplitude  # 11 % outside: escapes within a period
+    o = periodic_orbit(P, PROF, 150.0, guess=cycle)
+    assert "moved inwards" in o.guess
+    assert o.amplitude == pytest.approx(unstable150.amplitude, rel=1e-9)

@@ -94,10 +94,10 @@ def run(args) -> int:
     if not math.isinf(params.k_track):
         note += f"; the preset's k_track = {params.k_track:g} {params.unit_of('k_track')} is ignored"
     if args.json:
-        units = dict(orbits[0].units) if orbits else res.units  # noqa: F821 (a sweep ran)
-        units = {k: units[k] for k in ("speed", "amplitude", "yaw_amplitude", "frequency", "period",
-                                       "floquet_multipliers", "max_nontrivial_modulus",
-                                       "trivial_multiplier_error")}
+        units = {"speed": f"{L}/{T}", "amplitude": L, "yaw_amplitude": "rad",
+                 "frequency": f"rad/{T}", "period": T, "floquet_multipliers": "1",
+                 "max_nontrivial_modulus": "1", "trivial_multiplier_error": "1",
+                 "initial_state": {"y": L, "y_dot": f"{L}/{T}", "psi": "rad", "psi_dot": f"rad/{T}"}}
         print_json({"orbits": [o.summary() for o in orbits], "speeds": speeds,
                     "conicity_df": args.conicity_df, "failures": failures, "note": note, **extra,
                     "params": params.to_dict(), "profile": profile.to_dict(), "units": units})

@@ -56,6 +56,9 @@ __all__ = [
 ORBIT_RTOL = DEFAULT_RTOL
 #: Absolute tolerance of the orbit integration (state units).
 ORBIT_ATOL = DEFAULT_ATOL
+#: Factors by which :func:`periodic_orbit` scales a describing-function guess inwards when
+#: shooting from it fails (a guess just outside an unstable cycle escapes within one period).
+INWARD_RETRY_FACTORS = (0.95, 0.9)
 #: Two orbits at one speed are the same when their amplitudes agree to this relative tolerance.
 SAME_ORBIT_RTOL = 1e-5
 #: Orbits whose amplitude is below this fraction of the profile's validity limit are
@@ -359,6 +362,12 @@ def periodic_orbit(params: WheelsetParameters, profile, speed: float, *, guess=N
         No orbit found from the guess (the message says why), the orbit leaves
         the profile's validity interval, or ambiguous/invalid ``guess``.
 
+    Notes
+    -----
+    A describing-function guess lying outside an unstable cycle escapes to the
+    flange region within one period; when shooting from it fails the guess is
+    scaled inwards by :data:`INWARD_RETRY_FACTORS` in turn (recorded in ``guess``).
+
     Examples
     --------
     >>> from dfhunt.wheelset import get_preset, get_profile
@@ -376,11 +385,25 @@ def periodic_orbit(params: WheelsetParameters, profile, speed: float, *, guess=N
     blocks = tuple(lateral_blocks)
     eq = WheelsetEquations(p, profile, blocks)
     x, Tg, label = _as_guess(guess, p, profile, V, conicity_df, blocks)
-    try:
-        orbit = _shoot(eq, V, x, Tg, rtol=rtol, atol=atol, max_iterations=max_iterations)
-        why = _check_orbit(orbit, profile, L, V, label)
-    except ValueError as exc:  # the engine could not integrate the final iterate
-        why = str(exc).rstrip(".")
+
+    def attempt(x0):
+        try:
+            o = _shoot(eq, V, x0, Tg, rtol=rtol, atol=atol, max_iterations=max_iterations)
+            return o, _check_orbit(o, profile, L, V, label)
+        except ValueError as exc:  # the engine could not integrate the final iterate
+            return None, str(exc).rstrip(".")
+
+    orbit, why = attempt(x)
+    if why and not isinstance(guess, (WheelsetOrbit, PeriodicOrbit)):
+        # A describing-function guess outside an unstable cycle runs into the flange region
+        # within one period, where the profile fit is meaningless and the integration fails;
+        # move the guess inwards, keeping its shape and frequency.
+        for factor in INWARD_RETRY_FACTORS:
+            orbit, why2 = attempt(factor * x)
+            if not why2:
+                label += f", moved inwards to {factor:g} x"
+                why = ""
+                break
     if why:
         raise ValueError(
             f"no periodic orbit found at V={V:g} {L}/{T} from the guess {label}: {why}. "
