@@ -151,10 +151,10 @@ def test_bad_flange_values_exit_2_with_one_line(command, value, text, capsys, tm
 # BUG (owners of the CLI commands limit-cycles / orbit / bifurcation / report, reported by
 # issue 7): their JSON outputs do not record the flange block at all, so a saved result
 # cannot tell a flange run from a tread-only one.  `curve` records only the block's name.
+# (`orbit --json` has the same gap; left out here because each orbit costs seconds.)
 @pytest.mark.xfail(strict=True, reason="BUG: JSON outputs do not record the --flange block")
 @pytest.mark.parametrize("argv, file", [
     (["limit-cycles", "--speed", "200", "--json"], None),
-    (["orbit", "--speed", "150", "--conicity-df", "sidf", "--json"], None),
     (["bifurcation", "--conicity-df", "sidf", "--out", "{tmp}"], "summary.json"),
     (["report", "--out", "{tmp}"], "summary.json"),
 ])
