@@ -115,13 +115,41 @@ def test_memory_block_against_brute_force_time_simulation():
     tt = t[-M:]
     ref = (2 / M) * (np.sum(y * np.sin(tt)) + 1j * np.sum(y * np.cos(tt))) / a
     N = PlayOperator(b, declare=False).describing_function(a)
-    assert abs(N - ref) < 2e-3       # the sampled simulation's own error is O(1/M) at the corners
+    assert abs(N - ref) < 5e-4       # the sampled simulation's own error is O(1/M) at the corners
     N_declared = PlayOperator(b).describing_function(a)
     assert abs(N_declared - ref) < 5e-4
 
 
-def test_memory_value_never_depends_on_other_amplitudes():
-    blk = PlayOperator(1.0)
+@pytest.mark.parametrize("kind", ["backlash", "relay", "relay3"])
+def test_undeclared_switching_instants_are_located(kind):
+    """Without _cycle_breakpoints the engine refines the steady cycle until the switches are pinned."""
+    if kind == "backlash":
+        blk, pc = PlayOperator(0.8, declare=False), control.friction_backlash_nonlinearity(0.8)
+        A = np.array([0.45, 0.7, 2.0, 9.0])
+    else:
+        from dfhunt.nonlinearities.relay import Relay
+
+        class Undeclared(Relay):
+            def _cycle_breakpoints(self, A, omega):
+                return None
+
+        if kind == "relay":
+            blk, pc = Undeclared(1.0, 0.5), control.relay_hysteresis_nonlinearity(1.0, 0.5)
+        else:
+            blk, pc = Undeclared(1.5, 0.1, 0.3), None
+        A = np.array([0.55, 0.9, 3.0, 7.0])
+    N = blk.describing_function(A)
+    if pc is not None:
+        ref = np.array([pc.describing_function(a) for a in A])
+    else:  # relay with dead zone 0.3, hysteresis 0.1: output +b between the switching angles
+        on, off = np.arcsin(0.4 / A), np.pi - np.arcsin(0.2 / A)
+        ref = (2 * 1.5 / np.pi) * ((np.cos(on) - np.cos(off)) + 1j * (np.sin(off) - np.sin(on))) / A
+    np.testing.assert_allclose(N, ref, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("declare", [True, False])
+def test_memory_value_never_depends_on_other_amplitudes(declare):
+    blk = PlayOperator(1.0, declare=declare)
     alone = blk.describing_function([2.0])[0]
     for others in ([0.1, 2.0, 50.0], [50.0, 0.3, 2.0], [2.0] * 3):
         mixed = blk.describing_function(others)

@@ -36,7 +36,9 @@ class Block(control.DescribingFunctionNonlinearity):
         ``_initial_state(x0) -> state`` and ``_step(x, state) -> (y, state)``:
         one time step, elementwise over a batch (``x`` and the state arrays have
         the batch's shape; a state is an ndarray or a tuple of ndarrays).  The
-        step must depend on the *order* of the inputs only (rate-independent).
+        step must depend on the *order* of the inputs only (rate-independent:
+        stepping a monotone stretch of input in more, finer samples must give
+        the same state, as for relays, play/stop and Preisach operators).
         ``block(x)`` / ``block.response(x)`` treat the **last axis of x as
         time** and return the output sampled at the same instants, starting
         from the initial state (or ``initial_state=``); no hidden state is kept
@@ -68,9 +70,11 @@ class Block(control.DescribingFunctionNonlinearity):
         of ``x = A sin(theta)`` where the steady-state output is non-smooth
         (switching instants), shape ``amplitude.shape + (k,)``; NaN for
         "none at this amplitude".  With them the full-cycle quadrature is exact
-        to rounding; without them it uses :data:`~dfhunt.engine.describing.CYCLE_SUBSEGMENTS`
-        segments per quarter cycle: measured errors about ``1e-2 * |N|`` at an
-        output jump (a relay) and ``1e-5`` at a kink (backlash) — declare them.
+        to rounding at no extra cost.  Without them the engine finds the
+        switching instants itself by refining the steady cycle (also to
+        rounding, about 1 s per 1000 amplitudes for a relay), which assumes the
+        block is rate-independent: stepping a monotone stretch of input through
+        more samples gives the same state.
     ``_domain()``
         ``(lo, hi)``: input values for which the map is defined (default the
         whole line).  Amplitude ``A`` is admissible when ``[-A, A]`` lies in it.

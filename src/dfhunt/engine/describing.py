@@ -53,7 +53,9 @@ cycle equals the state at its start (the steady-state periodic response) and
 the last cycle is integrated.  N(A) therefore never depends on which other
 amplitudes were computed.  Segment edges (the extrema of the input and any
 switching angles the block declares) are stepped through too, with zero weight,
-so a rate-independent block sees the true extrema.
+so a rate-independent block sees the true extrema.  Switching angles a block
+does not declare are located by refining the non-smooth segments of the steady
+cycle (see ``_memory_sidf``).
 
 Frequency-dependent blocks ``y = f(x, xdot)`` are integrated over the whole
 cycle with ``x = A sin(theta)``, ``xdot = A omega cos(theta)``.
@@ -126,6 +128,17 @@ CYCLE_GAUSS_NODES = 24
 CYCLE_SUBSEGMENTS = 8
 #: Most warm-up cycles a memory block may need to reach its periodic steady state.
 MAX_WARMUP_CYCLES = 32
+#: Most refinements of the steady cycle of a memory block that declares no switching angles.
+MAX_CYCLE_REFINEMENTS = 16
+#: A cycle segment is resolved when its trailing Legendre coefficients are below this fraction
+#: of the output's scale ...
+CYCLE_RTOL = 1e-13
+#: ... and its Legendre series matches the samples at its two ends to this fraction of the scale,
+#: ... or when it is narrower than this (rad): a switching instant located to rounding.
+CYCLE_MIN_WIDTH = 1e-12
+EDGE_RTOL = 1e-10
+#: Most cycle segments refined at once (all amplitudes); beyond it the result is flagged.
+MAX_CYCLE_SEGMENTS = 200_000
 #: Relative step of the central difference giving N_B at zero bias (Richardson-extrapolated).
 BIAS_DERIVATIVE_STEP = 1e-3
 
@@ -548,27 +561,138 @@ def _states_equal(s0, s1):
     return bool(np.all(np.abs(s0 - s1) <= 1e-13 * scale))
 
 
+@lru_cache(maxsize=None)
+def _legendre_matrix(n: int):
+    """Values at the n Gauss nodes -> Legendre coefficients (exact for degree < n)."""
+    u, w = _gauss01(n)
+    V = np.polynomial.legendre.legvander(2.0 * u - 1.0, n - 1)  # (n, n)
+    return (V * (2.0 * w)[:, None]).T * ((2 * np.arange(n) + 1) / 2.0)[:, None]
+
+
+def _state_take(state, idx):
+    """Entries ``idx`` of a batch state (ndarray or tuple of ndarrays)."""
+    if isinstance(state, tuple):
+        return tuple(np.asarray(c)[idx] for c in state)
+    return np.asarray(state)[idx]
+
+
+def _state_stack(states, axis=1):
+    if isinstance(states[0], tuple):
+        return tuple(np.stack([np.asarray(s[k]) for s in states], axis=axis) for k in range(len(states[0])))
+    return np.stack([np.asarray(s) for s in states], axis=axis)
+
+
+def _step_through(block, x, state, record_every=None):
+    """Step a batch through the columns of x; optionally record the state before every k-th column."""
+    y = np.empty_like(x)
+    recorded = []
+    for j in range(x.shape[1]):  # time steps, each vectorized over the batch
+        if record_every is not None and j % record_every == 0:
+            recorded.append(state)
+        y[:, j], state = block._step(x[:, j], state)
+    return y, state, recorded
+
+
+def _steady_cycle(block, x, state, n_edge):
+    """Cycles of the samples x until the state is periodic; states before each segment's edge."""
+    for _ in range(MAX_WARMUP_CYCLES + 1):
+        start = state
+        y, state, rec = _step_through(block, x, state, n_edge)
+        if _states_equal(start, state):
+            return y, rec
+    raise RuntimeError(
+        f"block {block.name!r} did not reach a periodic steady state within "
+        f"{MAX_WARMUP_CYCLES} cycles; its describing function is undefined."
+    )
+
+
 def _memory_sidf(block, A, omega):
-    """Steady-state first harmonic of a memory block, every amplitude stepped in parallel."""
+    """Steady-state first harmonic of a memory block, every amplitude stepped in parallel.
+
+    The steady cycle is found on segments bounded by the input's extrema, the
+    declared switching angles (exact) or, without them, ``CYCLE_SUBSEGMENTS``
+    per quarter.  In the latter case every segment whose output is not resolved
+    by its Legendre series (or does not match the samples at its ends) — a
+    switching instant inside — is cut into ``SPLIT_FACTOR`` pieces that are
+    stepped again *from the state at the segment's start*, all such segments of
+    all amplitudes as one batch, until each is resolved or narrower than
+    ``CYCLE_MIN_WIDTH``.  This needs the block to be rate-independent: stepping
+    a monotone stretch of input through more samples gives the same state
+    (relays, play and stop operators, Preisach models).
+    """
+    n = CYCLE_GAUSS_NODES
     tb = block._cycle_breakpoints(A, omega)
     edges, declared = _cycle_edges(A, tb)
-    t, wt = _cycle_samples(edges, CYCLE_GAUSS_NODES)
+    t, wt = _cycle_samples(edges, n)
     x = A[:, None] * np.sin(t)
-    state = block._initial_state(x[:, 0])
-    for cycle in range(MAX_WARMUP_CYCLES + 1):
-        start = state
-        y = np.empty_like(x)
-        for j in range(x.shape[1]):
-            y[:, j], state = block._step(x[:, j], state)
-        if _states_equal(start, state):
-            break
-    else:
-        raise RuntimeError(
-            f"block {block.name!r} did not reach a periodic steady state within "
-            f"{MAX_WARMUP_CYCLES} cycles; its describing function is undefined."
-        )
+    y, rec = _steady_cycle(block, x, block._initial_state(np.zeros(A.shape)), n + 1)
     _check_output(block, y, A)
-    return _project(y, t, wt, A)
+    if declared:
+        return _project(y, t, wt, A)
+    u, w = _gauss01(n)
+    L = _legendre_matrix(n)
+    alt = (-1.0) ** np.arange(n)
+    nA, nseg = A.size, edges.shape[1] - 1
+    vscale = np.maximum(np.max(np.abs(y), axis=1), np.finfo(float).tiny)
+    Ys = y.reshape(nA, nseg, n + 1)
+    # flat list of segments: amplitude, start angle, width, node outputs, edge outputs, start state
+    amp = np.repeat(np.arange(nA), nseg)
+    lo = edges[:, :-1].ravel()
+    h = np.diff(edges, axis=1).ravel()
+    ynodes = Ys[:, :, 1:].reshape(-1, n)
+    yl = Ys[:, :, 0].ravel()
+    yr = np.concatenate([Ys[:, 1:, 0], y[:, :1]], axis=1).ravel()  # the next edge; 2 pi == 0
+    st = _state_stack(rec)                                          # (nA, nseg) per component
+    st = _state_take(st, (amp, np.tile(np.arange(nseg), nA)))
+    b1 = np.zeros(nA)
+    a1 = np.zeros(nA)
+
+    def accumulate(sel):
+        tn = lo[sel, None] + h[sel, None] * u
+        wn = h[sel, None] * w
+        yn = ynodes[sel]
+        b1[:] += np.bincount(amp[sel], weights=np.sum(yn * np.sin(tn) * wn, axis=1), minlength=nA)
+        a1[:] += np.bincount(amp[sel], weights=np.sum(yn * np.cos(tn) * wn, axis=1), minlength=nA)
+
+    parent_err = np.full(amp.size, np.inf)
+    for level in range(MAX_CYCLE_REFINEMENTS + 1):
+        # only the segments created by the last refinement are examined (the rest are final)
+        c = ynodes @ L.T
+        scale = vscale[amp]
+        err = np.maximum(np.max(np.abs(c[:, -3:]), axis=1) / CYCLE_RTOL,
+                         np.maximum(np.abs(c.sum(axis=1) - yr), np.abs(c @ alt - yl)) / EDGE_RTOL) / scale
+        bad = (err > 1.0) & (h > CYCLE_MIN_WIDTH)
+        # rounding noise in the block's output: the misfit stopped shrinking at a tiny level
+        bad &= ~((err * CYCLE_RTOL <= NOISE_RTOL) & (err > NOISE_PLATEAU * parent_err))
+        too_many = bad.sum() * SPLIT_FACTOR > MAX_CYCLE_SEGMENTS
+        if bad.any() and (level == MAX_CYCLE_REFINEMENTS or too_many):
+            warnings.warn(
+                f"block {block.name!r}: the switching instants of its steady cycle were not "
+                f"located within {MAX_CYCLE_REFINEMENTS} refinements and {MAX_CYCLE_SEGMENTS} "
+                "segments (is its output noisy?); the describing function is not certified. "
+                "Declare them with _cycle_breakpoints.",
+                RuntimeWarning, stacklevel=4)
+            bad[:] = False
+        accumulate(~bad)
+        if not bad.any():
+            break
+        q = np.nonzero(bad)[0]
+        parent_err = np.repeat(err[q], SPLIT_FACTOR)
+        k = np.arange(SPLIT_FACTOR)
+        clo = lo[q, None] + h[q, None] * (k / SPLIT_FACTOR)                  # (Q, S)
+        ch = np.repeat(h[q, None] / SPLIT_FACTOR, SPLIT_FACTOR, axis=1)
+        tt = np.concatenate([clo[..., None], clo[..., None] + ch[..., None] * u], axis=2)  # (Q, S, n+1)
+        xq = A[amp[q], None] * np.sin(tt.reshape(q.size, -1))
+        yq, _, rq = _step_through(block, xq, _state_take(st, q), n + 1)
+        _check_output(block, yq, A[amp[q]])
+        yq = yq.reshape(q.size, SPLIT_FACTOR, n + 1)
+        yr = np.concatenate([yq[:, 1:, 0], yr[q, None]], axis=1).ravel()
+        amp = np.repeat(amp[q], SPLIT_FACTOR)
+        lo, h = clo.ravel(), ch.ravel()
+        ynodes = yq[:, :, 1:].reshape(-1, n)
+        yl = yq[:, :, 0].ravel()
+        st = _state_take(_state_stack(rq), (np.repeat(np.arange(q.size), SPLIT_FACTOR), np.tile(k, q.size)))
+    return (b1 + 1j * a1) / (np.pi * A)
 
 
 def _rate_sidf(block, A, omega):
