@@ -8,8 +8,9 @@
 2. The same callable with declared breakpoints; the saturation block's closed
    form and its numeric (breakpoint) path.
 3. Memory blocks (backlash, relay with hysteresis): closed form, dfhunt's
-   steady-state numeric path, and python-control's numerical path on its own
-   stateful nonlinearities (``try_method=False``), each against the analytic value.
+   steady-state numeric path (with declared switching angles, and with the engine
+   locating them), and python-control's numerical path on its own stateful
+   nonlinearities (``try_method=False``), each against the analytic value.
 4. A profile-term block (18th-degree Appendix C profile): closed form vs numeric.
 
 Run:  python benchmarks/bench_describing_function.py
@@ -98,6 +99,15 @@ def bench_block_paths():
     ]
 
 
+def _without_switching_angles(blk):
+    """The same block with its declared switching angles hidden from the engine."""
+    cls = type(blk)
+    hidden = type(f"Undeclared{cls.__name__}", (cls,), {"_cycle_breakpoints": lambda self, A, omega: None})
+    out = cls.__new__(hidden)
+    out.__dict__.update(blk.__dict__)
+    return out
+
+
 def bench_memory_blocks():
     rows = []
     for label, blk, pc in [
@@ -110,9 +120,12 @@ def bench_memory_blocks():
         t_c, N_c = best_time(lambda: blk.describing_function(A))
         t_n, N_n = best_time(lambda: blk.describing_function(A, method="numeric"), repeats=3)
         t_pc, N_pc = best_time(lambda: control.describing_function(pc, A, try_method=False), repeats=1)
+        undeclared = _without_switching_angles(blk)
+        t_u, N_u = best_time(lambda: undeclared.describing_function(A, method="numeric"), repeats=1)
         rows += [
             row(f"{label}: dfhunt closed form", t_c, N_c, exact),
             row(f"{label}: dfhunt numeric (steady-state cycle)", t_n, N_n, exact),
+            row(f"{label}: dfhunt numeric, switching instants located by the engine", t_u, N_u, exact),
             row(f"{label}: python-control numerical path", t_pc, N_pc, exact),
         ]
     return rows
