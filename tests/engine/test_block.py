@@ -62,11 +62,24 @@ def test_frequency_dependent_broadcasts_amplitude_against_omega():
     np.testing.assert_allclose(N, 1j * np.array([1.0, 2.0, 5.0]) * np.ones((2, 1)), atol=1e-14)
 
 
-def test_undeclared_switching_is_still_accurate_to_the_documented_level():
+def test_undeclared_switching_of_a_rate_map_is_located():
     blk = FrictionDamper(c=0.0, F=1.0, declare=False)
-    N = blk.describing_function(1.0, omega=1.0)
-    # the default subsegments put edges at the quarter points, where sign(cos) switches
-    assert abs(N - 4j / np.pi) <= 1e-12
+    assert abs(blk.describing_function(1.0, omega=1.0) - 4j / np.pi) <= 1e-12
+
+    class Breakaway(Block):
+        """Output jumps to sign(xdot) once |xdot| > v0: N = j 4/(pi A) sqrt(1 - (v0/(A w))^2)."""
+
+        name = "breakaway"
+        frequency_dependent = True
+
+        def _map_rate(self, x, xdot):
+            return np.where(np.abs(xdot) > 0.3, np.sign(xdot), 0.0)
+
+    A = np.linspace(0.5, 5.0, 40)
+    N = Breakaway().describing_function(A, omega=1.3)
+    r = 0.3 / (1.3 * A)
+    exact = 1j * 4 / (np.pi * A) * np.sqrt(np.maximum(1 - r * r, 0.0))
+    np.testing.assert_allclose(N, exact, rtol=0, atol=1e-13)
 
 
 # -- memory path ------------------------------------------------------------------------

@@ -70,10 +70,10 @@ class Block(control.DescribingFunctionNonlinearity):
         of ``x = A sin(theta)`` where the steady-state output is non-smooth
         (switching instants), shape ``amplitude.shape + (k,)``; NaN for
         "none at this amplitude".  With them the full-cycle quadrature is exact
-        to rounding at no extra cost.  Without them the engine finds the
-        switching instants itself by refining the steady cycle (also to
-        rounding, about 1 s per 1000 amplitudes for a relay), which assumes the
-        block is rate-independent: stepping a monotone stretch of input through
+        to rounding at no extra cost.  Without them the engine finds them by
+        refining the non-smooth segments of the cycle (also to rounding; 0.3-1 s
+        per 1000 amplitudes instead of 10-20 ms).  For a memory block this
+        assumes rate independence: stepping a monotone stretch of input through
         more samples gives the same state.
     ``_domain()``
         ``(lo, hi)``: input values for which the map is defined (default the

@@ -629,21 +629,48 @@ def _memory_sidf(block, A, omega):
     _check_output(block, y, A)
     if declared:
         return _project(y, t, wt, A)
+    nseg = edges.shape[1] - 1
+    holder = {"state": _state_take(_state_stack(rec), (np.repeat(np.arange(A.size), nseg),
+                                                       np.tile(np.arange(nseg), A.size)))}
+
+    def children(q, amp_q, tt):
+        """Step the pieces of segments q from the states at their starts (one batch)."""
+        xq = A[amp_q, None] * np.sin(tt.reshape(q.size, -1))
+        yq, _, rq = _step_through(block, xq, _state_take(holder["state"], q), n + 1)
+        S = tt.shape[1]
+        holder["state"] = _state_take(_state_stack(rq), (np.repeat(np.arange(q.size), S),
+                                                         np.tile(np.arange(S), q.size)))
+        return yq
+
+    return _refine_cycle(block, A, edges, y, children)
+
+
+def _refine_cycle(block, A, edges, y, children):
+    """Adaptive full-cycle quadrature: cut segments whose output is not smooth until it is.
+
+    ``y`` holds the samples (edge + Gauss nodes per segment) of the cycle on
+    ``edges``; ``children(q, amp_q, tt)`` returns the samples at the angles
+    ``tt`` (shape ``(Q, SPLIT_FACTOR, n + 1)``) of the pieces of the segments
+    ``q``.  A segment is final when its Legendre tail is below ``CYCLE_RTOL``,
+    its series matches the samples at both ends to ``EDGE_RTOL`` (a jump just
+    beyond the last node is caught there), it is narrower than
+    ``CYCLE_MIN_WIDTH``, or its misfit is rounding noise that stopped shrinking.
+    Only segments made by the last cut are examined; final ones are summed at once.
+    """
+    n = CYCLE_GAUSS_NODES
     u, w = _gauss01(n)
     L = _legendre_matrix(n)
     alt = (-1.0) ** np.arange(n)
     nA, nseg = A.size, edges.shape[1] - 1
     vscale = np.maximum(np.max(np.abs(y), axis=1), np.finfo(float).tiny)
     Ys = y.reshape(nA, nseg, n + 1)
-    # flat list of segments: amplitude, start angle, width, node outputs, edge outputs, start state
+    # flat list of segments: amplitude, start angle, width, node outputs, edge outputs
     amp = np.repeat(np.arange(nA), nseg)
     lo = edges[:, :-1].ravel()
     h = np.diff(edges, axis=1).ravel()
     ynodes = Ys[:, :, 1:].reshape(-1, n)
     yl = Ys[:, :, 0].ravel()
     yr = np.concatenate([Ys[:, 1:, 0], y[:, :1]], axis=1).ravel()  # the next edge; 2 pi == 0
-    st = _state_stack(rec)                                          # (nA, nseg) per component
-    st = _state_take(st, (amp, np.tile(np.arange(nseg), nA)))
     b1 = np.zeros(nA)
     a1 = np.zeros(nA)
 
@@ -655,8 +682,8 @@ def _memory_sidf(block, A, omega):
         a1[:] += np.bincount(amp[sel], weights=np.sum(yn * np.cos(tn) * wn, axis=1), minlength=nA)
 
     parent_err = np.full(amp.size, np.inf)
+    k = np.arange(SPLIT_FACTOR)
     for level in range(MAX_CYCLE_REFINEMENTS + 1):
-        # only the segments created by the last refinement are examined (the rest are final)
         c = ynodes @ L.T
         scale = vscale[amp]
         err = np.maximum(np.max(np.abs(c[:, -3:]), axis=1) / CYCLE_RTOL,
@@ -667,23 +694,21 @@ def _memory_sidf(block, A, omega):
         too_many = bad.sum() * SPLIT_FACTOR > MAX_CYCLE_SEGMENTS
         if bad.any() and (level == MAX_CYCLE_REFINEMENTS or too_many):
             warnings.warn(
-                f"block {block.name!r}: the switching instants of its steady cycle were not "
+                f"block {block.name!r}: the non-smooth instants of its steady cycle were not "
                 f"located within {MAX_CYCLE_REFINEMENTS} refinements and {MAX_CYCLE_SEGMENTS} "
                 "segments (is its output noisy?); the describing function is not certified. "
                 "Declare them with _cycle_breakpoints.",
-                RuntimeWarning, stacklevel=4)
+                RuntimeWarning, stacklevel=5)
             bad[:] = False
         accumulate(~bad)
         if not bad.any():
             break
         q = np.nonzero(bad)[0]
         parent_err = np.repeat(err[q], SPLIT_FACTOR)
-        k = np.arange(SPLIT_FACTOR)
         clo = lo[q, None] + h[q, None] * (k / SPLIT_FACTOR)                  # (Q, S)
         ch = np.repeat(h[q, None] / SPLIT_FACTOR, SPLIT_FACTOR, axis=1)
         tt = np.concatenate([clo[..., None], clo[..., None] + ch[..., None] * u], axis=2)  # (Q, S, n+1)
-        xq = A[amp[q], None] * np.sin(tt.reshape(q.size, -1))
-        yq, _, rq = _step_through(block, xq, _state_take(st, q), n + 1)
+        yq = np.asarray(children(q, amp[q], tt), dtype=float)
         _check_output(block, yq, A[amp[q]])
         yq = yq.reshape(q.size, SPLIT_FACTOR, n + 1)
         yr = np.concatenate([yq[:, 1:, 0], yr[q, None]], axis=1).ravel()
@@ -691,19 +716,26 @@ def _memory_sidf(block, A, omega):
         lo, h = clo.ravel(), ch.ravel()
         ynodes = yq[:, :, 1:].reshape(-1, n)
         yl = yq[:, :, 0].ravel()
-        st = _state_take(_state_stack(rq), (np.repeat(np.arange(q.size), SPLIT_FACTOR), np.tile(k, q.size)))
     return (b1 + 1j * a1) / (np.pi * A)
 
 
 def _rate_sidf(block, A, omega):
+    """First harmonic of a frequency-dependent block ``f(x, xdot)`` over one cycle."""
     tb = block._cycle_breakpoints(A, omega)
-    edges, _ = _cycle_edges(A, tb)
+    edges, declared = _cycle_edges(A, tb)
     t, wt = _cycle_samples(edges, CYCLE_GAUSS_NODES)
     x = A[:, None] * np.sin(t)
     xdot = (A * omega)[:, None] * np.cos(t)
     y = np.asarray(block._map_rate(x, xdot), dtype=float)
     _check_output(block, y, A)
-    return _project(y, t, wt, A)
+    if declared:
+        return _project(y, t, wt, A)
+
+    def children(q, amp_q, tt):
+        a, wq = A[amp_q][:, None, None], omega[amp_q][:, None, None]
+        return block._map_rate(a * np.sin(tt), a * wq * np.cos(tt))
+
+    return _refine_cycle(block, A, edges, y, children)
 
 
 def _check_output(block, y, A):
