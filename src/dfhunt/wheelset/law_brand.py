@@ -575,7 +575,9 @@ class FlangeBranchComparison(TabularResult):
         ``where`` is ``'fold'`` when the fastest orbit is interior to the branch (then
         refined by the parabola ``V(Y)`` through it and its two neighbours: an estimate
         whose error is set by the continuation's step) and ``'end of branch'`` otherwise
-        (e.g. the cone, whose branch reaches the validity limit first).
+        (e.g. the cone, whose branch reaches the validity limit first).  For the fold to
+        the integration tolerance use :func:`dfhunt.wheelset.orbits.fold_orbit` on the
+        branch (the parabola agrees with it to 0.02 % on the study's cubics).
         """
         m = np.nonzero(self.amplitude > self.clearance)[0]
         if m.size == 0:
