@@ -180,9 +180,13 @@ def test_linearity_in_the_map(c1, c2, a):
 def test_resolve_map_finds_the_kinks():
     f = lambda x: np.abs(x - 0.4) + np.abs(x - 2.9)
     r = resolve_map(f, 0.0, 5.0)
-    assert np.min(np.abs(r.singular - 0.4)) < 1e-9
-    assert np.min(np.abs(r.singular - 2.9)) < 1e-9
+    # kinks are pinned to KINK_WIDTH (1e-8) of their position, enough for rounding-level DFs
+    assert np.min(np.abs(r.singular - 0.4)) < 1e-8 * 0.4
+    assert np.min(np.abs(r.singular - 2.9)) < 1e-8 * 2.9
     assert r.certified
+    A = np.array([0.5, 3.0, 5.0])
+    ref = [quad_df(f, a) for a in A]
+    np.testing.assert_allclose(describing_function(f, A).real, ref, rtol=1e-13)
 
 
 def test_noisy_high_degree_polynomial_resolves_without_warning(recwarn):

@@ -117,6 +117,11 @@ VSCALE_FLOOR = 1e-3
 SCALE_SAMPLES = 33
 #: Rounds of pairwise merging of adjacent pieces (each round can halve their number).
 MAX_MERGE_ROUNDS = 16
+#: A piece narrower than KINK_WIDTH times its distance from 0 whose relative Chebyshev tail is
+#: below KINK_TAIL_RTOL holds a kink (a jump's tail stays large): its quadrature error is of
+#: order (KINK_WIDTH)^2 relative, below rounding, so it is not split further.
+KINK_WIDTH = 1e-8
+KINK_TAIL_RTOL = 1e-6
 #: Safety cap on the number of pieces (a noisy map would otherwise split without end).
 MAX_PIECES = 4096
 #: Gauss-Legendre nodes per theta-segment: base + per_degree * (Chebyshev degree of the map).
@@ -294,7 +299,7 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
     edges0 = np.unique(np.concatenate([[lo, hi], seeds]))
     a, b = edges0[:-1], edges0[1:]
     parent_tail = np.full(a.size, np.inf)
-    out_a, out_b, out_deg, out_sing = [], [], [], []
+    out_a, out_b, out_deg, out_sing, out_pin = [], [], [], [], []
     certified = True
     first_c = None
     vmax = float(scale)
@@ -313,6 +318,7 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
             out_b.append(b)
             out_deg.append(np.full(a.size, n))
             out_sing.append(np.zeros(a.size, bool))
+            out_pin.append(np.zeros(a.size, bool))
             break
         x, y, c = _cheb_fit(f, a, b, n)
         if not np.all(np.isfinite(y)):
@@ -326,6 +332,10 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
         # rounding noise in the map's evaluation: the tail stopped shrinking at a tiny level
         noisy = (rel_tail <= NOISE_RTOL) & (rel_tail > NOISE_PLATEAU * parent_tail)
         resolved |= noisy
+        # a kink pinned to KINK_WIDTH of its position: the rest of its error is below rounding
+        pinned = ((b - a) <= KINK_WIDTH * np.maximum(np.abs(a), np.abs(b))) & (rel_tail <= KINK_TAIL_RTOL)
+        pinned &= ~resolved
+        resolved |= pinned
         done = resolved | tiny
         if first_c is None or (a.size and a[0] == lo and done[0]):
             if a[0] == lo and done[0]:
@@ -334,6 +344,7 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
         out_b.append(b[done])
         out_deg.append(deg[done])
         out_sing.append(tiny[done] & ~resolved[done])
+        out_pin.append(pinned[done])
         n_done += int(done.sum())
         ua, ub = a[~done], b[~done]
         cuts = ua[:, None] + (ub - ua)[:, None] * (np.arange(SPLIT_FACTOR + 1) / SPLIT_FACTOR)
@@ -344,15 +355,18 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
     B = np.concatenate(out_b)
     D = np.concatenate(out_deg).astype(int)
     S = np.concatenate(out_sing)
+    Pn = np.concatenate(out_pin)
     order = np.argsort(A)
-    A, B, D, S = A[order], B[order], D[order], S[order]
+    A, B, D, S, Pn = A[order], B[order], D[order], S[order], Pn[order]
+    # the edges of a pinned kink's piece are never merged away
+    fixed = np.concatenate([[lo, hi], seeds, A[Pn], B[Pn]])
     if first_c is None:  # pragma: no cover - only when MAX_PIECES stopped before lo resolved
         _, _, cc = _cheb_fit(f, A[:1], B[:1], n)
         first_c = cc[0]
     edges = np.concatenate([A, B[-1:]])
     protected = np.zeros(edges.size, bool)
     protected[[0, -1]] = True
-    protected[np.isin(edges, seeds)] = True
+    protected[np.isin(edges, fixed)] = True
     singular = []
     # a piece that never resolved (a jump) is collapsed to its midpoint
     if S.any():
@@ -362,7 +376,7 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
         new_edges = np.concatenate([A[keep_piece], B[keep_piece], mids])
         edges = np.unique(new_edges)
         D = _degrees_on(edges, A, B, D)
-        protected = np.isin(edges, np.concatenate([[lo, hi], seeds, mids]))
+        protected = np.isin(edges, np.concatenate([fixed, mids]))
     edges, D = _merge(f, edges, D, protected, rtol, hi - lo, VSCALE_FLOOR * vmax)
     # narrow pieces left after merging hold a kink: report their midpoints
     narrow = np.diff(edges) <= NARROW_PIECE_FRACTION * (hi - lo)
@@ -382,6 +396,23 @@ def _merge(f, edges, degrees, protected, rtol, span, floor):
     wide = np.diff(edges) > NARROW_PIECE_FRACTION * span
     dmax = int(degrees[wide].max()) if wide.any() else int(degrees.max(initial=0))
     n = RESOLVE_DEGREE
+    # first try each whole run of pieces between protected edges (kinks, jumps, seeds): one sweep
+    starts = np.nonzero(protected)[0]
+    runs = [(i, j) for i, j in zip(starts[:-1], starts[1:]) if j - i > 1]
+    if runs:
+        ri = np.array(runs)
+        _, y, c = _cheb_fit(f, edges[ri[:, 0]], edges[ri[:, 1]], n)
+        ok, deg, _ = _resolution(c, y, rtol, floor)
+        ok &= (deg <= dmax) & np.all(np.isfinite(y), axis=1)
+        if ok.any():
+            keep = np.ones(edges.size, bool)
+            new_deg = degrees.copy()
+            for (i, j), good, d in zip(runs, ok, deg):  # loop over runs of pieces
+                if good:
+                    keep[i + 1:j] = False
+                    new_deg[i] = d
+            degrees = new_deg[keep[:-1]]
+            edges, protected = edges[keep], protected[keep]
     for _ in range(MAX_MERGE_ROUNDS):
         if edges.size <= 2:
             break
