@@ -24,10 +24,11 @@ are located **once** on ``[0, max(A)]`` and shared by every amplitude:
    ``RESOLVE_DEGREE + 1`` Chebyshev points on each piece of ``[0, max(A)]``; a
    piece whose trailing Chebyshev coefficients fall below ``RESOLVE_RTOL`` of
    its scale is *resolved* (``f_o`` is a polynomial there to rounding), the
-   others are cut into ``SPLIT_FACTOR`` pieces — all unresolved pieces at once, no loop over amplitudes.
-   A kink keeps splitting its piece until the kink sits in a piece so narrow
-   (about ``1e-12`` of the range) that the polynomial error is below rounding;
-   a jump stops at ``MIN_PIECE_FRACTION`` and is collapsed to one breakpoint.
+   others are cut into ``SPLIT_FACTOR`` pieces — all unresolved pieces at once,
+   no loop over amplitudes.  A kink keeps splitting its piece until it is
+   pinned to ``KINK_WIDTH`` (1e-8) of its position, where the quadrature error
+   it leaves is of order ``1e-16``; a jump (whose Chebyshev tail never shrinks)
+   goes on to ``MIN_PIECE_FRACTION`` and is collapsed to one breakpoint.
    Breakpoints a block declares seed the pieces, so declared kinks cost nothing.
    Adjacent pieces whose union is still resolved are merged.
 2. *Quadrature in theta.*  Each piece edge ``x_k < A`` becomes the breakpoint
@@ -211,7 +212,7 @@ class ResolvedMap:
     def degree(self) -> int:
         """Largest Chebyshev degree over the pieces, ignoring the narrow pieces that hold a kink.
 
-        A kink's piece is about ``1e-12`` of the range wide: its quadrature error
+        A kink's piece is about ``1e-8`` of its position wide: its quadrature error
         is below rounding whatever the rule, so it must not dictate the rule.
         """
         if not self.degrees.size:
