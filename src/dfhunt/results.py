@@ -19,7 +19,7 @@ from typing import Any, ClassVar, Mapping
 
 import numpy as np
 
-__all__ = ["TabularResult", "to_jsonable", "write_text_safely"]
+__all__ = ["TabularResult", "to_jsonable", "write_text_safely", "describe_blocks"]
 
 
 def to_jsonable(value: Any) -> Any:
@@ -31,9 +31,9 @@ def to_jsonable(value: Any) -> Any:
     """
     if isinstance(value, Mapping):
         return {str(k): to_jsonable(v) for k, v in value.items()}
+    if not isinstance(value, type) and callable(getattr(value, "to_dict", None)):
+        return value.to_dict()
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        if hasattr(value, "to_dict"):
-            return value.to_dict()
         return {f.name: to_jsonable(getattr(value, f.name)) for f in dataclasses.fields(value)}
     if isinstance(value, np.ndarray):
         return [to_jsonable(v) for v in value.tolist()]
@@ -49,6 +49,21 @@ def to_jsonable(value: Any) -> Any:
         v = float(value)
         return v if math.isfinite(v) else None
     return value
+
+
+def describe_blocks(blocks) -> list:
+    """JSON-safe descriptions of the extra blocks a result was computed with (e.g. the flange).
+
+    dfhunt blocks describe themselves (:meth:`dfhunt.engine.block.Block.to_dict`);
+    a plain callable is recorded by its name.
+    """
+    out = []
+    for b in blocks:
+        if callable(getattr(b, "to_dict", None)):
+            out.append(b.to_dict())
+        else:
+            out.append({"block": getattr(b, "__name__", type(b).__name__), "class": type(b).__name__})
+    return out
 
 
 def write_text_safely(path, text: str, *, overwrite: bool = False) -> str:

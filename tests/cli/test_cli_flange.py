@@ -148,11 +148,9 @@ def test_bad_flange_values_exit_2_with_one_line(command, value, text, capsys, tm
     assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
 
 
-# BUG (owners of the CLI commands limit-cycles / orbit / bifurcation / report, reported by
-# issue 7): their JSON outputs do not record the flange block at all, so a saved result
-# cannot tell a flange run from a tread-only one.  `curve` records only the block's name.
-# (`orbit --json` has the same gap; left out here because each orbit costs seconds.)
-@pytest.mark.xfail(strict=True, reason="BUG: JSON outputs do not record the --flange block")
+# Saved results must tell a flange run from a tread-only one: every JSON output records the
+# flange block with its parameters (the flange study found the gap; Block.to_dict closes it).
+# (`orbit --json` is covered in tests/wheelset by the orbit summaries; each orbit costs seconds.)
 @pytest.mark.parametrize("argv, file", [
     (["limit-cycles", "--speed", "200", "--json"], None),
     (["bifurcation", "--conicity-df", "sidf", "--out", "{tmp}"], "summary.json"),
@@ -164,3 +162,8 @@ def test_json_outputs_record_the_flange(argv, file, capsys, tmp_path):
     assert code == 0
     text = out if file is None else (tmp_path / "o" / file).read_text()
     assert str(DELTA) in text and ("flange" in text or "deadband" in text)
+    import json
+
+    data = json.loads(text)
+    blocks = data["lateral_blocks"]
+    assert blocks[0]["parameters"]["clearance"] == DELTA and blocks[0]["block"] == "deadband_spring"

@@ -53,7 +53,7 @@ def test_curve_with_flange(cubic):
     np.testing.assert_allclose(sa, 0.0, atol=1e-8)
     # the flange stiffens the wheelset laterally: it raises the critical speed where it acts
     assert np.all(with_fl.V_cr[~inside] != free.V_cr[~inside])
-    assert with_fl.to_dict()["lateral_blocks"] == ["deadband_spring"]
+    assert with_fl.to_dict()["lateral_blocks"][0]["parameters"]["clearance"] == DELTA
 
 
 def test_cli_flange(capsys):
@@ -74,3 +74,18 @@ def test_cli_flange_errors(bad, match, capsys):
     code = main(["curve", "--flange", bad])
     _, err = capsys.readouterr()
     assert code == 2 and match in err and err.count("\n") == 1
+
+
+def test_cli_flange_beyond_validity_refused(capsys):
+    code = main(["curve", "--preset", "law-brand", "--profile", "poly:0,0.05,0,2.5", "--max-amplitude", "0.3",
+                 "--flange", "0.5:2e5"])
+    _, err = capsys.readouterr()
+    assert code == 2 and "could never touch" in err and err.count("\n") == 1
+
+
+def test_block_records_its_parameters():
+    d = flange_contact(DELTA, KF, 1e6).to_dict()
+    assert d["block"] == "deadband_spring"
+    assert d["parameters"] == {"clearance": DELTA, "stiffness": KF, "series_stiffness": 1e6}
+    assert flange_contact(DELTA, KF).to_dict()["parameters"]["series_stiffness"] == "inf"
+    assert d["units"] == {"input": "ft", "output": "lbf"}

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 import math
 import sys
@@ -15,6 +16,7 @@ from ..wheelset.parameters import WheelsetParameters, available_presets, get_pre
 from ..wheelset.profile import PolynomialProfile, get_profile
 
 __all__ = [
+    "add_output_options", "emit_result", "prepare_output_dir",
     "add_model_options", "params_from_args", "parse_range", "parse_amplitudes",
     "add_profile_options", "profile_from_args", "parse_profile", "print_json", "print_table",
     "parse_float",
@@ -110,7 +112,7 @@ def add_profile_options(parser, *, default: str | None = DEFAULT_PROFILE) -> Non
     parser.add_argument("--profile", default=default, required=default is None,
                         help="built-in name (garg-conical-new), cone:ALPHA, poly:a0,a1,a2,... "
                              "(coefficients in the preset's length unit) or a JSON file "
-                             f"{{'coefficients': [...], 'validity': [lo, hi]}}"
+                             "{'coefficients': [...], 'validity': [lo, hi]}"
                              + (f" (default {default})" if default else ""))
     parser.add_argument("--max-amplitude", type=float, default=None, metavar="YMAX",
                         help="validity limit |y| <= YMAX of a cone:/poly: profile (length unit); "
@@ -196,8 +198,12 @@ def add_flange_option(parser) -> None:
                              ":SERIES for a track stiffness in series, e.g. --flange 0.03:2e5")
 
 
-def flange_from_args(args, params) -> tuple:
-    """The lateral blocks named by ``--flange`` (empty tuple without the option)."""
+def flange_from_args(args, params, profile=None) -> tuple:
+    """The lateral blocks named by ``--flange`` (empty tuple without the option).
+
+    A clearance at or beyond the profile's validity limit is refused: the flange
+    could never touch, which is certainly not what was meant.
+    """
     text = getattr(args, "flange", None)
     if not text:
         return ()
@@ -205,6 +211,66 @@ def flange_from_args(args, params) -> tuple:
     if len(parts) not in (2, 3):
         raise ValueError(f"--flange expects CLEARANCE:STIFFNESS[:SERIES]; got {text!r}")
     values = [parse_float(p, "--flange") for p in parts]
+    if profile is not None and values[0] >= profile.max_amplitude:
+        raise ValueError(
+            f"--flange: clearance {values[0]:g} {params.units.length} is not inside the profile's "
+            f"validity interval |y| <= {profile.max_amplitude:g} {params.units.length}, so the flange "
+            "could never touch; use a smaller clearance or a profile valid further out"
+        )
     from ..wheelset.flange import flange_contact
 
     return (flange_contact(*values, params=params),)
+
+
+def add_output_options(parser, formats=("csv", "json", "table"), default="table") -> None:
+    """``--format``, ``--output FILE`` and ``--force`` for commands printing one result."""
+    parser.add_argument("--format", choices=formats, default=default)
+    parser.add_argument("--output", metavar="FILE", help="write to FILE instead of standard output")
+    parser.add_argument("--force", action="store_true", help="allow --output to replace an existing file")
+
+
+def emit_result(result, args, note: str, table_columns) -> None:
+    """Write ``result`` as csv/json/table (``args.format``) to stdout or ``args.output``.
+
+    The CSV keeps the result's ``# units:`` line first and adds ``# note`` after it;
+    JSON carries the note as ``"note"``; the table prints it as a comment line.
+    An existing ``--output`` file is replaced only with ``--force``.
+    """
+    from ..results import write_text_safely
+
+    if args.format == "csv":
+        head, rest = result.to_csv().split("\n", 1)
+        text = head + "\n" + f"# {note}\n" + rest
+    elif args.format == "json":
+        buf = io.StringIO()
+        data = result.to_dict()
+        data["note"] = note
+        print_json(data, buf)
+        text = buf.getvalue()
+    else:
+        buf = io.StringIO()
+        buf.write(f"# {note}\n")
+        cols = result.columns()
+        print_table({k: cols[k] for k in table_columns}, result.units, buf)
+        text = buf.getvalue()
+    if args.output:
+        write_text_safely(args.output, text, overwrite=args.force)
+        print(f"wrote {args.output}", file=sys.stderr)
+    else:
+        sys.stdout.write(text)
+
+
+def prepare_output_dir(path, force: bool):
+    """Create ``--out DIR``; refuse an existing non-directory, or a non-empty one without ``--force``."""
+    from . import CLIError
+
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise CLIError(f"--out {str(path)!r} exists and is not a directory; choose a directory")
+    if path.is_dir() and any(path.iterdir()) and not force:
+        raise CLIError(
+            f"output directory {str(path)!r} is not empty; refusing to write into it "
+            "(use --force to replace dfhunt's files there, or choose another --out)"
+        )
+    path.mkdir(parents=True, exist_ok=True)
+    return path

@@ -9,10 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..results import to_jsonable, write_text_safely
+from ..results import describe_blocks, to_jsonable, write_text_safely
 from ..wheelset.hunting import SPEED_METHODS, bifurcation_diagram
 from ..wheelset.report_df import CONICITY_DF_VARIANTS
-from . import CLIError
 from ._common import (
     add_flange_option,
     add_model_options,
@@ -21,6 +20,7 @@ from ._common import (
     params_from_args,
     parse_amplitudes,
     parse_range,
+    prepare_output_dir,
     profile_from_args,
 )
 
@@ -51,14 +51,6 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _check_out(path: Path, force: bool) -> None:
-    if path.exists() and not path.is_dir():
-        raise CLIError(f"--out {str(path)!r} exists and is not a directory; choose a directory")
-    if path.is_dir() and any(path.iterdir()) and not force:
-        raise CLIError(f"--out {str(path)!r} is not empty; refusing to write into it without --force "
-                       "(or choose an empty/new directory)")
-
-
 def run(args) -> int:
     params = params_from_args(args)
     profile = profile_from_args(args, params)
@@ -67,9 +59,9 @@ def run(args) -> int:
     if speeds is not None and np.any(speeds <= 0):
         raise ValueError(f"--speeds: speeds must be > 0; got {args.speeds!r}")
     out = Path(args.out)
-    _check_out(out, args.force)
+    prepare_output_dir(out, args.force)
     variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)
-    blocks = flange_from_args(args, params)
+    blocks = flange_from_args(args, params, profile)
     diagrams = []
     for v in variants:
         print(f"dfhunt bifurcation: {v} conicity DF ({args.method}) ...", file=sys.stderr)
@@ -82,6 +74,7 @@ def run(args) -> int:
         d.to_csv(path, overwrite=args.force)
         written.append(path)
     summary = {d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}
+    summary["lateral_blocks"] = describe_blocks(blocks)
     path = out / "summary.json"
     write_text_safely(path, json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n",
                       overwrite=args.force)

@@ -7,8 +7,8 @@ import re
 import numpy as np
 
 from ..geometry.conicity import CONICITY_METHODS, equivalent_conicity, read_delta_r_table
-from ._common import parse_amplitudes, parse_range
-from .contact import add_geometry_options, contact_from_args, emit
+from ._common import add_output_options, emit_result, parse_amplitudes, parse_range
+from .contact import add_geometry_options, contact_from_args
 from . import CLIError
 
 DEFAULT_AMPLITUDES = "1:7.5:0.1"
@@ -34,9 +34,7 @@ def register(subparsers) -> None:
     p.add_argument("--method", choices=sorted(CONICITY_METHODS), default="en15302",
                    help="en15302: the standard's integration method (Klingel); harmonic: describing "
                         "function of Delta_r/2 with bias (default en15302)")
-    p.add_argument("--format", choices=("csv", "json", "table"), default="table")
-    p.add_argument("--output", metavar="FILE", help="write to FILE instead of standard output")
-    p.add_argument("--force", action="store_true", help="allow --output to replace an existing file")
+    add_output_options(p)
     p.set_defaults(func=run)
 
 
@@ -62,5 +60,5 @@ def run(args) -> int:
     lo, hi = table.y_range
     note = (f"{source}; method {args.method}; table y in [{lo:g}, {hi:g}] mm; "
             f"{int(np.sum(~res.valid))} of {res.valid.size} amplitudes out of range")
-    emit(res, args, note, TABLE_COLUMNS)
+    emit_result(res, args, note, TABLE_COLUMNS)
     return 0

@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-import io
 import math
 import re
-import sys
 
 from ..geometry.contact import DEFAULT_Y_GRID, LATERAL_REFERENCES, ContactSetup, contact_geometry
 from ..geometry.profiles import read_profile
-from ..results import write_text_safely
-from ._common import parse_float, parse_range, print_json, print_table
+from ._common import add_output_options, emit_result, parse_float, parse_range
 
 DEFAULT_Y = "-8:8:0.1"
 TABLE_COLUMNS = ("y", "delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle_left",
@@ -99,35 +96,8 @@ def register(subparsers) -> None:
     p._negative_number_matcher = re.compile(r"^-\d|^-\.\d")
     p.add_argument("--y", default=DEFAULT_Y, metavar="START:STOP:STEP",
                    help=f"lateral displacements [mm], STOP included, or a comma list (default {DEFAULT_Y})")
-    p.add_argument("--format", choices=("csv", "json", "table"), default="table")
-    p.add_argument("--output", metavar="FILE", help="write to FILE instead of standard output")
-    p.add_argument("--force", action="store_true", help="allow --output to replace an existing file")
+    add_output_options(p)
     p.set_defaults(func=run)
-
-
-def emit(result, args, note: str, table_columns) -> None:
-    """Write ``result`` as csv/json/table to stdout or ``--output``."""
-    if args.format == "csv":
-        text = result.to_csv()
-        head, rest = text.split("\n", 1)
-        text = head + "\n" + f"# {note}\n" + rest
-    elif args.format == "json":
-        buf = io.StringIO()
-        data = result.to_dict()
-        data["note"] = note
-        print_json(data, buf)
-        text = buf.getvalue()
-    else:
-        buf = io.StringIO()
-        buf.write(f"# {note}\n")
-        cols = result.columns()
-        print_table({k: cols[k] for k in table_columns}, result.units, buf)
-        text = buf.getvalue()
-    if args.output:
-        write_text_safely(args.output, text, overwrite=args.force)
-        print(f"wrote {args.output}", file=sys.stderr)
-    else:
-        sys.stdout.write(text)
 
 
 def run(args) -> int:
@@ -137,5 +107,5 @@ def run(args) -> int:
     note = (f"wheel {g.wheel_right}/{g.wheel_left} on rail {g.rail_right}; gauge {g.setup.gauge:g} mm; "
             f"roll {'on' if g.setup.roll else 'off'}; knife edge {'on' if g.setup.knife_edge else 'off'}; "
             f"contact-point jumps: {jumps}")
-    emit(g, args, note, TABLE_COLUMNS)
+    emit_result(g, args, note, TABLE_COLUMNS)
     return 0

@@ -3,20 +3,18 @@
 from __future__ import annotations
 
 import math
-import sys
 
-from ..results import write_text_safely
 from ..wheelset.closed_form import critical_speed_curve
 from ..wheelset.report_df import CONICITY_DF_VARIANTS
 from ._common import (
     add_flange_option,
+    add_output_options,
+    emit_result,
     add_model_options,
     flange_from_args,
     add_profile_options,
     params_from_args,
     parse_amplitudes,
-    print_json,
-    print_table,
     profile_from_args,
 )
 
@@ -39,9 +37,7 @@ def register(subparsers) -> None:
     p.add_argument("--conicity-df", choices=CONICITY_DF_VARIANTS, default="report",
                    help="effective-conicity describing function: the report's cycle mean or the true "
                         "first-harmonic one (default report)")
-    p.add_argument("--format", choices=("csv", "json", "table"), default="table")
-    p.add_argument("--output", metavar="FILE", help="write to FILE instead of standard output")
-    p.add_argument("--force", action="store_true", help="allow --output to replace an existing file")
+    add_output_options(p)
     p.set_defaults(func=run)
 
 
@@ -57,33 +53,9 @@ def run(args) -> int:
     params = params_from_args(args)
     profile = profile_from_args(args, params)
     amps = parse_amplitudes(args.amplitudes)
-    flange = flange_from_args(args, params)
+    flange = flange_from_args(args, params, profile)
     curve = critical_speed_curve(params, profile, amps, conicity_df=args.conicity_df,
                                  lateral_blocks=flange)
-    note = profile_note(profile)
-    if args.format == "csv":
-        text = curve.to_csv()
-        lines = text.split("\n", 1)
-        text = lines[0] + "\n" + f"# {note}; conicity DF: {args.conicity_df}; preset: {params.name}\n" + lines[1]
-    elif args.format == "json":
-        import io
-
-        buf = io.StringIO()
-        data = curve.to_dict()
-        data["note"] = note
-        print_json(data, buf)
-        text = buf.getvalue()
-    else:
-        import io
-
-        buf = io.StringIO()
-        buf.write(f"# {note}; conicity DF: {args.conicity_df}; preset: {params.name}\n")
-        cols = {k: curve.columns()[k] for k in TABLE_COLUMNS}
-        print_table(cols, curve.units, buf)
-        text = buf.getvalue()
-    if args.output:
-        write_text_safely(args.output, text, overwrite=args.force)
-        print(f"wrote {args.output}", file=sys.stderr)
-    else:
-        sys.stdout.write(text)
+    note = f"{profile_note(profile)}; conicity DF: {args.conicity_df}; preset: {params.name}"
+    emit_result(curve, args, note, TABLE_COLUMNS)
     return 0

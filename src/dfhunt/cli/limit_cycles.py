@@ -55,7 +55,7 @@ def run(args) -> int:
     amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
     result = hunting_limit_cycles(params, profile, speed, method=args.method,
                                   conicity_df=args.conicity_df,
-                                  lateral_blocks=flange_from_args(args, params), amplitudes=amps)
+                                  lateral_blocks=flange_from_args(args, params, profile), amplitudes=amps)
     if args.json:
         print_json(result.to_dict())
         return 0

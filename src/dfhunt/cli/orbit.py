@@ -74,7 +74,7 @@ def run(args) -> int:
     speeds = parse_range(args.speed, "--speed")
     if speeds.size > MAX_SPEEDS:
         raise ValueError(f"--speed: {speeds.size} speeds requested; at most {MAX_SPEEDS} per call")
-    blocks = flange_from_args(args, params)
+    blocks = flange_from_args(args, params, profile)
     L, T = params.units.length, params.units.time
     orbits, failures, extra = [], [], {}
     if args.branch:

@@ -11,19 +11,17 @@ from __future__ import annotations
 
 import json
 import os
-import sys
-from pathlib import Path
 
 import numpy as np
 
-from ..results import to_jsonable, write_text_safely
+from ..results import describe_blocks, to_jsonable, write_text_safely
 from ..wheelset.appendix_c import APPENDIX_C
 from ..wheelset.closed_form import critical_speed_curve
 from ..wheelset.linear import LINEAR_METHODS, linear_stability
 from ..wheelset.report_df import CONICITY_DF_VARIANTS
-from . import CLIError
 from ._common import (
     DEFAULT_PRESET,
+    prepare_output_dir,
     add_flange_option,
     flange_from_args,
     DEFAULT_PROFILE,
@@ -61,17 +59,6 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _prepare_out(path: Path, force: bool) -> None:
-    if path.exists() and not path.is_dir():
-        raise CLIError(f"--out {str(path)!r} exists and is not a directory")
-    if path.is_dir() and any(path.iterdir()) and not force:
-        raise CLIError(
-            f"output directory {str(path)!r} is not empty; refusing to write into it "
-            "(use --force to replace dfhunt's files there, or choose another --out)"
-        )
-    path.mkdir(parents=True, exist_ok=True)
-
-
 def _is_report_default(args) -> bool:
     return (args.preset == DEFAULT_PRESET and not args.overrides and args.profile == DEFAULT_PROFILE
             and not args.flange)
@@ -82,13 +69,12 @@ def run(args) -> int:
     profile = profile_from_args(args, params)
     amps = parse_amplitudes(args.amplitudes)
     alpha = parse_float(args.conicity, "--conicity")
-    out = Path(args.out)
-    _prepare_out(out, args.force)
+    out = prepare_output_dir(args.out, args.force)
 
     L, T = params.units.length, params.units.time
     lin = {m: linear_stability(params, alpha, method=m) for m in LINEAR_METHODS}
     lin0 = lin["eigenvalues"]
-    flange = flange_from_args(args, params)
+    flange = flange_from_args(args, params, profile)
     curves = {v: critical_speed_curve(params, profile, amps, conicity_df=v, lateral_blocks=flange)
               for v in CONICITY_DF_VARIANTS}
 
@@ -145,6 +131,7 @@ def run(args) -> int:
     summary = {
         "parameters": params.to_dict(),
         "profile": profile.to_dict(),
+        "lateral_blocks": describe_blocks(flange),
         "linear": {m: r.to_dict() for m, r in lin.items()},
         "curves": {v: {"peak": c.peak if np.any(c.valid) else None,
                        "minimum": c.minimum if np.any(c.valid) else None,

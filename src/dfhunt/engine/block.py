@@ -397,6 +397,31 @@ class Block(control.DescribingFunctionNonlinearity):
             out[pos] = val
         return out.reshape(shape)
 
+    def parameters(self) -> dict:
+        """The block's construction parameters, read back from its attributes.
+
+        Every argument of the class's ``__init__`` (except ``units`` and ``name``)
+        that the instance stores under the same name; used by :meth:`to_dict`, so
+        a saved result records exactly which nonlinearity it was computed with.
+        """
+        import inspect
+
+        out = {}
+        for pname in list(inspect.signature(type(self).__init__).parameters)[1:]:
+            if pname in ("units", "name") or not hasattr(self, pname):
+                continue
+            out[pname] = getattr(self, pname)
+        return out
+
+    def to_dict(self) -> dict:
+        """JSON-safe description: ``block`` (name), ``class``, ``parameters``, ``units``."""
+        from ..results import to_jsonable
+
+        params = {k: (repr(float(v)) if isinstance(v, float) and math.isinf(v) else v)
+                  for k, v in self.parameters().items()}  # JSON has no inf: 'inf' as in parameter sets
+        return {"block": self.name, "class": type(self).__name__,
+                "parameters": to_jsonable(params), "units": dict(self.units)}
+
     def __repr__(self):
         return f"<{type(self).__name__} {self.name!r}>"
 

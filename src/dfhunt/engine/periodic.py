@@ -520,7 +520,6 @@ def _newton(fun, jacf, x, T, args, *, phase, rtol, atol, method, max_iterations,
     halvings = 0
     resid = math.inf
     step = math.inf
-    reason = ""
     for it in range(1, max_iterations + 1):
         bad = None
         if not T > 0:

@@ -59,7 +59,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import as_amplitudes, check_positive
+from .._validation import as_amplitudes
 from .conicity import DeltaRTable
 
 __all__ = ["TabulatedProfile", "GRAVITY_MODELS", "DF_NODES", "DF_QUADRATURES"]

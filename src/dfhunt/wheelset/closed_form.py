@@ -22,14 +22,13 @@ report's ``V_cr(Y1)`` curve: :func:`critical_speed_curve`.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import ClassVar, Mapping
 
 import numpy as np
 
 from .._validation import as_amplitudes, check_kwargs
-from ..results import TabularResult
+from ..results import TabularResult, describe_blocks
 from .parameters import WheelsetParameters
 from .profile import PolynomialProfile
 from .report_df import CONICITY_DF_VARIANTS, series_stiffness
@@ -192,7 +191,7 @@ class CriticalSpeedCurve(TabularResult):
     def _metadata(self):
         return {
             "conicity_df": self.conicity_df,
-            "lateral_blocks": [getattr(b, "name", type(b).__name__) for b in self.lateral_blocks],
+            "lateral_blocks": describe_blocks(self.lateral_blocks),
             "params": self.params.to_dict(),
             "profile": self.profile.to_dict(),
         }

@@ -52,7 +52,7 @@ from typing import Callable, ClassVar, Mapping
 import numpy as np
 
 from .._validation import as_amplitudes, check_kwargs, check_positive
-from ..results import TabularResult, to_jsonable
+from ..results import TabularResult, describe_blocks, to_jsonable
 from ..engine.limit_cycles import ParametricPlant, find_limit_cycles
 from .closed_form import critical_speed_curve
 from .parameters import WheelsetParameters
@@ -212,6 +212,7 @@ class HuntingLimitCycles(TabularResult):
             "amplitude_range": list(self.amplitude_range),
             "params": self.params.to_dict(),
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
+            "lateral_blocks": describe_blocks(self.lateral_blocks),
             "units": dict(self.units),
         }
 
@@ -828,6 +829,7 @@ class BifurcationDiagram(TabularResult):
     conicity_df: str
     params: WheelsetParameters = field(repr=False)
     profile: object = field(repr=False)
+    lateral_blocks: tuple = field(default=(), repr=False)
     speed_table: tuple = ()
     units: Mapping[str, str] = field(default_factory=dict)
 
@@ -862,6 +864,7 @@ class BifurcationDiagram(TabularResult):
             "conicity_df": self.conicity_df, "speed_table": to_jsonable(list(self.speed_table)),
             "params": self.params.to_dict(),
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
+            "lateral_blocks": describe_blocks(self.lateral_blocks),
         }
 
     def plot(self, ax=None, **kwargs):
@@ -981,7 +984,8 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df: str
         reason=np.asarray(reason).astype(str), hopf_speed=hopf_v, hopf_frequency=hopf_w,
         hopf_kind=hopf_kind, folds=tuple(folds), lowest_speed=float(low[0]),
         lowest_speed_amplitude=float(low[1]), lowest_speed_at=low[2], method=method,
-        conicity_df=conicity_df, params=params, profile=profile, speed_table=table, units=units,
+        conicity_df=conicity_df, params=params, profile=profile,
+        lateral_blocks=tuple(lateral_blocks), speed_table=table, units=units,
     )
     return d
 

@@ -40,7 +40,7 @@ from ..engine.periodic import (
     continue_periodic_orbits,
     shoot_periodic_orbit,
 )
-from ..results import TabularResult, to_jsonable
+from ..results import TabularResult, describe_blocks, to_jsonable
 from .parameters import WheelsetParameters
 from .plant import STATE_NAMES
 from .report_df import CONICITY_DF_VARIANTS
@@ -144,6 +144,7 @@ class WheelsetOrbit(TabularResult):
         out = {k: to_jsonable(getattr(self, k)) for k in self._summary}
         out["floquet_multipliers"] = to_jsonable(self.floquet_multipliers)
         out["initial_state"] = dict(zip(STATE_NAMES, (float(v) for v in self.initial_state)))
+        out["lateral_blocks"] = describe_blocks(self.lateral_blocks)
         return out
 
     def _metadata(self):
@@ -203,6 +204,7 @@ class WheelsetOrbits:
     conicity_df: str
     failures: tuple
     units: Mapping[str, str] = field(default_factory=dict)
+    lateral_blocks: tuple = field(default=(), repr=False)
 
     def __len__(self):
         return len(self.orbits)
@@ -217,7 +219,7 @@ class WheelsetOrbits:
         """``{"orbits": [summary, ...], "speed", "conicity_df", "failures", "units"}``."""
         return {"orbits": [o.summary() for o in self.orbits], "speed": self.speed,
                 "conicity_df": self.conicity_df, "failures": list(self.failures),
-                "units": dict(self.units)}
+                "lateral_blocks": describe_blocks(self.lateral_blocks), "units": dict(self.units)}
 
     def plot(self, ax=None, **kwargs):
         """All orbits in the ``(y, psi)`` plane; see :func:`dfhunt.plotting.orbits.orbits_plot`."""
@@ -463,7 +465,7 @@ def periodic_orbits(params: WheelsetParameters, profile, speed: float, *, conici
             failures.append(str(exc))
     return WheelsetOrbits(orbits=tuple(_distinct(found)), speed=V,
                           conicity_df=conicity_df, failures=tuple(failures),
-                          units=_orbit_units(p))
+                          units=_orbit_units(p), lateral_blocks=blocks)
 
 
 # -- continuation in speed -------------------------------------------------------------------------
@@ -513,7 +515,8 @@ class SpeedBranch(TabularResult):
 
     def _metadata(self):
         return {"stop_reasons": list(self.stop_reasons), "params": self.params.to_dict(),
-                "profile": self.profile.to_dict()}
+                "profile": self.profile.to_dict(),
+                "lateral_blocks": describe_blocks(self.orbits[0].lateral_blocks) if self.orbits else []}
 
     def __len__(self):
         return len(self.orbits)
@@ -813,7 +816,8 @@ class DFAccuracyTable(TabularResult):
     def _metadata(self):
         return {"variants": list(self.variants), "summary": to_jsonable(self.summary()),
                 "spurious": [list(s) for s in self.spurious], "verdict": self.verdict(),
-                "params": self.params.to_dict(), "profile": self.profile.to_dict()}
+                "params": self.params.to_dict(), "profile": self.profile.to_dict(),
+                "lateral_blocks": describe_blocks(self.orbits[0].lateral_blocks) if self.orbits else []}
 
     def summary(self) -> dict:
         """Per variant: RMS and max |relative error| of amplitude and frequency over the

@@ -30,7 +30,6 @@ row 4 column 4 is ``-2 f_T l^2/(V C)``) is :meth:`Wheelset.state_matrix`.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import control

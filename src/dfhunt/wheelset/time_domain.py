@@ -40,7 +40,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .._validation import check_finite, check_kwargs, check_positive
-from ..results import TabularResult
+from ..results import TabularResult, describe_blocks
 from .parameters import WheelsetParameters
 from .plant import STATE_NAMES
 
@@ -339,6 +339,7 @@ class Simulation(TabularResult):
             "max_amplitude": to_jsonable(self.max_amplitude),
             "rtol": self.rtol, "atol": self.atol,
             "params": self.params.to_dict(), "profile": self.profile.to_dict(),
+            "lateral_blocks": describe_blocks(self.lateral_blocks),
         }
 
     @property
