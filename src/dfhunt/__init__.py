@@ -66,3 +66,29 @@ from .geometry import (  # noqa: E402
     read_delta_r_table,
     read_profile,
 )
+# -- flange contact (issue 7) -------------------------------------------------------
+from .wheelset.flange import flange_contact  # noqa: E402
+from .wheelset.law_brand import FlangeStudy, flange_study, law_brand_profile  # noqa: E402
+
+__all__ = [
+    "__version__",
+    # units and the wheelset core
+    "SI", "US_CUSTOMARY", "UnitSystem",
+    "CriticalSpeedCurve", "LinearStability", "PolynomialProfile", "Wheelset", "WheelsetParameters",
+    "critical_speed_curve", "get_preset", "get_profile", "linear_stability",
+    # engine
+    "Block", "available_blocks", "describing_function", "dual_input_describing_function", "get_block",
+    # limit cycles
+    "LimitCycle", "LimitCycles", "ParametricPlant", "find_limit_cycles",
+    "bifurcation_diagram", "hunting_limit_cycles",
+    # ground truth
+    "PeriodicOrbit", "continue_periodic_orbits", "shoot_periodic_orbit", "shoot_with_free_parameter",
+    "DFAccuracyTable", "SpeedBranch", "WheelsetOrbit", "describing_function_accuracy", "fold_orbit",
+    "orbit_branch", "periodic_orbit", "periodic_orbits", "Simulation", "WheelsetEquations", "simulate",
+    # geometry
+    "ContactGeometry", "ContactSetup", "DeltaRTable", "EquivalentConicity", "ProfileData", "ProfileFit",
+    "TabulatedProfile", "contact_geometry", "equivalent_conicity", "fit_profile", "fit_profile_spline",
+    "read_delta_r_table", "read_profile",
+    # flange contact
+    "flange_contact", "FlangeStudy", "flange_study", "law_brand_profile",
+]

@@ -93,6 +93,10 @@ def run(args) -> int:
         print(f"  oscillation frequency {lin0.oscillation_frequency:10.3f} rad/{T}   (imaginary eigenvalue)")
         print(f"  kinematic frequency   {lin0.kinematic_frequency:10.3f} rad/{T}   (V_cr / beta)")
         print(f"  eigenvalues, Routh-Hurwitz and the closed form agree to {spread:.1e} (relative)")
+    hopf = critical_speed_curve(params, profile, [0.0], lateral_blocks=flange)
+    if hopf.valid[0]:
+        print(f"  the profile itself at vanishing amplitude (Hopf point, with its gravitational stiffness "
+              f"and series track): {hopf.V_cr[0]:.3f} {L}/{T} at {hopf.frequency[0]:.3f} rad/{T}")
     print()
     print(f"Describing-function critical speed V_cr(Y1), {amps.size} amplitudes "
           f"{amps.min():g} .. {amps.max():g} {L}:")
