@@ -191,7 +191,6 @@ def test_plot_returns_handle():
 
 # -- with the dfhunt block library ------------------------------------------------
 def _blocks():
-    pytest.importorskip("dfhunt.nonlinearities.relay")
     from dfhunt.nonlinearities.backlash import backlash
     from dfhunt.nonlinearities.dead_zone import dead_zone
     from dfhunt.nonlinearities.relay import relay

@@ -80,11 +80,25 @@ def test_every_builtin_entry_point_has_examples():
     assert names == set(EXAMPLES)
 
 
-@pytest.mark.parametrize("name,i", CASES, ids=IDS)
+def _select(pred):
+    """The cases whose block satisfies ``pred`` (chosen at collection time: no skipped tests)."""
+    chosen = [(n, i) for n, i in CASES if pred(make(n, i))]
+    return chosen, [f"{n}[{i}]" for n, i in chosen]
+
+
+CLOSED_FORM_CASES, CLOSED_FORM_IDS = _select(lambda b: b.has_closed_form)
+STATIC_FH_CASES, STATIC_FH_IDS = _select(
+    lambda b: not (b.memory or b.frequency_dependent or b.describing_function_kind == "cycle-mean"))
+
+
+def test_selected_cases_cover_the_library():
+    assert len(CLOSED_FORM_CASES) >= 10 and len(STATIC_FH_CASES) >= 8
+
+
+@pytest.mark.parametrize("name,i", CLOSED_FORM_CASES, ids=CLOSED_FORM_IDS)
 def test_closed_form_equals_numeric(name, i):
     blk = make(name, i)
-    if not blk.has_closed_form:
-        pytest.skip("no closed form")
+    assert blk.has_closed_form
     A = amplitudes(blk)
     Nc = df(blk, A, method="closed_form")
     Nn = df(blk, A, method="numeric")
@@ -153,11 +167,9 @@ class _AsMemoryBlock(Block):
         return self.inner.domain
 
 
-@pytest.mark.parametrize("name,i", CASES, ids=IDS)
+@pytest.mark.parametrize("name,i", STATIC_FH_CASES, ids=STATIC_FH_IDS)
 def test_static_first_harmonic_blocks_have_no_imaginary_part(name, i):
     blk = make(name, i)
-    if blk.memory or blk.frequency_dependent or blk.describing_function_kind == "cycle-mean":
-        pytest.skip("memory or frequency-dependent block, or cycle-mean gain")
     A = amplitudes(blk, 15)
     for method in ("auto", "numeric"):
         assert np.all(blk.describing_function(A, method=method).imag == 0)
