@@ -19,7 +19,7 @@ from typing import Any, ClassVar, Mapping
 
 import numpy as np
 
-__all__ = ["TabularResult", "to_jsonable", "write_text_safely", "describe_blocks"]
+__all__ = ["TabularResult", "RecordResult", "to_jsonable", "write_text_safely", "describe_blocks"]
 
 
 def to_jsonable(value: Any) -> Any:
@@ -81,6 +81,14 @@ def write_text_safely(path, text: str, *, overwrite: bool = False) -> str:
     with open(path, "w", encoding="utf-8", newline="") as fh:
         fh.write(text)
     return path
+
+
+class RecordResult:
+    """Mixin for small frozen dataclass records (one cycle, one fold): ``to_dict()`` of all fields."""
+
+    def to_dict(self) -> dict:
+        """JSON-safe dictionary of every field (complex split into real/imag)."""
+        return {f.name: to_jsonable(getattr(self, f.name)) for f in dataclasses.fields(self)}
 
 
 class TabularResult:

@@ -45,7 +45,7 @@ from typing import Callable, Mapping
 import numpy as np
 
 from .._validation import as_amplitudes, check_kwargs, check_positive
-from ..results import TabularResult, to_jsonable
+from ..results import RecordResult, TabularResult
 
 __all__ = [
     "ParametricPlant", "LimitCycle", "LimitCycles", "find_limit_cycles",
@@ -290,7 +290,7 @@ def _positional_arity(fn) -> int:
 # results
 # ----------------------------------------------------------------------------
 @dataclass(frozen=True)
-class LimitCycle:
+class LimitCycle(RecordResult):
     """One describing-function limit cycle of a SISO loop.
 
     Attributes
@@ -319,8 +319,6 @@ class LimitCycle:
     gain: complex
     plant_response: complex
 
-    def to_dict(self) -> dict:
-        return {k: to_jsonable(getattr(self, k)) for k in self.__dataclass_fields__}
 
 
 @dataclass(frozen=True)

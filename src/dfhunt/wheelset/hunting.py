@@ -52,7 +52,7 @@ from typing import Callable, ClassVar, Mapping
 import numpy as np
 
 from .._validation import as_amplitudes, check_kwargs, check_positive
-from ..results import TabularResult, describe_blocks, to_jsonable
+from ..results import RecordResult, TabularResult, describe_blocks, to_jsonable
 from ..engine.limit_cycles import ParametricPlant, find_limit_cycles
 from .closed_form import critical_speed_curve
 from .parameters import WheelsetParameters
@@ -82,7 +82,7 @@ NEWTON_XTOL_REL = 1e-14
 # results
 # ----------------------------------------------------------------------------
 @dataclass(frozen=True)
-class HuntingCycle:
+class HuntingCycle(RecordResult):
     """One hunting limit cycle (describing-function sense).
 
     Attributes
@@ -124,9 +124,6 @@ class HuntingCycle:
     yaw_amplitude: float = math.nan
     yaw_phase: float = math.nan
 
-    def to_dict(self) -> dict:
-        """JSON-safe dictionary (see :attr:`HuntingLimitCycles.units` for units)."""
-        return {k: to_jsonable(getattr(self, k)) for k in self.__dataclass_fields__}
 
 
 @dataclass(frozen=True)
@@ -742,7 +739,7 @@ FOLD_XTOL_REL = 1e-10
 
 
 @dataclass(frozen=True)
-class Fold:
+class Fold(RecordResult):
     """A fold (saddle-node of cycles) of the bifurcation diagram: ``dV/dY = 0``.
 
     Attributes
@@ -762,8 +759,6 @@ class Fold:
     frequency: float
     kind: str
 
-    def to_dict(self) -> dict:
-        return {k: to_jsonable(getattr(self, k)) for k in self.__dataclass_fields__}
 
 
 @dataclass(frozen=True)
