@@ -6,6 +6,9 @@ import numpy as np
 
 __all__ = ["bifurcation_plot"]
 
+#: Half-width (relative to the speed) of the plot window when a single speed is requested.
+SINGLE_SPEED_PAD = 0.05
+
 
 def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, speeds=None,
                      annotate: bool = True, **kwargs):
@@ -82,7 +85,16 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
                         textcoords="offset points", xytext=(4, -24), fontsize=8, color=c)
     window = speeds if speeds is not None else diagram.speed_window
     if window is not None:
-        ax.set_xlim(*window)
+        lo, hi = float(min(window)), float(max(window))
+        if hi - lo <= SINGLE_SPEED_PAD * max(abs(hi), 1.0):
+            # one speed: show the whole diagram together with that speed, marked
+            ax.axvline(lo, color="gray", ls=":", lw=1)
+            v = diagram.speed[diagram.valid]
+            if v.size:
+                lo, hi = min(lo, float(v.min())), max(hi, float(v.max()))
+            pad = SINGLE_SPEED_PAD * max(hi - lo, abs(hi), 1.0)
+            lo, hi = lo - pad, hi + pad
+        ax.set_xlim(lo, hi)
     ax.set_xlabel(f"speed V [{S}]")
     ax.set_ylabel(f"limit-cycle amplitude Y [{L}]")
     ax.set_title("Hunting limit cycles: bifurcation diagram")
