@@ -62,6 +62,13 @@ def main(argv=None) -> int:
         args = parser.parse_args(argv)
         status = args.func(args)
         return 0 if status is None else int(status)
+    except BrokenPipeError:
+        # the reader went away (e.g. `dfhunt curve | head`): stop quietly, as Unix tools do
+        import os
+
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 128 + 13  # 128 + SIGPIPE
     except (CLIError, ValueError, FileExistsError, OSError, TypeError, KeyError) as exc:
         msg = " ".join(str(exc).split()) or exc.__class__.__name__
         print(f"dfhunt: error: {msg}", file=sys.stderr)

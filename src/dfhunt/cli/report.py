@@ -72,35 +72,40 @@ def run(args) -> int:
     out = prepare_output_dir(args.out, args.force)
 
     L, T = params.units.length, params.units.time
+    summary_lines: list[str] = []  # printed once every file is written: a closed pipe loses no file
+
+    def say(text: str = "") -> None:
+        summary_lines.append(text)
+
     lin = {m: linear_stability(params, alpha, method=m) for m in LINEAR_METHODS}
     lin0 = lin["eigenvalues"]
     flange = flange_from_args(args, params, profile)
     curves = {v: critical_speed_curve(params, profile, amps, conicity_df=v, lateral_blocks=flange)
               for v in CONICITY_DF_VARIANTS}
 
-    print(f"dfhunt report — wheelset {params.name or 'custom'} ({params.units.name}: "
+    say(f"dfhunt report — wheelset {params.name or 'custom'} ({params.units.name}: "
           f"{L}, {params.units.force}, {params.units.mass}, {T}); {profile_note(profile)}")
     for blk in flange:
-        print(f"flange contact: clearance {blk.clearance:g} {L}, stiffness {blk.stiffness:g} "
+        say(f"flange contact: clearance {blk.clearance:g} {L}, stiffness {blk.stiffness:g} "
               f"{params.unit_of('k_y')}, series track stiffness {blk.series_stiffness:g} {params.unit_of('k_y')}")
-    print()
-    print(f"Linear analysis, cone conicity {alpha:g} (report Section 3):")
+    say()
+    say(f"Linear analysis, cone conicity {alpha:g} (report Section 3):")
     if lin0.stable_at_all_speeds:
-        print("  stable at every speed")
+        say("  stable at every speed")
     else:
         spread = max(abs(r.critical_speed - lin0.critical_speed) for r in lin.values()) / lin0.critical_speed
-        print(f"  critical speed        {lin0.critical_speed:10.3f} {L}/{T}")
-        print(f"  oscillation frequency {lin0.oscillation_frequency:10.3f} rad/{T}   (imaginary eigenvalue)")
-        print(f"  kinematic frequency   {lin0.kinematic_frequency:10.3f} rad/{T}   (V_cr / beta)")
-        print(f"  eigenvalues, Routh-Hurwitz and the closed form agree to {spread:.1e} (relative)")
+        say(f"  critical speed        {lin0.critical_speed:10.3f} {L}/{T}")
+        say(f"  oscillation frequency {lin0.oscillation_frequency:10.3f} rad/{T}   (imaginary eigenvalue)")
+        say(f"  kinematic frequency   {lin0.kinematic_frequency:10.3f} rad/{T}   (V_cr / beta)")
+        say(f"  eigenvalues, Routh-Hurwitz and the closed form agree to {spread:.1e} (relative)")
     hopf = critical_speed_curve(params, profile, [0.0], lateral_blocks=flange)
     if hopf.valid[0]:
-        print(f"  the profile itself at vanishing amplitude (Hopf point, with its gravitational stiffness "
+        say(f"  the profile itself at vanishing amplitude (Hopf point, with its gravitational stiffness "
               f"and series track): {hopf.V_cr[0]:.3f} {L}/{T} at {hopf.frequency[0]:.3f} rad/{T}")
-    print()
-    print(f"Describing-function critical speed V_cr(Y1), {amps.size} amplitudes "
+    say()
+    say(f"Describing-function critical speed V_cr(Y1), {amps.size} amplitudes "
           f"{amps.min():g} .. {amps.max():g} {L}:")
-    print(f"  {'conicity DF':<12} {'peak V_cr':>14} {'at Y1':>8} {'lowest V_cr':>14} {'at Y1':>8}  invalid rows")
+    say(f"  {'conicity DF':<12} {'peak V_cr':>14} {'at Y1':>8} {'lowest V_cr':>14} {'at Y1':>8}  invalid rows")
     for v, c in curves.items():
         try:
             (yp, vp), (ym, vm) = c.peak, c.minimum
@@ -110,9 +115,9 @@ def run(args) -> int:
             yp = ym = float("nan")
             peak = low = "—"
         bad = [f"Y1={y:g}: {r}" for y, r in zip(c.Y1[~c.valid], c.reason[~c.valid])]
-        print(f"  {v:<12} {peak:>14} {yp:8.4g} {low:>14} {ym:8.4g}  {len(bad)}")
+        say(f"  {v:<12} {peak:>14} {yp:8.4g} {low:>14} {ym:8.4g}  {len(bad)}")
         for b in bad:
-            print(f"      {b}")
+            say(f"      {b}")
     reference = None
     if _is_report_default(args):
         ref_y, ref_v = APPENDIX_C["Y"], APPENDIX_C["VCR"]
@@ -121,8 +126,8 @@ def run(args) -> int:
         if np.any(on_grid):
             idx = np.searchsorted(c.Y1, ref_y[on_grid])
             rel = np.abs(c.V_cr[idx] / ref_v[on_grid] - 1.0)
-            print()
-            print(f"Against the report's Appendix C output (conicity DF 'report', A4 corrected per errata 8): "
+            say()
+            say(f"Against the report's Appendix C output (conicity DF 'report', A4 corrected per errata 8): "
                   f"max |dV_cr|/V_cr = {rel.max():.1e} over {on_grid.sum()} printed rows with Y1 <= "
                   f"{profile.max_amplitude:g} {L}")
         reference = (ref_y, ref_v)
@@ -178,6 +183,7 @@ def run(args) -> int:
         h.savefig(path, overwrite=True)
         plt.close(fig)
         written.append(path)
-    print()
-    print(f"wrote {len(written)} files to {out}/: " + ", ".join(p.name for p in written))
+    say()
+    say(f"wrote {len(written)} files to {out}/: " + ", ".join(p.name for p in written))
+    print("\n".join(summary_lines))
     return 0
