@@ -94,14 +94,20 @@ def limit_cycle_plot(result, ax=None, *, amplitude_ticks: int = 6, label_cycles:
         (ln,) = ax.plot(L.real, L.imag, color="C3", label=lab)
         lines.append(ln)
         good = np.nonzero(ok & np.isfinite(L))[0]
-        if amplitude_ticks and good.size:
-            idx = np.unique(np.linspace(good[0], good[-1], amplitude_ticks).round().astype(int))
+        if amplitude_ticks and np.any(np.abs(L[good]) <= R):
+            # ticks evenly spaced along the drawn locus (arc length), so a stretch where
+            # -1/N stands still (e.g. a saturation below its limit) gets one tick, not a pile
+            good = good[np.abs(L[good]) <= R]  # only where the locus is in view
+            pts = L[good]
+            arc = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(pts)))])
+            targets = np.linspace(0.0, arc[-1], amplitude_ticks)
+            idx = good[np.unique(np.searchsorted(arc, targets).clip(0, good.size - 1))]
             idx = idx[np.isfinite(L[idx])]
             (tk,) = ax.plot(L[idx].real, L[idx].imag, "|", color="C3", ms=8)
             lines.append(tk)
-            for k in idx:
+            for n, k in enumerate(idx):  # labels alternate below/above the locus: no overlap
                 ax.annotate(f"A={A[k]:.3g}", (L[k].real, L[k].imag), textcoords="offset points",
-                            xytext=(3, -10), fontsize=7, color="C3")
+                            xytext=(3, -10 if n % 2 == 0 else 5), fontsize=7, color="C3")
 
     for n, c in enumerate(cycles):
         z = c.plant_response
