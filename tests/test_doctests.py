@@ -7,15 +7,23 @@ import pkgutil
 import pytest
 
 import dfhunt
+import dfhunt.nonlinearities
 
-MODULES = sorted(
-    m.name for m in pkgutil.walk_packages(dfhunt.__path__, prefix="dfhunt.")
+# The block library lives outside src/dfhunt in the source tree (installed as
+# dfhunt.nonlinearities), so an editable install does not list it under dfhunt.__path__:
+# walk both, once each.
+MODULES = sorted({
+    m.name
+    for path, prefix in ((dfhunt.__path__, "dfhunt."),
+                         (dfhunt.nonlinearities.__path__, "dfhunt.nonlinearities."))
+    for m in pkgutil.walk_packages(path, prefix=prefix)
     if not m.name.endswith("__main__")
-)
+})
 
 
 def test_modules_found():
     assert "dfhunt.wheelset.closed_form" in MODULES
+    assert "dfhunt.nonlinearities.profile_terms" in MODULES
 
 
 @pytest.mark.parametrize("name", MODULES)

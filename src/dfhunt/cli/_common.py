@@ -16,6 +16,7 @@ from ..wheelset.parameters import WheelsetParameters, available_presets, get_pre
 from ..wheelset.profile import PolynomialProfile, get_profile
 
 __all__ = [
+    "add_conicity_df_option",
     "add_output_options", "emit_result", "prepare_output_dir",
     "add_model_options", "params_from_args", "parse_range", "parse_amplitudes",
     "add_profile_options", "profile_from_args", "parse_profile", "print_json", "print_table",
@@ -274,3 +275,17 @@ def prepare_output_dir(path, force: bool):
         )
     path.mkdir(parents=True, exist_ok=True)
     return path
+
+
+def add_conicity_df_option(parser, *, default: str = "report", allow_both: bool = False,
+                           purpose: str = "") -> None:
+    """``--conicity-df report|sidf[|both]``: which effective-conicity describing function (errata 5)."""
+    from ..wheelset.report_df import CONICITY_DF_VARIANTS
+
+    choices = CONICITY_DF_VARIANTS + (("both",) if allow_both else ())
+    parser.add_argument(
+        "--conicity-df", choices=choices, default=default,
+        help="effective-conicity describing function: 'report' (the report's cycle mean) or 'sidf' "
+             "(the true first harmonic, which predicts the exact orbits better)"
+             + (", or 'both'" if allow_both else "") + (f"; {purpose}" if purpose else "")
+             + f" (default {default})")

@@ -13,6 +13,7 @@ from ..results import describe_blocks, to_jsonable, write_text_safely
 from ..wheelset.hunting import SPEED_METHODS, bifurcation_diagram
 from ..wheelset.report_df import CONICITY_DF_VARIANTS
 from ._common import (
+    add_conicity_df_option,
     add_flange_option,
     add_model_options,
     add_profile_options,
@@ -37,8 +38,7 @@ def register(subparsers) -> None:
     add_flange_option(p)
     p.add_argument("--method", choices=tuple(SPEED_METHODS), default="closed-form",
                    help="route for the speed at each amplitude (default closed-form)")
-    p.add_argument("--conicity-df", choices=CONICITY_DF_VARIANTS + ("both",), default="both",
-                   help="effective-conicity describing function(s) drawn (default both)")
+    add_conicity_df_option(p, default="both", allow_both=True, purpose="the variants drawn")
     p.add_argument("--amplitudes", default=None, metavar="START:STOP:STEP",
                    help="amplitude grid from 0 (length unit); default 2001 points over the "
                         "validity interval")

@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 
 from ..wheelset.closed_form import critical_speed_curve
-from ..wheelset.report_df import CONICITY_DF_VARIANTS
 from ._common import (
+    add_conicity_df_option,
     add_flange_option,
     add_output_options,
     emit_result,
@@ -34,9 +34,7 @@ def register(subparsers) -> None:
     p.add_argument("--amplitudes", default=DEFAULT_AMPLITUDES, metavar="START:STOP:STEP",
                    help="amplitude grid in the preset's length unit, STOP included when on the grid, "
                         f"or a comma list (default {DEFAULT_AMPLITUDES}, the Appendix C grid)")
-    p.add_argument("--conicity-df", choices=CONICITY_DF_VARIANTS, default="report",
-                   help="effective-conicity describing function: the report's cycle mean or the true "
-                        "first-harmonic one (default report)")
+    add_conicity_df_option(p)
     add_output_options(p)
     p.set_defaults(func=run)
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import sys
 
 from ..wheelset.hunting import HUNTING_METHODS, hunting_limit_cycles
-from ..wheelset.report_df import CONICITY_DF_VARIANTS
 from ._common import (
+    add_conicity_df_option,
     add_flange_option,
     add_model_options,
     add_profile_options,
@@ -38,9 +38,7 @@ def register(subparsers) -> None:
                    help="forward speed in the preset's units (length/time)")
     p.add_argument("--method", choices=tuple(HUNTING_METHODS), default="closed-form",
                    help="route (default closed-form)")
-    p.add_argument("--conicity-df", choices=CONICITY_DF_VARIANTS, default="report",
-                   help="effective-conicity describing function: the report's cycle mean or the true "
-                        "first-harmonic one (default report)")
+    add_conicity_df_option(p)
     p.add_argument("--amplitudes", default=None, metavar="START:STOP:STEP",
                    help="bracketing grid (length unit); default 2001 points over the profile's "
                         "validity interval")

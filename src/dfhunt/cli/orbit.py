@@ -6,8 +6,8 @@ import math
 import sys
 
 from ..wheelset.orbits import orbit_branch, periodic_orbits
-from ..wheelset.report_df import CONICITY_DF_VARIANTS
 from ._common import (
+    add_conicity_df_option,
     add_flange_option,
     add_model_options,
     add_profile_options,
@@ -38,9 +38,8 @@ def register(subparsers) -> None:
     p.add_argument("--speed", required=True, metavar="V",
                    help="forward speed (length/time), or START:STOP:STEP / a comma list for a sweep "
                         "(progress on stderr)")
-    p.add_argument("--conicity-df", choices=CONICITY_DF_VARIANTS + ("both",), default="both",
-                   help="describing-function variant whose limit cycles start the shooting "
-                        "(default both)")
+    add_conicity_df_option(p, default="both", allow_both=True,
+                           purpose="the variant whose limit cycles start the shooting")
     p.add_argument("--branch", default=None, metavar="VMIN:VMAX",
                    help="continue the orbit family in speed (pseudo-arclength, through the fold) "
                         "from the smallest orbit at --speed, within VMIN..VMAX; progress on stderr")
