@@ -22,11 +22,11 @@ from __future__ import annotations
 import json
 import platform
 import sys
-import time
 from pathlib import Path
 
 import control
 import numpy as np
+from _timing import best_time
 
 import dfhunt
 from dfhunt.nonlinearities.backlash import backlash
@@ -40,14 +40,6 @@ OUT = Path(__file__).resolve().parent / "results" / "describing_function.json"
 AMPLITUDES = np.logspace(-1, 2, 1000)
 
 
-def best_time(fn, repeats=REPEATS):
-    """Best wall time of ``repeats`` runs (s) and the last result."""
-    best, out = np.inf, None
-    for _ in range(repeats):
-        t = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t)
-    return best, out
 
 
 def sat_exact(A):
@@ -70,7 +62,7 @@ def bench_plain_callable():
     exact = sat_exact(A)
     f = lambda x: np.clip(x, -1, 1)  # noqa: E731 - the plain callable a user would write
     print(f"1. plain callable np.clip(x, -1, 1), {A.size} amplitudes in logspace(-1, 2)")
-    t_df, N_df = best_time(lambda: dfhunt.describing_function(f, A))
+    t_df, N_df = best_time(lambda: dfhunt.describing_function(f, A), REPEATS)
     t_pc, N_pc = best_time(lambda: control.describing_function(f, A), repeats=3)
     rows = [
         row("dfhunt.describing_function (automatic kink location)", t_df, N_df, exact),
@@ -78,7 +70,7 @@ def bench_plain_callable():
     ]
     speedup = t_pc / t_df
     print(f"  speed-up {speedup:.0f}x")
-    t_bp, N_bp = best_time(lambda: dfhunt.describing_function(f, A, breakpoints=[1.0]))
+    t_bp, N_bp = best_time(lambda: dfhunt.describing_function(f, A, breakpoints=[1.0]), REPEATS)
     rows.append(row("dfhunt.describing_function (declared breakpoint)", t_bp, N_bp, exact))
     return rows, speedup
 
@@ -88,8 +80,8 @@ def bench_block_paths():
     exact = sat_exact(A)
     sat = saturation(1.0)
     print("2. saturation block")
-    t_c, N_c = best_time(lambda: sat.describing_function(A))
-    t_n, N_n = best_time(lambda: sat.describing_function(A, method="numeric"))
+    t_c, N_c = best_time(lambda: sat.describing_function(A), REPEATS)
+    t_n, N_n = best_time(lambda: sat.describing_function(A, method="numeric"), REPEATS)
     t_pcm, N_pcm = best_time(lambda: control.describing_function(control.saturation_nonlinearity(1), A),
                              repeats=3)
     return [
@@ -117,7 +109,7 @@ def bench_memory_blocks():
         A = np.logspace(np.log10(0.51 if "backlash" in label else 0.501), 2, 1000)
         exact = np.array([pc.describing_function(a) for a in A])  # python-control's analytic formula
         print(f"3. memory block {label}, {A.size} amplitudes")
-        t_c, N_c = best_time(lambda: blk.describing_function(A))
+        t_c, N_c = best_time(lambda: blk.describing_function(A), REPEATS)
         t_n, N_n = best_time(lambda: blk.describing_function(A, method="numeric"), repeats=3)
         t_pc, N_pc = best_time(lambda: control.describing_function(pc, A, try_method=False), repeats=1)
         undeclared = _without_switching_angles(blk)
@@ -138,8 +130,8 @@ def bench_profile_terms():
     for label, blk in [("conicity (SIDF), garg-conical-new", conicity_block(p)),
                        ("gravitational force K_g*, garg-conical-new", gravitational_force_block(p, 2898.0, 2.5))]:
         print(f"4. {label}, {Y.size} amplitudes")
-        t_c, N_c = best_time(lambda: blk.describing_function(Y))
-        t_n, N_n = best_time(lambda: blk.describing_function(Y, method="numeric"))
+        t_c, N_c = best_time(lambda: blk.describing_function(Y), REPEATS)
+        t_n, N_n = best_time(lambda: blk.describing_function(Y, method="numeric"), REPEATS)
         scale = float(np.max(np.abs(N_c)))
         rows += [row(f"{label}: closed form (exact factors)", t_c, N_c, N_c),
                  row(f"{label}: numeric", t_n, N_n, N_c, relative_error=float(np.max(np.abs(N_n - N_c))) / scale)]

@@ -18,10 +18,10 @@ import dataclasses
 import json
 import platform
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
+from _timing import best_time
 
 from dfhunt.engine.describing import describing_function
 from dfhunt.geometry import (
@@ -35,13 +35,6 @@ SHARED = ROOT.parent / "shared"
 OUT = ROOT / "benchmarks" / "results" / "geometry.json"
 
 
-def best_of(fn, repeats=REPEATS):
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
 
 
 def main() -> int:
@@ -53,7 +46,7 @@ def main() -> int:
             w = read_profile(en / f"{wheel}.dat", kind="wheel")
             ref = read_delta_r_table(en / f"en15302_{case}_delta_r.csv")
             con = np.loadtxt(en / f"en15302_{case}_conicity.csv", delimiter=",", skiprows=2)
-            t, g = best_of(lambda: contact_geometry(w, rail, ref.y))
+            t, g = best_time(lambda: contact_geometry(w, rail, ref.y), REPEATS)
             tread = np.abs(ref.y) <= 6.2
             r = g.equivalent_conicity(con[:, 0])
             ok = r.valid
@@ -65,7 +58,7 @@ def main() -> int:
                     np.max(np.abs(r.conicity[ok] - con[ok, 1]) / en15302_tolerance(con[ok, 1]))),
             }
             for method in ("en15302", "harmonic"):
-                tm, rr = best_of(lambda: equivalent_conicity(ref, con[:, 0], method))
+                tm, rr = best_time(lambda: equivalent_conicity(ref, con[:, 0], method), REPEATS)
                 v = rr.valid
                 entry[f"{method}_time_s"] = tm
                 entry[f"{method}_worst_error_vs_reference"] = float(np.max(np.abs(rr.conicity[v] - con[v, 1])))
@@ -84,13 +77,13 @@ def main() -> int:
     engine_prof = prof
     prof = dataclasses.replace(prof, quadrature="midpoint")
     nodes = np.unique(np.abs(prof.y_grid))
-    t_loc, a = best_of(lambda: prof.conicity_df(Y, "sidf"))
-    t_eng, b = best_of(lambda: engine_prof.conicity_df(Y, "sidf"))
-    t_dir, b2 = best_of(lambda: describing_function(
-        lambda x: 0.5 * np.interp(x, prof.y_grid, prof.delta_r_grid), Y, breakpoints=nodes).real)
+    t_loc, a = best_time(lambda: prof.conicity_df(Y, "sidf"), REPEATS)
+    t_eng, b = best_time(lambda: engine_prof.conicity_df(Y, "sidf"), REPEATS)
+    t_dir, b2 = best_time(lambda: describing_function(
+        lambda x: 0.5 * np.interp(x, prof.y_grid, prof.delta_r_grid), Y, breakpoints=nodes).real, REPEATS)
     W, l = 1.0e5, 750.0
-    t_kl, c = best_of(lambda: prof.gravitational_stiffness_df(Y, W, l))
-    t_ke, e = best_of(lambda: engine_prof.gravitational_stiffness_df(Y, W, l))
+    t_kl, c = best_time(lambda: prof.gravitational_stiffness_df(Y, W, l), REPEATS)
+    t_ke, e = best_time(lambda: engine_prof.gravitational_stiffness_df(Y, W, l), REPEATS)
     results["tabulated_Kg_df"] = {
         "local_time_s": t_kl, "engine_time_s": t_ke, "speedup_local_vs_engine": t_ke / t_kl,
         "max_difference_over_scale": float(np.max(np.abs(c - e)) / np.max(np.abs(e))),

@@ -16,12 +16,12 @@ from __future__ import annotations
 import json
 import platform
 import sys
-import time
 import warnings
 from pathlib import Path
 
 import control
 import numpy as np
+from _timing import best_time
 
 import dfhunt
 from dfhunt.wheelset import get_preset, get_profile
@@ -31,13 +31,6 @@ REPEATS = 3
 OUT = Path(__file__).resolve().parent / "results" / "limit_cycles.json"
 
 
-def best_time(fn, repeats=REPEATS):
-    best, out = np.inf, None
-    for _ in range(repeats):
-        t = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t)
-    return best, out
 
 
 def bench_bifurcation():
@@ -49,7 +42,7 @@ def bench_bifurcation():
             ref = None
             for m in SPEED_METHODS:
                 t, d = best_time(lambda: bifurcation_diagram(params, profile, conicity_df=variant,
-                                                             method=m, amplitudes=Y))
+                                                             method=m, amplitudes=Y), REPEATS)
                 if m == "closed-form":
                     ref = d
                 rows.append({
@@ -69,7 +62,7 @@ def bench_hunting():
     rows = []
     for V in (150.0, 182.0):
         for m in HUNTING_METHODS:
-            t, r = best_time(lambda: hunting_limit_cycles(params, profile, V, method=m))
+            t, r = best_time(lambda: hunting_limit_cycles(params, profile, V, method=m), REPEATS)
             rows.append({"speed": V, "method": m, "seconds": t,
                          "cycles": [(c.amplitude, c.frequency, c.stable, c.residual) for c in r.cycles]})
             print(f"hunting V={V} {m:17s} {t*1e3:8.1f} ms {len(r.cycles)} cycle(s)", file=sys.stderr)
@@ -115,14 +108,14 @@ def bench_siso():
     rows = []
     for name, G, blk, pc_blk, A in cases:
         grid = A if name.startswith("wheelset") else None  # the profile block needs its validity grid
-        t_df, res = best_time(lambda: dfhunt.find_limit_cycles(G, blk, grid))
+        t_df, res = best_time(lambda: dfhunt.find_limit_cycles(G, blk, grid), REPEATS)
         N = lambda a: complex(np.asarray(blk.describing_function(a)))
         ours = [{"amplitude": c.amplitude, "frequency": c.frequency, "stable": c.stable,
                  "residual": _residual(G, N, c.amplitude, c.frequency)} for c in res.cycles]
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                t_pc, pc = best_time(lambda: control.describing_function_response(G, pc_blk, A))
+                t_pc, pc = best_time(lambda: control.describing_function_response(G, pc_blk, A), REPEATS)
             theirs = [{"amplitude": float(a), "frequency": float(w), "residual": _residual(G, N, a, w)}
                       for a, w in pc.intersections]
             pc_error = None
