@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["PlotHandle", "get_axes"]
+__all__ = ["PlotHandle", "get_axes", "one_or_many"]
 
 
 @dataclass
@@ -46,3 +46,18 @@ def get_axes(ax=None, **subplot_kw):
     else:
         fig = ax.figure
     return fig, ax
+
+
+def one_or_many(items, marker: str, name: str, kind: str = "", *, allow_empty: bool = False) -> list:
+    """``items`` as a list: a single result (recognised by its attribute ``marker``) or a sequence.
+
+    Raises ``ValueError`` naming the parameter ``name`` when the sequence is empty
+    (unless ``allow_empty``).
+    """
+    if hasattr(items, marker):
+        return [items]
+    items = list(items)
+    if not items and not allow_empty:
+        what = f"; pass at least one {kind}" if kind else ""
+        raise ValueError(f"`{name}` is empty{what}.")
+    return items

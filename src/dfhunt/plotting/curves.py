@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._handle import PlotHandle, get_axes
+from ._handle import PlotHandle, get_axes, one_or_many
 
 __all__ = ["critical_speed_plot", "QUANTITY_LABELS"]
 
@@ -47,11 +47,7 @@ def critical_speed_plot(curves, quantity: str = "V_cr", ax=None, *, labels=None,
     -------
     PlotHandle
     """
-    if hasattr(curves, "Y1"):
-        curves = [curves]
-    curves = list(curves)
-    if not curves:
-        raise ValueError("`curves` is empty; pass at least one CriticalSpeedCurve.")
+    curves = one_or_many(curves, "Y1", "curves", "CriticalSpeedCurve")
     if quantity not in curves[0].units:
         raise ValueError(
             f"unknown quantity {quantity!r}; available: {', '.join(k for k in curves[0].units if k not in ('valid', 'reason'))}"

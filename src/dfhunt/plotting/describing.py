@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._handle import PlotHandle, get_axes
+from ._handle import PlotHandle, get_axes, one_or_many
 
 __all__ = ["describing_function_curve_plot"]
 
@@ -34,11 +34,7 @@ def describing_function_curve_plot(curves, ax=None, *, parts=("real", "imag"), l
     PlotHandle
         ``lines[0, 0]`` holds the drawn lines.
     """
-    if hasattr(curves, "amplitude"):
-        curves = [curves]
-    curves = list(curves)
-    if not curves:
-        raise ValueError("`curves` is empty; pass at least one DescribingFunctionCurve.")
+    curves = one_or_many(curves, "amplitude", "curves", "DescribingFunctionCurve")
     valid = {"real": np.real, "imag": np.imag, "abs": np.abs}
     bad = [p for p in parts if p not in valid]
     if bad:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._handle import PlotHandle, get_axes
+from ._handle import PlotHandle, get_axes, one_or_many
 
 __all__ = ["profile_plot", "contact_plot", "conicity_plot", "fit_plot", "CONTACT_LABELS"]
 
@@ -32,12 +32,8 @@ def _labels(labels, kwargs, n):
 
 def profile_plot(profiles, ax=None, *, labels=None, **kwargs) -> PlotHandle:
     """Draw one or more :class:`~dfhunt.geometry.profiles.ProfileData` (z against y, mm)."""
-    if hasattr(profiles, "graph"):
-        profiles = [profiles]
-    profiles = list(profiles)
+    profiles = one_or_many(profiles, "graph", "profiles")
     labels = _labels(labels, kwargs, len(profiles))
-    if not profiles:
-        raise ValueError("`profiles` is empty.")
     fig, ax = get_axes(ax)
     lines = []
     for i, p in enumerate(profiles):
@@ -58,12 +54,8 @@ def contact_plot(contacts, quantity: str = "delta_r", ax=None, *, labels=None, r
     ``reference`` : optional ``(y, values)`` drawn as points (e.g. the EN 15302 reference Delta_r).
     Contact-point jumps are marked with vertical dotted lines when ``mark_jumps``.
     """
-    if hasattr(contacts, "delta_r_table"):
-        contacts = [contacts]
-    contacts = list(contacts)
+    contacts = one_or_many(contacts, "delta_r_table", "contacts")
     labels = _labels(labels, kwargs, len(contacts))
-    if not contacts:
-        raise ValueError("`contacts` is empty.")
     if quantity not in CONTACT_LABELS:
         raise ValueError(f"unknown quantity {quantity!r}; available: {', '.join(CONTACT_LABELS)}")
     fig, ax = get_axes(ax)
@@ -97,12 +89,8 @@ def conicity_plot(results, ax=None, *, labels=None, reference=None,
     """
     from ..geometry.conicity import en15302_tolerance
 
-    if hasattr(results, "conicity"):
-        results = [results]
-    results = list(results)
+    results = one_or_many(results, "conicity", "results")
     labels = _labels(labels, kwargs, len(results))
-    if not results:
-        raise ValueError("`results` is empty.")
     fig, ax = get_axes(ax)
     lines = []
     for i, r in enumerate(results):

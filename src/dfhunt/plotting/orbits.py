@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._handle import PlotHandle, get_axes
+from ._handle import PlotHandle, get_axes, one_or_many
 
 __all__ = ["orbit_plot", "orbits_plot", "branch_plot", "accuracy_plot"]
 
@@ -32,11 +32,7 @@ def orbit_plot(orbits, ax=None, **kwargs) -> PlotHandle:
     -------
     PlotHandle
     """
-    if hasattr(orbits, "floquet_multipliers"):
-        orbits = [orbits]
-    orbits = list(orbits)
-    if not orbits:
-        raise ValueError("`orbits` is empty; pass at least one WheelsetOrbit.")
+    orbits = one_or_many(orbits, "floquet_multipliers", "orbits", "WheelsetOrbit")
     fig, ax = get_axes(ax)
     lines = []
     for o in orbits:
@@ -79,9 +75,7 @@ def branch_plot(branches, ax=None, *, predictions=None, labels=None, **kwargs) -
     -------
     PlotHandle
     """
-    if hasattr(branches, "stop_reasons"):
-        branches = [branches]
-    branches = list(branches)
+    branches = one_or_many(branches, "stop_reasons", "branches", allow_empty=True)
     fig, ax = get_axes(ax)
     lines = []
     for i, b in enumerate(branches):

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ._handle import PlotHandle
+from ._handle import PlotHandle, one_or_many
 
 __all__ = ["simulation_plot"]
 
@@ -34,11 +34,7 @@ def simulation_plot(simulations, ax=None, *, labels=None, show_limits: bool = Tr
     """
     import matplotlib.pyplot as plt
 
-    if hasattr(simulations, "termination"):
-        simulations = [simulations]
-    sims = list(simulations)
-    if not sims:
-        raise ValueError("`simulations` is empty; pass at least one Simulation.")
+    sims = one_or_many(simulations, "termination", "simulations", "Simulation")
     if ax is None:
         fig, axes = plt.subplots(2, 1, sharex=True, figsize=(7, 5))
     else:
