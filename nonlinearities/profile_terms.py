@@ -35,7 +35,7 @@ import math
 import numpy as np
 
 from dfhunt._validation import check_finite, check_positive
-from dfhunt.engine.block import Block
+from dfhunt.engine import Block, cycle_mean, first_harmonic
 
 __all__ = [
     "CONICITY_VARIANTS",
@@ -121,8 +121,6 @@ class ConicityBlock(_ProfileBlock):
         return np.where(y == 0, s0, self._map(y) / safe)
 
     def _secant_mean(self, A, omega):
-        from dfhunt.engine.describing import cycle_mean
-
         return cycle_mean(self._secant, A, name=self.name)
 
 
@@ -149,9 +147,7 @@ class GravitationalForceBlock(_ProfileBlock):
         return _series(self.profile.gravitational_stiffness_df(A, self.W, self.l), self.k_track)
 
     def _numeric_describing_function(self, A, omega):
-        from dfhunt.engine.describing import _first_harmonic
-
-        return _series(_first_harmonic(self, A, None).real, self.k_track)
+        return _series(first_harmonic(self, A, None).real, self.k_track)
 
     def _slope_at_origin(self):
         if hasattr(self.profile, "gravitational_stiffness_df"):
@@ -184,8 +180,6 @@ class YawGravitationalStiffnessBlock(_ProfileBlock):
         return self.profile.yaw_gravitational_stiffness_df(A, self.W, self.l)
 
     def _numeric_describing_function(self, A, omega):
-        from dfhunt.engine.describing import cycle_mean
-
         return cycle_mean(self._map, A, name=self.name)
 
     def _slope_at_origin(self):

@@ -1,30 +1,47 @@
 """Generic describing-function engine: knows nothing about railways.
 
+One module per concept (each imports only those listed before it):
+
+* :mod:`.errors` — :class:`BlockEvaluationError`;
+* :mod:`.rules` — Gauss-Legendre, Chebyshev and Legendre rules (cached);
+* :mod:`.resolve` — a map resolved once in ``x``: its kinks and jumps located;
+* :mod:`.quadrature` — the static SIDF and :func:`cycle_mean` on the resolved pieces;
+* :mod:`.cycles` — memory blocks on their steady-state cycle, frequency-dependent blocks;
+* :mod:`.numeric` — the method registry :data:`DF_METHODS` and the numeric route by kind of block;
 * :mod:`.block` — the :class:`Block` contract every nonlinearity implements;
-* :mod:`.describing` — sinusoidal-input and dual-input describing functions;
+* :mod:`.dual_input` — the bias-plus-sinusoid describing function;
+* :mod:`.curve` — ``N(A)`` on an amplitude grid as a result object;
+* :mod:`.describing` — the facade :func:`describing_function` (block, callable or python-control);
 * :mod:`.registry` — blocks registered through the ``dfhunt.nonlinearities`` entry points.
+
+Code outside the engine imports from here (``from dfhunt.engine import ...``).
 """
 
-from .block import Block, FunctionBlock
-from .describing import (
-    BlockEvaluationError,
-    DescribingFunctionCurve,
-    cycle_mean,
-    describing_function,
-    describing_function_curve,
-    dual_input_describing_function,
-)
+from .block import Block, FunctionBlock, as_block
+from .curve import DescribingFunctionCurve, describing_function_curve
+from .describing import describing_function
+from .dual_input import dual_input_describing_function
+from .errors import BlockEvaluationError
+from .numeric import DF_METHODS, first_harmonic, numeric_sidf
+from .quadrature import cycle_mean
 from .registry import available_blocks, get_block, get_block_factory, register_block, unregister_block
+from .resolve import ResolvedMap, resolve_map
 
 __all__ = [
     "Block",
     "FunctionBlock",
+    "as_block",
     "BlockEvaluationError",
     "describing_function",
     "describing_function_curve",
     "DescribingFunctionCurve",
     "cycle_mean",
     "dual_input_describing_function",
+    "DF_METHODS",
+    "first_harmonic",
+    "numeric_sidf",
+    "resolve_map",
+    "ResolvedMap",
     "available_blocks",
     "get_block",
     "get_block_factory",

@@ -8,6 +8,7 @@ and :func:`control.describing_function_plot` accept it directly.
 
 from __future__ import annotations
 
+import inspect
 import math
 from types import MappingProxyType
 
@@ -15,8 +16,11 @@ import control
 import numpy as np
 
 from .._validation import as_amplitudes
+from ..results import to_jsonable
+from .numeric import DF_METHODS, numeric_sidf
+from .resolve import resolve_map
 
-__all__ = ["Block", "FunctionBlock"]
+__all__ = ["Block", "FunctionBlock", "as_block"]
 
 
 class Block(control.DescribingFunctionNonlinearity):
@@ -24,10 +28,13 @@ class Block(control.DescribingFunctionNonlinearity):
 
     Like :class:`scipy.integrate.OdeSolver`, a block implements a few *hooks*
     (names starting with ``_``); the *public* methods validate, broadcast and
-    check, then call the hooks, so no subclass can skip the checks.
+    check, then call the hooks, so no subclass can skip the checks.  The hooks a
+    kind of block requires are defined here to raise :class:`NotImplementedError`
+    naming what to implement, so a subclass that forgets one fails with that
+    message, not with an ``AttributeError``.
 
-    Kinds of block
-    --------------
+    Kinds of block (and their required hooks)
+    -----------------------------------------
     static (``memory = False``, ``frequency_dependent = False``)
         A map ``y = f(x)``.  Implement ``_map(x)``: vectorized, any shape in,
         same shape out, no Python loop.  ``block(x)`` evaluates it.
@@ -138,6 +145,42 @@ class Block(control.DescribingFunctionNonlinearity):
         if units is not None:
             self._units = MappingProxyType(_check_units(units))
 
+    # -- required hooks (one set per kind of block) ----------------------------------
+    def _map(self, x):
+        """Static blocks: the output ``y = f(x)``, vectorized (any shape in, same shape out)."""
+        raise NotImplementedError(self._missing_hook(
+            "_map(self, x)", "a static block (memory = False, frequency_dependent = False)",
+            "returning y = f(x) with the shape of x (vectorized, no Python loop)"))
+
+    def _map_rate(self, x, xdot):
+        """Frequency-dependent blocks: the output ``y = f(x, xdot)``, vectorized."""
+        raise NotImplementedError(self._missing_hook(
+            "_map_rate(self, x, xdot)", "a frequency-dependent block (frequency_dependent = True)",
+            "returning y = f(x, xdot) with the broadcast shape of x and xdot"))
+
+    def _initial_state(self, x0):
+        """Memory blocks: the state before the first sample ``x0`` (an ndarray or tuple of them)."""
+        raise NotImplementedError(self._missing_hook(
+            "_initial_state(self, x0)", "a block with memory (memory = True)",
+            "returning the state before the first input sample x0 (an ndarray of x0's shape or a "
+            "tuple of them), together with _step(self, x, state) -> (y, state)"))
+
+    def _step(self, x, state):
+        """Memory blocks: one time step ``(x, state) -> (y, state)``, elementwise over a batch."""
+        raise NotImplementedError(self._missing_hook(
+            "_step(self, x, state)", "a block with memory (memory = True)",
+            "returning (y, new_state) for one time step, elementwise over the batch x, together "
+            "with _initial_state(self, x0)"))
+
+    def _missing_hook(self, hook, kind, what):
+        return (
+            f"block {self.name!r} ({type(self).__name__}) does not implement the hook {hook}: "
+            f"{kind} must define it, {what}. Static blocks implement _map(x); blocks with memory "
+            "set memory = True and implement _initial_state and _step; frequency-dependent blocks "
+            "set frequency_dependent = True and implement _map_rate(x, xdot). The docstring of "
+            "dfhunt.engine.Block is the full contract."
+        )
+
     # -- hooks with defaults ------------------------------------------------------
     def _breakpoints(self):
         return ()
@@ -157,8 +200,6 @@ class Block(control.DescribingFunctionNonlinearity):
     def _slope_at_origin(self):
         if self.memory or self.frequency_dependent:
             return math.nan
-        from .describing import resolve_map
-
         lo, hi = self.domain
         bp = self.breakpoints
         xref = float(bp[bp > 0][0]) if np.any(bp > 0) else 1.0
@@ -307,7 +348,7 @@ class Block(control.DescribingFunctionNonlinearity):
         method : {'auto', 'closed_form', 'numeric'}
             'auto': the closed form if the block has one, else the numeric
             engine; 'closed_form': insist on it; 'numeric': always integrate
-            (see :mod:`dfhunt.engine.describing`).
+            (see :mod:`dfhunt.engine.numeric`).
 
         Returns
         -------
@@ -322,8 +363,6 @@ class Block(control.DescribingFunctionNonlinearity):
             non-finite block output; missing ``omega`` for a frequency-dependent
             block; ``A = 0`` where ``N`` is unbounded; an unknown ``method``.
         """
-        from .describing import DF_METHODS, _numeric_sidf
-
         if method not in DF_METHODS:
             raise ValueError(f"`method` must be one of {sorted(DF_METHODS)}; got {method!r}.")
         closed = DF_METHODS[method](self)
@@ -387,7 +426,7 @@ class Block(control.DescribingFunctionNonlinearity):
                 if val.shape != ap.shape:
                     val = np.broadcast_to(val, ap.shape)
             else:
-                val = _numeric_sidf(self, ap, wp)
+                val = numeric_sidf(self, ap, wp)
             if not np.all(np.isfinite(val)):
                 i = np.nonzero(~np.isfinite(val))[0][0]
                 raise ValueError(
@@ -404,8 +443,6 @@ class Block(control.DescribingFunctionNonlinearity):
         that the instance stores under the same name; used by :meth:`to_dict`, so
         a saved result records exactly which nonlinearity it was computed with.
         """
-        import inspect
-
         out = {}
         for pname in list(inspect.signature(type(self).__init__).parameters)[1:]:
             if pname in ("units", "name") or not hasattr(self, pname):
@@ -415,8 +452,6 @@ class Block(control.DescribingFunctionNonlinearity):
 
     def to_dict(self) -> dict:
         """JSON-safe description: ``block`` (name), ``class``, ``parameters``, ``units``."""
-        from ..results import to_jsonable
-
         params = {k: (repr(float(v)) if isinstance(v, float) and math.isinf(v) else v)
                   for k, v in self.parameters().items()}  # JSON has no inf: 'inf' as in parameter sets
         return {"block": self.name, "class": type(self).__name__,
@@ -485,3 +520,41 @@ class FunctionBlock(Block):
 
     def _domain(self):
         return self._dom
+
+
+def as_block(obj, breakpoints=None, name=None) -> Block:
+    """``obj`` itself if it is a :class:`Block`, else a :class:`FunctionBlock` wrapping the callable.
+
+    Parameters
+    ----------
+    obj : Block or callable
+        A block, or a vectorized static map ``f(x)``.
+    breakpoints : sequence of float, optional
+        For a callable: input values ``>= 0`` where ``f`` is non-smooth.
+    name : str, optional
+        For a callable: the name used in messages (default its ``__name__``).
+
+    Raises
+    ------
+    ValueError
+        ``obj`` is neither; or ``breakpoints``/``name`` given with a Block (it declares its own).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> as_block(np.tanh)
+    <FunctionBlock 'tanh'>
+    """
+    if isinstance(obj, Block):
+        if breakpoints is not None or name is not None:
+            raise ValueError(
+                "`breakpoints` and `name` describe a plain callable; a Block declares its own. "
+                "Drop them or pass the block's map as a function."
+            )
+        return obj
+    if not callable(obj):
+        raise ValueError(
+            f"`block_or_callable` must be a dfhunt Block or a vectorized callable; got {type(obj).__name__}."
+        )
+    return FunctionBlock(obj, breakpoints=() if breakpoints is None else breakpoints,
+                         name=name if name is not None else getattr(obj, "__name__", "function"))
