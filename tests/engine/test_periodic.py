@@ -186,3 +186,62 @@ def test_free_parameter_shooting_fixes_the_amplitude_even_at_the_fold(r2):
     assert abs(got.floquet_multipliers[1] - expected) < 1e-6
     with pytest.raises(ValueError, match="constraint"):
         shoot_with_free_parameter(quintic, orb, -0.16, [0.0, 0.0, 0.0, 0.0], 0.5)
+
+
+def test_orbit_to_dict_is_json_safe_with_units_and_the_exact_orbit():
+    import json
+
+    mu, w = 0.25, 2.0
+    orb = shoot_periodic_orbit(hopf, [0.6, 0.0], 3.0, args=(mu, w), jac=hopf_jac)
+    d = json.loads(json.dumps(orb.to_dict()))
+    T = 2 * math.pi / w
+    assert d["period"] == pytest.approx(T, rel=1e-10)
+    assert d["frequency"] == pytest.approx(w, rel=1e-10)
+    assert d["parameter"] is None and d["converged"] is True and d["stable"] is True
+    m1 = d["floquet_multipliers"][1]
+    assert abs(complex(m1["real"], m1["imag"]) - math.exp(-2 * mu * T)) < 1e-9
+    assert d["max_nontrivial_modulus"] == pytest.approx(math.exp(-2 * mu * T), rel=1e-8)
+    states = np.array(d["states"])
+    assert states.shape == (2, len(d["time"])) and d["time"][-1] == pytest.approx(T, rel=1e-10)
+    assert np.allclose(np.hypot(*states), math.sqrt(mu), rtol=1e-9)   # the orbit r = sqrt(mu)
+    assert np.allclose(np.array(d["monodromy"]), orb.monodromy)
+    assert set(d["units"]) == set(d) - {"units"}
+    assert "time" in d["units"]["period"] and d["units"]["frequency"] == "rad/time"
+    compact = orb.to_dict(trajectory=False)
+    assert "states" not in compact and "time" not in compact and "states" not in compact["units"]
+
+
+def test_branch_to_dict_and_reprs_are_short_and_say_what_they_hold():
+    import json
+
+    orb = shoot_periodic_orbit(hopf, [0.5, 0.0], math.pi, args=(0.25, 2.0))
+    br = continue_periodic_orbits(lambda t, x, mu: hopf(t, x, mu, 2.0), orb, 0.25,
+                                  stop_parameter=1.0, step=0.1, method="natural")
+    d = json.loads(json.dumps(br.to_dict()))
+    assert d["method"] == "natural" and d["stop_reason"] == br.stop_reason
+    assert d["parameters"][-1] == pytest.approx(1.0) and len(d["orbits"]) == len(br)
+    assert d["periods"] == pytest.approx([math.pi] * len(br), rel=1e-10)   # 2 pi / omega on the branch
+    radii = [math.hypot(*o["initial_state"]) for o in d["orbits"]]
+    assert radii == pytest.approx(np.sqrt(d["parameters"]), rel=1e-9)      # r = sqrt(mu)
+    assert "states" not in d["orbits"][0] and set(d["units"]) == {"parameters", "periods"}
+    r = repr(orb)
+    assert r.startswith("PeriodicOrbit(period=3.14159") and "stable" in r and len(r) < 120
+    rb = repr(br)
+    assert rb.startswith("OrbitBranch(method='natural'") and f"{len(br)} orbits" in rb
+    assert "parameter 0.25 .. 1" in rb and len(rb) < 200
+
+
+@pytest.mark.parametrize("method", ["natural", "pseudo-arclength"])
+def test_both_methods_share_the_driver_bookkeeping(method):
+    # one progress call per new orbit, max_points and stop honoured, the same way for both
+    orb = shoot_periodic_orbit(hopf, [0.5, 0.0], math.pi, args=(0.25, 2.0))
+    f = lambda t, x, mu: hopf(t, x, mu, 2.0)  # noqa: E731
+    calls = []
+    br = continue_periodic_orbits(f, orb, 0.25, step=0.05, method=method, max_points=6,
+                                  progress=lambda k, o: calls.append((k, o.parameter)))
+    assert br.stop_reason == "reached max_points=6" and len(br) == 6
+    assert calls == [(k + 1, o.parameter) for k, o in enumerate(br.orbits) if k > 0]
+    assert np.all(np.diff(br.parameters) > 0)           # towards increasing mu by default
+    br = continue_periodic_orbits(f, orb, 0.25, step=0.05, method=method,
+                                  stop=lambda o: "far enough" if o.parameter > 0.4 else None)
+    assert br.stop_reason == "far enough" and br.parameters[-2] <= 0.4 < br.parameters[-1]
