@@ -12,7 +12,11 @@ One module per concept (each imports only those listed before it):
 * :mod:`.dual_input` — the bias-plus-sinusoid describing function;
 * :mod:`.curve` — ``N(A)`` on an amplitude grid as a result object;
 * :mod:`.describing` — the facade :func:`describing_function` (block, callable or python-control);
-* :mod:`.registry` — blocks registered through the ``dfhunt.nonlinearities`` entry points.
+* :mod:`.registry` — blocks registered through the ``dfhunt.nonlinearities`` entry points;
+* :mod:`.plant` — :class:`ParametricPlant`, a SISO plant that may depend on the amplitude;
+* :mod:`.evaluator` — :class:`DescribingFunctionEvaluator`, ``N(A, omega)`` of any block, vectorized;
+* :mod:`.limit_cycles` — :func:`find_limit_cycles`, intersections of ``G(j omega)`` with ``-1/N``;
+* :mod:`.periodic` — periodic orbits: shooting, Floquet multipliers, continuation (a sub-package).
 
 Code outside the engine imports from here (``from dfhunt.engine import ...``).
 """
@@ -22,7 +26,19 @@ from .curve import DescribingFunctionCurve, describing_function_curve
 from .describing import describing_function
 from .dual_input import dual_input_describing_function
 from .errors import BlockEvaluationError
+from .evaluator import DescribingFunctionEvaluator
+from .limit_cycles import LimitCycle, LimitCycles, find_limit_cycles
 from .numeric import DF_METHODS, first_harmonic, numeric_sidf
+from .periodic import (
+    OrbitBranch,
+    PeriodicOrbit,
+    continue_periodic_orbits,
+    floquet_multipliers,
+    monodromy_matrix,
+    shoot_periodic_orbit,
+    shoot_with_free_parameter,
+)
+from .plant import ParametricPlant
 from .quadrature import cycle_mean
 from .registry import available_blocks, get_block, get_block_factory, register_block, unregister_block
 from .resolve import ResolvedMap, resolve_map
@@ -47,4 +63,16 @@ __all__ = [
     "get_block_factory",
     "register_block",
     "unregister_block",
+    "ParametricPlant",
+    "DescribingFunctionEvaluator",
+    "LimitCycle",
+    "LimitCycles",
+    "find_limit_cycles",
+    "PeriodicOrbit",
+    "OrbitBranch",
+    "shoot_periodic_orbit",
+    "shoot_with_free_parameter",
+    "continue_periodic_orbits",
+    "monodromy_matrix",
+    "floquet_multipliers",
 ]

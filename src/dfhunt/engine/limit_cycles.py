@@ -37,23 +37,25 @@ design* (1968), ch. 2 (harmonic balance, Loeb's criterion).
 
 from __future__ import annotations
 
-import inspect
-import math
 from dataclasses import dataclass, field
-from typing import Callable, Mapping
+from typing import Mapping
 
 import numpy as np
 
 from .._validation import as_amplitudes, check_kwargs, check_positive
 from ..results import RecordResult, TabularResult
+from .evaluator import DescribingFunctionEvaluator
+from .plant import ParametricPlant
 
 __all__ = [
     "ParametricPlant", "LimitCycle", "LimitCycles", "find_limit_cycles",
-    "DEFAULT_AMPLITUDE_POINTS", "DEFAULT_OMEGA_POINTS", "RESIDUAL_TOL",
+    "LIMIT_CYCLE_AMPLITUDE_POINTS", "DEFAULT_OMEGA_POINTS", "RESIDUAL_TOL",
+    "HARMONIC_BALANCE_MAX_ITERATIONS", "HARMONIC_BALANCE_FD_REL_STEP",
 ]
 
-#: Points of the default (log-spaced) amplitude grid.
-DEFAULT_AMPLITUDE_POINTS = 600
+#: Points of the default (log-spaced) amplitude grid of find_limit_cycles for a block that
+#: declares breakpoints (wheelset.hunting has its own, finer, DEFAULT_AMPLITUDE_POINTS).
+LIMIT_CYCLE_AMPLITUDE_POINTS = 600
 #: Points of the default (log-spaced) frequency grid.
 DEFAULT_OMEGA_POINTS = 1200
 #: The default amplitude grid spans [min breakpoint / SPAN, max breakpoint * SPAN].
@@ -70,220 +72,13 @@ RESONANCE_HALF_WIDTH = 8.0
 RESONANCE_POINTS = 33
 #: Required |1 + G N| at a refined limit cycle.
 RESIDUAL_TOL = 1e-12
-#: Maximum Newton iterations per candidate.
-NEWTON_MAXITER = 60
-#: Relative step of the central finite differences of the Newton Jacobian (~ cbrt(eps)).
-FD_REL_STEP = 6e-6
+#: Maximum Newton iterations per candidate (harmonic balance in (A, omega)).
+HARMONIC_BALANCE_MAX_ITERATIONS = 60
+#: Relative step of the central finite differences of the harmonic-balance Newton Jacobian in
+#: (A, omega) (~ cbrt(eps)).
+HARMONIC_BALANCE_FD_REL_STEP = 6e-6
 #: Two refined cycles closer than this (relative, in A and omega) are the same cycle.
 DEDUP_REL = 1e-7
-
-
-# ----------------------------------------------------------------------------
-# plants
-# ----------------------------------------------------------------------------
-def _horner(coeffs, s):
-    """Evaluate polynomials (highest power first, coefficients on the last axis) at ``s``."""
-    coeffs = np.asarray(coeffs)
-    acc = np.zeros(np.broadcast_shapes(coeffs.shape[:-1], np.shape(s)), dtype=complex)
-    for k in range(coeffs.shape[-1]):
-        acc = acc * s + coeffs[..., k]
-    return acc
-
-
-def _charpoly(A):
-    """Characteristic polynomial coefficients of a stack of matrices (Faddeev-LeVerrier), highest first."""
-    A = np.asarray(A, dtype=float)
-    n = A.shape[-1]
-    c = np.zeros(A.shape[:-2] + (n + 1,))
-    c[..., 0] = 1.0
-    M = np.zeros_like(A)
-    eye = np.broadcast_to(np.eye(n), A.shape)
-    for k in range(1, n + 1):
-        M = A @ M + c[..., k - 1, None, None] * eye
-        c[..., k] = -np.trace(A @ M, axis1=-2, axis2=-1) / k
-    return c
-
-
-class ParametricPlant:
-    """A SISO plant whose transfer function may depend on the amplitude ``A``.
-
-    ``G(s; A) = num(s; A) / den(s; A)`` with polynomial coefficients (highest
-    power first, python-control's convention) returned by ``coefficients(A)``
-    for an amplitude array of any shape: arrays of shape ``A.shape + (k,)``, or
-    1-D arrays when the plant does not depend on ``A``.
-
-    Parameters
-    ----------
-    coefficients : callable
-        ``coefficients(A) -> (num, den)``.
-    name : str, default ''
-
-    Examples
-    --------
-    >>> import control
-    >>> G = ParametricPlant.from_lti(control.tf(8, [1, 2, 2, 1]))
-    >>> complex(G.frequency_response(1.0, 2 ** 0.5)).real.__round__(12)
-    -2.666666666667
-    """
-
-    def __init__(self, coefficients: Callable, name: str = ""):
-        if not callable(coefficients):
-            raise TypeError("`coefficients` must be callable: coefficients(A) -> (num, den).")
-        self._coefficients = coefficients
-        self.name = name
-
-    # -- construction ---------------------------------------------------------
-    @classmethod
-    def from_lti(cls, sys) -> "ParametricPlant":
-        """A constant plant from a continuous-time SISO python-control ``tf`` or ``ss``."""
-        import control
-
-        if not isinstance(sys, control.LTI):
-            raise TypeError(
-                f"`G` must be a python-control LTI system (tf or ss) or a ParametricPlant; "
-                f"got {type(sys).__name__}."
-            )
-        if sys.ninputs != 1 or sys.noutputs != 1:
-            raise ValueError(
-                f"`G` must be SISO; got {sys.ninputs} inputs and {sys.noutputs} outputs. "
-                "Select the loop's channel, e.g. G[0, 0]."
-            )
-        if not control.isctime(sys, strict=False) or (sys.dt not in (0, None)):
-            raise ValueError(f"`G` must be continuous time (dt = 0); got dt = {sys.dt}.")
-        tf = control.tf(sys)
-        num = np.atleast_1d(np.asarray(tf.num[0][0], dtype=float))
-        den = np.atleast_1d(np.asarray(tf.den[0][0], dtype=float))
-        lead = den[0]
-        num, den = num / lead, den / lead
-        return cls(lambda A: (num, den), name=getattr(sys, "name", ""))
-
-    @classmethod
-    def from_state_space(cls, state_matrix: Callable, B, C, D=0.0, name: str = "") -> "ParametricPlant":
-        """``G(s; A) = C (sI - state_matrix(A))^-1 B + D``, vectorized in ``A``.
-
-        ``state_matrix(A)`` returns shape ``A.shape + (n, n)``; ``B`` is ``(n, 1)``,
-        ``C`` is ``(1, n)``.  The numerator follows from the matrix determinant
-        lemma: ``C adj(sI - M) B = det(sI - M + B C) - det(sI - M)``.
-        """
-        B = np.asarray(B, dtype=float).reshape(-1, 1)
-        C = np.asarray(C, dtype=float).reshape(1, -1)
-        D = float(np.asarray(D, dtype=float).reshape(()))
-        BC = B @ C
-
-        def coefficients(A):
-            M = np.asarray(state_matrix(A), dtype=float)
-            den = _charpoly(M)
-            num = _charpoly(M - BC) - den + D * den
-            return num, den
-
-        return cls(coefficients, name=name)
-
-    # -- evaluation -----------------------------------------------------------
-    def polynomials(self, A):
-        """``(num, den)`` coefficient arrays at amplitude(s) ``A``."""
-        num, den = self._coefficients(np.asarray(A, dtype=float))
-        return np.asarray(num, dtype=float), np.asarray(den, dtype=float)
-
-    def parts(self, A, omega):
-        """``(num(j omega; A), den(j omega; A))`` broadcast over ``A`` and ``omega``."""
-        A = np.asarray(A, dtype=float)
-        num, den = self.polynomials(A)
-        s = 1j * np.asarray(omega, dtype=float)
-        return _horner(num, s), _horner(den, s)
-
-    def frequency_response(self, A, omega):
-        """``G(j omega; A)`` (complex), broadcast over ``A`` and ``omega``."""
-        n, d = self.parts(A, omega)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return n / d
-
-    def at(self, A: float):
-        """The plant at one amplitude as a python-control ``TransferFunction``."""
-        import control
-
-        num, den = self.polynomials(float(A))
-        return control.tf(np.trim_zeros(num, "f") if np.any(num) else [0.0], den)
-
-    def poles_and_zeros(self, A) -> np.ndarray:
-        """Poles and zeros at amplitudes ``A`` (flattened array, for frequency grids)."""
-        out = []
-        for a in np.atleast_1d(np.asarray(A, dtype=float)).ravel():
-            num, den = self.polynomials(a)
-            out.append(np.roots(den))
-            nz = np.trim_zeros(num, "f")
-            if nz.size > 1:
-                out.append(np.roots(nz))
-        return np.concatenate(out) if out else np.zeros(0, dtype=complex)
-
-
-# ----------------------------------------------------------------------------
-# blocks
-# ----------------------------------------------------------------------------
-class _DescribingFunction:
-    """Uniform access to a block's describing function: ``evaluate(A, omega)`` broadcast."""
-
-    def __init__(self, block):
-        self.block = block
-        self.name = getattr(block, "name", None) or getattr(block, "__name__", type(block).__name__)
-        self.vectorized = hasattr(block, "in_domain")  # the dfhunt Block contract
-        if hasattr(block, "describing_function"):
-            fn = block.describing_function
-            self.frequency_dependent = bool(getattr(block, "frequency_dependent", False))
-        elif callable(block):
-            fn = block
-            self.frequency_dependent = _positional_arity(block) >= 2
-            self.vectorized = True
-        else:
-            raise TypeError(
-                "`block` must have a describing_function(A[, omega]) method (a dfhunt block or a "
-                "python-control DescribingFunctionNonlinearity) or be a callable N(A) / N(A, omega); "
-                f"got {type(block).__name__}."
-            )
-        self._fn = fn
-        bps = np.asarray(getattr(block, "breakpoints", ()), dtype=float).ravel()
-        self.breakpoints = tuple(float(b) for b in bps if np.isfinite(b) and b > 0)
-        dom = getattr(block, "domain", None)
-        self.domain = (0.0, math.inf) if dom is None else (float(dom[0]), float(dom[1]))
-
-    def in_domain(self, A):
-        """The block's own ``in_domain`` if it has one, else ``lo <= A <= hi`` and ``A > 0``."""
-        A = np.asarray(A, dtype=float)
-        if hasattr(self.block, "in_domain"):
-            return np.asarray(self.block.in_domain(A), dtype=bool) & (A >= 0)
-        lo, hi = self.domain
-        return (A >= lo) & (A <= hi) & (A > 0)
-
-    def evaluate(self, A, omega=None):
-        A = np.asarray(A, dtype=float)
-        if self.frequency_dependent:
-            w = np.asarray(omega, dtype=float)
-            A, w = np.broadcast_arrays(A, w)
-            if self.vectorized:
-                return np.asarray(self._fn(A, w), dtype=complex) * np.ones(A.shape)
-            f = np.frompyfunc(lambda a, b: complex(self._fn(float(a), float(b))), 2, 1)
-            return f(A, w).astype(complex)
-        if self.vectorized:
-            out = np.asarray(self._fn(A), dtype=complex)
-        else:  # python-control blocks are scalar-only: adapt (not a dfhunt hot path)
-            out = np.frompyfunc(lambda a: complex(self._fn(float(a))), 1, 1)(A).astype(complex)
-        out = out * np.ones(A.shape)
-        if omega is not None:
-            out = out * np.ones(np.shape(omega))
-        return out
-
-
-def _positional_arity(fn) -> int:
-    try:
-        sig = inspect.signature(fn)
-    except (TypeError, ValueError):
-        return 1
-    n = 0
-    for p in sig.parameters.values():
-        if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD):
-            n += 1
-        elif p.kind == p.VAR_POSITIONAL:
-            return 2
-    return n
 
 
 # ----------------------------------------------------------------------------
@@ -387,7 +182,7 @@ class LimitCycles(TabularResult):
 # ----------------------------------------------------------------------------
 # grids
 # ----------------------------------------------------------------------------
-def _default_amplitudes(df: _DescribingFunction) -> np.ndarray:
+def _default_amplitudes(df: DescribingFunctionEvaluator) -> np.ndarray:
     lo_d, hi_d = df.domain
     if not df.breakpoints:
         if not hasattr(df.block, "in_domain"):  # not a dfhunt block: no scale known at all
@@ -404,7 +199,7 @@ def _default_amplitudes(df: _DescribingFunction) -> np.ndarray:
     lo, hi = b.min() / AMPLITUDE_SPAN, b.max() * AMPLITUDE_SPAN
     lo = max(lo, lo_d) if lo_d > 0 else lo
     hi = min(hi, hi_d)
-    grid = np.concatenate([np.geomspace(lo, hi, DEFAULT_AMPLITUDE_POINTS), b,
+    grid = np.concatenate([np.geomspace(lo, hi, LIMIT_CYCLE_AMPLITUDE_POINTS), b,
                            [lo_d] if lo_d > 0 else []])
     return grid
 
@@ -472,8 +267,8 @@ def _newton(res: _Residual, df, A, w, tol, maxiter):
     active = np.ones(A.shape, dtype=bool)
     loeb = np.full(A.shape, np.nan)
     for _ in range(maxiter):
-        hA = FD_REL_STEP * A
-        hw = FD_REL_STEP * w
+        hA = HARMONIC_BALANCE_FD_REL_STEP * A
+        hw = HARMONIC_BALANCE_FD_REL_STEP * w
         Ap = np.where(df.in_domain(A + hA), A + hA, A)  # one-sided at the domain's ends
         Am = np.where(df.in_domain(A - hA), A - hA, A)
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -515,7 +310,7 @@ def _newton(res: _Residual, df, A, w, tol, maxiter):
 
 
 def find_limit_cycles(G, block, amplitudes=None, omega=None, *, tol: float = RESIDUAL_TOL,
-                      maxiter: int = NEWTON_MAXITER, **kwargs) -> LimitCycles:
+                      maxiter: int = HARMONIC_BALANCE_MAX_ITERATIONS, **kwargs) -> LimitCycles:
     """All describing-function limit cycles of the loop ``G`` / ``block`` (negative feedback).
 
     Solves ``1 + G(j omega) N(A, omega) = 0`` for every ``(A, omega)`` in the
@@ -533,7 +328,7 @@ def find_limit_cycles(G, block, amplitudes=None, omega=None, *, tol: float = RES
         ``N(A, omega)`` vectorized over arrays.
     amplitudes : array_like, optional
         Amplitude grid (block input unit, > 0).  Default for a dfhunt block:
-        :data:`DEFAULT_AMPLITUDE_POINTS` log-spaced points over
+        :data:`LIMIT_CYCLE_AMPLITUDE_POINTS` log-spaced points over
         ``[min breakpoint / AMPLITUDE_SPAN, max breakpoint * AMPLITUDE_SPAN]`` inside
         its ``domain``, or :data:`FALLBACK_AMPLITUDE_RANGE` when it declares no
         breakpoints.  Amplitudes outside the domain are dropped (the describing
@@ -570,7 +365,7 @@ def find_limit_cycles(G, block, amplitudes=None, omega=None, *, tol: float = RES
     check_kwargs(kwargs, "find_limit_cycles")
     tol = check_positive(tol, "tol")
     plant = G if isinstance(G, ParametricPlant) else ParametricPlant.from_lti(G)
-    df = _DescribingFunction(block)
+    df = DescribingFunctionEvaluator(block)
     if amplitudes is None:
         A = _default_amplitudes(df)
     else:

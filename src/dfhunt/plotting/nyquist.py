@@ -48,7 +48,7 @@ def limit_cycle_plot(result, ax=None, *, amplitude_ticks: int = 6, label_cycles:
     """
     import matplotlib.pyplot as plt
 
-    from ..engine.limit_cycles import _DescribingFunction
+    from ..engine import DescribingFunctionEvaluator as _DescribingFunction
 
     if ax is None:
         fig, ax = plt.subplots()
