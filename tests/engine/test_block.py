@@ -140,7 +140,7 @@ def test_undeclared_switching_instants_are_located(kind):
         blk, pc = PlayOperator(0.8, declare=False), control.friction_backlash_nonlinearity(0.8)
         A = np.array([0.45, 0.7, 2.0, 9.0])
     else:
-        from dfhunt.nonlinearities.relay import Relay
+        from dfhunt.nonlinearities import Relay
 
         class Undeclared(Relay):
             def _cycle_breakpoints(self, A, omega):
@@ -277,7 +277,7 @@ def test_units_and_properties():
 
 # -- python-control interoperability -----------------------------------------------------
 def test_python_control_uses_the_block_method():
-    from dfhunt.nonlinearities.saturation import saturation
+    from dfhunt.nonlinearities import saturation
 
     sat = saturation(1.0)
     A = np.linspace(0.5, 4, 9)
@@ -290,7 +290,7 @@ def test_python_control_uses_the_block_method():
 
 def test_python_control_limit_cycle_with_a_dfhunt_block():
     """G = 8/(s^3 + 2 s^2 + 2 s + 1): phase crossover at w = sqrt(2), G = -8/3, so N(A) = 3/8."""
-    from dfhunt.nonlinearities.saturation import saturation
+    from dfhunt.nonlinearities import saturation
 
     H = control.tf([8], [1, 2, 2, 1])
     resp = control.describing_function_response(H, saturation(1.0), np.linspace(1, 5, 40))
@@ -304,7 +304,7 @@ def test_python_control_plot_accepts_blocks():
     import matplotlib
 
     matplotlib.use("Agg")
-    from dfhunt.nonlinearities.backlash import backlash
+    from dfhunt.nonlinearities import backlash
 
     H = control.tf([8], [1, 2, 2, 1])
     cplt = control.describing_function_plot(H, backlash(0.5), np.linspace(0.3, 5, 30), warn_nyquist=False)

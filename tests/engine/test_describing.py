@@ -256,7 +256,7 @@ def test_dual_input_refuses_bad_input():
     dom = FunctionBlock(np.sqrt, name="root", domain=(0.0, 4.0))
     with pytest.raises(ValueError, match="'root'"):
         dual_input_describing_function(dom, 1.0, 3.5)
-    from dfhunt.nonlinearities.backlash import backlash
+    from dfhunt.nonlinearities import backlash
 
     with pytest.raises(ValueError, match="static"):
         dual_input_describing_function(backlash(1.0), 1.0, 0.5)

@@ -6,9 +6,7 @@ import numpy as np
 import pytest
 
 from dfhunt.engine.describing import DescribingFunctionCurve, describing_function_curve
-from dfhunt.nonlinearities.backlash import backlash
-from dfhunt.nonlinearities.deadband_spring import deadband_spring
-from dfhunt.nonlinearities.relief_damper import relief_damper
+from dfhunt.nonlinearities import backlash, deadband_spring, relief_damper
 
 
 def test_curve_fields_json_and_csv(tmp_path):

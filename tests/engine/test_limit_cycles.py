@@ -191,10 +191,7 @@ def test_plot_returns_handle():
 
 # -- with the dfhunt block library ------------------------------------------------
 def _blocks():
-    from dfhunt.nonlinearities.backlash import backlash
-    from dfhunt.nonlinearities.dead_zone import dead_zone
-    from dfhunt.nonlinearities.relay import relay
-    from dfhunt.nonlinearities.saturation import saturation
+    from dfhunt.nonlinearities import backlash, dead_zone, relay, saturation
 
     return saturation, dead_zone, relay, backlash
 

@@ -4,7 +4,7 @@ import control
 import numpy as np
 import pytest
 
-from dfhunt.nonlinearities.backlash import backlash
+from dfhunt.nonlinearities import backlash
 
 
 @pytest.mark.parametrize("b", [0.2, 1.0, 3.0])

@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from dfhunt.nonlinearities.dead_zone import dead_zone
-from dfhunt.nonlinearities.saturation import saturation
+from dfhunt.nonlinearities import dead_zone, saturation
 
 
 def test_dead_zone_is_identity_minus_saturation():

@@ -5,8 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from dfhunt.nonlinearities.dead_zone import dead_zone
-from dfhunt.nonlinearities.deadband_spring import deadband_spring
+from dfhunt.nonlinearities import dead_zone, deadband_spring
 
 
 def test_force_map_with_series_track_stiffness():

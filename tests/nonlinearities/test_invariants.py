@@ -252,12 +252,7 @@ def test_block_metadata(name, i):
 # -- properties over block parameters (hypothesis) -----------------------------------------
 from hypothesis import given, settings, strategies as st  # noqa: E402
 
-from dfhunt.nonlinearities.backlash import backlash  # noqa: E402
-from dfhunt.nonlinearities.dead_zone import dead_zone  # noqa: E402
-from dfhunt.nonlinearities.relay import relay  # noqa: E402
-from dfhunt.nonlinearities.relief_damper import relief_damper  # noqa: E402
-from dfhunt.nonlinearities.saturation import saturation  # noqa: E402
-from dfhunt.nonlinearities.tabulated import tabulated  # noqa: E402
+from dfhunt.nonlinearities import backlash, dead_zone, relay, relief_damper, saturation, tabulated  # noqa: E402
 
 pos = st.floats(0.05, 5.0)
 

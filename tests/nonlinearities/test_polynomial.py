@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from scipy.integrate import quad
 
-from dfhunt.nonlinearities.polynomial import odd_power_factor, polynomial
+from dfhunt.nonlinearities import odd_power_factor, polynomial
 
 
 def test_factors_are_the_textbook_values():

@@ -4,7 +4,7 @@ import control
 import numpy as np
 import pytest
 
-from dfhunt.nonlinearities.relay import relay
+from dfhunt.nonlinearities import relay
 
 
 @pytest.mark.parametrize("b,c", [(1.0, 0.5), (2.0, 0.1), (0.3, 1.0)])

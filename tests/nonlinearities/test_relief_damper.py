@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from dfhunt.nonlinearities.relief_damper import relief_damper
+from dfhunt.nonlinearities import relief_damper
 
 
 def test_against_quadrature_of_the_defining_integral():

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from dfhunt.nonlinearities.saturation import saturation, saturation_gain
+from dfhunt.nonlinearities import saturation, saturation_gain
 
 
 def test_known_value():

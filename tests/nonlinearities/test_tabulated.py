@@ -4,8 +4,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from dfhunt.nonlinearities.saturation import saturation
-from dfhunt.nonlinearities.tabulated import tabulated
+from dfhunt.nonlinearities import saturation, tabulated
 
 
 def test_tabulated_saturation_equals_saturation():

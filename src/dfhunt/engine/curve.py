@@ -69,7 +69,7 @@ def describing_function_curve(block_or_callable, amplitude, *, omega=None, metho
 
     Examples
     --------
-    >>> from dfhunt.nonlinearities.saturation import saturation
+    >>> from dfhunt.nonlinearities import saturation
     >>> curve = describing_function_curve(saturation(1.0), [0.5, 2.0])
     >>> curve.N.real.round(6).tolist(), curve.units["N"]
     ([1.0, 0.608998], '1')

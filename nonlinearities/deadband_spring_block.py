@@ -14,7 +14,7 @@ import math
 
 from dfhunt._validation import check_positive
 
-from .dead_zone import DeadZone
+from .dead_zone_block import DeadZone
 
 __all__ = ["DeadbandSpring", "deadband_spring"]
 

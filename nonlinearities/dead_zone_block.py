@@ -1,7 +1,7 @@
 """Dead zone: ``y = slope * (x - d sign x)`` for ``|x| > d``, else 0 (Gelb & Vander Velde).
 
 Closed form: ``N(A) = slope * (1 - s(d/A))`` with the saturation function
-:func:`~dfhunt.nonlinearities.saturation.saturation_gain` (a dead zone is the
+:func:`~dfhunt.nonlinearities.saturation_block.saturation_gain` (a dead zone is the
 identity minus a saturation), and ``N = 0`` for ``A <= d``.
 """
 
@@ -10,9 +10,9 @@ from __future__ import annotations
 import numpy as np
 
 from dfhunt._validation import check_positive
-from dfhunt.engine.block import Block
+from dfhunt.engine import Block
 
-from .saturation import saturation_gain
+from .saturation_block import saturation_gain
 
 __all__ = ["DeadZone", "dead_zone"]
 

@@ -7,7 +7,7 @@ force is a saturated cosine and its fundamental is in quadrature with ``x``:
 .. math:: N(A, \\omega) = j\\, c\\,\\omega\\; s\\!\\left(\\frac{F_r}{c A \\omega}\\right),
 
 with the unit-saturation function ``s`` of
-:func:`~dfhunt.nonlinearities.saturation.saturation_gain` (``s = 1`` while the
+:func:`~dfhunt.nonlinearities.saturation_block.saturation_gain` (``s = 1`` while the
 valve stays shut, ``c A omega <= F_r``).
 """
 
@@ -18,9 +18,9 @@ import math
 import numpy as np
 
 from dfhunt._validation import check_positive
-from dfhunt.engine.block import Block
+from dfhunt.engine import Block
 
-from .saturation import saturation_gain
+from .saturation_block import saturation_gain
 
 __all__ = ["ReliefDamper", "relief_damper"]
 

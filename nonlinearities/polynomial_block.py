@@ -16,7 +16,7 @@ import numpy as np
 from numpy.polynomial import polynomial as P
 
 from dfhunt._validation import check_finite
-from dfhunt.engine.block import Block
+from dfhunt.engine import Block
 
 __all__ = ["Polynomial", "polynomial", "odd_power_factor"]
 

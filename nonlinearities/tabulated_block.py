@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from dfhunt.engine.block import Block
+from dfhunt.engine import Block
 
 __all__ = ["Tabulated", "tabulated"]
 

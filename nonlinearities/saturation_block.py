@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from dfhunt._validation import check_finite, check_positive
-from dfhunt.engine.block import Block
+from dfhunt.engine import Block
 
 __all__ = ["Saturation", "saturation", "saturation_gain"]
 

@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from dfhunt._validation import check_positive
-from dfhunt.engine.block import Block
+from dfhunt.engine import Block
 
 __all__ = ["Relay", "relay"]
 
