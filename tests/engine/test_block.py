@@ -319,3 +319,52 @@ def test_foreign_python_control_nonlinearity_is_accepted():
     N = describing_function(nl, [1.0, 2.0])
     ref = [nl.describing_function(1.0), nl.describing_function(2.0)]
     np.testing.assert_allclose(N, ref)
+
+
+# -- a subclass that forgets a required hook is told which (as scipy's OdeSolver does) ---------
+def test_a_static_block_without_map_says_what_to_implement():
+    class Forgetful(Block):
+        name = "forgetful"
+
+    blk = Forgetful()
+    for call in (lambda: blk(1.0), lambda: blk.describing_function([0.5, 2.0]),
+                 lambda: blk.describing_function(0.0), lambda: describing_function(blk, 1.0)):
+        with pytest.raises(NotImplementedError) as exc:
+            call()
+        msg = str(exc.value)
+        assert "'forgetful' (Forgetful)" in msg and "_map(self, x)" in msg and "vectorized" in msg
+        assert "memory = True" in msg and "_map_rate" in msg and "Block" in msg
+
+
+def test_memory_and_rate_blocks_name_their_missing_hooks():
+    class NoState(Block):
+        memory = True
+
+    class NoStep(Block):
+        memory = True
+
+        def _initial_state(self, x0):
+            return np.zeros(np.shape(x0))
+
+    class NoRate(Block):
+        frequency_dependent = True
+
+    with pytest.raises(NotImplementedError, match=r"_initial_state\(self, x0\)"):
+        NoState()(np.zeros(4))
+    with pytest.raises(NotImplementedError, match=r"_initial_state\(self, x0\)"):
+        NoState().describing_function([1.0, 2.0])
+    with pytest.raises(NotImplementedError, match=r"_step\(self, x, state\)"):
+        NoStep()(np.zeros(4))
+    with pytest.raises(NotImplementedError, match=r"_step\(self, x, state\)"):
+        NoStep().describing_function(1.0)
+    with pytest.raises(NotImplementedError, match=r"_map_rate\(self, x, xdot\)"):
+        NoRate().response(np.ones(3), np.ones(3))
+    with pytest.raises(NotImplementedError, match=r"frequency_dependent = True"):
+        NoRate().describing_function(1.0, omega=2.0)
+
+
+def test_the_block_docstring_is_the_contract_for_the_required_hooks():
+    doc = Block.__doc__
+    assert "NotImplementedError" in doc
+    for hook in ("_map(x)", "_initial_state(x0)", "_step(x, state)", "_map_rate(x, xdot)"):
+        assert hook in doc
