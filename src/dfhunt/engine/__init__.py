@@ -40,7 +40,14 @@ from .periodic import (
 )
 from .plant import ParametricPlant
 from .quadrature import cycle_mean
-from .registry import available_blocks, get_block, get_block_factory, register_block, unregister_block
+from .registry import (
+    available_blocks,
+    get_block,
+    get_block_factory,
+    refresh_blocks,
+    register_block,
+    unregister_block,
+)
 from .resolve import ResolvedMap, resolve_map
 
 __all__ = [
@@ -63,6 +70,7 @@ __all__ = [
     "get_block_factory",
     "register_block",
     "unregister_block",
+    "refresh_blocks",
     "ParametricPlant",
     "DescribingFunctionEvaluator",
     "LimitCycle",
