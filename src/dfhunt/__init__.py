@@ -10,85 +10,117 @@ Layout (each layer uses only the ones above it):
 * :mod:`dfhunt.geometry` — real wheel-rail geometry (profiles, contact, EN 15302);
 * :mod:`dfhunt.plotting` — all drawing (matplotlib imported lazily);
 * :mod:`dfhunt.cli` — the ``dfhunt`` command.
+
+The top level is small and lazy: :data:`__all__` holds the entry points a user
+calls first and the results they return; everything else lives in the
+sub-packages' ``__all__`` (``docs/api.md`` lists every public name).  Nothing
+heavy is imported by ``import dfhunt``: each name is imported from its
+sub-package on first use (PEP 562), so ``dfhunt --help`` does not pay for
+python-control and scipy.  The names the top level exported before it became
+small (``dfhunt.get_block``, ``dfhunt.orbit_branch``, ...) stay importable from
+here, but are not in :data:`__all__`; new code should import them from their
+sub-package.
+
+>>> import dfhunt
+>>> "critical_speed_curve" in dfhunt.__all__ and "orbit_branch" not in dfhunt.__all__
+True
+>>> callable(dfhunt.orbit_branch)  # importable as before, imported on first use
+True
 """
+
+from __future__ import annotations
+
+import importlib
 
 __version__ = "0.1.0"
 
-from .units import SI, US_CUSTOMARY, UnitSystem
-from .wheelset import (
-    CriticalSpeedCurve,
-    LinearStability,
-    PolynomialProfile,
-    Wheelset,
-    WheelsetParameters,
-    critical_speed_curve,
-    get_preset,
-    get_profile,
-    linear_stability,
-)
+# Where each top-level name lives: the sub-package first, then — while the
+# sub-package does not re-export it (yet) — the module that defines it.
+_WHEELSET = ("dfhunt.wheelset",)
+_ENGINE = ("dfhunt.engine",)
+_GEOMETRY = ("dfhunt.geometry",)
+_HUNTING = ("dfhunt.wheelset", "dfhunt.wheelset.hunting")
+_ORBITS = ("dfhunt.wheelset", "dfhunt.wheelset.orbits")
+_TIME_DOMAIN = ("dfhunt.wheelset", "dfhunt.wheelset.time_domain")
+_FLANGE = ("dfhunt.wheelset", "dfhunt.wheelset.flange")
+_LIMIT_CYCLES = ("dfhunt.engine", "dfhunt.engine.limit_cycles")
+_PERIODIC = ("dfhunt.engine", "dfhunt.engine.periodic")
+_LAW_BRAND = ("dfhunt.wheelset.law_brand",)
+_UNITS = ("dfhunt.units",)
 
-# -- engine (describing functions, blocks, registry) --------------------------
-from .engine import Block, available_blocks, describing_function, dual_input_describing_function, get_block
-# -- limit cycles ---------------------------------------------------------------
-from .engine.limit_cycles import LimitCycle, LimitCycles, ParametricPlant, find_limit_cycles
-from .wheelset.hunting import bifurcation_diagram, hunting_limit_cycles
-# -- ground truth (time domain, periodic orbits) ----------------------------------
-from .engine.periodic import (
-    PeriodicOrbit,
-    continue_periodic_orbits,
-    shoot_periodic_orbit,
-    shoot_with_free_parameter,
-)
-from .wheelset.orbits import (
-    DFAccuracyTable,
-    SpeedBranch,
-    WheelsetOrbit,
-    describing_function_accuracy,
-    fold_orbit,
-    orbit_branch,
-    periodic_orbit,
-    periodic_orbits,
-)
-from .wheelset.time_domain import Simulation, WheelsetEquations, simulate
-# -- geometry (profiles, contact, conicity) ----------------------------------------
-from .geometry import (  # noqa: E402
-    ContactGeometry,
-    ContactSetup,
-    DeltaRTable,
-    EquivalentConicity,
-    ProfileData,
-    ProfileFit,
-    TabulatedProfile,
-    contact_geometry,
-    equivalent_conicity,
-    fit_profile,
-    fit_profile_spline,
-    read_delta_r_table,
-    read_profile,
-)
-# -- flange contact (issue 7) -------------------------------------------------------
-from .wheelset.flange import flange_contact  # noqa: E402
-from .wheelset.law_brand import FlangeStudy, flange_study, law_brand_profile  # noqa: E402
+#: The main entry points and the results they return, by module (``__all__``).
+_MAIN = {
+    # parameters and profiles
+    "get_preset": _WHEELSET, "WheelsetParameters": _WHEELSET,
+    "get_profile": _WHEELSET, "PolynomialProfile": _WHEELSET,
+    # linear stability and the report's V_cr(Y1) scheme
+    "linear_stability": _WHEELSET, "LinearStability": _WHEELSET,
+    "critical_speed_curve": _WHEELSET, "CriticalSpeedCurve": _WHEELSET,
+    # hunting limit cycles and the bifurcation diagram
+    "hunting_limit_cycles": _HUNTING, "HuntingLimitCycles": _HUNTING,
+    "bifurcation_diagram": _HUNTING, "BifurcationDiagram": _HUNTING,
+    # the generic engine
+    "describing_function": _ENGINE,
+    "find_limit_cycles": _LIMIT_CYCLES, "LimitCycles": _LIMIT_CYCLES,
+    # ground truth: exact orbits and the time domain
+    "periodic_orbit": _ORBITS, "WheelsetOrbit": _ORBITS,
+    "simulate": _TIME_DOMAIN, "Simulation": _TIME_DOMAIN,
+    # real wheel-rail geometry
+    "read_profile": _GEOMETRY, "ProfileData": _GEOMETRY,
+    "contact_geometry": _GEOMETRY, "ContactGeometry": _GEOMETRY,
+    "equivalent_conicity": _GEOMETRY, "EquivalentConicity": _GEOMETRY,
+}
 
-__all__ = [
-    "__version__",
-    # units and the wheelset core
-    "SI", "US_CUSTOMARY", "UnitSystem",
-    "CriticalSpeedCurve", "LinearStability", "PolynomialProfile", "Wheelset", "WheelsetParameters",
-    "critical_speed_curve", "get_preset", "get_profile", "linear_stability",
-    # engine
-    "Block", "available_blocks", "describing_function", "dual_input_describing_function", "get_block",
-    # limit cycles
-    "LimitCycle", "LimitCycles", "ParametricPlant", "find_limit_cycles",
-    "bifurcation_diagram", "hunting_limit_cycles",
-    # ground truth
-    "PeriodicOrbit", "continue_periodic_orbits", "shoot_periodic_orbit", "shoot_with_free_parameter",
-    "DFAccuracyTable", "SpeedBranch", "WheelsetOrbit", "describing_function_accuracy", "fold_orbit",
-    "orbit_branch", "periodic_orbit", "periodic_orbits", "Simulation", "WheelsetEquations", "simulate",
-    # geometry
-    "ContactGeometry", "ContactSetup", "DeltaRTable", "EquivalentConicity", "ProfileData", "ProfileFit",
-    "TabulatedProfile", "contact_geometry", "equivalent_conicity", "fit_profile", "fit_profile_spline",
-    "read_delta_r_table", "read_profile",
-    # flange contact
-    "flange_contact", "FlangeStudy", "flange_study", "law_brand_profile",
-]
+#: Names the top level exported before it became small: still importable, not in ``__all__``.
+_COMPAT = {
+    "SI": _UNITS, "US_CUSTOMARY": _UNITS, "UnitSystem": _UNITS,
+    "Wheelset": _WHEELSET,
+    "Block": _ENGINE, "available_blocks": _ENGINE, "get_block": _ENGINE,
+    "dual_input_describing_function": _ENGINE,
+    "LimitCycle": _LIMIT_CYCLES, "ParametricPlant": _LIMIT_CYCLES,
+    "PeriodicOrbit": _PERIODIC, "continue_periodic_orbits": _PERIODIC,
+    "shoot_periodic_orbit": _PERIODIC, "shoot_with_free_parameter": _PERIODIC,
+    "DFAccuracyTable": _ORBITS, "SpeedBranch": _ORBITS, "describing_function_accuracy": _ORBITS,
+    "fold_orbit": _ORBITS, "orbit_branch": _ORBITS, "periodic_orbits": _ORBITS,
+    "WheelsetEquations": _TIME_DOMAIN,
+    "ContactSetup": _GEOMETRY, "DeltaRTable": _GEOMETRY, "ProfileFit": _GEOMETRY,
+    "TabulatedProfile": _GEOMETRY, "fit_profile": _GEOMETRY, "fit_profile_spline": _GEOMETRY,
+    "read_delta_r_table": _GEOMETRY,
+    "flange_contact": _FLANGE,
+    "FlangeStudy": _LAW_BRAND, "flange_study": _LAW_BRAND, "law_brand_profile": _LAW_BRAND,
+}
+
+#: Sub-packages and modules reachable as attributes (``import dfhunt; dfhunt.geometry``).
+_SUBMODULES = ("cli", "engine", "geometry", "nonlinearities", "plotting", "results", "units", "wheelset")
+
+__all__ = ["__version__", *_MAIN]
+
+
+def _resolve(name: str, modules: tuple) -> object:
+    for module_name in modules:
+        module = importlib.import_module(module_name)
+        try:
+            return getattr(module, name)
+        except AttributeError:
+            continue
+    raise AttributeError(
+        f"dfhunt.{name} should be defined in {' or '.join(modules)} but is not; this is a bug in "
+        "dfhunt's top-level name table (dfhunt/__init__.py), please report it"
+    )
+
+
+def __getattr__(name: str):
+    """Import a top-level name from its sub-package on first use (PEP 562)."""
+    if name in _MAIN:
+        value = globals()[name] = _resolve(name, _MAIN[name])  # cached: next time a plain lookup
+        return value
+    if name in _COMPAT:
+        return _resolve(name, _COMPAT[name])  # not cached, so dir(dfhunt) stays the small top level
+    if name in _SUBMODULES:
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module 'dfhunt' has no attribute {name!r}; see dfhunt.__all__, "
+                         "the sub-packages' __all__ and docs/api.md for the public names")
+
+
+def __dir__() -> list:
+    return sorted(set(globals()) | set(__all__) | set(_SUBMODULES))
