@@ -1,18 +1,38 @@
 """The ``dfhunt`` command line: a thin layer over the public functions.
 
 Every sub-command lives in its own module (listed in :data:`COMMAND_MODULES`)
-defining ``register(subparsers)``.  Errors never produce a traceback: a
-:class:`CLIError`, ``ValueError``, ``FileExistsError`` or ``OSError`` becomes one
-line on stderr and exit status 2.
+defining ``register(subparsers)``.  Building the parser imports nothing heavy
+(no numpy, scipy, python-control, matplotlib or dfhunt compute layer at module
+level in ``dfhunt.cli``; the choices it lists come from :mod:`._choices`): the
+command function imports what it needs, so ``dfhunt --help``, ``dfhunt CMD
+--help`` and usage errors answer at once.
+
+Exit statuses and what goes to standard error (:func:`main`):
+
+* 0 — success; each distinct warning raised while the command ran is one line
+  ``dfhunt: warning: ...``;
+* 2 — a user error: :class:`CLIError` (usage errors included), ``ValueError``,
+  ``FileExistsError`` and the other ``OSError`` file errors; one line
+  ``dfhunt: error: ...`` and nothing else (warnings raised on the way to the error are
+  dropped: the error explains the refusal);
+* 1 — an unexpected exception, i.e. a bug in dfhunt: one line ``dfhunt: internal
+  error: <Type>: <message> (please report this ...)``;
+* 130 — interrupted (SIGINT / Ctrl-C) at any moment after start-up, imports
+  included: one line ``dfhunt: interrupted``, no traceback;
+* 141 — the reader of standard output went away (``dfhunt curve | head``): quietly.
+
+With ``DFHUNT_DEBUG=1`` in the environment an error also prints its traceback and
+the warnings raised before it.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
-__all__ = ["main", "CLIError", "COMMAND_MODULES", "build_parser"]
+__all__ = ["main", "CLIError", "COMMAND_MODULES", "build_parser", "USER_ERRORS", "REPORT_BUGS_TO"]
 
 #: Sub-command modules of :mod:`dfhunt.cli`, in the order ``--help`` lists them.
 COMMAND_MODULES = (
@@ -26,9 +46,26 @@ COMMAND_MODULES = (
     "conicity",
 )
 
+#: Where an internal error asks to be reported.
+REPORT_BUGS_TO = "the dfhunt issue tracker"
+
+#: Exit statuses (see the module docstring).
+EXIT_INTERNAL_ERROR = 1
+EXIT_USER_ERROR = 2
+EXIT_INTERRUPTED = 128 + 2  # 128 + SIGINT
+EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE
+#: Most warnings listed, one line each, after a successful command.
+MAX_WARNING_LINES = 10
+
 
 class CLIError(Exception):
     """A user error on the command line (exit status 2, one line on stderr)."""
+
+
+#: Exceptions that are the user's to fix: one line on stderr and exit status 2.  Anything
+#: else escaping a command is a bug in dfhunt (exit status 1).  ``FileExistsError`` is an
+#: ``OSError``; it is listed because refusing to overwrite a file is the commonest case.
+USER_ERRORS = (CLIError, ValueError, FileExistsError, OSError)
 
 
 class _OneLineParser(argparse.ArgumentParser):
@@ -45,6 +82,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _OneLineParser(
         prog="dfhunt",
         description="Describing-function analysis of wheelset hunting (Garg's report and beyond).",
+        epilog="Exit status: 0 success, 2 user error (one line on stderr), 1 internal error "
+               "(DFHUNT_DEBUG=1 shows the traceback), 130 interrupted.",
     )
     parser.add_argument("--version", action="version", version=f"dfhunt {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_OneLineParser)
@@ -55,27 +94,97 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv=None) -> int:
-    """Entry point of the ``dfhunt`` command; returns the exit status."""
-    try:
-        parser = build_parser()
-        args = parser.parse_args(argv)
-        status = args.func(args)
-        return 0 if status is None else int(status)
-    except BrokenPipeError:
-        # the reader went away (e.g. `dfhunt curve | head`): stop quietly, as Unix tools do
-        import os
+def _debug() -> bool:
+    return os.environ.get("DFHUNT_DEBUG", "") not in ("", "0")
 
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-        return 128 + 13  # 128 + SIGPIPE
-    except (CLIError, ValueError, FileExistsError, OSError, TypeError, KeyError) as exc:
-        msg = " ".join(str(exc).split()) or exc.__class__.__name__
-        print(f"dfhunt: error: {msg}", file=sys.stderr)
-        return 2
+
+def _say(text: str) -> None:
+    print(f"dfhunt: {text}", file=sys.stderr, flush=True)
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+def _warning_lines(caught) -> list:
+    """Each distinct recorded warning as one line (at most :data:`MAX_WARNING_LINES` unless debugging)."""
+    counts = {}
+    for w in caught:
+        key = (_one_line(w.message), w.category.__name__, os.path.basename(w.filename), w.lineno)
+        counts[key] = counts.get(key, 0) + 1
+    lines = [f"warning: {message} ({category} in {filename}:{lineno}" + (f", {n} times)" if n > 1 else ")")
+             for (message, category, filename, lineno), n in counts.items()]
+    if len(lines) > MAX_WARNING_LINES and not _debug():
+        extra = len(lines) - MAX_WARNING_LINES
+        lines = lines[:MAX_WARNING_LINES] + [f"warning: ... and {extra} more (DFHUNT_DEBUG=1 lists them)"]
+    return lines
+
+
+def _run_command(args, caught: list) -> int:
+    """Run the parsed command, recording its warnings into ``caught``; print them on success."""
+    import warnings
+
+    with warnings.catch_warnings(record=True) as recorded:
+        try:
+            status = args.func(args)
+            sys.stdout.flush()  # a closed pipe shows here, inside main, not at interpreter exit
+        finally:
+            caught.extend(recorded)
+    for line in _warning_lines(caught):
+        _say(line)
+    return 0 if status is None else int(status)
+
+
+def _report_error(exc: BaseException, line: str, caught: list) -> None:
+    """The one-line error; with ``DFHUNT_DEBUG=1`` first the traceback and the warnings."""
+    if _debug():
+        import traceback
+
+        traceback.print_exception(type(exc), exc, exc.__traceback__, file=sys.stderr)
+        for warning in _warning_lines(caught):
+            _say(warning)
+    _say(line)
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``dfhunt`` command; returns the exit status.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after ``dfhunt`` (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0 on success, 2 for a user error, 1 for an internal error, 130 when
+        interrupted, 141 when standard output was closed (see the module docstring).
+    """
+    caught: list = []  # warnings recorded while the command ran
+    try:
+        try:
+            parser = build_parser()
+            args = parser.parse_args(argv)
+            return _run_command(args, caught)
+        except BrokenPipeError:
+            # the reader went away (e.g. `dfhunt curve | head`): stop quietly, as Unix tools do
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+            return EXIT_BROKEN_PIPE
+        except USER_ERRORS as exc:
+            _report_error(exc, f"error: {_one_line(exc) or type(exc).__name__}", caught)
+            return EXIT_USER_ERROR
+        except Exception as exc:  # a bug in dfhunt: say so, do not dress it up as the user's error
+            message = _one_line(exc)
+            _report_error(exc, f"internal error: {type(exc).__name__}"
+                               + (f": {message}" if message else "")
+                               + f" (please report this at {REPORT_BUGS_TO} with the command line"
+                               + ("" if _debug() else "; DFHUNT_DEBUG=1 shows the traceback") + ")",
+                          caught)
+            return EXIT_INTERNAL_ERROR
     except KeyboardInterrupt:
-        print("dfhunt: interrupted", file=sys.stderr)
-        return 130
+        _say("interrupted")
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,4 +1,11 @@
-"""Option parsing shared by the sub-commands: model, profiles, amplitude ranges, output."""
+"""Option parsing shared by the sub-commands: model, profiles, amplitude ranges, output.
+
+The ``add_*`` functions run while the parser is built (``dfhunt --help``), so this
+module imports nothing heavy at module level: numpy and the compute layers are
+imported inside the functions that parse values or write results, which run only
+for the command being executed.  The choices the parser lists come from
+:mod:`._choices`.
+"""
 
 from __future__ import annotations
 
@@ -8,12 +15,15 @@ import math
 import sys
 from decimal import Decimal, InvalidOperation
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import numpy as np
+from ._choices import CONICITY_DF_VARIANTS, PRESETS
 
-from ..results import to_jsonable
-from ..wheelset.parameters import WheelsetParameters, available_presets, get_preset
-from ..wheelset.profile import PolynomialProfile, get_profile
+if TYPE_CHECKING:  # annotations only; never imported at run time
+    import numpy as np
+
+    from ..wheelset.parameters import WheelsetParameters
+    from ..wheelset.profile import PolynomialProfile
 
 __all__ = [
     "add_conicity_df_option",
@@ -41,7 +51,7 @@ def parse_float(text: str, name: str) -> float:
 def add_model_options(parser) -> None:
     """``--preset P`` and repeatable ``--set NAME=VALUE``."""
     parser.add_argument("--preset", default=DEFAULT_PRESET,
-                        help=f"parameter preset ({', '.join(available_presets())}; default {DEFAULT_PRESET})")
+                        help=f"parameter preset ({', '.join(PRESETS)}; default {DEFAULT_PRESET})")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="override a parameter in the preset's units, e.g. --set k_y=2e4 or "
                              "--set k_track=inf (repeatable)")
@@ -49,6 +59,8 @@ def add_model_options(parser) -> None:
 
 def params_from_args(args) -> WheelsetParameters:
     """The preset of ``args.preset`` with ``args.overrides`` applied (validated)."""
+    from ..wheelset.parameters import WheelsetParameters, get_preset
+
     params = get_preset(args.preset)
     changes = {}
     for item in args.overrides:
@@ -69,6 +81,8 @@ def parse_range(text: str, name: str = "--amplitudes") -> np.ndarray:
     Grid points are computed in decimal arithmetic, so ``0.005:0.195:0.01`` is
     exactly 20 points.
     """
+    import numpy as np
+
     text = text.strip()
     if not text:
         raise ValueError(f"{name}: empty value; use START:STOP:STEP or a comma list")
@@ -102,6 +116,8 @@ def parse_range(text: str, name: str = "--amplitudes") -> np.ndarray:
 
 def parse_amplitudes(text: str, name: str = "--amplitudes") -> np.ndarray:
     """An amplitude grid (>= 0) from ``START:STOP:STEP`` or a comma list."""
+    import numpy as np
+
     arr = parse_range(text, name)
     if np.any(arr < 0):
         raise ValueError(f"{name}: amplitudes must be >= 0; got {arr[arr < 0][0]}")
@@ -122,6 +138,8 @@ def add_profile_options(parser, *, default: str | None = DEFAULT_PROFILE) -> Non
 
 def parse_profile(text: str, length_unit: str, max_amplitude: float | None = None) -> PolynomialProfile:
     """A profile from a built-in name, ``cone:ALPHA``, ``poly:a0,a1,...`` or a JSON file."""
+    from ..wheelset.profile import PolynomialProfile, get_profile
+
     lim = math.inf if max_amplitude is None else parse_float(str(max_amplitude), "--max-amplitude")
     if not lim > 0:
         raise ValueError(f"--max-amplitude must be > 0; got {lim}")
@@ -164,12 +182,16 @@ def profile_from_args(args, params: WheelsetParameters) -> PolynomialProfile:
 
 def print_json(data, stream=None) -> None:
     """Print ``data`` as indented JSON (NaN/inf as null)."""
+    from ..results import to_jsonable
+
     stream = stream or sys.stdout
     stream.write(json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n")
 
 
 def print_table(columns: dict, units: dict, stream=None, *, floatfmt: str = "{:.6g}") -> None:
     """Print columns as an aligned text table with a units row."""
+    import numpy as np
+
     stream = stream or sys.stdout
     names = list(columns)
     rows = []
@@ -280,8 +302,6 @@ def prepare_output_dir(path, force: bool):
 def add_conicity_df_option(parser, *, default: str = "report", allow_both: bool = False,
                            purpose: str = "") -> None:
     """``--conicity-df report|sidf[|both]``: which effective-conicity describing function (errata 5)."""
-    from ..wheelset.report_df import CONICITY_DF_VARIANTS
-
     choices = CONICITY_DF_VARIANTS + (("both",) if allow_both else ())
     parser.add_argument(
         "--conicity-df", choices=choices, default=default,

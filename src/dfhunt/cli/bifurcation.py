@@ -7,11 +7,7 @@ import os
 import sys
 from pathlib import Path
 
-import numpy as np
-
-from ..results import describe_blocks, to_jsonable, write_text_safely
-from ..wheelset.hunting import SPEED_METHODS, bifurcation_diagram
-from ..wheelset.report_df import CONICITY_DF_VARIANTS
+from ._choices import SPEED_METHODS
 from ._common import (
     add_conicity_df_option,
     add_flange_option,
@@ -52,12 +48,19 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    params = params_from_args(args)
-    profile = profile_from_args(args, params)
+    import numpy as np
+
+    # option values first: a malformed number is refused before the model layers are imported
     amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
     speeds = parse_range(args.speeds, "--speeds") if args.speeds else None
     if speeds is not None and np.any(speeds <= 0):
         raise ValueError(f"--speeds: speeds must be > 0; got {args.speeds!r}")
+    from ..results import describe_blocks, to_jsonable, write_text_safely
+    from ..wheelset.hunting import bifurcation_diagram
+    from ..wheelset.report_df import CONICITY_DF_VARIANTS
+
+    params = params_from_args(args)
+    profile = profile_from_args(args, params)
     out = Path(args.out)
     prepare_output_dir(out, args.force)
     variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)

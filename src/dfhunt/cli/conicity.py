@@ -4,17 +4,16 @@ from __future__ import annotations
 
 import re
 
-import numpy as np
-
-from ..geometry.conicity import CONICITY_METHODS, equivalent_conicity, read_delta_r_table
+from ._choices import CONICITY_METHODS
 from ._common import add_output_options, emit_result, parse_amplitudes, parse_range
 from .contact import add_geometry_options, contact_from_args
 from . import CLIError
 
 DEFAULT_AMPLITUDES = "1:7.5:0.1"
 TABLE_COLUMNS = ("amplitude", "conicity", "valid", "reason", "wavelength")
-#: Lateral grid (mm) of the contact computation when conicity starts from profiles.
-CONTACT_Y = np.round(np.arange(-120, 121) * 0.1, 10)
+#: Lateral grid (mm) of the contact computation when conicity starts from profiles:
+#: -12 to 12 mm in steps of 0.1 mm (the same grid as ``--y -12:12:0.1``).
+CONTACT_Y = "-12:12:0.1"
 
 
 def register(subparsers) -> None:
@@ -39,17 +38,21 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
+    import numpy as np
+
     amps = parse_amplitudes(args.amplitudes)
     if args.y is not None and args.delta_r:
         raise CLIError("--y applies to --wheel/--rail input; a --delta-r table brings its own grid")
     if args.delta_r and (args.wheel or args.rail):
         raise CLIError("give either --delta-r FILE or --wheel/--rail profiles, not both")
+    from ..geometry.conicity import equivalent_conicity, read_delta_r_table
+
     if args.delta_r:
         table = read_delta_r_table(args.delta_r)
         source = f"Delta_r table {args.delta_r}"
         kw = {}
     elif args.wheel and args.rail:
-        g = contact_from_args(args, CONTACT_Y if args.y is None else parse_range(args.y, "--y"))
+        g = contact_from_args(args, parse_range(CONTACT_Y if args.y is None else args.y, "--y"))
         table = g.delta_r_table()
         source = f"contact of {g.wheel_right} on {g.rail_right} (gauge {g.setup.gauge:g} mm)"
         kw = {"r0": 0.5 * (g.setup.radius_right + g.setup.radius_left),

@@ -5,14 +5,12 @@ from __future__ import annotations
 import math
 import re
 
-from ..geometry.contact import DEFAULT_Y_GRID, LATERAL_REFERENCES, ContactSetup, contact_geometry
-from ..geometry.profiles import read_profile
+from ._choices import CONTACT_SETUP_DEFAULTS, LATERAL_REFERENCES
 from ._common import add_output_options, emit_result, parse_float, parse_range
 
 DEFAULT_Y = "-8:8:0.1"
 TABLE_COLUMNS = ("y", "delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle_left",
                  "y_wheel_right", "y_wheel_left", "valid", "reason")
-_DEFAULTS = ContactSetup()
 
 
 def parse_inclination(text: str) -> float:
@@ -42,12 +40,12 @@ def add_geometry_options(p, *, wheel_required: bool = True) -> None:
                         "70 mm from the flange back, z(0) = 0 (e.g. for measured wheels)")
     p.add_argument("--drop-duplicates", action="store_true", help="drop repeated profile points")
     g = p.add_argument_group("contact set-up (defaults: EN 15302 reference set-up)")
-    g.add_argument("--gauge", type=float, default=_DEFAULTS.gauge, help="track gauge [mm] (default %(default)s)")
-    g.add_argument("--gauge-depth", type=float, default=_DEFAULTS.gauge_depth,
+    g.add_argument("--gauge", type=float, default=CONTACT_SETUP_DEFAULTS["gauge"], help="track gauge [mm] (default %(default)s)")
+    g.add_argument("--gauge-depth", type=float, default=CONTACT_SETUP_DEFAULTS["gauge_depth"],
                    help="depth of the gauge points below the top of rail [mm] (default %(default)s)")
-    g.add_argument("--flange-back-spacing", type=float, default=_DEFAULTS.flange_back_spacing,
+    g.add_argument("--flange-back-spacing", type=float, default=CONTACT_SETUP_DEFAULTS["flange_back_spacing"],
                    help="distance between the flange backs [mm] (default %(default)s)")
-    g.add_argument("--wheel-radius", type=float, default=_DEFAULTS.radius_right,
+    g.add_argument("--wheel-radius", type=float, default=CONTACT_SETUP_DEFAULTS["radius_right"],
                    help="wheel radius on the measuring circle, both wheels [mm] (default %(default)s)")
     g.add_argument("--left-wheel-radius", type=float, default=None,
                    help="left wheel radius if different [mm]")
@@ -63,6 +61,9 @@ def add_geometry_options(p, *, wheel_required: bool = True) -> None:
 
 def contact_from_args(args, y=None):
     """The ContactGeometry of the files and set-up named in ``args``."""
+    from ..geometry.contact import DEFAULT_Y_GRID, ContactSetup, contact_geometry
+    from ..geometry.profiles import read_profile
+
     kw = {"unit": args.profile_unit, "duplicates": "drop" if args.drop_duplicates else "raise"}
 
     def wheel(path):

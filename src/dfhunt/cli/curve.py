@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 
-from ..wheelset.closed_form import critical_speed_curve
 from ._common import (
     add_conicity_df_option,
     add_flange_option,
@@ -48,9 +47,12 @@ def profile_note(profile) -> str:
 
 
 def run(args) -> int:
+    # option values first: a malformed number is refused before the model layers are imported
+    amps = parse_amplitudes(args.amplitudes)
+    from ..wheelset.closed_form import critical_speed_curve
+
     params = params_from_args(args)
     profile = profile_from_args(args, params)
-    amps = parse_amplitudes(args.amplitudes)
     flange = flange_from_args(args, params, profile)
     curve = critical_speed_curve(params, profile, amps, conicity_df=args.conicity_df,
                                  lateral_blocks=flange)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from ..wheelset.hunting import HUNTING_METHODS, hunting_limit_cycles
+from ._choices import HUNTING_METHODS
 from ._common import (
     add_conicity_df_option,
     add_flange_option,
@@ -47,10 +47,13 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    params = params_from_args(args)
-    profile = profile_from_args(args, params)
+    # option values first: a malformed number is refused before the model layers are imported
     speed = parse_float(args.speed, "--speed")
     amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
+    from ..wheelset.hunting import hunting_limit_cycles
+
+    params = params_from_args(args)
+    profile = profile_from_args(args, params)
     result = hunting_limit_cycles(params, profile, speed, method=args.method,
                                   conicity_df=args.conicity_df,
                                   lateral_blocks=flange_from_args(args, params, profile), amplitudes=amps)

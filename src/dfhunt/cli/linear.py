@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..wheelset.linear import LINEAR_METHODS, linear_stability
+from ._choices import LINEAR_METHODS
 from ._common import add_model_options, params_from_args, parse_float, print_json
 
 DEFAULT_CONICITY = 0.05
@@ -24,8 +24,11 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    params = params_from_args(args)
+    # option values first: a malformed number is refused before the model layers are imported
     alpha = parse_float(args.conicity, "--conicity")
+    from ..wheelset.linear import LINEAR_METHODS, linear_stability
+
+    params = params_from_args(args)
     results = {m: linear_stability(params, alpha, method=m) for m in LINEAR_METHODS}
     r = results[args.method]
     spread = max(abs(x.critical_speed - r.critical_speed) for x in results.values())

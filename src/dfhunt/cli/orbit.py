@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 import sys
 
-from ..wheelset.orbits import orbit_branch, periodic_orbits
 from ._common import (
     add_conicity_df_option,
     add_flange_option,
@@ -48,6 +47,8 @@ def register(subparsers) -> None:
 
 
 def _branch(args, params, profile, blocks, L, T):
+    from ..wheelset.orbits import orbit_branch
+
     if "," in args.speed or ":" in args.speed:
         raise ValueError("--branch needs a single --speed (the starting speed of the continuation)")
     parts = args.branch.split(":")
@@ -68,11 +69,14 @@ def _branch(args, params, profile, blocks, L, T):
 
 
 def run(args) -> int:
-    params = params_from_args(args)
-    profile = profile_from_args(args, params)
+    # option values first: a malformed number is refused before the model layers are imported
     speeds = parse_range(args.speed, "--speed")
     if speeds.size > MAX_SPEEDS:
         raise ValueError(f"--speed: {speeds.size} speeds requested; at most {MAX_SPEEDS} per call")
+    from ..wheelset.orbits import periodic_orbits
+
+    params = params_from_args(args)
+    profile = profile_from_args(args, params)
     blocks = flange_from_args(args, params, profile)
     L, T = params.units.length, params.units.time
     orbits, failures, extra = [], [], {}

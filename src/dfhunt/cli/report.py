@@ -12,13 +12,6 @@ from __future__ import annotations
 import json
 import os
 
-import numpy as np
-
-from ..results import describe_blocks, to_jsonable, write_text_safely
-from ..wheelset.appendix_c import APPENDIX_C
-from ..wheelset.closed_form import critical_speed_curve
-from ..wheelset.linear import LINEAR_METHODS, linear_stability
-from ..wheelset.report_df import CONICITY_DF_VARIANTS
 from ._common import (
     DEFAULT_PRESET,
     prepare_output_dir,
@@ -65,10 +58,19 @@ def _is_report_default(args) -> bool:
 
 
 def run(args) -> int:
-    params = params_from_args(args)
-    profile = profile_from_args(args, params)
+    import numpy as np
+
+    # option values first: a malformed number is refused before the model layers are imported
     amps = parse_amplitudes(args.amplitudes)
     alpha = parse_float(args.conicity, "--conicity")
+    from ..results import describe_blocks, to_jsonable, write_text_safely
+    from ..wheelset.appendix_c import APPENDIX_C
+    from ..wheelset.closed_form import critical_speed_curve
+    from ..wheelset.linear import LINEAR_METHODS, linear_stability
+    from ..wheelset.report_df import CONICITY_DF_VARIANTS
+
+    params = params_from_args(args)
+    profile = profile_from_args(args, params)
     out = prepare_output_dir(args.out, args.force)
 
     L, T = params.units.length, params.units.time
