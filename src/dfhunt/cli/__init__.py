@@ -13,10 +13,11 @@ Exit statuses and what goes to standard error (:func:`main`):
   ``dfhunt: warning: ...``;
 * 2 — a user error: :class:`CLIError` (usage errors included), ``ValueError``,
   ``FileExistsError`` and the other ``OSError`` file errors; one line
-  ``dfhunt: error: ...`` and nothing else (warnings raised on the way to the error are
-  dropped: the error explains the refusal);
+  ``dfhunt: error: ...`` and nothing else — warnings raised on the way are not
+  printed, but when numpy warned of a floating-point overflow / invalid value /
+  division by zero first, the line names the first one as the likely cause;
 * 1 — an unexpected exception, i.e. a bug in dfhunt: one line ``dfhunt: internal
-  error: <Type>: <message> (please report this ...)``;
+  error: <Type>: <message> (please report this ...)``, with the same numerical cause;
 * 130 — interrupted (SIGINT / Ctrl-C) at any moment after start-up, imports
   included: one line ``dfhunt: interrupted``, no traceback;
 * 141 — the reader of standard output went away (``dfhunt curve | head``): quietly.
@@ -30,6 +31,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import re
 import sys
 
 __all__ = ["main", "CLIError", "COMMAND_MODULES", "build_parser", "USER_ERRORS", "REPORT_BUGS_TO"]
@@ -56,6 +58,8 @@ EXIT_INTERRUPTED = 128 + 2  # 128 + SIGINT
 EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE
 #: Most warnings listed, one line each, after a successful command.
 MAX_WARNING_LINES = 10
+#: numpy's floating-point warnings (``np.errstate``), named as the cause of an error that follows.
+_FLOATING_POINT_WARNING = re.compile(r"(overflow|underflow|invalid value|divide by zero) encountered")
 
 
 class CLIError(Exception):
@@ -108,16 +112,23 @@ def _one_line(text: str) -> str:
 
 def _warning_lines(caught) -> list:
     """Each distinct recorded warning as one line (at most :data:`MAX_WARNING_LINES` unless debugging)."""
-    counts = {}
-    for w in caught:
-        key = (_one_line(w.message), w.category.__name__, os.path.basename(w.filename), w.lineno)
-        counts[key] = counts.get(key, 0) + 1
-    lines = [f"warning: {message} ({category} in {filename}:{lineno}" + (f", {n} times)" if n > 1 else ")")
-             for (message, category, filename, lineno), n in counts.items()]
+    distinct = dict.fromkeys(
+        f"warning: {_one_line(w.message)} ({w.category.__name__} in {os.path.basename(w.filename)}:{w.lineno})"
+        for w in caught)
+    lines = list(distinct)
     if len(lines) > MAX_WARNING_LINES and not _debug():
         extra = len(lines) - MAX_WARNING_LINES
         lines = lines[:MAX_WARNING_LINES] + [f"warning: ... and {extra} more (DFHUNT_DEBUG=1 lists them)"]
     return lines
+
+
+def _numerical_cause(caught) -> str:
+    """`` (...)``: the first numpy floating-point warning before an error, as its likely cause."""
+    for w in caught:
+        if issubclass(w.category, RuntimeWarning) and _FLOATING_POINT_WARNING.search(str(w.message)):
+            return (f" (numpy warned first: {_one_line(w.message)} in {os.path.basename(w.filename)}:"
+                    f"{w.lineno}, so an input is probably far outside its usual range)")
+    return ""
 
 
 def _run_command(args, caught: list) -> int:
@@ -172,12 +183,14 @@ def main(argv=None) -> int:
             os.dup2(devnull, sys.stdout.fileno())
             return EXIT_BROKEN_PIPE
         except USER_ERRORS as exc:
-            _report_error(exc, f"error: {_one_line(exc) or type(exc).__name__}", caught)
+            _report_error(exc, f"error: {_one_line(exc) or type(exc).__name__}{_numerical_cause(caught)}",
+                          caught)
             return EXIT_USER_ERROR
         except Exception as exc:  # a bug in dfhunt: say so, do not dress it up as the user's error
             message = _one_line(exc)
             _report_error(exc, f"internal error: {type(exc).__name__}"
                                + (f": {message}" if message else "")
+                               + _numerical_cause(caught)
                                + f" (please report this at {REPORT_BUGS_TO} with the command line"
                                + ("" if _debug() else "; DFHUNT_DEBUG=1 shows the traceback") + ")",
                           caught)
