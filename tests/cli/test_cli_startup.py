@@ -71,18 +71,22 @@ def test_usage_errors_import_nothing_heavy(args):
     assert loaded(modules, HEAVY + COMPUTE) == []
 
 
-@pytest.mark.parametrize("args, match", [
-    (["curve", "--amplitudes", "x:y"], "START:STOP:STEP"),
-    (["linear", "--conicity", "abc"], "not a number"),
-    (["limit-cycles", "--speed", "fast"], "not a number"),
-    (["orbit", "--speed", "1:2:0"], "STEP"),
-    (["report", "--amplitudes", "0.1:0.0:0.01"], "STOP"),
-    (["bifurcation", "--out", "never-created", "--speeds=-1,2"], "> 0"),
+@pytest.mark.parametrize("args, match, not_loaded", [
+    (["curve", "--amplitudes", "x:y"], "START:STOP:STEP", HEAVY + COMPUTE),
+    (["curve", "--amplitudes", "0.01,inf"], "finite", HEAVY + COMPUTE),
+    (["linear", "--conicity", "abc"], "not a number", HEAVY + COMPUTE),
+    (["limit-cycles", "--speed", "fast"], "not a number", HEAVY + COMPUTE),
+    (["orbit", "--speed", "1:2:0"], "STEP", HEAVY + COMPUTE),
+    (["report", "--amplitudes", "0.1:0.0:0.01"], "STOP", HEAVY + COMPUTE),
+    # well-formed numbers out of range: numpy holds them, still no model layer
+    (["curve", "--amplitudes=-0.1,0.1"], ">= 0", HEAVY),
+    (["bifurcation", "--out", "never-created", "--speeds=-1,2"], "> 0", HEAVY),
 ])
-def test_malformed_values_refused_before_the_model_loads(args, match, tmp_path):
+def test_malformed_values_refused_before_the_model_loads(args, match, not_loaded, tmp_path):
     status, modules, err = probe(args, cwd=tmp_path)
     assert status == 2 and match in err and err.count("\n") == 1
-    assert loaded(modules, HEAVY) == []
+    assert loaded(modules, not_loaded) == []
+    assert loaded(modules, ("dfhunt.wheelset", "dfhunt.engine", "dfhunt.geometry")) == []
     assert not (tmp_path / "never-created").exists()
 
 

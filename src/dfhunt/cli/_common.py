@@ -79,10 +79,9 @@ def parse_range(text: str, name: str = "--amplitudes") -> np.ndarray:
     """Parse ``START:STOP:STEP`` (STOP included when on the grid) or a comma list.
 
     Grid points are computed in decimal arithmetic, so ``0.005:0.195:0.01`` is
-    exactly 20 points.
+    exactly 20 points.  The text is checked before numpy is imported, so a malformed
+    value is refused at once.
     """
-    import numpy as np
-
     text = text.strip()
     if not text:
         raise ValueError(f"{name}: empty value; use START:STOP:STEP or a comma list")
@@ -103,22 +102,23 @@ def parse_range(text: str, name: str = "--amplitudes") -> np.ndarray:
         n = int((stop - start) / step)
         if n > 1_000_000:
             raise ValueError(f"{name}: {text!r} gives more than 1,000,000 points")
-        values = [start + i * step for i in range(n + 1)]
-        return np.array([float(v) for v in values])
-    vals = [parse_float(p.strip(), name) for p in text.split(",") if p.strip()]
-    if not vals:
-        raise ValueError(f"{name}: {text!r} holds no numbers")
-    arr = np.array(vals)
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: values must be finite; got {text!r}")
-    return arr
+        values = [float(start + i * step) for i in range(n + 1)]
+    else:
+        values = [parse_float(p.strip(), name) for p in text.split(",") if p.strip()]
+        if not values:
+            raise ValueError(f"{name}: {text!r} holds no numbers")
+        if not all(math.isfinite(v) for v in values):
+            raise ValueError(f"{name}: values must be finite; got {text!r}")
+    import numpy as np
+
+    return np.array(values)
 
 
 def parse_amplitudes(text: str, name: str = "--amplitudes") -> np.ndarray:
     """An amplitude grid (>= 0) from ``START:STOP:STEP`` or a comma list."""
+    arr = parse_range(text, name)
     import numpy as np
 
-    arr = parse_range(text, name)
     if np.any(arr < 0):
         raise ValueError(f"{name}: amplitudes must be >= 0; got {arr[arr < 0][0]}")
     return arr

@@ -48,11 +48,11 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    import numpy as np
-
     # option values first: a malformed number is refused before the model layers are imported
     amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
     speeds = parse_range(args.speeds, "--speeds") if args.speeds else None
+    import numpy as np
+
     if speeds is not None and np.any(speeds <= 0):
         raise ValueError(f"--speeds: speeds must be > 0; got {args.speeds!r}")
     from ..results import describe_blocks, to_jsonable, write_text_safely

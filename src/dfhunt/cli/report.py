@@ -58,11 +58,11 @@ def _is_report_default(args) -> bool:
 
 
 def run(args) -> int:
-    import numpy as np
-
     # option values first: a malformed number is refused before the model layers are imported
     amps = parse_amplitudes(args.amplitudes)
     alpha = parse_float(args.conicity, "--conicity")
+    import numpy as np
+
     from ..results import describe_blocks, to_jsonable, write_text_safely
     from ..wheelset.appendix_c import APPENDIX_C
     from ..wheelset.closed_form import critical_speed_curve
