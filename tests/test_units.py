@@ -27,3 +27,29 @@ def test_unknown_system_and_dimension():
         get_unit_system("cgs")
     with pytest.raises(ValueError, match="base dimension"):
         SI.factor_to_si({"charge": 1})
+
+
+def test_length_factor_against_the_definitions():
+    # 1 ft = 12 in = 0.3048 m exactly; 1 in = 25.4 mm exactly
+    from dfhunt.units import LENGTH_UNITS, length_factor
+
+    assert length_factor("ft", "m") == 0.3048
+    assert length_factor("m", "mm") == 1000.0
+    assert math.isclose(length_factor("ft", "in"), 12.0, rel_tol=1e-15)
+    assert math.isclose(length_factor("in", "mm"), 25.4, rel_tol=1e-15)
+    for a in LENGTH_UNITS:
+        assert length_factor(a, a) == 1.0
+        for b in LENGTH_UNITS:
+            assert math.isclose(length_factor(a, b) * length_factor(b, a), 1.0, rel_tol=1e-15)
+    # the unit systems use the same table
+    assert US_CUSTOMARY.factor_to_si({"length": 1}) == length_factor("ft", "m")
+    assert get_unit_system("mm").factor_to_si({"length": 1}) == length_factor("mm", "m")
+
+
+@pytest.mark.parametrize("args", [("furlong", "m"), ("ft", "yd"), (None, "m")])
+def test_length_factor_unknown_unit_names_it_and_lists_the_known_ones(args):
+    from dfhunt.units import length_factor
+
+    bad = args[0] if args[0] != "ft" else args[1]
+    with pytest.raises(ValueError, match=rf"unknown length unit {bad!r}.*ft, in, m, mm"):
+        length_factor(*args)

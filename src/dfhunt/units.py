@@ -15,10 +15,52 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Mapping
 
-__all__ = ["UnitSystem", "US_CUSTOMARY", "SI", "MM_N_KG_S", "UNIT_SYSTEMS", "get_unit_system"]
+__all__ = ["UnitSystem", "US_CUSTOMARY", "SI", "MM_N_KG_S", "UNIT_SYSTEMS", "get_unit_system",
+           "LENGTH_UNITS", "length_factor"]
 
 #: Base dimensions understood by :class:`UnitSystem`.
 BASE_DIMENSIONS = ("mass", "force", "length", "time")
+
+#: Length units known to dfhunt and their size in metres (exact by definition: the
+#: international foot is 0.3048 m, the inch 0.0254 m).  The one table of length units:
+#: profiles, tables and unit systems all convert through :func:`length_factor`.
+LENGTH_UNITS = {"m": 1.0, "mm": 1e-3, "ft": 0.3048, "in": 0.0254}
+
+
+def length_factor(from_unit: str, to_unit: str = "m") -> float:
+    """Factor converting a length in ``from_unit`` to ``to_unit`` (multiply by it).
+
+    Parameters
+    ----------
+    from_unit, to_unit : str
+        Keys of :data:`LENGTH_UNITS` (``'m'``, ``'mm'``, ``'ft'``, ``'in'``).
+
+    Returns
+    -------
+    float
+        ``size(from_unit) / size(to_unit)`` (1); exactly 1.0 for equal units.
+
+    Raises
+    ------
+    ValueError
+        For a unit not in :data:`LENGTH_UNITS`, naming it and listing the known ones.
+
+    Examples
+    --------
+    >>> length_factor("ft", "mm")
+    304.8
+    >>> length_factor("in", "ft") == 1 / 12
+    True
+    """
+    for unit in (from_unit, to_unit):
+        if not isinstance(unit, str) or unit not in LENGTH_UNITS:
+            raise ValueError(
+                f"unknown length unit {unit!r}; available: {', '.join(sorted(LENGTH_UNITS))}. "
+                "Convert the data to one of them first."
+            )
+    if from_unit == to_unit:
+        return 1.0
+    return LENGTH_UNITS[from_unit] / LENGTH_UNITS[to_unit]
 
 
 @dataclass(frozen=True)
@@ -85,7 +127,7 @@ US_CUSTOMARY = UnitSystem(
     force="lbf",
     mass="slug",
     time="s",
-    to_si={"length": 0.3048, "force": 4.4482216152605, "mass": 14.593902937206364, "time": 1.0},
+    to_si={"length": LENGTH_UNITS["ft"], "force": 4.4482216152605, "mass": 14.593902937206364, "time": 1.0},
 )
 """The report's units: foot, pound-force, slug, second."""
 
@@ -105,7 +147,7 @@ MM_N_KG_S = UnitSystem(
     force="N",
     mass="kg",
     time="s",
-    to_si={"length": 1e-3, "force": 1.0, "mass": 1.0, "time": 1.0},
+    to_si={"length": LENGTH_UNITS["mm"], "force": 1.0, "mass": 1.0, "time": 1.0},
 )
 """EN 15302 geometry units: millimetre (force, mass and time in SI)."""
 

@@ -155,12 +155,9 @@ class DeltaRTable:
 
     def to_length_unit(self, unit: str) -> "DeltaRTable":
         """The same table in another length unit (``'mm'``, ``'m'``, ``'ft'``, ``'in'``)."""
-        from ..wheelset.profile import _LENGTH_TO_M
+        from ..units import length_factor
 
-        for u, nm in ((unit, "unit"), (self.length_unit, "length_unit")):
-            if u not in _LENGTH_TO_M:
-                raise ValueError(f"`{nm}` must be one of {sorted(_LENGTH_TO_M)}; got {u!r}.")
-        s = _LENGTH_TO_M[self.length_unit] / _LENGTH_TO_M[unit]
+        s = length_factor(self.length_unit, unit)
         return DeltaRTable(self.y * s, self.delta_r * s, unit, self.name)
 
     def to_dict(self) -> dict:

@@ -60,6 +60,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validation import as_amplitudes
+from ..units import LENGTH_UNITS, length_factor
 from .conicity import DeltaRTable
 
 __all__ = ["TabulatedProfile", "GRAVITY_MODELS", "DF_NODES", "DF_QUADRATURES"]
@@ -73,8 +74,6 @@ GRAVITY_MODELS = {
     "delta-r-only": "APPROXIMATION: contact angles unknown; tan(delta_R) - tan(delta_L) ~ 0 and "
                     "tan(delta_R) + tan(delta_L) ~ dDelta_r/dy (exact for a cone)",
 }
-
-_LENGTH_TO_M = {"ft": 0.3048, "m": 1.0, "mm": 1e-3, "in": 0.0254}
 
 
 def _engine_first_harmonic(f, Y, breakpoints):
@@ -168,8 +167,8 @@ class TabulatedProfile:
             raise ValueError(
                 f"`y` must extend on both sides of the centred position 0; got [{y[0]:g}, {y[-1]:g}]."
             )
-        if self.length_unit not in _LENGTH_TO_M:
-            raise ValueError(f"`length_unit` must be one of {sorted(_LENGTH_TO_M)}; got {self.length_unit!r}.")
+        if self.length_unit not in LENGTH_UNITS:
+            raise ValueError(f"`length_unit` must be one of {sorted(LENGTH_UNITS)}; got {self.length_unit!r}.")
         given = [self.tan_delta_right is not None, self.tan_delta_left is not None]
         if any(given) and not all(given):
             raise ValueError("give both `tan_delta_right` and `tan_delta_left`, or neither.")
@@ -323,9 +322,7 @@ class TabulatedProfile:
     # -- units and export ---------------------------------------------------------------------
     def to_length_unit(self, unit: str) -> "TabulatedProfile":
         """The same pair with ``y`` and ``Delta_r`` in another length unit (``'ft'`` for the report's presets)."""
-        if unit not in _LENGTH_TO_M:
-            raise ValueError(f"`unit` must be one of {sorted(_LENGTH_TO_M)}; got {unit!r}.")
-        f = _LENGTH_TO_M[self.length_unit] / _LENGTH_TO_M[unit]
+        f = length_factor(self.length_unit, unit)
         return TabulatedProfile(self.y_grid * f, self.delta_r_grid * f, self.tan_delta_right,
                                 self.tan_delta_left, unit, self.name, self.gravity, self.quadrature)
 

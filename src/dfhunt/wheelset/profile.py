@@ -39,11 +39,10 @@ import numpy as np
 from numpy.polynomial import polynomial as P
 
 from .._validation import check_finite, check_positive
+from ..units import LENGTH_UNITS, length_factor
 
 __all__ = ["PolynomialProfile", "BUILTIN_PROFILES", "get_profile", "available_profiles",
            "GARG_CONICAL_NEW_COEFFICIENTS"]
-
-_LENGTH_TO_M = {"ft": 0.3048, "m": 1.0, "mm": 1e-3, "in": 0.0254}
 
 
 @dataclass(frozen=True)
@@ -97,9 +96,9 @@ class PolynomialProfile:
                 f"got ({lo}, {hi})."
             )
         object.__setattr__(self, "validity", (lo, hi))
-        if self.length_unit not in _LENGTH_TO_M:
+        if self.length_unit not in LENGTH_UNITS:
             raise ValueError(
-                f"`length_unit` must be one of {sorted(_LENGTH_TO_M)}; got {self.length_unit!r}."
+                f"`length_unit` must be one of {sorted(LENGTH_UNITS)}; got {self.length_unit!r}."
             )
 
     # -- construction ------------------------------------------------------
@@ -206,9 +205,7 @@ class PolynomialProfile:
 
     def to_length_unit(self, unit: str) -> "PolynomialProfile":
         """The same physical profile with ``v`` and ``g`` in another length unit."""
-        if unit not in _LENGTH_TO_M:
-            raise ValueError(f"`unit` must be one of {sorted(_LENGTH_TO_M)}; got {unit!r}.")
-        s = _LENGTH_TO_M[self.length_unit] / _LENGTH_TO_M[unit]
+        s = length_factor(self.length_unit, unit)
         coeffs = tuple(c * s ** (1 - n) for n, c in enumerate(self.coefficients))
         lo, hi = self.validity
         return PolynomialProfile(coeffs, (lo * s, hi * s), unit, self.name)
