@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-__all__ = ["as_amplitudes", "check_positive", "check_finite", "check_kwargs"]
+__all__ = ["as_amplitudes", "check_positive", "check_finite", "check_kwargs", "check_choice"]
 
 
 def as_amplitudes(amplitude, name: str = "amplitude", unit: str = "", *, allow_zero: bool = True):
@@ -72,3 +72,42 @@ def check_kwargs(kwargs: dict, func: str) -> None:
     if kwargs:
         names = ", ".join(sorted(kwargs))
         raise TypeError(f"{func}() got unexpected keyword argument(s): {names}")
+
+
+def check_choice(name, registry, what: str, *, hint: str = ""):
+    """Return ``registry[name]`` after checking that ``name`` is one of its keys.
+
+    The one check behind every registry of named choices (routes, methods,
+    presets, profiles, describing functions...).
+
+    Parameters
+    ----------
+    name : str
+        The requested choice.
+    registry : Mapping[str, object]
+        The available choices by name.
+    what : str
+        What is being chosen, as the user names it (e.g. ``"method"``,
+        ``"conicity_df"``, ``"preset"``): it starts the message.
+    hint : str, optional
+        Appended to the message (e.g. how to pass something not in the registry).
+
+    Raises
+    ------
+    ValueError
+        ``"unknown <what> <name>; available: <names>"``, for a name that is not a
+        key of ``registry`` (or not a string).
+
+    Examples
+    --------
+    >>> check_choice("b", {"a": 1, "b": 2}, "route")
+    2
+    >>> check_choice("c", {"a": 1, "b": 2}, "route")
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown route 'c'; available: a, b
+    """
+    if isinstance(name, str) and name in registry:
+        return registry[name]
+    text = f"unknown {what} {name!r}; available: {', '.join(registry)}"
+    raise ValueError(text + (f" {hint}" if hint else ""))
