@@ -25,7 +25,7 @@ from _timing import best_time
 
 import dfhunt
 from dfhunt.wheelset import get_preset, get_profile
-from dfhunt.wheelset.hunting import HUNTING_METHODS, SPEED_METHODS, bifurcation_diagram, hunting_limit_cycles
+from dfhunt.wheelset import HUNTING_METHODS, SPEED_METHODS, bifurcation_diagram, hunting_limit_cycles
 
 REPEATS = 3
 OUT = Path(__file__).resolve().parent / "results" / "limit_cycles.json"

@@ -28,7 +28,7 @@ import numpy as np
 
 import dfhunt
 from dfhunt.wheelset import critical_speed_curve, get_preset, get_profile
-from dfhunt.wheelset.hunting import bifurcation_diagram, hunting_limit_cycles
+from dfhunt.wheelset import bifurcation_diagram, hunting_limit_cycles
 
 OUT = Path(__file__).resolve().parent / "results" / "orbits.json"
 SPEED_WINDOW = (90.0, 190.0)
@@ -80,7 +80,7 @@ def main():
 
     t_branch, branch = timed(lambda: dfhunt.orbit_branch(params, profile, SPEED_WINDOW,
                                                          start_speed=182.0, step=0.02,
-                                                         progress=progress))
+                                                         conicity_df="sidf", progress=progress))
     print(f"orbit continuation: {len(branch)} orbits in {t_branch:.2f} s", flush=True)
     errors = {v: np.array([matched_error(V, Y, s, v, params, profile)
                            for V, Y, s in zip(branch.speed, branch.amplitude, branch.stable)])
@@ -90,7 +90,7 @@ def main():
     Yf, Vf = fold_estimate(branch.speed, branch.amplitude)
     # the fold to more digits: a fine continuation across it, and fold_orbit's maximization
     fine = dfhunt.orbit_branch(params, profile, (185.0, 190.0), start_speed=185.05, step=0.003,
-                               max_step=0.003)
+                               max_step=0.003, conicity_df="sidf")
     Yf_fine, Vf_fine = fold_estimate(fine.speed, fine.amplitude)
     t_fold, fold = timed(lambda: dfhunt.fold_orbit(params, profile, branch))
     hopf_exact = float(critical_speed_curve(params, profile, [0.0]).V_cr[0])  # linear: DF at Y=0

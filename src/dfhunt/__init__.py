@@ -31,7 +31,7 @@ from .wheelset import (
 from .engine import Block, available_blocks, describing_function, dual_input_describing_function, get_block
 # -- limit cycles ---------------------------------------------------------------
 from .engine.limit_cycles import LimitCycle, LimitCycles, ParametricPlant, find_limit_cycles
-from .wheelset.hunting import bifurcation_diagram, hunting_limit_cycles
+from .wheelset import bifurcation_diagram, hunting_limit_cycles
 # -- ground truth (time domain, periodic orbits) ----------------------------------
 from .engine.periodic import (
     PeriodicOrbit,
@@ -39,7 +39,7 @@ from .engine.periodic import (
     shoot_periodic_orbit,
     shoot_with_free_parameter,
 )
-from .wheelset.orbits import (
+from .wheelset import (
     DFAccuracyTable,
     SpeedBranch,
     WheelsetOrbit,
@@ -68,7 +68,7 @@ from .geometry import (  # noqa: E402
 )
 # -- flange contact (issue 7) -------------------------------------------------------
 from .wheelset.flange import flange_contact  # noqa: E402
-from .wheelset.law_brand import FlangeStudy, flange_study, law_brand_profile  # noqa: E402
+from .studies.law_brand import FlangeStudy, flange_study, law_brand_profile  # noqa: E402
 
 __all__ = [
     "__version__",

@@ -35,7 +35,8 @@ EXAMPLES = {
     "polynomial": [dict(coefficients=[0.0, 1.0, 0.5, -2.0, 0.0, 3.0])],
     "relief_damper": [dict(damping=2.0, relief_force=1.0), dict(damping=0.5)],
     "tabulated": [dict(x=[-3.0, -1.2, -0.2, 0.0, 0.5, 1.0, 2.5, 3.0], y=[-2.0, -1.5, -0.3, 0.0, 0.4, 1.1, 1.2, 2.6])],
-    "conicity": [dict(profile=GARG), dict(profile=GARG, variant="report"), dict(profile=CUBIC)],
+    "conicity": [dict(profile=GARG, conicity_df="sidf"), dict(profile=GARG, conicity_df="report"),
+                 dict(profile=CUBIC, conicity_df="sidf")],
     "gravitational_force": [dict(profile=GARG, W=W, l=L), dict(profile=GARG, W=W, l=L, k_track=1e6)],
     "yaw_gravitational_stiffness": [dict(profile=GARG, W=W, l=L), dict(profile=CUBIC, W=W, l=L)],
 }
@@ -113,8 +114,8 @@ def brute_force(blk, A, M=8192, periods=3):
     kind = blk.describing_function_kind
     if kind == "cycle-mean":
         y = blk(x[:, -M:])
-        if getattr(blk, "variant", None) == "report":
-            y = y / x[:, -M:]
+        if getattr(getattr(blk, "conicity_df", None), "name", None) == "report":
+            y = y / x[:, -M:]  # the report's alpha_e*: the cycle mean of the secant conicity
         return y.mean(axis=1)
     if blk.frequency_dependent:
         xdot = OMEGA * A[:, None] * np.cos(theta)[None, :]

@@ -24,7 +24,7 @@ CUBIC = PolynomialProfile((0.0, A1, 0.0, A3), validity=(-0.15, 0.15), name="cubi
 
 def test_cubic_conicity_sidf_and_report_variants():
     Y = np.linspace(0.0, 0.15, 16)
-    sidf = conicity_block(CUBIC).describing_function(Y)
+    sidf = conicity_block(CUBIC, "sidf").describing_function(Y)
     report = conicity_block(CUBIC, "report").describing_function(Y)
     np.testing.assert_allclose(sidf.real, A1 + 0.75 * A3 * Y**2, rtol=1e-14)      # errata item 5
     np.testing.assert_allclose(report.real, A1 + 0.5 * A3 * Y**2, rtol=1e-14)
@@ -101,7 +101,7 @@ class SmoothFlangeProfile:
 
 def test_duck_typed_profile_uses_the_numeric_engine():
     p = SmoothFlangeProfile()
-    blk = conicity_block(p)
+    blk = conicity_block(p, conicity_df="sidf")
     assert not blk.has_closed_form
     for Y in (0.001, 0.005, 0.01):
         ref = 4 / (np.pi * Y) * quad(lambda t: p.conicity_map(Y * np.sin(t)) * np.sin(t), 0, np.pi / 2,
@@ -121,8 +121,10 @@ def test_duck_typed_profile_uses_the_numeric_engine():
 
 
 def test_bad_arguments():
-    with pytest.raises(ValueError, match="variant"):
+    with pytest.raises(ValueError, match="unknown conicity_df 'mean'; available: report, sidf"):
         conicity_block(CUBIC, "mean")
+    with pytest.raises(TypeError, match="renamed `conicity_df=`"):
+        conicity_block(CUBIC, variant="sidf")
     with pytest.raises(ValueError, match="profile"):
         conicity_block(object())
     with pytest.raises(ValueError, match="W"):

@@ -7,7 +7,7 @@ import matplotlib
 matplotlib.use("Agg")
 
 from dfhunt.wheelset import get_preset, get_profile  # noqa: E402
-from dfhunt.wheelset.hunting import bifurcation_diagram  # noqa: E402
+from dfhunt.wheelset.bifurcation import bifurcation_diagram  # noqa: E402
 
 
 def test_single_speed_window():

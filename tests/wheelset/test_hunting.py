@@ -12,7 +12,9 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from dfhunt.wheelset import PolynomialProfile, Wheelset, get_preset, get_profile
+from dfhunt.wheelset.bifurcation import bifurcation_diagram
 from dfhunt.wheelset.hunting import HUNTING_METHODS, hunting_limit_cycles
+from dfhunt.wheelset.quasilinear import QuasiLinearWheelset
 from dfhunt.wheelset.report_df import series_stiffness
 
 BASE = get_preset("garg-base")
@@ -91,9 +93,7 @@ def test_three_routes_agree_and_find_every_cycle(params, profile, speed, variant
 def test_nyquist_plant_is_the_conicity_loop():
     # the Nyquist route's amplitude-dependent plant equals Wheelset.conicity_loop evaluated
     # by python-control with the same K_g*, K_a*
-    from dfhunt.wheelset.hunting import _QuasiLinearWheelset
-
-    prob = _QuasiLinearWheelset(BASE, CONICAL, "report", ())
+    prob = QuasiLinearWheelset(BASE, CONICAL, "report", ())
     V = 150.0
     plant = prob.nyquist_plant(V)
     for Y in (0.01, 0.1, 0.17):
@@ -161,95 +161,6 @@ def test_errors_and_result_api(tmp_path):
     assert r.amplitude.shape == (2,) and r.stable.dtype == bool
 
 
-# -- bifurcation diagram ---------------------------------------------------------
-from dfhunt.wheelset import linear_stability  # noqa: E402
-from dfhunt.wheelset.hunting import SPEED_METHODS, bifurcation_diagram  # noqa: E402
-
-
-@pytest.fixture(scope="module", params=["report", "sidf"])
-def diagrams(request):
-    return {m: bifurcation_diagram(BASE, CONICAL, conicity_df=request.param, method=m)
-            for m in SPEED_METHODS}
-
-
-def test_bifurcation_routes_agree(diagrams):
-    ref = diagrams["closed-form"]
-    assert ref.amplitude.size >= 2000 and ref.valid.all()
-    for m, d in diagrams.items():
-        assert d.speed == pytest.approx(ref.speed, rel=1e-10)
-        assert d.frequency == pytest.approx(ref.frequency, rel=1e-10)
-        assert np.array_equal(d.stable, ref.stable)
-        assert len(d.folds) == len(ref.folds) == 1
-        assert d.folds[0].speed == pytest.approx(ref.folds[0].speed, rel=1e-12)
-        assert d.folds[0].amplitude == pytest.approx(ref.folds[0].amplitude, rel=1e-6)
-
-
-def test_hopf_is_the_linear_critical_speed(diagrams):
-    d = diagrams["closed-form"]
-    a1 = CONICAL.coefficients[1]
-    kg0 = float(series_stiffness(CONICAL.gravitational_stiffness_df(0.0, BASE.W, BASE.l), BASE.k_track))
-    ka0 = float(CONICAL.yaw_gravitational_stiffness_df(0.0, BASE.W, BASE.l))
-    lin = linear_stability(BASE, a1, method="eigenvalues", lateral_stiffness=kg0, yaw_stiffness=ka0)
-    assert d.hopf_speed == pytest.approx(lin.critical_speed, rel=1e-11)
-    assert d.hopf_frequency == pytest.approx(lin.oscillation_frequency, rel=1e-9)
-    assert d.hopf_kind == "supercritical"
-
-
-def test_fold_and_lowest_speed_bound_the_cycle_counts(diagrams):
-    d = diagrams["closed-form"]
-    variant = d.conicity_df
-    fold = d.folds[0]
-    assert fold.kind == "maximum"
-    # independent counts from the spectral abscissa of the quasi-linear matrix
-    assert count_crossings(BASE, CONICAL, fold.speed * (1 - 1e-5), variant) == 2
-    assert count_crossings(BASE, CONICAL, fold.speed * (1 + 1e-5), variant) == 0
-    assert d.lowest_speed_at == "validity limit"
-    assert d.lowest_speed_amplitude == pytest.approx(CONICAL.max_amplitude)
-    assert count_crossings(BASE, CONICAL, d.lowest_speed * (1 - 1e-6), variant) == 0
-    assert count_crossings(BASE, CONICAL, d.lowest_speed * (1 + 1e-6), variant) == 1
-    # branches: stable from the Hopf point to the fold, unstable beyond it
-    br = d.branches
-    assert [b[2] for b in br] == [True, False]
-    assert br[0][0].max() < fold.amplitude < br[1][0].min()
-
-
-def test_diagram_cycles_match_hunting_limit_cycles(diagrams):
-    d = diagrams["harmonic-balance"]
-    r = hunting_limit_cycles(BASE, CONICAL, 182.0, conicity_df=d.conicity_df)
-    for c in r.cycles:
-        k = np.argmin(np.abs(d.amplitude - c.amplitude))
-        assert d.stable[k] == c.stable
-
-
-def test_law_brand_cubic_is_subcritical_without_folds():
-    d = bifurcation_diagram(LAW_BRAND, law_brand_profile(2.5344), method="harmonic-balance")
-    assert d.hopf_kind == "subcritical" and d.folds == ()
-    assert d.lowest_speed_at == "validity limit" and not d.stable.any()
-    lin = linear_stability(LAW_BRAND, 0.05, lateral_stiffness=2 * 0.05 * LAW_BRAND.W / LAW_BRAND.l,
-                           yaw_stiffness=0.05 * LAW_BRAND.W * LAW_BRAND.l)
-    assert d.hopf_speed == pytest.approx(lin.critical_speed, rel=1e-11)
-
-
-def test_diagram_outputs(diagrams, tmp_path):
-    import json
-
-    import matplotlib.pyplot as plt
-
-    d = diagrams["closed-form"]
-    text = d.to_csv(tmp_path / "b.csv")
-    lines = text.splitlines()
-    assert lines[0].startswith("# units:") and "speed=ft/s" in lines[0]
-    assert len(lines) == 2 + d.amplitude.size
-    js = d.to_dict()
-    json.dumps(js, allow_nan=False)
-    assert js["units"]["speed"] == "ft/s" and js["folds"][0]["kind"] == "maximum"
-    h = d.plot()
-    assert h.figure is not None
-    plt.close(h.figure)
-    with pytest.raises(ValueError, match="start at 0"):
-        bifurcation_diagram(BASE, CONICAL, amplitudes=[0.01, 0.1])
-
-
 def test_flange_contact_flows_through_every_route():
     from dfhunt.wheelset.flange import flange_contact
 
@@ -292,33 +203,6 @@ def test_routes_agree_at_random_speeds(speed, variant):
     # stability alternates along the amplitude axis (stable, unstable, ...)
     if len(res[0]) == 2:
         assert [c.stable for c in res[0]] == [True, False]
-
-
-@pytest.mark.parametrize("method", ["closed-form", "harmonic-balance"])
-def test_speed_table_matches_hunting_limit_cycles(method):
-    speeds = [120.0, 150.0, 182.0, 183.5, 190.0]
-    d = bifurcation_diagram(BASE, CONICAL, method=method, speeds=speeds)
-    assert [row["speed"] for row in d.speed_table] == speeds and d.speed_window == (120.0, 190.0)
-    for row in d.speed_table:
-        cyc = hunting_limit_cycles(BASE, CONICAL, row["speed"], method="harmonic-balance").cycles
-        assert row["amplitude"] == pytest.approx([c.amplitude for c in cyc], rel=1e-10)
-        assert row["frequency"] == pytest.approx([c.frequency for c in cyc], rel=1e-10)
-        assert row["stable"] == [c.stable for c in cyc]
-    with pytest.raises(ValueError, match="speeds"):
-        bifurcation_diagram(BASE, CONICAL, speeds=[-1.0])
-
-
-def test_critical_speed_at_amplitude_every_route_keeps_shape():
-    from dfhunt.wheelset import critical_speed_curve
-    from dfhunt.wheelset.hunting import critical_speed_at_amplitude
-
-    Y = np.array([[0.0, 0.05, 0.1], [0.12, 0.15, 0.18]])
-    ref = critical_speed_curve(BASE, CONICAL, Y.ravel(), conicity_df="sidf")
-    for m in SPEED_METHODS:
-        out = critical_speed_at_amplitude(BASE, CONICAL, Y, method=m, conicity_df="sidf")
-        assert out["speed"].shape == Y.shape and out["valid"].all()
-        assert out["speed"].ravel() == pytest.approx(ref.V_cr, rel=1e-11)
-        assert out["frequency"].ravel() == pytest.approx(ref.frequency, rel=1e-11)
 
 
 def test_hunting_result_plot():

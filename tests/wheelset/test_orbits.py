@@ -9,6 +9,9 @@
   (a neutral family, no isolated orbit) and no orbit exists elsewhere;
 * near the Hopf point the amplitude tends to 0 as ``V -> V_H`` (from linear_stability)
   like ``sqrt(V - V_H)`` and the frequency tends to the linear oscillation frequency.
+
+The continuation in speed and the fold are tested in ``test_orbit_branch.py``, the
+describing-function accuracy table in ``test_df_accuracy.py``.
 """
 
 import math
@@ -26,13 +29,7 @@ from dfhunt.wheelset import (
     linear_stability,
 )
 from dfhunt.wheelset.hunting import hunting_limit_cycles
-from dfhunt.wheelset.orbits import (
-    describing_function_accuracy,
-    fold_orbit,
-    orbit_branch,
-    periodic_orbit,
-    periodic_orbits,
-)
+from dfhunt.wheelset.orbits import periodic_orbit, periodic_orbits
 from dfhunt.wheelset.time_domain import WheelsetEquations, simulate
 
 BASE = get_preset("garg-base")
@@ -42,7 +39,7 @@ PROF = get_profile("garg-conical-new")
 
 @pytest.fixture(scope="module")
 def unstable150():
-    return periodic_orbit(P, PROF, 150.0)
+    return periodic_orbit(P, PROF, 150.0, conicity_df="sidf")
 
 
 @pytest.fixture(scope="module")
@@ -123,7 +120,7 @@ def test_near_the_hopf_point_amplitude_and_frequency_tend_to_the_linear_values()
     V_H, w_H = lin.critical_speed, lin.oscillation_frequency
     Ys = np.array([0.004, 0.008])
     speeds = critical_speed_curve(P, prof, Ys, conicity_df="sidf").V_cr
-    orbs = [periodic_orbit(P, prof, V) for V in speeds]
+    orbs = [periodic_orbit(P, prof, V, conicity_df="sidf") for V in speeds]
     Y = np.array([o.amplitude for o in orbs])
     w = np.array([o.frequency for o in orbs])
     # V - V_H ~ c Y^2: the offsets scale with the squared amplitude ...
@@ -135,65 +132,6 @@ def test_near_the_hopf_point_amplitude_and_frequency_tend_to_the_linear_values()
     assert abs(V0 - V_H) < 0.02 * abs(speeds[0] - V_H)
     assert abs(w0 - w_H) < 0.05 * abs(w[0] - w_H)  # the frequency offset is only ~1e-6 relative
     assert all(o.stable for o in orbs)  # a3 < 0: supercritical
-
-
-def test_branch_through_the_fold_and_towards_the_hopf_point():
-    br = orbit_branch(P, PROF, (150.0, 190.0), start_speed=182.0, max_points=12, step=0.08)
-    assert np.all(np.diff(br.amplitude) > 0)
-    st = br.stable
-    flips = np.nonzero(st[1:] != st[:-1])[0]
-    assert len(flips) == 1 and st[0] and not st[-1]  # stable below the fold, unstable above
-    i = flips[0]
-    assert br.speed[i:i + 2].max() >= br.speed.max() - 1e-9 * br.speed.max() or i + 1 < len(st)
-    Y_fold, V_fold = br.fold()
-    assert V_fold > 184.5  # two orbits still exist at 184.5 (see the accuracy test)
-    # the fastest orbit is below the fold: fixed-speed shooting finds two orbits there
-    below = periodic_orbits(P, PROF, V_fold - 0.01, conicity_df="sidf")
-    assert len(below) == 2 and below[0].amplitude < Y_fold < below[1].amplitude
-    # each point is an orbit at its own speed: fixed-speed shooting agrees
-    for o in br.orbits[::4]:
-        again = periodic_orbit(P, PROF, o.speed, guess=(o.amplitude, o.frequency))
-        assert again.amplitude == pytest.approx(o.amplitude, rel=1e-7)
-    hopf = critical_speed_curve(P, PROF, [0.0]).V_cr[0]
-    assert br.speed[0] - hopf < 0.5 and br.speed[0] > hopf
-    # the fold: a saddle-node of cycles, where a second Floquet multiplier reaches 1
-    fold = fold_orbit(P, PROF, br)
-    assert fold.speed >= br.speed.max()
-    assert np.sort(np.abs(fold.floquet_multipliers - 1.0))[1] < 1e-5
-    with pytest.raises(ValueError, match="no periodic orbit"):
-        periodic_orbit(P, PROF, fold.speed + 0.01, guess=fold, max_iterations=15)
-    with pytest.raises(ValueError, match="no fold inside"):
-        fold_orbit(P, PROF, orbit_branch(P, PROF, (181.5, 183.0), start_speed=182.0))
-    assert np.all(br.orbits[0].initial_state[0] * np.array([o.initial_state[0] for o in br.orbits]) > 0)
-
-
-def test_accuracy_table_pairs_predictions_with_exact_orbits(tmp_path):
-    tab = describing_function_accuracy(BASE, PROF, [184.5, 150.0])
-    assert list(tab.speed) == [150.0, 184.5, 184.5]
-    for v in ("report", "sidf"):
-        for V in (150.0, 184.5):
-            cycles = hunting_limit_cycles(P, PROF, V, conicity_df=v).cycles
-            m = tab.speed == V
-            got = tab.predicted_amplitude[v][m]
-            for c in cycles:
-                assert np.any(np.isclose(got, c.amplitude, rtol=1e-12))
-    exact = periodic_orbit(P, PROF, 150.0).amplitude
-    assert tab.amplitude[0] == pytest.approx(exact, rel=1e-9)
-    assert tab.amplitude_error["sidf"][0] == pytest.approx(tab.predicted_amplitude["sidf"][0] / exact - 1)
-    # the report variant has no cycle at 184.5 (its V_cr(Y) peaks below 184.1)
-    assert np.all(np.isnan(tab.predicted_amplitude["report"][1:]))
-    assert "no report cycle" in tab.reason[1]
-    s = tab.summary()
-    assert s["report"]["missed"] == 2 and s["sidf"]["missed"] == 0
-    assert "'sidf' predicts" in tab.verdict()
-    assert tab.params.k_track == math.inf
-    text = tab.to_csv(tmp_path / "acc.csv")
-    assert "amplitude_error_sidf" in text.splitlines()[1]
-    assert tab.to_dict()["verdict"] == tab.verdict()
-    h = tab.plot()
-    import matplotlib.pyplot as plt
-
-    plt.close(h.figure)
 
 
 def test_orbit_outputs_and_errors(unstable150, tmp_path):
@@ -216,7 +154,7 @@ def test_orbit_outputs_and_errors(unstable150, tmp_path):
         periodic_orbit(P, PROF, 150.0, conicity_df="kb")
     with pytest.raises(TypeError, match="bogus"):
         periodic_orbit(P, PROF, 150.0, bogus=1)
-    assert periodic_orbit(BASE, PROF, 150.0).params.k_track == math.inf
+    assert periodic_orbit(BASE, PROF, 150.0, conicity_df="sidf").params.k_track == math.inf
 
 
 def test_orbit_with_a_flange_deadband_spring():
@@ -252,9 +190,6 @@ def test_results_are_json_safe_and_plot(unstable150, orbits183):
 
     json.dumps(unstable150.to_dict(), allow_nan=False)
     json.dumps(orbits183.to_dict(), allow_nan=False)
-    tab = describing_function_accuracy(P, PROF, [184.5], variants=("report",))
-    json.dumps(tab.to_dict(), allow_nan=False)  # NaN predictions become null
-    assert tab.to_dict()["columns"]["amplitude_report"] == [None, None]
     h = orbits183.plot()
     assert len(h.lines) == 2
     plt.close("all")

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from ..results import describe_blocks, to_jsonable, write_text_safely
-from ..wheelset.hunting import SPEED_METHODS, bifurcation_diagram
+from ..wheelset import SPEED_METHODS, bifurcation_diagram
 from ..wheelset.report_df import CONICITY_DF_VARIANTS
 from ._common import (
     add_conicity_df_option,

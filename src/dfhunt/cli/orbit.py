@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import sys
 
-from ..wheelset.orbits import orbit_branch, periodic_orbits
+from ..wheelset import orbit_branch, periodic_orbits
 from ._common import (
     add_conicity_df_option,
     add_flange_option,

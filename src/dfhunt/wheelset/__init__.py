@@ -1,19 +1,50 @@
-"""The wheelset application: parameters, plant, profiles, closed form, linear stability.
+"""The wheelset application: the model of a suspended wheelset and its analyses.
 
-Built on the generic engine (:mod:`dfhunt.engine`); knows about railways.
+Built on the generic engine (:mod:`dfhunt.engine`) and the block library
+(:mod:`dfhunt.nonlinearities`); knows about railways.  One concept per module:
+
+* :mod:`.parameters` — parameter sets and presets; :mod:`.plant` — the linear plant;
+* :mod:`.profile` — polynomial wheel profiles; :mod:`.report_df` — the report's
+  describing functions of the profile terms (and the conicity-DF registry);
+* :mod:`.closed_form` — the report's hunting condition and ``V_cr(Y1)`` scheme;
+  :mod:`.linear` — linear stability; :mod:`.flange` — the flange deadband spring;
+* :mod:`.quasilinear` — the quasi-linear wheelset ``A(Y, V)``;
+  :mod:`.hunting` — limit cycles at a speed (three routes);
+  :mod:`.speed_at_amplitude` — the speed of a cycle of given amplitude;
+  :mod:`.bifurcation` — the bifurcation diagram, Hopf point and folds;
+* :mod:`.time_domain` — the nonlinear equations; :mod:`.orbits` — exact periodic
+  orbits; :mod:`.orbit_branch` — their continuation in speed and fold;
+  :mod:`.df_accuracy` — describing functions against exact orbits.
+
+Case studies built on these (the Law & Brand flange study, ...) live one layer up,
+in :mod:`dfhunt.studies`.
 """
 
+from .bifurcation import BifurcationDiagram, Fold, bifurcation_diagram
 from .closed_form import CriticalSpeedCurve, critical_speed_curve, hunting_condition
+from .df_accuracy import DFAccuracyTable, DFComparison, describing_function_accuracy
+from .flange import flange_contact
+from .hunting import HUNTING_METHODS, HuntingCycle, HuntingLimitCycles, hunting_limit_cycles
 from .linear import LINEAR_METHODS, LinearStability, linear_stability
+from .orbit_branch import SpeedBranch, fold_orbit, orbit_branch
+from .orbits import WheelsetOrbit, WheelsetOrbits, guess_state, periodic_orbit, periodic_orbits
 from .parameters import PRESETS, WheelsetParameters, available_presets, get_preset
 from .plant import INPUT_NAMES, OUTPUT_NAMES, STATE_NAMES, Wheelset
 from .profile import BUILTIN_PROFILES, PolynomialProfile, available_profiles, get_profile
+from .quasilinear import DEFAULT_AMPLITUDE_POINTS, QuasiLinearWheelset, default_amplitude_grid
 from .report_df import (
     CONICITY_DF_VARIANTS,
+    CONICITY_DFS,
+    DEFAULT_CONICITY_DF,
+    ConicityDF,
     conicity_df,
+    effective_conicity,
+    get_conicity_df,
     gravitational_stiffness_df,
     yaw_gravitational_stiffness_df,
 )
+from .speed_at_amplitude import SPEED_METHODS, CriticalSpeedAtAmplitude, critical_speed_at_amplitude
+from .time_domain import Simulation, WheelsetEquations, simulate
 
 __all__ = [
     "CriticalSpeedCurve", "critical_speed_curve", "hunting_condition",
@@ -21,6 +52,16 @@ __all__ = [
     "PRESETS", "WheelsetParameters", "available_presets", "get_preset",
     "INPUT_NAMES", "OUTPUT_NAMES", "STATE_NAMES", "Wheelset",
     "BUILTIN_PROFILES", "PolynomialProfile", "available_profiles", "get_profile",
-    "CONICITY_DF_VARIANTS", "conicity_df", "gravitational_stiffness_df",
+    "CONICITY_DF_VARIANTS", "CONICITY_DFS", "DEFAULT_CONICITY_DF", "ConicityDF", "get_conicity_df",
+    "effective_conicity", "conicity_df", "gravitational_stiffness_df",
     "yaw_gravitational_stiffness_df",
+    "flange_contact",
+    "QuasiLinearWheelset", "DEFAULT_AMPLITUDE_POINTS", "default_amplitude_grid",
+    "HUNTING_METHODS", "HuntingCycle", "HuntingLimitCycles", "hunting_limit_cycles",
+    "SPEED_METHODS", "CriticalSpeedAtAmplitude", "critical_speed_at_amplitude",
+    "BifurcationDiagram", "Fold", "bifurcation_diagram",
+    "Simulation", "WheelsetEquations", "simulate",
+    "WheelsetOrbit", "WheelsetOrbits", "guess_state", "periodic_orbit", "periodic_orbits",
+    "SpeedBranch", "fold_orbit", "orbit_branch",
+    "DFComparison", "DFAccuracyTable", "describing_function_accuracy",
 ]

@@ -31,7 +31,7 @@ from .._validation import as_amplitudes, check_kwargs
 from ..results import TabularResult, describe_blocks
 from .parameters import WheelsetParameters
 from .profile import PolynomialProfile
-from .report_df import CONICITY_DF_VARIANTS, series_stiffness
+from .report_df import DEFAULT_CONICITY_DF, effective_conicity, get_conicity_df, series_stiffness
 
 __all__ = ["hunting_condition", "critical_speed_curve", "CriticalSpeedCurve"]
 
@@ -148,7 +148,7 @@ class CriticalSpeedCurve(TabularResult):
     reason : ndarray of str
         Why a row is invalid ('' if valid).
     conicity_df : str
-        ``'report'`` or ``'sidf'``.
+        Name of the conicity describing function (``'report'``, ``'sidf'`` or a user's).
     params, profile
         Inputs, for the record.
     units : Mapping[str, str]
@@ -222,7 +222,7 @@ class CriticalSpeedCurve(TabularResult):
 
 
 def critical_speed_curve(params: WheelsetParameters, profile: PolynomialProfile, amplitudes,
-                         *, conicity_df: str = "report", lateral_blocks=(), **kwargs
+                         *, conicity_df=DEFAULT_CONICITY_DF, lateral_blocks=(), **kwargs
                          ) -> CriticalSpeedCurve:
     """The report's computational scheme: critical speed against limit-cycle amplitude.
 
@@ -237,8 +237,9 @@ def critical_speed_curve(params: WheelsetParameters, profile: PolynomialProfile,
         In the length unit of ``params`` (see :mod:`dfhunt.wheelset.profile`).
     amplitudes : array_like
         ``Y1`` values (length), any shape, >= 0.
-    conicity_df : {'report', 'sidf'}, default 'report'
-        Effective-conicity describing function (errata item 5).
+    conicity_df : {'report', 'sidf'} or ConicityDF, default 'report'
+        Effective-conicity describing function (errata item 5;
+        :func:`~dfhunt.wheelset.report_df.get_conicity_df`).
     lateral_blocks : sequence, default ()
         Extra lateral-force blocks (e.g. a flange deadband spring) whose
         describing functions ``N(Y1)`` (force/length) add to the lateral
@@ -274,12 +275,9 @@ def critical_speed_curve(params: WheelsetParameters, profile: PolynomialProfile,
             f"profile length unit {profile.length_unit!r} differs from the parameters' "
             f"{p.units.length!r}; convert with profile.to_length_unit({p.units.length!r})."
         )
-    if conicity_df not in CONICITY_DF_VARIANTS:
-        raise ValueError(
-            f"`conicity_df` must be one of {CONICITY_DF_VARIANTS}; got {conicity_df!r}."
-        )
+    df = get_conicity_df(conicity_df)
     Y = as_amplitudes(amplitudes, "amplitudes", p.units.length)
-    alpha_e = np.asarray(profile.conicity_df(Y, conicity_df), dtype=float)
+    alpha_e = effective_conicity(profile, Y, df)
     K_g = series_stiffness(profile.gravitational_stiffness_df(Y, p.W, p.l), p.k_track)
     extra = np.zeros_like(Y)
     for blk in lateral_blocks:
@@ -326,6 +324,6 @@ def critical_speed_curve(params: WheelsetParameters, profile: PolynomialProfile,
         omega_g=_sqrt_or_nan(hc["w_g2"]), omega_k=omega_k, frequency=hc["frequency"],
         alpha_e=alpha_e, beta_e=beta, K_a=K_a, K_g=K_g, K_f=extra, V_cr=V, psi=psi, xi_T=xi_T,
         F_cT=p.f_T * xi_T, xi_L=xi_L, F_cL=p.f_L * xi_L, F_g=F_g, valid=valid, reason=reason,
-        conicity_df=conicity_df, lateral_blocks=tuple(lateral_blocks), params=p, profile=profile,
+        conicity_df=df.name, lateral_blocks=tuple(lateral_blocks), params=p, profile=profile,
         units=units,
     )

@@ -30,7 +30,7 @@ from typing import Callable, Mapping
 import numpy as np
 from scipy.optimize import brentq
 
-from .._validation import check_finite, check_kwargs, check_positive
+from .._validation import check_choice, check_finite, check_kwargs, check_positive
 from ..results import to_jsonable
 from .closed_form import hunting_condition
 from .parameters import WheelsetParameters
@@ -175,12 +175,7 @@ def linear_stability(params: WheelsetParameters, conicity: float, *, method: str
     alpha = check_positive(conicity, "conicity")
     kg = check_finite(lateral_stiffness, "lateral_stiffness", params.unit_of("k_y"))
     ka = check_finite(yaw_stiffness, "yaw_stiffness", params.unit_of("k_psi"))
-    try:
-        route = LINEAR_METHODS[method]
-    except KeyError:
-        raise ValueError(
-            f"unknown method {method!r}; available: {', '.join(LINEAR_METHODS)}"
-        ) from None
+    route = check_choice(method, LINEAR_METHODS, "method")
     V, omega = route(params, alpha, kg, ka)
     beta = math.sqrt(params.r0 * params.l / alpha)
     L, T = params.units.length, params.units.time

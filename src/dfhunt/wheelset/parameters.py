@@ -21,7 +21,7 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar, Mapping
 
-from .._validation import check_positive
+from .._validation import check_choice, check_positive
 from ..units import SI, US_CUSTOMARY, UnitSystem, get_unit_system
 
 __all__ = ["WheelsetParameters", "PRESETS", "get_preset", "available_presets", "GRAVITY_FT_S2"]
@@ -145,9 +145,7 @@ class WheelsetParameters:
     # -- units -------------------------------------------------------------
     def unit_of(self, name: str) -> str:
         """Unit string of field ``name`` in this parameter set's unit system."""
-        if name not in self.DIMENSIONS:
-            raise ValueError(f"unknown wheelset parameter {name!r}; available: {list(self.DIMENSIONS)}")
-        unit = self.units.unit(self.DIMENSIONS[name])
+        unit = self.units.unit(check_choice(name, self.DIMENSIONS, "wheelset parameter"))
         if name == "k_psi":
             unit += "/rad"
         return unit
@@ -214,9 +212,4 @@ def available_presets() -> list[str]:
 
 def get_preset(name: str) -> WheelsetParameters:
     """Return the preset ``name``; unknown names raise ``ValueError`` listing the available ones."""
-    try:
-        return PRESETS[name]
-    except KeyError:
-        raise ValueError(
-            f"unknown preset {name!r}; available presets: {', '.join(available_presets())}"
-        ) from None
+    return check_choice(name, PRESETS, "preset")

@@ -21,7 +21,8 @@ tabulated or fitted real profiles (:mod:`dfhunt.geometry`) work everywhere a
 polynomial does — is: ``name``, ``length_unit``, ``max_amplitude``,
 ``in_domain(y)``, the maps ``delta_r(y)``, ``conicity_map(y)``,
 ``gravitational_force(y, W, l)``, ``yaw_gravitational_stiffness(y, W, l)``, the
-describing functions ``conicity_df(Y, variant)``,
+describing functions ``conicity_df(Y, conicity_df)`` (``conicity_df`` a registered
+name or a :class:`~dfhunt.nonlinearities.profile_terms.ConicityDF`),
 ``gravitational_stiffness_df(Y, W, l)`` (rigid track),
 ``yaw_gravitational_stiffness_df(Y, W, l)``, and ``to_dict()``.
 
@@ -38,8 +39,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.polynomial import polynomial as P
 
-from .._validation import check_finite, check_positive
+from .._validation import check_choice, check_finite, check_positive
 from ..units import LENGTH_UNITS, length_factor
+from . import report_df
 
 __all__ = ["PolynomialProfile", "BUILTIN_PROFILES", "get_profile", "available_profiles",
            "GARG_CONICAL_NEW_COEFFICIENTS"]
@@ -185,23 +187,17 @@ class PolynomialProfile:
         return 0.5 * W * l * self.delta_r_slope(y)
 
     # -- describing functions (profile protocol) ---------------------------------
-    def conicity_df(self, amplitude, variant: str = "report"):
+    def conicity_df(self, amplitude, conicity_df=report_df.DEFAULT_CONICITY_DF):
         """Effective conicity describing function ``alpha_e*(Y)`` (1); see :mod:`.report_df`."""
-        from .report_df import conicity_df
-
-        return conicity_df(self, amplitude, variant)
+        return report_df.conicity_df(self, amplitude, conicity_df)
 
     def gravitational_stiffness_df(self, amplitude, W: float, l: float):
         """First-harmonic describing function ``K_g*(Y)`` of ``F_g`` (force/length), rigid track."""
-        from .report_df import gravitational_stiffness_df
-
-        return gravitational_stiffness_df(self, amplitude, W, l)
+        return report_df.gravitational_stiffness_df(self, amplitude, W, l)
 
     def yaw_gravitational_stiffness_df(self, amplitude, W: float, l: float):
         """Cycle mean ``K_a*(Y)`` of ``K_a(y)`` (force x length / rad)."""
-        from .report_df import yaw_gravitational_stiffness_df
-
-        return yaw_gravitational_stiffness_df(self, amplitude, W, l)
+        return report_df.yaw_gravitational_stiffness_df(self, amplitude, W, l)
 
     def to_length_unit(self, unit: str) -> "PolynomialProfile":
         """The same physical profile with ``v`` and ``g`` in another length unit."""
@@ -252,10 +248,5 @@ def available_profiles() -> list[str]:
 
 def get_profile(name: str) -> PolynomialProfile:
     """Built-in profile ``name``; an unknown name raises ``ValueError`` listing the available ones."""
-    try:
-        return BUILTIN_PROFILES[name]
-    except KeyError:
-        raise ValueError(
-            f"unknown profile {name!r}; built-in profiles: {', '.join(available_profiles())} "
-            "(or use cone:ALPHA, poly:a0,a1,... or a file)"
-        ) from None
+    return check_choice(name, BUILTIN_PROFILES, "profile",
+                        hint="(built-in profiles; or use cone:ALPHA, poly:a0,a1,... or a file)")

@@ -1,5 +1,8 @@
 """The Law & Brand flange study (issue 7), checked by routes independent of the closed form.
 
+(Fixtures ``params``, ``study``, ``fl`` in ``conftest.py``; the comparison with exact
+orbit branches is in ``test_law_brand_orbits.py``.)
+
 Truth sources:
 
 * the describing functions of the cubic ``g = a1 v + a3 v^3`` typed here from
@@ -20,9 +23,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from scipy.optimize import minimize_scalar
 
-from dfhunt.wheelset.flange import flange_contact
-from dfhunt.wheelset.hunting import hunting_limit_cycles
-from dfhunt.wheelset.law_brand import (
+from dfhunt.studies.law_brand import (
     LAW_BRAND_A3,
     FlangeStudy,
     flange_branch_speeds,
@@ -30,6 +31,7 @@ from dfhunt.wheelset.law_brand import (
     law_brand_profile,
 )
 from dfhunt.wheelset.closed_form import critical_speed_curve
+from dfhunt.wheelset.hunting import hunting_limit_cycles
 from dfhunt.wheelset.linear import linear_stability
 from dfhunt.wheelset.orbits import periodic_orbit
 from dfhunt.wheelset.parameters import get_preset
@@ -56,21 +58,6 @@ def eigen_speed(p, a3, Y, variant="sidf", flange=True):
     ka = W * l * (A1 + 1.5 * a3 * Y * Y)
     return linear_stability(p, alpha, method="eigenvalues", lateral_stiffness=kg,
                             yaw_stiffness=ka).critical_speed
-
-
-@pytest.fixture(scope="module")
-def params():
-    return get_preset("law-brand")
-
-
-@pytest.fixture(scope="module")
-def study():
-    return flange_study()
-
-
-@pytest.fixture(scope="module")
-def fl():
-    return flange_contact(DELTA, KF)
 
 
 # -- the profile --------------------------------------------------------------------------------
@@ -108,14 +95,14 @@ def test_cone_with_flange_branch_is_the_linear_boundary_with_the_dead_zone_stiff
                                    yaw_stiffness=params.W * params.l * A1).critical_speed
             assert c.curve.V_cr[i] == pytest.approx(ref, rel=1e-10)
             assert c.diagram.speed[i] == pytest.approx(ref, rel=1e-10)
-    c = study.case(0.0, flange=True)
+    c = study.case(0.0, flange=True, conicity_df="sidf")
     hopf = linear_stability(params, A1, lateral_stiffness=2 * params.W * A1 / params.l,
                             yaw_stiffness=params.W * params.l * A1).critical_speed
     # the branch appears at the clearance at the Hopf speed and stays stable to |y| = 0.3 ft
     assert c.contact_amplitude == DELTA and c.contact_speed == pytest.approx(hopf, rel=1e-10)
     assert c.climb_at == "validity limit" and c.climb_amplitude == pytest.approx(0.3)
     assert c.climb_speed == pytest.approx(eigen_speed(params, 0.0, 0.3), rel=1e-10)
-    assert study.case(0.0, flange=False).climb_at == "none"
+    assert study.case(0.0, flange=False, conicity_df="sidf").climb_at == "none"
 
 
 @pytest.mark.parametrize("variant", ["report", "sidf"])
@@ -250,11 +237,11 @@ def test_study_result_api(study, tmp_path):
 
 
 def test_flange_branch_speeds(study):
-    c = study.case(2.5344)
+    c = study.case(2.5344, conicity_df="sidf")
     v = flange_branch_speeds(c, 3)
     assert v.shape == (3,) and c.contact_speed < v[0] < v[-1] < c.climb_speed
     with pytest.raises(ValueError, match="no stable flange-contact branch"):
-        flange_branch_speeds(study.case(2.5344, flange=False))
+        flange_branch_speeds(study.case(2.5344, flange=False, conicity_df="sidf"))
 
 
 @pytest.mark.parametrize("kwargs, text", [
@@ -297,80 +284,11 @@ def test_study_plots(study):
 def test_study_by_the_other_routes(study, method):
     s = flange_study(a3_values=[2.5344], variants=["sidf"], method=method,
                      amplitudes=np.linspace(0.0, 0.3, 301))
-    ref = study.case(2.5344)
-    c = s.case(2.5344)
+    ref = study.case(2.5344, conicity_df="sidf")
+    c = s.case(2.5344, conicity_df="sidf")
     assert c.climb_at == "fold" and s.method == method
     assert c.climb_speed == pytest.approx(ref.climb_speed, rel=1e-9)
     assert c.contact_speed == pytest.approx(ref.contact_speed, rel=1e-7)
-
-
-# -- exact branch against the describing functions ----------------------------------------------
-@pytest.fixture(scope="module")
-def short_branch(study):
-    from dfhunt.wheelset.law_brand import exact_flange_branch
-
-    return exact_flange_branch(study, 2.5344, start_speed=200.0, speed_range=(150.0, 250.0),
-                               max_points=2)
-
-
-def test_compare_flange_branch(params, study, short_branch, fl):
-    from dfhunt.wheelset.law_brand import compare_flange_branch
-
-    c = compare_flange_branch(study, 2.5344, short_branch)
-    assert len(short_branch) == c.speed.size == 3
-    assert np.all(c.stable) and np.all(c.max_nontrivial_modulus < 1)  # the stable flange branch
-    prof = law_brand_profile(2.5344)
-    for i in range(c.speed.size):
-        # each exact orbit is periodic: integrating one period from its initial state returns
-        o = short_branch.orbits[i]
-        s = simulate(params, prof, o.speed, o.initial_state, o.period, lateral_blocks=[fl],
-                     rtol=1e-10, atol=1e-12, samples=2)
-        assert s.y[-1] == pytest.approx(o.initial_state[0], rel=1e-6)
-        for v in ("report", "sidf"):
-            (cyc,) = [k for k in hunting_limit_cycles(params, prof, c.speed[i], conicity_df=v,
-                                                     lateral_blocks=[fl]) if k.stable]
-            assert c.predicted_amplitude[v][i] == pytest.approx(cyc.amplitude, rel=1e-9)
-            assert c.amplitude_error[v][i] == pytest.approx(cyc.amplitude / o.amplitude - 1, rel=1e-6)
-            assert c.frequency_error[v][i] == pytest.approx(cyc.frequency / o.frequency - 1, rel=1e-6)
-    summ = c.summary()
-    assert summ["sidf"]["stable"]["compared"] == 3 and summ["sidf"]["unstable"]["compared"] == 0
-    # on this stretch (V = 195..205 ft/s, Y < 0.05 ft) the SIDF is within 1.5 %, the report's
-    # variant errs by more (measured against the exact orbits)
-    assert summ["sidf"]["stable"]["max_amplitude_error"] < 0.015
-    assert summ["report"]["stable"]["max_amplitude_error"] > summ["sidf"]["stable"]["max_amplitude_error"]
-    assert c.exact_loss()[2] == "end of branch"  # the fold is not on this short stretch
-    json.dumps(c.to_dict())
-    assert c.to_csv().startswith("# units: speed=ft/s")
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    h = c.plot()
-    assert h.axes.size == 2 and len(h.lines) == 4  # 2 variants x (amplitude, frequency), stable only
-    plt.close("all")
-
-
-def test_exact_loss_is_the_parabola_vertex(study):
-    """exact_loss on a synthetic branch: V = 300 - 1e4 (Y - 0.1)^2 sampled at 3 interior points."""
-    from dfhunt.wheelset.law_brand import FlangeBranchComparison
-
-    Y = np.array([0.05, 0.08, 0.11, 0.14, 0.2])
-    V = 300 - 1e4 * (Y - 0.1) ** 2
-    z = np.zeros(5)
-    c = FlangeBranchComparison(speed=V, amplitude=Y, frequency=z + 1, stable=Y < 0.1,
-                               max_nontrivial_modulus=z, predicted_amplitude={}, predicted_frequency={},
-                               amplitude_error={}, frequency_error={}, reason=np.array([""] * 5),
-                               variants=(), a3=1.0, clearance=0.03)
-    v, y, where = c.exact_loss()
-    assert where == "fold" and v == pytest.approx(300.0, rel=1e-12) and y == pytest.approx(0.1, rel=1e-12)
-
-
-def test_exact_flange_branch_refuses_a_speed_without_flange_cycle(study):
-    from dfhunt.wheelset.law_brand import exact_flange_branch
-
-    with pytest.raises(ValueError, match="no stable flange-contact cycle at start_speed=100"):
-        exact_flange_branch(study, 2.5344, start_speed=100.0)
 
 
 # -- property: any cubic, any clearance ---------------------------------------------------------

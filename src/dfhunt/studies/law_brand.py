@@ -3,13 +3,15 @@
 Law & Brand studied a wheelset on cubic profiles ``g(v) = a1 v + a3 v^3`` with a
 flange modelled as a deadband spring.  The report's Appendix B program
 reproduces their tread-only cases (``a1 = 0.05``, four curvatures ``a3``);
-this module adds the flange (:func:`dfhunt.wheelset.flange.flange_contact`)
-and assembles, from the public routes only, what a dynamicist asks of it:
+this module (a case study of :mod:`dfhunt.studies`, built on the public routes
+of :mod:`dfhunt.wheelset` only) adds the flange
+(:func:`dfhunt.wheelset.flange.flange_contact`) and assembles what a dynamicist
+asks of it:
 
 * the ``V_cr - Y1`` curves of the closed form
   (:func:`~dfhunt.wheelset.closed_form.critical_speed_curve`, column ``K_f``);
 * the bifurcation diagrams
-  (:func:`~dfhunt.wheelset.hunting.bifurcation_diagram`) and on them the two
+  (:func:`~dfhunt.wheelset.bifurcation.bifurcation_diagram`) and on them the two
   speeds that matter: where the stable **flange-contact branch appears**
   (:attr:`FlangeStudy.contact_speed`, at the clearance) and where it is
   **lost** (:attr:`FlangeStudy.climb_speed`, the fold at its maximum speed, or
@@ -18,8 +20,9 @@ and assembles, from the public routes only, what a dynamicist asks of it:
   the amplitude grows until ``|y|`` leaves the profile: *flange climb*;
 * the describing-function error along the flange branch, against exact
   periodic orbits with Floquet multipliers
-  (:func:`flange_branch_accuracy`, built on
-  :func:`~dfhunt.wheelset.orbits.describing_function_accuracy`).
+  (:mod:`dfhunt.studies.law_brand_orbits`: :func:`~dfhunt.studies.law_brand_orbits.flange_branch_accuracy`,
+  built on :func:`~dfhunt.wheelset.df_accuracy.describing_function_accuracy`, and the
+  whole exact branch, :func:`~dfhunt.studies.law_brand_orbits.exact_flange_branch`).
 
 Assumption of the study
 -----------------------
@@ -43,18 +46,18 @@ import numpy as np
 
 from .._validation import check_finite, check_kwargs, check_positive
 from ..results import TabularResult, to_jsonable
-from .closed_form import CriticalSpeedCurve, critical_speed_curve
-from .flange import flange_contact
-from .hunting import BifurcationDiagram, bifurcation_diagram
-from .parameters import WheelsetParameters, get_preset
-from .profile import PolynomialProfile
-from .report_df import CONICITY_DF_VARIANTS
+from ..wheelset.bifurcation import BifurcationDiagram, bifurcation_diagram
+from ..wheelset.closed_form import CriticalSpeedCurve, critical_speed_curve
+from ..wheelset.df_accuracy import conicity_dfs
+from ..wheelset.flange import flange_contact
+from ..wheelset.parameters import WheelsetParameters, get_preset
+from ..wheelset.profile import PolynomialProfile
+from ..wheelset.report_df import CONICITY_DF_VARIANTS, DEFAULT_CONICITY_DF, get_conicity_df
 
 __all__ = [
     "LAW_BRAND_A1", "LAW_BRAND_A3", "LAW_BRAND_MAX_AMPLITUDE", "LAW_BRAND_CLEARANCE",
     "LAW_BRAND_FLANGE_STIFFNESS", "law_brand_profile", "FlangeCase", "FlangeStudy",
-    "flange_study", "flange_branch_speeds", "flange_branch_accuracy", "FlangeBranchComparison",
-    "compare_flange_branch", "exact_flange_branch",
+    "flange_study", "flange_branch_speeds", "BRANCH_SPEED_MARGIN", "BRANCH_ACCURACY_SPEEDS",
 ]
 
 #: Linear coefficient (conicity) of the Law & Brand cubics, ``a1`` (1); report Appendix B.
@@ -73,9 +76,15 @@ LAW_BRAND_FLANGE_STIFFNESS = 2e5
 #: Fraction of the contact-to-loss speed interval kept clear of its ends by
 #: :func:`flange_branch_speeds` (the exact orbits are ill-conditioned at the folds).
 BRANCH_SPEED_MARGIN = 0.1
-#: A describing-function cycle is paired with an exact orbit of the same stability when their
-#: amplitudes differ by less than this fraction of the exact amplitude.
-PAIRING_RTOL = 0.5
+#: Default number of speeds along the flange branch (:func:`flange_branch_speeds`) at which
+#: the describing functions are checked against exact orbits.
+BRANCH_ACCURACY_SPEEDS = 4
+#: Two cubic coefficients ``a3`` (ft^-2) name the same case of a study when they agree to this.
+A3_MATCH_RTOL = 1e-12
+#: ... or differ by less than this (ft^-2), for ``a3 = 0``.
+A3_MATCH_ATOL = 1e-15
+#: A fold ends a branch when it lies within this many grid steps of the branch's end.
+FOLD_MATCH_GRID_STEPS = 2
 
 
 def law_brand_profile(a3: float, *, a1: float = LAW_BRAND_A1,
@@ -125,7 +134,7 @@ class FlangeCase:
     flange : bool
         Whether the flange deadband spring acts.
     conicity_df : str
-        ``'report'`` or ``'sidf'`` (errata item 5).
+        Name of the conicity describing function (errata item 5).
     profile : PolynomialProfile
     curve : CriticalSpeedCurve
         The closed form's ``V_cr(Y1)`` (ft/s against ft), column ``K_f`` the flange DF.
@@ -183,8 +192,9 @@ def _flange_branch(diagram: BifurcationDiagram, clearance: float, curve_at_clear
         if not stable or Yb[-1] <= clearance:
             continue
         lo_end, hi_end = float(Yb[0]), float(Yb[-1])
-        mins = [f for f in diagram.folds if f.kind == "minimum" and abs(f.amplitude - lo_end) <= 2 * step]
-        maxs = [f for f in diagram.folds if f.kind == "maximum" and abs(f.amplitude - hi_end) <= 2 * step]
+        near = FOLD_MATCH_GRID_STEPS * step
+        mins = [f for f in diagram.folds if f.kind == "minimum" and abs(f.amplitude - lo_end) <= near]
+        maxs = [f for f in diagram.folds if f.kind == "maximum" and abs(f.amplitude - hi_end) <= near]
         if mins:
             cv, cy = mins[0].speed, mins[0].amplitude
         elif lo_end <= clearance + step:
@@ -276,11 +286,15 @@ class FlangeStudy(TabularResult):
         """The conicity variants of the study."""
         return tuple(dict.fromkeys(str(v) for v in self.conicity_df))
 
-    def case(self, a3: float, *, flange: bool = True, conicity_df: str = "sidf") -> FlangeCase:
-        """The :class:`FlangeCase` of one row; ``ValueError`` listing the cases if absent."""
+    def case(self, a3: float, *, flange: bool = True, conicity_df=DEFAULT_CONICITY_DF) -> FlangeCase:
+        """The :class:`FlangeCase` of one row; ``ValueError`` listing the cases if absent.
+
+        ``conicity_df``: a name or a ConicityDF, default ``'report'`` as everywhere.
+        """
+        name = get_conicity_df(conicity_df).name
         for c in self.cases:
-            if math.isclose(c.a3, a3, rel_tol=1e-12, abs_tol=1e-15) and c.flange == bool(flange) \
-                    and c.conicity_df == conicity_df:
+            if math.isclose(c.a3, a3, rel_tol=A3_MATCH_RTOL, abs_tol=A3_MATCH_ATOL) \
+                    and c.flange == bool(flange) and c.conicity_df == name:
                 return c
         raise ValueError(
             f"no case a3={a3:g}, flange={flange}, conicity_df={conicity_df!r} in this study; "
@@ -305,7 +319,7 @@ def flange_study(params: WheelsetParameters | None = None, a3_values=LAW_BRAND_A
 
     Every case is computed by the public routes: the closed form
     (:func:`~dfhunt.wheelset.closed_form.critical_speed_curve`) for the ``V_cr - Y1``
-    curve and :func:`~dfhunt.wheelset.hunting.bifurcation_diagram` (route ``method``)
+    curve and :func:`~dfhunt.wheelset.bifurcation.bifurcation_diagram` (route ``method``)
     for the branches, the Hopf point and the folds.
 
     Parameters
@@ -324,8 +338,9 @@ def flange_study(params: WheelsetParameters | None = None, a3_values=LAW_BRAND_A
         Conicity of the cubics (1).
     max_amplitude : float, default 0.3
         Validity limit of the cubics (ft): the flange-climb threshold (an assumption).
-    variants : sequence of {'report', 'sidf'}
-        Effective-conicity describing functions (errata item 5).
+    variants : sequence of str or ConicityDF, default all registered
+        Effective-conicity describing functions (errata item 5; names or objects,
+        :func:`~dfhunt.wheelset.report_df.get_conicity_df`).
     method : {'closed-form', 'harmonic-balance', 'nyquist'}, default 'closed-form'
         Route of the bifurcation diagrams (all agree to rounding).
     amplitudes : array_like, optional
@@ -349,7 +364,7 @@ def flange_study(params: WheelsetParameters | None = None, a3_values=LAW_BRAND_A
     Examples
     --------
     >>> s = flange_study(a3_values=[2.5344], variants=["sidf"])
-    >>> c = s.case(2.5344)
+    >>> c = s.case(2.5344, conicity_df="sidf")
     >>> round(c.contact_amplitude, 3), c.climb_at, round(c.climb_speed, 1)
     (0.03, 'fold', 256.0)
     """
@@ -360,10 +375,7 @@ def flange_study(params: WheelsetParameters | None = None, a3_values=LAW_BRAND_A
             f"`params` must be in feet (the Law & Brand cubics are in ft); got {p.units.length!r}. "
             "Convert with params.to_units('us')."
         )
-    variants = tuple(variants)
-    for v in variants:
-        if v not in CONICITY_DF_VARIANTS:
-            raise ValueError(f"`variants` entries must be in {CONICITY_DF_VARIANTS}; got {v!r}.")
+    variants = conicity_dfs(variants)
     if not variants:
         raise ValueError(f"`variants` is empty; pass some of {CONICITY_DF_VARIANTS}.")
     a3s = [float(a) for a in np.atleast_1d(np.asarray(a3_values, dtype=float))]
@@ -393,7 +405,7 @@ def flange_study(params: WheelsetParameters | None = None, a3_values=LAW_BRAND_A
                     br = _flange_branch(d, delta, at_delta)
                 else:
                     br = (math.nan, math.nan, math.nan, math.nan, "none")
-                cases.append(FlangeCase(a3=a3, flange=bool(blocks), conicity_df=v, profile=prof,
+                cases.append(FlangeCase(a3=a3, flange=bool(blocks), conicity_df=v.name, profile=prof,
                                         curve=curve, diagram=d, contact_speed=br[0],
                                         contact_amplitude=br[1], climb_speed=br[2],
                                         climb_amplitude=br[3], climb_at=br[4]))
@@ -418,7 +430,7 @@ def flange_study(params: WheelsetParameters | None = None, a3_values=LAW_BRAND_A
     )
 
 
-def flange_branch_speeds(case: FlangeCase, count: int = 4, *,
+def flange_branch_speeds(case: FlangeCase, count: int = BRANCH_ACCURACY_SPEEDS, *,
                          margin: float = BRANCH_SPEED_MARGIN) -> np.ndarray:
     """``count`` speeds (ft/s) spread over the stable flange branch of ``case``.
 
@@ -445,269 +457,3 @@ def flange_branch_speeds(case: FlangeCase, count: int = 4, *,
     lo, hi = case.contact_speed, case.climb_speed
     span = hi - lo
     return np.linspace(lo + m * span, hi - m * span, n)
-
-
-def flange_branch_accuracy(study: FlangeStudy, a3: float, speeds=None, *, count: int = 4,
-                           rtol: float = 1e-8, atol: float = 1e-10,
-                           progress: Callable | None = None, **kwargs):
-    """Describing-function error along the flange branch, against exact periodic orbits.
-
-    A thin wrapper of :func:`~dfhunt.wheelset.orbits.describing_function_accuracy`
-    with the study's cubic and flange block: at every speed the exact orbits
-    (shooting, Floquet multipliers) are compared with the describing-function
-    cycles of both conicity variants (amplitude and frequency).
-
-    Parameters
-    ----------
-    study : FlangeStudy
-    a3 : float
-        Cubic of the study (ft^-2).
-    speeds : array_like, optional
-        Speeds (ft/s); default :func:`flange_branch_speeds` of the SIDF case (``count``).
-    rtol, atol : float
-        Shooting tolerances (default 1e-8 / 1e-10: amplitudes to ~1e-8, far below
-        the describing function's errors, at half the cost of the engine's defaults).
-    progress : callable, optional
-        As in :func:`~dfhunt.wheelset.orbits.describing_function_accuracy`.
-
-    Returns
-    -------
-    DFAccuracyTable
-    """
-    from .orbits import describing_function_accuracy
-
-    check_kwargs(kwargs, "flange_branch_accuracy")
-    variant = "sidf" if "sidf" in study.variants else study.variants[0]
-    case = study.case(a3, flange=True, conicity_df=variant)
-    if speeds is None:
-        speeds = flange_branch_speeds(case, count)
-    return describing_function_accuracy(study.params, case.profile, speeds,
-                                        variants=study.variants, lateral_blocks=study.lateral_blocks,
-                                        progress=progress, rtol=rtol, atol=atol)
-
-
-@dataclass(frozen=True)
-class FlangeBranchComparison(TabularResult):
-    """Exact orbits along a branch against the describing-function cycles at the same speeds.
-
-    One row per exact orbit (result of :func:`compare_flange_branch`), in branch order.
-
-    Attributes
-    ----------
-    speed, amplitude, frequency : ndarray
-        Exact orbit: speed (ft/s), ``max |y|`` (ft), ``2 pi / T`` (rad/s).
-    stable : ndarray of bool
-        Floquet stability of the exact orbit.
-    max_nontrivial_modulus : ndarray
-        Largest non-trivial Floquet multiplier modulus (1).
-    predicted_amplitude, predicted_frequency : Mapping[str, ndarray]
-        Per conicity variant: the describing-function cycle at the same speed and of the same
-        stability nearest in amplitude (ft, rad/s); NaN where the variant predicts none
-        within :data:`PAIRING_RTOL` (see ``reason``).
-    amplitude_error, frequency_error : Mapping[str, ndarray]
-        ``(predicted - exact) / exact`` (1).
-    reason : ndarray of str
-        Why a prediction is missing ('' if every variant has one).
-    variants : tuple of str
-    a3, clearance : float
-        The cubic (ft^-2) and the flange clearance (ft).
-    stop_reasons : tuple of str
-        Why the exact continuation ended at either end.
-    units : Mapping[str, str]
-    """
-
-    speed: np.ndarray
-    amplitude: np.ndarray
-    frequency: np.ndarray
-    stable: np.ndarray
-    max_nontrivial_modulus: np.ndarray
-    predicted_amplitude: Mapping[str, np.ndarray]
-    predicted_frequency: Mapping[str, np.ndarray]
-    amplitude_error: Mapping[str, np.ndarray]
-    frequency_error: Mapping[str, np.ndarray]
-    reason: np.ndarray
-    variants: tuple
-    a3: float
-    clearance: float
-    stop_reasons: tuple = ()
-    units: Mapping[str, str] = field(default_factory=dict)
-
-    def columns(self) -> dict:
-        cols = {"speed": self.speed, "amplitude": self.amplitude, "frequency": self.frequency,
-                "stable": self.stable, "max_nontrivial_modulus": self.max_nontrivial_modulus}
-        for v in self.variants:
-            cols[f"amplitude_{v}"] = self.predicted_amplitude[v]
-            cols[f"frequency_{v}"] = self.predicted_frequency[v]
-            cols[f"amplitude_error_{v}"] = self.amplitude_error[v]
-            cols[f"frequency_error_{v}"] = self.frequency_error[v]
-        cols["reason"] = self.reason
-        return cols
-
-    def _metadata(self):
-        return {"a3": self.a3, "clearance": self.clearance, "variants": list(self.variants),
-                "stop_reasons": list(self.stop_reasons), "summary": to_jsonable(self.summary()),
-                "exact_loss": to_jsonable(self.exact_loss())}
-
-    def summary(self) -> dict:
-        """Per variant and stability, over the rows beyond the clearance: RMS and max
-        ``|relative error|`` of amplitude and frequency, rows compared and rows missed."""
-        out = {}
-        on_flange = self.amplitude > self.clearance
-        for v in self.variants:
-            out[v] = {}
-            for flag, kind in ((True, "stable"), (False, "unstable")):
-                m = on_flange & (self.stable == flag)
-                ea, ef = self.amplitude_error[v][m], self.frequency_error[v][m]
-                ok = np.isfinite(ea)
-                stat = lambda e, f: float(f(np.abs(e[ok]))) if ok.any() else math.nan  # noqa: E731
-                out[v][kind] = {
-                    "rms_amplitude_error": float(np.sqrt(np.mean(ea[ok] ** 2))) if ok.any() else math.nan,
-                    "max_amplitude_error": stat(ea, np.max),
-                    "rms_frequency_error": float(np.sqrt(np.mean(ef[ok] ** 2))) if ok.any() else math.nan,
-                    "max_frequency_error": stat(ef, np.max),
-                    "compared": int(ok.sum()), "missed": int((~ok).sum()),
-                }
-        return out
-
-    def exact_loss(self) -> tuple:
-        """``(speed, amplitude, where)`` of the fastest exact orbit beyond the clearance.
-
-        ``where`` is ``'fold'`` when the fastest orbit is interior to the branch (then
-        refined by the parabola ``V(Y)`` through it and its two neighbours: an estimate
-        whose error is set by the continuation's step) and ``'end of branch'`` otherwise
-        (e.g. the cone, whose branch reaches the validity limit first).  For the fold to
-        the integration tolerance use :func:`dfhunt.wheelset.orbits.fold_orbit` on the
-        branch (the parabola agrees with it to 0.02 % on the study's cubics).
-        """
-        m = np.nonzero(self.amplitude > self.clearance)[0]
-        if m.size == 0:
-            return (math.nan, math.nan, "none")
-        i = int(m[np.argmax(self.speed[m])])
-        if i in (0, self.speed.size - 1) or i - 1 not in m or i + 1 not in m:
-            return (float(self.speed[i]), float(self.amplitude[i]), "end of branch")
-        c = np.polyfit(self.amplitude[i - 1:i + 2], self.speed[i - 1:i + 2], 2)
-        if not c[0] < 0:
-            return (float(self.speed[i]), float(self.amplitude[i]), "fold")
-        y = -c[1] / (2 * c[0])
-        return (float(np.polyval(c, y)), float(y), "fold")
-
-    def plot(self, ax=None, **kwargs):
-        """Errors against speed; see :func:`dfhunt.plotting.flange.flange_accuracy_plot`."""
-        from ..plotting.flange import flange_accuracy_plot
-
-        return flange_accuracy_plot({self.a3: self}, ax=ax, **kwargs)
-
-
-def compare_flange_branch(study: FlangeStudy, a3: float, branch, **kwargs) -> FlangeBranchComparison:
-    """Pair every exact orbit of ``branch`` with the describing-function cycles at its speed.
-
-    The cycles of every variant at all the branch's speeds come from one call of
-    :func:`~dfhunt.wheelset.hunting.bifurcation_diagram` with ``speeds=`` (refined at once
-    on the closed form); each exact orbit is paired with the cycle of the same stability
-    nearest in amplitude (within :data:`PAIRING_RTOL`).
-
-    Parameters
-    ----------
-    study : FlangeStudy
-    a3 : float
-        Cubic of the study (ft^-2) the branch belongs to.
-    branch : SpeedBranch or sequence of WheelsetOrbit
-        Exact orbits, e.g. from :func:`exact_flange_branch` or
-        :func:`~dfhunt.wheelset.orbits.orbit_branch` with the study's flange.
-
-    Returns
-    -------
-    FlangeBranchComparison
-    """
-    check_kwargs(kwargs, "compare_flange_branch")
-    orbits = tuple(getattr(branch, "orbits", branch))
-    if not orbits:
-        raise ValueError("`branch` holds no orbit; pass a SpeedBranch or a list of WheelsetOrbit.")
-    case = study.case(a3, flange=True, conicity_df=study.variants[0])
-    V = np.array([o.speed for o in orbits], dtype=float)
-    Y = np.array([o.amplitude for o in orbits], dtype=float)
-    W = np.array([o.frequency for o in orbits], dtype=float)
-    st = np.array([o.stable for o in orbits], dtype=bool)
-    mu = np.array([o.max_nontrivial_modulus for o in orbits], dtype=float)
-    pa, pf, reasons = {}, {}, [[] for _ in orbits]
-    for v in study.variants:  # two variants
-        table = bifurcation_diagram(study.params, case.profile, conicity_df=v, method=study.method,
-                                    lateral_blocks=study.lateral_blocks, speeds=V).speed_table
-        a = np.full(V.shape, np.nan)
-        w = np.full(V.shape, np.nan)
-        for i, row in enumerate(table):  # bookkeeping over the few cycles of each row
-            amp, fr, sb = (np.asarray(row[k], dtype=float) for k in ("amplitude", "frequency", "stable"))
-            err = np.where(sb.astype(bool) == st[i], np.abs(amp - Y[i]), np.inf)
-            if err.size and np.min(err) < PAIRING_RTOL * Y[i]:
-                k = int(np.argmin(err))
-                a[i], w[i] = amp[k], fr[k]
-            else:
-                reasons[i].append(f"no {v} cycle of this stability")
-        pa[v], pf[v] = a, w
-    L, S = "ft", f"{study.params.units.length}/{study.params.units.time}"
-    F = f"rad/{study.params.units.time}"
-    units = {"speed": S, "amplitude": L, "frequency": F, "stable": "", "max_nontrivial_modulus": "1",
-             "reason": ""}
-    for v in study.variants:
-        units.update({f"amplitude_{v}": L, f"frequency_{v}": F, f"amplitude_error_{v}": "1",
-                      f"frequency_error_{v}": "1"})
-    return FlangeBranchComparison(
-        speed=V, amplitude=Y, frequency=W, stable=st, max_nontrivial_modulus=mu,
-        predicted_amplitude=pa, predicted_frequency=pf,
-        amplitude_error={v: (pa[v] - Y) / Y for v in study.variants},
-        frequency_error={v: (pf[v] - W) / W for v in study.variants},
-        reason=np.array(["; ".join(r) for r in reasons], dtype=str), variants=study.variants,
-        a3=float(a3), clearance=study.clearance,
-        stop_reasons=tuple(getattr(branch, "stop_reasons", ())), units=units,
-    )
-
-
-def exact_flange_branch(study: FlangeStudy, a3: float, *, start_speed: float = 200.0,
-                        speed_range=None, rtol: float = 1e-8, atol: float = 1e-10, **kwargs):
-    """The exact orbit family through the stable flange cycle at ``start_speed``.
-
-    Shoots the stable flange-contact orbit from the SIDF (or first variant's) cycle at
-    ``start_speed`` and continues it in speed with
-    :func:`~dfhunt.wheelset.orbits.orbit_branch` both ways: down to the contact fold and the
-    tread branch, up through the loss fold and back along the unstable flange branch to the
-    validity limit.  Expensive: 1-2 s per orbit, 35-65 orbits per cubic of the study.
-
-    Parameters
-    ----------
-    study : FlangeStudy
-    a3 : float
-        Cubic of the study (ft^-2).
-    start_speed : float, default 200
-        Speed (ft/s) on the stable flange branch.
-    speed_range : (float, float), optional
-        Default ``(0.8 contact_speed, 1.2 climb_speed)`` of the case.
-    rtol, atol : float
-        Shooting tolerances.
-    **kwargs
-        Passed to :func:`~dfhunt.wheelset.orbits.orbit_branch` (``step``, ``max_points``,
-        ``progress``, ...).
-
-    Returns
-    -------
-    SpeedBranch
-    """
-    from .hunting import hunting_limit_cycles
-    from .orbits import orbit_branch, periodic_orbit
-
-    variant = "sidf" if "sidf" in study.variants else study.variants[0]
-    case = study.case(a3, flange=True, conicity_df=variant)
-    V0 = check_positive(start_speed, "start_speed", "ft/s")
-    cyc = [c for c in hunting_limit_cycles(study.params, case.profile, V0, conicity_df=variant,
-                                           lateral_blocks=study.lateral_blocks)
-           if c.stable and c.amplitude > study.clearance]
-    if not cyc:
-        raise ValueError(
-            f"no stable flange-contact cycle at start_speed={V0:g} ft/s for a3={a3:g}; choose a "
-            f"speed between {case.contact_speed:.5g} and {case.climb_speed:.5g} ft/s."
-        )
-    first = periodic_orbit(study.params, case.profile, V0, guess=cyc[0],
-                           lateral_blocks=study.lateral_blocks, rtol=rtol, atol=atol)
-    if speed_range is None:
-        speed_range = (0.8 * case.contact_speed, 1.2 * case.climb_speed)
-    return orbit_branch(study.params, case.profile, speed_range, start=first,
-                        lateral_blocks=study.lateral_blocks, rtol=rtol, atol=atol, **kwargs)

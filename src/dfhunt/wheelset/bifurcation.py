@@ -1,0 +1,309 @@
+"""The bifurcation diagram of the hunting limit cycles: amplitude against speed, Hopf point, folds.
+
+Every amplitude ``Y`` of a grid gives the speed ``V(Y)`` at which a cycle of that
+amplitude exists (:mod:`.speed_at_amplitude`, any of its routes).  Read sideways,
+``V(Y)`` is the branch of limit cycles born at the Hopf point ``V(0)`` (the linear
+critical speed of the quasi-linear model); it is cut into stable (``dV/dY > 0``,
+see :mod:`.hunting`) and unstable branches at the folds ``dV/dY = 0``, located by a
+bracketed root of the centred derivative.  The lowest speed with a cycle — below
+which the wheelset does not hunt — is the Hopf point, a fold (a minimum of
+``V(Y)``) or the profile's validity limit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import ClassVar, Mapping
+
+import numpy as np
+
+from .._validation import check_choice, check_kwargs
+from ..engine.roots import bracketed_roots
+from ..results import RecordResult, TabularResult, describe_blocks, to_jsonable
+from .parameters import WheelsetParameters
+from .quasilinear import QuasiLinearWheelset
+from .report_df import DEFAULT_CONICITY_DF
+from .speed_at_amplitude import SPEED_METHODS
+
+__all__ = ["Fold", "BifurcationDiagram", "bifurcation_diagram", "FOLD_SLOPE_REL_STEP",
+           "DIAGRAM_FOLD_XTOL_REL"]
+
+#: Step of the central difference of ``V(Y)`` whose root locates a fold, as a fraction of
+#: the amplitude grid's span.
+FOLD_SLOPE_REL_STEP = 1e-6
+#: Relative amplitude tolerance of the folds of the describing-function diagram (the exact
+#: orbits' fold, :func:`~dfhunt.wheelset.orbit_branch.fold_orbit`, has its own).
+DIAGRAM_FOLD_XTOL_REL = 1e-10
+
+
+@dataclass(frozen=True)
+class Fold(RecordResult):
+    """A fold (saddle-node of cycles) of the bifurcation diagram: ``dV/dY = 0``.
+
+    Attributes
+    ----------
+    amplitude : float
+        Lateral amplitude (length).
+    speed : float
+        Speed (length/time): a local maximum or minimum of ``V(Y)``.
+    frequency : float
+        Cycle frequency there (rad/time).
+    kind : str
+        ``'maximum'`` (cycles exist only below this speed nearby) or ``'minimum'``.
+    """
+
+    amplitude: float
+    speed: float
+    frequency: float
+    kind: str
+
+
+@dataclass(frozen=True)
+class BifurcationDiagram(TabularResult):
+    """Result of :func:`bifurcation_diagram`: limit-cycle amplitude against speed.
+
+    One row per amplitude of the grid; the branch through the rows is the curve
+    ``V(Y)`` (the speed at which a cycle of amplitude ``Y`` exists).
+
+    Attributes
+    ----------
+    amplitude : ndarray
+        Lateral amplitude ``Y`` (length).
+    speed : ndarray
+        Speed ``V(Y)`` (length/time); NaN where ``valid`` is False.
+    frequency : ndarray
+        Cycle frequency (rad/time).
+    stable : ndarray of bool
+        ``dV/dY > 0`` (module docstring).
+    branch : ndarray of int
+        Index of the branch (maximal run of valid rows of one stability), -1 if invalid.
+    valid : ndarray of bool
+    reason : ndarray of str
+    hopf_speed : float
+        ``V(0)``: the linear critical speed of the quasi-linear model at zero amplitude
+        (length/time), where the cycles are born (Hopf bifurcation).
+    hopf_frequency : float
+        Frequency there (rad/time).
+    hopf_kind : str
+        ``'supercritical'`` (stable small cycles above ``hopf_speed``) or ``'subcritical'``.
+    folds : tuple of Fold
+    lowest_speed : float
+        Lowest speed at which a limit cycle exists with amplitude inside the grid's
+        valid range (length/time) — below it the wheelset has no hunting cycle.
+    lowest_speed_amplitude : float
+        Its amplitude (length).
+    lowest_speed_at : str
+        ``'hopf'``, ``'fold'`` or ``'validity limit'``.
+    speed_table : tuple of dict
+        For each requested speed (``speeds=``): ``{"speed", "amplitude", "frequency",
+        "stable"}`` with one entry per cycle at that speed (amplitudes ascending),
+        refined on the route's own equation; empty without ``speeds``.
+    method : str
+        Route of ``V(Y)``.
+    conicity_df : str
+        Name of the conicity describing function.
+    params, profile
+    units : Mapping[str, str]
+    """
+
+    amplitude: np.ndarray
+    speed: np.ndarray
+    frequency: np.ndarray
+    stable: np.ndarray
+    branch: np.ndarray
+    valid: np.ndarray
+    reason: np.ndarray
+    hopf_speed: float
+    hopf_frequency: float
+    hopf_kind: str
+    folds: tuple
+    lowest_speed: float
+    lowest_speed_amplitude: float
+    lowest_speed_at: str
+    method: str
+    conicity_df: str
+    params: WheelsetParameters = field(repr=False)
+    profile: object = field(repr=False)
+    lateral_blocks: tuple = field(default=(), repr=False)
+    speed_table: tuple = ()
+    units: Mapping[str, str] = field(default_factory=dict)
+
+    _columns: ClassVar[tuple[str, ...]] = (
+        "amplitude", "speed", "frequency", "stable", "branch", "valid", "reason",
+    )
+
+    @property
+    def speed_window(self):
+        """``(min, max)`` of the requested speeds (length/time), or None."""
+        if not self.speed_table:
+            return None
+        v = [row["speed"] for row in self.speed_table]
+        return (min(v), max(v))
+
+    @property
+    def branches(self) -> tuple:
+        """``(amplitude, speed, stable)`` arrays of every branch, in amplitude order."""
+        out = []
+        for b in range(int(self.branch.max()) + 1 if self.branch.size else 0):
+            m = self.branch == b
+            out.append((self.amplitude[m], self.speed[m], bool(self.stable[m][0])))
+        return tuple(out)
+
+    def _metadata(self):
+        return {
+            "hopf_speed": to_jsonable(self.hopf_speed), "hopf_frequency": to_jsonable(self.hopf_frequency),
+            "hopf_kind": self.hopf_kind, "folds": [f.to_dict() for f in self.folds],
+            "lowest_speed": to_jsonable(self.lowest_speed),
+            "lowest_speed_amplitude": to_jsonable(self.lowest_speed_amplitude),
+            "lowest_speed_at": self.lowest_speed_at, "method": self.method,
+            "conicity_df": self.conicity_df, "speed_table": to_jsonable(list(self.speed_table)),
+            "params": self.params.to_dict(),
+            "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
+            "lateral_blocks": describe_blocks(self.lateral_blocks),
+        }
+
+    def plot(self, ax=None, **kwargs):
+        """Amplitude against speed; see :func:`dfhunt.plotting.bifurcation.bifurcation_plot`."""
+        from ..plotting.bifurcation import bifurcation_plot
+
+        return bifurcation_plot(self, ax=ax, **kwargs)
+
+
+def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFAULT_CONICITY_DF,
+                        method: str = "closed-form", amplitudes=None, speeds=None,
+                        lateral_blocks=(), **kwargs) -> BifurcationDiagram:
+    """Continuation in speed: the hunting limit cycles' amplitude against speed.
+
+    Every amplitude ``Y`` of the grid gives the speed ``V(Y)`` at which a cycle of
+    that amplitude exists (:func:`~dfhunt.wheelset.speed_at_amplitude.critical_speed_at_amplitude`);
+    the curve is cut
+    into stable (``dV/dY > 0``) and unstable branches at the folds
+    (``dV/dY = 0``, located by a bracketed root of the centred derivative).
+
+    Parameters
+    ----------
+    params, profile, conicity_df, lateral_blocks
+        As in :func:`~dfhunt.wheelset.hunting.hunting_limit_cycles`.
+    method : {'closed-form', 'harmonic-balance', 'nyquist'}, default 'closed-form'
+        Route of ``V(Y)`` (:data:`~dfhunt.wheelset.speed_at_amplitude.SPEED_METHODS`).
+    amplitudes : array_like, optional
+        Amplitude grid (length), default :data:`DEFAULT_AMPLITUDE_POINTS` points over
+        ``[0, profile.max_amplitude]``; it must start at 0 for the Hopf point.
+    speeds : array_like, optional
+        Speeds (length/time) at which the cycles are tabulated in
+        :attr:`BifurcationDiagram.speed_table` (all brackets of all speeds refined
+        at once); their range is also the plot's speed window.
+
+    Returns
+    -------
+    BifurcationDiagram
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset import get_preset, get_profile
+    >>> d = bifurcation_diagram(get_preset("garg-base"), get_profile("garg-conical-new"))
+    >>> round(d.hopf_speed, 2), d.hopf_kind, [f.kind for f in d.folds]
+    (181.12, 'supercritical', ['maximum'])
+    """
+    check_kwargs(kwargs, "bifurcation_diagram")
+    problem = QuasiLinearWheelset(params, profile, conicity_df, lateral_blocks)
+    route = check_choice(method, SPEED_METHODS, "method")
+    L, T = params.units.length, params.units.time
+    Y = problem.amplitude_grid(amplitudes)
+    if Y[0] != 0.0:
+        raise ValueError(
+            f"`amplitudes` must start at 0 ({L}) so that the diagram contains the Hopf point; "
+            f"got {Y[0]:g}."
+        )
+    if speeds is not None:
+        S = np.asarray(speeds, dtype=float).ravel()
+        if S.size == 0 or not np.all(np.isfinite(S)) or np.any(S <= 0):
+            raise ValueError(f"`speeds` must hold finite speeds > 0 ({L}/{T}); got {speeds!r}.")
+    V, W, valid, reason = route(problem, Y)
+    valid = np.asarray(valid, dtype=bool) & np.isfinite(V)
+    V = np.where(valid, V, np.nan)
+    W = np.where(valid, W, np.nan)
+
+    dV = np.diff(V)
+    # stability of each row: sign of the slope of V(Y) (forward difference at Y = 0, where
+    # V is even in Y; centred elsewhere through the neighbouring differences)
+    slope = np.empty_like(V)
+    slope[0] = dV[0] if dV.size else np.nan
+    slope[-1] = dV[-1] if dV.size else np.nan
+    slope[1:-1] = np.where(np.isfinite(dV[:-1] + dV[1:]), dV[:-1] + dV[1:],
+                           np.where(np.isfinite(dV[1:]), dV[1:], dV[:-1]))
+    stable = valid & (slope > 0)
+
+    # folds: sign changes of consecutive differences (interior rows)
+    fin = np.isfinite(dV[:-1]) & np.isfinite(dV[1:])
+    fidx = np.nonzero(fin & (np.sign(dV[:-1]) * np.sign(dV[1:]) < 0))[0] + 1
+    folds = []
+    if fidx.size:
+        span = float(Y[-1] - Y[0])
+        h = FOLD_SLOPE_REL_STEP * span
+
+        def deriv(y):
+            return (route(problem, y + h)[0] - route(problem, y - h)[0]) / (2 * h)
+
+        lo, hi = Y[fidx - 1], Y[fidx + 1]
+        lo = np.maximum(lo, h)
+        yf = bracketed_roots(deriv, lo, hi, deriv(lo), deriv(hi), xtol_rel=DIAGRAM_FOLD_XTOL_REL)
+        vf, wf = route(problem, yf)[:2]
+        for y, v, w, k in zip(yf, vf, wf, fidx):
+            folds.append(Fold(float(y), float(v), float(w), "maximum" if dV[k - 1] > 0 else "minimum"))
+
+    # branches: maximal runs of valid rows with one stability
+    starts = valid & np.concatenate([[True], ~valid[:-1] | (stable[1:] != stable[:-1])])
+    branch = np.where(valid, np.cumsum(starts) - 1, -1)
+
+    hopf_v = float(V[0]) if valid[0] else math.nan
+    hopf_w = float(W[0]) if valid[0] else math.nan
+    hopf_kind = "supercritical" if (valid[0] and stable[0]) else ("subcritical" if valid[0] else "none")
+
+    cand = []
+    if valid[0]:
+        cand.append((hopf_v, 0.0, "hopf"))
+    cand += [(f.speed, f.amplitude, "fold") for f in folds if f.kind == "minimum"]
+    last = np.nonzero(valid)[0]
+    if last.size:
+        k = last[-1]
+        cand.append((float(V[k]), float(Y[k]), "validity limit"))
+    if cand:
+        low = min(cand, key=lambda c: c[0])
+    else:
+        low = (math.nan, math.nan, "none")
+    units = {"amplitude": L, "speed": f"{L}/{T}", "frequency": f"rad/{T}", "stable": "",
+             "branch": "", "valid": "", "reason": "", "hopf_speed": f"{L}/{T}",
+             "hopf_frequency": f"rad/{T}", "lowest_speed": f"{L}/{T}",
+             "lowest_speed_amplitude": L}
+    table = () if speeds is None else _speed_table(problem, route, Y, V, valid, S)
+    d = BifurcationDiagram(
+        amplitude=Y, speed=V, frequency=W, stable=stable, branch=branch, valid=valid,
+        reason=np.asarray(reason).astype(str), hopf_speed=hopf_v, hopf_frequency=hopf_w,
+        hopf_kind=hopf_kind, folds=tuple(folds), lowest_speed=float(low[0]),
+        lowest_speed_amplitude=float(low[1]), lowest_speed_at=low[2], method=method,
+        conicity_df=problem.conicity_df.name, params=params, profile=profile,
+        lateral_blocks=problem.lateral_blocks, speed_table=table, units=units,
+    )
+    return d
+
+
+def _speed_table(problem, route, Y, V, valid, S):
+    """Cycles at each speed of ``S``: all sign changes of ``V(Y) - S_k`` refined at once."""
+    f = V[None, :] - S[:, None]
+    ok = valid[None, :-1] & valid[None, 1:]
+    sk, i = np.nonzero(ok & (np.sign(f[:, :-1]) * np.sign(f[:, 1:]) < 0))
+    rows = [{"speed": float(v), "amplitude": [], "frequency": [], "stable": []} for v in S]
+    if sk.size:
+        target = S[sk]
+        y = bracketed_roots(lambda yy: route(problem, yy)[0] - target, Y[i], Y[i + 1],
+                            f[sk, i], f[sk, i + 1])
+        w = route(problem, y)[1]
+        order = np.lexsort((y, sk))
+        for k in order:  # bookkeeping over the (few) cycles found
+            r = rows[sk[k]]
+            r["amplitude"].append(float(y[k]))
+            r["frequency"].append(float(w[k]))
+            r["stable"].append(bool(f[sk[k], i[k] + 1] > f[sk[k], i[k]]))
+    return tuple(rows)

@@ -1,0 +1,208 @@
+"""The quasi-linear wheelset: the profile nonlinearities replaced by their describing functions.
+
+At a lateral amplitude ``Y`` every profile term becomes a gain — effective
+conicity ``alpha_e*(Y)``, lateral gravitational stiffness ``K_g*(Y)`` (in series
+with ``params.k_track``, plus the describing functions of any
+``lateral_blocks``, e.g. a flange deadband spring) and yaw gravitational
+stiffness ``K_a*(Y)`` — and the wheelset is the linear system
+``x' = A(Y, V) x`` of :meth:`Wheelset.state_matrix`.  A (describing-function)
+limit cycle of amplitude ``Y`` and frequency ``omega`` at speed ``V`` is a pair
+of imaginary eigenvalues ``+-j omega`` of ``A(Y, V)``.
+
+:class:`QuasiLinearWheelset` holds one wheelset / profile / conicity describing
+function / lateral blocks and evaluates everything vectorized in ``Y`` (and
+``V``, ``omega``); the hunting routes (:mod:`.hunting`), the speed at an
+amplitude (:mod:`.speed_at_amplitude`) and the bifurcation diagram
+(:mod:`.bifurcation`) are built on it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validation import as_amplitudes
+from ..engine.limit_cycles import ParametricPlant
+from .parameters import WheelsetParameters
+from .plant import Wheelset
+from .report_df import DEFAULT_CONICITY_DF, effective_conicity, get_conicity_df, series_stiffness
+
+__all__ = ["QuasiLinearWheelset", "DEFAULT_AMPLITUDE_POINTS", "default_amplitude_grid"]
+
+#: Number of points of the default amplitude grid over the profile's validity interval.
+DEFAULT_AMPLITUDE_POINTS = 2001
+
+
+def default_amplitude_grid(profile, points: int = DEFAULT_AMPLITUDE_POINTS) -> np.ndarray:
+    """``points`` equally spaced amplitudes over ``[0, profile.max_amplitude]`` (length).
+
+    Raises ``ValueError`` for a profile without a finite validity interval.
+    """
+    ymax = float(profile.max_amplitude)
+    if not math.isfinite(ymax):
+        raise ValueError(
+            f"profile {getattr(profile, 'name', '')!r} has no finite validity interval, so there is "
+            "no default amplitude grid; pass `amplitudes=` explicitly or give the profile a "
+            "validity (PolynomialProfile(..., validity=(-Ymax, Ymax)); CLI: --max-amplitude)."
+        )
+    return np.linspace(0.0, ymax, int(points))
+
+
+@dataclass(frozen=True)
+class QuasiLinearWheelset:
+    """The describing functions of one wheelset, profile and conicity DF, vectorized in ``Y``.
+
+    Parameters
+    ----------
+    params : WheelsetParameters
+    profile : PolynomialProfile or any object of the profile protocol
+        In the length unit of ``params`` (:mod:`dfhunt.wheelset.profile`).
+    conicity_df : str or ConicityDF, default 'report'
+        Effective-conicity describing function (errata item 5); stored resolved
+        (:func:`~dfhunt.wheelset.report_df.get_conicity_df`).
+    lateral_blocks : sequence, default ()
+        Extra lateral-force blocks whose describing functions ``N(Y)``
+        (force/length) add to the lateral stiffness.
+
+    Raises
+    ------
+    ValueError
+        A profile in another length unit than ``params``, or an unknown ``conicity_df``.
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset import get_preset, get_profile
+    >>> q = QuasiLinearWheelset(get_preset("garg-base"), get_profile("garg-conical-new"))
+    >>> q.conicity_df.name, round(float(q.conicity(0.0)), 6)
+    ('report', 0.051555)
+    """
+
+    params: WheelsetParameters
+    profile: object
+    conicity_df: object = DEFAULT_CONICITY_DF
+    lateral_blocks: tuple = ()
+
+    def __post_init__(self):
+        L = self.params.units.length
+        if self.profile.length_unit != L:
+            raise ValueError(
+                f"profile length unit {self.profile.length_unit!r} differs from the parameters' "
+                f"{L!r}; convert with profile.to_length_unit({L!r})."
+            )
+        object.__setattr__(self, "conicity_df", get_conicity_df(self.conicity_df))
+        object.__setattr__(self, "lateral_blocks", tuple(self.lateral_blocks))
+
+    # -- the describing functions ----------------------------------------------------------
+    def conicity(self, Y):
+        """``alpha_e*(Y)`` (1)."""
+        return effective_conicity(self.profile, Y, self.conicity_df)
+
+    def lateral_stiffness(self, Y):
+        """``K_g*(Y)`` in series with ``k_track``, plus the lateral blocks' DFs (force/length)."""
+        p = self.params
+        k = series_stiffness(self.profile.gravitational_stiffness_df(Y, p.W, p.l), p.k_track)
+        for blk in self.lateral_blocks:
+            k = k + np.real(np.asarray(blk.describing_function(Y)))
+        return k
+
+    def yaw_stiffness(self, Y):
+        """``K_a*(Y)`` (force length/rad)."""
+        p = self.params
+        return np.asarray(self.profile.yaw_gravitational_stiffness_df(Y, p.W, p.l), dtype=float)
+
+    # -- the linear system at an amplitude ---------------------------------------------------
+    def state_matrix(self, Y, V):
+        """Quasi-linear ``A(Y, V)``, shape ``broadcast(Y, V) + (4, 4)``."""
+        return Wheelset(self.params).state_matrix(
+            V, self.conicity(Y), self.lateral_stiffness(Y), self.yaw_stiffness(Y))
+
+    def critical_eigenvalue(self, Y, V):
+        """``(Re, |Im|)`` of the eigenvalue of ``A(Y, V)`` with the largest real part.
+
+        ``Re`` is the spectral abscissa (1/time): negative where the quasi-linear
+        system of amplitude ``Y`` is stable at speed ``V``; ``|Im|`` its frequency
+        (rad/time).  Broadcast over ``Y`` and ``V``.
+        """
+        ev = np.linalg.eigvals(self.state_matrix(Y, V))
+        k = np.argmax(ev.real, axis=-1)
+        lam = np.take_along_axis(ev, k[..., None], axis=-1)[..., 0]
+        return lam.real, np.abs(lam.imag)
+
+    def characteristic_determinant(self, Y, V, omega):
+        """``det(j omega I - A(Y, V))`` (complex), broadcast over all arguments."""
+        M = -self.state_matrix(Y, V).astype(complex)
+        w = np.asarray(omega, dtype=float)
+        shape = np.broadcast_shapes(M.shape[:-2], w.shape)
+        M = np.broadcast_to(M, shape + (4, 4)).copy()
+        idx = np.arange(4)
+        M[..., idx, idx] += 1j * np.broadcast_to(w, shape)[..., None]
+        return np.linalg.det(M)
+
+    def inverse_condition(self, Y, V, omega):
+        """``1 / cond(j omega I - A(Y, V))`` (1): zero exactly at a harmonic-balance solution."""
+        M = -self.state_matrix(Y, V).astype(complex)
+        w = np.broadcast_to(np.asarray(omega, dtype=float), M.shape[:-2])
+        M = M + 1j * w[..., None, None] * np.eye(4)
+        sv = np.linalg.svd(M, compute_uv=False)
+        return sv[..., -1] / sv[..., 0]
+
+    def yaw_ratio(self, Y, omega, V):
+        """``psi / y`` (rad/length, complex) of the mode at amplitude ``Y`` and frequency ``omega``.
+
+        From the lateral equation of the quasi-linear model:
+        ``psi = (k_y + K - m w^2 + j w 2 f_L/V) y / (2 f_L)`` with ``K`` the lateral
+        stiffness describing functions.
+        """
+        p = self.params
+        w = np.asarray(omega, dtype=float)
+        return (p.k_y + self.lateral_stiffness(Y) - p.m * w**2 + 1j * w * 2.0 * p.f_L / V) / (2.0 * p.f_L)
+
+    # -- the Nyquist form --------------------------------------------------------------------
+    def conicity_block(self):
+        """The conicity block of the Nyquist route: ``N(Y) = alpha_e*(Y)`` on the validity interval.
+
+        :func:`dfhunt.nonlinearities.profile_terms.conicity_block` with this model's
+        conicity describing function.
+        """
+        from dfhunt.nonlinearities.profile_terms import conicity_block
+
+        return conicity_block(self.profile, conicity_df=self.conicity_df)
+
+    def nyquist_plant(self, V):
+        """``G_Y(s)`` from ``-delta_r_half`` to ``y`` with ``K_g*(Y)``, ``K_a*(Y)`` inside (parametric in Y).
+
+        ``B`` and ``C`` are those of :meth:`Wheelset.conicity_loop`; the state matrix
+        is :meth:`Wheelset.state_matrix` with the amplitude's stiffnesses.
+        """
+        ws = Wheelset(self.params)
+        loop = ws.conicity_loop(V)
+        return ParametricPlant.from_state_space(
+            lambda Y: ws.state_matrix(V, 0.0, self.lateral_stiffness(Y), self.yaw_stiffness(Y)),
+            loop.B, loop.C, loop.D, name=f"conicity loop, V={V:g}")
+
+    # -- amplitude grids ---------------------------------------------------------------------
+    def amplitude_grid(self, amplitudes=None) -> np.ndarray:
+        """The sorted distinct amplitudes (length) on which cycles are bracketed.
+
+        ``None``: :func:`default_amplitude_grid`.  Otherwise at least two distinct
+        values, all inside the profile's validity interval (``ValueError`` if not).
+        """
+        if amplitudes is None:
+            return default_amplitude_grid(self.profile)
+        L = self.params.units.length
+        Y = np.unique(as_amplitudes(amplitudes, "amplitudes", L).ravel())
+        if Y.size < 2:
+            raise ValueError(
+                f"`amplitudes` must hold at least two distinct values ({L}) to bracket limit cycles; "
+                f"got {Y.size}."
+            )
+        out = ~self.profile.in_domain(Y)
+        if np.any(out):
+            raise ValueError(
+                f"`amplitudes` must lie in the profile's validity interval |Y| <= "
+                f"{self.profile.max_amplitude:g} {L}; got {Y[out][0]:g}. Beyond it the profile fit is "
+                "not the wheel (errata item 10); restrict the grid."
+            )
+        return Y
