@@ -188,7 +188,7 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
     method : {'closed-form', 'harmonic-balance', 'nyquist'}, default 'closed-form'
         Route of ``V(Y)`` (:data:`~dfhunt.wheelset.speed_at_amplitude.SPEED_METHODS`).
     amplitudes : array_like, optional
-        Amplitude grid (length), default :data:`DEFAULT_AMPLITUDE_POINTS` points over
+        Amplitude grid (length), default :data:`~dfhunt.wheelset.quasilinear.DEFAULT_AMPLITUDE_POINTS` points over
         ``[0, profile.max_amplitude]``; it must start at 0 for the Hopf point.
     speeds : array_like, optional
         Speeds (length/time) at which the cycles are tabulated in

@@ -298,7 +298,7 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
         functions ``N(Y)`` (force/length) add to the lateral stiffness in every route.
     amplitudes : array_like, optional
         Amplitude grid (length) on which cycles are bracketed before refinement;
-        default :data:`DEFAULT_AMPLITUDE_POINTS` points over
+        default :data:`~dfhunt.wheelset.quasilinear.DEFAULT_AMPLITUDE_POINTS` points over
         ``[0, profile.max_amplitude]``.  Must lie in the validity interval.
 
     Returns
