@@ -34,18 +34,11 @@ import importlib
 
 __version__ = "0.1.0"
 
-# Where each top-level name lives: the sub-package first, then — while the
-# sub-package does not re-export it (yet) — the module that defines it.
+# Where each top-level name lives: the sub-package that exports it.
 _WHEELSET = ("dfhunt.wheelset",)
 _ENGINE = ("dfhunt.engine",)
 _GEOMETRY = ("dfhunt.geometry",)
-_HUNTING = ("dfhunt.wheelset", "dfhunt.wheelset.hunting")
-_ORBITS = ("dfhunt.wheelset", "dfhunt.wheelset.orbits")
-_TIME_DOMAIN = ("dfhunt.wheelset", "dfhunt.wheelset.time_domain")
-_FLANGE = ("dfhunt.wheelset", "dfhunt.wheelset.flange")
-_LIMIT_CYCLES = ("dfhunt.engine", "dfhunt.engine.limit_cycles")
-_PERIODIC = ("dfhunt.engine", "dfhunt.engine.periodic")
-_LAW_BRAND = ("dfhunt.wheelset.law_brand",)
+_STUDIES = ("dfhunt.studies",)
 _UNITS = ("dfhunt.units",)
 
 #: The main entry points and the results they return, by module (``__all__``).
@@ -57,14 +50,14 @@ _MAIN = {
     "linear_stability": _WHEELSET, "LinearStability": _WHEELSET,
     "critical_speed_curve": _WHEELSET, "CriticalSpeedCurve": _WHEELSET,
     # hunting limit cycles and the bifurcation diagram
-    "hunting_limit_cycles": _HUNTING, "HuntingLimitCycles": _HUNTING,
-    "bifurcation_diagram": _HUNTING, "BifurcationDiagram": _HUNTING,
+    "hunting_limit_cycles": _WHEELSET, "HuntingLimitCycles": _WHEELSET,
+    "bifurcation_diagram": _WHEELSET, "BifurcationDiagram": _WHEELSET,
     # the generic engine
     "describing_function": _ENGINE,
-    "find_limit_cycles": _LIMIT_CYCLES, "LimitCycles": _LIMIT_CYCLES,
+    "find_limit_cycles": _ENGINE, "LimitCycles": _ENGINE,
     # ground truth: exact orbits and the time domain
-    "periodic_orbit": _ORBITS, "WheelsetOrbit": _ORBITS,
-    "simulate": _TIME_DOMAIN, "Simulation": _TIME_DOMAIN,
+    "periodic_orbit": _WHEELSET, "WheelsetOrbit": _WHEELSET,
+    "simulate": _WHEELSET, "Simulation": _WHEELSET,
     # real wheel-rail geometry
     "read_profile": _GEOMETRY, "ProfileData": _GEOMETRY,
     "contact_geometry": _GEOMETRY, "ContactGeometry": _GEOMETRY,
@@ -77,21 +70,21 @@ _COMPAT = {
     "Wheelset": _WHEELSET,
     "Block": _ENGINE, "available_blocks": _ENGINE, "get_block": _ENGINE,
     "dual_input_describing_function": _ENGINE,
-    "LimitCycle": _LIMIT_CYCLES, "ParametricPlant": _LIMIT_CYCLES,
-    "PeriodicOrbit": _PERIODIC, "continue_periodic_orbits": _PERIODIC,
-    "shoot_periodic_orbit": _PERIODIC, "shoot_with_free_parameter": _PERIODIC,
-    "DFAccuracyTable": _ORBITS, "SpeedBranch": _ORBITS, "describing_function_accuracy": _ORBITS,
-    "fold_orbit": _ORBITS, "orbit_branch": _ORBITS, "periodic_orbits": _ORBITS,
-    "WheelsetEquations": _TIME_DOMAIN,
+    "LimitCycle": _ENGINE, "ParametricPlant": _ENGINE,
+    "PeriodicOrbit": _ENGINE, "continue_periodic_orbits": _ENGINE,
+    "shoot_periodic_orbit": _ENGINE, "shoot_with_free_parameter": _ENGINE,
+    "DFAccuracyTable": _WHEELSET, "SpeedBranch": _WHEELSET, "describing_function_accuracy": _WHEELSET,
+    "fold_orbit": _WHEELSET, "orbit_branch": _WHEELSET, "periodic_orbits": _WHEELSET,
+    "WheelsetEquations": _WHEELSET,
     "ContactSetup": _GEOMETRY, "DeltaRTable": _GEOMETRY, "ProfileFit": _GEOMETRY,
     "TabulatedProfile": _GEOMETRY, "fit_profile": _GEOMETRY, "fit_profile_spline": _GEOMETRY,
     "read_delta_r_table": _GEOMETRY,
-    "flange_contact": _FLANGE,
-    "FlangeStudy": _LAW_BRAND, "flange_study": _LAW_BRAND, "law_brand_profile": _LAW_BRAND,
+    "flange_contact": _WHEELSET,
+    "FlangeStudy": _STUDIES, "flange_study": _STUDIES, "law_brand_profile": _STUDIES,
 }
 
 #: Sub-packages and modules reachable as attributes (``import dfhunt; dfhunt.geometry``).
-_SUBMODULES = ("cli", "engine", "geometry", "nonlinearities", "plotting", "results", "units", "wheelset")
+_SUBMODULES = ("cli", "engine", "geometry", "nonlinearities", "plotting", "results", "studies", "units", "wheelset")
 
 __all__ = ["__version__", *_MAIN]
 

@@ -143,7 +143,7 @@ def test_presets_and_conicity_df_variants():
 def test_method_choices():
     from dfhunt.geometry.conicity import CONICITY_METHODS
     from dfhunt.geometry.contact import LATERAL_REFERENCES
-    from dfhunt.wheelset.hunting import HUNTING_METHODS, SPEED_METHODS
+    from dfhunt.wheelset import HUNTING_METHODS, SPEED_METHODS
     from dfhunt.wheelset.linear import LINEAR_METHODS
 
     assert _choices.LINEAR_METHODS == tuple(LINEAR_METHODS)

@@ -22,7 +22,7 @@ PRESETS = ("garg-base", "law-brand")
 LINEAR_METHODS = ("eigenvalues", "routh-hurwitz", "closed-form")
 #: Routes of ``hunting_limit_cycles`` (``dfhunt.wheelset.hunting.HUNTING_METHODS``), in its order.
 HUNTING_METHODS = ("closed-form", "harmonic-balance", "nyquist")
-#: Speed routes of ``bifurcation_diagram`` (``dfhunt.wheelset.hunting.SPEED_METHODS``), in its order.
+#: Speed routes of ``bifurcation_diagram`` (``dfhunt.wheelset.speed_at_amplitude.SPEED_METHODS``), in its order.
 SPEED_METHODS = ("closed-form", "harmonic-balance", "nyquist")
 #: Effective-conicity describing functions (``dfhunt.wheelset.report_df.CONICITY_DF_VARIANTS``).
 CONICITY_DF_VARIANTS = ("report", "sidf")

@@ -56,7 +56,7 @@ def run(args) -> int:
     if speeds is not None and np.any(speeds <= 0):
         raise ValueError(f"--speeds: speeds must be > 0; got {args.speeds!r}")
     from ..results import describe_blocks, to_jsonable, write_text_safely
-    from ..wheelset.hunting import bifurcation_diagram
+    from ..wheelset import bifurcation_diagram
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
 
     params = params_from_args(args)

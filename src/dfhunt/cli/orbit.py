@@ -47,7 +47,7 @@ def register(subparsers) -> None:
 
 
 def _branch(args, params, profile, blocks, L, T):
-    from ..wheelset.orbits import orbit_branch
+    from ..wheelset import orbit_branch
 
     if "," in args.speed or ":" in args.speed:
         raise ValueError("--branch needs a single --speed (the starting speed of the continuation)")
@@ -73,7 +73,7 @@ def run(args) -> int:
     speeds = parse_range(args.speed, "--speed")
     if speeds.size > MAX_SPEEDS:
         raise ValueError(f"--speed: {speeds.size} speeds requested; at most {MAX_SPEEDS} per call")
-    from ..wheelset.orbits import periodic_orbits
+    from ..wheelset import periodic_orbits
 
     params = params_from_args(args)
     profile = profile_from_args(args, params)
