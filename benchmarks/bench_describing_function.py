@@ -29,10 +29,10 @@ import numpy as np
 from _timing import best_time
 
 import dfhunt
-from dfhunt.nonlinearities.backlash import backlash
+from dfhunt.nonlinearities import backlash
 from dfhunt.nonlinearities.profile_terms import conicity_block, gravitational_force_block
-from dfhunt.nonlinearities.relay import relay
-from dfhunt.nonlinearities.saturation import saturation
+from dfhunt.nonlinearities import relay
+from dfhunt.nonlinearities import saturation
 from dfhunt.wheelset import get_profile
 
 REPEATS = 7

@@ -74,10 +74,10 @@ def _residual(G, N, A, w):
 
 
 def bench_siso():
-    from dfhunt.nonlinearities.backlash import backlash
-    from dfhunt.nonlinearities.dead_zone import dead_zone
-    from dfhunt.nonlinearities.relay import relay
-    from dfhunt.nonlinearities.saturation import saturation
+    from dfhunt.nonlinearities import backlash
+    from dfhunt.nonlinearities import dead_zone
+    from dfhunt.nonlinearities import relay
+    from dfhunt.nonlinearities import saturation
 
     cases = [
         ("saturation, 8/(s^3+2s^2+2s+1)", control.tf(8, [1, 2, 2, 1]), saturation(1.0),

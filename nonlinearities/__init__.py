@@ -12,14 +12,10 @@ with the factory the package exports (``saturation_block.saturation``,
 ``yaw_gravitational_stiffness_block``, exported also as ``conicity``,
 ``gravitational_force`` and ``yaw_gravitational_stiffness``).
 
-The module paths used before the rename (``dfhunt.nonlinearities.saturation``, ...)
-stay importable for existing code — ``from dfhunt.nonlinearities.saturation import
-saturation`` works — through :data:`LEGACY_MODULES`; new code imports from the
-package (or from ``saturation_block``).  ``import dfhunt.nonlinearities.saturation
-as m`` gives the factory, not a module: import the ``_block`` module for that.
+Import the factories from the package (``from dfhunt.nonlinearities import
+saturation``) and a block's module by its ``_block`` name
+(``dfhunt.nonlinearities.saturation_block``).
 """
-
-import sys
 
 from . import (
     backlash_block,
@@ -36,7 +32,10 @@ from .dead_zone_block import DeadZone, dead_zone
 from .deadband_spring_block import DeadbandSpring, deadband_spring
 from .polynomial_block import Polynomial, odd_power_factor, polynomial
 from .profile_terms import (
-    CONICITY_VARIANTS,
+    CONICITY_DFS,
+    DEFAULT_CONICITY_DF,
+    ConicityDF,
+    get_conicity_df,
     ConicityBlock,
     GravitationalForceBlock,
     YawGravitationalStiffnessBlock,
@@ -54,22 +53,6 @@ conicity = conicity_block
 gravitational_force = gravitational_force_block
 yaw_gravitational_stiffness = yaw_gravitational_stiffness_block
 
-#: Old module name -> the module it is now (kept importable: ``from <package>.<old> import ...``).
-LEGACY_MODULES = {
-    "backlash": backlash_block,
-    "dead_zone": dead_zone_block,
-    "deadband_spring": deadband_spring_block,
-    "polynomial": polynomial_block,
-    "relay": relay_block,
-    "relief_damper": relief_damper_block,
-    "saturation": saturation_block,
-    "tabulated": tabulated_block,
-}
-for _old, _module in LEGACY_MODULES.items():
-    # registered in sys.modules only: the package attribute stays the factory
-    sys.modules.setdefault(f"{__name__}.{_old}", _module)
-del _old, _module
-
 __all__ = [
     # factories, under their registered names
     "saturation", "dead_zone", "deadband_spring", "relay", "backlash", "polynomial", "tabulated",
@@ -79,5 +62,5 @@ __all__ = [
     # block classes and helpers
     "Saturation", "DeadZone", "DeadbandSpring", "Relay", "Backlash", "Polynomial", "Tabulated",
     "ReliefDamper", "ConicityBlock", "GravitationalForceBlock", "YawGravitationalStiffnessBlock",
-    "CONICITY_VARIANTS", "saturation_gain", "odd_power_factor", "LEGACY_MODULES",
+    "CONICITY_DFS", "DEFAULT_CONICITY_DF", "ConicityDF", "get_conicity_df", "saturation_gain", "odd_power_factor",
 ]

@@ -55,15 +55,3 @@ def test_submodule_imports_give_modules():
     assert isinstance(m, types.ModuleType) and m.saturation is nl.saturation
     assert isinstance(relay_module, types.ModuleType) and relay_module.Relay is nl.Relay
     assert nl.saturation_block is m and callable(nl.saturation)
-
-
-def test_old_module_paths_still_import():
-    from dfhunt.nonlinearities.deadband_spring import deadband_spring   # as wheelset.flange does
-    from dfhunt.nonlinearities.saturation import saturation, saturation_gain
-
-    assert saturation is nl.saturation and saturation_gain is nl.saturation_gain
-    assert deadband_spring is nl.deadband_spring
-    for old, module in nl.LEGACY_MODULES.items():
-        assert importlib.import_module(f"dfhunt.nonlinearities.{old}") is module
-        assert module.__name__ == f"dfhunt.nonlinearities.{old}_block"
-        assert callable(getattr(nl, old)) and getattr(nl, old) is getattr(module, old)

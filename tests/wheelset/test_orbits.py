@@ -158,7 +158,7 @@ def test_orbit_outputs_and_errors(unstable150, tmp_path):
 
 
 def test_orbit_with_a_flange_deadband_spring():
-    from dfhunt.nonlinearities.deadband_spring import deadband_spring
+    from dfhunt.nonlinearities import deadband_spring
 
     flange = deadband_spring(0.1, 2e5)  # clearance 0.1 ft, 2e5 lbf/ft
     (cycle,) = hunting_limit_cycles(P, PROF, 150.0, conicity_df="sidf", lateral_blocks=(flange,)).cycles

@@ -41,7 +41,7 @@ def flange_contact(clearance: float, stiffness: float, series_stiffness: float =
 
     Returns
     -------
-    dfhunt.nonlinearities.deadband_spring.DeadbandSpring
+    dfhunt.nonlinearities.DeadbandSpring
         Vectorized map ``y -> F_f(y)``; ``describing_function(Y)`` is ``K_f*(Y)``.
 
     Examples
@@ -50,7 +50,7 @@ def flange_contact(clearance: float, stiffness: float, series_stiffness: float =
     >>> round(float(fl(0.05)), 9), float(fl.describing_function(0.02).real)
     (4000.0, 0.0)
     """
-    from dfhunt.nonlinearities.deadband_spring import deadband_spring
+    from dfhunt.nonlinearities import deadband_spring
 
     if params is not None:
         units = {"input": params.units.length, "output": params.units.force}
