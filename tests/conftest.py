@@ -1,28 +1,40 @@
 """Shared test fixtures.
 
-Reference data live in ``../shared/`` beside the repository (report, errata,
-EN 15302 cases, real profiles).  The installed package never reads them; tests do.
+Independent reference results (EN 15302 reference ``Delta_r`` and conicities, the report's
+printed Appendix C table) are test data in ``tests/data/`` (see its README for sources and
+licences); the real wheel and rail profiles are package data, reached by their built-in names
+(``dfhunt.geometry.get_profile_data``). Nothing outside the repository is read, so no test
+skips for missing data.
 """
 
-import os
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
 
+import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-REPO = Path(__file__).resolve().parents[1]
-SHARED = REPO.parent / "shared"
+DATA = Path(__file__).resolve().parent / "data"
 
 
 @pytest.fixture(scope="session")
-def shared_dir() -> Path:
-    """Path of ``../shared``; in CI its absence is a failure, elsewhere a skip."""
-    if not SHARED.is_dir():
-        msg = f"reference data directory {SHARED} not found (expected ../shared beside the checkout)"
-        if os.environ.get("CI"):
-            pytest.fail(msg)
-        pytest.skip(msg)
-    return SHARED
+def data_dir() -> Path:
+    """Path of ``tests/data`` (in the repository)."""
+    assert DATA.is_dir(), f"test data directory {DATA} is missing from the checkout"
+    return DATA
+
+
+@pytest.fixture(scope="session")
+def en15302_reference(data_dir):
+    """``case -> (DeltaRTable, amplitudes, reference tan(gamma_e))`` for the EN 15302 cases E1, E2 (mm)."""
+    from dfhunt.geometry.conicity import read_delta_r_table
+
+    d = data_dir / "en15302"
+    out = {}
+    for case in ("E1", "E2"):
+        table = read_delta_r_table(d / f"en15302_{case}_delta_r.csv")
+        ref = np.loadtxt(d / f"en15302_{case}_conicity.csv", delimiter=",", comments="#", skiprows=2)
+        out[case] = (table, ref[:, 0], ref[:, 1])
+    return out

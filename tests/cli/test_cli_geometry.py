@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from dfhunt.cli import main
+from dfhunt.geometry.builtin import profile_data_path
 from dfhunt.geometry.conicity import en15302_tolerance
 
 
@@ -23,8 +24,8 @@ def rows(out):
     return list(csv.DictReader(io.StringIO("\n".join(l for l in out.splitlines() if not l.startswith("#")))))
 
 
-def test_conicity_from_reference_delta_r_csv(shared_dir, capsys):
-    en = shared_dir / "en15302"
+def test_conicity_from_reference_delta_r_csv(data_dir, capsys):
+    en = data_dir / "en15302"
     code, out, err = run(["conicity", "--delta-r", str(en / "en15302_E1_delta_r.csv"),
                           "--amplitudes", "1:7.5:0.1", "--method", "en15302", "--format", "csv"], capsys)
     assert code == 0 and err == ""
@@ -38,9 +39,8 @@ def test_conicity_from_reference_delta_r_csv(shared_dir, capsys):
     assert all(x["valid"] == "false" and "out of range" in x["reason"] for x, o in zip(r, ok) if not o)
 
 
-def test_conicity_from_profiles_json_and_harmonic(shared_dir, capsys):
-    en = shared_dir / "en15302"
-    code, out, _ = run(["conicity", "--wheel", str(en / "RUIC519B.dat"), "--rail", str(en / "SUIC519A.dat"),
+def test_conicity_from_profiles_json_and_harmonic(capsys):
+    code, out, _ = run(["conicity", "--wheel", "en15302-r-uic519-b", "--rail", "en15302-s-uic519-a",
                         "--amplitudes", "2,4", "--method", "harmonic", "--format", "json"], capsys)
     assert code == 0
     d = json.loads(out)
@@ -48,9 +48,9 @@ def test_conicity_from_profiles_json_and_harmonic(shared_dir, capsys):
     assert len(d["columns"]["conicity"]) == 2 and all(d["columns"]["valid"])
 
 
-def test_contact_csv_and_table(shared_dir, capsys):
-    en = shared_dir / "en15302"
-    code, out, _ = run(["contact", "--wheel", str(en / "RUIC519B.dat"), "--rail", str(en / "SUIC519A.dat"),
+def test_contact_csv_and_table(capsys):
+    wheel = str(profile_data_path("en15302-r-uic519-b"))  # a file path works as well as a name
+    code, out, _ = run(["contact", "--wheel", wheel, "--rail", "en15302-s-uic519-a",
                         "--y", "-2:2:0.5", "--format", "csv"], capsys)
     assert code == 0
     assert out.startswith("# units: y=mm, delta_r=mm")
@@ -58,22 +58,21 @@ def test_contact_csv_and_table(shared_dir, capsys):
     assert len(r) == 9 and list(r[0])[:2] == ["y", "delta_r"]
     # the R-UIC519-B tread is a 1:40 cone near the measuring circle: Delta_r = 0.05 y
     np.testing.assert_allclose([float(x["delta_r"]) for x in r], 0.05 * np.linspace(-2, 2, 9), atol=1e-6)
-    code, out, _ = run(["contact", "--wheel", str(en / "RUIC519B.dat"), "--rail", str(en / "SUIC519A.dat"),
+    code, out, _ = run(["contact", "--wheel", wheel, "--rail", "en15302-s-uic519-a",
                         "--y", "0,3", "--format", "table", "--roll", "--lateral-reference", "rail"],
                        capsys)
     assert code == 0 and "delta_r" in out and "[mm]" in out
 
 
-def test_simpack_worn_wheel_contact(shared_dir, capsys):
-    pr = shared_dir / "profiles"
-    code, out, _ = run(["contact", "--wheel", str(pr / "worn_high_mileage.prw"), "--normalize-wheel",
-                        "--rail", str(pr / "MBench_UIC60_v3.prr"), "--y", "0:1:0.5", "--format", "json"], capsys)
+def test_simpack_worn_wheel_contact(capsys):
+    code, out, _ = run(["contact", "--wheel", str(profile_data_path("worn-high-mileage")), "--normalize-wheel",
+                        "--rail", str(profile_data_path("uic60")), "--y", "0:1:0.5", "--format", "json"], capsys)
     assert code == 0 and json.loads(out)["units"]["y"] == "mm"
 
 
-def test_output_file_not_overwritten(shared_dir, tmp_path, capsys):
+def test_output_file_not_overwritten(data_dir, tmp_path, capsys):
     f = tmp_path / "c.csv"
-    args = ["conicity", "--delta-r", str(shared_dir / "en15302" / "en15302_E2_delta_r.csv"),
+    args = ["conicity", "--delta-r", str(data_dir / "en15302" / "en15302_E2_delta_r.csv"),
             "--amplitudes", "1:2:1", "--format", "csv", "--output", str(f)]
     assert run(args, capsys)[0] == 0 and f.read_text().startswith("# units:")
     code, _, err = run(args, capsys)
@@ -95,22 +94,21 @@ def test_bad_input_one_line_exit_2(args, msg, capsys):
     assert len(err.strip().splitlines()) == 1 and msg in err and "Traceback" not in err
 
 
-def test_bad_rail_inclination_and_subprocess(shared_dir, tmp_path):
-    en = shared_dir / "en15302"
-    p = subprocess.run([sys.executable, "-m", "dfhunt.cli", "contact", "--wheel", str(en / "RUIC519A.dat"),
-                        "--rail", str(en / "SUIC519A.dat"), "--rail-inclination", "1:0"],
+def test_bad_rail_inclination_and_subprocess(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "dfhunt.cli", "contact", "--wheel", "en15302-r-uic519-a",
+                        "--rail", "en15302-s-uic519-a", "--rail-inclination", "1:0"],
                        capture_output=True, text=True)
     assert p.returncode == 2 and "denominator" in p.stderr and "Traceback" not in p.stderr
     bad = tmp_path / "dup.dat"
     bad.write_text("0 0\n10 1\n10 1\n20 2\n30 3\n")
     p = subprocess.run([sys.executable, "-m", "dfhunt.cli", "contact", "--wheel", str(bad),
-                        "--rail", str(en / "SUIC519A.dat")], capture_output=True, text=True)
+                        "--rail", "en15302-s-uic519-a"], capture_output=True, text=True)
     assert p.returncode == 2 and "--drop-duplicates" in p.stderr
 
 
-def test_conicity_from_profiles_on_the_reference_grid(shared_dir, capsys):
-    en = shared_dir / "en15302"
-    code, out, _ = run(["conicity", "--wheel", str(en / "RUIC519A.dat"), "--rail", str(en / "SUIC519A.dat"),
+def test_conicity_from_profiles_on_the_reference_grid(data_dir, capsys):
+    en = data_dir / "en15302"
+    code, out, _ = run(["conicity", "--wheel", "en15302-r-uic519-a", "--rail", "en15302-s-uic519-a",
                         "--y", "-6.8:6.8:0.1", "--amplitudes", "3,6.8,7", "--format", "csv"], capsys)
     assert code == 0
     r = rows(out)

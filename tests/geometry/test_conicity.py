@@ -19,16 +19,9 @@ from dfhunt.geometry.conicity import (
 CASES = ("E1", "E2")
 
 
-def _reference(shared_dir, case):
-    table = read_delta_r_table(shared_dir / "en15302" / f"en15302_{case}_delta_r.csv")
-    ref = np.loadtxt(shared_dir / "en15302" / f"en15302_{case}_conicity.csv", delimiter=",",
-                     comments="#", skiprows=2)
-    return table, ref[:, 0], ref[:, 1]
-
-
 @pytest.mark.parametrize("case", CASES)
-def test_en15302_method_within_tolerance_on_reference_tables(shared_dir, case):
-    table, amp, ref = _reference(shared_dir, case)
+def test_en15302_method_within_tolerance_on_reference_tables(en15302_reference, case):
+    table, amp, ref = en15302_reference[case]
     res = equivalent_conicity(table, amp, "en15302")
     supported = amp <= table.y_range[1] + 1e-12
     # every amplitude from 1 mm to the largest the table supports (6.8 mm) is valid ...
@@ -45,10 +38,10 @@ def test_en15302_method_within_tolerance_on_reference_tables(shared_dir, case):
 
 
 @pytest.mark.parametrize("case, bound", [("E1", 0.035), ("E2", 0.045)])
-def test_harmonic_method_departure_from_reference_is_bounded(shared_dir, case, bound):
+def test_harmonic_method_departure_from_reference_is_bounded(en15302_reference, case, bound):
     # harmonic linearisation is a different definition: it departs from the standard's values
     # (measured: E1 0.034, E2 0.043 at most; the E2 departure exceeds the tolerance at the jump)
-    table, amp, ref = _reference(shared_dir, case)
+    table, amp, ref = en15302_reference[case]
     res = equivalent_conicity(table, amp, "harmonic")
     v = res.valid
     dep = np.abs(res.conicity[v] - ref[v])

@@ -9,10 +9,11 @@ from hypothesis import strategies as st
 
 from dfhunt.geometry.conicity import en15302_tolerance, read_delta_r_table
 from dfhunt.geometry.contact import ContactSetup, contact_geometry, gauge_point
-from dfhunt.geometry.profiles import ProfileData, read_profile
+from dfhunt.geometry.builtin import get_profile_data
+from dfhunt.geometry.profiles import ProfileData
 from dfhunt.wheelset.profile import PolynomialProfile
 
-CASES = {"E1": "RUIC519A", "E2": "RUIC519B"}
+CASES = {"E1": "en15302-r-uic519-a", "E2": "en15302-r-uic519-b"}
 #: Achieved agreement with the reference Delta_r (mm) on |y| <= 6.2 mm (max, rms) and the lateral
 #: offset (mm) of the steep flange part beyond: measured 0.166/0.046, 0.055/0.017; 0.104, 0.075.
 TOLERANCE = {"E1": (0.17, 0.05, 0.11), "E2": (0.06, 0.02, 0.08)}
@@ -20,12 +21,12 @@ TREAD = 6.2
 
 
 @pytest.fixture(scope="module")
-def en(shared_dir):
-    d = shared_dir / "en15302"
-    rail = read_profile(d / "SUIC519A.dat", kind="rail")
+def en(data_dir):
+    d = data_dir / "en15302"
+    rail = get_profile_data("en15302-s-uic519-a")
     out = {}
     for case, wheel in CASES.items():
-        w = read_profile(d / f"{wheel}.dat", kind="wheel")
+        w = get_profile_data(wheel)
         ref = read_delta_r_table(d / f"en15302_{case}_delta_r.csv")
         con = np.loadtxt(d / f"en15302_{case}_conicity.csv", delimiter=",", skiprows=2)
         out[case] = (w, rail, ref, con)
@@ -153,11 +154,10 @@ def test_setup_validation():
         contact_geometry(cone, cone, [1.0, 0.0], knife_edge=True)
 
 
-def test_real_profiles_s1002_uic60_and_worn(shared_dir):
-    d = shared_dir / "profiles"
-    rail = read_profile(d / "MBench_UIC60_v3.prr")
-    s1002 = read_profile(d / "MBench_S1002_v3.prw")
-    worn = read_profile(d / "worn_high_mileage.prw").normalized_wheel()
+def test_real_profiles_s1002_uic60_and_worn():
+    rail = get_profile_data("uic60")
+    s1002 = get_profile_data("s1002")
+    worn = get_profile_data("worn-high-mileage")  # normalised on loading
     y = np.round(np.arange(-80, 81) * 0.1, 10)
     for w in (s1002, worn):
         g = contact_geometry(w, rail, y)
@@ -200,7 +200,7 @@ def test_left_wheel_different_and_exports(en, tmp_path):
     # each side is independent without roll: right radii from A, left radii from B
     np.testing.assert_allclose(g.r_right, gA.r_right, atol=1e-12)
     np.testing.assert_allclose(g.r_left, gB.r_left, atol=1e-12)
-    assert g.wheel_left == "RUIC519B"
+    assert g.wheel_left == "en15302-r-uic519-b"
     d = g.to_dict()
     assert d["units"]["delta_r"] == "mm" and d["setup"]["gauge"] == 1435.16
     assert g.to_csv(tmp_path / "g.csv").startswith("# units: y=mm, delta_r=mm")

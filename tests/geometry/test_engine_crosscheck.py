@@ -14,13 +14,12 @@ import pytest
 from dfhunt.engine.describing import cycle_mean, describing_function, dual_input_describing_function
 from dfhunt.geometry.conicity import DeltaRTable, equivalent_conicity
 from dfhunt.geometry.contact import contact_geometry
-from dfhunt.geometry.profiles import read_profile
+from dfhunt.geometry.builtin import get_profile_data
 
 
 @pytest.fixture(scope="module")
-def s1002(shared_dir):
-    d = shared_dir / "profiles"
-    g = contact_geometry(read_profile(d / "MBench_S1002_v3.prw"), read_profile(d / "MBench_UIC60_v3.prr"),
+def s1002():
+    g = contact_geometry(get_profile_data("s1002"), get_profile_data("uic60"),
                          np.round(np.arange(-100, 101) * 0.1, 10))
     return g.to_profile()
 

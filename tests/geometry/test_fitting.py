@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from dfhunt.geometry.fitting import FIT_BASES, fit_profile, fit_profile_spline
-from dfhunt.geometry.profiles import read_profile
+from dfhunt.geometry.builtin import get_profile_data
 from dfhunt.wheelset.profile import PolynomialProfile
 
 
@@ -35,8 +35,8 @@ def test_gcv_selects_a_reasonable_degree_on_noisy_cubic():
     assert 3 <= f.degree <= 7 and f.rms < 1.2e-3
 
 
-def test_to_polynomial_profile_is_the_knife_edge_g(shared_dir):
-    w = read_profile(shared_dir / "profiles" / "MBench_S1002_v3.prw")
+def test_to_polynomial_profile_is_the_knife_edge_g():
+    w = get_profile_data("s1002")
     f = fit_profile(w, degree=12, domain=(-30, 40))
     prof = f.to_polynomial_profile("mm")
     assert isinstance(prof, PolynomialProfile)
@@ -64,12 +64,11 @@ def test_errors_and_spline(tmp_path):
     assert f.to_csv(tmp_path / "fit.csv").startswith("# units: degrees=")
 
 
-def test_smoothed_profiles_feed_the_contact(shared_dir):
+def test_smoothed_profiles_feed_the_contact():
     from dfhunt.geometry.contact import contact_geometry
 
-    d = shared_dir / "en15302"
-    wheel = read_profile(d / "RUIC519B.dat", kind="wheel")
-    rail = read_profile(d / "SUIC519A.dat", kind="rail")
+    wheel = get_profile_data("en15302-r-uic519-b")
+    rail = get_profile_data("en15302-s-uic519-a")
     smooth = fit_profile_spline(wheel, lam=1e-3).to_profile_data("wheel", step=0.1)
     assert smooth.kind == "wheel" and "resampled" in smooth.notes[0]
     y = np.linspace(-2, 2, 9)

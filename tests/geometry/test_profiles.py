@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from dfhunt.geometry.builtin import profile_data_path
 from dfhunt.geometry.profiles import (
     MEASURING_DISTANCE_MM,
     profile_from_points,
@@ -13,8 +14,8 @@ from dfhunt.geometry.profiles import (
 )
 
 
-def test_simpack_s1002_flags_applied(shared_dir):
-    p = read_profile(shared_dir / "profiles" / "MBench_S1002_v3.prw")
+def test_simpack_s1002_flags_applied():
+    p = read_profile(profile_data_path("s1002"))
     assert p.kind == "wheel"
     assert "mirror.y" in p.notes and "inversion" in p.notes
     y, z = p.graph()
@@ -27,19 +28,19 @@ def test_simpack_s1002_flags_applied(shared_dir):
     assert abs(float(p.height(0.0))) < 1e-3
 
 
-def test_simpack_rails_and_vertical_sides(shared_dir):
-    r = read_profile(shared_dir / "profiles" / "MBench_UIC60_v3.prr")
+def test_simpack_rails_and_vertical_sides():
+    r = read_profile(profile_data_path("uic60"))
     assert r.kind == "rail" and r.extent == pytest.approx((-43.704898, 30.595912))
     # the top of rail is the highest point, z ~ 0 (SIMPACK z down turned up)
     assert r.z.max() == pytest.approx(0.0, abs=1e-3)
-    t = read_profile(shared_dir / "profiles" / "uic60_true.prr")
+    t = read_profile(profile_data_path("uic60-upright"))
     y, z = t.graph()  # vertical sides dropped from the graph
     assert np.all(np.diff(y) > 0)
     assert y[0] == pytest.approx(-40.435889) and z[0] < -10
 
 
-def test_worn_wheel_normalised(shared_dir):
-    w = read_profile(shared_dir / "profiles" / "worn_high_mileage.prw")
+def test_worn_wheel_normalised():
+    w = read_profile(profile_data_path("worn-high-mileage"))
     assert w.kind == "wheel" and "mirror.y" not in w.notes
     n = w.normalized_wheel()
     assert n.extent[0] == pytest.approx(-MEASURING_DISTANCE_MM)
@@ -48,8 +49,8 @@ def test_worn_wheel_normalised(shared_dir):
     assert y[np.argmin(z)] < -40  # flange inboard
 
 
-def test_en15302_text_profiles(shared_dir):
-    w = read_xy_profile(shared_dir / "en15302" / "RUIC519A.dat", kind="wheel")
+def test_en15302_text_profiles():
+    w = read_xy_profile(profile_data_path("en15302-r-uic519-a"), kind="wheel")
     assert w.extent == (-70.0, 65.0) and w.n_points == 1001  # wc -l counts 1000: no final newline
 
 

@@ -6,7 +6,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from dfhunt.geometry.contact import contact_geometry
-from dfhunt.geometry.profiles import ProfileData, read_profile
+from dfhunt.geometry.builtin import get_profile_data
+from dfhunt.geometry.profiles import ProfileData
 from dfhunt.geometry.tabulated import GRAVITY_MODELS, TabulatedProfile
 from dfhunt.wheelset.closed_form import critical_speed_curve
 from dfhunt.wheelset.parameters import get_preset
@@ -90,13 +91,11 @@ def test_unit_conversion_and_domain():
     assert set(GRAVITY_MODELS) == {"contact-angles", "delta-r-only"}
 
 
-def test_s1002_and_worn_wheel_critical_speed(shared_dir):
-    d = shared_dir / "profiles"
-    rail = read_profile(d / "MBench_UIC60_v3.prr")
+def test_s1002_and_worn_wheel_critical_speed():
+    rail = get_profile_data("uic60")
     params = get_preset("garg-base").replace(r0=0.46 / 0.3048 * 1.0, l=0.75 / 0.3048)
     y = np.round(np.arange(-100, 101) * 0.1, 10)
-    for wheel in (read_profile(d / "MBench_S1002_v3.prw"),
-                  read_profile(d / "worn_high_mileage.prw").normalized_wheel()):
+    for wheel in (get_profile_data("s1002"), get_profile_data("worn-high-mileage")):
         prof = contact_geometry(wheel, rail, y).to_profile().to_length_unit("ft")
         assert prof.gravity == "contact-angles"
         Y = np.linspace(1, 12, 12) * 1e-3 / 0.3048
@@ -123,16 +122,15 @@ def test_knife_edge_contact_of_report_wheel_reproduces_report_curve():
                                critical_speed_curve(params, pp, Y).V_cr, rtol=2e-4)
 
 
-def test_limit_cycles_on_real_pairs_two_routes_agree(shared_dir):
+def test_limit_cycles_on_real_pairs_two_routes_agree():
     from dfhunt.wheelset.hunting import hunting_limit_cycles
 
-    d = shared_dir / "profiles"
-    rail = read_profile(d / "MBench_UIC60_v3.prr")
+    rail = get_profile_data("uic60")
     params = get_preset("garg-base").replace(r0=0.46 / 0.3048, l=0.75 / 0.3048)
     y = np.round(np.arange(-100, 101) * 0.1, 10)
     # speeds inside each pair's V_cr(Y) range (S1002: 73..154 km/h, worn: 101..157 km/h)
-    for wheel, kmh in ((read_profile(d / "MBench_S1002_v3.prw"), 100.0),
-                       (read_profile(d / "worn_high_mileage.prw").normalized_wheel(), 130.0)):
+    for wheel, kmh in ((get_profile_data("s1002"), 100.0),
+                       (get_profile_data("worn-high-mileage"), 130.0)):
         V = kmh / 3.6 / 0.3048  # ft/s
         prof = contact_geometry(wheel, rail, y).to_profile().to_length_unit("ft")
         grid = np.linspace(0, prof.max_amplitude, 60)

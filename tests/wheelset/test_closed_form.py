@@ -1,6 +1,6 @@
 """The report's computational scheme against its printed Appendix C output and the Appendix B program.
 
-Expected values come from the report: the transcribed table in ../shared/report and the FORTRAN
+Expected values come from the report: the transcribed table in tests/data/report and the FORTRAN
 listing of Appendix B re-typed literally below. Errata items 7-12 each have a test here.
 """
 
@@ -18,8 +18,8 @@ from dfhunt.wheelset.profile import PolynomialProfile, get_profile
 
 
 @pytest.fixture(scope="module")
-def printed(shared_dir):
-    with open(shared_dir / "report" / "appendix_c_conical_new.csv") as fh:
+def printed(data_dir):
+    with open(data_dir / "report" / "appendix_c_conical_new.csv") as fh:
         rows = list(csv.DictReader(fh))
     return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
 
@@ -30,7 +30,7 @@ def curve(printed):
 
 
 def test_shipped_table_is_the_transcription(printed):
-    # errata 11: the package's copy equals ../shared's transcription, misprints kept
+    # errata 11: the package's copy equals the transcription in tests/data, misprints kept
     assert tuple(printed) == APPENDIX_C_COLUMNS
     for k in printed:
         np.testing.assert_array_equal(APPENDIX_C[k], printed[k])

@@ -6,7 +6,6 @@ import math
 import re
 
 from ..geometry.contact import DEFAULT_Y_GRID, LATERAL_REFERENCES, ContactSetup, contact_geometry
-from ..geometry.profiles import read_profile
 from ._common import add_output_options, emit_result, parse_float, parse_range
 
 DEFAULT_Y = "-8:8:0.1"
@@ -27,19 +26,29 @@ def parse_inclination(text: str) -> float:
     return parse_float(t, "--rail-inclination")
 
 
+#: Built-in profile names, for the help texts (dfhunt.geometry.builtin.PROFILE_DATA; kept in step
+#: by tests/cli/test_cli_geometry.py, so that building the parser imports no geometry code).
+BUILTIN_WHEELS = ("s1002", "worn-high-mileage", "en15302-r-uic519-a", "en15302-r-uic519-b")
+BUILTIN_RAILS = ("uic60", "uic60-upright", "en15302-s-uic519-a")
+
+
 def add_geometry_options(p, *, wheel_required: bool = True) -> None:
     """Profile files and the contact set-up (shared with ``dfhunt conicity``)."""
-    p.add_argument("--wheel", required=wheel_required, metavar="FILE",
-                   help="right (and left) wheel profile: SIMPACK .prw or two-column y z text (mm)")
-    p.add_argument("--left-wheel", metavar="FILE", help="left wheel profile if different")
-    p.add_argument("--rail", required=wheel_required, metavar="FILE",
-                   help="rail profile (both rails): SIMPACK .prr or two-column y z text (mm)")
-    p.add_argument("--left-rail", metavar="FILE", help="left rail profile if different")
+    p.add_argument("--wheel", required=wheel_required, metavar="FILE|NAME",
+                   help="right (and left) wheel profile: SIMPACK .prw or two-column y z text (mm), or "
+                        f"a built-in name ({', '.join(BUILTIN_WHEELS)}); an existing file wins over "
+                        "a name")
+    p.add_argument("--left-wheel", metavar="FILE|NAME", help="left wheel profile if different")
+    p.add_argument("--rail", required=wheel_required, metavar="FILE|NAME",
+                   help="rail profile (both rails): SIMPACK .prr or two-column y z text (mm), or a "
+                        f"built-in name ({', '.join(BUILTIN_RAILS)})")
+    p.add_argument("--left-rail", metavar="FILE|NAME", help="left rail profile if different")
     p.add_argument("--profile-unit", choices=("mm", "m"), default="mm",
                    help="unit of two-column text profiles (default mm)")
     p.add_argument("--normalize-wheel", action="store_true",
                    help="move the wheel profile(s) into the standard frame: flange inboard, origin "
-                        "70 mm from the flange back, z(0) = 0 (e.g. for measured wheels)")
+                        "70 mm from the flange back, z(0) = 0 (e.g. for measured wheels); a wheel "
+                        "file found in another frame is refused without it")
     p.add_argument("--drop-duplicates", action="store_true", help="drop repeated profile points")
     g = p.add_argument_group("contact set-up (defaults: EN 15302 reference set-up)")
     g.add_argument("--gauge", type=float, default=_DEFAULTS.gauge, help="track gauge [mm] (default %(default)s)")
@@ -61,18 +70,54 @@ def add_geometry_options(p, *, wheel_required: bool = True) -> None:
     g.add_argument("--knife-edge", action="store_true", help="knife-edge rails (the report's assumption)")
 
 
+def load_checked_profile(source, kind: str, option: str, normalize: bool = False, *,
+                         how_to_fix: str = "pass --normalize-wheel to move it into the frame",
+                         unit: str = "mm", duplicates: str = "raise"):
+    """A wheel or rail from a file or built-in name, refused if it is not in dfhunt's frame.
+
+    A wheel is moved into the frame when ``normalize`` (recorded in its notes); otherwise a
+    wheel or rail found in another frame (:func:`dfhunt.geometry.frame.check_frame`) raises
+    :class:`~dfhunt.cli.CLIError` naming ``option`` and ``how_to_fix``.
+    """
+    from ..geometry.builtin import load_profile
+    from ..geometry.frame import check_frame
+    from . import CLIError
+
+    p = load_profile(source, kind=kind, unit=unit, duplicates=duplicates)
+    if kind == "wheel" and normalize:
+        return p.normalized_wheel()
+    chk = check_frame(p)
+    if not chk.ok:
+        fix = (f"; {how_to_fix} (flange inboard, origin on the measuring circle 70 mm outboard of "
+               "the flange back, z(0) = 0)") if kind == "wheel" else ""
+        label = f"{option}{source}" if option.endswith("=") else f"{option} {source}"
+        raise CLIError(f"{label}: {chk.message()}{fix}")
+    return p
+
+
 def contact_from_args(args, y=None):
-    """The ContactGeometry of the files and set-up named in ``args``."""
+    """The ContactGeometry of the files (or built-in names) and set-up named in ``args``.
+
+    A wheel found in another frame than dfhunt's (mirrored, origin not on the measuring circle;
+    :func:`dfhunt.geometry.frame.check_frame`) is refused naming ``--normalize-wheel``; with it,
+    the normalisation is recorded in the result's ``notes``.
+    """
     kw = {"unit": args.profile_unit, "duplicates": "drop" if args.drop_duplicates else "raise"}
 
-    def wheel(path):
-        w = read_profile(path, kind="wheel", **kw)
-        return w.normalized_wheel() if args.normalize_wheel else w
+    def wheel(source, option):
+        return load_checked_profile(source, "wheel", option, args.normalize_wheel, **kw)
 
-    right_w = wheel(args.wheel)
-    left_w = wheel(args.left_wheel) if args.left_wheel else None
-    rail = read_profile(args.rail, kind="rail", **kw)
-    left_rail = read_profile(args.left_rail, kind="rail", **kw) if args.left_rail else None
+    def rail_of(source, option):
+        if args.knife_edge:  # the rail is not used
+            from ..geometry.builtin import load_profile
+
+            return load_profile(source, kind="rail", **kw)
+        return load_checked_profile(source, "rail", option, **kw)
+
+    right_w = wheel(args.wheel, "--wheel")
+    left_w = wheel(args.left_wheel, "--left-wheel") if args.left_wheel else None
+    rail = rail_of(args.rail, "--rail")
+    left_rail = rail_of(args.left_rail, "--left-rail") if args.left_rail else None
     setup = ContactSetup(
         gauge=args.gauge, gauge_depth=args.gauge_depth, flange_back_spacing=args.flange_back_spacing,
         radius_right=args.wheel_radius,
@@ -106,6 +151,6 @@ def run(args) -> int:
     jumps = ", ".join(f"{j['side']} {j['y_from']:g}->{j['y_to']:g} mm" for j in g.jumps) or "none"
     note = (f"wheel {g.wheel_right}/{g.wheel_left} on rail {g.rail_right}; gauge {g.setup.gauge:g} mm; "
             f"roll {'on' if g.setup.roll else 'off'}; knife edge {'on' if g.setup.knife_edge else 'off'}; "
-            f"contact-point jumps: {jumps}")
+            f"contact-point jumps: {jumps}" + "".join(f"; {n}" for n in g.notes))
     emit_result(g, args, note, TABLE_COLUMNS)
     return 0

@@ -1,6 +1,8 @@
 """Real wheel-rail geometry: profile data, fitting, rigid contact, EN 15302 conicity.
 
 * :mod:`.profiles` — point data I/O (SIMPACK ``.prw``/``.prr``, two-column text) in one frame;
+* :mod:`.builtin` — the real profiles shipped with dfhunt, by name (``s1002``, ``uic60``, ...);
+* :mod:`.frame` — detection of profiles in the wrong frame (mirrored, origin off the measuring circle);
 * :mod:`.fitting` — the report's FITIT step (stable-basis least squares, degree selection) and
   a smoothing-spline alternative;
 * :mod:`.contact` — rigid contact geometry of a wheelset on two rails (``Delta_r(y)``, contact
@@ -18,7 +20,15 @@ from .conicity import (
     equivalent_conicity,
     read_delta_r_table,
 )
+from .builtin import (
+    PROFILE_DATA,
+    available_profile_data,
+    get_profile_data,
+    load_profile,
+    profile_data_path,
+)
 from .contact import EN15302_SETUP, ContactGeometry, ContactSetup, contact_geometry, gauge_point
+from .frame import FrameCheck, check_frame
 from .fitting import FIT_BASES, ProfileFit, SplineFit, fit_profile, fit_profile_spline
 from .profiles import (
     MEASURING_DISTANCE_MM,
@@ -33,6 +43,8 @@ from .tabulated import GRAVITY_MODELS, TabulatedProfile
 __all__ = [
     "CONICITY_METHODS", "DeltaRTable", "EquivalentConicity", "en15302_tolerance",
     "equivalent_conicity", "read_delta_r_table",
+    "PROFILE_DATA", "available_profile_data", "get_profile_data", "load_profile",
+    "profile_data_path", "FrameCheck", "check_frame",
     "EN15302_SETUP", "ContactGeometry", "ContactSetup", "contact_geometry", "gauge_point",
     "FIT_BASES", "ProfileFit", "SplineFit", "fit_profile", "fit_profile_spline",
     "MEASURING_DISTANCE_MM", "ProfileData", "profile_from_points", "read_profile",

@@ -254,6 +254,9 @@ class ContactGeometry(TabularResult):
     wheel_right, wheel_left, rail_right, rail_left : str
         Names of the profiles.
     units : Mapping[str, str]
+    notes : tuple of str
+        Frame remarks on the profiles (:func:`dfhunt.geometry.frame.check_frame`) and how
+        wheels were normalised into the frame; empty when there is nothing to say.
     """
 
     y: np.ndarray
@@ -281,6 +284,7 @@ class ContactGeometry(TabularResult):
     rail_right: str = ""
     rail_left: str = ""
     units: Mapping[str, str] = field(default_factory=dict)
+    notes: tuple = ()
 
     _columns: ClassVar[tuple[str, ...]] = (
         "y", "delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle_left",
@@ -292,7 +296,7 @@ class ContactGeometry(TabularResult):
     def _metadata(self):
         return {"setup": self.setup.to_dict(), "wheel_right": self.wheel_right,
                 "wheel_left": self.wheel_left, "rail_right": self.rail_right,
-                "rail_left": self.rail_left}
+                "rail_left": self.rail_left, "notes": list(self.notes)}
 
     @property
     def jumps(self) -> list[dict]:
@@ -472,7 +476,9 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
     Raises
     ------
     ValueError
-        Profiles of the wrong kind, a rail without a gauge point, bad ``y``.
+        Profiles of the wrong kind or not in dfhunt's frame (a mirrored wheel, one whose
+        origin is not on the measuring circle: :func:`dfhunt.geometry.frame.check_frame`),
+        a rail without a gauge point, bad ``y``.
 
     Examples
     --------
@@ -500,6 +506,9 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
     right = _Side(wheel, rail, setup, setup.radius_right)
     left = _Side(left_wheel if left_wheel is not None else wheel,
                  left_rail if left_rail is not None else rail, setup, setup.radius_left)
+    from .frame import frame_notes  # profiles in the wrong frame raise here, naming the fix
+
+    notes = frame_notes([right.wheel, left.wheel] + ([] if setup.knife_edge else [right.rail, left.rail]))
     phi = np.zeros_like(yq)
     r_mean = 0.5 * (setup.radius_right + setup.radius_left)
     to_axle = LATERAL_REFERENCES[setup.lateral_reference]
@@ -544,5 +553,5 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
         wheel_left=left.wheel.name,
         rail_right="knife edge" if setup.knife_edge else right.rail.name,
         rail_left="knife edge" if setup.knife_edge else left.rail.name,
-        units=units,
+        units=units, notes=notes,
     )

@@ -256,16 +256,23 @@ class ProfileData:
             raise ValueError("normalized_wheel() applies to wheel profiles only.")
         p = self
         fb = None if flange_back is None else check_finite(flange_back, "flange_back", "mm")
+        md = check_finite(measuring_distance, "measuring_distance", "mm")
         # flange side: where the profile reaches lowest (largest radius)
         i_low = int(np.argmin(p.z))
-        if p.y[i_low] > np.median(p.y):
+        mirrored = bool(p.y[i_low] > np.median(p.y))
+        if mirrored:
             p = p.mirrored()
             fb = None if fb is None else -fb
         if fb is None:
             fb = float(p.y.min())
-        p = p.shifted(-(fb + check_finite(measuring_distance, "measuring_distance", "mm")), 0.0)
+        p = p.shifted(-(fb + md), 0.0)
         z0 = float(p.height(0.0))
-        return p.shifted(0.0, -z0)
+        p = p.shifted(0.0, -z0)
+        fb_in = -fb if mirrored else fb
+        summary = (f"normalized_wheel: {'mirrored in y (flange was on the positive side); ' if mirrored else ''}"
+                   f"flange back at y = {fb_in:.6g} mm of the input moved to y = {-md:g} mm (origin on "
+                   f"the measuring circle); z shifted by {-z0:.6g} mm so that z(0) = 0")
+        return ProfileData(p.y, p.z, p.kind, p.name, p.source, p.notes + (summary,))
 
     def to_dict(self) -> dict:
         """JSON-safe description (points included)."""

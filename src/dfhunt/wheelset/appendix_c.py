@@ -1,8 +1,11 @@
 """The report's Appendix C program output (new conical wheel), as printed.
 
-A transcription shipped with the package so that outputs and plots can be set
-beside the report without ``../shared``.  Misprints are kept (errata items 9
-and 11): the ``W_T`` entry of the row ``Y = 0.065`` reads 40.0658 for 40.0858.
+Shipped with the package (as literals: nothing is read at run time) so that
+``dfhunt report`` can set its outputs and plots beside the printed values.
+Misprints are kept (``docs/errata.md``, items 9 and 11): the ``W_T`` entry of
+the row ``Y = 0.065`` reads 40.0658 for 40.0858.  An independent transcription
+of the same table, ``tests/data/report/appendix_c_conical_new.csv``, checks
+these literals (``tests/wheelset/test_closed_form.py``).
 Column names are the FORTRAN program's: ``Y`` (ft), ``W_SI, W_T, W_L, W_Y, W_K``
 (rad/s), ``ALPHA_E`` (1), ``BETA_E`` (ft), ``KA_STAR`` (lbf ft/rad),
 ``KG_STAR`` (lbf/ft), ``VCR`` (ft/s), ``SI`` (rad), ``CVT``, ``CVL`` (1),
