@@ -117,3 +117,59 @@ def test_conicity_from_profiles_on_the_reference_grid(data_dir, capsys):
         t = ref[np.isclose(ref[:, 0], float(x["amplitude"])), 1][0]
         assert abs(float(x["conicity"]) - t) <= en15302_tolerance(t)
     assert r[2]["valid"] == "false" and "beyond y = 6.8 mm" in r[2]["reason"]
+
+
+def test_builtin_names_match_the_python_route(capsys):
+    from dfhunt.cli.contact import BUILTIN_RAILS, BUILTIN_WHEELS
+    from dfhunt.geometry.builtin import available_profile_data, get_profile_data
+    from dfhunt.geometry.contact import contact_geometry
+
+    assert sorted(BUILTIN_WHEELS) == available_profile_data("wheel")
+    assert sorted(BUILTIN_RAILS) == available_profile_data("rail")
+    code, out, _ = run(["contact", "--wheel", "s1002", "--rail", "uic60", "--y", "-2:2:1", "--format",
+                        "json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    g = contact_geometry(get_profile_data("s1002"), get_profile_data("uic60"), np.linspace(-2, 2, 5))
+    np.testing.assert_allclose(d["columns"]["delta_r"], g.delta_r, rtol=0, atol=1e-12)
+    assert d["wheel_right"] == "s1002" and d["notes"] == []
+
+
+@pytest.mark.parametrize("command", ["contact", "conicity"])
+def test_wheel_in_another_frame_is_refused_naming_the_option(command, capsys):
+    # the measured file's origin is at its flange back (y = 3.9 .. 143 mm): taken as it is, every
+    # contact row looked valid with r ~ 495 mm and Delta_r of the wrong sign
+    worn, rail = str(profile_data_path("worn-high-mileage")), str(profile_data_path("uic60"))
+    code, _, err = run([command, "--wheel", worn, "--rail", rail], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "y = 0 lies outside the data [3.934, 143.4] mm" in err and "pass --normalize-wheel" in err
+    code, out, _ = run([command, "--wheel", worn, "--rail", rail, "--normalize-wheel", "--format", "csv"]
+                       + (["--y", "-1:1:1"] if command == "contact" else ["--amplitudes", "3"]), capsys)
+    assert code == 0
+    note = out.splitlines()[1]
+    assert note.startswith("# ") and "normalized_wheel: flange back at y = 3.93414 mm" in note
+    code, out, _ = run([command, "--wheel", worn, "--rail", rail, "--normalize-wheel", "--format", "json"]
+                       + (["--y", "0"] if command == "contact" else ["--amplitudes", "3"]), capsys)
+    assert any("normalized_wheel" in n for n in json.loads(out)["notes"])
+
+
+def test_a_profile_given_as_delta_r_is_refused(capsys):
+    code, _, err = run(["conicity", "--delta-r", str(profile_data_path("en15302-r-uic519-a")),
+                        "--amplitudes", "3"], capsys)
+    assert code == 2 and "looks like a wheel profile" in err and "--wheel FILE --rail FILE" in err
+    code, _, err = run(["conicity", "--delta-r", str(profile_data_path("s1002")), "--amplitudes", "3"],
+                       capsys)
+    assert code == 2 and "SIMPACK header" in err
+
+
+def test_flat_band_delta_r_through_the_cli(tmp_path, capsys):
+    # Delta_r = 0 on |y| < 2 mm, 2 * 0.1 * (|y| - 2) beyond: conicity 0 inside the band, valid
+    y = np.round(np.linspace(-10, 10, 201), 10)
+    f = tmp_path / "band.csv"
+    f.write_text("y,delta_r\n" + "\n".join(f"{a},{0.0 if abs(a) < 2 else 0.2 * (abs(a) - 2) * np.sign(a)}"
+                                           for a in y))
+    code, out, _ = run(["conicity", "--delta-r", str(f), "--amplitudes", "1,3", "--format", "csv"], capsys)
+    assert code == 0 and "flat band" in out.splitlines()[1]
+    r = rows(out)
+    assert [x["valid"] for x in r] == ["true", "true"] and float(r[0]["conicity"]) == 0.0
+    assert float(r[1]["conicity"]) == pytest.approx(0.1 / (1 + 4 / np.pi) ** 2, rel=1e-6)

@@ -1,6 +1,7 @@
 """EN 15302 and harmonic equivalent conicity, validated on the standard's reference results."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -137,3 +138,159 @@ def test_result_exports(tmp_path):
     assert text.startswith("# units: amplitude=mm, conicity=1")
     with pytest.raises(FileExistsError):
         r.to_csv(tmp_path / "c.csv")
+
+
+# -- flat bands of Delta_r = 0: a neutral equilibrium, not a missing one --------------------------
+#
+# Delta_r = 0 for |y| < b and 2 lam (|y| - b) sign(y) beyond (a wheel with a flat tread band).
+#
+# EN 15302 (the standard integrates the free wheelset's y'' = -Delta_r(y) / (2 r0 e)): inside the
+# band there is no restoring force, the wheelset drifts at constant slope; with the first integral
+# (y')^2 = (E - F(y)) / (r0 e), F = lam (|y| - b)^2 beyond the band, a cycle of amplitude A > b has
+# E = lam (A - b)^2 and the wavelength 2 sqrt(r0 e) I with
+#   I = int_{-A}^{A} dy / sqrt(E - F) = 2b / sqrt(E) + 2 int_b^A dy / sqrt(lam ((A-b)^2 - (y-b)^2))
+#     = (2b / (A - b) + pi) / sqrt(lam),
+# so tan(gamma_e) = (2 pi)^2 r0 e / lambda^2 = (pi / I)^2 = lam / (1 + 2b / (pi (A - b)))^2,
+# and 0 for A <= b (the cycle stays in the band: no oscillation, infinite wavelength).
+#
+# Harmonic linearisation (first harmonic of Delta_r / 2, B = 0 by symmetry), theta_b = asin(b/A):
+#   N = (4 lam / (pi A)) int_{theta_b}^{pi/2} (A sin(t) - b) sin(t) dt
+#     = lam [1 - (2/pi) (theta_b + (b/A) sqrt(1 - (b/A)^2))]   for A > b, and 0 for A <= b.
+
+LAM, BAND = 0.1, 2.0
+Y_BAND = np.round(np.linspace(-10, 10, 201), 10)  # +-BAND are nodes: the interpolant is exact
+
+
+def _band_table(shift=0.0):
+    y = Y_BAND
+    dr = np.where(np.abs(y) < BAND, 0.0, 2 * LAM * (np.abs(y) - BAND) * np.sign(y))
+    return DeltaRTable(y + shift, dr)
+
+
+def _band_en15302(A):
+    A = np.asarray(A, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(A <= BAND, 0.0, LAM / (1 + 2 * BAND / (math.pi * (A - BAND))) ** 2)
+
+
+def _band_harmonic(A):
+    A = np.asarray(A, dtype=float)
+    r = np.minimum(BAND / A, 1.0)
+    return np.where(A <= BAND, 0.0, LAM * (1 - 2 / math.pi * (np.arcsin(r) + r * np.sqrt(1 - r * r))))
+
+
+AMPS = np.array([0.5, 1.0, 2.0, 2.05, 2.5, 3.0, 5.0, 8.0])
+
+
+def test_flat_band_en15302_closed_form():
+    r = equivalent_conicity(_band_table(), AMPS, "en15302")
+    assert r.valid.all() and (r.reason == "").all()
+    np.testing.assert_allclose(r.conicity, _band_en15302(AMPS), rtol=1e-6, atol=1e-15)
+    inside = AMPS <= BAND
+    assert np.all(r.conicity[inside] == 0.0) and np.all(np.isinf(r.wavelength[inside]))
+    assert np.all(np.diff(r.conicity[~inside]) > 0)  # it rises beyond the band
+    assert "flat band" in r.notes[0] and "[-2, 2] mm" in r.notes[0]
+    assert r.to_dict()["notes"] == list(r.notes)
+
+
+def test_flat_band_en15302_against_direct_integration_of_the_kinematic_equation():
+    # the standard's route: integrate y'' = -Delta_r(y)/(2 r0 e) from a turning point and time the
+    # half wavelength to the next turning point (scipy, independent of the first-integral code)
+    from scipy.integrate import solve_ivp
+
+    r0, e = 460.0, 750.0
+
+    def dr(y):
+        return 0.0 if abs(y) < BAND else 2 * LAM * (abs(y) - BAND) * math.copysign(1.0, y)
+
+    turn = lambda x, s: s[1]  # noqa: E731
+    turn.terminal, turn.direction = True, 1  # y' rises back through 0 at y = -A
+    for A in (2.5, 4.0, 7.0):
+        sol = solve_ivp(lambda x, s: [s[1], -dr(s[0]) / (2 * r0 * e)], (0, 1e6), [A, 0.0],
+                        events=turn, rtol=1e-11, atol=1e-12, max_step=200.0)
+        half = float(sol.t_events[0][0])
+        assert sol.y_events[0][0][0] == pytest.approx(-A, abs=1e-6)
+        expected = (2 * math.pi) ** 2 * r0 * e / (2 * half) ** 2
+        got = equivalent_conicity(_band_table(), A, "en15302", r0=r0, e=e)
+        assert float(got.conicity) == pytest.approx(expected, rel=1e-6)
+        assert float(got.wavelength) == pytest.approx(2 * half, rel=1e-6)
+
+
+def test_flat_band_harmonic_closed_form():
+    r = equivalent_conicity(_band_table(), AMPS, "harmonic")
+    assert r.valid.all()
+    np.testing.assert_allclose(r.conicity, _band_harmonic(AMPS), rtol=1e-4, atol=1e-7)
+    assert np.all(r.conicity[AMPS <= BAND] == 0.0) and "flat band" in r.notes[0]
+
+
+@pytest.mark.parametrize("method", sorted(CONICITY_METHODS))
+def test_flat_band_anywhere_is_centred_on_the_band(method):
+    # the band moved to [-1, 3] (unequal wheel radii): same conicities, cycles centred at y = 1
+    r = equivalent_conicity(_band_table(shift=1.0), AMPS, method)
+    assert r.valid.all()
+    ref = _band_en15302(AMPS) if method == "en15302" else _band_harmonic(AMPS)
+    np.testing.assert_allclose(r.conicity, ref, rtol=1e-4 if method == "harmonic" else 1e-6, atol=1e-7)
+    np.testing.assert_allclose(r.bias, 1.0, atol=1e-9)
+    np.testing.assert_allclose(r.y_max - r.y_min, 2 * AMPS, rtol=1e-9)
+
+
+def test_flat_band_with_unequal_flanks_en15302():
+    # slopes lam1 left, lam2 right: F = lam1 (y + b)^2 left, lam2 (y - b)^2 right, turning points
+    # at b + sqrt(E/lam2) and -b - sqrt(E/lam1), so A = b + (sqrt(E/lam1) + sqrt(E/lam2))/2 and
+    # I = 2b/sqrt(E) + pi/(2 sqrt(lam1)) + pi/(2 sqrt(lam2)); tan(gamma_e) = (pi/I)^2
+    l1, l2, b = 0.05, 0.2, 1.5
+    y = np.round(np.linspace(-12, 12, 241), 10)
+    t = DeltaRTable(y, np.where(y < -b, 2 * l1 * (y + b), np.where(y > b, 2 * l2 * (y - b), 0.0)))
+    A = np.array([1.0, 2.0, 4.0, 6.0])
+    sqrtE = 2 * (A - b) / (1 / math.sqrt(l1) + 1 / math.sqrt(l2))
+    with np.errstate(divide="ignore"):
+        I = 2 * b / sqrtE + math.pi / 2 * (1 / math.sqrt(l1) + 1 / math.sqrt(l2))
+    expected = np.where(A <= b, 0.0, (math.pi / I) ** 2)
+    r = equivalent_conicity(t, A, "en15302")
+    assert r.valid.all()
+    np.testing.assert_allclose(r.conicity, expected, rtol=1e-6)
+    np.testing.assert_allclose(r.y_max[1:], b + sqrtE[1:] / math.sqrt(l2), rtol=1e-8)
+
+
+@pytest.mark.parametrize("method", sorted(CONICITY_METHODS))
+def test_cylindrical_wheelset_has_conicity_zero(method):
+    # Delta_r = 0 everywhere: conicity 0 and an infinite wavelength wherever the cycle fits the table
+    t = DeltaRTable(Y_BAND, np.zeros_like(Y_BAND))
+    r = equivalent_conicity(t, [0.5, 4.0, 10.0, 10.5], method)
+    assert r.valid.tolist() == [True, True, True, False]
+    assert np.all(r.conicity[:3] == 0.0) and np.all(np.isinf(r.wavelength[:3]))
+    assert "out of range" in r.reason[3]
+
+
+def test_flat_band_reaching_the_table_end():
+    # Delta_r = 0 from the table's left end to y = 1, rising beyond: cycles that fit the band have
+    # conicity 0; wider ones need Delta_r left of the table, which is unknown: out of range
+    y = np.round(np.linspace(-5, 5, 101), 10)
+    t = DeltaRTable(y, np.where(y > 1, 0.2 * (y - 1), 0.0))
+    r = equivalent_conicity(t, [2.0, 3.0, 3.5], "en15302")
+    assert r.valid.tolist() == [True, True, False] and np.all(r.conicity[:2] == 0)
+    assert "out of range" in r.reason[2]
+
+
+# -- a file that is not a Delta_r table is refused, saying what it looks like ------------------------
+def test_profiles_are_not_delta_r_tables():
+    from dfhunt.geometry.builtin import profile_data_path
+    from dfhunt.geometry.conicity import NotADeltaRTable
+
+    for name, looks in (("en15302-r-uic519-a", "looks like a wheel profile"),
+                        ("en15302-s-uic519-a", "looks like a rail profile"),
+                        ("s1002", "looks like a wheel profile (SIMPACK header"),
+                        ("uic60", "looks like a rail profile (SIMPACK header")):
+        with pytest.raises(NotADeltaRTable, match=r"not a Delta_r table: it " + re.escape(looks)) as exc:
+            read_delta_r_table(profile_data_path(name))
+        assert "--wheel FILE --rail FILE" in str(exc.value)
+
+
+def test_delta_r_of_a_hollow_wheel_is_still_a_table(tmp_path):
+    # small wiggles near the centre (a hollow worn wheel, Delta_r'(0) < 0) and steep flanks
+    y = np.round(np.linspace(-10, 10, 201), 10)
+    dr = -0.05 * np.sin(y) + 0.002 * y**3 + 0.01 * y
+    f = tmp_path / "hollow.csv"
+    f.write_text("y_mm,delta_r_mm\n" + "\n".join(f"{a},{b}" for a, b in zip(y, dr)))
+    t = read_delta_r_table(f)
+    np.testing.assert_allclose(t.delta_r, dr, rtol=1e-12)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import re
 
 import numpy as np
@@ -23,7 +24,9 @@ def register(subparsers) -> None:
         description="Equivalent conicity from a Delta_r table (--delta-r FILE: columns y, delta_r in "
                     "mm) or from wheel and rail profiles (--wheel ... --rail ...). Amplitudes whose "
                     "cycle needs Delta_r outside the table are reported invalid, never extrapolated.")
-    p.add_argument("--delta-r", metavar="FILE", help="two-column y, delta_r file (mm)")
+    p.add_argument("--delta-r", metavar="FILE",
+                   help="two-column y, delta_r file (mm); a wheel or rail profile given here is "
+                        "refused (use --wheel/--rail)")
     add_geometry_options(p, wheel_required=False)
     p._negative_number_matcher = re.compile(r"^-\d|^-\.\d")  # "--y -12:12:0.1" is a value
     p.add_argument("--y", default=None, metavar="START:STOP:STEP",
@@ -44,8 +47,9 @@ def run(args) -> int:
         raise CLIError("--y applies to --wheel/--rail input; a --delta-r table brings its own grid")
     if args.delta_r and (args.wheel or args.rail):
         raise CLIError("give either --delta-r FILE or --wheel/--rail profiles, not both")
+    contact_notes = ()
     if args.delta_r:
-        table = read_delta_r_table(args.delta_r)
+        table = read_delta_r_table(args.delta_r)  # refuses a wheel/rail profile, saying so
         source = f"Delta_r table {args.delta_r}"
         kw = {}
     elif args.wheel and args.rail:
@@ -54,11 +58,15 @@ def run(args) -> int:
         source = f"contact of {g.wheel_right} on {g.rail_right} (gauge {g.setup.gauge:g} mm)"
         kw = {"r0": 0.5 * (g.setup.radius_right + g.setup.radius_left),
               "e": 0.5 * g.setup.measuring_circle_spacing}
+        contact_notes = g.notes
     else:
         raise CLIError("give --delta-r FILE, or both --wheel FILE and --rail FILE")
     res = equivalent_conicity(table, amps, args.method, **kw)
+    if contact_notes:
+        res = dataclasses.replace(res, notes=tuple(contact_notes) + res.notes)
     lo, hi = table.y_range
     note = (f"{source}; method {args.method}; table y in [{lo:g}, {hi:g}] mm; "
-            f"{int(np.sum(~res.valid))} of {res.valid.size} amplitudes out of range")
+            f"{int(np.sum(~res.valid))} of {res.valid.size} amplitudes out of range"
+            + "".join(f"; {n}" for n in res.notes))
     emit_result(res, args, note, TABLE_COLUMNS)
     return 0

@@ -51,6 +51,8 @@ from ..results import TabularResult
 __all__ = [
     "DeltaRTable",
     "read_delta_r_table",
+    "NotADeltaRTable",
+    "profile_lookalike",
     "EquivalentConicity",
     "equivalent_conicity",
     "CONICITY_METHODS",
@@ -195,10 +197,15 @@ def read_delta_r_table(path, *, unit: str = "mm", name: str | None = None) -> De
         raise ValueError(f"Delta_r file {str(path)!r} not found.")
     if unit not in ("mm", "m"):
         raise ValueError(f"`unit` must be 'mm' or 'm'; got {unit!r}.")
+    text = path.read_text(errors="replace")
+    if re.search(r"^\s*(header|spline|point)\.begin", text, re.M | re.I):
+        t = re.search(r"^\s*type\s*=\s*([01])", text, re.M)
+        kind = {"0": "rail", "1": "wheel"}.get(t.group(1) if t else "", "wheel or rail")
+        raise NotADeltaRTable(path, f"it looks like a {kind} profile (SIMPACK header and point blocks)")
     rows = []
     header_seen = False
     num = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
-    for lineno, raw in enumerate(path.read_text(errors="replace").splitlines(), 1):
+    for lineno, raw in enumerate(text.splitlines(), 1):
         line = raw.strip()
         if not line or line.startswith("#"):
             continue
@@ -213,7 +220,75 @@ def read_delta_r_table(path, *, unit: str = "mm", name: str | None = None) -> De
         raise ValueError(f"{path}: no data rows found (expected two columns y, delta_r).")
     arr = np.asarray(rows)
     f = 1000.0 if unit == "m" else 1.0
+    looks = profile_lookalike(arr[:, 0] * f, arr[:, 1] * f)
+    if looks:
+        raise NotADeltaRTable(path, looks)
     return DeltaRTable(arr[:, 0] * f, arr[:, 1] * f, "mm", name if name is not None else path.stem)
+
+
+class NotADeltaRTable(ValueError):
+    """A file given as a ``Delta_r`` table looks like something else (a wheel or rail profile).
+
+    Attributes
+    ----------
+    path : str
+    looks_like : str
+        What the file looks like, and why.
+    """
+
+    def __init__(self, path, looks_like: str):
+        self.path, self.looks_like = str(path), looks_like
+        super().__init__(f"{path}: not a Delta_r table: {looks_like}. {_USE_AS_PROFILE}")
+
+
+_USE_AS_PROFILE = ("Use it as a profile: CLI --wheel FILE --rail FILE (dfhunt contact / conicity); "
+                   "Python read_profile() and contact_geometry()")
+#: Widest lateral range (mm) of a plausible Delta_r table: the wheelset's lateral displacement
+#: stays within about +-30 mm (flange contact at about +-10 mm); profiles span 60-150 mm.
+DELTA_R_MAX_SPAN_MM = 60.0
+#: How far (mm) a two-column function must climb back up from an interior minimum (or fall from
+#: an interior maximum) towards the table's end to look like a wheel flange (a rail head).
+PROFILE_LOOKALIKE_MM = 5.0
+
+
+def profile_lookalike(y, v) -> str:
+    """Why two columns ``y, v`` (mm) look like a wheel or rail profile rather than ``Delta_r(y)``.
+
+    ``Delta_r`` of a wheel-rail pair grows with ``y`` (its extremes are at the table's ends,
+    small wiggles of a hollow wheel aside) over a lateral range of a few tens of mm.  A wheel
+    profile dips at its flange and climbs back towards the flange back; a rail profile has its
+    head's top inside the data; both span 60-150 mm.  Returns ``''`` when nothing suggests a
+    profile.
+
+    >>> y = np.linspace(-70, 65, 136)
+    >>> profile_lookalike(y, np.where(y < -40, -28 + (y + 55) ** 2 / 8, 0.025 * -y))[:27]
+    'it looks like a wheel profi'
+    >>> profile_lookalike(np.linspace(-8, 8, 17), 0.1 * np.linspace(-8, 8, 17))
+    ''
+    """
+    y = np.asarray(y, dtype=float)
+    v = np.asarray(v, dtype=float)
+    if y.size < 3 or not (np.all(np.isfinite(y)) and np.all(np.isfinite(v))):
+        return ""
+    order = np.argsort(y, kind="stable")
+    y, v = y[order], v[order]
+    span = float(y[-1] - y[0])
+    i, j = int(np.argmin(v)), int(np.argmax(v))
+    back_up = float(v[0] - v[i])  # climb from an interior minimum back to the low-y end
+    back_down = min(float(v[j] - v[0]), float(v[j] - v[-1]))  # fall from an interior maximum
+    rng = float(v.max() - v.min())
+    wide = f"y spans {span:.4g} mm (a wheelset's lateral displacement stays within about +-30 mm)"
+    if back_up >= PROFILE_LOOKALIKE_MM and back_up >= 0.25 * rng:
+        return (f"it looks like a wheel profile: the second column dips {back_up:.4g} mm below its "
+                f"low-y end at y = {y[i]:.4g} mm (a flange) and rises to {v[-1]:.4g} mm at the other "
+                f"end" + (f"; {wide}" if span > DELTA_R_MAX_SPAN_MM else ""))
+    if back_down >= PROFILE_LOOKALIKE_MM and back_down >= 0.25 * rng:
+        return (f"it looks like a rail profile: the second column peaks inside the data (y = "
+                f"{y[j]:.4g} mm) and falls {back_down:.4g} mm or more to both ends (a rail head)"
+                + (f"; {wide}" if span > DELTA_R_MAX_SPAN_MM else ""))
+    if span > DELTA_R_MAX_SPAN_MM:
+        return f"{wide}: it looks like a wheel or rail profile"
+    return ""
 
 
 def _as_table(delta_r) -> DeltaRTable:
@@ -257,6 +332,10 @@ class EquivalentConicity(TabularResult):
         points used for ``wavelength`` (length unit).
     table : DeltaRTable
     units : Mapping[str, str]
+    notes : tuple of str
+        What the computation found worth saying, e.g. a flat band of ``Delta_r = 0``
+        (a neutral equilibrium: conicity 0 while the cycle stays inside it), or how the
+        profiles behind the table were normalised.
     """
 
     amplitude: np.ndarray
@@ -272,6 +351,7 @@ class EquivalentConicity(TabularResult):
     e: float
     table: DeltaRTable = field(repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
+    notes: tuple = ()
 
     _columns: ClassVar[tuple[str, ...]] = (
         "amplitude", "conicity", "valid", "reason", "wavelength", "y_min", "y_max", "bias",
@@ -279,7 +359,7 @@ class EquivalentConicity(TabularResult):
 
     def _metadata(self):
         return {"method": self.method, "r0": self.r0, "e": self.e, "table": self.table.name,
-                "table_range": list(self.table.y_range)}
+                "table_range": list(self.table.y_range), "notes": list(self.notes)}
 
     @property
     def max_valid_amplitude(self) -> float:
@@ -360,18 +440,31 @@ class _PotentialF:
 
 
 def _equilibrium(table: DeltaRTable):
-    """Stable equilibrium nearest y = 0: a zero where Delta_r rises through 0, or None."""
+    """Stable (or neutral) equilibrium nearest y = 0 as an interval ``(lo, hi)``, or None.
+
+    Candidates are the rising zeros of ``Delta_r`` — a point where it passes from negative
+    to positive (``lo == hi``) — and its *neutral bands*: maximal runs of table nodes where
+    ``Delta_r`` is exactly 0 with ``Delta_r < 0`` before and ``> 0`` after (a table end counts
+    as either: ``Delta_r == 0`` everywhere, a cylindrical wheelset, is one band).  The
+    candidate closest to ``y = 0`` (distance 0 if it contains it) is returned.
+    """
     y, d = table.y, table.delta_r
-    roots = []
-    for i in range(y.size - 1):
-        if d[i] < 0 < d[i + 1] or (d[i] < 0 and d[i + 1] == 0 and (i + 2 >= y.size or d[i + 2] > 0)):
-            roots.append(y[i] - d[i] * (y[i + 1] - y[i]) / (d[i + 1] - d[i]))
-        elif d[i] == 0 and (i == 0 or d[i - 1] < 0) and d[i + 1] > 0:
-            roots.append(y[i])
-    if not roots:
+    n = y.size
+    seg = np.flatnonzero((d[:-1] < 0) & (d[1:] > 0))  # sign change inside a segment
+    roots = y[seg] - d[seg] * (y[seg + 1] - y[seg]) / (d[seg + 1] - d[seg])
+    zero = (d == 0).astype(np.int8)
+    edges = np.flatnonzero(np.diff(np.r_[0, zero, 0]))
+    first, last = edges[0::2], edges[1::2] - 1  # node index ranges of the zero runs (inclusive)
+    before = np.where(first > 0, d[np.maximum(first - 1, 0)], -1.0)
+    after = np.where(last < n - 1, d[np.minimum(last + 1, n - 1)], 1.0)
+    rising = (before < 0) & (after > 0)
+    lo = np.concatenate([roots, y[first[rising]]])
+    hi = np.concatenate([roots, y[last[rising]]])
+    if lo.size == 0:
         return None
-    roots = np.unique(np.asarray(roots, dtype=float))
-    return float(roots[np.argmin(np.abs(roots))])
+    dist = np.maximum.reduce([lo, -hi, np.zeros_like(lo)])
+    k = int(np.argmin(dist))
+    return float(lo[k]), float(hi[k])
 
 
 def _gauss_quarter():
@@ -388,21 +481,35 @@ def _gauss_quarter():
 CYCLE_WIDTH_RTOL = 1e-6
 
 
+def _band_note(band, unit) -> str:
+    lo, hi = band
+    return (f"Delta_r vanishes on [{lo:g}, {hi:g}] {unit} (a flat band): a neutral equilibrium; cycles "
+            f"of amplitude up to {0.5 * (hi - lo):g} {unit} stay inside it and have conicity 0 (free "
+            "lateral drift, infinite wavelength); beyond it the conicity rises")
+
+
 def _en15302(table: DeltaRTable, A: np.ndarray):
     shape = A.shape
     A = A.ravel()
     n = A.size
     nan = np.full(n, np.nan)
     reasons = np.full(n, "", dtype=object)
-    y_eq = _equilibrium(table)
-    if y_eq is None:
-        reasons[:] = ("Delta_r has no rising zero in the table: no stable equilibrium, "
-                      "no oscillation")
-        return nan, nan.copy(), nan.copy(), nan.copy(), reasons, shape
-    P = _PotentialF(table, y_eq)
+    eq = _equilibrium(table)
+    if eq is None:
+        reasons[:] = ("Delta_r has no rising zero and no flat band at zero in the table: no stable "
+                      "equilibrium, no oscillation (a mirrored wheel profile gives this: check the "
+                      "profiles' frame, dfhunt.geometry.check_frame; CLI: --normalize-wheel)")
+        return nan, nan.copy(), nan.copy(), nan.copy(), reasons, shape, ()
+    band_lo, band_hi = eq
+    half_band = 0.5 * (band_hi - band_lo)
+    centre = 0.5 * (band_lo + band_hi)
+    notes = (_band_note(eq, table.length_unit),) if band_hi > band_lo else ()
+    P = _PotentialF(table, centre)
     E_max = P.energy_limit
-    A_max = 0.5 * float(P.turning_point(np.array([E_max]), +1)[0] - P.turning_point(np.array([E_max]), -1)[0])
-    # energy level by bisection on G(E) = y_hi - y_lo = 2A (non-decreasing in E)
+    A_max = max(half_band, 0.5 * float(P.turning_point(np.array([E_max]), +1)[0]
+                                       - P.turning_point(np.array([E_max]), -1)[0]))
+    inside = A <= half_band  # the cycle stays in the flat band: no restoring force at all
+    # energy level by bisection on G(E) = y_hi - y_lo = 2A (non-decreasing in E; G(0+) = band width)
     lo = np.zeros(n)
     hi = np.full(n, E_max)
     target = 2.0 * np.minimum(A, A_max)
@@ -418,11 +525,15 @@ def _en15302(table: DeltaRTable, A: np.ndarray):
     width_ok = np.abs((y_hi - y_lo) - target) <= CYCLE_WIDTH_RTOL * np.maximum(target, 1.0) + 1e-9
     th, w = _gauss_quarter()
     s, c = np.sin(th), np.cos(th)
-    integral = np.zeros(n)
-    # the quarter-cycle substitution needs a point of the well inside the cycle: y_eq
-    for y_end in (y_hi, y_lo):
-        L = (y_end - P.y_eq)[:, None]
-        yq = P.y_eq + L * s[None, :]
+    # the cycle integral int dy / sqrt(E - F): across the flat band (F = 0) exactly, and on each
+    # side a quarter-cycle substitution y = y_edge + (y_end - y_edge) sin(theta) from the band's
+    # edge (the equilibrium point itself when there is no band), which removes the turning point's
+    # inverse-square-root singularity
+    with np.errstate(divide="ignore", invalid="ignore"):
+        integral = np.where(band_hi > band_lo, (band_hi - band_lo) / np.sqrt(E), 0.0)
+    for y_end, y_edge in ((y_hi, band_hi), (y_lo, band_lo)):
+        L = (y_end - y_edge)[:, None]
+        yq = y_edge + L * s[None, :]
         gap = E[:, None] - P(yq)
         with np.errstate(divide="ignore", invalid="ignore"):
             f = np.abs(L) * c[None, :] / np.sqrt(np.where(gap > 0, gap, np.nan))
@@ -430,18 +541,22 @@ def _en15302(table: DeltaRTable, A: np.ndarray):
     with np.errstate(divide="ignore", invalid="ignore"):
         tan_ge = (math.pi / integral) ** 2  # (2 pi)^2 / (2 I)^2
     out_r = A > A_max * (1.0 + 1e-12)
-    reasons[~width_ok & ~out_r] = ("no cycle of this amplitude: the turning point jumps across a "
-                                   "neighbouring equilibrium of Delta_r")
+    reasons[~width_ok & ~out_r & ~inside] = ("no cycle of this amplitude: the turning point jumps "
+                                             "across a neighbouring equilibrium of Delta_r")
     end_r = P.run_r[-1] <= P.run_l[-1]
     end = table.y[-1] if end_r else table.y[0]
     reasons[out_r] = (f"out of range: the cycle needs Delta_r beyond y = {end:g} {table.length_unit} "
                       f"(the table's end); largest supported amplitude {A_max:.6g} {table.length_unit}")
     reasons[A == 0] = "amplitude 0: no cycle"
+    ok_inside = inside & (A > 0)
+    tan_ge = np.where(ok_inside, 0.0, tan_ge)
+    y_lo = np.where(ok_inside, centre - A, y_lo)
+    y_hi = np.where(ok_inside, centre + A, y_hi)
     bad = reasons != ""
     tan_ge = np.where(bad, np.nan, tan_ge)
     y_lo = np.where(bad, np.nan, y_lo)
     y_hi = np.where(bad, np.nan, y_hi)
-    return tan_ge, y_lo, y_hi, np.full(n, P.y_eq), reasons, shape
+    return tan_ge, y_lo, y_hi, np.full(n, centre), reasons, shape, notes
 
 
 def _harmonic(table: DeltaRTable, A: np.ndarray):
@@ -484,14 +599,25 @@ def _harmonic(table: DeltaRTable, A: np.ndarray):
     reasons[~fits] = f"out of range: the cycle is wider than the table {span}"
     reasons[fits & ~bracket & ~exact0] = (
         f"out of range: no bias keeps the cycle inside the table {span} with zero mean Delta_r")
+    # a neutral band (Delta_r == 0 on an interval): a cycle inside it has zero mean Delta_r for
+    # every bias that keeps it there, and a zero first harmonic; report the band's centre
+    eq = _equilibrium(table)
+    notes = ()
+    if eq is not None and eq[1] > eq[0]:
+        notes = (_band_note(eq, table.length_unit),)
+        inside = (A <= 0.5 * (eq[1] - eq[0])) & (A > 0)
+        N = np.where(inside, 0.0, N)
+        B = np.where(inside, 0.5 * (eq[0] + eq[1]), B)
+        reasons[inside] = ""
     reasons[A == 0] = "amplitude 0: no cycle"
     bad = reasons != ""
     N = np.where(bad, np.nan, N)
     B = np.where(bad, np.nan, B)
-    return N, B - A, B + A, B, reasons, shape
+    return N, B - A, B + A, B, reasons, shape, notes
 
 
-#: Equivalent-conicity methods: name -> function(table, amplitudes) -> (tan_ge, y_min, y_max, bias, reasons, shape).
+#: Equivalent-conicity methods: name -> function(table, amplitudes) -> (tan_ge, y_min, y_max, bias,
+#: reasons, shape, notes).
 CONICITY_METHODS: dict[str, Callable] = {"en15302": _en15302, "harmonic": _harmonic}
 
 
@@ -552,15 +678,15 @@ def equivalent_conicity(delta_r, amplitudes, method: str = "en15302", *, r0: flo
     r0 = check_positive(r0, "r0", unit)
     e = check_positive(e, "e", unit)
     A = as_amplitudes(amplitudes, "amplitudes", unit)
-    tan_ge, y_min, y_max, bias, reasons, shape = impl(table, A)
+    tan_ge, y_min, y_max, bias, reasons, shape, notes = impl(table, A)
     with np.errstate(divide="ignore", invalid="ignore"):
-        lam = 2.0 * math.pi * np.sqrt(r0 * e / tan_ge)
+        lam = np.where(tan_ge == 0, np.inf, 2.0 * math.pi * np.sqrt(r0 * e / tan_ge))
     valid = (reasons == "")
     return EquivalentConicity(
         amplitude=A, conicity=tan_ge.reshape(shape), wavelength=lam.reshape(shape),
         y_min=y_min.reshape(shape), y_max=y_max.reshape(shape), bias=bias.reshape(shape),
         valid=valid.reshape(shape), reason=reasons.astype(str).reshape(shape), method=method,
-        r0=r0, e=e, table=table,
+        r0=r0, e=e, table=table, notes=tuple(notes),
         units={"amplitude": unit, "conicity": "1", "valid": "", "reason": "", "wavelength": unit,
                "y_min": unit, "y_max": unit, "bias": unit},
     )
