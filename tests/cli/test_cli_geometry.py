@@ -11,7 +11,7 @@ import pytest
 
 from dfhunt.cli import main
 from dfhunt.geometry.builtin import profile_data_path
-from dfhunt.geometry.conicity import en15302_tolerance
+from dfhunt.geometry.conicity import en15302_tolerance, read_delta_r_table
 
 
 def run(args, capsys):
@@ -173,3 +173,116 @@ def test_flat_band_delta_r_through_the_cli(tmp_path, capsys):
     r = rows(out)
     assert [x["valid"] for x in r] == ["true", "true"] and float(r[0]["conicity"]) == 0.0
     assert float(r[1]["conicity"]) == pytest.approx(0.1 / (1 + 4 / np.pi) ** 2, rel=1e-6)
+
+
+# -- every profile source reaches the wheelset analyses from the CLI --------------------------------
+Y_FT = [0.005, 0.01, 0.02, 0.03]  # ft (garg-base works in ft; the tables are in mm)
+PAIR_Y = np.round(np.arange(-120, 121) * 0.1, 10)  # mm, the grid of --profile wheel=,rail=
+
+
+def curve_json(profile, capsys):
+    code, out, err = run(["curve", "--profile", profile, "--amplitudes", ",".join(map(str, Y_FT)),
+                          "--format", "json"], capsys)
+    assert code == 0, err
+    return json.loads(out)
+
+
+def python_curve(profile_mm):
+    from dfhunt.wheelset.closed_form import critical_speed_curve
+    from dfhunt.wheelset.parameters import get_preset
+
+    return critical_speed_curve(get_preset("garg-base"), profile_mm.to_length_unit("ft"), Y_FT)
+
+
+@pytest.fixture(scope="module")
+def s1002_uic60():
+    from dfhunt.geometry.builtin import get_profile_data
+    from dfhunt.geometry.contact import contact_geometry
+
+    return contact_geometry(get_profile_data("s1002"), get_profile_data("uic60"), PAIR_Y).to_profile()
+
+
+def test_curve_on_a_pair_of_names_and_of_files(s1002_uic60, capsys):
+    ref = python_curve(s1002_uic60)
+    assert ref.valid.all()
+    d = curve_json("wheel=s1002,rail=uic60", capsys)
+    np.testing.assert_allclose(d["columns"]["V_cr"], ref.V_cr, rtol=1e-12)
+    # the unit conversion is explicit: the table's 12 mm reach is 12 / 304.8 ft, and it is said
+    assert d["profile"]["length_unit"] == "ft"
+    assert d["profile"]["max_amplitude"] == pytest.approx(12.0 / 304.8, rel=1e-12)
+    assert any("converted from mm to ft" in n for n in d["profile"]["notes"])
+    assert "mm converted to ft" in d["note"] and d["profile"]["gravity_model"] == "contact-angles"
+    files = f"wheel={profile_data_path('s1002')},rail={profile_data_path('uic60')}"
+    np.testing.assert_allclose(curve_json(files, capsys)["columns"]["V_cr"], ref.V_cr, rtol=1e-12)
+
+
+@pytest.mark.parametrize("fmt", ["csv", "json"])
+def test_curve_on_a_contact_table_written_by_dfhunt_contact(fmt, s1002_uic60, tmp_path, capsys):
+    f = tmp_path / f"pair.{fmt}"
+    code, _, _ = run(["contact", "--wheel", "s1002", "--rail", "uic60", "--y", "-12:12:0.1",
+                      "--format", fmt, "--output", str(f)], capsys)
+    assert code == 0
+    d = curve_json(str(f), capsys)
+    np.testing.assert_allclose(d["columns"]["V_cr"], python_curve(s1002_uic60).V_cr, rtol=1e-9)
+    assert d["profile"]["gravity_model"] == "contact-angles"
+
+
+def test_curve_on_a_delta_r_table(data_dir, capsys):
+    from dfhunt.geometry.tabulated import TabulatedProfile
+
+    f = data_dir / "en15302" / "en15302_E1_delta_r.csv"
+    ref = python_curve(TabulatedProfile.from_delta_r(read_delta_r_table(f)))
+    d = curve_json(str(f), capsys)
+    ok = np.array(d["columns"]["valid"])
+    assert ok.tolist() == ref.valid.tolist() and ok.sum() == 3  # 0.03 ft = 9.1 mm > 6.8 mm
+    np.testing.assert_allclose(np.array(d["columns"]["V_cr"], dtype=float)[ok], ref.V_cr[ok], rtol=1e-12)
+    assert d["profile"]["gravity_model"] == "delta-r-only"  # the approximation is stated
+
+
+def test_curve_on_a_measured_wheel_needs_normalisation(capsys):
+    from dfhunt.geometry.builtin import get_profile_data
+    from dfhunt.geometry.contact import contact_geometry
+    from dfhunt.geometry.profiles import read_profile
+
+    worn = str(profile_data_path("worn-high-mileage"))
+    code, _, err = run(["curve", "--profile", f"wheel={worn},rail=uic60"], capsys)
+    assert code == 2 and "add ',normalize-wheel' to --profile" in err
+    g = contact_geometry(read_profile(worn).normalized_wheel(), get_profile_data("uic60"), PAIR_Y)
+    d = curve_json(f"wheel={worn},rail=uic60,normalize-wheel", capsys)
+    np.testing.assert_allclose(d["columns"]["V_cr"], python_curve(g.to_profile()).V_cr, rtol=1e-12)
+    assert any("normalized_wheel" in n for n in d["profile"]["notes"])
+
+
+def test_limit_cycles_on_a_pair_match_the_python_route(s1002_uic60, capsys):
+    from dfhunt.wheelset.hunting import hunting_limit_cycles
+    from dfhunt.wheelset.parameters import get_preset
+
+    code, out, err = run(["limit-cycles", "--profile", "wheel=s1002,rail=uic60", "--speed", "90",
+                          "--json"], capsys)
+    assert code == 0, err
+    got = [c["amplitude"] for c in json.loads(out)["cycles"]]
+    ref = hunting_limit_cycles(get_preset("garg-base"), s1002_uic60.to_length_unit("ft"), 90.0)
+    assert len(got) == len(ref.cycles) >= 1
+    np.testing.assert_allclose(got, [c.amplitude for c in ref.cycles], rtol=1e-10)
+
+
+@pytest.mark.parametrize("profile, msg", [
+    ("s1002", "is a built-in wheel profile, not a wheel-rail pair: give both, e.g. --profile "
+              "wheel=s1002,rail=uic60"),
+    ("uic60", "e.g. --profile wheel=s1002,rail=uic60"),
+    ("s1002/uic60", "write a wheel-rail pair as --profile wheel=s1002,rail=uic60"),
+    ("wheel=s1002", "needs wheel= and rail="),
+    ("wheel=s1002,rail=uic60,gauge=1435", "unknown key 'gauge'"),
+    ("wheel=uic60,rail=uic60", "built-in rail profile; a wheel is needed"),
+    ("missing.csv", "not found"),
+    ("s1003", "unknown profile 's1003'"),
+])
+def test_profile_source_errors(profile, msg, capsys):
+    code, _, err = run(["curve", "--profile", profile], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and msg in err
+
+
+def test_a_single_profile_file_is_not_a_pair(capsys):
+    for name in ("en15302-r-uic519-a", "s1002"):
+        code, _, err = run(["curve", "--profile", str(profile_data_path(name))], capsys)
+        assert code == 2 and "--profile wheel=FILE,rail=FILE" in err

@@ -140,3 +140,48 @@ def test_limit_cycles_on_real_pairs_two_routes_agree():
         np.testing.assert_allclose([c.amplitude for c in a.cycles], [c.amplitude for c in b.cycles],
                                    rtol=1e-6)
         assert all(0 < c.amplitude <= prof.max_amplitude for c in a.cycles)
+
+
+def test_read_tabulated_profile_from_written_contact_tables(tmp_path):
+    import json
+
+    from dfhunt.geometry.tabulated import read_tabulated_profile
+
+    g = contact_geometry(get_profile_data("s1002"), get_profile_data("uic60"),
+                         np.round(np.arange(-60, 61) * 0.1, 10))
+    direct = g.to_profile()
+    g.to_csv(tmp_path / "c.csv")
+    (tmp_path / "c.json").write_text(json.dumps(g.to_dict()))
+    Y = np.array([0.5, 2.0, 5.0])
+    for f in ("c.csv", "c.json"):
+        p = read_tabulated_profile(tmp_path / f)
+        assert p.gravity == "contact-angles" and p.length_unit == "mm" and p.name == "c"
+        np.testing.assert_allclose(p.y_grid, direct.y_grid, rtol=0, atol=0)
+        np.testing.assert_allclose(p.tan_delta_right, direct.tan_delta_right, rtol=1e-15)
+        np.testing.assert_allclose(p.conicity_df(Y, "sidf"), direct.conicity_df(Y, "sidf"), rtol=1e-14)
+        assert "valid rows around y = 0" in p.notes[0]
+    # rows flagged invalid end the table (the valid run around y = 0 is kept)
+    text = (tmp_path / "c.csv").read_text().splitlines()
+    i = next(k for k, line in enumerate(text) if line.startswith("5.0,"))
+    text[i] = text[i].replace(",true,", ",false,")
+    (tmp_path / "cut.csv").write_text("\n".join(text))
+    assert read_tabulated_profile(tmp_path / "cut.csv").y_grid[-1] == pytest.approx(4.9)
+    (tmp_path / "bad.csv").write_text("# units: y=mm\ny,delta_r,r_right\n0,0,460\n")
+    with pytest.raises(ValueError, match="missing contact_angle_right"):
+        read_tabulated_profile(tmp_path / "bad.csv")
+    with pytest.raises(ValueError, match="not found"):
+        read_tabulated_profile(tmp_path / "none.csv")
+
+
+def test_read_tabulated_profile_from_a_delta_r_table(tmp_path):
+    from dfhunt.geometry.builtin import profile_data_path
+    from dfhunt.geometry.conicity import NotADeltaRTable
+    from dfhunt.geometry.tabulated import read_tabulated_profile
+
+    y = np.linspace(-8, 8, 161)
+    (tmp_path / "cone.csv").write_text("y,delta_r\n" + "\n".join(f"{a},{0.3 * a}" for a in y))
+    p = read_tabulated_profile(tmp_path / "cone.csv")
+    assert p.gravity == "delta-r-only" and "approximation" in p.notes[0]
+    assert float(p.conicity_df(4.0, "sidf")) == pytest.approx(0.15, rel=1e-12)
+    with pytest.raises(NotADeltaRTable, match="wheel profile"):
+        read_tabulated_profile(profile_data_path("en15302-r-uic519-b"))

@@ -108,27 +108,145 @@ def parse_amplitudes(text: str, name: str = "--amplitudes") -> np.ndarray:
     return arr
 
 
+#: Lateral grid (mm) of the rigid contact when ``--profile`` names a wheel-rail pair: -12 .. 12 mm.
+PAIR_Y_GRID_MM = (-12.0, 12.0, 0.1)
+#: Keys of the pair form ``--profile wheel=W,rail=R[,left-wheel=W][,left-rail=R][,normalize-wheel]``.
+PAIR_KEYS = ("wheel", "rail", "left-wheel", "left-rail")
+PAIR_FLAG = "normalize-wheel"
+
+PROFILE_HELP = (
+    "the wheel-rail profile, one of: a built-in name (garg-conical-new); cone:ALPHA; "
+    "poly:a0,a1,a2,... (coefficients in the preset's length unit); a JSON file "
+    "{'coefficients': [...], 'validity': [lo, hi], 'length_unit': 'ft'}; a contact table written by "
+    "'dfhunt contact --format csv' (or json); a two-column Delta_r table 'y, delta_r' (mm); or a "
+    "wheel-rail pair wheel=W,rail=R[,left-wheel=W][,left-rail=R][,normalize-wheel], W and R files or "
+    "built-in names (wheels s1002, worn-high-mileage, en15302-r-uic519-a, en15302-r-uic519-b; rails "
+    "uic60, uic60-upright, en15302-s-uic519-a), whose rigid contact (EN 15302 set-up, y = -12..12 mm) "
+    "is tabulated. Tables and pairs are in mm and are converted to the preset's length unit "
+    "(1 ft = 304.8 mm); the preset's r0 and l are kept (set them with --set)"
+)
+
+
 def add_profile_options(parser, *, default: str | None = DEFAULT_PROFILE) -> None:
     """``--profile PROF`` and ``--max-amplitude`` (validity of poly:/cone: profiles)."""
     parser.add_argument("--profile", default=default, required=default is None,
-                        help="built-in name (garg-conical-new), cone:ALPHA, poly:a0,a1,a2,... "
-                             "(coefficients in the preset's length unit) or a JSON file "
-                             "{'coefficients': [...], 'validity': [lo, hi]}"
-                             + (f" (default {default})" if default else ""))
+                        help=PROFILE_HELP + (f" (default {default})" if default else ""))
     parser.add_argument("--max-amplitude", type=float, default=None, metavar="YMAX",
                         help="validity limit |y| <= YMAX of a cone:/poly: profile (length unit); "
                              "default: unlimited, which the output states")
 
 
-def parse_profile(text: str, length_unit: str, max_amplitude: float | None = None) -> PolynomialProfile:
-    """A profile from a built-in name, ``cone:ALPHA``, ``poly:a0,a1,...`` or a JSON file."""
+def _in_unit(prof, length_unit: str, what: str):
+    """A tabulated profile (mm) in the preset's length unit, its name saying what it is."""
+    import dataclasses
+
+    name = f"{prof.name} ({what}"
+    if prof.length_unit != length_unit:
+        name += f"; {prof.length_unit} converted to {length_unit}"
+        prof = prof.to_length_unit(length_unit)
+    return dataclasses.replace(prof, name=name + ")")
+
+
+def _pair_profile(text: str, length_unit: str):
+    """``wheel=W,rail=R[,left-wheel=W][,left-rail=R][,normalize-wheel]``: the pair's rigid contact, tabulated."""
+    import dataclasses
+
+    from ..geometry.contact import contact_geometry
+    from .contact import load_checked_profile
+
+    form = "wheel=W,rail=R[,left-wheel=W][,left-rail=R][,normalize-wheel]"
+    spec, normalize = {}, False
+    for item in (t.strip() for t in text.split(",")):
+        if not item:
+            continue
+        if item == PAIR_FLAG:
+            normalize = True
+            continue
+        if "=" not in item:
+            raise ValueError(f"--profile {text!r}: {item!r} is not KEY=VALUE; a wheel-rail pair is {form}")
+        key, value = (t.strip() for t in item.split("=", 1))
+        key = key.replace("_", "-")
+        if key not in PAIR_KEYS:
+            raise ValueError(f"--profile {text!r}: unknown key {key!r}; a wheel-rail pair is {form}")
+        if key in spec:
+            raise ValueError(f"--profile {text!r}: {key}= given twice")
+        spec[key] = value
+    if "wheel" not in spec or "rail" not in spec:
+        raise ValueError(f"--profile {text!r}: a wheel-rail pair needs wheel= and rail=; it is {form}")
+    hint = f"add ',{PAIR_FLAG}' to --profile to move it into the frame"
+    wheels = {k: load_checked_profile(spec[k], "wheel", f"--profile {k}=", normalize, how_to_fix=hint)
+              for k in ("wheel", "left-wheel") if k in spec}
+    rails = {k: load_checked_profile(spec[k], "rail", f"--profile {k}=", False)
+             for k in ("rail", "left-rail") if k in spec}
+    lo, hi, step = PAIR_Y_GRID_MM
+    n = int(round((hi - lo) / step))
+    y = np.round(lo + step * np.arange(n + 1), 10)
+    g = contact_geometry(wheels["wheel"], rails["rail"], y, left_wheel=wheels.get("left-wheel"),
+                         left_rail=rails.get("left-rail"))
+    names = wheels["wheel"].name + (f"/{wheels['left-wheel'].name}" if "left-wheel" in wheels else "")
+    names += " on " + rails["rail"].name + (f"/{rails['left-rail'].name}" if "left-rail" in rails else "")
+    prof = g.to_profile(name=names)
+    prof = dataclasses.replace(prof, notes=prof.notes + (
+        f"rigid contact of {names} (EN 15302 set-up: gauge {g.setup.gauge:g} mm, flange backs "
+        f"{g.setup.flange_back_spacing:g} mm, wheel radius {g.setup.radius_right:g} mm, no roll) "
+        f"on y = {lo:g} .. {hi:g} mm, valid rows {g.valid_range()[0]:g} .. {g.valid_range()[1]:g} mm",))
+    return _in_unit(prof, length_unit, "rigid contact, EN 15302 set-up")
+
+
+def _file_profile(path: Path, text: str, length_unit: str, lim: float):
+    """A profile from a file: polynomial JSON, contact table (CSV/JSON) or Delta_r table."""
+    from ..geometry.conicity import NotADeltaRTable
+    from ..geometry.tabulated import read_tabulated_profile
+
+    pair_hint = ("a single wheel or rail profile is not a wheel-rail pair: give both, "
+                 "--profile wheel=FILE,rail=FILE")
+    suffix = path.suffix.lower()
+    if suffix in (".prw", ".prr", ".prf"):
+        raise ValueError(f"--profile {text!r}: {pair_hint}")
+    if suffix == ".json":
+        try:
+            data = json.loads(path.read_text())
+        except json.JSONDecodeError as exc:
+            raise ValueError(f"--profile: {text!r} is not valid JSON ({exc.msg} at line {exc.lineno})") from None
+        if isinstance(data, dict) and isinstance(data.get("columns"), dict):
+            return _in_unit(read_tabulated_profile(path), length_unit, "contact table")
+        if not isinstance(data, dict) or "coefficients" not in data:
+            raise ValueError(f"--profile: {text!r} must hold an object with 'coefficients' (a polynomial "
+                             "profile) or be the JSON written by dfhunt contact --format json")
+        validity = data.get("validity") or [-lim, lim]
+        validity = [(-math.inf if i == 0 else math.inf) if v is None else v for i, v in enumerate(validity)]
+        unit = data.get("length_unit", length_unit)
+        prof = PolynomialProfile(tuple(data["coefficients"]), tuple(validity), unit, data.get("name", path.stem))
+        return prof.to_length_unit(length_unit) if unit != length_unit else prof
+    try:
+        prof = read_tabulated_profile(path)
+    except NotADeltaRTable as exc:
+        raise ValueError(f"--profile {text!r}: not a contact or Delta_r table: {exc.looks_like}; "
+                         f"{pair_hint}") from None
+    what = "contact table" if prof.gravity == "contact-angles" else "Delta_r table, gravity 'delta-r-only'"
+    return _in_unit(prof, length_unit, what)
+
+
+def parse_profile(text: str, length_unit: str, max_amplitude: float | None = None):
+    """A profile for the wheelset analyses from any source named on the command line.
+
+    ``text`` is a built-in polynomial name, ``cone:ALPHA``, ``poly:a0,a1,...``, a file
+    (polynomial JSON; a contact table written by ``dfhunt contact``, CSV or JSON; a
+    two-column ``Delta_r`` table in mm) or a wheel-rail pair
+    ``wheel=W,rail=R[,left-wheel=W][,left-rail=R][,normalize-wheel]`` (files or built-in
+    profile names; see :data:`PROFILE_HELP`).  An existing file wins over any other
+    reading of ``text``.  Tables and pairs (mm) come back as
+    :class:`~dfhunt.geometry.tabulated.TabulatedProfile` converted to ``length_unit``.
+    """
     lim = math.inf if max_amplitude is None else parse_float(str(max_amplitude), "--max-amplitude")
     if not lim > 0:
         raise ValueError(f"--max-amplitude must be > 0; got {lim}")
-    if text.startswith("cone:"):
+    path = Path(text)
+    is_file = path.is_file()
+    if text.startswith("cone:") and not is_file:
         alpha = parse_float(text[5:], "--profile cone:ALPHA")
         return PolynomialProfile.cone(alpha, max_amplitude=lim, length_unit=length_unit, name=text)
-    if text.startswith("poly:"):
+    if text.startswith("poly:") and not is_file:
         body = text[5:]
         coeffs = [parse_float(c.strip(), "--profile poly:") for c in body.split(",") if c.strip()]
         if len(coeffs) < 2:
@@ -136,28 +254,34 @@ def parse_profile(text: str, length_unit: str, max_amplitude: float | None = Non
         if not all(math.isfinite(c) for c in coeffs):
             raise ValueError("--profile poly: coefficients must be finite")
         return PolynomialProfile(tuple(coeffs), (-lim, lim), length_unit, text)
-    path = Path(text)
-    if path.suffix.lower() == ".json" or (path.exists() and path.is_file()):
-        if not path.exists():
-            raise ValueError(f"--profile: file {text!r} not found")
-        try:
-            data = json.loads(path.read_text())
-        except json.JSONDecodeError as exc:
-            raise ValueError(f"--profile: {text!r} is not valid JSON ({exc.msg} at line {exc.lineno})") from None
-        if not isinstance(data, dict) or "coefficients" not in data:
-            raise ValueError(f"--profile: {text!r} must hold an object with 'coefficients'")
-        validity = data.get("validity") or [-lim, lim]
-        validity = [(-math.inf if i == 0 else math.inf) if v is None else v for i, v in enumerate(validity)]
-        unit = data.get("length_unit", length_unit)
-        prof = PolynomialProfile(tuple(data["coefficients"]), tuple(validity), unit, data.get("name", path.stem))
-        return prof.to_length_unit(length_unit) if unit != length_unit else prof
-    prof = get_profile(text)
+    if is_file:
+        return _file_profile(path, text, length_unit, lim)
+    if "=" in text:
+        return _pair_profile(text, length_unit)
+    if path.suffix.lower() in (".json", ".csv", ".txt", ".dat", ".prw", ".prr"):
+        raise ValueError(f"--profile: file {text!r} not found")
+    from ..geometry.builtin import PROFILE_DATA
+
+    if text in PROFILE_DATA:
+        kind = PROFILE_DATA[text].kind
+        other = "rail=uic60" if kind == "wheel" else "wheel=s1002"
+        pair = f"wheel={text},{other}" if kind == "wheel" else f"{other},rail={text}"
+        raise ValueError(f"--profile {text!r} is a built-in {kind} profile, not a wheel-rail pair: "
+                         f"give both, e.g. --profile {pair}")
+    parts = text.split("/")
+    if len(parts) == 2 and all(p in PROFILE_DATA for p in parts):
+        raise ValueError(f"--profile {text!r}: write a wheel-rail pair as --profile "
+                         f"wheel={parts[0]},rail={parts[1]}")
+    try:
+        prof = get_profile(text)
+    except ValueError as exc:
+        raise ValueError(f"{exc}; real wheel-rail pairs: wheel=NAME,rail=NAME (see --help)") from None
     if prof.length_unit != length_unit:
         prof = prof.to_length_unit(length_unit)
     return prof
 
 
-def profile_from_args(args, params: WheelsetParameters) -> PolynomialProfile:
+def profile_from_args(args, params: WheelsetParameters):
     """The profile named by ``args.profile`` in the parameters' length unit."""
     return parse_profile(args.profile, params.units.length, getattr(args, "max_amplitude", None))
 

@@ -38,7 +38,7 @@ from .profiles import (
     read_simpack_profile,
     read_xy_profile,
 )
-from .tabulated import GRAVITY_MODELS, TabulatedProfile
+from .tabulated import GRAVITY_MODELS, TabulatedProfile, read_tabulated_profile
 
 __all__ = [
     "CONICITY_METHODS", "DeltaRTable", "EquivalentConicity", "en15302_tolerance",
@@ -49,5 +49,5 @@ __all__ = [
     "FIT_BASES", "ProfileFit", "SplineFit", "fit_profile", "fit_profile_spline",
     "MEASURING_DISTANCE_MM", "ProfileData", "profile_from_points", "read_profile",
     "read_simpack_profile", "read_xy_profile",
-    "GRAVITY_MODELS", "TabulatedProfile",
+    "GRAVITY_MODELS", "TabulatedProfile", "read_tabulated_profile",
 ]

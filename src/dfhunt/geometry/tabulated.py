@@ -54,6 +54,7 @@ engine's breakpoint-exact integration of the interpolated table, see
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -62,7 +63,7 @@ import numpy as np
 from .._validation import as_amplitudes
 from .conicity import DeltaRTable
 
-__all__ = ["TabulatedProfile", "GRAVITY_MODELS", "DF_NODES", "DF_QUADRATURES"]
+__all__ = ["TabulatedProfile", "GRAVITY_MODELS", "DF_NODES", "DF_QUADRATURES", "read_tabulated_profile"]
 
 #: Quadrature nodes per cycle of the describing functions.
 DF_NODES = 1024
@@ -140,6 +141,9 @@ class TabulatedProfile:
         ``'contact-angles'`` when they are given, else ``'delta-r-only'``.
     quadrature : {'engine', 'midpoint'}, default 'engine'
         How the describing functions are integrated (:data:`DF_QUADRATURES`).
+    notes : tuple of str, default ()
+        Where the table came from and what was done to it (unit conversions, frame
+        normalisation of the profiles); exported by :meth:`to_dict`.
 
     Examples
     --------
@@ -160,6 +164,7 @@ class TabulatedProfile:
     name: str = ""
     gravity: str | None = None
     quadrature: str = "engine"
+    notes: tuple = ()
 
     def __post_init__(self):
         table = DeltaRTable(self.y_grid, self.delta_r_grid, self.length_unit, self.name)
@@ -199,6 +204,7 @@ class TabulatedProfile:
         object.__setattr__(self, "y_grid", y)
         object.__setattr__(self, "delta_r_grid", d)
         object.__setattr__(self, "gravity", gravity)
+        object.__setattr__(self, "notes", tuple(self.notes))
         slope = np.gradient(d, y)
         slope.flags.writeable = False
         object.__setattr__(self, "_slope", slope)
@@ -211,7 +217,8 @@ class TabulatedProfile:
         m = (contact.y >= lo) & (contact.y <= hi)
         nm = name if name is not None else f"{contact.wheel_right}/{contact.wheel_left} on {contact.rail_right}"
         return cls(contact.y[m], contact.delta_r[m], np.tan(contact.contact_angle_right[m]),
-                   np.tan(contact.contact_angle_left[m]), "mm", nm, "contact-angles")
+                   np.tan(contact.contact_angle_left[m]), "mm", nm, "contact-angles",
+                   notes=tuple(getattr(contact, "notes", ())))
 
     @classmethod
     def from_delta_r(cls, table, *, name: str | None = None) -> "TabulatedProfile":
@@ -326,8 +333,13 @@ class TabulatedProfile:
         if unit not in _LENGTH_TO_M:
             raise ValueError(f"`unit` must be one of {sorted(_LENGTH_TO_M)}; got {unit!r}.")
         f = _LENGTH_TO_M[self.length_unit] / _LENGTH_TO_M[unit]
+        notes = self.notes
+        if unit != self.length_unit:
+            notes = notes + (f"y and Delta_r converted from {self.length_unit} to {unit} "
+                             f"(x {f:.10g})",)
         return TabulatedProfile(self.y_grid * f, self.delta_r_grid * f, self.tan_delta_right,
-                                self.tan_delta_left, unit, self.name, self.gravity, self.quadrature)
+                                self.tan_delta_left, unit, self.name, self.gravity, self.quadrature,
+                                notes)
 
     def to_dict(self) -> dict:
         """JSON-safe description, including how the gravitational terms are obtained."""
@@ -335,7 +347,7 @@ class TabulatedProfile:
             "name": self.name, "kind": "tabulated", "length_unit": self.length_unit,
             "validity": [float(self.y_grid[0]), float(self.y_grid[-1])], "max_amplitude": self.max_amplitude,
             "n_points": int(self.y_grid.size), "gravity_model": self.gravity,
-            "gravity_note": self.gravity_note,
+            "gravity_note": self.gravity_note, "notes": list(self.notes),
         }
 
 
@@ -353,3 +365,120 @@ def _slopes_from_delta_r(p: TabulatedProfile, y):
 #: The gravity models' slope sums and differences (keys of :data:`GRAVITY_MODELS`).
 _GRAVITY_SLOPES = {"contact-angles": _slopes_from_contact_angles,
                    "delta-r-only": _slopes_from_delta_r}
+
+
+def _contact_columns_profile(cols: dict, units: dict, name: str, source: str) -> "TabulatedProfile":
+    """A TabulatedProfile from the columns of a written contact table (valid rows around 0)."""
+    need = ("y", "delta_r", "contact_angle_right", "contact_angle_left")
+    missing = [k for k in need if k not in cols]
+    if missing:
+        raise ValueError(f"{source}: a contact table needs the columns {', '.join(need)}; "
+                         f"missing {', '.join(missing)}.")
+    unit = units.get("y", "mm") or "mm"
+    for k in ("y", "delta_r"):
+        if (units.get(k) or unit) != unit:
+            raise ValueError(f"{source}: columns y and delta_r must share a length unit; got "
+                             f"{units.get('y')!r} and {units.get('delta_r')!r}.")
+    for k in ("contact_angle_right", "contact_angle_left"):
+        if (units.get(k) or "rad") != "rad":
+            raise ValueError(f"{source}: column {k} must be in rad; got {units.get(k)!r}.")
+
+    def num(v):
+        return np.nan if v in (None, "", "nan") else float(v)
+
+    y = np.array([num(v) for v in cols["y"]])
+    d = np.array([num(v) for v in cols["delta_r"]])
+    ar = np.array([num(v) for v in cols["contact_angle_right"]])
+    al = np.array([num(v) for v in cols["contact_angle_left"]])
+    valid = np.ones(y.size, dtype=bool)
+    if "valid" in cols:
+        valid = np.array([v is True or str(v).lower() == "true" for v in cols["valid"]])
+    valid &= np.isfinite(y) & np.isfinite(d) & np.isfinite(ar) & np.isfinite(al)
+    if y.size == 0:
+        raise ValueError(f"{source}: the contact table has no rows.")
+    i0 = int(np.argmin(np.abs(np.where(np.isfinite(y), y, np.inf))))
+    if not valid[i0]:
+        raise ValueError(f"{source}: the row nearest y = 0 is invalid; the table cannot be used as a "
+                         "profile (see its `reason` column).")
+    lo = i0
+    while lo > 0 and valid[lo - 1]:
+        lo -= 1
+    hi = i0
+    while hi < y.size - 1 and valid[hi + 1]:
+        hi += 1
+    sl = slice(lo, hi + 1)
+    note = (f"read from {source}: rows y in [{y[lo]:g}, {y[hi]:g}] {unit} (the valid rows around y = 0"
+            f"{'' if (lo, hi) == (0, y.size - 1) else f', of [{y[0]:g}, {y[-1]:g}]'})")
+    return TabulatedProfile(y[sl], d[sl], np.tan(ar[sl]), np.tan(al[sl]), unit, name, "contact-angles",
+                            notes=(note,))
+
+
+def read_tabulated_profile(path, *, name: str | None = None) -> "TabulatedProfile":
+    """A wheel-rail pair from a file: a written contact table, or a ``Delta_r`` table.
+
+    Parameters
+    ----------
+    path : str or path-like
+        * the CSV of :meth:`ContactGeometry.to_csv` / ``dfhunt contact --format csv``
+          (``# units:`` line, columns ``y, delta_r, ..., contact_angle_right,
+          contact_angle_left, ..., valid``) or the JSON of ``dfhunt contact --format json``
+          (``ContactGeometry.to_dict()``): ``gravity='contact-angles'``, the valid rows
+          around ``y = 0``;
+        * a two-column ``y, delta_r`` table in mm (:func:`~dfhunt.geometry.conicity.read_delta_r_table`,
+          which refuses wheel and rail profiles): ``gravity='delta-r-only'`` (an approximation,
+          stated in the profile's ``gravity_note``).
+    name : str, optional
+        Default: the file's stem.
+
+    Returns
+    -------
+    TabulatedProfile
+        In the file's length unit (mm for dfhunt's files); ``notes`` says where it came from.
+
+    Raises
+    ------
+    ValueError
+        A missing file, a table with missing columns, an invalid centred row, or a file
+        that is neither (e.g. a wheel profile: use it with a rail through ``contact_geometry``).
+    """
+    import csv
+    import json
+    from pathlib import Path
+
+    from .conicity import read_delta_r_table
+
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"profile table {str(path)!r} not found.")
+    nm = path.stem if name is None else name
+    text = path.read_text(errors="replace")
+    if path.suffix.lower() == ".json" or text.lstrip().startswith("{"):
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise ValueError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno}).") from None
+        if not (isinstance(data, dict) and isinstance(data.get("columns"), dict)):
+            raise ValueError(f"{path}: a JSON profile table must be the output of dfhunt contact "
+                             "--format json (an object with 'columns' and 'units').")
+        return _contact_columns_profile(data["columns"], data.get("units") or {}, nm, str(path))
+    lines = text.splitlines()
+    units = {}
+    for line in lines:
+        s = line.strip()
+        if s.startswith("# units:"):
+            for item in s[len("# units:"):].split(","):
+                if "=" in item:
+                    k, v = (t.strip() for t in item.split("=", 1))
+                    units[k] = v
+            break
+    body = [ln for ln in lines if ln.strip() and not ln.lstrip().startswith("#")]
+    header = next(csv.reader(body[:1]), []) if body else []
+    if "delta_r" in header and ("contact_angle_right" in header or "r_right" in header):
+        rows = list(csv.DictReader(body))
+        cols = {k: [r.get(k) for r in rows] for k in header}
+        return _contact_columns_profile(cols, units, nm, str(path))
+    table = read_delta_r_table(path, name=nm)
+    prof = TabulatedProfile.from_delta_r(table, name=nm)
+    return dataclasses.replace(prof, notes=(
+        f"read from {path}: a Delta_r table, y in [{table.y_range[0]:g}, {table.y_range[1]:g}] mm; "
+        "no contact angles, so gravity='delta-r-only' (an approximation)",))
