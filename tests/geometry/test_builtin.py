@@ -81,3 +81,15 @@ def test_load_profile_names_paths_and_errors(tmp_path, monkeypatch):
     assert q.n_points == 131 and "existing file" in q.notes[-1]
     with pytest.raises(ValueError, match="unknown built-in profile"):
         get_profile_data("s1003")
+
+
+def test_docs_geometry_example_runs():
+    # the Python example opening docs/geometry.md is real (built-in names, no file needed)
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[2] / "docs" / "geometry.md").read_text()
+    block = re.search(r"```python\n(.*?)```", text, re.S).group(1)
+    ns = {}
+    exec(compile(block, "docs/geometry.md", "exec"), ns)
+    assert ns["g"].valid.all() and ns["prof"].length_unit == "ft"

@@ -30,8 +30,10 @@ def test_en15302_method_within_tolerance_on_reference_tables(en15302_reference, 
     assert supported.sum() == 59 and amp[supported].max() == pytest.approx(6.8)
     err = np.abs(res.conicity[supported] - ref[supported])
     assert np.all(err <= en15302_tolerance(ref[supported]))
-    # ... and in fact equal to the published three-decimal values up to their rounding
+    # ... and in fact equal to the published three-decimal values up to their rounding: the worst
+    # error is 5.26e-4 (E1) / 4.84e-4 (E2), as docs/geometry.md says
     assert err.max() <= 0.0006
+    assert err.max() == pytest.approx({"E1": 5.26e-4, "E2": 4.84e-4}[case], abs=5e-7)
     # beyond the table: refused, with a reason, never extrapolated
     assert not np.any(res.valid[~supported])
     assert np.all(np.isnan(res.conicity[~supported]))
@@ -47,6 +49,10 @@ def test_harmonic_method_departure_from_reference_is_bounded(en15302_reference, 
     v = res.valid
     dep = np.abs(res.conicity[v] - ref[v])
     assert 0.01 < dep.max() <= bound
+    assert round(dep.max(), 3) == {"E1": 0.034, "E2": 0.043}[case]
+    # E2 leaves the EN 15302 tolerance band just after its contact jump (2.9 -> 3.0 mm), E1 never
+    outside = amp[v][dep > en15302_tolerance(ref[v])]
+    assert outside.tolist() == ([3.0] if case == "E2" else [])
 
 
 @pytest.mark.parametrize("method", sorted(CONICITY_METHODS))

@@ -15,8 +15,10 @@ from dfhunt.wheelset.profile import PolynomialProfile
 
 CASES = {"E1": "en15302-r-uic519-a", "E2": "en15302-r-uic519-b"}
 #: Achieved agreement with the reference Delta_r (mm) on |y| <= 6.2 mm (max, rms) and the lateral
-#: offset (mm) of the steep flange part beyond: measured 0.166/0.046, 0.055/0.017; 0.104, 0.075.
+#: offset (mm) of the steep flange part beyond: the bounds asserted, and the values measured (as
+#: printed in docs/geometry.md, asserted to their last digit).
 TOLERANCE = {"E1": (0.17, 0.05, 0.11), "E2": (0.06, 0.02, 0.08)}
+MEASURED = {"E1": (0.166, 0.046, 0.104), "E2": (0.055, 0.017, 0.075)}
 TREAD = 6.2
 
 
@@ -43,12 +45,20 @@ def test_reproduces_reference_delta_r(en, case):
     max_tol, rms_tol, lat_tol = TOLERANCE[case]
     assert err.max() <= max_tol
     assert math.sqrt(np.mean(err**2)) <= rms_tol
+    m_max, m_rms, m_lat = MEASURED[case]
+    assert err.max() == pytest.approx(m_max, abs=5e-4)
+    assert math.sqrt(np.mean(err**2)) == pytest.approx(m_rms, abs=5e-4)
     # beyond, on the flange, Delta_r rises up to 17 mm per mm of y: compare laterally instead
     yf = np.round(np.arange(6.0, 7.0001, 0.01), 10)
     gf = contact_geometry(w, rail, yf)
     flange = ref.y > TREAD
     y_at = np.interp(ref.delta_r[flange], np.maximum.accumulate(gf.delta_r), yf)
     assert np.max(np.abs(y_at - ref.y[flange])) <= lat_tol
+    assert np.max(np.abs(y_at - ref.y[flange])) == pytest.approx(m_lat, abs=5e-4)
+    # (the reference Delta_r rises up to 19.4 / 16.3 mm per mm of y there: E1 / E2)
+    on_flange = ref.y[:-1] >= TREAD
+    slope = (np.diff(ref.delta_r) / np.diff(ref.y))[on_flange].max()
+    assert slope == pytest.approx({"E1": 19.4, "E2": 16.3}[case], abs=0.05)
     # antisymmetry of the symmetric set-up
     np.testing.assert_allclose(g.delta_r, -g.delta_r[::-1], atol=1e-9)
 
@@ -63,28 +73,54 @@ def test_conicity_from_own_delta_r_within_en15302_tolerance(en, case):
     assert r.valid[supported].all() and not r.valid[~supported].any()
     err = np.abs(r.conicity[supported] - tref[supported])
     assert np.all(err <= en15302_tolerance(tref[supported]))
+    # worst error / tolerance (docs/geometry.md): 0.62 (E1), 0.45 (E2)
+    worst = np.max(err / en15302_tolerance(tref[supported]))
+    assert worst == pytest.approx({"E1": 0.62, "E2": 0.45}[case], abs=5e-3)
 
 
-def test_documented_conventions_are_the_ones_that_fit(en):
-    # The conventions were established from the data: alternatives do markedly worse on E2.
-    w, rail, ref, _ = en["E2"]
-    tread = np.abs(ref.y) <= TREAD
+#: max |Delta_r - reference| (mm) on the tread of the alternatives to the documented conventions,
+#: E1 / E2, as printed in docs/geometry.md ("Conventions"), each asserted to its last digit.
+ALTERNATIVES = {
+    "cant added (1:40 more)": (dict(rail_inclination=math.atan(1 / 40)), (4.4, 3.7)),
+    "cant removed, gauge depth 13 mm": (dict(rail_inclination=-math.atan(1 / 40), gauge_depth=13.0),
+                                        (1.2, 2.5)),
+    "gauge point at the first data point": (None, (0.47, 1.81)),
+    "flange backs 1360.4 mm": (dict(flange_back_spacing=1360.4), (1.24, 1.85)),
+    "roll, y at the axle": (dict(roll=True), (2.0, 2.5)),
+}
 
-    def err(**kw):
-        return np.abs(contact_geometry(w, rail, ref.y, **kw).delta_r - ref.delta_r)[tread].max()
 
-    base = err()
-    assert err(rail_inclination=math.atan(1 / 40)) > 5 * base  # cant is already in the rail data
-    assert err(rail_inclination=-math.atan(1 / 40), gauge_depth=13.0) > 5 * base
-    assert err(gauge=1435.16 - 0.2) > 5 * base  # gauge point 14 mm below the top of rail
-    assert err(flange_back_spacing=1360.4) > 5 * base
+@pytest.mark.parametrize("alternative", sorted(ALTERNATIVES))
+def test_documented_conventions_are_the_ones_that_fit(en, alternative):
+    # The conventions were established from the data: every alternative does markedly worse.
+    kw, measured = ALTERNATIVES[alternative]
+    for case, value in zip(("E1", "E2"), measured):
+        w, rail, ref, _ = en[case]
+        tread = np.abs(ref.y) <= TREAD
+        if kw is None:  # gauge measured from the rail's first data point y = -32.5 instead of the
+            y_gp, _ = gauge_point(rail)  # gauge point (-32.403): the rails move 0.097 mm inwards
+            kw = dict(gauge=1435.16 - 2 * (y_gp + 32.5))
+        err = np.abs(contact_geometry(w, rail, ref.y, **kw).delta_r - ref.delta_r)[tread].max()
+        base = MEASURED[case][0]
+        assert err > 2.5 * base
+        digits = len(str(value).split(".")[1])
+        assert err == pytest.approx(value, abs=0.5 * 10 ** -digits)
+
+
+def test_finer_contact_search_changes_nothing_at_the_reported_digits(en):
+    # the wheel is sampled every 0.01 mm (ContactSetup.resolution); 0.005 moves Delta_r by < 2e-4 mm
+    for case in ("E1", "E2"):
+        w, rail, ref, _ = en[case]
+        a = contact_geometry(w, rail, ref.y)
+        b = contact_geometry(w, rail, ref.y, resolution=0.005)
+        assert np.max(np.abs(a.delta_r - b.delta_r)) < 2e-4
 
 
 def test_gauge_point_of_reference_rail(en):
     _, rail, _, _ = en["E1"]
     y, z = gauge_point(rail)
     assert z == pytest.approx(rail.z.max() - 14.0, abs=2e-3)  # spline top vs data top
-    assert -32.5 < y < -32.3
+    assert y == pytest.approx(-32.403, abs=5e-4) and rail.y[0] == -32.5
 
 
 def test_knife_edge_reproduces_report_polynomial_map():
@@ -176,6 +212,22 @@ def test_real_profiles_s1002_uic60_and_worn():
     assert 0.1 < float(r.conicity[0]) < 0.3
 
 
+def test_real_profiles_as_documented():
+    # the numbers of docs/geometry.md ("Real profiles") and notebook 05, on y = -10 .. 10 mm
+    rail = get_profile_data("uic60")
+    y = np.round(np.arange(-100, 101) * 0.1, 10)
+    s1002 = contact_geometry(get_profile_data("s1002"), rail, y)
+    worn = contact_geometry(get_profile_data("worn-high-mileage"), rail, y)
+    jumps = lambda g: [(j["y_from"], j["y_to"]) for j in g.jumps if j["side"] == "right"]  # noqa: E731
+    assert jumps(s1002) == [(0.2, 0.3), (5.1, 5.2), (6.6, 6.7)]
+    assert jumps(worn) == [(0.3, 0.4), (0.5, 0.6), (7.8, 7.9)]
+    assert round(float(s1002.equivalent_conicity([3.0]).conicity[0]), 3) == 0.178
+    assert round(float(worn.equivalent_conicity([3.0]).conicity[0]), 3) == 0.132
+    # the worn wheel is hollow: centred, Delta_r falls with y (an unstable centre)
+    i = int(np.flatnonzero(y == 0)[0])
+    assert worn.delta_r[i + 1] < 0 < worn.delta_r[i - 1]
+
+
 @settings(max_examples=12, deadline=None)
 @given(lam=st.floats(0.01, 0.1), R=st.floats(30.0, 60.0), cant=st.floats(-0.03, 0.03))
 def test_property_cone_on_any_convex_head(lam, R, cant):
@@ -211,16 +263,24 @@ def test_left_wheel_different_and_exports(en, tmp_path):
 
 def test_roll_with_rail_level_displacement_close_to_reference(en):
     # with the roll solved and y measured at rail level, the reference Delta_r is also reproduced
-    # (a little less closely than without roll: measured 0.195 / 0.099 mm max on the tread)
-    for case, tol in (("E1", 0.2), ("E2", 0.1)):
+    # (a little less closely than without roll: 0.195 / 0.099 mm max on the tread, conicity
+    # within 0.70 / 0.53 of the tolerance; docs/geometry.md)
+    for case, tol, measured, worst in (("E1", 0.2, 0.195, 0.70), ("E2", 0.1, 0.099, 0.53)):
         w, rail, ref, con = en[case]
         g = contact_geometry(w, rail, ref.y, roll=True, lateral_reference="rail")
         tread = np.abs(ref.y) <= TREAD
         assert np.abs(g.delta_r - ref.delta_r)[tread].max() <= tol
+        assert np.abs(g.delta_r - ref.delta_r)[tread].max() == pytest.approx(measured, abs=5e-4)
         r = g.equivalent_conicity(con[:, 0])
         v = r.valid
         assert v.sum() == 59
         assert np.all(np.abs(r.conicity[v] - con[v, 1]) <= en15302_tolerance(con[v, 1]))
+        assert np.max(np.abs(r.conicity[v] - con[v, 1]) / en15302_tolerance(con[v, 1])) == \
+            pytest.approx(worst, abs=5e-3)
+        # at the end of the reference range the roll moves the wheels' rail-level points by
+        # r0 sin(roll) = 2.2 / 2.3 mm when y is the axle's (why lateral_reference matters)
+        a = contact_geometry(w, rail, ref.y[-1:], roll=True)
+        assert 460.0 * math.sin(abs(a.roll[0])) == pytest.approx({"E1": 2.2, "E2": 2.3}[case], abs=0.05)
 
 
 def test_roll_kinematics_cone_on_circular_heads():

@@ -23,6 +23,8 @@ def test_measured_file_with_origin_at_the_flange_back(s1002):
     assert not chk.ok and "y = 0 lies outside the data [3.934, 143.4] mm" in chk.problems[0]
     assert "measuring circle is near y = 73.93 mm" in chk.problems[0]
     assert chk.flange_y == pytest.approx(20.622199) and math.isnan(chk.origin_z)
+    # taken as it is, the wheel would roll on its flange tip: radii about 35 mm too large
+    assert raw.z.min() == pytest.approx(-35.36, abs=0.005)
     with pytest.raises(ValueError, match=r"normalized_wheel\(\) \(CLI: --normalize-wheel\)"):
         require_frame(raw)
     assert check_frame(raw.normalized_wheel()).ok
