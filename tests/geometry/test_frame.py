@@ -69,6 +69,7 @@ def test_contact_refuses_wrong_frames_and_records_normalisation(s1002):
     g = contact_geometry(worn, rail, [-1.0, 0.0, 1.0])
     assert len(g.notes) == 1 and "normalized_wheel: flange back at y = 3.93414 mm" in g.notes[0]
     assert g.to_dict()["notes"] == list(g.notes)
+    assert g.equivalent_conicity([0.5]).notes == g.notes  # carried into the conicity
     # normalised, the centred wheel rolls within 2 mm of the radius setting (460 mm); on the raw
     # file's frame it would have rolled on its flange, 35 mm larger
     assert abs(g.r_right[1] - 460.0) < 2.0

@@ -337,7 +337,8 @@ class ContactGeometry(TabularResult):
 
         kwargs.setdefault("r0", 0.5 * (self.setup.radius_right + self.setup.radius_left))
         kwargs.setdefault("e", 0.5 * self.setup.measuring_circle_spacing)
-        return equivalent_conicity(self.delta_r_table(), amplitudes, method, **kwargs)
+        res = equivalent_conicity(self.delta_r_table(), amplitudes, method, **kwargs)
+        return dataclasses.replace(res, notes=tuple(self.notes) + res.notes) if self.notes else res
 
     def to_profile(self, **kwargs):
         """This table as a profile-protocol object; see :meth:`TabulatedProfile.from_contact`."""
