@@ -233,11 +233,82 @@ def test_built_in_blocks_documented_by_their_registered_names():
 
 
 def test_former_names_documented_with_their_home():
+    # the home is the sub-package that exports the name, never one of its modules (a module
+    # of dfhunt itself, such as dfhunt.units, is its own home)
     sections = api_doc_sections()
     former = set(FORMER_EXPORTS) - MAIN
     assert set(sections[FORMER_SECTION]) == former
     text = API_DOC.read_text()
+    packages = set(public_packages())
     for name in former:
         row = re.search(rf"^\| `{name}` \| `(dfhunt[\w.]*)` \|", text, re.M)
         assert row, name
-        assert getattr(importlib.import_module(row.group(1)), name) is getattr(dfhunt, name), name
+        home = row.group(1)
+        assert getattr(importlib.import_module(home), name) is getattr(dfhunt, name), name
+        assert home in packages or home.count(".") == 1, f"{name}: home {home} is a module, not a package"
+
+
+def api_doc_rows() -> list:
+    """``(section, name, cells)`` of every name row of docs/api.md (cells after the name)."""
+    rows, current = [], None
+    for line in API_DOC.read_text().splitlines():
+        heading = re.match(r"^(#{2,3}) (.*)$", line)
+        if heading:
+            module = re.fullmatch(r"`(dfhunt[\w.]*)`", heading.group(2).strip())
+            current = module.group(1) if module else (
+                FORMER_SECTION if heading.group(2).startswith("Former top-level names") else None)
+            continue
+        row = re.match(r"^\| `([A-Za-z_][A-Za-z0-9_]*)` \|(.*)\|\s*$", line)
+        if row:
+            # cells split where Markdown splits them: at every pipe not escaped as \| (a pipe
+            # inside a code span, `|y|`, splits the cell too unless escaped)
+            cells = [c.strip() for c in re.split(r"(?<!\\)\|", row.group(2))]
+            rows.append((current, row.group(1), cells))
+    return rows
+
+
+#: Text that is not a description (what a row written in a hurry says).
+PLACEHOLDERS = {"", "—", "-", "...", "…", "todo", "tbd", "fixme", "xxx", "see code", "see docstring"}
+
+
+def test_every_row_has_a_description_and_a_units_cell():
+    problems = []
+    for section, name, cells in api_doc_rows():
+        if len(cells) != 2:
+            problems.append(f"{section}.{name}: {len(cells) + 1} cells, expected 3")
+            continue
+        first, second = cells
+        what = second if section == FORMER_SECTION else first
+        if what.lower() in PLACEHOLDERS or len(what.split()) < 3 or re.search(r"\b(TODO|TBD|FIXME)\b", what):
+            problems.append(f"{section}.{name}: no real description: {what!r}")
+        if section != FORMER_SECTION and not second:
+            problems.append(f"{section}.{name}: empty units cell (write '—' for a name without units)")
+    assert problems == [], "\n".join(problems)
+
+
+def test_module_sections_only_for_names_their_package_does_not_export():
+    # prefer the sub-package home: a name its package exports is documented under the package
+    problems = []
+    for section, names in api_doc_sections().items():
+        if section == FORMER_SECTION or section in public_packages():
+            continue
+        parent = importlib.import_module(section.rpartition(".")[0])
+        exported = set(getattr(parent, "__all__", ()))
+        problems += [f"{section}.{n} is exported by {parent.__name__}: document it there"
+                     for n in names if n in exported]
+    assert problems == [], "\n".join(problems)
+
+
+def test_the_row_checks_can_fail(tmp_path, monkeypatch):
+    fake = tmp_path / "api.md"
+    fake.write_text("## `dfhunt.engine`\n\n| name | what | units |\n| --- | --- | --- |\n"
+                    "| `Block` | TODO | — |\n| `get_block` | build a block by name |\n"
+                    "| `cycle_mean` | the mean of `|g|` over a cycle | 1 |\n"
+                    "### `dfhunt.engine.limit_cycles`\n\n"
+                    "| `find_limit_cycles` | every limit cycle of a loop | — |\n")
+    monkeypatch.setitem(globals(), "API_DOC", fake)
+    expected = r"Block: no real description(?s:.*)get_block: 2 cells(?s:.*)cycle_mean: 5 cells"
+    with pytest.raises(AssertionError, match=expected):
+        test_every_row_has_a_description_and_a_units_cell()
+    with pytest.raises(AssertionError, match="find_limit_cycles is exported by dfhunt.engine"):
+        test_module_sections_only_for_names_their_package_does_not_export()
