@@ -10,7 +10,7 @@
 * near the Hopf point the amplitude tends to 0 as ``V -> V_H`` (from linear_stability)
   like ``sqrt(V - V_H)`` and the frequency tends to the linear oscillation frequency.
 
-The continuation in speed and the fold are tested in ``test_orbit_branch.py``, the
+The continuation in speed and the fold are tested in ``test_speed_branch.py``, the
 describing-function accuracy table in ``test_df_accuracy.py``.
 """
 

@@ -28,7 +28,7 @@ from ..results import to_jsonable
 from ..wheelset.bifurcation import bifurcation_diagram
 from ..wheelset.df_accuracy import DFComparison, describing_function_accuracy, pair_prediction
 from ..wheelset.hunting import hunting_limit_cycles
-from ..wheelset.orbit_branch import orbit_branch
+from ..wheelset.speed_branch import orbit_branch
 from ..wheelset.orbits import periodic_orbit
 from .law_brand import BRANCH_ACCURACY_SPEEDS, FlangeStudy, flange_branch_speeds
 
@@ -140,7 +140,7 @@ class FlangeBranchComparison(DFComparison):
         refined by the parabola ``V(Y)`` through it and its two neighbours: an estimate
         whose error is set by the continuation's step) and ``'end of branch'`` otherwise
         (e.g. the cone, whose branch reaches the validity limit first).  For the fold to
-        the integration tolerance use :func:`dfhunt.wheelset.orbit_branch.fold_orbit` on the
+        the integration tolerance use :func:`dfhunt.wheelset.speed_branch.fold_orbit` on the
         branch (the parabola agrees with it to 0.02 % on the study's cubics).
         """
         m = np.nonzero(self.amplitude > self.clearance)[0]
@@ -177,7 +177,7 @@ def compare_flange_branch(study: FlangeStudy, a3: float, branch, **kwargs) -> Fl
         Cubic of the study (ft^-2) the branch belongs to.
     branch : SpeedBranch or sequence of WheelsetOrbit
         Exact orbits, e.g. from :func:`exact_flange_branch` or
-        :func:`~dfhunt.wheelset.orbit_branch.orbit_branch` with the study's flange.
+        :func:`~dfhunt.wheelset.speed_branch.orbit_branch` with the study's flange.
 
     Returns
     -------
@@ -228,7 +228,7 @@ def exact_flange_branch(study: FlangeStudy, a3: float, *,
 
     Shoots the stable flange-contact orbit from the SIDF (or first variant's) cycle at
     ``start_speed`` and continues it in speed with
-    :func:`~dfhunt.wheelset.orbit_branch.orbit_branch` both ways: down to the contact fold and the
+    :func:`~dfhunt.wheelset.speed_branch.orbit_branch` both ways: down to the contact fold and the
     tread branch, up through the loss fold and back along the unstable flange branch to the
     validity limit.  Expensive: 1-2 s per orbit, 35-65 orbits per cubic of the study.
 
@@ -245,7 +245,7 @@ def exact_flange_branch(study: FlangeStudy, a3: float, *,
     rtol, atol : float
         Shooting tolerances.
     **kwargs
-        Passed to :func:`~dfhunt.wheelset.orbit_branch.orbit_branch` (``step``, ``max_points``,
+        Passed to :func:`~dfhunt.wheelset.speed_branch.orbit_branch` (``step``, ``max_points``,
         ``progress``, ...).
 
     Returns

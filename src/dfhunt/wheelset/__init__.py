@@ -13,7 +13,7 @@ Built on the generic engine (:mod:`dfhunt.engine`) and the block library
   :mod:`.speed_at_amplitude` — the speed of a cycle of given amplitude;
   :mod:`.bifurcation` — the bifurcation diagram, Hopf point and folds;
 * :mod:`.time_domain` — the nonlinear equations; :mod:`.orbits` — exact periodic
-  orbits; :mod:`.orbit_branch` — their continuation in speed and fold;
+  orbits; :mod:`.speed_branch` — their continuation in speed and fold;
   :mod:`.df_accuracy` — describing functions against exact orbits.
 
 Case studies built on these (the Law & Brand flange study, ...) live one layer up,
@@ -26,7 +26,7 @@ from .df_accuracy import DFAccuracyTable, DFComparison, describing_function_accu
 from .flange import flange_contact
 from .hunting import HUNTING_METHODS, HuntingCycle, HuntingLimitCycles, hunting_limit_cycles
 from .linear import LINEAR_METHODS, LinearStability, linear_stability
-from .orbit_branch import SpeedBranch, fold_orbit, orbit_branch
+from .speed_branch import SpeedBranch, fold_orbit, orbit_branch
 from .orbits import WheelsetOrbit, WheelsetOrbits, guess_state, periodic_orbit, periodic_orbits
 from .parameters import PRESETS, WheelsetParameters, available_presets, get_preset
 from .plant import INPUT_NAMES, OUTPUT_NAMES, STATE_NAMES, Wheelset

@@ -33,7 +33,7 @@ __all__ = ["Fold", "BifurcationDiagram", "bifurcation_diagram", "FOLD_SLOPE_REL_
 #: the amplitude grid's span.
 FOLD_SLOPE_REL_STEP = 1e-6
 #: Relative amplitude tolerance of the folds of the describing-function diagram (the exact
-#: orbits' fold, :func:`~dfhunt.wheelset.orbit_branch.fold_orbit`, has its own).
+#: orbits' fold, :func:`~dfhunt.wheelset.speed_branch.fold_orbit`, has its own).
 DIAGRAM_FOLD_XTOL_REL = 1e-10
 
 

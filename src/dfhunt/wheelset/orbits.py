@@ -14,7 +14,7 @@ multipliers (:mod:`dfhunt.engine.periodic`), starting from that prediction:
   computed distance from 1 is reported as a check of the monodromy matrix)
   inside the unit circle.
 
-:func:`~dfhunt.wheelset.orbit_branch.orbit_branch` follows the family of orbits in
+:func:`~dfhunt.wheelset.speed_branch.orbit_branch` follows the family of orbits in
 the speed by pseudo-arclength continuation (through the fold where the stable and
 unstable cycles meet); :func:`~dfhunt.wheelset.df_accuracy.describing_function_accuracy`
 tabulates the amplitude and frequency errors of the conicity describing functions

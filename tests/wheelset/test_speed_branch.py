@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from dfhunt.wheelset import critical_speed_curve, get_preset, get_profile
-from dfhunt.wheelset.orbit_branch import fold_orbit, orbit_branch
+from dfhunt.wheelset.speed_branch import fold_orbit, orbit_branch
 from dfhunt.wheelset.orbits import periodic_orbit, periodic_orbits
 
 P = get_preset("garg-base").replace(k_track=math.inf)
