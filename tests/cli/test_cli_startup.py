@@ -162,6 +162,19 @@ def test_contact_setup_defaults():
     assert setup.radius_left == _choices.CONTACT_SETUP_DEFAULTS["radius_right"]  # --wheel-radius sets both
 
 
+def test_default_amplitudes_are_the_appendix_c_grid():
+    from dfhunt.cli._common import parse_amplitudes
+    from dfhunt.wheelset.appendix_c import APPENDIX_C
+
+    grid = parse_amplitudes(_choices.APPENDIX_C_AMPLITUDES)
+    assert grid.tolist() == APPENDIX_C["Y"].tolist()   # the printed table's 20 amplitudes, exactly
+    parser = dfhunt.cli.build_parser()
+    sub = next(a for a in parser._actions if a.dest == "command")
+    for command in ("curve", "report"):
+        action = next(a for a in sub.choices[command]._actions if a.dest == "amplitudes")
+        assert action.default == _choices.APPENDIX_C_AMPLITUDES, command
+
+
 def test_parser_offers_the_choices():
     parser = dfhunt.cli.build_parser()
     sub = next(a for a in parser._actions if a.dest == "command")

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 __all__ = [
     "PRESETS", "LINEAR_METHODS", "HUNTING_METHODS", "SPEED_METHODS", "CONICITY_DF_VARIANTS",
-    "CONICITY_METHODS", "LATERAL_REFERENCES", "CONTACT_SETUP_DEFAULTS",
+    "CONICITY_METHODS", "LATERAL_REFERENCES", "CONTACT_SETUP_DEFAULTS", "APPENDIX_C_AMPLITUDES",
 ]
 
 #: Parameter presets, as ``dfhunt.wheelset.available_presets()`` lists them.
@@ -37,3 +37,6 @@ CONTACT_SETUP_DEFAULTS = {
     "flange_back_spacing": 1360.0,
     "radius_right": 460.0,
 }
+#: Default amplitude grid of ``curve`` and ``report`` (preset length unit, ft): the 20 amplitudes
+#: Y = 0.005 ... 0.195 ft of the report's Appendix C table (``dfhunt.wheelset.appendix_c``).
+APPENDIX_C_AMPLITUDES = "0.005:0.195:0.01"

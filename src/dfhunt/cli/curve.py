@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+from ._choices import APPENDIX_C_AMPLITUDES
 from ._common import (
     add_conicity_df_option,
     add_flange_option,
@@ -17,8 +18,8 @@ from ._common import (
     profile_from_args,
 )
 
-DEFAULT_AMPLITUDES = "0.005:0.195:0.01"
-TABLE_COLUMNS = ("Y1", "alpha_e", "beta_e", "K_a", "K_g", "omega_k", "frequency", "V_cr", "psi", "F_g",
+#: Columns of the ``curve`` table (CSV, JSON, table output), in order.
+CURVE_COLUMNS = ("Y1", "alpha_e", "beta_e", "K_a", "K_g", "omega_k", "frequency", "V_cr", "psi", "F_g",
                  "valid", "reason")
 
 
@@ -30,9 +31,9 @@ def register(subparsers) -> None:
     add_model_options(p)
     add_profile_options(p)
     add_flange_option(p)
-    p.add_argument("--amplitudes", default=DEFAULT_AMPLITUDES, metavar="START:STOP:STEP",
+    p.add_argument("--amplitudes", default=APPENDIX_C_AMPLITUDES, metavar="START:STOP:STEP",
                    help="amplitude grid in the preset's length unit, STOP included when on the grid, "
-                        f"or a comma list (default {DEFAULT_AMPLITUDES}, the Appendix C grid)")
+                        f"or a comma list (default {APPENDIX_C_AMPLITUDES}, the Appendix C grid)")
     add_conicity_df_option(p)
     add_output_options(p)
     p.set_defaults(func=run)
@@ -57,5 +58,5 @@ def run(args) -> int:
     curve = critical_speed_curve(params, profile, amps, conicity_df=args.conicity_df,
                                  lateral_blocks=flange)
     note = f"{profile_note(profile)}; conicity DF: {args.conicity_df}; preset: {params.name}"
-    emit_result(curve, args, note, TABLE_COLUMNS)
+    emit_result(curve, args, note, CURVE_COLUMNS)
     return 0

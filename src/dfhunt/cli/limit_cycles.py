@@ -19,8 +19,9 @@ from ._common import (
     profile_from_args,
 )
 
-TABLE_COLUMNS = ("amplitude", "frequency", "stable", "yaw_amplitude", "wavelength", "effective_conicity",
-                 "residual")
+#: Columns of the ``limit-cycles`` table (one row per cycle), in order.
+LIMIT_CYCLE_COLUMNS = ("amplitude", "frequency", "stable", "yaw_amplitude", "wavelength",
+                       "effective_conicity", "residual")
 
 
 def register(subparsers) -> None:
@@ -66,5 +67,5 @@ def run(args) -> int:
                      f"({args.method}, {args.conicity_df} conicity DF), amplitudes searched "
                      f"{lo:g}..{hi:g} {L}\n")
     if result.cycles:
-        print_table({k: result.columns()[k] for k in TABLE_COLUMNS}, result.units)
+        print_table({k: result.columns()[k] for k in LIMIT_CYCLE_COLUMNS}, result.units)
     return 0

@@ -18,7 +18,8 @@ from ._common import (
     profile_from_args,
 )
 
-TABLE_COLUMNS = ("speed", "amplitude", "yaw_amplitude", "frequency", "stable",
+#: Columns of the ``orbit`` table (one row per orbit), in order.
+ORBIT_COLUMNS = ("speed", "amplitude", "yaw_amplitude", "frequency", "stable",
                  "max_nontrivial_modulus", "trivial_multiplier_error", "guess")
 #: Largest number of speeds one call accepts (each costs a few shootings).
 MAX_SPEEDS = 500
@@ -109,7 +110,7 @@ def run(args) -> int:
               else f"the '{args.conicity_df}' describing function")
     sys.stdout.write(f"# {len(orbits)} periodic orbit(s); {note}; started from {source}\n")
     if orbits:
-        cols = {k: [getattr(o, k) for o in orbits] for k in TABLE_COLUMNS}
+        cols = {k: [getattr(o, k) for o in orbits] for k in ORBIT_COLUMNS}
         print_table(cols, orbits[0].units)
     for f in failures:
         sys.stdout.write(f"# not converged: {f}\n")

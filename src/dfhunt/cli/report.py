@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import os
 
+from ._choices import APPENDIX_C_AMPLITUDES
 from ._common import (
     DEFAULT_PRESET,
     prepare_output_dir,
@@ -25,7 +26,7 @@ from ._common import (
     parse_float,
     profile_from_args,
 )
-from .curve import DEFAULT_AMPLITUDES, profile_note
+from .curve import profile_note
 
 DEFAULT_OUT = "dfhunt-report"
 #: Points of the fine amplitude grid used for the figures.
@@ -42,8 +43,8 @@ def register(subparsers) -> None:
     add_model_options(p)
     add_profile_options(p)
     add_flange_option(p)
-    p.add_argument("--amplitudes", default=DEFAULT_AMPLITUDES, metavar="START:STOP:STEP",
-                   help=f"amplitude grid of the tables (default {DEFAULT_AMPLITUDES}, Appendix C's)")
+    p.add_argument("--amplitudes", default=APPENDIX_C_AMPLITUDES, metavar="START:STOP:STEP",
+                   help=f"amplitude grid of the tables (default {APPENDIX_C_AMPLITUDES}, Appendix C's)")
     p.add_argument("--conicity", default="0.05", metavar="ALPHA",
                    help="cone conicity of the linear analysis (default 0.05)")
     p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR",
