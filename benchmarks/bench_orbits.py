@@ -3,7 +3,7 @@
 Same model (garg-base with k_track = inf, garg-conical-new), same speed window, one run:
 
 1. cost — wall time of the describing-function bifurcation diagram
-   (:func:`dfhunt.wheelset.hunting.bifurcation_diagram`, both conicity variants) and of
+   (:func:`dfhunt.wheelset.bifurcation_diagram`, both conicity variants) and of
    the exact orbit continuation in speed (:func:`dfhunt.orbit_branch`, shooting with
    Floquet multipliers, pseudo-arclength through the fold); and of a per-speed sweep:
    ``hunting_limit_cycles`` at every speed of a grid against

@@ -60,7 +60,7 @@ def describing_function_curve(block_or_callable, amplitude, *, omega=None, metho
     Parameters
     ----------
     block_or_callable : Block or callable
-        As for :func:`describing_function`.
+        As for :func:`~dfhunt.engine.describing_function`.
     amplitude : array_like
         Amplitudes ``A >= 0`` (block input unit), flattened to 1-D.
     omega : float, optional
