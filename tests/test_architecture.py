@@ -1,36 +1,101 @@
-"""Architecture rules of the engine and the block library, checked statically with ``ast``.
+"""Architecture rules of all of dfhunt (``src/dfhunt`` and the block library), checked with ``ast``.
 
-One room per concept: no module over :data:`MAX_MODULE_LINES` lines; no private
-name imported from another module; no import cycle between the modules of a
-package, neither in the static graph of the imports executed when a module is
-loaded nor once the imports inside functions are added (moving an import into a
-function hides a cycle, it does not remove it); no package binding a name that
-is also one of its submodules (importing the submodule rebinds the attribute, so
-``from pkg import name`` may give the module); and no public constant name with
-two different values in two modules.
+One room per concept.  The rules, each with the name a violation is reported under:
 
-The checks take a list of packages (:data:`PACKAGES`); add ``dfhunt`` (or any of
-its sub-packages) to extend them to the rest of the code.
+``line-limit``
+    No module over :data:`MAX_MODULE_LINES` lines: split it by concept.
+``private-import``
+    No private name (``_x``) imported from another module, neither ``from m import _x`` nor
+    ``m._x`` on an imported module (a private *module*, ``dfhunt._validation``, is fine):
+    make the name public and document it, or move the code that needs it.
+``import-cycle``
+    No import cycle between modules in the imports executed when a module is loaded.
+``hidden-cycle``
+    No cycle either once the imports inside functions are added: moving an import into a
+    function hides a cycle, it does not remove it (the plotting layer, imported lazily by
+    design so that matplotlib loads only to draw, is left out).
+``name-clash``
+    No package binding a name that is also one of its submodules: importing the submodule
+    rebinds the attribute, and ``import pkg.name as m`` gives whichever came last.
+``constant-values``
+    One public constant name, one value, across all modules: a shared name says "the same
+    quantity".  The parser literals of :mod:`dfhunt.cli._choices` mirror the registries whose
+    names they carry (the CLI must not import the compute layers to build its parser); they
+    pass when they list exactly the registry's names.
+``length-conversion``
+    Lengths convert through :func:`dfhunt.units.length_factor` only: no other module has its
+    own table of length units, a factor chosen by a unit name (``1000.0 if unit == "m"``) or
+    a literal inter-unit factor (0.3048, 25.4, ...).
+
+Every violation is reported as ``file:line: [rule] what is wrong``.  Temporary exceptions are
+listed in :data:`ALLOWED` with their reason; an entry that no longer matches a violation fails
+:func:`test_allowed_exceptions_are_still_needed`, so it is removed together with the fix.
 """
 
 from __future__ import annotations
 
 import ast
 import dataclasses
+import importlib
+import itertools
+import math
 import pathlib
 import re
 
 import pytest
 
-import dfhunt.engine
+import dfhunt
 import dfhunt.nonlinearities
+from dfhunt.units import LENGTH_UNITS
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
 
 #: Longest module allowed (lines).
 MAX_MODULE_LINES = 600
-#: Packages whose modules follow the rules.
-PACKAGES = [dfhunt.engine, dfhunt.nonlinearities]
+#: Packages whose modules follow the rules: all of dfhunt (the block library is installed
+#: from its own directory, so it is listed too).
+PACKAGES = [dfhunt, dfhunt.nonlinearities]
 #: Layers that are imported lazily, inside functions, by design (matplotlib is loaded only to draw).
 LAZY_LAYERS = ("dfhunt.plotting",)
+#: The module whose constants are literal mirrors of registries (see ``constant-values``).
+MIRROR_MODULE = "dfhunt.cli._choices"
+#: The one home of length conversions (see ``length-conversion``).
+UNITS_MODULE = "dfhunt.units"
+
+#: Temporary exceptions: ``(rule, key) -> reason``; the key is the module (dotted name) or,
+#: for ``constant-values``, the constant's name.  Each names the fix and who owns the file.
+ALLOWED = {
+    ("length-conversion", "dfhunt.geometry.profiles"):
+        "LENGTH_UNITS_TO_MM = {'mm': 1.0, 'm': 1000.0} (line 64, and 'unit_mm = 1000.0 / len_f' of "
+        "the SIMPACK reader) should be dfhunt.units.length_factor(unit, 'mm'); geometry/ is being "
+        "reworked by the geometry-data engineer (wave B), who removes this entry with the fix",
+    ("length-conversion", "dfhunt.geometry.conicity"):
+        "read_delta_r_table's 'f = 1000.0 if unit == \"m\" else 1.0' should be "
+        "dfhunt.units.length_factor(unit, 'mm'); geometry/ is owned by the geometry-data engineer "
+        "(wave B), who removes this entry with the fix",
+    ("constant-values", "TABLE_COLUMNS"):
+        "cli/conicity.py and cli/contact.py each define TABLE_COLUMNS with their own columns; rename "
+        "them CONICITY_COLUMNS and CONTACT_COLUMNS (as curve/limit_cycles/orbit did); the two files "
+        "are owned by the geometry-data engineer (wave B), who removes this entry with the rename",
+}
+
+
+@dataclasses.dataclass(frozen=True)
+class Violation:
+    """One broken rule, where it is broken and what is wrong."""
+
+    rule: str
+    key: str            # what ALLOWED matches: the module, or the constant's name
+    path: pathlib.Path
+    line: int
+    message: str
+
+    def __str__(self):
+        try:
+            where = self.path.resolve().relative_to(REPO)
+        except ValueError:
+            where = self.path
+        return f"{where}:{self.line}: [{self.rule}] {self.message}"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -44,6 +109,7 @@ class Import:
     in_function: bool    # executed when a function runs, not when the module is loaded
 
 
+# -- collecting modules and imports ------------------------------------------------------------
 def package_modules(package) -> dict[str, pathlib.Path]:
     """Dotted name -> source file of every module of an imported package, sub-packages included."""
     root = pathlib.Path(package.__file__).parent
@@ -56,14 +122,25 @@ def package_modules(package) -> dict[str, pathlib.Path]:
     return out
 
 
-def _is_package(name: str, path: pathlib.Path) -> bool:
+def all_modules() -> dict[str, pathlib.Path]:
+    """Every module of every package of :data:`PACKAGES`, checked together (a cycle may cross them)."""
+    out = {}
+    for pkg in PACKAGES:
+        out.update(package_modules(pkg))
+    return out
+
+
+def _is_package(path: pathlib.Path) -> bool:
     return path.name == "__init__.py"
+
+
+def _parse(path: pathlib.Path) -> ast.Module:
+    return ast.parse(path.read_text(), filename=str(path))
 
 
 def imports_of(name: str, path: pathlib.Path) -> list[Import]:
     """Every import in a module, relative ones resolved, marked by whether it runs in a function."""
-    tree = ast.parse(path.read_text(), filename=str(path))
-    package = name if _is_package(name, path) else name.rpartition(".")[0]
+    package = name if _is_package(path) else name.rpartition(".")[0]
     found = []
 
     def visit(node, in_function):
@@ -85,28 +162,27 @@ def imports_of(name: str, path: pathlib.Path) -> list[Import]:
                                     in_function))
             visit(child, inner)
 
-    visit(tree, False)
+    visit(_parse(path), False)
     return found
 
 
-def import_graph(modules: dict[str, pathlib.Path], *, in_function: bool = False) -> dict[str, set]:
-    """Edges between the given modules: module-level imports (or, with ``in_function``, function-level)."""
-    graph = {m: set() for m in modules}
+def import_graph(modules: dict[str, pathlib.Path], *, in_function: bool = False) -> dict[str, dict]:
+    """``{module: {imported module: line}}`` between the given modules: the module-level imports
+    (or, with ``in_function``, the function-level ones)."""
+    graph = {m: {} for m in modules}
     for name, path in modules.items():
         for imp in imports_of(name, path):
             if imp.in_function != in_function:
                 continue
-            targets = []
-            for n in imp.names:
-                sub = f"{imp.module}.{n}"
-                targets.append(sub if sub in modules else imp.module)
-            if not imp.names:
-                targets.append(imp.module)
-            graph[name].update(t for t in targets if t in modules and t != name)
+            targets = [f"{imp.module}.{n}" if f"{imp.module}.{n}" in modules else imp.module
+                       for n in imp.names] or [imp.module]
+            for t in targets:
+                if t in modules and t != name:
+                    graph[name].setdefault(t, imp.lineno)
     return graph
 
 
-def cycles(graph: dict[str, set]) -> list[list[str]]:
+def cycles(graph: dict[str, dict]) -> list[list[str]]:
     """Strongly connected components with more than one module (Tarjan), each sorted."""
     index, low, stack, on_stack, out = {}, {}, [], set(), []
 
@@ -137,11 +213,22 @@ def cycles(graph: dict[str, set]) -> list[list[str]]:
     return out
 
 
+# -- the rules ---------------------------------------------------------------------------------
+def long_modules(modules: dict[str, pathlib.Path]) -> list[Violation]:
+    out = []
+    for name, path in modules.items():
+        n = len(path.read_text().splitlines())
+        if n > MAX_MODULE_LINES:
+            out.append(Violation("line-limit", name, path, n,
+                                 f"{name} has {n} lines (limit {MAX_MODULE_LINES}): split it by concept"))
+    return out
+
+
 def _private(name: str) -> bool:
     return name.startswith("_") and not (name.startswith("__") and name.endswith("__"))
 
 
-def private_imports(modules: dict[str, pathlib.Path], known_modules: set) -> list[str]:
+def private_imports(modules: dict[str, pathlib.Path], known_modules: set) -> list[Violation]:
     """``from x import _name`` (a private module is allowed) and ``mod._name`` on an imported module."""
     bad = []
     for name, path in modules.items():
@@ -151,21 +238,56 @@ def private_imports(modules: dict[str, pathlib.Path], known_modules: set) -> lis
                 if f"{imp.module}.{n}" in known_modules:
                     module_aliases[b] = f"{imp.module}.{n}"
                 elif _private(n):
-                    bad.append(f"{name}:{imp.lineno} imports {n} from {imp.module}")
+                    bad.append(Violation("private-import", name, path, imp.lineno,
+                                         f"{name} imports {n} from {imp.module}: make it public "
+                                         "(and document it) or move the code that needs it"))
             if not imp.names and imp.module in known_modules:
                 module_aliases[imp.bound[0]] = imp.module
-        for node in ast.walk(ast.parse(path.read_text())):
+        for node in ast.walk(_parse(path)):
             if (isinstance(node, ast.Attribute) and _private(node.attr)
                     and isinstance(node.value, ast.Name) and node.value.id in module_aliases):
-                bad.append(f"{name}:{node.lineno} uses {module_aliases[node.value.id]}.{node.attr}")
+                bad.append(Violation("private-import", name, path, node.lineno,
+                                     f"{name} uses {module_aliases[node.value.id]}.{node.attr}: make it "
+                                     "public (and document it) or move the code that needs it"))
     return bad
 
 
-def shadowed_submodules(modules: dict[str, pathlib.Path]) -> list[str]:
+def cycle_violations(modules: dict[str, pathlib.Path], graph: dict[str, dict], rule: str) -> list[Violation]:
+    """One violation per cycle, at its first module, listing every import that closes it."""
+    out = []
+    for comp in cycles(graph):
+        members = set(comp)
+        edges = [f"{a}:{line} imports {b}" for a in comp for b, line in sorted(graph[a].items())
+                 if b in members]
+        first = comp[0]
+        line = min(line for b, line in graph[first].items() if b in members)
+        hint = ("" if rule == "import-cycle" else
+                " (counting the imports inside functions: moving an import into a function hides a "
+                "cycle, it does not remove it)")
+        out.append(Violation(rule, first, modules[first], line,
+                             f"import cycle {' <-> '.join(comp)}{hint}: " + "; ".join(edges)))
+    return out
+
+
+def import_cycles(modules: dict[str, pathlib.Path]) -> list[Violation]:
+    return cycle_violations(modules, import_graph(modules), "import-cycle")
+
+
+def hidden_cycles(modules: dict[str, pathlib.Path]) -> list[Violation]:
+    static = import_graph(modules)
+    late = import_graph(modules, in_function=True)
+    every = {m: {**{t: ln for t, ln in late[m].items() if not t.startswith(LAZY_LAYERS)}, **static[m]}
+             for m in modules}
+    found = cycle_violations(modules, every, "hidden-cycle")
+    static_cycles = {tuple(c) for c in cycles(static)}   # reported as import-cycle already
+    return [v for v, c in zip(found, cycles(every)) if tuple(c) not in static_cycles]
+
+
+def shadowed_submodules(modules: dict[str, pathlib.Path]) -> list[Violation]:
     """Names a package binds at load time that are also the names of its submodules."""
     bad = []
     for name, path in modules.items():
-        if not _is_package(name, path):
+        if not _is_package(path):
             continue
         subs = {m.rpartition(".")[2] for m in modules if m.rpartition(".")[0] == name}
         for imp in imports_of(name, path):
@@ -173,20 +295,24 @@ def shadowed_submodules(modules: dict[str, pathlib.Path]) -> list[str]:
                 continue
             for n, b in zip(imp.names, imp.bound):
                 if b in subs and f"{imp.module}.{n}" != f"{name}.{b}":
-                    bad.append(f"{name}:{imp.lineno} binds {b}, also the submodule {name}.{b}")
-        for node in ast.parse(path.read_text()).body:
+                    bad.append(Violation("name-clash", name, path, imp.lineno,
+                                         f"{name} binds {b}, also the submodule {name}.{b}: rename the "
+                                         "submodule (or the name)"))
+        for node in _parse(path).body:
             targets = node.targets if isinstance(node, ast.Assign) else []
-            bad += [f"{name}:{node.lineno} assigns {t.id}, also the submodule {name}.{t.id}"
+            bad += [Violation("name-clash", name, path, node.lineno,
+                              f"{name} assigns {t.id}, also the submodule {name}.{t.id}: rename the "
+                              "submodule (or the name)")
                     for t in targets if isinstance(t, ast.Name) and t.id in subs]
     return bad
 
 
-def public_constants(modules: dict[str, pathlib.Path]) -> dict[str, dict[str, str]]:
-    """``NAME -> {module: value}`` of the module-level UPPER_CASE assignments (value as source text,
-    or its literal value when it is one, so ``6e-6`` and ``6e-06`` agree)."""
+def public_constants(modules: dict[str, pathlib.Path]) -> dict[str, dict[str, tuple]]:
+    """``NAME -> {module: (value, line)}`` of the module-level UPPER_CASE assignments (value as
+    source text, or its literal value when it is one, so ``6e-6`` and ``6e-06`` agree)."""
     out = {}
     for name, path in modules.items():
-        for node in ast.parse(path.read_text()).body:
+        for node in _parse(path).body:
             if isinstance(node, ast.AnnAssign) and node.value is not None:
                 targets, value = [node.target], node.value
             elif isinstance(node, ast.Assign):
@@ -199,64 +325,145 @@ def public_constants(modules: dict[str, pathlib.Path]) -> dict[str, dict[str, st
                         v = repr(ast.literal_eval(value))
                     except ValueError:
                         v = ast.unparse(value)
-                    out.setdefault(t.id, {})[name] = v
+                    out.setdefault(t.id, {})[name] = (v, node.lineno)
     return out
 
 
 def same_name_different_values(modules: dict[str, pathlib.Path]) -> dict[str, dict[str, str]]:
     """Public constants defined under one name with different values in different modules."""
-    return {k: v for k, v in public_constants(modules).items() if len(set(v.values())) > 1}
+    return {k: {m: v for m, (v, _) in defs.items()}
+            for k, defs in public_constants(modules).items() if len({v for v, _ in defs.values()}) > 1}
 
 
-def _all_known_modules() -> set:
-    known = set()
-    for pkg in (dfhunt, *PACKAGES):
-        known |= set(package_modules(pkg))
-    return known
+def _mirrors_its_registries(name: str, defs: dict, load=importlib.import_module) -> bool:
+    """A :data:`MIRROR_MODULE` literal listing exactly the names of the registry it is named after."""
+    if MIRROR_MODULE not in defs:
+        return False
+    choices = getattr(load(MIRROR_MODULE), name)
+    others = [m for m in defs if m != MIRROR_MODULE]
+    return all(set(choices) == set(getattr(load(m), name)) for m in others)
 
 
-@pytest.fixture(scope="module", params=PACKAGES, ids=lambda p: p.__name__)
-def modules(request):
-    return package_modules(request.param)
+def constant_values(modules: dict[str, pathlib.Path]) -> list[Violation]:
+    out = []
+    for const, defs in public_constants(modules).items():
+        if len({v for v, _ in defs.values()}) < 2:
+            continue
+        if all(m in modules for m in defs) and _mirrors_its_registries(const, defs):
+            continue
+        where = "; ".join(f"{m}:{line} = {v[:60]}" for m, (v, line) in defs.items())
+        first = next(iter(defs))
+        out.append(Violation("constant-values", const, modules[first], defs[first][1],
+                             f"{const} has {len(defs)} different values: {where}; give them distinct "
+                             "names or keep the constant in its one owner"))
+    return out
 
 
-def test_packages_are_found():
-    mods = set(package_modules(dfhunt.engine)) | set(package_modules(dfhunt.nonlinearities))
-    assert {"dfhunt.engine.block", "dfhunt.engine.periodic", "dfhunt.nonlinearities.profile_terms"} <= mods
+def _power_of_ten(x: float) -> bool:
+    return abs(math.log10(x) - round(math.log10(x))) < 1e-12
 
 
-def test_no_module_over_the_line_limit(modules):
-    long = {name: n for name, path in modules.items()
-            if (n := len(path.read_text().splitlines())) > MAX_MODULE_LINES}
-    assert long == {}, f"modules over {MAX_MODULE_LINES} lines: {long}"
+def _integer(x: float) -> bool:
+    return math.isclose(x, round(x), rel_tol=1e-12)
 
 
-def test_no_private_name_imported_across_modules(modules):
-    assert private_imports(modules, _all_known_modules()) == []
+#: Inter-unit length factors that cannot be anything else: every ratio of two sizes in
+#: ``LENGTH_UNITS`` except powers of ten and integers (1000 or 12 mean many things).
+LENGTH_FACTORS = sorted({a / b for a, b in itertools.permutations(LENGTH_UNITS.values(), 2)
+                         if not _power_of_ten(a / b) and not _integer(a / b)})
 
 
-def test_no_import_cycle(modules):
-    assert cycles(import_graph(modules)) == []
+def _number(node) -> float | None:
+    if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) \
+            and not isinstance(node.value, bool):
+        return float(node.value)
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+        v = _number(node.operand)
+        return None if v is None else -v
+    return None
 
 
-def test_no_cycle_hidden_in_function_level_imports(modules):
-    """Moving an import into a function does not remove a cycle: all imports together have none."""
-    static = import_graph(modules)
-    late = import_graph(modules, in_function=True)
-    every = {m: static[m] | {t for t in late[m] if not t.startswith(LAZY_LAYERS)} for m in modules}
-    assert cycles(every) == []
+def _compares_to_a_length_unit(test) -> bool:
+    return any(isinstance(n, ast.Compare) and any(
+        isinstance(c, ast.Constant) and c.value in LENGTH_UNITS for c in [n.left, *n.comparators])
+        for n in ast.walk(test))
 
 
-def test_no_package_export_named_like_a_submodule(modules):
-    assert shadowed_submodules(modules) == []
+def length_conversions(modules: dict[str, pathlib.Path]) -> list[Violation]:
+    """Length conversions outside :data:`UNITS_MODULE`: unit tables, factors chosen by unit name,
+    literal inter-unit factors."""
+    out = []
+    for name, path in modules.items():
+        if name == UNITS_MODULE:
+            continue
+
+        def flag(node, what):
+            out.append(Violation("length-conversion", name, path, node.lineno,
+                                 f"{name} converts lengths itself ({what}): use "
+                                 "dfhunt.units.length_factor(from_unit, to_unit)"))
+
+        for node in ast.walk(_parse(path)):
+            if isinstance(node, ast.Dict) and len(node.keys) >= 2 and all(
+                    isinstance(k, ast.Constant) and k.value in LENGTH_UNITS for k in node.keys) \
+                    and all(_number(v) is not None for v in node.values):
+                flag(node, f"a table of length units {[k.value for k in node.keys]}")
+            elif isinstance(node, ast.IfExp) and _compares_to_a_length_unit(node.test) \
+                    and _number(node.body) is not None and _number(node.orelse) is not None:
+                flag(node, f"the factor {ast.unparse(node)!r} chosen by a unit name")
+            elif isinstance(node, ast.If) and _compares_to_a_length_unit(node.test) and any(
+                    isinstance(s, ast.Assign) and _number(s.value) not in (None, 0.0, 1.0) for s in node.body):
+                flag(node, "a factor assigned by a unit name")
+            elif (v := _number(node)) is not None and v > 0 and any(
+                    math.isclose(v, f, rel_tol=1e-9) for f in LENGTH_FACTORS):
+                flag(node, f"the literal length factor {v:g}")
+    return out
 
 
-def test_distinct_values_have_distinct_names():
-    """One name, one value across all the packages: a shared name says "the same quantity"."""
-    every = {}
-    for pkg in PACKAGES:
-        every.update(package_modules(pkg))
-    assert same_name_different_values(every) == {}
+RULES = {
+    "line-limit": long_modules,
+    "private-import": None,          # needs the set of known modules, see violations()
+    "import-cycle": import_cycles,
+    "hidden-cycle": hidden_cycles,
+    "name-clash": shadowed_submodules,
+    "constant-values": constant_values,
+    "length-conversion": length_conversions,
+}
+
+
+def violations(rule: str, modules: dict[str, pathlib.Path] | None = None) -> list[Violation]:
+    """Every violation of ``rule`` in ``modules`` (default: all of dfhunt), allowed ones included."""
+    modules = all_modules() if modules is None else modules
+    if rule == "private-import":
+        return private_imports(modules, set(modules))
+    return RULES[rule](modules)
+
+
+def report(found: list[Violation]) -> str:
+    return f"{len(found)} architecture violation(s):\n" + "\n".join(f"  {v}" for v in found)
+
+
+# -- the rules hold on dfhunt ------------------------------------------------------------------
+def test_every_package_is_checked():
+    mods = all_modules()
+    assert {"dfhunt.engine.block", "dfhunt.engine.periodic", "dfhunt.nonlinearities.profile_terms",
+            "dfhunt.wheelset.hunting", "dfhunt.studies.law_brand", "dfhunt.geometry.contact",
+            "dfhunt.plotting", "dfhunt.cli._choices", "dfhunt.results", "dfhunt.units"} <= set(mods)
+    on_disk = {p.resolve() for root in (REPO / "src" / "dfhunt", REPO / "nonlinearities")
+               for p in root.rglob("*.py")}
+    assert on_disk <= {p.resolve() for p in mods.values()}  # the installed tree is this checkout
+
+
+@pytest.mark.parametrize("rule", sorted(RULES))
+def test_rule_holds(rule):
+    found = [v for v in violations(rule) if (v.rule, v.key) not in ALLOWED]
+    assert found == [], report(found)
+
+
+def test_allowed_exceptions_are_still_needed():
+    every = {(v.rule, v.key) for rule in RULES for v in violations(rule)}
+    stale = [f"{rule} {key}: {why}" for (rule, key), why in ALLOWED.items() if (rule, key) not in every]
+    assert stale == [], "ALLOWED entries that no longer match a violation (remove them):\n" + "\n".join(stale)
+    assert all(rule in RULES for rule, _ in ALLOWED)
 
 
 # -- the checks themselves can fail ---------------------------------------------------------
@@ -271,6 +478,10 @@ def _write(tmp_path, files):
     }
 
 
+def _messages(found):
+    return [str(v).split(": ", 1)[1] for v in found]
+
+
 def test_the_checks_catch_what_they_forbid(tmp_path):
     mods = _write(tmp_path, {
         "pkg/__init__.py": "from .a import a\n",
@@ -280,13 +491,25 @@ def test_the_checks_catch_what_they_forbid(tmp_path):
     })
     assert cycles(import_graph(mods)) == [["pkg.b", "pkg.c"]]
     late = import_graph(mods, in_function=True)
-    assert late["pkg.b"] == {"pkg.a"}    # the function-level import hides the cycle a -> b -> a
-    every = {m: import_graph(mods)[m] | late[m] for m in mods}
-    assert cycles(every) == [["pkg.a", "pkg.b", "pkg.c"]]
-    found = private_imports(mods, set(mods))
-    assert "pkg.a:1 imports _helper from pkg.b" in found
-    assert "pkg.b:5 uses pkg.c._secret" in found
-    assert shadowed_submodules(mods) == ["pkg:1 binds a, also the submodule pkg.a"]
+    assert late["pkg.b"] == {"pkg.a": 4}    # the function-level import hides the cycle a -> b -> a
+    assert _messages(import_cycles(mods)) == [
+        "[import-cycle] import cycle pkg.b <-> pkg.c: pkg.b:1 imports pkg.c; pkg.c:1 imports pkg.b"]
+    hidden = hidden_cycles(mods)
+    assert [v.rule for v in hidden] == ["hidden-cycle"] and "pkg.b:4 imports pkg.a" in hidden[0].message
+    found = [str(v) for v in private_imports(mods, set(mods))]
+    assert any(s.endswith("pkg/a.py:1: [private-import] pkg.a imports _helper from pkg.b: make it public "
+                          "(and document it) or move the code that needs it") for s in found), found
+    assert any("pkg/b.py:5: [private-import] pkg.b uses pkg.c._secret" in s for s in found), found
+    clash = shadowed_submodules(mods)
+    assert [(v.line, v.rule) for v in clash] == [(1, "name-clash")]
+    assert "pkg binds a, also the submodule pkg.a" in clash[0].message
+
+
+def test_the_line_limit_is_reported_with_the_file(tmp_path):
+    mods = _write(tmp_path, {"pkg/__init__.py": "", "pkg/big.py": "x = 1\n" * (MAX_MODULE_LINES + 1)})
+    assert [str(v).endswith(f"pkg/big.py:{MAX_MODULE_LINES + 1}: [line-limit] pkg.big has "
+                            f"{MAX_MODULE_LINES + 1} lines (limit {MAX_MODULE_LINES}): split it by concept")
+            for v in long_modules(mods)] == [True]
 
 
 def test_the_constant_check_catches_one_name_with_two_values(tmp_path):
@@ -296,3 +519,40 @@ def test_the_constant_check_catches_one_name_with_two_values(tmp_path):
         "pkg/b.py": "STEP = 6e-06\nPOINTS = 2001\nLIMIT = 1.0\n",
     })
     assert same_name_different_values(mods) == {"POINTS": {"pkg.a": "600", "pkg.b": "2001"}}
+    (v,) = constant_values(mods)
+    assert (v.rule, v.key, v.line) == ("constant-values", "POINTS", 2)
+    assert "pkg.a:2 = 600; pkg.b:2 = 2001" in v.message
+
+
+def test_a_cli_mirror_passes_only_when_it_lists_the_registry():
+    # the real mirror module against a registry named like one of its literals
+    choices = importlib.import_module(MIRROR_MODULE)
+    registry = {name: None for name in choices.LINEAR_METHODS}
+    fake = type("M", (), {"LINEAR_METHODS": registry})
+
+    def load(m):
+        return fake if m == "pkg.registry" else importlib.import_module(m)
+
+    defs = {MIRROR_MODULE: ("...", 1), "pkg.registry": ("...", 1)}
+    assert _mirrors_its_registries("LINEAR_METHODS", defs, load)
+    registry["a-new-route"] = None
+    assert not _mirrors_its_registries("LINEAR_METHODS", defs, load)
+    assert not _mirrors_its_registries("LINEAR_METHODS", {"pkg.a": ("1", 1), "pkg.registry": ("2", 1)}, load)
+
+
+def test_the_length_check_catches_private_conversions(tmp_path):
+    mods = _write(tmp_path, {
+        "pkg/__init__.py": "",
+        "pkg/table.py": "TO_MM = {'mm': 1.0, 'm': 1000.0}\n",
+        "pkg/pick.py": "def f(unit):\n    return 1000.0 if unit == 'm' else 1.0\n",
+        "pkg/branch.py": "def f(unit):\n    if unit == 'ft':\n        s = 304.8\n    return s\n",
+        "pkg/literal.py": "FOOT = 0.3048\nINCH_MM = 25.4\n",
+        "pkg/fine.py": "SPAN = 1000.0\nGRID = {'a': 1.0, 'b': 2.0}\nX = 1e3 if True else 1.0\n",
+    })
+    found = length_conversions(mods)
+    assert sorted((v.key, v.line) for v in found) == [
+        ("pkg.branch", 2), ("pkg.branch", 3), ("pkg.literal", 1), ("pkg.literal", 2),
+        ("pkg.pick", 2), ("pkg.table", 1)]
+    assert all("use dfhunt.units.length_factor(from_unit, to_unit)" in v.message for v in found)
+    assert {0.3048, 25.4, 304.8, 0.0254} <= {round(f, 12) for f in LENGTH_FACTORS}
+    assert not any(_integer(f) or _power_of_ten(f) for f in LENGTH_FACTORS) and len(LENGTH_FACTORS) == 9
