@@ -106,7 +106,7 @@ class Import:
     names: tuple         # imported names (empty for ``import module``)
     bound: tuple         # names bound in the importing namespace
     lineno: int
-    in_function: bool    # executed when a function runs, not when the module is loaded
+    in_function: bool    # executed when a function runs (or never: ``if TYPE_CHECKING:``), not at load
 
 
 # -- collecting modules and imports ------------------------------------------------------------
@@ -138,6 +138,13 @@ def _parse(path: pathlib.Path) -> ast.Module:
     return ast.parse(path.read_text(), filename=str(path))
 
 
+def _type_checking_block(node) -> bool:
+    """``if TYPE_CHECKING:`` (annotations only): its imports never run, like a function's."""
+    return isinstance(node, ast.If) and (
+        (isinstance(node.test, ast.Name) and node.test.id == "TYPE_CHECKING")
+        or (isinstance(node.test, ast.Attribute) and node.test.attr == "TYPE_CHECKING"))
+
+
 def imports_of(name: str, path: pathlib.Path) -> list[Import]:
     """Every import in a module, relative ones resolved, marked by whether it runs in a function."""
     package = name if _is_package(path) else name.rpartition(".")[0]
@@ -145,7 +152,8 @@ def imports_of(name: str, path: pathlib.Path) -> list[Import]:
 
     def visit(node, in_function):
         for child in ast.iter_child_nodes(node):
-            inner = in_function or isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda))
+            inner = (in_function or isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda))
+                     or _type_checking_block(child))
             if isinstance(child, ast.Import):
                 for a in child.names:
                     found.append(Import(a.name, (), (a.asname or a.name.split(".")[0],),
@@ -488,10 +496,12 @@ def test_the_checks_catch_what_they_forbid(tmp_path):
         "pkg/a.py": "from .b import _helper\n\ndef a():\n    return _helper()\n",
         "pkg/b.py": "from . import c\n\ndef _helper():\n    from .a import a\n    return c._secret\n",
         "pkg/c.py": "from .b import _helper\n_secret = 1\n",
+        "pkg/d.py": "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from .c import _secret\n",
     })
     assert cycles(import_graph(mods)) == [["pkg.b", "pkg.c"]]
     late = import_graph(mods, in_function=True)
     assert late["pkg.b"] == {"pkg.a": 4}    # the function-level import hides the cycle a -> b -> a
+    assert late["pkg.d"] == {"pkg.c": 3} and import_graph(mods)["pkg.d"] == {}   # annotations only
     assert _messages(import_cycles(mods)) == [
         "[import-cycle] import cycle pkg.b <-> pkg.c: pkg.b:1 imports pkg.c; pkg.c:1 imports pkg.b"]
     hidden = hidden_cycles(mods)
