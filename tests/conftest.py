@@ -29,7 +29,7 @@ def data_dir() -> Path:
 @pytest.fixture(scope="session")
 def en15302_reference(data_dir):
     """``case -> (DeltaRTable, amplitudes, reference tan(gamma_e))`` for the EN 15302 cases E1, E2 (mm)."""
-    from dfhunt.geometry.conicity import read_delta_r_table
+    from dfhunt.geometry.delta_r import read_delta_r_table
 
     d = data_dir / "en15302"
     out = {}

@@ -64,20 +64,7 @@ UNITS_MODULE = "dfhunt.units"
 
 #: Temporary exceptions: ``(rule, key) -> reason``; the key is the module (dotted name) or,
 #: for ``constant-values``, the constant's name.  Each names the fix and who owns the file.
-ALLOWED = {
-    ("length-conversion", "dfhunt.geometry.profiles"):
-        "LENGTH_UNITS_TO_MM = {'mm': 1.0, 'm': 1000.0} (line 64, and 'unit_mm = 1000.0 / len_f' of "
-        "the SIMPACK reader) should be dfhunt.units.length_factor(unit, 'mm'); geometry/ is being "
-        "reworked by the geometry-data engineer (wave B), who removes this entry with the fix",
-    ("length-conversion", "dfhunt.geometry.conicity"):
-        "read_delta_r_table's 'f = 1000.0 if unit == \"m\" else 1.0' should be "
-        "dfhunt.units.length_factor(unit, 'mm'); geometry/ is owned by the geometry-data engineer "
-        "(wave B), who removes this entry with the fix",
-    ("constant-values", "TABLE_COLUMNS"):
-        "cli/conicity.py and cli/contact.py each define TABLE_COLUMNS with their own columns; rename "
-        "them CONICITY_COLUMNS and CONTACT_COLUMNS (as curve/limit_cycles/orbit did); the two files "
-        "are owned by the geometry-data engineer (wave B), who removes this entry with the rename",
-}
+ALLOWED: dict = {}
 
 
 @dataclasses.dataclass(frozen=True)

@@ -11,7 +11,7 @@ import pytest
 
 from dfhunt.cli import main
 from dfhunt.geometry.builtin import profile_data_path
-from dfhunt.geometry.conicity import en15302_tolerance, read_delta_r_table
+from dfhunt.geometry import en15302_tolerance, read_delta_r_table
 
 
 def run(args, capsys):

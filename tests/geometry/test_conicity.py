@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
-from dfhunt.geometry.conicity import (
+from dfhunt.geometry import (
     CONICITY_METHODS,
     DeltaRTable,
     en15302_tolerance,
@@ -281,7 +281,7 @@ def test_flat_band_reaching_the_table_end():
 # -- a file that is not a Delta_r table is refused, saying what it looks like ------------------------
 def test_profiles_are_not_delta_r_tables():
     from dfhunt.geometry.builtin import profile_data_path
-    from dfhunt.geometry.conicity import NotADeltaRTable
+    from dfhunt.geometry.delta_r import NotADeltaRTable
 
     for name, looks in (("en15302-r-uic519-a", "looks like a wheel profile"),
                         ("en15302-s-uic519-a", "looks like a rail profile"),

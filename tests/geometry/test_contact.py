@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dfhunt.geometry.conicity import en15302_tolerance, read_delta_r_table
+from dfhunt.geometry import en15302_tolerance, read_delta_r_table
 from dfhunt.geometry.contact import ContactSetup, contact_geometry, gauge_point
 from dfhunt.geometry.builtin import get_profile_data
 from dfhunt.geometry.profiles import ProfileData

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from dfhunt.engine.describing import cycle_mean, describing_function, dual_input_describing_function
-from dfhunt.geometry.conicity import DeltaRTable, equivalent_conicity
+from dfhunt.geometry import DeltaRTable, equivalent_conicity
 from dfhunt.geometry.contact import contact_geometry
 from dfhunt.geometry.builtin import get_profile_data
 

@@ -175,7 +175,7 @@ def test_read_tabulated_profile_from_written_contact_tables(tmp_path):
 
 def test_read_tabulated_profile_from_a_delta_r_table(tmp_path):
     from dfhunt.geometry.builtin import profile_data_path
-    from dfhunt.geometry.conicity import NotADeltaRTable
+    from dfhunt.geometry.delta_r import NotADeltaRTable
     from dfhunt.geometry.tabulated import read_tabulated_profile
 
     y = np.linspace(-8, 8, 161)

@@ -30,7 +30,7 @@ __all__ = [
     "add_output_options", "emit_result", "prepare_output_dir",
     "add_model_options", "params_from_args", "parse_range", "parse_amplitudes",
     "add_profile_options", "profile_from_args", "parse_profile", "print_json", "print_table",
-    "parse_float",
+    "parse_float", "load_checked_profile",
 ]
 
 DEFAULT_PRESET = "garg-base"
@@ -163,6 +163,31 @@ def _in_unit(prof, length_unit: str, what: str):
     return dataclasses.replace(prof, name=name + ")")
 
 
+def load_checked_profile(source, kind: str, option: str, normalize: bool = False, *,
+                         how_to_fix: str = "pass --normalize-wheel to move it into the frame",
+                         unit: str = "mm", duplicates: str = "raise"):
+    """A wheel or rail from a file or built-in name, refused if it is not in dfhunt's frame.
+
+    A wheel is moved into the frame when ``normalize`` (recorded in its notes); otherwise a
+    wheel or rail found in another frame (:func:`dfhunt.geometry.frame.check_frame`) raises
+    :class:`~dfhunt.cli.CLIError` naming ``option`` and ``how_to_fix``.
+    """
+    from ..geometry.builtin import load_profile
+    from ..geometry.frame import check_frame
+    from . import CLIError
+
+    p = load_profile(source, kind=kind, unit=unit, duplicates=duplicates)
+    if kind == "wheel" and normalize:
+        return p.normalized_wheel()
+    chk = check_frame(p)
+    if not chk.ok:
+        fix = (f"; {how_to_fix} (flange inboard, origin on the measuring circle 70 mm outboard of "
+               "the flange back, z(0) = 0)") if kind == "wheel" else ""
+        label = f"{option}{source}" if option.endswith("=") else f"{option} {source}"
+        raise CLIError(f"{label}: {chk.message()}{fix}")
+    return p
+
+
 def _pair_profile(text: str, length_unit: str):
     """``wheel=W,rail=R[,left-wheel=W][,left-rail=R][,normalize-wheel]``: the pair's rigid contact, tabulated."""
     import dataclasses
@@ -170,7 +195,6 @@ def _pair_profile(text: str, length_unit: str):
     import numpy as np
 
     from ..geometry.contact import contact_geometry
-    from .contact import load_checked_profile
 
     form = "wheel=W,rail=R[,left-wheel=W][,left-rail=R][,normalize-wheel]"
     spec, normalize = {}, False
@@ -213,7 +237,7 @@ def _pair_profile(text: str, length_unit: str):
 
 def _file_profile(path: Path, text: str, length_unit: str, lim: float):
     """A profile from a file: polynomial JSON, contact table (CSV/JSON) or Delta_r table."""
-    from ..geometry.conicity import NotADeltaRTable
+    from ..geometry.delta_r import NotADeltaRTable
     from ..geometry.tabulated import read_tabulated_profile
     from ..wheelset.profile import PolynomialProfile
 

@@ -11,7 +11,7 @@ from .contact import add_geometry_options, contact_from_args
 from . import CLIError
 
 DEFAULT_AMPLITUDES = "1:7.5:0.1"
-TABLE_COLUMNS = ("amplitude", "conicity", "valid", "reason", "wavelength")
+CONICITY_COLUMNS = ("amplitude", "conicity", "valid", "reason", "wavelength")
 #: Lateral grid (mm) of the contact computation when conicity starts from profiles:
 #: -12 to 12 mm in steps of 0.1 mm (the same grid as ``--y -12:12:0.1``).
 CONTACT_Y = "-12:12:0.1"
@@ -48,7 +48,7 @@ def run(args) -> int:
         raise CLIError("--y applies to --wheel/--rail input; a --delta-r table brings its own grid")
     if args.delta_r and (args.wheel or args.rail):
         raise CLIError("give either --delta-r FILE or --wheel/--rail profiles, not both")
-    from ..geometry.conicity import equivalent_conicity, read_delta_r_table
+    from ..geometry import equivalent_conicity, read_delta_r_table
 
     contact_notes = ()
     if args.delta_r:
@@ -71,5 +71,5 @@ def run(args) -> int:
     note = (f"{source}; method {args.method}; table y in [{lo:g}, {hi:g}] mm; "
             f"{int(np.sum(~res.valid))} of {res.valid.size} amplitudes out of range"
             + "".join(f"; {n}" for n in res.notes))
-    emit_result(res, args, note, TABLE_COLUMNS)
+    emit_result(res, args, note, CONICITY_COLUMNS)
     return 0

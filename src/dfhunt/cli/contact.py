@@ -6,10 +6,10 @@ import math
 import re
 
 from ._choices import CONTACT_SETUP_DEFAULTS, LATERAL_REFERENCES
-from ._common import add_output_options, emit_result, parse_float, parse_range
+from ._common import add_output_options, emit_result, load_checked_profile, parse_float, parse_range
 
 DEFAULT_Y = "-8:8:0.1"
-TABLE_COLUMNS = ("y", "delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle_left",
+CONTACT_COLUMNS = ("y", "delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle_left",
                  "y_wheel_right", "y_wheel_left", "valid", "reason")
 
 
@@ -69,31 +69,6 @@ def add_geometry_options(p, *, wheel_required: bool = True) -> None:
     g.add_argument("--knife-edge", action="store_true", help="knife-edge rails (the report's assumption)")
 
 
-def load_checked_profile(source, kind: str, option: str, normalize: bool = False, *,
-                         how_to_fix: str = "pass --normalize-wheel to move it into the frame",
-                         unit: str = "mm", duplicates: str = "raise"):
-    """A wheel or rail from a file or built-in name, refused if it is not in dfhunt's frame.
-
-    A wheel is moved into the frame when ``normalize`` (recorded in its notes); otherwise a
-    wheel or rail found in another frame (:func:`dfhunt.geometry.frame.check_frame`) raises
-    :class:`~dfhunt.cli.CLIError` naming ``option`` and ``how_to_fix``.
-    """
-    from ..geometry.builtin import load_profile
-    from ..geometry.frame import check_frame
-    from . import CLIError
-
-    p = load_profile(source, kind=kind, unit=unit, duplicates=duplicates)
-    if kind == "wheel" and normalize:
-        return p.normalized_wheel()
-    chk = check_frame(p)
-    if not chk.ok:
-        fix = (f"; {how_to_fix} (flange inboard, origin on the measuring circle 70 mm outboard of "
-               "the flange back, z(0) = 0)") if kind == "wheel" else ""
-        label = f"{option}{source}" if option.endswith("=") else f"{option} {source}"
-        raise CLIError(f"{label}: {chk.message()}{fix}")
-    return p
-
-
 def contact_from_args(args, y=None):
     """The ContactGeometry of the files (or built-in names) and set-up named in ``args``.
 
@@ -102,7 +77,6 @@ def contact_from_args(args, y=None):
     the normalisation is recorded in the result's ``notes``.
     """
     from ..geometry.contact import DEFAULT_Y_GRID, ContactSetup, contact_geometry
-    from ..geometry.profiles import read_profile
 
     kw = {"unit": args.profile_unit, "duplicates": "drop" if args.drop_duplicates else "raise"}
 
@@ -154,5 +128,5 @@ def run(args) -> int:
     note = (f"wheel {g.wheel_right}/{g.wheel_left} on rail {g.rail_right}; gauge {g.setup.gauge:g} mm; "
             f"roll {'on' if g.setup.roll else 'off'}; knife edge {'on' if g.setup.knife_edge else 'off'}; "
             f"contact-point jumps: {jumps}" + "".join(f"; {n}" for n in g.notes))
-    emit_result(g, args, note, TABLE_COLUMNS)
+    emit_result(g, args, note, CONTACT_COLUMNS)
     return 0

@@ -7,19 +7,14 @@
   a smoothing-spline alternative;
 * :mod:`.contact` — rigid contact geometry of a wheelset on two rails (``Delta_r(y)``, contact
   angles, jumps), defaults reproducing the EN 15302 reference set-up;
+* :mod:`.delta_r` — rolling-radius-difference tables and their reader;
 * :mod:`.conicity` — equivalent conicity (EN 15302 integration method, harmonic linearisation);
 * :mod:`.tabulated` — tabulated wheel-rail pairs as profile-protocol objects for the wheelset
   analyses.
 """
 
-from .conicity import (
-    CONICITY_METHODS,
-    DeltaRTable,
-    EquivalentConicity,
-    en15302_tolerance,
-    equivalent_conicity,
-    read_delta_r_table,
-)
+from .conicity import CONICITY_METHODS, EquivalentConicity, en15302_tolerance, equivalent_conicity
+from .delta_r import DeltaRTable, NotADeltaRTable, read_delta_r_table
 from .builtin import (
     PROFILE_DATA,
     available_profile_data,
@@ -41,8 +36,8 @@ from .profiles import (
 from .tabulated import GRAVITY_MODELS, TabulatedProfile, read_tabulated_profile
 
 __all__ = [
-    "CONICITY_METHODS", "DeltaRTable", "EquivalentConicity", "en15302_tolerance",
-    "equivalent_conicity", "read_delta_r_table",
+    "CONICITY_METHODS", "EquivalentConicity", "en15302_tolerance",
+    "equivalent_conicity", "DeltaRTable", "NotADeltaRTable", "read_delta_r_table",
     "PROFILE_DATA", "available_profile_data", "get_profile_data", "load_profile",
     "profile_data_path", "FrameCheck", "check_frame",
     "EN15302_SETUP", "ContactGeometry", "ContactSetup", "contact_geometry", "gauge_point",

@@ -324,7 +324,7 @@ class ContactGeometry(TabularResult):
 
     def delta_r_table(self):
         """The valid part of ``Delta_r(y)`` as a :class:`~dfhunt.geometry.conicity.DeltaRTable` (mm)."""
-        from .conicity import DeltaRTable
+        from .delta_r import DeltaRTable
 
         lo, hi = self.valid_range()
         m = (self.y >= lo) & (self.y <= hi)

@@ -44,6 +44,7 @@ from pathlib import Path
 import numpy as np
 
 from .._validation import check_finite
+from ..units import length_factor
 
 __all__ = [
     "ProfileData",
@@ -53,15 +54,15 @@ __all__ = [
     "profile_from_points",
     "MEASURING_DISTANCE_MM",
     "PROFILE_KINDS",
-    "LENGTH_UNITS_TO_MM",
+    "PROFILE_LENGTH_UNITS",
 ]
 
 #: Distance (mm) of the measuring circle from the flange back (EN 13715).
 MEASURING_DISTANCE_MM = 70.0
 #: Accepted values of ``kind``.
 PROFILE_KINDS = ("wheel", "rail")
-#: Length units a point file may be in, with their factor to mm.
-LENGTH_UNITS_TO_MM = {"mm": 1.0, "m": 1000.0}
+#: Length units a point file may be in (converted to mm by dfhunt.units.length_factor).
+PROFILE_LENGTH_UNITS = ("mm", "m")
 #: Fewest points a profile may have.
 MIN_POINTS = 4
 #: Share of the lateral extent the graph z(y) must cover (else the points are out of order).
@@ -304,11 +305,11 @@ def profile_from_points(y, z, *, kind: str, unit: str = "mm", name: str = "",
         Unknown unit, duplicates (with ``duplicates='raise'``), an implausible
         extent for the unit, too few or non-finite points.
     """
-    if unit not in LENGTH_UNITS_TO_MM:
-        raise ValueError(f"`unit` must be one of {sorted(LENGTH_UNITS_TO_MM)}; got {unit!r}.")
+    if unit not in PROFILE_LENGTH_UNITS:
+        raise ValueError(f"`unit` must be one of {list(PROFILE_LENGTH_UNITS)}; got {unit!r}.")
     if duplicates not in ("raise", "drop"):
         raise ValueError(f"`duplicates` must be 'raise' or 'drop'; got {duplicates!r}.")
-    f = LENGTH_UNITS_TO_MM[unit]
+    f = length_factor(unit, "mm")
     y = np.asarray(y, dtype=float).ravel() * f
     z = np.asarray(z, dtype=float).ravel() * f
     notes = tuple(notes)
@@ -506,7 +507,7 @@ def read_simpack_profile(path, *, kind: str | None = None, name: str | None = No
         notes.append("inversion")
     z = -z  # SIMPACK z points down
     notes.append("z turned upwards")
-    unit_mm = 1000.0 / len_f
+    unit_mm = length_factor("m", "mm") / len_f
     notes.append(f"lengths x {unit_mm:g} to mm (units.len.f = {len_f:g})")
     return profile_from_points(y * unit_mm, z * unit_mm, kind=kind, unit="mm",
                                name=name if name is not None else path.stem,

@@ -62,7 +62,7 @@ import numpy as np
 
 from .._validation import as_amplitudes
 from ..units import LENGTH_UNITS, length_factor
-from .conicity import DeltaRTable
+from .delta_r import DeltaRTable
 
 __all__ = ["TabulatedProfile", "GRAVITY_MODELS", "DF_NODES", "DF_QUADRATURES", "read_tabulated_profile"]
 
@@ -442,7 +442,7 @@ def read_tabulated_profile(path, *, name: str | None = None) -> "TabulatedProfil
     import json
     from pathlib import Path
 
-    from .conicity import read_delta_r_table
+    from .delta_r import read_delta_r_table
 
     path = Path(path)
     if not path.is_file():
