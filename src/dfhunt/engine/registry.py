@@ -37,6 +37,7 @@ __all__ = [
     "register_block",
     "unregister_block",
     "refresh_blocks",
+    "discover_entry_points",
 ]
 
 #: Entry-point group through which packages (dfhunt included) register block factories.
@@ -46,21 +47,29 @@ ENTRY_POINT_GROUP = "dfhunt.nonlinearities"
 _SESSION_BLOCKS: dict[str, Callable] = {}
 
 
-def _entry_points():
-    return importlib.metadata.entry_points(group=ENTRY_POINT_GROUP)
+def _entry_points(group: str = ENTRY_POINT_GROUP):
+    return importlib.metadata.entry_points(group=group)
 
 
-@functools.lru_cache(maxsize=1)
-def _discovered() -> dict[str, Callable]:
-    """Load every entry point of :data:`ENTRY_POINT_GROUP` once; broken ones warn and are skipped."""
+@functools.lru_cache(maxsize=None)
+def discover_entry_points(group: str, kind: str = "block") -> dict[str, Callable]:
+    """Load every entry point of ``group`` once; broken ones warn and are skipped.
+
+    The discovery behind this module's block registry, shared by sibling
+    registries of the same style (e.g. the creep laws of ``dfhunt.creep_laws``):
+    an entry point must name a callable factory; one that fails to load, is not
+    callable or repeats a name with another target issues a :class:`RuntimeWarning`
+    naming the ``kind`` of plugin and is skipped.  Cached per group
+    (:func:`refresh_blocks` clears the cache).
+    """
     found: dict[str, Callable] = {}
     origin: dict[str, str] = {}
-    for ep in _entry_points():
+    for ep in _entry_points(group):
         try:
             factory = ep.load()
         except Exception as exc:  # a broken plugin must not break dfhunt
             warnings.warn(
-                f"dfhunt block plugin {ep.name!r} ({ep.value}) failed to load and is skipped: "
+                f"dfhunt {kind} plugin {ep.name!r} ({ep.value}) failed to load and is skipped: "
                 f"{type(exc).__name__}: {exc}",
                 RuntimeWarning,
                 stacklevel=2,
@@ -68,15 +77,15 @@ def _discovered() -> dict[str, Callable]:
             continue
         if not callable(factory):
             warnings.warn(
-                f"dfhunt block plugin {ep.name!r} ({ep.value}) is not callable and is skipped; an "
-                "entry point must name a factory returning a Block.",
+                f"dfhunt {kind} plugin {ep.name!r} ({ep.value}) is not callable and is skipped; an "
+                f"entry point must name a factory returning a {'Block' if kind == 'block' else kind}.",
                 RuntimeWarning,
                 stacklevel=2,
             )
             continue
         if ep.name in found and origin[ep.name] != ep.value:
             warnings.warn(
-                f"dfhunt block {ep.name!r} is registered twice ({origin[ep.name]} and {ep.value}); "
+                f"dfhunt {kind} {ep.name!r} is registered twice ({origin[ep.name]} and {ep.value}); "
                 f"using {origin[ep.name]}.",
                 RuntimeWarning,
                 stacklevel=2,
@@ -85,6 +94,11 @@ def _discovered() -> dict[str, Callable]:
         found[ep.name] = factory
         origin[ep.name] = ep.value
     return found
+
+
+def _discovered() -> dict[str, Callable]:
+    """Every block factory of :data:`ENTRY_POINT_GROUP` (loaded once)."""
+    return discover_entry_points(ENTRY_POINT_GROUP, "block")
 
 
 def _all_blocks() -> dict[str, Callable]:
@@ -171,4 +185,4 @@ def unregister_block(name: str) -> None:
 
 def refresh_blocks() -> None:
     """Forget the cached entry-point discovery (after installing a plugin in a running session)."""
-    _discovered.cache_clear()
+    discover_entry_points.cache_clear()
