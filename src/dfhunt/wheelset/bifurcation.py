@@ -21,10 +21,12 @@ import numpy as np
 from .._validation import check_choice, check_kwargs
 from ..engine.roots import bracketed_roots
 from ..results import RecordResult, TabularResult, describe_blocks, to_jsonable
+from .creep import describe_creep
+from .creep_balance import creep_method, creep_speed_route
 from .parameters import WheelsetParameters
 from .quasilinear import QuasiLinearWheelset
 from .report_df import DEFAULT_CONICITY_DF
-from .speed_at_amplitude import SPEED_METHODS
+from .speed_at_amplitude import SPEED_BRACKET_FACTORS, SPEED_METHODS
 
 __all__ = ["Fold", "BifurcationDiagram", "bifurcation_diagram", "FOLD_SLOPE_REL_STEP",
            "DIAGRAM_FOLD_XTOL_REL"]
@@ -105,6 +107,8 @@ class BifurcationDiagram(TabularResult):
         Name of the conicity describing function.
     params, profile
     units : Mapping[str, str]
+    creep : CreepModel or None
+        Creep law and friction coefficient (None: linear creep).
     """
 
     amplitude: np.ndarray
@@ -128,6 +132,7 @@ class BifurcationDiagram(TabularResult):
     lateral_blocks: tuple = field(default=(), repr=False)
     speed_table: tuple = ()
     units: Mapping[str, str] = field(default_factory=dict)
+    creep: object = field(default=None, repr=False)
 
     _columns: ClassVar[tuple[str, ...]] = (
         "amplitude", "speed", "frequency", "stable", "branch", "valid", "reason",
@@ -161,6 +166,7 @@ class BifurcationDiagram(TabularResult):
             "params": self.params.to_dict(),
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
             "lateral_blocks": describe_blocks(self.lateral_blocks),
+            "creep": describe_creep(self.creep),
         }
 
     def plot(self, ax=None, **kwargs):
@@ -171,8 +177,8 @@ class BifurcationDiagram(TabularResult):
 
 
 def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFAULT_CONICITY_DF,
-                        method: str = "closed-form", amplitudes=None, speeds=None,
-                        lateral_blocks=(), **kwargs) -> BifurcationDiagram:
+                        method: str | None = None, amplitudes=None, speeds=None,
+                        lateral_blocks=(), creep=None, **kwargs) -> BifurcationDiagram:
     """Continuation in speed: the hunting limit cycles' amplitude against speed.
 
     Every amplitude ``Y`` of the grid gives the speed ``V(Y)`` at which a cycle of
@@ -185,8 +191,9 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
     ----------
     params, profile, conicity_df, lateral_blocks
         As in :func:`~dfhunt.wheelset.hunting.hunting_limit_cycles`.
-    method : {'closed-form', 'harmonic-balance', 'nyquist'}, default 'closed-form'
-        Route of ``V(Y)`` (:data:`~dfhunt.wheelset.speed_at_amplitude.SPEED_METHODS`).
+    method : {'closed-form', 'harmonic-balance', 'nyquist'}, optional
+        Route of ``V(Y)`` (:data:`~dfhunt.wheelset.speed_at_amplitude.SPEED_METHODS`);
+        default 'closed-form', or 'harmonic-balance' with creep saturation.
     amplitudes : array_like, optional
         Amplitude grid (length), default :data:`~dfhunt.wheelset.quasilinear.DEFAULT_AMPLITUDE_POINTS` points over
         ``[0, profile.max_amplitude]``; it must start at 0 for the Hopf point.
@@ -194,6 +201,12 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
         Speeds (length/time) at which the cycles are tabulated in
         :attr:`BifurcationDiagram.speed_table` (all brackets of all speeds refined
         at once); their range is also the plot's speed window.
+    creep : CreepModel or spec, optional
+        Creep-force saturation, e.g. ``"she:0.3"``; default linear creep.  ``V(Y)`` then
+        comes from the vector harmonic balance
+        (:func:`dfhunt.wheelset.creep_balance.creep_speed_route`): the lowest speed at which a
+        cycle of amplitude ``Y`` exists; with strong saturation a cycle of some amplitudes
+        exists at no speed (those rows are not valid, with the reason).
 
     Returns
     -------
@@ -207,8 +220,11 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
     (181.12, 'supercritical', ['maximum'])
     """
     check_kwargs(kwargs, "bifurcation_diagram")
+    method, creep = creep_method(method, creep, "closed-form")
     problem = QuasiLinearWheelset(params, profile, conicity_df, lateral_blocks)
     route = check_choice(method, SPEED_METHODS, "method")
+    if not creep.is_linear:
+        route = creep_speed_route(creep, SPEED_BRACKET_FACTORS)
     L, T = params.units.length, params.units.time
     Y = problem.amplitude_grid(amplitudes)
     if Y[0] != 0.0:
@@ -284,7 +300,7 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
         hopf_kind=hopf_kind, folds=tuple(folds), lowest_speed=float(low[0]),
         lowest_speed_amplitude=float(low[1]), lowest_speed_at=low[2], method=method,
         conicity_df=problem.conicity_df.name, params=params, profile=profile,
-        lateral_blocks=problem.lateral_blocks, speed_table=table, units=units,
+        lateral_blocks=problem.lateral_blocks, speed_table=table, units=units, creep=creep,
     )
     return d
 

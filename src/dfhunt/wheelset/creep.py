@@ -77,7 +77,7 @@ __all__ = [
     "CreepModel", "creep_model", "LINEAR_CREEP",
     "CREEP_LAW_GROUP", "DEFAULT_FRICTION_COEFFICIENT",
     "available_creep_laws", "get_creep_law", "register_creep_law", "unregister_creep_law",
-    "refresh_creep_laws", "linear_creep", "shen_hedrick_elkins", "polach",
+    "refresh_creep_laws", "linear_creep", "shen_hedrick_elkins", "polach", "describe_creep",
 ]
 
 #: Entry-point group through which packages (dfhunt included) register creep-law factories.
@@ -553,3 +553,8 @@ def creep_model(spec=None, mu: float | None = None) -> CreepModel:
     value = DEFAULT_FRICTION_COEFFICIENT if defaulted else mu
     value = check_positive(value, "mu", "1", allow_inf=True)
     return CreepModel(law, value, defaulted)
+
+
+def describe_creep(creep) -> dict:
+    """``creep_model(creep).to_dict()``: what every result records of its creep model."""
+    return creep_model(creep).to_dict()

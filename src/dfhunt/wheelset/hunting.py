@@ -57,6 +57,8 @@ from ..engine.limit_cycles import find_limit_cycles
 from ..engine.roots import bracketed_roots, newton2, sign_change_brackets
 from ..results import RecordResult, TabularResult, describe_blocks
 from .closed_form import critical_speed_curve
+from .creep import describe_creep
+from .creep_balance import creep_hunting_route, creep_method
 from .parameters import WheelsetParameters
 from .quasilinear import QuasiLinearWheelset
 from .report_df import DEFAULT_CONICITY_DF
@@ -135,6 +137,8 @@ class HuntingLimitCycles(TabularResult):
         Unit of every column and scalar.
     model : QuasiLinearWheelset
         The quasi-linear model solved (for :meth:`nyquist_problem`).
+    creep : CreepModel or None
+        Creep law and friction coefficient (None: linear creep).
     """
 
     cycles: tuple
@@ -147,11 +151,17 @@ class HuntingLimitCycles(TabularResult):
     lateral_blocks: tuple = field(default=(), repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
     model: QuasiLinearWheelset = field(default=None, repr=False, compare=False)
+    creep: object = field(default=None, repr=False)
 
     def plot(self, ax=None, **kwargs):
         """Nyquist picture of the conicity loop at this speed; see
         :func:`dfhunt.plotting.nyquist.hunting_nyquist_plot`."""
         from ..plotting.nyquist import hunting_nyquist_plot
+
+        if self.creep is not None and not self.creep.is_linear:
+            raise ValueError(
+                "the Nyquist picture has one SISO block in the loop and cannot show creep saturation "
+                f"({self.creep.label}); plot bifurcation_diagram(..., creep=...) instead.")
 
         return hunting_nyquist_plot(self, ax=ax, **kwargs)
 
@@ -201,6 +211,7 @@ class HuntingLimitCycles(TabularResult):
             "params": self.params.to_dict(),
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
             "lateral_blocks": describe_blocks(self.lateral_blocks),
+            "creep": describe_creep(self.creep),
             "units": dict(self.units),
         }
 
@@ -277,8 +288,8 @@ HUNTING_METHODS: dict[str, Callable] = {
 
 
 def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
-                         method: str = "closed-form", conicity_df=DEFAULT_CONICITY_DF,
-                         lateral_blocks=(), amplitudes=None, **kwargs) -> HuntingLimitCycles:
+                         method: str | None = None, conicity_df=DEFAULT_CONICITY_DF,
+                         lateral_blocks=(), amplitudes=None, creep=None, **kwargs) -> HuntingLimitCycles:
     """All hunting limit cycles of the wheelset at ``speed`` (describing-function analysis).
 
     Parameters
@@ -288,8 +299,9 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
         In the length unit of ``params`` (:mod:`dfhunt.wheelset.profile`).
     speed : float
         Forward speed ``V`` (length/time), > 0.
-    method : {'closed-form', 'harmonic-balance', 'nyquist'}, default 'closed-form'
-        Route (module docstring); all agree to rounding.
+    method : {'closed-form', 'harmonic-balance', 'nyquist'}, optional
+        Route (module docstring); all agree to rounding.  Default 'closed-form', or
+        'harmonic-balance' with creep saturation (the only route that includes it).
     conicity_df : {'report', 'sidf'} or ConicityDF, default 'report'
         Effective-conicity describing function (errata item 5;
         :func:`~dfhunt.wheelset.report_df.get_conicity_df`).
@@ -300,6 +312,10 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
         Amplitude grid (length) on which cycles are bracketed before refinement;
         default :data:`~dfhunt.wheelset.quasilinear.DEFAULT_AMPLITUDE_POINTS` points over
         ``[0, profile.max_amplitude]``.  Must lie in the validity interval.
+    creep : CreepModel or spec, optional
+        Creep-force saturation, e.g. ``"she:0.3"`` (:func:`dfhunt.wheelset.creep.creep_model`);
+        default linear creep.  Solved by the vector harmonic balance
+        (:mod:`dfhunt.wheelset.creep_balance`); the closed-form and Nyquist routes refuse it.
 
     Returns
     -------
@@ -325,11 +341,14 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
     [(0.1359, 22.949, False)]
     """
     check_kwargs(kwargs, "hunting_limit_cycles")
+    method, creep = creep_method(method, creep, "closed-form")
     p = params
     L, T = p.units.length, p.units.time
     V = check_positive(speed, "speed", f"{L}/{T}")
     problem = QuasiLinearWheelset(p, profile, conicity_df, lateral_blocks)
     route = check_choice(method, HUNTING_METHODS, "method")
+    if not creep.is_linear:
+        route = creep_hunting_route(creep)
     Y = problem.amplitude_grid(amplitudes)
     found = sorted(route(problem, V, Y), key=lambda c: c["amplitude"])
     Yc = np.array([c["amplitude"] for c in found])
@@ -340,7 +359,8 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
         HuntingCycle(amplitude=c["amplitude"], frequency=c["frequency"], stable=c["stable"],
                      speed=V, method=method, residual=c["residual"],
                      effective_conicity=float(a), wavelength=2.0 * math.pi * V / c["frequency"],
-                     yaw_amplitude=float(abs(q) * c["amplitude"]), yaw_phase=float(np.angle(q)))
+                     yaw_amplitude=c.get("yaw_amplitude", float(abs(q) * c["amplitude"])),
+                     yaw_phase=c.get("yaw_phase", float(np.angle(q))))
         for c, a, q in zip(found, alpha, ratio)
     )
     units = {"amplitude": L, "frequency": f"rad/{T}", "stable": "", "speed": f"{L}/{T}",
@@ -349,5 +369,5 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
     return HuntingLimitCycles(
         cycles=cycles, speed=V, method=method, conicity_df=problem.conicity_df.name,
         amplitude_range=(float(Y[0]), float(Y[-1])), params=p, profile=profile,
-        lateral_blocks=problem.lateral_blocks, units=units, model=problem,
+        lateral_blocks=problem.lateral_blocks, units=units, model=problem, creep=creep,
     )

@@ -30,6 +30,8 @@ from .._validation import as_amplitudes, check_choice, check_kwargs
 from ..engine.roots import bracketed_roots, newton2
 from ..results import TabularResult, describe_blocks
 from .closed_form import critical_speed_curve
+from .creep import describe_creep
+from .creep_balance import creep_method, creep_speed_route
 from .parameters import WheelsetParameters
 from .plant import Wheelset
 from .quasilinear import QuasiLinearWheelset
@@ -162,6 +164,8 @@ class CriticalSpeedAtAmplitude(TabularResult):
     params, profile, lateral_blocks
         Inputs, for the record.
     units : Mapping[str, str]
+    creep : CreepModel or None
+        Creep law and friction coefficient (None: linear creep).
     """
 
     amplitude: np.ndarray
@@ -175,6 +179,7 @@ class CriticalSpeedAtAmplitude(TabularResult):
     profile: object = field(repr=False)
     lateral_blocks: tuple = field(default=(), repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
+    creep: object = field(default=None, repr=False)
 
     _columns: ClassVar[tuple[str, ...]] = ("amplitude", "speed", "frequency", "valid", "reason")
 
@@ -188,6 +193,7 @@ class CriticalSpeedAtAmplitude(TabularResult):
             "conicity_df": self.conicity_df, "params": self.params.to_dict(),
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
             "lateral_blocks": describe_blocks(self.lateral_blocks),
+            "creep": describe_creep(self.creep),
         }
 
     def __repr__(self):
@@ -200,7 +206,7 @@ class CriticalSpeedAtAmplitude(TabularResult):
 
 def critical_speed_at_amplitude(params: WheelsetParameters, profile, amplitudes, *,
                                 method: str = "harmonic-balance", conicity_df=DEFAULT_CONICITY_DF,
-                                lateral_blocks=(), **kwargs) -> CriticalSpeedAtAmplitude:
+                                lateral_blocks=(), creep=None, **kwargs) -> CriticalSpeedAtAmplitude:
     """Speed ``V(Y)`` at which a cycle of amplitude ``Y`` exists, by any route (vectorized).
 
     Parameters
@@ -213,6 +219,9 @@ def critical_speed_at_amplitude(params: WheelsetParameters, profile, amplitudes,
         ``'harmonic-balance'`` solves ``det(j omega I - A(Y, V)) = 0`` for ``(V, omega)``;
         ``'nyquist'`` solves ``1 + alpha_e*(Y) G_{Y,V}(j omega) = 0``; both start
         from the spectral abscissa's sign change on a speed grid.
+    creep : CreepModel or spec, optional
+        Creep-force saturation, e.g. ``"she:0.3"`` (harmonic-balance route only,
+        :func:`dfhunt.wheelset.creep_balance.creep_speed_route`); default linear creep.
 
     Returns
     -------
@@ -232,8 +241,11 @@ def critical_speed_at_amplitude(params: WheelsetParameters, profile, amplitudes,
     [181.141, 184.09]
     """
     check_kwargs(kwargs, "critical_speed_at_amplitude")
+    method, creep = creep_method(method, creep, "harmonic-balance")
     problem = QuasiLinearWheelset(params, profile, conicity_df, lateral_blocks)
     route = check_choice(method, SPEED_METHODS, "method")
+    if not creep.is_linear:
+        route = creep_speed_route(creep, SPEED_BRACKET_FACTORS)
     L, T = params.units.length, params.units.time
     Y = as_amplitudes(amplitudes, "amplitudes", L)
     shape = Y.shape
@@ -242,6 +254,6 @@ def critical_speed_at_amplitude(params: WheelsetParameters, profile, amplitudes,
         amplitude=Y, speed=V.reshape(shape), frequency=W.reshape(shape),
         valid=np.asarray(valid).reshape(shape), reason=np.asarray(reason).astype(str).reshape(shape),
         method=method, conicity_df=problem.conicity_df.name, params=params, profile=profile,
-        lateral_blocks=problem.lateral_blocks,
+        lateral_blocks=problem.lateral_blocks, creep=creep,
         units={"amplitude": L, "speed": f"{L}/{T}", "frequency": f"rad/{T}", "valid": "", "reason": ""},
     )

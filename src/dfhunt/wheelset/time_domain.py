@@ -18,7 +18,11 @@ with the profile maps of the *profile protocol* (:mod:`dfhunt.wheelset.profile`)
 functions the harmonic-balance analysis uses, so ground truth and describing
 function describe one model.  ``F_i`` are optional extra lateral blocks
 (``lateral_blocks``: any vectorized callable ``y -> force``, e.g. a flange
-deadband spring).  There is no series track spring in the time domain: compare
+deadband spring).  With creep saturation (``creep=``, :mod:`dfhunt.wheelset.creep`)
+the creep terms become ``2 f_L xi_y eps`` and ``2 f_T l xi_x eps`` with the creepages
+``xi_y = y'/V - psi``, ``xi_x = l psi'/V + (Delta_r/2)/r0`` and the saturation factor
+``eps = S(u)/u``, ``u = sqrt((f_T xi_x)^2 + (f_L xi_y)^2) / (mu W/2)`` (``docs/creep.md``).
+There is no series track spring in the time domain: compare
 with describing-function results computed with ``params.replace(k_track=inf)``.
 
 States are ``x = (y, y_dot, psi, psi_dot)`` (length, length/time, rad, rad/time).
@@ -41,6 +45,7 @@ from scipy.integrate import solve_ivp
 
 from .._validation import check_finite, check_kwargs, check_positive
 from ..results import TabularResult, describe_blocks
+from .creep import creep_model, describe_creep
 from .parameters import WheelsetParameters
 from .plant import STATE_NAMES
 
@@ -187,6 +192,9 @@ class WheelsetEquations:
     lateral_blocks : sequence of callables, default ()
         Extra lateral forces ``F_i(y)`` (force), vectorized maps of ``y``; an
         optional ``derivative(y)`` attribute gives their slope.
+    creep : CreepModel or spec, optional
+        Creep-force saturation (anything :func:`dfhunt.wheelset.creep.creep_model`
+        accepts, e.g. ``"she:0.3"``); default linear creep (the report's model).
 
     Examples
     --------
@@ -199,6 +207,7 @@ class WheelsetEquations:
     params: WheelsetParameters
     profile: object
     lateral_blocks: tuple = ()
+    creep: object = None
     _maps: object = field(default=None, repr=False, compare=False)
     _blocks: tuple = field(default=(), repr=False, compare=False)
 
@@ -216,6 +225,7 @@ class WheelsetEquations:
         object.__setattr__(self, "_maps", profile_maps(self.profile, p.W, p.l))
         scale = self.profile.max_amplitude if math.isfinite(self.profile.max_amplitude) else 1.0
         object.__setattr__(self, "_blocks", tuple(_LateralBlock(b, i, scale) for i, b in enumerate(blocks)))
+        object.__setattr__(self, "creep", creep_model(self.creep))
 
     # -- pieces ---------------------------------------------------------------------------
     def _terms(self, y):
@@ -232,6 +242,10 @@ class WheelsetEquations:
         y, yd, psi, psid = x
         c, _, fg, _, ka, _ = self._terms(float(y))
         V = speed
+        if not self.creep.is_linear:
+            F, M, _, _ = self._saturated_creep(x, c, V)
+            return np.array([yd, (-F - p.k_y * y - fg) / p.m, psid,
+                             (-(p.k_psi - ka) * psi - M) / p.C])
         return np.array([
             yd,
             (-2.0 * p.f_L / V * yd + 2.0 * p.f_L * psi - p.k_y * y - fg) / p.m,
@@ -244,8 +258,19 @@ class WheelsetEquations:
         """``d rhs / d x`` (4 x 4)."""
         p = self.params
         y, yd, psi, psid = x
-        _, dc, _, dfg, ka, dka = self._terms(float(y))
+        c, dc, _, dfg, ka, dka = self._terms(float(y))
         V = speed
+        if not self.creep.is_linear:
+            _, _, dF, dM = self._saturated_creep(x, c, V, dc)
+            J = np.zeros((4, 4))
+            J[0, 1] = 1.0
+            J[1] = -dF / p.m
+            J[1, 0] -= (p.k_y + dfg) / p.m
+            J[2, 3] = 1.0
+            J[3] = -dM / p.C
+            J[3, 0] += dka * psi / p.C
+            J[3, 2] += (ka - p.k_psi) / p.C
+            return J
         J = np.zeros((4, 4))
         J[0, 1] = 1.0
         J[1, 0] = -(p.k_y + dfg) / p.m
@@ -261,8 +286,48 @@ class WheelsetEquations:
         """``d rhs / d V`` (4,), for continuation in the speed."""
         p = self.params
         V = speed
+        if not self.creep.is_linear:
+            c = self._terms(float(x[0]))[0]
+            _, _, dF, dM = self._saturated_creep(x, c, V, 0.0)
+            # the creepages depend on V through y'/V and l psi'/V only
+            dF_dV = -(dF[1] * x[1] + dF[3] * x[3]) / V
+            dM_dV = -(dM[1] * x[1] + dM[3] * x[3]) / V
+            return np.array([0.0, -dF_dV / p.m, 0.0, -dM_dV / p.C])
         return np.array([0.0, 2.0 * p.f_L / (p.m * V * V) * x[1], 0.0,
                          2.0 * p.f_T * p.l**2 / (p.C * V * V) * x[3]])
+
+    def creepages(self, x, speed):
+        """``(xi_x, xi_y)`` (1): longitudinal ``l psi'/V + (Delta_r/2)/r0`` and lateral ``y'/V - psi``."""
+        p = self.params
+        c = self._terms(float(x[0]))[0]
+        return p.l * x[3] / speed + c / p.r0, x[1] / speed - x[2]
+
+    def _saturated_creep(self, x, c, V, dc=None):
+        """Creep force ``F = 2 f_L xi_y eps`` and yaw moment ``M = 2 f_T l xi_x eps`` (with their
+        gradients in the state when ``dc``, the slope of ``Delta_r/2``, is given)."""
+        p = self.params
+        mu_n = self.creep.coulomb_limit(p)
+        xi_x = p.l * x[3] / V + c / p.r0
+        xi_y = x[1] / V - x[2]
+        v1, v2 = p.f_T * xi_x / mu_n, p.f_L * xi_y / mu_n
+        u = math.hypot(v1, v2)
+        eps, slope = self.creep.law.ratio_and_slope(u)
+        F = 2.0 * p.f_L * xi_y * eps
+        M = 2.0 * p.f_T * p.l * xi_x * eps
+        if dc is None:
+            return F, M, None, None
+        # d(v eps(|v|))/dv = eps I + (S'(u) - eps) n n^T with n = v/u; F = 2 mu N phi_2, M = 2 l mu N phi_1
+        if u > 0.0:
+            n1, n2 = v1 / u, v2 / u
+        else:
+            n1 = n2 = 0.0
+        g = slope - eps
+        J11, J12, J22 = eps + g * n1 * n1, g * n1 * n2, eps + g * n2 * n2
+        dv1 = np.array([p.f_T * dc / p.r0, 0.0, 0.0, p.f_T * p.l / V])  # mu N dv1/dx
+        dv2 = np.array([0.0, p.f_L / V, -p.f_L, 0.0])                   # mu N dv2/dx
+        dF = 2.0 * (J12 * dv1 + J22 * dv2)
+        dM = 2.0 * p.l * (J11 * dv1 + J12 * dv2)
+        return F, M, dF, dM
 
     def forces(self, y) -> dict:
         """The nonlinear terms at lateral positions ``y`` (array): ``Delta_r/2`` (length),
@@ -303,6 +368,8 @@ class Simulation(TabularResult):
     params, profile, lateral_blocks
         Inputs, for the record.
     units : Mapping[str, str]
+    creep : CreepModel
+        Creep law and friction coefficient (:mod:`dfhunt.wheelset.creep`).
     """
 
     t: np.ndarray
@@ -323,6 +390,7 @@ class Simulation(TabularResult):
     profile: object = field(repr=False)
     lateral_blocks: tuple = field(default=(), repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
+    creep: object = field(default=None, repr=False)
 
     _columns: ClassVar[tuple[str, ...]] = ("t", "y", "y_dot", "psi", "psi_dot")
 
@@ -340,6 +408,7 @@ class Simulation(TabularResult):
             "rtol": self.rtol, "atol": self.atol,
             "params": self.params.to_dict(), "profile": self.profile.to_dict(),
             "lateral_blocks": describe_blocks(self.lateral_blocks),
+            "creep": describe_creep(self.creep),
         }
 
     @property
@@ -401,7 +470,7 @@ def _initial_state(initial_state, L, T):
 def simulate(params: WheelsetParameters, profile, speed: float, initial_state, t_span, *,
              lateral_blocks=(), rtol: float = SIMULATION_RTOL, atol: float = SIMULATION_ATOL,
              max_step: float | None = None, method: str = "DOP853", t_eval=None,
-             samples: int = SIMULATION_SAMPLES, **kwargs) -> Simulation:
+             samples: int = SIMULATION_SAMPLES, creep=None, **kwargs) -> Simulation:
     """Integrate the nonlinear wheelset equations (report Section 2) in time.
 
     Parameters
@@ -430,6 +499,9 @@ def simulate(params: WheelsetParameters, profile, speed: float, initial_state, t
         Output times; default ``samples`` uniform points over the time span
         (truncated at the event, which is appended).
     samples : int, default 4001
+    creep : CreepModel or spec, optional
+        Creep-force saturation, e.g. ``"she:0.3"`` (:func:`dfhunt.wheelset.creep.creep_model`);
+        default linear creep.
 
     Returns
     -------
@@ -468,7 +540,7 @@ def simulate(params: WheelsetParameters, profile, speed: float, initial_state, t
             f"initial |y| = {abs(x0[0]):g} {L} lies outside the profile's validity interval "
             f"|y| <= {ymax:g} {L}; start closer to the track centre."
         )
-    eq = WheelsetEquations(params, profile, tuple(lateral_blocks))
+    eq = WheelsetEquations(params, profile, tuple(lateral_blocks), creep)
     fun = lambda t, x: eq.rhs(t, x, V)  # noqa: E731
 
     def leave_profile(t, x):
@@ -510,5 +582,5 @@ def simulate(params: WheelsetParameters, profile, speed: float, initial_state, t
         t=t_out, y=X[0], y_dot=X[1], psi=X[2], psi_dot=X[3], speed=V, termination=termination,
         message=message, event_time=event_time, extremum_times=ext_t, extremum_values=ext_y,
         max_amplitude=ymax, rtol=rtol, atol=atol, params=params, profile=profile,
-        lateral_blocks=tuple(lateral_blocks), units=units,
+        lateral_blocks=tuple(lateral_blocks), units=units, creep=eq.creep,
     )

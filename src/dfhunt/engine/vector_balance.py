@@ -1,0 +1,543 @@
+"""First-harmonic balance for loops with a static *vector* nonlinearity.
+
+A SISO block sees one sinusoid; a vector nonlinearity ``phi: R^k -> R^k`` sees
+``k`` sinusoids of one frequency with different phases, so on the cycle its input
+moves on an ellipse and its first harmonic is not a scalar gain.  This module
+balances the first harmonics of loops
+
+.. math:: \\dot x = A(p, Y)\\,x + B(p, Y)\\,\\varphi\\big(C(p, Y)\\,x\\big),
+
+with ``x`` in ``R^n``, a free parameter ``p`` (e.g. a speed) and an amplitude ``Y``
+of one state, ``x_i = Re(X_i e^{j omega t})`` with ``X_i = Y`` real (the phase
+reference, :attr:`VectorLoop.amplitude_index`).  ``A`` may depend on ``Y`` through the
+describing functions of SISO blocks acting on that state (the quasi-linear model of
+today's multi-block harmonic balance), ``B`` and ``C`` on ``p`` and ``Y`` too.
+
+The balance
+-----------
+``((sigma + j omega) I - A) X - B Phi(C X) = 0`` with ``X = Y Z``, ``Z_i = 1``: ``n``
+complex equations in ``2n`` real unknowns chosen from ``sigma, omega, p, Y`` (two of
+them) and ``Z`` (``2n - 2`` reals).  A limit cycle has ``sigma = 0``:
+
+* :func:`balance_at_amplitudes` — at given amplitudes, solve for ``(omega, p, Z)``
+  (the bifurcation diagram ``p(Y)``);
+* :func:`balance_at_parameter` — at a given ``p``, every cycle: the *perturbed*
+  balance gives the growth rate ``sigma(Y)`` of a slowly varying cycle of amplitude
+  ``Y`` on a grid, its sign changes bracket the cycles, which are refined with
+  ``(omega, Y, Z)`` free.
+
+Starting values come from the loop with ``phi`` replaced by its linearization
+``J_0`` (an eigenproblem), then a homotopy ``phi_lambda = (1 - lambda) J_0 v +
+lambda phi(v)``, ``lambda`` from 0 to 1 in :data:`HOMOTOPY_STEPS` steps, each solved by
+Newton's method vectorized over all amplitudes.
+
+Stability
+---------
+From the perturbed harmonic balance: a cycle is stable when a slightly larger
+amplitude decays and a smaller one grows, ``d sigma / d Y < 0`` at fixed ``p``
+(:attr:`BalanceSolution.growth_slope`), computed exactly at the cycle by the implicit
+function theorem: ``d sigma/dY = -[J_z^{-1} dR/dY]_sigma`` with ``J_z`` the Jacobian of
+the real residual in ``(sigma, omega, Z)``.  By Cramer's rule its sign is that of the
+ratio of two Jacobian determinants — the Loeb criterion generalised: for a SISO loop
+``1 + G(s) N(A) = 0`` it *is* Loeb's ``U_A V_omega - U_omega V_A > 0``, and for the
+quasi-linear loop without vector map (``phi = None``) it is the sign of
+``d Re(lambda)/dY`` of the critical eigenvalue.
+
+Examples
+--------
+The textbook loop ``G(s) = K / (s (s + 1) (s + 2))`` around a unit saturation: the
+cycle sits where ``G(j omega)`` is real, ``omega = sqrt(2)``, with ``N(A) = 6/K``.
+
+>>> from dfhunt.engine.vector_maps import DiagonalMap
+>>> from dfhunt.nonlinearities import saturation
+>>> K = 20.0
+>>> A = np.array([[0., 1, 0], [0, 0, 1], [0, -2, -3]])
+>>> loop = VectorLoop(lambda p, Y: (A, np.array([[0.], [0], [K]]), np.array([[-1., 0, 0]])),
+...                   DiagonalMap([saturation(1.0)]))
+>>> c = balance_at_parameter(loop, 1.0, np.linspace(0.0, 20.0, 81)).cycles[0]
+>>> round(c["frequency"], 9), round(float(saturation(1.0).describing_function(c["amplitude"]).real), 9), c["stable"]
+(1.414213562, 0.3, True)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Callable, ClassVar, Mapping
+
+import numpy as np
+
+from .._validation import as_amplitudes
+from ..results import TabularResult, to_jsonable
+from .vector_maps import VectorMap
+
+__all__ = [
+    "VectorLoop", "BalanceSolution", "BalanceCycles", "balance_at_amplitudes", "balance_at_parameter",
+    "perturbed_balance", "HOMOTOPY_STEPS", "HOMOTOPY_XTOL", "HOMOTOPY_ACCEPT", "BALANCE_NEWTON_MAXITER",
+    "BALANCE_NEWTON_PATIENCE", "BALANCE_NEWTON_GIVE_UP", "BALANCE_NEWTON_XTOL", "BALANCE_NEWTON_MAX_STEP",
+    "BALANCE_FD_REL_STEP", "BALANCE_ACCEPT_RESIDUAL",
+]
+
+#: Steps of the homotopy from the linearized map to the map (lambda = 1/steps, ..., 1).
+HOMOTOPY_STEPS = 4
+#: Newton tolerance and accepted residual of the intermediate homotopy steps.
+HOMOTOPY_XTOL = 1e-7
+HOMOTOPY_ACCEPT = 1e-5
+#: Newton iterations allowed per homotopy step.
+BALANCE_NEWTON_MAXITER = 40
+#: After this many iterations a row whose relative residual is still above the next one is dropped.
+BALANCE_NEWTON_PATIENCE = 12
+BALANCE_NEWTON_GIVE_UP = 1e-4
+#: Newton stops when every scaled update is below this.
+BALANCE_NEWTON_XTOL = 1e-13
+#: Largest Newton step of a scalar unknown, as a fraction of its scale.
+BALANCE_NEWTON_MAX_STEP = 0.5
+#: Relative step of central finite differences in the parameter and the amplitude.
+BALANCE_FD_REL_STEP = 6e-6
+#: Relative residual above which a Newton result is not accepted as a solution.
+BALANCE_ACCEPT_RESIDUAL = 1e-9
+
+
+# ---------------------------------------------------------------------------------------------
+# the loop and its balance
+# ---------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class VectorLoop:
+    """The loop ``x' = A(p, Y) x + B(p, Y) phi(C(p, Y) x)`` (module docstring).
+
+    Attributes
+    ----------
+    matrices : callable ``(p, Y) -> (A, B, C)``
+        Vectorized: ``p`` and ``Y`` are 1-D arrays of one length ``N`` (or broadcastable);
+        ``A`` is ``(N, n, n)`` (or ``(n, n)``), ``B`` ``(N, n, k)``, ``C`` ``(N, k, n)``;
+        ``B`` and ``C`` may be None without a vector map.
+    phi : VectorMap or None
+    amplitude_index : int
+        The state whose amplitude is ``Y`` and whose phase is the reference.
+    amplitude_scale : float
+        Typical amplitude (state unit): steps and tolerances in ``Y`` scale with it.
+    name : str
+    """
+
+    matrices: Callable
+    phi: VectorMap | None = None
+    amplitude_index: int = 0
+    amplitude_scale: float = 1.0
+    name: str = "loop"
+
+    def evaluate(self, p, Y):
+        """``(A, B, C)`` broadcast to ``(N, n, n)``, ``(N, n, k)``, ``(N, k, n)``."""
+        p = np.atleast_1d(np.asarray(p, dtype=float))
+        Y = np.atleast_1d(np.asarray(Y, dtype=float))
+        N = np.broadcast_shapes(p.shape, Y.shape)[0]
+        A, B, C = self.matrices(np.broadcast_to(p, (N,)), np.broadcast_to(Y, (N,)))
+        A = np.asarray(A, dtype=float)
+        n = A.shape[-1]
+        A = np.broadcast_to(A, (N, n, n))
+        k = 0 if self.phi is None else self.phi.dimension
+        B = np.zeros((N, n, 0)) if (B is None or k == 0) else np.broadcast_to(np.asarray(B, float), (N, n, k))
+        C = np.zeros((N, 0, n)) if (C is None or k == 0) else np.broadcast_to(np.asarray(C, float), (N, k, n))
+        return A, B, C
+
+
+def _phi_tilde(loop, Y, W, lam, jacobian):
+    """``Phi(Y W)/Y`` under the homotopy (``J_0 W`` at ``Y = 0``) and its Jacobian in ``W``."""
+    N = W.shape[0]
+    k = W.shape[1]
+    if k == 0:
+        return np.zeros((N, 0), complex), np.zeros((N, 0, 0), complex)
+    J0 = loop.phi.linearization()
+    lin = W @ J0.T.astype(complex)
+    J0c = np.concatenate([J0, 1j * J0], axis=-1).astype(complex)
+    if lam == 0.0:
+        return lin, np.broadcast_to(J0c, (N, k, 2 * k))
+    out = lin.copy()
+    jac = np.broadcast_to(J0c, (N, k, 2 * k)).copy()
+    pos = Y > 0
+    if pos.any():
+        res = loop.phi.first_harmonic(Y[pos, None] * W[pos], jacobian=jacobian)
+        ph, jc = res if jacobian else (res, None)
+        out[pos] = (1.0 - lam) * lin[pos] + lam * ph / Y[pos, None]
+        if jacobian:
+            jac[pos] = (1.0 - lam) * J0c + lam * jc
+    return out, jac
+
+
+def _residual(loop, sigma, omega, p, Y, Z, lam, jacobian=False):
+    """``R = ((sigma + j omega) I - A) Z - B Phi~(Y, C Z)`` and, optionally, ``dR/dZ`` columns."""
+    A, B, C = loop.evaluate(p, Y)
+    n = A.shape[-1]
+    W = np.einsum("nkj,nj->nk", C, Z)
+    ph, jac = _phi_tilde(loop, Y, W, lam, jacobian)
+    s = (sigma + 1j * omega)[:, None, None]
+    M = s * np.eye(n) - A
+    R = np.einsum("nij,nj->ni", M, Z) - np.einsum("nik,nk->ni", B, ph)
+    scale = (np.abs(s[:, 0, 0]) * np.linalg.norm(Z, axis=1) + np.linalg.norm(np.einsum("nij,nj->ni", A, Z), axis=1)
+             + np.linalg.norm(np.einsum("nik,nk->ni", B, ph), axis=1))
+    if not jacobian:
+        return R, scale
+    k = W.shape[1]
+    BJre = np.einsum("nik,nkl->nil", B, jac[..., :k]) if k else np.zeros((len(Y), n, 0))
+    BJim = np.einsum("nik,nkl->nil", B, jac[..., k:]) if k else np.zeros((len(Y), n, 0))
+    dre = M - np.einsum("nil,nlj->nij", BJre, C)       # dR/dRe Z_j
+    dim = 1j * M - np.einsum("nil,nlj->nij", BJim, C)  # dR/dIm Z_j
+    return R, scale, dre, dim
+
+
+_SCALARS = ("sigma", "omega", "p", "Y")
+
+
+def _fd_column(loop, st, name, lam, yscale):
+    """``dR/d(name)`` by central differences (forward at ``Y = 0``), ``Z`` held fixed."""
+    x = st[name]
+    if name == "Y":
+        h = BALANCE_FD_REL_STEP * np.maximum(np.abs(x), yscale)
+    else:
+        h = BALANCE_FD_REL_STEP * np.maximum(np.abs(x), 1e-300)
+    lo_ok = (name != "Y") | (x - h >= 0)
+    up = dict(st)
+    up[name] = x + h
+    dn = dict(st)
+    dn[name] = np.where(lo_ok, x - h, x)
+    Ru, _ = _residual(loop, up["sigma"], up["omega"], up["p"], up["Y"], st["Z"], lam)
+    Rd, _ = _residual(loop, dn["sigma"], dn["omega"], dn["p"], dn["Y"], st["Z"], lam)
+    return (Ru - Rd) / np.where(lo_ok, 2 * h, h)[:, None]
+
+
+def _jacobian(loop, st, free, lam, yscale):
+    """Real residual and Jacobian in the unknowns ``free + (Re Z', Im Z')``."""
+    R, scale, dre, dim = _residual(loop, st["sigma"], st["omega"], st["p"], st["Y"], st["Z"], lam, True)
+    n = R.shape[1]
+    keep = [j for j in range(n) if j != loop.amplitude_index]
+    cols = []
+    for name in free:
+        if name == "sigma":
+            cols.append(st["Z"])
+        elif name == "omega":
+            cols.append(1j * st["Z"])
+        else:
+            cols.append(_fd_column(loop, st, name, lam, yscale))
+    Jc = np.concatenate([np.stack(cols, axis=-1), dre[:, :, keep], dim[:, :, keep]], axis=-1)
+    J = np.concatenate([Jc.real, Jc.imag], axis=1)
+    r = np.concatenate([R.real, R.imag], axis=1)
+    return r, J, np.linalg.norm(R, axis=1) / np.where(scale > 0, scale, 1.0)
+
+
+def _scale_of(name, st, yscale):
+    if name == "Y":
+        return np.maximum(np.abs(st["Y"]), yscale)
+    if name == "sigma":
+        return np.maximum(np.abs(st["omega"]), np.abs(st["sigma"]))
+    return np.abs(st[name])
+
+
+def _newton(loop, st, free, lam, yscale, active=None, maxiter=BALANCE_NEWTON_MAXITER, xtol=BALANCE_NEWTON_XTOL,
+            accept=BALANCE_ACCEPT_RESIDUAL):
+    """Vectorized Newton on the balance in ``free`` and ``Z``; returns (state, converged, residual)."""
+    st = {k: np.array(v, dtype=complex if k == "Z" else float) for k, v in st.items()}
+    N = st["Y"].size
+    n = st["Z"].shape[1]
+    keep = [j for j in range(n) if j != loop.amplitude_index]
+    todo = np.ones(N, bool) if active is None else np.array(active, bool)
+    done = np.zeros(N, bool)
+    res = np.full(N, np.inf)
+    for it in range(maxiter):
+        rows = np.nonzero(todo & ~done)[0]
+        if rows.size == 0:
+            break
+        sub = {k: v[rows] for k, v in st.items()}
+        r, J, rel = _jacobian(loop, sub, free, lam, yscale)
+        res[rows] = rel
+        ok = np.all(np.isfinite(J), axis=(1, 2)) & np.all(np.isfinite(r), axis=1)
+        with np.errstate(all="ignore"):
+            try:
+                dz = -np.linalg.solve(np.where(ok[:, None, None], J, np.eye(2 * n)),
+                                      np.where(ok[:, None], r, 0.0)[..., None])[..., 0]
+            except np.linalg.LinAlgError:
+                dz = np.stack([_safe_solve(Ji, -ri) for Ji, ri in zip(J, r)])
+        ok &= np.all(np.isfinite(dz), axis=1)
+        todo[rows[~ok]] = False
+        conv = np.ones(rows.size, bool)
+        for i, name in enumerate(free):
+            sc = _scale_of(name, sub, yscale)
+            step = np.clip(dz[:, i], -BALANCE_NEWTON_MAX_STEP * sc, BALANCE_NEWTON_MAX_STEP * sc)
+            conv &= np.abs(dz[:, i]) <= xtol * sc
+            st[name][rows] = np.where(ok, sub[name] + step, sub[name])
+        m = len(free)
+        nk = len(keep)
+        dZ = dz[:, m:m + nk] + 1j * dz[:, m + nk:]
+        zs = np.max(np.abs(sub["Z"]), axis=1)
+        conv &= np.max(np.abs(dZ), axis=1, initial=0.0) <= xtol * zs
+        Znew = sub["Z"].copy()
+        Znew[:, keep] += dZ
+        st["Z"][rows] = np.where(ok[:, None], Znew, sub["Z"])
+        if "Y" in free:  # the balance is even in Y: keep the amplitude a magnitude
+            st["Y"][rows] = np.abs(st["Y"][rows])
+        done[rows[conv & ok]] = True
+        if it >= BALANCE_NEWTON_PATIENCE:  # Newton converges quadratically or not at all: stop the hopeless
+            todo[rows[rel > BALANCE_NEWTON_GIVE_UP]] = False
+    if done.any():
+        idx = np.nonzero(done)[0]
+        sub = {k: v[idx] for k, v in st.items()}
+        R, scale = _residual(loop, sub["sigma"], sub["omega"], sub["p"], sub["Y"], sub["Z"], lam)
+        res[idx] = np.linalg.norm(R, axis=1) / np.where(scale > 0, scale, 1.0)
+    return st, done & (res <= accept), res
+
+
+def _safe_solve(J, r):
+    try:
+        return np.linalg.solve(J, r)
+    except np.linalg.LinAlgError:
+        return np.full(r.shape, np.nan)
+
+
+def _critical_eigen(loop, p, Y):
+    """Critical eigenpair (largest real part, ``Im > 0``) of the linearized loop, ``Z_i = 1``."""
+    A, B, C = loop.evaluate(p, Y)
+    k = B.shape[-1]
+    if k:
+        J0 = loop.phi.linearization()
+        A = A + B @ J0 @ C
+    lam, vec = np.linalg.eig(A)
+    re = np.where(lam.imag > 0, lam.real, -np.inf)
+    j = np.argmax(re, axis=-1)
+    lc = np.take_along_axis(lam, j[:, None], axis=-1)[:, 0]
+    v = np.take_along_axis(vec, j[:, None, None], axis=-1)[..., 0]
+    vi = v[:, loop.amplitude_index]
+    with np.errstate(all="ignore"):
+        Z = v / vi[:, None]
+    ok = np.isfinite(re.max(axis=-1)) & (np.abs(vi) > 1e-12 * np.max(np.abs(v), axis=1))
+    return lc, Z, ok
+
+
+def _homotopy(loop, st, free, yscale, ok):
+    """Newton from the linearized loop (lambda = 0) to the map (lambda = 1), all rows at once."""
+    if loop.phi is None:
+        st, conv, res = _newton(loop, st, free, 1.0, yscale, active=ok)
+        return st, conv & ok, res
+    conv = ok.copy()
+    res = np.full(ok.shape, np.inf)
+    for lam in np.linspace(0.0, 1.0, HOMOTOPY_STEPS + 1):
+        final = lam == 1.0  # the intermediate steps only carry the start along: loose tolerances
+        st, c, res = _newton(loop, st, free, float(lam), yscale, active=conv,
+                             xtol=BALANCE_NEWTON_XTOL if final else HOMOTOPY_XTOL,
+                             accept=BALANCE_ACCEPT_RESIDUAL if final else HOMOTOPY_ACCEPT)
+        conv &= c
+    return st, conv, res
+
+
+def _growth_slope(loop, st, yscale):
+    """``d sigma/dY`` at fixed ``p`` along the perturbed balance (implicit function theorem)."""
+    r, J, _ = _jacobian(loop, st, ("sigma", "omega"), 1.0, yscale)
+    dR = _fd_column(loop, st, "Y", 1.0, yscale)
+    rhs = np.concatenate([dR.real, dR.imag], axis=1)
+    with np.errstate(all="ignore"):
+        try:
+            dz = -np.linalg.solve(J, rhs[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            dz = np.stack([_safe_solve(Ji, -ri) for Ji, ri in zip(J, rhs)])
+    return dz[:, 0]
+
+
+# ---------------------------------------------------------------------------------------------
+# results
+# ---------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class BalanceSolution(TabularResult):
+    """First-harmonic balance of a :class:`VectorLoop`, one row per amplitude.
+
+    Attributes
+    ----------
+    amplitude : ndarray
+        ``Y`` (unit of state :attr:`VectorLoop.amplitude_index`).
+    parameter : ndarray
+        ``p`` of each row (NaN where not valid).
+    frequency : ndarray
+        ``omega`` (rad per time unit of ``A``).
+    growth_rate : ndarray
+        ``sigma``: 0 on a limit cycle; the perturbed balance's growth rate otherwise (1/time).
+    growth_slope : ndarray
+        ``d sigma/dY`` at fixed ``p`` (1/(time amplitude)): < 0 stable (module docstring).
+    stable : ndarray of bool
+    valid : ndarray of bool
+    reason : ndarray of str
+        Why a row is not valid ('' if it is).
+    residual : ndarray
+        Relative residual of the balance (1).
+    states : ndarray of complex, shape (N, n)
+        Phasors ``X`` (``x = Re(X e^{j omega t})``), ``X_i = Y``.
+    map_input : ndarray of complex, shape (N, k)
+        ``V = C X``.
+    units : Mapping[str, str]
+    """
+
+    amplitude: np.ndarray
+    parameter: np.ndarray
+    frequency: np.ndarray
+    growth_rate: np.ndarray
+    growth_slope: np.ndarray
+    stable: np.ndarray
+    valid: np.ndarray
+    reason: np.ndarray
+    residual: np.ndarray
+    states: np.ndarray = field(repr=False)
+    map_input: np.ndarray = field(repr=False)
+    units: Mapping[str, str] = field(default_factory=dict)
+
+    _columns: ClassVar[tuple[str, ...]] = ("amplitude", "parameter", "frequency", "growth_rate",
+                                           "growth_slope", "stable", "valid", "reason", "residual")
+
+    def _metadata(self):
+        return {"states": to_jsonable(self.states), "map_input": to_jsonable(self.map_input)}
+
+
+@dataclass(frozen=True)
+class BalanceCycles:
+    """Every limit cycle at one parameter (result of :func:`balance_at_parameter`).
+
+    Attributes
+    ----------
+    cycles : tuple of dict
+        ``amplitude``, ``frequency``, ``stable``, ``growth_slope``, ``residual``,
+        ``states`` (complex phasors ``X``), ``map_input`` (``V = C X``), by amplitude.
+    parameter : float
+    growth : BalanceSolution
+        The perturbed balance on the amplitude grid (``growth_rate`` is ``sigma(Y)``).
+    """
+
+    cycles: tuple
+    parameter: float
+    growth: BalanceSolution = field(repr=False)
+
+    def __len__(self):
+        return len(self.cycles)
+
+
+def _solution(st, valid, reason, res, slope):
+    Y, p = st["Y"], st["p"]
+    nan = np.where(valid, 1.0, np.nan)
+    Z = st["Z"]
+    return BalanceSolution(
+        amplitude=Y.copy(), parameter=p * nan, frequency=st["omega"] * nan, growth_rate=st["sigma"] * nan,
+        growth_slope=slope * nan, stable=valid & (slope < 0), valid=valid,
+        reason=np.asarray(reason).astype(str), residual=res, states=Y[:, None] * Z * nan[:, None],
+        map_input=np.zeros((Y.size, 0), complex), units={})
+
+
+def _with_map_input(loop, sol):
+    A, B, C = loop.evaluate(np.nan_to_num(sol.parameter, nan=1.0), sol.amplitude)
+    V = np.einsum("nkj,nj->nk", C, sol.states)
+    return dataclasses.replace(sol, map_input=V)
+
+
+def perturbed_balance(loop: VectorLoop, parameter: float, amplitudes) -> BalanceSolution:
+    """The perturbed balance at fixed ``p``: growth rate ``sigma(Y)`` and frequency on a grid.
+
+    ``sigma(Y) > 0``: a cycle of amplitude ``Y`` grows; the limit cycles are its zeros.
+    Rows where the linearized loop has no complex critical eigenvalue, or Newton
+    failed along the homotopy, are not valid (``reason`` says which).
+    """
+    Y = as_amplitudes(amplitudes, "amplitudes").ravel()
+    p = np.full(Y.shape, float(parameter))
+    lc, Z, ok = _critical_eigen(loop, p, Y)
+    st = {"sigma": np.where(ok, lc.real, 0.0), "omega": np.where(ok, lc.imag, 1.0), "p": p, "Y": Y.copy(),
+          "Z": np.where(ok[:, None], Z, 1.0)}
+    st, conv, res = _homotopy(loop, st, ("sigma", "omega"), loop.amplitude_scale, ok)
+    valid = conv & (st["omega"] > 0)
+    reason = np.where(valid, "", np.where(ok, "the perturbed balance did not converge",
+                                          "no oscillatory critical mode of the linearized loop"))
+    slope = np.full(Y.shape, np.nan)
+    if valid.any():
+        slope[valid] = _growth_slope(loop, {k: v[valid] for k, v in st.items()}, loop.amplitude_scale)
+    return _with_map_input(loop, _solution(st, valid, reason, res, slope))
+
+
+def balance_at_parameter(loop: VectorLoop, parameter: float, amplitudes) -> BalanceCycles:
+    """Every limit cycle of the loop at parameter ``p`` with amplitude on the grid's range.
+
+    The perturbed balance :func:`perturbed_balance` on ``amplitudes`` brackets the
+    cycles (sign changes of ``sigma(Y)``), each refined by Newton's method in
+    ``(omega, Y, Z)`` at ``sigma = 0``; stability from ``d sigma/dY`` at the cycle.
+    Two cycles closer than one grid cell are not separated: refine the grid.
+    """
+    grow = perturbed_balance(loop, parameter, amplitudes)
+    s = grow.growth_rate
+    ok = grow.valid[:-1] & grow.valid[1:]
+    sg = np.sign(s)
+    idx = np.nonzero(ok & (sg[:-1] * sg[1:] < 0))[0]
+    cycles = []
+    if idx.size:
+        y0, y1, s0, s1 = grow.amplitude[idx], grow.amplitude[idx + 1], s[idx], s[idx + 1]
+        f = s0 / (s0 - s1)
+        Y = y0 + f * (y1 - y0)
+        Z0 = grow.states[idx] / np.where(y0 > 0, y0, 1.0)[:, None]
+        Z1 = grow.states[idx + 1] / y1[:, None]
+        Z0 = np.where(y0[:, None] > 0, Z0, Z1)
+        Z = (1 - f)[:, None] * Z0 + f[:, None] * Z1
+        st = {"sigma": np.zeros(idx.size), "omega": (1 - f) * grow.frequency[idx] + f * grow.frequency[idx + 1],
+              "p": np.full(idx.size, float(parameter)), "Y": Y, "Z": Z}
+        st, conv, res = _newton(loop, st, ("omega", "Y"), 1.0, loop.amplitude_scale)
+        good = np.nonzero(conv & (st["Y"] > 0) & (st["omega"] > 0))[0]
+        if good.size:
+            sub = {k: v[good] for k, v in st.items()}
+            slope = _growth_slope(loop, sub, loop.amplitude_scale)
+            A, B, C = loop.evaluate(sub["p"], sub["Y"])
+            X = sub["Y"][:, None] * sub["Z"]
+            V = np.einsum("nkj,nj->nk", C, X)
+            for i in np.argsort(sub["Y"]):  # bookkeeping over the (few) cycles found
+                cycles.append({"amplitude": float(sub["Y"][i]), "frequency": float(sub["omega"][i]),
+                               "stable": bool(slope[i] < 0), "growth_slope": float(slope[i]),
+                               "residual": float(res[good][i]), "states": X[i], "map_input": V[i]})
+    return BalanceCycles(cycles=tuple(cycles), parameter=float(parameter), growth=grow)
+
+
+def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid) -> BalanceSolution:
+    """The parameter ``p(Y)`` and frequency at which a cycle of amplitude ``Y`` exists (vectorized).
+
+    Parameters
+    ----------
+    loop : VectorLoop
+    amplitudes : array_like
+        ``Y >= 0`` (1-D); ``Y = 0`` gives the Hopf point of the linearized loop.
+    parameter_grid : array_like
+        Increasing parameter values ``(m,)`` or per amplitude ``(N, m)`` on which the
+        linearized loop's lowest loss of stability (a complex pair crossing the
+        imaginary axis) is bracketed to start Newton's method.
+
+    Returns
+    -------
+    BalanceSolution
+        ``growth_rate`` 0, ``stable`` from ``d sigma/dY < 0`` at fixed ``p``.
+    """
+    Y = as_amplitudes(amplitudes, "amplitudes").ravel()
+    N = Y.size
+    G = np.asarray(parameter_grid, dtype=float)
+    G = np.broadcast_to(G, (N, G.shape[-1])) if G.ndim == 1 else G
+    if G.shape[0] != N or G.shape[1] < 2:
+        raise ValueError(f"`parameter_grid` must have shape (m,) or ({N}, m) with m >= 2; got {G.shape}.")
+    m = G.shape[1]
+    lc, _, okg = _critical_eigen(loop, G.ravel(), np.repeat(Y, m))
+    sig = np.where(okg, lc.real, np.nan).reshape(N, m)
+    cross = (sig[:, :-1] < 0) & (sig[:, 1:] >= 0)
+    has = cross.any(axis=1)
+    j = np.argmax(cross, axis=1)
+    rows = np.arange(N)
+    s0, s1 = sig[rows, j], sig[rows, np.minimum(j + 1, m - 1)]
+    with np.errstate(all="ignore"):
+        f = np.where(has, s0 / (s0 - s1), 0.5)
+    g0, g1 = G[rows, j], G[rows, np.minimum(j + 1, m - 1)]
+    p0 = np.where(has, g0 + f * (g1 - g0), g0)
+    lc0, Z0, ok0 = _critical_eigen(loop, p0, Y)
+    ok = has & ok0
+    st = {"sigma": np.zeros(N), "omega": np.where(ok, lc0.imag, 1.0), "p": p0, "Y": Y.copy(),
+          "Z": np.where(ok[:, None], Z0, 1.0)}
+    st, conv, res = _homotopy(loop, st, ("omega", "p"), loop.amplitude_scale, ok)
+    valid = conv & (st["omega"] > 0)
+    reason = np.where(valid, "", np.where(
+        ~has, "the linearized loop does not lose stability on the parameter grid",
+        "no harmonic balance reached at this amplitude along the homotopy from the linearized map "
+        "(with a saturating map a cycle of this amplitude may exist at no parameter)"))
+    slope = np.full(N, np.nan)
+    if valid.any():
+        slope[valid] = _growth_slope(loop, {k: v[valid] for k, v in st.items()}, loop.amplitude_scale)
+    return _with_map_input(loop, _solution(st, valid, reason, res, slope))
