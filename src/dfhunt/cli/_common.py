@@ -26,7 +26,7 @@ if TYPE_CHECKING:  # annotations only; never imported at run time
     from ..wheelset.profile import PolynomialProfile
 
 __all__ = [
-    "add_conicity_df_option",
+    "add_conicity_df_option", "add_creep_option", "check_creep_option", "creep_from_args",
     "add_output_options", "emit_result", "prepare_output_dir",
     "add_model_options", "params_from_args", "parse_range", "parse_amplitudes",
     "add_profile_options", "profile_from_args", "parse_profile", "print_json", "print_table",
@@ -460,3 +460,38 @@ def add_conicity_df_option(parser, *, default: str = "report", allow_both: bool 
              "(the true first harmonic, which predicts the exact orbits better)"
              + (", or 'both'" if allow_both else "") + (f"; {purpose}" if purpose else "")
              + f" (default {default})")
+
+
+def add_creep_option(parser) -> None:
+    """``--creep LAW[:MU]``: creep-force saturation (``linear``, ``she:0.3``, ``polach:0.15``, ...)."""
+    parser.add_argument(
+        "--creep", default=None, metavar="LAW[:MU]",
+        help="creep law and friction coefficient: 'linear' (the report's model, default), "
+             "'she:MU' (Shen-Hedrick-Elkins), 'polach:MU' or any registered law; "
+             "a law without MU uses mu = 0.3 and says so")
+
+
+def check_creep_option(args) -> None:
+    """Refuse a malformed ``--creep LAW[:MU]`` before any model layer is imported."""
+    text = getattr(args, "creep", None)
+    if text is None:
+        return
+    name, sep, mu = text.partition(":")
+    if not name.strip():
+        raise ValueError(f"--creep: {text!r} names no creep law; use LAW[:MU], e.g. she:0.3")
+    if sep:
+        value = parse_float(mu, "--creep MU")
+        if not value > 0:
+            raise ValueError(f"--creep: the friction coefficient must be > 0; got {mu!r}")
+
+
+def creep_from_args(args):
+    """The :class:`~dfhunt.wheelset.creep.CreepModel` named by ``--creep`` (linear without it)."""
+    check_creep_option(args)
+    from ..wheelset.creep import creep_model
+
+    text = getattr(args, "creep", None)
+    try:
+        return creep_model(text)
+    except ValueError as exc:
+        raise ValueError(f"--creep: {exc}") from None

@@ -10,9 +10,12 @@ from pathlib import Path
 from ._choices import SPEED_METHODS
 from ._common import (
     add_conicity_df_option,
+    add_creep_option,
     add_flange_option,
     add_model_options,
     add_profile_options,
+    check_creep_option,
+    creep_from_args,
     flange_from_args,
     params_from_args,
     parse_amplitudes,
@@ -32,9 +35,11 @@ def register(subparsers) -> None:
     add_model_options(p)
     add_profile_options(p)
     add_flange_option(p)
-    p.add_argument("--method", choices=tuple(SPEED_METHODS), default="closed-form",
-                   help="route for the speed at each amplitude (default closed-form)")
+    p.add_argument("--method", choices=tuple(SPEED_METHODS), default=None,
+                   help="route for the speed at each amplitude (default closed-form; harmonic-balance "
+                        "with --creep, the only route that includes creep saturation)")
     add_conicity_df_option(p, default="both", allow_both=True, purpose="the variants drawn")
+    add_creep_option(p)
     p.add_argument("--amplitudes", default=None, metavar="START:STOP:STEP",
                    help="amplitude grid from 0 (length unit); default 2001 points over the "
                         "validity interval")
@@ -51,6 +56,7 @@ def run(args) -> int:
     # option values first: a malformed number is refused before the model layers are imported
     amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
     speeds = parse_range(args.speeds, "--speeds") if args.speeds else None
+    check_creep_option(args)
     import numpy as np
 
     if speeds is not None and np.any(speeds <= 0):
@@ -61,15 +67,18 @@ def run(args) -> int:
 
     params = params_from_args(args)
     profile = profile_from_args(args, params)
+    creep = creep_from_args(args)
     out = Path(args.out)
     prepare_output_dir(out, args.force)
     variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)
     blocks = flange_from_args(args, params, profile)
     diagrams = []
     for v in variants:
-        print(f"dfhunt bifurcation: {v} conicity DF ({args.method}) ...", file=sys.stderr)
+        print(f"dfhunt bifurcation: {v} conicity DF ({args.method or 'default route'}; {creep.note}) ...",
+              file=sys.stderr)
         diagrams.append(bifurcation_diagram(params, profile, conicity_df=v, method=args.method,
-                                            amplitudes=amps, speeds=speeds, lateral_blocks=blocks))
+                                            amplitudes=amps, speeds=speeds, lateral_blocks=blocks,
+                                            creep=creep))
     os.makedirs(out, exist_ok=True)
     written = []
     for d in diagrams:
@@ -78,6 +87,7 @@ def run(args) -> int:
         written.append(path)
     summary = {d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}
     summary["lateral_blocks"] = describe_blocks(blocks)
+    summary["creep"] = creep.to_dict()
     path = out / "summary.json"
     write_text_safely(path, json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n",
                       overwrite=args.force)
@@ -91,6 +101,8 @@ def run(args) -> int:
     fig, ax = plt.subplots(figsize=(7, 5))
     for d in diagrams:
         d.plot(ax=ax)
+    if not creep.is_linear:
+        ax.set_title(f"{ax.get_title()} ({creep.note})".strip(), fontsize=9)
     path = out / "bifurcation.png"
     if path.exists() and not args.force:
         raise FileExistsError(f"{str(path)!r} exists; pass --force to replace it")
@@ -102,7 +114,7 @@ def run(args) -> int:
         folds = ", ".join(f"{f.kind} {f.speed:.4f} {L}/{T} at Y = {f.amplitude:.5g} {L}" for f in d.folds)
         print(f"{d.conicity_df}: Hopf {d.hopf_speed:.4f} {L}/{T} ({d.hopf_kind}); folds: "
               f"{folds or 'none'}; lowest speed with a limit cycle {d.lowest_speed:.4f} {L}/{T} "
-              f"({d.lowest_speed_at}, Y = {d.lowest_speed_amplitude:.5g} {L})")
+              f"({d.lowest_speed_at}, Y = {d.lowest_speed_amplitude:.5g} {L}); {creep.note}")
     for p in written:
         print(f"wrote {p}", file=sys.stderr)
     return 0

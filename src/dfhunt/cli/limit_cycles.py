@@ -7,9 +7,12 @@ import sys
 from ._choices import HUNTING_METHODS
 from ._common import (
     add_conicity_df_option,
+    add_creep_option,
     add_flange_option,
     add_model_options,
     add_profile_options,
+    check_creep_option,
+    creep_from_args,
     flange_from_args,
     params_from_args,
     parse_amplitudes,
@@ -37,9 +40,11 @@ def register(subparsers) -> None:
     add_flange_option(p)
     p.add_argument("--speed", required=True, metavar="V",
                    help="forward speed in the preset's units (length/time)")
-    p.add_argument("--method", choices=tuple(HUNTING_METHODS), default="closed-form",
-                   help="route (default closed-form)")
+    p.add_argument("--method", choices=tuple(HUNTING_METHODS), default=None,
+                   help="route (default closed-form; harmonic-balance with --creep, the only route "
+                        "that includes creep saturation)")
     add_conicity_df_option(p)
+    add_creep_option(p)
     p.add_argument("--amplitudes", default=None, metavar="START:STOP:STEP",
                    help="bracketing grid (length unit); default 2001 points over the profile's "
                         "validity interval")
@@ -51,21 +56,26 @@ def run(args) -> int:
     # option values first: a malformed number is refused before the model layers are imported
     speed = parse_float(args.speed, "--speed")
     amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
+    check_creep_option(args)
     from ..wheelset.hunting import hunting_limit_cycles
 
     params = params_from_args(args)
     profile = profile_from_args(args, params)
+    creep = creep_from_args(args)
     result = hunting_limit_cycles(params, profile, speed, method=args.method,
                                   conicity_df=args.conicity_df,
-                                  lateral_blocks=flange_from_args(args, params, profile), amplitudes=amps)
+                                  lateral_blocks=flange_from_args(args, params, profile), amplitudes=amps,
+                                  creep=creep)
     if args.json:
-        print_json(result.to_dict())
+        data = result.to_dict()
+        data["note"] = creep.note
+        print_json(data)
         return 0
     L, T = params.units.length, params.units.time
     lo, hi = result.amplitude_range
     sys.stdout.write(f"# {len(result.cycles)} limit cycle(s) at V = {speed:g} {L}/{T} "
-                     f"({args.method}, {args.conicity_df} conicity DF), amplitudes searched "
-                     f"{lo:g}..{hi:g} {L}\n")
+                     f"({result.method}, {args.conicity_df} conicity DF), amplitudes searched "
+                     f"{lo:g}..{hi:g} {L}; {creep.note}\n")
     if result.cycles:
         print_table({k: result.columns()[k] for k in LIMIT_CYCLE_COLUMNS}, result.units)
     return 0

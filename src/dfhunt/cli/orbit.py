@@ -7,9 +7,12 @@ import sys
 
 from ._common import (
     add_conicity_df_option,
+    add_creep_option,
     add_flange_option,
     add_model_options,
     add_profile_options,
+    check_creep_option,
+    creep_from_args,
     flange_from_args,
     params_from_args,
     parse_range,
@@ -40,6 +43,7 @@ def register(subparsers) -> None:
                         "(progress on stderr)")
     add_conicity_df_option(p, default="both", allow_both=True,
                            purpose="the variant whose limit cycles start the shooting")
+    add_creep_option(p)
     p.add_argument("--branch", default=None, metavar="VMIN:VMAX",
                    help="continue the orbit family in speed (pseudo-arclength, through the fold) "
                         "from the smallest orbit at --speed, within VMIN..VMAX; progress on stderr")
@@ -47,7 +51,7 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _branch(args, params, profile, blocks, L, T):
+def _branch(args, params, profile, blocks, L, T, creep=None):
     from ..wheelset import orbit_branch
 
     if "," in args.speed or ":" in args.speed:
@@ -66,7 +70,7 @@ def _branch(args, params, profile, blocks, L, T):
 
     variant = "sidf" if args.conicity_df == "both" else args.conicity_df
     return orbit_branch(params, profile, (lo, hi), start_speed=V0, conicity_df=variant,
-                        lateral_blocks=blocks, progress=progress)
+                        lateral_blocks=blocks, progress=progress, creep=creep)
 
 
 def run(args) -> int:
@@ -74,27 +78,29 @@ def run(args) -> int:
     speeds = parse_range(args.speed, "--speed")
     if speeds.size > MAX_SPEEDS:
         raise ValueError(f"--speed: {speeds.size} speeds requested; at most {MAX_SPEEDS} per call")
+    check_creep_option(args)
     from ..wheelset import periodic_orbits
 
     params = params_from_args(args)
     profile = profile_from_args(args, params)
     blocks = flange_from_args(args, params, profile)
+    creep = creep_from_args(args)
     L, T = params.units.length, params.units.time
     orbits, failures, extra = [], [], {}
     if args.branch:
-        br = _branch(args, params, profile, blocks, L, T)
+        br = _branch(args, params, profile, blocks, L, T, creep)
         orbits = list(br.orbits)
         extra = {"stop_reasons": list(br.stop_reasons)}
         speeds = br.speed
     for i, V in enumerate(speeds if not args.branch else ()):
         res = periodic_orbits(params, profile, float(V), conicity_df=args.conicity_df,
-                              lateral_blocks=blocks)
+                              lateral_blocks=blocks, creep=creep)
         orbits += list(res.orbits)
         failures += [f"V={V:g}: {f}" for f in res.failures]
         if speeds.size > 1:
             print(f"dfhunt orbit: V = {V:g} {L}/{T} ({i + 1}/{speeds.size}): "
                   f"{len(res.orbits)} orbit(s)", file=sys.stderr, flush=True)
-    note = "time-domain model: no series track spring (k_track = inf)"
+    note = f"time-domain model: no series track spring (k_track = inf); {creep.note}"
     if not math.isinf(params.k_track):
         note += f"; the preset's k_track = {params.k_track:g} {params.unit_of('k_track')} is ignored"
     if args.json:
@@ -104,6 +110,7 @@ def run(args) -> int:
                  "initial_state": {"y": L, "y_dot": f"{L}/{T}", "psi": "rad", "psi_dot": f"rad/{T}"}}
         print_json({"orbits": [o.summary() for o in orbits], "speeds": speeds,
                     "conicity_df": args.conicity_df, "failures": failures, "note": note, **extra,
+                    "creep": creep.to_dict(),
                     "params": params.to_dict(), "profile": profile.to_dict(), "units": units})
         return 0
     source = ("both describing functions" if args.conicity_df == "both"

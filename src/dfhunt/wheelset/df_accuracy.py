@@ -35,6 +35,7 @@ from .orbits import (
     periodic_orbit,
     rigid_track,
 )
+from .creep import describe_creep
 from .parameters import WheelsetParameters
 from .report_df import CONICITY_DF_VARIANTS, CONICITY_DFS, get_conicity_df
 from .time_domain import WheelsetEquations
@@ -181,6 +182,8 @@ class DFAccuracyTable(DFComparison):
     orbits : tuple of WheelsetOrbit
         Every exact orbit found.
     units : Mapping[str, str]
+    creep : CreepModel
+        Creep law and friction coefficient of both the exact orbits and the predictions.
     """
 
     spurious: tuple
@@ -188,11 +191,13 @@ class DFAccuracyTable(DFComparison):
     profile: object = field(repr=False)
     orbits: tuple = field(default=(), repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
+    creep: object = field(default=None, repr=False)
 
     def _metadata(self):
         return {"variants": list(self.variants), "summary": to_jsonable(self.summary()),
                 "spurious": [list(s) for s in self.spurious], "verdict": self.verdict(),
                 "params": self.params.to_dict(), "profile": self.profile.to_dict(),
+                "creep": describe_creep(self.creep),
                 "lateral_blocks": describe_blocks(self.orbits[0].lateral_blocks) if self.orbits else []}
 
     def summary(self) -> dict:
@@ -247,7 +252,7 @@ def _continue_to(eq, orbit: WheelsetOrbit, V, params, profile, blocks):
     if len(br) < 2 or abs(last.parameter - V) > SWEEP_END_RTOL * V:
         return None
     out = WheelsetOrbit.from_periodic_orbit(last, V, params, profile, blocks,
-                                            f"continued from the orbit at V={orbit.speed:g}")
+                                            f"continued from the orbit at V={orbit.speed:g}", eq.creep)
     if orbit_rejection_reason(last, profile, params.units.length):
         return None
     return out
@@ -256,7 +261,7 @@ def _continue_to(eq, orbit: WheelsetOrbit, V, params, profile, blocks):
 def describing_function_accuracy(params: WheelsetParameters, profile, speeds, *,
                                  variants: Sequence = CONICITY_DF_VARIANTS, lateral_blocks=(),
                                  progress: Callable | None = None, rtol: float = ORBIT_RTOL,
-                                 atol: float = ORBIT_ATOL, **kwargs) -> DFAccuracyTable:
+                                 atol: float = ORBIT_ATOL, creep=None, **kwargs) -> DFAccuracyTable:
     """How well each conicity describing function predicts the exact hunting orbits.
 
     At every speed the exact orbits are found by shooting from the cycles of
@@ -281,6 +286,9 @@ def describing_function_accuracy(params: WheelsetParameters, profile, speeds, *,
         Called after every speed (``i`` counts the speeds done).
     rtol, atol : float
         Shooting tolerances.
+    creep : CreepModel or spec, optional
+        Creep-force saturation of the equations and of the predictions (harmonic balance);
+        default linear creep.
 
     Returns
     -------
@@ -297,7 +305,8 @@ def describing_function_accuracy(params: WheelsetParameters, profile, speeds, *,
     if V_all.size == 0 or not np.all(np.isfinite(V_all)) or np.any(V_all <= 0):
         raise ValueError(f"`speeds` must be finite and > 0 ({L}/{T}); got {speeds!r}.")
     blocks = tuple(lateral_blocks)
-    eq = WheelsetEquations(p, profile, blocks)
+    eq = WheelsetEquations(p, profile, blocks, creep)
+    creep = eq.creep
     seeding = {**CONICITY_DFS, **compared}
     rows = []
     spurious = []
@@ -308,14 +317,15 @@ def describing_function_accuracy(params: WheelsetParameters, profile, speeds, *,
     for i, V in enumerate(V_all[::-1]):
         # every describing function's cycles seed the search, whichever are compared: the exact
         # orbits must not depend on the choice
-        predicted = {v: describing_function_guesses(p, profile, V, conicity_df=df, lateral_blocks=blocks)
+        predicted = {v: describing_function_guesses(p, profile, V, conicity_df=df, lateral_blocks=blocks,
+                                                    creep=creep)
                      for v, df in seeding.items()}
         guesses = list(previous) + [c for v in seeding for c in predicted[v]]
         found = []
         for g in guesses:
             try:
                 found.append(periodic_orbit(p, profile, V, guess=g, lateral_blocks=blocks,
-                                            rtol=rtol, atol=atol))
+                                            rtol=rtol, atol=atol, creep=creep))
             except ValueError:
                 pass
         exact = distinct_orbits(found)
@@ -365,5 +375,5 @@ def describing_function_accuracy(params: WheelsetParameters, profile, speeds, *,
         frequency_error=DFComparison.relative_errors(pf, freq),
         reason=np.array(["; ".join(r["reason"]) for r in rows], dtype=str),
         spurious=tuple(spurious), variants=names, params=p, profile=profile,
-        orbits=tuple(all_orbits), units=units,
+        orbits=tuple(all_orbits), units=units, creep=creep,
     )

@@ -23,6 +23,11 @@ against the exact orbits.
 The time-domain model has no series track spring: every function here uses
 ``params.replace(k_track=inf)`` for the describing-function guesses and
 records that in its result (:func:`rigid_track`).
+
+Every function takes ``creep=`` (creep-force saturation, :mod:`dfhunt.wheelset.creep`):
+the equations of motion saturate their creep forces, the describing-function guesses
+come from the vector harmonic balance (with the yaw phasor it solves), and every result
+records the creep law and friction coefficient.
 """
 
 from __future__ import annotations
@@ -36,6 +41,7 @@ import numpy as np
 from .._validation import check_kwargs, check_positive
 from ..engine.periodic import DEFAULT_ATOL, DEFAULT_RTOL, PeriodicOrbit, shoot_periodic_orbit
 from ..results import TabularResult, describe_blocks, to_jsonable
+from .creep import creep_model, describe_creep
 from .hunting import hunting_limit_cycles
 from .parameters import WheelsetParameters
 from .plant import STATE_NAMES
@@ -134,6 +140,7 @@ class WheelsetOrbit(TabularResult):
     lateral_blocks: tuple = field(default=(), repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
     orbit: PeriodicOrbit = field(default=None, repr=False, compare=False)
+    creep: object = field(default=None, repr=False)
 
     _columns: ClassVar[tuple[str, ...]] = ("t", "y", "y_dot", "psi", "psi_dot")
     _summary: ClassVar[tuple[str, ...]] = (
@@ -147,6 +154,7 @@ class WheelsetOrbit(TabularResult):
         out["floquet_multipliers"] = to_jsonable(self.floquet_multipliers)
         out["initial_state"] = dict(zip(STATE_NAMES, (float(v) for v in self.initial_state)))
         out["lateral_blocks"] = describe_blocks(self.lateral_blocks)
+        out["creep"] = describe_creep(self.creep)
         return out
 
     def _metadata(self):
@@ -157,7 +165,7 @@ class WheelsetOrbit(TabularResult):
 
     @classmethod
     def from_periodic_orbit(cls, orbit: PeriodicOrbit, speed, params, profile, lateral_blocks,
-                            guess: str) -> "WheelsetOrbit":
+                            guess: str, creep=None) -> "WheelsetOrbit":
         """The wheelset's view of an engine orbit (states ``y, y_dot, psi, psi_dot``) at ``speed``."""
         return cls(
             speed=float(speed), amplitude=orbit.max_abs(0), yaw_amplitude=orbit.max_abs(2),
@@ -169,6 +177,7 @@ class WheelsetOrbit(TabularResult):
             t=orbit.time, y=orbit.states[0], y_dot=orbit.states[1], psi=orbit.states[2],
             psi_dot=orbit.states[3], params=params, profile=profile,
             lateral_blocks=tuple(lateral_blocks), units=_orbit_units(params), orbit=orbit,
+            creep=creep,
         )
 
     def plot(self, ax=None, **kwargs):
@@ -209,6 +218,7 @@ class WheelsetOrbits:
     failures: tuple
     units: Mapping[str, str] = field(default_factory=dict)
     lateral_blocks: tuple = field(default=(), repr=False)
+    creep: object = field(default=None, repr=False)
 
     def __len__(self):
         return len(self.orbits)
@@ -223,7 +233,8 @@ class WheelsetOrbits:
         """``{"orbits": [summary, ...], "speed", "conicity_df", "failures", "units"}``."""
         return {"orbits": [o.summary() for o in self.orbits], "speed": self.speed,
                 "conicity_df": self.conicity_df, "failures": list(self.failures),
-                "lateral_blocks": describe_blocks(self.lateral_blocks), "units": dict(self.units)}
+                "lateral_blocks": describe_blocks(self.lateral_blocks),
+                "creep": describe_creep(self.creep), "units": dict(self.units)}
 
     def plot(self, ax=None, **kwargs):
         """All orbits in the ``(y, psi)`` plane; see :func:`dfhunt.plotting.orbits.orbits_plot`."""
@@ -234,20 +245,21 @@ class WheelsetOrbits:
 
 # -- guesses ------------------------------------------------------------------------------------
 def describing_function_guesses(params: WheelsetParameters, profile, speed: float, *,
-                                conicity_df=DEFAULT_CONICITY_DF, lateral_blocks=()) -> tuple:
+                                conicity_df=DEFAULT_CONICITY_DF, lateral_blocks=(), creep=None) -> tuple:
     """The describing-function limit cycles at ``speed`` (rigid track), as orbit guesses.
 
     Uses :func:`dfhunt.wheelset.hunting.hunting_limit_cycles` (closed-form
-    route, conicity describing function ``conicity_df``) with ``params.replace(k_track=inf)``.
+    route, conicity describing function ``conicity_df``; the harmonic-balance route with
+    creep saturation) with ``params.replace(k_track=inf)``.
 
     Returns
     -------
     tuple of HuntingCycle
         With ``amplitude`` (length), ``frequency`` (rad/time) and ``stable``.
     """
-    return tuple(hunting_limit_cycles(rigid_track(params), profile, speed, method="closed-form",
-                                      conicity_df=conicity_df,
-                                      lateral_blocks=tuple(lateral_blocks)).cycles)
+    return tuple(hunting_limit_cycles(rigid_track(params), profile, speed, method=None,
+                                      conicity_df=conicity_df, lateral_blocks=tuple(lateral_blocks),
+                                      creep=creep).cycles)
 
 
 def guess_state(params: WheelsetParameters, profile, speed: float, amplitude: float,
@@ -278,7 +290,7 @@ def guess_state(params: WheelsetParameters, profile, speed: float, amplitude: fl
     return np.array([Y, 0.0, psi0, psid0]), 2.0 * math.pi / w
 
 
-def _as_guess(guess, params, profile, speed, conicity_df, blocks):
+def _as_guess(guess, params, profile, speed, conicity_df, blocks, creep=None):
     """``(state, period, label)`` from any accepted kind of guess."""
     if isinstance(guess, WheelsetOrbit):
         return guess.initial_state.copy(), guess.period, f"orbit at V={guess.speed:g}"
@@ -286,6 +298,10 @@ def _as_guess(guess, params, profile, speed, conicity_df, blocks):
         return guess.initial_state.copy(), guess.period, "periodic orbit"
     if hasattr(guess, "amplitude") and hasattr(guess, "frequency"):
         x, T = guess_state(params, profile, speed, guess.amplitude, guess.frequency, blocks)
+        if creep is not None and not creep.is_linear and math.isfinite(getattr(guess, "yaw_phase", math.nan)):
+            # the vector balance solved the yaw phasor: psi = Psi cos(omega t + phase)
+            amp, ph = guess.yaw_amplitude, guess.yaw_phase
+            x[2], x[3] = amp * math.cos(ph), -guess.frequency * amp * math.sin(ph)
         kind = "stable" if getattr(guess, "stable", False) else "unstable"
         return x, T, f"describing-function cycle Y={guess.amplitude:.6g} ({kind})"
     if isinstance(guess, (tuple, list)) and len(guess) == 2:
@@ -296,7 +312,7 @@ def _as_guess(guess, params, profile, speed, conicity_df, blocks):
         return x, T, f"(Y, omega) = ({Y:.6g}, {w:.6g})"
     if guess is None:
         cycles = describing_function_guesses(params, profile, speed, conicity_df=conicity_df,
-                                             lateral_blocks=blocks)
+                                             lateral_blocks=blocks, creep=creep)
         if len(cycles) != 1:
             found = ", ".join(f"Y={c.amplitude:.4g} ({'stable' if c.stable else 'unstable'})"
                               for c in cycles) or "none"
@@ -307,7 +323,7 @@ def _as_guess(guess, params, profile, speed, conicity_df, blocks):
                 "(hunting_limit_cycles(...).cycles[i]) or an (amplitude, frequency) pair, "
                 "or use periodic_orbits() for all of them."
             )
-        return _as_guess(cycles[0], params, profile, speed, conicity_df, blocks)
+        return _as_guess(cycles[0], params, profile, speed, conicity_df, blocks, creep)
     raise ValueError(
         f"`guess` must be None, a HuntingCycle, a WheelsetOrbit or an (amplitude, frequency) "
         f"pair; got {type(guess).__name__}."
@@ -341,7 +357,7 @@ def orbit_rejection_reason(orbit: PeriodicOrbit, profile, length_unit: str) -> s
 def periodic_orbit(params: WheelsetParameters, profile, speed: float, *, guess=None,
                    conicity_df=DEFAULT_CONICITY_DF, lateral_blocks=(), rtol: float = ORBIT_RTOL,
                    atol: float = ORBIT_ATOL, max_iterations: int = ORBIT_MAX_ITERATIONS,
-                   **kwargs) -> WheelsetOrbit:
+                   creep=None, **kwargs) -> WheelsetOrbit:
     """The exact periodic orbit of the nonlinear wheelset equations near a guess.
 
     Parameters
@@ -363,6 +379,9 @@ def periodic_orbit(params: WheelsetParameters, profile, speed: float, *, guess=N
         Integration tolerances of the shooting.
     max_iterations : int
         Newton iterations allowed.
+    creep : CreepModel or spec, optional
+        Creep-force saturation, e.g. ``"she:0.3"`` (:func:`dfhunt.wheelset.creep.creep_model`);
+        default linear creep.
 
     Returns
     -------
@@ -394,8 +413,8 @@ def periodic_orbit(params: WheelsetParameters, profile, speed: float, *, guess=N
     L, T = p.units.length, p.units.time
     V = check_positive(speed, "speed", f"{L}/{T}")
     blocks = tuple(lateral_blocks)
-    eq = WheelsetEquations(p, profile, blocks)
-    x, Tg, label = _as_guess(guess, p, profile, V, conicity_df, blocks)
+    eq = WheelsetEquations(p, profile, blocks, creep)
+    x, Tg, label = _as_guess(guess, p, profile, V, conicity_df, blocks, eq.creep)
 
     def attempt(x0):
         try:
@@ -420,7 +439,7 @@ def periodic_orbit(params: WheelsetParameters, profile, speed: float, *, guess=N
             f"no periodic orbit found at V={V:g} {L}/{T} from the guess {label}: {why}. "
             "Try another guess (the other conicity_df, or a nearby orbit)."
         )
-    return WheelsetOrbit.from_periodic_orbit(orbit, V, p, profile, blocks, label)
+    return WheelsetOrbit.from_periodic_orbit(orbit, V, p, profile, blocks, label, eq.creep)
 
 
 def distinct_orbits(orbits) -> list:
@@ -435,12 +454,13 @@ def distinct_orbits(orbits) -> list:
 
 def periodic_orbits(params: WheelsetParameters, profile, speed: float, *,
                     conicity_df=DEFAULT_CONICITY_DF, lateral_blocks=(), guesses=None,
-                    rtol: float = ORBIT_RTOL, atol: float = ORBIT_ATOL, **kwargs) -> WheelsetOrbits:
+                    rtol: float = ORBIT_RTOL, atol: float = ORBIT_ATOL, creep=None,
+                    **kwargs) -> WheelsetOrbits:
     """Every exact orbit reached from the describing-function cycles at ``speed``.
 
     Parameters
     ----------
-    params, profile, speed, conicity_df, lateral_blocks, rtol, atol
+    params, profile, speed, conicity_df, lateral_blocks, rtol, atol, creep
         As in :func:`periodic_orbit`.  ``conicity_df`` may also be ``'both'``:
         guesses from every registered conicity describing function.
     guesses : sequence, optional
@@ -461,18 +481,19 @@ def periodic_orbits(params: WheelsetParameters, profile, speed: float, *,
     p = rigid_track(params)
     V = check_positive(speed, "speed", f"{p.units.length}/{p.units.time}")
     blocks = tuple(lateral_blocks)
+    creep = creep_model(creep)
     all_guesses = list(guesses or ())
     for v in variants:
         all_guesses += list(describing_function_guesses(p, profile, V, conicity_df=v,
-                                                        lateral_blocks=blocks))
+                                                        lateral_blocks=blocks, creep=creep))
     found, failures = [], []
     for g in all_guesses:
         try:
             found.append(periodic_orbit(p, profile, V, guess=g, conicity_df=variants[0],
-                                        lateral_blocks=blocks, rtol=rtol, atol=atol))
+                                        lateral_blocks=blocks, rtol=rtol, atol=atol, creep=creep))
         except ValueError as exc:
             failures.append(str(exc))
     label = conicity_df if len(variants) > 1 else variants[0].name
     return WheelsetOrbits(orbits=tuple(distinct_orbits(found)), speed=V,
                           conicity_df=label, failures=tuple(failures),
-                          units=_orbit_units(p), lateral_blocks=blocks)
+                          units=_orbit_units(p), lateral_blocks=blocks, creep=creep)

@@ -33,6 +33,7 @@ from .orbits import (
     periodic_orbits,
     rigid_track,
 )
+from .creep import describe_creep
 from .parameters import WheelsetParameters
 from .report_df import DEFAULT_CONICITY_DF
 from .time_domain import WheelsetEquations
@@ -64,6 +65,8 @@ class SpeedBranch(TabularResult):
     orbits : tuple of WheelsetOrbit
     params, profile
     units : Mapping[str, str]
+    creep : CreepModel
+        Creep law and friction coefficient of the equations.
     """
 
     speed: np.ndarray
@@ -78,6 +81,7 @@ class SpeedBranch(TabularResult):
     params: WheelsetParameters = field(repr=False)
     profile: object = field(repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
+    creep: object = field(default=None, repr=False)
 
     _columns: ClassVar[tuple[str, ...]] = (
         "speed", "amplitude", "yaw_amplitude", "frequency", "stable", "max_nontrivial_modulus",
@@ -86,7 +90,7 @@ class SpeedBranch(TabularResult):
 
     def _metadata(self):
         return {"stop_reasons": list(self.stop_reasons), "params": self.params.to_dict(),
-                "profile": self.profile.to_dict(),
+                "profile": self.profile.to_dict(), "creep": describe_creep(self.creep),
                 "lateral_blocks": describe_blocks(self.orbits[0].lateral_blocks) if self.orbits else []}
 
     def __len__(self):
@@ -132,7 +136,7 @@ def orbit_branch(params: WheelsetParameters, profile, speed_range, *, start=None
                  max_points: int = BRANCH_MAX_POINTS,
                  min_amplitude: float | None = None,
                  progress: Callable | None = None, rtol: float = ORBIT_RTOL, atol: float = ORBIT_ATOL,
-                 **kwargs) -> SpeedBranch:
+                 creep=None, **kwargs) -> SpeedBranch:
     """Follow the hunting orbits in the speed by pseudo-arclength continuation.
 
     From a starting orbit the branch is continued both ways — towards smaller
@@ -143,7 +147,7 @@ def orbit_branch(params: WheelsetParameters, profile, speed_range, *, start=None
 
     Parameters
     ----------
-    params, profile, conicity_df, lateral_blocks, rtol, atol
+    params, profile, conicity_df, lateral_blocks, rtol, atol, creep
         As in :func:`~dfhunt.wheelset.orbits.periodic_orbit`.
     speed_range : (float, float)
         Speeds (length/time) the branch may visit.
@@ -181,14 +185,15 @@ def orbit_branch(params: WheelsetParameters, profile, speed_range, *, start=None
         raise ValueError(f"`speed_range` must be (V_min, V_max) ({L}/{T}); got {speed_range!r}.") from None
     check_positive(lo, "speed_range[0]", f"{L}/{T}")
     blocks = tuple(lateral_blocks)
-    eq = WheelsetEquations(p, profile, blocks)
+    eq = WheelsetEquations(p, profile, blocks, creep)
+    creep = eq.creep
     if isinstance(start, WheelsetOrbit):
         first = start
     else:
         V0 = 0.5 * (lo + hi) if start_speed is None else check_positive(start_speed, "start_speed")
         if start is None:
             found = periodic_orbits(p, profile, V0, conicity_df=conicity_df, lateral_blocks=blocks,
-                                    rtol=rtol, atol=atol)
+                                    rtol=rtol, atol=atol, creep=creep)
             if not found.orbits:
                 raise ValueError(
                     f"no orbit found at start_speed={V0:g} {L}/{T} from the describing-function "
@@ -198,7 +203,7 @@ def orbit_branch(params: WheelsetParameters, profile, speed_range, *, start=None
             first = found.orbits[0]
         else:
             first = periodic_orbit(p, profile, V0, guess=start, conicity_df=conicity_df,
-                                   lateral_blocks=blocks, rtol=rtol, atol=atol)
+                                   lateral_blocks=blocks, rtol=rtol, atol=atol, creep=creep)
     ymax = profile.max_amplitude
     yscale = ymax if math.isfinite(ymax) else BRANCH_UNBOUNDED_SCALE_FACTOR * first.amplitude
     ymin = BRANCH_MIN_AMPLITUDE_FRACTION * yscale if min_amplitude is None else float(min_amplitude)
@@ -239,7 +244,7 @@ def orbit_branch(params: WheelsetParameters, profile, speed_range, *, start=None
     seq = list(reversed(halves[0])) + [orb0] + halves[1]
     orbits = tuple(
         first if o is orb0 else WheelsetOrbit.from_periodic_orbit(o, o.parameter, p, profile, blocks,
-                                                                 "continuation")
+                                                                 "continuation", creep)
         for o in seq
     )
     col = lambda name, dtype=float: np.array([getattr(o, name) for o in orbits], dtype=dtype)  # noqa: E731
@@ -250,7 +255,7 @@ def orbit_branch(params: WheelsetParameters, profile, speed_range, *, start=None
         frequency=col("frequency"), stable=col("stable", bool),
         max_nontrivial_modulus=col("max_nontrivial_modulus"),
         trivial_multiplier_error=col("trivial_multiplier_error"), stop_reasons=tuple(reasons),
-        orbits=orbits, params=p, profile=profile, units=units,
+        orbits=orbits, params=p, profile=profile, units=units, creep=creep,
     )
 
 
@@ -261,7 +266,7 @@ ORBIT_FOLD_XTOL_REL = 1e-7
 
 
 def fold_orbit(params: WheelsetParameters, profile, branch: SpeedBranch | None = None, *,
-               speed_range=None, start_speed: float | None = None, lateral_blocks=(),
+               speed_range=None, start_speed: float | None = None, lateral_blocks=(), creep=None,
                **kwargs) -> WheelsetOrbit:
     """The orbit at the fold of the hunting branch: the highest speed with a limit cycle.
 
@@ -274,8 +279,8 @@ def fold_orbit(params: WheelsetParameters, profile, branch: SpeedBranch | None =
 
     Parameters
     ----------
-    params, profile, lateral_blocks
-        As in :func:`~dfhunt.wheelset.orbits.periodic_orbit`.
+    params, profile, lateral_blocks, creep
+        As in :func:`~dfhunt.wheelset.orbits.periodic_orbit` (``creep`` defaults to the branch's).
     branch : SpeedBranch, optional
         A branch through the fold (:func:`orbit_branch`); computed from
         ``speed_range`` and ``start_speed`` if omitted.
@@ -303,14 +308,16 @@ def fold_orbit(params: WheelsetParameters, profile, branch: SpeedBranch | None =
             raise ValueError("pass `branch` (from orbit_branch) or a `speed_range` (V_min, V_max) to "
                              "compute one.")
         branch = orbit_branch(p, profile, speed_range, start_speed=start_speed,
-                              lateral_blocks=blocks)
+                              lateral_blocks=blocks, creep=creep)
+    elif creep is None:
+        creep = branch.creep
     i = int(np.argmax(branch.speed))
     if not 0 < i < len(branch) - 1:
         raise ValueError(
             f"the branch has no fold inside it: its fastest orbit (V = {branch.speed[i]:.6g} {L}/{T}) "
             "is an end point; widen the speed range of orbit_branch."
         )
-    eq = WheelsetEquations(p, profile, blocks)
+    eq = WheelsetEquations(p, profile, blocks, creep)
     seeds = [branch.orbits[k] for k in (i - 1, i, i + 1)]
     sign = math.copysign(1.0, seeds[1].initial_state[0])
     bounds = sorted(abs(s.initial_state[0]) for s in (seeds[0], seeds[2]))
@@ -336,4 +343,4 @@ def fold_orbit(params: WheelsetParameters, profile, branch: SpeedBranch | None =
                           options={"xatol": ORBIT_FOLD_XTOL_REL * bounds[1]})
     orb = solve(res.x)
     return WheelsetOrbit.from_periodic_orbit(orb, orb.parameter, p, profile, blocks,
-                                             "fold of the branch")
+                                             "fold of the branch", eq.creep)
