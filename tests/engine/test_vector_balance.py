@@ -16,16 +16,9 @@ from scipy.integrate import quad
 from scipy.optimize import brentq
 
 from dfhunt.engine.limit_cycles import find_limit_cycles
-from dfhunt.engine.vector_balance import (
-    DiagonalMap,
-    FunctionMap,
-    RadialMap,
-    VectorLoop,
-    balance_at_amplitudes,
-    balance_at_parameter,
-    perturbed_balance,
-)
-from dfhunt.nonlinearities.saturation import saturation, saturation_gain
+from dfhunt.engine.vector_balance import VectorLoop, balance_at_amplitudes, balance_at_parameter, perturbed_balance
+from dfhunt.engine.vector_maps import DiagonalMap, FunctionMap, RadialMap
+from dfhunt.nonlinearities import saturation, saturation_gain
 
 
 def she(r):
@@ -225,11 +218,11 @@ def test_perturbed_growth_rate_without_vector_map_is_the_critical_eigenvalue():
 
 def test_the_quasi_linear_wheelset_without_vector_map_reproduces_the_closed_form():
     # today's multi-block harmonic balance: det(j w I - A(Y, V)) = 0, the report's V_cr(Y)
-    from dfhunt.wheelset import critical_speed_curve, get_preset, get_profile
-    from dfhunt.wheelset.hunting import SPEED_BRACKET_FACTORS, _QuasiLinearWheelset
+    from dfhunt.wheelset import QuasiLinearWheelset, critical_speed_curve, get_preset, get_profile
+    from dfhunt.wheelset.speed_at_amplitude import SPEED_BRACKET_FACTORS
 
     p, prof = get_preset("garg-base"), get_profile("garg-conical-new")
-    prob = _QuasiLinearWheelset(p, prof, "report", ())
+    prob = QuasiLinearWheelset(p, prof, "report", ())
     loop = VectorLoop(lambda V, Y: (prob.state_matrix(Y, V), None, None), amplitude_scale=0.185)
     Y = np.linspace(0.0, 0.18, 19)
     sol = balance_at_amplitudes(loop, Y, 100.0 * SPEED_BRACKET_FACTORS)

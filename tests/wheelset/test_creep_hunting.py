@@ -11,15 +11,18 @@ import math
 import numpy as np
 import pytest
 
-from dfhunt.wheelset import critical_speed_curve, get_preset, get_profile
-from dfhunt.wheelset.creep import creep_model
-from dfhunt.wheelset.creep_balance import creep_hunting_route, creep_speed_route
-from dfhunt.wheelset.hunting import (
-    _QuasiLinearWheelset,
+from dfhunt.wheelset import (
+    QuasiLinearWheelset,
     bifurcation_diagram,
     critical_speed_at_amplitude,
+    critical_speed_curve,
+    get_preset,
+    get_profile,
     hunting_limit_cycles,
 )
+from dfhunt.wheelset.creep import creep_model
+from dfhunt.wheelset.creep_balance import creep_hunting_route, creep_speed_route
+from dfhunt.wheelset.speed_at_amplitude import SPEED_BRACKET_FACTORS
 
 P = get_preset("garg-base")
 PROF = get_profile("garg-conical-new")
@@ -28,12 +31,12 @@ GRID = np.linspace(0.0, 0.185, 371)
 
 @pytest.fixture(scope="module")
 def problem():
-    return _QuasiLinearWheelset(P, PROF, "sidf", ())
+    return QuasiLinearWheelset(P, PROF, "sidf", ())
 
 
 def test_linear_creep_through_the_vector_balance_is_the_closed_form(problem):
     Y = np.linspace(0.0, 0.18, 13)
-    V, W, valid, _ = creep_speed_route(creep_model("linear"))(problem, Y)
+    V, W, valid, _ = creep_speed_route(creep_model("linear"), SPEED_BRACKET_FACTORS)(problem, Y)
     curve = critical_speed_curve(P, PROF, Y, conicity_df="sidf")
     assert valid.all()
     np.testing.assert_allclose(V, curve.V_cr, rtol=1e-11)
@@ -57,10 +60,10 @@ def test_large_friction_coefficient_tends_to_linear_creep():
     for mu, tol in ((1e3, 2e-4), (1e6, 2e-7)):
         got = critical_speed_at_amplitude(P, PROF, [0.05, 0.12], conicity_df="sidf", creep=f"she:{mu:g}")
         # the saturation factor is 1 - u/3 + ..., u ~ 1/mu
-        np.testing.assert_allclose(got["speed"], lin, rtol=tol)
-        assert not np.allclose(got["speed"], lin, rtol=tol / 1e3)
+        np.testing.assert_allclose(got.speed, lin, rtol=tol)
+        assert not np.allclose(got.speed, lin, rtol=tol / 1e3)
     inf = critical_speed_at_amplitude(P, PROF, [0.05, 0.12], conicity_df="sidf", creep=("she", math.inf))
-    np.testing.assert_allclose(inf["speed"], lin, rtol=1e-12)
+    np.testing.assert_allclose(inf.speed, lin, rtol=1e-12)
 
 
 def test_default_linear_creep_changes_nothing():
@@ -84,8 +87,9 @@ def test_saturated_cycles_at_a_speed_agree_with_the_speed_at_their_amplitude():
     Y = res.amplitude
     back = critical_speed_at_amplitude(P, PROF, Y[:2], conicity_df="sidf", creep="she:0.5")
     # the first two cycles lie on the lowest-speed branch V(Y): it returns 150 ft/s there
-    np.testing.assert_allclose(back["speed"], 150.0, rtol=1e-9)
-    np.testing.assert_allclose(back["frequency"], res.frequency[:2], rtol=1e-9)
+    np.testing.assert_allclose(back.speed, 150.0, rtol=1e-9)
+    np.testing.assert_allclose(back.frequency, res.frequency[:2], rtol=1e-9)
+    assert back.to_dict()["creep"]["mu"] == 0.5
     d = res.to_dict()
     assert d["creep"] == {"law": "she", "mu": 0.5, "mu_defaulted": False, "parameters": {},
                           "note": "creep law she, mu = 0.5"}

@@ -13,9 +13,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from dfhunt.wheelset import get_preset, get_profile
-from dfhunt.wheelset.orbits import periodic_orbit, periodic_orbits
-from dfhunt.wheelset.time_domain import WheelsetEquations, simulate
+from dfhunt.wheelset import get_preset, get_profile, periodic_orbit, periodic_orbits, simulate
+from dfhunt.wheelset.time_domain import WheelsetEquations
 
 P = get_preset("garg-base").replace(k_track=math.inf)
 PROF = get_profile("garg-conical-new")
@@ -116,7 +115,7 @@ def test_unstable_cycle_moves_out_and_softens_as_friction_drops():
     # largest Floquet multiplier falls to about 2.6 by mu = 0.48
     got = {}
     for c in ("linear", "she:3", "she:0.48"):
-        r = periodic_orbits(P, PROF, 150.0, creep=c)
+        r = periodic_orbits(P, PROF, 150.0, creep=c, conicity_df="sidf")
         got[c] = r.orbits[0]
     assert round(got["linear"].amplitude, 4) == 0.1228
     assert round(got["she:3"].amplitude, 4) == 0.1233

@@ -16,7 +16,9 @@ One module per concept (each imports only those listed before it):
 * :mod:`.plant` — :class:`ParametricPlant`, a SISO plant that may depend on the amplitude;
 * :mod:`.evaluator` — :class:`DescribingFunctionEvaluator`, ``N(A, omega)`` of any block, vectorized;
 * :mod:`.limit_cycles` — :func:`find_limit_cycles`, intersections of ``G(j omega)`` with ``-1/N``;
-* :mod:`.periodic` — periodic orbits: shooting, Floquet multipliers, continuation (a sub-package).
+* :mod:`.periodic` — periodic orbits: shooting, Floquet multipliers, continuation (a sub-package);
+* :mod:`.vector_maps` — static vector maps ``phi: R^k -> R^k`` and their first harmonics;
+* :mod:`.vector_balance` — first-harmonic balance of loops ``x' = A x + B phi(C x)``.
 
 Code outside the engine imports from here (``from dfhunt.engine import ...``).
 """
@@ -49,6 +51,15 @@ from .registry import (
     unregister_block,
 )
 from .resolve import ResolvedMap, resolve_map
+from .vector_balance import (
+    BalanceCycles,
+    BalanceSolution,
+    VectorLoop,
+    balance_at_amplitudes,
+    balance_at_parameter,
+    perturbed_balance,
+)
+from .vector_maps import DiagonalMap, FunctionMap, RadialMap, VectorMap
 
 __all__ = [
     "Block",
@@ -83,4 +94,14 @@ __all__ = [
     "continue_periodic_orbits",
     "monodromy_matrix",
     "floquet_multipliers",
+    "VectorMap",
+    "RadialMap",
+    "DiagonalMap",
+    "FunctionMap",
+    "VectorLoop",
+    "BalanceSolution",
+    "BalanceCycles",
+    "balance_at_amplitudes",
+    "balance_at_parameter",
+    "perturbed_balance",
 ]

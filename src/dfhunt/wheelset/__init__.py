@@ -14,7 +14,9 @@ Built on the generic engine (:mod:`dfhunt.engine`) and the block library
   :mod:`.bifurcation` — the bifurcation diagram, Hopf point and folds;
 * :mod:`.time_domain` — the nonlinear equations; :mod:`.orbits` — exact periodic
   orbits; :mod:`.speed_branch` — their continuation in speed and fold;
-  :mod:`.df_accuracy` — describing functions against exact orbits.
+  :mod:`.df_accuracy` — describing functions against exact orbits;
+* :mod:`.creep` — creep laws and the creep model (law, friction coefficient);
+  :mod:`.creep_balance` — the wheelset with creep saturation as a vector harmonic balance.
 
 Case studies built on these (the Law & Brand flange study, ...) live one layer up,
 in :mod:`dfhunt.studies`.
@@ -22,6 +24,16 @@ in :mod:`dfhunt.studies`.
 
 from .bifurcation import BifurcationDiagram, Fold, bifurcation_diagram
 from .closed_form import CriticalSpeedCurve, critical_speed_curve, hunting_condition
+from .creep import (
+    CreepLaw,
+    CreepModel,
+    FunctionCreepLaw,
+    available_creep_laws,
+    creep_model,
+    get_creep_law,
+    register_creep_law,
+    unregister_creep_law,
+)
 from .df_accuracy import DFAccuracyTable, DFComparison, describing_function_accuracy
 from .flange import flange_contact
 from .hunting import HUNTING_METHODS, HuntingCycle, HuntingLimitCycles, hunting_limit_cycles
@@ -64,4 +76,6 @@ __all__ = [
     "WheelsetOrbit", "WheelsetOrbits", "guess_state", "periodic_orbit", "periodic_orbits",
     "SpeedBranch", "fold_orbit", "orbit_branch",
     "DFComparison", "DFAccuracyTable", "describing_function_accuracy",
+    "CreepLaw", "FunctionCreepLaw", "CreepModel", "creep_model", "available_creep_laws", "get_creep_law",
+    "register_creep_law", "unregister_creep_law",
 ]
