@@ -121,3 +121,13 @@ def test_bifurcation_with_saturation_stability_and_speed_table_agree():
     assert row["stable"] == list(at.stable[:len(row["stable"])])
     kinds = [f.kind for f in d.folds]
     assert kinds == ["maximum", "minimum"]
+
+
+def test_peak_modulus_is_the_largest_input_over_the_cycle():
+    from dfhunt.wheelset.creep_balance import peak_modulus
+
+    rng = np.random.default_rng(2)
+    t = np.linspace(0.0, 2 * np.pi, 200001)
+    for V in rng.normal(size=(5, 2)) + 1j * rng.normal(size=(5, 2)):
+        brute = np.max(np.linalg.norm(np.real(V[:, None] * np.exp(1j * t)), axis=0))
+        assert peak_modulus(V) == pytest.approx(brute, rel=1e-9)

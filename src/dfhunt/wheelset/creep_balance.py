@@ -29,7 +29,7 @@ from ..engine.vector_balance import VectorLoop, balance_at_amplitudes, balance_a
 from ..engine.vector_maps import RadialMap
 from .plant import Wheelset
 
-__all__ = ["creep_loop", "creep_hunting_route", "creep_speed_route", "creep_saturation_map",
+__all__ = ["creep_loop", "creep_hunting_route", "creep_speed_route", "creep_saturation_map", "peak_modulus",
            "REFUSED_ROUTES"]
 
 #: Routes that cannot include creep saturation, with the one-line reason they refuse it.
@@ -85,6 +85,17 @@ def creep_loop(problem, creep) -> VectorLoop:
                       name=f"wheelset with creep {creep.label}")
 
 
+def peak_modulus(V) -> float:
+    """``max_theta |Re(V e^{j theta})|`` of a phasor vector: the ellipse's semi-major axis.
+
+    For the creep loop's map input, the largest linear creep force over the cycle as a
+    multiple of the normalising force (``mu N``; ``N`` for linear creep).
+    """
+    a, b = np.real(V), np.imag(V)
+    c0 = 0.5 * (a @ a + b @ b)
+    return float(np.sqrt(c0 + math.hypot(0.5 * (a @ a - b @ b), a @ b)))
+
+
 def _yaw(states):
     psi = states[:, 2] / states[:, 0].real
     return np.abs(psi), np.angle(psi)
@@ -103,11 +114,10 @@ def creep_hunting_route(creep):
         for c in res.cycles:
             X = c["states"][None, :]
             ya, yp = _yaw(X)
-            u = np.abs(c["map_input"])
             out.append({"amplitude": c["amplitude"], "frequency": c["frequency"], "stable": c["stable"],
                         "residual": c["residual"], "yaw_amplitude": float(ya[0]) * c["amplitude"],
                         "yaw_phase": float(yp[0]), "growth_slope": c["growth_slope"],
-                        "peak_creep_force": float(np.sqrt(np.sum(u * u)))})
+                        "peak_creep_force": peak_modulus(c["map_input"])})
         return out
 
     return route
