@@ -1,11 +1,27 @@
 """Shared machinery of result objects.
 
-Every compute function in dfhunt returns a frozen dataclass.  Tabular results
-(one row per amplitude, speed, ...) derive from :class:`TabularResult`, which
-supplies ``to_dict()`` (JSON-safe: complex numbers split into real/imag,
-``units`` mapping included) and ``to_csv(path)`` (a ``# units:`` comment line,
-a header, one row per entry).  Plotting lives in :mod:`dfhunt.plotting`; the
-``plot()`` methods of results only forward there.
+Every compute function in dfhunt returns a frozen dataclass deriving from
+:class:`Result`, which gives it the same protocol:
+
+* ``to_dict()`` — JSON-safe (complex numbers split into real/imag, NaN/inf as
+  ``None``, a ``units`` mapping included);
+* ``columns()``, ``to_csv(path)`` — the result as one table: a ``# units:``
+  comment line, a header, one row per entry (a record is a one-row table);
+* ``to_pandas()`` — the same table as a :class:`pandas.DataFrame` (pandas is
+  optional and imported only here; ``DataFrame.attrs["units"]`` holds the units);
+* a short ``repr`` (a few lines: what the result is, its setting, its table's
+  shape and its scalar fields) — the arrays are attributes, ``columns()`` and
+  ``to_pandas()``, never dumped by ``print(result)``;
+* ``setting`` — the preset, profile and extra blocks (e.g. the flange) it was
+  computed with, as one line, which plots use as their title;
+* ``plot()`` — forwards to :mod:`dfhunt.plotting` and returns a
+  :class:`dfhunt.plotting.PlotHandle`; a result without a picture says why in
+  :attr:`Result.no_plot_reason`.
+
+The kinds: :class:`TabularResult` (equal-length columns, one row per amplitude,
+speed, ...), :class:`RecordResult` (one row: a cycle, a fold) and
+:class:`ResultCollection` (a table whose rows are records: the cycles or orbits
+found at one speed).
 """
 
 from __future__ import annotations
@@ -19,7 +35,16 @@ from typing import Any, ClassVar, Mapping
 
 import numpy as np
 
-__all__ = ["TabularResult", "RecordResult", "to_jsonable", "write_text_safely", "describe_blocks"]
+__all__ = [
+    "Result", "RecordResult", "TabularResult", "ResultCollection", "to_jsonable",
+    "write_text_safely", "describe_blocks", "describe_block", "describe_setting", "require_pandas",
+    "REPR_MAX_LINES", "REPR_WIDTH",
+]
+
+#: Most lines ``repr`` of a result prints (the arrays are attributes, never printed).
+REPR_MAX_LINES = 8
+#: Width (characters) ``repr`` of a result wraps its lines at.
+REPR_WIDTH = 100
 
 
 def to_jsonable(value: Any) -> Any:
@@ -66,6 +91,53 @@ def describe_blocks(blocks) -> list:
     return out
 
 
+def describe_block(block) -> str:
+    """One line naming an extra block, with its parameters and units.
+
+    A deadband spring with a ``clearance`` and a ``stiffness`` (the flange contact of
+    :func:`dfhunt.wheelset.flange_contact`) reads ``flange: clearance 0.03 ft,
+    k_f 2e+05 lbf/ft``; another block is named by its ``name`` (a callable by its
+    ``__name__``).
+
+    Examples
+    --------
+    >>> from dfhunt.nonlinearities import deadband_spring
+    >>> describe_block(deadband_spring(0.03, 2e5, units={"input": "ft", "output": "lbf"}))
+    'flange: clearance 0.03 ft, k_f 2e+05 lbf/ft'
+    """
+    if hasattr(block, "clearance") and hasattr(block, "stiffness"):
+        units = getattr(block, "units", {}) or {}
+        length, force = units.get("input", ""), units.get("output", "")
+        k_unit = f" {force}/{length}" if force and length else ""
+        text = f"flange: clearance {block.clearance:g}{' ' + length if length else ''}, " \
+               f"k_f {block.stiffness:g}{k_unit}"
+        series = getattr(block, "series_stiffness", math.inf)
+        if math.isfinite(series):
+            text += f", in series with {series:g}{k_unit}"
+        return text
+    return str(getattr(block, "name", None) or getattr(block, "__name__", type(block).__name__))
+
+
+def describe_setting(params=None, profile=None, blocks=()) -> str:
+    """``'preset / profile / extra blocks'``: what a result was computed with, in one line.
+
+    Any of the three may be absent; the parts present are joined by `` / ``.
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset import get_preset, get_profile
+    >>> describe_setting(get_preset("garg-base"), get_profile("garg-conical-new"))
+    'garg-base / garg-conical-new'
+    """
+    parts = []
+    if params is not None:
+        parts.append(getattr(params, "name", "") or "custom parameters")
+    if profile is not None:
+        parts.append(str(getattr(profile, "name", "") or type(profile).__name__))
+    parts += [describe_block(b) for b in (blocks or ())]
+    return " / ".join(parts)
+
+
 def write_text_safely(path, text: str, *, overwrite: bool = False) -> str:
     """Write ``text`` to ``path``; refuse to replace an existing file unless ``overwrite``.
 
@@ -83,15 +155,164 @@ def write_text_safely(path, text: str, *, overwrite: bool = False) -> str:
     return path
 
 
-class RecordResult:
-    """Mixin for small frozen dataclass records (one cycle, one fold): ``to_dict()`` of all fields."""
+def require_pandas(what: str = "to_pandas()"):
+    """Import pandas (an optional dependency) or raise a one-line ``ImportError`` saying how to get it."""
+    try:
+        import pandas
+    except ImportError:
+        raise ImportError(
+            f"{what} needs pandas, which is not installed: pip install pandas "
+            "(to_dict() and to_csv() work without it)."
+        ) from None
+    return pandas
+
+
+class Result:
+    """Base of every dfhunt result: the table protocol, ``to_pandas``, a short ``repr``, ``setting``.
+
+    A subclass provides ``to_dict()`` and ``columns()`` (name -> equal-length 1-D
+    arrays); :meth:`to_csv`, :meth:`to_pandas` and ``repr`` follow.  Dataclass
+    results are declared ``@dataclass(frozen=True, repr=False)`` so that the
+    short ``repr`` below replaces the dataclass one (which prints every array).
+    """
+
+    #: Why the result has no ``plot()`` (None: it has one).
+    no_plot_reason: ClassVar[str | None] = None
+    #: What ``repr`` calls a row of the table.
+    _row_noun: ClassVar[str] = "rows"
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """The result as a table: column name -> 1-D array, all of one length."""
+        raise NotImplementedError(f"{type(self).__name__} does not define columns()")
+
+    def column_units(self) -> dict[str, str]:
+        """Unit of every column of :meth:`columns` ('' when it has none)."""
+        units = getattr(self, "units", None) or {}
+        return {k: str(units.get(k, "")) for k in self.columns()}
+
+    @property
+    def setting(self) -> str:
+        """The preset, profile and extra blocks the result was computed with, in one line
+        (``''`` for a result of the generic engine); plots use it as their title."""
+        return describe_setting(getattr(self, "params", None), getattr(self, "profile", None),
+                                getattr(self, "lateral_blocks", ()))
+
+    def to_csv(self, path=None, *, overwrite: bool = False) -> str:
+        """Write the table as CSV, preceded by a ``# units:`` comment line.
+
+        Complex columns are written as two columns ``<name>_real``, ``<name>_imag``;
+        booleans as ``true``/``false``; floats with every digit (``repr``).
+
+        Parameters
+        ----------
+        path : str or path-like, optional
+            Destination.  If omitted the CSV text is returned and nothing is written.
+        overwrite : bool, default False
+            Replace an existing file.  Without it an existing file raises
+            ``FileExistsError``: nothing a user wrote is silently lost.
+
+        Returns
+        -------
+        str
+            The CSV text.
+        """
+        cols = self.columns()
+        units = self.column_units()
+        buf = io.StringIO()
+        buf.write("# units: " + ", ".join(f"{k}={units.get(k, '')}" for k in cols) + "\n")
+        writer = csv.writer(buf, lineterminator="\n")
+        names = list(cols)
+        cplx = {k: np.iscomplexobj(cols[k]) for k in names}
+        header = []
+        for k in names:
+            header += [f"{k}_real", f"{k}_imag"] if cplx[k] else [k]
+        writer.writerow(header)
+        n = len(next(iter(cols.values()))) if cols else 0
+        for i in range(n):  # formatting rows of text: no numerics here
+            row = []
+            for k in names:
+                v = cols[k][i]
+                row += [_fmt(v.real), _fmt(v.imag)] if cplx[k] else [_fmt(v)]
+            writer.writerow(row)
+        text = buf.getvalue()
+        if path is not None:
+            write_text_safely(path, text, overwrite=overwrite)
+        return text
+
+    def to_pandas(self):
+        """The table of :meth:`columns` as a :class:`pandas.DataFrame` (one column each).
+
+        ``frame.attrs["units"]`` maps every column to its unit and ``frame.attrs["result"]``
+        names the result class.  Complex columns stay complex.  pandas is optional:
+        without it this raises ``ImportError`` saying ``pip install pandas``.
+        """
+        pd = require_pandas(f"{type(self).__name__}.to_pandas()")
+        cols = self.columns()
+        frame = pd.DataFrame({k: np.asarray(v) for k, v in cols.items()})
+        frame.attrs["units"] = self.column_units()
+        frame.attrs["result"] = type(self).__name__
+        return frame
+
+    # -- repr --------------------------------------------------------------------------
+    def _repr_fields(self) -> list[tuple[str, Any]]:
+        """``(name, value)`` of the fields ``repr`` shows: the dataclass fields declared with
+        ``repr=True``, except the table's columns, ``units`` and private ones."""
+        if not dataclasses.is_dataclass(self):
+            return []
+        skip = set(getattr(type(self), "_columns", ())) | set(self.columns()) | {"units"}
+        out = []
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            column_group = isinstance(v, Mapping) and any(isinstance(x, np.ndarray) for x in v.values())
+            if f.repr and f.name not in skip and not f.name.startswith("_") and not column_group:
+                out.append((f.name, v))
+        return out
+
+    def _repr_table(self) -> tuple[int, list[str]] | None:
+        """``(rows, column names)`` shown by ``repr``, or None for a result shown as a record."""
+        cols = self.columns()
+        n = len(next(iter(cols.values()))) if cols else 0
+        return n, list(cols)
+
+    def _repr_rows(self) -> list[str]:
+        """Extra lines of ``repr`` (a collection shows its first records)."""
+        return []
+
+    def _repr_items(self) -> list[str]:
+        units = getattr(self, "units", None) or {}
+        return [f"{k}={_format_value(v, units.get(k, ''))}" for k, v in self._repr_fields()]
+
+    def __repr__(self) -> str:
+        items = self._repr_items()
+        return _summary_repr(type(self).__name__, self.setting, self._repr_table(), self._row_noun,
+                            items, self._repr_rows())
+
+
+class RecordResult(Result):
+    """Mixin for small frozen dataclass records (one cycle, one fold): ``to_dict()`` of all
+    fields; the table is one row of the scalar fields."""
+
+    no_plot_reason: ClassVar[str | None] = (
+        "a single record (one row of a result's table): plot the result it belongs to")
 
     def to_dict(self) -> dict:
         """JSON-safe dictionary of every field (complex split into real/imag)."""
         return {f.name: to_jsonable(getattr(self, f.name)) for f in dataclasses.fields(self)}
 
+    def columns(self) -> dict[str, np.ndarray]:
+        """One row: every scalar field (number, bool, str, None), in field order."""
+        out = {}
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            if v is None or isinstance(v, (bool, int, float, complex, str, np.generic)):
+                out[f.name] = np.array([np.nan if v is None else v])
+        return out
 
-class TabularResult:
+    def _repr_table(self):
+        return None
+
+
+class TabularResult(Result):
     """Mixin for frozen dataclass results that hold equal-length columns.
 
     Subclasses set ``_columns`` (attribute names exported as columns, in order)
@@ -120,49 +341,66 @@ class TabularResult:
         data["units"] = dict(getattr(self, "units", {}))
         return data
 
-    def to_csv(self, path=None, *, overwrite: bool = False) -> str:
-        """Write the table as CSV, preceded by a ``# units:`` comment line.
 
-        Parameters
-        ----------
-        path : str or path-like, optional
-            Destination.  If omitted the CSV text is returned and nothing is written.
-        overwrite : bool, default False
-            Replace an existing file.  Without it an existing file raises
-            ``FileExistsError``: nothing a user wrote is silently lost.
+class ResultCollection(TabularResult):
+    """A table whose rows are records: the cycles (or orbits) found at one speed.
 
-        Returns
-        -------
-        str
-            The CSV text.
-        """
-        cols = self.columns()
-        units = getattr(self, "units", {})
-        buf = io.StringIO()
-        buf.write("# units: " + ", ".join(f"{k}={units.get(k, '')}" for k in cols) + "\n")
-        writer = csv.writer(buf, lineterminator="\n")
-        names = list(cols)
-        expanded_names = []
-        for k in names:
-            if np.iscomplexobj(cols[k]):
-                expanded_names += [f"{k}_real", f"{k}_imag"]
-            else:
-                expanded_names.append(k)
-        writer.writerow(expanded_names)
-        n = len(next(iter(cols.values()))) if cols else 0
-        for i in range(n):
-            row = []
-            for k in names:
-                v = cols[k][i]
-                if np.iscomplexobj(cols[k]):
-                    row += [_fmt(v.real), _fmt(v.imag)]
-                else:
-                    row.append(_fmt(v))
-            writer.writerow(row)
-        text = buf.getvalue()
-        if path is not None:
-            write_text_safely(path, text, overwrite=overwrite)
-        return text
+    A subclass names the tuple field holding the records in ``_items`` and the
+    record attributes exported as columns in ``_columns``.  The collection is a
+    sequence of its records (``len``, iteration, indexing) and every column is an
+    attribute: ``result.amplitude`` is the array of the records' amplitudes
+    (dtype from ``_column_dtypes``, else inferred; float when empty).
+    """
+
+    #: Name of the tuple field holding the records.
+    _items: ClassVar[str] = "cycles"
+    #: dtype of columns that must keep theirs when the collection is empty.
+    _column_dtypes: ClassVar[Mapping[str, type]] = {"stable": bool}
+
+    @property
+    def _row_noun(self) -> str:
+        return self._items
+
+    def _records(self) -> tuple:
+        return object.__getattribute__(self, type(self)._items)
+
+    def __getattr__(self, name):
+        # only called when normal lookup fails: the columns as arrays over the records
+        cls = type(self)
+        if name in cls._columns:
+            records = object.__getattribute__(self, cls._items)
+            values = [getattr(r, name) for r in records]
+            dtype = cls._column_dtypes.get(name, None if values else float)
+            return np.array(values, dtype=dtype)
+        raise AttributeError(f"{cls.__name__!r} object has no attribute {name!r}")
+
+    def __len__(self):
+        return len(self._records())
+
+    def __iter__(self):
+        return iter(self._records())
+
+    def __getitem__(self, i):
+        return self._records()[i]
+
+    def _repr_fields(self):
+        return [(k, v) for k, v in super()._repr_fields() if k != type(self)._items]
+
+    def _repr_rows(self) -> list[str]:
+        """One line per record: ``[i] column=value unit, ...`` (as many columns as fit)."""
+        units = getattr(self, "units", None) or {}
+        rows = []
+        for i, r in enumerate(self._records()):
+            items = [f"{k}={_format_value(getattr(r, k), units.get(k, ''))}"
+                     for k in type(self)._columns]
+            line = f"[{i}]"
+            for it in items:
+                if len(line) + len(it) + 2 > REPR_WIDTH - 6:
+                    line += ", ..."
+                    break
+                line += (" " if line.endswith("]") else ", ") + it
+            rows.append(line)
+        return rows
 
 
 def _fmt(v) -> str:
@@ -171,3 +409,88 @@ def _fmt(v) -> str:
     if isinstance(v, (float, np.floating)):
         return repr(float(v))
     return str(v)
+
+
+# -- the text of repr ------------------------------------------------------------------
+#: Arrays with at most this many entries are printed by ``repr``; longer ones by their shape.
+_REPR_ARRAY_ITEMS = 4
+#: Strings longer than this are cut by ``repr``.
+_REPR_STRING_CHARS = 60
+
+
+def _format_value(value, unit: str = "") -> str:
+    """A field's value for ``repr``: numbers to 6 digits (with ``unit``), arrays and
+    tuples by their size, mappings by their keys."""
+    u = f" {unit}" if unit and unit != "1" else ""
+    if value is None or isinstance(value, (bool, np.bool_)):
+        return str(None if value is None else bool(value))
+    if isinstance(value, (int, np.integer)):
+        return f"{int(value)}{u}"
+    if isinstance(value, (float, np.floating)):
+        return f"{float(value):.6g}{u}"
+    if isinstance(value, (complex, np.complexfloating)):
+        return f"{complex(value):.4g}{u}"
+    if isinstance(value, str):
+        cut = value if len(value) <= _REPR_STRING_CHARS else value[:_REPR_STRING_CHARS - 3] + "..."
+        return repr(cut)
+    if isinstance(value, np.ndarray):
+        if value.ndim == 1 and value.size <= _REPR_ARRAY_ITEMS and value.dtype.kind in "biufc":
+            return "[" + ", ".join(_format_value(v) for v in value.tolist()) + "]" + u
+        return f"<array {value.shape}>"
+    if isinstance(value, (tuple, list)):
+        if not value:
+            return "()"
+        if all(isinstance(v, Result) for v in value):
+            kinds = sorted({type(v).__name__ for v in value})
+            return f"<{len(value)} {'/'.join(kinds)}>"
+        if len(value) <= _REPR_ARRAY_ITEMS and all(
+                v is None or isinstance(v, (bool, int, float, str, np.generic)) for v in value):
+            return "(" + ", ".join(_format_value(v) for v in value) + ("," if len(value) == 1 else "") + ")"
+        return f"<{len(value)} items>"
+    if isinstance(value, Mapping):
+        keys = list(value)
+        more = ", ..." if len(keys) > _REPR_ARRAY_ITEMS else ""
+        return "{" + ", ".join(map(str, keys[:_REPR_ARRAY_ITEMS])) + more + "}"
+    name = getattr(value, "name", None)
+    return repr(name) if isinstance(name, str) and name else f"<{type(value).__name__}>"
+
+
+def _wrap(items: list[str], width: int, indent: str) -> list[str]:
+    """Join ``items`` with ', ' into lines of at most ``width`` characters, never splitting one."""
+    lines, cur = [], ""
+    for it in items:
+        piece = it if not cur else ", " + it
+        if cur and len(indent) + len(cur) + len(piece) > width:
+            lines.append(indent + cur + ",")
+            cur = it
+        else:
+            cur += piece
+    if cur:
+        lines.append(indent + cur)
+    return lines
+
+
+def _summary_repr(name: str, setting: str, table, noun: str, items: list[str],
+                  rows: list[str]) -> str:
+    """The text of ``repr(result)``: at most :data:`REPR_MAX_LINES` lines of :data:`REPR_WIDTH`."""
+    if table is None and not rows:  # a record: Name(field=value, ...)
+        one = f"{name}({', '.join(items)})"
+        if len(one) <= REPR_WIDTH:
+            return one
+    head = name + (f" ({setting})" if setting else "")
+    if table is not None:
+        n, cols = table
+        head += f": {n} {noun}"
+        if cols:
+            head += f" x {len(cols)} columns ("
+            for k, c in enumerate(cols):
+                rest = ")" if k == len(cols) - 1 else ", ...)"
+                if k and len(head) + len(c) + len(rest) + 2 > REPR_WIDTH:
+                    head += ", ...)"
+                    break
+                head += (", " if k else "") + c + (")" if k == len(cols) - 1 else "")
+    lines = [head] + _wrap(items, REPR_WIDTH, "  ")
+    lines += ["  " + (r if len(r) <= REPR_WIDTH - 2 else r[:REPR_WIDTH - 5] + "...") for r in rows]
+    if len(lines) > REPR_MAX_LINES:
+        lines = lines[:REPR_MAX_LINES - 1] + [f"  ... ({len(lines) - REPR_MAX_LINES + 1} more lines)"]
+    return "\n".join(lines)

@@ -14,7 +14,7 @@ from .block import as_block
 __all__ = ["DescribingFunctionCurve", "describing_function_curve"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class DescribingFunctionCurve(TabularResult):
     """Result of :func:`describing_function_curve`: ``N(A)`` of one block on an amplitude grid.
 

@@ -226,7 +226,7 @@ def _as_table(delta_r) -> DeltaRTable:
     )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class EquivalentConicity(TabularResult):
     """Equivalent conicity against amplitude.
 

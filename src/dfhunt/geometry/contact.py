@@ -213,7 +213,7 @@ def gauge_point(rail: ProfileData, depth: float = 14.0) -> tuple[float, float]:
     return float(y_gp), float(level)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class ContactGeometry(TabularResult):
     """Rigid contact geometry against the wheelset's lateral displacement.
 

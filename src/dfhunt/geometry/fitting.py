@@ -31,7 +31,7 @@ from numpy.polynomial import legendre as L
 from numpy.polynomial import polynomial as P
 
 from .._validation import check_kwargs, check_positive
-from ..results import TabularResult
+from ..results import Result, TabularResult
 
 __all__ = ["fit_profile", "ProfileFit", "fit_profile_spline", "SplineFit", "FIT_BASES"]
 
@@ -42,6 +42,8 @@ FIT_BASES = {
 }
 #: Largest degree tried by automatic selection.
 MAX_AUTO_DEGREE = 30
+#: Spacing (mm) of the samples of a smoothing-spline fit in its table and its plot.
+SPLINE_TABLE_STEP = 0.1
 
 
 def _points(profile, z):
@@ -70,7 +72,7 @@ def _resample(fit, kind: str, step: float, name: str):
                        notes=(f"resampled from a {type(fit).__name__} every {(b - a) / n:g} mm",))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class ProfileFit(TabularResult):
     """A least-squares polynomial fit of a profile, with the table of candidate degrees.
 
@@ -275,8 +277,8 @@ def fit_profile(profile, z=None, *, degree="auto", basis: str = "chebyshev", dom
     )
 
 
-@dataclass(frozen=True)
-class SplineFit:
+@dataclass(frozen=True, repr=False)
+class SplineFit(Result):
     """A cubic smoothing-spline fit of a profile (the piecewise alternative).
 
     Attributes
@@ -310,6 +312,27 @@ class SplineFit:
         """The fitted curve resampled every ``step`` mm as :class:`ProfileData` (e.g. a smoothed
         wheel for :func:`~dfhunt.geometry.contact_geometry`)."""
         return _resample(self, kind, step, name)
+
+    def columns(self) -> dict:
+        """The fitted curve sampled every :data:`SPLINE_TABLE_STEP` mm over its domain:
+        ``y``, ``z`` (mm) and ``slope`` (1)."""
+        a, b = self.domain
+        n = max(int(round((b - a) / SPLINE_TABLE_STEP)), 1)
+        y = np.linspace(a, b, n + 1)
+        return {"y": y, "z": np.asarray(self(y), dtype=float),
+                "slope": np.asarray(self.slope(y), dtype=float)}
+
+    def column_units(self) -> dict:
+        return {"y": "mm", "z": "mm", "slope": "1"}
+
+    def plot(self, ax=None, **kwargs):
+        """The fitted curve (resampled, :meth:`to_profile_data`); see
+        :func:`dfhunt.plotting.geometry.profile_plot`."""
+        from ..plotting.geometry import profile_plot
+
+        kwargs.setdefault("labels", [f"smoothing spline{' ' + self.name if self.name else ''}"])
+        return profile_plot(self.to_profile_data(step=SPLINE_TABLE_STEP, name=self.name), ax=ax,
+                            **kwargs)
 
     def to_dict(self) -> dict:
         """JSON-safe summary."""

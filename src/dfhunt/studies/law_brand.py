@@ -45,7 +45,7 @@ from typing import Callable, ClassVar, Mapping
 import numpy as np
 
 from .._validation import check_finite, check_kwargs, check_positive
-from ..results import TabularResult, to_jsonable
+from ..results import RecordResult, TabularResult, to_jsonable
 from ..wheelset.bifurcation import BifurcationDiagram, bifurcation_diagram
 from ..wheelset.closed_form import CriticalSpeedCurve, critical_speed_curve
 from ..wheelset.df_accuracy import conicity_dfs
@@ -123,9 +123,12 @@ def law_brand_profile(a3: float, *, a1: float = LAW_BRAND_A1,
     return PolynomialProfile((0.0, a1, 0.0, a3), (-lim, lim), "ft", f"law-brand-cubic:{a3:g}")
 
 
-@dataclass(frozen=True)
-class FlangeCase:
+@dataclass(frozen=True, repr=False)
+class FlangeCase(RecordResult):
     """One case of the study: a cubic, with or without the flange, one conicity variant.
+
+    A record: its table (``to_csv``, ``to_pandas``) is one row of the scalar fields;
+    :meth:`plot` draws its bifurcation diagram.
 
     Attributes
     ----------
@@ -163,6 +166,17 @@ class FlangeCase:
     climb_speed: float
     climb_amplitude: float
     climb_at: str
+
+    no_plot_reason = None
+
+    @property
+    def setting(self) -> str:
+        """The study's preset, this case's cubic and, with ``flange``, the flange (one line)."""
+        return self.diagram.setting
+
+    def plot(self, ax=None, **kwargs):
+        """The case's bifurcation diagram; see :func:`dfhunt.plotting.bifurcation.bifurcation_plot`."""
+        return self.diagram.plot(ax=ax, **kwargs)
 
     def to_dict(self) -> dict:
         """JSON-safe summary (no curve or diagram; use their own ``to_dict``)."""
@@ -208,7 +222,7 @@ def _flange_branch(diagram: BifurcationDiagram, clearance: float, curve_at_clear
     return nan
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class FlangeStudy(TabularResult):
     """Result of :func:`flange_study`: one row per (a3, flange, conicity variant).
 

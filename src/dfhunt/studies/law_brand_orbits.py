@@ -90,7 +90,7 @@ def flange_branch_accuracy(study: FlangeStudy, a3: float, speeds=None, *,
                                         progress=progress, rtol=rtol, atol=atol)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class FlangeBranchComparison(DFComparison):
     """Exact orbits along a branch against the describing-function cycles at the same speeds.
 

@@ -37,7 +37,7 @@ FOLD_SLOPE_REL_STEP = 1e-6
 DIAGRAM_FOLD_XTOL_REL = 1e-10
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Fold(RecordResult):
     """A fold (saddle-node of cycles) of the bifurcation diagram: ``dV/dY = 0``.
 
@@ -59,7 +59,7 @@ class Fold(RecordResult):
     kind: str
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class BifurcationDiagram(TabularResult):
     """Result of :func:`bifurcation_diagram`: limit-cycle amplitude against speed.
 

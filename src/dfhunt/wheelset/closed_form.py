@@ -104,7 +104,7 @@ def hunting_condition(params: WheelsetParameters, conicity, lateral_stiffness=0.
     }
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class CriticalSpeedCurve(TabularResult):
     """Result of :func:`critical_speed_curve`: the report's ``V_cr(Y1)`` scheme, one row per amplitude.
 

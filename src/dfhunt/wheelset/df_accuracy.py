@@ -81,7 +81,7 @@ def pair_prediction(amplitude: float, stable: bool, predicted_amplitudes, predic
     return int(np.argmin(err))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class DFComparison(TabularResult):
     """Exact orbits against describing-function cycles, one row per exact orbit (base class).
 
@@ -150,6 +150,13 @@ class DFComparison(TabularResult):
                 "rms_frequency_error": rms(ef), "max_frequency_error": peak(ef),
                 "compared": int(ok.sum()), "missed": int((~ok).sum())}
 
+    def plot(self, ax=None, **kwargs):
+        """Amplitude against speed, exact and predicted, and the errors; see
+        :func:`dfhunt.plotting.orbits.accuracy_plot`."""
+        from ..plotting.orbits import accuracy_plot
+
+        return accuracy_plot(self, ax=ax, **kwargs)
+
     @staticmethod
     def prediction_units(variants, length: str, frequency: str) -> dict:
         """Units of the per-describing-function columns."""
@@ -165,7 +172,7 @@ class DFComparison(TabularResult):
         return {v: (a - exact) / exact for v, a in predicted.items()}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class DFAccuracyTable(DFComparison):
     """Result of :func:`describing_function_accuracy`: a :class:`DFComparison` over a speed grid.
 
@@ -224,13 +231,6 @@ class DFAccuracyTable(DFComparison):
             f"missed cycles {s[b]['missed']} vs {s[w]['missed']}, spurious {s[b]['spurious']} vs "
             f"{s[w]['spurious']}."
         )
-
-    def plot(self, ax=None, **kwargs):
-        """Amplitude against speed, exact and predicted; see
-        :func:`dfhunt.plotting.orbits.accuracy_plot`."""
-        from ..plotting.orbits import accuracy_plot
-
-        return accuracy_plot(self, ax=ax, **kwargs)
 
 
 def _continue_to(eq, orbit: WheelsetOrbit, V, params, profile, blocks):

@@ -31,7 +31,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .._validation import check_choice, check_finite, check_kwargs, check_positive
-from ..results import to_jsonable
+from ..results import RecordResult, to_jsonable
 from .closed_form import hunting_condition
 from .parameters import WheelsetParameters
 from .plant import Wheelset
@@ -44,9 +44,11 @@ EIGEN_XTOL_REL = 1e-14
 EIGEN_BRACKET_FACTORS = np.geomspace(1e-3, 1e3, 61)
 
 
-@dataclass(frozen=True)
-class LinearStability:
+@dataclass(frozen=True, repr=False)
+class LinearStability(RecordResult):
     """Linear stability boundary of a wheelset on a cone.
+
+    A record: its table (``to_csv``, ``to_pandas``) is one row.
 
     Attributes
     ----------
@@ -73,6 +75,9 @@ class LinearStability:
     method: str
     stable_at_all_speeds: bool
     units: Mapping[str, str] = field(default_factory=dict)
+
+    no_plot_reason = ("three numbers for one cone (critical speed and two frequencies); for a "
+                      "picture plot critical_speed_curve or bifurcation_diagram")
 
     def to_dict(self) -> dict:
         """JSON-safe dictionary with a ``units`` mapping."""

@@ -40,7 +40,7 @@ from .time_domain import WheelsetEquations
 __all__ = ["SpeedBranch", "orbit_branch", "fold_orbit", "BRANCH_STEP", "BRANCH_MAX_STEP_FACTOR",
            "BRANCH_MIN_AMPLITUDE_FRACTION", "BRANCH_MAX_POINTS", "ORBIT_FOLD_XTOL_REL"]
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class SpeedBranch(TabularResult):
     """A family of exact orbits followed in the speed (result of :func:`orbit_branch`).
 

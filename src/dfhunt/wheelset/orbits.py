@@ -35,7 +35,7 @@ import numpy as np
 
 from .._validation import check_kwargs, check_positive
 from ..engine.periodic import DEFAULT_ATOL, DEFAULT_RTOL, PeriodicOrbit, shoot_periodic_orbit
-from ..results import TabularResult, describe_blocks, to_jsonable
+from ..results import ResultCollection, TabularResult, describe_blocks, to_jsonable
 from .hunting import hunting_limit_cycles
 from .parameters import WheelsetParameters
 from .plant import STATE_NAMES
@@ -73,7 +73,7 @@ def rigid_track(params: WheelsetParameters) -> WheelsetParameters:
 
 
 # -- results ----------------------------------------------------------------------------------
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class WheelsetOrbit(TabularResult):
     """An exact periodic orbit (hunting limit cycle) of the nonlinear wheelset equations.
 
@@ -186,9 +186,13 @@ def _orbit_units(params):
             "trivial_multiplier_error": "1"}
 
 
-@dataclass(frozen=True)
-class WheelsetOrbits:
+@dataclass(frozen=True, repr=False)
+class WheelsetOrbits(ResultCollection):
     """All exact periodic orbits found at one speed (result of :func:`periodic_orbits`).
+
+    A sequence of :class:`WheelsetOrbit` (``len``, ``result[i]``, iteration); the table
+    (``columns``, ``to_csv``) is one row per orbit, and every column is an attribute
+    (``result.amplitude``, ``result.stable`` ...).
 
     Attributes
     ----------
@@ -210,14 +214,12 @@ class WheelsetOrbits:
     units: Mapping[str, str] = field(default_factory=dict)
     lateral_blocks: tuple = field(default=(), repr=False)
 
-    def __len__(self):
-        return len(self.orbits)
-
-    def __iter__(self):
-        return iter(self.orbits)
-
-    def __getitem__(self, i):
-        return self.orbits[i]
+    _items: ClassVar[str] = "orbits"
+    _columns: ClassVar[tuple[str, ...]] = (
+        "amplitude", "yaw_amplitude", "frequency", "period", "stable", "max_nontrivial_modulus",
+        "trivial_multiplier_error", "iterations", "guess",
+    )
+    _column_dtypes: ClassVar[Mapping[str, type]] = {"stable": bool, "iterations": int, "guess": str}
 
     def to_dict(self) -> dict:
         """``{"orbits": [summary, ...], "speed", "conicity_df", "failures", "units"}``."""

@@ -136,7 +136,7 @@ SPEED_METHODS: dict[str, Callable] = {
 }
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class CriticalSpeedAtAmplitude(TabularResult):
     """Result of :func:`critical_speed_at_amplitude`: the speed of a cycle of each amplitude.
 
@@ -190,12 +190,18 @@ class CriticalSpeedAtAmplitude(TabularResult):
             "lateral_blocks": describe_blocks(self.lateral_blocks),
         }
 
-    def __repr__(self):
+    def plot(self, ax=None, **kwargs):
+        """``V(Y)`` against ``Y``; see :func:`dfhunt.plotting.curves.speed_at_amplitude_plot`."""
+        from ..plotting.curves import speed_at_amplitude_plot
+
+        return speed_at_amplitude_plot(self, ax=ax, **kwargs)
+
+    def _repr_items(self):
         v = np.asarray(self.speed)[np.asarray(self.valid, dtype=bool)]
-        span = (f", speed {v.min():.6g}..{v.max():.6g} {self.units.get('speed', '')}".rstrip()
-                if v.size else "")
-        return (f"{type(self).__name__}(method={self.method!r}, conicity_df={self.conicity_df!r}, "
-                f"shape={np.shape(self.amplitude)}, valid={v.size}/{np.size(self.amplitude)}{span})")
+        span = [f"speed {v.min():.6g}..{v.max():.6g} {self.units.get('speed', '')}".rstrip()] \
+            if v.size else []
+        return super()._repr_items() + [f"shape={np.shape(self.amplitude)}",
+                                        f"valid={v.size}/{np.size(self.amplitude)}"] + span
 
 
 def critical_speed_at_amplitude(params: WheelsetParameters, profile, amplitudes, *,

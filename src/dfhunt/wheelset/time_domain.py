@@ -274,7 +274,7 @@ class WheelsetEquations:
 
 
 # -- simulation -------------------------------------------------------------------------------
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Simulation(TabularResult):
     """Result of :func:`simulate`: the wheelset's motion in time.
 

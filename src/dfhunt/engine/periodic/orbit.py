@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from ...results import to_jsonable
+from ...results import Result, to_jsonable
 
 __all__ = ["PeriodicOrbit", "OrbitBranch", "ORBIT_SAMPLES", "ORBIT_UNITS"]
 
@@ -44,8 +44,8 @@ ORBIT_UNITS = {
 }
 
 
-@dataclass(frozen=True)
-class PeriodicOrbit:
+@dataclass(frozen=True, repr=False)
+class PeriodicOrbit(Result):
     """A periodic orbit found by shooting.
 
     Attributes
@@ -194,6 +194,20 @@ class PeriodicOrbit:
         data["units"] = {k: ORBIT_UNITS[k] for k in out}
         return data
 
+    def columns(self) -> dict:
+        """One period as a table: ``time`` and every state component ``x0, x1, ...``."""
+        return {"time": self.time, **{f"x{k}": s for k, s in enumerate(self.states)}}
+
+    def column_units(self) -> dict:
+        return {k: ORBIT_UNITS["time"] if k == "time" else "state" for k in self.columns()}
+
+    def plot(self, ax=None, **kwargs):
+        """One period against time (or ``phase=(i, j)``: ``x_j`` against ``x_i``); see
+        :func:`dfhunt.plotting.orbits.periodic_orbit_plot`."""
+        from ...plotting.orbits import periodic_orbit_plot
+
+        return periodic_orbit_plot(self, ax=ax, **kwargs)
+
     def __repr__(self):
         p = "" if self.parameter is None else f", parameter={self.parameter:.6g}"
         status = ("stable" if self.stable else "unstable") if self.converged else "not converged"
@@ -201,8 +215,8 @@ class PeriodicOrbit:
                 f"max_nontrivial_modulus={self.max_nontrivial_modulus:.4g})")
 
 
-@dataclass(frozen=True)
-class OrbitBranch:
+@dataclass(frozen=True, repr=False)
+class OrbitBranch(Result):
     """A family of periodic orbits followed in a parameter.
 
     Attributes
@@ -229,8 +243,39 @@ class OrbitBranch:
         """Period of every orbit."""
         return np.array([o.period for o in self.orbits], dtype=float)
 
+    @property
+    def stable(self) -> np.ndarray:
+        """Floquet stability of every orbit (bool)."""
+        return np.array([o.stable for o in self.orbits], dtype=bool)
+
+    def max_abs(self, component: int = 0) -> np.ndarray:
+        """``max_t |x_component(t)|`` of every orbit (:meth:`PeriodicOrbit.max_abs`)."""
+        return np.array([o.max_abs(component) for o in self.orbits], dtype=float)
+
     def __len__(self):
         return len(self.orbits)
+
+    def columns(self) -> dict:
+        """One row per orbit: ``parameter``, ``period``, ``frequency``, ``stable``,
+        ``max_nontrivial_modulus``, ``trivial_multiplier_error``, ``iterations``."""
+        o = self.orbits
+        return {
+            "parameter": self.parameters, "period": self.periods,
+            "frequency": np.array([x.frequency for x in o], dtype=float), "stable": self.stable,
+            "max_nontrivial_modulus": np.array([x.max_nontrivial_modulus for x in o], dtype=float),
+            "trivial_multiplier_error": np.array([x.trivial_multiplier_error for x in o], dtype=float),
+            "iterations": np.array([x.iterations for x in o], dtype=int),
+        }
+
+    def column_units(self) -> dict:
+        return {k: ORBIT_UNITS.get(k, "") for k in self.columns()}
+
+    def plot(self, ax=None, **kwargs):
+        """Period (or ``component=k``: ``max |x_k|``) against the parameter; see
+        :func:`dfhunt.plotting.orbits.orbit_branch_plot`."""
+        from ...plotting.orbits import orbit_branch_plot
+
+        return orbit_branch_plot(self, ax=ax, **kwargs)
 
     def to_dict(self, *, trajectory: bool = False) -> dict:
         """JSON-safe dictionary: ``method``, ``stop_reason``, the ``parameters`` and ``periods``
@@ -245,8 +290,11 @@ class OrbitBranch:
             "units": {"parameters": ORBIT_UNITS["parameter"], "periods": ORBIT_UNITS["period"]},
         }
 
-    def __repr__(self):
+    _row_noun = "orbits"
+
+    def _repr_fields(self):
+        return [("method", self.method), ("stop_reason", self.stop_reason)]
+
+    def _repr_items(self):
         p = self.parameters
-        span = f", parameter {p[0]:.6g} .. {p[-1]:.6g}" if p.size else ""
-        return (f"OrbitBranch(method={self.method!r}, {len(self.orbits)} orbits{span}, "
-                f"stop_reason={self.stop_reason!r})")
+        return super()._repr_items() + ([f"parameter {p[0]:.6g} .. {p[-1]:.6g}"] if p.size else [])
