@@ -15,6 +15,7 @@ One module per concept (each imports only those listed before it):
 * :mod:`.registry` — blocks registered through the ``dfhunt.nonlinearities`` entry points;
 * :mod:`.plant` — :class:`ParametricPlant`, a SISO plant that may depend on the amplitude;
 * :mod:`.evaluator` — :class:`DescribingFunctionEvaluator`, ``N(A, omega)`` of any block, vectorized;
+* :mod:`.loci` — :class:`NyquistLoci`, the sampled ``G(j omega)`` and ``-1/N`` curves of a loop;
 * :mod:`.limit_cycles` — :func:`find_limit_cycles`, intersections of ``G(j omega)`` with ``-1/N``;
 * :mod:`.periodic` — periodic orbits: shooting, Floquet multipliers, continuation (a sub-package).
 
@@ -28,6 +29,7 @@ from .dual_input import dual_input_describing_function
 from .errors import BlockEvaluationError
 from .evaluator import DescribingFunctionEvaluator
 from .limit_cycles import LimitCycle, LimitCycles, find_limit_cycles
+from .loci import NyquistLoci, nyquist_loci
 from .numeric import DF_METHODS, first_harmonic, numeric_sidf
 from .periodic import (
     OrbitBranch,
@@ -76,6 +78,8 @@ __all__ = [
     "LimitCycle",
     "LimitCycles",
     "find_limit_cycles",
+    "NyquistLoci",
+    "nyquist_loci",
     "PeriodicOrbit",
     "OrbitBranch",
     "shoot_periodic_orbit",

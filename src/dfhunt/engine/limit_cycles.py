@@ -43,8 +43,9 @@ from typing import Mapping
 import numpy as np
 
 from .._validation import as_amplitudes, check_kwargs, check_positive
-from ..results import RecordResult, TabularResult
+from ..results import RecordResult, ResultCollection
 from .evaluator import DescribingFunctionEvaluator
+from .loci import NyquistLoci, nyquist_loci
 from .plant import ParametricPlant
 
 __all__ = [
@@ -84,7 +85,7 @@ DEDUP_REL = 1e-7
 # ----------------------------------------------------------------------------
 # results
 # ----------------------------------------------------------------------------
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class LimitCycle(RecordResult):
     """One describing-function limit cycle of a SISO loop.
 
@@ -116,9 +117,12 @@ class LimitCycle(RecordResult):
 
 
 
-@dataclass(frozen=True)
-class LimitCycles(TabularResult):
-    """Result of :func:`find_limit_cycles`.
+@dataclass(frozen=True, repr=False)
+class LimitCycles(ResultCollection):
+    """Result of :func:`find_limit_cycles`: a sequence of :class:`LimitCycle` with array columns.
+
+    ``len(result)``, ``result[i]`` and iteration give the cycles; ``result.amplitude``,
+    ``result.frequency``, ``result.stable`` ... are the columns as arrays.
 
     Attributes
     ----------
@@ -134,6 +138,11 @@ class LimitCycles(TabularResult):
         The block (or callable) searched.
     tol : float
     units : Mapping[str, str]
+    loci : NyquistLoci
+        ``G(j omega)`` on the searched frequencies (at each cycle's amplitude for a
+        parametric plant) and ``-1/N`` on the searched amplitudes (at each cycle's
+        frequency for a frequency-dependent block), with the cycles: what
+        :meth:`plot` draws.
     """
 
     cycles: tuple
@@ -144,24 +153,10 @@ class LimitCycles(TabularResult):
     block: object = field(repr=False)
     tol: float = RESIDUAL_TOL
     units: Mapping[str, str] = field(default_factory=dict)
+    loci: NyquistLoci = field(default=None, repr=False, compare=False)
 
     _columns = ("amplitude", "frequency", "stable", "residual", "loeb", "gain")
-
-    def __getattr__(self, name):
-        if name in type(self)._columns:
-            cyc = object.__getattribute__(self, "cycles")
-            dtype = bool if name == "stable" else (complex if name == "gain" else float)
-            return np.array([getattr(c, name) for c in cyc], dtype=dtype)
-        raise AttributeError(name)
-
-    def __len__(self):
-        return len(self.cycles)
-
-    def __iter__(self):
-        return iter(self.cycles)
-
-    def __getitem__(self, i):
-        return self.cycles[i]
+    _column_dtypes = {"stable": bool, "gain": complex}
 
     def to_dict(self) -> dict:
         """JSON-safe: ``{"cycles": [...], "unconverged": [...], "tol", "units"}``."""
@@ -172,11 +167,25 @@ class LimitCycles(TabularResult):
             "units": dict(self.units),
         }
 
+    def nyquist_loci(self) -> NyquistLoci:
+        """:attr:`loci`, sampled now from the result's plant, block and grids if it was built
+        without them."""
+        if self.loci is not None:
+            return self.loci
+        return nyquist_loci(self.plant, self.block, self.amplitudes, self.omega,
+                            cycle_amplitude=self.amplitude, cycle_frequency=self.frequency,
+                            cycle_stable=self.stable, units=_loci_units(self.units))
+
     def plot(self, ax=None, **kwargs):
-        """Nyquist curve, ``-1/N`` locus and intersections; see :func:`dfhunt.plotting.nyquist.limit_cycle_plot`."""
+        """Nyquist curve, ``-1/N`` locus and intersections (:attr:`loci`); see
+        :func:`dfhunt.plotting.nyquist.nyquist_plot`."""
         from ..plotting.nyquist import limit_cycle_plot
 
         return limit_cycle_plot(self, ax=ax, **kwargs)
+
+
+def _loci_units(units) -> dict:
+    return {"amplitude": units.get("amplitude", ""), "omega": units.get("frequency", "")}
 
 
 # ----------------------------------------------------------------------------
@@ -440,5 +449,8 @@ def find_limit_cycles(G, block, amplitudes=None, omega=None, *, tol: float = RES
                 ))
     units = {"amplitude": "block input", "frequency": "rad/time", "stable": "", "residual": "1",
              "loeb": "1/(amplitude rad/time)", "gain": "block output/input"}
+    loci = nyquist_loci(plant, block, A, w, cycle_amplitude=[c.amplitude for c in cycles],
+                        cycle_frequency=[c.frequency for c in cycles],
+                        cycle_stable=[c.stable for c in cycles], units=_loci_units(units))
     return LimitCycles(cycles=tuple(cycles), unconverged=tuple(unconverged), amplitudes=A, omega=w,
-                       plant=plant, block=block, tol=tol, units=units)
+                       plant=plant, block=block, tol=tol, units=units, loci=loci)

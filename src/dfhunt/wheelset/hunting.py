@@ -54,8 +54,9 @@ import numpy as np
 
 from .._validation import check_choice, check_kwargs, check_positive
 from ..engine.limit_cycles import find_limit_cycles
+from ..engine.loci import NyquistLoci, nyquist_loci
 from ..engine.roots import bracketed_roots, newton2, sign_change_brackets
-from ..results import RecordResult, TabularResult, describe_blocks
+from ..results import RecordResult, ResultCollection, describe_blocks
 from .closed_form import critical_speed_curve
 from .parameters import WheelsetParameters
 from .quasilinear import QuasiLinearWheelset
@@ -65,11 +66,13 @@ __all__ = ["HuntingCycle", "HuntingLimitCycles", "hunting_limit_cycles", "HUNTIN
 
 #: Amplitudes of the ``-1/N`` locus drawn by :meth:`HuntingLimitCycles.plot` (Nyquist picture).
 NYQUIST_PLOT_AMPLITUDES = 401
+#: Frequencies (rad/time, log-spaced) of the ``G_Y(j omega)`` curves of that picture.
+NYQUIST_PLOT_OMEGA = (1.0, 1e3, 800)
 
 # ----------------------------------------------------------------------------
 # results
 # ----------------------------------------------------------------------------
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class HuntingCycle(RecordResult):
     """One hunting limit cycle (describing-function sense).
 
@@ -113,9 +116,12 @@ class HuntingCycle(RecordResult):
     yaw_phase: float = math.nan
 
 
-@dataclass(frozen=True)
-class HuntingLimitCycles(TabularResult):
+@dataclass(frozen=True, repr=False)
+class HuntingLimitCycles(ResultCollection):
     """Result of :func:`hunting_limit_cycles`: every cycle at one speed, sorted by amplitude.
+
+    A sequence of :class:`HuntingCycle` (``len``, ``result[i]``, iteration) whose
+    columns are arrays: ``result.amplitude``, ``result.frequency``, ``result.stable`` ...
 
     Attributes
     ----------
@@ -149,7 +155,7 @@ class HuntingLimitCycles(TabularResult):
     model: QuasiLinearWheelset = field(default=None, repr=False, compare=False)
 
     def plot(self, ax=None, **kwargs):
-        """Nyquist picture of the conicity loop at this speed; see
+        """Nyquist picture of the conicity loop at this speed (:meth:`nyquist_loci`); see
         :func:`dfhunt.plotting.nyquist.hunting_nyquist_plot`."""
         from ..plotting.nyquist import hunting_nyquist_plot
 
@@ -163,27 +169,21 @@ class HuntingLimitCycles(TabularResult):
         return (prob.nyquist_plant(self.speed), prob.conicity_block(),
                 np.linspace(lo, hi, NYQUIST_PLOT_AMPLITUDES))
 
+    def nyquist_loci(self) -> NyquistLoci:
+        """The Nyquist picture of this result, whatever route found the cycles: the conicity
+        loop ``G_Y(j omega)`` at each cycle's amplitude (the middle amplitude without a
+        cycle), the locus ``-1/alpha_e*(Y)`` on :data:`NYQUIST_PLOT_AMPLITUDES` amplitudes
+        of the searched range, and the cycles (:func:`dfhunt.engine.loci.nyquist_loci`)."""
+        plant, block, Y = self.nyquist_problem()
+        L, T = self.params.units.length, self.params.units.time
+        return nyquist_loci(plant, block, Y[Y > 0], np.geomspace(*NYQUIST_PLOT_OMEGA),
+                            cycle_amplitude=self.amplitude, cycle_frequency=self.frequency,
+                            cycle_stable=self.stable, units={"amplitude": L, "omega": f"rad/{T}"})
+
     _columns: ClassVar[tuple[str, ...]] = (
         "amplitude", "frequency", "stable", "residual", "effective_conicity",
         "wavelength", "yaw_amplitude", "yaw_phase",
     )
-
-    def __getattr__(self, name):
-        # columns as arrays: result.amplitude, result.frequency, ...
-        if name in type(self)._columns:
-            cyc = object.__getattribute__(self, "cycles")
-            dtype = bool if name == "stable" else float
-            return np.array([getattr(c, name) for c in cyc], dtype=dtype)
-        raise AttributeError(name)
-
-    def __len__(self):
-        return len(self.cycles)
-
-    def __iter__(self):
-        return iter(self.cycles)
-
-    def __getitem__(self, i):
-        return self.cycles[i]
 
     @property
     def stable_cycles(self) -> tuple:
