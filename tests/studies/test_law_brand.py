@@ -270,9 +270,9 @@ def test_study_plots(study):
     from dfhunt.plotting.flange import flange_accuracy_plot
 
     h = study.plot()
-    assert h.axes.size == 4 and all(len(a) > 0 for a in h.lines)
+    assert h.axes.shape == (2, 2) and all(len(h.lines[i]) > 0 for i in np.ndindex(h.lines.shape))
     h2 = study.plot("curves")
-    assert h2.axes[0].get_xlabel().startswith("amplitude")
+    assert h2.axes[0, 0].get_xlabel().startswith("amplitude")
     with pytest.raises(ValueError, match="kind"):
         study.plot("nyquist")
     with pytest.raises(ValueError, match="empty"):

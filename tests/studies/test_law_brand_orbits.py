@@ -60,7 +60,8 @@ def test_compare_flange_branch(params, study, short_branch, fl):
     import matplotlib.pyplot as plt
 
     h = c.plot()
-    assert h.axes.size == 2 and len(h.lines) == 4  # 2 variants x (amplitude, frequency), stable only
+    # amplitude errors above frequency errors, one line per variant (stable orbits only)
+    assert h.axes.shape == (2, 1) and [len(h.lines[i, 0]) for i in (0, 1)] == [2, 2]
     plt.close("all")
 
 

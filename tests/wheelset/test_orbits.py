@@ -191,7 +191,7 @@ def test_results_are_json_safe_and_plot(unstable150, orbits183):
     json.dumps(unstable150.to_dict(), allow_nan=False)
     json.dumps(orbits183.to_dict(), allow_nan=False)
     h = orbits183.plot()
-    assert len(h.lines) == 2
+    assert h.axes.shape == (1, 1) and len(h.lines[0, 0]) == 2  # one closed curve per orbit
     plt.close("all")
 
 

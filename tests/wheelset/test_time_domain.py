@@ -144,7 +144,7 @@ def test_simulation_outputs(tmp_path):
     with pytest.raises(FileExistsError):
         sim.to_csv(tmp_path / "s.csv")
     h = sim.plot()
-    assert len(h.axes) == 2
+    assert h.axes.shape == (2, 1)  # y above psi
     import matplotlib.pyplot as plt
 
     plt.close("all")

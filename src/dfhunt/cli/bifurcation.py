@@ -90,11 +90,11 @@ def run(args) -> int:
 
     fig, ax = plt.subplots(figsize=(7, 5))
     for d in diagrams:
-        d.plot(ax=ax)
+        h = d.plot(ax=ax)
     path = out / "bifurcation.png"
     if path.exists() and not args.force:
         raise FileExistsError(f"{str(path)!r} exists; pass --force to replace it")
-    fig.savefig(path, dpi=120)
+    h.savefig(path, overwrite=True)
     plt.close(fig)
     written.append(path)
     for d in diagrams:

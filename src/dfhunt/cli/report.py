@@ -168,19 +168,25 @@ def run(args) -> int:
     from ..plotting.curves import critical_speed_plot
 
     ref_cols = {"V_cr": "VCR", "alpha_e": "ALPHA_E", "K_g": "KG_STAR", "K_a": "KA_STAR", "psi": "SI"}
+    # the V_cr figure says why the cone's line lies above the curve's Y1 -> 0 limit: the cone
+    # model of Section 3 has no gravitational stiffness, the profile's Hopf point has it
+    levels, marks = (), ()
+    if not lin0.stable_at_all_speeds:
+        levels = ((lin0.critical_speed, f"Section 3 cone model (conicity {alpha:g}), no gravitational "
+                                        f"stiffness: {lin0.critical_speed:.3f} {L}/{T}"),)
+    if hopf.valid[0]:
+        marks = ((0.0, float(hopf.V_cr[0]), f"curve at Y1 → 0 = the profile's Hopf speed (with its "
+                                            f"gravitational stiffness): {hopf.V_cr[0]:.3f} {L}/{T}"),)
     for q in FIGURES:
         fig, ax = plt.subplots(figsize=(7, 4.5))
         ref = None
         if reference is not None:
             ok = APPENDIX_C["Y"] <= profile.max_amplitude
             ref = (APPENDIX_C["Y"][ok], APPENDIX_C[ref_cols[q]][ok])
+        extra = {"levels": levels, "marks": marks} if q == "V_cr" else {}
         h = critical_speed_plot(fine_curves, q, ax=ax, reference=ref,
-                                reference_label="report Appendix C (printed)", show_invalid=False)
-        if q == "V_cr" and not lin0.stable_at_all_speeds:
-            ax.axhline(lin0.critical_speed, color="gray", ls="--", lw=1,
-                       label=f"linear, cone {alpha:g}: {lin0.critical_speed:.2f} {L}/{T}")
-            ax.legend(fontsize="small")
-        ax.set_title(f"{params.name or 'custom'} / {profile.name}")
+                                reference_label="report Appendix C (printed)", show_invalid=False,
+                                **extra)
         path = out / f"{q}.png"
         h.savefig(path, overwrite=True)
         plt.close(fig)

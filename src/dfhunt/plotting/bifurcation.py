@@ -4,7 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["bifurcation_plot"]
+from .handle import PlotHandle, get_axes, wrap_title
+from .labels import point_label, repel_labels
+
+__all__ = ["bifurcation_plot", "BIFURCATION_TITLE"]
+
+#: Title of a bifurcation diagram, followed by the diagram's setting (preset, profile, flange).
+BIFURCATION_TITLE = "Hunting limit cycles"
 
 #: Half-width (relative to the speed) of the plot window when a single speed is requested.
 SINGLE_SPEED_PAD = 0.05
@@ -12,17 +18,21 @@ SINGLE_SPEED_PAD = 0.05
 
 def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, speeds=None,
                      annotate: bool = True, **kwargs):
-    """Draw a :class:`~dfhunt.wheelset.hunting.BifurcationDiagram`.
+    """Draw a :class:`~dfhunt.wheelset.bifurcation.BifurcationDiagram`.
 
     Stable branches are solid, unstable dashed; the Hopf point (linear critical
-    speed), the folds and the lowest speed with a limit cycle are marked.
+    speed), the folds and the lowest speed with a limit cycle are marked and
+    labelled (labels kept apart by :func:`~dfhunt.plotting.labels.repel_labels`,
+    also across several diagrams drawn on one axes).  The title names the
+    diagram's setting: preset, profile and extra blocks such as the flange.
 
     Parameters
     ----------
     diagram : BifurcationDiagram
     ax : matplotlib Axes, optional
+        Draw on these axes (e.g. a second conicity variant over a first).
     label : str, optional
-        Legend label of the branches (default: the conicity variant).
+        Legend label of the branches (default: the conicity variant and route).
     color : optional
         Colour of all branches.
     speeds : (float, float), optional
@@ -34,19 +44,18 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
 
     Returns
     -------
-    control.ControlPlot
-        ``.lines[0, 0]`` (list of artists), ``.axes[0, 0]``, ``.figure``.
+    PlotHandle
+        ``axes`` shape ``(1, 1)``; ``lines[0, 0]`` the branches, markers and labels.
     """
-    import control
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        fig, ax = plt.subplots()
-    else:
-        fig = ax.figure
+    fig, ax = get_axes(ax)
     L = diagram.units.get("amplitude", "")
     S = diagram.units.get("speed", "")
+    title = wrap_title(BIFURCATION_TITLE, diagram.setting)
+    previous = ax.get_title()
+    mixed = bool(previous) and previous != title  # diagrams of different settings on one axes
     lab = label if label is not None else f"{diagram.conicity_df} DF ({diagram.method})"
+    if mixed and label is None and diagram.setting:
+        lab = f"{diagram.setting}: {lab}"
     lines = []
     first_s = first_u = True
     for Y, V, stable in diagram.branches:
@@ -64,25 +73,23 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
         (ln,) = ax.plot(V, Y, ls="-" if stable else "--", label=name, **kw)
         lines.append(ln)
     c = lines[0].get_color() if lines else "k"
+    marks = []   # (x, y, text, offset, alignment)
+    low, at = diagram.lowest_speed, diagram.lowest_speed_at
+    is_low = " = lowest speed"  # the lowest speed at the Hopf point or a fold: one label
     if np.isfinite(diagram.hopf_speed):
-        (h,) = ax.plot([diagram.hopf_speed], [0.0], "o", color=c, mfc="white")
-        lines.append(h)
-        if annotate:
-            ax.annotate(f"Hopf {diagram.hopf_speed:.2f} {S}", (diagram.hopf_speed, 0.0),
-                        textcoords="offset points", xytext=(-60, 8), fontsize=8, color=c)
+        lines += ax.plot([diagram.hopf_speed], [0.0], "o", color=c, mfc="white")
+        tag = is_low if at == "hopf" and low == diagram.hopf_speed else ""
+        marks.append((diagram.hopf_speed, 0.0, f"Hopf {diagram.hopf_speed:.2f} {S}{tag}", (-6, 6),
+                      "right"))
     for f in diagram.folds:
-        (fm,) = ax.plot([f.speed], [f.amplitude], "s", color=c, ms=5)
-        lines.append(fm)
-        if annotate:
-            ax.annotate(f"fold {f.speed:.2f} {S}", (f.speed, f.amplitude),
-                        textcoords="offset points", xytext=(4, 4), fontsize=8, color=c)
-    if np.isfinite(diagram.lowest_speed):
-        vl = ax.axvline(diagram.lowest_speed, color=c, lw=0.7, ls=":")
-        lines.append(vl)
-        if annotate:
-            ax.annotate(f"lowest {diagram.lowest_speed:.2f} {S}\n({diagram.lowest_speed_at})",
-                        (diagram.lowest_speed, diagram.lowest_speed_amplitude),
-                        textcoords="offset points", xytext=(4, -24), fontsize=8, color=c)
+        lines += ax.plot([f.speed], [f.amplitude], "s", color=c, ms=5)
+        tag = is_low if at == "fold" and low == f.speed else ""
+        marks.append((f.speed, f.amplitude, f"fold {f.speed:.2f} {S}{tag}", (5, 3), "left"))
+    if np.isfinite(low):
+        lines.append(ax.axvline(low, color=c, lw=0.7, ls=":"))
+        if at not in ("hopf", "fold"):
+            marks.append((low, diagram.lowest_speed_amplitude, f"lowest {low:.2f} {S} ({at})",
+                          (5, -12), "left"))
     window = speeds if speeds is not None else diagram.speed_window
     if window is not None:
         lo, hi = float(min(window)), float(max(window))
@@ -97,8 +104,10 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
         ax.set_xlim(lo, hi)
     ax.set_xlabel(f"speed V [{S}]")
     ax.set_ylabel(f"limit-cycle amplitude Y [{L}]")
-    ax.set_title("Hunting limit cycles: bifurcation diagram")
-    ax.legend(loc="best", fontsize=8)
-    arr = np.empty((1, 1), dtype=object)
-    arr[0, 0] = lines
-    return control.ControlPlot(arr, np.array([[ax]], dtype=object), fig)
+    ax.set_title(f"{BIFURCATION_TITLE}: several settings" if mixed else title, fontsize=10)
+    legend = ax.legend(loc="best", fontsize=8)
+    if annotate:
+        for x, y, text, offset, ha in marks:
+            lines.append(point_label(ax, (x, y), text, offset=offset, ha=ha, fontsize=8, color=c))
+        repel_labels(ax)
+    return PlotHandle(lines, ax, fig, legend)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._handle import PlotHandle, get_axes, one_or_many
+from .handle import PlotHandle, get_axes, one_or_many
 
 __all__ = ["describing_function_curve_plot"]
 
@@ -63,6 +63,4 @@ def describing_function_curve_plot(curves, ax=None, *, parts=("real", "imag"), l
     legend = ax.legend() if lines else None
     if title:
         ax.set_title(title)
-    arr = np.empty((1, 1), dtype=object)
-    arr[0, 0] = lines
-    return PlotHandle(arr, np.array([[ax]], dtype=object), fig, legend)
+    return PlotHandle(lines, ax, fig, legend)

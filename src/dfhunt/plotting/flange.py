@@ -1,4 +1,4 @@
-"""Plots of the flange-contact study (:mod:`dfhunt.wheelset.law_brand`); matplotlib imported lazily."""
+"""Plots of the flange-contact study (:mod:`dfhunt.studies.law_brand`); matplotlib imported lazily."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ._handle import PlotHandle
+from .handle import PlotHandle, axes_grid
 
 __all__ = ["flange_study_plot", "flange_accuracy_plot"]
 
@@ -15,21 +15,21 @@ _VARIANT_COLORS = {"report": "tab:blue", "sidf": "tab:red"}
 
 
 def _panels(n, ax, figsize):
-    import matplotlib.pyplot as plt
-
+    """``(figure, grid, panels)``: a 2-column grid of axes (unused cells hidden) and its first
+    ``n`` cells in reading order; or the given axes (a 1-D sequence becomes one row)."""
     if ax is None:
         cols = 2 if n > 1 else 1
         rows = int(math.ceil(n / cols))
-        fig, axes = plt.subplots(rows, cols, figsize=figsize or (5.5 * cols, 4.2 * rows),
-                                 squeeze=False)
-        axes = np.ravel(axes)
-        for a in axes[n:]:
+        fig, grid = axes_grid(None, (rows, cols), figsize=figsize or (5.5 * cols, 4.2 * rows))
+        for a in grid.ravel()[n:]:
             a.set_visible(False)
-        return fig, axes[:n]
-    axes = np.ravel(np.asarray(ax, dtype=object))
-    if axes.size != n:
-        raise ValueError(f"`ax` must hold {n} axes (one per a3); got {axes.size}.")
-    return axes[0].figure, axes
+        return fig, grid, grid.ravel()[:n]
+    given = np.asarray(ax, dtype=object)
+    shape = given.shape if given.ndim == 2 else (1, given.size)
+    if given.size != n:
+        raise ValueError(f"`ax` must hold {n} axes (one per a3); got {given.size}.")
+    fig, grid = axes_grid(ax, shape)
+    return fig, grid, grid.ravel()
 
 
 def flange_study_plot(study, kind: str = "bifurcation", ax=None, *, exact=None, speeds=None,
@@ -57,12 +57,13 @@ def flange_study_plot(study, kind: str = "bifurcation", ax=None, *, exact=None, 
     Returns
     -------
     PlotHandle
-        ``lines[i]`` the artists of panel ``i``, ``axes`` the panels.
+        ``axes`` the panel grid (2 columns; a cell without an ``a3`` is hidden), ``lines[i, j]``
+        the artists of panel ``axes[i, j]``.
     """
     if kind not in _KINDS:
         raise ValueError(f"`kind` must be one of {_KINDS}; got {kind!r}.")
     a3s = study.a3_values
-    fig, axes = _panels(len(a3s), ax, figsize)
+    fig, grid, axes = _panels(len(a3s), ax, figsize)
     L = study.units.get("contact_amplitude", "ft")
     S = study.units.get("contact_speed", "ft/s")
     lines = []
@@ -112,13 +113,11 @@ def flange_study_plot(study, kind: str = "bifurcation", ax=None, *, exact=None, 
             arts.append(a.axvline(study.clearance, color="k", lw=0.7, ls=":"))
             a.set_xlabel(f"amplitude Y1 [{L}]")
             a.set_ylabel(f"critical speed V_cr [{S}]")
-        a.set_title(f"a3 = {a3:g} ft^-2 (clearance {study.clearance:g} {L})", fontsize=9)
+        a.set_title(f"a3 = {a3:g} ft^-2 (flange clearance {study.clearance:g} {L}, "
+                    f"k_f {study.stiffness:g} {study.units.get('stiffness', 'lbf/ft')})", fontsize=9)
         a.legend(fontsize="x-small", loc="best")
         lines.append(arts)
-    arr = np.empty(len(lines), dtype=object)
-    for i, arts in enumerate(lines):
-        arr[i] = arts
-    return PlotHandle(lines=arr, axes=np.asarray(axes, dtype=object), figure=fig)
+    return PlotHandle(lines, grid, fig)
 
 
 def flange_accuracy_plot(tables, ax=None, *, figsize=None) -> PlotHandle:
@@ -135,20 +134,15 @@ def flange_accuracy_plot(tables, ax=None, *, figsize=None) -> PlotHandle:
     Returns
     -------
     PlotHandle
-        Relative amplitude error (%) and relative frequency error (%) against speed:
+        ``axes`` shape ``(2, 1)``: relative amplitude error (%) above relative frequency
+        error (%) against speed:
         one colour per variant, one marker per ``a3``, filled = stable orbit, open = unstable.
     """
-    import matplotlib.pyplot as plt
-
     if not tables:
         raise ValueError("`tables` is empty; pass {a3: DFAccuracyTable, ...}.")
-    if ax is None:
-        fig, axes = plt.subplots(2, 1, sharex=True, figsize=figsize or (7, 6))
-    else:
-        axes = np.ravel(ax)
-        if axes.size != 2:
-            raise ValueError(f"`ax` must hold two axes; got {axes.size}.")
-        fig = axes[0].figure
+    fig, grid = axes_grid(ax, (2, 1), what="amplitude and frequency errors", sharex=True,
+                          figsize=figsize or (7, 6))
+    axes = grid[:, 0]
     markers = "osD^vP*X"
     lines = []
     S = "ft/s"
@@ -172,5 +166,4 @@ def flange_accuracy_plot(tables, ax=None, *, figsize=None) -> PlotHandle:
     axes[1].set_xlabel(f"speed V [{S}]")
     axes[0].set_title("Describing function along the flange branch", fontsize=9)
     legend = axes[0].legend(fontsize="xx-small", ncol=2)
-    return PlotHandle(lines=np.asarray(lines, dtype=object), axes=np.asarray(axes), figure=fig,
-                      legend=legend)
+    return PlotHandle(lines, grid, fig, legend)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._handle import PlotHandle, get_axes, one_or_many
+from .handle import PlotHandle, get_axes, one_or_many
 
 __all__ = ["profile_plot", "contact_plot", "conicity_plot", "fit_plot", "CONTACT_LABELS"]
 
@@ -44,7 +44,7 @@ def profile_plot(profiles, ax=None, *, labels=None, **kwargs) -> PlotHandle:
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(True, alpha=0.3)
     leg = ax.legend()
-    return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, leg)
+    return PlotHandle(lines, ax, fig, leg)
 
 
 def contact_plot(contacts, quantity: str = "delta_r", ax=None, *, labels=None, reference=None,
@@ -76,7 +76,7 @@ def contact_plot(contacts, quantity: str = "delta_r", ax=None, *, labels=None, r
     ax.set_ylabel(f"{CONTACT_LABELS[quantity]} [{unit}]")
     ax.grid(True, alpha=0.3)
     leg = ax.legend()
-    return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, leg)
+    return PlotHandle(lines, ax, fig, leg)
 
 
 def conicity_plot(results, ax=None, *, labels=None, reference=None,
@@ -106,7 +106,7 @@ def conicity_plot(results, ax=None, *, labels=None, reference=None,
     ax.set_ylabel(r"equivalent conicity $\tan\gamma_e$")
     ax.grid(True, alpha=0.3)
     leg = ax.legend()
-    return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, leg)
+    return PlotHandle(lines, ax, fig, leg)
 
 
 def fit_plot(fit, ax=None, **kwargs) -> PlotHandle:
@@ -122,4 +122,4 @@ def fit_plot(fit, ax=None, **kwargs) -> PlotHandle:
     ax2.set_ylabel("condition number")
     ax.grid(True, alpha=0.3)
     leg = ax.legend(handles=[l1[0], l2[0], l3[0]])
-    return PlotHandle(np.array([l1, l2, l3], dtype=object), np.array([[ax, ax2]]), fig, leg)
+    return PlotHandle([l1, l2, l3], [[ax, ax2]], fig, leg)

@@ -1,21 +1,123 @@
-"""Plots of exact periodic orbits, orbit branches and the describing-function accuracy table."""
+"""Plots of periodic orbits (engine and wheelset), orbit branches and the describing-function accuracy table."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from ._handle import PlotHandle, get_axes, one_or_many
+from .handle import PlotHandle, axes_grid, get_axes, one_or_many, wrap_title
 
-__all__ = ["orbit_plot", "orbits_plot", "branch_plot", "accuracy_plot"]
+__all__ = ["orbit_plot", "orbits_plot", "branch_plot", "accuracy_plot", "periodic_orbit_plot",
+           "orbit_branch_plot", "STABILITY_STYLE"]
 
 #: Line style of stable / unstable cycles (the bifurcation-diagram convention).
 STABILITY_STYLE = {True: "-", False: "--"}
 
 
-def _objects(x):
-    out = np.empty(len(x), dtype=object)
-    out[:] = x
+def _by_stability(ax, x, y, stable, **kwargs) -> list:
+    """``y`` against ``x`` solid where ``stable``, dashed elsewhere, joined across a change."""
+    st = np.asarray(stable, dtype=bool)
+    out = []
+    label = kwargs.pop("label", None)
+    for flag in (True, False):
+        m = st == flag
+        if not m.any():
+            continue
+        m = m | np.r_[m[1:], False] | np.r_[False, m[:-1]]  # connect neighbours across a change
+        kind = "stable" if flag else "unstable"
+        out += ax.plot(x, np.where(m, y, np.nan), ls=STABILITY_STYLE[flag],
+                       label=f"{label} ({kind})" if label else kind, **kwargs)
     return out
+
+
+def periodic_orbit_plot(orbit, ax=None, *, phase=None, components=None, labels=None,
+                        **kwargs) -> PlotHandle:
+    """One period of a :class:`~dfhunt.engine.periodic.PeriodicOrbit` (solid stable, dashed not).
+
+    Parameters
+    ----------
+    orbit : PeriodicOrbit
+    ax : matplotlib Axes, optional
+    phase : (int, int), optional
+        Draw state component ``phase[1]`` against ``phase[0]`` (a closed curve) instead of
+        the time histories.
+    components : sequence of int, optional
+        State components drawn against time (default all).
+    labels : sequence of str, optional
+        Names of the state components (default ``x0, x1, ...``).
+    **kwargs
+        Passed to ``Axes.plot``.
+
+    Returns
+    -------
+    PlotHandle
+        ``axes`` shape ``(1, 1)``.
+    """
+    n = orbit.states.shape[0]
+    names = list(labels) if labels is not None else [f"x{k}" for k in range(n)]
+    if len(names) != n:
+        raise ValueError(f"`labels` needs one name per state component ({n}); got {len(names)}.")
+    fig, ax = get_axes(ax)
+    ls = STABILITY_STYLE[bool(orbit.stable)]
+    status = ("stable" if orbit.stable else "unstable") if orbit.converged else "not converged"
+    p = "" if orbit.parameter is None else f", parameter {orbit.parameter:.6g}"
+    lines = []
+    if phase is not None:
+        i, j = (int(k) for k in phase)
+        for k in (i, j):
+            if not 0 <= k < n:
+                raise ValueError(f"`phase` components must be in 0..{n - 1}; got {phase!r}.")
+        x = np.append(orbit.states[i], orbit.states[i][:1])
+        y = np.append(orbit.states[j], orbit.states[j][:1])
+        lines += ax.plot(x, y, ls=ls, label=f"T = {orbit.period:.6g}{p}", **kwargs)
+        ax.set_xlabel(names[i])
+        ax.set_ylabel(names[j])
+    else:
+        comps = range(n) if components is None else [int(k) for k in components]
+        for k in comps:
+            if not 0 <= k < n:
+                raise ValueError(f"`components` must be in 0..{n - 1}; got {k}.")
+            lines += ax.plot(orbit.time, orbit.states[k], ls=ls, label=names[k], **kwargs)
+        ax.set_xlabel("time t (time unit of the system)")
+        ax.set_ylabel("state")
+    ax.set_title(f"periodic orbit: T = {orbit.period:.6g}{p} ({status}, "
+                 f"max |mu| = {orbit.max_nontrivial_modulus:.4g})", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    legend = ax.legend(fontsize="small")
+    return PlotHandle(lines, ax, fig, legend)
+
+
+def orbit_branch_plot(branch, ax=None, *, component=None, label=None, **kwargs) -> PlotHandle:
+    """A family of periodic orbits (:class:`~dfhunt.engine.periodic.OrbitBranch`) against its parameter.
+
+    Parameters
+    ----------
+    branch : OrbitBranch
+    ax : matplotlib Axes, optional
+    component : int, optional
+        Draw ``max |x_component|`` of every orbit (:meth:`OrbitBranch.max_abs`) instead of
+        the period.
+    label : str, optional
+    **kwargs
+        Passed to ``Axes.plot``.
+
+    Returns
+    -------
+    PlotHandle
+        Solid where the orbits are Floquet-stable, dashed where not; ``axes`` ``(1, 1)``.
+    """
+    fig, ax = get_axes(ax)
+    if component is None:
+        y, what = branch.periods, "period T (time unit of the system)"
+    else:
+        y, what = branch.max_abs(int(component)), f"max |x{int(component)}| (state unit)"
+    lines = _by_stability(ax, branch.parameters, y, branch.stable,
+                          label=label or f"{branch.method} continuation", color="k", **kwargs)
+    ax.set_xlabel("parameter")
+    ax.set_ylabel(what)
+    ax.set_title(f"{len(branch)} orbits; stopped: {branch.stop_reason}", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    legend = ax.legend(fontsize="small") if lines else None
+    return PlotHandle(lines, ax, fig, legend)
 
 
 def orbit_plot(orbits, ax=None, **kwargs) -> PlotHandle:
@@ -44,8 +146,11 @@ def orbit_plot(orbits, ax=None, **kwargs) -> PlotHandle:
     u = orbits[0].units
     ax.set_xlabel(f"lateral y [{u['y']}]")
     ax.set_ylabel(f"yaw psi [{u['psi']}]")
+    settings = {o.setting for o in orbits}
+    if len(settings) == 1 and orbits[0].setting:
+        ax.set_title(wrap_title(orbits[0].setting), fontsize=10)
     legend = ax.legend(fontsize="small")
-    return PlotHandle(lines=_objects(lines), axes=np.array([ax]), figure=fig, legend=legend)
+    return PlotHandle(lines, ax, fig, legend)
 
 
 def orbits_plot(result, ax=None, **kwargs) -> PlotHandle:
@@ -53,7 +158,7 @@ def orbits_plot(result, ax=None, **kwargs) -> PlotHandle:
     if not len(result):
         fig, ax = get_axes(ax)
         ax.set_title(f"no periodic orbit at V = {result.speed:g}")
-        return PlotHandle(lines=_objects([]), axes=np.array([ax]), figure=fig)
+        return PlotHandle([], ax, fig)
     return orbit_plot(list(result.orbits), ax=ax, **kwargs)
 
 
@@ -80,26 +185,19 @@ def branch_plot(branches, ax=None, *, predictions=None, labels=None, **kwargs) -
     lines = []
     for i, b in enumerate(branches):
         lbl = labels[i] if labels is not None else "exact orbits"
-        arts = []
-        st = np.asarray(b.stable, dtype=bool)
-        for flag in (True, False):
-            # connect neighbours across a stability change
-            m = st == flag
-            m = m | np.r_[m[1:], False] | np.r_[False, m[:-1]]
-            v = np.where(m, b.amplitude, np.nan)
-            arts += ax.plot(b.speed, v, ls=STABILITY_STYLE[flag], color="k",
-                            label=f"{lbl} ({'stable' if flag else 'unstable'})", **kwargs)
-        lines.append(arts)
+        lines += _by_stability(ax, b.speed, b.amplitude, b.stable, label=lbl, color="k", **kwargs)
     for name, (V, Y, stable) in (predictions or {}).items():
         st = np.asarray(stable, dtype=bool)
-        lines.append(ax.plot(np.where(st, V, np.nan), Y, label=f"{name} (stable)")
-                     + ax.plot(np.where(~st, V, np.nan), Y, ls="--", label=f"{name} (unstable)"))
+        lines += ax.plot(np.where(st, V, np.nan), Y, label=f"{name} (stable)")
+        lines += ax.plot(np.where(~st, V, np.nan), Y, ls="--", label=f"{name} (unstable)")
     if branches:
         u = branches[0].units
         ax.set_xlabel(f"speed V [{u['speed']}]")
         ax.set_ylabel(f"amplitude max|y| [{u['amplitude']}]")
+        if branches[0].setting:
+            ax.set_title(wrap_title(branches[0].setting), fontsize=10)
     legend = ax.legend(fontsize="small")
-    return PlotHandle(lines=_objects(lines), axes=np.array([ax]), figure=fig, legend=legend)
+    return PlotHandle(lines, ax, fig, legend)
 
 
 def accuracy_plot(table, ax=None, **kwargs) -> PlotHandle:
@@ -107,8 +205,8 @@ def accuracy_plot(table, ax=None, **kwargs) -> PlotHandle:
 
     Parameters
     ----------
-    table : DFAccuracyTable
-    ax : sequence of two matplotlib Axes, optional
+    table : DFComparison (a DFAccuracyTable, ...)
+    ax : two matplotlib Axes (any array-like), optional
     **kwargs
         Passed to ``Axes.plot``.
 
@@ -116,16 +214,9 @@ def accuracy_plot(table, ax=None, **kwargs) -> PlotHandle:
     -------
     PlotHandle
     """
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        fig, axes = plt.subplots(2, 1, sharex=True, figsize=(7, 6))
-    else:
-        axes = np.ravel(ax)
-        if axes.size != 2:
-            raise ValueError(f"`ax` must hold two axes; got {axes.size}.")
-        fig = axes[0].figure
-    u = table.units
+    fig, grid = axes_grid(ax, (2, 1), what="amplitudes and errors", sharex=True, figsize=(7, 6))
+    axes = grid[:, 0]
+    u = getattr(table, "units", {}) or {}
     lines = []
     markers = {True: "o", False: "s"}
     for flag in (True, False):
@@ -139,9 +230,11 @@ def accuracy_plot(table, ax=None, **kwargs) -> PlotHandle:
             lines.append(axes[1].plot(table.speed[m], 100 * table.amplitude_error[v][m],
                                       markers[flag], ms=4, label=f"'{v}' ({kind})", **kwargs))
     axes[1].axhline(0.0, color="0.5", lw=1)
-    axes[0].set_ylabel(f"amplitude [{u['amplitude']}]")
+    axes[0].set_ylabel(f"amplitude [{u.get('amplitude', '')}]")
     axes[1].set_ylabel("amplitude error [%]")
-    axes[1].set_xlabel(f"speed V [{u['speed']}]")
+    axes[1].set_xlabel(f"speed V [{u.get('speed', '')}]")
+    if table.setting:
+        axes[0].set_title(wrap_title(table.setting), fontsize=10)
     legend = axes[0].legend(fontsize="x-small", ncol=2)
     axes[1].legend(fontsize="x-small", ncol=2)
-    return PlotHandle(lines=_objects(lines), axes=np.asarray(axes), figure=fig, legend=legend)
+    return PlotHandle(lines, grid, fig, legend)

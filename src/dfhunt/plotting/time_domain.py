@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
-from ._handle import PlotHandle, one_or_many
+from .handle import PlotHandle, axes_grid, one_or_many, wrap_title
 
 __all__ = ["simulation_plot"]
 
@@ -18,7 +16,7 @@ def simulation_plot(simulations, ax=None, *, labels=None, show_limits: bool = Tr
     Parameters
     ----------
     simulations : Simulation or sequence of them
-    ax : sequence of two matplotlib Axes, optional
+    ax : two matplotlib Axes (any array-like), optional
         Axes for ``y`` and ``psi``; default a new figure with two stacked axes.
     labels : sequence of str, optional
         Legend labels (default: the initial lateral displacement).
@@ -30,18 +28,12 @@ def simulation_plot(simulations, ax=None, *, labels=None, show_limits: bool = Tr
     Returns
     -------
     PlotHandle
-        ``lines[i]`` the artists of simulation ``i``; ``axes`` the two axes.
+        ``axes`` shape ``(2, 1)``: ``y`` above ``psi``; ``lines[0, 0]`` and ``lines[1, 0]``
+        their curves, one per simulation in order.
     """
-    import matplotlib.pyplot as plt
-
     sims = one_or_many(simulations, "termination", "simulations", "Simulation")
-    if ax is None:
-        fig, axes = plt.subplots(2, 1, sharex=True, figsize=(7, 5))
-    else:
-        axes = np.ravel(ax)
-        if axes.size != 2:
-            raise ValueError(f"`ax` must hold two axes (y and psi); got {axes.size}.")
-        fig = axes[0].figure
+    fig, grid = axes_grid(ax, (2, 1), what="y and psi", sharex=True, figsize=(7, 5))
+    axes = grid[:, 0]
     lines = []
     for i, s in enumerate(sims):
         label = labels[i] if labels is not None else f"y(0) = {s.y[0]:.4g} {s.units['y']}"
@@ -57,8 +49,7 @@ def simulation_plot(simulations, ax=None, *, labels=None, show_limits: bool = Tr
     axes[0].set_ylabel(f"lateral y [{s0.units['y']}]")
     axes[1].set_ylabel(f"yaw psi [{s0.units['psi']}]")
     axes[1].set_xlabel(f"time t [{s0.units['t']}]")
-    axes[0].set_title(f"V = {s0.speed:g} {s0.units['y']}/{s0.units['t']}")
+    title = f"V = {s0.speed:g} {s0.units['y']}/{s0.units['t']}"
+    axes[0].set_title(wrap_title(title, s0.setting), fontsize=10)
     legend = axes[0].legend(fontsize="small")
-    out = np.empty(len(lines), dtype=object)
-    out[:] = lines
-    return PlotHandle(lines=out, axes=np.asarray(axes), figure=fig, legend=legend)
+    return PlotHandle(lines, grid, fig, legend)
