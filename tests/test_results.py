@@ -417,8 +417,7 @@ def test_repr_shows_the_setting_and_the_shape_not_the_numbers():
     Y = np.linspace(0.0, 0.185, 2001)
     c = critical_speed_curve(params, profile, Y)
     text = repr(c)
-    assert text.splitlines()[0].startswith(
-        "CriticalSpeedCurve (garg-base / garg-conical-new): 2001 rows x 22 columns (Y1, ")
+    assert text.splitlines()[0] == "CriticalSpeedCurve (garg-base / garg-conical-new): 2001 rows x 22 columns"
     assert f"{c.V_cr[1000]:.6g}" not in text and len(text) < 1000
 
 

@@ -96,14 +96,14 @@ def describe_block(block) -> str:
 
     A deadband spring with a ``clearance`` and a ``stiffness`` (the flange contact of
     :func:`dfhunt.wheelset.flange_contact`) reads ``flange: clearance 0.03 ft,
-    k_f 2e+05 lbf/ft``; another block is named by its ``name`` (a callable by its
+    k_f 200000 lbf/ft``; another block is named by its ``name`` (a callable by its
     ``__name__``).
 
     Examples
     --------
     >>> from dfhunt.nonlinearities import deadband_spring
     >>> describe_block(deadband_spring(0.03, 2e5, units={"input": "ft", "output": "lbf"}))
-    'flange: clearance 0.03 ft, k_f 2e+05 lbf/ft'
+    'flange: clearance 0.03 ft, k_f 200000 lbf/ft'
     """
     if hasattr(block, "clearance") and hasattr(block, "stiffness"):
         units = getattr(block, "units", {}) or {}
@@ -481,14 +481,9 @@ def _summary_repr(name: str, setting: str, table, noun: str, items: list[str],
     if table is not None:
         n, cols = table
         head += f": {n} {noun}"
-        if cols:
-            head += f" x {len(cols)} columns ("
-            for k, c in enumerate(cols):
-                rest = ")" if k == len(cols) - 1 else ", ...)"
-                if k and len(head) + len(c) + len(rest) + 2 > REPR_WIDTH:
-                    head += ", ...)"
-                    break
-                head += (", " if k else "") + c + (")" if k == len(cols) - 1 else "")
+        if cols:  # the column names when they all fit, else their number (see columns())
+            listed = f"{head} x {len(cols)} columns ({', '.join(cols)})"
+            head = listed if len(listed) <= REPR_WIDTH else f"{head} x {len(cols)} columns"
     lines = [head] + _wrap(items, REPR_WIDTH, "  ")
     lines += ["  " + (r if len(r) <= REPR_WIDTH - 2 else r[:REPR_WIDTH - 5] + "...") for r in rows]
     if len(lines) > REPR_MAX_LINES:

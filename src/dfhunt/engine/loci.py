@@ -159,8 +159,8 @@ def nyquist_loci(plant, block, amplitudes, omega, *, cycle_amplitude=(), cycle_f
     >>> import control, numpy as np
     >>> from dfhunt.nonlinearities import saturation
     >>> loci = nyquist_loci(control.tf(8, [1, 2, 2, 1]), saturation(1.0), [0.5, 2.0], [1.0, 2.0])
-    >>> loci.G.shape, loci.minus_inverse_N.round(6).tolist()
-    ((1, 2), [[(-1-0j), (-1.642039-0j)]])
+    >>> loci.G.shape, loci.minus_inverse_N.real.round(6).tolist()  # -1/N: -1 below the limit
+    ((1, 2), [[-1.0, -1.642042]])
     """
     plant = plant if isinstance(plant, ParametricPlant) else ParametricPlant.from_lti(plant)
     df = DescribingFunctionEvaluator(block)

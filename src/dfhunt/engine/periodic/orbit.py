@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from ...results import Result, to_jsonable
+from ...results import REPR_WIDTH, Result, to_jsonable
 
 __all__ = ["PeriodicOrbit", "OrbitBranch", "ORBIT_SAMPLES", "ORBIT_UNITS"]
 
@@ -290,11 +290,9 @@ class OrbitBranch(Result):
             "units": {"parameters": ORBIT_UNITS["parameter"], "periods": ORBIT_UNITS["period"]},
         }
 
-    _row_noun = "orbits"
-
-    def _repr_fields(self):
-        return [("method", self.method), ("stop_reason", self.stop_reason)]
-
-    def _repr_items(self):
+    def __repr__(self):
         p = self.parameters
-        return super()._repr_items() + ([f"parameter {p[0]:.6g} .. {p[-1]:.6g}"] if p.size else [])
+        span = f", parameter {p[0]:.6g} .. {p[-1]:.6g}" if p.size else ""
+        head = f"OrbitBranch(method={self.method!r}, {len(self.orbits)} orbits{span},"
+        tail = f"stop_reason={self.stop_reason!r})"
+        return f"{head} {tail}" if len(head) + len(tail) < REPR_WIDTH else f"{head}\n  {tail}"
