@@ -342,7 +342,7 @@ def _growth_slope(loop, st, yscale):
 # ---------------------------------------------------------------------------------------------
 # results
 # ---------------------------------------------------------------------------------------------
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class BalanceSolution(TabularResult):
     """First-harmonic balance of a :class:`VectorLoop`, one row per amplitude.
 
@@ -384,6 +384,9 @@ class BalanceSolution(TabularResult):
     map_input: np.ndarray = field(repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
 
+    no_plot_reason: ClassVar[str] = (
+        "a balance is the raw per-amplitude solution; the results built on it plot it "
+        "(e.g. a BifurcationDiagram with creep saturation)")
     _columns: ClassVar[tuple[str, ...]] = ("amplitude", "parameter", "frequency", "growth_rate",
                                            "growth_slope", "stable", "valid", "reason", "residual")
 

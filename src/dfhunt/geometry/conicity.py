@@ -78,7 +78,7 @@ def en15302_tolerance(reference):
     return np.minimum(EN15302_TOLERANCE_ABS, EN15302_TOLERANCE_REL * ref)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class EquivalentConicity(TabularResult):
     """Equivalent conicity against amplitude.
 

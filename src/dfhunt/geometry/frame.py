@@ -40,6 +40,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..results import RecordResult
 from .profiles import MEASURING_DISTANCE_MM, ProfileData
 
 __all__ = ["FrameCheck", "check_frame", "require_frame", "frame_notes", "FLANGE_MIN_HEIGHT_MM",
@@ -63,8 +64,8 @@ _FRAME = ("dfhunt's frame: y negative towards the track centre (flange inboard),
           "flange back")
 
 
-@dataclass(frozen=True)
-class FrameCheck:
+@dataclass(frozen=True, repr=False)
+class FrameCheck(RecordResult):
     """What :func:`check_frame` found about a profile's frame.
 
     Attributes
@@ -85,6 +86,8 @@ class FrameCheck:
     top_y : float
         Rails: position (mm) of the highest point (top of rail); NaN for wheels.
     """
+
+    no_plot_reason = "a frame check is a few findings about one profile; plot the profile itself"
 
     kind: str
     name: str

@@ -339,7 +339,7 @@ class WheelsetEquations:
 
 
 # -- simulation -------------------------------------------------------------------------------
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Simulation(TabularResult):
     """Result of :func:`simulate`: the wheelset's motion in time.
 
