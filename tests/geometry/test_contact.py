@@ -258,3 +258,183 @@ def test_competing_contact_closes_at_the_reference_jump(en):
     y0 = y[i] - sep[i] * (y[i] - y[i - 1]) / (sep[i] - sep[i - 1])
     assert 2.9 < y0 < 3.0
     assert g.y_wheel2_right[i] < -10 and g.y_wheel_right[i] > 5  # tread contact, flange-root competitor
+
+
+# -- the sparse contact search against a brute-force evaluation of its definition ----------------
+#
+# The contact search is defined on wheel samples every `resolution` mm: the sample with the smallest
+# vertical gap wins (first one on ties), the parabola through it and its neighbours refines it, the
+# lowest other local minimum of the sampled gap farther than `jump_threshold` along the wheel is the
+# competing contact.  `_brute_force_side` evaluates exactly that on every sample of every row, one row
+# at a time.  The rail coordinate of a sample is computed with the same floating-point operations as
+# the package, ((d + y_w) - d + d_w) + u: the parabola amplifies a 1e-13 mm change of a gap sample
+# into up to 1.7e-9 mm of contact position on these profiles (measured with the equally valid order
+# y_w + (d_w + u)), so any other order would test rounding rather than the search.
+
+COLUMNS = ("delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle_left",
+           "y_wheel_right", "y_wheel_left", "y_rail_right", "y_rail_left", "roll",
+           "second_gap_right", "second_gap_left", "y_wheel2_right", "y_wheel2_left")
+FLAGS = ("jump_right", "jump_left", "valid")
+
+
+def _brute_force_side(wheel, rail, u, setup, radius):
+    """Contact of one wheel on its rail for outward displacements ``u`` (no roll), every sample."""
+    zw, zr = wheel.spline(), rail.spline()
+    ys, _ = wheel.graph()
+    yr_graph, _ = rail.graph()
+    lo, hi = yr_graph[0], yr_graph[-1]
+    h = setup.resolution
+    yw = ys[0] + h * np.arange(int(math.floor((ys[-1] - ys[0]) / h)) + 1)
+    zeta = zw(yw) - radius
+    d = 0.5 * (setup.flange_back_spacing + 2.0 * setup.measuring_distance)
+    dw = d - (0.5 * setup.gauge - gauge_point(rail, setup.gauge_depth)[0])
+    n = yw.size
+    out = {key: np.empty(len(u)) for key in ("y_wheel", "y_rail", "sep", "y2")}
+    edge = np.zeros(len(u), dtype=bool)
+    for i, ui in enumerate(u):
+        yr = (d + yw) - d + dw + ui
+        g = np.full(n, np.inf)
+        on = (yr >= lo) & (yr <= hi)
+        g[on] = zeta[on] - zr(yr[on])
+        k = int(np.argmin(g))
+        m = min(max(k, 1), n - 2)
+        g0, g1, g2 = g[m - 1], g[m], g[m + 1]
+        with np.errstate(invalid="ignore"):
+            den = g0 - 2.0 * g1 + g2
+        off = min(max(0.5 * (g0 - g2) / den, -0.5), 0.5) if np.isfinite(den) and den > 0 else 0.0
+        out["y_wheel"][i] = yw[m] + off * h
+        out["y_rail"][i] = yr[m] + abs(off) * (yr[m + 1 if off >= 0 else m - 1] - yr[m])
+        edge[i] = k in (0, n - 1) or not (np.isfinite(g0) and np.isfinite(g2))
+        j = 1 + np.flatnonzero((g[1:-1] < g[:-2]) & (g[1:-1] <= g[2:]))  # local minima
+        j = j[np.abs(yw[j] - yw[k]) > setup.jump_threshold]
+        if j.size and np.isfinite(g[k]):
+            j2 = j[np.argmin(g[j])]  # the first of the lowest
+            out["sep"][i], out["y2"][i] = g[j2] - g[k], yw[j2]
+        else:
+            out["sep"][i] = out["y2"][i] = np.nan
+    out["edge"] = edge
+    return out, zw
+
+
+def _brute_force(wheel, rail, y, setup):
+    y = np.asarray(y, dtype=float)
+    R, zR = _brute_force_side(wheel, rail, y, setup, setup.radius_right)
+    L, zL = _brute_force_side(wheel, rail, -y, setup, setup.radius_left)
+    r_right = setup.radius_right - zR(R["y_wheel"])
+    r_left = setup.radius_left - zL(L["y_wheel"])
+    jump = {s: np.r_[False, np.abs(np.diff(S["y_wheel"])) > setup.jump_threshold]
+            for s, S in (("right", R), ("left", L))}
+    return {
+        "delta_r": r_right - r_left, "r_right": r_right, "r_left": r_left,
+        "contact_angle_right": np.arctan(zR(R["y_wheel"], 1)),
+        "contact_angle_left": np.arctan(zL(L["y_wheel"], 1)),
+        "y_wheel_right": R["y_wheel"], "y_wheel_left": L["y_wheel"],
+        "y_rail_right": R["y_rail"], "y_rail_left": L["y_rail"], "roll": np.zeros(y.size),
+        "second_gap_right": R["sep"], "second_gap_left": L["sep"],
+        "y_wheel2_right": R["y2"], "y_wheel2_left": L["y2"],
+        "jump_right": jump["right"], "jump_left": jump["left"], "valid": ~(R["edge"] | L["edge"]),
+        "edge_right": R["edge"], "edge_left": L["edge"],
+    }
+
+
+def _assert_equals_brute_force(wheel, rail, y, **kw):
+    g = contact_geometry(wheel, rail, y, **kw)
+    ref = _brute_force(wheel, rail, g.y, g.setup)
+    for col in COLUMNS:
+        a, b = getattr(g, col), ref[col]
+        assert np.array_equal(np.isnan(a), np.isnan(b)), col
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-9, equal_nan=True, err_msg=col)
+    for col in FLAGS:
+        assert np.array_equal(getattr(g, col), ref[col]), col
+    for side in ("right", "left"):
+        flagged = np.char.find(g.reason.astype(str), side + ": contact at the end") >= 0
+        assert np.array_equal(flagged, ref["edge_" + side]), side
+    return g
+
+
+@pytest.fixture(scope="module")
+def real_pairs(shared_dir):
+    p, e = shared_dir / "profiles", shared_dir / "en15302"
+    uic60 = read_profile(p / "MBench_UIC60_v3.prr")
+    s1002 = read_profile(p / "MBench_S1002_v3.prw")
+    en_rail = read_profile(e / "SUIC519A.dat", kind="rail")
+    return {
+        "S1002/UIC60": (s1002, uic60, {}),
+        "worn/UIC60": (read_profile(p / "worn_high_mileage.prw").normalized_wheel(), uic60, {}),
+        "E1": (read_profile(e / "RUIC519A.dat", kind="wheel"), en_rail, {}),
+        "E2": (read_profile(e / "RUIC519B.dat", kind="wheel"), en_rail, {}),
+        "S1002/upright UIC60 canted": (s1002, read_profile(p / "uic60_true.prr"),
+                                       {"rail_inclination": math.atan(1 / 40)}),
+    }
+
+
+@pytest.mark.parametrize("pair", ["S1002/UIC60", "worn/UIC60", "E1", "E2", "S1002/upright UIC60 canted"])
+def test_sparse_search_equals_brute_force_on_real_profiles(real_pairs, pair):
+    wheel, rail, kw = real_pairs[pair]
+    if "rail_inclination" in kw:  # the brute force takes the rail as installed
+        rail = rail.rotated(kw.pop("rail_inclination"))
+    # the default grid (y on the sample spacing: rail points repeat between rows), a grid off it,
+    # and another resolution and jump threshold
+    _assert_equals_brute_force(wheel, rail, None, **kw)
+    g = _assert_equals_brute_force(wheel, rail, np.linspace(-11.3, 12.7, 97), **kw)
+    _assert_equals_brute_force(wheel, rail, np.linspace(-9.05, 9.05, 41), resolution=0.007,
+                               jump_threshold=2.0, **kw)
+    assert g.valid[np.abs(g.y) < 6].all()
+
+
+def _rippled_pair(lam, ripple, wavelength, R, cant, spacing):
+    yw = np.arange(-70.0, 60.0 + 1e-9, spacing)
+    wheel = ProfileData(yw, lam * yw + ripple * np.sin(2 * np.pi * yw / wavelength), "wheel", "rippled")
+    yr = np.linspace(-0.99 * R, 0.99 * R, 721)
+    rail = ProfileData(yr, np.sqrt(R**2 - yr**2) - R + 0.5 * ripple * np.cos(2 * np.pi * yr / 3.1),
+                       "rail", "rippled head").rotated(cant)
+    return wheel, rail
+
+
+@settings(max_examples=15, deadline=None)
+@given(lam=st.floats(-0.2, 0.2), ripple=st.floats(0.0, 0.05), wavelength=st.floats(0.3, 8.0),
+       R=st.floats(12.0, 60.0), cant=st.floats(-0.05, 0.05), spacing=st.floats(0.05, 0.6),
+       resolution=st.floats(0.004, 0.05), threshold=st.floats(0.2, 5.0),
+       y=st.lists(st.one_of(st.floats(-12.0, 12.0), st.floats(-100.0, 100.0)), min_size=1,
+                  max_size=25, unique=True))
+def test_property_sparse_search_equals_brute_force(lam, ripple, wavelength, R, cant, spacing,
+                                                   resolution, threshold, y):
+    # rippled cones on rippled, canted circular heads: many local minima of the gap, contact-point
+    # jumps, competing contacts, displacements off the sample grid; radii falling or growing
+    # outboard and displacements up to 100 mm put the contact at an end of the wheel or rail data
+    wheel, rail = _rippled_pair(lam, ripple, wavelength, R, cant, spacing)
+    _assert_equals_brute_force(wheel, rail, np.sort(y), resolution=resolution,
+                               jump_threshold=threshold, gauge_depth=0.2 * R)
+
+
+def test_sparse_search_on_a_flat_gap_and_off_the_rail():
+    # a cone on a rail whose top is straight with the cone's slope: the gap is flat over 50 mm, every
+    # sample there is a local minimum at the rounding level, and all of them must be looked at;
+    # +-60 mm leave only an end of the wheel over the rail, +-200 mm none of it (flagged, no
+    # competing contact)
+    yw = np.linspace(-70, 60, 1301)
+    cone = ProfileData(yw, 0.05 * yw, "wheel")
+    yr = np.linspace(-36, 36, 721)
+    flat = ProfileData(yr, np.where(yr < -20, -1 + 2 * (yr + 20), 0.05 * yr), "rail")
+    g = _assert_equals_brute_force(cone, flat, [-200.0, -60.0, -3.0, -0.5, 0.0, 1.0, 3.0, 60.0, 200.0],
+                                   gauge_depth=5.0)
+    assert not g.valid[0] and not g.valid[-1] and g.valid[1:-1].all()
+    assert np.all(g.second_gap_right[1:-1] >= 0) and np.isnan(g.second_gap_right[[0, -1]]).all()
+
+
+def test_sparse_search_at_the_wheel_ends_and_at_the_jump_threshold():
+    # samples on a binary grid (0.125 mm, threshold 1 mm) and a rippled cone (wavelength 1 mm): local
+    # minima exactly jump_threshold away from the contact, which the definition does not count as
+    # competing; a plain cone whose outer end turns down a little: the gap falls towards the last
+    # wheel sample, which the definition does not count as a local minimum either
+    yw = np.arange(-70.0, 60.0 + 1e-9, 0.25)
+    rippled = ProfileData(yw, 0.05 * yw + 0.02 * np.sin(2 * np.pi * yw), "wheel", "rippled")
+    turned = ProfileData(yw, 0.05 * yw - np.where(yw > 55, 0.05 * (yw - 55) ** 2, 0.0), "wheel",
+                         "down-turned end")
+    yr = np.linspace(-35.6, 35.6, 713)
+    rail = ProfileData(yr, np.sqrt(36.0**2 - yr**2) - 36.0, "rail", "circle")
+    y = np.arange(-100.0, 100.0 + 1e-9, 0.5)
+    for wheel in (rippled, turned):
+        g = _assert_equals_brute_force(wheel, rail, y, resolution=0.125, jump_threshold=1.0,
+                                       gauge_depth=10.0)
+        assert (~g.valid).any() and g.valid.any()
