@@ -4,11 +4,11 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from dfhunt.geometry.conicity import en15302_tolerance, read_delta_r_table
-from dfhunt.geometry.contact import ContactSetup, contact_geometry, gauge_point
+from dfhunt.geometry.contact import ContactSetup, _Side, contact_geometry, gauge_point
 from dfhunt.geometry.profiles import ProfileData, read_profile
 from dfhunt.wheelset.profile import PolynomialProfile
 
@@ -266,10 +266,11 @@ def test_competing_contact_closes_at_the_reference_jump(en):
 # vertical gap wins (first one on ties), the parabola through it and its neighbours refines it, the
 # lowest other local minimum of the sampled gap farther than `jump_threshold` along the wheel is the
 # competing contact.  `_brute_force_side` evaluates exactly that on every sample of every row, one row
-# at a time.  The rail coordinate of a sample is computed with the same floating-point operations as
-# the package, ((d + y_w) - d + d_w) + u: the parabola amplifies a 1e-13 mm change of a gap sample
-# into up to 1.7e-9 mm of contact position on these profiles (measured with the equally valid order
-# y_w + (d_w + u)), so any other order would test rounding rather than the search.
+# at a time.  The turned wheel point is computed with the same floating-point operations as the
+# package (rail y = cos(phi) (d + y_w) - sin(phi) zeta - d + d_w + u): the parabola amplifies a
+# 1e-13 mm change of a gap sample into up to 1.7e-9 mm of contact position on these profiles
+# (measured without roll with the equally valid order y_w + (d_w + u)), so any other order would
+# test rounding rather than the search.
 
 COLUMNS = ("delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle_left",
            "y_wheel_right", "y_wheel_left", "y_rail_right", "y_rail_left", "roll",
@@ -277,8 +278,9 @@ COLUMNS = ("delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle
 FLAGS = ("jump_right", "jump_left", "valid")
 
 
-def _brute_force_side(wheel, rail, u, setup, radius):
-    """Contact of one wheel on its rail for outward displacements ``u`` (no roll), every sample."""
+def _brute_force_side(wheel, rail, u, setup, radius, ph=None):
+    """Contact of one wheel on its rail for outward displacements ``u`` and wheel rotations ``ph``
+    (rad, + raises the wheel's outer side), every sample."""
     zw, zr = wheel.spline(), rail.spline()
     ys, _ = wheel.graph()
     yr_graph, _ = rail.graph()
@@ -289,13 +291,15 @@ def _brute_force_side(wheel, rail, u, setup, radius):
     d = 0.5 * (setup.flange_back_spacing + 2.0 * setup.measuring_distance)
     dw = d - (0.5 * setup.gauge - gauge_point(rail, setup.gauge_depth)[0])
     n = yw.size
-    out = {key: np.empty(len(u)) for key in ("y_wheel", "y_rail", "sep", "y2")}
+    out = {key: np.empty(len(u)) for key in ("y_wheel", "y_rail", "gap", "sep", "y2")}
     edge = np.zeros(len(u), dtype=bool)
+    ph = np.zeros(len(u)) if ph is None else ph
     for i, ui in enumerate(u):
-        yr = (d + yw) - d + dw + ui
+        cs, sn = np.cos(ph[i]), np.sin(ph[i])
+        yr = cs * (d + yw) - sn * zeta - d + dw + ui
         g = np.full(n, np.inf)
         on = (yr >= lo) & (yr <= hi)
-        g[on] = zeta[on] - zr(yr[on])
+        g[on] = (sn * (d + yw) + cs * zeta)[on] - zr(yr[on])
         k = int(np.argmin(g))
         m = min(max(k, 1), n - 2)
         g0, g1, g2 = g[m - 1], g[m], g[m + 1]
@@ -312,24 +316,31 @@ def _brute_force_side(wheel, rail, u, setup, radius):
             out["sep"][i], out["y2"][i] = g[j2] - g[k], yw[j2]
         else:
             out["sep"][i] = out["y2"][i] = np.nan
+        out["gap"][i] = g1 - 0.125 * (g0 - g2) * off * 2 if np.isfinite(den) and den > 0 else g1
     out["edge"] = edge
     return out, zw
 
 
-def _brute_force(wheel, rail, y, setup):
+def _brute_force(wheel, rail, y, setup, roll=None):
+    """All columns by brute force; with ``roll`` (rad, per y: the package's solution) the gap
+    difference of the two wheels, which the roll must make vanish, too."""
     y = np.asarray(y, dtype=float)
-    R, zR = _brute_force_side(wheel, rail, y, setup, setup.radius_right)
-    L, zL = _brute_force_side(wheel, rail, -y, setup, setup.radius_left)
+    phi = np.zeros(y.size) if roll is None else roll
+    r0 = 0.5 * (setup.radius_right + setup.radius_left)
+    u = y - r0 * np.sin(phi) if setup.lateral_reference == "rail" else y  # the axle's displacement
+    R, zR = _brute_force_side(wheel, rail, u, setup, setup.radius_right, phi)
+    L, zL = _brute_force_side(wheel, rail, -u, setup, setup.radius_left, -phi)
     r_right = setup.radius_right - zR(R["y_wheel"])
     r_left = setup.radius_left - zL(L["y_wheel"])
     jump = {s: np.r_[False, np.abs(np.diff(S["y_wheel"])) > setup.jump_threshold]
             for s, S in (("right", R), ("left", L))}
     return {
         "delta_r": r_right - r_left, "r_right": r_right, "r_left": r_left,
-        "contact_angle_right": np.arctan(zR(R["y_wheel"], 1)),
-        "contact_angle_left": np.arctan(zL(L["y_wheel"], 1)),
+        "contact_angle_right": np.arctan(zR(R["y_wheel"], 1)) + phi,
+        "contact_angle_left": np.arctan(zL(L["y_wheel"], 1)) - phi,
         "y_wheel_right": R["y_wheel"], "y_wheel_left": L["y_wheel"],
-        "y_rail_right": R["y_rail"], "y_rail_left": L["y_rail"], "roll": np.zeros(y.size),
+        "y_rail_right": R["y_rail"], "y_rail_left": L["y_rail"], "roll": phi,
+        "gap_difference": R["gap"] - L["gap"] if roll is not None else None,
         "second_gap_right": R["sep"], "second_gap_left": L["sep"],
         "y_wheel2_right": R["y2"], "y_wheel2_left": L["y2"],
         "jump_right": jump["right"], "jump_left": jump["left"], "valid": ~(R["edge"] | L["edge"]),
@@ -339,7 +350,9 @@ def _brute_force(wheel, rail, y, setup):
 
 def _assert_equals_brute_force(wheel, rail, y, **kw):
     g = contact_geometry(wheel, rail, y, **kw)
-    ref = _brute_force(wheel, rail, g.y, g.setup)
+    ref = _brute_force(wheel, rail, g.y, g.setup, g.roll if g.setup.roll else None)
+    if g.setup.roll:  # both wheels touch: the roll closes the gap difference
+        assert np.max(np.abs(ref["gap_difference"])) < 1e-8
     for col in COLUMNS:
         a, b = getattr(g, col), ref[col]
         assert np.array_equal(np.isnan(a), np.isnan(b)), col
@@ -380,13 +393,19 @@ def test_sparse_search_equals_brute_force_on_real_profiles(real_pairs, pair):
     _assert_equals_brute_force(wheel, rail, np.linspace(-9.05, 9.05, 41), resolution=0.007,
                                jump_threshold=2.0, **kw)
     assert g.valid[np.abs(g.y) < 6].all()
+    # with the roll solved, y at the axle and at rail level
+    r = _assert_equals_brute_force(wheel, rail, np.linspace(-8.5, 8.5, 35), roll=True, **kw)
+    assert np.abs(r.roll).max() > 1e-4
+    _assert_equals_brute_force(wheel, rail, np.linspace(-7.7, 7.3, 16), roll=True,
+                               lateral_reference="rail", resolution=0.013, **kw)
 
 
-def _rippled_pair(lam, ripple, wavelength, R, cant, spacing):
+def _rippled_pair(lam, ripple, wavelength, R, cant, spacing, rail_ripple=None):
     yw = np.arange(-70.0, 60.0 + 1e-9, spacing)
     wheel = ProfileData(yw, lam * yw + ripple * np.sin(2 * np.pi * yw / wavelength), "wheel", "rippled")
     yr = np.linspace(-0.99 * R, 0.99 * R, 721)
-    rail = ProfileData(yr, np.sqrt(R**2 - yr**2) - R + 0.5 * ripple * np.cos(2 * np.pi * yr / 3.1),
+    rail_ripple = 0.5 * ripple if rail_ripple is None else rail_ripple
+    rail = ProfileData(yr, np.sqrt(R**2 - yr**2) - R + rail_ripple * np.cos(2 * np.pi * yr / 3.1),
                        "rail", "rippled head").rotated(cant)
     return wheel, rail
 
@@ -407,6 +426,40 @@ def test_property_sparse_search_equals_brute_force(lam, ripple, wavelength, R, c
                                jump_threshold=threshold, gauge_depth=0.2 * R)
 
 
+@settings(max_examples=30, deadline=None)
+@given(lam=st.floats(-0.2, 0.2), ripple=st.floats(0.0, 4.0), wavelength=st.floats(1.0, 15.0),
+       R=st.floats(12.0, 60.0), spacing=st.floats(0.05, 3.0), resolution=st.floats(0.004, 0.05),
+       rows=st.lists(st.tuples(st.floats(-12.0, 12.0), st.one_of(st.just(0.0), st.floats(-0.06, 0.06))),
+                     min_size=1, max_size=40))
+def test_property_search_with_any_roll_equals_brute_force(lam, ripple, wavelength, R, spacing,
+                                                          resolution, rows):
+    # one side at arbitrary roll angles, zero and nonzero mixed, against every sample; wheels with
+    # waves up to 4 mm deep on knots up to 3 mm apart: long, steep spline pieces, turned far
+    wheel, rail = _rippled_pair(lam, ripple, wavelength, R, 0.0, spacing, rail_ripple=0.02)
+    setup = ContactSetup(resolution=resolution, jump_threshold=1.5, gauge_depth=0.2 * R)
+    u, ph = (np.array(v) for v in zip(*rows))
+    steepest = np.max(np.abs(wheel.spline()(np.linspace(-70, 60, 130001), 1)))
+    assume(np.min(np.cos(ph) - np.abs(np.sin(ph)) * steepest) > 0.01)  # else refused: vertical
+    out = _Side(wheel, rail, setup, 460.0).solve(u, ph, 1.0)
+    ref, _ = _brute_force_side(wheel, rail, u, setup, 460.0, ph)
+    for got, key in zip(out[:3] + out[4:], ("y_wheel", "y_rail", "gap", "sep", "y2")):
+        np.testing.assert_allclose(got, ref[key], rtol=0, atol=1e-9, equal_nan=True, err_msg=key)
+    assert np.array_equal(out[3] != "", ref["edge"])
+
+
+def test_roll_that_turns_the_wheel_vertical_is_refused():
+    # turned by more than atan(1 / steepest slope) the flange overhangs: no longer a graph over the rail
+    yw = np.linspace(-70, 60, 1301)
+    wheel = ProfileData(yw, 0.05 * yw + 8 / (1 + np.exp((yw + 32) / 1.5)), "wheel", "steep flange")
+    yr = np.linspace(-30, 30, 601)
+    rail = ProfileData(yr, np.sqrt(40.0**2 - yr**2) - 40.0, "rail")
+    side = _Side(wheel, rail, ContactSetup(gauge_depth=5.0), 460.0)
+    steepest = np.max(np.abs(wheel.spline()(np.linspace(-70, 60, 130001), 1)))
+    side.solve(np.zeros(2), np.full(2, 0.9 * math.atan(1 / steepest)), 1.0)  # steep, still a graph
+    with pytest.raises(ValueError, match="vertical.*roll"):
+        side.solve(np.zeros(2), np.full(2, math.atan(1 / steepest) + 0.01), 1.0)
+
+
 def test_sparse_search_on_a_flat_gap_and_off_the_rail():
     # a cone on a rail whose top is straight with the cone's slope: the gap is flat over 50 mm, every
     # sample there is a local minimum at the rounding level, and all of them must be looked at;
@@ -420,6 +473,15 @@ def test_sparse_search_on_a_flat_gap_and_off_the_rail():
                                    gauge_depth=5.0)
     assert not g.valid[0] and not g.valid[-1] and g.valid[1:-1].all()
     assert np.all(g.second_gap_right[1:-1] >= 0) and np.isnan(g.second_gap_right[[0, -1]]).all()
+    # the same with roll: a rail top of slope 0.06 under the cone turned by atan(0.06) - atan(0.05)
+    steeper = ProfileData(yr, np.where(yr < -20, -1.2 + 2 * (yr + 20), 0.06 * yr), "rail")
+    setup = ContactSetup(gauge_depth=5.0, jump_threshold=2.0)
+    u = np.array([-3.0, -0.5, 0.0, 1.0, 3.0])
+    ph = np.full(u.size, math.atan(0.06) - math.atan(0.05))
+    out = _Side(cone, steeper, setup, 460.0).solve(u, ph, 1.0)
+    ref, _ = _brute_force_side(cone, steeper, u, setup, 460.0, ph)
+    for got, key in zip(out[:3] + out[4:], ("y_wheel", "y_rail", "gap", "sep", "y2")):
+        np.testing.assert_allclose(got, ref[key], rtol=0, atol=1e-9, equal_nan=True, err_msg=key)
 
 
 def test_sparse_search_at_the_wheel_ends_and_at_the_jump_threshold():

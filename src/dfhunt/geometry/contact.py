@@ -43,14 +43,14 @@ measuring circle when centred (plus ``knife_edge_position``), so that
 The search is defined on wheel samples every ``resolution`` mm: the sample with
 the smallest gap wins and a parabola through it and its neighbours refines it;
 the lowest other local minimum of the sampled gap is the competing contact.
-Without roll the rail coordinate of a wheel point is a shift of its wheel
-coordinate, and the gap is piecewise cubic along the wheel; the search then
-evaluates only the few samples near the places where the gap's slope vanishes
-(located from the spline coefficients, without evaluating either profile) and
-returns bit for bit what evaluating every sample for every ``y`` returns, at
-about a twentieth of the cost (S1002/UIC60 on the default grid: 6 ms instead
-of 120 ms; ``benchmarks/bench_geometry.py``).  With roll every sample is
-evaluated.
+Only the samples that can be either are evaluated: those next to the places
+where the gap's slope along the wheel can vanish, located from the two splines'
+coefficients without evaluating either profile (without roll the gap is
+piecewise cubic along the wheel and its slope a quadratic on each piece; with
+roll the turned wheel's slope and the rail's are bounded on each sample
+interval), and the ends of the part of the wheel over the rail.  The result is
+bit for bit what evaluating every sample for every ``y`` gives, at a small
+fraction of the cost (``benchmarks/bench_geometry.py``).
 """
 
 from __future__ import annotations
@@ -71,17 +71,18 @@ __all__ = ["ContactSetup", "ContactGeometry", "contact_geometry", "gauge_point",
 
 #: Default lateral displacements (mm): -8 .. 8 mm in 0.1 mm steps.
 DEFAULT_Y_GRID = np.round(np.arange(-80, 81) * 0.1, 10)
-#: Elements per vectorized block of the dense contact search used with roll (y values x wheel samples).
-BLOCK_ELEMENTS = 2_000_000
 #: Bound (mm) on the rounding error of one computed gap sample, per unit of ``1 + steepest rail
-#: slope``; measured against extended precision the error stays below 4e-12 mm on S1002, EN 15302
-#: and upright UIC60 rails (slopes up to 330), over 1000 times less.  The sparse search (no roll)
-#: looks at every wheel sample within one spacing of a point where the gap's slope along the
-#: wheel is below ``2 GAP_ROUNDING (1 + max rail slope) / resolution``; no other sample can be a
-#: local minimum of the sampled gap.
+#: slope``.  Measured against extended precision the error stays below 2.3e-11 mm (S1002, EN 15302,
+#: upright UIC60 rails with slopes up to 330; roll up to 0.012 rad), over 10^4 times less.  The
+#: search looks at every wheel sample within one spacing of a point where the gap's slope along
+#: the wheel can be below ``2 GAP_ROUNDING (1 + max rail slope) / resolution``: no other sample
+#: can be a local minimum of the computed samples.
 GAP_ROUNDING = 1e-9
-#: Pieces per block in the coarse stage of the sparse search.
+#: Pieces per block in the coarse stage of the search.
 PIECE_BLOCK = 16
+#: Smallest rise of the rail coordinate per unit wheel coordinate, ``cos(roll) - |sin(roll)| *
+#: steepest wheel slope``, the search accepts: the rolled wheel must stay a graph over the rail.
+MIN_TURNED_RISE = 1e-3
 #: Where the lateral displacement ``y`` is measured when the wheelset rolls: name ->
 #: ``f(y, roll, r0) = lateral displacement of the axle centre`` (mm).  'axle': ``y`` is the axle
 #: centre's; 'rail': ``y`` is that of the wheelset's points at rail level, ``r0`` below the axle,
@@ -391,15 +392,69 @@ def _first_per_row(row, *keys):
     return r[head], order[head]
 
 
+def _quadratic_range(A, B, C, xa, xb):
+    """Range ``(lo, hi)`` of ``A x^2 + B x + C`` over ``xa <= x <= xb``: spanned by the values
+    at the ends and at the vertex, if inside."""
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        xv = np.where(A != 0, -B / (2.0 * np.where(A != 0, A, 1.0)), xa)
+    xv = np.clip(np.nan_to_num(xv, nan=0.0), xa, xb)
+    fa = (A * xa + B) * xa + C
+    fb = (A * xb + B) * xb + C
+    fv = (A * xv + B) * xv + C
+    return np.minimum(np.minimum(fa, fb), fv), np.maximum(np.maximum(fa, fb), fv)
+
+
+def _meets(lo, hi, eps):
+    """Whether the intervals ``[lo, hi]`` and ``[-eps, eps]`` intersect."""
+    return (lo <= eps) & (hi >= -eps)
+
+
+def _turned(slope, angle):
+    """Slope ``tan(atan(slope) + angle)`` of a line of ``slope`` turned by ``angle`` (rad)."""
+    return np.tan(np.arctan(slope) + angle)
+
+
+class _Pieces:
+    """A cubic spline's pieces: knots, coefficients, slope range per piece and per block of
+    :data:`PIECE_BLOCK` pieces, and (``heights=True``) height range per piece."""
+
+    def __init__(self, spl, heights: bool = False):
+        self.x, self.c = spl.x, spl.c
+        c, dx = spl.c, np.diff(spl.x)
+        self.lo, self.hi = _quadratic_range(3.0 * c[0], 2.0 * c[1], c[2], 0.0, dx)
+        starts = np.arange(0, dx.size, PIECE_BLOCK)
+        self.block_lo = np.minimum.reduceat(self.lo, starts)
+        self.block_hi = np.maximum.reduceat(self.hi, starts)
+        self.steepest = float(max(-self.lo.min(), self.hi.max()))
+        if heights:  # the cubic's range: its ends and the zeros of its slope A x^2 + B x + C
+            A, B, C = 3.0 * c[0], 2.0 * c[1], c[2]
+            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+                qq = -0.5 * (B + np.copysign(np.sqrt(B * B - 4.0 * A * C), B))  # stable roots
+                xs = [np.zeros_like(dx), dx, qq / A, C / qq]
+            z = np.stack([self.height(np.arange(dx.size), np.clip(np.nan_to_num(x, nan=0.0), 0.0, dx))
+                          for x in xs])
+            self.z_lo, self.z_hi = z.min(axis=0), z.max(axis=0)
+
+    def height(self, p, x):
+        """Height of piece ``p`` at ``x`` from its left knot."""
+        c = self.c
+        return ((c[0, p] * x + c[1, p]) * x + c[2, p]) * x + c[3, p]
+
+    def slope_range(self, p, xa, xb):
+        """Range of the slope of piece ``p`` over ``xa <= x <= xb`` (from its left knot)."""
+        c = self.c
+        return _quadratic_range(3.0 * c[0, p], 2.0 * c[1, p], c[2, p], xa, xb)
+
+
 class _Side:
     """One wheel on one rail, in the rail's local frame.
 
     The contact search is defined on the wheel samples ``yw`` (spacing
     ``setup.resolution``): for each displacement the sample with the smallest
-    vertical gap wins, its neighbours refine it by a parabola, and the lowest
-    other local minimum of the sampled gap farther than ``jump_threshold``
-    along the wheel is the competing contact.  Without roll this is solved
-    sparsely (:meth:`_solve_sparse`); with roll densely (:meth:`_solve_dense`).
+    vertical gap wins (the first on ties), the parabola through it and its
+    neighbours refines it, and the lowest other local minimum of the sampled
+    gap farther than ``jump_threshold`` along the wheel is the competing
+    contact.  :meth:`solve` evaluates only the samples that can be either.
     """
 
     def __init__(self, wheel: ProfileData, rail: ProfileData, setup: ContactSetup, radius: float,
@@ -441,35 +496,36 @@ class _Side:
             c = 0.5 * setup.gauge - y_gp  # rail origin from the track centre
             self.dw = d - c  # wheel origin in rail coordinates, centred wheelset
             self.eta = d + self.yw  # wheel samples from the track centre (outward)
+            self.wheel_pieces = _Pieces(self.zw, heights=True)
+            self.rail_pieces = _Pieces(self.zr)
             # slope of the gap below which a sample may be a local minimum of the sampled gap
             # (see _candidates): rounding of one gap sample <= GAP_ROUNDING (1 + max rail slope)
-            self.wheel_slopes = _slope_ranges(self.zw)
-            self.rail_slopes = _slope_ranges(self.zr)
-            rail_slope = max(-self.rail_slopes[0].min(), self.rail_slopes[1].max())
-            self.slope_tol = 2.0 * GAP_ROUNDING * (1.0 + rail_slope) / self.h
+            self.slope_tol = 2.0 * GAP_ROUNDING * (1.0 + self.rail_pieces.steepest) / self.h
         self.d = d
 
     # -- exact samples of the search ------------------------------------------------
-    def _rail_y(self, u, k):
-        """Rail coordinate (mm) of wheel sample ``k`` at displacement ``u``, no roll.
+    def _rail_y(self, u, cs, sn, k):
+        """Rail coordinate (mm) of wheel sample ``k`` at displacement ``u``, roll ``(cos, sin)``.
 
-        The operations are those of the dense search (:meth:`_solve_dense` with zero roll),
-        so that both see bit-identical samples.
+        The wheel point (``eta = d + yw`` outward, ``zeta``) turned by the roll; these are
+        the operations of the search on every sample, so that the samples are bit-identical.
         """
-        return self.eta[k] - self.d + self.dw + u
+        return cs * self.eta[k] - sn * self.zeta[k] - self.d + self.dw + u
 
-    def _gap(self, u, k):
-        """Vertical gap (mm; inf off the rail data) of wheel sample ``k`` at ``u``, and its rail ``y``."""
-        yr = self._rail_y(u, k)
+    def _gap(self, u, cs, sn, k):
+        """Vertical gap (mm; inf off the rail data) of wheel sample ``k``, and its rail ``y``."""
+        yr = self._rail_y(u, cs, sn, k)
+        zwt = sn * self.eta[k] + cs * self.zeta[k]
         inside = (yr >= self.yr_lo) & (yr <= self.yr_hi)
-        g = np.where(inside, self.zeta[k] - self.zr(np.clip(yr, self.yr_lo, self.yr_hi)), np.inf)
+        g = np.where(inside, zwt - self.zr(np.clip(yr, self.yr_lo, self.yr_hi)), np.inf)
         return g, yr
 
-    def _first_sample(self, u, above_lo: bool):
-        """First sample (0 .. M) whose rail ``y`` is ``>= yr_lo`` (or ``> yr_hi``), per ``u``.
+    def _first_sample(self, u, cs, sn, above_lo: bool):
+        """First sample (0 .. M) whose rail ``y`` is ``>= yr_lo`` (or ``> yr_hi``), per row.
 
-        The rail coordinate of the samples never decreases along the wheel (every
-        operation of :meth:`_rail_y` is monotone), so a vectorized bisection finds it exactly.
+        The rail coordinate of the samples never decreases along the wheel (it rises by
+        about ``resolution`` per sample, checked by the caller through the turned wheel's
+        slopes), so a vectorized bisection finds it exactly.
         """
         M = self.yw.size
         lo = np.zeros(u.size, dtype=np.intp)
@@ -479,50 +535,58 @@ class _Side:
             if not act.any():
                 return lo
             mid = (lo + hi) // 2
-            yr = self._rail_y(u, np.minimum(mid, M - 1))
+            yr = self._rail_y(u, cs, sn, np.minimum(mid, M - 1))
             hit = (yr >= self.yr_lo) if above_lo else (yr > self.yr_hi)
             hi = np.where(act & hit, mid, hi)
             lo = np.where(act & ~hit, mid + 1, lo)
 
-    def _candidates(self, s, kf, kl):
-        """Samples that may be local minima of the sampled gap, per row: ``(row, k)``.
-
-        Without roll the gap along the wheel, ``G(t) = z_w(t) - r - z_r(t + s)``, is
-        piecewise cubic, a wheel piece ``p`` against a rail piece ``q`` where they overlap
-        once shifted by ``s``.  A sample ``k`` can only be a local minimum of the computed
-        samples (``g[k] < g[k-1]``, ``g[k] <= g[k+1]``, each within ``delta`` of ``G``) if
-        ``|G'|`` gets below ``eps = 2 delta / h`` somewhere in ``[t[k-1], t[k+1]]``.  Such
-        places are found exactly, coarse to fine: blocks of pieces whose slope ranges come
-        within ``eps`` of each other, then pairs of pieces, then the rows ``s`` for which the
-        pair overlaps, then the range of the quadratic ``G'`` on the overlap and on each
-        sample interval of it.  Neither wheel nor rail is evaluated.
-        """
-        xw, cw, xr, cr = self.zw.x, self.zw.c, self.zr.x, self.zr.c
-        (w_lo, w_hi, wb_lo, wb_hi), (r_lo, r_hi, rb_lo, rb_hi) = self.wheel_slopes, self.rail_slopes
-        nw, nq, nb = xw.size - 1, xr.size - 1, PIECE_BLOCK
-        eps = self.slope_tol
-        t_lo, t_hi = self.yw[kf], self.yw[kl]
-        s_min, s_max = float(s.min()), float(s.max())
-        # 1. blocks of wheel pieces against the blocks of rail pieces they can meet
+    # -- where the gap's slope along the wheel can vanish ---------------------------------
+    def _block_pairs(self, s_min, s_max, slope_lo, slope_hi, eps):
+        """Pairs ``(p, q)`` of wheel and rail pieces that can meet for a shift of the rail
+        coordinate against the wheel's in ``[s_min, s_max]`` and whose slopes (the wheel's
+        within ``[slope_lo(w), slope_hi(w)]``) can come within ``eps``: blocks first."""
+        W, R, nb = self.wheel_pieces, self.rail_pieces, PIECE_BLOCK
+        xw, xr = W.x, R.x
+        nw, nq = xw.size - 1, xr.size - 1
         p0 = np.arange(0, nw, nb)
         p1 = np.minimum(p0 + nb, nw)
         qa = np.clip(np.searchsorted(xr, xw[p0] + s_min, "right") - 2, 0, nq - 1)
         qb = np.clip(np.searchsorted(xr, xw[p1] + s_max, "left"), 0, nq - 1)
         ib, jb = _expand(qa // nb, qb // nb)
-        near = (wb_lo[ib] <= rb_hi[jb] + 2 * eps) & (wb_hi[ib] >= rb_lo[jb] - 2 * eps)
+        near = _meets(slope_lo(W.block_lo[ib]) - R.block_hi[jb], slope_hi(W.block_hi[ib]) - R.block_lo[jb],
+                      2 * eps)
         ib, jb = ib[near], jb[near]
-        # 2. their pairs of pieces, kept if slopes and positions can meet
         off = np.arange(nb)
         p = (ib[:, None, None] * nb + off[None, :, None] + 0 * off[None, None, :]).ravel()
         q = (jb[:, None, None] * nb + 0 * off[None, :, None] + off[None, None, :]).ravel()
         ok = (p < nw) & (q < nq)
         p, q = p[ok], q[ok]
-        sa = xr[q] - xw[p + 1]  # the pair overlaps for shifts sa <= s <= sb
+        sa = xr[q] - xw[p + 1]  # the pieces overlap for shifts sa <= s <= sb
         sb = xr[q + 1] - xw[p]
-        ok = ((w_lo[p] <= r_hi[q] + 2 * eps) & (w_hi[p] >= r_lo[q] - 2 * eps)
+        ok = (_meets(slope_lo(W.lo[p]) - R.hi[q], slope_hi(W.hi[p]) - R.lo[q], 2 * eps)
               & (sb >= s_min) & (sa <= s_max))
-        p, q, sa, sb = p[ok], q[ok], sa[ok], sb[ok]
-        # 3. the rows (shifts) for which each pair overlaps
+        return p[ok], q[ok], sa[ok], sb[ok]
+
+    def _candidates(self, s, kf, kl):
+        """Without roll: samples that may be local minima of the sampled gap, ``(row, k)``.
+
+        The gap along the wheel, ``G(t) = z_w(t) - r - z_r(t + s)``, is piecewise cubic, a
+        wheel piece ``p`` against a rail piece ``q`` where they overlap once shifted by
+        ``s``.  A sample ``k`` can only be a local minimum of the computed samples (``g[k]
+        < g[k-1]``, ``g[k] <= g[k+1]``, each within ``delta`` of ``G``) if ``|G'|`` gets
+        below ``eps = 2 delta / h`` somewhere in ``[t[k-1], t[k+1]]``.  Such places are
+        found exactly, coarse to fine: blocks of pieces whose slope ranges come within
+        ``eps`` of each other, pairs of pieces, the rows ``s`` for which the pair overlaps,
+        then the range of the quadratic ``G'`` on the overlap and on each sample interval
+        of it.  Neither wheel nor rail is evaluated.
+        """
+        W, R = self.wheel_pieces, self.rail_pieces
+        xw, cw, xr, cr = W.x, W.c, R.x, R.c
+        eps = self.slope_tol
+        t_lo, t_hi = self.yw[kf], self.yw[kl]
+        same = lambda w: w  # noqa: E731 - the wheel's slopes, unturned
+        p, q, sa, sb = self._block_pairs(float(s.min()), float(s.max()), same, same, eps)
+        # the rows (shifts) for which each pair overlaps
         order = np.argsort(s, kind="stable")
         ss = s[order]
         i3, j = _expand(np.searchsorted(ss, sa, "left"), np.searchsorted(ss, sb, "right") - 1)
@@ -540,20 +604,87 @@ class _Side:
         A = 3.0 * (a0 - b0)
         B = (6.0 * a0 * al + 2.0 * a1) - (6.0 * b0 * be + 2.0 * b1)
         C = ((3.0 * a0 * al + 2.0 * a1) * al + a2) - ((3.0 * b0 * be + 2.0 * b1) * be + b2)
-        keep = _quadratic_meets(A, B, C, 0.0, L, eps)
+        keep = _meets(*_quadratic_range(A, B, C, 0.0, L), eps)
         A, B, C, lo, L, r = A[keep], B[keep], C[keep], lo[keep], L[keep], r[keep]
-        # 4. the sample intervals [t[j], t[j+1]] of those pieces on which |G'| <= eps somewhere
+        # the sample intervals [t[j], t[j+1]] of those pieces on which |G'| <= eps somewhere
         y0, h = self.yw[0], self.h
-        ja = np.floor((lo - y0) / h).astype(np.intp)
-        jb = np.floor((lo + L - y0) / h).astype(np.intp)
-        i4, j = _expand(ja, jb)
+        i4, j = _expand(np.floor((lo - y0) / h).astype(np.intp),
+                        np.floor((lo + L - y0) / h).astype(np.intp))
         xa = np.maximum(y0 + j * h - lo[i4], 0.0)
-        xb = np.minimum(y0 + (j + 1) * h - lo[i4], L[i4])
-        hit = _quadratic_meets(A[i4], B[i4], C[i4], xa, np.maximum(xa, xb), eps)
+        xb = np.maximum(np.minimum(y0 + (j + 1) * h - lo[i4], L[i4]), xa)
+        hit = _meets(*_quadratic_range(A[i4], B[i4], C[i4], xa, xb), eps)
         # samples j and j + 1 border such an interval; one more each side covers rounding
-        rows = np.repeat(r[i4][hit], 4)
-        ks = (j[hit][:, None] + np.arange(-1, 3)).ravel()
-        return rows, ks
+        return np.repeat(r[i4][hit], 4), (j[hit][:, None] + np.arange(-1, 3)).ravel()
+
+    def _candidates_rolled(self, u, ph, cs, sn, kf, kl):
+        """With roll: samples that may be local minima of the sampled gap, ``(row, k)``.
+
+        The turned wheel point of wheel coordinate ``t`` is at rail coordinate ``Y(t) =
+        cos(phi) (d + t) - sin(phi) zeta(t) + c``; ``G(t) = Z(t) - z_r(Y(t))`` has the
+        slope ``G' = Y' (T - z_r'(Y))`` with ``T = tan(atan(zeta') + phi)`` the turned
+        wheel's slope and ``Y' = cos(phi) - sin(phi) zeta' > 0``.  As without roll
+        (:meth:`_candidates`), blocks, pairs of pieces and rows are screened by ranges;
+        on each overlap and each sample interval, ``T``, ``Y`` and ``z_r'`` are bounded by
+        their exact ranges (monotone in ``zeta'``, monotone in ``t``, a quadratic), and the
+        interval is kept if ``T - z_r'`` can come within ``eps / min Y'`` of zero.
+        """
+        W, R = self.wheel_pieces, self.rail_pieces
+        xw, xr = W.x, R.x
+        d, radius, margin = self.d, self.radius, 1e-9
+        t_lo, t_hi = self.yw[kf], self.yw[kl]
+        c = -d + self.dw + u  # Y(t) = cs (d + t) - sn zeta(t) + c
+        y_slope = float(np.min(cs - np.abs(sn) * W.steepest))  # lower bound of Y' (see solve)
+        eps = self.slope_tol / y_slope
+        z_lo, z_hi = float(W.z_lo.min()) - radius, float(W.z_hi.max()) - radius
+        # shift s(t) = Y(t) - t = (cs - 1) (d + t) - sn zeta(t) + d + c of each row, whole wheel
+        cm, c0 = cs - 1.0, c + d
+        a0, a1 = cm * (d + xw[0]), cm * (d + xw[-1])
+        s_lo = np.minimum(a0, a1) + np.minimum(-sn * z_lo, -sn * z_hi) + c0 - margin
+        s_hi = np.maximum(a0, a1) + np.maximum(-sn * z_lo, -sn * z_hi) + c0 + margin
+        p, q, sa, sb = self._block_pairs(float(s_lo.min()), float(s_hi.max()),
+                                         lambda w: _turned(w, float(ph.min())),
+                                         lambda w: _turned(w, float(ph.max())), eps)
+        # the rows whose shifts can make each pair overlap
+        order = np.argsort(s_lo, kind="stable")
+        sl = s_lo[order]
+        width = float(np.max(s_hi - s_lo))
+        i3, j = _expand(np.searchsorted(sl, sa - width, "left"), np.searchsorted(sl, sb, "right") - 1)
+        r, p, q = order[j], p[i3], q[i3]
+        ok = s_hi[r] >= sa[i3]
+        r, p, q = r[ok], p[ok], q[ok]
+        # the wheel coordinates of piece p that can lie over rail piece q (shift over piece p)
+        zp_lo, zp_hi = W.z_lo[p] - radius, W.z_hi[p] - radius
+        a0, a1 = cm[r] * (d + xw[p]), cm[r] * (d + xw[p + 1])
+        sp_lo = np.minimum(a0, a1) + np.minimum(-sn[r] * zp_lo, -sn[r] * zp_hi) + c0[r] - margin
+        sp_hi = np.maximum(a0, a1) + np.maximum(-sn[r] * zp_lo, -sn[r] * zp_hi) + c0[r] + margin
+        lo = np.maximum(np.maximum(xw[p], xr[q] - sp_hi), t_lo[r])
+        hi = np.minimum(np.minimum(xw[p + 1], xr[q + 1] - sp_lo), t_hi[r])
+        ok = lo <= hi
+        r, p, q, lo, hi = r[ok], p[ok], q[ok], lo[ok], hi[ok]
+        keep = self._rolled_meets(r, p, q, ph, cs, sn, c, lo, hi, eps)
+        r, p, q, lo, hi = r[keep], p[keep], q[keep], lo[keep], hi[keep]
+        # the sample intervals [t[j], t[j+1]] of those overlaps
+        y0, h = self.yw[0], self.h
+        i4, j = _expand(np.floor((lo - y0) / h).astype(np.intp), np.floor((hi - y0) / h).astype(np.intp))
+        xa = np.maximum(y0 + j * h, lo[i4])
+        xb = np.maximum(np.minimum(y0 + (j + 1) * h, hi[i4]), xa)
+        hit = self._rolled_meets(r[i4], p[i4], q[i4], ph, cs, sn, c, xa, xb, eps)
+        return np.repeat(r[i4][hit], 4), (j[hit][:, None] + np.arange(-1, 3)).ravel()
+
+    def _rolled_meets(self, r, p, q, ph, cs, sn, c, ta, tb, eps):
+        """Whether ``T - z_r'(Y)`` (see :meth:`_candidates_rolled`) can be within ``eps`` of
+        zero for wheel coordinates ``ta <= t <= tb`` in wheel piece ``p``, with ``Y`` in rail
+        piece ``q``, for row ``r``."""
+        W, R = self.wheel_pieces, self.rail_pieces
+        xa, xb = ta - W.x[p], tb - W.x[p]
+        w_lo, w_hi = W.slope_range(p, xa, xb)
+        t_lo, t_hi = _turned(w_lo, ph[r]), _turned(w_hi, ph[r])
+        za, zb = W.height(p, xa) - self.radius, W.height(p, xb) - self.radius
+        ya = cs[r] * (self.d + ta) - sn[r] * za + c[r] - 1e-9  # Y rises with t
+        yb = cs[r] * (self.d + tb) - sn[r] * zb + c[r] + 1e-9
+        ya, yb = np.maximum(ya, R.x[q]), np.minimum(yb, R.x[q + 1])
+        r_lo, r_hi = R.slope_range(q, ya - R.x[q], np.maximum(ya, yb) - R.x[q])
+        return (ya <= yb) & _meets(t_lo - r_hi, t_hi - r_lo, eps)
 
     # -- the search -----------------------------------------------------------------
     def solve(self, u, phi, side_sign, competing: bool = True):
@@ -569,14 +700,71 @@ class _Side:
             gap = np.zeros_like(u)
             reason = np.where(ok, "", "knife edge outside the wheel profile data")
             return ycc, ycc + u, gap, reason, np.full(u.shape, np.nan), np.full(u.shape, np.nan)
-        if np.any(phi != 0):
-            out = self._solve_dense(u, phi, side_sign, competing)
-        else:
-            out = self._solve_sparse(u, competing)
-        out_y, y_rail, out_gap, edge, out_sep, out_y2 = out
+        ph = phi * side_sign
+        rolled = bool(np.any(ph != 0))
+        if rolled and np.min(np.cos(ph) - np.abs(np.sin(ph)) * self.wheel_pieces.steepest) < MIN_TURNED_RISE:
+            raise ValueError(
+                f"a wheelset roll of {float(np.max(np.abs(phi))):.3g} rad turns the steepest part of "
+                f"wheel profile {self.wheel.name!r} (slope {self.wheel_pieces.steepest:.3g}) to the "
+                "vertical, so the wheel is no longer a graph over the rail; the roll iteration went "
+                "astray. Check the set-up (gauge, flange_back_spacing, profiles) or solve without `roll`."
+            )
+        out_y, y_rail, gap, edge, sep, y2 = self._solve(u, ph, rolled, competing)
         reason = np.where(edge, "contact at the end of the wheel or rail profile data "
                                 "(flange climbing or profile data too short)", "")
-        return out_y, y_rail, out_gap, reason, out_sep, out_y2
+        return out_y, y_rail, gap, reason, sep, y2
+
+    def _solve(self, u, ph, rolled, competing):
+        """The search on the few samples that can matter (exactly the result on every sample).
+
+        The global minimum of the sampled gap is its first smallest local minimum or a
+        sample at an end of the part of the wheel over the rail; the competing contact is
+        a local minimum: the candidates hold all of them.  Each is tested with the search's
+        own comparisons on its exactly evaluated neighbours.
+        """
+        n, M = u.size, self.yw.size
+        cs, sn = np.cos(ph), np.sin(ph)
+        kf = self._first_sample(u, cs, sn, True)       # first sample over the rail data
+        kl = self._first_sample(u, cs, sn, False) - 1  # last one
+        ok = np.flatnonzero(kf <= kl)                  # rows with some sample over the rail
+        if ok.size == 0:
+            rc = kc = np.zeros(0, dtype=np.intp)
+        elif rolled:
+            rc, kc = self._candidates_rolled(u[ok], ph[ok], cs[ok], sn[ok], kf[ok], kl[ok])
+        else:
+            rc, kc = self._candidates(self.dw + u[ok], kf[ok], kl[ok])
+        rc = ok[np.r_[rc, np.arange(ok.size), np.arange(ok.size)]]
+        kc = np.clip(np.r_[kc, kf[ok], kl[ok]], kf[rc], kl[rc])
+        key = np.unique(rc * M + kc)
+        rc, kc = key // M, key % M
+        uc, cc, sc = u[rc], cs[rc], sn[rc]
+        g, _ = self._gap(uc, cc, sc, kc)
+        gm, _ = self._gap(uc, cc, sc, np.maximum(kc - 1, 0))
+        gp, _ = self._gap(uc, cc, sc, np.minimum(kc + 1, M - 1))
+        local_min = (kc >= 1) & (kc <= M - 2) & (g < gm) & (g <= gp)
+        # global minimum: first smallest sample (as np.argmin over the row; 0 off the rail)
+        k = np.zeros(n, dtype=np.intp)
+        rr, pos = _first_per_row(rc, g, kc)
+        k[rr] = kc[pos]
+        g_min = np.full(n, np.inf)
+        g_min[rr] = g[pos]
+        # parabola through the three samples about it
+        km = np.clip(k, 1, M - 2)
+        g0, yr_m = self._gap(u, cs, sn, km - 1)
+        g1, yr_k = self._gap(u, cs, sn, km)
+        g2, yr_p = self._gap(u, cs, sn, km + 1)
+        y_wheel, y_rail, gap, edge = self._refine(k, g0, g1, g2, yr_m, yr_k, yr_p)
+        sep = np.full(n, np.nan)
+        y2 = np.full(n, np.nan)
+        if competing:  # the lowest local minimum farther than jump_threshold along the wheel
+            far = np.abs(self.yw[kc] - self.yw[k[rc]]) > self.jump_threshold
+            g_far = np.where(far & local_min, g, np.inf)
+            rr, pos = _first_per_row(rc, g_far, kc)
+            dg = g_far[pos] - g_min[rr]
+            fin = np.isfinite(dg)
+            sep[rr[fin]] = dg[fin]
+            y2[rr[fin]] = self.yw[kc[pos[fin]]]
+        return y_wheel, y_rail, gap, edge, sep, y2
 
     def _refine(self, k, g0, g1, g2, yr_m, yr_k, yr_p):
         """Parabolic refinement about sample ``km = clip(k, 1, M - 2)`` from its three gaps."""
@@ -592,130 +780,6 @@ class _Side:
             gap = np.where(np.isfinite(den) & (den > 0), g1 - 0.125 * (g0 - g2) * off * 2, g1)
         edge = (k == 0) | (k == M - 1) | ~np.isfinite(g0) | ~np.isfinite(g2)
         return y_wheel, y_rail, gap, edge
-
-    def _solve_sparse(self, u, competing=True):
-        """The search without roll, on the few samples that can matter (exactly the dense result).
-
-        The global minimum of the sampled gap is its first smallest local minimum or
-        a sample at an end of the finite range; the competing contact is a local
-        minimum: :meth:`_candidates` holds all of them.  Each is tested with the
-        dense search's own comparisons on its exactly evaluated neighbours.
-        """
-        n, M = u.size, self.yw.size
-        kf = self._first_sample(u, True)       # first sample on the rail data
-        kl = self._first_sample(u, False) - 1  # last one
-        rows_ok = np.flatnonzero(kf <= kl)     # rows with some sample on the rail
-        if rows_ok.size:
-            rc, kc = self._candidates(self.dw + u[rows_ok], kf[rows_ok], kl[rows_ok])
-        else:
-            rc = kc = np.zeros(0, dtype=np.intp)
-        rc = np.r_[rc, np.arange(rows_ok.size), np.arange(rows_ok.size)]
-        kc = np.r_[kc, kf[rows_ok], kl[rows_ok]]
-        rc = rows_ok[rc]
-        kc = np.clip(kc, kf[rc], kl[rc])
-        key = np.unique(rc * M + kc)
-        rc, kc = key // M, key % M
-        uc = u[rc]
-        g, _ = self._gap(uc, kc)
-        gm, _ = self._gap(uc, np.maximum(kc - 1, 0))
-        gp, _ = self._gap(uc, np.minimum(kc + 1, M - 1))
-        local_min = (kc >= 1) & (kc <= M - 2) & (g < gm) & (g <= gp)
-        # global minimum: first smallest sample (np.argmin over the row; 0 for a row off the rail)
-        k = np.zeros(n, dtype=np.intp)
-        rr, pos = _first_per_row(rc, g, kc)
-        k[rr] = kc[pos]
-        g_min = np.full(n, np.inf)
-        g_min[rr] = g[pos]
-        # parabola through the three samples about it
-        km = np.clip(k, 1, M - 2)
-        g0, yr_m = self._gap(u, km - 1)
-        g1, yr_k = self._gap(u, km)
-        g2, yr_p = self._gap(u, km + 1)
-        y_wheel, y_rail, gap, edge = self._refine(k, g0, g1, g2, yr_m, yr_k, yr_p)
-        sep = np.full(n, np.nan)
-        y2 = np.full(n, np.nan)
-        if competing:
-            far = np.abs(self.yw[kc] - self.yw[k[rc]]) > self.jump_threshold
-            g_far = np.where(far & local_min, g, np.inf)
-            rr, pos = _first_per_row(rc, g_far, kc)
-            d = g_far[pos] - g_min[rr]
-            fin = np.isfinite(d)
-            sep[rr[fin]] = d[fin]
-            y2[rr[fin]] = self.yw[kc[pos[fin]]]
-        return y_wheel, y_rail, gap, edge, sep, y2
-
-    def _solve_dense(self, u, phi, side_sign, competing=True):
-        """The search on every wheel sample (needed with roll, where the rail coordinate is
-        not a shift of the wheel's), in blocks of :data:`BLOCK_ELEMENTS`."""
-        n_u = u.size
-        out_y = np.empty(n_u)
-        out_gap = np.empty(n_u)
-        out_yr = np.empty(n_u)
-        out_sep = np.full(n_u, np.nan)
-        out_y2 = np.full(n_u, np.nan)
-        edge = np.zeros(n_u, dtype=bool)
-        M = self.yw.size
-        step = max(1, BLOCK_ELEMENTS // M)
-        for b0 in range(0, n_u, step):
-            sl = slice(b0, min(n_u, b0 + step))
-            uu = u[sl][:, None]
-            ph = phi[sl][:, None] * side_sign
-            cs, sn = np.cos(ph), np.sin(ph)
-            # wheel point (eta = d + yw outward, zeta) rotated by the roll, in rail coordinates
-            eta = self.d + self.yw[None, :]
-            yr = cs * eta - sn * self.zeta[None, :] - self.d + self.dw + uu
-            zwt = sn * eta + cs * self.zeta[None, :]
-            inside = (yr >= self.yr_lo) & (yr <= self.yr_hi)
-            g = np.where(inside, zwt - self.zr(np.clip(yr, self.yr_lo, self.yr_hi)), np.inf)
-            k = np.argmin(g, axis=1)
-            rows = np.arange(k.size)
-            km = np.clip(k, 1, M - 2)
-            out_y[sl], out_yr[sl], out_gap[sl], edge[sl] = self._refine(
-                k, g[rows, km - 1], g[rows, km], g[rows, km + 1],
-                yr[rows, km - 1], yr[rows, km], yr[rows, km + 1])
-            if not competing:
-                continue
-            # competing contact: the lowest gap farther than jump_threshold from the contact point
-            far = np.abs(self.yw[None, :] - self.yw[k][:, None]) > self.jump_threshold
-            local_min = np.zeros(g.shape, dtype=bool)
-            local_min[:, 1:-1] = (g[:, 1:-1] < g[:, :-2]) & (g[:, 1:-1] <= g[:, 2:])
-            g_far = np.where(far & local_min, g, np.inf)
-            k2 = np.argmin(g_far, axis=1)
-            sep = g_far[rows, k2] - g[rows, k]
-            out_sep[sl] = np.where(np.isfinite(sep), sep, np.nan)
-            out_y2[sl] = np.where(np.isfinite(sep), self.yw[k2], np.nan)
-        return out_y, out_yr, out_gap, edge, out_sep, out_y2
-
-
-def _quadratic_meets(A, B, C, xa, xb, eps):
-    """Whether ``A x^2 + B x + C`` takes a value in ``[-eps, eps]`` for some ``xa <= x <= xb``.
-
-    Its range there is spanned by the values at the ends and at the vertex, if inside.
-    """
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        xv = np.where(A != 0, -B / (2.0 * np.where(A != 0, A, 1.0)), xa)
-    xv = np.clip(np.nan_to_num(xv, nan=0.0), xa, xb)
-    fa = (A * xa + B) * xa + C
-    fb = (A * xb + B) * xb + C
-    fv = (A * xv + B) * xv + C
-    lo = np.minimum(np.minimum(fa, fb), fv)
-    hi = np.maximum(np.maximum(fa, fb), fv)
-    return (lo <= eps) & (hi >= -eps)
-
-
-def _slope_ranges(spl):
-    """Range of the slope of each piece of a cubic spline, and of each block of
-    :data:`PIECE_BLOCK` pieces: ``(lo, hi, block_lo, block_hi)``."""
-    c = spl.c
-    dx = np.diff(spl.x)
-    A, B, C = 3.0 * c[0], 2.0 * c[1], c[2]
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        xv = np.where(A != 0, -B / (2.0 * np.where(A != 0, A, 1.0)), 0.0)
-    xv = np.clip(np.nan_to_num(xv, nan=0.0), 0.0, dx)
-    f = np.stack([C, (A * dx + B) * dx + C, (A * xv + B) * xv + C])
-    lo, hi = f.min(axis=0), f.max(axis=0)
-    starts = np.arange(0, lo.size, PIECE_BLOCK)
-    return lo, hi, np.minimum.reduceat(lo, starts), np.maximum.reduceat(hi, starts)
 
 
 def _spline_of(profile: ProfileData, cache: dict, derivative: bool = False):
