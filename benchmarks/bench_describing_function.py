@@ -13,8 +13,9 @@
    nonlinearities (``try_method=False``), each against the analytic value.
 4. A profile-term block (18th-degree Appendix C profile): closed form vs numeric.
 
-Run:  python benchmarks/bench_describing_function.py
-(writes benchmarks/results/describing_function.json)
+Run:  python benchmarks/bench_describing_function.py [--out PATH | --update]
+(JSON into a temporary directory by default; ``--update`` rewrites
+benchmarks/results/describing_function.json)
 """
 
 from __future__ import annotations
@@ -22,11 +23,10 @@ from __future__ import annotations
 import json
 import platform
 import sys
-from pathlib import Path
 
 import control
 import numpy as np
-from _timing import best_time
+from _timing import best_time, output_parser, parse_args, write_results
 
 import dfhunt
 from dfhunt.nonlinearities.backlash import backlash
@@ -36,7 +36,6 @@ from dfhunt.nonlinearities.saturation import saturation
 from dfhunt.wheelset import get_profile
 
 REPEATS = 7
-OUT = Path(__file__).resolve().parent / "results" / "describing_function.json"
 AMPLITUDES = np.logspace(-1, 2, 1000)
 
 
@@ -138,7 +137,8 @@ def bench_profile_terms():
     return rows
 
 
-def main():
+def main(argv=None):
+    args = parse_args(output_parser("describing_function", __doc__), argv)
     rows1, speedup = bench_plain_callable()
     rows = rows1 + bench_block_paths() + bench_memory_blocks() + bench_profile_terms()
     err_df = rows1[0]["max_abs_error"]
@@ -153,9 +153,8 @@ def main():
                         "control": control.__version__, "dfhunt": dfhunt.__version__,
                         "machine": platform.machine()},
     }
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    dfhunt.results.write_text_safely(OUT, json.dumps(result, indent=2) + "\n", overwrite=True)
-    print(f"speed-up {speedup:.0f}x, target met: {result['target_met']}; wrote {OUT}")
+    print(f"speed-up {speedup:.0f}x, target met: {result['target_met']}")
+    write_results(args, json.dumps(result, indent=2) + "\n")
 
 
 if __name__ == "__main__":

@@ -8,7 +8,8 @@
    ``describing_function_response`` on the same loops: cycles found, amplitude,
    frequency, the residual |1 + G N| of each answer, wall time.
 
-Run:  python benchmarks/bench_limit_cycles.py   (writes benchmarks/results/limit_cycles.json)
+Run:  python benchmarks/bench_limit_cycles.py [--out PATH | --update]
+(JSON into a temporary directory by default; ``--update`` rewrites benchmarks/results/limit_cycles.json)
 """
 
 from __future__ import annotations
@@ -17,18 +18,16 @@ import json
 import platform
 import sys
 import warnings
-from pathlib import Path
 
 import control
 import numpy as np
-from _timing import best_time
+from _timing import best_time, output_parser, parse_args, write_results
 
 import dfhunt
 from dfhunt.wheelset import get_preset, get_profile
 from dfhunt.wheelset.hunting import HUNTING_METHODS, SPEED_METHODS, bifurcation_diagram, hunting_limit_cycles
 
 REPEATS = 3
-OUT = Path(__file__).resolve().parent / "results" / "limit_cycles.json"
 
 
 
@@ -129,15 +128,14 @@ def bench_siso():
     return rows
 
 
-def main():
+def main(argv=None):
+    args = parse_args(output_parser("limit_cycles", __doc__), argv)
     data = {
         "python": platform.python_version(), "numpy": np.__version__, "control": control.__version__,
         "machine": platform.machine(), "repeats": REPEATS,
         "bifurcation": bench_bifurcation(), "hunting_limit_cycles": bench_hunting(), "siso": bench_siso(),
     }
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(json.dumps(dfhunt.results.to_jsonable(data), indent=2, allow_nan=False) + "\n")
-    print(f"wrote {OUT}", file=sys.stderr)
+    write_results(args, json.dumps(dfhunt.results.to_jsonable(data), indent=2, allow_nan=False) + "\n")
 
 
 if __name__ == "__main__":

@@ -12,7 +12,8 @@ Same model (garg-base with k_track = inf, garg-conical-new), same speed window, 
    variant's cycle of the same stability at that speed, and the speed error
    ``V_DF(Y) - V_exact`` at the exact amplitude; the fold and Hopf speeds of each.
 
-Run:  python benchmarks/bench_orbits.py   (writes benchmarks/results/orbits.json)
+Run:  python benchmarks/bench_orbits.py [--out PATH | --update]
+(JSON into a temporary directory by default; ``--update`` rewrites benchmarks/results/orbits.json)
 """
 
 from __future__ import annotations
@@ -22,15 +23,14 @@ import math
 import platform
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
+from _timing import output_parser, parse_args, write_results
 
 import dfhunt
 from dfhunt.wheelset import critical_speed_curve, get_preset, get_profile
 from dfhunt.wheelset.hunting import bifurcation_diagram, hunting_limit_cycles
 
-OUT = Path(__file__).resolve().parent / "results" / "orbits.json"
 SPEED_WINDOW = (90.0, 190.0)
 SWEEP_SPEEDS = np.r_[np.arange(90.0, 180.0, 10.0), np.arange(180.0, 185.51, 0.5)]
 VARIANTS = ("report", "sidf")
@@ -60,7 +60,8 @@ def fold_estimate(speed, amp):
     return float(Yf), float(np.polyval(c, Yf))
 
 
-def main():
+def main(argv=None):
+    args = parse_args(output_parser("orbits", __doc__), argv)
     params = get_preset("garg-base").replace(k_track=math.inf)
     profile = get_profile("garg-conical-new")
     out = {"python": sys.version.split()[0], "platform": platform.platform(),
@@ -145,11 +146,9 @@ def main():
         "summary": table.summary(), "verdict": table.verdict(),
         "spurious_df_cycles": [list(s) for s in table.spurious],
     }
-    OUT.parent.mkdir(exist_ok=True)
-    OUT.write_text(json.dumps(out, indent=2, allow_nan=False, default=float) + "\n")
     print(json.dumps({k: out[k] for k in ("continuation", "bifurcation_vs_continuation")}, indent=2))
     print(table.verdict())
-    print(f"wrote {OUT}")
+    write_results(args, json.dumps(out, indent=2, allow_nan=False, default=float) + "\n")
 
 
 if __name__ == "__main__":
