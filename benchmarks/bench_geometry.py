@@ -20,7 +20,8 @@
    integration of the interpolated table) — wall time and largest relative difference.
 
 The reference data (``profiles/``, ``en15302/``) are read from ``--data DIR`` (default
-``../shared`` beside the checkout); without them parts 1-3 are skipped (and say so).
+``$DFHUNT_SHARED``, as in notebook 05, else ``../shared`` beside the checkout); without them
+parts 1-3 are skipped (and say so).
 
 Run:  python benchmarks/bench_geometry.py [--data DIR] [--out PATH | --update]
 (JSON into a temporary directory by default; ``--update`` rewrites benchmarks/results/geometry.json)
@@ -423,7 +424,8 @@ def bench_tabulated(data: Path):
 
 def main(argv=None) -> int:
     parser = output_parser("geometry", __doc__)
-    parser.add_argument("--data", type=Path, default=ROOT.parent / "shared", metavar="DIR",
+    parser.add_argument("--data", type=Path, metavar="DIR",
+                        default=Path(os.environ.get("DFHUNT_SHARED", ROOT.parent / "shared")),
                         help="reference data directory holding profiles/ and en15302/ (default: %(default)s)")
     args = parse_args(parser, argv)
     results = {"python": sys.version.split()[0], "numpy": np.__version__, "scipy": scipy.__version__,
