@@ -302,6 +302,7 @@ def bench_pipeline(data: Path):
         "speedup_median_contact": base["median_stage_s"]["contact"] / new["median_stage_s"]["contact"],
         "speedup_median_total_cpu": base["median_total_cpu_s"] / new["median_total_cpu_s"],
         "target_total_s": TARGET_S, "target_met": bool(new["median_total_s"] < TARGET_S),
+        "target_met_in_cpu_time": bool(new["median_total_cpu_s"] < TARGET_S),
         "conicity_max_abs_deviation": conicity_dev,
     }
     print(f"pipeline S1002/UIC60, median of {PIPELINE_REPEATS}: baseline "
