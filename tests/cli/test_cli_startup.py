@@ -142,7 +142,7 @@ def test_presets_and_conicity_df_variants():
 
 def test_method_choices():
     from dfhunt.geometry.conicity import CONICITY_METHODS
-    from dfhunt.geometry.contact import LATERAL_REFERENCES
+    from dfhunt.geometry.contact_setup import LATERAL_REFERENCES
     from dfhunt.wheelset import HUNTING_METHODS, SPEED_METHODS
     from dfhunt.wheelset.linear import LINEAR_METHODS
 
@@ -154,7 +154,7 @@ def test_method_choices():
 
 
 def test_contact_setup_defaults():
-    from dfhunt.geometry.contact import ContactSetup
+    from dfhunt.geometry import ContactSetup
 
     setup = ContactSetup()
     for name, value in _choices.CONTACT_SETUP_DEFAULTS.items():

@@ -76,7 +76,8 @@ def contact_from_args(args, y=None):
     :func:`dfhunt.geometry.frame.check_frame`) is refused naming ``--normalize-wheel``; with it,
     the normalisation is recorded in the result's ``notes``.
     """
-    from ..geometry.contact import DEFAULT_Y_GRID, ContactSetup, contact_geometry
+    from ..geometry import ContactSetup
+    from ..geometry.contact import DEFAULT_Y_GRID, contact_geometry
 
     kw = {"unit": args.profile_unit, "duplicates": "drop" if args.drop_duplicates else "raise"}
 

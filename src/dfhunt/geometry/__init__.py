@@ -8,6 +8,8 @@
 * :mod:`.contact` — rigid contact geometry of a wheelset on two rails (``Delta_r(y)``, contact
   angles, jumps), defaults reproducing the EN 15302 reference set-up;
 * :mod:`.delta_r` — rolling-radius-difference tables and their reader;
+* :mod:`.contact_setup`, :mod:`.contact_search`, :mod:`.contact` — the track set-up, the search
+  of one wheel on its rail, and the rigid contact geometry of the wheelset;
 * :mod:`.conicity` — equivalent conicity (EN 15302 integration method, harmonic linearisation);
 * :mod:`.tabulated` — tabulated wheel-rail pairs as profile-protocol objects for the wheelset
   analyses.
@@ -22,7 +24,8 @@ from .builtin import (
     load_profile,
     profile_data_path,
 )
-from .contact import EN15302_SETUP, ContactGeometry, ContactSetup, contact_geometry, gauge_point
+from .contact import ContactGeometry, contact_geometry
+from .contact_setup import EN15302_SETUP, ContactSetup, gauge_point
 from .frame import FrameCheck, check_frame
 from .fitting import FIT_BASES, ProfileFit, SplineFit, fit_profile, fit_profile_spline
 from .profiles import (

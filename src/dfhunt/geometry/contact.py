@@ -39,178 +39,46 @@ With ``knife_edge=True`` each rail is the report's knife edge (Garg,
 Section 4): contact at a fixed lateral position in the track, the wheel's
 measuring circle when centred (plus ``knife_edge_position``), so that
 ``r_right = r0 + g(y) - g(0)`` exactly.
+
+The search is defined on wheel samples every ``resolution`` mm: the sample with
+the smallest gap wins and a parabola through it and its neighbours refines it;
+the lowest other local minimum of the sampled gap is the competing contact.
+Only the samples that can be either are evaluated: those next to the places
+where the gap's slope along the wheel can vanish, located from the two splines'
+coefficients without evaluating either profile (without roll the gap is
+piecewise cubic along the wheel and its slope a quadratic on each piece; with
+roll the turned wheel's slope and the rail's are bounded on each sample
+interval), and the ends of the part of the wheel over the rail.  The result is
+bit for bit what evaluating every sample for every ``y`` gives, at a small
+fraction of the cost (``benchmarks/bench_geometry.py``).
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
 from typing import ClassVar, Mapping
 
 import numpy as np
 
-from .._validation import check_finite, check_kwargs, check_positive
+from .._validation import check_kwargs
 from ..results import TabularResult
-from .profiles import MEASURING_DISTANCE_MM, ProfileData
+from .contact_search import ContactSide
+from .contact_setup import (
+    EN15302_SETUP,
+    LATERAL_REFERENCES,
+    ROLL_ITERATIONS,
+    ROLL_STEP,
+    ROLL_TOLERANCE,
+    ContactSetup,
+    gauge_point,
+)
+from .profiles import ProfileData
 
-__all__ = ["ContactSetup", "ContactGeometry", "contact_geometry", "gauge_point",
-           "DEFAULT_Y_GRID", "EN15302_SETUP", "LATERAL_REFERENCES"]
+__all__ = ["ContactGeometry", "contact_geometry", "DEFAULT_Y_GRID"]
 
 #: Default lateral displacements (mm): -8 .. 8 mm in 0.1 mm steps.
 DEFAULT_Y_GRID = np.round(np.arange(-80, 81) * 0.1, 10)
-#: Elements per vectorized block of the contact search (y values x wheel samples).
-BLOCK_ELEMENTS = 2_000_000
-#: Where the lateral displacement ``y`` is measured when the wheelset rolls: name ->
-#: ``f(y, roll, r0) = lateral displacement of the axle centre`` (mm).  'axle': ``y`` is the axle
-#: centre's; 'rail': ``y`` is that of the wheelset's points at rail level, ``r0`` below the axle,
-#: so the axle moves by ``y - r0 sin(roll)``.  Without roll both are the same.
-LATERAL_REFERENCES = {
-    "axle": lambda y, phi, r0: y,
-    "rail": lambda y, phi, r0: y - r0 * np.sin(phi),
-}
-#: Newton iterations and tolerance (rad) of the wheelset roll angle.
-ROLL_ITERATIONS = 40
-ROLL_TOLERANCE = 1e-12
-ROLL_STEP = 1e-7
-
-
-@dataclass(frozen=True)
-class ContactSetup:
-    """Geometry of the wheelset on the track (mm, rad).
-
-    Parameters
-    ----------
-    gauge : float, default 1435.16
-        Track gauge between the gauge points (mm).
-    gauge_depth : float, default 14
-        Depth of the gauge points below the top of rail (mm).
-    flange_back_spacing : float, default 1360
-        Distance between the wheels' flange backs (mm).
-    measuring_distance : float, default 70
-        Distance of the measuring circle from the flange back (mm).
-    radius_right, radius_left : float, default 460
-        Wheel radii on the measuring circles (mm).
-    rail_inclination : float, default 0
-        Cant (rad) added to the rail data, top towards the track centre; 0 takes the
-        data as installed.
-    roll : bool, default False
-        Solve the wheelset roll angle (see the module docstring).
-    knife_edge : bool, default False
-        Knife-edge rails (the report's assumption).
-    knife_edge_position : float, default 0
-        Wheel coordinate (mm) touched by the knife edge when centred.
-    resolution : float, default 0.01
-        Spacing (mm) of the wheel samples of the contact search; the minimum is
-        refined below it by a parabola.
-    jump_threshold : float, default 3.0
-        A move of the wheel contact point larger than this (mm) between two
-        consecutive ``y`` is reported as a contact-point jump.
-    lateral_reference : {'axle', 'rail'}, default 'axle'
-        With ``roll``: whether ``y`` is the lateral displacement of the axle
-        centre or of the wheelset at rail level (:data:`LATERAL_REFERENCES`).
-    """
-
-    gauge: float = 1435.16
-    gauge_depth: float = 14.0
-    flange_back_spacing: float = 1360.0
-    measuring_distance: float = MEASURING_DISTANCE_MM
-    radius_right: float = 460.0
-    radius_left: float = 460.0
-    rail_inclination: float = 0.0
-    roll: bool = False
-    knife_edge: bool = False
-    knife_edge_position: float = 0.0
-    resolution: float = 0.01
-    jump_threshold: float = 3.0
-    lateral_reference: str = "axle"
-
-    def __post_init__(self):
-        if self.lateral_reference not in LATERAL_REFERENCES:
-            raise ValueError(
-                f"`lateral_reference` must be one of {sorted(LATERAL_REFERENCES)}; got "
-                f"{self.lateral_reference!r}."
-            )
-        for name in ("gauge", "gauge_depth", "flange_back_spacing", "measuring_distance",
-                     "radius_right", "radius_left", "resolution", "jump_threshold"):
-            object.__setattr__(self, name, check_positive(getattr(self, name), name, "mm"))
-        object.__setattr__(self, "rail_inclination",
-                           check_finite(self.rail_inclination, "rail_inclination", "rad"))
-        object.__setattr__(self, "knife_edge_position",
-                           check_finite(self.knife_edge_position, "knife_edge_position", "mm"))
-        if abs(self.rail_inclination) > 0.2:
-            raise ValueError(
-                f"`rail_inclination` must be a small angle in rad (1:40 is {math.atan(1 / 40):.5f}); "
-                f"got {self.rail_inclination}."
-            )
-        if self.resolution > 0.5:
-            raise ValueError(f"`resolution` must be <= 0.5 mm; got {self.resolution}.")
-
-    def replace(self, **changes) -> "ContactSetup":
-        """A copy with some fields changed (validated); unknown names raise."""
-        names = {f.name for f in dataclasses.fields(self)}
-        unknown = set(changes) - names
-        if unknown:
-            raise TypeError(f"ContactSetup has no field(s) {sorted(unknown)}; fields: {sorted(names)}")
-        return dataclasses.replace(self, **changes)
-
-    @property
-    def measuring_circle_spacing(self) -> float:
-        """Distance between the two measuring circles (mm): ``flange_back_spacing + 2 measuring_distance``."""
-        return self.flange_back_spacing + 2.0 * self.measuring_distance
-
-    def to_dict(self) -> dict:
-        """JSON-safe description."""
-        return dataclasses.asdict(self)
-
-
-#: The EN 15302 reference set-up of cases E1 and E2 (the defaults).
-EN15302_SETUP = ContactSetup()
-
-
-def gauge_point(rail: ProfileData, depth: float = 14.0) -> tuple[float, float]:
-    """Gauge point of a rail profile: on the gauge face, ``depth`` below the top of rail.
-
-    The top of rail is the highest point of the profile; the gauge point is the
-    first point below it by ``depth`` when walking from the top towards the
-    track centre (negative ``y``).
-
-    Returns
-    -------
-    (y, z) : float (mm)
-
-    Raises
-    ------
-    ValueError
-        If the profile does not reach ``depth`` below its top on the gauge side.
-
-    Examples
-    --------
-    >>> y = np.linspace(-36, 36, 721)
-    >>> rail = ProfileData(y, -y ** 2 / 60, "rail")          # a parabolic head
-    >>> [round(v, 6) for v in gauge_point(rail)]
-    [-28.982753, -14.0]
-    """
-    from scipy.optimize import brentq
-
-    d = check_positive(depth, "gauge_depth", "mm")
-    ys, zs = rail.graph()
-    spl = rail.spline()
-    fine = np.linspace(ys[0], ys[-1], max(20001, 20 * ys.size))
-    zf = spl(fine)
-    itop = int(np.argmax(zf))
-    z_top = float(zf[itop])
-    level = z_top - d
-    below = np.flatnonzero(zf[: itop + 1][::-1] < level)
-    if below.size == 0:
-        raise ValueError(
-            f"rail profile {rail.name!r} does not reach {d:g} mm below its top (z = {z_top:g} mm) on "
-            "the gauge side; the gauge point is undefined. Use a profile that covers the gauge face "
-            "or a smaller `gauge_depth`."
-        )
-    j = itop - int(below[0])
-    y_gp = brentq(lambda t: float(spl(t)) - level, fine[j], fine[j + 1], xtol=1e-12)
-    return float(y_gp), float(level)
 
 
 @dataclass(frozen=True, repr=False)
@@ -353,101 +221,6 @@ class ContactGeometry(TabularResult):
         return contact_plot(self, quantity=quantity, ax=ax, **kwargs)
 
 
-class _Side:
-    """One wheel on one rail, in the rail's local frame."""
-
-    def __init__(self, wheel: ProfileData, rail: ProfileData, setup: ContactSetup, radius: float):
-        if wheel.kind != "wheel":
-            raise ValueError(f"profile {wheel.name!r} is a {wheel.kind} profile; a wheel is needed.")
-        if rail is None and not setup.knife_edge:
-            raise ValueError("`rail` is None: a rail profile is needed unless knife_edge=True.")
-        if rail is not None and rail.kind != "rail" and not setup.knife_edge:
-            raise ValueError(f"profile {rail.name!r} is a {rail.kind} profile; a rail is needed.")
-        if setup.rail_inclination and not setup.knife_edge:
-            rail = rail.rotated(setup.rail_inclination)
-        self.wheel, self.rail = wheel, rail
-        self.zw = wheel.spline()
-        self.dzw = self.zw.derivative()
-        yw, _ = wheel.graph()
-        n = int(math.floor((yw[-1] - yw[0]) / setup.resolution)) + 1
-        self.yw = yw[0] + setup.resolution * np.arange(n)
-        self.zeta = self.zw(self.yw) - radius  # wheel surface below the axle (wheelset frame)
-        self.radius = radius
-        self.h = setup.resolution
-        self.jump_threshold = setup.jump_threshold
-        d = 0.5 * setup.measuring_circle_spacing  # wheel origin from the track centre
-        if setup.knife_edge:
-            self.knife = True
-            self.dw = 0.0
-            self.y_knife = setup.knife_edge_position
-            self.zr = None
-        else:
-            self.knife = False
-            self.zr = rail.spline()
-            yr, _ = rail.graph()
-            self.yr_lo, self.yr_hi = float(yr[0]), float(yr[-1])
-            y_gp, _ = gauge_point(rail, setup.gauge_depth)
-            c = 0.5 * setup.gauge - y_gp  # rail origin from the track centre
-            self.dw = d - c  # wheel origin in rail coordinates, centred wheelset
-        self.d = d
-
-    def solve(self, u, phi, side_sign):
-        """Contact for outward displacements ``u`` (mm) and roll ``phi`` (rad, + raises the right)."""
-        if self.knife:
-            yc = self.y_knife - u
-            ok = (yc >= self.yw[0]) & (yc <= self.yw[-1])
-            ycc = np.clip(yc, self.yw[0], self.yw[-1])
-            gap = np.zeros_like(u)
-            reason = np.where(ok, "", "knife edge outside the wheel profile data")
-            return ycc, ycc + u, gap, reason, np.full(u.shape, np.nan), np.full(u.shape, np.nan)
-        n_u = u.size
-        out_y = np.empty(n_u)
-        out_gap = np.empty(n_u)
-        out_yr = np.empty(n_u)
-        out_sep = np.empty(n_u)
-        out_y2 = np.empty(n_u)
-        edge = np.zeros(n_u, dtype=bool)
-        M = self.yw.size
-        step = max(1, BLOCK_ELEMENTS // M)
-        for b0 in range(0, n_u, step):
-            sl = slice(b0, min(n_u, b0 + step))
-            uu = u[sl][:, None]
-            ph = phi[sl][:, None] * side_sign
-            cs, sn = np.cos(ph), np.sin(ph)
-            # wheel point (eta = d + yw outward, zeta) rotated by the roll, in rail coordinates
-            eta = self.d + self.yw[None, :]
-            yr = cs * eta - sn * self.zeta[None, :] - self.d + self.dw + uu
-            zwt = sn * eta + cs * self.zeta[None, :]
-            inside = (yr >= self.yr_lo) & (yr <= self.yr_hi)
-            g = np.where(inside, zwt - self.zr(np.clip(yr, self.yr_lo, self.yr_hi)), np.inf)
-            k = np.argmin(g, axis=1)
-            rows = np.arange(k.size)
-            km = np.clip(k, 1, M - 2)
-            g0, g1, g2 = g[rows, km - 1], g[rows, km], g[rows, km + 1]
-            den = g0 - 2.0 * g1 + g2
-            with np.errstate(invalid="ignore", divide="ignore"):
-                off = np.where(np.isfinite(den) & (den > 0), 0.5 * (g0 - g2) / den, 0.0)
-            off = np.clip(off, -0.5, 0.5)
-            out_y[sl] = self.yw[km] + off * self.h
-            yr_k, yr_n = yr[rows, km], yr[rows, np.where(off >= 0, km + 1, km - 1)]
-            out_yr[sl] = yr_k + np.abs(off) * (yr_n - yr_k)
-            out_gap[sl] = np.where(np.isfinite(den) & (den > 0), g1 - 0.125 * (g0 - g2) * off * 2, g1)
-            edge[sl] = (k == 0) | (k == M - 1) | ~np.isfinite(g0) | ~np.isfinite(g2)
-            # competing contact: the lowest gap farther than jump_threshold from the contact point
-            far = np.abs(self.yw[None, :] - self.yw[k][:, None]) > self.jump_threshold
-            local_min = np.zeros(g.shape, dtype=bool)
-            local_min[:, 1:-1] = (g[:, 1:-1] < g[:, :-2]) & (g[:, 1:-1] <= g[:, 2:])
-            g_far = np.where(far & local_min, g, np.inf)
-            k2 = np.argmin(g_far, axis=1)
-            sep = g_far[rows, k2] - g[rows, k]
-            out_sep[sl] = np.where(np.isfinite(sep), sep, np.nan)
-            out_y2[sl] = np.where(np.isfinite(sep), self.yw[k2], np.nan)
-        y_rail = out_yr
-        reason = np.where(edge, "contact at the end of the wheel or rail profile data "
-                                "(flange climbing or profile data too short)", "")
-        return out_y, y_rail, out_gap, reason, out_sep, out_y2
-
-
 def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
                      left_wheel: ProfileData | None = None, left_rail: ProfileData | None = None,
                      setup: ContactSetup | None = None, **kwargs) -> ContactGeometry:
@@ -504,9 +277,10 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
         raise ValueError("`y` must be finite (mm).")
     if yq.size > 1 and np.any(np.diff(yq) <= 0):
         raise ValueError("`y` must be strictly increasing (mm); sort it and drop duplicates.")
-    right = _Side(wheel, rail, setup, setup.radius_right)
-    left = _Side(left_wheel if left_wheel is not None else wheel,
-                 left_rail if left_rail is not None else rail, setup, setup.radius_left)
+    cache: dict = {}  # splines and gauge points shared by the two sides
+    right = ContactSide(wheel, rail, setup, setup.radius_right, cache)
+    left = ContactSide(left_wheel if left_wheel is not None else wheel,
+                 left_rail if left_rail is not None else rail, setup, setup.radius_left, cache)
     from .frame import frame_notes  # profiles in the wrong frame raise here, naming the fix
 
     notes = frame_notes([right.wheel, left.wheel] + ([] if setup.knife_edge else [right.rail, left.rail]))
@@ -516,7 +290,8 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
     if setup.roll and not setup.knife_edge:
         def gap_difference(ph):
             ya = to_axle(yq, ph, r_mean)
-            return right.solve(ya, ph, 1.0)[2] - left.solve(-ya, ph, -1.0)[2]
+            return (right.solve(ya, ph, 1.0, competing=False)[2]
+                    - left.solve(-ya, ph, -1.0, competing=False)[2])
 
         for _ in range(ROLL_ITERATIONS):
             f = gap_difference(phi)
