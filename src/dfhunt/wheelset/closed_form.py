@@ -22,6 +22,7 @@ report's ``V_cr(Y1)`` curve: :func:`critical_speed_curve`.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from typing import ClassVar, Mapping
 
@@ -37,9 +38,24 @@ __all__ = ["hunting_condition", "critical_speed_curve", "CriticalSpeedCurve"]
 
 
 def _sqrt_or_nan(x):
-    x = np.asarray(x, dtype=float)
+    # the square root of a negative number is NaN (flagged with a reason by the callers)
     with np.errstate(invalid="ignore"):
-        return np.where(x >= 0, np.sqrt(np.where(x >= 0, x, 0.0)), np.nan)
+        return np.sqrt(np.asarray(x, dtype=float))
+
+
+def _reasons(shape, checks) -> np.ndarray:
+    """The ``reason`` strings of ``(mask, text)`` checks: texts of the failed checks joined by '; '.
+
+    Built from a bit code per entry, so that only the combinations that occur are formatted.
+    """
+    code = np.zeros(shape, dtype=np.uint8)  # up to 8 checks
+    for bit, (mask, _) in enumerate(checks):
+        code |= np.broadcast_to(mask, shape).astype(np.uint8) << np.uint8(bit)
+    present = np.flatnonzero(np.bincount(code.ravel(), minlength=1 << len(checks)))
+    table = [""] * (1 << len(checks))
+    for c in present:
+        table[c] = "; ".join(text for bit, (_, text) in enumerate(checks) if c >> bit & 1)
+    return np.array(table)[code] if code.size else np.full(shape, "")
 
 
 def hunting_condition(params: WheelsetParameters, conicity, lateral_stiffness=0.0,
@@ -49,6 +65,8 @@ def hunting_condition(params: WheelsetParameters, conicity, lateral_stiffness=0.
     Parameters
     ----------
     params : WheelsetParameters
+        A single wheelset or a family (array fields); the family's arrays broadcast
+        against the other arguments by plain numpy rules (right-aligned).
     conicity : array_like
         (Effective) conicity ``alpha`` (dimensionless), > 0 for a boundary to exist.
     lateral_stiffness : array_like, default 0
@@ -65,6 +83,7 @@ def hunting_condition(params: WheelsetParameters, conicity, lateral_stiffness=0.
         oscillation at the boundary, ``sqrt(a1/a3)`` of the characteristic
         polynomial (rad/s).  Entries that need the square root of a negative
         number are NaN; :func:`critical_speed_curve` flags them with a reason.
+        Every entry has the broadcast shape of the arguments and ``params.shape``.
 
     Examples
     --------
@@ -77,13 +96,16 @@ def hunting_condition(params: WheelsetParameters, conicity, lateral_stiffness=0.
     alpha = np.asarray(conicity, dtype=float)
     kg = np.asarray(lateral_stiffness, dtype=float)
     ka = np.asarray(yaw_stiffness, dtype=float)
-    alpha, kg, ka = np.broadcast_arrays(alpha, kg, ka)
+    shape = np.broadcast_shapes(alpha.shape, kg.shape, ka.shape, p.shape)
+    # intermediate results keep the smallest shape their inputs need (a family varying k_psi
+    # leaves beta, w_T2, w_L2 on the amplitude axis); every output is broadcast at the end
+    l2 = p.l * p.l  # a product, not a power, so that a family and a loop give identical bits
     with np.errstate(invalid="ignore", divide="ignore"):
         beta = _sqrt_or_nan(np.where(alpha > 0, p.r0 * p.l / np.where(alpha > 0, alpha, 1.0), -1.0))
         w_psi2 = (p.k_psi - ka) / p.C
-        w_T2 = 2.0 * p.f_T * p.l**2 / (p.C * beta)
+        w_T2 = 2.0 * p.f_T * l2 / (p.C * beta)
         w_L2 = 2.0 * p.f_L / (p.m * beta)
-        w_Y2 = np.full_like(w_psi2, p.k_y / p.m)
+        w_Y2 = np.asarray(p.k_y / p.m, dtype=float)
         w_g2 = (p.k_y + kg) / p.m
         ratio = w_T2 / w_L2
         X = w_psi2 + ratio * w_g2
@@ -94,23 +116,109 @@ def hunting_condition(params: WheelsetParameters, conicity, lateral_stiffness=0.
         V = beta * omega_k
         # Oscillation frequency at the boundary: omega^2 = a1/a3 (independent of V).
         cL = 2.0 * p.f_L / p.m
-        cT = 2.0 * p.f_T * p.l**2 / p.C
+        cT = 2.0 * p.f_T * l2 / p.C
         freq2 = (cL * w_psi2 + cT * w_g2) / (cL + cT)
         freq = _sqrt_or_nan(freq2)
-    return {
+    out = {
         "beta": beta, "w_psi2": w_psi2, "w_T2": w_T2, "w_L2": w_L2, "w_Y2": w_Y2,
         "w_g2": w_g2, "w_k2": w_k2, "omega_k": omega_k, "critical_speed": V,
         "frequency": freq, "X": X, "S": S, "Z": Z,
     }
+    return {k: _broadcast(v, shape) for k, v in out.items()}
+
+
+def _broadcast(x, shape):
+    """``x`` with ``shape``: itself if it has it, else a read-only broadcast view (no copy)."""
+    x = np.asarray(x, dtype=float) if not isinstance(x, np.ndarray) else x
+    return x if x.shape == shape else np.broadcast_to(x, shape)
+
+
+def _series(k, k_track):
+    """``series_stiffness`` for a scalar or an array track stiffness (inf entries: rigid)."""
+    if np.ndim(k_track) == 0:
+        return series_stiffness(k, float(k_track))
+    k = np.asarray(k, dtype=float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(np.isinf(k_track), k, k * k_track / (k + k_track))
+
+
+def _gravity_df(profile, method: str, Y, W, l):
+    """A profile's ``method(Y, W, l)`` describing function for scalar or array ``W``, ``l``.
+
+    The profile protocol takes one axle load and half gauge; for a family they are
+    evaluated once per distinct ``(W, l)`` pair (typically one, or one per member of a
+    mass study) and scattered, so every entry is the number a single wheelset gives.
+    """
+    fn = getattr(profile, method)
+    if np.ndim(W) == 0 and np.ndim(l) == 0:
+        return np.asarray(fn(Y, W, l), dtype=float)
+    shape = np.broadcast_shapes(np.shape(Y), np.shape(W), np.shape(l))
+    Yb, Wb, lb = (np.broadcast_to(np.asarray(a, dtype=float), shape).ravel() for a in (Y, W, l))
+    pairs, inverse = np.unique(np.stack([Wb, lb], axis=-1), axis=0, return_inverse=True)
+    inverse = inverse.ravel()
+    out = np.empty(Yb.shape)
+    for j, (w, ll) in enumerate(pairs):  # distinct (W, l) pairs, not amplitudes
+        m = inverse == j
+        out[m] = np.asarray(fn(Yb[m], float(w), float(ll)), dtype=float)
+    return out.reshape(shape)
+
+
+def _scheme(p: WheelsetParameters, profile, Y, conicity_df, lateral_blocks) -> dict:
+    """Every column of the computational scheme, with plain broadcasting of ``p`` against ``Y``.
+
+    ``critical_speed_curve`` aligns a family against the amplitude axis first
+    (:meth:`WheelsetParameters.expand_dims`); the closed-form bifurcation family
+    passes one member per amplitude.  Returns the columns and the ``reason`` array.
+    """
+    shape = np.broadcast_shapes(p.shape, Y.shape)
+    alpha_e = np.asarray(effective_conicity(profile, Y, conicity_df), dtype=float)
+    K_g = _series(_gravity_df(profile, "gravitational_stiffness_df", Y, p.W, p.l), p.k_track)
+    extra = np.zeros_like(Y)
+    for blk in lateral_blocks:
+        extra = extra + np.real(np.asarray(blk.describing_function(Y)))
+    K_a = _gravity_df(profile, "yaw_gravitational_stiffness_df", Y, p.W, p.l)
+    hc = hunting_condition(p, alpha_e, K_g + extra, K_a)
+    beta = hc["beta"]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        psi = np.sqrt(((K_g + extra + p.k_y) - p.m * hc["w_k2"]) ** 2 + (2.0 * p.f_L / beta) ** 2) / (
+            2.0 * p.f_L) * Y
+        xi_T = np.sqrt((alpha_e * Y / p.r0) ** 2 + (psi * p.l / beta) ** 2)
+        xi_L = np.sqrt((Y / beta) ** 2 + psi**2)
+    F_g = profile.gravitational_force(Y, p.W, p.l)
+
+    L = p.units.length
+    reason = _reasons(shape, [
+        (~profile.in_domain(Y), f"outside the profile's validity interval |y| <= {profile.max_amplitude:g} {L}"),
+        (~(alpha_e > 0), "effective conicity <= 0: beta_e undefined"),
+        (hc["w_psi2"] < 0, "negative squared frequency omega_psi_e^2 (K_a* > k_psi)"),
+        (hc["w_g2"] < 0, "negative squared frequency omega_g^2 (k_y + K_g* < 0)"),
+        (~(hc["w_k2"] > 0), "negative squared frequency omega_k^2: no stability boundary"),
+    ])
+
+    def full(x):
+        return _broadcast(np.asarray(x), shape)
+
+    cols = dict(
+        Y1=full(Y), omega_psi_e=_sqrt_or_nan(hc["w_psi2"]), omega_T=_sqrt_or_nan(hc["w_T2"]),
+        omega_L=_sqrt_or_nan(hc["w_L2"]), omega_Y=_sqrt_or_nan(hc["w_Y2"]),
+        omega_g=_sqrt_or_nan(hc["w_g2"]), omega_k=hc["omega_k"], frequency=hc["frequency"],
+        alpha_e=alpha_e, beta_e=beta, K_a=K_a, K_g=K_g, K_f=extra, V_cr=hc["critical_speed"],
+        psi=psi, xi_T=xi_T, F_cT=p.f_T * xi_T, xi_L=xi_L, F_cL=p.f_L * xi_L, F_g=F_g,
+    )
+    cols = {k: full(v) for k, v in cols.items()}
+    cols["valid"] = reason == ""
+    cols["reason"] = reason
+    return cols
 
 
 @dataclass(frozen=True, repr=False)
 class CriticalSpeedCurve(TabularResult):
     """Result of :func:`critical_speed_curve`: the report's ``V_cr(Y1)`` scheme, one row per amplitude.
 
-    All arrays have the shape of the amplitude grid.  Units are those of the
-    parameter set (report: ft, lbf, slug, s); :attr:`units` maps every column
-    to its unit.
+    All arrays have the shape of the amplitude grid — for a parameter family
+    (:mod:`~dfhunt.wheelset.parameters`) ``params.shape + amplitudes.shape``, one
+    curve per member (:meth:`member`).  Units are those of the parameter set
+    (report: ft, lbf, slug, s); :attr:`units` maps every column to its unit.
 
     Attributes
     ----------
@@ -197,25 +305,74 @@ class CriticalSpeedCurve(TabularResult):
         }
 
     @property
-    def peak(self) -> tuple[float, float]:
-        """``(Y1, V_cr)`` of the highest valid critical speed on the grid."""
-        v = np.where(self.valid, self.V_cr, -np.inf).ravel()
-        if not np.any(np.isfinite(v)):
-            raise ValueError("no valid row in this curve; see `reason`.")
-        i = int(np.argmax(v))
-        return float(self.Y1.ravel()[i]), float(v[i])
+    def is_family(self) -> bool:
+        """True when the curve holds one curve per member of a parameter family."""
+        return self.params.is_family
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """The columns as 1-D arrays; for a family, the varied parameters first, one row per
+        (member, amplitude)."""
+        cols = super().columns()
+        if not self.is_family:
+            return cols
+        shape = self.V_cr.shape
+        out = {}
+        for name in self.params.varied:
+            v = self.params.values_of(name).reshape(self.params.shape + (1,) * (len(shape) - len(self.params.shape)))
+            out[name] = np.broadcast_to(v, shape).ravel()
+        out.update({k: np.ravel(getattr(self, k)) for k in self._columns})
+        return out
+
+    def member(self, index) -> "CriticalSpeedCurve":
+        """The curve of one member of the family (``index`` as for ``params[index]``)."""
+        if not self.is_family:
+            if index in ((), 0):
+                return self
+            raise IndexError(f"a single curve has no member {index!r}; only member(()).")
+        idx = np.unravel_index(index, self.params.shape) if isinstance(index, (int, np.integer)) else index
+        if not isinstance(idx, tuple):
+            idx = (idx,)
+        values = {k: np.asarray(getattr(self, k))[idx] for k in self._columns}
+        units = {k: v for k, v in self.units.items() if k not in self.params.varied}
+        return dataclasses.replace(self, **values, params=self.params[idx], units=units)
+
+    def _extreme(self, fill, pick):
+        v = np.where(self.valid, self.V_cr, fill)
+        if not self.is_family:
+            v = v.ravel()
+            if not np.any(np.isfinite(v)):
+                raise ValueError("no valid row in this curve; see `reason`.")
+            i = int(pick(v))
+            return float(self.Y1.ravel()[i]), float(v[i])
+        S = self.params.shape
+        v = v.reshape(S + (-1,))
+        y = self.Y1.reshape(S + (-1,))
+        i = pick(v, axis=-1)[..., None]
+        vi = np.take_along_axis(v, i, -1)[..., 0]
+        yi = np.take_along_axis(y, i, -1)[..., 0]
+        ok = np.isfinite(vi)
+        return np.where(ok, yi, np.nan), np.where(ok, vi, np.nan)
 
     @property
-    def minimum(self) -> tuple[float, float]:
-        """``(Y1, V_cr)`` of the lowest valid critical speed on the grid."""
-        v = np.where(self.valid, self.V_cr, np.inf).ravel()
-        if not np.any(np.isfinite(v)):
-            raise ValueError("no valid row in this curve; see `reason`.")
-        i = int(np.argmin(v))
-        return float(self.Y1.ravel()[i]), float(v[i])
+    def peak(self):
+        """``(Y1, V_cr)`` of the highest valid critical speed on the grid.
+
+        For a family two arrays of ``params.shape`` (NaN for a member without a valid row).
+        """
+        return self._extreme(-np.inf, np.argmax)
+
+    @property
+    def minimum(self):
+        """``(Y1, V_cr)`` of the lowest valid critical speed on the grid (arrays for a family)."""
+        return self._extreme(np.inf, np.argmin)
 
     def plot(self, quantity: str = "V_cr", ax=None, **kwargs):
-        """Plot a column against ``Y1``; see :func:`dfhunt.plotting.curves.critical_speed_plot`."""
+        """Plot a column against ``Y1``; see :func:`dfhunt.plotting.curves.critical_speed_plot`
+        (a family: one curve per member, :func:`dfhunt.plotting.studies.family_plot`)."""
+        if self.is_family:
+            from ..plotting.studies import family_plot
+
+            return family_plot(self, quantity=quantity, ax=ax, **kwargs)
         from ..plotting.curves import critical_speed_plot
 
         return critical_speed_plot(self, quantity=quantity, ax=ax, **kwargs)
@@ -233,6 +390,9 @@ def critical_speed_curve(params: WheelsetParameters, profile: PolynomialProfile,
     Parameters
     ----------
     params : WheelsetParameters
+        One wheelset, or a family (array fields): the whole family is computed at
+        once, with results of shape ``params.shape + amplitudes.shape`` identical to
+        a loop over ``params[i]``.
     profile : PolynomialProfile or any object of the profile protocol
         In the length unit of ``params`` (see :mod:`dfhunt.wheelset.profile`).
     amplitudes : array_like
@@ -267,6 +427,10 @@ def critical_speed_curve(params: WheelsetParameters, profile: PolynomialProfile,
     ...                          [0.005, 0.195])
     >>> round(float(c.V_cr[0]), 1), bool(c.valid[1])
     (181.1, False)
+    >>> fam = critical_speed_curve(get_preset("garg-base").sweep(k_psi=[5e4, 5e5]),
+    ...                            get_profile("garg-conical-new"), [0.005, 0.05, 0.1])
+    >>> fam.V_cr.shape, [round(float(v), 1) for v in fam.peak[1]]
+    ((2, 3), [172.8, 269.1])
     """
     check_kwargs(kwargs, "critical_speed_curve")
     p = params
@@ -277,38 +441,9 @@ def critical_speed_curve(params: WheelsetParameters, profile: PolynomialProfile,
         )
     df = get_conicity_df(conicity_df)
     Y = as_amplitudes(amplitudes, "amplitudes", p.units.length)
-    alpha_e = effective_conicity(profile, Y, df)
-    K_g = series_stiffness(profile.gravitational_stiffness_df(Y, p.W, p.l), p.k_track)
-    extra = np.zeros_like(Y)
-    for blk in lateral_blocks:
-        extra = extra + np.real(np.asarray(blk.describing_function(Y)))
-    K_a = np.asarray(profile.yaw_gravitational_stiffness_df(Y, p.W, p.l), dtype=float)
-    hc = hunting_condition(p, alpha_e, K_g + extra, K_a)
-    beta = hc["beta"]
-    omega_k = hc["omega_k"]
-    V = hc["critical_speed"]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        psi = np.sqrt(((K_g + extra + p.k_y) - p.m * hc["w_k2"]) ** 2 + (2.0 * p.f_L / beta) ** 2) / (
-            2.0 * p.f_L) * Y
-        xi_T = np.sqrt((alpha_e * Y / p.r0) ** 2 + (psi * p.l / beta) ** 2)
-        xi_L = np.sqrt((Y / beta) ** 2 + psi**2)
-    F_g = profile.gravitational_force(Y, p.W, p.l)
-
-    reasons = np.full(Y.shape, "", dtype=object)
-
-    def flag(mask, text):
-        mask = np.broadcast_to(mask, Y.shape)
-        reasons[mask] = np.where(reasons[mask] == "", text, reasons[mask] + "; " + text)
+    cols = _scheme(p.expand_dims(Y.ndim), profile, Y, df, lateral_blocks)
 
     L = p.units.length
-    flag(~profile.in_domain(Y), f"outside the profile's validity interval |y| <= {profile.max_amplitude:g} {L}")
-    flag(~(alpha_e > 0), "effective conicity <= 0: beta_e undefined")
-    flag(hc["w_psi2"] < 0, "negative squared frequency omega_psi_e^2 (K_a* > k_psi)")
-    flag(hc["w_g2"] < 0, "negative squared frequency omega_g^2 (k_y + K_g* < 0)")
-    flag(~(hc["w_k2"] > 0), "negative squared frequency omega_k^2: no stability boundary")
-    valid = reasons == ""
-    reason = reasons.astype(str)
-
     T = p.units.time
     F = p.units.force
     units = {
@@ -318,12 +453,6 @@ def critical_speed_curve(params: WheelsetParameters, profile: PolynomialProfile,
         "K_g": p.unit_of("k_y"), "K_f": p.unit_of("k_y"), "V_cr": f"{L}/{T}", "psi": "rad", "xi_T": "1",
         "F_cT": F, "xi_L": "1", "F_cL": F, "F_g": F, "valid": "", "reason": "",
     }
-    return CriticalSpeedCurve(
-        Y1=Y, omega_psi_e=_sqrt_or_nan(hc["w_psi2"]), omega_T=_sqrt_or_nan(hc["w_T2"]),
-        omega_L=_sqrt_or_nan(hc["w_L2"]), omega_Y=_sqrt_or_nan(hc["w_Y2"]),
-        omega_g=_sqrt_or_nan(hc["w_g2"]), omega_k=omega_k, frequency=hc["frequency"],
-        alpha_e=alpha_e, beta_e=beta, K_a=K_a, K_g=K_g, K_f=extra, V_cr=V, psi=psi, xi_T=xi_T,
-        F_cT=p.f_T * xi_T, xi_L=xi_L, F_cL=p.f_L * xi_L, F_g=F_g, valid=valid, reason=reason,
-        conicity_df=df.name, lateral_blocks=tuple(lateral_blocks), params=p, profile=profile,
-        units=units,
-    )
+    units.update({name: p.unit_of(name) for name in p.varied})
+    return CriticalSpeedCurve(**cols, conicity_df=df.name, lateral_blocks=tuple(lateral_blocks),
+                              params=p, profile=profile, units=units)

@@ -12,6 +12,19 @@ are expressed in.  The presets are
 ``law-brand``
     Appendix B (Law & Brand comparison): r0 = 1.75 ft, k_y = 1e4 lbf/ft,
     k_psi = 105992 lbf ft/rad, f_L = f_T = 3e6 lbf, rigid track (errata item 12).
+
+Parameter families
+------------------
+Any field may be an array: the parameter set is then a *family* of wheelsets
+whose :attr:`~WheelsetParameters.shape` is the broadcast shape of its array
+fields (numpy rules).  :meth:`~WheelsetParameters.sweep` builds one from a base
+set (several fields varied together, element by element) and
+:meth:`~WheelsetParameters.grid` their product (one axis per field).  The
+closed-form analyses (:func:`~dfhunt.wheelset.closed_form.critical_speed_curve`,
+:func:`~dfhunt.wheelset.linear.linear_stability`, the closed-form bifurcation
+diagram) compute a whole family at once, with results of shape
+``family.shape + amplitudes.shape``; ``family[i]`` is one member, identical to
+``base.replace(name=value_i)``.
 """
 
 from __future__ import annotations
@@ -19,7 +32,9 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import ClassVar, Mapping
+from typing import ClassVar, Iterator, Mapping
+
+import numpy as np
 
 from .._validation import check_choice, check_positive
 from ..units import SI, US_CUSTOMARY, UnitSystem, get_unit_system
@@ -34,9 +49,12 @@ GRAVITY_FT_S2 = 32.2
 class WheelsetParameters:
     """Parameters of the suspended wheelset (report Section 2).
 
+    Every physical field may also be an array (a *family* of wheelsets, module
+    docstring); the arrays broadcast against each other.
+
     Parameters
     ----------
-    m : float
+    m : float or array_like
         Wheelset mass (slug | kg).
     C : float
         Yaw moment of inertia about the vertical centroidal axis (lbf ft s^2 | kg m^2).
@@ -65,7 +83,8 @@ class WheelsetParameters:
     Raises
     ------
     ValueError
-        If any value is not finite and positive (``k_track`` may be ``inf``).
+        If any value is not finite and positive (``k_track`` may be ``inf``), or
+        array fields whose shapes do not broadcast.
 
     Examples
     --------
@@ -74,6 +93,11 @@ class WheelsetParameters:
     (90.0, 'slug')
     >>> p.replace(k_y=2e4).k_y
     20000.0
+    >>> fam = p.sweep(k_psi=[5e4, 1e5, 5e5])
+    >>> fam.shape, fam.varied, fam[2].k_psi
+    ((3,), ('k_psi',), 500000.0)
+    >>> p.grid(k_y=[2e3, 2e4], k_psi=[5e4, 1e5, 5e5]).shape
+    (2, 3)
     """
 
     m: float
@@ -118,10 +142,41 @@ class WheelsetParameters:
 
     def __post_init__(self):
         object.__setattr__(self, "units", get_unit_system(self.units))
+        shapes = {}
         for name in self.DIMENSIONS:
             unit = self.unit_of(name)
-            value = check_positive(getattr(self, name), name, unit, allow_inf=(name == "k_track"))
+            raw = getattr(self, name)
+            if np.ndim(raw) == 0:
+                value = check_positive(raw, name, unit, allow_inf=(name == "k_track"))
+            else:
+                value = _positive_array(raw, name, unit, allow_inf=(name == "k_track"))
+                shapes[name] = value.shape
             object.__setattr__(self, name, value)
+        try:
+            shape = np.broadcast_shapes(*shapes.values())
+        except ValueError:
+            listed = ", ".join(f"{k} {v}" for k, v in shapes.items())
+            raise ValueError(
+                f"the array parameters must broadcast against each other (numpy rules); got shapes "
+                f"{listed}. Use sweep() for values varied together and grid() for their product."
+            ) from None
+        object.__setattr__(self, "_shape", tuple(shape))
+
+    # -- equality (arrays compared by value) ---------------------------------
+    def _key(self):
+        out = [self.units.name, self.name]
+        for name in self.DIMENSIONS:
+            v = getattr(self, name)
+            out.append((v.shape, tuple(v.ravel().tolist())) if isinstance(v, np.ndarray) else v)
+        return tuple(out)
+
+    def __eq__(self, other):
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self):
+        return hash(self._key())
 
     # -- construction ------------------------------------------------------
     @classmethod
@@ -140,6 +195,142 @@ class WheelsetParameters:
                 f"unknown wheelset parameter(s) {sorted(unknown)}; "
                 f"available: {list(self.DIMENSIONS)}"
             )
+        return dataclasses.replace(self, **changes)
+
+    # -- families ----------------------------------------------------------
+    @property
+    def shape(self) -> tuple:
+        """Broadcast shape of the array fields; ``()`` for a single wheelset."""
+        return self._shape
+
+    @property
+    def size(self) -> int:
+        """Number of wheelsets in the family (1 for a single one)."""
+        return math.prod(self._shape)
+
+    @property
+    def is_family(self) -> bool:
+        """True when at least one field is an array (of any shape, even ``(1,)``)."""
+        return bool(self.varied)
+
+    @property
+    def varied(self) -> tuple[str, ...]:
+        """Names of the array fields, in field order."""
+        return tuple(n for n in self.DIMENSIONS if isinstance(getattr(self, n), np.ndarray))
+
+    def values_of(self, name: str) -> np.ndarray:
+        """Field ``name`` broadcast to :attr:`shape` (a read-only array, unit :meth:`unit_of`)."""
+        self.unit_of(name)  # validates the name
+        return np.broadcast_to(np.asarray(getattr(self, name), dtype=float), self._shape)
+
+    def __getitem__(self, index) -> "WheelsetParameters":
+        """The member at ``index`` of the family (an int, a tuple of ints, or ``()`` for a single set).
+
+        It equals ``base.replace(**{name: value})`` with the member's values, name included.
+        """
+        if not self.is_family:
+            if index == () or index == 0:
+                return self
+            raise IndexError(f"a single parameter set has no member {index!r}; only params[()].")
+        idx = np.unravel_index(index, self._shape) if isinstance(index, (int, np.integer)) else index
+        changes = {n: float(self.values_of(n)[idx]) for n in self.varied}
+        return dataclasses.replace(self, **changes)
+
+    def members(self) -> Iterator[tuple[tuple, "WheelsetParameters"]]:
+        """``(index, member)`` for every member, in C order (``index`` a tuple)."""
+        for idx in np.ndindex(*self._shape):
+            yield idx, self[idx]
+
+    def expand_dims(self, ndim: int) -> "WheelsetParameters":
+        """The family with ``ndim`` trailing axes of length 1 on every array field.
+
+        Used to broadcast a family of shape ``S`` against an amplitude (or speed)
+        array of ``ndim`` dimensions: results get the shape ``S + that shape``.
+        """
+        if ndim == 0 or not self.is_family:
+            return self
+        changes = {}
+        # right-align every field to the family shape before adding the axes
+        for n in self.varied:
+            v = getattr(self, n)
+            v = v.reshape((1,) * (len(self._shape) - v.ndim) + v.shape)
+            changes[n] = v.reshape(v.shape + (1,) * ndim)
+        return dataclasses.replace(self, **changes)
+
+    def take(self, flat_index) -> "WheelsetParameters":
+        """The members at the flat (C-order) indices ``flat_index``, as a 1-D family (or a single set)."""
+        flat = np.asarray(flat_index, dtype=int)
+        changes = {n: np.ascontiguousarray(self.values_of(n)).ravel()[flat] for n in self.varied}
+        if flat.ndim == 0:
+            changes = {n: float(v) for n, v in changes.items()}
+        return dataclasses.replace(self, **changes)
+
+    def _check_variations(self, values, how):
+        if self.is_family:
+            raise ValueError(
+                f"{how}() starts from a single parameter set; this one already varies "
+                f"{', '.join(self.varied)}. Apply {how}() to the base set with all the values."
+            )
+        if not values:
+            raise ValueError(f"{how}() needs at least one NAME=values; available: {list(self.DIMENSIONS)}")
+        unknown = set(values) - set(self.DIMENSIONS)
+        if unknown:
+            raise ValueError(
+                f"unknown wheelset parameter(s) {sorted(unknown)}; available: {list(self.DIMENSIONS)}"
+            )
+        out = {}
+        for name, v in values.items():
+            arr = np.asarray(v, dtype=float)
+            if arr.ndim != 1 or arr.size == 0:
+                raise ValueError(
+                    f"`{name}` must be a non-empty 1-D sequence of values ({self.unit_of(name)}) for "
+                    f"{how}(); got shape {arr.shape}."
+                )
+            out[name] = arr
+        return out
+
+    def sweep(self, **values) -> "WheelsetParameters":
+        """A family varying several fields together: member ``i`` takes the ``i``-th value of each.
+
+        Parameters
+        ----------
+        **values : 1-D array_like
+            ``name=values`` in this set's units, all of the same length ``n``.
+
+        Returns
+        -------
+        WheelsetParameters
+            A family of shape ``(n,)``.
+
+        Raises
+        ------
+        ValueError
+            Unknown names, unequal lengths, bad values, or a base that is already a family.
+        """
+        arrays = self._check_variations(values, "sweep")
+        lengths = {k: v.size for k, v in arrays.items()}
+        if len(set(lengths.values())) > 1:
+            raise ValueError(
+                f"sweep() zips its values, so they must have equal lengths; got {lengths}. "
+                "Use grid() for their product."
+            )
+        return dataclasses.replace(self, **arrays)
+
+    def grid(self, **values) -> "WheelsetParameters":
+        """A family over the product of the values: one axis per field, in argument order.
+
+        Returns
+        -------
+        WheelsetParameters
+            A family of shape ``(n_1, n_2, ...)``.
+        """
+        arrays = self._check_variations(values, "grid")
+        k = len(arrays)
+        changes = {}
+        for axis, (name, arr) in enumerate(arrays.items()):
+            shape = [1] * k
+            shape[axis] = arr.size
+            changes[name] = arr.reshape(shape)
         return dataclasses.replace(self, **changes)
 
     # -- units -------------------------------------------------------------
@@ -172,7 +363,12 @@ class WheelsetParameters:
         out = {}
         for name in self.DIMENSIONS:
             v = getattr(self, name)
-            out[name] = "inf" if math.isinf(v) else v
+            if isinstance(v, np.ndarray):
+                out[name] = np.where(np.isinf(v), "inf", v.astype(object)).tolist()
+            else:
+                out[name] = "inf" if math.isinf(v) else v
+        if self.is_family:
+            out["shape"] = list(self._shape)
         out["units"] = self.units_mapping()
         out["unit_system"] = self.units.name
         out["name"] = self.name
@@ -183,6 +379,27 @@ class WheelsetParameters:
     def length_unit(self) -> str:
         """Length unit of this parameter set."""
         return self.units.length
+
+
+def _positive_array(value, name: str, unit: str, *, allow_inf: bool) -> np.ndarray:
+    """A read-only float array of ``value`` after checking every entry is > 0 (and finite unless ``allow_inf``)."""
+    u = f" ({unit})" if unit else ""
+    try:
+        arr = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"`{name}` must hold positive numbers{u}; got {value!r}.") from None
+    if arr.size == 0:
+        raise ValueError(f"`{name}` is an empty array{u}; give at least one value.")
+    ok = (arr > 0) & (np.isfinite(arr) | (allow_inf & (arr == np.inf)))
+    if not np.all(ok):
+        bad = arr[~ok].ravel()[0]
+        hint = " (only +inf is allowed, meaning rigid)" if allow_inf else ""
+        raise ValueError(
+            f"`{name}` must be finite and > 0{u}{hint}; got {float(bad)!r} in the array. Physical "
+            "parameters are positive."
+        )
+    arr.flags.writeable = False
+    return arr
 
 
 def _garg_base() -> WheelsetParameters:
