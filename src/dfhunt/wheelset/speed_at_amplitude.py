@@ -32,6 +32,7 @@ from ..results import TabularResult, describe_blocks
 from .closed_form import critical_speed_curve
 from .creep import describe_creep
 from .creep_balance import creep_method, creep_speed_route
+from .linear import hurwitz_frequency, hurwitz_margin
 from .parameters import WheelsetParameters
 from .plant import Wheelset
 from .quasilinear import QuasiLinearWheelset
@@ -47,22 +48,28 @@ SPEED_START_XTOL_REL = 1e-4
 
 
 def _speed_brackets(problem: QuasiLinearWheelset, Y: np.ndarray):
-    """Lowest stable->unstable crossing of the spectral abscissa in speed, refined; per amplitude.
+    """Lowest stable->unstable crossing in speed of the quasi-linear model, refined; per amplitude.
 
-    Returns ``V, omega`` (NaN where the quasi-linear system never loses stability on
-    the bracket grid).  Used as starting values; each route then solves its own equation.
+    Stability on the speed grid comes from the Hurwitz sign test on the characteristic
+    polynomial (:func:`~dfhunt.wheelset.linear.hurwitz_stable`: the flags of the spectral
+    abscissa's sign, without eigenvalues), the crossing is refined on
+    :func:`~dfhunt.wheelset.linear.hurwitz_margin` and its frequency is
+    :func:`~dfhunt.wheelset.linear.hurwitz_frequency`.  Returns ``V, omega`` (NaN where
+    the quasi-linear system never loses stability on the bracket grid).  Used as starting
+    values; each route then solves its own equation.
     """
     p = problem.params
     alpha = problem.conicity(Y)
+    kg, ka = problem.lateral_stiffness(Y), problem.yaw_stiffness(Y)
     with np.errstate(invalid="ignore", divide="ignore"):
         scale = np.sqrt(p.r0 * p.l / alpha) * math.sqrt(p.k_psi / p.C)
     ok = np.isfinite(scale) & (alpha > 0)
     scale = np.where(ok, scale, 1.0)
     Vg = scale[:, None] * SPEED_BRACKET_FACTORS[None, :]
 
-    critical = problem.critical_eigenvalue
-    sig, _ = critical(Y[:, None], Vg)
-    cross = (sig[:, :-1] < 0) & (sig[:, 1:] >= 0)
+    margin = hurwitz_margin(p, Vg, alpha[:, None], kg[:, None], ka[:, None])
+    stable = margin > 0
+    cross = stable[:, :-1] & ~stable[:, 1:]
     has = ok & cross.any(axis=1)
     j = np.argmax(cross, axis=1)
     rows = np.nonzero(has)[0]
@@ -70,11 +77,15 @@ def _speed_brackets(problem: QuasiLinearWheelset, Y: np.ndarray):
     W = np.full(Y.shape, np.nan)
     if rows.size:
         jr = j[rows]
-        yr = Y[rows]
-        v = bracketed_roots(lambda vv: critical(yr, vv)[0], Vg[rows, jr], Vg[rows, jr + 1],
-                            sig[rows, jr], sig[rows, jr + 1], xtol_rel=SPEED_START_XTOL_REL)
+        ar, gr, kr = alpha[rows], kg[rows], ka[rows]
+        v = bracketed_roots(lambda vv: hurwitz_margin(p, vv, ar, gr, kr), Vg[rows, jr],
+                            Vg[rows, jr + 1], margin[rows, jr], margin[rows, jr + 1],
+                            xtol_rel=SPEED_START_XTOL_REL)
         V[rows] = v
-        W[rows] = critical(yr, v)[1]
+        # a complex pair crosses where every coefficient stays positive beyond the boundary
+        # (H3 < 0); a coefficient <= 0 there means a real eigenvalue: no oscillation (0)
+        hopf = hurwitz_frequency(p, Vg[rows, jr + 1], ar, gr, kr) > 0
+        W[rows] = np.where(hopf, hurwitz_frequency(p, v, ar, gr, kr), 0.0)
     return V, W
 
 
