@@ -7,6 +7,9 @@ amplitude, per speed or per bracket — thousands at a time:
 * :func:`sign_change_brackets` — the cells of a sampled function where it changes sign;
 * :func:`bracketed_roots` — every bracket refined at once (regula falsi with the
   Illinois modification, safeguarded by bisection);
+* :func:`grouped_bracketed_roots` — the same arithmetic for many independent problems
+  (groups of brackets) at once: each group iterates exactly as it would alone and
+  stops when its own brackets have converged;
 * :func:`newton2` — Newton's method on a complex residual ``r(x, y) = U + jV`` in two
   real unknowns (e.g. an amplitude and a frequency), with a finite-difference
   Jacobian, vectorized over any number of problems.
@@ -19,7 +22,7 @@ from typing import Callable
 import numpy as np
 
 __all__ = [
-    "bracketed_roots", "sign_change_brackets", "newton2",
+    "bracketed_roots", "grouped_bracketed_roots", "sign_change_brackets", "newton2",
     "BRACKET_XTOL_REL", "BRACKET_MAXITER", "NEWTON2_XTOL_REL", "NEWTON2_MAXITER",
     "NEWTON2_FD_REL_STEP",
 ]
@@ -132,6 +135,84 @@ def bracketed_roots(func: Callable, lo, hi, flo, fhi, *, xtol_rel: float = BRACK
             break
         lo = np.where(fx == 0, x, lo)
         hi = np.where(fx == 0, x, hi)
+    return x
+
+
+def grouped_bracketed_roots(func: Callable, lo, hi, flo, fhi, *, xtol_rel: float = BRACKET_XTOL_REL,
+                            maxiter: int = BRACKET_MAXITER, groups=None) -> np.ndarray:
+    """Refine the sign-change brackets ``[lo, hi]`` of ``func``, group by group.
+
+    The arithmetic of :func:`bracketed_roots`, but the brackets are split into
+    *groups* (for instance the folds of one member of a parameter family): a group
+    iterates until all of its brackets have converged and is then left alone.  Each
+    group gets exactly the iterates it would get solved on its own with
+    :func:`bracketed_roots` — many problems at once give the numbers of a loop over
+    them, bit for bit — and converged groups cost nothing.
+
+    Parameters
+    ----------
+    func : callable ``func(x, index) -> values``
+        Evaluates the function at abscissae ``x`` of the brackets ``index``
+        (integer positions into ``lo``), both 1-D of equal length.
+    lo, hi, flo, fhi : array_like, 1-D
+        Brackets and the function's values at their ends (of opposite signs).
+    xtol_rel : float, default :data:`BRACKET_XTOL_REL`
+        A bracket has converged when ``hi - lo <= xtol_rel * |x|`` or ``f(x) == 0``.
+    maxiter : int, default :data:`BRACKET_MAXITER`
+        Largest number of iterations of any group.
+    groups : array_like of int, optional
+        Group label of every bracket (default: each bracket its own group).
+
+    Returns
+    -------
+    ndarray
+        The last iterate of every bracket (1-D).
+
+    Examples
+    --------
+    Two problems, one with two roots: each gets the iterates of its own solve.
+
+    >>> import numpy as np
+    >>> lo, hi = np.array([1.0, 4.0, 0.5]), np.array([2.0, 5.0, 1.0])
+    >>> f = lambda x, idx: np.where(idx < 2, np.cos(x), x * x - 0.5)
+    >>> r = grouped_bracketed_roots(f, lo, hi, f(lo, np.arange(3)), f(hi, np.arange(3)),
+    ...                             groups=[0, 0, 1])
+    >>> alone = bracketed_roots(np.cos, lo[:2], hi[:2], np.cos(lo[:2]), np.cos(hi[:2]))
+    >>> bool(np.array_equal(r[:2], alone)), round(float(r[2]) ** 2, 15)
+    (True, 0.5)
+    """
+    lo, hi = np.array(lo, dtype=float).ravel(), np.array(hi, dtype=float).ravel()
+    flo, fhi = np.array(flo, dtype=float).ravel(), np.array(fhi, dtype=float).ravel()
+    n = lo.size
+    g = np.arange(n) if groups is None else np.asarray(groups, dtype=np.intp).ravel()
+    x = 0.5 * (lo + hi)
+    side = np.zeros(n, dtype=int)
+    act = np.arange(n)
+    for _ in range(maxiter):
+        if act.size == 0:
+            break
+        l, h, fl, fh, sd = lo[act], hi[act], flo[act], fhi[act], side[act]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            xa = (l * fh - h * fl) / (fh - fl)
+        bad = ~np.isfinite(xa) | (xa <= l) | (xa >= h)
+        xa = np.where(bad, 0.5 * (l + h), xa)
+        fx = np.asarray(func(xa, act), dtype=float)
+        same_lo = np.sign(fx) == np.sign(fl)
+        # Illinois: halve the retained end's value when the same end is kept twice.
+        h_new = np.where(same_lo, h, xa)
+        l_new = np.where(same_lo, xa, l)
+        fh = np.where(same_lo, np.where(sd == 1, 0.5 * fh, fh), fx)
+        fl = np.where(same_lo, fx, np.where(sd == -1, 0.5 * fl, fl))
+        sd = np.where(same_lo, 1, -1)
+        l, h = l_new, h_new
+        done = (fx == 0) | (h - l <= xtol_rel * np.abs(xa))
+        ga = g[act]
+        open_groups = np.unique(ga[~done])
+        still = np.isin(ga, open_groups)
+        l = np.where(still & (fx == 0), xa, l)
+        h = np.where(still & (fx == 0), xa, h)
+        x[act], lo[act], hi[act], flo[act], fhi[act], side[act] = xa, l, h, fl, fh, sd
+        act = act[still]
     return x
 
 

@@ -12,6 +12,7 @@ Built on the generic engine (:mod:`dfhunt.engine`) and the block library
   :mod:`.hunting` — limit cycles at a speed (three routes);
   :mod:`.speed_at_amplitude` — the speed of a cycle of given amplitude;
   :mod:`.bifurcation` — the bifurcation diagram, Hopf point and folds;
+  :mod:`.bifurcation_family` — the closed-form diagrams of a parameter family at once;
 * :mod:`.time_domain` — the nonlinear equations; :mod:`.orbits` — exact periodic
   orbits; :mod:`.speed_branch` — their continuation in speed and fold;
   :mod:`.df_accuracy` — describing functions against exact orbits;
@@ -22,7 +23,8 @@ Case studies built on these (the Law & Brand flange study, ...) live one layer u
 in :mod:`dfhunt.studies`.
 """
 
-from .bifurcation import BifurcationDiagram, Fold, bifurcation_diagram
+from .bifurcation import FAMILY_METHODS, BifurcationDiagram, Fold, bifurcation_diagram
+from .bifurcation_family import BifurcationFamily, bifurcation_family, highest_speed
 from .closed_form import CriticalSpeedCurve, critical_speed_curve, hunting_condition
 from .creep import (
     CreepLaw,
@@ -72,6 +74,7 @@ __all__ = [
     "HUNTING_METHODS", "HuntingCycle", "HuntingLimitCycles", "hunting_limit_cycles",
     "SPEED_METHODS", "CriticalSpeedAtAmplitude", "critical_speed_at_amplitude",
     "BifurcationDiagram", "Fold", "bifurcation_diagram",
+    "FAMILY_METHODS", "BifurcationFamily", "bifurcation_family", "highest_speed",
     "Simulation", "WheelsetEquations", "simulate",
     "WheelsetOrbit", "WheelsetOrbits", "guess_state", "periodic_orbit", "periodic_orbits",
     "SpeedBranch", "fold_orbit", "orbit_branch",

@@ -39,6 +39,12 @@ FOLD_SLOPE_REL_STEP = 1e-6
 DIAGRAM_FOLD_XTOL_REL = 1e-10
 
 
+#: Routes computing a whole parameter family at once: name -> function(params, profile, *,
+#: conicity_df, amplitudes, lateral_blocks).  :mod:`.bifurcation_family` registers the closed
+#: form when the package loads; the other routes loop over ``params[i]``.
+FAMILY_METHODS: dict = {}
+
+
 @dataclass(frozen=True, repr=False)
 class Fold(RecordResult):
     """A fold (saddle-node of cycles) of the bifurcation diagram: ``dV/dY = 0``.
@@ -211,6 +217,10 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
     Returns
     -------
     BifurcationDiagram
+        For a parameter family (``params`` with array fields) and the closed-form
+        route, a :class:`~dfhunt.wheelset.bifurcation_family.BifurcationFamily`
+        computed at once (:data:`FAMILY_METHODS`; its ``member(i)`` is this function's
+        result for ``params[i]``).
 
     Examples
     --------
@@ -221,6 +231,21 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
     """
     check_kwargs(kwargs, "bifurcation_diagram")
     method, creep = creep_method(method, creep, "closed-form")
+    if params.is_family:
+        if not creep.is_linear:
+            raise ValueError(
+                f"a parameter family ({params.size} wheelsets varying {', '.join(params.varied)}) is "
+                f"computed at once with linear creep only; with {creep.label} loop over params[i]."
+            )
+        family_route = check_choice(method, FAMILY_METHODS, "method for a parameter family")
+        if speeds is not None:
+            raise ValueError(
+                f"`speeds` is not available for a parameter family ({params.size} wheelsets varying "
+                f"{', '.join(params.varied)}); tabulate the cycles of one member: "
+                "bifurcation_diagram(params[i], ..., speeds=...)."
+            )
+        return family_route(params, profile, conicity_df=conicity_df, amplitudes=amplitudes,
+                            lateral_blocks=lateral_blocks)
     problem = QuasiLinearWheelset(params, profile, conicity_df, lateral_blocks)
     route = check_choice(method, SPEED_METHODS, "method")
     if not creep.is_linear:

@@ -34,7 +34,7 @@ from .parameters import WheelsetParameters
 from .profile import PolynomialProfile
 from .report_df import DEFAULT_CONICITY_DF, effective_conicity, get_conicity_df, series_stiffness
 
-__all__ = ["hunting_condition", "critical_speed_curve", "CriticalSpeedCurve"]
+__all__ = ["hunting_condition", "critical_speed_curve", "CriticalSpeedCurve", "closed_form_columns"]
 
 
 def _sqrt_or_nan(x):
@@ -163,12 +163,30 @@ def _gravity_df(profile, method: str, Y, W, l):
     return out.reshape(shape)
 
 
-def _scheme(p: WheelsetParameters, profile, Y, conicity_df, lateral_blocks) -> dict:
+def closed_form_columns(p: WheelsetParameters, profile, Y, conicity_df, lateral_blocks) -> dict:
     """Every column of the computational scheme, with plain broadcasting of ``p`` against ``Y``.
 
-    ``critical_speed_curve`` aligns a family against the amplitude axis first
-    (:meth:`WheelsetParameters.expand_dims`); the closed-form bifurcation family
-    passes one member per amplitude.  Returns the columns and the ``reason`` array.
+    :func:`critical_speed_curve` aligns a family against the amplitude axis first
+    (:meth:`WheelsetParameters.expand_dims`, results ``p.shape + Y.shape``); the
+    closed-form bifurcation family passes one member per amplitude (``p.shape ==
+    Y.shape``, element by element).
+
+    Parameters
+    ----------
+    p : WheelsetParameters
+        A wheelset or a family whose array fields broadcast against ``Y``.
+    profile : profile protocol object
+        In the length unit of ``p`` (not checked here).
+    Y : ndarray
+        Amplitudes ``Y1`` (length), >= 0.
+    conicity_df : str or ConicityDF
+    lateral_blocks : sequence of blocks
+
+    Returns
+    -------
+    dict of ndarray
+        The columns of :class:`CriticalSpeedCurve` (``Y1`` ... ``F_g``, ``valid``,
+        ``reason``), all of the broadcast shape.
     """
     shape = np.broadcast_shapes(p.shape, Y.shape)
     alpha_e = np.asarray(effective_conicity(profile, Y, conicity_df), dtype=float)
@@ -441,7 +459,7 @@ def critical_speed_curve(params: WheelsetParameters, profile: PolynomialProfile,
         )
     df = get_conicity_df(conicity_df)
     Y = as_amplitudes(amplitudes, "amplitudes", p.units.length)
-    cols = _scheme(p.expand_dims(Y.ndim), profile, Y, df, lateral_blocks)
+    cols = closed_form_columns(p.expand_dims(Y.ndim), profile, Y, df, lateral_blocks)
 
     L = p.units.length
     T = p.units.time

@@ -39,8 +39,8 @@ from typing import Callable, Mapping
 import numpy as np
 
 from .._validation import check_choice, check_finite, check_kwargs, check_positive
+from ..engine.roots import grouped_bracketed_roots
 from ..results import RecordResult, to_jsonable
-from ._refine import grouped_bracketed_roots
 from .closed_form import hunting_condition
 from .parameters import WheelsetParameters
 from .plant import Wheelset
