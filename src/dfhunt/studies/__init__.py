@@ -7,12 +7,19 @@ study's own assumptions documented where they are made:
 
 * :mod:`.law_brand` — the Law & Brand flange-contact study (report Appendix B):
   cubic profiles with and without the flange, contact and climb speeds;
-* :mod:`.law_brand_orbits` — the same study against exact periodic orbits.
+* :mod:`.law_brand_orbits` — the same study against exact periodic orbits;
+* :mod:`.parameter_study` — the report's parameter studies (Section 6): the
+  critical-speed curve and its peak for every value of one or more parameters, the
+  closed form vectorized over the whole family;
+* :mod:`.assessment` — the stability assessment of a wheelset on a profile: the
+  linear and nonlinear critical speeds with their meaning, by each conicity
+  describing function and, on request, from exact periodic orbits (:mod:`.exact`).
 
-Parameter studies (sweeps over parameter sets), stability assessments and fleet
-runners (many vehicles, many profiles, persisted results) belong here too.
+Fleet runners (many vehicles, many profiles, persisted results) belong here too.
 """
 
+from .assessment import StabilityAssessment, assess, params_for_contact
+from .exact import ExactSpeeds, exact_fold, exact_speeds
 from .law_brand import (
     LAW_BRAND_A1,
     LAW_BRAND_A3,
@@ -31,10 +38,21 @@ from .law_brand_orbits import (
     exact_flange_branch,
     flange_branch_accuracy,
 )
+from .parameter_study import (
+    REPORT_STUDIES,
+    ROW_KEYS,
+    ParameterStudy,
+    ReportStudy,
+    parameter_study,
+    report_study,
+)
 
 __all__ = [
     "LAW_BRAND_A1", "LAW_BRAND_A3", "LAW_BRAND_CLEARANCE", "LAW_BRAND_FLANGE_STIFFNESS",
     "LAW_BRAND_MAX_AMPLITUDE", "FlangeCase", "FlangeStudy", "flange_branch_speeds", "flange_study",
     "law_brand_profile", "FlangeBranchComparison", "compare_flange_branch", "exact_flange_branch",
     "flange_branch_accuracy",
+    "REPORT_STUDIES", "ROW_KEYS", "ParameterStudy", "ReportStudy", "parameter_study", "report_study",
+    "StabilityAssessment", "assess", "params_for_contact",
+    "ExactSpeeds", "exact_fold", "exact_speeds",
 ]

@@ -1,0 +1,362 @@
+"""The stability assessment of a wheelset on a profile: a few numbers with their meaning.
+
+:func:`assess` answers what a rail engineer reports about hunting for any
+profile (the report's polynomials, cones, a tabulated ``Delta_r`` or a real
+wheel-rail pair from :mod:`dfhunt.geometry`):
+
+``hopf_speed``
+    The **linear critical speed of the profile itself**: the ``Y1 -> 0`` limit of
+    the critical-speed curve, with the profile's zero-amplitude gravitational
+    stiffnesses (and the series track stiffness).  Above it the centred running is
+    unstable.  ``hopf_kind`` says whether the Hopf bifurcation there is
+    *supercritical* (small stable hunting cycles grow out of it: hunting sets in
+    gently) or *subcritical* (unstable cycles below it: hunting jumps in).
+``fold_speed`` (per conicity describing function)
+    The **highest speed with a limit cycle** inside the profile's validity (the
+    fold of the bifurcation diagram, the peak of ``V_cr(Y1)``): above it every
+    motion grows to the flange.
+``lowest_speed`` (per conicity describing function)
+    The **nonlinear critical speed**: the lowest speed with a limit cycle inside
+    the validity.  Below it every motion decays; above it a large enough
+    disturbance leads to hunting or flange contact.
+
+With ``exact=True`` the same speeds come from exact periodic orbits of the
+nonlinear equations (:func:`~dfhunt.studies.exact.exact_speeds`) with each
+describing function's error on them (both on the rigid track of the time-domain
+model).  For real geometry the assessment adds the EN 15302 equivalent conicity
+at 3 mm and states the rolling radius, half gauge and suspension it assumed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Mapping
+
+import numpy as np
+
+from .._validation import check_kwargs
+from ..results import describe_blocks, to_jsonable
+from ..units import LENGTH_UNITS, length_factor
+from ..wheelset import WheelsetParameters, bifurcation_family, get_conicity_df, highest_speed
+from .parameter_study import ROW_KEYS
+
+__all__ = ["StabilityAssessment", "assess", "EQUIVALENT_CONICITY_AMPLITUDE_MM", "params_for_contact"]
+
+#: Amplitude of the reported EN 15302 equivalent conicity (mm).
+EQUIVALENT_CONICITY_AMPLITUDE_MM = 3.0
+_TO_MM = {u: length_factor(u, "mm") for u in LENGTH_UNITS}
+#: km/h per unit of speed, for the summary.
+_KMH = {"ft/s": 0.3048 * 3.6, "m/s": 3.6}
+#: What each speed means (printed by :meth:`StabilityAssessment.summary`, stored in the JSON).
+MEANINGS = {
+    "hopf_speed": "linear critical speed of the profile (Y1 -> 0, its zero-amplitude gravitational "
+                  "stiffnesses): above it the centred running is unstable",
+    "fold_speed": "highest speed with a limit cycle inside the profile's validity: above it every "
+                  "motion grows to the flange",
+    "lowest_speed": "nonlinear critical speed, the lowest speed with a limit cycle inside the validity: "
+                    "above it a large enough disturbance leads to hunting or flange contact",
+}
+#: What the kind of the Hopf bifurcation means for the running.
+KIND_MEANINGS = {
+    "supercritical": "supercritical: small stable hunting cycles grow out of it",
+    "subcritical": "subcritical: unstable cycles exist below it, hunting jumps in at a finite amplitude",
+    "disputed": "the conicity describing functions disagree on its kind (see each one's hopf_kind)",
+}
+
+
+@dataclass(frozen=True)
+class StabilityAssessment:
+    """Result of :func:`assess`.
+
+    Attributes
+    ----------
+    hopf_speed, hopf_frequency : float
+        Linear critical speed of the profile itself (length/time) and the hunting
+        frequency there (rad/time).
+    hopf_kind : str
+        ``'supercritical'`` / ``'subcritical'`` — from the exact orbits when computed,
+        else the describing functions' verdict when they agree (``'disputed'`` if not).
+    describing_function : Mapping[str, dict]
+        Per conicity describing function, the keys of
+        :data:`~dfhunt.studies.parameter_study.ROW_KEYS` (length/time, length).
+    exact : dict or None
+        The same keys from exact orbits (``k_track = inf``), with
+        ``"describing_function_error"``: per variant the relative error of its
+        ``fold_speed``, ``fold_amplitude`` and ``lowest_speed`` (rigid track both).
+    geometry : dict
+        ``r0`` and ``l`` used (length and mm), the profile's validity, and the EN 15302
+        equivalent conicity at 3 mm when the profile's ``Delta_r`` reaches it.
+    assumptions : tuple of str
+        What the answer assumes, in words.
+    diagrams : Mapping[str, BifurcationDiagram]
+        The closed-form diagrams (params' ``k_track``).
+    params, profile, lateral_blocks
+    exact_result : ExactSpeeds or None
+        With the branch and the fold orbit.
+    units : Mapping[str, str]
+    """
+
+    hopf_speed: float
+    hopf_frequency: float
+    hopf_kind: str
+    describing_function: Mapping[str, dict]
+    exact: dict | None
+    geometry: Mapping[str, object]
+    assumptions: tuple
+    diagrams: Mapping[str, object] = field(repr=False)
+    params: WheelsetParameters = field(repr=False)
+    profile: object = field(repr=False)
+    lateral_blocks: tuple = field(default=(), repr=False)
+    exact_result: object = field(default=None, repr=False)
+    units: Mapping[str, str] = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        """JSON-safe: ``hopf_speed``, ``hopf_kind``, ``describing_function``, ``exact``, ``geometry``,
+        ``assumptions``, ``meaning``, ``units``."""
+        return to_jsonable({
+            "hopf_speed": self.hopf_speed, "hopf_frequency": self.hopf_frequency,
+            "hopf_kind": self.hopf_kind, "describing_function": dict(self.describing_function),
+            "exact": self.exact, "geometry": dict(self.geometry),
+            "assumptions": list(self.assumptions), "meaning": MEANINGS,
+            "params": self.params.to_dict(),
+            "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
+            "lateral_blocks": describe_blocks(self.lateral_blocks), "units": dict(self.units),
+        })
+
+    def summary(self, width: int = 100) -> str:
+        """The assessment on one screen (plain text, lines of at most ``width`` characters)."""
+        import textwrap
+
+        u, L, T = self.units["speed"], self.units["amplitude"], self.units["time"]
+        cols = [(f"{v} DF", r) for v, r in self.describing_function.items()]
+        if self.exact is not None:
+            cols.append(("exact orbits", self.exact))
+        name = getattr(self.profile, "name", "") or "custom profile"
+        wrap = lambda text, indent="  ", more="    ": textwrap.fill(  # noqa: E731
+            text, width, initial_indent=indent, subsequent_indent=more)
+        out = [f"Stability assessment: {self.params.name or 'custom wheelset'} on {name} "
+               f"(profile valid for |y| <= {self.geometry['max_amplitude']:g} {L})", ""]
+        kmh = _KMH.get(u)
+        in_kmh = lambda v: f" ({v * kmh:.1f} km/h)" if kmh and math.isfinite(v) else ""  # noqa: E731
+        out.append(f"linear critical speed (Hopf, Y1 -> 0): {self.hopf_speed:.3f} {u}"
+                   f"{in_kmh(self.hopf_speed)} at {self.hopf_frequency:.3f} rad/{T}, {self.hopf_kind}")
+        kind = KIND_MEANINGS.get(self.hopf_kind, "")
+        first = next(iter(self.describing_function.values()))
+        if self.hopf_kind == "supercritical" and first["fold_at"] == "fold":
+            kind += (f"; they stay stable up to the fold at Y1 = {first['fold_amplitude']:.4g} {L}"
+                     f" ({first['fold_amplitude'] * _TO_MM.get(L, math.nan):.2f} mm)")
+        out.append(wrap("above it the centred running is unstable; " + kind))
+        out.append("")
+        w = 16
+        out.append(" " * 22 + "".join(f"{h:>{w}}" for h, _ in cols))
+        num = lambda x, d: "-" if x is None or not math.isfinite(x) else f"{x:.{d}f}"  # noqa: E731
+        mm = _TO_MM.get(L)
+        rows = [(f"fold speed [{u}]", "fold_speed", lambda x: num(x, 3))]
+        rows += [("  [km/h]", "fold_speed", lambda x: num(x * kmh, 1))] if kmh else []
+        rows += [(f"  at Y1 [{L}]", "fold_amplitude", lambda x: num(x, 4))]
+        rows += [("  at Y1 [mm]", "fold_amplitude", lambda x: num(x * mm, 2))] if mm and mm != 1 else []
+        rows += [("  where", "fold_at", str), (f"lowest speed [{u}]", "lowest_speed", lambda x: num(x, 2))]
+        rows += [("  [km/h]", "lowest_speed", lambda x: num(x * kmh, 1))] if kmh else []
+        rows += [(f"  at Y1 [{L}]", "lowest_speed_amplitude", lambda x: num(x, 4))]
+        rows += [("  at Y1 [mm]", "lowest_speed_amplitude", lambda x: num(x * mm, 2))] if mm and mm != 1 else []
+        rows += [("  where", "lowest_speed_at", str)]
+        for label, key, fmt in rows:
+            out.append(f"{label:<22}" + "".join(f"{fmt(r[key]):>{w}}" for _, r in cols))
+        if self.exact is not None:
+            out.append("")
+            for v, e in self.exact["describing_function_error"].items():
+                out.append(f"{v} DF against the exact orbits: fold speed {e['fold_speed']:+.3%}, "
+                           f"fold amplitude {e['fold_amplitude']:+.1%}, lowest speed "
+                           f"{e['lowest_speed']:+.1%}")
+            out.append(wrap(self.exact["note"], "", "  "))
+        out.append("")
+        out.append(wrap(f"fold speed: {MEANINGS['fold_speed']}", "", "  "))
+        out.append(wrap(f"lowest speed: {MEANINGS['lowest_speed']}", "", "  "))
+        g = self.geometry
+        if g.get("equivalent_conicity_3mm") is not None:
+            out.append(f"EN 15302 equivalent conicity at 3 mm: {g['equivalent_conicity_3mm']:.4f}")
+        out.append("assumes:")
+        out += [wrap(a, "  - ") for a in self.assumptions]
+        return "\n".join(out)
+
+    def plot(self, ax=None, **kwargs):
+        """The bifurcation diagrams with every reported speed marked and labelled;
+        see :func:`dfhunt.plotting.studies.assessment_plot`."""
+        from ..plotting.studies import assessment_plot
+
+        return assessment_plot(self, ax=ax, **kwargs)
+
+
+def params_for_contact(params: WheelsetParameters, setup) -> WheelsetParameters:
+    """``params`` with ``r0`` and ``l`` of a contact set-up (:class:`~dfhunt.geometry.ContactSetup`).
+
+    ``r0`` is the mean wheel radius on the measuring circles and ``l`` half the
+    distance between the measuring circles (EN 15302's ``r0`` and ``e``), converted
+    to the parameters' length unit.
+    """
+    f = length_factor("mm", params.units.length)
+    r0 = 0.5 * (setup.radius_right + setup.radius_left) * f
+    l = 0.5 * setup.measuring_circle_spacing * f
+    return params.replace(r0=r0, l=l)
+
+
+def _row(diagram) -> dict:
+    v, y, _, at = highest_speed(diagram)
+    return {"hopf_speed": diagram.hopf_speed, "hopf_kind": diagram.hopf_kind, "fold_speed": v,
+            "fold_amplitude": y, "fold_at": at, "lowest_speed": diagram.lowest_speed,
+            "lowest_speed_amplitude": diagram.lowest_speed_amplitude,
+            "lowest_speed_at": diagram.lowest_speed_at}
+
+
+def _equivalent_conicity(profile, params):
+    """EN 15302 equivalent conicity at 3 mm of the profile's ``Delta_r``, or None with a reason."""
+    from ..geometry.conicity import DeltaRTable, equivalent_conicity
+
+    unit = profile.length_unit
+    if unit not in _TO_MM:
+        return None, f"length unit {unit!r} unknown"
+    f = _TO_MM[unit]
+    a = EQUIVALENT_CONICITY_AMPLITUDE_MM / f
+    ymax = float(profile.max_amplitude)
+    if hasattr(profile, "delta_r_table"):
+        table = profile.delta_r_table()
+    else:
+        if not math.isfinite(ymax):
+            ymax = 10.0 * a
+        y = np.linspace(-ymax, ymax, 801)
+        table = DeltaRTable(y, np.asarray(profile.delta_r(y), dtype=float), unit,
+                            getattr(profile, "name", ""))
+    table = table.to_length_unit("mm") if table.length_unit != "mm" else table
+    r = equivalent_conicity(table, [EQUIVALENT_CONICITY_AMPLITUDE_MM], "en15302",
+                            r0=params.r0 * _TO_MM[params.units.length],
+                            e=params.l * _TO_MM[params.units.length])
+    if not bool(r.valid[0]):
+        return None, str(r.reason[0]) if hasattr(r, "reason") else "out of range"
+    return float(r.conicity[0]), ""
+
+
+def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"),
+           exact: bool = False, amplitudes=None, lateral_blocks=(), assumptions=(),
+           progress=None, **kwargs) -> StabilityAssessment:
+    """The stability assessment of a wheelset on a profile (module docstring).
+
+    Parameters
+    ----------
+    params : WheelsetParameters
+        A single wheelset; its ``r0`` and ``l`` are those of the profile's wheelset
+        (see :func:`params_for_contact` for a contact computation).
+    profile : PolynomialProfile or any object of the profile protocol
+        In the length unit of ``params``, with a finite validity interval.
+    conicity_df : str, ConicityDF or a sequence of them, default ('report', 'sidf')
+        The conicity describing functions reported
+        (:func:`~dfhunt.wheelset.report_df.get_conicity_df`).
+    exact : bool, default False
+        Also compute the speeds from exact periodic orbits (tens of seconds).
+    amplitudes : array_like, optional
+        Amplitude grid of the diagrams, from 0 (length).
+    lateral_blocks : sequence, default ()
+        Extra lateral blocks, e.g. a flange.
+    assumptions : sequence of str, default ()
+        Further assumptions to state (e.g. where the geometry came from).
+    progress : callable ``progress(count, orbit)``, optional
+        Progress of the exact branch.
+
+    Returns
+    -------
+    StabilityAssessment
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset import get_preset, get_profile
+    >>> a = assess(get_preset("garg-base"), get_profile("garg-conical-new"))
+    >>> round(a.hopf_speed, 3), a.hopf_kind
+    (181.124, 'supercritical')
+    >>> [round(a.describing_function[v]["fold_speed"], 3) for v in ("report", "sidf")]
+    [184.094, 185.144]
+    >>> [round(a.describing_function[v]["lowest_speed"], 2) for v in ("report", "sidf")]
+    [103.27, 86.84]
+    """
+    check_kwargs(kwargs, "assess")
+    if params.is_family:
+        raise ValueError(
+            f"assess() takes one wheelset; this parameter set is a family varying "
+            f"{', '.join(params.varied)}. Use dfhunt.studies.parameter_study for families, or "
+            "assess(params[i], ...)."
+        )
+    many = isinstance(conicity_df, (list, tuple))
+    dfs = [get_conicity_df(v) for v in (conicity_df if many else (conicity_df,))]
+    if not dfs:
+        raise ValueError("`conicity_df` is empty; name at least one conicity describing function.")
+    variants = tuple(d.name for d in dfs)
+    ymax = float(profile.max_amplitude)
+    if not math.isfinite(ymax):
+        raise ValueError(
+            "the assessment needs the profile's validity interval (the lowest speed is defined "
+            "inside it); give the profile a validity (CLI: --max-amplitude)."
+        )
+    blocks = tuple(lateral_blocks)
+    L, T = params.units.length, params.units.time
+    diagrams = {d.name: bifurcation_family(params, profile, conicity_df=d, amplitudes=amplitudes,
+                                           lateral_blocks=blocks).member(()) for d in dfs}
+    rows = {v: _row(d) for v, d in diagrams.items()}
+    first = diagrams[variants[0]]
+    kinds = {r["hopf_kind"] for r in rows.values()}
+    hopf_kind = kinds.pop() if len(kinds) == 1 else "disputed"
+
+    exact_result = None
+    exact_row = None
+    if exact:
+        from .exact import exact_speeds
+
+        exact_result = exact_speeds(params, profile, lateral_blocks=blocks, progress=progress)
+        exact_row = {k: getattr(exact_result, k) for k in ROW_KEYS}
+        rigid = params if math.isinf(params.k_track) else params.replace(k_track=math.inf)
+        errors = {}
+        for d in dfs:
+            r = _row(bifurcation_family(rigid, profile, conicity_df=d, amplitudes=amplitudes,
+                                        lateral_blocks=blocks).member(()))
+            errors[d.name] = {k: r[k] / exact_row[k] - 1.0 for k in ("fold_speed", "fold_amplitude",
+                                                               "lowest_speed")}
+        exact_row["describing_function_error"] = errors
+        exact_row["orbits"] = exact_result.orbits
+        exact_row["note"] = exact_result.note
+        if exact_result.hopf_kind != "undetermined":
+            hopf_kind = exact_result.hopf_kind
+
+    f_mm = _TO_MM.get(L)
+    geometry = {"r0": params.r0, "l": params.l, "max_amplitude": ymax, "length_unit": L}
+    if f_mm is not None:
+        geometry.update({"r0_mm": params.r0 * f_mm, "l_mm": params.l * f_mm,
+                         "max_amplitude_mm": ymax * f_mm})
+    eq, why = _equivalent_conicity(profile, params)
+    geometry["equivalent_conicity_3mm"] = eq
+    if eq is None:
+        geometry["equivalent_conicity_note"] = why
+    said = [
+        f"suspension, mass, inertia and creep of {params.name or 'the given parameters'!s}: "
+        f"m = {params.m:g} {params.unit_of('m')}, C = {params.C:g} {params.unit_of('C')}, "
+        f"k_y = {params.k_y:g} {params.unit_of('k_y')}, k_psi = {params.k_psi:g} "
+        f"{params.unit_of('k_psi')}, f_L = {params.f_L:g}, f_T = {params.f_T:g} {params.unit_of('f_L')}, "
+        f"axle load W = {params.W:g} {params.unit_of('W')}, k_track = {params.k_track:g} "
+        f"{params.unit_of('k_track')}",
+        f"centred rolling radius r0 = {params.r0:.6g} {L}"
+        + (f" ({params.r0 * f_mm:.1f} mm)" if f_mm else "")
+        + f", half gauge (half the distance between the contact points) l = {params.l:.6g} {L}"
+        + (f" ({params.l * f_mm:.1f} mm)" if f_mm else ""),
+        f"the profile is valid for |y| <= {ymax:g} {L}: cycles beyond it count as flange climb",
+    ]
+    note = getattr(profile, "gravity_note", None)
+    if note:
+        said.append(f"gravitational terms: {note}")
+    said += [str(a) for a in assumptions]
+    units = {"speed": f"{L}/{T}", "amplitude": L, "time": T, "hopf_speed": f"{L}/{T}",
+             "hopf_frequency": f"rad/{T}", "fold_speed": f"{L}/{T}", "fold_amplitude": L,
+             "lowest_speed": f"{L}/{T}", "lowest_speed_amplitude": L, "r0": L, "l": L,
+             "max_amplitude": L, "equivalent_conicity_3mm": "1", "describing_function_error": "1"}
+    return StabilityAssessment(
+        hopf_speed=float(first.hopf_speed), hopf_frequency=float(first.hopf_frequency),
+        hopf_kind=hopf_kind, describing_function=rows, exact=exact_row, geometry=geometry,
+        assumptions=tuple(said), diagrams=diagrams, params=params, profile=profile,
+        lateral_blocks=blocks, exact_result=exact_result, units=units,
+    )

@@ -1,0 +1,266 @@
+"""The speeds of the stability assessment from exact periodic orbits (ground truth).
+
+The describing-function speeds (Hopf, fold, lowest speed with a cycle) have
+exact counterparts on the periodic orbits of the nonlinear equations
+(:mod:`dfhunt.wheelset.orbits`):
+
+* the **Hopf speed** is the linear critical speed of the rigid-track model at
+  ``y = 0`` (the describing functions are exact there); whether the bifurcation
+  is sub- or supercritical is read off the smallest orbit of the branch: stable
+  above the Hopf speed means supercritical, unstable below it subcritical;
+* the **fold speed** is :func:`~dfhunt.wheelset.orbits.fold_orbit` on the
+  branch (the highest speed with a cycle, a Floquet multiplier 1 there);
+* the **lowest speed** with a cycle inside the validity comes from the branch
+  continued down to the profile's validity limit: the smaller of the Hopf
+  speed, an interior minimum of the branch and the orbit whose amplitude is the
+  validity limit itself (shot with the speed free).
+
+Exact orbits cost seconds each; :func:`exact_fold` follows only a short branch
+around the fold (a few orbits), :func:`exact_speeds` the whole branch.  The
+time-domain model has no series track spring: everything here uses
+``params.replace(k_track=inf)``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from .._validation import check_kwargs
+from ..results import RecordResult
+from ..wheelset import WheelsetEquations, WheelsetParameters, bifurcation_family, fold_orbit, orbit_branch
+
+__all__ = ["ExactSpeeds", "exact_speeds", "exact_fold", "FOLD_WINDOW", "VALIDITY_MARGIN",
+           "BRANCH_SPEED_RANGE"]
+
+#: Relative speed window around the describing-function fold searched by :func:`exact_fold`.
+FOLD_WINDOW = (0.985, 1.015)
+#: Where :func:`exact_fold` starts the branch: this fraction of the DF fold speed, unstable side.
+FOLD_START = 0.995
+#: The end orbit of the branch is shot at ``|y(0)| = (1 - VALIDITY_MARGIN) * max_amplitude``
+#: (on the limit the time-domain model's validity event would fire at t = 0).
+VALIDITY_MARGIN = 1e-7
+#: Speed range of the whole branch, as multiples of (the lowest, the highest) DF speed.
+BRANCH_SPEED_RANGE = (0.5, 1.05)
+
+
+def _rigid(params: WheelsetParameters) -> WheelsetParameters:
+    return params if math.isinf(params.k_track) else params.replace(k_track=math.inf)
+
+
+@dataclass(frozen=True)
+class ExactSpeeds(RecordResult):
+    """The assessment's speeds from exact periodic orbits (``k_track = inf``).
+
+    Attributes
+    ----------
+    hopf_speed : float
+        Linear critical speed of the rigid-track model (length/time).
+    hopf_kind : str
+        ``'supercritical'``, ``'subcritical'`` or ``'undetermined'`` (module docstring).
+    fold_speed, fold_amplitude : float
+        Highest speed with a cycle (length/time) and its amplitude ``max |y|`` (length).
+    fold_at : str
+        ``'fold'`` (from :func:`~dfhunt.wheelset.orbits.fold_orbit`), ``'hopf'`` or
+        ``'validity limit'`` (an end of the branch).
+    lowest_speed, lowest_speed_amplitude : float
+        Lowest speed with a cycle inside the validity (length/time), its amplitude (length).
+    lowest_speed_at : str
+        ``'hopf'``, ``'fold'`` (an interior minimum of the branch, unrefined) or
+        ``'validity limit'``; ``'none'`` when the branch could not be followed there.
+    orbits : int
+        Exact orbits computed: those of the branch, plus the fold and the end orbit.
+    note : str
+        What was computed and assumed.
+    """
+
+    hopf_speed: float
+    hopf_kind: str
+    fold_speed: float
+    fold_amplitude: float
+    fold_at: str
+    lowest_speed: float
+    lowest_speed_amplitude: float
+    lowest_speed_at: str
+    orbits: int
+    note: str
+    branch: object = field(default=None, repr=False, compare=False)
+    fold: object = field(default=None, repr=False, compare=False)
+
+    def to_dict(self) -> dict:
+        """JSON-safe, without the branch and the fold orbit."""
+        d = super().to_dict()
+        d.pop("branch", None)
+        d.pop("fold", None)
+        return d
+
+
+def _df_diagram(params, profile, lateral_blocks, conicity_df="sidf"):
+    return bifurcation_family(_rigid(params), profile, conicity_df=conicity_df,
+                              lateral_blocks=lateral_blocks).member(())
+
+
+def exact_fold(params: WheelsetParameters, profile, *, lateral_blocks=(), diagram=None,
+               progress: Callable | None = None, **kwargs):
+    """The exact fold orbit (highest speed with a cycle) from a short branch around the DF fold.
+
+    The branch starts on the unstable first-harmonic (``'sidf'``) cycle at
+    :data:`FOLD_START` times the describing function's fold speed and is followed
+    through the fold within :data:`FOLD_WINDOW`; :func:`~dfhunt.wheelset.orbits.fold_orbit`
+    maximizes the speed on it.
+
+    Parameters
+    ----------
+    params : WheelsetParameters
+        ``k_track`` is replaced by ``inf``.
+    profile, lateral_blocks
+        As in :func:`~dfhunt.wheelset.orbits.orbit_branch`.
+    diagram : BifurcationDiagram, optional
+        The rigid-track ``'sidf'`` closed-form diagram (computed if omitted).
+    progress : callable, optional
+        Passed to :func:`~dfhunt.wheelset.orbits.orbit_branch`.
+
+    Returns
+    -------
+    WheelsetOrbit
+        Its ``speed`` is the exact fold speed (length/time).
+
+    Raises
+    ------
+    ValueError
+        If the describing function has no fold (no interior maximum of ``V(Y)``).
+    """
+    check_kwargs(kwargs, "exact_fold")
+    p = _rigid(params)
+    blocks = tuple(lateral_blocks)
+    d = _df_diagram(p, profile, blocks) if diagram is None else diagram
+    maxima = [f for f in d.folds if f.kind == "maximum"]
+    if not maxima:
+        raise ValueError(
+            "the describing function has no fold (no interior maximum of V(Y)) to start the exact "
+            "fold search from; the highest speed with a cycle is an end of the branch."
+        )
+    f = max(maxima, key=lambda m: m.speed)
+    V1 = FOLD_START * f.speed
+    start = _cycle_on_side(d, V1, f.amplitude, above=True)
+    br = orbit_branch(p, profile, (FOLD_WINDOW[0] * f.speed, FOLD_WINDOW[1] * f.speed), start=start,
+                      start_speed=V1, lateral_blocks=blocks, progress=progress)
+    return fold_orbit(p, profile, br, lateral_blocks=blocks)
+
+
+def _cycle_on_side(diagram, V, amplitude, *, above: bool):
+    """``(Y, omega)`` of the diagram's cycle at speed ``V`` just above (or below) ``amplitude``.
+
+    Located on the diagram's own grid (linear interpolation between the rows
+    bracketing ``V``): a guess for the exact orbit, not a result.
+    """
+    Y, S, W = diagram.amplitude, diagram.speed, diagram.frequency
+    ok = np.isfinite(S[:-1]) & np.isfinite(S[1:])
+    cross = np.flatnonzero(ok & (np.sign(S[:-1] - V) * np.sign(S[1:] - V) <= 0) & (S[:-1] != S[1:]))
+    side = cross[Y[cross] >= amplitude] if above else cross[Y[cross + 1] <= amplitude]
+    if side.size == 0:
+        raise ValueError(f"no describing-function cycle at V = {V:.6g} on that side of the fold.")
+    i = side[0] if above else side[-1]
+    t = (V - S[i]) / (S[i + 1] - S[i])
+    return float(Y[i] + t * (Y[i + 1] - Y[i])), float(W[i] + t * (W[i + 1] - W[i]))
+
+
+def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
+                 progress: Callable | None = None, **kwargs) -> ExactSpeeds:
+    """Hopf, fold and lowest speed with a cycle from exact periodic orbits (module docstring).
+
+    Parameters
+    ----------
+    params : WheelsetParameters
+        ``k_track`` is replaced by ``inf`` (the time-domain model has none).
+    profile : PolynomialProfile or any object of the profile protocol
+        With a finite validity interval.
+    lateral_blocks : sequence, default ()
+    progress : callable ``progress(count, orbit)``, optional
+        Called for every orbit of the branch (e.g. to print progress).
+
+    Returns
+    -------
+    ExactSpeeds
+        ``.branch`` is the :class:`~dfhunt.wheelset.orbits.SpeedBranch`, ``.fold`` the
+        fold orbit (or None).
+    """
+    from ..engine.periodic import shoot_with_free_parameter
+
+    check_kwargs(kwargs, "exact_speeds")
+    p = _rigid(params)
+    blocks = tuple(lateral_blocks)
+    ymax = float(profile.max_amplitude)
+    if not math.isfinite(ymax):
+        raise ValueError(
+            "exact speeds need a profile with a finite validity interval (the branch is followed "
+            "down to it); give the profile a validity (CLI: --max-amplitude)."
+        )
+    L, T = p.units.length, p.units.time
+    d = _df_diagram(p, profile, blocks)
+    if not np.isfinite(d.hopf_speed):
+        raise ValueError("the quasi-linear model has no Hopf point at zero amplitude: nothing to follow.")
+    maxima = [f for f in d.folds if f.kind == "maximum"]
+    top = max([f.speed for f in maxima] + [float(np.nanmax(d.speed))])
+    low = min(d.lowest_speed, d.hopf_speed)
+    # start on the describing-function branch halfway between the Hopf point and the fold
+    ys = 0.5 * (max(maxima, key=lambda m: m.speed).amplitude if maxima else float(np.nanmax(
+        d.amplitude[d.valid])))
+    k = int(np.argmin(np.abs(d.amplitude - ys)))
+    start = (float(d.amplitude[k]), float(d.frequency[k]))
+    br = orbit_branch(p, profile, (BRANCH_SPEED_RANGE[0] * low, BRANCH_SPEED_RANGE[1] * top),
+                      start=start, start_speed=float(d.speed[k]), lateral_blocks=blocks,
+                      progress=progress)
+    n_orbits = len(br)
+    # Hopf kind from the smallest orbit
+    i0 = int(np.argmin(br.amplitude))
+    if br.stable[i0] and br.speed[i0] > d.hopf_speed:
+        kind = "supercritical"
+    elif not br.stable[i0] and br.speed[i0] < d.hopf_speed:
+        kind = "subcritical"
+    else:
+        kind = "undetermined"
+    # fold
+    fold = None
+    imax = int(np.argmax(br.speed))
+    if 0 < imax < len(br) - 1:
+        fold = fold_orbit(p, profile, br, lateral_blocks=blocks)
+        n_orbits += 1
+        fold_v, fold_y, fold_at = fold.speed, fold.amplitude, "fold"
+    else:
+        fold_v, fold_y = float(br.speed[imax]), float(br.amplitude[imax])
+        fold_at = "validity limit" if br.amplitude[imax] >= 0.5 * ymax else "hopf"
+    # lowest: Hopf, interior minima of the branch, the orbit on the validity limit
+    cand = [(d.hopf_speed, 0.0, "hopf")]
+    s = br.speed
+    interior = np.flatnonzero((s[1:-1] < s[:-2]) & (s[1:-1] < s[2:])) + 1
+    cand += [(float(s[i]), float(br.amplitude[i]), "fold") for i in interior]
+    note = (f"exact periodic orbits of the nonlinear equations with k_track = inf: a branch of "
+            f"{len(br)} orbits from V = {br.speed.min():.4g} to {br.speed.max():.4g} {L}/{T}")
+    end = int(np.argmax(br.amplitude))
+    if "validity limit" in br.stop_reasons[1] or "validity limit" in br.stop_reasons[0]:
+        last = br.orbits[end]
+        eq = WheelsetEquations(p, profile, blocks)
+        e0 = np.zeros(6)
+        e0[0] = 1.0
+        target = math.copysign((1.0 - VALIDITY_MARGIN) * ymax, last.initial_state[0])
+        orb = shoot_with_free_parameter(eq.rhs, last.orbit, last.speed, e0, target, jac=eq.jacobian,
+                                        parameter_derivative=eq.speed_derivative)
+        n_orbits += 1
+        if orb.converged:
+            cand.append((float(orb.parameter), float(orb.max_abs(0)), "validity limit"))
+            note += f"; the orbit on the validity limit |y| = {ymax:g} {L} shot with the speed free"
+        else:
+            note += f"; the orbit on the validity limit did not converge ({orb.reason})"
+    else:
+        note += f"; the branch stopped before the validity limit ({br.stop_reasons[1]})"
+    lv, ly, lat = min(cand, key=lambda c: c[0])
+    return ExactSpeeds(
+        hopf_speed=float(d.hopf_speed), hopf_kind=kind, fold_speed=float(fold_v),
+        fold_amplitude=float(fold_y), fold_at=fold_at, lowest_speed=float(lv),
+        lowest_speed_amplitude=float(ly), lowest_speed_at=lat, orbits=int(n_orbits), note=note,
+        branch=br, fold=fold,
+    )

@@ -1,0 +1,380 @@
+"""Parameter studies: the critical-speed curve and its peak against a wheelset parameter.
+
+Half of the report's results (Section 6, Figures 6-4 to 6-7) are parameter
+studies: one ``V_cr(Y1)`` curve per value of a parameter (``k_y``, ``k_psi``, the
+creep coefficients, the mass) and the peak critical speed against the parameter.
+:func:`parameter_study` runs one for any fields of a
+:class:`~dfhunt.wheelset.parameters.WheelsetParameters`:
+
+* ``vary={"k_y": [...]}`` — several fields of equal length are varied together
+  (one curve per index, :meth:`~WheelsetParameters.sweep`); ``grid=True`` takes
+  their product (:meth:`~WheelsetParameters.grid`);
+* the closed form computes the whole family at once
+  (:func:`~dfhunt.wheelset.bifurcation_family.bifurcation_family`, no loop over
+  the values); the harmonic-balance and Nyquist routes loop over the members;
+* every member reports the four speeds a dynamicist reads off the bifurcation
+  diagram: ``hopf_speed`` (the ``Y1 -> 0`` limit: the profile's linear critical
+  speed), ``fold_speed`` / ``fold_amplitude`` (the peak of ``V_cr(Y1)``, the
+  refined fold of the diagram: the highest speed with a limit cycle) and
+  ``lowest_speed`` (the lowest speed with a limit cycle inside the profile's
+  validity: above it a large enough disturbance hunts or reaches the flange).
+
+:data:`REPORT_STUDIES` holds the report's studies with its ranges.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import ClassVar, Mapping
+
+import numpy as np
+
+from .._validation import check_choice, check_kwargs
+from ..results import TabularResult, describe_blocks, to_jsonable
+from ..wheelset import (
+    FAMILY_METHODS,
+    SPEED_METHODS,
+    WheelsetParameters,
+    bifurcation_diagram,
+    bifurcation_family,
+    get_preset,
+    get_profile,
+    highest_speed,
+)
+from ..wheelset.parameters import GRAVITY_FT_S2
+
+__all__ = ["ParameterStudy", "parameter_study", "ReportStudy", "REPORT_STUDIES", "report_study",
+           "ROW_KEYS"]
+
+#: The per-member numbers of a study, in the order of its rows and CSV.
+ROW_KEYS = ("hopf_speed", "hopf_kind", "fold_speed", "fold_amplitude", "fold_at", "lowest_speed",
+            "lowest_speed_amplitude", "lowest_speed_at")
+
+
+@dataclass(frozen=True)
+class ParameterStudy(TabularResult):
+    """Result of :func:`parameter_study`: one bifurcation diagram per parameter value.
+
+    Per-member arrays have the family's shape ``S`` (``(n,)`` for zipped values,
+    ``(n1, n2, ...)`` for a grid); curves ``S + (amplitudes,)``.  The table
+    (:meth:`columns`, :meth:`to_csv`) has one row per member: the varied values,
+    then :data:`ROW_KEYS`.
+
+    Attributes
+    ----------
+    params : WheelsetParameters
+        The family studied (its array fields are the varied parameters).
+    varied : tuple of str
+        Names of the varied fields, in the order given.
+    grid : bool
+        Product of the values (True) or zipped values (False).
+    amplitude : ndarray, shape (n,)
+        Amplitude grid ``Y1`` (length), from 0.
+    speed : ndarray, shape S + (n,)
+        ``V_cr(Y1)`` of every member (length/time); NaN where invalid.
+    stable, valid : ndarray of bool, shape S + (n,)
+    hopf_speed, fold_speed, fold_amplitude, lowest_speed, lowest_speed_amplitude : ndarray, shape S
+        See the module docstring (length/time, length).
+    hopf_kind, fold_at, lowest_speed_at : ndarray of str, shape S
+    conicity_df, method : str
+    profile, lateral_blocks
+    diagrams : BifurcationFamily or tuple of BifurcationDiagram
+        The full diagrams (closed form: one family object; other routes: one per member).
+    units : Mapping[str, str]
+    """
+
+    params: WheelsetParameters = field(repr=False)
+    varied: tuple
+    grid: bool
+    amplitude: np.ndarray = field(repr=False)
+    speed: np.ndarray = field(repr=False)
+    stable: np.ndarray = field(repr=False)
+    valid: np.ndarray = field(repr=False)
+    hopf_speed: np.ndarray
+    hopf_kind: np.ndarray
+    fold_speed: np.ndarray
+    fold_amplitude: np.ndarray
+    fold_at: np.ndarray
+    lowest_speed: np.ndarray
+    lowest_speed_amplitude: np.ndarray
+    lowest_speed_at: np.ndarray
+    conicity_df: str
+    method: str
+    profile: object = field(repr=False)
+    lateral_blocks: tuple = field(default=(), repr=False)
+    diagrams: object = field(default=None, repr=False)
+    units: Mapping[str, str] = field(default_factory=dict)
+
+    @property
+    def shape(self) -> tuple:
+        """The family's shape."""
+        return self.params.shape
+
+    def __len__(self):
+        return self.params.size
+
+    def values(self, name: str) -> np.ndarray:
+        """The values of varied field ``name`` on the family's shape (its unit: ``units[name]``)."""
+        if name not in self.varied:
+            raise ValueError(f"`{name}` is not varied in this study; varied: {', '.join(self.varied)}")
+        return np.asarray(self.params.values_of(name))
+
+    @property
+    def rows(self) -> list[dict]:
+        """One dict per member (C order): ``{"values": {name: value}, "hopf_speed": ..., ...}``."""
+        out = []
+        for idx in np.ndindex(*self.shape):
+            row = {"values": {n: float(self.values(n)[idx]) for n in self.varied}}
+            for k in ROW_KEYS:
+                v = getattr(self, k)[idx]
+                row[k] = str(v) if isinstance(v, np.str_) else to_jsonable(float(v))
+            out.append(row)
+        return out
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """One row per member: the varied values, then :data:`ROW_KEYS`."""
+        out = {n: np.ravel(self.values(n)) for n in self.varied}
+        out.update({k: np.ravel(getattr(self, k)) for k in ROW_KEYS})
+        return out
+
+    def curves_to_csv(self, path=None, *, overwrite: bool = False) -> str:
+        """The family of ``V_cr(Y1)`` curves as CSV: one row per (member, amplitude), with the
+        varied values, ``amplitude``, ``speed``, ``stable`` and ``valid``."""
+        return _StudyCurves(self).to_csv(path, overwrite=overwrite)
+
+    def to_dict(self) -> dict:
+        """``{"rows": [...], "units": {...}, "varied", "grid", "conicity_df", "method", ...}``."""
+        return {
+            "rows": self.rows, "units": dict(self.units), "varied": list(self.varied),
+            "grid": self.grid, "shape": list(self.shape), "conicity_df": self.conicity_df,
+            "method": self.method, "params": self.params.to_dict(),
+            "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
+            "lateral_blocks": describe_blocks(self.lateral_blocks),
+        }
+
+    def diagram(self, index):
+        """The :class:`~dfhunt.wheelset.hunting.BifurcationDiagram` of one member."""
+        if isinstance(self.diagrams, tuple):
+            flat = index if isinstance(index, (int, np.integer)) else int(
+                np.ravel_multi_index(index, self.shape))
+            return self.diagrams[flat]
+        return self.diagrams.member(index)
+
+    def plot(self, ax=None, **kwargs):
+        """``V_cr`` against ``Y1``, one curve per value (the report's Figures 6-4 to 6-6);
+        see :func:`dfhunt.plotting.studies.study_family_plot`."""
+        from ..plotting.studies import study_family_plot
+
+        return study_family_plot(self, ax=ax, **kwargs)
+
+    def plot_peaks(self, ax=None, **kwargs):
+        """Peak critical speed (and the other speeds) against the parameter (Figure 6-7);
+        see :func:`dfhunt.plotting.studies.study_peak_plot`."""
+        from ..plotting.studies import study_peak_plot
+
+        return study_peak_plot(self, ax=ax, **kwargs)
+
+
+@dataclass(frozen=True)
+class _StudyCurves(TabularResult):
+    """The curves of a looped study as a table (one row per member and amplitude)."""
+
+    study: ParameterStudy
+
+    def columns(self):
+        s = self.study
+        shape = s.speed.shape
+        out = {n: np.broadcast_to(s.values(n)[..., None], shape).ravel() for n in s.varied}
+        out["amplitude"] = np.broadcast_to(s.amplitude, shape).ravel()
+        out["speed"] = np.ravel(s.speed)
+        out["stable"] = np.ravel(s.stable)
+        out["valid"] = np.ravel(s.valid)
+        return out
+
+    @property
+    def units(self):
+        return self.study.units
+
+
+def _family(params: WheelsetParameters, vary, grid: bool) -> tuple[WheelsetParameters, tuple]:
+    if vary is None or len(vary) == 0:
+        if not params.is_family:
+            raise ValueError(
+                "nothing to vary: pass `vary={'k_y': [...]}` (several names are zipped, or their "
+                "product with grid=True) or a parameter family (params.sweep(...))."
+            )
+        return params, params.varied
+    vary = dict(vary)
+    fam = params.grid(**vary) if grid else params.sweep(**vary)
+    return fam, tuple(vary)
+
+
+def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = None, *,
+                    grid: bool = False, conicity_df="report", method: str = "closed-form",
+                    amplitudes=None, lateral_blocks=(), **kwargs) -> ParameterStudy:
+    """The critical-speed curve and its speeds for every value of one or more parameters.
+
+    Parameters
+    ----------
+    params : WheelsetParameters
+        The base wheelset (or a family already, with ``vary=None``).
+    profile : PolynomialProfile or any object of the profile protocol
+        In the length unit of ``params``.
+    vary : mapping name -> 1-D values, optional
+        The fields to vary, in ``params``' units.  Several are zipped (equal lengths)
+        unless ``grid``.
+    grid : bool, default False
+        Product of the values: one axis per name, in the order given.
+    conicity_df : {'report', 'sidf'} or ConicityDF, default 'report'
+        Effective-conicity describing function (errata item 5;
+        :func:`~dfhunt.wheelset.report_df.get_conicity_df`).
+    method : {'closed-form', 'harmonic-balance', 'nyquist'}, default 'closed-form'
+        Route of the bifurcation diagrams: the closed form computes the family at
+        once; the others loop over the members (their brackets come from the Hurwitz
+        sign test, :func:`~dfhunt.wheelset.linear.hurwitz_stable`).
+    amplitudes : array_like, optional
+        Amplitude grid from 0 (length); default 2001 points over the validity interval.
+    lateral_blocks : sequence, default ()
+        Extra lateral blocks, e.g. a flange (:func:`~dfhunt.wheelset.flange.flange_contact`).
+
+    Returns
+    -------
+    ParameterStudy
+
+    Raises
+    ------
+    ValueError
+        Unknown names or route, values of unequal length (zipped), bad values.
+
+    References
+    ----------
+    Garg, Section 6 and Figures 6-4 to 6-7.
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset import get_preset, get_profile
+    >>> s = parameter_study(get_preset("garg-base"), get_profile("garg-conical-new"),
+    ...                     {"k_psi": [5e4, 5e5]})
+    >>> [(r["values"]["k_psi"], round(r["fold_speed"], 2)) for r in s.rows]
+    [(50000.0, 173.84), (500000.0, 270.64)]
+    """
+    check_kwargs(kwargs, "parameter_study")
+    check_choice(method, SPEED_METHODS, "method")
+    fam, varied = _family(params, vary, grid)
+    blocks = tuple(lateral_blocks)
+    S = fam.shape
+    if method in FAMILY_METHODS:
+        d = bifurcation_family(fam, profile, conicity_df=conicity_df, amplitudes=amplitudes,
+                               lateral_blocks=blocks)
+        arrays = {k: getattr(d, k) for k in ROW_KEYS}
+        amplitude, speed, stable, valid = d.amplitude, d.speed, d.stable, d.valid
+        diagrams = d
+    else:
+        members = [bifurcation_diagram(p, profile, conicity_df=conicity_df, method=method,
+                                       amplitudes=amplitudes, lateral_blocks=blocks)
+                   for _, p in fam.members()]  # a loop is acceptable off the closed form
+        peaks = [highest_speed(m) for m in members]
+        col = lambda values, dtype=float: np.array(values, dtype=dtype).reshape(S)  # noqa: E731
+        arrays = {
+            "hopf_speed": col([m.hopf_speed for m in members]),
+            "hopf_kind": col([m.hopf_kind for m in members], str),
+            "fold_speed": col([pk[0] for pk in peaks]),
+            "fold_amplitude": col([pk[1] for pk in peaks]),
+            "fold_at": col([pk[3] for pk in peaks], str),
+            "lowest_speed": col([m.lowest_speed for m in members]),
+            "lowest_speed_amplitude": col([m.lowest_speed_amplitude for m in members]),
+            "lowest_speed_at": col([m.lowest_speed_at for m in members], str),
+        }
+        amplitude = members[0].amplitude
+        stack = lambda name: np.stack([getattr(m, name) for m in members]).reshape(S + amplitude.shape)  # noqa: E731
+        speed, stable, valid = stack("speed"), stack("stable"), stack("valid")
+        diagrams = tuple(members)
+    L, T = fam.units.length, fam.units.time
+    units = {"hopf_speed": f"{L}/{T}", "fold_speed": f"{L}/{T}", "fold_amplitude": L,
+             "lowest_speed": f"{L}/{T}", "lowest_speed_amplitude": L, "amplitude": L,
+             "speed": f"{L}/{T}", "hopf_kind": "", "fold_at": "", "lowest_speed_at": "",
+             "stable": "", "valid": ""}
+    units.update({n: fam.unit_of(n) for n in varied})
+    return ParameterStudy(
+        params=fam, varied=varied, grid=bool(grid), amplitude=amplitude, speed=speed,
+        stable=stable, valid=valid, **arrays, conicity_df=conicity_df, method=method,
+        profile=profile, lateral_blocks=blocks, diagrams=diagrams, units=units,
+    )
+
+
+# -- the report's studies ------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ReportStudy:
+    """One of the report's parameter studies (Section 6): what is varied, over which range.
+
+    Attributes
+    ----------
+    name : str
+    figure : str
+        The report's figure.
+    description : str
+    base : Mapping[str, float]
+        Changes to the ``garg-base`` preset held during the study (report units).
+    vary : Mapping[str, tuple of float]
+        The values (zipped), report units.
+    statement : str
+        What the report concludes from it (Section 6 / 7), verbatim in substance.
+    """
+
+    name: str
+    figure: str
+    description: str
+    base: Mapping[str, float]
+    vary: Mapping[str, tuple]
+    statement: str
+
+    def run(self, params: WheelsetParameters | None = None, profile=None, **kwargs) -> ParameterStudy:
+        """:func:`parameter_study` of this study (default: ``garg-base`` on ``garg-conical-new``)."""
+        p = (get_preset("garg-base") if params is None else params)
+        if self.base:
+            p = p.replace(**self.base)
+        prof = get_profile("garg-conical-new") if profile is None else profile
+        return parameter_study(p, prof, self.vary, **kwargs)
+
+
+_MASSES = (45.0, 60.0, 75.0, 90.0, 105.0, 120.0, 135.0, 150.0, 180.0)
+_CREEP = (1e5, 2e5, 4e5, 1e6, 2e6, 4e6)
+
+#: The report's parameter studies (Section 6), with its ranges.  The values inside the
+#: ranges are not printed in the report (its figures are lost to the OCR); the ends are.
+REPORT_STUDIES: dict[str, ReportStudy] = {s.name: s for s in (
+    ReportStudy("k_y", "6-4", "primary lateral stiffness k_y at k_psi = 1e5 lbf ft/rad",
+                {"k_psi": 1e5}, {"k_y": (2e3, 5e3, 1e4, 2e4, 5e4, 1e5)},
+                "a ten-fold increase in lateral stiffness more than doubled the peak critical speed"),
+    ReportStudy("k_psi", "6-5", "primary yaw stiffness k_psi at k_y = 5e4 lbf/ft",
+                {"k_y": 5e4}, {"k_psi": (5e4, 1e5, 2e5, 3e5, 5e5)},
+                "for a ten-fold increase in yaw stiffness the critical speed increased more than "
+                "fifty percent"),
+    ReportStudy("creep", "6-6", "creep coefficients f_L = f_T at m = 90 slug",
+                {"m": 90.0}, {"f_L": _CREEP, "f_T": _CREEP},
+                "a slight increase in critical speed with a decrease in creep coefficient, only at "
+                "small values of the creep coefficient"),
+    ReportStudy("mass", "6-7", "wheelset mass m with the axle load W = 32.2 m, f_L = f_T = 4e5 lbf",
+                {"f_L": 4e5, "f_T": 4e5},
+                {"m": _MASSES, "W": tuple(GRAVITY_FT_S2 * m for m in _MASSES)},
+                "the peak critical velocity increased as the wheelset mass decreased"),
+    ReportStudy("axle-load", "6-1", "axle load alone: W = 32.2 m and 20,000 lbf more",
+                {}, {"W": (GRAVITY_FT_S2 * 90.0, GRAVITY_FT_S2 * 90.0 + 20000.0)},
+                "an increase in axle load raises the peak value of critical velocity"),
+    ReportStudy("k_track", "-", "lateral track stiffness in series with the gravitational stiffness",
+                {}, {"k_track": (1e5, 3e5, 1e6, 3e6, 1e7, math.inf)},
+                "(not a study of the report: Appendix C fixes 1e6 lbf/ft)"),
+)}
+
+
+def report_study(name: str, params: WheelsetParameters | None = None, profile=None,
+                 **kwargs) -> ParameterStudy:
+    """Run the report's study ``name`` (a key of :data:`REPORT_STUDIES`)."""
+    try:
+        study = REPORT_STUDIES[name]
+    except KeyError:
+        raise ValueError(
+            f"unknown report study {name!r}; available: {', '.join(REPORT_STUDIES)}"
+        ) from None
+    return study.run(params, profile, **kwargs)
