@@ -44,6 +44,8 @@ COMMAND_MODULES = (
     "limit_cycles",
     "bifurcation",
     "orbit",
+    "study",
+    "assess",
     "contact",
     "conicity",
 )

@@ -1,0 +1,144 @@
+"""``dfhunt assess``: the stability assessment of a wheelset on a profile, in a few numbers.
+
+The compute layers (numpy, dfhunt.studies, dfhunt.geometry, matplotlib) are imported
+inside :func:`run`.
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+
+from ._common import (
+    add_conicity_df_option,
+    add_flange_option,
+    add_model_options,
+    add_profile_options,
+    flange_from_args,
+    params_from_args,
+    print_json,
+    profile_from_args,
+)
+from .contact import add_geometry_options
+
+#: Lateral displacements (mm) of the contact computation for ``--wheel/--rail``.
+DEFAULT_Y = "-10:10:0.1"
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "assess", help="stability assessment: linear and nonlinear critical speeds with their meaning",
+        description="The numbers a rail engineer reports about hunting, for any profile source "
+                    "(--profile as everywhere, or a wheel-rail pair --wheel W --rail R): the "
+                    "linear critical speed of the profile itself (Hopf, Y1 -> 0) and whether the "
+                    "bifurcation is sub- or supercritical; for each conicity describing function "
+                    "the fold speed (highest speed with a limit cycle) and the lowest speed with a "
+                    "limit cycle inside the profile's validity (the nonlinear critical speed), "
+                    "with their amplitudes; for real geometry the EN 15302 equivalent conicity at "
+                    "3 mm and the rolling radius and half gauge used. --exact adds the same speeds "
+                    "from exact periodic orbits (tens of seconds; progress on stderr).")
+    add_model_options(p)
+    add_profile_options(p)
+    add_flange_option(p)
+    add_conicity_df_option(p, default="both", allow_both=True, purpose="the variants reported")
+    add_geometry_options(p, wheel_required=False)
+    p._negative_number_matcher = re.compile(r"^-\d|^-\.\d")
+    p.add_argument("--y", default=DEFAULT_Y, metavar="START:STOP:STEP",
+                   help=f"with --wheel/--rail: lateral displacements of the contact computation [mm] "
+                        f"(default {DEFAULT_Y})")
+    p.add_argument("--exact", action="store_true",
+                   help="also compute the speeds from exact periodic orbits (k_track = inf)")
+    p.add_argument("--json", action="store_true", help="print JSON instead of text")
+    p.add_argument("--out", metavar="DIR", default=None,
+                   help="write assessment.png and assessment.json into DIR")
+    p.add_argument("--force", action="store_true",
+                   help="write into a non-empty DIR, replacing files of the same names")
+    p.set_defaults(func=run)
+
+
+def _geometry(args, params):
+    """``(params, profile, assumptions)`` of a ``--wheel/--rail`` pair."""
+    from ..studies.assessment import params_for_contact
+    from ._common import parse_range
+    from .contact import contact_from_args
+
+    if not (args.wheel and args.rail):
+        raise ValueError("--wheel and --rail go together (a wheel profile on a rail profile)")
+    g = contact_from_args(args, parse_range(args.y, "--y"))
+    lo, hi = g.valid_range()
+    overrides = {item.split("=", 1)[0].strip() for item in args.overrides}
+    setup_params = params_for_contact(params, g.setup)
+    changes = {k: getattr(setup_params, k) for k in ("r0", "l") if k not in overrides}
+    params = params.replace(**changes) if changes else params
+    profile = g.to_profile().to_length_unit(params.units.length)
+    said = [f"geometry: rigid contact of {g.wheel_right} on {g.rail_right} (gauge {g.setup.gauge:g} mm, "
+            f"flange backs {g.setup.flange_back_spacing:g} mm apart, rail inclination "
+            f"{g.setup.rail_inclination:g} rad, roll {'on' if g.setup.roll else 'off'}), valid for "
+            f"y in [{lo:g}, {hi:g}] mm"]
+    if "r0" in changes:
+        said.append(f"r0 is the wheel radius on the measuring circle of the contact set-up "
+                    f"({0.5 * (g.setup.radius_right + g.setup.radius_left):g} mm)")
+    if "l" in changes:
+        said.append(f"l is half the distance between the measuring circles "
+                    f"({0.5 * g.setup.measuring_circle_spacing:g} mm)")
+    return params, profile, said
+
+
+def run(args) -> int:
+    import math
+
+    from ..studies.assessment import assess
+    from ..wheelset.report_df import CONICITY_DF_VARIANTS
+    from ._common import DEFAULT_PROFILE, prepare_output_dir
+
+    params = params_from_args(args)
+    said = []
+    if args.wheel or args.rail:
+        if args.profile != DEFAULT_PROFILE:
+            raise ValueError("give either --profile or --wheel/--rail, not both")
+        params, profile, said = _geometry(args, params)
+    else:
+        profile = profile_from_args(args, params)
+    if not math.isfinite(profile.max_amplitude):
+        raise ValueError(
+            f"--profile {args.profile}: the assessment needs the profile's validity limit (the "
+            "lowest speed with a cycle is defined inside it); add --max-amplitude YMAX")
+    blocks = flange_from_args(args, params, profile)
+    variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)
+    out = prepare_output_dir(args.out, args.force) if args.out else None
+    L, T = params.units.length, params.units.time
+    progress = None
+    if args.exact:
+        print("dfhunt assess: following the exact orbit branch (k_track = inf) ...", file=sys.stderr,
+              flush=True)
+
+        def progress(count, orbit):
+            print(f"dfhunt assess: exact orbit {count}: V = {orbit.parameter:.6g} {L}/{T}, "
+                  f"amplitude {orbit.max_abs(0):.5g} {L}", file=sys.stderr, flush=True)
+
+    a = assess(params, profile, conicity_df=variants, exact=args.exact, lateral_blocks=blocks,
+               assumptions=said, progress=progress)
+    data = a.to_dict()
+    if out is not None:
+        import json
+
+        from ..results import to_jsonable, write_text_safely
+
+        write_text_safely(out / "assessment.json",
+                          json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n",
+                          overwrite=args.force)
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        h = a.plot()
+        h.savefig(out / "assessment.png", overwrite=args.force)
+        plt.close(h.figure)
+        for name in ("assessment.json", "assessment.png"):
+            print(f"wrote {out / name}", file=sys.stderr)
+    if args.json:
+        print_json(data)
+    else:
+        print(a.summary())
+    return 0

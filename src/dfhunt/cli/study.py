@@ -1,0 +1,156 @@
+"""``dfhunt study``: a parameter study, the report's Figures 6-4 to 6-7 for any parameters.
+
+The compute layers (numpy, dfhunt.studies, matplotlib) are imported inside :func:`run`.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from ._common import (
+    add_conicity_df_option,
+    add_flange_option,
+    add_model_options,
+    add_profile_options,
+    flange_from_args,
+    params_from_args,
+    parse_float,
+    print_json,
+    print_table,
+    profile_from_args,
+)
+
+#: Columns of the text table.
+TABLE_KEYS = ("hopf_speed", "fold_speed", "fold_amplitude", "lowest_speed", "lowest_speed_at")
+#: Most members one call computes (the closed form handles many more; the other routes loop).
+MAX_MEMBERS = 100_000
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "study", help="parameter study: V_cr(Y1) curves and their speeds against parameters",
+        description="Vary wheelset parameters (--vary NAME=V1,V2,... or START:STOP:STEP in the "
+                    "preset's units; several --vary of equal length are zipped, one curve per "
+                    "index, --grid takes their product) and report for every value the linear "
+                    "critical speed (hopf_speed, Y1 -> 0), the peak of V_cr(Y1) (fold_speed and "
+                    "fold_amplitude: the refined fold, the highest speed with a limit cycle) and "
+                    "the lowest speed with a limit cycle inside the profile's validity. --out DIR "
+                    "writes the family plot, the peak plot and CSVs (report Figures 6-4 to 6-7).")
+    add_model_options(p)
+    add_profile_options(p)
+    add_flange_option(p)
+    add_conicity_df_option(p, default="report")
+    p.add_argument("--vary", action="append", default=[], required=True, metavar="NAME=VALUES",
+                   help="a parameter and its values, e.g. --vary k_y=2000,5000,1e4 or "
+                        "--vary k_psi=5e4:5e5:5e4 (repeatable)")
+    p.add_argument("--grid", action="store_true",
+                   help="the product of the --vary values instead of zipping them")
+    p.add_argument("--method", default="closed-form",
+                   choices=("closed-form", "harmonic-balance", "nyquist"),
+                   help="route of the bifurcation diagrams (the closed form computes all values at "
+                        "once; the others loop; default closed-form)")
+    p.add_argument("--amplitudes", default=None, metavar="START:STOP:STEP",
+                   help="amplitude grid from 0 (length unit); default 2001 points over the "
+                        "validity interval")
+    p.add_argument("--json", action="store_true", help="print the rows as JSON")
+    p.add_argument("--out", metavar="DIR", default=None,
+                   help="write family.png, peaks.png, study.csv, curves.csv and study.json into DIR")
+    p.add_argument("--force", action="store_true",
+                   help="write into a non-empty DIR, replacing files of the same names")
+    p.set_defaults(func=run)
+
+
+def parse_vary(items, params) -> dict:
+    """``{name: values}`` from ``NAME=V1,V2,...`` / ``NAME=START:STOP:STEP`` items (``inf`` allowed)."""
+    import math
+
+    import numpy as np
+
+    from ._common import parse_range
+
+    out = {}
+    for item in items:
+        if "=" not in item:
+            raise ValueError(f"--vary expects NAME=VALUES; got {item!r}")
+        name, text = (s.strip() for s in item.split("=", 1))
+        if name not in params.DIMENSIONS:
+            raise ValueError(
+                f"--vary: unknown parameter {name!r}; available: {', '.join(params.DIMENSIONS)}")
+        if name in out:
+            raise ValueError(f"--vary: {name!r} given twice; give all its values in one --vary")
+        if ":" in text:
+            values = parse_range(text, f"--vary {name}")
+        else:
+            values = np.array([parse_float(v.strip(), f"--vary {name}") for v in text.split(",")
+                               if v.strip()])
+            if values.size == 0:
+                raise ValueError(f"--vary {name}: no values in {text!r}")
+        bad = [v for v in values if not (v > 0 and (math.isfinite(v) or name == "k_track"))]
+        if bad:
+            raise ValueError(
+                f"--vary {name}: values must be finite and > 0 ({params.unit_of(name)})"
+                + (" (inf allowed for k_track)" if name == "k_track" else "") + f"; got {bad[0]:g}")
+        out[name] = values
+    return out
+
+
+def run(args) -> int:
+    import numpy as np
+
+    from ..studies.parameter_study import ROW_KEYS, parameter_study
+    from ._common import parse_amplitudes, prepare_output_dir
+
+    params = params_from_args(args)
+    profile = profile_from_args(args, params)
+    vary = parse_vary(args.vary, params)
+    lengths = {k: v.size for k, v in vary.items()}
+    if not args.grid and len(set(lengths.values())) > 1:
+        raise ValueError(f"--vary lists are zipped, so they need equal lengths; got {lengths} "
+                         "(use --grid for their product)")
+    size = int(np.prod(list(lengths.values()))) if args.grid else next(iter(lengths.values()))
+    if size > MAX_MEMBERS:
+        raise ValueError(f"--vary gives {size} parameter sets; at most {MAX_MEMBERS} per call")
+    amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
+    blocks = flange_from_args(args, params, profile)
+    out = prepare_output_dir(args.out, args.force) if args.out else None
+    if args.method != "closed-form" and size > 1:
+        print(f"dfhunt study: {size} bifurcation diagrams by {args.method} ...", file=sys.stderr)
+    study = parameter_study(params, profile, vary, grid=args.grid, conicity_df=args.conicity_df,
+                            method=args.method, amplitudes=amps, lateral_blocks=blocks)
+    data = study.to_dict()
+    if out is not None:
+        from ..results import write_text_safely
+
+        written = [out / "study.csv", out / "curves.csv", out / "study.json"]
+        study.to_csv(written[0], overwrite=args.force)
+        study.curves_to_csv(written[1], overwrite=args.force)
+        import json
+
+        from ..results import to_jsonable
+
+        write_text_safely(written[2], json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n",
+                          overwrite=args.force)
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        for name, draw in (("family.png", study.plot), ("peaks.png", study.plot_peaks)):
+            fig, ax = plt.subplots(figsize=(7.5, 5))
+            h = draw(ax=ax)
+            h.savefig(out / name, overwrite=args.force)
+            plt.close(fig)
+            written.append(out / name)
+        for path in written:
+            print(f"wrote {path}", file=sys.stderr)
+    if args.json:
+        print_json(data)
+        return 0
+    L, T = params.units.length, params.units.time
+    print(f"# {len(study)} wheelset(s) of {params.name or 'custom'} on {getattr(profile, 'name', '')}, "
+          f"{args.conicity_df} conicity DF, {args.method}; speeds in {L}/{T}, amplitudes in {L}")
+    cols = {n: np.ravel(study.values(n)) for n in study.varied}
+    cols.update({k: np.ravel(getattr(study, k)) for k in TABLE_KEYS})
+    units = {k: study.units.get(k, "") for k in list(cols) + list(ROW_KEYS)}
+    print_table(cols, units)
+    return 0
