@@ -8,6 +8,8 @@ Layout (each layer uses only the ones above it):
 * :mod:`dfhunt.wheelset` — the railway application (parameters, plant, profiles,
   the report's closed form, linear stability, hunting analysis, time domain);
 * :mod:`dfhunt.geometry` — real wheel-rail geometry (profiles, contact, EN 15302);
+* :mod:`dfhunt.studies` — case studies above the model: parameter studies, the
+  stability assessment, the Law & Brand flange study;
 * :mod:`dfhunt.plotting` — all drawing (matplotlib imported lazily);
 * :mod:`dfhunt.cli` — the ``dfhunt`` command.
 
@@ -62,6 +64,9 @@ _MAIN = {
     "read_profile": _GEOMETRY, "ProfileData": _GEOMETRY,
     "contact_geometry": _GEOMETRY, "ContactGeometry": _GEOMETRY,
     "equivalent_conicity": _GEOMETRY, "EquivalentConicity": _GEOMETRY,
+    # studies: parameter studies and the stability assessment
+    "parameter_study": _STUDIES, "ParameterStudy": _STUDIES,
+    "assess": _STUDIES, "StabilityAssessment": _STUDIES,
 }
 
 #: Names the top level exported before it became small: still importable, not in ``__all__``.

@@ -13,12 +13,15 @@ study's own assumptions documented where they are made:
   closed form vectorized over the whole family;
 * :mod:`.assessment` — the stability assessment of a wheelset on a profile: the
   linear and nonlinear critical speeds with their meaning, by each conicity
-  describing function and, on request, from exact periodic orbits (:mod:`.exact`).
+  describing function and, on request, from exact periodic orbits (:mod:`.exact`);
+* :mod:`.conclusions` — the report's conclusions from its parameter studies as
+  checkable statements, evaluated with either describing function and exact orbits.
 
 Fleet runners (many vehicles, many profiles, persisted results) belong here too.
 """
 
 from .assessment import StabilityAssessment, assess, params_for_contact
+from .conclusions import CONCLUSIONS, ConclusionTable, report_conclusions
 from .exact import ExactSpeeds, exact_fold, exact_speeds
 from .law_brand import (
     LAW_BRAND_A1,
@@ -53,6 +56,7 @@ __all__ = [
     "law_brand_profile", "FlangeBranchComparison", "compare_flange_branch", "exact_flange_branch",
     "flange_branch_accuracy",
     "REPORT_STUDIES", "ROW_KEYS", "ParameterStudy", "ReportStudy", "parameter_study", "report_study",
+    "CONCLUSIONS", "ConclusionTable", "report_conclusions",
     "StabilityAssessment", "assess", "params_for_contact",
     "ExactSpeeds", "exact_fold", "exact_speeds",
 ]

@@ -1,0 +1,102 @@
+"""``dfhunt assess``: the report's case on one screen, JSON, real geometry, one-line errors.
+
+Truth: the report's case numbers stated in the issue (Hopf 181.124 ft/s supercritical,
+folds 184.094 / 185.144 ft/s, lowest speeds 103.27 / 86.84 ft/s) and the Python route.
+"""
+
+import json
+import math
+
+import pytest
+
+from dfhunt.cli import main
+from dfhunt.studies import assess
+from dfhunt.wheelset import get_preset, get_profile
+
+
+def run(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_report_case_text(capsys):
+    code, out, _ = run(["assess"], capsys)
+    assert code == 0
+    for words in ("181.124 ft/s", "supercritical", "184.094", "185.144", "103.27", "86.84",
+                  "validity limit", "garg-base", "r0 = 1.5 ft", "EN 15302"):
+        assert words in out, words
+    assert len(out.splitlines()) <= 40
+
+
+def test_json_is_the_python_route(capsys):
+    code, out, _ = run(["assess", "--json", "--conicity-df", "sidf", "--set", "k_y=2e4"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    a = assess(get_preset("garg-base").replace(k_y=2e4), get_profile("garg-conical-new"),
+               conicity_df="sidf")
+    assert list(d["describing_function"]) == ["sidf"] and d["exact"] is None
+    assert d["describing_function"]["sidf"]["fold_speed"] == a.describing_function["sidf"]["fold_speed"]
+    assert d["hopf_speed"] == a.hopf_speed and d["units"]["lowest_speed"] == "ft/s"
+
+
+def test_poly_profile_with_validity_and_out_dir(tmp_path, capsys):
+    out = tmp_path / "a"
+    code, text, _ = run(["assess", "--profile", "poly:0,0.05,0,2.5344", "--max-amplitude", "0.3",
+                         "--preset", "law-brand", "--out", str(out)], capsys)
+    assert code == 0 and "subcritical" in text
+    assert (out / "assessment.png").stat().st_size > 0
+    d = json.loads((out / "assessment.json").read_text())
+    assert d["hopf_kind"] == "subcritical" and math.isclose(d["geometry"]["max_amplitude"], 0.3)
+
+
+def test_wheel_and_rail(shared_dir, capsys):
+    prof = shared_dir / "profiles"
+    code, out, _ = run(["assess", "--wheel", str(prof / "MBench_S1002_v3.prw"), "--rail",
+                        str(prof / "MBench_UIC60_v3.prr"), "--json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    assert d["geometry"]["r0_mm"] == pytest.approx(460.0) and d["geometry"]["l_mm"] == pytest.approx(750.0)
+    assert d["geometry"]["equivalent_conicity_3mm"] > 0
+    assert any("measuring circle" in s for s in d["assumptions"])
+
+
+@pytest.mark.parametrize("args, words", [
+    (["assess", "--profile", "cone:0.05"], "--max-amplitude"),
+    (["assess", "--wheel", "w.prw"], "--wheel and --rail"),
+    (["assess", "--conicity-df", "nope"], "invalid choice"),
+    (["assess", "--set", "k_y=-1"], "`k_y`"),
+])
+def test_errors_are_one_line(args, words, capsys):
+    code, out, err = run(args, capsys)
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and words in err
+
+
+def test_module_has_no_heavy_import_at_module_level():
+    # the CLI is lazy: numpy, scipy, matplotlib and the compute layers load inside run()
+    import ast
+    from pathlib import Path
+
+    import dfhunt.cli.assess as module
+
+    tree = ast.parse(Path(module.__file__).read_text())
+    top = []
+    for node in tree.body:
+        if isinstance(node, ast.Import):
+            top += [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            top.append("." * node.level + (node.module or ""))
+    heavy = [n for n in top if n.split(".")[0] in ("numpy", "scipy", "matplotlib", "control", "dfhunt")
+             or (n.startswith("..") and not n.startswith("..cli"))]
+    assert heavy == []
+
+
+
+@pytest.mark.slow
+def test_exact_progress_on_stderr(capsys):
+    code, out, err = run(["assess", "--exact", "--conicity-df", "sidf", "--json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    assert round(d["exact"]["fold_speed"], 3) == 185.143
+    assert "exact orbit" in err and abs(d["exact"]["describing_function_error"]["sidf"]["fold_speed"]) < 1e-5
