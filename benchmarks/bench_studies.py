@@ -29,18 +29,24 @@ import numpy as np
 from _timing import best_time
 
 import dfhunt
-from dfhunt.wheelset import critical_speed_curve, get_preset, get_profile
-from dfhunt.wheelset.hunting import (
-    SPEED_BRACKET_FACTORS,
+from dfhunt.engine.roots import bracketed_roots
+from dfhunt.wheelset import (
+    LINEAR_METHODS,
     SPEED_METHODS,
-    SPEED_START_XTOL_REL,
-    _QuasiLinearWheelset,
-    _speed_brackets,
+    QuasiLinearWheelset,
     bifurcation_diagram,
-    bracketed_roots,
+    critical_speed_curve,
     default_amplitude_grid,
+    get_preset,
+    get_profile,
+    linear_stability,
 )
-from dfhunt.wheelset.linear import LINEAR_METHODS, hurwitz_margin, linear_stability
+from dfhunt.wheelset.linear import hurwitz_margin
+from dfhunt.wheelset.speed_at_amplitude import (
+    SPEED_BRACKET_FACTORS,
+    SPEED_START_XTOL_REL,
+    _speed_brackets,  # the function measured: the routes' bracketing step
+)
 
 RECORDED = Path(__file__).resolve().parent / "results" / "studies.json"
 PARAMS, PROFILE = get_preset("garg-base"), get_profile("garg-conical-new")
@@ -136,7 +142,7 @@ def bench_brackets(repeats=3):
     rows = []
     Y = default_amplitude_grid(PROFILE)
     for variant in ("report", "sidf"):
-        prob = _QuasiLinearWheelset(PARAMS, PROFILE, variant, ())
+        prob = QuasiLinearWheelset(PARAMS, PROFILE, variant, ())
         t_eig, (Ve, We, flags_eig) = best_time(lambda: _eigenvalue_brackets(prob, Y), repeats)
         t_hur, (Vh, Wh) = best_time(lambda: _speed_brackets(prob, Y), 5 * repeats)
         p = PARAMS

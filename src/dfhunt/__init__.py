@@ -64,9 +64,13 @@ _MAIN = {
     "read_profile": _GEOMETRY, "ProfileData": _GEOMETRY,
     "contact_geometry": _GEOMETRY, "ContactGeometry": _GEOMETRY,
     "equivalent_conicity": _GEOMETRY, "EquivalentConicity": _GEOMETRY,
-    # studies: parameter studies and the stability assessment
-    "parameter_study": _STUDIES, "ParameterStudy": _STUDIES,
+}
+
+#: Entry points of the studies layer reachable from the top level (``dfhunt.assess(...)``,
+#: issue 13), documented in :mod:`dfhunt.studies`; like the former names, not in ``__all__``.
+_STUDY_ENTRY_POINTS = {
     "assess": _STUDIES, "StabilityAssessment": _STUDIES,
+    "parameter_study": _STUDIES, "ParameterStudy": _STUDIES,
 }
 
 #: Names the top level exported before it became small: still importable, not in ``__all__``.
@@ -112,8 +116,8 @@ def __getattr__(name: str):
     if name in _MAIN:
         value = globals()[name] = _resolve(name, _MAIN[name])  # cached: next time a plain lookup
         return value
-    if name in _COMPAT:
-        return _resolve(name, _COMPAT[name])  # not cached, so dir(dfhunt) stays the small top level
+    if name in _COMPAT or name in _STUDY_ENTRY_POINTS:
+        return _resolve(name, {**_COMPAT, **_STUDY_ENTRY_POINTS}[name])  # not cached, so dir(dfhunt) stays the small top level
     if name in _SUBMODULES:
         return importlib.import_module(f"{__name__}.{name}")
     raise AttributeError(f"module 'dfhunt' has no attribute {name!r}; see dfhunt.__all__, "

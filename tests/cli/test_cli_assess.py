@@ -94,9 +94,16 @@ def test_module_has_no_heavy_import_at_module_level():
 
 
 @pytest.mark.slow
-def test_exact_progress_on_stderr(capsys):
-    code, out, err = run(["assess", "--exact", "--conicity-df", "sidf", "--json"], capsys)
+def test_exact_progress_on_stderr_on_a_branch_without_fold(capsys):
+    # a softening cubic: V(Y) rises to the validity limit, so the highest speed with a cycle is
+    # the orbit on the limit and the lowest the Hopf point (about 15 exact orbits)
+    code, out, err = run(["assess", "--profile", "poly:0,0.05,0,-1", "--max-amplitude", "0.1",
+                          "--set", "k_track=inf", "--conicity-df", "sidf", "--exact", "--json"], capsys)
     assert code == 0
-    d = json.loads(out)
-    assert round(d["exact"]["fold_speed"], 3) == 185.143
-    assert "exact orbit" in err and abs(d["exact"]["describing_function_error"]["sidf"]["fold_speed"]) < 1e-5
+    e = json.loads(out)["exact"]
+    assert err.count("exact orbit") >= 5 and "k_track = inf" in e["note"]
+    assert e["fold_at"] == "validity limit" and e["fold_amplitude"] == pytest.approx(0.1, rel=1e-6)
+    assert e["lowest_speed_at"] == "hopf" and e["hopf_kind"] == "supercritical"
+    # the branch rises monotonically: the orbit on the limit is above every orbit of the branch
+    df = json.loads(out)["describing_function"]["sidf"]
+    assert df["fold_at"] == "validity limit" and abs(e["describing_function_error"]["sidf"]["fold_speed"]) < 0.02

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import sys
 
+from ._choices import SPEED_METHODS
 from ._common import (
     add_conicity_df_option,
     add_flange_option,
@@ -45,8 +46,7 @@ def register(subparsers) -> None:
                         "--vary k_psi=5e4:5e5:5e4 (repeatable)")
     p.add_argument("--grid", action="store_true",
                    help="the product of the --vary values instead of zipping them")
-    p.add_argument("--method", default="closed-form",
-                   choices=("closed-form", "harmonic-balance", "nyquist"),
+    p.add_argument("--method", default="closed-form", choices=SPEED_METHODS,
                    help="route of the bifurcation diagrams (the closed form computes all values at "
                         "once; the others loop; default closed-form)")
     p.add_argument("--amplitudes", default=None, metavar="START:STOP:STEP",

@@ -223,26 +223,12 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
         kind = "subcritical"
     else:
         kind = "undetermined"
-    # fold
-    fold = None
-    imax = int(np.argmax(br.speed))
-    if 0 < imax < len(br) - 1:
-        fold = fold_orbit(p, profile, br, lateral_blocks=blocks)
-        n_orbits += 1
-        fold_v, fold_y, fold_at = fold.speed, fold.amplitude, "fold"
-    else:
-        fold_v, fold_y = float(br.speed[imax]), float(br.amplitude[imax])
-        fold_at = "validity limit" if br.amplitude[imax] >= 0.5 * ymax else "hopf"
-    # lowest: Hopf, interior minima of the branch, the orbit on the validity limit
-    cand = [(d.hopf_speed, 0.0, "hopf")]
-    s = br.speed
-    interior = np.flatnonzero((s[1:-1] < s[:-2]) & (s[1:-1] < s[2:])) + 1
-    cand += [(float(s[i]), float(br.amplitude[i]), "fold") for i in interior]
     note = (f"exact periodic orbits of the nonlinear equations with k_track = inf: a branch of "
             f"{len(br)} orbits from V = {br.speed.min():.4g} to {br.speed.max():.4g} {L}/{T}")
-    end = int(np.argmax(br.amplitude))
-    if "validity limit" in br.stop_reasons[1] or "validity limit" in br.stop_reasons[0]:
-        last = br.orbits[end]
+    # the orbit on the validity limit, when the branch reached it
+    end_orbit = None
+    if any("validity limit" in r for r in br.stop_reasons):
+        last = br.orbits[int(np.argmax(br.amplitude))]
         eq = WheelsetEquations(p, profile, blocks)
         e0 = np.zeros(6)
         e0[0] = 1.0
@@ -251,12 +237,28 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
                                         parameter_derivative=eq.speed_derivative)
         n_orbits += 1
         if orb.converged:
-            cand.append((float(orb.parameter), float(orb.max_abs(0)), "validity limit"))
+            end_orbit = (float(orb.parameter), float(orb.max_abs(0)), "validity limit")
             note += f"; the orbit on the validity limit |y| = {ymax:g} {L} shot with the speed free"
         else:
             note += f"; the orbit on the validity limit did not converge ({orb.reason})"
     else:
         note += f"; the branch stopped before the validity limit ({br.stop_reasons[1]})"
+    ends = [(d.hopf_speed, 0.0, "hopf")] + ([end_orbit] if end_orbit else [])
+    # highest speed: the fold when the branch turns inside, else an end of the branch
+    fold = None
+    imax = int(np.argmax(br.speed))
+    if 0 < imax < len(br) - 1:
+        fold = fold_orbit(p, profile, br, lateral_blocks=blocks)
+        n_orbits += 1
+        fold_v, fold_y, fold_at = fold.speed, fold.amplitude, "fold"
+    else:
+        extreme = (float(br.speed[imax]), float(br.amplitude[imax]),
+                   "validity limit" if br.amplitude[imax] >= 0.5 * ymax else "hopf")
+        fold_v, fold_y, fold_at = max(ends + [extreme], key=lambda c: c[0])
+    # lowest speed: the Hopf point, interior minima of the branch, the orbit on the validity limit
+    s = br.speed
+    interior = np.flatnonzero((s[1:-1] < s[:-2]) & (s[1:-1] < s[2:])) + 1
+    cand = ends + [(float(s[i]), float(br.amplitude[i]), "fold") for i in interior]
     lv, ly, lat = min(cand, key=lambda c: c[0])
     return ExactSpeeds(
         hopf_speed=float(d.hopf_speed), hopf_kind=kind, fold_speed=float(fold_v),
