@@ -206,9 +206,14 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
     maxima = [f for f in d.folds if f.kind == "maximum"]
     top = max([f.speed for f in maxima] + [float(np.nanmax(d.speed))])
     low = min(d.lowest_speed, d.hopf_speed)
-    # start on the describing-function branch halfway between the Hopf point and the fold
-    ys = 0.5 * (max(maxima, key=lambda m: m.speed).amplitude if maxima else float(np.nanmax(
-        d.amplitude[d.valid])))
+    # start in the middle of the widest stable describing-function branch (between the Hopf
+    # point and the fold on the report's wheel), else halfway to the validity limit
+    runs = [Yb for Yb, _, stable in d.branches if stable]
+    if runs:
+        widest = max(runs, key=lambda Yb: Yb[-1] - Yb[0])
+        ys = 0.5 * (widest[0] + widest[-1])
+    else:
+        ys = 0.5 * float(np.nanmax(d.amplitude[d.valid]))
     k = int(np.argmin(np.abs(d.amplitude - ys)))
     start = (float(d.amplitude[k]), float(d.frequency[k]))
     br = orbit_branch(p, profile, (BRANCH_SPEED_RANGE[0] * low, BRANCH_SPEED_RANGE[1] * top),
