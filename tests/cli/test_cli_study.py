@@ -91,3 +91,21 @@ def test_module_has_no_heavy_import_at_module_level():
     heavy = [n for n in top if n.split(".")[0] in ("numpy", "scipy", "matplotlib", "control", "dfhunt")
              or (n.startswith("..") and not n.startswith("..cli"))]
     assert heavy == []
+
+
+@pytest.mark.parametrize("args", [["study", "--help"], ["assess", "--help"], ["study"],
+                                  ["study", "--vary", "k_y=1", "--method", "guess"],
+                                  ["assess", "--conicity-df", "kb"]])
+def test_help_and_usage_errors_import_no_compute_layer(args):
+    import json as _json
+    import subprocess
+    import sys
+
+    probe = ("import json, sys\nfrom dfhunt.cli import main\ntry:\n    status = main(sys.argv[1:])\n"
+             "except SystemExit as exc:\n    status = exc.code\n"
+             "print('\\n' + json.dumps({'status': status, 'modules': sorted(sys.modules)}))")
+    proc = subprocess.run([sys.executable, "-c", probe, *args], capture_output=True, text=True, timeout=300)
+    data = _json.loads(proc.stdout.strip().splitlines()[-1])
+    heavy = [m for m in data["modules"] if m.split(".")[0] in ("numpy", "scipy", "control", "matplotlib")
+             or m.startswith(("dfhunt.wheelset", "dfhunt.studies", "dfhunt.engine", "dfhunt.geometry"))]
+    assert heavy == [] and data["status"] in (0, 2)
