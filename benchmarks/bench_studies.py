@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import platform
 import sys
 import tempfile
@@ -185,7 +186,8 @@ def main(argv=None):
         "linear_family": bench_linear_family(),
         "brackets": bench_brackets(),
         "environment": {"python": platform.python_version(), "numpy": np.__version__,
-                        "dfhunt": dfhunt.__version__, "machine": platform.machine()},
+                        "dfhunt": dfhunt.__version__, "machine": platform.machine(),
+                        "cpus": os.cpu_count(), "load_average_1min": os.getloadavg()[0]},
     }
     text = json.dumps(result, indent=2) + "\n"
     out = Path(args.out) if args.out else Path(tempfile.mkstemp(prefix="bench_studies_", suffix=".json")[1])
