@@ -199,3 +199,17 @@ def test_hurwitz_detects_a_divergence():
 
 def test_family_fields_follow_dataclass_fields():
     assert tuple(f.name for f in dataclasses.fields(WheelsetParameters))[:10] == FIELDS
+
+
+def test_single_wheelset_analyses_refuse_a_family_clearly():
+    from dfhunt.wheelset import bifurcation_diagram, hunting_limit_cycles, periodic_orbit
+
+    fam = BASE.sweep(k_y=[1e4, 2e4])
+    for call in (lambda: hunting_limit_cycles(fam, CONICAL, 150.0),
+                 lambda: periodic_orbit(fam, CONICAL, 150.0)):
+        with pytest.raises(ValueError, match="takes one wheelset.*family of 2 varying k_y"):
+            call()
+    with pytest.raises(ValueError, match="parameter family"):
+        bifurcation_diagram(fam, CONICAL, method="nyquist")
+    with pytest.raises(ValueError, match="speeds"):
+        bifurcation_diagram(fam, CONICAL, speeds=[150.0])

@@ -236,6 +236,20 @@ class WheelsetParameters:
         changes = {n: float(self.values_of(n)[idx]) for n in self.varied}
         return dataclasses.replace(self, **changes)
 
+    def require_single(self, what: str) -> "WheelsetParameters":
+        """``self`` if it is one wheelset; a family raises ``ValueError`` saying what to do.
+
+        For the analyses that take one wheelset (limit cycles at a speed, exact orbits,
+        the time domain): ``what`` names the caller in the message.
+        """
+        if self.is_family:
+            raise ValueError(
+                f"{what} takes one wheelset; these parameters are a family of {self.size} varying "
+                f"{', '.join(self.varied)}. Pass one member (params[i]) or loop over "
+                "params.members(); parameter studies: dfhunt.studies.parameter_study."
+            )
+        return self
+
     def members(self) -> Iterator[tuple[tuple, "WheelsetParameters"]]:
         """``(index, member)`` for every member, in C order (``index`` a tuple)."""
         for idx in np.ndindex(*self._shape):

@@ -85,6 +85,7 @@ class QuasiLinearWheelset:
     lateral_blocks: tuple = ()
 
     def __post_init__(self):
+        self.params.require_single("the quasi-linear wheelset model")
         L = self.params.units.length
         if self.profile.length_unit != L:
             raise ValueError(

@@ -215,6 +215,7 @@ class WheelsetEquations:
         p = self.params
         if not isinstance(p, WheelsetParameters):
             raise ValueError(f"`params` must be a WheelsetParameters; got {type(p).__name__}.")
+        p.require_single("the nonlinear wheelset equations")
         if self.profile.length_unit != p.units.length:
             raise ValueError(
                 f"profile length unit {self.profile.length_unit!r} differs from the parameters' "
