@@ -20,7 +20,7 @@ import pytest  # noqa: E402
 from dfhunt import assess  # noqa: E402
 from dfhunt.geometry import TabulatedProfile  # noqa: E402
 from dfhunt.studies import params_for_contact  # noqa: E402
-from dfhunt.studies.parameter_study import ROW_KEYS  # noqa: E402
+from dfhunt.studies.parameter_studies import ROW_KEYS  # noqa: E402
 from dfhunt.wheelset import PolynomialProfile, get_preset, get_profile  # noqa: E402
 
 BASE = get_preset("garg-base")
@@ -129,12 +129,12 @@ def test_plot_marks_every_speed_with_labels_that_do_not_overlap(report_case):
     plt.close(h.figure)
 
 
-def test_s1002_on_uic60_gives_a_clear_answer_with_its_assumptions(shared_dir):
-    from dfhunt.geometry import contact_geometry, read_profile
+def test_s1002_on_uic60_gives_a_clear_answer_with_its_assumptions():
+    from dfhunt.geometry import contact_geometry
+    from dfhunt.geometry.builtin import get_profile_data
 
-    wheel = read_profile(shared_dir / "profiles" / "MBench_S1002_v3.prw")
-    rail = read_profile(shared_dir / "profiles" / "MBench_UIC60_v3.prr")
-    g = contact_geometry(wheel, rail, np.round(np.arange(-100, 101) * 0.1, 10))
+    wheel, rail = get_profile_data("s1002"), get_profile_data("uic60")
+    g = contact_geometry(wheel, rail, np.round(np.arange(-120, 121) * 0.1, 10))
     p = params_for_contact(BASE, g.setup)
     a = assess(p, g.to_profile().to_length_unit("ft"))
     for v in ("report", "sidf"):

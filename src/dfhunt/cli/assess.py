@@ -10,6 +10,7 @@ import re
 import sys
 
 from ._common import (
+    PAIR_Y_GRID_MM,
     add_conicity_df_option,
     add_flange_option,
     add_model_options,
@@ -21,8 +22,9 @@ from ._common import (
 )
 from .contact import add_geometry_options
 
-#: Lateral displacements (mm) of the contact computation for ``--wheel/--rail``.
-DEFAULT_Y = "-10:10:0.1"
+#: Lateral displacements (mm) of the contact computation for ``--wheel/--rail``: the grid of a
+#: ``--profile wheel=W,rail=R`` pair, so that both spellings give the same answer.
+ASSESS_Y_GRID = "{:g}:{:g}:{:g}".format(*PAIR_Y_GRID_MM)
 
 
 def register(subparsers) -> None:
@@ -43,9 +45,9 @@ def register(subparsers) -> None:
     add_conicity_df_option(p, default="both", allow_both=True, purpose="the variants reported")
     add_geometry_options(p, wheel_required=False)
     p._negative_number_matcher = re.compile(r"^-\d|^-\.\d")
-    p.add_argument("--y", default=DEFAULT_Y, metavar="START:STOP:STEP",
+    p.add_argument("--y", default=ASSESS_Y_GRID, metavar="START:STOP:STEP",
                    help=f"with --wheel/--rail: lateral displacements of the contact computation [mm] "
-                        f"(default {DEFAULT_Y})")
+                        f"(default {ASSESS_Y_GRID})")
     p.add_argument("--exact", action="store_true",
                    help="also compute the speeds from exact periodic orbits (k_track = inf)")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
@@ -58,7 +60,6 @@ def register(subparsers) -> None:
 
 def _geometry(args, params):
     """``(params, profile, assumptions)`` of a ``--wheel/--rail`` pair."""
-    from ..studies.assessment import params_for_contact
     from ._common import parse_range
     from .contact import contact_from_args
 
@@ -66,22 +67,30 @@ def _geometry(args, params):
         raise ValueError("--wheel and --rail go together (a wheel profile on a rail profile)")
     g = contact_from_args(args, parse_range(args.y, "--y"))
     lo, hi = g.valid_range()
-    overrides = {item.split("=", 1)[0].strip() for item in args.overrides}
-    setup_params = params_for_contact(params, g.setup)
-    changes = {k: getattr(setup_params, k) for k in ("r0", "l") if k not in overrides}
-    params = params.replace(**changes) if changes else params
+    params, setup_said = _setup_radius_and_gauge(args, params, g.setup)
     profile = g.to_profile().to_length_unit(params.units.length)
     said = [f"geometry: rigid contact of {g.wheel_right} on {g.rail_right} (gauge {g.setup.gauge:g} mm, "
             f"flange backs {g.setup.flange_back_spacing:g} mm apart, rail inclination "
             f"{g.setup.rail_inclination:g} rad, roll {'on' if g.setup.roll else 'off'}), valid for "
             f"y in [{lo:g}, {hi:g}] mm"]
+    return params, profile, said + setup_said
+
+
+def _setup_radius_and_gauge(args, params, setup):
+    """``params`` with ``r0`` and ``l`` of a contact set-up unless ``--set`` gave them, and why."""
+    from ..studies.assessment import params_for_contact
+
+    overrides = {item.split("=", 1)[0].strip() for item in args.overrides}
+    setup_params = params_for_contact(params, setup)
+    changes = {k: getattr(setup_params, k) for k in ("r0", "l") if k not in overrides}
+    said = []
     if "r0" in changes:
         said.append(f"r0 is the wheel radius on the measuring circle of the contact set-up "
-                    f"({0.5 * (g.setup.radius_right + g.setup.radius_left):g} mm)")
+                    f"({0.5 * (setup.radius_right + setup.radius_left):g} mm)")
     if "l" in changes:
         said.append(f"l is half the distance between the measuring circles "
-                    f"({0.5 * g.setup.measuring_circle_spacing:g} mm)")
-    return params, profile, said
+                    f"({0.5 * setup.measuring_circle_spacing:g} mm)")
+    return (params.replace(**changes) if changes else params), said
 
 
 def run(args) -> int:
@@ -98,7 +107,15 @@ def run(args) -> int:
             raise ValueError("give either --profile or --wheel/--rail, not both")
         params, profile, said = _geometry(args, params)
     else:
+        if "wheel=" in args.profile:
+            # a wheel-rail pair: its contact uses the EN 15302 reference set-up
+            from ..geometry.contact import ContactSetup
+
+            params, said = _setup_radius_and_gauge(args, params, ContactSetup())
         profile = profile_from_args(args, params)
+        if hasattr(profile, "delta_r_table") and not said:
+            said = [f"r0 and l are the preset's ({params.name or 'custom'}): a Delta_r or contact table "
+                    "does not give them; --set r0=... --set l=... to change them"]
     if not math.isfinite(profile.max_amplitude):
         raise ValueError(
             f"--profile {args.profile}: the assessment needs the profile's validity limit (the "

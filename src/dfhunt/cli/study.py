@@ -97,7 +97,7 @@ def parse_vary(items, params) -> dict:
 def run(args) -> int:
     import numpy as np
 
-    from ..studies.parameter_study import ROW_KEYS, parameter_study
+    from ..studies.parameter_studies import ROW_KEYS, parameter_study
     from ._common import parse_amplitudes, prepare_output_dir
 
     params = params_from_args(args)

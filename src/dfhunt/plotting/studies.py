@@ -3,10 +3,10 @@
 * :func:`family_plot` — a column of a family of critical-speed curves against ``Y1``,
   one curve per member (:class:`~dfhunt.wheelset.closed_form.CriticalSpeedCurve` of a family);
 * :func:`bifurcation_family_plot` — ``V(Y1)`` of every member of a
-  :class:`~dfhunt.wheelset.bifurcation_family.BifurcationFamily`, stable solid, unstable
+  :class:`~dfhunt.wheelset.family_diagrams.BifurcationFamily`, stable solid, unstable
   dashed, folds marked;
 * :func:`study_family_plot` — the same for a
-  :class:`~dfhunt.studies.parameter_study.ParameterStudy` (the report's Figures 6-4 to 6-6);
+  :class:`~dfhunt.studies.parameter_studies.ParameterStudy` (the report's Figures 6-4 to 6-6);
 * :func:`study_peak_plot` — the peak (fold), Hopf and lowest speeds against the varied
   parameter (the report's Figure 6-7);
 * :func:`assessment_plot` — the bifurcation diagrams of an assessment with every reported
@@ -102,7 +102,7 @@ def _curve_family(ax, params, amplitude, speed, stable, fold_v, fold_y, names, u
 
 
 def bifurcation_family_plot(family, ax=None, **kwargs) -> PlotHandle:
-    """``V(Y1)`` of every member of a :class:`~dfhunt.wheelset.bifurcation_family.BifurcationFamily`.
+    """``V(Y1)`` of every member of a :class:`~dfhunt.wheelset.family_diagrams.BifurcationFamily`.
 
     Stable rows solid, unstable dashed, the peak (``fold_speed``) of each member marked.
     """

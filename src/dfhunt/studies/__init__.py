@@ -8,7 +8,7 @@ study's own assumptions documented where they are made:
 * :mod:`.law_brand` — the Law & Brand flange-contact study (report Appendix B):
   cubic profiles with and without the flange, contact and climb speeds;
 * :mod:`.law_brand_orbits` — the same study against exact periodic orbits;
-* :mod:`.parameter_study` — the report's parameter studies (Section 6): the
+* :mod:`.parameter_studies` — the report's parameter studies (Section 6): the
   critical-speed curve and its peak for every value of one or more parameters, the
   closed form vectorized over the whole family;
 * :mod:`.assessment` — the stability assessment of a wheelset on a profile: the
@@ -41,7 +41,7 @@ from .law_brand_orbits import (
     exact_flange_branch,
     flange_branch_accuracy,
 )
-from .parameter_study import (
+from .parameter_studies import (
     REPORT_STUDIES,
     ROW_KEYS,
     ParameterStudy,

@@ -39,15 +39,15 @@ from .._validation import check_kwargs
 from ..results import describe_blocks, to_jsonable
 from ..units import LENGTH_UNITS, length_factor
 from ..wheelset import WheelsetParameters, bifurcation_family, get_conicity_df, highest_speed
-from .parameter_study import ROW_KEYS
+from .parameter_studies import ROW_KEYS
 
 __all__ = ["StabilityAssessment", "assess", "EQUIVALENT_CONICITY_AMPLITUDE_MM", "params_for_contact"]
 
 #: Amplitude of the reported EN 15302 equivalent conicity (mm).
 EQUIVALENT_CONICITY_AMPLITUDE_MM = 3.0
 _TO_MM = {u: length_factor(u, "mm") for u in LENGTH_UNITS}
-#: km/h per unit of speed, for the summary.
-_KMH = {"ft/s": 0.3048 * 3.6, "m/s": 3.6}
+#: km/h per unit of speed, for the summary (1 m/s = 3.6 km/h).
+_KMH = {f"{u}/s": length_factor(u, "m") * 3.6 for u in ("ft", "m")}
 #: What each speed means (printed by :meth:`StabilityAssessment.summary`, stored in the JSON).
 MEANINGS = {
     "hopf_speed": "linear critical speed of the profile (Y1 -> 0, its zero-amplitude gravitational "
@@ -79,7 +79,7 @@ class StabilityAssessment:
         else the describing functions' verdict when they agree (``'disputed'`` if not).
     describing_function : Mapping[str, dict]
         Per conicity describing function, the keys of
-        :data:`~dfhunt.studies.parameter_study.ROW_KEYS` (length/time, length).
+        :data:`~dfhunt.studies.parameter_studies.ROW_KEYS` (length/time, length).
     exact : dict or None
         The same keys from exact orbits (``k_track = inf``), with
         ``"describing_function_error"``: per variant the relative error of its
@@ -349,6 +349,7 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
     note = getattr(profile, "gravity_note", None)
     if note:
         said.append(f"gravitational terms: {note}")
+    said += [f"profile: {n}" for n in getattr(profile, "notes", ())]
     said += [str(a) for a in assumptions]
     units = {"speed": f"{L}/{T}", "amplitude": L, "time": T, "hopf_speed": f"{L}/{T}",
              "hopf_frequency": f"rad/{T}", "fold_speed": f"{L}/{T}", "fold_amplitude": L,

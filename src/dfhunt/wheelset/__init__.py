@@ -12,7 +12,7 @@ Built on the generic engine (:mod:`dfhunt.engine`) and the block library
   :mod:`.hunting` — limit cycles at a speed (three routes);
   :mod:`.speed_at_amplitude` — the speed of a cycle of given amplitude;
   :mod:`.bifurcation` — the bifurcation diagram, Hopf point and folds;
-  :mod:`.bifurcation_family` — the closed-form diagrams of a parameter family at once;
+  :mod:`.family_diagrams` — the closed-form diagrams of a parameter family at once;
 * :mod:`.time_domain` — the nonlinear equations; :mod:`.orbits` — exact periodic
   orbits; :mod:`.speed_branch` — their continuation in speed and fold;
   :mod:`.df_accuracy` — describing functions against exact orbits;
@@ -24,7 +24,7 @@ in :mod:`dfhunt.studies`.
 """
 
 from .bifurcation import FAMILY_METHODS, BifurcationDiagram, Fold, bifurcation_diagram
-from .bifurcation_family import BifurcationFamily, bifurcation_family, highest_speed
+from .family_diagrams import BifurcationFamily, bifurcation_family, highest_speed
 from .closed_form import CriticalSpeedCurve, critical_speed_curve, hunting_condition
 from .creep import (
     CreepLaw,

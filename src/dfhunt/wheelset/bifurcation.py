@@ -40,7 +40,7 @@ DIAGRAM_FOLD_XTOL_REL = 1e-10
 
 
 #: Routes computing a whole parameter family at once: name -> function(params, profile, *,
-#: conicity_df, amplitudes, lateral_blocks).  :mod:`.bifurcation_family` registers the closed
+#: conicity_df, amplitudes, lateral_blocks).  :mod:`.family_diagrams` registers the closed
 #: form when the package loads; the other routes loop over ``params[i]``.
 FAMILY_METHODS: dict = {}
 
@@ -218,7 +218,7 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
     -------
     BifurcationDiagram
         For a parameter family (``params`` with array fields) and the closed-form
-        route, a :class:`~dfhunt.wheelset.bifurcation_family.BifurcationFamily`
+        route, a :class:`~dfhunt.wheelset.family_diagrams.BifurcationFamily`
         computed at once (:data:`FAMILY_METHODS`; its ``member(i)`` is this function's
         result for ``params[i]``).
 

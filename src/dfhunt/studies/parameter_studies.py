@@ -10,7 +10,7 @@ creep coefficients, the mass) and the peak critical speed against the parameter.
   (one curve per index, :meth:`~WheelsetParameters.sweep`); ``grid=True`` takes
   their product (:meth:`~WheelsetParameters.grid`);
 * the closed form computes the whole family at once
-  (:func:`~dfhunt.wheelset.bifurcation_family.bifurcation_family`, no loop over
+  (:func:`~dfhunt.wheelset.family_diagrams.bifurcation_family`, no loop over
   the values); the harmonic-balance and Nyquist routes loop over the members;
 * every member reports the four speeds a dynamicist reads off the bifurcation
   diagram: ``hopf_speed`` (the ``Y1 -> 0`` limit: the profile's linear critical
