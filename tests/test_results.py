@@ -241,7 +241,53 @@ def _frame_check():
     return check_frame(get_profile_data("s1002"))
 
 
+@functools.cache
+def _family_grid():
+    return np.linspace(0.0, 0.185, 201)
+
+
+def _bifurcation_family():
+    from dfhunt.wheelset import bifurcation_family
+
+    params, profile = _base()
+    return bifurcation_family(params.sweep(k_psi=[5e4, 1e5]), profile, amplitudes=_family_grid())
+
+
+def _parameter_study():
+    from dfhunt.studies import parameter_study
+
+    params, profile = _base()
+    return parameter_study(params, profile, {"k_psi": [5e4, 1e5]}, amplitudes=_family_grid())
+
+
+def _conclusions():
+    from dfhunt.studies import report_conclusions
+
+    return report_conclusions(variants=("sidf",))
+
+
+def _assessment():
+    from dfhunt.studies import assess
+
+    return assess(*_base(), amplitudes=_family_grid())
+
+
+def _exact_speeds():
+    # a softening cubic on a narrow validity: about 17 exact orbits, under two seconds
+    from dfhunt.studies import exact_speeds
+    from dfhunt.wheelset import PolynomialProfile
+
+    params, _ = _base()
+    cubic = PolynomialProfile((0.0, 0.05, 0.0, -1.0), (-0.04, 0.04), "ft", "softening cubic")
+    return exact_speeds(params, cubic)
+
+
 EXAMPLES = {
+    "BifurcationFamily": _bifurcation_family,
+    "ParameterStudy": _parameter_study,
+    "ConclusionTable": _conclusions,
+    "StabilityAssessment": _assessment,
+    "ExactSpeeds": _exact_speeds,
     "BalanceSolution": _balance,
     "FrameCheck": _frame_check,
     "DescribingFunctionCurve": _describing_curve,

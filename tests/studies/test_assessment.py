@@ -114,7 +114,7 @@ def test_plot_marks_every_speed_with_labels_that_do_not_overlap(report_case):
     from matplotlib.text import Text
 
     h = report_case.plot()
-    labels = h.extra["labels"]
+    labels = h.labels
     assert len(labels) == 5  # Hopf, and fold + lowest for each describing function
     texts = " ".join(t.get_text() for t in labels)
     for number in ("181.12", "184.09", "185.14", "103.27", "86.84"):

@@ -29,9 +29,13 @@ CONICAL = get_profile("garg-conical-new")
 
 
 def assert_same_diagram(a, b):
+    from dfhunt.wheelset.creep import describe_creep
+
     for f in dataclasses.fields(a):
         x, y = getattr(a, f.name), getattr(b, f.name)
-        if isinstance(x, np.ndarray):
+        if f.name == "creep":  # a creep model holds mu = nan for linear creep: compare descriptions
+            assert describe_creep(x) == describe_creep(y)
+        elif isinstance(x, np.ndarray):
             assert np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), f.name
         elif isinstance(x, float) and math.isnan(x):
             assert math.isnan(y), f.name

@@ -19,13 +19,13 @@ import math
 
 import numpy as np
 
-from ._handle import PlotHandle, get_axes
+from .handle import PlotHandle, get_axes
 
 __all__ = ["family_plot", "bifurcation_family_plot", "study_family_plot", "study_peak_plot",
-           "assessment_plot", "member_label", "LABEL_SPACING"]
+           "assessment_plot", "member_label", "ASSESSMENT_LABEL_GAP"]
 
 #: Smallest vertical distance between two labels of :func:`assessment_plot` (axes fraction).
-LABEL_SPACING = 0.075
+ASSESSMENT_LABEL_GAP = 0.075
 #: A parameter axis spanning more than this ratio is drawn logarithmically by default.
 LOG_RATIO = 20.0
 #: Names of the speeds of a study, for legends.
@@ -205,7 +205,7 @@ def study_peak_plot(study, ax=None, *, speeds=("fold_speed", "hopf_speed", "lowe
     return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, ax.get_legend())
 
 
-def _spread(targets, lo=0.04, hi=0.96, gap=LABEL_SPACING):
+def _spread(targets, lo=0.04, hi=0.96, gap=ASSESSMENT_LABEL_GAP):
     """Label heights (axes fraction) near ``targets``, in their order, at least ``gap`` apart.
 
     Sorted top to bottom, pushed down where they crowd, then shifted back inside
@@ -241,7 +241,7 @@ def assessment_plot(assessment, ax=None, *, annotate: bool = True, **kwargs) -> 
     Returns
     -------
     PlotHandle
-        ``extra["labels"]`` holds the label texts (matplotlib ``Text``).
+        ``labels`` holds the label texts (matplotlib ``Annotation``), in the order of the marks.
     """
     import matplotlib.pyplot as plt
 
@@ -301,6 +301,6 @@ def assessment_plot(assessment, ax=None, *, annotate: bool = True, **kwargs) -> 
                 text, xy=(x, y), xycoords="data", xytext=(1.03, ty), textcoords="axes fraction",
                 va="center", ha="left", fontsize=8, color=color, annotation_clip=False,
                 arrowprops=dict(arrowstyle="-", color=color, lw=0.6, alpha=0.7)))
-    arr = np.empty((1, 1), dtype=object)
-    arr[0, 0] = lines
-    return PlotHandle(arr, np.array([[ax]]), fig, ax.get_legend(), extra={"labels": texts})
+    handle = PlotHandle(lines + texts, ax, fig, ax.get_legend())
+    handle.labels = texts
+    return handle

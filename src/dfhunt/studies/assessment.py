@@ -36,7 +36,7 @@ from typing import Mapping
 import numpy as np
 
 from .._validation import check_kwargs
-from ..results import describe_blocks, to_jsonable
+from ..results import Result, describe_blocks, to_jsonable
 from ..units import LENGTH_UNITS, length_factor
 from ..wheelset import WheelsetParameters, bifurcation_family, get_conicity_df, highest_speed
 from .parameter_studies import ROW_KEYS
@@ -65,8 +65,8 @@ KIND_MEANINGS = {
 }
 
 
-@dataclass(frozen=True)
-class StabilityAssessment:
+@dataclass(frozen=True, repr=False)
+class StabilityAssessment(Result):
     """Result of :func:`assess`.
 
     Attributes
@@ -100,16 +100,28 @@ class StabilityAssessment:
     hopf_speed: float
     hopf_frequency: float
     hopf_kind: str
-    describing_function: Mapping[str, dict]
-    exact: dict | None
-    geometry: Mapping[str, object]
-    assumptions: tuple
+    describing_function: Mapping[str, dict] = field(repr=False)
+    exact: dict | None = field(repr=False)
+    geometry: Mapping[str, object] = field(repr=False)
+    assumptions: tuple = field(repr=False)
     diagrams: Mapping[str, object] = field(repr=False)
     params: WheelsetParameters = field(repr=False)
     profile: object = field(repr=False)
     lateral_blocks: tuple = field(default=(), repr=False)
     exact_result: object = field(default=None, repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
+
+    def columns(self) -> dict:
+        """The table: one row per source (each conicity DF, then the exact orbits), the keys of
+        :data:`~dfhunt.studies.parameter_studies.ROW_KEYS`."""
+        rows = [(f"{v} DF", r) for v, r in self.describing_function.items()]
+        if self.exact is not None:
+            rows.append(("exact orbits", self.exact))
+        out = {"source": np.array([name for name, _ in rows])}
+        for k in ROW_KEYS:
+            values = [r[k] for _, r in rows]
+            out[k] = np.array(values, dtype=object if isinstance(values[0], str) else float)
+        return out
 
     def to_dict(self) -> dict:
         """JSON-safe: ``hopf_speed``, ``hopf_kind``, ``describing_function``, ``exact``, ``geometry``,

@@ -121,7 +121,7 @@ def case_parameters(params: WheelsetParameters | None = None) -> WheelsetParamet
     return p.sweep(**values)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class ConclusionTable(TabularResult):
     """Result of :func:`report_conclusions`: one row per conclusion and source.
 
@@ -144,10 +144,13 @@ class ConclusionTable(TabularResult):
     value: np.ndarray
     holds: np.ndarray
     detail: np.ndarray
-    peaks: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
+    peaks: Mapping[str, Mapping[str, float]] = field(default_factory=dict, repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
 
     _columns: ClassVar[tuple[str, ...]] = ("number", "conclusion", "source", "value", "holds", "detail")
+    no_plot_reason: ClassVar[str] = (
+        "a table of verdicts (does each conclusion hold with each source); plot the studies it "
+        "comes from: report_study(name).plot_peaks()")
 
     def verdict(self, key: str) -> dict:
         """``{source: holds}`` of conclusion ``key``."""

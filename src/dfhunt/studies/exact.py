@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Callable, ClassVar
 
 import numpy as np
 
@@ -51,7 +51,7 @@ def _rigid(params: WheelsetParameters) -> WheelsetParameters:
     return params if math.isinf(params.k_track) else params.replace(k_track=math.inf)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class ExactSpeeds(RecordResult):
     """The assessment's speeds from exact periodic orbits (``k_track = inf``).
 
@@ -86,9 +86,19 @@ class ExactSpeeds(RecordResult):
     lowest_speed_amplitude: float
     lowest_speed_at: str
     orbits: int
-    note: str
+    note: str = field(repr=False)
     branch: object = field(default=None, repr=False, compare=False)
     fold: object = field(default=None, repr=False, compare=False)
+
+    no_plot_reason: ClassVar[str] = (
+        "a record of speeds; plot its branch (result.branch.plot()) or the assessment it belongs "
+        "to (assess(..., exact=True).plot())")
+
+    def columns(self) -> dict:
+        """One row: the scalar fields (the speeds, their amplitudes and where they are)."""
+        out = super().columns()
+        out.pop("note", None)
+        return out
 
     def to_dict(self) -> dict:
         """JSON-safe, without the branch and the fold orbit."""

@@ -52,7 +52,7 @@ ROW_KEYS = ("hopf_speed", "hopf_kind", "fold_speed", "fold_amplitude", "fold_at"
             "lowest_speed_amplitude", "lowest_speed_at")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class ParameterStudy(TabularResult):
     """Result of :func:`parameter_study`: one bifurcation diagram per parameter value.
 
@@ -176,7 +176,7 @@ class ParameterStudy(TabularResult):
         return study_peak_plot(self, ax=ax, **kwargs)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class _StudyCurves(TabularResult):
     """The curves of a looped study as a table (one row per member and amplitude)."""
 

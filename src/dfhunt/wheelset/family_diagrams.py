@@ -43,6 +43,7 @@ from .bifurcation import (
     Fold,
 )
 from .closed_form import closed_form_columns, critical_speed_curve
+from .creep import creep_model
 from .parameters import WheelsetParameters
 from .quasilinear import QuasiLinearWheelset
 from .report_df import DEFAULT_CONICITY_DF, get_conicity_df
@@ -53,7 +54,7 @@ __all__ = ["BifurcationFamily", "bifurcation_family", "highest_speed"]
 _AT = np.array(["hopf", "fold", "validity limit", "none"])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class BifurcationFamily(TabularResult):
     """Result of :func:`bifurcation_family`: one closed-form bifurcation diagram per family member.
 
@@ -94,24 +95,24 @@ class BifurcationFamily(TabularResult):
     units : Mapping[str, str]
     """
 
-    amplitude: np.ndarray
-    speed: np.ndarray
-    frequency: np.ndarray
-    stable: np.ndarray
-    branch: np.ndarray
-    valid: np.ndarray
-    reason: np.ndarray
-    hopf_speed: np.ndarray
-    hopf_frequency: np.ndarray
-    hopf_kind: np.ndarray
-    fold_speed: np.ndarray
-    fold_amplitude: np.ndarray
-    fold_frequency: np.ndarray
-    fold_at: np.ndarray
-    lowest_speed: np.ndarray
-    lowest_speed_amplitude: np.ndarray
-    lowest_speed_at: np.ndarray
-    folds: tuple
+    amplitude: np.ndarray = field(repr=False)
+    speed: np.ndarray = field(repr=False)
+    frequency: np.ndarray = field(repr=False)
+    stable: np.ndarray = field(repr=False)
+    branch: np.ndarray = field(repr=False)
+    valid: np.ndarray = field(repr=False)
+    reason: np.ndarray = field(repr=False)
+    hopf_speed: np.ndarray = field(repr=False)
+    hopf_frequency: np.ndarray = field(repr=False)
+    hopf_kind: np.ndarray = field(repr=False)
+    fold_speed: np.ndarray = field(repr=False)
+    fold_amplitude: np.ndarray = field(repr=False)
+    fold_frequency: np.ndarray = field(repr=False)
+    fold_at: np.ndarray = field(repr=False)
+    lowest_speed: np.ndarray = field(repr=False)
+    lowest_speed_amplitude: np.ndarray = field(repr=False)
+    lowest_speed_at: np.ndarray = field(repr=False)
+    folds: tuple = field(repr=False)
     method: str
     conicity_df: str
     params: WheelsetParameters = field(repr=False)
@@ -161,6 +162,7 @@ class BifurcationFamily(TabularResult):
             lowest_speed_at=str(f("lowest_speed_at")), method=self.method,
             conicity_df=self.conicity_df, params=self.params[idx], profile=self.profile,
             lateral_blocks=self.lateral_blocks, speed_table=(), units=units,
+            creep=creep_model(None),  # the closed form is the linear-creep model
         )
 
     def rows(self) -> list[dict]:
