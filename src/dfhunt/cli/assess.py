@@ -109,7 +109,7 @@ def run(args) -> int:
     else:
         if "wheel=" in args.profile:
             # a wheel-rail pair: its contact uses the EN 15302 reference set-up
-            from ..geometry.contact import ContactSetup
+            from ..geometry import ContactSetup
 
             params, said = _setup_radius_and_gauge(args, params, ContactSetup())
         profile = profile_from_args(args, params)
