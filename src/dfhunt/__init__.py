@@ -8,6 +8,8 @@ Layout (each layer uses only the ones above it):
 * :mod:`dfhunt.wheelset` — the railway application (parameters, plant, profiles,
   the report's closed form, linear stability, hunting analysis, time domain);
 * :mod:`dfhunt.geometry` — real wheel-rail geometry (profiles, contact, EN 15302);
+* :mod:`dfhunt.studies` — case studies above the model: parameter studies, the
+  stability assessment, the Law & Brand flange study;
 * :mod:`dfhunt.plotting` — all drawing (matplotlib imported lazily);
 * :mod:`dfhunt.cli` — the ``dfhunt`` command.
 
@@ -64,6 +66,13 @@ _MAIN = {
     "equivalent_conicity": _GEOMETRY, "EquivalentConicity": _GEOMETRY,
 }
 
+#: Entry points of the studies layer reachable from the top level (``dfhunt.assess(...)``,
+#: issue 13), documented in :mod:`dfhunt.studies`; like the former names, not in ``__all__``.
+_STUDY_ENTRY_POINTS = {
+    "assess": _STUDIES, "StabilityAssessment": _STUDIES,
+    "parameter_study": _STUDIES, "ParameterStudy": _STUDIES,
+}
+
 #: Names the top level exported before it became small: still importable, not in ``__all__``.
 _COMPAT = {
     "SI": _UNITS, "US_CUSTOMARY": _UNITS, "UnitSystem": _UNITS,
@@ -107,8 +116,8 @@ def __getattr__(name: str):
     if name in _MAIN:
         value = globals()[name] = _resolve(name, _MAIN[name])  # cached: next time a plain lookup
         return value
-    if name in _COMPAT:
-        return _resolve(name, _COMPAT[name])  # not cached, so dir(dfhunt) stays the small top level
+    if name in _COMPAT or name in _STUDY_ENTRY_POINTS:
+        return _resolve(name, {**_COMPAT, **_STUDY_ENTRY_POINTS}[name])  # not cached, so dir(dfhunt) stays the small top level
     if name in _SUBMODULES:
         return importlib.import_module(f"{__name__}.{name}")
     raise AttributeError(f"module 'dfhunt' has no attribute {name!r}; see dfhunt.__all__, "
