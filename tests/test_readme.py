@@ -28,3 +28,28 @@ def test_two_commands_are_the_ones_ci_runs():
     ci = (README.parent / ".ci" / "run").read_text()
     assert "-m pytest --nbmake tests notebooks" in test_cmd
     assert "-m pytest --nbmake tests notebooks" in ci
+
+
+def console_blocks(text):
+    """The README's ```console blocks: (command line after '$ ', the output printed below it)."""
+    out = []
+    for block in re.findall(r"```console\n(.*?)```", text, re.S):
+        first, _, rest = block.partition("\n")
+        assert first.startswith("$ dfhunt "), first
+        out.append((first[2:], rest))
+    return out
+
+
+def test_readme_console_blocks_are_what_the_cli_prints(capsys):
+    """Every ``$ dfhunt ...`` block in the README is the command's real output, character for character."""
+    import shlex
+
+    from dfhunt.cli import main
+
+    blocks = console_blocks(README.read_text())
+    assert len(blocks) >= 2
+    for command, expected in blocks:
+        argv = shlex.split(command)[1:]
+        assert main(argv) == 0, command
+        printed = capsys.readouterr().out
+        assert printed.rstrip("\n") == expected.rstrip("\n"), command
