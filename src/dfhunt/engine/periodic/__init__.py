@@ -28,6 +28,8 @@ One module per concept:
 * :mod:`.flow` — the flow, variational equations, :func:`monodromy_matrix`, :func:`floquet_multipliers`;
 * :mod:`.phase` — the phase conditions (:data:`PHASE_CONDITIONS`);
 * :mod:`.shooting` — :func:`shoot_periodic_orbit` and :func:`shoot_with_free_parameter` (damped Newton);
+* :mod:`.minimal` — the minimal period: a k-fold traversal Newton converged to is detected
+  (:func:`traversal_count`) and re-shot with the period ``T/k`` (``period_reduced_from``);
 * :mod:`.continuation` — :func:`continue_periodic_orbits`: one driver, two predictor-corrector steps.
 
 References
@@ -58,6 +60,16 @@ from .flow import (
     floquet_multipliers,
     monodromy_matrix,
 )
+from .minimal import (
+    MAX_TRAVERSALS,
+    RETURN_SCALE_FLOOR,
+    RETURN_TOL,
+    RETURN_TOL_FACTOR,
+    MinimalPeriodError,
+    reduce_to_minimal_period,
+    return_tolerance,
+    traversal_count,
+)
 from .orbit import ORBIT_SAMPLES, ORBIT_UNITS, OrbitBranch, PeriodicOrbit
 from .phase import PHASE_CONDITIONS
 from .shooting import (
@@ -78,6 +90,14 @@ __all__ = [
     "floquet_multipliers",
     "continue_periodic_orbits",
     "shoot_with_free_parameter",
+    "traversal_count",
+    "reduce_to_minimal_period",
+    "return_tolerance",
+    "MinimalPeriodError",
+    "MAX_TRAVERSALS",
+    "RETURN_TOL",
+    "RETURN_TOL_FACTOR",
+    "RETURN_SCALE_FLOOR",
     "CONTINUATION_METHODS",
     "PHASE_CONDITIONS",
     "DEFAULT_RTOL",

@@ -15,7 +15,10 @@ owns the step control shared by both: a failed correction shrinks the step by
 :data:`STEP_SHRINK` until it falls below ``min_step``, a correction that
 converged within :data:`FAST_CONVERGENCE_ITERATIONS` Newton iterations grows it
 by :data:`STEP_GROWTH` up to ``max_step``, and the branch ends on the end of the
-parameter range, on ``stop``, or after ``max_points`` orbits.
+parameter range, on ``stop``, or after ``max_points`` orbits.  Every orbit on a
+branch has its minimal period: a start orbit traversed k times is reduced
+(:mod:`.minimal`), and a correction that lands on a repeated traversal (another
+family, or a period-k bifurcation) counts as a failed one.
 
 References
 ----------
@@ -32,9 +35,17 @@ import numpy as np
 
 from ..._validation import check_kwargs, check_positive
 from .flow import DEFAULT_METHOD, integrate_variational, make_jacobian, make_parameter_derivative
+from .minimal import reduce_to_minimal_period, traversal_count
 from .orbit import OrbitBranch, PeriodicOrbit
 from .phase import make_phase
-from .shooting import NEWTON_MAX_ITERATIONS, NEWTON_XTOL_FACTOR, NewtonResult, orbit_from, shooting_newton
+from .shooting import (
+    NEWTON_MAX_ITERATIONS,
+    NEWTON_XTOL_FACTOR,
+    NewtonResult,
+    orbit_from,
+    shoot_fixed,
+    shooting_newton,
+)
 
 __all__ = [
     "continue_periodic_orbits",
@@ -245,6 +256,17 @@ def _follow(method, cfg: _Settings, orbit, step, n_max, stop, progress, min_step
         res, at_end = method.land(cur, res, phase)
         if res is not None:
             new = _orbit_at(cfg, res, phase)
+            k = traversal_count(new)
+            if k > 1:
+                # the corrector jumped onto a k-fold traversal of an orbit of period T/k: a
+                # different family, or the end of this one at a period-k bifurcation
+                h *= STEP_SHRINK
+                if h < min_step:
+                    return orbits, (
+                        f"step below min_step at parameter {cur.parameter:g} (the correction "
+                        f"converged onto an orbit traversed {k} times, period {new.period / k:.6g}: "
+                        f"a period-{k} bifurcation of the orbits of that period?)")
+                continue
             orbits.append(new)
             if progress is not None:
                 progress(len(orbits), new)
@@ -329,6 +351,16 @@ def continue_periodic_orbits(fun, orbit: PeriodicOrbit, parameter: float, *, sto
     step = check_positive(step, "step")
     p0 = float(parameter)
     orbit = dataclasses.replace(orbit, parameter=p0)
+    jacf = make_jacobian(fun, jac)
+    dfdp = make_parameter_derivative(fun, parameter_derivative)
+    if traversal_count(orbit) > 1:
+        # a start orbit traversed k times is reduced to its minimal period first
+        phase = make_phase(orbit.phase_condition, fun, jacf, orbit.phase_index, orbit.initial_state,
+                           (p0,) + tuple(args))
+        orbit = reduce_to_minimal_period(orbit, lambda x1, T1: shoot_fixed(
+            fun, jacf, x1, T1, (p0,) + tuple(args), phase=phase, rtol=orbit.rtol, atol=orbit.atol,
+            method=DEFAULT_METHOD, max_iterations=max_iterations,
+            xtol=NEWTON_XTOL_FACTOR * orbit.rtol if xtol is None else float(xtol), parameter=p0))
     n = orbit.initial_state.size
     if scales is None:
         sx = np.max(np.abs(orbit.states), axis=1)
@@ -337,8 +369,6 @@ def continue_periodic_orbits(fun, orbit: PeriodicOrbit, parameter: float, *, sto
     scales = np.asarray(scales, dtype=float)
     if scales.shape != (n + 2,) or not np.all(scales > 0):
         raise ValueError(f"`scales` must hold n + 2 = {n + 2} positive numbers (x0, T, p); got {scales}.")
-    jacf = make_jacobian(fun, jac)
-    dfdp = make_parameter_derivative(fun, parameter_derivative)
     cfg = _Settings(fun, jacf, dfdp, tuple(args), orbit.phase_index, orbit.phase_condition,
                     orbit.rtol, orbit.atol, DEFAULT_METHOD, max_iterations,
                     NEWTON_XTOL_FACTOR * orbit.rtol if xtol is None else float(xtol))

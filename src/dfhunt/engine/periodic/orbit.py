@@ -38,6 +38,8 @@ ORBIT_UNITS = {
     "phase_condition": "",
     "rtol": "1",
     "atol": "state",
+    "period_reduced_from": "time (the k-fold period Newton converged to, reduced to this minimal "
+                           "one; None: converged at the minimal period)",
     "monodromy": "state/state (d phi_T / d x0)",
     "time": "time",
     "states": "state (one row per component)",
@@ -81,6 +83,11 @@ class PeriodicOrbit(Result):
         ``'extremum'`` or ``'hyperplane'`` (see :func:`dfhunt.engine.periodic.shoot_periodic_orbit`).
     rtol, atol : float
         Integration tolerances.
+    period_reduced_from : float or None
+        ``None`` when Newton's method converged at the minimal period; else the
+        period ``k T`` of the k-fold traversal it converged to, which was reduced
+        to this orbit of period ``T`` (:mod:`dfhunt.engine.periodic.minimal`) —
+        ``monodromy`` and the multipliers are those of one traversal.
     """
 
     initial_state: np.ndarray
@@ -98,12 +105,20 @@ class PeriodicOrbit(Result):
     phase_condition: str
     rtol: float
     atol: float
+    period_reduced_from: float | None = None
     _solution: object = field(default=None, repr=False, compare=False)
 
     @property
     def frequency(self) -> float:
         """Angular frequency ``2 pi / T`` (rad per time unit)."""
         return 2.0 * math.pi / self.period
+
+    @property
+    def reduced_traversals(self) -> int:
+        """``k``: Newton's method converged to a k-fold traversal, reduced here (1: not reduced)."""
+        if self.period_reduced_from is None:
+            return 1
+        return int(round(self.period_reduced_from / self.period))
 
     @property
     def trivial_multiplier(self) -> complex:
@@ -185,6 +200,7 @@ class PeriodicOrbit(Result):
             "phase_condition": self.phase_condition,
             "rtol": self.rtol,
             "atol": self.atol,
+            "period_reduced_from": self.period_reduced_from,
             "monodromy": self.monodromy,
         }
         if trajectory:

@@ -33,6 +33,7 @@ from .flow import (
     make_jacobian,
     make_parameter_derivative,
 )
+from .minimal import reduce_to_minimal_period
 from .orbit import ORBIT_SAMPLES, PeriodicOrbit
 from .phase import make_phase
 
@@ -42,6 +43,7 @@ __all__ = [
     "shooting_newton",
     "NewtonResult",
     "orbit_from",
+    "shoot_fixed",
     "NEWTON_XTOL_FACTOR",
     "NEWTON_MAX_ITERATIONS",
     "BACKTRACK_GROWTH",
@@ -193,6 +195,30 @@ def shooting_newton(fun, jacf, x, T, args, *, phase, rtol, atol, method, max_ite
         f"(last scaled correction {step:.2e})"))
 
 
+def shoot_fixed(fun, jacf, x, T, args, *, phase, rtol, atol, method, max_iterations, xtol,
+                parameter=None) -> PeriodicOrbit:
+    """Newton's method for ``(x0, T)`` at fixed ``args``, and the :class:`PeriodicOrbit` it ends on.
+
+    ``converged`` False with a ``reason`` if Newton failed; raises ValueError when
+    the last iterate cannot be integrated over one period.  No period reduction
+    (see :func:`shoot_periodic_orbit`).
+    """
+    x, T, _, it, resid, ok, reason = shooting_newton(fun, jacf, x, T, args, phase=phase,
+                                                     rtol=rtol, atol=atol, method=method,
+                                                     max_iterations=max_iterations, xtol=xtol)
+    if not (T > 0 and np.all(np.isfinite(x))):
+        raise ValueError(f"shooting failed: {reason}; start from a better guess.")
+    try:
+        return orbit_from(fun, jacf, x, T, args, rtol=rtol, atol=atol, method=method,
+                          parameter=parameter, converged=ok, reason=reason, iterations=it,
+                          residual=resid, phase=phase)
+    except IntegrationFailure as exc:
+        raise ValueError(
+            f"shooting failed: {reason or f'the final orbit integration failed ({exc})'}; "
+            "start from a better guess"
+        ) from None
+
+
 def shoot_periodic_orbit(fun, initial_state, period, *, args=(), jac=None, phase_index: int = 0,
                          phase_condition: str = "extremum",
                          rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
@@ -232,7 +258,19 @@ def shoot_periodic_orbit(fun, initial_state, period, *, args=(), jac=None, phase
     Returns
     -------
     PeriodicOrbit
-        ``converged`` False with a ``reason`` if Newton failed.
+        ``converged`` False with a ``reason`` if Newton failed.  Always of minimal
+        period: when Newton's method converges to a k-fold traversal (a guess at
+        about ``1/k`` of the frequency), the orbit is re-shot with the period
+        ``T/k`` and ``period_reduced_from`` records ``T``
+        (:func:`dfhunt.engine.periodic.minimal.reduce_to_minimal_period`).
+
+    Raises
+    ------
+    ValueError
+        Invalid input, or the last Newton iterate cannot be integrated over one
+        period; :class:`~dfhunt.engine.periodic.minimal.MinimalPeriodError` (a
+        ValueError) when a repeated traversal is detected but the reduced orbit
+        cannot be confirmed.
 
     Examples
     --------
@@ -259,20 +297,12 @@ def shoot_periodic_orbit(fun, initial_state, period, *, args=(), jac=None, phase
     jacf = make_jacobian(fun, jac)
     phase = make_phase(phase_condition, fun, jacf, phase_index, x, args)
     xtol = NEWTON_XTOL_FACTOR * rtol if xtol is None else float(xtol)
-    x, T, _, it, resid, ok, reason = shooting_newton(fun, jacf, x, T, args, phase=phase,
-                                                     rtol=rtol, atol=atol, method=method,
-                                                     max_iterations=max_iterations, xtol=xtol)
-    if not (T > 0 and np.all(np.isfinite(x))):
-        raise ValueError(f"shooting failed: {reason}; start from a better guess.")
-    try:
-        return orbit_from(fun, jacf, x, T, args, rtol=rtol, atol=atol, method=method,
-                          parameter=None, converged=ok, reason=reason, iterations=it,
-                          residual=resid, phase=phase)
-    except IntegrationFailure as exc:
-        raise ValueError(
-            f"shooting failed: {reason or f'the final orbit integration failed ({exc})'}; "
-            "start from a better guess"
-        ) from None
+    opts = dict(phase=phase, rtol=rtol, atol=atol, method=method, max_iterations=max_iterations,
+                xtol=xtol, parameter=None)
+    orbit = shoot_fixed(fun, jacf, x, T, args, **opts)
+    if not orbit.converged:
+        return orbit
+    return reduce_to_minimal_period(orbit, lambda x1, T1: shoot_fixed(fun, jacf, x1, T1, args, **opts))
 
 
 def shoot_with_free_parameter(fun, orbit: PeriodicOrbit, parameter: float, constraint, value: float,
@@ -302,6 +332,9 @@ def shoot_with_free_parameter(fun, orbit: PeriodicOrbit, parameter: float, const
     -------
     PeriodicOrbit
         With ``parameter`` set; ``converged`` False with a ``reason`` if Newton failed.
+        Of minimal period: a k-fold traversal is re-shot at the parameter found with
+        the period ``T/k`` (``period_reduced_from``), which keeps a constraint on
+        ``x0`` and ``p`` satisfied (not one on ``T``).
 
     Examples
     --------
@@ -343,8 +376,17 @@ def shoot_with_free_parameter(fun, orbit: PeriodicOrbit, parameter: float, const
     if not (T > 0 and np.all(np.isfinite(x)) and math.isfinite(p)):
         raise ValueError(f"shooting failed: {reason}; start from a nearer orbit.")
     try:
-        return orbit_from(fun, jacf, x, T, (p,) + args, rtol=orbit.rtol, atol=orbit.atol,
-                          method=DEFAULT_METHOD, parameter=p, converged=ok, reason=reason,
-                          iterations=it, residual=resid, phase=phase)
+        found = orbit_from(fun, jacf, x, T, (p,) + args, rtol=orbit.rtol, atol=orbit.atol,
+                           method=DEFAULT_METHOD, parameter=p, converged=ok, reason=reason,
+                           iterations=it, residual=resid, phase=phase)
     except IntegrationFailure as exc:
         raise ValueError(f"shooting failed: {reason or exc}; start from a nearer orbit") from None
+    if not found.converged:
+        return found
+    # a repeated traversal is re-shot at the parameter found, with the period T/k
+    a = (p,) + args
+    fixed = dict(phase=make_phase(orbit.phase_condition, fun, jacf, orbit.phase_index,
+                                  found.initial_state, a),
+                 rtol=orbit.rtol, atol=orbit.atol, method=DEFAULT_METHOD,
+                 max_iterations=max_iterations, xtol=xtol, parameter=p)
+    return reduce_to_minimal_period(found, lambda x1, T1: shoot_fixed(fun, jacf, x1, T1, a, **fixed))
