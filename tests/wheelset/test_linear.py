@@ -7,17 +7,24 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dfhunt.wheelset.linear import LINEAR_METHODS, linear_stability
+from scipy.optimize import brentq
+
+from dfhunt.wheelset.closed_form import critical_speed_curve
+from dfhunt.wheelset.linear import LINEAR_METHODS, LINEAR_MODELS, linear_stability
 from dfhunt.wheelset.parameters import WheelsetParameters, get_preset
 from dfhunt.wheelset.plant import Wheelset
+from dfhunt.wheelset.profile import PolynomialProfile, get_profile
 
 
 def test_base_case_errata_3():
     r = linear_stability(get_preset("garg-base"), 0.05)
-    assert round(r.critical_speed, 3) == 184.160  # the text's 184.26 is a misprint
+    # 184.160 is the Section 3 cone without gravitational stiffness; the text's "184.26" is the
+    # cone with its own K_g, K_a (test_text_184_26_is_the_cone_with_its_gravitational_stiffness)
+    assert round(r.critical_speed, 3) == 184.160
     assert round(r.oscillation_frequency, 3) == 21.146
     assert round(r.kinematic_frequency, 3) == 21.265
     assert r.units["critical_speed"] == "ft/s"
+    assert r.model == "section-3-cone" and r.lateral_stiffness == 0.0 and r.yaw_stiffness == 0.0
 
 
 def printed_characteristic_polynomial(p, V, alpha):
@@ -114,3 +121,103 @@ def test_errors():
         linear_stability(p, 0.05, method="nyquist")
     with pytest.raises(TypeError, match="unexpected"):
         linear_stability(p, 0.05, speed=3)
+
+
+def _hurwitz_boundary_by_hand(p, alpha, kg, ka):
+    """V where H3 = a3 a2 a1 - a1^2 - a3^2 a0 of the printed Section 3 polynomial vanishes,
+    with k_y -> k_y + K_g and k_psi -> k_psi - K_a (root found numerically, not by the formula)."""
+    q = p.replace(k_y=p.k_y + kg, k_psi=p.k_psi - ka)
+
+    def H3(V):
+        _, a3, a2, a1, a0 = printed_characteristic_polynomial(q, V, alpha)
+        return a3 * a2 * a1 - a1**2 - a3**2 * a0
+
+    V = brentq(H3, 50.0, 500.0, xtol=1e-12)
+    _, a3, _, a1, _ = printed_characteristic_polynomial(q, V, alpha)
+    return V, math.sqrt(a1 / a3)
+
+
+def test_text_184_26_is_the_cone_with_its_gravitational_stiffness():
+    p = get_preset("garg-base")
+    alpha = 0.05
+    kg_cone = 2 * p.W * alpha / p.l                  # 115.92 lbf/ft: F_g = (2 W alpha / l) y
+    kg = kg_cone * 1e6 / (kg_cone + 1e6)             # in series with the 1e6 lbf/ft track
+    ka = p.W * p.l * alpha                           # 362.25 lbf ft/rad
+    assert kg_cone == pytest.approx(115.92, abs=1e-9) and ka == pytest.approx(362.25, abs=1e-9)
+    V_hand, w_hand = _hurwitz_boundary_by_hand(p, alpha, kg, ka)
+    assert round(V_hand, 2) == 184.26                # the report's text value, to its digits
+    beta = math.sqrt(p.r0 * p.l / alpha)
+    for m in LINEAR_METHODS:
+        r = linear_stability(p, profile=PolynomialProfile.cone(0.05), method=m)
+        assert r.model == "profile-linearised" and r.profile == "cone:0.05"
+        assert r.critical_speed == pytest.approx(V_hand, rel=1e-10)
+        assert r.oscillation_frequency == pytest.approx(w_hand, rel=1e-10)
+        assert r.kinematic_frequency == pytest.approx(V_hand / beta, rel=1e-10)
+        assert r.lateral_stiffness == pytest.approx(kg, rel=1e-12)
+        assert r.yaw_stiffness == pytest.approx(ka, rel=1e-12)
+    assert round(r.critical_speed, 3) == 184.258 and round(r.kinematic_frequency, 3) == 21.276
+    # the Section 3 model is the other number, 184.160, for the same cone
+    assert _hurwitz_boundary_by_hand(p, alpha, 0.0, 0.0)[0] == pytest.approx(
+        linear_stability(p, 0.05).critical_speed, rel=1e-10)
+
+
+def test_law_brand_both_linear_models():
+    p = get_preset("law-brand")                       # rigid track
+    sec3 = linear_stability(p, 0.05)
+    prof = linear_stability(p, profile=PolynomialProfile.cone(0.05))
+    V3, _ = _hurwitz_boundary_by_hand(p, 0.05, 0.0, 0.0)
+    Vp, _ = _hurwitz_boundary_by_hand(p, 0.05, 2 * p.W * 0.05 / p.l, p.W * p.l * 0.05)
+    assert sec3.critical_speed == pytest.approx(V3, rel=1e-10) and round(V3, 3) == 126.425
+    assert prof.critical_speed == pytest.approx(Vp, rel=1e-10) and round(Vp, 2) == 126.56
+    # `curve` on cone:0.05 (the closed-form scheme) is flat at the profile-linearised value
+    c = critical_speed_curve(p, PolynomialProfile.cone(0.05), [0.01, 0.1])
+    np.testing.assert_allclose(c.V_cr, prof.critical_speed, rtol=1e-10)
+
+
+def test_profile_linearisation_of_the_new_conical_wheel_is_the_hopf_speed():
+    # at Y1 -> 0 the V_cr(Y1) scheme starts at the Hopf speed 181.124 ft/s (README, bifurcation);
+    # the eigenvalue route on the linearised profile finds the same boundary
+    p, prof = get_preset("garg-base"), get_profile("garg-conical-new")
+    r = linear_stability(p, profile=prof)
+    a1 = prof.coefficients[1]
+    assert r.conicity == pytest.approx(a1, rel=1e-14)   # Delta_r'(0)/2 = a1
+    c = critical_speed_curve(p, prof, [0.0])
+    assert r.critical_speed == pytest.approx(float(c.V_cr[0]), rel=1e-10)
+    assert round(r.critical_speed, 3) == 181.124
+
+
+def test_model_is_named_in_every_result():
+    p = get_preset("garg-base")
+    for r in (linear_stability(p, 0.05), linear_stability(p, 0.05, lateral_stiffness=100.0),
+              linear_stability(p, profile=PolynomialProfile.cone(0.05))):
+        d = r.to_dict()
+        assert d["model"] in LINEAR_MODELS and d["model"] == r.model
+        assert d["model_description"] == r.model_description and r.model_description
+    assert linear_stability(p, 0.05, lateral_stiffness=100.0).model == "quasi-linear"
+    assert "no gravitational stiffness" in linear_stability(p, 0.05).model_description
+    assert "K_g = 115.907 lbf/ft" in linear_stability(
+        p, profile=PolynomialProfile.cone(0.05)).model_description
+
+
+def test_stable_at_is_the_sign_of_the_spectral_abscissa():
+    p = get_preset("garg-base")
+    r = linear_stability(p, profile=PolynomialProfile.cone(0.05))
+    V = np.array([100.0, 184.0, 184.5, 250.0])
+    kg, ka = r.lateral_stiffness, r.yaw_stiffness
+    ev = np.linalg.eigvals(Wheelset(p).state_matrix(V, 0.05, kg, ka))
+    np.testing.assert_array_equal(r.stable_at(V), np.max(ev.real, axis=-1) < 0)
+
+
+def test_profile_errors():
+    p = get_preset("garg-base")
+    cone = PolynomialProfile.cone(0.05)
+    with pytest.raises(ValueError, match="not both"):
+        linear_stability(p, 0.05, profile=cone)
+    with pytest.raises(ValueError, match="is needed"):
+        linear_stability(p)
+    with pytest.raises(ValueError, match="come from the profile"):
+        linear_stability(p, profile=cone, lateral_stiffness=3.0)
+    with pytest.raises(ValueError, match="length unit"):
+        linear_stability(p, profile=cone.to_length_unit("m"))
+    with pytest.raises(ValueError, match="centred conicity"):
+        linear_stability(p, profile=PolynomialProfile((0.0, 0.0, 0.1)))

@@ -19,6 +19,25 @@ eigenvalue) and the kinematic frequency ``V_cr / beta``.  The routes:
 All three accept an added lateral stiffness (``K_g``) and a yaw gravitational
 stiffness (``K_a``), so the same routes check the quasi-linear describing-function
 model.  Routes are registered in :data:`LINEAR_METHODS`.
+
+Two linear models
+-----------------
+``linear_stability(params, conicity)`` is the report's Section 3 model: a cone
+of conicity ``alpha`` with **no** gravitational stiffness (``K_g = K_a = 0``).
+For garg-base and ``alpha = 0.05`` it gives 184.160 ft/s.
+
+``linear_stability(params, profile=prof)`` linearises the profile at the centred
+position — the limit ``Y1 -> 0`` of the report's ``V_cr(Y1)`` scheme: the centred
+conicity, the profile's own gravitational stiffness ``K_g*(0)`` (in series with
+``params.k_track``) and yaw gravitational stiffness ``K_a*(0)``.  A straight cone
+has ``K_g = 2 W alpha / l`` and ``K_a = W l alpha``; for garg-base on
+``cone:0.05`` (115.92 lbf/ft in series with the 1e6 lbf/ft track, 362.25 lbf
+ft/rad) the boundary is 184.258 ft/s with ``omega_k = 21.276`` rad/s — the
+report's text value "184.26 ft/sec", which is therefore not a misprint of
+184.160 but the other model.  On the report's new conical wheel the same
+linearisation gives the Hopf speed 181.124 ft/s; its sign decides whether the
+centred wheelset is stable (:func:`dfhunt.wheelset.verdict.centre_stability`).  Each result names its
+model (:attr:`LinearStability.model`, :data:`LINEAR_MODELS`).
 """
 
 from __future__ import annotations
@@ -35,8 +54,20 @@ from ..results import RecordResult, to_jsonable
 from .closed_form import hunting_condition
 from .parameters import WheelsetParameters
 from .plant import Wheelset
+from .report_df import series_stiffness
 
-__all__ = ["LinearStability", "linear_stability", "LINEAR_METHODS", "spectral_abscissa"]
+__all__ = ["LinearStability", "linear_stability", "LINEAR_METHODS", "LINEAR_MODELS",
+           "spectral_abscissa", "profile_linearisation"]
+
+#: The linear models a :class:`LinearStability` can describe: key -> what it is.
+LINEAR_MODELS = {
+    "section-3-cone": "report Section 3: a straight cone of conicity alpha, no gravitational "
+                      "stiffness (K_g = K_a = 0)",
+    "profile-linearised": "the profile linearised at y = 0 (the V_cr(Y1) scheme at Y1 -> 0): its "
+                          "centred conicity, gravitational stiffness K_g*(0) in series with k_track, "
+                          "and yaw gravitational stiffness K_a*(0)",
+    "quasi-linear": "a cone of conicity alpha with the given lateral (K_g) and yaw (K_a) stiffnesses",
+}
 
 #: Relative tolerance of the eigenvalue route's root finding.
 EIGEN_XTOL_REL = 1e-14
@@ -61,10 +92,18 @@ class LinearStability(RecordResult):
     kinematic_frequency : float
         ``V_cr / beta`` with ``beta = sqrt(r0 l / alpha)`` (rad/s).
     conicity : float
-        Cone conicity ``alpha`` (1).
+        Cone (or centred) conicity ``alpha`` (1).
     method : str
         Route used.
     stable_at_all_speeds : bool
+    lateral_stiffness : float
+        ``K_g`` added to ``k_y`` (force/length; 0 in the Section 3 model).
+    yaw_stiffness : float
+        ``K_a`` subtracted from ``k_psi`` (force length/rad; 0 in the Section 3 model).
+    model : str
+        Which linear model (a key of :data:`LINEAR_MODELS`).
+    profile : str or None
+        Name of the linearised profile (``model == 'profile-linearised'``).
     units : Mapping[str, str]
     """
 
@@ -74,13 +113,42 @@ class LinearStability(RecordResult):
     conicity: float
     method: str
     stable_at_all_speeds: bool
+    lateral_stiffness: float = 0.0
+    yaw_stiffness: float = 0.0
+    model: str = "section-3-cone"
+    profile: str | None = None
     units: Mapping[str, str] = field(default_factory=dict)
 
     no_plot_reason = ("three numbers for one cone (critical speed and two frequencies); for a "
                       "picture plot critical_speed_curve or bifurcation_diagram")
 
+    @property
+    def model_description(self) -> str:
+        """One sentence naming the model and its stiffnesses."""
+        u = self.units
+        what = {
+            "section-3-cone": f"report Section 3 cone, conicity {self.conicity:g}, no gravitational "
+                              "stiffness (K_g = K_a = 0)",
+            "profile-linearised": f"profile {self.profile} linearised at y = 0: conicity "
+                                  f"{self.conicity:.6g}, K_g = {self.lateral_stiffness:.6g} "
+                                  f"{u.get('lateral_stiffness', '')} (in series with k_track), "
+                                  f"K_a = {self.yaw_stiffness:.6g} {u.get('yaw_stiffness', '')}",
+            "quasi-linear": f"cone of conicity {self.conicity:g} with K_g = {self.lateral_stiffness:.6g} "
+                            f"{u.get('lateral_stiffness', '')} and K_a = {self.yaw_stiffness:.6g} "
+                            f"{u.get('yaw_stiffness', '')}",
+        }
+        return what[self.model]
+
+    def stable_at(self, speed) -> np.ndarray:
+        """Whether the centred wheelset is linearly (asymptotically) stable at ``speed`` (vectorized).
+
+        ``speed < critical_speed`` (length/time): the Hurwitz determinant of the
+        4th-order model changes sign only at the critical speed.
+        """
+        return np.asarray(speed, dtype=float) < self.critical_speed
+
     def to_dict(self) -> dict:
-        """JSON-safe dictionary with a ``units`` mapping."""
+        """JSON-safe dictionary with a ``units`` mapping and the ``model``."""
         return {
             "critical_speed": to_jsonable(self.critical_speed),
             "oscillation_frequency": to_jsonable(self.oscillation_frequency),
@@ -88,6 +156,11 @@ class LinearStability(RecordResult):
             "conicity": self.conicity,
             "method": self.method,
             "stable_at_all_speeds": self.stable_at_all_speeds,
+            "model": self.model,
+            "model_description": self.model_description,
+            "profile": self.profile,
+            "lateral_stiffness": self.lateral_stiffness,
+            "yaw_stiffness": self.yaw_stiffness,
             "units": dict(self.units),
         }
 
@@ -148,42 +221,148 @@ LINEAR_METHODS: dict[str, Callable] = {
 }
 
 
-def linear_stability(params: WheelsetParameters, conicity: float, *, method: str = "eigenvalues",
-                     lateral_stiffness: float = 0.0, yaw_stiffness: float = 0.0,
-                     **kwargs) -> LinearStability:
-    """Critical speed and frequencies of the wheelset on a cone of conicity ``alpha``.
+def profile_linearisation(params: WheelsetParameters, profile,
+                          lateral_blocks=()) -> tuple[float, float, float]:
+    """The profile's centred (zero-amplitude) conicity, ``K_g`` and ``K_a``.
 
     Parameters
     ----------
     params : WheelsetParameters
+    profile : PolynomialProfile or any object of the profile protocol
+        In the length unit of ``params``.
+    lateral_blocks : sequence, default ()
+        Extra lateral-force blocks (e.g. the flange deadband spring); their
+        describing functions at zero amplitude add to ``K_g`` (a deadband adds 0).
+
+    Returns
+    -------
     conicity : float
-        Cone conicity ``alpha`` (1), > 0.
+        ``alpha_e*(0) = Delta_r'(0)/2`` (1; both describing-function variants agree at 0).
+    lateral_stiffness : float
+        ``K_g*(0)`` in series with ``params.k_track`` (force/length).
+    yaw_stiffness : float
+        ``K_a*(0)`` (force length/rad).
+
+    Examples
+    --------
+    A cone: ``K_g = 2 W alpha / l`` (here in series with the 1e6 lbf/ft track),
+    ``K_a = W l alpha``.
+
+    >>> from dfhunt.wheelset.parameters import get_preset
+    >>> from dfhunt.wheelset.profile import PolynomialProfile
+    >>> p = get_preset("garg-base")
+    >>> a, kg, ka = profile_linearisation(p, PolynomialProfile.cone(0.05))
+    >>> a, round(kg, 4), round(ka, 2)
+    (0.05, 115.9066, 362.25)
+    """
+    if profile.length_unit != params.units.length:
+        raise ValueError(
+            f"profile length unit {profile.length_unit!r} differs from the parameters' "
+            f"{params.units.length!r}; convert with profile.to_length_unit({params.units.length!r})."
+        )
+    p = params
+    alpha = float(np.asarray(profile.conicity_df(0.0)))
+    kg = float(series_stiffness(profile.gravitational_stiffness_df(0.0, p.W, p.l), p.k_track))
+    ka = float(np.asarray(profile.yaw_gravitational_stiffness_df(0.0, p.W, p.l)))
+    for blk in lateral_blocks:
+        k0 = float(np.real(np.asarray(blk.describing_function(0.0))))
+        if not math.isfinite(k0):
+            raise ValueError(
+                f"lateral block {getattr(blk, 'name', blk)!r} has no finite describing function at "
+                "zero amplitude, so the centred wheelset cannot be linearised with it."
+            )
+        kg += k0
+    return alpha, kg, ka
+
+
+def linear_stability(params: WheelsetParameters, conicity: float | None = None, *,
+                     profile=None, method: str = "eigenvalues", lateral_stiffness: float = 0.0,
+                     yaw_stiffness: float = 0.0, lateral_blocks=(), **kwargs) -> LinearStability:
+    """Critical speed and frequencies of the centred wheelset: on a cone, or on a linearised profile.
+
+    Parameters
+    ----------
+    params : WheelsetParameters
+    conicity : float, optional
+        Cone conicity ``alpha`` (1), > 0: the report's Section 3 model
+        (``model = 'section-3-cone'``; with ``lateral_stiffness`` or
+        ``yaw_stiffness``: ``'quasi-linear'``).
+    profile : PolynomialProfile or any object of the profile protocol, optional
+        Instead of ``conicity``: linearise the profile at ``y = 0`` with its own
+        gravitational stiffnesses (:func:`profile_linearisation`;
+        ``model = 'profile-linearised'``).  For ``cone:0.05`` on garg-base this is
+        the report's text value 184.26 ft/s (184.258), not the Section 3 184.160.
     method : {'eigenvalues', 'routh-hurwitz', 'closed-form'}
         Route (see module docstring); all agree to rounding.
     lateral_stiffness : float, default 0
         Added lateral stiffness, e.g. gravitational ``K_g`` (force/length).
+        Not with ``profile``.
     yaw_stiffness : float, default 0
-        Yaw gravitational stiffness ``K_a`` (force length/rad).
+        Yaw gravitational stiffness ``K_a`` (force length/rad).  Not with ``profile``.
+    lateral_blocks : sequence, default ()
+        With ``profile``: extra lateral blocks linearised at zero amplitude
+        (:func:`profile_linearisation`).
 
     Returns
     -------
     LinearStability
 
+    Raises
+    ------
+    ValueError
+        Neither or both of ``conicity`` and ``profile``; stiffnesses given with a
+        profile; a non-positive conicity; an unknown method.
+
     Examples
     --------
     >>> from dfhunt.wheelset.parameters import get_preset
+    >>> from dfhunt.wheelset.profile import PolynomialProfile
     >>> r = linear_stability(get_preset("garg-base"), 0.05)
     >>> round(r.critical_speed, 3), round(r.oscillation_frequency, 3), round(r.kinematic_frequency, 3)
     (184.16, 21.146, 21.265)
+    >>> r.model
+    'section-3-cone'
+    >>> c = linear_stability(get_preset("garg-base"), profile=PolynomialProfile.cone(0.05))
+    >>> round(c.critical_speed, 3), round(c.kinematic_frequency, 3), c.model
+    (184.258, 21.276, 'profile-linearised')
     """
     check_kwargs(kwargs, "linear_stability")
-    alpha = check_positive(conicity, "conicity")
-    kg = check_finite(lateral_stiffness, "lateral_stiffness", params.unit_of("k_y"))
-    ka = check_finite(yaw_stiffness, "yaw_stiffness", params.unit_of("k_psi"))
+    L, T = params.units.length, params.units.time
+    if profile is not None:
+        if conicity is not None:
+            raise ValueError(
+                "pass either `conicity` (the Section 3 cone, no gravitational stiffness) or "
+                "`profile` (linearised with its own K_g, K_a), not both."
+            )
+        if lateral_stiffness != 0.0 or yaw_stiffness != 0.0:
+            raise ValueError(
+                "`lateral_stiffness` and `yaw_stiffness` come from the profile when `profile` is "
+                "given; pass them with `conicity` instead."
+            )
+        alpha, kg, ka = profile_linearisation(params, profile, lateral_blocks)
+        if not alpha > 0:
+            raise ValueError(
+                f"profile {getattr(profile, 'name', '')!r} has centred conicity {alpha:g} <= 0: the "
+                "linear model has no kinematic oscillation (beta undefined); use a profile with "
+                "Delta_r'(0) > 0."
+            )
+        model, name = "profile-linearised", str(getattr(profile, "name", "") or "custom")
+    elif tuple(lateral_blocks):
+        raise ValueError("`lateral_blocks` are linearised with a `profile`; pass `profile=` too.")
+    elif conicity is None:
+        raise ValueError(
+            "`conicity` (a cone, report Section 3) or `profile` (linearised at y = 0) is needed; "
+            "e.g. linear_stability(params, 0.05) or linear_stability(params, profile=prof)."
+        )
+    else:
+        alpha = check_positive(conicity, "conicity")
+        kg = check_finite(lateral_stiffness, "lateral_stiffness", params.unit_of("k_y"))
+        ka = check_finite(yaw_stiffness, "yaw_stiffness", params.unit_of("k_psi"))
+        model = "section-3-cone" if kg == 0.0 and ka == 0.0 else "quasi-linear"
+        name = None
     route = check_choice(method, LINEAR_METHODS, "method")
     V, omega = route(params, alpha, kg, ka)
     beta = math.sqrt(params.r0 * params.l / alpha)
-    L, T = params.units.length, params.units.time
     return LinearStability(
         critical_speed=V,
         oscillation_frequency=omega,
@@ -191,6 +370,11 @@ def linear_stability(params: WheelsetParameters, conicity: float, *, method: str
         conicity=alpha,
         method=method,
         stable_at_all_speeds=not math.isfinite(V),
+        lateral_stiffness=float(kg),
+        yaw_stiffness=float(ka),
+        model=model,
+        profile=name,
         units={"critical_speed": f"{L}/{T}", "oscillation_frequency": f"rad/{T}",
-               "kinematic_frequency": f"rad/{T}", "conicity": "1"},
+               "kinematic_frequency": f"rad/{T}", "conicity": "1",
+               "lateral_stiffness": params.unit_of("k_y"), "yaw_stiffness": params.unit_of("k_psi")},
     )
