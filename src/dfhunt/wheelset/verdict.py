@@ -1,0 +1,298 @@
+"""What a set of limit cycles means: the centred wheelset's stability and a one-sentence verdict.
+
+"0 limit cycles" reads the same whether the wheelset is safe or not: at a speed
+below the linear critical speed the centred wheelset is stable and no cycle means
+every disturbance decays; above it the centre is unstable and no cycle means the
+motion grows until it leaves the profile's validity (flange contact).  Every
+limit-cycle, orbit and bifurcation result therefore states
+
+* ``centre_stable`` — the linear stability of the centred wheelset at that speed,
+  from the profile linearised at ``y = 0`` **with** its zero-amplitude ``K_g``,
+  ``K_a`` (:func:`dfhunt.wheelset.linear.linear_stability` with ``profile=``),
+  by the eigenvalue route (spectral abscissa < 0) cross-checked against the
+  Routh-Hurwitz criterion (all coefficients and ``H3`` positive)
+  (:func:`centre_stability`); and
+* ``verdict`` — one sentence combining it with the cycles found, ordered by
+  amplitude (:func:`stability_verdict`):
+
+  ``'stable'``
+      centre stable, no cycle within the validity: disturbances decay;
+  ``'stable-bounded-basin'``
+      centre stable, but an unstable cycle at ``A`` bounds the basin of attraction:
+      larger disturbances grow (to a stable cycle beyond, or out of the validity);
+  ``'hunting'``
+      centre unstable, small disturbances grow to the stable cycle at ``A``;
+  ``'unstable'``
+      centre unstable and no bounded (stable) cycle within the profile's validity.
+
+For a bifurcation diagram :func:`regime_ranges` gives the speed ranges of each
+regime: the regime can change only at the Hopf speed, the folds and the speeds
+where a branch enters or leaves the amplitude grid's valid range, so it is
+evaluated once between consecutive such speeds.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Mapping
+
+import numpy as np
+
+from ..results import to_jsonable
+from .linear import linear_stability, profile_linearisation
+from .parameters import WheelsetParameters
+from .plant import Wheelset
+
+__all__ = ["CentreStability", "centre_stability", "stability_verdict", "regime_ranges", "REGIMES",
+           "BOUNDARY_ABSCISSA_RTOL"]
+
+#: The regimes of :func:`stability_verdict`: key -> meaning.
+REGIMES = {
+    "stable": "centred wheelset stable, no limit cycle within the validity: disturbances decay",
+    "stable-bounded-basin": "centred wheelset stable, but an unstable cycle bounds its basin: larger "
+                            "disturbances grow",
+    "hunting": "centred wheelset unstable: small disturbances grow to a stable hunting cycle",
+    "unstable": "centred wheelset unstable and no bounded cycle within the profile's validity",
+}
+#: A spectral abscissa below this fraction of the largest eigenvalue modulus counts as the
+#: stability boundary itself, where the eigenvalue and Routh-Hurwitz routes may round differently.
+BOUNDARY_ABSCISSA_RTOL = 1e-10
+
+
+@dataclass(frozen=True)
+class CentreStability:
+    """Linear stability of the centred wheelset at one or more speeds (:func:`centre_stability`).
+
+    Attributes
+    ----------
+    speed : ndarray
+        Speeds (length/time).
+    stable : ndarray of bool
+        Linearly (asymptotically) stable: spectral abscissa < 0.
+    spectral_abscissa : ndarray
+        Largest real part of the eigenvalues of the linearised state matrix (1/time).
+    hurwitz_stable : ndarray of bool
+        Routh-Hurwitz: ``a3, a2, a1, a0 > 0`` and ``H3 = a3 a2 a1 - a1^2 - a3^2 a0 > 0``.
+    critical_speed : float
+        Linear critical speed of the same linearisation (length/time; inf if none).
+    model : str
+        The linearisation (:attr:`LinearStability.model_description`).
+    units : Mapping[str, str]
+    """
+
+    speed: np.ndarray
+    stable: np.ndarray
+    spectral_abscissa: np.ndarray
+    hurwitz_stable: np.ndarray
+    critical_speed: float
+    model: str
+    units: Mapping[str, str] = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        """JSON-safe dictionary."""
+        return {"speed": to_jsonable(np.asarray(self.speed).tolist()),
+                "centre_stable": to_jsonable(np.asarray(self.stable).tolist()),
+                "spectral_abscissa": to_jsonable(np.asarray(self.spectral_abscissa).tolist()),
+                "critical_speed": to_jsonable(self.critical_speed), "model": self.model,
+                "units": dict(self.units)}
+
+
+def centre_stability(params: WheelsetParameters, profile, speed, *,
+                     lateral_blocks=()) -> CentreStability:
+    """Linear stability of the centred wheelset at ``speed`` (vectorized), by two routes.
+
+    The profile (and any lateral block) is linearised at ``y = 0``
+    (:func:`dfhunt.wheelset.linear.profile_linearisation`: centred conicity,
+    ``K_g*(0)`` in series with ``params.k_track``, ``K_a*(0)``).  The eigenvalue
+    route (sign of the spectral abscissa) and the Routh-Hurwitz criterion must
+    agree, and both must agree with ``speed < critical_speed``; away from the
+    boundary itself (spectral abscissa within :data:`BOUNDARY_ABSCISSA_RTOL` of 0)
+    a disagreement raises ``RuntimeError`` (it would be a bug).
+
+    Parameters
+    ----------
+    params : WheelsetParameters
+    profile : PolynomialProfile or any object of the profile protocol
+    speed : float or array_like
+        Forward speed(s) (length/time), > 0.
+    lateral_blocks : sequence, default ()
+
+    Returns
+    -------
+    CentreStability
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset import get_preset, get_profile
+    >>> c = centre_stability(get_preset("garg-base"), get_profile("garg-conical-new"), [100.0, 200.0])
+    >>> c.stable.tolist(), round(c.critical_speed, 3)
+    ([True, False], 181.124)
+    """
+    V = np.asarray(speed, dtype=float)
+    if V.size == 0 or not np.all(np.isfinite(V)) or np.any(V <= 0):
+        L, T = params.units.length, params.units.time
+        raise ValueError(f"`speed` must hold finite speeds > 0 ({L}/{T}); got {speed!r}.")
+    blocks = tuple(lateral_blocks)
+    alpha, kg, ka = profile_linearisation(params, profile, blocks)
+    lin = linear_stability(params, profile=profile, lateral_blocks=blocks)
+    ws = Wheelset(params)
+    ev = np.linalg.eigvals(ws.state_matrix(V, alpha, kg, ka))
+    sa = np.max(ev.real, axis=-1)
+    a3, a2, a1, a0 = (np.asarray(a, dtype=float) for a in
+                      np.broadcast_arrays(*ws.characteristic_coefficients(V, alpha, kg, ka)))
+    H3 = a3 * a2 * a1 - a1**2 - a3**2 * a0
+    hurwitz = (a3 > 0) & (a2 > 0) & (a1 > 0) & (a0 > 0) & (H3 > 0)
+    stable = sa < 0
+    boundary = np.abs(sa) <= BOUNDARY_ABSCISSA_RTOL * np.max(np.abs(ev), axis=-1)
+    below = V < lin.critical_speed
+    bad = ~boundary & ((stable != hurwitz) | (stable != below))
+    if np.any(bad):
+        v = float(V[bad].ravel()[0])
+        raise RuntimeError(
+            f"centre stability at V = {v:g}: eigenvalue route ({bool(stable[bad].ravel()[0])}), "
+            f"Routh-Hurwitz ({bool(hurwitz[bad].ravel()[0])}) and the critical speed "
+            f"{lin.critical_speed:g} disagree; please report this."
+        )
+    L, T = params.units.length, params.units.time
+    return CentreStability(speed=V, stable=stable, spectral_abscissa=sa, hurwitz_stable=hurwitz,
+                           critical_speed=float(lin.critical_speed), model=lin.model_description,
+                           units={"speed": f"{L}/{T}", "spectral_abscissa": f"1/{T}",
+                                  "critical_speed": f"{L}/{T}"})
+
+
+def _limit_phrase(limit: float, is_validity: bool, L: str) -> str:
+    if not math.isfinite(limit):
+        return "within the amplitudes searched"
+    what = "the profile's validity" if is_validity else "the amplitudes searched"
+    return f"within {what} (|y| <= {limit:g} {L})"
+
+
+def stability_verdict(centre_stable: bool, amplitudes, stable, *, limit: float, length_unit: str,
+                      limit_is_validity: bool = True, what: str = "cycle") -> tuple[str, str]:
+    """The regime and one-sentence verdict of the cycles at one speed.
+
+    Parameters
+    ----------
+    centre_stable : bool
+        Linear stability of the centred wheelset (:func:`centre_stability`).
+    amplitudes : sequence of float
+        Amplitudes of the cycles found (length), any order.
+    stable : sequence of bool
+        Their stability.
+    limit : float
+        Largest amplitude searched (length), normally the profile's validity limit.
+    length_unit : str
+    limit_is_validity : bool, default True
+        Whether ``limit`` is the profile's validity limit (wording only).
+    what : str, default 'cycle'
+        Noun for a cycle (e.g. ``'orbit'`` for exact periodic orbits).
+
+    Returns
+    -------
+    regime : str
+        A key of :data:`REGIMES`.
+    verdict : str
+
+    Examples
+    --------
+    >>> print(stability_verdict(True, [0.1228], [False], limit=0.185, length_unit="ft")[1])
+    stable, but the unstable cycle at Y = 0.1228 ft bounds the basin: larger disturbances grow beyond the profile's validity (|y| <= 0.185 ft).
+    >>> stability_verdict(False, [], [], limit=0.185, length_unit="ft")[0]
+    'unstable'
+    """
+    L = length_unit
+    order = np.argsort(np.asarray(amplitudes, dtype=float), kind="stable")
+    cyc = [(float(np.asarray(amplitudes, dtype=float)[i]), bool(np.asarray(stable)[i])) for i in order]
+    within = _limit_phrase(limit, limit_is_validity, L)
+
+    def beyond(start):
+        """Where disturbances larger than the unstable cycle cyc[start - 1] go."""
+        nxt = next((a for a, s in cyc[start:] if s), None)
+        if nxt is None:
+            return f"beyond {within.replace('within ', '')}"
+        return f"to the stable {what} at Y = {nxt:.4g} {L}"
+
+    if centre_stable:
+        if not cyc:
+            return "stable", (f"stable: the centred wheelset is linearly stable and there is no "
+                              f"limit {what} {within}: disturbances within it decay.")
+        i = next((k for k, (_, s) in enumerate(cyc) if not s), None)
+        if i is None:  # only stable cycles (a degenerate count): report them
+            a = cyc[0][0]
+            return "stable", (f"stable: the centred wheelset is linearly stable; a stable {what} "
+                              f"exists at Y = {a:.4g} {L}.")
+        a = cyc[i][0]
+        return "stable-bounded-basin", (
+            f"stable, but the unstable {what} at Y = {a:.4g} {L} bounds the basin: larger "
+            f"disturbances grow {beyond(i + 1)}.")
+    i = next((k for k, (_, s) in enumerate(cyc) if s), None)
+    if i is None:
+        return "unstable", (f"unstable with no bounded {what} {within}: the centred wheelset is "
+                            "linearly unstable and disturbances grow until they leave it "
+                            "(flange contact).")
+    a = cyc[i][0]
+    text = (f"hunting on the stable {what} at Y = {a:.4g} {L}: the centred wheelset is linearly "
+            "unstable and small disturbances grow to it")
+    j = next((k for k, (_, s) in enumerate(cyc) if k > i and not s), None)
+    if j is not None:
+        text += (f"; beyond the unstable {what} at Y = {cyc[j][0]:.4g} {L} disturbances grow "
+                 f"{beyond(j + 1)}")
+    return "hunting", text + "."
+
+
+def regime_ranges(diagram, *, max_speed_factor: float = 2.0) -> tuple:
+    """Speed ranges of each regime of a bifurcation diagram (closed-form branches).
+
+    Parameters
+    ----------
+    diagram : BifurcationDiagram
+        With ``amplitude``, ``speed`` (``V(Y)``), ``valid``, ``folds``,
+        ``params``, ``profile`` and ``lateral_blocks``.
+    max_speed_factor : float, default 2
+        The last range is reported up to ``inf``; this only places the point at
+        which its regime is evaluated (beyond the last breakpoint).
+
+    Returns
+    -------
+    tuple of dict
+        ``{"from", "to", "regime", "centre_stable", "description"}`` in speed order
+        (length/time; ``to`` may be inf); adjacent ranges of one regime merged.
+    """
+    p = diagram.params
+    Y = np.asarray(diagram.amplitude, dtype=float)
+    V = np.asarray(diagram.speed, dtype=float)
+    valid = np.asarray(diagram.valid, dtype=bool) & np.isfinite(V)
+    centre = centre_stability(p, diagram.profile, 1.0, lateral_blocks=diagram.lateral_blocks)
+    vc = centre.critical_speed
+    # breakpoints: the linear critical speed, the folds, the ends of every valid run
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], valid.astype(int), [0]])))
+    run_ends = np.concatenate([edges[0::2], edges[1::2] - 1]) if edges.size else np.zeros(0, int)
+    bps = [vc] + [f.speed for f in diagram.folds] + [float(V[k]) for k in run_ends]
+    bps = np.unique(np.asarray([b for b in bps if math.isfinite(b) and b > 0], dtype=float))
+    if bps.size == 0:
+        bps = np.array([1.0])
+    mids = np.concatenate([[0.5 * bps[0]], 0.5 * (bps[:-1] + bps[1:]),
+                           [bps[-1] * max(float(max_speed_factor), 1.0 + 1e-6)]])
+    # cycles at each midpoint: sign changes of V(Y) - v along the grid (vectorized over speeds)
+    f = V[None, :] - mids[:, None]
+    ok = valid[None, :-1] & valid[None, 1:]
+    cross = ok & (np.sign(f[:, :-1]) * np.sign(f[:, 1:]) < 0)
+    grows = f[:, 1:] > f[:, :-1]  # V increasing with Y at the crossing: stable cycle
+    cstab = mids < vc
+    regimes = []
+    for k in range(mids.size):  # one classification per range (a handful)
+        idx = np.flatnonzero(cross[k])
+        regimes.append(stability_verdict(bool(cstab[k]), Y[idx], grows[k, idx],
+                                         limit=float(Y[valid][-1]) if valid.any() else math.nan,
+                                         length_unit=p.units.length)[0])
+    lo = np.concatenate([[0.0], bps])
+    hi = np.concatenate([bps, [math.inf]])
+    out = []
+    for a, b, r, c in zip(lo, hi, regimes, cstab):
+        if out and out[-1]["regime"] == r and out[-1]["centre_stable"] == bool(c):
+            out[-1]["to"] = float(b)
+            continue
+        out.append({"from": float(a), "to": float(b), "regime": r, "centre_stable": bool(c),
+                    "description": REGIMES[r]})
+    return tuple(out)
