@@ -16,7 +16,7 @@ import dfhunt
 from dfhunt.engine.periodic import monodromy_matrix
 from dfhunt.wheelset import get_preset, get_profile
 from dfhunt.wheelset.flange import flange_contact
-from dfhunt.wheelset.law_brand import law_brand_profile
+from dfhunt.studies import law_brand_profile
 from dfhunt.wheelset.time_domain import WheelsetEquations
 
 
