@@ -115,6 +115,13 @@ def run(args) -> int:
         print(f"{d.conicity_df}: Hopf {d.hopf_speed:.4f} {L}/{T} ({d.hopf_kind}); folds: "
               f"{folds or 'none'}; lowest speed with a limit cycle {d.lowest_speed:.4f} {L}/{T} "
               f"({d.lowest_speed_at}, Y = {d.lowest_speed_amplitude:.5g} {L}); {creep.note}")
+        for r in d.regimes:
+            to = f"{r['to']:.4f}" if r["to"] != float("inf") else "inf"
+            centre = "stable" if r["centre_stable"] else "unstable"
+            print(f"  {r['from']:.4f} .. {to} {L}/{T}: {r['regime']} (centre {centre}): "
+                  f"{r['description']}")
+        for row in d.speed_table:
+            print(f"  V = {row['speed']:g} {L}/{T}: {row['verdict']}")
     for p in written:
         print(f"wrote {p}", file=sys.stderr)
     return 0

@@ -73,6 +73,23 @@ def _branch(args, params, profile, blocks, L, T, creep=None):
                         lateral_blocks=blocks, progress=progress, creep=creep)
 
 
+def _branch_verdict(params, profile, blocks, br) -> dict:
+    """The centre's linear stability at every speed of a branch, and a sentence saying what it means."""
+    from ..wheelset.orbits import rigid_track
+    from ..wheelset.verdict import centre_stability
+
+    L, T = params.units.length, params.units.time
+    c = centre_stability(rigid_track(params), profile, br.speed, lateral_blocks=blocks)
+    vc = c.critical_speed
+    return {
+        "centre_stable": [bool(x) for x in c.stable], "centre_critical_speed": vc,
+        "verdict": (f"the centred wheelset (rigid track) is linearly stable below {vc:.3f} {L}/{T} "
+                    "and unstable above: a stable orbit where the centre is unstable is hunting, an "
+                    "unstable orbit where the centre is stable bounds its basin (larger disturbances "
+                    "grow); `dfhunt orbit --speed V` gives the verdict at one speed"),
+    }
+
+
 def run(args) -> int:
     # option values first: a malformed number is refused before the model layers are imported
     speeds = parse_range(args.speed, "--speed")
@@ -86,17 +103,20 @@ def run(args) -> int:
     blocks = flange_from_args(args, params, profile)
     creep = creep_from_args(args)
     L, T = params.units.length, params.units.time
-    orbits, failures, extra = [], [], {}
+    orbits, failures, extra, verdicts = [], [], {}, []
     if args.branch:
         br = _branch(args, params, profile, blocks, L, T, creep)
         orbits = list(br.orbits)
-        extra = {"stop_reasons": list(br.stop_reasons)}
         speeds = br.speed
+        extra = {"stop_reasons": list(br.stop_reasons), **_branch_verdict(params, profile, blocks, br)}
     for i, V in enumerate(speeds if not args.branch else ()):
         res = periodic_orbits(params, profile, float(V), conicity_df=args.conicity_df,
                               lateral_blocks=blocks, creep=creep)
         orbits += list(res.orbits)
         failures += [f"V={V:g}: {f}" for f in res.failures]
+        verdicts.append({"speed": float(V), "centre_stable": res.centre_stable,
+                         "centre_critical_speed": res.centre_critical_speed,
+                         "regime": res.regime, "verdict": res.verdict})
         if speeds.size > 1:
             print(f"dfhunt orbit: V = {V:g} {L}/{T} ({i + 1}/{speeds.size}): "
                   f"{len(res.orbits)} orbit(s)", file=sys.stderr, flush=True)
@@ -108,9 +128,13 @@ def run(args) -> int:
                  "frequency": f"rad/{T}", "period": T, "floquet_multipliers": "1",
                  "max_nontrivial_modulus": "1", "trivial_multiplier_error": "1",
                  "initial_state": {"y": L, "y_dot": f"{L}/{T}", "psi": "rad", "psi_dot": f"rad/{T}"}}
+        units["centre_critical_speed"] = f"{L}/{T}"
+        single = verdicts[0] if len(verdicts) == 1 else {}
         print_json({"orbits": [o.summary() for o in orbits], "speeds": speeds,
                     "conicity_df": args.conicity_df, "failures": failures, "note": note, **extra,
                     "creep": creep.to_dict(),
+                    **{k: v for k, v in single.items() if k != "speed"},
+                    **({"verdicts": verdicts} if verdicts else {}),
                     "params": params.to_dict(), "profile": profile.to_dict(), "units": units})
         return 0
     source = ("both describing functions" if args.conicity_df == "both"
@@ -119,6 +143,13 @@ def run(args) -> int:
     if orbits:
         cols = {k: [getattr(o, k) for o in orbits] for k in ORBIT_COLUMNS}
         print_table(cols, orbits[0].units)
+    for v in verdicts:
+        centre = "stable" if v["centre_stable"] else "unstable"
+        sys.stdout.write(f"# V = {v['speed']:g} {L}/{T}: centred wheelset linearly {centre} (linear "
+                         f"critical speed {v['centre_critical_speed']:.3f} {L}/{T}, rigid track); "
+                         f"verdict: {v['verdict']}\n")
+    if "verdict" in extra:
+        sys.stdout.write(f"# {extra['verdict']}\n")
     for f in failures:
         sys.stdout.write(f"# not converged: {f}\n")
     for r in extra.get("stop_reasons", ()):

@@ -68,6 +68,7 @@ def run(args) -> int:
     from ..wheelset.appendix_c import APPENDIX_C
     from ..wheelset.closed_form import critical_speed_curve
     from ..wheelset.linear import LINEAR_METHODS, linear_stability
+    from ..wheelset.profile import PolynomialProfile
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
 
     params = params_from_args(args)
@@ -82,6 +83,7 @@ def run(args) -> int:
 
     lin = {m: linear_stability(params, alpha, method=m) for m in LINEAR_METHODS}
     lin0 = lin["eigenvalues"]
+    cone_lin = linear_stability(params, profile=PolynomialProfile.cone(alpha, length_unit=L))
     flange = flange_from_args(args, params, profile)
     curves = {v: critical_speed_curve(params, profile, amps, conicity_df=v, lateral_blocks=flange)
               for v in CONICITY_DF_VARIANTS}
@@ -92,7 +94,8 @@ def run(args) -> int:
         say(f"flange contact: clearance {blk.clearance:g} {L}, stiffness {blk.stiffness:g} "
               f"{params.unit_of('k_y')}, series track stiffness {blk.series_stiffness:g} {params.unit_of('k_y')}")
     say()
-    say(f"Linear analysis, cone conicity {alpha:g} (report Section 3):")
+    say(f"Linear analysis, cone conicity {alpha:g} — report Section 3 model (no gravitational "
+        "stiffness, K_g = K_a = 0):")
     if lin0.stable_at_all_speeds:
         say("  stable at every speed")
     else:
@@ -101,6 +104,16 @@ def run(args) -> int:
         say(f"  oscillation frequency {lin0.oscillation_frequency:10.3f} rad/{T}   (imaginary eigenvalue)")
         say(f"  kinematic frequency   {lin0.kinematic_frequency:10.3f} rad/{T}   (V_cr / beta)")
         say(f"  eigenvalues, Routh-Hurwitz and the closed form agree to {spread:.1e} (relative)")
+    if not cone_lin.stable_at_all_speeds:
+        say(f"  the same cone with its own gravitational stiffnesses (K_g = 2 W alpha / l = "
+            f"{2 * params.W * alpha / params.l:.2f} {params.unit_of('k_y')}"
+            + ("" if np.isinf(params.k_track) else
+               f" in series with k_track = {params.k_track:g} {params.unit_of('k_track')}")
+            + f", K_a = W l alpha = {params.W * params.l * alpha:.2f} {params.unit_of('k_psi')}; "
+            f"`linear --profile cone:{alpha:g}`): {cone_lin.critical_speed:.3f} {L}/{T}, "
+            f"omega_k = {cone_lin.kinematic_frequency:.3f} rad/{T}"
+            + (" — the report's text value \"184.26 ft/sec\" is this model, not a misprint"
+               if params.name == DEFAULT_PRESET and alpha == 0.05 else ""))
     hopf = critical_speed_curve(params, profile, [0.0], lateral_blocks=flange)
     if hopf.valid[0]:
         say(f"  the profile itself at vanishing amplitude (Hopf point, with its gravitational stiffness "
@@ -145,6 +158,7 @@ def run(args) -> int:
         "profile": profile.to_dict(),
         "lateral_blocks": describe_blocks(flange),
         "linear": {m: r.to_dict() for m, r in lin.items()},
+        "linear_cone_with_gravitational_stiffness": cone_lin.to_dict(),
         "curves": {v: {"peak": c.peak if np.any(c.valid) else None,
                        "minimum": c.minimum if np.any(c.valid) else None,
                        "invalid": [{"Y1": y, "reason": r} for y, r in zip(c.Y1[~c.valid], c.reason[~c.valid])]}

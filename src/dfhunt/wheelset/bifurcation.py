@@ -12,6 +12,7 @@ which the wheelset does not hunt — is the Hopf point, a fold (a minimum of
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import ClassVar, Mapping
@@ -27,6 +28,7 @@ from .parameters import WheelsetParameters
 from .quasilinear import QuasiLinearWheelset
 from .report_df import DEFAULT_CONICITY_DF
 from .speed_at_amplitude import SPEED_BRACKET_FACTORS, SPEED_METHODS
+from .verdict import centre_stability, regime_ranges, stability_verdict
 
 __all__ = ["Fold", "BifurcationDiagram", "bifurcation_diagram", "FOLD_SLOPE_REL_STEP",
            "DIAGRAM_FOLD_XTOL_REL"]
@@ -100,7 +102,13 @@ class BifurcationDiagram(TabularResult):
     speed_table : tuple of dict
         For each requested speed (``speeds=``): ``{"speed", "amplitude", "frequency",
         "stable"}`` with one entry per cycle at that speed (amplitudes ascending),
-        refined on the route's own equation; empty without ``speeds``.
+        refined on the route's own equation, with the centred wheelset's linear
+        stability and what the cycles mean (``"centre_stable"``, ``"regime"``,
+        ``"verdict"``: :mod:`dfhunt.wheelset.verdict`); empty without ``speeds``.
+    regimes : tuple of dict
+        The speed ranges of each regime (``{"from", "to", "regime",
+        "centre_stable", "description"}``, length/time; the last ``to`` is inf):
+        :func:`dfhunt.wheelset.verdict.regime_ranges`.
     method : str
         Route of ``V(Y)``.
     conicity_df : str
@@ -133,6 +141,7 @@ class BifurcationDiagram(TabularResult):
     speed_table: tuple = ()
     units: Mapping[str, str] = field(default_factory=dict)
     creep: object = field(default=None, repr=False)
+    regimes: tuple = ()
 
     _columns: ClassVar[tuple[str, ...]] = (
         "amplitude", "speed", "frequency", "stable", "branch", "valid", "reason",
@@ -163,6 +172,7 @@ class BifurcationDiagram(TabularResult):
             "lowest_speed_amplitude": to_jsonable(self.lowest_speed_amplitude),
             "lowest_speed_at": self.lowest_speed_at, "method": self.method,
             "conicity_df": self.conicity_df, "speed_table": to_jsonable(list(self.speed_table)),
+            "regimes": to_jsonable(list(self.regimes)),
             "params": self.params.to_dict(),
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
             "lateral_blocks": describe_blocks(self.lateral_blocks),
@@ -302,7 +312,23 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
         conicity_df=problem.conicity_df.name, params=params, profile=profile,
         lateral_blocks=problem.lateral_blocks, speed_table=table, units=units, creep=creep,
     )
-    return d
+    return dataclasses.replace(d, regimes=regime_ranges(d),
+                               speed_table=_with_verdicts(d, Y[valid][-1] if valid.any() else 0.0))
+
+
+def _with_verdicts(d: BifurcationDiagram, limit: float) -> tuple:
+    """The speed table's rows with the centre's stability and the verdict at each speed."""
+    if not d.speed_table:
+        return d.speed_table
+    S = np.array([row["speed"] for row in d.speed_table])
+    centre = centre_stability(d.params, d.profile, S, lateral_blocks=d.lateral_blocks).stable
+    rows = []
+    for row, c in zip(d.speed_table, centre):  # bookkeeping over the requested speeds
+        regime, text = stability_verdict(bool(c), row["amplitude"], row["stable"], limit=limit,
+                                         length_unit=d.params.units.length,
+                                         limit_is_validity=limit >= d.profile.max_amplitude)
+        rows.append({**row, "centre_stable": bool(c), "regime": regime, "verdict": text})
+    return tuple(rows)
 
 
 def _speed_table(problem, route, Y, V, valid, S):

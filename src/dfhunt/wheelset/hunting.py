@@ -56,13 +56,14 @@ from .._validation import check_choice, check_kwargs, check_positive
 from ..engine.limit_cycles import find_limit_cycles
 from ..engine.loci import NyquistLoci, nyquist_loci
 from ..engine.roots import bracketed_roots, newton2, sign_change_brackets
-from ..results import RecordResult, ResultCollection, describe_blocks
+from ..results import RecordResult, ResultCollection, describe_blocks, to_jsonable
 from .closed_form import critical_speed_curve
 from .creep import describe_creep
 from .creep_balance import creep_hunting_route, creep_method
 from .parameters import WheelsetParameters
 from .quasilinear import QuasiLinearWheelset
 from .report_df import DEFAULT_CONICITY_DF
+from .verdict import cycles_verdict
 
 __all__ = ["HuntingCycle", "HuntingLimitCycles", "hunting_limit_cycles", "HUNTING_METHODS"]
 
@@ -145,6 +146,16 @@ class HuntingLimitCycles(ResultCollection):
         The quasi-linear model solved (for :meth:`nyquist_problem`).
     creep : CreepModel or None
         Creep law and friction coefficient (None: linear creep).
+    centre_stable : bool or None
+        Linear stability of the centred wheelset at this speed (the profile
+        linearised with its zero-amplitude ``K_g``, ``K_a``;
+        :func:`dfhunt.wheelset.verdict.centre_stability`).
+    regime : str
+        A key of :data:`dfhunt.wheelset.verdict.REGIMES`.
+    centre_critical_speed : float
+        Linear critical speed of that linearisation (length/time; inf if none).
+    verdict : str
+        What the cycles found mean, in one sentence (:func:`dfhunt.wheelset.verdict.stability_verdict`).
     """
 
     cycles: tuple
@@ -158,6 +169,10 @@ class HuntingLimitCycles(ResultCollection):
     units: Mapping[str, str] = field(default_factory=dict)
     model: QuasiLinearWheelset = field(default=None, repr=False, compare=False)
     creep: object = field(default=None, repr=False)
+    centre_stable: bool | None = None
+    regime: str = ""
+    verdict: str = ""
+    centre_critical_speed: float = math.nan
 
     def plot(self, ax=None, **kwargs):
         """Nyquist picture of the conicity loop at this speed (:meth:`nyquist_loci`); see
@@ -208,6 +223,10 @@ class HuntingLimitCycles(ResultCollection):
             "method": self.method,
             "conicity_df": self.conicity_df,
             "amplitude_range": list(self.amplitude_range),
+            "centre_stable": self.centre_stable,
+            "centre_critical_speed": to_jsonable(self.centre_critical_speed),
+            "regime": self.regime,
+            "verdict": self.verdict,
             "params": self.params.to_dict(),
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
             "lateral_blocks": describe_blocks(self.lateral_blocks),
@@ -366,8 +385,12 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
     units = {"amplitude": L, "frequency": f"rad/{T}", "stable": "", "speed": f"{L}/{T}",
              "residual": "1", "effective_conicity": "1", "wavelength": L, "yaw_amplitude": "rad",
              "yaw_phase": "rad"}
+    said = cycles_verdict(p, profile, V, [c.amplitude for c in cycles], [c.stable for c in cycles],
+                          lateral_blocks=problem.lateral_blocks, limit=float(Y[-1]))
     return HuntingLimitCycles(
         cycles=cycles, speed=V, method=method, conicity_df=problem.conicity_df.name,
         amplitude_range=(float(Y[0]), float(Y[-1])), params=p, profile=profile,
         lateral_blocks=problem.lateral_blocks, units=units, model=problem, creep=creep,
+        centre_stable=said["centre_stable"], regime=said["regime"], verdict=said["verdict"],
+        centre_critical_speed=said["critical_speed"],
     )

@@ -104,6 +104,9 @@ class LinearStability(RecordResult):
         Which linear model (a key of :data:`LINEAR_MODELS`).
     profile : str or None
         Name of the linearised profile (``model == 'profile-linearised'``).
+    k_track : float or None
+        The track stiffness in series with the profile's ``K_g`` (force/length; inf:
+        rigid), for ``model == 'profile-linearised'``.
     units : Mapping[str, str]
     """
 
@@ -117,6 +120,7 @@ class LinearStability(RecordResult):
     yaw_stiffness: float = 0.0
     model: str = "section-3-cone"
     profile: str | None = None
+    k_track: float | None = None
     units: Mapping[str, str] = field(default_factory=dict)
 
     no_plot_reason = ("three numbers for one cone (critical speed and two frequencies); for a "
@@ -126,12 +130,16 @@ class LinearStability(RecordResult):
     def model_description(self) -> str:
         """One sentence naming the model and its stiffnesses."""
         u = self.units
+        if self.k_track is None or math.isinf(self.k_track):
+            track = "rigid track"
+        else:
+            track = f"in series with k_track = {self.k_track:g} {u.get('lateral_stiffness', '')}"
         what = {
             "section-3-cone": f"report Section 3 cone, conicity {self.conicity:g}, no gravitational "
                               "stiffness (K_g = K_a = 0)",
             "profile-linearised": f"profile {self.profile} linearised at y = 0: conicity "
                                   f"{self.conicity:.6g}, K_g = {self.lateral_stiffness:.6g} "
-                                  f"{u.get('lateral_stiffness', '')} (in series with k_track), "
+                                  f"{u.get('lateral_stiffness', '')} ({track}), "
                                   f"K_a = {self.yaw_stiffness:.6g} {u.get('yaw_stiffness', '')}",
             "quasi-linear": f"cone of conicity {self.conicity:g} with K_g = {self.lateral_stiffness:.6g} "
                             f"{u.get('lateral_stiffness', '')} and K_a = {self.yaw_stiffness:.6g} "
@@ -161,6 +169,7 @@ class LinearStability(RecordResult):
             "profile": self.profile,
             "lateral_stiffness": self.lateral_stiffness,
             "yaw_stiffness": self.yaw_stiffness,
+            "k_track": to_jsonable(self.k_track),
             "units": dict(self.units),
         }
 
@@ -374,6 +383,7 @@ def linear_stability(params: WheelsetParameters, conicity: float | None = None, 
         yaw_stiffness=float(ka),
         model=model,
         profile=name,
+        k_track=float(params.k_track) if model == "profile-linearised" else None,
         units={"critical_speed": f"{L}/{T}", "oscillation_frequency": f"rad/{T}",
                "kinematic_frequency": f"rad/{T}", "conicity": "1",
                "lateral_stiffness": params.unit_of("k_y"), "yaw_stiffness": params.unit_of("k_psi")},

@@ -47,6 +47,7 @@ from .parameters import WheelsetParameters
 from .plant import STATE_NAMES
 from .report_df import CONICITY_DFS, DEFAULT_CONICITY_DF, get_conicity_df
 from .time_domain import WheelsetEquations
+from .verdict import cycles_verdict
 
 __all__ = [
     "WheelsetOrbit", "WheelsetOrbits", "periodic_orbit", "periodic_orbits",
@@ -116,6 +117,10 @@ class WheelsetOrbit(TabularResult):
     params, profile, lateral_blocks
         Inputs (``params`` with ``k_track = inf``).
     units : Mapping[str, str]
+    period_reduced_from : float or None
+        ``None``, or the period ``k T`` of the k-fold traversal the shooting
+        converged to from a guess at ``1/k`` of the frequency, reduced to this
+        minimal orbit (time; :mod:`dfhunt.engine.periodic.minimal`).
     """
 
     speed: float
@@ -141,11 +146,13 @@ class WheelsetOrbit(TabularResult):
     units: Mapping[str, str] = field(default_factory=dict)
     orbit: PeriodicOrbit = field(default=None, repr=False, compare=False)
     creep: object = field(default=None, repr=False)
+    period_reduced_from: float | None = None
 
     _columns: ClassVar[tuple[str, ...]] = ("t", "y", "y_dot", "psi", "psi_dot")
     _summary: ClassVar[tuple[str, ...]] = (
         "speed", "amplitude", "yaw_amplitude", "frequency", "period", "stable",
         "max_nontrivial_modulus", "trivial_multiplier_error", "iterations", "guess",
+        "period_reduced_from",
     )
 
     def summary(self) -> dict:
@@ -178,6 +185,7 @@ class WheelsetOrbit(TabularResult):
             psi_dot=orbit.states[3], params=params, profile=profile,
             lateral_blocks=tuple(lateral_blocks), units=_orbit_units(params), orbit=orbit,
             creep=creep,
+            period_reduced_from=orbit.period_reduced_from,
         )
 
     def plot(self, ax=None, **kwargs):
@@ -192,7 +200,7 @@ def _orbit_units(params):
     return {"t": T, "y": L, "y_dot": f"{L}/{T}", "psi": "rad", "psi_dot": f"rad/{T}",
             "speed": f"{L}/{T}", "amplitude": L, "yaw_amplitude": "rad", "frequency": f"rad/{T}",
             "period": T, "floquet_multipliers": "1", "max_nontrivial_modulus": "1",
-            "trivial_multiplier_error": "1"}
+            "trivial_multiplier_error": "1", "period_reduced_from": T}
 
 
 @dataclass(frozen=True, repr=False)
@@ -214,6 +222,16 @@ class WheelsetOrbits(ResultCollection):
     failures : tuple of str
         Guesses from which no orbit was found, with the reason.
     units : Mapping[str, str]
+    centre_stable : bool or None
+        Linear stability of the centred wheelset at this speed (rigid track; the
+        profile linearised with its zero-amplitude ``K_g``, ``K_a``).
+    regime : str
+        A key of :data:`dfhunt.wheelset.verdict.REGIMES`.
+    centre_critical_speed : float
+        Linear critical speed of that linearisation (length/time; inf if none).
+    verdict : str
+        What the orbits found mean, in one sentence (only the orbits reached from
+        the guesses count: a missed orbit changes it).
     """
 
     orbits: tuple
@@ -223,6 +241,10 @@ class WheelsetOrbits(ResultCollection):
     units: Mapping[str, str] = field(default_factory=dict)
     lateral_blocks: tuple = field(default=(), repr=False)
     creep: object = field(default=None, repr=False)
+    centre_stable: bool | None = None
+    regime: str = ""
+    verdict: str = ""
+    centre_critical_speed: float = math.nan
 
     _items: ClassVar[str] = "orbits"
     _columns: ClassVar[tuple[str, ...]] = (
@@ -235,6 +257,9 @@ class WheelsetOrbits(ResultCollection):
         """``{"orbits": [summary, ...], "speed", "conicity_df", "failures", "units"}``."""
         return {"orbits": [o.summary() for o in self.orbits], "speed": self.speed,
                 "conicity_df": self.conicity_df, "failures": list(self.failures),
+                "centre_stable": self.centre_stable,
+                "centre_critical_speed": to_jsonable(self.centre_critical_speed),
+                "regime": self.regime, "verdict": self.verdict,
                 "lateral_blocks": describe_blocks(self.lateral_blocks),
                 "creep": describe_creep(self.creep), "units": dict(self.units)}
 
@@ -496,6 +521,10 @@ def periodic_orbits(params: WheelsetParameters, profile, speed: float, *,
         except ValueError as exc:
             failures.append(str(exc))
     label = conicity_df if len(variants) > 1 else variants[0].name
-    return WheelsetOrbits(orbits=tuple(distinct_orbits(found)), speed=V,
-                          conicity_df=label, failures=tuple(failures),
-                          units=_orbit_units(p), lateral_blocks=blocks, creep=creep)
+    orbits = tuple(distinct_orbits(found))
+    said = cycles_verdict(p, profile, V, [o.amplitude for o in orbits], [o.stable for o in orbits],
+                          lateral_blocks=blocks, what="orbit")
+    return WheelsetOrbits(orbits=orbits, speed=V, conicity_df=label, failures=tuple(failures),
+                          units=_orbit_units(p), lateral_blocks=blocks, creep=creep,
+                          centre_stable=said["centre_stable"], regime=said["regime"],
+                          verdict=said["verdict"], centre_critical_speed=said["critical_speed"])

@@ -44,8 +44,8 @@ from .linear import linear_stability, profile_linearisation
 from .parameters import WheelsetParameters
 from .plant import Wheelset
 
-__all__ = ["CentreStability", "centre_stability", "stability_verdict", "regime_ranges", "REGIMES",
-           "BOUNDARY_ABSCISSA_RTOL"]
+__all__ = ["CentreStability", "centre_stability", "stability_verdict", "cycles_verdict",
+           "regime_ranges", "REGIMES", "BOUNDARY_ABSCISSA_RTOL", "BREAKPOINT_RTOL"]
 
 #: The regimes of :func:`stability_verdict`: key -> meaning.
 REGIMES = {
@@ -55,6 +55,8 @@ REGIMES = {
     "hunting": "centred wheelset unstable: small disturbances grow to a stable hunting cycle",
     "unstable": "centred wheelset unstable and no bounded cycle within the profile's validity",
 }
+#: Breakpoints of :func:`regime_ranges` closer than this (relative) are one speed.
+BREAKPOINT_RTOL = 1e-9
 #: A spectral abscissa below this fraction of the largest eigenvalue modulus counts as the
 #: stability boundary itself, where the eigenvalue and Routh-Hurwitz routes may round differently.
 BOUNDARY_ABSCISSA_RTOL = 1e-10
@@ -135,7 +137,7 @@ def centre_stability(params: WheelsetParameters, profile, speed, *,
         raise ValueError(f"`speed` must hold finite speeds > 0 ({L}/{T}); got {speed!r}.")
     blocks = tuple(lateral_blocks)
     alpha, kg, ka = profile_linearisation(params, profile, blocks)
-    lin = linear_stability(params, profile=profile, lateral_blocks=blocks)
+    lin = linear_stability(params, profile=profile, lateral_blocks=blocks, method="routh-hurwitz")
     ws = Wheelset(params)
     ev = np.linalg.eigvals(ws.state_matrix(V, alpha, kg, ka))
     sa = np.max(ev.real, axis=-1)
@@ -241,6 +243,23 @@ def stability_verdict(centre_stable: bool, amplitudes, stable, *, limit: float, 
     return "hunting", text + "."
 
 
+def cycles_verdict(params: WheelsetParameters, profile, speed: float, amplitudes, stable, *,
+                   lateral_blocks=(), limit: float | None = None, what: str = "cycle") -> dict:
+    """``centre_stable``, ``regime``, ``verdict`` and the centre's ``critical_speed`` at one speed.
+
+    :func:`centre_stability` at ``speed`` combined with the cycles found
+    (:func:`stability_verdict`); ``limit`` defaults to the profile's validity limit.
+    """
+    c = centre_stability(params, profile, float(speed), lateral_blocks=lateral_blocks)
+    ymax = float(profile.max_amplitude)
+    lim = ymax if limit is None else float(limit)
+    regime, text = stability_verdict(bool(c.stable), amplitudes, stable, limit=lim,
+                                     length_unit=params.units.length,
+                                     limit_is_validity=lim >= ymax * (1.0 - 1e-12), what=what)
+    return {"centre_stable": bool(c.stable), "regime": regime, "verdict": text,
+            "critical_speed": float(c.critical_speed)}
+
+
 def regime_ranges(diagram, *, max_speed_factor: float = 2.0) -> tuple:
     """Speed ranges of each regime of a bifurcation diagram (closed-form branches).
 
@@ -270,6 +289,11 @@ def regime_ranges(diagram, *, max_speed_factor: float = 2.0) -> tuple:
     run_ends = np.concatenate([edges[0::2], edges[1::2] - 1]) if edges.size else np.zeros(0, int)
     bps = [vc] + [f.speed for f in diagram.folds] + [float(V[k]) for k in run_ends]
     bps = np.unique(np.asarray([b for b in bps if math.isfinite(b) and b > 0], dtype=float))
+    # one breakpoint for speeds that coincide to rounding (V(0) of the branch and the centre's
+    # critical speed are the same point computed by two routes): keep the first of each cluster
+    if bps.size:
+        keep = np.concatenate([[True], np.diff(bps) > BREAKPOINT_RTOL * bps[1:]])
+        bps = bps[keep]
     if bps.size == 0:
         bps = np.array([1.0])
     mids = np.concatenate([[0.5 * bps[0]], 0.5 * (bps[:-1] + bps[1:]),
