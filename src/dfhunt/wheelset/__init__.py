@@ -8,6 +8,7 @@ Built on the generic engine (:mod:`dfhunt.engine`) and the block library
   describing functions of the profile terms (and the conicity-DF registry);
 * :mod:`.closed_form` — the report's hunting condition and ``V_cr(Y1)`` scheme;
   :mod:`.linear` — linear stability; :mod:`.flange` — the flange deadband spring;
+  :mod:`.verdict` — the centred wheelset's stability and what the cycles found mean;
 * :mod:`.quasilinear` — the quasi-linear wheelset ``A(Y, V)``;
   :mod:`.hunting` — limit cycles at a speed (three routes);
   :mod:`.speed_at_amplitude` — the speed of a cycle of given amplitude;
@@ -37,7 +38,13 @@ from .creep import (
 from .df_accuracy import DFAccuracyTable, DFComparison, describing_function_accuracy
 from .flange import flange_contact
 from .hunting import HUNTING_METHODS, HuntingCycle, HuntingLimitCycles, hunting_limit_cycles
-from .linear import LINEAR_METHODS, LinearStability, linear_stability
+from .linear import (
+    LINEAR_METHODS,
+    LINEAR_MODELS,
+    LinearStability,
+    linear_stability,
+    profile_linearisation,
+)
 from .speed_branch import SpeedBranch, fold_orbit, orbit_branch
 from .orbits import WheelsetOrbit, WheelsetOrbits, guess_state, periodic_orbit, periodic_orbits
 from .parameters import PRESETS, WheelsetParameters, available_presets, get_preset
@@ -57,10 +64,21 @@ from .report_df import (
 )
 from .speed_at_amplitude import SPEED_METHODS, CriticalSpeedAtAmplitude, critical_speed_at_amplitude
 from .time_domain import Simulation, WheelsetEquations, simulate
+from .verdict import (
+    REGIMES,
+    CentreStability,
+    centre_stability,
+    cycles_verdict,
+    regime_ranges,
+    stability_verdict,
+)
 
 __all__ = [
     "CriticalSpeedCurve", "critical_speed_curve", "hunting_condition",
-    "LINEAR_METHODS", "LinearStability", "linear_stability",
+    "LINEAR_METHODS", "LINEAR_MODELS", "LinearStability", "linear_stability",
+    "profile_linearisation",
+    "CentreStability", "centre_stability", "stability_verdict", "cycles_verdict", "regime_ranges",
+    "REGIMES",
     "PRESETS", "WheelsetParameters", "available_presets", "get_preset",
     "INPUT_NAMES", "OUTPUT_NAMES", "STATE_NAMES", "Wheelset",
     "BUILTIN_PROFILES", "PolynomialProfile", "available_profiles", "get_profile",
