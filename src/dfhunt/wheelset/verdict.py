@@ -232,7 +232,7 @@ def stability_verdict(centre_stable: bool, amplitudes, stable, *, limit: float, 
     if i is None:
         return "unstable", (f"unstable with no bounded {what} {within}: the centred wheelset is "
                             "linearly unstable and disturbances grow until they leave it "
-                            "(flange contact).")
+                            "(towards flange contact).")
     a = cyc[i][0]
     text = (f"hunting on the stable {what} at Y = {a:.4g} {L}: the centred wheelset is linearly "
             "unstable and small disturbances grow to it")
