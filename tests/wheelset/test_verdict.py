@@ -110,3 +110,20 @@ def test_centre_stability_rejects_bad_speeds():
     p, prof = get_preset("garg-base"), get_profile("garg-conical-new")
     with pytest.raises(ValueError, match="speeds > 0"):
         centre_stability(p, prof, [100.0, -1.0])
+
+
+@pytest.mark.parametrize("a1", [-0.02, -1e-4])
+def test_centre_with_non_positive_conicity_against_hand_built_eigenvalues(a1):
+    # no kinematic oscillation: the centre is stable at every speed or at none (a0 decides)
+    from dfhunt.wheelset import PolynomialProfile
+
+    p = get_preset("garg-base")
+    prof = PolynomialProfile((0.0, a1, 0.0, 1.0), (-0.2, 0.2), "ft", "negative")
+    speeds = np.array([20.0, 100.0, 300.0])
+    alpha, kg, ka = hand_linearisation(p, prof)
+    expected = [np.max(np.linalg.eigvals(hand_state_matrix(p, V, alpha, kg, ka)).real) < 0
+                for V in speeds]
+    c = centre_stability(p, prof, speeds)
+    np.testing.assert_array_equal(c.stable, expected)
+    assert len(set(expected)) == 1 and math.isnan(c.critical_speed)
+    assert "<= 0 (no kinematic oscillation)" in c.model

@@ -77,9 +77,11 @@ def run(args) -> int:
                      f"({result.method}, {args.conicity_df} conicity DF), amplitudes searched "
                      f"{lo:g}..{hi:g} {L}; {creep.note}\n")
     centre = "stable" if result.centre_stable else "unstable"
-    sys.stdout.write(f"# centred wheelset: linearly {centre} at V = {speed:g} {L}/{T} (linear "
-                     f"critical speed {result.centre_critical_speed:.3f} {L}/{T}: the profile "
-                     "linearised at y = 0 with its own K_g, K_a)\n")
+    vc = result.centre_critical_speed
+    crit = (f"linear critical speed {vc:.3f} {L}/{T}" if vc == vc
+            else "no linear critical speed: centred conicity <= 0")
+    sys.stdout.write(f"# centred wheelset: linearly {centre} at V = {speed:g} {L}/{T} ({crit}; "
+                     "the profile linearised at y = 0 with its own K_g, K_a)\n")
     sys.stdout.write(f"# verdict: {result.verdict}\n")
     if result.cycles:
         print_table({k: result.columns()[k] for k in LIMIT_CYCLE_COLUMNS}, result.units)

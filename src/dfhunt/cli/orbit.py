@@ -81,10 +81,15 @@ def _branch_verdict(params, profile, blocks, br) -> dict:
     L, T = params.units.length, params.units.time
     c = centre_stability(rigid_track(params), profile, br.speed, lateral_blocks=blocks)
     vc = c.critical_speed
+    if vc == vc:
+        where = f"is linearly stable below {vc:.3f} {L}/{T} and unstable above"
+    else:
+        where = (f"is linearly {'stable' if bool(c.stable.ravel()[0]) else 'unstable'} at every "
+                 "speed (centred conicity <= 0)")
     return {
         "centre_stable": [bool(x) for x in c.stable], "centre_critical_speed": vc,
-        "verdict": (f"the centred wheelset (rigid track) is linearly stable below {vc:.3f} {L}/{T} "
-                    "and unstable above: a stable orbit where the centre is unstable is hunting, an "
+        "verdict": (f"the centred wheelset (rigid track) {where}: a stable orbit where the centre "
+                    "is unstable is hunting, an "
                     "unstable orbit where the centre is stable bounds its basin (larger disturbances "
                     "grow); `dfhunt orbit --speed V` gives the verdict at one speed"),
     }
@@ -145,9 +150,11 @@ def run(args) -> int:
         print_table(cols, orbits[0].units)
     for v in verdicts:
         centre = "stable" if v["centre_stable"] else "unstable"
-        sys.stdout.write(f"# V = {v['speed']:g} {L}/{T}: centred wheelset linearly {centre} (linear "
-                         f"critical speed {v['centre_critical_speed']:.3f} {L}/{T}, rigid track); "
-                         f"verdict: {v['verdict']}\n")
+        vc = v["centre_critical_speed"]
+        crit = (f"linear critical speed {vc:.3f} {L}/{T}" if vc == vc
+                else "no linear critical speed: centred conicity <= 0")
+        sys.stdout.write(f"# V = {v['speed']:g} {L}/{T}: centred wheelset linearly {centre} ({crit}, "
+                         f"rigid track); verdict: {v['verdict']}\n")
     if "verdict" in extra:
         sys.stdout.write(f"# {extra['verdict']}\n")
     for f in failures:

@@ -77,7 +77,9 @@ class CentreStability:
     hurwitz_stable : ndarray of bool
         Routh-Hurwitz: ``a3, a2, a1, a0 > 0`` and ``H3 = a3 a2 a1 - a1^2 - a3^2 a0 > 0``.
     critical_speed : float
-        Linear critical speed of the same linearisation (length/time; inf if none).
+        Linear critical speed of the same linearisation (length/time; inf if stable at
+        every speed; NaN when the centred conicity is <= 0, where the stability does not
+        depend on the speed).
     model : str
         The linearisation (:attr:`LinearStability.model_description`).
     units : Mapping[str, str]
@@ -137,7 +139,17 @@ def centre_stability(params: WheelsetParameters, profile, speed, *,
         raise ValueError(f"`speed` must hold finite speeds > 0 ({L}/{T}); got {speed!r}.")
     blocks = tuple(lateral_blocks)
     alpha, kg, ka = profile_linearisation(params, profile, blocks)
-    lin = linear_stability(params, profile=profile, lateral_blocks=blocks, method="routh-hurwitz")
+    L, T = params.units.length, params.units.time
+    if alpha > 0:
+        lin = linear_stability(params, profile=profile, lateral_blocks=blocks, method="routh-hurwitz")
+        critical, model = float(lin.critical_speed), lin.model_description
+    else:
+        # no kinematic oscillation: a0 (hence the stability) does not depend on the speed, so the
+        # centre is stable at every speed or at none; there is no critical speed
+        critical = math.nan
+        model = (f"profile {getattr(profile, 'name', '') or 'custom'} linearised at y = 0: centred "
+                 f"conicity {alpha:.6g} <= 0 (no kinematic oscillation), K_g = {kg:.6g} "
+                 f"{params.unit_of('k_y')}, K_a = {ka:.6g} {params.unit_of('k_psi')}")
     ws = Wheelset(params)
     ev = np.linalg.eigvals(ws.state_matrix(V, alpha, kg, ka))
     sa = np.max(ev.real, axis=-1)
@@ -147,18 +159,17 @@ def centre_stability(params: WheelsetParameters, profile, speed, *,
     hurwitz = (a3 > 0) & (a2 > 0) & (a1 > 0) & (a0 > 0) & (H3 > 0)
     stable = sa < 0
     boundary = np.abs(sa) <= BOUNDARY_ABSCISSA_RTOL * np.max(np.abs(ev), axis=-1)
-    below = V < lin.critical_speed
+    below = stable if math.isnan(critical) else V < critical
     bad = ~boundary & ((stable != hurwitz) | (stable != below))
     if np.any(bad):
         v = float(V[bad].ravel()[0])
         raise RuntimeError(
             f"centre stability at V = {v:g}: eigenvalue route ({bool(stable[bad].ravel()[0])}), "
             f"Routh-Hurwitz ({bool(hurwitz[bad].ravel()[0])}) and the critical speed "
-            f"{lin.critical_speed:g} disagree; please report this."
+            f"{critical:g} disagree; please report this."
         )
-    L, T = params.units.length, params.units.time
     return CentreStability(speed=V, stable=stable, spectral_abscissa=sa, hurwitz_stable=hurwitz,
-                           critical_speed=float(lin.critical_speed), model=lin.model_description,
+                           critical_speed=critical, model=model,
                            units={"speed": f"{L}/{T}", "spectral_abscissa": f"1/{T}",
                                   "critical_speed": f"{L}/{T}"})
 
@@ -284,6 +295,8 @@ def regime_ranges(diagram, *, max_speed_factor: float = 2.0) -> tuple:
     valid = np.asarray(diagram.valid, dtype=bool) & np.isfinite(V)
     centre = centre_stability(p, diagram.profile, 1.0, lateral_blocks=diagram.lateral_blocks)
     vc = centre.critical_speed
+    if not math.isfinite(vc):
+        vc = math.nan  # no speed at which the centre changes stability
     # breakpoints: the linear critical speed, the folds, the ends of every valid run
     edges = np.flatnonzero(np.diff(np.concatenate([[0], valid.astype(int), [0]])))
     run_ends = np.concatenate([edges[0::2], edges[1::2] - 1]) if edges.size else np.zeros(0, int)
@@ -303,7 +316,7 @@ def regime_ranges(diagram, *, max_speed_factor: float = 2.0) -> tuple:
     ok = valid[None, :-1] & valid[None, 1:]
     cross = ok & (np.sign(f[:, :-1]) * np.sign(f[:, 1:]) < 0)
     grows = f[:, 1:] > f[:, :-1]  # V increasing with Y at the crossing: stable cycle
-    cstab = mids < vc
+    cstab = centre_stability(p, diagram.profile, mids, lateral_blocks=diagram.lateral_blocks).stable
     regimes = []
     for k in range(mids.size):  # one classification per range (a handful)
         idx = np.flatnonzero(cross[k])
