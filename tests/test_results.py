@@ -224,6 +224,12 @@ def _linear():
     return linear_stability(_base()[0], 0.05)
 
 
+def _centre():
+    from dfhunt.wheelset import centre_stability
+
+    return centre_stability(*_base(), [100.0, 200.0])
+
+
 def _balance():
     from dfhunt.engine import DiagonalMap, VectorLoop, balance_at_amplitudes
     from dfhunt.nonlinearities import saturation
@@ -252,6 +258,7 @@ EXAMPLES = {
     "OrbitBranch": _hopf_branch,
     "CriticalSpeedCurve": _curve,
     "LinearStability": _linear,
+    "CentreStability": _centre,
     "HuntingCycle": lambda: _hunting()[0],
     "HuntingLimitCycles": _hunting,
     "CriticalSpeedAtAmplitude": _speed_at_amplitude,

@@ -62,7 +62,8 @@ def test_critical_speed_of_the_centre_is_the_hopf_speed():
     c = centre_stability(p, prof, 100.0)
     assert round(c.critical_speed, 3) == 181.124          # README: Hopf 181.124 ft/s
     d = c.to_dict()
-    assert d["centre_stable"] is True and d["units"]["critical_speed"] == "ft/s"
+    assert d["columns"]["stable"] == [True] and d["units"]["critical_speed"] == "ft/s"
+    assert d["critical_speed"] == pytest.approx(c.critical_speed) and "linearised" in d["model"]
 
 
 @pytest.mark.parametrize("variant,fold", [("report", 184.094), ("sidf", 185.144)])

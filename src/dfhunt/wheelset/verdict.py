@@ -35,11 +35,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Mapping
+from typing import ClassVar, Mapping
 
 import numpy as np
 
-from ..results import to_jsonable
+from ..results import TabularResult
 from .linear import linear_stability, profile_linearisation
 from .parameters import WheelsetParameters
 from .plant import Wheelset
@@ -62,8 +62,8 @@ BREAKPOINT_RTOL = 1e-9
 BOUNDARY_ABSCISSA_RTOL = 1e-10
 
 
-@dataclass(frozen=True)
-class CentreStability:
+@dataclass(frozen=True, repr=False)
+class CentreStability(TabularResult):
     """Linear stability of the centred wheelset at one or more speeds (:func:`centre_stability`).
 
     Attributes
@@ -93,13 +93,9 @@ class CentreStability:
     model: str
     units: Mapping[str, str] = field(default_factory=dict)
 
-    def to_dict(self) -> dict:
-        """JSON-safe dictionary."""
-        return {"speed": to_jsonable(np.asarray(self.speed).tolist()),
-                "centre_stable": to_jsonable(np.asarray(self.stable).tolist()),
-                "spectral_abscissa": to_jsonable(np.asarray(self.spectral_abscissa).tolist()),
-                "critical_speed": to_jsonable(self.critical_speed), "model": self.model,
-                "units": dict(self.units)}
+    _columns: ClassVar[tuple[str, ...]] = ("speed", "stable", "spectral_abscissa", "hurwitz_stable")
+    no_plot_reason: ClassVar[str] = (
+        "one stability flag per speed; plot the bifurcation diagram, whose regimes it decides")
 
 
 def centre_stability(params: WheelsetParameters, profile, speed, *,
@@ -170,8 +166,8 @@ def centre_stability(params: WheelsetParameters, profile, speed, *,
         )
     return CentreStability(speed=V, stable=stable, spectral_abscissa=sa, hurwitz_stable=hurwitz,
                            critical_speed=critical, model=model,
-                           units={"speed": f"{L}/{T}", "spectral_abscissa": f"1/{T}",
-                                  "critical_speed": f"{L}/{T}"})
+                           units={"speed": f"{L}/{T}", "stable": "", "spectral_abscissa": f"1/{T}",
+                                  "hurwitz_stable": "", "critical_speed": f"{L}/{T}"})
 
 
 def _limit_phrase(limit: float, is_validity: bool, L: str) -> str:
