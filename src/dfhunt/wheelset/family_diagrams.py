@@ -26,6 +26,7 @@ peak for any single diagram, whatever its route.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import ClassVar, Mapping
@@ -47,6 +48,7 @@ from .creep import creep_model
 from .parameters import WheelsetParameters
 from .quasilinear import QuasiLinearWheelset
 from .report_df import DEFAULT_CONICITY_DF, get_conicity_df
+from .verdict import regime_ranges
 
 __all__ = ["BifurcationFamily", "bifurcation_family", "highest_speed"]
 
@@ -152,7 +154,7 @@ class BifurcationFamily(TabularResult):
         f = lambda name: getattr(self, name)[idx]  # noqa: E731
         units = {k: v for k, v in self.units.items()
                  if k not in self.params.varied and not k.startswith("fold_")}
-        return BifurcationDiagram(
+        d = BifurcationDiagram(
             amplitude=self.amplitude, speed=f("speed"), frequency=f("frequency"),
             stable=f("stable"), branch=f("branch"), valid=f("valid"), reason=f("reason"),
             hopf_speed=float(f("hopf_speed")), hopf_frequency=float(f("hopf_frequency")),
@@ -164,6 +166,7 @@ class BifurcationFamily(TabularResult):
             lateral_blocks=self.lateral_blocks, speed_table=(), units=units,
             creep=creep_model(None),  # the closed form is the linear-creep model
         )
+        return dataclasses.replace(d, regimes=regime_ranges(d))
 
     def rows(self) -> list[dict]:
         """One JSON-safe dict per member (C order): ``{"values": {name: value}, "hopf_speed", ...}``."""
