@@ -443,9 +443,14 @@ def test_every_package_is_checked():
     assert {"dfhunt.engine.block", "dfhunt.engine.periodic", "dfhunt.nonlinearities.profile_terms",
             "dfhunt.wheelset.hunting", "dfhunt.studies.law_brand", "dfhunt.geometry.contact",
             "dfhunt.plotting", "dfhunt.cli._choices", "dfhunt.results", "dfhunt.units"} <= set(mods)
-    on_disk = {p.resolve() for root in (REPO / "src" / "dfhunt", REPO / "nonlinearities")
-               for p in root.rglob("*.py")}
-    assert on_disk <= {p.resolve() for p in mods.values()}  # the installed tree is this checkout
+    # every module of this checkout is among the checked ones (by dotted name: CI checks an
+    # installed copy, ``pip install .``, whose files live in site-packages)
+    on_disk = set()
+    for root, prefix in ((REPO / "src" / "dfhunt", "dfhunt"), (REPO / "nonlinearities", "dfhunt.nonlinearities")):
+        for path in root.rglob("*.py"):
+            parts = [prefix, *path.relative_to(root).with_suffix("").parts]
+            on_disk.add(".".join(parts[:-1] if parts[-1] == "__init__" else parts))
+    assert on_disk <= set(mods), sorted(on_disk - set(mods))
 
 
 @pytest.mark.parametrize("rule", sorted(RULES))
