@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-__all__ = ["as_amplitudes", "check_positive", "check_finite", "check_kwargs", "check_choice"]
+__all__ = ["as_amplitudes", "check_positive", "check_finite", "check_kwargs", "check_choice", "check_int"]
 
 
 def as_amplitudes(amplitude, name: str = "amplitude", unit: str = "", *, allow_zero: bool = True):
@@ -38,9 +38,16 @@ def as_amplitudes(amplitude, name: str = "amplitude", unit: str = "", *, allow_z
     return arr
 
 
+def _refuse_bool(value, name: str, what: str, u: str) -> None:
+    """Booleans are ints to Python, never physical numbers: ``replace(m=True)`` is a slip."""
+    if isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"`{name}` must be {what}{u}; got the boolean {value!r}.")
+
+
 def check_finite(value, name: str, unit: str = "") -> float:
-    """Return ``value`` as float after checking that it is a finite number."""
+    """Return ``value`` as float after checking that it is a finite number (not a boolean)."""
     u = f" ({unit})" if unit else ""
+    _refuse_bool(value, name, "a number", u)
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -51,8 +58,9 @@ def check_finite(value, name: str, unit: str = "") -> float:
 
 
 def check_positive(value, name: str, unit: str = "", *, allow_inf: bool = False) -> float:
-    """Return ``value`` as float after checking it is > 0 (and finite unless ``allow_inf``)."""
+    """Return ``value`` as float after checking it is > 0 (and finite unless ``allow_inf``); not a boolean."""
     u = f" ({unit})" if unit else ""
+    _refuse_bool(value, name, "a positive number", u)
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -111,3 +119,23 @@ def check_choice(name, registry, what: str, *, hint: str = ""):
         return registry[name]
     text = f"unknown {what} {name!r}; available: {', '.join(registry)}"
     raise ValueError(text + (f" {hint}" if hint else ""))
+
+
+def check_int(value, name: str, *, minimum: int = 1) -> int:
+    """Return ``value`` as int after checking it is an integer (not a boolean) ``>= minimum``.
+
+    Examples
+    --------
+    >>> check_int(3, "maxiter")
+    3
+    >>> check_int(0, "maxiter")
+    Traceback (most recent call last):
+    ...
+    ValueError: `maxiter` must be an integer >= 1; got 0.
+    """
+    ok = isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
+    if not ok and isinstance(value, (float, np.floating)) and math.isfinite(value) and value == int(value):
+        value, ok = int(value), True
+    if not ok or value < minimum:
+        raise ValueError(f"`{name}` must be an integer >= {minimum}; got {value!r}.")
+    return int(value)

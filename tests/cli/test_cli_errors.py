@@ -152,13 +152,15 @@ def test_warnings_of_a_successful_command_are_one_line_each(monkeypatch, capsys)
 
 
 def test_refused_overflowing_command_has_no_warning_block():
-    # far-out input: numpy overflows in the Nyquist route before the eigenvalue solver refuses
-    # it; before, five multi-line RuntimeWarning blocks preceded the error line
+    # far-out input: before, five multi-line RuntimeWarning blocks preceded the error line; then
+    # numpy's overflow was named as the cause; now the parameter check refuses it before any
+    # arithmetic, naming the parameter and the range that works (k_y/m within 1e-30 .. 1e30)
     proc = subprocess.run(DFHUNT + ["limit-cycles", "--speed", "150", "--method", "nyquist",
                                     "--set", "k_y=1e308"], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 2
-    assert proc.stderr.count("\n") == 1 and proc.stderr.startswith("dfhunt: error: ")
-    assert "numpy warned first: overflow" in proc.stderr
+    assert proc.stderr.count("\n") == 1 and proc.stderr.startswith("dfhunt: error: `k_y` = 1e+308 lbf/ft")
+    assert "numpy warned" not in proc.stderr
+    assert "k_y must lie in [9.00e-29, 9.00e+31] lbf/ft" in proc.stderr  # 1e+/-30 times m = 90 slug
 
 
 # -- SIGINT ---------------------------------------------------------------------------

@@ -75,12 +75,39 @@ def params_from_args(args) -> WheelsetParameters:
     return params.replace(**changes) if changes else params
 
 
-def parse_range(text: str, name: str = "--amplitudes") -> np.ndarray:
+#: Most points of a ``START:STOP:STEP`` range or comma list (counted from the numbers, before
+#: any grid is built).
+MAX_RANGE_POINTS = 1_000_000
+#: Numbers on the command line must be representable as normal floats: this is the largest
+#: magnitude (a little below the float maximum 1.8e308) ...
+MAX_MAGNITUDE = Decimal("1e308")
+#: ... and this the smallest non-zero one (floats below 2.2e-308 lose precision).
+MIN_MAGNITUDE = Decimal("1e-300")
+
+
+def _range_number(part: str, name: str, text: str) -> Decimal:
+    """One of START, STOP, STEP as a Decimal inside the float range (checked before any arithmetic)."""
+    try:
+        d = Decimal(part.strip())
+    except InvalidOperation:
+        raise ValueError(f"{name}: {text!r} must be START:STOP:STEP with numbers") from None
+    if not d.is_finite():
+        raise ValueError(f"{name}: {text!r} must contain finite numbers")
+    if d and not (MIN_MAGNITUDE <= abs(d) <= MAX_MAGNITUDE):
+        raise ValueError(f"{name}: {part.strip()!r} in {text!r} is outside the range of numbers dfhunt "
+                         f"computes with (magnitudes {float(MIN_MAGNITUDE):g} .. {float(MAX_MAGNITUDE):g}, or 0)")
+    return d
+
+
+def parse_range(text: str, name: str = "--amplitudes", *, max_points: int = MAX_RANGE_POINTS) -> np.ndarray:
     """Parse ``START:STOP:STEP`` (STOP included when on the grid) or a comma list.
 
     Grid points are computed in decimal arithmetic, so ``0.005:0.195:0.01`` is
     exactly 20 points.  The text is checked before numpy is imported, so a malformed
-    value is refused at once.
+    value is refused at once; the number of points is computed from the three
+    numbers (each within the float range) and refused beyond ``max_points`` before
+    any point is made.  Points that collapse onto one float (a STEP below the float
+    resolution at START) are refused too.
     """
     text = text.strip()
     if not text:
@@ -89,22 +116,27 @@ def parse_range(text: str, name: str = "--amplitudes") -> np.ndarray:
         parts = text.split(":")
         if len(parts) != 3:
             raise ValueError(f"{name}: {text!r} must be START:STOP:STEP (three numbers)")
-        try:
-            start, stop, step = (Decimal(p.strip()) for p in parts)
-        except InvalidOperation:
-            raise ValueError(f"{name}: {text!r} must be START:STOP:STEP with numbers") from None
-        if not all(d.is_finite() for d in (start, stop, step)):
-            raise ValueError(f"{name}: {text!r} must contain finite numbers")
+        start, stop, step = (_range_number(p, name, text) for p in parts)
         if step <= 0:
             raise ValueError(f"{name}: STEP must be > 0; got {step}")
         if stop < start:
             raise ValueError(f"{name}: STOP ({stop}) must be >= START ({start})")
-        n = int((stop - start) / step)
-        if n > 1_000_000:
-            raise ValueError(f"{name}: {text!r} gives more than 1,000,000 points")
+        # every operand is within 1e-300 .. 1e308, so the quotient is at most ~1e616: no
+        # Decimal overflow, and it is compared before it becomes an int
+        count = (stop - start) / step
+        if count >= max_points:
+            raise ValueError(f"{name}: {text!r} gives {_count_text(count)} points, more than the "
+                             f"{max_points:,} allowed; use a larger STEP")
+        n = int(count)
         values = [float(start + i * step) for i in range(n + 1)]
+        if any(b <= a for a, b in zip(values, values[1:])):
+            raise ValueError(f"{name}: STEP {step} is below the float resolution near {start}: grid "
+                             "points would coincide; use a larger STEP")
     else:
-        values = [parse_float(p.strip(), name) for p in text.split(",") if p.strip()]
+        items = [p.strip() for p in text.split(",") if p.strip()]
+        if len(items) > max_points:
+            raise ValueError(f"{name}: {len(items):,} values, more than the {max_points:,} allowed")
+        values = [parse_float(p, name) for p in items]
         if not values:
             raise ValueError(f"{name}: {text!r} holds no numbers")
         if not all(math.isfinite(v) for v in values):
@@ -112,6 +144,11 @@ def parse_range(text: str, name: str = "--amplitudes") -> np.ndarray:
     import numpy as np
 
     return np.array(values)
+
+
+def _count_text(count: Decimal) -> str:
+    """A point count for a message: exact below a billion, else as a power of ten."""
+    return f"{int(count) + 1:,}" if count < 10**9 else f"about 1e{count.adjusted()}"
 
 
 def parse_amplitudes(text: str, name: str = "--amplitudes") -> np.ndarray:
@@ -235,6 +272,70 @@ def _pair_profile(text: str, length_unit: str):
     return _in_unit(prof, length_unit, "rigid contact, EN 15302 set-up")
 
 
+#: Deepest nesting of a JSON input file (a profile is two levels deep; contact tables three).
+MAX_JSON_DEPTH = 64
+_MAX_AMPLITUDE_TABLE = ("--max-amplitude applies to polynomial profiles (cone:, poly:, a JSON polynomial "
+                        "or a built-in fit); a table or wheel-rail pair is valid on its own grid, which "
+                        "--max-amplitude cannot change: drop the option")
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _short(v) -> str:
+    text = repr(v)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _json_depth_ok(text: str, limit: int) -> bool:
+    """Whether brackets outside strings nest at most ``limit`` deep (scanned without recursion)."""
+    import re
+
+    stripped = re.sub(r'"(?:\\.|[^"\\])*"', '""', text)
+    depth = 0
+    for m in re.finditer(r"[\[\]{}]", stripped):
+        depth += 1 if m.group() in "[{" else -1
+        if depth > limit:
+            return False
+    return True
+
+
+def load_json_file(path, option: str):
+    """The JSON content of ``path`` for ``option``; malformed, binary or too deeply nested files refused."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{option}: {str(path)!r} is not UTF-8 text (byte {exc.start}); is it a "
+                         "binary file?") from None
+    if not _json_depth_ok(text, MAX_JSON_DEPTH):
+        raise ValueError(f"{option}: {str(path)!r} nests JSON deeper than {MAX_JSON_DEPTH} levels; "
+                         "a profile is an object of lists")
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{option}: {str(path)!r} is not valid JSON ({exc.msg} at line {exc.lineno})") from None
+    except RecursionError:  # pragma: no cover - guarded by the depth scan above
+        raise ValueError(f"{option}: {str(path)!r} nests JSON too deeply") from None
+
+
+def restrict_validity(prof, lim: float, what: str):
+    """A polynomial profile valid for ``|y| <= lim`` (``--max-amplitude``); never extended."""
+    import dataclasses
+
+    if lim == math.inf:
+        return prof
+    if not hasattr(prof, "validity"):
+        raise ValueError(_MAX_AMPLITUDE_TABLE)
+    if lim > prof.max_amplitude:
+        raise ValueError(f"--max-amplitude {lim:g} {prof.length_unit} lies beyond {what} "
+                         f"(|y| <= {prof.max_amplitude:g} {prof.length_unit}); it can only restrict "
+                         "a profile's validity, never extend it")
+    lo, hi = prof.validity
+    return dataclasses.replace(prof, validity=(max(lo, -lim), min(hi, lim)))
+
+
 def _file_profile(path: Path, text: str, length_unit: str, lim: float):
     """A profile from a file: polynomial JSON, contact table (CSV/JSON) or Delta_r table."""
     from ..geometry.delta_r import NotADeltaRTable
@@ -247,20 +348,40 @@ def _file_profile(path: Path, text: str, length_unit: str, lim: float):
     if suffix in (".prw", ".prr", ".prf"):
         raise ValueError(f"--profile {text!r}: {pair_hint}")
     if suffix == ".json":
-        try:
-            data = json.loads(path.read_text())
-        except json.JSONDecodeError as exc:
-            raise ValueError(f"--profile: {text!r} is not valid JSON ({exc.msg} at line {exc.lineno})") from None
+        data = load_json_file(path, "--profile")
         if isinstance(data, dict) and isinstance(data.get("columns"), dict):
+            if lim != math.inf:
+                raise ValueError(_MAX_AMPLITUDE_TABLE)
             return _in_unit(read_tabulated_profile(path), length_unit, "contact table")
         if not isinstance(data, dict) or "coefficients" not in data:
             raise ValueError(f"--profile: {text!r} must hold an object with 'coefficients' (a polynomial "
                              "profile) or be the JSON written by dfhunt contact --format json")
-        validity = data.get("validity") or [-lim, lim]
+        coeffs = data["coefficients"]
+        if not isinstance(coeffs, list) or not all(_is_number(c) for c in coeffs):
+            raise ValueError(f"--profile {text!r}: 'coefficients' must be a list of numbers a0, a1, ...; "
+                             f"got {_short(coeffs)}")
+        validity = data.get("validity")
+        if validity is None:
+            validity = [-math.inf, math.inf]
+        if (not isinstance(validity, list) or len(validity) != 2
+                or not all(v is None or _is_number(v) for v in validity)):
+            raise ValueError(f"--profile {text!r}: 'validity' must be a list [lo, hi] of two numbers "
+                             f"(null for unlimited); got {_short(validity)}")
         validity = [(-math.inf if i == 0 else math.inf) if v is None else v for i, v in enumerate(validity)]
         unit = data.get("length_unit", length_unit)
-        prof = PolynomialProfile(tuple(data["coefficients"]), tuple(validity), unit, data.get("name", path.stem))
-        return prof.to_length_unit(length_unit) if unit != length_unit else prof
+        from ..units import LENGTH_UNITS
+
+        if not isinstance(unit, str) or unit not in LENGTH_UNITS:
+            raise ValueError(f"--profile {text!r}: 'length_unit' must be one of {', '.join(LENGTH_UNITS)}; "
+                             f"got {_short(unit)}")
+        name = data.get("name", path.stem)
+        if not isinstance(name, str):
+            raise ValueError(f"--profile {text!r}: 'name' must be a string; got {_short(name)}")
+        prof = PolynomialProfile(tuple(coeffs), tuple(validity), unit, name)
+        prof = prof.to_length_unit(length_unit) if unit != length_unit else prof
+        return restrict_validity(prof, lim, f"the validity {validity} of {text!r}")
+    if lim != math.inf:
+        raise ValueError(_MAX_AMPLITUDE_TABLE)
     try:
         prof = read_tabulated_profile(path)
     except NotADeltaRTable as exc:
@@ -302,6 +423,8 @@ def parse_profile(text: str, length_unit: str, max_amplitude: float | None = Non
     if is_file:
         return _file_profile(path, text, length_unit, lim)
     if "=" in text:
+        if lim != math.inf:
+            raise ValueError(_MAX_AMPLITUDE_TABLE)
         return _pair_profile(text, length_unit)
     if path.suffix.lower() in (".json", ".csv", ".txt", ".dat", ".prw", ".prr"):
         raise ValueError(f"--profile: file {text!r} not found")
@@ -323,7 +446,7 @@ def parse_profile(text: str, length_unit: str, max_amplitude: float | None = Non
         raise ValueError(f"{exc}; real wheel-rail pairs: wheel=NAME,rail=NAME (see --help)") from None
     if prof.length_unit != length_unit:
         prof = prof.to_length_unit(length_unit)
-    return prof
+    return restrict_validity(prof, lim, f"the validity interval of the built-in profile {text!r}")
 
 
 def profile_from_args(args, params: WheelsetParameters):
@@ -379,8 +502,11 @@ def flange_from_args(args, params, profile=None) -> tuple:
     could never touch, which is certainly not what was meant.
     """
     text = getattr(args, "flange", None)
-    if not text:
+    if text is None:
         return ()
+    if not text.strip():
+        raise ValueError("--flange: empty value; give CLEARANCE:STIFFNESS[:SERIES], e.g. --flange 0.03:2e5, "
+                         "or leave the option out")
     parts = text.split(":")
     if len(parts) not in (2, 3):
         raise ValueError(f"--flange expects CLEARANCE:STIFFNESS[:SERIES]; got {text!r}")
@@ -403,6 +529,18 @@ def add_output_options(parser, formats=("csv", "json", "table"), default="table"
     parser.add_argument("--force", action="store_true", help="allow --output to replace an existing file")
 
 
+def check_output_option(args) -> None:
+    """Refuse an empty ``--output`` (it would print to standard output) or an existing one without ``--force``, before any computing."""
+    out = getattr(args, "output", None)
+    if out is None:
+        return
+    if not out.strip():
+        raise ValueError("--output: empty file name; give a FILE, or leave the option out to print")
+    if Path(out).exists() and not getattr(args, "force", False):
+        raise FileExistsError(f"--output {out!r} exists; refusing to overwrite it (use --force to replace "
+                              "it, or choose another file)")
+
+
 def emit_result(result, args, note: str, table_columns) -> None:
     """Write ``result`` as csv/json/table (``args.format``) to stdout or ``args.output``.
 
@@ -412,6 +550,7 @@ def emit_result(result, args, note: str, table_columns) -> None:
     """
     from ..results import write_text_safely
 
+    check_output_option(args)
     if args.format == "csv":
         head, rest = result.to_csv().split("\n", 1)
         text = head + "\n" + f"# {note}\n" + rest
@@ -427,7 +566,7 @@ def emit_result(result, args, note: str, table_columns) -> None:
         cols = result.columns()
         print_table({k: cols[k] for k in table_columns}, result.units, buf)
         text = buf.getvalue()
-    if args.output:
+    if args.output is not None:
         write_text_safely(args.output, text, overwrite=args.force)
         print(f"wrote {args.output}", file=sys.stderr)
     else:

@@ -6,7 +6,7 @@ import dataclasses
 import re
 
 from ._choices import CONICITY_METHODS
-from ._common import add_output_options, emit_result, parse_amplitudes, parse_range
+from ._common import add_output_options, check_output_option, emit_result, parse_amplitudes, parse_range
 from .contact import add_geometry_options, contact_from_args
 from . import CLIError
 
@@ -41,6 +41,7 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
+    check_output_option(args)
     import numpy as np
 
     amps = parse_amplitudes(args.amplitudes)

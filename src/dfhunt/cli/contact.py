@@ -6,7 +6,7 @@ import math
 import re
 
 from ._choices import CONTACT_SETUP_DEFAULTS, LATERAL_REFERENCES
-from ._common import add_output_options, emit_result, load_checked_profile, parse_float, parse_range
+from ._common import add_output_options, check_output_option, emit_result, load_checked_profile, parse_float, parse_range
 
 DEFAULT_Y = "-8:8:0.1"
 CONTACT_COLUMNS = ("y", "delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle_left",
@@ -123,6 +123,7 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
+    check_output_option(args)
     y = parse_range(args.y, "--y")
     g = contact_from_args(args, y)
     jumps = ", ".join(f"{j['side']} {j['y_from']:g}->{j['y_to']:g} mm" for j in g.jumps) or "none"

@@ -6,6 +6,7 @@ import math
 
 from ._choices import APPENDIX_C_AMPLITUDES
 from ._common import (
+    check_output_option,
     add_conicity_df_option,
     add_flange_option,
     add_output_options,
@@ -48,6 +49,7 @@ def profile_note(profile) -> str:
 
 
 def run(args) -> int:
+    check_output_option(args)
     # option values first: a malformed number is refused before the model layers are imported
     amps = parse_amplitudes(args.amplitudes)
     from ..wheelset.closed_form import critical_speed_curve

@@ -32,6 +32,8 @@ LATERAL_REFERENCES = {
 ROLL_ITERATIONS = 40
 ROLL_TOLERANCE = 1e-12
 ROLL_STEP = 1e-7
+#: Largest length of a contact set-up (mm): a gauge or radius beyond 100 m is a unit slip.
+MAX_SETUP_LENGTH_MM = 1e5
 
 
 @dataclass(frozen=True)
@@ -93,6 +95,9 @@ class ContactSetup:
         for name in ("gauge", "gauge_depth", "flange_back_spacing", "measuring_distance",
                      "radius_right", "radius_left", "resolution", "jump_threshold"):
             object.__setattr__(self, name, check_positive(getattr(self, name), name, "mm"))
+            if getattr(self, name) > MAX_SETUP_LENGTH_MM:
+                raise ValueError(f"`{name}` = {getattr(self, name):g} mm is not a wheelset dimension (at "
+                                 f"most {MAX_SETUP_LENGTH_MM:g} mm); check the unit (mm).")
         object.__setattr__(self, "rail_inclination",
                            check_finite(self.rail_inclination, "rail_inclination", "rad"))
         object.__setattr__(self, "knife_edge_position",

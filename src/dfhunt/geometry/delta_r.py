@@ -156,6 +156,9 @@ def read_delta_r_table(path, *, unit: str = "mm", name: str | None = None) -> De
                 header_seen = True
                 continue
             raise ValueError(f"{path}: line {lineno} is not two numbers 'y, delta_r': {line[:60]!r}.")
+        if len(parts) > 2:
+            raise ValueError(f"{path}: line {lineno} has {len(parts)} columns; a Delta_r table has exactly "
+                             f"two, y and delta_r: {line[:60]!r}.")
         rows.append((float(parts[0]), float(parts[1])))
     if not rows:
         raise ValueError(f"{path}: no data rows found (expected two columns y, delta_r).")

@@ -380,6 +380,9 @@ def read_xy_profile(path, *, kind: str, unit: str = "mm", name: str | None = Non
             raise ValueError(
                 f"{path}: line {lineno} is not two numbers 'y z': {raw.strip()[:60]!r}."
             )
+        if len(parts) > 2:
+            raise ValueError(f"{path}: line {lineno} has {len(parts)} columns; a profile file has exactly "
+                             f"two, y and z: {raw.strip()[:60]!r}.")
         ys.append(float(parts[0].replace("D", "e").replace("d", "e")))
         zs.append(float(parts[1].replace("D", "e").replace("d", "e")))
     z = np.asarray(zs, dtype=float)
@@ -452,14 +455,25 @@ def read_simpack_profile(path, *, kind: str | None = None, name: str | None = No
         if v is None:
             return default
         try:
-            return float(v.replace("D", "e").replace("d", "e"))
+            x = float(v.replace("D", "e").replace("d", "e"))
         except ValueError:
             raise ValueError(f"{path}: setting {key} = {v!r} is not a number.") from None
+        if not math.isfinite(x):
+            raise ValueError(f"{path}: setting {key} = {v!r} is not a finite number.")
+        return x
+
+    def flag(key, default=0):
+        """An integer setting (a type or an on/off flag): a finite whole number."""
+        x = num(key, default)
+        if x != int(x):
+            raise ValueError(f"{path}: setting {key} = {settings[key]!r} must be a whole number "
+                             "(0 off, 1 on).")
+        return int(x)
 
     ftype = settings.get("header.type")
     file_kind = None
     if ftype is not None:
-        t = int(num("header.type", -1))
+        t = flag("header.type", -1)
         file_kind = _SIMPACK_TYPES.get(t)
         if file_kind is None:
             raise ValueError(f"{path}: header type = {ftype} is neither 0 (rail) nor 1 (wheel).")
@@ -482,12 +496,17 @@ def read_simpack_profile(path, *, kind: str | None = None, name: str | None = No
         raise ValueError(f"{path}: unit factors units.len.f / units.ang.f must be > 0.")
     sy, sz = num("shift.y", 0.0), num("shift.z", 0.0)
     if sy or sz:
-        y, z = y + sy, z + sz
+        with np.errstate(over="ignore", invalid="ignore"):  # checked below, with the unit factor
+            y, z = y + sy, z + sz
         notes.append(f"shift ({sy:g}, {sz:g})")
     rot = num("rotate", 0.0) / ang_f
+    if not math.isfinite(rot):
+        raise ValueError(f"{path}: rotate = {settings['rotate']!r} with units.ang.f = {ang_f:g} is not a "
+                         "finite angle.")
     if rot:
         c, s = math.cos(rot), math.sin(rot)
-        y, z = c * y - s * z, s * y + c * z
+        with np.errstate(over="ignore", invalid="ignore"):  # checked below, with the unit factor
+            y, z = c * y - s * z, s * y + c * z
         notes.append(f"rotate {rot:g} rad")
     for axis, arr_name in (("y", "y"), ("z", "z")):
         lo, hi = num(f"bound.{axis}.min", 1.0), num(f"bound.{axis}.max", 0.0)
@@ -496,20 +515,26 @@ def read_simpack_profile(path, *, kind: str | None = None, name: str | None = No
             keep = (arr >= lo) & (arr <= hi)
             y, z = y[keep], z[keep]
             notes.append(f"bound {axis} in [{lo:g}, {hi:g}]")
-    if int(num("mirror.y", 0)):
+    if flag("mirror.y"):
         y = -y
         notes.append("mirror.y")
-    if int(num("mirror.z", 0)):
+    if flag("mirror.z"):
         z = -z
         notes.append("mirror.z")
-    if int(num("inversion", 0)):
+    if flag("inversion"):
         y, z = y[::-1], z[::-1]
         notes.append("inversion")
     z = -z  # SIMPACK z points down
     notes.append("z turned upwards")
-    unit_mm = length_factor("m", "mm") / len_f
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+        unit_mm = length_factor("m", "mm") / len_f
+        y_mm, z_mm = y * unit_mm, z * unit_mm
+    if not (math.isfinite(unit_mm) and unit_mm > 0 and np.all(np.isfinite(y_mm)) and np.all(np.isfinite(z_mm))):
+        raise ValueError(f"{path}: the points are not finite millimetres after shift, rotate and the "
+                         f"unit factor units.len.f = {len_f:g} (user length units per metre: 1000 for "
+                         "mm, 1 for m); check those settings.")
     notes.append(f"lengths x {unit_mm:g} to mm (units.len.f = {len_f:g})")
-    return profile_from_points(y * unit_mm, z * unit_mm, kind=kind, unit="mm",
+    return profile_from_points(y_mm, z_mm, kind=kind, unit="mm",
                                name=name if name is not None else path.stem,
                                duplicates=duplicates, source=str(path), notes=tuple(notes))
 

@@ -30,7 +30,7 @@ import numpy as np
 
 from .._validation import as_amplitudes, check_kwargs
 from ..results import TabularResult, describe_blocks
-from .parameters import WheelsetParameters
+from .parameters import WheelsetParameters, check_params
 from .profile import PolynomialProfile
 from .report_df import DEFAULT_CONICITY_DF, effective_conicity, get_conicity_df, series_stiffness
 
@@ -451,7 +451,7 @@ def critical_speed_curve(params: WheelsetParameters, profile: PolynomialProfile,
     ((2, 3), [172.8, 269.1])
     """
     check_kwargs(kwargs, "critical_speed_curve")
-    p = params
+    p = check_params(params, "critical_speed_curve")
     if profile.length_unit != p.units.length:
         raise ValueError(
             f"profile length unit {profile.length_unit!r} differs from the parameters' "

@@ -60,7 +60,7 @@ from ..results import RecordResult, ResultCollection, describe_blocks, to_jsonab
 from .closed_form import critical_speed_curve
 from .creep import describe_creep
 from .creep_balance import creep_hunting_route, creep_method
-from .parameters import WheelsetParameters
+from .parameters import WheelsetParameters, check_params
 from .quasilinear import QuasiLinearWheelset
 from .report_df import DEFAULT_CONICITY_DF
 from .verdict import cycles_verdict
@@ -364,6 +364,7 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
     p = params
     L, T = p.units.length, p.units.time
     V = check_positive(speed, "speed", f"{L}/{T}")
+    check_params(p, "hunting_limit_cycles").check_scales(speed=V)
     problem = QuasiLinearWheelset(p, profile, conicity_df, lateral_blocks)
     route = check_choice(method, HUNTING_METHODS, "method")
     if not creep.is_linear:

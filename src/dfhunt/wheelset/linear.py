@@ -61,7 +61,7 @@ from .._validation import check_choice, check_finite, check_kwargs, check_positi
 from ..engine.roots import grouped_bracketed_roots
 from ..results import RecordResult, to_jsonable
 from .closed_form import hunting_condition
-from .parameters import WheelsetParameters
+from .parameters import WheelsetParameters, check_params
 from .plant import Wheelset
 from .report_df import series_stiffness
 
@@ -458,6 +458,7 @@ def linear_stability(params: WheelsetParameters, conicity=None, *, profile=None,
     [173.87, 184.16, 270.98]
     """
     check_kwargs(kwargs, "linear_stability")
+    check_params(params, "linear_stability")
     name = None
     if profile is not None:
         if conicity is not None:
@@ -503,6 +504,7 @@ def linear_stability(params: WheelsetParameters, conicity=None, *, profile=None,
             ka = check_finite(yaw_stiffness, "yaw_stiffness", params.unit_of("k_psi"))
         model = "section-3-cone" if np.all(np.asarray(kg) == 0.0) and np.all(np.asarray(ka) == 0.0) \
             else "quasi-linear"
+    params.check_scales(conicity=alpha)
     route = check_choice(method, LINEAR_METHODS, "method")
     V, omega = (np.asarray(x, dtype=float) for x in route(params, alpha, kg, ka))
     with np.errstate(invalid="ignore", divide="ignore"):

@@ -439,6 +439,7 @@ def periodic_orbit(params: WheelsetParameters, profile, speed: float, *, guess=N
     p = rigid_track(params)
     L, T = p.units.length, p.units.time
     V = check_positive(speed, "speed", f"{L}/{T}")
+    p.check_scales(speed=V)
     blocks = tuple(lateral_blocks)
     eq = WheelsetEquations(p, profile, blocks, creep)
     x, Tg, label = _as_guess(guess, p, profile, V, conicity_df, blocks, eq.creep)
@@ -507,6 +508,7 @@ def periodic_orbits(params: WheelsetParameters, profile, speed: float, *,
         variants = (get_conicity_df(conicity_df),)
     p = rigid_track(params)
     V = check_positive(speed, "speed", f"{p.units.length}/{p.units.time}")
+    p.check_scales(speed=V)
     blocks = tuple(lateral_blocks)
     creep = creep_model(creep)
     all_guesses = list(guesses or ())

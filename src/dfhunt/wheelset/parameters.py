@@ -38,12 +38,13 @@ import numpy as np
 
 from .._validation import check_choice, check_positive
 from ..units import SI, US_CUSTOMARY, UnitSystem, get_unit_system
+from .scales import DERIVED_SCALES, SCALE_LIMITS, check_scales, feasible_range
 
-__all__ = ["WheelsetParameters", "PRESETS", "get_preset", "available_presets", "GRAVITY_FT_S2"]
+__all__ = ["WheelsetParameters", "PRESETS", "get_preset", "available_presets", "GRAVITY_FT_S2",
+           "DERIVED_SCALES", "SCALE_LIMITS", "check_params"]
 
 #: Acceleration of gravity used by the report (ft/s^2): the axle load is W = 32.2 m.
 GRAVITY_FT_S2 = 32.2
-
 
 @dataclass(frozen=True)
 class WheelsetParameters:
@@ -142,6 +143,8 @@ class WheelsetParameters:
 
     def __post_init__(self):
         object.__setattr__(self, "units", get_unit_system(self.units))
+        if not isinstance(self.name, str):
+            raise ValueError(f"`name` must be a string (a label); got {self.name!r}.")
         shapes = {}
         for name in self.DIMENSIONS:
             unit = self.unit_of(name)
@@ -161,6 +164,33 @@ class WheelsetParameters:
                 f"{listed}. Use sweep() for values varied together and grid() for their product."
             ) from None
         object.__setattr__(self, "_shape", tuple(shape))
+        self.check_scales()
+
+    # -- derived quantities: the range in which the routes compute (:mod:`.scales`) ----------
+    def check_scales(self, *, speed=None, conicity=None, speed_name: str = "speed",
+                     conicity_name: str = "conicity") -> None:
+        """Check every derived quantity of :data:`~dfhunt.wheelset.scales.DERIVED_SCALES` against
+        :data:`~dfhunt.wheelset.scales.SCALE_LIMITS` (and the ``speed`` and ``conicity`` when given);
+        see :func:`dfhunt.wheelset.scales.check_scales`.
+
+        Examples
+        --------
+        >>> p = get_preset("garg-base")
+        >>> p.check_scales(speed=150.0, conicity=0.05)
+        >>> p.replace(l=1e200)  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        ValueError: `l` = 1e+200 ft is too large: ... l must lie in [3.00e-17, 3.00e+13] ft.
+        """
+        check_scales(self, speed=speed, conicity=conicity, speed_name=speed_name, conicity_name=conicity_name)
+
+    def speed_range(self) -> tuple[float, float]:
+        """``(lo, hi)`` speeds (length/time) at which every derived quantity is in range."""
+        return feasible_range(self, "V")
+
+    def conicity_range(self) -> tuple[float, float]:
+        """``(lo, hi)`` conicities (1) at which every derived quantity is in range."""
+        return feasible_range(self, "alpha")
 
     # -- equality (arrays compared by value) ---------------------------------
     def _key(self):
@@ -414,6 +444,14 @@ def _positive_array(value, name: str, unit: str, *, allow_inf: bool) -> np.ndarr
         )
     arr.flags.writeable = False
     return arr
+
+
+def check_params(params, func: str) -> WheelsetParameters:
+    """``params`` itself after checking it is a :class:`WheelsetParameters` (``TypeError`` otherwise)."""
+    if not isinstance(params, WheelsetParameters):
+        raise TypeError(f"{func}(): `params` must be a WheelsetParameters, e.g. get_preset('garg-base'); "
+                        f"got {type(params).__name__}.")
+    return params
 
 
 def _garg_base() -> WheelsetParameters:

@@ -143,6 +143,7 @@ class Wheelset:
         ``alpha`` (``delta_r_half = alpha y``) recovers :meth:`state_matrix`.
         """
         V = float(check_positive(speed, "speed", f"{self.params.units.length}/s"))
+        self.params.check_scales(speed=V)
         p = self.params
         A = self.state_matrix(V)
         B = np.zeros((4, 4))
@@ -168,6 +169,7 @@ class Wheelset:
         (negative-feedback convention of python-control's describing-function tools).
         """
         V = float(check_positive(speed, "speed", f"{self.params.units.length}/s"))
+        self.params.check_scales(speed=V)
         p = self.params
         A = self.state_matrix(V, 0.0, lateral_stiffness, yaw_stiffness)
         B = np.zeros((4, 1))

@@ -82,6 +82,9 @@ class PolynomialProfile:
     name: str = ""
 
     def __post_init__(self):
+        if isinstance(self.coefficients, (str, bytes)) or not hasattr(self.coefficients, "__iter__"):
+            raise ValueError(f"`coefficients` must be a sequence of numbers a_0, a_1, ...; got "
+                             f"{self.coefficients!r}.")
         coeffs = tuple(check_finite(c, f"coefficients[{i}]") for i, c in enumerate(self.coefficients))
         if not coeffs:
             raise ValueError("`coefficients` must hold at least a_0; got an empty sequence.")
@@ -98,7 +101,9 @@ class PolynomialProfile:
                 f"got ({lo}, {hi})."
             )
         object.__setattr__(self, "validity", (lo, hi))
-        if self.length_unit not in LENGTH_UNITS:
+        if not isinstance(self.name, str):
+            raise ValueError(f"`name` must be a string (a label); got {self.name!r}.")
+        if not isinstance(self.length_unit, str) or self.length_unit not in LENGTH_UNITS:
             raise ValueError(
                 f"`length_unit` must be one of {sorted(LENGTH_UNITS)}; got {self.length_unit!r}."
             )

@@ -25,7 +25,7 @@ import numpy as np
 
 from .._validation import as_amplitudes
 from ..engine.limit_cycles import ParametricPlant
-from .parameters import WheelsetParameters
+from .parameters import WheelsetParameters, check_params
 from .plant import Wheelset
 from .report_df import DEFAULT_CONICITY_DF, effective_conicity, get_conicity_df, series_stiffness
 
@@ -85,8 +85,12 @@ class QuasiLinearWheelset:
     lateral_blocks: tuple = ()
 
     def __post_init__(self):
+        check_params(self.params, type(self).__name__)
         self.params.require_single("the quasi-linear wheelset model")
         L = self.params.units.length
+        if not hasattr(self.profile, "length_unit"):
+            raise TypeError(f"{type(self).__name__}(): `profile` must be a wheel-rail profile (e.g. "
+                            f"get_profile('garg-conical-new')); got {type(self.profile).__name__}.")
         if self.profile.length_unit != L:
             raise ValueError(
                 f"profile length unit {self.profile.length_unit!r} differs from the parameters' "

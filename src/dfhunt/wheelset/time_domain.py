@@ -529,6 +529,7 @@ def simulate(params: WheelsetParameters, profile, speed: float, initial_state, t
     check_kwargs(kwargs, "simulate")
     L, T = params.units.length, params.units.time
     V = check_positive(speed, "speed", f"{L}/{T}")
+    params.check_scales(speed=V)
     span = np.atleast_1d(np.asarray(t_span, dtype=float))
     if span.size == 1:
         span = np.array([0.0, span[0]])
