@@ -26,18 +26,20 @@ found at one speed).
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import dataclasses
 import io
 import math
 import os
+import tempfile
 from typing import Any, ClassVar, Mapping
 
 import numpy as np
 
 __all__ = [
     "Result", "RecordResult", "TabularResult", "ResultCollection", "to_jsonable",
-    "write_text_safely", "describe_blocks", "describe_block", "describe_setting", "require_pandas",
+    "write_text_safely", "atomic_write", "describe_blocks", "describe_block", "describe_setting", "require_pandas",
     "REPR_MAX_LINES", "REPR_WIDTH",
 ]
 
@@ -138,11 +140,46 @@ def describe_setting(params=None, profile=None, blocks=()) -> str:
     return " / ".join(parts)
 
 
-def write_text_safely(path, text: str, *, overwrite: bool = False) -> str:
-    """Write ``text`` to ``path``; refuse to replace an existing file unless ``overwrite``.
+def atomic_write(path, writer, *, overwrite: bool = False, binary: bool = False) -> str:
+    """Write a file atomically: ``writer(fh)`` fills a temporary file that becomes ``path`` when complete.
 
-    Returns the path written.  Raises ``FileExistsError`` naming the file and
-    the way out (``overwrite=True`` / ``--force``).
+    The temporary file (``.<name>.<random>.part``) is in the same directory as
+    ``path``, so the final rename is atomic: a reader, a crash or an interruption
+    (``KeyboardInterrupt`` included) sees the old file or the complete new one,
+    never a truncated one; the temporary file is removed when ``writer`` fails.
+    Without ``overwrite`` an existing file is refused before anything is written,
+    and the final step cannot replace a file that appeared meanwhile (hard link,
+    where the file system supports it).
+
+    Parameters
+    ----------
+    path : str or path-like
+        Destination file.
+    writer : callable
+        ``writer(fh)`` writes the content to the open file object ``fh`` (text,
+        UTF-8, no newline translation; or binary with ``binary=True``).
+    overwrite : bool, default False
+        Replace an existing file.
+    binary : bool, default False
+        Open the temporary file in binary mode (figures).
+
+    Returns
+    -------
+    str
+        The path written.
+
+    Raises
+    ------
+    FileExistsError
+        ``path`` exists and ``overwrite`` is False (naming the way out).
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> d = tempfile.mkdtemp()
+    >>> p = atomic_write(os.path.join(d, "a.txt"), lambda fh: fh.write("done\\n"))
+    >>> open(p).read(), sorted(os.listdir(d))
+    ('done\\n', ['a.txt'])
     """
     path = os.fspath(path)
     if os.path.exists(path) and not overwrite:
@@ -150,9 +187,53 @@ def write_text_safely(path, text: str, *, overwrite: bool = False) -> str:
             f"{path!r} exists; refusing to overwrite it. Pass overwrite=True (CLI: --force) "
             "or choose another path."
         )
-    with open(path, "w", encoding="utf-8", newline="") as fh:
-        fh.write(text)
+    directory, name = os.path.split(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".part", dir=directory)
+    try:
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; a plain open() would not
+        mode = "wb" if binary else "w"
+        kw = {} if binary else {"encoding": "utf-8", "newline": ""}
+        with os.fdopen(fd, mode, **kw) as fh:
+            writer(fh)
+        if overwrite:
+            os.replace(tmp, path)
+        else:
+            _rename_no_clobber(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
     return path
+
+
+def _rename_no_clobber(tmp: str, path: str) -> None:
+    """Move ``tmp`` to ``path`` unless ``path`` exists (atomically where hard links work)."""
+    try:
+        os.link(tmp, path)
+    except FileExistsError:
+        raise FileExistsError(f"{path!r} appeared while it was being written; refusing to overwrite "
+                              "it. Pass overwrite=True (CLI: --force) or choose another path.") from None
+    except OSError:  # no hard links here (some network and FAT file systems)
+        if os.path.exists(path):
+            raise FileExistsError(f"{path!r} exists; refusing to overwrite it.") from None
+        os.replace(tmp, path)
+        return
+    os.unlink(tmp)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def write_text_safely(path, text: str, *, overwrite: bool = False) -> str:
+    """Write ``text`` to ``path`` atomically (:func:`atomic_write`); refuse to replace a file unless ``overwrite``.
+
+    Returns the path written.  Raises ``FileExistsError`` naming the file and
+    the way out (``overwrite=True`` / ``--force``).
+    """
+    return atomic_write(path, lambda fh: fh.write(text), overwrite=overwrite)
 
 
 def require_pandas(what: str = "to_pandas()"):

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import json
-import os
 import sys
-from pathlib import Path
 
 from ._choices import SPEED_METHODS
 from ._common import (
+    OutputDirectory,
     add_conicity_df_option,
     add_creep_option,
     add_flange_option,
@@ -20,7 +19,6 @@ from ._common import (
     params_from_args,
     parse_amplitudes,
     parse_range,
-    prepare_output_dir,
     profile_from_args,
 )
 
@@ -52,26 +50,38 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
+#: Most speeds of ``--speeds`` (the cycles at each are tabulated in summary.json);
+#: = dfhunt.wheelset.bifurcation.MAX_TABLE_SPEEDS (kept in step by a test).
+MAX_SPEEDS = 10_000
+
+
 def run(args) -> int:
     # option values first: a malformed number is refused before the model layers are imported
     amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
-    speeds = parse_range(args.speeds, "--speeds") if args.speeds else None
+    speeds = parse_range(args.speeds, "--speeds", max_points=MAX_SPEEDS) if args.speeds else None
     check_creep_option(args)
+    out_dir = OutputDirectory(args.out, args.force)  # checked now, created when the files are complete
     import numpy as np
 
     if speeds is not None and np.any(speeds <= 0):
         raise ValueError(f"--speeds: speeds must be > 0; got {args.speeds!r}")
     from ..results import describe_blocks, to_jsonable, write_text_safely
     from ..wheelset import bifurcation_diagram
+    from ..wheelset.quasilinear import QuasiLinearWheelset
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
 
     params = params_from_args(args)
     profile = profile_from_args(args, params)
     creep = creep_from_args(args)
-    out = Path(args.out)
-    prepare_output_dir(out, args.force)
     variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)
     blocks = flange_from_args(args, params, profile)
+    if speeds is not None:
+        params.check_scales(speed=speeds, speed_name="--speeds")
+    # the grid is checked before the progress lines start (the diagram checks it again)
+    grid = QuasiLinearWheelset(params, profile, variants[0], blocks).amplitude_grid(amps)
+    if grid[0] != 0.0:
+        raise ValueError(f"--amplitudes must start at 0 ({params.units.length}) so that the diagram "
+                         f"contains the Hopf point; got {grid[0]:g}")
     diagrams = []
     for v in variants:
         print(f"dfhunt bifurcation: {v} conicity DF ({args.method or 'default route'}; {creep.note}) ...",
@@ -79,36 +89,30 @@ def run(args) -> int:
         diagrams.append(bifurcation_diagram(params, profile, conicity_df=v, method=args.method,
                                             amplitudes=amps, speeds=speeds, lateral_blocks=blocks,
                                             creep=creep))
-    os.makedirs(out, exist_ok=True)
-    written = []
-    for d in diagrams:
-        path = out / f"branches_{d.conicity_df}.csv"
-        d.to_csv(path, overwrite=args.force)
-        written.append(path)
     summary = {d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}
     summary["lateral_blocks"] = describe_blocks(blocks)
     summary["creep"] = creep.to_dict()
-    path = out / "summary.json"
-    write_text_safely(path, json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n",
-                      overwrite=args.force)
-    written.append(path)
+    summary_text = json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n"
 
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7, 5))
-    for d in diagrams:
-        h = d.plot(ax=ax)
-    if not creep.is_linear:
-        ax.set_title(f"{ax.get_title()} ({creep.note})".strip(), fontsize=9)
-    path = out / "bifurcation.png"
-    if path.exists() and not args.force:
-        raise FileExistsError(f"{str(path)!r} exists; pass --force to replace it")
-    h.savefig(path, overwrite=True)
-    plt.close(fig)
-    written.append(path)
+    # every file goes into a staging directory, moved into --out only when all are complete
+    with out_dir.writing() as stage:
+        for d in diagrams:
+            d.to_csv(stage / f"branches_{d.conicity_df}.csv")
+        write_text_safely(stage / "summary.json", summary_text)
+        fig, ax = plt.subplots(figsize=(7, 5))
+        try:
+            for d in diagrams:
+                h = d.plot(ax=ax)
+            if not creep.is_linear:
+                ax.set_title(f"{ax.get_title()} ({creep.note})".strip(), fontsize=9)
+            h.savefig(stage / "bifurcation.png")
+        finally:
+            plt.close(fig)
     for d in diagrams:
         L, T = params.units.length, params.units.time
         folds = ", ".join(f"{f.kind} {f.speed:.4f} {L}/{T} at Y = {f.amplitude:.5g} {L}" for f in d.folds)
@@ -122,6 +126,6 @@ def run(args) -> int:
                   f"{r['description']}")
         for row in d.speed_table:
             print(f"  V = {row['speed']:g} {L}/{T}: {row['verdict']}")
-    for p in written:
+    for p in out_dir.written:
         print(f"wrote {p}", file=sys.stderr)
     return 0

@@ -15,7 +15,7 @@ import os
 from ._choices import APPENDIX_C_AMPLITUDES
 from ._common import (
     DEFAULT_PRESET,
-    prepare_output_dir,
+    OutputDirectory,
     add_flange_option,
     flange_from_args,
     DEFAULT_PROFILE,
@@ -62,6 +62,7 @@ def run(args) -> int:
     # option values first: a malformed number is refused before the model layers are imported
     amps = parse_amplitudes(args.amplitudes)
     alpha = parse_float(args.conicity, "--conicity")
+    out_dir = OutputDirectory(args.out, args.force)  # checked now, created when the files are complete
     import numpy as np
 
     from ..results import describe_blocks, to_jsonable, write_text_safely
@@ -73,7 +74,6 @@ def run(args) -> int:
 
     params = params_from_args(args)
     profile = profile_from_args(args, params)
-    out = prepare_output_dir(args.out, args.force)
 
     L, T = params.units.length, params.units.time
     summary_lines: list[str] = []  # printed once every file is written: a closed pipe loses no file
@@ -148,11 +148,6 @@ def run(args) -> int:
                   f"{profile.max_amplitude:g} {L}")
         reference = (ref_y, ref_v)
 
-    written = []
-    for v, c in curves.items():
-        path = out / f"curve_{v}.csv"
-        c.to_csv(path, overwrite=True)
-        written.append(path)
     summary = {
         "parameters": params.to_dict(),
         "profile": profile.to_dict(),
@@ -165,9 +160,7 @@ def run(args) -> int:
                    for v, c in curves.items()},
         "units": {"speed": f"{L}/{T}", "amplitude": L, "frequency": f"rad/{T}"},
     }
-    path = out / "summary.json"
-    write_text_safely(path, json.dumps(to_jsonable(summary), indent=2) + "\n", overwrite=True)
-    written.append(path)
+    summary_text = json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n"
 
     # Figures on a fine grid inside the validity interval (plus the table's rows).
     top = min(float(amps.max()), profile.max_amplitude) if np.isfinite(profile.max_amplitude) else float(amps.max())
@@ -192,21 +185,27 @@ def run(args) -> int:
     if hopf.valid[0]:
         marks = ((0.0, float(hopf.V_cr[0]), f"curve at Y1 → 0 = the profile's Hopf speed (with its "
                                             f"gravitational stiffness): {hopf.V_cr[0]:.3f} {L}/{T}"),)
-    for q in FIGURES:
-        fig, ax = plt.subplots(figsize=(7, 4.5))
-        ref = None
-        if reference is not None:
-            ok = APPENDIX_C["Y"] <= profile.max_amplitude
-            ref = (APPENDIX_C["Y"][ok], APPENDIX_C[ref_cols[q]][ok])
-        extra = {"levels": levels, "marks": marks} if q == "V_cr" else {}
-        h = critical_speed_plot(fine_curves, q, ax=ax, reference=ref,
-                                reference_label="report Appendix C (printed)", show_invalid=False,
-                                **extra)
-        path = out / f"{q}.png"
-        h.savefig(path, overwrite=True)
-        plt.close(fig)
-        written.append(path)
+    # every file goes into a staging directory, moved into --out only when all are complete
+    with out_dir.writing() as stage:
+        for v, c in curves.items():
+            c.to_csv(stage / f"curve_{v}.csv")
+        write_text_safely(stage / "summary.json", summary_text)
+        for q in FIGURES:
+            fig, ax = plt.subplots(figsize=(7, 4.5))
+            ref = None
+            if reference is not None:
+                ok = APPENDIX_C["Y"] <= profile.max_amplitude
+                ref = (APPENDIX_C["Y"][ok], APPENDIX_C[ref_cols[q]][ok])
+            extra = {"levels": levels, "marks": marks} if q == "V_cr" else {}
+            try:
+                h = critical_speed_plot(fine_curves, q, ax=ax, reference=ref,
+                                        reference_label="report Appendix C (printed)", show_invalid=False,
+                                        **extra)
+                h.savefig(stage / f"{q}.png")
+            finally:
+                plt.close(fig)
+    order = [f"curve_{v}.csv" for v in curves] + ["summary.json"] + [f"{q}.png" for q in FIGURES]
     say()
-    say(f"wrote {len(written)} files to {out}/: " + ", ".join(p.name for p in written))
+    say(f"wrote {len(out_dir.written)} files to {out_dir.path}/: " + ", ".join(order))
     print("\n".join(summary_lines))
     return 0

@@ -93,18 +93,25 @@ class PlotHandle(control.ControlPlot):
         return [a for idx in np.ndindex(self.lines.shape) for a in self.lines[idx]]
 
     def savefig(self, path, *, overwrite: bool = False, **kwargs):
-        """Save the figure to ``path``; refuses to replace an existing file unless ``overwrite``.
+        """Save the figure to ``path`` atomically; refuses to replace an existing file unless ``overwrite``.
 
         ``dpi`` defaults to :data:`SAVEFIG_DPI` and ``bbox_inches`` to ``'tight'``; other
-        keywords go to :meth:`matplotlib.figure.Figure.savefig`.  Returns ``path``.
+        keywords go to :meth:`matplotlib.figure.Figure.savefig`.  The image is written under
+        a temporary name beside ``path`` and renamed when complete
+        (:func:`dfhunt.results.atomic_write`), so an interrupted save leaves no truncated
+        file; the format is ``format=`` or the file name's suffix.  Returns ``path``.
         """
-        if os.path.exists(path) and not overwrite:
-            raise FileExistsError(
-                f"{os.fspath(path)!r} exists; refusing to overwrite it (pass overwrite=True)."
-            )
+        from ..results import atomic_write
+
         kwargs.setdefault("dpi", SAVEFIG_DPI)
         kwargs.setdefault("bbox_inches", "tight")
-        self.figure.savefig(path, **kwargs)
+        fmt = kwargs.pop("format", None) or os.path.splitext(os.fspath(path))[1][1:].lower() or None
+        if fmt is None:
+            import matplotlib
+
+            fmt = matplotlib.rcParams["savefig.format"]
+        atomic_write(path, lambda fh: self.figure.savefig(fh, format=fmt, **kwargs), overwrite=overwrite,
+                     binary=True)
         return path
 
     def __repr__(self):
