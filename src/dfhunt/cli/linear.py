@@ -41,15 +41,16 @@ def run(args) -> int:
     if args.profile is None:
         alpha = parse_float(args.conicity if args.conicity is not None else str(DEFAULT_CONICITY),
                             "--conicity")
-    from ..wheelset.linear import LINEAR_METHODS, linear_stability
+    from ..wheelset.linear import linear_cross_check
     from ._common import profile_from_args
 
     params = params_from_args(args)
+    # every route, refused when they disagree: a number the cross-check contradicts is never printed
     if args.profile is not None:
         profile = profile_from_args(args, params)
-        results = {m: linear_stability(params, profile=profile, method=m) for m in LINEAR_METHODS}
+        results, _ = linear_cross_check(params, profile=profile)
     else:
-        results = {m: linear_stability(params, alpha, method=m) for m in LINEAR_METHODS}
+        results, _ = linear_cross_check(params, alpha)
     r = results[args.method]
     if args.json:
         data = r.to_dict()
@@ -69,7 +70,7 @@ def run(args) -> int:
     print(f"linear critical speed     {r.critical_speed:.3f} {u['critical_speed']}")
     print(f"oscillation frequency     {r.oscillation_frequency:.3f} {u['oscillation_frequency']}  (imaginary eigenvalue at the boundary)")
     print(f"kinematic frequency V/beta {r.kinematic_frequency:.3f} {u['kinematic_frequency']}")
-    print(f"routes agree to           {spread / r.critical_speed:.1e} (relative; {', '.join(LINEAR_METHODS)})")
+    print(f"routes agree to           {spread / r.critical_speed:.1e} (relative; {', '.join(results)})")
     if args.profile is None:
         print("(the other linear model: `dfhunt linear --profile cone:ALPHA` adds the cone's own "
               "gravitational stiffnesses K_g, K_a)")

@@ -68,7 +68,7 @@ def run(args) -> int:
     from ..results import describe_blocks, to_jsonable, write_text_safely
     from ..wheelset.appendix_c import APPENDIX_C
     from ..wheelset.closed_form import critical_speed_curve
-    from ..wheelset.linear import LINEAR_METHODS, linear_stability
+    from ..wheelset.linear import linear_cross_check, linear_stability
     from ..wheelset.profile import PolynomialProfile
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
 
@@ -81,7 +81,7 @@ def run(args) -> int:
     def say(text: str = "") -> None:
         summary_lines.append(text)
 
-    lin = {m: linear_stability(params, alpha, method=m) for m in LINEAR_METHODS}
+    lin, spread = linear_cross_check(params, alpha)  # refused when the routes disagree
     lin0 = lin["eigenvalues"]
     cone_lin = linear_stability(params, profile=PolynomialProfile.cone(alpha, length_unit=L))
     flange = flange_from_args(args, params, profile)
@@ -99,7 +99,6 @@ def run(args) -> int:
     if lin0.stable_at_all_speeds:
         say("  stable at every speed")
     else:
-        spread = max(abs(r.critical_speed - lin0.critical_speed) for r in lin.values()) / lin0.critical_speed
         say(f"  critical speed        {lin0.critical_speed:10.3f} {L}/{T}")
         say(f"  oscillation frequency {lin0.oscillation_frequency:10.3f} rad/{T}   (imaginary eigenvalue)")
         say(f"  kinematic frequency   {lin0.kinematic_frequency:10.3f} rad/{T}   (V_cr / beta)")

@@ -89,8 +89,16 @@ def _foreign_df(obj, amplitude):
     A = as_amplitudes(amplitude, "amplitude")
     flat = A.ravel()
     out = np.empty(flat.shape, dtype=complex)
-    for i, a in enumerate(flat):
-        out[i] = complex(obj.describing_function(float(a)))
+    with np.errstate(all="ignore"):  # a NaN/inf answer is refused below, naming the amplitude
+        for i, a in enumerate(flat):
+            out[i] = complex(obj.describing_function(float(a)))
+    bad = ~np.isfinite(out)
+    if bad.any():
+        a = float(flat[np.argmax(bad)])
+        raise ValueError(
+            f"{type(obj).__name__}.describing_function({a!r}) returned {complex(out[np.argmax(bad)])!r}: the amplitude "
+            f"is outside the domain where python-control's formula for this nonlinearity is defined (for "
+            "a relay with hysteresis, A must exceed the hysteresis half-width); restrict the amplitudes.")
     return out.reshape(A.shape)
 
 

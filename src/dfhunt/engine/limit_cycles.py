@@ -37,12 +37,13 @@ design* (1968), ch. 2 (harmonic balance, Loeb's criterion).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from typing import Mapping
 
 import numpy as np
 
-from .._validation import as_amplitudes, check_kwargs, check_positive
+from .._validation import as_amplitudes, check_int, check_kwargs, check_positive
 from ..results import RecordResult, ResultCollection
 from .evaluator import DescribingFunctionEvaluator
 from .loci import NyquistLoci, nyquist_loci
@@ -51,7 +52,7 @@ from .plant import ParametricPlant
 __all__ = [
     "ParametricPlant", "LimitCycle", "LimitCycles", "find_limit_cycles",
     "LIMIT_CYCLE_AMPLITUDE_POINTS", "DEFAULT_OMEGA_POINTS", "RESIDUAL_TOL",
-    "HARMONIC_BALANCE_MAX_ITERATIONS", "HARMONIC_BALANCE_FD_REL_STEP",
+    "HARMONIC_BALANCE_MAX_ITERATIONS", "HARMONIC_BALANCE_FD_REL_STEP", "GRID_CHUNK_ELEMENTS",
 ]
 
 #: Points of the default (log-spaced) amplitude grid of find_limit_cycles for a block that
@@ -80,6 +81,10 @@ HARMONIC_BALANCE_MAX_ITERATIONS = 60
 HARMONIC_BALANCE_FD_REL_STEP = 6e-6
 #: Two refined cycles closer than this (relative, in A and omega) are the same cycle.
 DEDUP_REL = 1e-7
+#: Grid nodes (amplitudes x frequencies) evaluated at once when searching for winding cells: the
+#: grid is processed in slices of about this many nodes (16 MB per complex array), so memory is
+#: bounded whatever the grid sizes.
+GRID_CHUNK_ELEMENTS = 1_000_000
 
 
 # ----------------------------------------------------------------------------
@@ -234,16 +239,63 @@ def _default_omega(plant: ParametricPlant, amplitudes) -> np.ndarray:
 # ----------------------------------------------------------------------------
 # the solver
 # ----------------------------------------------------------------------------
-def _grid_parts(plant, A, w):
-    """``num, den`` on the (A, omega) grid as matrix products with the powers of ``j omega``."""
+def _grid_parts(polys, rows, n_rows, w):
+    """``num, den`` on the grid rows ``rows`` (a slice) as matrix products with the powers of ``j omega``.
+
+    ``polys`` are the plant's coefficient arrays on the whole amplitude grid (``(k,)``
+    or ``(nA, k)``), computed once; ``n_rows`` is the number of rows in the slice.
+    """
     s = 1j * w
     out = []
-    for c in plant.polynomials(A):
-        c = np.asarray(c, dtype=float)
+    for c in polys:
+        c = c.reshape(-1, c.shape[-1])
+        c = c if c.shape[0] == 1 else c[rows]
         powers = s[:, None] ** np.arange(c.shape[-1] - 1, -1, -1)  # (nw, k)
-        v = c.reshape(-1, c.shape[-1]) @ powers.T                   # (1 or nA, nw)
-        out.append(np.broadcast_to(v, (A.size, w.size)))
+        out.append(np.broadcast_to(c @ powers.T, (n_rows, w.size)))   # (1 or rows, nw)
     return out
+
+
+def _candidates(plant, df, A, w):
+    """Grid cells around which ``F = den + num N`` winds, and grid nodes where ``F = 0``.
+
+    The grid is processed in slices of about :data:`GRID_CHUNK_ELEMENTS` nodes (rows of
+    amplitudes overlapping by one), so memory stays bounded whatever the grid; ``N`` of
+    a frequency-independent block and the plant's coefficients are computed once for
+    all amplitudes (a numeric block resolves its map once).
+
+    Returns
+    -------
+    i, j : ndarray of int
+        Lower-left node indices (amplitude, frequency) of the winding cells.
+    zi, zj : ndarray of int
+        Nodes where ``F`` vanishes exactly.
+    """
+    polys = [np.asarray(c, dtype=float) for c in plant.polynomials(A)]
+    N_all = None if df.frequency_dependent else np.asarray(df.evaluate(A), dtype=complex).reshape(A.size)
+    rows = max(2, GRID_CHUNK_ELEMENTS // max(w.size, 1))
+    found_i, found_j, zero_i, zero_j = [], [], [], []
+    start = 0
+    while start < A.size - 1:
+        stop = min(start + rows, A.size)
+        sl = slice(start, stop)
+        num, den = _grid_parts(polys, sl, stop - start, w)
+        N = N_all[sl, None] if N_all is not None else df.evaluate(A[sl, None], w[None, :])
+        F = den + num * N
+        wind = _winding_cells(F)
+        # cells touching a node where N is undefined (NaN from a scalar third-party block) are
+        # outside the block's domain: no intersection can be claimed there
+        bad = ~np.isfinite(F)
+        wind[bad[:-1, :-1] | bad[1:, :-1] | bad[:-1, 1:] | bad[1:, 1:]] = 0
+        i, j = np.nonzero(wind != 0)
+        found_i.append(i + start)
+        found_j.append(j)
+        zi, zj = np.nonzero(F == 0)  # exact zeros on nodes; the overlapping last row is the next slice's
+        keep = (zi < stop - start - 1) | (stop == A.size)
+        zero_i.append(zi[keep] + start)
+        zero_j.append(zj[keep])
+        start = stop - 1
+    cat = lambda parts: np.concatenate(parts) if parts else np.zeros(0, dtype=int)  # noqa: E731
+    return cat(found_i), cat(found_j), cat(zero_i), cat(zero_j)
 
 
 def _winding_cells(F):
@@ -268,8 +320,14 @@ class _Residual:
         return 1.0 + G * N, G, N
 
 
-def _newton(res: _Residual, df, A, w, tol, maxiter):
-    """Vectorized damped Newton on (A, omega); returns A, w, |r|, loeb, converged."""
+def _newton(res: _Residual, df, A, w, tol, maxiter, box):
+    """Vectorized damped Newton on (A, omega) inside ``box = (A_lo, A_hi, w_lo, w_hi)``.
+
+    Returns A, w, |r|, loeb, converged.  A step that would leave the box (the searched
+    region) is halved like one that does not decrease ``|r|``: a cycle is never
+    reported outside the grids the caller asked for.
+    """
+    a_lo, a_hi, w_lo, w_hi = box
     A = np.array(A, dtype=float)
     w = np.array(w, dtype=float)
     r = res(A, w)[0]
@@ -301,6 +359,7 @@ def _newton(res: _Residual, df, A, w, tol, maxiter):
             tryA = A + step * dA
             tryw = w + step * dw
             okdom = np.isfinite(tryA) & np.isfinite(tryw) & (tryw > 0)
+            okdom &= (tryA >= a_lo) & (tryA <= a_hi) & (tryw >= w_lo) & (tryw <= w_hi)
             okdom &= df.in_domain(np.where(okdom, tryA, A)) & (tryA > 0)
             with np.errstate(invalid="ignore", divide="ignore"):
                 tr = np.where(okdom, res(np.where(okdom, tryA, A), np.where(okdom, tryw, w))[0], np.inf)
@@ -373,6 +432,7 @@ def find_limit_cycles(G, block, amplitudes=None, omega=None, *, tol: float = RES
     """
     check_kwargs(kwargs, "find_limit_cycles")
     tol = check_positive(tol, "tol")
+    maxiter = check_int(maxiter, "maxiter", minimum=1)
     plant = G if isinstance(G, ParametricPlant) else ParametricPlant.from_lti(G)
     df = DescribingFunctionEvaluator(block)
     if amplitudes is None:
@@ -396,24 +456,16 @@ def find_limit_cycles(G, block, amplitudes=None, omega=None, *, tol: float = RES
             )
     w = np.unique(w)
 
-    # 1-2: the entire function F = den + num N on the grid, winding numbers per cell
-    num, den = _grid_parts(plant, A, w)
-    N = df.evaluate(A[:, None], w[None, :])
-    F = den + num * N
-    wind = _winding_cells(F)
-    # cells touching a node where N is undefined (NaN from a scalar third-party block) are
-    # outside the block's domain: no intersection can be claimed there
-    bad = ~np.isfinite(F)
-    wind[bad[:-1, :-1] | bad[1:, :-1] | bad[:-1, 1:] | bad[1:, 1:]] = 0
-    i, j = np.nonzero(wind != 0)
-    zi, zj = np.nonzero(F == 0)  # exact zeros on nodes
+    # 1-2: the entire function F = den + num N on the grid, winding numbers per cell (in slices)
+    i, j, zi, zj = _candidates(plant, df, A, w)
     cA = np.concatenate([0.5 * (A[i] + A[i + 1]), A[zi]])
     cw = np.concatenate([np.sqrt(w[j] * w[j + 1]), w[zj]])
 
     res = _Residual(plant, df)
+    box = (A[0], A[-1], w[0], w[-1])  # Newton stays inside the searched region
     cycles, unconverged = [], []
     if cA.size:
-        rA, rw, rabs, loeb, conv = _newton(res, df, cA, cw, tol, maxiter)
+        rA, rw, rabs, loeb, conv = _newton(res, df, cA, cw, tol, maxiter, box)
         # a start at the cell centre can sit on a flat piece of N (e.g. below a saturation's
         # knee, where dN/dA = 0): retry those from the cell's four corners
         nc = i.size
@@ -425,7 +477,7 @@ def find_limit_cycles(G, block, amplitudes=None, omega=None, *, tol: float = RES
             owner = np.tile(bad, 4)
             keep = df.in_domain(sA) & (sA > 0)
             if np.any(keep):
-                qA, qw, _, qloeb, qconv = _newton(res, df, sA[keep], sw[keep], tol, maxiter)
+                qA, qw, _, qloeb, qconv = _newton(res, df, sA[keep], sw[keep], tol, maxiter, box)
                 for o, a, b, lb, ok in zip(owner[keep], qA, qw, qloeb, qconv):
                     if ok and not conv[o]:
                         rA[o], rw[o], loeb[o], conv[o] = a, b, lb, True
@@ -447,6 +499,12 @@ def find_limit_cycles(G, block, amplitudes=None, omega=None, *, tol: float = RES
                     residual=float(abs(r[n])), loeb=float(loeb[k]), gain=complex(Nv[n]),
                     plant_response=complex(Gv[n]),
                 ))
+    if unconverged:
+        warnings.warn(
+            f"find_limit_cycles: {len(unconverged)} of {cA.size} candidate cells did not converge to "
+            f"|1 + G N| <= {tol:g} inside the searched region (amplitudes {A[0]:g} .. {A[-1]:g}, omega "
+            f"{w[0]:g} .. {w[-1]:g}); they are listed in .unconverged and cycles may be missing there "
+            "(refine or widen the grids, or raise maxiter)", RuntimeWarning, stacklevel=2)
     units = {"amplitude": "block input", "frequency": "rad/time", "stable": "", "residual": "1",
              "loeb": "1/(amplitude rad/time)", "gain": "block output/input"}
     loci = nyquist_loci(plant, block, A, w, cycle_amplitude=[c.amplitude for c in cycles],

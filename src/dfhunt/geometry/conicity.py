@@ -452,7 +452,15 @@ def equivalent_conicity(delta_r, amplitudes, method: str = "en15302", *, r0: flo
     r0 = check_positive(r0, "r0", unit)
     e = check_positive(e, "e", unit)
     A = as_amplitudes(amplitudes, "amplitudes", unit)
-    tan_ge, y_min, y_max, bias, reasons, shape, notes = impl(table, A)
+    with np.errstate(over="ignore", invalid="ignore"):  # overflowing rows are flagged just below
+        tan_ge, y_min, y_max, bias, reasons, shape, notes = impl(table, A)
+    # a valid row has finite numbers: a table of huge Delta_r can overflow the quadrature
+    overflow = (reasons == "") & ~(np.isfinite(tan_ge) & np.isfinite(y_min) & np.isfinite(y_max)).ravel()
+    if overflow.any():
+        reasons = np.where(overflow, "the conicity overflowed: |Delta_r| up to "
+                           f"{float(np.max(np.abs(table.delta_r))):.3g} {unit} is not a wheel-rail geometry",
+                           reasons)
+        tan_ge = np.where(overflow.reshape(tan_ge.shape), np.nan, tan_ge)
     with np.errstate(divide="ignore", invalid="ignore"):
         lam = np.where(tan_ge == 0, np.inf, 2.0 * math.pi * np.sqrt(r0 * e / tan_ge))
     valid = (reasons == "")

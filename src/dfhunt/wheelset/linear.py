@@ -66,7 +66,8 @@ from .plant import Wheelset
 from .report_df import series_stiffness
 
 __all__ = ["LinearStability", "linear_stability", "LINEAR_METHODS", "LINEAR_MODELS", "spectral_abscissa",
-           "hurwitz_stable", "hurwitz_margin", "hurwitz_frequency", "profile_linearisation"]
+           "hurwitz_stable", "hurwitz_margin", "hurwitz_frequency", "profile_linearisation",
+           "linear_cross_check", "LINEAR_ROUTES_RTOL"]
 
 #: The linear models a :class:`LinearStability` can describe: key -> what it is.
 LINEAR_MODELS = {
@@ -81,6 +82,9 @@ LINEAR_MODELS = {
 
 #: Relative tolerance of the eigenvalue route's root finding.
 EIGEN_XTOL_REL = 1e-14
+#: Relative agreement of the three routes' critical speeds required by :func:`linear_cross_check`
+#: (they agree to ~1e-12 on real wheelsets; far beyond it the model is ill-conditioned).
+LINEAR_ROUTES_RTOL = 1e-6
 #: Speed grid (as multiples of the closed-form estimate) that brackets the crossing.
 EIGEN_BRACKET_FACTORS = np.geomspace(1e-3, 1e3, 61)
 #: Iterations allowed to the eigenvalue route's root refinement.
@@ -545,3 +549,55 @@ def _checked_array(value, name, unit, *, positive=False):
         need = "finite and > 0" if positive else "finite"
         raise ValueError(f"`{name}` must be {need} ({unit}); got {bad!r}.")
     return arr
+
+
+def linear_cross_check(params: WheelsetParameters, conicity=None, *, rtol: float = LINEAR_ROUTES_RTOL,
+                       **kwargs):
+    """Every route of :data:`LINEAR_METHODS`, refused unless their critical speeds agree to ``rtol``.
+
+    ``conicity`` and the keyword arguments (``profile=``, ``lateral_stiffness=``, ...) are
+    those of :func:`linear_stability`; a family is checked member by member.
+
+    Returns
+    -------
+    results : dict of LinearStability
+        By route name.
+    spread : float
+        ``max |V_i - V_j| / V`` over the routes (0 when all are stable at every speed).
+
+    Raises
+    ------
+    ValueError
+        The routes disagree beyond ``rtol`` (or some find a critical speed and others
+        none): the model is ill-conditioned for these parameters and no number is
+        trustworthy; the message lists each route's answer.
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset.parameters import get_preset
+    >>> results, spread = linear_cross_check(get_preset("garg-base"), 0.05)
+    >>> sorted(results), spread < 1e-10
+    (['closed-form', 'eigenvalues', 'routh-hurwitz'], True)
+    """
+    results = {m: linear_stability(params, conicity, method=m, **kwargs) for m in LINEAR_METHODS}
+    V = np.stack([np.asarray(r.critical_speed, dtype=float) for r in results.values()])  # (route, ...)
+    none = np.all(np.isinf(V), axis=0)  # every route: stable at every speed
+    with np.errstate(invalid="ignore"):
+        each = np.where(none, 0.0, np.where(np.all(np.isfinite(V), axis=0),
+                                            np.ptp(V, axis=0) / np.min(V, axis=0), np.inf))
+    spread = float(np.max(each))
+    if not spread <= rtol:
+        worst = np.unravel_index(int(np.argmax(each)), np.shape(each))
+        u = next(iter(results.values())).units["critical_speed"]
+
+        def answer(v):
+            return "stable at every speed" if math.isinf(v) else f"{v:.4g} {u}"
+
+        member = f" for member {tuple(int(i) for i in worst)}" if np.ndim(each) else ""
+        answers = ", ".join(f"{m} {answer(float(V[k][worst]))}" for k, m in enumerate(results))
+        raise ValueError(
+            f"the linear-stability routes disagree{member} ({answers}; relative spread {spread:.1e}, more than "
+            f"{rtol:g}): the model is ill-conditioned for these parameters, so no critical speed is "
+            "reported; check for parameters many decades apart from the others (e.g. a creep "
+            "coefficient near zero)")
+    return results, spread
