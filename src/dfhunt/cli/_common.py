@@ -169,29 +169,38 @@ def emit_result(result, args, note: str, table_columns) -> None:
     JSON carries the note as ``"note"``; the table prints it as a comment line.
     An existing ``--output`` file is replaced only with ``--force``.
     """
-    from ..results import write_text_safely
+    from ..results import atomic_write
 
     check_output_option(args)
     if args.format == "csv":
-        head, rest = result.to_csv().split("\n", 1)
-        text = head + "\n" + f"# {note}\n" + rest
+        text = result.to_csv()
+        cut = text.index("\n") + 1
+        # the note goes after the units line; written piecewise (a large table is not copied twice)
+        pieces = (lambda: (text[:cut], f"# {note}\n", text[cut:]))
     elif args.format == "json":
         buf = io.StringIO()
         data = result.to_dict()
         data["note"] = note
         print_json(data, buf)
         text = buf.getvalue()
+        pieces = (lambda: (text,))
     else:
         buf = io.StringIO()
         buf.write(f"# {note}\n")
         cols = result.columns()
         print_table({k: cols[k] for k in table_columns}, result.units, buf)
         text = buf.getvalue()
+        pieces = (lambda: (text,))
+
+    def write(fh):
+        for piece in pieces():
+            fh.write(piece)
+
     if args.output is not None:
-        write_text_safely(args.output, text, overwrite=args.force)
+        atomic_write(args.output, write, overwrite=args.force)
         print(f"wrote {args.output}", file=sys.stderr)
     else:
-        sys.stdout.write(text)
+        write(sys.stdout)
 
 
 def add_conicity_df_option(parser, *, default: str = "report", allow_both: bool = False,

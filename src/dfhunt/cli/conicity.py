@@ -7,7 +7,7 @@ import re
 
 from ._choices import CONICITY_METHODS
 from ._common import add_output_options, check_output_option, emit_result, parse_amplitudes, parse_range
-from .contact import add_geometry_options, contact_from_args
+from .contact import MAX_CONTACT_POINTS, add_geometry_options, contact_from_args
 from . import CLIError
 
 DEFAULT_AMPLITUDES = "1:7.5:0.1"
@@ -57,7 +57,8 @@ def run(args) -> int:
         source = f"Delta_r table {args.delta_r}"
         kw = {}
     elif args.wheel and args.rail:
-        g = contact_from_args(args, parse_range(CONTACT_Y if args.y is None else args.y, "--y"))
+        g = contact_from_args(args, parse_range(CONTACT_Y if args.y is None else args.y, "--y",
+                                                max_points=MAX_CONTACT_POINTS))
         table = g.delta_r_table()
         source = f"contact of {g.wheel_right} on {g.rail_right} (gauge {g.setup.gauge:g} mm)"
         kw = {"r0": 0.5 * (g.setup.radius_right + g.setup.radius_left),

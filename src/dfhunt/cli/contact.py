@@ -9,6 +9,9 @@ from ._choices import CONTACT_SETUP_DEFAULTS, LATERAL_REFERENCES
 from ._common import add_output_options, check_output_option, emit_result, load_checked_profile, parse_float, parse_range
 
 DEFAULT_Y = "-8:8:0.1"
+#: Most lateral displacements of ``--y``: the rigid contact scans the whole wheel profile for
+#: each (about 1.7 ms per displacement here, so 100,000 take about 3 minutes).
+MAX_CONTACT_POINTS = 100_000
 CONTACT_COLUMNS = ("y", "delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle_left",
                  "y_wheel_right", "y_wheel_left", "valid", "reason")
 
@@ -124,7 +127,7 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     check_output_option(args)
-    y = parse_range(args.y, "--y")
+    y = parse_range(args.y, "--y", max_points=MAX_CONTACT_POINTS)
     g = contact_from_args(args, y)
     jumps = ", ".join(f"{j['side']} {j['y_from']:g}->{j['y_to']:g} mm" for j in g.jumps) or "none"
     note = (f"wheel {g.wheel_right}/{g.wheel_left} on rail {g.rail_right}; gauge {g.setup.gauge:g} mm; "

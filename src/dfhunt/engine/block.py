@@ -17,7 +17,7 @@ import numpy as np
 
 from .._validation import as_amplitudes
 from ..results import to_jsonable
-from .numeric import DF_METHODS, numeric_sidf
+from .numeric import DF_METHODS, in_chunks, numeric_sidf
 from .resolve import resolve_map
 
 __all__ = ["Block", "FunctionBlock", "as_block"]
@@ -421,8 +421,8 @@ class Block(control.DescribingFunctionNonlinearity):
         if pos.any():
             ap = a[pos]
             wp = None if W is None else W.ravel()[pos]
-            if closed is not None:
-                val = np.asarray(closed(ap, wp if self.frequency_dependent else None))
+            if closed is not None:  # elementwise: in chunks, so memory does not grow with len(A)
+                val = in_chunks(lambda a, w: closed(a, w if self.frequency_dependent else None), ap, wp)
                 if val.shape != ap.shape:
                     val = np.broadcast_to(val, ap.shape)
             else:

@@ -23,7 +23,27 @@ from .errors import BlockEvaluationError
 from .quadrature import static_sidf
 from .resolve import map_scale, resolve_map
 
-__all__ = ["DF_METHODS", "numeric_sidf", "first_harmonic"]
+__all__ = ["DF_METHODS", "numeric_sidf", "first_harmonic", "AMPLITUDE_CHUNK", "in_chunks"]
+
+#: Amplitudes evaluated at once by a closed form or on the full-cycle paths (memory and
+#: frequency-dependent blocks): larger arrays are processed in chunks of this size, each
+#: vectorized, so the peak memory does not grow with the number of amplitudes.  (Static maps
+#: are chunked by samples, :data:`dfhunt.engine.quadrature.CHUNK_SAMPLES`, after one resolution.)
+AMPLITUDE_CHUNK = 10_000
+
+
+def in_chunks(fn, A, omega=None, size: int = AMPLITUDE_CHUNK):
+    """``fn(A, omega)`` evaluated on chunks of at most ``size`` amplitudes, concatenated.
+
+    ``A`` and ``omega`` (or None) are 1-D arrays of the same length; ``fn`` must return
+    one value per amplitude, independent of the others (a describing function is).
+    """
+    if A.size <= size:
+        return np.asarray(fn(A, omega))
+    parts = [np.asarray(fn(A[k:k + size], None if omega is None else omega[k:k + size]))
+             for k in range(0, A.size, size)]  # chunks of amplitudes, each vectorized
+    return np.concatenate([np.broadcast_to(p, (min(size, A.size - k),))
+                           for p, k in zip(parts, range(0, A.size, size))])
 
 #: Ways of computing ``N(A)``: 'auto' uses a block's closed form when it has one,
 #: 'closed_form' insists on it, 'numeric' always integrates (the cross-check route).
@@ -73,9 +93,9 @@ def first_harmonic(block, A, omega):
     [3.0]
     """
     if block.frequency_dependent:
-        return rate_sidf(block, A, omega)
+        return in_chunks(lambda a, w: rate_sidf(block, a, w), A, omega)
     if block.memory:
-        return memory_sidf(block, A, omega)
+        return in_chunks(lambda a, w: memory_sidf(block, a, w), A, omega)
     amax = float(A.max())
 
     def f_odd(x):

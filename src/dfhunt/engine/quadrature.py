@@ -32,11 +32,16 @@ __all__ = [
     "gauss_nodes_for_degree",
     "GAUSS_BASE_NODES",
     "GAUSS_NODES_PER_DEGREE",
+    "CHUNK_SAMPLES",
 ]
 
 #: Gauss-Legendre nodes per theta-segment: base + per_degree * (Chebyshev degree of the map).
 GAUSS_BASE_NODES = 10
 GAUSS_NODES_PER_DEGREE = 2
+#: Most map samples evaluated at once by :func:`static_sidf` (8 MB per float array): amplitudes
+#: are processed in chunks of ``CHUNK_SAMPLES // (samples per amplitude)``, about 1e4 for a
+#: smooth map, so the peak memory does not grow with the number of amplitudes.
+CHUNK_SAMPLES = 1 << 20
 
 
 def gauss_nodes_for_degree(degree: int) -> int:
@@ -99,11 +104,26 @@ def static_sidf(f_odd, A, resolved: ResolvedMap, gauss_nodes=None, on_nonfinite=
     # keep piece edges below max(A) (and the one closing the range)
     inner = edges[(edges > 0) & (edges < amax)]
     xk = np.concatenate([[0.0], inner, [amax]])
+    nodes = _piece_nodes(resolved, xk, gauss_nodes)
+    # amplitudes in chunks of at most CHUNK_SAMPLES map samples (an amplitude samples every
+    # piece below it at most once): memory is bounded whatever the number of amplitudes, and
+    # each amplitude's arithmetic is the same in any chunk, so the result does not depend on it
+    per_amplitude = int(nodes.sum()) + nodes.size + 1
+    step = max(1, CHUNK_SAMPLES // per_amplitude)
+    if A.size <= step:
+        return _static_sidf_chunk(f_odd, A, xk, nodes, on_nonfinite, cycle_mean)
+    out = np.empty(A.size)
+    for k in range(0, A.size, step):  # chunks of amplitudes, each vectorized
+        out[k:k + step] = _static_sidf_chunk(f_odd, A[k:k + step], xk, nodes, on_nonfinite, cycle_mean)
+    return out
+
+
+def _static_sidf_chunk(f_odd, A, xk, nodes, on_nonfinite, cycle_mean):
+    """:func:`static_sidf` on one chunk of amplitudes, with the pieces ``xk`` and their rules ``nodes``."""
     s = np.minimum(xk[None, :] / A[:, None], 1.0)
     th = np.arcsin(s)
     th[:, -1] = 0.5 * np.pi
     h = np.diff(th, axis=1)
-    nodes = _piece_nodes(resolved, xk, gauss_nodes)
     ia, jp = np.nonzero(h > 0)
     total = np.zeros(A.size)
     for n in np.unique(nodes[jp]):

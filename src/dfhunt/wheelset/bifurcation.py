@@ -31,7 +31,7 @@ from .speed_at_amplitude import SPEED_BRACKET_FACTORS, SPEED_METHODS
 from .verdict import centre_stability, regime_ranges, stability_verdict
 
 __all__ = ["Fold", "BifurcationDiagram", "bifurcation_diagram", "FOLD_SLOPE_REL_STEP",
-           "DIAGRAM_FOLD_XTOL_REL"]
+           "DIAGRAM_FOLD_XTOL_REL", "MAX_TABLE_SPEEDS", "TABLE_CHUNK_ROOTS"]
 
 #: Step of the central difference of ``V(Y)`` whose root locates a fold, as a fraction of
 #: the amplitude grid's span.
@@ -39,6 +39,10 @@ FOLD_SLOPE_REL_STEP = 1e-6
 #: Relative amplitude tolerance of the folds of the describing-function diagram (the exact
 #: orbits' fold, :func:`~dfhunt.wheelset.speed_branch.fold_orbit`, has its own).
 DIAGRAM_FOLD_XTOL_REL = 1e-10
+#: Most requested speeds (``speeds=``) of one diagram; the cycles at each are tabulated.
+MAX_TABLE_SPEEDS = 10_000
+#: Brackets refined at once when locating the cycles at the requested speeds.
+TABLE_CHUNK_ROOTS = 20_000
 
 
 #: Routes computing a whole parameter family at once: name -> function(params, profile, *,
@@ -271,6 +275,9 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
         S = np.asarray(speeds, dtype=float).ravel()
         if S.size == 0 or not np.all(np.isfinite(S)) or np.any(S <= 0):
             raise ValueError(f"`speeds` must hold finite speeds > 0 ({L}/{T}); got {speeds!r}.")
+        if S.size > MAX_TABLE_SPEEDS:
+            raise ValueError(f"`speeds` holds {S.size:,} speeds, more than the {MAX_TABLE_SPEEDS:,} whose "
+                             "cycles are tabulated (MAX_TABLE_SPEEDS); use a coarser grid.")
     V, W, valid, reason = route(problem, Y)
     valid = np.asarray(valid, dtype=bool) & np.isfinite(V)
     V = np.where(valid, V, np.nan)
@@ -357,20 +364,40 @@ def _with_verdicts(d: BifurcationDiagram, limit: float) -> tuple:
 
 
 def _speed_table(problem, route, Y, V, valid, S):
-    """Cycles at each speed of ``S``: all sign changes of ``V(Y) - S_k`` refined at once."""
-    f = V[None, :] - S[:, None]
-    ok = valid[None, :-1] & valid[None, 1:]
-    sk, i = np.nonzero(ok & (np.sign(f[:, :-1]) * np.sign(f[:, 1:]) < 0))
-    rows = [{"speed": float(v), "amplitude": [], "frequency": [], "stable": []} for v in S]
-    if sk.size:
-        target = S[sk]
-        y = bracketed_roots(lambda yy: route(problem, yy)[0] - target, Y[i], Y[i + 1],
-                            f[sk, i], f[sk, i + 1])
+    """Cycles at each speed of ``S``: every crossing of ``V(Y) = S_k``, refined.
+
+    A cycle at speed ``S_k`` lies in the amplitude interval ``[Y_i, Y_i+1]`` when ``S_k``
+    is strictly between ``V(Y_i)`` and ``V(Y_i+1)``: with the speeds sorted, each interval's
+    speeds are found by binary search, so the work and memory grow with the number of
+    crossings, not with speeds x amplitudes.  The brackets are refined in chunks of
+    :data:`TABLE_CHUNK_ROOTS`.
+    """
+    ok = np.nonzero(valid[:-1] & valid[1:])[0]
+    lo_v = np.minimum(V[ok], V[ok + 1])
+    hi_v = np.maximum(V[ok], V[ok + 1])
+    order = np.argsort(S, kind="stable")
+    Ss = S[order]
+    first = np.searchsorted(Ss, lo_v, side="right")   # S > min(V_i, V_i+1)
+    last = np.searchsorted(Ss, hi_v, side="left")     # S < max(V_i, V_i+1)
+    count = np.maximum(last - first, 0)
+    i = np.repeat(ok, count)
+    offsets = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+    sk = order[np.repeat(first, count) + offsets]
+    amp = [[] for _ in S]
+    freq = [[] for _ in S]
+    stab = [[] for _ in S]
+    for k in range(0, sk.size, TABLE_CHUNK_ROOTS):  # chunks of brackets, each refined at once
+        s_c, i_c = sk[k:k + TABLE_CHUNK_ROOTS], i[k:k + TABLE_CHUNK_ROOTS]
+        target = S[s_c]
+        f_lo, f_hi = V[i_c] - target, V[i_c + 1] - target
+        y = bracketed_roots(lambda yy, t=target: route(problem, yy)[0] - t, Y[i_c], Y[i_c + 1], f_lo, f_hi)
         w = route(problem, y)[1]
-        order = np.lexsort((y, sk))
-        for k in order:  # bookkeeping over the (few) cycles found
-            r = rows[sk[k]]
-            r["amplitude"].append(float(y[k]))
-            r["frequency"].append(float(w[k]))
-            r["stable"].append(bool(f[sk[k], i[k] + 1] > f[sk[k], i[k]]))
-    return tuple(rows)
+        up = f_hi > f_lo
+        # brackets come in amplitude order, so each speed's cycles stay ascending across chunks
+        for n in np.lexsort((y, s_c)).tolist():  # bookkeeping over the cycles found
+            j = s_c[n]
+            amp[j].append(float(y[n]))
+            freq[j].append(float(w[n]))
+            stab[j].append(bool(up[n]))
+    return tuple({"speed": float(v), "amplitude": a, "frequency": f, "stable": st}
+                 for v, a, f, st in zip(S.tolist(), amp, freq, stab))
