@@ -50,14 +50,9 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-<<<<<<< HEAD
 #: Most speeds of ``--speeds`` (the cycles at each are tabulated in summary.json);
 #: = dfhunt.wheelset.bifurcation.MAX_TABLE_SPEEDS (kept in step by a test).
 MAX_SPEEDS = 10_000
-=======
-#: Most speeds of ``--speeds`` (the cycles at each are tabulated in summary.json).
-MAX_SPEEDS = 10_000  # = dfhunt.wheelset.bifurcation.MAX_TABLE_SPEEDS (kept in step by a test)
->>>>>>> 8ad3934 (Bounded memory and time: the static SIDF is integrated in chunks of CHUNK_SAMPLES map samples after one resolution (bitwise the same result), closed forms and full-cycle paths in chunks of AMPLITUDE_CHUNK amplitudes; the bifurcation speed table finds crossings by binary search (work ~ crossings, not speeds x amplitudes) and refines them in chunks; caps: 10,000 --speeds, 100,000 contact --y points; CSV output written piecewise)
 
 
 def run(args) -> int:
