@@ -35,6 +35,13 @@ def as_amplitudes(amplitude, name: str = "amplitude", unit: str = "", *, allow_z
         )
     if not allow_zero and arr.size and np.any(arr == 0):
         raise ValueError(f"`{name}` must be > 0{u}; got 0.")
+    tiny = np.finfo(float).tiny
+    if arr.size and np.any((arr > 0) & (arr < tiny)):
+        bad = arr[(arr > 0) & (arr < tiny)].ravel()[0]
+        raise ValueError(
+            f"`{name}` {bad!r}{u} is below the smallest normal float {tiny:.3g}: it has lost its "
+            "precision, and so would every number computed from it; use 0 or a larger value."
+        )
     return arr
 
 

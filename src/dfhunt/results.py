@@ -188,6 +188,9 @@ def atomic_write(path, writer, *, overwrite: bool = False, binary: bool = False)
             "or choose another path."
         )
     directory, name = os.path.split(os.path.abspath(path))
+    if not os.path.isdir(directory):
+        raise FileNotFoundError(f"cannot write {path!r}: its directory {directory!r} does not exist; "
+                                "create it first or choose another path.")
     fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".part", dir=directory)
     try:
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; a plain open() would not

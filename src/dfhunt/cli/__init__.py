@@ -173,6 +173,28 @@ def main(argv=None) -> int:
         0 on success, 2 for a user error, 1 for an internal error, 130 when
         interrupted, 141 when standard output was closed (see the module docstring).
     """
+    status = _main(argv)
+    if argv is None:
+        _ignore_late_interrupts()
+    return status
+
+
+def _ignore_late_interrupts() -> None:
+    """The command is over (its output complete): a SIGINT now, while the interpreter shuts down,
+    would only turn a finished run into a traceback and exit status -2, so it is ignored.
+
+    Only for the ``dfhunt`` process itself (``main()`` reading ``sys.argv``): a caller running
+    ``main([...])`` in its own process keeps its SIGINT handling.
+    """
+    import signal
+    import threading
+
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _main(argv=None) -> int:
+    """:func:`main` without the end-of-run SIGINT guard."""
     caught: list = []  # warnings recorded while the command ran
     try:
         try:

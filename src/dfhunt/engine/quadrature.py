@@ -56,7 +56,7 @@ def _piece_nodes(resolved: ResolvedMap, xk, gauss_nodes):
     edges, degrees = resolved.edges, resolved.degrees
     span = edges[-1] - edges[0]
     deg = np.where(np.diff(edges) > NARROW_PIECE_FRACTION * span, degrees, 0)  # kink holders: any rule
-    mid = 0.5 * (xk[:-1] + xk[1:])
+    mid = 0.5 * xk[:-1] + 0.5 * xk[1:]
     idx = np.clip(np.searchsorted(edges, mid, side="right") - 1, 0, deg.size - 1)
     return GAUSS_BASE_NODES + GAUSS_NODES_PER_DEGREE * deg[idx]
 
@@ -107,7 +107,8 @@ def static_sidf(f_odd, A, resolved: ResolvedMap, gauss_nodes=None, on_nonfinite=
     nodes = _piece_nodes(resolved, xk, gauss_nodes)
     # amplitudes in chunks of at most CHUNK_SAMPLES map samples (an amplitude samples every
     # piece below it at most once): memory is bounded whatever the number of amplitudes, and
-    # each amplitude's arithmetic is the same in any chunk, so the result does not depend on it
+    # each amplitude's segments and rules are the same in any chunk, so the result depends on the
+    # chunking only through rounding (BLAS may sum a row's Gauss nodes in another order: ~1 ulp)
     per_amplitude = int(nodes.sum()) + nodes.size + 1
     step = max(1, CHUNK_SAMPLES // per_amplitude)
     if A.size <= step:
@@ -134,7 +135,8 @@ def _static_sidf_chunk(f_odd, A, xk, nodes, on_nonfinite, cycle_mean):
         t = th[i, j][:, None] + hh[:, None] * u
         st = np.sin(t)
         x = A[i][:, None] * st
-        y = np.asarray(f_odd(x), dtype=float)
+        with np.errstate(all="ignore"):  # a non-finite output is refused just below, naming x and A
+            y = np.asarray(f_odd(x), dtype=float)
         if not np.all(np.isfinite(y)):
             bad = ~np.isfinite(y)
             k = i[np.nonzero(bad.any(axis=1))[0][0]]

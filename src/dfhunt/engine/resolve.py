@@ -127,10 +127,11 @@ class ResolvedMap:
 def _cheb_fit(f, a, b, n):
     """Sample f at Chebyshev points on each [a_i, b_i]; return samples, coefficients, x."""
     xs, T = chebyshev_rule(n)
-    mid = 0.5 * (a + b)
-    half = 0.5 * (b - a)
+    mid = 0.5 * a + 0.5 * b  # = 0.5 (a + b) exactly, without overflow near the float maximum
+    half = 0.5 * b - 0.5 * a
     x = mid[:, None] + half[:, None] * xs[None, ::-1]  # ascending
-    y = np.asarray(f(x), dtype=float)
+    with np.errstate(all="ignore"):  # a non-finite output is refused by the caller, which says where
+        y = np.asarray(f(x), dtype=float)
     if y.shape != x.shape:
         raise ValueError(
             f"the map returned shape {y.shape} for an input of shape {x.shape}; a block map "
@@ -266,7 +267,7 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
     # a piece that never resolved (a jump) is collapsed to its midpoint
     if S.any():
         keep_piece = ~S
-        mids = 0.5 * (A[S] + B[S])
+        mids = 0.5 * A[S] + 0.5 * B[S]
         singular.extend(mids.tolist())
         new_edges = np.concatenate([A[keep_piece], B[keep_piece], mids])
         edges = np.unique(new_edges)
@@ -275,13 +276,13 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
     edges, D = _merge(f, edges, D, protected, rtol, hi - lo, VSCALE_FLOOR * vmax)
     # narrow pieces left after merging hold a kink: report their midpoints
     narrow = np.diff(edges) <= NARROW_PIECE_FRACTION * (hi - lo)
-    singular.extend((0.5 * (edges[:-1] + edges[1:]))[narrow].tolist())
+    singular.extend((0.5 * edges[:-1] + 0.5 * edges[1:])[narrow].tolist())
     return ResolvedMap(edges, D, np.unique(np.array(singular, dtype=float)), first_c, certified)
 
 
 def _degrees_on(edges, A, B, D):
     """Degree of each new piece [edges_i, edges_i+1]: the degree of the old piece holding its middle."""
-    mid = 0.5 * (edges[:-1] + edges[1:])
+    mid = 0.5 * edges[:-1] + 0.5 * edges[1:]
     idx = np.clip(np.searchsorted(A, mid, side="right") - 1, 0, D.size - 1)
     return D[idx]
 
@@ -345,8 +346,9 @@ def map_scale(f, amax, on_nonfinite):
     ``on_nonfinite(x)`` is called with the offending inputs when ``f`` returns NaN/inf (it must raise).
     Used as ``resolve_map(scale=...)`` for the odd or even part of ``f``.
     """
-    x = np.linspace(-amax, amax, SCALE_SAMPLES)
-    y = np.asarray(f(x), dtype=float)
+    x = amax * np.linspace(-1.0, 1.0, SCALE_SAMPLES)  # no overflow of 2 amax near the float maximum
+    with np.errstate(all="ignore"):  # a non-finite output is refused just below
+        y = np.asarray(f(x), dtype=float)
     if not np.all(np.isfinite(y)):
         on_nonfinite(x[~np.isfinite(y)])
     return float(np.max(np.abs(y)))

@@ -91,7 +91,8 @@ class EquivalentConicity(TabularResult):
     wavelength : ndarray
         Kinematic wavelength ``lambda`` (length unit) for ``r0``, ``e``
         (``'en15302'``: from the integral; ``'harmonic'``: Klingel's formula
-        with the harmonic conicity).
+        with the harmonic conicity); ``inf`` where ``tan gamma_e <= 0`` (no kinematic
+        oscillation), NaN where ``valid`` is False.
     y_min, y_max : ndarray
         Extremes of the wheelset's lateral cycle (length unit).
     bias : ndarray
@@ -462,7 +463,9 @@ def equivalent_conicity(delta_r, amplitudes, method: str = "en15302", *, r0: flo
                            reasons)
         tan_ge = np.where(overflow.reshape(tan_ge.shape), np.nan, tan_ge)
     with np.errstate(divide="ignore", invalid="ignore"):
-        lam = np.where(tan_ge == 0, np.inf, 2.0 * math.pi * np.sqrt(r0 * e / tan_ge))
+        # no kinematic oscillation when tan_ge <= 0 (a neutral band, or a harmonic conicity of a
+        # Delta_r that falls with y): the wavelength is infinite, never NaN
+        lam = np.where(tan_ge <= 0, np.inf, 2.0 * math.pi * np.sqrt(r0 * e / np.where(tan_ge > 0, tan_ge, np.nan)))
     valid = (reasons == "")
     return EquivalentConicity(
         amplitude=A, conicity=tan_ge.reshape(shape), wavelength=lam.reshape(shape),

@@ -189,20 +189,22 @@ def closed_form_columns(p: WheelsetParameters, profile, Y, conicity_df, lateral_
         ``reason``), all of the broadcast shape.
     """
     shape = np.broadcast_shapes(p.shape, Y.shape)
-    alpha_e = np.asarray(effective_conicity(profile, Y, conicity_df), dtype=float)
-    K_g = _series(_gravity_df(profile, "gravitational_stiffness_df", Y, p.W, p.l), p.k_track)
-    extra = np.zeros_like(Y)
-    for blk in lateral_blocks:
-        extra = extra + np.real(np.asarray(blk.describing_function(Y)))
-    K_a = _gravity_df(profile, "yaw_gravitational_stiffness_df", Y, p.W, p.l)
-    hc = hunting_condition(p, alpha_e, K_g + extra, K_a)
-    beta = hc["beta"]
-    with np.errstate(invalid="ignore", divide="ignore"):
+    # rows where a quantity overflows (an amplitude far outside the profile, say) are flagged
+    # invalid below, so numpy's warnings about them are silenced here
+    with np.errstate(all="ignore"):
+        alpha_e = np.asarray(effective_conicity(profile, Y, conicity_df), dtype=float)
+        K_g = _series(_gravity_df(profile, "gravitational_stiffness_df", Y, p.W, p.l), p.k_track)
+        extra = np.zeros_like(Y)
+        for blk in lateral_blocks:
+            extra = extra + np.real(np.asarray(blk.describing_function(Y)))
+        K_a = _gravity_df(profile, "yaw_gravitational_stiffness_df", Y, p.W, p.l)
+        hc = hunting_condition(p, alpha_e, K_g + extra, K_a)
+        beta = hc["beta"]
         psi = np.sqrt(((K_g + extra + p.k_y) - p.m * hc["w_k2"]) ** 2 + (2.0 * p.f_L / beta) ** 2) / (
             2.0 * p.f_L) * Y
         xi_T = np.sqrt((alpha_e * Y / p.r0) ** 2 + (psi * p.l / beta) ** 2)
         xi_L = np.sqrt((Y / beta) ** 2 + psi**2)
-    F_g = profile.gravitational_force(Y, p.W, p.l)
+        F_g = profile.gravitational_force(Y, p.W, p.l)
 
     L = p.units.length
     reason = _reasons(shape, [
@@ -212,6 +214,11 @@ def closed_form_columns(p: WheelsetParameters, profile, Y, conicity_df, lateral_
         (hc["w_g2"] < 0, "negative squared frequency omega_g^2 (k_y + K_g* < 0)"),
         (~(hc["w_k2"] > 0), "negative squared frequency omega_k^2: no stability boundary"),
     ])
+    computed = (alpha_e, beta, K_g, extra, K_a, hc["critical_speed"], hc["omega_k"], hc["frequency"], psi,
+                xi_T, xi_L, F_g)
+    finite = np.logical_and.reduce([_broadcast(np.isfinite(np.asarray(a, dtype=float)), shape) for a in computed])
+    reason = np.where((reason == "") & ~finite, "a quantity overflowed at this amplitude (non-finite result)",
+                      reason)
 
     def full(x):
         return _broadcast(np.asarray(x), shape)
