@@ -32,11 +32,16 @@ __all__ = [
     "gauss_nodes_for_degree",
     "GAUSS_BASE_NODES",
     "GAUSS_NODES_PER_DEGREE",
+    "CHUNK_SAMPLES",
 ]
 
 #: Gauss-Legendre nodes per theta-segment: base + per_degree * (Chebyshev degree of the map).
 GAUSS_BASE_NODES = 10
 GAUSS_NODES_PER_DEGREE = 2
+#: Most map samples evaluated at once by :func:`static_sidf` (8 MB per float array): amplitudes
+#: are processed in chunks of ``CHUNK_SAMPLES // (samples per amplitude)``, about 1e4 for a
+#: smooth map, so the peak memory does not grow with the number of amplitudes.
+CHUNK_SAMPLES = 1 << 20
 
 
 def gauss_nodes_for_degree(degree: int) -> int:
@@ -51,7 +56,7 @@ def _piece_nodes(resolved: ResolvedMap, xk, gauss_nodes):
     edges, degrees = resolved.edges, resolved.degrees
     span = edges[-1] - edges[0]
     deg = np.where(np.diff(edges) > NARROW_PIECE_FRACTION * span, degrees, 0)  # kink holders: any rule
-    mid = 0.5 * (xk[:-1] + xk[1:])
+    mid = 0.5 * xk[:-1] + 0.5 * xk[1:]
     idx = np.clip(np.searchsorted(edges, mid, side="right") - 1, 0, deg.size - 1)
     return GAUSS_BASE_NODES + GAUSS_NODES_PER_DEGREE * deg[idx]
 
@@ -99,11 +104,27 @@ def static_sidf(f_odd, A, resolved: ResolvedMap, gauss_nodes=None, on_nonfinite=
     # keep piece edges below max(A) (and the one closing the range)
     inner = edges[(edges > 0) & (edges < amax)]
     xk = np.concatenate([[0.0], inner, [amax]])
+    nodes = _piece_nodes(resolved, xk, gauss_nodes)
+    # amplitudes in chunks of at most CHUNK_SAMPLES map samples (an amplitude samples every
+    # piece below it at most once): memory is bounded whatever the number of amplitudes, and
+    # each amplitude's segments and rules are the same in any chunk, so the result depends on the
+    # chunking only through rounding (BLAS may sum a row's Gauss nodes in another order: ~1 ulp)
+    per_amplitude = int(nodes.sum()) + nodes.size + 1
+    step = max(1, CHUNK_SAMPLES // per_amplitude)
+    if A.size <= step:
+        return _static_sidf_chunk(f_odd, A, xk, nodes, on_nonfinite, cycle_mean)
+    out = np.empty(A.size)
+    for k in range(0, A.size, step):  # chunks of amplitudes, each vectorized
+        out[k:k + step] = _static_sidf_chunk(f_odd, A[k:k + step], xk, nodes, on_nonfinite, cycle_mean)
+    return out
+
+
+def _static_sidf_chunk(f_odd, A, xk, nodes, on_nonfinite, cycle_mean):
+    """:func:`static_sidf` on one chunk of amplitudes, with the pieces ``xk`` and their rules ``nodes``."""
     s = np.minimum(xk[None, :] / A[:, None], 1.0)
     th = np.arcsin(s)
     th[:, -1] = 0.5 * np.pi
     h = np.diff(th, axis=1)
-    nodes = _piece_nodes(resolved, xk, gauss_nodes)
     ia, jp = np.nonzero(h > 0)
     total = np.zeros(A.size)
     for n in np.unique(nodes[jp]):
@@ -114,7 +135,8 @@ def static_sidf(f_odd, A, resolved: ResolvedMap, gauss_nodes=None, on_nonfinite=
         t = th[i, j][:, None] + hh[:, None] * u
         st = np.sin(t)
         x = A[i][:, None] * st
-        y = np.asarray(f_odd(x), dtype=float)
+        with np.errstate(all="ignore"):  # a non-finite output is refused just below, naming x and A
+            y = np.asarray(f_odd(x), dtype=float)
         if not np.all(np.isfinite(y)):
             bad = ~np.isfinite(y)
             k = i[np.nonzero(bad.any(axis=1))[0][0]]
