@@ -98,7 +98,8 @@ def run(args) -> int:
     import numpy as np
 
     from ..studies.parameter_studies import ROW_KEYS, parameter_study
-    from ._common import parse_amplitudes, prepare_output_dir
+    from ._common import parse_amplitudes
+    from ._outdir import OutputDirectory
 
     params = params_from_args(args)
     profile = profile_from_args(args, params)
@@ -112,36 +113,35 @@ def run(args) -> int:
         raise ValueError(f"--vary gives {size} parameter sets; at most {MAX_MEMBERS} per call")
     amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
     blocks = flange_from_args(args, params, profile)
-    out = prepare_output_dir(args.out, args.force) if args.out else None
+    out_dir = OutputDirectory(args.out, args.force) if args.out else None  # checked now, written at the end
     if args.method != "closed-form" and size > 1:
         print(f"dfhunt study: {size} bifurcation diagrams by {args.method} ...", file=sys.stderr)
     study = parameter_study(params, profile, vary, grid=args.grid, conicity_df=args.conicity_df,
                             method=args.method, amplitudes=amps, lateral_blocks=blocks)
     data = study.to_dict()
-    if out is not None:
-        from ..results import write_text_safely
-
-        written = [out / "study.csv", out / "curves.csv", out / "study.json"]
-        study.to_csv(written[0], overwrite=args.force)
-        study.curves_to_csv(written[1], overwrite=args.force)
+    if out_dir is not None:
         import json
 
-        from ..results import to_jsonable
-
-        write_text_safely(written[2], json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n",
-                          overwrite=args.force)
         import matplotlib
+
+        from ..results import to_jsonable, write_text_safely
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        for name, draw in (("family.png", study.plot), ("peaks.png", study.plot_peaks)):
-            fig, ax = plt.subplots(figsize=(7.5, 5))
-            h = draw(ax=ax)
-            h.savefig(out / name, overwrite=args.force)
-            plt.close(fig)
-            written.append(out / name)
-        for path in written:
+        # every file goes into a staging directory, moved into --out only when all are complete
+        with out_dir.writing() as stage:
+            study.to_csv(stage / "study.csv")
+            study.curves_to_csv(stage / "curves.csv")
+            write_text_safely(stage / "study.json",
+                              json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n")
+            for name, draw in (("family.png", study.plot), ("peaks.png", study.plot_peaks)):
+                fig, ax = plt.subplots(figsize=(7.5, 5))
+                try:
+                    draw(ax=ax).savefig(stage / name)
+                finally:
+                    plt.close(fig)
+        for path in out_dir.written:
             print(f"wrote {path}", file=sys.stderr)
     if args.json:
         print_json(data)
