@@ -48,6 +48,7 @@ COMMAND_MODULES = (
     "assess",
     "contact",
     "conicity",
+    "fleet",
 )
 
 #: Where an internal error asks to be reported.

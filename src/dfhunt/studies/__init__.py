@@ -15,9 +15,12 @@ study's own assumptions documented where they are made:
   linear and nonlinear critical speeds with their meaning, by each conicity
   describing function and, on request, from exact periodic orbits (:mod:`.exact`);
 * :mod:`.conclusions` — the report's conclusions from its parameter studies as
-  checkable statements, evaluated with either describing function and exact orbits.
+  checkable statements, evaluated with either describing function and exact orbits;
+* :mod:`.fleet` — :func:`assess_fleet`, the assessment of many wheel profiles (serial, on a
+  local Dask cluster or on a user's one), resumable through :mod:`.journal`;
+* :mod:`.synth` — a synthetic fleet of worn S1002 wheels for tests, notebooks and benchmarks.
 
-Fleet runners (many vehicles, many profiles, persisted results) belong here too.
+Dask and pyarrow are imported only when a fleet runs on a cluster or writes Parquet.
 """
 
 from .assessment import StabilityAssessment, assess, params_for_contact
@@ -35,6 +38,8 @@ from .law_brand import (
     flange_study,
     law_brand_profile,
 )
+from .fleet import FleetResult, assess_fleet, assess_profile
+from .synth import WearParameters, synthetic_fleet, worn_s1002
 from .law_brand_orbits import (
     FlangeBranchComparison,
     compare_flange_branch,
@@ -59,4 +64,5 @@ __all__ = [
     "CONCLUSIONS", "ConclusionTable", "report_conclusions",
     "StabilityAssessment", "assess", "params_for_contact",
     "ExactSpeeds", "exact_fold", "exact_speeds",
+    "FleetResult", "assess_fleet", "assess_profile", "WearParameters", "synthetic_fleet", "worn_s1002",
 ]

@@ -1,0 +1,195 @@
+"""``dfhunt fleet``: the stability assessment of many wheel profiles, in parallel, resumable.
+
+``dfhunt fleet --wheels PATH ... --rail R --out RESULTS.parquet|RESULTS.csv`` assesses every
+wheel profile against the rail (:func:`dfhunt.studies.assess_fleet`): serially
+(``--workers 1``), on an embedded Dask ``LocalCluster`` (default: one worker per core) or on
+a running cluster (``--scheduler tcp://host:port``).  Progress on stderr (a bar on a
+terminal, plain lines otherwise), a summary on stdout, ``--plot FILE`` for histograms.
+``dfhunt fleet synth --count N --seed S --out DIR`` writes a synthetic fleet of worn S1002
+wheels (:func:`dfhunt.studies.synthetic_fleet`).
+
+Heavy modules (numpy, Dask, pyarrow, the compute layers) are imported inside the command
+functions only.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+
+from . import CLIError
+
+#: Seconds between two plain progress lines when stderr is not a terminal.
+PLAIN_PROGRESS_INTERVAL = 5.0
+#: Width of the progress bar on a terminal (characters).
+BAR_WIDTH = 28
+
+
+def register(subparsers) -> None:
+    from ._common import add_conicity_df_option, add_model_options
+
+    p = subparsers.add_parser(
+        "fleet", help="assess many wheel profiles against a rail, in parallel on Dask, resumable",
+        description="One row per wheel profile: EN 15302 conicity at 3 mm, Hopf, fold and lowest "
+                    "speed with a limit cycle (describing function, closed form). Every finished "
+                    "row is journaled next to --out; an interrupted run continues with --resume. "
+                    "'dfhunt fleet synth' writes a synthetic fleet of worn S1002 wheels.")
+    p.add_argument("--wheels", nargs="+", action="extend", default=[], metavar="PATH",
+                   help="wheel profile files, directories of them (.prw .prf .txt .dat .csv) or "
+                        "glob patterns (quote them)")
+    p.add_argument("--rail", metavar="NAME_OR_FILE", help="rail profile (file)")
+    add_model_options(p)
+    add_conicity_df_option(p, default="sidf")
+    p.add_argument("--amplitudes", metavar="N|START:STOP:STEP",
+                   help="amplitude grid of the bifurcation diagram: N points over each profile's "
+                        "validity, or a grid from 0 in the preset's length unit (default: the "
+                        "diagram's own, 2001 points)")
+    p.add_argument("--out", metavar="RESULTS", help="results file, .parquet or .csv")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="worker processes of the embedded Dask cluster (default: one per core); "
+                        "1 runs in this process without Dask")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on an existing Dask cluster, e.g. tcp://host:8786 (the workers must "
+                        "see the profile files at the same paths)")
+    p.add_argument("--resume", action="store_true",
+                   help="continue an interrupted run from its journal (RESULTS.journal)")
+    p.add_argument("--force", action="store_true", help="replace an existing results or plot file")
+    p.add_argument("--plot", metavar="FILE", help="histograms of conicity_3mm and lowest_speed (PNG, ...)")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.set_defaults(func=run)
+
+    sub = p.add_subparsers(dest="fleet_command", metavar="{synth}", parser_class=type(p))
+    s = sub.add_parser(
+        "synth", help="write a synthetic fleet of worn S1002 wheels (SIMPACK .prw)",
+        description="N worn variants of S1002 (tread hollowing, flange thinning; a deterministic "
+                    "parametrisation drawn from a seeded generator, see docs/fleet.md) as SIMPACK "
+                    ".prw files, with manifest.json recording each profile's wear.")
+    s.add_argument("--count", type=int, required=True, metavar="N", help="number of profiles")
+    s.add_argument("--seed", type=int, default=0, metavar="S", help="random seed (default 0)")
+    s.add_argument("--out", dest="synth_out", required=True, metavar="DIR", help="output directory")
+    s.add_argument("--force", dest="synth_force", action="store_true",
+                   help="replace a synthetic fleet already in DIR")
+    s.set_defaults(func=run_synth)
+
+
+def run_synth(args) -> int:
+    from ..studies.synth import synthetic_fleet
+
+    paths = synthetic_fleet(args.count, args.seed, args.synth_out, overwrite=args.synth_force)
+    print(f"wrote {len(paths)} profiles and manifest.json to {args.synth_out}")
+    return 0
+
+
+def _overrides(items) -> dict:
+    """``--set NAME=VALUE`` items as a dict (validated against the parameter names)."""
+    from ..wheelset.parameters import WheelsetParameters
+    from ._common import parse_float
+
+    out = {}
+    for item in items:
+        if "=" not in item:
+            raise CLIError(f"--set expects NAME=VALUE; got {item!r}")
+        name, value = (s.strip() for s in item.split("=", 1))
+        if name not in WheelsetParameters.DIMENSIONS:
+            raise CLIError(f"--set: unknown parameter {name!r}; available: "
+                           f"{', '.join(WheelsetParameters.DIMENSIONS)}")
+        out[name] = parse_float(value, f"--set {name}")
+    return out
+
+
+def _amplitudes(text):
+    if text is None:
+        return None
+    if text.strip().isdigit():
+        return int(text)
+    from ._common import parse_amplitudes
+
+    return parse_amplitudes(text)
+
+
+def run(args) -> int:
+    missing = [o for o, v in (("--wheels", args.wheels), ("--rail", args.rail), ("--out", args.out))
+               if not v]
+    if missing:
+        raise CLIError(f"dfhunt fleet: {', '.join(missing)} required (or 'dfhunt fleet synth ...')")
+    if args.plot and os.path.exists(args.plot) and not args.force:
+        raise CLIError(f"--plot {args.plot!r} exists; refusing to overwrite it (use --force)")
+    from ..studies.fleet import assess_fleet
+
+    bar = None if args.quiet else ProgressBar(sys.stderr)
+    try:
+        result = assess_fleet(
+            args.wheels, args.rail, out=args.out, params=args.preset,
+            overrides=_overrides(args.overrides), conicity_df=args.conicity_df,
+            amplitudes=_amplitudes(args.amplitudes), workers=args.workers,
+            scheduler=args.scheduler, resume=args.resume, overwrite=args.force, progress=bar)
+    except ImportError as exc:
+        raise CLIError(str(exc)) from None
+    except KeyboardInterrupt:
+        if bar is not None:
+            bar.close()
+        print(f"dfhunt: interrupted; the finished rows are journaled in {args.out}.journal — "
+              "rerun the same command with --resume to continue", file=sys.stderr)
+        return 130
+    if bar is not None:
+        bar.close()
+    print(result.summary_text())
+    print(f"results: {args.out}")
+    if args.plot:
+        result.plot().savefig(args.plot, overwrite=args.force)
+        print(f"histograms: {args.plot}")
+    return 0
+
+
+def _clock(seconds: float) -> str:
+    if not seconds == seconds or seconds == float("inf"):  # NaN or unknown
+        return "--:--:--"
+    s = int(round(seconds))
+    return f"{s // 3600}:{s // 60 % 60:02d}:{s % 60:02d}"
+
+
+class ProgressBar:
+    """Progress of a fleet on a stream: a bar redrawn in place on a terminal, plain lines
+    (at most one per :data:`PLAIN_PROGRESS_INTERVAL` seconds, and the last) otherwise.
+
+    Call it with a :class:`dfhunt.studies.fleet.FleetProgress`; :meth:`close` ends the line.
+    """
+
+    def __init__(self, stream, *, tty: bool | None = None):
+        self.stream = stream
+        self.tty = stream.isatty() if tty is None else tty
+        self._last = -float("inf")
+        self._drawn = False
+        self._started = False
+
+    @staticmethod
+    def text(p) -> str:
+        """One status line: done / total, failed, rate, ETA."""
+        rate = p.rate
+        r = f"{rate:.2f} profiles/s" if rate == rate else "-- profiles/s"
+        resumed = f" ({p.resumed} from the journal)" if p.resumed else ""
+        return (f"{p.done}/{p.total} done{resumed}, {p.failed} failed, {r}, "
+                f"ETA {_clock(p.eta)}")
+
+    def __call__(self, p) -> None:
+        line = self.text(p)
+        if self.tty:
+            filled = int(BAR_WIDTH * p.done / p.total) if p.total else BAR_WIDTH
+            bar = "#" * filled + "." * (BAR_WIDTH - filled)
+            self.stream.write(f"\r[{bar}] {line}\x1b[K")
+            self._drawn = True
+        else:
+            now = time.monotonic()
+            if not self._started or p.done == p.total or now - self._last >= PLAIN_PROGRESS_INTERVAL:
+                self.stream.write(f"fleet: {line}\n")
+                self._last = now
+        self._started = True
+        self.stream.flush()
+
+    def close(self) -> None:
+        """End the bar's line on a terminal."""
+        if self.tty and self._drawn:
+            self.stream.write("\n")
+            self.stream.flush()
+            self._drawn = False
