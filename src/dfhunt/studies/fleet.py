@@ -111,7 +111,7 @@ class FleetSettings:
     rail: str
     params: object
     overrides: tuple = ()
-    conicity_df: str = "report"
+    conicity_df: str = "sidf"
     amplitudes: object = None
     setup: object = None
 
@@ -614,7 +614,7 @@ def _require(module: str, what: str):
 
 
 def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
-                 conicity_df: str = "report", amplitudes=None, setup=None, client=None,
+                 conicity_df: str = "sidf", amplitudes=None, setup=None, client=None,
                  workers: int | None = None, scheduler: str | None = None, resume: bool = False,
                  overwrite: bool = False, progress: Callable | None = None, rail_name=None,
                  **kwargs) -> FleetResult:
@@ -635,7 +635,10 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     overrides : mapping, optional
         Parameter overrides in the preset's units (``{'k_y': 2e4}``); ``r0`` and ``l`` default
         to the contact set-up's (module docstring).
-    conicity_df : {'report', 'sidf'}, default 'report'
+    conicity_df : {'sidf', 'report'}, default 'sidf'
+        Effective-conicity describing function: the true first harmonic by default (it
+        predicts the exact orbits about 15 times better in amplitude, ``docs/ground_truth.md``);
+        ``'report'`` reproduces the report's cycle mean.
     amplitudes : int or array_like, optional
         Amplitude grid of the bifurcation diagram (:class:`FleetSettings`).
     setup : ContactSetup, optional
