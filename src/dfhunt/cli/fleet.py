@@ -115,7 +115,7 @@ def run(args) -> int:
         raise CLIError(f"dfhunt fleet: {', '.join(missing)} required (or 'dfhunt fleet synth ...')")
     if args.plot and os.path.exists(args.plot) and not args.force:
         raise CLIError(f"--plot {args.plot!r} exists; refusing to overwrite it (use --force)")
-    from ..studies.fleet import assess_fleet
+    from ..studies.fleet import JOURNAL_SUFFIX, assess_fleet
 
     bar = None if args.quiet else ProgressBar(sys.stderr)
     try:
@@ -129,7 +129,7 @@ def run(args) -> int:
     except KeyboardInterrupt:
         if bar is not None:
             bar.close()
-        print(f"dfhunt: interrupted; the finished rows are journaled in {args.out}.journal — "
+        print(f"dfhunt: interrupted; the finished rows are journaled in {args.out}{JOURNAL_SUFFIX} — "
               "rerun the same command with --resume to continue", file=sys.stderr)
         return 130
     if bar is not None:
@@ -143,7 +143,9 @@ def run(args) -> int:
 
 
 def _clock(seconds: float) -> str:
-    if not seconds == seconds or seconds == float("inf"):  # NaN or unknown
+    import math
+
+    if not math.isfinite(seconds):  # not known yet
         return "--:--:--"
     s = int(round(seconds))
     return f"{s // 3600}:{s // 60 % 60:02d}:{s % 60:02d}"
@@ -167,7 +169,7 @@ class ProgressBar:
     def text(p) -> str:
         """One status line: done / total, failed, rate, ETA."""
         rate = p.rate
-        r = f"{rate:.2f} profiles/s" if rate == rate else "-- profiles/s"
+        r = "-- profiles/s" if rate != rate else f"{rate:.2f} profiles/s"  # NaN before the first
         resumed = f" ({p.resumed} from the journal)" if p.resumed else ""
         return (f"{p.done}/{p.total} done{resumed}, {p.failed} failed, {r}, "
                 f"ETA {_clock(p.eta)}")

@@ -43,7 +43,6 @@ A value that does not exist for a profile (no fold, conicity undefined at 3 mm) 
 
 from __future__ import annotations
 
-import dataclasses
 import glob
 import json
 import math
@@ -753,6 +752,14 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     return result
 
 
+def _usable_cores() -> int:
+    """Cores this process may run on (its CPU affinity where the OS tells, else the count)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - macOS, Windows
+        return os.cpu_count() or 1
+
+
 def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers):
     """Submit one task per profile; hand each row to ``on_row`` the moment it completes."""
     _require("dask.distributed", "the distributed engine")
@@ -766,7 +773,7 @@ def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers)
             if scheduler is not None:
                 client = own_client = Client(scheduler)
             else:
-                own_cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1,
+                own_cluster = LocalCluster(n_workers=workers or _usable_cores(),
                                            threads_per_worker=1, processes=True,
                                            dashboard_address=None, silence_logs=logging.ERROR,
                                            # no dashboard; the scheduler's HTTP server on any free port
