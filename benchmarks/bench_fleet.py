@@ -32,8 +32,8 @@ from _timing import best_time
 import dfhunt
 from dfhunt.geometry import contact_geometry, read_profile
 from dfhunt.studies import assess_fleet, synthetic_fleet, worn_s1002
-from dfhunt.studies.fleet import FleetSettings, _make_settings
-from dfhunt.wheelset.hunting import bifurcation_diagram
+from dfhunt.studies.fleet_profile import fleet_settings
+from dfhunt.wheelset import bifurcation_diagram
 
 OUT = Path(__file__).resolve().parent / "results" / "fleet.json"
 # TODO(rebase): the built-in rail name "uic60"
@@ -54,7 +54,7 @@ def stages(amplitudes) -> dict:
         t_read, wheel = best_time(lambda: read_profile(path), 3)
     t_contact, g = best_time(lambda: contact_geometry(wheel, rail), 3)
     t_con, _ = best_time(lambda: g.equivalent_conicity([3.0]), 3)
-    s: FleetSettings = _make_settings(RAIL, "garg-base", None, "sidf", amplitudes, None)
+    s = fleet_settings(RAIL, amplitudes=amplitudes)
     params = s.model()
     prof = g.to_profile().to_length_unit(params.units.length)
     t_df, _ = best_time(lambda: bifurcation_diagram(params, prof, conicity_df="sidf",

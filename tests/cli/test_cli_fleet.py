@@ -14,7 +14,8 @@ import pytest
 
 from dfhunt.cli import main
 from dfhunt.cli.fleet import ProgressBar
-from dfhunt.studies.fleet import FleetProgress, assess_fleet, read_fleet_results
+from dfhunt.studies.fleet import FleetProgress, assess_fleet
+from dfhunt.studies.fleet_results import read_fleet_results
 
 # TODO(rebase): the built-in rail name "uic60"
 RAIL = "/work/shared/profiles/MBench_UIC60_v3.prr"
@@ -131,3 +132,31 @@ def test_progress_bar_on_a_terminal_and_off_it():
     lines = plain.getvalue().splitlines()
     assert lines[0].startswith("fleet: 0/10 done") and lines[-1].startswith("fleet: 10/10 done")
     assert len(lines) == 2           # plain lines are rate-limited: first and last here
+
+
+PROBE = r"""
+import json, sys
+from dfhunt.cli import main
+try:
+    status = main(sys.argv[1:])
+except SystemExit as exc:
+    status = exc.code
+print("\n" + json.dumps({"status": status, "modules": sorted(sys.modules)}))
+"""
+#: Not imported to show the help of fleet or to refuse its arguments (parsing only).
+NOT_FOR_PARSING = ("numpy", "scipy", "control", "matplotlib", "dask", "distributed", "pyarrow",
+                   "dfhunt.studies", "dfhunt.geometry", "dfhunt.wheelset")
+
+
+@pytest.mark.parametrize("args, status", [
+    (["fleet", "--help"], 0), (["fleet", "synth", "--help"], 0),
+    (["fleet", "--workers", "many"], 2), (["fleet", "synth", "--count", "3"], 2),
+])
+def test_parsing_fleet_imports_nothing_heavy(args, status):
+    proc = subprocess.run([sys.executable, "-c", PROBE, *args], capture_output=True, text=True,
+                          timeout=120)
+    data = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert data["status"] == status, proc.stderr
+    loaded = [n for n in NOT_FOR_PARSING
+              if any(m == n or m.startswith(n + ".") for m in data["modules"])]
+    assert loaded == []

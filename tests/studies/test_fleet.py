@@ -19,13 +19,13 @@ import pytest
 
 from dfhunt.geometry import contact_geometry, read_profile
 from dfhunt.studies import fleet as fleet_mod
-from dfhunt.studies.fleet import (
-    COLUMNS, FleetProgress, assess_fleet, assess_profile, expand_wheel_paths, read_fleet_results,
-)
+from dfhunt.studies.fleet import FleetProgress, assess_fleet, expand_wheel_paths
+from dfhunt.studies.fleet_profile import COLUMNS, STRING_COLUMNS, assess_profile, fleet_settings
+from dfhunt.studies.fleet_results import read_fleet_results
 from dfhunt.studies.journal import Journal, JournalMismatch
 from dfhunt.studies.synth import synthetic_fleet
 from dfhunt.wheelset import get_preset
-from dfhunt.wheelset.hunting import bifurcation_diagram
+from dfhunt.wheelset import bifurcation_diagram
 
 # TODO(rebase): the built-in rail name "uic60"
 RAIL = "/work/shared/profiles/MBench_UIC60_v3.prr"
@@ -103,20 +103,20 @@ def test_failures_are_rows_and_the_batch_goes_on(serial, wheel_dir):
     assert broken["status"] == "failed" and "no points" in broken["reason"]
     rail_row = by[str(wheel_dir / "a_rail.prw")]
     assert rail_row["status"] == "failed" and "rail" in rail_row["reason"]
-    assert all(math.isnan(rail_row[c]) for c in COLUMNS if c not in fleet_mod.STRING_COLUMNS)
+    assert all(math.isnan(rail_row[c]) for c in COLUMNS if c not in STRING_COLUMNS)
     assert sum(r["status"] == "ok" for r in by.values()) == N_WORN
     assert all(np.isfinite(r["lowest_speed"]) and np.isfinite(r["conicity_3mm"])
                for r in by.values() if r["status"] == "ok")
 
 
 def test_assess_profile_never_raises(tmp_path):
-    row = assess_profile(str(tmp_path / "missing.prw"), read_profile(RAIL), fleet_mod._make_settings(
-        RAIL, "garg-base", None, "report", AMPLITUDES, None))
+    row = assess_profile(str(tmp_path / "missing.prw"), read_profile(RAIL),
+                         fleet_settings(RAIL, conicity_df="report", amplitudes=AMPLITUDES))
     assert row["status"] == "failed" and "not found" in row["reason"]
 
 
 def test_overrides_beat_the_geometry(wheel_dir):
-    s = fleet_mod._make_settings(RAIL, "garg-base", {"r0": 1.25, "k_y": 2e4}, "sidf", None, None)
+    s = fleet_settings(RAIL, overrides={"r0": 1.25, "k_y": 2e4})
     m = s.model()
     assert (m.r0, m.l, m.k_y) == (1.25, 0.75 / FT, 2e4)
 

@@ -17,7 +17,8 @@ study's own assumptions documented where they are made:
 * :mod:`.conclusions` — the report's conclusions from its parameter studies as
   checkable statements, evaluated with either describing function and exact orbits;
 * :mod:`.fleet` — :func:`assess_fleet`, the assessment of many wheel profiles (serial, on a
-  local Dask cluster or on a user's one), resumable through :mod:`.journal`;
+  local Dask cluster or on a user's one), resumable through :mod:`.journal`; one row per
+  profile from :mod:`.fleet_profile`, the result and its files in :mod:`.fleet_results`;
 * :mod:`.synth` — a synthetic fleet of worn S1002 wheels for tests, notebooks and benchmarks.
 
 Dask and pyarrow are imported only when a fleet runs on a cluster or writes Parquet.
@@ -38,7 +39,9 @@ from .law_brand import (
     flange_study,
     law_brand_profile,
 )
-from .fleet import FleetResult, assess_fleet, assess_profile
+from .fleet import FleetProgress, assess_fleet, expand_wheel_paths
+from .fleet_profile import FleetSettings, assess_profile, fleet_settings
+from .fleet_results import FleetResult, read_fleet_results
 from .synth import WearParameters, synthetic_fleet, worn_s1002
 from .law_brand_orbits import (
     FlangeBranchComparison,
@@ -64,5 +67,7 @@ __all__ = [
     "CONCLUSIONS", "ConclusionTable", "report_conclusions",
     "StabilityAssessment", "assess", "params_for_contact",
     "ExactSpeeds", "exact_fold", "exact_speeds",
-    "FleetResult", "assess_fleet", "assess_profile", "WearParameters", "synthetic_fleet", "worn_s1002",
+    "assess_fleet", "FleetProgress", "expand_wheel_paths", "FleetSettings", "assess_profile",
+    "fleet_settings", "FleetResult", "read_fleet_results", "WearParameters", "synthetic_fleet",
+    "worn_s1002",
 ]

@@ -3,7 +3,7 @@
 :func:`assess_fleet` runs one assessment per wheel profile against one rail — in this
 process, on an embedded Dask ``LocalCluster`` (one single-threaded worker process per
 core) or on a user's Dask cluster (a scheduler address or a ``dask.distributed.Client``) —
-and gives one row per profile (:data:`COLUMNS`).  The same input gives identical rows
+and gives one row per profile (:data:`~dfhunt.studies.fleet_profile.COLUMNS`).  The same input gives identical rows
 whichever way it ran: every row is computed by the same pure function of the profile's
 path and the settings (:func:`assess_profile`), and the rows are put in input order.
 
@@ -17,251 +17,35 @@ with the reason ``KilledWorker``).  When every profile has its row, the results 
 written (Parquet with the units, settings and dfhunt version in its schema metadata, or
 CSV with a ``# units:`` line and ``# dfhunt:``/``# settings:`` lines) and the journal removed.
 
-The per-profile assessment (the describing-function part of the stability assessment)
--------------------------------------------------------------------------------------------
-1. read the wheel profile (:func:`~dfhunt.geometry.read_profile`, ``kind='wheel'``);
-2. rigid contact on the rail (:func:`~dfhunt.geometry.contact_geometry`, the contact set-up
-   of the settings, default the EN 15302 reference set-up);
-3. ``conicity_3mm``: the EN 15302 equivalent conicity at 3 mm amplitude;
-4. the contact table as a profile of the wheelset model
-   (:class:`~dfhunt.geometry.TabulatedProfile`, gravitational terms from the contact
-   angles) in the preset's length unit, the rolling radius ``r0`` and the half distance
-   between the contact points ``l`` taken from the contact set-up (mean wheel radius, half
-   the measuring-circle spacing) unless ``overrides`` name them;
-5. the bifurcation diagram (:func:`~dfhunt.wheelset.hunting.bifurcation_diagram`, closed
-   form, the chosen conicity describing function): ``hopf_speed`` (where the cycles are born,
-   the linear critical speed of the profile with its zero-amplitude gravitational
-   stiffnesses) and ``hopf_kind``; ``fold_speed`` and ``fold_amplitude``, the highest fold
-   of the ``V(Y)`` curve (highest speed with a cycle); ``lowest_speed``,
-   ``lowest_speed_amplitude`` and ``lowest_speed_at``, the lowest speed with a limit cycle
-   inside the profile's validity (above it a large enough disturbance leads to hunting or
-   flange contact).
-
-A value that does not exist for a profile (no fold, conicity undefined at 3 mm) is NaN in an
-``ok`` row and ``reason`` says why.
+The rows come from :func:`~dfhunt.studies.fleet_profile.assess_profile`; the result and its
+files are :mod:`~dfhunt.studies.fleet_results`.
 """
 
 from __future__ import annotations
 
 import glob
-import json
 import math
 import os
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, ClassVar, Mapping
+from typing import Callable
 
 import numpy as np
 
 from .._validation import check_kwargs
-from ..results import TabularResult
+from .fleet_profile import assess_profile, failed_row, fleet_settings
+from .fleet_results import FleetResult, import_optional, result_suffix
 
-__all__ = [
-    "FleetSettings", "FleetResult", "FleetProgress", "assess_fleet", "assess_profile",
-    "expand_wheel_paths", "read_fleet_results", "read_rail", "COLUMNS", "STRING_COLUMNS",
-    "RESULT_SUFFIXES", "PROFILE_SUFFIXES", "CONICITY_AMPLITUDE_MM", "JOURNAL_SUFFIX",
-]
+__all__ = ["assess_fleet", "FleetProgress", "expand_wheel_paths", "read_rail", "JOURNAL_SUFFIX",
+           "PROFILE_SUFFIXES"]
 
-#: Amplitude (mm) of the reported EN 15302 equivalent conicity.
-CONICITY_AMPLITUDE_MM = 3.0
-#: Columns of the results, in order.
-COLUMNS = ("profile", "status", "reason", "conicity_3mm", "hopf_speed", "hopf_kind",
-           "fold_speed", "fold_amplitude", "lowest_speed", "lowest_speed_amplitude",
-           "lowest_speed_at", "max_amplitude")
-#: The columns holding text (the others are float64).
-STRING_COLUMNS = ("profile", "status", "reason", "hopf_kind", "lowest_speed_at")
-#: Results file formats by suffix.
-RESULT_SUFFIXES = (".parquet", ".csv")
 #: Suffix appended to the results path to name its journal.
 JOURNAL_SUFFIX = ".journal"
 #: File suffixes a directory given in ``wheels`` contributes (SIMPACK wheel profiles, text).
 PROFILE_SUFFIXES = (".prw", ".prf", ".txt", ".dat", ".csv")
-#: Extra needed by the distributed engine and the Parquet output.
-FLEET_EXTRA = "pip install 'dfhunt[fleet]'  (dask[distributed] and pyarrow)"
 
 
-# ----------------------------------------------------------------------------
-# settings and rows
-# ----------------------------------------------------------------------------
-@dataclass(frozen=True)
-class FleetSettings:
-    """Everything besides the wheel profile that a row depends on.
-
-    Attributes
-    ----------
-    rail : str
-        The rail as given (built-in name or file path), for the record.
-    params : WheelsetParameters
-        The vehicle (suspension, creep, axle load); ``r0`` and ``l`` are replaced by the
-        contact set-up's unless ``overrides`` name them.
-    overrides : tuple of (name, value)
-        Parameter overrides in the preset's units, applied last (sorted by name).
-    conicity_df : str
-        Effective-conicity describing function (``'report'`` or ``'sidf'``).
-    amplitudes : int, tuple of float or None
-        Amplitude grid of the bifurcation diagram: ``None`` the diagram's default, an ``int``
-        that many points over each profile's validity interval, a tuple a fixed grid in the
-        preset's length unit starting at 0.
-    setup : ContactSetup
-        Contact set-up (mm).
-    """
-
-    rail: str
-    params: object
-    overrides: tuple = ()
-    conicity_df: str = "sidf"
-    amplitudes: object = None
-    setup: object = None
-
-    def model(self):
-        """The :class:`WheelsetParameters` a profile is assessed with (``r0``, ``l`` resolved)."""
-        p = self.params
-        f = 1e-3 / p.units.to_si["length"]  # mm -> preset length unit
-        geometry = {"r0": 0.5 * (self.setup.radius_right + self.setup.radius_left) * f,
-                    "l": 0.5 * self.setup.measuring_circle_spacing * f}
-        return p.replace(**{**geometry, **dict(self.overrides)})
-
-    def amplitude_grid(self, profile):
-        """The amplitude grid (preset length unit) for a tabulated ``profile``, or None."""
-        a = self.amplitudes
-        if a is None:
-            return None
-        if isinstance(a, int):
-            return np.linspace(0.0, profile.max_amplitude, a)
-        return np.asarray(a, dtype=float)
-
-    def to_dict(self) -> dict:
-        """JSON-safe record of the settings (what the journal and the results file carry)."""
-        m = self.model()
-        return {
-            "rail": self.rail, "params": self.params.to_dict(),
-            "overrides": {k: v for k, v in self.overrides}, "conicity_df": self.conicity_df,
-            "amplitudes": (self.amplitudes if not isinstance(self.amplitudes, tuple)
-                           else list(self.amplitudes)),
-            "setup": self.setup.to_dict(), "r0_used": m.r0, "l_used": m.l,
-            "conicity_amplitude_mm": CONICITY_AMPLITUDE_MM,
-            "method": "bifurcation_diagram (closed form) on the contact table",
-        }
-
-    def units(self) -> dict:
-        """Units of the result columns."""
-        L, T = self.params.units.length, self.params.units.time
-        speed = f"{L}/{T}"
-        return {"profile": "", "status": "", "reason": "", "conicity_3mm": "",
-                "hopf_speed": speed, "hopf_kind": "", "fold_speed": speed, "fold_amplitude": L,
-                "lowest_speed": speed, "lowest_speed_amplitude": L, "lowest_speed_at": "",
-                "max_amplitude": L}
-
-
-def _make_settings(rail_spec, params, overrides, conicity_df, amplitudes, setup) -> FleetSettings:
-    from ..geometry.contact import EN15302_SETUP, ContactSetup
-    from ..wheelset.parameters import WheelsetParameters, get_preset
-    from ..wheelset.report_df import CONICITY_DF_VARIANTS
-
-    if isinstance(params, str):
-        params = get_preset(params)
-    if not isinstance(params, WheelsetParameters):
-        raise ValueError(f"`params` must be a preset name or WheelsetParameters; got {type(params).__name__}.")
-    ov = dict(overrides or {})
-    unknown = [k for k in ov if k not in WheelsetParameters.DIMENSIONS]
-    if unknown:
-        raise ValueError(f"`overrides`: unknown parameter(s) {unknown}; available: "
-                         f"{', '.join(WheelsetParameters.DIMENSIONS)}.")
-    params.replace(**ov)  # validates the values
-    if conicity_df not in CONICITY_DF_VARIANTS:
-        raise ValueError(f"`conicity_df` must be one of {CONICITY_DF_VARIANTS}; got {conicity_df!r}.")
-    setup = EN15302_SETUP if setup is None else setup
-    if not isinstance(setup, ContactSetup):
-        raise ValueError(f"`setup` must be a ContactSetup; got {type(setup).__name__}.")
-    L = params.units.length
-    if amplitudes is not None:
-        if isinstance(amplitudes, (int, np.integer)) and not isinstance(amplitudes, bool):
-            amplitudes = int(amplitudes)
-            if amplitudes < 3:
-                raise ValueError(f"`amplitudes` as a count must be >= 3 points; got {amplitudes}.")
-        else:
-            a = np.unique(np.asarray(amplitudes, dtype=float).ravel())
-            if a.size < 3 or a[0] != 0.0 or not np.all(np.isfinite(a)):
-                raise ValueError(
-                    f"`amplitudes` must be a point count or a finite grid ({L}) of at least 3 "
-                    f"amplitudes starting at 0 (the Hopf point); got {amplitudes!r}.")
-            amplitudes = tuple(float(v) for v in a)
-    return FleetSettings(str(rail_spec), params, tuple(sorted((k, float(v)) for k, v in ov.items())),
-                         conicity_df, amplitudes, setup)
-
-
-def _empty_row(path) -> dict:
-    row = {c: math.nan for c in COLUMNS}
-    row.update(profile=str(path), status="ok", reason="", hopf_kind="", lowest_speed_at="")
-    return row
-
-
-def _failure_reason(exc: BaseException) -> str:
-    msg = " ".join(str(exc).split())
-    return f"{type(exc).__name__}: {msg}" if msg else type(exc).__name__
-
-
-def assess_profile(path, rail, settings: FleetSettings) -> dict:
-    """One row of the fleet: the assessment of the wheel profile at ``path`` (module docstring).
-
-    Parameters
-    ----------
-    path : str
-        The wheel profile file (recorded as given in ``profile``).
-    rail : ProfileData
-        The rail profile.
-    settings : FleetSettings
-
-    Returns
-    -------
-    dict
-        The row (:data:`COLUMNS`).  Any error (unreadable file, a contact or analysis that
-        fails) gives ``status='failed'`` with the error in ``reason``; it never raises.
-    """
-    from ..geometry import contact_geometry, read_profile
-    from ..wheelset.hunting import bifurcation_diagram
-
-    row = _empty_row(path)
-    notes = []
-    try:
-        wheel = read_profile(path, kind="wheel")
-        contact = contact_geometry(wheel, rail, setup=settings.setup)
-        con = contact.equivalent_conicity([CONICITY_AMPLITUDE_MM], "en15302")
-        if con.valid[0]:
-            row["conicity_3mm"] = float(con.conicity[0])
-        else:
-            notes.append(f"conicity_3mm: {con.reason[0]}")
-        params = settings.model()
-        profile = contact.to_profile().to_length_unit(params.units.length)
-        row["max_amplitude"] = profile.max_amplitude
-        d = bifurcation_diagram(params, profile, conicity_df=settings.conicity_df,
-                                amplitudes=settings.amplitude_grid(profile))
-        row["hopf_speed"] = d.hopf_speed
-        row["hopf_kind"] = d.hopf_kind
-        if not math.isfinite(d.hopf_speed):
-            notes.append(f"no Hopf point: {d.reason[0] or 'the zero-amplitude row is invalid'}")
-        maxima = [f for f in d.folds if f.kind == "maximum"]
-        if maxima:
-            top = max(maxima, key=lambda f: f.speed)
-            row["fold_speed"], row["fold_amplitude"] = top.speed, top.amplitude
-        else:
-            notes.append("no fold: V(Y) has no maximum inside the validity interval")
-        row["lowest_speed"] = d.lowest_speed
-        row["lowest_speed_amplitude"] = d.lowest_speed_amplitude
-        row["lowest_speed_at"] = d.lowest_speed_at
-        if not math.isfinite(d.lowest_speed):
-            notes.append("no limit cycle inside the validity interval")
-        row["reason"] = "; ".join(notes)
-    except Exception as exc:  # noqa: BLE001 - a batch goes on: the row records the failure
-        row = _empty_row(path)
-        row.update(status="failed", reason=_failure_reason(exc))
-    return row
-
-
-# ----------------------------------------------------------------------------
-# inputs
-# ----------------------------------------------------------------------------
 def expand_wheel_paths(wheels) -> list[str]:
     """The profile files named by ``wheels``: files, directories and glob patterns.
 
@@ -316,256 +100,6 @@ def read_rail(rail):
     return read_profile(spec, kind="rail")
 
 
-# ----------------------------------------------------------------------------
-# results
-# ----------------------------------------------------------------------------
-@dataclass(frozen=True)
-class FleetResult(TabularResult):
-    """Rows of a fleet assessment, one per wheel profile (module docstring).
-
-    Attributes
-    ----------
-    profile, status, reason : ndarray of str
-        Path as given; ``'ok'`` or ``'failed'``; why a value is missing or the row failed.
-    conicity_3mm : ndarray
-        EN 15302 equivalent conicity at 3 mm (dimensionless).
-    hopf_speed, fold_speed, lowest_speed : ndarray
-        Speeds (preset length/time, e.g. ft/s), see the module docstring.
-    hopf_kind : ndarray of str
-        ``'supercritical'``, ``'subcritical'`` or ``'none'``.
-    fold_amplitude, lowest_speed_amplitude, max_amplitude : ndarray
-        Amplitudes (preset length unit); ``max_amplitude`` is the validity of the contact table.
-    lowest_speed_at : ndarray of str
-        ``'hopf'``, ``'fold'`` or ``'validity limit'``.
-    settings : dict
-        :meth:`FleetSettings.to_dict` of the run.
-    dfhunt_version : str
-    units : Mapping[str, str]
-    """
-
-    profile: np.ndarray
-    status: np.ndarray
-    reason: np.ndarray
-    conicity_3mm: np.ndarray
-    hopf_speed: np.ndarray
-    hopf_kind: np.ndarray
-    fold_speed: np.ndarray
-    fold_amplitude: np.ndarray
-    lowest_speed: np.ndarray
-    lowest_speed_amplitude: np.ndarray
-    lowest_speed_at: np.ndarray
-    max_amplitude: np.ndarray
-    settings: dict = field(default_factory=dict)
-    dfhunt_version: str = ""
-    units: Mapping[str, str] = field(default_factory=dict)
-
-    _columns: ClassVar[tuple[str, ...]] = COLUMNS
-
-    @classmethod
-    def from_rows(cls, rows, *, settings: dict, dfhunt_version: str, units: Mapping) -> "FleetResult":
-        """From row dicts (:data:`COLUMNS`), in the given order."""
-        rows = list(rows)
-        cols = {}
-        for c in COLUMNS:
-            if c in STRING_COLUMNS:
-                cols[c] = np.array([str(r[c]) for r in rows], dtype=object)
-            else:
-                cols[c] = np.array([float(r[c]) for r in rows], dtype=float)
-        return cls(**cols, settings=dict(settings), dfhunt_version=dfhunt_version, units=dict(units))
-
-    def rows(self) -> list[dict]:
-        """The rows as dicts (Python floats and strings)."""
-        cols = self.columns()
-        return [{c: (str(cols[c][i]) if c in STRING_COLUMNS else float(cols[c][i])) for c in COLUMNS}
-                for i in range(len(self))]
-
-    def __len__(self) -> int:
-        return int(self.profile.size)
-
-    @property
-    def ok(self) -> np.ndarray:
-        """Boolean mask of the rows with ``status == 'ok'``."""
-        return self.status == "ok"
-
-    # -- summary ---------------------------------------------------------------
-    def summary(self, worst: int = 10) -> dict:
-        """Counts, the distributions of ``conicity_3mm`` and ``lowest_speed``, the worst rows.
-
-        Returns
-        -------
-        dict
-            ``{"profiles", "ok", "failed", "conicity_3mm": {...}, "lowest_speed": {...},
-            "worst": [row, ...]}``; each distribution has ``count``, ``min``, ``p05``,
-            ``median``, ``p95``, ``max`` over the finite values; ``worst`` are the ``worst``
-            rows of lowest ``lowest_speed`` (ties by profile).
-        """
-        def dist(x):
-            x = x[np.isfinite(x)]
-            if x.size == 0:
-                return {"count": 0}
-            q = np.percentile(x, [0, 5, 50, 95, 100])
-            return {"count": int(x.size), "min": float(q[0]), "p05": float(q[1]),
-                    "median": float(q[2]), "p95": float(q[3]), "max": float(q[4])}
-
-        speed = np.where(np.isfinite(self.lowest_speed), self.lowest_speed, np.inf)
-        order = np.lexsort((self.profile.astype(str), speed))
-        order = [i for i in order if np.isfinite(self.lowest_speed[i])][:worst]
-        all_rows = self.rows()
-        return {
-            "profiles": len(self), "ok": int(self.ok.sum()), "failed": int((~self.ok).sum()),
-            "conicity_3mm": dist(self.conicity_3mm), "lowest_speed": dist(self.lowest_speed),
-            "worst": [all_rows[i] for i in order], "units": dict(self.units),
-        }
-
-    def summary_text(self, worst: int = 10) -> str:
-        """:meth:`summary` as a few lines of text."""
-        s = self.summary(worst)
-        u = self.units.get("lowest_speed", "")
-        lines = [f"{s['profiles']} profiles: {s['ok']} ok, {s['failed']} failed"]
-        for name, unit, fmt in (("conicity_3mm", "", "{:.3f}"), ("lowest_speed", u, "{:.1f}")):
-            d = s[name]
-            label = f"{name}" + (f" [{unit}]" if unit else "")
-            if d["count"] == 0:
-                lines.append(f"{label}: no values")
-                continue
-            lines.append(f"{label}: " + "  ".join(f"{k} {fmt.format(d[k])}" for k in
-                                                  ("min", "p05", "median", "p95", "max"))
-                         + f"  (n = {d['count']})")
-        if s["worst"]:
-            lines.append(f"lowest lowest_speed ({len(s['worst'])}):")
-            for r in s["worst"]:
-                lines.append(f"  {r['lowest_speed']:10.2f} {u}  conicity {r['conicity_3mm']:.3f}  "
-                             f"{r['profile']}")
-        failed = [r for r in self.rows() if r["status"] != "ok"]
-        if failed:
-            lines.append(f"failed ({len(failed)}), first: {failed[0]['profile']}: {failed[0]['reason']}")
-        return "\n".join(lines)
-
-    def plot(self, axes=None, **kwargs):
-        """Histograms of ``conicity_3mm`` and ``lowest_speed``; see
-        :func:`dfhunt.plotting.fleet.fleet_histograms`."""
-        from ..plotting.fleet import fleet_histograms
-
-        return fleet_histograms(self, axes=axes, **kwargs)
-
-    # -- files -------------------------------------------------------------------
-    def _provenance(self) -> dict:
-        return {"dfhunt_version": self.dfhunt_version, "settings": self.settings}
-
-    def to_csv(self, path=None, *, overwrite: bool = False) -> str:
-        """CSV text (written to ``path`` if given): ``# units:`` line, then ``# dfhunt:`` (the
-        version) and ``# settings:`` (JSON) lines, then the header and the rows."""
-        from ..results import write_text_safely
-
-        text = super().to_csv()
-        first, rest = text.split("\n", 1)
-        text = (f"{first}\n# dfhunt: {self.dfhunt_version}\n"
-                f"# settings: {json.dumps(self.settings, sort_keys=True)}\n{rest}")
-        if path is not None:
-            write_text_safely(path, text, overwrite=overwrite)
-        return text
-
-    def to_arrow(self):
-        """The rows as a ``pyarrow.Table``; units per field and the provenance in the schema
-        metadata (``dfhunt.units``, ``dfhunt.settings``, ``dfhunt.version``)."""
-        pa = _require("pyarrow", "Parquet output")
-        cols = self.columns()
-        fields, arrays = [], []
-        for c in COLUMNS:
-            typ = pa.string() if c in STRING_COLUMNS else pa.float64()
-            fields.append(pa.field(c, typ, metadata={"unit": self.units.get(c, "")}))
-            arrays.append(pa.array([str(v) for v in cols[c]] if c in STRING_COLUMNS
-                                   else np.asarray(cols[c], dtype=float), type=typ))
-        meta = {"dfhunt.units": json.dumps(dict(self.units)),
-                "dfhunt.settings": json.dumps(self.settings, sort_keys=True),
-                "dfhunt.version": self.dfhunt_version}
-        return pa.Table.from_arrays(arrays, schema=pa.schema(fields, metadata=meta))
-
-    def to_parquet(self, path, *, overwrite: bool = False) -> str:
-        """Write a Parquet file (see :meth:`to_arrow`); refuses to replace a file unless ``overwrite``."""
-        import pyarrow.parquet as pq
-
-        path = os.fspath(path)
-        if os.path.exists(path) and not overwrite:
-            raise FileExistsError(f"{path!r} exists; refusing to overwrite it. Pass overwrite=True "
-                                  "(CLI: --force) or choose another path.")
-        pq.write_table(self.to_arrow(), path)
-        return path
-
-    def write(self, path, *, overwrite: bool = False) -> str:
-        """Write to ``path`` in the format of its suffix (:data:`RESULT_SUFFIXES`), atomically."""
-        path = Path(path)
-        suffix = _result_suffix(path)
-        tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-        if path.exists() and not overwrite:
-            raise FileExistsError(f"{str(path)!r} exists; refusing to overwrite it. Pass "
-                                  "overwrite=True (CLI: --force) or choose another path.")
-        try:
-            if suffix == ".parquet":
-                self.to_parquet(tmp, overwrite=True)
-            else:
-                self.to_csv(tmp, overwrite=True)
-            os.replace(tmp, path)
-        finally:
-            if tmp.exists():
-                tmp.unlink()
-        return str(path)
-
-    def to_pandas(self):
-        """The rows as a ``pandas.DataFrame`` (pandas imported lazily)."""
-        import pandas as pd
-
-        return pd.DataFrame(self.columns())
-
-
-def _result_suffix(path) -> str:
-    suffix = Path(path).suffix.lower()
-    if suffix not in RESULT_SUFFIXES:
-        raise ValueError(f"results file {str(path)!r}: the suffix must be one of "
-                         f"{', '.join(RESULT_SUFFIXES)}.")
-    return suffix
-
-
-def read_fleet_results(path) -> FleetResult:
-    """Read a results file written by :func:`assess_fleet` (Parquet or CSV)."""
-    import csv
-
-    path = Path(path)
-    suffix = _result_suffix(path)
-    if not path.is_file():
-        raise ValueError(f"results file {str(path)!r} not found.")
-    if suffix == ".parquet":
-        pq = _require("pyarrow.parquet", "Parquet input")
-        table = pq.read_table(path)
-        meta = {k.decode(): v.decode() for k, v in (table.schema.metadata or {}).items()}
-        data = table.to_pydict()
-        rows = [dict(zip(data, vals)) for vals in zip(*data.values())]
-        units = json.loads(meta.get("dfhunt.units", "{}"))
-        settings = json.loads(meta.get("dfhunt.settings", "{}"))
-        version = meta.get("dfhunt.version", "")
-    else:
-        units, settings, version = {}, {}, ""
-        body = []
-        with open(path, newline="", encoding="utf-8") as fh:
-            for line in fh:
-                if line.startswith("# units:"):
-                    units = dict(kv.split("=", 1) for kv in line[len("# units:"):].strip().split(", "))
-                elif line.startswith("# dfhunt:"):
-                    version = line[len("# dfhunt:"):].strip()
-                elif line.startswith("# settings:"):
-                    settings = json.loads(line[len("# settings:"):])
-                else:
-                    body.append(line)
-        rows = list(csv.DictReader(body))
-    missing = [c for c in COLUMNS if rows and c not in rows[0]]
-    if missing:
-        raise ValueError(f"{str(path)!r} lacks the column(s) {missing}; not a dfhunt fleet file.")
-    return FleetResult.from_rows(rows, settings=settings, dfhunt_version=version, units=units)
-
-
-# ----------------------------------------------------------------------------
-# running
-# ----------------------------------------------------------------------------
 @dataclass(frozen=True)
 class FleetProgress:
     """State of a running fleet, passed to the ``progress`` callback after every row.
@@ -601,15 +135,6 @@ class FleetProgress:
         """Seconds still needed at the current rate (NaN when unknown)."""
         r = self.rate
         return (self.total - self.done) / r if r > 0 else math.nan
-
-
-def _require(module: str, what: str):
-    import importlib
-
-    try:
-        return importlib.import_module(module)
-    except ImportError:
-        raise ImportError(f"{what} needs {module.split('.')[0]}: {FLEET_EXTRA}") from None
 
 
 def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
@@ -692,15 +217,15 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     if rail_name is None:
         rail_name = (os.fspath(rail) if isinstance(rail, (str, os.PathLike))
                      else rail_profile.source or rail_profile.name)
-    settings = _make_settings(rail_name, params, overrides, conicity_df, amplitudes, setup)
+    settings = fleet_settings(rail_name, params, overrides, conicity_df, amplitudes, setup)
     paths = expand_wheel_paths(wheels)
     header = {"dfhunt_version": __version__, "settings": settings.to_dict()}
     journal = None
     if out is not None:
         out = Path(out)
-        _result_suffix(out)
+        result_suffix(out)
         if out.suffix.lower() == ".parquet":
-            _require("pyarrow", "Parquet output")
+            import_optional("pyarrow", "Parquet output")
         jpath = out.with_name(out.name + JOURNAL_SUFFIX)
         if resume:
             journal = Journal.resume(jpath, header)
@@ -762,7 +287,7 @@ def _usable_cores() -> int:
 
 def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers):
     """Submit one task per profile; hand each row to ``on_row`` the moment it completes."""
-    _require("dask.distributed", "the distributed engine")
+    import_optional("dask.distributed", "the distributed engine")
     import logging
 
     from dask.distributed import Client, LocalCluster, as_completed
@@ -790,8 +315,7 @@ def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers)
                 try:
                     row = fut.result()
                 except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the row records it
-                    row = _empty_row(path)
-                    row.update(status="failed", reason=_failure_reason(exc))
+                    row = failed_row(path, exc)
                 fut.release()
                 on_row(row)
         except BaseException:

@@ -1,0 +1,241 @@
+"""One row of a fleet: the stability assessment of one wheel profile against the rail.
+
+This is the describing-function part of the stability assessment, as one pure function of the
+profile's path and the settings (:func:`assess_profile`), so that a fleet gives the same rows
+however it runs:
+
+1. read the wheel profile (:func:`~dfhunt.geometry.read_profile`, ``kind='wheel'``);
+2. rigid contact on the rail (:func:`~dfhunt.geometry.contact_geometry`, the contact set-up
+   of the settings, default the EN 15302 reference set-up);
+3. ``conicity_3mm``: the EN 15302 equivalent conicity at 3 mm amplitude;
+4. the contact table as a profile of the wheelset model
+   (:class:`~dfhunt.geometry.TabulatedProfile`, gravitational terms from the contact
+   angles) in the preset's length unit, the rolling radius ``r0`` and the half distance
+   between the contact points ``l`` taken from the contact set-up (mean wheel radius, half
+   the measuring-circle spacing) unless ``overrides`` name them;
+5. the bifurcation diagram (:func:`~dfhunt.wheelset.bifurcation_diagram`, closed
+   form, the chosen conicity describing function): ``hopf_speed`` (where the cycles are born,
+   the linear critical speed of the profile with its zero-amplitude gravitational
+   stiffnesses) and ``hopf_kind``; ``fold_speed`` and ``fold_amplitude``, the highest fold
+   of the ``V(Y)`` curve (highest speed with a cycle); ``lowest_speed``,
+   ``lowest_speed_amplitude`` and ``lowest_speed_at``, the lowest speed with a limit cycle
+   inside the profile's validity (above it a large enough disturbance leads to hunting or
+   flange contact).
+
+A value that does not exist for a profile (no fold, conicity undefined at 3 mm) is NaN in an
+``ok`` row and ``reason`` says why.
+
+:func:`assess_profile` never raises: an unreadable file, a rail file among the wheels, a
+contact or an analysis that fails give a ``failed`` row with the error in ``reason``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validation import check_choice
+
+__all__ = ["FleetSettings", "fleet_settings", "assess_profile", "blank_row", "failed_row", "COLUMNS",
+           "STRING_COLUMNS", "CONICITY_AMPLITUDE_MM"]
+
+#: Amplitude (mm) of the reported EN 15302 equivalent conicity.
+CONICITY_AMPLITUDE_MM = 3.0
+#: Columns of a row, in order.
+COLUMNS = ("profile", "status", "reason", "conicity_3mm", "hopf_speed", "hopf_kind",
+           "fold_speed", "fold_amplitude", "lowest_speed", "lowest_speed_amplitude",
+           "lowest_speed_at", "max_amplitude")
+#: The columns holding text (the others are float64).
+STRING_COLUMNS = ("profile", "status", "reason", "hopf_kind", "lowest_speed_at")
+
+
+@dataclass(frozen=True)
+class FleetSettings:
+    """Everything besides the wheel profile that a row depends on.
+
+    Attributes
+    ----------
+    rail : str
+        The rail as given (built-in name or file path), for the record.
+    params : WheelsetParameters
+        The vehicle (suspension, creep, axle load); ``r0`` and ``l`` are replaced by the
+        contact set-up's unless ``overrides`` name them.
+    overrides : tuple of (name, value)
+        Parameter overrides in the preset's units, applied last (sorted by name).
+    conicity_df : str
+        Effective-conicity describing function (``'report'`` or ``'sidf'``).
+    amplitudes : int, tuple of float or None
+        Amplitude grid of the bifurcation diagram: ``None`` the diagram's default, an ``int``
+        that many points over each profile's validity interval, a tuple a fixed grid in the
+        preset's length unit starting at 0.
+    setup : ContactSetup
+        Contact set-up (mm).
+    """
+
+    rail: str
+    params: object
+    overrides: tuple = ()
+    conicity_df: str = "sidf"
+    amplitudes: object = None
+    setup: object = None
+
+    def model(self):
+        """The :class:`WheelsetParameters` a profile is assessed with (``r0``, ``l`` resolved)."""
+        from ..units import length_factor
+
+        p = self.params
+        f = length_factor("mm", p.units.length)
+        geometry = {"r0": 0.5 * (self.setup.radius_right + self.setup.radius_left) * f,
+                    "l": 0.5 * self.setup.measuring_circle_spacing * f}
+        return p.replace(**{**geometry, **dict(self.overrides)})
+
+    def amplitude_grid(self, profile):
+        """The amplitude grid (preset length unit) for a tabulated ``profile``, or None."""
+        a = self.amplitudes
+        if a is None:
+            return None
+        if isinstance(a, int):
+            return np.linspace(0.0, profile.max_amplitude, a)
+        return np.asarray(a, dtype=float)
+
+    def to_dict(self) -> dict:
+        """JSON-safe record of the settings (what the journal and the results file carry)."""
+        m = self.model()
+        return {
+            "rail": self.rail, "params": self.params.to_dict(),
+            "overrides": {k: v for k, v in self.overrides}, "conicity_df": self.conicity_df,
+            "amplitudes": (self.amplitudes if not isinstance(self.amplitudes, tuple)
+                           else list(self.amplitudes)),
+            "setup": self.setup.to_dict(), "r0_used": m.r0, "l_used": m.l,
+            "conicity_amplitude_mm": CONICITY_AMPLITUDE_MM,
+            "method": "bifurcation_diagram (closed form) on the contact table",
+        }
+
+    def units(self) -> dict:
+        """Units of the result columns."""
+        L, T = self.params.units.length, self.params.units.time
+        speed = f"{L}/{T}"
+        return {"profile": "", "status": "", "reason": "", "conicity_3mm": "",
+                "hopf_speed": speed, "hopf_kind": "", "fold_speed": speed, "fold_amplitude": L,
+                "lowest_speed": speed, "lowest_speed_amplitude": L, "lowest_speed_at": "",
+                "max_amplitude": L}
+
+
+def fleet_settings(rail, params="garg-base", overrides=None, conicity_df: str = "sidf",
+                   amplitudes=None, setup=None) -> FleetSettings:
+    """Validated :class:`FleetSettings` (the arguments as in :func:`~dfhunt.studies.assess_fleet`).
+
+    Raises
+    ------
+    ValueError
+        An unknown preset, parameter name or conicity describing function, a bad value, an
+        amplitude grid that does not start at 0, a set-up that is not a ``ContactSetup``.
+    """
+    from ..geometry.contact import EN15302_SETUP, ContactSetup
+    from ..wheelset.parameters import WheelsetParameters, get_preset
+    from ..wheelset.report_df import CONICITY_DFS
+
+    if isinstance(params, str):
+        params = get_preset(params)
+    if not isinstance(params, WheelsetParameters):
+        raise ValueError(f"`params` must be a preset name or WheelsetParameters; got {type(params).__name__}.")
+    ov = dict(overrides or {})
+    unknown = [k for k in ov if k not in WheelsetParameters.DIMENSIONS]
+    if unknown:
+        raise ValueError(f"`overrides`: unknown parameter(s) {unknown}; available: "
+                         f"{', '.join(WheelsetParameters.DIMENSIONS)}.")
+    params.replace(**ov)  # validates the values
+    check_choice(conicity_df, CONICITY_DFS, "conicity_df")
+    setup = EN15302_SETUP if setup is None else setup
+    if not isinstance(setup, ContactSetup):
+        raise ValueError(f"`setup` must be a ContactSetup; got {type(setup).__name__}.")
+    L = params.units.length
+    if amplitudes is not None:
+        if isinstance(amplitudes, (int, np.integer)) and not isinstance(amplitudes, bool):
+            amplitudes = int(amplitudes)
+            if amplitudes < 3:
+                raise ValueError(f"`amplitudes` as a count must be >= 3 points; got {amplitudes}.")
+        else:
+            a = np.unique(np.asarray(amplitudes, dtype=float).ravel())
+            if a.size < 3 or a[0] != 0.0 or not np.all(np.isfinite(a)):
+                raise ValueError(
+                    f"`amplitudes` must be a point count or a finite grid ({L}) of at least 3 "
+                    f"amplitudes starting at 0 (the Hopf point); got {amplitudes!r}.")
+            amplitudes = tuple(float(v) for v in a)
+    return FleetSettings(str(rail), params, tuple(sorted((k, float(v)) for k, v in ov.items())),
+                         conicity_df, amplitudes, setup)
+
+
+def blank_row(path) -> dict:
+    """A row of :data:`COLUMNS` for ``path``: status ``ok``, every value NaN or empty."""
+    row = {c: math.nan for c in COLUMNS}
+    row.update(profile=str(path), status="ok", reason="", hopf_kind="", lowest_speed_at="")
+    return row
+
+
+def failed_row(path, exc: BaseException) -> dict:
+    """The ``failed`` row of ``path``, ``reason`` naming the error type and its message."""
+    msg = " ".join(str(exc).split())
+    row = blank_row(path)
+    row.update(status="failed", reason=f"{type(exc).__name__}: {msg}" if msg else type(exc).__name__)
+    return row
+
+
+def assess_profile(path, rail, settings: FleetSettings) -> dict:
+    """One row of the fleet: the assessment of the wheel profile at ``path`` (module docstring).
+
+    Parameters
+    ----------
+    path : str
+        The wheel profile file (recorded as given in ``profile``).
+    rail : ProfileData
+        The rail profile.
+    settings : FleetSettings
+
+    Returns
+    -------
+    dict
+        The row (:data:`COLUMNS`).  Any error (unreadable file, a contact or analysis that
+        fails) gives ``status='failed'`` with the error in ``reason``; it never raises.
+    """
+    from ..geometry import contact_geometry, read_profile
+    from ..wheelset import bifurcation_diagram
+
+    row = blank_row(path)
+    notes = []
+    try:
+        wheel = read_profile(path, kind="wheel")
+        contact = contact_geometry(wheel, rail, setup=settings.setup)
+        con = contact.equivalent_conicity([CONICITY_AMPLITUDE_MM], "en15302")
+        if con.valid[0]:
+            row["conicity_3mm"] = float(con.conicity[0])
+        else:
+            notes.append(f"conicity_3mm: {con.reason[0]}")
+        params = settings.model()
+        profile = contact.to_profile().to_length_unit(params.units.length)
+        row["max_amplitude"] = profile.max_amplitude
+        d = bifurcation_diagram(params, profile, conicity_df=settings.conicity_df,
+                                amplitudes=settings.amplitude_grid(profile))
+        row["hopf_speed"] = d.hopf_speed
+        row["hopf_kind"] = d.hopf_kind
+        if not math.isfinite(d.hopf_speed):
+            notes.append(f"no Hopf point: {d.reason[0] or 'the zero-amplitude row is invalid'}")
+        maxima = [f for f in d.folds if f.kind == "maximum"]
+        if maxima:
+            top = max(maxima, key=lambda f: f.speed)
+            row["fold_speed"], row["fold_amplitude"] = top.speed, top.amplitude
+        else:
+            notes.append("no fold: V(Y) has no maximum inside the validity interval")
+        row["lowest_speed"] = d.lowest_speed
+        row["lowest_speed_amplitude"] = d.lowest_speed_amplitude
+        row["lowest_speed_at"] = d.lowest_speed_at
+        if not math.isfinite(d.lowest_speed):
+            notes.append("no limit cycle inside the validity interval")
+        row["reason"] = "; ".join(notes)
+    except Exception as exc:  # noqa: BLE001 - a batch goes on: the row records the failure
+        row = failed_row(path, exc)
+    return row
+
+

@@ -1,0 +1,276 @@
+"""The rows of a fleet as a result: summary, histograms, Parquet and CSV with their provenance."""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import ClassVar, Mapping
+
+import numpy as np
+
+from ..results import TabularResult
+from .fleet_profile import COLUMNS, STRING_COLUMNS
+
+__all__ = ["FleetResult", "read_fleet_results", "import_optional", "result_suffix",
+           "RESULT_SUFFIXES", "FLEET_EXTRA"]
+
+#: Results file formats by suffix.
+RESULT_SUFFIXES = (".parquet", ".csv")
+#: Extra needed by the distributed engine and the Parquet output.
+FLEET_EXTRA = "pip install 'dfhunt[fleet]'  (dask[distributed] and pyarrow)"
+
+
+def import_optional(module: str, what: str):
+    """Import ``module`` of the ``fleet`` extra; ``ImportError`` saying what to install."""
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise ImportError(f"{what} needs {module.split('.')[0]}: {FLEET_EXTRA}") from None
+
+
+@dataclass(frozen=True)
+class FleetResult(TabularResult):
+    """Rows of a fleet assessment, one per wheel profile (:mod:`~dfhunt.studies.fleet_profile`).
+
+    Attributes
+    ----------
+    profile, status, reason : ndarray of str
+        Path as given; ``'ok'`` or ``'failed'``; why a value is missing or the row failed.
+    conicity_3mm : ndarray
+        EN 15302 equivalent conicity at 3 mm (dimensionless).
+    hopf_speed, fold_speed, lowest_speed : ndarray
+        Speeds (preset length/time, e.g. ft/s), see the module docstring.
+    hopf_kind : ndarray of str
+        ``'supercritical'``, ``'subcritical'`` or ``'none'``.
+    fold_amplitude, lowest_speed_amplitude, max_amplitude : ndarray
+        Amplitudes (preset length unit); ``max_amplitude`` is the validity of the contact table.
+    lowest_speed_at : ndarray of str
+        ``'hopf'``, ``'fold'`` or ``'validity limit'``.
+    settings : dict
+        :meth:`FleetSettings.to_dict` of the run.
+    dfhunt_version : str
+    units : Mapping[str, str]
+    """
+
+    profile: np.ndarray
+    status: np.ndarray
+    reason: np.ndarray
+    conicity_3mm: np.ndarray
+    hopf_speed: np.ndarray
+    hopf_kind: np.ndarray
+    fold_speed: np.ndarray
+    fold_amplitude: np.ndarray
+    lowest_speed: np.ndarray
+    lowest_speed_amplitude: np.ndarray
+    lowest_speed_at: np.ndarray
+    max_amplitude: np.ndarray
+    settings: dict = field(default_factory=dict)
+    dfhunt_version: str = ""
+    units: Mapping[str, str] = field(default_factory=dict)
+
+    _columns: ClassVar[tuple[str, ...]] = COLUMNS
+
+    @classmethod
+    def from_rows(cls, rows, *, settings: dict, dfhunt_version: str, units: Mapping) -> "FleetResult":
+        """From row dicts (:data:`COLUMNS`), in the given order."""
+        rows = list(rows)
+        cols = {}
+        for c in COLUMNS:
+            if c in STRING_COLUMNS:
+                cols[c] = np.array([str(r[c]) for r in rows], dtype=object)
+            else:
+                cols[c] = np.array([float(r[c]) for r in rows], dtype=float)
+        return cls(**cols, settings=dict(settings), dfhunt_version=dfhunt_version, units=dict(units))
+
+    def rows(self) -> list[dict]:
+        """The rows as dicts (Python floats and strings)."""
+        cols = self.columns()
+        return [{c: (str(cols[c][i]) if c in STRING_COLUMNS else float(cols[c][i])) for c in COLUMNS}
+                for i in range(len(self))]
+
+    def __len__(self) -> int:
+        return int(self.profile.size)
+
+    @property
+    def ok(self) -> np.ndarray:
+        """Boolean mask of the rows with ``status == 'ok'``."""
+        return self.status == "ok"
+
+    # -- summary ---------------------------------------------------------------
+    def summary(self, worst: int = 10) -> dict:
+        """Counts, the distributions of ``conicity_3mm`` and ``lowest_speed``, the worst rows.
+
+        Returns
+        -------
+        dict
+            ``{"profiles", "ok", "failed", "conicity_3mm": {...}, "lowest_speed": {...},
+            "worst": [row, ...]}``; each distribution has ``count``, ``min``, ``p05``,
+            ``median``, ``p95``, ``max`` over the finite values; ``worst`` are the ``worst``
+            rows of lowest ``lowest_speed`` (ties by profile).
+        """
+        def dist(x):
+            x = x[np.isfinite(x)]
+            if x.size == 0:
+                return {"count": 0}
+            q = np.percentile(x, [0, 5, 50, 95, 100])
+            return {"count": int(x.size), "min": float(q[0]), "p05": float(q[1]),
+                    "median": float(q[2]), "p95": float(q[3]), "max": float(q[4])}
+
+        speed = np.where(np.isfinite(self.lowest_speed), self.lowest_speed, np.inf)
+        order = np.lexsort((self.profile.astype(str), speed))
+        order = [i for i in order if np.isfinite(self.lowest_speed[i])][:worst]
+        all_rows = self.rows()
+        return {
+            "profiles": len(self), "ok": int(self.ok.sum()), "failed": int((~self.ok).sum()),
+            "conicity_3mm": dist(self.conicity_3mm), "lowest_speed": dist(self.lowest_speed),
+            "worst": [all_rows[i] for i in order], "units": dict(self.units),
+        }
+
+    def summary_text(self, worst: int = 10) -> str:
+        """:meth:`summary` as a few lines of text."""
+        s = self.summary(worst)
+        u = self.units.get("lowest_speed", "")
+        lines = [f"{s['profiles']} profiles: {s['ok']} ok, {s['failed']} failed"]
+        for name, unit, fmt in (("conicity_3mm", "", "{:.3f}"), ("lowest_speed", u, "{:.1f}")):
+            d = s[name]
+            label = f"{name}" + (f" [{unit}]" if unit else "")
+            if d["count"] == 0:
+                lines.append(f"{label}: no values")
+                continue
+            lines.append(f"{label}: " + "  ".join(f"{k} {fmt.format(d[k])}" for k in
+                                                  ("min", "p05", "median", "p95", "max"))
+                         + f"  (n = {d['count']})")
+        if s["worst"]:
+            lines.append(f"lowest lowest_speed ({len(s['worst'])}):")
+            for r in s["worst"]:
+                lines.append(f"  {r['lowest_speed']:10.2f} {u}  conicity {r['conicity_3mm']:.3f}  "
+                             f"{r['profile']}")
+        failed = [r for r in self.rows() if r["status"] != "ok"]
+        if failed:
+            lines.append(f"failed ({len(failed)}), first: {failed[0]['profile']}: {failed[0]['reason']}")
+        return "\n".join(lines)
+
+    def plot(self, axes=None, **kwargs):
+        """Histograms of ``conicity_3mm`` and ``lowest_speed``; see
+        :func:`dfhunt.plotting.fleet.fleet_histograms`."""
+        from ..plotting.fleet import fleet_histograms
+
+        return fleet_histograms(self, axes=axes, **kwargs)
+
+    # -- files -------------------------------------------------------------------
+    def _provenance(self) -> dict:
+        return {"dfhunt_version": self.dfhunt_version, "settings": self.settings}
+
+    def to_csv(self, path=None, *, overwrite: bool = False) -> str:
+        """CSV text (written to ``path`` if given): ``# units:`` line, then ``# dfhunt:`` (the
+        version) and ``# settings:`` (JSON) lines, then the header and the rows."""
+        from ..results import write_text_safely
+
+        text = super().to_csv()
+        first, rest = text.split("\n", 1)
+        text = (f"{first}\n# dfhunt: {self.dfhunt_version}\n"
+                f"# settings: {json.dumps(self.settings, sort_keys=True)}\n{rest}")
+        if path is not None:
+            write_text_safely(path, text, overwrite=overwrite)
+        return text
+
+    def to_arrow(self):
+        """The rows as a ``pyarrow.Table``; units per field and the provenance in the schema
+        metadata (``dfhunt.units``, ``dfhunt.settings``, ``dfhunt.version``)."""
+        pa = import_optional("pyarrow", "Parquet output")
+        cols = self.columns()
+        fields, arrays = [], []
+        for c in COLUMNS:
+            typ = pa.string() if c in STRING_COLUMNS else pa.float64()
+            fields.append(pa.field(c, typ, metadata={"unit": self.units.get(c, "")}))
+            arrays.append(pa.array([str(v) for v in cols[c]] if c in STRING_COLUMNS
+                                   else np.asarray(cols[c], dtype=float), type=typ))
+        meta = {"dfhunt.units": json.dumps(dict(self.units)),
+                "dfhunt.settings": json.dumps(self.settings, sort_keys=True),
+                "dfhunt.version": self.dfhunt_version}
+        return pa.Table.from_arrays(arrays, schema=pa.schema(fields, metadata=meta))
+
+    def to_parquet(self, path, *, overwrite: bool = False) -> str:
+        """Write a Parquet file (see :meth:`to_arrow`); refuses to replace a file unless ``overwrite``."""
+        pq = import_optional("pyarrow.parquet", "Parquet output")
+        path = os.fspath(path)
+        if os.path.exists(path) and not overwrite:
+            raise FileExistsError(f"{path!r} exists; refusing to overwrite it. Pass overwrite=True "
+                                  "(CLI: --force) or choose another path.")
+        pq.write_table(self.to_arrow(), path)
+        return path
+
+    def write(self, path, *, overwrite: bool = False) -> str:
+        """Write to ``path`` in the format of its suffix (:data:`RESULT_SUFFIXES`), atomically."""
+        path = Path(path)
+        suffix = result_suffix(path)
+        tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+        if path.exists() and not overwrite:
+            raise FileExistsError(f"{str(path)!r} exists; refusing to overwrite it. Pass "
+                                  "overwrite=True (CLI: --force) or choose another path.")
+        try:
+            if suffix == ".parquet":
+                self.to_parquet(tmp, overwrite=True)
+            else:
+                self.to_csv(tmp, overwrite=True)
+            os.replace(tmp, path)
+        finally:
+            if tmp.exists():
+                tmp.unlink()
+        return str(path)
+
+    def to_pandas(self):
+        """The rows as a ``pandas.DataFrame`` (pandas imported lazily)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.columns())
+
+
+def result_suffix(path) -> str:
+    """The format suffix of a results path (:data:`RESULT_SUFFIXES`); ``ValueError`` otherwise."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in RESULT_SUFFIXES:
+        raise ValueError(f"results file {str(path)!r}: the suffix must be one of "
+                         f"{', '.join(RESULT_SUFFIXES)}.")
+    return suffix
+
+
+def read_fleet_results(path) -> FleetResult:
+    """Read a results file written by :func:`assess_fleet` (Parquet or CSV)."""
+    import csv
+
+    path = Path(path)
+    suffix = result_suffix(path)
+    if not path.is_file():
+        raise ValueError(f"results file {str(path)!r} not found.")
+    if suffix == ".parquet":
+        pq = import_optional("pyarrow.parquet", "Parquet input")
+        table = pq.read_table(path)
+        meta = {k.decode(): v.decode() for k, v in (table.schema.metadata or {}).items()}
+        data = table.to_pydict()
+        rows = [dict(zip(data, vals)) for vals in zip(*data.values())]
+        units = json.loads(meta.get("dfhunt.units", "{}"))
+        settings = json.loads(meta.get("dfhunt.settings", "{}"))
+        version = meta.get("dfhunt.version", "")
+    else:
+        units, settings, version = {}, {}, ""
+        body = []
+        with open(path, newline="", encoding="utf-8") as fh:
+            for line in fh:
+                if line.startswith("# units:"):
+                    units = dict(kv.split("=", 1) for kv in line[len("# units:"):].strip().split(", "))
+                elif line.startswith("# dfhunt:"):
+                    version = line[len("# dfhunt:"):].strip()
+                elif line.startswith("# settings:"):
+                    settings = json.loads(line[len("# settings:"):])
+                else:
+                    body.append(line)
+        rows = list(csv.DictReader(body))
+    missing = [c for c in COLUMNS if rows and c not in rows[0]]
+    if missing:
+        raise ValueError(f"{str(path)!r} lacks the column(s) {missing}; not a dfhunt fleet file.")
+    return FleetResult.from_rows(rows, settings=settings, dfhunt_version=version, units=units)
