@@ -3,9 +3,10 @@
 :func:`assess_fleet` runs one assessment per wheel profile against one rail — in this
 process, on an embedded Dask ``LocalCluster`` (one single-threaded worker process per
 core) or on a user's Dask cluster (a scheduler address or a ``dask.distributed.Client``) —
-and gives one row per profile (:data:`~dfhunt.studies.fleet_profile.COLUMNS`).  The same input gives identical rows
-whichever way it ran: every row is computed by the same pure function of the profile's
-path and the settings (:func:`assess_profile`), and the rows are put in input order.
+and gives one row per profile (:data:`~dfhunt.studies.fleet_profile.COLUMNS`).  The same
+input gives identical rows whichever way it ran: every row is computed by the same pure
+function of the profile's path and the settings (:func:`assess_profile`), and the rows are
+put in input order.
 
 Nothing is lost: with an output file, every finished row is appended to a journal
 (``RESULTS.journal``, :class:`~dfhunt.studies.journal.Journal`) the moment it arrives; an
