@@ -30,14 +30,13 @@ from pathlib import Path
 from _timing import best_time
 
 import dfhunt
-from dfhunt.geometry import contact_geometry, read_profile
+from dfhunt.geometry import contact_geometry, get_profile_data, read_profile
 from dfhunt.studies import assess_fleet, synthetic_fleet, worn_s1002
 from dfhunt.studies.fleet_profile import fleet_settings
 from dfhunt.wheelset import bifurcation_diagram
 
 OUT = Path(__file__).resolve().parent / "results" / "fleet.json"
-# TODO(rebase): the built-in rail name "uic60"
-RAIL = "/work/shared/profiles/MBench_UIC60_v3.prr"
+RAIL = "uic60"                                   # built-in: UIC60 as installed (1:40)
 EXTRAPOLATE_TO = 10_000
 WORKERS = 2
 SEED = 1
@@ -45,7 +44,7 @@ SEED = 1
 
 def stages(amplitudes) -> dict:
     """Wall time of each stage of one profile's assessment (s, best of 3)."""
-    rail = read_profile(RAIL)
+    rail = get_profile_data(RAIL)
     with tempfile.TemporaryDirectory() as d:
         path = Path(d) / "s1002.prw"
         from dfhunt.studies.synth import write_simpack_profile

@@ -17,8 +17,7 @@ from dfhunt.cli.fleet import ProgressBar
 from dfhunt.studies.fleet import FleetProgress, assess_fleet
 from dfhunt.studies.fleet_results import read_fleet_results
 
-# TODO(rebase): the built-in rail name "uic60"
-RAIL = "/work/shared/profiles/MBench_UIC60_v3.prr"
+RAIL = "uic60"                                   # built-in: UIC60 as installed (1:40)
 AMPLITUDES = "21"
 
 
@@ -69,7 +68,8 @@ def test_fleet_serial_csv_summary_progress_and_plot(wheels, api_rows, tmp_path, 
 @pytest.mark.parametrize("argv, match", [
     (["fleet", "--rail", RAIL, "--out", "x.csv"], "--wheels"),
     (["fleet", "--wheels", "nowhere/*.prw", "--rail", RAIL, "--out", "x.csv"], "matches no file"),
-    (["fleet", "--wheels", ".", "--rail", "no_rail.prr", "--out", "x.csv"], "no such file"),
+    (["fleet", "--wheels", ".", "--rail", "no_rail.prr", "--out", "x.csv"], "not found"),
+    (["fleet", "--wheels", ".", "--rail", "s1002", "--out", "x.csv"], "a rail is needed"),
     (["fleet", "--wheels", ".", "--rail", RAIL, "--out", "x.xlsx"], "suffix"),
     (["fleet", "--wheels", ".", "--rail", RAIL, "--out", "x.csv", "--set", "mass=3"], "unknown parameter"),
     (["fleet", "--wheels", ".", "--rail", RAIL, "--out", "x.csv", "--amplitudes", "1:2:0.5"], "starting at 0"),

@@ -17,7 +17,7 @@ import sys
 import numpy as np
 import pytest
 
-from dfhunt.geometry import contact_geometry, read_profile
+from dfhunt.geometry import contact_geometry, get_profile_data, profile_data_path, read_profile
 from dfhunt.studies import fleet as fleet_mod
 from dfhunt.studies.fleet import FleetProgress, assess_fleet, expand_wheel_paths
 from dfhunt.studies.fleet_profile import COLUMNS, STRING_COLUMNS, assess_profile, fleet_settings
@@ -27,8 +27,7 @@ from dfhunt.studies.synth import synthetic_fleet
 from dfhunt.wheelset import get_preset
 from dfhunt.wheelset import bifurcation_diagram
 
-# TODO(rebase): the built-in rail name "uic60"
-RAIL = "/work/shared/profiles/MBench_UIC60_v3.prr"
+RAIL = "uic60"                                   # built-in: UIC60 as installed (1:40)
 AMPLITUDES = 21
 N_WORN = 4
 FT = 0.3048
@@ -52,7 +51,7 @@ def wheel_dir(tmp_path_factory):
     d = tmp_path_factory.mktemp("fleet") / "wheels"
     synthetic_fleet(N_WORN, 2024, d)
     (d / "broken.prw").write_text("this is not a profile\n")
-    shutil.copy(RAIL, d / "a_rail.prw")          # a rail where a wheel should be
+    shutil.copy(profile_data_path(RAIL), d / "a_rail.prw")   # a rail where a wheel should be
     return d
 
 
@@ -78,7 +77,7 @@ def cluster():
 def test_row_matches_the_pipeline_done_by_hand(wheel_dir, serial):
     path = str(wheel_dir / "wheel_0003.prw")
     row = next(r for r in serial[0].rows() if r["profile"] == path)
-    wheel, rail = read_profile(path), read_profile(RAIL)
+    wheel, rail = read_profile(path), get_profile_data(RAIL)
     g = contact_geometry(wheel, rail)
     # the EN 15302 set-up: wheel radius 460 mm, measuring circles 1500 mm apart
     params = get_preset("garg-base").replace(r0=0.46 / FT, l=0.75 / FT)
@@ -110,7 +109,7 @@ def test_failures_are_rows_and_the_batch_goes_on(serial, wheel_dir):
 
 
 def test_assess_profile_never_raises(tmp_path):
-    row = assess_profile(str(tmp_path / "missing.prw"), read_profile(RAIL),
+    row = assess_profile(str(tmp_path / "missing.prw"), get_profile_data(RAIL),
                          fleet_settings(RAIL, conicity_df="report", amplitudes=AMPLITUDES))
     assert row["status"] == "failed" and "not found" in row["reason"]
 

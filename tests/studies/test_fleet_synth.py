@@ -12,15 +12,14 @@ import json
 import numpy as np
 import pytest
 
-from dfhunt.geometry import contact_geometry, read_profile
+from dfhunt.geometry import contact_geometry, get_profile_data, read_profile
 from dfhunt.studies import synth
 from dfhunt.studies.synth import (
     FLANGE_BACK_TAPER, FLANGE_ROOT_LENGTH, FLANGE_ROOT_START, MAX_FLANGE_THINNING, WEAR_RANGES,
     WearParameters, apply_wear, draw_wear, synthetic_fleet, worn_s1002, write_simpack_profile,
 )
 
-# TODO(rebase): the built-in rail name "uic60"
-RAIL = "/work/shared/profiles/MBench_UIC60_v3.prr"
+RAIL = "uic60"                                   # built-in: UIC60 as installed (1:40)
 
 
 @pytest.fixture(scope="module")
@@ -85,7 +84,7 @@ def test_heaviest_wear_is_still_a_graph(s1002):
 
 
 def test_hollowing_raises_the_equivalent_conicity(s1002):
-    rail = read_profile(RAIL)
+    rail = get_profile_data(RAIL)
     c = [contact_geometry(apply_wear(s1002, WearParameters(hollow_depth=h)), rail)
          .equivalent_conicity([3.0]).conicity[0] for h in (0.0, 1.0, 2.0)]
     assert c[0] < c[1] < c[2]

@@ -38,7 +38,8 @@ def register(subparsers) -> None:
     p.add_argument("--wheels", nargs="+", action="extend", default=[], metavar="PATH",
                    help="wheel profile files, directories of them (.prw .prf .txt .dat .csv) or "
                         "glob patterns (quote them)")
-    p.add_argument("--rail", metavar="NAME_OR_FILE", help="rail profile (file)")
+    p.add_argument("--rail", metavar="NAME_OR_FILE",
+                   help="rail profile: a built-in name (e.g. uic60) or a file (an existing file wins)")
     add_model_options(p)
     add_conicity_df_option(p, default="sidf")
     p.add_argument("--amplitudes", metavar="N|START:STOP:STEP",

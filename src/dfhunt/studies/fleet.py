@@ -88,17 +88,18 @@ def expand_wheel_paths(wheels) -> list[str]:
 
 
 def read_rail(rail):
-    """The rail as :class:`~dfhunt.geometry.ProfileData`: given, a built-in name or a file."""
-    from ..geometry.profiles import ProfileData, read_profile
+    """The rail as :class:`~dfhunt.geometry.ProfileData`: given, a file or a built-in name.
+
+    Raises ``ValueError`` for a wheel profile, or a source that is neither an existing file
+    nor a built-in rail (:func:`dfhunt.geometry.load_profile`; an existing file wins).
+    """
+    from ..geometry import ProfileData, load_profile
 
     if isinstance(rail, ProfileData):
         if rail.kind != "rail":
             raise ValueError(f"`rail` {rail.name!r} is a {rail.kind} profile; give a rail.")
         return rail
-    spec = os.fspath(rail)
-    if not os.path.isfile(spec):
-        raise ValueError(f"rail {spec!r}: no such file.")
-    return read_profile(spec, kind="rail")
+    return load_profile(os.fspath(rail), kind="rail")
 
 
 @dataclass(frozen=True)
@@ -150,7 +151,8 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     wheels : str, path-like or sequence of them
         Profile files, directories of them or glob patterns (:func:`expand_wheel_paths`).
     rail : str, path-like or ProfileData
-        The rail (a profile file, or a ``ProfileData`` of kind ``'rail'``).
+        The rail: a profile file, a built-in name (``'uic60'``) or a ``ProfileData`` of kind
+        ``'rail'``.
     out : str or path-like, optional
         Results file (``.parquet`` or ``.csv``).  With it every finished row is journaled in
         ``out + '.journal'`` and the file is written at the end; without it nothing is

@@ -37,7 +37,6 @@ not a wear model (it has no mileage, no material, no contact mechanics).
 from __future__ import annotations
 
 import json
-import os
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
@@ -181,12 +180,10 @@ def apply_wear(base, wear: WearParameters, *, name: str | None = None):
 
 
 def _base_s1002():
-    """The S1002 wheel in the standard frame, from the package's built-in profiles."""
-    # TODO(rebase): the built-in name 's1002' lands with the data restructuring.
-    from ..geometry.profiles import read_profile
+    """The S1002 wheel in the standard frame: the package's built-in profile ``s1002``."""
+    from ..geometry.builtin import get_profile_data
 
-    return read_profile(os.environ.get("DFHUNT_S1002_PATH",
-                                       "/work/shared/profiles/MBench_S1002_v3.prw"), name="S1002")
+    return get_profile_data("s1002")
 
 
 def worn_s1002(wear: WearParameters | None = None, *, name: str | None = None):
