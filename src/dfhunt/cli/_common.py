@@ -38,7 +38,7 @@ if TYPE_CHECKING:  # annotations only; never imported at run time
 __all__ = [
     "add_conicity_df_option", "add_creep_option", "check_creep_option", "creep_from_args",
     "add_output_options", "check_output_option", "emit_result", "OutputDirectory",
-    "add_model_options", "params_from_args", "parse_range", "parse_amplitudes", "MAX_RANGE_POINTS",
+    "add_model_options", "overrides_from_args", "params_from_args", "parse_range", "parse_amplitudes", "MAX_RANGE_POINTS",
     "add_profile_options", "profile_from_args", "parse_profile", "print_json", "print_table",
     "parse_float", "add_flange_option", "flange_from_args", "load_json_file", "restrict_validity",
     "load_checked_profile",
@@ -57,11 +57,10 @@ def add_model_options(parser) -> None:
                              "--set k_track=inf (repeatable)")
 
 
-def params_from_args(args) -> WheelsetParameters:
-    """The preset of ``args.preset`` with ``args.overrides`` applied (validated)."""
-    from ..wheelset.parameters import WheelsetParameters, get_preset
+def overrides_from_args(args) -> dict:
+    """``args.overrides`` (``--set NAME=VALUE`` items) as ``{name: value}``, names checked."""
+    from ..wheelset.parameters import WheelsetParameters
 
-    params = get_preset(args.preset)
     changes = {}
     for item in args.overrides:
         if "=" not in item:
@@ -72,6 +71,15 @@ def params_from_args(args) -> WheelsetParameters:
                 f"--set: unknown parameter {name!r}; available: {', '.join(WheelsetParameters.DIMENSIONS)}"
             )
         changes[name] = parse_float(value, f"--set {name}")
+    return changes
+
+
+def params_from_args(args) -> WheelsetParameters:
+    """The preset of ``args.preset`` with ``args.overrides`` applied (validated)."""
+    from ..wheelset.parameters import get_preset
+
+    params = get_preset(args.preset)
+    changes = overrides_from_args(args)
     return params.replace(**changes) if changes else params
 
 

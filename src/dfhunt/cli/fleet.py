@@ -83,23 +83,6 @@ def run_synth(args) -> int:
     return 0
 
 
-def _overrides(items) -> dict:
-    """``--set NAME=VALUE`` items as a dict (validated against the parameter names)."""
-    from ..wheelset.parameters import WheelsetParameters
-    from ._common import parse_float
-
-    out = {}
-    for item in items:
-        if "=" not in item:
-            raise CLIError(f"--set expects NAME=VALUE; got {item!r}")
-        name, value = (s.strip() for s in item.split("=", 1))
-        if name not in WheelsetParameters.DIMENSIONS:
-            raise CLIError(f"--set: unknown parameter {name!r}; available: "
-                           f"{', '.join(WheelsetParameters.DIMENSIONS)}")
-        out[name] = parse_float(value, f"--set {name}")
-    return out
-
-
 def _amplitudes(text):
     if text is None:
         return None
@@ -118,12 +101,13 @@ def run(args) -> int:
     if args.plot and os.path.exists(args.plot) and not args.force:
         raise CLIError(f"--plot {args.plot!r} exists; refusing to overwrite it (use --force)")
     from ..studies.fleet import JOURNAL_SUFFIX, assess_fleet
+    from ._common import overrides_from_args
 
     bar = None if args.quiet else ProgressBar(sys.stderr)
     try:
         result = assess_fleet(
             args.wheels, args.rail, out=args.out, params=args.preset,
-            overrides=_overrides(args.overrides), conicity_df=args.conicity_df,
+            overrides=overrides_from_args(args), conicity_df=args.conicity_df,
             amplitudes=_amplitudes(args.amplitudes), workers=args.workers,
             scheduler=args.scheduler, resume=args.resume, overwrite=args.force, progress=bar)
     except ImportError as exc:
