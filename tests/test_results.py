@@ -42,6 +42,8 @@ INPUTS = {
     "DeltaRTable": "a Delta_r(y) table, input of equivalent_conicity",
     "ContactSetup": "the track set-up, input of contact_geometry",
     "CreepModel": "a creep law with its friction coefficient, input of the creep-saturated routes",
+    "FleetSettings": "what a fleet's rows depend on besides the profile, input of assess_profile",
+    "WearParameters": "the wear of one synthetic wheel, input of the synthetic fleet",
 }
 #: Longest repr (lines, characters per line).
 MAX_REPR_LINES = 10
@@ -288,7 +290,21 @@ def _exact_speeds():
     return exact_speeds(params, cubic)
 
 
+def _fleet():
+    # two synthetic worn wheels and a file that is no profile, serially, on a coarse grid
+    import tempfile
+
+    from dfhunt.studies import assess_fleet, synthetic_fleet
+
+    with tempfile.TemporaryDirectory(prefix="dfhunt-fleet-example-") as d:
+        paths = synthetic_fleet(2, 1, d)
+        with open(f"{d}/broken.prw", "w") as fh:
+            fh.write("not a profile\n")
+        return assess_fleet(paths + [f"{d}/broken.prw"], "uic60", amplitudes=21, workers=1)
+
+
 EXAMPLES = {
+    "FleetResult": _fleet,
     "BifurcationFamily": _bifurcation_family,
     "ParameterStudy": _parameter_study,
     "ConclusionTable": _conclusions,

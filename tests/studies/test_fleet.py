@@ -78,20 +78,25 @@ def test_row_matches_the_pipeline_done_by_hand(wheel_dir, serial):
     path = str(wheel_dir / "wheel_0003.prw")
     row = next(r for r in serial[0].rows() if r["profile"] == path)
     wheel, rail = read_profile(path), get_profile_data(RAIL)
-    g = contact_geometry(wheel, rail)
+    g = contact_geometry(wheel, rail, np.round(np.arange(-120, 121) * 0.1, 10))   # -12 .. 12 mm
     # the EN 15302 set-up: wheel radius 460 mm, measuring circles 1500 mm apart
     params = get_preset("garg-base").replace(r0=0.46 / FT, l=0.75 / FT)
     prof = g.to_profile().to_length_unit("ft")
     d = bifurcation_diagram(params, prof, conicity_df="sidf",
                             amplitudes=np.linspace(0, prof.max_amplitude, AMPLITUDES))
     assert row["status"] == "ok"
-    assert row["conicity_3mm"] == g.equivalent_conicity([3.0]).conicity[0]
-    assert row["lowest_speed"] == d.lowest_speed
-    assert row["lowest_speed_at"] == d.lowest_speed_at
-    top = max((f for f in d.folds if f.kind == "maximum"), key=lambda f: f.speed)
-    assert (row["fold_speed"], row["fold_amplitude"]) == (top.speed, top.amplitude)
-    assert math.isnan(row["hopf_speed"]) == math.isnan(d.hopf_speed)
-    assert row["max_amplitude"] == pytest.approx(8.0 / 304.8, rel=1e-12)   # +-8 mm contact table
+    assert row["conicity_3mm"] == pytest.approx(g.equivalent_conicity([3.0]).conicity[0], rel=1e-12)
+    assert (row["hopf_speed"], row["hopf_kind"]) == (d.hopf_speed, d.hopf_kind)
+    assert (row["lowest_speed"], row["lowest_speed_at"]) == (d.lowest_speed, d.lowest_speed_at)
+    # the highest speed with a cycle: the Hopf point, a maximum fold or the last valid row
+    last = np.flatnonzero(d.valid)[-1]
+    candidates = [(d.speed[last], d.amplitude[last], "validity limit")]
+    candidates += [(f.speed, f.amplitude, "fold") for f in d.folds if f.kind == "maximum"]
+    candidates += [(d.hopf_speed, 0.0, "hopf")] if np.isfinite(d.hopf_speed) else []
+    top = max(candidates, key=lambda c: c[0])
+    assert (row["fold_speed"], row["fold_amplitude"], row["fold_at"]) == top
+    lo, hi = g.valid_range()
+    assert row["max_amplitude"] == pytest.approx(min(-lo, hi) / 304.8, rel=1e-12)
 
 
 def test_failures_are_rows_and_the_batch_goes_on(serial, wheel_dir):
@@ -309,8 +314,8 @@ def test_summary_counts_and_worst_first(serial):
 
 def test_fleet_histograms(serial):
     h = serial[0].plot(bins=5)
-    assert h.axes.shape == (1, 2) and len(h.lines) == 2
-    assert sum(b.get_height() for b in h.lines[0]) == N_WORN
+    assert h.axes.shape == (1, 2) and h.lines.shape == (1, 2)
+    assert sum(b.get_height() for b in h.lines[0, 0]) == N_WORN
     assert "ft/s" in h.axes[0, 1].get_xlabel()
 
 

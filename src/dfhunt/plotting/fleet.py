@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._handle import PlotHandle
+from .handle import PlotHandle, axes_grid
 
 __all__ = ["fleet_histograms", "FLEET_HISTOGRAM_COLUMNS"]
 
@@ -22,8 +22,8 @@ def fleet_histograms(result, axes=None, *, bins: int = 30, **kwargs) -> PlotHand
     Parameters
     ----------
     result : FleetResult
-    axes : sequence of two matplotlib axes, optional
-        Default: a new figure with two axes.
+    axes : two matplotlib axes, optional
+        Default: a new figure with two axes side by side.
     bins : int, default 30
     **kwargs
         Passed to ``Axes.hist``.
@@ -31,24 +31,17 @@ def fleet_histograms(result, axes=None, *, bins: int = 30, **kwargs) -> PlotHand
     Returns
     -------
     PlotHandle
-        ``lines[i]`` holds the bars of histogram ``i``; the title of each states how many
-        rows had no value (failed, or NaN with a reason).
+        ``axes`` of shape ``(1, 2)``; ``lines[0, j]`` the bars of histogram ``j``; the title of
+        each states how many rows had no value (failed, or NaN with a reason).
     """
-    import matplotlib.pyplot as plt
     from matplotlib.ticker import MaxNLocator
 
     if not hasattr(result, "lowest_speed"):
         raise ValueError(f"`result` must be a FleetResult; got {type(result).__name__}.")
-    if axes is None:
-        fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-    else:
-        axes = list(axes)
-        if len(axes) != 2:
-            raise ValueError(f"`axes` must hold two axes; got {len(axes)}.")
-        fig = axes[0].figure
+    fig, grid = axes_grid(axes, (1, 2), what="histograms", figsize=(11, 4))
     kwargs.setdefault("edgecolor", "white")
     lines = []
-    for ax, (col, label) in zip(axes, FLEET_HISTOGRAM_COLUMNS.items()):
+    for ax, (col, label) in zip(grid.ravel(), FLEET_HISTOGRAM_COLUMNS.items()):
         v = np.asarray(getattr(result, col), dtype=float)
         finite = v[np.isfinite(v)]
         _, _, bars = ax.hist(finite, bins=bins, **kwargs)
@@ -61,4 +54,4 @@ def fleet_histograms(result, axes=None, *, bins: int = 30, **kwargs) -> PlotHand
                      + (f" ({v.size - finite.size} without a value)" if finite.size < v.size else ""),
                      fontsize="medium")
         ax.grid(True, alpha=0.3)
-    return PlotHandle(np.array(lines, dtype=object), np.array([list(axes)]), fig)
+    return PlotHandle(lines, grid, fig)

@@ -1,34 +1,33 @@
 """One row of a fleet: the stability assessment of one wheel profile against the rail.
 
-This is the describing-function part of the stability assessment, as one pure function of the
-profile's path and the settings (:func:`assess_profile`), so that a fleet gives the same rows
-however it runs:
+The row is the describing-function part of the stability assessment
+(:func:`dfhunt.studies.assess`, the one assessment of dfhunt) of the wheel-rail pair, as one
+pure function of the profile's path and the settings (:func:`assess_profile`), so that a
+fleet gives the same rows however it runs:
 
 1. read the wheel profile (:func:`~dfhunt.geometry.read_profile`, ``kind='wheel'``);
-2. rigid contact on the rail (:func:`~dfhunt.geometry.contact_geometry`, the contact set-up
-   of the settings, default the EN 15302 reference set-up);
-3. ``conicity_3mm``: the EN 15302 equivalent conicity at 3 mm amplitude;
-4. the contact table as a profile of the wheelset model
-   (:class:`~dfhunt.geometry.TabulatedProfile`, gravitational terms from the contact
-   angles) in the preset's length unit, the rolling radius ``r0`` and the half distance
-   between the contact points ``l`` taken from the contact set-up (mean wheel radius, half
-   the measuring-circle spacing) unless ``overrides`` name them;
-5. the bifurcation diagram (:func:`~dfhunt.wheelset.bifurcation_diagram`, closed
-   form, the chosen conicity describing function): ``hopf_speed`` (where the cycles are born,
-   the linear critical speed of the profile with its zero-amplitude gravitational
-   stiffnesses) and ``hopf_kind``; ``fold_speed`` and ``fold_amplitude``, the highest fold
-   of the ``V(Y)`` curve (highest speed with a cycle); ``lowest_speed``,
-   ``lowest_speed_amplitude`` and ``lowest_speed_at``, the lowest speed with a limit cycle
-   inside the profile's validity (above it a large enough disturbance leads to hunting or
-   flange contact).
+2. rigid contact on the rail (:func:`~dfhunt.geometry.contact_geometry`, the contact set-up of
+   the settings, default the EN 15302 reference set-up) on :data:`CONTACT_Y_MM`, the grid of
+   ``dfhunt assess --wheel W --rail R``;
+3. the contact table as a profile of the wheelset model
+   (:class:`~dfhunt.geometry.TabulatedProfile`, gravitational terms from the contact angles)
+   in the preset's length unit, with ``r0`` and ``l`` of the contact set-up
+   (:func:`~dfhunt.studies.params_for_contact`: the wheel radius on the measuring circle and
+   half the distance between the measuring circles) unless ``overrides`` name them;
+4. :func:`~dfhunt.studies.assess` with the chosen conicity describing function:
+   ``conicity_3mm`` (EN 15302 at 3 mm), ``hopf_speed`` and ``hopf_kind`` (the linear critical
+   speed of the profile with its zero-amplitude gravitational stiffnesses, and whether the
+   Hopf bifurcation is super- or subcritical), ``fold_speed``, ``fold_amplitude`` and
+   ``fold_at`` (the highest speed with a limit cycle, and where: a fold, the Hopf point or the
+   validity limit), ``lowest_speed``, ``lowest_speed_amplitude`` and ``lowest_speed_at`` (the
+   nonlinear critical speed: the lowest speed with a limit cycle inside the validity),
+   ``max_amplitude`` (the validity of the contact table).
 
-A value that does not exist for a profile (no fold, conicity undefined at 3 mm) is NaN in an
-``ok`` row and ``reason`` says why.
-
-:func:`assess_profile` never raises: an unreadable file, a rail file among the wheels, a
-contact or an analysis that fails give a ``failed`` row with the error in ``reason``.
+A value that does not exist for a profile (no Hopf point, conicity undefined at 3 mm) is NaN
+in an ``ok`` row and ``reason`` says why.  :func:`assess_profile` never raises: an unreadable
+file, a rail file among the wheels, a contact or an analysis that fails give a ``failed`` row
+with the error in ``reason``.
 """
-
 from __future__ import annotations
 
 import math
@@ -39,16 +38,17 @@ import numpy as np
 from .._validation import check_choice
 
 __all__ = ["FleetSettings", "fleet_settings", "assess_profile", "blank_row", "failed_row", "COLUMNS",
-           "STRING_COLUMNS", "CONICITY_AMPLITUDE_MM"]
+           "STRING_COLUMNS", "CONTACT_Y_MM"]
 
-#: Amplitude (mm) of the reported EN 15302 equivalent conicity.
-CONICITY_AMPLITUDE_MM = 3.0
+#: Lateral displacements of the contact computation (mm): ``(start, stop, step)``, stop
+#: included — the grid of a wheel-rail pair in ``dfhunt assess``, so both give the same answer.
+CONTACT_Y_MM = (-12.0, 12.0, 0.1)
 #: Columns of a row, in order.
 COLUMNS = ("profile", "status", "reason", "conicity_3mm", "hopf_speed", "hopf_kind",
-           "fold_speed", "fold_amplitude", "lowest_speed", "lowest_speed_amplitude",
+           "fold_speed", "fold_amplitude", "fold_at", "lowest_speed", "lowest_speed_amplitude",
            "lowest_speed_at", "max_amplitude")
 #: The columns holding text (the others are float64).
-STRING_COLUMNS = ("profile", "status", "reason", "hopf_kind", "lowest_speed_at")
+STRING_COLUMNS = ("profile", "status", "reason", "hopf_kind", "fold_at", "lowest_speed_at")
 
 
 @dataclass(frozen=True)
@@ -82,14 +82,11 @@ class FleetSettings:
     setup: object = None
 
     def model(self):
-        """The :class:`WheelsetParameters` a profile is assessed with (``r0``, ``l`` resolved)."""
-        from ..units import length_factor
+        """The :class:`WheelsetParameters` a profile is assessed with: ``r0`` and ``l`` of the
+        contact set-up (:func:`~dfhunt.studies.params_for_contact`), then the overrides."""
+        from .assessment import params_for_contact
 
-        p = self.params
-        f = length_factor("mm", p.units.length)
-        geometry = {"r0": 0.5 * (self.setup.radius_right + self.setup.radius_left) * f,
-                    "l": 0.5 * self.setup.measuring_circle_spacing * f}
-        return p.replace(**{**geometry, **dict(self.overrides)})
+        return params_for_contact(self.params, self.setup).replace(**dict(self.overrides))
 
     def amplitude_grid(self, profile):
         """The amplitude grid (preset length unit) for a tabulated ``profile``, or None."""
@@ -108,9 +105,9 @@ class FleetSettings:
             "overrides": {k: v for k, v in self.overrides}, "conicity_df": self.conicity_df,
             "amplitudes": (self.amplitudes if not isinstance(self.amplitudes, tuple)
                            else list(self.amplitudes)),
-            "setup": self.setup.to_dict(), "r0_used": m.r0, "l_used": m.l,
-            "conicity_amplitude_mm": CONICITY_AMPLITUDE_MM,
-            "method": "bifurcation_diagram (closed form) on the contact table",
+            "setup": self.setup.to_dict(), "contact_y_mm": list(CONTACT_Y_MM),
+            "r0_used": m.r0, "l_used": m.l,
+            "method": "dfhunt.studies.assess (describing function, closed form) on the contact table",
         }
 
     def units(self) -> dict:
@@ -119,7 +116,7 @@ class FleetSettings:
         speed = f"{L}/{T}"
         return {"profile": "", "status": "", "reason": "", "conicity_3mm": "",
                 "hopf_speed": speed, "hopf_kind": "", "fold_speed": speed, "fold_amplitude": L,
-                "lowest_speed": speed, "lowest_speed_amplitude": L, "lowest_speed_at": "",
+                "fold_at": "", "lowest_speed": speed, "lowest_speed_amplitude": L, "lowest_speed_at": "",
                 "max_amplitude": L}
 
 
@@ -171,7 +168,8 @@ def fleet_settings(rail, params="garg-base", overrides=None, conicity_df: str = 
 def blank_row(path) -> dict:
     """A row of :data:`COLUMNS` for ``path``: status ``ok``, every value NaN or empty."""
     row = {c: math.nan for c in COLUMNS}
-    row.update(profile=str(path), status="ok", reason="", hopf_kind="", lowest_speed_at="")
+    row.update(profile=str(path), status="ok", reason="", hopf_kind="", fold_at="",
+               lowest_speed_at="")
     return row
 
 
@@ -201,37 +199,33 @@ def assess_profile(path, rail, settings: FleetSettings) -> dict:
         fails) gives ``status='failed'`` with the error in ``reason``; it never raises.
     """
     from ..geometry import contact_geometry, read_profile
-    from ..wheelset import bifurcation_diagram
+    from .assessment import assess
 
     row = blank_row(path)
     notes = []
     try:
         wheel = read_profile(path, kind="wheel")
-        contact = contact_geometry(wheel, rail, setup=settings.setup)
-        con = contact.equivalent_conicity([CONICITY_AMPLITUDE_MM], "en15302")
-        if con.valid[0]:
-            row["conicity_3mm"] = float(con.conicity[0])
-        else:
-            notes.append(f"conicity_3mm: {con.reason[0]}")
+        lo, hi, step = CONTACT_Y_MM
+        y = np.round(lo + step * np.arange(int(round((hi - lo) / step)) + 1), 10)
+        contact = contact_geometry(wheel, rail, y, setup=settings.setup)
         params = settings.model()
         profile = contact.to_profile().to_length_unit(params.units.length)
-        row["max_amplitude"] = profile.max_amplitude
-        d = bifurcation_diagram(params, profile, conicity_df=settings.conicity_df,
-                                amplitudes=settings.amplitude_grid(profile))
-        row["hopf_speed"] = d.hopf_speed
-        row["hopf_kind"] = d.hopf_kind
-        if not math.isfinite(d.hopf_speed):
-            notes.append(f"no Hopf point: {d.reason[0] or 'the zero-amplitude row is invalid'}")
-        maxima = [f for f in d.folds if f.kind == "maximum"]
-        if maxima:
-            top = max(maxima, key=lambda f: f.speed)
-            row["fold_speed"], row["fold_amplitude"] = top.speed, top.amplitude
+        a = assess(params, profile, conicity_df=settings.conicity_df,
+                   amplitudes=settings.amplitude_grid(profile))
+        r = a.describing_function[settings.conicity_df]
+        conicity = a.geometry["equivalent_conicity_3mm"]
+        if conicity is None:
+            notes.append(f"conicity_3mm: {a.geometry.get('equivalent_conicity_note', '')}")
         else:
-            notes.append("no fold: V(Y) has no maximum inside the validity interval")
-        row["lowest_speed"] = d.lowest_speed
-        row["lowest_speed_amplitude"] = d.lowest_speed_amplitude
-        row["lowest_speed_at"] = d.lowest_speed_at
-        if not math.isfinite(d.lowest_speed):
+            row["conicity_3mm"] = conicity
+        row["max_amplitude"] = a.geometry["max_amplitude"]
+        for key in ("hopf_speed", "hopf_kind", "fold_speed", "fold_amplitude", "fold_at",
+                    "lowest_speed", "lowest_speed_amplitude", "lowest_speed_at"):
+            row[key] = r[key]
+        if not math.isfinite(r["hopf_speed"]):
+            d = a.diagrams[settings.conicity_df]
+            notes.append(f"no Hopf point: {d.reason[0] or 'the zero-amplitude row is invalid'}")
+        if not math.isfinite(r["lowest_speed"]):
             notes.append("no limit cycle inside the validity interval")
         row["reason"] = "; ".join(notes)
     except Exception as exc:  # noqa: BLE001 - a batch goes on: the row records the failure

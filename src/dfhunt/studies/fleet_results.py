@@ -32,7 +32,7 @@ def import_optional(module: str, what: str):
         raise ImportError(f"{what} needs {module.split('.')[0]}: {FLEET_EXTRA}") from None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class FleetResult(TabularResult):
     """Rows of a fleet assessment, one per wheel profile (:mod:`~dfhunt.studies.fleet_profile`).
 
@@ -43,13 +43,14 @@ class FleetResult(TabularResult):
     conicity_3mm : ndarray
         EN 15302 equivalent conicity at 3 mm (dimensionless).
     hopf_speed, fold_speed, lowest_speed : ndarray
-        Speeds (preset length/time, e.g. ft/s), see the module docstring.
+        Speeds (preset length/time, e.g. ft/s), see :mod:`~dfhunt.studies.fleet_profile`.
     hopf_kind : ndarray of str
         ``'supercritical'``, ``'subcritical'`` or ``'none'``.
     fold_amplitude, lowest_speed_amplitude, max_amplitude : ndarray
         Amplitudes (preset length unit); ``max_amplitude`` is the validity of the contact table.
-    lowest_speed_at : ndarray of str
-        ``'hopf'``, ``'fold'`` or ``'validity limit'``.
+    fold_at, lowest_speed_at : ndarray of str
+        Where the highest and the lowest speed with a cycle are: ``'hopf'``, ``'fold'`` or
+        ``'validity limit'`` (``'none'`` without any cycle).
     settings : dict
         :meth:`FleetSettings.to_dict` of the run.
     dfhunt_version : str
@@ -64,11 +65,12 @@ class FleetResult(TabularResult):
     hopf_kind: np.ndarray
     fold_speed: np.ndarray
     fold_amplitude: np.ndarray
+    fold_at: np.ndarray
     lowest_speed: np.ndarray
     lowest_speed_amplitude: np.ndarray
     lowest_speed_at: np.ndarray
     max_amplitude: np.ndarray
-    settings: dict = field(default_factory=dict)
+    settings: dict = field(default_factory=dict, repr=False)
     dfhunt_version: str = ""
     units: Mapping[str, str] = field(default_factory=dict)
 
@@ -94,6 +96,15 @@ class FleetResult(TabularResult):
 
     def __len__(self) -> int:
         return int(self.profile.size)
+
+    @property
+    def setting(self) -> str:
+        """The vehicle, the rail and the conicity describing function, in one line."""
+        s = self.settings
+        if not s:
+            return ""
+        return (f"{s.get('params', {}).get('name', '') or 'custom wheelset'} on {s.get('rail', '')}, "
+                f"{s.get('conicity_df', '')} DF")
 
     @property
     def ok(self) -> np.ndarray:
@@ -162,21 +173,12 @@ class FleetResult(TabularResult):
         return fleet_histograms(self, axes=axes, **kwargs)
 
     # -- files -------------------------------------------------------------------
-    def _provenance(self) -> dict:
-        return {"dfhunt_version": self.dfhunt_version, "settings": self.settings}
-
-    def to_csv(self, path=None, *, overwrite: bool = False) -> str:
-        """CSV text (written to ``path`` if given): ``# units:`` line, then ``# dfhunt:`` (the
-        version) and ``# settings:`` (JSON) lines, then the header and the rows."""
-        from ..results import write_text_safely
-
-        text = super().to_csv()
-        first, rest = text.split("\n", 1)
-        text = (f"{first}\n# dfhunt: {self.dfhunt_version}\n"
+    def results_csv(self) -> str:
+        """The CSV results file: :meth:`to_csv`'s ``# units:`` line, then a ``# dfhunt:`` line
+        (the version) and a ``# settings:`` line (JSON), then the header and the rows."""
+        first, rest = self.to_csv().split("\n", 1)
+        return (f"{first}\n# dfhunt: {self.dfhunt_version}\n"
                 f"# settings: {json.dumps(self.settings, sort_keys=True)}\n{rest}")
-        if path is not None:
-            write_text_safely(path, text, overwrite=overwrite)
-        return text
 
     def to_arrow(self):
         """The rows as a ``pyarrow.Table``; units per field and the provenance in the schema
@@ -205,7 +207,10 @@ class FleetResult(TabularResult):
         return path
 
     def write(self, path, *, overwrite: bool = False) -> str:
-        """Write to ``path`` in the format of its suffix (:data:`RESULT_SUFFIXES`), atomically."""
+        """Write the results file ``path`` in the format of its suffix (:data:`RESULT_SUFFIXES`:
+        :meth:`to_parquet` or :meth:`results_csv`), atomically (through a temporary file)."""
+        from ..results import write_text_safely
+
         path = Path(path)
         suffix = result_suffix(path)
         tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
@@ -216,19 +221,12 @@ class FleetResult(TabularResult):
             if suffix == ".parquet":
                 self.to_parquet(tmp, overwrite=True)
             else:
-                self.to_csv(tmp, overwrite=True)
+                write_text_safely(tmp, self.results_csv(), overwrite=True)
             os.replace(tmp, path)
         finally:
             if tmp.exists():
                 tmp.unlink()
         return str(path)
-
-    def to_pandas(self):
-        """The rows as a ``pandas.DataFrame`` (pandas imported lazily)."""
-        import pandas as pd
-
-        return pd.DataFrame(self.columns())
-
 
 def result_suffix(path) -> str:
     """The format suffix of a results path (:data:`RESULT_SUFFIXES`); ``ValueError`` otherwise."""
