@@ -160,3 +160,18 @@ def test_parsing_fleet_imports_nothing_heavy(args, status):
     loaded = [n for n in NOT_FOR_PARSING
               if any(m == n or m.startswith(n + ".") for m in data["modules"])]
     assert loaded == []
+
+
+def test_a_fleet_row_is_the_assessment_of_dfhunt_assess(wheels, tmp_path, capsys):
+    """One assessment: the row of a wheel equals ``dfhunt assess --wheel W --rail R --json``."""
+    wheel = str(wheels / "wheel_0002.prw")
+    assert main(["assess", "--wheel", wheel, "--rail", RAIL, "--conicity-df", "sidf", "--json"]) == 0
+    a = json.loads(capsys.readouterr().out)
+    assert main(["fleet", "--wheels", wheel, "--rail", RAIL, "--out", str(tmp_path / "one.csv"),
+                 "--workers", "1", "--quiet"]) == 0
+    row = read_fleet_results(tmp_path / "one.csv").rows()[0]
+    expected = dict(a["describing_function"]["sidf"],
+                    conicity_3mm=a["geometry"]["equivalent_conicity_3mm"],
+                    max_amplitude=a["geometry"]["max_amplitude"])
+    for key, value in expected.items():
+        assert (row[key] == value) or (value is None and row[key] != row[key]), key   # None: NaN

@@ -45,7 +45,7 @@ def register(subparsers) -> None:
     p.add_argument("--amplitudes", metavar="N|START:STOP:STEP",
                    help="amplitude grid of the bifurcation diagram: N points over each profile's "
                         "validity, or a grid from 0 in the preset's length unit (default: the "
-                        "diagram's own, 2001 points; far fewer than 201 can miss close folds, "
+                        "diagram's own, 2001 points; coarser grids can miss close folds, "
                         "see docs/fleet.md)")
     p.add_argument("--out", metavar="RESULTS", help="results file, .parquet or .csv")
     p.add_argument("--workers", type=int, default=None, metavar="N",
