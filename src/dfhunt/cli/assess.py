@@ -98,7 +98,7 @@ def run(args) -> int:
 
     from ..studies.assessment import assess
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
-    from ._common import DEFAULT_PROFILE, prepare_output_dir
+    from ._common import DEFAULT_PROFILE, OutputDirectory
 
     params = params_from_args(args)
     said = []
@@ -122,7 +122,7 @@ def run(args) -> int:
             "lowest speed with a cycle is defined inside it); add --max-amplitude YMAX")
     blocks = flange_from_args(args, params, profile)
     variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)
-    out = prepare_output_dir(args.out, args.force) if args.out else None
+    out_dir = OutputDirectory(args.out, args.force) if args.out else None  # checked before computing
     L, T = params.units.length, params.units.time
     progress = None
     if args.exact:
@@ -136,24 +136,26 @@ def run(args) -> int:
     a = assess(params, profile, conicity_df=variants, exact=args.exact, lateral_blocks=blocks,
                assumptions=said, progress=progress)
     data = a.to_dict()
-    if out is not None:
+    if out_dir is not None:
         import json
 
         from ..results import to_jsonable, write_text_safely
 
-        write_text_safely(out / "assessment.json",
-                          json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n",
-                          overwrite=args.force)
         import matplotlib
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        h = a.plot()
-        h.savefig(out / "assessment.png", overwrite=args.force)
-        plt.close(h.figure)
-        for name in ("assessment.json", "assessment.png"):
-            print(f"wrote {out / name}", file=sys.stderr)
+        with out_dir.writing() as stage:  # both files appear in --out together, or neither
+            write_text_safely(stage / "assessment.json",
+                              json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n")
+            h = a.plot()
+            try:
+                h.savefig(stage / "assessment.png")
+            finally:
+                plt.close(h.figure)
+        for p in out_dir.written:
+            print(f"wrote {p}", file=sys.stderr)
     if args.json:
         print_json(data)
     else:
