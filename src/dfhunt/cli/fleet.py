@@ -123,7 +123,16 @@ def run(args) -> int:
     print(result.summary_text())
     print(f"results: {args.out}")
     if args.plot:
-        result.plot().savefig(args.plot, overwrite=args.force)
+        import matplotlib
+
+        matplotlib.use("Agg")  # a file, never a window
+        import matplotlib.pyplot as plt
+
+        h = result.plot()
+        try:
+            h.savefig(args.plot, overwrite=args.force)
+        finally:
+            plt.close(h.figure)
         print(f"histograms: {args.plot}")
     return 0
 
