@@ -98,8 +98,7 @@ def run(args) -> int:
 
     from ..studies.assessment import assess
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
-    from ._common import DEFAULT_PROFILE
-    from ._outdir import OutputDirectory
+    from ._common import DEFAULT_PROFILE, OutputDirectory
 
     params = params_from_args(args)
     said = []
@@ -123,7 +122,7 @@ def run(args) -> int:
             "lowest speed with a cycle is defined inside it); add --max-amplitude YMAX")
     blocks = flange_from_args(args, params, profile)
     variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)
-    out_dir = OutputDirectory(args.out, args.force) if args.out else None  # checked now, written at the end
+    out_dir = OutputDirectory(args.out, args.force) if args.out else None  # checked before computing
     L, T = params.units.length, params.units.time
     progress = None
     if args.exact:
@@ -140,14 +139,14 @@ def run(args) -> int:
     if out_dir is not None:
         import json
 
-        import matplotlib
-
         from ..results import to_jsonable, write_text_safely
+
+        import matplotlib
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        with out_dir.writing() as stage:
+        with out_dir.writing() as stage:  # both files appear in --out together, or neither
             write_text_safely(stage / "assessment.json",
                               json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n")
             h = a.plot()
@@ -155,8 +154,8 @@ def run(args) -> int:
                 h.savefig(stage / "assessment.png")
             finally:
                 plt.close(h.figure)
-        for path in out_dir.written:
-            print(f"wrote {path}", file=sys.stderr)
+        for p in out_dir.written:
+            print(f"wrote {p}", file=sys.stderr)
     if args.json:
         print_json(data)
     else:

@@ -15,9 +15,13 @@ study's own assumptions documented where they are made:
   linear and nonlinear critical speeds with their meaning, by each conicity
   describing function and, on request, from exact periodic orbits (:mod:`.exact`);
 * :mod:`.conclusions` — the report's conclusions from its parameter studies as
-  checkable statements, evaluated with either describing function and exact orbits.
+  checkable statements, evaluated with either describing function and exact orbits;
+* :mod:`.fleet` — :func:`assess_fleet`, the assessment of many wheel profiles (serial, on a
+  local Dask cluster or on a user's one), resumable through :mod:`.journal`; one row per
+  profile from :mod:`.fleet_profile`, the result and its files in :mod:`.fleet_results`;
+* :mod:`.synth` — a synthetic fleet of worn S1002 wheels for tests, notebooks and benchmarks.
 
-Fleet runners (many vehicles, many profiles, persisted results) belong here too.
+Dask and pyarrow are imported only when a fleet runs on a cluster or writes Parquet.
 """
 
 from .assessment import StabilityAssessment, assess, params_for_contact
@@ -35,6 +39,10 @@ from .law_brand import (
     flange_study,
     law_brand_profile,
 )
+from .fleet import FleetProgress, assess_fleet, expand_wheel_paths
+from .fleet_profile import FleetSettings, assess_profile, fleet_settings
+from .fleet_results import FleetResult, read_fleet_results
+from .synth import WearParameters, synthetic_fleet, worn_s1002
 from .law_brand_orbits import (
     FlangeBranchComparison,
     compare_flange_branch,
@@ -59,4 +67,7 @@ __all__ = [
     "CONCLUSIONS", "ConclusionTable", "report_conclusions",
     "StabilityAssessment", "assess", "params_for_contact",
     "ExactSpeeds", "exact_fold", "exact_speeds",
+    "assess_fleet", "FleetProgress", "expand_wheel_paths", "FleetSettings", "assess_profile",
+    "fleet_settings", "FleetResult", "read_fleet_results", "WearParameters", "synthetic_fleet",
+    "worn_s1002",
 ]

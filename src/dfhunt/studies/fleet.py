@@ -1,0 +1,331 @@
+"""Fleet scale: the stability assessment of thousands of measured wheel profiles, resumable.
+
+:func:`assess_fleet` runs one assessment per wheel profile against one rail — in this
+process, on an embedded Dask ``LocalCluster`` (one single-threaded worker process per
+core) or on a user's Dask cluster (a scheduler address or a ``dask.distributed.Client``) —
+and gives one row per profile (:data:`~dfhunt.studies.fleet_profile.COLUMNS`).  The same
+input gives identical rows whichever way it ran: every row is computed by the same pure
+function of the profile's path and the settings (:func:`assess_profile`), and the rows are
+put in input order.
+
+Nothing is lost: with an output file, every finished row is appended to a journal
+(``RESULTS.journal``, :class:`~dfhunt.studies.journal.Journal`) the moment it arrives; an
+interrupted run resumes (``resume=True``) without recomputing or duplicating those rows.
+A profile that cannot be read or computed becomes a ``failed`` row with its reason and the
+batch goes on.  A worker process that dies has its tasks rescheduled by the Dask scheduler
+(up to ``distributed.scheduler.allowed-failures`` times, default 3; beyond, the row fails
+with the reason ``KilledWorker``).  When every profile has its row, the results file is
+written (Parquet with the units, settings and dfhunt version in its schema metadata, or
+CSV with a ``# units:`` line and ``# dfhunt:``/``# settings:`` lines) and the journal removed.
+
+The rows come from :func:`~dfhunt.studies.fleet_profile.assess_profile`; the result and its
+files are :mod:`~dfhunt.studies.fleet_results`.
+"""
+
+from __future__ import annotations
+
+import glob
+import math
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from .._validation import check_kwargs
+from .fleet_profile import assess_profile, failed_row, fleet_settings
+from .fleet_results import FleetResult, import_optional, result_suffix
+
+__all__ = ["assess_fleet", "FleetProgress", "expand_wheel_paths", "read_rail", "JOURNAL_SUFFIX",
+           "PROFILE_SUFFIXES"]
+
+#: Suffix appended to the results path to name its journal.
+JOURNAL_SUFFIX = ".journal"
+#: File suffixes a directory given in ``wheels`` contributes (SIMPACK wheel profiles, text).
+PROFILE_SUFFIXES = (".prw", ".prf", ".txt", ".dat", ".csv")
+
+
+def expand_wheel_paths(wheels) -> list[str]:
+    """The profile files named by ``wheels``: files, directories and glob patterns.
+
+    A file is taken as given; a directory contributes its files with a suffix in
+    :data:`PROFILE_SUFFIXES` (not recursively), sorted by name; anything else is a glob
+    pattern (sorted matches).  Repeated paths are kept once, first occurrence first.
+
+    Raises
+    ------
+    ValueError
+        An entry that is no file, no directory and matches nothing; an empty directory;
+        nothing at all.
+    """
+    if isinstance(wheels, (str, os.PathLike)):
+        wheels = [wheels]
+    out, seen = [], set()
+    for w in wheels:
+        w = os.fspath(w)
+        if os.path.isfile(w):
+            found = [w]
+        elif os.path.isdir(w):
+            found = sorted(os.path.join(w, n) for n in os.listdir(w)
+                           if n.lower().endswith(PROFILE_SUFFIXES) and os.path.isfile(os.path.join(w, n)))
+            if not found:
+                raise ValueError(f"wheel directory {w!r} holds no profile files "
+                                 f"({', '.join(PROFILE_SUFFIXES)}).")
+        else:
+            found = sorted(p for p in glob.glob(w) if os.path.isfile(p))
+            if not found:
+                raise ValueError(f"wheels: {w!r} is no file or directory and matches no file as a "
+                                 "glob pattern; check the path.")
+        for p in found:
+            if p not in seen:
+                seen.add(p)
+                out.append(p)
+    if not out:
+        raise ValueError("`wheels` is empty; give profile files, directories or glob patterns.")
+    return out
+
+
+def read_rail(rail):
+    """The rail as :class:`~dfhunt.geometry.ProfileData`: given, a file or a built-in name.
+
+    Raises ``ValueError`` for a wheel profile, or a source that is neither an existing file
+    nor a built-in rail (:func:`dfhunt.geometry.load_profile`; an existing file wins).
+    """
+    from ..geometry import ProfileData, load_profile
+
+    if isinstance(rail, ProfileData):
+        if rail.kind != "rail":
+            raise ValueError(f"`rail` {rail.name!r} is a {rail.kind} profile; give a rail.")
+        return rail
+    return load_profile(os.fspath(rail), kind="rail")
+
+
+@dataclass(frozen=True)
+class FleetProgress:
+    """State of a running fleet, passed to the ``progress`` callback after every row.
+
+    Attributes
+    ----------
+    total : int
+        Profiles of the batch.
+    done : int
+        Rows finished, those taken from the journal included.
+    failed : int
+        Of them, ``failed`` rows.
+    resumed : int
+        Rows taken from the journal of an earlier run (not recomputed).
+    elapsed : float
+        Seconds since this run started.
+    """
+
+    total: int
+    done: int
+    failed: int
+    resumed: int
+    elapsed: float
+
+    @property
+    def rate(self) -> float:
+        """Rows computed by this run per second (NaN before the first)."""
+        n = self.done - self.resumed
+        return n / self.elapsed if n > 0 and self.elapsed > 0 else math.nan
+
+    @property
+    def eta(self) -> float:
+        """Seconds still needed at the current rate (NaN when unknown)."""
+        r = self.rate
+        return (self.total - self.done) / r if r > 0 else math.nan
+
+
+def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
+                 conicity_df: str = "sidf", amplitudes=None, setup=None, client=None,
+                 workers: int | None = None, scheduler: str | None = None, resume: bool = False,
+                 overwrite: bool = False, progress: Callable | None = None, rail_name=None,
+                 **kwargs) -> FleetResult:
+    """Assess every wheel profile against ``rail``: one row per profile, in parallel, resumable.
+
+    Parameters
+    ----------
+    wheels : str, path-like or sequence of them
+        Profile files, directories of them or glob patterns (:func:`expand_wheel_paths`).
+    rail : str, path-like or ProfileData
+        The rail: a profile file, a built-in name (``'uic60'``) or a ``ProfileData`` of kind
+        ``'rail'``.
+    out : str or path-like, optional
+        Results file (``.parquet`` or ``.csv``).  With it every finished row is journaled in
+        ``out + '.journal'`` and the file is written at the end; without it nothing is
+        persisted and the run cannot be resumed.
+    params : str or WheelsetParameters, default 'garg-base'
+        Preset name or parameter set: the vehicle.
+    overrides : mapping, optional
+        Parameter overrides in the preset's units (``{'k_y': 2e4}``); ``r0`` and ``l`` default
+        to the contact set-up's (module docstring).
+    conicity_df : {'sidf', 'report'}, default 'sidf'
+        Effective-conicity describing function: the true first harmonic by default (it
+        predicts the exact orbits about 15 times better in amplitude, ``docs/ground_truth.md``);
+        ``'report'`` reproduces the report's cycle mean.
+    amplitudes : int or array_like, optional
+        Amplitude grid of the bifurcation diagram (:class:`FleetSettings`).
+    setup : ContactSetup, optional
+        Contact set-up (default EN 15302 reference).
+    client : dask.distributed.Client, optional
+        Run on this client's cluster.
+    workers : int, optional
+        Without ``client``/``scheduler``: ``1`` runs in this process (no Dask); otherwise an
+        embedded ``LocalCluster`` with that many single-threaded worker processes (default:
+        one per core).
+    scheduler : str, optional
+        Address of a running Dask scheduler (``'tcp://host:port'``); the workers must see the
+        profile files at the same paths.
+    resume : bool, default False
+        Continue the interrupted run whose journal is next to ``out``: its rows are kept, the
+        remaining profiles computed.
+    overwrite : bool, default False
+        Replace an existing results file.
+    progress : callable, optional
+        Called with a :class:`FleetProgress` at the start and after every row.  An exception
+        it raises (e.g. ``KeyboardInterrupt``) stops the run; finished rows stay journaled.
+    rail_name : str, optional
+        How the rail is recorded in the settings (default: the path, or the profile's name).
+
+    Returns
+    -------
+    FleetResult
+        The rows in input order (every profile of ``wheels`` once).
+
+    Raises
+    ------
+    ValueError
+        Bad settings, no wheels, an unreadable rail, a journal written with other settings.
+    FileExistsError
+        ``out`` exists (without ``overwrite``/``resume``), or a journal exists without ``resume``.
+    ImportError
+        Dask or pyarrow needed but not installed (the message says what to install).
+    """
+    check_kwargs(kwargs, "assess_fleet")
+    from .. import __version__
+    from .journal import Journal
+
+    if client is not None and scheduler is not None:
+        raise ValueError("give `client` or `scheduler`, not both.")
+    if (client is not None or scheduler is not None) and workers is not None:
+        raise ValueError("`workers` applies to the embedded cluster only; with `client` or "
+                         "`scheduler` the cluster's own workers run the profiles.")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, (int, np.integer))
+                                or workers < 1):
+        raise ValueError(f"`workers` must be a positive integer; got {workers!r}.")
+    rail_profile = read_rail(rail)
+    if rail_name is None:
+        rail_name = (os.fspath(rail) if isinstance(rail, (str, os.PathLike))
+                     else rail_profile.source or rail_profile.name)
+    settings = fleet_settings(rail_name, params, overrides, conicity_df, amplitudes, setup)
+    paths = expand_wheel_paths(wheels)
+    header = {"dfhunt_version": __version__, "settings": settings.to_dict()}
+    journal = None
+    if out is not None:
+        out = Path(out)
+        result_suffix(out)
+        if out.suffix.lower() == ".parquet":
+            import_optional("pyarrow", "Parquet output")
+        jpath = out.with_name(out.name + JOURNAL_SUFFIX)
+        if resume:
+            journal = Journal.resume(jpath, header)
+        else:
+            if out.exists() and not overwrite:
+                raise FileExistsError(f"{str(out)!r} exists; refusing to overwrite it. Pass "
+                                      "overwrite=True (CLI: --force) or choose another path.")
+            journal = Journal.create(jpath, header)
+    elif resume:
+        raise ValueError("`resume` needs `out`: the journal lives next to the results file.")
+    rows = dict(journal.rows) if journal is not None else {}
+    wanted = set(paths)
+    resumed = sum(1 for p in rows if p in wanted)
+    pending = [p for p in paths if p not in rows]
+    count = {"done": resumed, "failed": sum(1 for p, r in rows.items()
+                                            if p in wanted and r["status"] != "ok")}
+    t0 = time.perf_counter()
+
+    def report():
+        if progress is not None:
+            progress(FleetProgress(len(paths), count["done"], count["failed"], resumed,
+                                   time.perf_counter() - t0))
+
+    def on_row(row):
+        if journal is not None:
+            journal.append(row)
+        rows[row["profile"]] = row
+        count["done"] += 1
+        count["failed"] += row["status"] != "ok"
+        report()
+
+    try:
+        report()
+        if pending:
+            if client is None and scheduler is None and workers == 1:
+                for p in pending:
+                    on_row(assess_profile(p, rail_profile, settings))
+            else:
+                _run_on_dask(pending, rail_profile, settings, on_row, client=client,
+                             scheduler=scheduler, workers=workers)
+    finally:
+        if journal is not None:
+            journal.close()
+    result = FleetResult.from_rows((rows[p] for p in paths), settings=settings.to_dict(),
+                                   dfhunt_version=__version__, units=settings.units())
+    if out is not None:
+        result.write(out, overwrite=True)  # existence was checked before computing
+        journal.remove()
+    return result
+
+
+def _usable_cores() -> int:
+    """Cores this process may run on (its CPU affinity where the OS tells, else the count)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - macOS, Windows
+        return os.cpu_count() or 1
+
+
+def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers):
+    """Submit one task per profile; hand each row to ``on_row`` the moment it completes."""
+    import_optional("dask.distributed", "the distributed engine")
+    import logging
+
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    own_cluster = own_client = None
+    try:
+        if client is None:
+            if scheduler is not None:
+                client = own_client = Client(scheduler)
+            else:
+                own_cluster = LocalCluster(n_workers=workers or _usable_cores(),
+                                           threads_per_worker=1, processes=True,
+                                           dashboard_address=None, silence_logs=logging.ERROR,
+                                           # no dashboard; the scheduler's HTTP server on any free port
+                                           scheduler_kwargs={"dashboard_address": ":0"})
+                client = own_client = Client(own_cluster)
+        rail_f, settings_f = client.scatter([rail, settings], broadcast=True, hash=False)
+        futures = {}
+        for p in pending:
+            fut = client.submit(assess_profile, p, rail_f, settings_f, pure=False)
+            futures[fut.key] = (fut, p)
+        try:
+            for fut in as_completed([f for f, _ in futures.values()]):
+                path = futures[fut.key][1]
+                try:
+                    row = fut.result()
+                except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the row records it
+                    row = failed_row(path, exc)
+                fut.release()
+                on_row(row)
+        except BaseException:
+            client.cancel([f for f, _ in futures.values()])
+            raise
+    finally:
+        if own_client is not None:
+            own_client.close()
+        if own_cluster is not None:
+            own_cluster.close()
