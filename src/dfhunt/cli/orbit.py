@@ -25,7 +25,7 @@ from ._common import (
 ORBIT_COLUMNS = ("speed", "amplitude", "yaw_amplitude", "frequency", "stable",
                  "max_nontrivial_modulus", "trivial_multiplier_error", "guess")
 #: Largest number of speeds one call accepts (each costs a few shootings).
-MAX_SPEEDS = 500
+MAX_ORBIT_SPEEDS = 500
 
 
 def register(subparsers) -> None:
@@ -98,8 +98,8 @@ def _branch_verdict(params, profile, blocks, br) -> dict:
 def run(args) -> int:
     # option values first: a malformed number is refused before the model layers are imported
     speeds = parse_range(args.speed, "--speed")
-    if speeds.size > MAX_SPEEDS:
-        raise ValueError(f"--speed: {speeds.size} speeds requested; at most {MAX_SPEEDS} per call")
+    if speeds.size > MAX_ORBIT_SPEEDS:
+        raise ValueError(f"--speed: {speeds.size} speeds requested; at most {MAX_ORBIT_SPEEDS} per call")
     check_creep_option(args)
     from ..wheelset import periodic_orbits
 
