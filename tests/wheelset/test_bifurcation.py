@@ -138,3 +138,45 @@ def test_speed_table_matches_hunting_limit_cycles(method):
         assert row["stable"] == [c.stable for c in cyc]
     with pytest.raises(ValueError, match="speeds"):
         bifurcation_diagram(BASE, CONICAL, speeds=[-1.0])
+
+
+def _without_first_cycle(valid):
+    """``valid`` with every row's first amplitude above 0 made invalid (a failed route there)."""
+    v = np.array(valid, dtype=bool, copy=True)
+    v.reshape(-1, v.shape[-1])[:, 1] = False
+    return v
+
+
+def test_hopf_kind_is_undetermined_without_the_first_cycle(monkeypatch):
+    """The kind is the sign of dV/dY at Y = 0; when the route finds no cycle at the grid's
+    first amplitude above 0 there is no slope, and the diagram must not call it subcritical."""
+    p, prof = get_preset("garg-base"), get_profile("garg-conical-new")
+    Y = np.linspace(0.0, 0.185, 21)
+    assert bifurcation_diagram(p, prof, amplitudes=Y, method="nyquist").hopf_kind == "supercritical"
+    route = SPEED_METHODS["nyquist"]
+
+    def failing(problem, y):
+        V, W, valid, reason = route(problem, y)
+        valid = np.asarray(valid, dtype=bool).copy()
+        if np.size(y) == Y.size:
+            valid = _without_first_cycle(valid)
+        return V, W, valid, reason
+
+    monkeypatch.setitem(SPEED_METHODS, "nyquist", failing)
+    d = bifurcation_diagram(p, prof, amplitudes=Y, method="nyquist")
+    assert d.hopf_kind == "undetermined" and d.valid[0] and not d.valid[1]
+
+
+def test_family_hopf_kind_is_undetermined_without_the_first_cycle(monkeypatch):
+    import dataclasses
+
+    from dfhunt.wheelset import family_diagrams as fd
+
+    fam = get_preset("garg-base").sweep(k_psi=[5e4, 1e5])
+    prof = get_profile("garg-conical-new")
+    Y = np.linspace(0.0, 0.185, 21)
+    assert fd.bifurcation_family(fam, prof, amplitudes=Y).hopf_kind.tolist() == ["supercritical"] * 2
+    curve = fd.critical_speed_curve
+    monkeypatch.setattr(fd, "critical_speed_curve", lambda *a, **k: dataclasses.replace(
+        curve(*a, **k), valid=_without_first_cycle(curve(*a, **k).valid)))
+    assert fd.bifurcation_family(fam, prof, amplitudes=Y).hopf_kind.tolist() == ["undetermined"] * 2

@@ -194,6 +194,8 @@ def test_creep_model_records_law_and_mu():
     (("she",), "must be \\(law, mu\\)"),
     (3.0, "`creep` must be"),
     ("wet:0.1", "unknown creep law"),
+    ("she:1e300", "outside its working range"),
+    ("polach:1e-9", "outside its working range"),
 ])
 def test_creep_model_bad_input(spec, match):
     with pytest.raises(ValueError, match=match):
@@ -207,3 +209,21 @@ def test_coulomb_limit_uses_half_the_axle_load():
     m = creep_model("she:0.3")
     assert m.normal_load(p) == p.W / 2
     assert m.coulomb_limit(p) == pytest.approx(0.3 * 32.2 * 90 / 2, rel=1e-15)
+
+
+def test_friction_range_ends_are_linear_creep_and_accepted():
+    """mu at the top of the working range is linear creep to double precision (the vector balance
+    then gives the closed form's diagram); beyond it the balance broke down (no cycle at all at
+    mu = 1e200), which is why larger values are refused and ``inf`` is the way to say linear."""
+    from dfhunt.wheelset import bifurcation_diagram, get_preset, get_profile
+    from dfhunt.wheelset.creep import FRICTION_COEFFICIENT_RANGE
+
+    lo, hi = FRICTION_COEFFICIENT_RANGE
+    assert creep_model(f"she:{lo!r}").mu == lo and creep_model(f"she:{hi!r}").mu == hi
+    p, prof = get_preset("garg-base"), get_profile("garg-conical-new")
+    Y = np.linspace(0.0, 0.185, 41)
+    linear = bifurcation_diagram(p, prof, conicity_df="sidf", amplitudes=Y)  # the closed form
+    top = bifurcation_diagram(p, prof, conicity_df="sidf", amplitudes=Y, creep=f"she:{hi!r}")
+    assert top.method == "harmonic-balance" and top.valid.all()
+    np.testing.assert_allclose(top.speed, linear.speed, rtol=1e-8)
+    assert top.hopf_kind == linear.hopf_kind == "supercritical"

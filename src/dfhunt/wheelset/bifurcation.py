@@ -100,7 +100,9 @@ class BifurcationDiagram(TabularResult):
     hopf_frequency : float
         Frequency there (rad/time).
     hopf_kind : str
-        ``'supercritical'`` (stable small cycles above ``hopf_speed``) or ``'subcritical'``.
+        ``'supercritical'`` (stable small cycles above ``hopf_speed``), ``'subcritical'``,
+        ``'undetermined'`` (no cycle found at the grid's first amplitude above 0, so no slope of
+        ``V(Y)`` there) or ``'none'`` (no Hopf point).
     folds : tuple of Fold
     lowest_speed : float
         Lowest speed at which a limit cycle exists with amplitude inside the grid's
@@ -317,7 +319,11 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
 
     hopf_v = float(V[0]) if valid[0] else math.nan
     hopf_w = float(W[0]) if valid[0] else math.nan
-    hopf_kind = "supercritical" if (valid[0] and stable[0]) else ("subcritical" if valid[0] else "none")
+    # the kind is the sign of dV/dY at the Hopf point: undetermined without the next row
+    if valid[0] and Y.size > 1 and valid[1]:
+        hopf_kind = "supercritical" if stable[0] else "subcritical"
+    else:
+        hopf_kind = "undetermined" if valid[0] else "none"
 
     cand = []
     if valid[0]:

@@ -75,7 +75,7 @@ from ..engine.registry import discover_entry_points
 __all__ = [
     "CreepLaw", "LinearCreep", "ShenHedrickElkins", "Polach", "FunctionCreepLaw",
     "CreepModel", "creep_model", "LINEAR_CREEP",
-    "CREEP_LAW_GROUP", "DEFAULT_FRICTION_COEFFICIENT",
+    "CREEP_LAW_GROUP", "DEFAULT_FRICTION_COEFFICIENT", "FRICTION_COEFFICIENT_RANGE",
     "available_creep_laws", "get_creep_law", "register_creep_law", "unregister_creep_law",
     "refresh_creep_laws", "linear_creep", "shen_hedrick_elkins", "polach", "describe_creep",
 ]
@@ -84,6 +84,13 @@ __all__ = [
 CREEP_LAW_GROUP = "dfhunt.creep_laws"
 #: Friction coefficient used when a saturating law is named without one (``--creep she``).
 DEFAULT_FRICTION_COEFFICIENT = 0.3
+#: Finite friction coefficients accepted (1).  Rail friction runs from about 0.05 (wet,
+#: contaminated) to 0.5 (dry); beyond 1e12 the saturation ``1 - S(u)/u ~ u/3`` is below double
+#: precision on every cycle the wheelset can run, and much further out the balance's squared
+#: creep forces underflow (at 1e200 no cycle was found where linear creep has them): ``inf`` or
+#: the ``linear`` law gives linear creep exactly.  Below 1e-4 the creep forces are nil for
+#: every purpose and the saturated loop only grows stiff.
+FRICTION_COEFFICIENT_RANGE = (1e-4, 1e12)
 #: Largest admissible ``|S'(0) - 1|`` of a user-supplied law.
 UNIT_SLOPE_TOL = 1e-6
 #: Below this normalised force ``u`` the ratio ``S(u)/u`` is taken as the slope (1).
@@ -552,6 +559,12 @@ def creep_model(spec=None, mu: float | None = None) -> CreepModel:
     defaulted = mu is None
     value = DEFAULT_FRICTION_COEFFICIENT if defaulted else mu
     value = check_positive(value, "mu", "1", allow_inf=True)
+    lo, hi = FRICTION_COEFFICIENT_RANGE
+    if math.isfinite(value) and not lo <= value <= hi:
+        raise ValueError(
+            f"friction coefficient mu = {value:g} is outside its working range [{lo:g}, {hi:g}] "
+            "(rail friction is about 0.05 wet to 0.5 dry); for linear creep use mu = inf or the "
+            "'linear' law.")
     return CreepModel(law, value, defaulted)
 
 

@@ -76,7 +76,8 @@ class BifurcationFamily(TabularResult):
         ``V(0)`` (length/time) and its frequency (rad/time): the linear critical speed
         of the profile with its zero-amplitude gravitational stiffnesses.
     hopf_kind : ndarray of str, shape S
-        ``'supercritical'``, ``'subcritical'`` or ``'none'``.
+        ``'supercritical'``, ``'subcritical'``, ``'undetermined'`` (no cycle at the first amplitude
+        above 0) or ``'none'``.
     fold_speed, fold_amplitude, fold_frequency : ndarray, shape S
         The highest speed with a limit cycle inside the validity (length/time), its
         amplitude (length) and frequency (rad/time): the peak of ``V_cr(Y1)``.
@@ -319,7 +320,10 @@ def bifurcation_family(params: WheelsetParameters, profile, *, conicity_df=DEFAU
     v0 = valid[:, 0]
     hopf_v = np.where(v0, V[:, 0], np.nan)
     hopf_w = np.where(v0, W[:, 0], np.nan)
-    hopf_kind = np.where(v0 & stable[:, 0], "supercritical", np.where(v0, "subcritical", "none"))
+    # the kind is the sign of dV/dY at the Hopf point: undetermined without the next row
+    known = v0 & valid[:, 1]
+    hopf_kind = np.where(known, np.where(stable[:, 0], "supercritical", "subcritical"),
+                         np.where(v0, "undetermined", "none"))
 
     # candidates of the lowest and highest speed: the Hopf point, the folds, the last valid row
     members = np.arange(F)
