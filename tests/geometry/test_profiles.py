@@ -102,3 +102,12 @@ def test_points_out_of_order_raise():
     q = profile_from_points(y[::-1], y[::-1] ** 2 / 100, kind="rail")
     gy, gz = q.graph()
     assert np.all(np.diff(gy) > 0) and gz[0] == pytest.approx(9.0)
+
+
+@pytest.mark.parametrize("text, what", [("", "no point lines"), ("garbage\n", "no point lines"),
+                                        ("y z\n0 0\n1 1\n", "only 2 point lines")])
+def test_text_file_without_enough_points_names_the_file(tmp_path, text, what):
+    path = tmp_path / "wheel.txt"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=f"wheel.txt: {what} 'y z' found"):
+        read_profile(path, kind="wheel")

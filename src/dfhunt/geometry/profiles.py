@@ -385,6 +385,12 @@ def read_xy_profile(path, *, kind: str, unit: str = "mm", name: str | None = Non
                              f"two, y and z: {raw.strip()[:60]!r}.")
         ys.append(float(parts[0].replace("D", "e").replace("d", "e")))
         zs.append(float(parts[1].replace("D", "e").replace("d", "e")))
+    if len(ys) < MIN_POINTS:
+        what = "no" if not ys else f"only {len(ys)}"
+        raise ValueError(
+            f"{path}: {what} point lines 'y z' found (a profile needs at least {MIN_POINTS}); "
+            "is it a profile file? Plain text takes two numbers per line (y z, an optional first "
+            "header line and lines starting with # ! or %), or use a SIMPACK .prw/.prr file.")
     z = np.asarray(zs, dtype=float)
     return profile_from_points(ys, z if z_up else -z, kind=kind, unit=unit,
                                name=name if name is not None else path.stem,
