@@ -33,7 +33,9 @@ def register(subparsers) -> None:
         "fleet", help="assess many wheel profiles against a rail, in parallel on Dask, resumable",
         description="One row per wheel profile: EN 15302 conicity at 3 mm, Hopf, fold and lowest "
                     "speed with a limit cycle (describing function, closed form). Every finished "
-                    "row is journaled next to --out; an interrupted run continues with --resume. "
+                    "row is journaled next to --out; --resume finishes the job of an interrupted "
+                    "or a finished run: ok rows kept, failed rows computed again, missing ones "
+                    "computed. "
                     "'dfhunt fleet synth' writes a synthetic fleet of worn S1002 wheels.")
     p.add_argument("--wheels", nargs="+", action="extend", default=[], metavar="PATH",
                    help="wheel profile files, directories of them (.prw .prf .txt .dat .csv) or "
@@ -55,7 +57,13 @@ def register(subparsers) -> None:
                    help="run on an existing Dask cluster, e.g. tcp://host:8786 (the workers must "
                         "see the profile files at the same paths)")
     p.add_argument("--resume", action="store_true",
-                   help="continue an interrupted run from its journal (RESULTS.journal)")
+                   help="finish an earlier run with the same settings: from its journal "
+                        "(RESULTS.journal) if it was interrupted, else from RESULTS; rows "
+                        "already ok are kept, failed rows are computed again (after you fixed "
+                        "the file or the cause), each profile appears once")
+    p.add_argument("--keep-failed", action="store_true",
+                   help="with --resume: keep the earlier run's failed rows as they are instead "
+                        "of computing them again")
     p.add_argument("--force", action="store_true", help="replace an existing results or plot file")
     p.add_argument("--plot", metavar="FILE", help="histograms of conicity_3mm and lowest_speed (PNG, ...)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
@@ -98,6 +106,9 @@ def run(args) -> int:
                if not v]
     if missing:
         raise CLIError(f"dfhunt fleet: {', '.join(missing)} required (or 'dfhunt fleet synth ...')")
+    if args.keep_failed and not args.resume:
+        raise CLIError("dfhunt fleet: --keep-failed applies to --resume only (a new run has no "
+                       "failed rows to keep)")
     if args.plot and os.path.exists(args.plot) and not args.force:
         raise CLIError(f"--plot {args.plot!r} exists; refusing to overwrite it (use --force)")
     from ..studies.fleet import JOURNAL_SUFFIX, assess_fleet
@@ -109,7 +120,8 @@ def run(args) -> int:
             args.wheels, args.rail, out=args.out, params=args.preset,
             overrides=overrides_from_args(args), conicity_df=args.conicity_df,
             amplitudes=_amplitudes(args.amplitudes), workers=args.workers,
-            scheduler=args.scheduler, resume=args.resume, overwrite=args.force, progress=bar)
+            scheduler=args.scheduler, resume=args.resume, retry_failed=not args.keep_failed,
+            overwrite=args.force, progress=bar)
     except ImportError as exc:
         raise CLIError(str(exc)) from None
     except KeyboardInterrupt:
@@ -162,10 +174,13 @@ class ProgressBar:
 
     @staticmethod
     def text(p) -> str:
-        """One status line: done / total, failed, rate, ETA."""
+        """One status line: done / total (from the journal, failed rows retried), failed, rate, ETA."""
         rate = p.rate
         r = "-- profiles/s" if rate != rate else f"{rate:.2f} profiles/s"  # NaN before the first
-        resumed = f" ({p.resumed} from the journal)" if p.resumed else ""
+        notes = [f"{p.resumed} from the journal"] if p.resumed else []
+        if p.retried:
+            notes.append(f"{p.retried} failed retried, {p.recovered} now ok")
+        resumed = f" ({'; '.join(notes)})" if notes else ""
         return (f"{p.done}/{p.total} done{resumed}, {p.failed} failed, {r}, "
                 f"ETA {_clock(p.eta)}")
 

@@ -12,7 +12,10 @@ Nothing is lost: with an output file, every finished row is appended to a journa
 (``RESULTS.journal``, :class:`~dfhunt.studies.journal.Journal`) the moment it arrives; an
 interrupted run resumes (``resume=True``) without recomputing or duplicating those rows.
 A profile that cannot be read or computed becomes a ``failed`` row with its reason and the
-batch goes on.  A worker process that dies has its tasks rescheduled by the Dask scheduler
+batch goes on.  A resumption finishes the job: it also computes the ``failed`` rows again
+(unless ``retry_failed=False``), whether they are in the journal of an interrupted run or in
+the results file of a finished one (which then seeds a new journal); the new row supersedes
+the old one in the journal, which stays append-only.  A worker process that dies has its tasks rescheduled by the Dask scheduler
 (up to ``distributed.scheduler.allowed-failures`` times, default 3; beyond, the row fails
 with the reason ``KilledWorker``).  When every profile has its row, the results file is
 written (Parquet with the units, settings and dfhunt version in its schema metadata, or
@@ -115,9 +118,14 @@ class FleetProgress:
     failed : int
         Of them, ``failed`` rows.
     resumed : int
-        Rows taken from the journal of an earlier run (not recomputed).
+        Rows taken from the journal or the results file of an earlier run (not recomputed).
     elapsed : float
         Seconds since this run started.
+    retried : int, default 0
+        Profiles whose ``failed`` row of an earlier run this run computes again (they count
+        in ``done`` and ``failed`` only once their new row is in).
+    recovered : int, default 0
+        Of the retried profiles finished so far, those whose new row is ``ok``.
     """
 
     total: int
@@ -125,6 +133,8 @@ class FleetProgress:
     failed: int
     resumed: int
     elapsed: float
+    retried: int = 0
+    recovered: int = 0
 
     @property
     def rate(self) -> float:
@@ -142,8 +152,8 @@ class FleetProgress:
 def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
                  conicity_df: str = "sidf", amplitudes=None, setup=None, client=None,
                  workers: int | None = None, scheduler: str | None = None, resume: bool = False,
-                 overwrite: bool = False, progress: Callable | None = None, rail_name=None,
-                 **kwargs) -> FleetResult:
+                 retry_failed: bool = True, overwrite: bool = False,
+                 progress: Callable | None = None, rail_name=None, **kwargs) -> FleetResult:
     """Assess every wheel profile against ``rail``: one row per profile, in parallel, resumable.
 
     Parameters
@@ -180,8 +190,14 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
         Address of a running Dask scheduler (``'tcp://host:port'``); the workers must see the
         profile files at the same paths.
     resume : bool, default False
-        Continue the interrupted run whose journal is next to ``out``: its rows are kept, the
-        remaining profiles computed.
+        Finish the job of an earlier run with the same settings: the interrupted run whose
+        journal is next to ``out`` or, without a journal, the finished run whose results file
+        is ``out``.  Its ``ok`` rows are kept (not recomputed), its ``failed`` rows computed
+        again (see ``retry_failed``), the profiles it has no row for computed; the results
+        hold each profile once, with its latest row.
+    retry_failed : bool, default True
+        With ``resume``: compute the earlier run's ``failed`` rows again (after fixing a file
+        or the cause).  ``False`` keeps them as they are, reasons included.
     overwrite : bool, default False
         Replace an existing results file.
     progress : callable, optional
@@ -193,14 +209,19 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     Returns
     -------
     FleetResult
-        The rows in input order (every profile of ``wheels`` once).
+        The rows in input order (every profile of ``wheels`` once); its ``retried`` names the
+        profiles whose earlier ``failed`` row this run computed again.
 
     Raises
     ------
     ValueError
-        Bad settings, no wheels, an unreadable rail, a journal written with other settings.
+        Bad settings, no wheels, an unreadable rail, a journal or a results file to resume
+        written with other settings (:class:`~dfhunt.studies.journal.JournalMismatch`), a
+        results file to resume that is no fleet's.
     FileExistsError
         ``out`` exists (without ``overwrite``/``resume``), or a journal exists without ``resume``.
+    FileNotFoundError
+        ``resume`` with neither a journal nor a results file at ``out``.
     ImportError
         Dask or pyarrow needed but not installed (the message says what to install).
     """
@@ -223,6 +244,9 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     settings = fleet_settings(rail_name, params, overrides, conicity_df, amplitudes, setup)
     paths = expand_wheel_paths(wheels)
     header = {"dfhunt_version": __version__, "settings": settings.to_dict()}
+    if not resume and not retry_failed:
+        raise ValueError("`retry_failed` applies to `resume=True` only (a new run has no failed "
+                         "rows to keep); drop it or resume.")
     journal = None
     if out is not None:
         out = Path(out)
@@ -231,33 +255,37 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
             import_optional("pyarrow", "Parquet output")
         jpath = out.with_name(out.name + JOURNAL_SUFFIX)
         if resume:
-            journal = Journal.resume(jpath, header)
+            journal = _resume_journal(jpath, out, header)
         else:
             if out.exists() and not overwrite:
                 raise FileExistsError(f"{str(out)!r} exists; refusing to overwrite it. Pass "
-                                      "overwrite=True (CLI: --force) or choose another path.")
+                                      "overwrite=True (CLI: --force), choose another path, or "
+                                      "resume=True (CLI: --resume) to keep its ok rows and "
+                                      "compute its failed ones again.")
             journal = Journal.create(jpath, header)
     elif resume:
         raise ValueError("`resume` needs `out`: the journal lives next to the results file.")
     rows = dict(journal.rows) if journal is not None else {}
-    wanted = set(paths)
-    resumed = sum(1 for p in rows if p in wanted)
-    pending = [p for p in paths if p not in rows]
-    count = {"done": resumed, "failed": sum(1 for p, r in rows.items()
-                                            if p in wanted and r["status"] != "ok")}
+    retry = {p for p in paths if p in rows and rows[p]["status"] != "ok"} if retry_failed else set()
+    pending = [p for p in paths if p not in rows or p in retry]
+    kept = [rows[p] for p in paths if p in rows and p not in retry]
+    resumed = len(kept)
+    count = {"done": resumed, "failed": sum(r["status"] != "ok" for r in kept), "recovered": 0}
     t0 = time.perf_counter()
 
     def report():
         if progress is not None:
             progress(FleetProgress(len(paths), count["done"], count["failed"], resumed,
-                                   time.perf_counter() - t0))
+                                   time.perf_counter() - t0, len(retry), count["recovered"]))
 
     def on_row(row):
+        path = row["profile"]
         if journal is not None:
-            journal.append(row)
-        rows[row["profile"]] = row
+            journal.append(row, supersede=path in retry)
+        rows[path] = row
         count["done"] += 1
         count["failed"] += row["status"] != "ok"
+        count["recovered"] += path in retry and row["status"] == "ok"
         report()
 
     try:
@@ -273,11 +301,50 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
         if journal is not None:
             journal.close()
     result = FleetResult.from_rows((rows[p] for p in paths), settings=settings.to_dict(),
-                                   dfhunt_version=__version__, units=settings.units())
+                                   dfhunt_version=__version__, units=settings.units(),
+                                   retried=tuple(p for p in paths if p in retry))
     if out is not None:
         result.write(out, overwrite=True)  # existence was checked before computing
         journal.remove()
     return result
+
+
+def _resume_journal(jpath: Path, out: Path, header: dict):
+    """The open journal a resumption continues: the interrupted run's, or a new one seeded
+    with the rows of the finished run's results file ``out`` (checked to be of the same
+    settings and dfhunt version)."""
+    import json
+
+    from .journal import Journal, JournalMismatch
+
+    def canonical(doc):
+        return json.dumps(doc, sort_keys=True)
+
+    if jpath.is_file() or not out.is_file():
+        if not jpath.is_file():
+            raise FileNotFoundError(
+                f"no journal {str(jpath)!r} and no results file {str(out)!r} to resume: the run "
+                "never started here. Run without resume (CLI: without --resume).")
+        # an interrupted run (or one killed after writing the results file but before
+        # removing its journal): the journal is the state of that run, the file is not read
+        return Journal.resume(jpath, header)
+    from .fleet_results import read_fleet_results
+
+    try:
+        previous = read_fleet_results(out)
+    except (ValueError, KeyError, OSError) as exc:
+        raise ValueError(f"cannot resume from {str(out)!r}: {exc} Choose another output, or "
+                         "delete it and run without resume.") from None
+    theirs, ours = previous.settings, header["settings"]
+    diff = ["dfhunt_version"] if previous.dfhunt_version != header["dfhunt_version"] else []
+    diff += sorted(f"settings.{k}" for k in set(theirs) | set(ours)
+                   if canonical(theirs.get(k)) != canonical(ours.get(k)))
+    if diff:
+        raise JournalMismatch(
+            f"results file {str(out)!r} was written with other settings ({', '.join(diff)} "
+            "differ); resuming would mix results. Rerun with the same settings, or replace it "
+            "without resume (CLI: --force).")
+    return Journal.create(jpath, header, rows=previous.rows())
 
 
 def _usable_cores() -> int:

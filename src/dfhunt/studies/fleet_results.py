@@ -55,6 +55,10 @@ class FleetResult(TabularResult):
         :meth:`FleetSettings.to_dict` of the run.
     dfhunt_version : str
     units : Mapping[str, str]
+    retried : tuple of str
+        Profiles whose ``failed`` row of an earlier run this run computed again
+        (``assess_fleet(..., resume=True)``); their rows above are the new ones.  A fact about
+        the run, not the rows: results files do not carry it (read back, it is empty).
     """
 
     profile: np.ndarray
@@ -73,11 +77,13 @@ class FleetResult(TabularResult):
     settings: dict = field(default_factory=dict, repr=False)
     dfhunt_version: str = ""
     units: Mapping[str, str] = field(default_factory=dict)
+    retried: tuple = field(default=(), repr=False)
 
     _columns: ClassVar[tuple[str, ...]] = COLUMNS
 
     @classmethod
-    def from_rows(cls, rows, *, settings: dict, dfhunt_version: str, units: Mapping) -> "FleetResult":
+    def from_rows(cls, rows, *, settings: dict, dfhunt_version: str, units: Mapping,
+                  retried=()) -> "FleetResult":
         """From row dicts (:data:`COLUMNS`), in the given order."""
         rows = list(rows)
         cols = {}
@@ -86,7 +92,8 @@ class FleetResult(TabularResult):
                 cols[c] = np.array([str(r[c]) for r in rows], dtype=object)
             else:
                 cols[c] = np.array([float(r[c]) for r in rows], dtype=float)
-        return cls(**cols, settings=dict(settings), dfhunt_version=dfhunt_version, units=dict(units))
+        return cls(**cols, settings=dict(settings), dfhunt_version=dfhunt_version, units=dict(units),
+                   retried=tuple(str(p) for p in retried))
 
     def rows(self) -> list[dict]:
         """The rows as dicts (Python floats and strings)."""
@@ -118,10 +125,12 @@ class FleetResult(TabularResult):
         Returns
         -------
         dict
-            ``{"profiles", "ok", "failed", "conicity_3mm": {...}, "lowest_speed": {...},
-            "worst": [row, ...]}``; each distribution has ``count``, ``min``, ``p05``,
-            ``median``, ``p95``, ``max`` over the finite values; ``worst`` are the ``worst``
-            rows of lowest ``lowest_speed`` (ties by profile).
+            ``{"profiles", "ok", "failed", "retried", "recovered", "conicity_3mm": {...},
+            "lowest_speed": {...}, "worst": [row, ...]}``; ``retried`` counts the earlier
+            failed rows this run computed again (:attr:`retried`), ``recovered`` those of them
+            now ``ok``; each distribution has ``count``, ``min``, ``p05``, ``median``, ``p95``,
+            ``max`` over the finite values; ``worst`` are the ``worst`` rows of lowest
+            ``lowest_speed`` (ties by profile).
         """
         def dist(x):
             x = x[np.isfinite(x)]
@@ -135,8 +144,11 @@ class FleetResult(TabularResult):
         order = np.lexsort((self.profile.astype(str), speed))
         order = [i for i in order if np.isfinite(self.lowest_speed[i])][:worst]
         all_rows = self.rows()
+        retried = set(self.retried)
         return {
             "profiles": len(self), "ok": int(self.ok.sum()), "failed": int((~self.ok).sum()),
+            "retried": len(retried),
+            "recovered": int(sum(r["status"] == "ok" for r in all_rows if r["profile"] in retried)),
             "conicity_3mm": dist(self.conicity_3mm), "lowest_speed": dist(self.lowest_speed),
             "worst": [all_rows[i] for i in order], "units": dict(self.units),
         }
@@ -146,6 +158,9 @@ class FleetResult(TabularResult):
         s = self.summary(worst)
         u = self.units.get("lowest_speed", "")
         lines = [f"{s['profiles']} profiles: {s['ok']} ok, {s['failed']} failed"]
+        if s["retried"]:
+            lines.append(f"retried {s['retried']} failed row(s) of the earlier run: "
+                         f"{s['recovered']} now ok, {s['retried'] - s['recovered']} failed again")
         for name, unit, fmt in (("conicity_3mm", "", "{:.3f}"), ("lowest_speed", u, "{:.1f}")):
             d = s[name]
             label = f"{name}" + (f" [{unit}]" if unit else "")

@@ -8,6 +8,17 @@ torn last line (no newline, or not JSON) is the trace of such a crash: reopening
 resumption cuts it off.  The journal is locked (POSIX ``flock``) while open, so two runs
 cannot write the same journal at once.
 
+A key may be journaled again (:meth:`Journal.append` with ``supersede=True``, how a failed
+row that is computed again is recorded): the file stays append-only and, on reading, **the
+latest entry of a key wins**.  A kill at any point therefore leaves a resumable journal: before
+the new entry is complete on disk the earlier one stands (a torn new entry is cut off), after
+it the new one.  Journals written before supersession existed hold each key once, so both
+readings agree on them.
+
+A new journal (:meth:`Journal.create`, also one seeded with the rows of an earlier run) is
+written and ``fsync``-ed under a temporary name and linked to its name only when complete:
+it appears whole or not at all.
+
 Floats are written by ``repr`` (``json``), which reads back bit for bit; NaN is written as
 ``NaN`` (the journal is dfhunt's own file, read back only by :class:`Journal`).
 """
@@ -30,7 +41,7 @@ except ImportError:  # pragma: no cover - Windows: no locking
 
 
 class JournalMismatch(ValueError):
-    """The journal on disk was written by a run with other settings."""
+    """The journal (or the results file) on disk was written by a run with other settings."""
 
 
 class Journal:
@@ -46,7 +57,8 @@ class Journal:
         JSON-safe description of what produces the rows; :meth:`resume` refuses a journal
         whose header differs.
     key : str, default 'profile'
-        The row field that identifies a row; a key is journaled at most once.
+        The row field that identifies a row.  A key is journaled once, unless a later entry
+        explicitly supersedes it (``append(row, supersede=True)``); the latest entry wins.
     """
 
     def __init__(self, path, header: dict, key: str, rows: dict, fh):
@@ -58,20 +70,42 @@ class Journal:
 
     # -- opening --------------------------------------------------------------------
     @classmethod
-    def create(cls, path, header: dict, *, key: str = "profile") -> "Journal":
-        """Start a new journal at ``path``; ``FileExistsError`` if one is there."""
+    def create(cls, path, header: dict, *, key: str = "profile", rows=()) -> "Journal":
+        """Start a new journal at ``path``; ``FileExistsError`` if one is there.
+
+        ``rows`` (row dicts, optional) are journaled with the header, as if appended — the
+        rows of an earlier run that a resumption starts from.  The file is written and
+        ``fsync``-ed under a temporary name in the same directory, then linked to ``path``:
+        a kill leaves either no journal or the complete one (at worst a stray temporary file).
+        """
         path = Path(path)
+        exists = FileExistsError(
+            f"journal {str(path)!r} exists: an earlier run was interrupted. Resume it "
+            "(resume=True, CLI: --resume) or delete the journal to start afresh.")
+        if path.exists():
+            raise exists
+        tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+        fh = open(tmp, "w", encoding="utf-8")
+        kept = {}
         try:
-            fh = open(path, "x", encoding="utf-8")
-        except FileExistsError:
-            raise FileExistsError(
-                f"journal {str(path)!r} exists: an earlier run was interrupted. Resume it "
-                "(resume=True, CLI: --resume) or delete the journal to start afresh."
-            ) from None
-        _lock(fh, path)
-        doc = {"format": JOURNAL_FORMAT, **header}
-        _write_line(fh, doc)
-        return cls(path, header, key, {}, fh)
+            _lock(fh, tmp)
+            lines = [json.dumps({"format": JOURNAL_FORMAT, **header})]
+            for row in rows:
+                kept[row[key]] = row
+                lines.append(json.dumps(row))
+            fh.write("\n".join(lines) + "\n")
+            fh.flush()
+            os.fsync(fh.fileno())
+            try:
+                os.link(tmp, path)  # atomic, and refuses an existing path
+            except FileExistsError:
+                raise exists from None
+        except BaseException:
+            fh.close()
+            raise
+        finally:
+            tmp.unlink(missing_ok=True)
+        return cls(path, header, key, kept, fh)
 
     @classmethod
     def resume(cls, path, header: dict, *, key: str = "profile") -> "Journal":
@@ -135,16 +169,20 @@ class Journal:
                 # a torn line in the middle cannot come from a crash of an append-only writer
                 raise ValueError(f"{str(path)!r}: line {i} is not JSON; the journal is damaged. "
                                  "Delete it and start afresh.") from None
-            rows.setdefault(row[key], row)
+            rows[row[key]] = row  # the latest entry of a key wins (supersession)
         if good_end < len(text):  # cut off the torn last line
             fh.truncate(good_end)
         return rows
 
     # -- writing ---------------------------------------------------------------------
-    def append(self, row: dict) -> bool:
-        """Persist ``row`` (durably) unless its key is journaled already; True if written."""
+    def append(self, row: dict, *, supersede: bool = False) -> bool:
+        """Persist ``row`` (durably) unless its key is journaled already; True if written.
+
+        With ``supersede=True`` a key already journaled gets a new entry after the old one,
+        which stays in the file; from then on (and on reading) the new entry is the row.
+        """
         k = row[self.key]
-        if k in self.rows:
+        if k in self.rows and not supersede:
             return False
         _write_line(self._fh, row)
         self.rows[k] = row
