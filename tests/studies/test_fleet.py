@@ -200,9 +200,16 @@ def test_interrupted_run_resumes_without_recomputing(serial, wheel_dir, tmp_path
     res = assess_fleet(wheel_dir, RAIL, out=out, amplitudes=AMPLITUDES, workers=1, resume=True,
                        progress=seen.append)
     n = N_WORN + 2
-    assert len(calls) == n and len(set(calls)) == n             # each profile computed once
-    assert set(calls[k:]).isdisjoint(first)
-    assert seen[0].resumed == k and seen[-1].done == n
+    # the journal's ok rows are not computed again; its failed rows (a_rail.prw and broken.prw
+    # sort first) are retried, with the profiles the interrupted run never reached
+    journaled = [json.loads(ln) for ln in lines[1:]]
+    failed_first = sorted(r["profile"] for r in journaled if r["status"] != "ok")
+    assert [os.path.basename(p) for p in failed_first] == ["a_rail.prw", "broken.prw"]
+    never_reached = [p for p in expand_wheel_paths(wheel_dir) if p not in first]
+    assert len(never_reached) == n - k
+    assert sorted(calls[k:]) == sorted(failed_first + never_reached)   # each once, no ok row
+    assert (seen[0].done, seen[0].resumed, seen[0].retried) == (k - 2, k - 2, 2)
+    assert seen[-1].done == n
     assert canonical(res.rows()) == canonical(serial[0].rows())
     assert out.read_bytes() == serial[1].read_bytes()
     assert not journal.exists()
