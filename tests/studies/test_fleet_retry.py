@@ -253,14 +253,57 @@ def test_create_with_rows_is_whole_or_nothing(tmp_path, monkeypatch):
     def killed(src, dst):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(journal_mod.os, "link", killed)
-    with pytest.raises(KeyboardInterrupt):
-        Journal.create(path, {"a": 1}, rows=rows)
+    with monkeypatch.context() as m:
+        m.setattr(journal_mod.os, "link", killed)
+        with pytest.raises(KeyboardInterrupt):
+            Journal.create(path, {"a": 1}, rows=rows)
     assert list(tmp_path.iterdir()) == []                  # no journal, no temporary file
-    monkeypatch.undo()
     with Journal.create(path, {"a": 1}, rows=rows) as j:
         assert set(j.rows) == {"x", "y"}
         with pytest.raises(FileExistsError, match="exists"):
             Journal.create(path, {"a": 1})
     with Journal.resume(path, {"a": 1}) as again:
         assert again.rows["x"] == {"profile": "x", "v": 0.1} and again.rows["y"]["v"] != again.rows["y"]["v"]
+
+
+def test_retry_on_a_local_cluster(fleet, tmp_path):
+    """The default engine: the retried row runs on a worker; progress counts one computed row."""
+    pytest.importorskip("dask.distributed")
+    out = tmp_path / "r.parquet"
+    broken = str(fleet / "broken.prw")
+    first = run(fleet, out)                                      # serial; the same rows (test_fleet)
+    repair(fleet)
+    seen = []
+    res = assess_fleet(fleet, RAIL, out=out, amplitudes=AMPLITUDES, workers=2, resume=True,
+                       progress=seen.append)
+    assert [(p.done, p.resumed, p.retried, p.recovered) for p in seen] == [(3, 3, 1, 0), (4, 3, 1, 1)]
+    rows = by_profile(res)
+    assert canonical([dict(rows[str(fleet / TWIN)], profile=broken)]) == canonical([rows[broken]])
+    assert canonical(r for p, r in rows.items() if p != broken) == \
+        canonical(r for p, r in by_profile(first).items() if p != broken)
+    assert list(read_fleet_results(out).profile) == expand_wheel_paths(fleet)
+
+
+def test_a_kill_after_the_results_file_before_the_journal_goes(fleet, calls, tmp_path, monkeypatch):
+    """Killed between writing the results file and removing the journal: the next resume
+    finds the journal (with the superseding row), computes nothing and writes the same file."""
+    out = tmp_path / "r.csv"
+    run(fleet, out)
+    repair(fleet)
+
+    def killed(self):
+        raise KeyboardInterrupt
+
+    with monkeypatch.context() as m:               # (the counter of `calls` stays in place)
+        m.setattr(Journal, "remove", killed)
+        with pytest.raises(KeyboardInterrupt):
+            run(fleet, out, resume=True)
+    assert calls[-1] == str(fleet / "broken.prw")
+    journal = tmp_path / "r.csv.journal"
+    written = out.read_bytes()
+    entries = [json.loads(ln)["profile"] for ln in journal.read_text().splitlines()[1:]]
+    assert entries.count(str(fleet / "broken.prw")) == 2          # the old line and the new one
+    n = len(calls)
+    res = run(fleet, out, resume=True)
+    assert len(calls) == n and all(res.ok) and out.read_bytes() == written
+    assert not journal.exists()
