@@ -307,3 +307,16 @@ def test_a_kill_after_the_results_file_before_the_journal_goes(fleet, calls, tmp
     res = run(fleet, out, resume=True)
     assert len(calls) == n and all(res.ok) and out.read_bytes() == written
     assert not journal.exists()
+
+
+def test_create_without_hard_links_writes_in_place(tmp_path, monkeypatch):
+    def no_links(src, dst):
+        raise PermissionError(1, "Operation not permitted")
+
+    monkeypatch.setattr(journal_mod.os, "link", no_links)
+    path = tmp_path / "j"
+    with Journal.create(path, {"a": 1}, rows=[{"profile": "x", "v": 2.5}]) as j:
+        assert j.append({"profile": "y", "v": 1.0})
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["j"]
+    with Journal.resume(path, {"a": 1}) as again:
+        assert again.rows == {"x": {"profile": "x", "v": 2.5}, "y": {"profile": "y", "v": 1.0}}

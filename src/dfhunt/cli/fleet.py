@@ -5,6 +5,8 @@ wheel profile against the rail (:func:`dfhunt.studies.assess_fleet`): serially
 (``--workers 1``), on an embedded Dask ``LocalCluster`` (default: one worker per core) or on
 a running cluster (``--scheduler tcp://host:port``).  Progress on stderr (a bar on a
 terminal, plain lines otherwise), a summary on stdout, ``--plot FILE`` for histograms.
+``--resume`` finishes an interrupted or a finished run: ok rows kept, failed rows computed again
+(``--keep-failed`` keeps them), missing ones computed.
 ``dfhunt fleet synth --count N --seed S --out DIR`` writes a synthetic fleet of worn S1002
 wheels (:func:`dfhunt.studies.synthetic_fleet`).
 

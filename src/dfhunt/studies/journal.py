@@ -77,6 +77,9 @@ class Journal:
         rows of an earlier run that a resumption starts from.  The file is written and
         ``fsync``-ed under a temporary name in the same directory, then linked to ``path``:
         a kill leaves either no journal or the complete one (at worst a stray temporary file).
+        On a file system without hard links it is written in place instead: a kill may then
+        leave a journal holding only some of ``rows`` (the others are computed again on
+        resumption — never wrong, only slower).
         """
         path = Path(path)
         exists = FileExistsError(
@@ -86,7 +89,7 @@ class Journal:
             raise exists
         tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
         fh = open(tmp, "w", encoding="utf-8")
-        kept = {}
+        kept, in_place = {}, False
         try:
             _lock(fh, tmp)
             lines = [json.dumps({"format": JOURNAL_FORMAT, **header})]
@@ -100,11 +103,24 @@ class Journal:
                 os.link(tmp, path)  # atomic, and refuses an existing path
             except FileExistsError:
                 raise exists from None
+            except OSError:  # no hard links here (FAT, some network file systems)
+                in_place = True
+                fh.close()
         except BaseException:
             fh.close()
             raise
         finally:
             tmp.unlink(missing_ok=True)
+        if in_place:
+            try:
+                fh = open(path, "x", encoding="utf-8")
+            except FileExistsError:
+                raise exists from None
+            _lock(fh, path)
+            for line in lines:
+                fh.write(line + "\n")
+            fh.flush()
+            os.fsync(fh.fileno())
         return cls(path, header, key, kept, fh)
 
     @classmethod
