@@ -39,8 +39,9 @@ def test_resume_retries_the_failed_row_and_says_so(wheels, tmp_path, capsys):
     assert lines[:2] == ["3 profiles: 3 ok, 0 failed",
                          "retried 1 failed row(s) of the earlier run: 1 now ok, 0 failed again"]
     progress = [ln for ln in cap.err.splitlines() if ln.startswith("fleet: ")]
-    assert progress[0].startswith("fleet: 2/3 done (2 from the journal; 1 failed retried, 0 now ok), 0 failed")
-    assert progress[-1].startswith("fleet: 3/3 done (2 from the journal; 1 failed retried, 1 now ok), 0 failed")
+    kept = "2 from the journal; 1 failed retried"
+    assert progress[0].startswith(f"fleet: 2/3 done ({kept}, 0 now ok), 0 failed")
+    assert progress[-1].startswith(f"fleet: 3/3 done ({kept}, 1 now ok), 0 failed")
     res = read_fleet_results(out)
     assert sorted(res.profile) == sorted(str(p) for p in wheels.glob("*.prw")) and all(res.ok)
 

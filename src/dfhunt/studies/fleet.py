@@ -15,11 +15,12 @@ A profile that cannot be read or computed becomes a ``failed`` row with its reas
 batch goes on.  A resumption finishes the job: it also computes the ``failed`` rows again
 (unless ``retry_failed=False``), whether they are in the journal of an interrupted run or in
 the results file of a finished one (which then seeds a new journal); the new row supersedes
-the old one in the journal, which stays append-only.  A worker process that dies has its tasks rescheduled by the Dask scheduler
-(up to ``distributed.scheduler.allowed-failures`` times, default 3; beyond, the row fails
-with the reason ``KilledWorker``).  When every profile has its row, the results file is
-written (Parquet with the units, settings and dfhunt version in its schema metadata, or
-CSV with a ``# units:`` line and ``# dfhunt:``/``# settings:`` lines) and the journal removed.
+the old one in the journal, which stays append-only.  A worker process that dies has its
+tasks rescheduled by the Dask scheduler (up to ``distributed.scheduler.allowed-failures``
+times, default 3; beyond, the row fails with the reason ``KilledWorker``).  When every
+profile has its row, the results file is written (Parquet with the units, settings and
+dfhunt version in its schema metadata, or CSV with a ``# units:`` line and
+``# dfhunt:``/``# settings:`` lines) and the journal removed.
 
 The rows come from :func:`~dfhunt.studies.fleet_profile.assess_profile`; the result and its
 files are :mod:`~dfhunt.studies.fleet_results`.
