@@ -68,7 +68,8 @@ from .report_df import series_stiffness
 
 __all__ = ["LinearStability", "linear_stability", "LINEAR_METHODS", "LINEAR_MODELS", "spectral_abscissa",
            "hurwitz_stable", "hurwitz_margin", "hurwitz_frequency", "profile_linearisation",
-           "linear_cross_check", "LINEAR_ROUTES_RTOL"]
+           "linear_cross_check", "LINEAR_ROUTES_RTOL", "linear_routes_spread", "member_label",
+           "CROSS_CHECK_NAMED_MEMBERS"]
 
 #: The linear models a :class:`LinearStability` can describe: key -> what it is.
 LINEAR_MODELS = {
@@ -299,6 +300,9 @@ def profile_linearisation(params: WheelsetParameters, profile,
     Parameters
     ----------
     params : WheelsetParameters
+        One wheelset, or a family: then ``K_g`` and ``K_a`` are arrays of ``params.shape``
+        (the profile protocol takes one axle load and half gauge, so it is evaluated once per
+        distinct ``(W, l)`` pair, not per member).
     profile : PolynomialProfile or any object of the profile protocol
         In the length unit of ``params``.
     lateral_blocks : sequence, default ()
@@ -333,8 +337,10 @@ def profile_linearisation(params: WheelsetParameters, profile,
         )
     p = params
     alpha = float(np.asarray(profile.conicity_df(0.0)))
-    kg = float(series_stiffness(profile.gravitational_stiffness_df(0.0, p.W, p.l), p.k_track))
-    ka = float(np.asarray(profile.yaw_gravitational_stiffness_df(0.0, p.W, p.l)))
+    kg = _centred(profile.gravitational_stiffness_df, p)
+    kg = np.where(np.isinf(p.k_track), kg, kg * p.k_track / (kg + p.k_track)) if p.is_family \
+        else float(series_stiffness(kg, p.k_track))
+    ka = _centred(profile.yaw_gravitational_stiffness_df, p)
     for blk in lateral_blocks:
         k0 = float(np.real(np.asarray(blk.describing_function(0.0))))
         if not math.isfinite(k0):
@@ -342,8 +348,21 @@ def profile_linearisation(params: WheelsetParameters, profile,
                 f"lateral block {getattr(blk, 'name', blk)!r} has no finite describing function at "
                 "zero amplitude, so the centred wheelset cannot be linearised with it."
             )
-        kg += k0
+        kg = kg + k0
     return alpha, kg, ka
+
+
+def _centred(method, params):
+    """``method(0, W, l)`` of a profile (float), or an array of ``params.shape`` for a family.
+
+    Evaluated once per distinct ``(W, l)`` pair (a loop over pairs, not over members).
+    """
+    if np.ndim(params.W) == 0 and np.ndim(params.l) == 0:
+        return float(np.asarray(method(0.0, float(params.W), float(params.l))))
+    W, l = (np.ascontiguousarray(params.values_of(n)).ravel() for n in ("W", "l"))
+    pairs, inverse = np.unique(np.stack([W, l], axis=-1), axis=0, return_inverse=True)
+    values = np.array([float(np.asarray(method(0.0, float(w), float(ll)))) for w, ll in pairs])
+    return values[inverse.ravel()].reshape(params.shape)
 
 
 def linear_stability(params: WheelsetParameters, conicity=None, *, profile=None,
@@ -354,8 +373,8 @@ def linear_stability(params: WheelsetParameters, conicity=None, *, profile=None,
     Parameters
     ----------
     params : WheelsetParameters
-        One wheelset or a family (array fields), computed at once (a family only with
-        ``conicity``).
+        One wheelset or a family (array fields), computed at once (with ``conicity`` or
+        ``profile``).
     conicity : float or array_like, optional
         Cone conicity ``alpha`` (1), > 0: the report's Section 3 model
         (``model = 'section-3-cone'``; with ``lateral_stiffness`` or ``yaw_stiffness``:
@@ -412,11 +431,6 @@ def linear_stability(params: WheelsetParameters, conicity=None, *, profile=None,
                 "`lateral_stiffness` and `yaw_stiffness` come from the profile when `profile` is "
                 "given; pass them with `conicity` instead."
             )
-        if params.is_family:
-            raise ValueError(
-                "`profile=` linearises one wheelset; for a parameter family pass the profile's "
-                "centred conicity and stiffnesses (profile_linearisation of each member) instead."
-            )
         alpha, kg, ka = profile_linearisation(params, profile, lateral_blocks)
         if not alpha > 0:
             raise ValueError(
@@ -425,7 +439,7 @@ def linear_stability(params: WheelsetParameters, conicity=None, *, profile=None,
                 "Delta_r'(0) > 0."
             )
         model, name = "profile-linearised", str(getattr(profile, "name", "") or "custom")
-        arrays = False
+        arrays = params.is_family
     elif tuple(lateral_blocks):
         raise ValueError("`lateral_blocks` are linearised with a `profile`; pass `profile=` too.")
     elif conicity is None:
@@ -488,6 +502,39 @@ def _checked_array(value, name, unit, *, positive=False):
     return arr
 
 
+def linear_routes_spread(results: Mapping[str, LinearStability]):
+    """Relative spread ``max |V_i - V_j| / min V`` of the routes' critical speeds, member by member.
+
+    ``results``: route name -> :class:`LinearStability` of one wheelset or family.  Returns a
+    float (an array of the family's shape), 0 where every route finds the model stable at every
+    speed, ``inf`` where some find a critical speed and others none.
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset.parameters import get_preset
+    >>> fam = get_preset("garg-base").sweep(f_T=[1e-15, 4e5])
+    >>> spread = linear_routes_spread({m: linear_stability(fam, 0.05, method=m) for m in LINEAR_METHODS})
+    >>> (spread > 1e3).tolist(), (spread < 1e-10).tolist()
+    ([True, False], [False, True])
+    """
+    V = np.stack([np.asarray(r.critical_speed, dtype=float) for r in results.values()])  # (route, ...)
+    none = np.all(np.isinf(V), axis=0)  # every route: stable at every speed
+    with np.errstate(invalid="ignore"):
+        each = np.where(none, 0.0, np.where(np.all(np.isfinite(V), axis=0),
+                                            np.ptp(V, axis=0) / np.min(V, axis=0), np.inf))
+    return float(each) if np.ndim(each) == 0 else each
+
+
+#: Most family members a refusal of :func:`linear_cross_check` names.
+CROSS_CHECK_NAMED_MEMBERS = 3
+
+
+def member_label(params: WheelsetParameters, index) -> str:
+    """``"f_T = 1e-15"``: the varied values of family member ``index`` (a tuple), for messages."""
+    return ", ".join(f"{n} = {float(params.values_of(n)[index]):g}" for n in params.varied) \
+        or f"member {tuple(int(i) for i in index)}"
+
+
 def linear_cross_check(params: WheelsetParameters, conicity=None, *, rtol: float = LINEAR_ROUTES_RTOL,
                        **kwargs):
     """Every route of :data:`LINEAR_METHODS`, refused unless their critical speeds agree to ``rtol``.
@@ -517,24 +564,34 @@ def linear_cross_check(params: WheelsetParameters, conicity=None, *, rtol: float
     (['closed-form', 'eigenvalues', 'routh-hurwitz'], True)
     """
     results = {m: linear_stability(params, conicity, method=m, **kwargs) for m in LINEAR_METHODS}
-    V = np.stack([np.asarray(r.critical_speed, dtype=float) for r in results.values()])  # (route, ...)
-    none = np.all(np.isinf(V), axis=0)  # every route: stable at every speed
-    with np.errstate(invalid="ignore"):
-        each = np.where(none, 0.0, np.where(np.all(np.isfinite(V), axis=0),
-                                            np.ptp(V, axis=0) / np.min(V, axis=0), np.inf))
+    each = linear_routes_spread(results)
     spread = float(np.max(each))
     if not spread <= rtol:
-        worst = np.unravel_index(int(np.argmax(each)), np.shape(each))
-        u = next(iter(results.values())).units["critical_speed"]
-
-        def answer(v):
-            return "stable at every speed" if math.isinf(v) else f"{v:.4g} {u}"
-
-        member = f" for member {tuple(int(i) for i in worst)}" if np.ndim(each) else ""
-        answers = ", ".join(f"{m} {answer(float(V[k][worst]))}" for k, m in enumerate(results))
-        raise ValueError(
-            f"the linear-stability routes disagree{member} ({answers}; relative spread {spread:.1e}, more than "
-            f"{rtol:g}): the model is ill-conditioned for these parameters, so no critical speed is "
-            "reported; check for parameters many decades apart from the others (e.g. a creep "
-            "coefficient near zero)")
+        raise ValueError(_disagreement(params, results, each, rtol))
     return results, spread
+
+
+def _disagreement(params, results, each, rtol) -> str:
+    """The refusal of :func:`linear_cross_check`: each route's answer (for a family: for up to
+    :data:`CROSS_CHECK_NAMED_MEMBERS` members, named by their varied values)."""
+    u = next(iter(results.values())).units["critical_speed"]
+    V = {m: np.asarray(r.critical_speed, dtype=float) for m, r in results.items()}
+
+    def answers(idx):
+        return ", ".join(f"{m} " + ("stable at every speed" if math.isinf(float(v[idx]))
+                                    else f"{float(v[idx]):.4g} {u}") for m, v in V.items())
+
+    tail = (f"more than {rtol:g}): the model is ill-conditioned for these parameters, so no critical "
+            "speed is reported; check for parameters many decades apart from the others (e.g. a "
+            "creep coefficient near zero)")
+    if np.ndim(each) == 0:
+        return (f"the linear-stability routes disagree ({answers(())}; relative spread "
+                f"{float(each):.1e}, {tail}")
+    bad = np.argwhere(~(each <= rtol))
+    bad = bad[np.argsort(-np.nan_to_num(each[tuple(bad.T)], nan=np.inf), kind="stable")]
+    named = "; ".join(f"{member_label(params, tuple(int(i) for i in b))}: {answers(tuple(b))}"
+                      for b in bad[:CROSS_CHECK_NAMED_MEMBERS])
+    more = f" and {len(bad) - CROSS_CHECK_NAMED_MEMBERS} more" if len(bad) > CROSS_CHECK_NAMED_MEMBERS else ""
+    return (f"the linear-stability routes disagree for {len(bad)} of {each.size} members ({named}{more}; "
+            f"relative spread up to {float(np.nanmax(np.where(np.isnan(each), np.inf, each))):.1e}, {tail}; "
+            "drop those values from the family")

@@ -156,9 +156,10 @@ def check_scales(params, *, speed=None, conicity=None, speed_name: str = "speed"
             worst = np.unravel_index(int(np.nanargmax(excess)), np.shape(excess))
             member = {k: (float(np.broadcast_to(v, np.shape(excess))[worst]) if np.ndim(v) else v)
                       for k, v in logs.items()}
-            _refuse(params, qname, meaning, float(lq[worst]), exps, member, labels)
+            count = int(np.sum(np.broadcast_to(excess, np.broadcast_shapes(np.shape(excess), params.shape)) > 0))
+            _refuse(params, qname, meaning, float(lq[worst]), exps, member, labels, count)
 
-def _refuse(params, qname, meaning, lq, exps, logs, labels):
+def _refuse(params, qname, meaning, lq, exps, logs, labels, count=0):
     """The error for a derived quantity out of range: its value and the culprit's working range."""
     ref = _reference_logs(params)
     # the culprit: the variable of the quantity furthest (in decades) from a typical wheelset
@@ -175,7 +176,11 @@ def _refuse(params, qname, meaning, lq, exps, logs, labels):
                f"[{_exp10(lo)}, {_exp10(hi)}]{unit}.")
     else:
         how = "no value of it works with the other parameters as given: check them too."
-    member = " (in the family's worst member)" if params.is_family else ""
+    member = ""
+    if params.is_family:  # name the worst member by its varied values that enter the quantity
+        named = ", ".join(f"{k} = {math.exp(logs[k]):g}" for k in exps if k in params.varied)
+        member = (f" (in the family's worst member, {named}; {count} of {params.size} members "
+                  "out of range: drop them from the family)")
     raise ValueError(
         f"`{label}` = {value:g}{unit}{member} is too {'large' if big == (exps[culprit] > 0) else 'small'}: "
         f"it makes {qname} ({meaning}) {_exp10(lq)}, {'above' if big else 'below'} the {limit:g} that "
