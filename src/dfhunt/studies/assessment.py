@@ -39,6 +39,7 @@ from .._validation import check_kwargs
 from ..results import Result, describe_blocks, to_jsonable
 from ..units import LENGTH_UNITS, length_factor
 from ..wheelset import WheelsetParameters, bifurcation_family, get_conicity_df, highest_speed
+from .checks import hopf_check, linear_routes_check
 from .parameter_studies import ROW_KEYS
 
 __all__ = ["StabilityAssessment", "assess", "EQUIVALENT_CONICITY_AMPLITUDE_MM", "params_for_contact"]
@@ -95,6 +96,10 @@ class StabilityAssessment(Result):
     exact_result : ExactSpeeds or None
         With the branch and the fold orbit.
     units : Mapping[str, str]
+    checks : Mapping[str, dict]
+        What was cross-checked before the numbers were reported
+        (:func:`~dfhunt.studies.checks.hopf_check`): the linear routes' relative spread and the
+        Hopf speed's relative difference from the eigenvalue route (1), with their tolerances.
     """
 
     hopf_speed: float
@@ -110,6 +115,7 @@ class StabilityAssessment(Result):
     lateral_blocks: tuple = field(default=(), repr=False)
     exact_result: object = field(default=None, repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
+    checks: Mapping[str, dict] = field(default_factory=dict, repr=False)
 
     def columns(self) -> dict:
         """The table: one row per source (each conicity DF, then the exact orbits), the keys of
@@ -125,7 +131,7 @@ class StabilityAssessment(Result):
 
     def to_dict(self) -> dict:
         """JSON-safe: ``hopf_speed``, ``hopf_kind``, ``describing_function``, ``exact``, ``geometry``,
-        ``assumptions``, ``meaning``, ``units``."""
+        ``assumptions``, ``meaning``, ``units``, ``checks``."""
         return to_jsonable({
             "hopf_speed": self.hopf_speed, "hopf_frequency": self.hopf_frequency,
             "hopf_kind": self.hopf_kind, "describing_function": dict(self.describing_function),
@@ -134,6 +140,7 @@ class StabilityAssessment(Result):
             "params": self.params.to_dict(),
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
             "lateral_blocks": describe_blocks(self.lateral_blocks), "units": dict(self.units),
+            "checks": dict(self.checks),
         })
 
     def summary(self, width: int = 100) -> str:
@@ -308,11 +315,14 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
             "inside it); give the profile a validity (CLI: --max-amplitude)."
         )
     blocks = tuple(lateral_blocks)
+    linear = linear_routes_check(params, profile, blocks)  # refuses ill-conditioned parameters
     L, T = params.units.length, params.units.time
     diagrams = {d.name: bifurcation_family(params, profile, conicity_df=d, amplitudes=amplitudes,
                                            lateral_blocks=blocks).member(()) for d in dfs}
     rows = {v: _row(d) for v, d in diagrams.items()}
     first = diagrams[variants[0]]
+    every = [hopf_check(linear, d.hopf_speed, params) for d in diagrams.values()]  # one per variant
+    checks = max(every, key=lambda c: c["hopf_against_linear"]["relative_difference"])
     kinds = {r["hopf_kind"] for r in rows.values()}
     hopf_kind = kinds.pop() if len(kinds) == 1 else "disputed"
 
@@ -371,5 +381,5 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
         hopf_speed=float(first.hopf_speed), hopf_frequency=float(first.hopf_frequency),
         hopf_kind=hopf_kind, describing_function=rows, exact=exact_row, geometry=geometry,
         assumptions=tuple(said), diagrams=diagrams, params=params, profile=profile,
-        lateral_blocks=blocks, exact_result=exact_result, units=units,
+        lateral_blocks=blocks, exact_result=exact_result, units=units, checks=checks,
     )

@@ -43,6 +43,7 @@ from ..wheelset import (
     highest_speed,
 )
 from ..wheelset.parameters import GRAVITY_FT_S2
+from .checks import hopf_check, linear_routes_check
 
 __all__ = ["ParameterStudy", "parameter_study", "ReportStudy", "REPORT_STUDIES", "report_study",
            "ROW_KEYS"]
@@ -82,6 +83,10 @@ class ParameterStudy(TabularResult):
     diagrams : BifurcationFamily or tuple of BifurcationDiagram
         The full diagrams (closed form: one family object; other routes: one per member).
     units : Mapping[str, str]
+    checks : Mapping[str, dict]
+        What was cross-checked, every member (:func:`~dfhunt.studies.checks.hopf_check`): the
+        largest relative spread of the linear routes and of the Hopf speeds from the eigenvalue
+        route (1), with their tolerances.
     """
 
     params: WheelsetParameters = field(repr=False)
@@ -105,6 +110,7 @@ class ParameterStudy(TabularResult):
     lateral_blocks: tuple = field(default=(), repr=False)
     diagrams: object = field(default=None, repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
+    checks: Mapping[str, dict] = field(default_factory=dict, repr=False)
 
     @property
     def shape(self) -> tuple:
@@ -150,7 +156,7 @@ class ParameterStudy(TabularResult):
             "grid": self.grid, "shape": list(self.shape), "conicity_df": self.conicity_df,
             "method": self.method, "params": self.params.to_dict(),
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
-            "lateral_blocks": describe_blocks(self.lateral_blocks),
+            "lateral_blocks": describe_blocks(self.lateral_blocks), "checks": to_jsonable(dict(self.checks)),
         }
 
     def diagram(self, index):
@@ -245,7 +251,14 @@ def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = 
     Raises
     ------
     ValueError
-        Unknown names or route, values of unequal length (zipped), bad values.
+        Unknown names or route, values of unequal length (zipped), bad values.  Also members
+        the study's own checks contradict (:mod:`dfhunt.studies.checks`): the three linear
+        routes disagree on a member's critical speed, or its diagram's Hopf speed disagrees
+        with them.  The whole study is refused, naming up to three such members by their
+        values, rather than printing them as NaN with a reason: such a member has parameters
+        many decades from the others (a typo or a range end beyond the model), every speed of
+        its diagram is suspect, and a NaN in a table or a gap in the peak plot is easily read
+        past; the fix is one rerun without those values.
 
     References
     ----------
@@ -263,6 +276,7 @@ def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = 
     check_choice(method, SPEED_METHODS, "method")
     fam, varied = _family(params, vary, grid)
     blocks = tuple(lateral_blocks)
+    linear = linear_routes_check(fam, profile, blocks)  # refuses members the routes disagree on
     S = fam.shape
     if method in FAMILY_METHODS:
         d = bifurcation_family(fam, profile, conicity_df=conicity_df, amplitudes=amplitudes,
@@ -296,10 +310,11 @@ def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = 
              "speed": f"{L}/{T}", "hopf_kind": "", "fold_at": "", "lowest_speed_at": "",
              "stable": "", "valid": ""}
     units.update({n: fam.unit_of(n) for n in varied})
+    checks = hopf_check(linear, arrays["hopf_speed"], fam)
     return ParameterStudy(
         params=fam, varied=varied, grid=bool(grid), amplitude=amplitude, speed=speed,
         stable=stable, valid=valid, **arrays, conicity_df=conicity_df, method=method,
-        profile=profile, lateral_blocks=blocks, diagrams=diagrams, units=units,
+        profile=profile, lateral_blocks=blocks, diagrams=diagrams, units=units, checks=checks,
     )
 
 

@@ -147,22 +147,23 @@ class LinearStability(RecordResult):
 
     @property
     def model_description(self) -> str:
-        """One sentence naming the model and its stiffnesses."""
+        """One sentence naming the model and its stiffnesses (a family's values as their range)."""
         u = self.units
-        if self.k_track is None or math.isinf(self.k_track):
-            track = "rigid track"
-        else:
-            track = f"in series with k_track = {self.k_track:g} {u.get('lateral_stiffness', '')}"
+
+        def g(x, spec=".6g"):
+            lo, hi = float(np.min(x)), float(np.max(x))
+            return f"{lo:{spec}}" if lo == hi else f"{lo:{spec}} .. {hi:{spec}}"
+
+        track = "rigid track" if self.k_track is None or np.all(np.isinf(self.k_track)) else \
+            f"in series with k_track = {g(self.k_track, 'g')} {u.get('lateral_stiffness', '')}"
+        kg, ka = (f"K_{s} = {g(getattr(self, n))} {u.get(n, '')}" for s, n in
+                  (("g", "lateral_stiffness"), ("a", "yaw_stiffness")))
         what = {
-            "section-3-cone": f"report Section 3 cone, conicity {self.conicity:g}, no gravitational "
+            "section-3-cone": f"report Section 3 cone, conicity {g(self.conicity, 'g')}, no gravitational "
                               "stiffness (K_g = K_a = 0)",
             "profile-linearised": f"profile {self.profile} linearised at y = 0: conicity "
-                                  f"{self.conicity:.6g}, K_g = {self.lateral_stiffness:.6g} "
-                                  f"{u.get('lateral_stiffness', '')} ({track}), "
-                                  f"K_a = {self.yaw_stiffness:.6g} {u.get('yaw_stiffness', '')}",
-            "quasi-linear": f"cone of conicity {self.conicity:g} with K_g = {self.lateral_stiffness:.6g} "
-                            f"{u.get('lateral_stiffness', '')} and K_a = {self.yaw_stiffness:.6g} "
-                            f"{u.get('yaw_stiffness', '')}",
+                                  f"{g(self.conicity)}, {kg} ({track}), {ka}",
+            "quasi-linear": f"cone of conicity {g(self.conicity, 'g')} with {kg} and {ka}",
         }
         return what[self.model]
 
@@ -338,8 +339,9 @@ def profile_linearisation(params: WheelsetParameters, profile,
     p = params
     alpha = float(np.asarray(profile.conicity_df(0.0)))
     kg = _centred(profile.gravitational_stiffness_df, p)
-    kg = np.where(np.isinf(p.k_track), kg, kg * p.k_track / (kg + p.k_track)) if p.is_family \
-        else float(series_stiffness(kg, p.k_track))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        kg = np.where(np.isinf(p.k_track), kg, kg * p.k_track / (kg + p.k_track)) if p.is_family \
+            else float(series_stiffness(kg, p.k_track))
     ka = _centred(profile.yaw_gravitational_stiffness_df, p)
     for blk in lateral_blocks:
         k0 = float(np.real(np.asarray(blk.describing_function(0.0))))
@@ -480,7 +482,8 @@ def linear_stability(params: WheelsetParameters, conicity=None, *, profile=None,
         yaw_stiffness=out(ka),
         model=model,
         profile=name,
-        k_track=float(params.k_track) if model == "profile-linearised" else None,
+        k_track=(None if model != "profile-linearised" else np.array(params.values_of("k_track"))
+                 if "k_track" in params.varied else float(params.k_track)),
         units={"critical_speed": f"{L}/{T}", "oscillation_frequency": f"rad/{T}",
                "kinematic_frequency": f"rad/{T}", "conicity": "1",
                "lateral_stiffness": params.unit_of("k_y"), "yaw_stiffness": params.unit_of("k_psi"),
@@ -587,7 +590,7 @@ def _disagreement(params, results, each, rtol) -> str:
     if np.ndim(each) == 0:
         return (f"the linear-stability routes disagree ({answers(())}; relative spread "
                 f"{float(each):.1e}, {tail}")
-    bad = np.argwhere(~(each <= rtol))
+    bad = np.argwhere(~(each <= rtol))  # the worst first
     bad = bad[np.argsort(-np.nan_to_num(each[tuple(bad.T)], nan=np.inf), kind="stable")]
     named = "; ".join(f"{member_label(params, tuple(int(i) for i in b))}: {answers(tuple(b))}"
                       for b in bad[:CROSS_CHECK_NAMED_MEMBERS])
