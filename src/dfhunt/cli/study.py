@@ -115,6 +115,10 @@ def run(args) -> int:
     blocks = flange_from_args(args, params, profile)
     out_dir = OutputDirectory(args.out, args.force) if args.out else None  # checked now, written at the end
     if args.method != "closed-form" and size > 1:
+        from ..studies.checks import linear_routes_check
+
+        # refuse members the linear routes disagree on before announcing the long loop
+        linear_routes_check(params.grid(**vary) if args.grid else params.sweep(**vary), profile, blocks)
         print(f"dfhunt study: {size} bifurcation diagrams by {args.method} ...", file=sys.stderr)
     study = parameter_study(params, profile, vary, grid=args.grid, conicity_df=args.conicity_df,
                             method=args.method, amplitudes=amps, lateral_blocks=blocks)
