@@ -190,3 +190,11 @@ def test_family_scales_are_the_members_scales(base, values):
     assert str(fam.value).startswith(f"`l` = {bad:g} ft (in the family's worst member, l = {bad:g}; 1 of 2")
     # the same quantity, value and working range as the single set's refusal
     assert str(single.value).split(" is too ")[1] == str(fam.value).split(" is too ")[1]
+
+
+def test_grid_member_out_of_scale_on_one_axis_is_refused_naming_it(base):
+    # l on one axis, k_y on the other: f_T l^2/C involves l only (it raised a numpy broadcast error)
+    with pytest.raises(ValueError) as e:
+        base.grid(l=[1e200, 2.5], k_y=[1e3, 2e3, 3e3])
+    assert str(e.value).startswith("`l` = 1e+200 ft (in the family's worst member, l = 1e+200; 3 of 6 members")
+    assert "l must lie in [3.00e-17, 3.00e+13] ft" in str(e.value)  # sqrt(1e-30 C/f_T), sqrt(1e30 C/f_T)

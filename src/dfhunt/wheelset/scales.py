@@ -150,13 +150,16 @@ def check_scales(params, *, speed=None, conicity=None, speed_name: str = "speed"
                 if llo <= lq <= lhi:
                     continue
                 _refuse(params, qname, meaning, float(lq), exps, logs, labels)
-            excess = np.fmax(lq - lhi, llo - lq)  # > 0 where out of range; NaN: not checked
+            # > 0 where out of range (NaN: not checked), on the family's full shape: a quantity of
+            # the fields of one grid axis broadcasts against the others' (one value per member)
+            full = np.broadcast_shapes(np.shape(lq), params.shape)
+            excess = np.broadcast_to(np.fmax(lq - lhi, llo - lq), full)
             if not np.any(excess > 0):
                 continue
-            worst = np.unravel_index(int(np.nanargmax(excess)), np.shape(excess))
-            member = {k: (float(np.broadcast_to(v, np.shape(excess))[worst]) if np.ndim(v) else v)
-                      for k, v in logs.items()}
-            count = int(np.sum(np.broadcast_to(excess, np.broadcast_shapes(np.shape(excess), params.shape)) > 0))
+            worst = np.unravel_index(int(np.nanargmax(excess)), full)
+            member = {k: (float(np.broadcast_to(v, full)[worst]) if np.ndim(v) else v) for k, v in logs.items()}
+            count = int(np.sum(excess > 0))
+            lq = np.broadcast_to(lq, full)
             _refuse(params, qname, meaning, float(lq[worst]), exps, member, labels, count)
 
 def _refuse(params, qname, meaning, lq, exps, logs, labels, count=0):
