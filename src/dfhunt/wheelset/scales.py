@@ -150,15 +150,19 @@ def check_scales(params, *, speed=None, conicity=None, speed_name: str = "speed"
                 if llo <= lq <= lhi:
                     continue
                 _refuse(params, qname, meaning, float(lq), exps, logs, labels)
-            excess = np.fmax(lq - lhi, llo - lq)  # > 0 where out of range; NaN: not checked
+            # > 0 where out of range (NaN: not checked), on the family's full shape: a quantity of
+            # the fields of one grid axis broadcasts against the others' (one value per member)
+            full = np.broadcast_shapes(np.shape(lq), params.shape)
+            excess = np.broadcast_to(np.fmax(lq - lhi, llo - lq), full)
             if not np.any(excess > 0):
                 continue
-            worst = np.unravel_index(int(np.nanargmax(excess)), np.shape(excess))
-            member = {k: (float(np.broadcast_to(v, np.shape(excess))[worst]) if np.ndim(v) else v)
-                      for k, v in logs.items()}
-            _refuse(params, qname, meaning, float(lq[worst]), exps, member, labels)
+            worst = np.unravel_index(int(np.nanargmax(excess)), full)
+            member = {k: (float(np.broadcast_to(v, full)[worst]) if np.ndim(v) else v) for k, v in logs.items()}
+            count = int(np.sum(excess > 0))
+            lq = np.broadcast_to(lq, full)
+            _refuse(params, qname, meaning, float(lq[worst]), exps, member, labels, count)
 
-def _refuse(params, qname, meaning, lq, exps, logs, labels):
+def _refuse(params, qname, meaning, lq, exps, logs, labels, count=0):
     """The error for a derived quantity out of range: its value and the culprit's working range."""
     ref = _reference_logs(params)
     # the culprit: the variable of the quantity furthest (in decades) from a typical wheelset
@@ -175,7 +179,11 @@ def _refuse(params, qname, meaning, lq, exps, logs, labels):
                f"[{_exp10(lo)}, {_exp10(hi)}]{unit}.")
     else:
         how = "no value of it works with the other parameters as given: check them too."
-    member = " (in the family's worst member)" if params.is_family else ""
+    member = ""
+    if params.is_family:  # name the worst member by its varied values that enter the quantity
+        named = ", ".join(f"{k} = {math.exp(logs[k]):g}" for k in exps if k in params.varied)
+        member = (f" (in the family's worst member, {named}; {count} of {params.size} members "
+                  "out of range: drop them from the family)")
     raise ValueError(
         f"`{label}` = {value:g}{unit}{member} is too {'large' if big == (exps[culprit] > 0) else 'small'}: "
         f"it makes {qname} ({meaning}) {_exp10(lq)}, {'above' if big else 'below'} the {limit:g} that "
