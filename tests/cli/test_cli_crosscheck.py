@@ -75,3 +75,28 @@ def test_refused_runs_write_nothing(capsys, tmp_path, command):
     args = command + (["--set", "f_T=1e-15"] if command == ["assess"] else [])
     refused([*args, "--out", str(out)], capsys)
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("command", [
+    ["curve"], ["limit-cycles", "--speed", "150"], ["limit-cycles", "--speed", "150", "--creep", "she:0.3"],
+    ["bifurcation", "--out", "OUT"], ["bifurcation", "--conicity-df", "sidf", "--creep", "she:0.3", "--out", "OUT"],
+])
+def test_curve_limit_cycles_and_bifurcation_refuse_it_too(capsys, tmp_path, command):
+    """They printed a V_cr near 147 ft/s, 'linear critical speed inf' and a Hopf speed of
+    147.2 ft/s for f_T = 1e-15, on which the three linear routes disagree."""
+    args = [str(tmp_path / "out") if a == "OUT" else a for a in command]
+    err = refused([*args, "--set", "f_T=1e-15"], capsys)
+    assert "linear-stability routes disagree" in err and all(m in err for m in ROUTES)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_bifurcation_records_each_diagrams_hopf_check(capsys, tmp_path):
+    code, _, _ = run(["bifurcation", "--amplitudes", "0:0.185:0.005", "--out", str(tmp_path / "b")], capsys)
+    summary = json.loads((tmp_path / "b" / "summary.json").read_text())
+    assert code == 0
+    for v in ("report", "sidf"):
+        c = summary[v]["checks"]
+        assert c["linear_routes"]["relative_spread"] < 1e-12
+        assert c["hopf_against_linear"]["relative_difference"] < 1e-12
+        # the eigenvalue route's critical speed is the diagram's Hopf point (181.124 ft/s)
+        assert round(c["linear_routes"]["critical_speed"], 3) == round(summary[v]["hopf_speed"], 3) == 181.124

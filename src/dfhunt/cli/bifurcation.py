@@ -66,6 +66,7 @@ def run(args) -> int:
     if speeds is not None and np.any(speeds <= 0):
         raise ValueError(f"--speeds: speeds must be > 0; got {args.speeds!r}")
     from ..results import describe_blocks, to_jsonable, write_text_safely
+    from ..studies.checks import hopf_check, linear_routes_check
     from ..wheelset import bifurcation_diagram
     from ..wheelset.quasilinear import QuasiLinearWheelset
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
@@ -82,6 +83,8 @@ def run(args) -> int:
     if grid[0] != 0.0:
         raise ValueError(f"--amplitudes must start at 0 ({params.units.length}) so that the diagram "
                          f"contains the Hopf point; got {grid[0]:g}")
+    # no diagram of a model whose linear routes disagree (refused before the progress lines)
+    linear = linear_routes_check(params, profile, blocks)
     diagrams = []
     for v in variants:
         print(f"dfhunt bifurcation: {v} conicity DF ({args.method or 'default route'}; {creep.note}) ...",
@@ -89,7 +92,11 @@ def run(args) -> int:
         diagrams.append(bifurcation_diagram(params, profile, conicity_df=v, method=args.method,
                                             amplitudes=amps, speeds=speeds, lateral_blocks=blocks,
                                             creep=creep))
+    # each diagram's Hopf speed V(0) against the eigenvalue route's critical speed
+    checks = {d.conicity_df: hopf_check(linear, d.hopf_speed, params) for d in diagrams}
     summary = {d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}
+    for d in diagrams:
+        summary[d.conicity_df]["checks"] = checks[d.conicity_df]
     summary["lateral_blocks"] = describe_blocks(blocks)
     summary["creep"] = creep.to_dict()
     summary_text = json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n"

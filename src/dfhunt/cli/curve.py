@@ -52,11 +52,13 @@ def run(args) -> int:
     check_output_option(args)
     # option values first: a malformed number is refused before the model layers are imported
     amps = parse_amplitudes(args.amplitudes)
+    from ..studies.checks import linear_routes_check
     from ..wheelset.closed_form import critical_speed_curve
 
     params = params_from_args(args)
     profile = profile_from_args(args, params)
     flange = flange_from_args(args, params, profile)
+    linear_routes_check(params, profile, flange)  # no V_cr of a model whose linear routes disagree
     curve = critical_speed_curve(params, profile, amps, conicity_df=args.conicity_df,
                                  lateral_blocks=flange)
     note = f"{profile_note(profile)}; conicity DF: {args.conicity_df}; preset: {params.name}"

@@ -57,14 +57,18 @@ def run(args) -> int:
     speed = parse_float(args.speed, "--speed")
     amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
     check_creep_option(args)
+    from ..studies.checks import linear_routes_check
     from ..wheelset.hunting import hunting_limit_cycles
 
     params = params_from_args(args)
     profile = profile_from_args(args, params)
     creep = creep_from_args(args)
+    blocks = flange_from_args(args, params, profile)
+    # the centre's linear critical speed is stated below: refused when the linear routes disagree
+    linear_routes_check(params, profile, blocks)
     result = hunting_limit_cycles(params, profile, speed, method=args.method,
                                   conicity_df=args.conicity_df,
-                                  lateral_blocks=flange_from_args(args, params, profile), amplitudes=amps,
+                                  lateral_blocks=blocks, amplitudes=amps,
                                   creep=creep)
     if args.json:
         data = result.to_dict()
