@@ -12,9 +12,12 @@ import sys
 from ._common import (
     PAIR_Y_GRID_MM,
     add_conicity_df_option,
+    add_creep_option,
     add_flange_option,
     add_model_options,
     add_profile_options,
+    check_creep_option,
+    creep_from_args,
     flange_from_args,
     params_from_args,
     print_json,
@@ -50,6 +53,7 @@ def register(subparsers) -> None:
                         f"(default {ASSESS_Y_GRID})")
     p.add_argument("--exact", action="store_true",
                    help="also compute the speeds from exact periodic orbits (k_track = inf)")
+    add_creep_option(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.add_argument("--out", metavar="DIR", default=None,
                    help="write assessment.png and assessment.json into DIR")
@@ -94,12 +98,14 @@ def _setup_radius_and_gauge(args, params, setup):
 
 
 def run(args) -> int:
+    check_creep_option(args)  # a malformed --creep is refused before the model layers load
     import math
 
     from ..studies.assessment import assess
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
     from ._common import DEFAULT_PROFILE, OutputDirectory
 
+    creep = creep_from_args(args)
     params = params_from_args(args)
     said = []
     if args.wheel or args.rail:
@@ -125,6 +131,9 @@ def run(args) -> int:
     out_dir = OutputDirectory(args.out, args.force) if args.out else None  # checked before computing
     L, T = params.units.length, params.units.time
     progress = None
+    if not creep.is_linear:
+        print(f"dfhunt assess: {len(variants)} harmonic-balance diagram(s) ({creep.note}), seconds each ...",
+              file=sys.stderr, flush=True)
     if args.exact:
         print("dfhunt assess: following the exact orbit branch (k_track = inf) ...", file=sys.stderr,
               flush=True)
@@ -134,7 +143,7 @@ def run(args) -> int:
                   f"amplitude {orbit.max_abs(0):.5g} {L}", file=sys.stderr, flush=True)
 
     a = assess(params, profile, conicity_df=variants, exact=args.exact, lateral_blocks=blocks,
-               assumptions=said, progress=progress)
+               assumptions=said, progress=progress, creep=creep)
     data = a.to_dict()
     if out_dir is not None:
         import json

@@ -6,13 +6,17 @@ The compute layers (numpy, dfhunt.studies, matplotlib) are imported inside :func
 from __future__ import annotations
 
 import sys
+import time
 
 from ._choices import SPEED_METHODS
 from ._common import (
     add_conicity_df_option,
+    add_creep_option,
     add_flange_option,
     add_model_options,
     add_profile_options,
+    check_creep_option,
+    creep_from_args,
     flange_from_args,
     params_from_args,
     parse_float,
@@ -46,9 +50,11 @@ def register(subparsers) -> None:
                         "--vary k_psi=5e4:5e5:5e4 (repeatable)")
     p.add_argument("--grid", action="store_true",
                    help="the product of the --vary values instead of zipping them")
-    p.add_argument("--method", default="closed-form", choices=SPEED_METHODS,
+    p.add_argument("--method", default=None, choices=SPEED_METHODS,
                    help="route of the bifurcation diagrams (the closed form computes all values at "
-                        "once; the others loop; default closed-form)")
+                        "once; the others loop; default closed-form, harmonic-balance with --creep, "
+                        "the only route that includes creep saturation)")
+    add_creep_option(p)
     p.add_argument("--amplitudes", default=None, metavar="START:STOP:STEP",
                    help="amplitude grid from 0 (length unit); default 2001 points over the "
                         "validity interval")
@@ -94,13 +100,23 @@ def parse_vary(items, params) -> dict:
     return out
 
 
+def _with_creep_line(text: str, note: str) -> str:
+    """A result's CSV with ``# creep: NOTE`` after its ``# units:`` line."""
+    cut = text.index("\n") + 1
+    return text[:cut] + f"# creep: {note}\n" + text[cut:]
+
+
 def run(args) -> int:
+    check_creep_option(args)  # a malformed --creep is refused before the model layers load
     import numpy as np
 
     from ..studies.parameter_studies import ROW_KEYS, parameter_study
+    from ..wheelset.creep_balance import creep_method
     from ._common import parse_amplitudes
     from ._outdir import OutputDirectory
 
+    creep = creep_from_args(args)
+    method, creep = creep_method(args.method, creep, "closed-form")
     params = params_from_args(args)
     profile = profile_from_args(args, params)
     vary = parse_vary(args.vary, params)
@@ -114,10 +130,19 @@ def run(args) -> int:
     amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
     blocks = flange_from_args(args, params, profile)
     out_dir = OutputDirectory(args.out, args.force) if args.out else None  # checked now, written at the end
-    if args.method != "closed-form" and size > 1:
-        print(f"dfhunt study: {size} bifurcation diagrams by {args.method} ...", file=sys.stderr)
+    progress = None
+    if (method != "closed-form" or not creep.is_linear) and size > 1:
+        print(f"dfhunt study: {size} bifurcation diagrams by {method} ({creep.note}) ...", file=sys.stderr,
+              flush=True)
+        start = time.monotonic()
+
+        def progress(done, total):
+            print(f"dfhunt study: member {done}/{total} done ({time.monotonic() - start:.1f} s elapsed)",
+                  file=sys.stderr, flush=True)
+
     study = parameter_study(params, profile, vary, grid=args.grid, conicity_df=args.conicity_df,
-                            method=args.method, amplitudes=amps, lateral_blocks=blocks)
+                            method=method, amplitudes=amps, lateral_blocks=blocks, creep=creep,
+                            progress=progress)
     data = study.to_dict()
     if out_dir is not None:
         import json
@@ -131,8 +156,12 @@ def run(args) -> int:
 
         # every file goes into a staging directory, moved into --out only when all are complete
         with out_dir.writing() as stage:
-            study.to_csv(stage / "study.csv")
-            study.curves_to_csv(stage / "curves.csv")
+            if not creep.law.saturates:
+                study.to_csv(stage / "study.csv")
+                study.curves_to_csv(stage / "curves.csv")
+            else:  # the creep model goes under the units line
+                write_text_safely(stage / "study.csv", _with_creep_line(study.to_csv(), creep.note))
+                write_text_safely(stage / "curves.csv", _with_creep_line(study.curves_to_csv(), creep.note))
             write_text_safely(stage / "study.json",
                               json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n")
             for name, draw in (("family.png", study.plot), ("peaks.png", study.plot_peaks)):
@@ -148,7 +177,8 @@ def run(args) -> int:
         return 0
     L, T = params.units.length, params.units.time
     print(f"# {len(study)} wheelset(s) of {params.name or 'custom'} on {getattr(profile, 'name', '')}, "
-          f"{args.conicity_df} conicity DF, {args.method}; speeds in {L}/{T}, amplitudes in {L}")
+          f"{args.conicity_df} conicity DF, {method}" + (f", {creep.note}" if creep.law.saturates else "")
+          + f"; speeds in {L}/{T}, amplitudes in {L}")
     cols = {n: np.ravel(study.values(n)) for n in study.varied}
     cols.update({k: np.ravel(getattr(study, k)) for k in TABLE_KEYS})
     units = {k: study.units.get(k, "") for k in list(cols) + list(ROW_KEYS)}

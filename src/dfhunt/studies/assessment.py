@@ -25,6 +25,11 @@ nonlinear equations (:func:`~dfhunt.studies.exact.exact_speeds`) with each
 describing function's error on them (both on the rigid track of the time-domain
 model).  For real geometry the assessment adds the EN 15302 equivalent conicity
 at 3 mm and states the rolling radius, half gauge and suspension it assumed.
+
+With creep saturation (``creep="she:0.3"``, :mod:`dfhunt.wheelset.creep`) the diagrams
+come from the vector harmonic balance of the saturated model (the closed form assumes
+linear creep) and the exact orbits from the saturated equations; the Hopf speed does not
+move (``S'(0) = 1``).  The result records the creep model (:attr:`StabilityAssessment.creep`).
 """
 
 from __future__ import annotations
@@ -38,8 +43,9 @@ import numpy as np
 from .._validation import check_kwargs
 from ..results import Result, describe_blocks, to_jsonable
 from ..units import LENGTH_UNITS, length_factor
-from ..wheelset import WheelsetParameters, bifurcation_family, get_conicity_df, highest_speed
-from .parameter_studies import ROW_KEYS
+from ..wheelset import WheelsetParameters, bifurcation_diagram, bifurcation_family, creep_model, get_conicity_df, highest_speed
+from ..wheelset.creep import describe_creep
+from .parameter_studies import ROW_KEYS, diagram_row
 
 __all__ = ["StabilityAssessment", "assess", "EQUIVALENT_CONICITY_AMPLITUDE_MM", "params_for_contact"]
 
@@ -90,11 +96,15 @@ class StabilityAssessment(Result):
     assumptions : tuple of str
         What the answer assumes, in words.
     diagrams : Mapping[str, BifurcationDiagram]
-        The closed-form diagrams (params' ``k_track``).
+        The diagrams (params' ``k_track``): closed form with linear creep, harmonic
+        balance with saturated creep.
     params, profile, lateral_blocks
     exact_result : ExactSpeeds or None
         With the branch and the fold orbit.
     units : Mapping[str, str]
+    creep : CreepModel or None
+        Creep law and friction coefficient (None: linear creep, the report's model);
+        ``to_dict()["creep"]`` is :func:`~dfhunt.wheelset.creep.describe_creep` of it.
     """
 
     hopf_speed: float
@@ -110,6 +120,7 @@ class StabilityAssessment(Result):
     lateral_blocks: tuple = field(default=(), repr=False)
     exact_result: object = field(default=None, repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
+    creep: object = field(default=None, repr=False)
 
     def columns(self) -> dict:
         """The table: one row per source (each conicity DF, then the exact orbits), the keys of
@@ -134,6 +145,7 @@ class StabilityAssessment(Result):
             "params": self.params.to_dict(),
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
             "lateral_blocks": describe_blocks(self.lateral_blocks), "units": dict(self.units),
+            "creep": describe_creep(self.creep),
         })
 
     def summary(self, width: int = 100) -> str:
@@ -149,6 +161,9 @@ class StabilityAssessment(Result):
             text, width, initial_indent=indent, subsequent_indent=more)
         out = [f"Stability assessment: {self.params.name or 'custom wheelset'} on {name} "
                f"(profile valid for |y| <= {self.geometry['max_amplitude']:g} {L})", ""]
+        model = creep_model(self.creep)
+        if not model.is_linear:
+            out[1:1] = [wrap(f"{model.note}: describing functions by the harmonic balance", "", "  ")]
         kmh = _KMH.get(u)
         in_kmh = lambda v: f" ({v * kmh:.1f} km/h)" if kmh and math.isfinite(v) else ""  # noqa: E731
         out.append(f"linear critical speed (Hopf, Y1 -> 0): {self.hopf_speed:.3f} {u}"
@@ -175,6 +190,14 @@ class StabilityAssessment(Result):
         rows += [("  where", "lowest_speed_at", str)]
         for label, key, fmt in rows:
             out.append(f"{label:<22}" + "".join(f"{fmt(r[key]):>{w}}" for _, r in cols))
+        for v, r in self.describing_function.items():
+            if "balance_end_amplitude" in r:
+                out.append(wrap(
+                    f"{v} DF: its branch ends inside the validity at Y1 = {r['balance_end_amplitude']:.4g} "
+                    f"{L}, V = {r['balance_end_speed']:.1f} {u} (the harmonic balance finds no larger "
+                    "cycle): a large cycle bounded by the creep saturation, where the first harmonic is "
+                    "poor (docs/creep.md); that end is not taken as a speed, and above the fold speed "
+                    "such a cycle may remain short of the flange", "", "  "))
         if self.exact is not None:
             out.append("")
             for v, e in self.exact["describing_function_error"].items():
@@ -213,12 +236,14 @@ def params_for_contact(params: WheelsetParameters, setup) -> WheelsetParameters:
     return params.replace(r0=r0, l=l)
 
 
-def _row(diagram) -> dict:
-    v, y, _, at = highest_speed(diagram)
-    return {"hopf_speed": diagram.hopf_speed, "hopf_kind": diagram.hopf_kind, "fold_speed": v,
-            "fold_amplitude": y, "fold_at": at, "lowest_speed": diagram.lowest_speed,
-            "lowest_speed_amplitude": diagram.lowest_speed_amplitude,
-            "lowest_speed_at": diagram.lowest_speed_at}
+def _diagram(params, profile, conicity_df, amplitudes, blocks, creep):
+    """The bifurcation diagram of one conicity DF: closed form with linear creep (today's
+    route), harmonic balance with saturated creep."""
+    if creep.is_linear:
+        return bifurcation_family(params, profile, conicity_df=conicity_df, amplitudes=amplitudes,
+                                  lateral_blocks=blocks).member(())
+    return bifurcation_diagram(params, profile, conicity_df=conicity_df, amplitudes=amplitudes,
+                               lateral_blocks=blocks, creep=creep)
 
 
 def _equivalent_conicity(profile, params):
@@ -250,7 +275,7 @@ def _equivalent_conicity(profile, params):
 
 def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"),
            exact: bool = False, amplitudes=None, lateral_blocks=(), assumptions=(),
-           progress=None, **kwargs) -> StabilityAssessment:
+           progress=None, creep=None, **kwargs) -> StabilityAssessment:
     """The stability assessment of a wheelset on a profile (module docstring).
 
     Parameters
@@ -273,6 +298,12 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
         Further assumptions to state (e.g. where the geometry came from).
     progress : callable ``progress(count, orbit)``, optional
         Progress of the exact branch.
+    creep : CreepModel or spec, optional
+        Creep-force saturation, e.g. ``"she:0.3"`` (:func:`dfhunt.wheelset.creep_model`);
+        default linear creep (the report's model, the closed form).  With saturation the
+        diagrams come from the harmonic balance
+        (:func:`~dfhunt.wheelset.bifurcation.bifurcation_diagram` with ``creep=``, seconds
+        per conicity describing function) and the exact orbits from the saturated equations.
 
     Returns
     -------
@@ -309,9 +340,9 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
         )
     blocks = tuple(lateral_blocks)
     L, T = params.units.length, params.units.time
-    diagrams = {d.name: bifurcation_family(params, profile, conicity_df=d, amplitudes=amplitudes,
-                                           lateral_blocks=blocks).member(()) for d in dfs}
-    rows = {v: _row(d) for v, d in diagrams.items()}
+    creep = creep_model(creep)
+    diagrams = {d.name: _diagram(params, profile, d, amplitudes, blocks, creep) for d in dfs}
+    rows = {v: diagram_row(d) for v, d in diagrams.items()}
     first = diagrams[variants[0]]
     kinds = {r["hopf_kind"] for r in rows.values()}
     hopf_kind = kinds.pop() if len(kinds) == 1 else "disputed"
@@ -321,13 +352,18 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
     if exact:
         from .exact import exact_speeds
 
-        exact_result = exact_speeds(params, profile, lateral_blocks=blocks, progress=progress)
-        exact_row = {k: getattr(exact_result, k) for k in ROW_KEYS}
         rigid = params if math.isinf(params.k_track) else params.replace(k_track=math.inf)
+        # the describing functions on the rigid track of the exact orbits (the same diagrams
+        # when params already has k_track = inf)
+        rigid_diagrams = {d.name: diagrams[d.name] if rigid is params
+                          else _diagram(rigid, profile, d, amplitudes, blocks, creep) for d in dfs}
+        guide = rigid_diagrams.get("sidf") if not creep.is_linear and amplitudes is None else None
+        exact_result = exact_speeds(params, profile, lateral_blocks=blocks, progress=progress,
+                                    creep=creep, diagram=guide)
+        exact_row = {k: getattr(exact_result, k) for k in ROW_KEYS}
         errors = {}
         for d in dfs:
-            r = _row(bifurcation_family(rigid, profile, conicity_df=d, amplitudes=amplitudes,
-                                        lateral_blocks=blocks).member(()))
+            r = diagram_row(rigid_diagrams[d.name])
             errors[d.name] = {k: r[k] / exact_row[k] - 1.0 for k in ("fold_speed", "fold_amplitude",
                                                                "lowest_speed")}
         exact_row["describing_function_error"] = errors
@@ -362,6 +398,9 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
     if note:
         said.append(f"gravitational terms: {note}")
     said += [f"profile: {n}" for n in getattr(profile, "notes", ())]
+    if not creep.is_linear:
+        said.append(f"{creep.note}: the diagrams come from the vector harmonic balance of the "
+                    "saturated creep forces (the closed form assumes constant creep coefficients)")
     said += [str(a) for a in assumptions]
     units = {"speed": f"{L}/{T}", "amplitude": L, "time": T, "hopf_speed": f"{L}/{T}",
              "hopf_frequency": f"rad/{T}", "fold_speed": f"{L}/{T}", "fold_amplitude": L,
@@ -372,4 +411,5 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
         hopf_kind=hopf_kind, describing_function=rows, exact=exact_row, geometry=geometry,
         assumptions=tuple(said), diagrams=diagrams, params=params, profile=profile,
         lateral_blocks=blocks, exact_result=exact_result, units=units,
+        creep=creep,
     )

@@ -19,6 +19,13 @@ Exact orbits cost seconds each; :func:`exact_fold` follows only a short branch
 around the fold (a few orbits), :func:`exact_speeds` the whole branch.  The
 time-domain model has no series track spring: everything here uses
 ``params.replace(k_track=inf)``.
+
+With creep saturation (``creep="she:0.3"``, :mod:`dfhunt.wheelset.creep`) the
+orbits are those of the saturated equations
+(:class:`~dfhunt.wheelset.time_domain.WheelsetEquations` with the creep model) and
+the guiding describing-function diagram is the harmonic balance of the same model
+(:func:`~dfhunt.wheelset.bifurcation.bifurcation_diagram` with ``creep=``); the Hopf
+speed does not move (``S'(0) = 1``: no creepage at zero amplitude).
 """
 
 from __future__ import annotations
@@ -31,9 +38,18 @@ import numpy as np
 
 from .._validation import check_kwargs
 from ..results import RecordResult
-from ..wheelset import WheelsetEquations, WheelsetParameters, bifurcation_family, fold_orbit, orbit_branch
+from ..wheelset import (
+    WheelsetEquations,
+    WheelsetParameters,
+    bifurcation_diagram,
+    bifurcation_family,
+    creep_model,
+    fold_orbit,
+    orbit_branch,
+)
+from ..wheelset.creep import describe_creep
 
-__all__ = ["ExactSpeeds", "exact_speeds", "exact_fold", "FOLD_WINDOW", "VALIDITY_MARGIN",
+__all__ = ["ExactSpeeds", "exact_speeds", "exact_fold", "rigid_df_diagram", "FOLD_WINDOW", "VALIDITY_MARGIN",
            "BRANCH_SPEED_RANGE"]
 
 #: Relative speed window around the describing-function fold searched by :func:`exact_fold`.
@@ -75,6 +91,9 @@ class ExactSpeeds(RecordResult):
         Exact orbits computed: those of the branch, plus the fold and the end orbit.
     note : str
         What was computed and assumed.
+    creep : CreepModel or None
+        Creep law and friction coefficient of the equations (None: linear creep);
+        ``to_dict()["creep"]`` is :func:`~dfhunt.wheelset.creep.describe_creep` of it.
     """
 
     hopf_speed: float
@@ -89,6 +108,7 @@ class ExactSpeeds(RecordResult):
     note: str = field(repr=False)
     branch: object = field(default=None, repr=False, compare=False)
     fold: object = field(default=None, repr=False, compare=False)
+    creep: object = field(default=None, repr=False, compare=False)
 
     no_plot_reason: ClassVar[str] = (
         "a record of speeds; plot its branch (result.branch.plot()) or the assessment it belongs "
@@ -98,6 +118,7 @@ class ExactSpeeds(RecordResult):
         """One row: the scalar fields (the speeds, their amplitudes and where they are)."""
         out = super().columns()
         out.pop("note", None)
+        out.pop("creep", None)
         return out
 
     def to_dict(self) -> dict:
@@ -105,16 +126,29 @@ class ExactSpeeds(RecordResult):
         d = super().to_dict()
         d.pop("branch", None)
         d.pop("fold", None)
+        d["creep"] = describe_creep(self.creep)
         return d
 
 
-def _df_diagram(params, profile, lateral_blocks, conicity_df="sidf"):
-    return bifurcation_family(_rigid(params), profile, conicity_df=conicity_df,
-                              lateral_blocks=lateral_blocks).member(())
+def rigid_df_diagram(params, profile, lateral_blocks=(), conicity_df="sidf", creep=None, amplitudes=None):
+    """The describing-function diagram that guides the exact orbits (``k_track = inf``).
+
+    Linear creep: the closed form (one member of
+    :func:`~dfhunt.wheelset.family_diagrams.bifurcation_family`); saturated creep: the
+    harmonic balance of the same creep model
+    (:func:`~dfhunt.wheelset.bifurcation.bifurcation_diagram` with ``creep=``).
+    """
+    creep = creep_model(creep)
+    p = _rigid(params)
+    if creep.is_linear:
+        return bifurcation_family(p, profile, conicity_df=conicity_df, amplitudes=amplitudes,
+                                  lateral_blocks=lateral_blocks).member(())
+    return bifurcation_diagram(p, profile, conicity_df=conicity_df, amplitudes=amplitudes,
+                               lateral_blocks=lateral_blocks, creep=creep)
 
 
 def exact_fold(params: WheelsetParameters, profile, *, lateral_blocks=(), diagram=None,
-               progress: Callable | None = None, **kwargs):
+               progress: Callable | None = None, creep=None, **kwargs):
     """The exact fold orbit (highest speed with a cycle) from a short branch around the DF fold.
 
     The branch starts on the unstable first-harmonic (``'sidf'``) cycle at
@@ -129,9 +163,12 @@ def exact_fold(params: WheelsetParameters, profile, *, lateral_blocks=(), diagra
     profile, lateral_blocks
         As in :func:`~dfhunt.wheelset.orbits.orbit_branch`.
     diagram : BifurcationDiagram, optional
-        The rigid-track ``'sidf'`` closed-form diagram (computed if omitted).
+        The rigid-track ``'sidf'`` diagram (:func:`rigid_df_diagram`, computed if omitted).
     progress : callable, optional
         Passed to :func:`~dfhunt.wheelset.orbits.orbit_branch`.
+    creep : CreepModel or spec, optional
+        Creep-force saturation (e.g. ``"she:0.3"``): the orbits of the saturated
+        equations, guided by the harmonic balance of the same model; default linear creep.
 
     Returns
     -------
@@ -146,7 +183,8 @@ def exact_fold(params: WheelsetParameters, profile, *, lateral_blocks=(), diagra
     check_kwargs(kwargs, "exact_fold")
     p = _rigid(params)
     blocks = tuple(lateral_blocks)
-    d = _df_diagram(p, profile, blocks) if diagram is None else diagram
+    creep = creep_model(creep)
+    d = rigid_df_diagram(p, profile, blocks, creep=creep) if diagram is None else diagram
     maxima = [f for f in d.folds if f.kind == "maximum"]
     if not maxima:
         raise ValueError(
@@ -157,8 +195,8 @@ def exact_fold(params: WheelsetParameters, profile, *, lateral_blocks=(), diagra
     V1 = FOLD_START * f.speed
     start = _cycle_on_side(d, V1, f.amplitude, above=True)
     br = orbit_branch(p, profile, (FOLD_WINDOW[0] * f.speed, FOLD_WINDOW[1] * f.speed), start=start,
-                      start_speed=V1, lateral_blocks=blocks, progress=progress)
-    return fold_orbit(p, profile, br, lateral_blocks=blocks)
+                      start_speed=V1, lateral_blocks=blocks, progress=progress, creep=creep)
+    return fold_orbit(p, profile, br, lateral_blocks=blocks, creep=creep)
 
 
 def _cycle_on_side(diagram, V, amplitude, *, above: bool):
@@ -179,7 +217,7 @@ def _cycle_on_side(diagram, V, amplitude, *, above: bool):
 
 
 def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
-                 progress: Callable | None = None, **kwargs) -> ExactSpeeds:
+                 progress: Callable | None = None, creep=None, diagram=None, **kwargs) -> ExactSpeeds:
     """Hopf, fold and lowest speed with a cycle from exact periodic orbits (module docstring).
 
     Parameters
@@ -191,6 +229,12 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
     lateral_blocks : sequence, default ()
     progress : callable ``progress(count, orbit)``, optional
         Called for every orbit of the branch (e.g. to print progress).
+    creep : CreepModel or spec, optional
+        Creep-force saturation (e.g. ``"she:0.3"``): orbits of the saturated equations,
+        guided by the harmonic balance of the same model; default linear creep.
+    diagram : BifurcationDiagram, optional
+        The guiding rigid-track ``'sidf'`` diagram of the same creep model
+        (:func:`rigid_df_diagram`, computed if omitted).
 
     Returns
     -------
@@ -210,12 +254,20 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
             "down to it); give the profile a validity (CLI: --max-amplitude)."
         )
     L, T = p.units.length, p.units.time
-    d = _df_diagram(p, profile, blocks)
+    creep = creep_model(creep)
+    d = rigid_df_diagram(p, profile, blocks, creep=creep) if diagram is None else diagram
     if not np.isfinite(d.hopf_speed):
         raise ValueError("the quasi-linear model has no Hopf point at zero amplitude: nothing to follow.")
     maxima = [f for f in d.folds if f.kind == "maximum"]
-    top = max([f.speed for f in maxima] + [float(np.nanmax(d.speed))])
-    low = min(d.lowest_speed, d.hopf_speed)
+    if creep.is_linear:
+        top = max([f.speed for f in maxima] + [float(np.nanmax(d.speed))])
+        low = min(d.lowest_speed, d.hopf_speed)
+    else:  # without the end where the balance stops short of the validity (diagram_row)
+        from .parameter_studies import diagram_row
+
+        row = diagram_row(d)
+        top = max([f.speed for f in maxima] + [row["fold_speed"]])
+        low = min(row["lowest_speed"], d.hopf_speed)
     # start in the middle of the widest stable describing-function branch (between the Hopf
     # point and the fold on the report's wheel), else halfway to the validity limit
     runs = [Yb for Yb, _, stable in d.branches if stable]
@@ -228,7 +280,7 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
     start = (float(d.amplitude[k]), float(d.frequency[k]))
     br = orbit_branch(p, profile, (BRANCH_SPEED_RANGE[0] * low, BRANCH_SPEED_RANGE[1] * top),
                       start=start, start_speed=float(d.speed[k]), lateral_blocks=blocks,
-                      progress=progress)
+                      progress=progress, creep=creep)
     n_orbits = len(br)
     # Hopf kind from the smallest orbit
     i0 = int(np.argmin(br.amplitude))
@@ -238,13 +290,14 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
         kind = "subcritical"
     else:
         kind = "undetermined"
-    note = (f"exact periodic orbits of the nonlinear equations with k_track = inf: a branch of "
+    with_creep = "" if creep.is_linear else f" and {creep.note}"
+    note = (f"exact periodic orbits of the nonlinear equations with k_track = inf{with_creep}: a branch of "
             f"{len(br)} orbits from V = {br.speed.min():.4g} to {br.speed.max():.4g} {L}/{T}")
     # the orbit on the validity limit, when the branch reached it
     end_orbit = None
     if any("validity limit" in r for r in br.stop_reasons):
         last = br.orbits[int(np.argmax(br.amplitude))]
-        eq = WheelsetEquations(p, profile, blocks)
+        eq = WheelsetEquations(p, profile, blocks, creep)
         e0 = np.zeros(6)
         e0[0] = 1.0
         target = math.copysign((1.0 - VALIDITY_MARGIN) * ymax, last.initial_state[0])
@@ -262,10 +315,22 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
     # highest speed: the fold when the branch turns inside, else an end of the branch
     fold = None
     imax = int(np.argmax(br.speed))
+    sp = br.speed
+    interior_max = np.flatnonzero((sp[1:-1] > sp[:-2]) & (sp[1:-1] > sp[2:])) + 1
     if 0 < imax < len(br) - 1:
-        fold = fold_orbit(p, profile, br, lateral_blocks=blocks)
+        fold = fold_orbit(p, profile, br, lateral_blocks=blocks, creep=creep)
         n_orbits += 1
         fold_v, fold_y, fold_at = fold.speed, fold.amplitude, "fold"
+    elif not creep.is_linear and interior_max.size and any(f.kind == "maximum" for f in d.folds):
+        # saturated creep: beyond its minimum the branch can climb again in speed without
+        # reaching the validity limit (a large cycle bounded by the Coulomb limit); the fold is
+        # the branch's interior maximum, refined on a short branch around the DF fold
+        fold = exact_fold(p, profile, lateral_blocks=blocks, diagram=d, creep=creep)
+        n_orbits += 1
+        fold_v, fold_y, fold_at = fold.speed, fold.amplitude, "fold"
+        note += (f"; beyond its minimum the branch climbs again in speed, to V = {sp[imax]:.4g} {L}/{T} "
+                 f"at amplitude {br.amplitude[imax]:.4g} {L} (inside the validity |y| <= {ymax:g} {L}): "
+                 "a large cycle bounded by the creep saturation, not counted as the fold")
     else:
         extreme = (float(br.speed[imax]), float(br.amplitude[imax]),
                    "validity limit" if br.amplitude[imax] >= 0.5 * ymax else "hopf")
@@ -279,5 +344,5 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
         hopf_speed=float(d.hopf_speed), hopf_kind=kind, fold_speed=float(fold_v),
         fold_amplitude=float(fold_y), fold_at=fold_at, lowest_speed=float(lv),
         lowest_speed_amplitude=float(ly), lowest_speed_at=lat, orbits=int(n_orbits), note=note,
-        branch=br, fold=fold,
+        branch=br, fold=fold, creep=creep,
     )

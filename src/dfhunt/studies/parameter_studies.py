@@ -42,14 +42,57 @@ from ..wheelset import (
     get_profile,
     highest_speed,
 )
+from ..wheelset.creep import describe_creep
+from ..wheelset.creep_balance import creep_method
 from ..wheelset.parameters import GRAVITY_FT_S2
 
 __all__ = ["ParameterStudy", "parameter_study", "ReportStudy", "REPORT_STUDIES", "report_study",
-           "ROW_KEYS"]
+           "ROW_KEYS", "diagram_row", "OUTSIDE_VALIDITY_REASON"]
 
 #: The per-member numbers of a study, in the order of its rows and CSV.
 ROW_KEYS = ("hopf_speed", "hopf_kind", "fold_speed", "fold_amplitude", "fold_at", "lowest_speed",
             "lowest_speed_amplitude", "lowest_speed_at")
+#: The reason of a diagram row beyond the profile's validity interval (every route's wording).
+OUTSIDE_VALIDITY_REASON = "outside the profile's validity interval"
+
+
+def diagram_row(diagram) -> dict:
+    """:data:`ROW_KEYS` of one bifurcation diagram, and where a harmonic balance ended early.
+
+    With saturated creep the balance can find no cycle beyond some amplitude inside the
+    profile's validity (docs/creep.md: a cycle of that amplitude exists at no speed); its
+    last valid rows then climb steeply in speed (a large-amplitude stable branch that the
+    exact equations do not have).  That end is neither a fold nor the validity limit, so it
+    is not taken as the highest or lowest speed: they come from the Hopf point and the folds,
+    and the row records the end as ``balance_end_amplitude`` (length) and
+    ``balance_end_speed`` (length/time).  Without such an end (every linear-creep diagram, and
+    a balance that reaches the validity limit) the row is
+    :func:`~dfhunt.wheelset.family_diagrams.highest_speed` and the diagram's lowest speed.
+    """
+    v, y, _, at = highest_speed(diagram)
+    row = {"hopf_speed": diagram.hopf_speed, "hopf_kind": diagram.hopf_kind, "fold_speed": v,
+           "fold_amplitude": y, "fold_at": at, "lowest_speed": diagram.lowest_speed,
+           "lowest_speed_amplitude": diagram.lowest_speed_amplitude,
+           "lowest_speed_at": diagram.lowest_speed_at}
+    creep = getattr(diagram, "creep", None)
+    valid = np.asarray(diagram.valid, dtype=bool)
+    last = np.flatnonzero(valid)
+    if creep is None or creep.is_linear or last.size == 0 or last[-1] == valid.size - 1:
+        return row
+    k = int(last[-1])
+    if str(diagram.reason[k + 1]) == OUTSIDE_VALIDITY_REASON:
+        return row
+    ends = [(diagram.hopf_speed, 0.0, "hopf")] if valid[0] else []
+    highs = ends + [(f.speed, f.amplitude, "fold") for f in diagram.folds if f.kind == "maximum"]
+    lows = ends + [(f.speed, f.amplitude, "fold") for f in diagram.folds if f.kind == "minimum"]
+    none = (math.nan, math.nan, "none")
+    hv, hy, hat = max(highs, key=lambda c: c[0]) if highs else none
+    lv, ly, lat = min(lows, key=lambda c: c[0]) if lows else none
+    row.update({"fold_speed": float(hv), "fold_amplitude": float(hy), "fold_at": hat,
+                "lowest_speed": float(lv), "lowest_speed_amplitude": float(ly), "lowest_speed_at": lat,
+                "balance_end_amplitude": float(diagram.amplitude[k]),
+                "balance_end_speed": float(diagram.speed[k])})
+    return row
 
 
 @dataclass(frozen=True, repr=False)
@@ -82,6 +125,9 @@ class ParameterStudy(TabularResult):
     diagrams : BifurcationFamily or tuple of BifurcationDiagram
         The full diagrams (closed form: one family object; other routes: one per member).
     units : Mapping[str, str]
+    creep : CreepModel or None
+        Creep law and friction coefficient (None: linear creep, the report's model);
+        ``to_dict()["creep"]`` is :func:`~dfhunt.wheelset.creep.describe_creep` of it.
     """
 
     params: WheelsetParameters = field(repr=False)
@@ -105,6 +151,7 @@ class ParameterStudy(TabularResult):
     lateral_blocks: tuple = field(default=(), repr=False)
     diagrams: object = field(default=None, repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
+    creep: object = field(default=None, repr=False)
 
     @property
     def shape(self) -> tuple:
@@ -150,7 +197,7 @@ class ParameterStudy(TabularResult):
             "grid": self.grid, "shape": list(self.shape), "conicity_df": self.conicity_df,
             "method": self.method, "params": self.params.to_dict(),
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
-            "lateral_blocks": describe_blocks(self.lateral_blocks),
+            "lateral_blocks": describe_blocks(self.lateral_blocks), "creep": describe_creep(self.creep),
         }
 
     def diagram(self, index):
@@ -211,8 +258,9 @@ def _family(params: WheelsetParameters, vary, grid: bool) -> tuple[WheelsetParam
 
 
 def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = None, *,
-                    grid: bool = False, conicity_df="report", method: str = "closed-form",
-                    amplitudes=None, lateral_blocks=(), **kwargs) -> ParameterStudy:
+                    grid: bool = False, conicity_df="report", method: str | None = None,
+                    amplitudes=None, lateral_blocks=(), creep=None, progress=None,
+                    **kwargs) -> ParameterStudy:
     """The critical-speed curve and its speeds for every value of one or more parameters.
 
     Parameters
@@ -229,14 +277,24 @@ def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = 
     conicity_df : {'report', 'sidf'} or ConicityDF, default 'report'
         Effective-conicity describing function (errata item 5;
         :func:`~dfhunt.wheelset.report_df.get_conicity_df`).
-    method : {'closed-form', 'harmonic-balance', 'nyquist'}, default 'closed-form'
+    method : {'closed-form', 'harmonic-balance', 'nyquist'}, optional
         Route of the bifurcation diagrams: the closed form computes the family at
         once; the others loop over the members (their brackets come from the Hurwitz
-        sign test, :func:`~dfhunt.wheelset.linear.hurwitz_stable`).
+        sign test, :func:`~dfhunt.wheelset.linear.hurwitz_stable`).  Default: the closed
+        form with linear creep, the harmonic balance with saturated creep
+        (:func:`~dfhunt.wheelset.creep_balance.creep_method`); the closed form and the
+        Nyquist route refuse saturated creep with the reason.
     amplitudes : array_like, optional
         Amplitude grid from 0 (length); default 2001 points over the validity interval.
     lateral_blocks : sequence, default ()
         Extra lateral blocks, e.g. a flange (:func:`~dfhunt.wheelset.flange.flange_contact`).
+    creep : CreepModel or spec, optional
+        Creep-force saturation, e.g. ``"she:0.3"`` (:func:`dfhunt.wheelset.creep_model`);
+        default linear creep.  With saturation every member is a harmonic-balance
+        diagram (:func:`~dfhunt.wheelset.bifurcation.bifurcation_diagram` with ``creep=``,
+        seconds each) and its speeds come from :func:`diagram_row`.
+    progress : callable ``progress(done, total)``, optional
+        Called after each member of a looped route (``done`` of ``total`` members).
 
     Returns
     -------
@@ -260,32 +318,44 @@ def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = 
     [(50000.0, 173.84), (500000.0, 270.64)]
     """
     check_kwargs(kwargs, "parameter_study")
-    check_choice(method, SPEED_METHODS, "method")
+    if method is not None:
+        check_choice(method, SPEED_METHODS, "method")
+    method, creep = creep_method(method, creep, "closed-form")
     fam, varied = _family(params, vary, grid)
     blocks = tuple(lateral_blocks)
     S = fam.shape
-    if method in FAMILY_METHODS:
+    if method in FAMILY_METHODS and creep.is_linear:
         d = bifurcation_family(fam, profile, conicity_df=conicity_df, amplitudes=amplitudes,
                                lateral_blocks=blocks)
         arrays = {k: getattr(d, k) for k in ROW_KEYS}
         amplitude, speed, stable, valid = d.amplitude, d.speed, d.stable, d.valid
         diagrams = d
     else:
-        members = [bifurcation_diagram(p, profile, conicity_df=conicity_df, method=method,
-                                       amplitudes=amplitudes, lateral_blocks=blocks)
-                   for _, p in fam.members()]  # a loop is acceptable off the closed form
-        peaks = [highest_speed(m) for m in members]
+        members = []
+        total = fam.size
+        for _, p in fam.members():  # a loop is acceptable off the closed form
+            members.append(bifurcation_diagram(p, profile, conicity_df=conicity_df, method=method,
+                                               amplitudes=amplitudes, lateral_blocks=blocks,
+                                               creep=None if creep.is_linear else creep))
+            if progress is not None:
+                progress(len(members), total)
         col = lambda values, dtype=float: np.array(values, dtype=dtype).reshape(S)  # noqa: E731
-        arrays = {
-            "hopf_speed": col([m.hopf_speed for m in members]),
-            "hopf_kind": col([m.hopf_kind for m in members], str),
-            "fold_speed": col([pk[0] for pk in peaks]),
-            "fold_amplitude": col([pk[1] for pk in peaks]),
-            "fold_at": col([pk[3] for pk in peaks], str),
-            "lowest_speed": col([m.lowest_speed for m in members]),
-            "lowest_speed_amplitude": col([m.lowest_speed_amplitude for m in members]),
-            "lowest_speed_at": col([m.lowest_speed_at for m in members], str),
-        }
+        if creep.is_linear:
+            peaks = [highest_speed(m) for m in members]
+            arrays = {
+                "hopf_speed": col([m.hopf_speed for m in members]),
+                "hopf_kind": col([m.hopf_kind for m in members], str),
+                "fold_speed": col([pk[0] for pk in peaks]),
+                "fold_amplitude": col([pk[1] for pk in peaks]),
+                "fold_at": col([pk[3] for pk in peaks], str),
+                "lowest_speed": col([m.lowest_speed for m in members]),
+                "lowest_speed_amplitude": col([m.lowest_speed_amplitude for m in members]),
+                "lowest_speed_at": col([m.lowest_speed_at for m in members], str),
+            }
+        else:  # saturated creep: a balance that ends inside the validity is not a speed
+            rows = [diagram_row(m) for m in members]
+            arrays = {k: col([r[k] for r in rows], str if k.endswith(("_kind", "_at")) else float)
+                      for k in ROW_KEYS}
         amplitude = members[0].amplitude
         stack = lambda name: np.stack([getattr(m, name) for m in members]).reshape(S + amplitude.shape)  # noqa: E731
         speed, stable, valid = stack("speed"), stack("stable"), stack("valid")
@@ -299,7 +369,7 @@ def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = 
     return ParameterStudy(
         params=fam, varied=varied, grid=bool(grid), amplitude=amplitude, speed=speed,
         stable=stable, valid=valid, **arrays, conicity_df=conicity_df, method=method,
-        profile=profile, lateral_blocks=blocks, diagrams=diagrams, units=units,
+        profile=profile, lateral_blocks=blocks, diagrams=diagrams, units=units, creep=creep,
     )
 
 
