@@ -30,6 +30,7 @@ speed does not move (``S'(0) = 1``: no creepage at zero amplitude).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Callable, ClassVar
@@ -199,6 +200,14 @@ def exact_fold(params: WheelsetParameters, profile, *, lateral_blocks=(), diagra
     return fold_orbit(p, profile, br, lateral_blocks=blocks, creep=creep)
 
 
+def _head(branch, n: int):
+    """The first ``n`` orbits of a :class:`~dfhunt.wheelset.orbits.SpeedBranch` as a branch."""
+    cut = {k: getattr(branch, k)[:n] for k in ("speed", "amplitude", "yaw_amplitude", "frequency", "stable",
+                                                "max_nontrivial_modulus", "trivial_multiplier_error",
+                                                "orbits")}
+    return dataclasses.replace(branch, **cut)
+
+
 def _cycle_on_side(diagram, V, amplitude, *, above: bool):
     """``(Y, omega)`` of the diagram's cycle at speed ``V`` just above (or below) ``amplitude``.
 
@@ -321,11 +330,12 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
         fold = fold_orbit(p, profile, br, lateral_blocks=blocks, creep=creep)
         n_orbits += 1
         fold_v, fold_y, fold_at = fold.speed, fold.amplitude, "fold"
-    elif not creep.is_linear and interior_max.size and any(f.kind == "maximum" for f in d.folds):
+    elif not creep.is_linear and interior_max.size:
         # saturated creep: beyond its minimum the branch can climb again in speed without
         # reaching the validity limit (a large cycle bounded by the Coulomb limit); the fold is
-        # the branch's interior maximum, refined on a short branch around the DF fold
-        fold = exact_fold(p, profile, lateral_blocks=blocks, diagram=d, creep=creep)
+        # the branch's fastest interior maximum, refined on the branch cut just after it
+        top_i = int(interior_max[np.argmax(sp[interior_max])])
+        fold = fold_orbit(p, profile, _head(br, top_i + 2), lateral_blocks=blocks, creep=creep)
         n_orbits += 1
         fold_v, fold_y, fold_at = fold.speed, fold.amplitude, "fold"
         note += (f"; beyond its minimum the branch climbs again in speed, to V = {sp[imax]:.4g} {L}/{T} "
