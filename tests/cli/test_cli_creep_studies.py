@@ -137,3 +137,16 @@ def test_infinite_friction_study_is_the_closed_form(capsys):
         for k in ("hopf_speed", "fold_speed", "lowest_speed"):
             assert ra[k] == pytest.approx(rb[k], rel=1e-7)
     assert math.isclose(a["creep"]["mu"], 1e9)
+
+
+@pytest.mark.slow
+def test_assess_exact_with_creep(capsys):
+    # measured 45 s for both variants on 2 shared cores; one variant here
+    code, out, err = run(["assess", "--creep", "she:0.3", "--exact", "--conicity-df", "sidf", "--json"], capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["exact"]["fold_at"] == "fold"
+    assert d["exact"]["fold_speed"] == pytest.approx(EXACT_FOLD_MU_03, abs=2e-3)
+    assert abs(d["exact"]["describing_function_error"]["sidf"]["fold_speed"]) < 1e-3
+    assert "creep law she, mu = 0.3" in d["exact"]["note"]
+    assert "following the exact orbit branch" in err and "dfhunt assess: exact orbit 2: V = " in err
