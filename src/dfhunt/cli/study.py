@@ -183,4 +183,11 @@ def run(args) -> int:
     cols.update({k: np.ravel(getattr(study, k)) for k in TABLE_KEYS})
     units = {k: study.units.get(k, "") for k in list(cols) + list(ROW_KEYS)}
     print_table(cols, units)
+    for row in study.rows:  # a harmonic balance that stopped short of the validity says so
+        if "balance_end_amplitude" in row:
+            values = ", ".join(f"{n}={v:g}" for n, v in row["values"].items())
+            print(f"# {values}: the harmonic balance ends inside the validity at Y1 = "
+                  f"{row['balance_end_amplitude']:.4g} {L}, V = {row['balance_end_speed']:.1f} {L}/{T} (no "
+                  "larger cycle; the first harmonic is poor there): not taken as a speed, but cycles "
+                  "bounded by the saturation may remain above fold_speed, short of the flange")
     return 0

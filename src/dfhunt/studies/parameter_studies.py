@@ -169,13 +169,19 @@ class ParameterStudy(TabularResult):
 
     @property
     def rows(self) -> list[dict]:
-        """One dict per member (C order): ``{"values": {name: value}, "hopf_speed": ..., ...}``."""
+        """One dict per member (C order): ``{"values": {name: value}, "hopf_speed": ..., ...}``;
+        with saturated creep also ``balance_end_amplitude`` / ``balance_end_speed`` for a member
+        whose harmonic balance ends inside the validity (:func:`diagram_row`)."""
         out = []
-        for idx in np.ndindex(*self.shape):
+        saturated = self.creep is not None and not self.creep.is_linear
+        for flat, idx in enumerate(np.ndindex(*self.shape)):
             row = {"values": {n: float(self.values(n)[idx]) for n in self.varied}}
             for k in ROW_KEYS:
                 v = getattr(self, k)[idx]
                 row[k] = str(v) if isinstance(v, np.str_) else to_jsonable(float(v))
+            if saturated:
+                full = diagram_row(self.diagram(flat))
+                row.update({k: full[k] for k in ("balance_end_amplitude", "balance_end_speed") if k in full})
             out.append(row)
         return out
 
