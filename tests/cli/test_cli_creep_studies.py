@@ -49,6 +49,10 @@ def test_study_with_creep_rows_header_progress_and_files(capsys, tmp_path):
     assert d["rows"][0]["fold_speed"] == pytest.approx(EXACT_FOLD_MU_03, rel=1e-3)
     assert d["rows"][0]["hopf_speed"] == pytest.approx(linear_stability(BASE, profile=CONICAL).critical_speed,
                                                        rel=1e-8)
+    # k_psi = 1e5: the balance stops short of the validity (flagged); k_psi = 2e5: it reaches it
+    assert d["rows"][0]["balance_end_amplitude"] < CONICAL.max_amplitude
+    assert d["rows"][0]["balance_end_speed"] > 2 * d["rows"][0]["fold_speed"]
+    assert "balance_end_amplitude" not in d["rows"][1]
     lines = err.strip().splitlines()
     assert "2 bifurcation diagrams by harmonic-balance" in lines[0] and "mu = 0.3 (default" in lines[0]
     assert lines[1].startswith("dfhunt study: member 1/2 done (") and "s elapsed)" in lines[1]
@@ -58,6 +62,8 @@ def test_study_with_creep_rows_header_progress_and_files(capsys, tmp_path):
     assert code == 0, err
     head = out.splitlines()[0]
     assert "harmonic-balance, creep law she, mu = 0.3 (default friction coefficient: none given)" in head
+    flags = [line for line in out.splitlines() if "the harmonic balance ends inside the validity" in line]
+    assert len(flags) == 1 and flags[0].startswith("# k_psi=100000: ")
     csv = (tmp_path / "o" / "study.csv").read_text().splitlines()
     assert csv[0].startswith("# units:") and csv[1] == "# creep: creep law she, mu = 0.3 (default " \
                                                        "friction coefficient: none given)"

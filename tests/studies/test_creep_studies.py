@@ -177,4 +177,50 @@ def test_exact_speeds_with_saturation_in_the_assessment(exact_fold_03):
     assert e.lowest_speed_at == "fold" and 176.0 < e.lowest_speed < 179.0
     err = a.exact["describing_function_error"]["sidf"]
     assert abs(err["fold_speed"]) < 1e-3
+    # docs/creep.md: +0.025 % and -0.7 % against the exact fold; the branch's minimum 177.82 ft/s
+    assert (round(100 * err["fold_speed"], 3), round(100 * err["fold_amplitude"], 1)) == (0.025, -0.7)
+    assert round(e.lowest_speed, 2) == 177.82 and round(100 * err["lowest_speed"], 1) == 0.5
     assert "exact orbits" in a.summary()
+
+
+def test_numbers_quoted_in_docs_creep(she03):
+    # docs/creep.md, "The stability assessment and parameter studies": what the commands print
+    r, s = she03.describing_function["report"], she03.describing_function["sidf"]
+    assert (round(r["fold_speed"], 3), round(s["fold_speed"], 3)) == (187.660, 187.933)
+    assert (round(r["fold_amplitude"], 4), round(s["fold_amplitude"], 4)) == (0.0941, 0.0781)
+    assert (round(r["lowest_speed"], 2), r["lowest_speed_at"]) == (181.12, "hopf")
+    assert (round(s["lowest_speed"], 2), s["lowest_speed_at"]) == (178.54, "fold")
+    # the end climbs so steeply that its speed depends on the grid: 1160 ft/s at 0.1198 ft on the
+    # default 2001 points (docs), 579 ft/s at 0.1195 ft on these 371
+    assert s["balance_end_speed"] > 500 and 0.119 <= s["balance_end_amplitude"] <= 0.1198
+    st = parameter_study(BASE, CONICAL, {"k_psi": [5e4, 2e5]}, conicity_df="sidf", creep="she:0.3",
+                         amplitudes=AMPS)
+    lin = parameter_study(BASE, CONICAL, {"k_psi": [5e4, 2e5]}, conicity_df="sidf", amplitudes=AMPS)
+    assert [round(v, 3) for v in st.fold_speed] == [170.938, 205.169]
+    assert list(st.fold_at) == ["hopf", "fold"] and list(st.lowest_speed_at) == ["hopf", "validity limit"]
+    assert round(st.lowest_speed[1], 4) == 96.6985
+    soft = st.diagram(0)
+    assert soft.stable[soft.valid].all() and not soft.folds          # stable from Hopf to its end
+    row = st.rows[0]
+    assert 0.101 <= row["balance_end_amplitude"] <= 0.1014 and row["balance_end_speed"] > 500
+    stiff, stiff_lin = st.diagram(1), lin.diagram(1)
+    assert stiff.valid.all() and np.nanmax(np.abs(stiff.speed - stiff_lin.speed)) < 0.6
+    assert [round(v, 3) for v in lin.fold_speed] == [174.828, 205.169]
+
+
+@pytest.mark.slow
+def test_exact_branch_beyond_the_minimum_quoted_in_docs_creep():
+    # docs/creep.md: the exact branch's minimum at 177.04 ft/s, then unstable on its climb to at
+    # least 222 ft/s and stable again from about 237 ft/s at 0.128 ft, short of the flange
+    from dfhunt.wheelset import orbit_branch
+
+    br = orbit_branch(RIGID, CONICAL, (170.0, 260.0), start=(0.12, 22.0), start_speed=185.0,
+                      creep="she:0.3")
+    i = int(np.argmin(br.speed))
+    assert round(br.speed[i], 2) == 177.04
+    climb = np.arange(i + 1, len(br))
+    mid = climb[(br.speed[climb] > 180.0) & (br.speed[climb] < 223.0)]
+    assert mid.size >= 4 and not br.stable[mid].any()
+    high = climb[br.speed[climb] > 236.0]
+    assert high.size and br.stable[high].all()
+    assert np.all((br.amplitude[high] > 0.127) & (br.amplitude[high] < CONICAL.max_amplitude))
