@@ -224,3 +224,20 @@ def test_exact_branch_beyond_the_minimum_quoted_in_docs_creep():
     high = climb[br.speed[climb] > 236.0]
     assert high.size and br.stable[high].all()
     assert np.all((br.amplitude[high] > 0.127) & (br.amplitude[high] < CONICAL.max_amplitude))
+
+
+def test_plot_titles_name_the_creep_law(she03):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    h = she03.plot()
+    assert h.axes[0, 0].get_title().endswith("(creep she:0.3)")
+    plt.close(h.figure)
+    s = parameter_study(BASE, CONICAL, {"k_psi": [2e5]}, conicity_df="sidf", creep="she:0.3",
+                        amplitudes=AMPS)
+    for draw in (s.plot, s.plot_peaks):
+        h = draw()
+        assert "creep she:0.3" in h.axes[0, 0].get_title()
+        plt.close(h.figure)

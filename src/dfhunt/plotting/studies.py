@@ -113,6 +113,12 @@ def bifurcation_family_plot(family, ax=None, **kwargs) -> PlotHandle:
     return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, ax.get_legend())
 
 
+def _creep_suffix(result) -> str:
+    """``', creep she:0.3'`` for a result with a saturating creep law, else ``''``."""
+    creep = getattr(result, "creep", None)
+    return f", creep {creep.label}" if creep is not None and creep.law.saturates else ""
+
+
 def _finish_family(ax, units, title):
     ax.set_xlabel(f"limit-cycle amplitude $Y_1$ [{units.get('amplitude', '')}]")
     ax.set_ylabel(f"critical speed $V_{{cr}}$ [{units.get('speed', units.get('fold_speed', ''))}]")
@@ -132,7 +138,7 @@ def study_family_plot(study, ax=None, **kwargs) -> PlotHandle:
                           study.fold_speed, study.fold_amplitude, study.varied, study.units, kwargs)
     prof = getattr(study.profile, "name", "")
     _finish_family(ax, study.units, f"{prof}: {', '.join(study.varied)} varied "
-                                    f"({study.conicity_df} DF, {study.method})")
+                                    f"({study.conicity_df} DF, {study.method}{_creep_suffix(study)})")
     return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, ax.get_legend())
 
 
@@ -199,7 +205,7 @@ def study_peak_plot(study, ax=None, *, speeds=("fold_speed", "hopf_speed", "lowe
     ax.set_xlabel(xlabel)
     ax.set_ylabel(f"speed [{study.units['fold_speed']}]")
     ax.set_title(f"{getattr(study.profile, 'name', '')}: speeds against {name} "
-                 f"({study.conicity_df} DF)", fontsize="medium")
+                 f"({study.conicity_df} DF{_creep_suffix(study)})", fontsize="medium")
     ax.grid(True, alpha=0.3, which="both")
     ax.legend(fontsize="x-small", loc="best")
     return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, ax.get_legend())
@@ -286,7 +292,8 @@ def assessment_plot(assessment, ax=None, *, annotate: bool = True, **kwargs) -> 
     ax.set_xlabel(f"speed V [{u}]")
     ax.set_ylabel(f"limit-cycle amplitude $Y_1$ [{L}]")
     name = getattr(assessment.profile, "name", "")
-    ax.set_title(f"Stability assessment: {assessment.params.name or 'wheelset'} on {name}",
+    ax.set_title(f"Stability assessment: {assessment.params.name or 'wheelset'} on {name}"
+                 + (f" (creep {assessment.creep.label})" if _creep_suffix(assessment) else ""),
                  fontsize="medium")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="x-small", loc="lower left")
