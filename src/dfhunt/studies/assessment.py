@@ -43,7 +43,7 @@ import numpy as np
 from .._validation import check_kwargs
 from ..results import Result, describe_blocks, to_jsonable
 from ..units import LENGTH_UNITS, length_factor
-from ..wheelset import WheelsetParameters, bifurcation_diagram, bifurcation_family, creep_model, get_conicity_df, highest_speed
+from ..wheelset import WheelsetParameters, bifurcation_diagram, bifurcation_family, creep_model, get_conicity_df
 from ..wheelset.creep import describe_creep
 from .parameter_studies import ROW_KEYS, diagram_row
 

@@ -61,8 +61,8 @@ def diagram_row(diagram) -> dict:
 
     With saturated creep the balance can find no cycle beyond some amplitude inside the
     profile's validity (docs/creep.md: a cycle of that amplitude exists at no speed); its
-    last valid rows then climb steeply in speed (a large-amplitude stable branch that the
-    exact equations do not have).  That end is neither a fold nor the validity limit, so it
+    last valid rows then climb steeply in speed (a large cycle bounded by the saturation,
+    where the first harmonic is poor; the speed at the end depends on the amplitude grid).  That end is neither a fold nor the validity limit, so it
     is not taken as the highest or lowest speed: they come from the Hopf point and the folds,
     and the row records the end as ``balance_end_amplitude`` (length) and
     ``balance_end_speed`` (length/time).  Without such an end (every linear-creep diagram, and
