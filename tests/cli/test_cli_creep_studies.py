@@ -8,8 +8,6 @@ the Hopf speed is the linearised profile's (linear_stability, no describing func
 
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -107,15 +105,6 @@ def test_creep_errors_are_one_line(argv, text, capsys):
     assert err.count("\n") == 1 and text in err and "Traceback" not in err
 
 
-PROBE = r"""
-import json, sys
-from dfhunt.cli import main
-try:
-    status = main(sys.argv[1:])
-except SystemExit as exc:
-    status = exc.code
-print("\n" + json.dumps({"status": status, "modules": sorted(sys.modules)}))
-"""
 
 
 @pytest.mark.parametrize("argv", [
@@ -124,13 +113,11 @@ print("\n" + json.dumps({"status": status, "modules": sorted(sys.modules)}))
     ["assess", "--creep", "she:abc"],
     ["assess", "--creep", "she:0"],
 ])
-def test_malformed_creep_is_refused_before_the_model_loads(argv, tmp_path):
-    proc = subprocess.run([sys.executable, "-c", PROBE, *argv], capture_output=True, text=True, timeout=300,
-                          cwd=tmp_path)
-    data = json.loads(proc.stdout.strip().splitlines()[-1])
-    assert data["status"] == 2 and proc.stderr.count("\n") == 1 and "--creep" in proc.stderr
+def test_malformed_creep_is_refused_before_the_model_loads(argv, tmp_path, cli_probe):
+    status, modules, err = cli_probe(argv, cwd=tmp_path)
+    assert status == 2 and err.count("\n") == 1 and "--creep" in err
     heavy = ("scipy", "control", "matplotlib", "dfhunt.wheelset", "dfhunt.engine", "dfhunt.studies")
-    assert [m for m in data["modules"] if m.split(".")[0] in heavy[:3] or m.startswith(heavy[3:])] == []
+    assert [m for m in modules if m.split(".")[0] in heavy[:3] or m.startswith(heavy[3:])] == []
 
 
 def test_infinite_friction_study_is_the_closed_form(capsys):

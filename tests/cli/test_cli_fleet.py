@@ -134,15 +134,6 @@ def test_progress_bar_on_a_terminal_and_off_it():
     assert len(lines) == 2           # plain lines are rate-limited: first and last here
 
 
-PROBE = r"""
-import json, sys
-from dfhunt.cli import main
-try:
-    status = main(sys.argv[1:])
-except SystemExit as exc:
-    status = exc.code
-print("\n" + json.dumps({"status": status, "modules": sorted(sys.modules)}))
-"""
 #: Not imported to show the help of fleet or to refuse its arguments (parsing only).
 NOT_FOR_PARSING = ("numpy", "scipy", "control", "matplotlib", "dask", "distributed", "pyarrow",
                    "dfhunt.studies", "dfhunt.geometry", "dfhunt.wheelset")
@@ -152,13 +143,11 @@ NOT_FOR_PARSING = ("numpy", "scipy", "control", "matplotlib", "dask", "distribut
     (["fleet", "--help"], 0), (["fleet", "synth", "--help"], 0),
     (["fleet", "--workers", "many"], 2), (["fleet", "synth", "--count", "3"], 2),
 ])
-def test_parsing_fleet_imports_nothing_heavy(args, status):
-    proc = subprocess.run([sys.executable, "-c", PROBE, *args], capture_output=True, text=True,
-                          timeout=120)
-    data = json.loads(proc.stdout.strip().splitlines()[-1])
-    assert data["status"] == status, proc.stderr
+def test_parsing_fleet_imports_nothing_heavy(args, status, cli_probe):
+    got, modules, err = cli_probe(args, timeout=120)
+    assert got == status, err
     loaded = [n for n in NOT_FOR_PARSING
-              if any(m == n or m.startswith(n + ".") for m in data["modules"])]
+              if any(m == n or m.startswith(n + ".") for m in modules)]
     assert loaded == []
 
 

@@ -24,24 +24,6 @@ COMPUTE = ("numpy", "dfhunt.engine", "dfhunt.wheelset", "dfhunt.geometry", "dfhu
            "dfhunt.plotting", "dfhunt.nonlinearities")
 COMMANDS = ("report", "linear", "curve", "limit-cycles", "bifurcation", "orbit", "contact", "conicity")
 
-PROBE = r"""
-import json, sys
-from dfhunt.cli import main
-try:
-    status = main(sys.argv[1:])
-except SystemExit as exc:
-    status = exc.code
-print("\n" + json.dumps({"status": status, "modules": sorted(sys.modules)}))
-"""
-
-
-def probe(args, cwd=None):
-    """Exit status, imported modules and stderr of ``dfhunt ARGS`` in a fresh interpreter."""
-    proc = subprocess.run([sys.executable, "-c", PROBE, *args], capture_output=True, text=True,
-                          timeout=300, cwd=cwd)
-    assert proc.stdout.strip(), proc.stderr
-    data = json.loads(proc.stdout.strip().splitlines()[-1])
-    return data["status"], set(data["modules"]), proc.stderr
 
 
 def loaded(modules, names):
@@ -49,8 +31,8 @@ def loaded(modules, names):
 
 
 @pytest.mark.parametrize("args", [["--help"], ["--version"]] + [[c, "--help"] for c in COMMANDS])
-def test_help_imports_nothing_heavy(args):
-    status, modules, err = probe(args)
+def test_help_imports_nothing_heavy(args, cli_probe):
+    status, modules, err = cli_probe(args)
     assert status == 0, err
     assert loaded(modules, HEAVY + COMPUTE) == []
 
@@ -64,8 +46,8 @@ def test_help_imports_nothing_heavy(args):
     ["contact", "--rail", "r.prr"],        # --wheel is required
     ["linear", "--method", "guess"],
 ])
-def test_usage_errors_import_nothing_heavy(args):
-    status, modules, err = probe(args)
+def test_usage_errors_import_nothing_heavy(args, cli_probe):
+    status, modules, err = cli_probe(args)
     assert status == 2
     assert err.count("\n") == 1 and err.startswith("dfhunt: error:")
     assert loaded(modules, HEAVY + COMPUTE) == []
@@ -82,17 +64,17 @@ def test_usage_errors_import_nothing_heavy(args):
     (["curve", "--amplitudes=-0.1,0.1"], ">= 0", HEAVY),
     (["bifurcation", "--out", "never-created", "--speeds=-1,2"], "> 0", HEAVY),
 ])
-def test_malformed_values_refused_before_the_model_loads(args, match, not_loaded, tmp_path):
-    status, modules, err = probe(args, cwd=tmp_path)
+def test_malformed_values_refused_before_the_model_loads(args, match, not_loaded, tmp_path, cli_probe):
+    status, modules, err = cli_probe(args, cwd=tmp_path)
     assert status == 2 and match in err and err.count("\n") == 1
     assert loaded(modules, not_loaded) == []
     assert loaded(modules, ("dfhunt.wheelset", "dfhunt.engine", "dfhunt.geometry")) == []
     assert not (tmp_path / "never-created").exists()
 
 
-def test_probe_sees_heavy_imports_when_a_command_runs():
+def test_probe_sees_heavy_imports_when_a_command_runs(cli_probe):
     # the probe can fail: a command that computes does load python-control and scipy
-    status, modules, err = probe(["linear", "--json"])
+    status, modules, err = cli_probe(["linear", "--json"])
     assert status == 0, err
     assert loaded(modules, ("control", "scipy", "dfhunt.wheelset")) == ["control", "dfhunt.wheelset", "scipy"]
 
