@@ -7,6 +7,7 @@ licences); the real wheel and rail profiles are package data, reached by their b
 skips for missing data.
 """
 
+import signal
 from pathlib import Path
 
 import matplotlib
@@ -17,6 +18,12 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 DATA = Path(__file__).resolve().parent / "data"
+
+# A test run started in the background of a non-interactive shell inherits SIGINT ignored, and
+# an ignored signal stays ignored across exec, so the dfhunt subprocesses of the Ctrl-C tests
+# would never see it.  Python's own handler here is reset to the default by exec.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @pytest.fixture(scope="session")
