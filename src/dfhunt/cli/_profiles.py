@@ -22,7 +22,8 @@ if TYPE_CHECKING:  # annotations only; never imported at run time
 __all__ = [
     "DEFAULT_PROFILE", "PAIR_Y_GRID_MM", "PAIR_KEYS", "PAIR_FLAG", "PROFILE_HELP", "MAX_JSON_DEPTH",
     "add_profile_options", "parse_profile", "profile_from_args", "load_json_file", "restrict_validity",
-    "load_checked_profile",
+    "load_checked_profile", "PAIR_SETUP_HELP", "is_pair_spec", "setup_radius_and_gauge",
+    "pair_radius_and_gauge", "table_radius_and_gauge_note",
 ]
 
 DEFAULT_PROFILE = "garg-conical-new"
@@ -45,11 +46,26 @@ PROFILE_HELP = (
     "(1 ft = 304.8 mm); the preset's r0 and l are kept (set them with --set)"
 )
 
+#: The end of the ``--profile`` help of the commands that take ``r0`` and ``l`` of a pair's
+#: contact set-up (``assess``, ``study``; :func:`pair_radius_and_gauge`).
+PAIR_SETUP_HELP = (
+    "; for a wheel-rail pair r0 is the wheel radius on the measuring circle of the contact set-up "
+    "(460 mm) and l half the distance between the measuring circles (750 mm) unless --set r0=... / "
+    "--set l=... give them; a contact or Delta_r table keeps the preset's r0 and l"
+)
 
-def add_profile_options(parser, *, default: str | None = DEFAULT_PROFILE) -> None:
-    """``--profile PROF`` and ``--max-amplitude`` (validity of poly:/cone: profiles)."""
+
+def add_profile_options(parser, *, default: str | None = DEFAULT_PROFILE, pair_setup: bool = False) -> None:
+    """``--profile PROF`` and ``--max-amplitude`` (validity of poly:/cone: profiles).
+
+    ``pair_setup``: the command takes ``r0`` and ``l`` of a wheel-rail pair's contact set-up
+    (:func:`pair_radius_and_gauge`), and its help says so instead of "the preset's are kept".
+    """
+    text = PROFILE_HELP
+    if pair_setup:
+        text = text[:text.rindex("; the preset's r0 and l are kept")] + PAIR_SETUP_HELP
     parser.add_argument("--profile", default=default, required=default is None,
-                        help=PROFILE_HELP + (f" (default {default})" if default else ""))
+                        help=text + (f" (default {default})" if default else ""))
     parser.add_argument("--max-amplitude", type=float, default=None, metavar="YMAX",
                         help="validity limit |y| <= YMAX of a cone:/poly: profile (length unit); "
                              "default: unlimited, which the output states")
@@ -313,6 +329,61 @@ def parse_profile(text: str, length_unit: str, max_amplitude: float | None = Non
     if prof.length_unit != length_unit:
         prof = prof.to_length_unit(length_unit)
     return restrict_validity(prof, lim, f"the validity interval of the built-in profile {text!r}")
+
+
+def is_pair_spec(text: str) -> bool:
+    """Whether :func:`parse_profile` reads ``text`` as a wheel-rail pair ``wheel=W,rail=R,...``."""
+    return (not text.startswith(("cone:", "poly:")) and "=" in text) and not Path(text).is_file()
+
+
+def setup_radius_and_gauge(args, params: WheelsetParameters, setup):
+    """``(params, said)``: ``r0`` and ``l`` of a contact set-up unless ``--set`` gave them, and why.
+
+    ``r0`` becomes the mean wheel radius on the measuring circles and ``l`` half the distance
+    between them (:func:`dfhunt.studies.params_for_contact`, in the parameters' length unit);
+    a name given by ``--set`` in ``args.overrides`` keeps its value.  ``said`` holds one
+    sentence per replaced value (with the value in mm), for the output's assumptions.
+    """
+    from ..studies.assessment import params_for_contact
+
+    overrides = {item.split("=", 1)[0].strip() for item in args.overrides}
+    setup_params = params_for_contact(params, setup)
+    changes = {k: getattr(setup_params, k) for k in ("r0", "l") if k not in overrides}
+    said = []
+    if "r0" in changes:
+        said.append(f"r0 is the wheel radius on the measuring circle of the contact set-up "
+                    f"({0.5 * (setup.radius_right + setup.radius_left):g} mm)")
+    if "l" in changes:
+        said.append(f"l is half the distance between the measuring circles "
+                    f"({0.5 * setup.measuring_circle_spacing:g} mm)")
+    unit = params.units.length
+    for k, setup_value in (("r0", 0.5 * (setup.radius_right + setup.radius_left)),
+                           ("l", 0.5 * setup.measuring_circle_spacing)):
+        if k in overrides:
+            said.append(f"{k} = {getattr(params, k):g} {unit} from --set (the contact set-up's is "
+                        f"{setup_value:g} mm)")
+    return (params.replace(**changes) if changes else params), said
+
+
+def table_radius_and_gauge_note(params: WheelsetParameters) -> str:
+    """The assumption stated when a contact or ``Delta_r`` table keeps the preset's ``r0`` and ``l``."""
+    return (f"r0 and l are the preset's ({params.name or 'custom'}): a Delta_r or contact table "
+            "does not give them; --set r0=... --set l=... to change them")
+
+
+def pair_radius_and_gauge(args, params: WheelsetParameters):
+    """``(params, said)`` for ``--profile``: a wheel-rail pair's ``r0`` and ``l`` (EN 15302 set-up).
+
+    A ``--profile wheel=W,rail=R`` pair is computed on the default
+    :class:`~dfhunt.geometry.ContactSetup`, so its ``r0`` and ``l`` are that set-up's
+    (:func:`setup_radius_and_gauge`), as ``dfhunt assess`` and ``dfhunt fleet`` use them.  Any
+    other profile source leaves ``params`` as they are (``said`` empty).
+    """
+    if not is_pair_spec(args.profile):
+        return params, []
+    from ..geometry import ContactSetup
+
+    return setup_radius_and_gauge(args, params, ContactSetup())
 
 
 def profile_from_args(args, params: WheelsetParameters):

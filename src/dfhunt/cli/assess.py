@@ -23,6 +23,7 @@ from ._common import (
     print_json,
     profile_from_args,
 )
+from ._profiles import pair_radius_and_gauge, setup_radius_and_gauge, table_radius_and_gauge_note
 from .contact import add_geometry_options
 
 #: Lateral displacements (mm) of the contact computation for ``--wheel/--rail``: the grid of a
@@ -43,7 +44,7 @@ def register(subparsers) -> None:
                     "3 mm and the rolling radius and half gauge used. --exact adds the same speeds "
                     "from exact periodic orbits (tens of seconds; progress on stderr).")
     add_model_options(p)
-    add_profile_options(p)
+    add_profile_options(p, pair_setup=True)
     add_flange_option(p)
     add_conicity_df_option(p, default="both", allow_both=True, purpose="the variants reported")
     add_geometry_options(p, wheel_required=False)
@@ -71,30 +72,13 @@ def _geometry(args, params):
         raise ValueError("--wheel and --rail go together (a wheel profile on a rail profile)")
     g = contact_from_args(args, parse_range(args.y, "--y"))
     lo, hi = g.valid_range()
-    params, setup_said = _setup_radius_and_gauge(args, params, g.setup)
+    params, setup_said = setup_radius_and_gauge(args, params, g.setup)
     profile = g.to_profile().to_length_unit(params.units.length)
     said = [f"geometry: rigid contact of {g.wheel_right} on {g.rail_right} (gauge {g.setup.gauge:g} mm, "
             f"flange backs {g.setup.flange_back_spacing:g} mm apart, rail inclination "
             f"{g.setup.rail_inclination:g} rad, roll {'on' if g.setup.roll else 'off'}), valid for "
             f"y in [{lo:g}, {hi:g}] mm"]
     return params, profile, said + setup_said
-
-
-def _setup_radius_and_gauge(args, params, setup):
-    """``params`` with ``r0`` and ``l`` of a contact set-up unless ``--set`` gave them, and why."""
-    from ..studies.assessment import params_for_contact
-
-    overrides = {item.split("=", 1)[0].strip() for item in args.overrides}
-    setup_params = params_for_contact(params, setup)
-    changes = {k: getattr(setup_params, k) for k in ("r0", "l") if k not in overrides}
-    said = []
-    if "r0" in changes:
-        said.append(f"r0 is the wheel radius on the measuring circle of the contact set-up "
-                    f"({0.5 * (setup.radius_right + setup.radius_left):g} mm)")
-    if "l" in changes:
-        said.append(f"l is half the distance between the measuring circles "
-                    f"({0.5 * setup.measuring_circle_spacing:g} mm)")
-    return (params.replace(**changes) if changes else params), said
 
 
 def run(args) -> int:
@@ -113,15 +97,11 @@ def run(args) -> int:
             raise ValueError("give either --profile or --wheel/--rail, not both")
         params, profile, said = _geometry(args, params)
     else:
-        if "wheel=" in args.profile:
-            # a wheel-rail pair: its contact uses the EN 15302 reference set-up
-            from ..geometry import ContactSetup
-
-            params, said = _setup_radius_and_gauge(args, params, ContactSetup())
+        # a wheel-rail pair: its contact uses the EN 15302 reference set-up, and so r0 and l
+        params, said = pair_radius_and_gauge(args, params)
         profile = profile_from_args(args, params)
         if hasattr(profile, "delta_r_table") and not said:
-            said = [f"r0 and l are the preset's ({params.name or 'custom'}): a Delta_r or contact table "
-                    "does not give them; --set r0=... --set l=... to change them"]
+            said = [table_radius_and_gauge_note(params)]
     if not math.isfinite(profile.max_amplitude):
         raise ValueError(
             f"--profile {args.profile}: the assessment needs the profile's validity limit (the "

@@ -24,6 +24,7 @@ from ._common import (
     print_table,
     profile_from_args,
 )
+from ._profiles import pair_radius_and_gauge, table_radius_and_gauge_note
 
 #: Columns of the text table.
 TABLE_KEYS = ("hopf_speed", "fold_speed", "fold_amplitude", "lowest_speed", "lowest_speed_at")
@@ -42,7 +43,7 @@ def register(subparsers) -> None:
                     "the lowest speed with a limit cycle inside the profile's validity. --out DIR "
                     "writes the family plot, the peak plot and CSVs (report Figures 6-4 to 6-7).")
     add_model_options(p)
-    add_profile_options(p)
+    add_profile_options(p, pair_setup=True)
     add_flange_option(p)
     add_conicity_df_option(p, default="report")
     p.add_argument("--vary", action="append", default=[], required=True, metavar="NAME=VALUES",
@@ -118,7 +119,11 @@ def run(args) -> int:
     creep = creep_from_args(args)
     method, creep = creep_method(args.method, creep, "closed-form")
     params = params_from_args(args)
+    # a wheel-rail pair's r0 and l are its contact set-up's, as in assess and fleet
+    params, said = pair_radius_and_gauge(args, params)
     profile = profile_from_args(args, params)
+    if hasattr(profile, "delta_r_table") and not said:
+        said = [table_radius_and_gauge_note(params)]
     vary = parse_vary(args.vary, params)
     lengths = {k: v.size for k, v in vary.items()}
     if not args.grid and len(set(lengths.values())) > 1:
@@ -148,6 +153,8 @@ def run(args) -> int:
                             method=method, amplitudes=amps, lateral_blocks=blocks, creep=creep,
                             progress=progress)
     data = study.to_dict()
+    if said:
+        data["assumptions"] = said
     if out_dir is not None:
         import json
 
@@ -183,6 +190,8 @@ def run(args) -> int:
     print(f"# {len(study)} wheelset(s) of {params.name or 'custom'} on {getattr(profile, 'name', '')}, "
           f"{args.conicity_df} conicity DF, {method}" + (f", {creep.note}" if creep.law.saturates else "")
           + f"; speeds in {L}/{T}, amplitudes in {L}")
+    for sentence in said:
+        print(f"# {sentence}")
     cols = {n: np.ravel(study.values(n)) for n in study.varied}
     cols.update({k: np.ravel(getattr(study, k)) for k in TABLE_KEYS})
     units = {k: study.units.get(k, "") for k in list(cols) + list(ROW_KEYS)}
