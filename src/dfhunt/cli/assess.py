@@ -111,6 +111,11 @@ def run(args) -> int:
     out_dir = OutputDirectory(args.out, args.force) if args.out else None  # checked before computing
     L, T = params.units.length, params.units.time
     progress = None
+    if not creep.is_linear or args.exact:
+        from ..studies.checks import linear_routes_check
+
+        # a refusal is one line on stderr: the linear routes are checked before any progress line
+        linear_routes_check(params, profile, blocks)
     if not creep.is_linear:
         print(f"dfhunt assess: {len(variants)} harmonic-balance diagram(s) ({creep.note}), seconds each ...",
               file=sys.stderr, flush=True)
