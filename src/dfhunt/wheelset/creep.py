@@ -63,6 +63,7 @@ Examples
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 from typing import Callable
 
@@ -488,11 +489,18 @@ class CreepModel:
         return f"creep law {self.law.name}, mu = {self.mu:g}{tail}"
 
     def to_dict(self) -> dict:
-        """JSON-safe: ``{"law", "mu", "mu_defaulted", "parameters", "note"}``."""
+        """JSON-safe: ``{"law", "mu", "mu_defaulted", "parameters", "note"}``.
+
+        ``mu`` (1) is a number, or ``None`` (JSON ``null``) where it is not finite, as
+        :func:`dfhunt.results.to_jsonable` writes every non-finite float: for the linear law
+        (which has no friction coefficient) and for a saturating law with ``mu = inf``
+        (linear creep exactly).  ``law`` tells the two apart (a saturating law with
+        ``mu: null`` means ``mu = inf``), and ``note`` says it in words.
+        """
         from ..results import to_jsonable
 
         params = {k: v for k, v in self.law.parameters().items()}
-        mu = None if math.isnan(self.mu) else ("inf" if math.isinf(self.mu) else self.mu)
+        mu = to_jsonable(float(self.mu))
         return {"law": self.law.name, "mu": mu, "mu_defaulted": self.mu_defaulted,
                 "parameters": to_jsonable(params), "note": self.note}
 
@@ -517,7 +525,9 @@ def creep_model(spec=None, mu: float | None = None) -> CreepModel:
     Raises
     ------
     ValueError
-        Unknown law, malformed ``"LAW:MU"``, or ``mu`` not a positive number.
+        Unknown law, malformed ``"LAW:MU"``, ``mu`` not a positive number, or a friction
+        coefficient given to a law that has none (``"linear:0.3"``, ``("linear", 0.3)``;
+        ``mu = inf`` is accepted there, being linear creep too).
     """
     if isinstance(spec, CreepModel):
         if mu is not None:
@@ -555,6 +565,15 @@ def creep_model(spec=None, mu: float | None = None) -> CreepModel:
             f"`creep` must be None, 'LAW:MU' (e.g. 'she:0.3'), (law, mu), a CreepLaw or a CreepModel; "
             f"got {type(spec).__name__}.")
     if not law.saturates:
+        if mu is not None and not (isinstance(mu, numbers.Real) and mu == math.inf):
+            shown = f"{mu:g}" if isinstance(mu, numbers.Real) else repr(mu)
+            given, fix = ((f"creep model {spec!r}: ", f"use {law.name!r} alone, or a saturating law "
+                           f"with mu, e.g. she:{shown}") if isinstance(spec, str) else
+                          ("", f"drop mu, or use a saturating law with it, e.g. ('she', {shown})"))
+            raise ValueError(
+                f"{given}the {law.name!r} creep law has no friction coefficient (its forces never "
+                f"saturate), so mu = {shown} would be ignored; {fix} (laws: "
+                f"{', '.join(available_creep_laws())}).")
         return CreepModel(law)
     defaulted = mu is None
     value = DEFAULT_FRICTION_COEFFICIENT if defaulted else mu
