@@ -16,6 +16,7 @@ functions only.
 
 from __future__ import annotations
 
+import argparse
 import os
 import sys
 import time
@@ -69,6 +70,9 @@ def register(subparsers) -> None:
     p.add_argument("--force", action="store_true", help="replace an existing results or plot file")
     p.add_argument("--plot", metavar="FILE", help="histograms of conicity_3mm and lowest_speed (PNG, ...)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    # not an option of fleet: taken only to refuse it with the reason (otherwise its value
+    # would be read as the sub-command and refused as "invalid choice" of {synth})
+    p.add_argument("--creep", default=None, help=argparse.SUPPRESS)
     p.set_defaults(func=run)
 
     sub = p.add_subparsers(dest="fleet_command", metavar="{synth}", parser_class=type(p))
@@ -103,7 +107,16 @@ def _amplitudes(text):
     return parse_amplitudes(text)
 
 
+#: Why ``dfhunt fleet --creep`` is refused, and what to use instead.
+NO_CREEP = ("--creep is not an option of fleet: its rows are linear-creep assessments (the closed form "
+            "of the describing function, which assumes constant creep coefficients); for "
+            "saturated creep assess one profile with 'dfhunt assess --wheel W --rail R --creep "
+            "LAW:MU'")
+
+
 def run(args) -> int:
+    if args.creep is not None:
+        raise CLIError(NO_CREEP)
     missing = [o for o, v in (("--wheels", args.wheels), ("--rail", args.rail), ("--out", args.out))
                if not v]
     if missing:

@@ -254,6 +254,7 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
         result_suffix(out)
         if out.suffix.lower() == ".parquet":
             import_optional("pyarrow", "Parquet output")
+        _check_out_directory(out)
         jpath = out.with_name(out.name + JOURNAL_SUFFIX)
         if resume:
             journal = _resume_journal(jpath, out, header)
@@ -303,11 +304,32 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
             journal.close()
     result = FleetResult.from_rows((rows[p] for p in paths), settings=settings.to_dict(),
                                    dfhunt_version=__version__, units=settings.units(),
-                                   retried=tuple(p for p in paths if p in retry))
+                                   retried=tuple(p for p in paths if p in retry),
+                                   kept_failed=tuple(r["profile"] for r in kept if r["status"] != "ok"))
     if out is not None:
         result.write(out, overwrite=True)  # existence was checked before computing
         journal.remove()
     return result
+
+
+def _check_out_directory(out: Path) -> None:
+    """Refuse, before anything is computed, a results path whose directory cannot take it
+    (the journal and the temporary files are written next to it)."""
+    where = out.parent
+    shown = f"{str(where)!r}" if str(where) not in ("", ".") else "the current directory"
+    if not where.exists():
+        raise FileNotFoundError(f"results file {str(out)!r}: its directory {shown} does not exist; "
+                                "create it first (mkdir -p) or choose another output path.")
+    if not where.is_dir():
+        raise NotADirectoryError(f"results file {str(out)!r}: {shown} is not a directory; choose "
+                                 "another output path.")
+    if not os.access(where, os.W_OK | os.X_OK):
+        raise PermissionError(f"results file {str(out)!r}: {shown} is not writable (the results, "
+                              "their journal and temporary files go there); choose another output "
+                              "path.")
+    if out.is_dir():
+        raise IsADirectoryError(f"results file {str(out)!r} is a directory; give a file name "
+                                "ending in .parquet or .csv.")
 
 
 def _resume_journal(jpath: Path, out: Path, header: dict):
@@ -334,8 +356,14 @@ def _resume_journal(jpath: Path, out: Path, header: dict):
     try:
         previous = read_fleet_results(out)
     except (ValueError, KeyError, OSError) as exc:
-        raise ValueError(f"cannot resume from {str(out)!r}: {exc} Choose another output, or "
-                         "delete it and run without resume.") from None
+        raise ValueError(f"cannot resume from {str(out)!r}: {exc} Resume only a file written by a "
+                         "fleet run; choose another output path (CLI: --out) for this one.") from None
+    if not previous.dfhunt_version or not previous.settings:
+        # a table with the right columns but no provenance (no '# dfhunt:' / '# settings:'
+        # lines, no schema metadata) was not written by assess_fleet: never offer to replace it
+        raise ValueError(f"cannot resume from {str(out)!r}: it is not a dfhunt fleet results file "
+                         "(it has no provenance: the dfhunt version and settings a fleet run "
+                         "records). Choose another output path (CLI: --out) for this run.")
     theirs, ours = previous.settings, header["settings"]
     diff = ["dfhunt_version"] if previous.dfhunt_version != header["dfhunt_version"] else []
     diff += sorted(f"settings.{k}" for k in set(theirs) | set(ours)

@@ -59,6 +59,10 @@ class FleetResult(TabularResult):
         Profiles whose ``failed`` row of an earlier run this run computed again
         (``assess_fleet(..., resume=True)``); their rows above are the new ones.  A fact about
         the run, not the rows: results files do not carry it (read back, it is empty).
+    kept_failed : tuple of str
+        Profiles whose ``failed`` row of an earlier run this run kept as it was, without
+        computing it again (``resume=True, retry_failed=False``; CLI ``--resume --keep-failed``).
+        Like :attr:`retried`, a fact about the run that results files do not carry.
     """
 
     profile: np.ndarray
@@ -78,12 +82,13 @@ class FleetResult(TabularResult):
     dfhunt_version: str = ""
     units: Mapping[str, str] = field(default_factory=dict)
     retried: tuple = field(default=(), repr=False)
+    kept_failed: tuple = field(default=(), repr=False)
 
     _columns: ClassVar[tuple[str, ...]] = COLUMNS
 
     @classmethod
     def from_rows(cls, rows, *, settings: dict, dfhunt_version: str, units: Mapping,
-                  retried=()) -> "FleetResult":
+                  retried=(), kept_failed=()) -> "FleetResult":
         """From row dicts (:data:`COLUMNS`), in the given order."""
         rows = list(rows)
         cols = {}
@@ -93,7 +98,8 @@ class FleetResult(TabularResult):
             else:
                 cols[c] = np.array([float(r[c]) for r in rows], dtype=float)
         return cls(**cols, settings=dict(settings), dfhunt_version=dfhunt_version, units=dict(units),
-                   retried=tuple(str(p) for p in retried))
+                   retried=tuple(str(p) for p in retried),
+                   kept_failed=tuple(str(p) for p in kept_failed))
 
     def rows(self) -> list[dict]:
         """The rows as dicts (Python floats and strings)."""
@@ -125,10 +131,11 @@ class FleetResult(TabularResult):
         Returns
         -------
         dict
-            ``{"profiles", "ok", "failed", "retried", "recovered", "conicity_3mm": {...},
-            "lowest_speed": {...}, "worst": [row, ...]}``; ``retried`` counts the earlier
-            failed rows this run computed again (:attr:`retried`), ``recovered`` those of them
-            now ``ok``; each distribution has ``count``, ``min``, ``p05``, ``median``, ``p95``,
+            ``{"profiles", "ok", "failed", "retried", "recovered", "kept_failed",
+            "conicity_3mm": {...}, "lowest_speed": {...}, "worst": [row, ...]}``; ``retried``
+            counts the earlier failed rows this run computed again (:attr:`retried`),
+            ``recovered`` those of them now ``ok``, ``kept_failed`` the earlier failed rows it
+            kept without computing them (:attr:`kept_failed`); each distribution has ``count``, ``min``, ``p05``, ``median``, ``p95``,
             ``max`` over the finite values; ``worst`` are the ``worst`` rows of lowest
             ``lowest_speed`` (ties by profile).
         """
@@ -149,6 +156,7 @@ class FleetResult(TabularResult):
             "profiles": len(self), "ok": int(self.ok.sum()), "failed": int((~self.ok).sum()),
             "retried": len(retried),
             "recovered": int(sum(r["status"] == "ok" for r in all_rows if r["profile"] in retried)),
+            "kept_failed": len(set(self.kept_failed)),
             "conicity_3mm": dist(self.conicity_3mm), "lowest_speed": dist(self.lowest_speed),
             "worst": [all_rows[i] for i in order], "units": dict(self.units),
         }
@@ -161,6 +169,9 @@ class FleetResult(TabularResult):
         if s["retried"]:
             lines.append(f"retried {s['retried']} failed row(s) of the earlier run: "
                          f"{s['recovered']} now ok, {s['retried'] - s['recovered']} failed again")
+        if s["kept_failed"]:
+            lines.append(f"kept {s['kept_failed']} failed row(s) of the earlier run without retrying "
+                         "them (--keep-failed; resume without it to compute them again)")
         for name, unit, fmt in (("conicity_3mm", "", "{:.3f}"), ("lowest_speed", u, "{:.1f}")):
             d = s[name]
             label = f"{name}" + (f" [{unit}]" if unit else "")
@@ -265,6 +276,7 @@ def read_fleet_results(path) -> FleetResult:
         table = pq.read_table(path)
         meta = {k.decode(): v.decode() for k, v in (table.schema.metadata or {}).items()}
         data = table.to_pydict()
+        names = list(table.column_names)
         rows = [dict(zip(data, vals)) for vals in zip(*data.values())]
         units = json.loads(meta.get("dfhunt.units", "{}"))
         settings = json.loads(meta.get("dfhunt.settings", "{}"))
@@ -282,8 +294,12 @@ def read_fleet_results(path) -> FleetResult:
                     settings = json.loads(line[len("# settings:"):])
                 else:
                     body.append(line)
-        rows = list(csv.DictReader(body))
-    missing = [c for c in COLUMNS if rows and c not in rows[0]]
+        reader = csv.DictReader(body)
+        names = list(reader.fieldnames or ())
+        rows = list(reader)
+    missing = [c for c in COLUMNS if c not in names]  # checked on the header, rows or none
     if missing:
-        raise ValueError(f"{str(path)!r} lacks the column(s) {missing}; not a dfhunt fleet file.")
+        shown = ", ".join(missing[:3]) + (f" and {len(missing) - 3} more" if len(missing) > 3 else "")
+        raise ValueError(f"{str(path)!r} is not a dfhunt fleet results file: it lacks the "
+                         f"column(s) {shown}.")
     return FleetResult.from_rows(rows, settings=settings, dfhunt_version=version, units=units)
