@@ -24,3 +24,22 @@ def test_refusal_is_one_line_without_progress_before_it(extra, capsys):
     assert err.count("\n") == 1, err
     assert err.startswith("dfhunt: error: the linear-stability routes disagree")
     assert "harmonic-balance diagram" not in err and "exact orbit" not in err
+
+
+def test_slow_assessment_reports_each_diagram_as_it_starts_and_ends(capsys):
+    import re
+    import time
+
+    start = time.monotonic()
+    code, out, err = run(["assess", "--creep", "she:0.3", "--conicity-df", "sidf"], capsys)
+    wall = time.monotonic() - start
+    assert code == 0 and out.startswith("Stability assessment")
+    lines = err.splitlines()
+    assert lines[0].startswith("dfhunt assess: 1 harmonic-balance diagram(s) (creep law she, mu = 0.3)")
+    assert lines[1].startswith("dfhunt assess: the sidf DF diagram started (")
+    m = re.fullmatch(r"dfhunt assess: the sidf DF diagram done in ([0-9.]+) s \(([0-9.]+) s elapsed\)",
+                     lines[2])
+    assert m, lines
+    took, elapsed = float(m.group(1)), float(m.group(2))
+    assert 0 < took <= elapsed + 0.05 and elapsed <= wall  # seconds measured inside the run
+    assert len(lines) == 3

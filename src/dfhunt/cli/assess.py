@@ -116,9 +116,20 @@ def run(args) -> int:
 
         # a refusal is one line on stderr: the linear routes are checked before any progress line
         linear_routes_check(params, profile, blocks)
+    progress_df = None
     if not creep.is_linear:
-        print(f"dfhunt assess: {len(variants)} harmonic-balance diagram(s) ({creep.note}), seconds each ...",
-              file=sys.stderr, flush=True)
+        import time
+
+        print(f"dfhunt assess: {len(variants)} harmonic-balance diagram(s) ({creep.note}); seconds to "
+              "minutes each (minutes on a contact table) ...", file=sys.stderr, flush=True)
+        start = time.monotonic()
+
+        def progress_df(name, seconds):
+            base, _, tail = name.partition(" (")  # "sidf" or "sidf (rigid track)"
+            what = f"the {base} DF diagram" + (f" ({tail}" if tail else "")
+            state = "started" if seconds is None else f"done in {seconds:.1f} s"
+            print(f"dfhunt assess: {what} {state} ({time.monotonic() - start:.1f} s elapsed)",
+                  file=sys.stderr, flush=True)
     if args.exact:
         print("dfhunt assess: following the exact orbit branch (k_track = inf) ...", file=sys.stderr,
               flush=True)
@@ -128,7 +139,7 @@ def run(args) -> int:
                   f"amplitude {orbit.max_abs(0):.5g} {L}", file=sys.stderr, flush=True)
 
     a = assess(params, profile, conicity_df=variants, exact=args.exact, lateral_blocks=blocks,
-               assumptions=said, progress=progress, creep=creep)
+               assumptions=said, progress=progress, creep=creep, progress_df=progress_df)
     data = a.to_dict()
     if out_dir is not None:
         import json

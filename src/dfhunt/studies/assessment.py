@@ -35,6 +35,7 @@ move (``S'(0) = 1``).  The result records the creep model (:attr:`StabilityAsses
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 from typing import Mapping
 
@@ -283,7 +284,7 @@ def _equivalent_conicity(profile, params):
 
 def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"),
            exact: bool = False, amplitudes=None, lateral_blocks=(), assumptions=(),
-           progress=None, creep=None, **kwargs) -> StabilityAssessment:
+           progress=None, creep=None, progress_df=None, **kwargs) -> StabilityAssessment:
     """The stability assessment of a wheelset on a profile (module docstring).
 
     Parameters
@@ -312,6 +313,10 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
         diagrams come from the harmonic balance
         (:func:`~dfhunt.wheelset.bifurcation.bifurcation_diagram` with ``creep=``, seconds
         per conicity describing function) and the exact orbits from the saturated equations.
+    progress_df : callable ``progress_df(name, seconds)``, optional
+        Progress of the diagrams: called with ``seconds=None`` as the diagram of conicity
+        describing function ``name`` starts and with its wall-clock seconds when it is done
+        (``name`` ends in ``" (rigid track)"`` for the diagrams ``exact`` compares with).
 
     Returns
     -------
@@ -350,7 +355,16 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
     linear = linear_routes_check(params, profile, blocks)  # refuses ill-conditioned parameters
     L, T = params.units.length, params.units.time
     creep = creep_model(creep)
-    diagrams = {d.name: _diagram(params, profile, d, amplitudes, blocks, creep) for d in dfs}
+    def diagram(p, d, what=""):  # _diagram, announced to progress_df before and after
+        if progress_df is not None:
+            progress_df(d.name + what, None)
+        start = time.perf_counter()
+        out = _diagram(p, profile, d, amplitudes, blocks, creep)
+        if progress_df is not None:
+            progress_df(d.name + what, time.perf_counter() - start)
+        return out
+
+    diagrams = {d.name: diagram(params, d) for d in dfs}
     rows = {v: diagram_row(d) for v, d in diagrams.items()}
     first = diagrams[variants[0]]
     every = [hopf_check(linear, d.hopf_speed, params) for d in diagrams.values()]  # one per variant
@@ -367,7 +381,7 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
         # the describing functions on the rigid track of the exact orbits (the same diagrams
         # when params already has k_track = inf)
         rigid_diagrams = {d.name: diagrams[d.name] if rigid is params
-                          else _diagram(rigid, profile, d, amplitudes, blocks, creep) for d in dfs}
+                          else diagram(rigid, d, " (rigid track)") for d in dfs}
         guide = rigid_diagrams.get("sidf") if not creep.is_linear and amplitudes is None else None
         exact_result = exact_speeds(params, profile, lateral_blocks=blocks, progress=progress,
                                     creep=creep, diagram=guide)
