@@ -43,3 +43,22 @@ def test_slow_assessment_reports_each_diagram_as_it_starts_and_ends(capsys):
     took, elapsed = float(m.group(1)), float(m.group(2))
     assert 0 < took <= elapsed + 0.05 and elapsed <= wall  # seconds measured inside the run
     assert len(lines) == 3
+
+
+@pytest.mark.parametrize("command", [["assess"], ["study", "--vary", "k_y=1e4,5e4"]])
+def test_creep_with_law_parameters_says_the_cli_takes_law_mu_only(command, capsys):
+    code, out, err = run([*command, "--creep", "polach:0.15:0.5:0.2"], capsys)
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert "is not a number" not in err
+    assert "takes LAW:MU only" in err and "e.g. polach:0.15" in err
+    assert "Polach(k_A=..., k_S=...)" in err and "dfhunt.wheelset.creep" in err
+
+
+def test_the_python_spelling_the_message_names_works():
+    # what the message tells the user to write is the real API: Polach's k_A, k_S and creep_model
+    from dfhunt.wheelset.creep import Polach, creep_model
+
+    m = creep_model(Polach(k_A=0.5, k_S=0.2), mu=0.15)
+    assert m.to_dict()["parameters"] == {"k_A": 0.5, "k_S": 0.2} and m.mu == 0.15
+    with pytest.raises(ValueError, match="takes one friction coefficient"):
+        creep_model("polach:0.15:0.5:0.2")

@@ -37,6 +37,7 @@ if TYPE_CHECKING:  # annotations only; never imported at run time
 
 __all__ = [
     "add_conicity_df_option", "add_creep_option", "check_creep_option", "creep_from_args",
+    "creep_parameters_message",
     "add_output_options", "check_output_option", "emit_result", "OutputDirectory",
     "add_model_options", "overrides_from_args", "params_from_args", "parse_range", "parse_amplitudes", "MAX_RANGE_POINTS",
     "add_profile_options", "profile_from_args", "parse_profile", "print_json", "print_table",
@@ -229,7 +230,8 @@ def add_creep_option(parser) -> None:
         "--creep", default=None, metavar="LAW[:MU]",
         help="creep law and friction coefficient: 'linear' (the report's model, default), "
              "'she:MU' (Shen-Hedrick-Elkins), 'polach:MU' or any registered law; "
-             "a law without MU uses mu = 0.3 and says so")
+             "a law without MU uses mu = 0.3 and says so; a law's own parameters (Polach's k_A, "
+             "k_S) are set in Python (dfhunt.wheelset.creep.Polach)")
 
 
 def check_creep_option(args) -> None:
@@ -240,10 +242,25 @@ def check_creep_option(args) -> None:
     name, sep, mu = text.partition(":")
     if not name.strip():
         raise ValueError(f"--creep: {text!r} names no creep law; use LAW[:MU], e.g. she:0.3")
+    if sep and ":" in mu:
+        raise ValueError(creep_parameters_message(text, name.strip()))
     if sep:
         value = parse_float(mu, "--creep MU")
         if not value > 0:
             raise ValueError(f"--creep: the friction coefficient must be > 0; got {mu!r}")
+
+
+def creep_parameters_message(text: str, law: str) -> str:
+    """Why ``--creep LAW:MU:...`` is refused: the CLI takes one friction coefficient, a law's
+    own parameters (Polach's ``k_A``, ``k_S``) are given in Python."""
+    how = ("Polach's reduction factors are set in Python: creep_model(Polach(k_A=..., k_S=...), "
+           "mu=...) with Polach and creep_model from dfhunt.wheelset.creep (0 < k_S <= k_A <= 1)"
+           if law == "polach" else
+           "a law's own parameters are set in Python, e.g. creep_model(Polach(k_A=..., k_S=...), "
+           "mu=...) (dfhunt.wheelset.creep)")
+    mu = text.partition(":")[2].partition(":")[0].strip() or "0.3"
+    return (f"--creep: {text!r}: the command line takes LAW:MU only (a law and one friction "
+            f"coefficient, e.g. {law or 'she'}:{mu}), with the law's default parameters; {how}")
 
 
 def creep_from_args(args):

@@ -547,6 +547,11 @@ def creep_model(spec=None, mu: float | None = None) -> CreepModel:
             if mu is not None:
                 raise ValueError(f"`creep` {spec!r} already gives mu; do not pass `mu` as well.")
             name, _, value = text.partition(":")
+            if ":" in value:
+                raise ValueError(
+                    f"creep model {spec!r}: 'LAW:MU' takes one friction coefficient; a law's own "
+                    f"parameters go into the law, e.g. creep_model(Polach(k_A=0.5, k_S=0.2), "
+                    f"mu=0.15) for Polach's reduction factors.")
             try:
                 mu = float(value)
             except ValueError:
