@@ -75,11 +75,43 @@ class CLIError(Exception):
 USER_ERRORS = (CLIError, ValueError, FileExistsError, OSError)
 
 
+#: Attribute of the parsed namespace naming the deepest (sub-)command parser that ran.
+_PROG_ATTR = "_dfhunt_prog"
+
+
 class _OneLineParser(argparse.ArgumentParser):
-    """ArgumentParser whose usage errors are one line on stderr and exit status 2."""
+    """ArgumentParser whose usage errors are one line on stderr and exit status 2.
+
+    :func:`main` prints a user error as ``dfhunt: error: MESSAGE``, so the message names the
+    sub-command without the program name (``fleet synth: the following arguments ...``), and
+    nothing for the top level: one prefix, never ``dfhunt: error: dfhunt: ...``.
+    """
 
     def error(self, message):  # noqa: D401 - argparse API
-        raise CLIError(f"{self.prog}: {message} (see '{self.prog} --help')")
+        raise CLIError(_usage_error(self.prog, message))
+
+    def parse_known_args(self, args=None, namespace=None):
+        # record the deepest parser, so that unrecognized arguments (which argparse reports at
+        # the top level) are blamed on the sub-command that did not know them
+        namespace, extras = super().parse_known_args(args, namespace)
+        if not hasattr(namespace, _PROG_ATTR):
+            setattr(namespace, _PROG_ATTR, self.prog)
+        return namespace, extras
+
+    def parse_args(self, args=None, namespace=None):
+        namespace, extras = self.parse_known_args(args, namespace)
+        if extras:
+            prog = getattr(namespace, _PROG_ATTR, self.prog)
+            raise CLIError(_usage_error(prog, f"unrecognized arguments: {' '.join(extras)}"))
+        delattr(namespace, _PROG_ATTR)
+        return namespace
+
+
+def _usage_error(prog: str, message: str) -> str:
+    """The one-line usage error of parser ``prog`` (``'dfhunt fleet'``): ``'fleet: MESSAGE
+    (see 'dfhunt fleet --help')'``, with no program-name prefix (:func:`main` adds it)."""
+    where = prog.partition(" ")[2]  # '' at the top level, 'fleet synth' for a nested one
+    return f"{where + ': ' if where else ''}{message} (see '{prog} --help')"
 
 
 def build_parser() -> argparse.ArgumentParser:

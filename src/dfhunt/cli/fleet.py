@@ -120,9 +120,9 @@ def run(args) -> int:
     missing = [o for o, v in (("--wheels", args.wheels), ("--rail", args.rail), ("--out", args.out))
                if not v]
     if missing:
-        raise CLIError(f"dfhunt fleet: {', '.join(missing)} required (or 'dfhunt fleet synth ...')")
+        raise CLIError(f"fleet: {', '.join(missing)} required (or 'dfhunt fleet synth ...')")
     if args.keep_failed and not args.resume:
-        raise CLIError("dfhunt fleet: --keep-failed applies to --resume only (a new run has no "
+        raise CLIError("fleet: --keep-failed applies to --resume only (a new run has no "
                        "failed rows to keep)")
     if args.plot and os.path.exists(args.plot) and not args.force:
         raise CLIError(f"--plot {args.plot!r} exists; refusing to overwrite it (use --force)")
