@@ -79,3 +79,12 @@ def test_help_no_longer_says_the_presets_are_kept_for_a_pair(command, capsys):
     text = " ".join(capsys.readouterr().out.split())
     assert "the preset's r0 and l are kept" not in text
     assert "measuring circle of the contact set-up (460 mm)" in text
+
+
+def test_a_varied_l_is_the_rows_not_the_setups(pair_profile, capsys):
+    code, out, _ = run(["study", "--profile", PAIR, "--vary", "l=2.5", "--json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    assert d["rows"][0]["hopf_speed"] == pytest.approx(hopf(pair_profile, r0=460.0 / 304.8, l=2.5), rel=1e-12)
+    assert [s.split(" (")[0] for s in d["assumptions"]] == [
+        "r0 is the wheel radius on the measuring circle of the contact set-up"]

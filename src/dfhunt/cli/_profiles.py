@@ -336,19 +336,20 @@ def is_pair_spec(text: str) -> bool:
     return (not text.startswith(("cone:", "poly:")) and "=" in text) and not Path(text).is_file()
 
 
-def setup_radius_and_gauge(args, params: WheelsetParameters, setup):
+def setup_radius_and_gauge(args, params: WheelsetParameters, setup, varied=()):
     """``(params, said)``: ``r0`` and ``l`` of a contact set-up unless ``--set`` gave them, and why.
 
     ``r0`` becomes the mean wheel radius on the measuring circles and ``l`` half the distance
     between them (:func:`dfhunt.studies.params_for_contact`, in the parameters' length unit);
-    a name given by ``--set`` in ``args.overrides`` keeps its value.  ``said`` holds one
-    sentence per replaced value (with the value in mm), for the output's assumptions.
+    a name given by ``--set`` in ``args.overrides`` keeps its value (and is said to), and so
+    does a name in ``varied`` (``study --vary``: each member's value, shown in its row).
+    ``said`` holds one sentence per value, for the output's assumptions.
     """
     from ..studies.assessment import params_for_contact
 
     overrides = {item.split("=", 1)[0].strip() for item in args.overrides}
     setup_params = params_for_contact(params, setup)
-    changes = {k: getattr(setup_params, k) for k in ("r0", "l") if k not in overrides}
+    changes = {k: getattr(setup_params, k) for k in ("r0", "l") if k not in overrides | set(varied)}
     said = []
     if "r0" in changes:
         said.append(f"r0 is the wheel radius on the measuring circle of the contact set-up "
@@ -359,7 +360,7 @@ def setup_radius_and_gauge(args, params: WheelsetParameters, setup):
     unit = params.units.length
     for k, setup_value in (("r0", 0.5 * (setup.radius_right + setup.radius_left)),
                            ("l", 0.5 * setup.measuring_circle_spacing)):
-        if k in overrides:
+        if k in overrides and k not in varied:
             said.append(f"{k} = {getattr(params, k):g} {unit} from --set (the contact set-up's is "
                         f"{setup_value:g} mm)")
     return (params.replace(**changes) if changes else params), said
@@ -371,7 +372,7 @@ def table_radius_and_gauge_note(params: WheelsetParameters) -> str:
             "does not give them; --set r0=... --set l=... to change them")
 
 
-def pair_radius_and_gauge(args, params: WheelsetParameters):
+def pair_radius_and_gauge(args, params: WheelsetParameters, varied=()):
     """``(params, said)`` for ``--profile``: a wheel-rail pair's ``r0`` and ``l`` (EN 15302 set-up).
 
     A ``--profile wheel=W,rail=R`` pair is computed on the default
@@ -383,7 +384,7 @@ def pair_radius_and_gauge(args, params: WheelsetParameters):
         return params, []
     from ..geometry import ContactSetup
 
-    return setup_radius_and_gauge(args, params, ContactSetup())
+    return setup_radius_and_gauge(args, params, ContactSetup(), varied)
 
 
 def profile_from_args(args, params: WheelsetParameters):

@@ -120,7 +120,7 @@ def run(args) -> int:
     method, creep = creep_method(args.method, creep, "closed-form")
     params = params_from_args(args)
     # a wheel-rail pair's r0 and l are its contact set-up's, as in assess and fleet
-    params, said = pair_radius_and_gauge(args, params)
+    params, said = pair_radius_and_gauge(args, params, [v.split("=", 1)[0].strip() for v in args.vary])
     profile = profile_from_args(args, params)
     if hasattr(profile, "delta_r_table") and not said:
         said = [table_radius_and_gauge_note(params)]
