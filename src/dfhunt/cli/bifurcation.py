@@ -109,7 +109,13 @@ def run(args) -> int:
     # every file goes into a staging directory, moved into --out only when all are complete
     with out_dir.writing() as stage:
         for d in diagrams:
-            d.to_csv(stage / f"branches_{d.conicity_df}.csv")
+            # saturated creep: the law under the units line, as in the study CSVs (linear creep,
+            # the report's model, keeps the files as they were)
+            text = d.to_csv()
+            if not creep.is_linear:
+                cut = text.index("\n") + 1
+                text = text[:cut] + f"# creep: {creep.note}\n" + text[cut:]
+            write_text_safely(stage / f"branches_{d.conicity_df}.csv", text)
         write_text_safely(stage / "summary.json", summary_text)
         fig, ax = plt.subplots(figsize=(7, 5))
         try:
@@ -126,6 +132,12 @@ def run(args) -> int:
         print(f"{d.conicity_df}: Hopf {d.hopf_speed:.4f} {L}/{T} ({d.hopf_kind}); folds: "
               f"{folds or 'none'}; lowest speed with a limit cycle {d.lowest_speed:.4f} {L}/{T} "
               f"({d.lowest_speed_at}, Y = {d.lowest_speed_amplitude:.5g} {L}); {creep.note}")
+        end = d.balance_end
+        if end is not None:
+            print(f"  note: the harmonic balance ends inside the validity at Y = {end['amplitude']:.5g} "
+                  f"{L} (V = {end['speed']:.2f} {L}/{T}, grid-dependent: where the computation "
+                  f"stopped, not a speed of the wheelset): {end['reason']}; the ranges beyond "
+                  "it are undetermined")
         for r in d.regimes:
             to = f"{r['to']:.4f}" if r["to"] != float("inf") else "inf"
             centre = "stable" if r["centre_stable"] else "unstable"

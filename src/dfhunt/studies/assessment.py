@@ -14,7 +14,9 @@ wheel-rail pair from :mod:`dfhunt.geometry`):
 ``fold_speed`` (per conicity describing function)
     The **highest speed with a limit cycle** inside the profile's validity (the
     fold of the bifurcation diagram, the peak of ``V_cr(Y1)``): above it every
-    motion grows to the flange.
+    motion grows to the flange.  Where a saturated-creep harmonic balance ends inside the
+    validity it is the highest speed with a cycle the balance found (NaN when its branch rises
+    to the end with no maximum), and cycles may remain above it (:data:`BALANCE_END_FOLD_MEANING`).
 ``lowest_speed`` (per conicity describing function)
     The **nonlinear critical speed**: the lowest speed with a limit cycle inside
     the validity.  Below it every motion decays; above it a large enough
@@ -46,9 +48,10 @@ from ..units import LENGTH_UNITS, length_factor
 from ..wheelset import WheelsetParameters, bifurcation_diagram, bifurcation_family, creep_model, get_conicity_df
 from ..wheelset.creep import describe_creep
 from .checks import hopf_check, linear_routes_check
-from .parameter_studies import ROW_KEYS, diagram_row
+from .parameter_studies import BALANCE_END_AT, ROW_KEYS, diagram_row
 
-__all__ = ["StabilityAssessment", "assess", "EQUIVALENT_CONICITY_AMPLITUDE_MM", "params_for_contact"]
+__all__ = ["StabilityAssessment", "assess", "EQUIVALENT_CONICITY_AMPLITUDE_MM", "params_for_contact",
+           "BALANCE_END_FOLD_MEANING"]
 
 #: Amplitude of the reported EN 15302 equivalent conicity (mm).
 EQUIVALENT_CONICITY_AMPLITUDE_MM = 3.0
@@ -64,6 +67,14 @@ MEANINGS = {
     "lowest_speed": "nonlinear critical speed, the lowest speed with a limit cycle inside the validity: "
                     "above it a large enough disturbance leads to hunting or flange contact",
 }
+#: What the fold speed means where a saturated-creep harmonic balance ends inside the validity
+#: (:attr:`~dfhunt.wheelset.bifurcation.BifurcationDiagram.balance_end`): the balance cannot
+#: say that every motion grows to the flange above it.
+BALANCE_END_FOLD_MEANING = (
+    "highest speed with a limit cycle found by the harmonic balance (the maximum of its branch; "
+    "'-' where the branch rises with no maximum to where the balance ends): the balance ends "
+    "inside the profile's validity, so above it cycles may remain beyond that end (large cycles "
+    "bounded by the creep saturation, to be checked with exact orbits: docs/creep.md)")
 #: What the kind of the Hopf bifurcation means for the running.
 KIND_MEANINGS = {
     "supercritical": "supercritical: small stable hunting cycles grow out of it",
@@ -142,14 +153,37 @@ class StabilityAssessment(Result):
             out[k] = np.array(values, dtype=object if isinstance(values[0], str) else float)
         return out
 
+    @property
+    def balance_ends(self) -> bool:
+        """Whether the harmonic balance of some describing function ends inside the validity."""
+        return any("balance_end_amplitude" in r for r in self.describing_function.values())
+
+    @property
+    def meaning(self) -> dict:
+        """What each speed means: :data:`MEANINGS`, with :data:`BALANCE_END_FOLD_MEANING` for
+        the fold speed when a saturated balance ends inside the validity."""
+        if not self.balance_ends:
+            return dict(MEANINGS)
+        return {**MEANINGS, "fold_speed": BALANCE_END_FOLD_MEANING}
+
+    @property
+    def hopf_note(self) -> str:
+        """Why there is no linear critical speed, no Hopf point (``''`` when there is one)."""
+        if math.isfinite(self.hopf_speed):
+            return ""
+        skipped = dict(self.checks.get("linear_routes", {})).get("skipped")
+        return skipped or "the diagram has no cycle at zero amplitude"
+
     def to_dict(self) -> dict:
         """JSON-safe: ``hopf_speed``, ``hopf_kind``, ``describing_function``, ``exact``, ``geometry``,
-        ``assumptions``, ``meaning``, ``units``, ``checks``."""
+        ``assumptions``, ``meaning``, ``units``, ``checks`` (and ``hopf_note`` when there is no
+        linear critical speed: why)."""
+        extra = {"hopf_note": self.hopf_note} if self.hopf_note else {}
         return to_jsonable({
-            "hopf_speed": self.hopf_speed, "hopf_frequency": self.hopf_frequency,
+            "hopf_speed": self.hopf_speed, "hopf_frequency": self.hopf_frequency, **extra,
             "hopf_kind": self.hopf_kind, "describing_function": dict(self.describing_function),
             "exact": self.exact, "geometry": dict(self.geometry),
-            "assumptions": list(self.assumptions), "meaning": MEANINGS,
+            "assumptions": list(self.assumptions), "meaning": self.meaning,
             "params": self.params.to_dict(),
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
             "lateral_blocks": describe_blocks(self.lateral_blocks), "units": dict(self.units),
@@ -174,14 +208,18 @@ class StabilityAssessment(Result):
             out[1:1] = [wrap(f"{model.note}: describing functions by the harmonic balance", "", "  ")]
         kmh = _KMH.get(u)
         in_kmh = lambda v: f" ({v * kmh:.1f} km/h)" if kmh and math.isfinite(v) else ""  # noqa: E731
-        out.append(f"linear critical speed (Hopf, Y1 -> 0): {self.hopf_speed:.3f} {u}"
-                   f"{in_kmh(self.hopf_speed)} at {self.hopf_frequency:.3f} rad/{T}, {self.hopf_kind}")
-        kind = KIND_MEANINGS.get(self.hopf_kind, "")
-        first = next(iter(self.describing_function.values()))
-        if self.hopf_kind == "supercritical" and first["fold_at"] == "fold":
-            kind += (f"; they stay stable up to the fold at Y1 = {first['fold_amplitude']:.4g} {L}"
-                     f" ({first['fold_amplitude'] * _TO_MM.get(L, math.nan):.2f} mm)")
-        out.append(wrap("above it the centred running is unstable; " + kind))
+        if self.hopf_note:
+            out.append(wrap(f"linear critical speed (Hopf, Y1 -> 0): none ({self.hopf_note}); "
+                            f"{self._centre_words()}", "", "  "))
+        else:
+            out.append(f"linear critical speed (Hopf, Y1 -> 0): {self.hopf_speed:.3f} {u}"
+                       f"{in_kmh(self.hopf_speed)} at {self.hopf_frequency:.3f} rad/{T}, {self.hopf_kind}")
+            kind = KIND_MEANINGS.get(self.hopf_kind, "")
+            first = next(iter(self.describing_function.values()))
+            if self.hopf_kind == "supercritical" and first["fold_at"] == "fold":
+                kind += (f"; they stay stable up to the fold at Y1 = {first['fold_amplitude']:.4g} {L}"
+                         f" ({first['fold_amplitude'] * _TO_MM.get(L, math.nan):.2f} mm)")
+            out.append(wrap("above it the centred running is unstable; " + kind))
         out.append("")
         w = 16
         out.append(" " * 22 + "".join(f"{h:>{w}}" for h, _ in cols))
@@ -200,12 +238,15 @@ class StabilityAssessment(Result):
             out.append(f"{label:<22}" + "".join(f"{fmt(r[key]):>{w}}" for _, r in cols))
         for v, r in self.describing_function.items():
             if "balance_end_amplitude" in r:
+                above = ("with no maximum before it there is no fold speed ('-'): stable cycles "
+                         "exist from the Hopf point up to that end and beyond it is not known"
+                         if r["fold_at"] == BALANCE_END_AT else
+                         "above the fold speed such a cycle may remain short of the flange")
                 out.append(wrap(
                     f"{v} DF: its branch ends inside the validity at Y1 = {r['balance_end_amplitude']:.4g} "
                     f"{L}, V = {r['balance_end_speed']:.1f} {u} (the harmonic balance finds no larger "
                     "cycle): a large cycle bounded by the creep saturation, where the first harmonic is "
-                    "poor (docs/creep.md); that end is not taken as a speed, and above the fold speed "
-                    "such a cycle may remain short of the flange", "", "  "))
+                    f"poor (docs/creep.md); that end is not taken as a speed, and {above}", "", "  "))
         if self.exact is not None:
             out.append("")
             for v, e in self.exact["describing_function_error"].items():
@@ -214,14 +255,23 @@ class StabilityAssessment(Result):
                            f"{e['lowest_speed']:+.1%}")
             out.append(wrap(self.exact["note"], "", "  "))
         out.append("")
-        out.append(wrap(f"fold speed: {MEANINGS['fold_speed']}", "", "  "))
-        out.append(wrap(f"lowest speed: {MEANINGS['lowest_speed']}", "", "  "))
+        meaning = self.meaning
+        out.append(wrap(f"fold speed: {meaning['fold_speed']}", "", "  "))
+        out.append(wrap(f"lowest speed: {meaning['lowest_speed']}", "", "  "))
         g = self.geometry
         if g.get("equivalent_conicity_3mm") is not None:
             out.append(f"EN 15302 equivalent conicity at 3 mm: {g['equivalent_conicity_3mm']:.4f}")
         out.append("assumes:")
         out += [wrap(a, "  - ") for a in self.assumptions]
         return "\n".join(out)
+
+    def _centre_words(self) -> str:
+        """The centred running's linear stability, which then does not depend on the speed."""
+        from ..wheelset.verdict import centre_stability
+
+        c = centre_stability(self.params, self.profile, 1.0, lateral_blocks=self.lateral_blocks)
+        state = "stable" if bool(c.stable[()]) else "unstable"
+        return f"the centred running's linear stability does not depend on the speed: {state} at every speed"
 
     def plot(self, ax=None, **kwargs):
         """The bifurcation diagrams with every reported speed marked and labelled;
@@ -416,7 +466,8 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
     units = {"speed": f"{L}/{T}", "amplitude": L, "time": T, "hopf_speed": f"{L}/{T}",
              "hopf_frequency": f"rad/{T}", "fold_speed": f"{L}/{T}", "fold_amplitude": L,
              "lowest_speed": f"{L}/{T}", "lowest_speed_amplitude": L, "r0": L, "l": L,
-             "max_amplitude": L, "equivalent_conicity_3mm": "1", "describing_function_error": "1"}
+             "max_amplitude": L, "equivalent_conicity_3mm": "1", "describing_function_error": "1",
+             "balance_end_amplitude": L, "balance_end_speed": f"{L}/{T}"}
     return StabilityAssessment(
         hopf_speed=float(first.hopf_speed), hopf_frequency=float(first.hopf_frequency),
         hopf_kind=hopf_kind, describing_function=rows, exact=exact_row, geometry=geometry,

@@ -275,7 +275,9 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
         from .parameter_studies import diagram_row
 
         row = diagram_row(d)
-        top = max([f.speed for f in maxima] + [row["fold_speed"]])
+        # (a branch rising to the balance end has no fold speed, NaN: then the Hopf speed)
+        top = max([f.speed for f in maxima] + [v for v in [row["fold_speed"]] if math.isfinite(v)]
+                  + [d.hopf_speed])
         low = min(row["lowest_speed"], d.hopf_speed)
     # start in the middle of the widest stable describing-function branch (between the Hopf
     # point and the fold on the report's wheel), else halfway to the validity limit

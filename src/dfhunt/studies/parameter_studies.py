@@ -42,19 +42,23 @@ from ..wheelset import (
     get_profile,
     highest_speed,
 )
+from ..wheelset.bifurcation import OUTSIDE_VALIDITY_REASON
 from ..wheelset.creep import describe_creep
 from ..wheelset.creep_balance import creep_method
 from ..wheelset.parameters import GRAVITY_FT_S2
 from .checks import hopf_check, linear_routes_check
 
 __all__ = ["ParameterStudy", "parameter_study", "ReportStudy", "REPORT_STUDIES", "report_study",
-           "ROW_KEYS", "diagram_row", "OUTSIDE_VALIDITY_REASON"]
+           "ROW_KEYS", "diagram_row", "OUTSIDE_VALIDITY_REASON", "BALANCE_END_AT", "BALANCE_END_KEYS"]
 
 #: The per-member numbers of a study, in the order of its rows and CSV.
 ROW_KEYS = ("hopf_speed", "hopf_kind", "fold_speed", "fold_amplitude", "fold_at", "lowest_speed",
             "lowest_speed_amplitude", "lowest_speed_at")
-#: The reason of a diagram row beyond the profile's validity interval (every route's wording).
-OUTSIDE_VALIDITY_REASON = "outside the profile's validity interval"
+#: ``fold_at`` of a saturated-creep member whose stable branch rises to where its harmonic
+#: balance ends (no maximum): its ``fold_speed`` is NaN (:func:`diagram_row`).
+BALANCE_END_AT = "balance end"
+#: The keys :func:`diagram_row` adds for a member whose balance ends inside the validity.
+BALANCE_END_KEYS = ("balance_end_amplitude", "balance_end_speed", "balance_end_note")
 
 
 def diagram_row(diagram) -> dict:
@@ -65,8 +69,13 @@ def diagram_row(diagram) -> dict:
     last valid rows then climb steeply in speed (a large cycle bounded by the saturation,
     where the first harmonic is poor; the speed at the end depends on the amplitude grid).  That end is neither a fold nor the validity limit, so it
     is not taken as the highest or lowest speed: they come from the Hopf point and the folds,
-    and the row records the end as ``balance_end_amplitude`` (length) and
-    ``balance_end_speed`` (length/time).  Without such an end (every linear-creep diagram, and
+    and the row records the end as ``balance_end_amplitude`` (length),
+    ``balance_end_speed`` (length/time) and ``balance_end_note`` (what it means).  When the
+    stable branch rises to that end with no maximum on the way, the highest speed with a cycle
+    is beyond what the balance found: ``fold_speed`` and ``fold_amplitude`` are NaN and
+    ``fold_at`` is :data:`BALANCE_END_AT` (not the Hopf point, above which stable cycles
+    exist up to the end).  The end is the diagram's
+    :attr:`~dfhunt.wheelset.bifurcation.BifurcationDiagram.balance_end`.  Without such an end (every linear-creep diagram, and
     a balance that reaches the validity limit) the row is
     :func:`~dfhunt.wheelset.family_diagrams.highest_speed` and the diagram's lowest speed.
     """
@@ -75,24 +84,31 @@ def diagram_row(diagram) -> dict:
            "fold_amplitude": y, "fold_at": at, "lowest_speed": diagram.lowest_speed,
            "lowest_speed_amplitude": diagram.lowest_speed_amplitude,
            "lowest_speed_at": diagram.lowest_speed_at}
-    creep = getattr(diagram, "creep", None)
+    end = getattr(diagram, "balance_end", None)  # None for linear creep and for families
+    if end is None:
+        return row
     valid = np.asarray(diagram.valid, dtype=bool)
-    last = np.flatnonzero(valid)
-    if creep is None or creep.is_linear or last.size == 0 or last[-1] == valid.size - 1:
-        return row
-    k = int(last[-1])
-    if str(diagram.reason[k + 1]) == OUTSIDE_VALIDITY_REASON:
-        return row
     ends = [(diagram.hopf_speed, 0.0, "hopf")] if valid[0] else []
-    highs = ends + [(f.speed, f.amplitude, "fold") for f in diagram.folds if f.kind == "maximum"]
+    maxima = [(f.speed, f.amplitude, "fold") for f in diagram.folds if f.kind == "maximum"]
     lows = ends + [(f.speed, f.amplitude, "fold") for f in diagram.folds if f.kind == "minimum"]
     none = (math.nan, math.nan, "none")
-    hv, hy, hat = max(highs, key=lambda c: c[0]) if highs else none
+    L, T = diagram.params.units.length, diagram.params.units.time
+    where = (f"the harmonic balance ends inside the validity at Y1 = {end['amplitude']:.4g} {L} "
+             f"(V = {end['speed']:.1f} {L}/{T}, grid-dependent: where it stopped, not a speed)")
+    if not maxima and end["stable"]:
+        # the branch rises from the Hopf point (or its minimum) all the way to the end: the
+        # highest speed with a cycle lies beyond what the balance found, not at the Hopf point
+        hv, hy, hat = math.nan, math.nan, BALANCE_END_AT
+        note = (f"no fold speed: the stable branch rises without a maximum up to where {where}; "
+                "the highest speed with a cycle is not determined")
+    else:
+        hv, hy, hat = max(ends + maxima, key=lambda c: c[0]) if ends + maxima else none
+        note = f"{where}; cycles bounded by the saturation may remain above the fold speed"
     lv, ly, lat = min(lows, key=lambda c: c[0]) if lows else none
     row.update({"fold_speed": float(hv), "fold_amplitude": float(hy), "fold_at": hat,
                 "lowest_speed": float(lv), "lowest_speed_amplitude": float(ly), "lowest_speed_at": lat,
-                "balance_end_amplitude": float(diagram.amplitude[k]),
-                "balance_end_speed": float(diagram.speed[k])})
+                "balance_end_amplitude": end["amplitude"], "balance_end_speed": end["speed"],
+                "balance_end_note": note})
     return row
 
 
@@ -187,7 +203,7 @@ class ParameterStudy(TabularResult):
                 row[k] = str(v) if isinstance(v, np.str_) else to_jsonable(float(v))
             if saturated:
                 full = diagram_row(self.diagram(flat))
-                row.update({k: full[k] for k in ("balance_end_amplitude", "balance_end_speed") if k in full})
+                row.update({k: full[k] for k in BALANCE_END_KEYS if k in full})
             out.append(row)
         return out
 

@@ -31,7 +31,12 @@ from .speed_at_amplitude import SPEED_BRACKET_FACTORS, SPEED_METHODS
 from .verdict import centre_stability, regime_ranges, stability_verdict
 
 __all__ = ["Fold", "BifurcationDiagram", "bifurcation_diagram", "FOLD_SLOPE_REL_STEP",
-           "DIAGRAM_FOLD_XTOL_REL", "MAX_TABLE_SPEEDS", "TABLE_CHUNK_ROOTS"]
+           "DIAGRAM_FOLD_XTOL_REL", "MAX_TABLE_SPEEDS", "TABLE_CHUNK_ROOTS", "OUTSIDE_VALIDITY_REASON"]
+
+#: The reason of a diagram row beyond the profile's validity interval (every route's wording
+#: starts with it); a saturated-creep diagram whose valid rows end for any other reason has a
+#: balance end (:attr:`BifurcationDiagram.balance_end`).
+OUTSIDE_VALIDITY_REASON = "outside the profile's validity interval"
 
 #: Step of the central difference of ``V(Y)`` whose root locates a fold, as a fraction of
 #: the amplitude grid's span.
@@ -129,6 +134,12 @@ class BifurcationDiagram(TabularResult):
     units : Mapping[str, str]
     creep : CreepModel or None
         Creep law and friction coefficient (None: linear creep).
+    balance_end : dict or None
+        Where a saturated-creep harmonic balance stops finding cycles inside the profile's
+        validity (property; ``to_dict()["balance_end"]``): ``{"amplitude"`` (length),
+        ``"speed"`` (length/time, grid-dependent: the last rows climb steeply),
+        ``"stable"``, ``"reason"}``; None with linear creep and when the valid rows end at the
+        validity limit or the grid's end.
     """
 
     amplitude: np.ndarray
@@ -176,6 +187,30 @@ class BifurcationDiagram(TabularResult):
             out.append((self.amplitude[m], self.speed[m], bool(self.stable[m][0])))
         return tuple(out)
 
+    @property
+    def balance_end(self) -> dict | None:
+        """The last valid row when a saturated-creep balance ends inside the validity, else None.
+
+        The end is the last valid row ``k`` when a row ``k + 1`` exists whose reason is not
+        :data:`OUTSIDE_VALIDITY_REASON` (the balance finds a cycle of that amplitude at no
+        speed: docs/creep.md).  Linear creep has no balance end (its routes are left as they
+        are).  ``speed`` is the speed of that row, which depends on the amplitude grid: it
+        is where the computation stopped, not a speed of the wheelset.
+        """
+        creep = self.creep
+        if creep is None or creep.is_linear:
+            return None
+        valid = np.asarray(self.valid, dtype=bool)
+        last = np.flatnonzero(valid)
+        if last.size == 0 or last[-1] == valid.size - 1:
+            return None
+        k = int(last[-1])
+        why = str(self.reason[k + 1])
+        if why.startswith(OUTSIDE_VALIDITY_REASON):
+            return None
+        return {"amplitude": float(self.amplitude[k]), "speed": float(self.speed[k]),
+                "stable": bool(self.stable[k]), "reason": why or "no cycle found"}
+
     def _metadata(self):
         return {
             "hopf_speed": to_jsonable(self.hopf_speed), "hopf_frequency": to_jsonable(self.hopf_frequency),
@@ -185,6 +220,7 @@ class BifurcationDiagram(TabularResult):
             "lowest_speed_at": self.lowest_speed_at, "method": self.method,
             "conicity_df": self.conicity_df, "speed_table": to_jsonable(list(self.speed_table)),
             "regimes": to_jsonable(list(self.regimes)),
+            "balance_end": to_jsonable(self.balance_end),
             "params": self.params.to_dict(),
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
             "lateral_blocks": describe_blocks(self.lateral_blocks),
@@ -350,6 +386,14 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
         conicity_df=problem.conicity_df.name, params=params, profile=profile,
         lateral_blocks=problem.lateral_blocks, speed_table=table, units=units, creep=creep,
     )
+    end = d.balance_end
+    if end is not None and d.lowest_speed_at == "validity limit":
+        # the last valid row is where a saturated balance stopped, not the validity limit:
+        # the lowest speed comes from the Hopf point and the minimum folds only
+        cand = [c for c in cand if c[2] != "validity limit"]
+        low = min(cand, key=lambda c: c[0]) if cand else (math.nan, math.nan, "none")
+        d = dataclasses.replace(d, lowest_speed=float(low[0]), lowest_speed_amplitude=float(low[1]),
+                                lowest_speed_at=low[2])
     return dataclasses.replace(d, regimes=regime_ranges(d),
                                speed_table=_with_verdicts(d, Y[valid][-1] if valid.any() else 0.0))
 

@@ -28,7 +28,11 @@ limit-cycle, orbit and bifurcation result therefore states
 For a bifurcation diagram :func:`regime_ranges` gives the speed ranges of each
 regime: the regime can change only at the Hopf speed, the folds and the speeds
 where a branch enters or leaves the amplitude grid's valid range, so it is
-evaluated once between consecutive such speeds.
+evaluated once between consecutive such speeds.  A fifth regime, ``'undetermined'``,
+is only a range's: where a saturated-creep harmonic balance ends inside the validity
+(:attr:`~dfhunt.wheelset.bifurcation.BifurcationDiagram.balance_end`), the speeds on the
+side its branch was heading (above the end's speed if the branch rises there, below it
+if it falls) rest on the rows beyond the end, which the balance does not have.
 """
 
 from __future__ import annotations
@@ -54,6 +58,9 @@ REGIMES = {
                             "disturbances grow",
     "hunting": "centred wheelset unstable: small disturbances grow to a stable hunting cycle",
     "unstable": "centred wheelset unstable and no bounded cycle within the profile's validity",
+    "undetermined": "not known: the harmonic balance ends inside the profile's validity and the "
+                    "cycles at these speeds would continue its branch beyond its last amplitude "
+                    "(check with exact orbits, dfhunt orbit --creep)",
 }
 #: Breakpoints of :func:`regime_ranges` closer than this (relative) are one speed.
 BREAKPOINT_RTOL = 1e-9
@@ -283,7 +290,10 @@ def regime_ranges(diagram, *, max_speed_factor: float = 2.0) -> tuple:
     -------
     tuple of dict
         ``{"from", "to", "regime", "centre_stable", "description"}`` in speed order
-        (length/time; ``to`` may be inf); adjacent ranges of one regime merged.
+        (length/time; ``to`` may be inf); adjacent ranges of one regime merged.  With a
+        balance end (``diagram.balance_end``, saturated creep) its speed is a breakpoint only
+        as the edge of the ``'undetermined'`` ranges: those on the side the branch was heading
+        (module docstring), whose cycles would continue it beyond its last amplitude.
     """
     p = diagram.params
     Y = np.asarray(diagram.amplitude, dtype=float)
@@ -319,6 +329,10 @@ def regime_ranges(diagram, *, max_speed_factor: float = 2.0) -> tuple:
         regimes.append(stability_verdict(bool(cstab[k]), Y[idx], grows[k, idx],
                                          limit=float(Y[valid][-1]) if valid.any() else math.nan,
                                          length_unit=p.units.length)[0])
+    end = getattr(diagram, "balance_end", None)
+    if end is not None:  # the branch carries on beyond its end, towards higher (rising) speeds
+        beyond = mids > end["speed"] if end["stable"] else mids < end["speed"]
+        regimes = ["undetermined" if b else r for r, b in zip(regimes, beyond)]
     lo = np.concatenate([[0.0], bps])
     hi = np.concatenate([bps, [math.inf]])
     out = []
