@@ -466,8 +466,9 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
     units = {"speed": f"{L}/{T}", "amplitude": L, "time": T, "hopf_speed": f"{L}/{T}",
              "hopf_frequency": f"rad/{T}", "fold_speed": f"{L}/{T}", "fold_amplitude": L,
              "lowest_speed": f"{L}/{T}", "lowest_speed_amplitude": L, "r0": L, "l": L,
-             "max_amplitude": L, "equivalent_conicity_3mm": "1", "describing_function_error": "1",
-             "balance_end_amplitude": L, "balance_end_speed": f"{L}/{T}"}
+             "max_amplitude": L, "equivalent_conicity_3mm": "1", "describing_function_error": "1"}
+    if not creep.is_linear:  # the rows of a balance that ends inside the validity (diagram_row)
+        units.update({"balance_end_amplitude": L, "balance_end_speed": f"{L}/{T}"})
     return StabilityAssessment(
         hopf_speed=float(first.hopf_speed), hopf_frequency=float(first.hopf_frequency),
         hopf_kind=hopf_kind, describing_function=rows, exact=exact_row, geometry=geometry,

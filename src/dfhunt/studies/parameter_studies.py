@@ -208,9 +208,16 @@ class ParameterStudy(TabularResult):
         return out
 
     def columns(self) -> dict[str, np.ndarray]:
-        """One row per member: the varied values, then :data:`ROW_KEYS`."""
+        """One row per member: the varied values, then :data:`ROW_KEYS`; with saturated creep
+        also ``balance_end_amplitude`` (length) and ``balance_end_speed`` (length/time, where the
+        computation stopped: not a speed), NaN for a member whose balance reaches the validity
+        (:func:`diagram_row`)."""
         out = {n: np.ravel(self.values(n)) for n in self.varied}
         out.update({k: np.ravel(getattr(self, k)) for k in ROW_KEYS})
+        if self.creep is not None and not self.creep.is_linear:
+            ends = [getattr(self.diagram(i), "balance_end", None) for i in range(self.params.size)]
+            for key, name in (("amplitude", "balance_end_amplitude"), ("speed", "balance_end_speed")):
+                out[name] = np.array([math.nan if e is None else e[key] for e in ends], dtype=float)
         return out
 
     def curves_to_csv(self, path=None, *, overwrite: bool = False) -> str:
@@ -403,6 +410,8 @@ def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = 
              "speed": f"{L}/{T}", "hopf_kind": "", "fold_at": "", "lowest_speed_at": "",
              "stable": "", "valid": ""}
     units.update({n: fam.unit_of(n) for n in varied})
+    if not creep.is_linear:  # the rows of a balance that ends inside the validity (diagram_row)
+        units.update({"balance_end_amplitude": L, "balance_end_speed": f"{L}/{T}"})
     checks = hopf_check(linear, arrays["hopf_speed"], fam)
     return ParameterStudy(
         params=fam, varied=varied, grid=bool(grid), amplitude=amplitude, speed=speed,

@@ -28,7 +28,7 @@ from .parameters import WheelsetParameters
 from .quasilinear import QuasiLinearWheelset
 from .report_df import DEFAULT_CONICITY_DF
 from .speed_at_amplitude import SPEED_BRACKET_FACTORS, SPEED_METHODS
-from .verdict import centre_stability, regime_ranges, stability_verdict
+from .verdict import centre_stability, regime_ranges, saturation_caveat, stability_verdict
 
 __all__ = ["Fold", "BifurcationDiagram", "bifurcation_diagram", "FOLD_SLOPE_REL_STEP",
            "DIAGRAM_FOLD_XTOL_REL", "MAX_TABLE_SPEEDS", "TABLE_CHUNK_ROOTS", "OUTSIDE_VALIDITY_REASON"]
@@ -409,6 +409,9 @@ def _with_verdicts(d: BifurcationDiagram, limit: float) -> tuple:
         regime, text = stability_verdict(bool(c), row["amplitude"], row["stable"], limit=limit,
                                          length_unit=d.params.units.length,
                                          limit_is_validity=limit >= d.profile.max_amplitude)
+        caveat = saturation_caveat(d.creep, row["amplitude"], row["stable"], speed=row["speed"],
+                                   length_unit=d.params.units.length)
+        text = f"{text} {caveat}" if caveat else text
         rows.append({**row, "centre_stable": bool(c), "regime": regime, "verdict": text})
     return tuple(rows)
 

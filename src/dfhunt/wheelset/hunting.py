@@ -63,7 +63,7 @@ from .creep_balance import creep_hunting_route, creep_method
 from .parameters import WheelsetParameters, check_params
 from .quasilinear import QuasiLinearWheelset
 from .report_df import DEFAULT_CONICITY_DF
-from .verdict import cycles_verdict
+from .verdict import cycles_verdict, saturation_caveat
 
 __all__ = ["HuntingCycle", "HuntingLimitCycles", "hunting_limit_cycles", "HUNTING_METHODS"]
 
@@ -388,6 +388,10 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
              "yaw_phase": "rad"}
     said = cycles_verdict(p, profile, V, [c.amplitude for c in cycles], [c.stable for c in cycles],
                           lateral_blocks=problem.lateral_blocks, limit=float(Y[-1]))
+    caveat = saturation_caveat(creep, [c.amplitude for c in cycles], [c.stable for c in cycles],
+                               speed=V, length_unit=L)
+    if caveat:
+        said["verdict"] = f"{said['verdict']} {caveat}"
     return HuntingLimitCycles(
         cycles=cycles, speed=V, method=method, conicity_df=problem.conicity_df.name,
         amplitude_range=(float(Y[0]), float(Y[-1])), params=p, profile=profile,

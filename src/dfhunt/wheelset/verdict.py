@@ -49,7 +49,7 @@ from .parameters import WheelsetParameters
 from .plant import Wheelset
 
 __all__ = ["CentreStability", "centre_stability", "stability_verdict", "cycles_verdict",
-           "regime_ranges", "REGIMES", "BOUNDARY_ABSCISSA_RTOL", "BREAKPOINT_RTOL"]
+           "regime_ranges", "REGIMES", "BOUNDARY_ABSCISSA_RTOL", "BREAKPOINT_RTOL", "saturation_caveat"]
 
 #: The regimes of :func:`stability_verdict`: key -> meaning.
 REGIMES = {
@@ -255,6 +255,42 @@ def stability_verdict(centre_stable: bool, amplitudes, stable, *, limit: float, 
         text += (f"; beyond the unstable {what} at Y = {cyc[j][0]:.4g} {L} disturbances grow "
                  f"{beyond(j + 1)}")
     return "hunting", text + "."
+
+
+def saturation_caveat(creep, amplitudes, stable, *, speed: float, length_unit: str) -> str:
+    """A caveat sentence for the large stable cycles of a saturated-creep balance, or ``''``.
+
+    With saturated creep a stable cycle larger than an unstable one at the same speed lies on
+    the balance's large-amplitude branch (beyond its minimum fold): there the saturated creep
+    force is far from sinusoidal and, for garg-base on garg-conical-new at ``mu = 0.3``, the
+    exact equations have no such cycle (shooting from it lands on the unstable orbit 2-11 %
+    away: docs/creep.md).  Such a cycle is a first-harmonic prediction to check with exact
+    orbits; the caveat names them and the command that checks them.  Linear creep (or None)
+    gives ``''``.
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset import creep_model
+    >>> saturation_caveat(creep_model("she:0.3"), [0.03, 0.10], [True, False], speed=183.0,
+    ...                   length_unit="ft")
+    ''
+    >>> saturation_caveat(creep_model(None), [0.1, 0.12], [False, True], speed=183.0, length_unit="ft")
+    ''
+    """
+    if creep is None or creep.is_linear:
+        return ""
+    Y = np.asarray(amplitudes, dtype=float)
+    st = np.asarray(stable, dtype=bool)
+    if not (Y.size and np.any(~st)):
+        return ""
+    big = Y[st & (Y > np.min(Y[~st]))]
+    if big.size == 0:
+        return ""
+    where = ", ".join(f"{a:.4g}" for a in np.sort(big))
+    return (f"Caveat ({creep.label}): the stable cycle at Y = {where} {length_unit} lies beyond an "
+            "unstable one, on the balance's large-amplitude branch, where the first harmonic of the "
+            "saturated creep force is poor and the exact equations may have no such cycle "
+            f"(docs/creep.md); check it with dfhunt orbit --speed {speed:g} --creep {creep.label}.")
 
 
 def cycles_verdict(params: WheelsetParameters, profile, speed: float, amplitudes, stable, *,
