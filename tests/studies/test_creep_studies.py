@@ -196,8 +196,10 @@ def test_numbers_quoted_in_docs_creep(she03):
     st = parameter_study(BASE, CONICAL, {"k_psi": [5e4, 2e5]}, conicity_df="sidf", creep="she:0.3",
                          amplitudes=AMPS)
     lin = parameter_study(BASE, CONICAL, {"k_psi": [5e4, 2e5]}, conicity_df="sidf", amplitudes=AMPS)
-    assert [round(v, 3) for v in st.fold_speed] == [170.938, 205.169]
-    assert list(st.fold_at) == ["hopf", "fold"] and list(st.lowest_speed_at) == ["hopf", "validity limit"]
+    # k_psi = 5e4 rises from the Hopf point to the balance end: no fold speed (NaN, not 170.938)
+    assert math.isnan(st.fold_speed[0]) and round(st.fold_speed[1], 3) == 205.169
+    assert round(st.hopf_speed[0], 3) == 170.938
+    assert list(st.fold_at) == ["balance end", "fold"] and list(st.lowest_speed_at) == ["hopf", "validity limit"]
     assert round(st.lowest_speed[1], 4) == 96.6985
     soft = st.diagram(0)
     assert soft.stable[soft.valid].all() and not soft.folds          # stable from Hopf to its end
