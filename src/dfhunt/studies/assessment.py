@@ -249,10 +249,11 @@ class StabilityAssessment(Result):
                     f"poor (docs/creep.md); that end is not taken as a speed, and {above}", "", "  "))
         if self.exact is not None:
             out.append("")
+            pct = lambda x, d: f"{x:+.{d}%}" if math.isfinite(x) else "-"  # noqa: E731  (no fold: '-')
             for v, e in self.exact["describing_function_error"].items():
-                out.append(f"{v} DF against the exact orbits: fold speed {e['fold_speed']:+.3%}, "
-                           f"fold amplitude {e['fold_amplitude']:+.1%}, lowest speed "
-                           f"{e['lowest_speed']:+.1%}")
+                out.append(f"{v} DF against the exact orbits: fold speed {pct(e['fold_speed'], 3)}, "
+                           f"fold amplitude {pct(e['fold_amplitude'], 1)}, lowest speed "
+                           f"{pct(e['lowest_speed'], 1)}")
             out.append(wrap(self.exact["note"], "", "  "))
         out.append("")
         meaning = self.meaning
