@@ -199,7 +199,8 @@ def test_numbers_quoted_in_docs_creep(she03):
     # k_psi = 5e4 rises from the Hopf point to the balance end: no fold speed (NaN, not 170.938)
     assert math.isnan(st.fold_speed[0]) and round(st.fold_speed[1], 3) == 205.169
     assert round(st.hopf_speed[0], 3) == 170.938
-    assert list(st.fold_at) == ["balance end", "fold"] and list(st.lowest_speed_at) == ["hopf", "validity limit"]
+    assert list(st.fold_at) == ["balance end", "fold"]
+    assert list(st.lowest_speed_at) == ["hopf", "validity limit"]
     assert round(st.lowest_speed[1], 4) == 96.6985
     soft = st.diagram(0)
     assert soft.stable[soft.valid].all() and not soft.folds          # stable from Hopf to its end

@@ -75,8 +75,8 @@ def diagram_row(diagram) -> dict:
     is beyond what the balance found: ``fold_speed`` and ``fold_amplitude`` are NaN and
     ``fold_at`` is :data:`BALANCE_END_AT` (not the Hopf point, above which stable cycles
     exist up to the end).  The end is the diagram's
-    :attr:`~dfhunt.wheelset.bifurcation.BifurcationDiagram.balance_end`.  Without such an end (every linear-creep diagram, and
-    a balance that reaches the validity limit) the row is
+    :attr:`~dfhunt.wheelset.bifurcation.BifurcationDiagram.balance_end`.  Without such an end
+    (every linear-creep diagram, and a balance that reaches the validity limit) the row is
     :func:`~dfhunt.wheelset.family_diagrams.highest_speed` and the diagram's lowest speed.
     """
     v, y, _, at = highest_speed(diagram)
