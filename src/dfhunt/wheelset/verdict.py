@@ -28,7 +28,11 @@ limit-cycle, orbit and bifurcation result therefore states
 For a bifurcation diagram :func:`regime_ranges` gives the speed ranges of each
 regime: the regime can change only at the Hopf speed, the folds and the speeds
 where a branch enters or leaves the amplitude grid's valid range, so it is
-evaluated once between consecutive such speeds.
+evaluated once between consecutive such speeds.  A fifth regime, ``'undetermined'``,
+is only a range's: where a saturated-creep harmonic balance ends inside the validity
+(:attr:`~dfhunt.wheelset.bifurcation.BifurcationDiagram.balance_end`), the speeds on the
+side its branch was heading (above the end's speed if the branch rises there, below it
+if it falls) rest on the rows beyond the end, which the balance does not have.
 """
 
 from __future__ import annotations
@@ -45,7 +49,7 @@ from .parameters import WheelsetParameters
 from .plant import Wheelset
 
 __all__ = ["CentreStability", "centre_stability", "stability_verdict", "cycles_verdict",
-           "regime_ranges", "REGIMES", "BOUNDARY_ABSCISSA_RTOL", "BREAKPOINT_RTOL"]
+           "regime_ranges", "REGIMES", "BOUNDARY_ABSCISSA_RTOL", "BREAKPOINT_RTOL", "saturation_caveat"]
 
 #: The regimes of :func:`stability_verdict`: key -> meaning.
 REGIMES = {
@@ -54,6 +58,9 @@ REGIMES = {
                             "disturbances grow",
     "hunting": "centred wheelset unstable: small disturbances grow to a stable hunting cycle",
     "unstable": "centred wheelset unstable and no bounded cycle within the profile's validity",
+    "undetermined": "not known: the harmonic balance ends inside the profile's validity and the "
+                    "cycles at these speeds would continue its branch beyond its last amplitude "
+                    "(check with exact orbits, dfhunt orbit --creep)",
 }
 #: Breakpoints of :func:`regime_ranges` closer than this (relative) are one speed.
 BREAKPOINT_RTOL = 1e-9
@@ -250,6 +257,42 @@ def stability_verdict(centre_stable: bool, amplitudes, stable, *, limit: float, 
     return "hunting", text + "."
 
 
+def saturation_caveat(creep, amplitudes, stable, *, speed: float, length_unit: str) -> str:
+    """A caveat sentence for the large stable cycles of a saturated-creep balance, or ``''``.
+
+    With saturated creep a stable cycle larger than an unstable one at the same speed lies on
+    the balance's large-amplitude branch (beyond its minimum fold): there the saturated creep
+    force is far from sinusoidal and, for garg-base on garg-conical-new at ``mu = 0.3``, the
+    exact equations have no such cycle (shooting from it lands on the unstable orbit 2-11 %
+    away: docs/creep.md).  Such a cycle is a first-harmonic prediction to check with exact
+    orbits; the caveat names them and the command that checks them.  Linear creep (or None)
+    gives ``''``.
+
+    Examples
+    --------
+    >>> from dfhunt.wheelset import creep_model
+    >>> saturation_caveat(creep_model("she:0.3"), [0.03, 0.10], [True, False], speed=183.0,
+    ...                   length_unit="ft")
+    ''
+    >>> saturation_caveat(creep_model(None), [0.1, 0.12], [False, True], speed=183.0, length_unit="ft")
+    ''
+    """
+    if creep is None or creep.is_linear:
+        return ""
+    Y = np.asarray(amplitudes, dtype=float)
+    st = np.asarray(stable, dtype=bool)
+    if not (Y.size and np.any(~st)):
+        return ""
+    big = Y[st & (Y > np.min(Y[~st]))]
+    if big.size == 0:
+        return ""
+    where = ", ".join(f"{a:.4g}" for a in np.sort(big))
+    return (f"Caveat ({creep.label}): the stable cycle at Y = {where} {length_unit} lies beyond an "
+            "unstable one, on the balance's large-amplitude branch, where the first harmonic of the "
+            "saturated creep force is poor and the exact equations may have no such cycle "
+            f"(docs/creep.md); check it with dfhunt orbit --speed {speed:g} --creep {creep.label}.")
+
+
 def cycles_verdict(params: WheelsetParameters, profile, speed: float, amplitudes, stable, *,
                    lateral_blocks=(), limit: float | None = None, what: str = "cycle") -> dict:
     """``centre_stable``, ``regime``, ``verdict`` and the centre's ``critical_speed`` at one speed.
@@ -283,7 +326,10 @@ def regime_ranges(diagram, *, max_speed_factor: float = 2.0) -> tuple:
     -------
     tuple of dict
         ``{"from", "to", "regime", "centre_stable", "description"}`` in speed order
-        (length/time; ``to`` may be inf); adjacent ranges of one regime merged.
+        (length/time; ``to`` may be inf); adjacent ranges of one regime merged.  With a
+        balance end (``diagram.balance_end``, saturated creep) its speed is a breakpoint only
+        as the edge of the ``'undetermined'`` ranges: those on the side the branch was heading
+        (module docstring), whose cycles would continue it beyond its last amplitude.
     """
     p = diagram.params
     Y = np.asarray(diagram.amplitude, dtype=float)
@@ -319,6 +365,10 @@ def regime_ranges(diagram, *, max_speed_factor: float = 2.0) -> tuple:
         regimes.append(stability_verdict(bool(cstab[k]), Y[idx], grows[k, idx],
                                          limit=float(Y[valid][-1]) if valid.any() else math.nan,
                                          length_unit=p.units.length)[0])
+    end = getattr(diagram, "balance_end", None)
+    if end is not None:  # the branch carries on beyond its end, towards higher (rising) speeds
+        beyond = mids > end["speed"] if end["stable"] else mids < end["speed"]
+        regimes = ["undetermined" if b else r for r, b in zip(regimes, beyond)]
     lo = np.concatenate([[0.0], bps])
     hi = np.concatenate([bps, [math.inf]])
     out = []
