@@ -83,7 +83,9 @@ def test_polynomial_maps_equal_the_profile_protocol(y):
     c, dc, fg, dfg, ka, dka = maps(y)
     assert c == pytest.approx(float(PROF.conicity_map(y)), rel=1e-10, abs=1e-14)
     assert fg == pytest.approx(float(PROF.gravitational_force(y, P.W, P.l)), rel=1e-9, abs=1e-9)
-    assert ka == pytest.approx(float(PROF.yaw_gravitational_stiffness(y, P.W, P.l)), rel=1e-10, abs=1e-9)
+    # abs: 1e-12 of the largest |K_a| on the interval (1.14e4 lbf ft/rad): near a zero of K_a the two
+    # routes round differently (4.7e-9 apart at y = -0.1794 ft, a falsifying example seen in a run)
+    assert ka == pytest.approx(float(PROF.yaw_gravitational_stiffness(y, P.W, P.l)), rel=1e-10, abs=1.2e-8)
     # slope of Delta_r/2 from the profile's own derivative
     assert dc == pytest.approx(0.5 * float(PROF.delta_r_slope(y)), rel=1e-9, abs=1e-12)
     generic = profile_maps(_Hidden(PROF), P.W, P.l)(y)
@@ -167,3 +169,10 @@ def test_errors_say_what_is_wrong():
         WheelsetEquations(P, PROF.to_length_unit("m"))
     with pytest.raises(ValueError, match="lateral_blocks"):
         WheelsetEquations(P, PROF, (3.0,))
+
+
+def test_yaw_stiffness_maps_agree_where_hypothesis_found_a_gap():
+    """The falsifying example of the hypothesis test above, kept so that it is always run."""
+    y = -0.179413
+    ka = profile_maps(PROF, P.W, P.l)(y)[4]
+    assert ka == pytest.approx(float(PROF.yaw_gravitational_stiffness(y, P.W, P.l)), rel=1e-10, abs=1.2e-8)
