@@ -143,3 +143,19 @@ def test_assess_exact_with_creep(capsys):
     assert abs(d["exact"]["describing_function_error"]["sidf"]["fold_speed"]) < 1e-3
     assert "creep law she, mu = 0.3" in d["exact"]["note"]
     assert "following the exact orbit branch" in err and "dfhunt assess: exact orbit 2: V = " in err
+
+
+def test_study_table_says_where_each_fold_is_and_why_one_is_missing(capsys):
+    """k_psi = 5e4 at mu = 0.3: the balance's stable branch rises to its end without a maximum
+    (tests/studies/test_balance_end_rows.py finds a stable cycle far above the Hopf speed by
+    hunting_limit_cycles), so the table has no fold speed and says why; k_psi = 1e5 has its fold."""
+    code, out, _ = run(["study", "--vary", "k_psi=5e4,1e5", "--conicity-df", "sidf", "--amplitudes", COARSE,
+                        "--creep", "she:0.3"], capsys)
+    lines = out.splitlines()
+    assert code == 0 and "fold_at" in lines[1].split()
+    assert lines[3].split()[2:5] == ["nan", "nan", "balance"]   # fold_speed, fold_amplitude, fold_at
+    assert lines[4].split()[4] == "fold"
+    assert any(line.startswith("# k_psi=50000: no fold speed: the stable branch rises without a maximum")
+               for line in lines)
+    linear = run(["study", "--vary", "k_psi=5e4,1e5", "--amplitudes", COARSE], capsys)[1]
+    assert "fold_at" not in linear  # the linear table is unchanged

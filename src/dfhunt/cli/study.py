@@ -193,14 +193,13 @@ def run(args) -> int:
     for sentence in said:
         print(f"# {sentence}")
     cols = {n: np.ravel(study.values(n)) for n in study.varied}
-    cols.update({k: np.ravel(getattr(study, k)) for k in TABLE_KEYS})
+    # with saturated creep, where the fold speed is (or why there is none: 'balance end')
+    keys = TABLE_KEYS if not creep.law.saturates else TABLE_KEYS[:3] + ("fold_at",) + TABLE_KEYS[3:]
+    cols.update({k: np.ravel(getattr(study, k)) for k in keys})
     units = {k: study.units.get(k, "") for k in list(cols) + list(ROW_KEYS)}
     print_table(cols, units)
     for row in study.rows:  # a harmonic balance that stopped short of the validity says so
         if "balance_end_amplitude" in row:
             values = ", ".join(f"{n}={v:g}" for n, v in row["values"].items())
-            print(f"# {values}: the harmonic balance ends inside the validity at Y1 = "
-                  f"{row['balance_end_amplitude']:.4g} {L}, V = {row['balance_end_speed']:.1f} {L}/{T} (no "
-                  "larger cycle; the first harmonic is poor there): not taken as a speed, but cycles "
-                  "bounded by the saturation may remain above fold_speed, short of the flange")
+            print(f"# {values}: {row['balance_end_note']}")
     return 0
