@@ -16,6 +16,11 @@ BIFURCATION_TITLE = "Hunting limit cycles"
 SINGLE_SPEED_PAD = 0.05
 
 
+#: With a saturated balance that ends inside the validity, the speed axis spans the Hopf speed,
+#: the folds and the lowest speed, widened by this factor at each end.
+BALANCE_END_SPEED_MARGIN = 1.1
+
+
 def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, speeds=None,
                      annotate: bool = True, **kwargs):
     """Draw a :class:`~dfhunt.wheelset.bifurcation.BifurcationDiagram`.
@@ -91,6 +96,21 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
             marks.append((low, diagram.lowest_speed_amplitude, f"lowest {low:.2f} {S} ({at})",
                           (5, -12), "left"))
     window = speeds if speeds is not None else diagram.speed_window
+    end = getattr(diagram, "balance_end", None)
+    if end is not None and window is None:
+        # a saturated balance that stops inside the validity climbs steeply to a grid-dependent
+        # speed (docs/creep.md): the axis ends a little beyond the speeds that mean something,
+        # shared by every diagram drawn on these axes, and an arrow says where the branch goes
+        keys = [v for v in [diagram.hopf_speed, low] + [f.speed for f in diagram.folds] if np.isfinite(v)]
+        lo = min(keys) / BALANCE_END_SPEED_MARGIN if keys else 0.0
+        hi = BALANCE_END_SPEED_MARGIN * max(keys) if keys else end["speed"]
+        lo = min(lo, getattr(ax, "dfhunt_balance_end_xlim", (np.inf, -np.inf))[0])
+        hi = max(hi, getattr(ax, "dfhunt_balance_end_xlim", (np.inf, -np.inf))[1])
+        ax.dfhunt_balance_end_xlim = (lo, hi)
+        if end["speed"] > hi:
+            ax.set_xlim(lo, hi)
+            marks.append((hi, end["amplitude"], f"branch goes on to {end['speed']:.0f} {S} where the "
+                          "balance ends (grid-dependent) \u2192", (-4, 0), "right"))
     if window is not None:
         lo, hi = float(min(window)), float(max(window))
         if hi - lo <= SINGLE_SPEED_PAD * max(abs(hi), 1.0):

@@ -289,6 +289,16 @@ def assessment_plot(assessment, ax=None, *, annotate: bool = True, **kwargs) -> 
     for x, y, _, color, marker in marks:
         (mk,) = ax.plot([x], [y], marker, color=color, ms=7, mfc="none", mew=1.5, zorder=5)
         lines.append(mk)
+    ends = [d.balance_end for d in assessment.diagrams.values() if getattr(d, "balance_end", None)]
+    if ends and marks:
+        # a saturated balance climbs to a grid-dependent end speed (docs/creep.md): keep the axis
+        # on the reported speeds instead of squashing them against it
+        from .bifurcation import BALANCE_END_SPEED_MARGIN
+
+        xs = [m[0] for m in marks]
+        hi = BALANCE_END_SPEED_MARGIN * max(xs)
+        if max(e["speed"] for e in ends) > hi:
+            ax.set_xlim(min(xs) / BALANCE_END_SPEED_MARGIN, hi)
     ax.set_xlabel(f"speed V [{u}]")
     ax.set_ylabel(f"limit-cycle amplitude $Y_1$ [{L}]")
     name = getattr(assessment.profile, "name", "")
