@@ -41,7 +41,8 @@ def test_slow_assessment_reports_each_diagram_as_it_starts_and_ends(capsys):
                      lines[2])
     assert m, lines
     took, elapsed = float(m.group(1)), float(m.group(2))
-    assert 0 < took <= elapsed + 0.05 and elapsed <= wall  # seconds measured inside the run
+    # seconds measured inside the run, printed to 0.1 s (so each may round up by 0.05 s)
+    assert 0 < took <= elapsed + 0.05 and elapsed <= wall + 0.05
     assert len(lines) == 3
 
 
