@@ -42,14 +42,13 @@ from ..wheelset import (
     get_profile,
     highest_speed,
 )
-from ..wheelset.bifurcation import OUTSIDE_VALIDITY_REASON
 from ..wheelset.creep import describe_creep
 from ..wheelset.creep_balance import creep_method
 from ..wheelset.parameters import GRAVITY_FT_S2
 from .checks import hopf_check, linear_routes_check
 
 __all__ = ["ParameterStudy", "parameter_study", "ReportStudy", "REPORT_STUDIES", "report_study",
-           "ROW_KEYS", "diagram_row", "OUTSIDE_VALIDITY_REASON", "BALANCE_END_AT", "BALANCE_END_KEYS"]
+           "ROW_KEYS", "diagram_row", "BALANCE_END_AT", "BALANCE_END_KEYS"]
 
 #: The per-member numbers of a study, in the order of its rows and CSV.
 ROW_KEYS = ("hopf_speed", "hopf_kind", "fold_speed", "fold_amplitude", "fold_at", "lowest_speed",
