@@ -14,6 +14,14 @@ DEFAULT_Y = "-8:8:0.1"
 MAX_CONTACT_POINTS = 100_000
 CONTACT_COLUMNS = ("y", "delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle_left",
                  "y_wheel_right", "y_wheel_left", "valid", "reason")
+#: Columns ``--load`` adds (each ``_right`` and ``_left``; dfhunt.geometry.ContactPatches).
+LOAD_QUANTITIES = ("normal_load", "a", "b", "p0", "f11", "f22", "f23")
+LOAD_COLUMNS = tuple(f"{q}_{s}" for q in LOAD_QUANTITIES for s in ("right", "left")) + (
+    "patch_valid", "patch_reason")
+#: Young's modulus (Pa) and Poisson's ratio of steel, the defaults of --youngs-modulus and
+#: --poisson (dfhunt.contact_mechanics.STEEL_YOUNGS_MODULUS / STEEL_POISSON; kept in step by
+#: tests/cli/test_cli_contact_load.py, so that building the parser imports no compute code).
+STEEL_DEFAULTS = (2.1e11, 0.28)
 
 
 def parse_inclination(text: str) -> float:
@@ -121,17 +129,85 @@ def register(subparsers) -> None:
     p._negative_number_matcher = re.compile(r"^-\d|^-\.\d")
     p.add_argument("--y", default=DEFAULT_Y, metavar="START:STOP:STEP",
                    help=f"lateral displacements [mm], STOP included, or a comma list (default {DEFAULT_Y})")
+    add_load_options(p)
     add_output_options(p)
     p.set_defaults(func=run)
+
+
+def add_load_options(p) -> None:
+    """``--load`` (axle load, N) and the material of wheel and rail."""
+    g = p.add_argument_group("contact patches (Hertz, Kalker's creep coefficients)")
+    g.add_argument("--load", metavar="W", default=None,
+                   help="axle load [N]: adds each wheel's normal load, Hertz's semi-axes a (rolling "
+                        "direction) and b, maximum pressure p0 and Kalker's creep coefficients f11, "
+                        "f22, f23 to the table")
+    g.add_argument("--youngs-modulus", metavar="E", default=None,
+                   help=f"with --load: Young's modulus of wheel and rail [Pa] (default steel, "
+                        f"{STEEL_DEFAULTS[0]:g})")
+    g.add_argument("--poisson", metavar="NU", default=None,
+                   help=f"with --load: Poisson's ratio of wheel and rail, 0 .. 0.5 (default steel, "
+                        f"{STEEL_DEFAULTS[1]:g})")
+
+
+def _load_args(args):
+    """``(W, E, nu)`` from ``--load``, ``--youngs-modulus``, ``--poisson``, each checked (one line)."""
+    if args.load is None:
+        if args.youngs_modulus is not None or args.poisson is not None:
+            raise ValueError("--youngs-modulus and --poisson need --load W (the axle load, N)")
+        return None
+    W = parse_float(args.load, "--load")
+    if not (math.isfinite(W) and W > 0):
+        raise ValueError(f"--load must be a finite axle load > 0 in N (e.g. 160e3); got {args.load}")
+    E = STEEL_DEFAULTS[0] if args.youngs_modulus is None else parse_float(args.youngs_modulus,
+                                                                          "--youngs-modulus")
+    nu = STEEL_DEFAULTS[1] if args.poisson is None else parse_float(args.poisson, "--poisson")
+    from ..contact_mechanics import check_material
+
+    try:
+        check_material(E, nu)
+    except ValueError as exc:
+        raise ValueError(str(exc).replace("`youngs_modulus`", "--youngs-modulus")
+                         .replace("`poisson`", "--poisson")) from None
+    return W, E, nu
 
 
 def run(args) -> int:
     check_output_option(args)
     y = parse_range(args.y, "--y", max_points=MAX_CONTACT_POINTS)
+    load = _load_args(args)
     g = contact_from_args(args, y)
     jumps = ", ".join(f"{j['side']} {j['y_from']:g}->{j['y_to']:g} mm" for j in g.jumps) or "none"
     note = (f"wheel {g.wheel_right}/{g.wheel_left} on rail {g.rail_right}; gauge {g.setup.gauge:g} mm; "
             f"roll {'on' if g.setup.roll else 'off'}; knife edge {'on' if g.setup.knife_edge else 'off'}; "
             f"contact-point jumps: {jumps}" + "".join(f"; {n}" for n in g.notes))
-    emit_result(g, args, note, CONTACT_COLUMNS)
+    if load is None:
+        emit_result(g, args, note, CONTACT_COLUMNS)
+        return 0
+    from ..geometry import contact_patches
+    from ..results import TabularResult
+
+    W, E, nu = load
+    patches = contact_patches(g, W, E, nu)
+    bad = int((~patches.patch_valid).sum())
+    note += (f"; axle load {W:g} N, Young's modulus {E:g} Pa, Poisson's ratio {nu:g} (wheel and rail); "
+             + "; ".join(patches.assumptions) + f"; {bad} row(s) without a Hertz patch (patch_reason)")
+    cols = {**g.columns(), **{k: patches.columns()[k] for k in LOAD_COLUMNS}}
+    units = {**g.units, **{k: patches.units[k] for k in LOAD_COLUMNS}}
+
+    class ContactWithPatches(TabularResult):  # the contact table and its patches, side by side
+        def columns(self):
+            return cols
+
+        def to_dict(self):
+            data = g.to_dict()
+            data["columns"] = {**data["columns"], **patches.to_dict()["columns"]}
+            data["columns"] = {k: data["columns"][k] for k in cols}
+            data["units"] = units
+            data.update(axle_load=W, youngs_modulus=E, poisson=nu,
+                        assumptions=list(patches.assumptions))
+            return data
+
+    table = ContactWithPatches()
+    table.units = units
+    emit_result(table, args, note, CONTACT_COLUMNS + LOAD_COLUMNS[:-1])
     return 0

@@ -10,6 +10,8 @@
 * :mod:`.delta_r` — rolling-radius-difference tables and their reader;
 * :mod:`.contact_setup`, :mod:`.contact_search`, :mod:`.contact` — the track set-up, the search
   of one wheel on its rail, and the rigid contact geometry of the wheelset;
+* :mod:`.contact_curvature`, :mod:`.contact_patch` — the profiles' curvatures at the contact
+  points; normal loads, Hertz's patches and Kalker's creep coefficients of both wheels;
 * :mod:`.conicity` — equivalent conicity (EN 15302 integration method, harmonic linearisation);
 * :mod:`.tabulated` — tabulated wheel-rail pairs as profile-protocol objects for the wheelset
   analyses.
@@ -25,6 +27,7 @@ from .builtin import (
     profile_data_path,
 )
 from .contact import ContactGeometry, contact_geometry
+from .contact_patch import ContactPatches, contact_patches
 from .contact_setup import EN15302_SETUP, ContactSetup, gauge_point
 from .frame import FrameCheck, check_frame
 from .fitting import FIT_BASES, ProfileFit, SplineFit, fit_profile, fit_profile_spline
@@ -43,6 +46,7 @@ __all__ = [
     "equivalent_conicity", "DeltaRTable", "NotADeltaRTable", "read_delta_r_table",
     "PROFILE_DATA", "available_profile_data", "get_profile_data", "load_profile",
     "profile_data_path", "FrameCheck", "check_frame",
+    "ContactPatches", "contact_patches",
     "EN15302_SETUP", "ContactGeometry", "ContactSetup", "contact_geometry", "gauge_point",
     "FIT_BASES", "ProfileFit", "SplineFit", "fit_profile", "fit_profile_spline",
     "MEASURING_DISTANCE_MM", "ProfileData", "profile_from_points", "read_profile",

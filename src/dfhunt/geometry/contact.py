@@ -125,6 +125,19 @@ class ContactGeometry(TabularResult):
     notes : tuple of str
         Frame remarks on the profiles (:func:`dfhunt.geometry.frame.check_frame`) and how
         wheels were normalised into the frame; empty when there is nothing to say.
+    curvature_wheel_right, curvature_wheel_left, curvature_rail_right, curvature_rail_left : ndarray
+        Lateral curvature (1/mm) of each profile at its contact point, ``z''/(1 + z'^2)^(3/2)``
+        averaged over +-2 mm (:mod:`dfhunt.geometry.contact_curvature`), positive where the
+        profile is convex upward (a crowned rail head is negative); NaN on a knife edge.
+    wheel_slope_right, wheel_slope_left : ndarray
+        Slope (1) of each wheel profile at its contact point in the wheel's own frame (the
+        contact angle without the roll), for the wheel's curvature along its circumference.
+
+    Notes
+    -----
+    :meth:`relative_curvatures` gives the gap's relative curvatures ``A``, ``B`` of each side
+    and :func:`dfhunt.geometry.contact_patches` Hertz's patches, normal loads and Kalker's creep
+    coefficients.
     """
 
     y: np.ndarray
@@ -153,6 +166,12 @@ class ContactGeometry(TabularResult):
     rail_left: str = ""
     units: Mapping[str, str] = field(default_factory=dict)
     notes: tuple = ()
+    curvature_wheel_right: np.ndarray | None = field(default=None, repr=False)
+    curvature_wheel_left: np.ndarray | None = field(default=None, repr=False)
+    curvature_rail_right: np.ndarray | None = field(default=None, repr=False)
+    curvature_rail_left: np.ndarray | None = field(default=None, repr=False)
+    wheel_slope_right: np.ndarray | None = field(default=None, repr=False)
+    wheel_slope_left: np.ndarray | None = field(default=None, repr=False)
 
     _columns: ClassVar[tuple[str, ...]] = (
         "y", "delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle_left",
@@ -160,6 +179,22 @@ class ContactGeometry(TabularResult):
         "jump_right", "jump_left", "second_gap_right", "second_gap_left", "y_wheel2_right",
         "y_wheel2_left", "valid", "reason",
     )
+    #: The curvature fields, kept out of the table (and so out of ``dfhunt contact``'s output,
+    #: which ``--load`` extends with the patches instead).
+    CURVATURE_FIELDS: ClassVar[tuple[str, ...]] = (
+        "curvature_wheel_right", "curvature_wheel_left", "curvature_rail_right",
+        "curvature_rail_left", "wheel_slope_right", "wheel_slope_left")
+
+    def relative_curvatures(self, side: str) -> tuple[np.ndarray, np.ndarray]:
+        """``(A, B)`` (1/mm) of the ``'right'`` or ``'left'`` contact: the gap ``A x^2 + B y^2``
+        along and across the rolling direction (:func:`dfhunt.geometry.contact_curvature.relative_curvatures`)."""
+        from .contact_curvature import relative_curvatures
+
+        if side not in ("right", "left"):
+            raise ValueError(f"`side` must be 'right' or 'left'; got {side!r}.")
+        return relative_curvatures(getattr(self, f"r_{side}"), getattr(self, f"wheel_slope_{side}"),
+                                   getattr(self, f"curvature_wheel_{side}"),
+                                   getattr(self, f"curvature_rail_{side}"))
 
     def _metadata(self):
         return {"setup": self.setup.to_dict(), "wheel_right": self.wheel_right,
@@ -309,6 +344,10 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
     # flange side), turned by the roll (which raises the right wheel's outer side)
     aR = np.arctan(right.dzw(ywR)) + phi
     aL = np.arctan(left.dzw(ywL)) - phi
+    from .contact_curvature import side_curvatures
+
+    kwR, krR, swR = side_curvatures(right, ywR, yrR)
+    kwL, krL, swL = side_curvatures(left, ywL, yrL)
     jR = np.r_[False, np.abs(np.diff(ywR)) > setup.jump_threshold]
     jL = np.r_[False, np.abs(np.diff(ywL)) > setup.jump_threshold]
     reason = np.array([("right: " + a if a else "") + ("; " if a and b else "") + ("left: " + b if b else "")
@@ -319,7 +358,10 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
              "contact_angle_right": ang, "contact_angle_left": ang, "y_wheel_right": "mm",
              "y_wheel_left": "mm", "y_rail_right": "mm", "y_rail_left": "mm", "roll": ang,
              "jump_right": "", "jump_left": "", "second_gap_right": "mm", "second_gap_left": "mm",
-             "y_wheel2_right": "mm", "y_wheel2_left": "mm", "valid": "", "reason": ""}
+             "y_wheel2_right": "mm", "y_wheel2_left": "mm", "valid": "", "reason": "",
+             "curvature_wheel_right": "1/mm", "curvature_wheel_left": "1/mm",
+             "curvature_rail_right": "1/mm", "curvature_rail_left": "1/mm",
+             "wheel_slope_right": "1", "wheel_slope_left": "1"}
     return ContactGeometry(
         y=yq, delta_r=rR - rL, r_right=rR, r_left=rL, contact_angle_right=aR,
         contact_angle_left=aL, y_wheel_right=ywR, y_wheel_left=ywL, y_rail_right=yrR,
@@ -329,5 +371,7 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
         wheel_left=left.wheel.name,
         rail_right="knife edge" if setup.knife_edge else right.rail.name,
         rail_left="knife edge" if setup.knife_edge else left.rail.name,
-        units=units, notes=notes,
+        units=units, notes=notes, curvature_wheel_right=kwR, curvature_wheel_left=kwL,
+        curvature_rail_right=krR, curvature_rail_left=krL, wheel_slope_right=swR,
+        wheel_slope_left=swL,
     )

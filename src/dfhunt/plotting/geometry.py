@@ -6,7 +6,8 @@ import numpy as np
 
 from .handle import PlotHandle, get_axes, one_or_many
 
-__all__ = ["profile_plot", "contact_plot", "conicity_plot", "fit_plot", "CONTACT_LABELS"]
+__all__ = ["profile_plot", "contact_plot", "conicity_plot", "fit_plot", "CONTACT_LABELS",
+           "patch_plot", "PATCH_LABELS"]
 
 #: Axis labels of the columns of a ContactGeometry.
 CONTACT_LABELS = {
@@ -17,6 +18,36 @@ CONTACT_LABELS = {
     "y_rail_right": "right contact point on rail", "y_rail_left": "left contact point on rail",
     "roll": "wheelset roll",
 }
+
+
+#: Axis labels of the per-side quantities of a ContactPatches table.
+PATCH_LABELS = {
+    "normal_load": "normal load N", "A": "relative curvature A (rolling)",
+    "B": "relative curvature B (lateral)", "a": "semi-axis a (rolling direction)",
+    "b": "semi-axis b (lateral)", "p0": "maximum pressure p0", "approach": "approach",
+    "f11": "creep coefficient f11 (longitudinal)", "f22": "creep coefficient f22 (lateral)",
+    "f23": "creep coefficient f23 (lateral-spin)",
+}
+
+
+def patch_plot(patches, quantity: str = "a", ax=None, *, labels=None, **kwargs) -> PlotHandle:
+    """Plot a per-side quantity of one or more :class:`~dfhunt.geometry.ContactPatches` against
+    ``y``: right wheel solid, left dashed; rows without a Hertz patch are gaps."""
+    patches = one_or_many(patches, "patch_valid", "patches")
+    labels = _labels(labels, kwargs, len(patches))
+    if quantity not in PATCH_LABELS:
+        raise ValueError(f"unknown quantity {quantity!r}; available: {', '.join(PATCH_LABELS)}")
+    fig, ax = get_axes(ax)
+    lines = []
+    for i, p in enumerate(patches):
+        lab = labels[i] if labels is not None else f"table {i + 1}"
+        right = ax.plot(p.y, p.values[f"{quantity}_right"], label=f"{lab} (right)", **kwargs)
+        kw = {**kwargs, "color": right[0].get_color(), "ls": "--"}
+        lines += [right, ax.plot(p.y, p.values[f"{quantity}_left"], label=f"{lab} (left)", **kw)]
+    ax.set_xlabel("lateral displacement y [mm]")
+    ax.set_ylabel(f"{PATCH_LABELS[quantity]} [{patches[0].units.get(quantity + '_right', '')}]")
+    ax.grid(True, alpha=0.3)
+    return PlotHandle(lines, ax, fig, ax.legend())
 
 
 def _labels(labels, kwargs, n):
