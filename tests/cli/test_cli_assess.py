@@ -51,18 +51,23 @@ def test_poly_profile_with_validity_and_out_dir(tmp_path, capsys):
 
 
 def test_wheel_and_rail_and_the_pair_profile_agree(capsys):
-    code, out, _ = run(["assess", "--wheel", "s1002", "--rail", "uic60", "--json"], capsys)
+    # S1002 on UIC60 is a two-point contact at y = 0 (no Hertz patch, so no creep coefficients of
+    # its own: tests/cli/test_cli_contact_load.py): the preset's creep coefficients here
+    code, out, _ = run(["assess", "--wheel", "s1002", "--rail", "uic60", "--json",
+                        "--creep-coefficients", "preset"], capsys)
     assert code == 0
     d = json.loads(out)
     assert d["geometry"]["r0_mm"] == pytest.approx(460.0) and d["geometry"]["l_mm"] == pytest.approx(750.0)
     assert d["geometry"]["equivalent_conicity_3mm"] > 0
     assert any("measuring circle" in s for s in d["assumptions"])
-    code, out, _ = run(["assess", "--profile", "wheel=s1002,rail=uic60", "--json"], capsys)
+    code, out, _ = run(["assess", "--profile", "wheel=s1002,rail=uic60", "--json",
+                        "--creep-coefficients", "preset"], capsys)
     assert code == 0
     e = json.loads(out)
     assert e["describing_function"] == d["describing_function"] and e["geometry"]["l_mm"] == pytest.approx(750.0)
     # --set wins over the contact set-up
-    code, out, _ = run(["assess", "--wheel", "s1002", "--rail", "uic60", "--set", "r0=1.5", "--json"], capsys)
+    code, out, _ = run(["assess", "--wheel", "s1002", "--rail", "uic60", "--set", "r0=1.5", "--json",
+                        "--creep-coefficients", "preset"], capsys)
     assert code == 0 and json.loads(out)["geometry"]["r0"] == 1.5
 
 

@@ -35,29 +35,29 @@ def test_study_on_a_pair_uses_the_contact_setup_like_assess(pair_profile, capsys
     by_hand = hopf(pair_profile, r0=460.0 / 304.8, l=750.0 / 304.8)
     preset = hopf(pair_profile)  # r0 = 1.5 ft, l = 2.5 ft: what study used to take
     assert round(by_hand, 3) == 140.622 and round(preset, 3) == 141.686
-    code, out, _ = run(["study", "--profile", PAIR, "--vary", "k_y=50000", "--json"], capsys)
+    code, out, _ = run(["study", "--profile", PAIR, "--creep-coefficients", "preset", "--vary", "k_y=50000", "--json"], capsys)
     assert code == 0
     d = json.loads(out)
     assert d["rows"][0]["hopf_speed"] == pytest.approx(by_hand, rel=1e-12)
     assert d["params"]["r0"] == pytest.approx(460.0 / 304.8) and d["params"]["l"] == pytest.approx(750.0 / 304.8)
     assert any("measuring circle of the contact set-up (460 mm)" in s for s in d["assumptions"])
-    code, out, _ = run(["assess", "--profile", PAIR, "--conicity-df", "report", "--json"], capsys)
+    code, out, _ = run(["assess", "--profile", PAIR, "--creep-coefficients", "preset", "--conicity-df", "report", "--json"], capsys)
     assert code == 0 and json.loads(out)["hopf_speed"] == pytest.approx(d["rows"][0]["hopf_speed"], rel=1e-12)
     # the text header says which r0 and l it took
-    code, out, _ = run(["study", "--profile", PAIR, "--vary", "k_y=50000"], capsys)
+    code, out, _ = run(["study", "--profile", PAIR, "--creep-coefficients", "preset", "--vary", "k_y=50000"], capsys)
     assert code == 0
     assert "# r0 is the wheel radius on the measuring circle of the contact set-up (460 mm)" in out
     assert "# l is half the distance between the measuring circles (750 mm)" in out
 
 
 def test_set_r0_and_l_win_and_are_said(pair_profile, capsys):
-    code, out, _ = run(["study", "--profile", PAIR, "--vary", "k_y=50000", "--set", "r0=1.5",
+    code, out, _ = run(["study", "--profile", PAIR, "--creep-coefficients", "preset", "--vary", "k_y=50000", "--set", "r0=1.5",
                         "--set", "l=2.5", "--json"], capsys)
     assert code == 0
     d = json.loads(out)
     assert d["rows"][0]["hopf_speed"] == pytest.approx(hopf(pair_profile), rel=1e-12)
     assert sorted(s.split(" from --set")[0] for s in d["assumptions"]) == ["l = 2.5 ft", "r0 = 1.5 ft"]
-    code, out, _ = run(["study", "--profile", PAIR, "--vary", "k_y=50000", "--set", "l=2.5"], capsys)
+    code, out, _ = run(["study", "--profile", PAIR, "--creep-coefficients", "preset", "--vary", "k_y=50000", "--set", "l=2.5"], capsys)
     assert code == 0 and "# l = 2.5 ft from --set (the contact set-up's is 750 mm)" in out
     assert "# r0 is the wheel radius on the measuring circle" in out
 
@@ -82,7 +82,7 @@ def test_help_no_longer_says_the_presets_are_kept_for_a_pair(command, capsys):
 
 
 def test_a_varied_l_is_the_rows_not_the_setups(pair_profile, capsys):
-    code, out, _ = run(["study", "--profile", PAIR, "--vary", "l=2.5", "--json"], capsys)
+    code, out, _ = run(["study", "--profile", PAIR, "--creep-coefficients", "preset", "--vary", "l=2.5", "--json"], capsys)
     assert code == 0
     d = json.loads(out)
     assert d["rows"][0]["hopf_speed"] == pytest.approx(hopf(pair_profile, r0=460.0 / 304.8, l=2.5), rel=1e-12)

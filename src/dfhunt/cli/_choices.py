@@ -14,6 +14,7 @@ from __future__ import annotations
 __all__ = [
     "PRESETS", "LINEAR_METHODS", "HUNTING_METHODS", "SPEED_METHODS", "CONICITY_DF_VARIANTS",
     "CONICITY_METHODS", "LATERAL_REFERENCES", "CONTACT_SETUP_DEFAULTS", "APPENDIX_C_AMPLITUDES",
+    "CREEP_COEFFICIENT_SOURCES",
 ]
 
 #: Parameter presets, as ``dfhunt.wheelset.available_presets()`` lists them.
@@ -40,3 +41,6 @@ CONTACT_SETUP_DEFAULTS = {
 #: Default amplitude grid of ``curve`` and ``report`` (preset length unit, ft): the 20 amplitudes
 #: Y = 0.005 ... 0.195 ft of the report's Appendix C table (``dfhunt.wheelset.appendix_c``).
 APPENDIX_C_AMPLITUDES = "0.005:0.195:0.01"
+#: Where an analysis of a wheel-rail pair takes its creep coefficients from
+#: (``dfhunt.geometry.CREEP_COEFFICIENT_SOURCES``), sorted.
+CREEP_COEFFICIENT_SOURCES = ("pair", "preset")

@@ -23,7 +23,7 @@ __all__ = [
     "DEFAULT_PROFILE", "PAIR_Y_GRID_MM", "PAIR_KEYS", "PAIR_FLAG", "PROFILE_HELP", "MAX_JSON_DEPTH",
     "add_profile_options", "parse_profile", "profile_from_args", "load_json_file", "restrict_validity",
     "load_checked_profile", "PAIR_SETUP_HELP", "is_pair_spec", "setup_radius_and_gauge",
-    "pair_radius_and_gauge", "table_radius_and_gauge_note",
+    "pair_radius_and_gauge", "table_radius_and_gauge_note", "pair_contact",
 ]
 
 DEFAULT_PROFILE = "garg-conical-new"
@@ -107,12 +107,11 @@ def load_checked_profile(source, kind: str, option: str, normalize: bool = False
     return p
 
 
-def _pair_profile(text: str, length_unit: str):
-    """``wheel=W,rail=R[,left-wheel=W][,left-rail=R][,normalize-wheel]``: the pair's rigid contact, tabulated."""
-    import dataclasses
+def pair_contact(text: str, y):
+    """``(contact, wheels, rails)``: the rigid contact of a pair ``--profile wheel=W,rail=R,...`` on ``y`` (mm).
 
-    import numpy as np
-
+    The EN 15302 reference set-up, as for every ``--profile`` pair (:data:`PROFILE_HELP`).
+    """
     from ..geometry.contact import contact_geometry
 
     form = "wheel=W,rail=R[,left-wheel=W][,left-rail=R][,normalize-wheel]"
@@ -139,11 +138,21 @@ def _pair_profile(text: str, length_unit: str):
               for k in ("wheel", "left-wheel") if k in spec}
     rails = {k: load_checked_profile(spec[k], "rail", f"--profile {k}=", False)
              for k in ("rail", "left-rail") if k in spec}
+    g = contact_geometry(wheels["wheel"], rails["rail"], y, left_wheel=wheels.get("left-wheel"),
+                         left_rail=rails.get("left-rail"))
+    return g, wheels, rails
+
+
+def _pair_profile(text: str, length_unit: str):
+    """``wheel=W,rail=R[,left-wheel=W][,left-rail=R][,normalize-wheel]``: the pair's rigid contact, tabulated."""
+    import dataclasses
+
+    import numpy as np
+
     lo, hi, step = PAIR_Y_GRID_MM
     n = int(round((hi - lo) / step))
     y = np.round(lo + step * np.arange(n + 1), 10)
-    g = contact_geometry(wheels["wheel"], rails["rail"], y, left_wheel=wheels.get("left-wheel"),
-                         left_rail=rails.get("left-rail"))
+    g, wheels, rails = pair_contact(text, y)
     names = wheels["wheel"].name + (f"/{wheels['left-wheel'].name}" if "left-wheel" in wheels else "")
     names += " on " + rails["rail"].name + (f"/{rails['left-rail'].name}" if "left-rail" in rails else "")
     prof = g.to_profile(name=names)

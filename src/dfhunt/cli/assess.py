@@ -23,6 +23,7 @@ from ._common import (
     print_json,
     profile_from_args,
 )
+from ._pair_creep import add_creep_coefficients_option, pair_creep_from_args
 from ._profiles import pair_radius_and_gauge, setup_radius_and_gauge, table_radius_and_gauge_note
 from .contact import add_geometry_options
 
@@ -55,6 +56,7 @@ def register(subparsers) -> None:
     p.add_argument("--exact", action="store_true",
                    help="also compute the speeds from exact periodic orbits (k_track = inf)")
     add_creep_option(p)
+    add_creep_coefficients_option(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.add_argument("--out", metavar="DIR", default=None,
                    help="write assessment.png and assessment.json into DIR")
@@ -92,16 +94,27 @@ def run(args) -> int:
     creep = creep_from_args(args)
     params = params_from_args(args)
     said = []
+    centred = None  # the pair's contact at y = 0, for its creep coefficients
     if args.wheel or args.rail:
         if args.profile != DEFAULT_PROFILE:
             raise ValueError("give either --profile or --wheel/--rail, not both")
         params, profile, said = _geometry(args, params)
+        if args.creep_coefficients == "pair":
+            from .contact import contact_from_args
+
+            centred = contact_from_args(args, [0.0])
     else:
         # a wheel-rail pair: its contact uses the EN 15302 reference set-up, and so r0 and l
         params, said = pair_radius_and_gauge(args, params)
         profile = profile_from_args(args, params)
         if hasattr(profile, "delta_r_table") and not said:
             said = [table_radius_and_gauge_note(params)]
+        from ._profiles import is_pair_spec, pair_contact
+
+        if args.creep_coefficients == "pair" and is_pair_spec(args.profile):
+            centred = pair_contact(args.profile, [0.0])[0]
+    params, creep, creep_said = pair_creep_from_args(args, params, creep, centred)
+    said = said + creep_said
     if not math.isfinite(profile.max_amplitude):
         raise ValueError(
             f"--profile {args.profile}: the assessment needs the profile's validity limit (the "

@@ -24,6 +24,7 @@ from ._common import (
     print_table,
     profile_from_args,
 )
+from ._pair_creep import add_creep_coefficients_option, pair_creep_from_args
 from ._profiles import pair_radius_and_gauge, table_radius_and_gauge_note
 
 #: Columns of the text table.
@@ -56,6 +57,7 @@ def register(subparsers) -> None:
                         "once; the others loop; default closed-form, harmonic-balance with --creep, "
                         "the only route that includes creep saturation)")
     add_creep_option(p)
+    add_creep_coefficients_option(p)
     p.add_argument("--amplitudes", default=None, metavar="START:STOP:STEP",
                    help="amplitude grid from 0 (length unit); default 2001 points over the "
                         "validity interval")
@@ -124,6 +126,13 @@ def run(args) -> int:
     profile = profile_from_args(args, params)
     if hasattr(profile, "delta_r_table") and not said:
         said = [table_radius_and_gauge_note(params)]
+    from ._profiles import is_pair_spec, pair_contact
+
+    centred = (pair_contact(args.profile, [0.0])[0]
+               if args.creep_coefficients == "pair" and is_pair_spec(args.profile) else None)
+    params, creep, creep_said = pair_creep_from_args(
+        args, params, creep, centred, [v.split("=", 1)[0].strip() for v in args.vary])
+    said = said + creep_said
     vary = parse_vary(args.vary, params)
     lengths = {k: v.size for k, v in vary.items()}
     if not args.grid and len(set(lengths.values())) > 1:

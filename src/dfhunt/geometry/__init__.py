@@ -27,7 +27,13 @@ from .builtin import (
     profile_data_path,
 )
 from .contact import ContactGeometry, contact_geometry
-from .contact_patch import ContactPatches, contact_patches
+from .contact_patch import (
+    CREEP_COEFFICIENT_SOURCES,
+    ContactPatches,
+    PairCreepCoefficients,
+    contact_patches,
+    pair_creep_coefficients,
+)
 from .contact_setup import EN15302_SETUP, ContactSetup, gauge_point
 from .frame import FrameCheck, check_frame
 from .fitting import FIT_BASES, ProfileFit, SplineFit, fit_profile, fit_profile_spline
@@ -46,7 +52,8 @@ __all__ = [
     "equivalent_conicity", "DeltaRTable", "NotADeltaRTable", "read_delta_r_table",
     "PROFILE_DATA", "available_profile_data", "get_profile_data", "load_profile",
     "profile_data_path", "FrameCheck", "check_frame",
-    "ContactPatches", "contact_patches",
+    "ContactPatches", "contact_patches", "PairCreepCoefficients", "pair_creep_coefficients",
+    "CREEP_COEFFICIENT_SOURCES",
     "EN15302_SETUP", "ContactGeometry", "ContactSetup", "contact_geometry", "gauge_point",
     "FIT_BASES", "ProfileFit", "SplineFit", "fit_profile", "fit_profile_spline",
     "MEASURING_DISTANCE_MM", "ProfileData", "profile_from_points", "read_profile",

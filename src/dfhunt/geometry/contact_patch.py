@@ -37,11 +37,17 @@ from typing import ClassVar, Mapping
 import numpy as np
 
 from .._validation import check_positive
-from ..results import TabularResult
+from ..results import RecordResult, TabularResult
 from ..units import length_factor
 
 __all__ = ["ContactPatches", "contact_patches", "NORMAL_LOAD_ASSUMPTION", "PATCH_COLUMNS",
-           "PATCH_UNITS"]
+           "PATCH_UNITS", "PairCreepCoefficients", "pair_creep_coefficients", "CREEP_COEFFICIENT_SOURCES"]
+
+#: Where an analysis of a wheel-rail pair takes its creep coefficients ``f_L``, ``f_T`` from.
+CREEP_COEFFICIENT_SOURCES = {
+    "pair": "the pair's own, Kalker's at y = 0 (pair_creep_coefficients), and its normal load",
+    "preset": "the parameter set's f_L, f_T and N = W/2, unchanged",
+}
 
 #: The quasi-static balance behind the normal loads, as stated in outputs.
 NORMAL_LOAD_ASSUMPTION = (
@@ -231,3 +237,119 @@ def contact_patches(contact, axle_load: float, youngs_modulus: float | None = No
     return ContactPatches(y=np.asarray(contact.y, dtype=float), values=values, patch_valid=ok,
                           patch_reason=reason, axle_load=W, youngs_modulus=E, poisson=nu,
                           assumptions=said)
+
+
+@dataclass(frozen=True, repr=False)
+class PairCreepCoefficients(RecordResult):
+    """Kalker's creep coefficients of a wheel-rail pair at the centred position (``y = 0``).
+
+    The wheelset model has one coefficient per direction for each wheel (its equations carry
+    ``2 f_L`` and ``2 f_T``): here the mean of the right and left wheels' (equal on a symmetric
+    pair).  :meth:`to_params` puts them into a parameter set: ``f_T = f11`` (longitudinal: the
+    yaw damping ``2 f_T l^2 / V`` and the conicity term) and ``f_L = f22`` (lateral: ``2 f_L /
+    V``); ``f23`` (spin) has no place in the report's model and is recorded only.
+
+    Attributes
+    ----------
+    f11, f22 : float
+        Longitudinal and lateral creep coefficients per wheel (N); NaN when not ``valid``.
+    f23 : float
+        Lateral-spin creep coefficient per wheel (N m).
+    a, b : float
+        Semi-axes per wheel (mm), ``a`` along the rolling direction.
+    p0 : float
+        Maximum pressure (MPa).
+    normal_load : float
+        Normal load per wheel (N), ``W / (2 cos(contact angle))``.
+    axle_load : float
+        ``W`` (N).
+    youngs_modulus, poisson : float
+        Pa, 1.
+    valid : bool
+    reason : str
+        Why there is no Hertz patch at ``y = 0`` (e.g. a two-point contact).
+    pair : str
+        The wheel and rail names.
+    """
+
+    f11: float
+    f22: float
+    f23: float
+    a: float
+    b: float
+    p0: float
+    normal_load: float
+    axle_load: float
+    youngs_modulus: float
+    poisson: float
+    valid: bool
+    reason: str = ""
+    pair: str = ""
+    units: Mapping[str, str] = field(default_factory=lambda: {
+        "f11": "N", "f22": "N", "f23": "N m", "a": "mm", "b": "mm", "p0": "MPa", "normal_load": "N",
+        "axle_load": "N", "youngs_modulus": "Pa", "poisson": "1"})
+
+    def statement(self) -> str:
+        """One sentence for the assumptions of an analysis."""
+        return (f"creep coefficients of the pair {self.pair} at y = 0 (Hertz and Kalker's linear "
+                f"theory, axle load W = {self.axle_load:.6g} N, E = {self.youngs_modulus:g} Pa, "
+                f"nu = {self.poisson:g}): f11 = {self.f11:.6g} N (f_T), f22 = {self.f22:.6g} N "
+                f"(f_L) per wheel, patch a = {self.a:.4g} mm x b = {self.b:.4g} mm, normal load "
+                f"{self.normal_load:.6g} N per wheel; " + NORMAL_LOAD_ASSUMPTION)
+
+    def to_params(self, params):
+        """``(params, said)``: ``f_T = f11`` and ``f_L = f22`` in the parameters' force unit.
+
+        Raises ``ValueError`` when the centred contact has no Hertz patch (``reason``).
+        """
+        if not self.valid:
+            raise ValueError(f"the pair {self.pair} has no Hertz patch at y = 0 ({self.reason}), so "
+                             "its creep coefficients are undefined; use the preset's "
+                             "(--creep-coefficients preset) or another set-up")
+        per = params.units.factor_to_si({"force": 1})  # N per force unit
+        return params.replace(f_T=self.f11 / per, f_L=self.f22 / per), [self.statement()]
+
+    def normal_load_in(self, params) -> float:
+        """The normal load per wheel in the parameters' force unit."""
+        return self.normal_load / params.units.factor_to_si({"force": 1})
+
+
+def pair_creep_coefficients(contact, axle_load: float, youngs_modulus: float | None = None,
+                            poisson: float | None = None) -> PairCreepCoefficients:
+    """Creep coefficients, patch and normal load of a wheel-rail pair at ``y = 0`` (per wheel).
+
+    Parameters
+    ----------
+    contact : ContactGeometry
+        The pair's rigid contact; its grid must hold ``y = 0``.
+    axle_load : float
+        ``W`` (N).
+    youngs_modulus, poisson : float, optional
+        Default steel (2.1e11 Pa, 0.28).
+
+    Returns
+    -------
+    PairCreepCoefficients
+        ``valid`` False (NaN numbers, ``reason``) when the centred contact has no Hertz patch.
+
+    Examples
+    --------
+    >>> from dfhunt.geometry import load_profile, contact_geometry
+    >>> g = contact_geometry(load_profile("worn-high-mileage"), load_profile("uic60"), [0.0])
+    >>> pc = pair_creep_coefficients(g, 160e3)
+    >>> pc.valid, 1e7 < pc.f11 < 1.5e7
+    (True, True)
+    """
+    p = contact_patches(contact, axle_load, youngs_modulus, poisson)
+    row = p.at(0.0)
+
+    def mean(q):
+        return 0.5 * (row[f"{q}_right"] + row[f"{q}_left"])
+
+    name = f"{contact.wheel_right} on {contact.rail_right}"
+    if contact.wheel_left != contact.wheel_right or contact.rail_left != contact.rail_right:
+        name = f"{contact.wheel_right}/{contact.wheel_left} on {contact.rail_right}/{contact.rail_left}"
+    return PairCreepCoefficients(
+        f11=mean("f11"), f22=mean("f22"), f23=mean("f23"), a=mean("a"), b=mean("b"), p0=mean("p0"),
+        normal_load=mean("normal_load"), axle_load=p.axle_load, youngs_modulus=p.youngs_modulus,
+        poisson=p.poisson, valid=bool(row["patch_valid"]), reason=str(row["patch_reason"]), pair=name)

@@ -452,11 +452,16 @@ class CreepModel:
         NaN for the linear law, which does not use it.
     mu_defaulted : bool
         True when ``mu`` was not given and :data:`DEFAULT_FRICTION_COEFFICIENT` was used.
+    normal_force : float or None
+        The normal load per wheel (force, in the parameters' unit) of the Coulomb limit ``mu N``;
+        None: ``N = W/2`` (:meth:`normal_load`).  A wheel-rail pair sets its own
+        (:meth:`dfhunt.geometry.PairCreepCoefficients.normal_load_in`).
     """
 
     law: CreepLaw
     mu: float = math.nan
     mu_defaulted: bool = False
+    normal_force: float | None = None
 
     @property
     def is_linear(self) -> bool:
@@ -468,8 +473,8 @@ class CreepModel:
         return self.law.name
 
     def normal_load(self, params) -> float:
-        """``N = W/2``, the normal load per wheel (force)."""
-        return 0.5 * float(params.W)
+        """``N = W/2``, the normal load per wheel (force), or :attr:`normal_force` when given."""
+        return 0.5 * float(params.W) if self.normal_force is None else float(self.normal_force)
 
     def coulomb_limit(self, params) -> float:
         """``mu N`` (force): the largest creep force of one wheel."""
@@ -486,6 +491,8 @@ class CreepModel:
         if not self.law.saturates:
             return "linear creep (no Coulomb limit; the friction coefficient is not used)"
         tail = " (default friction coefficient: none given)" if self.mu_defaulted else ""
+        if self.normal_force is not None:
+            tail += f"; Coulomb limit mu N with the pair's normal load N = {self.normal_force:.6g} per wheel"
         return f"creep law {self.law.name}, mu = {self.mu:g}{tail}"
 
     def to_dict(self) -> dict:

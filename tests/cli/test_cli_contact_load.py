@@ -1,0 +1,112 @@
+"""dfhunt contact --load (patches, units, stated material, one-line errors) and
+--creep-coefficients pair|preset on assess and study."""
+
+import csv
+import io
+import json
+import math
+
+import pytest
+
+from dfhunt.cli import main
+from dfhunt.cli._choices import CREEP_COEFFICIENT_SOURCES
+from dfhunt.cli.contact import LOAD_COLUMNS, STEEL_DEFAULTS
+from dfhunt.contact_mechanics import STEEL_POISSON, STEEL_YOUNGS_MODULUS
+from dfhunt.geometry import CREEP_COEFFICIENT_SOURCES as SOURCES
+from dfhunt.geometry import contact_geometry, load_profile, pair_creep_coefficients
+from dfhunt.wheelset import get_preset
+
+WORN = "wheel=worn-high-mileage,rail=uic60"
+LBF = 4.4482216152605  # N per lbf (NIST)
+
+
+def run(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_literals_mirror_their_sources():
+    assert CREEP_COEFFICIENT_SOURCES == tuple(sorted(SOURCES))
+    assert STEEL_DEFAULTS == (STEEL_YOUNGS_MODULUS, STEEL_POISSON)
+
+
+def test_contact_load_csv(capsys):
+    code, out, _ = run(["contact", "--wheel", "worn-high-mileage", "--rail", "uic60", "--y", "-1,0,1",
+                        "--load", "160e3", "--format", "csv"], capsys)
+    assert code == 0
+    lines = out.splitlines()
+    units = dict(kv.split("=") for kv in lines[0][len("# units: "):].split(", "))
+    assert units["a_right"] == "mm" and units["p0_left"] == "MPa" and units["f11_right"] == "N"
+    assert units["f23_left"] == "N m" and units["normal_load_right"] == "N"
+    assert "Young's modulus 2.1e+11 Pa, Poisson's ratio 0.28" in lines[1]
+    rows = list(csv.DictReader(io.StringIO("\n".join(l for l in lines if not l.startswith("#")))))
+    assert set(LOAD_COLUMNS) <= set(rows[0])
+    mid = rows[1]
+    assert float(mid["y"]) == 0.0 and mid["patch_valid"] == "true"
+    # symmetric pair at y = 0: both wheels alike; vertical balance N cos(gamma) = W/2
+    assert float(mid["f11_right"]) == pytest.approx(float(mid["f11_left"]), rel=1e-12)
+    n = float(mid["normal_load_right"]) * math.cos(float(mid["contact_angle_right"]))
+    assert n == pytest.approx(80e3, rel=1e-12)
+
+
+def test_contact_without_load_unchanged(capsys):
+    code, out, _ = run(["contact", "--wheel", "s1002", "--rail", "uic60", "--y", "0", "--format", "csv"],
+                       capsys)
+    assert code == 0 and "a_right" not in out and "curvature" not in out
+
+
+def test_contact_two_point_row_flagged(capsys):
+    code, out, _ = run(["contact", "--wheel", "s1002", "--rail", "uic60", "--y", "0", "--load", "160e3",
+                        "--format", "json"], capsys)
+    d = json.loads(out)
+    assert d["columns"]["patch_valid"] == [False] and d["columns"]["f11_right"] == [None]
+    assert "two-point contact" in d["columns"]["patch_reason"][0]
+
+
+@pytest.mark.parametrize("extra, words", [
+    (["--load", "0"], "--load"), (["--load", "-3"], "--load"), (["--load", "abc"], "--load"),
+    (["--load", "1e5", "--poisson", "0.55"], "--poisson"),
+    (["--load", "1e5", "--youngs-modulus", "210"], "--youngs-modulus"),
+    (["--poisson", "0.3"], "need --load"),
+])
+def test_contact_load_errors_one_line(extra, words, capsys):
+    code, out, err = run(["contact", "--wheel", "s1002", "--rail", "uic60", "--y", "0", *extra], capsys)
+    assert code == 2 and words in err and len(err.strip().splitlines()) == 1 and not out
+
+
+def test_assess_pair_uses_its_own_creep_coefficients(capsys):
+    code, out, _ = run(["assess", "--profile", WORN, "--conicity-df", "sidf", "--json"], capsys)
+    assert code == 0
+    pair = json.loads(out)
+    code, out, _ = run(["assess", "--profile", WORN, "--conicity-df", "sidf", "--json",
+                        "--creep-coefficients", "preset"], capsys)
+    preset = json.loads(out)
+    # the pair's: Kalker at y = 0 under the preset's W (lbf -> N), f_T = f11, f_L = f22, in lbf
+    p = get_preset("garg-base")
+    g = contact_geometry(load_profile("worn-high-mileage"), load_profile("uic60"), [0.0])
+    pc = pair_creep_coefficients(g, p.W * LBF)
+    said = " ".join(pair["assumptions"])
+    assert f"f_L = {pc.f22 / LBF:g}, f_T = {pc.f11 / LBF:g} lbf" in said
+    assert "creep coefficients of the pair" in said
+    assert "creep coefficients of the pair" not in " ".join(preset["assumptions"])
+    assert "f_L = 400000, f_T = 400000 lbf" in " ".join(preset["assumptions"])
+    assert pair["describing_function"] != preset["describing_function"]
+
+
+def test_assess_set_keeps_its_value(capsys):
+    code, out, _ = run(["assess", "--profile", WORN, "--conicity-df", "sidf", "--json", "--set",
+                        "f_L=3e5"], capsys)
+    said = " ".join(json.loads(out)["assumptions"])
+    assert code == 0 and "f_L = 300000" in said and "f_L from --set" in said
+
+
+def test_assess_two_point_pair_refused_one_line(capsys):
+    code, out, err = run(["assess", "--profile", "wheel=s1002,rail=uic60"], capsys)
+    assert code == 2 and not out and len(err.strip().splitlines()) == 1
+    assert "two-point contact" in err and "--creep-coefficients preset" in err
+
+
+def test_study_pair(capsys):
+    code, out, _ = run(["study", "--profile", WORN, "--vary", "k_y=50000"], capsys)
+    assert code == 0 and "creep coefficients of the pair" in out
