@@ -59,7 +59,7 @@ YOUNGS_MODULUS_RANGE = (1e6, 1.5e12)
 #: Poisson's ratios accepted: Kalker's table covers 0 .. 0.5 (an isotropic solid has at most 0.5).
 POISSON_RANGE = (0.0, 0.5)
 #: Bisection steps on ``log k`` (bracket ``[log 1e-12, 0]``): 2^-64 of 27.6 is far below rounding.
-BISECTION_STEPS = 64
+ECCENTRICITY_BISECTION_STEPS = 64
 #: Smallest semi-axis ratio ``k`` searched (a curvature ratio of ~1e-17 and below).
 MIN_AXIS_RATIO = 1e-12
 
@@ -104,7 +104,7 @@ def _axis_ratio(ratio):
     """``k`` with ``eccentricity_ratio(k) = ratio`` for ``ratio`` in (0, 1], by bisection on ``log k``."""
     lo = np.full(np.shape(ratio), math.log(MIN_AXIS_RATIO))
     hi = np.zeros(np.shape(ratio))
-    for _ in range(BISECTION_STEPS):  # eccentricity_ratio rises with k
+    for _ in range(ECCENTRICITY_BISECTION_STEPS):  # eccentricity_ratio rises with k
         mid = 0.5 * (lo + hi)
         below = eccentricity_ratio(np.exp(mid)) < ratio
         lo = np.where(below, mid, lo)

@@ -452,10 +452,7 @@ class CreepModel:
         NaN for the linear law, which does not use it.
     mu_defaulted : bool
         True when ``mu`` was not given and :data:`DEFAULT_FRICTION_COEFFICIENT` was used.
-    normal_force : float or None
-        The normal load per wheel (force, in the parameters' unit) of the Coulomb limit ``mu N``;
-        None: ``N = W/2`` (:meth:`normal_load`).  A wheel-rail pair sets its own
-        (:meth:`dfhunt.geometry.PairCreepCoefficients.normal_load_in`).
+    normal_force : float or None (normal load per wheel, force, of ``mu N``; None: ``N = W/2``)
     """
 
     law: CreepLaw
@@ -490,9 +487,8 @@ class CreepModel:
         """One sentence for outputs: the law and ``mu`` (and whether ``mu`` was defaulted)."""
         if not self.law.saturates:
             return "linear creep (no Coulomb limit; the friction coefficient is not used)"
-        tail = " (default friction coefficient: none given)" if self.mu_defaulted else ""
-        if self.normal_force is not None:
-            tail += f"; Coulomb limit mu N with the pair's normal load N = {self.normal_force:.6g} per wheel"
+        tail = (" (default friction coefficient: none given)" if self.mu_defaulted else "") + (
+            "" if self.normal_force is None else f"; mu N with the pair's N = {self.normal_force:.6g}")
         return f"creep law {self.law.name}, mu = {self.mu:g}{tail}"
 
     def to_dict(self) -> dict:
