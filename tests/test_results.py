@@ -303,7 +303,29 @@ def _fleet():
         return assess_fleet(paths + [f"{d}/broken.prw"], "uic60", amplitudes=21, workers=1)
 
 
+def _patches():
+    from dfhunt.geometry import contact_patches
+
+    return contact_patches(_contact(), 160e3)
+
+
+def _pair_creep():
+    from dfhunt.geometry import contact_geometry, load_profile, pair_creep_coefficients
+
+    g = contact_geometry(load_profile("worn-high-mileage"), load_profile("uic60"), [0.0])
+    return pair_creep_coefficients(g, 160e3)
+
+
+def _hertz():
+    from dfhunt.contact_mechanics import hertz_contact
+
+    return hertz_contact([1.0, 2.0, -1.0], [3.0, 2.0, 1.0], 1e4)
+
+
 EXAMPLES = {
+    "ContactPatches": _patches,
+    "PairCreepCoefficients": _pair_creep,
+    "HertzContact": _hertz,
     "FleetResult": _fleet,
     "BifurcationFamily": _bifurcation_family,
     "ParameterStudy": _parameter_study,

@@ -99,7 +99,7 @@ class ContactPatches(TabularResult):
     axle_load: float
     youngs_modulus: float
     poisson: float
-    assumptions: tuple = ()
+    assumptions: tuple = field(default=(), repr=False)
     units: Mapping[str, str] = field(default_factory=lambda: dict(PATCH_UNITS))
 
     _columns: ClassVar[tuple[str, ...]] = PATCH_COLUMNS
