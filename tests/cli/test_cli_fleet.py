@@ -34,8 +34,10 @@ def wheels(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def api_rows(wheels):
-    """The rows of the same fleet through the Python API, serially."""
-    return canonical(assess_fleet(wheels, RAIL, amplitudes=int(AMPLITUDES), workers=1).rows())
+    """The rows of the same fleet through the Python API, serially (with the CLI's default
+    ``--creep-coefficients pair``; the Python default is ``'preset'``, today's rows)."""
+    return canonical(assess_fleet(wheels, RAIL, amplitudes=int(AMPLITUDES), workers=1,
+                                  creep_coefficients="pair").rows())
 
 
 def test_synth_writes_profiles_and_refuses_to_overwrite(wheels, capsys):

@@ -22,6 +22,7 @@ import sys
 import time
 
 from . import CLIError
+from ._pair_creep import add_creep_coefficients_option
 
 #: Seconds between two plain progress lines when stderr is not a terminal.
 PLAIN_PROGRESS_INTERVAL = 5.0
@@ -70,6 +71,7 @@ def register(subparsers) -> None:
     p.add_argument("--force", action="store_true", help="replace an existing results or plot file")
     p.add_argument("--plot", metavar="FILE", help="histograms of conicity_3mm and lowest_speed (PNG, ...)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    add_creep_coefficients_option(p)
     # not an option of fleet: taken only to refuse it with the reason (otherwise its value
     # would be read as the sub-command and refused as "invalid choice" of {synth})
     p.add_argument("--creep", default=None, help=argparse.SUPPRESS)
@@ -136,7 +138,7 @@ def run(args) -> int:
             overrides=overrides_from_args(args), conicity_df=args.conicity_df,
             amplitudes=_amplitudes(args.amplitudes), workers=args.workers,
             scheduler=args.scheduler, resume=args.resume, retry_failed=not args.keep_failed,
-            overwrite=args.force, progress=bar)
+            overwrite=args.force, progress=bar, creep_coefficients=args.creep_coefficients)
     except ImportError as exc:
         raise CLIError(str(exc)) from None
     except KeyboardInterrupt:

@@ -154,7 +154,8 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
                  conicity_df: str = "sidf", amplitudes=None, setup=None, client=None,
                  workers: int | None = None, scheduler: str | None = None, resume: bool = False,
                  retry_failed: bool = True, overwrite: bool = False,
-                 progress: Callable | None = None, rail_name=None, **kwargs) -> FleetResult:
+                 progress: Callable | None = None, rail_name=None, creep_coefficients: str = "preset",
+                 **kwargs) -> FleetResult:
     """Assess every wheel profile against ``rail``: one row per profile, in parallel, resumable.
 
     Parameters
@@ -196,6 +197,10 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
         is ``out``.  Its ``ok`` rows are kept (not recomputed), its ``failed`` rows computed
         again (see ``retry_failed``), the profiles it has no row for computed; the results
         hold each profile once, with its latest row.
+    creep_coefficients : {'preset', 'pair'}, default 'preset'
+        ``'pair'``: each wheel's own Kalker creep coefficients at ``y = 0`` (``f_T = f11``,
+        ``f_L = f22``; :class:`FleetSettings`); the columns ``f11``, ``f22``, ``a``, ``b``,
+        ``normal_load`` hold them either way (``dfhunt fleet`` defaults to ``'pair'``).
     retry_failed : bool, default True
         With ``resume``: compute the earlier run's ``failed`` rows again (after fixing a file
         or the cause).  ``False`` keeps them as they are, reasons included.
@@ -242,7 +247,8 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     if rail_name is None:
         rail_name = (os.fspath(rail) if isinstance(rail, (str, os.PathLike))
                      else rail_profile.source or rail_profile.name)
-    settings = fleet_settings(rail_name, params, overrides, conicity_df, amplitudes, setup)
+    settings = fleet_settings(rail_name, params, overrides, conicity_df, amplitudes, setup,
+                              creep_coefficients)
     paths = expand_wheel_paths(wheels)
     header = {"dfhunt_version": __version__, "settings": settings.to_dict()}
     if not resume and not retry_failed:

@@ -46,7 +46,9 @@ CONTACT_Y_MM = (-12.0, 12.0, 0.1)
 #: Columns of a row, in order.
 COLUMNS = ("profile", "status", "reason", "conicity_3mm", "hopf_speed", "hopf_kind",
            "fold_speed", "fold_amplitude", "fold_at", "lowest_speed", "lowest_speed_amplitude",
-           "lowest_speed_at", "max_amplitude")
+           "lowest_speed_at", "max_amplitude", "f11", "f22", "a", "b", "normal_load")
+#: The columns of the pair's contact at y = 0 (per wheel; dfhunt.geometry.pair_creep_coefficients).
+PATCH_FIELDS = ("f11", "f22", "a", "b", "normal_load")
 #: The columns holding text (the others are float64).
 STRING_COLUMNS = ("profile", "status", "reason", "hopf_kind", "fold_at", "lowest_speed_at")
 
@@ -72,6 +74,11 @@ class FleetSettings:
         preset's length unit starting at 0.
     setup : ContactSetup
         Contact set-up (mm).
+    creep_coefficients : {'pair', 'preset'}
+        ``'pair'``: each wheel's own Kalker coefficients at ``y = 0`` replace ``f_L``, ``f_T``
+        (:func:`dfhunt.geometry.pair_creep_coefficients`; unless ``overrides`` name them; a
+        wheel whose centred contact has no Hertz patch gives a ``failed`` row); ``'preset'``:
+        the parameters' (the columns ``f11`` ... ``normal_load`` are filled either way).
     """
 
     rail: str
@@ -80,6 +87,7 @@ class FleetSettings:
     conicity_df: str = "sidf"
     amplitudes: object = None
     setup: object = None
+    creep_coefficients: str = "preset"
 
     def model(self):
         """The :class:`WheelsetParameters` a profile is assessed with: ``r0`` and ``l`` of the
@@ -106,7 +114,7 @@ class FleetSettings:
             "amplitudes": (self.amplitudes if not isinstance(self.amplitudes, tuple)
                            else list(self.amplitudes)),
             "setup": self.setup.to_dict(), "contact_y_mm": list(CONTACT_Y_MM),
-            "r0_used": m.r0, "l_used": m.l,
+            "r0_used": m.r0, "l_used": m.l, "creep_coefficients": self.creep_coefficients,
             "method": "dfhunt.studies.assess (describing function, closed form) on the contact table",
         }
 
@@ -117,11 +125,11 @@ class FleetSettings:
         return {"profile": "", "status": "", "reason": "", "conicity_3mm": "",
                 "hopf_speed": speed, "hopf_kind": "", "fold_speed": speed, "fold_amplitude": L,
                 "fold_at": "", "lowest_speed": speed, "lowest_speed_amplitude": L, "lowest_speed_at": "",
-                "max_amplitude": L}
+                "max_amplitude": L, "f11": "N", "f22": "N", "a": "mm", "b": "mm", "normal_load": "N"}
 
 
 def fleet_settings(rail, params="garg-base", overrides=None, conicity_df: str = "sidf",
-                   amplitudes=None, setup=None) -> FleetSettings:
+                   amplitudes=None, setup=None, creep_coefficients: str = "preset") -> FleetSettings:
     """Validated :class:`FleetSettings` (the arguments as in :func:`~dfhunt.studies.assess_fleet`).
 
     Raises
@@ -145,6 +153,9 @@ def fleet_settings(rail, params="garg-base", overrides=None, conicity_df: str = 
                          f"{', '.join(WheelsetParameters.DIMENSIONS)}.")
     params.replace(**ov)  # validates the values
     check_choice(conicity_df, CONICITY_DFS, "conicity_df")
+    from ..geometry import CREEP_COEFFICIENT_SOURCES
+
+    check_choice(creep_coefficients, CREEP_COEFFICIENT_SOURCES, "creep_coefficients")
     setup = EN15302_SETUP if setup is None else setup
     if not isinstance(setup, ContactSetup):
         raise ValueError(f"`setup` must be a ContactSetup; got {type(setup).__name__}.")
@@ -162,7 +173,7 @@ def fleet_settings(rail, params="garg-base", overrides=None, conicity_df: str = 
                     f"amplitudes starting at 0 (the Hopf point); got {amplitudes!r}.")
             amplitudes = tuple(float(v) for v in a)
     return FleetSettings(str(rail), params, tuple(sorted((k, float(v)) for k, v in ov.items())),
-                         conicity_df, amplitudes, setup)
+                         conicity_df, amplitudes, setup, creep_coefficients)
 
 
 def blank_row(path) -> dict:
@@ -208,7 +219,7 @@ def assess_profile(path, rail, settings: FleetSettings) -> dict:
         lo, hi, step = CONTACT_Y_MM
         y = np.round(lo + step * np.arange(int(round((hi - lo) / step)) + 1), 10)
         contact = contact_geometry(wheel, rail, y, setup=settings.setup)
-        params = settings.model()
+        params = _with_pair_creep(contact, settings, row)
         profile = contact.to_profile().to_length_unit(params.units.length)
         a = assess(params, profile, conicity_df=settings.conicity_df,
                    amplitudes=settings.amplitude_grid(profile))
@@ -233,3 +244,18 @@ def assess_profile(path, rail, settings: FleetSettings) -> dict:
     return row
 
 
+
+
+def _with_pair_creep(contact, settings: FleetSettings, row: dict):
+    """The row's parameters: the settings' model, with the pair's creep coefficients under
+    ``creep_coefficients='pair'``; fills the row's :data:`PATCH_FIELDS` either way."""
+    from ..geometry import pair_creep_coefficients
+
+    params = settings.model()
+    pc = pair_creep_coefficients(contact, float(params.W) * params.units.factor_to_si({"force": 1}))
+    row.update({k: getattr(pc, k) for k in PATCH_FIELDS})
+    if settings.creep_coefficients == "preset":
+        return params
+    pair, _ = pc.to_params(params)  # raises without a Hertz patch at y = 0: a failed row
+    kept = {k: v for k, v in settings.overrides if k in ("f_L", "f_T")}
+    return pair.replace(**kept) if kept else pair

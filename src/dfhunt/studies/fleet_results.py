@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import json
 import os
 from dataclasses import dataclass, field
@@ -11,7 +12,7 @@ from typing import ClassVar, Mapping
 import numpy as np
 
 from ..results import TabularResult
-from .fleet_profile import COLUMNS, STRING_COLUMNS
+from .fleet_profile import COLUMNS, PATCH_FIELDS, STRING_COLUMNS
 
 __all__ = ["FleetResult", "read_fleet_results", "import_optional", "result_suffix",
            "RESULT_SUFFIXES", "FLEET_EXTRA"]
@@ -51,6 +52,13 @@ class FleetResult(TabularResult):
     fold_at, lowest_speed_at : ndarray of str
         Where the highest and the lowest speed with a cycle are: ``'hopf'``, ``'fold'`` or
         ``'validity limit'`` (``'none'`` without any cycle).
+    f11, f22 : ndarray
+        Kalker's longitudinal and lateral creep coefficients of the wheel at ``y = 0`` (N, per
+        wheel; :func:`dfhunt.geometry.pair_creep_coefficients`); NaN without a Hertz patch there.
+    a, b : ndarray
+        Its contact ellipse's semi-axes (mm), ``a`` along the rolling direction.
+    normal_load : ndarray
+        Its normal load per wheel (N).  (Files written before these columns read back NaN.)
     settings : dict
         :meth:`FleetSettings.to_dict` of the run.
     dfhunt_version : str
@@ -78,6 +86,11 @@ class FleetResult(TabularResult):
     lowest_speed_amplitude: np.ndarray
     lowest_speed_at: np.ndarray
     max_amplitude: np.ndarray
+    f11: np.ndarray
+    f22: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+    normal_load: np.ndarray
     settings: dict = field(default_factory=dict, repr=False)
     dfhunt_version: str = ""
     units: Mapping[str, str] = field(default_factory=dict)
@@ -95,8 +108,9 @@ class FleetResult(TabularResult):
         for c in COLUMNS:
             if c in STRING_COLUMNS:
                 cols[c] = np.array([str(r[c]) for r in rows], dtype=object)
-            else:
-                cols[c] = np.array([float(r[c]) for r in rows], dtype=float)
+            else:  # rows of an earlier version lack the contact-patch columns: NaN
+                cols[c] = np.array([float(r.get(c, math.nan) if c in PATCH_FIELDS else r[c])
+                                    for r in rows], dtype=float)
         return cls(**cols, settings=dict(settings), dfhunt_version=dfhunt_version, units=dict(units),
                    retried=tuple(str(p) for p in retried),
                    kept_failed=tuple(str(p) for p in kept_failed))
@@ -297,7 +311,7 @@ def read_fleet_results(path) -> FleetResult:
         reader = csv.DictReader(body)
         names = list(reader.fieldnames or ())
         rows = list(reader)
-    missing = [c for c in COLUMNS if c not in names]  # checked on the header, rows or none
+    missing = [c for c in COLUMNS if c not in names and c not in PATCH_FIELDS]  # header, rows or none
     if missing:
         shown = ", ".join(missing[:3]) + (f" and {len(missing) - 3} more" if len(missing) > 3 else "")
         raise ValueError(f"{str(path)!r} is not a dfhunt fleet results file: it lacks the "
