@@ -125,3 +125,18 @@ def test_table_protocol(worn):
     d = p.to_dict()
     assert d["axle_load"] == 1e5 and "assumptions" in d and d["units"]["p0_left"] == "MPa"
     assert "ContactPatches" in repr(p)
+
+
+def test_docs_table_quotes_the_patches():
+    """docs/geometry.md's table of patches (160 kN, steel) is the code's, row by row."""
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[2] / "docs" / "geometry.md").read_text()
+    rail = load_profile("uic60")
+    for wheel, y, label in (("s1002", -1.0, "S1002/UIC60, −1 mm"), ("s1002", 1.0, "S1002/UIC60, +1 mm"),
+                            ("worn-high-mileage", 0.0, "worn wheel/UIC60, 0")):
+        r = contact_patches(contact_geometry(load_profile(wheel), rail, [y]), 160e3).at(y)
+        row = (f"| {label} | " + f"{round(r['normal_load_right']):,}".replace(",", " ") + " | "
+               + f"{r['a_right']:.2f} × {r['b_right']:.2f} | {r['p0_right']:.0f} | "
+               f"{r['f11_right'] / 1e6:.2f} | {r['f22_right'] / 1e6:.2f} |")
+        assert row in text, row
