@@ -97,3 +97,13 @@ def test_bad_input(kw, msg):
     args = {"A": 1.0, "B": 1.0, "normal_load": 1e3, **kw}
     with pytest.raises(ValueError, match=msg):
         hertz_contact(**args)
+
+
+@pytest.mark.parametrize("eps", [1e-14, 1e-10, 1e-6, 1e-4])
+def test_near_circle_first_order(eps):
+    # A = (1 - eps) B: by hand, m = e^2 ~ 4 eps / 3, k ~ 1 - 2 eps / 3, c ~ 1 + eps / 6, so the
+    # semi-axes move by a/a0 - 1 ~ eps / 2 (along the smaller curvature) and b/a0 - 1 ~ -eps / 6
+    h = hertz_contact([1.0 - eps, 1.0], [1.0, 1.0], 1e4, E, NU)
+    a0 = h.a[1]
+    assert h.a[0] / a0 - 1 == pytest.approx(eps / 2, rel=1e-3)
+    assert h.b[0] / a0 - 1 == pytest.approx(-eps / 6, rel=1e-3)

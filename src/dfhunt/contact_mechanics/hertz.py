@@ -60,6 +60,8 @@ YOUNGS_MODULUS_RANGE = (1e6, 1.5e12)
 POISSON_RANGE = (0.0, 0.5)
 #: Bisection steps on ``log k`` (bracket ``[log 1e-12, 0]``): 2^-64 of 27.6 is far below rounding.
 ECCENTRICITY_BISECTION_STEPS = 64
+#: Below this squared eccentricity the eccentricity equation uses its series (no cancellation).
+SERIES_BELOW = 1e-4
 #: Smallest semi-axis ratio ``k`` searched (a curvature ratio of ~1e-17 and below).
 MIN_AXIS_RATIO = 1e-12
 
@@ -97,7 +99,10 @@ def eccentricity_ratio(k):
     K, E = ellipk(m), ellipe(m)
     with np.errstate(invalid="ignore", divide="ignore"):
         r = k * k * (K - E) / (E - k * k * K)
-    return np.where(m <= 0.0, 1.0, r)
+    # near the circle K - E and E - k^2 K cancel (relative error ~ 1e-16 / m): their series,
+    # (pi/2) (m/2 + 3 m^2/16 + ...) and (pi/2) (m/2 + m^2/16 + ...), truncated at O(m^3) < 1e-12
+    near = (1.0 - m) * (0.5 + m * (3.0 / 16.0 + m * 15.0 / 128.0)) / (0.5 + m * (1.0 / 16.0 + m * 3.0 / 128.0))
+    return np.where(m <= 0.0, 1.0, np.where(m < SERIES_BELOW, near, r))
 
 
 def _axis_ratio(ratio):
