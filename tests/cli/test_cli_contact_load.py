@@ -110,3 +110,19 @@ def test_assess_two_point_pair_refused_one_line(capsys):
 def test_study_pair(capsys):
     code, out, _ = run(["study", "--profile", WORN, "--vary", "k_y=50000"], capsys)
     assert code == 0 and "creep coefficients of the pair" in out
+
+
+def test_fleet_rows_carry_the_patch_either_way(tmp_path):
+    from dfhunt.studies import assess_fleet, synthetic_fleet
+
+    paths = synthetic_fleet(1, 3, tmp_path)
+    pre = assess_fleet(paths, "uic60", amplitudes=21, workers=1).rows()[0]
+    own = assess_fleet(paths, "uic60", amplitudes=21, workers=1, creep_coefficients="pair").rows()[0]
+    for k in ("f11", "f22", "a", "b", "normal_load"):
+        assert pre[k] == own[k] and pre[k] > 0
+    g = contact_geometry(load_profile(paths[0]), load_profile("uic60"), [0.0])
+    pc = pair_creep_coefficients(g, get_preset("garg-base").W * LBF)
+    assert own["f11"] == pytest.approx(pc.f11, rel=1e-12) and own["a"] == pytest.approx(pc.a, rel=1e-12)
+    assert own["hopf_speed"] != pre["hopf_speed"]
+    with pytest.raises(ValueError, match="creep_coefficients"):
+        assess_fleet(paths, "uic60", workers=1, creep_coefficients="kalker")
