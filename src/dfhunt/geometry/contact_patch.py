@@ -340,7 +340,16 @@ def pair_creep_coefficients(contact, axle_load: float, youngs_modulus: float | N
     >>> pc.valid, 1e7 < pc.f11 < 1.5e7
     (True, True)
     """
-    p = contact_patches(contact, axle_load, youngs_modulus, poisson)
+    import dataclasses
+
+    i = np.flatnonzero(np.isclose(np.asarray(contact.y, dtype=float), 0.0, rtol=0.0, atol=1e-9))
+    if i.size == 0:
+        raise ValueError("`contact` has no row at y = 0 (mm): compute the contact there, e.g. "
+                         "contact_geometry(wheel, rail, [0.0]).")
+    centre = dataclasses.replace(contact, **{  # the one row, so the patch costs one row
+        f.name: getattr(contact, f.name)[int(i[0]):int(i[0]) + 1] for f in dataclasses.fields(contact)
+        if isinstance(getattr(contact, f.name), np.ndarray)})
+    p = contact_patches(centre, axle_load, youngs_modulus, poisson)
     row = p.at(0.0)
 
     def mean(q):
