@@ -30,8 +30,9 @@ CONTACT program of E. A. H. Vollebregt, Apache-2.0), evaluated by the rule CONTA
 
 The asymptotes and the table's first column do not meet exactly (CONTACT switches at
 ``g = 0.101``; here at the node ``g = 0.1``, so that the table is reproduced at every node): at
-``nu = 0.28`` the coefficients jump by a few per cent there (measured in
-``tests/contact_mechanics/test_kalker.py``).
+``nu = 0.28`` the coefficients jump there by -0.4, -2.1, -5.3 % (``a < b``) and -3.7, -2.3, -0.0 %
+(``a > b``) for ``C11, C22, C23``; at most 6 % over ``nu = 0 .. 0.5``
+(``tests/contact_mechanics/test_kalker.py`` bounds them by 8 %).
 """
 
 from __future__ import annotations
