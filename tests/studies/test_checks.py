@@ -147,7 +147,7 @@ def test_grid_refusal_names_both_values(base, wheel):
 
 
 def _shifted(real, factor):
-    def check(params, profile, lateral_blocks=()):
+    def check(params, profile=None, lateral_blocks=()):  # a HuntingModel alone, or params, profile
         out = real(params, profile, lateral_blocks)
         return dict(out, critical_speed=np.asarray(out["critical_speed"]) * factor)
     return check

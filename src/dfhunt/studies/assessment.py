@@ -46,7 +46,9 @@ import numpy as np
 from .._validation import check_kwargs
 from ..results import Result, describe_blocks, to_jsonable
 from ..units import LENGTH_UNITS, length_factor
-from ..wheelset import WheelsetParameters, bifurcation_diagram, bifurcation_family, creep_model, get_conicity_df
+from ..wheelset import WheelsetParameters, get_conicity_df
+from ..wheelset.bifurcation import model_diagram
+from ..wheelset.model import HuntingModel, as_hunting_model
 from ..wheelset.creep import describe_creep
 from .checks import hopf_check, linear_routes_check
 from .parameter_studies import BALANCE_END_AT, ROW_KEYS, diagram_row
@@ -112,8 +114,10 @@ class StabilityAssessment(Result):
         What the answer assumes, in words.
     diagrams : Mapping[str, BifurcationDiagram]
         The diagrams (params' ``k_track``): closed form with linear creep, harmonic
-        balance with saturated creep.
-    params, profile, lateral_blocks
+        balance with saturated creep (:func:`~dfhunt.wheelset.bifurcation.model_diagram`).
+    model : HuntingModel
+        What was assessed (:class:`~dfhunt.wheelset.model.HuntingModel`); ``params``,
+        ``profile``, ``lateral_blocks`` and ``creep`` are its fields (properties).
     exact_result : ExactSpeeds or None
         With the branch and the fold orbit.
     units : Mapping[str, str]
@@ -121,8 +125,8 @@ class StabilityAssessment(Result):
         What was cross-checked before the numbers were reported
         (:func:`~dfhunt.studies.checks.hopf_check`): the linear routes' relative spread and the
         Hopf speed's relative difference from the eigenvalue route (1), with their tolerances.
-    creep : CreepModel or None
-        Creep law and friction coefficient (None: linear creep, the report's model);
+    creep : CreepModel
+        Creep law and friction coefficient of the model (linear creep: the report's model);
         ``to_dict()["creep"]`` is :func:`~dfhunt.wheelset.creep.describe_creep` of it.
     """
 
@@ -134,13 +138,30 @@ class StabilityAssessment(Result):
     geometry: Mapping[str, object] = field(repr=False)
     assumptions: tuple = field(repr=False)
     diagrams: Mapping[str, object] = field(repr=False)
-    params: WheelsetParameters = field(repr=False)
-    profile: object = field(repr=False)
-    lateral_blocks: tuple = field(default=(), repr=False)
+    model: HuntingModel = field(repr=False)
     exact_result: object = field(default=None, repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
     checks: Mapping[str, dict] = field(default_factory=dict, repr=False)
-    creep: object = field(default=None, repr=False)
+
+    @property
+    def params(self) -> WheelsetParameters:
+        """The wheelset's parameters (the model's)."""
+        return self.model.params
+
+    @property
+    def profile(self):
+        """The profile (the model's)."""
+        return self.model.profile
+
+    @property
+    def lateral_blocks(self) -> tuple:
+        """The extra lateral blocks (the model's)."""
+        return self.model.lateral_blocks
+
+    @property
+    def creep(self):
+        """The creep model (the model's :class:`~dfhunt.wheelset.creep.CreepModel`)."""
+        return self.model.creep
 
     def columns(self) -> dict:
         """The table: one row per source (each conicity DF, then the exact orbits), the keys of
@@ -204,9 +225,8 @@ class StabilityAssessment(Result):
             text, width, initial_indent=indent, subsequent_indent=more)
         out = [f"Stability assessment: {self.params.name or 'custom wheelset'} on {name} "
                f"(profile valid for |y| <= {self.geometry['max_amplitude']:g} {L})", ""]
-        model = creep_model(self.creep)
-        if not model.is_linear:
-            out[1:1] = [wrap(f"{model.note}: describing functions by the harmonic balance", "", "  ")]
+        if not self.creep.is_linear:
+            out[1:1] = [wrap(f"{self.creep.note}: describing functions by the harmonic balance", "", "  ")]
         kmh = _KMH.get(u)
         in_kmh = lambda v: f" ({v * kmh:.1f} km/h)" if kmh and math.isfinite(v) else ""  # noqa: E731
         if self.hopf_note:
@@ -296,16 +316,6 @@ def params_for_contact(params: WheelsetParameters, setup) -> WheelsetParameters:
     return params.replace(r0=r0, l=l)
 
 
-def _diagram(params, profile, conicity_df, amplitudes, blocks, creep):
-    """The bifurcation diagram of one conicity DF: closed form with linear creep (today's
-    route), harmonic balance with saturated creep."""
-    if creep.is_linear:
-        return bifurcation_family(params, profile, conicity_df=conicity_df, amplitudes=amplitudes,
-                                  lateral_blocks=blocks).member(())
-    return bifurcation_diagram(params, profile, conicity_df=conicity_df, amplitudes=amplitudes,
-                               lateral_blocks=blocks, creep=creep)
-
-
 def _equivalent_conicity(profile, params):
     """EN 15302 equivalent conicity at 3 mm of the profile's ``Delta_r``, or None with a reason."""
     from ..geometry.conicity import DeltaRTable, equivalent_conicity
@@ -333,18 +343,20 @@ def _equivalent_conicity(profile, params):
     return float(r.conicity[0]), ""
 
 
-def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"),
+def assess(params, profile=None, *, conicity_df=("report", "sidf"),
            exact: bool = False, amplitudes=None, lateral_blocks=(), assumptions=(),
            progress=None, creep=None, progress_df=None, **kwargs) -> StabilityAssessment:
     """The stability assessment of a wheelset on a profile (module docstring).
 
     Parameters
     ----------
-    params : WheelsetParameters
-        A single wheelset; its ``r0`` and ``l`` are those of the profile's wheelset
-        (see :func:`params_for_contact` for a contact computation).
+    params : HuntingModel or WheelsetParameters
+        The model of a single wheelset (:class:`~dfhunt.wheelset.model.HuntingModel`), or its
+        parameters, which build it with ``profile``, ``lateral_blocks`` and ``creep``; its
+        ``r0`` and ``l`` are those of the profile's wheelset (see :func:`params_for_contact`
+        for a contact computation).
     profile : PolynomialProfile or any object of the profile protocol
-        In the length unit of ``params``, with a finite validity interval.
+        In the length unit of ``params``, with a finite validity interval (not with a model).
     conicity_df : str, ConicityDF or a sequence of them, default ('report', 'sidf')
         The conicity describing functions reported
         (:func:`~dfhunt.wheelset.report_df.get_conicity_df`).
@@ -385,6 +397,8 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
     [103.27, 86.84]
     """
     check_kwargs(kwargs, "assess")
+    model = as_hunting_model(params, profile, lateral_blocks=lateral_blocks, creep=creep, what="assess")
+    params, profile, blocks, creep = model.params, model.profile, model.lateral_blocks, model.creep
     if params.is_family:
         raise ValueError(
             f"assess() takes one wheelset; this parameter set is a family varying "
@@ -396,26 +410,21 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
     if not dfs:
         raise ValueError("`conicity_df` is empty; name at least one conicity describing function.")
     variants = tuple(d.name for d in dfs)
-    ymax = float(profile.max_amplitude)
-    if not math.isfinite(ymax):
-        raise ValueError(
-            "the assessment needs the profile's validity interval (the lowest speed is defined "
-            "inside it); give the profile a validity (CLI: --max-amplitude)."
-        )
-    blocks = tuple(lateral_blocks)
-    linear = linear_routes_check(params, profile, blocks)  # refuses ill-conditioned parameters
+    ymax = model.require_validity("the assessment needs the profile's validity interval (the lowest "
+                                  "speed is defined inside it)")
+    linear = linear_routes_check(model)  # refuses ill-conditioned parameters (once per model)
     L, T = params.units.length, params.units.time
-    creep = creep_model(creep)
-    def diagram(p, d, what=""):  # _diagram, announced to progress_df before and after
+
+    def diagram(m, d, what=""):  # model_diagram, announced to progress_df before and after
         if progress_df is not None:
             progress_df(d.name + what, None)
         start = time.perf_counter()
-        out = _diagram(p, profile, d, amplitudes, blocks, creep)
+        out = model_diagram(m.with_conicity_df(d), amplitudes)
         if progress_df is not None:
             progress_df(d.name + what, time.perf_counter() - start)
         return out
 
-    diagrams = {d.name: diagram(params, d) for d in dfs}
+    diagrams = {d.name: diagram(model, d) for d in dfs}
     rows = {v: diagram_row(d) for v, d in diagrams.items()}
     first = diagrams[variants[0]]
     every = [hopf_check(linear, d.hopf_speed, params) for d in diagrams.values()]  # one per variant
@@ -428,14 +437,13 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
     if exact:
         from .exact import exact_speeds
 
-        rigid = params if math.isinf(params.k_track) else params.replace(k_track=math.inf)
+        rigid = model.rigid_track()
         # the describing functions on the rigid track of the exact orbits (the same diagrams
-        # when params already has k_track = inf)
-        rigid_diagrams = {d.name: diagrams[d.name] if rigid is params
+        # when the model already has k_track = inf)
+        rigid_diagrams = {d.name: diagrams[d.name] if rigid is model
                           else diagram(rigid, d, " (rigid track)") for d in dfs}
         guide = rigid_diagrams.get("sidf") if not creep.is_linear and amplitudes is None else None
-        exact_result = exact_speeds(params, profile, lateral_blocks=blocks, progress=progress,
-                                    creep=creep, diagram=guide)
+        exact_result = exact_speeds(model, progress=progress, diagram=guide)
         exact_row = {k: getattr(exact_result, k) for k in ROW_KEYS}
         errors = {}
         for d in dfs:
@@ -487,7 +495,6 @@ def assess(params: WheelsetParameters, profile, *, conicity_df=("report", "sidf"
     return StabilityAssessment(
         hopf_speed=float(first.hopf_speed), hopf_frequency=float(first.hopf_frequency),
         hopf_kind=hopf_kind, describing_function=rows, exact=exact_row, geometry=geometry,
-        assumptions=tuple(said), diagrams=diagrams, params=params, profile=profile,
-        lateral_blocks=blocks, exact_result=exact_result, units=units, checks=checks,
-        creep=creep,
+        assumptions=tuple(said), diagrams=diagrams, model=model, exact_result=exact_result,
+        units=units, checks=checks,
     )

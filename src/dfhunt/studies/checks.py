@@ -32,6 +32,7 @@ from ..wheelset.linear import (
     member_label,
     profile_linearisation,
 )
+from ..wheelset.model import HuntingModel
 
 __all__ = ["HOPF_LINEAR_RTOL", "linear_routes_check", "hopf_check"]
 
@@ -45,15 +46,18 @@ __all__ = ["HOPF_LINEAR_RTOL", "linear_routes_check", "hopf_check"]
 HOPF_LINEAR_RTOL = 1e-6
 
 
-def linear_routes_check(params, profile, lateral_blocks=()) -> dict:
+def linear_routes_check(params, profile=None, lateral_blocks=()) -> dict:
     """The profile-linearised critical speed by every linear route, refused unless they agree.
 
     Parameters
     ----------
-    params : WheelsetParameters
-        One wheelset or a family (with its ``k_track``).
+    params : HuntingModel or WheelsetParameters
+        One wheelset or a family (with its ``k_track``).  A
+        :class:`~dfhunt.wheelset.model.HuntingModel` is checked once: the result is kept on the
+        model (:meth:`~dfhunt.wheelset.model.HuntingModel.cached`), so the CLI's check before its
+        progress lines and the analysis's own are one computation.
     profile : profile protocol object
-        In the length unit of ``params``.
+        In the length unit of ``params`` (not with a model).
     lateral_blocks : sequence, default ()
         Linearised at zero amplitude (:func:`~dfhunt.wheelset.linear.profile_linearisation`).
 
@@ -79,6 +83,13 @@ def linear_routes_check(params, profile, lateral_blocks=()) -> dict:
     >>> round(c["critical_speed"], 3), c["relative_spread"] < 1e-12
     (181.124, True)
     """
+    if isinstance(params, HuntingModel):
+        if profile is not None or tuple(lateral_blocks):
+            raise ValueError("linear_routes_check(): pass a HuntingModel alone (it holds the profile "
+                             "and the lateral blocks).")
+        m = params
+        return dict(m.cached("linear_routes_check",
+                             lambda: linear_routes_check(m.params, m.profile, m.lateral_blocks)))
     blocks = tuple(lateral_blocks)
     out = {"model": "profile-linearised", "routes": list(LINEAR_METHODS), "rtol": LINEAR_ROUTES_RTOL}
     alpha, _, _ = profile_linearisation(params, profile, blocks)

@@ -39,15 +39,9 @@ import numpy as np
 
 from .._validation import check_kwargs
 from ..results import RecordResult
-from ..wheelset import (
-    WheelsetEquations,
-    WheelsetParameters,
-    bifurcation_diagram,
-    bifurcation_family,
-    creep_model,
-    fold_orbit,
-    orbit_branch,
-)
+from ..wheelset import fold_orbit, orbit_branch
+from ..wheelset.bifurcation import model_diagram
+from ..wheelset.model import as_hunting_model
 from ..wheelset.creep import describe_creep
 
 __all__ = ["ExactSpeeds", "exact_speeds", "exact_fold", "rigid_df_diagram", "FOLD_WINDOW", "VALIDITY_MARGIN",
@@ -62,10 +56,6 @@ FOLD_START = 0.995
 VALIDITY_MARGIN = 1e-7
 #: Speed range of the whole branch, as multiples of (the lowest, the highest) DF speed.
 BRANCH_SPEED_RANGE = (0.5, 1.05)
-
-
-def _rigid(params: WheelsetParameters) -> WheelsetParameters:
-    return params if math.isinf(params.k_track) else params.replace(k_track=math.inf)
 
 
 @dataclass(frozen=True, repr=False)
@@ -131,24 +121,20 @@ class ExactSpeeds(RecordResult):
         return d
 
 
-def rigid_df_diagram(params, profile, lateral_blocks=(), conicity_df="sidf", creep=None, amplitudes=None):
+def rigid_df_diagram(params, profile=None, lateral_blocks=(), conicity_df="sidf", creep=None, amplitudes=None):
     """The describing-function diagram that guides the exact orbits (``k_track = inf``).
 
-    Linear creep: the closed form (one member of
-    :func:`~dfhunt.wheelset.family_diagrams.bifurcation_family`); saturated creep: the
-    harmonic balance of the same creep model
-    (:func:`~dfhunt.wheelset.bifurcation.bifurcation_diagram` with ``creep=``).
+    ``params`` is a :class:`~dfhunt.wheelset.model.HuntingModel` (or parameters that build one
+    with ``profile``, ``lateral_blocks`` and ``creep``); the diagram is
+    :func:`~dfhunt.wheelset.bifurcation.model_diagram` of its rigid track (the closed form with
+    linear creep, the harmonic balance of the same creep model with saturation).
     """
-    creep = creep_model(creep)
-    p = _rigid(params)
-    if creep.is_linear:
-        return bifurcation_family(p, profile, conicity_df=conicity_df, amplitudes=amplitudes,
-                                  lateral_blocks=lateral_blocks).member(())
-    return bifurcation_diagram(p, profile, conicity_df=conicity_df, amplitudes=amplitudes,
-                               lateral_blocks=lateral_blocks, creep=creep)
+    model = as_hunting_model(params, profile, lateral_blocks=lateral_blocks, creep=creep,
+                             conicity_df=conicity_df, what="rigid_df_diagram")
+    return model_diagram(model.rigid_track(), amplitudes)
 
 
-def exact_fold(params: WheelsetParameters, profile, *, lateral_blocks=(), diagram=None,
+def exact_fold(params, profile=None, *, lateral_blocks=(), diagram=None,
                progress: Callable | None = None, creep=None, **kwargs):
     """The exact fold orbit (highest speed with a cycle) from a short branch around the DF fold.
 
@@ -159,10 +145,11 @@ def exact_fold(params: WheelsetParameters, profile, *, lateral_blocks=(), diagra
 
     Parameters
     ----------
-    params : WheelsetParameters
-        ``k_track`` is replaced by ``inf``.
+    params : HuntingModel or WheelsetParameters
+        The model (or parameters that build one with ``profile``, ``lateral_blocks`` and
+        ``creep``); its rigid track (``k_track = inf``) is used.
     profile, lateral_blocks
-        As in :func:`~dfhunt.wheelset.orbits.orbit_branch`.
+        As in :func:`~dfhunt.wheelset.orbits.orbit_branch` (not with a model).
     diagram : BifurcationDiagram, optional
         The rigid-track ``'sidf'`` diagram (:func:`rigid_df_diagram`, computed if omitted).
     progress : callable, optional
@@ -182,10 +169,9 @@ def exact_fold(params: WheelsetParameters, profile, *, lateral_blocks=(), diagra
         If the describing function has no fold (no interior maximum of ``V(Y)``).
     """
     check_kwargs(kwargs, "exact_fold")
-    p = _rigid(params)
-    blocks = tuple(lateral_blocks)
-    creep = creep_model(creep)
-    d = rigid_df_diagram(p, profile, blocks, creep=creep) if diagram is None else diagram
+    model = as_hunting_model(params, profile, lateral_blocks=lateral_blocks, creep=creep,
+                             what="exact_fold").rigid_track()
+    d = rigid_df_diagram(model) if diagram is None else diagram
     maxima = [f for f in d.folds if f.kind == "maximum"]
     if not maxima:
         raise ValueError(
@@ -195,9 +181,9 @@ def exact_fold(params: WheelsetParameters, profile, *, lateral_blocks=(), diagra
     f = max(maxima, key=lambda m: m.speed)
     V1 = FOLD_START * f.speed
     start = _cycle_on_side(d, V1, f.amplitude, above=True)
-    br = orbit_branch(p, profile, (FOLD_WINDOW[0] * f.speed, FOLD_WINDOW[1] * f.speed), start=start,
-                      start_speed=V1, lateral_blocks=blocks, progress=progress, creep=creep)
-    return fold_orbit(p, profile, br, lateral_blocks=blocks, creep=creep)
+    br = orbit_branch(model, speed_range=(FOLD_WINDOW[0] * f.speed, FOLD_WINDOW[1] * f.speed),
+                      start=start, start_speed=V1, progress=progress)
+    return fold_orbit(model, branch=br)
 
 
 def _head(branch, n: int):
@@ -225,16 +211,17 @@ def _cycle_on_side(diagram, V, amplitude, *, above: bool):
     return float(Y[i] + t * (Y[i + 1] - Y[i])), float(W[i] + t * (W[i + 1] - W[i]))
 
 
-def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
+def exact_speeds(params, profile=None, *, lateral_blocks=(),
                  progress: Callable | None = None, creep=None, diagram=None, **kwargs) -> ExactSpeeds:
     """Hopf, fold and lowest speed with a cycle from exact periodic orbits (module docstring).
 
     Parameters
     ----------
-    params : WheelsetParameters
-        ``k_track`` is replaced by ``inf`` (the time-domain model has none).
+    params : HuntingModel or WheelsetParameters
+        The model (or parameters that build one with ``profile``, ``lateral_blocks`` and
+        ``creep``); its rigid track is used (the time-domain model has no ``k_track``).
     profile : PolynomialProfile or any object of the profile protocol
-        With a finite validity interval.
+        With a finite validity interval (not with a model).
     lateral_blocks : sequence, default ()
     progress : callable ``progress(count, orbit)``, optional
         Called for every orbit of the branch (e.g. to print progress).
@@ -254,17 +241,13 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
     from ..engine.periodic import shoot_with_free_parameter
 
     check_kwargs(kwargs, "exact_speeds")
-    p = _rigid(params)
-    blocks = tuple(lateral_blocks)
-    ymax = float(profile.max_amplitude)
-    if not math.isfinite(ymax):
-        raise ValueError(
-            "exact speeds need a profile with a finite validity interval (the branch is followed "
-            "down to it); give the profile a validity (CLI: --max-amplitude)."
-        )
+    model = as_hunting_model(params, profile, lateral_blocks=lateral_blocks, creep=creep,
+                             what="exact_speeds").rigid_track()
+    p, creep = model.params, model.creep
+    ymax = model.require_validity("exact speeds need a profile with a finite validity interval (the "
+                                  "branch is followed down to it)")
     L, T = p.units.length, p.units.time
-    creep = creep_model(creep)
-    d = rigid_df_diagram(p, profile, blocks, creep=creep) if diagram is None else diagram
+    d = rigid_df_diagram(model) if diagram is None else diagram
     if not np.isfinite(d.hopf_speed):
         raise ValueError("the quasi-linear model has no Hopf point at zero amplitude: nothing to follow.")
     maxima = [f for f in d.folds if f.kind == "maximum"]
@@ -289,9 +272,8 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
         ys = 0.5 * float(np.nanmax(d.amplitude[d.valid]))
     k = int(np.argmin(np.abs(d.amplitude - ys)))
     start = (float(d.amplitude[k]), float(d.frequency[k]))
-    br = orbit_branch(p, profile, (BRANCH_SPEED_RANGE[0] * low, BRANCH_SPEED_RANGE[1] * top),
-                      start=start, start_speed=float(d.speed[k]), lateral_blocks=blocks,
-                      progress=progress, creep=creep)
+    br = orbit_branch(model, speed_range=(BRANCH_SPEED_RANGE[0] * low, BRANCH_SPEED_RANGE[1] * top),
+                      start=start, start_speed=float(d.speed[k]), progress=progress)
     n_orbits = len(br)
     # Hopf kind from the smallest orbit
     i0 = int(np.argmin(br.amplitude))
@@ -308,7 +290,7 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
     end_orbit = None
     if any("validity limit" in r for r in br.stop_reasons):
         last = br.orbits[int(np.argmax(br.amplitude))]
-        eq = WheelsetEquations(p, profile, blocks, creep)
+        eq = model.equations()
         e0 = np.zeros(6)
         e0[0] = 1.0
         target = math.copysign((1.0 - VALIDITY_MARGIN) * ymax, last.initial_state[0])
@@ -329,7 +311,7 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
     sp = br.speed
     interior_max = np.flatnonzero((sp[1:-1] > sp[:-2]) & (sp[1:-1] > sp[2:])) + 1
     if 0 < imax < len(br) - 1:
-        fold = fold_orbit(p, profile, br, lateral_blocks=blocks, creep=creep)
+        fold = fold_orbit(model, branch=br)
         n_orbits += 1
         fold_v, fold_y, fold_at = fold.speed, fold.amplitude, "fold"
     elif not creep.is_linear and interior_max.size:
@@ -337,7 +319,7 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
         # reaching the validity limit (a large cycle bounded by the Coulomb limit); the fold is
         # the branch's fastest interior maximum, refined on the branch cut just after it
         top_i = int(interior_max[np.argmax(sp[interior_max])])
-        fold = fold_orbit(p, profile, _head(br, top_i + 2), lateral_blocks=blocks, creep=creep)
+        fold = fold_orbit(model, branch=_head(br, top_i + 2))
         n_orbits += 1
         fold_v, fold_y, fold_at = fold.speed, fold.amplitude, "fold"
         note += (f"; beyond its minimum the branch climbs again in speed, to V = {sp[imax]:.4g} {L}/{T} "

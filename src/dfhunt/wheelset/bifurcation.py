@@ -23,15 +23,14 @@ from .._validation import check_choice, check_kwargs
 from ..engine.roots import bracketed_roots
 from ..results import RecordResult, TabularResult, describe_blocks, to_jsonable
 from .creep import describe_creep
-from .creep_balance import creep_method, creep_speed_route
+from .creep_balance import creep_speed_route
+from .model import DIAGRAM_METHOD_LINEAR, as_hunting_model
 from .parameters import WheelsetParameters
-from .quasilinear import QuasiLinearWheelset
-from .report_df import DEFAULT_CONICITY_DF
 from .speed_at_amplitude import SPEED_BRACKET_FACTORS, SPEED_METHODS
 from .verdict import centre_stability, regime_ranges, saturation_caveat, stability_verdict
 
 __all__ = ["Fold", "BifurcationDiagram", "bifurcation_diagram", "FOLD_SLOPE_REL_STEP",
-           "DIAGRAM_FOLD_XTOL_REL", "MAX_TABLE_SPEEDS", "TABLE_CHUNK_ROOTS", "OUTSIDE_VALIDITY_REASON"]
+           "DIAGRAM_FOLD_XTOL_REL", "MAX_TABLE_SPEEDS", "model_diagram", "TABLE_CHUNK_ROOTS", "OUTSIDE_VALIDITY_REASON"]
 
 #: The reason of a diagram row beyond the profile's validity interval (every route's wording
 #: starts with it); a saturated-creep diagram whose valid rows end for any other reason has a
@@ -234,7 +233,7 @@ class BifurcationDiagram(TabularResult):
         return bifurcation_plot(self, ax=ax, **kwargs)
 
 
-def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFAULT_CONICITY_DF,
+def bifurcation_diagram(params, profile=None, *, conicity_df=None,
                         method: str | None = None, amplitudes=None, speeds=None,
                         lateral_blocks=(), creep=None, **kwargs) -> BifurcationDiagram:
     """Continuation in speed: the hunting limit cycles' amplitude against speed.
@@ -247,11 +246,18 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
 
     Parameters
     ----------
-    params, profile, conicity_df, lateral_blocks
-        As in :func:`~dfhunt.wheelset.hunting.hunting_limit_cycles`.
+    params : HuntingModel or WheelsetParameters
+        The model (:class:`~dfhunt.wheelset.model.HuntingModel`), or the parameters of one
+        built from them with ``profile``, ``lateral_blocks`` and ``creep``
+        (:func:`~dfhunt.wheelset.model.as_hunting_model`).
+    profile, lateral_blocks
+        As in :func:`~dfhunt.wheelset.hunting.hunting_limit_cycles` (not with a model).
+    conicity_df : str or ConicityDF, optional
+        Default: the model's ('report' when built here).
     method : {'closed-form', 'harmonic-balance', 'nyquist'}, optional
         Route of ``V(Y)`` (:data:`~dfhunt.wheelset.speed_at_amplitude.SPEED_METHODS`);
-        default 'closed-form', or 'harmonic-balance' with creep saturation.
+        default :meth:`~dfhunt.wheelset.model.HuntingModel.diagram_method` ('closed-form', or
+        'harmonic-balance' with creep saturation).
     amplitudes : array_like, optional
         Amplitude grid (length), default :data:`~dfhunt.wheelset.quasilinear.DEFAULT_AMPLITUDE_POINTS` points over
         ``[0, profile.max_amplitude]``; it must start at 0 for the Hopf point.
@@ -282,7 +288,9 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
     (181.12, 'supercritical', ['maximum'])
     """
     check_kwargs(kwargs, "bifurcation_diagram")
-    method, creep = creep_method(method, creep, "closed-form")
+    model = as_hunting_model(params, profile, lateral_blocks=lateral_blocks, creep=creep,
+                             conicity_df=conicity_df, what="bifurcation_diagram")
+    method, creep, params = model.diagram_method(method), model.creep, model.params
     if params.is_family:
         if not creep.is_linear:
             raise ValueError(
@@ -296,9 +304,8 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
                 f"{', '.join(params.varied)}); tabulate the cycles of one member: "
                 "bifurcation_diagram(params[i], ..., speeds=...)."
             )
-        return family_route(params, profile, conicity_df=conicity_df, amplitudes=amplitudes,
-                            lateral_blocks=lateral_blocks)
-    problem = QuasiLinearWheelset(params, profile, conicity_df, lateral_blocks)
+        return family_route(model, amplitudes=amplitudes)
+    problem = model.quasilinear()
     route = check_choice(method, SPEED_METHODS, "method")
     if not creep.is_linear:
         route = creep_speed_route(creep, SPEED_BRACKET_FACTORS)
@@ -383,7 +390,7 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
         reason=np.asarray(reason).astype(str), hopf_speed=hopf_v, hopf_frequency=hopf_w,
         hopf_kind=hopf_kind, folds=tuple(folds), lowest_speed=float(low[0]),
         lowest_speed_amplitude=float(low[1]), lowest_speed_at=low[2], method=method,
-        conicity_df=problem.conicity_df.name, params=params, profile=profile,
+        conicity_df=problem.conicity_df.name, params=params, profile=model.profile,
         lateral_blocks=problem.lateral_blocks, speed_table=table, units=units, creep=creep,
     )
     end = d.balance_end
@@ -396,6 +403,22 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
                                 lowest_speed_at=low[2])
     return dataclasses.replace(d, regimes=regime_ranges(d),
                                speed_table=_with_verdicts(d, Y[valid][-1] if valid.any() else 0.0))
+
+
+def model_diagram(model, amplitudes=None):
+    """The bifurcation diagram of a :class:`~dfhunt.wheelset.model.HuntingModel` by its default route.
+
+    The one place where the route follows the creep law
+    (:meth:`~dfhunt.wheelset.model.HuntingModel.diagram_method`): with linear creep the closed
+    form, computed as the family of shape ``()`` of
+    :func:`~dfhunt.wheelset.family_diagrams.bifurcation_family` (its member ``()``); with creep
+    saturation the vector harmonic balance (:func:`bifurcation_diagram`).  A family model gives
+    the :class:`~dfhunt.wheelset.family_diagrams.BifurcationFamily`.
+    """
+    if model.diagram_method() == DIAGRAM_METHOD_LINEAR:
+        family = FAMILY_METHODS[DIAGRAM_METHOD_LINEAR](model, amplitudes=amplitudes)
+        return family if model.is_family else family.member(())
+    return bifurcation_diagram(model, amplitudes=amplitudes)
 
 
 def _with_verdicts(d: BifurcationDiagram, limit: float) -> tuple:

@@ -44,10 +44,9 @@ from .bifurcation import (
     Fold,
 )
 from .closed_form import closed_form_columns, critical_speed_curve
-from .creep import creep_model
+from .creep import LINEAR_CREEP
 from .parameters import WheelsetParameters
-from .quasilinear import QuasiLinearWheelset
-from .report_df import DEFAULT_CONICITY_DF, get_conicity_df
+from .model import as_hunting_model
 from .verdict import regime_ranges
 
 __all__ = ["BifurcationFamily", "bifurcation_family", "highest_speed"]
@@ -165,7 +164,7 @@ class BifurcationFamily(TabularResult):
             lowest_speed_at=str(f("lowest_speed_at")), method=self.method,
             conicity_df=self.conicity_df, params=self.params[idx], profile=self.profile,
             lateral_blocks=self.lateral_blocks, speed_table=(), units=units,
-            creep=creep_model(None),  # the closed form is the linear-creep model
+            creep=LINEAR_CREEP,  # the closed form is the linear-creep model
         )
         return dataclasses.replace(d, regimes=regime_ranges(d))
 
@@ -223,16 +222,18 @@ def _pick(member, speed, amplitude, frequency, at, order, n, largest):
     return out_v, out_y, out_w, _AT[out_at]
 
 
-def bifurcation_family(params: WheelsetParameters, profile, *, conicity_df=DEFAULT_CONICITY_DF,
+def bifurcation_family(params, profile=None, *, conicity_df=None,
                        amplitudes=None, lateral_blocks=(), **kwargs) -> BifurcationFamily:
     """Closed-form bifurcation diagrams of every member of a parameter family, at once.
 
     Parameters
     ----------
-    params : WheelsetParameters
-        A family (array fields) or a single wheelset (a family of shape ``()``).
+    params : HuntingModel or WheelsetParameters
+        The model of a family (array fields) or of a single wheelset (a family of shape ``()``),
+        or its parameters (:func:`~dfhunt.wheelset.model.as_hunting_model`); its creep must
+        be linear (the closed form).
     profile, conicity_df, lateral_blocks
-        As in :func:`~dfhunt.wheelset.hunting.bifurcation_diagram`.
+        As in :func:`~dfhunt.wheelset.bifurcation.bifurcation_diagram`.
     amplitudes : array_like, optional
         Amplitude grid from 0 (length); default
         :data:`~dfhunt.wheelset.hunting.DEFAULT_AMPLITUDE_POINTS` points over the
@@ -253,12 +254,16 @@ def bifurcation_family(params: WheelsetParameters, profile, *, conicity_df=DEFAU
     184.094
     """
     check_kwargs(kwargs, "bifurcation_family")
+    model = as_hunting_model(params, profile, lateral_blocks=lateral_blocks, conicity_df=conicity_df,
+                             what="bifurcation_family")
+    if not model.creep.is_linear:
+        raise ValueError(f"bifurcation_family() is the closed form, which assumes linear creep; the model "
+                         f"has {model.creep.label}: use bifurcation_diagram(model.member(i)).")
+    params, profile, df, blocks = model.params, model.profile, model.conicity_df, model.lateral_blocks
     L, T = params.units.length, params.units.time
-    df = get_conicity_df(conicity_df)
-    blocks = tuple(lateral_blocks)
-    # the model of one member checks the profile's unit and gives the amplitude grid
-    Y = QuasiLinearWheelset(params[(0,) * len(params.shape)] if params.is_family else params, profile,
-                            df, blocks).amplitude_grid(amplitudes)
+    # the model of one member gives the amplitude grid
+    one = model.member((0,) * len(params.shape)) if params.is_family else model
+    Y = one.quasilinear().amplitude_grid(amplitudes)
     if Y[0] != 0.0:
         raise ValueError(
             f"`amplitudes` must start at 0 ({L}) so that the diagram contains the Hopf point; "

@@ -31,12 +31,11 @@ from .orbits import (
     WheelsetOrbit,
     periodic_orbit,
     periodic_orbits,
-    rigid_track,
 )
 from .creep import describe_creep
 from .parameters import WheelsetParameters
 from .report_df import DEFAULT_CONICITY_DF
-from .time_domain import WheelsetEquations
+from .model import HuntingModel, as_hunting_model
 
 __all__ = ["SpeedBranch", "orbit_branch", "fold_orbit", "BRANCH_STEP", "BRANCH_MAX_STEP_FACTOR",
            "BRANCH_MIN_AMPLITUDE_FRACTION", "BRANCH_MAX_POINTS", "ORBIT_FOLD_XTOL_REL"]
@@ -130,7 +129,7 @@ BRANCH_UNBOUNDED_SCALE_FACTOR = 4.0
 SCALE_FLOOR = 1e-300
 
 
-def orbit_branch(params: WheelsetParameters, profile, speed_range, *, start=None,
+def orbit_branch(params, profile=None, speed_range=None, *, start=None,
                  start_speed: float | None = None, conicity_df=DEFAULT_CONICITY_DF, lateral_blocks=(),
                  step: float = BRANCH_STEP, max_step: float | None = None,
                  max_points: int = BRANCH_MAX_POINTS,
@@ -147,10 +146,14 @@ def orbit_branch(params: WheelsetParameters, profile, speed_range, *, start=None
 
     Parameters
     ----------
-    params, profile, conicity_df, lateral_blocks, rtol, atol, creep
-        As in :func:`~dfhunt.wheelset.orbits.periodic_orbit`.
+    params : HuntingModel or WheelsetParameters
+        The model (its rigid track is used, :meth:`~dfhunt.wheelset.model.HuntingModel.rigid_track`),
+        or parameters that build one with ``profile``, ``lateral_blocks`` and ``creep``.
+    profile, conicity_df, lateral_blocks, rtol, atol, creep
+        As in :func:`~dfhunt.wheelset.orbits.periodic_orbit` (with a model: leave out
+        ``profile``, ``lateral_blocks`` and ``creep``).
     speed_range : (float, float)
-        Speeds (length/time) the branch may visit.
+        Speeds (length/time) the branch may visit (required; by keyword with a model).
     start : WheelsetOrbit or guess, optional
         Starting orbit (or any guess :func:`~dfhunt.wheelset.orbits.periodic_orbit`
         accepts); default:
@@ -177,16 +180,18 @@ def orbit_branch(params: WheelsetParameters, profile, speed_range, *, start=None
     SpeedBranch
     """
     check_kwargs(kwargs, "orbit_branch")
-    p = rigid_track(params)
+    model = as_hunting_model(params, profile, lateral_blocks=lateral_blocks, creep=creep,
+                             what="orbit_branch").rigid_track()
+    p, profile, blocks, creep = model.params, model.profile, model.lateral_blocks, model.creep
     L, T = p.units.length, p.units.time
+    if speed_range is None:
+        raise TypeError("orbit_branch(): `speed_range` (V_min, V_max) is required.")
     try:
         lo, hi = sorted(float(v) for v in speed_range)
     except (TypeError, ValueError):
         raise ValueError(f"`speed_range` must be (V_min, V_max) ({L}/{T}); got {speed_range!r}.") from None
     check_positive(lo, "speed_range[0]", f"{L}/{T}")
-    blocks = tuple(lateral_blocks)
-    eq = WheelsetEquations(p, profile, blocks, creep)
-    creep = eq.creep
+    eq = model.equations()
     if isinstance(start, WheelsetOrbit):
         first = start
     else:
@@ -265,7 +270,7 @@ def orbit_branch(params: WheelsetParameters, profile, speed_range, *, start=None
 ORBIT_FOLD_XTOL_REL = 1e-7
 
 
-def fold_orbit(params: WheelsetParameters, profile, branch: SpeedBranch | None = None, *,
+def fold_orbit(params, profile=None, branch: SpeedBranch | None = None, *,
                speed_range=None, start_speed: float | None = None, lateral_blocks=(), creep=None,
                **kwargs) -> WheelsetOrbit:
     """The orbit at the fold of the hunting branch: the highest speed with a limit cycle.
@@ -279,8 +284,12 @@ def fold_orbit(params: WheelsetParameters, profile, branch: SpeedBranch | None =
 
     Parameters
     ----------
-    params, profile, lateral_blocks, creep
-        As in :func:`~dfhunt.wheelset.orbits.periodic_orbit` (``creep`` defaults to the branch's).
+    params : HuntingModel or WheelsetParameters
+        The model (its rigid track), or parameters that build one with ``profile``,
+        ``lateral_blocks`` and ``creep``.
+    profile, lateral_blocks, creep
+        As in :func:`~dfhunt.wheelset.orbits.periodic_orbit` (``creep`` defaults to the branch's;
+        not with a model).
     branch : SpeedBranch, optional
         A branch through the fold (:func:`orbit_branch`); computed from
         ``speed_range`` and ``start_speed`` if omitted.
@@ -300,24 +309,24 @@ def fold_orbit(params: WheelsetParameters, profile, branch: SpeedBranch | None =
         If the branch has no interior speed maximum (no fold inside it).
     """
     check_kwargs(kwargs, "fold_orbit")
-    p = rigid_track(params)
+    if creep is None and branch is not None and not isinstance(params, HuntingModel):
+        creep = branch.creep
+    model = as_hunting_model(params, profile, lateral_blocks=lateral_blocks, creep=creep,
+                             what="fold_orbit").rigid_track()
+    p, profile, blocks = model.params, model.profile, model.lateral_blocks
     L, T = p.units.length, p.units.time
-    blocks = tuple(lateral_blocks)
     if branch is None:
         if speed_range is None:
             raise ValueError("pass `branch` (from orbit_branch) or a `speed_range` (V_min, V_max) to "
                              "compute one.")
-        branch = orbit_branch(p, profile, speed_range, start_speed=start_speed,
-                              lateral_blocks=blocks, creep=creep)
-    elif creep is None:
-        creep = branch.creep
+        branch = orbit_branch(model, speed_range=speed_range, start_speed=start_speed)
     i = int(np.argmax(branch.speed))
     if not 0 < i < len(branch) - 1:
         raise ValueError(
             f"the branch has no fold inside it: its fastest orbit (V = {branch.speed[i]:.6g} {L}/{T}) "
             "is an end point; widen the speed range of orbit_branch."
         )
-    eq = WheelsetEquations(p, profile, blocks, creep)
+    eq = model.equations()
     seeds = [branch.orbits[k] for k in (i - 1, i, i + 1)]
     sign = math.copysign(1.0, seeds[1].initial_state[0])
     bounds = sorted(abs(s.initial_state[0]) for s in (seeds[0], seeds[2]))
