@@ -44,69 +44,48 @@ from ..wheelset import (
 )
 from ..wheelset.creep import describe_creep
 from ..wheelset.creep_balance import creep_method
+from ..wheelset.diagram import BALANCE_END_AT, ROW_KEYS
 from ..wheelset.parameters import GRAVITY_FT_S2
 from .checks import hopf_check, linear_routes_check
 
 __all__ = ["ParameterStudy", "parameter_study", "ReportStudy", "REPORT_STUDIES", "report_study",
            "ROW_KEYS", "diagram_row", "BALANCE_END_AT", "BALANCE_END_KEYS"]
 
-#: The per-member numbers of a study, in the order of its rows and CSV.
-ROW_KEYS = ("hopf_speed", "hopf_kind", "fold_speed", "fold_amplitude", "fold_at", "lowest_speed",
-            "lowest_speed_amplitude", "lowest_speed_at")
-#: ``fold_at`` of a saturated-creep member whose stable branch rises to where its harmonic
-#: balance ends (no maximum): its ``fold_speed`` is NaN (:func:`diagram_row`).
-BALANCE_END_AT = "balance end"
 #: The keys :func:`diagram_row` adds for a member whose balance ends inside the validity.
 BALANCE_END_KEYS = ("balance_end_amplitude", "balance_end_speed", "balance_end_note")
 
 
 def diagram_row(diagram) -> dict:
-    """:data:`ROW_KEYS` of one bifurcation diagram, and where a harmonic balance ended early.
+    """:data:`~dfhunt.wheelset.diagram.ROW_KEYS` of one bifurcation diagram, and where a harmonic
+    balance ended early.
 
+    The speeds are the diagram's :class:`~dfhunt.wheelset.diagram.DiagramSpeeds` (the one rule
+    of what a fold speed and a lowest speed are, :func:`~dfhunt.wheelset.diagram.diagram_features`).
     With saturated creep the balance can find no cycle beyond some amplitude inside the
     profile's validity (docs/creep.md: a cycle of that amplitude exists at no speed); its
     last valid rows then climb steeply in speed (a large cycle bounded by the saturation,
-    where the first harmonic is poor; the speed at the end depends on the amplitude grid).  That end is neither a fold nor the validity limit, so it
-    is not taken as the highest or lowest speed: they come from the Hopf point and the folds,
-    and the row records the end as ``balance_end_amplitude`` (length),
+    where the first harmonic is poor; the speed at the end depends on the amplitude grid).  That
+    end is neither a fold nor the validity limit, so it is not taken as the highest or lowest
+    speed, and the row records it as ``balance_end_amplitude`` (length),
     ``balance_end_speed`` (length/time) and ``balance_end_note`` (what it means).  When the
     stable branch rises to that end with no maximum on the way, the highest speed with a cycle
     is beyond what the balance found: ``fold_speed`` and ``fold_amplitude`` are NaN and
-    ``fold_at`` is :data:`BALANCE_END_AT` (not the Hopf point, above which stable cycles
-    exist up to the end).  The end is the diagram's
-    :attr:`~dfhunt.wheelset.bifurcation.BifurcationDiagram.balance_end`.  Without such an end
-    (every linear-creep diagram, and a balance that reaches the validity limit) the row is
-    :func:`~dfhunt.wheelset.family_diagrams.highest_speed` and the diagram's lowest speed.
+    ``fold_at`` is :data:`~dfhunt.wheelset.diagram.BALANCE_END_AT`.  The end is the diagram's
+    :attr:`~dfhunt.wheelset.bifurcation.BifurcationDiagram.balance_end`.
     """
-    v, y, _, at = highest_speed(diagram)
-    row = {"hopf_speed": diagram.hopf_speed, "hopf_kind": diagram.hopf_kind, "fold_speed": v,
-           "fold_amplitude": y, "fold_at": at, "lowest_speed": diagram.lowest_speed,
-           "lowest_speed_amplitude": diagram.lowest_speed_amplitude,
-           "lowest_speed_at": diagram.lowest_speed_at}
+    row = diagram.speeds.row()
     end = getattr(diagram, "balance_end", None)  # None for linear creep and for families
     if end is None:
         return row
-    valid = np.asarray(diagram.valid, dtype=bool)
-    ends = [(diagram.hopf_speed, 0.0, "hopf")] if valid[0] else []
-    maxima = [(f.speed, f.amplitude, "fold") for f in diagram.folds if f.kind == "maximum"]
-    lows = ends + [(f.speed, f.amplitude, "fold") for f in diagram.folds if f.kind == "minimum"]
-    none = (math.nan, math.nan, "none")
     L, T = diagram.params.units.length, diagram.params.units.time
     where = (f"the harmonic balance ends inside the validity at Y1 = {end['amplitude']:.4g} {L} "
              f"(V = {end['speed']:.1f} {L}/{T}, grid-dependent: where it stopped, not a speed)")
-    if not maxima and end["stable"]:
-        # the branch rises from the Hopf point (or its minimum) all the way to the end: the
-        # highest speed with a cycle lies beyond what the balance found, not at the Hopf point
-        hv, hy, hat = math.nan, math.nan, BALANCE_END_AT
+    if row["fold_at"] == BALANCE_END_AT:
         note = (f"no fold speed: the stable branch rises without a maximum up to where {where}; "
                 "the highest speed with a cycle is not determined")
     else:
-        hv, hy, hat = max(ends + maxima, key=lambda c: c[0]) if ends + maxima else none
         note = f"{where}; cycles bounded by the saturation may remain above the fold speed"
-    lv, ly, lat = min(lows, key=lambda c: c[0]) if lows else none
-    row.update({"fold_speed": float(hv), "fold_amplitude": float(hy), "fold_at": hat,
-                "lowest_speed": float(lv), "lowest_speed_amplitude": float(ly), "lowest_speed_at": lat,
-                "balance_end_amplitude": end["amplitude"], "balance_end_speed": end["speed"],
+    row.update({"balance_end_amplitude": end["amplitude"], "balance_end_speed": end["speed"],
                 "balance_end_note": note})
     return row
 

@@ -1,236 +1,48 @@
-"""The bifurcation diagram of the hunting limit cycles: amplitude against speed, Hopf point, folds.
+"""The bifurcation diagram of a hunting model by a speed route: amplitude against speed.
 
 Every amplitude ``Y`` of a grid gives the speed ``V(Y)`` at which a cycle of that
 amplitude exists (:mod:`.speed_at_amplitude`, any of its routes).  Read sideways,
 ``V(Y)`` is the branch of limit cycles born at the Hopf point ``V(0)`` (the linear
-critical speed of the quasi-linear model); it is cut into stable (``dV/dY > 0``,
-see :mod:`.hunting`) and unstable branches at the folds ``dV/dY = 0``, located by a
-bracketed root of the centred derivative.  The lowest speed with a cycle — below
-which the wheelset does not hunt — is the Hopf point, a fold (a minimum of
-``V(Y)``) or the profile's validity limit.
+critical speed of the quasi-linear model); its stability, folds, branches and speeds come
+from the one kernel of :mod:`.diagram` (:func:`~dfhunt.wheelset.diagram.diagram_features`),
+shared with the closed-form diagrams of a whole family (:mod:`.family_diagrams`).
+:func:`model_diagram` is the diagram of a model by its default route.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
-from dataclasses import dataclass, field
-from typing import ClassVar, Mapping
 
 import numpy as np
 
 from .._validation import check_choice, check_kwargs
 from ..engine.roots import bracketed_roots
-from ..results import RecordResult, TabularResult, describe_blocks, to_jsonable
-from .creep import describe_creep
 from .creep_balance import creep_speed_route
+from .diagram import (
+    DIAGRAM_FOLD_XTOL_REL,
+    FOLD_SLOPE_REL_STEP,
+    OUTSIDE_VALIDITY_REASON,
+    BifurcationDiagram,
+    Fold,
+    diagram_features,
+)
+from .family_diagrams import bifurcation_family
 from .model import DIAGRAM_METHOD_LINEAR, as_hunting_model
-from .parameters import WheelsetParameters
 from .speed_at_amplitude import SPEED_BRACKET_FACTORS, SPEED_METHODS
 from .verdict import centre_stability, regime_ranges, saturation_caveat, stability_verdict
 
 __all__ = ["Fold", "BifurcationDiagram", "bifurcation_diagram", "FOLD_SLOPE_REL_STEP",
-           "DIAGRAM_FOLD_XTOL_REL", "MAX_TABLE_SPEEDS", "model_diagram", "TABLE_CHUNK_ROOTS", "OUTSIDE_VALIDITY_REASON"]
+           "DIAGRAM_FOLD_XTOL_REL", "MAX_TABLE_SPEEDS", "model_diagram", "TABLE_CHUNK_ROOTS",
+           "OUTSIDE_VALIDITY_REASON", "FAMILY_METHODS"]
 
-#: The reason of a diagram row beyond the profile's validity interval (every route's wording
-#: starts with it); a saturated-creep diagram whose valid rows end for any other reason has a
-#: balance end (:attr:`BifurcationDiagram.balance_end`).
-OUTSIDE_VALIDITY_REASON = "outside the profile's validity interval"
-
-#: Step of the central difference of ``V(Y)`` whose root locates a fold, as a fraction of
-#: the amplitude grid's span.
-FOLD_SLOPE_REL_STEP = 1e-6
-#: Relative amplitude tolerance of the folds of the describing-function diagram (the exact
-#: orbits' fold, :func:`~dfhunt.wheelset.speed_branch.fold_orbit`, has its own).
-DIAGRAM_FOLD_XTOL_REL = 1e-10
 #: Most requested speeds (``speeds=``) of one diagram; the cycles at each are tabulated.
 MAX_TABLE_SPEEDS = 10_000
 #: Brackets refined at once when locating the cycles at the requested speeds.
 TABLE_CHUNK_ROOTS = 20_000
 
-
-#: Routes computing a whole parameter family at once: name -> function(params, profile, *,
-#: conicity_df, amplitudes, lateral_blocks).  :mod:`.family_diagrams` registers the closed
-#: form when the package loads; the other routes loop over ``params[i]``.
-FAMILY_METHODS: dict = {}
-
-
-@dataclass(frozen=True, repr=False)
-class Fold(RecordResult):
-    """A fold (saddle-node of cycles) of the bifurcation diagram: ``dV/dY = 0``.
-
-    Attributes
-    ----------
-    amplitude : float
-        Lateral amplitude (length).
-    speed : float
-        Speed (length/time): a local maximum or minimum of ``V(Y)``.
-    frequency : float
-        Cycle frequency there (rad/time).
-    kind : str
-        ``'maximum'`` (cycles exist only below this speed nearby) or ``'minimum'``.
-    """
-
-    amplitude: float
-    speed: float
-    frequency: float
-    kind: str
-
-
-@dataclass(frozen=True, repr=False)
-class BifurcationDiagram(TabularResult):
-    """Result of :func:`bifurcation_diagram`: limit-cycle amplitude against speed.
-
-    One row per amplitude of the grid; the branch through the rows is the curve
-    ``V(Y)`` (the speed at which a cycle of amplitude ``Y`` exists).
-
-    Attributes
-    ----------
-    amplitude : ndarray
-        Lateral amplitude ``Y`` (length).
-    speed : ndarray
-        Speed ``V(Y)`` (length/time); NaN where ``valid`` is False.
-    frequency : ndarray
-        Cycle frequency (rad/time).
-    stable : ndarray of bool
-        ``dV/dY > 0`` (module docstring).
-    branch : ndarray of int
-        Index of the branch (maximal run of valid rows of one stability), -1 if invalid.
-    valid : ndarray of bool
-    reason : ndarray of str
-    hopf_speed : float
-        ``V(0)``: the linear critical speed of the quasi-linear model at zero amplitude
-        (length/time), where the cycles are born (Hopf bifurcation).
-    hopf_frequency : float
-        Frequency there (rad/time).
-    hopf_kind : str
-        ``'supercritical'`` (stable small cycles above ``hopf_speed``), ``'subcritical'``,
-        ``'undetermined'`` (no cycle found at the grid's first amplitude above 0, so no slope of
-        ``V(Y)`` there) or ``'none'`` (no Hopf point).
-    folds : tuple of Fold
-    lowest_speed : float
-        Lowest speed at which a limit cycle exists with amplitude inside the grid's
-        valid range (length/time) — below it the wheelset has no hunting cycle.
-    lowest_speed_amplitude : float
-        Its amplitude (length).
-    lowest_speed_at : str
-        ``'hopf'``, ``'fold'`` or ``'validity limit'``.
-    speed_table : tuple of dict
-        For each requested speed (``speeds=``): ``{"speed", "amplitude", "frequency",
-        "stable"}`` with one entry per cycle at that speed (amplitudes ascending),
-        refined on the route's own equation, with the centred wheelset's linear
-        stability and what the cycles mean (``"centre_stable"``, ``"regime"``,
-        ``"verdict"``: :mod:`dfhunt.wheelset.verdict`); empty without ``speeds``.
-    regimes : tuple of dict
-        The speed ranges of each regime (``{"from", "to", "regime",
-        "centre_stable", "description"}``, length/time; the last ``to`` is inf):
-        :func:`dfhunt.wheelset.verdict.regime_ranges`.
-    method : str
-        Route of ``V(Y)``.
-    conicity_df : str
-        Name of the conicity describing function.
-    params, profile
-    units : Mapping[str, str]
-    creep : CreepModel or None
-        Creep law and friction coefficient (None: linear creep).
-    balance_end : dict or None
-        Where a saturated-creep harmonic balance stops finding cycles inside the profile's
-        validity (property; ``to_dict()["balance_end"]``): ``{"amplitude"`` (length),
-        ``"speed"`` (length/time, grid-dependent: the last rows climb steeply),
-        ``"stable"``, ``"reason"}``; None with linear creep and when the valid rows end at the
-        validity limit or the grid's end.
-    """
-
-    amplitude: np.ndarray
-    speed: np.ndarray
-    frequency: np.ndarray
-    stable: np.ndarray
-    branch: np.ndarray
-    valid: np.ndarray
-    reason: np.ndarray
-    hopf_speed: float
-    hopf_frequency: float
-    hopf_kind: str
-    folds: tuple
-    lowest_speed: float
-    lowest_speed_amplitude: float
-    lowest_speed_at: str
-    method: str
-    conicity_df: str
-    params: WheelsetParameters = field(repr=False)
-    profile: object = field(repr=False)
-    lateral_blocks: tuple = field(default=(), repr=False)
-    speed_table: tuple = ()
-    units: Mapping[str, str] = field(default_factory=dict)
-    creep: object = field(default=None, repr=False)
-    regimes: tuple = ()
-
-    _columns: ClassVar[tuple[str, ...]] = (
-        "amplitude", "speed", "frequency", "stable", "branch", "valid", "reason",
-    )
-
-    @property
-    def speed_window(self):
-        """``(min, max)`` of the requested speeds (length/time), or None."""
-        if not self.speed_table:
-            return None
-        v = [row["speed"] for row in self.speed_table]
-        return (min(v), max(v))
-
-    @property
-    def branches(self) -> tuple:
-        """``(amplitude, speed, stable)`` arrays of every branch, in amplitude order."""
-        out = []
-        for b in range(int(self.branch.max()) + 1 if self.branch.size else 0):
-            m = self.branch == b
-            out.append((self.amplitude[m], self.speed[m], bool(self.stable[m][0])))
-        return tuple(out)
-
-    @property
-    def balance_end(self) -> dict | None:
-        """The last valid row when a saturated-creep balance ends inside the validity, else None.
-
-        The end is the last valid row ``k`` when a row ``k + 1`` exists whose reason is not
-        :data:`OUTSIDE_VALIDITY_REASON` (the balance finds a cycle of that amplitude at no
-        speed: docs/creep.md).  Linear creep has no balance end (its routes are left as they
-        are).  ``speed`` is the speed of that row, which depends on the amplitude grid: it
-        is where the computation stopped, not a speed of the wheelset.
-        """
-        creep = self.creep
-        if creep is None or creep.is_linear:
-            return None
-        valid = np.asarray(self.valid, dtype=bool)
-        last = np.flatnonzero(valid)
-        if last.size == 0 or last[-1] == valid.size - 1:
-            return None
-        k = int(last[-1])
-        why = str(self.reason[k + 1])
-        if why.startswith(OUTSIDE_VALIDITY_REASON):
-            return None
-        return {"amplitude": float(self.amplitude[k]), "speed": float(self.speed[k]),
-                "stable": bool(self.stable[k]), "reason": why or "no cycle found"}
-
-    def _metadata(self):
-        return {
-            "hopf_speed": to_jsonable(self.hopf_speed), "hopf_frequency": to_jsonable(self.hopf_frequency),
-            "hopf_kind": self.hopf_kind, "folds": [f.to_dict() for f in self.folds],
-            "lowest_speed": to_jsonable(self.lowest_speed),
-            "lowest_speed_amplitude": to_jsonable(self.lowest_speed_amplitude),
-            "lowest_speed_at": self.lowest_speed_at, "method": self.method,
-            "conicity_df": self.conicity_df, "speed_table": to_jsonable(list(self.speed_table)),
-            "regimes": to_jsonable(list(self.regimes)),
-            "balance_end": to_jsonable(self.balance_end),
-            "params": self.params.to_dict(),
-            "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
-            "lateral_blocks": describe_blocks(self.lateral_blocks),
-            "creep": describe_creep(self.creep),
-        }
-
-    def plot(self, ax=None, **kwargs):
-        """Amplitude against speed; see :func:`dfhunt.plotting.bifurcation.bifurcation_plot`."""
-        from ..plotting.bifurcation import bifurcation_plot
-
-        return bifurcation_plot(self, ax=ax, **kwargs)
+#: Routes computing a whole parameter family at once: name -> function(model, *, amplitudes);
+#: the other routes loop over the members.
+FAMILY_METHODS: dict = {DIAGRAM_METHOD_LINEAR: bifurcation_family}
 
 
 def bifurcation_diagram(params, profile=None, *, conicity_df=None,
@@ -327,80 +139,24 @@ def bifurcation_diagram(params, profile=None, *, conicity_df=None,
     valid = np.asarray(valid, dtype=bool) & np.isfinite(V)
     V = np.where(valid, V, np.nan)
     W = np.where(valid, W, np.nan)
-
-    dV = np.diff(V)
-    # stability of each row: sign of the slope of V(Y) (forward difference at Y = 0, where
-    # V is even in Y; centred elsewhere through the neighbouring differences)
-    slope = np.empty_like(V)
-    slope[0] = dV[0] if dV.size else np.nan
-    slope[-1] = dV[-1] if dV.size else np.nan
-    slope[1:-1] = np.where(np.isfinite(dV[:-1] + dV[1:]), dV[:-1] + dV[1:],
-                           np.where(np.isfinite(dV[1:]), dV[1:], dV[:-1]))
-    stable = valid & (slope > 0)
-
-    # folds: sign changes of consecutive differences (interior rows)
-    fin = np.isfinite(dV[:-1]) & np.isfinite(dV[1:])
-    fidx = np.nonzero(fin & (np.sign(dV[:-1]) * np.sign(dV[1:]) < 0))[0] + 1
-    folds = []
-    if fidx.size:
-        span = float(Y[-1] - Y[0])
-        h = FOLD_SLOPE_REL_STEP * span
-
-        def deriv(y):
-            return (route(problem, y + h)[0] - route(problem, y - h)[0]) / (2 * h)
-
-        lo, hi = Y[fidx - 1], Y[fidx + 1]
-        lo = np.maximum(lo, h)
-        yf = bracketed_roots(deriv, lo, hi, deriv(lo), deriv(hi), xtol_rel=DIAGRAM_FOLD_XTOL_REL)
-        vf, wf = route(problem, yf)[:2]
-        for y, v, w, k in zip(yf, vf, wf, fidx):
-            folds.append(Fold(float(y), float(v), float(w), "maximum" if dV[k - 1] > 0 else "minimum"))
-
-    # branches: maximal runs of valid rows with one stability
-    starts = valid & np.concatenate([[True], ~valid[:-1] | (stable[1:] != stable[:-1])])
-    branch = np.where(valid, np.cumsum(starts) - 1, -1)
-
-    hopf_v = float(V[0]) if valid[0] else math.nan
-    hopf_w = float(W[0]) if valid[0] else math.nan
-    # the kind is the sign of dV/dY at the Hopf point: undetermined without the next row
-    if valid[0] and Y.size > 1 and valid[1]:
-        hopf_kind = "supercritical" if stable[0] else "subcritical"
-    else:
-        hopf_kind = "undetermined" if valid[0] else "none"
-
-    cand = []
-    if valid[0]:
-        cand.append((hopf_v, 0.0, "hopf"))
-    cand += [(f.speed, f.amplitude, "fold") for f in folds if f.kind == "minimum"]
-    last = np.nonzero(valid)[0]
-    if last.size:
-        k = last[-1]
-        cand.append((float(V[k]), float(Y[k]), "validity limit"))
-    if cand:
-        low = min(cand, key=lambda c: c[0])
-    else:
-        low = (math.nan, math.nan, "none")
+    reason = np.asarray(reason).astype(str)
+    f = diagram_features(Y, V[None, :], W[None, :], valid[None, :],
+                         lambda y, members: route(problem, y)[:2], reason=reason[None, :],
+                         saturated=not creep.is_linear)
+    sp = f["speeds"][0]
     units = {"amplitude": L, "speed": f"{L}/{T}", "frequency": f"rad/{T}", "stable": "",
              "branch": "", "valid": "", "reason": "", "hopf_speed": f"{L}/{T}",
              "hopf_frequency": f"rad/{T}", "lowest_speed": f"{L}/{T}",
              "lowest_speed_amplitude": L}
     table = () if speeds is None else _speed_table(problem, route, Y, V, valid, S)
     d = BifurcationDiagram(
-        amplitude=Y, speed=V, frequency=W, stable=stable, branch=branch, valid=valid,
-        reason=np.asarray(reason).astype(str), hopf_speed=hopf_v, hopf_frequency=hopf_w,
-        hopf_kind=hopf_kind, folds=tuple(folds), lowest_speed=float(low[0]),
-        lowest_speed_amplitude=float(low[1]), lowest_speed_at=low[2], method=method,
-        conicity_df=problem.conicity_df.name, params=params, profile=model.profile,
-        lateral_blocks=problem.lateral_blocks, speed_table=table, units=units, creep=creep,
+        amplitude=Y, speed=V, frequency=W, stable=f["stable"][0], branch=f["branch"][0], valid=valid,
+        reason=reason, hopf_speed=sp.hopf_speed, hopf_frequency=sp.hopf_frequency,
+        hopf_kind=sp.hopf_kind, folds=tuple(f["folds"][0]), lowest_speed=sp.lowest_speed,
+        lowest_speed_amplitude=sp.lowest_speed_amplitude, lowest_speed_at=sp.lowest_speed_at,
+        method=method, conicity_df=problem.conicity_df.name, params=params, profile=model.profile,
+        lateral_blocks=problem.lateral_blocks, speed_table=table, units=units, creep=creep, speeds=sp,
     )
-    end = d.balance_end
-    if end is not None and d.lowest_speed_at == "validity limit":
-        # the last valid row is where a saturated balance stopped, not the validity limit:
-        # the lowest speed comes from the Hopf point and the minimum folds only
-        cand = [c for c in cand if c[2] != "validity limit"]
-        low = min(cand, key=lambda c: c[0]) if cand else (math.nan, math.nan, "none")
-        d = dataclasses.replace(d, lowest_speed=float(low[0]), lowest_speed_amplitude=float(low[1]),
-                                lowest_speed_at=low[2])
     return dataclasses.replace(d, regimes=regime_ranges(d),
                                speed_table=_with_verdicts(d, Y[valid][-1] if valid.any() else 0.0))
 

@@ -34,26 +34,15 @@ from typing import ClassVar, Mapping
 import numpy as np
 
 from .._validation import check_kwargs
-from ..engine.roots import BRACKET_MAXITER, grouped_bracketed_roots
 from ..results import TabularResult, describe_blocks, to_jsonable
-from .bifurcation import (
-    DIAGRAM_FOLD_XTOL_REL,
-    FAMILY_METHODS,
-    FOLD_SLOPE_REL_STEP,
-    BifurcationDiagram,
-    Fold,
-)
 from .closed_form import closed_form_columns, critical_speed_curve
 from .creep import LINEAR_CREEP
-from .parameters import WheelsetParameters
+from .diagram import BifurcationDiagram, DiagramSpeeds, diagram_features
 from .model import as_hunting_model
+from .parameters import WheelsetParameters
 from .verdict import regime_ranges
 
 __all__ = ["BifurcationFamily", "bifurcation_family", "highest_speed"]
-
-#: Where a speed of the diagram lies: codes of the ``*_at`` arrays.
-_AT = np.array(["hopf", "fold", "validity limit", "none"])
-
 
 @dataclass(frozen=True, repr=False)
 class BifurcationFamily(TabularResult):
@@ -144,6 +133,14 @@ class BifurcationFamily(TabularResult):
             return np.unravel_index(int(index), self.shape)
         return index if isinstance(index, tuple) else (index,)
 
+    @property
+    def speeds(self) -> DiagramSpeeds:
+        """Every member's speeds as one :class:`~dfhunt.wheelset.diagram.DiagramSpeeds` of the
+        family's shape (the closed form has no balance end: NaN)."""
+        none = np.full(self.shape, np.nan)
+        return DiagramSpeeds(**{k: getattr(self, k) for k in self.SUMMARY},
+                             balance_end_amplitude=none, balance_end_speed=none)
+
     def member(self, index):
         """The :class:`~dfhunt.wheelset.hunting.BifurcationDiagram` of one member.
 
@@ -165,6 +162,7 @@ class BifurcationFamily(TabularResult):
             conicity_df=self.conicity_df, params=self.params[idx], profile=self.profile,
             lateral_blocks=self.lateral_blocks, speed_table=(), units=units,
             creep=LINEAR_CREEP,  # the closed form is the linear-creep model
+            speeds=self.speeds[idx],
         )
         return dataclasses.replace(d, regimes=regime_ranges(d))
 
@@ -202,24 +200,6 @@ class BifurcationFamily(TabularResult):
         from ..plotting.studies import bifurcation_family_plot
 
         return bifurcation_family_plot(self, ax=ax, **kwargs)
-
-
-def _pick(member, speed, amplitude, frequency, at, order, n, largest):
-    """Per member: the candidate of least (or largest) speed, ties to the lowest ``order``.
-
-    Returns ``speed, amplitude, frequency, at`` arrays of length ``n`` (NaN / 'none'
-    for a member without a candidate).  NaN speeds never win.
-    """
-    key = np.where(np.isfinite(speed), -speed if largest else speed, np.inf)
-    o = np.lexsort((order, key, member))
-    first = np.ones(o.size, dtype=bool)
-    first[1:] = member[o][1:] != member[o][:-1]
-    sel = o[first & np.isfinite(key[o])]
-    out_v, out_y, out_w = (np.full(n, np.nan) for _ in range(3))
-    out_at = np.full(n, 3)
-    m = member[sel]
-    out_v[m], out_y[m], out_w[m], out_at[m] = speed[sel], amplitude[sel], frequency[sel], at[sel]
-    return out_v, out_y, out_w, _AT[out_at]
 
 
 def bifurcation_family(params, profile=None, *, conicity_df=None,
@@ -278,19 +258,6 @@ def bifurcation_family(params, profile=None, *, conicity_df=None,
     reason = np.asarray(curve.reason).astype(str).reshape(F, n)
     V = np.where(valid, V, np.nan)
     W = np.where(valid, W, np.nan)
-
-    dV = np.diff(V, axis=-1)
-    slope = np.empty_like(V)
-    slope[:, 0] = dV[:, 0] if n > 1 else np.nan
-    slope[:, -1] = dV[:, -1] if n > 1 else np.nan
-    slope[:, 1:-1] = np.where(np.isfinite(dV[:, :-1] + dV[:, 1:]), dV[:, :-1] + dV[:, 1:],
-                              np.where(np.isfinite(dV[:, 1:]), dV[:, 1:], dV[:, :-1]))
-    stable = valid & (slope > 0)
-
-    # folds of every member: sign changes of consecutive differences, refined together
-    fin = np.isfinite(dV[:, :-1]) & np.isfinite(dV[:, 1:])
-    fm, fk = np.nonzero(fin & (np.sign(dV[:, :-1]) * np.sign(dV[:, 1:]) < 0))
-    fk = fk + 1
     flat_params = params.take(np.arange(F)) if params.is_family else params
 
     def speed_at(y, members):
@@ -298,62 +265,8 @@ def bifurcation_family(params, profile=None, *, conicity_df=None,
         cols = closed_form_columns(p, profile, np.asarray(y, dtype=float), df, blocks)
         return cols["V_cr"], cols["frequency"]
 
-    yf = vf = wf = np.zeros(0)
-    if fm.size:
-        h = FOLD_SLOPE_REL_STEP * float(Y[-1] - Y[0])
-
-        def deriv(y, idx):
-            m = fm[idx]
-            return (speed_at(y + h, m)[0] - speed_at(y - h, m)[0]) / (2 * h)
-
-        lo, hi = Y[fk - 1], Y[fk + 1]
-        lo = np.maximum(lo, h)
-        every = np.arange(fm.size)
-        yf = grouped_bracketed_roots(deriv, lo, hi, deriv(lo, every), deriv(hi, every),
-                                     xtol_rel=DIAGRAM_FOLD_XTOL_REL, maxiter=BRACKET_MAXITER,
-                                     groups=fm)
-        vf, wf = speed_at(yf, fm)
-    maxima = dV[fm, fk - 1] > 0
-    folds = [[] for _ in range(F)]
-    for m, y, v, w, mx in zip(fm, yf, vf, wf, maxima):  # bookkeeping over the (few) folds found
-        folds[m].append(Fold(float(y), float(v), float(w), "maximum" if mx else "minimum"))
-
-    starts = valid & np.concatenate([np.ones((F, 1), dtype=bool),
-                                     ~valid[:, :-1] | (stable[:, 1:] != stable[:, :-1])], axis=1)
-    branch = np.where(valid, np.cumsum(starts, axis=1) - 1, -1)
-
-    v0 = valid[:, 0]
-    hopf_v = np.where(v0, V[:, 0], np.nan)
-    hopf_w = np.where(v0, W[:, 0], np.nan)
-    # the kind is the sign of dV/dY at the Hopf point: undetermined without the next row
-    known = v0 & valid[:, 1]
-    hopf_kind = np.where(known, np.where(stable[:, 0], "supercritical", "subcritical"),
-                         np.where(v0, "undetermined", "none"))
-
-    # candidates of the lowest and highest speed: the Hopf point, the folds, the last valid row
-    members = np.arange(F)
-    has_row = valid.any(axis=1)
-    k_last = n - 1 - np.argmax(valid[:, ::-1], axis=1)
-    cand = {
-        "member": [members[v0], fm, members[has_row]],
-        "speed": [hopf_v[v0], vf, V[has_row, k_last[has_row]]],
-        "amplitude": [np.zeros(np.count_nonzero(v0)), yf, Y[k_last[has_row]]],
-        "frequency": [hopf_w[v0], wf, W[has_row, k_last[has_row]]],
-        "at": [np.zeros(np.count_nonzero(v0), dtype=int), np.ones(fm.size, dtype=int),
-               np.full(np.count_nonzero(has_row), 2)],
-        "order": [np.zeros(np.count_nonzero(v0)), 1.0 + np.arange(fm.size),
-                  np.full(np.count_nonzero(has_row), np.inf)],
-    }
-
-    def select(keep_folds, largest):
-        parts = {k: [v[0], v[1][keep_folds], v[2]] for k, v in cand.items()}
-        c = {k: np.concatenate(v) for k, v in parts.items()}
-        return _pick(c["member"], c["speed"], c["amplitude"], c["frequency"], c["at"], c["order"],
-                     F, largest)
-
-    low_v, low_y, _, low_at = select(~maxima, largest=False)
-    top_v, top_y, top_w, top_at = select(maxima, largest=True)
-
+    f = diagram_features(Y, V, W, valid, speed_at)
+    sp = f["speeds"]
     units = {"amplitude": L, "speed": f"{L}/{T}", "frequency": f"rad/{T}", "stable": "",
              "branch": "", "valid": "", "reason": "", "hopf_speed": f"{L}/{T}",
              "hopf_frequency": f"rad/{T}", "lowest_speed": f"{L}/{T}",
@@ -362,12 +275,13 @@ def bifurcation_family(params, profile=None, *, conicity_df=None,
     units.update({name: params.unit_of(name) for name in params.varied})
     rs = lambda a: a.reshape(S + a.shape[1:])  # noqa: E731
     return BifurcationFamily(
-        amplitude=Y, speed=rs(V), frequency=rs(W), stable=rs(stable), branch=rs(branch),
-        valid=rs(valid), reason=rs(reason), hopf_speed=rs(hopf_v), hopf_frequency=rs(hopf_w),
-        hopf_kind=rs(hopf_kind), fold_speed=rs(top_v), fold_amplitude=rs(top_y),
-        fold_frequency=rs(top_w), fold_at=rs(top_at), lowest_speed=rs(low_v),
-        lowest_speed_amplitude=rs(low_y), lowest_speed_at=rs(low_at),
-        folds=tuple(tuple(f) for f in folds), method="closed-form", conicity_df=df.name,
+        amplitude=Y, speed=rs(V), frequency=rs(W), stable=rs(f["stable"]), branch=rs(f["branch"]),
+        valid=rs(valid), reason=rs(reason), hopf_speed=rs(sp.hopf_speed),
+        hopf_frequency=rs(sp.hopf_frequency), hopf_kind=rs(sp.hopf_kind),
+        fold_speed=rs(sp.fold_speed), fold_amplitude=rs(sp.fold_amplitude),
+        fold_frequency=rs(sp.fold_frequency), fold_at=rs(sp.fold_at), lowest_speed=rs(sp.lowest_speed),
+        lowest_speed_amplitude=rs(sp.lowest_speed_amplitude), lowest_speed_at=rs(sp.lowest_speed_at),
+        folds=tuple(tuple(m) for m in f["folds"]), method="closed-form", conicity_df=df.name,
         params=params, profile=profile, lateral_blocks=blocks, units=units,
     )
 
@@ -375,27 +289,9 @@ def bifurcation_family(params, profile=None, *, conicity_df=None,
 def highest_speed(diagram) -> tuple[float, float, float, str]:
     """``(speed, amplitude, frequency, at)`` of the highest speed with a cycle on a single diagram.
 
-    The rule of :attr:`BifurcationFamily.fold_speed` — the highest of the Hopf point,
-    the maximum folds and the last valid row, ties to the first of them — for any
-    :class:`~dfhunt.wheelset.hunting.BifurcationDiagram`, whatever its route.
+    The diagram's fold speed (:attr:`~dfhunt.wheelset.diagram.BifurcationDiagram.speeds`,
+    the one rule of :func:`~dfhunt.wheelset.diagram.diagram_features`) — the same number as
+    :attr:`BifurcationFamily.fold_speed` of the family it belongs to, whatever its route.
     """
-    cand = []
-    if diagram.valid[0]:
-        cand.append((diagram.hopf_speed, 0.0, diagram.hopf_frequency, "hopf"))
-    cand += [(f.speed, f.amplitude, f.frequency, "fold") for f in diagram.folds if f.kind == "maximum"]
-    last = np.nonzero(diagram.valid)[0]
-    if last.size:
-        k = last[-1]
-        cand.append((float(diagram.speed[k]), float(diagram.amplitude[k]),
-                     float(diagram.frequency[k]), "validity limit"))
-    cand = [c for c in cand if math.isfinite(c[0])]
-    if not cand:
-        return math.nan, math.nan, math.nan, "none"
-    best = cand[0]
-    for c in cand[1:]:
-        if c[0] > best[0]:
-            best = c
-    return tuple(float(x) for x in best[:3]) + (best[3],)
-
-
-FAMILY_METHODS["closed-form"] = bifurcation_family
+    s = diagram.speeds
+    return float(s.fold_speed), float(s.fold_amplitude), float(s.fold_frequency), str(s.fold_at)
