@@ -176,6 +176,12 @@ class StabilityAssessment(Result):
         return out
 
     @property
+    def speeds(self) -> dict:
+        """Per conicity describing function, the :class:`~dfhunt.wheelset.diagram.DiagramSpeeds`
+        of its diagram (the record behind :attr:`describing_function`'s rows)."""
+        return {v: d.speeds for v, d in self.diagrams.items()}
+
+    @property
     def balance_ends(self) -> bool:
         """Whether the harmonic balance of some describing function ends inside the validity."""
         return any("balance_end_amplitude" in r for r in self.describing_function.values())

@@ -37,14 +37,12 @@ from ..wheelset import (
     SPEED_METHODS,
     WheelsetParameters,
     bifurcation_diagram,
-    bifurcation_family,
     get_preset,
     get_profile,
-    highest_speed,
 )
 from ..wheelset.creep import describe_creep
-from ..wheelset.creep_balance import creep_method
-from ..wheelset.diagram import BALANCE_END_AT, ROW_KEYS
+from ..wheelset.diagram import BALANCE_END_AT, ROW_KEYS, DiagramSpeeds
+from ..wheelset.model import HuntingModel
 from ..wheelset.parameters import GRAVITY_FT_S2
 from .checks import hopf_check, linear_routes_check
 
@@ -214,6 +212,14 @@ class ParameterStudy(TabularResult):
             "creep": describe_creep(self.creep),
         }
 
+    @property
+    def speeds(self) -> DiagramSpeeds:
+        """Every member's speeds as one :class:`~dfhunt.wheelset.diagram.DiagramSpeeds` of the
+        family's shape (the record behind :data:`ROW_KEYS`)."""
+        if isinstance(self.diagrams, tuple):
+            return DiagramSpeeds.stack([m.speeds for m in self.diagrams], self.shape)
+        return self.diagrams.speeds
+
     def diagram(self, index):
         """The :class:`~dfhunt.wheelset.hunting.BifurcationDiagram` of one member."""
         if isinstance(self.diagrams, tuple):
@@ -341,43 +347,28 @@ def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = 
     check_kwargs(kwargs, "parameter_study")
     if method is not None:
         check_choice(method, SPEED_METHODS, "method")
-    method, creep = creep_method(method, creep, "closed-form")
     fam, varied = _family(params, vary, grid)
-    blocks = tuple(lateral_blocks)
-    linear = linear_routes_check(fam, profile, blocks)  # refuses members the routes disagree on
+    model = HuntingModel(fam, profile, lateral_blocks, creep, conicity_df)
+    method, creep, blocks = model.diagram_method(method), model.creep, model.lateral_blocks
+    linear = linear_routes_check(model)  # refuses members the routes disagree on
     S = fam.shape
     if method in FAMILY_METHODS and creep.is_linear:
-        d = bifurcation_family(fam, profile, conicity_df=conicity_df, amplitudes=amplitudes,
-                               lateral_blocks=blocks)
+        d = FAMILY_METHODS[method](model, amplitudes=amplitudes)
         arrays = {k: getattr(d, k) for k in ROW_KEYS}
         amplitude, speed, stable, valid = d.amplitude, d.speed, d.stable, d.valid
         diagrams = d
     else:
         members = []
         total = fam.size
-        for _, p in fam.members():  # a loop is acceptable off the closed form
-            members.append(bifurcation_diagram(p, profile, conicity_df=conicity_df, method=method,
-                                               amplitudes=amplitudes, lateral_blocks=blocks,
-                                               creep=None if creep.is_linear else creep))
+        for idx, _ in fam.members():  # a loop is acceptable off the closed form
+            members.append(bifurcation_diagram(model.member(idx), method=method, amplitudes=amplitudes))
             if progress is not None:
                 progress(len(members), total)
         col = lambda values, dtype=float: np.array(values, dtype=dtype).reshape(S)  # noqa: E731
-        if creep.is_linear:
-            peaks = [highest_speed(m) for m in members]
-            arrays = {
-                "hopf_speed": col([m.hopf_speed for m in members]),
-                "hopf_kind": col([m.hopf_kind for m in members], str),
-                "fold_speed": col([pk[0] for pk in peaks]),
-                "fold_amplitude": col([pk[1] for pk in peaks]),
-                "fold_at": col([pk[3] for pk in peaks], str),
-                "lowest_speed": col([m.lowest_speed for m in members]),
-                "lowest_speed_amplitude": col([m.lowest_speed_amplitude for m in members]),
-                "lowest_speed_at": col([m.lowest_speed_at for m in members], str),
-            }
-        else:  # saturated creep: a balance that ends inside the validity is not a speed
-            rows = [diagram_row(m) for m in members]
-            arrays = {k: col([r[k] for r in rows], str if k.endswith(("_kind", "_at")) else float)
-                      for k in ROW_KEYS}
+        # every member's speeds record (with saturated creep a balance end is not a speed)
+        rows = [m.speeds.row() for m in members]
+        arrays = {k: col([r[k] for r in rows], str if k.endswith(("_kind", "_at")) else float)
+                  for k in ROW_KEYS}
         amplitude = members[0].amplitude
         stack = lambda name: np.stack([getattr(m, name) for m in members]).reshape(S + amplitude.shape)  # noqa: E731
         speed, stable, valid = stack("speed"), stack("stable"), stack("valid")

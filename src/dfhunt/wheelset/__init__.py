@@ -9,10 +9,13 @@ Built on the generic engine (:mod:`dfhunt.engine`) and the block library
 * :mod:`.closed_form` — the report's hunting condition and ``V_cr(Y1)`` scheme;
   :mod:`.linear` — linear stability; :mod:`.flange` — the flange deadband spring;
   :mod:`.verdict` — the centred wheelset's stability and what the cycles found mean;
+* :mod:`.vehicle` — the vehicle protocol every analysis reads; :mod:`.model` — the
+  resolved hunting model (vehicle, profile, lateral blocks, creep law, conicity DF, checked once);
 * :mod:`.quasilinear` — the quasi-linear wheelset ``A(Y, V)``;
   :mod:`.hunting` — limit cycles at a speed (three routes);
   :mod:`.speed_at_amplitude` — the speed of a cycle of given amplitude;
-  :mod:`.bifurcation` — the bifurcation diagram, Hopf point and folds;
+  :mod:`.diagram` — the diagram as a result and the one kernel of its folds and speeds;
+  :mod:`.bifurcation` — the diagram of a model by a speed route;
   :mod:`.family_diagrams` — the closed-form diagrams of a parameter family at once;
 * :mod:`.time_domain` — the nonlinear equations; :mod:`.orbits` — exact periodic
   orbits; :mod:`.speed_branch` — their continuation in speed and fold;
@@ -24,7 +27,10 @@ Case studies built on these (the Law & Brand flange study, ...) live one layer u
 in :mod:`dfhunt.studies`.
 """
 
-from .bifurcation import FAMILY_METHODS, BifurcationDiagram, Fold, bifurcation_diagram
+from .bifurcation import FAMILY_METHODS, BifurcationDiagram, Fold, bifurcation_diagram, model_diagram
+from .diagram import DiagramSpeeds, diagram_features
+from .model import HuntingModel, as_hunting_model
+from .vehicle import VehicleModel
 from .family_diagrams import BifurcationFamily, bifurcation_family, highest_speed
 from .closed_form import CriticalSpeedCurve, critical_speed_curve, hunting_condition
 from .creep import (
@@ -91,7 +97,8 @@ __all__ = [
     "QuasiLinearWheelset", "DEFAULT_AMPLITUDE_POINTS", "default_amplitude_grid",
     "HUNTING_METHODS", "HuntingCycle", "HuntingLimitCycles", "hunting_limit_cycles",
     "SPEED_METHODS", "CriticalSpeedAtAmplitude", "critical_speed_at_amplitude",
-    "BifurcationDiagram", "Fold", "bifurcation_diagram",
+    "BifurcationDiagram", "Fold", "bifurcation_diagram", "model_diagram", "DiagramSpeeds",
+    "diagram_features", "HuntingModel", "as_hunting_model", "VehicleModel",
     "FAMILY_METHODS", "BifurcationFamily", "bifurcation_family", "highest_speed",
     "Simulation", "WheelsetEquations", "simulate",
     "WheelsetOrbit", "WheelsetOrbits", "guess_state", "periodic_orbit", "periodic_orbits",

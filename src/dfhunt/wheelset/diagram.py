@@ -303,6 +303,15 @@ class DiagramSpeeds:
             return str(x) if x.dtype.kind in "US" else float(x)
         return DiagramSpeeds(**{f: one(getattr(self, f)) for f in self.__dataclass_fields__})
 
+    @classmethod
+    def stack(cls, records, shape=None) -> "DiagramSpeeds":
+        """The speeds of several single diagrams as one record of arrays (of ``shape``)."""
+        out = {}
+        for f in cls.__dataclass_fields__:
+            a = np.array([getattr(r, f) for r in records])
+            out[f] = a if shape is None else a.reshape(shape)
+        return cls(**out)
+
     def row(self) -> dict:
         """:data:`ROW_KEYS` of a single diagram's speeds (floats and str)."""
         return {k: getattr(self, k) for k in ROW_KEYS}
