@@ -86,6 +86,7 @@ def run(args) -> int:
     import math
 
     from ..studies.assessment import assess
+    from ..wheelset.model import HuntingModel
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
     from ._common import DEFAULT_PROFILE, OutputDirectory
 
@@ -107,6 +108,7 @@ def run(args) -> int:
             f"--profile {args.profile}: the assessment needs the profile's validity limit (the "
             "lowest speed with a cycle is defined inside it); add --max-amplitude YMAX")
     blocks = flange_from_args(args, params, profile)
+    model = HuntingModel(params, profile, blocks, creep)  # resolved and checked once, passed down
     variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)
     out_dir = OutputDirectory(args.out, args.force) if args.out else None  # checked before computing
     L, T = params.units.length, params.units.time
@@ -115,7 +117,8 @@ def run(args) -> int:
         from ..studies.checks import linear_routes_check
 
         # a refusal is one line on stderr: the linear routes are checked before any progress line
-        linear_routes_check(params, profile, blocks)
+        # (kept on the model: assess does not compute them again)
+        linear_routes_check(model)
     progress_df = None
     if not creep.is_linear:
         import time
@@ -138,8 +141,8 @@ def run(args) -> int:
             print(f"dfhunt assess: exact orbit {count}: V = {orbit.parameter:.6g} {L}/{T}, "
                   f"amplitude {orbit.max_abs(0):.5g} {L}", file=sys.stderr, flush=True)
 
-    a = assess(params, profile, conicity_df=variants, exact=args.exact, lateral_blocks=blocks,
-               assumptions=said, progress=progress, creep=creep, progress_df=progress_df)
+    a = assess(model, conicity_df=variants, exact=args.exact, assumptions=said, progress=progress,
+               progress_df=progress_df)
     data = a.to_dict()
     if out_dir is not None:
         import json
