@@ -27,7 +27,6 @@ members:
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import ClassVar, Mapping
 

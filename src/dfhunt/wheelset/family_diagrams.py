@@ -27,7 +27,6 @@ peak for any single diagram, whatever its route.
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
 from typing import ClassVar, Mapping
 

@@ -59,10 +59,10 @@ from ..engine.roots import bracketed_roots, newton2, sign_change_brackets
 from ..results import RecordResult, ResultCollection, describe_blocks, to_jsonable
 from .closed_form import critical_speed_curve
 from .creep import describe_creep
-from .creep_balance import creep_hunting_route, creep_method
+from .creep_balance import creep_hunting_route
+from .model import HuntingModel, as_hunting_model
 from .parameters import WheelsetParameters, check_params
 from .quasilinear import QuasiLinearWheelset
-from .report_df import DEFAULT_CONICITY_DF
 from .verdict import cycles_verdict, saturation_caveat
 
 __all__ = ["HuntingCycle", "HuntingLimitCycles", "hunting_limit_cycles", "HUNTING_METHODS"]
@@ -306,18 +306,20 @@ HUNTING_METHODS: dict[str, Callable] = {
 }
 
 
-def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
-                         method: str | None = None, conicity_df=DEFAULT_CONICITY_DF,
+def hunting_limit_cycles(params, profile=None, speed: float | None = None, *,
+                         method: str | None = None, conicity_df=None,
                          lateral_blocks=(), amplitudes=None, creep=None, **kwargs) -> HuntingLimitCycles:
     """All hunting limit cycles of the wheelset at ``speed`` (describing-function analysis).
 
     Parameters
     ----------
-    params : WheelsetParameters
+    params : HuntingModel or WheelsetParameters
+        The model (:class:`~dfhunt.wheelset.model.HuntingModel`), or parameters that build one
+        with ``profile``, ``conicity_df``, ``lateral_blocks`` and ``creep``.
     profile : PolynomialProfile or any object of the profile protocol
-        In the length unit of ``params`` (:mod:`dfhunt.wheelset.profile`).
+        In the length unit of ``params`` (:mod:`dfhunt.wheelset.profile`); not with a model.
     speed : float
-        Forward speed ``V`` (length/time), > 0.
+        Forward speed ``V`` (length/time), > 0 (by keyword with a model).
     method : {'closed-form', 'harmonic-balance', 'nyquist'}, optional
         Route (module docstring); all agree to rounding.  Default 'closed-form', or
         'harmonic-balance' with creep saturation (the only route that includes it).
@@ -360,12 +362,17 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
     [(0.1359, 22.949, False)]
     """
     check_kwargs(kwargs, "hunting_limit_cycles")
-    method, creep = creep_method(method, creep, "closed-form")
-    p = params
+    if not isinstance(params, HuntingModel):
+        check_params(params, "hunting_limit_cycles")  # the error names this function
+    model = as_hunting_model(params, profile, lateral_blocks=lateral_blocks, creep=creep,
+                             conicity_df=conicity_df, what="hunting_limit_cycles")
+    method, creep, p, profile = model.diagram_method(method), model.creep, model.params, model.profile
     L, T = p.units.length, p.units.time
+    if speed is None:
+        raise TypeError("hunting_limit_cycles(): `speed` is required.")
     V = check_positive(speed, "speed", f"{L}/{T}")
-    check_params(p, "hunting_limit_cycles").check_scales(speed=V)
-    problem = QuasiLinearWheelset(p, profile, conicity_df, lateral_blocks)
+    p.check_scales(speed=V)
+    problem = model.quasilinear()
     route = check_choice(method, HUNTING_METHODS, "method")
     if not creep.is_linear:
         route = creep_hunting_route(creep)

@@ -198,6 +198,14 @@ class HuntingModel:
         return self.cached("equations", lambda: WheelsetEquations(
             self.params, self.profile, self.lateral_blocks, self.creep))
 
+    def simulate(self, speed: float, initial_state, t_span, **kwargs):
+        """:func:`~dfhunt.wheelset.time_domain.simulate` of this model's equations (its lateral
+        blocks and creep law); ``kwargs`` are the integration options."""
+        from .time_domain import simulate
+
+        return simulate(self.params, self.profile, speed, initial_state, t_span,
+                        lateral_blocks=self.lateral_blocks, creep=self.creep, **kwargs)
+
     def diagram_method(self, method: str | None = None) -> str:
         """The route of ``V(Y)``: ``method``, or by default the closed form with linear creep and the
         harmonic balance with saturated creep — the one place that choice is made.

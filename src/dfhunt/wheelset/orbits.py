@@ -41,12 +41,13 @@ import numpy as np
 from .._validation import check_kwargs, check_positive
 from ..engine.periodic import DEFAULT_ATOL, DEFAULT_RTOL, PeriodicOrbit, shoot_periodic_orbit
 from ..results import ResultCollection, TabularResult, describe_blocks, to_jsonable
-from .creep import creep_model, describe_creep
+from .creep import describe_creep
 from .hunting import hunting_limit_cycles
+from .model import HuntingModel, as_hunting_model
 from .parameters import WheelsetParameters
 from .plant import STATE_NAMES
 from .report_df import CONICITY_DFS, DEFAULT_CONICITY_DF, get_conicity_df
-from .time_domain import WheelsetEquations
+
 from .verdict import cycles_verdict
 
 __all__ = [
@@ -75,7 +76,14 @@ ORBIT_MAX_ITERATIONS = 25
 
 
 def rigid_track(params: WheelsetParameters) -> WheelsetParameters:
-    """``params`` with ``k_track = inf``: the time-domain model has no series track spring."""
+    """``params`` with ``k_track = inf``: the time-domain model has no series track spring.
+
+    A :class:`~dfhunt.wheelset.model.HuntingModel` gives its own
+    :meth:`~dfhunt.wheelset.model.HuntingModel.rigid_track` (the one rule, with the model's
+    other parts).
+    """
+    if isinstance(params, HuntingModel):
+        return params.rigid_track()
     return params if math.isinf(params.k_track) else params.replace(k_track=math.inf)
 
 
@@ -381,19 +389,22 @@ def orbit_rejection_reason(orbit: PeriodicOrbit, profile, length_unit: str) -> s
     return ""
 
 
-def periodic_orbit(params: WheelsetParameters, profile, speed: float, *, guess=None,
-                   conicity_df=DEFAULT_CONICITY_DF, lateral_blocks=(), rtol: float = ORBIT_RTOL,
+def periodic_orbit(params, profile=None, speed: float | None = None, *, guess=None,
+                   conicity_df=None, lateral_blocks=(), rtol: float = ORBIT_RTOL,
                    atol: float = ORBIT_ATOL, max_iterations: int = ORBIT_MAX_ITERATIONS,
                    creep=None, **kwargs) -> WheelsetOrbit:
     """The exact periodic orbit of the nonlinear wheelset equations near a guess.
 
     Parameters
     ----------
-    params : WheelsetParameters
-        ``k_track`` is replaced by ``inf`` (the time-domain model has no track spring).
+    params : HuntingModel or WheelsetParameters
+        The model (its rigid track, :meth:`~dfhunt.wheelset.model.HuntingModel.rigid_track`:
+        the time-domain model has no track spring), or parameters that build one with
+        ``profile``, ``lateral_blocks`` and ``creep``.
     profile : PolynomialProfile or any object of the profile protocol
+        Not with a model.
     speed : float
-        Forward speed ``V`` (length/time).
+        Forward speed ``V`` (length/time); by keyword with a model.
     guess : HuntingCycle, WheelsetOrbit, (amplitude, frequency) or None
         Starting point.  ``None``: the describing-function cycle at this speed
         (``conicity_df``) if there is exactly one.
@@ -435,13 +446,15 @@ def periodic_orbit(params: WheelsetParameters, profile, speed: float, *, guess=N
     (0.1228, False, True)
     """
     check_kwargs(kwargs, "periodic_orbit")
-    conicity_df = get_conicity_df(conicity_df)
-    p = rigid_track(params)
+    model = as_hunting_model(params, profile, lateral_blocks=lateral_blocks, creep=creep,
+                             conicity_df=conicity_df, what="periodic_orbit").rigid_track()
+    p, profile, blocks, conicity_df = model.params, model.profile, model.lateral_blocks, model.conicity_df
     L, T = p.units.length, p.units.time
+    if speed is None:
+        raise TypeError("periodic_orbit(): `speed` is required.")
     V = check_positive(speed, "speed", f"{L}/{T}")
     p.check_scales(speed=V)
-    blocks = tuple(lateral_blocks)
-    eq = WheelsetEquations(p, profile, blocks, creep)
+    eq = model.equations()
     x, Tg, label = _as_guess(guess, p, profile, V, conicity_df, blocks, eq.creep)
 
     def attempt(x0):
@@ -480,8 +493,8 @@ def distinct_orbits(orbits) -> list:
     return out
 
 
-def periodic_orbits(params: WheelsetParameters, profile, speed: float, *,
-                    conicity_df=DEFAULT_CONICITY_DF, lateral_blocks=(), guesses=None,
+def periodic_orbits(params, profile=None, speed: float | None = None, *,
+                    conicity_df=None, lateral_blocks=(), guesses=None,
                     rtol: float = ORBIT_RTOL, atol: float = ORBIT_ATOL, creep=None,
                     **kwargs) -> WheelsetOrbits:
     """Every exact orbit reached from the describing-function cycles at ``speed``.
@@ -502,24 +515,25 @@ def periodic_orbits(params: WheelsetParameters, profile, speed: float, *,
         listed in ``failures``.
     """
     check_kwargs(kwargs, "periodic_orbits")
-    if isinstance(conicity_df, str) and conicity_df == BOTH_CONICITY_DFS:
-        variants = tuple(CONICITY_DFS.values())
-    else:
-        variants = (get_conicity_df(conicity_df),)
-    p = rigid_track(params)
+    both = isinstance(conicity_df, str) and conicity_df == BOTH_CONICITY_DFS
+    model = as_hunting_model(params, profile, lateral_blocks=lateral_blocks, creep=creep,
+                             conicity_df=None if both else conicity_df,
+                             what="periodic_orbits").rigid_track()
+    variants = tuple(CONICITY_DFS.values()) if both else (model.conicity_df,)
+    p, profile, blocks, creep = model.params, model.profile, model.lateral_blocks, model.creep
+    if speed is None:
+        raise TypeError("periodic_orbits(): `speed` is required.")
     V = check_positive(speed, "speed", f"{p.units.length}/{p.units.time}")
     p.check_scales(speed=V)
-    blocks = tuple(lateral_blocks)
-    creep = creep_model(creep)
     all_guesses = list(guesses or ())
     for v in variants:
         all_guesses += list(describing_function_guesses(p, profile, V, conicity_df=v,
                                                         lateral_blocks=blocks, creep=creep))
+    first = model.with_conicity_df(variants[0])
     found, failures = [], []
     for g in all_guesses:
         try:
-            found.append(periodic_orbit(p, profile, V, guess=g, conicity_df=variants[0],
-                                        lateral_blocks=blocks, rtol=rtol, atol=atol, creep=creep))
+            found.append(periodic_orbit(first, speed=V, guess=g, rtol=rtol, atol=atol))
         except ValueError as exc:
             failures.append(str(exc))
     label = conicity_df if len(variants) > 1 else variants[0].name

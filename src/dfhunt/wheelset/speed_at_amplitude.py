@@ -31,12 +31,12 @@ from ..engine.roots import bracketed_roots, newton2
 from ..results import TabularResult, describe_blocks
 from .closed_form import critical_speed_curve
 from .creep import describe_creep
-from .creep_balance import creep_method, creep_speed_route
+from .creep_balance import creep_speed_route
+from .model import as_hunting_model
 from .linear import hurwitz_frequency, hurwitz_margin
 from .parameters import WheelsetParameters
 from .plant import Wheelset
 from .quasilinear import QuasiLinearWheelset
-from .report_df import DEFAULT_CONICITY_DF
 
 __all__ = ["CriticalSpeedAtAmplitude", "critical_speed_at_amplitude", "SPEED_METHODS",
            "SPEED_BRACKET_FACTORS", "SPEED_START_XTOL_REL"]
@@ -221,8 +221,8 @@ class CriticalSpeedAtAmplitude(TabularResult):
                                         f"valid={v.size}/{np.size(self.amplitude)}"] + span
 
 
-def critical_speed_at_amplitude(params: WheelsetParameters, profile, amplitudes, *,
-                                method: str = "harmonic-balance", conicity_df=DEFAULT_CONICITY_DF,
+def critical_speed_at_amplitude(params, profile=None, amplitudes=None, *,
+                                method: str = "harmonic-balance", conicity_df=None,
                                 lateral_blocks=(), creep=None, **kwargs) -> CriticalSpeedAtAmplitude:
     """Speed ``V(Y)`` at which a cycle of amplitude ``Y`` exists, by any route (vectorized).
 
@@ -258,8 +258,13 @@ def critical_speed_at_amplitude(params: WheelsetParameters, profile, amplitudes,
     [181.141, 184.09]
     """
     check_kwargs(kwargs, "critical_speed_at_amplitude")
-    method, creep = creep_method(method, creep, "harmonic-balance")
-    problem = QuasiLinearWheelset(params, profile, conicity_df, lateral_blocks)
+    model = as_hunting_model(params, profile, lateral_blocks=lateral_blocks, creep=creep,
+                             conicity_df=conicity_df, what="critical_speed_at_amplitude")
+    if amplitudes is None:
+        raise TypeError("critical_speed_at_amplitude(): `amplitudes` is required.")
+    method, creep = model.diagram_method(method or "harmonic-balance"), model.creep
+    params, profile = model.params, model.profile
+    problem = model.quasilinear()
     route = check_choice(method, SPEED_METHODS, "method")
     if not creep.is_linear:
         route = creep_speed_route(creep, SPEED_BRACKET_FACTORS)
