@@ -254,14 +254,12 @@ def exact_speeds(params, profile=None, *, lateral_blocks=(),
     if creep.is_linear:
         top = max([f.speed for f in maxima] + [float(np.nanmax(d.speed))])
         low = min(d.lowest_speed, d.hopf_speed)
-    else:  # without the end where the balance stops short of the validity (diagram_row)
-        from .parameter_studies import diagram_row
-
-        row = diagram_row(d)
+    else:  # without the end where the balance stops short of the validity (the diagram's speeds)
+        sp = d.speeds
         # (a branch rising to the balance end has no fold speed, NaN: then the Hopf speed)
-        top = max([f.speed for f in maxima] + [v for v in [row["fold_speed"]] if math.isfinite(v)]
+        top = max([f.speed for f in maxima] + [v for v in [sp.fold_speed] if math.isfinite(v)]
                   + [d.hopf_speed])
-        low = min(row["lowest_speed"], d.hopf_speed)
+        low = min(sp.lowest_speed, d.hopf_speed)
     # start in the middle of the widest stable describing-function branch (between the Hopf
     # point and the fold on the report's wheel), else halfway to the validity limit
     runs = [Yb for Yb, _, stable in d.branches if stable]

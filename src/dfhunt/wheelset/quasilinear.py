@@ -140,8 +140,9 @@ class QuasiLinearWheelset:
         M = -self.state_matrix(Y, V).astype(complex)
         w = np.asarray(omega, dtype=float)
         shape = np.broadcast_shapes(M.shape[:-2], w.shape)
-        M = np.broadcast_to(M, shape + (4, 4)).copy()
-        idx = np.arange(4)
+        n = M.shape[-1]  # the order of the system (4 for one wheelset)
+        M = np.broadcast_to(M, shape + (n, n)).copy()
+        idx = np.arange(n)
         M[..., idx, idx] += 1j * np.broadcast_to(w, shape)[..., None]
         return np.linalg.det(M)
 
@@ -149,7 +150,7 @@ class QuasiLinearWheelset:
         """``1 / cond(j omega I - A(Y, V))`` (1): zero exactly at a harmonic-balance solution."""
         M = -self.state_matrix(Y, V).astype(complex)
         w = np.broadcast_to(np.asarray(omega, dtype=float), M.shape[:-2])
-        M = M + 1j * w[..., None, None] * np.eye(4)
+        M = M + 1j * w[..., None, None] * np.eye(M.shape[-1])
         sv = np.linalg.svd(M, compute_uv=False)
         return sv[..., -1] / sv[..., 0]
 

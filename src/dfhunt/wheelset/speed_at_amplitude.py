@@ -131,7 +131,7 @@ def _speed_nyquist(problem, Y):
 
         def residual(vv, ww):
             M = -ws.state_matrix(vv, 0.0, kg, ka).astype(complex)
-            M = M + 1j * ww[..., None, None] * np.eye(4)
+            M = M + 1j * ww[..., None, None] * np.eye(M.shape[-1])
             x = np.linalg.solve(M, np.broadcast_to(B, M.shape[:-2] + B.shape))
             G = (C @ x)[..., 0, 0]
             return 1.0 + alpha * G
