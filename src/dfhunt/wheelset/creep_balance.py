@@ -32,6 +32,8 @@ from .plant import Wheelset
 __all__ = ["creep_loop", "creep_hunting_route", "creep_speed_route", "creep_saturation_map", "peak_modulus",
            "REFUSED_ROUTES"]
 
+#: The route of ``V(Y)`` and of the cycles with creep saturation: the vector harmonic balance.
+SATURATED_METHOD = "harmonic-balance"
 #: Routes that cannot include creep saturation, with the one-line reason they refuse it.
 REFUSED_ROUTES = {
     "closed-form": "the report's closed form V_cr(Y) assumes linear creep (constant creep coefficients)",
@@ -155,14 +157,16 @@ def creep_speed_route(creep, bracket_factors):
 def creep_method(method, creep, default: str):
     """``(method, creep model)`` for a hunting function's ``method=`` and ``creep=`` arguments.
 
-    ``method=None`` means ``default`` with linear creep and ``'harmonic-balance'`` with
-    saturation; a route in :data:`REFUSED_ROUTES` refuses saturation with its reason.
+    ``method=None`` means ``default`` with linear creep and :data:`SATURATED_METHOD` with
+    saturation; a route in :data:`REFUSED_ROUTES` refuses saturation with its reason.  The one
+    rule of the route by creep law (:meth:`dfhunt.wheelset.model.HuntingModel.diagram_method`
+    applies it to a model's resolved creep, which is not resolved again).
     """
-    from .creep import creep_model
+    from .creep import CreepModel, creep_model
 
-    creep = creep_model(creep)
+    creep = creep if isinstance(creep, CreepModel) else creep_model(creep)
     if method is None:
-        method = default if creep.is_linear else "harmonic-balance"
+        method = default if creep.is_linear else SATURATED_METHOD
     if not creep.is_linear and method in REFUSED_ROUTES:
         raise ValueError(
             f"method {method!r} cannot include creep saturation ({creep.label}): "

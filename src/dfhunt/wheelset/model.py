@@ -39,17 +39,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .creep import CreepModel, creep_model
-from .creep_balance import REFUSED_ROUTES
+from .creep_balance import creep_method
 from .parameters import WheelsetParameters, check_params
 from .plant import INPUT_NAMES, OUTPUT_NAMES, STATE_NAMES, Wheelset
 from .report_df import DEFAULT_CONICITY_DF, get_conicity_df
 
-__all__ = ["HuntingModel", "as_hunting_model", "DIAGRAM_METHOD_LINEAR", "DIAGRAM_METHOD_SATURATED"]
+__all__ = ["HuntingModel", "as_hunting_model", "DIAGRAM_METHOD_LINEAR"]
 
 #: Route of the bifurcation diagram with linear creep: the report's closed form.
 DIAGRAM_METHOD_LINEAR = "closed-form"
-#: Route with creep saturation: the vector harmonic balance (the closed form assumes linear creep).
-DIAGRAM_METHOD_SATURATED = "harmonic-balance"
 
 
 @dataclass(frozen=True, repr=False)
@@ -208,18 +206,12 @@ class HuntingModel:
 
     def diagram_method(self, method: str | None = None) -> str:
         """The route of ``V(Y)``: ``method``, or by default the closed form with linear creep and the
-        harmonic balance with saturated creep — the one place that choice is made.
+        harmonic balance with saturated creep
+        (:func:`~dfhunt.wheelset.creep_balance.creep_method`, the one rule).
 
         Raises ``ValueError`` when ``method`` cannot include this model's creep saturation.
         """
-        creep = self.creep
-        if method is None:
-            return DIAGRAM_METHOD_LINEAR if creep.is_linear else DIAGRAM_METHOD_SATURATED
-        if not creep.is_linear and method in REFUSED_ROUTES:
-            raise ValueError(
-                f"method {method!r} cannot include creep saturation ({creep.label}): "
-                f"{REFUSED_ROUTES[method]}; use method='harmonic-balance' (or linear creep).")
-        return method
+        return creep_method(method, self.creep, DIAGRAM_METHOD_LINEAR)[0]
 
     # -- the vehicle protocol (one wheelset) -----------------------------------------------
     def state_matrix(self, speed, amplitude=0.0):

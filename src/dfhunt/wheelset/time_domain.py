@@ -45,7 +45,7 @@ from scipy.integrate import solve_ivp
 
 from .._validation import check_finite, check_kwargs, check_positive
 from ..results import TabularResult, describe_blocks
-from .creep import creep_model, describe_creep
+from .creep import CreepModel, creep_model, describe_creep
 from .parameters import WheelsetParameters
 from .plant import STATE_NAMES
 
@@ -226,7 +226,8 @@ class WheelsetEquations:
         object.__setattr__(self, "_maps", profile_maps(self.profile, p.W, p.l))
         scale = self.profile.max_amplitude if math.isfinite(self.profile.max_amplitude) else 1.0
         object.__setattr__(self, "_blocks", tuple(_LateralBlock(b, i, scale) for i, b in enumerate(blocks)))
-        object.__setattr__(self, "creep", creep_model(self.creep))
+        if not isinstance(self.creep, CreepModel):  # a model's creep is resolved already
+            object.__setattr__(self, "creep", creep_model(self.creep))
 
     # -- pieces ---------------------------------------------------------------------------
     def _terms(self, y):
