@@ -154,8 +154,8 @@ def bifurcation_diagram(params, profile=None, *, conicity_df=None,
         reason=reason, hopf_speed=sp.hopf_speed, hopf_frequency=sp.hopf_frequency,
         hopf_kind=sp.hopf_kind, folds=tuple(f["folds"][0]), lowest_speed=sp.lowest_speed,
         lowest_speed_amplitude=sp.lowest_speed_amplitude, lowest_speed_at=sp.lowest_speed_at,
-        method=method, conicity_df=problem.conicity_df.name, params=params, profile=model.profile,
-        lateral_blocks=problem.lateral_blocks, speed_table=table, units=units, creep=creep, speeds=sp,
+        method=method, conicity_df=problem.conicity_df.name, model=model, speed_table=table,
+        units=units, speeds=sp,
     )
     return dataclasses.replace(d, regimes=regime_ranges(d),
                                speed_table=_with_verdicts(d, Y[valid][-1] if valid.any() else 0.0))

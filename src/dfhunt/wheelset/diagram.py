@@ -35,6 +35,7 @@ import numpy as np
 from ..engine.roots import BRACKET_MAXITER, grouped_bracketed_roots
 from ..results import RecordResult, TabularResult, describe_blocks, to_jsonable
 from .creep import describe_creep
+from .model import HuntingModel
 from .parameters import WheelsetParameters
 
 __all__ = ["Fold", "BifurcationDiagram", "DiagramSpeeds", "diagram_features", "ROW_KEYS",
@@ -127,10 +128,11 @@ class BifurcationDiagram(TabularResult):
         Route of ``V(Y)``.
     conicity_df : str
         Name of the conicity describing function.
-    params, profile
+    model : HuntingModel
+        The model of the diagram (:class:`~dfhunt.wheelset.model.HuntingModel`); ``params``,
+        ``profile``, ``lateral_blocks`` and ``creep`` (its creep law and friction coefficient)
+        are its parts, as properties.
     units : Mapping[str, str]
-    creep : CreepModel or None
-        Creep law and friction coefficient (None: linear creep).
     speeds : DiagramSpeeds
         The diagram's speeds (Hopf, fold, lowest), each with its amplitude and where it lies:
         :func:`diagram_features`, the one rule of what a fold speed is.
@@ -158,14 +160,31 @@ class BifurcationDiagram(TabularResult):
     lowest_speed_at: str
     method: str
     conicity_df: str
-    params: WheelsetParameters = field(repr=False)
-    profile: object = field(repr=False)
-    lateral_blocks: tuple = field(default=(), repr=False)
+    model: HuntingModel = field(repr=False)
     speed_table: tuple = ()
     units: Mapping[str, str] = field(default_factory=dict)
-    creep: object = field(default=None, repr=False)
     regimes: tuple = ()
     speeds: DiagramSpeeds = field(default=None, repr=False, compare=False)
+
+    @property
+    def params(self) -> WheelsetParameters:
+        """The wheelset's parameters (the model's)."""
+        return self.model.params
+
+    @property
+    def profile(self):
+        """The profile (the model's)."""
+        return self.model.profile
+
+    @property
+    def lateral_blocks(self) -> tuple:
+        """The extra lateral blocks (the model's)."""
+        return self.model.lateral_blocks
+
+    @property
+    def creep(self):
+        """The creep model (the model's; linear creep is a :class:`~dfhunt.wheelset.creep.CreepModel` too)."""
+        return self.model.creep
 
     _columns: ClassVar[tuple[str, ...]] = (
         "amplitude", "speed", "frequency", "stable", "branch", "valid", "reason",

@@ -37,7 +37,7 @@ from ..results import TabularResult, describe_blocks, to_jsonable
 from .closed_form import closed_form_columns, critical_speed_curve
 from .creep import LINEAR_CREEP
 from .diagram import BifurcationDiagram, DiagramSpeeds, diagram_features
-from .model import as_hunting_model
+from .model import HuntingModel, as_hunting_model
 from .parameters import WheelsetParameters
 from .verdict import regime_ranges
 
@@ -83,6 +83,9 @@ class BifurcationFamily(TabularResult):
         The family.
     profile, lateral_blocks
     units : Mapping[str, str]
+    model : HuntingModel
+        The family's model (:class:`~dfhunt.wheelset.model.HuntingModel`); ``member(i)`` carries
+        ``model.member(i)``.
     """
 
     amplitude: np.ndarray = field(repr=False)
@@ -109,6 +112,7 @@ class BifurcationFamily(TabularResult):
     profile: object = field(repr=False)
     lateral_blocks: tuple = field(default=(), repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
+    model: HuntingModel = field(default=None, repr=False, compare=False)
 
     _columns: ClassVar[tuple[str, ...]] = (
         "amplitude", "speed", "frequency", "stable", "branch", "valid", "reason",
@@ -140,6 +144,12 @@ class BifurcationFamily(TabularResult):
         return DiagramSpeeds(**{k: getattr(self, k) for k in self.SUMMARY},
                              balance_end_amplitude=none, balance_end_speed=none)
 
+    def _member_model(self, idx):
+        if self.model is not None:
+            return self.model.member(idx) if self.params.is_family else self.model
+        # the closed form is the linear-creep model
+        return HuntingModel(self.params[idx], self.profile, self.lateral_blocks, LINEAR_CREEP, self.conicity_df)
+
     def member(self, index):
         """The :class:`~dfhunt.wheelset.hunting.BifurcationDiagram` of one member.
 
@@ -158,9 +168,7 @@ class BifurcationFamily(TabularResult):
             lowest_speed=float(f("lowest_speed")),
             lowest_speed_amplitude=float(f("lowest_speed_amplitude")),
             lowest_speed_at=str(f("lowest_speed_at")), method=self.method,
-            conicity_df=self.conicity_df, params=self.params[idx], profile=self.profile,
-            lateral_blocks=self.lateral_blocks, speed_table=(), units=units,
-            creep=LINEAR_CREEP,  # the closed form is the linear-creep model
+            conicity_df=self.conicity_df, model=self._member_model(idx), speed_table=(), units=units,
             speeds=self.speeds[idx],
         )
         return dataclasses.replace(d, regimes=regime_ranges(d))
@@ -281,7 +289,7 @@ def bifurcation_family(params, profile=None, *, conicity_df=None,
         fold_frequency=rs(sp.fold_frequency), fold_at=rs(sp.fold_at), lowest_speed=rs(sp.lowest_speed),
         lowest_speed_amplitude=rs(sp.lowest_speed_amplitude), lowest_speed_at=rs(sp.lowest_speed_at),
         folds=tuple(tuple(m) for m in f["folds"]), method="closed-form", conicity_df=df.name,
-        params=params, profile=profile, lateral_blocks=blocks, units=units,
+        params=params, profile=profile, lateral_blocks=blocks, units=units, model=model,
     )
 
 

@@ -50,7 +50,7 @@ __all__ = ["HuntingModel", "as_hunting_model", "DIAGRAM_METHOD_LINEAR"]
 DIAGRAM_METHOD_LINEAR = "closed-form"
 
 
-@dataclass(frozen=True, repr=False)
+@dataclass(frozen=True, repr=False, eq=False)
 class HuntingModel:
     """The wheelset, its profile, lateral blocks, creep law and conicity DF, resolved once.
 
@@ -114,6 +114,18 @@ class HuntingModel:
         if isinstance(self.conicity_df, str):
             object.__setattr__(self, "conicity_df", get_conicity_df(self.conicity_df))
         object.__setattr__(self, "lateral_blocks", tuple(self.lateral_blocks))
+
+    def __eq__(self, other):
+        """The same parts: parameters, profile, lateral blocks, conicity DF and creep law (by its
+        description: a linear creep model holds ``mu = nan``)."""
+        if not isinstance(other, HuntingModel):
+            return NotImplemented
+        return (self is other) or (
+            self.params == other.params and self.profile == other.profile
+            and self.lateral_blocks == other.lateral_blocks and self.conicity_df is other.conicity_df
+            and self.creep.to_dict() == other.creep.to_dict())
+
+    __hash__ = object.__hash__
 
     def __repr__(self):
         name = getattr(self.profile, "name", "") or "custom profile"
