@@ -47,7 +47,7 @@ _UNITS = ("dfhunt.units",)
 _MAIN = {
     # parameters and profiles
     "get_preset": _WHEELSET, "WheelsetParameters": _WHEELSET,
-    "get_profile": _WHEELSET, "PolynomialProfile": _WHEELSET,
+    "get_profile": _GEOMETRY, "PolynomialProfile": _WHEELSET,
     # linear stability and the report's V_cr(Y1) scheme
     "linear_stability": _WHEELSET, "LinearStability": _WHEELSET,
     "critical_speed_curve": _WHEELSET, "CriticalSpeedCurve": _WHEELSET,

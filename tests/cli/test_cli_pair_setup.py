@@ -10,7 +10,7 @@ import json
 import pytest
 
 from dfhunt.cli import main
-from dfhunt.cli._profiles import parse_profile
+from dfhunt.geometry import get_profile
 from dfhunt.wheelset import bifurcation_diagram, get_preset
 
 PAIR = "wheel=s1002,rail=uic60"
@@ -24,7 +24,7 @@ def run(args, capsys):
 
 @pytest.fixture(scope="module")
 def pair_profile():
-    return parse_profile(PAIR, "ft")
+    return get_profile(PAIR, "ft")
 
 
 def hopf(pair_profile, **changes):

@@ -66,12 +66,12 @@ def test_assess_garg_base_keeps_the_report_numbers_and_records_its_checks(base, 
 
 
 def test_assess_real_geometry_agrees_far_inside_the_tolerance(base):
-    from dfhunt.cli._profiles import parse_profile
+    from dfhunt.geometry import get_profile
     from dfhunt.geometry import ContactSetup
     from dfhunt.studies import params_for_contact
 
     p = params_for_contact(base, ContactSetup())
-    a = assess(p, parse_profile("wheel=s1002,rail=uic60", "ft", None))
+    a = assess(p, get_profile("wheel=s1002,rail=uic60"))
     c = a.checks
     assert c["linear_routes"]["relative_spread"] < 1e-12
     assert c["hopf_against_linear"]["relative_difference"] < 1e-12

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dfhunt.cli._profiles import parse_profile
+from dfhunt.geometry import get_profile
 from dfhunt.geometry import ContactSetup
 from dfhunt.studies import assess
 from dfhunt.studies.assessment import params_for_contact
@@ -24,7 +24,7 @@ MM = 304.8  # mm per ft (exact)
 @pytest.fixture(scope="module")
 def case():
     params = params_for_contact(get_preset("garg-base"), ContactSetup())
-    profile = parse_profile("wheel=s1002,rail=uic60", "ft")
+    profile = get_profile("wheel=s1002,rail=uic60", "ft")
     return params, profile, assess(params, profile)
 
 

@@ -20,16 +20,13 @@ from ._numbers import MAX_RANGE_POINTS, parse_amplitudes, parse_float, parse_ran
 from ._outdir import OutputDirectory
 from ._profiles import (
     DEFAULT_PROFILE,
-    PAIR_FLAG,
-    PAIR_KEYS,
     PAIR_Y_GRID_MM,
     PROFILE_HELP,
     add_profile_options,
+    add_profile_unit_option,
     load_checked_profile,
-    load_json_file,
-    parse_profile,
     profile_from_args,
-    restrict_validity,
+    source_from_args,
 )
 
 if TYPE_CHECKING:  # annotations only; never imported at run time
@@ -40,10 +37,9 @@ __all__ = [
     "creep_parameters_message",
     "add_output_options", "check_output_option", "emit_result", "OutputDirectory",
     "add_model_options", "overrides_from_args", "params_from_args", "parse_range", "parse_amplitudes", "MAX_RANGE_POINTS",
-    "add_profile_options", "profile_from_args", "parse_profile", "print_json", "print_table",
-    "parse_float", "add_flange_option", "flange_from_args", "load_json_file", "restrict_validity",
-    "load_checked_profile",
-    "DEFAULT_PRESET", "DEFAULT_PROFILE", "PAIR_FLAG", "PAIR_KEYS", "PAIR_Y_GRID_MM", "PROFILE_HELP",
+    "add_profile_options", "add_profile_unit_option", "profile_from_args", "source_from_args",
+    "print_json", "print_table", "parse_float", "add_flange_option", "flange_from_args",
+    "load_checked_profile", "DEFAULT_PRESET", "DEFAULT_PROFILE", "PAIR_Y_GRID_MM", "PROFILE_HELP",
 ]
 
 DEFAULT_PRESET = "garg-base"

@@ -21,9 +21,8 @@ from ._common import (
     flange_from_args,
     params_from_args,
     print_json,
-    profile_from_args,
+    source_from_args,
 )
-from ._profiles import pair_radius_and_gauge, setup_radius_and_gauge, table_radius_and_gauge_note
 from .contact import add_geometry_options
 
 #: Lateral displacements (mm) of the contact computation for ``--wheel/--rail``: the grid of a
@@ -44,7 +43,7 @@ def register(subparsers) -> None:
                     "3 mm and the rolling radius and half gauge used. --exact adds the same speeds "
                     "from exact periodic orbits (tens of seconds; progress on stderr).")
     add_model_options(p)
-    add_profile_options(p, pair_setup=True)
+    add_profile_options(p)
     add_flange_option(p)
     add_conicity_df_option(p, default="both", allow_both=True, purpose="the variants reported")
     add_geometry_options(p, wheel_required=False)
@@ -64,21 +63,18 @@ def register(subparsers) -> None:
 
 
 def _geometry(args, params):
-    """``(params, profile, assumptions)`` of a ``--wheel/--rail`` pair."""
+    """``(params, profile, assumptions)`` of a ``--wheel/--rail`` pair (:func:`~dfhunt.geometry.pair_source`)."""
+    from ..geometry.sources import pair_source
     from ._common import parse_range
-    from .contact import contact_from_args
+    from ._profiles import cli_names, given_from_args
+    from .contact import pair_from_args
 
     if not (args.wheel and args.rail):
         raise ValueError("--wheel and --rail go together (a wheel profile on a rail profile)")
-    g = contact_from_args(args, parse_range(args.y, "--y"))
-    lo, hi = g.valid_range()
-    params, setup_said = setup_radius_and_gauge(args, params, g.setup)
-    profile = g.to_profile().to_length_unit(params.units.length)
-    said = [f"geometry: rigid contact of {g.wheel_right} on {g.rail_right} (gauge {g.setup.gauge:g} mm, "
-            f"flange backs {g.setup.flange_back_spacing:g} mm apart, rail inclination "
-            f"{g.setup.rail_inclination:g} rad, roll {'on' if g.setup.roll else 'off'}), valid for "
-            f"y in [{lo:g}, {hi:g}] mm"]
-    return params, profile, said + setup_said
+    y = parse_range(args.y, "--y")
+    src = pair_source(**pair_from_args(args), y=y, length_unit=params.units.length)
+    params, setup_said = src.vehicle(params, given=given_from_args(args), names=cli_names())
+    return params, src.profile, ["geometry: " + src.assumptions[0]] + setup_said
 
 
 def run(args) -> int:
@@ -96,12 +92,8 @@ def run(args) -> int:
         if args.profile != DEFAULT_PROFILE:
             raise ValueError("give either --profile or --wheel/--rail, not both")
         params, profile, said = _geometry(args, params)
-    else:
-        # a wheel-rail pair: its contact uses the EN 15302 reference set-up, and so r0 and l
-        params, said = pair_radius_and_gauge(args, params)
-        profile = profile_from_args(args, params)
-        if hasattr(profile, "delta_r_table") and not said:
-            said = [table_radius_and_gauge_note(params)]
+    else:  # a wheel-rail pair's r0 and l are its contact set-up's, as in every command
+        params, profile, said = source_from_args(args, params)
     if not math.isfinite(profile.max_amplitude):
         raise ValueError(
             f"--profile {args.profile}: the assessment needs the profile's validity limit (the "

@@ -19,7 +19,7 @@ from ._common import (
     params_from_args,
     parse_amplitudes,
     parse_range,
-    profile_from_args,
+    source_from_args,
 )
 
 
@@ -72,7 +72,7 @@ def run(args) -> int:
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
 
     params = params_from_args(args)
-    profile = profile_from_args(args, params)
+    params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
     creep = creep_from_args(args)
     variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)
     blocks = flange_from_args(args, params, profile)
@@ -99,6 +99,8 @@ def run(args) -> int:
         summary[d.conicity_df]["checks"] = checks[d.conicity_df]
     summary["lateral_blocks"] = describe_blocks(blocks)
     summary["creep"] = creep.to_dict()
+    if said:
+        summary["assumptions"] = said
     summary_text = json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n"
 
     import matplotlib
@@ -126,6 +128,8 @@ def run(args) -> int:
             h.savefig(stage / "bifurcation.png")
         finally:
             plt.close(fig)
+    for sentence in said:
+        print(f"assumes: {sentence}")
     for d in diagrams:
         L, T = params.units.length, params.units.time
         folds = ", ".join(f"{f.kind} {f.speed:.4f} {L}/{T} at Y = {f.amplitude:.5g} {L}" for f in d.folds)

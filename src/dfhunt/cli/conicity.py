@@ -53,7 +53,12 @@ def run(args) -> int:
 
     contact_notes = ()
     if args.delta_r:
-        table = read_delta_r_table(args.delta_r)  # refuses a wheel/rail profile, saying so
+        from ._profiles import cli_names
+
+        try:  # refuses a wheel/rail profile, saying so, and a table in metres read as mm
+            table = read_delta_r_table(args.delta_r, unit=args.profile_unit)
+        except ValueError as exc:
+            raise CLIError(cli_names().in_caller_words(str(exc))) from None
         source = f"Delta_r table {args.delta_r}"
         kw = {}
     elif args.wheel and args.rail:

@@ -6,7 +6,15 @@ import math
 import re
 
 from ._choices import CONTACT_SETUP_DEFAULTS, LATERAL_REFERENCES
-from ._common import add_output_options, check_output_option, emit_result, load_checked_profile, parse_float, parse_range
+from ._common import (
+    add_output_options,
+    add_profile_unit_option,
+    check_output_option,
+    emit_result,
+    load_checked_profile,
+    parse_float,
+    parse_range,
+)
 
 DEFAULT_Y = "-8:8:0.1"
 #: Most lateral displacements of ``--y``: the rigid contact scans the whole wheel profile for
@@ -45,8 +53,7 @@ def add_geometry_options(p, *, wheel_required: bool = True) -> None:
                    help="rail profile (both rails): SIMPACK .prr or two-column y z text (mm), or a "
                         f"built-in name ({', '.join(BUILTIN_RAILS)})")
     p.add_argument("--left-rail", metavar="FILE|NAME", help="left rail profile if different")
-    p.add_argument("--profile-unit", choices=("mm", "m"), default="mm",
-                   help="unit of two-column text profiles (default mm)")
+    add_profile_unit_option(p)
     p.add_argument("--normalize-wheel", action="store_true",
                    help="move the wheel profile(s) into the standard frame: flange inboard, origin "
                         "70 mm from the flange back, z(0) = 0 (e.g. for measured wheels); a wheel "
@@ -72,15 +79,16 @@ def add_geometry_options(p, *, wheel_required: bool = True) -> None:
     g.add_argument("--knife-edge", action="store_true", help="knife-edge rails (the report's assumption)")
 
 
-def contact_from_args(args, y=None):
-    """The ContactGeometry of the files (or built-in names) and set-up named in ``args``.
+def pair_from_args(args) -> dict:
+    """The wheels, rails and contact set-up named in ``args``: keyword arguments of
+    :func:`~dfhunt.geometry.contact_geometry` and :func:`~dfhunt.geometry.pair_source`
+    (``wheel``, ``rail``, ``left_wheel``, ``left_rail``, ``setup``).
 
     A wheel found in another frame than dfhunt's (mirrored, origin not on the measuring circle;
     :func:`dfhunt.geometry.frame.check_frame`) is refused naming ``--normalize-wheel``; with it,
-    the normalisation is recorded in the result's ``notes``.
+    the normalisation is recorded in the profile's ``notes``.
     """
     from ..geometry import ContactSetup
-    from ..geometry.contact import DEFAULT_Y_GRID, contact_geometry
 
     kw = {"unit": args.profile_unit, "duplicates": "drop" if args.drop_duplicates else "raise"}
 
@@ -94,10 +102,6 @@ def contact_from_args(args, y=None):
             return load_profile(source, kind="rail", **kw)
         return load_checked_profile(source, "rail", option, **kw)
 
-    right_w = wheel(args.wheel, "--wheel")
-    left_w = wheel(args.left_wheel, "--left-wheel") if args.left_wheel else None
-    rail = rail_of(args.rail, "--rail")
-    left_rail = rail_of(args.left_rail, "--left-rail") if args.left_rail else None
     setup = ContactSetup(
         gauge=args.gauge, gauge_depth=args.gauge_depth, flange_back_spacing=args.flange_back_spacing,
         radius_right=args.wheel_radius,
@@ -105,8 +109,20 @@ def contact_from_args(args, y=None):
         rail_inclination=parse_inclination(args.rail_inclination), roll=args.roll,
         knife_edge=args.knife_edge, lateral_reference=args.lateral_reference,
     )
-    return contact_geometry(right_w, rail, DEFAULT_Y_GRID if y is None else y, left_wheel=left_w,
-                            left_rail=left_rail, setup=setup)
+    return {"wheel": wheel(args.wheel, "--wheel"),
+            "left_wheel": wheel(args.left_wheel, "--left-wheel") if args.left_wheel else None,
+            "rail": rail_of(args.rail, "--rail"),
+            "left_rail": rail_of(args.left_rail, "--left-rail") if args.left_rail else None,
+            "setup": setup}
+
+
+def contact_from_args(args, y=None):
+    """The ContactGeometry of the files (or built-in names) and set-up named in ``args``
+    (:func:`pair_from_args`) on ``y`` (mm; default that of :func:`~dfhunt.geometry.contact_geometry`)."""
+    from ..geometry.contact import DEFAULT_Y_GRID, contact_geometry
+
+    pair = pair_from_args(args)
+    return contact_geometry(pair.pop("wheel"), pair.pop("rail"), DEFAULT_Y_GRID if y is None else y, **pair)
 
 
 def register(subparsers) -> None:

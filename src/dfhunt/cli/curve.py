@@ -16,7 +16,7 @@ from ._common import (
     add_profile_options,
     params_from_args,
     parse_amplitudes,
-    profile_from_args,
+    source_from_args,
 )
 
 #: Columns of the ``curve`` table (CSV, JSON, table output), in order.
@@ -56,11 +56,12 @@ def run(args) -> int:
     from ..wheelset.closed_form import critical_speed_curve
 
     params = params_from_args(args)
-    profile = profile_from_args(args, params)
+    params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
     flange = flange_from_args(args, params, profile)
     linear_routes_check(params, profile, flange)  # no V_cr of a model whose linear routes disagree
     curve = critical_speed_curve(params, profile, amps, conicity_df=args.conicity_df,
                                  lateral_blocks=flange)
-    note = f"{profile_note(profile)}; conicity DF: {args.conicity_df}; preset: {params.name}"
+    note = (f"{profile_note(profile)}; conicity DF: {args.conicity_df}; preset: {params.name}"
+            + "".join(f"; {s}" for s in said))
     emit_result(curve, args, note, CURVE_COLUMNS)
     return 0

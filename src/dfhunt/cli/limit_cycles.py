@@ -19,7 +19,7 @@ from ._common import (
     parse_float,
     print_json,
     print_table,
-    profile_from_args,
+    source_from_args,
 )
 
 #: Columns of the ``limit-cycles`` table (one row per cycle), in order.
@@ -61,7 +61,7 @@ def run(args) -> int:
     from ..wheelset.hunting import hunting_limit_cycles
 
     params = params_from_args(args)
-    profile = profile_from_args(args, params)
+    params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
     creep = creep_from_args(args)
     blocks = flange_from_args(args, params, profile)
     # the centre's linear critical speed is stated below: refused when the linear routes disagree
@@ -73,6 +73,8 @@ def run(args) -> int:
     if args.json:
         data = result.to_dict()
         data["note"] = creep.note
+        if said:
+            data["assumptions"] = said
         print_json(data)
         return 0
     L, T = params.units.length, params.units.time
@@ -87,6 +89,8 @@ def run(args) -> int:
     sys.stdout.write(f"# centred wheelset: linearly {centre} at V = {speed:g} {L}/{T} ({crit}; "
                      "the profile linearised at y = 0 with its own K_g, K_a)\n")
     sys.stdout.write(f"# verdict: {result.verdict}\n")
+    for sentence in said:
+        sys.stdout.write(f"# {sentence}\n")
     if result.cycles:
         print_table({k: result.columns()[k] for k in LIMIT_CYCLE_COLUMNS}, result.units)
     return 0

@@ -3,7 +3,15 @@
 from __future__ import annotations
 
 from ._choices import LINEAR_METHODS
-from ._common import PROFILE_HELP, add_model_options, params_from_args, parse_float, print_json
+from ._common import (
+    PROFILE_HELP,
+    add_model_options,
+    add_profile_unit_option,
+    params_from_args,
+    parse_float,
+    print_json,
+)
+from ._profiles import PAIR_SETUP_HELP
 
 DEFAULT_CONICITY = 0.05
 
@@ -25,10 +33,12 @@ def register(subparsers) -> None:
                        help=f"cone conicity, Section 3 model with K_g = K_a = 0 (dimensionless; "
                             f"default {DEFAULT_CONICITY}, the report's 1 in 20)")
     model.add_argument("--profile", default=None,
-                       help="linearise this profile at y = 0 with its own K_g, K_a: " + PROFILE_HELP)
+                       help="linearise this profile at y = 0 with its own K_g, K_a: " + PROFILE_HELP
+                       + PAIR_SETUP_HELP)
     p.add_argument("--max-amplitude", type=float, default=None, metavar="YMAX",
                    help="validity limit of a cone:/poly: --profile (length unit; not used by the "
                         "linearisation)")
+    add_profile_unit_option(p)
     p.add_argument("--method", choices=list(LINEAR_METHODS), default="eigenvalues",
                    help="route whose numbers are reported (default eigenvalues)")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
@@ -42,26 +52,31 @@ def run(args) -> int:
         alpha = parse_float(args.conicity if args.conicity is not None else str(DEFAULT_CONICITY),
                             "--conicity")
     from ..wheelset.linear import linear_cross_check
-    from ._common import profile_from_args
+    from ._common import source_from_args
 
     params = params_from_args(args)
     # every route, refused when they disagree: a number the cross-check contradicts is never printed
     if args.profile is not None:
-        profile = profile_from_args(args, params)
+        params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
         results, _ = linear_cross_check(params, profile=profile)
     else:
         results, _ = linear_cross_check(params, alpha)
+        said = []
     r = results[args.method]
     if args.json:
         data = r.to_dict()
         data["preset"] = params.name
         data["parameters"] = params.to_dict()
         data["cross_check"] = {m: x.critical_speed for m, x in results.items()}
+        if said:
+            data["assumptions"] = said
         print_json(data)
         return 0
     u = r.units
     surface = (f"cone conicity {alpha:g}" if args.profile is None else f"profile {r.profile}")
     print(f"wheelset: {params.name or 'custom'} ({params.units.name} units), {surface}")
+    for sentence in said:
+        print(f"assumes: {sentence}")
     print(f"model: {r.model} — {r.model_description}")
     if r.stable_at_all_speeds:
         print("stable at every speed: no linear critical speed")

@@ -18,7 +18,7 @@ from ._common import (
     parse_range,
     print_json,
     print_table,
-    profile_from_args,
+    source_from_args,
 )
 
 #: Columns of the ``orbit`` table (one row per orbit), in order.
@@ -104,7 +104,7 @@ def run(args) -> int:
     from ..wheelset import periodic_orbits
 
     params = params_from_args(args)
-    profile = profile_from_args(args, params)
+    params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
     blocks = flange_from_args(args, params, profile)
     creep = creep_from_args(args)
     L, T = params.units.length, params.units.time
@@ -128,6 +128,7 @@ def run(args) -> int:
     note = f"time-domain model: no series track spring (k_track = inf); {creep.note}"
     if not math.isinf(params.k_track):
         note += f"; the preset's k_track = {params.k_track:g} {params.unit_of('k_track')} is ignored"
+    note += "".join(f"; {s}" for s in said)
     if args.json:
         units = {"speed": f"{L}/{T}", "amplitude": L, "yaw_amplitude": "rad",
                  "frequency": f"rad/{T}", "period": T, "floquet_multipliers": "1",

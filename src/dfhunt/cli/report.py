@@ -24,7 +24,7 @@ from ._common import (
     params_from_args,
     parse_amplitudes,
     parse_float,
-    profile_from_args,
+    source_from_args,
 )
 from .curve import profile_note
 
@@ -73,7 +73,7 @@ def run(args) -> int:
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
 
     params = params_from_args(args)
-    profile = profile_from_args(args, params)
+    params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
 
     L, T = params.units.length, params.units.time
     summary_lines: list[str] = []  # printed once every file is written: a closed pipe loses no file
@@ -90,6 +90,8 @@ def run(args) -> int:
 
     say(f"dfhunt report — wheelset {params.name or 'custom'} ({params.units.name}: "
           f"{L}, {params.units.force}, {params.units.mass}, {T}); {profile_note(profile)}")
+    for sentence in said:
+        say(f"assumes: {sentence}")
     for blk in flange:
         say(f"flange contact: clearance {blk.clearance:g} {L}, stiffness {blk.stiffness:g} "
               f"{params.unit_of('k_y')}, series track stiffness {blk.series_stiffness:g} {params.unit_of('k_y')}")
@@ -158,6 +160,7 @@ def run(args) -> int:
                        "invalid": [{"Y1": y, "reason": r} for y, r in zip(c.Y1[~c.valid], c.reason[~c.valid])]}
                    for v, c in curves.items()},
         "units": {"speed": f"{L}/{T}", "amplitude": L, "frequency": f"rad/{T}"},
+        **({"assumptions": said} if said else {}),
     }
     summary_text = json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n"
 

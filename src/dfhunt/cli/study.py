@@ -22,9 +22,8 @@ from ._common import (
     parse_float,
     print_json,
     print_table,
-    profile_from_args,
+    source_from_args,
 )
-from ._profiles import pair_radius_and_gauge, table_radius_and_gauge_note
 
 #: Columns of the text table.
 TABLE_KEYS = ("hopf_speed", "fold_speed", "fold_amplitude", "lowest_speed", "lowest_speed_at")
@@ -43,7 +42,7 @@ def register(subparsers) -> None:
                     "the lowest speed with a limit cycle inside the profile's validity. --out DIR "
                     "writes the family plot, the peak plot and CSVs (report Figures 6-4 to 6-7).")
     add_model_options(p)
-    add_profile_options(p, pair_setup=True)
+    add_profile_options(p)
     add_flange_option(p)
     add_conicity_df_option(p, default="report")
     p.add_argument("--vary", action="append", default=[], required=True, metavar="NAME=VALUES",
@@ -119,11 +118,8 @@ def run(args) -> int:
     creep = creep_from_args(args)
     method, creep = creep_method(args.method, creep, "closed-form")
     params = params_from_args(args)
-    # a wheel-rail pair's r0 and l are its contact set-up's, as in assess and fleet
-    params, said = pair_radius_and_gauge(args, params, [v.split("=", 1)[0].strip() for v in args.vary])
-    profile = profile_from_args(args, params)
-    if hasattr(profile, "delta_r_table") and not said:
-        said = [table_radius_and_gauge_note(params)]
+    # a wheel-rail pair's r0 and l are its contact set-up's, as in every command
+    params, profile, said = source_from_args(args, params, [v.split("=", 1)[0].strip() for v in args.vary])
     vary = parse_vary(args.vary, params)
     lengths = {k: v.size for k, v in vary.items()}
     if not args.grid and len(set(lengths.values())) > 1:

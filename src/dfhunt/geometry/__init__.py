@@ -12,7 +12,9 @@
   of one wheel on its rail, and the rigid contact geometry of the wheelset;
 * :mod:`.conicity` — equivalent conicity (EN 15302 integration method, harmonic linearisation);
 * :mod:`.tabulated` — tabulated wheel-rail pairs as profile-protocol objects for the wheelset
-  analyses.
+  analyses;
+* :mod:`.sources` — every profile source (names, ``cone:``, ``poly:``, files, tables, wheel-rail
+  pairs) read into a profile and the ``r0``, ``l`` it implies: the one pair path.
 """
 
 from .conicity import CONICITY_METHODS, EquivalentConicity, en15302_tolerance, equivalent_conicity
@@ -37,6 +39,7 @@ from .profiles import (
     read_xy_profile,
 )
 from .tabulated import GRAVITY_MODELS, TabulatedProfile, read_tabulated_profile
+from .sources import ProfileSource, SourceNames, get_profile, pair_source, profile_source
 
 __all__ = [
     "CONICITY_METHODS", "EquivalentConicity", "en15302_tolerance",
@@ -48,4 +51,5 @@ __all__ = [
     "MEASURING_DISTANCE_MM", "ProfileData", "profile_from_points", "read_profile",
     "read_simpack_profile", "read_xy_profile",
     "GRAVITY_MODELS", "TabulatedProfile", "read_tabulated_profile",
+    "ProfileSource", "SourceNames", "get_profile", "pair_source", "profile_source",
 ]

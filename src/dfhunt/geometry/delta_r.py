@@ -131,7 +131,9 @@ def read_delta_r_table(path, *, unit: str = "mm", name: str | None = None) -> De
     Raises
     ------
     ValueError
-        Missing file, a malformed line (line number given), unsorted or duplicate ``y``.
+        Missing file, a malformed line (line number given), unsorted or duplicate ``y``; a
+        table read in mm whose ``y`` spans less than :data:`DELTA_R_MIN_SPAN_MM` (metres,
+        most likely: the message says ``unit='m'``).
     """
     path = Path(path)
     if not path.is_file():
@@ -167,6 +169,11 @@ def read_delta_r_table(path, *, unit: str = "mm", name: str | None = None) -> De
     looks = profile_lookalike(arr[:, 0] * f, arr[:, 1] * f)
     if looks:
         raise NotADeltaRTable(path, looks)
+    span = float(np.ptp(arr[:, 0]) * f)
+    if unit == "mm" and len(rows) > 1 and span < DELTA_R_MIN_SPAN_MM:
+        raise ValueError(f"{path}: y spans only {span:g} mm, where a wheelset's Delta_r table spans "
+                         f"several mm (the amplitudes of interest are 1 .. 10 mm): the numbers look "
+                         "like metres; pass unit='m'.")
     return DeltaRTable(arr[:, 0] * f, arr[:, 1] * f, "mm", name if name is not None else path.stem)
 
 
@@ -190,6 +197,9 @@ _USE_AS_PROFILE = ("Use it as a profile: CLI --wheel FILE --rail FILE (dfhunt co
 #: Widest lateral range (mm) of a plausible Delta_r table: the wheelset's lateral displacement
 #: stays within about +-30 mm (flange contact at about +-10 mm); profiles span 60-150 mm.
 DELTA_R_MAX_SPAN_MM = 60.0
+#: Narrowest lateral range (mm) of a plausible Delta_r table read in mm: a narrower one is
+#: most likely in metres (EN 15302 amplitudes run from 1 to 10 mm; a metre table spans ~0.02).
+DELTA_R_MIN_SPAN_MM = 1.0
 #: How far (mm) a two-column function must climb back up from an interior minimum (or fall from
 #: an interior maximum) towards the table's end to look like a wheel flange (a rail head).
 PROFILE_LOOKALIKE_MM = 5.0

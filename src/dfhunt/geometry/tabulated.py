@@ -410,7 +410,7 @@ def _contact_columns_profile(cols: dict, units: dict, name: str, source: str) ->
                             notes=(note,))
 
 
-def read_tabulated_profile(path, *, name: str | None = None) -> "TabulatedProfile":
+def read_tabulated_profile(path, *, name: str | None = None, unit: str = "mm") -> "TabulatedProfile":
     """A wheel-rail pair from a file: a written contact table, or a ``Delta_r`` table.
 
     Parameters
@@ -426,6 +426,8 @@ def read_tabulated_profile(path, *, name: str | None = None) -> "TabulatedProfil
           stated in the profile's ``gravity_note``).
     name : str, optional
         Default: the file's stem.
+    unit : {'mm', 'm'}, default 'mm'
+        Length unit of a two-column ``Delta_r`` table (a contact table states its units).
 
     Returns
     -------
@@ -474,7 +476,7 @@ def read_tabulated_profile(path, *, name: str | None = None) -> "TabulatedProfil
         rows = list(csv.DictReader(body))
         cols = {k: [r.get(k) for r in rows] for k in header}
         return _contact_columns_profile(cols, units, nm, str(path))
-    table = read_delta_r_table(path, name=nm)
+    table = read_delta_r_table(path, unit=unit, name=nm)
     prof = TabulatedProfile.from_delta_r(table, name=nm)
     return dataclasses.replace(prof, notes=(
         f"read from {path}: a Delta_r table, y in [{table.y_range[0]:g}, {table.y_range[1]:g}] mm; "

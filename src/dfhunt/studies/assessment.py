@@ -290,9 +290,9 @@ def params_for_contact(params: WheelsetParameters, setup) -> WheelsetParameters:
     distance between the measuring circles (EN 15302's ``r0`` and ``e``), converted
     to the parameters' length unit.
     """
-    f = length_factor("mm", params.units.length)
-    r0 = 0.5 * (setup.radius_right + setup.radius_left) * f
-    l = 0.5 * setup.measuring_circle_spacing * f
+    from ..geometry.sources import setup_radius_and_gauge
+
+    r0, l = setup_radius_and_gauge(setup, params.units.length)
     return params.replace(r0=r0, l=l)
 
 

@@ -6,14 +6,14 @@ pure function of the profile's path and the settings (:func:`assess_profile`), s
 fleet gives the same rows however it runs:
 
 1. read the wheel profile (:func:`~dfhunt.geometry.read_profile`, ``kind='wheel'``);
-2. rigid contact on the rail (:func:`~dfhunt.geometry.contact_geometry`, the contact set-up of
-   the settings, default the EN 15302 reference set-up) on :data:`CONTACT_Y_MM`, the grid of
-   ``dfhunt assess --wheel W --rail R``;
-3. the contact table as a profile of the wheelset model
-   (:class:`~dfhunt.geometry.TabulatedProfile`, gravitational terms from the contact angles)
-   in the preset's length unit, with ``r0`` and ``l`` of the contact set-up
-   (:func:`~dfhunt.studies.params_for_contact`: the wheel radius on the measuring circle and
-   half the distance between the measuring circles) unless ``overrides`` name them;
+2. the wheel-rail pair on the rail (:func:`~dfhunt.geometry.pair_source`, the one pair path of
+   dfhunt: rigid contact with the contact set-up of the settings, default the EN 15302
+   reference set-up, on :data:`CONTACT_Y_MM`, the grid of every ``--profile wheel=W,rail=R``),
+   its contact table a profile of the wheelset model (:class:`~dfhunt.geometry.TabulatedProfile`,
+   gravitational terms from the contact angles) in the preset's length unit;
+3. ``r0`` and ``l`` of the contact set-up (the wheel radius on the measuring circle and half
+   the distance between the measuring circles) unless ``overrides`` name them
+   (:meth:`~dfhunt.geometry.ProfileSource.vehicle`, then the overrides);
 4. :func:`~dfhunt.studies.assess` with the chosen conicity describing function:
    ``conicity_3mm`` (EN 15302 at 3 mm), ``hopf_speed`` and ``hopf_kind`` (the linear critical
    speed of the profile with its zero-amplitude gravitational stiffnesses, and whether the
@@ -36,13 +36,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validation import check_choice
+from ..geometry.sources import PAIR_Y_GRID_MM
 
 __all__ = ["FleetSettings", "fleet_settings", "assess_profile", "blank_row", "failed_row", "COLUMNS",
            "STRING_COLUMNS", "CONTACT_Y_MM"]
 
 #: Lateral displacements of the contact computation (mm): ``(start, stop, step)``, stop
 #: included — the grid of a wheel-rail pair in ``dfhunt assess``, so both give the same answer.
-CONTACT_Y_MM = (-12.0, 12.0, 0.1)
+CONTACT_Y_MM = PAIR_Y_GRID_MM
 #: Columns of a row, in order.
 COLUMNS = ("profile", "status", "reason", "conicity_3mm", "hopf_speed", "hopf_kind",
            "fold_speed", "fold_amplitude", "fold_at", "lowest_speed", "lowest_speed_amplitude",
@@ -198,18 +199,16 @@ def assess_profile(path, rail, settings: FleetSettings) -> dict:
         The row (:data:`COLUMNS`).  Any error (unreadable file, a contact or analysis that
         fails) gives ``status='failed'`` with the error in ``reason``; it never raises.
     """
-    from ..geometry import contact_geometry, read_profile
+    from ..geometry import pair_source, read_profile
     from .assessment import assess
 
     row = blank_row(path)
     notes = []
     try:
         wheel = read_profile(path, kind="wheel")
-        lo, hi, step = CONTACT_Y_MM
-        y = np.round(lo + step * np.arange(int(round((hi - lo) / step)) + 1), 10)
-        contact = contact_geometry(wheel, rail, y, setup=settings.setup)
-        params = settings.model()
-        profile = contact.to_profile().to_length_unit(params.units.length)
+        source = pair_source(wheel, rail, setup=settings.setup, length_unit=settings.params.units.length)
+        params = source.vehicle(settings.params)[0].replace(**dict(settings.overrides))
+        profile = source.profile
         a = assess(params, profile, conicity_df=settings.conicity_df,
                    amplitudes=settings.amplitude_grid(profile))
         r = a.describing_function[settings.conicity_df]

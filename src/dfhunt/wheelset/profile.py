@@ -254,4 +254,5 @@ def available_profiles() -> list[str]:
 def get_profile(name: str) -> PolynomialProfile:
     """Built-in profile ``name``; an unknown name raises ``ValueError`` listing the available ones."""
     return check_choice(name, BUILTIN_PROFILES, "profile",
-                        hint="(built-in profiles; or use cone:ALPHA, poly:a0,a1,... or a file)")
+                        hint="(built-in profiles; cone:ALPHA, poly:a0,a1,..., files and wheel=W,rail=R "
+                             "pairs: dfhunt.get_profile or dfhunt.geometry.profile_source)")
