@@ -187,11 +187,18 @@ def curve_json(profile, capsys):
     return json.loads(out)
 
 
-def python_curve(profile_mm):
+#: r0 and l of a wheel-rail pair's contact set-up (EN 15302: wheel radius 460 mm, measuring
+#: circles 1500 mm apart), converted by hand: every command takes a pair's own r0 and l (issue 19;
+#: they used to keep the preset's 1.5 ft and 2.5 ft, which only ``assess``/``study``/``fleet`` did not).
+PAIR_R0_L = {"r0": 460.0 / 304.8, "l": 750.0 / 304.8}
+
+
+def python_curve(profile_mm, **changes):
     from dfhunt.wheelset.closed_form import critical_speed_curve
     from dfhunt.wheelset.parameters import get_preset
 
-    return critical_speed_curve(get_preset("garg-base"), profile_mm.to_length_unit("ft"), Y_FT)
+    return critical_speed_curve(get_preset("garg-base").replace(**changes), profile_mm.to_length_unit("ft"),
+                                Y_FT)
 
 
 @pytest.fixture(scope="module")
@@ -203,7 +210,7 @@ def s1002_uic60():
 
 
 def test_curve_on_a_pair_of_names_and_of_files(s1002_uic60, capsys):
-    ref = python_curve(s1002_uic60)
+    ref = python_curve(s1002_uic60, **PAIR_R0_L)
     assert ref.valid.all()
     d = curve_json("wheel=s1002,rail=uic60", capsys)
     np.testing.assert_allclose(d["columns"]["V_cr"], ref.V_cr, rtol=1e-12)
@@ -212,6 +219,7 @@ def test_curve_on_a_pair_of_names_and_of_files(s1002_uic60, capsys):
     assert d["profile"]["max_amplitude"] == pytest.approx(12.0 / 304.8, rel=1e-12)
     assert any("converted from mm to ft" in n for n in d["profile"]["notes"])
     assert "mm converted to ft" in d["note"] and d["profile"]["gravity_model"] == "contact-angles"
+    assert "r0 is the wheel radius on the measuring circle of the contact set-up (460 mm)" in d["note"]
     files = f"wheel={profile_data_path('s1002')},rail={profile_data_path('uic60')}"
     np.testing.assert_allclose(curve_json(files, capsys)["columns"]["V_cr"], ref.V_cr, rtol=1e-12)
 
@@ -249,7 +257,8 @@ def test_curve_on_a_measured_wheel_needs_normalisation(capsys):
     assert code == 2 and "add ',normalize-wheel' to --profile" in err
     g = contact_geometry(read_profile(worn).normalized_wheel(), get_profile_data("uic60"), PAIR_Y)
     d = curve_json(f"wheel={worn},rail=uic60,normalize-wheel", capsys)
-    np.testing.assert_allclose(d["columns"]["V_cr"], python_curve(g.to_profile()).V_cr, rtol=1e-12)
+    np.testing.assert_allclose(d["columns"]["V_cr"], python_curve(g.to_profile(), **PAIR_R0_L).V_cr,
+                               rtol=1e-12)
     assert any("normalized_wheel" in n for n in d["profile"]["notes"])
 
 
@@ -261,7 +270,8 @@ def test_limit_cycles_on_a_pair_match_the_python_route(s1002_uic60, capsys):
                           "--json"], capsys)
     assert code == 0, err
     got = [c["amplitude"] for c in json.loads(out)["cycles"]]
-    ref = hunting_limit_cycles(get_preset("garg-base"), s1002_uic60.to_length_unit("ft"), 90.0)
+    ref = hunting_limit_cycles(get_preset("garg-base").replace(**PAIR_R0_L), s1002_uic60.to_length_unit("ft"),
+                               90.0)
     assert len(got) == len(ref.cycles) >= 1
     np.testing.assert_allclose(got, [c.amplitude for c in ref.cycles], rtol=1e-10)
 
