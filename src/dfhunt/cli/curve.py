@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 from ._choices import APPENDIX_C_AMPLITUDES
 from ._common import (
     check_output_option,
@@ -42,10 +40,9 @@ def register(subparsers) -> None:
 
 def profile_note(profile) -> str:
     """A sentence stating the profile's validity interval (or that it has none)."""
-    if math.isinf(profile.max_amplitude):
-        return (f"profile {profile.name}: no validity interval given; the caller is responsible for "
-                "the amplitudes (use --max-amplitude)")
-    return f"profile {profile.name}: valid for |y| <= {profile.max_amplitude:g} {profile.length_unit}"
+    from ..studies.formatting import profile_validity_note
+
+    return profile_validity_note(profile)
 
 
 def run(args) -> int:

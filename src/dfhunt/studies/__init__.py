@@ -19,6 +19,8 @@ study's own assumptions documented where they are made:
 * :mod:`.fleet` — :func:`assess_fleet`, the assessment of many wheel profiles (serial, on a
   local Dask cluster or on a user's one), resumable through :mod:`.journal`; one row per
   profile from :mod:`.fleet_profile`, the result and its files in :mod:`.fleet_results`;
+* :mod:`.reproduction` — the report's analysis (Sections 3, 4, Appendix C) as one result,
+  :func:`reproduce_report` (``dfhunt report``); :mod:`.formatting` — the text summaries;
 * :mod:`.synth` — a synthetic fleet of worn S1002 wheels for tests, notebooks and benchmarks.
 
 Dask and pyarrow are imported only when a fleet runs on a cluster or writes Parquet.
@@ -43,6 +45,7 @@ from .fleet import FleetProgress, assess_fleet, expand_wheel_paths
 from .fleet_profile import FleetSettings, assess_profile, fleet_settings
 from .fleet_results import FleetResult, read_fleet_results
 from .synth import WearParameters, synthetic_fleet, worn_s1002
+from .reproduction import ReportReproduction, reproduce_report
 from .law_brand_orbits import (
     FlangeBranchComparison,
     compare_flange_branch,
@@ -69,5 +72,5 @@ __all__ = [
     "ExactSpeeds", "exact_fold", "exact_speeds",
     "assess_fleet", "FleetProgress", "expand_wheel_paths", "FleetSettings", "assess_profile",
     "fleet_settings", "FleetResult", "read_fleet_results", "WearParameters", "synthetic_fleet",
-    "worn_s1002",
+    "worn_s1002", "ReportReproduction", "reproduce_report",
 ]

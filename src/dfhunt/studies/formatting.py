@@ -1,0 +1,98 @@
+"""Text renderings of study results: what the command line prints, in one place.
+
+The results compute; this module only writes their numbers as text (no numerics).  The
+``summary()`` / ``summary_text()`` methods of the results delegate here:
+
+* :func:`report_text` — :class:`~dfhunt.studies.reproduction.ReportReproduction`
+  (``dfhunt report``);
+* :func:`profile_validity_note` — the sentence every command prints about a profile's validity.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["report_text", "profile_validity_note"]
+
+
+def profile_validity_note(profile) -> str:
+    """A sentence stating the profile's validity interval (or that it has none)."""
+    if np.isinf(profile.max_amplitude):
+        return (f"profile {profile.name}: no validity interval given; the caller is responsible for "
+                "the amplitudes (use --max-amplitude)")
+    return f"profile {profile.name}: valid for |y| <= {profile.max_amplitude:g} {profile.length_unit}"
+
+
+def _linear_lines(r) -> list[str]:
+    """The Section 3 cone lines and the Hopf line of :func:`report_text`."""
+    p, alpha = r.params, r.conicity
+    L, T = p.units.length, p.units.time
+    lin0, cone = r.linear["eigenvalues"], r.cone_with_gravity
+    out = [f"Linear analysis, cone conicity {alpha:g} — report Section 3 model (no gravitational "
+           "stiffness, K_g = K_a = 0):"]
+    if lin0.stable_at_all_speeds:
+        out.append("  stable at every speed")
+    else:
+        out += [f"  critical speed        {lin0.critical_speed:10.3f} {L}/{T}",
+                f"  oscillation frequency {lin0.oscillation_frequency:10.3f} rad/{T}   (imaginary eigenvalue)",
+                f"  kinematic frequency   {lin0.kinematic_frequency:10.3f} rad/{T}   (V_cr / beta)",
+                f"  eigenvalues, Routh-Hurwitz and the closed form agree to {r.linear_spread:.1e} (relative)"]
+    if not cone.stable_at_all_speeds:
+        out.append(
+            f"  the same cone with its own gravitational stiffnesses (K_g = 2 W alpha / l = "
+            f"{2 * p.W * alpha / p.l:.2f} {p.unit_of('k_y')}"
+            + ("" if np.isinf(p.k_track) else
+               f" in series with k_track = {p.k_track:g} {p.unit_of('k_track')}")
+            + f", K_a = W l alpha = {p.W * p.l * alpha:.2f} {p.unit_of('k_psi')}; "
+            f"`linear --profile cone:{alpha:g}`): {cone.critical_speed:.3f} {L}/{T}, "
+            f"omega_k = {cone.kinematic_frequency:.3f} rad/{T}"
+            + (" — the report's text value \"184.26 ft/sec\" is this model, not a misprint"
+               if p.name == "garg-base" and alpha == 0.05 else ""))
+    if r.hopf.valid[0]:
+        out.append(f"  the profile itself at vanishing amplitude (Hopf point, with its gravitational stiffness "
+                   f"and series track): {r.hopf.V_cr[0]:.3f} {L}/{T} at {r.hopf.frequency[0]:.3f} rad/{T}")
+    return out
+
+
+def _curve_lines(r) -> list[str]:
+    """The ``V_cr(Y1)`` table of :func:`report_text`, each invalid row with its reason."""
+    L, T = r.params.units.length, r.params.units.time
+    amps = next(iter(r.curves.values())).Y1
+    out = [f"Describing-function critical speed V_cr(Y1), {amps.size} amplitudes "
+           f"{amps.min():g} .. {amps.max():g} {L}:",
+           f"  {'conicity DF':<12} {'peak V_cr':>14} {'at Y1':>8} {'lowest V_cr':>14} {'at Y1':>8}  invalid rows"]
+    for v, c in r.curves.items():
+        try:
+            (yp, vp), (ym, vm) = c.peak, c.minimum
+            peak, low = f"{vp:10.3f} {L}/{T}", f"{vm:10.3f} {L}/{T}"
+        except ValueError:
+            yp = ym = float("nan")
+            peak = low = "—"
+        bad = [f"Y1={y:g}: {why}" for y, why in zip(c.Y1[~c.valid], c.reason[~c.valid])]
+        out.append(f"  {v:<12} {peak:>14} {yp:8.4g} {low:>14} {ym:8.4g}  {len(bad)}")
+        out += [f"      {b}" for b in bad]
+    return out
+
+
+def report_text(r, assumptions=()) -> str:
+    """What ``dfhunt report`` prints about a :class:`~dfhunt.studies.reproduction.ReportReproduction`.
+
+    ``assumptions``: sentences printed after the heading (``assumes: ...``), e.g. the ``r0``
+    and ``l`` a wheel-rail pair implies.
+    """
+    p = r.params
+    L, T = p.units.length, p.units.time
+    lines = [f"dfhunt report — wheelset {p.name or 'custom'} ({p.units.name}: "
+             f"{L}, {p.units.force}, {p.units.mass}, {T}); {profile_validity_note(r.profile)}"]
+    lines += [f"assumes: {s}" for s in assumptions]
+    for blk in r.lateral_blocks:
+        lines.append(f"flange contact: clearance {blk.clearance:g} {L}, stiffness {blk.stiffness:g} "
+                     f"{p.unit_of('k_y')}, series track stiffness {blk.series_stiffness:g} {p.unit_of('k_y')}")
+    lines += [""] + _linear_lines(r) + [""] + _curve_lines(r)
+    c = r.appendix_c
+    if c is not None and c["rows"]:
+        lines += ["", f"Against the report's Appendix C output (conicity DF 'report', A4 corrected per errata 8): "
+                      f"max |dV_cr|/V_cr = {c['max_rel']:.1e} over {c['rows']} printed rows with Y1 <= "
+                      f"{c['up_to']:g} {L}"]
+    return "\n".join(lines)
+
