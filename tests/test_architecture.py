@@ -2,8 +2,11 @@
 
 One room per concept.  The rules, each with the name a violation is reported under:
 
-``line-limit``
-    No module over :data:`MAX_MODULE_LINES` lines: split it by concept.
+``function-length``
+    No function (or method) over :data:`MAX_FUNCTION_LINES` lines of code (its docstring,
+    comments and blank lines not counted): split it into steps.  Modules are cut by concept,
+    not by length: a module over :data:`MODULE_CEILING` lines only warns
+    (:func:`test_module_ceiling_is_a_warning_sign`).
 ``private-import``
     No private name (``_x``) imported from another module, neither ``from m import _x`` nor
     ``m._x`` on an imported module (a private *module*, ``dfhunt._validation``, is fine):
@@ -22,6 +25,13 @@ One room per concept.  The rules, each with the name a violation is reported und
     quantity".  The parser literals of :mod:`dfhunt.cli._choices` mirror the registries whose
     names they carry (the CLI must not import the compute layers to build its parser); they
     pass when they list exactly the registry's names.
+``registry``
+    Every registry of named choices goes through one helper: plugin registries (entry points
+    and session registrations) through :class:`dfhunt.engine.registry.PluginRegistry`, tables of
+    named choices (presets, profile data, conicity DFs, methods) through
+    :func:`dfhunt._validation.check_choice`.  Flagged elsewhere: entry-point discovery
+    (``entry_points(...)``, ``discover_entry_points(...)``) and a hand-written lookup message
+    ``"unknown X ...; available: ..."``.
 ``length-conversion``
     Lengths convert through :func:`dfhunt.units.length_factor` only: no other module has its
     own table of length units, a factor chosen by a unit name (``1000.0 if unit == "m"``) or
@@ -41,6 +51,7 @@ import itertools
 import math
 import pathlib
 import re
+import warnings
 
 import pytest
 
@@ -50,8 +61,13 @@ from dfhunt.units import LENGTH_UNITS
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 
-#: Longest module allowed (lines).
-MAX_MODULE_LINES = 600
+#: Longest function allowed (lines of code: no docstring, comments or blank lines).
+MAX_FUNCTION_LINES = 80
+#: A module longer than this (lines) is a warning sign, not an error: is it still one concept?
+MODULE_CEILING = 1000
+#: The registry helpers (see ``registry``): the only modules that discover entry points or
+#: write the unknown-name message themselves.
+REGISTRY_HELPERS = ("dfhunt.engine.registry", "dfhunt._validation")
 #: Packages whose modules follow the rules: all of dfhunt (the block library is installed
 #: from its own directory, so it is listed too).
 PACKAGES = [dfhunt, dfhunt.nonlinearities]
@@ -64,7 +80,45 @@ UNITS_MODULE = "dfhunt.units"
 
 #: Temporary exceptions: ``(rule, key) -> reason``; the key is the module (dotted name) or,
 #: for ``constant-values``, the constant's name.  Each names the fix and who owns the file.
-ALLOWED: dict = {}
+ALLOWED: dict = {
+    ("function-length", "dfhunt.wheelset.bifurcation.bifurcation_diagram"):
+        "the scalar diagram logic, merged with bifurcation_family into one diagram kernel by the "
+        "'model' engineer (issue 19 item 2); the lead drops this entry at that merge",
+    ("function-length", "dfhunt.wheelset.family_diagrams.bifurcation_family"):
+        "the vectorized copy of the same logic: one kernel with bifurcation_diagram ('model', issue 19 "
+        "item 2); the lead drops this entry at that merge",
+    ("function-length", "dfhunt.studies.assessment.assess"):
+        "resolves creep, DFs and validity itself; becomes short once it takes the one model object "
+        "('model', issue 19 item 1)",
+    ("function-length", "dfhunt.studies.exact.exact_speeds"):
+        "the exact-orbit speeds re-derive the model's views; shortened with the model object "
+        "('model', issue 19 item 1)",
+    ("function-length", "dfhunt.engine.resolve.resolve_map"):
+        "one dispatch over every kind of block map; split into one resolver per kind (owner: engine; "
+        "no issue yet — the lead files it)",
+    ("function-length", "dfhunt.geometry.profiles.read_simpack_profile"):
+        "the SIMPACK header, flags and point blocks in one function; split into header / points / "
+        "frame steps ('sources', a follow-up of issue 19 item 6)",
+    ("registry", "dfhunt.units"):
+        "unit names and unit systems: two small tables that should call check_choice (owner: units; "
+        "the lead files it)",
+    ("registry", "dfhunt.wheelset.parameters"):
+        "get_preset goes through check_choice; the two flagged messages check keyword names of "
+        "replace()/sweep() against the parameters (a name check, not a registry): a shared "
+        "check_names helper would serve them and the CLI's --set ('model')",
+    ("registry", "dfhunt.engine.periodic.continuation"):
+        "CONTINUATION_METHODS' lookup: check_choice (owner: engine; the lead files it)",
+    ("registry", "dfhunt.studies.conclusions"):
+        "CONCLUSIONS by key: check_choice ('model' or the lead)",
+    ("registry", "dfhunt.studies.parameter_studies"):
+        "REPORT_STUDIES by name: check_choice ('model', parameter_studies.py is theirs today)",
+    ("registry", "dfhunt.plotting.studies"):
+        "SPEED_LABELS by name: check_choice ('figures', plotting/ is theirs today)",
+    ("registry", "dfhunt.plotting.geometry"):
+        "CONTACT_LABELS by quantity: check_choice ('figures')",
+    ("registry", "dfhunt.plotting.curves"):
+        "the quantities of a curve: check_choice ('figures')",
+}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -209,13 +263,82 @@ def cycles(graph: dict[str, dict]) -> list[list[str]]:
 
 
 # -- the rules ---------------------------------------------------------------------------------
-def long_modules(modules: dict[str, pathlib.Path]) -> list[Violation]:
+def _is_docstring(stmt) -> bool:
+    return isinstance(stmt, ast.Expr) and isinstance(stmt.value, ast.Constant) and isinstance(stmt.value.value, str)
+
+
+def function_code_lines(node, lines: list[str]) -> int:
+    """Lines of code of a function: from its first statement after the docstring to its end,
+    comment-only and blank lines not counted (nested functions count towards it)."""
+    body = node.body[1:] if _is_docstring(node.body[0]) else node.body
+    if not body:
+        return 0
+    start = min([body[0].lineno] + [d.lineno for d in getattr(body[0], "decorator_list", ())])
+    return sum(1 for ln in lines[start - 1:node.end_lineno] if ln.strip() and not ln.strip().startswith("#"))
+
+
+def functions_of(name: str, path: pathlib.Path):
+    """``(qualified name, node)`` of every function and method of a module, nested ones included."""
+    def visit(node, prefix):
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                yield f"{prefix}{child.name}", child
+                yield from visit(child, f"{prefix}{child.name}.")
+            elif isinstance(child, ast.ClassDef):
+                yield from visit(child, f"{prefix}{child.name}.")
+
+    yield from visit(_parse(path), f"{name}.")
+
+
+def long_functions(modules: dict[str, pathlib.Path]) -> list[Violation]:
+    out = []
+    for name, path in modules.items():
+        lines = path.read_text().splitlines()
+        for qual, node in functions_of(name, path):
+            n = function_code_lines(node, lines)
+            if n > MAX_FUNCTION_LINES:
+                out.append(Violation("function-length", qual, path, node.lineno,
+                                     f"{qual} has {n} lines of code (limit {MAX_FUNCTION_LINES}, docstring "
+                                     "and comments not counted): split it into steps"))
+    return out
+
+
+def long_modules(modules: dict[str, pathlib.Path]) -> list[str]:
+    """The modules over :data:`MODULE_CEILING` lines (a warning sign, not a rule)."""
     out = []
     for name, path in modules.items():
         n = len(path.read_text().splitlines())
-        if n > MAX_MODULE_LINES:
-            out.append(Violation("line-limit", name, path, n,
-                                 f"{name} has {n} lines (limit {MAX_MODULE_LINES}): split it by concept"))
+        if n > MODULE_CEILING:
+            out.append(f"{name} has {n} lines (ceiling {MODULE_CEILING}): is it still one concept?")
+    return out
+
+
+def _unknown_name_message(node) -> bool:
+    """A ``raise`` whose message starts ``"unknown ..."`` and lists ``"available"`` names."""
+    if not isinstance(node, ast.Raise) or not isinstance(node.exc, ast.Call) or not node.exc.args:
+        return False
+    texts = [n.value for n in ast.walk(node.exc.args[0]) if isinstance(n, ast.Constant) and isinstance(n.value, str)]
+    return bool(texts) and texts[0].lstrip().startswith("unknown ") and any("available" in t for t in texts)
+
+
+def registry_bypasses(modules: dict[str, pathlib.Path]) -> list[Violation]:
+    """Entry-point discovery or hand-written unknown-name lookups outside :data:`REGISTRY_HELPERS`."""
+    out = []
+    for name, path in modules.items():
+        if name in REGISTRY_HELPERS or name.startswith("dfhunt.cli"):  # the CLI speaks its own words
+            continue
+        for node in ast.walk(_parse(path)):
+            if isinstance(node, ast.Call):
+                f = node.func
+                called = f.attr if isinstance(f, ast.Attribute) else getattr(f, "id", "")
+                if called in ("entry_points", "discover_entry_points"):
+                    out.append(Violation("registry", name, path, node.lineno,
+                                         f"{name} discovers entry points itself ({called}): use "
+                                         "dfhunt.engine.registry.PluginRegistry"))
+            elif _unknown_name_message(node):
+                out.append(Violation("registry", name, path, node.lineno,
+                                     f"{name} writes its own unknown-name lookup: use "
+                                     "dfhunt._validation.check_choice (or a PluginRegistry)"))
     return out
 
 
@@ -415,7 +538,8 @@ def length_conversions(modules: dict[str, pathlib.Path]) -> list[Violation]:
 
 
 RULES = {
-    "line-limit": long_modules,
+    "function-length": long_functions,
+    "registry": registry_bypasses,
     "private-import": None,          # needs the set of known modules, see violations()
     "import-cycle": import_cycles,
     "hidden-cycle": hidden_cycles,
@@ -507,11 +631,43 @@ def test_the_checks_catch_what_they_forbid(tmp_path):
     assert "pkg binds a, also the submodule pkg.a" in clash[0].message
 
 
-def test_the_line_limit_is_reported_with_the_file(tmp_path):
-    mods = _write(tmp_path, {"pkg/__init__.py": "", "pkg/big.py": "x = 1\n" * (MAX_MODULE_LINES + 1)})
-    assert [str(v).endswith(f"pkg/big.py:{MAX_MODULE_LINES + 1}: [line-limit] pkg.big has "
-                            f"{MAX_MODULE_LINES + 1} lines (limit {MAX_MODULE_LINES}): split it by concept")
-            for v in long_modules(mods)] == [True]
+def test_module_ceiling_is_a_warning_sign():
+    for message in long_modules(all_modules()):
+        warnings.warn(message, UserWarning)
+
+
+def test_the_function_limit_counts_code_not_docstrings(tmp_path):
+    n = MAX_FUNCTION_LINES
+    body = "    x = 1\n" * n
+    mods = _write(tmp_path, {
+        "pkg/__init__.py": "",
+        "pkg/ok.py": 'def f():\n    """Doc\n\n    lines.\n    """\n    # a comment\n\n' + body,
+        "pkg/long.py": "class A:\n    def g(self):\n" + "    " + body.replace("\n    ", "\n        ") + "        y = 2\n",
+        "pkg/nested.py": "def outer():\n    def inner():\n" + body.replace("    ", "        ") + "    return inner\n",
+    })
+    found = long_functions(mods)
+    assert sorted((v.key, v.line) for v in found) == [("pkg.long.A.g", 2), ("pkg.nested.outer", 1)]
+    assert f"pkg.long.A.g has {n + 1} lines of code (limit {n}" in found[0].message
+    assert long_modules(mods) == []
+    big = _write(tmp_path, {"pkg/big.py": "x = 1\n" * (MODULE_CEILING + 1)})
+    assert long_modules({"pkg.big": big["pkg.big"]}) == [
+        f"pkg.big has {MODULE_CEILING + 1} lines (ceiling {MODULE_CEILING}): is it still one concept?"]
+
+
+def test_the_registry_check_catches_a_second_registry(tmp_path):
+    mods = _write(tmp_path, {
+        "pkg/__init__.py": "",
+        "pkg/plugins.py": ("import importlib.metadata\n\ndef laws():\n"
+                           "    return importlib.metadata.entry_points(group='x')\n"),
+        "pkg/lookup.py": ("TABLE = {'a': 1}\n\ndef get(name):\n    if name not in TABLE:\n"
+                          "        raise ValueError(f'unknown law {name!r}; available: {sorted(TABLE)}')\n"
+                          "    return TABLE[name]\n"),
+        "pkg/fine.py": ("def f(x):\n    if x:\n        raise ValueError('unknown = what it is')\n"
+                        "    raise ValueError(f'unknown key {x}; use a, b')\n"),
+    })
+    found = registry_bypasses(mods)
+    assert sorted((v.key, v.line) for v in found) == [("pkg.lookup", 5), ("pkg.plugins", 4)]
+    assert "use dfhunt.engine.registry.PluginRegistry" in {v.key: v for v in found}["pkg.plugins"].message
 
 
 def test_the_constant_check_catches_one_name_with_two_values(tmp_path):

@@ -66,6 +66,7 @@ def run(args) -> int:
     if speeds is not None and np.any(speeds <= 0):
         raise ValueError(f"--speeds: speeds must be > 0; got {args.speeds!r}")
     from ..results import describe_blocks, to_jsonable, write_text_safely
+    from ..studies.formatting import diagram_text
     from ..studies.checks import hopf_check, linear_routes_check
     from ..wheelset import bifurcation_diagram
     from ..wheelset.quasilinear import QuasiLinearWheelset
@@ -131,24 +132,7 @@ def run(args) -> int:
     for sentence in said:
         print(f"assumes: {sentence}")
     for d in diagrams:
-        L, T = params.units.length, params.units.time
-        folds = ", ".join(f"{f.kind} {f.speed:.4f} {L}/{T} at Y = {f.amplitude:.5g} {L}" for f in d.folds)
-        print(f"{d.conicity_df}: Hopf {d.hopf_speed:.4f} {L}/{T} ({d.hopf_kind}); folds: "
-              f"{folds or 'none'}; lowest speed with a limit cycle {d.lowest_speed:.4f} {L}/{T} "
-              f"({d.lowest_speed_at}, Y = {d.lowest_speed_amplitude:.5g} {L}); {creep.note}")
-        end = d.balance_end
-        if end is not None:
-            print(f"  note: the harmonic balance ends inside the validity at Y = {end['amplitude']:.5g} "
-                  f"{L} (V = {end['speed']:.2f} {L}/{T}, grid-dependent: where the computation "
-                  f"stopped, not a speed of the wheelset): {end['reason']}; the ranges beyond "
-                  "it are undetermined")
-        for r in d.regimes:
-            to = f"{r['to']:.4f}" if r["to"] != float("inf") else "inf"
-            centre = "stable" if r["centre_stable"] else "unstable"
-            print(f"  {r['from']:.4f} .. {to} {L}/{T}: {r['regime']} (centre {centre}): "
-                  f"{r['description']}")
-        for row in d.speed_table:
-            print(f"  V = {row['speed']:g} {L}/{T}: {row['verdict']}")
+        print(diagram_text(d, params, creep.note))
     for p in out_dir.written:
         print(f"wrote {p}", file=sys.stderr)
     return 0

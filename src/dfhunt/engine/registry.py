@@ -38,14 +38,12 @@ __all__ = [
     "unregister_block",
     "refresh_blocks",
     "discover_entry_points",
+    "PluginRegistry",
+    "BLOCKS",
 ]
 
 #: Entry-point group through which packages (dfhunt included) register block factories.
 ENTRY_POINT_GROUP = "dfhunt.nonlinearities"
-
-#: Factories registered in this session with :func:`register_block` (name -> factory).
-_SESSION_BLOCKS: dict[str, Callable] = {}
-
 
 def _entry_points(group: str = ENTRY_POINT_GROUP):
     return importlib.metadata.entry_points(group=group)
@@ -96,15 +94,91 @@ def discover_entry_points(group: str, kind: str = "block") -> dict[str, Callable
     return found
 
 
-def _discovered() -> dict[str, Callable]:
-    """Every block factory of :data:`ENTRY_POINT_GROUP` (loaded once)."""
-    return discover_entry_points(ENTRY_POINT_GROUP, "block")
+class PluginRegistry:
+    """One registry of named factories: the entry points of a group plus session registrations.
+
+    The one helper behind every plugin registry of dfhunt (the blocks here, the creep laws
+    of :mod:`dfhunt.wheelset.creep`): discovery (:func:`discover_entry_points`, cached),
+    lookup with a message listing the names, registration for a session, removal, refresh.
+
+    Parameters
+    ----------
+    group : str
+        Entry-point group.
+    kind : str
+        What a factory builds, as messages name it (``'block'``, ``'creep law'``).
+    returns : str
+        The type a factory returns, for messages (``'Block'``, ``'CreepLaw'``).
+    register_with : str
+        The function that registers one (named in the unknown-name message).
+    forbidden : str
+        Characters a registered name may not contain (``':'`` for ``LAW:MU`` specs).
+    available_label : str
+        How the unknown-name message introduces the names.
+    """
+
+    def __init__(self, group: str, kind: str, *, returns: str, register_with: str, forbidden: str = "",
+                 available_label: str = "available"):
+        self.group, self.kind, self.returns = group, kind, returns
+        self.register_with, self.forbidden, self.available_label = register_with, forbidden, available_label
+        self.session: dict[str, Callable] = {}
+
+    def factories(self) -> dict[str, Callable]:
+        """Every factory by name: entry points (loaded once), then session registrations."""
+        found = dict(discover_entry_points(self.group, self.kind))
+        found.update(self.session)
+        return found
+
+    def available(self) -> list[str]:
+        """Sorted names of every registered factory."""
+        return sorted(self.factories())
+
+    def factory(self, name: str) -> Callable:
+        """The factory registered under ``name``; an unknown name raises ``ValueError`` listing the names."""
+        found = self.factories()
+        try:
+            return found[name]
+        except (KeyError, TypeError):
+            raise ValueError(
+                f"unknown {self.kind} {name!r}; {self.available_label}: {', '.join(sorted(found)) or '(none)'}. "
+                f"Register new ones with {self.register_with} or the {self.group!r} entry-point group."
+            ) from None
+
+    def register(self, name: str, factory: Callable, *, overwrite: bool = False) -> None:
+        """Register ``factory`` under ``name`` for this session (``overwrite`` to replace a name)."""
+        without = f" without {', '.join(repr(c) for c in self.forbidden)}" if self.forbidden else ""
+        if not isinstance(name, str) or not name or any(c in name for c in self.forbidden):
+            raise ValueError(f"`name` must be a non-empty string{without}; got {name!r}.")
+        if not callable(factory):
+            raise ValueError(f"`factory` must be callable (returning a {self.returns}); got "
+                             f"{type(factory).__name__}.")
+        if name in self.factories() and not overwrite:
+            raise ValueError(f"a {self.kind} named {name!r} is already registered; pass overwrite=True "
+                             "to replace it.")
+        self.session[name] = factory
+
+    def unregister(self, name: str) -> None:
+        """Remove a factory registered in this session (entry points cannot be removed)."""
+        if name not in self.session:
+            raise ValueError(f"{name!r} was not registered in this session; registered: {sorted(self.session)}.")
+        del self.session[name]
+
+    @staticmethod
+    def refresh() -> None:
+        """Forget the cached entry-point discovery (after installing a plugin in a running session)."""
+        discover_entry_points.cache_clear()
+
+
+#: The block registry (:data:`ENTRY_POINT_GROUP` and :func:`register_block`).
+BLOCKS = PluginRegistry(ENTRY_POINT_GROUP, "block", returns="Block",
+                        register_with="dfhunt.engine.registry.register_block",
+                        available_label="available blocks")
+#: Factories registered in this session with :func:`register_block` (name -> factory).
+_SESSION_BLOCKS = BLOCKS.session
 
 
 def _all_blocks() -> dict[str, Callable]:
-    blocks = dict(_discovered())
-    blocks.update(_SESSION_BLOCKS)
-    return blocks
+    return BLOCKS.factories()
 
 
 def available_blocks() -> list[str]:
@@ -114,15 +188,7 @@ def available_blocks() -> list[str]:
 
 def get_block_factory(name: str) -> Callable:
     """The factory registered under ``name``; an unknown name raises ``ValueError`` listing the names."""
-    blocks = _all_blocks()
-    try:
-        return blocks[name]
-    except (KeyError, TypeError):
-        raise ValueError(
-            f"unknown block {name!r}; available blocks: {', '.join(sorted(blocks)) or '(none)'}. "
-            f"Register new ones with dfhunt.engine.registry.register_block or the "
-            f"{ENTRY_POINT_GROUP!r} entry-point group."
-        ) from None
+    return BLOCKS.factory(name)
 
 
 def get_block(name: str, **params):
@@ -163,26 +229,14 @@ def register_block(name: str, factory: Callable, *, overwrite: bool = False) -> 
 
     Raises ``ValueError`` if the name is taken (pass ``overwrite=True`` to replace it).
     """
-    if not isinstance(name, str) or not name:
-        raise ValueError(f"`name` must be a non-empty string; got {name!r}.")
-    if not callable(factory):
-        raise ValueError(f"`factory` must be callable (returning a Block); got {type(factory).__name__}.")
-    if name in _all_blocks() and not overwrite:
-        raise ValueError(
-            f"a block named {name!r} is already registered; pass overwrite=True to replace it."
-        )
-    _SESSION_BLOCKS[name] = factory
+    BLOCKS.register(name, factory, overwrite=overwrite)
 
 
 def unregister_block(name: str) -> None:
     """Remove a block registered with :func:`register_block` (entry points cannot be removed)."""
-    if name not in _SESSION_BLOCKS:
-        raise ValueError(
-            f"{name!r} was not registered in this session; registered: {sorted(_SESSION_BLOCKS)}."
-        )
-    del _SESSION_BLOCKS[name]
+    BLOCKS.unregister(name)
 
 
 def refresh_blocks() -> None:
     """Forget the cached entry-point discovery (after installing a plugin in a running session)."""
-    discover_entry_points.cache_clear()
+    PluginRegistry.refresh()

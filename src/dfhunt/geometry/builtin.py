@@ -42,6 +42,7 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
+from .._validation import check_choice
 from .frame import check_frame
 from .profiles import PROFILE_KINDS, ProfileData, read_profile
 
@@ -134,12 +135,7 @@ def available_profile_data(kind: str | None = None) -> list[str]:
 
 
 def _entry(name: str) -> ProfileDataEntry:
-    try:
-        return PROFILE_DATA[name]
-    except (KeyError, TypeError):
-        raise ValueError(
-            f"unknown built-in profile {name!r}; available: {', '.join(available_profile_data())}."
-        ) from None
+    return check_choice(name, {n: PROFILE_DATA[n] for n in available_profile_data()}, "built-in profile")
 
 
 def _resource(name: str):

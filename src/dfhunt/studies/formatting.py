@@ -5,6 +5,7 @@ The results compute; this module only writes their numbers as text (no numerics)
 
 * :func:`report_text` — :class:`~dfhunt.studies.reproduction.ReportReproduction`
   (``dfhunt report``);
+* :func:`diagram_text` — one bifurcation diagram (``dfhunt bifurcation``);
 * :func:`profile_validity_note` — the sentence every command prints about a profile's validity.
 """
 
@@ -12,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["report_text", "profile_validity_note"]
+__all__ = ["report_text", "diagram_text", "profile_validity_note"]
 
 
 def profile_validity_note(profile) -> str:
@@ -96,3 +97,27 @@ def report_text(r, assumptions=()) -> str:
                       f"{c['up_to']:g} {L}"]
     return "\n".join(lines)
 
+
+def diagram_text(d, params, creep_note: str) -> str:
+    """What ``dfhunt bifurcation`` prints about one :class:`~dfhunt.wheelset.BifurcationDiagram`:
+    its Hopf point, folds, lowest speed, where the balance ended, regimes and speed table."""
+    out = []
+    L, T = params.units.length, params.units.time
+    folds = ", ".join(f"{f.kind} {f.speed:.4f} {L}/{T} at Y = {f.amplitude:.5g} {L}" for f in d.folds)
+    out.append(f"{d.conicity_df}: Hopf {d.hopf_speed:.4f} {L}/{T} ({d.hopf_kind}); folds: "
+               f"{folds or 'none'}; lowest speed with a limit cycle {d.lowest_speed:.4f} {L}/{T} "
+               f"({d.lowest_speed_at}, Y = {d.lowest_speed_amplitude:.5g} {L}); {creep_note}")
+    end = d.balance_end
+    if end is not None:
+        out.append(f"  note: the harmonic balance ends inside the validity at Y = {end['amplitude']:.5g} "
+                   f"{L} (V = {end['speed']:.2f} {L}/{T}, grid-dependent: where the computation "
+                   f"stopped, not a speed of the wheelset): {end['reason']}; the ranges beyond "
+                   "it are undetermined")
+    for r in d.regimes:
+        to = f"{r['to']:.4f}" if r["to"] != float("inf") else "inf"
+        centre = "stable" if r["centre_stable"] else "unstable"
+        out.append(f"  {r['from']:.4f} .. {to} {L}/{T}: {r['regime']} (centre {centre}): "
+                   f"{r['description']}")
+    for row in d.speed_table:
+        out.append(f"  V = {row['speed']:g} {L}/{T}: {row['verdict']}")
+    return "\n".join(out)

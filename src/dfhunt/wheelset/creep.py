@@ -71,7 +71,7 @@ import numpy as np
 
 from .._validation import check_positive
 from ..engine.block import Block
-from ..engine.registry import discover_entry_points
+from ..engine.registry import PluginRegistry
 
 __all__ = [
     "CreepLaw", "LinearCreep", "ShenHedrickElkins", "Polach", "FunctionCreepLaw",
@@ -372,20 +372,16 @@ def polach(k_A: float = 1.0, k_S: float = 1.0) -> Polach:
 
 
 # ---------------------------------------------------------------------------------------------
-# the registry (same style as dfhunt.engine.registry: entry points + session registrations)
+# the registry (dfhunt.engine.registry.PluginRegistry: entry points + session registrations)
 # ---------------------------------------------------------------------------------------------
-_SESSION_LAWS: dict[str, Callable] = {}
-
-
-def _all_laws() -> dict[str, Callable]:
-    laws = dict(discover_entry_points(CREEP_LAW_GROUP, "creep law"))
-    laws.update(_SESSION_LAWS)
-    return laws
+#: The creep-law registry: the one plugin registry helper of dfhunt (entry points + session).
+CREEP_LAWS = PluginRegistry(CREEP_LAW_GROUP, "creep law", returns="CreepLaw",
+                            register_with="dfhunt.wheelset.creep.register_creep_law", forbidden=":")
 
 
 def available_creep_laws() -> list[str]:
     """Sorted names of every registered creep law (entry points and session registrations)."""
-    return sorted(_all_laws())
+    return CREEP_LAWS.available()
 
 
 def get_creep_law(name: str, **params) -> CreepLaw:
@@ -398,15 +394,7 @@ def get_creep_law(name: str, **params) -> CreepLaw:
     TypeError
         The factory did not return a :class:`CreepLaw`.
     """
-    laws = _all_laws()
-    try:
-        factory = laws[name]
-    except (KeyError, TypeError):
-        raise ValueError(
-            f"unknown creep law {name!r}; available: {', '.join(sorted(laws)) or '(none)'}. Register "
-            f"new ones with dfhunt.wheelset.creep.register_creep_law or the {CREEP_LAW_GROUP!r} "
-            "entry-point group.") from None
-    law = factory(**params)
+    law = CREEP_LAWS.factory(name)(**params)
     if not isinstance(law, CreepLaw):
         raise TypeError(
             f"the factory registered as creep law {name!r} returned {type(law).__name__}, not a "
@@ -416,25 +404,17 @@ def get_creep_law(name: str, **params) -> CreepLaw:
 
 def register_creep_law(name: str, factory: Callable, *, overwrite: bool = False) -> None:
     """Register ``factory`` (callable returning a :class:`CreepLaw`) under ``name`` for this session."""
-    if not isinstance(name, str) or not name or ":" in name:
-        raise ValueError(f"`name` must be a non-empty string without ':'; got {name!r}.")
-    if not callable(factory):
-        raise ValueError(f"`factory` must be callable (returning a CreepLaw); got {type(factory).__name__}.")
-    if name in _all_laws() and not overwrite:
-        raise ValueError(f"a creep law named {name!r} is already registered; pass overwrite=True to replace it.")
-    _SESSION_LAWS[name] = factory
+    CREEP_LAWS.register(name, factory, overwrite=overwrite)
 
 
 def unregister_creep_law(name: str) -> None:
     """Remove a creep law registered with :func:`register_creep_law`."""
-    if name not in _SESSION_LAWS:
-        raise ValueError(f"{name!r} was not registered in this session; registered: {sorted(_SESSION_LAWS)}.")
-    del _SESSION_LAWS[name]
+    CREEP_LAWS.unregister(name)
 
 
 def refresh_creep_laws() -> None:
     """Forget the cached entry-point discovery (after installing a plugin in a running session)."""
-    discover_entry_points.cache_clear()
+    PluginRegistry.refresh()
 
 
 # ---------------------------------------------------------------------------------------------
