@@ -111,15 +111,6 @@ class DeltaRTable:
         return {"name": self.name, "y": self.y.tolist(), "delta_r": self.delta_r.tolist(),
                 "units": {"y": self.length_unit, "delta_r": self.length_unit}}
 
-    # -- the exact integral of the linear interpolant --------------------------------
-    def _with_node(self, y0: float):
-        """Grid with ``y0`` inserted (if not already a node): ``(y, d)``."""
-        y, d = self.y, self.delta_r
-        if np.any(y == y0):
-            return y.copy(), d.copy()
-        i = int(np.searchsorted(y, y0))
-        return np.insert(y, i, y0), np.insert(d, i, float(np.interp(y0, y, d)))
-
 
 def read_delta_r_table(path, *, unit: str = "mm", name: str | None = None) -> DeltaRTable:
     """Read a two-column ``y, delta_r`` file (mm by default).

@@ -210,11 +210,6 @@ class HuntingLimitCycles(ResultCollection):
         "wavelength", "yaw_amplitude", "yaw_phase",
     )
 
-    @property
-    def stable_cycles(self) -> tuple:
-        """The stable cycles only."""
-        return tuple(c for c in self.cycles if c.stable)
-
     def to_dict(self) -> dict:
         """JSON-safe: ``{"cycles": [...], "speed", "method", ..., "units": {...}}``."""
         return {

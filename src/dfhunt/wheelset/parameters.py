@@ -188,10 +188,6 @@ class WheelsetParameters:
         """``(lo, hi)`` speeds (length/time) at which every derived quantity is in range."""
         return feasible_range(self, "V")
 
-    def conicity_range(self) -> tuple[float, float]:
-        """``(lo, hi)`` conicities (1) at which every derived quantity is in range."""
-        return feasible_range(self, "alpha")
-
     # -- equality (arrays compared by value) ---------------------------------
     def _key(self):
         out = [self.units.name, self.name]

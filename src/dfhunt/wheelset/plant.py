@@ -178,8 +178,3 @@ class Wheelset:
         return control.ss(A, B, Cm, np.zeros((1, 1)), states=list(STATE_NAMES),
                           inputs=["minus_delta_r_half"], outputs=["y"],
                           name="conicity_loop")
-
-    def kinematic_wavelength_parameter(self, conicity):
-        """``beta = sqrt(r0 l / alpha)`` (length): the kinematic frequency is ``V / beta``."""
-        alpha = np.asarray(conicity, dtype=float)
-        return np.sqrt(self.params.r0 * self.params.l / alpha)
