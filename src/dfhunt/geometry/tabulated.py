@@ -421,7 +421,7 @@ def read_tabulated_profile(path, *, name: str | None = None, unit: str = "mm") -
           contact_angle_left, ..., valid``) or the JSON of ``dfhunt contact --format json``
           (``ContactGeometry.to_dict()``): ``gravity='contact-angles'``, the valid rows
           around ``y = 0``;
-        * a two-column ``y, delta_r`` table in mm (:func:`~dfhunt.geometry.conicity.read_delta_r_table`,
+        * a two-column ``y, delta_r`` table in mm (:func:`~dfhunt.geometry.delta_r.read_delta_r_table`,
           which refuses wheel and rail profiles): ``gravity='delta-r-only'`` (an approximation,
           stated in the profile's ``gravity_note``).
     name : str, optional

@@ -126,7 +126,7 @@ def flange_accuracy_plot(tables, ax=None, *, figsize=None) -> PlotHandle:
     Parameters
     ----------
     tables : mapping a3 -> DFAccuracyTable
-        E.g. from :func:`dfhunt.wheelset.law_brand.flange_branch_accuracy`.
+        E.g. from :func:`dfhunt.studies.law_brand_orbits.flange_branch_accuracy`.
     ax : sequence of two matplotlib Axes, optional
         Amplitude-error and frequency-error axes.
     figsize : (float, float), optional

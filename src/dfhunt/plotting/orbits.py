@@ -94,7 +94,7 @@ def orbit_branch_plot(branch, ax=None, *, component=None, label=None, **kwargs) 
     branch : OrbitBranch
     ax : matplotlib Axes, optional
     component : int, optional
-        Draw ``max |x_component|`` of every orbit (:meth:`OrbitBranch.max_abs`) instead of
+        Draw ``max |x_component|`` of every orbit (:meth:`~dfhunt.engine.periodic.orbit.OrbitBranch.max_abs`) instead of
         the period.
     label : str, optional
     **kwargs

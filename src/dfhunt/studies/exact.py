@@ -8,7 +8,7 @@ exact counterparts on the periodic orbits of the nonlinear equations
   ``y = 0`` (the describing functions are exact there); whether the bifurcation
   is sub- or supercritical is read off the smallest orbit of the branch: stable
   above the Hopf speed means supercritical, unstable below it subcritical;
-* the **fold speed** is :func:`~dfhunt.wheelset.orbits.fold_orbit` on the
+* the **fold speed** is :func:`~dfhunt.wheelset.speed_branch.fold_orbit` on the
   branch (the highest speed with a cycle, a Floquet multiplier 1 there);
 * the **lowest speed** with a cycle inside the validity comes from the branch
   continued down to the profile's validity limit: the smaller of the Hopf
@@ -81,7 +81,7 @@ class ExactSpeeds(RecordResult):
     fold_speed, fold_amplitude : float
         Highest speed with a cycle (length/time) and its amplitude ``max |y|`` (length).
     fold_at : str
-        ``'fold'`` (from :func:`~dfhunt.wheelset.orbits.fold_orbit`), ``'hopf'`` or
+        ``'fold'`` (from :func:`~dfhunt.wheelset.speed_branch.fold_orbit`), ``'hopf'`` or
         ``'validity limit'`` (an end of the branch).
     lowest_speed, lowest_speed_amplitude : float
         Lowest speed with a cycle inside the validity (length/time), its amplitude (length).
@@ -154,7 +154,7 @@ def exact_fold(params: WheelsetParameters, profile, *, lateral_blocks=(), diagra
 
     The branch starts on the unstable first-harmonic (``'sidf'``) cycle at
     :data:`FOLD_START` times the describing function's fold speed and is followed
-    through the fold within :data:`FOLD_WINDOW`; :func:`~dfhunt.wheelset.orbits.fold_orbit`
+    through the fold within :data:`FOLD_WINDOW`; :func:`~dfhunt.wheelset.speed_branch.fold_orbit`
     maximizes the speed on it.
 
     Parameters
@@ -162,11 +162,11 @@ def exact_fold(params: WheelsetParameters, profile, *, lateral_blocks=(), diagra
     params : WheelsetParameters
         ``k_track`` is replaced by ``inf``.
     profile, lateral_blocks
-        As in :func:`~dfhunt.wheelset.orbits.orbit_branch`.
+        As in :func:`~dfhunt.wheelset.speed_branch.orbit_branch`.
     diagram : BifurcationDiagram, optional
         The rigid-track ``'sidf'`` diagram (:func:`rigid_df_diagram`, computed if omitted).
     progress : callable, optional
-        Passed to :func:`~dfhunt.wheelset.orbits.orbit_branch`.
+        Passed to :func:`~dfhunt.wheelset.speed_branch.orbit_branch`.
     creep : CreepModel or spec, optional
         Creep-force saturation (e.g. ``"she:0.3"``): the orbits of the saturated
         equations, guided by the harmonic balance of the same model; default linear creep.
@@ -201,7 +201,7 @@ def exact_fold(params: WheelsetParameters, profile, *, lateral_blocks=(), diagra
 
 
 def _head(branch, n: int):
-    """The first ``n`` orbits of a :class:`~dfhunt.wheelset.orbits.SpeedBranch` as a branch."""
+    """The first ``n`` orbits of a :class:`~dfhunt.wheelset.speed_branch.SpeedBranch` as a branch."""
     cut = {k: getattr(branch, k)[:n] for k in ("speed", "amplitude", "yaw_amplitude", "frequency", "stable",
                                                 "max_nontrivial_modulus", "trivial_multiplier_error",
                                                 "orbits")}
@@ -248,7 +248,7 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
     Returns
     -------
     ExactSpeeds
-        ``.branch`` is the :class:`~dfhunt.wheelset.orbits.SpeedBranch`, ``.fold`` the
+        ``.branch`` is the :class:`~dfhunt.wheelset.speed_branch.SpeedBranch`, ``.fold`` the
         fold orbit (or None).
     """
     from ..engine.periodic import shoot_with_free_parameter

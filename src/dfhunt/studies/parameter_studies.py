@@ -236,7 +236,7 @@ class ParameterStudy(TabularResult):
         }
 
     def diagram(self, index):
-        """The :class:`~dfhunt.wheelset.hunting.BifurcationDiagram` of one member."""
+        """The :class:`~dfhunt.wheelset.bifurcation.BifurcationDiagram` of one member."""
         if isinstance(self.diagrams, tuple):
             flat = index if isinstance(index, (int, np.integer)) else int(
                 np.ravel_multi_index(index, self.shape))

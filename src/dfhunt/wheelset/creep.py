@@ -15,7 +15,7 @@ limit ``mu N`` and ``S`` the *creep law*: the saturated force as a multiple of
 coefficients ``f_L``, ``f_T`` set the small-creepage slope); it approaches 1 for
 full sliding.  The same factor ``epsilon`` acts on both creepages (they are
 combined in ``u``), so the saturation is a *vector* nonlinearity of the two
-creepages (:class:`dfhunt.engine.vector_balance.RadialMap`).
+creepages (:class:`dfhunt.engine.vector_maps.RadialMap`).
 
 Built-in laws (entry-point group :data:`CREEP_LAW_GROUP`, like the blocks of
 ``dfhunt.nonlinearities``):

@@ -6,7 +6,7 @@ broadcast evaluation of the closed form
 (:func:`~dfhunt.wheelset.closed_form.critical_speed_curve`, shape
 ``params.shape + (amplitudes,)``); the diagram's features are then located for
 all members together, with the algorithm of
-:func:`~dfhunt.wheelset.hunting.bifurcation_diagram`:
+:func:`~dfhunt.wheelset.bifurcation.bifurcation_diagram`:
 
 * stability of every row from the slope of ``V(Y)`` (``dV/dY > 0``: stable);
 * the folds at the sign changes of consecutive differences, refined as roots of
@@ -18,7 +18,7 @@ all members together, with the algorithm of
   a limit cycle inside the profile's validity (:attr:`BifurcationFamily.fold_speed`):
   the highest maximum fold, or an end of the branch when the curve has none above it.
 
-``family.member(i)`` is the :class:`~dfhunt.wheelset.hunting.BifurcationDiagram`
+``family.member(i)`` is the :class:`~dfhunt.wheelset.bifurcation.BifurcationDiagram`
 of one member, identical (every number, bit for bit) to
 ``bifurcation_diagram(params[i], ...)``; :func:`highest_speed` gives the same
 peak for any single diagram, whatever its route.
@@ -146,7 +146,7 @@ class BifurcationFamily(TabularResult):
         return index if isinstance(index, tuple) else (index,)
 
     def member(self, index):
-        """The :class:`~dfhunt.wheelset.hunting.BifurcationDiagram` of one member.
+        """The :class:`~dfhunt.wheelset.bifurcation.BifurcationDiagram` of one member.
 
         ``index`` is a flat (C-order) integer or a tuple, as for ``params[index]``.
         """
@@ -232,7 +232,7 @@ def bifurcation_family(params: WheelsetParameters, profile, *, conicity_df=DEFAU
     params : WheelsetParameters
         A family (array fields) or a single wheelset (a family of shape ``()``).
     profile, conicity_df, lateral_blocks
-        As in :func:`~dfhunt.wheelset.hunting.bifurcation_diagram`.
+        As in :func:`~dfhunt.wheelset.bifurcation.bifurcation_diagram`.
     amplitudes : array_like, optional
         Amplitude grid from 0 (length); default
         :data:`~dfhunt.wheelset.hunting.DEFAULT_AMPLITUDE_POINTS` points over the
@@ -372,7 +372,7 @@ def highest_speed(diagram) -> tuple[float, float, float, str]:
 
     The rule of :attr:`BifurcationFamily.fold_speed` — the highest of the Hopf point,
     the maximum folds and the last valid row, ties to the first of them — for any
-    :class:`~dfhunt.wheelset.hunting.BifurcationDiagram`, whatever its route.
+    :class:`~dfhunt.wheelset.bifurcation.BifurcationDiagram`, whatever its route.
     """
     cand = []
     if diagram.valid[0]:
