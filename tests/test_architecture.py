@@ -714,3 +714,22 @@ def test_the_length_check_catches_private_conversions(tmp_path):
     assert all("use dfhunt.units.length_factor(from_unit, to_unit)" in v.message for v in found)
     assert {0.3048, 25.4, 304.8, 0.0254} <= {round(f, 12) for f in LENGTH_FACTORS}
     assert not any(_integer(f) or _power_of_ten(f) for f in LENGTH_FACTORS) and len(LENGTH_FACTORS) == 9
+
+
+def test_contributing_maps_every_module():
+    """CONTRIBUTING's layout table names every module of dfhunt (in backticks, in its layer's row)."""
+    text = (REPO / "CONTRIBUTING.md").read_text()
+    table = text[text.index("| layer | where |"):text.index("\n\n", text.index("| layer | where |"))]
+    rows = {line.split("|")[2].strip(): line for line in table.splitlines()[2:]}
+    missing = []
+    for root in (REPO / "src" / "dfhunt",):
+        for path in sorted(root.rglob("*.py")):
+            rel = path.relative_to(root)
+            where = next((w for w in rows if f"src/dfhunt/{rel.parts[0]}/" in w), None) if len(rel.parts) > 1 \
+                else next(w for w in rows if "units.py" in w)
+            name = path.stem
+            if name == "__init__" or where is None and len(rel.parts) == 1:
+                continue
+            if where is None or f"`{name}`" not in rows[where] and f"{name}.py" not in rows[where]:
+                missing.append(str(rel))
+    assert missing == [], f"CONTRIBUTING.md's module map misses: {missing}"
