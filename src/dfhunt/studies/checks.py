@@ -21,6 +21,8 @@ A parameter family is checked member by member, at once (no loop over the member
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -33,7 +35,7 @@ from ..wheelset.linear import (
     profile_linearisation,
 )
 
-__all__ = ["HOPF_LINEAR_RTOL", "linear_routes_check", "hopf_check"]
+__all__ = ["HOPF_LINEAR_RTOL", "linear_routes_check", "hopf_check", "LinearRoutesCheck", "HopfCheck"]
 
 #: Relative agreement required between a diagram's Hopf speed ``V(0)`` and the eigenvalue
 #: route's profile-linearised critical speed.  Measured: <= 7e-16 for garg-base on
@@ -45,7 +47,85 @@ __all__ = ["HOPF_LINEAR_RTOL", "linear_routes_check", "hopf_check"]
 HOPF_LINEAR_RTOL = 1e-6
 
 
-def linear_routes_check(params, profile, lateral_blocks=()) -> dict:
+class _Record(Mapping):
+    """A small typed record that reads like the dict it replaced (``rec["key"]``, ``dict(rec)``,
+    JSON through :func:`~dfhunt.results.to_jsonable`): its items are :meth:`to_dict`'s."""
+
+    def __getitem__(self, key):
+        return self.to_dict()[key]
+
+    def __iter__(self):
+        return iter(self.to_dict())
+
+    def __len__(self):
+        return len(self.to_dict())
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class LinearRoutesCheck(_Record):
+    """What :func:`linear_routes_check` checked (items as :meth:`to_dict`).
+
+    Attributes
+    ----------
+    critical_speed : float, ndarray or None
+        The eigenvalue route's profile-linearised critical speed (length/time; the family's
+        shape; ``inf`` where stable at every speed); None when skipped.
+    relative_spread : float or None
+        Largest relative spread of the routes over the members (1).
+    routes : tuple of str
+    rtol : float
+        The agreement required (1).
+    model : str
+    skipped : str or None
+        Why nothing was checked (a centred conicity <= 0).
+    """
+
+    critical_speed: object
+    relative_spread: float | None
+    routes: tuple = field(default=tuple(LINEAR_METHODS))
+    rtol: float = LINEAR_ROUTES_RTOL
+    model: str = "profile-linearised"
+    skipped: str | None = None
+
+    def to_dict(self) -> dict:
+        """``model``, ``routes``, ``rtol``, ``critical_speed``, ``relative_spread`` (and ``skipped``)."""
+        out = {"model": self.model, "routes": list(self.routes), "rtol": self.rtol}
+        if self.skipped is not None:
+            return dict(out, critical_speed=None, relative_spread=None, skipped=self.skipped)
+        return dict(out, critical_speed=self.critical_speed, relative_spread=self.relative_spread)
+
+    def __repr__(self) -> str:
+        if self.skipped is not None:
+            return f"LinearRoutesCheck(skipped: {self.skipped})"
+        v = self.critical_speed
+        speed = f"{v:.6g}" if np.ndim(v) == 0 else f"array{np.shape(v)}"
+        return f"LinearRoutesCheck(critical_speed={speed}, relative_spread={self.relative_spread:.1e}, rtol={self.rtol:g})"
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class HopfCheck(_Record):
+    """What :func:`hopf_check` checked: ``linear_routes`` (the linear summary) and the Hopf speeds
+    against it (items as :meth:`to_dict`, the results' ``checks``)."""
+
+    linear_routes: dict
+    relative_difference: float
+    rtol: float
+    members: int
+    with_hopf_point: int
+
+    def to_dict(self) -> dict:
+        """``{"linear_routes": ..., "hopf_against_linear": {"relative_difference", "rtol", "members",
+        "with_hopf_point"}}``."""
+        return {"linear_routes": dict(self.linear_routes),
+                "hopf_against_linear": {"relative_difference": self.relative_difference, "rtol": self.rtol,
+                                        "members": self.members, "with_hopf_point": self.with_hopf_point}}
+
+    def __repr__(self) -> str:
+        return (f"HopfCheck(relative_difference={self.relative_difference:.1e}, rtol={self.rtol:g}, "
+                f"members={self.members}, with_hopf_point={self.with_hopf_point})")
+
+
+def linear_routes_check(params, profile, lateral_blocks=()) -> LinearRoutesCheck:
     """The profile-linearised critical speed by every linear route, refused unless they agree.
 
     Parameters
@@ -59,12 +139,12 @@ def linear_routes_check(params, profile, lateral_blocks=()) -> dict:
 
     Returns
     -------
-    dict
+    LinearRoutesCheck
         ``critical_speed`` (the eigenvalue route's, length/time; an array of the family's
         shape, ``inf`` where stable at every speed), ``relative_spread`` (max over the
         members, 1), ``routes``, ``rtol`` and ``model``; with a centred conicity <= 0 (no
         kinematic oscillation, no linear critical speed) ``critical_speed`` is None and
-        ``skipped`` says why.
+        ``skipped`` says why.  Reads like a dict (``c["critical_speed"]``, ``to_dict()``).
 
     Raises
     ------
@@ -80,15 +160,13 @@ def linear_routes_check(params, profile, lateral_blocks=()) -> dict:
     (181.124, True)
     """
     blocks = tuple(lateral_blocks)
-    out = {"model": "profile-linearised", "routes": list(LINEAR_METHODS), "rtol": LINEAR_ROUTES_RTOL}
     alpha, _, _ = profile_linearisation(params, profile, blocks)
     if not alpha > 0:
-        return dict(out, critical_speed=None, relative_spread=None,
-                    skipped=f"centred conicity {alpha:g} <= 0: no kinematic oscillation, so no "
-                            "linear critical speed to cross-check")
+        return LinearRoutesCheck(None, None, skipped=f"centred conicity {alpha:g} <= 0: no kinematic "
+                                                     "oscillation, so no linear critical speed to cross-check")
     results, spread = linear_cross_check(params, profile=profile, lateral_blocks=blocks)
     V = results["eigenvalues"].critical_speed
-    return dict(out, critical_speed=V if params.is_family else float(V), relative_spread=spread)
+    return LinearRoutesCheck(V if params.is_family else float(V), spread)
 
 
 def hopf_check(linear: dict, hopf_speed, params) -> dict:
@@ -96,7 +174,7 @@ def hopf_check(linear: dict, hopf_speed, params) -> dict:
 
     Parameters
     ----------
-    linear : dict
+    linear : LinearRoutesCheck or dict
         From :func:`linear_routes_check` on the same ``params``.
     hopf_speed : float or ndarray
         The diagrams' Hopf speeds ``V(0)`` (length/time; NaN where a diagram has none), of
@@ -105,9 +183,9 @@ def hopf_check(linear: dict, hopf_speed, params) -> dict:
 
     Returns
     -------
-    dict
-        ``{"linear_routes": linear summary, "hopf_against_linear": {"relative_difference",
-        "rtol", "members"}}``, JSON-safe (maxima over a family).
+    HopfCheck
+        Items ``{"linear_routes": linear summary, "hopf_against_linear": {"relative_difference",
+        "rtol", "members", "with_hopf_point"}}``, JSON-safe (maxima over a family).
 
     Raises
     ------
@@ -127,11 +205,8 @@ def hopf_check(linear: dict, hopf_speed, params) -> dict:
         summary["critical_speed"] = float(Vl)
     if not np.all(rel <= HOPF_LINEAR_RTOL):
         raise ValueError(_hopf_disagreement(params, H, Vl, rel, f"{L}/{T}"))
-    checks = {"linear_routes": summary,
-              "hopf_against_linear": {"relative_difference": float(np.max(rel)) if rel.size else 0.0,
-                                      "rtol": HOPF_LINEAR_RTOL, "members": int(H.size),
-                                      "with_hopf_point": int(np.sum(has_h))}}
-    return checks
+    return HopfCheck(summary, float(np.max(rel)) if rel.size else 0.0, HOPF_LINEAR_RTOL, int(H.size),
+                     int(np.sum(has_h)))
 
 
 def _hopf_disagreement(params, H, Vl, rel, unit) -> str:
