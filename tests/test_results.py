@@ -44,6 +44,7 @@ INPUTS = {
     "CreepModel": "a creep law with its friction coefficient, input of the creep-saturated routes",
     "FleetSettings": "what a fleet's rows depend on besides the profile, input of assess_profile",
     "WearParameters": "the wear of one synthetic wheel, input of the synthetic fleet",
+    "ProfileSource": "a profile source read (the profile and the r0, l it implies), input of the analyses",
 }
 #: Longest repr (lines, characters per line).
 MAX_REPR_LINES = 10
@@ -303,7 +304,14 @@ def _fleet():
         return assess_fleet(paths + [f"{d}/broken.prw"], "uic60", amplitudes=21, workers=1)
 
 
+def _report():
+    from dfhunt.studies import reproduce_report
+
+    return reproduce_report(amplitudes=[0.005, 0.05, 0.1])
+
+
 EXAMPLES = {
+    "ReportReproduction": _report,
     "FleetResult": _fleet,
     "BifurcationFamily": _bifurcation_family,
     "ParameterStudy": _parameter_study,
