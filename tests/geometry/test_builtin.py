@@ -93,3 +93,5 @@ def test_docs_geometry_example_runs():
     ns = {}
     exec(compile(block, "docs/geometry.md", "exec"), ns)
     assert ns["g"].valid.all() and ns["prof"].length_unit == "ft"
+    # the pair as every command reads it: the set-up's r0 = 460 mm and l = 750 mm, in ft
+    assert (ns["params"].r0, ns["params"].l) == (460.0 / 304.8, 750.0 / 304.8)

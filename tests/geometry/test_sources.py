@@ -165,3 +165,20 @@ def test_a_wheel_file_in_metres_in_a_pair(tmp_path, capsys):
     got = run(["linear", "--profile", f"wheel={f},rail=uic60", "--profile-unit", "m", "--json"], capsys)
     assert got[0] == 0, got[2]
     assert json.loads(got[1])["critical_speed"] == pytest.approx(json.loads(ref[1])["critical_speed"], rel=1e-6)
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@settings(max_examples=60, deadline=None)
+@given(coeffs=st.lists(st.floats(-1.0, 1.0, allow_nan=False), min_size=2, max_size=8),
+       data=st.data())
+def test_any_empty_poly_field_is_refused_and_a_full_one_is_read_exactly(coeffs, data):
+    text = ",".join(repr(c) for c in coeffs)
+    assert get_profile("poly:" + text).coefficients == tuple(coeffs)
+    fields = text.split(",")
+    i = data.draw(st.integers(0, len(fields)), label="where the empty field goes")
+    holed = ",".join(fields[:i] + [" "] + fields[i:])
+    with pytest.raises(ValueError, match=f"empty coefficient a{i}"):
+        get_profile("poly:" + holed)

@@ -25,7 +25,6 @@ from ._profiles import (
     add_profile_options,
     add_profile_unit_option,
     load_checked_profile,
-    profile_from_args,
     source_from_args,
 )
 
@@ -37,7 +36,7 @@ __all__ = [
     "creep_parameters_message",
     "add_output_options", "check_output_option", "emit_result", "OutputDirectory",
     "add_model_options", "overrides_from_args", "params_from_args", "parse_range", "parse_amplitudes", "MAX_RANGE_POINTS",
-    "add_profile_options", "add_profile_unit_option", "profile_from_args", "source_from_args",
+    "add_profile_options", "add_profile_unit_option", "source_from_args",
     "print_json", "print_table", "parse_float", "add_flange_option", "flange_from_args",
     "load_checked_profile", "DEFAULT_PRESET", "DEFAULT_PROFILE", "PAIR_Y_GRID_MM", "PROFILE_HELP",
 ]

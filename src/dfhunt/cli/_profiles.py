@@ -17,7 +17,7 @@ if TYPE_CHECKING:  # annotations only; never imported at run time
 __all__ = [
     "DEFAULT_PROFILE", "PAIR_Y_GRID_MM", "PROFILE_HELP", "PAIR_SETUP_HELP",
     "add_profile_options", "add_profile_unit_option", "cli_names", "given_from_args", "source_from_args",
-    "profile_from_args", "load_checked_profile",
+    "load_checked_profile",
 ]
 
 DEFAULT_PROFILE = "garg-conical-new"
@@ -93,11 +93,6 @@ def source_from_args(args, params: WheelsetParameters, varied=()):
                          unit=getattr(args, "profile_unit", "mm"), names=names)
     params, said = src.vehicle(params, given=given_from_args(args), varied=varied, names=names)
     return params, src.profile, said
-
-
-def profile_from_args(args, params: WheelsetParameters):
-    """The profile named by ``args.profile`` in the parameters' length unit (no vehicle change)."""
-    return source_from_args(args, params)[1]
 
 
 def load_checked_profile(source, kind: str, option: str, normalize: bool = False, *,
