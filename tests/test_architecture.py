@@ -96,9 +96,6 @@ ALLOWED: dict = {
     ("function-length", "dfhunt.engine.resolve.resolve_map"):
         "one dispatch over every kind of block map; split into one resolver per kind (owner: engine; "
         "no issue yet — the lead files it)",
-    ("function-length", "dfhunt.geometry.profiles.read_simpack_profile"):
-        "the SIMPACK header, flags and point blocks in one function; split into header / points / "
-        "frame steps ('sources', a follow-up of issue 19 item 6)",
     ("registry", "dfhunt.units"):
         "unit names and unit systems: two small tables that should call check_choice (owner: units; "
         "the lead files it)",

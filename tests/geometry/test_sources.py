@@ -161,6 +161,8 @@ def test_a_wheel_file_in_metres_in_a_pair(tmp_path, capsys):
     assert code == 2 and "give --profile-unit m" in err and err.count("\n") == 1
     with pytest.raises(ValueError, match="pass unit='m'"):
         profile_source(f"wheel={f},rail=uic60")
+    code, _, err = run(["contact", "--wheel", str(f), "--rail", "uic60"], capsys)  # one unit option everywhere
+    assert code == 2 and "give --profile-unit m" in err
     ref = run(["linear", "--profile", PAIR, "--json"], capsys)
     got = run(["linear", "--profile", f"wheel={f},rail=uic60", "--profile-unit", "m", "--json"], capsys)
     assert got[0] == 0, got[2]

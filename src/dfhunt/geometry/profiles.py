@@ -436,6 +436,86 @@ def _parse_simpack(text: str):
     return settings, points
 
 
+class _SimpackSettings:
+    """The settings of a SIMPACK file read as numbers, each refusal naming the file and the key."""
+
+    def __init__(self, path, settings: dict):
+        self.path, self.settings = path, settings
+
+    def num(self, key, default):
+        v = self.settings.get(key)
+        if v is None:
+            return default
+        try:
+            x = float(v.replace("D", "e").replace("d", "e"))
+        except ValueError:
+            raise ValueError(f"{self.path}: setting {key} = {v!r} is not a number.") from None
+        if not math.isfinite(x):
+            raise ValueError(f"{self.path}: setting {key} = {v!r} is not a finite number.")
+        return x
+
+    def flag(self, key, default=0):
+        """An integer setting (a type or an on/off flag): a finite whole number."""
+        x = self.num(key, default)
+        if x != int(x):
+            raise ValueError(f"{self.path}: setting {key} = {self.settings[key]!r} must be a whole number "
+                             "(0 off, 1 on).")
+        return int(x)
+
+    def kind(self, kind):
+        """The profile's kind: the header's ``type``, else ``kind``, else the file's suffix."""
+        path, ftype = self.path, self.settings.get("header.type")
+        file_kind = None
+        if ftype is not None:
+            file_kind = _SIMPACK_TYPES.get(self.flag("header.type", -1))
+            if file_kind is None:
+                raise ValueError(f"{path}: header type = {ftype} is neither 0 (rail) nor 1 (wheel).")
+        if kind is None:
+            kind = {".prw": "wheel", ".prr": "rail"}.get(path.suffix.lower()) if file_kind is None else file_kind
+            if kind is None:
+                raise ValueError(f"{path}: cannot tell wheel from rail; pass kind='wheel' or 'rail'.")
+        elif file_kind is not None and kind != file_kind:
+            raise ValueError(f"{path}: header says {file_kind!r} but kind={kind!r} was requested.")
+        return kind
+
+
+def _simpack_processing(st: _SimpackSettings, y, z, ang_f: float):
+    """``(y, z, notes)`` after SIMPACK's shift, rotate, bounds, mirrors and inversion, z turned up."""
+    notes = []
+    sy, sz = st.num("shift.y", 0.0), st.num("shift.z", 0.0)
+    if sy or sz:
+        with np.errstate(over="ignore", invalid="ignore"):  # checked below, with the unit factor
+            y, z = y + sy, z + sz
+        notes.append(f"shift ({sy:g}, {sz:g})")
+    rot = st.num("rotate", 0.0) / ang_f
+    if not math.isfinite(rot):
+        raise ValueError(f"{st.path}: rotate = {st.settings['rotate']!r} with units.ang.f = {ang_f:g} is not "
+                         "a finite angle.")
+    if rot:
+        c, s = math.cos(rot), math.sin(rot)
+        with np.errstate(over="ignore", invalid="ignore"):  # checked below, with the unit factor
+            y, z = c * y - s * z, s * y + c * z
+        notes.append(f"rotate {rot:g} rad")
+    for axis in ("y", "z"):
+        lo, hi = st.num(f"bound.{axis}.min", 1.0), st.num(f"bound.{axis}.max", 0.0)
+        if lo <= hi:
+            arr = y if axis == "y" else z
+            keep = (arr >= lo) & (arr <= hi)
+            y, z = y[keep], z[keep]
+            notes.append(f"bound {axis} in [{lo:g}, {hi:g}]")
+    if st.flag("mirror.y"):
+        y = -y
+        notes.append("mirror.y")
+    if st.flag("mirror.z"):
+        z = -z
+        notes.append("mirror.z")
+    if st.flag("inversion"):
+        y, z = y[::-1], z[::-1]
+        notes.append("inversion")
+    notes.append("z turned upwards")
+    return y, -z, notes  # SIMPACK z points down
+
+
 def read_simpack_profile(path, *, kind: str | None = None, name: str | None = None,
                          duplicates: str = "raise") -> ProfileData:
     """Read a SIMPACK ``.prw`` (wheel) or ``.prr`` (rail) profile file.
@@ -455,83 +535,14 @@ def read_simpack_profile(path, *, kind: str | None = None, name: str | None = No
     settings, points = _parse_simpack(path.read_text(errors="replace"))
     if not points:
         raise ValueError(f"{path}: no points between point.begin and point.end; not a SIMPACK profile?")
-
-    def num(key, default):
-        v = settings.get(key)
-        if v is None:
-            return default
-        try:
-            x = float(v.replace("D", "e").replace("d", "e"))
-        except ValueError:
-            raise ValueError(f"{path}: setting {key} = {v!r} is not a number.") from None
-        if not math.isfinite(x):
-            raise ValueError(f"{path}: setting {key} = {v!r} is not a finite number.")
-        return x
-
-    def flag(key, default=0):
-        """An integer setting (a type or an on/off flag): a finite whole number."""
-        x = num(key, default)
-        if x != int(x):
-            raise ValueError(f"{path}: setting {key} = {settings[key]!r} must be a whole number "
-                             "(0 off, 1 on).")
-        return int(x)
-
-    ftype = settings.get("header.type")
-    file_kind = None
-    if ftype is not None:
-        t = flag("header.type", -1)
-        file_kind = _SIMPACK_TYPES.get(t)
-        if file_kind is None:
-            raise ValueError(f"{path}: header type = {ftype} is neither 0 (rail) nor 1 (wheel).")
-    if kind is None:
-        if file_kind is None:
-            kind = {".prw": "wheel", ".prr": "rail"}.get(path.suffix.lower())
-        else:
-            kind = file_kind
-        if kind is None:
-            raise ValueError(f"{path}: cannot tell wheel from rail; pass kind='wheel' or 'rail'.")
-    elif file_kind is not None and kind != file_kind:
-        raise ValueError(f"{path}: header says {file_kind!r} but kind={kind!r} was requested.")
-
+    st = _SimpackSettings(path, settings)
+    kind = st.kind(kind)
     pts = np.asarray(points, dtype=float)
-    y, z = pts[:, 0].copy(), pts[:, 1].copy()
-    notes = []
-    len_f = num("units.len.f", 1.0)
-    ang_f = num("units.ang.f", 1.0)
+    len_f = st.num("units.len.f", 1.0)
+    ang_f = st.num("units.ang.f", 1.0)
     if not len_f > 0 or not ang_f > 0:
         raise ValueError(f"{path}: unit factors units.len.f / units.ang.f must be > 0.")
-    sy, sz = num("shift.y", 0.0), num("shift.z", 0.0)
-    if sy or sz:
-        with np.errstate(over="ignore", invalid="ignore"):  # checked below, with the unit factor
-            y, z = y + sy, z + sz
-        notes.append(f"shift ({sy:g}, {sz:g})")
-    rot = num("rotate", 0.0) / ang_f
-    if not math.isfinite(rot):
-        raise ValueError(f"{path}: rotate = {settings['rotate']!r} with units.ang.f = {ang_f:g} is not a "
-                         "finite angle.")
-    if rot:
-        c, s = math.cos(rot), math.sin(rot)
-        with np.errstate(over="ignore", invalid="ignore"):  # checked below, with the unit factor
-            y, z = c * y - s * z, s * y + c * z
-        notes.append(f"rotate {rot:g} rad")
-    for axis, arr_name in (("y", "y"), ("z", "z")):
-        lo, hi = num(f"bound.{axis}.min", 1.0), num(f"bound.{axis}.max", 0.0)
-        if lo <= hi:
-            arr = y if arr_name == "y" else z
-            keep = (arr >= lo) & (arr <= hi)
-            y, z = y[keep], z[keep]
-            notes.append(f"bound {axis} in [{lo:g}, {hi:g}]")
-    if flag("mirror.y"):
-        y = -y
-        notes.append("mirror.y")
-    if flag("mirror.z"):
-        z = -z
-        notes.append("mirror.z")
-    if flag("inversion"):
-        y, z = y[::-1], z[::-1]
-        notes.append("inversion")
-    z = -z  # SIMPACK z points down
-    notes.append("z turned upwards")
+    y, z, notes = _simpack_processing(st, pts[:, 0].copy(), pts[:, 1].copy(), ang_f)
     with np.errstate(over="ignore", under="ignore", invalid="ignore"):
         unit_mm = length_factor("m", "mm") / len_f
         y_mm, z_mm = y * unit_mm, z * unit_mm
