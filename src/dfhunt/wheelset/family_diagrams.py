@@ -6,7 +6,7 @@ broadcast evaluation of the closed form
 (:func:`~dfhunt.wheelset.closed_form.critical_speed_curve`, shape
 ``params.shape + (amplitudes,)``); the diagram's features are then located for
 all members together, with the algorithm of
-:func:`~dfhunt.wheelset.hunting.bifurcation_diagram`:
+:func:`~dfhunt.wheelset.bifurcation.bifurcation_diagram`:
 
 * stability of every row from the slope of ``V(Y)`` (``dV/dY > 0``: stable);
 * the folds at the sign changes of consecutive differences, refined as roots of
@@ -18,7 +18,7 @@ all members together, with the algorithm of
   a limit cycle inside the profile's validity (:attr:`BifurcationFamily.fold_speed`):
   the highest maximum fold, or an end of the branch when the curve has none above it.
 
-``family.member(i)`` is the :class:`~dfhunt.wheelset.hunting.BifurcationDiagram`
+``family.member(i)`` is the :class:`~dfhunt.wheelset.bifurcation.BifurcationDiagram`
 of one member, identical (every number, bit for bit) to
 ``bifurcation_diagram(params[i], ...)``; :func:`highest_speed` gives the same
 peak for any single diagram, whatever its route.
@@ -151,7 +151,7 @@ class BifurcationFamily(TabularResult):
         return HuntingModel(self.params[idx], self.profile, self.lateral_blocks, LINEAR_CREEP, self.conicity_df)
 
     def member(self, index):
-        """The :class:`~dfhunt.wheelset.hunting.BifurcationDiagram` of one member.
+        """The :class:`~dfhunt.wheelset.bifurcation.BifurcationDiagram` of one member.
 
         ``index`` is a flat (C-order) integer or a tuple, as for ``params[index]``.
         """
