@@ -81,12 +81,6 @@ UNITS_MODULE = "dfhunt.units"
 #: Temporary exceptions: ``(rule, key) -> reason``; the key is the module (dotted name) or,
 #: for ``constant-values``, the constant's name.  Each names the fix and who owns the file.
 ALLOWED: dict = {
-    ("function-length", "dfhunt.wheelset.bifurcation.bifurcation_diagram"):
-        "the scalar diagram logic, merged with bifurcation_family into one diagram kernel by the "
-        "'model' engineer (issue 19 item 2); the lead drops this entry at that merge",
-    ("function-length", "dfhunt.wheelset.family_diagrams.bifurcation_family"):
-        "the vectorized copy of the same logic: one kernel with bifurcation_diagram ('model', issue 19 "
-        "item 2); the lead drops this entry at that merge",
     ("function-length", "dfhunt.studies.assessment.assess"):
         "resolves creep, DFs and validity itself; becomes short once it takes the one model object "
         "('model', issue 19 item 1)",
