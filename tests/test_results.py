@@ -44,6 +44,7 @@ INPUTS = {
     "CreepModel": "a creep law with its friction coefficient, input of the creep-saturated routes",
     "FleetSettings": "what a fleet's rows depend on besides the profile, input of assess_profile",
     "WearParameters": "the wear of one synthetic wheel, input of the synthetic fleet",
+    "ProfileSource": "a profile source read (the profile and the r0, l it implies), input of the analyses",
 }
 #: Longest repr (lines, characters per line).
 MAX_REPR_LINES = 10
@@ -322,7 +323,14 @@ def _hertz():
     return hertz_contact([1.0, 2.0, -1.0], [3.0, 2.0, 1.0], 1e4)
 
 
+def _report():
+    from dfhunt.studies import reproduce_report
+
+    return reproduce_report(amplitudes=[0.005, 0.05, 0.1])
+
+
 EXAMPLES = {
+    "ReportReproduction": _report,
     "ContactPatches": _patches,
     "PairCreepCoefficients": _pair_creep,
     "HertzContact": _hertz,

@@ -14,7 +14,9 @@
   points; normal loads, Hertz's patches and Kalker's creep coefficients of both wheels;
 * :mod:`.conicity` — equivalent conicity (EN 15302 integration method, harmonic linearisation);
 * :mod:`.tabulated` — tabulated wheel-rail pairs as profile-protocol objects for the wheelset
-  analyses.
+  analyses;
+* :mod:`.sources` — every profile source (names, ``cone:``, ``poly:``, files, tables, wheel-rail
+  pairs) read into a profile and the ``r0``, ``l`` it implies: the one pair path.
 """
 
 from .conicity import CONICITY_METHODS, EquivalentConicity, en15302_tolerance, equivalent_conicity
@@ -33,6 +35,7 @@ from .contact_patch import (
     PairCreepCoefficients,
     contact_patches,
     pair_creep_coefficients,
+    with_pair_creep_coefficients,
 )
 from .contact_setup import EN15302_SETUP, ContactSetup, gauge_point
 from .frame import FrameCheck, check_frame
@@ -46,6 +49,7 @@ from .profiles import (
     read_xy_profile,
 )
 from .tabulated import GRAVITY_MODELS, TabulatedProfile, read_tabulated_profile
+from .sources import ProfileSource, SourceNames, get_profile, pair_source, profile_source
 
 __all__ = [
     "CONICITY_METHODS", "EquivalentConicity", "en15302_tolerance",
@@ -53,10 +57,11 @@ __all__ = [
     "PROFILE_DATA", "available_profile_data", "get_profile_data", "load_profile",
     "profile_data_path", "FrameCheck", "check_frame",
     "ContactPatches", "contact_patches", "PairCreepCoefficients", "pair_creep_coefficients",
-    "CREEP_COEFFICIENT_SOURCES",
+    "CREEP_COEFFICIENT_SOURCES", "with_pair_creep_coefficients",
     "EN15302_SETUP", "ContactGeometry", "ContactSetup", "contact_geometry", "gauge_point",
     "FIT_BASES", "ProfileFit", "SplineFit", "fit_profile", "fit_profile_spline",
     "MEASURING_DISTANCE_MM", "ProfileData", "profile_from_points", "read_profile",
     "read_simpack_profile", "read_xy_profile",
     "GRAVITY_MODELS", "TabulatedProfile", "read_tabulated_profile",
+    "ProfileSource", "SourceNames", "get_profile", "pair_source", "profile_source",
 ]

@@ -41,7 +41,8 @@ from ..results import RecordResult, TabularResult
 from ..units import length_factor
 
 __all__ = ["ContactPatches", "contact_patches", "NORMAL_LOAD_ASSUMPTION", "PATCH_COLUMNS",
-           "PATCH_UNITS", "PairCreepCoefficients", "pair_creep_coefficients", "CREEP_COEFFICIENT_SOURCES"]
+           "PATCH_UNITS", "PairCreepCoefficients", "pair_creep_coefficients", "CREEP_COEFFICIENT_SOURCES",
+           "with_pair_creep_coefficients"]
 
 #: Where an analysis of a wheel-rail pair takes its creep coefficients ``f_L``, ``f_T`` from.
 CREEP_COEFFICIENT_SOURCES = {
@@ -362,3 +363,24 @@ def pair_creep_coefficients(contact, axle_load: float, youngs_modulus: float | N
         f11=mean("f11"), f22=mean("f22"), f23=mean("f23"), a=mean("a"), b=mean("b"), p0=mean("p0"),
         normal_load=mean("normal_load"), axle_load=p.axle_load, youngs_modulus=p.youngs_modulus,
         poisson=p.poisson, valid=bool(row["patch_valid"]), reason=str(row["patch_reason"]), pair=name)
+
+
+def with_pair_creep_coefficients(source, params, youngs_modulus: float | None = None,
+                                 poisson: float | None = None):
+    """``(source, coefficients)``: a wheel-rail pair's :class:`~dfhunt.geometry.ProfileSource`
+    implying its own creep coefficients, and the :class:`PairCreepCoefficients` they come from.
+
+    ``f_T = f11`` and ``f_L = f22`` at ``y = 0`` under the axle load ``params.W``, in the
+    parameters' force unit (:meth:`PairCreepCoefficients.to_params`); the source's
+    :meth:`~dfhunt.geometry.ProfileSource.vehicle` then applies them like ``r0`` and ``l`` (a
+    value given explicitly is kept).  Raises ``ValueError`` when the centred contact has no
+    Hertz patch (a two-point or conformal contact) or the source is not a pair.
+    """
+    if getattr(source, "contact", None) is None:
+        raise ValueError(f"{getattr(source, 'text', source)!r} is not a wheel-rail pair: only a pair's "
+                         "contact gives creep coefficients; use the preset's.")
+    per = params.units.factor_to_si({"force": 1})  # N per force unit
+    pc = pair_creep_coefficients(source.contact, float(params.W) * per, youngs_modulus, poisson)
+    pc.to_params(params)  # refuses a centred contact without a Hertz patch, saying why
+    return source.with_creep_coefficients({"f_T": pc.f11 / per, "f_L": pc.f22 / per},
+                                          pc.statement()), pc
