@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dfhunt.cli._profiles import parse_profile
-from dfhunt.geometry import ContactSetup, contact_geometry, load_profile, pair_creep_coefficients
+from dfhunt.geometry import (ContactSetup, contact_geometry, get_profile, load_profile,
+                             pair_creep_coefficients, pair_source, with_pair_creep_coefficients)
 from dfhunt.studies import assess
 from dfhunt.studies.assessment import params_for_contact
 from dfhunt.wheelset import get_preset
@@ -23,8 +23,18 @@ def case():
     g = contact_geometry(load_profile("worn-high-mileage"), load_profile("uic60"), [0.0])
     pc = pair_creep_coefficients(g, base.W * LBF)
     params, _ = pc.to_params(base)
-    profile = parse_profile("wheel=worn-high-mileage,rail=uic60", "ft")
+    profile = get_profile("wheel=worn-high-mileage,rail=uic60", "ft")
     return base, params, pc, profile
+
+
+def test_the_sources_route_gives_the_same_vehicle(case):
+    base, params, _, _ = case
+    src = pair_source(load_profile("worn-high-mileage"), load_profile("uic60"))
+    own, _ = with_pair_creep_coefficients(src, get_preset("garg-base"))
+    vehicle, _ = own.vehicle(get_preset("garg-base"))
+    assert (vehicle.f_L, vehicle.f_T, vehicle.r0, vehicle.l) == (params.f_L, params.f_T, params.r0, params.l)
+    kept, _ = own.vehicle(get_preset("garg-base"), given={"f_L"})
+    assert kept.f_L == 4e5 and kept.f_T == params.f_T
 
 
 def test_coefficients_in_lbf(case):
