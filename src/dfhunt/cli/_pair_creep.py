@@ -52,9 +52,13 @@ def pair_creep_source(args, src, params, creep, varied=()):
 
 
 def vehicle_from_args(args, src, params, creep, varied=()):
-    """``(params, profile, creep, said)``: :func:`pair_creep_source`, then the source's vehicle."""
-    from ._profiles import cli_names, given_from_args
+    """``(params, profile, creep, said)``: :func:`pair_creep_source`, then the source's vehicle.
 
+    ``src`` None: the source of ``--profile`` (:func:`._profiles.read_source_from_args`).
+    """
+    from ._profiles import cli_names, given_from_args, read_source_from_args
+
+    src = read_source_from_args(args, params) if src is None else src
     src, creep, creep_said = pair_creep_source(args, src, params, creep, varied)
     params, said = src.vehicle(params, given=given_from_args(args), varied=varied, names=cli_names())
     return params, src.profile, creep, said + creep_said

@@ -95,10 +95,7 @@ def run(args) -> int:
             raise ValueError("give either --profile or --wheel/--rail, not both")
         params, profile, creep, said = _geometry(args, params, creep)
     else:  # a wheel-rail pair's r0 and l are its contact set-up's, as in every command
-        from ._profiles import read_source_from_args
-
-        params, profile, creep, said = vehicle_from_args(args, read_source_from_args(args, params),
-                                                         params, creep)
+        params, profile, creep, said = vehicle_from_args(args, None, params, creep)
     if not math.isfinite(profile.max_amplitude):
         raise ValueError(
             f"--profile {args.profile}: the assessment needs the profile's validity limit (the "

@@ -120,9 +120,7 @@ def run(args) -> int:
     method, creep = creep_method(args.method, creep, "closed-form")
     params = params_from_args(args)
     # a wheel-rail pair's r0 and l are its contact set-up's, as in every command
-    from ._profiles import read_source_from_args
-
-    params, profile, creep, said = vehicle_from_args(args, read_source_from_args(args, params), params, creep,
+    params, profile, creep, said = vehicle_from_args(args, None, params, creep,
                                                      [v.split("=", 1)[0].strip() for v in args.vary])
     vary = parse_vary(args.vary, params)
     lengths = {k: v.size for k, v in vary.items()}

@@ -153,9 +153,8 @@ class FleetProgress:
 def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
                  conicity_df: str = "sidf", amplitudes=None, setup=None, client=None,
                  workers: int | None = None, scheduler: str | None = None, resume: bool = False,
-                 retry_failed: bool = True, overwrite: bool = False,
-                 progress: Callable | None = None, rail_name=None, creep_coefficients: str = "preset",
-                 **kwargs) -> FleetResult:
+                 retry_failed: bool = True, overwrite: bool = False, progress: Callable | None = None,
+                 rail_name=None, creep_coefficients: str = "preset", **kwargs) -> FleetResult:
     """Assess every wheel profile against ``rail``: one row per profile, in parallel, resumable.
 
     Parameters
@@ -247,8 +246,7 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     if rail_name is None:
         rail_name = (os.fspath(rail) if isinstance(rail, (str, os.PathLike))
                      else rail_profile.source or rail_profile.name)
-    settings = fleet_settings(rail_name, params, overrides, conicity_df, amplitudes, setup,
-                              creep_coefficients)
+    settings = fleet_settings(rail_name, params, overrides, conicity_df, amplitudes, setup, creep_coefficients)
     paths = expand_wheel_paths(wheels)
     header = {"dfhunt_version": __version__, "settings": settings.to_dict()}
     if not resume and not retry_failed:
