@@ -73,10 +73,20 @@ def test_malformed_values_refused_before_the_model_loads(args, match, not_loaded
 
 
 def test_probe_sees_heavy_imports_when_a_command_runs(cli_probe):
-    # the probe can fail: a command that computes does load python-control and scipy
+    # the probe can fail: a command that computes loads the model layer and numpy ...
     status, modules, err = cli_probe(["linear", "--json"])
     assert status == 0, err
-    assert loaded(modules, ("control", "scipy", "dfhunt.wheelset")) == ["control", "dfhunt.wheelset", "scipy"]
+    assert loaded(modules, ("numpy", "dfhunt.wheelset", "dfhunt.engine")) == ["dfhunt.engine", "dfhunt.wheelset",
+                                                                              "numpy"]
+    # ... but neither python-control nor scipy, which it does not use (seconds of start-up)
+    assert loaded(modules, HEAVY) == []
+
+
+@pytest.mark.parametrize("args", [["assess", "--json"], ["linear", "--profile", "cone:0.05", "--json"]])
+def test_computing_commands_do_not_import_python_control(args, cli_probe):
+    status, modules, err = cli_probe(args)
+    assert status == 0, err
+    assert loaded(modules, ("control", "matplotlib", "scipy.signal", "scipy.integrate")) == []
 
 
 def test_import_dfhunt_is_light():

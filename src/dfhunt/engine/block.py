@@ -3,7 +3,9 @@
 A *block* is a single-input single-output nonlinearity.  Every dfhunt block
 subclasses :class:`Block`, itself a :class:`control.DescribingFunctionNonlinearity`,
 so :func:`control.describing_function`, :func:`control.describing_function_response`
-and :func:`control.describing_function_plot` accept it directly.
+and :func:`control.describing_function_plot` accept it directly.  The base class is bound
+when python-control is imported, not before (:mod:`dfhunt.engine._control_base`): dfhunt
+does not import python-control to define or use a block.
 """
 
 from __future__ import annotations
@@ -12,10 +14,10 @@ import inspect
 import math
 from types import MappingProxyType
 
-import control
 import numpy as np
 
 from .._validation import as_amplitudes
+from ._control_base import DescribingFunctionBase, rebase_on_import
 from ..results import to_jsonable
 from .numeric import DF_METHODS, in_chunks, numeric_sidf
 from .resolve import resolve_map
@@ -23,7 +25,8 @@ from .resolve import resolve_map
 __all__ = ["Block", "FunctionBlock", "as_block"]
 
 
-class Block(control.DescribingFunctionNonlinearity):
+@rebase_on_import
+class Block(DescribingFunctionBase):
     """Base class of every dfhunt nonlinearity; its docstring is the contract for block authors.
 
     Like :class:`scipy.integrate.OdeSolver`, a block implements a few *hooks*

@@ -31,12 +31,15 @@ row 4 column 4 is ``-2 f_T l^2/(V C)``) is :meth:`Wheelset.state_matrix`.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 
 from .._validation import check_positive
 from .parameters import WheelsetParameters
+
+if TYPE_CHECKING:  # python-control is imported where its objects are made (seconds to import)
+    import control
 
 __all__ = ["Wheelset", "STATE_NAMES", "INPUT_NAMES", "OUTPUT_NAMES"]
 
@@ -154,6 +157,8 @@ class Wheelset:
         Cm = np.zeros((2, 4))
         Cm[0, 0] = 1.0
         Cm[1, 2] = 1.0
+        import control
+
         return control.ss(A, B, Cm, np.zeros((2, 4)), states=list(STATE_NAMES),
                           inputs=list(INPUT_NAMES), outputs=list(OUTPUT_NAMES),
                           name="wheelset")
@@ -175,6 +180,8 @@ class Wheelset:
         B = np.zeros((4, 1))
         B[3, 0] = 2.0 * p.f_T * p.l / (p.r0 * p.C)  # input is -delta_r_half
         Cm = np.array([[1.0, 0.0, 0.0, 0.0]])
+        import control
+
         return control.ss(A, B, Cm, np.zeros((1, 1)), states=list(STATE_NAMES),
                           inputs=["minus_delta_r_half"], outputs=["y"],
                           name="conicity_loop")

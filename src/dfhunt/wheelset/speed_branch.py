@@ -20,7 +20,6 @@ from dataclasses import dataclass, field
 from typing import Callable, ClassVar, Mapping
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from .._validation import check_kwargs, check_positive
 from ..engine.periodic import continue_periodic_orbits, shoot_with_free_parameter
@@ -338,6 +337,8 @@ def fold_orbit(params: WheelsetParameters, profile, branch: SpeedBranch | None =
         cache[Y] = orb
         known.append((orb, orb.parameter))
         return orb
+
+    from scipy.optimize import minimize_scalar  # here, not at import (start-up time)
 
     res = minimize_scalar(lambda Y: -solve(Y).parameter, bounds=tuple(bounds), method="bounded",
                           options={"xatol": ORBIT_FOLD_XTOL_REL * bounds[1]})

@@ -41,7 +41,6 @@ from dataclasses import dataclass, field
 from typing import ClassVar, Mapping
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from .._validation import check_finite, check_kwargs, check_positive
 from ..results import TabularResult, describe_blocks
@@ -559,6 +558,8 @@ def simulate(params: WheelsetParameters, profile, speed: float, initial_state, t
         t_out = np.linspace(span[0], span[1], int(samples))
     else:
         t_out = np.asarray(t_eval, dtype=float)
+    from scipy.integrate import solve_ivp  # here, not at import: scipy.integrate takes ~1 s to import
+
     sol = solve_ivp(fun, tuple(span), x0, method=method, rtol=rtol, atol=atol,
                     max_step=math.inf if max_step is None else float(max_step),
                     dense_output=True, events=events)

@@ -13,7 +13,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..._validation import check_positive
 
@@ -123,6 +122,8 @@ def integrate_variational(fun, jacf, x0, T, args, *, rtol, atol, method, dfdp=No
     atol_vec = np.concatenate([np.broadcast_to(np.asarray(atol, dtype=float), (n,)),
                                np.full(z0.size - n, var_tol)])
     rtol_vec = np.concatenate([np.full(n, rtol), np.full(z0.size - n, var_tol)])
+    from scipy.integrate import solve_ivp  # here, not at import: scipy.integrate takes ~1 s to import
+
     sol = solve_ivp(rhs, (0.0, T), z0, method=method, rtol=rtol_vec, atol=atol_vec,
                     dense_output=dense, max_step=max_step)
     if sol.status != 0:

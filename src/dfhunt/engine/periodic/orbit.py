@@ -11,7 +11,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from ...results import REPR_WIDTH, Result, to_jsonable
 
@@ -164,6 +163,8 @@ class PeriodicOrbit(Result):
         hi = self.time[min(i + 1, len(self.time) - 1)]
         if hi <= lo:
             return best
+        from scipy.optimize import minimize_scalar  # here, not at import (start-up time)
+
         res = minimize_scalar(lambda t: -abs(float(sol(t)[component])), bounds=(lo, hi),
                               method="bounded", options={"xatol": 1e-14 * self.period})
         return max(best, float(-res.fun))
