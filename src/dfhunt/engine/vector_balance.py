@@ -75,7 +75,7 @@ __all__ = [
     "VectorLoop", "BalanceSolution", "BalanceCycles", "balance_at_amplitudes", "balance_at_parameter",
     "perturbed_balance", "HOMOTOPY_STEPS", "HOMOTOPY_XTOL", "HOMOTOPY_ACCEPT", "BALANCE_NEWTON_MAXITER",
     "BALANCE_NEWTON_PATIENCE", "BALANCE_NEWTON_GIVE_UP", "BALANCE_NEWTON_XTOL", "BALANCE_NEWTON_MAX_STEP",
-    "BALANCE_FD_REL_STEP", "BALANCE_ACCEPT_RESIDUAL",
+    "BALANCE_FD_REL_STEP", "BALANCE_ACCEPT_RESIDUAL", "WARM_START_ACCEPT",
 ]
 
 #: Steps of the homotopy from the linearized map to the map (lambda = 1/steps, ..., 1).
@@ -181,32 +181,63 @@ def _residual(loop, sigma, omega, p, Y, Z, lam, jacobian=False):
     BJim = np.einsum("nik,nkl->nil", B, jac[..., k:]) if k else np.zeros((len(Y), n, 0))
     dre = M - np.einsum("nil,nlj->nij", BJre, C)       # dR/dRe Z_j
     dim = 1j * M - np.einsum("nil,nlj->nij", BJim, C)  # dR/dIm Z_j
-    return R, scale, dre, dim
+    return R, scale, dre, dim, (B, W, ph, jac)
+
+
+def _jac_times(jac, W):
+    """``dPhi~/d(Re W, Im W)`` applied to the complex increment ``W``: ``J_re Re W + J_im Im W``."""
+    k = W.shape[1]
+    return (np.einsum("nkl,nl->nk", jac[..., :k], W.real) + np.einsum("nkl,nl->nk", jac[..., k:], W.imag))
+
+
+def _fd_step(name, x, yscale):
+    """Central-difference step in ``name`` and where the lower point is allowed (``Y >= 0``)."""
+    if name == "Y":
+        h = BALANCE_FD_REL_STEP * np.maximum(np.abs(x), yscale)
+    else:
+        h = BALANCE_FD_REL_STEP * np.maximum(np.abs(x), 1e-300)
+    return h, (name != "Y") | (x - h >= 0)
+
+
+def _chain_column(loop, st, name, lam, yscale, parts):
+    """``dR/d(name)`` at fixed ``Z`` by the chain rule through the map's Jacobian.
+
+    Only the matrices ``A, B, C`` are differenced (central; forward at ``Y = 0``): the map's
+    first harmonic, the costly part, enters through its exact Jacobian ``jac`` at the point,
+    ``d Phi~ = jac . d(C Z)``, and for the amplitude ``dPhi~/dY = (jac . W - Phi~) / Y`` at
+    fixed ``W`` (``Phi~(W) = Phi(Y W) / Y``; 0 at ``Y = 0``, where ``Phi~`` is ``J_0 W``).
+    """
+    B, W, ph, jac = parts
+    x = st[name]
+    h, lo_ok = _fd_step(name, x, yscale)
+    up, dn = dict(st), dict(st)
+    up[name] = x + h
+    dn[name] = np.where(lo_ok, x - h, x)
+    Au, Bu, Cu = loop.evaluate(up["p"], up["Y"])
+    Ad, Bd, Cd = loop.evaluate(dn["p"], dn["Y"])
+    w = np.where(lo_ok, 2 * h, h)[:, None, None]
+    Z = st["Z"]
+    col = -np.einsum("nij,nj->ni", (Au - Ad) / w, Z)
+    if W.shape[1]:
+        dph = _jac_times(jac, np.einsum("nkj,nj->nk", (Cu - Cd) / w, Z))
+        if name == "Y":
+            Y = st["Y"]
+            pos = Y > 0
+            dph[pos] += (_jac_times(jac[pos], W[pos]) - ph[pos]) / Y[pos, None]
+        col = col - np.einsum("nik,nk->ni", (Bu - Bd) / w, ph) - np.einsum("nik,nk->ni", B, dph)
+    return col
 
 
 _SCALARS = ("sigma", "omega", "p", "Y")
 
 
-def _fd_column(loop, st, name, lam, yscale):
-    """``dR/d(name)`` by central differences (forward at ``Y = 0``), ``Z`` held fixed."""
-    x = st[name]
-    if name == "Y":
-        h = BALANCE_FD_REL_STEP * np.maximum(np.abs(x), yscale)
-    else:
-        h = BALANCE_FD_REL_STEP * np.maximum(np.abs(x), 1e-300)
-    lo_ok = (name != "Y") | (x - h >= 0)
-    up = dict(st)
-    up[name] = x + h
-    dn = dict(st)
-    dn[name] = np.where(lo_ok, x - h, x)
-    Ru, _ = _residual(loop, up["sigma"], up["omega"], up["p"], up["Y"], st["Z"], lam)
-    Rd, _ = _residual(loop, dn["sigma"], dn["omega"], dn["p"], dn["Y"], st["Z"], lam)
-    return (Ru - Rd) / np.where(lo_ok, 2 * h, h)[:, None]
+def _jacobian(loop, st, free, lam, yscale, extra=None):
+    """Real residual and Jacobian in the unknowns ``free + (Re Z', Im Z')``.
 
-
-def _jacobian(loop, st, free, lam, yscale):
-    """Real residual and Jacobian in the unknowns ``free + (Re Z', Im Z')``."""
-    R, scale, dre, dim = _residual(loop, st["sigma"], st["omega"], st["p"], st["Y"], st["Z"], lam, True)
+    With ``extra`` (a name of ``p``, ``Y``), also the real column ``dR/d(extra)`` at the
+    same point (for the implicit function theorem), from the same evaluation of the map.
+    """
+    R, scale, dre, dim, parts = _residual(loop, st["sigma"], st["omega"], st["p"], st["Y"], st["Z"], lam, True)
     n = R.shape[1]
     keep = [j for j in range(n) if j != loop.amplitude_index]
     cols = []
@@ -216,11 +247,15 @@ def _jacobian(loop, st, free, lam, yscale):
         elif name == "omega":
             cols.append(1j * st["Z"])
         else:
-            cols.append(_fd_column(loop, st, name, lam, yscale))
+            cols.append(_chain_column(loop, st, name, lam, yscale, parts))
     Jc = np.concatenate([np.stack(cols, axis=-1), dre[:, :, keep], dim[:, :, keep]], axis=-1)
     J = np.concatenate([Jc.real, Jc.imag], axis=1)
     r = np.concatenate([R.real, R.imag], axis=1)
-    return r, J, np.linalg.norm(R, axis=1) / np.where(scale > 0, scale, 1.0)
+    rel = np.linalg.norm(R, axis=1) / np.where(scale > 0, scale, 1.0)
+    if extra is None:
+        return r, J, rel
+    e = _chain_column(loop, st, extra, lam, yscale, parts)
+    return r, J, rel, np.concatenate([e.real, e.imag], axis=1)
 
 
 def _scale_of(name, st, yscale):
@@ -328,9 +363,7 @@ def _homotopy(loop, st, free, yscale, ok):
 
 def _growth_slope(loop, st, yscale):
     """``d sigma/dY`` at fixed ``p`` along the perturbed balance (implicit function theorem)."""
-    r, J, _ = _jacobian(loop, st, ("sigma", "omega"), 1.0, yscale)
-    dR = _fd_column(loop, st, "Y", 1.0, yscale)
-    rhs = np.concatenate([dR.real, dR.imag], axis=1)
+    r, J, _, rhs = _jacobian(loop, st, ("sigma", "omega"), 1.0, yscale, extra="Y")
     with np.errstate(all="ignore"):
         try:
             dz = -np.linalg.solve(J, rhs[..., None])[..., 0]
@@ -494,7 +527,7 @@ def balance_at_parameter(loop: VectorLoop, parameter: float, amplitudes) -> Bala
     return BalanceCycles(cycles=tuple(cycles), parameter=float(parameter), growth=grow)
 
 
-def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid) -> BalanceSolution:
+def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid, *, start=None) -> BalanceSolution:
     """The parameter ``p(Y)`` and frequency at which a cycle of amplitude ``Y`` exists (vectorized).
 
     Parameters
@@ -506,6 +539,12 @@ def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid) -> Balan
         Increasing parameter values ``(m,)`` or per amplitude ``(N, m)`` on which the
         linearized loop's lowest loss of stability (a complex pair crossing the
         imaginary axis) is bracketed to start Newton's method.
+    start : BalanceSolution, optional
+        A solution of the same loop on increasing amplitudes (e.g. the diagram's grid):
+        an amplitude between two of its valid rows starts Newton's method from their
+        linear interpolation, on the map itself (continuation, no homotopy); it is kept
+        when Newton converges within :data:`WARM_START_ACCEPT` of the interpolated start,
+        else it is solved from the linearized loop as without ``start``.
 
     Returns
     -------
@@ -518,7 +557,34 @@ def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid) -> Balan
     G = np.broadcast_to(G, (N, G.shape[-1])) if G.ndim == 1 else G
     if G.shape[0] != N or G.shape[1] < 2:
         raise ValueError(f"`parameter_grid` must have shape (m,) or ({N}, m) with m >= 2; got {G.shape}.")
-    m = G.shape[1]
+    conv, res = np.zeros(N, bool), np.full(N, np.inf)
+    reason = np.full(N, "", dtype=object)
+    pieces = []
+    warm = _warm_started(loop, start, Y)
+    if warm is not None:
+        rows, sw, cw, rw = warm
+        pieces.append((rows[cw], {k: v[cw] for k, v in sw.items()}))
+        conv[rows[cw]], res[rows[cw]] = True, rw[cw]
+    cold = np.nonzero(~conv)[0]
+    if cold.size:
+        sc, cc, rc, why = _balance_from_linearization(loop, Y[cold], G[cold])
+        pieces.append((cold, sc))
+        conv[cold], res[cold], reason[cold] = cc, rc, why
+    st = {k: np.empty((N,) + v.shape[1:], v.dtype) for k, v in pieces[-1][1].items()} if pieces else {}
+    for rows, part in pieces:
+        for k, v in part.items():
+            st[k][rows] = v
+    valid = conv & (st["omega"] > 0)
+    reason = np.where(valid, "", reason)
+    slope = np.full(N, np.nan)
+    if valid.any():
+        slope[valid] = _growth_slope(loop, {k: v[valid] for k, v in st.items()}, loop.amplitude_scale)
+    return _with_map_input(loop, _solution(st, valid, reason, res, slope))
+
+
+def _balance_from_linearization(loop, Y, G):
+    """Bracket the linearized loop's loss of stability on ``G``, then the homotopy (``p``, ``omega`` free)."""
+    N, m = G.shape
     lc, _, okg = _critical_eigen(loop, G.ravel(), np.repeat(Y, m))
     sig = np.where(okg, lc.real, np.nan).reshape(N, m)
     cross = (sig[:, :-1] < 0) & (sig[:, 1:] >= 0)
@@ -535,12 +601,45 @@ def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid) -> Balan
     st = {"sigma": np.zeros(N), "omega": np.where(ok, lc0.imag, 1.0), "p": p0, "Y": Y.copy(),
           "Z": np.where(ok[:, None], Z0, 1.0)}
     st, conv, res = _homotopy(loop, st, ("omega", "p"), loop.amplitude_scale, ok)
-    valid = conv & (st["omega"] > 0)
-    reason = np.where(valid, "", np.where(
+    reason = np.where(
         ~has, "the linearized loop does not lose stability on the parameter grid",
         "no harmonic balance reached at this amplitude along the homotopy from the linearized map "
-        "(with a saturating map a cycle of this amplitude may exist at no parameter)"))
-    slope = np.full(N, np.nan)
-    if valid.any():
-        slope[valid] = _growth_slope(loop, {k: v[valid] for k, v in st.items()}, loop.amplitude_scale)
-    return _with_map_input(loop, _solution(st, valid, reason, res, slope))
+        "(with a saturating map a cycle of this amplitude may exist at no parameter)")
+    return st, conv, res, reason
+
+
+#: A warm-started row is kept when its parameter and frequency are within this fraction of the
+#: values interpolated between the two neighbouring rows it started from (else: homotopy).
+WARM_START_ACCEPT = 1e-2
+
+
+def _warm_started(loop, start, Y):
+    """Rows of ``Y`` between two valid rows of ``start``, solved by Newton from their interpolation.
+
+    Returns None without such rows, else ``(rows, state, converged, residual)`` where
+    ``converged`` already includes the :data:`WARM_START_ACCEPT` check.
+    """
+    if start is None:
+        return None
+    Ys = np.asarray(start.amplitude, dtype=float)
+    if Ys.size < 2 or not np.all(np.diff(Ys) > 0):
+        return None
+    i = np.clip(np.searchsorted(Ys, Y, side="right") - 1, 0, Ys.size - 2)
+    ok = start.valid[i] & start.valid[i + 1] & (Y >= Ys[i]) & (Y <= Ys[i + 1])
+    if not ok.any():
+        return None
+    rows = np.nonzero(ok)[0]
+    i = i[rows]
+    y0, y1 = Ys[i], Ys[i + 1]
+    f = (Y[rows] - y0) / (y1 - y0)
+    with np.errstate(all="ignore"):
+        Z = start.states / np.where(Ys > 0, Ys, np.nan)[:, None]
+    Z = np.where(np.isfinite(Z), Z, np.roll(Z, -1, axis=0))  # Y = 0: the shape of the next row
+    lin = lambda v: (1 - f) * v[i] + f * v[i + 1]  # noqa: E731
+    st = {"sigma": np.zeros(rows.size), "omega": lin(start.frequency), "p": lin(start.parameter),
+          "Y": Y[rows].copy(), "Z": (1 - f)[:, None] * Z[i] + f[:, None] * Z[i + 1]}
+    guess = (st["p"].copy(), st["omega"].copy())
+    st, conv, res = _newton(loop, st, ("omega", "p"), 1.0, loop.amplitude_scale)
+    near = ((np.abs(st["p"] - guess[0]) <= WARM_START_ACCEPT * np.abs(guess[0]))
+            & (np.abs(st["omega"] - guess[1]) <= WARM_START_ACCEPT * np.abs(guess[1])))
+    return rows, st, conv & near & np.all(np.isfinite(Z[i]) & np.isfinite(Z[i + 1]), axis=1), res

@@ -30,7 +30,11 @@ from ..engine.vector_maps import RadialMap
 from .plant import Wheelset
 
 __all__ = ["creep_loop", "creep_hunting_route", "creep_speed_route", "creep_saturation_map", "peak_modulus",
-           "REFUSED_ROUTES"]
+           "REFUSED_ROUTES", "CONTINUATION_STRIDE"]
+
+#: On an increasing amplitude grid, one amplitude in this many is solved from the linearized loop
+#: (homotopy); the others are continued from the two solved around them.
+CONTINUATION_STRIDE = 8
 
 #: Routes that cannot include creep saturation, with the one-line reason they refuse it.
 REFUSED_ROUTES = {
@@ -63,9 +67,11 @@ def creep_loop(problem, creep) -> VectorLoop:
     else:
         mu_n = creep.coulomb_limit(p)
 
+    profile_terms = _ProfileTerms(problem)
+
     def matrices(V, Y):
-        alpha = problem.conicity(Y)
-        A = ws.state_matrix(V, alpha, problem.lateral_stiffness(Y), problem.yaw_stiffness(Y)).copy()
+        alpha, k_y, k_psi = profile_terms(Y)
+        A = ws.state_matrix(V, alpha, k_y, k_psi).copy()
         # creep terms out of A (they come back through B phi(C x))
         A[..., 1, 1] = A[..., 1, 2] = A[..., 3, 0] = A[..., 3, 3] = 0.0
         N = A.shape[0]
@@ -83,6 +89,36 @@ def creep_loop(problem, creep) -> VectorLoop:
     return VectorLoop(matrices, creep_saturation_map(creep), amplitude_index=0,
                       amplitude_scale=ymax if math.isfinite(ymax) else 1.0,
                       name=f"wheelset with creep {creep.label}")
+
+
+class _ProfileTerms:
+    """The profile's describing functions ``(alpha_e*, K_y, K_psi)`` at amplitudes ``Y``, remembered.
+
+    They depend on ``Y`` only, while the balance evaluates its matrices at one set of
+    amplitudes for every Newton iteration and speed: the last :attr:`SIZE` amplitude arrays
+    are kept (compared by value), so each is evaluated once.
+    """
+
+    SIZE = 8
+
+    def __init__(self, problem):
+        self._problem = problem
+        self._memo = {}
+
+    def __call__(self, Y):
+        Y = np.asarray(Y, dtype=float)
+        key = (Y.shape, Y.tobytes())
+        hit = self._memo.pop(key, None)
+        if hit is None:
+            pr = self._problem
+            hit = tuple(np.array(v, dtype=float) for v in (pr.conicity(Y), pr.lateral_stiffness(Y),
+                                                           pr.yaw_stiffness(Y)))
+            for v in hit:
+                v.setflags(write=False)
+            while len(self._memo) >= self.SIZE:
+                self._memo.pop(next(iter(self._memo)))
+        self._memo[key] = hit  # most recent last
+        return hit
 
 
 def peak_modulus(V) -> float:
@@ -128,19 +164,36 @@ def creep_speed_route(creep, bracket_factors):
 
     ``bracket_factors`` (increasing, 1) times ``beta_e sqrt(k_psi / C)`` is the speed grid on
     which the linearized loop's loss of stability is bracketed (as in
-    :mod:`dfhunt.wheelset.speed_at_amplitude`).
+    :mod:`dfhunt.wheelset.speed_at_amplitude`).  The route remembers its largest call on
+    increasing amplitudes (the diagram's grid): amplitudes between two of its valid rows are
+    continued from them (``start`` of :func:`~dfhunt.engine.vector_balance.balance_at_amplitudes`)
+    instead of a fresh homotopy, which makes the fold refinement and speed tables cheap.
     """
     factors = np.asarray(bracket_factors, dtype=float)
+    # the loop of the last problem, and the largest increasing-amplitude solution found with it
+    # (the diagram's grid): later amplitudes inside it (fold refinement, speed tables) start from it
+    memo = {"problem": None, "loop": None, "start": None}
 
     def route(problem, Y):
         p = problem.params
         Y = np.asarray(Y, dtype=float).ravel()
+        if memo["problem"] is not problem:
+            memo.update(problem=problem, loop=creep_loop(problem, creep), start=None)
         alpha = problem.conicity(Y)
         with np.errstate(invalid="ignore", divide="ignore"):
             scale = np.sqrt(p.r0 * p.l / alpha) * math.sqrt(p.k_psi / p.C)
         scale = np.where(np.isfinite(scale) & (alpha > 0), scale, np.nan)
         grid = np.where(np.isfinite(scale), scale, 1.0)[:, None] * factors[None, :]
-        sol = balance_at_amplitudes(creep_loop(problem, creep), Y, grid)
+        start = memo["start"]
+        increasing = Y.size > 2 and bool(np.all(np.diff(Y) > 0))
+        if start is None and increasing and Y.size >= 2 * CONTINUATION_STRIDE:
+            # every CONTINUATION_STRIDE-th amplitude (and the last) from the linearized loop, the others
+            # continued from the two around them
+            coarse = np.unique(np.r_[np.arange(0, Y.size, CONTINUATION_STRIDE), Y.size - 1])
+            start = balance_at_amplitudes(memo["loop"], Y[coarse], grid[coarse])
+        sol = balance_at_amplitudes(memo["loop"], Y, grid, start=start)
+        if increasing and (memo["start"] is None or Y.size > memo["start"].amplitude.size):
+            memo["start"] = sol
         inside = np.asarray(problem.profile.in_domain(Y), dtype=bool)
         valid = sol.valid & np.isfinite(scale) & inside & (sol.parameter > 0)
         reason = np.where(valid, "", np.where(inside, np.where(
