@@ -7,6 +7,7 @@ python-independent SISO routes (Nyquist / -1/N of dfhunt.engine.limit_cycles, th
 closed-form critical speed).
 """
 
+import dataclasses
 import math
 import warnings
 
@@ -229,3 +230,40 @@ def test_the_quasi_linear_wheelset_without_vector_map_reproduces_the_closed_form
     curve = critical_speed_curve(p, prof, Y, conicity_df="report")
     np.testing.assert_allclose(sol.parameter, curve.V_cr, rtol=1e-10)
     np.testing.assert_allclose(sol.frequency, curve.frequency, rtol=1e-10)
+
+
+def _saturation_gain_slope(A):
+    """dN/dA of the unit saturation for A > 1: -(4 / (pi A^2)) sqrt(1 - 1/A^2) (by hand)."""
+    return -4.0 / (math.pi * A**2) * np.sqrt(1.0 - 1.0 / A**2)
+
+
+def test_growth_slope_is_the_exact_derivative_of_the_critical_root():
+    # perturbed balance s (s+1) (s+2) + K N(A) = 0: at the cycle s = j sqrt(2), so
+    # d sigma/dA = Re(-K N'(A) / P'(j sqrt 2)) = K N'(A) / 22 (P'(s) = 3 s^2 + 6 s + 2)
+    A = np.array([1.5, 3.0, 10.0])
+    sol = balance_at_amplitudes(_textbook_loop(), A, np.geomspace(0.1, 1e3, 41))
+    K = 6.0 / saturation_gain(A, 1.0)
+    np.testing.assert_allclose(sol.growth_slope, K * _saturation_gain_slope(A) / 22.0, rtol=1e-9)
+    c = balance_at_parameter(_textbook_loop(20.0), 1.0, np.linspace(0.0, 30.0, 121)).cycles[0]
+    assert c["growth_slope"] == pytest.approx(20.0 * _saturation_gain_slope(c["amplitude"]) / 22.0, rel=1e-9)
+
+
+def test_balance_continued_from_a_coarser_solution_is_the_exact_curve(monkeypatch):
+    import dfhunt.engine.vector_balance as vb
+
+    grid = np.geomspace(0.1, 1e3, 41)
+    coarse = balance_at_amplitudes(_textbook_loop(), np.array([0.0, 1.0, 2.0, 4.0, 8.0, 12.0]), grid)
+    cold_rows = []
+    real = vb._balance_from_linearization
+    monkeypatch.setattr(vb, "_balance_from_linearization",
+                        lambda loop, Y, G: cold_rows.append(Y.size) or real(loop, Y, G))
+    A = np.array([0.5, 1.2, 1.5, 3.0, 7.9, 10.0, 12.0, 20.0])   # 20 lies beyond the start
+    sol = balance_at_amplitudes(_textbook_loop(), A, grid, start=coarse)
+    np.testing.assert_allclose(sol.parameter, 6.0 / saturation_gain(A, 1.0), rtol=1e-11)
+    assert cold_rows == [1]                                    # only Y = 20 from the linearized loop
+    # a start far from the branch (parameter 100 too high) is not trusted: the rows are solved afresh
+    cold_rows.clear()
+    bad = dataclasses.replace(coarse, parameter=coarse.parameter + 100.0)
+    sol = balance_at_amplitudes(_textbook_loop(), A, grid, start=bad)
+    np.testing.assert_allclose(sol.parameter, 6.0 / saturation_gain(A, 1.0), rtol=1e-11)
+    assert sum(cold_rows) == A.size

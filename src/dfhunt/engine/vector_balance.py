@@ -543,7 +543,7 @@ def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid, *, start
         A solution of the same loop on increasing amplitudes (e.g. the diagram's grid):
         an amplitude between two of its valid rows starts Newton's method from their
         linear interpolation, on the map itself (continuation, no homotopy); it is kept
-        when Newton converges within :data:`WARM_START_ACCEPT` of the interpolated start,
+        when Newton converges near the interpolated start (:data:`WARM_START_ACCEPT`),
         else it is solved from the linearized loop as without ``start``.
 
     Returns
@@ -609,7 +609,8 @@ def _balance_from_linearization(loop, Y, G):
 
 
 #: A warm-started row is kept when its parameter and frequency are within this fraction of the
-#: values interpolated between the two neighbouring rows it started from (else: homotopy).
+#: values interpolated between the two neighbouring rows it started from, or within the
+#: difference of those two rows' values (else it is solved from the linearized loop).
 WARM_START_ACCEPT = 1e-2
 
 
@@ -638,8 +639,10 @@ def _warm_started(loop, start, Y):
     lin = lambda v: (1 - f) * v[i] + f * v[i + 1]  # noqa: E731
     st = {"sigma": np.zeros(rows.size), "omega": lin(start.frequency), "p": lin(start.parameter),
           "Y": Y[rows].copy(), "Z": (1 - f)[:, None] * Z[i] + f[:, None] * Z[i + 1]}
-    guess = (st["p"].copy(), st["omega"].copy())
+    guess = {k: (st[k].copy(), np.abs(v[i + 1] - v[i]))
+             for k, v in (("p", start.parameter), ("omega", start.frequency))}
     st, conv, res = _newton(loop, st, ("omega", "p"), 1.0, loop.amplitude_scale)
-    near = ((np.abs(st["p"] - guess[0]) <= WARM_START_ACCEPT * np.abs(guess[0]))
-            & (np.abs(st["omega"] - guess[1]) <= WARM_START_ACCEPT * np.abs(guess[1])))
+    near = np.ones(rows.size, bool)
+    for k, (g, step) in guess.items():  # within the neighbours' difference, or WARM_START_ACCEPT
+        near &= np.abs(st[k] - g) <= np.maximum(WARM_START_ACCEPT * np.abs(g), step)
     return rows, st, conv & near & np.all(np.isfinite(Z[i]) & np.isfinite(Z[i + 1]), axis=1), res
