@@ -3,7 +3,7 @@
 dfhunt does not import python-control to define or evaluate a block (it costs seconds);
 the base class is bound when python-control is imported (``dfhunt.engine._control_base``).
 Each order is checked in a fresh interpreter, since this test process has long imported
-python-control.
+python-control (each pays python-control's import: three orders only).
 """
 
 import json
@@ -57,9 +57,8 @@ def _run(first="", then=""):
 
 
 @pytest.mark.parametrize("first, then, loaded_before", [
-    ("", "", False),                                   # dfhunt first, python-control later
     ("import control", "", True),                      # python-control first
-    ("", "import control.descfcn", False),             # python-control's submodule first
+    ("", "import control.descfcn", False),             # dfhunt first, python-control (a submodule) later
     ("", "from dfhunt.wheelset import Wheelset, get_preset; Wheelset(get_preset('garg-base')).plant(150.0)",
      False),                                           # dfhunt imports it for a plant
 ])
