@@ -19,6 +19,7 @@ One module per concept (each imports only those listed before it):
 * :mod:`.limit_cycles` — :func:`find_limit_cycles`, intersections of ``G(j omega)`` with ``-1/N``;
 * :mod:`.periodic` — periodic orbits: shooting, Floquet multipliers, continuation (a sub-package);
 * :mod:`.vector_maps` — static vector maps ``phi: R^k -> R^k`` and their first harmonics;
+* :mod:`.balance_results` — :class:`BalanceSolution`, :class:`BalanceCycles`, the vector balance's results;
 * :mod:`.vector_balance` — first-harmonic balance of loops ``x' = A x + B phi(C x)``.
 
 Code outside the engine imports from here (``from dfhunt.engine import ...``).
@@ -53,9 +54,8 @@ from .registry import (
     unregister_block,
 )
 from .resolve import ResolvedMap, resolve_map
+from .balance_results import BalanceCycles, BalanceSolution
 from .vector_balance import (
-    BalanceCycles,
-    BalanceSolution,
     VectorLoop,
     balance_at_amplitudes,
     balance_at_parameter,

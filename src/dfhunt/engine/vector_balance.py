@@ -62,17 +62,17 @@ cycle sits where ``G(j omega)`` is real, ``omega = sqrt(2)``, with ``N(A) = 6/K`
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
-from typing import Callable, ClassVar, Mapping
+from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
 from .._validation import as_amplitudes
-from ..results import TabularResult, to_jsonable
+from .balance_results import BalanceCycles, BalanceSolution
 from .vector_maps import VectorMap
 
 __all__ = [
-    "VectorLoop", "BalanceSolution", "BalanceCycles", "balance_at_amplitudes", "balance_at_parameter",
+    "VectorLoop", "balance_at_amplitudes", "balance_at_parameter",
     "perturbed_balance", "HOMOTOPY_STEPS", "HOMOTOPY_XTOL", "HOMOTOPY_ACCEPT", "BALANCE_NEWTON_MAXITER",
     "BALANCE_NEWTON_PATIENCE", "BALANCE_NEWTON_GIVE_UP", "BALANCE_NEWTON_XTOL", "BALANCE_NEWTON_MAX_STEP",
     "BALANCE_FD_REL_STEP", "BALANCE_ACCEPT_RESIDUAL", "WARM_START_ACCEPT",
@@ -370,83 +370,6 @@ def _growth_slope(loop, st, yscale):
         except np.linalg.LinAlgError:
             dz = np.stack([_safe_solve(Ji, -ri) for Ji, ri in zip(J, rhs)])
     return dz[:, 0]
-
-
-# ---------------------------------------------------------------------------------------------
-# results
-# ---------------------------------------------------------------------------------------------
-@dataclass(frozen=True, repr=False)
-class BalanceSolution(TabularResult):
-    """First-harmonic balance of a :class:`VectorLoop`, one row per amplitude.
-
-    Attributes
-    ----------
-    amplitude : ndarray
-        ``Y`` (unit of state :attr:`VectorLoop.amplitude_index`).
-    parameter : ndarray
-        ``p`` of each row (NaN where not valid).
-    frequency : ndarray
-        ``omega`` (rad per time unit of ``A``).
-    growth_rate : ndarray
-        ``sigma``: 0 on a limit cycle; the perturbed balance's growth rate otherwise (1/time).
-    growth_slope : ndarray
-        ``d sigma/dY`` at fixed ``p`` (1/(time amplitude)): < 0 stable (module docstring).
-    stable : ndarray of bool
-    valid : ndarray of bool
-    reason : ndarray of str
-        Why a row is not valid ('' if it is).
-    residual : ndarray
-        Relative residual of the balance (1).
-    states : ndarray of complex, shape (N, n)
-        Phasors ``X`` (``x = Re(X e^{j omega t})``), ``X_i = Y``.
-    map_input : ndarray of complex, shape (N, k)
-        ``V = C X``.
-    units : Mapping[str, str]
-    """
-
-    amplitude: np.ndarray
-    parameter: np.ndarray
-    frequency: np.ndarray
-    growth_rate: np.ndarray
-    growth_slope: np.ndarray
-    stable: np.ndarray
-    valid: np.ndarray
-    reason: np.ndarray
-    residual: np.ndarray
-    states: np.ndarray = field(repr=False)
-    map_input: np.ndarray = field(repr=False)
-    units: Mapping[str, str] = field(default_factory=dict)
-
-    no_plot_reason: ClassVar[str] = (
-        "a balance is the raw per-amplitude solution; the results built on it plot it "
-        "(e.g. a BifurcationDiagram with creep saturation)")
-    _columns: ClassVar[tuple[str, ...]] = ("amplitude", "parameter", "frequency", "growth_rate",
-                                           "growth_slope", "stable", "valid", "reason", "residual")
-
-    def _metadata(self):
-        return {"states": to_jsonable(self.states), "map_input": to_jsonable(self.map_input)}
-
-
-@dataclass(frozen=True)
-class BalanceCycles:
-    """Every limit cycle at one parameter (result of :func:`balance_at_parameter`).
-
-    Attributes
-    ----------
-    cycles : tuple of dict
-        ``amplitude``, ``frequency``, ``stable``, ``growth_slope``, ``residual``,
-        ``states`` (complex phasors ``X``), ``map_input`` (``V = C X``), by amplitude.
-    parameter : float
-    growth : BalanceSolution
-        The perturbed balance on the amplitude grid (``growth_rate`` is ``sigma(Y)``).
-    """
-
-    cycles: tuple
-    parameter: float
-    growth: BalanceSolution = field(repr=False)
-
-    def __len__(self):
-        return len(self.cycles)
 
 
 def _solution(st, valid, reason, res, slope):
