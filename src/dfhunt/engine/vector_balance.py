@@ -489,7 +489,7 @@ def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid, *, start
         pieces.append((rows[cw], {k: v[cw] for k, v in sw.items()}))
         conv[rows[cw]], res[rows[cw]] = True, rw[cw]
     cold = np.nonzero(~conv)[0]
-    if cold.size:
+    if cold.size or N == 0:  # (no rows: as without `start`)
         sc, cc, rc, why = _balance_from_linearization(loop, Y[cold], G[cold])
         pieces.append((cold, sc))
         conv[cold], res[cold], reason[cold] = cc, rc, why
