@@ -1,0 +1,27 @@
+"""Vehicles: bodies, wheelsets and suspension assembled into one linear plant.
+
+The single wheelset of :mod:`dfhunt.wheelset` is the one-wheelset vehicle
+(:func:`wheelset_vehicle`); the Cooperrider bogie with the DYTSI parameters is the preset
+``cooperrider-dytsi`` (7 coordinates) and ``cooperrider-dytsi-roll-locked`` (6).  Every
+wheelset carries its own creep coefficients and geometry, and its own quasi-linear profile
+gains; the plant is a :class:`control.StateSpace` with named inputs per wheelset
+(``delta_r_half_1``, ``F_g_2``, ...).  Linear stability of any order:
+:func:`vehicle_linear_stability` (eigenvalues or Routh-Hurwitz, cross-checked by
+:func:`vehicle_linear_cross_check`).
+"""
+
+from ._assembly import WHEELSET_INPUTS, Vehicle
+from ._linear import (VEHICLE_LINEAR_METHODS, VEHICLE_ROUTES_RTOL, VEHICLE_SPEED_GRID,
+                      VehicleLinearStability, spectral_abscissa, vehicle_linear_cross_check,
+                      vehicle_linear_stability)
+from ._parts import Body, LateralSpring, Preload, RollSpring, WheelsetPart, YawSpring
+from ._presets import (COOPERRIDER_DYTSI, COOPERRIDER_UNITS, VEHICLE_PRESETS, available_vehicles,
+                       cooperrider_bogie, get_vehicle, wheelset_vehicle)
+
+__all__ = [
+    "Vehicle", "Body", "WheelsetPart", "LateralSpring", "YawSpring", "RollSpring", "Preload",
+    "WHEELSET_INPUTS", "COOPERRIDER_DYTSI", "COOPERRIDER_UNITS", "VEHICLE_PRESETS",
+    "available_vehicles", "get_vehicle", "cooperrider_bogie", "wheelset_vehicle",
+    "VehicleLinearStability", "vehicle_linear_stability", "vehicle_linear_cross_check",
+    "VEHICLE_LINEAR_METHODS", "VEHICLE_SPEED_GRID", "VEHICLE_ROUTES_RTOL", "spectral_abscissa",
+]
