@@ -162,3 +162,30 @@ def test_bad_parts_are_refused():
         vehicle_linear_stability(v, -0.1)
     with pytest.raises(ValueError, match="closed form"):
         vehicle_linear_stability(v, 0.1, method="closed-form")
+
+
+def test_profile_linearised_one_wheelset_vehicle_is_the_wheelsets():
+    """--profile on the one-wheelset vehicle: the wheelset's own profile-linearised route."""
+    from dfhunt.wheelset import PolynomialProfile
+
+    p = get_preset("garg-base")
+    cone = PolynomialProfile.cone(0.05)
+    ref = linear_stability(p, profile=cone, method="closed-form")
+    for method in ("eigenvalues", "routh-hurwitz"):
+        r = vehicle_linear_stability(wheelset_vehicle(p), profile=cone, method=method)
+        assert r.model == "profile-linearised"
+        assert r.critical_speed == pytest.approx(ref.critical_speed, rel=1e-9)
+        assert r.lateral_stiffness[0] == pytest.approx(ref.lateral_stiffness, rel=1e-14)
+
+
+def test_profile_on_a_bogie_uses_each_wheelsets_load():
+    """A cone's K_g = 2 W alpha / l and K_a = W l alpha (profile_linearisation's doctest), per wheelset."""
+    from dfhunt.wheelset import PolynomialProfile
+
+    bogie = get_vehicle("cooperrider-dytsi")
+    P = bogie.parameters
+    r = vehicle_linear_stability(bogie, profile=PolynomialProfile.cone(0.1, length_unit="m"))
+    assert r.lateral_stiffness == pytest.approx((2 * P["W"] * 0.1 / P["l"],) * 2, rel=1e-12)
+    assert r.yaw_stiffness == pytest.approx((P["W"] * P["l"] * 0.1,) * 2, rel=1e-12)
+    with pytest.raises(ValueError, match="convert it"):
+        vehicle_linear_stability(bogie, profile=PolynomialProfile.cone(0.1))

@@ -13,7 +13,7 @@ gains; the plant is a :class:`control.StateSpace` with named inputs per wheelset
 from ._assembly import WHEELSET_INPUTS, Vehicle
 from ._linear import (VEHICLE_LINEAR_METHODS, VEHICLE_ROUTES_RTOL, VEHICLE_SPEED_GRID,
                       VehicleLinearStability, spectral_abscissa, vehicle_linear_cross_check,
-                      vehicle_linear_stability)
+                      vehicle_linear_stability, vehicle_profile_linearisation)
 from ._parts import Body, LateralSpring, Preload, RollSpring, WheelsetPart, YawSpring
 from ._presets import (COOPERRIDER_DYTSI, COOPERRIDER_UNITS, VEHICLE_PRESETS, available_vehicles,
                        cooperrider_bogie, get_vehicle, wheelset_vehicle)
@@ -22,6 +22,6 @@ __all__ = [
     "Vehicle", "Body", "WheelsetPart", "LateralSpring", "YawSpring", "RollSpring", "Preload",
     "WHEELSET_INPUTS", "COOPERRIDER_DYTSI", "COOPERRIDER_UNITS", "VEHICLE_PRESETS",
     "available_vehicles", "get_vehicle", "cooperrider_bogie", "wheelset_vehicle",
-    "VehicleLinearStability", "vehicle_linear_stability", "vehicle_linear_cross_check",
+    "VehicleLinearStability", "vehicle_linear_stability", "vehicle_linear_cross_check", "vehicle_profile_linearisation",
     "VEHICLE_LINEAR_METHODS", "VEHICLE_SPEED_GRID", "VEHICLE_ROUTES_RTOL", "spectral_abscissa",
 ]

@@ -30,7 +30,7 @@ from ..results import RecordResult, to_jsonable
 from ._assembly import Vehicle
 
 __all__ = ["VehicleLinearStability", "vehicle_linear_stability", "vehicle_linear_cross_check",
-           "VEHICLE_LINEAR_METHODS", "VEHICLE_SPEED_GRID", "VEHICLE_ROUTES_RTOL", "spectral_abscissa"]
+           "VEHICLE_LINEAR_METHODS", "VEHICLE_SPEED_GRID", "vehicle_profile_linearisation", "VEHICLE_ROUTES_RTOL", "spectral_abscissa"]
 
 #: Speeds (length/time) searched for the first loss of stability: 0.1 to 2000, geometric.
 VEHICLE_SPEED_GRID = np.geomspace(0.1, 2000.0, 241)
@@ -120,6 +120,10 @@ class VehicleLinearStability(RecordResult):
     conicity : tuple of float
         The conicity of every wheelset (1).
     method : str
+    model : str
+        ``'section-3-cone'`` (``K_g = K_a = 0``), ``'profile-linearised'`` or ``'quasi-linear'``.
+    lateral_stiffness, yaw_stiffness : tuple of float
+        Every wheelset's ``K_g`` (force/length) and ``K_a`` (force length/rad).
     order : int
         Number of states (the degree of the characteristic polynomial).
     mode_shape : Mapping[str, complex]
@@ -137,6 +141,9 @@ class VehicleLinearStability(RecordResult):
     conicity: tuple
     method: str
     order: int
+    model: str = "section-3-cone"
+    lateral_stiffness: tuple = ()
+    yaw_stiffness: tuple = ()
     mode_shape: Mapping = field(default_factory=dict)
     units: Mapping = field(default_factory=dict)
 
@@ -146,8 +153,9 @@ class VehicleLinearStability(RecordResult):
         """JSON-safe dictionary (complex mode shape as real/imag) with a ``units`` mapping."""
         out = {f: to_jsonable(getattr(self, f)) for f in (
             "vehicle", "critical_speed", "oscillation_frequency", "kind", "kinematic_frequency",
-            "rigid_bogie_frequency", "method", "order")}
-        out["conicity"] = list(self.conicity)
+            "rigid_bogie_frequency", "method", "order", "model")}
+        for f in ("conicity", "lateral_stiffness", "yaw_stiffness"):
+            out[f] = list(getattr(self, f))
         out["mode_shape"] = {k: to_jsonable(v) for k, v in self.mode_shape.items()}
         out["units"] = dict(self.units)
         return out
@@ -168,17 +176,69 @@ def _mode_shape(vehicle, vec):
     return {q: complex(v / ref) for q, v in zip(vehicle.coordinates, vec)}
 
 
-def vehicle_linear_stability(vehicle: Vehicle, conicity, *, lateral_stiffness=0.0,
-                             yaw_stiffness=0.0, method: str = "eigenvalues",
-                             speeds=None) -> VehicleLinearStability:
+def _per_wheelset(value, n: int, what: str) -> tuple:
+    items = tuple(value) if isinstance(value, (list, tuple)) else (value,) * n
+    if len(items) != n:
+        raise ValueError(f"`{what}` takes one for every wheelset or one per wheelset ({n}); got "
+                         f"{len(items)}.")
+    return items
+
+
+def vehicle_profile_linearisation(vehicle: Vehicle, profile, lateral_blocks=()) -> tuple:
+    """Each wheelset's centred conicity, ``K_g`` and ``K_a`` on its own profile (``Y -> 0``).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    profile : profile or sequence of profiles
+        One profile for every wheelset, or one per wheelset (the profile protocol of
+        :mod:`dfhunt.wheelset.profile`), in the vehicle's length unit.
+    lateral_blocks : sequence, default ()
+        Extra lateral blocks of every wheelset (e.g. the flange deadband spring), linearised
+        at zero amplitude.
+
+    Returns
+    -------
+    conicity, lateral_stiffness, yaw_stiffness : ndarray, shape ``(n_wheelsets,)``
+        ``alpha_e*(0)`` (1), ``K_g*(0)`` in series with each wheelset's ``k_track``
+        (force/length) plus the blocks' describing functions at 0, and ``K_a*(0)``
+        (force length/rad), each with the wheelset's own load and ``l``.
+    """
+    from ..wheelset.report_df import series_stiffness
+
+    profiles = _per_wheelset(profile, vehicle.n_wheelsets, "profile")
+    out = []
+    for w, prof in zip(vehicle.wheelsets, profiles):
+        if getattr(prof, "length_unit", None) != vehicle.units.length:
+            raise ValueError(
+                f"profile {getattr(prof, 'name', '')!r} is in {getattr(prof, 'length_unit', '?')!r}, "
+                f"the vehicle in {vehicle.units.length!r}: convert it with "
+                f"profile.to_length_unit({vehicle.units.length!r}).")
+        alpha = float(np.asarray(prof.conicity_df(0.0)))
+        kg = float(series_stiffness(float(np.asarray(prof.gravitational_stiffness_df(0.0, w.load, w.l))),
+                                    w.k_track))
+        kg += sum(float(np.real(np.asarray(b.describing_function(0.0)))) for b in lateral_blocks)
+        ka = float(np.asarray(prof.yaw_gravitational_stiffness_df(0.0, w.load, w.l)))
+        out.append((alpha, kg, ka))
+    return tuple(np.array(x) for x in zip(*out))
+
+
+def vehicle_linear_stability(vehicle: Vehicle, conicity=None, *, profile=None,
+                             lateral_stiffness=0.0, yaw_stiffness=0.0, lateral_blocks=(),
+                             method: str = "eigenvalues", speeds=None) -> VehicleLinearStability:
     """Critical speed of the centred vehicle with the given gains on every wheelset.
 
     Parameters
     ----------
     vehicle : Vehicle
-    conicity : float or sequence of float
+    conicity : float or sequence of float, optional
         Conicity of every wheelset (1), or one per wheelset, > 0.  With the default zero
         gravitational stiffnesses this is the report's Section 3 cone on every wheelset.
+    profile : profile or sequence of profiles, optional
+        Instead of ``conicity``: linearise the profile of every wheelset (one for all or one
+        each) at ``y = 0`` with its own ``K_g``, ``K_a`` (:func:`vehicle_profile_linearisation`).
+    lateral_blocks : sequence, default ()
+        With ``profile``: every wheelset's extra lateral blocks, linearised at zero amplitude.
     lateral_stiffness, yaw_stiffness : float or sequence, default 0
         Gravitational stiffnesses ``K_g`` (force/length) and ``K_a`` (force length/rad) of
         every wheelset or one per wheelset (a profile linearised at ``y = 0``).
@@ -204,6 +264,21 @@ def vehicle_linear_stability(vehicle: Vehicle, conicity, *, lateral_stiffness=0.
     route = check_choice(method, VEHICLE_LINEAR_METHODS, "method",
                          hint="(the closed form is the single wheelset's quartic: not a vehicle route)")
     nw = vehicle.n_wheelsets
+    model = "section-3-cone"
+    if profile is not None:
+        if conicity is not None or np.any(lateral_stiffness) or np.any(yaw_stiffness):
+            raise ValueError("pass either `conicity` (with optional gains) or `profile` (linearised "
+                             "with its own K_g, K_a), not both.")
+        conicity, lateral_stiffness, yaw_stiffness = vehicle_profile_linearisation(
+            vehicle, profile, lateral_blocks)
+        model = "profile-linearised"
+    elif conicity is None:
+        raise ValueError("`conicity` (a cone on every wheelset) or `profile` is needed; e.g. "
+                         "vehicle_linear_stability(get_vehicle('cooperrider-dytsi'), 0.1).")
+    elif tuple(lateral_blocks):
+        raise ValueError("`lateral_blocks` are linearised with a `profile`; pass `profile=` too.")
+    elif np.any(lateral_stiffness) or np.any(yaw_stiffness):
+        model = "quasi-linear"
     alpha = np.broadcast_to(np.asarray(conicity, dtype=float), (nw,)) if np.ndim(conicity) <= 1 \
         else None
     if alpha is None or not np.all(np.isfinite(alpha) & (alpha > 0)):
@@ -217,22 +292,25 @@ def vehicle_linear_stability(vehicle: Vehicle, conicity, *, lateral_stiffness=0.
     V, omega, kind, vec = route(vehicle, gains, grid)
     if kind == "boundary":
         kind = "hopf" if omega > 1e-9 * max(1.0, V) else "divergence"
-    cone = not (np.any(gains[1]) or np.any(gains[2]))
+    cone = model == "section-3-cone"
     kin = vehicle.kinematic_frequency(V, alpha[0]) if cone and math.isfinite(V) else {}
     L, T = vehicle.units.length, vehicle.units.time
     return VehicleLinearStability(
         vehicle=vehicle.name, critical_speed=V, oscillation_frequency=omega, kind=kind,
         kinematic_frequency=float(kin.get("wheelset", math.nan)),
         rigid_bogie_frequency=float(kin.get("rigid_bogie", math.nan)),
-        conicity=tuple(float(a) for a in alpha), method=method, order=vehicle.order,
+        conicity=tuple(float(a) for a in alpha), method=method, order=vehicle.order, model=model,
+        lateral_stiffness=tuple(float(g) for g in gains[1]),
+        yaw_stiffness=tuple(float(g) for g in gains[2]),
         mode_shape=_mode_shape(vehicle, vec),
         units={"critical_speed": f"{L}/{T}", "oscillation_frequency": f"rad/{T}",
                "kinematic_frequency": f"rad/{T}", "rigid_bogie_frequency": f"rad/{T}",
-               "conicity": "1", "mode_shape": f"{L}/{L} or rad/{L}"},
+               "conicity": "1", "lateral_stiffness": f"{vehicle.units.force}/{L}",
+               "yaw_stiffness": f"{vehicle.units.force} {L}/rad", "mode_shape": f"{L}/{L} or rad/{L}"},
     )
 
 
-def vehicle_linear_cross_check(vehicle: Vehicle, conicity, *, rtol: float = VEHICLE_ROUTES_RTOL,
+def vehicle_linear_cross_check(vehicle: Vehicle, conicity=None, *, rtol: float = VEHICLE_ROUTES_RTOL,
                                **kwargs) -> dict:
     """Both routes; refuse (``ValueError`` naming both answers) when they disagree beyond ``rtol``.
 
