@@ -12,12 +12,14 @@ parsing) use the compute layers directly.
 from __future__ import annotations
 
 __all__ = [
-    "PRESETS", "LINEAR_METHODS", "HUNTING_METHODS", "SPEED_METHODS", "CONICITY_DF_VARIANTS",
+    "PRESETS", "VEHICLE_PRESETS", "LINEAR_METHODS", "HUNTING_METHODS", "SPEED_METHODS", "CONICITY_DF_VARIANTS",
     "CONICITY_METHODS", "LATERAL_REFERENCES", "CONTACT_SETUP_DEFAULTS", "APPENDIX_C_AMPLITUDES",
 ]
 
 #: Parameter presets, as ``dfhunt.wheelset.available_presets()`` lists them.
 PRESETS = ("garg-base", "law-brand")
+#: Vehicle presets, as ``dfhunt.vehicle.VEHICLE_PRESETS`` names them (``dfhunt linear`` takes them).
+VEHICLE_PRESETS = ("cooperrider-dytsi", "cooperrider-dytsi-roll-locked")
 #: Routes of ``dfhunt.wheelset.linear_stability`` (``LINEAR_METHODS``), in its order.
 LINEAR_METHODS = ("eigenvalues", "routh-hurwitz", "closed-form")
 #: Routes of ``hunting_limit_cycles`` (``dfhunt.wheelset.hunting.HUNTING_METHODS``), in its order.

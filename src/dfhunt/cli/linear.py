@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ._choices import LINEAR_METHODS
+from ._choices import LINEAR_METHODS, VEHICLE_PRESETS
 from ._common import (
     PROFILE_HELP,
     add_model_options,
@@ -26,7 +26,10 @@ def register(subparsers) -> None:
                     "gravitational stiffnesses K_g (in series with k_track) and K_a, the limit "
                     "Y1 -> 0 of the `curve` scheme (184.258 ft/s for cone:0.05, the report's text "
                     "value 184.26). All three routes "
-                    f"({', '.join(LINEAR_METHODS)}) are computed and cross-checked.")
+                    f"({', '.join(LINEAR_METHODS)}) are computed and cross-checked. A vehicle preset "
+                    f"({', '.join(VEHICLE_PRESETS)}) puts the cone or the profile on every wheelset; "
+                    "its routes are the eigenvalues and Routh-Hurwitz of its characteristic "
+                    "polynomial (the closed form is the single wheelset's quartic).")
     add_model_options(p)
     model = p.add_mutually_exclusive_group()
     model.add_argument("--conicity", default=None, metavar="ALPHA",
@@ -46,6 +49,8 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
+    if args.preset in VEHICLE_PRESETS:
+        return _run_vehicle(args)
     # option values first: a malformed number is refused before the model layers are imported
     alpha = None
     if args.profile is None:
@@ -90,3 +95,108 @@ def run(args) -> int:
         print("(the other linear model: `dfhunt linear --profile cone:ALPHA` adds the cone's own "
               "gravitational stiffnesses K_g, K_a)")
     return 0
+
+
+def _vehicle_overrides(args, vehicle) -> dict:
+    """``--set NAME=VALUE`` on a vehicle preset: names among its parameters (SI)."""
+    changes = {}
+    for item in args.overrides:
+        if "=" not in item:
+            raise ValueError(f"--set expects NAME=VALUE; got {item!r}")
+        name, value = (s.strip() for s in item.split("=", 1))
+        if name not in vehicle.parameters:
+            raise ValueError(f"--set: vehicle {vehicle.name!r} has no parameter {name!r}; available: "
+                             f"{', '.join(vehicle.parameters)}")
+        changes[name] = parse_float(value, f"--set {name}")
+    return changes
+
+
+def _vehicle_source(args, vehicle):
+    """``(vehicle, profile, said)``: ``--profile`` read in the vehicle's length unit; a pair's
+    ``r0`` and ``l`` replace every wheelset's (unless ``--set`` gives them)."""
+    from ..geometry.sources import profile_source
+    from ._profiles import cli_names
+
+    src = profile_source(args.profile, vehicle.units.length, max_amplitude=args.max_amplitude,
+                         unit=getattr(args, "profile_unit", "mm"), names=cli_names())
+    given = {item.split("=", 1)[0].strip() for item in args.overrides}
+    implied = {k: getattr(src, k) for k in ("r0", "l") if getattr(src, k) is not None and k not in given}
+    said = [f"{k} = {v:.6g} {vehicle.units.length} on every wheelset, from the contact set-up of "
+            f"{src.text}" for k, v in implied.items()]
+    return (vehicle.replace(**implied) if implied else vehicle), src.profile, said
+
+
+def _run_vehicle(args) -> int:
+    """``dfhunt linear --preset VEHICLE``: the cone or the profile on every wheelset."""
+    if args.method == "closed-form":
+        raise ValueError("--method closed-form is the single wheelset's quartic (report Section 3); "
+                         f"a vehicle ({args.preset}) has --method eigenvalues or routh-hurwitz")
+    alpha = None
+    if args.profile is None:
+        alpha = parse_float(args.conicity if args.conicity is not None else str(DEFAULT_CONICITY),
+                            "--conicity")
+    from ..vehicle import get_vehicle, vehicle_linear_cross_check
+
+    vehicle = get_vehicle(args.preset)
+    changes = _vehicle_overrides(args, vehicle)
+    vehicle = vehicle.replace(**changes) if changes else vehicle
+    said = []
+    if args.profile is not None:
+        vehicle, profile, said = _vehicle_source(args, vehicle)
+        results = vehicle_linear_cross_check(vehicle, profile=profile)
+    else:
+        results = vehicle_linear_cross_check(vehicle, alpha)
+    r = results[args.method]
+    if args.json:
+        data = r.to_dict()
+        data["preset"] = vehicle.name
+        data["critical_speed_km_h"] = r.critical_speed * _kmh(vehicle)
+        data["parameters"] = dict(vehicle.parameters)
+        data["parameter_units"] = _parameter_units(vehicle)
+        data["cross_check"] = {m: results[m].critical_speed for m in ("eigenvalues", "routh-hurwitz")}
+        data["relative_spread"] = results["spread"]
+        if said:
+            data["assumptions"] = said
+        print_json(data)
+        return 0
+    _print_vehicle(vehicle, r, results["spread"], alpha, said)
+    return 0
+
+
+def _kmh(vehicle) -> float:
+    """Factor from the vehicle's speed unit to km/h."""
+    return vehicle.units.factor_to_si({"length": 1, "time": -1}) * 3.6
+
+
+def _parameter_units(vehicle) -> dict:
+    from ..vehicle import COOPERRIDER_UNITS
+
+    return {k: COOPERRIDER_UNITS.get(k, "") for k in vehicle.parameters}
+
+
+def _print_vehicle(vehicle, r, spread, alpha, said) -> None:
+    import cmath
+    import math
+
+    u = r.units
+    surface = (f"cone conicity {alpha:g} on every wheelset" if alpha is not None
+               else f"profile linearised at y = 0 on every wheelset (K_g {r.lateral_stiffness[0]:.6g} "
+                    f"{u['lateral_stiffness']}, K_a {r.yaw_stiffness[0]:.6g} {u['yaw_stiffness']})")
+    print(f"vehicle: {vehicle.name} ({vehicle.units.name} units, {r.order} states, "
+          f"{vehicle.n_wheelsets} wheelsets), {surface}")
+    for sentence in said:
+        print(f"assumes: {sentence}")
+    if r.kind not in ("hopf", "divergence"):
+        print(f"no linear critical speed: {r.kind} ({u['critical_speed']})")
+        return
+    V = r.critical_speed
+    print(f"linear critical speed     {V:.3f} {u['critical_speed']} ({V * _kmh(vehicle):.2f} km/h), {r.kind}")
+    print(f"oscillation frequency     {r.oscillation_frequency:.3f} {u['oscillation_frequency']}")
+    if alpha is not None:
+        print(f"kinematic frequency       {r.kinematic_frequency:.3f} {u['kinematic_frequency']} "
+              f"(wheelset), {r.rigid_bogie_frequency:.3f} (rigid bogie)")
+    print(f"routes agree to           {spread:.1e} (relative; eigenvalues, routh-hurwitz)")
+    if r.mode_shape:
+        shape = ", ".join(f"{q} {abs(z):.3g}/{math.degrees(cmath.phase(z)):+.0f}deg"
+                          for q, z in r.mode_shape.items())
+        print(f"mode shape (per y_1)      {shape}")

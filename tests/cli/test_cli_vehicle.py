@@ -1,0 +1,62 @@
+"""``dfhunt linear --preset VEHICLE``: the bogie's linear critical speed on the command line,
+checked against the held-frame reduction (the report's closed form) and across its two routes."""
+
+import json
+
+import pytest
+
+from dfhunt.cli import _choices, main
+from dfhunt.vehicle import VEHICLE_PRESETS
+
+
+def run(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_vehicle_preset_names_mirror_the_registry():
+    assert set(_choices.VEHICLE_PRESETS) == set(VEHICLE_PRESETS)
+    assert not set(_choices.VEHICLE_PRESETS) & set(_choices.PRESETS)
+
+
+def test_linear_json_on_the_bogie(capsys):
+    code, out, _ = run(["linear", "--preset", "cooperrider-dytsi", "--conicity", "0.1", "--json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    assert d["vehicle"] == "cooperrider-dytsi" and d["order"] == 14 and d["kind"] == "hopf"
+    assert d["units"]["critical_speed"] == "m/s"
+    assert d["critical_speed_km_h"] == pytest.approx(3.6 * d["critical_speed"], rel=1e-15)
+    eig, rh = d["cross_check"]["eigenvalues"], d["cross_check"]["routh-hurwitz"]
+    assert rh == pytest.approx(eig, rel=1e-9) and d["relative_spread"] < 1e-9
+    assert d["conicity"] == [0.1, 0.1]
+
+
+def test_set_changes_the_vehicle_parameter(capsys):
+    """--set k1=... on the command line is the Python vehicle with that parameter replaced."""
+    from dfhunt.vehicle import get_vehicle, vehicle_linear_stability
+
+    code, out, _ = run(["linear", "--preset", "cooperrider-dytsi", "--conicity", "0.1", "--json",
+                        "--set", "k1=3e6"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    ref = vehicle_linear_stability(get_vehicle("cooperrider-dytsi").replace(k1=3e6), 0.1)
+    assert d["parameters"]["k1"] == 3e6 and d["parameter_units"]["k1"] == "N/m"
+    assert d["critical_speed"] == ref.critical_speed
+
+
+def test_text_names_the_vehicle_and_km_h(capsys):
+    code, out, _ = run(["linear", "--preset", "cooperrider-dytsi", "--conicity", "0.1"], capsys)
+    assert code == 0
+    assert "vehicle: cooperrider-dytsi" in out and "km/h" in out and "mode shape" in out
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--method", "closed-form"], "single wheelset's quartic"),
+    (["--set", "k_y=5e4"], "has no parameter 'k_y'"),
+    (["--conicity", "-0.1"], "conicity"),
+])
+def test_refusals_are_one_line(args, words, capsys):
+    code, out, err = run(["linear", "--preset", "cooperrider-dytsi", *args], capsys)
+    assert code == 2 and out == ""
+    assert words in err and len(err.strip().splitlines()) == 1
