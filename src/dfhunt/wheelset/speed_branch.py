@@ -34,7 +34,6 @@ from .orbits import (
 )
 from .creep import describe_creep
 from .parameters import WheelsetParameters
-from .report_df import DEFAULT_CONICITY_DF
 from .model import HuntingModel, as_hunting_model
 
 __all__ = ["SpeedBranch", "orbit_branch", "fold_orbit", "BRANCH_STEP", "BRANCH_MAX_STEP_FACTOR",
@@ -130,7 +129,7 @@ SCALE_FLOOR = 1e-300
 
 
 def orbit_branch(params, profile=None, speed_range=None, *, start=None,
-                 start_speed: float | None = None, conicity_df=DEFAULT_CONICITY_DF, lateral_blocks=(),
+                 start_speed: float | None = None, conicity_df=None, lateral_blocks=(),
                  step: float = BRANCH_STEP, max_step: float | None = None,
                  max_points: int = BRANCH_MAX_POINTS,
                  min_amplitude: float | None = None,
@@ -181,7 +180,7 @@ def orbit_branch(params, profile=None, speed_range=None, *, start=None,
     """
     check_kwargs(kwargs, "orbit_branch")
     model = as_hunting_model(params, profile, lateral_blocks=lateral_blocks, creep=creep,
-                             what="orbit_branch").rigid_track()
+                             conicity_df=conicity_df, what="orbit_branch").rigid_track()
     p, profile, blocks, creep = model.params, model.profile, model.lateral_blocks, model.creep
     L, T = p.units.length, p.units.time
     if speed_range is None:
@@ -197,8 +196,7 @@ def orbit_branch(params, profile=None, speed_range=None, *, start=None,
     else:
         V0 = 0.5 * (lo + hi) if start_speed is None else check_positive(start_speed, "start_speed")
         if start is None:
-            found = periodic_orbits(p, profile, V0, conicity_df=conicity_df, lateral_blocks=blocks,
-                                    rtol=rtol, atol=atol, creep=creep)
+            found = periodic_orbits(model, speed=V0, rtol=rtol, atol=atol)
             if not found.orbits:
                 raise ValueError(
                     f"no orbit found at start_speed={V0:g} {L}/{T} from the describing-function "
@@ -207,8 +205,8 @@ def orbit_branch(params, profile=None, speed_range=None, *, start=None,
                 )
             first = found.orbits[0]
         else:
-            first = periodic_orbit(p, profile, V0, guess=start, conicity_df=conicity_df,
-                                   lateral_blocks=blocks, rtol=rtol, atol=atol, creep=creep)
+            first = periodic_orbit(model, speed=V0, guess=start,
+                                   rtol=rtol, atol=atol)
     ymax = profile.max_amplitude
     yscale = ymax if math.isfinite(ymax) else BRANCH_UNBOUNDED_SCALE_FACTOR * first.amplitude
     ymin = BRANCH_MIN_AMPLITUDE_FRACTION * yscale if min_amplitude is None else float(min_amplitude)
