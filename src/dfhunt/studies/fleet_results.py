@@ -86,6 +86,21 @@ class FleetResult(TabularResult):
 
     _columns: ClassVar[tuple[str, ...]] = COLUMNS
 
+    @property
+    def speeds(self):
+        """The rows' speeds as one :class:`~dfhunt.wheelset.diagram.DiagramSpeeds` (one entry per
+        profile; the frequencies and balance ends are not recorded in a fleet row: NaN)."""
+        from ..wheelset.diagram import DiagramSpeeds
+
+        none = np.full(self.hopf_speed.shape, np.nan)
+        text = lambda a: np.asarray(a).astype(str)  # noqa: E731
+        return DiagramSpeeds(
+            hopf_speed=self.hopf_speed, hopf_frequency=none, hopf_kind=text(self.hopf_kind),
+            fold_speed=self.fold_speed, fold_amplitude=self.fold_amplitude, fold_frequency=none,
+            fold_at=text(self.fold_at), lowest_speed=self.lowest_speed,
+            lowest_speed_amplitude=self.lowest_speed_amplitude, lowest_speed_at=text(self.lowest_speed_at),
+            balance_end_amplitude=none, balance_end_speed=none)
+
     @classmethod
     def from_rows(cls, rows, *, settings: dict, dfhunt_version: str, units: Mapping,
                   retried=(), kept_failed=()) -> "FleetResult":
