@@ -1,8 +1,9 @@
 """Two quadratures of the tabulated describing functions, and the harmonic conicity, cross-checked.
 
-The default ('engine') declares every table node a breakpoint of the engine's integration,
-which integrates each linear piece to rounding; the 'midpoint' rule is an independent route
-(uniform nodes, no breakpoints).  The harmonic conicity's bias search is checked against the
+The default ('exact') is the closed form of the interpolated maps (tests/geometry/
+test_piecewise_df.py checks it against the 'engine' quadrature, which declares every table
+node a breakpoint and integrates each piece to rounding); the 'midpoint' rule is an
+independent route (uniform nodes, no breakpoints).  The harmonic conicity's bias search is checked against the
 engine's dual-input describing function.
 """
 
@@ -26,7 +27,7 @@ def s1002():
 
 def test_tabulated_dfs_engine_and_midpoint_agree(s1002):
     p = dataclasses.replace(s1002, quadrature="midpoint")
-    assert s1002.quadrature == "engine"
+    assert s1002.quadrature == "exact"
     Y = np.array([0.5, 1.0, 2.5, 4.0, 5.5, 7.0, 9.5])
     nodes = np.unique(np.abs(p.y_grid))
     half = lambda x: 0.5 * np.interp(x, p.y_grid, p.delta_r_grid)  # noqa: E731

@@ -42,9 +42,10 @@ points everything is interpolated linearly; beyond the grid nothing is
 extrapolated: maps return NaN there and :meth:`in_domain` is False, so the
 wheelset analyses flag those amplitudes with a reason.
 
-Describing functions (numerical, vectorized over amplitudes; by default the
-engine's breakpoint-exact integration of the interpolated table, see
-:data:`DF_QUADRATURES`):
+Describing functions (vectorized over amplitudes; by default the exact closed forms of
+the interpolated maps, which are piecewise linear — ``Delta_r``, the contact-angle
+tangents, ``Delta_r'`` — or piecewise quadratic — ``y Delta_r'`` —, set up once per
+profile; the numerical quadratures of :data:`DF_QUADRATURES` for cross-checks):
 
 * ``conicity_df(Y, 'report')`` — cycle mean of ``Delta_r(y)/(2y)``;
 * ``conicity_df(Y, 'sidf')`` — first harmonic of ``Delta_r/2``;
@@ -62,6 +63,7 @@ import numpy as np
 
 from .._validation import as_amplitudes
 from ..units import LENGTH_UNITS, length_factor
+from ._piecewise_df import SegmentBasis, odd_even_knots, pieces
 from .delta_r import DeltaRTable
 
 __all__ = ["TabulatedProfile", "GRAVITY_MODELS", "DF_NODES", "DF_QUADRATURES", "read_tabulated_profile"]
@@ -105,6 +107,9 @@ def _midpoint_cycle_mean(g, Y, breakpoints):
 
 
 #: Quadratures of the describing functions: name -> {'first_harmonic', 'cycle_mean'}.
+#: 'exact' (the default, not listed here: it needs the tables, not a callable) — the closed
+#: forms of the interpolated maps' first harmonics and cycle means, piece by piece
+#: (:mod:`dfhunt.geometry._piecewise_df`), set up once per profile.
 #: 'engine' — :func:`dfhunt.engine.describing.describing_function` / ``cycle_mean`` with every
 #: table node declared a breakpoint: each linear piece integrated to rounding (exact for the
 #: interpolated table).  'midpoint' — the uniform midpoint rule with :data:`DF_NODES` nodes per
@@ -113,6 +118,10 @@ DF_QUADRATURES = {
     "engine": {"first_harmonic": _engine_first_harmonic, "cycle_mean": _engine_cycle_mean},
     "midpoint": {"first_harmonic": _midpoint_first_harmonic, "cycle_mean": _midpoint_cycle_mean},
 }
+
+
+#: Every ``quadrature=`` of a :class:`TabulatedProfile`: 'exact' and the :data:`DF_QUADRATURES`.
+_QUADRATURE_NAMES = ("exact",) + tuple(DF_QUADRATURES)
 
 
 def _interp_nan(x, xp, fp):
@@ -138,8 +147,10 @@ class TabulatedProfile:
     gravity : {'contact-angles', 'delta-r-only'}, optional
         How ``F_g`` and ``K_a`` are obtained (module docstring).  Default:
         ``'contact-angles'`` when they are given, else ``'delta-r-only'``.
-    quadrature : {'engine', 'midpoint'}, default 'engine'
-        How the describing functions are integrated (:data:`DF_QUADRATURES`).
+    quadrature : {'exact', 'engine', 'midpoint'}, default 'exact'
+        How the describing functions are obtained: ``'exact'`` the closed forms of the
+        interpolated (piecewise linear and quadratic) maps; ``'engine'`` and ``'midpoint'``
+        numerical quadratures (:data:`DF_QUADRATURES`), for cross-checks.
     notes : tuple of str, default ()
         Where the table came from and what was done to it (unit conversions, frame
         normalisation of the profiles); exported by :meth:`to_dict`.
@@ -162,7 +173,7 @@ class TabulatedProfile:
     length_unit: str = "mm"
     name: str = ""
     gravity: str | None = None
-    quadrature: str = "engine"
+    quadrature: str = "exact"
     notes: tuple = ()
 
     def __post_init__(self):
@@ -188,8 +199,8 @@ class TabulatedProfile:
         gravity = self.gravity
         if gravity is None:
             gravity = "contact-angles" if all(given) else "delta-r-only"
-        if self.quadrature not in DF_QUADRATURES:
-            raise ValueError(f"`quadrature` must be one of {sorted(DF_QUADRATURES)}; got {self.quadrature!r}.")
+        if self.quadrature not in _QUADRATURE_NAMES:
+            raise ValueError(f"`quadrature` must be one of {list(_QUADRATURE_NAMES)}; got {self.quadrature!r}.")
         if gravity not in GRAVITY_MODELS:
             raise ValueError(f"`gravity` must be one of {sorted(GRAVITY_MODELS)}; got {gravity!r}.")
         if gravity == "contact-angles" and not all(given):
@@ -273,22 +284,56 @@ class TabulatedProfile:
         return 0.5 * W * l * s
 
     # -- protocol: describing functions --------------------------------------------------------
-    def _df(self, kind: str, fn, amplitude, at_zero: float):
-        """Run the chosen quadrature on the in-table, non-zero amplitudes; NaN beyond the table."""
+    def _pieces(self) -> dict:
+        """The knots of ``|y|`` and the ``(a, b)`` pieces of every map's odd or even part
+        (:mod:`~dfhunt.geometry._piecewise_df`), set up on first use and kept."""
+        got = self.__dict__.get("_pieces_cache")
+        if got is None:
+            x, u = self.y_grid, odd_even_knots(self.y_grid)
+            got = {"u": u, "delta_r_odd": pieces(u, x, self.delta_r_grid, "odd"),
+                   "slope_even": pieces(u, x, self._slope, "even")}
+            if self.tan_delta_right is not None:
+                tr, tl = self.tan_delta_right, self.tan_delta_left
+                got["tan_diff_odd"] = pieces(u, x, tr - tl, "odd")
+                got["tan_sum_even"] = pieces(u, x, tr + tl, "even")
+            object.__setattr__(self, "_pieces_cache", got)
+        return got
+
+    def _basis(self, Y) -> SegmentBasis:
+        """The segment basis of the amplitudes ``Y`` (kept for the next call with the same ``Y``:
+        the grid asks for every describing function at the same amplitudes)."""
+        key = (Y.shape, Y.tobytes())
+        last = self.__dict__.get("_basis_cache")
+        if last is not None and last[0] == key:
+            return last[1]
+        basis = SegmentBasis(Y, self._pieces()["u"])
+        object.__setattr__(self, "_basis_cache", (key, basis))
+        return basis
+
+    def _df(self, kind: str, fn, amplitude, at_zero: float, exact):
+        """The describing function on the in-table, non-zero amplitudes; NaN beyond the table.
+
+        ``exact(basis, pieces)`` gives the closed form (``quadrature='exact'``); ``fn`` is the
+        map the numerical quadratures integrate (``kind``: 'first_harmonic' or 'cycle_mean').
+        """
         Y = as_amplitudes(amplitude, "amplitude", self.length_unit)
         out = np.full(Y.shape, np.nan)
         out[Y == 0] = at_zero
         live = (Y > 0) & (Y <= self.max_amplitude)
-        if np.any(live):
-            Yl = Y[live]
-            bp = np.unique(np.abs(self.y_grid))
-            bp = bp[bp <= Yl.max()]
-            lo, hi = float(self.y_grid[0]), float(self.y_grid[-1])
+        if not np.any(live):
+            return out
+        Yl = Y[live]
+        if self.quadrature == "exact":
+            out[live] = exact(self._basis(Yl), self._pieces())
+            return out
+        bp = np.unique(np.abs(self.y_grid))
+        bp = bp[bp <= Yl.max()]
+        lo, hi = float(self.y_grid[0]), float(self.y_grid[-1])
 
-            def inside(x):  # quadratures may sample the end point A a rounding error beyond it
-                return fn(np.clip(x, lo, hi))
+        def inside(x):  # quadratures may sample the end point A a rounding error beyond it
+            return fn(np.clip(x, lo, hi))
 
-            out[live] = DF_QUADRATURES[self.quadrature][kind](inside, Yl, bp)
+        out[live] = DF_QUADRATURES[self.quadrature][kind](inside, Yl, bp)
         return out
 
     def conicity_df(self, amplitude, variant: str = "report"):
@@ -306,25 +351,38 @@ class TabulatedProfile:
         slope0 = 0.5 * float(np.interp(0.0, self.y_grid, self._slope))
         yg, dg = self.y_grid, self.delta_r_grid
         if variant == "sidf":
-            return self._df("first_harmonic", lambda x: 0.5 * np.interp(x, yg, dg), amplitude, slope0)
+            return self._df("first_harmonic", lambda x: 0.5 * np.interp(x, yg, dg), amplitude, slope0,
+                            lambda B, P: 0.5 * B.first_harmonic_linear(*P["delta_r_odd"]))
 
         def secant(x):
             x = np.asarray(x, dtype=float)
             with np.errstate(divide="ignore", invalid="ignore"):
                 return np.where(x == 0, slope0, 0.5 * np.interp(x, yg, dg) / np.where(x == 0, 1.0, x))
 
-        return self._df("cycle_mean", secant, amplitude, slope0)
+        return self._df("cycle_mean", secant, amplitude, slope0,
+                        lambda B, P: 0.5 * B.cycle_mean_secant(*P["delta_r_odd"]))
 
     def gravitational_stiffness_df(self, amplitude, W: float, l: float):
         """First-harmonic describing function ``K_g*(Y)`` of ``F_g`` (force/length), rigid track."""
         y0 = np.array([-1e-9, 1e-9]) * max(1.0, self.max_amplitude)
         k0 = float(np.diff(self.gravitational_force(y0, W, l))[0] / np.diff(y0)[0])
-        return self._df("first_harmonic", lambda x: self.gravitational_force(x, W, l), amplitude, k0)
+
+        def exact(B, P):  # F_g = W/(2l) (Delta_r + y Delta_r') + W/2 (tan dR - tan dL)
+            k = B.first_harmonic_linear(*P["delta_r_odd"]) + B.first_harmonic_times_u(*P["slope_even"])
+            k = (W / (2.0 * l)) * k
+            if self.gravity == "contact-angles":
+                k = k + 0.5 * W * B.first_harmonic_linear(*P["tan_diff_odd"])
+            return k
+
+        return self._df("first_harmonic", lambda x: self.gravitational_force(x, W, l), amplitude, k0,
+                        exact)
 
     def yaw_gravitational_stiffness_df(self, amplitude, W: float, l: float):
         """Cycle mean ``K_a*(Y)`` of ``K_a(y)`` (force x length / rad)."""
         k0 = float(self.yaw_gravitational_stiffness(0.0, W, l))
-        return self._df("cycle_mean", lambda x: self.yaw_gravitational_stiffness(x, W, l), amplitude, k0)
+        key = "tan_sum_even" if self.gravity == "contact-angles" else "slope_even"
+        return self._df("cycle_mean", lambda x: self.yaw_gravitational_stiffness(x, W, l), amplitude, k0,
+                        lambda B, P: 0.5 * W * l * B.cycle_mean_linear(*P[key]))
 
     # -- units and export ---------------------------------------------------------------------
     def to_length_unit(self, unit: str) -> "TabulatedProfile":
