@@ -34,7 +34,8 @@ from .parameters import WheelsetParameters, check_params
 from .profile import PolynomialProfile
 from .report_df import DEFAULT_CONICITY_DF, effective_conicity, get_conicity_df, series_stiffness
 
-__all__ = ["hunting_condition", "critical_speed_curve", "CriticalSpeedCurve", "closed_form_columns"]
+__all__ = ["hunting_condition", "critical_speed_curve", "CriticalSpeedCurve", "closed_form_columns",
+           "closed_form_speed"]
 
 
 def _sqrt_or_nan(x):
@@ -163,6 +164,29 @@ def _gravity_df(profile, method: str, Y, W, l):
     return out.reshape(shape)
 
 
+def _scheme(p, profile, Y, conicity_df, lateral_blocks):
+    """The describing functions at ``Y`` and the hunting condition on them (errstate is the caller's)."""
+    alpha_e = np.asarray(effective_conicity(profile, Y, conicity_df), dtype=float)
+    K_g = _series(_gravity_df(profile, "gravitational_stiffness_df", Y, p.W, p.l), p.k_track)
+    extra = np.zeros_like(Y)
+    for blk in lateral_blocks:
+        extra = extra + np.real(np.asarray(blk.describing_function(Y)))
+    K_a = _gravity_df(profile, "yaw_gravitational_stiffness_df", Y, p.W, p.l)
+    return alpha_e, K_g, extra, K_a, hunting_condition(p, alpha_e, K_g + extra, K_a)
+
+
+def closed_form_speed(p: WheelsetParameters, profile, Y, conicity_df, lateral_blocks):
+    """``(V_cr, frequency)`` of :func:`closed_form_columns`, bit for bit, without the other columns.
+
+    What a root search on ``V_cr(Y)`` (the fold refinement) evaluates: the same
+    describing functions and hunting condition, none of the reasons, creepages and forces.
+    Arguments as for :func:`closed_form_columns`; entries are raw (invalid rows unflagged).
+    """
+    with np.errstate(all="ignore"):
+        hc = _scheme(p, profile, Y, conicity_df, lateral_blocks)[-1]
+    return hc["critical_speed"], hc["frequency"]
+
+
 def closed_form_columns(p: WheelsetParameters, profile, Y, conicity_df, lateral_blocks) -> dict:
     """Every column of the computational scheme, with plain broadcasting of ``p`` against ``Y``.
 
@@ -192,13 +216,7 @@ def closed_form_columns(p: WheelsetParameters, profile, Y, conicity_df, lateral_
     # rows where a quantity overflows (an amplitude far outside the profile, say) are flagged
     # invalid below, so numpy's warnings about them are silenced here
     with np.errstate(all="ignore"):
-        alpha_e = np.asarray(effective_conicity(profile, Y, conicity_df), dtype=float)
-        K_g = _series(_gravity_df(profile, "gravitational_stiffness_df", Y, p.W, p.l), p.k_track)
-        extra = np.zeros_like(Y)
-        for blk in lateral_blocks:
-            extra = extra + np.real(np.asarray(blk.describing_function(Y)))
-        K_a = _gravity_df(profile, "yaw_gravitational_stiffness_df", Y, p.W, p.l)
-        hc = hunting_condition(p, alpha_e, K_g + extra, K_a)
+        alpha_e, K_g, extra, K_a, hc = _scheme(p, profile, Y, conicity_df, lateral_blocks)
         beta = hc["beta"]
         psi = np.sqrt(((K_g + extra + p.k_y) - p.m * hc["w_k2"]) ** 2 + (2.0 * p.f_L / beta) ** 2) / (
             2.0 * p.f_L) * Y

@@ -43,7 +43,7 @@ from .bifurcation import (
     BifurcationDiagram,
     Fold,
 )
-from .closed_form import closed_form_columns, critical_speed_curve
+from .closed_form import closed_form_speed, critical_speed_curve
 from .creep import creep_model
 from .parameters import WheelsetParameters
 from .quasilinear import QuasiLinearWheelset
@@ -288,10 +288,9 @@ def bifurcation_family(params: WheelsetParameters, profile, *, conicity_df=DEFAU
     fk = fk + 1
     flat_params = params.take(np.arange(F)) if params.is_family else params
 
-    def speed_at(y, members):
+    def speed_at(y, members):  # the lean evaluation: V and frequency only (the refinement's)
         p = flat_params.take(members) if params.is_family else params
-        cols = closed_form_columns(p, profile, np.asarray(y, dtype=float), df, blocks)
-        return cols["V_cr"], cols["frequency"]
+        return closed_form_speed(p, profile, np.asarray(y, dtype=float), df, blocks)
 
     yf = vf = wf = np.zeros(0)
     if fm.size:
