@@ -47,6 +47,10 @@ __all__ = ["assess_fleet", "FleetProgress", "expand_wheel_paths", "read_rail", "
 
 #: Suffix appended to the results path to name its journal.
 JOURNAL_SUFFIX = ".journal"
+#: Most profiles in one Dask task: a task carries about 50 ms of work per profile, so a batch
+#: of 16 keeps the scheduler's few milliseconds per task small against it (see
+#: :func:`_batches`, which makes smaller batches when there are few profiles per worker).
+TASK_BATCH = 16
 #: File suffixes a directory given in ``wheels`` contributes (SIMPACK wheel profiles, text).
 PROFILE_SUFFIXES = (".prw", ".prf", ".txt", ".dat", ".csv")
 
@@ -384,8 +388,23 @@ def _usable_cores() -> int:
         return os.cpu_count() or 1
 
 
+def _batches(pending, workers: int) -> list[list[str]]:
+    """``pending`` cut into consecutive batches of at most :data:`TASK_BATCH` profiles, and
+    small enough that every one of ``workers`` gets at least four of them (load balance)."""
+    size = max(1, min(TASK_BATCH, len(pending) // (4 * max(workers, 1))))
+    return [pending[i:i + size] for i in range(0, len(pending), size)]
+
+
+def _assess_batch(paths, rail, settings) -> list[dict]:
+    """The rows of a batch of profiles (one Dask task): :func:`assess_profile` on each."""
+    return [assess_profile(p, rail, settings) for p in paths]
+
+
 def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers):
-    """Submit one task per profile; hand each row to ``on_row`` the moment it completes."""
+    """Submit the profiles in batches (:func:`_batches`); hand each row to ``on_row`` the
+    moment its batch completes.  A batch that fails (its worker died: ``assess_profile``
+    itself never raises) is submitted again profile by profile, so that each row carries
+    its own outcome."""
     import_optional("dask.distributed", "the distributed engine")
     import logging
 
@@ -405,18 +424,24 @@ def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers)
                 client = own_client = Client(own_cluster)
         rail_f, settings_f = client.scatter([rail, settings], broadcast=True, hash=False)
         futures = {}
-        for p in pending:
-            fut = client.submit(assess_profile, p, rail_f, settings_f, pure=False)
-            futures[fut.key] = (fut, p)
+        for batch in _batches(pending, sum(client.nthreads().values())):
+            fut = client.submit(_assess_batch, batch, rail_f, settings_f, pure=False)
+            futures[fut.key] = (fut, batch)
         try:
-            for fut in as_completed([f for f, _ in futures.values()]):
-                path = futures[fut.key][1]
+            done = as_completed([f for f, _ in futures.values()])
+            for fut in done:
+                batch = futures[fut.key][1]
                 try:
-                    row = fut.result()
-                except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the row records it
-                    row = failed_row(path, exc)
+                    rows = fut.result()
+                except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the rows record it
+                    rows = [failed_row(path, exc) for path in batch] if len(batch) == 1 else []
+                    for path in batch if len(batch) > 1 else ():  # one by one, so that one
+                        one = client.submit(_assess_batch, [path], rail_f, settings_f, pure=False)
+                        futures[one.key] = (one, [path])  # profile's failure is its own row
+                        done.add(one)
                 fut.release()
-                on_row(row)
+                for row in rows:
+                    on_row(row)
         except BaseException:
             client.cancel([f for f, _ in futures.values()])
             raise
