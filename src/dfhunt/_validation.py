@@ -21,6 +21,9 @@ def as_amplitudes(amplitude, name: str = "amplitude", unit: str = "", *, allow_z
         If any entry is negative, NaN or infinite (or zero when ``allow_zero`` is False).
     """
     arr = np.asarray(amplitude, dtype=float)
+    tiny = np.finfo(float).tiny
+    if arr.size and allow_zero and arr.min() >= tiny and arr.max() < math.inf:
+        return arr  # the common case in two reductions: every entry a finite normal positive float
     u = f" ({unit})" if unit else ""
     if arr.size and not np.all(np.isfinite(arr)):
         bad = arr[~np.isfinite(arr)].ravel()[0]
@@ -35,7 +38,6 @@ def as_amplitudes(amplitude, name: str = "amplitude", unit: str = "", *, allow_z
         )
     if not allow_zero and arr.size and np.any(arr == 0):
         raise ValueError(f"`{name}` must be > 0{u}; got 0.")
-    tiny = np.finfo(float).tiny
     if arr.size and np.any((arr > 0) & (arr < tiny)):
         bad = arr[(arr > 0) & (arr < tiny)].ravel()[0]
         raise ValueError(

@@ -51,6 +51,12 @@ def pieces(u, x, table, part: str):
     return a, b
 
 
+def _dot(X, w):
+    """Row sums of ``X * w``: each amplitude's number depends on its own row only (a matrix
+    product's blocking could change the last bit with the number of amplitudes)."""
+    return (X * w).sum(axis=1)
+
+
 class SegmentBasis:
     """The differences over the ``theta``-segments of ``t, c, g, h, L`` for amplitudes ``A``.
 
@@ -62,33 +68,70 @@ class SegmentBasis:
         A = np.asarray(A, dtype=float)
         r = np.minimum(u[None, :] / A[:, None], 1.0)
         r[:, -1] = 1.0  # the last knot is the validity limit, >= every amplitude
-        t = np.arcsin(r)
-        c = np.sqrt((1.0 - r) * (1.0 + r))
-        g = 0.5 * (t - r * c)
-        h = c * (c * c / 3.0 - 1.0)
-        with np.errstate(divide="ignore"):
-            L = np.log(r / (1.0 + c))  # ln tan(t/2); -inf at u = 0, whose coefficient is 0
-        self.A = A
-        self.dt, self.dc = np.diff(t, axis=1), -np.diff(c, axis=1)  # dc = c_k - c_k+1
-        self.dg, self.dh = np.diff(g, axis=1), np.diff(h, axis=1)
-        dL = np.diff(L, axis=1)
-        dL[:, 0] = 0.0  # multiplied by a = 0 (the odd part's first segment)
-        self.dL = dL
+        self.A, self._r = A, r
+        self._c = np.sqrt((1.0 - r) * (1.0 + r))  # cos t
+        self._t = None
+        self._diffs = {}
+
+    def _diff(self, name):
+        """``X[:, k+1] - X[:, k]`` of ``X`` in t, c, g, h, L (computed on first use)."""
+        got = self._diffs.get(name)
+        if got is not None:
+            return got
+        r, c = self._r, self._c
+        if self._t is None and name in ("t", "g"):
+            self._t = np.arcsin(r)
+        if name == "t":
+            x = self._t
+        elif name == "c":
+            x = c
+        elif name == "g":
+            x = 0.5 * (self._t - r * c)
+        elif name == "h":
+            x = c * (c * c / 3.0 - 1.0)
+        else:
+            with np.errstate(divide="ignore"):
+                x = np.log(r / (1.0 + c))  # ln tan(t/2); -inf at u = 0, whose coefficient is 0
+        got = x[:, 1:] - x[:, :-1]
+        if name == "L":
+            got[:, 0] = 0.0  # multiplied by a = 0 (the odd part's first segment)
+        self._diffs[name] = got
+        return got
+
+    @property
+    def dt(self):
+        return self._diff("t")
+
+    @property
+    def dc(self):  # c_k - c_k+1
+        return -self._diff("c")
+
+    @property
+    def dg(self):
+        return self._diff("g")
+
+    @property
+    def dh(self):
+        return self._diff("h")
+
+    @property
+    def dL(self):
+        return self._diff("L")
 
     def first_harmonic_linear(self, a, b):
         """First harmonic of the odd part ``a + b u`` (output unit / length)."""
         A = self.A
-        return (4.0 / (math.pi * A)) * (self.dc @ a + A * (self.dg @ b))
+        return (4.0 / (math.pi * A)) * (_dot(self.dc, a) + A * _dot(self.dg, b))
 
     def first_harmonic_times_u(self, a, b):
         """First harmonic of ``u (a + b u)``, ``y`` times an even part (output unit / length)."""
         A = self.A
-        return (4.0 / math.pi) * (self.dg @ a + A * (self.dh @ b))
+        return (4.0 / math.pi) * (_dot(self.dg, a) + A * _dot(self.dh, b))
 
     def cycle_mean_linear(self, a, b):
         """Cycle mean of the even part ``a + b u`` (output unit)."""
-        return (2.0 / math.pi) * (self.dt @ a + self.A * (self.dc @ b))
+        return (2.0 / math.pi) * (_dot(self.dt, a) + self.A * _dot(self.dc, b))
 
     def cycle_mean_secant(self, a, b):
         """Cycle mean of ``(a + b u)/u``, the secant of an odd part (output unit / length)."""
-        return (2.0 / math.pi) * ((self.dL @ a) / self.A + self.dt @ b)
+        return (2.0 / math.pi) * (_dot(self.dL, a) / self.A + _dot(self.dt, b))

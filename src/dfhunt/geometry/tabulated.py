@@ -310,6 +310,22 @@ class TabulatedProfile:
         object.__setattr__(self, "_basis_cache", (key, basis))
         return basis
 
+    def _at_zero(self, what: str, W: float, l: float) -> float:
+        """``K_g*(0)`` (the central difference of ``F_g`` over +-1e-9 max_amplitude) or
+        ``K_a*(0) = K_a(0)`` for one ``(W, l)``, kept: every evaluation of a grid asks again."""
+        cache = self.__dict__.get("_at_zero_cache")
+        if cache is None:
+            cache = {}
+            object.__setattr__(self, "_at_zero_cache", cache)
+        key = (what, float(W), float(l))
+        if key not in cache:
+            if what == "K_g":
+                y0 = np.array([-1e-9, 1e-9]) * max(1.0, self.max_amplitude)
+                cache[key] = float(np.diff(self.gravitational_force(y0, W, l))[0] / np.diff(y0)[0])
+            else:
+                cache[key] = float(self.yaw_gravitational_stiffness(0.0, W, l))
+        return cache[key]
+
     def _df(self, kind: str, fn, amplitude, at_zero: float, exact):
         """The describing function on the in-table, non-zero amplitudes; NaN beyond the table.
 
@@ -320,7 +336,7 @@ class TabulatedProfile:
         out = np.full(Y.shape, np.nan)
         out[Y == 0] = at_zero
         live = (Y > 0) & (Y <= self.max_amplitude)
-        if not np.any(live):
+        if not live.any():
             return out
         Yl = Y[live]
         if self.quadrature == "exact":
@@ -364,8 +380,7 @@ class TabulatedProfile:
 
     def gravitational_stiffness_df(self, amplitude, W: float, l: float):
         """First-harmonic describing function ``K_g*(Y)`` of ``F_g`` (force/length), rigid track."""
-        y0 = np.array([-1e-9, 1e-9]) * max(1.0, self.max_amplitude)
-        k0 = float(np.diff(self.gravitational_force(y0, W, l))[0] / np.diff(y0)[0])
+        k0 = self._at_zero("K_g", W, l)
 
         def exact(B, P):  # F_g = W/(2l) (Delta_r + y Delta_r') + W/2 (tan dR - tan dL)
             k = B.first_harmonic_linear(*P["delta_r_odd"]) + B.first_harmonic_times_u(*P["slope_even"])
@@ -379,7 +394,7 @@ class TabulatedProfile:
 
     def yaw_gravitational_stiffness_df(self, amplitude, W: float, l: float):
         """Cycle mean ``K_a*(Y)`` of ``K_a(y)`` (force x length / rad)."""
-        k0 = float(self.yaw_gravitational_stiffness(0.0, W, l))
+        k0 = self._at_zero("K_a", W, l)
         key = "tan_sum_even" if self.gravity == "contact-angles" else "slope_even"
         return self._df("cycle_mean", lambda x: self.yaw_gravitational_stiffness(x, W, l), amplitude, k0,
                         lambda B, P: 0.5 * W * l * B.cycle_mean_linear(*P[key]))

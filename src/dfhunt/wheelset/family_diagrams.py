@@ -296,9 +296,10 @@ def bifurcation_family(params: WheelsetParameters, profile, *, conicity_df=DEFAU
     if fm.size:
         h = FOLD_SLOPE_REL_STEP * float(Y[-1] - Y[0])
 
-        def deriv(y, idx):
+        def deriv(y, idx):  # both sides of the central difference in one evaluation
             m = fm[idx]
-            return (speed_at(y + h, m)[0] - speed_at(y - h, m)[0]) / (2 * h)
+            v = speed_at(np.concatenate([y + h, y - h]), np.concatenate([m, m]))[0]
+            return (v[:m.size] - v[m.size:]) / (2 * h)
 
         lo, hi = Y[fk - 1], Y[fk + 1]
         lo = np.maximum(lo, h)
