@@ -16,8 +16,9 @@
 3. EN 15302 and harmonic equivalent conicity from the reference tables at 66 amplitudes: wall
    time and worst |error| against the published reference.
 4. Describing functions of a tabulated pair (S1002/UIC60 if the reference data are present, else
-   a cubic table): the 'midpoint' quadrature beside the default 'engine' one (breakpoint-exact
-   integration of the interpolated table) — wall time and largest relative difference.
+   a cubic table): the 'midpoint' quadrature beside the 'engine' one (breakpoint-exact
+   integration of the interpolated table; the default, the exact closed forms, is measured
+   against the engine in bench_throughput.py) — wall time and largest relative difference.
 
 The profiles (``profiles/``, ``en15302/``) are read from ``--data DIR`` (default: the package
 data shipped in ``src/dfhunt/data``); the EN 15302 reference Delta_r and conicity tables from
@@ -403,7 +404,7 @@ def bench_tabulated(data: Path):
         prof = TabulatedProfile(y, 2 * (0.1 * y + 1e-3 * y**3))
         label = "cubic table"
     Y = np.linspace(0.2, 9.8, 49)
-    engine_prof = prof
+    engine_prof = dataclasses.replace(prof, quadrature="engine")  # the default is now 'exact'
     prof = dataclasses.replace(prof, quadrature="midpoint")
     nodes = np.unique(np.abs(prof.y_grid))
     t_loc, a = best_time(lambda: prof.conicity_df(Y, "sidf"), REPEATS)
