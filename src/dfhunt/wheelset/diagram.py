@@ -376,6 +376,9 @@ def _refined_folds(Y, dV, speed_at):
 
         def deriv(y, idx):
             m = fm[idx]
+            if getattr(speed_at, "elementwise", False):  # both sides in one evaluation
+                v = speed_at(np.concatenate([y + h, y - h]), np.concatenate([m, m]))[0]
+                return (v[:m.size] - v[m.size:]) / (2 * h)
             return (speed_at(y + h, m)[0] - speed_at(y - h, m)[0]) / (2 * h)
 
         lo, hi = Y[fk - 1], Y[fk + 1]
@@ -413,6 +416,9 @@ def diagram_features(Y, V, W, valid, speed_at, *, reason=None, saturated: bool =
     valid : ndarray of bool, shape (F, n)
     speed_at : callable ``speed_at(y, members) -> (V, W)``
         The route at amplitudes ``y`` of members ``members`` (1-D arrays of equal length).
+        With an attribute ``elementwise = True`` (each entry depends on its own amplitude only,
+        as in the closed form) the fold refinement evaluates both sides of its central
+        difference in one call.
     reason : ndarray of str, shape (F, n), optional
         The rows' reasons, to tell a balance end from the validity limit.
     saturated : bool, default False

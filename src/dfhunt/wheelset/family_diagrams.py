@@ -271,6 +271,8 @@ def bifurcation_family(params, profile=None, *, conicity_df=None,
         p = flat_params.take(members) if params.is_family else params
         return closed_form_speed(p, profile, np.asarray(y, dtype=float), df, blocks)
 
+    speed_at.elementwise = True  # each entry its own amplitude's: the kernel may batch them
+
     f = diagram_features(Y, V, W, valid, speed_at)
     sp = f["speeds"]
     units = {"amplitude": L, "speed": f"{L}/{T}", "frequency": f"rad/{T}", "stable": "",
