@@ -16,11 +16,11 @@ import numpy as np
 __all__ = ["report_text", "diagram_text", "profile_validity_note"]
 
 
-def profile_validity_note(profile) -> str:
-    """A sentence stating the profile's validity interval (or that it has none)."""
+def profile_validity_note(profile, how: str = "use --max-amplitude") -> str:
+    """A sentence stating the profile's validity interval (or that it has none, and ``how`` to give one)."""
     if np.isinf(profile.max_amplitude):
         return (f"profile {profile.name}: no validity interval given; the caller is responsible for "
-                "the amplitudes (use --max-amplitude)")
+                f"the amplitudes ({how})")
     return f"profile {profile.name}: valid for |y| <= {profile.max_amplitude:g} {profile.length_unit}"
 
 
@@ -75,16 +75,17 @@ def _curve_lines(r) -> list[str]:
     return out
 
 
-def report_text(r, assumptions=()) -> str:
+def report_text(r, assumptions=(), how_to_limit: str = "use --max-amplitude") -> str:
     """What ``dfhunt report`` prints about a :class:`~dfhunt.studies.reproduction.ReportReproduction`.
 
     ``assumptions``: sentences printed after the heading (``assumes: ...``), e.g. the ``r0``
-    and ``l`` a wheel-rail pair implies.
+    and ``l`` a wheel-rail pair implies; ``how_to_limit``: how the caller gives a profile a
+    validity interval (the CLI's option by default).
     """
     p = r.params
     L, T = p.units.length, p.units.time
     lines = [f"dfhunt report — wheelset {p.name or 'custom'} ({p.units.name}: "
-             f"{L}, {p.units.force}, {p.units.mass}, {T}); {profile_validity_note(r.profile)}"]
+             f"{L}, {p.units.force}, {p.units.mass}, {T}); {profile_validity_note(r.profile, how_to_limit)}"]
     lines += [f"assumes: {s}" for s in assumptions]
     for blk in r.lateral_blocks:
         lines.append(f"flange contact: clearance {blk.clearance:g} {L}, stiffness {blk.stiffness:g} "

@@ -112,7 +112,8 @@ class ReportReproduction(Result):
         """The text ``dfhunt report`` prints (:func:`dfhunt.studies.formatting.report_text`)."""
         from .formatting import report_text
 
-        return report_text(self)
+        return report_text(self, how_to_limit="pass a profile with a validity interval, e.g. "
+                                              "get_profile(..., max_amplitude=...)")
 
     def plot(self, quantity: str = "V_cr", ax=None, **kwargs):
         """``quantity`` (one of :data:`REPORT_FIGURES`) against ``Y1`` on the fine grid, both
