@@ -356,6 +356,8 @@ def pair_source(wheel, rail, *, left_wheel=None, left_rail=None, setup=None, y=N
                     f"rigid contact, {which}")
     r0, l = setup_radius_and_gauge(setup, length_unit)
     mm = dict(zip(("r0", "l"), setup_radius_and_gauge(setup, "mm")))
+    # The hook of a pair's creep coefficients (Hertz/Kalker from the contact's curvatures): return
+    # source.with_creep_coefficients({"f_L": ..., "f_T": ...}, note) here; vehicle() applies them.
     return ProfileSource(names if text is None else text, "pair", prof, r0, l, setup, g,
                          assumptions=(said, f"r0 = {mm['r0']:g} mm (the wheel radius on the measuring "
                                       f"circle) and l = {mm['l']:g} mm (half the distance between the "
