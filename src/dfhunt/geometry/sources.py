@@ -39,7 +39,7 @@ from typing import Mapping
 __all__ = [
     "ProfileSource", "SourceNames", "PYTHON_NAMES", "profile_source", "pair_source", "get_profile",
     "setup_radius_and_gauge", "load_checked_profile", "load_json_file", "restrict_validity",
-    "is_pair_spec", "PAIR_Y_GRID_MM", "PAIR_KEYS", "PAIR_FLAG", "PAIR_FORM", "MAX_JSON_DEPTH",
+    "PAIR_Y_GRID_MM", "PAIR_KEYS", "PAIR_FLAG", "PAIR_FORM", "MAX_JSON_DEPTH",
     "SOURCE_KINDS",
 ]
 
@@ -398,11 +398,6 @@ def _pair_from_text(text: str, length_unit: str, unit: str, names: SourceNames) 
                 for k in ("rail", "left-rail") if k in spec})
     return pair_source(got["wheel"], got["rail"], left_wheel=got.get("left-wheel"),
                        left_rail=got.get("left-rail"), length_unit=length_unit, text=text)
-
-
-def is_pair_spec(text: str) -> bool:
-    """Whether :func:`profile_source` reads ``text`` as a wheel-rail pair ``wheel=W,rail=R,...``."""
-    return not text.startswith(("cone:", "poly:")) and "=" in text and not _is_file(text)
 
 
 # -- polynomials --------------------------------------------------------------------------
