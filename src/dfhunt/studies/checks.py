@@ -34,6 +34,7 @@ from ..wheelset.linear import (
     member_label,
     profile_linearisation,
 )
+from ..wheelset.model import HuntingModel
 
 __all__ = ["HOPF_LINEAR_RTOL", "linear_routes_check", "hopf_check", "LinearRoutesCheck", "HopfCheck"]
 
@@ -125,15 +126,18 @@ class HopfCheck(_Record):
                 f"members={self.members}, with_hopf_point={self.with_hopf_point})")
 
 
-def linear_routes_check(params, profile, lateral_blocks=()) -> LinearRoutesCheck:
+def linear_routes_check(params, profile=None, lateral_blocks=()) -> LinearRoutesCheck:
     """The profile-linearised critical speed by every linear route, refused unless they agree.
 
     Parameters
     ----------
-    params : WheelsetParameters
-        One wheelset or a family (with its ``k_track``).
+    params : HuntingModel or WheelsetParameters
+        One wheelset or a family (with its ``k_track``).  A
+        :class:`~dfhunt.wheelset.model.HuntingModel` is checked once: the result is kept on the
+        model (:meth:`~dfhunt.wheelset.model.HuntingModel.cached`), so the CLI's check before its
+        progress lines and the analysis's own are one computation.
     profile : profile protocol object
-        In the length unit of ``params``.
+        In the length unit of ``params`` (not with a model).
     lateral_blocks : sequence, default ()
         Linearised at zero amplitude (:func:`~dfhunt.wheelset.linear.profile_linearisation`).
 
@@ -159,6 +163,13 @@ def linear_routes_check(params, profile, lateral_blocks=()) -> LinearRoutesCheck
     >>> round(c["critical_speed"], 3), c["relative_spread"] < 1e-12
     (181.124, True)
     """
+    if isinstance(params, HuntingModel):
+        if profile is not None or tuple(lateral_blocks):
+            raise ValueError("linear_routes_check(): pass a HuntingModel alone (it holds the profile "
+                             "and the lateral blocks).")
+        m = params
+        return m.cached("linear_routes_check",
+                        lambda: linear_routes_check(m.params, m.profile, m.lateral_blocks))
     blocks = tuple(lateral_blocks)
     alpha, _, _ = profile_linearisation(params, profile, blocks)
     if not alpha > 0:
