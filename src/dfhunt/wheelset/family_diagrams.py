@@ -34,7 +34,7 @@ import numpy as np
 
 from .._validation import check_kwargs
 from ..results import TabularResult, describe_blocks, to_jsonable
-from .closed_form import closed_form_columns, critical_speed_curve
+from .closed_form import closed_form_speed, critical_speed_curve
 from .creep import LINEAR_CREEP
 from .diagram import BifurcationDiagram, DiagramSpeeds, diagram_features
 from .model import HuntingModel, as_hunting_model
@@ -267,10 +267,11 @@ def bifurcation_family(params, profile=None, *, conicity_df=None,
     W = np.where(valid, W, np.nan)
     flat_params = params.take(np.arange(F)) if params.is_family else params
 
-    def speed_at(y, members):
+    def speed_at(y, members):  # the lean evaluation: V and frequency only (the refinement's)
         p = flat_params.take(members) if params.is_family else params
-        cols = closed_form_columns(p, profile, np.asarray(y, dtype=float), df, blocks)
-        return cols["V_cr"], cols["frequency"]
+        return closed_form_speed(p, profile, np.asarray(y, dtype=float), df, blocks)
+
+    speed_at.elementwise = True  # each entry its own amplitude's: the kernel may batch them
 
     f = diagram_features(Y, V, W, valid, speed_at)
     sp = f["speeds"]
