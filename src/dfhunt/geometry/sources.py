@@ -40,7 +40,7 @@ from typing import Mapping
 __all__ = [
     "ProfileSource", "SourceNames", "PYTHON_NAMES", "profile_source", "pair_source", "get_profile",
     "setup_radius_and_gauge", "load_checked_profile", "load_json_file", "restrict_validity",
-    "is_pair_spec", "PAIR_Y_GRID_MM", "PAIR_KEYS", "PAIR_FLAG", "PAIR_FORM", "MAX_JSON_DEPTH",
+    "PAIR_Y_GRID_MM", "PAIR_KEYS", "PAIR_FLAG", "PAIR_FORM", "MAX_JSON_DEPTH",
     "SOURCE_KINDS",
 ]
 
@@ -357,6 +357,8 @@ def pair_source(wheel, rail, *, left_wheel=None, left_rail=None, setup=None, y=N
                     f"rigid contact, {which}")
     r0, l = setup_radius_and_gauge(setup, length_unit)
     mm = dict(zip(("r0", "l"), setup_radius_and_gauge(setup, "mm")))
+    # The hook of a pair's creep coefficients (Hertz/Kalker from the contact's curvatures): return
+    # source.with_creep_coefficients({"f_L": ..., "f_T": ...}, note) here; vehicle() applies them.
     return ProfileSource(names if text is None else text, "pair", prof, r0, l, setup, g,
                          assumptions=(said, f"r0 = {mm['r0']:g} mm (the wheel radius on the measuring "
                                       f"circle) and l = {mm['l']:g} mm (half the distance between the "
@@ -397,11 +399,6 @@ def _pair_from_text(text: str, length_unit: str, unit: str, names: SourceNames) 
                 for k in ("rail", "left-rail") if k in spec})
     return pair_source(got["wheel"], got["rail"], left_wheel=got.get("left-wheel"),
                        left_rail=got.get("left-rail"), length_unit=length_unit, text=text)
-
-
-def is_pair_spec(text: str) -> bool:
-    """Whether :func:`profile_source` reads ``text`` as a wheel-rail pair ``wheel=W,rail=R,...``."""
-    return not text.startswith(("cone:", "poly:")) and "=" in text and not _is_file(text)
 
 
 # -- polynomials --------------------------------------------------------------------------
