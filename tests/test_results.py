@@ -323,6 +323,12 @@ def _hertz():
     return hertz_contact([1.0, 2.0, -1.0], [3.0, 2.0, 1.0], 1e4)
 
 
+def _vehicle_linear():
+    from dfhunt.vehicle import get_vehicle, vehicle_linear_stability
+
+    return vehicle_linear_stability(get_vehicle("cooperrider-dytsi-roll-locked"), 0.1)
+
+
 def _report():
     from dfhunt.studies import reproduce_report
 
@@ -330,6 +336,7 @@ def _report():
 
 
 EXAMPLES = {
+    "VehicleLinearStability": _vehicle_linear,
     "ReportReproduction": _report,
     "ContactPatches": _patches,
     "PairCreepCoefficients": _pair_creep,
