@@ -46,8 +46,22 @@ INPUTS = {
     "WearParameters": "the wear of one synthetic wheel, input of the synthetic fleet",
 }
 #: Longest repr (lines, characters per line).
-MAX_REPR_LINES = 10
+MAX_REPR_LINES = 8
 MAX_REPR_WIDTH = 120
+#: Classes whose repr shows no number with a unit, each with the reason (every other public
+#: result, record and input must show at least one, e.g. ``amplitude=0.057 ft``).
+DIMENSIONLESS = {
+    "ConclusionTable": "a table of the report's conclusions: text and holds/fails flags",
+    "BalanceSolution": "the generic engine's loop has no units (units={})",
+    "DescribingFunctionCurve": "a describing function N(A) of a generic block: no units",
+    "NyquistLoci": "curves of a generic loop (counts only)",
+    "OrbitBranch": "a generic ODE's branch: parameter and state have no units",
+    "PeriodicOrbit": "a generic ODE's orbit: time has no unit",
+    "CreepModel": "a law and a friction coefficient (dimensionless)",
+    "FleetSettings": "names (rail, preset, conicity DF), a set-up and the preset's overrides",
+}
+#: A number followed by a unit (a base unit of the report, EN 15302, SI or the generic engine).
+NUMBER_WITH_UNIT = r"\d[)\]]? (ft|mm|m|s|lbf|slug|N|kg|rad|block input)\b"
 
 
 def public_packages() -> list[str]:
@@ -441,15 +455,53 @@ def test_to_pandas_without_pandas_says_how_to_get_it(name, monkeypatch):
     assert r.to_csv().startswith("# units:")  # everything else works without pandas
 
 
-@pytest.mark.parametrize("name", NAMES)
-def test_repr_is_short(name):
-    r = example(name)
+def _input_examples():
+    from dfhunt.geometry import ContactSetup, DeltaRTable, TabulatedProfile, get_profile_data
+    from dfhunt.studies import WearParameters, fleet_settings
+    from dfhunt.wheelset.creep import creep_model
+
+    params, profile = _base()
+    y = np.linspace(-0.185, 0.185, 201)           # a 201-point table: its repr is still short
+    return {
+        "WheelsetParameters": lambda: params,
+        "PolynomialProfile": lambda: profile,
+        "ProfileData": lambda: get_profile_data("s1002"),
+        "TabulatedProfile": lambda: TabulatedProfile(y, profile.delta_r(y), name="garg tab",
+                                                     length_unit="ft"),
+        "DeltaRTable": lambda: DeltaRTable.cone(0.1, 5),
+        "ContactSetup": ContactSetup,
+        "CreepModel": lambda: creep_model("she:0.3"),
+        "FleetSettings": lambda: fleet_settings("uic60"),
+        "WearParameters": lambda: WearParameters(hollow_depth=1.0, hollow_width=30.0),
+    }
+
+
+def every_public_example(name):
+    return _input_examples()[name]() if name in INPUTS else example(name)
+
+
+def test_every_input_has_an_example():
+    assert set(_input_examples()) == set(INPUTS)
+
+
+@pytest.mark.parametrize("name", NAMES + sorted(INPUTS))
+def test_repr_is_short_and_shows_numbers_with_units(name):
+    import re
+
+    r = every_public_example(name)
     text = repr(r)
     lines = text.splitlines()
     assert 1 <= len(lines) <= MAX_REPR_LINES, text
     assert max(len(line) for line in lines) <= MAX_REPR_WIDTH, text
     assert "array(" not in text and "\n       " not in text, text  # no numpy array dump
     assert type(r).__name__ in lines[0]
+    assert not re.fullmatch(r"\w+\(\)", text) and re.search(r"\d", text), text   # never empty
+    if name not in DIMENSIONLESS:
+        assert re.search(NUMBER_WITH_UNIT, text), text
+
+
+def test_dimensionless_classes_are_public_and_unitless():
+    assert set(DIMENSIONLESS) <= set(RESULTS) | set(INPUTS)
 
 
 @pytest.mark.parametrize("name", NAMES)

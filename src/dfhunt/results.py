@@ -264,6 +264,10 @@ class Result:
     no_plot_reason: ClassVar[str | None] = None
     #: What ``repr`` calls a row of the table.
     _row_noun: ClassVar[str] = "rows"
+    #: Columns whose range ``repr`` shows (empty: the first numeric column with a unit).
+    _repr_span_columns: ClassVar[tuple[str, ...]] = ()
+    #: Units of the fields ``repr`` shows when the result has no ``units`` field (fixed units).
+    _field_units: ClassVar[Mapping[str, str]] = {}
 
     def columns(self) -> dict[str, np.ndarray]:
         """The result as a table: column name -> 1-D array, all of one length."""
@@ -362,9 +366,42 @@ class Result:
         """Extra lines of ``repr`` (a collection shows its first records)."""
         return []
 
+    def _repr_units(self) -> Mapping[str, str]:
+        """Unit of every field ``repr`` shows (``units`` field, else :attr:`_field_units`)."""
+        return getattr(self, "units", None) or getattr(type(self), "_field_units", {})
+
     def _repr_items(self) -> list[str]:
-        units = getattr(self, "units", None) or {}
-        return [f"{k}={_format_value(v, units.get(k, ''))}" for k, v in self._repr_fields()]
+        units = self._repr_units()
+        items = [f"{k}={_format_value(v, units.get(k, ''))}" for k, v in self._repr_fields()]
+        return items + self._repr_spans(units)
+
+    def _repr_spans(self, units) -> list[str]:
+        """``'<column> min..max unit'`` of the table's key columns (:attr:`_repr_span_columns`;
+        default: the first numeric column with a unit), over its valid rows when it has a
+        ``valid`` column (then also ``valid=k/n``)."""
+        table = self._repr_table()
+        if table is None or not table[0]:
+            return []
+        cols = self.columns()
+        names = self._repr_span_columns or tuple(
+            k for k, v in cols.items()
+            if np.asarray(v).dtype.kind in "iuf" and units.get(k, "") not in ("", "1"))[:1]
+        out = []
+        keep = np.ones(table[0], dtype=bool)
+        if "valid" in cols and np.asarray(cols["valid"]).dtype.kind == "b":
+            keep = np.asarray(cols["valid"], dtype=bool)
+            out.append(f"valid={int(keep.sum())}/{keep.size}")
+        for k in names:
+            v = np.asarray(cols.get(k, ()))
+            if v.dtype.kind not in "iuf" or v.shape != keep.shape:
+                continue
+            v = v[keep & np.isfinite(v)]
+            if v.size:
+                u = units.get(k, "")
+                u = f" {u}" if u and u != "1" else ""
+                out.append(f"{k} {v.min():.6g}..{v.max():.6g}{u}" if v.min() != v.max()
+                           else f"{k} {v.min():.6g}{u}")
+        return out
 
     def __repr__(self) -> str:
         items = self._repr_items()
@@ -394,6 +431,13 @@ class RecordResult(Result):
 
     def _repr_table(self):
         return None
+
+    def _repr_fields(self) -> list[tuple[str, Any]]:
+        """Every field of the record except ``units``, private ones and nested results
+        (a record *is* its numbers: they are all shown)."""
+        return [(f.name, getattr(self, f.name)) for f in dataclasses.fields(self)
+                if f.repr and f.name != "units" and not f.name.startswith("_")
+                and not isinstance(getattr(self, f.name), Result)]
 
 
 class TabularResult(Result):
@@ -511,7 +555,7 @@ def _format_value(value, unit: str = "") -> str:
     if isinstance(value, (int, np.integer)):
         return f"{int(value)}{u}"
     if isinstance(value, (float, np.floating)):
-        return f"{float(value):.6g}{u}"
+        return f"{float(value):.6g}{u if math.isfinite(value) else ''}"
     if isinstance(value, (complex, np.complexfloating)):
         return f"{complex(value):.4g}{u}"
     if isinstance(value, str):
@@ -529,7 +573,8 @@ def _format_value(value, unit: str = "") -> str:
             return f"<{len(value)} {'/'.join(kinds)}>"
         if len(value) <= _REPR_ARRAY_ITEMS and all(
                 v is None or isinstance(v, (bool, int, float, str, np.generic)) for v in value):
-            return "(" + ", ".join(_format_value(v) for v in value) + ("," if len(value) == 1 else "") + ")"
+            return ("(" + ", ".join(_format_value(v) for v in value)
+                    + ("," if len(value) == 1 else "") + ")" + u)
         return f"<{len(value)} items>"
     if isinstance(value, Mapping):
         keys = list(value)
@@ -537,6 +582,28 @@ def _format_value(value, unit: str = "") -> str:
         return "{" + ", ".join(map(str, keys[:_REPR_ARRAY_ITEMS])) + more + "}"
     name = getattr(value, "name", None)
     return repr(name) if isinstance(name, str) and name else f"<{type(value).__name__}>"
+
+
+def input_repr(obj) -> str:
+    """Short ``repr`` of an input dataclass (parameter set, profile, settings): its scalar
+    fields with units (``obj._repr_units()`` or ``obj._field_units``), long numeric arrays
+    by their size and range; at most :data:`REPR_MAX_LINES` lines.  Assign it as the
+    class's ``__repr__``."""
+    hook = getattr(obj, "_repr_units", None)
+    units = hook() if callable(hook) else getattr(type(obj), "_field_units", {})
+    items = []
+    for f in dataclasses.fields(obj):
+        if not f.repr or f.name.startswith("_"):
+            continue
+        v, u = getattr(obj, f.name), units.get(f.name, "")
+        arr = v if isinstance(v, np.ndarray) else None
+        if arr is not None and arr.ndim == 1 and arr.size > _REPR_ARRAY_ITEMS and arr.dtype.kind in "iuf":
+            fin = arr[np.isfinite(arr)]
+            span = f" {fin.min():.6g}..{fin.max():.6g}{' ' + u if u and u != '1' else ''}" if fin.size else ""
+            items.append(f"{f.name}: {arr.size} points{span}")
+        else:
+            items.append(f"{f.name}={_format_value(v, u)}")
+    return _summary_repr(type(obj).__name__, "", None, "", items, [])
 
 
 def _wrap(items: list[str], width: int, indent: str) -> list[str]:

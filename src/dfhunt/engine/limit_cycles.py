@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, field
-from typing import Mapping
+from typing import ClassVar, Mapping
 
 import numpy as np
 
@@ -119,6 +119,9 @@ class LimitCycle(RecordResult):
     loeb: float
     gain: complex
     plant_response: complex
+
+    _field_units: ClassVar[Mapping[str, str]] = {"amplitude": "block input",
+                                                  "frequency": "rad/time", "residual": "1"}
 
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..results import input_repr
 from .._validation import check_finite, check_positive
 from .profiles import MEASURING_DISTANCE_MM, ProfileData
 
@@ -71,6 +72,12 @@ class ContactSetup:
         With ``roll``: whether ``y`` is the lateral displacement of the axle
         centre or of the wheelset at rail level (:data:`LATERAL_REFERENCES`).
     """
+
+    __repr__ = input_repr
+    _field_units = {"gauge": "mm", "gauge_depth": "mm", "flange_back_spacing": "mm",
+                     "measuring_distance": "mm", "radius_right": "mm", "radius_left": "mm",
+                     "rail_inclination": "rad", "knife_edge_position": "mm", "resolution": "mm",
+                     "jump_threshold": "mm"}
 
     gauge: float = 1435.16
     gauge_depth: float = 14.0

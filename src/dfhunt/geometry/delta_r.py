@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..results import input_repr
 from .._validation import check_positive
 from ..units import length_factor
 
@@ -49,6 +50,10 @@ class DeltaRTable:
     >>> float(t(2.5)), t.y_range
     (1.0, (-8.0, 8.0))
     """
+
+    __repr__ = input_repr
+    def _repr_units(self):
+        return {"y": self.length_unit, "delta_r": self.length_unit}
 
     y: np.ndarray
     delta_r: np.ndarray

@@ -293,6 +293,8 @@ class SplineFit(Result):
     name : str
     """
 
+    _field_units: ClassVar[dict] = {"domain": "mm", "rms": "mm", "max_abs": "mm"}
+
     spline: object = field(repr=False)
     lam: float | None
     domain: tuple

@@ -88,6 +88,8 @@ class FrameCheck(RecordResult):
     """
 
     no_plot_reason = "a frame check is a few findings about one profile; plot the profile itself"
+    _field_units = {"extent": "mm", "flange_y": "mm", "flange_height": "mm", "origin_z": "mm",
+                     "top_y": "mm"}
 
     kind: str
     name: str

@@ -43,6 +43,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..results import input_repr
 from .._validation import check_finite
 from ..units import length_factor
 
@@ -97,6 +98,9 @@ class ProfileData:
     >>> round(float(p.height(5.0)), 12)
     -0.25
     """
+
+    __repr__ = input_repr
+    _field_units = {"y": "mm", "z": "mm"}
 
     y: np.ndarray
     z: np.ndarray

@@ -60,6 +60,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..results import input_repr
 from .._validation import as_amplitudes
 from ..units import LENGTH_UNITS, length_factor
 from .delta_r import DeltaRTable
@@ -154,6 +155,10 @@ class TabulatedProfile:
     >>> q.length_unit, round(q.max_amplitude, 6)
     ('ft', 0.026247)
     """
+
+    __repr__ = input_repr
+    def _repr_units(self):
+        return {"y_grid": self.length_unit, "delta_r_grid": self.length_unit}
 
     y_grid: np.ndarray
     delta_r_grid: np.ndarray

@@ -115,6 +115,12 @@ class ExactSpeeds(RecordResult):
         "a record of speeds; plot its branch (result.branch.plot()) or the assessment it belongs "
         "to (assess(..., exact=True).plot())")
 
+    def _repr_units(self):
+        u = getattr(self.branch, "units", None) or {}
+        speed, amplitude = u.get("speed", ""), u.get("amplitude", "")
+        return {"hopf_speed": speed, "fold_speed": speed, "lowest_speed": speed,
+                "fold_amplitude": amplitude, "lowest_speed_amplitude": amplitude}
+
     def columns(self) -> dict:
         """One row: the scalar fields (the speeds, their amplitudes and where they are)."""
         out = super().columns()

@@ -35,6 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..results import input_repr
 from .._validation import check_choice
 
 __all__ = ["FleetSettings", "fleet_settings", "assess_profile", "blank_row", "failed_row", "COLUMNS",
@@ -73,6 +74,8 @@ class FleetSettings:
     setup : ContactSetup
         Contact set-up (mm).
     """
+
+    __repr__ = input_repr
 
     rail: str
     params: object

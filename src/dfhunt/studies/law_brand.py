@@ -174,6 +174,12 @@ class FlangeCase(RecordResult):
         """The study's preset, this case's cubic and, with ``flange``, the flange (one line)."""
         return self.diagram.setting
 
+    def _repr_units(self):
+        u = self.diagram.units
+        speed, amplitude = u.get("speed", ""), u.get("amplitude", "")
+        return {"a3": f"{amplitude}^-2", "contact_speed": speed, "climb_speed": speed,
+                "contact_amplitude": amplitude, "climb_amplitude": amplitude}
+
     def plot(self, ax=None, **kwargs):
         """The case's bifurcation diagram; see :func:`dfhunt.plotting.bifurcation.bifurcation_plot`."""
         return self.diagram.plot(ax=ax, **kwargs)

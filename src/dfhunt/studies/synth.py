@@ -42,6 +42,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..results import input_repr
 from .._validation import check_finite
 
 __all__ = [
@@ -87,6 +88,10 @@ class WearParameters:
     flange_thinning : float
         Reduction ``t`` of the flange thickness (mm), ``0 <= t < MAX_FLANGE_THINNING``.
     """
+
+    __repr__ = input_repr
+    _field_units = {"hollow_depth": "mm", "hollow_centre": "mm", "hollow_width": "mm",
+                     "flange_thinning": "mm"}
 
     hollow_depth: float = 0.0
     hollow_centre: float = 0.0

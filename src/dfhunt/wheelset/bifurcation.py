@@ -70,12 +70,20 @@ class Fold(RecordResult):
         Cycle frequency there (rad/time).
     kind : str
         ``'maximum'`` (cycles exist only below this speed nearby) or ``'minimum'``.
+    units : Mapping[str, str]
+        Units of ``amplitude``, ``speed`` and ``frequency`` (the preset's).
     """
 
     amplitude: float
     speed: float
     frequency: float
     kind: str
+    units: Mapping[str, str] = field(default_factory=dict, repr=False, compare=False)
+
+
+def fold_units(length: str, time: str) -> dict[str, str]:
+    """Units of a :class:`Fold`'s fields for a preset in ``length`` and ``time``."""
+    return {"amplitude": length, "speed": f"{length}/{time}", "frequency": f"rad/{time}"}
 
 
 @dataclass(frozen=True, repr=False)
@@ -347,7 +355,8 @@ def bifurcation_diagram(params: WheelsetParameters, profile, *, conicity_df=DEFA
         yf = bracketed_roots(deriv, lo, hi, deriv(lo), deriv(hi), xtol_rel=DIAGRAM_FOLD_XTOL_REL)
         vf, wf = route(problem, yf)[:2]
         for y, v, w, k in zip(yf, vf, wf, fidx):
-            folds.append(Fold(float(y), float(v), float(w), "maximum" if dV[k - 1] > 0 else "minimum"))
+            folds.append(Fold(float(y), float(v), float(w), "maximum" if dV[k - 1] > 0 else "minimum",
+                              units=fold_units(L, T)))
 
     # branches: maximal runs of valid rows with one stability
     starts = valid & np.concatenate([[True], ~valid[:-1] | (stable[1:] != stable[:-1])])

@@ -315,6 +315,7 @@ class CriticalSpeedCurve(TabularResult):
     profile: PolynomialProfile = field(default=None, repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
 
+    _repr_span_columns: ClassVar[tuple[str, ...]] = ("Y1", "V_cr")
     _columns: ClassVar[tuple[str, ...]] = (
         "Y1", "omega_psi_e", "omega_T", "omega_L", "omega_Y", "omega_g", "omega_k",
         "frequency", "alpha_e", "beta_e", "K_a", "K_g", "K_f", "V_cr", "psi", "xi_T", "F_cT",

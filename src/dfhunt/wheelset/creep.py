@@ -69,6 +69,7 @@ from typing import Callable
 
 import numpy as np
 
+from ..results import input_repr
 from .._validation import check_positive
 from ..engine.block import Block
 from ..engine.registry import discover_entry_points
@@ -453,6 +454,9 @@ class CreepModel:
     mu_defaulted : bool
         True when ``mu`` was not given and :data:`DEFAULT_FRICTION_COEFFICIENT` was used.
     """
+
+    __repr__ = input_repr
+    _field_units = {"mu": "1"}
 
     law: CreepLaw
     mu: float = math.nan

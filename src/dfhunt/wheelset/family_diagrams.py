@@ -42,6 +42,7 @@ from .bifurcation import (
     FOLD_SLOPE_REL_STEP,
     BifurcationDiagram,
     Fold,
+    fold_units,
 )
 from .closed_form import closed_form_columns, critical_speed_curve
 from .creep import creep_model
@@ -311,7 +312,8 @@ def bifurcation_family(params: WheelsetParameters, profile, *, conicity_df=DEFAU
     maxima = dV[fm, fk - 1] > 0
     folds = [[] for _ in range(F)]
     for m, y, v, w, mx in zip(fm, yf, vf, wf, maxima):  # bookkeeping over the (few) folds found
-        folds[m].append(Fold(float(y), float(v), float(w), "maximum" if mx else "minimum"))
+        folds[m].append(Fold(float(y), float(v), float(w), "maximum" if mx else "minimum",
+                             units=fold_units(L, T)))
 
     starts = valid & np.concatenate([np.ones((F, 1), dtype=bool),
                                      ~valid[:, :-1] | (stable[:, 1:] != stable[:, :-1])], axis=1)

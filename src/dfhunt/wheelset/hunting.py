@@ -105,6 +105,8 @@ class HuntingCycle(RecordResult):
         with ``K`` the lateral stiffness describing functions.
     yaw_phase : float
         Phase of ``psi`` relative to ``y`` (rad, in ``(-pi, pi]``; > 0: yaw leads).
+    units : Mapping[str, str]
+        Unit of every field (the preset's length and time).
     """
 
     amplitude: float
@@ -117,6 +119,7 @@ class HuntingCycle(RecordResult):
     wavelength: float
     yaw_amplitude: float = math.nan
     yaw_phase: float = math.nan
+    units: Mapping[str, str] = field(default_factory=dict, repr=False, compare=False)
 
 
 @dataclass(frozen=True, repr=False)
@@ -375,17 +378,17 @@ def hunting_limit_cycles(params: WheelsetParameters, profile, speed: float, *,
     wc = np.array([c["frequency"] for c in found])
     alpha = problem.conicity(Yc)
     ratio = problem.yaw_ratio(Yc, wc, V)
+    units = {"amplitude": L, "frequency": f"rad/{T}", "stable": "", "speed": f"{L}/{T}",
+             "residual": "1", "effective_conicity": "1", "wavelength": L, "yaw_amplitude": "rad",
+             "yaw_phase": "rad"}
     cycles = tuple(
         HuntingCycle(amplitude=c["amplitude"], frequency=c["frequency"], stable=c["stable"],
                      speed=V, method=method, residual=c["residual"],
                      effective_conicity=float(a), wavelength=2.0 * math.pi * V / c["frequency"],
                      yaw_amplitude=c.get("yaw_amplitude", float(abs(q) * c["amplitude"])),
-                     yaw_phase=c.get("yaw_phase", float(np.angle(q))))
+                     yaw_phase=c.get("yaw_phase", float(np.angle(q))), units=units)
         for c, a, q in zip(found, alpha, ratio)
     )
-    units = {"amplitude": L, "frequency": f"rad/{T}", "stable": "", "speed": f"{L}/{T}",
-             "residual": "1", "effective_conicity": "1", "wavelength": L, "yaw_amplitude": "rad",
-             "yaw_phase": "rad"}
     said = cycles_verdict(p, profile, V, [c.amplitude for c in cycles], [c.stable for c in cycles],
                           lateral_blocks=problem.lateral_blocks, limit=float(Y[-1]))
     caveat = saturation_caveat(creep, [c.amplitude for c in cycles], [c.stable for c in cycles],

@@ -36,6 +36,7 @@ from typing import ClassVar, Iterator, Mapping
 
 import numpy as np
 
+from ..results import input_repr
 from .._validation import check_choice, check_positive
 from ..units import SI, US_CUSTOMARY, UnitSystem, get_unit_system
 from .scales import DERIVED_SCALES, SCALE_LIMITS, check_scales, feasible_range
@@ -100,6 +101,10 @@ class WheelsetParameters:
     >>> p.grid(k_y=[2e3, 2e4], k_psi=[5e4, 1e5, 5e5]).shape
     (2, 3)
     """
+
+    __repr__ = input_repr
+    def _repr_units(self):
+        return {name: self.unit_of(name) for name in self.DIMENSIONS}
 
     m: float
     C: float

@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.polynomial import polynomial as P
 
+from ..results import input_repr
 from .._validation import check_choice, check_finite, check_positive
 from ..units import LENGTH_UNITS, length_factor
 from . import report_df
@@ -75,6 +76,10 @@ class PolynomialProfile:
     >>> p.degree, p.max_amplitude
     (18, 0.185)
     """
+
+    __repr__ = input_repr
+    def _repr_units(self):
+        return {"validity": self.length_unit}
 
     coefficients: tuple
     validity: tuple = (-math.inf, math.inf)

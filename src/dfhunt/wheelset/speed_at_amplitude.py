@@ -213,12 +213,10 @@ class CriticalSpeedAtAmplitude(TabularResult):
 
         return speed_at_amplitude_plot(self, ax=ax, **kwargs)
 
+    _repr_span_columns: ClassVar[tuple[str, ...]] = ("amplitude", "speed")
+
     def _repr_items(self):
-        v = np.asarray(self.speed)[np.asarray(self.valid, dtype=bool)]
-        span = [f"speed {v.min():.6g}..{v.max():.6g} {self.units.get('speed', '')}".rstrip()] \
-            if v.size else []
-        return super()._repr_items() + [f"shape={np.shape(self.amplitude)}",
-                                        f"valid={v.size}/{np.size(self.amplitude)}"] + span
+        return super()._repr_items() + [f"shape={np.shape(self.amplitude)}"]
 
 
 def critical_speed_at_amplitude(params: WheelsetParameters, profile, amplitudes, *,

@@ -395,6 +395,11 @@ class Simulation(TabularResult):
 
     _columns: ClassVar[tuple[str, ...]] = ("t", "y", "y_dot", "psi", "psi_dot")
 
+    def _repr_units(self):
+        L, T = self.units.get("y", ""), self.units.get("t", "")
+        return {**self.units, "speed": self.units.get("y_dot", ""), "event_time": T,
+                "max_amplitude": L}
+
     def _metadata(self):
         from ..results import to_jsonable
 
