@@ -456,7 +456,6 @@ class CreepModel:
     """
 
     __repr__ = input_repr
-    _field_units = {"mu": "1"}
 
     law: CreepLaw
     mu: float = math.nan
