@@ -213,7 +213,7 @@ class CriticalSpeedAtAmplitude(TabularResult):
 
         return speed_at_amplitude_plot(self, ax=ax, **kwargs)
 
-    _repr_span_columns: ClassVar[tuple[str, ...]] = ("amplitude", "speed")
+    _repr_span_columns: ClassVar[tuple[str, ...]] = ("speed",)
 
     def _repr_items(self):
         return super()._repr_items() + [f"shape={np.shape(self.amplitude)}"]
