@@ -9,6 +9,8 @@ import math
 
 import numpy as np
 
+from ._names import did_you_mean, match_name
+
 __all__ = ["as_amplitudes", "check_positive", "check_finite", "check_kwargs", "check_choice", "check_int"]
 
 
@@ -124,7 +126,11 @@ def check_choice(name, registry, what: str, *, hint: str = ""):
     """
     if isinstance(name, str) and name in registry:
         return registry[name]
-    text = f"unknown {what} {name!r}; available: {', '.join(registry)}"
+    key = match_name(name, registry)  # a name that differs only in case, when unambiguous
+    if key is not None:
+        return registry[key]
+    near = did_you_mean(name, registry)
+    text = f"unknown {what} {name!r}{near}; available: {', '.join(map(str, registry))}"
     raise ValueError(text + (f" {hint}" if hint else ""))
 
 

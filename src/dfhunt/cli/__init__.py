@@ -34,6 +34,8 @@ import os
 import re
 import sys
 
+from .._names import did_you_mean, match_name
+
 __all__ = ["main", "CLIError", "COMMAND_MODULES", "build_parser", "USER_ERRORS", "REPORT_BUGS_TO"]
 
 #: Sub-command modules of :mod:`dfhunt.cli`, in the order ``--help`` lists them.
@@ -89,6 +91,19 @@ class _OneLineParser(argparse.ArgumentParser):
 
     def error(self, message):  # noqa: D401 - argparse API
         raise CLIError(_usage_error(self.prog, message))
+
+    # choices (sub-commands, methods, DFs...): any case when unambiguous; a near miss is named
+    def _get_value(self, action, arg_string):
+        value = super()._get_value(action, arg_string)
+        if action.choices is not None and isinstance(value, str) and value not in action.choices:
+            value = match_name(value, list(action.choices)) or value
+        return value
+
+    def _check_value(self, action, value):
+        if action.choices is not None and value not in action.choices:
+            raise argparse.ArgumentError(
+                action, f"invalid choice: {value!r}{did_you_mean(value, list(action.choices))} "
+                        f"(choose from {', '.join(map(repr, action.choices))})")
 
     def parse_known_args(self, args=None, namespace=None):
         # record the deepest parser, so that unrecognized arguments (which argparse reports at

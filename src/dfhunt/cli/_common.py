@@ -51,11 +51,25 @@ DEFAULT_PRESET = "garg-base"
 
 def add_model_options(parser) -> None:
     """``--preset P`` and repeatable ``--set NAME=VALUE``."""
-    parser.add_argument("--preset", default=DEFAULT_PRESET,
+    parser.add_argument("--preset", default=DEFAULT_PRESET, type=preset_name,
                         help=f"parameter preset ({', '.join(PRESETS)}; default {DEFAULT_PRESET})")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="override a parameter in the preset's units, e.g. --set k_y=2e4 or "
                              "--set k_track=inf (repeatable)")
+
+
+def preset_name(text: str) -> str:
+    """``--preset``'s value checked at parse time, before any numerics: a name of
+    :data:`PRESETS` (any case), else a usage error with the nearest name."""
+    import argparse
+
+    from .._names import did_you_mean, match_name
+
+    name = match_name(text, PRESETS)
+    if name is None:
+        raise argparse.ArgumentTypeError(
+            f"unknown preset {text!r}{did_you_mean(text, PRESETS)}; available: {', '.join(PRESETS)}")
+    return name
 
 
 def overrides_from_args(args) -> dict:

@@ -42,6 +42,7 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
+from .._names import did_you_mean, match_name
 from .frame import check_frame
 from .profiles import PROFILE_KINDS, ProfileData, read_profile
 
@@ -233,6 +234,7 @@ def load_profile(source, *, kind: str | None = None, unit: str = "mm",
             p = ProfileData(p.y, p.z, p.kind, p.name, p.source, p.notes + (
                 f"{text!r} is an existing file: read it, not the built-in profile of that name",))
         return p
+    text = match_name(text, PROFILE_DATA) or text  # a built-in name in other case (S1002)
     if text in PROFILE_DATA:
         entry = PROFILE_DATA[text]
         if kind is not None and entry.kind != kind:
@@ -244,6 +246,8 @@ def load_profile(source, *, kind: str | None = None, unit: str = "mm",
     hint = (f"built-in {kind + ' ' if kind else ''}profiles: "
             f"{', '.join(available_profile_data(kind))}")
     if looks_like_name:
-        raise ValueError(f"profile {text!r} not found: no such file, and not a built-in name ({hint}).")
+        near = did_you_mean(text, available_profile_data(kind))
+        raise ValueError(f"profile {text!r} not found: no such file, and not a built-in name"
+                         f"{near} ({hint}).")
     raise ValueError(f"profile file {text!r} not found ({hint}).")
 
