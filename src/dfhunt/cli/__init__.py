@@ -35,6 +35,7 @@ import re
 import sys
 
 from .._names import did_you_mean, match_name
+from ._wording import cli_wording, parser_options
 
 __all__ = ["main", "CLIError", "COMMAND_MODULES", "build_parser", "USER_ERRORS", "REPORT_BUGS_TO"]
 
@@ -244,6 +245,7 @@ def _ignore_late_interrupts() -> None:
 def _main(argv=None) -> int:
     """:func:`main` without the end-of-run SIGINT guard."""
     caught: list = []  # warnings recorded while the command ran
+    parser = None
     try:
         try:
             parser = build_parser()
@@ -255,8 +257,10 @@ def _main(argv=None) -> int:
             os.dup2(devnull, sys.stdout.fileno())
             return EXIT_BROKEN_PIPE
         except USER_ERRORS as exc:
-            _report_error(exc, f"error: {_one_line(exc) or type(exc).__name__}{_numerical_cause(caught)}",
-                          caught)
+            text = _one_line(exc) or type(exc).__name__
+            if parser is not None:  # Python argument names -> the options that set them
+                text = cli_wording(text, parser_options(parser))
+            _report_error(exc, f"error: {text}{_numerical_cause(caught)}", caught)
             return EXIT_USER_ERROR
         except Exception as exc:  # a bug in dfhunt: say so, do not dress it up as the user's error
             message = _one_line(exc)
