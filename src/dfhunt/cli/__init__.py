@@ -34,7 +34,6 @@ import os
 import re
 import sys
 
-from .._names import did_you_mean, match_name
 from ._wording import cli_wording, parser_options
 
 __all__ = ["main", "CLIError", "COMMAND_MODULES", "build_parser", "USER_ERRORS", "REPORT_BUGS_TO"]
@@ -95,12 +94,16 @@ class _OneLineParser(argparse.ArgumentParser):
 
     # choices (sub-commands, methods, DFs...): any case when unambiguous; a near miss is named
     def _get_value(self, action, arg_string):
+        from .._names import match_name  # light (no numpy), but outside dfhunt.cli
+
         value = super()._get_value(action, arg_string)
         if action.choices is not None and isinstance(value, str) and value not in action.choices:
             value = match_name(value, list(action.choices)) or value
         return value
 
     def _check_value(self, action, value):
+        from .._names import did_you_mean
+
         if action.choices is not None and value not in action.choices:
             raise argparse.ArgumentError(
                 action, f"invalid choice: {value!r}{did_you_mean(value, list(action.choices))} "
