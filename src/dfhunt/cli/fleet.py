@@ -196,6 +196,8 @@ class ProgressBar:
         if p.retried:
             notes.append(f"{p.retried} failed retried, {p.recovered} now ok")
         resumed = f" ({'; '.join(notes)})" if notes else ""
+        if p.resumed and p.done == p.total and p.done == p.resumed:  # no rate of nothing
+            return f"{p.done}/{p.total} done{resumed}, {p.failed} failed, none computed by this run"
         return (f"{p.done}/{p.total} done{resumed}, {p.failed} failed, {r}, "
                 f"ETA {_clock(p.eta)}")
 

@@ -184,6 +184,19 @@ def failed_row(path, exc: BaseException) -> dict:
     return row
 
 
+def no_hopf_note(reason: str, profile, conicity_df: str, conicity_3mm) -> str:
+    """Why a row has no Hopf point, naming the conicity that decides it: the Hopf point is
+    the centred effective conicity (the DF at Y = 0, ``Delta_r'(0)/2``), not the EN 15302
+    equivalent conicity at 3 mm beside it in the row."""
+    centred = float(profile.conicity_df(np.zeros(1), conicity_df)[0])
+    text = (f"no Hopf point: {reason or 'the zero-amplitude row is invalid'} (the centred "
+            f"effective conicity, Delta_r'(0)/2 = {centred:.3g}, decides the Hopf point")
+    if conicity_3mm is not None and math.isfinite(conicity_3mm):
+        text += (f"; conicity_3mm {conicity_3mm:.3f} is EN 15302's at 3 mm amplitude, where "
+                 "Delta_r differs from its slope at the centre")
+    return text + ")"
+
+
 def assess_profile(path, rail, settings: FleetSettings) -> dict:
     """One row of the fleet: the assessment of the wheel profile at ``path`` (module docstring).
 
@@ -227,7 +240,7 @@ def assess_profile(path, rail, settings: FleetSettings) -> dict:
             row[key] = r[key]
         if not math.isfinite(r["hopf_speed"]):
             d = a.diagrams[settings.conicity_df]
-            notes.append(f"no Hopf point: {d.reason[0] or 'the zero-amplitude row is invalid'}")
+            notes.append(no_hopf_note(d.reason[0], profile, settings.conicity_df, conicity))
         if not math.isfinite(r["lowest_speed"]):
             notes.append("no limit cycle inside the validity interval")
         row["reason"] = "; ".join(notes)

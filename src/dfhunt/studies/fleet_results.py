@@ -182,7 +182,8 @@ class FleetResult(TabularResult):
                                                   ("min", "p05", "median", "p95", "max"))
                          + f"  (n = {d['count']})")
         if s["worst"]:
-            lines.append(f"lowest lowest_speed ({len(s['worst'])}):")
+            lines.append(f"the {len(s['worst'])} lowest lowest_speed (lowest speed with a limit "
+                         "cycle inside the validity):")
             for r in s["worst"]:
                 lines.append(f"  {r['lowest_speed']:10.2f} {u}  conicity {r['conicity_3mm']:.3f}  "
                              f"{r['profile']}")
