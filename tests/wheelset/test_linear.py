@@ -195,8 +195,9 @@ def test_model_is_named_in_every_result():
         assert d["model_description"] == r.model_description and r.model_description
     assert linear_stability(p, 0.05, lateral_stiffness=100.0).model == "quasi-linear"
     assert "no gravitational stiffness" in linear_stability(p, 0.05).model_description
-    assert "K_g = 115.907 lbf/ft" in linear_stability(
-        p, profile=PolynomialProfile.cone(0.05)).model_description
+    # the profile's own K_g = 2 W alpha / l = 115.92 (the README's), and the series value (issue 23)
+    assert "K_g = 115.92 lbf/ft (the profile's; 115.907 lbf/ft in series with k_track" in \
+        linear_stability(p, profile=PolynomialProfile.cone(0.05)).model_description
 
 
 def test_stable_at_is_the_sign_of_the_spectral_abscissa():

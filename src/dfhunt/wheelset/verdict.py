@@ -185,7 +185,8 @@ def _limit_phrase(limit: float, is_validity: bool, L: str) -> str:
 
 
 def stability_verdict(centre_stable: bool, amplitudes, stable, *, limit: float, length_unit: str,
-                      limit_is_validity: bool = True, what: str = "cycle") -> tuple[str, str]:
+                      limit_is_validity: bool = True, what: str = "cycle",
+                      clearance: float | None = None) -> tuple[str, str]:
     """The regime and one-sentence verdict of the cycles at one speed.
 
     Parameters
@@ -203,6 +204,9 @@ def stability_verdict(centre_stable: bool, amplitudes, stable, *, limit: float, 
         Whether ``limit`` is the profile's validity limit (wording only).
     what : str, default 'cycle'
         Noun for a cycle (e.g. ``'orbit'`` for exact periodic orbits).
+    clearance : float, optional
+        Flange clearance (length): a stable cycle larger than it is said to run in flange
+        contact.
 
     Returns
     -------
@@ -222,12 +226,18 @@ def stability_verdict(centre_stable: bool, amplitudes, stable, *, limit: float, 
     cyc = [(float(np.asarray(amplitudes, dtype=float)[i]), bool(np.asarray(stable)[i])) for i in order]
     within = _limit_phrase(limit, limit_is_validity, L)
 
+    def contact(a):
+        """', in flange contact (...)' for a stable cycle beyond the flange clearance."""
+        if clearance is None or not a > clearance:
+            return ""
+        return f", in flange contact (beyond the {clearance:.4g} {L} flange clearance)"
+
     def beyond(start):
         """Where disturbances larger than the unstable cycle cyc[start - 1] go."""
         nxt = next((a for a, s in cyc[start:] if s), None)
         if nxt is None:
             return f"beyond {within.replace('within ', '')}"
-        return f"to the stable {what} at Y = {nxt:.4g} {L}"
+        return f"to the stable {what} at Y = {nxt:.4g} {L}{contact(nxt)}"
 
     if centre_stable:
         if not cyc:
@@ -248,8 +258,8 @@ def stability_verdict(centre_stable: bool, amplitudes, stable, *, limit: float, 
                             "linearly unstable and disturbances grow until they leave it "
                             "(towards flange contact).")
     a = cyc[i][0]
-    text = (f"hunting on the stable {what} at Y = {a:.4g} {L}: the centred wheelset is linearly "
-            "unstable and small disturbances grow to it")
+    text = (f"hunting on the stable {what} at Y = {a:.4g} {L}{contact(a)}: the centred wheelset "
+            "is linearly unstable and small disturbances grow to it")
     j = next((k for k, (_, s) in enumerate(cyc) if k > i and not s), None)
     if j is not None:
         text += (f"; beyond the unstable {what} at Y = {cyc[j][0]:.4g} {L} disturbances grow "
@@ -303,9 +313,12 @@ def cycles_verdict(params: WheelsetParameters, profile, speed: float, amplitudes
     c = centre_stability(params, profile, float(speed), lateral_blocks=lateral_blocks)
     ymax = float(profile.max_amplitude)
     lim = ymax if limit is None else float(limit)
+    clearances = [float(b.clearance) for b in lateral_blocks
+                  if hasattr(b, "clearance") and hasattr(b, "stiffness")]
     regime, text = stability_verdict(bool(c.stable), amplitudes, stable, limit=lim,
                                      length_unit=params.units.length,
-                                     limit_is_validity=lim >= ymax * (1.0 - 1e-12), what=what)
+                                     limit_is_validity=lim >= ymax * (1.0 - 1e-12), what=what,
+                                     clearance=min(clearances) if clearances else None)
     return {"centre_stable": bool(c.stable), "regime": regime, "verdict": text,
             "critical_speed": float(c.critical_speed)}
 
