@@ -282,8 +282,13 @@ def creep_from_args(args):
     check_creep_option(args)
     from ..wheelset.creep import creep_model
 
+    from ..wheelset.plausibility import warn_if_implausible
+
     text = getattr(args, "creep", None)
     try:
-        return creep_model(text)
+        model = creep_model(text)
     except ValueError as exc:
         raise ValueError(f"--creep: {exc}") from None
+    if not model.is_linear:  # far outside the wheel-rail range: a warning line, not a refusal
+        warn_if_implausible(mu=model.mu)
+    return model

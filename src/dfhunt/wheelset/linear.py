@@ -148,32 +148,9 @@ class LinearStability(RecordResult):
     @property
     def model_description(self) -> str:
         """One sentence naming the model and its stiffnesses (a family's values as their range)."""
-        u = self.units
+        from .linear_text import describe_linear_model
 
-        def g(x, spec=".6g"):
-            lo, hi = float(np.min(x)), float(np.max(x))
-            return f"{lo:{spec}}" if lo == hi else f"{lo:{spec}} .. {hi:{spec}}"
-
-        uk = u.get("lateral_stiffness", "")
-        rigid = self.k_track is None or np.all(np.isinf(self.k_track))
-        kg, ka = (f"K_{s} = {g(getattr(self, n))} {u.get(n, '')}" for s, n in
-                  (("g", "lateral_stiffness"), ("a", "yaw_stiffness")))
-        if rigid:
-            track = "rigid track"
-        else:  # the profile's own K_g from the series value: 1/K_s = 1/K_g + 1/k_track
-            ks, kt = np.asarray(self.lateral_stiffness, float), np.asarray(self.k_track, float)
-            own = np.where(ks == 0.0, 0.0, ks * kt / (kt - ks))
-            kg = f"K_g = {g(own)} {uk}"
-            track = (f"the profile's; {g(self.lateral_stiffness)} {uk} in series with "
-                     f"k_track = {g(self.k_track, 'g')} {uk}")
-        what = {
-            "section-3-cone": f"report Section 3 cone, conicity {g(self.conicity, 'g')}, no gravitational "
-                              "stiffness (K_g = K_a = 0)",
-            "profile-linearised": f"profile {self.profile} linearised at y = 0: conicity "
-                                  f"{g(self.conicity)}, {kg} ({track}), {ka}",
-            "quasi-linear": f"cone of conicity {g(self.conicity, 'g')} with {kg} and {ka}",
-        }
-        return what[self.model]
+        return describe_linear_model(self)
 
     def stable_at(self, speed) -> np.ndarray:
         """Whether the centred wheelset is linearly (asymptotically) stable at ``speed`` (vectorized).

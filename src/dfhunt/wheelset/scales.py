@@ -19,6 +19,7 @@ from typing import Mapping
 import numpy as np
 
 from ..units import US_CUSTOMARY
+from .plausibility import warn_if_implausible
 
 __all__ = ["DERIVED_SCALES", "SCALE_LIMITS", "check_scales", "feasible_range"]
 
@@ -161,6 +162,8 @@ def check_scales(params, *, speed=None, conicity=None, speed_name: str = "speed"
             count = int(np.sum(excess > 0))
             lq = np.broadcast_to(lq, full)
             _refuse(params, qname, meaning, float(lq[worst]), exps, member, labels, count)
+    warn_if_implausible(params, speed=speed, conicity=conicity, speed_name=speed_name,
+                        conicity_name=conicity_name)
 
 def _refuse(params, qname, meaning, lq, exps, logs, labels, count=0):
     """The error for a derived quantity out of range: its value and the culprit's working range."""
