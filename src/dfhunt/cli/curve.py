@@ -61,6 +61,30 @@ def run(args) -> int:
     linear_routes_check(params, profile, flange)  # no V_cr of a model whose linear routes disagree
     curve = critical_speed_curve(params, profile, amps, conicity_df=args.conicity_df,
                                  lateral_blocks=flange)
+    check_some_row_valid(curve, args.amplitudes, profile, params)
     note = f"{profile_note(profile)}; conicity DF: {args.conicity_df}; preset: {params.name}"
     emit_result(curve, args, note, CURVE_COLUMNS)
     return 0
+
+
+def check_some_row_valid(curve, amplitudes: str, profile, params) -> None:
+    """A run with no valid row is an error naming the validity (and, when the amplitudes
+    look like millimetres given to a preset in feet or metres, saying so)."""
+    import numpy as np
+
+    from ..units import length_factor
+
+    valid = np.asarray(curve.valid, dtype=bool)
+    if valid.any():
+        return
+    L = params.units.length
+    ymax = float(profile.max_amplitude)
+    Y = np.asarray(curve.Y1, dtype=float)
+    text = (f"--amplitudes {amplitudes}: no valid row ({np.asarray(curve.reason)[0]}); the "
+            f"amplitudes are in the preset's length unit, {L}")
+    if L != "mm" and math.isfinite(ymax) and np.nanmin(Y) > max(ymax, 1.0):  # mm-like numbers
+        f = length_factor("mm", L)
+        if np.nanmax(Y) * f <= ymax * 1.5:
+            text += (f"; as millimetres they would be {np.nanmin(Y) * f:.4g} .. {np.nanmax(Y) * f:.4g} "
+                     f"{L}, inside |y| <= {ymax:g} {L}: convert them to {L}")
+    raise ValueError(text)
