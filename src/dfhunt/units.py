@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from typing import Mapping
 
 __all__ = ["UnitSystem", "US_CUSTOMARY", "SI", "MM_N_KG_S", "UNIT_SYSTEMS", "get_unit_system",
-           "LENGTH_UNITS", "length_factor"]
+           "LENGTH_UNITS", "length_factor", "OTHER_UNITS", "quantity_factor"]
 
 #: Base dimensions understood by :class:`UnitSystem`.
 BASE_DIMENSIONS = ("mass", "force", "length", "time")
@@ -24,7 +24,7 @@ BASE_DIMENSIONS = ("mass", "force", "length", "time")
 #: Length units known to dfhunt and their size in metres (exact by definition: the
 #: international foot is 0.3048 m, the inch 0.0254 m).  The one table of length units:
 #: profiles, tables and unit systems all convert through :func:`length_factor`.
-LENGTH_UNITS = {"m": 1.0, "mm": 1e-3, "ft": 0.3048, "in": 0.0254}
+LENGTH_UNITS = {"m": 1.0, "mm": 1e-3, "ft": 0.3048, "in": 0.0254, "km": 1e3}
 
 
 def length_factor(from_unit: str, to_unit: str = "m") -> float:
@@ -164,3 +164,56 @@ def get_unit_system(name: str | UnitSystem) -> UnitSystem:
         raise ValueError(
             f"unknown unit system {name!r}; available: {sorted(UNIT_SYSTEMS)}"
         ) from None
+
+
+#: Units of time, force and mass a quantity may be given in (size in SI); lengths are
+#: :data:`LENGTH_UNITS`.  ``rad`` is dimensionless.
+OTHER_UNITS = {"s": ("time", 1.0), "min": ("time", 60.0), "h": ("time", 3600.0),
+               "N": ("force", 1.0), "kN": ("force", 1e3), "lbf": ("force", 4.4482216152605),
+               "kg": ("mass", 1.0), "t": ("mass", 1e3), "slug": ("mass", 14.593902937206364),
+               "rad": (None, 1.0)}
+
+
+def _parse_unit(text: str) -> tuple[dict, float]:
+    """``(dimension, size in SI)`` of a unit such as ``'km/h'``, ``'N/m'``, ``'lbf ft/rad'``."""
+    dim, size = {}, 1.0
+    num, _, den = text.partition("/")
+    for part, sign in ((num, 1), (den, -1)):
+        for sym in part.replace("*", " ").split():
+            base, _, power = sym.partition("^")
+            p = sign * (int(power) if power else 1)
+            if base in LENGTH_UNITS:
+                kind, f = "length", length_factor(base, "m")
+            elif base in OTHER_UNITS:
+                kind, f = OTHER_UNITS[base]
+            else:
+                known = ", ".join(sorted(LENGTH_UNITS) + sorted(OTHER_UNITS))
+                raise ValueError(f"unknown unit {base!r} in {text!r}; known: {known}")
+            size *= f ** p
+            if kind is not None:
+                dim[kind] = dim.get(kind, 0) + p
+    return {k: v for k, v in dim.items() if v}, size
+
+
+def quantity_factor(unit: str, dimension: Mapping[str, int], system: UnitSystem) -> float:
+    """Factor converting a value in ``unit`` (e.g. ``'km/h'``) to ``system``'s unit of
+    ``dimension`` (multiply by it).
+
+    Raises
+    ------
+    ValueError
+        For an unknown unit, or one of another dimension (naming the expected unit).
+
+    Examples
+    --------
+    >>> from dfhunt.units import US_CUSTOMARY
+    >>> round(quantity_factor("km/h", {"length": 1, "time": -1}, US_CUSTOMARY), 6)
+    0.911344
+    >>> quantity_factor("N/m", {"force": 1, "length": -1}, SI)
+    1.0
+    """
+    dim, size = _parse_unit(unit)
+    want = {k: v for k, v in dimension.items() if v}
+    if dim != want:
+        raise ValueError(f"unit {unit!r} is not a unit of {system.unit(want)}")
+    return size / system.factor_to_si(want)

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ._choices import CONICITY_DF_VARIANTS, PRESETS
-from ._numbers import MAX_RANGE_POINTS, parse_amplitudes, parse_float, parse_range
+from ._numbers import MAX_RANGE_POINTS, parse_amplitudes, parse_float, parse_range, split_unit
 from ._outdir import OutputDirectory
 from ._profiles import (
     DEFAULT_PROFILE,
@@ -42,7 +42,7 @@ __all__ = [
     "add_model_options", "overrides_from_args", "params_from_args", "parse_range", "parse_amplitudes", "MAX_RANGE_POINTS",
     "add_profile_options", "profile_from_args", "parse_profile", "print_json", "print_table",
     "parse_float", "add_flange_option", "flange_from_args", "load_json_file", "restrict_validity",
-    "load_checked_profile",
+    "load_checked_profile", "unit_factor", "speed_text", "split_unit", "SPEED", "LENGTH",
     "DEFAULT_PRESET", "DEFAULT_PROFILE", "PAIR_FLAG", "PAIR_KEYS", "PAIR_Y_GRID_MM", "PROFILE_HELP",
 ]
 
@@ -56,6 +56,33 @@ def add_model_options(parser) -> None:
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="override a parameter in the preset's units, e.g. --set k_y=2e4 or "
                              "--set k_track=inf (repeatable)")
+
+
+#: Dimension of the quantities the options take (``--speed``, ``--amplitudes``).
+SPEED = {"length": 1, "time": -1}
+LENGTH = {"length": 1}
+
+
+def unit_factor(unit: str, option: str, dimension, params) -> float:
+    """Factor from ``unit`` (given after an option's value, e.g. ``--speed 200km/h``) to the
+    preset's unit of ``dimension``, with the conversion stated on stderr; 1 without a unit."""
+    if not unit:
+        return 1.0
+    from ..units import quantity_factor
+
+    try:
+        f = quantity_factor(unit, dimension, params.units)
+    except ValueError as exc:
+        raise ValueError(f"{option}: {exc}") from None
+    print(f"dfhunt: {option}: {unit} converted to {params.units.unit(dimension)} (x {f:.6g})",
+          file=sys.stderr)
+    return f
+
+
+def speed_text(v: float, params) -> str:
+    """A speed in the preset's unit and in km/h."""
+    si = params.units.factor_to_si(SPEED)
+    return f"{v:g} {params.units.unit(SPEED)} ({v * si * 3.6:.1f} km/h)"
 
 
 def preset_name(text: str) -> str:
@@ -74,7 +101,7 @@ def preset_name(text: str) -> str:
 
 def overrides_from_args(args) -> dict:
     """``args.overrides`` (``--set NAME=VALUE`` items) as ``{name: value}``, names checked."""
-    from ..wheelset.parameters import WheelsetParameters
+    from ..wheelset.parameters import WheelsetParameters, get_preset
 
     changes = {}
     for item in args.overrides:
@@ -85,7 +112,11 @@ def overrides_from_args(args) -> dict:
             raise ValueError(
                 f"--set: unknown parameter {name!r}; available: {', '.join(WheelsetParameters.DIMENSIONS)}"
             )
-        changes[name] = parse_float(value, f"--set {name}")
+        number, unit = split_unit(value)
+        changes[name] = parse_float(number, f"--set {name}")
+        if unit:
+            changes[name] *= unit_factor(unit, f"--set {name}", WheelsetParameters.DIMENSIONS[name],
+                                         get_preset(args.preset))
     return changes
 
 

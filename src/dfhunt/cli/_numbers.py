@@ -17,8 +17,20 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:  # annotations only; never imported at run time
     import numpy as np
 
-__all__ = ["parse_float", "parse_range", "parse_amplitudes", "MAX_RANGE_POINTS", "MAX_MAGNITUDE",
+__all__ = ["split_unit", "parse_float", "parse_range", "parse_amplitudes", "MAX_RANGE_POINTS", "MAX_MAGNITUDE",
            "MIN_MAGNITUDE"]
+
+
+def split_unit(text: str) -> tuple[str, str]:
+    """``('200', 'km/h')`` from ``'200km/h'`` (or ``'200 km/h'``); ``(text, '')`` without a unit.
+
+    A unit follows the last digit of the value (so ``inf`` and ``1e5`` carry none); ranges
+    ``'1:10:0.5mm'`` give one unit for all their numbers.
+    """
+    import re
+
+    m = re.fullmatch(r"(.*[0-9.])\s*([A-Za-z][A-Za-z0-9/^* ]*)", str(text).strip())
+    return (m.group(1), m.group(2).strip()) if m else (str(text), "")
 
 
 def parse_float(text: str, name: str) -> float:

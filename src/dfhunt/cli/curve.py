@@ -17,6 +17,9 @@ from ._common import (
     params_from_args,
     parse_amplitudes,
     profile_from_args,
+    LENGTH,
+    split_unit,
+    unit_factor,
 )
 
 #: Columns of the ``curve`` table (CSV, JSON, table output), in order.
@@ -33,7 +36,8 @@ def register(subparsers) -> None:
     add_profile_options(p)
     add_flange_option(p)
     p.add_argument("--amplitudes", default=APPENDIX_C_AMPLITUDES, metavar="START:STOP:STEP",
-                   help="amplitude grid in the preset's length unit, STOP included when on the grid, "
+                   help="amplitude grid in the preset's length unit (or with a unit: 1:10:0.5mm), "
+                        "STOP included when on the grid, "
                         f"or a comma list (default {APPENDIX_C_AMPLITUDES}, the Appendix C grid)")
     add_conicity_df_option(p)
     add_output_options(p)
@@ -51,11 +55,13 @@ def profile_note(profile) -> str:
 def run(args) -> int:
     check_output_option(args)
     # option values first: a malformed number is refused before the model layers are imported
-    amps = parse_amplitudes(args.amplitudes)
+    amp_text, amp_unit = split_unit(args.amplitudes)
+    amps = parse_amplitudes(amp_text)
     from ..studies.checks import linear_routes_check
     from ..wheelset.closed_form import critical_speed_curve
 
     params = params_from_args(args)
+    amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params)
     profile = profile_from_args(args, params)
     flange = flange_from_args(args, params, profile)
     linear_routes_check(params, profile, flange)  # no V_cr of a model whose linear routes disagree
@@ -86,5 +92,5 @@ def check_some_row_valid(curve, amplitudes: str, profile, params) -> None:
         f = length_factor("mm", L)
         if np.nanmax(Y) * f <= ymax * 1.5:
             text += (f"; as millimetres they would be {np.nanmin(Y) * f:.4g} .. {np.nanmax(Y) * f:.4g} "
-                     f"{L}, inside |y| <= {ymax:g} {L}: convert them to {L}")
+                     f"{L}, inside |y| <= {ymax:g} {L}: give the unit, --amplitudes {amplitudes}mm")
     raise ValueError(text)

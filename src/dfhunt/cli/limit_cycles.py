@@ -20,6 +20,11 @@ from ._common import (
     print_json,
     print_table,
     profile_from_args,
+    LENGTH,
+    SPEED,
+    speed_text,
+    split_unit,
+    unit_factor,
 )
 
 #: Columns of the ``limit-cycles`` table (one row per cycle), in order.
@@ -54,13 +59,18 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     # option values first: a malformed number is refused before the model layers are imported
-    speed = parse_float(args.speed, "--speed")
-    amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
+    speed_number, speed_unit = split_unit(args.speed)
+    speed = parse_float(speed_number, "--speed")
+    amp_text, amp_unit = split_unit(args.amplitudes or "")
+    amps = parse_amplitudes(amp_text) if args.amplitudes else None
     check_creep_option(args)
     from ..studies.checks import linear_routes_check
     from ..wheelset.hunting import hunting_limit_cycles
 
     params = params_from_args(args)
+    speed *= unit_factor(speed_unit, "--speed", SPEED, params)
+    if amps is not None:
+        amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params)
     profile = profile_from_args(args, params)
     creep = creep_from_args(args)
     blocks = flange_from_args(args, params, profile)
@@ -77,14 +87,14 @@ def run(args) -> int:
         return 0
     L, T = params.units.length, params.units.time
     lo, hi = result.amplitude_range
-    sys.stdout.write(f"# {len(result.cycles)} limit cycle(s) at V = {speed:g} {L}/{T} "
+    sys.stdout.write(f"# {len(result.cycles)} limit cycle(s) at V = {speed_text(speed, params)} "
                      f"({result.method}, {args.conicity_df} conicity DF), amplitudes searched "
                      f"{lo:g}..{hi:g} {L}; {creep.note}\n")
     centre = "stable" if result.centre_stable else "unstable"
     vc = result.centre_critical_speed
     crit = (f"linear critical speed {vc:.3f} {L}/{T}" if vc == vc
             else "no linear critical speed: centred conicity <= 0")
-    sys.stdout.write(f"# centred wheelset: linearly {centre} at V = {speed:g} {L}/{T} ({crit}; "
+    sys.stdout.write(f"# centred wheelset: linearly {centre} at V = {speed_text(speed, params)} ({crit}; "
                      "the profile linearised at y = 0 with its own K_g, K_a)\n")
     sys.stdout.write(f"# verdict: {result.verdict}\n")
     if result.cycles:
