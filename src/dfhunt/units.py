@@ -24,7 +24,7 @@ BASE_DIMENSIONS = ("mass", "force", "length", "time")
 #: Length units known to dfhunt and their size in metres (exact by definition: the
 #: international foot is 0.3048 m, the inch 0.0254 m).  The one table of length units:
 #: profiles, tables and unit systems all convert through :func:`length_factor`.
-LENGTH_UNITS = {"m": 1.0, "mm": 1e-3, "ft": 0.3048, "in": 0.0254, "km": 1e3}
+LENGTH_UNITS = {"m": 1.0, "mm": 1e-3, "ft": 0.3048, "in": 0.0254}
 
 
 def length_factor(from_unit: str, to_unit: str = "m") -> float:
@@ -172,10 +172,14 @@ OTHER_UNITS = {"s": ("time", 1.0), "min": ("time", 60.0), "h": ("time", 3600.0),
                "N": ("force", 1.0), "kN": ("force", 1e3), "lbf": ("force", 4.4482216152605),
                "kg": ("mass", 1.0), "t": ("mass", 1e3), "slug": ("mass", 14.593902937206364),
                "rad": (None, 1.0)}
+#: Speed units written as one symbol (size in m/s): 1 km/h = 1/3.6 m/s.
+SPEED_UNITS = {"km/h": 1 / 3.6}
 
 
 def _parse_unit(text: str) -> tuple[dict, float]:
     """``(dimension, size in SI)`` of a unit such as ``'km/h'``, ``'N/m'``, ``'lbf ft/rad'``."""
+    if text.strip() in SPEED_UNITS:
+        return {"length": 1, "time": -1}, SPEED_UNITS[text.strip()]
     dim, size = {}, 1.0
     num, _, den = text.partition("/")
     for part, sign in ((num, 1), (den, -1)):
@@ -187,7 +191,7 @@ def _parse_unit(text: str) -> tuple[dict, float]:
             elif base in OTHER_UNITS:
                 kind, f = OTHER_UNITS[base]
             else:
-                known = ", ".join(sorted(LENGTH_UNITS) + sorted(OTHER_UNITS))
+                known = ", ".join(sorted(LENGTH_UNITS) + sorted(OTHER_UNITS) + sorted(SPEED_UNITS))
                 raise ValueError(f"unknown unit {base!r} in {text!r}; known: {known}")
             size *= f ** p
             if kind is not None:
