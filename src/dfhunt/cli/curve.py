@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 from ._choices import APPENDIX_C_AMPLITUDES
 from ._common import (
     check_output_option,
@@ -16,7 +14,7 @@ from ._common import (
     add_profile_options,
     params_from_args,
     parse_amplitudes,
-    profile_from_args,
+    source_from_args,
     LENGTH,
     split_unit,
     unit_factor,
@@ -46,10 +44,9 @@ def register(subparsers) -> None:
 
 def profile_note(profile) -> str:
     """A sentence stating the profile's validity interval (or that it has none)."""
-    if math.isinf(profile.max_amplitude):
-        return (f"profile {profile.name}: no validity interval given; the caller is responsible for "
-                "the amplitudes (use --max-amplitude)")
-    return f"profile {profile.name}: valid for |y| <= {profile.max_amplitude:g} {profile.length_unit}"
+    from ..studies.formatting import profile_validity_note
+
+    return profile_validity_note(profile)
 
 
 def run(args) -> int:
@@ -62,13 +59,14 @@ def run(args) -> int:
 
     params = params_from_args(args)
     amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params)
-    profile = profile_from_args(args, params)
+    params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
     flange = flange_from_args(args, params, profile)
     linear_routes_check(params, profile, flange)  # no V_cr of a model whose linear routes disagree
     curve = critical_speed_curve(params, profile, amps, conicity_df=args.conicity_df,
                                  lateral_blocks=flange)
     check_some_row_valid(curve, args.amplitudes, profile, params)
-    note = f"{profile_note(profile)}; conicity DF: {args.conicity_df}; preset: {params.name}"
+    note = (f"{profile_note(profile)}; conicity DF: {args.conicity_df}; preset: {params.name}"
+            + "".join(f"; {s}" for s in said))
     emit_result(curve, args, note, CURVE_COLUMNS)
     return 0
 

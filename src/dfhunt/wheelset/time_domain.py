@@ -41,11 +41,10 @@ from dataclasses import dataclass, field
 from typing import ClassVar, Mapping
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from .._validation import check_finite, check_kwargs, check_positive
 from ..results import TabularResult, describe_blocks
-from .creep import creep_model, describe_creep
+from .creep import CreepModel, creep_model, describe_creep
 from .parameters import WheelsetParameters
 from .plant import STATE_NAMES
 
@@ -226,7 +225,8 @@ class WheelsetEquations:
         object.__setattr__(self, "_maps", profile_maps(self.profile, p.W, p.l))
         scale = self.profile.max_amplitude if math.isfinite(self.profile.max_amplitude) else 1.0
         object.__setattr__(self, "_blocks", tuple(_LateralBlock(b, i, scale) for i, b in enumerate(blocks)))
-        object.__setattr__(self, "creep", creep_model(self.creep))
+        if not isinstance(self.creep, CreepModel):  # a model's creep is resolved already
+            object.__setattr__(self, "creep", creep_model(self.creep))
 
     # -- pieces ---------------------------------------------------------------------------
     def _terms(self, y):
@@ -564,6 +564,8 @@ def simulate(params: WheelsetParameters, profile, speed: float, initial_state, t
         t_out = np.linspace(span[0], span[1], int(samples))
     else:
         t_out = np.asarray(t_eval, dtype=float)
+    from scipy.integrate import solve_ivp  # here, not at import: scipy.integrate takes ~1 s to import
+
     sol = solve_ivp(fun, tuple(span), x0, method=method, rtol=rtol, atol=atol,
                     max_step=math.inf if max_step is None else float(max_step),
                     dense_output=True, events=events)
