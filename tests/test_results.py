@@ -324,7 +324,14 @@ def _report():
     return reproduce_report(amplitudes=[0.005, 0.05, 0.1])
 
 
+def _vehicle_linear():
+    from dfhunt.vehicle import get_vehicle, vehicle_linear_stability
+
+    return vehicle_linear_stability(get_vehicle("cooperrider-dytsi"), 0.1)
+
+
 EXAMPLES = {
+    "VehicleLinearStability": _vehicle_linear,
     "ReportReproduction": _report,
     "FleetResult": _fleet,
     "BifurcationFamily": _bifurcation_family,
@@ -465,6 +472,7 @@ def test_to_pandas_without_pandas_says_how_to_get_it(name, monkeypatch):
 
 def _input_examples():
     from dfhunt.geometry import ContactSetup, DeltaRTable, TabulatedProfile, get_profile_data
+    from dfhunt.geometry.sources import profile_source
     from dfhunt.studies import WearParameters, fleet_settings
     from dfhunt.wheelset.creep import creep_model
 
@@ -481,6 +489,7 @@ def _input_examples():
         "CreepModel": lambda: creep_model("she:0.3"),
         "FleetSettings": lambda: fleet_settings("uic60"),
         "WearParameters": lambda: WearParameters(hollow_depth=1.0, hollow_width=30.0),
+        "ProfileSource": lambda: profile_source("wheel=s1002,rail=uic60"),
     }
 
 

@@ -74,6 +74,8 @@ def run(args) -> int:
 def check_some_row_valid(curve, amplitudes: str, profile, params) -> None:
     """A run with no valid row is an error naming the validity (and, when the amplitudes
     look like millimetres given to a preset in feet or metres, saying so)."""
+    import math
+
     import numpy as np
 
     from ..units import length_factor

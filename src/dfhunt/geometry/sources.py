@@ -177,10 +177,12 @@ class ProfileSource:
                 "assumptions": list(self.assumptions)}
 
     def __repr__(self) -> str:
-        implied = ("" if self.r0 is None else
-                   f", r0={self.r0:.6g} {self.length_unit}, l={self.l:.6g} {self.length_unit}")
-        return (f"ProfileSource({self.kind} {self.text!r}: {getattr(self.profile, 'name', '')!r}"
-                f"{implied})")
+        from .._repr_text import summary_repr  # wrapped at the width every result's repr keeps
+
+        items = [f"{self.kind} {self.text!r}", f"profile={getattr(self.profile, 'name', '')!r}"]
+        if self.r0 is not None:
+            items += [f"r0={self.r0:.6g} {self.length_unit}", f"l={self.l:.6g} {self.length_unit}"]
+        return summary_repr("ProfileSource", "", None, "", items, [])
 
 
 def setup_radius_and_gauge(setup, length_unit: str) -> tuple[float, float]:
