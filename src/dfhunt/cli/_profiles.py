@@ -17,7 +17,7 @@ if TYPE_CHECKING:  # annotations only; never imported at run time
 __all__ = [
     "DEFAULT_PROFILE", "PAIR_Y_GRID_MM", "PROFILE_HELP", "PAIR_SETUP_HELP",
     "add_profile_options", "add_profile_unit_option", "cli_names", "given_from_args", "source_from_args",
-    "load_checked_profile",
+    "load_checked_profile", "read_source_from_args",
 ]
 
 DEFAULT_PROFILE = "garg-conical-new"
@@ -86,13 +86,17 @@ def source_from_args(args, params: WheelsetParameters, varied=()):
     ``--set`` gives them or ``varied`` (``study --vary``) names them; ``said`` holds one
     sentence per assumption, for the output (:meth:`~dfhunt.geometry.ProfileSource.vehicle`).
     """
+    src = read_source_from_args(args, params)
+    params, said = src.vehicle(params, given=given_from_args(args), varied=varied, names=cli_names())
+    return params, src.profile, said
+
+
+def read_source_from_args(args, params: WheelsetParameters):
+    """The :class:`~dfhunt.geometry.ProfileSource` of ``--profile`` in the parameters' length unit."""
     from ..geometry.sources import profile_source
 
-    names = cli_names()
-    src = profile_source(args.profile, params.units.length, max_amplitude=getattr(args, "max_amplitude", None),
-                         unit=getattr(args, "profile_unit", "mm"), names=names)
-    params, said = src.vehicle(params, given=given_from_args(args), varied=varied, names=names)
-    return params, src.profile, said
+    return profile_source(args.profile, params.units.length, max_amplitude=getattr(args, "max_amplitude", None),
+                          unit=getattr(args, "profile_unit", "mm"), names=cli_names())
 
 
 def load_checked_profile(source, kind: str, option: str, normalize: bool = False, *,

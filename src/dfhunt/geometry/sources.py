@@ -18,7 +18,8 @@ source implies about the vehicle, with its assumptions stated:
 * a contact or ``Delta_r`` table and a polynomial imply neither: the vehicle's are kept, and
   :meth:`ProfileSource.vehicle` says so;
 * creep coefficients: :attr:`ProfileSource.creep_coefficients` holds the ones a source implies
-  (the Hertz/Kalker coefficients of a pair's contact, once computed; today none), applied by
+  (the Hertz/Kalker coefficients of a pair's contact:
+  :func:`dfhunt.geometry.with_pair_creep_coefficients`), applied by
   :meth:`ProfileSource.vehicle` like ``r0`` and ``l`` (see :meth:`ProfileSource.with_creep_coefficients`).
 
 Messages name what the caller wrote: Python arguments by default, command-line options when
