@@ -43,3 +43,11 @@ def test_speeds_and_set_values_with_units(capsys):
     assert "--set k_y: N/m converted to lbf/ft (x 0.0685218)" in capsys.readouterr().err
     assert main(["limit-cycles", "--speed", "200N"]) == 2
     assert "--speed: unit 'N' is not a unit of ft/s" in capsys.readouterr().err
+
+
+def test_split_unit_keeps_exponents_in_the_number():
+    from dfhunt.cli._numbers import split_unit
+
+    assert split_unit("1e9") == ("1e9", "") and split_unit("1E-3mm") == ("1E-3", "mm")
+    assert split_unit("1e9km/h") == ("1e9", "km/h") and split_unit("5e4N/m") == ("5e4", "N/m")
+    assert split_unit("inf") == ("inf", "") and split_unit("1:10:0.5mm") == ("1:10:0.5", "mm")

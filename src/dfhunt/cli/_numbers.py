@@ -29,7 +29,8 @@ def split_unit(text: str) -> tuple[str, str]:
     """
     import re
 
-    m = re.fullmatch(r"(.*[0-9.])\s*([A-Za-z][A-Za-z0-9/^* ]*)", str(text).strip())
+    # the unit starts with a letter that is not an exponent (1e9 has none; 1e9km/h has km/h)
+    m = re.fullmatch(r"(.*[0-9.])\s*(?![eE][-+]?\d)([A-Za-z][A-Za-z0-9/^* ]*)", str(text).strip())
     return (m.group(1), m.group(2).strip()) if m else (str(text), "")
 
 
