@@ -62,7 +62,7 @@ DIMENSIONLESS = {
     "FleetSettings": "names (rail, preset, conicity DF), a set-up and the preset's overrides",
 }
 #: A number followed by a unit (a base unit of the report, EN 15302, SI or the generic engine).
-NUMBER_WITH_UNIT = r"\d[)\]]? (ft|mm|m|s|lbf|slug|N|kg|rad|block input)\b"
+NUMBER_WITH_UNIT = r"\d[)\]]? (1/)?(ft|mm|m|s|lbf|slug|N|kg|Pa|rad|block input)\b"
 
 
 def public_packages() -> list[str]:
