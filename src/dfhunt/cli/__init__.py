@@ -34,6 +34,8 @@ import os
 import re
 import sys
 
+from ._wording import cli_wording, parser_options
+
 __all__ = ["main", "CLIError", "COMMAND_MODULES", "build_parser", "USER_ERRORS", "REPORT_BUGS_TO"]
 
 #: Sub-command modules of :mod:`dfhunt.cli`, in the order ``--help`` lists them.
@@ -89,6 +91,23 @@ class _OneLineParser(argparse.ArgumentParser):
 
     def error(self, message):  # noqa: D401 - argparse API
         raise CLIError(_usage_error(self.prog, message))
+
+    # choices (sub-commands, methods, DFs...): any case when unambiguous; a near miss is named
+    def _get_value(self, action, arg_string):
+        from .._names import match_name  # light (no numpy), but outside dfhunt.cli
+
+        value = super()._get_value(action, arg_string)
+        if action.choices is not None and isinstance(value, str) and value not in action.choices:
+            value = match_name(value, list(action.choices)) or value
+        return value
+
+    def _check_value(self, action, value):
+        from .._names import did_you_mean
+
+        if action.choices is not None and value not in action.choices:
+            raise argparse.ArgumentError(
+                action, f"invalid choice: {value!r}{did_you_mean(value, list(action.choices))} "
+                        f"(choose from {', '.join(map(repr, action.choices))})")
 
     def parse_known_args(self, args=None, namespace=None):
         # record the deepest parser, so that unrecognized arguments (which argparse reports at
@@ -229,6 +248,7 @@ def _ignore_late_interrupts() -> None:
 def _main(argv=None) -> int:
     """:func:`main` without the end-of-run SIGINT guard."""
     caught: list = []  # warnings recorded while the command ran
+    parser = None
     try:
         try:
             parser = build_parser()
@@ -240,8 +260,10 @@ def _main(argv=None) -> int:
             os.dup2(devnull, sys.stdout.fileno())
             return EXIT_BROKEN_PIPE
         except USER_ERRORS as exc:
-            _report_error(exc, f"error: {_one_line(exc) or type(exc).__name__}{_numerical_cause(caught)}",
-                          caught)
+            text = _one_line(exc) or type(exc).__name__
+            if parser is not None:  # Python argument names -> the options that set them
+                text = cli_wording(text, parser_options(parser))
+            _report_error(exc, f"error: {text}{_numerical_cause(caught)}", caught)
             return EXIT_USER_ERROR
         except Exception as exc:  # a bug in dfhunt: say so, do not dress it up as the user's error
             message = _one_line(exc)

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ._choices import CONICITY_DF_VARIANTS, PRESETS
-from ._numbers import MAX_RANGE_POINTS, parse_amplitudes, parse_float, parse_range
+from ._numbers import MAX_RANGE_POINTS, parse_amplitudes, parse_float, parse_range, split_unit
 from ._outdir import OutputDirectory
 from ._profiles import (
     DEFAULT_PROFILE,
@@ -38,7 +38,8 @@ __all__ = [
     "add_model_options", "overrides_from_args", "params_from_args", "parse_range", "parse_amplitudes", "MAX_RANGE_POINTS",
     "add_profile_options", "add_profile_unit_option", "source_from_args",
     "print_json", "print_table", "parse_float", "add_flange_option", "flange_from_args",
-    "load_checked_profile", "DEFAULT_PRESET", "DEFAULT_PROFILE", "PAIR_Y_GRID_MM", "PROFILE_HELP",
+    "load_checked_profile", "unit_factor", "speed_text", "split_unit", "SPEED", "LENGTH",
+    "DEFAULT_PRESET", "DEFAULT_PROFILE", "PAIR_Y_GRID_MM", "PROFILE_HELP",
 ]
 
 DEFAULT_PRESET = "garg-base"
@@ -46,16 +47,57 @@ DEFAULT_PRESET = "garg-base"
 
 def add_model_options(parser) -> None:
     """``--preset P`` and repeatable ``--set NAME=VALUE``."""
-    parser.add_argument("--preset", default=DEFAULT_PRESET,
+    parser.add_argument("--preset", default=DEFAULT_PRESET, type=preset_name,
                         help=f"parameter preset ({', '.join(PRESETS)}; default {DEFAULT_PRESET})")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="override a parameter in the preset's units, e.g. --set k_y=2e4 or "
                              "--set k_track=inf (repeatable)")
 
 
+#: Dimension of the quantities the options take (``--speed``, ``--amplitudes``).
+SPEED = {"length": 1, "time": -1}
+LENGTH = {"length": 1}
+
+
+def unit_factor(unit: str, option: str, dimension, params) -> float:
+    """Factor from ``unit`` (given after an option's value, e.g. ``--speed 200km/h``) to the
+    preset's unit of ``dimension``, with the conversion stated on stderr; 1 without a unit."""
+    if not unit:
+        return 1.0
+    from ..units import quantity_factor
+
+    try:
+        f = quantity_factor(unit, dimension, params.units)
+    except ValueError as exc:
+        raise ValueError(f"{option}: {exc}") from None
+    print(f"dfhunt: {option}: {unit} converted to {params.units.unit(dimension)} (x {f:.6g})",
+          file=sys.stderr)
+    return f
+
+
+def speed_text(v: float, params) -> str:
+    """A speed in the preset's unit and in km/h."""
+    si = params.units.factor_to_si(SPEED)
+    return f"{v:g} {params.units.unit(SPEED)} ({v * si * 3.6:.1f} km/h)"
+
+
+def preset_name(text: str) -> str:
+    """``--preset``'s value checked at parse time, before any numerics: a name of
+    :data:`PRESETS` (any case), else a usage error with the nearest name."""
+    import argparse
+
+    from .._names import did_you_mean, match_name
+
+    name = match_name(text, PRESETS)
+    if name is None:
+        raise argparse.ArgumentTypeError(
+            f"unknown preset {text!r}{did_you_mean(text, PRESETS)}; available: {', '.join(PRESETS)}")
+    return name
+
+
 def overrides_from_args(args) -> dict:
     """``args.overrides`` (``--set NAME=VALUE`` items) as ``{name: value}``, names checked."""
-    from ..wheelset.parameters import WheelsetParameters
+    from ..wheelset.parameters import WheelsetParameters, get_preset
 
     changes = {}
     for item in args.overrides:
@@ -66,7 +108,11 @@ def overrides_from_args(args) -> dict:
             raise ValueError(
                 f"--set: unknown parameter {name!r}; available: {', '.join(WheelsetParameters.DIMENSIONS)}"
             )
-        changes[name] = parse_float(value, f"--set {name}")
+        number, unit = split_unit(value)
+        changes[name] = parse_float(number, f"--set {name}")
+        if unit:
+            changes[name] *= unit_factor(unit, f"--set {name}", WheelsetParameters.DIMENSIONS[name],
+                                         get_preset(args.preset))
     return changes
 
 
@@ -263,8 +309,13 @@ def creep_from_args(args):
     check_creep_option(args)
     from ..wheelset.creep import creep_model
 
+    from ..wheelset.plausibility import warn_if_implausible
+
     text = getattr(args, "creep", None)
     try:
-        return creep_model(text)
+        model = creep_model(text)
     except ValueError as exc:
         raise ValueError(f"--creep: {exc}") from None
+    if not model.is_linear:  # far outside the wheel-rail range: a warning line, not a refusal
+        warn_if_implausible(mu=model.mu)
+    return model

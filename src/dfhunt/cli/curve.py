@@ -15,6 +15,9 @@ from ._common import (
     params_from_args,
     parse_amplitudes,
     source_from_args,
+    LENGTH,
+    split_unit,
+    unit_factor,
 )
 
 #: Columns of the ``curve`` table (CSV, JSON, table output), in order.
@@ -31,7 +34,8 @@ def register(subparsers) -> None:
     add_profile_options(p)
     add_flange_option(p)
     p.add_argument("--amplitudes", default=APPENDIX_C_AMPLITUDES, metavar="START:STOP:STEP",
-                   help="amplitude grid in the preset's length unit, STOP included when on the grid, "
+                   help="amplitude grid in the preset's length unit (or with a unit: 1:10:0.5mm), "
+                        "STOP included when on the grid, "
                         f"or a comma list (default {APPENDIX_C_AMPLITUDES}, the Appendix C grid)")
     add_conicity_df_option(p)
     add_output_options(p)
@@ -48,17 +52,45 @@ def profile_note(profile) -> str:
 def run(args) -> int:
     check_output_option(args)
     # option values first: a malformed number is refused before the model layers are imported
-    amps = parse_amplitudes(args.amplitudes)
+    amp_text, amp_unit = split_unit(args.amplitudes)
+    amps = parse_amplitudes(amp_text)
     from ..studies.checks import linear_routes_check
     from ..wheelset.closed_form import critical_speed_curve
 
     params = params_from_args(args)
+    amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params)
     params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
     flange = flange_from_args(args, params, profile)
     linear_routes_check(params, profile, flange)  # no V_cr of a model whose linear routes disagree
     curve = critical_speed_curve(params, profile, amps, conicity_df=args.conicity_df,
                                  lateral_blocks=flange)
+    check_some_row_valid(curve, args.amplitudes, profile, params)
     note = (f"{profile_note(profile)}; conicity DF: {args.conicity_df}; preset: {params.name}"
             + "".join(f"; {s}" for s in said))
     emit_result(curve, args, note, CURVE_COLUMNS)
     return 0
+
+
+def check_some_row_valid(curve, amplitudes: str, profile, params) -> None:
+    """A run with no valid row is an error naming the validity (and, when the amplitudes
+    look like millimetres given to a preset in feet or metres, saying so)."""
+    import math
+
+    import numpy as np
+
+    from ..units import length_factor
+
+    valid = np.asarray(curve.valid, dtype=bool)
+    if valid.any():
+        return
+    L = params.units.length
+    ymax = float(profile.max_amplitude)
+    Y = np.asarray(curve.Y1, dtype=float)
+    text = (f"--amplitudes {amplitudes}: no valid row ({np.asarray(curve.reason)[0]}); the "
+            f"amplitudes are in the preset's length unit, {L}")
+    if L != "mm" and math.isfinite(ymax) and np.nanmin(Y) > max(ymax, 1.0):  # mm-like numbers
+        f = length_factor("mm", L)
+        if np.nanmax(Y) * f <= ymax * 1.5:
+            text += (f"; as millimetres they would be {np.nanmin(Y) * f:.4g} .. {np.nanmax(Y) * f:.4g} "
+                     f"{L}, inside |y| <= {ymax:g} {L}: give the unit, --amplitudes {amplitudes}mm")
+    raise ValueError(text)

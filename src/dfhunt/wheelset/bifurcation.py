@@ -24,6 +24,7 @@ from .diagram import (
     OUTSIDE_VALIDITY_REASON,
     BifurcationDiagram,
     Fold,
+    fold_units,
     diagram_features,
 )
 from .family_diagrams import bifurcation_family
@@ -142,7 +143,7 @@ def bifurcation_diagram(params, profile=None, *, conicity_df=None,
     reason = np.asarray(reason).astype(str)
     f = diagram_features(Y, V[None, :], W[None, :], valid[None, :],
                          lambda y, members: route(problem, y)[:2], reason=reason[None, :],
-                         saturated=not creep.is_linear)
+                         saturated=not creep.is_linear, units=fold_units(L, T))
     sp = f["speeds"][0]
     units = {"amplitude": L, "speed": f"{L}/{T}", "frequency": f"rad/{T}", "stable": "",
              "branch": "", "valid": "", "reason": "", "hopf_speed": f"{L}/{T}",

@@ -69,6 +69,7 @@ from typing import Callable
 
 import numpy as np
 
+from ..results import input_repr
 from .._validation import check_positive
 from ..engine.block import Block
 from ..engine.registry import PluginRegistry
@@ -434,6 +435,8 @@ class CreepModel:
         True when ``mu`` was not given and :data:`DEFAULT_FRICTION_COEFFICIENT` was used.
     normal_force : float or None (normal load per wheel, force, of ``mu N``; None: ``N = W/2``)
     """
+
+    __repr__ = input_repr
 
     law: CreepLaw
     mu: float = math.nan

@@ -68,12 +68,20 @@ class Fold(RecordResult):
         Cycle frequency there (rad/time).
     kind : str
         ``'maximum'`` (cycles exist only below this speed nearby) or ``'minimum'``.
+    units : Mapping[str, str]
+        Units of ``amplitude``, ``speed`` and ``frequency`` (the preset's).
     """
 
     amplitude: float
     speed: float
     frequency: float
     kind: str
+    units: Mapping[str, str] = field(default_factory=dict, repr=False, compare=False)
+
+
+def fold_units(length: str, time: str) -> dict[str, str]:
+    """Units of a :class:`Fold`'s fields for a preset in ``length`` and ``time``."""
+    return {"amplitude": length, "speed": f"{length}/{time}", "frequency": f"rad/{time}"}
 
 
 @dataclass(frozen=True, repr=False)
@@ -404,7 +412,8 @@ def _balance_ends(valid, reason, saturated):
     return has_row & (k_last < n - 1) & ~outside, k_last, has_row
 
 
-def diagram_features(Y, V, W, valid, speed_at, *, reason=None, saturated: bool = False) -> dict:
+def diagram_features(Y, V, W, valid, speed_at, *, reason=None, saturated: bool = False,
+                     units=None) -> dict:
     """Stability, branches, folds and speeds of ``F`` diagrams ``V(Y)`` at once (module docstring).
 
     Parameters
@@ -423,6 +432,8 @@ def diagram_features(Y, V, W, valid, speed_at, *, reason=None, saturated: bool =
         The rows' reasons, to tell a balance end from the validity limit.
     saturated : bool, default False
         Whether the route is a saturated-creep harmonic balance (which may end inside the validity).
+    units : Mapping[str, str], optional
+        Units of the folds' ``amplitude``, ``speed`` and ``frequency``.
 
     Returns
     -------
@@ -435,7 +446,8 @@ def diagram_features(Y, V, W, valid, speed_at, *, reason=None, saturated: bool =
     fm, yf, vf, wf, maxima = _refined_folds(Y, dV, speed_at)
     folds = [[] for _ in range(F)]
     for m, y, v, w, mx in zip(fm, yf, vf, wf, maxima):  # bookkeeping over the (few) folds found
-        folds[m].append(Fold(float(y), float(v), float(w), "maximum" if mx else "minimum"))
+        folds[m].append(Fold(float(y), float(v), float(w), "maximum" if mx else "minimum",
+                             units=dict(units or {})))
     starts = valid & np.concatenate([np.ones((F, 1), dtype=bool),
                                      ~valid[:, :-1] | (stable[:, 1:] != stable[:, :-1])], axis=1)
     branch = np.where(valid, np.cumsum(starts, axis=1) - 1, -1)

@@ -36,7 +36,7 @@ from .._validation import check_kwargs
 from ..results import TabularResult, describe_blocks, to_jsonable
 from .closed_form import closed_form_speed, critical_speed_curve
 from .creep import LINEAR_CREEP
-from .diagram import BifurcationDiagram, DiagramSpeeds, diagram_features
+from .diagram import BifurcationDiagram, DiagramSpeeds, diagram_features, fold_units
 from .model import HuntingModel, as_hunting_model
 from .parameters import WheelsetParameters
 from .verdict import regime_ranges
@@ -273,7 +273,7 @@ def bifurcation_family(params, profile=None, *, conicity_df=None,
 
     speed_at.elementwise = True  # each entry its own amplitude's: the kernel may batch them
 
-    f = diagram_features(Y, V, W, valid, speed_at)
+    f = diagram_features(Y, V, W, valid, speed_at, units=fold_units(L, T))
     sp = f["speeds"]
     units = {"amplitude": L, "speed": f"{L}/{T}", "frequency": f"rad/{T}", "stable": "",
              "branch": "", "valid": "", "reason": "", "hopf_speed": f"{L}/{T}",

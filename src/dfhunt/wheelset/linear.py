@@ -148,24 +148,9 @@ class LinearStability(RecordResult):
     @property
     def model_description(self) -> str:
         """One sentence naming the model and its stiffnesses (a family's values as their range)."""
-        u = self.units
+        from .linear_text import describe_linear_model
 
-        def g(x, spec=".6g"):
-            lo, hi = float(np.min(x)), float(np.max(x))
-            return f"{lo:{spec}}" if lo == hi else f"{lo:{spec}} .. {hi:{spec}}"
-
-        track = "rigid track" if self.k_track is None or np.all(np.isinf(self.k_track)) else \
-            f"in series with k_track = {g(self.k_track, 'g')} {u.get('lateral_stiffness', '')}"
-        kg, ka = (f"K_{s} = {g(getattr(self, n))} {u.get(n, '')}" for s, n in
-                  (("g", "lateral_stiffness"), ("a", "yaw_stiffness")))
-        what = {
-            "section-3-cone": f"report Section 3 cone, conicity {g(self.conicity, 'g')}, no gravitational "
-                              "stiffness (K_g = K_a = 0)",
-            "profile-linearised": f"profile {self.profile} linearised at y = 0: conicity "
-                                  f"{g(self.conicity)}, {kg} ({track}), {ka}",
-            "quasi-linear": f"cone of conicity {g(self.conicity, 'g')} with {kg} and {ka}",
-        }
-        return what[self.model]
+        return describe_linear_model(self)
 
     def stable_at(self, speed) -> np.ndarray:
         """Whether the centred wheelset is linearly (asymptotically) stable at ``speed`` (vectorized).
