@@ -349,12 +349,6 @@ def _report():
     return reproduce_report(amplitudes=[0.005, 0.05, 0.1])
 
 
-def _vehicle_linear():
-    from dfhunt.vehicle import get_vehicle, vehicle_linear_stability
-
-    return vehicle_linear_stability(get_vehicle("cooperrider-dytsi"), 0.1)
-
-
 EXAMPLES = {
     "VehicleLinearStability": _vehicle_linear,
     "ReportReproduction": _report,

@@ -60,3 +60,13 @@ def test_refusals_are_one_line(args, words, capsys):
     code, out, err = run(["linear", "--preset", "cooperrider-dytsi", *args], capsys)
     assert code == 2 and out == ""
     assert words in err and len(err.strip().splitlines()) == 1
+
+
+def test_other_commands_say_vehicles_are_linear_only(capsys):
+    try:
+        code = main(["curve", "--preset", "cooperrider-dytsi"])
+    except SystemExit as exc:  # argparse's usage error
+        code = exc.code
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "vehicle preset" in err and "dfhunt linear" in err and len(err.strip().splitlines()) == 1

@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ._choices import CONICITY_DF_VARIANTS, PRESETS
+from ._choices import CONICITY_DF_VARIANTS, PRESETS, VEHICLE_PRESETS
 from ._numbers import MAX_RANGE_POINTS, parse_amplitudes, parse_float, parse_range, split_unit
 from ._outdir import OutputDirectory
 from ._profiles import (
@@ -45,10 +45,13 @@ __all__ = [
 DEFAULT_PRESET = "garg-base"
 
 
-def add_model_options(parser) -> None:
-    """``--preset P`` and repeatable ``--set NAME=VALUE``."""
-    parser.add_argument("--preset", default=DEFAULT_PRESET, type=preset_name,
-                        help=f"parameter preset ({', '.join(PRESETS)}; default {DEFAULT_PRESET})")
+def add_model_options(parser, *, vehicles: bool = False) -> None:
+    """``--preset P`` and repeatable ``--set NAME=VALUE``; ``vehicles``: the command also takes
+    the vehicle presets (:data:`VEHICLE_PRESETS`)."""
+    names = PRESETS + VEHICLE_PRESETS if vehicles else PRESETS
+    parser.add_argument("--preset", default=DEFAULT_PRESET,
+                        type=lambda text: preset_name(text, vehicles=vehicles),
+                        help=f"parameter preset ({', '.join(names)}; default {DEFAULT_PRESET})")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="override a parameter in the preset's units, e.g. --set k_y=2e4 or "
                              "--set k_track=inf (repeatable)")
@@ -81,17 +84,22 @@ def speed_text(v: float, params) -> str:
     return f"{v:g} {params.units.unit(SPEED)} ({v * si * 3.6:.1f} km/h)"
 
 
-def preset_name(text: str) -> str:
+def preset_name(text: str, *, vehicles: bool = False) -> str:
     """``--preset``'s value checked at parse time, before any numerics: a name of
-    :data:`PRESETS` (any case), else a usage error with the nearest name."""
+    :data:`PRESETS` (and, with ``vehicles``, :data:`VEHICLE_PRESETS`; any case), else a usage
+    error with the nearest name."""
     import argparse
 
     from .._names import did_you_mean, match_name
 
-    name = match_name(text, PRESETS)
+    names = PRESETS + VEHICLE_PRESETS if vehicles else PRESETS
+    name = match_name(text, names)
     if name is None:
+        vehicle = match_name(text, VEHICLE_PRESETS)
+        why = (f" ({vehicle} is a vehicle preset: only `dfhunt linear` takes vehicles so far)"
+               if vehicle else "")
         raise argparse.ArgumentTypeError(
-            f"unknown preset {text!r}{did_you_mean(text, PRESETS)}; available: {', '.join(PRESETS)}")
+            f"unknown preset {text!r}{did_you_mean(text, names)}; available: {', '.join(names)}{why}")
     return name
 
 

@@ -30,7 +30,7 @@ def register(subparsers) -> None:
                     f"({', '.join(VEHICLE_PRESETS)}) puts the cone or the profile on every wheelset; "
                     "its routes are the eigenvalues and Routh-Hurwitz of its characteristic "
                     "polynomial (the closed form is the single wheelset's quartic).")
-    add_model_options(p)
+    add_model_options(p, vehicles=True)
     model = p.add_mutually_exclusive_group()
     model.add_argument("--conicity", default=None, metavar="ALPHA",
                        help=f"cone conicity, Section 3 model with K_g = K_a = 0 (dimensionless; "
