@@ -412,8 +412,9 @@ def test_to_csv_is_the_table(name, tmp_path):
     assert len(lines) == 2 + lengths.pop()
     path = tmp_path / "r.csv"
     assert r.to_csv(path) == text and path.read_text() == text
+    assert r.to_csv(path) == text and path.read_text() == text  # replaced, as pandas does
     with pytest.raises(FileExistsError):
-        r.to_csv(path)
+        r.to_csv(path, overwrite=False)
 
 
 @pytest.mark.parametrize("name", NAMES)

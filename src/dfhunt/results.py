@@ -32,6 +32,7 @@ import dataclasses
 import io
 import math
 import os
+import stat
 import tempfile
 from typing import Any, ClassVar, Mapping
 
@@ -39,7 +40,7 @@ import numpy as np
 
 __all__ = [
     "Result", "RecordResult", "TabularResult", "ResultCollection", "to_jsonable",
-    "write_text_safely", "atomic_write", "describe_blocks", "describe_block", "describe_setting", "require_pandas",
+    "write_text_safely", "atomic_write", "check_output_file", "describe_blocks", "describe_block", "describe_setting", "require_pandas",
     "REPR_MAX_LINES", "REPR_WIDTH",
 ]
 
@@ -182,15 +183,8 @@ def atomic_write(path, writer, *, overwrite: bool = False, binary: bool = False)
     ('done\\n', ['a.txt'])
     """
     path = os.fspath(path)
-    if os.path.exists(path) and not overwrite:
-        raise FileExistsError(
-            f"{path!r} exists; refusing to overwrite it. Pass overwrite=True (CLI: --force) "
-            "or choose another path."
-        )
+    check_output_file(path, overwrite=overwrite)
     directory, name = os.path.split(os.path.abspath(path))
-    if not os.path.isdir(directory):
-        raise FileNotFoundError(f"cannot write {path!r}: its directory {directory!r} does not exist; "
-                                "create it first or choose another path.")
     fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".part", dir=directory)
     try:
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; a plain open() would not
@@ -206,6 +200,92 @@ def atomic_write(path, writer, *, overwrite: bool = False, binary: bool = False)
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
+    return path
+
+
+def _kind_of(mode: int) -> str:
+    """What a non-regular file is, in words."""
+    for test, what in ((stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                       (stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISSOCK, "a socket"),
+                       (stat.S_ISDIR, "a directory")):
+        if test(mode):
+            return what
+    return "not a regular file"
+
+
+def check_output_file(path, *, overwrite: bool = False, inputs=(), option: str | None = None) -> str:
+    """Refuse, before anything is computed, an output path that writing would destroy or fail on.
+
+    Replacing is allowed for a **regular file** only, and only with ``overwrite``: a device
+    (``/dev/full``), a FIFO, a socket or a directory is never replaced, nor a symbolic link
+    (replacing it would silently write somewhere else, or destroy the link), nor a file that
+    is one of ``inputs`` (the files the same run reads).  The directory must exist.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The output file.
+    overwrite : bool, default False
+        Allow replacing an existing regular file.
+    inputs : iterable of path-like, optional
+        Files the run reads; ``path`` must be none of them (compared by identity of the file,
+        so another spelling or a hard link of an input is refused too).
+    option : str, optional
+        The CLI option naming ``path`` (``'--plot'``): messages then speak of it and of
+        ``--force``; without it they name the argument ``overwrite=True``.
+
+    Returns
+    -------
+    str
+        ``path``.
+
+    Raises
+    ------
+    FileExistsError
+        A regular file exists and ``overwrite`` is False.
+    ValueError
+        ``path`` is a device, FIFO, socket, directory or symbolic link, or an input of the run.
+    FileNotFoundError
+        Its directory does not exist.
+
+    Examples
+    --------
+    >>> check_output_file("/dev/null", overwrite=True)
+    Traceback (most recent call last):
+    ...
+    ValueError: '/dev/null' is a character device, not a regular file; refusing to replace it. Choose a file path.
+    """
+    path = os.fspath(path)
+    name = f"{option} {path!r}" if option else repr(path)
+    force = "--force" if option else "overwrite=True (CLI: --force)"
+    try:
+        st = os.lstat(path)
+    except FileNotFoundError:
+        st = None
+    except OSError as exc:
+        raise ValueError(f"cannot write {name}: {exc.strerror}; choose another path.") from None
+    if st is not None:
+        if stat.S_ISLNK(st.st_mode):
+            target = os.path.realpath(path)
+            raise ValueError(f"{name} is a symbolic link (to {target!r}); refusing to write through it. "
+                             "Give the target's own path, or remove the link.")
+        if not stat.S_ISREG(st.st_mode):
+            raise ValueError(f"{name} is {_kind_of(st.st_mode)}, not a regular file; refusing to "
+                             "replace it. Choose a file path.")
+    for inp in inputs:
+        inp = os.fspath(inp)
+        same = (os.path.realpath(inp) == os.path.realpath(path)
+                or (st is not None and os.path.exists(inp) and os.path.samefile(inp, path)))
+        if same:
+            raise ValueError(f"{name} is also an input of this run ({inp!r}); writing it would destroy "
+                             "the input. Choose another output path.")
+    if st is not None and not overwrite:
+        raise FileExistsError(f"{name} exists; refusing to overwrite it. Pass {force} or choose "
+                              "another path.")
+    directory = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(directory):
+        raise FileNotFoundError(f"cannot write {name}: its directory {directory!r} does not exist; "
+                                "create it first or choose another path.")
     return path
 
 
@@ -281,7 +361,7 @@ class Result:
         return describe_setting(getattr(self, "params", None), getattr(self, "profile", None),
                                 getattr(self, "lateral_blocks", ()))
 
-    def to_csv(self, path=None, *, overwrite: bool = False) -> str:
+    def to_csv(self, path=None, *, overwrite: bool = True) -> str:
         """Write the table as CSV, preceded by a ``# units:`` comment line.
 
         Complex columns are written as two columns ``<name>_real``, ``<name>_imag``;
@@ -291,9 +371,12 @@ class Result:
         ----------
         path : str or path-like, optional
             Destination.  If omitted the CSV text is returned and nothing is written.
-        overwrite : bool, default False
-            Replace an existing file.  Without it an existing file raises
-            ``FileExistsError``: nothing a user wrote is silently lost.
+        overwrite : bool, default True
+            Replace an existing regular file, as :meth:`pandas.DataFrame.to_csv` and
+            matplotlib's ``savefig`` do (a rerun of a script just works); ``False`` refuses it
+            (``FileExistsError``).  A device, a FIFO, a directory, a symbolic link or an
+            input of the run is never replaced, whatever ``overwrite`` says
+            (:func:`check_output_file`).  The file is written atomically.
 
         Returns
         -------

@@ -49,15 +49,22 @@ def test_bad_axes_are_refused():
         PlotHandle([], [])
 
 
-def test_savefig_never_overwrites_silently(tmp_path):
+def test_savefig_replaces_an_image_as_matplotlib_does_and_refuses_on_request(tmp_path):
     fig, ax = plt.subplots()
     h = PlotHandle(ax.plot([0, 1]), ax)
     path = tmp_path / "f.png"
     assert h.savefig(path) == path
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    before = path.stat().st_size
+    h.savefig(path, dpi=50)  # a rerun of a script: replaced (issue 23, item 7)
+    assert 0 < path.stat().st_size < before
     with pytest.raises(FileExistsError, match="overwrite=True"):
-        h.savefig(path)
-    h.savefig(path, overwrite=True, dpi=50)
+        h.savefig(path, overwrite=False)
+    link = tmp_path / "link.png"
+    link.symlink_to(path)
+    with pytest.raises(ValueError, match="symbolic link"):
+        h.savefig(link)
+    assert link.is_symlink() and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_every_result_plot_returns_the_same_handle_type():

@@ -3,7 +3,8 @@
 Results plot themselves: ``result.plot()`` forwards to a function of this
 package and returns a :class:`PlotHandle` — a python-control ``ControlPlot``
 whose ``axes`` is always 2-D (``handle.axes[0, 0]``), whose ``lines[i, j]`` are
-the artists drawn on ``axes[i, j]``, with ``savefig(path, overwrite=False)``.
+the artists drawn on ``axes[i, j]``, with ``savefig(path)`` (replacing an existing image, as matplotlib
+does; ``overwrite=False`` refuses it).
 Plots draw what the results carry and compute nothing themselves.  One module
 per kind of picture:
 

@@ -92,14 +92,20 @@ class PlotHandle(control.ControlPlot):
         """Every artist of the plot, panel by panel."""
         return [a for idx in np.ndindex(self.lines.shape) for a in self.lines[idx]]
 
-    def savefig(self, path, *, overwrite: bool = False, **kwargs):
-        """Save the figure to ``path`` atomically; refuses to replace an existing file unless ``overwrite``.
+    def savefig(self, path, *, overwrite: bool = True, **kwargs):
+        """Save the figure to ``path`` atomically, replacing an existing image as matplotlib does.
 
         ``dpi`` defaults to :data:`SAVEFIG_DPI` and ``bbox_inches`` to ``'tight'``; other
         keywords go to :meth:`matplotlib.figure.Figure.savefig`.  The image is written under
         a temporary name beside ``path`` and renamed when complete
         (:func:`dfhunt.results.atomic_write`), so an interrupted save leaves no truncated
         file; the format is ``format=`` or the file name's suffix.  Returns ``path``.
+
+        Like :meth:`matplotlib.figure.Figure.savefig`, an existing **regular file** is replaced
+        (a rerun of a script just works); ``overwrite=False`` refuses it instead
+        (``FileExistsError``; the CLI's outputs do this without ``--force``).  Whatever
+        ``overwrite`` says, a device, a FIFO, a directory or a symbolic link at ``path`` is
+        never replaced (``ValueError``, :func:`dfhunt.results.check_output_file`).
         """
         from ..results import atomic_write
 
