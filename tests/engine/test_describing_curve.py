@@ -22,7 +22,7 @@ def test_curve_fields_json_and_csv(tmp_path):
     assert text.startswith("# units: amplitude=ft, N=lbf/ft")
     assert text.splitlines()[1] == "amplitude,N_real,N_imag"
     with pytest.raises(FileExistsError):
-        c.to_csv(path)
+        c.to_csv(path, overwrite=False)
 
 
 def test_curve_plot_and_frequency_dependent():

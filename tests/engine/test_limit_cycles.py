@@ -268,7 +268,7 @@ def test_result_outputs(tmp_path):
     text = res.to_csv(tmp_path / "lc.csv")
     assert text.startswith("# units:") and "gain_real,gain_imag" in text.splitlines()[1]
     with pytest.raises(FileExistsError):
-        res.to_csv(tmp_path / "lc.csv")
+        res.to_csv(tmp_path / "lc.csv", overwrite=False)
 
 
 def test_lightly_damped_fifth_order_plant_all_phase_crossovers():

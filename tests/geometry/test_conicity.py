@@ -143,7 +143,7 @@ def test_result_exports(tmp_path):
     text = r.to_csv(tmp_path / "c.csv")
     assert text.startswith("# units: amplitude=mm, conicity=1")
     with pytest.raises(FileExistsError):
-        r.to_csv(tmp_path / "c.csv")
+        r.to_csv(tmp_path / "c.csv", overwrite=False)
 
 
 # -- flat bands of Delta_r = 0: a neutral equilibrium, not a missing one --------------------------

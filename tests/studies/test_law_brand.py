@@ -231,7 +231,7 @@ def test_study_result_api(study, tmp_path):
     path = tmp_path / "study.csv"
     study.to_csv(path)
     with pytest.raises(FileExistsError):
-        study.to_csv(path)
+        study.to_csv(path, overwrite=False)
     with pytest.raises(ValueError, match="no case a3=9"):
         study.case(9.0)
 

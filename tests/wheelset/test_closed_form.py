@@ -202,7 +202,7 @@ def test_outputs(curve, tmp_path):
     text = curve.to_csv(tmp_path / "c.csv")
     assert text.startswith("# units: Y1=ft,")
     with pytest.raises(FileExistsError, match="overwrite"):
-        curve.to_csv(tmp_path / "c.csv")
+        curve.to_csv(tmp_path / "c.csv", overwrite=False)
     import json
 
     json.dumps(d, allow_nan=False)

@@ -157,7 +157,7 @@ def test_errors_and_result_api(tmp_path):
     text = r.to_csv(tmp_path / "c.csv")
     assert text.startswith("# units:") and len(text.strip().splitlines()) == 2 + len(r.cycles)
     with pytest.raises(FileExistsError):
-        r.to_csv(tmp_path / "c.csv")
+        r.to_csv(tmp_path / "c.csv", overwrite=False)
     assert r.amplitude.shape == (2,) and r.stable.dtype == bool
 
 

@@ -144,7 +144,7 @@ def test_simulation_outputs(tmp_path):
     text = sim.to_csv(tmp_path / "s.csv")
     assert text.startswith("# units: t=s, y=ft")
     with pytest.raises(FileExistsError):
-        sim.to_csv(tmp_path / "s.csv")
+        sim.to_csv(tmp_path / "s.csv", overwrite=False)
     h = sim.plot()
     assert h.axes.shape == (2, 1)  # y above psi
     import matplotlib.pyplot as plt
