@@ -286,8 +286,11 @@ def test_csv_has_units_line_then_provenance(serial):
     assert lines[0].startswith("# units: profile=, status=, reason=, conicity_3mm=, hopf_speed=ft/s")
     assert lines[1].startswith("# dfhunt: ")
     assert json.loads(lines[2][len("# settings: "):])["conicity_df"] == "sidf"
-    assert lines[3] == ",".join(COLUMNS)
-    assert canonical(read_fleet_results(path).rows()) == canonical(res.rows())
+    inputs = json.loads(lines[3][len("# inputs: "):])  # what a resumption compares (issue 24.1)
+    assert sorted(inputs["wheels"]) == sorted(res.profile) and len(inputs["rail_sha256"]) == 16
+    assert lines[4] == ",".join(COLUMNS)
+    back = read_fleet_results(path)
+    assert canonical(back.rows()) == canonical(res.rows()) and back.inputs == res.inputs
 
 
 # -- inputs, summary, progress -------------------------------------------------------------

@@ -202,7 +202,9 @@ def test_a_kill_between_retry_and_write_leaves_a_resumable_journal(fleet, calls,
     assert out.read_bytes() == finished
     lines = journal.read_text().splitlines()
     assert len(lines) == 1 + N_WORN + 1
-    assert canonical(json.loads(ln) for ln in lines[1:]) == canonical(first.rows())
+    journaled = [json.loads(ln) for ln in lines[1:]]
+    assert all(len(r.pop("input_sha256")) == 16 for r in journaled)  # each row's wheel digest
+    assert canonical(journaled) == canonical(first.rows())
     # and a kill in the middle of writing the retried row leaves a torn line behind
     with open(journal, "a") as fh:
         fh.write(json.dumps({"profile": broken, "status": "ok"})[:25])
@@ -260,8 +262,10 @@ def test_create_with_rows_is_whole_or_nothing(tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []                  # no journal, no temporary file
     with Journal.create(path, {"a": 1}, rows=rows) as j:
         assert set(j.rows) == {"x", "y"}
-        with pytest.raises(FileExistsError, match="exists"):
+        with pytest.raises(OSError, match="another run .*is writing"):  # held open: in use
             Journal.create(path, {"a": 1})
+    with pytest.raises(FileExistsError, match="exists"):                 # closed: interrupted
+        Journal.create(path, {"a": 1})
     with Journal.resume(path, {"a": 1}) as again:
         assert again.rows["x"] == {"profile": "x", "v": 0.1} and again.rows["y"]["v"] != again.rows["y"]["v"]
 

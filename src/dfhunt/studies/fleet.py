@@ -39,24 +39,32 @@ from typing import Callable
 import numpy as np
 
 from .._validation import check_kwargs
-from .fleet_profile import assess_profile, failed_row, fleet_settings
+from .fleet_profile import COLUMNS, STRING_COLUMNS, assess_profile, failed_row, fleet_settings
+from ..results import check_output_file
 from .fleet_results import FleetResult, import_optional, result_suffix
 
-__all__ = ["assess_fleet", "FleetProgress", "expand_wheel_paths", "read_rail", "JOURNAL_SUFFIX",
-           "PROFILE_SUFFIXES"]
+__all__ = ["assess_fleet", "FleetProgress", "expand_wheel_paths", "wheel_inputs", "read_rail",
+           "input_digest", "JOURNAL_SUFFIX", "LOCK_SUFFIX", "PROFILE_SUFFIXES", "MAX_FORCED_WORKERS"]
 
 #: Suffix appended to the results path to name its journal.
 JOURNAL_SUFFIX = ".journal"
+#: Suffix appended to the results path to name the lock a run holds on it.
+LOCK_SUFFIX = ".lock"
+#: With ``force_workers``, at most this many worker processes per usable core.
+MAX_FORCED_WORKERS = 16
 #: File suffixes a directory given in ``wheels`` contributes (SIMPACK wheel profiles, text).
 PROFILE_SUFFIXES = (".prw", ".prf", ".txt", ".dat", ".csv")
 
 
-def expand_wheel_paths(wheels) -> list[str]:
+def expand_wheel_paths(wheels, *, exclude=()) -> list[str]:
     """The profile files named by ``wheels``: files, directories and glob patterns.
 
-    A file is taken as given; a directory contributes its files with a suffix in
-    :data:`PROFILE_SUFFIXES` (not recursively), sorted by name; anything else is a glob
-    pattern (sorted matches).  Repeated paths are kept once, first occurrence first.
+    A file is taken as given (its path normalised: ``./a//b.prw`` is ``a/b.prw``); a directory
+    contributes its files with a suffix in :data:`PROFILE_SUFFIXES` (not recursively), sorted
+    by name; anything else is a glob pattern (sorted matches).  A file named twice — also by
+    another spelling, a symbolic link or a hard link — is kept once, first occurrence first.
+    Files of a directory or a pattern that are in ``exclude`` (a run's own results file and
+    journal), dangling links and non-files are skipped (:func:`wheel_inputs` lists them).
 
     Raises
     ------
@@ -64,31 +72,84 @@ def expand_wheel_paths(wheels) -> list[str]:
         An entry that is no file, no directory and matches nothing; an empty directory;
         nothing at all.
     """
+    return wheel_inputs(wheels, exclude=exclude)[0]
+
+
+def _file_id(path):
+    """Identity of an existing file (device, inode), or None."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return None
+    return (st.st_dev, st.st_ino)
+
+
+def wheel_inputs(wheels, *, exclude=()) -> tuple[list[str], list[tuple[str, str]]]:
+    """``(paths, skipped)``: :func:`expand_wheel_paths` and the ``(path, reason)`` it skipped."""
     if isinstance(wheels, (str, os.PathLike)):
         wheels = [wheels]
-    out, seen = [], set()
-    for w in wheels:
-        w = os.fspath(w)
+    excluded = {i for i in (_file_id(e) for e in exclude) if i is not None}
+    excluded_names = {os.path.realpath(os.fspath(e)) for e in exclude}
+    out, seen, skipped = [], set(), []
+
+    def candidates(w):
         if os.path.isfile(w):
-            found = [w]
-        elif os.path.isdir(w):
-            found = sorted(os.path.join(w, n) for n in os.listdir(w)
-                           if n.lower().endswith(PROFILE_SUFFIXES) and os.path.isfile(os.path.join(w, n)))
-            if not found:
+            return [w], True
+        if os.path.isdir(w):
+            names = sorted(n for n in os.listdir(w) if n.lower().endswith(PROFILE_SUFFIXES))
+            if not names:
                 raise ValueError(f"wheel directory {w!r} holds no profile files "
                                  f"({', '.join(PROFILE_SUFFIXES)}).")
-        else:
-            found = sorted(p for p in glob.glob(w) if os.path.isfile(p))
-            if not found:
-                raise ValueError(f"wheels: {w!r} is no file or directory and matches no file as a "
-                                 "glob pattern; check the path.")
+            return [os.path.join(w, n) for n in names], False
+        found = sorted(glob.glob(w))
+        if not any(os.path.isfile(p) for p in found):
+            raise ValueError(f"wheels: {w!r} is no file or directory and matches no file as a "
+                             "glob pattern; check the path.")
+        return found, False
+
+    for w in wheels:
+        found, given = candidates(os.fspath(w))
         for p in found:
-            if p not in seen:
-                seen.add(p)
+            p = os.path.normpath(p)
+            ident = _file_id(p)
+            if not given:
+                if os.path.islink(p) and ident is None:
+                    skipped.append((p, "dangling symbolic link"))
+                    continue
+                if not os.path.isfile(p):
+                    skipped.append((p, "not a regular file"))
+                    continue
+                if ident in excluded or os.path.realpath(p) in excluded_names:
+                    skipped.append((p, "an output of this run"))
+                    continue
+            key = ident if ident is not None else os.path.realpath(p)
+            if key not in seen:
+                seen.add(key)
                 out.append(p)
     if not out:
         raise ValueError("`wheels` is empty; give profile files, directories or glob patterns.")
-    return out
+    return out, skipped
+
+
+def input_digest(data: bytes) -> str:
+    """The digest recorded for an input's content (SHA-256, first 16 hex digits: 64 bits)."""
+    import hashlib
+
+    return hashlib.sha256(data).hexdigest()[:16]
+
+
+def _file_digest(path) -> str | None:
+    try:
+        with open(path, "rb") as fh:
+            return input_digest(fh.read())
+    except OSError:
+        return None  # unreadable: its row fails, and is computed again on resumption
+
+
+def _profile_digest(profile) -> str:
+    y = np.ascontiguousarray(profile.y, dtype=float)
+    z = np.ascontiguousarray(profile.z, dtype=float)
+    return input_digest(y.tobytes() + b"|" + z.tobytes() + profile.kind.encode())
 
 
 def read_rail(rail):
@@ -153,7 +214,7 @@ class FleetProgress:
 def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
                  conicity_df: str = "sidf", amplitudes=None, setup=None, client=None,
                  workers: int | None = None, scheduler: str | None = None, resume: bool = False,
-                 retry_failed: bool = True, overwrite: bool = False,
+                 retry_failed: bool = True, overwrite: bool = False, force_workers: bool = False,
                  progress: Callable | None = None, rail_name=None, **kwargs) -> FleetResult:
     """Assess every wheel profile against ``rail``: one row per profile, in parallel, resumable.
 
@@ -186,7 +247,8 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     workers : int, optional
         Without ``client``/``scheduler``: ``1`` runs in this process (no Dask); otherwise an
         embedded ``LocalCluster`` with that many single-threaded worker processes (default:
-        one per core).
+        one per core).  More than the usable cores is capped at them, with a warning saying
+        so (more processes than cores only compete for them), unless ``force_workers``.
     scheduler : str, optional
         Address of a running Dask scheduler (``'tcp://host:port'``); the workers must see the
         profile files at the same paths.
@@ -200,7 +262,12 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
         With ``resume``: compute the earlier run's ``failed`` rows again (after fixing a file
         or the cause).  ``False`` keeps them as they are, reasons included.
     overwrite : bool, default False
-        Replace an existing results file.
+        Replace an existing results file (a regular file only: a device, a FIFO, a symbolic
+        link or an input of the run — the rail, a wheel — is refused whatever ``overwrite``
+        says, before anything is computed).
+    force_workers : bool, default False
+        Start ``workers`` processes even beyond the usable cores (at most
+        :data:`MAX_FORCED_WORKERS` per core).
     progress : callable, optional
         Called with a :class:`FleetProgress` at the start and after every row.  An exception
         it raises (e.g. ``KeyboardInterrupt``) stops the run; finished rows stay journaled.
@@ -211,16 +278,33 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     -------
     FleetResult
         The rows in input order (every profile of ``wheels`` once); its ``retried`` names the
-        profiles whose earlier ``failed`` row this run computed again.
+        profiles whose earlier ``failed`` row this run computed again, its ``skipped`` the
+        files of the wheel directories it did not read (own outputs, dangling links).
+
+    Notes
+    -----
+    The journal's header records the settings and a digest of the rail's content, every
+    journaled row the digest of its wheel file's content (:func:`input_digest`); the results
+    file carries them too.  A resumption refuses, naming what changed, when the settings, the
+    rail or a wheel whose row it would keep changed since the earlier run.  A run holds
+    ``out + '.lock'`` (its pid and host) from start to end: a second run on the same ``out``
+    is refused while the first is alive.  A run that computed nothing (refused, failed to
+    start its cluster, interrupted before the first row) leaves no journal it created, and
+    the results file is written only if ``out`` is still what it was when the run started.
 
     Raises
     ------
     ValueError
         Bad settings, no wheels, an unreadable rail, a journal or a results file to resume
-        written with other settings (:class:`~dfhunt.studies.journal.JournalMismatch`), a
-        results file to resume that is no fleet's.
+        written with other settings or inputs (:class:`~dfhunt.studies.journal.JournalMismatch`),
+        a results file to resume that is no fleet's, a damaged journal or results file (the
+        message names the line), an ``out`` that is not a regular file or is an input.
     FileExistsError
-        ``out`` exists (without ``overwrite``/``resume``), or a journal exists without ``resume``.
+        ``out`` exists (without ``overwrite``/``resume``), a journal exists without ``resume``,
+        or ``out`` was created or changed by someone else while the run computed (the rows
+        stay in the journal: resume after moving it away).
+    OSError
+        Another run holds the lock of ``out``.
     FileNotFoundError
         ``resume`` with neither a journal nor a results file at ``out``.
     ImportError
@@ -228,45 +312,139 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     """
     check_kwargs(kwargs, "assess_fleet")
     from .. import __version__
-    from .journal import Journal
 
     if client is not None and scheduler is not None:
         raise ValueError("give `client` or `scheduler`, not both.")
     if (client is not None or scheduler is not None) and workers is not None:
         raise ValueError("`workers` applies to the embedded cluster only; with `client` or "
                          "`scheduler` the cluster's own workers run the profiles.")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, (int, np.integer))
-                                or workers < 1):
-        raise ValueError(f"`workers` must be a positive integer; got {workers!r}.")
+    workers = _checked_workers(workers, force_workers)
     rail_profile = read_rail(rail)
     if rail_name is None:
         rail_name = (os.fspath(rail) if isinstance(rail, (str, os.PathLike))
                      else rail_profile.source or rail_profile.name)
     settings = fleet_settings(rail_name, params, overrides, conicity_df, amplitudes, setup)
-    paths = expand_wheel_paths(wheels)
-    header = {"dfhunt_version": __version__, "settings": settings.to_dict()}
     if not resume and not retry_failed:
         raise ValueError("`retry_failed` applies to `resume=True` only (a new run has no failed "
                          "rows to keep); drop it or resume.")
-    journal = None
-    if out is not None:
-        out = Path(out)
-        result_suffix(out)
-        if out.suffix.lower() == ".parquet":
-            import_optional("pyarrow", "Parquet output")
-        _check_out_directory(out)
-        jpath = out.with_name(out.name + JOURNAL_SUFFIX)
+    if out is None:
         if resume:
-            journal = _resume_journal(jpath, out, header)
-        else:
-            if out.exists() and not overwrite:
-                raise FileExistsError(f"{str(out)!r} exists; refusing to overwrite it. Pass "
-                                      "overwrite=True (CLI: --force), choose another path, or "
-                                      "resume=True (CLI: --resume) to keep its ok rows and "
-                                      "compute its failed ones again.")
-            journal = Journal.create(jpath, header)
-    elif resume:
-        raise ValueError("`resume` needs `out`: the journal lives next to the results file.")
+            raise ValueError("`resume` needs `out`: the journal lives next to the results file.")
+        paths, skipped = wheel_inputs(wheels)
+        return _run_fleet(paths, skipped, rail_profile, settings, None, {}, progress=progress,
+                          client=client, scheduler=scheduler, workers=workers,
+                          retry_failed=retry_failed)
+    out = Path(out)
+    result_suffix(out)
+    if out.suffix.lower() == ".parquet":
+        import_optional("pyarrow", "Parquet output")
+    _check_out_directory(out)
+    jpath, lpath = (out.with_name(out.name + sfx) for sfx in (JOURNAL_SUFFIX, LOCK_SUFFIX))
+    paths, skipped = wheel_inputs(wheels, exclude=(out, jpath, lpath))
+    rail_inputs = [rail] if isinstance(rail, (str, os.PathLike)) and os.path.isfile(rail) else []
+    for target in (out, jpath, lpath):  # regular files or none, no input (existence: below)
+        check_output_file(target, overwrite=True, inputs=[*rail_inputs, *paths])
+    from .journal import RunLock
+
+    lock = RunLock.acquire(lpath)
+    try:
+        digests = {p: _file_digest(p) for p in paths}
+        header = {"dfhunt_version": __version__, "settings": settings.to_dict(),
+                  "rail_sha256": _profile_digest(rail_profile)}
+        target = _target_state(out)
+        journal = _open_journal(jpath, out, header, resume, overwrite)
+        try:
+            _check_unchanged_inputs(journal, paths, digests)
+            result = _run_fleet(paths, skipped, rail_profile, settings, journal, digests,
+                                progress=progress, client=client, scheduler=scheduler,
+                                workers=workers, retry_failed=retry_failed)
+        except BaseException:
+            if journal.created and journal.appended == 0:
+                journal.remove()  # a run that computed nothing leaves nothing
+            raise
+        if _target_state(out) != target:
+            raise FileExistsError(
+                f"{str(out)!r} was created or changed by someone else while this run computed; "
+                f"it was not overwritten. The rows are in the journal {str(jpath)!r}: move "
+                f"{str(out)!r} away and resume (resume=True, CLI: --resume) to write them.")
+        result.write(out, overwrite=target is not None)
+        journal.remove()
+        return result
+    finally:
+        lock.release()
+
+
+def _target_state(path):
+    """What is at ``path`` now (identity, size, modification time), or None."""
+    try:
+        st = os.lstat(path)
+    except FileNotFoundError:
+        return None
+    return (st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns)
+
+
+def _open_journal(jpath: Path, out: Path, header: dict, resume: bool, overwrite: bool):
+    """The open journal of this run (:attr:`created` says whether this run created it)."""
+    from .journal import Journal
+
+    if resume:
+        journal, created = _resume_journal(jpath, out, header)
+    else:
+        if out.exists() and not overwrite:
+            raise FileExistsError(f"{str(out)!r} exists; refusing to overwrite it. Pass "
+                                  "overwrite=True (CLI: --force), choose another path, or "
+                                  "resume=True (CLI: --resume) to keep its ok rows and "
+                                  "compute its failed ones again.")
+        journal, created = Journal.create(jpath, header), True
+    journal.created = created
+    return journal
+
+
+def _check_unchanged_inputs(journal, paths, digests) -> None:
+    """Refuse a resumption whose kept ``ok`` rows were computed on other content of their wheel
+    file (a ``failed`` row holds no numbers to mix: it is retried, or kept as the record of
+    a failure with ``retry_failed=False``)."""
+    changed = [p for p in paths if p in journal.rows and journal.rows[p]["status"] == "ok"
+               and journal.rows[p].get("input_sha256") != digests[p]]
+    if changed:
+        from .journal import JournalMismatch
+
+        shown = ", ".join(repr(p) for p in changed[:3]) + (
+            f" and {len(changed) - 3} more" if len(changed) > 3 else "")
+        raise JournalMismatch(
+            f"wheel file(s) {shown} changed since the earlier run computed their rows; resuming "
+            "would mix rows of the old and the new content. Restore the files, or start afresh "
+            "without resume (overwrite=True, CLI: --force).")
+
+
+def _checked_workers(workers, force: bool):
+    """``workers`` validated, capped at the usable cores (with a warning) unless ``force``."""
+    import warnings
+
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, (int, np.integer))
+                                or workers < 1):
+        raise ValueError(f"`workers` must be a positive integer; got {workers!r}.")
+    if workers is None or workers == 1:
+        return workers
+    cores = _usable_cores()
+    if force:
+        if workers > MAX_FORCED_WORKERS * cores:
+            raise ValueError(f"`workers` {workers} is more than {MAX_FORCED_WORKERS} processes per "
+                             f"usable core ({cores} here); give at most {MAX_FORCED_WORKERS * cores}.")
+        return int(workers)
+    if workers > cores:
+        warnings.warn(f"workers {workers} capped at {cores}, the cores this process may use (more "
+                      "processes only compete for them; force_workers=True, CLI --force-workers, "
+                      "starts them all)", UserWarning, stacklevel=3)
+        return cores
+    return int(workers)
+
+
+def _run_fleet(paths, skipped, rail_profile, settings, journal, digests, *, progress, client,
+               scheduler, workers, retry_failed) -> FleetResult:
+    """Compute the rows ``journal`` lacks (or all, without one); the result in input order."""
+    from .. import __version__
+
     rows = dict(journal.rows) if journal is not None else {}
     retry = {p for p in paths if p in rows and rows[p]["status"] != "ok"} if retry_failed else set()
     pending = [p for p in paths if p not in rows or p in retry]
@@ -282,6 +460,8 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
 
     def on_row(row):
         path = row["profile"]
+        if path in digests:
+            row = {**row, "input_sha256": digests[path]}
         if journal is not None:
             journal.append(row, supersede=path in retry)
         rows[path] = row
@@ -302,14 +482,14 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     finally:
         if journal is not None:
             journal.close()
-    result = FleetResult.from_rows((rows[p] for p in paths), settings=settings.to_dict(),
-                                   dfhunt_version=__version__, units=settings.units(),
-                                   retried=tuple(p for p in paths if p in retry),
-                                   kept_failed=tuple(r["profile"] for r in kept if r["status"] != "ok"))
-    if out is not None:
-        result.write(out, overwrite=True)  # existence was checked before computing
-        journal.remove()
-    return result
+    return FleetResult.from_rows((rows[p] for p in paths), settings=settings.to_dict(),
+                                 dfhunt_version=__version__, units=settings.units(),
+                                 retried=tuple(p for p in paths if p in retry),
+                                 kept_failed=tuple(r["profile"] for r in kept if r["status"] != "ok"),
+                                 skipped=tuple(f"{p}: {why}" for p, why in skipped),
+                                 inputs={p: rows[p].get("input_sha256") or "" for p in paths},
+                                 rail_sha256=(journal.header.get("rail_sha256", "")
+                                              if journal is not None else ""))
 
 
 def _check_out_directory(out: Path) -> None:
@@ -333,15 +513,10 @@ def _check_out_directory(out: Path) -> None:
 
 
 def _resume_journal(jpath: Path, out: Path, header: dict):
-    """The open journal a resumption continues: the interrupted run's, or a new one seeded
-    with the rows of the finished run's results file ``out`` (checked to be of the same
-    settings and dfhunt version)."""
-    import json
-
-    from .journal import Journal, JournalMismatch
-
-    def canonical(doc):
-        return json.dumps(doc, sort_keys=True)
+    """``(journal, created)``: the open journal a resumption continues — the interrupted run's,
+    or a new one seeded with the rows of the finished run's results file ``out`` (checked to
+    be of the same settings, rail and dfhunt version)."""
+    from .journal import Journal, JournalMismatch, describe_difference
 
     if jpath.is_file() or not out.is_file():
         if not jpath.is_file():
@@ -350,7 +525,7 @@ def _resume_journal(jpath: Path, out: Path, header: dict):
                 "never started here. Run without resume (CLI: without --resume).")
         # an interrupted run (or one killed after writing the results file but before
         # removing its journal): the journal is the state of that run, the file is not read
-        return Journal.resume(jpath, header)
+        return Journal.resume(jpath, header, check_row=_row_problem), False
     from .fleet_results import read_fleet_results
 
     try:
@@ -364,16 +539,38 @@ def _resume_journal(jpath: Path, out: Path, header: dict):
         raise ValueError(f"cannot resume from {str(out)!r}: it is not a dfhunt fleet results file "
                          "(it has no provenance: the dfhunt version and settings a fleet run "
                          "records). Choose another output path (CLI: --out) for this run.")
-    theirs, ours = previous.settings, header["settings"]
-    diff = ["dfhunt_version"] if previous.dfhunt_version != header["dfhunt_version"] else []
-    diff += sorted(f"settings.{k}" for k in set(theirs) | set(ours)
-                   if canonical(theirs.get(k)) != canonical(ours.get(k)))
-    if diff:
+    theirs = {"dfhunt_version": previous.dfhunt_version, "settings": previous.settings,
+              "rail_sha256": previous.rail_sha256 or None}
+    if _canonical(theirs) != _canonical(header):
         raise JournalMismatch(
-            f"results file {str(out)!r} was written with other settings ({', '.join(diff)} "
-            "differ); resuming would mix results. Rerun with the same settings, or replace it "
-            "without resume (CLI: --force).")
-    return Journal.create(jpath, header, rows=previous.rows())
+            f"results file {str(out)!r} was written with other settings or inputs "
+            f"({describe_difference(theirs, header)}); resuming would mix results. Rerun with the "
+            "same settings and inputs, or replace it without resume (CLI: --force).")
+    rows = [{**r, "input_sha256": previous.inputs.get(r["profile"]) or None} for r in previous.rows()]
+    return Journal.create(jpath, header, rows=rows), True
+
+
+def _canonical(doc) -> str:
+    import json
+
+    return json.dumps(doc, sort_keys=True)
+
+
+def _row_problem(row) -> str | None:
+    """What is wrong with a journaled row (:data:`COLUMNS`, types), or None."""
+    missing = [c for c in COLUMNS if c not in row]
+    if missing:
+        return f"lacks the field(s) {', '.join(missing[:3])}"
+    for c in COLUMNS:
+        v = row[c]
+        if c in STRING_COLUMNS:
+            if not isinstance(v, str):
+                return f"has {c} = {v!r}, not a string"
+        elif isinstance(v, bool) or not isinstance(v, (int, float)):
+            return f"has {c} = {v!r}, not a number"
+    if row["status"] not in ("ok", "failed"):
+        return f"has status {row['status']!r} (not 'ok' or 'failed')"
+    return None
 
 
 def _usable_cores() -> int:

@@ -63,6 +63,15 @@ class FleetResult(TabularResult):
         Profiles whose ``failed`` row of an earlier run this run kept as it was, without
         computing it again (``resume=True, retry_failed=False``; CLI ``--resume --keep-failed``).
         Like :attr:`retried`, a fact about the run that results files do not carry.
+    skipped : tuple of str
+        Files of the wheel directories or patterns the run did not read, each ``'path:
+        reason'`` (its own results file and journal, dangling links); a fact about the run.
+    inputs : Mapping[str, str]
+        Digest of each wheel file's content (:func:`~dfhunt.studies.fleet.input_digest`) the
+        row of that profile was computed on; results files carry it (``# inputs:`` line,
+        ``dfhunt.inputs`` metadata) so that a resumption can tell a changed file.
+    rail_sha256 : str
+        Digest of the rail profile the rows were computed on.
     """
 
     profile: np.ndarray
@@ -83,12 +92,16 @@ class FleetResult(TabularResult):
     units: Mapping[str, str] = field(default_factory=dict)
     retried: tuple = field(default=(), repr=False)
     kept_failed: tuple = field(default=(), repr=False)
+    skipped: tuple = field(default=(), repr=False)
+    inputs: Mapping[str, str] = field(default_factory=dict, repr=False)
+    rail_sha256: str = field(default="", repr=False)
 
     _columns: ClassVar[tuple[str, ...]] = COLUMNS
 
     @classmethod
     def from_rows(cls, rows, *, settings: dict, dfhunt_version: str, units: Mapping,
-                  retried=(), kept_failed=()) -> "FleetResult":
+                  retried=(), kept_failed=(), skipped=(), inputs=None,
+                  rail_sha256: str = "") -> "FleetResult":
         """From row dicts (:data:`COLUMNS`), in the given order."""
         rows = list(rows)
         cols = {}
@@ -99,7 +112,10 @@ class FleetResult(TabularResult):
                 cols[c] = np.array([float(r[c]) for r in rows], dtype=float)
         return cls(**cols, settings=dict(settings), dfhunt_version=dfhunt_version, units=dict(units),
                    retried=tuple(str(p) for p in retried),
-                   kept_failed=tuple(str(p) for p in kept_failed))
+                   kept_failed=tuple(str(p) for p in kept_failed),
+                   skipped=tuple(str(p) for p in skipped),
+                   inputs={str(k): str(v) for k, v in (inputs or {}).items() if v},
+                   rail_sha256=str(rail_sha256 or ""))
 
     def rows(self) -> list[dict]:
         """The rows as dicts (Python floats and strings)."""
@@ -189,6 +205,10 @@ class FleetResult(TabularResult):
         failed = [r for r in self.rows() if r["status"] != "ok"]
         if failed:
             lines.append(f"failed ({len(failed)}), first: {failed[0]['profile']}: {failed[0]['reason']}")
+        if self.skipped:
+            lines.append(f"skipped {len(self.skipped)} file(s) of the wheel directories: "
+                         + "; ".join(self.skipped[:3])
+                         + (f"; and {len(self.skipped) - 3} more" if len(self.skipped) > 3 else ""))
         return "\n".join(lines)
 
     def plot(self, axes=None, **kwargs):
@@ -201,10 +221,15 @@ class FleetResult(TabularResult):
     # -- files -------------------------------------------------------------------
     def results_csv(self) -> str:
         """The CSV results file: :meth:`to_csv`'s ``# units:`` line, then a ``# dfhunt:`` line
-        (the version) and a ``# settings:`` line (JSON), then the header and the rows."""
+        (the version), a ``# settings:`` line (JSON) and a ``# inputs:`` line (JSON: the
+        rail's and every wheel file's content digest), then the header and the rows."""
         first, rest = self.to_csv().split("\n", 1)
         return (f"{first}\n# dfhunt: {self.dfhunt_version}\n"
-                f"# settings: {json.dumps(self.settings, sort_keys=True)}\n{rest}")
+                f"# settings: {json.dumps(self.settings, sort_keys=True)}\n"
+                f"# inputs: {json.dumps(self._inputs_doc(), sort_keys=True)}\n{rest}")
+
+    def _inputs_doc(self) -> dict:
+        return {"rail_sha256": self.rail_sha256, "wheels": dict(self.inputs)}
 
     def to_arrow(self):
         """The rows as a ``pyarrow.Table``; units per field and the provenance in the schema
@@ -219,7 +244,8 @@ class FleetResult(TabularResult):
                                    else np.asarray(cols[c], dtype=float), type=typ))
         meta = {"dfhunt.units": json.dumps(dict(self.units)),
                 "dfhunt.settings": json.dumps(self.settings, sort_keys=True),
-                "dfhunt.version": self.dfhunt_version}
+                "dfhunt.version": self.dfhunt_version,
+                "dfhunt.inputs": json.dumps(self._inputs_doc(), sort_keys=True)}
         return pa.Table.from_arrays(arrays, schema=pa.schema(fields, metadata=meta))
 
     def to_parquet(self, path, *, overwrite: bool = False) -> str:
@@ -237,18 +263,21 @@ class FleetResult(TabularResult):
         :meth:`to_parquet` or :meth:`results_csv`), atomically (through a temporary file)."""
         from ..results import write_text_safely
 
-        path = Path(path)
         suffix = result_suffix(path)
+        from ..results import _rename_no_clobber, check_output_file
+
+        path = Path(path)
+        check_output_file(path, overwrite=overwrite)
         tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-        if path.exists() and not overwrite:
-            raise FileExistsError(f"{str(path)!r} exists; refusing to overwrite it. Pass "
-                                  "overwrite=True (CLI: --force) or choose another path.")
         try:
             if suffix == ".parquet":
                 self.to_parquet(tmp, overwrite=True)
             else:
                 write_text_safely(tmp, self.results_csv(), overwrite=True)
-            os.replace(tmp, path)
+            if overwrite:
+                os.replace(tmp, path)
+            else:  # a file that appeared meanwhile is not replaced
+                _rename_no_clobber(str(tmp), str(path))
         finally:
             if tmp.exists():
                 tmp.unlink()
@@ -280,20 +309,32 @@ def read_fleet_results(path) -> FleetResult:
         rows = [dict(zip(data, vals)) for vals in zip(*data.values())]
         units = json.loads(meta.get("dfhunt.units", "{}"))
         settings = json.loads(meta.get("dfhunt.settings", "{}"))
+        inputs = json.loads(meta.get("dfhunt.inputs", "{}"))
         version = meta.get("dfhunt.version", "")
+        first_row_line = None
     else:
-        units, settings, version = {}, {}, ""
+        units, settings, version, inputs = {}, {}, "", {}
         body = []
-        with open(path, newline="", encoding="utf-8") as fh:
-            for line in fh:
-                if line.startswith("# units:"):
-                    units = dict(kv.split("=", 1) for kv in line[len("# units:"):].strip().split(", "))
-                elif line.startswith("# dfhunt:"):
-                    version = line[len("# dfhunt:"):].strip()
-                elif line.startswith("# settings:"):
-                    settings = json.loads(line[len("# settings:"):])
-                else:
-                    body.append(line)
+        try:
+            n_lines = 0
+            with open(path, newline="", encoding="utf-8") as fh:
+                for line in fh:
+                    n_lines += 1
+                    if line.startswith("# units:"):
+                        units = dict(kv.split("=", 1) for kv in line[len("# units:"):].strip().split(", "))
+                    elif line.startswith("# dfhunt:"):
+                        version = line[len("# dfhunt:"):].strip()
+                    elif line.startswith("# settings:"):
+                        settings = json.loads(line[len("# settings:"):])
+                    elif line.startswith("# inputs:"):
+                        inputs = json.loads(line[len("# inputs:"):])
+                    else:
+                        body.append(line)
+        except UnicodeDecodeError:
+            raise ValueError(f"{str(path)!r} is not text (UTF-8); not a dfhunt fleet results file.") from None
+        except ValueError as exc:  # a damaged provenance line
+            raise ValueError(f"{str(path)!r}: a '#' provenance line is damaged ({exc}).") from None
+        first_row_line = n_lines - len(body) + 2  # the comment lines, the header, then the rows
         reader = csv.DictReader(body)
         names = list(reader.fieldnames or ())
         rows = list(reader)
@@ -302,4 +343,34 @@ def read_fleet_results(path) -> FleetResult:
         shown = ", ".join(missing[:3]) + (f" and {len(missing) - 3} more" if len(missing) > 3 else "")
         raise ValueError(f"{str(path)!r} is not a dfhunt fleet results file: it lacks the "
                          f"column(s) {shown}.")
-    return FleetResult.from_rows(rows, settings=settings, dfhunt_version=version, units=units)
+    if first_row_line is not None:
+        _check_csv_rows(path, rows, first_row_line)
+    if not isinstance(inputs, dict):
+        inputs = {}
+    return FleetResult.from_rows(rows, settings=settings, dfhunt_version=version, units=units,
+                                 inputs=inputs.get("wheels") or {},
+                                 rail_sha256=inputs.get("rail_sha256") or "")
+
+
+def _check_csv_rows(path, rows, first_line: int) -> None:
+    """``ValueError`` naming the line of a row that is incomplete or holds a non-number."""
+    for i, row in enumerate(rows):
+        problem = None
+        if None in row:
+            problem = "has more fields than the header"
+        else:
+            for c in COLUMNS:
+                v = row.get(c)
+                if v is None:
+                    problem = f"ends before the column {c} (a truncated row?)"
+                    break
+                if c not in STRING_COLUMNS:
+                    try:
+                        float(v)
+                    except ValueError:
+                        problem = f"has {c} = {v!r}, not a number"
+                        break
+        if problem:
+            raise ValueError(f"{str(path)!r}: line {first_line + i} {problem}; the file is damaged. "
+                             "Restore it, or delete that line (its profile is computed again on "
+                             "resumption).")

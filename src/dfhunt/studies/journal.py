@@ -6,7 +6,13 @@ written, flushed and ``fsync``-ed the moment its result arrives, so that an inte
 (Ctrl-C, a killed process, a crashed machine) loses at most the row being written.  A
 torn last line (no newline, or not JSON) is the trace of such a crash: reopening for
 resumption cuts it off.  The journal is locked (POSIX ``flock``) while open, so two runs
-cannot write the same journal at once.
+cannot write the same journal at once; a whole run holds a :class:`RunLock` (a lock file
+naming its pid and host, checked for liveness), so that a second run on the same output is
+told that another is running rather than offered to delete the first one's journal.
+
+A damaged journal (not UTF-8, a line that is not a JSON object, a row missing a field or
+holding a value of the wrong type) is refused naming the file, the line and what to do, before
+anything is computed: nothing journaled is lost.
 
 A key may be journaled again (:meth:`Journal.append` with ``supersede=True``, how a failed
 row that is computed again is recorded): the file stays append-only and, on reading, **the
@@ -27,9 +33,11 @@ from __future__ import annotations
 
 import json
 import os
+import socket
+import time
 from pathlib import Path
 
-__all__ = ["Journal", "JournalMismatch", "JOURNAL_FORMAT"]
+__all__ = ["Journal", "JournalMismatch", "JOURNAL_FORMAT", "RunLock", "describe_difference"]
 
 #: Identifier and version written in every journal's header line.
 JOURNAL_FORMAT = "dfhunt-journal/1"
@@ -67,6 +75,9 @@ class Journal:
         self.key = key
         self.rows = rows
         self._fh = fh
+        self._appended = 0
+        #: Whether this run created the journal (False: it continues an interrupted run's).
+        self.created = False
 
     # -- opening --------------------------------------------------------------------
     @classmethod
@@ -85,7 +96,8 @@ class Journal:
         exists = FileExistsError(
             f"journal {str(path)!r} exists: an earlier run was interrupted. Resume it "
             "(resume=True, CLI: --resume) or delete the journal to start afresh.")
-        if path.exists():
+        if os.path.lexists(path):
+            _refuse_if_in_use(path)
             raise exists
         tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
         fh = open(tmp, "w", encoding="utf-8")
@@ -121,11 +133,17 @@ class Journal:
                 fh.write(line + "\n")
             fh.flush()
             os.fsync(fh.fileno())
-        return cls(path, header, key, kept, fh)
+        journal = cls(path, header, key, kept, fh)
+        journal.created = True
+        return journal
 
     @classmethod
-    def resume(cls, path, header: dict, *, key: str = "profile") -> "Journal":
+    def resume(cls, path, header: dict, *, key: str = "profile", check_row=None) -> "Journal":
         """Reopen the journal at ``path`` to append to it; its finished rows are in :attr:`rows`.
+
+        ``check_row(row)`` (optional) returns what is wrong with a row (a short phrase) or
+        ``None``; a row it faults, like a line that is not a JSON object or lacks ``key``, is
+        refused with the line number (``ValueError``).
 
         Raises
         ------
@@ -145,7 +163,7 @@ class Journal:
         fh = open(path, "r+", encoding="utf-8")
         try:
             _lock(fh, path)
-            rows = cls._read(fh, path, header, key)
+            rows = cls._read(fh, path, header, key, check_row)
         except BaseException:
             fh.close()
             raise
@@ -153,8 +171,16 @@ class Journal:
         return cls(path, header, key, rows, fh)
 
     @staticmethod
-    def _read(fh, path, header, key) -> dict:
-        text = fh.read()
+    def _read(fh, path, header, key, check_row=None) -> dict:
+        try:
+            text = fh.read()
+        except UnicodeDecodeError as exc:
+            fh.seek(0)
+            raw = fh.buffer.read()
+            line = raw[:exc.start].count(b"\n") + 1
+            raise ValueError(f"journal {str(path)!r}: line {line} is not text (byte 0x{raw[exc.start]:02x}); "
+                             "the journal is damaged. Delete it and start afresh (without resume), or "
+                             "restore it from a copy.") from None
         lines = text.split("\n")
         # every complete line ends with "\n": the last element is "" or a torn line
         good_end = len(text) - len(lines[-1])
@@ -171,11 +197,10 @@ class Journal:
                              "or choose another output.")
         found = {k: v for k, v in head.items() if k != "format"}
         if _canonical(found) != _canonical(header):
-            diff = sorted(k for k in set(found) | set(header) if found.get(k) != header.get(k))
             raise JournalMismatch(
-                f"journal {str(path)!r} was written with other settings ({', '.join(diff)} differ); "
-                "resuming would mix results. Rerun with the same settings, or delete the journal "
-                "and start afresh."
+                f"journal {str(path)!r} was written with other settings or inputs "
+                f"({describe_difference(found, header)}); resuming would mix results. Rerun with "
+                "the same settings and inputs, or delete the journal and start afresh."
             )
         rows = {}
         for i, line in enumerate(complete[1:], start=2):
@@ -183,8 +208,14 @@ class Journal:
                 row = json.loads(line)
             except json.JSONDecodeError:
                 # a torn line in the middle cannot come from a crash of an append-only writer
-                raise ValueError(f"{str(path)!r}: line {i} is not JSON; the journal is damaged. "
-                                 "Delete it and start afresh.") from None
+                row, problem = None, "is not JSON"
+            else:
+                problem = _row_problem(row, key, check_row)
+            if problem:
+                raise ValueError(
+                    f"journal {str(path)!r}: line {i} {problem}; the journal is damaged. Delete that "
+                    "line (its row is computed again on resumption) or the journal (to start "
+                    "afresh); the other rows are kept.")
             rows[row[key]] = row  # the latest entry of a key wins (supersession)
         if good_end < len(text):  # cut off the torn last line
             fh.truncate(good_end)
@@ -202,6 +233,7 @@ class Journal:
             return False
         _write_line(self._fh, row)
         self.rows[k] = row
+        self._appended += 1
         return True
 
     def close(self) -> None:
@@ -210,9 +242,26 @@ class Journal:
             self._fh.close()
 
     def remove(self) -> None:
-        """Close and delete the journal (after its rows went into the final results file)."""
+        """Close and delete the journal (after its rows went into the final results file).
+
+        Only the file this journal wrote is deleted: if the path now names another file (a
+        user deleted the journal and another run created a new one), it is left alone.
+        """
+        ours = None
+        if not self._fh.closed:
+            ours = os.fstat(self._fh.fileno())
         self.close()
-        self.path.unlink(missing_ok=True)
+        try:
+            now = os.stat(self.path)
+        except FileNotFoundError:
+            return
+        if ours is None or (now.st_dev, now.st_ino) == (ours.st_dev, ours.st_ino):
+            self.path.unlink(missing_ok=True)
+
+    @property
+    def appended(self) -> int:
+        """Rows this open journal wrote since it was opened (seeded rows not counted)."""
+        return self._appended
 
     def __enter__(self):
         return self
@@ -240,3 +289,171 @@ def _lock(fh, path) -> None:
         fh.close()
         raise OSError(f"journal {str(path)!r} is in use by another run; wait for it to finish "
                       "or stop it first.") from None
+
+
+def _row_problem(row, key, check_row) -> str | None:
+    """What is wrong with a journaled row, or None."""
+    if not isinstance(row, dict):
+        return f"is a JSON {type(row).__name__}, not a row (a JSON object)"
+    if key not in row or not isinstance(row[key], str):
+        return f"has no {key!r} field"
+    return check_row(row) if check_row is not None else None
+
+
+def _short(value, width: int = 40) -> str:
+    text = json.dumps(value, sort_keys=True)
+    return text if len(text) <= width else text[:width - 1] + "…"
+
+
+def describe_difference(found: dict, expected: dict, *, limit: int = 4) -> str:
+    """What differs between two JSON documents, leaf by leaf, in words.
+
+    ``'settings.params.k_y: 10000.0 on disk, 20000.0 now; settings.rail: …'`` — at most
+    ``limit`` differences, then how many more.
+
+    Examples
+    --------
+    >>> describe_difference({"s": {"k": 1, "a": 2}}, {"s": {"k": 3, "a": 2}})
+    's.k: 1 on disk, 3 now'
+    """
+    diffs: list[str] = []
+
+    def walk(a, b, where):
+        if isinstance(a, dict) and isinstance(b, dict):
+            for k in sorted(set(a) | set(b)):
+                name = f"{where}.{k}" if where else str(k)
+                if k not in a:
+                    diffs.append(f"{name}: absent on disk, {_short(b[k])} now")
+                elif k not in b:
+                    diffs.append(f"{name}: {_short(a[k])} on disk, absent now")
+                else:
+                    walk(a[k], b[k], name)
+        elif _canonical(a) != _canonical(b):
+            diffs.append(f"{where or 'the document'}: {_short(a)} on disk, {_short(b)} now")
+
+    walk(found, expected, "")
+    shown = "; ".join(diffs[:limit])
+    return shown + (f"; and {len(diffs) - limit} more" if len(diffs) > limit else "")
+
+
+# -- one run per output: the run lock ----------------------------------------------------
+def _owner_text(owner: dict) -> str:
+    started = owner.get("started")
+    when = time.strftime(" since %Y-%m-%d %H:%M:%S UTC", time.gmtime(started)) if isinstance(
+        started, (int, float)) else ""
+    return f"pid {owner.get('pid', '?')} on host {owner.get('host', '?')}{when}"
+
+
+def _read_owner(path) -> dict:
+    try:
+        with open(path, encoding="utf-8") as fh:
+            doc = json.loads(fh.readline() or "{}")
+    except (OSError, ValueError):
+        return {}
+    return doc if isinstance(doc, dict) else {}
+
+
+def _pid_alive(pid) -> bool:
+    if not isinstance(pid, int) or pid <= 0:
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # exists, another user's
+        return True
+    return True
+
+
+def _locked_by_other(path) -> bool:
+    """Whether another process holds the ``flock`` of ``path`` (False where it cannot be told)."""
+    if fcntl is None:  # pragma: no cover
+        return False
+    try:
+        fh = open(path, "rb")
+    except OSError:
+        return False
+    try:
+        fcntl.flock(fh.fileno(), fcntl.LOCK_SH | fcntl.LOCK_NB)
+    except OSError:
+        return True
+    finally:
+        fh.close()
+    return False
+
+
+def _refuse_if_in_use(journal_path) -> None:
+    """``OSError`` if a live run holds the journal at ``journal_path`` (its lock says who)."""
+    if _locked_by_other(journal_path):
+        owner = _read_owner(Path(str(journal_path)[:-len(".journal")] + RunLock.SUFFIX)) \
+            if str(journal_path).endswith(".journal") else {}
+        who = f" ({_owner_text(owner)})" if owner else ""
+        raise OSError(f"another run{who} is writing {str(journal_path)!r} now; wait for it to finish "
+                      "or stop it first (do not delete its journal).")
+
+
+class RunLock:
+    """The lock of one run on one results file: ``RESULTS.lock`` names the owner's pid and host.
+
+    :meth:`acquire` creates the lock file exclusively and holds its ``flock`` until
+    :meth:`release`.  A lock file left by a run that is gone (its ``flock`` is free and, on
+    this host, its pid is not running) is taken over; a live owner — or one on another host,
+    whose liveness cannot be checked from here — makes :meth:`acquire` raise ``OSError``
+    naming it.
+    """
+
+    #: Suffix appended to the results path to name its lock file.
+    SUFFIX = ".lock"
+
+    def __init__(self, path, fh):
+        self.path = Path(path)
+        self._fh = fh
+
+    @classmethod
+    def acquire(cls, path) -> "RunLock":
+        """Take the lock at ``path`` (module docstring); ``OSError`` naming the live owner."""
+        path = Path(path)
+        me = {"pid": os.getpid(), "host": socket.gethostname(), "started": round(time.time(), 3)}
+        for _ in range(3):
+            try:
+                fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+            except FileExistsError:
+                cls._clear_stale(path, me["host"])
+                continue
+            fh = os.fdopen(fd, "w", encoding="utf-8")
+            if fcntl is not None:
+                fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+            fh.write(json.dumps(me) + "\n")
+            fh.flush()
+            return cls(path, fh)
+        raise OSError(f"could not take the lock {str(path)!r}; another run keeps creating it.")
+
+    @staticmethod
+    def _clear_stale(path: Path, host: str) -> None:
+        owner = _read_owner(path)
+        if _locked_by_other(path) or (owner.get("host") == host and _pid_alive(owner.get("pid"))
+                                      and owner.get("pid") != os.getpid()):
+            raise OSError(f"another run ({_owner_text(owner) or 'owner unknown'}) is writing "
+                          f"{str(path)[:-len(RunLock.SUFFIX)]!r} now; wait for it to finish or stop "
+                          "it first.")
+        if owner.get("host") not in (None, host):
+            raise OSError(f"{str(path)!r} says a run ({_owner_text(owner)}) is writing "
+                          f"{str(path)[:-len(RunLock.SUFFIX)]!r}; its liveness cannot be checked from "
+                          f"host {host}. If that run is gone, delete the lock file and rerun.")
+        try:
+            path.unlink()
+        except FileNotFoundError:
+            pass
+
+    def release(self) -> None:
+        """Delete the lock file (if it is still this run's) and release the ``flock``."""
+        if self._fh.closed:
+            return
+        ours = os.fstat(self._fh.fileno())
+        try:
+            now = os.stat(self.path)
+            if (now.st_dev, now.st_ino) == (ours.st_dev, ours.st_ino):
+                self.path.unlink()
+        except FileNotFoundError:
+            pass
+        self._fh.close()
