@@ -31,6 +31,7 @@ import types
 
 import pytest
 from hypothesis import HealthCheck, event, settings
+from hypothesis.errors import InvalidArgument
 
 from dfhunt.cli import main
 
@@ -135,7 +136,8 @@ def check_valid_rows_csv(text: str) -> None:
 
 def check_run(code: int, out: str, err: str, *, fmt: str | None = None, root=None) -> None:
     """Assert the invariants of one run (module docstring)."""
-    event(f"exit {code}")  # --hypothesis-show-statistics: how many examples got past validation
+    with contextlib.suppress(InvalidArgument):  # outside a hypothesis test there is no statistic
+        event(f"exit {code}")  # --hypothesis-show-statistics: how many examples got past validation
     assert "Traceback" not in err and "Traceback" not in out, err
     assert code in (0, 2), f"exit status {code}: {err.strip()}"
     lines = err.splitlines()

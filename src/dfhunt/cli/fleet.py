@@ -56,6 +56,9 @@ def register(subparsers) -> None:
     p.add_argument("--workers", type=int, default=None, metavar="N",
                    help="worker processes of the embedded Dask cluster (default: one per core); "
                         "1 runs in this process without Dask")
+    p.add_argument("--force-workers", action="store_true",
+                   help="start --workers processes even beyond the cores this machine has "
+                        "(otherwise capped at them, with a warning)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on an existing Dask cluster, e.g. tcp://host:8786 (the workers must "
                         "see the profile files at the same paths)")
@@ -124,8 +127,10 @@ def run(args) -> int:
     if args.keep_failed and not args.resume:
         raise CLIError("fleet: --keep-failed applies to --resume only (a new run has no "
                        "failed rows to keep)")
-    if args.plot and os.path.exists(args.plot) and not args.force:
-        raise CLIError(f"--plot {args.plot!r} exists; refusing to overwrite it (use --force)")
+    if args.force_workers and args.workers is None:
+        raise CLIError("fleet: --force-workers applies to --workers N only")
+    if args.plot is not None:
+        _check_plot(args)
     from ..studies.fleet import JOURNAL_SUFFIX, assess_fleet
     from ._common import overrides_from_args
 
@@ -136,14 +141,19 @@ def run(args) -> int:
             overrides=overrides_from_args(args), conicity_df=args.conicity_df,
             amplitudes=_amplitudes(args.amplitudes), workers=args.workers,
             scheduler=args.scheduler, resume=args.resume, retry_failed=not args.keep_failed,
-            overwrite=args.force, progress=bar)
+            overwrite=args.force, force_workers=args.force_workers, progress=bar)
     except ImportError as exc:
         raise CLIError(str(exc)) from None
     except KeyboardInterrupt:
         if bar is not None:
             bar.close()
-        print(f"dfhunt: interrupted; the finished rows are journaled in {args.out}{JOURNAL_SUFFIX} — "
-              "rerun the same command with --resume to continue", file=sys.stderr)
+        journal = f"{args.out}{JOURNAL_SUFFIX}"
+        if os.path.exists(journal):
+            print(f"dfhunt: interrupted; the finished rows are journaled in {journal} — rerun the "
+                  "same command with --resume to continue", file=sys.stderr)
+        else:
+            print("dfhunt: interrupted before any row was finished; nothing was written",
+                  file=sys.stderr)
         return 130
     if bar is not None:
         bar.close()
@@ -162,6 +172,38 @@ def run(args) -> int:
             plt.close(h.figure)
         print(f"histograms: {args.plot}")
     return 0
+
+
+def _check_plot(args) -> None:
+    """Refuse a ``--plot`` that cannot be written, before anything is computed: a format
+    matplotlib does not write, a missing directory, the ``--out`` file or its journal, an
+    input, a device/FIFO/link, or an existing file without ``--force``."""
+    from ..results import check_output_file
+    from ..studies.fleet import JOURNAL_SUFFIX, LOCK_SUFFIX
+
+    suffix = os.path.splitext(args.plot)[1][1:].lower()
+    formats = _figure_formats()
+    if suffix not in formats:
+        raise CLIError(f"--plot {args.plot!r}: {'no file suffix' if not suffix else f'.{suffix} is no image format'}; "
+                       f"give one of {', '.join('.' + f for f in sorted(formats))} (e.g. fleet.png)")
+    if args.out:
+        own = [args.out + sfx for sfx in ("", JOURNAL_SUFFIX, LOCK_SUFFIX)]
+        if any(os.path.realpath(args.plot) == os.path.realpath(o) for o in own):
+            raise CLIError(f"--plot {args.plot!r} is the results file --out (or its journal); give "
+                           "the histograms another file name")
+    inputs = [w for w in args.wheels if os.path.isfile(w)]
+    inputs += [args.rail] if args.rail and os.path.isfile(args.rail) else []
+    try:
+        check_output_file(args.plot, overwrite=args.force, inputs=inputs, option="--plot")
+    except (ValueError, OSError) as exc:
+        raise CLIError(str(exc)) from None
+
+
+def _figure_formats() -> set:
+    """File suffixes the Agg canvas writes (png, pdf, svg, ...)."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    return set(FigureCanvasBase.get_supported_filetypes())
 
 
 def _clock(seconds: float) -> str:

@@ -210,9 +210,16 @@ def draw_wear(count: int, seed: int) -> list[WearParameters]:
     return [WearParameters(**dict(zip(WEAR_RANGES, map(float, row)))) for row in vals]
 
 
+#: Most profiles one synthetic fleet holds (one ~23 kB file each: 23 GB of disk at the limit).
+_MAX_COUNT = 1_000_000
+
+
 def _check_count(count) -> int:
     if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
         raise ValueError(f"`count` must be a positive integer; got {count!r}.")
+    if count > _MAX_COUNT:
+        raise ValueError(f"`count` {count} is more than {_MAX_COUNT:,} profiles (a ~23 kB file "
+                         "each); write the fleet in parts with different seeds or prefixes.")
     return int(count)
 
 
@@ -331,11 +338,25 @@ def synthetic_fleet(count: int, seed: int, out, *, prefix: str = "wheel",
     if manifest.exists() and not overwrite:
         raise FileExistsError(f"{str(manifest)!r} exists: {str(out)!r} already holds a synthetic "
                               "fleet; choose another directory or pass overwrite=True (CLI: --force).")
-    out.mkdir(parents=True, exist_ok=True)
+    wears = draw_wear(count, seed)
     base = _base_s1002()
+    created = not out.exists()
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        return _write_fleet(out, base, wears, seed, prefix, overwrite, manifest, __version__)
+    except BaseException:
+        if created:  # a fleet that was not written leaves nothing
+            import shutil
+
+            shutil.rmtree(out, ignore_errors=True)
+        raise
+
+
+def _write_fleet(out, base, wears, seed, prefix, overwrite, manifest, version) -> list[str]:
+    count = len(wears)
     width = max(4, len(str(count - 1)))
     paths, records = [], []
-    for i, wear in enumerate(draw_wear(count, seed)):  # one file per profile: I/O, not a hot path
+    for i, wear in enumerate(wears):  # one file per profile: I/O, not a hot path
         name = f"{prefix}_{i:0{width}d}"
         worn = apply_wear(base, wear, name=name)
         path = out / f"{name}.prw"
@@ -346,7 +367,7 @@ def synthetic_fleet(count: int, seed: int, out, *, prefix: str = "wheel",
         records.append({"file": path.name, "index": i, **wear.to_dict(),
                         "flange_thickness": flange_thickness(worn)})
     doc = {
-        "generator": "dfhunt.studies.synth", "dfhunt_version": __version__, "seed": seed,
+        "generator": "dfhunt.studies.synth", "dfhunt_version": version, "seed": seed,
         "count": count, "base": "S1002", "wear_ranges": WEAR_RANGES,
         "constants": {"FLANGE_ROOT_START": FLANGE_ROOT_START, "FLANGE_ROOT_LENGTH": FLANGE_ROOT_LENGTH,
                       "FLANGE_BACK_TAPER": FLANGE_BACK_TAPER, "SD_HEIGHT": SD_HEIGHT},
