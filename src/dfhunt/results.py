@@ -344,6 +344,8 @@ class Result:
     no_plot_reason: ClassVar[str | None] = None
     #: What ``repr`` calls a row of the table.
     _row_noun: ClassVar[str] = "rows"
+    #: Columns whose NaN means "there is none" (written as an empty CSV field, :meth:`to_csv`).
+    _empty_when_nan: ClassVar[tuple[str, ...]] = ()
 
     def columns(self) -> dict[str, np.ndarray]:
         """The result as a table: column name -> 1-D array, all of one length."""
@@ -365,7 +367,10 @@ class Result:
         """Write the table as CSV, preceded by a ``# units:`` comment line.
 
         Complex columns are written as two columns ``<name>_real``, ``<name>_imag``;
-        booleans as ``true``/``false``; floats with every digit (``repr``).
+        booleans as ``true``/``false``; floats with every digit (``repr``).  In a column of
+        :attr:`_empty_when_nan` (a value that may not exist, e.g. a second contact point) NaN
+        means "none" and is written as an empty field; the units line says so
+        (``name=mm (empty: none)``).
 
         Parameters
         ----------
@@ -385,8 +390,10 @@ class Result:
         """
         cols = self.columns()
         units = self.column_units()
+        empty = set(self._empty_when_nan) & set(cols)
         buf = io.StringIO()
-        buf.write("# units: " + ", ".join(f"{k}={units.get(k, '')}" for k in cols) + "\n")
+        buf.write("# units: " + ", ".join(f"{k}={units.get(k, '')}" + (" (empty: none)" if k in empty else "")
+                                          for k in cols) + "\n")
         writer = csv.writer(buf, lineterminator="\n")
         names = list(cols)
         cplx = {k: np.iscomplexobj(cols[k]) for k in names}
@@ -399,7 +406,10 @@ class Result:
             row = []
             for k in names:
                 v = cols[k][i]
-                row += [_fmt(v.real), _fmt(v.imag)] if cplx[k] else [_fmt(v)]
+                if k in empty and v != v:  # NaN: there is none
+                    row.append("")
+                else:
+                    row += [_fmt(v.real), _fmt(v.imag)] if cplx[k] else [_fmt(v)]
             writer.writerow(row)
         text = buf.getvalue()
         if path is not None:

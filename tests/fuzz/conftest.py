@@ -69,7 +69,8 @@ def leftovers(root) -> list[str]:
 
 
 #: Columns whose NaN is a documented "none" rather than a failed computation: the competing
-#: contact point of a rigid contact (``ContactGeometry``: "NaN if there is none").
+#: contact point of a rigid contact (``ContactGeometry``: "NaN if there is none"; JSON null,
+#: an empty field in CSV).
 OPTIONAL_COLUMNS = {"second_gap_right", "second_gap_left", "y_wheel2_right", "y_wheel2_left"}
 #: Columns that are infinite, by definition, where another column is <= 0: the kinematic
 #: wavelength of an equivalent conicity tan(gamma_e) <= 0 (no kinematic oscillation).
@@ -116,7 +117,7 @@ def check_valid_rows_csv(text: str) -> None:
         return
     iv = head.index("valid")
     skip = {iv} | ({head.index("reason")} if "reason" in head else set())
-    skip |= {j for j, name in enumerate(head) if name in OPTIONAL_COLUMNS}
+    # OPTIONAL_COLUMNS are not skipped in CSV: "none" there is an empty field, never "nan"
     gates = {head.index(a): head.index(b) for a, b in INFINITE_WHEN_NONPOSITIVE.items()
              if a in head and b in head}
     for r in rows[1:]:

@@ -332,3 +332,20 @@ def test_api_arguments_of_the_wrong_kind():
         p.replace(name=[1.0])
     with pytest.raises(TypeError, match="critical_speed_curve\\(\\): `params` must be a WheelsetParameters"):
         critical_speed_curve(None, get_profile("garg-conical-new"), [0.05])
+
+
+def test_contact_csv_writes_no_second_contact_as_an_empty_field(fz):
+    """Issue 24.13: rows marked valid carried ``nan`` in second_gap_*/y_wheel2_* where there is
+    no second contact; now an empty field, and the units line says what it means."""
+    import csv
+
+    code, out, err = fz.run("contact --wheel s1002 --rail uic60 --format csv")
+    fz.check(code, out, err, fmt="csv")
+    assert code == 0
+    units = out.splitlines()[0]
+    for k in ("second_gap_right", "second_gap_left", "y_wheel2_right", "y_wheel2_left"):
+        assert f"{k}=mm (empty: none)" in units
+    rows = list(csv.DictReader(ln for ln in out.splitlines() if not ln.startswith("#")))
+    cells = [r[k] for r in rows for k in ("second_gap_right", "y_wheel2_right")]
+    assert "" in cells and "nan" not in cells  # the none cases exist and are empty
+    assert all(c == "" or math.isfinite(float(c)) for c in cells)

@@ -111,8 +111,9 @@ class ContactGeometry(TabularResult):
     second_gap_right, second_gap_left : ndarray
         Separation (mm) at the competing contact point: the lowest other local
         minimum of the wheel-rail gap farther than ``setup.jump_threshold`` along
-        the wheel from the contact point (NaN if there is none).  Near 0 means (near) two-point contact, where the contact point is
-        about to jump; NaN with knife-edge rails.
+        the wheel from the contact point (NaN if there is none; an empty field in the CSV,
+        whose units line says ``(empty: none)``).  Near 0 means (near) two-point contact,
+        where the contact point is about to jump; NaN with knife-edge rails.
     y_wheel2_right, y_wheel2_left : ndarray
         Wheel coordinate (mm) of that competing point.
     valid : ndarray of bool
@@ -165,6 +166,10 @@ class ContactGeometry(TabularResult):
         return {"setup": self.setup.to_dict(), "wheel_right": self.wheel_right,
                 "wheel_left": self.wheel_left, "rail_right": self.rail_right,
                 "rail_left": self.rail_left, "notes": list(self.notes)}
+
+    #: NaN there means "no second contact point": an empty CSV field (``Result.to_csv``).
+    _empty_when_nan: ClassVar[tuple[str, ...]] = (
+        "second_gap_right", "second_gap_left", "y_wheel2_right", "y_wheel2_left")
 
     @property
     def jumps(self) -> list[dict]:
