@@ -45,6 +45,7 @@ from .periodic import (
 from .plant import ParametricPlant
 from .quadrature import cycle_mean
 from .registry import (
+    PluginError,
     available_blocks,
     get_block,
     get_block_factory,
@@ -65,6 +66,7 @@ from .vector_maps import DiagonalMap, FunctionMap, RadialMap, VectorMap
 
 __all__ = [
     "Block",
+    "PluginError",
     "FunctionBlock",
     "as_block",
     "BlockEvaluationError",

@@ -32,6 +32,7 @@ from .creep import (
     CreepModel,
     FunctionCreepLaw,
     available_creep_laws,
+    check_creep_law,
     creep_model,
     get_creep_law,
     register_creep_law,
@@ -98,5 +99,6 @@ __all__ = [
     "SpeedBranch", "fold_orbit", "orbit_branch",
     "DFComparison", "DFAccuracyTable", "describing_function_accuracy",
     "CreepLaw", "FunctionCreepLaw", "CreepModel", "creep_model", "available_creep_laws", "get_creep_law",
+    "check_creep_law",
     "register_creep_law", "unregister_creep_law",
 ]

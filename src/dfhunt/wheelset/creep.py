@@ -79,6 +79,7 @@ __all__ = [
     "CREEP_LAW_GROUP", "DEFAULT_FRICTION_COEFFICIENT", "FRICTION_COEFFICIENT_RANGE",
     "available_creep_laws", "get_creep_law", "register_creep_law", "unregister_creep_law",
     "refresh_creep_laws", "linear_creep", "shen_hedrick_elkins", "polach", "describe_creep",
+    "check_creep_law",
 ]
 
 #: Entry-point group through which packages (dfhunt included) register creep-law factories.
@@ -336,6 +337,7 @@ class FunctionCreepLaw(CreepLaw):
             raise ValueError(
                 f"creep law {self.name!r} has slope S'(0) = {slope:.9g}; it must be 1 (the creep "
                 "coefficients f_L, f_T set the slope at small creepage): divide S by its slope.")
+        check_creep_law(self)
 
     def _force(self, u):
         return np.asarray(self.func(np.asarray(u, dtype=float)), dtype=float)
@@ -406,12 +408,44 @@ def get_creep_law(name: str, **params) -> CreepLaw:
             f"unknown creep law {name!r}; available: {', '.join(sorted(laws)) or '(none)'}. Register "
             f"new ones with dfhunt.wheelset.creep.register_creep_law or the {CREEP_LAW_GROUP!r} "
             "entry-point group.") from None
-    law = factory(**params)
+    from ..engine.registry import PluginError, _call_factory
+
+    law = _call_factory(factory, name, "creep law", params)
     if not isinstance(law, CreepLaw):
-        raise TypeError(
+        raise PluginError(
             f"the factory registered as creep law {name!r} returned {type(law).__name__}, not a "
             "dfhunt.wheelset.creep.CreepLaw (wrap a callable or Block in FunctionCreepLaw).")
+    check_creep_law(law)
     return law
+
+
+#: Normalised creep forces ``u`` at which :func:`check_creep_law` samples a law.
+_CHECK_U = np.array([1e-3, 0.05, 0.2, 0.5, 1.0, 2.0, 3.0, 5.0, 10.0, 100.0, 1e4, 1e8])
+
+
+def check_creep_law(law) -> None:
+    """Refuse a creep law that breaks the contract where it can be checked cheaply.
+
+    On a fixed sample of ``u`` from 1e-3 to 1e8: ``S(u)`` must be real and finite, ``>= 0``
+    (the creep force opposes the creepage: a negative ``S`` would feed energy in), and, for a
+    saturating law, ``<= 1`` (the Coulomb limit ``mu N``, up to 1e-9): an unbounded law is no
+    saturation.  ``ValueError`` names the law, the ``u`` and the value.
+    """
+    raw = law._force(_CHECK_U.copy())
+    if np.iscomplexobj(raw):
+        raise ValueError(f"creep law {law.name!r} returned complex values (dtype {np.asarray(raw).dtype}); "
+                         "S(u) is real: return the real part explicitly if that is meant.")
+    S = np.asarray(raw, dtype=float)
+    if S.shape != _CHECK_U.shape:
+        raise ValueError(f"creep law {law.name!r} returned shape {S.shape} for {_CHECK_U.shape}; S(u) "
+                         "must be vectorized (same shape out).")
+    for bad, why in ((~np.isfinite(S), "is not finite"),
+                     (S < 0, "is negative: a creep force opposes the creepage, S(u) >= 0 for u >= 0"),
+                     ((S > 1 + 1e-9) if law.saturates else np.zeros(S.shape, bool),
+                      "exceeds 1, the Coulomb limit mu N: a saturating law is bounded by it")):
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise ValueError(f"creep law {law.name!r}: S({_CHECK_U[i]:g}) = {S[i]!r} {why}.")
 
 
 def register_creep_law(name: str, factory: Callable, *, overwrite: bool = False) -> None:
