@@ -349,3 +349,18 @@ def test_contact_csv_writes_no_second_contact_as_an_empty_field(fz):
     cells = [r[k] for r in rows for k in ("second_gap_right", "y_wheel2_right")]
     assert "" in cells and "nan" not in cells  # the none cases exist and are empty
     assert all(c == "" or math.isfinite(float(c)) for c in cells)
+
+
+def test_exact_orbit_progress_says_what_remains(capsys):
+    """Issue 24.11: one line per orbit with the share of 0..ymax covered and the time left."""
+    import types
+
+    from dfhunt.cli.assess import _orbit_progress
+
+    progress = _orbit_progress(0.2, "ft", "s")
+    for k, y in enumerate([0.1, 0.08, 0.05, 0.15], 1):
+        progress(k, types.SimpleNamespace(parameter=180.0 + k, max_abs=lambda i, y=y: y))
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 4 and "time left not known yet" in lines[0]       # one orbit spans nothing
+    assert "25% of 0..0.2 ft covered" in lines[2] and "s left" in lines[2]  # 0.05..0.1 of 0.2
+    assert "50% of 0..0.2 ft covered" in lines[3]                          # 0.05..0.15

@@ -6,6 +6,7 @@ inside :func:`run`.
 
 from __future__ import annotations
 
+import math
 import re
 import sys
 
@@ -134,9 +135,7 @@ def run(args) -> int:
         print("dfhunt assess: following the exact orbit branch (k_track = inf) ...", file=sys.stderr,
               flush=True)
 
-        def progress(count, orbit):
-            print(f"dfhunt assess: exact orbit {count}: V = {orbit.parameter:.6g} {L}/{T}, "
-                  f"amplitude {orbit.max_abs(0):.5g} {L}", file=sys.stderr, flush=True)
+        progress = _orbit_progress(float(profile.max_amplitude), L, T)
 
     a = assess(params, profile, conicity_df=variants, exact=args.exact, lateral_blocks=blocks,
                assumptions=said, progress=progress, creep=creep, progress_df=progress_df)
@@ -166,3 +165,30 @@ def run(args) -> int:
     else:
         print(a.summary())
     return 0
+
+
+def _orbit_progress(ymax: float, L: str, T: str):
+    """Progress of the exact branch, one line per orbit, with an estimate of what remains.
+
+    The branch is followed from its start amplitude down to the Hopf point (amplitude 0) and
+    up to the validity ``ymax``; the fraction of ``[0, ymax]`` its orbits span so far, with the
+    elapsed time, gives the estimate (``elapsed * (1 - f) / f``) — rough: orbits near a fold
+    or at large amplitude cost more, and a branch that ends early finishes sooner.
+    """
+    import time
+
+    start = time.monotonic()
+    seen = {"lo": math.inf, "hi": -math.inf}
+
+    def progress(count, orbit):
+        y = float(orbit.max_abs(0))
+        seen["lo"], seen["hi"] = min(seen["lo"], y), max(seen["hi"], y)
+        frac = min(1.0, max(0.0, (seen["hi"] - seen["lo"]) / ymax)) if ymax > 0 else 0.0
+        elapsed = time.monotonic() - start
+        left = (f", about {elapsed * (1 - frac) / frac:.0f} s left" if frac >= 0.05
+                else ", time left not known yet")
+        print(f"dfhunt assess: exact orbit {count}: V = {orbit.parameter:.6g} {L}/{T}, amplitude "
+              f"{y:.5g} {L}; {frac:.0%} of 0..{ymax:g} {L} covered in {elapsed:.0f} s{left}",
+              file=sys.stderr, flush=True)
+
+    return progress

@@ -281,13 +281,24 @@ def exact_speeds(params: WheelsetParameters, profile, *, lateral_blocks=(),
         low = min(row["lowest_speed"], d.hopf_speed)
     # start in the middle of the widest stable describing-function branch (between the Hopf
     # point and the fold on the report's wheel), else halfway to the validity limit
-    runs = [Yb for Yb, _, stable in d.branches if stable]
+    cycles = d.valid & (d.amplitude > 0) & np.isfinite(d.speed) & np.isfinite(d.frequency)
+    if not cycles.any():
+        # e.g. a friction coefficient so small that the balance ends before the grid's first
+        # amplitude: there is no cycle to start from (an orbit of amplitude 0 is no orbit)
+        first = float(d.amplitude[d.amplitude > 0].min()) if (d.amplitude > 0).any() else math.nan
+        why = f" ({creep.note})" if not creep.is_linear else ""
+        raise ValueError(
+            f"the describing function has no cycle of amplitude > 0 inside the validity{why}: the "
+            f"balance ends before the grid's first amplitude {first:.3g} {L}, so there is no orbit "
+            "to start the exact branch from. Use a larger friction coefficient or a finer "
+            "amplitude grid; the describing-function assessment itself stands.")
+    runs = [Yb for Yb, _, stable in d.branches if stable and Yb[-1] > Yb[0]]
     if runs:
         widest = max(runs, key=lambda Yb: Yb[-1] - Yb[0])
         ys = 0.5 * (widest[0] + widest[-1])
     else:
-        ys = 0.5 * float(np.nanmax(d.amplitude[d.valid]))
-    k = int(np.argmin(np.abs(d.amplitude - ys)))
+        ys = 0.5 * float(np.nanmax(d.amplitude[cycles]))
+    k = int(np.argmin(np.where(cycles, np.abs(d.amplitude - ys), np.inf)))
     start = (float(d.amplitude[k]), float(d.frequency[k]))
     br = orbit_branch(p, profile, (BRANCH_SPEED_RANGE[0] * low, BRANCH_SPEED_RANGE[1] * top),
                       start=start, start_speed=float(d.speed[k]), lateral_blocks=blocks,
