@@ -285,6 +285,10 @@ class ProfileData:
         return ProfileData(y, z, self.kind, self.name, self.source, self.notes + (note,))
 
 
+#: Most points a profile may have (a measured profile has 10^3-10^4; issue 24.5).
+MAX_PROFILE_POINTS = 100_000
+
+
 def profile_from_points(y, z, *, kind: str, unit: str = "mm", name: str = "",
                         duplicates: str = "raise", source: str = "",
                         notes: tuple = ()) -> ProfileData:
@@ -317,6 +321,12 @@ def profile_from_points(y, z, *, kind: str, unit: str = "mm", name: str = "",
         notes += (f"converted from {unit} to mm",)
     if y.shape != z.shape:
         raise ValueError(f"`y` and `z` must have the same length; got {y.size} and {z.size}.")
+    if y.size > MAX_PROFILE_POINTS:
+        raise ValueError(
+            f"profile {name or source!r} has {y.size:,} points, more than {MAX_PROFILE_POINTS:,}: a "
+            "measured profile has 10^3 to 10^4 (0.01 to 0.1 mm apart), and the contact search's "
+            "time and memory grow with the points. Resample it, "
+            "e.g. every 0.01 mm.")
     if y.size >= 2:
         dup = (np.diff(y) == 0) & (np.diff(z) == 0)
         if np.any(dup):

@@ -364,6 +364,10 @@ def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = 
         check_choice(method, SPEED_METHODS, "method")
     method, creep = creep_method(method, creep, "closed-form")
     fam, varied = _family(params, vary, grid)
+    from ..wheelset.quasilinear import DEFAULT_AMPLITUDE_POINTS, check_diagram_size
+
+    # bounded memory (issue 24.5): the members' diagrams together, refused before computing
+    check_diagram_size(fam.size, DEFAULT_AMPLITUDE_POINTS if amplitudes is None else np.size(amplitudes))
     blocks = tuple(lateral_blocks)
     linear = linear_routes_check(fam, profile, blocks)  # refuses members the routes disagree on
     S = fam.shape

@@ -46,7 +46,7 @@ from .bifurcation import (
 from .closed_form import closed_form_columns, critical_speed_curve
 from .creep import creep_model
 from .parameters import WheelsetParameters
-from .quasilinear import QuasiLinearWheelset
+from .quasilinear import QuasiLinearWheelset, check_diagram_size
 from .report_df import DEFAULT_CONICITY_DF, get_conicity_df
 from .verdict import regime_ranges
 
@@ -266,6 +266,7 @@ def bifurcation_family(params: WheelsetParameters, profile, *, conicity_df=DEFAU
         )
     S, n = params.shape, Y.size
     F = params.size
+    check_diagram_size(F, n)  # bounded memory (issue 24.5): refused before computing
     curve = critical_speed_curve(params, profile, Y, conicity_df=df, lateral_blocks=blocks)
     V = np.array(curve.V_cr, dtype=float).reshape(F, n)
     W = np.array(curve.frequency, dtype=float).reshape(F, n)

@@ -33,6 +33,30 @@ __all__ = ["QuasiLinearWheelset", "DEFAULT_AMPLITUDE_POINTS", "default_amplitude
 
 #: Number of points of the default amplitude grid over the profile's validity interval.
 DEFAULT_AMPLITUDE_POINTS = 2001
+#: Most amplitude points one call computes: a diagram's amplitudes, or a family's members times
+#: amplitudes.  A point costs about 0.65 kB at its peak (the diagram's columns, their reasons
+#: and the closed form's intermediates), so the limit keeps a call within about 300 MB above the
+#: imports (``tests/fuzz/test_fuzz_memory.py`` measures it in a subprocess).
+MAX_DIAGRAM_POINTS = 400_000
+
+
+def check_diagram_size(members: int, points: int) -> None:
+    """``ValueError`` if ``members`` diagrams of ``points`` amplitudes exceed :data:`MAX_DIAGRAM_POINTS`."""
+    total = int(members) * int(points)
+    if total <= MAX_DIAGRAM_POINTS:
+        return
+    if members == 1:
+        raise ValueError(
+            f"`amplitudes`: {points:,} points are more than {MAX_DIAGRAM_POINTS:,} per diagram (about "
+            "0.65 kB each at the peak); the default grid has "
+            f"{DEFAULT_AMPLITUDE_POINTS} and a finer one changes a fold speed only in its last "
+            "digits: give fewer points (CLI: --amplitudes).")
+    fit = max(1, MAX_DIAGRAM_POINTS // int(points))
+    raise ValueError(
+        f"{members:,} parameter sets x {points:,} amplitudes = {total:,} points, more than "
+        f"{MAX_DIAGRAM_POINTS:,} per call (about 0.65 kB each at the peak): give at most {fit:,} "
+        f"values at {points:,} amplitudes, or a coarser amplitude grid (`amplitudes`, CLI "
+        "--amplitudes START:STOP:STEP), or split the study.")
 
 
 def default_amplitude_grid(profile, points: int = DEFAULT_AMPLITUDE_POINTS) -> np.ndarray:
@@ -197,6 +221,8 @@ class QuasiLinearWheelset:
         if amplitudes is None:
             return default_amplitude_grid(self.profile)
         L = self.params.units.length
+        if np.size(amplitudes) > MAX_DIAGRAM_POINTS:  # before anything the size of it is made
+            check_diagram_size(1, np.size(amplitudes))
         Y = np.unique(as_amplitudes(amplitudes, "amplitudes", L).ravel())
         if Y.size < 2:
             raise ValueError(
