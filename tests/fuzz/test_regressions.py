@@ -364,3 +364,23 @@ def test_exact_orbit_progress_says_what_remains(capsys):
     assert len(lines) == 4 and "time left not known yet" in lines[0]       # one orbit spans nothing
     assert "25% of 0..0.2 ft covered" in lines[2] and "s left" in lines[2]  # 0.05..0.1 of 0.2
     assert "50% of 0..0.2 ft covered" in lines[3]                          # 0.05..0.15
+
+
+def test_exact_speeds_without_any_cycle_above_zero_refuses_with_the_reason():
+    """Issue 24.11: ``assess --exact --creep she:1e-4`` failed with "`guess amplitude` must be
+    > 0 (ft); got 0.0": the balance ended before the grid's first amplitude, only the Hopf row
+    was valid and the branch was started from amplitude 0.  A diagram with that shape (every
+    row but the Hopf point invalid) is now refused saying why."""
+    import dataclasses
+
+    from dfhunt.studies.exact import exact_speeds, rigid_df_diagram
+
+    p, prof = get_preset("garg-base"), get_profile("garg-conical-new")
+    d = rigid_df_diagram(p.replace(k_track=math.inf), prof, amplitudes=np.linspace(0, 0.185, 21))
+    only_hopf = np.zeros_like(d.valid)
+    only_hopf[0] = True
+    fake = dataclasses.replace(d, valid=only_hopf, speed=np.where(only_hopf, d.speed, np.nan),
+                               frequency=np.where(only_hopf, d.frequency, np.nan), folds=(),
+                               stable=np.zeros_like(d.stable))
+    with pytest.raises(ValueError, match="no cycle of amplitude > 0.*first amplitude 0.00925 ft"):
+        exact_speeds(p, prof, diagram=fake)
