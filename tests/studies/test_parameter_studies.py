@@ -89,7 +89,7 @@ def test_rows_and_outputs(tmp_path):
     curves = s.curves_to_csv()
     assert len(curves.splitlines()) == 2 + 2 * s.amplitude.size
     with pytest.raises(FileExistsError):
-        s.to_csv(tmp_path / "s.csv")
+        s.to_csv(tmp_path / "s.csv", overwrite=False)
 
 
 def test_zipped_and_grid_studies():

@@ -44,7 +44,7 @@ def test_result_table_json_and_repr(tmp_path):
     assert lines[1] == "amplitude,speed,frequency,valid,reason" and len(lines) == 2 + Y.size
     assert [float(row.split(",")[0]) for row in lines[2:]] == Y.ravel().tolist()  # C order
     with pytest.raises(FileExistsError):
-        r.to_csv(tmp_path / "v.csv")
+        r.to_csv(tmp_path / "v.csv", overwrite=False)
     d = r.to_dict()
     json.dumps(d, allow_nan=False)
     assert d["shape"] == [2, 2] and d["method"] == "harmonic-balance" and d["conicity_df"] == "report"
