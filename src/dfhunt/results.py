@@ -26,17 +26,15 @@ found at one speed).
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import dataclasses
 import io
 import math
-import os
-import stat
-import tempfile
 from typing import Any, ClassVar, Mapping
 
 import numpy as np
+
+from ._files import atomic_write, check_output_file, write_text_safely
 
 __all__ = [
     "Result", "RecordResult", "TabularResult", "ResultCollection", "to_jsonable",
@@ -139,184 +137,6 @@ def describe_setting(params=None, profile=None, blocks=()) -> str:
         parts.append(str(getattr(profile, "name", "") or type(profile).__name__))
     parts += [describe_block(b) for b in (blocks or ())]
     return " / ".join(parts)
-
-
-def atomic_write(path, writer, *, overwrite: bool = False, binary: bool = False) -> str:
-    """Write a file atomically: ``writer(fh)`` fills a temporary file that becomes ``path`` when complete.
-
-    The temporary file (``.<name>.<random>.part``) is in the same directory as
-    ``path``, so the final rename is atomic: a reader, a crash or an interruption
-    (``KeyboardInterrupt`` included) sees the old file or the complete new one,
-    never a truncated one; the temporary file is removed when ``writer`` fails.
-    Without ``overwrite`` an existing file is refused before anything is written,
-    and the final step cannot replace a file that appeared meanwhile (hard link,
-    where the file system supports it).
-
-    Parameters
-    ----------
-    path : str or path-like
-        Destination file.
-    writer : callable
-        ``writer(fh)`` writes the content to the open file object ``fh`` (text,
-        UTF-8, no newline translation; or binary with ``binary=True``).
-    overwrite : bool, default False
-        Replace an existing file.
-    binary : bool, default False
-        Open the temporary file in binary mode (figures).
-
-    Returns
-    -------
-    str
-        The path written.
-
-    Raises
-    ------
-    FileExistsError
-        ``path`` exists and ``overwrite`` is False (naming the way out).
-
-    Examples
-    --------
-    >>> import os, tempfile
-    >>> d = tempfile.mkdtemp()
-    >>> p = atomic_write(os.path.join(d, "a.txt"), lambda fh: fh.write("done\\n"))
-    >>> open(p).read(), sorted(os.listdir(d))
-    ('done\\n', ['a.txt'])
-    """
-    path = os.fspath(path)
-    check_output_file(path, overwrite=overwrite)
-    directory, name = os.path.split(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".part", dir=directory)
-    try:
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; a plain open() would not
-        mode = "wb" if binary else "w"
-        kw = {} if binary else {"encoding": "utf-8", "newline": ""}
-        with os.fdopen(fd, mode, **kw) as fh:
-            writer(fh)
-        if overwrite:
-            os.replace(tmp, path)
-        else:
-            _rename_no_clobber(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    return path
-
-
-def _kind_of(mode: int) -> str:
-    """What a non-regular file is, in words."""
-    for test, what in ((stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
-                       (stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISSOCK, "a socket"),
-                       (stat.S_ISDIR, "a directory")):
-        if test(mode):
-            return what
-    return "not a regular file"
-
-
-def check_output_file(path, *, overwrite: bool = False, inputs=(), option: str | None = None) -> str:
-    """Refuse, before anything is computed, an output path that writing would destroy or fail on.
-
-    Replacing is allowed for a **regular file** only, and only with ``overwrite``: a device
-    (``/dev/full``), a FIFO, a socket or a directory is never replaced, nor a symbolic link
-    (replacing it would silently write somewhere else, or destroy the link), nor a file that
-    is one of ``inputs`` (the files the same run reads).  The directory must exist.
-
-    Parameters
-    ----------
-    path : str or path-like
-        The output file.
-    overwrite : bool, default False
-        Allow replacing an existing regular file.
-    inputs : iterable of path-like, optional
-        Files the run reads; ``path`` must be none of them (compared by identity of the file,
-        so another spelling or a hard link of an input is refused too).
-    option : str, optional
-        The CLI option naming ``path`` (``'--plot'``): messages then speak of it and of
-        ``--force``; without it they name the argument ``overwrite=True``.
-
-    Returns
-    -------
-    str
-        ``path``.
-
-    Raises
-    ------
-    FileExistsError
-        A regular file exists and ``overwrite`` is False.
-    ValueError
-        ``path`` is a device, FIFO, socket, directory or symbolic link, or an input of the run.
-    FileNotFoundError
-        Its directory does not exist.
-
-    Examples
-    --------
-    >>> check_output_file("/dev/null", overwrite=True)
-    Traceback (most recent call last):
-    ...
-    ValueError: '/dev/null' is a character device, not a regular file; refusing to replace it. Choose a file path.
-    """
-    path = os.fspath(path)
-    name = f"{option} {path!r}" if option else repr(path)
-    force = "--force" if option else "overwrite=True (CLI: --force)"
-    try:
-        st = os.lstat(path)
-    except FileNotFoundError:
-        st = None
-    except OSError as exc:
-        raise ValueError(f"cannot write {name}: {exc.strerror}; choose another path.") from None
-    if st is not None:
-        if stat.S_ISLNK(st.st_mode):
-            target = os.path.realpath(path)
-            raise ValueError(f"{name} is a symbolic link (to {target!r}); refusing to write through it. "
-                             "Give the target's own path, or remove the link.")
-        if not stat.S_ISREG(st.st_mode):
-            raise ValueError(f"{name} is {_kind_of(st.st_mode)}, not a regular file; refusing to "
-                             "replace it. Choose a file path.")
-    for inp in inputs:
-        inp = os.fspath(inp)
-        same = (os.path.realpath(inp) == os.path.realpath(path)
-                or (st is not None and os.path.exists(inp) and os.path.samefile(inp, path)))
-        if same:
-            raise ValueError(f"{name} is also an input of this run ({inp!r}); writing it would destroy "
-                             "the input. Choose another output path.")
-    if st is not None and not overwrite:
-        raise FileExistsError(f"{name} exists; refusing to overwrite it. Pass {force} or choose "
-                              "another path.")
-    directory = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(directory):
-        raise FileNotFoundError(f"cannot write {name}: its directory {directory!r} does not exist; "
-                                "create it first or choose another path.")
-    return path
-
-
-def _rename_no_clobber(tmp: str, path: str) -> None:
-    """Move ``tmp`` to ``path`` unless ``path`` exists (atomically where hard links work)."""
-    try:
-        os.link(tmp, path)
-    except FileExistsError:
-        raise FileExistsError(f"{path!r} appeared while it was being written; refusing to overwrite "
-                              "it. Pass overwrite=True (CLI: --force) or choose another path.") from None
-    except OSError:  # no hard links here (some network and FAT file systems)
-        if os.path.exists(path):
-            raise FileExistsError(f"{path!r} exists; refusing to overwrite it.") from None
-        os.replace(tmp, path)
-        return
-    os.unlink(tmp)
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-def write_text_safely(path, text: str, *, overwrite: bool = False) -> str:
-    """Write ``text`` to ``path`` atomically (:func:`atomic_write`); refuse to replace a file unless ``overwrite``.
-
-    Returns the path written.  Raises ``FileExistsError`` naming the file and
-    the way out (``overwrite=True`` / ``--force``).
-    """
-    return atomic_write(path, lambda fh: fh.write(text), overwrite=overwrite)
 
 
 def require_pandas(what: str = "to_pandas()"):

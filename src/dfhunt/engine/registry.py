@@ -29,6 +29,8 @@ import importlib.metadata
 import warnings
 from typing import Callable
 
+from ._plugins import PluginError, call_factory
+
 __all__ = [
     "ENTRY_POINT_GROUP",
     "available_blocks",
@@ -41,11 +43,6 @@ __all__ = [
     "PluginError",
 ]
 
-
-class PluginError(ValueError, TypeError):
-    """A plugin's factory (a block or a creep law of another package, or one registered in
-    this session) raised or returned the wrong kind of object: the message names the plugin
-    and its factory, so that the report goes to its author rather than to dfhunt's."""
 
 #: Entry-point group through which packages (dfhunt included) register block factories.
 ENTRY_POINT_GROUP = "dfhunt.nonlinearities"
@@ -156,44 +153,8 @@ def get_block(name: str, **params):
     """
     from .block import Block
 
-    block = _call_factory(get_block_factory(name), name, "block", params)
-    if not isinstance(block, Block):
-        raise PluginError(
-            f"the factory registered as block {name!r} ({_where(get_block_factory(name))}) returned "
-            f"{type(block).__name__}, not a dfhunt.engine.block.Block; this is an error of that "
-            "plugin, not of dfhunt."
-        )
+    block = call_factory(get_block_factory(name), name, "block", params, Block)
     return block
-
-
-def _where(factory) -> str:
-    return f"{getattr(factory, '__module__', '?')}.{getattr(factory, '__qualname__', repr(factory))}"
-
-
-def _call_factory(factory: Callable, name: str, kind: str, params: dict):
-    """``factory(**params)``; an exception of a factory outside dfhunt becomes :class:`PluginError`.
-
-    Parameters the factory does not take raise ``TypeError`` naming them (the caller's
-    mistake); dfhunt's own factories raise their own errors (``ValueError`` for a bad value).
-    A plugin's factory that raises anything else is reported as the plugin's error, by name.
-    """
-    import inspect
-
-    try:
-        inspect.signature(factory).bind(**params)
-    except TypeError as exc:
-        raise TypeError(f"{kind} {name!r}: {exc}") from None
-    except ValueError:  # no signature (a builtin): let the call tell
-        pass
-    if str(getattr(factory, "__module__", "") or "").split(".")[0] == "dfhunt":
-        return factory(**params)
-    try:
-        return factory(**params)
-    except Exception as exc:  # noqa: BLE001 - the plugin's failure, named as such
-        raise PluginError(
-            f"the {kind} plugin {name!r} ({_where(factory)}) failed: {type(exc).__name__}: {exc}; "
-            "this is an error of that plugin, not of dfhunt — report it to its author."
-        ) from exc
 
 
 def register_block(name: str, factory: Callable, *, overwrite: bool = False) -> None:

@@ -264,7 +264,7 @@ class FleetResult(TabularResult):
         from ..results import write_text_safely
 
         suffix = result_suffix(path)
-        from ..results import _rename_no_clobber, check_output_file
+        from .._files import check_output_file, rename_no_clobber
 
         path = Path(path)
         check_output_file(path, overwrite=overwrite)
@@ -277,7 +277,7 @@ class FleetResult(TabularResult):
             if overwrite:
                 os.replace(tmp, path)
             else:  # a file that appeared meanwhile is not replaced
-                _rename_no_clobber(str(tmp), str(path))
+                rename_no_clobber(str(tmp), str(path))
         finally:
             if tmp.exists():
                 tmp.unlink()

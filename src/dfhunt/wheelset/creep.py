@@ -70,8 +70,10 @@ from typing import Callable
 import numpy as np
 
 from .._validation import check_positive
+from ..engine._plugins import call_factory
 from ..engine.block import Block
 from ..engine.registry import discover_entry_points
+from .creep_checks import check_creep_law
 
 __all__ = [
     "CreepLaw", "LinearCreep", "ShenHedrickElkins", "Polach", "FunctionCreepLaw",
@@ -79,8 +81,7 @@ __all__ = [
     "CREEP_LAW_GROUP", "DEFAULT_FRICTION_COEFFICIENT", "FRICTION_COEFFICIENT_RANGE",
     "available_creep_laws", "get_creep_law", "register_creep_law", "unregister_creep_law",
     "refresh_creep_laws", "linear_creep", "shen_hedrick_elkins", "polach", "describe_creep",
-    "check_creep_law",
-]
+    "check_creep_law"]
 
 #: Entry-point group through which packages (dfhunt included) register creep-law factories.
 CREEP_LAW_GROUP = "dfhunt.creep_laws"
@@ -396,9 +397,9 @@ def get_creep_law(name: str, **params) -> CreepLaw:
     Raises
     ------
     ValueError
-        Unknown name (the message lists the registered ones).
-    TypeError
-        The factory did not return a :class:`CreepLaw`.
+        Unknown name (the message lists the registered ones); a law outside its contract
+        (:func:`check_creep_law`); a plugin's factory that fails or returns no
+        :class:`CreepLaw` (:class:`~dfhunt.engine.PluginError`, also a ``TypeError``).
     """
     laws = _all_laws()
     try:
@@ -408,44 +409,9 @@ def get_creep_law(name: str, **params) -> CreepLaw:
             f"unknown creep law {name!r}; available: {', '.join(sorted(laws)) or '(none)'}. Register "
             f"new ones with dfhunt.wheelset.creep.register_creep_law or the {CREEP_LAW_GROUP!r} "
             "entry-point group.") from None
-    from ..engine.registry import PluginError, _call_factory
-
-    law = _call_factory(factory, name, "creep law", params)
-    if not isinstance(law, CreepLaw):
-        raise PluginError(
-            f"the factory registered as creep law {name!r} returned {type(law).__name__}, not a "
-            "dfhunt.wheelset.creep.CreepLaw (wrap a callable or Block in FunctionCreepLaw).")
+    law = call_factory(factory, name, "creep law", params, CreepLaw)
     check_creep_law(law)
     return law
-
-
-#: Normalised creep forces ``u`` at which :func:`check_creep_law` samples a law.
-_CHECK_U = np.array([1e-3, 0.05, 0.2, 0.5, 1.0, 2.0, 3.0, 5.0, 10.0, 100.0, 1e4, 1e8])
-
-
-def check_creep_law(law) -> None:
-    """Refuse a creep law that breaks the contract where it can be checked cheaply.
-
-    On a fixed sample of ``u`` from 1e-3 to 1e8: ``S(u)`` must be real and finite, ``>= 0``
-    (the creep force opposes the creepage: a negative ``S`` would feed energy in), and, for a
-    saturating law, ``<= 1`` (the Coulomb limit ``mu N``, up to 1e-9): an unbounded law is no
-    saturation.  ``ValueError`` names the law, the ``u`` and the value.
-    """
-    raw = law._force(_CHECK_U.copy())
-    if np.iscomplexobj(raw):
-        raise ValueError(f"creep law {law.name!r} returned complex values (dtype {np.asarray(raw).dtype}); "
-                         "S(u) is real: return the real part explicitly if that is meant.")
-    S = np.asarray(raw, dtype=float)
-    if S.shape != _CHECK_U.shape:
-        raise ValueError(f"creep law {law.name!r} returned shape {S.shape} for {_CHECK_U.shape}; S(u) "
-                         "must be vectorized (same shape out).")
-    for bad, why in ((~np.isfinite(S), "is not finite"),
-                     (S < 0, "is negative: a creep force opposes the creepage, S(u) >= 0 for u >= 0"),
-                     ((S > 1 + 1e-9) if law.saturates else np.zeros(S.shape, bool),
-                      "exceeds 1, the Coulomb limit mu N: a saturating law is bounded by it")):
-        if bad.any():
-            i = int(np.flatnonzero(bad)[0])
-            raise ValueError(f"creep law {law.name!r}: S({_CHECK_U[i]:g}) = {S[i]!r} {why}.")
 
 
 def register_creep_law(name: str, factory: Callable, *, overwrite: bool = False) -> None:
