@@ -303,3 +303,26 @@ def test_every_refusal_above_left_no_lock(tmp_path):
     lock.release()
     lock.release()
     assert os.listdir(tmp_path) == []
+
+
+@pytest.mark.parametrize("target", ["/dev/null", "fifo", "link"])
+def test_output_onto_a_device_fifo_or_link_is_refused_before_computing(fz, tmp_path, target):
+    if target == "fifo":
+        target = tmp_path / "o.csv"
+        os.mkfifo(target)
+    elif target == "link":
+        (tmp_path / "real.csv").write_text("mine\n")
+        target = tmp_path / "o.csv"
+        os.symlink(tmp_path / "real.csv", target)
+    code, out, err = fz.run(["curve", "--output", str(target), "--force"])
+    fz.check(code, out, err, root=tmp_path)
+    assert code == 2 and "--output" in err and ("not a regular file" in err or "symbolic link" in err), err
+    if str(target) != "/dev/null":
+        assert os.path.islink(target) or stat.S_ISFIFO(os.lstat(target).st_mode)
+
+
+def test_fleet_synth_refuses_an_absurd_count_and_leaves_no_folder(fz, tmp_path):
+    out = tmp_path / "fl"
+    code, o, err = fz.run(["fleet", "synth", "--count", "100000000", "--out", str(out)])
+    fz.check(code, o, err)
+    assert code == 2 and "more than 1,000,000 profiles" in err and not out.exists()

@@ -166,6 +166,9 @@ def check_output_option(args) -> None:
         return
     if not out.strip():
         raise ValueError("--output: empty file name; give a FILE, or leave the option out to print")
+    from .._files import check_output_file
+
+    check_output_file(out, overwrite=True, option="--output")  # never a device, FIFO or link
     if Path(out).exists() and not getattr(args, "force", False):
         raise FileExistsError(f"--output {out!r} exists; refusing to overwrite it (use --force to replace "
                               "it, or choose another file)")
