@@ -28,7 +28,6 @@ files are :mod:`~dfhunt.studies.fleet_results`.
 
 from __future__ import annotations
 
-import contextlib
 import math
 import os
 import time
@@ -489,29 +488,6 @@ def _usable_cores() -> int:
         return os.cpu_count() or 1
 
 
-@contextlib.contextmanager
-def _workers_ignore_sigint():
-    """Start the embedded cluster's processes with SIGINT ignored (an ignored signal stays
-    ignored across ``exec``): a Ctrl-C reaches the whole process group, and every worker would
-    print a traceback; this process alone takes it (one line, exit 130) and closes the
-    cluster, which stops the workers.  SIGINT is also blocked meanwhile, so a Ctrl-C during
-    the start stays pending (a blocked signal is never discarded as ignored) and is delivered
-    to this process when the block ends."""
-    import signal
-    import threading
-
-    if not hasattr(signal, "pthread_sigmask") or threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-    handler = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, handler)
-        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
-
-
 def _batches(pending, workers: int) -> list[list[str]]:
     """``pending`` cut into consecutive batches of at most :data:`TASK_BATCH` profiles, and
     small enough that every one of ``workers`` gets at least four of them (load balance)."""
@@ -540,12 +516,11 @@ def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers)
             if scheduler is not None:
                 client = own_client = Client(scheduler)
             else:
-                with _workers_ignore_sigint():
-                    own_cluster = LocalCluster(n_workers=workers or _usable_cores(),
-                                               threads_per_worker=1, processes=True,
-                                               dashboard_address=None, silence_logs=logging.ERROR,
-                                               # no dashboard; the scheduler's HTTP server on any free port
-                                               scheduler_kwargs={"dashboard_address": ":0"})
+                own_cluster = LocalCluster(n_workers=workers or _usable_cores(),
+                                           threads_per_worker=1, processes=True,
+                                           dashboard_address=None, silence_logs=logging.ERROR,
+                                           # no dashboard; the scheduler's HTTP server on any free port
+                                           scheduler_kwargs={"dashboard_address": ":0"})
                 client = own_client = Client(own_cluster)
         rail_f, settings_f = client.scatter([rail, settings], broadcast=True, hash=False)
         futures = {}
