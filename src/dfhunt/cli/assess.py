@@ -10,6 +10,7 @@ import math
 import re
 import sys
 
+from ._pair_creep import add_creep_coefficients_option, vehicle_from_args
 from ._common import (
     PAIR_Y_GRID_MM,
     add_conicity_df_option,
@@ -22,7 +23,6 @@ from ._common import (
     flange_from_args,
     params_from_args,
     print_json,
-    source_from_args,
 )
 from .contact import add_geometry_options
 
@@ -55,6 +55,7 @@ def register(subparsers) -> None:
     p.add_argument("--exact", action="store_true",
                    help="also compute the speeds from exact periodic orbits (k_track = inf)")
     add_creep_option(p)
+    add_creep_coefficients_option(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.add_argument("--out", metavar="DIR", default=None,
                    help="write assessment.png and assessment.json into DIR")
@@ -63,19 +64,19 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _geometry(args, params):
-    """``(params, profile, assumptions)`` of a ``--wheel/--rail`` pair (:func:`~dfhunt.geometry.pair_source`)."""
+def _geometry(args, params, creep):
+    """``(params, profile, creep, assumptions)`` of a ``--wheel/--rail`` pair
+    (:func:`~dfhunt.geometry.pair_source`; its creep coefficients: :mod:`._pair_creep`)."""
     from ..geometry.sources import pair_source
     from ._common import parse_range
-    from ._profiles import cli_names, given_from_args
     from .contact import pair_from_args
 
     if not (args.wheel and args.rail):
         raise ValueError("--wheel and --rail go together (a wheel profile on a rail profile)")
     y = parse_range(args.y, "--y")
     src = pair_source(**pair_from_args(args), y=y, length_unit=params.units.length)
-    params, setup_said = src.vehicle(params, given=given_from_args(args), names=cli_names())
-    return params, src.profile, ["geometry: " + src.assumptions[0]] + setup_said
+    params, profile, creep, setup_said = vehicle_from_args(args, src, params, creep)
+    return params, profile, creep, ["geometry: " + src.assumptions[0]] + setup_said
 
 
 def run(args) -> int:
@@ -93,9 +94,9 @@ def run(args) -> int:
     if args.wheel or args.rail:
         if args.profile != DEFAULT_PROFILE:
             raise ValueError("give either --profile or --wheel/--rail, not both")
-        params, profile, said = _geometry(args, params)
+        params, profile, creep, said = _geometry(args, params, creep)
     else:  # a wheel-rail pair's r0 and l are its contact set-up's, as in every command
-        params, profile, said = source_from_args(args, params)
+        params, profile, creep, said = vehicle_from_args(args, None, params, creep)
     if not math.isfinite(profile.max_amplitude):
         raise ValueError(
             f"--profile {args.profile}: the assessment needs the profile's validity limit (the "

@@ -9,6 +9,7 @@ import sys
 import time
 
 from ._choices import SPEED_METHODS
+from ._pair_creep import add_creep_coefficients_option, vehicle_from_args
 from ._common import (
     add_conicity_df_option,
     add_creep_option,
@@ -22,7 +23,6 @@ from ._common import (
     parse_float,
     print_json,
     print_table,
-    source_from_args,
 )
 
 #: Columns of the text table.
@@ -55,6 +55,7 @@ def register(subparsers) -> None:
                         "once; the others loop; default closed-form, harmonic-balance with --creep, "
                         "the only route that includes creep saturation)")
     add_creep_option(p)
+    add_creep_coefficients_option(p)
     p.add_argument("--amplitudes", default=None, metavar="START:STOP:STEP",
                    help="amplitude grid from 0 (length unit); default 2001 points over the "
                         "validity interval")
@@ -119,7 +120,8 @@ def run(args) -> int:
     method, creep = creep_method(args.method, creep, "closed-form")
     params = params_from_args(args)
     # a wheel-rail pair's r0 and l are its contact set-up's, as in every command
-    params, profile, said = source_from_args(args, params, [v.split("=", 1)[0].strip() for v in args.vary])
+    params, profile, creep, said = vehicle_from_args(args, None, params, creep,
+                                                     [v.split("=", 1)[0].strip() for v in args.vary])
     vary = parse_vary(args.vary, params)
     lengths = {k: v.size for k, v in vary.items()}
     if not args.grid and len(set(lengths.values())) > 1:

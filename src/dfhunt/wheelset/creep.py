@@ -432,11 +432,13 @@ class CreepModel:
         NaN for the linear law, which does not use it.
     mu_defaulted : bool
         True when ``mu`` was not given and :data:`DEFAULT_FRICTION_COEFFICIENT` was used.
+    normal_force : float or None (normal load per wheel, force, of ``mu N``; None: ``N = W/2``)
     """
 
     law: CreepLaw
     mu: float = math.nan
     mu_defaulted: bool = False
+    normal_force: float | None = None
 
     @property
     def is_linear(self) -> bool:
@@ -448,8 +450,8 @@ class CreepModel:
         return self.law.name
 
     def normal_load(self, params) -> float:
-        """``N = W/2``, the normal load per wheel (force)."""
-        return 0.5 * float(params.W)
+        """``N = W/2``, the normal load per wheel (force), or :attr:`normal_force` when given."""
+        return 0.5 * float(params.W) if self.normal_force is None else float(self.normal_force)
 
     def coulomb_limit(self, params) -> float:
         """``mu N`` (force): the largest creep force of one wheel."""
@@ -465,7 +467,8 @@ class CreepModel:
         """One sentence for outputs: the law and ``mu`` (and whether ``mu`` was defaulted)."""
         if not self.law.saturates:
             return "linear creep (no Coulomb limit; the friction coefficient is not used)"
-        tail = " (default friction coefficient: none given)" if self.mu_defaulted else ""
+        tail = (" (default friction coefficient: none given)" if self.mu_defaulted else "") + (
+            "" if self.normal_force is None else f"; mu N with the pair's N = {self.normal_force:.6g}")
         return f"creep law {self.law.name}, mu = {self.mu:g}{tail}"
 
     def to_dict(self) -> dict:
