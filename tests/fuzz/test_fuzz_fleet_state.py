@@ -255,7 +255,8 @@ def test_a_damaged_journal_is_refused_naming_the_line(fz, interrupted, kind):
     journal.write_bytes(b"\n".join(lines))
     before = journal.read_bytes()
     code, o, err = fz.run(["fleet", "--wheels", str(wheels), "--rail", str(rail), "--out", str(out),
-                           "--workers", "1", "--amplitudes", str(AMPLITUDES), "--resume"])
+                           "--workers", "1", "--amplitudes", str(AMPLITUDES), "--resume",
+                           "--creep-coefficients", "preset"])  # the Python default of the first run
     fz.check(code, o, err)
     line = 2 if kind in ("missing field", "string for a number") else 3
     assert code == 2 and str(journal) in err and f"line {line}" in err, err
@@ -289,7 +290,8 @@ def test_a_results_file_truncated_mid_row_is_refused_naming_the_line(fz, fleet, 
     cut = text[:text.rindex("\n", 0, len(text) - 1) + 30]  # the last row cut after 30 characters
     out.write_text(cut)
     code, o, err = fz.run(["fleet", "--wheels", str(wheels), "--rail", str(rail), "--out", str(out),
-                           "--workers", "1", "--amplitudes", str(AMPLITUDES), "--resume"])
+                           "--workers", "1", "--amplitudes", str(AMPLITUDES), "--resume",
+                           "--creep-coefficients", "preset"])  # the Python default of the first run
     fz.check(code, o, err)
     n_lines = cut.count("\n") + 1
     assert code == 2 and f"line {n_lines}" in err and "truncated" in err, err
