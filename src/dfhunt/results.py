@@ -26,24 +26,25 @@ found at one speed).
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import dataclasses
 import io
 import math
-import os
-import tempfile
 from typing import Any, ClassVar, Mapping
 
 import numpy as np
 
+<<<<<<< HEAD
 from ._repr_text import (  # noqa: F401 (REPR_* are public here)
     REPR_MAX_LINES, REPR_WIDTH, format_value, summary_repr, input_repr,
 )
+=======
+from ._files import atomic_write, check_output_file, write_text_safely
+>>>>>>> wt-reliability
 
 __all__ = [
     "Result", "RecordResult", "TabularResult", "ResultCollection", "to_jsonable",
-    "write_text_safely", "atomic_write", "describe_blocks", "describe_block", "describe_setting", "require_pandas",
+    "write_text_safely", "atomic_write", "check_output_file", "describe_blocks", "describe_block", "describe_setting", "require_pandas",
     "REPR_MAX_LINES", "REPR_WIDTH",
 ]
 
@@ -140,105 +141,6 @@ def describe_setting(params=None, profile=None, blocks=()) -> str:
     return " / ".join(parts)
 
 
-def atomic_write(path, writer, *, overwrite: bool = False, binary: bool = False) -> str:
-    """Write a file atomically: ``writer(fh)`` fills a temporary file that becomes ``path`` when complete.
-
-    The temporary file (``.<name>.<random>.part``) is in the same directory as
-    ``path``, so the final rename is atomic: a reader, a crash or an interruption
-    (``KeyboardInterrupt`` included) sees the old file or the complete new one,
-    never a truncated one; the temporary file is removed when ``writer`` fails.
-    Without ``overwrite`` an existing file is refused before anything is written,
-    and the final step cannot replace a file that appeared meanwhile (hard link,
-    where the file system supports it).
-
-    Parameters
-    ----------
-    path : str or path-like
-        Destination file.
-    writer : callable
-        ``writer(fh)`` writes the content to the open file object ``fh`` (text,
-        UTF-8, no newline translation; or binary with ``binary=True``).
-    overwrite : bool, default False
-        Replace an existing file.
-    binary : bool, default False
-        Open the temporary file in binary mode (figures).
-
-    Returns
-    -------
-    str
-        The path written.
-
-    Raises
-    ------
-    FileExistsError
-        ``path`` exists and ``overwrite`` is False (naming the way out).
-
-    Examples
-    --------
-    >>> import os, tempfile
-    >>> d = tempfile.mkdtemp()
-    >>> p = atomic_write(os.path.join(d, "a.txt"), lambda fh: fh.write("done\\n"))
-    >>> open(p).read(), sorted(os.listdir(d))
-    ('done\\n', ['a.txt'])
-    """
-    path = os.fspath(path)
-    if os.path.exists(path) and not overwrite:
-        raise FileExistsError(
-            f"{path!r} exists; refusing to overwrite it. Pass overwrite=True (CLI: --force) "
-            "or choose another path."
-        )
-    directory, name = os.path.split(os.path.abspath(path))
-    if not os.path.isdir(directory):
-        raise FileNotFoundError(f"cannot write {path!r}: its directory {directory!r} does not exist; "
-                                "create it first or choose another path.")
-    fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".part", dir=directory)
-    try:
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; a plain open() would not
-        mode = "wb" if binary else "w"
-        kw = {} if binary else {"encoding": "utf-8", "newline": ""}
-        with os.fdopen(fd, mode, **kw) as fh:
-            writer(fh)
-        if overwrite:
-            os.replace(tmp, path)
-        else:
-            _rename_no_clobber(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    return path
-
-
-def _rename_no_clobber(tmp: str, path: str) -> None:
-    """Move ``tmp`` to ``path`` unless ``path`` exists (atomically where hard links work)."""
-    try:
-        os.link(tmp, path)
-    except FileExistsError:
-        raise FileExistsError(f"{path!r} appeared while it was being written; refusing to overwrite "
-                              "it. Pass overwrite=True (CLI: --force) or choose another path.") from None
-    except OSError:  # no hard links here (some network and FAT file systems)
-        if os.path.exists(path):
-            raise FileExistsError(f"{path!r} exists; refusing to overwrite it.") from None
-        os.replace(tmp, path)
-        return
-    os.unlink(tmp)
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-def write_text_safely(path, text: str, *, overwrite: bool = False) -> str:
-    """Write ``text`` to ``path`` atomically (:func:`atomic_write`); refuse to replace a file unless ``overwrite``.
-
-    Returns the path written.  Raises ``FileExistsError`` naming the file and
-    the way out (``overwrite=True`` / ``--force``).
-    """
-    return atomic_write(path, lambda fh: fh.write(text), overwrite=overwrite)
-
-
 def require_pandas(what: str = "to_pandas()"):
     """Import pandas (an optional dependency) or raise a one-line ``ImportError`` saying how to get it."""
     try:
@@ -264,10 +166,15 @@ class Result:
     no_plot_reason: ClassVar[str | None] = None
     #: What ``repr`` calls a row of the table.
     _row_noun: ClassVar[str] = "rows"
+<<<<<<< HEAD
     #: Columns whose range ``repr`` shows (empty: the first numeric column with a unit).
     _repr_span_columns: ClassVar[tuple[str, ...]] = ()
     #: Units of the fields ``repr`` shows when the result has no ``units`` field (fixed units).
     _field_units: ClassVar[Mapping[str, str]] = {}
+=======
+    #: Columns whose NaN means "there is none" (written as an empty CSV field, :meth:`to_csv`).
+    _empty_when_nan: ClassVar[tuple[str, ...]] = ()
+>>>>>>> wt-reliability
 
     def columns(self) -> dict[str, np.ndarray]:
         """The result as a table: column name -> 1-D array, all of one length."""
@@ -285,19 +192,25 @@ class Result:
         return describe_setting(getattr(self, "params", None), getattr(self, "profile", None),
                                 getattr(self, "lateral_blocks", ()))
 
-    def to_csv(self, path=None, *, overwrite: bool = False) -> str:
+    def to_csv(self, path=None, *, overwrite: bool = True) -> str:
         """Write the table as CSV, preceded by a ``# units:`` comment line.
 
         Complex columns are written as two columns ``<name>_real``, ``<name>_imag``;
-        booleans as ``true``/``false``; floats with every digit (``repr``).
+        booleans as ``true``/``false``; floats with every digit (``repr``).  In a column of
+        :attr:`_empty_when_nan` (a value that may not exist, e.g. a second contact point) NaN
+        means "none" and is written as an empty field; the units line says so
+        (``name=mm (empty: none)``).
 
         Parameters
         ----------
         path : str or path-like, optional
             Destination.  If omitted the CSV text is returned and nothing is written.
-        overwrite : bool, default False
-            Replace an existing file.  Without it an existing file raises
-            ``FileExistsError``: nothing a user wrote is silently lost.
+        overwrite : bool, default True
+            Replace an existing regular file, as :meth:`pandas.DataFrame.to_csv` and
+            matplotlib's ``savefig`` do (a rerun of a script just works); ``False`` refuses it
+            (``FileExistsError``).  A device, a FIFO, a directory, a symbolic link or an
+            input of the run is never replaced, whatever ``overwrite`` says
+            (:func:`check_output_file`).  The file is written atomically.
 
         Returns
         -------
@@ -306,8 +219,10 @@ class Result:
         """
         cols = self.columns()
         units = self.column_units()
+        empty = set(self._empty_when_nan) & set(cols)
         buf = io.StringIO()
-        buf.write("# units: " + ", ".join(f"{k}={units.get(k, '')}" for k in cols) + "\n")
+        buf.write("# units: " + ", ".join(f"{k}={units.get(k, '')}" + (" (empty: none)" if k in empty else "")
+                                          for k in cols) + "\n")
         writer = csv.writer(buf, lineterminator="\n")
         names = list(cols)
         cplx = {k: np.iscomplexobj(cols[k]) for k in names}
@@ -320,7 +235,10 @@ class Result:
             row = []
             for k in names:
                 v = cols[k][i]
-                row += [_fmt(v.real), _fmt(v.imag)] if cplx[k] else [_fmt(v)]
+                if k in empty and v != v:  # NaN: there is none
+                    row.append("")
+                else:
+                    row += [_fmt(v.real), _fmt(v.imag)] if cplx[k] else [_fmt(v)]
             writer.writerow(row)
         text = buf.getvalue()
         if path is not None:

@@ -332,3 +332,55 @@ def test_api_arguments_of_the_wrong_kind():
         p.replace(name=[1.0])
     with pytest.raises(TypeError, match="critical_speed_curve\\(\\): `params` must be a WheelsetParameters"):
         critical_speed_curve(None, get_profile("garg-conical-new"), [0.05])
+
+
+def test_contact_csv_writes_no_second_contact_as_an_empty_field(fz):
+    """Issue 24.13: rows marked valid carried ``nan`` in second_gap_*/y_wheel2_* where there is
+    no second contact; now an empty field, and the units line says what it means."""
+    import csv
+
+    code, out, err = fz.run("contact --wheel s1002 --rail uic60 --format csv")
+    fz.check(code, out, err, fmt="csv")
+    assert code == 0
+    units = out.splitlines()[0]
+    for k in ("second_gap_right", "second_gap_left", "y_wheel2_right", "y_wheel2_left"):
+        assert f"{k}=mm (empty: none)" in units
+    rows = list(csv.DictReader(ln for ln in out.splitlines() if not ln.startswith("#")))
+    cells = [r[k] for r in rows for k in ("second_gap_right", "y_wheel2_right")]
+    assert "" in cells and "nan" not in cells  # the none cases exist and are empty
+    assert all(c == "" or math.isfinite(float(c)) for c in cells)
+
+
+def test_exact_orbit_progress_says_what_remains(capsys):
+    """Issue 24.11: one line per orbit with the share of 0..ymax covered and the time left."""
+    import types
+
+    from dfhunt.cli.assess import _orbit_progress
+
+    progress = _orbit_progress(0.2, "ft", "s")
+    for k, y in enumerate([0.1, 0.08, 0.05, 0.15], 1):
+        progress(k, types.SimpleNamespace(parameter=180.0 + k, max_abs=lambda i, y=y: y))
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 4 and "time left not known yet" in lines[0]       # one orbit spans nothing
+    assert "25% of 0..0.2 ft covered" in lines[2] and "s left" in lines[2]  # 0.05..0.1 of 0.2
+    assert "50% of 0..0.2 ft covered" in lines[3]                          # 0.05..0.15
+
+
+def test_exact_speeds_without_any_cycle_above_zero_refuses_with_the_reason():
+    """Issue 24.11: ``assess --exact --creep she:1e-4`` failed with "`guess amplitude` must be
+    > 0 (ft); got 0.0": the balance ended before the grid's first amplitude, only the Hopf row
+    was valid and the branch was started from amplitude 0.  A diagram with that shape (every
+    row but the Hopf point invalid) is now refused saying why."""
+    import dataclasses
+
+    from dfhunt.studies.exact import exact_speeds, rigid_df_diagram
+
+    p, prof = get_preset("garg-base"), get_profile("garg-conical-new")
+    d = rigid_df_diagram(p.replace(k_track=math.inf), prof, amplitudes=np.linspace(0, 0.185, 21))
+    only_hopf = np.zeros_like(d.valid)
+    only_hopf[0] = True
+    fake = dataclasses.replace(d, valid=only_hopf, speed=np.where(only_hopf, d.speed, np.nan),
+                               frequency=np.where(only_hopf, d.frequency, np.nan), folds=(),
+                               stable=np.zeros_like(d.stable))
+    with pytest.raises(ValueError, match="no cycle of amplitude > 0.*first amplitude 0.00925 ft"):
+        exact_speeds(p, prof, diagram=fake)

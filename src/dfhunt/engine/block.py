@@ -19,6 +19,7 @@ import numpy as np
 from .._validation import as_amplitudes
 from ._control_base import DescribingFunctionBase, rebase_on_import
 from ..results import to_jsonable
+from .contracts import checked_hook, spot_check_closed_form
 from .numeric import DF_METHODS, in_chunks, numeric_sidf
 from .resolve import resolve_map
 
@@ -140,6 +141,15 @@ class Block(DescribingFunctionBase):
     _describing_function = None
     _numeric_describing_function = None
     describing_function_kind: str = "first-harmonic"
+
+    def __init_subclass__(cls, **kwargs):
+        # every hook a subclass defines is checked on the way out (user code included: a
+        # complex map, a missing state), whichever engine route calls it
+        super().__init_subclass__(**kwargs)
+        for hook in ("_map", "_map_rate", "_step", "_initial_state"):
+            f = cls.__dict__.get(hook)
+            if callable(f) and not getattr(f, "__dfhunt_checked__", False):
+                setattr(cls, hook, checked_hook(hook, f))
 
     def __init__(self, *, name: str | None = None, units=None):
         super().__init__()
@@ -428,6 +438,7 @@ class Block(DescribingFunctionBase):
                 val = in_chunks(lambda a, w: closed(a, w if self.frequency_dependent else None), ap, wp)
                 if val.shape != ap.shape:
                     val = np.broadcast_to(val, ap.shape)
+                spot_check_closed_form(self, ap, wp, val)
             else:
                 val = numeric_sidf(self, ap, wp)
             if not np.all(np.isfinite(val)):

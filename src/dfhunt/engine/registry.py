@@ -29,6 +29,8 @@ import importlib.metadata
 import warnings
 from typing import Callable
 
+from ._plugins import PluginError, call_factory
+
 __all__ = [
     "ENTRY_POINT_GROUP",
     "available_blocks",
@@ -40,6 +42,7 @@ __all__ = [
     "discover_entry_points",
     "PluginRegistry",
     "BLOCKS",
+    "PluginError",
 ]
 
 #: Entry-point group through which packages (dfhunt included) register block factories.
@@ -215,13 +218,7 @@ def get_block(name: str, **params):
     """
     from .block import Block
 
-    block = get_block_factory(name)(**params)
-    if not isinstance(block, Block):
-        raise TypeError(
-            f"the factory registered as block {name!r} returned {type(block).__name__}, not a "
-            "dfhunt.engine.block.Block."
-        )
-    return block
+    return call_factory(get_block_factory(name), name, "block", params, Block)
 
 
 def register_block(name: str, factory: Callable, *, overwrite: bool = False) -> None:

@@ -348,6 +348,10 @@ def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = 
     if method is not None:
         check_choice(method, SPEED_METHODS, "method")
     fam, varied = _family(params, vary, grid)
+    from ..wheelset.quasilinear import DEFAULT_AMPLITUDE_POINTS, check_diagram_size
+
+    # bounded memory (issue 24.5): the members' diagrams together, refused before computing
+    check_diagram_size(fam.size, DEFAULT_AMPLITUDE_POINTS if amplitudes is None else np.size(amplitudes))
     model = HuntingModel(fam, profile, lateral_blocks, creep, conicity_df)
     method, creep, blocks = model.diagram_method(method), model.creep, model.lateral_blocks
     linear = linear_routes_check(model)  # refuses members the routes disagree on

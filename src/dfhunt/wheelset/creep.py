@@ -71,8 +71,10 @@ import numpy as np
 
 from ..results import input_repr
 from .._validation import check_positive
+from ..engine._plugins import call_factory
 from ..engine.block import Block
 from ..engine.registry import PluginRegistry
+from .creep_checks import check_creep_law
 
 __all__ = [
     "CreepLaw", "LinearCreep", "ShenHedrickElkins", "Polach", "FunctionCreepLaw",
@@ -80,7 +82,7 @@ __all__ = [
     "CREEP_LAW_GROUP", "DEFAULT_FRICTION_COEFFICIENT", "FRICTION_COEFFICIENT_RANGE",
     "available_creep_laws", "get_creep_law", "register_creep_law", "unregister_creep_law",
     "refresh_creep_laws", "linear_creep", "shen_hedrick_elkins", "polach", "describe_creep",
-]
+    "check_creep_law"]
 
 #: Entry-point group through which packages (dfhunt included) register creep-law factories.
 CREEP_LAW_GROUP = "dfhunt.creep_laws"
@@ -337,6 +339,7 @@ class FunctionCreepLaw(CreepLaw):
             raise ValueError(
                 f"creep law {self.name!r} has slope S'(0) = {slope:.9g}; it must be 1 (the creep "
                 "coefficients f_L, f_T set the slope at small creepage): divide S by its slope.")
+        check_creep_law(self)
 
     def _force(self, u):
         return np.asarray(self.func(np.asarray(u, dtype=float)), dtype=float)
@@ -391,15 +394,12 @@ def get_creep_law(name: str, **params) -> CreepLaw:
     Raises
     ------
     ValueError
-        Unknown name (the message lists the registered ones).
-    TypeError
-        The factory did not return a :class:`CreepLaw`.
+        Unknown name (the message lists the registered ones); a law outside its contract
+        (:func:`check_creep_law`); a plugin's factory that fails or returns no
+        :class:`CreepLaw` (:class:`~dfhunt.engine.PluginError`, also a ``TypeError``).
     """
-    law = CREEP_LAWS.factory(name)(**params)
-    if not isinstance(law, CreepLaw):
-        raise TypeError(
-            f"the factory registered as creep law {name!r} returned {type(law).__name__}, not a "
-            "dfhunt.wheelset.creep.CreepLaw (wrap a callable or Block in FunctionCreepLaw).")
+    law = call_factory(CREEP_LAWS.factory(name), name, "creep law", params, CreepLaw)
+    check_creep_law(law)
     return law
 
 

@@ -39,6 +39,7 @@ from .creep import LINEAR_CREEP
 from .diagram import BifurcationDiagram, DiagramSpeeds, diagram_features, fold_units
 from .model import HuntingModel, as_hunting_model
 from .parameters import WheelsetParameters
+from .quasilinear import check_diagram_size
 from .verdict import regime_ranges
 
 __all__ = ["BifurcationFamily", "bifurcation_family", "highest_speed"]
@@ -258,6 +259,7 @@ def bifurcation_family(params, profile=None, *, conicity_df=None,
         )
     S, n = params.shape, Y.size
     F = params.size
+    check_diagram_size(F, n)  # bounded memory (issue 24.5): refused before computing
     curve = critical_speed_curve(params, profile, Y, conicity_df=df, lateral_blocks=blocks)
     V = np.array(curve.V_cr, dtype=float).reshape(F, n)
     W = np.array(curve.frequency, dtype=float).reshape(F, n)
