@@ -34,13 +34,10 @@ from typing import Any, ClassVar, Mapping
 
 import numpy as np
 
-<<<<<<< HEAD
+from ._files import atomic_write, check_output_file, write_text_safely
 from ._repr_text import (  # noqa: F401 (REPR_* are public here)
     REPR_MAX_LINES, REPR_WIDTH, format_value, summary_repr, input_repr,
 )
-=======
-from ._files import atomic_write, check_output_file, write_text_safely
->>>>>>> wt-reliability
 
 __all__ = [
     "Result", "RecordResult", "TabularResult", "ResultCollection", "to_jsonable",
