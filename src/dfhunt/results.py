@@ -163,15 +163,12 @@ class Result:
     no_plot_reason: ClassVar[str | None] = None
     #: What ``repr`` calls a row of the table.
     _row_noun: ClassVar[str] = "rows"
-<<<<<<< HEAD
     #: Columns whose range ``repr`` shows (empty: the first numeric column with a unit).
     _repr_span_columns: ClassVar[tuple[str, ...]] = ()
     #: Units of the fields ``repr`` shows when the result has no ``units`` field (fixed units).
     _field_units: ClassVar[Mapping[str, str]] = {}
-=======
     #: Columns whose NaN means "there is none" (written as an empty CSV field, :meth:`to_csv`).
     _empty_when_nan: ClassVar[tuple[str, ...]] = ()
->>>>>>> wt-reliability
 
     def columns(self) -> dict[str, np.ndarray]:
         """The result as a table: column name -> 1-D array, all of one length."""
