@@ -22,7 +22,8 @@ if TYPE_CHECKING:  # annotations only; never imported at run time
 __all__ = [
     "DEFAULT_PROFILE", "PAIR_Y_GRID_MM", "PAIR_KEYS", "PAIR_FLAG", "PROFILE_HELP", "MAX_JSON_DEPTH",
     "add_profile_options", "parse_profile", "profile_from_args", "load_json_file", "restrict_validity",
-    "load_checked_profile", "PAIR_SETUP_HELP", "is_pair_spec", "setup_radius_and_gauge",
+    "load_checked_profile", "PAIR_SETUP_HELP", "is_pair_spec",
+    "finer_pair_profiles", "setup_radius_and_gauge",
     "pair_radius_and_gauge", "table_radius_and_gauge_note",
 ]
 
@@ -107,8 +108,22 @@ def load_checked_profile(source, kind: str, option: str, normalize: bool = False
     return p
 
 
-def _pair_profile(text: str, length_unit: str):
-    """``wheel=W,rail=R[,left-wheel=W][,left-rail=R][,normalize-wheel]``: the pair's rigid contact, tabulated."""
+def finer_pair_profiles(args, params: WheelsetParameters, factors=None):
+    """The ``--profile`` wheel-rail pair tabulated again on grids ``factors`` times finer
+    (default :data:`dfhunt.geometry.fold_resolution.REFINEMENTS`), or None when ``--profile``
+    is not a pair: the tables that test which folds the pair's table resolves."""
+    from ..geometry.fold_resolution import REFINEMENTS
+
+    text = args.profile
+    if not is_pair_spec(text):
+        return None
+    factors = REFINEMENTS if factors is None else factors
+    return [_pair_profile(text, params.units.length, PAIR_Y_GRID_MM[2] / f) for f in factors]
+
+
+def _pair_profile(text: str, length_unit: str, step: float | None = None):
+    """``wheel=W,rail=R[,left-wheel=W][,left-rail=R][,normalize-wheel]``: the pair's rigid contact,
+    tabulated (on :data:`PAIR_Y_GRID_MM`, or with grid ``step`` mm)."""
     import dataclasses
 
     import numpy as np
@@ -139,7 +154,8 @@ def _pair_profile(text: str, length_unit: str):
               for k in ("wheel", "left-wheel") if k in spec}
     rails = {k: load_checked_profile(spec[k], "rail", f"--profile {k}=", False)
              for k in ("rail", "left-rail") if k in spec}
-    lo, hi, step = PAIR_Y_GRID_MM
+    lo, hi, default_step = PAIR_Y_GRID_MM
+    step = default_step if step is None else step
     n = int(round((hi - lo) / step))
     y = np.round(lo + step * np.arange(n + 1), 10)
     g = contact_geometry(wheels["wheel"], rails["rail"], y, left_wheel=wheels.get("left-wheel"),

@@ -21,6 +21,7 @@ from ._common import (
     parse_range,
     profile_from_args,
 )
+from ._profiles import finer_pair_profiles
 
 
 def register(subparsers) -> None:
@@ -92,6 +93,14 @@ def run(args) -> int:
         diagrams.append(bifurcation_diagram(params, profile, conicity_df=v, method=args.method,
                                             amplitudes=amps, speeds=speeds, lateral_blocks=blocks,
                                             creep=creep))
+    finer = finer_pair_profiles(args, params) if any(d.folds for d in diagrams) else None
+    if finer is not None:
+        # a fold of the pair's table is a finding only if finer tables of the pair keep it
+        from ..wheelset.fold_check import check_fold_resolution
+
+        print("dfhunt bifurcation: testing the folds on the pair's contact tables 2x and 4x finer ...",
+              file=sys.stderr)
+        diagrams = [check_fold_resolution(d, finer) if d.folds else d for d in diagrams]
     # each diagram's Hopf speed V(0) against the eigenvalue route's critical speed
     checks = {d.conicity_df: hopf_check(linear, d.hopf_speed, params) for d in diagrams}
     summary = {d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}
@@ -128,7 +137,13 @@ def run(args) -> int:
             plt.close(fig)
     for d in diagrams:
         L, T = params.units.length, params.units.time
-        folds = ", ".join(f"{f.kind} {f.speed:.4f} {L}/{T} at Y = {f.amplitude:.5g} {L}" for f in d.folds)
+        folds = ", ".join(f"{f.kind} {f.speed:.4f} {L}/{T} at Y = {f.amplitude:.5g} {L}"
+                          for f in d.folds if f.resolved is not False)
+        unresolved = [f for f in d.folds if f.resolved is False]
+        if unresolved:
+            folds = (folds or "none resolved") + (
+                f" (and {len(unresolved)} not resolved by the contact table, at "
+                f"{', '.join(f'{f.speed:.2f}' for f in unresolved)} {L}/{T}: summary.json says why)")
         print(f"{d.conicity_df}: Hopf {d.hopf_speed:.4f} {L}/{T} ({d.hopf_kind}); folds: "
               f"{folds or 'none'}; lowest speed with a limit cycle {d.lowest_speed:.4f} {L}/{T} "
               f"({d.lowest_speed_at}, Y = {d.lowest_speed_amplitude:.5g} {L}); {creep.note}")

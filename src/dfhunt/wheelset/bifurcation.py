@@ -70,12 +70,20 @@ class Fold(RecordResult):
         Cycle frequency there (rad/time).
     kind : str
         ``'maximum'`` (cycles exist only below this speed nearby) or ``'minimum'``.
+    resolved : bool or None
+        On a tabulated profile, whether the table's grid resolves the fold
+        (:mod:`dfhunt.geometry.fold_resolution`, set by
+        :func:`dfhunt.wheelset.fold_check.check_fold_resolution`); None: not checked.
+    resolution : str
+        Why (empty when not checked).
     """
 
     amplitude: float
     speed: float
     frequency: float
     kind: str
+    resolved: bool | None = None
+    resolution: str = ""
 
 
 @dataclass(frozen=True, repr=False)
