@@ -122,10 +122,12 @@ def test_bifurcation_labels_of_two_diagrams_never_overlap():
     fig, ax = plt.subplots(figsize=(7, 5))
     for v in ("report", "sidf"):
         h = bifurcation_diagram(params, profile, conicity_df=v).plot(ax=ax)
-    texts = [t.get_text() for t in managed_labels(ax) if t.get_visible()]
+    # the hunting region (181-185 ft/s of 85-190) is zoomed in an inset, which labels its points
+    assert len(ax.child_axes) == 1
+    texts = [t.get_text() for a in (ax, *ax.child_axes) for t in managed_labels(a) if t.get_visible()]
     # both Hopf points are the same point: one label; two folds, two lowest speeds
     assert sorted(t.split()[0] for t in texts) == ["Hopf", "fold", "fold", "lowest", "lowest"]
-    assert overlapping(ax) == []
+    assert overlapping(ax) == [] and overlapping(ax.child_axes[0]) == []
     assert h.axes[0, 0] is ax
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 from .handle import PlotHandle, get_axes, wrap_title
@@ -15,6 +17,9 @@ BIFURCATION_TITLE = "Hunting limit cycles"
 #: Half-width (relative to the speed) of the plot window when a single speed is requested.
 SINGLE_SPEED_PAD = 0.05
 
+
+#: Top of the legend below the axes (axes fraction, under the x label).
+LEGEND_BELOW = -0.12
 
 #: With a saturated balance that ends inside the validity, the speed axis spans the Hopf speed,
 #: the folds and the lowest speed, widened by this factor at each end.
@@ -86,7 +91,15 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
         tag = is_low if at == "hopf" and low == diagram.hopf_speed else ""
         marks.append((diagram.hopf_speed, 0.0, f"Hopf {diagram.hopf_speed:.2f} {S}{tag}", (-6, 6),
                       "right"))
+    unresolved = [f for f in diagram.folds if getattr(f, "resolved", None) is False]
+    if unresolved:
+        # folds of the table's grid, not of the pair: marked small and hollow, not labelled
+        lines += ax.plot([f.speed for f in unresolved], [f.amplitude for f in unresolved], "s",
+                         color=c, mfc="none", ms=4, mew=0.8, ls="none",
+                         label=f"{lab}: {len(unresolved)} folds of the table's grid (not resolved)")
     for f in diagram.folds:
+        if getattr(f, "resolved", None) is False:
+            continue
         lines += ax.plot([f.speed], [f.amplitude], "s", color=c, ms=5)
         tag = is_low if at == "fold" and low == f.speed else ""
         marks.append((f.speed, f.amplitude, f"fold {f.speed:.2f} {S}{tag}", (5, 3), "left"))
@@ -124,10 +137,137 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
         ax.set_xlim(lo, hi)
     ax.set_xlabel(f"speed V [{S}]")
     ax.set_ylabel(f"limit-cycle amplitude Y [{L}]")
+    _secondary_amplitude_axis(ax, diagram, L)
     ax.set_title(f"{BIFURCATION_TITLE}: several settings" if mixed else title, fontsize=10)
-    legend = ax.legend(loc="best", fontsize=8)
+    # below the axes: a legend inside covers branches or labels wherever it goes
+    legend = ax.legend(loc="upper center", bbox_to_anchor=(0.5, LEGEND_BELOW), ncol=2, fontsize=8,
+                       frameon=False)
+    drawn, zoomed = _hunting_zoom(ax, diagram, c, kwargs, annotate)
+    lines += drawn
     if annotate:
         for x, y, text, offset, ha in marks:
+            if zoomed and (x, y) in zoomed:
+                continue  # labelled in the hunting-region inset
             lines.append(point_label(ax, (x, y), text, offset=offset, ha=ha, fontsize=8, color=c))
         repel_labels(ax)
     return PlotHandle(lines, ax, fig, legend)
+
+
+def source_length_unit(profile) -> str | None:
+    """The length unit a profile came in before it was converted (its ``notes`` say
+    "converted from mm to ft"), or None."""
+    for note in getattr(profile, "notes", ()) or ():
+        m = re.search(r"converted from (\w+) to (\w+)", str(note))
+        if m:
+            return m.group(1)
+    return None
+
+
+def _secondary_amplitude_axis(ax, diagram, L):
+    """A right-hand amplitude axis in the unit the profile came in (mm tables on a ft preset)."""
+    from ..units import LENGTH_UNITS, length_factor
+
+    src = source_length_unit(diagram.profile)
+    if src is None or src == L or L not in LENGTH_UNITS or src not in LENGTH_UNITS:
+        return
+    if getattr(ax, "dfhunt_secondary_unit", None) == src:
+        return
+    f = length_factor(L, src)
+    sec = ax.secondary_yaxis("right", functions=(lambda y: y * f, lambda y: y / f))
+    sec.set_ylabel(f"Y [{src}]")
+    ax.dfhunt_secondary_unit = src
+
+
+#: The hunting region (Hopf speed to the fold that ends it) gets a zoomed inset when it spans
+#: less than this fraction of the speed axis.
+ZOOM_FRACTION = 0.08
+#: Candidate places of the inset (axes fraction: x0, y0, width, height), first free one used.
+ZOOM_PLACES = ((0.1, 0.1, 0.36, 0.4), (0.5, 0.1, 0.36, 0.4), (0.1, 0.52, 0.36, 0.4),
+               (0.5, 0.52, 0.36, 0.4), (0.3, 0.3, 0.36, 0.4))
+
+
+def _hunting_range(diagram):
+    """``(hopf, fold speed, fold amplitude)`` of a hunting region bounded by a fold that is
+    not flagged unresolved, or None."""
+    ups = [f for f in diagram.folds if f.kind == "maximum" and getattr(f, "resolved", None) is not False
+           and np.isfinite(diagram.hopf_speed) and f.speed > diagram.hopf_speed]
+    if diagram.hopf_kind != "supercritical" or not ups:
+        return None
+    f = min(ups, key=lambda g: g.amplitude)
+    return diagram.hopf_speed, f.speed, f.amplitude
+
+
+def _hunting_zoom(ax, diagram, color, kwargs, annotate):
+    """Redraw the hunting regions of the diagrams on ``ax`` in an inset when they are slivers;
+    returns the artists and the points ``(speed, amplitude)`` labelled there."""
+    rng = _hunting_range(diagram)
+    store = getattr(ax, "dfhunt_zoom", None)
+    if rng is None and store is None:
+        return [], set()
+    store = store or {"items": [], "inset": None}
+    if rng is not None:
+        store["items"].append((diagram, color, rng, kwargs))
+    ax.dfhunt_zoom = store
+    lo = min(r[0] for _, _, r, _ in store["items"])
+    hi = max(r[1] for _, _, r, _ in store["items"])
+    x0, x1 = ax.get_xlim()
+    if hi - lo >= ZOOM_FRACTION * (x1 - x0):
+        return [], set()
+    if store["inset"] is not None:
+        store["inset"].remove()
+        store["inset"] = None
+    place = _free_place(ax)
+    if place is None:
+        return [], set()
+    inset = ax.inset_axes(place)
+    store["inset"] = inset
+    drawn, zoomed = [], set()
+    top = 0.0
+    S = diagram.units.get("speed", "")
+    for d, c, (v0, v1, a1), kw in store["items"]:
+        for Y, V, stable in d.branches:
+            drawn += inset.plot(V, Y, ls="-" if stable else "--", color=c, lw=kw.get("lw", 1.2))
+        drawn += inset.plot([v0], [0.0], "o", color=c, mfc="white", ms=4)
+        drawn += inset.plot([v1], [a1], "s", color=c, ms=4)
+        top = max(top, a1)
+        zoomed |= {(v0, 0.0), (v1, a1)}
+    if annotate:
+        for d, c, (v0, v1, a1), kw in store["items"]:
+            drawn.append(point_label(inset, (v0, 0.0), f"Hopf {v0:.2f} {S}", offset=(5, 4),
+                                     ha="left", fontsize=7, color=c))
+            drawn.append(point_label(inset, (v1, a1), f"fold {v1:.2f} {S}", offset=(5, 2),
+                                     ha="left", fontsize=7, color=c))
+    pad = 0.2 * (hi - lo)
+    inset.set_xlim(lo - pad, hi + 6 * pad)  # room for the fold labels right of the folds
+    inset.set_ylim(-0.08 * 1.6 * top, 1.6 * top)
+    inset.tick_params(labelsize=6)
+    inset.set_title(f"hunting region {lo:.1f}\u2013{hi:.1f} {diagram.units.get('speed', '')}",
+                    fontsize=7)
+    inset.grid(alpha=0.3)
+    if annotate:
+        repel_labels(inset)
+    return drawn, zoomed
+
+
+def _free_place(ax):
+    """The first of :data:`ZOOM_PLACES` that no line of ``ax`` crosses and the legend leaves free."""
+    from matplotlib.transforms import Bbox
+
+    ax.figure.canvas.draw_idle()
+    legend = ax.get_legend()
+    lbox = legend.get_window_extent() if legend is not None else None
+    paths = [ln.get_transform().transform_path(ln.get_path()) for ln in ax.lines if ln.get_visible()
+             and ln.get_linestyle() not in ("None", "none", "", " ")]
+    marks = [ln.get_transform().transform(ln.get_xydata()) for ln in ax.lines if ln.get_visible()
+             and ln.get_marker() not in (None, "None", "none", "", " ")]
+    for x, y, w, h in ZOOM_PLACES:
+        box = Bbox.from_bounds(x, y - 0.1, w, h + 0.1).transformed(ax.transAxes)  # with its ticks
+        if lbox is not None and box.overlaps(lbox):
+            continue
+        if any(p.intersects_bbox(box, filled=False) for p in paths):
+            continue
+        if any(np.any((m[:, 0] > box.x0) & (m[:, 0] < box.x1) & (m[:, 1] > box.y0) & (m[:, 1] < box.y1))
+               for m in marks):
+            continue
+        return (x, y, w, h)
+    return None

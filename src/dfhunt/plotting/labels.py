@@ -12,6 +12,11 @@ place gets a thin leader line to its point.  The result depends only on the
 labels and the axes, so a figure is reproducible; calling :func:`repel_labels`
 again (another diagram drawn on the same axes) starts from the labels' own
 offsets.
+
+Before the repel, each label picks the side of its point (its own offset, or
+mirrored left/right and up/down: :func:`place_label`) that keeps it inside the
+axes and off the lines, markers and legend drawn there; of the sides that do,
+the first in that order.
 """
 
 from __future__ import annotations
@@ -20,8 +25,8 @@ import weakref
 
 import numpy as np
 
-__all__ = ["point_label", "repel_labels", "managed_labels", "LABEL_GID", "LABEL_SPACING",
-           "LEADER_MIN_SHIFT"]
+__all__ = ["point_label", "repel_labels", "managed_labels", "place_label", "LABEL_GID",
+           "LABEL_SPACING", "LEADER_MIN_SHIFT"]
 
 #: ``gid`` of the labels :func:`repel_labels` manages.
 LABEL_GID = "dfhunt-label"
@@ -31,6 +36,8 @@ LEADER_GID = "dfhunt-label-leader"
 LABEL_SPACING = 0.01
 #: A label moved further than this from its own offset gets a leader line (points).
 LEADER_MIN_SHIFT = 6.0
+#: :func:`place_label` tries the label's vertical offset this many times further, if nearer fails.
+PLACE_FAR = 3.0
 #: Two labels with the same text closer than this (display pixels) are the same label.
 DUPLICATE_TOLERANCE = 1.0
 
@@ -87,7 +94,64 @@ def _sweep(boxes, order, gap, direction, cap=None):
     return shift
 
 
-def repel_labels(ax, labels=None, *, spacing: float = LABEL_SPACING) -> list:
+def _obstacles(ax):
+    """Display-space paths of the lines of ``ax`` (not the labels' leaders), the points of its
+    markers, and the boxes of its legend and insets."""
+    paths, points = [], []
+    for ln in ax.lines:
+        if not ln.get_visible() or ln.get_gid() == LEADER_GID:
+            continue
+        if ln.get_linestyle() not in ("None", "", " ", "none"):
+            paths.append(ln.get_transform().transform_path(ln.get_path()))
+        if ln.get_marker() not in (None, "None", "", " ", "none"):
+            xy = ln.get_transform().transform(ln.get_xydata())
+            points.append(xy[np.all(np.isfinite(xy), axis=1)])
+    legend = ax.get_legend()
+    boxes = [legend.get_window_extent()] if legend is not None and legend.get_visible() else []
+    boxes += [child.get_tightbbox() for child in ax.child_axes if child.get_visible()]  # insets
+    return paths, (np.concatenate(points) if points else np.empty((0, 2))), boxes
+
+
+def _cost(ax, bbox, obstacles) -> int:
+    """How badly a label box sits: outside the axes (worst), on the legend, on lines/markers."""
+    paths, points, boxes = obstacles
+    ab = ax.bbox
+    cost = 100 * int(bbox.x0 < ab.x0 or bbox.x1 > ab.x1 or bbox.y0 < ab.y0 or bbox.y1 > ab.y1)
+    cost += 10 * sum(int(bbox.overlaps(b)) for b in boxes)
+    cost += sum(int(p.intersects_bbox(bbox, filled=False)) for p in paths)
+    if points.size:
+        pad = 3.0  # markers are a few pixels wide
+        cost += int(np.count_nonzero((points[:, 0] > bbox.x0 - pad) & (points[:, 0] < bbox.x1 + pad)
+                                     & (points[:, 1] > bbox.y0 - pad) & (points[:, 1] < bbox.y1 + pad)))
+    return cost
+
+
+def place_label(ax, label, obstacles=None) -> None:
+    """Put ``label`` on the side of its point where it is inside ``ax`` and crosses the fewest
+    lines, markers and the legend: its own offset first, then mirrored left/right, up/down,
+    then the same :data:`PLACE_FAR` times further up or down."""
+    obstacles = _obstacles(ax) if obstacles is None else obstacles
+    ox, oy = _OFFSETS.get(label, label.xyann)
+    ha = label.get_ha()
+    flip = {"left": "right", "right": "left", "center": "center"}
+    best = None
+    sides = ((1, 1), (-1, 1), (1, -1), (-1, -1))
+    for k, (sx, sy) in enumerate(sides + tuple((a, PLACE_FAR * b) for a, b in sides)):
+        label.xyann = (sx * ox, sy * oy)
+        label.set_ha(ha if sx > 0 else flip.get(ha, ha))
+        label.set_va("baseline" if sy > 0 else "top")
+        cost = _cost(ax, label.get_window_extent(), obstacles)
+        if best is None or cost < best[0]:
+            best = (cost, k, label.xyann, label.get_ha(), label.get_va())
+        if cost == 0:
+            break
+    label.xyann = best[2]
+    label.set_ha(best[3])
+    label.set_va(best[4])
+    _OFFSETS[label] = best[2]
+
+
+def repel_labels(ax, labels=None, *, spacing: float = LABEL_SPACING, place: bool = True) -> list:
     """Move the labels of ``ax`` vertically so that no two overlap; returns the visible ones.
 
     Parameters
@@ -99,14 +163,24 @@ def repel_labels(ax, labels=None, *, spacing: float = LABEL_SPACING) -> list:
         Default: every label of ``ax`` made by :func:`point_label`.
     spacing : float, default :data:`LABEL_SPACING`
         Smallest vertical gap between two labels (fraction of the axes height).
+    place : bool, default True
+        First put each label on the side of its point that keeps it inside the axes and off
+        the lines and legend (:func:`place_label`).
     """
     labels = managed_labels(ax) if labels is None else list(labels)
     ax.get_xlim(), ax.get_ylim()  # bring the limits up to date: they place the labels
+    if ax.get_axes_locator() is not None:
+        ax.figure.draw_without_rendering()  # an inset is positioned at draw time
     for a in labels:  # start from the labels' own offsets (idempotent; later diagrams too)
         if a in _HIDDEN:
             a.set_visible(True)
             _HIDDEN.discard(a)
         a.xyann = _OFFSETS.get(a, a.xyann)
+    if place:
+        obstacles = _obstacles(ax)
+        for a in labels:
+            if a.get_visible():
+                place_label(ax, a, obstacles)
     keep, seen = [], []
     for a in labels:
         if not a.get_visible():
