@@ -24,8 +24,18 @@ def _by_stability(ax, x, y, stable, **kwargs) -> list:
             continue
         m = m | np.r_[m[1:], False] | np.r_[False, m[:-1]]  # connect neighbours across a change
         kind = "stable" if flag else "unstable"
-        out += ax.plot(x, np.where(m, y, np.nan), ls=STABILITY_STYLE[flag],
-                       label=f"{label} ({kind})" if label else kind, **kwargs)
+        ym = np.where(m, y, np.nan)
+        fin = np.isfinite(ym) & np.isfinite(np.asarray(x, dtype=float))
+        alone = fin & ~np.r_[False, fin[:-1]] & ~np.r_[fin[1:], False]
+        kw = dict(kwargs)
+        if alone.any():  # a line through one point draws nothing: mark the isolated points
+            kw.setdefault("marker", "o" if flag else "s")
+            kw.setdefault("ms", 4)
+            kw.setdefault("markevery", [int(i) for i in np.flatnonzero(alone)])
+            if not flag:
+                kw.setdefault("mfc", "none")
+        out += ax.plot(x, ym, ls=STABILITY_STYLE[flag],
+                       label=f"{label} ({kind})" if label else kind, **kw)
     return out
 
 
@@ -188,8 +198,10 @@ def branch_plot(branches, ax=None, *, predictions=None, labels=None, **kwargs) -
         lines += _by_stability(ax, b.speed, b.amplitude, b.stable, label=lbl, color="k", **kwargs)
     for name, (V, Y, stable) in (predictions or {}).items():
         st = np.asarray(stable, dtype=bool)
-        lines += ax.plot(np.where(st, V, np.nan), Y, label=f"{name} (stable)")
-        lines += ax.plot(np.where(~st, V, np.nan), Y, ls="--", label=f"{name} (unstable)")
+        for flag, ls, kind in ((True, "-", "stable"), (False, "--", "unstable")):
+            v = np.where(st == flag, V, np.nan)
+            drawn = np.isfinite(v) & np.isfinite(np.asarray(Y, dtype=float))
+            lines += ax.plot(v, Y, ls=ls, label=f"{name} ({kind})" if drawn.any() else "_nolegend_")
     if branches:
         u = branches[0].units
         ax.set_xlabel(f"speed V [{u['speed']}]")
@@ -217,18 +229,23 @@ def accuracy_plot(table, ax=None, **kwargs) -> PlotHandle:
     fig, grid = axes_grid(ax, (2, 1), what="amplitudes and errors", sharex=True, figsize=(7, 6))
     axes = grid[:, 0]
     u = getattr(table, "units", {}) or {}
-    lines = []
+    lines, missing = [], []
     markers = {True: "o", False: "s"}
     for flag in (True, False):
         m = table.stable == flag
         kind = "stable" if flag else "unstable"
         lines.append(axes[0].plot(table.speed[m], table.amplitude[m], markers[flag], color="k",
-                                  mfc="none", label=f"exact orbit ({kind})", **kwargs))
+                                  mfc="none", label=_if_any(table.amplitude[m], f"exact orbit ({kind})"),
+                                  **kwargs))
         for v in table.variants:
-            lines.append(axes[0].plot(table.speed[m], table.predicted_amplitude[v][m],
-                                      markers[flag], ms=4, label=f"DF '{v}' ({kind})", **kwargs))
-            lines.append(axes[1].plot(table.speed[m], 100 * table.amplitude_error[v][m],
-                                      markers[flag], ms=4, label=f"'{v}' ({kind})", **kwargs))
+            pred = table.predicted_amplitude[v][m]
+            lines.append(axes[0].plot(table.speed[m], pred, markers[flag], ms=4,
+                                      label=_if_any(pred, f"DF '{v}' ({kind})"), **kwargs))
+            err = 100 * table.amplitude_error[v][m]
+            lines.append(axes[1].plot(table.speed[m], err, markers[flag], ms=4,
+                                      label=_if_any(err, f"'{v}' ({kind})"), **kwargs))
+            if m.any() and not np.isfinite(pred).any():
+                missing.append(f"'{v}' ({kind})")
     axes[1].axhline(0.0, color="0.5", lw=1)
     axes[0].set_ylabel(f"amplitude [{u.get('amplitude', '')}]")
     axes[1].set_ylabel("amplitude error [%]")
@@ -236,5 +253,14 @@ def accuracy_plot(table, ax=None, **kwargs) -> PlotHandle:
     if table.setting:
         axes[0].set_title(wrap_title(table.setting), fontsize=10)
     legend = axes[0].legend(fontsize="x-small", ncol=2)
-    axes[1].legend(fontsize="x-small", ncol=2)
+    if any(ln.get_label()[:1] != "_" for ln in axes[1].lines):
+        axes[1].legend(fontsize="x-small", ncol=2)
+    if missing:  # the legend lists only what is drawn; say what the DF did not predict
+        lines.append(axes[1].text(0.02, 0.04, "no DF cycle at these speeds: " + ", ".join(missing),
+                                  transform=axes[1].transAxes, fontsize="x-small", color="0.3"))
     return PlotHandle(lines, grid, fig, legend)
+
+
+def _if_any(values, label: str) -> str:
+    """``label``, or ``'_nolegend_'`` when ``values`` has no finite entry (nothing is drawn)."""
+    return label if np.isfinite(np.asarray(values, dtype=float)).any() else "_nolegend_"

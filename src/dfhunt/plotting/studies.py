@@ -211,6 +211,10 @@ def study_peak_plot(study, ax=None, *, speeds=("fold_speed", "hopf_speed", "lowe
     return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, ax.get_legend())
 
 
+#: ``gid`` of the labels of the assessment plot's column right of the axes (outside by design).
+MARGIN_LABEL_GID = "dfhunt-margin-label"
+
+
 def _spread(targets, lo=0.04, hi=0.96, gap=ASSESSMENT_LABEL_GAP):
     """Label heights (axes fraction) near ``targets``, in their order, at least ``gap`` apart.
 
@@ -227,9 +231,13 @@ def _spread(targets, lo=0.04, hi=0.96, gap=ASSESSMENT_LABEL_GAP):
     for i in range(1, n):
         y[i] = min(y[i], y[i - 1] - gap)
     if y[-1] < lo:
-        y += lo - y[-1]
+        # push up from the bottom only as far as needed (shifting all of them moved the top
+        # labels above the axes, onto the title)
+        y[-1] = lo
         for i in range(n - 2, -1, -1):
             y[i] = max(y[i], y[i + 1] + gap)
+        if y[0] > hi:
+            y = np.linspace(hi, lo, n)
     out = np.empty(n)
     out[order] = y
     return out
@@ -306,7 +314,9 @@ def assessment_plot(assessment, ax=None, *, annotate: bool = True, **kwargs) -> 
                  + (f" (creep {assessment.creep.label})" if _creep_suffix(assessment) else ""),
                  fontsize="medium")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="x-small", loc="lower left")
+    # below the axes: inside, it covers branches (the S1002 one near 76 ft/s)
+    ax.legend(fontsize="x-small", loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3,
+              frameon=False)
     texts = []
     if annotate and marks:
         fig.canvas.draw()  # data limits settled: place the labels in axes fraction
@@ -318,6 +328,7 @@ def assessment_plot(assessment, ax=None, *, annotate: bool = True, **kwargs) -> 
                 text, xy=(x, y), xycoords="data", xytext=(1.03, ty), textcoords="axes fraction",
                 va="center", ha="left", fontsize=8, color=color, annotation_clip=False,
                 arrowprops=dict(arrowstyle="-", color=color, lw=0.6, alpha=0.7)))
+            texts[-1].set_gid(MARGIN_LABEL_GID)
     handle = PlotHandle(lines + texts, ax, fig, ax.get_legend())
     handle.labels = texts
     return handle

@@ -1,0 +1,107 @@
+"""A figure check that can be done honestly from the rendered figure (Agg, ``get_window_extent``).
+
+:func:`figure_problems` lists, for a drawn figure:
+
+* ``outside``: a text label of an axes (``ax.texts``: annotations, point labels) whose box
+  leaves the axes (with ``tol`` pixels); labels of a declared margin column (gid
+  :data:`MARGIN_GID`, the assessment plot's labels joined to their marks) must stay right
+  of the axes and within their height instead;
+* ``overlap``: two visible labels whose boxes intersect: point labels of any axes, the axes
+  titles, the figure's suptitle, and the legends' boxes against the labels;
+* ``not drawn``: a legend entry whose artist draws nothing inside the axes' view (invisible,
+  no line and no marker, or no finite point within the limits).
+
+It checks geometry only: a label may still sit on a line; that is for the eye.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+NONE_STYLES = (None, "None", "none", "", " ")
+#: = dfhunt.plotting.studies.MARGIN_LABEL_GID
+MARGIN_GID = "dfhunt-margin-label"
+
+
+def _box(t):
+    """The text's own box (an annotation's ``get_window_extent`` includes its arrow)."""
+    from matplotlib.text import Text
+
+    return Text.get_window_extent(t)
+
+
+def _texts(fig):
+    out = []
+    for ax in fig.axes:
+        for t in ax.texts:
+            if t.get_visible() and t.get_text().strip():
+                out.append((ax, t))
+    return out
+
+
+def _drawn(artist, ax) -> bool:
+    if not artist.get_visible() or (artist.get_alpha() is not None and artist.get_alpha() == 0):
+        return False
+    if hasattr(artist, "get_xydata"):  # Line2D
+        line = artist.get_linestyle() not in NONE_STYLES and artist.get_linewidth() > 0
+        marker = artist.get_marker() not in NONE_STYLES
+        if not (line or marker):
+            return False
+        xy = artist.get_transform().transform(artist.get_xydata())
+        if not marker:  # a line is drawn between two consecutive finite points
+            fin = np.all(np.isfinite(xy), axis=1)
+            pair = fin[:-1] & fin[1:]
+            xy = np.concatenate([xy[:-1][pair], xy[1:][pair]]) if pair.any() else xy[:0]
+    elif hasattr(artist, "get_offsets") and len(artist.get_offsets()):  # scatter
+        xy = artist.get_offset_transform().transform(artist.get_offsets())
+    elif hasattr(artist, "get_paths") and artist.get_paths():  # fills
+        xy = np.concatenate([artist.get_transform().transform(p.vertices) for p in artist.get_paths()])
+    elif hasattr(artist, "get_window_extent"):  # patches, containers
+        b = artist.get_window_extent()
+        xy = np.array([[b.x0, b.y0], [b.x1, b.y1]])
+    else:
+        return True
+    xy = xy[np.all(np.isfinite(xy), axis=1)]
+    b = ax.bbox
+    inside = (xy[:, 0] >= b.x0 - 1) & (xy[:, 0] <= b.x1 + 1) & (xy[:, 1] >= b.y0 - 1) & (xy[:, 1] <= b.y1 + 1)
+    return bool(inside.any())
+
+
+def figure_problems(fig, *, tol: float = 1.0) -> list[str]:
+    """What is wrong with the drawn figure ``fig`` (empty list: nothing found); see the module."""
+    fig.draw_without_rendering()
+    problems = []
+    texts = _texts(fig)
+    for ax, t in texts:
+        b, a = _box(t), ax.bbox
+        if t.get_gid() == MARGIN_GID:  # right of the axes, within their height
+            if b.x0 < a.x1 - tol or b.y0 < a.y0 - tol or b.y1 > a.y1 + tol:
+                problems.append(f"outside: margin label {t.get_text()!r} leaves the axes' margin")
+        elif b.x0 < a.x0 - tol or b.x1 > a.x1 + tol or b.y0 < a.y0 - tol or b.y1 > a.y1 + tol:
+            problems.append(f"outside: {t.get_text()!r} leaves its axes")
+    boxes = [(repr(t.get_text()), _box(t)) for _, t in texts]
+    for ax in fig.axes:
+        if ax.title.get_visible() and ax.title.get_text():
+            boxes.append((f"title {ax.title.get_text()!r}", ax.title.get_window_extent()))
+    if fig._suptitle is not None and fig._suptitle.get_text():
+        boxes.append(("suptitle", fig._suptitle.get_window_extent()))
+    legends = []
+    for ax in fig.axes:
+        lg = ax.get_legend()
+        if lg is not None and lg.get_visible():
+            legends.append(("legend", lg.get_window_extent()))
+    for (n1, b1), (n2, b2) in itertools.combinations(boxes + legends, 2):
+        if n1 == n2 == "legend":
+            continue
+        if b1.overlaps(b2) and b1.width > 0 and b2.width > 0:
+            problems.append(f"overlap: {n1} and {n2}")
+    for ax in fig.axes:
+        handles, labels = ax.get_legend_handles_labels()
+        if ax.get_legend() is None:
+            continue
+        for h, lab in zip(handles, labels):
+            if not _drawn(h, ax):
+                problems.append(f"not drawn: legend entry {lab!r}")
+    return problems

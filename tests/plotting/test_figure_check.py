@@ -1,0 +1,107 @@
+"""The automated figure check (tests/plotting/figure_check.py): it finds what it claims to find,
+and every result's ``.plot()`` and the bifurcation figures pass it."""
+
+import importlib.util
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+
+
+def _load(path, name):
+    spec = importlib.util.spec_from_file_location(name, path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+HERE = Path(__file__).resolve().parent
+figure_problems = _load(HERE / "figure_check.py", "dfhunt_figure_check").figure_problems
+
+
+@pytest.fixture(autouse=True)
+def _close():
+    yield
+    plt.close("all")
+
+
+def _axes():
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.set_xlim(0, 10)
+    ax.set_ylim(0, 10)
+    return fig, ax
+
+
+def test_a_label_outside_the_axes_is_found():
+    fig, ax = _axes()
+    ax.annotate("fold 185.14 ft/s", (9.8, 5), xytext=(5, 3), textcoords="offset points")
+    assert figure_problems(fig) == ["outside: 'fold 185.14 ft/s' leaves its axes"]
+
+
+def test_overlapping_labels_and_a_label_on_the_title_are_found():
+    fig, ax = _axes()
+    ax.set_title("a title")
+    ax.text(2, 5, "lowest 86.84 ft/s")
+    ax.text(2.2, 5.1, "lowest 103.27 ft/s")
+    ax.text(4.5, 10.3, "on the title", clip_on=False)
+    p = figure_problems(fig)
+    assert "overlap: 'lowest 86.84 ft/s' and 'lowest 103.27 ft/s'" in p
+    assert "overlap: 'on the title' and title 'a title'" in p
+
+
+def test_a_legend_entry_that_draws_nothing_is_found():
+    fig, ax = _axes()
+    ax.plot([1, 2], [1, 2], label="drawn")
+    ax.plot([5], [5], label="one point, no marker")          # a line through one point
+    ax.plot([1, 2], [np.nan, np.nan], label="all NaN")
+    ax.plot([20, 30], [1, 2], label="off the view")
+    ax.plot([3], [3], "o", label="a marker")
+    ax.legend()
+    assert figure_problems(fig) == [
+        "not drawn: legend entry 'one point, no marker'", "not drawn: legend entry 'all NaN'",
+        "not drawn: legend entry 'off the view'"]
+
+
+RESULTS_TESTS = _load(HERE.parent / "test_results.py", "dfhunt_test_results")
+PLOTTED = [n for n in RESULTS_TESTS.NAMES if RESULTS_TESTS.RESULTS[n].no_plot_reason is None]
+
+
+@pytest.mark.parametrize("name", PLOTTED)
+def test_every_result_plot_passes_the_figure_check(name):
+    h = RESULTS_TESTS.example(name).plot()
+    assert figure_problems(h.figure) == []
+
+
+def test_the_default_bifurcation_figure_passes_and_zooms_the_hunting_region():
+    from dfhunt.wheelset import bifurcation_diagram, get_preset, get_profile
+
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for v in ("report", "sidf"):
+        bifurcation_diagram(get_preset("garg-base"), get_profile("garg-conical-new"),
+                            conicity_df=v).plot(ax=ax)
+    assert figure_problems(fig) == []
+    (inset,) = ax.child_axes
+    lo, hi = inset.get_xlim()
+    assert lo < 181.12 and hi > 185.14 and hi - lo < 15  # 181-185 ft/s readable
+
+
+def test_unresolved_folds_are_drawn_unlabelled_and_listed_in_the_legend():
+    import dataclasses
+
+    from dfhunt.plotting.labels import managed_labels
+    from dfhunt.wheelset import bifurcation_diagram, get_preset, get_profile
+
+    d = bifurcation_diagram(get_preset("garg-base"), get_profile("garg-conical-new"))
+    f = dataclasses.replace(d.folds[0], resolved=False, resolution="not resolved: test")
+    h = dataclasses.replace(d, folds=(f,)).plot()
+    assert figure_problems(h.figure) == []
+    texts = [t.get_text() for a in h.figure.axes for t in managed_labels(a) if t.get_visible()]
+    assert not any("fold" in t for t in texts)
+    assert any("folds of the table's grid (not resolved)" in t.get_text()
+               for t in h.legend.get_texts())
