@@ -134,7 +134,10 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
                 lo, hi = min(lo, float(v.min())), max(hi, float(v.max()))
             pad = SINGLE_SPEED_PAD * max(hi - lo, abs(hi), 1.0)
             lo, hi = lo - pad, hi + pad
+        if speeds is None:
+            lo, hi = _with_key_speeds(ax, diagram, lo, hi)
         ax.set_xlim(lo, hi)
+    _clearance_lines(ax, diagram, L)
     ax.set_xlabel(f"speed V [{S}]")
     ax.set_ylabel(f"limit-cycle amplitude Y [{L}]")
     _secondary_amplitude_axis(ax, diagram, L)
@@ -151,6 +154,43 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
             lines.append(point_label(ax, (x, y), text, offset=offset, ha=ha, fontsize=8, color=c))
         repel_labels(ax)
     return PlotHandle(lines, ax, fig, legend)
+
+
+#: A window from the diagram's tabulated speeds is widened by this fraction beyond the Hopf point
+#: and the resolved folds it would hide (the tabulated speeds are shaded).
+KEY_SPEED_MARGIN = 0.05
+
+
+def _with_key_speeds(ax, diagram, lo, hi):
+    """The speed window of the tabulated speeds widened to the Hopf point and the folds (not
+    those flagged unresolved): a window that hides them hides the diagram's main result."""
+    keys = [diagram.hopf_speed] + [f.speed for f in diagram.folds
+                                   if getattr(f, "resolved", None) is not False]
+    keys = [v for v in keys if np.isfinite(v)]
+    prev = getattr(ax, "dfhunt_key_window", None)
+    if prev is not None:
+        lo, hi = min(lo, prev[0]), max(hi, prev[1])
+    if keys and (min(keys) < lo or max(keys) > hi):
+        if prev is None:
+            ax.axvspan(lo, hi, color="0.92", zorder=0, label="tabulated speeds")
+        span = max(hi, max(keys)) - min(lo, min(keys))
+        lo = min(lo, min(keys) - KEY_SPEED_MARGIN * span)
+        hi = max(hi, max(keys) + KEY_SPEED_MARGIN * span)
+    ax.dfhunt_key_window = (lo, hi)
+    return lo, hi
+
+
+def _clearance_lines(ax, diagram, L):
+    """A dotted line at each lateral block's clearance (the flange), labelled in the legend."""
+    done = getattr(ax, "dfhunt_clearances", set())
+    for b in getattr(diagram, "lateral_blocks", ()) or ():
+        c = getattr(b, "clearance", None)
+        if c is None or not np.isfinite(c) or c in done:
+            continue
+        ax.axhline(c, color="0.4", lw=0.8, ls="-.", zorder=1,
+                   label=f"flange clearance {c:g} {L}")
+        done.add(c)
+    ax.dfhunt_clearances = done
 
 
 def source_length_unit(profile) -> str | None:
