@@ -54,4 +54,7 @@ def fleet_histograms(result, axes=None, *, bins: int = 30, **kwargs) -> PlotHand
                      + (f" ({v.size - finite.size} without a value)" if finite.size < v.size else ""),
                      fontsize="medium")
         ax.grid(True, alpha=0.3)
+    setting = getattr(result, "setting", "")
+    if setting:  # which suspension, rail and conicity DF the histograms are of
+        fig.suptitle(f"Fleet: {setting}", fontsize="medium")
     return PlotHandle(lines, grid, fig)

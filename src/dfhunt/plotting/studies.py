@@ -109,7 +109,10 @@ def bifurcation_family_plot(family, ax=None, **kwargs) -> PlotHandle:
     fig, ax = get_axes(ax)
     lines = _curve_family(ax, family.params, family.amplitude, family.speed, family.stable,
                           family.fold_speed, family.fold_amplitude, None, family.units, kwargs)
-    _finish_family(ax, family.units, f"closed-form bifurcation diagrams, {family.conicity_df} DF")
+    preset = getattr(family.params, "name", "") or "wheelset"
+    prof = getattr(family.profile, "name", "") if hasattr(family, "profile") else ""
+    _finish_family(ax, family.units, f"{preset}{' on ' + prof if prof else ''}: closed-form "
+                                     f"bifurcation diagrams, {family.conicity_df} DF")
     return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, ax.get_legend())
 
 
@@ -120,11 +123,18 @@ def _creep_suffix(result) -> str:
 
 
 def _finish_family(ax, units, title):
+    """Labels, title and a legend whose first entries say what the styles mean."""
+    from matplotlib.lines import Line2D
+
     ax.set_xlabel(f"limit-cycle amplitude $Y_1$ [{units.get('amplitude', '')}]")
     ax.set_ylabel(f"critical speed $V_{{cr}}$ [{units.get('speed', units.get('fold_speed', ''))}]")
     ax.set_title(title, fontsize="medium")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="x-small", loc="best")
+    handles, labels = ax.get_legend_handles_labels()
+    key = [Line2D([], [], color="0.3", ls="-"), Line2D([], [], color="0.3", ls="--"),
+           Line2D([], [], color="0.3", ls="none", marker="o", ms=4)]
+    key_labels = ["solid: stable cycles", "dashed: unstable cycles", "dot: fold (peak speed)"]
+    ax.legend(key + handles, key_labels + labels, fontsize="x-small", loc="best")
 
 
 def study_family_plot(study, ax=None, **kwargs) -> PlotHandle:
@@ -137,7 +147,8 @@ def study_family_plot(study, ax=None, **kwargs) -> PlotHandle:
     lines = _curve_family(ax, study.params, study.amplitude, study.speed, study.stable,
                           study.fold_speed, study.fold_amplitude, study.varied, study.units, kwargs)
     prof = getattr(study.profile, "name", "")
-    _finish_family(ax, study.units, f"{prof}: {', '.join(study.varied)} varied "
+    preset = getattr(study.params, "name", "") or "wheelset"
+    _finish_family(ax, study.units, f"{preset} on {prof}: {', '.join(study.varied)} varied "
                                     f"({study.conicity_df} DF, {study.method}{_creep_suffix(study)})")
     return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, ax.get_legend())
 
