@@ -121,18 +121,35 @@ def run(args) -> int:
     say(f"Describing-function critical speed V_cr(Y1), {amps.size} amplitudes "
           f"{amps.min():g} .. {amps.max():g} {L}:")
     say(f"  {'conicity DF':<12} {'peak V_cr':>14} {'at Y1':>8} {'lowest V_cr':>14} {'at Y1':>8}  invalid rows")
-    for v, c in curves.items():
-        try:
-            (yp, vp), (ym, vm) = c.peak, c.minimum
-            peak = f"{vp:10.3f} {L}/{T}"
-            low = f"{vm:10.3f} {L}/{T}"
-        except ValueError:
-            yp = ym = float("nan")
-            peak = low = "—"
-        bad = [f"Y1={y:g}: {r}" for y, r in zip(c.Y1[~c.valid], c.reason[~c.valid])]
-        say(f"  {v:<12} {peak:>14} {yp:8.4g} {low:>14} {ym:8.4g}  {len(bad)}")
-        for b in bad:
-            say(f"      {b}")
+    # the figures' grid: the table's rows may be too few (a pair keeps the Appendix C grid)
+    top = min(float(amps.max()), profile.max_amplitude) if np.isfinite(profile.max_amplitude) else float(amps.max())
+    fine = np.linspace(top / FIGURE_POINTS, top, FIGURE_POINTS)
+    fine_curves = [critical_speed_curve(params, profile, fine, conicity_df=v, lateral_blocks=flange)
+                   for v in CONICITY_DF_VARIANTS]
+    invalid, figure_rows = {}, False
+    for (v, c), fc in zip(curves.items(), fine_curves):
+        for grid, cc in ((v, c), ("  fig. grid", fc)):
+            if cc is fc and not (np.count_nonzero(c.valid) < c.valid.size and np.any(cc.valid)):
+                continue  # the figures' grid is shown when rows of the table are invalid
+            try:
+                (yp, vp), (ym, vm) = cc.peak, cc.minimum
+                peak = f"{vp:10.3f} {L}/{T}"
+                low = f"{vm:10.3f} {L}/{T}"
+            except ValueError:
+                yp = ym = float("nan")
+                peak = low = "—"
+            n_bad = f"{np.count_nonzero(~cc.valid)} of {cc.valid.size}"
+            say(f"  {grid:<12} {peak:>14} {yp:8.4g} {low:>14} {ym:8.4g}  {n_bad}")
+            figure_rows = figure_rows or cc is fc
+        for y, r in zip(c.Y1[~c.valid], c.reason[~c.valid]):
+            invalid.setdefault(str(r), {}).setdefault(v, []).append(f"{y:g}")
+    if figure_rows:
+        say(f"  fig. grid: the DF above on the figures' {FIGURE_POINTS} amplitudes inside the validity")
+    for r, by_df in invalid.items():  # each reason once, with the DFs and rows it applies to
+        rows = {", ".join(ys) for ys in by_df.values()}
+        dfs = "every conicity DF" if len(by_df) == len(curves) and len(rows) == 1 else ", ".join(by_df)
+        for v, ys in (by_df.items() if len(rows) > 1 else [(dfs, next(iter(by_df.values())))]):
+            say(f"      invalid ({v}), Y1 = {', '.join(ys)} {L}: {r}")
     reference = None
     if _is_report_default(args):
         ref_y, ref_v = APPENDIX_C["Y"], APPENDIX_C["VCR"]
@@ -161,11 +178,7 @@ def run(args) -> int:
     }
     summary_text = json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n"
 
-    # Figures on a fine grid inside the validity interval (plus the table's rows).
-    top = min(float(amps.max()), profile.max_amplitude) if np.isfinite(profile.max_amplitude) else float(amps.max())
-    fine = np.linspace(top / FIGURE_POINTS, top, FIGURE_POINTS)
-    fine_curves = [critical_speed_curve(params, profile, fine, conicity_df=v, lateral_blocks=flange)
-                   for v in CONICITY_DF_VARIANTS]
+    # Figures on the fine grid inside the validity interval (fine_curves, above).
     import matplotlib
 
     if os.environ.get("MPLBACKEND") is None:
@@ -178,7 +191,8 @@ def run(args) -> int:
     # the V_cr figure says why the cone's line lies above the curve's Y1 -> 0 limit: the cone
     # model of Section 3 has no gravitational stiffness, the profile's Hopf point has it
     levels, marks = (), ()
-    if not lin0.stable_at_all_speeds:
+    if not lin0.stable_at_all_speeds and not hasattr(profile, "y_grid"):
+        # (a tabulated wheel-rail pair is not the Section 3 cone: its line would mean nothing)
         levels = ((lin0.critical_speed, f"Section 3 cone model (conicity {alpha:g}), no gravitational "
                                         f"stiffness: {lin0.critical_speed:.3f} {L}/{T}"),)
     if hopf.valid[0]:
