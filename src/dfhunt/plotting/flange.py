@@ -72,7 +72,11 @@ def flange_study_plot(study, kind: str = "bifurcation", ax=None, *, exact=None, 
         for c in study.cases:
             if c.a3 != a3:
                 continue
-            col = _VARIANT_COLORS.get(c.conicity_df, None) if c.flange else "0.6"
+            col = _VARIANT_COLORS.get(c.conicity_df, None)
+            if not c.flange and col is not None:  # the variant's colour, faded: two DFs stay apart
+                col = _faded(col)
+            elif not c.flange:
+                col = "0.6"
             lw = 1.5 if c.flange else 1.0
             tag = f"{c.conicity_df}" + (", flange" if c.flange else ", no flange")
             if kind == "curves":
@@ -167,3 +171,10 @@ def flange_accuracy_plot(tables, ax=None, *, figsize=None) -> PlotHandle:
     axes[0].set_title("Describing function along the flange branch", fontsize=9)
     legend = axes[0].legend(fontsize="xx-small", ncol=2)
     return PlotHandle(lines, grid, fig, legend)
+
+
+def _faded(color, amount: float = 0.55):
+    """``color`` mixed with white (``amount`` of white)."""
+    from matplotlib.colors import to_rgb
+
+    return tuple(amount + (1 - amount) * v for v in to_rgb(color))

@@ -24,6 +24,11 @@ VIEW_MARGIN = 1.6
 ZOOM_HALF_WIDTH = 0.25
 
 
+#: An amplitude tick closer than this fraction of the view's width to a labelled cycle is not
+#: labelled (the two labels would sit on each other).
+TICK_CYCLE_GAP = 0.05
+
+
 def nyquist_plot(loci, ax=None, *, amplitude_ticks: int = 6, label_cycles: bool = True,
                  title: str | None = None, zoom: bool = False, **kwargs) -> PlotHandle:
     """Nyquist curves ``G(j omega)``, the ``-1/N(A)`` loci with amplitude ticks, and the cycles.
@@ -101,6 +106,9 @@ def nyquist_plot(loci, ax=None, *, amplitude_ticks: int = 6, label_cycles: bool 
             idx = good[np.unique(np.searchsorted(arc, targets).clip(0, good.size - 1))]
             lines += ax.plot(L[idx].real, L[idx].imag, "|", color="C3", ms=8)
             for n, k in enumerate(idx):
+                if label_cycles and any(abs(L[k] - z) < TICK_CYCLE_GAP * (view[1] - view[0])
+                                        for z in responses):
+                    continue  # the cycle's own label gives its amplitude: no tick label on it
                 lines.append(point_label(ax, (L[k].real, L[k].imag), f"A={A[k]:.3g}",
                                          offset=(3, -10 if n % 2 == 0 else 5), fontsize=7,
                                          color="C3"))

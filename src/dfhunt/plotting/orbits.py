@@ -195,7 +195,9 @@ def branch_plot(branches, ax=None, *, predictions=None, labels=None, **kwargs) -
     lines = []
     for i, b in enumerate(branches):
         lbl = labels[i] if labels is not None else "exact orbits"
-        lines += _by_stability(ax, b.speed, b.amplitude, b.stable, label=lbl, color="k", **kwargs)
+        # on top of the DF curves (zorder): where they agree the exact orbits would be hidden
+        lines += _by_stability(ax, b.speed, b.amplitude, b.stable, label=lbl, color="k", zorder=3,
+                               **kwargs)
     for name, (V, Y, stable) in (predictions or {}).items():
         st = np.asarray(stable, dtype=bool)
         for flag, ls, kind in ((True, "-", "stable"), (False, "--", "unstable")):
