@@ -130,6 +130,15 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
             # one speed: show the whole diagram together with that speed, marked
             ax.axvline(lo, color="gray", ls=":", lw=1)
             v = diagram.speed[diagram.valid]
+            if end is not None:
+                # not up to the grid-dependent end of a saturated balance: the speeds that mean
+                # something, and an arrow that says where the branch goes
+                keys = [x for x in [diagram.hopf_speed, low] + [f.speed for f in diagram.folds]
+                        if np.isfinite(x)]
+                v = np.array(keys + [BALANCE_END_SPEED_MARGIN * max(keys + [hi])])
+                marks.append((float(v.max()), end["amplitude"],
+                              f"branch goes on to {end['speed']:.0f} {S} where the balance ends "
+                              "(grid-dependent) \u2192", (-4, 0), "right"))
             if v.size:
                 lo, hi = min(lo, float(v.min())), max(hi, float(v.max()))
             pad = SINGLE_SPEED_PAD * max(hi - lo, abs(hi), 1.0)
