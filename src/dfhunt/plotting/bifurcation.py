@@ -154,8 +154,8 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
     # below the axes: a legend inside covers branches or labels wherever it goes
     legend = ax.legend(loc="upper center", bbox_to_anchor=(0.5, LEGEND_BELOW), ncol=2, fontsize=8,
                        frameon=False)
-    drawn, zoomed = _hunting_zoom(ax, diagram, c, kwargs, annotate)
-    lines += drawn
+    # the inset's artists stay off the handle (its lines are those of ``ax``): ax.child_axes
+    _, zoomed = _hunting_zoom(ax, diagram, c, kwargs, annotate)
     if annotate:
         for x, y, text, offset, ha in marks:
             if zoomed and (x, y) in zoomed:
