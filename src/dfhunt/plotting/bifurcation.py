@@ -122,8 +122,7 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
         ax.dfhunt_balance_end_xlim = (lo, hi)
         if end["speed"] > hi:
             ax.set_xlim(lo, hi)
-            marks.append((hi, end["amplitude"], f"branch goes on to {end['speed']:.0f} {S} where the "
-                          "balance ends (grid-dependent) \u2192", (-4, 0), "right"))
+            marks.append((hi, end["amplitude"], _balance_end_text(end, S), (-4, -12), "right"))
     if window is not None:
         lo, hi = float(min(window)), float(max(window))
         if hi - lo <= SINGLE_SPEED_PAD * max(abs(hi), 1.0):
@@ -136,9 +135,8 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
                 keys = [x for x in [diagram.hopf_speed, low] + [f.speed for f in diagram.folds]
                         if np.isfinite(x)]
                 v = np.array(keys + [BALANCE_END_SPEED_MARGIN * max(keys + [hi])])
-                marks.append((float(v.max()), end["amplitude"],
-                              f"branch goes on to {end['speed']:.0f} {S} where the balance ends "
-                              "(grid-dependent) \u2192", (-4, 0), "right"))
+                marks.append((float(v.max()), end["amplitude"], _balance_end_text(end, S), (-4, -12),
+                              "right"))
             if v.size:
                 lo, hi = min(lo, float(v.min())), max(hi, float(v.max()))
             pad = SINGLE_SPEED_PAD * max(hi - lo, abs(hi), 1.0)
@@ -200,6 +198,11 @@ def _clearance_lines(ax, diagram, L):
                    label=f"flange clearance {c:g} {L}")
         done.add(c)
     ax.dfhunt_clearances = done
+
+
+def _balance_end_text(end, S):
+    """The label of a saturated balance's end beyond the axis (short: it must fit the axes)."""
+    return f"goes on to {end['speed']:.0f} {S},\nwhere the balance ends (grid-dependent) \u2192"
 
 
 def source_length_unit(profile) -> str | None:
