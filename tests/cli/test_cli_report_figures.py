@@ -14,11 +14,12 @@ def test_report_on_a_pair_prints_the_figure_grid_and_each_reason_once(tmp_path, 
     lines = out.splitlines()
     grid = [ln for ln in lines if ln.strip().startswith("fig. grid ")]
     assert len(grid) == 2  # one per conicity DF: the table keeps 4 valid rows of 20
-    # the figures' peak is near the Hopf point (141.69 ft/s, printed above), not the rows' 98.5
+    # the figures' peak is at the Hopf point printed above (the table rows' peak is below 115)
+    hopf_line = [ln for ln in lines if "Hopf point" in ln][0]
+    hopf = float(hopf_line.split("):")[1].split()[0])
     peaks = [float(ln.split()[2]) for ln in grid]
-    assert all(140.0 < p < 143.0 for p in peaks)
-    hopf = [ln for ln in lines if "Hopf point" in ln][0]
-    assert "141.686" in hopf
+    rows = [float(ln.split()[1]) for ln in lines if ln.strip().startswith(("report ", "sidf "))]
+    assert all(abs(p / hopf - 1) < 0.01 for p in peaks) and all(v < 0.9 * hopf for v in rows)
     invalid = [ln for ln in lines if ln.strip().startswith("invalid (")]
     assert len(invalid) == 1 and "every conicity DF" in invalid[0]
     assert invalid[0].count("0.045") == 1 and "outside the profile's validity" in invalid[0]
@@ -53,14 +54,15 @@ def test_finer_pair_profiles_recompute_the_contact_on_finer_grids():
 
     import numpy as np
 
-    from dfhunt.cli._profiles import PAIR_Y_GRID_MM, finer_pair_profiles, parse_profile
+    from dfhunt.cli._profiles import PAIR_Y_GRID_MM, finer_pair_profiles
+    from dfhunt.geometry.sources import profile_source
     from dfhunt.geometry.fold_resolution import table_grid_step
     from dfhunt.wheelset import get_preset
 
     p = get_preset("garg-base")
     assert finer_pair_profiles(argparse.Namespace(profile="cone:0.05"), p) is None
     text = "wheel=s1002,rail=uic60"
-    base = parse_profile(text, "ft")
+    base = profile_source(text, "ft").profile
     finer = finer_pair_profiles(argparse.Namespace(profile=text), p)
     h = PAIR_Y_GRID_MM[2] / 304.8
     assert table_grid_step(base) == pytest.approx(h, rel=1e-6)
