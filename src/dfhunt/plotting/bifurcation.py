@@ -83,31 +83,8 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
         (ln,) = ax.plot(V, Y, ls="-" if stable else "--", label=name, **kw)
         lines.append(ln)
     c = lines[0].get_color() if lines else "k"
-    marks = []   # (x, y, text, offset, alignment)
-    low, at = diagram.lowest_speed, diagram.lowest_speed_at
-    is_low = " = lowest speed"  # the lowest speed at the Hopf point or a fold: one label
-    if np.isfinite(diagram.hopf_speed):
-        lines += ax.plot([diagram.hopf_speed], [0.0], "o", color=c, mfc="white")
-        tag = is_low if at == "hopf" and low == diagram.hopf_speed else ""
-        marks.append((diagram.hopf_speed, 0.0, f"Hopf {diagram.hopf_speed:.2f} {S}{tag}", (-6, 6),
-                      "right"))
-    unresolved = [f for f in diagram.folds if getattr(f, "resolved", None) is False]
-    if unresolved:
-        # folds of the table's grid, not of the pair: marked small and hollow, not labelled
-        lines += ax.plot([f.speed for f in unresolved], [f.amplitude for f in unresolved], "s",
-                         color=c, mfc="none", ms=4, mew=0.8, ls="none",
-                         label=f"{lab}: {len(unresolved)} folds of the table's grid (not resolved)")
-    for f in diagram.folds:
-        if getattr(f, "resolved", None) is False:
-            continue
-        lines += ax.plot([f.speed], [f.amplitude], "s", color=c, ms=5)
-        tag = is_low if at == "fold" and low == f.speed else ""
-        marks.append((f.speed, f.amplitude, f"fold {f.speed:.2f} {S}{tag}", (5, 3), "left"))
-    if np.isfinite(low):
-        lines.append(ax.axvline(low, color=c, lw=0.7, ls=":"))
-        if at not in ("hopf", "fold"):
-            marks.append((low, diagram.lowest_speed_amplitude, f"lowest {low:.2f} {S} ({at})",
-                          (5, -12), "left"))
+    low = diagram.lowest_speed
+    marks = _mark_points(ax, diagram, c, lab, S, lines)   # (x, y, text, offset, alignment)
     window = speeds if speeds is not None else diagram.speed_window
     end = getattr(diagram, "balance_end", None)
     if end is not None and window is None:
@@ -198,6 +175,37 @@ def _clearance_lines(ax, diagram, L):
                    label=f"flange clearance {c:g} {L}")
         done.add(c)
     ax.dfhunt_clearances = done
+
+
+def _mark_points(ax, diagram, c, lab, S, lines):
+    """Draw the Hopf point, the folds (those of a table's grid hollow) and the lowest speed;
+    returns their labels ``(x, y, text, offset, alignment)``; the artists go to ``lines``."""
+    marks = []
+    low, at = diagram.lowest_speed, diagram.lowest_speed_at
+    is_low = " = lowest speed"  # the lowest speed at the Hopf point or a fold: one label
+    if np.isfinite(diagram.hopf_speed):
+        lines += ax.plot([diagram.hopf_speed], [0.0], "o", color=c, mfc="white")
+        tag = is_low if at == "hopf" and low == diagram.hopf_speed else ""
+        marks.append((diagram.hopf_speed, 0.0, f"Hopf {diagram.hopf_speed:.2f} {S}{tag}", (-6, 6),
+                      "right"))
+    unresolved = [f for f in diagram.folds if getattr(f, "resolved", None) is False]
+    if unresolved:
+        # folds of the table's grid, not of the pair: marked small and hollow, not labelled
+        lines += ax.plot([f.speed for f in unresolved], [f.amplitude for f in unresolved], "s",
+                         color=c, mfc="none", ms=4, mew=0.8, ls="none",
+                         label=f"{lab}: {len(unresolved)} folds of the table's grid (not resolved)")
+    for f in diagram.folds:
+        if getattr(f, "resolved", None) is False:
+            continue
+        lines += ax.plot([f.speed], [f.amplitude], "s", color=c, ms=5)
+        tag = is_low if at == "fold" and low == f.speed else ""
+        marks.append((f.speed, f.amplitude, f"fold {f.speed:.2f} {S}{tag}", (5, 3), "left"))
+    if np.isfinite(low):
+        lines.append(ax.axvline(low, color=c, lw=0.7, ls=":"))
+        if at not in ("hopf", "fold"):
+            marks.append((low, diagram.lowest_speed_amplitude, f"lowest {low:.2f} {S} ({at})",
+                          (5, -12), "left"))
+    return marks
 
 
 def _balance_end_text(end, S):
