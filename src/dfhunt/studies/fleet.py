@@ -47,6 +47,10 @@ __all__ = ["assess_fleet", "FleetProgress", "expand_wheel_paths", "read_rail", "
 
 #: Suffix appended to the results path to name its journal.
 JOURNAL_SUFFIX = ".journal"
+#: Most profiles in one Dask task: a task carries about 50 ms of work per profile, so a batch
+#: of 16 keeps the scheduler's few milliseconds per task small against it (see
+#: :func:`_batches`, which makes smaller batches when there are few profiles per worker).
+TASK_BATCH = 16
 #: File suffixes a directory given in ``wheels`` contributes (SIMPACK wheel profiles, text).
 PROFILE_SUFFIXES = (".prw", ".prf", ".txt", ".dat", ".csv")
 
@@ -153,8 +157,8 @@ class FleetProgress:
 def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
                  conicity_df: str = "sidf", amplitudes=None, setup=None, client=None,
                  workers: int | None = None, scheduler: str | None = None, resume: bool = False,
-                 retry_failed: bool = True, overwrite: bool = False,
-                 progress: Callable | None = None, rail_name=None, **kwargs) -> FleetResult:
+                 retry_failed: bool = True, overwrite: bool = False, progress: Callable | None = None,
+                 rail_name=None, creep_coefficients: str = "preset", **kwargs) -> FleetResult:
     """Assess every wheel profile against ``rail``: one row per profile, in parallel, resumable.
 
     Parameters
@@ -196,6 +200,10 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
         is ``out``.  Its ``ok`` rows are kept (not recomputed), its ``failed`` rows computed
         again (see ``retry_failed``), the profiles it has no row for computed; the results
         hold each profile once, with its latest row.
+    creep_coefficients : {'preset', 'pair'}, default 'preset'
+        ``'pair'``: each wheel's own Kalker creep coefficients at ``y = 0`` (``f_T = f11``,
+        ``f_L = f22``; :class:`FleetSettings`); the columns ``f11``, ``f22``, ``a``, ``b``,
+        ``normal_load`` hold them either way (``dfhunt fleet`` defaults to ``'pair'``).
     retry_failed : bool, default True
         With ``resume``: compute the earlier run's ``failed`` rows again (after fixing a file
         or the cause).  ``False`` keeps them as they are, reasons included.
@@ -242,7 +250,7 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     if rail_name is None:
         rail_name = (os.fspath(rail) if isinstance(rail, (str, os.PathLike))
                      else rail_profile.source or rail_profile.name)
-    settings = fleet_settings(rail_name, params, overrides, conicity_df, amplitudes, setup)
+    settings = fleet_settings(rail_name, params, overrides, conicity_df, amplitudes, setup, creep_coefficients)
     paths = expand_wheel_paths(wheels)
     header = {"dfhunt_version": __version__, "settings": settings.to_dict()}
     if not resume and not retry_failed:
@@ -384,8 +392,23 @@ def _usable_cores() -> int:
         return os.cpu_count() or 1
 
 
+def _batches(pending, workers: int) -> list[list[str]]:
+    """``pending`` cut into consecutive batches of at most :data:`TASK_BATCH` profiles, and
+    small enough that every one of ``workers`` gets at least four of them (load balance)."""
+    size = max(1, min(TASK_BATCH, len(pending) // (4 * max(workers, 1))))
+    return [pending[i:i + size] for i in range(0, len(pending), size)]
+
+
+def _assess_batch(paths, rail, settings) -> list[dict]:
+    """The rows of a batch of profiles (one Dask task): :func:`assess_profile` on each."""
+    return [assess_profile(p, rail, settings) for p in paths]
+
+
 def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers):
-    """Submit one task per profile; hand each row to ``on_row`` the moment it completes."""
+    """Submit the profiles in batches (:func:`_batches`); hand each row to ``on_row`` the
+    moment its batch completes.  A batch that fails (its worker died: ``assess_profile``
+    itself never raises) is submitted again profile by profile, so that each row carries
+    its own outcome."""
     import_optional("dask.distributed", "the distributed engine")
     import logging
 
@@ -405,18 +428,24 @@ def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers)
                 client = own_client = Client(own_cluster)
         rail_f, settings_f = client.scatter([rail, settings], broadcast=True, hash=False)
         futures = {}
-        for p in pending:
-            fut = client.submit(assess_profile, p, rail_f, settings_f, pure=False)
-            futures[fut.key] = (fut, p)
+        for batch in _batches(pending, sum(client.nthreads().values())):
+            fut = client.submit(_assess_batch, batch, rail_f, settings_f, pure=False)
+            futures[fut.key] = (fut, batch)
         try:
-            for fut in as_completed([f for f, _ in futures.values()]):
-                path = futures[fut.key][1]
+            done = as_completed([f for f, _ in futures.values()])
+            for fut in done:
+                batch = futures[fut.key][1]
                 try:
-                    row = fut.result()
-                except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the row records it
-                    row = failed_row(path, exc)
+                    rows = fut.result()
+                except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the rows record it
+                    rows = [failed_row(path, exc) for path in batch] if len(batch) == 1 else []
+                    for path in batch if len(batch) > 1 else ():  # one by one, so that one
+                        one = client.submit(_assess_batch, [path], rail_f, settings_f, pure=False)
+                        futures[one.key] = (one, [path])  # profile's failure is its own row
+                        done.add(one)
                 fut.release()
-                on_row(row)
+                for row in rows:
+                    on_row(row)
         except BaseException:
             client.cancel([f for f, _ in futures.values()])
             raise
