@@ -118,15 +118,15 @@ def finer_pair_profiles(args, params: WheelsetParameters, factors=None):
     import numpy as np
 
     from ..geometry.fold_resolution import REFINEMENTS
-    from ..geometry.sources import PAIR_FLAG, is_pair_spec, pair_source
+    from ..geometry.sources import PAIR_FLAG, pair_source, profile_source
 
     text = args.profile
-    if not is_pair_spec(text):
+    unit = getattr(args, "profile_unit", "mm")
+    if profile_source(text, params.units.length, unit=unit).kind != "pair":
         return None
     items = [t.strip() for t in text.split(",") if t.strip()]  # checked by the base table's reading
     normalize = PAIR_FLAG in items
     spec = {k.strip().replace("_", "-"): v.strip() for k, v in (t.split("=", 1) for t in items if "=" in t)}
-    unit = getattr(args, "profile_unit", "mm")
     got = {k: load_checked_profile(spec[k], "wheel", f"--profile {k}=", normalize, unit=unit)
            for k in ("wheel", "left-wheel") if k in spec}
     got.update({k: load_checked_profile(spec[k], "rail", f"--profile {k}=", unit=unit)

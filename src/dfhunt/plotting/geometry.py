@@ -41,13 +41,28 @@ def patch_plot(patches, quantity: str = "a", ax=None, *, labels=None, **kwargs) 
     lines = []
     for i, p in enumerate(patches):
         lab = labels[i] if labels is not None else f"table {i + 1}"
-        right = ax.plot(p.y, p.values[f"{quantity}_right"], label=f"{lab} (right)", **kwargs)
-        kw = {**kwargs, "color": right[0].get_color(), "ls": "--"}
-        lines += [right, ax.plot(p.y, p.values[f"{quantity}_left"], label=f"{lab} (left)", **kw)]
+        kwi = dict(kwargs)
+        if np.size(p.y) < 2:  # a line through one point draws nothing: mark it
+            kwi.setdefault("marker", "o")
+        vr, vl = p.values[f"{quantity}_right"], p.values[f"{quantity}_left"]
+        right = ax.plot(p.y, vr, label=_drawn_label(vr, f"{lab} (right)"), **kwi)
+        kw = {**kwi, "color": right[0].get_color(), "ls": "--"}
+        if "marker" in kw and np.size(p.y) < 2:
+            kw["mfc"] = "none"
+        lines += [right, ax.plot(p.y, vl, label=_drawn_label(vl, f"{lab} (left)"), **kw)]
+        if not (np.isfinite(np.asarray(vr, float)).any() or np.isfinite(np.asarray(vl, float)).any()):
+            lines.append(ax.text(0.02, 0.95 - 0.06 * i, f"{lab}: no finite {quantity} (nothing to draw)",
+                                 transform=ax.transAxes, fontsize="small", va="top"))
     ax.set_xlabel("lateral displacement y [mm]")
     ax.set_ylabel(f"{PATCH_LABELS[quantity]} [{patches[0].units.get(quantity + '_right', '')}]")
     ax.grid(True, alpha=0.3)
-    return PlotHandle(lines, ax, fig, ax.legend())
+    legend = ax.legend() if any(ln.get_label()[:1] != "_" for ln in ax.lines) else None
+    return PlotHandle(lines, ax, fig, legend)
+
+
+def _drawn_label(values, label: str) -> str:
+    """``label``, or ``'_nolegend_'`` when ``values`` has no finite entry (nothing is drawn)."""
+    return label if np.isfinite(np.asarray(values, dtype=float)).any() else "_nolegend_"
 
 
 def _labels(labels, kwargs, n):
