@@ -17,7 +17,7 @@ if TYPE_CHECKING:  # annotations only; never imported at run time
 __all__ = [
     "DEFAULT_PROFILE", "PAIR_Y_GRID_MM", "PROFILE_HELP", "PAIR_SETUP_HELP",
     "add_profile_options", "add_profile_unit_option", "cli_names", "given_from_args", "source_from_args",
-    "load_checked_profile", "read_source_from_args",
+    "load_checked_profile", "read_source_from_args", "finer_pair_profiles",
 ]
 
 DEFAULT_PROFILE = "garg-conical-new"
@@ -107,3 +107,36 @@ def load_checked_profile(source, kind: str, option: str, normalize: bool = False
 
     return load(source, kind, option, normalize, how_to_fix=how_to_fix, unit=unit,
                 duplicates=duplicates, names=cli_names())
+
+
+def finer_pair_profiles(args, params: WheelsetParameters, factors=None):
+    """The ``--profile`` wheel-rail pair's rigid contact recomputed on grids ``factors`` times
+    finer than :data:`PAIR_Y_GRID_MM` (default
+    :data:`dfhunt.geometry.fold_resolution.REFINEMENTS`), in the parameters' length unit, or
+    None when ``--profile`` is not a pair: the tables that test which folds the pair's table
+    resolves (:func:`dfhunt.wheelset.fold_check.check_fold_resolution`)."""
+    import numpy as np
+
+    from ..geometry.fold_resolution import REFINEMENTS
+    from ..geometry.sources import PAIR_FLAG, pair_source, profile_source
+
+    text = args.profile
+    unit = getattr(args, "profile_unit", "mm")
+    if profile_source(text, params.units.length, unit=unit).kind != "pair":
+        return None
+    items = [t.strip() for t in text.split(",") if t.strip()]  # checked by the base table's reading
+    normalize = PAIR_FLAG in items
+    spec = {k.strip().replace("_", "-"): v.strip() for k, v in (t.split("=", 1) for t in items if "=" in t)}
+    got = {k: load_checked_profile(spec[k], "wheel", f"--profile {k}=", normalize, unit=unit)
+           for k in ("wheel", "left-wheel") if k in spec}
+    got.update({k: load_checked_profile(spec[k], "rail", f"--profile {k}=", unit=unit)
+                for k in ("rail", "left-rail") if k in spec})
+    lo, hi, step = PAIR_Y_GRID_MM
+    out = []
+    for f in (REFINEMENTS if factors is None else factors):
+        h = step / f
+        y = np.round(lo + h * np.arange(int(round((hi - lo) / h)) + 1), 10)
+        out.append(pair_source(got["wheel"], got["rail"], left_wheel=got.get("left-wheel"),
+                               left_rail=got.get("left-rail"), y=y, length_unit=params.units.length,
+                               text=text).profile)
+    return out

@@ -21,6 +21,7 @@ from ._common import (
     parse_range,
     source_from_args,
 )
+from ._profiles import finer_pair_profiles
 
 
 def register(subparsers) -> None:
@@ -93,6 +94,14 @@ def run(args) -> int:
         diagrams.append(bifurcation_diagram(params, profile, conicity_df=v, method=args.method,
                                             amplitudes=amps, speeds=speeds, lateral_blocks=blocks,
                                             creep=creep))
+    finer = finer_pair_profiles(args, params) if any(d.folds for d in diagrams) else None
+    if finer is not None:
+        # a fold of the pair's table is a finding only if finer tables of the pair keep it
+        from ..wheelset.fold_check import check_fold_resolution
+
+        print("dfhunt bifurcation: testing the folds on the pair's contact tables 2x and 4x finer ...",
+              file=sys.stderr)
+        diagrams = [check_fold_resolution(d, finer) if d.folds else d for d in diagrams]
     # each diagram's Hopf speed V(0) against the eigenvalue route's critical speed
     checks = {d.conicity_df: hopf_check(linear, d.hopf_speed, params) for d in diagrams}
     summary = {d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}

@@ -109,7 +109,10 @@ def bifurcation_family_plot(family, ax=None, **kwargs) -> PlotHandle:
     fig, ax = get_axes(ax)
     lines = _curve_family(ax, family.params, family.amplitude, family.speed, family.stable,
                           family.fold_speed, family.fold_amplitude, None, family.units, kwargs)
-    _finish_family(ax, family.units, f"closed-form bifurcation diagrams, {family.conicity_df} DF")
+    preset = getattr(family.params, "name", "") or "wheelset"
+    prof = getattr(family.profile, "name", "") if hasattr(family, "profile") else ""
+    _finish_family(ax, family.units, f"{preset}{' on ' + prof if prof else ''}: closed-form "
+                                     f"bifurcation diagrams, {family.conicity_df} DF")
     return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, ax.get_legend())
 
 
@@ -120,11 +123,18 @@ def _creep_suffix(result) -> str:
 
 
 def _finish_family(ax, units, title):
+    """Labels, title and a legend whose first entries say what the styles mean."""
+    from matplotlib.lines import Line2D
+
     ax.set_xlabel(f"limit-cycle amplitude $Y_1$ [{units.get('amplitude', '')}]")
     ax.set_ylabel(f"critical speed $V_{{cr}}$ [{units.get('speed', units.get('fold_speed', ''))}]")
     ax.set_title(title, fontsize="medium")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="x-small", loc="best")
+    handles, labels = ax.get_legend_handles_labels()
+    key = [Line2D([], [], color="0.3", ls="-"), Line2D([], [], color="0.3", ls="--"),
+           Line2D([], [], color="0.3", ls="none", marker="o", ms=4)]
+    key_labels = ["solid: stable cycles", "dashed: unstable cycles", "dot: fold (peak speed)"]
+    ax.legend(key + handles, key_labels + labels, fontsize="x-small", loc="best")
 
 
 def study_family_plot(study, ax=None, **kwargs) -> PlotHandle:
@@ -137,7 +147,8 @@ def study_family_plot(study, ax=None, **kwargs) -> PlotHandle:
     lines = _curve_family(ax, study.params, study.amplitude, study.speed, study.stable,
                           study.fold_speed, study.fold_amplitude, study.varied, study.units, kwargs)
     prof = getattr(study.profile, "name", "")
-    _finish_family(ax, study.units, f"{prof}: {', '.join(study.varied)} varied "
+    preset = getattr(study.params, "name", "") or "wheelset"
+    _finish_family(ax, study.units, f"{preset} on {prof}: {', '.join(study.varied)} varied "
                                     f"({study.conicity_df} DF, {study.method}{_creep_suffix(study)})")
     return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, ax.get_legend())
 
@@ -211,6 +222,10 @@ def study_peak_plot(study, ax=None, *, speeds=("fold_speed", "hopf_speed", "lowe
     return PlotHandle(np.array(lines, dtype=object), np.array([[ax]]), fig, ax.get_legend())
 
 
+#: ``gid`` of the labels of the assessment plot's column right of the axes (outside by design).
+MARGIN_LABEL_GID = "dfhunt-margin-label"
+
+
 def _spread(targets, lo=0.04, hi=0.96, gap=ASSESSMENT_LABEL_GAP):
     """Label heights (axes fraction) near ``targets``, in their order, at least ``gap`` apart.
 
@@ -227,9 +242,13 @@ def _spread(targets, lo=0.04, hi=0.96, gap=ASSESSMENT_LABEL_GAP):
     for i in range(1, n):
         y[i] = min(y[i], y[i - 1] - gap)
     if y[-1] < lo:
-        y += lo - y[-1]
+        # push up from the bottom only as far as needed (shifting all of them moved the top
+        # labels above the axes, onto the title)
+        y[-1] = lo
         for i in range(n - 2, -1, -1):
             y[i] = max(y[i], y[i + 1] + gap)
+        if y[0] > hi:
+            y = np.linspace(hi, lo, n)
     out = np.empty(n)
     out[order] = y
     return out
@@ -306,7 +325,9 @@ def assessment_plot(assessment, ax=None, *, annotate: bool = True, **kwargs) -> 
                  + (f" (creep {assessment.creep.label})" if _creep_suffix(assessment) else ""),
                  fontsize="medium")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="x-small", loc="lower left")
+    # below the axes: inside, it covers branches (the S1002 one near 76 ft/s)
+    ax.legend(fontsize="x-small", loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3,
+              frameon=False)
     texts = []
     if annotate and marks:
         fig.canvas.draw()  # data limits settled: place the labels in axes fraction
@@ -318,6 +339,7 @@ def assessment_plot(assessment, ax=None, *, annotate: bool = True, **kwargs) -> 
                 text, xy=(x, y), xycoords="data", xytext=(1.03, ty), textcoords="axes fraction",
                 va="center", ha="left", fontsize=8, color=color, annotation_clip=False,
                 arrowprops=dict(arrowstyle="-", color=color, lw=0.6, alpha=0.7)))
+            texts[-1].set_gid(MARGIN_LABEL_GID)
     handle = PlotHandle(lines + texts, ax, fig, ax.get_legend())
     handle.labels = texts
     return handle

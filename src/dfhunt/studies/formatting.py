@@ -56,22 +56,38 @@ def _linear_lines(r) -> list[str]:
 
 
 def _curve_lines(r) -> list[str]:
-    """The ``V_cr(Y1)`` table of :func:`report_text`, each invalid row with its reason."""
+    """The ``V_cr(Y1)`` table of :func:`report_text`: each DF's peak and lowest speed on the
+    table's rows and, when rows are invalid, on the figures' grid; each invalid row's reason once."""
     L, T = r.params.units.length, r.params.units.time
     amps = next(iter(r.curves.values())).Y1
     out = [f"Describing-function critical speed V_cr(Y1), {amps.size} amplitudes "
            f"{amps.min():g} .. {amps.max():g} {L}:",
            f"  {'conicity DF':<12} {'peak V_cr':>14} {'at Y1':>8} {'lowest V_cr':>14} {'at Y1':>8}  invalid rows"]
-    for v, c in r.curves.items():
-        try:
-            (yp, vp), (ym, vm) = c.peak, c.minimum
-            peak, low = f"{vp:10.3f} {L}/{T}", f"{vm:10.3f} {L}/{T}"
-        except ValueError:
-            yp = ym = float("nan")
-            peak = low = "—"
-        bad = [f"Y1={y:g}: {why}" for y, why in zip(c.Y1[~c.valid], c.reason[~c.valid])]
-        out.append(f"  {v:<12} {peak:>14} {yp:8.4g} {low:>14} {ym:8.4g}  {len(bad)}")
-        out += [f"      {b}" for b in bad]
+    invalid, figure_rows = {}, False
+    for (v, c), fc in zip(r.curves.items(), r.fine_curves):
+        for name, cc in ((v, c), ("  fig. grid", fc)):
+            if cc is fc and not (np.count_nonzero(c.valid) < c.valid.size and np.any(cc.valid)):
+                continue  # the figures' grid is shown when rows of the table are invalid
+            try:
+                (yp, vp), (ym, vm) = cc.peak, cc.minimum
+                peak, low = f"{vp:10.3f} {L}/{T}", f"{vm:10.3f} {L}/{T}"
+            except ValueError:
+                yp = ym = float("nan")
+                peak = low = "—"
+            out.append(f"  {name:<12} {peak:>14} {yp:8.4g} {low:>14} {ym:8.4g}  "
+                       f"{np.count_nonzero(~cc.valid)} of {cc.valid.size}")
+            figure_rows = figure_rows or cc is fc
+        for y, why in zip(c.Y1[~c.valid], c.reason[~c.valid]):
+            invalid.setdefault(str(why), {}).setdefault(v, []).append(f"{y:g}")
+    if figure_rows:
+        out.append(f"  fig. grid: the DF above on the figures' {fc.Y1.size} amplitudes inside the validity")
+    for why, by_df in invalid.items():  # each reason once, with the DFs and rows it applies to
+        rows = {", ".join(ys) for ys in by_df.values()}
+        if len(rows) == 1:
+            dfs = "every conicity DF" if len(by_df) == len(r.curves) else ", ".join(by_df)
+            out.append(f"      invalid ({dfs}), Y1 = {next(iter(rows))} {L}: {why}")
+        else:
+            out += [f"      invalid ({v}), Y1 = {', '.join(ys)} {L}: {why}" for v, ys in by_df.items()]
     return out
 
 
@@ -104,7 +120,13 @@ def diagram_text(d, params, creep_note: str) -> str:
     its Hopf point, folds, lowest speed, where the balance ended, regimes and speed table."""
     out = []
     L, T = params.units.length, params.units.time
-    folds = ", ".join(f"{f.kind} {f.speed:.4f} {L}/{T} at Y = {f.amplitude:.5g} {L}" for f in d.folds)
+    folds = ", ".join(f"{f.kind} {f.speed:.4f} {L}/{T} at Y = {f.amplitude:.5g} {L}"
+                      for f in d.folds if getattr(f, "resolved", None) is not False)
+    unresolved = [f for f in d.folds if getattr(f, "resolved", None) is False]
+    if unresolved:
+        folds = (folds or "none resolved") + (
+            f" (and {len(unresolved)} not resolved by the contact table, at "
+            f"{', '.join(f'{f.speed:.2f}' for f in unresolved)} {L}/{T}: summary.json says why)")
     out.append(f"{d.conicity_df}: Hopf {d.hopf_speed:.4f} {L}/{T} ({d.hopf_kind}); folds: "
                f"{folds or 'none'}; lowest speed with a limit cycle {d.lowest_speed:.4f} {L}/{T} "
                f"({d.lowest_speed_at}, Y = {d.lowest_speed_amplitude:.5g} {L}); {creep_note}")

@@ -137,7 +137,8 @@ class ReportReproduction(Result):
         line lies above the curve's ``Y1 -> 0`` limit (no gravitational stiffness)."""
         L, T = self.params.units.length, self.params.units.time
         lin0, levels, marks = self.linear["eigenvalues"], (), ()
-        if not lin0.stable_at_all_speeds:
+        if not lin0.stable_at_all_speeds and not hasattr(self.profile, "y_grid"):
+            # (a tabulated wheel-rail pair is not the Section 3 cone: its line would mean nothing)
             levels = ((lin0.critical_speed, f"Section 3 cone model (conicity {self.conicity:g}), no "
                                             f"gravitational stiffness: {lin0.critical_speed:.3f} {L}/{T}"),)
         if self.hopf.valid[0]:

@@ -70,6 +70,12 @@ class Fold(RecordResult):
         ``'maximum'`` (cycles exist only below this speed nearby) or ``'minimum'``.
     units : Mapping[str, str]
         Units of ``amplitude``, ``speed`` and ``frequency`` (the preset's).
+    resolved : bool or None
+        On a tabulated profile, whether the table's grid resolves the fold
+        (:mod:`dfhunt.geometry.fold_resolution`, set by
+        :func:`dfhunt.wheelset.fold_check.check_fold_resolution`); None: not checked.
+    resolution : str
+        Why (empty when not checked).
     """
 
     amplitude: float
@@ -77,6 +83,8 @@ class Fold(RecordResult):
     frequency: float
     kind: str
     units: Mapping[str, str] = field(default_factory=dict, repr=False, compare=False)
+    resolved: bool | None = None
+    resolution: str = ""
 
 
 def fold_units(length: str, time: str) -> dict[str, str]:
