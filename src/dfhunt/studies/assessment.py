@@ -48,7 +48,7 @@ from ..results import Result, describe_blocks, to_jsonable
 from ..units import LENGTH_UNITS, length_factor
 from ..wheelset import WheelsetParameters, get_conicity_df
 from ..wheelset.bifurcation import model_diagram
-from ..wheelset.model import HuntingModel, as_hunting_model
+from ..wheelset.model import HuntingModel, ModelParts, as_hunting_model
 from ..wheelset.creep import describe_creep
 from .checks import hopf_check, linear_routes_check
 from .parameter_studies import BALANCE_END_AT, ROW_KEYS, diagram_row
@@ -89,7 +89,7 @@ KIND_MEANINGS = {
 
 
 @dataclass(frozen=True, repr=False)
-class StabilityAssessment(Result):
+class StabilityAssessment(ModelParts, Result):
     """Result of :func:`assess`.
 
     Attributes
@@ -142,26 +142,6 @@ class StabilityAssessment(Result):
     exact_result: object = field(default=None, repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
     checks: Mapping[str, dict] = field(default_factory=dict, repr=False)
-
-    @property
-    def params(self) -> WheelsetParameters:
-        """The wheelset's parameters (the model's)."""
-        return self.model.params
-
-    @property
-    def profile(self):
-        """The profile (the model's)."""
-        return self.model.profile
-
-    @property
-    def lateral_blocks(self) -> tuple:
-        """The extra lateral blocks (the model's)."""
-        return self.model.lateral_blocks
-
-    @property
-    def creep(self):
-        """The creep model (the model's :class:`~dfhunt.wheelset.creep.CreepModel`)."""
-        return self.model.creep
 
     def columns(self) -> dict:
         """The table: one row per source (each conicity DF, then the exact orbits), the keys of

@@ -188,7 +188,32 @@ class LateralSpring:
 
 
 @dataclass(frozen=True)
-class YawSpring:
+class _ArmSprings:
+    """``count`` springs (and dampers) at lateral arms ``+-arm`` coupling one rotation of two
+    parts (:class:`YawSpring`, :class:`RollSpring`)."""
+
+    a: str | None
+    b: str | None
+    stiffness: float
+    damping: float = 0.0
+    count: int = 2
+    arm: float = 1.0
+
+    #: The rotation the springs couple, and how an error names the element.
+    rotation = ""
+    what = ""
+
+    def __post_init__(self):
+        _check_element(self, self.what)
+        check_positive(self.arm, "arm")
+
+    def gradient(self, end: str):
+        """``{dof: coefficient}`` of one spring's deflection in the coordinates of end ``'a'``/``'b'``."""
+        return {self.rotation: (1.0 if end == "a" else -1.0) * self.arm}
+
+
+@dataclass(frozen=True)
+class YawSpring(_ArmSprings):
     """``count`` longitudinal springs (and dampers) at lateral arms ``+-arm``: a yaw coupling.
 
     Each deflects by ``arm (psi_a - psi_b)``; together they give the yaw stiffness
@@ -207,42 +232,20 @@ class YawSpring:
         Lateral arm (m | ft).
     """
 
-    a: str | None
-    b: str | None
-    stiffness: float
-    damping: float = 0.0
-    count: int = 2
-    arm: float = 1.0
-
-    def __post_init__(self):
-        _check_element(self, "yaw spring")
-        check_positive(self.arm, "arm")
-
-    def gradient(self, end: str):
-        return {"psi": (1.0 if end == "a" else -1.0) * self.arm}
+    rotation = "psi"
+    what = "yaw spring"
 
 
 @dataclass(frozen=True)
-class RollSpring:
+class RollSpring(_ArmSprings):
     """``count`` vertical springs (and dampers) at lateral arms ``+-arm``: a roll coupling.
 
     Each deflects by ``arm (phi_a - phi_b)`` (a wheelset's roll is 0): roll stiffness
     ``count stiffness arm^2``.  Parameters as :class:`YawSpring`.
     """
 
-    a: str | None
-    b: str | None
-    stiffness: float
-    damping: float = 0.0
-    count: int = 2
-    arm: float = 1.0
-
-    def __post_init__(self):
-        _check_element(self, "roll spring")
-        check_positive(self.arm, "arm")
-
-    def gradient(self, end: str):
-        return {"phi": (1.0 if end == "a" else -1.0) * self.arm}
+    rotation = "phi"
+    what = "roll spring"
 
 
 @dataclass(frozen=True)

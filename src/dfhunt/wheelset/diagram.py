@@ -35,7 +35,7 @@ import numpy as np
 from ..engine.roots import BRACKET_MAXITER, grouped_bracketed_roots
 from ..results import RecordResult, TabularResult, describe_blocks, to_jsonable
 from .creep import describe_creep
-from .model import HuntingModel
+from .model import HuntingModel, ModelParts
 from .parameters import WheelsetParameters
 
 __all__ = ["Fold", "BifurcationDiagram", "DiagramSpeeds", "diagram_features", "ROW_KEYS",
@@ -93,7 +93,7 @@ def fold_units(length: str, time: str) -> dict[str, str]:
 
 
 @dataclass(frozen=True, repr=False)
-class BifurcationDiagram(TabularResult):
+class BifurcationDiagram(ModelParts, TabularResult):
     """Result of :func:`~dfhunt.wheelset.bifurcation.bifurcation_diagram`: limit-cycle amplitude against speed.
 
     One row per amplitude of the grid; the branch through the rows is the curve
@@ -181,26 +181,6 @@ class BifurcationDiagram(TabularResult):
     units: Mapping[str, str] = field(default_factory=dict)
     regimes: tuple = ()
     speeds: DiagramSpeeds = field(default=None, repr=False, compare=False)
-
-    @property
-    def params(self) -> WheelsetParameters:
-        """The wheelset's parameters (the model's)."""
-        return self.model.params
-
-    @property
-    def profile(self):
-        """The profile (the model's)."""
-        return self.model.profile
-
-    @property
-    def lateral_blocks(self) -> tuple:
-        """The extra lateral blocks (the model's)."""
-        return self.model.lateral_blocks
-
-    @property
-    def creep(self):
-        """The creep model (the model's; linear creep is a :class:`~dfhunt.wheelset.creep.CreepModel` too)."""
-        return self.model.creep
 
     _columns: ClassVar[tuple[str, ...]] = (
         "amplitude", "speed", "frequency", "stable", "branch", "valid", "reason",

@@ -44,10 +44,35 @@ from .parameters import WheelsetParameters, check_params
 from .plant import INPUT_NAMES, OUTPUT_NAMES, STATE_NAMES, Wheelset
 from .report_df import DEFAULT_CONICITY_DF, get_conicity_df
 
-__all__ = ["HuntingModel", "as_hunting_model", "DIAGRAM_METHOD_LINEAR"]
+__all__ = ["ModelParts", "HuntingModel", "as_hunting_model", "DIAGRAM_METHOD_LINEAR"]
 
 #: Route of the bifurcation diagram with linear creep: the report's closed form.
 DIAGRAM_METHOD_LINEAR = "closed-form"
+
+
+class ModelParts:
+    """Mixin of the results that carry their :class:`HuntingModel` as ``model``: its parts as
+    read-only properties, so that a result never copies them."""
+
+    @property
+    def params(self) -> WheelsetParameters:
+        """The wheelset's parameters (the model's)."""
+        return self.model.params
+
+    @property
+    def profile(self):
+        """The profile (the model's)."""
+        return self.model.profile
+
+    @property
+    def lateral_blocks(self) -> tuple:
+        """The extra lateral blocks (the model's)."""
+        return self.model.lateral_blocks
+
+    @property
+    def creep(self) -> CreepModel:
+        """The creep model (the model's; linear creep is a :class:`~dfhunt.wheelset.creep.CreepModel` too)."""
+        return self.model.creep
 
 
 @dataclass(frozen=True, repr=False, eq=False)
