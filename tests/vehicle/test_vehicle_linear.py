@@ -189,3 +189,16 @@ def test_profile_on_a_bogie_uses_each_wheelsets_load():
     assert r.yaw_stiffness == pytest.approx((P["W"] * P["l"] * 0.1,) * 2, rel=1e-12)
     with pytest.raises(ValueError, match="convert it"):
         vehicle_linear_stability(bogie, profile=PolynomialProfile.cone(0.1))
+
+
+def test_messages_name_the_parameter_and_the_flat_profile():
+    from dfhunt.wheelset import PolynomialProfile
+
+    bogie = get_vehicle("cooperrider-dytsi")
+    with pytest.raises(ValueError, match=r"`m_w` must be finite and > 0 \(kg\)"):
+        bogie.replace(m_w=-1.0)
+    hollow = PolynomialProfile((0.0, -0.02), length_unit="m")
+    with pytest.raises(ValueError, match="centred conicity -0.02 <= 0 on wheelset 1"):
+        vehicle_linear_stability(bogie, profile=hollow)
+    text = repr(bogie)
+    assert len(text.splitlines()) <= 3 and "14 states" in text and "x = +1.074 m" in text

@@ -121,8 +121,15 @@ def _vehicle_source(args, vehicle):
                          unit=getattr(args, "profile_unit", "mm"), names=cli_names())
     given = {item.split("=", 1)[0].strip() for item in args.overrides}
     implied = {k: getattr(src, k) for k in ("r0", "l") if getattr(src, k) is not None and k not in given}
-    said = [f"{k} = {v:.6g} {vehicle.units.length} on every wheelset, from the contact set-up of "
+    said = list(src.assumptions) + [f"{k} = {v:.6g} {vehicle.units.length} on every wheelset, from the contact set-up of "
             f"{src.text}" for k, v in implied.items()]
+    if src.kind == "builtin":
+        from ..wheelset.profile import BUILTIN_PROFILES
+
+        native = BUILTIN_PROFILES[src.text].length_unit
+        if native != vehicle.units.length:
+            said.append(f"profile {src.text} converted from {native} to {vehicle.units.length} "
+                        f"(the vehicle's unit)")
     return (vehicle.replace(**implied) if implied else vehicle), src.profile, said
 
 
@@ -150,6 +157,7 @@ def _run_vehicle(args) -> int:
     if args.json:
         data = r.to_dict()
         data["preset"] = vehicle.name
+        data["profile"] = args.profile
         data["critical_speed_km_h"] = r.critical_speed * _kmh(vehicle)
         data["parameters"] = dict(vehicle.parameters)
         data["parameter_units"] = _parameter_units(vehicle)

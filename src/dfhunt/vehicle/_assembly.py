@@ -47,7 +47,7 @@ def _gains(value, n: int, what: str) -> np.ndarray:
     return g
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Vehicle:
     """A rail vehicle on straight track: bodies, wheelsets and the suspension between them.
 
@@ -106,6 +106,14 @@ class Vehicle:
             raise ValueError(f"every part needs its own name; {sorted(dup)[0]!r} is used twice.")
         for e in self.elements:
             self._check_element(e, set(names))
+
+    def __repr__(self) -> str:
+        L = self.units.length
+        bodies = ", ".join(f"{b.name} ({' '.join(b.dofs) or 'held'})" for b in self.bodies) or "none"
+        wheelsets = ", ".join(f"{w.name} at x = {w.x:+.4g} {L}" for w in self.wheelsets)
+        return (f"Vehicle {self.name!r} ({self.units.name}: {L}, {self.units.force}, {self.units.mass}, "
+                f"{self.units.time}): {self.order} states\n  bodies: {bodies}; wheelsets: {wheelsets}; "
+                f"{len(self.elements)} suspension elements")
 
     def _check_element(self, e, names):
         if not isinstance(e, _ELEMENTS + (Preload,)):

@@ -272,6 +272,12 @@ def vehicle_linear_stability(vehicle: Vehicle, conicity=None, *, profile=None,
         conicity, lateral_stiffness, yaw_stiffness = vehicle_profile_linearisation(
             vehicle, profile, lateral_blocks)
         model = "profile-linearised"
+        flat = [w.name for w, a in zip(vehicle.wheelsets, conicity) if not a > 0]
+        if flat:
+            raise ValueError(
+                f"the profile has centred conicity {float(min(conicity)):.4g} <= 0 on wheelset "
+                f"{flat[0]} of {vehicle.name!r}: the linear model has no kinematic oscillation, so "
+                "there is no linear critical speed; use a profile with Delta_r'(0) > 0.")
     elif conicity is None:
         raise ValueError("`conicity` (a cone on every wheelset) or `profile` is needed; e.g. "
                          "vehicle_linear_stability(get_vehicle('cooperrider-dytsi'), 0.1).")

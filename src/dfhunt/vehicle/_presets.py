@@ -49,6 +49,25 @@ COOPERRIDER_UNITS = MappingProxyType({
 })
 
 
+#: Parameters of the Cooperrider bogie that may be 0 (springs and dampers, heights, preloads);
+#: every other one must be > 0.
+COOPERRIDER_MAY_BE_ZERO = frozenset({"k1", "k2", "k3", "k4", "k5", "k6", "D1", "D2", "D6", "h1", "s2",
+                                     "v1", "v2", "P0", "S0"})
+
+
+def _check_parameter(name: str, value) -> None:
+    """``ValueError`` naming the bogie parameter ``name`` when ``value`` is not a finite number
+    of the right sign (its unit from :data:`COOPERRIDER_UNITS`)."""
+    unit = COOPERRIDER_UNITS[name]
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"`{name}` must be a number ({unit}); got {value!r}.") from None
+    low = name in COOPERRIDER_MAY_BE_ZERO
+    if not (v == v and abs(v) != float("inf")) or (v < 0 if low else v <= 0):
+        raise ValueError(f"`{name}` must be finite and {'>= 0' if low else '> 0'} ({unit}); got {v!r}.")
+
+
 def cooperrider_bogie(parameters: Mapping = COOPERRIDER_DYTSI, *, roll_locked: bool = False,
                       name: str | None = None) -> Vehicle:
     """The Cooperrider bogie from its parameter table (``shared/vehicles`` equations).
@@ -73,6 +92,8 @@ def cooperrider_bogie(parameters: Mapping = COOPERRIDER_DYTSI, *, roll_locked: b
     if missing:
         raise ValueError(f"the Cooperrider bogie needs the parameter {missing[0]!r} "
                          f"({COOPERRIDER_UNITS[missing[0]]}).")
+    for k in COOPERRIDER_DYTSI:
+        _check_parameter(k, p[k])
     frame = Body("f", p["m_f"], p["I_fz"], p["I_fx"], locked=("phi",) if roll_locked else ())
     wheelsets = tuple(
         WheelsetPart(str(i), p["m_w"], p["I_wz"], p["f11"], p["f22"], p["r0"], p["l"], p["W"], x=x)
