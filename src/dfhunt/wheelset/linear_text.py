@@ -26,9 +26,18 @@ def describe_linear_model(r) -> str:
         own, track = kg, "rigid track"
     else:  # the profile's own K_g from the series value
         ks, kt = np.asarray(r.lateral_stiffness, float), np.asarray(r.k_track, float)
-        own = f"K_g = {g(np.where(ks == 0.0, 0.0, ks * kt / (kt - ks)))} {uk}"
-        track = (f"the profile's; {g(r.lateral_stiffness)} {uk} in series with "
-                 f"k_track = {g(r.k_track, 'g')} {uk}")
+        with np.errstate(divide="ignore", invalid="ignore"):
+            k_own = np.where(ks == 0.0, 0.0, ks * kt / (kt - ks))
+        # 1/K_g = 1/K_s - 1/k_track loses every digit when the track dominates (K_s ~ k_track)
+        lost = ~np.isfinite(k_own) | (np.abs(kt - ks) <= 1e-6 * np.abs(kt))
+        if np.any(lost):
+            own = f"K_g = {g(r.lateral_stiffness)} {uk}"
+            track = (f"in series with k_track = {g(r.k_track, 'g')} {uk}, which dominates it: the "
+                     "profile's own K_g is not recoverable from the series value")
+        else:
+            own = f"K_g = {g(k_own)} {uk}"
+            track = (f"the profile's; {g(r.lateral_stiffness)} {uk} in series with "
+                     f"k_track = {g(r.k_track, 'g')} {uk}")
     what = {
         "section-3-cone": f"report Section 3 cone, conicity {g(r.conicity, 'g')}, no gravitational "
                           "stiffness (K_g = K_a = 0)",
