@@ -247,7 +247,26 @@ class BifurcationDiagram(TabularResult):
         return {"amplitude": float(self.amplitude[k]), "speed": float(self.speed[k]),
                 "stable": bool(self.stable[k]), "reason": why or "no cycle found"}
 
+    @property
+    def unresolved_folds(self) -> tuple:
+        """The folds flagged ``resolved=False`` (:func:`~dfhunt.wheelset.fold_check.check_fold_resolution`)."""
+        return tuple(f for f in self.folds if getattr(f, "resolved", None) is False)
+
+    @property
+    def regimes_note(self) -> str:
+        """What the regimes leave out: the folds the contact table does not resolve, with their
+        count and reasons (``''`` when the folds are unchecked or all resolved)."""
+        left = self.unresolved_folds
+        if not left:
+            return ""
+        u = self.units.get("speed", "")
+        why = "; ".join(f"{f.kind} {f.speed:.2f} {u}: {f.resolution}" for f in left)
+        return (f"{len(left)} fold(s) not resolved by the contact table left out of the regimes "
+                f"(no range ends at them; a range whose regime changes at them is "
+                f"'unresolved'): {why}")
+
     def _metadata(self):
+        note = {"regimes_note": self.regimes_note} if self.unresolved_folds else {}
         return {
             "hopf_speed": to_jsonable(self.hopf_speed), "hopf_frequency": to_jsonable(self.hopf_frequency),
             "hopf_kind": self.hopf_kind, "folds": [f.to_dict() for f in self.folds],
@@ -255,7 +274,7 @@ class BifurcationDiagram(TabularResult):
             "lowest_speed_amplitude": to_jsonable(self.lowest_speed_amplitude),
             "lowest_speed_at": self.lowest_speed_at, "method": self.method,
             "conicity_df": self.conicity_df, "speed_table": to_jsonable(list(self.speed_table)),
-            "regimes": to_jsonable(list(self.regimes)),
+            "regimes": to_jsonable(list(self.regimes)), **note,
             "balance_end": to_jsonable(self.balance_end),
             "params": self.params.to_dict(),
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),

@@ -2,7 +2,10 @@
 
 The criterion is :mod:`dfhunt.geometry.fold_resolution`; this module recomputes
 the diagram on finer tables of the same pair and sets each fold's ``resolved``
-and ``resolution``.
+and ``resolution``.  The regimes are then rebuilt from the resolved folds only
+(:func:`~dfhunt.wheelset.verdict.regime_ranges`: a range whose regime on the table changes at an
+unresolved fold is ``'unresolved'``), and the verdict of every tabulated speed inside such a
+range says that it rests on folds the table does not resolve.
 """
 
 from __future__ import annotations
@@ -10,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 
 from ..geometry.fold_resolution import classify_folds, table_grid_step
+from .verdict import regime_ranges
 
 __all__ = ["check_fold_resolution"]
 
@@ -31,7 +35,9 @@ def check_fold_resolution(diagram, finer_profiles):
     -------
     BifurcationDiagram
         A copy whose ``folds`` carry ``resolved`` and ``resolution`` (the reason, with the
-        fold's speed and amplitude on every table).
+        fold's speed and amplitude on every table), whose ``regimes`` are built from the
+        resolved folds only and whose ``speed_table`` rows inside an ``'unresolved'`` range
+        have ``"resolved": False`` and a verdict that says so.
     """
     from .bifurcation import bifurcation_diagram
 
@@ -52,4 +58,24 @@ def check_fold_resolution(diagram, finer_profiles):
                            speed_unit=diagram.units.get("speed", ""))
     folds = tuple(dataclasses.replace(f, resolved=ok, resolution=why)
                   for f, (ok, why) in zip(diagram.folds, flags))
-    return dataclasses.replace(diagram, folds=folds)
+    checked = dataclasses.replace(diagram, folds=folds)
+    regimes = regime_ranges(checked)
+    return dataclasses.replace(checked, regimes=regimes,
+                               speed_table=_flag_rows(checked.speed_table, regimes, checked.units))
+
+
+def _flag_rows(rows, regimes, units) -> tuple:
+    """The speed table's rows, those inside an ``'unresolved'`` range flagged in words."""
+    u = units.get("speed", "")
+    out = []
+    for row in rows:  # bookkeeping over the requested speeds
+        rng = next((r for r in regimes if r["regime"] == "unresolved"
+                    and r["from"] <= row["speed"] <= r["to"]), None)
+        if rng is None:
+            out.append(row)
+            continue
+        out.append({**row, "resolved": False, "verdict": (
+            f"{row['verdict']} Not resolved by the contact table: between {rng['from']:.2f} and "
+            f"{rng['to']:.2f} {u} the regime changes at folds its grid does not resolve "
+            "(the folds' resolution says why).")})
+    return tuple(out)

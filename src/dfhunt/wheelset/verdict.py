@@ -33,6 +33,11 @@ is only a range's: where a saturated-creep harmonic balance ends inside the vali
 (:attr:`~dfhunt.wheelset.bifurcation.BifurcationDiagram.balance_end`), the speeds on the
 side its branch was heading (above the end's speed if the branch rises there, below it
 if it falls) rest on the rows beyond the end, which the balance does not have.
+A sixth, ``'unresolved'``, is only a range's too: once the folds of a diagram on a contact
+table have been checked (:func:`dfhunt.wheelset.fold_check.check_fold_resolution`), the ranges
+are bounded by the resolved folds only; a range inside which the table's regime changes at
+folds its grid does not resolve is ``'unresolved'`` and lists the table's regimes there
+(``"on_table"``), never a finding.
 """
 
 from __future__ import annotations
@@ -61,6 +66,8 @@ REGIMES = {
     "undetermined": "not known: the harmonic balance ends inside the profile's validity and the "
                     "cycles at these speeds would continue its branch beyond its last amplitude "
                     "(check with exact orbits, dfhunt orbit --creep)",
+    "unresolved": "not resolved by the contact table: on the table the regime changes inside this "
+                  "range at folds its grid does not resolve (left out; each fold's resolution says why)",
 }
 #: Breakpoints of :func:`regime_ranges` closer than this (relative) are one speed.
 BREAKPOINT_RTOL = 1e-9
@@ -343,6 +350,9 @@ def regime_ranges(diagram, *, max_speed_factor: float = 2.0) -> tuple:
         balance end (``diagram.balance_end``, saturated creep) its speed is a breakpoint only
         as the edge of the ``'undetermined'`` ranges: those on the side the branch was heading
         (module docstring), whose cycles would continue it beyond its last amplitude.
+        Folds flagged ``resolved=False`` (:func:`~dfhunt.wheelset.fold_check.check_fold_resolution`)
+        are no breakpoints: a range inside which the table's regime changes at them is
+        ``'unresolved'``, with ``"on_table"`` (its parts ``{"from", "to", "regime"}`` on the table).
     """
     p = diagram.params
     Y = np.asarray(diagram.amplitude, dtype=float)
@@ -355,15 +365,11 @@ def regime_ranges(diagram, *, max_speed_factor: float = 2.0) -> tuple:
     # breakpoints: the linear critical speed, the folds, the ends of every valid run
     edges = np.flatnonzero(np.diff(np.concatenate([[0], valid.astype(int), [0]])))
     run_ends = np.concatenate([edges[0::2], edges[1::2] - 1]) if edges.size else np.zeros(0, int)
-    bps = [vc] + [f.speed for f in diagram.folds] + [float(V[k]) for k in run_ends]
-    bps = np.unique(np.asarray([b for b in bps if math.isfinite(b) and b > 0], dtype=float))
-    # one breakpoint for speeds that coincide to rounding (V(0) of the branch and the centre's
-    # critical speed are the same point computed by two routes): keep the first of each cluster
-    if bps.size:
-        keep = np.concatenate([[True], np.diff(bps) > BREAKPOINT_RTOL * bps[1:]])
-        bps = bps[keep]
-    if bps.size == 0:
-        bps = np.array([1.0])
+    firm = [vc] + [f.speed for f in diagram.folds if getattr(f, "resolved", None) is not False] \
+        + [float(V[k]) for k in run_ends]
+    loose = [f.speed for f in diagram.folds if getattr(f, "resolved", None) is False]
+    bps = _breakpoints(firm + loose)
+    firm = _breakpoints(firm)
     mids = np.concatenate([[0.5 * bps[0]], 0.5 * (bps[:-1] + bps[1:]),
                            [bps[-1] * max(float(max_speed_factor), 1.0 + 1e-6)]])
     # cycles at each midpoint: sign changes of V(Y) - v along the grid (vectorized over speeds)
@@ -384,11 +390,53 @@ def regime_ranges(diagram, *, max_speed_factor: float = 2.0) -> tuple:
         regimes = ["undetermined" if b else r for r, b in zip(regimes, beyond)]
     lo = np.concatenate([[0.0], bps])
     hi = np.concatenate([bps, [math.inf]])
+    # a range starts at 0 or at a firm breakpoint: an unresolved fold only splits it on the table
+    starts = np.concatenate([[True], _is_firm(bps, firm)])
     out = []
-    for a, b, r, c in zip(lo, hi, regimes, cstab):
-        if out and out[-1]["regime"] == r and out[-1]["centre_stable"] == bool(c):
-            out[-1]["to"] = float(b)
+    for a, b, r, c, new in zip(lo, hi, regimes, cstab, starts):
+        if not new:
+            last = out[-1]
+            last["on_table"].append({"from": float(a), "to": float(b), "regime": r})
+            last["to"] = float(b)
             continue
         out.append({"from": float(a), "to": float(b), "regime": r, "centre_stable": bool(c),
-                    "description": REGIMES[r]})
-    return tuple(out)
+                    "on_table": [{"from": float(a), "to": float(b), "regime": r}]})
+    for rng in out:
+        parts = _merged(rng.pop("on_table"))
+        if len({q["regime"] for q in parts}) > 1:
+            rng["regime"] = "unresolved"
+            rng["on_table"] = parts
+    merged = []
+    for rng in out:
+        if (merged and merged[-1]["regime"] == rng["regime"] != "unresolved"
+                and merged[-1]["centre_stable"] == rng["centre_stable"]):
+            merged[-1]["to"] = rng["to"]
+            continue
+        merged.append(rng)
+    return tuple({**r, "description": REGIMES[r["regime"]]} for r in merged)
+
+
+def _breakpoints(speeds) -> np.ndarray:
+    """The positive finite ``speeds`` sorted, one per cluster within :data:`BREAKPOINT_RTOL`
+    (``V(0)`` of the branch and the centre's critical speed are one point by two routes)."""
+    bps = np.unique(np.asarray([b for b in speeds if math.isfinite(b) and b > 0], dtype=float))
+    if bps.size:
+        bps = bps[np.concatenate([[True], np.diff(bps) > BREAKPOINT_RTOL * bps[1:]])]
+    return bps if bps.size else np.array([1.0])
+
+
+def _is_firm(bps, firm) -> np.ndarray:
+    """Which breakpoints are (within :data:`BREAKPOINT_RTOL`) one of the ``firm`` ones."""
+    d = np.abs(bps[:, None] - firm[None, :])
+    return np.any(d <= BREAKPOINT_RTOL * np.maximum(bps[:, None], firm[None, :]), axis=1)
+
+
+def _merged(parts) -> list:
+    """Adjacent parts of one regime as one."""
+    out = []
+    for q in parts:
+        if out and out[-1]["regime"] == q["regime"]:
+            out[-1]["to"] = q["to"]
+        else:
+            out.append(dict(q))
+    return out
