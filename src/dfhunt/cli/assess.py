@@ -6,6 +6,7 @@ inside :func:`run`.
 
 from __future__ import annotations
 
+import argparse
 import math
 import re
 import sys
@@ -56,6 +57,10 @@ def register(subparsers) -> None:
                    help="also compute the speeds from exact periodic orbits (k_track = inf)")
     add_creep_option(p)
     add_creep_coefficients_option(p)
+    p.add_argument("--check-folds", action=argparse.BooleanOptionalAction, default=None,
+                   help="on a wheel-rail pair (the default there): test which folds its contact table "
+                        "resolves by recomputing the contact 2x and 4x finer (well under a second "
+                        "more); the speeds at folds it does not resolve are flagged")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.add_argument("--out", metavar="DIR", default=None,
                    help="write assessment.png and assessment.json into DIR")
@@ -133,8 +138,9 @@ def run(args) -> int:
 
         progress = _orbit_progress(float(profile.max_amplitude), L, T)
 
+    finer = _finer_tables(args, params)
     a = assess(model, conicity_df=variants, exact=args.exact, assumptions=said, progress=progress,
-               progress_df=progress_df)
+               progress_df=progress_df, finer_profiles=finer)
     data = a.to_dict()
     if out_dir is not None:
         import json
@@ -161,6 +167,33 @@ def run(args) -> int:
     else:
         print(a.summary())
     return 0
+
+
+def _finer_tables(args, params):
+    """The pair's contact tables 2x and 4x finer for ``--check-folds`` (default on for a pair),
+    or None (``--no-check-folds``, or no pair: then the assessment says its folds are unchecked)."""
+    from ..geometry.fold_resolution import REFINEMENTS
+    from ._profiles import finer_pair_profiles
+
+    if args.check_folds is False:
+        return None
+    if args.wheel:
+        import numpy as np
+
+        from ..geometry.sources import pair_source
+        from ._common import parse_range
+        from .contact import pair_from_args
+
+        y = parse_range(args.y, "--y")
+        kw = pair_from_args(args)
+        return [pair_source(**kw, y=np.linspace(y[0], y[-1], (y.size - 1) * f + 1),
+                            length_unit=params.units.length).profile for f in REFINEMENTS]
+    finer = finer_pair_profiles(args, params)
+    if finer is None and args.check_folds:
+        raise ValueError(f"--check-folds recomputes a wheel-rail pair's contact on finer grids; "
+                         f"--profile {args.profile} is no pair (give --profile wheel=W,rail=R or "
+                         "--wheel/--rail, or drop --check-folds)")
+    return finer
 
 
 def _orbit_progress(ymax: float, L: str, T: str):

@@ -285,10 +285,12 @@ def assessment_plot(assessment, ax=None, *, annotate: bool = True, **kwargs) -> 
             (ln,) = ax.plot(V, Y, "-" if stable else "--", color=color, label=lab, **kwargs)
             lines.append(ln)
         r = assessment.describing_function[v]
-        marks.append((r["fold_speed"], r["fold_amplitude"], f"{v}: fold {r['fold_speed']:.2f} {u}",
-                      color, "s"))
+        grid = {k: " (not resolved by the table)" if r.get(f"{k}_resolved") is False else ""
+                for k in ("fold_speed", "lowest_speed")}
+        marks.append((r["fold_speed"], r["fold_amplitude"],
+                      f"{v}: fold {r['fold_speed']:.2f} {u}{grid['fold_speed']}", color, "s"))
         marks.append((r["lowest_speed"], r["lowest_speed_amplitude"],
-                      f"{v}: lowest {r['lowest_speed']:.2f} {u}", color, "v"))
+                      f"{v}: lowest {r['lowest_speed']:.2f} {u}{grid['lowest_speed']}", color, "v"))
     if assessment.exact is not None and assessment.exact_result is not None:
         br = assessment.exact_result.branch
         color = "k"

@@ -88,6 +88,17 @@ KIND_MEANINGS = {
 }
 
 
+#: The mark of a speed at a fold the contact table does not resolve (summary table).
+UNRESOLVED_MARK = "*"
+_FLAG_WORDS = {False: "", True: f" ({UNRESOLVED_MARK} a fold the contact table does not resolve)"}
+
+
+def _flagged(text: str, row: dict, key: str) -> str:
+    """A cell of the summary table, marked when its speed is at a fold the table does not resolve."""
+    base = "fold_speed" if key.startswith("fold_") else "lowest_speed"
+    return text + UNRESOLVED_MARK if row.get(f"{base}_resolved") is False else text
+
+
 @dataclass(frozen=True, repr=False)
 class StabilityAssessment(Result):
     """Result of :func:`assess`.
@@ -128,6 +139,13 @@ class StabilityAssessment(Result):
     creep : CreepModel
         Creep law and friction coefficient of the model (linear creep: the report's model);
         ``to_dict()["creep"]`` is :func:`~dfhunt.wheelset.creep.describe_creep` of it.
+    fold_check : str
+        On a tabulated profile, whether its folds were checked against finer tables
+        (``finer_profiles``, :func:`~dfhunt.wheelset.fold_check.check_fold_resolution`) and,
+        if not, how to check them; then each row of :attr:`describing_function` has
+        ``fold_speed_resolved`` and ``lowest_speed_resolved`` (True / False where that speed is
+        at a fold, None otherwise or when unchecked) and ``fold_resolution`` (the reasons).
+        ``''`` for a profile that is no table.
     """
 
     hopf_speed: float
@@ -142,6 +160,7 @@ class StabilityAssessment(Result):
     exact_result: object = field(default=None, repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
     checks: Mapping[str, dict] = field(default_factory=dict, repr=False)
+    fold_check: str = field(default="", repr=False)
 
     @property
     def params(self) -> WheelsetParameters:
@@ -216,6 +235,7 @@ class StabilityAssessment(Result):
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
             "lateral_blocks": describe_blocks(self.lateral_blocks), "units": dict(self.units),
             "checks": dict(self.checks), "creep": describe_creep(self.creep),
+            **({"fold_check": self.fold_check} if self.fold_check else {}),
         })
 
     def summary(self, width: int = 100) -> str:
@@ -245,7 +265,8 @@ class StabilityAssessment(Result):
             first = next(iter(self.describing_function.values()))
             if self.hopf_kind == "supercritical" and first["fold_at"] == "fold":
                 kind += (f"; they stay stable up to the fold at Y1 = {first['fold_amplitude']:.4g} {L}"
-                         f" ({first['fold_amplitude'] * _TO_MM.get(L, math.nan):.2f} mm)")
+                         f" ({first['fold_amplitude'] * _TO_MM.get(L, math.nan):.2f} mm)"
+                         + _FLAG_WORDS[first.get("fold_speed_resolved", True) is False])
             out.append(wrap("above it the centred running is unstable; " + kind))
         out.append("")
         w = 16
@@ -262,7 +283,8 @@ class StabilityAssessment(Result):
         rows += [("  at Y1 [mm]", "lowest_speed_amplitude", lambda x: num(x * mm, 2))] if mm and mm != 1 else []
         rows += [("  where", "lowest_speed_at", str)]
         for label, key, fmt in rows:
-            out.append(f"{label:<22}" + "".join(f"{fmt(r[key]):>{w}}" for _, r in cols))
+            out.append(f"{label:<22}" + "".join(f"{_flagged(fmt(r[key]), r, key):>{w}}" for _, r in cols))
+        out += [wrap(t, "", "  ") for t in self._fold_lines()]
         for v, r in self.describing_function.items():
             if "balance_end_amplitude" in r:
                 above = ("with no maximum before it there is no fold speed ('-'): stable cycles "
@@ -292,6 +314,21 @@ class StabilityAssessment(Result):
         out.append("assumes:")
         out += [wrap(a, "  - ") for a in self.assumptions]
         return "\n".join(out)
+
+    def _fold_lines(self) -> list:
+        """What the fold flags of the table mean, or how to check them (none off a table)."""
+        if not self.fold_check:
+            return []
+        bad = [(v, k, r) for v, r in self.describing_function.items()
+               for k in ("fold_speed", "lowest_speed") if r.get(f"{k}_resolved") is False]
+        if not bad:
+            return [f"folds: {self.fold_check}"]
+        u = self.units["speed"]
+        out = [f"{UNRESOLVED_MARK}: at a fold that the contact table does not resolve, an artefact of "
+               f"its grid, not a finding ({self.fold_check})"]
+        for v, k, r in bad:
+            out.append(f"{v} DF {k.replace('_', ' ')} {r[k]:.2f} {u}: {r['fold_resolution'][k]}")
+        return out
 
     def _centre_words(self) -> str:
         """The centred running's linear stability, which then does not depend on the speed."""
@@ -351,7 +388,8 @@ def _equivalent_conicity(profile, params):
 
 def assess(params, profile=None, *, conicity_df=("report", "sidf"),
            exact: bool = False, amplitudes=None, lateral_blocks=(), assumptions=(),
-           progress=None, creep=None, progress_df=None, **kwargs) -> StabilityAssessment:
+           progress=None, creep=None, progress_df=None, finer_profiles=None,
+           **kwargs) -> StabilityAssessment:
     """The stability assessment of a wheelset on a profile (module docstring).
 
     Parameters
@@ -386,6 +424,12 @@ def assess(params, profile=None, *, conicity_df=("report", "sidf"),
         Progress of the diagrams: called with ``seconds=None`` as the diagram of conicity
         describing function ``name`` starts and with its wall-clock seconds when it is done
         (``name`` ends in ``" (rigid track)"`` for the diagrams ``exact`` compares with).
+    finer_profiles : sequence of TabulatedProfile, optional
+        With a tabulated ``profile``: the same pair tabulated on finer grids (e.g. the rigid
+        contact recomputed on ``h/2`` and ``h/4``), which test which folds the table resolves
+        (:func:`~dfhunt.wheelset.fold_check.check_fold_resolution`, about twice the time of
+        the diagrams); without them a table's folds are reported unchecked, with how to
+        check them (:attr:`StabilityAssessment.fold_check`).
 
     Returns
     -------
@@ -431,7 +475,8 @@ def assess(params, profile=None, *, conicity_df=("report", "sidf"),
         return out
 
     diagrams = {d.name: diagram(model, d) for d in dfs}
-    rows = {v: diagram_row(d) for v, d in diagrams.items()}
+    diagrams, fold_check = _checked_folds(diagrams, profile, finer_profiles)
+    rows = {v: _flag_row(diagram_row(d), d, fold_check) for v, d in diagrams.items()}
     first = diagrams[variants[0]]
     every = [hopf_check(linear, d.hopf_speed, params) for d in diagrams.values()]  # one per variant
     checks = max(every, key=lambda c: c["hopf_against_linear"]["relative_difference"])
@@ -502,5 +547,47 @@ def assess(params, profile=None, *, conicity_df=("report", "sidf"),
         hopf_speed=float(first.hopf_speed), hopf_frequency=float(first.hopf_frequency),
         hopf_kind=hopf_kind, describing_function=rows, exact=exact_row, geometry=geometry,
         assumptions=tuple(said), diagrams=diagrams, model=model, exact_result=exact_result,
-        units=units, checks=checks,
+        units=units, checks=checks, fold_check=fold_check,
     )
+
+
+#: How to check a table's folds when the assessment did not (:attr:`StabilityAssessment.fold_check`).
+FOLDS_UNCHECKED = ("not checked against finer tables, so a fold speed or lowest speed at a fold may "
+                   "be an artefact of the table's grid; on a wheel-rail pair dfhunt assess --check-folds "
+                   "or dfhunt bifurcation --profile wheel=...,rail=... checks them (in Python: "
+                   "assess(..., finer_profiles=...))")
+
+
+def _checked_folds(diagrams, profile, finer_profiles):
+    """``(diagrams, fold_check)``: the diagrams with their folds checked on ``finer_profiles``."""
+    if getattr(profile, "y_grid", None) is None:
+        if finer_profiles is not None:
+            raise ValueError("`finer_profiles` tests the folds of a tabulated profile (one with a "
+                             f"`y_grid`); {type(profile).__name__} has none: drop `finer_profiles`.")
+        return diagrams, ""
+    if finer_profiles is None:
+        return diagrams, FOLDS_UNCHECKED
+    from ..geometry.fold_resolution import table_grid_step
+    from ..wheelset.fold_check import check_fold_resolution
+
+    finer = tuple(finer_profiles)
+    checked = {v: check_fold_resolution(d, finer) if d.folds else d for v, d in diagrams.items()}
+    steps = ", ".join(f"{table_grid_step(p):.3g}" for p in (profile, *finer))
+    return checked, (f"checked: each fold followed through the tables of grid steps {steps} "
+                     f"{profile.length_unit} (docs/geometry.md)")
+
+
+def _flag_row(row: dict, diagram, fold_check: str) -> dict:
+    """The row with whether its fold and lowest speeds are at folds the table resolves."""
+    if not fold_check:
+        return row
+    flags, why = {}, {}
+    for key, at in (("fold_speed", "fold_at"), ("lowest_speed", "lowest_speed_at")):
+        fold = None
+        if row[at] == "fold":
+            amp = row["fold_amplitude" if key == "fold_speed" else "lowest_speed_amplitude"]
+            fold = min(diagram.folds, key=lambda f: (abs(f.speed - row[key]), abs(f.amplitude - amp)))
+        flags[f"{key}_resolved"] = None if fold is None else fold.resolved
+        if fold is not None and fold.resolution:
+            why[key] = fold.resolution
+    return {**row, **flags, "fold_resolution": why}
