@@ -104,7 +104,8 @@ def test_the_four_verdicts():
     assert r == "unstable" and "no bounded cycle within the profile's validity" in v
     r, v = stability_verdict(False, [0.1], [False], what="orbit", **kw)
     assert r == "unstable" and "no bounded orbit" in v
-    assert set(REGIMES) == {"stable", "stable-bounded-basin", "hunting", "unstable", "undetermined"}
+    assert set(REGIMES) == {"stable", "stable-bounded-basin", "hunting", "unstable", "undetermined",
+                            "unresolved"}
 
 
 def test_centre_stability_rejects_bad_speeds():

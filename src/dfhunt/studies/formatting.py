@@ -139,8 +139,9 @@ def diagram_text(d, params, creep_note: str) -> str:
     for r in d.regimes:
         to = f"{r['to']:.4f}" if r["to"] != float("inf") else "inf"
         centre = "stable" if r["centre_stable"] else "unstable"
+        table = "; ".join(f"{q['regime']} {q['from']:.2f} .. {q['to']:.2f}" for q in r.get("on_table", ()))
         out.append(f"  {r['from']:.4f} .. {to} {L}/{T}: {r['regime']} (centre {centre}): "
-                   f"{r['description']}")
+                   f"{r['description']}" + (f" (on the table: {table} {L}/{T})" if table else ""))
     for row in d.speed_table:
         out.append(f"  V = {row['speed']:g} {L}/{T}: {row['verdict']}")
     return "\n".join(out)

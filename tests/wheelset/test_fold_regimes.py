@@ -1,0 +1,103 @@
+"""Regimes once the folds of a diagram on a contact table are checked: built from the resolved
+folds only (an unresolved fold bounds no range), a range whose table regime changes at an
+unresolved fold is 'unresolved', and the diagram says which folds were left out and why.
+
+Expectations are independent of the table: the report polynomial itself (its exact regimes,
+with the fold 184.094 ft/s), a table of a cone with a contact jump at the grid's scale (whose
+grid folds must bound nothing), and the rule that marking every fold resolved changes nothing.
+"""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from dfhunt.geometry.tabulated import TabulatedProfile
+from dfhunt.studies.formatting import diagram_text
+from dfhunt.wheelset.bifurcation import bifurcation_diagram
+from dfhunt.wheelset.fold_check import check_fold_resolution
+from dfhunt.wheelset.parameters import get_preset
+from dfhunt.wheelset.profile import get_profile
+from dfhunt.wheelset.verdict import REGIMES, regime_ranges
+
+AMPLITUDES = np.linspace(0, 0.185, 186)
+
+
+def _table(fn, step, slope=None, half=0.19):
+    y = np.round(np.arange(-half, half + step / 2, step), 12)
+    angles = (slope(y), slope(-y)) if slope is not None else (None, None)
+    return TabulatedProfile(y, fn(y), *angles, length_unit="ft", name=f"table {step:g}")
+
+
+def _jump_tables(h=0.004, lam=0.05, yj=0.006, jump=0.004):
+    """A cone with a jump of Delta_r 1.5 grid steps from the centre, on grids h, h/2, h/4."""
+    def dr(y):
+        return 2 * lam * y + jump * np.sign(y) * (np.abs(y) > yj)
+
+    return [_table(dr, s) for s in (h, h / 2, h / 4)]
+
+
+def _bounds(regimes):
+    return [r["from"] for r in regimes[1:]]
+
+
+def test_the_polynomial_table_keeps_the_polynomials_regimes():
+    # the report polynomial tabulated: after the check its regimes are those of the polynomial
+    # itself (same regimes in the same order; the hunting range 181.12 .. 184.094 ft/s)
+    pp, p = get_profile("garg-conical-new"), get_preset("garg-base")
+    base, *finer = (_table(pp.delta_r, s, pp.dg) for s in (0.002, 0.001, 0.0005))
+    d = check_fold_resolution(bifurcation_diagram(p, base, conicity_df="report",
+                                                  amplitudes=AMPLITUDES), finer)
+    exact = bifurcation_diagram(p, pp, conicity_df="report", amplitudes=AMPLITUDES)
+    assert [r["regime"] for r in d.regimes] == [r["regime"] for r in exact.regimes] == [
+        "stable", "stable-bounded-basin", "hunting", "unstable"]
+    hunting = next(r for r in d.regimes if r["regime"] == "hunting")
+    assert hunting["from"] == pytest.approx(181.124, rel=1e-4)
+    assert hunting["to"] == pytest.approx(184.094, rel=1e-5)
+    # the table's validity-limit row differs from the polynomial's by the table's resolution
+    assert _bounds(d.regimes) == pytest.approx(_bounds(exact.regimes), rel=2e-3)
+    assert d.regimes_note.startswith("1 fold(s) not resolved") and "minimum 181.13" in d.regimes_note
+
+
+def test_grid_folds_bound_no_range_and_a_changing_regime_is_unresolved():
+    p = get_preset("garg-base")
+    tables = _jump_tables()
+    raw = bifurcation_diagram(p, tables[0], conicity_df="sidf", amplitudes=AMPLITUDES,
+                              speeds=[50.0, 184.3, 300.0])
+    d = check_fold_resolution(raw, tables[1:])
+    left = d.unresolved_folds
+    assert left and all(f.resolved is False for f in left)
+    ends = {r["from"] for r in d.regimes} | {r["to"] for r in d.regimes}
+    assert not any(np.isclose(f.speed, e, rtol=1e-9) for f in left for e in ends)
+    # on the raw table the grid fold above the Hopf point bounds a hunting range
+    assert any(r["regime"] == "hunting" for r in raw.regimes)
+    assert not any(r["regime"] == "hunting" for r in d.regimes)
+    odd = [r for r in d.regimes if r["regime"] == "unresolved"]
+    assert odd and all(r["description"] == REGIMES["unresolved"] for r in odd)
+    for r in odd:  # the table's regimes, kept as such, tile the range
+        parts = r["on_table"]
+        assert len({q["regime"] for q in parts}) > 1
+        assert parts[0]["from"] == r["from"] and parts[-1]["to"] == r["to"]
+    assert d.regimes_note.startswith(f"{len(left)} fold(s) not resolved")
+    assert all(f.resolution in d.regimes_note for f in left)
+    assert d.to_dict()["regimes_note"] == d.regimes_note
+    # every tabulated speed inside an unresolved range says so; one outside keeps its verdict
+    for row in d.speed_table:
+        inside = any(r["from"] <= row["speed"] <= r["to"] for r in odd)
+        assert (row.get("resolved") is False) == inside
+        assert ("Not resolved by the contact table" in row["verdict"]) == inside
+    text = diagram_text(d, p, "linear creep")
+    assert "unresolved (centre" in text and "on the table:" in text
+
+
+def test_marking_every_fold_resolved_or_unchecked_changes_nothing():
+    # the regimes of a diagram with no unresolved fold are those of the unchecked diagram, so
+    # every existing result stays what it was
+    p = get_preset("garg-base")
+    for v in ("sidf", "report"):
+        d = bifurcation_diagram(p, _jump_tables()[0], conicity_df=v, amplitudes=AMPLITUDES)
+        assert d.folds and d.regimes == regime_ranges(d)
+        ok = dataclasses.replace(d, folds=tuple(dataclasses.replace(f, resolved=True) for f in d.folds))
+        assert regime_ranges(ok) == d.regimes
+        assert d.regimes_note == ok.regimes_note == ""
+        assert "regimes_note" not in d.to_dict()
