@@ -71,7 +71,28 @@ def test_wheel_and_rail_and_the_pair_profile_agree(capsys):
     assert code == 0 and json.loads(out)["geometry"]["r0"] == 1.5
 
 
+def test_a_pairs_folds_are_checked_by_default(capsys):
+    # S1002/UIC60 (0.1 mm table): the report DF's highest speed with a cycle, 140.99 ft/s at
+    # 0.2 mm, is a fold of the table's grid (docs/geometry.md: it moves 140.99 -> 141.07 ->
+    # 141.35 ft/s on tables 2x and 4x finer); it is flagged, never a plain number
+    pair = ["assess", "--profile", "wheel=s1002,rail=uic60", "--creep-coefficients", "preset"]
+    code, out, _ = run(pair + ["--json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    r = d["describing_function"]["report"]
+    assert d["fold_check"].startswith("checked") and r["fold_at"] == "fold"
+    assert r["fold_speed"] == pytest.approx(140.99, abs=0.01) and r["fold_speed_resolved"] is False
+    assert "moves under refinement" in r["fold_resolution"]["fold_speed"]
+    code, out, _ = run(pair, capsys)
+    assert code == 0 and "140.988*" in out and "140.988 " not in out
+    assert "report DF fold speed 140.99 ft/s: not resolved" in out
+    code, out, _ = run(pair + ["--no-check-folds"], capsys)
+    assert code == 0 and "folds: not checked against finer tables" in out
+    assert "dfhunt bifurcation --profile" in " ".join(out.split())
+
+
 @pytest.mark.parametrize("args, words", [
+    (["assess", "--check-folds"], "no pair"),
     (["assess", "--profile", "cone:0.05"], "--max-amplitude"),
     (["assess", "--wheel", "w.prw"], "--wheel and --rail"),
     (["assess", "--conicity-df", "nope"], "invalid choice"),
