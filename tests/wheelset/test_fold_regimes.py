@@ -62,8 +62,8 @@ def test_the_polynomial_table_keeps_the_polynomials_regimes():
 def test_grid_folds_bound_no_range_and_a_changing_regime_is_unresolved():
     p = get_preset("garg-base")
     tables = _jump_tables()
-    raw = bifurcation_diagram(p, tables[0], conicity_df="sidf", amplitudes=AMPLITUDES,
-                              speeds=[50.0, 184.3, 300.0])
+    speeds = [50.0, 88.0, 184.3, 300.0]
+    raw = bifurcation_diagram(p, tables[0], conicity_df="sidf", amplitudes=AMPLITUDES, speeds=speeds)
     d = check_fold_resolution(raw, tables[1:])
     left = d.unresolved_folds
     assert left and all(f.resolved is False for f in left)
@@ -81,11 +81,19 @@ def test_grid_folds_bound_no_range_and_a_changing_regime_is_unresolved():
     assert d.regimes_note.startswith(f"{len(left)} fold(s) not resolved")
     assert all(f.resolution in d.regimes_note for f in left)
     assert d.to_dict()["regimes_note"] == d.regimes_note
-    # every tabulated speed inside an unresolved range says so; one outside keeps its verdict
-    for row in d.speed_table:
+    # a tabulated speed inside an unresolved range is resolved when every finer table, on its
+    # own, gives the same regime there; otherwise its verdict says so
+    finer = [bifurcation_diagram(p, t, conicity_df="sidf", amplitudes=AMPLITUDES, speeds=speeds)
+             for t in tables[1:]]
+    for k, row in enumerate(d.speed_table):
         inside = any(r["from"] <= row["speed"] <= r["to"] for r in odd)
-        assert (row.get("resolved") is False) == inside
-        assert ("Not resolved by the contact table" in row["verdict"]) == inside
+        same = all(f.speed_table[k]["regime"] == row["regime"] for f in finer)
+        assert row.get("resolved") is (None if not inside else same)
+        assert ("Not resolved by the contact table" in row["verdict"]) == (inside and not same)
+    # 88 ft/s: below the table's lowest fold 90.55 ft/s (stable) but above the 2x table's
+    # 85.56 ft/s (its resolution: the minimum moves 90.55 -> 85.56 -> 82.93 ft/s); 300 ft/s: unstable on all
+    by_speed = {row["speed"]: row for row in d.speed_table}
+    assert by_speed[88.0]["resolved"] is False and by_speed[300.0]["resolved"] is True
     text = diagram_text(d, p, "linear creep")
     assert "unresolved (centre" in text and "on the table:" in text
 
