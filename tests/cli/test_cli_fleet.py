@@ -154,14 +154,20 @@ def test_parsing_fleet_imports_nothing_heavy(args, status, cli_probe):
 
 
 def test_a_fleet_row_is_the_assessment_of_dfhunt_assess(wheels, tmp_path, capsys):
-    """One assessment: the row of a wheel equals ``dfhunt assess --wheel W --rail R --json``."""
+    """One assessment: the row of a wheel equals ``dfhunt assess --wheel W --rail R --json`` with
+    the fleet's settings (a fleet row does not check its folds against finer contact tables)."""
     wheel = str(wheels / "wheel_0002.prw")
-    assert main(["assess", "--wheel", wheel, "--rail", RAIL, "--conicity-df", "sidf", "--json"]) == 0
+    assert main(["assess", "--wheel", wheel, "--rail", RAIL, "--conicity-df", "sidf", "--no-check-folds",
+                 "--json"]) == 0
     a = json.loads(capsys.readouterr().out)
     assert main(["fleet", "--wheels", wheel, "--rail", RAIL, "--out", str(tmp_path / "one.csv"),
                  "--workers", "1", "--quiet"]) == 0
     row = read_fleet_results(tmp_path / "one.csv").rows()[0]
-    expected = dict(a["describing_function"]["sidf"],
+    sidf = dict(a["describing_function"]["sidf"])
+    # the fold-resolution flags are the assessment's own (unchecked here, as in a fleet row)
+    flags = {k: sidf.pop(k) for k in ("fold_speed_resolved", "lowest_speed_resolved", "fold_resolution")}
+    assert flags == {"fold_speed_resolved": None, "lowest_speed_resolved": None, "fold_resolution": {}}
+    expected = dict(sidf,
                     conicity_3mm=a["geometry"]["equivalent_conicity_3mm"],
                     max_amplitude=a["geometry"]["max_amplitude"])
     for key, value in expected.items():
