@@ -382,10 +382,13 @@ def _run_fleet(paths, skipped, rail_profile, settings, journal, digests, *, prog
         count["recovered"] += path in retry and row["status"] == "ok"
         report()
 
+    serial = client is None and scheduler is None and workers == 1
+    if pending and not serial:  # a missing engine is said before any progress line
+        import_optional("dask.distributed", "the distributed engine")
     try:
         report()
         if pending:
-            if client is None and scheduler is None and workers == 1:
+            if serial:
                 for p in pending:
                     on_row(assess_profile(p, rail_profile, settings))
             else:
