@@ -38,7 +38,7 @@ __all__ = [
     "add_model_options", "overrides_from_args", "params_from_args", "parse_range", "parse_amplitudes", "MAX_RANGE_POINTS",
     "add_profile_options", "add_profile_unit_option", "source_from_args",
     "print_json", "print_table", "parse_float", "add_flange_option", "flange_from_args",
-    "load_checked_profile", "unit_factor", "speed_text", "split_unit", "SPEED", "LENGTH",
+    "load_checked_profile", "unit_factor", "quantity_option", "units_note", "speed_text", "split_unit", "SPEED", "LENGTH",
     "DEFAULT_PRESET", "DEFAULT_PROFILE", "PAIR_Y_GRID_MM", "PROFILE_HELP",
 ]
 
@@ -62,9 +62,13 @@ SPEED = {"length": 1, "time": -1}
 LENGTH = {"length": 1}
 
 
-def unit_factor(unit: str, option: str, dimension, params) -> float:
+def unit_factor(unit: str, option: str, dimension, params, record: dict | None = None) -> float:
     """Factor from ``unit`` (given after an option's value, e.g. ``--speed 200km/h``) to the
-    preset's unit of ``dimension``, with the conversion stated on stderr; 1 without a unit."""
+    preset's unit of ``dimension``, with the conversion stated on stderr; 1 without a unit.
+
+    With ``record`` (a dict), the conversion is also stored there as
+    ``record[option] = {"from": unit, "to": preset unit, "factor": f}`` so that the command
+    can state it in its output (:func:`units_note`, JSON ``"converted"``)."""
     if not unit:
         return 1.0
     from ..units import quantity_factor
@@ -73,9 +77,30 @@ def unit_factor(unit: str, option: str, dimension, params) -> float:
         f = quantity_factor(unit, dimension, params.units)
     except ValueError as exc:
         raise ValueError(f"{option}: {exc}") from None
-    print(f"dfhunt: {option}: {unit} converted to {params.units.unit(dimension)} (x {f:.6g})",
-          file=sys.stderr)
+    to = params.units.unit(dimension)
+    print(f"dfhunt: {option}: {unit} converted to {to} (x {f:.6g})", file=sys.stderr)
+    if record is not None:
+        record[option] = {"from": unit, "to": to, "factor": f}
     return f
+
+
+def quantity_option(text: str | None, option: str, parse):
+    """``(values, unit)`` of an option's value with an optional unit after it
+    (``'150:250:10km/h'``): ``parse`` reads the number(s) before any model is loaded;
+    ``(None, '')`` for an absent option.  Convert with :func:`unit_factor` once the
+    preset's units are known."""
+    if text is None:
+        return None, ""
+    number, unit = split_unit(text)
+    return parse(number, option), unit
+
+
+def units_note(record: dict) -> str:
+    """One ``units:`` sentence stating every conversion of ``record`` (``''`` for none)."""
+    if not record:
+        return ""
+    return "units: " + ", ".join(f"{opt} given in {c['from']}, converted to {c['to']} (x {c['factor']:.6g})"
+                                 for opt, c in record.items())
 
 
 def speed_text(v: float, params) -> str:
@@ -223,12 +248,14 @@ def check_output_option(args) -> None:
                               "it, or choose another file)")
 
 
-def emit_result(result, args, note: str, table_columns) -> None:
+def emit_result(result, args, note: str, table_columns, table_hook=None) -> None:
     """Write ``result`` as csv/json/table (``args.format``) to stdout or ``args.output``.
 
     The CSV keeps the result's ``# units:`` line first and adds ``# note`` after it;
     JSON carries the note as ``"note"``; the table prints it as a comment line.
-    An existing ``--output`` file is replaced only with ``--force``.
+    An existing ``--output`` file is replaced only with ``--force``.  ``table_hook``, when
+    given, maps the table's ``(columns, units)`` to the ones printed (the table only: CSV and
+    JSON keep the result's own fields).
     """
     from ..results import atomic_write
 
@@ -249,7 +276,10 @@ def emit_result(result, args, note: str, table_columns) -> None:
         buf = io.StringIO()
         buf.write(f"# {note}\n")
         cols = result.columns()
-        print_table({k: cols[k] for k in table_columns}, result.units, buf)
+        cols, units = {k: cols[k] for k in table_columns}, dict(result.units)
+        if table_hook is not None:
+            cols, units = table_hook(cols, units)
+        print_table(cols, units, buf)
         text = buf.getvalue()
         pieces = (lambda: (text,))
 

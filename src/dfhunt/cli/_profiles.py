@@ -17,7 +17,8 @@ if TYPE_CHECKING:  # annotations only; never imported at run time
 __all__ = [
     "DEFAULT_PROFILE", "PAIR_Y_GRID_MM", "PROFILE_HELP", "PAIR_SETUP_HELP",
     "add_profile_options", "add_profile_unit_option", "cli_names", "given_from_args", "source_from_args",
-    "load_checked_profile", "read_source_from_args", "finer_pair_profiles",
+    "load_checked_profile", "read_source_from_args", "finer_pair_profiles", "length_text",
+    "max_amplitude_from_args",
 ]
 
 DEFAULT_PROFILE = "garg-conical-new"
@@ -59,10 +60,50 @@ def add_profile_options(parser, *, default: str | None = DEFAULT_PROFILE) -> Non
     """``--profile PROF``, ``--max-amplitude`` (validity of poly:/cone: profiles), ``--profile-unit``."""
     parser.add_argument("--profile", default=default, required=default is None,
                         help=PROFILE_HELP + PAIR_SETUP_HELP + (f" (default {default})" if default else ""))
-    parser.add_argument("--max-amplitude", type=float, default=None, metavar="YMAX",
-                        help="validity limit |y| <= YMAX of a cone:/poly: profile (length unit); "
+    parser.add_argument("--max-amplitude", type=length_text, default=None, metavar="YMAX",
+                        help="validity limit |y| <= YMAX of a cone:/poly: profile (preset's length "
+                             "unit, or give one: 5mm); "
                              "default: unlimited, which the output states")
     add_profile_unit_option(parser)
+
+
+def length_text(text: str) -> str:
+    """Parse-time check of a length option's value (a number, optionally followed by a unit,
+    e.g. ``5mm``); the text is kept, converted once the preset's units are known
+    (:func:`max_amplitude_from_args`)."""
+    import argparse
+
+    from ._numbers import parse_float, split_unit
+
+    number, _ = split_unit(text)
+    try:
+        parse_float(number, "value")
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return text
+
+
+def max_amplitude_from_args(args, units) -> tuple:
+    """``(YMAX, said)``: ``--max-amplitude`` in ``units``' length unit (None when not given)
+    and, when a unit was given, the sentence stating the conversion (for the output)."""
+    text = getattr(args, "max_amplitude", None)
+    if text is None:
+        return None, []
+    if not isinstance(text, str):  # a float set in Python
+        return float(text), []
+    from ..units import quantity_factor
+    from ._numbers import parse_float, split_unit
+
+    number, unit = split_unit(text)
+    value = parse_float(number, "--max-amplitude")
+    if not unit:
+        return value, []
+    try:
+        f = quantity_factor(unit, {"length": 1}, units)
+    except ValueError as exc:
+        raise ValueError(f"--max-amplitude: {exc}") from None
+    return value * f, [f"units: --max-amplitude {text} = {value * f:.6g} {units.length} (given in {unit}, "
+                       f"x {f:.6g})"]
 
 
 def cli_names():
@@ -88,14 +129,14 @@ def source_from_args(args, params: WheelsetParameters, varied=()):
     """
     src = read_source_from_args(args, params)
     params, said = src.vehicle(params, given=given_from_args(args), varied=varied, names=cli_names())
-    return params, src.profile, said
+    return params, src.profile, said + max_amplitude_from_args(args, params.units)[1]
 
 
 def read_source_from_args(args, params: WheelsetParameters):
     """The :class:`~dfhunt.geometry.ProfileSource` of ``--profile`` in the parameters' length unit."""
     from ..geometry.sources import profile_source
 
-    return profile_source(args.profile, params.units.length, max_amplitude=getattr(args, "max_amplitude", None),
+    return profile_source(args.profile, params.units.length, max_amplitude=max_amplitude_from_args(args, params.units)[0],
                           unit=getattr(args, "profile_unit", "mm"), names=cli_names())
 
 

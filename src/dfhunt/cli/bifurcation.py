@@ -19,7 +19,12 @@ from ._common import (
     params_from_args,
     parse_amplitudes,
     parse_range,
+    quantity_option,
     source_from_args,
+    unit_factor,
+    units_note,
+    LENGTH,
+    SPEED,
 )
 from ._profiles import finer_pair_profiles
 
@@ -40,10 +45,10 @@ def register(subparsers) -> None:
     add_conicity_df_option(p, default="both", allow_both=True, purpose="the variants drawn")
     add_creep_option(p)
     p.add_argument("--amplitudes", default=None, metavar="START:STOP:STEP",
-                   help="amplitude grid from 0 (length unit); default 2001 points over the "
+                   help="amplitude grid from 0 (preset's length unit, or give one: 0:10:0.5mm); default 2001 points over the "
                         "validity interval")
     p.add_argument("--speeds", default=None, metavar="START:STOP:STEP",
-                   help="speeds (preset units) at which the cycles are tabulated in summary.json "
+                   help="speeds (preset units, or give one: 150:250:10km/h) at which the cycles are tabulated in summary.json "
                         "(START:STOP:STEP or a comma list); their range is the plot's speed window")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created if absent)")
     p.add_argument("--force", action="store_true",
@@ -58,8 +63,9 @@ MAX_SPEEDS = 10_000
 
 def run(args) -> int:
     # option values first: a malformed number is refused before the model layers are imported
-    amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
-    speeds = parse_range(args.speeds, "--speeds", max_points=MAX_SPEEDS) if args.speeds else None
+    amps, amp_unit = quantity_option(args.amplitudes or None, "--amplitudes", parse_amplitudes)
+    speeds, speed_unit = quantity_option(args.speeds or None, "--speeds",
+                                         lambda t, o: parse_range(t, o, max_points=MAX_SPEEDS))
     check_creep_option(args)
     out_dir = OutputDirectory(args.out, args.force)  # checked now, created when the files are complete
     import numpy as np
@@ -74,6 +80,11 @@ def run(args) -> int:
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
 
     params = params_from_args(args)
+    converted = {}  # the units given on the command line, stated in the output
+    if speeds is not None:
+        speeds = speeds * unit_factor(speed_unit, "--speeds", SPEED, params, converted)
+    if amps is not None:
+        amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params, converted)
     params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
     creep = creep_from_args(args)
     variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)
@@ -111,6 +122,8 @@ def run(args) -> int:
     summary["creep"] = creep.to_dict()
     if said:
         summary["assumptions"] = said
+    if converted:
+        summary["converted"] = converted
     summary_text = json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n"
 
     import matplotlib
@@ -140,6 +153,8 @@ def run(args) -> int:
             plt.close(fig)
     for sentence in said:
         print(f"assumes: {sentence}")
+    if converted:
+        print(units_note(converted))
     for d in diagrams:
         print(diagram_text(d, params, creep.note))
     for p in out_dir.written:

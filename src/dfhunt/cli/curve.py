@@ -18,6 +18,8 @@ from ._common import (
     LENGTH,
     split_unit,
     unit_factor,
+    units_note,
+    SPEED,
 )
 
 #: Columns of the ``curve`` table (CSV, JSON, table output), in order.
@@ -58,7 +60,8 @@ def run(args) -> int:
     from ..wheelset.closed_form import critical_speed_curve
 
     params = params_from_args(args)
-    amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params)
+    converted = {}  # the units given on the command line, stated in the output
+    amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params, converted)
     params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
     flange = flange_from_args(args, params, profile)
     linear_routes_check(params, profile, flange)  # no V_cr of a model whose linear routes disagree
@@ -67,8 +70,29 @@ def run(args) -> int:
     check_some_row_valid(curve, args.amplitudes, profile, params)
     note = (f"{profile_note(profile)}; conicity DF: {args.conicity_df}; preset: {params.name}"
             + "".join(f"; {s}" for s in said))
-    emit_result(curve, args, note, CURVE_COLUMNS)
+    if converted:
+        note += f"; {units_note(converted)}"
+    kmh = params.units.factor_to_si(SPEED) * 3.6
+    emit_result(curve, args, note, CURVE_COLUMNS, lambda cols, units: curve_table(cols, units, kmh))
     return 0
+
+
+def curve_table(cols: dict, units: dict, kmh: float) -> tuple:
+    """The text table of ``curve``: ``V_cr`` also in km/h (``kmh`` km/h per unit of speed), and
+    every number of an invalid row but its amplitude printed as ``-`` (its reason is kept): the
+    numbers of a row outside the model's validity mean nothing.  The CSV keeps them as NaN."""
+    import numpy as np
+
+    out, units = {}, dict(units)
+    for k, v in cols.items():
+        out[k] = v
+        if k == "V_cr":
+            out["V_cr_km_h"], units["V_cr_km_h"] = np.asarray(v, dtype=float) * kmh, "km/h"
+    valid = np.asarray(cols["valid"], dtype=bool)
+    for k in out:
+        if k not in ("Y1", "valid", "reason"):
+            out[k] = [x if ok else "-" for x, ok in zip(out[k], valid)]
+    return out, units
 
 
 def check_some_row_valid(curve, amplitudes: str, profile, params) -> None:

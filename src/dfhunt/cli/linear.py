@@ -11,7 +11,7 @@ from ._common import (
     parse_float,
     print_json,
 )
-from ._profiles import PAIR_SETUP_HELP
+from ._profiles import PAIR_SETUP_HELP, length_text
 
 DEFAULT_CONICITY = 0.05
 
@@ -38,8 +38,9 @@ def register(subparsers) -> None:
     model.add_argument("--profile", default=None,
                        help="linearise this profile at y = 0 with its own K_g, K_a: " + PROFILE_HELP
                        + PAIR_SETUP_HELP)
-    p.add_argument("--max-amplitude", type=float, default=None, metavar="YMAX",
-                   help="validity limit of a cone:/poly: --profile (length unit; not used by the "
+    p.add_argument("--max-amplitude", type=length_text, default=None, metavar="YMAX",
+                   help="validity limit of a cone:/poly: --profile (preset's length unit, or give one: "
+                        "5mm; not used by the "
                         "linearisation)")
     add_profile_unit_option(p)
     p.add_argument("--method", choices=list(LINEAR_METHODS), default="eigenvalues",
@@ -115,14 +116,15 @@ def _vehicle_source(args, vehicle):
     """``(vehicle, profile, said)``: ``--profile`` read in the vehicle's length unit; a pair's
     ``r0`` and ``l`` replace every wheelset's (unless ``--set`` gives them)."""
     from ..geometry.sources import profile_source
-    from ._profiles import cli_names
+    from ._profiles import cli_names, max_amplitude_from_args
 
-    src = profile_source(args.profile, vehicle.units.length, max_amplitude=args.max_amplitude,
+    ymax, ymax_said = max_amplitude_from_args(args, vehicle.units)
+    src = profile_source(args.profile, vehicle.units.length, max_amplitude=ymax,
                          unit=getattr(args, "profile_unit", "mm"), names=cli_names())
     given = {item.split("=", 1)[0].strip() for item in args.overrides}
     implied = {k: getattr(src, k) for k in ("r0", "l") if getattr(src, k) is not None and k not in given}
     said = [f"{k} = {v:.6g} {vehicle.units.length} on every wheelset, from the contact set-up of "
-            f"{src.text}" for k, v in implied.items()]
+            f"{src.text}" for k, v in implied.items()] + ymax_said
     return (vehicle.replace(**implied) if implied else vehicle), src.profile, said
 
 

@@ -18,7 +18,12 @@ from ._common import (
     parse_range,
     print_json,
     print_table,
+    quantity_option,
     source_from_args,
+    speed_text,
+    unit_factor,
+    units_note,
+    SPEED,
 )
 
 #: Columns of the ``orbit`` table (one row per orbit), in order.
@@ -39,7 +44,7 @@ def register(subparsers) -> None:
     add_profile_options(p)
     add_flange_option(p)
     p.add_argument("--speed", required=True, metavar="V",
-                   help="forward speed (length/time), or START:STOP:STEP / a comma list for a sweep "
+                   help="forward speed (preset's length/time, or give a unit: 200km/h, 55m/s), or START:STOP:STEP / a comma list for a sweep "
                         "(progress on stderr)")
     add_conicity_df_option(p, default="both", allow_both=True,
                            purpose="the variant whose limit cycles start the shooting")
@@ -51,7 +56,7 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _branch(args, params, profile, blocks, L, T, creep=None):
+def _branch(args, params, profile, blocks, L, T, V0, creep=None):
     from ..wheelset import orbit_branch
 
     if "," in args.speed or ":" in args.speed:
@@ -62,7 +67,6 @@ def _branch(args, params, profile, blocks, L, T, creep=None):
     lo, hi = (parse_range(x, "--branch")[0] for x in parts)
     if not 0 < lo < hi:
         raise ValueError(f"--branch: need 0 < VMIN < VMAX; got {lo:g}:{hi:g}")
-    V0 = parse_range(args.speed, "--speed")[0]
 
     def progress(count, orbit):
         print(f"dfhunt orbit: continuation point {count}: V = {orbit.parameter:.6g} {L}/{T}, "
@@ -97,20 +101,22 @@ def _branch_verdict(params, profile, blocks, br) -> dict:
 
 def run(args) -> int:
     # option values first: a malformed number is refused before the model layers are imported
-    speeds = parse_range(args.speed, "--speed")
+    speeds, speed_unit = quantity_option(args.speed, "--speed", parse_range)
     if speeds.size > MAX_ORBIT_SPEEDS:
         raise ValueError(f"--speed: {speeds.size} speeds requested; at most {MAX_ORBIT_SPEEDS} per call")
     check_creep_option(args)
     from ..wheelset import periodic_orbits
 
     params = params_from_args(args)
+    converted = {}  # the units given on the command line, stated in the output
+    speeds = speeds * unit_factor(speed_unit, "--speed", SPEED, params, converted)
     params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
     blocks = flange_from_args(args, params, profile)
     creep = creep_from_args(args)
     L, T = params.units.length, params.units.time
     orbits, failures, extra, verdicts = [], [], {}, []
     if args.branch:
-        br = _branch(args, params, profile, blocks, L, T, creep)
+        br = _branch(args, params, profile, blocks, L, T, float(speeds[0]), creep)
         orbits = list(br.orbits)
         speeds = br.speed
         extra = {"stop_reasons": list(br.stop_reasons), **_branch_verdict(params, profile, blocks, br)}
@@ -129,6 +135,8 @@ def run(args) -> int:
     if not math.isinf(params.k_track):
         note += f"; the preset's k_track = {params.k_track:g} {params.unit_of('k_track')} is ignored"
     note += "".join(f"; {s}" for s in said)
+    if converted:
+        note += f"; {units_note(converted)}"
     if args.json:
         units = {"speed": f"{L}/{T}", "amplitude": L, "yaw_amplitude": "rad",
                  "frequency": f"rad/{T}", "period": T, "floquet_multipliers": "1",
@@ -138,7 +146,7 @@ def run(args) -> int:
         single = verdicts[0] if len(verdicts) == 1 else {}
         print_json({"orbits": [o.summary() for o in orbits], "speeds": speeds,
                     "conicity_df": args.conicity_df, "failures": failures, "note": note, **extra,
-                    "creep": creep.to_dict(),
+                    "creep": creep.to_dict(), **({"converted": converted} if converted else {}),
                     **{k: v for k, v in single.items() if k != "speed"},
                     **({"verdicts": verdicts} if verdicts else {}),
                     "params": params.to_dict(), "profile": profile.to_dict(), "units": units})
@@ -154,7 +162,7 @@ def run(args) -> int:
         vc = v["centre_critical_speed"]
         crit = (f"linear critical speed {vc:.3f} {L}/{T}" if vc == vc
                 else "no linear critical speed: centred conicity <= 0")
-        sys.stdout.write(f"# V = {v['speed']:g} {L}/{T}: centred wheelset linearly {centre} ({crit}, "
+        sys.stdout.write(f"# V = {speed_text(v['speed'], params)}: centred wheelset linearly {centre} ({crit}, "
                          f"rigid track); verdict: {v['verdict']}\n")
     if "verdict" in extra:
         sys.stdout.write(f"# {extra['verdict']}\n")

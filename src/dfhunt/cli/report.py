@@ -23,6 +23,10 @@ from ._common import (
     parse_amplitudes,
     parse_float,
     source_from_args,
+    quantity_option,
+    unit_factor,
+    units_note,
+    LENGTH,
 )
 
 DEFAULT_OUT = "dfhunt-report"
@@ -49,7 +53,7 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     # option values first: a malformed number is refused before the model layers are imported
-    amps = parse_amplitudes(args.amplitudes)
+    amps, amp_unit = quantity_option(args.amplitudes, "--amplitudes", parse_amplitudes)
     alpha = parse_float(args.conicity, "--conicity")
     out_dir = OutputDirectory(args.out, args.force)  # checked now, created when the files are complete
     from ..results import to_jsonable, write_text_safely
@@ -57,12 +61,17 @@ def run(args) -> int:
     from ..studies.reproduction import REPORT_FIGURES, reproduce_report
 
     params = params_from_args(args)
+    converted = {}  # the units given on the command line, stated in the output
+    amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params, converted)
     params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
+    said = said + ([units_note(converted)] if converted else [])
     flange = flange_from_args(args, params, profile)
     result = reproduce_report(params, profile, amps, conicity=alpha, lateral_blocks=flange)
     summary = result.to_dict()
     if said:
         summary["assumptions"] = said
+    if converted:
+        summary["converted"] = converted
     summary_text = json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n"
     import matplotlib
 

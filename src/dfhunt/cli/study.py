@@ -23,6 +23,11 @@ from ._common import (
     parse_float,
     print_json,
     print_table,
+    quantity_option,
+    unit_factor,
+    units_note,
+    LENGTH,
+    SPEED,
 )
 
 #: Columns of the text table.
@@ -130,7 +135,11 @@ def run(args) -> int:
     size = int(np.prod(list(lengths.values()))) if args.grid else next(iter(lengths.values()))
     if size > MAX_MEMBERS:
         raise ValueError(f"--vary gives {size} parameter sets; at most {MAX_MEMBERS} per call")
-    amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
+    converted = {}  # the units given on the command line, stated in the output
+    amps, amp_unit = quantity_option(args.amplitudes or None, "--amplitudes", parse_amplitudes)
+    if amps is not None:
+        amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params, converted)
+        said = said + ([units_note(converted)] if converted else [])
     blocks = flange_from_args(args, params, profile)
     out_dir = OutputDirectory(args.out, args.force) if args.out else None  # checked now, written at the end
     progress = None
@@ -153,6 +162,8 @@ def run(args) -> int:
     data = study.to_dict()
     if said:
         data["assumptions"] = said
+    if converted:
+        data["converted"] = converted
     if out_dir is not None:
         import json
 
@@ -195,6 +206,9 @@ def run(args) -> int:
     keys = TABLE_KEYS if not creep.law.saturates else TABLE_KEYS[:3] + ("fold_at",) + TABLE_KEYS[3:]
     cols.update({k: np.ravel(getattr(study, k)) for k in keys})
     units = {k: study.units.get(k, "") for k in list(cols) + list(ROW_KEYS)}
+    kmh = params.units.factor_to_si(SPEED) * 3.6  # the speeds in km/h too (the text table only)
+    for k in ("hopf_speed", "fold_speed", "lowest_speed"):
+        cols[f"{k}_km_h"], units[f"{k}_km_h"] = np.asarray(cols[k], dtype=float) * kmh, "km/h"
     print_table(cols, units)
     for row in study.rows:  # a harmonic balance that stopped short of the validity says so
         if "balance_end_amplitude" in row:

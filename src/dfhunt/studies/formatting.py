@@ -16,12 +16,24 @@ import numpy as np
 __all__ = ["report_text", "diagram_text", "profile_validity_note"]
 
 
+def _kmh(v, units) -> str:
+    """``' (X km/h)'`` for a speed ``v`` in ``units``' speed unit (``''`` when not finite)."""
+    if v is None or not np.isfinite(v):
+        return ""
+    return f" ({v * _kmh_factor(units):.1f} km/h)"
+
+
 def profile_validity_note(profile, how: str = "use --max-amplitude") -> str:
     """A sentence stating the profile's validity interval (or that it has none, and ``how`` to give one)."""
     if np.isinf(profile.max_amplitude):
         return (f"profile {profile.name}: no validity interval given; the caller is responsible for "
                 f"the amplitudes ({how})")
     return f"profile {profile.name}: valid for |y| <= {profile.max_amplitude:g} {profile.length_unit}"
+
+
+def _kmh_factor(units) -> float:
+    """km/h per unit of ``units``' speed unit (1 m/s = 3.6 km/h)."""
+    return units.factor_to_si({"length": 1, "time": -1}) * 3.6
 
 
 def _linear_lines(r) -> list[str]:
@@ -34,7 +46,7 @@ def _linear_lines(r) -> list[str]:
     if lin0.stable_at_all_speeds:
         out.append("  stable at every speed")
     else:
-        out += [f"  critical speed        {lin0.critical_speed:10.3f} {L}/{T}",
+        out += [f"  critical speed        {lin0.critical_speed:10.3f} {L}/{T}{_kmh(lin0.critical_speed, p.units)}",
                 f"  oscillation frequency {lin0.oscillation_frequency:10.3f} rad/{T}   (imaginary eigenvalue)",
                 f"  kinematic frequency   {lin0.kinematic_frequency:10.3f} rad/{T}   (V_cr / beta)",
                 f"  eigenvalues, Routh-Hurwitz and the closed form agree to {r.linear_spread:.1e} (relative)"]
@@ -45,13 +57,15 @@ def _linear_lines(r) -> list[str]:
             + ("" if np.isinf(p.k_track) else
                f" in series with k_track = {p.k_track:g} {p.unit_of('k_track')}")
             + f", K_a = W l alpha = {p.W * p.l * alpha:.2f} {p.unit_of('k_psi')}; "
-            f"`linear --profile cone:{alpha:g}`): {cone.critical_speed:.3f} {L}/{T}, "
+            f"`linear --profile cone:{alpha:g}`): {cone.critical_speed:.3f} {L}/{T}"
+            f"{_kmh(cone.critical_speed, p.units)}, "
             f"omega_k = {cone.kinematic_frequency:.3f} rad/{T}"
             + (" — the report's text value \"184.26 ft/sec\" is this model, not a misprint"
                if p.name == "garg-base" and alpha == 0.05 else ""))
     if r.hopf.valid[0]:
         out.append(f"  the profile itself at vanishing amplitude (Hopf point, with its gravitational stiffness "
-                   f"and series track): {r.hopf.V_cr[0]:.3f} {L}/{T} at {r.hopf.frequency[0]:.3f} rad/{T}")
+                   f"and series track): {r.hopf.V_cr[0]:.3f} {L}/{T}{_kmh(r.hopf.V_cr[0], p.units)} at "
+                   f"{r.hopf.frequency[0]:.3f} rad/{T}")
     return out
 
 
@@ -62,7 +76,8 @@ def _curve_lines(r) -> list[str]:
     amps = next(iter(r.curves.values())).Y1
     out = [f"Describing-function critical speed V_cr(Y1), {amps.size} amplitudes "
            f"{amps.min():g} .. {amps.max():g} {L}:",
-           f"  {'conicity DF':<12} {'peak V_cr':>14} {'at Y1':>8} {'lowest V_cr':>14} {'at Y1':>8}  invalid rows"]
+           f"  {'conicity DF':<12} {'peak V_cr':>26} {'at Y1':>8} {'lowest V_cr':>26} {'at Y1':>8}  invalid rows"]
+    U = r.params.units
     invalid, figure_rows = {}, False
     for (v, c), fc in zip(r.curves.items(), r.fine_curves):
         for name, cc in ((v, c), ("  fig. grid", fc)):
@@ -70,11 +85,11 @@ def _curve_lines(r) -> list[str]:
                 continue  # the figures' grid is shown when rows of the table are invalid
             try:
                 (yp, vp), (ym, vm) = cc.peak, cc.minimum
-                peak, low = f"{vp:10.3f} {L}/{T}", f"{vm:10.3f} {L}/{T}"
+                peak, low = f"{vp:10.3f} {L}/{T}{_kmh(vp, U)}", f"{vm:10.3f} {L}/{T}{_kmh(vm, U)}"
             except ValueError:
                 yp = ym = float("nan")
                 peak = low = "—"
-            out.append(f"  {name:<12} {peak:>14} {yp:8.4g} {low:>14} {ym:8.4g}  "
+            out.append(f"  {name:<12} {peak:>26} {yp:8.4g} {low:>26} {ym:8.4g}  "
                        f"{np.count_nonzero(~cc.valid)} of {cc.valid.size}")
             figure_rows = figure_rows or cc is fc
         for y, why in zip(c.Y1[~c.valid], c.reason[~c.valid]):
@@ -120,15 +135,17 @@ def diagram_text(d, params, creep_note: str) -> str:
     its Hopf point, folds, lowest speed, where the balance ended, regimes and speed table."""
     out = []
     L, T = params.units.length, params.units.time
-    folds = ", ".join(f"{f.kind} {f.speed:.4f} {L}/{T} at Y = {f.amplitude:.5g} {L}"
+    U = params.units
+    folds = ", ".join(f"{f.kind} {f.speed:.4f} {L}/{T}{_kmh(f.speed, U)} at Y = {f.amplitude:.5g} {L}"
                       for f in d.folds if getattr(f, "resolved", None) is not False)
     unresolved = [f for f in d.folds if getattr(f, "resolved", None) is False]
     if unresolved:
         folds = (folds or "none resolved") + (
             f" (and {len(unresolved)} not resolved by the contact table, at "
             f"{', '.join(f'{f.speed:.2f}' for f in unresolved)} {L}/{T}: summary.json says why)")
-    out.append(f"{d.conicity_df}: Hopf {d.hopf_speed:.4f} {L}/{T} ({d.hopf_kind}); folds: "
-               f"{folds or 'none'}; lowest speed with a limit cycle {d.lowest_speed:.4f} {L}/{T} "
+    out.append(f"{d.conicity_df}: Hopf {d.hopf_speed:.4f} {L}/{T}{_kmh(d.hopf_speed, U)} ({d.hopf_kind}); "
+               f"folds: {folds or 'none'}; lowest speed with a limit cycle {d.lowest_speed:.4f} {L}/{T}"
+               f"{_kmh(d.lowest_speed, U)} "
                f"({d.lowest_speed_at}, Y = {d.lowest_speed_amplitude:.5g} {L}); {creep_note}")
     end = d.balance_end
     if end is not None:
@@ -139,8 +156,10 @@ def diagram_text(d, params, creep_note: str) -> str:
     for r in d.regimes:
         to = f"{r['to']:.4f}" if r["to"] != float("inf") else "inf"
         centre = "stable" if r["centre_stable"] else "unstable"
-        out.append(f"  {r['from']:.4f} .. {to} {L}/{T}: {r['regime']} (centre {centre}): "
+        kmh = (f" ({r['from'] * _kmh_factor(U):.1f} .. "
+               f"{'inf' if to == 'inf' else format(r['to'] * _kmh_factor(U), '.1f')} km/h)")
+        out.append(f"  {r['from']:.4f} .. {to} {L}/{T}{kmh}: {r['regime']} (centre {centre}): "
                    f"{r['description']}")
     for row in d.speed_table:
-        out.append(f"  V = {row['speed']:g} {L}/{T}: {row['verdict']}")
+        out.append(f"  V = {row['speed']:g} {L}/{T}{_kmh(row['speed'], U)}: {row['verdict']}")
     return "\n".join(out)
