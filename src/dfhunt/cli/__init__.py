@@ -164,10 +164,30 @@ def _one_line(text: str) -> str:
     return " ".join(str(text).split())
 
 
-def _warning_lines(caught) -> list:
+#: The options that set each quantity a plausibility warning names (issue 23, item 7): on the
+#: command line the warning names the option and its value, not the Python argument.
+PLAUSIBILITY_OPTIONS = {"speed": ("speed", "speeds"), "conicity": ("conicity",), "mu": ("creep",)}
+
+
+def _in_option_words(message, args) -> str:
+    """A plausibility warning (``speed = 1e+09 ft/s ...``) as ``--speed 1e9: 1e+09 ft/s ...``
+    when the command has the option that set the value; any other message unchanged."""
+    text = _one_line(message)
+    quantity, argument = getattr(message, "quantity", ""), getattr(message, "argument", "")
+    for dest in PLAUSIBILITY_OPTIONS.get(quantity, ()):
+        given = getattr(args, dest, None)
+        if isinstance(given, str) and given:
+            if quantity != "mu" and argument and text.startswith(f"{argument} = "):
+                text = text[len(argument) + 3:]
+            return f"--{dest} {given}: {text}"
+    return text
+
+
+def _warning_lines(caught, args=None) -> list:
     """Each distinct recorded warning as one line (at most :data:`MAX_WARNING_LINES` unless debugging)."""
     distinct = dict.fromkeys(
-        f"warning: {_one_line(w.message)} ({w.category.__name__} in {os.path.basename(w.filename)}:{w.lineno})"
+        f"warning: {_in_option_words(w.message, args)} ({w.category.__name__} in "
+        f"{os.path.basename(w.filename)}:{w.lineno})"
         for w in caught)
     lines = list(distinct)
     if len(lines) > MAX_WARNING_LINES and not _debug():
@@ -195,7 +215,7 @@ def _run_command(args, caught: list) -> int:
             sys.stdout.flush()  # a closed pipe shows here, inside main, not at interpreter exit
         finally:
             caught.extend(recorded)
-    for line in _warning_lines(caught):
+    for line in _warning_lines(caught, args):
         _say(line)
     return 0 if status is None else int(status)
 

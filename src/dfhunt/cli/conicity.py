@@ -6,7 +6,8 @@ import dataclasses
 import re
 
 from ._choices import CONICITY_METHODS
-from ._common import add_output_options, check_output_option, emit_result, parse_amplitudes, parse_range
+from ._common import (LENGTH, add_output_options, check_output_option, emit_result, parse_amplitudes, parse_range,
+                      quantity_option, unit_factor, units_note)
 from .contact import MAX_CONTACT_POINTS, add_geometry_options, contact_from_args
 from . import CLIError
 
@@ -32,7 +33,7 @@ def register(subparsers) -> None:
                    help="lateral grid [mm] of the contact computation when starting from profiles "
                         "(default -12:12:0.1)")
     p.add_argument("--amplitudes", default=DEFAULT_AMPLITUDES, metavar="START:STOP:STEP",
-                   help=f"amplitudes [mm], STOP included, or a comma list (default {DEFAULT_AMPLITUDES})")
+                   help=f"amplitudes [mm, or give a unit: 1:10:0.5mm, 0.001:0.01:0.001m], STOP included, or a comma list (default {DEFAULT_AMPLITUDES})")
     p.add_argument("--method", choices=sorted(CONICITY_METHODS), default="en15302",
                    help="en15302: the standard's integration method (Klingel); harmonic: describing "
                         "function of Delta_r/2 with bias (default en15302)")
@@ -44,7 +45,15 @@ def run(args) -> int:
     check_output_option(args)
     import numpy as np
 
-    amps = parse_amplitudes(args.amplitudes)
+    amps, amp_unit = quantity_option(args.amplitudes, "--amplitudes", parse_amplitudes)
+    converted = {}  # a unit given after the amplitudes, converted to mm and stated in the output
+    if amp_unit:
+        from types import SimpleNamespace
+
+        from ..units import MM_N_KG_S
+
+        # the EN 15302 amplitudes are in mm whatever the preset: convert to the mm system
+        amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, SimpleNamespace(units=MM_N_KG_S), converted)
     if args.y is not None and args.delta_r:
         raise CLIError("--y applies to --wheel/--rail input; a --delta-r table brings its own grid")
     if args.delta_r and (args.wheel or args.rail):
@@ -77,6 +86,7 @@ def run(args) -> int:
     lo, hi = table.y_range
     note = (f"{source}; method {args.method}; table y in [{lo:g}, {hi:g}] mm; "
             f"{int(np.sum(~res.valid))} of {res.valid.size} amplitudes out of range"
-            + "".join(f"; {n}" for n in res.notes))
+            + "".join(f"; {n}" for n in res.notes)
+            + (f"; {units_note(converted)}" if converted else ""))
     emit_result(res, args, note, CONICITY_COLUMNS)
     return 0

@@ -50,7 +50,7 @@ def register(subparsers) -> None:
     add_conicity_df_option(p, default="sidf")
     p.add_argument("--amplitudes", metavar="N|START:STOP:STEP",
                    help="amplitude grid of the bifurcation diagram: N points over each profile's "
-                        "validity, or a grid from 0 in the preset's length unit (default: the "
+                        "validity, or a grid from 0 in the preset's length unit (or give one: 0:12:0.01mm; default: the "
                         "diagram's own, 2001 points; coarser grids can miss close folds, "
                         "see docs/fleet.md)")
     p.add_argument("--out", metavar="RESULTS", help="results file, .parquet or .csv")
@@ -102,14 +102,28 @@ def run_synth(args) -> int:
     return 0
 
 
-def _amplitudes(text):
+def _amplitudes(text, params, converted: dict):
+    """``--amplitudes``: a point count N, or a grid in the preset's length unit (or in the
+    unit given after it, e.g. ``0:12:0.01mm``, converted and recorded in ``converted``)."""
     if text is None:
         return None
     if text.strip().isdigit():
         return int(text)
-    from ._common import parse_amplitudes
+    from ._common import LENGTH, parse_amplitudes, quantity_option, unit_factor
 
-    return parse_amplitudes(text)
+    amps, unit = quantity_option(text, "--amplitudes", parse_amplitudes)
+    return amps * unit_factor(unit, "--amplitudes", LENGTH, params, converted)
+
+
+def _speed_kmh_line(result, params) -> str:
+    """The summary's lowest_speed distribution in km/h (the summary gives it in the preset's unit)."""
+    from ._common import SPEED
+
+    d = result.summary(0)["lowest_speed"]
+    if d["count"] == 0:
+        return ""
+    k = params.units.factor_to_si(SPEED) * 3.6
+    return "lowest_speed [km/h]: " + "  ".join(f"{q} {d[q] * k:.1f}" for q in ("min", "p05", "median", "p95", "max"))
 
 
 #: Why ``dfhunt fleet --creep`` is refused, and what to use instead.
@@ -134,14 +148,18 @@ def run(args) -> int:
     if args.plot is not None:
         _check_plot(args)
     from ..studies.fleet import JOURNAL_SUFFIX, assess_fleet
-    from ._common import overrides_from_args
+    from ..wheelset.parameters import get_preset
+    from ._common import overrides_from_args, units_note
 
+    params = get_preset(args.preset)
+    converted = {}  # the units given on the command line, stated in the output
+    amplitudes = _amplitudes(args.amplitudes, params, converted)
     bar = None if args.quiet else ProgressBar(sys.stderr)
     try:
         result = assess_fleet(
             args.wheels, args.rail, out=args.out, params=args.preset,
             overrides=overrides_from_args(args), conicity_df=args.conicity_df,
-            amplitudes=_amplitudes(args.amplitudes), workers=args.workers,
+            amplitudes=amplitudes, workers=args.workers,
             scheduler=args.scheduler, resume=args.resume, retry_failed=not args.keep_failed,
             overwrite=args.force, force_workers=args.force_workers, progress=bar,
             creep_coefficients=args.creep_coefficients)
@@ -161,6 +179,11 @@ def run(args) -> int:
     if bar is not None:
         bar.close()
     print(result.summary_text())
+    kmh = _speed_kmh_line(result, params)
+    if kmh:
+        print(kmh)
+    if converted:
+        print(units_note(converted))
     print(f"results: {args.out}")
     if args.plot:
         import matplotlib

@@ -498,5 +498,37 @@ def critical_speed_curve(params: WheelsetParameters, profile: PolynomialProfile,
         "F_cT": F, "xi_L": "1", "F_cL": F, "F_g": F, "valid": "", "reason": "",
     }
     units.update({name: p.unit_of(name) for name in p.varied})
-    return CriticalSpeedCurve(**cols, conicity_df=df.name, lateral_blocks=tuple(lateral_blocks),
-                              params=p, profile=profile, units=units)
+    curve = CriticalSpeedCurve(**cols, conicity_df=df.name, lateral_blocks=tuple(lateral_blocks),
+                               params=p, profile=profile, units=units)
+    if Y.size and not np.any(curve.valid) and not _called_from_dfhunt():
+        _warn_no_valid_row(curve, Y, profile, L)
+    return curve
+
+
+def _called_from_dfhunt() -> bool:
+    """Whether :func:`critical_speed_curve`'s caller is dfhunt itself (its studies probe grids
+    that may lie outside the validity and judge the rows themselves; the CLI refuses such a
+    run with its own message): only a user's call gets the no-valid-row warning."""
+    import sys
+
+    caller = sys._getframe(2).f_globals.get("__name__", "")
+    return caller == "dfhunt" or caller.startswith("dfhunt.")
+
+
+def _warn_no_valid_row(curve, Y, profile, L: str) -> None:
+    """A :class:`UserWarning` naming the validity interval and the unit when no row is valid."""
+    import math
+    import warnings
+
+    ymax = float(getattr(profile, "max_amplitude", math.inf))
+    why = str(np.ravel(curve.reason)[0])
+    text = (f"critical_speed_curve: no valid row among the {Y.size} amplitudes "
+            f"{float(np.min(Y)):g} .. {float(np.max(Y)):g} {L} ({why}); `amplitudes` are in the "
+            f"parameters' length unit, {L}")
+    if math.isfinite(ymax):
+        text += f", and the profile is valid for |y| <= {ymax:g} {L}"
+        if L != "mm" and float(np.min(Y)) > max(ymax, 1.0):  # millimetre-like numbers
+            text += (f"; given in mm? convert them: amplitudes * length_factor('mm', {L!r}) "
+                     f"(dfhunt.units)")
+    warnings.warn(text + "; every number of the result is meaningless until a row is valid",
+                  UserWarning, stacklevel=3)

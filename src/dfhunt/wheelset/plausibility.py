@@ -23,7 +23,15 @@ PHYSICAL_LIMITS = {"speed": 300.0, "conicity": 1.0, "mu": 1.0}
 
 
 class ImplausibleValueWarning(UserWarning):
-    """A value far outside a railway wheelset's physical range (computed anyway)."""
+    """A value far outside a railway wheelset's physical range (computed anyway).
+
+    ``quantity`` (``'speed'``, ``'conicity'`` or ``'mu'``) and ``argument`` (the name the
+    message starts with, ``'<argument> = <value>'``) let a front end name its own option
+    instead (the command line says ``--speed 1e9``)."""
+
+    def __init__(self, message: str, quantity: str = "", argument: str = ""):
+        super().__init__(message)
+        self.quantity, self.argument = quantity, argument
 
 
 def warn_if_implausible(params=None, *, speed=None, conicity=None, mu=None,
@@ -51,16 +59,17 @@ def warn_if_implausible(params=None, *, speed=None, conicity=None, mu=None,
         if v * si > lim:
             u = f"{params.units.length}/{params.units.time}"
             _warn(f"{speed_name} = {v:.3g} {u} ({v * si * 3.6:.2g} km/h) is far outside a railway "
-                  f"wheelset's physical range (<= {lim:g} m/s = {lim * 3.6:g} km/h): {tail}")
+                  f"wheelset's physical range (<= {lim:g} m/s = {lim * 3.6:g} km/h): {tail}",
+                  "speed", speed_name)
     if conicity is not None:
         a = float(np.max(np.abs(np.asarray(conicity, dtype=float))))
         if a > PHYSICAL_LIMITS["conicity"]:
             _warn(f"{conicity_name} = {a:g} is far outside a wheel's physical range (<= 1, a "
-                  f"45-degree slope; treads are 0.025 - 0.5): {tail}")
+                  f"45-degree slope; treads are 0.025 - 0.5): {tail}", "conicity", conicity_name)
     if mu is not None and float(mu) > PHYSICAL_LIMITS["mu"]:
         _warn(f"friction coefficient mu = {float(mu):g} is far outside the wheel-rail range (<= 1; "
-              f"dry contact is 0.3 - 0.6): {tail}")
+              f"dry contact is 0.3 - 0.6): {tail}", "mu", "friction coefficient mu")
 
 
-def _warn(text: str) -> None:
-    warnings.warn(text, ImplausibleValueWarning, stacklevel=4)
+def _warn(text: str, quantity: str, argument: str) -> None:
+    warnings.warn(ImplausibleValueWarning(text, quantity, argument), stacklevel=4)
