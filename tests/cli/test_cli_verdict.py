@@ -87,7 +87,9 @@ def test_orbit_states_the_centre_at_every_speed(capsys):
     assert [v["regime"] for v in d["verdicts"]] == ["stable", "unstable"]
     assert "no bounded orbit" in d["verdicts"][1]["verdict"]
     code, out, err = run(["orbit", "--speed", "200", "--conicity-df", "report"], capsys)
-    assert "# V = 200 ft/s: centred wheelset linearly unstable" in out and "verdict: unstable" in out
+    # the speed also in km/h (issue 23.3): 200 ft/s = 200 * 0.3048 * 3.6 km/h
+    assert (f"# V = 200 ft/s ({200 * 0.3048 * 3.6:.1f} km/h): centred wheelset linearly unstable" in out
+            and "verdict: unstable" in out)
     code, out, err = run(["orbit", "--speed", "200", "--conicity-df", "report", "--json"], capsys)
     d = json.loads(out)
     assert d["centre_stable"] is False and d["regime"] == "unstable"
@@ -106,8 +108,10 @@ def test_bifurcation_regime_ranges(tmp_path, capsys):
         rows = s[variant]["speed_table"]
         assert [r["centre_stable"] for r in rows] == [True, True, False, False]
         assert rows[0]["regime"] in ("stable", "stable-bounded-basin") and rows[3]["regime"] == "unstable"
-    assert "181.1239 .. 184.0942 ft/s: hunting (centre unstable)" in out
-    assert "  V = 200 ft/s: unstable with no bounded cycle" in out
+    kmh = 0.3048 * 3.6  # the ranges and speeds also in km/h (issue 23.3)
+    assert (f"181.1239 .. 184.0942 ft/s ({181.1239 * kmh:.1f} .. {184.0942 * kmh:.1f} km/h): hunting "
+            "(centre unstable)") in out
+    assert f"  V = 200 ft/s ({200 * kmh:.1f} km/h): unstable with no bounded cycle" in out
 
 
 def test_linear_names_its_model(capsys):

@@ -44,4 +44,5 @@ def test_the_cli_says_it_in_one_warning_line(capsys):
     assert main(["limit-cycles", "--speed", "1e9"]) == 0
     err = capsys.readouterr().err.strip().splitlines()
     assert [line for line in err if "far outside" in line] == [err[-1]]
-    assert err[-1].startswith("dfhunt: warning: speed = 1e+09 ft/s (1.1e+09 km/h) is far outside")
+    # on the command line the warning names the option and its value (issue 23.7), not `speed`
+    assert err[-1].startswith("dfhunt: warning: --speed 1e9: 1e+09 ft/s (1.1e+09 km/h) is far outside")

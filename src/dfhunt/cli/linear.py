@@ -88,7 +88,8 @@ def run(args) -> int:
         print("stable at every speed: no linear critical speed")
         return 0
     spread = max(abs(x.critical_speed - r.critical_speed) for x in results.values())
-    print(f"linear critical speed     {r.critical_speed:.3f} {u['critical_speed']}")
+    print(f"linear critical speed     {r.critical_speed:.3f} {u['critical_speed']} "
+          f"({r.critical_speed * _kmh(params):.2f} km/h)")
     print(f"oscillation frequency     {r.oscillation_frequency:.3f} {u['oscillation_frequency']}  (imaginary eigenvalue at the boundary)")
     print(f"kinematic frequency V/beta {r.kinematic_frequency:.3f} {u['kinematic_frequency']}")
     print(f"routes agree to           {spread / r.critical_speed:.1e} (relative; {', '.join(results)})")

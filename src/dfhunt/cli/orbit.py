@@ -156,7 +156,12 @@ def run(args) -> int:
     sys.stdout.write(f"# {len(orbits)} periodic orbit(s); {note}; started from {source}\n")
     if orbits:
         cols = {k: [getattr(o, k) for o in orbits] for k in ORBIT_COLUMNS}
-        print_table(cols, orbits[0].units)
+        units = dict(orbits[0].units)
+        kmh = params.units.factor_to_si(SPEED) * 3.6  # the speed in km/h too (the text table only)
+        cols = {**{k: cols[k] for k in ("speed",)}, "speed_km_h": [v * kmh for v in cols["speed"]],
+                **{k: v for k, v in cols.items() if k != "speed"}}
+        units["speed_km_h"] = "km/h"
+        print_table(cols, units)
     for v in verdicts:
         centre = "stable" if v["centre_stable"] else "unstable"
         vc = v["centre_critical_speed"]
