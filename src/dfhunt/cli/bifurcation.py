@@ -61,6 +61,23 @@ def register(subparsers) -> None:
 MAX_SPEEDS = 10_000
 
 
+def _summary_text(diagrams, checks, blocks: list, creep, said: list, converted: dict) -> str:
+    """summary.json: each diagram (without its columns) with its Hopf check, the lateral blocks,
+    the creep model, the assumptions and the units converted from the command line."""
+    from ..results import to_jsonable
+
+    summary = {d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}
+    for d in diagrams:
+        summary[d.conicity_df]["checks"] = checks[d.conicity_df]
+    summary["lateral_blocks"] = blocks
+    summary["creep"] = creep.to_dict()
+    if said:
+        summary["assumptions"] = said
+    if converted:
+        summary["converted"] = converted
+    return json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n"
+
+
 def run(args) -> int:
     # option values first: a malformed number is refused before the model layers are imported
     amps, amp_unit = quantity_option(args.amplitudes or None, "--amplitudes", parse_amplitudes)
@@ -72,7 +89,7 @@ def run(args) -> int:
 
     if speeds is not None and np.any(speeds <= 0):
         raise ValueError(f"--speeds: speeds must be > 0; got {args.speeds!r}")
-    from ..results import describe_blocks, to_jsonable, write_text_safely
+    from ..results import describe_blocks, write_text_safely
     from ..studies.formatting import diagram_text
     from ..studies.checks import hopf_check, linear_routes_check
     from ..wheelset import bifurcation_diagram
@@ -115,16 +132,7 @@ def run(args) -> int:
         diagrams = [check_fold_resolution(d, finer) if d.folds else d for d in diagrams]
     # each diagram's Hopf speed V(0) against the eigenvalue route's critical speed
     checks = {d.conicity_df: hopf_check(linear, d.hopf_speed, params) for d in diagrams}
-    summary = {d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}
-    for d in diagrams:
-        summary[d.conicity_df]["checks"] = checks[d.conicity_df]
-    summary["lateral_blocks"] = describe_blocks(blocks)
-    summary["creep"] = creep.to_dict()
-    if said:
-        summary["assumptions"] = said
-    if converted:
-        summary["converted"] = converted
-    summary_text = json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n"
+    summary_text = _summary_text(diagrams, checks, describe_blocks(blocks), creep, said, converted)
 
     import matplotlib
 

@@ -116,7 +116,7 @@ def run(args) -> int:
     check_creep_option(args)  # a malformed --creep is refused before the model layers load
     import numpy as np
 
-    from ..studies.parameter_studies import ROW_KEYS, parameter_study
+    from ..studies.parameter_studies import parameter_study
     from ..wheelset.creep_balance import creep_method
     from ._common import parse_amplitudes
     from ._outdir import OutputDirectory
@@ -195,6 +195,17 @@ def run(args) -> int:
     if args.json:
         print_json(data)
         return 0
+    _print_text(study, params, profile, args, method, creep, said)
+    return 0
+
+
+def _print_text(study, params, profile, args, method, creep, said) -> None:
+    """The text output of ``study``: a heading, the assumptions, the table (speeds also in
+    km/h) and each member's balance-end note."""
+    import numpy as np
+
+    from ..studies.parameter_studies import ROW_KEYS
+
     L, T = params.units.length, params.units.time
     print(f"# {len(study)} wheelset(s) of {params.name or 'custom'} on {getattr(profile, 'name', '')}, "
           f"{args.conicity_df} conicity DF, {method}" + (f", {creep.note}" if creep.law.saturates else "")
@@ -218,4 +229,3 @@ def run(args) -> int:
         if "balance_end_amplitude" in row:
             values = ", ".join(f"{n}={v:g}" for n, v in row["values"].items())
             print(f"# {values}: {row['balance_end_note']}")
-    return 0
