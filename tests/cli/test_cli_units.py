@@ -207,3 +207,21 @@ def test_linear_text_gives_the_speed_in_kmh(capsys):
     vc = json.loads(out)["critical_speed"]                  # the unrounded value
     code, out, _ = run(["linear"], capsys)
     assert f"{vc:.3f} ft/s ({vc * FTS_TO_KMH:.2f} km/h)" in out
+
+
+def test_limit_cycles_and_set_state_their_conversions_in_the_output(capsys):
+    code, out, err = run(["limit-cycles", "--speed", "200km/h", "--set", "k_y=5e4N/m", "--json"], capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["converted"]["--speed"]["factor"] == pytest.approx(KMH_TO_FTS, rel=1e-14)
+    # 1 N/m = (1 / 4.4482216152605) lbf / (1 / 0.3048) ft
+    k_y = 5e4 * 0.3048 / 4.4482216152605
+    said = [s for s in d["assumptions"] if s.startswith("units: --set k_y=5e4N/m")]
+    assert said == [f"units: --set k_y=5e4N/m = {k_y:.6g} lbf/ft (given in N/m, x {k_y / 5e4:.6g})"]
+    code, out, _ = run(["limit-cycles", "--speed", "200km/h"], capsys)
+    assert "# units: --speed given in km/h, converted to ft/s" in out
+
+
+def test_orbit_branch_takes_a_speed_unit(capsys):
+    code, _, err = run(["orbit", "--speed", "183", "--branch", "180:190N"], capsys)
+    assert code == 2 and "--branch: unit 'N' is not a unit of ft/s" in err

@@ -56,9 +56,10 @@ def vehicle_from_args(args, src, params, creep, varied=()):
 
     ``src`` None: the source of ``--profile`` (:func:`._profiles.read_source_from_args`).
     """
-    from ._profiles import cli_names, given_from_args, max_amplitude_from_args, read_source_from_args
+    from ._profiles import cli_names, given_from_args, max_amplitude_from_args, read_source_from_args, set_units_said
 
     src = read_source_from_args(args, params) if src is None else src
     src, creep, creep_said = pair_creep_source(args, src, params, creep, varied)
     params, said = src.vehicle(params, given=given_from_args(args), varied=varied, names=cli_names())
-    return params, src.profile, creep, said + creep_said + max_amplitude_from_args(args, params.units)[1]
+    return (params, src.profile, creep,
+            said + creep_said + max_amplitude_from_args(args, params.units)[1] + set_units_said(args, params.units))

@@ -18,7 +18,7 @@ __all__ = [
     "DEFAULT_PROFILE", "PAIR_Y_GRID_MM", "PROFILE_HELP", "PAIR_SETUP_HELP",
     "add_profile_options", "add_profile_unit_option", "cli_names", "given_from_args", "source_from_args",
     "load_checked_profile", "read_source_from_args", "finer_pair_profiles", "length_text",
-    "max_amplitude_from_args",
+    "max_amplitude_from_args", "set_units_said",
 ]
 
 DEFAULT_PROFILE = "garg-conical-new"
@@ -106,6 +106,30 @@ def max_amplitude_from_args(args, units) -> tuple:
                        f"x {f:.6g})"]
 
 
+def set_units_said(args, units) -> list:
+    """One sentence per ``--set NAME=VALUE`` given with a unit (``k_y=5e4N/m``), stating the
+    value it became in ``units`` (for the output; the conversion itself is
+    :func:`._common.overrides_from_args`')."""
+    from ..units import quantity_factor
+    from ..wheelset.parameters import WheelsetParameters
+    from ._numbers import split_unit
+
+    said = []
+    for item in getattr(args, "overrides", ()) or ():
+        name, _, value = (t.strip() for t in item.partition("="))
+        number, unit = split_unit(value)
+        if not unit or name not in WheelsetParameters.DIMENSIONS:
+            continue
+        dim = WheelsetParameters.DIMENSIONS[name]
+        try:
+            f = quantity_factor(unit, dim, units)
+            v = float(number) * f
+        except ValueError:  # refused, with its message, where the value is read
+            continue
+        said.append(f"units: --set {name}={value} = {v:.6g} {units.unit(dim)} (given in {unit}, x {f:.6g})")
+    return said
+
+
 def cli_names():
     """The :class:`~dfhunt.geometry.sources.SourceNames` of the command line: its options."""
     from ..geometry.sources import SourceNames
@@ -129,7 +153,7 @@ def source_from_args(args, params: WheelsetParameters, varied=()):
     """
     src = read_source_from_args(args, params)
     params, said = src.vehicle(params, given=given_from_args(args), varied=varied, names=cli_names())
-    return params, src.profile, said + max_amplitude_from_args(args, params.units)[1]
+    return params, src.profile, said + max_amplitude_from_args(args, params.units)[1] + set_units_said(args, params.units)
 
 
 def read_source_from_args(args, params: WheelsetParameters):

@@ -25,6 +25,7 @@ from ._common import (
     speed_text,
     split_unit,
     unit_factor,
+    units_note,
 )
 
 #: Columns of the ``limit-cycles`` table (one row per cycle), in order.
@@ -68,10 +69,12 @@ def run(args) -> int:
     from ..wheelset.hunting import hunting_limit_cycles
 
     params = params_from_args(args)
-    speed *= unit_factor(speed_unit, "--speed", SPEED, params)
+    converted = {}  # the units given on the command line, stated in the output
+    speed *= unit_factor(speed_unit, "--speed", SPEED, params, converted)
     if amps is not None:
-        amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params)
+        amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params, converted)
     params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
+    said = said + ([units_note(converted)] if converted else [])
     creep = creep_from_args(args)
     blocks = flange_from_args(args, params, profile)
     # the centre's linear critical speed is stated below: refused when the linear routes disagree
@@ -85,6 +88,8 @@ def run(args) -> int:
         data["note"] = creep.note
         if said:
             data["assumptions"] = said
+        if converted:
+            data["converted"] = converted
         print_json(data)
         return 0
     L, T = params.units.length, params.units.time

@@ -21,6 +21,7 @@ from ._common import (
     quantity_option,
     source_from_args,
     speed_text,
+    split_unit,
     unit_factor,
     units_note,
     SPEED,
@@ -51,20 +52,23 @@ def register(subparsers) -> None:
     add_creep_option(p)
     p.add_argument("--branch", default=None, metavar="VMIN:VMAX",
                    help="continue the orbit family in speed (pseudo-arclength, through the fold) "
-                        "from the smallest orbit at --speed, within VMIN..VMAX; progress on stderr")
+                        "from the smallest orbit at --speed, within VMIN..VMAX (preset's speed unit, or give "
+                        "one: 160:210km/h); progress on stderr")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(func=run)
 
 
-def _branch(args, params, profile, blocks, L, T, V0, creep=None):
+def _branch(args, params, profile, blocks, L, T, V0, creep=None, converted=None):
     from ..wheelset import orbit_branch
 
     if "," in args.speed or ":" in args.speed:
         raise ValueError("--branch needs a single --speed (the starting speed of the continuation)")
-    parts = args.branch.split(":")
+    text, unit = split_unit(args.branch)  # VMIN:VMAX, with a unit after it (150:250km/h) or not
+    parts = text.split(":")
     if len(parts) != 2:
         raise ValueError(f"--branch expects VMIN:VMAX ({L}/{T}); got {args.branch!r}")
-    lo, hi = (parse_range(x, "--branch")[0] for x in parts)
+    f = unit_factor(unit, "--branch", SPEED, params, converted)
+    lo, hi = (parse_range(x, "--branch")[0] * f for x in parts)
     if not 0 < lo < hi:
         raise ValueError(f"--branch: need 0 < VMIN < VMAX; got {lo:g}:{hi:g}")
 
@@ -116,7 +120,7 @@ def run(args) -> int:
     L, T = params.units.length, params.units.time
     orbits, failures, extra, verdicts = [], [], {}, []
     if args.branch:
-        br = _branch(args, params, profile, blocks, L, T, float(speeds[0]), creep)
+        br = _branch(args, params, profile, blocks, L, T, float(speeds[0]), creep, converted)
         orbits = list(br.orbits)
         speeds = br.speed
         extra = {"stop_reasons": list(br.stop_reasons), **_branch_verdict(params, profile, blocks, br)}
