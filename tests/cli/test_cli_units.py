@@ -126,10 +126,12 @@ def test_study_text_gives_speeds_in_kmh(capsys):
     assert code == 0, err
     lines = [ln.split() for ln in out.splitlines() if not ln.startswith("#")]
     head = lines[0]
-    assert "hopf_speed_km_h" in head and "lowest_speed_km_h" in head
+    # the km/h columns come last (the columns before them keep their places)
+    assert head[-3:] == ["hopf_speed_km_h", "fold_speed_km_h", "lowest_speed_km_h"]
+    assert lines[1][-3:] == ["[km/h]"] * 3
     for row in lines[2:]:
-        v, k = float(row[head.index("hopf_speed")]), float(row[head.index("hopf_speed_km_h")])
-        assert k == pytest.approx(v * FTS_TO_KMH, rel=1e-5)
+        for name, k in zip(("hopf_speed", "fold_speed", "lowest_speed"), row[-3:]):
+            assert float(k) == pytest.approx(float(row[head.index(name)]) * FTS_TO_KMH, rel=1e-5)
 
 
 def test_fleet_amplitudes_take_a_unit():

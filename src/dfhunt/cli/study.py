@@ -217,13 +217,9 @@ def _print_text(study, params, profile, args, method, creep, said) -> None:
     keys = TABLE_KEYS if not creep.law.saturates else TABLE_KEYS[:3] + ("fold_at",) + TABLE_KEYS[3:]
     cols.update({k: np.ravel(getattr(study, k)) for k in keys})
     units = {k: study.units.get(k, "") for k in list(cols) + list(ROW_KEYS)}
-    kmh = params.units.factor_to_si(SPEED) * 3.6  # the speeds in km/h too, each beside its own
-    with_kmh = {}                                   # (the text table only)
-    for k, v in cols.items():
-        with_kmh[k] = v
-        if k in ("hopf_speed", "fold_speed", "lowest_speed"):
-            with_kmh[f"{k}_km_h"], units[f"{k}_km_h"] = np.asarray(v, dtype=float) * kmh, "km/h"
-    cols = with_kmh
+    kmh = params.units.factor_to_si(SPEED) * 3.6  # the speeds in km/h too, after the columns
+    for k in ("hopf_speed", "fold_speed", "lowest_speed"):  # (the text table only)
+        cols[f"{k}_km_h"], units[f"{k}_km_h"] = np.asarray(cols[k], dtype=float) * kmh, "km/h"
     print_table(cols, units)
     for row in study.rows:  # a harmonic balance that stopped short of the validity says so
         if "balance_end_amplitude" in row:
