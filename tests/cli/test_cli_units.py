@@ -227,3 +227,19 @@ def test_limit_cycles_and_set_state_their_conversions_in_the_output(capsys):
 def test_orbit_branch_takes_a_speed_unit(capsys):
     code, _, err = run(["orbit", "--speed", "183", "--branch", "180:190N"], capsys)
     assert code == 2 and "--branch: unit 'N' is not a unit of ft/s" in err
+
+
+def test_assess_max_amplitude_in_mm_equals_the_run_in_ft(capsys):
+    # 91.44 mm = 0.3 ft exactly (0.3 * 304.8)
+    args = ["assess", "--profile", "poly:0,0.05,0,2.5344", "--json"]
+    code, out, err = run(args + ["--max-amplitude", "91.44mm"], capsys)
+    assert code == 0, err
+    code, out2, err = run(args + ["--max-amplitude", "0.3"], capsys)
+    assert code == 0, err
+    a, b = json.loads(out), json.loads(out2)
+    assert a["geometry"]["max_amplitude"] == pytest.approx(0.3, rel=1e-14)
+    assert a["hopf_speed"] == b["hopf_speed"]
+    assert [a["describing_function"][v]["lowest_speed"] for v in ("report", "sidf")] == pytest.approx(
+        [b["describing_function"][v]["lowest_speed"] for v in ("report", "sidf")], rel=1e-9)
+    assert "units: --max-amplitude 91.44mm = 0.3 ft (given in mm, x 0.00328084)" in a["assumptions"]
+    assert not any(s.startswith("units:") for s in b["assumptions"])
