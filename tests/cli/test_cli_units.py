@@ -243,3 +243,13 @@ def test_assess_max_amplitude_in_mm_equals_the_run_in_ft(capsys):
         [b["describing_function"][v]["lowest_speed"] for v in ("report", "sidf")], rel=1e-9)
     assert "units: --max-amplitude 91.44mm = 0.3 ft (given in mm, x 0.00328084)" in a["assumptions"]
     assert not any(s.startswith("units:") for s in b["assumptions"])
+
+
+def test_curve_json_states_the_conversion(capsys):
+    code, out, err = run(["curve", "--amplitudes", "15.24,30.48mm", "--format", "json"], capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["columns"]["Y1"] == pytest.approx([0.05, 0.1], rel=1e-14)     # 15.24 mm = 0.05 ft
+    assert d["converted"] == {"--amplitudes": {"from": "mm", "to": "ft", "factor": pytest.approx(MM_TO_FT)}}
+    code, out, _ = run(["curve", "--amplitudes", "0.05,0.1", "--format", "json"], capsys)
+    assert "converted" not in json.loads(out)

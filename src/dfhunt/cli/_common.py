@@ -248,14 +248,15 @@ def check_output_option(args) -> None:
                               "it, or choose another file)")
 
 
-def emit_result(result, args, note: str, table_columns, table_hook=None) -> None:
+def emit_result(result, args, note: str, table_columns, table_hook=None, json_extra=None) -> None:
     """Write ``result`` as csv/json/table (``args.format``) to stdout or ``args.output``.
 
     The CSV keeps the result's ``# units:`` line first and adds ``# note`` after it;
     JSON carries the note as ``"note"``; the table prints it as a comment line.
     An existing ``--output`` file is replaced only with ``--force``.  ``table_hook``, when
     given, maps the table's ``(columns, units)`` to the ones printed (the table only: CSV and
-    JSON keep the result's own fields).
+    JSON keep the result's own fields); ``json_extra`` are fields added to the JSON (e.g.
+    ``"converted"``, the units converted from the command line).
     """
     from ..results import atomic_write
 
@@ -269,6 +270,7 @@ def emit_result(result, args, note: str, table_columns, table_hook=None) -> None
         buf = io.StringIO()
         data = result.to_dict()
         data["note"] = note
+        data.update(json_extra or {})
         print_json(data, buf)
         text = buf.getvalue()
         pieces = (lambda: (text,))

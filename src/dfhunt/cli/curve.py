@@ -73,7 +73,8 @@ def run(args) -> int:
     if converted:
         note += f"; {units_note(converted)}"
     kmh = params.units.factor_to_si(SPEED) * 3.6
-    emit_result(curve, args, note, CURVE_COLUMNS, lambda cols, units: curve_table(cols, units, kmh))
+    emit_result(curve, args, note, CURVE_COLUMNS, lambda cols, units: curve_table(cols, units, kmh),
+                {"converted": converted} if converted else None)
     return 0
 
 
