@@ -253,3 +253,26 @@ def test_curve_json_states_the_conversion(capsys):
     assert d["converted"] == {"--amplitudes": {"from": "mm", "to": "ft", "factor": pytest.approx(MM_TO_FT)}}
     code, out, _ = run(["curve", "--amplitudes", "0.05,0.1", "--format", "json"], capsys)
     assert "converted" not in json.loads(out)
+
+
+def test_fleet_amplitudes_in_mm_and_the_summary_in_kmh(tmp_path, capsys):
+    from dfhunt.studies.fleet_results import read_fleet_results
+
+    wheels = tmp_path / "w"
+    assert main(["fleet", "synth", "--count", "2", "--seed", "3", "--out", str(wheels)]) == 0
+    by_hand = ",".join(repr(i * 0.5 * MM_TO_FT) for i in range(25))      # 0 .. 12 mm in ft
+    code, out, err = run(["fleet", "--wheels", str(wheels), "--rail", "uic60", "--workers", "1",
+                          "--quiet", "--amplitudes", "0:12:0.5mm", "--out", str(tmp_path / "mm.csv")],
+                         capsys)
+    assert code == 0, err
+    code, out2, err = run(["fleet", "--wheels", str(wheels), "--rail", "uic60", "--workers", "1",
+                           "--quiet", "--amplitudes", by_hand, "--out", str(tmp_path / "ft.csv")], capsys)
+    assert code == 0, err
+    a, b = read_fleet_results(tmp_path / "mm.csv"), read_fleet_results(tmp_path / "ft.csv")
+    assert list(a.lowest_speed) == pytest.approx(list(b.lowest_speed), rel=1e-12, nan_ok=True)
+    assert "units: --amplitudes given in mm, converted to ft" in out
+    assert "units:" not in out2
+    d = a.summary(0)["lowest_speed"]
+    assert d["count"] == 2
+    assert f"lowest_speed [km/h]: min {d['min'] * FTS_TO_KMH:.1f}" in out
+    assert f"max {d['max'] * FTS_TO_KMH:.1f}" in out
