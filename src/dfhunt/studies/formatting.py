@@ -158,8 +158,9 @@ def diagram_text(d, params, creep_note: str) -> str:
         centre = "stable" if r["centre_stable"] else "unstable"
         kmh = (f" ({r['from'] * _kmh_factor(U):.1f} .. "
                f"{'inf' if to == 'inf' else format(r['to'] * _kmh_factor(U), '.1f')} km/h)")
+        table = "; ".join(f"{q['regime']} {q['from']:.2f} .. {q['to']:.2f}" for q in r.get("on_table", ()))
         out.append(f"  {r['from']:.4f} .. {to} {L}/{T}{kmh}: {r['regime']} (centre {centre}): "
-                   f"{r['description']}")
+                   f"{r['description']}" + (f" (on the table: {table} {L}/{T})" if table else ""))
     for row in d.speed_table:
         out.append(f"  V = {row['speed']:g} {L}/{T}{_kmh(row['speed'], U)}: {row['verdict']}")
     return "\n".join(out)
