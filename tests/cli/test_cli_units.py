@@ -276,3 +276,22 @@ def test_fleet_amplitudes_in_mm_and_the_summary_in_kmh(tmp_path, capsys):
     assert d["count"] == 2
     assert f"lowest_speed [km/h]: min {d['min'] * FTS_TO_KMH:.1f}" in out
     assert f"max {d['max'] * FTS_TO_KMH:.1f}" in out
+
+
+def test_bifurcation_amplitudes_in_mm_equal_the_grid_in_ft(tmp_path, capsys):
+    # 0.3048 mm = 0.001 ft, 56.388 mm = 0.185 ft: the same 186 points
+    code, out, err = run(["bifurcation", "--amplitudes", "0:56.388:0.3048mm", "--conicity-df", "sidf",
+                          "--out", str(tmp_path / "mm")], capsys)
+    assert code == 0, err
+    code, _, err = run(["bifurcation", "--amplitudes", "0:0.185:0.001", "--conicity-df", "sidf",
+                        "--out", str(tmp_path / "ft")], capsys)
+    assert code == 0, err
+    a = json.loads((tmp_path / "mm" / "summary.json").read_text())
+    b = json.loads((tmp_path / "ft" / "summary.json").read_text())
+    assert a["sidf"]["hopf_speed"] == pytest.approx(b["sidf"]["hopf_speed"], rel=1e-12)
+    assert a["sidf"]["lowest_speed"] == pytest.approx(b["sidf"]["lowest_speed"], rel=1e-9)
+    assert len(a["sidf"]["folds"]) >= 1
+    assert [f["speed"] for f in a["sidf"]["folds"]] == pytest.approx([f["speed"] for f in b["sidf"]["folds"]],
+                                                                     rel=1e-9)
+    assert a["converted"]["--amplitudes"]["factor"] == pytest.approx(MM_TO_FT, rel=1e-14)
+    assert "units: --amplitudes given in mm, converted to ft" in out
