@@ -31,7 +31,10 @@ def register(subparsers) -> None:
     p = subparsers.add_parser(
         "curve", help="critical speed against limit-cycle amplitude (report Section 4)",
         description="The report's describing-function scheme: for every amplitude Y1 the describing "
-                    "functions alpha_e*, K_g*, K_a* and the closed-form critical speed V_cr.")
+                    "functions alpha_e*, K_g*, K_a* and the closed-form critical speed V_cr. A row "
+                    "outside the model's validity (valid = no, with its reason) prints '-' for its "
+                    "numbers in the table; the CSV and JSON keep them, flagged by valid. A run with "
+                    "no valid row is refused.")
     add_model_options(p)
     add_profile_options(p)
     add_flange_option(p)
