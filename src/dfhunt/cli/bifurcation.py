@@ -19,7 +19,12 @@ from ._common import (
     params_from_args,
     parse_amplitudes,
     parse_range,
+    quantity_option,
     source_from_args,
+    unit_factor,
+    units_note,
+    LENGTH,
+    SPEED,
 )
 from ._profiles import finer_pair_profiles
 
@@ -40,10 +45,10 @@ def register(subparsers) -> None:
     add_conicity_df_option(p, default="both", allow_both=True, purpose="the variants drawn")
     add_creep_option(p)
     p.add_argument("--amplitudes", default=None, metavar="START:STOP:STEP",
-                   help="amplitude grid from 0 (length unit); default 2001 points over the "
+                   help="amplitude grid from 0 (preset's length unit, or give one: 0:10:0.5mm); default 2001 points over the "
                         "validity interval")
     p.add_argument("--speeds", default=None, metavar="START:STOP:STEP",
-                   help="speeds (preset units) at which the cycles are tabulated in summary.json "
+                   help="speeds (preset units, or give one: 150:250:10km/h) at which the cycles are tabulated in summary.json "
                         "(START:STOP:STEP or a comma list); their range is the plot's speed window")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created if absent)")
     p.add_argument("--force", action="store_true",
@@ -56,17 +61,35 @@ def register(subparsers) -> None:
 MAX_SPEEDS = 10_000
 
 
+def _summary_text(diagrams, checks, blocks: list, creep, said: list, converted: dict) -> str:
+    """summary.json: each diagram (without its columns) with its Hopf check, the lateral blocks,
+    the creep model, the assumptions and the units converted from the command line."""
+    from ..results import to_jsonable
+
+    summary = {d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}
+    for d in diagrams:
+        summary[d.conicity_df]["checks"] = checks[d.conicity_df]
+    summary["lateral_blocks"] = blocks
+    summary["creep"] = creep.to_dict()
+    if said:
+        summary["assumptions"] = said
+    if converted:
+        summary["converted"] = converted
+    return json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n"
+
+
 def run(args) -> int:
     # option values first: a malformed number is refused before the model layers are imported
-    amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
-    speeds = parse_range(args.speeds, "--speeds", max_points=MAX_SPEEDS) if args.speeds else None
+    amps, amp_unit = quantity_option(args.amplitudes or None, "--amplitudes", parse_amplitudes)
+    speeds, speed_unit = quantity_option(args.speeds or None, "--speeds",
+                                         lambda t, o: parse_range(t, o, max_points=MAX_SPEEDS))
     check_creep_option(args)
     out_dir = OutputDirectory(args.out, args.force)  # checked now, created when the files are complete
     import numpy as np
 
     if speeds is not None and np.any(speeds <= 0):
         raise ValueError(f"--speeds: speeds must be > 0; got {args.speeds!r}")
-    from ..results import describe_blocks, to_jsonable, write_text_safely
+    from ..results import describe_blocks, write_text_safely
     from ..studies.formatting import diagram_text
     from ..studies.checks import hopf_check, linear_routes_check
     from ..wheelset import bifurcation_diagram
@@ -74,6 +97,11 @@ def run(args) -> int:
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
 
     params = params_from_args(args)
+    converted = {}  # the units given on the command line, stated in the output
+    if speeds is not None:
+        speeds = speeds * unit_factor(speed_unit, "--speeds", SPEED, params, converted)
+    if amps is not None:
+        amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params, converted)
     params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
     creep = creep_from_args(args)
     variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)
@@ -104,14 +132,7 @@ def run(args) -> int:
         diagrams = [check_fold_resolution(d, finer) if d.folds else d for d in diagrams]
     # each diagram's Hopf speed V(0) against the eigenvalue route's critical speed
     checks = {d.conicity_df: hopf_check(linear, d.hopf_speed, params) for d in diagrams}
-    summary = {d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}
-    for d in diagrams:
-        summary[d.conicity_df]["checks"] = checks[d.conicity_df]
-    summary["lateral_blocks"] = describe_blocks(blocks)
-    summary["creep"] = creep.to_dict()
-    if said:
-        summary["assumptions"] = said
-    summary_text = json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n"
+    summary_text = _summary_text(diagrams, checks, describe_blocks(blocks), creep, said, converted)
 
     import matplotlib
 
@@ -140,6 +161,8 @@ def run(args) -> int:
             plt.close(fig)
     for sentence in said:
         print(f"assumes: {sentence}")
+    if converted:
+        print(units_note(converted))
     for d in diagrams:
         print(diagram_text(d, params, creep.note))
     for p in out_dir.written:

@@ -23,6 +23,11 @@ from ._common import (
     parse_float,
     print_json,
     print_table,
+    quantity_option,
+    unit_factor,
+    units_note,
+    LENGTH,
+    SPEED,
 )
 
 #: Columns of the text table.
@@ -111,7 +116,7 @@ def run(args) -> int:
     check_creep_option(args)  # a malformed --creep is refused before the model layers load
     import numpy as np
 
-    from ..studies.parameter_studies import ROW_KEYS, parameter_study
+    from ..studies.parameter_studies import parameter_study
     from ..wheelset.creep_balance import creep_method
     from ._common import parse_amplitudes
     from ._outdir import OutputDirectory
@@ -130,7 +135,11 @@ def run(args) -> int:
     size = int(np.prod(list(lengths.values()))) if args.grid else next(iter(lengths.values()))
     if size > MAX_MEMBERS:
         raise ValueError(f"--vary gives {size} parameter sets; at most {MAX_MEMBERS} per call")
-    amps = parse_amplitudes(args.amplitudes) if args.amplitudes else None
+    converted = {}  # the units given on the command line, stated in the output
+    amps, amp_unit = quantity_option(args.amplitudes or None, "--amplitudes", parse_amplitudes)
+    if amps is not None:
+        amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params, converted)
+        said = said + ([units_note(converted)] if converted else [])
     blocks = flange_from_args(args, params, profile)
     out_dir = OutputDirectory(args.out, args.force) if args.out else None  # checked now, written at the end
     progress = None
@@ -153,6 +162,8 @@ def run(args) -> int:
     data = study.to_dict()
     if said:
         data["assumptions"] = said
+    if converted:
+        data["converted"] = converted
     if out_dir is not None:
         import json
 
@@ -184,6 +195,17 @@ def run(args) -> int:
     if args.json:
         print_json(data)
         return 0
+    _print_text(study, params, profile, args, method, creep, said)
+    return 0
+
+
+def _print_text(study, params, profile, args, method, creep, said) -> None:
+    """The text output of ``study``: a heading, the assumptions, the table (speeds also in
+    km/h) and each member's balance-end note."""
+    import numpy as np
+
+    from ..studies.parameter_studies import ROW_KEYS
+
     L, T = params.units.length, params.units.time
     print(f"# {len(study)} wheelset(s) of {params.name or 'custom'} on {getattr(profile, 'name', '')}, "
           f"{args.conicity_df} conicity DF, {method}" + (f", {creep.note}" if creep.law.saturates else "")
@@ -195,9 +217,11 @@ def run(args) -> int:
     keys = TABLE_KEYS if not creep.law.saturates else TABLE_KEYS[:3] + ("fold_at",) + TABLE_KEYS[3:]
     cols.update({k: np.ravel(getattr(study, k)) for k in keys})
     units = {k: study.units.get(k, "") for k in list(cols) + list(ROW_KEYS)}
+    kmh = params.units.factor_to_si(SPEED) * 3.6  # the speeds in km/h too, after the columns
+    for k in ("hopf_speed", "fold_speed", "lowest_speed"):  # (the text table only)
+        cols[f"{k}_km_h"], units[f"{k}_km_h"] = np.asarray(cols[k], dtype=float) * kmh, "km/h"
     print_table(cols, units)
     for row in study.rows:  # a harmonic balance that stopped short of the validity says so
         if "balance_end_amplitude" in row:
             values = ", ".join(f"{n}={v:g}" for n, v in row["values"].items())
             print(f"# {values}: {row['balance_end_note']}")
-    return 0
