@@ -162,6 +162,8 @@ def test_bad_parts_are_refused():
         vehicle_linear_stability(v, -0.1)
     with pytest.raises(ValueError, match="closed form"):
         vehicle_linear_stability(v, 0.1, method="closed-form")
+    with pytest.raises(ValueError, match=r"one per wheelset \(1\); got \[0.1, 0.2\]"):
+        vehicle_linear_stability(v, [0.1, 0.2])
 
 
 def test_profile_linearised_one_wheelset_vehicle_is_the_wheelsets():

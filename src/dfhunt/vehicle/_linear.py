@@ -184,6 +184,19 @@ def _per_wheelset(value, n: int, what: str) -> tuple:
     return items
 
 
+def _each_wheelset(value, n: int, what: str) -> np.ndarray:
+    """``value`` as one finite number per wheelset (a scalar applies to all), or ``ValueError``."""
+    try:
+        g = np.asarray(value, dtype=float)
+        out = np.broadcast_to(g, (n,)) if g.ndim <= 1 else None
+    except (TypeError, ValueError):
+        out = None
+    if out is None or not np.all(np.isfinite(out)):
+        raise ValueError(f"`{what}` takes one finite number for every wheelset or one per wheelset "
+                         f"({n}); got {value!r}.")
+    return out
+
+
 def vehicle_profile_linearisation(vehicle: Vehicle, profile, lateral_blocks=()) -> tuple:
     """Each wheelset's centred conicity, ``K_g`` and ``K_a`` on its own profile (``Y -> 0``).
 
@@ -285,13 +298,11 @@ def vehicle_linear_stability(vehicle: Vehicle, conicity=None, *, profile=None,
         raise ValueError("`lateral_blocks` are linearised with a `profile`; pass `profile=` too.")
     elif np.any(lateral_stiffness) or np.any(yaw_stiffness):
         model = "quasi-linear"
-    alpha = np.broadcast_to(np.asarray(conicity, dtype=float), (nw,)) if np.ndim(conicity) <= 1 \
-        else None
-    if alpha is None or not np.all(np.isfinite(alpha) & (alpha > 0)):
-        raise ValueError(f"`conicity` must be > 0, one value or one per wheelset ({nw}); got "
-                         f"{conicity!r}.")
-    gains = tuple(np.broadcast_to(np.asarray(g, dtype=float), (nw,)) for g in
-                  (alpha, lateral_stiffness, yaw_stiffness))
+    gains = tuple(_each_wheelset(g, nw, name) for g, name in (
+        (conicity, "conicity"), (lateral_stiffness, "lateral_stiffness"), (yaw_stiffness, "yaw_stiffness")))
+    alpha = gains[0]
+    if not np.all(alpha > 0):
+        raise ValueError(f"`conicity` must be > 0 on every wheelset; got {alpha.tolist()}.")
     grid = VEHICLE_SPEED_GRID if speeds is None else np.asarray(speeds, dtype=float)
     if grid.ndim != 1 or grid.size < 2 or not np.all(np.diff(grid) > 0) or not grid[0] > 0:
         raise ValueError("`speeds` must be increasing positive speeds (length/time), at least two.")
