@@ -129,3 +129,15 @@ def test_centre_with_non_positive_conicity_against_hand_built_eigenvalues(a1):
     np.testing.assert_array_equal(c.stable, expected)
     assert len(set(expected)) == 1 and math.isnan(c.critical_speed)
     assert "<= 0 (no kinematic oscillation)" in c.model
+
+
+def test_centre_at_a_vanishing_speed_is_decided_by_the_exact_sign_tests():
+    """At 1e-6 ft/s the state matrix is stiff (creep damping ~1e10 1/s) and the spectral abscissa
+    sits within rounding of 0; the creep-dominated wheelset is stable (far below the critical
+    speed, and every Hurwitz determinant positive), as the CLI must say (new-user test)."""
+    from dfhunt.wheelset import get_preset, get_profile
+    from dfhunt.wheelset.verdict import centre_stability
+
+    c = centre_stability(get_preset("garg-base"), get_profile("garg-conical-new"), [1e-6, 1e-3, 100.0])
+    assert c.hurwitz_stable.tolist() == [True, True, True]
+    assert c.stable.tolist() == [True, True, True]

@@ -167,10 +167,14 @@ def centre_stability(params: WheelsetParameters, profile, speed, *,
                       np.broadcast_arrays(*ws.characteristic_coefficients(V, alpha, kg, ka)))
     H3 = a3 * a2 * a1 - a1**2 - a3**2 * a0
     hurwitz = (a3 > 0) & (a2 > 0) & (a1 > 0) & (a0 > 0) & (H3 > 0)
-    stable = sa < 0
+    eig_stable = sa < 0
     boundary = np.abs(sa) <= BOUNDARY_ABSCISSA_RTOL * np.max(np.abs(ev), axis=-1)
-    below = stable if math.isnan(critical) else V < critical
-    bad = ~boundary & ((stable != hurwitz) | (stable != below))
+    below = eig_stable if math.isnan(critical) else V < critical
+    bad = ~boundary & ((eig_stable != hurwitz) | (eig_stable != below))
+    # where the eigenvalues cannot tell (the spectral abscissa within rounding of the largest
+    # eigenvalue: at 1e-6 ft/s the creep damping is ~1e10 1/s), the two exact sign tests decide
+    # when they agree; on the boundary itself they may not, and the eigenvalues' sign stands
+    stable = np.where(boundary & (hurwitz == below), hurwitz, eig_stable)
     if np.any(bad):
         v = float(V[bad].ravel()[0])
         raise RuntimeError(
