@@ -7,13 +7,17 @@ wheelset carries its own creep coefficients and geometry, and its own quasi-line
 gains; the plant is a :class:`control.StateSpace` with named inputs per wheelset
 (``delta_r_half_1``, ``F_g_2``, ...).  Linear stability of any order:
 :func:`vehicle_linear_stability` (eigenvalues or Routh-Hurwitz, cross-checked by
-:func:`vehicle_linear_cross_check`).
+:func:`vehicle_linear_cross_check`).  The describing-function side: :class:`VehicleHuntingModel`
+(every wheelset's profile and blocks at its own amplitude) and the harmonic-balance diagram
+:func:`vehicle_bifurcation_diagram`.
 """
 
 from ._assembly import WHEELSET_INPUTS, Vehicle
 from ._linear import (VEHICLE_LINEAR_METHODS, VEHICLE_ROUTES_RTOL, VEHICLE_SPEED_GRID,
                       VehicleLinearStability, spectral_abscissa, vehicle_linear_cross_check,
                       vehicle_linear_stability, vehicle_profile_linearisation)
+from ._diagram import VEHICLE_DIAGRAM_METHODS, VehicleBifurcationDiagram, vehicle_bifurcation_diagram
+from ._model import VehicleHuntingModel, as_vehicle_model
 from ._parts import Body, LateralSpring, Preload, RollSpring, WheelsetPart, YawSpring
 from ._presets import (COOPERRIDER_DYTSI, COOPERRIDER_UNITS, VEHICLE_PRESETS, available_vehicles,
                        cooperrider_bogie, get_vehicle, wheelset_vehicle)
@@ -24,4 +28,6 @@ __all__ = [
     "available_vehicles", "get_vehicle", "cooperrider_bogie", "wheelset_vehicle",
     "VehicleLinearStability", "vehicle_linear_stability", "vehicle_linear_cross_check", "vehicle_profile_linearisation",
     "VEHICLE_LINEAR_METHODS", "VEHICLE_SPEED_GRID", "VEHICLE_ROUTES_RTOL", "spectral_abscissa",
+    "VehicleHuntingModel", "as_vehicle_model", "VehicleBifurcationDiagram",
+    "vehicle_bifurcation_diagram", "VEHICLE_DIAGRAM_METHODS",
 ]

@@ -1,0 +1,83 @@
+"""A vehicle's bifurcation diagram: every wheelset's and the frame's amplitude against speed."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .handle import PlotHandle, get_axes, wrap_title
+from .labels import point_label, repel_labels
+
+__all__ = ["vehicle_bifurcation_plot"]
+
+#: Title of a vehicle's diagram, followed by its setting (vehicle, profile, flange).
+VEHICLE_BIFURCATION_TITLE = "Hunting limit cycles of a vehicle"
+
+
+def vehicle_bifurcation_plot(diagram, ax=None, *, coordinates=None, annotate: bool = True, **kwargs):
+    """Draw a :class:`~dfhunt.vehicle.VehicleBifurcationDiagram`.
+
+    One curve per lateral coordinate (every wheelset, then the bodies), stable solid and unstable
+    dashed; the Hopf point, the folds and the lowest speed are marked on the leading wheelset's
+    curve.
+
+    Parameters
+    ----------
+    diagram : VehicleBifurcationDiagram
+    ax : matplotlib Axes, optional
+    coordinates : sequence of str, optional
+        The lateral coordinates drawn (default every ``y_*``: wheelsets first).
+    annotate : bool, default True
+        Label the Hopf point, folds and lowest speed.
+    **kwargs
+        Passed to ``ax.plot``.
+
+    Returns
+    -------
+    PlotHandle
+    """
+    fig, ax = get_axes(ax)
+    v = diagram.vehicle
+    L, S = diagram.units.get("amplitude", ""), diagram.units.get("speed", "")
+    if coordinates is None:
+        wheel = [f"y_{w.name}" for w in v.wheelsets]
+        coordinates = wheel + [q for q in v.coordinates if q.startswith("y_") and q not in wheel]
+    lines = []
+    for q in coordinates:
+        amp = diagram.coordinate_amplitude(q)
+        colour = None
+        for b in range(int(diagram.branch.max()) + 1 if diagram.branch.size else 0):
+            m = diagram.branch == b
+            stable = bool(diagram.stable[m][0])
+            label = f"{q}, {'stable' if stable else 'unstable'}"
+            if any(ln.get_label() == label for ln in lines):
+                label = None
+            kw = dict(kwargs, color=colour) if colour is not None else dict(kwargs)
+            (ln,) = ax.plot(diagram.speed[m], amp[m], ls="-" if stable else "--", label=label, **kw)
+            colour = ln.get_color()
+            lines.append(ln)
+    c = lines[0].get_color() if lines else "k"
+    marks = []
+    if np.isfinite(diagram.hopf_speed):
+        lines += ax.plot([diagram.hopf_speed], [0.0], "o", color=c, mfc="white")
+        marks.append((diagram.hopf_speed, 0.0, f"Hopf {diagram.hopf_speed:.2f} {S} ({diagram.hopf_kind})",
+                      (-6, 6), "right"))
+    for f in diagram.folds:
+        lines += ax.plot([f.speed], [f.amplitude], "s", color=c, ms=5)
+        marks.append((f.speed, f.amplitude, f"fold {f.speed:.2f} {S}", (6, 4), "left"))
+    low = diagram.lowest_speed
+    if np.isfinite(low) and diagram.lowest_speed_at == "validity limit":
+        lines += ax.plot([low], [diagram.lowest_speed_amplitude], "v", color=c, ms=5)
+        marks.append((low, diagram.lowest_speed_amplitude, f"lowest {low:.2f} {S}", (6, -10), "left"))
+    for b in diagram.lateral_blocks:
+        clearance = getattr(b, "clearance", None)
+        if clearance is not None and np.isfinite(clearance):
+            ax.axhline(clearance, color="0.4", lw=0.8, ls="-.", label=f"flange clearance {clearance:g} {L}")
+    ax.set_xlabel(f"speed V [{S}]")
+    ax.set_ylabel(f"limit-cycle amplitude [{L}]")
+    ax.set_title(wrap_title(VEHICLE_BIFURCATION_TITLE, diagram.setting), fontsize=10)
+    legend = ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, fontsize=8, frameon=False)
+    if annotate:
+        for x, y, text, offset, ha in marks:
+            lines.append(point_label(ax, (x, y), text, offset=offset, ha=ha, fontsize=8, color=c))
+        repel_labels(ax)
+    return PlotHandle(lines, ax, fig, legend)
