@@ -12,6 +12,7 @@ import re
 import sys
 
 from ._pair_creep import add_creep_coefficients_option, vehicle_from_args
+from ._choices import VEHICLE_PRESETS
 from ._common import (
     PAIR_Y_GRID_MM,
     add_conicity_df_option,
@@ -44,7 +45,7 @@ def register(subparsers) -> None:
                     "with their amplitudes; for real geometry the EN 15302 equivalent conicity at "
                     "3 mm and the rolling radius and half gauge used. --exact adds the same speeds "
                     "from exact periodic orbits (tens of seconds; progress on stderr).")
-    add_model_options(p)
+    add_model_options(p, vehicles=True)
     add_profile_options(p)
     add_flange_option(p)
     add_conicity_df_option(p, default="both", allow_both=True, purpose="the variants reported")
@@ -85,6 +86,10 @@ def _geometry(args, params, creep):
 
 
 def run(args) -> int:
+    if args.preset in VEHICLE_PRESETS:  # the vehicle's harmonic balance
+        from ._vehicle_df import run_assess
+
+        return run_assess(args)
     check_creep_option(args)  # a malformed --creep is refused before the model layers load
     import math
 

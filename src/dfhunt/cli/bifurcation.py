@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import sys
 
-from ._choices import SPEED_METHODS
+from ._choices import SPEED_METHODS, VEHICLE_PRESETS
 from ._common import (
     OutputDirectory,
     add_conicity_df_option,
@@ -36,7 +36,7 @@ def register(subparsers) -> None:
                     "the linear critical speed (Hopf), the folds and the lowest speed with a limit "
                     "cycle inside the profile's validity interval. Writes bifurcation.png, "
                     "branches_<variant>.csv and summary.json into --out DIR.")
-    add_model_options(p)
+    add_model_options(p, vehicles=True)
     add_profile_options(p)
     add_flange_option(p)
     p.add_argument("--method", choices=tuple(SPEED_METHODS), default=None,
@@ -79,6 +79,10 @@ def _summary_text(diagrams, checks, blocks: list, creep, said: list, converted: 
 
 
 def run(args) -> int:
+    if args.preset in VEHICLE_PRESETS:  # the vehicle's harmonic balance
+        from ._vehicle_df import run_bifurcation
+
+        return run_bifurcation(args)
     # option values first: a malformed number is refused before the model layers are imported
     amps, amp_unit = quantity_option(args.amplitudes or None, "--amplitudes", parse_amplitudes)
     speeds, speed_unit = quantity_option(args.speeds or None, "--speeds",

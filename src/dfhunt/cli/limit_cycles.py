@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from ._choices import HUNTING_METHODS
+from ._choices import HUNTING_METHODS, VEHICLE_PRESETS
 from ._common import (
     add_conicity_df_option,
     add_creep_option,
@@ -41,7 +41,7 @@ def register(subparsers) -> None:
                     "rounding: the report's closed-form V_cr(Y) inverted, the multi-block harmonic "
                     "balance det(jwI - A(Y, V)) = 0, or the Nyquist intersection of the conicity "
                     "loop with -1/alpha_e*(Y).")
-    add_model_options(p)
+    add_model_options(p, vehicles=True)
     add_profile_options(p)
     add_flange_option(p)
     p.add_argument("--speed", required=True, metavar="V",
@@ -59,6 +59,10 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
+    if args.preset in VEHICLE_PRESETS:  # the vehicle's harmonic balance
+        from ._vehicle_df import run_limit_cycles
+
+        return run_limit_cycles(args)
     # option values first: a malformed number is refused before the model layers are imported
     speed_number, speed_unit = split_unit(args.speed)
     speed = parse_float(speed_number, "--speed")

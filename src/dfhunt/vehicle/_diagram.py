@@ -148,6 +148,38 @@ class VehicleBifurcationDiagram(TabularResult):
             out.append((self.amplitude[m], self.speed[m], bool(self.stable[m][0])))
         return tuple(out)
 
+    def cycles_at(self, speed: float) -> tuple:
+        """The cycles of the diagram at ``speed`` (length/time): every crossing of ``V(Y_1) =
+        speed`` on the valid rows, refined on the balance itself.
+
+        Returns
+        -------
+        tuple of dict
+            ``{"amplitude"`` (``Y_1``, length), ``"frequency"`` (rad/time), ``"stable"``,
+            ``"mode"`` (``{coordinate: (amplitude, phase in degrees)}``)``}``, by amplitude.
+        """
+        from ..engine.roots import bracketed_roots
+
+        V, ok = self.speed, self.valid
+        pair = np.flatnonzero(ok[:-1] & ok[1:] & (np.sign(V[:-1] - speed) * np.sign(V[1:] - speed) < 0))
+        if not pair.size:
+            return ()
+        model, Y = self.model, self.amplitude
+        grid = packed(model, V, self.frequency, self.mode)
+
+        def f(y):
+            v, _, _, good = solve_at(model, y, Y, grid)
+            return np.where(good, v, np.nan) - speed
+
+        y = bracketed_roots(f, Y[pair], Y[pair + 1], V[pair] - speed, V[pair + 1] - speed)
+        _, w, q, good = solve_at(model, y, Y, grid)
+        # the slope rule on the bracket, unless another mode is unstable at either end
+        other = self.reason == OTHER_MODE_REASON
+        stable = (V[pair + 1] > V[pair]) & ~other[pair] & ~other[pair + 1]
+        return tuple({"amplitude": float(y[k]), "frequency": float(w[k]), "stable": bool(stable[k]),
+                      "mode": mode_dict(model.vehicle, y[k], q[k])}
+                     for k in range(y.size) if good[k])
+
     def _metadata(self):
         v = self.vehicle
         return {

@@ -1,0 +1,270 @@
+"""The describing-function commands on a vehicle preset: ``limit-cycles``, ``bifurcation``, ``assess``.
+
+``--profile`` and ``--flange`` apply to every wheelset (Python gives each its own); ``--set``
+names the vehicle's parameters (SI).  Outputs name the vehicle and report the amplitude of every
+wheelset and of the frame in the preset's units.  What a vehicle does not have yet is refused in
+one line: saturated creep, the Nyquist and closed-form routes, a wheel-rail pair's
+``--wheel/--rail``, tabulated ``--speeds``, and ``--exact`` (the vehicle's exact orbits).
+"""
+
+from __future__ import annotations
+
+import sys
+
+from ._common import parse_float, print_json
+
+__all__ = ["vehicle_model_from_args", "run_limit_cycles", "run_bifurcation", "run_assess",
+           "refuse_unsupported"]
+
+
+def refuse_unsupported(args, command: str) -> None:
+    """``ValueError`` (one line) for the options a vehicle does not take yet (module docstring)."""
+    creep = getattr(args, "creep", None)
+    if creep not in (None, "", "linear"):
+        raise ValueError(f"--creep {creep}: a vehicle ({args.preset}) has linear creep only so far; "
+                         "leave --creep out")
+    method = getattr(args, "method", None)
+    if method not in (None, "harmonic-balance"):
+        why = ("the Nyquist / -1/N route needs a SISO loop and a vehicle's loop is MIMO (every "
+               "wheelset has its own blocks)" if method == "nyquist"
+               else "the closed form is the single wheelset's quartic")
+        raise ValueError(f"--method {method}: {why}; a vehicle ({args.preset}) has --method "
+                         "harmonic-balance")
+    if getattr(args, "wheel", None) or getattr(args, "rail", None):
+        raise ValueError(f"--wheel/--rail: give a vehicle ({args.preset}) its profile with --profile "
+                         "(e.g. --profile wheel=W,rail=R)")
+    if getattr(args, "speeds", None):
+        raise ValueError(f"--speeds: {command} on a vehicle ({args.preset}) does not tabulate cycles "
+                         "at speeds yet; use dfhunt limit-cycles --speed V for each speed")
+    if getattr(args, "exact", False):
+        raise ValueError(f"--exact: the exact periodic orbits of a vehicle ({args.preset}) are not in "
+                         "this version yet (issue 20); leave --exact out for the describing-function "
+                         "speeds")
+
+
+def _flange(args, vehicle, profile) -> tuple:
+    """``--flange CLEARANCE:STIFFNESS[:SERIES]`` in the vehicle's units, for every wheelset."""
+    text = getattr(args, "flange", None)
+    if text is None:
+        return ()
+    parts = text.split(":")
+    if len(parts) not in (2, 3) or not text.strip():
+        raise ValueError(f"--flange expects CLEARANCE:STIFFNESS[:SERIES]; got {text!r}")
+    values = [parse_float(p, "--flange") for p in parts]
+    L = vehicle.units.length
+    if values[0] >= profile.max_amplitude:
+        raise ValueError(f"--flange: clearance {values[0]:g} {L} is not inside the profile's validity "
+                         f"interval |y| <= {profile.max_amplitude:g} {L}, so the flange could never "
+                         "touch; use a smaller clearance or a profile valid further out")
+    from ..nonlinearities import deadband_spring
+
+    return (deadband_spring(*values, units={"input": L, "output": vehicle.units.force}),)
+
+
+def vehicle_model_from_args(args):
+    """``(model, said)``: the vehicle preset with ``--set``, ``--profile`` (``--max-amplitude``)
+    and ``--flange`` on every wheelset, and the sentences of what was assumed."""
+    from ..vehicle import VehicleHuntingModel, get_vehicle
+    from .linear import _vehicle_overrides, _vehicle_source
+
+    vehicle = get_vehicle(args.preset)
+    changes = _vehicle_overrides(args, vehicle)
+    vehicle = vehicle.replace(**changes) if changes else vehicle
+    vehicle, profile, said = _vehicle_source(args, vehicle)
+    import math
+
+    if not math.isfinite(profile.max_amplitude):
+        raise ValueError(f"--profile {args.profile}: the vehicle's diagram needs the profile's validity "
+                         "limit (its amplitude grid and the lowest speed are defined inside it); add "
+                         "--max-amplitude YMAX")
+    blocks = _flange(args, vehicle, profile)
+    return VehicleHuntingModel(vehicle, profile, blocks), said
+
+
+def _grid(args, model):
+    """``--amplitudes`` (the leading wheelset's, vehicle length unit), or None for the default."""
+    text = getattr(args, "amplitudes", None)
+    if not text:
+        return None
+    from ._common import LENGTH, parse_amplitudes, quantity_option, unit_factor
+
+    amps, unit = quantity_option(text, "--amplitudes", parse_amplitudes)
+    return amps * unit_factor(unit, "--amplitudes", LENGTH, model)
+
+
+def _variants(args) -> tuple:
+    from ..wheelset.report_df import CONICITY_DF_VARIANTS
+
+    v = getattr(args, "conicity_df", None) or "report"
+    return CONICITY_DF_VARIANTS if v == "both" else (v,)
+
+
+def _diagrams(args, model):
+    from ..vehicle import vehicle_bifurcation_diagram
+
+    amps = _grid(args, model)
+    return [vehicle_bifurcation_diagram(model.replace(conicity_df=v), amplitudes=amps)
+            for v in _variants(args)]
+
+
+def _point(diagram, key: str) -> dict:
+    """A speed of the diagram with every coordinate's amplitude there (``modes_at``)."""
+    sp = diagram.speeds
+    at = {"fold": (sp.fold_speed, sp.fold_amplitude, sp.fold_at),
+          "lowest": (sp.lowest_speed, sp.lowest_speed_amplitude, sp.lowest_speed_at)}[key]
+    mode = diagram.modes_at.get(key, {})
+    return {"speed": at[0], "amplitude_y_1": at[1], "at": at[2],
+            "amplitudes": {q: a for q, (a, _) in mode.items()},
+            "phases_deg": {q: p for q, (_, p) in mode.items()}}
+
+
+def _speeds_record(d) -> dict:
+    T = d.model.units
+    return {"conicity_df": d.conicity_df, "hopf_speed": d.hopf_speed,
+            "hopf_frequency": d.hopf_frequency, "hopf_kind": d.hopf_kind,
+            "hopf_mode": {q: {"ratio": a, "phase_deg": p} for q, (a, p) in d.modes_at.get("hopf", {}).items()},
+            "fold": _point(d, "fold"), "lowest": _point(d, "lowest"),
+            "folds": [f.to_dict() for f in d.folds],
+            "units": {"speed": f"{T.length}/{T.time}", "frequency": f"rad/{T.time}",
+                      "amplitude": T.length, "yaw and roll amplitudes": "rad", "phase": "deg"}}
+
+
+def _kmh(model) -> float:
+    return model.units.factor_to_si({"length": 1, "time": -1}) * 3.6
+
+
+def _speed_line(name, v, at, model) -> str:
+    u = f"{model.units.length}/{model.units.time}"
+    if v != v:
+        return f"  {name:<14} none ({at}: the continuation in the leading wheelset's amplitude ends " \
+               "inside the validity before a maximum)"
+    return f"  {name:<14} {v:.3f} {u} ({v * _kmh(model):.2f} km/h, at the {at})"
+
+
+def _modes_text(mode: dict, model) -> str:
+    L = model.units.length
+    return ", ".join(f"{q} {a:.4g} {L if q.startswith('y_') else 'rad'}" for q, (a, _) in mode.items()
+                     if q.startswith("y_"))
+
+
+def _summary(model, diagrams, said) -> str:
+    u = f"{model.units.length}/{model.units.time}"
+    v = model.vehicle
+    lines = [f"vehicle: {v.name} ({v.units.name} units, {v.order} states, {v.n_wheelsets} wheelsets), "
+             f"{repr(model)}"]
+    lines += [f"assumes: {s}" for s in said]
+    for d in diagrams:
+        sp = d.speeds
+        lines.append(f"{d.conicity_df} conicity DF (harmonic balance, each wheelset at its own amplitude):")
+        lines.append(f"  Hopf speed     {d.hopf_speed:.3f} {u} ({d.hopf_speed * _kmh(model):.2f} km/h), "
+                     f"{d.hopf_kind}, {d.hopf_frequency:.4g} rad/{model.units.time}")
+        lines.append(_speed_line("fold speed", sp.fold_speed, sp.fold_at, model))
+        if "fold" in d.modes_at:
+            lines.append(f"    amplitudes there: {_modes_text(d.modes_at['fold'], model)}")
+        lines.append(_speed_line("lowest speed", sp.lowest_speed, sp.lowest_speed_at, model))
+        if "lowest" in d.modes_at:
+            lines.append(f"    amplitudes there: {_modes_text(d.modes_at['lowest'], model)}")
+    return "\n".join(lines)
+
+
+def run_assess(args) -> int:
+    """``dfhunt assess --preset VEHICLE``: Hopf speed and kind, fold and lowest speeds (DF)."""
+    refuse_unsupported(args, "assess")
+    model, said = vehicle_model_from_args(args)
+    diagrams = _diagrams(args, model)
+    data = {"vehicle": model.vehicle.name, "order": model.order, "wheelsets": model.wheelsets,
+            "profile": model.profiles[0].to_dict(), "lateral_blocks": diagrams[0].to_dict()["lateral_blocks"][0],
+            "describing_function": [_speeds_record(d) for d in diagrams],
+            "exact": None, "exact_note": "the vehicle's exact orbits are not in this version yet",
+            "assumptions": said}
+    if getattr(args, "out", None):
+        _write(args, "assessment", diagrams, data)
+    if args.json:
+        print_json(data)
+    else:
+        print(_summary(model, diagrams, said))
+    return 0
+
+
+def run_bifurcation(args) -> int:
+    """``dfhunt bifurcation --preset VEHICLE``: the diagram (PNG), its rows (CSV) and summary.json."""
+    refuse_unsupported(args, "bifurcation")
+    from ._common import OutputDirectory
+
+    out_dir = OutputDirectory(args.out, args.force)
+    model, said = vehicle_model_from_args(args)
+    for v in _variants(args):
+        print(f"dfhunt bifurcation: {model.vehicle.name}, {v} conicity DF (harmonic balance) ...",
+              file=sys.stderr)
+    diagrams = _diagrams(args, model)
+    data = {"vehicle": model.vehicle.name, "assumptions": said,
+            **{d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}}
+    _write(args, "bifurcation", diagrams, data, out_dir=out_dir)
+    print(_summary(model, diagrams, said))
+    return 0
+
+
+def _write(args, stem, diagrams, data, out_dir=None):
+    """``<stem>.png``, ``branches_<variant>.csv`` and ``<stem>.json`` (bifurcation: summary.json)
+    into ``--out``, all or none."""
+    import json
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..results import to_jsonable, write_text_safely
+    from ._common import OutputDirectory
+
+    out_dir = out_dir or OutputDirectory(args.out, args.force)
+    with out_dir.writing() as stage:
+        for d in diagrams:
+            write_text_safely(stage / f"branches_{d.conicity_df}.csv", d.to_csv())
+        name = "summary.json" if stem == "bifurcation" else f"{stem}.json"
+        write_text_safely(stage / name, json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n")
+        fig, axes = plt.subplots(1, len(diagrams), figsize=(6.5 * len(diagrams), 5.5), squeeze=False)
+        try:
+            for d, ax in zip(diagrams, axes[0]):
+                d.plot(ax=ax)
+                ax.set_title(f"{ax.get_title()}\n({d.conicity_df} conicity DF)", fontsize=9)
+            fig.tight_layout()
+            fig.savefig(stage / f"{stem}.png")
+        finally:
+            plt.close(fig)
+    for p in out_dir.written:
+        print(f"wrote {p}", file=sys.stderr)
+
+
+def run_limit_cycles(args) -> int:
+    """``dfhunt limit-cycles --preset VEHICLE --speed V``: every cycle of the diagram at ``V``."""
+    refuse_unsupported(args, "limit-cycles")
+    from ._common import SPEED, split_unit, unit_factor
+
+    number, unit = split_unit(args.speed)
+    speed = parse_float(number, "--speed")
+    model, said = vehicle_model_from_args(args)
+    speed *= unit_factor(unit, "--speed", SPEED, model)
+    if not speed > 0:
+        raise ValueError(f"--speed must be > 0; got {args.speed!r}")
+    (d,) = _diagrams(args, model)
+    cycles = d.cycles_at(speed)
+    L, T = model.units.length, model.units.time
+    centre = "stable" if speed < d.hopf_speed else "unstable"
+    if args.json:
+        print_json({"vehicle": model.vehicle.name, "speed": speed, "conicity_df": d.conicity_df,
+                    "centre_stable": speed < d.hopf_speed, "hopf_speed": d.hopf_speed,
+                    "cycles": list(cycles), "assumptions": said,
+                    "units": {"speed": f"{L}/{T}", "amplitude": L, "frequency": f"rad/{T}",
+                              "mode": f"{L} (y_*) or rad (psi_*, phi_*); phase in deg"}})
+        return 0
+    print(f"# {len(cycles)} limit cycle(s) of {model.vehicle.name} at V = {speed:g} {L}/{T} "
+          f"({speed * _kmh(model):.1f} km/h), harmonic balance, {d.conicity_df} conicity DF")
+    print(f"# centred vehicle: linearly {centre} (linear critical speed = Hopf speed "
+          f"{d.hopf_speed:.3f} {L}/{T}, the profile linearised at y = 0 on every wheelset)")
+    for s in said:
+        print(f"# {s}")
+    for c in cycles:
+        print(f"Y_1 = {c['amplitude']:.6g} {L}, {c['frequency']:.5g} rad/{T}, "
+              f"{'stable' if c['stable'] else 'unstable'}; {_modes_text(c['mode'], model)}")
+    return 0
