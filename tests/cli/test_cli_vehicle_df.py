@@ -1,0 +1,88 @@
+"""The describing-function commands on a vehicle preset: ``assess``, ``limit-cycles`` and
+``bifurcation --preset cooperrider-dytsi``, checked against the Python API's independent checks
+(the linear critical speed at Y_1 -> 0) and each other, and their one-line refusals."""
+
+import json
+
+import numpy as np
+import pytest
+
+from dfhunt.cli import main
+from dfhunt.vehicle import get_vehicle, vehicle_bifurcation_diagram, vehicle_linear_stability
+from dfhunt.wheelset.profile import PolynomialProfile
+
+BOGIE = ["--preset", "cooperrider-dytsi", "--profile", "poly:0,0.1,0,2000", "--max-amplitude", "0.012"]
+FLANGE = ["--flange", "0.0091:1.4656e7"]
+POLY = PolynomialProfile((0.0, 0.1, 0.0, 2000.0), (-0.012, 0.012), "m", "poly")
+
+
+def run(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_assess_json_on_the_bogie(capsys):
+    code, out, _ = run(["assess", *BOGIE, *FLANGE, "--conicity-df", "report", "--json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    assert d["vehicle"] == "cooperrider-dytsi" and d["wheelsets"] == 2
+    (r,) = d["describing_function"]
+    assert r["units"]["speed"] == "m/s"
+    # the Hopf speed is the profile-linearised bogie's linear critical speed (eigenvalue route)
+    lin = vehicle_linear_stability(get_vehicle("cooperrider-dytsi"), profile=POLY)
+    assert r["hopf_speed"] == pytest.approx(lin.critical_speed, rel=1e-9)
+    assert r["hopf_kind"] == "subcritical"  # the conicity rises with amplitude: V(Y) falls
+    low = r["lowest"]
+    assert low["at"] == "fold" and low["speed"] < r["hopf_speed"]
+    assert set(low["amplitudes"]) == set(get_vehicle("cooperrider-dytsi").coordinates)
+    assert low["amplitudes"]["y_1"] == pytest.approx(low["amplitude_y_1"], rel=1e-12)
+    # the flange stiffens the wheelsets: the lowest speed is where it starts to bite
+    assert 0.0091 < low["amplitude_y_1"] < 0.012
+    assert d["exact"] is None
+
+
+def test_limit_cycles_at_a_speed_lie_on_the_diagram(capsys):
+    code, out, _ = run(["limit-cycles", *BOGIE, *FLANGE, "--speed", "45", "--json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    assert d["vehicle"] == "cooperrider-dytsi" and d["centre_stable"] is True
+    amps = [c["amplitude"] for c in d["cycles"]]
+    assert len(amps) == 2 and [c["stable"] for c in d["cycles"]] == [False, True]
+    # each cycle's amplitude gives back the speed 45 m/s on the diagram's own balance
+    from dfhunt.vehicle import VehicleHuntingModel
+    from dfhunt.nonlinearities import deadband_spring
+
+    fl = deadband_spring(0.0091, 1.4656e7, units={"input": "m", "output": "N"})
+    model = VehicleHuntingModel(get_vehicle("cooperrider-dytsi"), POLY, (fl,))
+    diag = vehicle_bifurcation_diagram(model, amplitudes=np.concatenate([np.linspace(0, amps[0], 201),
+                                                                         np.linspace(amps[0], amps[1], 401)[1:]]))
+    assert diag.speed[200] == pytest.approx(45.0, rel=1e-9)
+    assert diag.speed[-1] == pytest.approx(45.0, rel=1e-9)
+
+
+def test_bifurcation_writes_the_files(tmp_path, capsys):
+    out_dir = tmp_path / "out"
+    code, out, _ = run(["bifurcation", *BOGIE, "--conicity-df", "report", "--amplitudes", "0:12:0.1mm",
+                        "--out", str(out_dir)], capsys)
+    assert code == 0 and "cooperrider-dytsi" in out and "Hopf speed" in out
+    assert sorted(p.name for p in out_dir.iterdir()) == ["bifurcation.png", "branches_report.csv",
+                                                         "summary.json"]
+    csv = (out_dir / "branches_report.csv").read_text()
+    assert "amplitude_y_2=m" in csv and "amplitude_y_f=m" in csv
+    summary = json.loads((out_dir / "summary.json").read_text())
+    assert summary["vehicle"] == "cooperrider-dytsi" and summary["report"]["hopf_kind"] == "subcritical"
+
+
+@pytest.mark.parametrize("args, words", [
+    (["assess", *BOGIE, "--exact"], "not in this version yet"),
+    (["assess", *BOGIE, "--creep", "she:0.3"], "linear creep only"),
+    (["limit-cycles", *BOGIE, "--speed", "40", "--method", "nyquist"], "MIMO"),
+    (["limit-cycles", *BOGIE, "--speed", "40", "--set", "k_y=1"], "has no parameter 'k_y'"),
+    (["assess", "--preset", "cooperrider-dytsi", "--profile", "poly:0,0.1,0,2000"], "--max-amplitude"),
+    (["assess", *BOGIE, "--flange", "0.02:1e7"], "could never touch"),
+])
+def test_vehicle_refusals_are_one_line(args, words, capsys):
+    code, out, err = run(args, capsys)
+    assert code == 2 and out == ""
+    assert words in err and len(err.strip().splitlines()) == 1
