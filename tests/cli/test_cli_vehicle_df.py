@@ -86,3 +86,15 @@ def test_vehicle_refusals_are_one_line(args, words, capsys):
     code, out, err = run(args, capsys)
     assert code == 2 and out == ""
     assert words in err and len(err.strip().splitlines()) == 1
+
+
+def test_study_varies_a_bogie_parameter(tmp_path, capsys):
+    code, out, _ = run(["study", *BOGIE, "--vary", "k1=1.5e6,1.823e6", "--amplitudes", "0:12:0.1mm",
+                        "--json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    assert d["vehicle"] == "cooperrider-dytsi" and d["varied"] == ["k1"]
+    lin = vehicle_linear_stability(get_vehicle("cooperrider-dytsi").replace(k1=1.5e6), profile=POLY)
+    assert d["columns"]["hopf_speed"][0] == pytest.approx(lin.critical_speed, rel=1e-9)
+    code, _, err = run(["study", *BOGIE, "--vary", "k1=-1"], capsys)
+    assert code == 2 and "k1" in err and len(err.strip().splitlines()) == 1

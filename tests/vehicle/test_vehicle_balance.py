@@ -185,3 +185,21 @@ def test_cycles_are_fixed_points_of_the_quasi_linear_eigenproblem():
     v = vec[np.arange(rows.size), :, k]
     ratio = np.abs(v[:, states.index("y_2")] / v[:, states.index("y_1")])
     np.testing.assert_allclose(ratio, Y[:, 1] / Y[:, 0], rtol=1e-8)
+
+
+def test_vehicle_study_members_against_the_linear_route():
+    """Every member's Hopf speed is the linear critical speed of the bogie with that wheelbase
+    (eigenvalue bracketing, another route than the balance's Newton); u2 = 1.074 m is the preset."""
+    from dfhunt.studies import vehicle_parameter_study
+
+    bogie = get_vehicle("cooperrider-dytsi")
+    st = vehicle_parameter_study(VehicleHuntingModel(bogie, POLY), {"u2": [0.9, 1.074, 1.25]},
+                                 amplitudes=GRID)
+    for u2, v in zip(st.values["u2"], st.hopf_speed):
+        lin = vehicle_linear_stability(bogie.replace(u2=float(u2)), profile=POLY)
+        assert v == pytest.approx(lin.critical_speed, rel=1e-9)
+    base = vehicle_bifurcation_diagram(bogie, POLY, amplitudes=GRID)
+    assert st.lowest_speed[1] == base.lowest_speed and st.units["u2"] == "m"
+    assert list(st.columns())[:2] == ["u2", "hopf_speed"]
+    with pytest.raises(ValueError, match="no parameter 'k_y'"):
+        vehicle_parameter_study(VehicleHuntingModel(bogie, POLY), {"k_y": [1.0]})

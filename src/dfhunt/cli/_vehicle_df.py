@@ -13,7 +13,7 @@ import sys
 
 from ._common import parse_float, print_json
 
-__all__ = ["vehicle_model_from_args", "run_limit_cycles", "run_bifurcation", "run_assess",
+__all__ = ["vehicle_overrides", "vehicle_source", "vehicle_model_from_args", "run_limit_cycles", "run_bifurcation", "run_assess", "run_study",
            "refuse_unsupported"]
 
 
@@ -42,6 +42,43 @@ def refuse_unsupported(args, command: str) -> None:
                          "speeds")
 
 
+def vehicle_overrides(args, vehicle) -> dict:
+    """``--set NAME=VALUE`` on a vehicle preset: names among its parameters (SI)."""
+    changes = {}
+    for item in args.overrides:
+        if "=" not in item:
+            raise ValueError(f"--set expects NAME=VALUE; got {item!r}")
+        name, value = (s.strip() for s in item.split("=", 1))
+        if name not in vehicle.parameters:
+            raise ValueError(f"--set: vehicle {vehicle.name!r} has no parameter {name!r}; available: "
+                             f"{', '.join(vehicle.parameters)}")
+        changes[name] = parse_float(value, f"--set {name}")
+    return changes
+
+
+def vehicle_source(args, vehicle):
+    """``(vehicle, profile, said)``: ``--profile`` read in the vehicle's length unit; a pair's
+    ``r0`` and ``l`` replace every wheelset's (unless ``--set`` gives them)."""
+    from ..geometry.sources import profile_source
+    from ._profiles import cli_names, max_amplitude_from_args
+
+    ymax, ymax_said = max_amplitude_from_args(args, vehicle.units)
+    src = profile_source(args.profile, vehicle.units.length, max_amplitude=ymax,
+                         unit=getattr(args, "profile_unit", "mm"), names=cli_names())
+    given = {item.split("=", 1)[0].strip() for item in args.overrides}
+    implied = {k: getattr(src, k) for k in ("r0", "l") if getattr(src, k) is not None and k not in given}
+    said = list(src.assumptions) + [f"{k} = {v:.6g} {vehicle.units.length} on every wheelset, from the contact set-up of "
+            f"{src.text}" for k, v in implied.items()] + ymax_said
+    if src.kind == "builtin":
+        from ..wheelset.profile import BUILTIN_PROFILES
+
+        native = BUILTIN_PROFILES[src.text].length_unit
+        if native != vehicle.units.length:
+            said.append(f"profile {src.text} converted from {native} to {vehicle.units.length} "
+                        f"(the vehicle's unit)")
+    return (vehicle.replace(**implied) if implied else vehicle), src.profile, said
+
+
 def _flange(args, vehicle, profile) -> tuple:
     """``--flange CLEARANCE:STIFFNESS[:SERIES]`` in the vehicle's units, for every wheelset."""
     text = getattr(args, "flange", None)
@@ -65,12 +102,10 @@ def vehicle_model_from_args(args):
     """``(model, said)``: the vehicle preset with ``--set``, ``--profile`` (``--max-amplitude``)
     and ``--flange`` on every wheelset, and the sentences of what was assumed."""
     from ..vehicle import VehicleHuntingModel, get_vehicle
-    from .linear import _vehicle_overrides, _vehicle_source
-
     vehicle = get_vehicle(args.preset)
-    changes = _vehicle_overrides(args, vehicle)
+    changes = vehicle_overrides(args, vehicle)
     vehicle = vehicle.replace(**changes) if changes else vehicle
-    vehicle, profile, said = _vehicle_source(args, vehicle)
+    vehicle, profile, said = vehicle_source(args, vehicle)
     import math
 
     if not math.isfinite(profile.max_amplitude):
@@ -268,3 +303,97 @@ def run_limit_cycles(args) -> int:
         print(f"Y_1 = {c['amplitude']:.6g} {L}, {c['frequency']:.5g} rad/{T}, "
               f"{'stable' if c['stable'] else 'unstable'}; {_modes_text(c['mode'], model)}")
     return 0
+
+
+def _parse_vary(items, vehicle) -> dict:
+    """``{name: values}`` of ``--vary NAME=V1,V2,...`` / ``NAME=START:STOP:STEP`` on a vehicle."""
+    import numpy as np
+
+    from ._common import parse_range
+
+    out = {}
+    for item in items:
+        if "=" not in item:
+            raise ValueError(f"--vary expects NAME=VALUES; got {item!r}")
+        name, text = (s.strip() for s in item.split("=", 1))
+        if name not in vehicle.parameters:
+            raise ValueError(f"--vary: vehicle {vehicle.name!r} has no parameter {name!r}; available: "
+                             f"{', '.join(vehicle.parameters)}")
+        if name in out:
+            raise ValueError(f"--vary: {name!r} given twice; give all its values in one --vary")
+        values = (parse_range(text, f"--vary {name}") if ":" in text else
+                  np.array([parse_float(v.strip(), f"--vary {name}") for v in text.split(",") if v.strip()]))
+        if values.size == 0:
+            raise ValueError(f"--vary {name}: no values in {text!r}")
+        out[name] = values
+    return out
+
+
+def run_study(args) -> int:
+    """``dfhunt study --preset VEHICLE --vary NAME=...``: the DF speeds for every value."""
+    refuse_unsupported(args, "study")
+    import time
+
+    from ..studies.vehicle_study import vehicle_parameter_study
+
+    model, said = vehicle_model_from_args(args)
+    vary = _parse_vary(args.vary, model.vehicle)
+    for name, values in vary.items():  # every value checked by the vehicle's builder first
+        for v in values:
+            try:
+                model.vehicle.replace(**{name: float(v)})
+            except ValueError as exc:
+                raise ValueError(f"--vary {name}: {exc}") from None
+    out_dir = None
+    if args.out:
+        from ._outdir import OutputDirectory
+
+        out_dir = OutputDirectory(args.out, args.force)
+    start = time.monotonic()
+
+    def progress(done, total):
+        print(f"dfhunt study: {model.vehicle.name} diagram {done}/{total} done "
+              f"({time.monotonic() - start:.1f} s elapsed)", file=sys.stderr, flush=True)
+
+    model = model.replace(conicity_df=args.conicity_df) if args.conicity_df not in (None, "both") else model
+    study = vehicle_parameter_study(model, vary, grid=args.grid, amplitudes=_grid(args, model),
+                                    progress=progress)
+    data = study.to_dict()
+    data["assumptions"] = said
+    if out_dir is not None:
+        _write_study(study, data, out_dir)
+    if args.json:
+        print_json(data)
+        return 0
+    from ._common import print_table
+
+    u = f"{model.units.length}/{model.units.time}"
+    print(f"# {len(study)} diagram(s) of {model.vehicle.name} on {model.profiles[0].name}, "
+          f"{model.conicity_df.name} conicity DF, harmonic balance; speeds in {u}, amplitudes "
+          f"(leading wheelset) in {model.units.length}")
+    for s in said:
+        print(f"# {s}")
+    print_table(study.columns(), study.units)
+    return 0
+
+
+def _write_study(study, data, out_dir) -> None:
+    import json
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..results import to_jsonable, write_text_safely
+
+    with out_dir.writing() as stage:
+        study.to_csv(stage / "study.csv")
+        write_text_safely(stage / "study.json", json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n")
+        fig, ax = plt.subplots(figsize=(7, 5))
+        try:
+            study.plot(ax=ax).savefig(stage / "peaks.png")
+        finally:
+            plt.close(fig)
+    for p in out_dir.written:
+        print(f"wrote {p}", file=sys.stderr)

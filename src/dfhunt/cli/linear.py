@@ -99,43 +99,6 @@ def run(args) -> int:
     return 0
 
 
-def _vehicle_overrides(args, vehicle) -> dict:
-    """``--set NAME=VALUE`` on a vehicle preset: names among its parameters (SI)."""
-    changes = {}
-    for item in args.overrides:
-        if "=" not in item:
-            raise ValueError(f"--set expects NAME=VALUE; got {item!r}")
-        name, value = (s.strip() for s in item.split("=", 1))
-        if name not in vehicle.parameters:
-            raise ValueError(f"--set: vehicle {vehicle.name!r} has no parameter {name!r}; available: "
-                             f"{', '.join(vehicle.parameters)}")
-        changes[name] = parse_float(value, f"--set {name}")
-    return changes
-
-
-def _vehicle_source(args, vehicle):
-    """``(vehicle, profile, said)``: ``--profile`` read in the vehicle's length unit; a pair's
-    ``r0`` and ``l`` replace every wheelset's (unless ``--set`` gives them)."""
-    from ..geometry.sources import profile_source
-    from ._profiles import cli_names, max_amplitude_from_args
-
-    ymax, ymax_said = max_amplitude_from_args(args, vehicle.units)
-    src = profile_source(args.profile, vehicle.units.length, max_amplitude=ymax,
-                         unit=getattr(args, "profile_unit", "mm"), names=cli_names())
-    given = {item.split("=", 1)[0].strip() for item in args.overrides}
-    implied = {k: getattr(src, k) for k in ("r0", "l") if getattr(src, k) is not None and k not in given}
-    said = list(src.assumptions) + [f"{k} = {v:.6g} {vehicle.units.length} on every wheelset, from the contact set-up of "
-            f"{src.text}" for k, v in implied.items()] + ymax_said
-    if src.kind == "builtin":
-        from ..wheelset.profile import BUILTIN_PROFILES
-
-        native = BUILTIN_PROFILES[src.text].length_unit
-        if native != vehicle.units.length:
-            said.append(f"profile {src.text} converted from {native} to {vehicle.units.length} "
-                        f"(the vehicle's unit)")
-    return (vehicle.replace(**implied) if implied else vehicle), src.profile, said
-
-
 def _run_vehicle(args) -> int:
     """``dfhunt linear --preset VEHICLE``: the cone or the profile on every wheelset."""
     if args.method == "closed-form":
@@ -146,13 +109,14 @@ def _run_vehicle(args) -> int:
         alpha = parse_float(args.conicity if args.conicity is not None else str(DEFAULT_CONICITY),
                             "--conicity")
     from ..vehicle import get_vehicle, vehicle_linear_cross_check
+    from ._vehicle_df import vehicle_overrides, vehicle_source
 
     vehicle = get_vehicle(args.preset)
-    changes = _vehicle_overrides(args, vehicle)
+    changes = vehicle_overrides(args, vehicle)
     vehicle = vehicle.replace(**changes) if changes else vehicle
     said = []
     if args.profile is not None:
-        vehicle, profile, said = _vehicle_source(args, vehicle)
+        vehicle, profile, said = vehicle_source(args, vehicle)
         results = vehicle_linear_cross_check(vehicle, profile=profile)
     else:
         results = vehicle_linear_cross_check(vehicle, alpha)

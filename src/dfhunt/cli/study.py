@@ -8,7 +8,7 @@ from __future__ import annotations
 import sys
 import time
 
-from ._choices import SPEED_METHODS
+from ._choices import SPEED_METHODS, VEHICLE_PRESETS
 from ._pair_creep import add_creep_coefficients_option, vehicle_from_args
 from ._common import (
     add_conicity_df_option,
@@ -46,7 +46,7 @@ def register(subparsers) -> None:
                     "fold_amplitude: the refined fold, the highest speed with a limit cycle) and "
                     "the lowest speed with a limit cycle inside the profile's validity. --out DIR "
                     "writes the family plot, the peak plot and CSVs (report Figures 6-4 to 6-7).")
-    add_model_options(p)
+    add_model_options(p, vehicles=True)
     add_profile_options(p)
     add_flange_option(p)
     add_conicity_df_option(p, default="report")
@@ -113,6 +113,10 @@ def _with_creep_line(text: str, note: str) -> str:
 
 
 def run(args) -> int:
+    if args.preset in VEHICLE_PRESETS:  # the vehicle's harmonic balance, member by member
+        from ._vehicle_df import run_study
+
+        return run_study(args)
     check_creep_option(args)  # a malformed --creep is refused before the model layers load
     import numpy as np
 

@@ -7,7 +7,7 @@ import numpy as np
 from .handle import PlotHandle, get_axes, wrap_title
 from .labels import point_label, repel_labels
 
-__all__ = ["vehicle_bifurcation_plot"]
+__all__ = ["vehicle_bifurcation_plot", "vehicle_study_plot"]
 
 #: Title of a vehicle's diagram, followed by its setting (vehicle, profile, flange).
 VEHICLE_BIFURCATION_TITLE = "Hunting limit cycles of a vehicle"
@@ -85,4 +85,32 @@ def vehicle_bifurcation_plot(diagram, ax=None, *, coordinates=None, annotate: bo
         for x, y, text, offset, ha in marks:
             lines.append(point_label(ax, (x, y), text, offset=offset, ha=ha, fontsize=8, color=c))
         repel_labels(ax)
+    return PlotHandle(lines, ax, fig, legend)
+
+
+def vehicle_study_plot(study, ax=None, **kwargs):
+    """Hopf, fold and lowest speeds of a :class:`~dfhunt.studies.vehicle_study.VehicleParameterStudy`
+    against its first varied parameter (a missing fold speed, e.g. at a balance end, is a gap).
+
+    Returns
+    -------
+    PlotHandle
+    """
+    fig, ax = get_axes(ax)
+    name = study.varied[0]
+    x = np.asarray(study.values[name], dtype=float)
+    order = np.argsort(x, kind="stable")
+    S = study.units.get("hopf_speed", "")
+    lines = []
+    for key, style, label in (("hopf_speed", "o-", "Hopf (linear critical speed)"),
+                              ("fold_speed", "s--", "fold speed (highest with a cycle)"),
+                              ("lowest_speed", "v-.", "lowest speed with a cycle")):
+        (ln,) = ax.plot(x[order], np.asarray(getattr(study, key), dtype=float)[order], style,
+                        label=label, **kwargs)
+        lines.append(ln)
+    unit = study.units.get(name, "")
+    ax.set_xlabel(f"{name} [{unit}]" if unit else name)
+    ax.set_ylabel(f"speed [{S}]")
+    ax.set_title(wrap_title("Hunting speeds of a vehicle", f"{study.vehicle}, varying {name}"), fontsize=10)
+    legend = ax.legend(fontsize=8)
     return PlotHandle(lines, ax, fig, legend)

@@ -60,6 +60,7 @@ from .parameter_studies import (
     parameter_study,
     report_study,
 )
+from .vehicle_study import VehicleParameterStudy, vehicle_parameter_study
 
 __all__ = [
     "LAW_BRAND_A1", "LAW_BRAND_A3", "LAW_BRAND_CLEARANCE", "LAW_BRAND_FLANGE_STIFFNESS",
@@ -73,4 +74,5 @@ __all__ = [
     "assess_fleet", "FleetProgress", "expand_wheel_paths", "FleetSettings", "assess_profile",
     "fleet_settings", "FleetResult", "read_fleet_results", "WearParameters", "synthetic_fleet",
     "worn_s1002", "ReportReproduction", "reproduce_report",
+    "VehicleParameterStudy", "vehicle_parameter_study",
 ]
