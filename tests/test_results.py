@@ -343,6 +343,27 @@ def _vehicle_linear():
     return vehicle_linear_stability(get_vehicle("cooperrider-dytsi-roll-locked"), 0.1)
 
 
+def _vehicle_model():
+    from dfhunt.vehicle import VehicleHuntingModel, get_vehicle
+    from dfhunt.wheelset.profile import PolynomialProfile
+
+    poly = PolynomialProfile((0.0, 0.1, 0.0, 2000.0), (-0.012, 0.012), "m", "poly")
+    return VehicleHuntingModel(get_vehicle("cooperrider-dytsi-roll-locked"), poly)
+
+
+def _vehicle_diagram():
+    from dfhunt.vehicle import vehicle_bifurcation_diagram
+
+    return vehicle_bifurcation_diagram(_vehicle_model(), amplitudes=np.linspace(0.0, 0.012, 41))
+
+
+def _vehicle_study():
+    from dfhunt.studies import vehicle_parameter_study
+
+    return vehicle_parameter_study(_vehicle_model(), {"u2": [1.0, 1.1]},
+                                   amplitudes=np.linspace(0.0, 0.012, 41))
+
+
 def _report():
     from dfhunt.studies import reproduce_report
 
@@ -351,6 +372,8 @@ def _report():
 
 EXAMPLES = {
     "VehicleLinearStability": _vehicle_linear,
+    "VehicleBifurcationDiagram": _vehicle_diagram,
+    "VehicleParameterStudy": _vehicle_study,
     "ReportReproduction": _report,
     "ContactPatches": _patches,
     "PairCreepCoefficients": _pair_creep,
