@@ -98,3 +98,20 @@ def test_study_varies_a_bogie_parameter(tmp_path, capsys):
     assert d["columns"]["hopf_speed"][0] == pytest.approx(lin.critical_speed, rel=1e-9)
     code, _, err = run(["study", *BOGIE, "--vary", "k1=-1"], capsys)
     assert code == 2 and "k1" in err and len(err.strip().splitlines()) == 1
+
+
+def test_assess_on_a_wheel_rail_pair(capsys):
+    """A contact table on every wheelset (its DFs are NaN beyond the table: those rows are dropped,
+    not raised); the Hopf speed is the linear route's on the pair, r0 and l its set-up's."""
+    from dfhunt.geometry.sources import profile_source
+
+    code, out, _ = run(["assess", "--preset", "cooperrider-dytsi", "--profile", "wheel=s1002,rail=uic60",
+                        "--conicity-df", "sidf", "--json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    src = profile_source("wheel=s1002,rail=uic60", "m")
+    bogie = get_vehicle("cooperrider-dytsi").replace(r0=src.r0, l=src.l)
+    lin = vehicle_linear_stability(bogie, profile=src.profile)
+    (r,) = d["describing_function"]
+    assert r["hopf_speed"] == pytest.approx(lin.critical_speed, rel=1e-9)
+    assert any("not tested against finer tables" in s for s in d["assumptions"])

@@ -113,6 +113,9 @@ def vehicle_model_from_args(args):
                          "limit (its amplitude grid and the lowest speed are defined inside it); add "
                          "--max-amplitude YMAX")
     blocks = _flange(args, vehicle, profile)
+    if hasattr(profile, "y_grid"):  # a contact table: its folds are not tested on finer tables here
+        said = said + ["the folds of a contact table are not tested against finer tables on a "
+                       "vehicle yet: a fold at a tiny amplitude may be the table's grid, not the pair's"]
     return VehicleHuntingModel(vehicle, profile, blocks), said
 
 
@@ -185,8 +188,9 @@ def _modes_text(mode: dict, model) -> str:
 def _summary(model, diagrams, said) -> str:
     u = f"{model.units.length}/{model.units.time}"
     v = model.vehicle
+    shown = diagrams[0].model if len(diagrams) == 1 else model
     lines = [f"vehicle: {v.name} ({v.units.name} units, {v.order} states, {v.n_wheelsets} wheelsets), "
-             f"{repr(model)}"]
+             f"{repr(shown)}"]
     lines += [f"assumes: {s}" for s in said]
     for d in diagrams:
         sp = d.speeds

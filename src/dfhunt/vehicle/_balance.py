@@ -79,10 +79,18 @@ class _Balance:
         model, n = self.model, self.n
         amps = self.amplitudes(Y1, Q)
         gains = model.gains(amps)
+        # a row outside the DFs' domain (NaN gains, e.g. beyond a contact table) or with a
+        # speed <= 0 has no residual: NaN, so that Newton drops it instead of raising
+        bad = ~(np.all(np.isfinite(np.stack(gains)), axis=(0, 2)) & (V > 0) & np.isfinite(W)
+                & np.all(np.isfinite(Q), axis=1))
+        if bad.any():
+            gains = tuple(np.where(bad[:, None], 0.0, g) for g in gains)
+            V = np.where(bad, 1.0, V)
         m, C, K = self.vehicle.matrices(V, *gains)
         Wc = W[:, None, None]
         D = -Wc**2 * np.diag(m) + 1j * Wc * C + K
         R = np.einsum("nij,nj->ni", D, Q)
+        R[bad] = np.nan
         scale = np.linalg.norm(D, axis=(-2, -1)) * np.linalg.norm(Q, axis=-1)
         if not jacobian:
             return R, scale
