@@ -122,7 +122,7 @@ def preset_name(text: str, *, vehicles: bool = False) -> str:
     if name is None:
         vehicle = match_name(text, VEHICLE_PRESETS)
         why = (f" ({vehicle} is a vehicle preset: `dfhunt linear`, `limit-cycles`, `bifurcation`, "
-               "`assess` and `study` take vehicles so far)"
+               "`assess`, `study` and `fleet` take vehicles so far)"
                if vehicle else "")
         raise argparse.ArgumentTypeError(
             f"unknown preset {text!r}{did_you_mean(text, names)}; available: {', '.join(names)}{why}")

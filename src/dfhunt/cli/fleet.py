@@ -46,7 +46,7 @@ def register(subparsers) -> None:
                         "glob patterns (quote them)")
     p.add_argument("--rail", metavar="NAME_OR_FILE",
                    help="rail profile: a built-in name (e.g. uic60) or a file (an existing file wins)")
-    add_model_options(p)
+    add_model_options(p, vehicles=True)
     add_conicity_df_option(p, default="sidf")
     p.add_argument("--amplitudes", metavar="N|START:STOP:STEP",
                    help="amplitude grid of the bifurcation diagram: N points over each profile's "
@@ -151,14 +151,24 @@ def run(args) -> int:
     from ..wheelset.parameters import get_preset
     from ._common import overrides_from_args, units_note
 
-    params = get_preset(args.preset)
+    from ._choices import VEHICLE_PRESETS
+
+    if args.preset in VEHICLE_PRESETS:  # every wheelset of the vehicle on each measured wheel
+        from ..vehicle import get_vehicle
+        from ._vehicle_df import vehicle_overrides
+
+        params = get_vehicle(args.preset)
+        overrides = vehicle_overrides(args, params)
+    else:
+        params = get_preset(args.preset)
+        overrides = overrides_from_args(args)
     converted = {}  # the units given on the command line, stated in the output
     amplitudes = _amplitudes(args.amplitudes, params, converted)
     bar = None if args.quiet else ProgressBar(sys.stderr)
     try:
         result = assess_fleet(
             args.wheels, args.rail, out=args.out, params=args.preset,
-            overrides=overrides_from_args(args), conicity_df=args.conicity_df,
+            overrides=overrides, conicity_df=args.conicity_df,
             amplitudes=amplitudes, workers=args.workers,
             scheduler=args.scheduler, resume=args.resume, retry_failed=not args.keep_failed,
             overwrite=args.force, force_workers=args.force_workers, progress=bar,

@@ -54,7 +54,7 @@ from .checks import hopf_check, linear_routes_check
 from .parameter_studies import BALANCE_END_AT, ROW_KEYS, diagram_row
 
 __all__ = ["StabilityAssessment", "assess", "EQUIVALENT_CONICITY_AMPLITUDE_MM", "params_for_contact",
-           "BALANCE_END_FOLD_MEANING"]
+           "BALANCE_END_FOLD_MEANING", "equivalent_conicity_3mm"]
 
 #: Amplitude of the reported EN 15302 equivalent conicity (mm).
 EQUIVALENT_CONICITY_AMPLITUDE_MM = 3.0
@@ -339,8 +339,12 @@ def params_for_contact(params: WheelsetParameters, setup) -> WheelsetParameters:
     return params.replace(r0=r0, l=l)
 
 
-def _equivalent_conicity(profile, params):
-    """EN 15302 equivalent conicity at 3 mm of the profile's ``Delta_r``, or None with a reason."""
+def equivalent_conicity_3mm(profile, params):
+    """EN 15302 equivalent conicity at 3 mm of the profile's ``Delta_r``, or None with a reason.
+
+    ``params`` needs ``r0``, ``l`` and ``units`` (a ``WheelsetParameters``; the fleet gives a
+    vehicle's leading wheelset).  Returns ``(conicity or None, reason)``.
+    """
     from ..geometry.conicity import DeltaRTable, equivalent_conicity
 
     unit = profile.length_unit
@@ -492,7 +496,7 @@ def assess(params, profile=None, *, conicity_df=("report", "sidf"),
     if f_mm is not None:
         geometry.update({"r0_mm": params.r0 * f_mm, "l_mm": params.l * f_mm,
                          "max_amplitude_mm": ymax * f_mm})
-    eq, why = _equivalent_conicity(profile, params)
+    eq, why = equivalent_conicity_3mm(profile, params)
     geometry["equivalent_conicity_3mm"] = eq
     if eq is None:
         geometry["equivalent_conicity_note"] = why

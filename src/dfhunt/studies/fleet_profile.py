@@ -112,14 +112,20 @@ class FleetSettings:
     def to_dict(self) -> dict:
         """JSON-safe record of the settings (what the journal and the results file carry)."""
         m = self.model()
+        vehicle = not hasattr(self.params, "to_dict")  # a Vehicle: its name and parameter table
         return {
-            "rail": self.rail, "params": self.params.to_dict(),
+            "rail": self.rail,
+            "params": ({"vehicle": self.params.name, **dict(self.params.parameters)} if vehicle
+                       else self.params.to_dict()),
             "overrides": {k: v for k, v in self.overrides}, "conicity_df": self.conicity_df,
             "amplitudes": (self.amplitudes if not isinstance(self.amplitudes, tuple)
                            else list(self.amplitudes)),
             "setup": self.setup.to_dict(), "contact_y_mm": list(CONTACT_Y_MM),
-            "r0_used": m.r0, "l_used": m.l, "creep_coefficients": self.creep_coefficients,
-            "method": "dfhunt.studies.assess (describing function, closed form) on the contact table",
+            "r0_used": m.parameters["r0"] if vehicle else m.r0,
+            "l_used": m.parameters["l"] if vehicle else m.l, "creep_coefficients": self.creep_coefficients,
+            "method": ("dfhunt.vehicle.vehicle_bifurcation_diagram (harmonic balance, every wheelset on "
+                       "the contact table)" if vehicle else
+                       "dfhunt.studies.assess (describing function, closed form) on the contact table"),
         }
 
     def units(self) -> dict:
@@ -146,15 +152,18 @@ def fleet_settings(rail, params="garg-base", overrides=None, conicity_df: str = 
     from ..wheelset.parameters import WheelsetParameters, get_preset
     from ..wheelset.report_df import CONICITY_DFS
 
+    from ..vehicle import VEHICLE_PRESETS, Vehicle, get_vehicle
+
     if isinstance(params, str):
-        params = get_preset(params)
-    if not isinstance(params, WheelsetParameters):
-        raise ValueError(f"`params` must be a preset name or WheelsetParameters; got {type(params).__name__}.")
+        params = get_vehicle(params) if params in VEHICLE_PRESETS else get_preset(params)
+    if not isinstance(params, (WheelsetParameters, Vehicle)):
+        raise ValueError(f"`params` must be a preset name, WheelsetParameters or a Vehicle; got "
+                         f"{type(params).__name__}.")
     ov = dict(overrides or {})
-    unknown = [k for k in ov if k not in WheelsetParameters.DIMENSIONS]
+    names = params.parameters if isinstance(params, Vehicle) else WheelsetParameters.DIMENSIONS
+    unknown = [k for k in ov if k not in names]
     if unknown:
-        raise ValueError(f"`overrides`: unknown parameter(s) {unknown}; available: "
-                         f"{', '.join(WheelsetParameters.DIMENSIONS)}.")
+        raise ValueError(f"`overrides`: unknown parameter(s) {unknown}; available: {', '.join(names)}.")
     params.replace(**ov)  # validates the values
     check_choice(conicity_df, CONICITY_DFS, "conicity_df")
     from ..geometry import CREEP_COEFFICIENT_SOURCES
@@ -234,6 +243,8 @@ def assess_profile(path, rail, settings: FleetSettings) -> dict:
     try:
         wheel = read_profile(path, kind="wheel")
         source = pair_source(wheel, rail, setup=settings.setup, length_unit=settings.params.units.length)
+        if hasattr(settings.params, "wheelsets"):  # a vehicle: every wheelset on this wheel
+            return _vehicle_row(row, source, settings)
         source = _with_pair_creep(source, settings, row)
         params = source.vehicle(settings.params)[0].replace(**dict(settings.overrides))
         profile = source.profile
@@ -273,3 +284,45 @@ def _with_pair_creep(source, settings: FleetSettings, row: dict):
     if settings.creep_coefficients == "preset":
         return source
     return with_pair_creep_coefficients(source, params)[0]  # raises without a Hertz patch at y = 0
+
+
+def _vehicle_row(row: dict, source, settings: FleetSettings) -> dict:
+    """The row of a vehicle (``settings.params`` a :class:`~dfhunt.vehicle.Vehicle`): every
+    wheelset on the pair's contact table, ``r0`` and ``l`` of its set-up (unless overridden), the
+    pair's creep coefficients with ``creep_coefficients='pair'``; the speeds of the vehicle's
+    harmonic-balance diagram (:func:`~dfhunt.vehicle.vehicle_bifurcation_diagram`).  No Hopf
+    point (centred conicity <= 0): NaN speeds in an ``ok`` row, as a wheelset's."""
+    from types import SimpleNamespace
+
+    from ..geometry import pair_creep_coefficients
+    from ..vehicle import VehicleHuntingModel, vehicle_bifurcation_diagram
+    from .assessment import equivalent_conicity_3mm
+
+    vehicle, ov = settings.params, dict(settings.overrides)
+    newton = vehicle.units.factor_to_si({"force": 1})
+    pc = pair_creep_coefficients(source.contact, float(vehicle.replace(**ov).parameters["W"]) * newton)
+    row.update({k: getattr(pc, k) for k in PATCH_FIELDS})
+    implied = {k: getattr(source, k) for k in ("r0", "l") if getattr(source, k) is not None}
+    if settings.creep_coefficients == "pair":
+        implied.update(f11=pc.f11 / newton, f22=pc.f22 / newton)
+    model = VehicleHuntingModel(vehicle.replace(**{**implied, **ov}), source.profile,
+                                conicity_df=settings.conicity_df)
+    lead = model.vehicle.wheelsets[0]  # EN 15302 with the leading wheelset's r0 and l
+    conicity, why = equivalent_conicity_3mm(source.profile, SimpleNamespace(
+        r0=lead.r0, l=lead.l, units=model.vehicle.units))
+    notes = [] if conicity is not None else [f"conicity_3mm: {why}"]
+    row["conicity_3mm"] = conicity if conicity is not None else math.nan
+    row["max_amplitude"] = float(source.profile.max_amplitude)
+    if not np.all(model.gains(0.0)[0] > 0):
+        row.update(hopf_kind="none", fold_at="none", lowest_speed_at="none")
+        row["reason"] = "; ".join(notes + [no_hopf_note("", source.profile, settings.conicity_df,
+                                                        conicity)])
+        return row
+    d = vehicle_bifurcation_diagram(model, amplitudes=settings.amplitude_grid(source.profile))
+    row.update(d.speeds.row())
+    if not math.isfinite(row["lowest_speed"]):
+        notes.append("no limit cycle inside the validity interval")
+    if d.speeds.fold_at == "balance end":
+        notes.append("the continuation in the leading wheelset's amplitude ends inside the validity")
+    row["reason"] = "; ".join(notes)
+    return row
