@@ -203,3 +203,21 @@ def test_vehicle_study_members_against_the_linear_route():
     assert list(st.columns())[:2] == ["u2", "hopf_speed"]
     with pytest.raises(ValueError, match="no parameter 'k_y'"):
         vehicle_parameter_study(VehicleHuntingModel(bogie, POLY), {"k_y": [1.0]})
+
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+
+@settings(max_examples=8, deadline=None)
+@given(alpha=st.floats(0.03, 0.4), k1=st.floats(5e5, 5e6), roll=st.booleans())
+def test_cone_branch_is_flat_for_any_bogie(alpha, k1, roll):
+    """Property: on any cone the branch is flat at the linear route's speed (Newton from the Hopf
+    start converges, whatever the conicity and the primary stiffness)."""
+    bogie = get_vehicle("cooperrider-dytsi-roll-locked" if roll else "cooperrider-dytsi").replace(k1=k1)
+    cone = PolynomialProfile.cone(alpha, max_amplitude=0.01, length_unit="m")
+    lin = vehicle_linear_stability(bogie, profile=cone)
+    d = vehicle_bifurcation_diagram(bogie, cone, amplitudes=np.linspace(0.0, 0.01, 11))
+    # a row is invalid only where a wheelset leaves the validity (the trailing one may move more)
+    ratio = max(abs(lin.mode_shape["y_2"]), 1.0)
+    np.testing.assert_array_equal(d.valid, d.amplitude * ratio <= 0.01 * (1 + 1e-9))
+    np.testing.assert_allclose(d.speed[d.valid], lin.critical_speed, rtol=1e-9)
