@@ -244,7 +244,8 @@ def continuation(model, Y):
         known_y = (known_y + list(Y[take]))[-2:]
         known = (known + list(bal.pack(V[take], W[take], Q[take])))[-2:]
         i = int(take[-1]) + 1
-        size = min(CONTINUATION_BLOCK, size * 2) if first_bad == rows.size else max(1, size // 2)
+        # a row that failed: the next block starts there with one row (then doubles again)
+        size = min(CONTINUATION_BLOCK, size * 2) if first_bad == rows.size else 1
     return V, W, Q, conv
 
 
