@@ -221,3 +221,26 @@ def test_cone_branch_is_flat_for_any_bogie(alpha, k1, roll):
     ratio = max(abs(lin.mode_shape["y_2"]), 1.0)
     np.testing.assert_array_equal(d.valid, d.amplitude * ratio <= 0.01 * (1 + 1e-9))
     np.testing.assert_allclose(d.speed[d.valid], lin.critical_speed, rtol=1e-9)
+
+
+def test_a_cycle_is_unstable_where_another_mode_is():
+    """Frame held: wheelset 1 on a profile whose conicity falls with amplitude (V(Y) rises: a
+    supercritical branch), wheelset 2 at rest on a cone-like profile of a slightly higher linear
+    speed V_2 (the single wheelset's closed form).  Above V_2 the resting wheelset is linearly
+    unstable, so the rising branch's cycles are unstable there, with the reason; below, stable."""
+    from dfhunt.vehicle._diagram import OTHER_MODE_REASON
+
+    bogie = get_vehicle("cooperrider-dytsi")
+    falling = PolynomialProfile((0.0, 0.1, 0.0, -300.0), (-0.012, 0.012), "m", "falling")
+    second = PolynomialProfile((0.0, 0.095, 0.0, 0.0), (-0.012, 0.012), "m", "second")
+    alone = _alone(bogie.parameters)
+    V2 = bifurcation_diagram(alone, second, amplitudes=GRID).hopf_speed
+    d = vehicle_bifurcation_diagram(VehicleHuntingModel(_held(bogie), (falling, second)), amplitudes=GRID)
+    wd = bifurcation_diagram(alone, falling, amplitudes=GRID)
+    np.testing.assert_allclose(d.speed[d.valid], wd.speed[d.valid], rtol=1e-9)
+    assert d.hopf_kind == "supercritical" and d.hopf_speed < V2 < np.nanmax(d.speed)
+    above = d.valid & (d.speed > V2 * (1 + 1e-6))
+    below = d.valid & (d.speed < V2 * (1 - 1e-6))
+    assert above.any() and below[1:].any()
+    assert np.all(~d.stable[above]) and np.all(d.reason[above] == OTHER_MODE_REASON)
+    assert np.all(d.stable[below][1:]) and np.all(wd.stable[below][1:])

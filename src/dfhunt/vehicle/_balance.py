@@ -276,21 +276,27 @@ def packed(model, V, W, Q):
     return _Balance(model).pack(V, W, Q)
 
 
-def other_modes_stable(model, Y1, V, Q):
-    """Whether every eigenvalue of ``A(V, Y)`` but the cycle's pair has a negative real part.
+def other_modes_stable(model, Y1, V, W, Q):
+    """Whether every eigenvalue of ``A(V, Y)`` but the cycle's pair ``+-j omega`` has a real part
+    <= 0 (to rounding).
 
     The slope rule of the diagram's stability (``dV/dY_1 > 0``) presumes it; a row where another
-    mode of the quasi-linear vehicle is unstable holds an unstable cycle whatever the slope.
+    mode of the quasi-linear vehicle is unstable holds an unstable cycle whatever the slope.  A
+    mode at rounding of zero is another mode at its own boundary (e.g. a second identical
+    wheelset at the Hopf point), not unstable.
     """
     bal = _Balance(model)
     ok = np.isfinite(V)
     out = np.zeros(V.shape, dtype=bool)
     if not ok.any():
         return out
-    A = model.state_matrix(V[ok], bal.amplitudes(Y1[ok], Q[ok]))
-    ev = np.sort(np.linalg.eigvals(A).real, axis=-1)
-    tol = 1e-7 * np.max(np.abs(ev), axis=-1)
-    out[ok] = ev[:, -3] < -tol  # the largest two are the cycle's pair (real part ~ 0)
+    ev = np.linalg.eigvals(model.state_matrix(V[ok], bal.amplitudes(Y1[ok], Q[ok])))
+    rows = np.arange(ev.shape[0])
+    others = np.ones(ev.shape, dtype=bool)
+    for sign in (1.0, -1.0):  # drop the cycle's pair: the eigenvalues nearest +j omega, -j omega
+        others[rows, np.argmin(np.abs(ev - sign * 1j * W[ok, None]), axis=-1)] = False
+    tol = 1e-9 * np.max(np.abs(ev), axis=-1)
+    out[ok] = np.max(np.where(others, ev.real, -np.inf), axis=-1) <= tol
     return out
 
 

@@ -309,7 +309,7 @@ def vehicle_bifurcation_diagram(vehicle, profile=None, *, amplitudes=None, later
     # the continuation in Y_1 may end inside the validity (a balance end: not a speed)
     f = diagram_features(Y, V[None], W[None], valid[None], speed_at, reason=reason[None],
                          saturated=True, units=fold_units(L, T))
-    others = other_modes_stable(model, Y, V, Q)
+    others = other_modes_stable(model, Y, V, W, Q)
     stable = f["stable"][0] & others
     reason = np.where(valid & ~others, OTHER_MODE_REASON, reason)
     sp = f["speeds"][0]
