@@ -65,7 +65,7 @@ class VehicleBifurcationDiagram(TabularResult):
     mode : ndarray, complex, shape ``(rows, coordinates)``
         Every coordinate's complex amplitude relative to ``y_1`` (length/length or rad/length).
     hopf_speed, hopf_frequency, hopf_kind, folds, lowest_speed, lowest_speed_amplitude, lowest_speed_at
-        As in :class:`~dfhunt.wheelset.diagram.BifurcationDiagram` (records :class:`Fold`).
+        As in :class:`~dfhunt.wheelset.diagram.BifurcationDiagram` (records :class:`~dfhunt.wheelset.diagram.Fold`).
     speeds : DiagramSpeeds
         The diagram's speeds (the wheelset's one rule of what a fold speed is).
     modes_at : Mapping[str, Mapping[str, tuple]]
