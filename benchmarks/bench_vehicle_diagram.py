@@ -57,7 +57,9 @@ def main(argv=None) -> int:
         "roll-locked": lambda: vehicle_bifurcation_diagram(locked, poly),
     }
     out = {"python": platform.python_version(), "machine": platform.machine(), "cpus": os.cpu_count(),
-           "amplitudes": 2001, "target_s": TARGET_S, "cases": {}}
+           "amplitudes": 2001, "target_s": TARGET_S,
+           # the machine is shared: its load when the run started says how much the times are inflated
+           "load_average_1min": os.getloadavg()[0], "cases": {}}
     for name, fn in cases.items():
         t, d = best_time(fn, args.repeats)
         out["cases"][name] = {"seconds": t, "within_target": t < TARGET_S, **_record(d)}
