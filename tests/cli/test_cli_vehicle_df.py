@@ -81,6 +81,7 @@ def test_bifurcation_writes_the_files(tmp_path, capsys):
     (["limit-cycles", *BOGIE, "--speed", "40", "--set", "k_y=1"], "has no parameter 'k_y'"),
     (["assess", "--preset", "cooperrider-dytsi", "--profile", "poly:0,0.1,0,2000"], "--max-amplitude"),
     (["assess", *BOGIE, "--flange", "0.02:1e7"], "could never touch"),
+    (["assess", *BOGIE, "--check-folds"], "--check-folds"),
 ])
 def test_vehicle_refusals_are_one_line(args, words, capsys):
     code, out, err = run(args, capsys)
@@ -105,8 +106,12 @@ def test_assess_on_a_wheel_rail_pair(capsys):
     not raised); the Hopf speed is the linear route's on the pair, r0 and l its set-up's."""
     from dfhunt.geometry.sources import profile_source
 
-    code, out, _ = run(["assess", "--preset", "cooperrider-dytsi", "--profile", "wheel=s1002,rail=uic60",
-                        "--conicity-df", "sidf", "--json"], capsys)
+    pair = ["assess", "--preset", "cooperrider-dytsi", "--profile", "wheel=s1002,rail=uic60",
+            "--conicity-df", "sidf"]
+    # s1002 on uic60 touches at two points at y = 0: no creep coefficients of its own
+    code, out, err = run(pair, capsys)
+    assert code == 2 and "--creep-coefficients preset" in err and len(err.strip().splitlines()) == 1
+    code, out, _ = run(pair + ["--creep-coefficients", "preset", "--json"], capsys)
     assert code == 0
     d = json.loads(out)
     src = profile_source("wheel=s1002,rail=uic60", "m")
@@ -115,3 +120,25 @@ def test_assess_on_a_wheel_rail_pair(capsys):
     (r,) = d["describing_function"]
     assert r["hopf_speed"] == pytest.approx(lin.critical_speed, rel=1e-9)
     assert any("not tested against finer tables" in s for s in d["assumptions"])
+
+
+def test_pair_creep_coefficients_on_every_wheelset(capsys):
+    """--creep-coefficients pair (the default) puts the pair's own Kalker coefficients on every
+    wheelset (here a coned pair with one contact point at y = 0): the Hopf speed is the linear
+    route's with those f11, f22."""
+    from dfhunt.geometry import pair_creep_coefficients
+    from dfhunt.geometry.sources import profile_source
+
+    text = "wheel=s1002,rail=uic60-upright"
+    src = profile_source(text, "m")
+    bogie = get_vehicle("cooperrider-dytsi")
+    pc = pair_creep_coefficients(src.contact, bogie.parameters["W"])
+    assert pc.valid
+    code, out, _ = run(["assess", "--preset", "cooperrider-dytsi", "--profile", text,
+                        "--conicity-df", "sidf", "--json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    lin = vehicle_linear_stability(bogie.replace(r0=src.r0, l=src.l, f11=pc.f11, f22=pc.f22),
+                                   profile=src.profile)
+    assert d["describing_function"][0]["hopf_speed"] == pytest.approx(lin.critical_speed, rel=1e-9)
+    assert any("Kalker" in s for s in d["assumptions"])

@@ -36,6 +36,9 @@ def refuse_unsupported(args, command: str) -> None:
     if getattr(args, "speeds", None):
         raise ValueError(f"--speeds: {command} on a vehicle ({args.preset}) does not tabulate cycles "
                          "at speeds yet; use dfhunt limit-cycles --speed V for each speed")
+    if getattr(args, "check_folds", None):
+        raise ValueError(f"--check-folds: the fold-resolution test on finer contact tables is not "
+                         f"there for a vehicle ({args.preset}) yet; leave --check-folds out")
     if getattr(args, "exact", False):
         raise ValueError(f"--exact: the exact periodic orbits of a vehicle ({args.preset}) are not in "
                          "this version yet (issue 20); leave --exact out for the describing-function "
@@ -76,7 +79,27 @@ def vehicle_source(args, vehicle):
         if native != vehicle.units.length:
             said.append(f"profile {src.text} converted from {native} to {vehicle.units.length} "
                         f"(the vehicle's unit)")
+    if getattr(args, "creep_coefficients", None) == "pair" and getattr(src, "contact", None) is not None:
+        implied.update(_pair_creep(src, vehicle, given, said))
     return (vehicle.replace(**implied) if implied else vehicle), src.profile, said
+
+
+def _pair_creep(src, vehicle, given, said) -> dict:
+    """A pair's own Kalker coefficients at ``y = 0`` as every wheelset's ``f11``, ``f22`` (under the
+    vehicle's wheelset load ``W``), unless ``--set`` names them; said."""
+    from ..geometry import pair_creep_coefficients
+
+    newton = vehicle.units.factor_to_si({"force": 1})
+    pc = pair_creep_coefficients(src.contact, float(vehicle.parameters["W"]) * newton)
+    if not pc.valid:
+        raise ValueError(f"--creep-coefficients pair: the pair has no creep coefficients of its own "
+                         f"({' '.join(str(pc.reason).split())}); use --creep-coefficients preset")
+    out = {k: getattr(pc, k) / newton for k in ("f11", "f22") if k not in given}
+    if out:
+        said.append(", ".join(f"{k} = {v:.6g} {vehicle.units.force}" for k, v in out.items())
+                    + f" on every wheelset: the pair's own Kalker coefficients at y = 0 under W = "
+                    f"{vehicle.parameters['W']:.6g} {vehicle.units.force} (--creep-coefficients pair)")
+    return out
 
 
 def _flange(args, vehicle, profile) -> tuple:

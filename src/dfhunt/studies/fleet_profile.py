@@ -304,6 +304,9 @@ def _vehicle_row(row: dict, source, settings: FleetSettings) -> dict:
     row.update({k: getattr(pc, k) for k in PATCH_FIELDS})
     implied = {k: getattr(source, k) for k in ("r0", "l") if getattr(source, k) is not None}
     if settings.creep_coefficients == "pair":
+        if not pc.valid:  # a failed row, as a wheelset's without a Hertz patch at y = 0
+            raise ValueError(f"the pair has no creep coefficients of its own ({pc.reason}); use "
+                             "creep_coefficients='preset'")
         implied.update(f11=pc.f11 / newton, f22=pc.f22 / newton)
     model = VehicleHuntingModel(vehicle.replace(**{**implied, **ov}), source.profile,
                                 conicity_df=settings.conicity_df)
