@@ -146,7 +146,6 @@ class _Balance:
         """Newton's method on every row at once; returns ``V, W, Q, converged``."""
         u = self.pack(V, W, Q)
         active = np.ones(u.shape[0], dtype=bool)
-        done = np.zeros(u.shape[0], dtype=bool)
         for it in range(BALANCE_MAXITER):
             idx = np.flatnonzero(active)
             if not idx.size:
@@ -161,9 +160,8 @@ class _Balance:
                 if ok.any():
                     try:
                         du[ok] = -np.linalg.solve(J[ok], r[ok][..., None])[..., 0]
-                    except np.linalg.LinAlgError:
-                        du[ok] = -np.array([np.linalg.lstsq(a, b, rcond=None)[0]
-                                            for a, b in zip(J[ok], r[ok])])
+                    except np.linalg.LinAlgError:  # an exactly singular row: least squares
+                        du[ok] = -(np.linalg.pinv(J[ok]) @ r[ok][..., None])[..., 0]
             # cap the speed and frequency steps at half their value
             for c in (0, 1):
                 lim = 0.5 * np.abs(u[idx, c])
@@ -174,7 +172,6 @@ class _Balance:
             bad = ~ok | ~np.all(np.isfinite(u[idx]), axis=1) | (u[idx, 0] <= 0)
             if it >= BALANCE_PATIENCE:  # a row still far from a solution is not converging
                 bad |= ~(np.linalg.norm(R, axis=-1) <= BALANCE_GIVE_UP * scale)
-            done[idx[small & ~bad]] = True
             active[idx[small | bad]] = False
         V, W, Q = self.unpack(u)
         with np.errstate(all="ignore"):
@@ -207,14 +204,15 @@ def hopf_start(model):
         raise ValueError(f"vehicle {v.name!r} on this profile has no Hopf point ({lin.kind}); the "
                          "describing-function branch starts at one.")
     shape = np.array([lin.mode_shape[q] for q in v.coordinates])
-    ys = np.abs(shape[_Balance(model).iy])
+    bal = _Balance(model)
+    ys = np.abs(shape[bal.iy])
     if ys[0] < HOPF_MODE_FLOOR * ys.max():
         raise ValueError(
             f"the critical mode of {v.name!r} at its Hopf point ({lin.critical_speed:.6g} "
             f"{lin.units['critical_speed']}) leaves the leading wheelset at rest (|y_1| = "
             f"{ys[0] / ys.max():.2g} of the largest wheelset amplitude): the continuation in the "
             "leading wheelset's amplitude cannot follow it; list the wheelset that moves first.")
-    return lin.critical_speed, lin.oscillation_frequency, shape / shape[_Balance(model).ref]
+    return lin.critical_speed, lin.oscillation_frequency, shape / shape[bal.ref]
 
 
 def continuation(model, Y):
