@@ -36,8 +36,8 @@ from _timing import best_time
 import dfhunt
 from dfhunt.geometry import contact_geometry, get_profile_data, read_profile
 from dfhunt.studies import assess, assess_fleet, synthetic_fleet, worn_s1002
-from dfhunt.studies.fleet_profile import CONTACT_Y_MM, fleet_settings
-from dfhunt.studies.synth import write_simpack_profile
+from dfhunt.studies.fleet._profile import CONTACT_Y_MM, fleet_settings
+from dfhunt.studies.fleet._synth import write_simpack_profile
 
 OUT = Path(__file__).resolve().parent / "results" / "fleet.json"
 RAIL = "uic60"                                   # built-in: UIC60 as installed (1:40)

@@ -33,7 +33,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _timing import best_time, output_parser, parse_args, write_results  # noqa: E402
 
 from dfhunt.wheelset import bifurcation_diagram, get_preset, get_profile  # noqa: E402
-from dfhunt.wheelset import creep_balance  # noqa: E402
+from dfhunt.wheelset.creep import _balance as creep_balance  # noqa: E402
 
 CASES = (("she:0.3", "sidf"), ("she:0.3", "report"), ("polach:0.15", "sidf"))
 REPEATS = 2

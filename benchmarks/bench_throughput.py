@@ -1,6 +1,6 @@
 """Benchmark: one measured profile end to end, exact against numerical describing functions, in one run.
 
-1. end to end — one fleet row (:func:`dfhunt.studies.fleet_profile.assess_profile`: read a worn
+1. end to end — one fleet row (:func:`dfhunt.studies.fleet._profile.assess_profile`: read a worn
    S1002 wheel, contact on UIC60 at -12 .. 12 mm, EN 15302 at 3 mm, the describing-function
    assessment at the default 2001 amplitudes with the fold refinement and the lowest speed),
    and each stage, with the tabulated profile's describing functions by their exact closed
@@ -37,8 +37,8 @@ from _timing import output_parser, parse_args, write_results
 import dfhunt
 from dfhunt.geometry import TabulatedProfile, contact_geometry, get_profile_data, read_profile
 from dfhunt.studies import assess, synthetic_fleet, worn_s1002
-from dfhunt.studies.fleet_profile import CONTACT_Y_MM, STRING_COLUMNS, assess_profile, fleet_settings
-from dfhunt.studies.synth import write_simpack_profile
+from dfhunt.studies.fleet._profile import CONTACT_Y_MM, STRING_COLUMNS, assess_profile, fleet_settings
+from dfhunt.studies.fleet._synth import write_simpack_profile
 from dfhunt.wheelset.closed_form import closed_form_columns, closed_form_speed
 from dfhunt.wheelset.report_df import get_conicity_df
 

@@ -15,7 +15,7 @@ import pytest
 from dfhunt.cli import main
 from dfhunt.studies.parameter_studies import diagram_row
 from dfhunt.wheelset import bifurcation_diagram, get_preset, get_profile, linear_stability
-from dfhunt.wheelset.creep_balance import REFUSED_ROUTES
+from dfhunt.wheelset.creep._balance import REFUSED_ROUTES
 
 BASE = get_preset("garg-base")
 CONICAL = get_profile("garg-conical-new")

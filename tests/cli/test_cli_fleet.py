@@ -15,7 +15,7 @@ import pytest
 from dfhunt.cli import main
 from dfhunt.cli.fleet import ProgressBar
 from dfhunt.studies.fleet import FleetProgress, assess_fleet
-from dfhunt.studies.fleet_results import read_fleet_results
+from dfhunt.studies.fleet._results import read_fleet_results
 
 RAIL = "uic60"                                   # built-in: UIC60 as installed (1:40)
 AMPLITUDES = "21"

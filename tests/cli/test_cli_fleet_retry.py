@@ -17,7 +17,7 @@ from dfhunt.cli import main
 from dfhunt.cli.fleet import ProgressBar
 from dfhunt.studies import assess_fleet
 from dfhunt.studies.fleet import FleetProgress
-from dfhunt.studies.fleet_results import read_fleet_results
+from dfhunt.studies.fleet._results import read_fleet_results
 
 RAIL = "uic60"
 

@@ -134,7 +134,7 @@ def test_presets_and_conicity_df_variants():
 
 def test_method_choices():
     from dfhunt.geometry.conicity import CONICITY_METHODS
-    from dfhunt.geometry.contact_setup import LATERAL_REFERENCES
+    from dfhunt.geometry.contact._setup import LATERAL_REFERENCES
     from dfhunt.wheelset import HUNTING_METHODS, SPEED_METHODS
     from dfhunt.wheelset.linear import LINEAR_METHODS
 

@@ -256,7 +256,7 @@ def test_curve_json_states_the_conversion(capsys):
 
 
 def test_fleet_amplitudes_in_mm_and_the_summary_in_kmh(tmp_path, capsys):
-    from dfhunt.studies.fleet_results import read_fleet_results
+    from dfhunt.studies.fleet._results import read_fleet_results
 
     wheels = tmp_path / "w"
     assert main(["fleet", "synth", "--count", "2", "--seed", "3", "--out", str(wheels)]) == 0

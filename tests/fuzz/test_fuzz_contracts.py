@@ -81,7 +81,7 @@ def test_a_creep_law_is_accepted_only_inside_its_contract(scale, offset, power):
         u = np.asarray(u, dtype=float)
         return np.tanh(u) * (1 + scale * u ** 2 * power / (1 + u ** 2)) + offset * u ** 3 / (1 + u ** 3)
 
-    from dfhunt.wheelset.creep_checks import CHECK_U
+    from dfhunt.wheelset.creep._checks import CHECK_U
 
     vals = S(CHECK_U)
     inside = bool(np.all(np.isfinite(vals)) and np.all(vals >= 0) and np.all(vals <= 1 + 1e-9))

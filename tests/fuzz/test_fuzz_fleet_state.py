@@ -23,10 +23,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dfhunt.studies import fleet as fleet_mod
+from dfhunt.studies.fleet import _run as fleet_mod
 from dfhunt.studies.fleet import FleetProgress, assess_fleet
-from dfhunt.studies.journal import JournalMismatch, RunLock
-from dfhunt.studies.synth import synthetic_fleet
+from dfhunt.studies.fleet._journal import JournalMismatch, RunLock
+from dfhunt.studies.fleet._synth import synthetic_fleet
 
 FUZZ = settings.get_profile("dfhunt-fuzz")
 AMPLITUDES = 21
@@ -269,7 +269,7 @@ def test_a_damaged_journal_is_refused_naming_the_line(fz, interrupted, kind):
                           max_leaves=6))
 @settings(FUZZ, max_examples=40)
 def test_any_json_line_in_a_journal_is_a_row_or_a_refusal(tmp_path_factory, value):
-    from dfhunt.studies.journal import Journal
+    from dfhunt.studies.fleet._journal import Journal
 
     path = tmp_path_factory.mktemp("j") / "r.csv.journal"
     Journal.create(path, {"a": 1}).close()

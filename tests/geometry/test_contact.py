@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from dfhunt.geometry import en15302_tolerance, read_delta_r_table
 from dfhunt.geometry.contact import ContactSetup, contact_geometry, gauge_point
-from dfhunt.geometry.contact_search import ContactSide
+from dfhunt.geometry.contact._search import ContactSide
 from dfhunt.geometry.builtin import get_profile_data
 from dfhunt.geometry.profiles import ProfileData
 from dfhunt.wheelset.profile import PolynomialProfile

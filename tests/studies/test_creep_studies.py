@@ -23,7 +23,7 @@ from dfhunt.studies import assess, exact_fold, parameter_study
 from dfhunt.studies.parameter_studies import ROW_KEYS, diagram_row
 from dfhunt.wheelset import bifurcation_diagram, get_preset, get_profile, linear_stability
 from dfhunt.wheelset.creep import describe_creep
-from dfhunt.wheelset.creep_balance import REFUSED_ROUTES
+from dfhunt.wheelset.creep._balance import REFUSED_ROUTES
 
 BASE = get_preset("garg-base")
 RIGID = BASE.replace(k_track=math.inf)

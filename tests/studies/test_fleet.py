@@ -18,12 +18,12 @@ import numpy as np
 import pytest
 
 from dfhunt.geometry import contact_geometry, get_profile_data, profile_data_path, read_profile
-from dfhunt.studies import fleet as fleet_mod
+from dfhunt.studies.fleet import _run as fleet_mod
 from dfhunt.studies.fleet import FleetProgress, assess_fleet, expand_wheel_paths
-from dfhunt.studies.fleet_profile import COLUMNS, STRING_COLUMNS, assess_profile, fleet_settings
-from dfhunt.studies.fleet_results import read_fleet_results
-from dfhunt.studies.journal import Journal, JournalMismatch
-from dfhunt.studies.synth import synthetic_fleet
+from dfhunt.studies.fleet._profile import COLUMNS, STRING_COLUMNS, assess_profile, fleet_settings
+from dfhunt.studies.fleet._results import read_fleet_results
+from dfhunt.studies.fleet._journal import Journal, JournalMismatch
+from dfhunt.studies.fleet._synth import synthetic_fleet
 from dfhunt.wheelset import get_preset
 from dfhunt.wheelset import bifurcation_diagram
 

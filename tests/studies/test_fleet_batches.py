@@ -13,9 +13,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from dfhunt.studies import fleet as fleet_mod
+from dfhunt.studies.fleet import _run as fleet_mod
 from dfhunt.studies.fleet import TASK_BATCH, assess_fleet, expand_wheel_paths
-from dfhunt.studies.synth import synthetic_fleet
+from dfhunt.studies.fleet._synth import synthetic_fleet
 
 RAIL = "uic60"
 AMPLITUDES = 21

@@ -18,12 +18,12 @@ import textwrap
 import pytest
 
 from dfhunt.geometry import profile_data_path
-from dfhunt.studies import fleet as fleet_mod
-from dfhunt.studies import journal as journal_mod
+from dfhunt.studies.fleet import _run as fleet_mod
+from dfhunt.studies.fleet import _journal as journal_mod
 from dfhunt.studies.fleet import FleetProgress, assess_fleet, expand_wheel_paths
-from dfhunt.studies.fleet_results import read_fleet_results
-from dfhunt.studies.journal import Journal, JournalMismatch
-from dfhunt.studies.synth import synthetic_fleet
+from dfhunt.studies.fleet._results import read_fleet_results
+from dfhunt.studies.fleet._journal import Journal, JournalMismatch
+from dfhunt.studies.fleet._synth import synthetic_fleet
 
 RAIL = "uic60"
 AMPLITUDES = 21
@@ -170,7 +170,7 @@ def test_failed_row_in_the_journal_of_an_interrupted_run_is_retried(fleet, calls
 
 KILL_DURING_RETRY = textwrap.dedent("""
     import os, sys
-    from dfhunt.studies import fleet as fleet_mod
+    from dfhunt.studies.fleet import _run as fleet_mod
     from dfhunt.studies.fleet import assess_fleet
 
     wheels, out, broken = sys.argv[1:4]

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from dfhunt.geometry import contact_geometry, get_profile_data, read_profile
-from dfhunt.studies import synth
-from dfhunt.studies.synth import (
+from dfhunt.studies.fleet import _synth as synth
+from dfhunt.studies.fleet._synth import (
     FLANGE_BACK_TAPER, FLANGE_ROOT_LENGTH, FLANGE_ROOT_START, MAX_FLANGE_THINNING, WEAR_RANGES,
     WearParameters, apply_wear, draw_wear, synthetic_fleet, worn_s1002, write_simpack_profile,
 )

@@ -5,7 +5,7 @@ import numpy as np
 from dfhunt.cli.fleet import ProgressBar
 from dfhunt.geometry import TabulatedProfile
 from dfhunt.studies.fleet import FleetProgress
-from dfhunt.studies.fleet_profile import no_hopf_note
+from dfhunt.studies.fleet._profile import no_hopf_note
 
 
 def test_no_hopf_note_names_the_centred_conicity_and_the_3mm_one():

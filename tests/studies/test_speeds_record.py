@@ -10,8 +10,8 @@ is at least the sampled one, and within the grid's step).
 import numpy as np
 
 from dfhunt.studies import assess, parameter_study
-from dfhunt.studies.fleet_profile import COLUMNS
-from dfhunt.studies.fleet_results import FleetResult
+from dfhunt.studies.fleet._profile import COLUMNS
+from dfhunt.studies.fleet._results import FleetResult
 from dfhunt.wheelset import DiagramSpeeds, bifurcation_diagram, get_preset, get_profile
 from dfhunt.wheelset.diagram import ROW_KEYS
 

@@ -21,7 +21,7 @@ from dfhunt.wheelset import (
     hunting_limit_cycles,
 )
 from dfhunt.wheelset.creep import creep_model
-from dfhunt.wheelset.creep_balance import creep_hunting_route, creep_speed_route
+from dfhunt.wheelset.creep._balance import creep_hunting_route, creep_speed_route
 from dfhunt.wheelset.speed_at_amplitude import SPEED_BRACKET_FACTORS
 
 P = get_preset("garg-base")
@@ -124,7 +124,7 @@ def test_bifurcation_with_saturation_stability_and_speed_table_agree():
 
 
 def test_peak_modulus_is_the_largest_input_over_the_cycle():
-    from dfhunt.wheelset.creep_balance import peak_modulus
+    from dfhunt.wheelset.creep._balance import peak_modulus
 
     rng = np.random.default_rng(2)
     t = np.linspace(0.0, 2 * np.pi, 200001)

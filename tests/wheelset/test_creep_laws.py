@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from dfhunt.engine.registry import get_block
-from dfhunt.wheelset import creep as cr
+from dfhunt.wheelset.creep import _laws as cr
 from dfhunt.wheelset.creep import (
     DEFAULT_FRICTION_COEFFICIENT,
     FunctionCreepLaw,

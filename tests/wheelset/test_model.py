@@ -12,7 +12,7 @@ import sys
 import numpy as np
 import pytest
 
-import dfhunt.wheelset.creep as creep_module
+import dfhunt.wheelset.creep._laws as creep_module
 from dfhunt.studies import assess
 from dfhunt.studies.checks import linear_routes_check
 from dfhunt.wheelset import (

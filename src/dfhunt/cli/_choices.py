@@ -31,7 +31,7 @@ SPEED_METHODS = ("closed-form", "harmonic-balance", "nyquist")
 CONICITY_DF_VARIANTS = ("report", "sidf")
 #: Equivalent-conicity methods (``dfhunt.geometry.CONICITY_METHODS``), sorted.
 CONICITY_METHODS = ("en15302", "harmonic")
-#: Lateral references of the rolling contact (``dfhunt.geometry.contact_setup.LATERAL_REFERENCES``), sorted.
+#: Lateral references of the rolling contact (``dfhunt.geometry.contact._setup.LATERAL_REFERENCES``), sorted.
 LATERAL_REFERENCES = ("axle", "rail")
 #: Defaults of ``dfhunt.geometry.ContactSetup()`` (the EN 15302 reference set-up), in mm.
 CONTACT_SETUP_DEFAULTS = {

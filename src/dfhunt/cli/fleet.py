@@ -95,7 +95,7 @@ def register(subparsers) -> None:
 
 
 def run_synth(args) -> int:
-    from ..studies.synth import synthetic_fleet
+    from ..studies.fleet._synth import synthetic_fleet
 
     paths = synthetic_fleet(args.count, args.seed, args.synth_out, overwrite=args.synth_force)
     print(f"wrote {len(paths)} profiles and manifest.json to {args.synth_out}")

@@ -117,7 +117,7 @@ def run(args) -> int:
     import numpy as np
 
     from ..studies.parameter_studies import parameter_study
-    from ..wheelset.creep_balance import creep_method
+    from ..wheelset.creep._balance import creep_method
     from ._common import parse_amplitudes
     from ._outdir import OutputDirectory
 

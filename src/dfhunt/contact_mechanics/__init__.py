@@ -8,7 +8,7 @@
   coefficients ``f11``, ``f22``, ``f23`` of an ellipse.
 
 Everything here is in SI units (m, N, Pa) and knows nothing about railways beyond the names;
-:mod:`dfhunt.geometry.contact_patch` feeds it the curvatures and loads of a wheel-rail pair.
+:mod:`dfhunt.geometry.contact._patch` feeds it the curvatures and loads of a wheel-rail pair.
 """
 
 from .hertz import (

@@ -5,13 +5,10 @@
 * :mod:`.frame` — detection of profiles in the wrong frame (mirrored, origin off the measuring circle);
 * :mod:`.fitting` — the report's FITIT step (stable-basis least squares, degree selection) and
   a smoothing-spline alternative;
-* :mod:`.contact` — rigid contact geometry of a wheelset on two rails (``Delta_r(y)``, contact
-  angles, jumps), defaults reproducing the EN 15302 reference set-up;
 * :mod:`.delta_r` — rolling-radius-difference tables and their reader;
-* :mod:`.contact_setup`, :mod:`.contact_search`, :mod:`.contact` — the track set-up, the search
-  of one wheel on its rail, and the rigid contact geometry of the wheelset;
-* :mod:`.contact_curvature`, :mod:`.contact_patch` — the profiles' curvatures at the contact
-  points; normal loads, Hertz's patches and Kalker's creep coefficients of both wheels;
+* :mod:`.contact` (a package) — the track set-up, the search of one wheel on its rail, the
+  rigid contact geometry of the wheelset, the profiles' curvatures at the contact points;
+  normal loads, Hertz's patches and Kalker's creep coefficients of both wheels;
 * :mod:`.conicity` — equivalent conicity (EN 15302 integration method, harmonic linearisation);
 * :mod:`.tabulated` — tabulated wheel-rail pairs as profile-protocol objects for the wheelset
   analyses;
@@ -28,16 +25,19 @@ from .builtin import (
     load_profile,
     profile_data_path,
 )
-from .contact import ContactGeometry, contact_geometry
-from .contact_patch import (
+from .contact import (
     CREEP_COEFFICIENT_SOURCES,
+    EN15302_SETUP,
+    ContactGeometry,
     ContactPatches,
+    ContactSetup,
     PairCreepCoefficients,
+    contact_geometry,
     contact_patches,
+    gauge_point,
     pair_creep_coefficients,
     with_pair_creep_coefficients,
 )
-from .contact_setup import EN15302_SETUP, ContactSetup, gauge_point
 from .frame import FrameCheck, check_frame
 from .fitting import FIT_BASES, ProfileFit, SplineFit, fit_profile, fit_profile_spline
 from .profiles import (

@@ -341,7 +341,7 @@ def pair_source(wheel, rail, *, left_wheel=None, left_rail=None, setup=None, y=N
         contact table's profile has its gravitational terms from the contact angles.
     """
     from .contact import contact_geometry
-    from .contact_setup import EN15302_SETUP
+    from .contact._setup import EN15302_SETUP
 
     setup = EN15302_SETUP if setup is None else setup
     g = contact_geometry(wheel, rail, _pair_grid(y), left_wheel=left_wheel, left_rail=left_rail,

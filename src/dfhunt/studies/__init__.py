@@ -16,12 +16,12 @@ study's own assumptions documented where they are made:
   describing function and, on request, from exact periodic orbits (:mod:`.exact`);
 * :mod:`.conclusions` — the report's conclusions from its parameter studies as
   checkable statements, evaluated with either describing function and exact orbits;
-* :mod:`.fleet` — :func:`assess_fleet`, the assessment of many wheel profiles (serial, on a
-  local Dask cluster or on a user's one), resumable through :mod:`.journal`; one row per
-  profile from :mod:`.fleet_profile`, the result and its files in :mod:`.fleet_results`;
+* :mod:`.fleet` (a package) — :func:`assess_fleet`, the assessment of many wheel profiles
+  (serial, on a local Dask cluster or on a user's one), resumable; one row per profile
+  (:func:`assess_profile`), the result and its files (:class:`FleetResult`), and a synthetic
+  fleet of worn S1002 wheels for tests, notebooks and benchmarks (:func:`synthetic_fleet`);
 * :mod:`.reproduction` — the report's analysis (Sections 3, 4, Appendix C) as one result,
-  :func:`reproduce_report` (``dfhunt report``); :mod:`.formatting` — the text summaries;
-* :mod:`.synth` — a synthetic fleet of worn S1002 wheels for tests, notebooks and benchmarks.
+  :func:`reproduce_report` (``dfhunt report``); :mod:`.formatting` — the text summaries.
 
 Dask and pyarrow are imported only when a fleet runs on a cluster or writes Parquet.
 """
@@ -41,10 +41,19 @@ from .law_brand import (
     flange_study,
     law_brand_profile,
 )
-from .fleet import FleetProgress, assess_fleet, expand_wheel_paths
-from .fleet_profile import FleetSettings, assess_profile, fleet_settings
-from .fleet_results import FleetResult, read_fleet_results
-from .synth import WearParameters, synthetic_fleet, worn_s1002
+from .fleet import (
+    FleetProgress,
+    FleetResult,
+    FleetSettings,
+    WearParameters,
+    assess_fleet,
+    assess_profile,
+    expand_wheel_paths,
+    fleet_settings,
+    read_fleet_results,
+    synthetic_fleet,
+    worn_s1002,
+)
 from .reproduction import ReportReproduction, reproduce_report
 from .law_brand_orbits import (
     FlangeBranchComparison,

@@ -302,7 +302,7 @@ def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = 
         once; the others loop over the members (their brackets come from the Hurwitz
         sign test, :func:`~dfhunt.wheelset.linear.hurwitz_stable`).  Default: the closed
         form with linear creep, the harmonic balance with saturated creep
-        (:func:`~dfhunt.wheelset.creep_balance.creep_method`); the closed form and the
+        (:func:`~dfhunt.wheelset.creep._balance.creep_method`); the closed form and the
         Nyquist route refuse saturated creep with the reason.
     amplitudes : array_like, optional
         Amplitude grid from 0 (length); default 2001 points over the validity interval.

@@ -7,7 +7,7 @@ Built on the generic engine (:mod:`dfhunt.engine`) and the block library
 * :mod:`.profile` — polynomial wheel profiles; :mod:`.report_df` — the report's
   describing functions of the profile terms (and the conicity-DF registry);
 * :mod:`.closed_form` — the report's hunting condition and ``V_cr(Y1)`` scheme;
-  :mod:`.linear` — linear stability; :mod:`.flange` — the flange deadband spring;
+  :mod:`.linear` (a package) — linear stability; :mod:`.flange` — the flange deadband spring;
   :mod:`.verdict` — the centred wheelset's stability and what the cycles found mean;
 * :mod:`.vehicle` — the vehicle protocol every analysis reads; :mod:`.model` — the
   resolved hunting model (vehicle, profile, lateral blocks, creep law, conicity DF, checked once);
@@ -20,8 +20,8 @@ Built on the generic engine (:mod:`dfhunt.engine`) and the block library
 * :mod:`.time_domain` — the nonlinear equations; :mod:`.orbits` — exact periodic
   orbits; :mod:`.speed_branch` — their continuation in speed and fold;
   :mod:`.df_accuracy` — describing functions against exact orbits;
-* :mod:`.creep` — creep laws and the creep model (law, friction coefficient);
-  :mod:`.creep_balance` — the wheelset with creep saturation as a vector harmonic balance.
+* :mod:`.creep` (a package) — creep laws and the creep model (law, friction coefficient), their
+  registry, and the wheelset with creep saturation as a vector harmonic balance.
 
 Case studies built on these (the Law & Brand flange study, ...) live one layer up,
 in :mod:`dfhunt.studies`.

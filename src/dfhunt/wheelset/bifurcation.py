@@ -17,7 +17,7 @@ import numpy as np
 
 from .._validation import check_choice, check_kwargs
 from ..engine.roots import bracketed_roots
-from .creep_balance import creep_speed_route
+from .creep._balance import creep_speed_route
 from .diagram import (
     DIAGRAM_FOLD_XTOL_REL,
     FOLD_SLOPE_REL_STEP,
@@ -81,7 +81,7 @@ def bifurcation_diagram(params, profile=None, *, conicity_df=None,
     creep : CreepModel or spec, optional
         Creep-force saturation, e.g. ``"she:0.3"``; default linear creep.  ``V(Y)`` then
         comes from the vector harmonic balance
-        (:func:`dfhunt.wheelset.creep_balance.creep_speed_route`): the lowest speed at which a
+        (:func:`dfhunt.wheelset.creep._balance.creep_speed_route`): the lowest speed at which a
         cycle of amplitude ``Y`` exists; with strong saturation a cycle of some amplitudes
         exists at no speed (those rows are not valid, with the reason).
 

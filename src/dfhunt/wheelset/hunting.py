@@ -59,7 +59,7 @@ from ..engine.roots import bracketed_roots, newton2, sign_change_brackets
 from ..results import RecordResult, ResultCollection, describe_blocks, to_jsonable
 from .closed_form import critical_speed_curve
 from .creep import describe_creep
-from .creep_balance import creep_hunting_route
+from .creep._balance import creep_hunting_route
 from .model import HuntingModel, as_hunting_model
 from .parameters import WheelsetParameters, check_params
 from .quasilinear import QuasiLinearWheelset
@@ -334,7 +334,7 @@ def hunting_limit_cycles(params, profile=None, speed: float | None = None, *,
     creep : CreepModel or spec, optional
         Creep-force saturation, e.g. ``"she:0.3"`` (:func:`dfhunt.wheelset.creep.creep_model`);
         default linear creep.  Solved by the vector harmonic balance
-        (:mod:`dfhunt.wheelset.creep_balance`); the closed-form and Nyquist routes refuse it.
+        (:mod:`dfhunt.wheelset.creep._balance`); the closed-form and Nyquist routes refuse it.
 
     Returns
     -------

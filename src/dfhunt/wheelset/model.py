@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .creep import CreepModel, creep_model
-from .creep_balance import creep_method
+from .creep._balance import creep_method
 from .parameters import WheelsetParameters, check_params
 from .plant import INPUT_NAMES, OUTPUT_NAMES, STATE_NAMES, Wheelset
 from .report_df import DEFAULT_CONICITY_DF, get_conicity_df
@@ -244,7 +244,7 @@ class HuntingModel:
     def diagram_method(self, method: str | None = None) -> str:
         """The route of ``V(Y)``: ``method``, or by default the closed form with linear creep and the
         harmonic balance with saturated creep
-        (:func:`~dfhunt.wheelset.creep_balance.creep_method`, the one rule).
+        (:func:`~dfhunt.wheelset.creep._balance.creep_method`, the one rule).
 
         Raises ``ValueError`` when ``method`` cannot include this model's creep saturation.
         """

@@ -31,7 +31,7 @@ from ..engine.roots import bracketed_roots, newton2
 from ..results import TabularResult, describe_blocks
 from .closed_form import critical_speed_curve
 from .creep import describe_creep
-from .creep_balance import creep_speed_route
+from .creep._balance import creep_speed_route
 from .model import as_hunting_model
 from .linear import hurwitz_frequency, hurwitz_margin
 from .parameters import WheelsetParameters
@@ -236,7 +236,7 @@ def critical_speed_at_amplitude(params, profile=None, amplitudes=None, *,
         from the spectral abscissa's sign change on a speed grid.
     creep : CreepModel or spec, optional
         Creep-force saturation, e.g. ``"she:0.3"`` (harmonic-balance route only,
-        :func:`dfhunt.wheelset.creep_balance.creep_speed_route`); default linear creep.
+        :func:`dfhunt.wheelset.creep._balance.creep_speed_route`); default linear creep.
 
     Returns
     -------

@@ -11,8 +11,8 @@ from typing import ClassVar, Mapping
 
 import numpy as np
 
-from ..results import TabularResult
-from .fleet_profile import COLUMNS, PATCH_FIELDS, STRING_COLUMNS
+from ...results import TabularResult
+from ._profile import COLUMNS, PATCH_FIELDS, STRING_COLUMNS
 
 __all__ = ["FleetResult", "read_fleet_results", "import_optional", "result_suffix",
            "RESULT_SUFFIXES", "FLEET_EXTRA"]
@@ -35,7 +35,7 @@ def import_optional(module: str, what: str):
 
 @dataclass(frozen=True, repr=False)
 class FleetResult(TabularResult):
-    """Rows of a fleet assessment, one per wheel profile (:mod:`~dfhunt.studies.fleet_profile`).
+    """Rows of a fleet assessment, one per wheel profile (:mod:`~dfhunt.studies.fleet._profile`).
 
     Attributes
     ----------
@@ -44,7 +44,7 @@ class FleetResult(TabularResult):
     conicity_3mm : ndarray
         EN 15302 equivalent conicity at 3 mm (dimensionless).
     hopf_speed, fold_speed, lowest_speed : ndarray
-        Speeds (preset length/time, e.g. ft/s), see :mod:`~dfhunt.studies.fleet_profile`.
+        Speeds (preset length/time, e.g. ft/s), see :mod:`~dfhunt.studies.fleet._profile`.
     hopf_kind : ndarray of str
         ``'supercritical'``, ``'subcritical'`` or ``'none'``.
     fold_amplitude, lowest_speed_amplitude, max_amplitude : ndarray
@@ -115,7 +115,7 @@ class FleetResult(TabularResult):
     def speeds(self):
         """The rows' speeds as one :class:`~dfhunt.wheelset.diagram.DiagramSpeeds` (one entry per
         profile; the frequencies and balance ends are not recorded in a fleet row: NaN)."""
-        from ..wheelset.diagram import DiagramSpeeds
+        from ...wheelset.diagram import DiagramSpeeds
 
         none = np.full(self.hopf_speed.shape, np.nan)
         text = lambda a: np.asarray(a).astype(str)  # noqa: E731
@@ -244,7 +244,7 @@ class FleetResult(TabularResult):
     def plot(self, axes=None, **kwargs):
         """Histograms of ``conicity_3mm`` and ``lowest_speed``; see
         :func:`dfhunt.plotting.fleet.fleet_histograms`."""
-        from ..plotting.fleet import fleet_histograms
+        from ...plotting.fleet import fleet_histograms
 
         return fleet_histograms(self, axes=axes, **kwargs)
 
@@ -291,10 +291,10 @@ class FleetResult(TabularResult):
     def write(self, path, *, overwrite: bool = False) -> str:
         """Write the results file ``path`` in the format of its suffix (:data:`RESULT_SUFFIXES`:
         :meth:`to_parquet` or :meth:`results_csv`), atomically (through a temporary file)."""
-        from ..results import write_text_safely
+        from ...results import write_text_safely
 
         suffix = result_suffix(path)
-        from .._files import check_output_file, rename_no_clobber
+        from ..._files import check_output_file, rename_no_clobber
 
         path = Path(path)
         check_output_file(path, overwrite=overwrite)

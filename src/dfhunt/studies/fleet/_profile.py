@@ -35,9 +35,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..results import input_repr
-from .._validation import check_choice
-from ..geometry.sources import PAIR_Y_GRID_MM
+from ...results import input_repr
+from ..._validation import check_choice
+from ...geometry.sources import PAIR_Y_GRID_MM
 
 __all__ = ["FleetSettings", "fleet_settings", "assess_profile", "blank_row", "failed_row", "COLUMNS",
            "STRING_COLUMNS", "CONTACT_Y_MM"]
@@ -96,7 +96,7 @@ class FleetSettings:
     def model(self):
         """The :class:`WheelsetParameters` a profile is assessed with: ``r0`` and ``l`` of the
         contact set-up (:func:`~dfhunt.studies.params_for_contact`), then the overrides."""
-        from .assessment import params_for_contact
+        from ..assessment import params_for_contact
 
         return params_for_contact(self.params, self.setup).replace(**dict(self.overrides))
 
@@ -142,9 +142,9 @@ def fleet_settings(rail, params="garg-base", overrides=None, conicity_df: str = 
         An unknown preset, parameter name or conicity describing function, a bad value, an
         amplitude grid that does not start at 0, a set-up that is not a ``ContactSetup``.
     """
-    from ..geometry.contact import EN15302_SETUP, ContactSetup
-    from ..wheelset.parameters import WheelsetParameters, get_preset
-    from ..wheelset.report_df import CONICITY_DFS
+    from ...geometry.contact import EN15302_SETUP, ContactSetup
+    from ...wheelset.parameters import WheelsetParameters, get_preset
+    from ...wheelset.report_df import CONICITY_DFS
 
     if isinstance(params, str):
         params = get_preset(params)
@@ -157,7 +157,7 @@ def fleet_settings(rail, params="garg-base", overrides=None, conicity_df: str = 
                          f"{', '.join(WheelsetParameters.DIMENSIONS)}.")
     params.replace(**ov)  # validates the values
     check_choice(conicity_df, CONICITY_DFS, "conicity_df")
-    from ..geometry import CREEP_COEFFICIENT_SOURCES
+    from ...geometry import CREEP_COEFFICIENT_SOURCES
 
     check_choice(creep_coefficients, CREEP_COEFFICIENT_SOURCES, "creep_coefficients")
     setup = EN15302_SETUP if setup is None else setup
@@ -226,8 +226,8 @@ def assess_profile(path, rail, settings: FleetSettings) -> dict:
         The row (:data:`COLUMNS`).  Any error (unreadable file, a contact or analysis that
         fails) gives ``status='failed'`` with the error in ``reason``; it never raises.
     """
-    from ..geometry import pair_source, read_profile
-    from .assessment import assess
+    from ...geometry import pair_source, read_profile
+    from ..assessment import assess
 
     row = blank_row(path)
     notes = []
@@ -265,7 +265,7 @@ def assess_profile(path, rail, settings: FleetSettings) -> dict:
 def _with_pair_creep(source, settings: FleetSettings, row: dict):
     """The pair's source, implying its own creep coefficients under ``creep_coefficients='pair'``
     (``overrides`` still win); fills the row's :data:`PATCH_FIELDS` either way."""
-    from ..geometry import pair_creep_coefficients, with_pair_creep_coefficients
+    from ...geometry import pair_creep_coefficients, with_pair_creep_coefficients
 
     params = settings.params.replace(**dict(settings.overrides))  # the axle load W of the row
     pc = pair_creep_coefficients(source.contact, float(params.W) * params.units.factor_to_si({"force": 1}))

@@ -61,10 +61,10 @@ from typing import ClassVar, Mapping
 
 import numpy as np
 
-from .._validation import check_kwargs
-from ..results import TabularResult
-from .contact_search import ContactSide
-from .contact_setup import (
+from ..._validation import check_kwargs
+from ...results import TabularResult
+from ._search import ContactSide
+from ._setup import (
     EN15302_SETUP,
     LATERAL_REFERENCES,
     ROLL_ITERATIONS,
@@ -73,7 +73,7 @@ from .contact_setup import (
     ContactSetup,
     gauge_point,
 )
-from .profiles import ProfileData
+from ..profiles import ProfileData
 
 __all__ = ["ContactGeometry", "contact_geometry", "DEFAULT_Y_GRID"]
 
@@ -128,7 +128,7 @@ class ContactGeometry(TabularResult):
         wheels were normalised into the frame; empty when there is nothing to say.
     curvature_wheel_right, curvature_wheel_left, curvature_rail_right, curvature_rail_left : ndarray
         Lateral curvature (1/mm) of each profile at its contact point, ``z''/(1 + z'^2)^(3/2)``
-        averaged over +-2 mm (:mod:`dfhunt.geometry.contact_curvature`), positive where the
+        averaged over +-2 mm (:mod:`dfhunt.geometry.contact._curvature`), positive where the
         profile is convex upward (a crowned rail head is negative); NaN on a knife edge.
     wheel_slope_right, wheel_slope_left : ndarray
         Slope (1) of each wheel profile at its contact point in the wheel's own frame (the
@@ -188,8 +188,8 @@ class ContactGeometry(TabularResult):
 
     def relative_curvatures(self, side: str) -> tuple[np.ndarray, np.ndarray]:
         """``(A, B)`` (1/mm) of the ``'right'`` or ``'left'`` contact: the gap ``A x^2 + B y^2``
-        along and across the rolling direction (:func:`dfhunt.geometry.contact_curvature.relative_curvatures`)."""
-        from .contact_curvature import relative_curvatures
+        along and across the rolling direction (:func:`dfhunt.geometry.contact._curvature.relative_curvatures`)."""
+        from ._curvature import relative_curvatures
 
         if side not in ("right", "left"):
             raise ValueError(f"`side` must be 'right' or 'left'; got {side!r}.")
@@ -232,7 +232,7 @@ class ContactGeometry(TabularResult):
 
     def delta_r_table(self):
         """The valid part of ``Delta_r(y)`` as a :class:`~dfhunt.geometry.conicity.DeltaRTable` (mm)."""
-        from .delta_r import DeltaRTable
+        from ..delta_r import DeltaRTable
 
         lo, hi = self.valid_range()
         m = (self.y >= lo) & (self.y <= hi)
@@ -241,7 +241,7 @@ class ContactGeometry(TabularResult):
 
     def equivalent_conicity(self, amplitudes, method: str = "en15302", **kwargs):
         """Equivalent conicity of this ``Delta_r``; see :func:`dfhunt.geometry.equivalent_conicity`."""
-        from .conicity import equivalent_conicity
+        from ..conicity import equivalent_conicity
 
         kwargs.setdefault("r0", 0.5 * (self.setup.radius_right + self.setup.radius_left))
         kwargs.setdefault("e", 0.5 * self.setup.measuring_circle_spacing)
@@ -250,13 +250,13 @@ class ContactGeometry(TabularResult):
 
     def to_profile(self, **kwargs):
         """This table as a profile-protocol object; see :meth:`TabulatedProfile.from_contact`."""
-        from .tabulated import TabulatedProfile
+        from ..tabulated import TabulatedProfile
 
         return TabulatedProfile.from_contact(self, **kwargs)
 
     def plot(self, quantity: str = "delta_r", ax=None, **kwargs):
         """Plot a column against ``y``; see :func:`dfhunt.plotting.geometry.contact_plot`."""
-        from ..plotting.geometry import contact_plot
+        from ...plotting.geometry import contact_plot
 
         return contact_plot(self, quantity=quantity, ax=ax, **kwargs)
 
@@ -321,7 +321,7 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
     right = ContactSide(wheel, rail, setup, setup.radius_right, cache)
     left = ContactSide(left_wheel if left_wheel is not None else wheel,
                  left_rail if left_rail is not None else rail, setup, setup.radius_left, cache)
-    from .frame import frame_notes  # profiles in the wrong frame raise here, naming the fix
+    from ..frame import frame_notes  # profiles in the wrong frame raise here, naming the fix
 
     notes = frame_notes([right.wheel, left.wheel] + ([] if setup.knife_edge else [right.rail, left.rail]))
     phi = np.zeros_like(yq)
@@ -349,7 +349,7 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
     # flange side), turned by the roll (which raises the right wheel's outer side)
     aR = np.arctan(right.dzw(ywR)) + phi
     aL = np.arctan(left.dzw(ywL)) - phi
-    from .contact_curvature import side_curvatures
+    from ._curvature import side_curvatures
 
     kwR, krR, swR = side_curvatures(right, ywR, yrR)
     kwL, krL, swL = side_curvatures(left, ywL, yrL)

@@ -69,12 +69,12 @@ from typing import Callable
 
 import numpy as np
 
-from ..results import input_repr
-from .._validation import check_positive
-from ..engine._plugins import call_factory
-from ..engine.block import Block
-from ..engine.registry import PluginRegistry
-from .creep_checks import check_creep_law
+from ...results import input_repr
+from ..._validation import check_positive
+from ...engine._plugins import call_factory
+from ...engine.block import Block
+from ...engine.registry import PluginRegistry
+from ._checks import check_creep_law
 
 __all__ = [
     "CreepLaw", "LinearCreep", "ShenHedrickElkins", "Polach", "FunctionCreepLaw",
@@ -483,7 +483,7 @@ class CreepModel:
         (linear creep exactly).  ``law`` tells the two apart (a saturating law with
         ``mu: null`` means ``mu = inf``), and ``note`` says it in words.
         """
-        from ..results import to_jsonable
+        from ...results import to_jsonable
 
         params = {k: v for k, v in self.law.parameters().items()}
         mu = to_jsonable(float(self.mu))

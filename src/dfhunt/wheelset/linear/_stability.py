@@ -57,14 +57,14 @@ from typing import Callable, Mapping
 
 import numpy as np
 
-from .._validation import check_choice, check_finite, check_kwargs, check_positive
-from ..engine.roots import grouped_bracketed_roots
-from ..results import RecordResult, to_jsonable
-from .closed_form import hunting_condition
-from .parameters import WheelsetParameters, check_params
-from .hurwitz import hurwitz_frequency, hurwitz_margin, hurwitz_stable, spectral_abscissa
-from .plant import Wheelset
-from .report_df import series_stiffness
+from ..._validation import check_choice, check_finite, check_kwargs, check_positive
+from ...engine.roots import grouped_bracketed_roots
+from ...results import RecordResult, to_jsonable
+from ..closed_form import hunting_condition
+from ..parameters import WheelsetParameters, check_params
+from ._hurwitz import hurwitz_frequency, hurwitz_margin, hurwitz_stable, spectral_abscissa
+from ..plant import Wheelset
+from ..report_df import series_stiffness
 
 __all__ = ["LinearStability", "linear_stability", "LINEAR_METHODS", "LINEAR_MODELS", "spectral_abscissa",
            "hurwitz_stable", "hurwitz_margin", "hurwitz_frequency", "profile_linearisation",
@@ -148,7 +148,7 @@ class LinearStability(RecordResult):
     @property
     def model_description(self) -> str:
         """One sentence naming the model and its stiffnesses (a family's values as their range)."""
-        from .linear_text import describe_linear_model
+        from ._text import describe_linear_model
 
         return describe_linear_model(self)
 

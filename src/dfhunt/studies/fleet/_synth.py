@@ -42,8 +42,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..results import input_repr
-from .._validation import check_finite
+from ...results import input_repr
+from ..._validation import check_finite
 
 __all__ = [
     "WearParameters", "WEAR_RANGES", "worn_s1002", "apply_wear", "draw_wear", "synthetic_fleet",
@@ -110,7 +110,7 @@ class WearParameters:
             raise ValueError(
                 f"`flange_thinning` must be in [0, {MAX_FLANGE_THINNING:g}) mm; got "
                 f"{self.flange_thinning}. Beyond it the back of the flange would fold over "
-                "(see dfhunt.studies.synth)."
+                "(see dfhunt.studies.worn_s1002)."
             )
 
     def to_dict(self) -> dict:
@@ -165,7 +165,7 @@ def apply_wear(base, wear: WearParameters, *, name: str | None = None):
     >>> round(float(worn.height(20.0) - new.height(20.0)), 9)       # B(20/30) - B(0) = (5/9)^3 - 1
     -0.828532236
     """
-    from ..geometry.profiles import ProfileData
+    from ...geometry.profiles import ProfileData
 
     if not isinstance(base, ProfileData) or base.kind != "wheel":
         raise ValueError("`base` must be a wheel ProfileData (dfhunt.geometry.read_profile(..., "
@@ -186,7 +186,7 @@ def apply_wear(base, wear: WearParameters, *, name: str | None = None):
 
 def _base_s1002():
     """The S1002 wheel in the standard frame: the package's built-in profile ``s1002``."""
-    from ..geometry.builtin import get_profile_data
+    from ...geometry.builtin import get_profile_data
 
     return get_profile_data("s1002")
 
@@ -276,8 +276,8 @@ def write_simpack_profile(profile, path, *, comment: str = "", overwrite: bool =
     str
         The path written.
     """
-    from .. import __version__
-    from ..results import write_text_safely
+    from ... import __version__
+    from ...results import write_text_safely
 
     comment = " ".join(str(comment).replace("'", "").split())
     text = [_PRW_HEADER.format(version=__version__, comment=comment).replace(
@@ -294,7 +294,7 @@ def flange_thickness(profile, *, height: float = SD_HEIGHT) -> float:
     The flank point is where the graph ``z(y)`` between the flange tip and the measuring circle
     crosses ``z = -height`` (linear interpolation between the points).
     """
-    from ..geometry.profiles import MEASURING_DISTANCE_MM
+    from ...geometry.profiles import MEASURING_DISTANCE_MM
 
     ys, zs = profile.graph()
     i_tip = int(np.argmin(zs))
@@ -334,7 +334,7 @@ def synthetic_fleet(count: int, seed: int, out, *, prefix: str = "wheel",
     """
     count = _check_count(count)
     seed = _check_seed(seed)
-    from .. import __version__
+    from ... import __version__
 
     out = Path(out)
     if out.exists() and not out.is_dir():
@@ -372,14 +372,14 @@ def _write_fleet(out, base, wears, seed, prefix, overwrite, manifest, version) -
         records.append({"file": path.name, "index": i, **wear.to_dict(),
                         "flange_thickness": flange_thickness(worn)})
     doc = {
-        "generator": "dfhunt.studies.synth", "dfhunt_version": version, "seed": seed,
+        "generator": "dfhunt.studies.synthetic_fleet", "dfhunt_version": version, "seed": seed,
         "count": count, "base": "S1002", "wear_ranges": WEAR_RANGES,
         "constants": {"FLANGE_ROOT_START": FLANGE_ROOT_START, "FLANGE_ROOT_LENGTH": FLANGE_ROOT_LENGTH,
                       "FLANGE_BACK_TAPER": FLANGE_BACK_TAPER, "SD_HEIGHT": SD_HEIGHT},
         "units": {k: "mm" for k in (*WEAR_RANGES, "flange_thickness")},
         "profiles": records,
     }
-    from ..results import write_text_safely
+    from ...results import write_text_safely
 
     write_text_safely(manifest, json.dumps(doc, indent=1) + "\n", overwrite=overwrite)
     return paths

@@ -14,7 +14,7 @@ load, :func:`contact_patches` computes for each wheel and each ``y``
   the creep forces.  Hence ``N_R cos(gamma_R) + N_L cos(gamma_L) = W`` at every ``y``;
 * **Hertz's ellipse** (:func:`dfhunt.contact_mechanics.hertz_contact`) from the relative
   curvatures ``A = cos(gamma_w)/(2 r)``, ``B = (kappa_wheel - kappa_rail)/2``
-  (:mod:`dfhunt.geometry.contact_curvature`), wheel and rail of one material;
+  (:mod:`dfhunt.geometry.contact._curvature`), wheel and rail of one material;
 * **Kalker's creep coefficients** ``f11 = G a b C11``, ``f22 = G a b C22``,
   ``f23 = G (ab)^(3/2) C23`` (:func:`dfhunt.contact_mechanics.creep_coefficients`).
 
@@ -36,9 +36,9 @@ from typing import ClassVar, Mapping
 
 import numpy as np
 
-from .._validation import check_positive
-from ..results import RecordResult, TabularResult
-from ..units import length_factor
+from ..._validation import check_positive
+from ...results import RecordResult, TabularResult
+from ...units import length_factor
 
 __all__ = ["ContactPatches", "contact_patches", "NORMAL_LOAD_ASSUMPTION", "PATCH_COLUMNS",
            "PATCH_UNITS", "PairCreepCoefficients", "pair_creep_coefficients", "CREEP_COEFFICIENT_SOURCES",
@@ -132,14 +132,14 @@ class ContactPatches(TabularResult):
     def plot(self, quantity: str = "a", ax=None, **kwargs):
         """Plot a per-side quantity (``'a'``, ``'f11'``, ...) of both wheels against ``y``; see
         :func:`dfhunt.plotting.geometry.patch_plot`."""
-        from ..plotting.geometry import patch_plot
+        from ...plotting.geometry import patch_plot
 
         return patch_plot(self, quantity=quantity, ax=ax, **kwargs)
 
 
 def _side(contact, side: str, W: float, E: float, nu: float):
     """Per-side columns (mm, N, MPa) and reasons of :func:`contact_patches`."""
-    from ..contact_mechanics import creep_coefficients, hertz_contact
+    from ...contact_mechanics import creep_coefficients, hertz_contact
 
     per_m = length_factor("m", "mm")  # 1/mm -> 1/m
     gamma = getattr(contact, f"contact_angle_{side}")
@@ -214,7 +214,7 @@ def contact_patches(contact, axle_load: float, youngs_modulus: float | None = No
     ...                  + p.normal_load_left * np.cos(g.contact_angle_left), 100e3))
     True
     """
-    from ..contact_mechanics import STEEL_POISSON, STEEL_YOUNGS_MODULUS, check_material
+    from ...contact_mechanics import STEEL_POISSON, STEEL_YOUNGS_MODULUS, check_material
 
     W = check_positive(axle_load, "axle_load", "N")
     E, nu = check_material(STEEL_YOUNGS_MODULUS if youngs_modulus is None else youngs_modulus,

@@ -13,8 +13,8 @@ import math
 
 import numpy as np
 
-from .contact_setup import ContactSetup, gauge_point
-from .profiles import ProfileData
+from ._setup import ContactSetup, gauge_point
+from ..profiles import ProfileData
 
 __all__ = ["ContactSide", "profile_spline", "GAP_ROUNDING", "PIECE_BLOCK", "MIN_TURNED_RISE"]
 

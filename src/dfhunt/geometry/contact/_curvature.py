@@ -46,7 +46,7 @@ def profile_curvature(slope, y, lo: float, hi: float, half_width: float = CURVAT
 
 def side_curvatures(side, y_wheel, y_rail):
     """``(kappa_wheel, kappa_rail, wheel slope)`` at the contact points of one
-    :class:`~dfhunt.geometry.contact_search.ContactSide` (1/mm, 1/mm, 1).
+    :class:`~dfhunt.geometry.contact._search.ContactSide` (1/mm, 1/mm, 1).
 
     A knife-edge rail has no curvature: NaN.
     """

@@ -1,7 +1,7 @@
 """The set-up of a wheelset on its track for the contact computation: gauge, flange-back
 spacing, wheel radii, rail inclination, roll, knife edge — and the gauge point of a rail.
 
-Used by :mod:`.contact_search` (one wheel on its rail) and :mod:`.contact`
+Used by :mod:`._search` (one wheel on its rail) and :mod:`._geometry`
 (:func:`~dfhunt.geometry.contact.contact_geometry`).  All lengths in mm, angles in rad.
 """
 
@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..results import input_repr
-from .._validation import check_finite, check_positive
-from .profiles import MEASURING_DISTANCE_MM, ProfileData
+from ...results import input_repr
+from ..._validation import check_finite, check_positive
+from ..profiles import MEASURING_DISTANCE_MM, ProfileData
 
 __all__ = ["ContactSetup", "EN15302_SETUP", "gauge_point", "LATERAL_REFERENCES",
            "ROLL_ITERATIONS", "ROLL_TOLERANCE", "ROLL_STEP"]

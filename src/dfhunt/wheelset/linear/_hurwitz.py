@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .parameters import WheelsetParameters
-from .plant import Wheelset
+from ..parameters import WheelsetParameters
+from ..plant import Wheelset
 
 __all__ = ["spectral_abscissa", "hurwitz_stable", "hurwitz_margin", "hurwitz_frequency",
            "characteristic_coefficients"]

@@ -25,9 +25,9 @@ import math
 
 import numpy as np
 
-from ..engine.vector_balance import VectorLoop, balance_at_amplitudes, balance_at_parameter
-from ..engine.vector_maps import RadialMap
-from .plant import Wheelset
+from ...engine.vector_balance import VectorLoop, balance_at_amplitudes, balance_at_parameter
+from ...engine.vector_maps import RadialMap
+from ..plant import Wheelset
 
 __all__ = ["creep_loop", "creep_hunting_route", "creep_speed_route", "creep_saturation_map", "peak_modulus",
            "REFUSED_ROUTES", "CONTINUATION_STRIDE"]
@@ -60,7 +60,7 @@ def creep_loop(problem, creep) -> VectorLoop:
     :mod:`dfhunt.wheelset.quasilinear`; the loop's parameter is the speed ``V`` and its
     amplitude the lateral amplitude ``Y`` (state 0).
     """
-    from .creep import LINEAR_CREEP
+    from ._laws import LINEAR_CREEP
 
     p = problem.params
     ws = Wheelset(p)
@@ -215,7 +215,7 @@ def creep_method(method, creep, default: str):
     rule of the route by creep law (:meth:`dfhunt.wheelset.model.HuntingModel.diagram_method`
     applies it to a model's resolved creep, which is not resolved again).
     """
-    from .creep import CreepModel, creep_model
+    from ._laws import CreepModel, creep_model
 
     creep = creep if isinstance(creep, CreepModel) else creep_model(creep)
     if method is None:

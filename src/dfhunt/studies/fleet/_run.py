@@ -3,13 +3,13 @@
 :func:`assess_fleet` runs one assessment per wheel profile against one rail — in this
 process, on an embedded Dask ``LocalCluster`` (one single-threaded worker process per
 core) or on a user's Dask cluster (a scheduler address or a ``dask.distributed.Client``) —
-and gives one row per profile (:data:`~dfhunt.studies.fleet_profile.COLUMNS`).  The same
+and gives one row per profile (:data:`~dfhunt.studies.fleet._profile.COLUMNS`).  The same
 input gives identical rows whichever way it ran: every row is computed by the same pure
 function of the profile's path and the settings (:func:`assess_profile`), and the rows are
 put in input order.
 
 Nothing is lost: with an output file, every finished row is appended to a journal
-(``RESULTS.journal``, :class:`~dfhunt.studies.journal.Journal`) the moment it arrives; an
+(``RESULTS.journal``, :class:`~dfhunt.studies.fleet._journal.Journal`) the moment it arrives; an
 interrupted run resumes (``resume=True``) without recomputing or duplicating those rows.
 A profile that cannot be read or computed becomes a ``failed`` row with its reason and the
 batch goes on.  A resumption finishes the job: it also computes the ``failed`` rows again
@@ -22,8 +22,8 @@ profile has its row, the results file is written (Parquet with the units, settin
 dfhunt version in its schema metadata, or CSV with a ``# units:`` line and
 ``# dfhunt:``/``# settings:`` lines) and the journal removed.
 
-The rows come from :func:`~dfhunt.studies.fleet_profile.assess_profile`; the result and its
-files are :mod:`~dfhunt.studies.fleet_results`.
+The rows come from :func:`~dfhunt.studies.fleet._profile.assess_profile`; the result and its
+files are :mod:`~dfhunt.studies.fleet._results`.
 """
 
 from __future__ import annotations
@@ -37,12 +37,12 @@ from typing import Callable
 
 import numpy as np
 
-from .._validation import check_kwargs
-from .fleet_profile import COLUMNS, STRING_COLUMNS, assess_profile, failed_row, fleet_settings
-from ..results import check_output_file
-from .fleet_inputs import (PROFILE_SUFFIXES, expand_wheel_paths, file_digest, input_digest,
+from ..._validation import check_kwargs
+from ._profile import COLUMNS, STRING_COLUMNS, assess_profile, failed_row, fleet_settings
+from ...results import check_output_file
+from ._inputs import (PROFILE_SUFFIXES, expand_wheel_paths, file_digest, input_digest,
                            profile_digest, wheel_inputs)
-from .fleet_results import FleetResult, import_optional, result_suffix
+from ._results import FleetResult, import_optional, result_suffix
 
 __all__ = ["assess_fleet", "FleetProgress", "expand_wheel_paths", "wheel_inputs", "read_rail",
            "input_digest", "JOURNAL_SUFFIX", "LOCK_SUFFIX", "PROFILE_SUFFIXES", "MAX_FORCED_WORKERS"]
@@ -65,7 +65,7 @@ def read_rail(rail):
     Raises ``ValueError`` for a wheel profile, or a source that is neither an existing file
     nor a built-in rail (:func:`dfhunt.geometry.load_profile`; an existing file wins).
     """
-    from ..geometry import ProfileData, load_profile
+    from ...geometry import ProfileData, load_profile
 
     if isinstance(rail, ProfileData):
         if rail.kind != "rail":
@@ -208,7 +208,7 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     ------
     ValueError
         Bad settings, no wheels, an unreadable rail, a journal or a results file to resume
-        written with other settings or inputs (:class:`~dfhunt.studies.journal.JournalMismatch`),
+        written with other settings or inputs (:class:`~dfhunt.studies.fleet._journal.JournalMismatch`),
         a results file to resume that is no fleet's, a damaged journal or results file (the
         message names the line), an ``out`` that is not a regular file or is an input.
     FileExistsError
@@ -223,7 +223,7 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
         Dask or pyarrow needed but not installed (the message says what to install).
     """
     check_kwargs(kwargs, "assess_fleet")
-    from .. import __version__
+    from ... import __version__
 
     if client is not None and scheduler is not None:
         raise ValueError("give `client` or `scheduler`, not both.")
@@ -256,7 +256,7 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     rail_inputs = [rail] if isinstance(rail, (str, os.PathLike)) and os.path.isfile(rail) else []
     for target in (out, jpath, lpath):  # regular files or none, no input (existence: below)
         check_output_file(target, overwrite=True, inputs=[*rail_inputs, *paths])
-    from .journal import RunLock
+    from ._journal import RunLock
 
     lock = RunLock.acquire(lpath)
     try:
@@ -297,7 +297,7 @@ def _target_state(path):
 
 def _open_journal(jpath: Path, out: Path, header: dict, resume: bool, overwrite: bool):
     """The open journal of this run (:attr:`created` says whether this run created it)."""
-    from .journal import Journal
+    from ._journal import Journal
 
     if resume:
         journal, created = _resume_journal(jpath, out, header)
@@ -319,7 +319,7 @@ def _check_unchanged_inputs(journal, paths, digests) -> None:
     changed = [p for p in paths if p in journal.rows and journal.rows[p]["status"] == "ok"
                and journal.rows[p].get("input_sha256") != digests[p]]
     if changed:
-        from .journal import JournalMismatch
+        from ._journal import JournalMismatch
 
         shown = ", ".join(repr(p) for p in changed[:3]) + (
             f" and {len(changed) - 3} more" if len(changed) > 3 else "")
@@ -355,7 +355,7 @@ def _checked_workers(workers, force: bool):
 def _run_fleet(paths, skipped, rail_profile, settings, journal, digests, *, progress, client,
                scheduler, workers, retry_failed) -> FleetResult:
     """Compute the rows ``journal`` lacks (or all, without one); the result in input order."""
-    from .. import __version__
+    from ... import __version__
 
     rows = dict(journal.rows) if journal is not None else {}
     retry = {p for p in paths if p in rows and rows[p]["status"] != "ok"} if retry_failed else set()
@@ -431,7 +431,7 @@ def _resume_journal(jpath: Path, out: Path, header: dict):
     """``(journal, created)``: the open journal a resumption continues — the interrupted run's,
     or a new one seeded with the rows of the finished run's results file ``out`` (checked to
     be of the same settings, rail and dfhunt version)."""
-    from .journal import Journal, JournalMismatch, describe_difference
+    from ._journal import Journal, JournalMismatch, describe_difference
 
     if jpath.is_file() or not out.is_file():
         if not jpath.is_file():
@@ -441,7 +441,7 @@ def _resume_journal(jpath: Path, out: Path, header: dict):
         # an interrupted run (or one killed after writing the results file but before
         # removing its journal): the journal is the state of that run, the file is not read
         return Journal.resume(jpath, header, check_row=_row_problem), False
-    from .fleet_results import read_fleet_results
+    from ._results import read_fleet_results
 
     try:
         previous = read_fleet_results(out)
