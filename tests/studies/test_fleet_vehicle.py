@@ -13,7 +13,7 @@ import pytest
 from dfhunt.cli import main
 from dfhunt.geometry import pair_creep_coefficients, pair_source, read_profile
 from dfhunt.studies.fleet import read_rail
-from dfhunt.studies.fleet_results import read_fleet_results
+from dfhunt.studies import read_fleet_results
 from dfhunt.vehicle import get_vehicle, vehicle_linear_stability
 
 

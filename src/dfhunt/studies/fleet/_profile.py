@@ -152,7 +152,7 @@ def fleet_settings(rail, params="garg-base", overrides=None, conicity_df: str = 
     from ...wheelset.parameters import WheelsetParameters, get_preset
     from ...wheelset.report_df import CONICITY_DFS
 
-    from ..vehicle import VEHICLE_PRESETS, Vehicle, get_vehicle
+    from ...vehicle import VEHICLE_PRESETS, Vehicle, get_vehicle
 
     if isinstance(params, str):
         params = get_vehicle(params) if params in VEHICLE_PRESETS else get_preset(params)
@@ -294,9 +294,9 @@ def _vehicle_row(row: dict, source, settings: FleetSettings) -> dict:
     point (centred conicity <= 0): NaN speeds in an ``ok`` row, as a wheelset's."""
     from types import SimpleNamespace
 
-    from ..geometry import pair_creep_coefficients
-    from ..vehicle import VehicleHuntingModel, vehicle_bifurcation_diagram
-    from .assessment import equivalent_conicity_3mm
+    from ...geometry import pair_creep_coefficients
+    from ...vehicle import VehicleHuntingModel, vehicle_bifurcation_diagram
+    from ..assessment import equivalent_conicity_3mm
 
     vehicle, ov = settings.params, dict(settings.overrides)
     newton = vehicle.units.factor_to_si({"force": 1})
