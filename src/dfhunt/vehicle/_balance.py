@@ -13,7 +13,7 @@ the ``n - 1`` free complex entries of ``Q``: for every ``Y_1`` the speed ``V(Y_1
 frequency and the other wheelsets' (and bodies') amplitudes and phases.  It is the statement
 that ``A(V, Y)`` has the pair ``+-j omega`` whose eigenvector gives back the amplitudes
 ``Y_i / Y_1 = |Q_{y_i}|`` (a fixed point), solved by Newton's method on all unknowns at once
-with the analytic Jacobian (the describing functions' slopes by central differences),
+with the analytic Jacobian (the describing functions' slopes by forward differences),
 vectorized over amplitudes.
 
 The branch is a continuation in ``Y_1`` from the Hopf point: at ``Y_1 = 0`` the balance is the
@@ -47,7 +47,7 @@ BALANCE_PATIENCE = 8
 BALANCE_GIVE_UP = 1e-6
 #: Largest relative residual ``|D Q| / (|D| |Q|)`` accepted as a cycle.
 BALANCE_RESIDUAL = 1e-10
-#: Relative step of the describing functions' central differences (of the amplitude scale).
+#: Relative step of the describing functions' forward differences (of the amplitude scale).
 DF_REL_STEP = 1e-7
 #: Below this share of the largest wheelset amplitude, the leading wheelset does not move in the
 #: Hopf mode and cannot be the continuation's reference.
@@ -117,15 +117,14 @@ class _Balance:
         return R, scale, J
 
     def _gain_slopes(self, amps, gains, Q):
-        """``d(K Q)/dY_i`` of every wheelset (central differences of its describing functions)."""
+        """``d(K Q)/dY_i`` of every wheelset: forward differences of its describing functions from
+        the gains already evaluated (the Jacobian's accuracy only sets Newton's rate)."""
         N, nw = amps.shape
         out = np.zeros((N, nw, self.n), dtype=complex)
         h = self.h
-        for i in range(nw):  # a few wheelsets: both sides of the difference in one evaluation
-            up = amps[:, i] + h
-            lo = np.maximum(amps[:, i] - h, 0.0)
-            g = self.model.wheelset_gains(i, np.concatenate([up, lo]))
-            da, dkg, dka = ((x[:N] - x[N:]) / (up - lo) for x in g)
+        for i in range(nw):  # a few wheelsets
+            up = self.model.wheelset_gains(i, amps[:, i] + h)
+            da, dkg, dka = ((u - g[:, i]) / h for u, g in zip(up, gains))
             qy, qp = Q[:, self.iy[i]], Q[:, self.ip[i]]
             out[:, i, self.iy[i]] = dkg * qy
             out[:, i, self.ip[i]] = self.yaw_gain[i] * da * qy - dka * qp
