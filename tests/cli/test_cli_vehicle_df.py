@@ -82,6 +82,8 @@ def test_bifurcation_writes_the_files(tmp_path, capsys):
     (["assess", "--preset", "cooperrider-dytsi", "--profile", "poly:0,0.1,0,2000"], "--max-amplitude"),
     (["assess", *BOGIE, "--flange", "0.02:1e7"], "could never touch"),
     (["assess", *BOGIE, "--check-folds"], "--check-folds"),
+    (["limit-cycles", *BOGIE, "--speed", "40", "--amplitudes", "0:0.013:0.001"], "beyond the profile's validity"),
+    (["limit-cycles", *BOGIE, "--speed", "40", "--amplitudes", "0.001:0.01:0.001"], "must start at 0"),
 ])
 def test_vehicle_refusals_are_one_line(args, words, capsys):
     code, out, err = run(args, capsys)

@@ -149,6 +149,10 @@ def test_model_checks_and_protocol():
         vehicle_bifurcation_diagram(bogie, POLY, method="nyquist")
     with pytest.raises(ValueError, match="quartic"):
         vehicle_bifurcation_diagram(bogie, POLY, method="closed-form")
+    with pytest.raises(ValueError, match="validity interval"):
+        vehicle_bifurcation_diagram(bogie, POLY, amplitudes=np.linspace(0.0, 0.013, 11))
+    with pytest.raises(ValueError, match="starting at 0"):
+        vehicle_bifurcation_diagram(bogie, POLY, amplitudes=np.linspace(0.001, 0.01, 11))
     with pytest.raises(NotImplementedError, match="not in this version"):
         m.equations()
 

@@ -150,7 +150,15 @@ def _grid(args, model):
     from ._common import LENGTH, parse_amplitudes, quantity_option, unit_factor
 
     amps, unit = quantity_option(text, "--amplitudes", parse_amplitudes)
-    return amps * unit_factor(unit, "--amplitudes", LENGTH, model)
+    amps = amps * unit_factor(unit, "--amplitudes", LENGTH, model)
+    L, ymax = model.units.length, model.max_amplitude
+    if amps.min() != 0.0:  # checked here, before any progress line
+        raise ValueError(f"--amplitudes must start at 0 ({L}) so that the diagram contains the Hopf "
+                         f"point; got {amps.min():g}")
+    if amps.max() > ymax:
+        raise ValueError(f"--amplitudes: {amps.max():g} {L} is beyond the profile's validity "
+                         f"|Y| <= {ymax:g} {L} (the fit is not the wheel there); restrict the grid")
+    return amps
 
 
 def _variants(args) -> tuple:
@@ -255,9 +263,9 @@ def run_bifurcation(args) -> int:
 
     out_dir = OutputDirectory(args.out, args.force)
     model, said = vehicle_model_from_args(args)
-    for v in _variants(args):
-        print(f"dfhunt bifurcation: {model.vehicle.name}, {v} conicity DF (harmonic balance) ...",
-              file=sys.stderr)
+    _grid(args, model)  # a bad grid is refused before the progress line
+    print(f"dfhunt bifurcation: {model.vehicle.name}, {' and '.join(_variants(args))} conicity DF "
+          "(harmonic balance) ...", file=sys.stderr)
     diagrams = _diagrams(args, model)
     data = {"vehicle": model.vehicle.name, "assumptions": said,
             **{d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}}

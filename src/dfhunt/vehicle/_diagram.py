@@ -226,6 +226,11 @@ def _amplitude_grid(model, amplitudes):
     if Y.size < 2 or Y[0] != 0.0:
         raise ValueError(f"`amplitudes` must hold at least two distinct values ({L}) starting at 0, "
                          f"the Hopf point; got {Y.size} starting at {Y[0] if Y.size else 'nothing'}.")
+    ymax = model.max_amplitude
+    if Y[-1] > ymax:
+        raise ValueError(f"`amplitudes` must lie in the profiles' validity interval |Y| <= {ymax:g} {L}; "
+                         f"got {Y[-1]:g}. Beyond it the profile fit is not the wheel (errata item 10); "
+                         "restrict the grid.")
     return Y
 
 
