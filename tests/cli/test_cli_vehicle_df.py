@@ -144,3 +144,11 @@ def test_pair_creep_coefficients_on_every_wheelset(capsys):
                                    profile=src.profile)
     assert d["describing_function"][0]["hopf_speed"] == pytest.approx(lin.critical_speed, rel=1e-9)
     assert any("Kalker" in s for s in d["assumptions"])
+
+
+def test_above_the_hopf_speed_the_centre_is_unstable(capsys):
+    """Subcritical branch (V(Y) below the Hopf speed everywhere without a flange): no cycle above
+    the Hopf speed, and the centred bogie's own eigenvalues say it is unstable there."""
+    code, out, _ = run(["limit-cycles", *BOGIE, "--speed", "60", "--json"], capsys)
+    d = json.loads(out)
+    assert code == 0 and d["cycles"] == [] and d["centre_stable"] is False and d["hopf_speed"] < 60

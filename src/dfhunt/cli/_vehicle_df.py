@@ -320,10 +320,14 @@ def run_limit_cycles(args) -> int:
     (d,) = _diagrams(args, model)
     cycles = d.cycles_at(speed)
     L, T = model.units.length, model.units.time
-    centre = "stable" if speed < d.hopf_speed else "unstable"
+    import numpy as np
+
+    # the centred vehicle's own eigenvalues at this speed (profile linearised on every wheelset)
+    centre_stable = bool(np.max(np.linalg.eigvals(model.state_matrix(speed)).real) < 0)
+    centre = "stable" if centre_stable else "unstable"
     if args.json:
         print_json({"vehicle": model.vehicle.name, "speed": speed, "conicity_df": d.conicity_df,
-                    "centre_stable": speed < d.hopf_speed, "hopf_speed": d.hopf_speed,
+                    "centre_stable": centre_stable, "hopf_speed": d.hopf_speed,
                     "cycles": list(cycles), "assumptions": said,
                     "units": {"speed": f"{L}/{T}", "amplitude": L, "frequency": f"rad/{T}",
                               "mode": f"{L} (y_*) or rad (psi_*, phi_*); phase in deg"}})
