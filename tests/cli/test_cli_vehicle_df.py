@@ -152,3 +152,18 @@ def test_above_the_hopf_speed_the_centre_is_unstable(capsys):
     code, out, _ = run(["limit-cycles", *BOGIE, "--speed", "60", "--json"], capsys)
     d = json.loads(out)
     assert code == 0 and d["cycles"] == [] and d["centre_stable"] is False and d["hopf_speed"] < 60
+
+
+def test_bifurcation_speed_table_has_the_cycles_of_limit_cycles(tmp_path, capsys):
+    """--speeds tabulates every cycle at each speed (all brackets refined at once): at 45 m/s the
+    two cycles of limit-cycles (each checked on the diagram above), each body's amplitude."""
+    out_dir = tmp_path / "t"
+    assert run(["bifurcation", *BOGIE, *FLANGE, "--conicity-df", "report", "--speeds", "40,45,50",
+                "--out", str(out_dir)], capsys)[0] == 0
+    table = json.loads((out_dir / "summary.json").read_text())["report"]["speed_table"]
+    assert [r["speed"] for r in table] == [40.0, 45.0, 50.0] and table[0]["cycles"] == []
+    _, out, _ = run(["limit-cycles", *BOGIE, *FLANGE, "--speed", "45", "--json"], capsys)
+    single = json.loads(out)["cycles"]
+    assert [c["amplitude"] for c in table[1]["cycles"]] == pytest.approx(
+        [c["amplitude"] for c in single], rel=1e-12)
+    assert set(table[1]["cycles"][0]["mode"]) == set(get_vehicle("cooperrider-dytsi").coordinates)

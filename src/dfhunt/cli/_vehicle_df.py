@@ -4,7 +4,8 @@
 names the vehicle's parameters (SI).  Outputs name the vehicle and report the amplitude of every
 wheelset and of the frame in the preset's units.  What a vehicle does not have yet is refused in
 one line: saturated creep, the Nyquist and closed-form routes, a wheel-rail pair's
-``--wheel/--rail``, tabulated ``--speeds``, and ``--exact`` (the vehicle's exact orbits).
+``--wheel/--rail`` (``--profile wheel=W,rail=R`` works), ``--check-folds``, and ``--exact``
+(the vehicle's exact orbits).
 """
 
 from __future__ import annotations
@@ -33,9 +34,6 @@ def refuse_unsupported(args, command: str) -> None:
     if getattr(args, "wheel", None) or getattr(args, "rail", None):
         raise ValueError(f"--wheel/--rail: give a vehicle ({args.preset}) its profile with --profile "
                          "(e.g. --profile wheel=W,rail=R)")
-    if getattr(args, "speeds", None):
-        raise ValueError(f"--speeds: {command} on a vehicle ({args.preset}) does not tabulate cycles "
-                         "at speeds yet; use dfhunt limit-cycles --speed V for each speed")
     if getattr(args, "check_folds", None):
         raise ValueError(f"--check-folds: the fold-resolution test on finer contact tables is not "
                          f"there for a vehicle ({args.preset}) yet; leave --check-folds out")
@@ -161,6 +159,20 @@ def _grid(args, model):
     return amps
 
 
+def _speeds(args, model):
+    """``--speeds`` (vehicle speed unit), or None: checked before any diagram."""
+    text = getattr(args, "speeds", None)
+    if not text:
+        return None
+    from ._common import SPEED, parse_range, quantity_option, unit_factor
+
+    speeds, unit = quantity_option(text, "--speeds", lambda t, o: parse_range(t, o, max_points=10_000))
+    speeds = speeds * unit_factor(unit, "--speeds", SPEED, model)
+    if not (speeds > 0).all():
+        raise ValueError(f"--speeds: speeds must be > 0; got {text!r}")
+    return speeds
+
+
 def _variants(args) -> tuple:
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
 
@@ -266,9 +278,16 @@ def run_bifurcation(args) -> int:
     _grid(args, model)  # a bad grid is refused before the progress line
     print(f"dfhunt bifurcation: {model.vehicle.name}, {' and '.join(_variants(args))} conicity DF "
           "(harmonic balance) ...", file=sys.stderr)
+    speeds = _speeds(args, model)
     diagrams = _diagrams(args, model)
     data = {"vehicle": model.vehicle.name, "assumptions": said,
             **{d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}}
+    if speeds is not None:  # every cycle at each requested speed, with each body's amplitude
+        for d in diagrams:
+            data[d.conicity_df]["speed_table"] = [
+                {"speed": r["speed"], "cycles": [dict(c, mode={q: {"amplitude": a, "phase_deg": p}
+                                                                for q, (a, p) in c["mode"].items()})
+                                                  for c in r["cycles"]]} for r in d.speed_table(speeds)]
     _write(args, "bifurcation", diagrams, data, out_dir=out_dir)
     print(_summary(model, diagrams, said))
     return 0

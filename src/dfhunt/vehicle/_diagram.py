@@ -158,27 +158,38 @@ class VehicleBifurcationDiagram(TabularResult):
             ``{"amplitude"`` (``Y_1``, length), ``"frequency"`` (rad/time), ``"stable"``,
             ``"mode"`` (``{coordinate: (amplitude, phase in degrees)}``)``}``, by amplitude.
         """
+        return self.speed_table([speed])[0]["cycles"]
+
+    def speed_table(self, speeds) -> tuple:
+        """:meth:`cycles_at` of several speeds (length/time), every bracket of every speed refined
+        at once: ``({"speed", "cycles"}, ...)`` in the order given."""
         from ..engine.roots import bracketed_roots
 
+        S = np.atleast_1d(np.asarray(speeds, dtype=float)).ravel()
         V, ok = self.speed, self.valid
-        pair = np.flatnonzero(ok[:-1] & ok[1:] & (np.sign(V[:-1] - speed) * np.sign(V[1:] - speed) < 0))
+        d = V[None, :] - S[:, None]
+        sk, pair = np.nonzero(ok[:-1] & ok[1:] & (np.sign(d[:, :-1]) * np.sign(d[:, 1:]) < 0))
+        out = [{"speed": float(v), "cycles": []} for v in S]
         if not pair.size:
-            return ()
+            return tuple({"speed": r["speed"], "cycles": ()} for r in out)
         model, Y = self.model, self.amplitude
         grid = packed(model, V, self.frequency, self.mode)
+        target = S[sk]
 
         def f(y):
             v, _, _, good = solve_at(model, y, Y, grid)
-            return np.where(good, v, np.nan) - speed
+            return np.where(good, v, np.nan) - target
 
-        y = bracketed_roots(f, Y[pair], Y[pair + 1], V[pair] - speed, V[pair + 1] - speed)
+        y = bracketed_roots(f, Y[pair], Y[pair + 1], d[sk, pair], d[sk, pair + 1])
         _, w, q, good = solve_at(model, y, Y, grid)
         # the slope rule on the bracket, unless another mode is unstable at either end
         other = self.reason == OTHER_MODE_REASON
         stable = (V[pair + 1] > V[pair]) & ~other[pair] & ~other[pair + 1]
-        return tuple({"amplitude": float(y[k]), "frequency": float(w[k]), "stable": bool(stable[k]),
-                      "mode": mode_dict(model.vehicle, y[k], q[k])}
-                     for k in range(y.size) if good[k])
+        for k in np.flatnonzero(good):  # bookkeeping over the cycles found (amplitude order)
+            out[sk[k]]["cycles"].append({"amplitude": float(y[k]), "frequency": float(w[k]),
+                                         "stable": bool(stable[k]),
+                                         "mode": mode_dict(model.vehicle, y[k], q[k])})
+        return tuple({"speed": r["speed"], "cycles": tuple(r["cycles"])} for r in out)
 
     def _metadata(self):
         v = self.vehicle
