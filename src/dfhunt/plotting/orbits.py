@@ -6,14 +6,14 @@ import numpy as np
 
 from .handle import PlotHandle, axes_grid, get_axes, one_or_many, wrap_title
 
-__all__ = ["orbit_plot", "orbits_plot", "branch_plot", "accuracy_plot", "periodic_orbit_plot",
+__all__ = ["orbit_plot", "orbits_plot", "branch_plot", "accuracy_plot", "periodic_orbit_plot", "by_stability",
            "orbit_branch_plot", "STABILITY_STYLE"]
 
 #: Line style of stable / unstable cycles (the bifurcation-diagram convention).
 STABILITY_STYLE = {True: "-", False: "--"}
 
 
-def _by_stability(ax, x, y, stable, **kwargs) -> list:
+def by_stability(ax, x, y, stable, **kwargs) -> list:
     """``y`` against ``x`` solid where ``stable``, dashed elsewhere, joined across a change."""
     st = np.asarray(stable, dtype=bool)
     out = []
@@ -120,7 +120,7 @@ def orbit_branch_plot(branch, ax=None, *, component=None, label=None, **kwargs) 
         y, what = branch.periods, "period T (time unit of the system)"
     else:
         y, what = branch.max_abs(int(component)), f"max |x{int(component)}| (state unit)"
-    lines = _by_stability(ax, branch.parameters, y, branch.stable,
+    lines = by_stability(ax, branch.parameters, y, branch.stable,
                           label=label or f"{branch.method} continuation", color="k", **kwargs)
     ax.set_xlabel("parameter")
     ax.set_ylabel(what)
@@ -196,7 +196,7 @@ def branch_plot(branches, ax=None, *, predictions=None, labels=None, **kwargs) -
     for i, b in enumerate(branches):
         lbl = labels[i] if labels is not None else "exact orbits"
         # on top of the DF curves (zorder): where they agree the exact orbits would be hidden
-        lines += _by_stability(ax, b.speed, b.amplitude, b.stable, label=lbl, color="k", zorder=3,
+        lines += by_stability(ax, b.speed, b.amplitude, b.stable, label=lbl, color="k", zorder=3,
                                **kwargs)
     for name, (V, Y, stable) in (predictions or {}).items():
         st = np.asarray(stable, dtype=bool)

@@ -11,12 +11,17 @@ gains; the plant is a :class:`control.StateSpace` with named inputs per wheelset
 """
 
 from ._assembly import WHEELSET_INPUTS, Vehicle
+from ._equations import VehicleEquations
 from ._linear import (VEHICLE_LINEAR_METHODS, VEHICLE_ROUTES_RTOL, VEHICLE_SPEED_GRID,
                       VehicleLinearStability, spectral_abscissa, vehicle_linear_cross_check,
                       vehicle_linear_stability, vehicle_profile_linearisation)
+from ._orbits import (VEHICLE_BRANCH_POINTS, VEHICLE_START_FRACTION, VehicleExactSpeeds, VehicleOrbit,
+                      VehicleOrbitBranch, rigid_track_vehicle, vehicle_exact_speeds, vehicle_orbit_branch,
+                      vehicle_periodic_orbit)
 from ._parts import Body, LateralSpring, Preload, RollSpring, WheelsetPart, YawSpring
 from ._presets import (COOPERRIDER_DYTSI, COOPERRIDER_UNITS, VEHICLE_PRESETS, available_vehicles,
                        cooperrider_bogie, get_vehicle, wheelset_vehicle)
+from ._time_domain import VehicleSimulation, vehicle_simulate
 
 __all__ = [
     "Vehicle", "Body", "WheelsetPart", "LateralSpring", "YawSpring", "RollSpring", "Preload",
@@ -24,4 +29,7 @@ __all__ = [
     "available_vehicles", "get_vehicle", "cooperrider_bogie", "wheelset_vehicle",
     "VehicleLinearStability", "vehicle_linear_stability", "vehicle_linear_cross_check", "vehicle_profile_linearisation",
     "VEHICLE_LINEAR_METHODS", "VEHICLE_SPEED_GRID", "VEHICLE_ROUTES_RTOL", "spectral_abscissa",
+    "VehicleEquations", "VehicleSimulation", "vehicle_simulate", "VehicleOrbit", "VehicleOrbitBranch",
+    "VehicleExactSpeeds", "vehicle_periodic_orbit", "vehicle_orbit_branch", "vehicle_exact_speeds",
+    "rigid_track_vehicle", "VEHICLE_START_FRACTION", "VEHICLE_BRANCH_POINTS",
 ]

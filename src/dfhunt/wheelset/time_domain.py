@@ -48,7 +48,8 @@ from .creep import CreepModel, creep_model, describe_creep
 from .parameters import WheelsetParameters
 from .plant import STATE_NAMES
 
-__all__ = ["WheelsetEquations", "Simulation", "simulate", "profile_maps", "TERMINATIONS",
+__all__ = ["WheelsetEquations", "Simulation", "simulate", "profile_maps", "profile_terms",
+           "lateral_block_maps", "saturated_creep_forces", "TERMINATIONS",
            "SIMULATION_RTOL", "SIMULATION_ATOL"]
 
 #: Default relative tolerance of :func:`simulate`.
@@ -178,6 +179,56 @@ class _LateralBlock:
         return _five_point(self.block, y, self._h)
 
 
+def lateral_block_maps(blocks, scale: float) -> tuple:
+    """The lateral blocks as maps ``y -> (force, slope)`` at a scalar ``y`` (``scale``: the length
+    scale of their finite-difference slopes, the profile's validity limit or 1 length unit)."""
+    return tuple(_LateralBlock(b, i, scale) for i, b in enumerate(blocks))
+
+
+def profile_terms(maps, blocks, y: float) -> tuple:
+    """``(Delta_r/2, slope, F_g + sum F_i, slope, K_a, slope)`` at a scalar ``y``: the
+    :func:`profile_maps` ``maps`` with the :func:`lateral_block_maps` ``blocks`` added to ``F_g``."""
+    c, dc, fg, dfg, ka, dka = maps(y)
+    for blk in blocks:
+        f, df = blk(y)
+        fg += f
+        dfg += df
+    return c, dc, fg, dfg, ka, dka
+
+
+def saturated_creep_forces(law, mu_n: float, f_long: float, f_lat: float, l: float, r0: float,
+                           x, c: float, V: float, dc=None):
+    """Saturated creep force and yaw moment of one wheelset (``docs/creep.md``).
+
+    ``F = 2 f_lat xi_y eps`` (force) and ``M = 2 f_long l xi_x eps`` (force length) with the
+    creepages ``xi_x = l psi'/V + c/r0``, ``xi_y = y'/V - psi`` of the wheelset's local state
+    ``x = (y, y_dot, psi, psi_dot)``, ``c = Delta_r/2`` and ``eps = S(u)/u`` of the creep law
+    ``law`` at ``u = |(f_long xi_x, f_lat xi_y)| / mu_n``.  With ``dc`` (the slope of
+    ``Delta_r/2``) also their gradients in ``x``; else ``None, None``.
+    """
+    xi_x = l * x[3] / V + c / r0
+    xi_y = x[1] / V - x[2]
+    v1, v2 = f_long * xi_x / mu_n, f_lat * xi_y / mu_n
+    u = math.hypot(v1, v2)
+    eps, slope = law.ratio_and_slope(u)
+    F = 2.0 * f_lat * xi_y * eps
+    M = 2.0 * f_long * l * xi_x * eps
+    if dc is None:
+        return F, M, None, None
+    # d(v eps(|v|))/dv = eps I + (S'(u) - eps) n n^T with n = v/u; F = 2 mu N phi_2, M = 2 l mu N phi_1
+    if u > 0.0:
+        n1, n2 = v1 / u, v2 / u
+    else:
+        n1 = n2 = 0.0
+    g = slope - eps
+    J11, J12, J22 = eps + g * n1 * n1, g * n1 * n2, eps + g * n2 * n2
+    dv1 = np.array([f_long * dc / r0, 0.0, 0.0, f_long * l / V])  # mu N dv1/dx
+    dv2 = np.array([0.0, f_lat / V, -f_lat, 0.0])                   # mu N dv2/dx
+    dF = 2.0 * (J12 * dv1 + J22 * dv2)
+    dM = 2.0 * l * (J11 * dv1 + J12 * dv2)
+    return F, M, dF, dM
+
+
 @dataclass(frozen=True)
 class WheelsetEquations:
     """Right-hand side of the nonlinear wheelset equations (report Section 2).
@@ -224,18 +275,13 @@ class WheelsetEquations:
         object.__setattr__(self, "lateral_blocks", blocks)
         object.__setattr__(self, "_maps", profile_maps(self.profile, p.W, p.l))
         scale = self.profile.max_amplitude if math.isfinite(self.profile.max_amplitude) else 1.0
-        object.__setattr__(self, "_blocks", tuple(_LateralBlock(b, i, scale) for i, b in enumerate(blocks)))
+        object.__setattr__(self, "_blocks", lateral_block_maps(blocks, scale))
         if not isinstance(self.creep, CreepModel):  # a model's creep is resolved already
             object.__setattr__(self, "creep", creep_model(self.creep))
 
     # -- pieces ---------------------------------------------------------------------------
     def _terms(self, y):
-        c, dc, fg, dfg, ka, dka = self._maps(y)
-        for blk in self._blocks:
-            f, df = blk(y)
-            fg += f
-            dfg += df
-        return c, dc, fg, dfg, ka, dka
+        return profile_terms(self._maps, self._blocks, y)
 
     def rhs(self, t, x, speed):
         """``dx/dt`` at state ``x`` (4,) and speed ``V`` (length/time)."""
@@ -304,31 +350,10 @@ class WheelsetEquations:
         return p.l * x[3] / speed + c / p.r0, x[1] / speed - x[2]
 
     def _saturated_creep(self, x, c, V, dc=None):
-        """Creep force ``F = 2 f_L xi_y eps`` and yaw moment ``M = 2 f_T l xi_x eps`` (with their
-        gradients in the state when ``dc``, the slope of ``Delta_r/2``, is given)."""
+        """Creep force and yaw moment with their state gradients (:func:`saturated_creep_forces`)."""
         p = self.params
-        mu_n = self.creep.coulomb_limit(p)
-        xi_x = p.l * x[3] / V + c / p.r0
-        xi_y = x[1] / V - x[2]
-        v1, v2 = p.f_T * xi_x / mu_n, p.f_L * xi_y / mu_n
-        u = math.hypot(v1, v2)
-        eps, slope = self.creep.law.ratio_and_slope(u)
-        F = 2.0 * p.f_L * xi_y * eps
-        M = 2.0 * p.f_T * p.l * xi_x * eps
-        if dc is None:
-            return F, M, None, None
-        # d(v eps(|v|))/dv = eps I + (S'(u) - eps) n n^T with n = v/u; F = 2 mu N phi_2, M = 2 l mu N phi_1
-        if u > 0.0:
-            n1, n2 = v1 / u, v2 / u
-        else:
-            n1 = n2 = 0.0
-        g = slope - eps
-        J11, J12, J22 = eps + g * n1 * n1, g * n1 * n2, eps + g * n2 * n2
-        dv1 = np.array([p.f_T * dc / p.r0, 0.0, 0.0, p.f_T * p.l / V])  # mu N dv1/dx
-        dv2 = np.array([0.0, p.f_L / V, -p.f_L, 0.0])                   # mu N dv2/dx
-        dF = 2.0 * (J12 * dv1 + J22 * dv2)
-        dM = 2.0 * p.l * (J11 * dv1 + J12 * dv2)
-        return F, M, dF, dM
+        return saturated_creep_forces(self.creep.law, self.creep.coulomb_limit(p), p.f_T, p.f_L,
+                                      p.l, p.r0, x, c, V, dc)
 
     def forces(self, y) -> dict:
         """The nonlinear terms at lateral positions ``y`` (array): ``Delta_r/2`` (length),

@@ -1,0 +1,182 @@
+"""The nonlinear equations of motion of a vehicle: ``M q'' + C_s q' + K_s q + f_w(q, q', V) = 0``.
+
+The suspension gives the linear terms ``K_s q + C_s q'`` (:attr:`Vehicle.suspension`); every
+wheelset ``i`` adds, at its lateral and yaw coordinates, the terms of the single wheelset's
+equations (report Section 2, :mod:`dfhunt.wheelset.time_domain`) with **its own** profile, lateral
+blocks (e.g. a flange deadband) and creep coefficients:
+
+.. math::
+
+    f_{y_i} = \\frac{2 f_{22}}{V} \\dot y_i - 2 f_{22} \\psi_i + F_{g,i}(y_i) + \\sum_k F_{k,i}(y_i)
+
+    f_{\\psi_i} = \\frac{2 f_{11} l^2}{V} \\dot\\psi_i + \\frac{2 f_{11} l}{r_0}\\frac{\\Delta r_i(y_i)}{2}
+        - K_{a,i}(y_i)\\,\\psi_i
+
+(with creep saturation the creep terms become ``2 f22 xi_y eps`` and ``2 f11 l xi_x eps``, the
+saturation factor of each wheelset at its own creepages and its own ``mu N``,
+:func:`dfhunt.wheelset.time_domain.saturated_creep_forces`).  Replacing ``Delta_r/2`` by
+``alpha y``, ``F_g`` by ``K_g y`` and ``K_a`` by a constant gives :meth:`Vehicle.state_matrix`
+exactly; the one-wheelset vehicle gives :class:`~dfhunt.wheelset.time_domain.WheelsetEquations`.
+As there, the time domain has no series track spring (``k_track`` is not used).
+
+States interleave each coordinate with its rate (:attr:`Vehicle.state_names`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..wheelset.creep import CreepModel, creep_model
+from ..wheelset.time_domain import lateral_block_maps, profile_maps, profile_terms, saturated_creep_forces
+from ._assembly import Vehicle
+
+__all__ = ["VehicleEquations", "per_wheelset"]
+
+
+def per_wheelset(value, n: int, what: str) -> tuple:
+    """``value`` for every wheelset: one item for all, or a list/tuple of ``n`` (one each)."""
+    items = tuple(value) if isinstance(value, (list, tuple)) else (value,) * n
+    if len(items) != n:
+        raise ValueError(f"`{what}` takes one for every wheelset or one per wheelset ({n}); got "
+                         f"{len(items)}.")
+    return items
+
+
+def _blocks_per_wheelset(lateral_blocks, n: int) -> tuple:
+    """Lateral blocks: a flat sequence applies to every wheelset; a list of ``n`` sequences, one each."""
+    blocks = tuple(lateral_blocks)
+    if blocks and all(isinstance(b, (list, tuple)) for b in blocks):
+        return per_wheelset(list(tuple(b) for b in blocks), n, "lateral_blocks")
+    return (blocks,) * n
+
+
+class VehicleEquations:
+    """Right-hand side, Jacobian and speed derivative of a vehicle's nonlinear equations.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    profile : profile or sequence of profiles
+        One profile (the profile protocol of :mod:`dfhunt.wheelset.profile`) for every
+        wheelset, or one per wheelset, in the vehicle's length unit.
+    lateral_blocks : sequence, default ()
+        Extra lateral forces ``y -> force`` of every wheelset (vectorized callables, e.g.
+        :class:`dfhunt.nonlinearities.DeadbandSpring`), or one sequence per wheelset.
+    creep : CreepModel or spec, optional
+        Creep saturation of every wheelset (``"she:0.3"``), each at its own ``mu W/2``;
+        default linear creep.
+
+    Examples
+    --------
+    >>> from dfhunt.vehicle import get_vehicle
+    >>> from dfhunt.wheelset import PolynomialProfile
+    >>> v = get_vehicle("cooperrider-dytsi")
+    >>> eq = VehicleEquations(v, PolynomialProfile.cone(0.1, length_unit="m"))
+    >>> eq.rhs(0.0, np.zeros(v.order), 30.0).tolist() == [0.0] * v.order
+    True
+    """
+
+    def __init__(self, vehicle: Vehicle, profile, lateral_blocks=(), creep=None):
+        if not isinstance(vehicle, Vehicle):
+            raise TypeError(f"`vehicle` must be a Vehicle; got {type(vehicle).__name__}.")
+        n = vehicle.n_wheelsets
+        self.vehicle = vehicle
+        self.profiles = per_wheelset(profile, n, "profile")
+        L = vehicle.units.length
+        for prof in self.profiles:
+            if getattr(prof, "length_unit", None) != L:
+                raise ValueError(
+                    f"profile {getattr(prof, 'name', '')!r} is in {getattr(prof, 'length_unit', '?')!r}, "
+                    f"the vehicle in {L!r}: convert it with profile.to_length_unit({L!r}).")
+        self.lateral_blocks = _blocks_per_wheelset(lateral_blocks, n)
+        self.creep = creep if isinstance(creep, CreepModel) else creep_model(creep)
+        self._m = vehicle.mass_vector
+        self._Ks, self._Cs = vehicle.suspension
+        iy, ip, f11, f22, r0, l = vehicle._wheelset_index
+        self._wheelsets = []
+        for k, (w, prof, blocks) in enumerate(zip(vehicle.wheelsets, self.profiles, self.lateral_blocks)):
+            scale = prof.max_amplitude if math.isfinite(prof.max_amplitude) else 1.0
+            mu_n = math.nan if self.creep.is_linear else self.creep.mu * (
+                0.5 * w.load if self.creep.normal_force is None else self.creep.normal_force)
+            self._wheelsets.append((int(iy[k]), int(ip[k]), w, profile_maps(prof, w.load, w.l),
+                                    lateral_block_maps(blocks, scale), mu_n))
+
+    @property
+    def order(self) -> int:
+        return self.vehicle.order
+
+    @property
+    def max_amplitudes(self) -> np.ndarray:
+        """Each wheelset's validity limit of ``|y_i|`` (length): its profile's ``max_amplitude``."""
+        return np.array([float(p.max_amplitude) for p in self.profiles])
+
+    def lateral_state_indices(self) -> np.ndarray:
+        """Indices of every wheelset's ``y_i`` in the state vector."""
+        return np.array([2 * w[0] for w in self._wheelsets])
+
+    def _wheelset_terms(self, q, qd, V, with_gradient: bool):
+        """Forces ``f`` on the coordinates and (optionally) ``df/dq``, ``df/dq'``."""
+        n = q.size
+        f = np.zeros(n)
+        dq = np.zeros((n, n)) if with_gradient else None
+        dqd = np.zeros((n, n)) if with_gradient else None
+        linear = self.creep.is_linear
+        for iy, ip, w, maps, blocks, mu_n in self._wheelsets:
+            y, psi = q[iy], q[ip]
+            c, dc, fg, dfg, ka, dka = profile_terms(maps, blocks, float(y))
+            if linear:
+                f[iy] += 2.0 * w.f22 / V * qd[iy] - 2.0 * w.f22 * psi + fg
+                f[ip] += 2.0 * w.f11 * w.l**2 / V * qd[ip] + 2.0 * w.f11 * w.l / w.r0 * c - ka * psi
+                if with_gradient:
+                    dq[iy, iy] += dfg
+                    dq[iy, ip] -= 2.0 * w.f22
+                    dqd[iy, iy] += 2.0 * w.f22 / V
+                    dq[ip, iy] += 2.0 * w.f11 * w.l / w.r0 * dc - dka * psi
+                    dq[ip, ip] -= ka
+                    dqd[ip, ip] += 2.0 * w.f11 * w.l**2 / V
+                continue
+            local = (y, qd[iy], psi, qd[ip])
+            F, M, dF, dM = saturated_creep_forces(self.creep.law, mu_n, w.f11, w.f22, w.l, w.r0,
+                                                  local, c, V, dc if with_gradient else None)
+            f[iy] += F + fg
+            f[ip] += M - ka * psi
+            if with_gradient:
+                for row, grad in ((iy, dF), (ip, dM)):
+                    dq[row, iy] += grad[0]
+                    dqd[row, iy] += grad[1]
+                    dq[row, ip] += grad[2]
+                    dqd[row, ip] += grad[3]
+                dq[iy, iy] += dfg
+                dq[ip, iy] -= dka * psi
+                dq[ip, ip] -= ka
+        return f, dq, dqd
+
+    def rhs(self, t, x, speed):
+        """``dx/dt`` at state ``x`` (order,) and speed ``V`` (length/time)."""
+        q, qd = x[0::2], x[1::2]
+        f, _, _ = self._wheelset_terms(q, qd, speed, False)
+        out = np.empty(x.size)
+        out[0::2] = qd
+        out[1::2] = -(self._Ks @ q + self._Cs @ qd + f) / self._m
+        return out
+
+    def jacobian(self, t, x, speed):
+        """``d rhs / d x`` (order x order)."""
+        q, qd = x[0::2], x[1::2]
+        _, dq, dqd = self._wheelset_terms(q, qd, speed, True)
+        n = q.size
+        J = np.zeros((2 * n, 2 * n))
+        J[2 * np.arange(n), 2 * np.arange(n) + 1] = 1.0
+        J[1::2, 0::2] = -(self._Ks + dq) / self._m[:, None]
+        J[1::2, 1::2] = -(self._Cs + dqd) / self._m[:, None]
+        return J
+
+    def speed_derivative(self, t, x, speed):
+        """``d rhs / d V`` (order,): the creep terms depend on ``V`` through ``q'/V`` only."""
+        q, qd = x[0::2], x[1::2]
+        _, _, dqd = self._wheelset_terms(q, qd, speed, True)
+        out = np.zeros(x.size)
+        out[1::2] = (dqd @ qd) / (speed * self._m)
+        return out
