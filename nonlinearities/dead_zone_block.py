@@ -31,6 +31,12 @@ class DeadZone(Block):
         d = self.half_width
         return self.slope * (x - np.clip(x, -d, d))
 
+    def derivative(self, x):
+        """Slope ``dy/dx`` of the map (output/input): ``slope`` for ``|x| > d``, else 0 (the
+        kink itself counted inside the band)."""
+        x = np.asarray(x, dtype=float)
+        return np.where(np.abs(x) > self.half_width, self.slope, 0.0)
+
     def _breakpoints(self):
         return (self.half_width,)
 

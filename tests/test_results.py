@@ -343,6 +343,24 @@ def _vehicle_linear():
     return vehicle_linear_stability(get_vehicle("cooperrider-dytsi-roll-locked"), 0.1)
 
 
+@functools.cache
+def _vehicle_exact():
+    from dfhunt.vehicle import vehicle_exact_speeds, wheelset_vehicle
+    from dfhunt.wheelset import get_preset, get_profile
+
+    return vehicle_exact_speeds(wheelset_vehicle(get_preset("garg-base")),
+                                get_profile("garg-conical-new"), max_points=2)
+
+
+def _vehicle_simulation():
+    from dfhunt.vehicle import get_vehicle, vehicle_simulate
+    from dfhunt.wheelset import PolynomialProfile
+
+    prof = PolynomialProfile((0.0, 0.1, 0.0, 2000.0), (-0.012, 0.012), "m")
+    return vehicle_simulate(get_vehicle("cooperrider-dytsi"), prof, 50.0, {"y_1": 0.002}, 0.2,
+                            samples=51)
+
+
 def _report():
     from dfhunt.studies import reproduce_report
 
@@ -351,6 +369,10 @@ def _report():
 
 EXAMPLES = {
     "VehicleLinearStability": _vehicle_linear,
+    "VehicleExactSpeeds": _vehicle_exact,
+    "VehicleOrbitBranch": lambda: _vehicle_exact().branch,
+    "VehicleOrbit": lambda: _vehicle_exact().branch.orbits[-1],
+    "VehicleSimulation": _vehicle_simulation,
     "ReportReproduction": _report,
     "ContactPatches": _patches,
     "PairCreepCoefficients": _pair_creep,

@@ -500,11 +500,17 @@ class VehicleExactSpeeds(RecordResult):
     branch: VehicleOrbitBranch = field(default=None, repr=False, compare=False)
     units: Mapping = field(default_factory=dict)
 
+    no_plot_reason = None
+
     def to_dict(self) -> dict:
         out = {f.name: to_jsonable(getattr(self, f.name)) for f in dataclasses.fields(self)
                if f.name not in ("branch", "units")}
         out["units"] = dict(self.units)
         return out
+
+    def plot(self, ax=None, **kwargs):
+        """The branch these speeds come from (:meth:`VehicleOrbitBranch.plot`)."""
+        return self.branch.plot(ax=ax, **kwargs)
 
 
 def _orbit_at_amplitude(eq, near: VehicleOrbit, amplitude: float) -> PeriodicOrbit:
