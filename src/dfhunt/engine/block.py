@@ -158,6 +158,18 @@ class Block(DescribingFunctionBase):
         if units is not None:
             self._units = MappingProxyType(_check_units(units))
 
+    def map_unchecked(self, x):
+        """The static map ``y = f(x)`` without the finiteness and domain checks of ``__call__``.
+
+        For inner loops (an integrator's stages) whose inputs are finite and inside
+        :attr:`domain` by construction; a memory or frequency-dependent block has no static
+        map and raises ``TypeError``.
+        """
+        if self.memory or self.frequency_dependent:
+            raise TypeError(f"block {self.name!r} has no static map (memory or frequency-dependent): "
+                            "call it with its waveform instead.")
+        return self._map(np.asarray(x, dtype=float))
+
     # -- required hooks (one set per kind of block) ----------------------------------
     def _map(self, x):
         """Static blocks: the output ``y = f(x)``, vectorized (any shape in, same shape out)."""

@@ -51,6 +51,11 @@ VEHICLE_BRANCH_STEP = 0.04
 VEHICLE_BRANCH_MAX_STEP = 0.1
 #: Relative speed range searched around the Hopf speed (a branch leaving it ends there).
 VEHICLE_SPEED_RANGE = (0.3, 3.0)
+#: Integration tolerances of the branch's shooting (relative; absolute in state units): looser
+#: than a single orbit's (:data:`dfhunt.engine.periodic.DEFAULT_RTOL`), as a vehicle has order
+#: 8-14 and its monodromy matrix costs order^2 variational equations; speeds move by ~1e-9.
+VEHICLE_BRANCH_RTOL = 1e-9
+VEHICLE_BRANCH_ATOL = 1e-12
 #: Amplitude tolerance (relative) of the search for a speed extremum of the branch.
 EXTREMUM_AMPLITUDE_RTOL = 1e-4
 #: The end orbit of the branch is shot at ``(1 - margin)`` times the validity limit.
@@ -190,7 +195,7 @@ def _mode_guess(vehicle: Vehicle, eq: VehicleEquations, speed: float, amplitude:
                          floquet_multipliers=np.ones(n, dtype=complex), time=t, states=states,
                          parameter=float(speed), converged=False, reason="a guess", iterations=0,
                          residual=math.inf, phase_index=j, phase_condition="extremum",
-                         rtol=DEFAULT_RTOL, atol=DEFAULT_ATOL)
+                         rtol=VEHICLE_BRANCH_RTOL, atol=VEHICLE_BRANCH_ATOL)
 
 
 def _df_gains(vehicle: Vehicle, eq: VehicleEquations, amplitude: float):

@@ -170,11 +170,17 @@ class _LateralBlock:
             )
         self.block = block
         self._deriv = getattr(block, "derivative", None)
+        # a static dfhunt block without its per-call checks (the integration stays in its domain)
+        # when it has no domain to refuse (a finite domain keeps the checked call's refusal)
+        static = not (getattr(block, "memory", False) or getattr(block, "frequency_dependent", False))
+        lo, hi = getattr(block, "domain", (0.0, 0.0))
+        unbounded = static and math.isinf(lo) and math.isinf(hi)
+        self._value = getattr(block, "map_unchecked", block) if unbounded else block
         self._h = MAP_FD_FRACTION * scale
 
     def __call__(self, y: float):
         if callable(self._deriv):
-            return float(np.asarray(self.block(np.array([y])))[0]), float(
+            return float(np.asarray(self._value(np.array([y])))[0]), float(
                 np.asarray(self._deriv(np.array([y])))[0])
         return _five_point(self.block, y, self._h)
 
