@@ -13,14 +13,19 @@ gains; the plant is a :class:`control.StateSpace` with named inputs per wheelset
 """
 
 from ._assembly import WHEELSET_INPUTS, Vehicle
+from ._equations import VehicleEquations
 from ._linear import (VEHICLE_LINEAR_METHODS, VEHICLE_ROUTES_RTOL, VEHICLE_SPEED_GRID,
                       VehicleLinearStability, spectral_abscissa, vehicle_linear_cross_check,
                       vehicle_linear_stability, vehicle_profile_linearisation)
 from ._diagram import VEHICLE_DIAGRAM_METHODS, VehicleBifurcationDiagram, vehicle_bifurcation_diagram
 from ._model import VehicleHuntingModel, as_vehicle_model
+from ._orbits import (VEHICLE_BRANCH_POINTS, VEHICLE_START_FRACTION, VehicleExactSpeeds, VehicleOrbit,
+                      VehicleOrbitBranch, rigid_track_vehicle, vehicle_exact_speeds, vehicle_orbit_branch,
+                      vehicle_periodic_orbit)
 from ._parts import Body, LateralSpring, Preload, RollSpring, WheelsetPart, YawSpring
 from ._presets import (COOPERRIDER_DYTSI, COOPERRIDER_UNITS, VEHICLE_PRESETS, available_vehicles,
                        cooperrider_bogie, get_vehicle, wheelset_vehicle)
+from ._time_domain import VehicleSimulation, vehicle_simulate
 
 __all__ = [
     "Vehicle", "Body", "WheelsetPart", "LateralSpring", "YawSpring", "RollSpring", "Preload",
@@ -30,4 +35,7 @@ __all__ = [
     "VEHICLE_LINEAR_METHODS", "VEHICLE_SPEED_GRID", "VEHICLE_ROUTES_RTOL", "spectral_abscissa",
     "VehicleHuntingModel", "as_vehicle_model", "VehicleBifurcationDiagram",
     "vehicle_bifurcation_diagram", "VEHICLE_DIAGRAM_METHODS",
+    "VehicleEquations", "VehicleSimulation", "vehicle_simulate", "VehicleOrbit", "VehicleOrbitBranch",
+    "VehicleExactSpeeds", "vehicle_periodic_orbit", "vehicle_orbit_branch", "vehicle_exact_speeds",
+    "rigid_track_vehicle", "VEHICLE_START_FRACTION", "VEHICLE_BRANCH_POINTS",
 ]
