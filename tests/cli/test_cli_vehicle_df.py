@@ -39,7 +39,7 @@ def test_assess_json_on_the_bogie(capsys):
     assert low["amplitudes"]["y_1"] == pytest.approx(low["amplitude_y_1"], rel=1e-12)
     # the flange stiffens the wheelsets: the lowest speed is where it starts to bite
     assert 0.0091 < low["amplitude_y_1"] < 0.012
-    assert d["exact"] is None
+    assert d["exact"] is None  # without --exact
 
 
 def test_limit_cycles_at_a_speed_lie_on_the_diagram(capsys):
@@ -75,7 +75,6 @@ def test_bifurcation_writes_the_files(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("args, words", [
-    (["assess", *BOGIE, "--exact"], "not in this version yet"),
     (["assess", *BOGIE, "--creep", "she:0.3"], "linear creep only"),
     (["limit-cycles", *BOGIE, "--speed", "40", "--method", "nyquist"], "MIMO"),
     (["limit-cycles", *BOGIE, "--speed", "40", "--set", "k_y=1"], "has no parameter 'k_y'"),
@@ -167,3 +166,32 @@ def test_bifurcation_speed_table_has_the_cycles_of_limit_cycles(tmp_path, capsys
     assert [c["amplitude"] for c in table[1]["cycles"]] == pytest.approx(
         [c["amplitude"] for c in single], rel=1e-12)
     assert set(table[1]["cycles"][0]["mode"]) == set(get_vehicle("cooperrider-dytsi").coordinates)
+
+
+def test_assess_exact_passes_the_model_to_the_exact_speeds(capsys, monkeypatch):
+    """--exact hands the bogie, its profile on every wheelset and its flange to
+    dfhunt.vehicle.vehicle_exact_speeds (the lead's ground truth, tested in test_vehicle_orbits; a
+    real branch costs minutes, so its result is stood in for here) and prints its record."""
+    import dfhunt.vehicle as vehicle_pkg
+
+    seen = {}
+
+    class Exact:
+        hopf_speed, hopf_kind, fold_speed, fold_amplitude, fold_at = 57.8, "subcritical", 58.0, 0.011, "fold"
+        lowest_speed, lowest_speed_amplitude, lowest_speed_at = 41.0, 0.0099, "fold"
+
+        def to_dict(self):
+            return {"hopf_speed": self.hopf_speed, "fold_speed": self.fold_speed}
+
+    def fake(vehicle, profile, *, lateral_blocks=(), creep=None, progress=None, **kw):
+        seen.update(vehicle=vehicle.name, profiles=[p.name for p in profile], blocks=lateral_blocks,
+                    linear=creep.is_linear)
+        return Exact()
+
+    monkeypatch.setattr(vehicle_pkg, "vehicle_exact_speeds", fake)
+    code, out, _ = run(["assess", *BOGIE, *FLANGE, "--conicity-df", "report", "--exact", "--json"], capsys)
+    assert code == 0 and json.loads(out)["exact"] == {"hopf_speed": 57.8, "fold_speed": 58.0}
+    assert seen["vehicle"] == "cooperrider-dytsi" and seen["profiles"] == ["poly:0,0.1,0,2000"] * 2
+    assert [len(b) for b in seen["blocks"]] == [1, 1] and seen["linear"]
+    code, out, _ = run(["assess", *BOGIE, *FLANGE, "--conicity-df", "report", "--exact"], capsys)
+    assert "exact periodic orbits" in out and "58.000 m/s" in out

@@ -153,8 +153,12 @@ def test_model_checks_and_protocol():
         vehicle_bifurcation_diagram(bogie, POLY, amplitudes=np.linspace(0.0, 0.013, 11))
     with pytest.raises(ValueError, match="starting at 0"):
         vehicle_bifurcation_diagram(bogie, POLY, amplitudes=np.linspace(0.001, 0.01, 11))
-    with pytest.raises(NotImplementedError, match="not in this version"):
-        m.equations()
+    # the equations' Jacobian at the centre is the DF model's A(V, 0): the describing functions at
+    # zero amplitude are the profile's linearisation (another assembly of the same terms)
+    fl = flange_contact(0.0091, 1.4656e7, params=_alone(bogie.parameters))
+    mf = VehicleHuntingModel(bogie, POLY, (fl,))
+    J = mf.equations().jacobian(0.0, np.zeros(bogie.order), 50.0)
+    np.testing.assert_allclose(J, mf.state_matrix(50.0, 0.0), rtol=1e-12, atol=1e-9)
 
 
 def test_diagram_result_protocol():

@@ -4,8 +4,8 @@
 names the vehicle's parameters (SI).  Outputs name the vehicle and report the amplitude of every
 wheelset and of the frame in the preset's units.  What a vehicle does not have yet is refused in
 one line: saturated creep, the Nyquist and closed-form routes, a wheel-rail pair's
-``--wheel/--rail`` (``--profile wheel=W,rail=R`` works), ``--check-folds``, and ``--exact``
-(the vehicle's exact orbits).
+``--wheel/--rail`` (``--profile wheel=W,rail=R`` works) and ``--check-folds``.  ``assess
+--exact`` adds the exact speeds of :func:`~dfhunt.vehicle.vehicle_exact_speeds` (minutes).
 """
 
 from __future__ import annotations
@@ -37,10 +37,6 @@ def refuse_unsupported(args, command: str) -> None:
     if getattr(args, "check_folds", None):
         raise ValueError(f"--check-folds: the fold-resolution test on finer contact tables is not "
                          f"there for a vehicle ({args.preset}) yet; leave --check-folds out")
-    if getattr(args, "exact", False):
-        raise ValueError(f"--exact: the exact periodic orbits of a vehicle ({args.preset}) are not in "
-                         "this version yet (issue 20); leave --exact out for the describing-function "
-                         "speeds")
 
 
 def vehicle_overrides(args, vehicle) -> dict:
@@ -254,18 +250,52 @@ def run_assess(args) -> int:
     refuse_unsupported(args, "assess")
     model, said = vehicle_model_from_args(args)
     diagrams = _diagrams(args, model)
+    exact = _exact(model) if getattr(args, "exact", False) else None
     data = {"vehicle": model.vehicle.name, "order": model.order, "wheelsets": model.wheelsets,
             "profile": model.profiles[0].to_dict(), "lateral_blocks": diagrams[0].to_dict()["lateral_blocks"][0],
             "describing_function": [_speeds_record(d) for d in diagrams],
-            "exact": None, "exact_note": "the vehicle's exact orbits are not in this version yet",
-            "assumptions": said}
+            "exact": None if exact is None else exact.to_dict(), "assumptions": said}
     if getattr(args, "out", None):
         _write(args, "assessment", diagrams, data)
     if args.json:
         print_json(data)
     else:
         print(_summary(model, diagrams, said))
+        if exact is not None:
+            print(_exact_text(exact, model))
     return 0
+
+
+def _exact(model):
+    """The exact speeds of the vehicle (:func:`~dfhunt.vehicle.vehicle_exact_speeds`: the exact orbit
+    branch from the Hopf point, rigid track), one progress line per orbit on stderr."""
+    import time
+
+    from ..vehicle import vehicle_exact_speeds
+
+    L, T = model.units.length, model.units.time
+    print(f"dfhunt assess: following the exact orbit branch of {model.vehicle.name} (k_track = inf; "
+          "minutes: each orbit integrates the monodromy matrix) ...", file=sys.stderr, flush=True)
+    start = time.monotonic()
+
+    def progress(count, orbit):
+        y = orbit.amplitudes.get(orbit.lead, float("nan"))
+        print(f"dfhunt assess: exact orbit {count}: V = {orbit.speed:.6g} {L}/{T}, {orbit.lead} "
+              f"{y:.5g} {L} ({time.monotonic() - start:.0f} s)", file=sys.stderr, flush=True)
+
+    return vehicle_exact_speeds(model.vehicle, list(model.profiles), lateral_blocks=model.lateral_blocks,
+                                creep=model.creep, progress=progress)
+
+
+def _exact_text(exact, model) -> str:
+    u = f"{model.units.length}/{model.units.time}"
+    return "\n".join([
+        "exact periodic orbits (rigid track, no describing function):",
+        f"  Hopf speed     {exact.hopf_speed:.3f} {u}, {exact.hopf_kind}",
+        f"  fold speed     {exact.fold_speed:.3f} {u} (at the {exact.fold_at}, y_1 "
+        f"{exact.fold_amplitude:.4g} {model.units.length})",
+        f"  lowest speed   {exact.lowest_speed:.3f} {u} (at the {exact.lowest_speed_at}, y_1 "
+        f"{exact.lowest_speed_amplitude:.4g} {model.units.length})"])
 
 
 def run_bifurcation(args) -> int:

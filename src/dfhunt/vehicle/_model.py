@@ -248,14 +248,12 @@ class VehicleHuntingModel:
         return self.vehicle.plant(speed)
 
     def equations(self):
-        """The vehicle's nonlinear equations of motion (for time-domain simulation and exact orbits).
+        """The vehicle's nonlinear equations of motion with this model's profiles, blocks and creep
+        (:class:`~dfhunt.vehicle.VehicleEquations`; ``k_track`` is not in them)."""
+        from ._equations import VehicleEquations
 
-        Not in this version yet (issue 20): ``NotImplementedError`` saying so; the
-        describing-function routes need only :meth:`state_matrix`.
-        """
-        raise NotImplementedError(
-            f"the nonlinear equations of vehicle {self.vehicle.name!r} are not in this version yet "
-            "(issue 20); the describing-function routes (vehicle_bifurcation_diagram) work without them.")
+        return self.cached("equations", lambda: VehicleEquations(
+            self.vehicle, self.profiles, self.lateral_blocks, self.creep))
 
     # -- derived models ------------------------------------------------------------------
     def replace(self, **changes) -> "VehicleHuntingModel":
