@@ -300,3 +300,36 @@ def test_delta_r_of_a_hollow_wheel_is_still_a_table(tmp_path):
     f.write_text("y_mm,delta_r_mm\n" + "\n".join(f"{a},{b}" for a, b in zip(y, dr)))
     t = read_delta_r_table(f)
     np.testing.assert_allclose(t.delta_r, dr, rtol=1e-12)
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), band=st.booleans())
+def test_property_energy_level_is_the_root_of_the_cycle_width(seed, band):
+    # the level E of an amplitude solves y_hi(E) - y_lo(E) = 2A exactly (no iteration): it
+    # must be what a 200-step bisection on the width converges to, and give that width
+    from dfhunt.geometry.conicity import _equilibrium, _PotentialF
+
+    rng = np.random.default_rng(seed)
+    y = np.linspace(-8.0, 8.0, 161)
+    d = np.cumsum(rng.uniform(0.0, 0.08, y.size)) + rng.normal(0.0, 0.01, y.size)
+    d = d - np.interp(rng.uniform(-1.0, 1.0), y, d)
+    if band:
+        d = np.where(np.abs(y) <= 0.5, 0.0, d - np.sign(y) * np.interp(0.5 * np.sign(y), y, d))
+    table = DeltaRTable(y, d, "mm")
+    eq = _equilibrium(table)
+    if eq is None:
+        return
+    P = _PotentialF(table, 0.5 * (eq[0] + eq[1]))
+    E_max = P.energy_limit
+    width = 2.0 * np.array([0.3, 1.0, 2.5, 4.0])
+    E = P.level_of_width(width, E_max)
+    lo, hi = np.zeros(width.size), np.full(width.size, E_max)
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        big = P.turning_point(mid, +1) - P.turning_point(mid, -1) > width
+        lo, hi = np.where(big, lo, mid), np.where(big, mid, hi)
+    np.testing.assert_allclose(E, 0.5 * (lo + hi), rtol=1e-13, atol=1e-15 * E_max)
+    G = P.turning_point(E, +1) - P.turning_point(E, -1)
+    ok = width < G.max() + 1.0  # inside the table's range of widths
+    jump = np.abs(G - width) > 1e-9  # a width inside a jump of G: no such cycle, either way
+    assert np.all(np.abs(G - width)[ok & ~jump] <= 1e-11)

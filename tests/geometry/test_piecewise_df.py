@@ -129,3 +129,21 @@ def test_describing_functions_are_reused_for_the_same_amplitudes(s1002):
     assert p.__dict__["_basis_cache"][1] is basis
     p.conicity_df(Y[:50], "sidf")          # other amplitudes: a new basis, the same numbers
     np.testing.assert_array_equal(p.conicity_df(Y, "sidf"), a)
+
+
+def test_each_amplitude_its_own_number_whatever_it_is_evaluated_with(s1002):
+    # the sums run over the knots in order and skip only exact zeros: an amplitude's number
+    # must not depend on the batch (the fold refinement's groups rely on it), the block it
+    # falls in (BLOCK amplitudes per block) or the order of the amplitudes
+    rng = np.random.default_rng(5)
+    Y = np.concatenate([rng.uniform(1e-4, s1002.max_amplitude, 300), [s1002.max_amplitude]])
+    full = _all_dfs(dataclasses.replace(s1002), Y)
+    perm = rng.permutation(Y.size)
+    shuffled = _all_dfs(dataclasses.replace(s1002), Y[perm])
+    for k in full:
+        np.testing.assert_array_equal(shuffled[k], full[k][perm], err_msg=k)
+    for i in (0, 7, 150, Y.size - 1):
+        one = _all_dfs(dataclasses.replace(s1002), Y[i:i + 1])
+        two = _all_dfs(dataclasses.replace(s1002), Y[[i, (i + 3) % Y.size]])
+        for k in full:
+            assert one[k][0] == full[k][i] == two[k][0], (k, i)

@@ -19,6 +19,12 @@ with ``t_k = arcsin(min(u_k/A, 1))``, ``c = cos t``, ``g = t/2 - sin(2t)/4``,
 starts at ``f_o(0) = 0`` exactly (``a = 0``), so the secant's logarithm never meets
 ``t = 0``.  Every number is the exact describing function *of the interpolant*, the
 quantity the engine's breakpoint-exact quadrature approximates to rounding.
+
+The sums are taken by parts over the knots (:func:`knot_steps`): ``sum_k v_k (X_k+1 - X_k)
+= -sum_k (v_k - v_k-1) X_k``, with the basis functions shifted by their values at ``t =
+pi/2`` (``t - pi/2 = -arccos(u_k/A)``, ``g - pi/4``; the shift adds ``sum_k (v_k - v_k-1) =
+0``), so that a knot at or beyond the amplitude contributes exactly 0 and is skipped
+(:class:`SegmentBasis`).
 """
 
 from __future__ import annotations
@@ -51,87 +57,115 @@ def pieces(u, x, table, part: str):
     return a, b
 
 
-def _dot(X, w):
-    """Row sums of ``X * w``: each amplitude's number depends on its own row only (a matrix
-    product's blocking could change the last bit with the number of amplitudes)."""
-    return (X * w).sum(axis=1)
+#: Amplitudes per block of the blocked evaluation (:class:`SegmentBasis`).
+BLOCK = 128
+#: The basis functions (shifted to vanish at ``t = pi/2``): ``t - pi/2``, ``cos t``,
+#: ``g - pi/4``, ``h``, ``ln tan(t/2)``.
+BASES = ("t", "c", "g", "h", "L")
+
+
+def knot_steps(v):
+    """``w_k = v_k - v_k-1`` (``k = 0 .. m``, ``v_-1 = v_m = 0``) of per-segment coefficients ``v``.
+
+    Summation by parts: ``sum_j v_j (X_j+1 - X_j) = -sum_k w_k X_k`` over the knots, so every
+    describing function is a weighted sum of the basis functions at the knots, and a knot at or
+    beyond the amplitude (``t = pi/2``, where every shifted basis function is 0) adds nothing.
+    """
+    return np.diff(np.concatenate([[0.0], np.asarray(v, dtype=float), [0.0]]))
+
+
+def _basis_rows(name, r, c, tt):
+    """Basis function ``name`` on the block (``r = sin t``, ``c = cos t``, ``tt = t - pi/2``)."""
+    if name == "t":
+        return tt
+    if name == "c":
+        return c
+    if name == "g":
+        return 0.5 * (tt - r * c)
+    if name == "h":
+        return c * (c * c / 3.0 - 1.0)
+    with np.errstate(divide="ignore"):
+        x = np.log(r / (1.0 + c))
+    x[0] = 0.0  # u_0 = 0 (-inf), weighted by a_0 = 0: the odd part's first segment
+    return x
+
+
+def sum_plan(maps, groups):
+    """The weights of the sums ``groups`` (each a sequence of ``(basis, map, 'a' | 'b')``) of
+    the ``(a, b)`` pieces ``maps``: per group, ``{basis: (keys, weights (n_keys, n_knots))}``."""
+    out = []
+    for group in groups:
+        got = {}
+        for b in BASES:
+            keys = tuple(k for k in group if k[0] == b)
+            if keys:
+                got[b] = (keys, np.stack([knot_steps(maps[m][0 if part == "a" else 1])
+                                          for _, m, part in keys]))
+        out.append(got)
+    return tuple(out)
 
 
 class SegmentBasis:
-    """The differences over the ``theta``-segments of ``t, c, g, h, L`` for amplitudes ``A``.
+    """Weighted sums over the knots of the basis functions ``t, c, g, h, L`` for amplitudes ``A``.
 
-    ``A`` (1-D, ``0 < A <= u[-1]``) against the knots ``u``: arrays of shape
-    ``(A.size, u.size - 1)``, computed once and shared by every map on the same knots.
+    ``A`` (1-D, ``0 < A <= u[-1]``) against the knots ``u``; ``maps`` holds the ``(a, b)``
+    pieces of each map (:func:`pieces`) and ``plan`` (:func:`sum_plan`) groups the sums
+    ``(basis, map, 'a' | 'b')`` computed together when one of them is first asked for (any
+    other sum is computed alone).  The amplitudes are taken in increasing order in blocks of
+    :data:`BLOCK`, each against the knots below its largest amplitude only (the others add
+    exact zeros), and every sum runs over the knots in order from ``u_0``: each amplitude's
+    number depends on its own amplitude only, not on the others evaluated with it nor on the
+    block it falls in.
     """
 
-    def __init__(self, A, u):
-        A = np.asarray(A, dtype=float)
-        r = np.minimum(u[None, :] / A[:, None], 1.0)
-        r[:, -1] = 1.0  # the last knot is the validity limit, >= every amplitude
-        self.A, self._r = A, r
-        self._c = np.sqrt((1.0 - r) * (1.0 + r))  # cos t
-        self._t = None
-        self._diffs = {}
+    def __init__(self, A, u, maps, plan=()):
+        self.A, self.u, self.maps = np.asarray(A, dtype=float), u, maps
+        self._plan = plan
+        self._sums = {}
 
-    def _diff(self, name):
-        """``X[:, k+1] - X[:, k]`` of ``X`` in t, c, g, h, L (computed on first use)."""
-        got = self._diffs.get(name)
-        if got is not None:
-            return got
-        r, c = self._r, self._c
-        if self._t is None and name in ("t", "g"):
-            self._t = np.arcsin(r)
-        if name == "t":
-            x = self._t
-        elif name == "c":
-            x = c
-        elif name == "g":
-            x = 0.5 * (self._t - r * c)
-        elif name == "h":
-            x = c * (c * c / 3.0 - 1.0)
-        else:
-            with np.errstate(divide="ignore"):
-                x = np.log(r / (1.0 + c))  # ln tan(t/2); -inf at u = 0, whose coefficient is 0
-        got = x[:, 1:] - x[:, :-1]
-        if name == "L":
-            got[:, 0] = 0.0  # multiplied by a = 0 (the odd part's first segment)
-        self._diffs[name] = got
-        return got
+    def _compute(self, group):
+        """The sums of ``group`` (``{basis: (keys, weights)}``), one evaluation of each basis per block."""
+        A, u = self.A, self.u
+        out = {b: np.empty((w.shape[0], A.size)) for b, (_, w) in group.items()}
+        order = np.argsort(A, kind="stable")
+        # knots u_k < A: the last knot is the validity limit, t = pi/2 for every amplitude
+        need = np.minimum(np.searchsorted(u, A[order], side="left"), u.size - 1)
+        angle = "t" in group or "g" in group
+        for s in range(0, A.size, BLOCK):
+            idx = order[s:s + BLOCK]
+            Ab = A[idx] if idx.size > 1 else np.repeat(A[idx], 2)  # >= 2 columns: summed in order
+            K = max(int(need[min(s + BLOCK, A.size) - 1]), 1)
+            r = np.minimum(u[:K, None] / Ab[None, :], 1.0)
+            c = np.sqrt((1.0 - r) * (1.0 + r))
+            tt = -np.arccos(r) if angle else None
+            for b, (_, w) in group.items():
+                X = _basis_rows(b, r, c, tt)
+                sums = (X[None, :, :] * w[:, :K, None]).sum(axis=1)  # over the knots, in order
+                out[b][:, idx] = sums[:, :idx.size]
+        for b, (keys, _) in group.items():
+            self._sums.update(zip(keys, out[b]))
 
-    @property
-    def dt(self):
-        return self._diff("t")
+    def sum(self, basis, m, part):
+        """``sum_k w_k X_k(A)`` of basis ``X`` with the knot steps of map ``m``'s ``part``."""
+        key = (basis, m, part)
+        if key not in self._sums:
+            group = next((g for g in self._plan if key in g.get(basis, ((),))[0]), None)
+            self._compute(group if group is not None else sum_plan(self.maps, [[key]])[0])
+        return self._sums[key]
 
-    @property
-    def dc(self):  # c_k - c_k+1
-        return -self._diff("c")
-
-    @property
-    def dg(self):
-        return self._diff("g")
-
-    @property
-    def dh(self):
-        return self._diff("h")
-
-    @property
-    def dL(self):
-        return self._diff("L")
-
-    def first_harmonic_linear(self, a, b):
-        """First harmonic of the odd part ``a + b u`` (output unit / length)."""
+    def first_harmonic_linear(self, m):
+        """First harmonic of map ``m``'s odd part ``a + b u`` (output unit / length)."""
         A = self.A
-        return (4.0 / (math.pi * A)) * (_dot(self.dc, a) + A * _dot(self.dg, b))
+        return (4.0 / (math.pi * A)) * (self.sum("c", m, "a") - A * self.sum("g", m, "b"))
 
-    def first_harmonic_times_u(self, a, b):
-        """First harmonic of ``u (a + b u)``, ``y`` times an even part (output unit / length)."""
-        A = self.A
-        return (4.0 / math.pi) * (_dot(self.dg, a) + A * _dot(self.dh, b))
+    def first_harmonic_times_u(self, m):
+        """First harmonic of ``u (a + b u)``, ``y`` times map ``m``'s even part (output unit / length)."""
+        return (-4.0 / math.pi) * (self.sum("g", m, "a") + self.A * self.sum("h", m, "b"))
 
-    def cycle_mean_linear(self, a, b):
-        """Cycle mean of the even part ``a + b u`` (output unit)."""
-        return (2.0 / math.pi) * (_dot(self.dt, a) + self.A * _dot(self.dc, b))
+    def cycle_mean_linear(self, m):
+        """Cycle mean of map ``m``'s even part ``a + b u`` (output unit)."""
+        return (2.0 / math.pi) * (self.A * self.sum("c", m, "b") - self.sum("t", m, "a"))
 
-    def cycle_mean_secant(self, a, b):
-        """Cycle mean of ``(a + b u)/u``, the secant of an odd part (output unit / length)."""
-        return (2.0 / math.pi) * (_dot(self.dL, a) / self.A + _dot(self.dt, b))
+    def cycle_mean_secant(self, m):
+        """Cycle mean of ``(a + b u)/u``, the secant of map ``m``'s odd part (output unit / length)."""
+        return (-2.0 / math.pi) * (self.sum("L", m, "a") / self.A + self.sum("t", m, "b"))

@@ -64,7 +64,7 @@ EN15302_PANELS = 48
 EN15302_NODES_PER_PANEL = 8
 #: Uniform nodes per cycle of the harmonic-linearisation quadrature.
 HARMONIC_NODES = 2048
-#: Bisection steps (energy level / bias); 2^-60 of the bracket is below rounding.
+#: Bisection steps of the harmonic method's bias; 2^-60 of the bracket is below rounding.
 BISECTION_STEPS = 60
 
 
@@ -192,6 +192,53 @@ class _PotentialF:
         """Largest level whose turning points both lie inside the table."""
         return float(min(self.run_r[-1], self.run_l[-1]))
 
+    def _segments(self, E):
+        """Segments ``(k_r, k_l)`` of the turning points at level ``E``: ``[y_kr, y_kr+1]`` on
+        the right (F increasing), ``[y_kl, y_kl+1]`` on the left (F decreasing in y)."""
+        i0 = self.i0
+        k_r = np.clip(np.searchsorted(self.run_r, E, side="left"), 1, self.run_r.size - 1) + i0 - 1
+        k_l = i0 - np.clip(np.searchsorted(self.run_l, E, side="left"), 1, self.run_l.size - 1)
+        return k_r, k_l
+
+    def level_of_width(self, width, E_max: float):
+        """The level ``E`` in ``[0, E_max]`` whose turning points are ``width`` apart.
+
+        ``G(E) = y_hi(E) - y_lo(E)`` is non-decreasing; between the levels where either
+        turning point enters another segment (the running maxima of ``F``, evaluated at once)
+        both lie on fixed segments, where ``F`` is quadratic, and ``G(E) = width`` is the
+        quadratic ``F_r(y_lo + width) = F_l(y_lo)`` — solved exactly, no iteration.  A width
+        beyond ``G(E_max)`` gives ``E_max``; one inside a jump of ``G`` (a turning point
+        leaping across a dip of ``F``) the level of the jump.
+        """
+        levels = np.unique(np.concatenate([[0.0, E_max], self.run_r, self.run_l]))
+        levels = levels[(levels >= 0.0) & (levels <= E_max)]
+        G = np.maximum.accumulate(self.turning_point(levels, +1) - self.turning_point(levels, -1))
+        if levels.size < 2:
+            return np.full(np.shape(width), float(levels[0]) if levels.size else 0.0)
+        j = np.clip(np.searchsorted(G, width, side="right") - 1, 0, levels.size - 2)
+        Ea, Eb = levels[j], levels[j + 1]
+        k_r, k_l = self._segments(0.5 * (Ea + Eb))
+        y, F, d, s = self.y, self.F, self.d, self.s
+        # right: F = F_r + d_r t + s_r t^2/2 at y_kr + t; left: F = F_l + d_l u + s_l u^2/2 at
+        # y_kl+1 - u; t + u = D.  F_right(t) - F_left(D - t), increasing in t, vanishes at the root
+        Fr, dr, sr = F[k_r], d[k_r], s[k_r]
+        Fl, dl, sl = F[k_l + 1], -d[k_l + 1], s[k_l]
+        D = width - (y[k_r] - y[k_l + 1])
+        a2 = 0.5 * (sr - sl)
+        a1 = dr + dl + sl * D
+        a0 = Fr - Fl - dl * D - 0.5 * sl * D * D
+        t_lo = np.maximum(0.0, D - self.h[k_l])
+        t_hi = np.maximum(np.minimum(self.h[k_r], D), t_lo)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            q = -0.5 * (a1 + np.copysign(np.sqrt(np.maximum(a1 * a1 - 4.0 * a2 * a0, 0.0)), a1))
+            roots = np.stack([np.where(a2 != 0, q / a2, np.nan), np.where(q != 0, a0 / q, -a0 / a1)])
+        miss = np.where(np.isfinite(roots), np.abs(np.clip(roots, t_lo, t_hi) - roots), np.inf)
+        t = np.clip(np.take_along_axis(roots, np.argmin(miss, axis=0)[None], axis=0)[0], t_lo, t_hi)
+        t = np.where(np.isfinite(t), t, t_lo)
+        E = np.clip(Fr + t * (dr + 0.5 * sr * t), Ea, Eb)
+        E = np.where(width >= G[-1], E_max, E)
+        return np.where(width <= G[0], levels[0], E)
+
     def turning_point(self, E, side: int):
         """First ``y`` from ``y_eq`` towards ``side`` (+1 right, -1 left) with ``F(y) = E``."""
         i0 = self.i0
@@ -284,17 +331,9 @@ def _en15302(table: DeltaRTable, A: np.ndarray):
     A_max = max(half_band, 0.5 * float(P.turning_point(np.array([E_max]), +1)[0]
                                        - P.turning_point(np.array([E_max]), -1)[0]))
     inside = A <= half_band  # the cycle stays in the flat band: no restoring force at all
-    # energy level by bisection on G(E) = y_hi - y_lo = 2A (non-decreasing in E; G(0+) = band width)
-    lo = np.zeros(n)
-    hi = np.full(n, E_max)
+    # energy level of G(E) = y_hi - y_lo = 2A (non-decreasing in E; G(0+) = band width)
     target = 2.0 * np.minimum(A, A_max)
-    for _ in range(BISECTION_STEPS):
-        mid = 0.5 * (lo + hi)
-        G = P.turning_point(mid, +1) - P.turning_point(mid, -1)
-        big = G > target
-        hi = np.where(big, mid, hi)
-        lo = np.where(big, lo, mid)
-    E = 0.5 * (lo + hi)
+    E = P.level_of_width(target, E_max)
     y_hi = P.turning_point(E, +1)
     y_lo = P.turning_point(E, -1)
     width_ok = np.abs((y_hi - y_lo) - target) <= CYCLE_WIDTH_RTOL * np.maximum(target, 1.0) + 1e-9

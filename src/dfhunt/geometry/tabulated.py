@@ -64,7 +64,7 @@ import numpy as np
 from ..results import input_repr
 from .._validation import as_amplitudes
 from ..units import LENGTH_UNITS, length_factor
-from ._piecewise_df import SegmentBasis, odd_even_knots, pieces
+from ._piecewise_df import SegmentBasis, odd_even_knots, pieces, sum_plan
 from .delta_r import DeltaRTable
 
 __all__ = ["TabulatedProfile", "GRAVITY_MODELS", "DF_NODES", "DF_QUADRATURES", "read_tabulated_profile"]
@@ -295,12 +295,23 @@ class TabulatedProfile:
         got = self.__dict__.get("_pieces_cache")
         if got is None:
             x, u = self.y_grid, odd_even_knots(self.y_grid)
-            got = {"u": u, "delta_r_odd": pieces(u, x, self.delta_r_grid, "odd"),
-                   "slope_even": pieces(u, x, self._slope, "even")}
+            maps = {"delta_r_odd": pieces(u, x, self.delta_r_grid, "odd"),
+                    "slope_even": pieces(u, x, self._slope, "even")}
+            # the sums the describing functions ask for, in groups computed together: the
+            # three of the grid (sidf, K_g, K_a), and the report's secant
+            grid = [("c", "delta_r_odd", "a"), ("g", "delta_r_odd", "b"), ("g", "slope_even", "a"),
+                    ("h", "slope_even", "b")]
+            yaw = "slope_even"
             if self.tan_delta_right is not None:
                 tr, tl = self.tan_delta_right, self.tan_delta_left
-                got["tan_diff_odd"] = pieces(u, x, tr - tl, "odd")
-                got["tan_sum_even"] = pieces(u, x, tr + tl, "even")
+                maps["tan_diff_odd"] = pieces(u, x, tr - tl, "odd")
+                maps["tan_sum_even"] = pieces(u, x, tr + tl, "even")
+                if self.gravity == "contact-angles":
+                    grid += [("c", "tan_diff_odd", "a"), ("g", "tan_diff_odd", "b")]
+                    yaw = "tan_sum_even"
+            grid += [("t", yaw, "a"), ("c", yaw, "b")]
+            plan = sum_plan(maps, [grid, [("L", "delta_r_odd", "a"), ("t", "delta_r_odd", "b")]])
+            got = {"u": u, "maps": maps, "plan": plan}
             object.__setattr__(self, "_pieces_cache", got)
         return got
 
@@ -311,7 +322,8 @@ class TabulatedProfile:
         last = self.__dict__.get("_basis_cache")
         if last is not None and last[0] == key:
             return last[1]
-        basis = SegmentBasis(Y, self._pieces()["u"])
+        P = self._pieces()
+        basis = SegmentBasis(Y, P["u"], P["maps"], P["plan"])
         object.__setattr__(self, "_basis_cache", (key, basis))
         return basis
 
@@ -334,7 +346,7 @@ class TabulatedProfile:
     def _df(self, kind: str, fn, amplitude, at_zero: float, exact):
         """The describing function on the in-table, non-zero amplitudes; NaN beyond the table.
 
-        ``exact(basis, pieces)`` gives the closed form (``quadrature='exact'``); ``fn`` is the
+        ``exact(basis)`` gives the closed form (``quadrature='exact'``); ``fn`` is the
         map the numerical quadratures integrate (``kind``: 'first_harmonic' or 'cycle_mean').
         """
         Y = as_amplitudes(amplitude, "amplitude", self.length_unit)
@@ -345,7 +357,7 @@ class TabulatedProfile:
             return out
         Yl = Y[live]
         if self.quadrature == "exact":
-            out[live] = exact(self._basis(Yl), self._pieces())
+            out[live] = exact(self._basis(Yl))
             return out
         bp = np.unique(np.abs(self.y_grid))
         bp = bp[bp <= Yl.max()]
@@ -373,7 +385,7 @@ class TabulatedProfile:
         yg, dg = self.y_grid, self.delta_r_grid
         if variant == "sidf":
             return self._df("first_harmonic", lambda x: 0.5 * np.interp(x, yg, dg), amplitude, slope0,
-                            lambda B, P: 0.5 * B.first_harmonic_linear(*P["delta_r_odd"]))
+                            lambda B: 0.5 * B.first_harmonic_linear("delta_r_odd"))
 
         def secant(x):
             x = np.asarray(x, dtype=float)
@@ -381,17 +393,17 @@ class TabulatedProfile:
                 return np.where(x == 0, slope0, 0.5 * np.interp(x, yg, dg) / np.where(x == 0, 1.0, x))
 
         return self._df("cycle_mean", secant, amplitude, slope0,
-                        lambda B, P: 0.5 * B.cycle_mean_secant(*P["delta_r_odd"]))
+                        lambda B: 0.5 * B.cycle_mean_secant("delta_r_odd"))
 
     def gravitational_stiffness_df(self, amplitude, W: float, l: float):
         """First-harmonic describing function ``K_g*(Y)`` of ``F_g`` (force/length), rigid track."""
         k0 = self._at_zero("K_g", W, l)
 
-        def exact(B, P):  # F_g = W/(2l) (Delta_r + y Delta_r') + W/2 (tan dR - tan dL)
-            k = B.first_harmonic_linear(*P["delta_r_odd"]) + B.first_harmonic_times_u(*P["slope_even"])
+        def exact(B):  # F_g = W/(2l) (Delta_r + y Delta_r') + W/2 (tan dR - tan dL)
+            k = B.first_harmonic_linear("delta_r_odd") + B.first_harmonic_times_u("slope_even")
             k = (W / (2.0 * l)) * k
             if self.gravity == "contact-angles":
-                k = k + 0.5 * W * B.first_harmonic_linear(*P["tan_diff_odd"])
+                k = k + 0.5 * W * B.first_harmonic_linear("tan_diff_odd")
             return k
 
         return self._df("first_harmonic", lambda x: self.gravitational_force(x, W, l), amplitude, k0,
@@ -402,7 +414,7 @@ class TabulatedProfile:
         k0 = self._at_zero("K_a", W, l)
         key = "tan_sum_even" if self.gravity == "contact-angles" else "slope_even"
         return self._df("cycle_mean", lambda x: self.yaw_gravitational_stiffness(x, W, l), amplitude, k0,
-                        lambda B, P: 0.5 * W * l * B.cycle_mean_linear(*P[key]))
+                        lambda B: 0.5 * W * l * B.cycle_mean_linear(key))
 
     # -- units and export ---------------------------------------------------------------------
     def to_length_unit(self, unit: str) -> "TabulatedProfile":
