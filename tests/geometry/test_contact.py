@@ -563,3 +563,19 @@ def test_sparse_search_at_the_wheel_ends_and_at_the_jump_threshold():
         g = _assert_equals_brute_force(wheel, rail, y, resolution=0.125, jump_threshold=1.0,
                                        gauge_depth=10.0)
         assert (~g.valid).any() and g.valid.any()
+
+
+@pytest.mark.parametrize("y", [np.round(np.arange(-120, 121) * 0.1, 10), np.array([-3.3, 0.0, 1.05, 11.9])])
+def test_symmetric_pair_shares_one_search_with_the_same_numbers(y):
+    # one wheel and rail both sides: the left side's search is the right one's at -y, computed
+    # once; the same pair given as distinct left profiles searches each side on its own
+    import dataclasses
+
+    wheel, rail = get_profile_data("s1002"), get_profile_data("uic60")
+    shared = contact_geometry(wheel, rail, y)
+    apart = contact_geometry(wheel, rail, y, left_wheel=dataclasses.replace(wheel),
+                             left_rail=dataclasses.replace(rail))
+    for f in dataclasses.fields(shared):
+        a, b = getattr(shared, f.name), getattr(apart, f.name)
+        if isinstance(a, np.ndarray):
+            assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), f.name

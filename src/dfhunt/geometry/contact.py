@@ -261,6 +261,21 @@ class ContactGeometry(TabularResult):
         return contact_plot(self, quantity=quantity, ax=ax, **kwargs)
 
 
+def _solve_sides(right, left, y_axle, phi):
+    """The contact search of both sides: ``right.solve(y)`` and ``left.solve(-y)``.
+
+    Without roll, when both sides are one :class:`ContactSide` (a symmetric pair), the search
+    runs once on the displacements of both sides together (each row's result is its own,
+    whatever it is computed with) and is shared out: half the work on a symmetric grid.
+    """
+    if left is not right or np.any(phi != 0):
+        return right.solve(y_axle, phi, 1.0), left.solve(-y_axle, phi, -1.0)
+    u, inverse = np.unique(np.concatenate([y_axle, -y_axle]), return_inverse=True)
+    both = right.solve(u, np.zeros_like(u), 1.0)
+    n = y_axle.size
+    return tuple(v[inverse[:n]] for v in both), tuple(v[inverse[n:]] for v in both)
+
+
 def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
                      left_wheel: ProfileData | None = None, left_rail: ProfileData | None = None,
                      setup: ContactSetup | None = None, **kwargs) -> ContactGeometry:
@@ -319,8 +334,13 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
         raise ValueError("`y` must be strictly increasing (mm); sort it and drop duplicates.")
     cache: dict = {}  # splines and gauge points shared by the two sides
     right = ContactSide(wheel, rail, setup, setup.radius_right, cache)
-    left = ContactSide(left_wheel if left_wheel is not None else wheel,
-                 left_rail if left_rail is not None else rail, setup, setup.radius_left, cache)
+    # a symmetric pair (the same wheel and rail and radius both sides): the left wheel at
+    # displacement y is the right one at -y, so one side's search serves both (_solve_sides)
+    mirror = ((left_wheel is None or left_wheel is wheel) and (left_rail is None or left_rail is rail)
+              and setup.radius_left == setup.radius_right)
+    left = right if mirror else ContactSide(left_wheel if left_wheel is not None else wheel,
+                                            left_rail if left_rail is not None else rail, setup,
+                                            setup.radius_left, cache)
     from .frame import frame_notes  # profiles in the wrong frame raise here, naming the fix
 
     notes = frame_notes([right.wheel, left.wheel] + ([] if setup.knife_edge else [right.rail, left.rail]))
@@ -341,8 +361,8 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
             if np.max(np.abs(dphi)) < ROLL_TOLERANCE:
                 break
     y_axle = to_axle(yq, phi, r_mean)
-    ywR, yrR, _, reasonR, sepR, y2R = right.solve(y_axle, phi, 1.0)
-    ywL, yrL, _, reasonL, sepL, y2L = left.solve(-y_axle, phi, -1.0)
+    (ywR, yrR, _, reasonR, sepR, y2R), (ywL, yrL, _, reasonL, sepL, y2L) = _solve_sides(
+        right, left, y_axle, phi)
     rR = setup.radius_right - right.zw(ywR)
     rL = setup.radius_left - left.zw(ywL)
     # contact angle in the track frame: slope of the wheel at the contact point (positive on the
