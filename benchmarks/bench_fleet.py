@@ -1,26 +1,27 @@
-"""Benchmark: a synthetic fleet assessed serially and on a local Dask cluster, in one run.
+"""Benchmark: a synthetic fleet on a local Dask cluster, and serially, in one run.
 
-1. stages — for the unworn S1002 on UIC60: wall time (best of 3) of reading the profile,
-   the contact geometry (the grid of a fleet row), the EN 15302 conicity at 3 mm and the
+1. stages — for a worn S1002 on UIC60: wall time (best of 3) of reading the profile, the
+   contact geometry (the grid of a fleet row), the EN 15302 conicity at 3 mm and the
    describing-function assessment (:func:`dfhunt.studies.assess`, one conicity DF);
-2. serial — ``assess_fleet(..., workers=1)`` on ``--count`` synthetic worn S1002 wheels
-   (default 200): profiles per second;
-3. cluster — the same fleet on a ``LocalCluster`` with 2 single-threaded worker processes:
-   the cluster's start-up (workers up, dfhunt imported on each), profiles per second
-   excluding it, the ratio to serial, the resident memory of each worker after the run;
-   the rows are checked identical to the serial ones;
-4. extrapolation — the time for 10,000 profiles at each measured rate (plus the start-up).
+2. cluster — ``assess_fleet(..., client=client)`` on ``--count`` synthetic worn S1002 wheels
+   (default 2000) on a ``LocalCluster`` of 2 single-threaded worker processes (the tasks are
+   batches of profiles, :data:`dfhunt.studies.fleet.TASK_BATCH`): the cluster's start-up
+   (workers up, dfhunt imported on each), the wall time of the fleet and profiles per second
+   excluding the start-up, the resident memory of each worker after the run;
+3. serial — ``assess_fleet(..., workers=1)`` on the first ``--serial-count`` of them (default
+   200): profiles per second; their rows are checked identical to the cluster's;
+4. extrapolation — the time for 10,000 profiles at each measured rate (the cluster's plus its
+   start-up), beside the measured seconds of ``--count`` profiles.
 
-Serial and cluster runs alternate over :data:`CHUNKS` slices of the fleet, so that on a
-shared machine both see the same load; the load average is recorded at start and end.
+The cluster and the serial runs alternate over :data:`CHUNKS` slices of the fleet, so that on
+a shared machine both see the same load; the load average and the CPU time of this process
+(the client: scheduling, collecting rows) are recorded.  Exit status 1 if the rows differ.
 
-Run:  python benchmarks/bench_fleet.py [--count N] [--amplitudes N] [--update]
-(prints the JSON; ``--update`` also writes benchmarks/results/fleet.json).
+Run:  python benchmarks/bench_fleet.py [--count N] [--serial-count N] [--out PATH | --update]
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import logging
 import os
@@ -31,15 +32,15 @@ import time
 from pathlib import Path
 
 import numpy as np
-from _timing import best_time
+from _timing import best_time, output_parser, parse_args, write_results
 
 import dfhunt
 from dfhunt.geometry import contact_geometry, get_profile_data, read_profile
 from dfhunt.studies import assess, assess_fleet, synthetic_fleet, worn_s1002
+from dfhunt.studies.fleet import TASK_BATCH
 from dfhunt.studies.fleet_profile import CONTACT_Y_MM, fleet_settings
 from dfhunt.studies.synth import write_simpack_profile
 
-OUT = Path(__file__).resolve().parent / "results" / "fleet.json"
 RAIL = "uic60"                                   # built-in: UIC60 as installed (1:40)
 EXTRAPOLATE_TO = 10_000
 WORKERS = 2
@@ -67,23 +68,42 @@ def stages(amplitudes) -> dict:
             "assess_describing_function": t_df, "total": t_read + t_contact + t_con + t_df}
 
 
+def run(wheels, n_serial, client):
+    """Cluster rows of ``wheels`` and serial rows of the first ``n_serial``, alternating slices."""
+    serial_rows, par_rows, t_serial, t_par = [], [], 0.0, 0.0
+    for k in range(CHUNKS):
+        part = wheels[k * len(wheels) // CHUNKS:(k + 1) * len(wheels) // CHUNKS]
+        t = time.perf_counter()
+        par_rows += assess_fleet(part, RAIL, client=client).rows()
+        t_par += time.perf_counter() - t
+        sp = wheels[k * n_serial // CHUNKS:(k + 1) * n_serial // CHUNKS]
+        t = time.perf_counter()
+        serial_rows += assess_fleet(sp, RAIL, workers=1).rows()
+        t_serial += time.perf_counter() - t
+    return serial_rows, par_rows, t_serial, t_par
+
+
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--count", type=int, default=200)
-    ap.add_argument("--amplitudes", type=int, default=None,
-                    help="amplitude points of the bifurcation diagram (default: its own, 2001)")
-    ap.add_argument("--update", action="store_true", help=f"write {OUT}")
-    args = ap.parse_args(argv)
+    ap = output_parser("fleet", __doc__.splitlines()[0])
+    ap.add_argument("--count", type=int, default=2000, help="profiles on the cluster (default 2000)")
+    ap.add_argument("--serial-count", type=int, default=200,
+                    help="of them, assessed serially too (default 200)")
+    args = parse_args(ap, argv)
+    if not 1 <= args.serial_count <= args.count:
+        ap.error("--serial-count must be between 1 and --count")
 
     from dask.distributed import Client, LocalCluster
 
     out = {"python": sys.version.split()[0], "machine": platform.machine(),
            "cpus": os.cpu_count(), "dfhunt": dfhunt.__version__, "count": args.count,
-           "amplitudes": args.amplitudes or "default", "workers": WORKERS,
+           "serial_count": args.serial_count, "workers": WORKERS, "task_batch": TASK_BATCH,
            "load_average_at_start": os.getloadavg()[0]}
-    out["stages_s"] = stages(args.amplitudes)
+    out["stages_s"] = stages(None)
+    cpu0 = time.process_time()
     with tempfile.TemporaryDirectory() as d:
+        t = time.perf_counter()
         wheels = synthetic_fleet(args.count, SEED, Path(d) / "w")
+        out["fleet_written_s"] = time.perf_counter() - t
         t = time.perf_counter()
         cluster = LocalCluster(n_workers=WORKERS, threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=logging.ERROR,
@@ -91,31 +111,24 @@ def main(argv=None) -> int:
         client = Client(cluster)
         client.run(lambda: __import__("dfhunt.studies.fleet") and None)
         t_start = time.perf_counter() - t
-        serial_rows, par_rows, t_serial, t_par = [], [], 0.0, 0.0
         try:
-            for k in range(CHUNKS):
-                part = wheels[k::CHUNKS]
-                t = time.perf_counter()
-                serial_rows += assess_fleet(part, RAIL, amplitudes=args.amplitudes, workers=1).rows()
-                t_serial += time.perf_counter() - t
-                t = time.perf_counter()
-                par_rows += assess_fleet(part, RAIL, amplitudes=args.amplitudes, client=client).rows()
-                t_par += time.perf_counter() - t
+            serial_rows, par_rows, t_serial, t_par = run(wheels, args.serial_count, client)
             rss = client.run(lambda: __import__("psutil").Process().memory_info().rss)
         finally:
             client.close()
             cluster.close()
-    failed = sum(r["status"] != "ok" for r in serial_rows)
-    same = json.dumps(serial_rows, sort_keys=True) == json.dumps(par_rows, sort_keys=True)
-    n = args.count
-    rate_s, rate_p = n / t_serial, n / t_par
+    by_path = {r["profile"]: r for r in par_rows}
+    same = json.dumps(serial_rows, sort_keys=True) == json.dumps(
+        [by_path[r["profile"]] for r in serial_rows], sort_keys=True)
+    rate_s, rate_p = args.serial_count / t_serial, args.count / t_par
     out.update({
-        "serial": {"seconds": t_serial, "profiles_per_s": rate_s,
-                   "failed": failed},
         "cluster": {"startup_s": t_start, "seconds": t_par, "profiles_per_s": rate_p,
-                    "speedup_vs_serial": rate_p / rate_s,
+                    "failed": sum(r["status"] != "ok" for r in par_rows),
                     "worker_rss_MiB": sorted(v / 2 ** 20 for v in rss.values())},
+        "serial": {"seconds": t_serial, "profiles_per_s": rate_s},
+        "cluster_speedup_vs_serial": rate_p / rate_s,
         "rows_identical": same,
+        "client_cpu_s": time.process_time() - cpu0,
         f"extrapolated_{EXTRAPOLATE_TO}_profiles_min": {
             "serial": EXTRAPOLATE_TO / rate_s / 60,
             "cluster": (t_start + EXTRAPOLATE_TO / rate_p) / 60},
@@ -123,10 +136,7 @@ def main(argv=None) -> int:
     })
     text = json.dumps(out, indent=2)
     print(text)
-    if args.update:
-        OUT.parent.mkdir(parents=True, exist_ok=True)
-        OUT.write_text(text + "\n")
-        print(f"wrote {OUT}", file=sys.stderr)
+    write_results(args, text + "\n")
     return 0 if same else 1
 
 

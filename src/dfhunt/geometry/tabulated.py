@@ -343,22 +343,31 @@ class TabulatedProfile:
                 cache[key] = float(self.yaw_gravitational_stiffness(0.0, W, l))
         return cache[key]
 
-    def _df(self, kind: str, fn, amplitude, at_zero: float, exact):
-        """The describing function on the in-table, non-zero amplitudes; NaN beyond the table.
+    def _df(self, amplitude, *specs):
+        """Describing functions on the in-table, non-zero amplitudes; NaN beyond the table.
 
-        ``exact(basis)`` gives the closed form (``quadrature='exact'``); ``fn`` is the
-        map the numerical quadratures integrate (``kind``: 'first_harmonic' or 'cycle_mean').
+        Each spec is ``(kind, fn, at_zero, exact)``: ``exact(basis)`` gives the closed form
+        (``quadrature='exact'``, one basis shared by the specs), ``fn`` the map the numerical
+        quadratures integrate (``kind``: 'first_harmonic' or 'cycle_mean'), ``at_zero`` the
+        value at ``Y = 0``.  One array per spec.
         """
         Y = as_amplitudes(amplitude, "amplitude", self.length_unit)
-        out = np.full(Y.shape, np.nan)
-        out[Y == 0] = at_zero
         live = (Y > 0) & (Y <= self.max_amplitude)
-        if not live.any():
-            return out
-        Yl = Y[live]
-        if self.quadrature == "exact":
-            out[live] = exact(self._basis(Yl))
-            return out
+        Yl = Y[live] if live.any() else None
+        basis = self._basis(Yl) if Yl is not None and self.quadrature == "exact" else None
+        outs = []
+        for kind, fn, at_zero, exact in specs:
+            out = np.full(Y.shape, np.nan)
+            out[Y == 0] = at_zero
+            if basis is not None:
+                out[live] = exact(basis)
+            elif Yl is not None:
+                out[live] = self._quadrature(kind, fn, Yl)
+            outs.append(out)
+        return outs
+
+    def _quadrature(self, kind: str, fn, Yl):
+        """A describing function of ``fn`` by the numerical quadrature ``self.quadrature``."""
         bp = np.unique(np.abs(self.y_grid))
         bp = bp[bp <= Yl.max()]
         lo, hi = float(self.y_grid[0]), float(self.y_grid[-1])
@@ -366,8 +375,41 @@ class TabulatedProfile:
         def inside(x):  # quadratures may sample the end point A a rounding error beyond it
             return fn(np.clip(x, lo, hi))
 
-        out[live] = DF_QUADRATURES[self.quadrature][kind](inside, Yl, bp)
-        return out
+        return DF_QUADRATURES[self.quadrature][kind](inside, Yl, bp)
+
+    def _conicity_spec(self, variant: str):
+        from ..wheelset.report_df import CONICITY_DF_VARIANTS
+
+        if variant not in CONICITY_DF_VARIANTS:
+            raise ValueError(f"`variant` must be one of {CONICITY_DF_VARIANTS}; got {variant!r}.")
+        slope0 = 0.5 * float(np.interp(0.0, self.y_grid, self._slope))
+        yg, dg = self.y_grid, self.delta_r_grid
+        if variant == "sidf":
+            return ("first_harmonic", lambda x: 0.5 * np.interp(x, yg, dg), slope0,
+                    lambda B: 0.5 * B.first_harmonic_linear("delta_r_odd"))
+
+        def secant(x):
+            x = np.asarray(x, dtype=float)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                return np.where(x == 0, slope0, 0.5 * np.interp(x, yg, dg) / np.where(x == 0, 1.0, x))
+
+        return "cycle_mean", secant, slope0, lambda B: 0.5 * B.cycle_mean_secant("delta_r_odd")
+
+    def _lateral_spec(self, W: float, l: float):
+        def exact(B):  # F_g = W/(2l) (Delta_r + y Delta_r') + W/2 (tan dR - tan dL)
+            k = B.first_harmonic_linear("delta_r_odd") + B.first_harmonic_times_u("slope_even")
+            k = (W / (2.0 * l)) * k
+            if self.gravity == "contact-angles":
+                k = k + 0.5 * W * B.first_harmonic_linear("tan_diff_odd")
+            return k
+
+        return ("first_harmonic", lambda x: self.gravitational_force(x, W, l), self._at_zero("K_g", W, l),
+                exact)
+
+    def _yaw_spec(self, W: float, l: float):
+        key = "tan_sum_even" if self.gravity == "contact-angles" else "slope_even"
+        return ("cycle_mean", lambda x: self.yaw_gravitational_stiffness(x, W, l), self._at_zero("K_a", W, l),
+                lambda B: 0.5 * W * l * B.cycle_mean_linear(key))
 
     def conicity_df(self, amplitude, variant: str = "report"):
         """Effective conicity describing function ``alpha_e*(Y)`` (dimensionless).
@@ -377,44 +419,22 @@ class TabulatedProfile:
         slope ``Delta_r'(0)/2`` for both; ``Y > max_amplitude`` gives NaN (the
         callers flag it through :meth:`in_domain`).
         """
-        from ..wheelset.report_df import CONICITY_DF_VARIANTS
-
-        if variant not in CONICITY_DF_VARIANTS:
-            raise ValueError(f"`variant` must be one of {CONICITY_DF_VARIANTS}; got {variant!r}.")
-        slope0 = 0.5 * float(np.interp(0.0, self.y_grid, self._slope))
-        yg, dg = self.y_grid, self.delta_r_grid
-        if variant == "sidf":
-            return self._df("first_harmonic", lambda x: 0.5 * np.interp(x, yg, dg), amplitude, slope0,
-                            lambda B: 0.5 * B.first_harmonic_linear("delta_r_odd"))
-
-        def secant(x):
-            x = np.asarray(x, dtype=float)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                return np.where(x == 0, slope0, 0.5 * np.interp(x, yg, dg) / np.where(x == 0, 1.0, x))
-
-        return self._df("cycle_mean", secant, amplitude, slope0,
-                        lambda B: 0.5 * B.cycle_mean_secant("delta_r_odd"))
+        return self._df(amplitude, self._conicity_spec(variant))[0]
 
     def gravitational_stiffness_df(self, amplitude, W: float, l: float):
         """First-harmonic describing function ``K_g*(Y)`` of ``F_g`` (force/length), rigid track."""
-        k0 = self._at_zero("K_g", W, l)
-
-        def exact(B):  # F_g = W/(2l) (Delta_r + y Delta_r') + W/2 (tan dR - tan dL)
-            k = B.first_harmonic_linear("delta_r_odd") + B.first_harmonic_times_u("slope_even")
-            k = (W / (2.0 * l)) * k
-            if self.gravity == "contact-angles":
-                k = k + 0.5 * W * B.first_harmonic_linear("tan_diff_odd")
-            return k
-
-        return self._df("first_harmonic", lambda x: self.gravitational_force(x, W, l), amplitude, k0,
-                        exact)
+        return self._df(amplitude, self._lateral_spec(W, l))[0]
 
     def yaw_gravitational_stiffness_df(self, amplitude, W: float, l: float):
         """Cycle mean ``K_a*(Y)`` of ``K_a(y)`` (force x length / rad)."""
-        k0 = self._at_zero("K_a", W, l)
-        key = "tan_sum_even" if self.gravity == "contact-angles" else "slope_even"
-        return self._df("cycle_mean", lambda x: self.yaw_gravitational_stiffness(x, W, l), amplitude, k0,
-                        lambda B: 0.5 * W * l * B.cycle_mean_linear(key))
+        return self._df(amplitude, self._yaw_spec(W, l))[0]
+
+    def describing_functions(self, amplitude, variant: str, W: float, l: float):
+        """``(conicity_df(Y, variant), gravitational_stiffness_df(Y, W, l),
+        yaw_gravitational_stiffness_df(Y, W, l))`` — the same numbers, set up once (what the
+        closed form evaluates at every amplitude of the grid and of the fold refinement)."""
+        return tuple(self._df(amplitude, self._conicity_spec(variant), self._lateral_spec(W, l),
+                              self._yaw_spec(W, l)))
 
     # -- units and export ---------------------------------------------------------------------
     def to_length_unit(self, unit: str) -> "TabulatedProfile":

@@ -32,7 +32,7 @@ from .._validation import as_amplitudes, check_kwargs
 from ..results import TabularResult, describe_blocks
 from .parameters import WheelsetParameters, check_params
 from .profile import PolynomialProfile
-from .report_df import DEFAULT_CONICITY_DF, effective_conicity, get_conicity_df, series_stiffness
+from .report_df import CONICITY_DFS, DEFAULT_CONICITY_DF, effective_conicity, get_conicity_df, series_stiffness
 
 __all__ = ["hunting_condition", "critical_speed_curve", "CriticalSpeedCurve", "closed_form_columns",
            "closed_form_speed"]
@@ -164,14 +164,25 @@ def _gravity_df(profile, method: str, Y, W, l):
     return out.reshape(shape)
 
 
+def _profile_dfs(p, profile, Y, conicity_df):
+    """``alpha_e*``, ``K_g*`` (rigid track) and ``K_a*`` of the profile at ``Y``: at once where the
+    profile gives the three together (a tabulated pair, one set-up, the same numbers)."""
+    together = getattr(profile, "describing_functions", None)
+    df = get_conicity_df(conicity_df)
+    if together is not None and np.ndim(p.W) == 0 and np.ndim(p.l) == 0 and CONICITY_DFS.get(df.name) is df:
+        return tuple(np.asarray(v, dtype=float) for v in together(Y, df.name, float(p.W), float(p.l)))
+    return (np.asarray(effective_conicity(profile, Y, conicity_df), dtype=float),
+            _gravity_df(profile, "gravitational_stiffness_df", Y, p.W, p.l),
+            _gravity_df(profile, "yaw_gravitational_stiffness_df", Y, p.W, p.l))
+
+
 def _scheme(p, profile, Y, conicity_df, lateral_blocks):
     """The describing functions at ``Y`` and the hunting condition on them (errstate is the caller's)."""
-    alpha_e = np.asarray(effective_conicity(profile, Y, conicity_df), dtype=float)
-    K_g = _series(_gravity_df(profile, "gravitational_stiffness_df", Y, p.W, p.l), p.k_track)
+    alpha_e, K_g, K_a = _profile_dfs(p, profile, Y, conicity_df)
+    K_g = _series(K_g, p.k_track)
     extra = np.zeros_like(Y)
     for blk in lateral_blocks:
         extra = extra + np.real(np.asarray(blk.describing_function(Y)))
-    K_a = _gravity_df(profile, "yaw_gravitational_stiffness_df", Y, p.W, p.l)
     return alpha_e, K_g, extra, K_a, hunting_condition(p, alpha_e, K_g + extra, K_a)
 
 
