@@ -14,8 +14,9 @@
    start-up), beside the measured seconds of ``--count`` profiles.
 
 The cluster and the serial runs alternate over :data:`CHUNKS` slices of the fleet, so that on
-a shared machine both see the same load; the load average and the CPU time of this process
-(the client: scheduling, collecting rows) are recorded.  Exit status 1 if the rows differ.
+a shared machine both see the same load; the load average, the CPU time of the workers (per
+profile, with the 10,000-profile time it implies on two idle cores) and of this process (the
+client: scheduling, collecting rows) are recorded.  Exit status 1 if the rows differ.
 
 Run:  python benchmarks/bench_fleet.py [--count N] [--serial-count N] [--out PATH | --update]
 """
@@ -112,7 +113,9 @@ def main(argv=None) -> int:
         client.run(lambda: __import__("dfhunt.studies.fleet") and None)
         t_start = time.perf_counter() - t
         try:
+            cpu_w0 = client.run(time.process_time)
             serial_rows, par_rows, t_serial, t_par = run(wheels, args.serial_count, client)
+            cpu_w = sum(v - cpu_w0[k] for k, v in client.run(time.process_time).items())
             rss = client.run(lambda: __import__("psutil").Process().memory_info().rss)
         finally:
             client.close()
@@ -123,6 +126,7 @@ def main(argv=None) -> int:
     rate_s, rate_p = args.serial_count / t_serial, args.count / t_par
     out.update({
         "cluster": {"startup_s": t_start, "seconds": t_par, "profiles_per_s": rate_p,
+                    "worker_cpu_s": cpu_w, "worker_cpu_ms_per_profile": 1e3 * cpu_w / args.count,
                     "failed": sum(r["status"] != "ok" for r in par_rows),
                     "worker_rss_MiB": sorted(v / 2 ** 20 for v in rss.values())},
         "serial": {"seconds": t_serial, "profiles_per_s": rate_s},
@@ -131,7 +135,9 @@ def main(argv=None) -> int:
         "client_cpu_s": time.process_time() - cpu0,
         f"extrapolated_{EXTRAPOLATE_TO}_profiles_min": {
             "serial": EXTRAPOLATE_TO / rate_s / 60,
-            "cluster": (t_start + EXTRAPOLATE_TO / rate_p) / 60},
+            "cluster": (t_start + EXTRAPOLATE_TO / rate_p) / 60,
+            # the workers' CPU time per profile on two idle cores, plus the measured start-up
+            "cluster_from_worker_cpu": (t_start + EXTRAPOLATE_TO * cpu_w / args.count / WORKERS) / 60},
         "load_average_at_end": os.getloadavg()[0],
     })
     text = json.dumps(out, indent=2)
