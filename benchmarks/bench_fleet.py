@@ -39,8 +39,8 @@ import dfhunt
 from dfhunt.geometry import contact_geometry, get_profile_data, read_profile
 from dfhunt.studies import assess, assess_fleet, synthetic_fleet, worn_s1002
 from dfhunt.studies.fleet import TASK_BATCH
-from dfhunt.studies.fleet_profile import CONTACT_Y_MM, fleet_settings
-from dfhunt.studies.synth import write_simpack_profile
+from dfhunt.studies.fleet._profile import CONTACT_Y_MM, fleet_settings
+from dfhunt.studies.fleet._synth import write_simpack_profile
 
 RAIL = "uic60"                                   # built-in: UIC60 as installed (1:40)
 EXTRAPOLATE_TO = 10_000
