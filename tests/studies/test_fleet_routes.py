@@ -15,8 +15,8 @@ import math
 import pytest
 
 from dfhunt.geometry import TabulatedProfile, get_profile_data
-from dfhunt.studies.fleet_profile import STRING_COLUMNS, assess_profile, fleet_settings
-from dfhunt.studies.synth import synthetic_fleet
+from dfhunt.studies.fleet._profile import STRING_COLUMNS, assess_profile, fleet_settings
+from dfhunt.studies.fleet._synth import synthetic_fleet
 
 #: Relative agreement of the speeds, conicity and validity limit (the task's bound).
 RTOL = 1e-9
