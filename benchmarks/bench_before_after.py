@@ -1,0 +1,95 @@
+"""Benchmark: one fleet row's CPU time by this checkout and by another source tree, alternating.
+
+The row of :mod:`bench_throughput` (a worn S1002 on UIC60, contact, EN 15302 at 3 mm, the
+describing-function assessment at the default 2001 amplitudes with the fold refinement and the
+lowest speed), ``--rows`` times per round in a fresh process after one warm-up row, by this
+checkout and by ``--base`` (a source tree holding ``src/dfhunt`` and ``nonlinearities``, e.g. an
+earlier commit: ``git archive COMMIT src nonlinearities | tar -x -C DIR``), the two alternating
+over ``--rounds`` rounds so that on a shared machine both see the same load.  Per tree: the
+minimum, quartile and median CPU time of a row over all rounds, and the ratio of the medians;
+the load average at start and end.
+
+Run:  python benchmarks/bench_before_after.py --base DIR [--rounds N] [--rows N] [--out PATH | --update]
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+from _timing import output_parser, parse_args, write_results
+
+#: The child's code: one row ``rows`` times, its CPU times (s) as JSON on stdout.
+CHILD = r"""
+import json, sys, tempfile, time
+from pathlib import Path
+from dfhunt.geometry import get_profile_data
+from dfhunt.studies import worn_s1002
+try:
+    from dfhunt.studies.fleet._profile import assess_profile, fleet_settings
+    from dfhunt.studies.fleet._synth import write_simpack_profile
+except ImportError:  # before the fleet modules became a package
+    from dfhunt.studies.fleet_profile import assess_profile, fleet_settings
+    from dfhunt.studies.synth import write_simpack_profile
+rail, settings = get_profile_data("uic60"), fleet_settings("uic60")
+with tempfile.TemporaryDirectory() as d:
+    path = str(write_simpack_profile(worn_s1002(), Path(d) / "s1002.prw"))
+    assess_profile(path, rail, settings)
+    out = []
+    for _ in range(int(sys.argv[1])):
+        c = time.process_time()
+        assess_profile(path, rail, settings)
+        out.append(time.process_time() - c)
+print(json.dumps(out))
+"""
+
+
+def rows(tree: Path | None, n: int) -> list:
+    """CPU times (s) of ``n`` rows in a fresh process importing dfhunt from ``tree`` (None: this one)."""
+    env = dict(os.environ, MPLBACKEND="Agg", PYTHONWARNINGS="ignore")
+    if tree is not None:
+        env["PYTHONPATH"] = os.pathsep.join([str(tree / "src"), str(tree)])
+    proc = subprocess.run([sys.executable, "-c", CHILD, str(n)], capture_output=True, text=True,
+                          env=env, cwd=tree or Path(__file__).resolve().parent)
+    if proc.returncode:
+        raise SystemExit(f"bench_before_after: the row failed in {tree or 'this checkout'}: "
+                         f"{proc.stderr.strip()[-300:]}")
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def summary(ts) -> dict:
+    ms = 1e3 * np.asarray(ts)
+    return {"rows": int(ms.size), "cpu_ms_min": float(ms.min()),
+            "cpu_ms_p25": float(np.percentile(ms, 25)), "cpu_ms_median": float(np.median(ms))}
+
+
+def main(argv=None) -> int:
+    parser = output_parser("before_after", __doc__.split("\n\n")[0])
+    parser.add_argument("--base", type=Path, required=True, help="source tree to compare with")
+    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--rows", type=int, default=40, help="rows per round and tree (default 40)")
+    args = parse_args(parser, argv)
+    if not (args.base / "src" / "dfhunt").is_dir():
+        parser.error(f"--base {args.base} holds no src/dfhunt; extract a commit's src and nonlinearities there")
+    if args.rounds < 1 or args.rows < 1:
+        parser.error("--rounds and --rows must be >= 1")
+    out = {"base": str(args.base), "load_average_at_start": os.getloadavg()[0]}
+    times = {"base": [], "this": []}
+    for _ in range(args.rounds):
+        times["base"] += rows(args.base.resolve(), args.rows)
+        times["this"] += rows(None, args.rows)
+    out.update({k: summary(v) for k, v in times.items()})
+    out["median_ratio_this_over_base"] = out["this"]["cpu_ms_median"] / out["base"]["cpu_ms_median"]
+    out["load_average_at_end"] = os.getloadavg()[0]
+    text = json.dumps(out, indent=2)
+    print(text)
+    write_results(args, text + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
