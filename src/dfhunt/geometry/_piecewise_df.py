@@ -126,24 +126,27 @@ class SegmentBasis:
     def _compute(self, group):
         """The sums of ``group`` (``{basis: (keys, weights)}``), one evaluation of each basis per block."""
         A, u = self.A, self.u
-        out = {b: np.empty((w.shape[0], A.size)) for b, (_, w) in group.items()}
-        order = np.argsort(A, kind="stable")
+        # a few amplitudes (the fold refinement's) are one block as they come: no sorting
+        order = np.argsort(A, kind="stable") if A.size > BLOCK else np.arange(A.size)
         # knots u_k < A: the last knot is the validity limit, t = pi/2 for every amplitude
         need = np.minimum(np.searchsorted(u, A[order], side="left"), u.size - 1)
-        angle = "t" in group or "g" in group
-        for s in range(0, A.size, BLOCK):
-            idx = order[s:s + BLOCK]
-            Ab = A[idx] if idx.size > 1 else np.repeat(A[idx], 2)  # >= 2 columns: summed in order
-            K = max(int(need[min(s + BLOCK, A.size) - 1]), 1)
-            r = np.minimum(u[:K, None] / Ab[None, :], 1.0)
-            c = np.sqrt((1.0 - r) * (1.0 + r))
-            tt = -np.arccos(r) if angle else None
-            for b, (_, w) in group.items():
-                X = _basis_rows(b, r, c, tt)
-                sums = (X[None, :, :] * w[:, :K, None]).sum(axis=1)  # over the knots, in order
-                out[b][:, idx] = sums[:, :idx.size]
+        blocks = [(order[s:s + BLOCK], int(need[s:s + BLOCK].max())) for s in range(0, A.size, BLOCK)]
+        out = {b: np.empty((w.shape[0], A.size)) for b, (_, w) in group.items()}
+        for idx, K in blocks:
+            for b, sums in self._block_sums(group, A[idx], max(K, 1)).items():
+                out[b][:, idx] = sums
         for b, (keys, _) in group.items():
             self._sums.update(zip(keys, out[b]))
+
+    def _block_sums(self, group, Ab, K):
+        """Per basis of ``group``: its sums over the first ``K`` knots for the amplitudes ``Ab``."""
+        n = Ab.size
+        Ab = Ab if n > 1 else np.repeat(Ab, 2)  # >= 2 columns: summed over the knots in order
+        r = np.minimum(self.u[:K, None] / Ab[None, :], 1.0)
+        c = np.sqrt((1.0 - r) * (1.0 + r))
+        tt = -np.arccos(r) if ("t" in group or "g" in group) else None
+        return {b: (_basis_rows(b, r, c, tt)[None, :, :] * w[:, :K, None]).sum(axis=1)[:, :n]
+                for b, (_, w) in group.items()}
 
     def sum(self, basis, m, part):
         """``sum_k w_k X_k(A)`` of basis ``X`` with the knot steps of map ``m``'s ``part``."""

@@ -355,6 +355,8 @@ class TabulatedProfile:
         live = (Y > 0) & (Y <= self.max_amplitude)
         Yl = Y[live] if live.any() else None
         basis = self._basis(Yl) if Yl is not None and self.quadrature == "exact" else None
+        if basis is not None and Yl.size == Y.size:  # every amplitude inside: no masks
+            return [np.asarray(exact(basis), dtype=float).reshape(Y.shape) for _, _, _, exact in specs]
         outs = []
         for kind, fn, at_zero, exact in specs:
             out = np.full(Y.shape, np.nan)
