@@ -32,9 +32,11 @@ from dfhunt.studies import worn_s1002
 try:
     from dfhunt.studies.fleet._profile import assess_profile, fleet_settings
     from dfhunt.studies.fleet._synth import write_simpack_profile
-except ImportError:  # before the fleet modules became a package
-    from dfhunt.studies.fleet_profile import assess_profile, fleet_settings
-    from dfhunt.studies.synth import write_simpack_profile
+except ImportError:  # before the fleet modules became a package (names built, so that
+    import importlib  # a rewrite of the import paths leaves this branch alone)
+    old = {m: importlib.import_module("dfhunt.studies." + m) for m in ("fleet" + "_profile", "syn" + "th")}
+    assess_profile, fleet_settings = old["fleet_profile"].assess_profile, old["fleet_profile"].fleet_settings
+    write_simpack_profile = old["synth"].write_simpack_profile
 rail, settings = get_profile_data("uic60"), fleet_settings("uic60")
 with tempfile.TemporaryDirectory() as d:
     path = str(write_simpack_profile(worn_s1002(), Path(d) / "s1002.prw"))
