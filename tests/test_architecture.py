@@ -81,15 +81,6 @@ UNITS_MODULE = "dfhunt.units"
 #: Temporary exceptions: ``(rule, key) -> reason``; the key is the module (dotted name) or,
 #: for ``constant-values``, the constant's name.  Each names the fix and who owns the file.
 ALLOWED: dict = {
-    ("function-length", "dfhunt.studies.assessment.assess"):
-        "resolves creep, DFs and validity itself; becomes short once it takes the one model object "
-        "('model', issue 19 item 1)",
-    ("function-length", "dfhunt.studies.exact.exact_speeds"):
-        "the exact-orbit speeds re-derive the model's views; shortened with the model object "
-        "('model', issue 19 item 1)",
-    ("function-length", "dfhunt.engine.resolve.resolve_map"):
-        "one dispatch over every kind of block map; split into one resolver per kind (owner: engine; "
-        "no issue yet — the lead files it)",
     ("registry", "dfhunt.units"):
         "unit names and unit systems: two small tables that should call check_choice (owner: units; "
         "the lead files it)",
@@ -97,18 +88,6 @@ ALLOWED: dict = {
         "get_preset goes through check_choice; the two flagged messages check keyword names of "
         "replace()/sweep() against the parameters (a name check, not a registry): a shared "
         "check_names helper would serve them and the CLI's --set ('model')",
-    ("registry", "dfhunt.engine.periodic.continuation"):
-        "CONTINUATION_METHODS' lookup: check_choice (owner: engine; the lead files it)",
-    ("registry", "dfhunt.studies.conclusions"):
-        "CONCLUSIONS by key: check_choice ('model' or the lead)",
-    ("registry", "dfhunt.studies.parameter_studies"):
-        "REPORT_STUDIES by name: check_choice ('model', parameter_studies.py is theirs today)",
-    ("registry", "dfhunt.plotting.studies"):
-        "SPEED_LABELS by name: check_choice ('figures', plotting/ is theirs today)",
-    ("registry", "dfhunt.plotting.geometry"):
-        "CONTACT_LABELS by quantity: check_choice ('figures')",
-    ("registry", "dfhunt.plotting.curves"):
-        "the quantities of a curve: check_choice ('figures')",
 }
 
 

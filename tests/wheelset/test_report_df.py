@@ -13,9 +13,9 @@ from hypothesis import strategies as st
 
 from dfhunt.wheelset.profile import PolynomialProfile, get_profile
 from dfhunt.wheelset.report_df import (
-    conicity_df,
     conicity_factors,
     gravitational_stiffness_df,
+    polynomial_conicity_df,
     series_stiffness,
     sidf_power_factor,
     sine_power_mean,
@@ -64,8 +64,8 @@ def test_errata_5_the_two_conicity_variants_differ():
     assert [str(sine_power_mean(j)) for j in (2, 4, 6)] == ["1/2", "3/8", "5/16"]
     p = PolynomialProfile((0.0, 0.05, 0.0, 2.0))
     Y = 0.1
-    assert float(conicity_df(p, Y, "report")) == pytest.approx(0.05 + 2.0 * Y**2 / 2)
-    assert float(conicity_df(p, Y, "sidf")) == pytest.approx(0.05 + 2.0 * 3 * Y**2 / 4)
+    assert float(polynomial_conicity_df(p, Y, "report")) == pytest.approx(0.05 + 2.0 * Y**2 / 2)
+    assert float(polynomial_conicity_df(p, Y, "sidf")) == pytest.approx(0.05 + 2.0 * 3 * Y**2 / 4)
 
 
 coeff = st.floats(-50, 50, allow_nan=False)
@@ -77,10 +77,10 @@ def test_variants_against_quadrature(coeffs):
     p = PolynomialProfile(tuple(coeffs))
     Y = np.array([0.01, 0.07, 0.15])
     # 'sidf' = first harmonic of Delta_r/2; 'report' = cycle mean of Delta_r/(2y)
-    np.testing.assert_allclose(conicity_df(p, Y, "sidf"), first_harmonic(p.conicity_map, Y),
+    np.testing.assert_allclose(polynomial_conicity_df(p, Y, "sidf"), first_harmonic(p.conicity_map, Y),
                                rtol=1e-9, atol=1e-9)
     secant = lambda x: np.polynomial.polynomial.polyval(x, p.odd_coefficients[1:])  # Delta_r/(2y)  # noqa: E731
-    np.testing.assert_allclose(conicity_df(p, Y, "report"), cycle_mean(secant, Y), rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(polynomial_conicity_df(p, Y, "report"), cycle_mean(secant, Y), rtol=1e-9, atol=1e-9)
     # K_g* = first harmonic of F_g; K_a* = cycle mean of K_a(y)
     np.testing.assert_allclose(gravitational_stiffness_df(p, Y, W, L),
                                first_harmonic(lambda x: p.gravitational_force(x, W, L), Y),
@@ -93,7 +93,7 @@ def test_variants_against_quadrature(coeffs):
 def test_vectorized_any_shape():
     p = get_profile("garg-conical-new")
     Y = np.linspace(0.0, 0.18, 12).reshape(3, 4)
-    for f in (lambda y: conicity_df(p, y), lambda y: gravitational_stiffness_df(p, y, W, L),
+    for f in (lambda y: polynomial_conicity_df(p, y), lambda y: gravitational_stiffness_df(p, y, W, L),
               lambda y: yaw_gravitational_stiffness_df(p, y, W, L)):
         out = f(Y)
         assert out.shape == (3, 4)
@@ -103,7 +103,7 @@ def test_vectorized_any_shape():
 def test_small_amplitude_limits():
     p = get_profile("garg-conical-new")
     a = p.coefficients
-    assert float(conicity_df(p, 0.0)) == a[1]
+    assert float(polynomial_conicity_df(p, 0.0)) == a[1]
     assert float(gravitational_stiffness_df(p, 0.0, W, L)) == pytest.approx(W / L * 2 * (a[1] + a[2] * L))
     assert float(yaw_gravitational_stiffness_df(p, 0.0, W, L)) == pytest.approx(W * L * a[1])
 
@@ -117,9 +117,9 @@ def test_series_stiffness_errata_7():
 @pytest.mark.parametrize("bad", [-0.01, float("nan"), float("inf")])
 def test_bad_amplitudes(bad):
     with pytest.raises(ValueError, match="amplitude"):
-        conicity_df(get_profile("garg-conical-new"), [0.01, bad])
+        polynomial_conicity_df(get_profile("garg-conical-new"), [0.01, bad])
 
 
 def test_unknown_variant():
     with pytest.raises(ValueError, match="report"):
-        conicity_df(get_profile("garg-conical-new"), 0.01, "kb")
+        polynomial_conicity_df(get_profile("garg-conical-new"), 0.01, "kb")

@@ -194,11 +194,22 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
     seeds = seeds[(seeds > lo) & (seeds < hi)]
     edges0 = np.unique(np.concatenate([[lo, hi], seeds]))
     a, b = edges0[:-1], edges0[1:]
+    pieces, first_c, vmax, certified = _split_until_smooth(f, lo, a, b, n, min_width, rtol,
+                                                          float(scale), on_nonfinite)
+    return _assemble(f, lo, hi, seeds, pieces, first_c, vmax, certified, n, rtol)
+
+
+def _split_until_smooth(f, lo, a, b, n, min_width, rtol, vmax, on_nonfinite):
+    """Split the pieces ``[a_i, b_i]`` until each resolves (or is tiny, or pinned to a kink).
+
+    Returns ``((A, B, degree, singular, pinned), first_c, vmax, certified)``: the done pieces
+    (unsorted), the Chebyshev coefficients of the piece at ``lo``, the largest ``|f|`` seen and
+    whether the pieces stayed under :data:`MAX_PIECES`.
+    """
     parent_tail = np.full(a.size, np.inf)
     out_a, out_b, out_deg, out_sing, out_pin = [], [], [], [], []
     certified = True
     first_c = None
-    vmax = float(scale)
     n_done = 0
     while a.size:
         if a.size + n_done > MAX_PIECES:
@@ -208,7 +219,7 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
                 "pieces (is it noisy?); the result is not certified. Declare its breakpoints or "
                 "pass a larger `rtol`.",
                 RuntimeWarning,
-                stacklevel=3,
+                stacklevel=4,  # the caller of resolve_map's caller, as before the split
             )
             out_a.append(a)
             out_b.append(b)
@@ -247,11 +258,15 @@ def resolve_map(f, lo: float, hi: float, *, seeds=(), rtol: float = RESOLVE_RTOL
         cuts[:, -1] = ub
         a, b = cuts[:, :-1].ravel(), cuts[:, 1:].ravel()
         parent_tail = np.repeat(rel_tail[~done], SPLIT_FACTOR)
-    A = np.concatenate(out_a)
-    B = np.concatenate(out_b)
-    D = np.concatenate(out_deg).astype(int)
-    S = np.concatenate(out_sing)
-    Pn = np.concatenate(out_pin)
+    pieces = tuple(np.concatenate(x) for x in (out_a, out_b, out_deg, out_sing, out_pin))
+    return pieces, first_c, vmax, certified
+
+
+def _assemble(f, lo, hi, seeds, pieces, first_c, vmax, certified, n, rtol):
+    """The :class:`ResolvedMap` of the done pieces: sorted, jumps collapsed to their midpoints,
+    neighbours merged where one polynomial serves both, kinks reported."""
+    A, B, D, S, Pn = pieces
+    D = D.astype(int)
     order = np.argsort(A)
     A, B, D, S, Pn = A[order], B[order], D[order], S[order], Pn[order]
     # the edges of a pinned kink's piece are never merged away

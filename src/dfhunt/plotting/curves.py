@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validation import check_choice
 from .handle import PlotHandle, get_axes, one_or_many, wrap_title
 
 __all__ = ["critical_speed_plot", "speed_at_amplitude_plot", "QUANTITY_LABELS",
@@ -86,10 +87,7 @@ def critical_speed_plot(curves, quantity: str = "V_cr", ax=None, *, labels=None,
         ``axes`` shape ``(1, 1)``.
     """
     curves = one_or_many(curves, "Y1", "curves", "CriticalSpeedCurve")
-    if quantity not in curves[0].units:
-        raise ValueError(
-            f"unknown quantity {quantity!r}; available: {', '.join(k for k in curves[0].units if k not in ('valid', 'reason'))}"
-        )
+    quantity = check_choice(quantity, {k: k for k in curves[0].units if k not in ("valid", "reason")}, "quantity")
     if labels is not None and len(labels) != len(curves):
         raise ValueError(f"`labels` has {len(labels)} entries for {len(curves)} curves.")
     fig, ax = get_axes(ax)

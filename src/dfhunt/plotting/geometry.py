@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validation import check_choice
 from .handle import PlotHandle, get_axes, one_or_many
 
 __all__ = ["profile_plot", "contact_plot", "conicity_plot", "fit_plot", "CONTACT_LABELS",
@@ -35,8 +36,7 @@ def patch_plot(patches, quantity: str = "a", ax=None, *, labels=None, **kwargs) 
     ``y``: right wheel solid, left dashed; rows without a Hertz patch are gaps."""
     patches = one_or_many(patches, "patch_valid", "patches")
     labels = _labels(labels, kwargs, len(patches))
-    if quantity not in PATCH_LABELS:
-        raise ValueError(f"unknown quantity {quantity!r}; available: {', '.join(PATCH_LABELS)}")
+    quantity = check_choice(quantity, {k: k for k in PATCH_LABELS}, "quantity")
     fig, ax = get_axes(ax)
     lines = []
     for i, p in enumerate(patches):
@@ -102,8 +102,7 @@ def contact_plot(contacts, quantity: str = "delta_r", ax=None, *, labels=None, r
     """
     contacts = one_or_many(contacts, "delta_r_table", "contacts")
     labels = _labels(labels, kwargs, len(contacts))
-    if quantity not in CONTACT_LABELS:
-        raise ValueError(f"unknown quantity {quantity!r}; available: {', '.join(CONTACT_LABELS)}")
+    quantity = check_choice(quantity, {k: k for k in CONTACT_LABELS}, "quantity")
     fig, ax = get_axes(ax)
     lines = []
     for i, c in enumerate(contacts):

@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from .._validation import check_choice
 from .handle import PlotHandle, get_axes
 
 __all__ = ["family_plot", "bifurcation_family_plot", "study_family_plot", "study_peak_plot",
@@ -175,9 +176,7 @@ def study_peak_plot(study, ax=None, *, speeds=("fold_speed", "hopf_speed", "lowe
     """
     import matplotlib.pyplot as plt
 
-    unknown = [s for s in speeds if s not in SPEED_LABELS]
-    if unknown:
-        raise ValueError(f"unknown speed(s) {unknown}; available: {', '.join(SPEED_LABELS)}")
+    speeds = [check_choice(s, {k: k for k in SPEED_LABELS}, "speed") for s in speeds]
     name = study.varied[0] if parameter is None else parameter
     x_all = study.values(name)
     fig, ax = get_axes(ax)

@@ -46,12 +46,13 @@ import numpy as np
 from .._validation import check_kwargs
 from ..results import Result, describe_blocks, to_jsonable
 from ..units import LENGTH_UNITS, length_factor
-from ..wheelset import WheelsetParameters, get_conicity_df
+from ..wheelset import WheelsetParameters
 from ..wheelset.bifurcation import model_diagram
 from ..wheelset.model import HuntingModel, ModelParts, as_hunting_model
 from ..wheelset.creep import describe_creep
 from .checks import hopf_check, linear_routes_check
-from .parameter_studies import BALANCE_END_AT, ROW_KEYS, diagram_row
+from .formatting import KIND_MEANINGS, UNRESOLVED_MARK  # noqa: F401  (their home is the text)
+from .parameter_studies import ROW_KEYS, diagram_row
 
 __all__ = ["StabilityAssessment", "assess", "EQUIVALENT_CONICITY_AMPLITUDE_MM", "params_for_contact",
            "BALANCE_END_FOLD_MEANING"]
@@ -59,8 +60,6 @@ __all__ = ["StabilityAssessment", "assess", "EQUIVALENT_CONICITY_AMPLITUDE_MM", 
 #: Amplitude of the reported EN 15302 equivalent conicity (mm).
 EQUIVALENT_CONICITY_AMPLITUDE_MM = 3.0
 _TO_MM = {u: length_factor(u, "mm") for u in LENGTH_UNITS}
-#: km/h per unit of speed, for the summary (1 m/s = 3.6 km/h).
-_KMH = {f"{u}/s": length_factor(u, "m") * 3.6 for u in ("ft", "m")}
 #: What each speed means (printed by :meth:`StabilityAssessment.summary`, stored in the JSON).
 MEANINGS = {
     "hopf_speed": "linear critical speed of the profile (Y1 -> 0, its zero-amplitude gravitational "
@@ -78,25 +77,6 @@ BALANCE_END_FOLD_MEANING = (
     "'-' where the branch rises with no maximum to where the balance ends): the balance ends "
     "inside the profile's validity, so above it cycles may remain beyond that end (large cycles "
     "bounded by the creep saturation, to be checked with exact orbits: docs/creep.md)")
-#: What the kind of the Hopf bifurcation means for the running.
-KIND_MEANINGS = {
-    "supercritical": "supercritical: small stable hunting cycles grow out of it",
-    "subcritical": "subcritical: unstable cycles exist below it, hunting jumps in at a finite amplitude",
-    "disputed": "the conicity describing functions disagree on its kind (see each one's hopf_kind)",
-    "undetermined": "its kind is undetermined: no cycle was found at the first amplitude above 0, so "
-                    "the slope of V(Y) there is unknown",
-}
-
-
-#: The mark of a speed at a fold the contact table does not resolve (summary table).
-UNRESOLVED_MARK = "*"
-_FLAG_WORDS = {False: "", True: f" ({UNRESOLVED_MARK} a fold the contact table does not resolve)"}
-
-
-def _flagged(text: str, row: dict, key: str) -> str:
-    """A cell of the summary table, marked when its speed is at a fold the table does not resolve."""
-    base = "fold_speed" if key.startswith("fold_") else "lowest_speed"
-    return text + UNRESOLVED_MARK if row.get(f"{base}_resolved") is False else text
 
 
 @dataclass(frozen=True, repr=False)
@@ -219,99 +199,15 @@ class StabilityAssessment(ModelParts, Result):
         })
 
     def summary(self, width: int = 100) -> str:
-        """The assessment on one screen (plain text, lines of at most ``width`` characters)."""
-        import textwrap
+        """The assessment on one screen (plain text, lines of at most ``width`` characters;
+        :func:`dfhunt.studies.formatting.assessment_text`)."""
+        from .formatting import assessment_text
 
-        u, L, T = self.units["speed"], self.units["amplitude"], self.units["time"]
-        cols = [(f"{v} DF", r) for v, r in self.describing_function.items()]
-        if self.exact is not None:
-            cols.append(("exact orbits", self.exact))
-        name = getattr(self.profile, "name", "") or "custom profile"
-        wrap = lambda text, indent="  ", more="    ": textwrap.fill(  # noqa: E731
-            text, width, initial_indent=indent, subsequent_indent=more)
-        out = [f"Stability assessment: {self.params.name or 'custom wheelset'} on {name} "
-               f"(profile valid for |y| <= {self.geometry['max_amplitude']:g} {L})", ""]
-        if not self.creep.is_linear:
-            out[1:1] = [wrap(f"{self.creep.note}: describing functions by the harmonic balance", "", "  ")]
-        kmh = _KMH.get(u)
-        in_kmh = lambda v: f" ({v * kmh:.1f} km/h)" if kmh and math.isfinite(v) else ""  # noqa: E731
-        if self.hopf_note:
-            out.append(wrap(f"linear critical speed (Hopf, Y1 -> 0): none ({self.hopf_note}); "
-                            f"{self._centre_words()}", "", "  "))
-        else:
-            out.append(f"linear critical speed (Hopf, Y1 -> 0): {self.hopf_speed:.3f} {u}"
-                       f"{in_kmh(self.hopf_speed)} at {self.hopf_frequency:.3f} rad/{T}, {self.hopf_kind}")
-            kind = KIND_MEANINGS.get(self.hopf_kind, "")
-            first = next(iter(self.describing_function.values()))
-            if self.hopf_kind == "supercritical" and first["fold_at"] == "fold":
-                kind += (f"; they stay stable up to the fold at Y1 = {first['fold_amplitude']:.4g} {L}"
-                         f" ({first['fold_amplitude'] * _TO_MM.get(L, math.nan):.2f} mm)"
-                         + _FLAG_WORDS[first.get("fold_speed_resolved", True) is False])
-            out.append(wrap("above it the centred running is unstable; " + kind))
-        out.append("")
-        w = 16
-        out.append(" " * 22 + "".join(f"{h:>{w}}" for h, _ in cols))
-        num = lambda x, d: "-" if x is None or not math.isfinite(x) else f"{x:.{d}f}"  # noqa: E731
-        mm = _TO_MM.get(L)
-        rows = [(f"fold speed [{u}]", "fold_speed", lambda x: num(x, 3))]
-        rows += [("  [km/h]", "fold_speed", lambda x: num(x * kmh, 1))] if kmh else []
-        rows += [(f"  at Y1 [{L}]", "fold_amplitude", lambda x: num(x, 4))]
-        rows += [("  at Y1 [mm]", "fold_amplitude", lambda x: num(x * mm, 2))] if mm and mm != 1 else []
-        rows += [("  where", "fold_at", str), (f"lowest speed [{u}]", "lowest_speed", lambda x: num(x, 2))]
-        rows += [("  [km/h]", "lowest_speed", lambda x: num(x * kmh, 1))] if kmh else []
-        rows += [(f"  at Y1 [{L}]", "lowest_speed_amplitude", lambda x: num(x, 4))]
-        rows += [("  at Y1 [mm]", "lowest_speed_amplitude", lambda x: num(x * mm, 2))] if mm and mm != 1 else []
-        rows += [("  where", "lowest_speed_at", str)]
-        for label, key, fmt in rows:
-            out.append(f"{label:<22}" + "".join(f"{_flagged(fmt(r[key]), r, key):>{w}}" for _, r in cols))
-        out += [wrap(t, "", "  ") for t in self._fold_lines()]
-        for v, r in self.describing_function.items():
-            if "balance_end_amplitude" in r:
-                above = ("with no maximum before it there is no fold speed ('-'): stable cycles "
-                         "exist from the Hopf point up to that end and beyond it is not known"
-                         if r["fold_at"] == BALANCE_END_AT else
-                         "above the fold speed such a cycle may remain short of the flange")
-                out.append(wrap(
-                    f"{v} DF: its branch ends inside the validity at Y1 = {r['balance_end_amplitude']:.4g} "
-                    f"{L}, V = {r['balance_end_speed']:.1f} {u} (the harmonic balance finds no larger "
-                    "cycle): a large cycle bounded by the creep saturation, where the first harmonic is "
-                    f"poor (docs/creep.md); that end is not taken as a speed, and {above}", "", "  "))
-        if self.exact is not None:
-            out.append("")
-            pct = lambda x, d: f"{x:+.{d}%}" if math.isfinite(x) else "-"  # noqa: E731  (no fold: '-')
-            for v, e in self.exact["describing_function_error"].items():
-                out.append(f"{v} DF against the exact orbits: fold speed {pct(e['fold_speed'], 3)}, "
-                           f"fold amplitude {pct(e['fold_amplitude'], 1)}, lowest speed "
-                           f"{pct(e['lowest_speed'], 1)}")
-            out.append(wrap(self.exact["note"], "", "  "))
-        out.append("")
-        meaning = self.meaning
-        out.append(wrap(f"fold speed: {meaning['fold_speed']}", "", "  "))
-        out.append(wrap(f"lowest speed: {meaning['lowest_speed']}", "", "  "))
-        g = self.geometry
-        if g.get("equivalent_conicity_3mm") is not None:
-            out.append(f"EN 15302 equivalent conicity at 3 mm: {g['equivalent_conicity_3mm']:.4f}")
-        out.append("assumes:")
-        out += [wrap(a, "  - ") for a in self.assumptions]
-        return "\n".join(out)
+        return assessment_text(self, width)
 
-    def _fold_lines(self) -> list:
-        """What the fold flags of the table mean, or how to check them (none off a table)."""
-        if not self.fold_check:
-            return []
-        bad = [(v, k, r) for v, r in self.describing_function.items()
-               for k in ("fold_speed", "lowest_speed") if r.get(f"{k}_resolved") is False]
-        if not bad:
-            return [f"folds: {self.fold_check}"]
-        u = self.units["speed"]
-        out = [f"{UNRESOLVED_MARK}: at a fold that the contact table does not resolve, an artefact of "
-               f"its grid, not a finding ({self.fold_check})"]
-        for v, k, r in bad:
-            out.append(f"{v} DF {k.replace('_', ' ')} {r[k]:.2f} {u}: {r['fold_resolution'][k]}")
-        return out
-
-    def _centre_words(self) -> str:
-        """The centred running's linear stability, which then does not depend on the speed."""
+    def centre_words(self) -> str:
+        """The centred running's linear stability, which then does not depend on the speed
+        (said where there is no linear critical speed)."""
         from ..wheelset.verdict import centre_stability
 
         c = centre_stability(self.params, self.profile, 1.0, lateral_blocks=self.lateral_blocks)
@@ -436,14 +332,13 @@ def assess(params, profile=None, *, conicity_df=("report", "sidf"),
             "assess(params[i], ...)."
         )
     many = isinstance(conicity_df, (list, tuple))
-    dfs = [get_conicity_df(v) for v in (conicity_df if many else (conicity_df,))]
+    dfs = [model.with_conicity_df(v).conicity_df for v in (conicity_df if many else (conicity_df,))]
     if not dfs:
         raise ValueError("`conicity_df` is empty; name at least one conicity describing function.")
     variants = tuple(d.name for d in dfs)
     ymax = model.require_validity("the assessment needs the profile's validity interval (the lowest "
                                   "speed is defined inside it)")
     linear = linear_routes_check(model)  # refuses ill-conditioned parameters (once per model)
-    L, T = params.units.length, params.units.time
 
     def diagram(m, d, what=""):  # model_diagram, announced to progress_df before and after
         if progress_df is not None:
@@ -462,31 +357,48 @@ def assess(params, profile=None, *, conicity_df=("report", "sidf"),
     checks = max(every, key=lambda c: c["hopf_against_linear"]["relative_difference"])
     kinds = {r["hopf_kind"] for r in rows.values()}
     hopf_kind = kinds.pop() if len(kinds) == 1 else "disputed"
-
-    exact_result = None
-    exact_row = None
+    exact_result = exact_row = None
     if exact:
-        from .exact import exact_speeds
-
-        rigid = model.rigid_track()
-        # the describing functions on the rigid track of the exact orbits (the same diagrams
-        # when the model already has k_track = inf)
-        rigid_diagrams = {d.name: diagrams[d.name] if rigid is model
-                          else diagram(rigid, d, " (rigid track)") for d in dfs}
-        guide = rigid_diagrams.get("sidf") if not creep.is_linear and amplitudes is None else None
-        exact_result = exact_speeds(model, progress=progress, diagram=guide)
-        exact_row = {k: getattr(exact_result, k) for k in ROW_KEYS}
-        errors = {}
-        for d in dfs:
-            r = diagram_row(rigid_diagrams[d.name])
-            errors[d.name] = {k: r[k] / exact_row[k] - 1.0 for k in ("fold_speed", "fold_amplitude",
-                                                               "lowest_speed")}
-        exact_row["describing_function_error"] = errors
-        exact_row["orbits"] = exact_result.orbits
-        exact_row["note"] = exact_result.note
+        exact_result, exact_row = _exact_row(model, dfs, diagrams, diagram, progress, amplitudes)
         if exact_result.hopf_kind != "undetermined":
             hopf_kind = exact_result.hopf_kind
+    return StabilityAssessment(
+        hopf_speed=float(first.hopf_speed), hopf_frequency=float(first.hopf_frequency),
+        hopf_kind=hopf_kind, describing_function=rows, exact=exact_row,
+        geometry=_geometry_record(params, profile, ymax),
+        assumptions=_assumptions(params, profile, ymax, creep, assumptions), diagrams=diagrams,
+        model=model, exact_result=exact_result, units=_assessment_units(params.units, creep),
+        checks=checks, fold_check=fold_check,
+    )
 
+
+def _exact_row(model, dfs, diagrams, diagram, progress, amplitudes):
+    """``(ExactSpeeds, row)``: the speeds from exact orbits (rigid track) and each conicity
+    describing function's relative error against them, on the rigid track too."""
+    from .exact import exact_speeds
+
+    rigid = model.rigid_track()
+    # the describing functions on the rigid track of the exact orbits (the same diagrams
+    # when the model already has k_track = inf)
+    rigid_diagrams = {d.name: diagrams[d.name] if rigid is model
+                      else diagram(rigid, d, " (rigid track)") for d in dfs}
+    guide = rigid_diagrams.get("sidf") if not model.creep.is_linear and amplitudes is None else None
+    exact_result = exact_speeds(model, progress=progress, diagram=guide)
+    exact_row = {k: getattr(exact_result, k) for k in ROW_KEYS}
+    errors = {}
+    for d in dfs:
+        r = diagram_row(rigid_diagrams[d.name])
+        errors[d.name] = {k: r[k] / exact_row[k] - 1.0 for k in ("fold_speed", "fold_amplitude",
+                                                           "lowest_speed")}
+    exact_row["describing_function_error"] = errors
+    exact_row["orbits"] = exact_result.orbits
+    exact_row["note"] = exact_result.note
+    return exact_result, exact_row
+
+
+def _geometry_record(params, profile, ymax) -> dict:
+    """``r0``, ``l``, the validity (length and mm) and the EN 15302 conicity at 3 mm (or why not)."""
+    L = params.units.length
     f_mm = _TO_MM.get(L)
     geometry = {"r0": params.r0, "l": params.l, "max_amplitude": ymax, "length_unit": L}
     if f_mm is not None:
@@ -496,6 +408,14 @@ def assess(params, profile=None, *, conicity_df=("report", "sidf"),
     geometry["equivalent_conicity_3mm"] = eq
     if eq is None:
         geometry["equivalent_conicity_note"] = why
+    return geometry
+
+
+def _assumptions(params, profile, ymax, creep, assumptions) -> tuple:
+    """What the assessment assumes, in words: the vehicle, ``r0`` and ``l``, the validity, the
+    profile's notes, the creep law, then the caller's ``assumptions``."""
+    L = params.units.length
+    f_mm = _TO_MM.get(L)
     said = [
         f"suspension, mass, inertia and creep of {params.name or 'the given parameters'!s}: "
         f"m = {params.m:g} {params.unit_of('m')}, C = {params.C:g} {params.unit_of('C')}, "
@@ -516,19 +436,19 @@ def assess(params, profile=None, *, conicity_df=("report", "sidf"),
     if not creep.is_linear:
         said.append(f"{creep.note}: the diagrams come from the vector harmonic balance of the "
                     "saturated creep forces (the closed form assumes constant creep coefficients)")
-    said += [str(a) for a in assumptions]
-    units = {"speed": f"{L}/{T}", "amplitude": L, "time": T, "hopf_speed": f"{L}/{T}",
-             "hopf_frequency": f"rad/{T}", "fold_speed": f"{L}/{T}", "fold_amplitude": L,
-             "lowest_speed": f"{L}/{T}", "lowest_speed_amplitude": L, "r0": L, "l": L,
-             "max_amplitude": L, "equivalent_conicity_3mm": "1", "describing_function_error": "1"}
+    return tuple(said + [str(a) for a in assumptions])
+
+
+def _assessment_units(units, creep) -> dict:
+    """The unit of every quantity of the assessment (``units``: the parameters' system)."""
+    L, T = units.length, units.time
+    out = {"speed": f"{L}/{T}", "amplitude": L, "time": T, "hopf_speed": f"{L}/{T}",
+           "hopf_frequency": f"rad/{T}", "fold_speed": f"{L}/{T}", "fold_amplitude": L,
+           "lowest_speed": f"{L}/{T}", "lowest_speed_amplitude": L, "r0": L, "l": L,
+           "max_amplitude": L, "equivalent_conicity_3mm": "1", "describing_function_error": "1"}
     if not creep.is_linear:  # the rows of a balance that ends inside the validity (diagram_row)
-        units.update({"balance_end_amplitude": L, "balance_end_speed": f"{L}/{T}"})
-    return StabilityAssessment(
-        hopf_speed=float(first.hopf_speed), hopf_frequency=float(first.hopf_frequency),
-        hopf_kind=hopf_kind, describing_function=rows, exact=exact_row, geometry=geometry,
-        assumptions=tuple(said), diagrams=diagrams, model=model, exact_result=exact_result,
-        units=units, checks=checks, fold_check=fold_check,
-    )
+        out.update({"balance_end_amplitude": L, "balance_end_speed": f"{L}/{T}"})
+    return out
 
 
 #: How to check a table's folds when the assessment did not (:attr:`StabilityAssessment.fold_check`).

@@ -29,7 +29,7 @@ from typing import Callable, ClassVar, Mapping
 
 import numpy as np
 
-from .._validation import check_kwargs
+from .._validation import check_choice, check_kwargs
 from ..results import TabularResult
 from ..wheelset import WheelsetParameters, bifurcation_family, get_preset, get_profile
 from ..wheelset.parameters import GRAVITY_FT_S2
@@ -154,9 +154,8 @@ class ConclusionTable(TabularResult):
 
     def verdict(self, key: str) -> dict:
         """``{source: holds}`` of conclusion ``key``."""
+        key = check_choice(key, {str(k): str(k) for k in dict.fromkeys(self.conclusion)}, "conclusion")
         m = self.conclusion == key
-        if not m.any():
-            raise ValueError(f"unknown conclusion {key!r}; available: {[c.key for c in CONCLUSIONS]}")
         return {str(s): bool(h) for s, h in zip(self.source[m], self.holds[m])}
 
     def pivot(self) -> dict:

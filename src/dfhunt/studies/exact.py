@@ -41,7 +41,7 @@ from .._validation import check_kwargs
 from ..results import RecordResult
 from ..wheelset import fold_orbit, orbit_branch
 from ..wheelset.bifurcation import model_diagram
-from ..wheelset.model import as_hunting_model
+from ..wheelset.model import ModelParts, as_hunting_model
 from ..wheelset.creep import describe_creep
 
 __all__ = ["ExactSpeeds", "exact_speeds", "exact_fold", "rigid_df_diagram", "FOLD_WINDOW", "VALIDITY_MARGIN",
@@ -59,7 +59,7 @@ BRANCH_SPEED_RANGE = (0.5, 1.05)
 
 
 @dataclass(frozen=True, repr=False)
-class ExactSpeeds(RecordResult):
+class ExactSpeeds(ModelParts, RecordResult):
     """The assessment's speeds from exact periodic orbits (``k_track = inf``).
 
     Attributes
@@ -82,9 +82,10 @@ class ExactSpeeds(RecordResult):
         Exact orbits computed: those of the branch, plus the fold and the end orbit.
     note : str
         What was computed and assumed.
-    creep : CreepModel or None
-        Creep law and friction coefficient of the equations (None: linear creep);
-        ``to_dict()["creep"]`` is :func:`~dfhunt.wheelset.creep.describe_creep` of it.
+    model : HuntingModel
+        The rigid-track model of the orbits (:class:`~dfhunt.wheelset.model.HuntingModel`); its
+        ``params``, ``profile``, ``lateral_blocks`` and ``creep`` are properties of the result
+        (``to_dict()["creep"]`` is :func:`~dfhunt.wheelset.creep.describe_creep` of the creep).
     """
 
     hopf_speed: float
@@ -99,7 +100,7 @@ class ExactSpeeds(RecordResult):
     note: str = field(repr=False)
     branch: object = field(default=None, repr=False, compare=False)
     fold: object = field(default=None, repr=False, compare=False)
-    creep: object = field(default=None, repr=False, compare=False)
+    model: object = field(default=None, repr=False, compare=False)
 
     no_plot_reason: ClassVar[str] = (
         "a record of speeds; plot its branch (result.branch.plot()) or the assessment it belongs "
@@ -123,6 +124,7 @@ class ExactSpeeds(RecordResult):
         d = super().to_dict()
         d.pop("branch", None)
         d.pop("fold", None)
+        d.pop("model", None)
         d["creep"] = describe_creep(self.creep)
         return d
 
@@ -244,8 +246,6 @@ def exact_speeds(params, profile=None, *, lateral_blocks=(),
         ``.branch`` is the :class:`~dfhunt.wheelset.speed_branch.SpeedBranch`, ``.fold`` the
         fold orbit (or None).
     """
-    from ..engine.periodic import shoot_with_free_parameter
-
     check_kwargs(kwargs, "exact_speeds")
     model = as_hunting_model(params, profile, lateral_blocks=lateral_blocks, creep=creep,
                              what="exact_speeds").rigid_track()
@@ -256,18 +256,50 @@ def exact_speeds(params, profile=None, *, lateral_blocks=(),
     d = rigid_df_diagram(model) if diagram is None else diagram
     if not np.isfinite(d.hopf_speed):
         raise ValueError("the quasi-linear model has no Hopf point at zero amplitude: nothing to follow.")
+    low, top = _speed_range(d, creep)
+    start, k = _branch_start(d, creep, L)
+    br = orbit_branch(model, speed_range=(BRANCH_SPEED_RANGE[0] * low, BRANCH_SPEED_RANGE[1] * top),
+                      start=start, start_speed=float(d.speed[k]), progress=progress)
+    with_creep = "" if creep.is_linear else f" and {creep.note}"
+    note = (f"exact periodic orbits of the nonlinear equations with k_track = inf{with_creep}: a branch of "
+            f"{len(br)} orbits from V = {br.speed.min():.4g} to {br.speed.max():.4g} {L}/{T}")
+    end_orbit, end_note, end_count = _validity_end(model, br, ymax)
+    ends = [(d.hopf_speed, 0.0, "hopf")] + ([end_orbit] if end_orbit else [])
+    fold, (fold_v, fold_y, fold_at), fold_note = _highest_speed(model, br, ends, ymax)
+    # lowest speed: the Hopf point, interior minima of the branch, the orbit on the validity limit
+    s = br.speed
+    interior = np.flatnonzero((s[1:-1] < s[:-2]) & (s[1:-1] < s[2:])) + 1
+    cand = ends + [(float(s[i]), float(br.amplitude[i]), "fold") for i in interior]
+    lv, ly, lat = min(cand, key=lambda c: c[0])
+    return ExactSpeeds(
+        hopf_speed=float(d.hopf_speed), hopf_kind=_hopf_kind(br, d), fold_speed=float(fold_v),
+        fold_amplitude=float(fold_y), fold_at=fold_at, lowest_speed=float(lv),
+        lowest_speed_amplitude=float(ly), lowest_speed_at=lat,
+        orbits=len(br) + end_count + (fold is not None), note=note + end_note + fold_note,
+        branch=br, fold=fold, model=model,
+    )
+
+
+def _speed_range(d, creep) -> tuple:
+    """``(low, top)``: the speeds of diagram ``d`` the exact branch is followed between (before
+    the margins of :data:`BRANCH_SPEED_RANGE`)."""
     maxima = [f for f in d.folds if f.kind == "maximum"]
     if creep.is_linear:
-        top = max([f.speed for f in maxima] + [float(np.nanmax(d.speed))])
-        low = min(d.lowest_speed, d.hopf_speed)
-    else:  # without the end where the balance stops short of the validity (the diagram's speeds)
-        sp = d.speeds
-        # (a branch rising to the balance end has no fold speed, NaN: then the Hopf speed)
-        top = max([f.speed for f in maxima] + [v for v in [sp.fold_speed] if math.isfinite(v)]
-                  + [d.hopf_speed])
-        low = min(sp.lowest_speed, d.hopf_speed)
-    # start in the middle of the widest stable describing-function branch (between the Hopf
-    # point and the fold on the report's wheel), else halfway to the validity limit
+        return min(d.lowest_speed, d.hopf_speed), max([f.speed for f in maxima] + [float(np.nanmax(d.speed))])
+    # without the end where the balance stops short of the validity (the diagram's speeds)
+    sp = d.speeds
+    # (a branch rising to the balance end has no fold speed, NaN: then the Hopf speed)
+    top = max([f.speed for f in maxima] + [v for v in [sp.fold_speed] if math.isfinite(v)]
+              + [d.hopf_speed])
+    return min(sp.lowest_speed, d.hopf_speed), top
+
+
+def _branch_start(d, creep, L) -> tuple:
+    """``((Y, omega), k)``: where the exact branch starts on diagram ``d``, and its index.
+
+    In the middle of the widest stable describing-function branch (between the Hopf point and
+    the fold on the report's wheel), else halfway to the validity limit.
+    """
     cycles = d.valid & (d.amplitude > 0) & np.isfinite(d.speed) & np.isfinite(d.frequency)
     if not cycles.any():
         # e.g. a friction coefficient so small that the balance ends before the grid's first
@@ -286,72 +318,61 @@ def exact_speeds(params, profile=None, *, lateral_blocks=(),
     else:
         ys = 0.5 * float(np.nanmax(d.amplitude[cycles]))
     k = int(np.argmin(np.where(cycles, np.abs(d.amplitude - ys), np.inf)))
-    start = (float(d.amplitude[k]), float(d.frequency[k]))
-    br = orbit_branch(model, speed_range=(BRANCH_SPEED_RANGE[0] * low, BRANCH_SPEED_RANGE[1] * top),
-                      start=start, start_speed=float(d.speed[k]), progress=progress)
-    n_orbits = len(br)
-    # Hopf kind from the smallest orbit
+    return (float(d.amplitude[k]), float(d.frequency[k])), k
+
+
+def _hopf_kind(br, d) -> str:
+    """The Hopf kind from the smallest orbit of the branch against the diagram's Hopf speed."""
     i0 = int(np.argmin(br.amplitude))
     if br.stable[i0] and br.speed[i0] > d.hopf_speed:
-        kind = "supercritical"
-    elif not br.stable[i0] and br.speed[i0] < d.hopf_speed:
-        kind = "subcritical"
-    else:
-        kind = "undetermined"
-    with_creep = "" if creep.is_linear else f" and {creep.note}"
-    note = (f"exact periodic orbits of the nonlinear equations with k_track = inf{with_creep}: a branch of "
-            f"{len(br)} orbits from V = {br.speed.min():.4g} to {br.speed.max():.4g} {L}/{T}")
-    # the orbit on the validity limit, when the branch reached it
-    end_orbit = None
-    if any("validity limit" in r for r in br.stop_reasons):
-        last = br.orbits[int(np.argmax(br.amplitude))]
-        eq = model.equations()
-        e0 = np.zeros(6)
-        e0[0] = 1.0
-        target = math.copysign((1.0 - VALIDITY_MARGIN) * ymax, last.initial_state[0])
-        orb = shoot_with_free_parameter(eq.rhs, last.orbit, last.speed, e0, target, jac=eq.jacobian,
-                                        parameter_derivative=eq.speed_derivative)
-        n_orbits += 1
-        if orb.converged:
-            end_orbit = (float(orb.parameter), float(orb.max_abs(0)), "validity limit")
-            note += f"; the orbit on the validity limit |y| = {ymax:g} {L} shot with the speed free"
-        else:
-            note += f"; the orbit on the validity limit did not converge ({orb.reason})"
-    else:
-        note += f"; the branch stopped before the validity limit ({br.stop_reasons[1]})"
-    ends = [(d.hopf_speed, 0.0, "hopf")] + ([end_orbit] if end_orbit else [])
-    # highest speed: the fold when the branch turns inside, else an end of the branch
-    fold = None
+        return "supercritical"
+    if not br.stable[i0] and br.speed[i0] < d.hopf_speed:
+        return "subcritical"
+    return "undetermined"
+
+
+def _validity_end(model, br, ymax) -> tuple:
+    """``(end, note, orbits)``: the orbit on the validity limit, shot with the speed free when
+    the branch reached it (``(speed, amplitude, 'validity limit')`` or None), what the note
+    says of it, and the orbits computed (0 or 1)."""
+    from ..engine.periodic import shoot_with_free_parameter
+
+    L = model.units.length
+    if not any("validity limit" in r for r in br.stop_reasons):
+        return None, f"; the branch stopped before the validity limit ({br.stop_reasons[1]})", 0
+    last = br.orbits[int(np.argmax(br.amplitude))]
+    eq = model.equations()
+    e0 = np.zeros(6)
+    e0[0] = 1.0
+    target = math.copysign((1.0 - VALIDITY_MARGIN) * ymax, last.initial_state[0])
+    orb = shoot_with_free_parameter(eq.rhs, last.orbit, last.speed, e0, target, jac=eq.jacobian,
+                                    parameter_derivative=eq.speed_derivative)
+    if orb.converged:
+        return ((float(orb.parameter), float(orb.max_abs(0)), "validity limit"),
+                f"; the orbit on the validity limit |y| = {ymax:g} {L} shot with the speed free", 1)
+    return None, f"; the orbit on the validity limit did not converge ({orb.reason})", 1
+
+
+def _highest_speed(model, br, ends, ymax) -> tuple:
+    """``(fold orbit or None, (speed, amplitude, where), note)``: the highest speed with a cycle,
+    the fold when the branch turns inside, else an end of the branch."""
+    L, T = model.units.length, model.units.time
     imax = int(np.argmax(br.speed))
     sp = br.speed
     interior_max = np.flatnonzero((sp[1:-1] > sp[:-2]) & (sp[1:-1] > sp[2:])) + 1
     if 0 < imax < len(br) - 1:
         fold = fold_orbit(model, branch=br)
-        n_orbits += 1
-        fold_v, fold_y, fold_at = fold.speed, fold.amplitude, "fold"
-    elif not creep.is_linear and interior_max.size:
+        return fold, (fold.speed, fold.amplitude, "fold"), ""
+    if not model.creep.is_linear and interior_max.size:
         # saturated creep: beyond its minimum the branch can climb again in speed without
         # reaching the validity limit (a large cycle bounded by the Coulomb limit); the fold is
         # the branch's fastest interior maximum, refined on the branch cut just after it
         top_i = int(interior_max[np.argmax(sp[interior_max])])
         fold = fold_orbit(model, branch=_head(br, top_i + 2))
-        n_orbits += 1
-        fold_v, fold_y, fold_at = fold.speed, fold.amplitude, "fold"
-        note += (f"; beyond its minimum the branch climbs again in speed, to V = {sp[imax]:.4g} {L}/{T} "
-                 f"at amplitude {br.amplitude[imax]:.4g} {L} (inside the validity |y| <= {ymax:g} {L}): "
-                 "a large cycle bounded by the creep saturation, not counted as the fold")
-    else:
-        extreme = (float(br.speed[imax]), float(br.amplitude[imax]),
-                   "validity limit" if br.amplitude[imax] >= 0.5 * ymax else "hopf")
-        fold_v, fold_y, fold_at = max(ends + [extreme], key=lambda c: c[0])
-    # lowest speed: the Hopf point, interior minima of the branch, the orbit on the validity limit
-    s = br.speed
-    interior = np.flatnonzero((s[1:-1] < s[:-2]) & (s[1:-1] < s[2:])) + 1
-    cand = ends + [(float(s[i]), float(br.amplitude[i]), "fold") for i in interior]
-    lv, ly, lat = min(cand, key=lambda c: c[0])
-    return ExactSpeeds(
-        hopf_speed=float(d.hopf_speed), hopf_kind=kind, fold_speed=float(fold_v),
-        fold_amplitude=float(fold_y), fold_at=fold_at, lowest_speed=float(lv),
-        lowest_speed_amplitude=float(ly), lowest_speed_at=lat, orbits=int(n_orbits), note=note,
-        branch=br, fold=fold, creep=creep,
-    )
+        note = (f"; beyond its minimum the branch climbs again in speed, to V = {sp[imax]:.4g} {L}/{T} "
+                f"at amplitude {br.amplitude[imax]:.4g} {L} (inside the validity |y| <= {ymax:g} {L}): "
+                "a large cycle bounded by the creep saturation, not counted as the fold")
+        return fold, (fold.speed, fold.amplitude, "fold"), note
+    extreme = (float(br.speed[imax]), float(br.amplitude[imax]),
+               "validity limit" if br.amplitude[imax] >= 0.5 * ymax else "hopf")
+    return None, max(ends + [extreme], key=lambda c: c[0]), ""

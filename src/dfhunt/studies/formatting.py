@@ -6,14 +6,45 @@ The results compute; this module only writes their numbers as text (no numerics)
 * :func:`report_text` — :class:`~dfhunt.studies.reproduction.ReportReproduction`
   (``dfhunt report``);
 * :func:`diagram_text` — one bifurcation diagram (``dfhunt bifurcation``);
+* :func:`assessment_text` — :class:`~dfhunt.studies.StabilityAssessment` (``dfhunt assess``);
+* :func:`fleet_text` — :class:`~dfhunt.studies.FleetResult` (``dfhunt fleet``);
 * :func:`profile_validity_note` — the sentence every command prints about a profile's validity.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-__all__ = ["report_text", "diagram_text", "profile_validity_note"]
+from ..units import LENGTH_UNITS, length_factor
+from ..wheelset.diagram import BALANCE_END_AT
+
+__all__ = ["report_text", "diagram_text", "profile_validity_note", "assessment_text", "fleet_text",
+           "KIND_MEANINGS", "UNRESOLVED_MARK"]
+
+_TO_MM = {u: length_factor(u, "mm") for u in LENGTH_UNITS}
+#: km/h per unit of speed, for the summary (1 m/s = 3.6 km/h).
+_KMH = {f"{u}/s": length_factor(u, "m") * 3.6 for u in ("ft", "m")}
+#: What the kind of the Hopf bifurcation means for the running.
+KIND_MEANINGS = {
+    "supercritical": "supercritical: small stable hunting cycles grow out of it",
+    "subcritical": "subcritical: unstable cycles exist below it, hunting jumps in at a finite amplitude",
+    "disputed": "the conicity describing functions disagree on its kind (see each one's hopf_kind)",
+    "undetermined": "its kind is undetermined: no cycle was found at the first amplitude above 0, so "
+                    "the slope of V(Y) there is unknown",
+}
+
+
+#: The mark of a speed at a fold the contact table does not resolve (summary table).
+UNRESOLVED_MARK = "*"
+_FLAG_WORDS = {False: "", True: f" ({UNRESOLVED_MARK} a fold the contact table does not resolve)"}
+
+
+def _flagged(text: str, row: dict, key: str) -> str:
+    """A cell of the summary table, marked when its speed is at a fold the table does not resolve."""
+    base = "fold_speed" if key.startswith("fold_") else "lowest_speed"
+    return text + UNRESOLVED_MARK if row.get(f"{base}_resolved") is False else text
 
 
 def _kmh(v, units) -> str:
@@ -164,3 +195,135 @@ def diagram_text(d, params, creep_note: str) -> str:
     for row in d.speed_table:
         out.append(f"  V = {row['speed']:g} {L}/{T}{_kmh(row['speed'], U)}: {row['verdict']}")
     return "\n".join(out)
+
+
+def assessment_text(a, width: int = 100) -> str:
+    """A :class:`~dfhunt.studies.StabilityAssessment` on one screen (``dfhunt assess``; plain
+    text, lines of at most ``width`` characters)."""
+    import textwrap
+
+    u, L, T = a.units["speed"], a.units["amplitude"], a.units["time"]
+    cols = [(f"{v} DF", r) for v, r in a.describing_function.items()]
+    if a.exact is not None:
+        cols.append(("exact orbits", a.exact))
+    name = getattr(a.profile, "name", "") or "custom profile"
+    wrap = lambda text, indent="  ", more="    ": textwrap.fill(  # noqa: E731
+        text, width, initial_indent=indent, subsequent_indent=more)
+    out = [f"Stability assessment: {a.params.name or 'custom wheelset'} on {name} "
+           f"(profile valid for |y| <= {a.geometry['max_amplitude']:g} {L})", ""]
+    if not a.creep.is_linear:
+        out[1:1] = [wrap(f"{a.creep.note}: describing functions by the harmonic balance", "", "  ")]
+    kmh = _KMH.get(u)
+    in_kmh = lambda v: f" ({v * kmh:.1f} km/h)" if kmh and math.isfinite(v) else ""  # noqa: E731
+    if a.hopf_note:
+        out.append(wrap(f"linear critical speed (Hopf, Y1 -> 0): none ({a.hopf_note}); "
+                        f"{a.centre_words()}", "", "  "))
+    else:
+        out.append(f"linear critical speed (Hopf, Y1 -> 0): {a.hopf_speed:.3f} {u}"
+                   f"{in_kmh(a.hopf_speed)} at {a.hopf_frequency:.3f} rad/{T}, {a.hopf_kind}")
+        kind = KIND_MEANINGS.get(a.hopf_kind, "")
+        first = next(iter(a.describing_function.values()))
+        if a.hopf_kind == "supercritical" and first["fold_at"] == "fold":
+            kind += (f"; they stay stable up to the fold at Y1 = {first['fold_amplitude']:.4g} {L}"
+                     f" ({first['fold_amplitude'] * _TO_MM.get(L, math.nan):.2f} mm)"
+                     + _FLAG_WORDS[first.get("fold_speed_resolved", True) is False])
+        out.append(wrap("above it the centred running is unstable; " + kind))
+    out.append("")
+    w = 16
+    out.append(" " * 22 + "".join(f"{h:>{w}}" for h, _ in cols))
+    num = lambda x, d: "-" if x is None or not math.isfinite(x) else f"{x:.{d}f}"  # noqa: E731
+    mm = _TO_MM.get(L)
+    rows = [(f"fold speed [{u}]", "fold_speed", lambda x: num(x, 3))]
+    rows += [("  [km/h]", "fold_speed", lambda x: num(x * kmh, 1))] if kmh else []
+    rows += [(f"  at Y1 [{L}]", "fold_amplitude", lambda x: num(x, 4))]
+    rows += [("  at Y1 [mm]", "fold_amplitude", lambda x: num(x * mm, 2))] if mm and mm != 1 else []
+    rows += [("  where", "fold_at", str), (f"lowest speed [{u}]", "lowest_speed", lambda x: num(x, 2))]
+    rows += [("  [km/h]", "lowest_speed", lambda x: num(x * kmh, 1))] if kmh else []
+    rows += [(f"  at Y1 [{L}]", "lowest_speed_amplitude", lambda x: num(x, 4))]
+    rows += [("  at Y1 [mm]", "lowest_speed_amplitude", lambda x: num(x * mm, 2))] if mm and mm != 1 else []
+    rows += [("  where", "lowest_speed_at", str)]
+    for label, key, fmt in rows:
+        out.append(f"{label:<22}" + "".join(f"{_flagged(fmt(r[key]), r, key):>{w}}" for _, r in cols))
+    out += [wrap(t, "", "  ") for t in _fold_lines(a)]
+    for v, r in a.describing_function.items():
+        if "balance_end_amplitude" in r:
+            above = ("with no maximum before it there is no fold speed ('-'): stable cycles "
+                     "exist from the Hopf point up to that end and beyond it is not known"
+                     if r["fold_at"] == BALANCE_END_AT else
+                     "above the fold speed such a cycle may remain short of the flange")
+            out.append(wrap(
+                f"{v} DF: its branch ends inside the validity at Y1 = {r['balance_end_amplitude']:.4g} "
+                f"{L}, V = {r['balance_end_speed']:.1f} {u} (the harmonic balance finds no larger "
+                "cycle): a large cycle bounded by the creep saturation, where the first harmonic is "
+                f"poor (docs/creep.md); that end is not taken as a speed, and {above}", "", "  "))
+    if a.exact is not None:
+        out.append("")
+        pct = lambda x, d: f"{x:+.{d}%}" if math.isfinite(x) else "-"  # noqa: E731  (no fold: '-')
+        for v, e in a.exact["describing_function_error"].items():
+            out.append(f"{v} DF against the exact orbits: fold speed {pct(e['fold_speed'], 3)}, "
+                       f"fold amplitude {pct(e['fold_amplitude'], 1)}, lowest speed "
+                       f"{pct(e['lowest_speed'], 1)}")
+        out.append(wrap(a.exact["note"], "", "  "))
+    out.append("")
+    meaning = a.meaning
+    out.append(wrap(f"fold speed: {meaning['fold_speed']}", "", "  "))
+    out.append(wrap(f"lowest speed: {meaning['lowest_speed']}", "", "  "))
+    g = a.geometry
+    if g.get("equivalent_conicity_3mm") is not None:
+        out.append(f"EN 15302 equivalent conicity at 3 mm: {g['equivalent_conicity_3mm']:.4f}")
+    out.append("assumes:")
+    out += [wrap(t, "  - ") for t in a.assumptions]
+    return "\n".join(out)
+
+
+def _fold_lines(a) -> list:
+    """What the fold flags of the table mean, or how to check them (none off a table)."""
+    if not a.fold_check:
+        return []
+    bad = [(v, k, r) for v, r in a.describing_function.items()
+           for k in ("fold_speed", "lowest_speed") if r.get(f"{k}_resolved") is False]
+    if not bad:
+        return [f"folds: {a.fold_check}"]
+    u = a.units["speed"]
+    out = [f"{UNRESOLVED_MARK}: at a fold that the contact table does not resolve, an artefact of "
+           f"its grid, not a finding ({a.fold_check})"]
+    for v, k, r in bad:
+        out.append(f"{v} DF {k.replace('_', ' ')} {r[k]:.2f} {u}: {r['fold_resolution'][k]}")
+    return out
+
+
+def fleet_text(result, worst: int = 10) -> str:
+    """A :class:`~dfhunt.studies.FleetResult` as a few lines of text (``dfhunt fleet``): its
+    :meth:`~dfhunt.studies.FleetResult.summary`, the worst rows, the first failure."""
+    s = result.summary(worst)
+    u = result.units.get("lowest_speed", "")
+    lines = [f"{s['profiles']} profiles: {s['ok']} ok, {s['failed']} failed"]
+    if s["retried"]:
+        lines.append(f"retried {s['retried']} failed row(s) of the earlier run: "
+                     f"{s['recovered']} now ok, {s['retried'] - s['recovered']} failed again")
+    if s["kept_failed"]:
+        lines.append(f"kept {s['kept_failed']} failed row(s) of the earlier run without retrying "
+                     "them (--keep-failed; resume without it to compute them again)")
+    for name, unit, fmt in (("conicity_3mm", "", "{:.3f}"), ("lowest_speed", u, "{:.1f}")):
+        d = s[name]
+        label = f"{name}" + (f" [{unit}]" if unit else "")
+        if d["count"] == 0:
+            lines.append(f"{label}: no values")
+            continue
+        lines.append(f"{label}: " + "  ".join(f"{k} {fmt.format(d[k])}" for k in
+                                              ("min", "p05", "median", "p95", "max"))
+                     + f"  (n = {d['count']})")
+    if s["worst"]:
+        lines.append(f"the {len(s['worst'])} lowest lowest_speed (lowest speed with a limit "
+                     "cycle inside the validity):")
+        for r in s["worst"]:
+            lines.append(f"  {r['lowest_speed']:10.2f} {u}  conicity {r['conicity_3mm']:.3f}  "
+                         f"{r['profile']}")
+    failed = [r for r in result.rows() if r["status"] != "ok"]
+    if failed:
+        lines.append(f"failed ({len(failed)}), first: {failed[0]['profile']}: {failed[0]['reason']}")
+    if result.skipped:
+        lines.append(f"skipped {len(result.skipped)} file(s) of the wheel directories: "
+                     + "; ".join(result.skipped[:3])
+                     + (f"; and {len(result.skipped) - 3} more" if len(result.skipped) > 3 else ""))
+    return "\n".join(lines)

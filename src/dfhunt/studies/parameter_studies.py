@@ -462,10 +462,4 @@ REPORT_STUDIES: dict[str, ReportStudy] = {s.name: s for s in (
 def report_study(name: str, params: WheelsetParameters | None = None, profile=None,
                  **kwargs) -> ParameterStudy:
     """Run the report's study ``name`` (a key of :data:`REPORT_STUDIES`)."""
-    try:
-        study = REPORT_STUDIES[name]
-    except KeyError:
-        raise ValueError(
-            f"unknown report study {name!r}; available: {', '.join(REPORT_STUDIES)}"
-        ) from None
-    return study.run(params, profile, **kwargs)
+    return check_choice(name, REPORT_STUDIES, "report study").run(params, profile, **kwargs)

@@ -65,12 +65,13 @@ from .report_df import (
     CONICITY_DFS,
     DEFAULT_CONICITY_DF,
     ConicityDF,
-    conicity_df,
     effective_conicity,
     get_conicity_df,
     gravitational_stiffness_df,
+    polynomial_conicity_df,
     yaw_gravitational_stiffness_df,
 )
+from .report_df import conicity_df  # the former name of polynomial_conicity_df, not in __all__
 from .speed_at_amplitude import SPEED_METHODS, CriticalSpeedAtAmplitude, critical_speed_at_amplitude
 from .time_domain import Simulation, WheelsetEquations, simulate
 from .verdict import (
@@ -92,7 +93,7 @@ __all__ = [
     "INPUT_NAMES", "OUTPUT_NAMES", "STATE_NAMES", "Wheelset",
     "BUILTIN_PROFILES", "PolynomialProfile", "available_profiles", "get_profile",
     "CONICITY_DF_VARIANTS", "CONICITY_DFS", "DEFAULT_CONICITY_DF", "ConicityDF", "get_conicity_df",
-    "effective_conicity", "conicity_df", "gravitational_stiffness_df",
+    "effective_conicity", "polynomial_conicity_df", "gravitational_stiffness_df",
     "yaw_gravitational_stiffness_df",
     "flange_contact",
     "QuasiLinearWheelset", "DEFAULT_AMPLITUDE_POINTS", "default_amplitude_grid",

@@ -251,8 +251,8 @@ def _continue_to(eq, orbit: WheelsetOrbit, V, params, profile, blocks):
     last = br.orbits[-1]
     if len(br) < 2 or abs(last.parameter - V) > SWEEP_END_RTOL * V:
         return None
-    out = WheelsetOrbit.from_periodic_orbit(last, V, params, profile, blocks,
-                                            f"continued from the orbit at V={orbit.speed:g}", eq.creep)
+    out = WheelsetOrbit.from_periodic_orbit(last, V, orbit.model,
+                                            f"continued from the orbit at V={orbit.speed:g}")
     if orbit_rejection_reason(last, profile, params.units.length):
         return None
     return out

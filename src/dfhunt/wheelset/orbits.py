@@ -43,7 +43,7 @@ from ..engine.periodic import DEFAULT_ATOL, DEFAULT_RTOL, PeriodicOrbit, shoot_p
 from ..results import ResultCollection, TabularResult, describe_blocks, to_jsonable
 from .creep import describe_creep
 from .hunting import hunting_limit_cycles
-from .model import HuntingModel, as_hunting_model
+from .model import HuntingModel, ModelParts, as_hunting_model
 from .parameters import WheelsetParameters
 from .plant import STATE_NAMES
 from .report_df import CONICITY_DFS, DEFAULT_CONICITY_DF, get_conicity_df
@@ -89,7 +89,7 @@ def rigid_track(params: WheelsetParameters) -> WheelsetParameters:
 
 # -- results ----------------------------------------------------------------------------------
 @dataclass(frozen=True, repr=False)
-class WheelsetOrbit(TabularResult):
+class WheelsetOrbit(ModelParts, TabularResult):
     """An exact periodic orbit (hunting limit cycle) of the nonlinear wheelset equations.
 
     The table (``columns``, ``to_csv``) is one period of the motion.
@@ -122,8 +122,10 @@ class WheelsetOrbit(TabularResult):
         Where the starting guess came from.
     t, y, y_dot, psi, psi_dot : ndarray
         One period, uniformly sampled (time, length, length/time, rad, rad/time).
-    params, profile, lateral_blocks
-        Inputs (``params`` with ``k_track = inf``).
+    model : HuntingModel
+        The model of the equations, with ``k_track = inf``
+        (:class:`~dfhunt.wheelset.model.HuntingModel`); its ``params``, ``profile``,
+        ``lateral_blocks`` and ``creep`` are properties of the result.
     units : Mapping[str, str]
     period_reduced_from : float or None
         ``None``, or the period ``k T`` of the k-fold traversal the shooting
@@ -148,12 +150,9 @@ class WheelsetOrbit(TabularResult):
     y_dot: np.ndarray
     psi: np.ndarray
     psi_dot: np.ndarray
-    params: WheelsetParameters = field(repr=False)
-    profile: object = field(repr=False)
-    lateral_blocks: tuple = field(default=(), repr=False)
+    model: HuntingModel = field(repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
     orbit: PeriodicOrbit = field(default=None, repr=False, compare=False)
-    creep: object = field(default=None, repr=False)
     period_reduced_from: float | None = None
 
     _columns: ClassVar[tuple[str, ...]] = ("t", "y", "y_dot", "psi", "psi_dot")
@@ -179,9 +178,10 @@ class WheelsetOrbit(TabularResult):
         return out
 
     @classmethod
-    def from_periodic_orbit(cls, orbit: PeriodicOrbit, speed, params, profile, lateral_blocks,
-                            guess: str, creep=None) -> "WheelsetOrbit":
-        """The wheelset's view of an engine orbit (states ``y, y_dot, psi, psi_dot``) at ``speed``."""
+    def from_periodic_orbit(cls, orbit: PeriodicOrbit, speed, model: HuntingModel,
+                            guess: str) -> "WheelsetOrbit":
+        """The wheelset's view of an engine orbit (states ``y, y_dot, psi, psi_dot``) at ``speed``
+        of the equations of ``model``."""
         return cls(
             speed=float(speed), amplitude=orbit.max_abs(0), yaw_amplitude=orbit.max_abs(2),
             frequency=orbit.frequency, period=orbit.period,
@@ -190,9 +190,7 @@ class WheelsetOrbit(TabularResult):
             trivial_multiplier_error=orbit.trivial_multiplier_error,
             initial_state=orbit.initial_state, iterations=orbit.iterations, guess=guess,
             t=orbit.time, y=orbit.states[0], y_dot=orbit.states[1], psi=orbit.states[2],
-            psi_dot=orbit.states[3], params=params, profile=profile,
-            lateral_blocks=tuple(lateral_blocks), units=_orbit_units(params), orbit=orbit,
-            creep=creep,
+            psi_dot=orbit.states[3], model=model, units=_orbit_units(model.params), orbit=orbit,
             period_reduced_from=orbit.period_reduced_from,
         )
 
@@ -480,7 +478,7 @@ def periodic_orbit(params, profile=None, speed: float | None = None, *, guess=No
             f"no periodic orbit found at V={V:g} {L}/{T} from the guess {label}: {why}. "
             "Try another guess (the other conicity_df, or a nearby orbit)."
         )
-    return WheelsetOrbit.from_periodic_orbit(orbit, V, p, profile, blocks, label, eq.creep)
+    return WheelsetOrbit.from_periodic_orbit(orbit, V, model, label)
 
 
 def distinct_orbits(orbits) -> list:

@@ -199,7 +199,7 @@ class PolynomialProfile:
     # -- describing functions (profile protocol) ---------------------------------
     def conicity_df(self, amplitude, conicity_df=report_df.DEFAULT_CONICITY_DF):
         """Effective conicity describing function ``alpha_e*(Y)`` (1); see :mod:`.report_df`."""
-        return report_df.conicity_df(self, amplitude, conicity_df)
+        return report_df.polynomial_conicity_df(self, amplitude, conicity_df)
 
     def gravitational_stiffness_df(self, amplitude, W: float, l: float):
         """First-harmonic describing function ``K_g*(Y)`` of ``F_g`` (force/length), rigid track."""

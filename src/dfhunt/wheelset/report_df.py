@@ -61,7 +61,7 @@ __all__ = [
     "sine_power_mean",
     "sidf_power_factor",
     "conicity_factors",
-    "conicity_df",
+    "polynomial_conicity_df",
     "gravitational_stiffness_df",
     "yaw_gravitational_stiffness_df",
     "series_stiffness",
@@ -90,7 +90,7 @@ def _poly_in_y2(weights, Y):
     return np.asarray(P.polyval(np.square(Y), list(weights) or [0.0]), dtype=float)
 
 
-def conicity_df(profile, amplitude, conicity_df=DEFAULT_CONICITY_DF):
+def polynomial_conicity_df(profile, amplitude, conicity_df=DEFAULT_CONICITY_DF):
     """Effective conicity describing function ``alpha_e*(Y)`` of a polynomial profile (1).
 
     Parameters
@@ -112,12 +112,18 @@ def conicity_df(profile, amplitude, conicity_df=DEFAULT_CONICITY_DF):
     --------
     >>> from dfhunt.wheelset.profile import PolynomialProfile
     >>> p = PolynomialProfile((0.0, 0.05, 0.0, 2.0))
-    >>> round(float(conicity_df(p, 0.1, "report")), 12), round(float(conicity_df(p, 0.1, "sidf")), 12)
+    >>> (round(float(polynomial_conicity_df(p, 0.1, "report")), 12),
+    ...  round(float(polynomial_conicity_df(p, 0.1, "sidf")), 12))
     (0.06, 0.065)
     """
     df = get_conicity_df(conicity_df)
     Y = as_amplitudes(amplitude, "amplitude", profile.length_unit)
     return df.from_coefficients(profile.coefficients, Y)
+
+
+#: The former name of :func:`polynomial_conicity_df` (its parameter ``conicity_df`` shadowed it);
+#: importable so that old code keeps working, not in ``__all__``.
+conicity_df = polynomial_conicity_df
 
 
 def series_stiffness(k, k_series):

@@ -32,14 +32,13 @@ from .orbits import (
     periodic_orbits,
 )
 from .creep import describe_creep
-from .parameters import WheelsetParameters
-from .model import HuntingModel, as_hunting_model
+from .model import HuntingModel, ModelParts, as_hunting_model
 
 __all__ = ["SpeedBranch", "orbit_branch", "fold_orbit", "BRANCH_STEP", "BRANCH_MAX_STEP_FACTOR",
            "BRANCH_MIN_AMPLITUDE_FRACTION", "BRANCH_MAX_POINTS", "ORBIT_FOLD_XTOL_REL"]
 
 @dataclass(frozen=True, repr=False)
-class SpeedBranch(TabularResult):
+class SpeedBranch(ModelParts, TabularResult):
     """A family of exact orbits followed in the speed (result of :func:`orbit_branch`).
 
     One row per orbit, in branch order (increasing amplitude).
@@ -60,10 +59,10 @@ class SpeedBranch(TabularResult):
     stop_reasons : tuple of str
         Why the continuation ended at the small- and at the large-amplitude end.
     orbits : tuple of WheelsetOrbit
-    params, profile
+    model : HuntingModel
+        The model of the equations (:class:`~dfhunt.wheelset.model.HuntingModel`); its
+        ``params``, ``profile``, ``lateral_blocks`` and ``creep`` are properties of the result.
     units : Mapping[str, str]
-    creep : CreepModel
-        Creep law and friction coefficient of the equations.
     """
 
     speed: np.ndarray
@@ -75,10 +74,8 @@ class SpeedBranch(TabularResult):
     trivial_multiplier_error: np.ndarray
     stop_reasons: tuple
     orbits: tuple = field(repr=False)
-    params: WheelsetParameters = field(repr=False)
-    profile: object = field(repr=False)
+    model: HuntingModel = field(repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
-    creep: object = field(default=None, repr=False)
 
     _columns: ClassVar[tuple[str, ...]] = (
         "speed", "amplitude", "yaw_amplitude", "frequency", "stable", "max_nontrivial_modulus",
@@ -245,8 +242,7 @@ def orbit_branch(params, profile=None, speed_range=None, *, start=None,
         reasons.append(br.stop_reason)
     seq = list(reversed(halves[0])) + [orb0] + halves[1]
     orbits = tuple(
-        first if o is orb0 else WheelsetOrbit.from_periodic_orbit(o, o.parameter, p, profile, blocks,
-                                                                 "continuation", creep)
+        first if o is orb0 else WheelsetOrbit.from_periodic_orbit(o, o.parameter, model, "continuation")
         for o in seq
     )
     col = lambda name, dtype=float: np.array([getattr(o, name) for o in orbits], dtype=dtype)  # noqa: E731
@@ -257,7 +253,7 @@ def orbit_branch(params, profile=None, speed_range=None, *, start=None,
         frequency=col("frequency"), stable=col("stable", bool),
         max_nontrivial_modulus=col("max_nontrivial_modulus"),
         trivial_multiplier_error=col("trivial_multiplier_error"), stop_reasons=tuple(reasons),
-        orbits=orbits, params=p, profile=profile, units=units, creep=creep,
+        orbits=orbits, model=model, units=units,
     )
 
 
@@ -350,5 +346,4 @@ def fold_orbit(params, profile=None, branch: SpeedBranch | None = None, *,
     res = minimize_scalar(lambda Y: -solve(Y).parameter, bounds=tuple(bounds), method="bounded",
                           options={"xatol": ORBIT_FOLD_XTOL_REL * bounds[1]})
     orb = solve(res.x)
-    return WheelsetOrbit.from_periodic_orbit(orb, orb.parameter, p, profile, blocks,
-                                             "fold of the branch", eq.creep)
+    return WheelsetOrbit.from_periodic_orbit(orb, orb.parameter, model, "fold of the branch")

@@ -33,7 +33,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from ..._validation import check_kwargs, check_positive
+from ..._validation import check_choice, check_kwargs, check_positive
 from .flow import DEFAULT_METHOD, integrate_variational, make_jacobian, make_parameter_derivative
 from .minimal import reduce_to_minimal_period, traversal_count
 from .orbit import OrbitBranch, PeriodicOrbit
@@ -340,12 +340,7 @@ def continue_periodic_orbits(fun, orbit: PeriodicOrbit, parameter: float, *, sto
     (1.0, 1.0)
     """
     check_kwargs(kwargs, "continue_periodic_orbits")
-    try:
-        method_class = CONTINUATION_METHODS[method]
-    except KeyError:
-        raise ValueError(
-            f"unknown continuation method {method!r}; available: {', '.join(CONTINUATION_METHODS)}"
-        ) from None
+    method_class = check_choice(method, CONTINUATION_METHODS, "continuation method")
     if not orbit.converged:
         raise ValueError(f"`orbit` must be converged to start a continuation; it is not ({orbit.reason}).")
     step = check_positive(step, "step")

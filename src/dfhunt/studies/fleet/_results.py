@@ -207,39 +207,10 @@ class FleetResult(TabularResult):
         }
 
     def summary_text(self, worst: int = 10) -> str:
-        """:meth:`summary` as a few lines of text."""
-        s = self.summary(worst)
-        u = self.units.get("lowest_speed", "")
-        lines = [f"{s['profiles']} profiles: {s['ok']} ok, {s['failed']} failed"]
-        if s["retried"]:
-            lines.append(f"retried {s['retried']} failed row(s) of the earlier run: "
-                         f"{s['recovered']} now ok, {s['retried'] - s['recovered']} failed again")
-        if s["kept_failed"]:
-            lines.append(f"kept {s['kept_failed']} failed row(s) of the earlier run without retrying "
-                         "them (--keep-failed; resume without it to compute them again)")
-        for name, unit, fmt in (("conicity_3mm", "", "{:.3f}"), ("lowest_speed", u, "{:.1f}")):
-            d = s[name]
-            label = f"{name}" + (f" [{unit}]" if unit else "")
-            if d["count"] == 0:
-                lines.append(f"{label}: no values")
-                continue
-            lines.append(f"{label}: " + "  ".join(f"{k} {fmt.format(d[k])}" for k in
-                                                  ("min", "p05", "median", "p95", "max"))
-                         + f"  (n = {d['count']})")
-        if s["worst"]:
-            lines.append(f"the {len(s['worst'])} lowest lowest_speed (lowest speed with a limit "
-                         "cycle inside the validity):")
-            for r in s["worst"]:
-                lines.append(f"  {r['lowest_speed']:10.2f} {u}  conicity {r['conicity_3mm']:.3f}  "
-                             f"{r['profile']}")
-        failed = [r for r in self.rows() if r["status"] != "ok"]
-        if failed:
-            lines.append(f"failed ({len(failed)}), first: {failed[0]['profile']}: {failed[0]['reason']}")
-        if self.skipped:
-            lines.append(f"skipped {len(self.skipped)} file(s) of the wheel directories: "
-                         + "; ".join(self.skipped[:3])
-                         + (f"; and {len(self.skipped) - 3} more" if len(self.skipped) > 3 else ""))
-        return "\n".join(lines)
+        """:meth:`summary` as a few lines of text (:func:`dfhunt.studies.formatting.fleet_text`)."""
+        from ..formatting import fleet_text
+
+        return fleet_text(self, worst)
 
     def plot(self, axes=None, **kwargs):
         """Histograms of ``conicity_3mm`` and ``lowest_speed``; see
