@@ -32,7 +32,7 @@ from ..results import TabularResult, describe_blocks
 from .closed_form import critical_speed_curve
 from .creep import describe_creep
 from .creep._balance import creep_speed_route
-from .model import as_hunting_model
+from .model import ModelParts, as_hunting_model
 from .linear import hurwitz_frequency, hurwitz_margin
 from .parameters import WheelsetParameters
 from .plant import Wheelset
@@ -150,7 +150,7 @@ SPEED_METHODS: dict[str, Callable] = {
 
 
 @dataclass(frozen=True, repr=False)
-class CriticalSpeedAtAmplitude(TabularResult):
+class CriticalSpeedAtAmplitude(ModelParts, TabularResult):
     """Result of :func:`critical_speed_at_amplitude`: the speed of a cycle of each amplitude.
 
     Every array has the shape of the amplitudes passed in; the table
@@ -172,11 +172,10 @@ class CriticalSpeedAtAmplitude(TabularResult):
         Route (a key of :data:`SPEED_METHODS`).
     conicity_df : str
         Name of the conicity describing function (errata item 5).
-    params, profile, lateral_blocks
-        Inputs, for the record.
+    model : HuntingModel
+        The model of the speeds (:class:`~dfhunt.wheelset.model.HuntingModel`); its ``params``,
+        ``profile``, ``lateral_blocks`` and ``creep`` are properties of the result.
     units : Mapping[str, str]
-    creep : CreepModel or None
-        Creep law and friction coefficient (None: linear creep).
     """
 
     amplitude: np.ndarray
@@ -186,11 +185,8 @@ class CriticalSpeedAtAmplitude(TabularResult):
     reason: np.ndarray
     method: str
     conicity_df: str
-    params: WheelsetParameters = field(repr=False)
-    profile: object = field(repr=False)
-    lateral_blocks: tuple = field(default=(), repr=False)
+    model: object = field(repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
-    creep: object = field(default=None, repr=False)
 
     _columns: ClassVar[tuple[str, ...]] = ("amplitude", "speed", "frequency", "valid", "reason")
 
@@ -273,7 +269,6 @@ def critical_speed_at_amplitude(params, profile=None, amplitudes=None, *,
     return CriticalSpeedAtAmplitude(
         amplitude=Y, speed=V.reshape(shape), frequency=W.reshape(shape),
         valid=np.asarray(valid).reshape(shape), reason=np.asarray(reason).astype(str).reshape(shape),
-        method=method, conicity_df=problem.conicity_df.name, params=params, profile=profile,
-        lateral_blocks=problem.lateral_blocks, creep=creep,
+        method=method, conicity_df=problem.conicity_df.name, model=model,
         units={"amplitude": L, "speed": f"{L}/{T}", "frequency": f"rad/{T}", "valid": "", "reason": ""},
     )
