@@ -81,13 +81,6 @@ UNITS_MODULE = "dfhunt.units"
 #: Temporary exceptions: ``(rule, key) -> reason``; the key is the module (dotted name) or,
 #: for ``constant-values``, the constant's name.  Each names the fix and who owns the file.
 ALLOWED: dict = {
-    ("registry", "dfhunt.units"):
-        "unit names and unit systems: two small tables that should call check_choice (owner: units; "
-        "the lead files it)",
-    ("registry", "dfhunt.wheelset.parameters"):
-        "get_preset goes through check_choice; the two flagged messages check keyword names of "
-        "replace()/sweep() against the parameters (a name check, not a registry): a shared "
-        "check_names helper would serve them and the CLI's --set ('model')",
 }
 
 

@@ -93,7 +93,7 @@ def check_kwargs(kwargs: dict, func: str) -> None:
         raise TypeError(f"{func}() got unexpected keyword argument(s): {names}")
 
 
-def check_choice(name, registry, what: str, *, hint: str = ""):
+def check_choice(name, registry, what: str, *, hint: str = "", exact: bool = False):
     """Return ``registry[name]`` after checking that ``name`` is one of its keys.
 
     The one check behind every registry of named choices (routes, methods,
@@ -110,6 +110,10 @@ def check_choice(name, registry, what: str, *, hint: str = ""):
         ``"conicity_df"``, ``"preset"``): it starts the message.
     hint : str, optional
         Appended to the message (e.g. how to pass something not in the registry).
+    exact : bool, default False
+        Accept only the exact name.  By default a name that differs only in case is taken
+        when that is unambiguous; names whose case means something (units: ``mm`` is not
+        ``Mm``; keyword names) pass ``exact=True``.
 
     Raises
     ------
@@ -128,7 +132,7 @@ def check_choice(name, registry, what: str, *, hint: str = ""):
     """
     if isinstance(name, str) and name in registry:
         return registry[name]
-    key = match_name(name, registry)  # a name that differs only in case, when unambiguous
+    key = None if exact else match_name(name, registry)  # differing only in case, when unambiguous
     if key is not None:
         return registry[key]
     near = did_you_mean(name, registry)

@@ -25,6 +25,8 @@ BASE_DIMENSIONS = ("mass", "force", "length", "time")
 #: international foot is 0.3048 m, the inch 0.0254 m).  The one table of length units:
 #: profiles, tables and unit systems all convert through :func:`length_factor`.
 LENGTH_UNITS = {"m": 1.0, "mm": 1e-3, "ft": 0.3048, "in": 0.0254}
+#: The same, in alphabetical order: how the refusal of an unknown unit lists them.
+_SORTED_LENGTH_UNITS = dict(sorted(LENGTH_UNITS.items()))
 
 
 def length_factor(from_unit: str, to_unit: str = "m") -> float:
@@ -54,10 +56,10 @@ def length_factor(from_unit: str, to_unit: str = "m") -> float:
     """
     for unit in (from_unit, to_unit):
         if not isinstance(unit, str) or unit not in LENGTH_UNITS:
-            raise ValueError(
-                f"unknown length unit {unit!r}; available: {', '.join(sorted(LENGTH_UNITS))}. "
-                "Convert the data to one of them first."
-            )
+            from ._validation import check_choice  # numpy: loaded only to refuse a unit
+
+            check_choice(unit, _SORTED_LENGTH_UNITS, "length unit", exact=True,
+                         hint="(convert the data to one of them first)")
     if from_unit == to_unit:
         return 1.0
     return LENGTH_UNITS[from_unit] / LENGTH_UNITS[to_unit]
@@ -158,12 +160,11 @@ def get_unit_system(name: str | UnitSystem) -> UnitSystem:
     """Return the unit system called ``name`` (or ``name`` itself if already one)."""
     if isinstance(name, UnitSystem):
         return name
-    try:
+    if name in UNIT_SYSTEMS:
         return UNIT_SYSTEMS[name]
-    except KeyError:
-        raise ValueError(
-            f"unknown unit system {name!r}; available: {sorted(UNIT_SYSTEMS)}"
-        ) from None
+    from ._validation import check_choice  # numpy: loaded only to refuse a name
+
+    return check_choice(name, dict(sorted(UNIT_SYSTEMS.items())), "unit system", exact=True)
 
 
 #: Units of time, force and mass a quantity may be given in (size in SI); lengths are

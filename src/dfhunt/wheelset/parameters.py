@@ -220,12 +220,8 @@ class WheelsetParameters:
 
         Raises ``ValueError`` naming an unknown parameter.
         """
-        unknown = set(changes) - {f.name for f in dataclasses.fields(self)}
-        if unknown:
-            raise ValueError(
-                f"unknown wheelset parameter(s) {sorted(unknown)}; "
-                f"available: {list(self.DIMENSIONS)}"
-            )
+        for name in sorted(set(changes) - {f.name for f in dataclasses.fields(self)}):
+            check_choice(name, self.DIMENSIONS, "wheelset parameter", exact=True)  # keyword names
         return dataclasses.replace(self, **changes)
 
     # -- families ----------------------------------------------------------
@@ -318,11 +314,8 @@ class WheelsetParameters:
             )
         if not values:
             raise ValueError(f"{how}() needs at least one NAME=values; available: {list(self.DIMENSIONS)}")
-        unknown = set(values) - set(self.DIMENSIONS)
-        if unknown:
-            raise ValueError(
-                f"unknown wheelset parameter(s) {sorted(unknown)}; available: {list(self.DIMENSIONS)}"
-            )
+        for name in sorted(set(values) - set(self.DIMENSIONS)):
+            check_choice(name, self.DIMENSIONS, "wheelset parameter", exact=True)  # keyword names
         out = {}
         for name, v in values.items():
             arr = np.asarray(v, dtype=float)
