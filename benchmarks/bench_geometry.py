@@ -65,7 +65,7 @@ ROOT = Path(__file__).resolve().parents[1]
 STAGES = ("read", "contact", "conicity_en15302", "conicity_harmonic")
 
 
-# -- baseline: the contact search before the sparse one (dfhunt 53571d4, geometry/contact/_geometry.py) -----
+# -- baseline: the contact search before the sparse one (dfhunt 53571d4, the contact module of that commit) -----
 #: Elements per vectorized block of the contact search (y values x wheel samples).
 BLOCK_ELEMENTS = 2_000_000
 
