@@ -133,6 +133,12 @@ class ContactGeometry(TabularResult):
     wheel_slope_right, wheel_slope_left : ndarray
         Slope (1) of each wheel profile at its contact point in the wheel's own frame (the
         contact angle without the roll), for the wheel's curvature along its circumference.
+    r2_right, r2_left, contact_angle2_right, contact_angle2_left, y_rail2_right, y_rail2_left : ndarray
+        Rolling radius (mm), contact angle (rad, as ``contact_angle_*``) and rail coordinate (mm)
+        of the competing point at ``y_wheel2_*`` (NaN where there is none): what a two-point
+        contact's second patch needs (:func:`dfhunt.geometry.contact_patches`).
+    curvature_wheel2_right, curvature_wheel2_left, curvature_rail2_right, curvature_rail2_left, wheel_slope2_right, wheel_slope2_left : ndarray
+        The profiles' curvatures (1/mm) and the wheel's own slope (1) there, as for the contact point.
 
     Notes
     -----
@@ -173,6 +179,18 @@ class ContactGeometry(TabularResult):
     curvature_rail_left: np.ndarray | None = field(default=None, repr=False)
     wheel_slope_right: np.ndarray | None = field(default=None, repr=False)
     wheel_slope_left: np.ndarray | None = field(default=None, repr=False)
+    r2_right: np.ndarray | None = field(default=None, repr=False)
+    r2_left: np.ndarray | None = field(default=None, repr=False)
+    contact_angle2_right: np.ndarray | None = field(default=None, repr=False)
+    contact_angle2_left: np.ndarray | None = field(default=None, repr=False)
+    y_rail2_right: np.ndarray | None = field(default=None, repr=False)
+    y_rail2_left: np.ndarray | None = field(default=None, repr=False)
+    curvature_wheel2_right: np.ndarray | None = field(default=None, repr=False)
+    curvature_wheel2_left: np.ndarray | None = field(default=None, repr=False)
+    curvature_rail2_right: np.ndarray | None = field(default=None, repr=False)
+    curvature_rail2_left: np.ndarray | None = field(default=None, repr=False)
+    wheel_slope2_right: np.ndarray | None = field(default=None, repr=False)
+    wheel_slope2_left: np.ndarray | None = field(default=None, repr=False)
 
     _columns: ClassVar[tuple[str, ...]] = (
         "y", "delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle_left",
@@ -185,17 +203,28 @@ class ContactGeometry(TabularResult):
     CURVATURE_FIELDS: ClassVar[tuple[str, ...]] = (
         "curvature_wheel_right", "curvature_wheel_left", "curvature_rail_right",
         "curvature_rail_left", "wheel_slope_right", "wheel_slope_left")
+    #: The competing point's fields, kept out of the table likewise.
+    SECOND_POINT_FIELDS: ClassVar[tuple[str, ...]] = tuple(
+        f"{q}_{s}" for q in ("r2", "contact_angle2", "y_rail2", "curvature_wheel2", "curvature_rail2",
+                             "wheel_slope2") for s in ("right", "left"))
 
-    def relative_curvatures(self, side: str) -> tuple[np.ndarray, np.ndarray]:
+    def relative_curvatures(self, side: str, point: int = 1) -> tuple[np.ndarray, np.ndarray]:
         """``(A, B)`` (1/mm) of the ``'right'`` or ``'left'`` contact: the gap ``A x^2 + B y^2``
-        along and across the rolling direction (:func:`dfhunt.geometry.contact_curvature.relative_curvatures`)."""
+        along and across the rolling direction (:func:`dfhunt.geometry.contact_curvature.relative_curvatures`);
+        ``point=2``: at the competing point (NaN where there is none)."""
         from .contact_curvature import relative_curvatures
 
         if side not in ("right", "left"):
             raise ValueError(f"`side` must be 'right' or 'left'; got {side!r}.")
-        return relative_curvatures(getattr(self, f"r_{side}"), getattr(self, f"wheel_slope_{side}"),
-                                   getattr(self, f"curvature_wheel_{side}"),
-                                   getattr(self, f"curvature_rail_{side}"))
+        if point not in (1, 2):
+            raise ValueError(f"`point` must be 1 (the contact point) or 2 (the competing one); got {point!r}.")
+        two = "2" if point == 2 else ""
+        if point == 2 and getattr(self, f"r2_{side}") is None:
+            nan = np.full(self.y.shape, np.nan)
+            return nan, nan
+        return relative_curvatures(getattr(self, f"r{two}_{side}"), getattr(self, f"wheel_slope{two}_{side}"),
+                                   getattr(self, f"curvature_wheel{two}_{side}"),
+                                   getattr(self, f"curvature_rail{two}_{side}"))
 
     def _metadata(self):
         return {"setup": self.setup.to_dict(), "wheel_right": self.wheel_right,
@@ -353,6 +382,7 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
 
     kwR, krR, swR = side_curvatures(right, ywR, yrR)
     kwL, krL, swL = side_curvatures(left, ywL, yrL)
+    second = {**_second_point(right, y2R, y_axle, phi, "right"), **_second_point(left, y2L, -y_axle, -phi, "left")}
     jR = np.r_[False, np.abs(np.diff(ywR)) > setup.jump_threshold]
     jL = np.r_[False, np.abs(np.diff(ywL)) > setup.jump_threshold]
     reason = np.array([("right: " + a if a else "") + ("; " if a and b else "") + ("left: " + b if b else "")
@@ -378,5 +408,27 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
         rail_left="knife edge" if setup.knife_edge else left.rail.name,
         units=units, notes=notes, curvature_wheel_right=kwR, curvature_wheel_left=kwL,
         curvature_rail_right=krR, curvature_rail_left=krL, wheel_slope_right=swR,
-        wheel_slope_left=swL,
+        wheel_slope_left=swL, **second,
     )
+
+
+def _second_point(side: ContactSide, y_wheel2, u, ph, name: str) -> dict:
+    """The competing point's fields of one side (``SECOND_POINT_FIELDS``): NaN where there is none.
+
+    ``u`` the side's outward displacement and ``ph`` its roll (rad), as given to its search; the
+    rail coordinate is the search's own map of a wheel point (:meth:`ContactSide._rail_y`).
+    """
+    from .contact_curvature import side_curvatures
+
+    fin = np.isfinite(y_wheel2)
+    nan = np.full(np.shape(y_wheel2), np.nan)
+    if side.knife or not fin.any():
+        return {f"{q}_{name}": nan for q in ("r2", "contact_angle2", "y_rail2", "curvature_wheel2",
+                                             "curvature_rail2", "wheel_slope2")}
+    yw = np.where(fin, y_wheel2, side.yw[0])
+    zeta = side.zw(yw) - side.radius
+    yr = np.cos(ph) * (side.d + yw) - np.sin(ph) * zeta - side.d + side.dw + u
+    kw, kr, sw = side_curvatures(side, yw, np.clip(yr, side.yr_lo, side.yr_hi))
+    values = {"r2": -zeta, "contact_angle2": np.arctan(sw) + ph, "y_rail2": yr, "curvature_wheel2": kw,
+              "curvature_rail2": kr, "wheel_slope2": sw}
+    return {f"{q}_{name}": np.where(fin, v, np.nan) for q, v in values.items()}

@@ -18,12 +18,19 @@ load, :func:`contact_patches` computes for each wheel and each ``y``
 * **Kalker's creep coefficients** ``f11 = G a b C11``, ``f22 = G a b C22``,
   ``f23 = G (ab)^(3/2) C23`` (:func:`dfhunt.contact_mechanics.creep_coefficients`).
 
+A **two-point contact** — the competing contact point of the same wheel (the lowest other
+local minimum of the gap, ``second_gap``) nearer than the wheel's vertical elastic approach — is
+solved as multibody codes do (multi-Hertzian contact, :mod:`dfhunt.contact_mechanics.multi_hertz`,
+stated as :data:`TWO_POINT_ASSUMPTION`): both points carry load under one rigid vertical approach
+of the wheel, ``N1 cos(gamma1) + N2 cos(gamma2) = W/2``, each with its own Hertz patch from its
+own curvatures (``second_*`` columns); the wheel's ``f11``, ``f22`` are the sums of the two
+patches', ``f23`` and ``second_f23`` each patch's own.  On one point ``second_normal_load`` is 0
+and the other ``second_*`` NaN.
+
 A row without a Hertz patch is flagged (``patch_valid`` False, ``patch_reason`` saying where and
 why), its numbers NaN: a contact row the rigid contact itself flags; a gap that is not convex
-(``B <= 0``: a conformal contact, the wheel hollower than the rail head); a **two-point
-contact**, where the competing contact point of the same wheel is nearer than the elastic
-approach of the patch (the second point touches too and shares the load); a knife-edge rail
-(no rail curvature).
+(``B <= 0``: a conformal contact, the wheel hollower than the rail head) at the contact point, or
+at a competing point within reach of the approach; a knife-edge rail (no rail curvature).
 
 Units: lengths of the input in mm; ``a``, ``b``, ``approach`` in mm, ``p0`` in MPa, loads and
 ``f11``, ``f22`` in N, ``f23`` in N m.
@@ -40,7 +47,7 @@ from .._validation import check_positive
 from ..results import RecordResult, TabularResult
 from ..units import length_factor
 
-__all__ = ["ContactPatches", "contact_patches", "NORMAL_LOAD_ASSUMPTION", "PATCH_COLUMNS",
+__all__ = ["ContactPatches", "contact_patches", "NORMAL_LOAD_ASSUMPTION", "TWO_POINT_ASSUMPTION", "PATCH_COLUMNS",
            "PATCH_UNITS", "PairCreepCoefficients", "pair_creep_coefficients", "CREEP_COEFFICIENT_SOURCES",
            "with_pair_creep_coefficients"]
 
@@ -56,13 +63,28 @@ NORMAL_LOAD_ASSUMPTION = (
     "load vertically, N = W / (2 cos(contact angle)) (no roll moment from the vehicle, vertical "
     "components of the creep forces neglected); the lateral resultant W/2 (tan gR - tan gL) is the "
     "model's gravitational force, balanced by the suspension and creep forces")
+#: How a two-point contact shares the load, as stated in outputs (multi-Hertzian contact).
+TWO_POINT_ASSUMPTION = (
+    "two-point contact (multi-Hertzian, as multibody codes do): where the competing point of a wheel "
+    "is nearer than the wheel's vertical elastic approach, both points carry load, each with its own "
+    "Hertz patch, under one rigid vertical approach dz of the wheel (normal approach of point k "
+    "(dz - gap_k) cos(gamma_k), Hertz's law delta_k = c_k N_k^(2/3)) and the wheel's vertical load "
+    "W/2 = N1 cos(gamma1) + N2 cos(gamma2); the wheel's f11 and f22 are the sums of its two patches' "
+    "(both patches taken to see the wheel's creepages), f23 is each patch's own (f23 of the contact "
+    "point, second_f23 of the other: their spin creepages differ with the contact angle); "
+    "normal_load, a, b, p0, approach are the contact point's, second_* the competing point's; the "
+    "model's contact angle and gravitational force stay the contact point's")
 #: Per-side quantities of a contact-patch table, in column order (each ``_right``, ``_left``).
-PATCH_QUANTITIES = ("normal_load", "A", "B", "a", "b", "p0", "approach", "f11", "f22", "f23")
+PATCH_QUANTITIES = ("normal_load", "A", "B", "a", "b", "p0", "approach", "f11", "f22", "f23",
+                    "second_normal_load", "second_a", "second_b", "second_p0", "second_approach",
+                    "second_f23")
 #: Columns of :class:`ContactPatches`.
 PATCH_COLUMNS = ("y",) + tuple(f"{q}_{s}" for q in PATCH_QUANTITIES for s in ("right", "left")) + (
     "patch_valid", "patch_reason")
 _UNIT_OF = {"normal_load": "N", "A": "1/mm", "B": "1/mm", "a": "mm", "b": "mm", "p0": "MPa",
-            "approach": "mm", "f11": "N", "f22": "N", "f23": "N m"}
+            "approach": "mm", "f11": "N", "f22": "N", "f23": "N m", "second_normal_load": "N",
+            "second_a": "mm", "second_b": "mm", "second_p0": "MPa", "second_approach": "mm",
+            "second_f23": "N m"}
 #: Units of the columns of :class:`ContactPatches`.
 PATCH_UNITS = {"y": "mm", **{f"{q}_{s}": _UNIT_OF[q] for q in PATCH_QUANTITIES for s in ("right", "left")},
                "patch_valid": "", "patch_reason": ""}
@@ -137,46 +159,93 @@ class ContactPatches(TabularResult):
         return patch_plot(self, quantity=quantity, ax=ax, **kwargs)
 
 
-def _side(contact, side: str, W: float, E: float, nu: float):
-    """Per-side columns (mm, N, MPa) and reasons of :func:`contact_patches`."""
-    from ..contact_mechanics import creep_coefficients, hertz_contact
+def _hertz(A, B, N, E, nu):
+    """Hertz's patch of curvatures ``A``, ``B`` (1/mm, NaN: none) under ``N`` (N): ``(h, finite)``."""
+    from ..contact_mechanics import hertz_contact
 
     per_m = length_factor("m", "mm")  # 1/mm -> 1/m
-    gamma = getattr(contact, f"contact_angle_{side}")
-    N = W / (2.0 * np.cos(gamma))
-    A, B = contact.relative_curvatures(side)
-    knife = contact.setup.knife_edge
     finite = np.isfinite(A) & np.isfinite(B)
-    h = hertz_contact(np.where(finite, A, 1.0) * per_m, np.where(finite, B, 1.0) * per_m, N, E, nu)
-    mm = length_factor("m", "mm")
-    a, b, delta = h.a * mm, h.b * mm, h.approach * mm
-    sep = getattr(contact, f"second_gap_{side}")
-    yw, yr = getattr(contact, f"y_wheel_{side}"), getattr(contact, f"y_rail_{side}")
-    yw2 = getattr(contact, f"y_wheel2_{side}")
-    where = np.array([f"{side} wheel y = {u:.4g} mm on rail y = {v:.4g} mm" for u, v in zip(yw, yr)],
-                     dtype=object)
-    reason = np.full(gamma.shape, "", dtype=object)
+    return hertz_contact(np.where(finite, A, 1.0) * per_m, np.where(finite, B, 1.0) * per_m,
+                         np.where(np.isfinite(N) & (N > 0), N, 1.0), E, nu), finite
+
+
+def _reasons(contact, side, B, finite, h, knife):
+    """Per row: '' or why the contact point itself has no Hertz patch."""
+    reason = np.full(np.shape(B), "", dtype=object)
     if knife:
         reason[:] = "knife-edge rail: no rail-head curvature, outside Hertz's theory"
     conc = h.valid == False  # noqa: E712 - an array
     reason = np.where(~finite & (reason == ""), "no curvature at the contact point", reason)
-    reason = np.where(conc & finite & (reason == ""),
-                      np.array([f"gap not convex, B = {v:.3g} 1/mm <= 0 (a conformal contact: the "
-                                f"wheel is as hollow as the rail head), outside Hertz's theory"
-                                for v in B], dtype=object), reason)
-    two = np.isfinite(sep) & np.isfinite(delta) & (sep < delta)
-    reason = np.where(two & (reason == ""),
-                      np.array([f"two-point contact: the competing point at wheel y = {u:.4g} mm is "
-                                f"{s:.3g} mm away, less than the elastic approach {d:.3g} mm, so it "
-                                "shares the load (outside single-patch Hertz)"
-                                for u, s, d in zip(yw2, sep, delta)], dtype=object), reason)
+    return np.where(conc & finite & (reason == ""),
+                    np.array([f"gap not convex, B = {v:.3g} 1/mm <= 0 (a conformal contact: the "
+                              f"wheel is as hollow as the rail head), outside Hertz's theory"
+                              for v in B], dtype=object), reason)
+
+
+def _second(contact, side, W, E, nu, h1, gamma, ok1):
+    """The competing point: ``(two, N1, N2, h2, reason)`` of the load shared by two points.
+
+    ``two`` where the competing point's vertical gap is below the one patch's vertical approach
+    (:func:`dfhunt.contact_mechanics.share_normal_load`); a competing point within reach whose gap
+    is not convex there (or has no curvature) gives the row's reason instead.
+    """
+    from ..contact_mechanics import share_normal_load
+
+    mm = length_factor("m", "mm")
+    sep = getattr(contact, f"second_gap_{side}")
+    gamma2 = getattr(contact, f"contact_angle2_{side}")
+    if gamma2 is None:  # a geometry without the competing point's curvatures
+        gamma2 = np.full(gamma.shape, np.nan)
+    reach = ok1 & np.isfinite(sep) & (sep < h1.approach * mm / np.cos(gamma))
+    A2, B2 = contact.relative_curvatures(side, 2)
+    N_guess = np.full(gamma.shape, 0.5 * W)
+    h2, fin2 = _hertz(A2, B2, N_guess, E, nu)
+    good2 = fin2 & (h2.valid == True)  # noqa: E712 - an array
+    yw2 = getattr(contact, f"y_wheel2_{side}")
+    reason = np.where(reach & ~good2, np.array([
+        f"two-point contact: the competing point at wheel y = {u:.4g} mm is {g:.3g} mm away, less "
+        f"than the elastic approach, and its gap is not convex there (B = {b:.3g} 1/mm: a conformal "
+        "contact), outside Hertz's theory" for u, g, b in zip(yw2, sep, B2)], dtype=object), "")
+    two = reach & good2
+    c1 = h1.approach / h1.normal_load ** (2.0 / 3.0)  # Hertz's law delta = c N^(2/3), m
+    c2 = np.where(two, h2.approach / N_guess ** (2.0 / 3.0), 1.0)
+    N1, N2, _ = share_normal_load(0.5 * W, np.where(ok1, c1, 1.0), c2,
+                                  np.where(two, sep / mm, np.nan), gamma, np.where(two, gamma2, 0.0))
+    two = two & (N2 > 0)  # a gap within rounding of the approach: one point
+    h2, _ = _hertz(np.where(two, A2, np.nan), np.where(two, B2, np.nan), np.where(two, N2, 1.0), E, nu)
+    return two, N1, N2, h2, reason
+
+
+def _side(contact, side: str, W: float, E: float, nu: float):
+    """Per-side columns (mm, N, MPa) and reasons of :func:`contact_patches`."""
+    from ..contact_mechanics import creep_coefficients
+
+    mm = length_factor("m", "mm")
+    gamma = getattr(contact, f"contact_angle_{side}")
+    N = W / (2.0 * np.cos(gamma))
+    A, B = contact.relative_curvatures(side)
+    h, finite = _hertz(A, B, N, E, nu)
+    reason = _reasons(contact, side, B, finite, h, contact.setup.knife_edge)
+    two, N1, N2, h2, reason2 = _second(contact, side, W, E, nu, h, gamma, reason == "")
+    reason = np.where(reason == "", reason2, reason)
+    if np.any(two):  # the contact point's patch under its share of the load
+        h, _ = _hertz(A, B, np.where(two, N1, N), E, nu)
+        N = np.where(two, N1, N)
+    yw, yr = getattr(contact, f"y_wheel_{side}"), getattr(contact, f"y_rail_{side}")
+    where = np.array([f"{side} wheel y = {u:.4g} mm on rail y = {v:.4g} mm" for u, v in zip(yw, yr)],
+                     dtype=object)
     ok = reason == ""
     reason = np.where(ok, "", np.char.add(np.char.add(where.astype(str), ": "), reason.astype(str)))
-    a, b = np.where(ok, a, np.nan), np.where(ok, b, np.nan)
+    a, b = np.where(ok, h.a * mm, np.nan), np.where(ok, h.b * mm, np.nan)
     f11, f22, f23 = creep_coefficients(a / mm, b / mm, E, nu)
+    a2, b2 = np.where(ok & two, h2.a * mm, np.nan), np.where(ok & two, h2.b * mm, np.nan)
+    g11, g22, g23 = creep_coefficients(a2 / mm, b2 / mm, E, nu)
     cols = {"normal_load": N, "A": A, "B": B, "a": a, "b": b,
-            "p0": np.where(ok, h.p0 * 1e-6, np.nan), "approach": np.where(ok, delta, np.nan),
-            "f11": f11, "f22": f22, "f23": f23}
+            "p0": np.where(ok, h.p0 * 1e-6, np.nan), "approach": np.where(ok, h.approach * mm, np.nan),
+            "f11": np.where(two, f11 + g11, f11), "f22": np.where(two, f22 + g22, f22), "f23": f23,
+            "second_normal_load": np.where(two, N2, 0.0), "second_a": a2, "second_b": b2,
+            "second_p0": np.where(ok & two, h2.p0 * 1e-6, np.nan),
+            "second_approach": np.where(ok & two, h2.approach * mm, np.nan), "second_f23": g23}
     return cols, ok, reason
 
 
@@ -210,9 +279,14 @@ def contact_patches(contact, axle_load: float, youngs_modulus: float | None = No
     >>> from dfhunt.geometry import load_profile, contact_geometry
     >>> g = contact_geometry(load_profile("s1002"), load_profile("uic60"), [-1.0, 0.0, 1.0])
     >>> p = contact_patches(g, 100e3)
-    >>> bool(np.allclose(p.normal_load_right * np.cos(g.contact_angle_right)
-    ...                  + p.normal_load_left * np.cos(g.contact_angle_left), 100e3))
+    >>> def vertical(side):  # both points of a wheel (y = 0 is a two-point contact)
+    ...     second = p.values[f"second_normal_load_{side}"]
+    ...     return (p.values[f"normal_load_{side}"] * np.cos(getattr(g, f"contact_angle_{side}"))
+    ...             + np.where(second > 0, second * np.cos(getattr(g, f"contact_angle2_{side}")), 0.0))
+    >>> bool(np.allclose(vertical("right") + vertical("left"), 100e3, rtol=1e-13))
     True
+    >>> [bool(v > 0) for v in p.second_normal_load_right]
+    [False, True, False]
     """
     from ..contact_mechanics import STEEL_POISSON, STEEL_YOUNGS_MODULUS, check_material
 
@@ -229,12 +303,14 @@ def contact_patches(contact, axle_load: float, youngs_modulus: float | None = No
         reasons.append(why)
     reason = np.array([("; ".join(t for t in (c, r, lft) if t))
                        for c, r, lft in zip(contact_reason, *reasons)], dtype=object).astype(str)
-    for q in ("a", "b", "p0", "approach", "f11", "f22", "f23"):
+    for q in ("a", "b", "p0", "approach", "f11", "f22", "f23", "second_normal_load", "second_a",
+              "second_b", "second_p0", "second_approach", "second_f23"):
         for side in ("right", "left"):
             values[f"{q}_{side}"] = np.where(ok, values[f"{q}_{side}"], np.nan)
-    said = (NORMAL_LOAD_ASSUMPTION,
+    shared = any(np.any(values[f"second_normal_load_{side}"] > 0) for side in ("right", "left"))
+    said = (NORMAL_LOAD_ASSUMPTION,) + ((TWO_POINT_ASSUMPTION,) if shared else ()) + (
             f"Hertz's patches and Kalker's creep coefficients with E = {E:g} Pa, nu = {nu:g} for wheel "
-            "and rail; curvatures averaged over +-2 mm of each profile")
+            "and rail; curvatures averaged over +-2 mm of each profile",)
     return ContactPatches(y=np.asarray(contact.y, dtype=float), values=values, patch_valid=ok,
                           patch_reason=reason, axle_load=W, youngs_modulus=E, poisson=nu,
                           assumptions=said)
@@ -248,20 +324,25 @@ class PairCreepCoefficients(RecordResult):
     ``2 f_L`` and ``2 f_T``): here the mean of the right and left wheels' (equal on a symmetric
     pair).  :meth:`to_params` puts them into a parameter set: ``f_T = f11`` (longitudinal: the
     yaw damping ``2 f_T l^2 / V`` and the conicity term) and ``f_L = f22`` (lateral: ``2 f_L /
-    V``); ``f23`` (spin) has no place in the report's model and is recorded only.
+    V``); ``f23`` (spin) has no place in the report's model and is recorded only.  On a
+    two-point contact (:data:`TWO_POINT_ASSUMPTION`) ``f11`` and ``f22`` are the sums of the
+    wheel's two patches', ``f23``, ``a``, ``b``, ``p0`` the contact point's and ``second_*`` the
+    other patch's.
 
     Attributes
     ----------
     f11, f22 : float
-        Longitudinal and lateral creep coefficients per wheel (N); NaN when not ``valid``.
+        Longitudinal and lateral creep coefficients per wheel (N), summed over its patches; NaN
+        when not ``valid``.
     f23 : float
-        Lateral-spin creep coefficient per wheel (N m).
+        Lateral-spin creep coefficient of the contact point's patch (N m).
     a, b : float
-        Semi-axes per wheel (mm), ``a`` along the rolling direction.
+        Semi-axes of the contact point's patch (mm), ``a`` along the rolling direction.
     p0 : float
-        Maximum pressure (MPa).
+        Its maximum pressure (MPa).
     normal_load : float
-        Normal load per wheel (N), ``W / (2 cos(contact angle))``.
+        Normal load per wheel (N), summed over its patches (the Coulomb limit's ``N``):
+        ``W / (2 cos(contact angle))`` on one point.
     axle_load : float
         ``W`` (N).
     youngs_modulus, poisson : float
@@ -271,6 +352,9 @@ class PairCreepCoefficients(RecordResult):
         Why there is no Hertz patch at ``y = 0`` (e.g. a two-point contact).
     pair : str
         The wheel and rail names.
+    second_normal_load, second_a, second_b : float
+        The competing point's share of the normal load (N; 0 on one point) and its patch's
+        semi-axes (mm; NaN on one point).
     """
 
     f11: float
@@ -286,17 +370,33 @@ class PairCreepCoefficients(RecordResult):
     valid: bool
     reason: str = ""
     pair: str = ""
+    second_normal_load: float = 0.0
+    second_a: float = float("nan")
+    second_b: float = float("nan")
     units: Mapping[str, str] = field(default_factory=lambda: {
         "f11": "N", "f22": "N", "f23": "N m", "a": "mm", "b": "mm", "p0": "MPa", "normal_load": "N",
-        "axle_load": "N", "youngs_modulus": "Pa", "poisson": "1"})
+        "axle_load": "N", "youngs_modulus": "Pa", "poisson": "1", "second_normal_load": "N",
+        "second_a": "mm", "second_b": "mm"})
+
+    @property
+    def two_point(self) -> bool:
+        """Whether a second point of each wheel carries load (a two-point contact)."""
+        return bool(self.second_normal_load > 0)
 
     def statement(self) -> str:
         """One sentence for the assumptions of an analysis."""
+        if self.two_point:
+            patch = (f"two patches per wheel (a two-point contact), a = {self.a:.4g} mm x b = "
+                     f"{self.b:.4g} mm under {self.normal_load - self.second_normal_load:.6g} N and "
+                     f"a = {self.second_a:.4g} mm x b = {self.second_b:.4g} mm under "
+                     f"{self.second_normal_load:.6g} N, f11 and f22 their sums; " + TWO_POINT_ASSUMPTION)
+        else:
+            patch = (f"patch a = {self.a:.4g} mm x b = {self.b:.4g} mm, normal load "
+                     f"{self.normal_load:.6g} N per wheel")
         return (f"creep coefficients of the pair {self.pair} at y = 0 (Hertz and Kalker's linear "
                 f"theory, axle load W = {self.axle_load:.6g} N, E = {self.youngs_modulus:g} Pa, "
                 f"nu = {self.poisson:g}): f11 = {self.f11:.6g} N (f_T), f22 = {self.f22:.6g} N "
-                f"(f_L) per wheel, patch a = {self.a:.4g} mm x b = {self.b:.4g} mm, normal load "
-                f"{self.normal_load:.6g} N per wheel; " + NORMAL_LOAD_ASSUMPTION)
+                f"(f_L) per wheel, {patch}; " + NORMAL_LOAD_ASSUMPTION)
 
     def to_params(self, params):
         """``(params, said)``: ``f_T = f11`` and ``f_L = f22`` in the parameters' force unit.
@@ -359,10 +459,15 @@ def pair_creep_coefficients(contact, axle_load: float, youngs_modulus: float | N
     name = f"{contact.wheel_right} on {contact.rail_right}"
     if contact.wheel_left != contact.wheel_right or contact.rail_left != contact.rail_right:
         name = f"{contact.wheel_right}/{contact.wheel_left} on {contact.rail_right}/{contact.rail_left}"
+    second = mean("second_normal_load")
+    two = bool(second > 0)
+    total = mean("normal_load") + second if two else mean("normal_load")
     return PairCreepCoefficients(
         f11=mean("f11"), f22=mean("f22"), f23=mean("f23"), a=mean("a"), b=mean("b"), p0=mean("p0"),
-        normal_load=mean("normal_load"), axle_load=p.axle_load, youngs_modulus=p.youngs_modulus,
-        poisson=p.poisson, valid=bool(row["patch_valid"]), reason=str(row["patch_reason"]), pair=name)
+        normal_load=total, axle_load=p.axle_load, youngs_modulus=p.youngs_modulus,
+        poisson=p.poisson, valid=bool(row["patch_valid"]), reason=str(row["patch_reason"]), pair=name,
+        second_normal_load=second if two else 0.0, second_a=mean("second_a") if two else float("nan"),
+        second_b=mean("second_b") if two else float("nan"))
 
 
 def with_pair_creep_coefficients(source, params, youngs_modulus: float | None = None,
