@@ -56,12 +56,22 @@ def test_contact_without_load_unchanged(capsys):
     assert code == 0 and "a_right" not in out and "curvature" not in out
 
 
-def test_contact_two_point_row_flagged(capsys):
+def test_contact_two_point_row_shared(capsys):
+    """S1002/UIC60 at y = 0 is a two-point contact: two patches per wheel, their loads' vertical
+    components W/2, the sharing stated (multi-Hertzian; tests/geometry/test_contact_patch.py
+    checks the split against Hertz's own approaches)."""
     code, out, _ = run(["contact", "--wheel", "s1002", "--rail", "uic60", "--y", "0", "--load", "160e3",
                         "--format", "json"], capsys)
     d = json.loads(out)
-    assert d["columns"]["patch_valid"] == [False] and d["columns"]["f11_right"] == [None]
-    assert "two-point contact" in d["columns"]["patch_reason"][0]
+    c = d["columns"]
+    assert code == 0 and c["patch_valid"] == [True] and c["f11_right"][0] > 0
+    assert c["second_normal_load_right"][0] > 0 and c["second_a_left"][0] > 0
+    g = contact_geometry(load_profile("s1002"), load_profile("uic60"), [0.0])
+    vertical = (c["normal_load_right"][0] * math.cos(g.contact_angle_right[0])
+                + c["second_normal_load_right"][0] * math.cos(g.contact_angle2_right[0]))
+    assert vertical == pytest.approx(80e3, rel=1e-12)
+    assert any("two-point contact (multi-Hertzian" in t for t in d["assumptions"])
+    assert d["units"]["second_a_right"] == "mm" and d["units"]["second_f23_left"] == "N m"
 
 
 @pytest.mark.parametrize("extra, words", [
@@ -101,10 +111,18 @@ def test_assess_set_keeps_its_value(capsys):
     assert code == 0 and "f_L = 300000" in said and "f_L from --set" in said
 
 
-def test_assess_two_point_pair_refused_one_line(capsys):
-    code, out, err = run(["assess", "--profile", "wheel=s1002,rail=uic60"], capsys)
-    assert code == 2 and not out and len(err.strip().splitlines()) == 1
-    assert "two-point contact" in err and "--creep-coefficients preset" in err
+def test_assess_two_point_pair_uses_both_patches(capsys):
+    """S1002/UIC60 (a two-point contact at y = 0) gets its own, finite creep coefficients: the sums
+    of its two patches' (was refused)."""
+    code, out, err = run(["assess", "--profile", "wheel=s1002,rail=uic60", "--conicity-df", "sidf",
+                          "--json"], capsys)
+    assert code == 0, err
+    said = " ".join(json.loads(out)["assumptions"])
+    g = contact_geometry(load_profile("s1002"), load_profile("uic60"), [0.0])
+    pc = pair_creep_coefficients(g, get_preset("garg-base").W * LBF)
+    assert pc.valid and pc.two_point and math.isfinite(pc.f11)
+    assert f"f_L = {pc.f22 / LBF:g}, f_T = {pc.f11 / LBF:g} lbf" in said
+    assert "two patches per wheel" in said
 
 
 def test_study_pair(capsys):

@@ -71,21 +71,104 @@ def test_s1002_uic60_centred_by_hand(s1002):
     assert p["f22_right"] == pytest.approx(G * a * b * C22, rel=1e-2)
 
 
-def test_two_point_contact_flagged(s1002):
-    p = contact_patches(s1002, 160e3, E, NU).at(0.0)
-    assert not p["patch_valid"] and math.isnan(p["f11_right"]) and math.isnan(p["a_left"])
-    assert "two-point contact" in p["patch_reason"] and "right wheel y = 3.594 mm" in p["patch_reason"]
+def hand_mean_curvature(profile, y0, half_width=2.0):
+    """Curvature (1/mm) as the module defines it, z'' averaged over +-2 mm: the difference of the
+    slopes at y0 +- 2 mm, each from a least-squares parabola through the points within 1 mm (a
+    window across a junction of the rail head's arcs, where a parabola over +-2 mm is not it)."""
+    y, z = profile.graph()
+
+    def slope(yc):
+        m = np.abs(y - yc) <= 1.0
+        return np.polyfit(y[m] - yc, z[m], 2)[1]
+
+    return (slope(y0 + half_width) - slope(y0 - half_width)) / (2 * half_width) / (1 + slope(y0) ** 2) ** 1.5
 
 
-def test_symmetry_and_vertical_balance(s1002, worn):
+def vertical_load(p, g, side):
+    """``N1 cos(gamma1) + N2 cos(gamma2)`` of one wheel (N): what it carries vertically."""
+    second = p.values[f"second_normal_load_{side}"]
+    return (p.values[f"normal_load_{side}"] * np.cos(getattr(g, f"contact_angle_{side}"))
+            + np.where(second > 0, second * np.cos(getattr(g, f"contact_angle2_{side}")), 0.0))
+
+
+@pytest.mark.parametrize("W", [12.9e3, 160e3])
+def test_two_point_contact_shared(s1002, W):
+    """S1002/UIC60 at y = 0 is a two-point contact (the flange-root point 0.0113 mm away): both
+    patches from the profile points by hand, the split meeting Hertz's own approaches."""
+    from dfhunt.contact_mechanics import creep_coefficients
+
+    i = int(np.flatnonzero(Y == 0.0)[0])
+    p = contact_patches(s1002, W, E, NU)
+    r = p.at(0.0)
+    assert r["patch_valid"] and r["second_normal_load_right"] > 0 and math.isfinite(r["f11_right"])
+    wheel, rail = load_profile("s1002"), load_profile("uic60")
+    yy, zz = wheel.graph()
+    g = s1002
+    loads, approaches, angles = [], [], []
+    for yw, yr, angle, N, key in ((g.y_wheel_right[i], g.y_rail_right[i], g.contact_angle_right[i],
+                                   r["normal_load_right"], ""),
+                                  (g.y_wheel2_right[i], g.y_rail2_right[i], g.contact_angle2_right[i],
+                                   r["second_normal_load_right"], "second_")):
+        near = np.abs(yy - yw) <= 2
+        slope = np.polyfit(yy[near] - yw, zz[near], 2)[1]
+        assert math.atan(slope) == pytest.approx(angle, rel=5e-3)  # no roll: the slope's angle
+        A = math.cos(math.atan(slope)) / (2 * (460.0 - np.interp(yw, yy, zz)))
+        B = (hand_mean_curvature(wheel, yw) - hand_mean_curvature(rail, yr)) / 2
+        h = hertz_contact(A * 1e3, B * 1e3, N, E, NU)
+        assert r[f"{key}a_right"] == pytest.approx(h.a[0] * 1e3, rel=3e-3)
+        assert r[f"{key}b_right"] == pytest.approx(h.b[0] * 1e3, rel=3e-3)
+        loads.append(N)
+        angles.append(angle)
+        approaches.append(r[f"{key}approach_right"])
+    # one rigid vertical approach: delta1/cos(g1) - delta2/cos(g2) = the second point's gap
+    dz1, dz2 = (d / math.cos(a) for d, a in zip(approaches, angles))
+    assert dz1 - dz2 == pytest.approx(g.second_gap_right[i], rel=1e-9)
+    assert sum(n * math.cos(a) for n, a in zip(loads, angles)) == pytest.approx(W / 2, rel=1e-13)
+    # the wheel's f11, f22: the sums of the two patches' (Kalker from each patch's a, b)
+    f = [creep_coefficients(r[f"{k}a_right"] / 1e3, r[f"{k}b_right"] / 1e3, E, NU) for k in ("", "second_")]
+    assert r["f11_right"] == pytest.approx(float(f[0][0] + f[1][0]), rel=1e-12)
+    assert r["f22_right"] == pytest.approx(float(f[0][1] + f[1][1]), rel=1e-12)
+    assert r["f23_right"] == pytest.approx(float(f[0][2]), rel=1e-12)
+    assert r["second_f23_right"] == pytest.approx(float(f[1][2]), rel=1e-12)
+    assert any("two-point contact (multi-Hertzian" in t for t in p.assumptions)
+
+
+def test_one_point_rows_unchanged_by_the_split(s1002):
+    """Where no second point is within reach, the patch is the one-point one, N = W/(2 cos gamma)."""
+    p = contact_patches(s1002, 160e3, E, NU)
+    one = p.patch_valid & (p.second_normal_load_right == 0)
+    assert one.sum() > 10
+    N = 160e3 / (2 * np.cos(s1002.contact_angle_right[one]))
+    np.testing.assert_array_equal(p.normal_load_right[one], N)
+    assert np.all(np.isnan(p.second_a_right[one]))
+
+
+def test_conformal_second_point_refused():
+    """The worn wheel on the EN 15302 rail at y = 7.5 mm: its competing point is within reach but
+    its gap is concave there, so the row is refused with where and why, never a number."""
+    g = contact_geometry(load_profile("worn-high-mileage"), load_profile("en15302-s-uic519-a"), [7.5])
+    p = contact_patches(g, 160e3, E, NU)
+    assert not p.patch_valid[0] and math.isnan(p.f11_right[0]) and math.isnan(p.second_a_right[0])
+    why = p.patch_reason[0]
+    assert "two-point contact" in why and "not convex" in why and "right wheel y =" in why
+    assert math.isnan(p.values["second_normal_load_right"][0])
+
+
+@pytest.mark.parametrize("W", [20e3, 120e3, 300e3])
+def test_symmetry_and_vertical_balance(s1002, worn, W):
+    """Left at +y is right at -y, every column; the two wheels' vertical loads (both points of a
+    two-point contact) sum to the axle load at every y."""
+    from dfhunt.geometry.contact_patch import PATCH_QUANTITIES
+
     for g in (s1002, worn):
-        p = contact_patches(g, 120e3, E, NU)
-        for q in ("normal_load", "a", "b", "p0", "f11", "f22", "f23"):
+        p = contact_patches(g, W, E, NU)
+        for q in PATCH_QUANTITIES:
             right, left = p.values[f"{q}_right"], p.values[f"{q}_left"]
             np.testing.assert_allclose(left, right[::-1], rtol=1e-9, atol=0, equal_nan=True)
-        vertical = (p.normal_load_right * np.cos(g.contact_angle_right)
-                    + p.normal_load_left * np.cos(g.contact_angle_left))
-        np.testing.assert_allclose(vertical, 120e3, rtol=1e-13)
+        np.testing.assert_array_equal(p.patch_valid, p.patch_valid[::-1])
+        vertical = vertical_load(p, g, "right") + vertical_load(p, g, "left")
+        np.testing.assert_allclose(vertical[p.patch_valid], W, rtol=1e-13)
+        assert np.any(p.second_normal_load_right > 0)  # the balance holds on two-point rows too
 
 
 def test_worn_wheel_has_a_patch_at_centre_and_scales(worn):
@@ -140,3 +223,27 @@ def test_docs_table_quotes_the_patches():
                + f"{r['a_right']:.2f} × {r['b_right']:.2f} | {r['p0_right']:.0f} | "
                f"{r['f11_right'] / 1e6:.2f} | {r['f22_right'] / 1e6:.2f} |")
         assert row in text, row
+
+
+def test_pair_creep_coefficients_two_point_and_refused():
+    """S1002/UIC60 at y = 0: the pair's coefficients are the mean of both wheels' two-patch sums,
+    its normal load both patches'; a centre made conformal (the rail as hollow as the wheel) is
+    refused with the reason, naming --creep-coefficients preset."""
+    import dataclasses
+
+    from dfhunt.geometry import pair_creep_coefficients
+    from dfhunt.wheelset import get_preset
+
+    g = contact_geometry(load_profile("s1002"), load_profile("uic60"), [0.0])
+    p = contact_patches(g, 160e3).at(0.0)
+    pc = pair_creep_coefficients(g, 160e3)
+    assert pc.valid and pc.two_point
+    assert pc.f11 == pytest.approx(0.5 * (p["f11_right"] + p["f11_left"]), rel=1e-15)
+    assert pc.normal_load == pytest.approx(p["normal_load_right"] + p["second_normal_load_right"], rel=1e-14)
+    assert "two patches per wheel" in pc.statement()
+    hollow = dataclasses.replace(g, curvature_rail_right=g.curvature_wheel_right + 1e-3,
+                                 curvature_rail_left=g.curvature_wheel_left + 1e-3)
+    bad = pair_creep_coefficients(hollow, 160e3)
+    assert not bad.valid and math.isnan(bad.f11) and "gap not convex" in bad.reason
+    with pytest.raises(ValueError, match="--creep-coefficients preset"):
+        bad.to_params(get_preset("garg-base"))

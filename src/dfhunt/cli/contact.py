@@ -22,8 +22,10 @@ DEFAULT_Y = "-8:8:0.1"
 MAX_CONTACT_POINTS = 100_000
 CONTACT_COLUMNS = ("y", "delta_r", "r_right", "r_left", "contact_angle_right", "contact_angle_left",
                  "y_wheel_right", "y_wheel_left", "valid", "reason")
-#: Columns ``--load`` adds (each ``_right`` and ``_left``; dfhunt.geometry.ContactPatches).
-LOAD_QUANTITIES = ("normal_load", "a", "b", "p0", "f11", "f22", "f23")
+#: Columns ``--load`` adds (each ``_right`` and ``_left``; dfhunt.geometry.ContactPatches): on a
+#: two-point contact ``f11``, ``f22`` are the wheel's (both patches'), ``second_*`` the competing point's.
+LOAD_QUANTITIES = ("normal_load", "a", "b", "p0", "f11", "f22", "f23", "second_normal_load", "second_a",
+                   "second_b", "second_p0", "second_f23")
 LOAD_COLUMNS = tuple(f"{q}_{s}" for q in LOAD_QUANTITIES for s in ("right", "left")) + (
     "patch_valid", "patch_reason")
 #: Young's modulus (Pa) and Poisson's ratio of steel, the defaults of --youngs-modulus and
