@@ -134,8 +134,8 @@ def test_fleet_rows_carry_the_patch_either_way(tmp_path):
     from dfhunt.studies import assess_fleet, synthetic_fleet
 
     paths = synthetic_fleet(1, 3, tmp_path)
-    pre = assess_fleet(paths, "uic60", amplitudes=21, workers=1).rows()[0]
-    own = assess_fleet(paths, "uic60", amplitudes=21, workers=1, creep_coefficients="pair").rows()[0]
+    pre = assess_fleet(paths, "uic60", amplitudes=21, workers=1, creep_coefficients="preset").rows()[0]
+    own = assess_fleet(paths, "uic60", amplitudes=21, workers=1).rows()[0]  # 'pair', as dfhunt fleet
     for k in ("f11", "f22", "a", "b", "normal_load"):
         assert pre[k] == own[k] and pre[k] > 0
     g = contact_geometry(load_profile(paths[0]), load_profile("uic60"), [0.0])

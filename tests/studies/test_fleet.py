@@ -17,7 +17,8 @@ import sys
 import numpy as np
 import pytest
 
-from dfhunt.geometry import contact_geometry, get_profile_data, profile_data_path, read_profile
+from dfhunt.geometry import (contact_geometry, get_profile_data, pair_creep_coefficients, profile_data_path,
+                             read_profile)
 from dfhunt.studies import fleet as fleet_mod
 from dfhunt.studies.fleet import FleetProgress, assess_fleet, expand_wheel_paths
 from dfhunt.studies.fleet_profile import COLUMNS, STRING_COLUMNS, assess_profile, fleet_settings
@@ -81,6 +82,10 @@ def test_row_matches_the_pipeline_done_by_hand(wheel_dir, serial):
     g = contact_geometry(wheel, rail, np.round(np.arange(-120, 121) * 0.1, 10))   # -12 .. 12 mm
     # the EN 15302 set-up: wheel radius 460 mm, measuring circles 1500 mm apart
     params = get_preset("garg-base").replace(r0=0.46 / FT, l=0.75 / FT)
+    # the pair's own creep coefficients (assess_fleet's default, as dfhunt fleet's): Kalker at
+    # y = 0 under the preset's axle load (lbf -> N), f_T = f11, f_L = f22 per wheel
+    pc = pair_creep_coefficients(g, params.W * params.units.factor_to_si({"force": 1}))
+    params, _ = pc.to_params(params)
     prof = g.to_profile().to_length_unit("ft")
     d = bifurcation_diagram(params, prof, conicity_df="sidf",
                             amplitudes=np.linspace(0, prof.max_amplitude, AMPLITUDES))

@@ -6,6 +6,8 @@ the preset's force unit; :func:`dfhunt.geometry.with_pair_creep_coefficients`, a
 preset's ``W``, steel), applied with ``r0`` and ``l`` by
 :meth:`~dfhunt.geometry.ProfileSource.vehicle`, and, with a saturating creep law, replaces the
 Coulomb limit's ``N = W/2`` by the pair's normal load; ``preset`` keeps the preset's, bit for bit.
+Every command that takes ``--profile`` takes it (:func:`._profiles.source_from_args` applies it;
+``linear --preset VEHICLE`` puts the pair's ``f11``, ``f22`` on every wheelset of the vehicle).
 A name given by ``--set`` (or varied by ``study --vary``) keeps its value.  Like :mod:`._common`
 it imports nothing heavy at module level.
 """
@@ -14,11 +16,13 @@ from __future__ import annotations
 
 from ._choices import CREEP_COEFFICIENT_SOURCES
 
-__all__ = ["add_creep_coefficients_option", "pair_creep_source", "vehicle_from_args"]
+__all__ = ["add_creep_coefficients_option", "pair_creep_source", "vehicle_from_args", "vehicle_pair_creep"]
 
 
 def add_creep_coefficients_option(parser) -> None:
     """``--creep-coefficients pair|preset`` (default ``pair``)."""
+    if "--creep-coefficients" in parser._option_string_actions:
+        return
     parser.add_argument(
         "--creep-coefficients", choices=CREEP_COEFFICIENT_SOURCES, default="pair",
         help="for a wheel-rail pair: 'pair' (default) uses the pair's own Kalker creep coefficients "
@@ -31,7 +35,7 @@ def pair_creep_source(args, src, params, creep, varied=()):
     """``(src, creep, said)``: a pair's source implying its creep coefficients (module docstring).
 
     Anything but a pair, or ``--creep-coefficients preset``, comes back unchanged with nothing
-    said.  A centred contact without a Hertz patch (a two-point or conformal contact) raises
+    said; ``creep`` None (a command without a creep law) stays None.  A centred contact without a Hertz patch (a two-point or conformal contact) raises
     ``ValueError`` naming ``--creep-coefficients preset``.
     """
     import dataclasses
@@ -46,7 +50,7 @@ def pair_creep_source(args, src, params, creep, varied=()):
     kept = sorted({"f_L", "f_T"} & (given_from_args(args) | set(varied)))
     if kept:
         said.append(f"{', '.join(kept)} from --set or --vary (not the pair's)")
-    if not creep.is_linear:
+    if creep is not None and not creep.is_linear:
         creep = dataclasses.replace(creep, normal_force=pc.normal_load_in(params))
     return src, creep, said
 
@@ -63,3 +67,29 @@ def vehicle_from_args(args, src, params, creep, varied=()):
     params, said = src.vehicle(params, given=given_from_args(args), varied=varied, names=cli_names())
     return (params, src.profile, creep,
             said + creep_said + max_amplitude_from_args(args, params.units)[1] + set_units_said(args, params.units))
+
+
+def vehicle_pair_creep(args, src, vehicle):
+    """``(changes, said)``: a pair's ``f11``, ``f22`` (N) for every wheelset of a vehicle preset
+    (``linear --preset cooperrider-dytsi``), at ``y = 0`` under the vehicle's axle load ``W`` (N);
+    names ``--set`` gives keep their values.  Nothing for anything but a pair or with
+    ``--creep-coefficients preset``; a centred contact without a Hertz patch raises ``ValueError``
+    naming ``--creep-coefficients preset``.
+    """
+    if getattr(src, "kind", "") != "pair" or getattr(args, "creep_coefficients", "preset") == "preset":
+        return {}, []
+    from ..geometry import pair_creep_coefficients
+    from ._profiles import given_from_args
+
+    per = vehicle.units.factor_to_si({"force": 1})  # N per force unit
+    pc = pair_creep_coefficients(src.contact, float(vehicle.parameters["W"]) * per)
+    if not pc.valid:
+        raise ValueError(f"the pair {pc.pair} has no Hertz patch at y = 0 ({pc.reason}), so its creep "
+                         "coefficients are undefined; use the preset's (--creep-coefficients preset)")
+    given = given_from_args(args)
+    changes = {k: v / per for k, v in (("f11", pc.f11), ("f22", pc.f22)) if k not in given}
+    said = [pc.statement(()) + " (f11, f22 on every wheelset)"]
+    kept = sorted({"f11", "f22"} & given)
+    if kept:
+        said.append(f"{', '.join(kept)} from --set (not the pair's)")
+    return changes, said

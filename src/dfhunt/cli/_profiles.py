@@ -147,13 +147,19 @@ def given_from_args(args) -> set:
 def source_from_args(args, params: WheelsetParameters, varied=()):
     """``(params, profile, said)`` of ``--profile``: the vehicle with what the source implies.
 
-    A wheel-rail pair's ``r0`` and ``l`` (its contact set-up's) replace the preset's unless
-    ``--set`` gives them or ``varied`` (``study --vary``) names them; ``said`` holds one
+    A wheel-rail pair's ``r0`` and ``l`` (its contact set-up's) and, under
+    ``--creep-coefficients pair`` (the default of every command that takes it), its creep
+    coefficients ``f_L``, ``f_T`` (:func:`._pair_creep.pair_creep_source`) replace the preset's
+    unless ``--set`` gives them or ``varied`` (``study --vary``) names them; ``said`` holds one
     sentence per assumption, for the output (:meth:`~dfhunt.geometry.ProfileSource.vehicle`).
     """
+    from ._pair_creep import pair_creep_source
+
     src = read_source_from_args(args, params)
+    src, _, creep_said = pair_creep_source(args, src, params, None, varied)
     params, said = src.vehicle(params, given=given_from_args(args), varied=varied, names=cli_names())
-    return params, src.profile, said + max_amplitude_from_args(args, params.units)[1] + set_units_said(args, params.units)
+    return (params, src.profile, said + creep_said + max_amplitude_from_args(args, params.units)[1]
+            + set_units_said(args, params.units))
 
 
 def read_source_from_args(args, params: WheelsetParameters):

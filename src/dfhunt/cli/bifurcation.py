@@ -20,12 +20,12 @@ from ._common import (
     parse_amplitudes,
     parse_range,
     quantity_option,
-    source_from_args,
     unit_factor,
     units_note,
     LENGTH,
     SPEED,
 )
+from ._pair_creep import add_creep_coefficients_option, vehicle_from_args
 from ._profiles import finer_pair_profiles
 
 
@@ -38,6 +38,7 @@ def register(subparsers) -> None:
                     "branches_<variant>.csv and summary.json into --out DIR.")
     add_model_options(p)
     add_profile_options(p)
+    add_creep_coefficients_option(p)
     add_flange_option(p)
     p.add_argument("--method", choices=tuple(SPEED_METHODS), default=None,
                    help="route for the speed at each amplitude (default closed-form; harmonic-balance "
@@ -102,8 +103,8 @@ def run(args) -> int:
         speeds = speeds * unit_factor(speed_unit, "--speeds", SPEED, params, converted)
     if amps is not None:
         amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params, converted)
-    params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
     creep = creep_from_args(args)
+    params, profile, creep, said = vehicle_from_args(args, None, params, creep)  # a pair's r0, l, creep
     variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)
     blocks = flange_from_args(args, params, profile)
     if speeds is not None:

@@ -21,6 +21,7 @@ from ._common import (
     units_note,
     SPEED,
 )
+from ._pair_creep import add_creep_coefficients_option
 
 #: Columns of the ``curve`` table (CSV, JSON, table output), in order.
 CURVE_COLUMNS = ("Y1", "alpha_e", "beta_e", "K_a", "K_g", "omega_k", "frequency", "V_cr", "psi", "F_g",
@@ -37,6 +38,7 @@ def register(subparsers) -> None:
                     "no valid row is refused.")
     add_model_options(p)
     add_profile_options(p)
+    add_creep_coefficients_option(p)
     add_flange_option(p)
     p.add_argument("--amplitudes", default=APPENDIX_C_AMPLITUDES, metavar="START:STOP:STEP",
                    help="amplitude grid in the preset's length unit (or with a unit: 1:10:0.5mm), "

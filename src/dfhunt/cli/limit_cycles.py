@@ -19,7 +19,6 @@ from ._common import (
     parse_float,
     print_json,
     print_table,
-    source_from_args,
     LENGTH,
     SPEED,
     speed_text,
@@ -27,6 +26,7 @@ from ._common import (
     unit_factor,
     units_note,
 )
+from ._pair_creep import add_creep_coefficients_option, vehicle_from_args
 
 #: Columns of the ``limit-cycles`` table (one row per cycle), in order.
 LIMIT_CYCLE_COLUMNS = ("amplitude", "frequency", "stable", "yaw_amplitude", "wavelength",
@@ -43,6 +43,7 @@ def register(subparsers) -> None:
                     "loop with -1/alpha_e*(Y).")
     add_model_options(p)
     add_profile_options(p)
+    add_creep_coefficients_option(p)
     add_flange_option(p)
     p.add_argument("--speed", required=True, metavar="V",
                    help="forward speed in the preset's units (length/time)")
@@ -73,9 +74,9 @@ def run(args) -> int:
     speed *= unit_factor(speed_unit, "--speed", SPEED, params, converted)
     if amps is not None:
         amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params, converted)
-    params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
-    said = said + ([units_note(converted)] if converted else [])
     creep = creep_from_args(args)
+    params, profile, creep, said = vehicle_from_args(args, None, params, creep)  # a pair's r0, l, creep
+    said = said + ([units_note(converted)] if converted else [])
     blocks = flange_from_args(args, params, profile)
     # the centre's linear critical speed is stated below: refused when the linear routes disagree
     linear_routes_check(params, profile, blocks)

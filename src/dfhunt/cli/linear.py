@@ -11,6 +11,7 @@ from ._common import (
     parse_float,
     print_json,
 )
+from ._pair_creep import add_creep_coefficients_option
 from ._profiles import PAIR_SETUP_HELP, length_text
 
 DEFAULT_CONICITY = 0.05
@@ -43,6 +44,7 @@ def register(subparsers) -> None:
                         "5mm; not used by the "
                         "linearisation)")
     add_profile_unit_option(p)
+    add_creep_coefficients_option(p)
     p.add_argument("--method", choices=list(LINEAR_METHODS), default="eigenvalues",
                    help="route whose numbers are reported (default eigenvalues)")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
@@ -115,17 +117,22 @@ def _vehicle_overrides(args, vehicle) -> dict:
 
 def _vehicle_source(args, vehicle):
     """``(vehicle, profile, said)``: ``--profile`` read in the vehicle's length unit; a pair's
-    ``r0`` and ``l`` replace every wheelset's (unless ``--set`` gives them)."""
+    ``r0``, ``l`` and (``--creep-coefficients pair``) ``f11``, ``f22`` replace every wheelset's
+    (unless ``--set`` gives them)."""
     from ..geometry.sources import profile_source
     from ._profiles import cli_names, max_amplitude_from_args
 
     ymax, ymax_said = max_amplitude_from_args(args, vehicle.units)
     src = profile_source(args.profile, vehicle.units.length, max_amplitude=ymax,
                          unit=getattr(args, "profile_unit", "mm"), names=cli_names())
+    from ._pair_creep import vehicle_pair_creep
+
     given = {item.split("=", 1)[0].strip() for item in args.overrides}
     implied = {k: getattr(src, k) for k in ("r0", "l") if getattr(src, k) is not None and k not in given}
+    creep, creep_said = vehicle_pair_creep(args, src, vehicle)
     said = list(src.assumptions) + [f"{k} = {v:.6g} {vehicle.units.length} on every wheelset, from the contact set-up of "
-            f"{src.text}" for k, v in implied.items()] + ymax_said
+            f"{src.text}" for k, v in implied.items()] + creep_said + ymax_said
+    implied.update(creep)
     if src.kind == "builtin":
         from ..wheelset.profile import BUILTIN_PROFILES
 

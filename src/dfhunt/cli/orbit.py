@@ -19,13 +19,13 @@ from ._common import (
     print_json,
     print_table,
     quantity_option,
-    source_from_args,
     speed_text,
     split_unit,
     unit_factor,
     units_note,
     SPEED,
 )
+from ._pair_creep import add_creep_coefficients_option, vehicle_from_args
 
 #: Columns of the ``orbit`` table (one row per orbit), in order.
 ORBIT_COLUMNS = ("speed", "amplitude", "yaw_amplitude", "frequency", "stable",
@@ -43,6 +43,7 @@ def register(subparsers) -> None:
                     "spring: k_track is taken as inf.")
     add_model_options(p)
     add_profile_options(p)
+    add_creep_coefficients_option(p)
     add_flange_option(p)
     p.add_argument("--speed", required=True, metavar="V",
                    help="forward speed (preset's length/time, or give a unit: 200km/h, 55m/s), or START:STOP:STEP / a comma list for a sweep "
@@ -114,9 +115,9 @@ def run(args) -> int:
     params = params_from_args(args)
     converted = {}  # the units given on the command line, stated in the output
     speeds = speeds * unit_factor(speed_unit, "--speed", SPEED, params, converted)
-    params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
-    blocks = flange_from_args(args, params, profile)
     creep = creep_from_args(args)
+    params, profile, creep, said = vehicle_from_args(args, None, params, creep)  # a pair's r0, l, creep
+    blocks = flange_from_args(args, params, profile)
     L, T = params.units.length, params.units.time
     orbits, failures, extra, verdicts = [], [], {}, []
     if args.branch:

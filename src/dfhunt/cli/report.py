@@ -28,6 +28,7 @@ from ._common import (
     units_note,
     LENGTH,
 )
+from ._pair_creep import add_creep_coefficients_option
 
 DEFAULT_OUT = "dfhunt-report"
 
@@ -40,6 +41,7 @@ def register(subparsers) -> None:
                     "with figures (PNG) and tables (CSV).")
     add_model_options(p)
     add_profile_options(p)
+    add_creep_coefficients_option(p)
     add_flange_option(p)
     p.add_argument("--amplitudes", default=APPENDIX_C_AMPLITUDES, metavar="START:STOP:STEP",
                    help=f"amplitude grid of the tables (default {APPENDIX_C_AMPLITUDES}, Appendix C's)")

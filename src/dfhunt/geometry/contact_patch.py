@@ -383,8 +383,10 @@ class PairCreepCoefficients(RecordResult):
         """Whether a second point of each wheel carries load (a two-point contact)."""
         return bool(self.second_normal_load > 0)
 
-    def statement(self) -> str:
-        """One sentence for the assumptions of an analysis."""
+    def statement(self, parameters: tuple = ("f_T", "f_L")) -> str:
+        """One sentence for the assumptions of an analysis; ``parameters``: the names ``f11`` and
+        ``f22`` become in the model (``()`` for a model that calls them ``f11``, ``f22``)."""
+        t, lat = (f" ({n})" for n in parameters) if parameters else ("", "")
         if self.two_point:
             patch = (f"two patches per wheel (a two-point contact), a = {self.a:.4g} mm x b = "
                      f"{self.b:.4g} mm under {self.normal_load - self.second_normal_load:.6g} N and "
@@ -395,8 +397,8 @@ class PairCreepCoefficients(RecordResult):
                      f"{self.normal_load:.6g} N per wheel")
         return (f"creep coefficients of the pair {self.pair} at y = 0 (Hertz and Kalker's linear "
                 f"theory, axle load W = {self.axle_load:.6g} N, E = {self.youngs_modulus:g} Pa, "
-                f"nu = {self.poisson:g}): f11 = {self.f11:.6g} N (f_T), f22 = {self.f22:.6g} N "
-                f"(f_L) per wheel, {patch}; " + NORMAL_LOAD_ASSUMPTION)
+                f"nu = {self.poisson:g}): f11 = {self.f11:.6g} N{t}, f22 = {self.f22:.6g} N"
+                f"{lat} per wheel, {patch}; " + NORMAL_LOAD_ASSUMPTION)
 
     def to_params(self, params):
         """``(params, said)``: ``f_T = f11`` and ``f_L = f22`` in the parameters' force unit.

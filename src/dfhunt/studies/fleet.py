@@ -122,7 +122,7 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
                  conicity_df: str = "sidf", amplitudes=None, setup=None, client=None,
                  workers: int | None = None, scheduler: str | None = None, resume: bool = False,
                  retry_failed: bool = True, overwrite: bool = False, force_workers: bool = False,
-                 progress: Callable | None = None, rail_name=None, creep_coefficients: str = "preset",
+                 progress: Callable | None = None, rail_name=None, creep_coefficients: str = "pair",
                  **kwargs) -> FleetResult:
     """Assess every wheel profile against ``rail``: one row per profile, in parallel, resumable.
 
@@ -166,10 +166,11 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
         is ``out``.  Its ``ok`` rows are kept (not recomputed), its ``failed`` rows computed
         again (see ``retry_failed``), the profiles it has no row for computed; the results
         hold each profile once, with its latest row.
-    creep_coefficients : {'preset', 'pair'}, default 'preset'
+    creep_coefficients : {'pair', 'preset'}, default 'pair'
         ``'pair'``: each wheel's own Kalker creep coefficients at ``y = 0`` (``f_T = f11``,
-        ``f_L = f22``; :class:`FleetSettings`); the columns ``f11``, ``f22``, ``a``, ``b``,
-        ``normal_load`` hold them either way (``dfhunt fleet`` defaults to ``'pair'``).
+        ``f_L = f22``, both patches' on a two-point contact; :class:`FleetSettings`), as
+        ``dfhunt fleet``; ``'preset'``: the parameters' ``f_L``, ``f_T``.  The columns ``f11``,
+        ``f22``, ``a``, ``b``, ``normal_load`` hold the pair's either way.
     retry_failed : bool, default True
         With ``resume``: compute the earlier run's ``failed`` rows again (after fixing a file
         or the cause).  ``False`` keeps them as they are, reasons included.

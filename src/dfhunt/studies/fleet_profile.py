@@ -76,7 +76,7 @@ class FleetSettings:
         preset's length unit starting at 0.
     setup : ContactSetup
         Contact set-up (mm).
-    creep_coefficients : {'pair', 'preset'}
+    creep_coefficients : {'pair', 'preset'}, default 'pair'
         ``'pair'``: each wheel's own Kalker coefficients at ``y = 0`` replace ``f_L``, ``f_T``
         (:func:`dfhunt.geometry.with_pair_creep_coefficients`; unless ``overrides`` name them; a
         wheel whose centred contact has no Hertz patch gives a ``failed`` row); ``'preset'``:
@@ -91,7 +91,7 @@ class FleetSettings:
     conicity_df: str = "sidf"
     amplitudes: object = None
     setup: object = None
-    creep_coefficients: str = "preset"
+    creep_coefficients: str = "pair"
 
     def model(self):
         """The :class:`WheelsetParameters` a profile is assessed with: ``r0`` and ``l`` of the
@@ -133,7 +133,7 @@ class FleetSettings:
 
 
 def fleet_settings(rail, params="garg-base", overrides=None, conicity_df: str = "sidf",
-                   amplitudes=None, setup=None, creep_coefficients: str = "preset") -> FleetSettings:
+                   amplitudes=None, setup=None, creep_coefficients: str = "pair") -> FleetSettings:
     """Validated :class:`FleetSettings` (the arguments as in :func:`~dfhunt.studies.assess_fleet`).
 
     Raises
