@@ -193,6 +193,20 @@ def curve_json(profile, capsys):
 PAIR_R0_L = {"r0": 460.0 / 304.8, "l": 750.0 / 304.8}
 
 
+def pair_creep(contact=None):
+    """The pair's own creep coefficients (every command's default on a pair, issue 21): Kalker's at
+    y = 0 of the rigid contact (default S1002/UIC60) under garg-base's W (lbf -> N, NIST), f_T =
+    f11, f_L = f22 in lbf."""
+    from dfhunt.geometry import contact_geometry, load_profile, pair_creep_coefficients
+    from dfhunt.wheelset.parameters import get_preset
+
+    if contact is None:
+        contact = contact_geometry(load_profile("s1002"), load_profile("uic60"), [0.0])
+    lbf = 4.4482216152605
+    pc = pair_creep_coefficients(contact, get_preset("garg-base").W * lbf)
+    return {"f_T": pc.f11 / lbf, "f_L": pc.f22 / lbf}
+
+
 def python_curve(profile_mm, **changes):
     from dfhunt.wheelset.closed_form import critical_speed_curve
     from dfhunt.wheelset.parameters import get_preset
@@ -210,7 +224,7 @@ def s1002_uic60():
 
 
 def test_curve_on_a_pair_of_names_and_of_files(s1002_uic60, capsys):
-    ref = python_curve(s1002_uic60, **PAIR_R0_L)
+    ref = python_curve(s1002_uic60, **PAIR_R0_L, **pair_creep())
     assert ref.valid.all()
     d = curve_json("wheel=s1002,rail=uic60", capsys)
     np.testing.assert_allclose(d["columns"]["V_cr"], ref.V_cr, rtol=1e-12)
@@ -257,8 +271,8 @@ def test_curve_on_a_measured_wheel_needs_normalisation(capsys):
     assert code == 2 and "add ',normalize-wheel' to --profile" in err
     g = contact_geometry(read_profile(worn).normalized_wheel(), get_profile_data("uic60"), PAIR_Y)
     d = curve_json(f"wheel={worn},rail=uic60,normalize-wheel", capsys)
-    np.testing.assert_allclose(d["columns"]["V_cr"], python_curve(g.to_profile(), **PAIR_R0_L).V_cr,
-                               rtol=1e-12)
+    np.testing.assert_allclose(d["columns"]["V_cr"],
+                               python_curve(g.to_profile(), **PAIR_R0_L, **pair_creep(g)).V_cr, rtol=1e-12)
     assert any("normalized_wheel" in n for n in d["profile"]["notes"])
 
 
@@ -270,8 +284,8 @@ def test_limit_cycles_on_a_pair_match_the_python_route(s1002_uic60, capsys):
                           "--json"], capsys)
     assert code == 0, err
     got = [c["amplitude"] for c in json.loads(out)["cycles"]]
-    ref = hunting_limit_cycles(get_preset("garg-base").replace(**PAIR_R0_L), s1002_uic60.to_length_unit("ft"),
-                               90.0)
+    ref = hunting_limit_cycles(get_preset("garg-base").replace(**PAIR_R0_L, **pair_creep()),
+                               s1002_uic60.to_length_unit("ft"), 90.0)
     assert len(got) == len(ref.cycles) >= 1
     np.testing.assert_allclose(got, [c.amplitude for c in ref.cycles], rtol=1e-10)
 

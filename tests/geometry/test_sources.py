@@ -33,9 +33,27 @@ def pair():
     return profile_source(PAIR)
 
 
+LBF = 4.4482216152605  # N per lbf (NIST)
+
+
+@pytest.fixture(scope="module")
+def preset_hopf_by_hand(pair):
+    """The pair's r0 and l by hand, the preset's creep coefficients (--creep-coefficients preset)."""
+    return linear_stability(get_preset("garg-base").replace(**BY_HAND), profile=pair.profile).critical_speed
+
+
 @pytest.fixture(scope="module")
 def hopf_by_hand(pair):
-    return linear_stability(get_preset("garg-base").replace(**BY_HAND), profile=pair.profile).critical_speed
+    """The pair's r0 and l by hand and its own creep coefficients (every command's default on a
+    pair): Kalker's at y = 0 of its own rigid contact under the preset's W (lbf -> N), f_T = f11,
+    f_L = f22 (S1002/UIC60 is a two-point contact there: both patches' sums)."""
+    from dfhunt.geometry import contact_geometry, load_profile, pair_creep_coefficients
+
+    base = get_preset("garg-base")
+    g = contact_geometry(load_profile("s1002"), load_profile("uic60"), [0.0])
+    pc = pair_creep_coefficients(g, base.W * LBF)
+    own = base.replace(**BY_HAND, f_T=pc.f11 / LBF, f_L=pc.f22 / LBF)
+    return linear_stability(own, profile=pair.profile).critical_speed
 
 
 def test_the_forms_the_error_message_suggests_work_in_python(pair):
@@ -83,14 +101,17 @@ def test_creep_coefficients_have_a_slot_applied_like_r0_and_l(pair):
     (["linear", "--profile", PAIR, "--json"], "critical_speed"),
     (["curve", "--profile", PAIR, "--amplitudes", "0", "--format", "json"], "V_cr"),
 ])
-def test_every_command_takes_the_pairs_r0_and_l(argv, key, hopf_by_hand, capsys):
-    code, out, err = run(argv, capsys)
+@pytest.mark.parametrize("which", ["pair", "preset"])
+def test_every_command_takes_the_pairs_r0_and_l(argv, key, which, hopf_by_hand, preset_hopf_by_hand, capsys):
+    code, out, err = run(argv + ["--creep-coefficients", which], capsys)
     assert code == 0, err
     d = json.loads(out)
     got = d[key] if key in d else d["columns"][key][0]
-    assert got == pytest.approx(hopf_by_hand, rel=1e-10) and round(hopf_by_hand, 3) == 140.622
+    expected, quoted = (hopf_by_hand, 142.529) if which == "pair" else (preset_hopf_by_hand, 140.622)
+    assert got == pytest.approx(expected, rel=1e-10) and round(expected, 3) == quoted
     said = " ".join(d.get("assumptions", [])) + d.get("note", "")
     assert "measuring circle of the contact set-up (460 mm)" in said
+    assert ("creep coefficients of the pair s1002 on uic60" in said) == (which == "pair")
 
 
 def test_bifurcation_and_report_on_a_pair_say_and_use_it(hopf_by_hand, tmp_path, capsys):
