@@ -25,8 +25,8 @@ from ._profiles import (
     add_profile_options,
     add_profile_unit_option,
     load_checked_profile,
-    source_from_args,
 )
+from ._pair_creep import source_from_args
 
 if TYPE_CHECKING:  # annotations only; never imported at run time
     from ..wheelset.parameters import WheelsetParameters

@@ -6,7 +6,7 @@ the preset's force unit; :func:`dfhunt.geometry.with_pair_creep_coefficients`, a
 preset's ``W``, steel), applied with ``r0`` and ``l`` by
 :meth:`~dfhunt.geometry.ProfileSource.vehicle`, and, with a saturating creep law, replaces the
 Coulomb limit's ``N = W/2`` by the pair's normal load; ``preset`` keeps the preset's, bit for bit.
-Every command that takes ``--profile`` takes it (:func:`._profiles.source_from_args` applies it;
+Every command that takes ``--profile`` takes it (:func:`source_from_args` applies it;
 ``linear --preset VEHICLE`` puts the pair's ``f11``, ``f22`` on every wheelset of the vehicle).
 A name given by ``--set`` (or varied by ``study --vary``) keeps its value.  Like :mod:`._common`
 it imports nothing heavy at module level.
@@ -16,7 +16,8 @@ from __future__ import annotations
 
 from ._choices import CREEP_COEFFICIENT_SOURCES
 
-__all__ = ["add_creep_coefficients_option", "pair_creep_source", "vehicle_from_args", "vehicle_pair_creep"]
+__all__ = ["add_creep_coefficients_option", "pair_creep_source", "source_from_args", "vehicle_from_args",
+           "vehicle_pair_creep"]
 
 
 def add_creep_coefficients_option(parser) -> None:
@@ -55,10 +56,24 @@ def pair_creep_source(args, src, params, creep, varied=()):
     return src, creep, said
 
 
+def source_from_args(args, params, varied=()):
+    """``(params, profile, said)`` of ``--profile``: the vehicle with what the source implies.
+
+    A wheel-rail pair's ``r0`` and ``l`` (its contact set-up's) and, under
+    ``--creep-coefficients pair`` (the default of every command that takes it), its creep
+    coefficients ``f_L``, ``f_T`` (:func:`pair_creep_source`) replace the preset's
+    unless ``--set`` gives them or ``varied`` (``study --vary``) names them; ``said`` holds one
+    sentence per assumption, for the output (:meth:`~dfhunt.geometry.ProfileSource.vehicle`).
+    """
+    params, profile, _, said = vehicle_from_args(args, None, params, None, varied)
+    return params, profile, said
+
+
 def vehicle_from_args(args, src, params, creep, varied=()):
     """``(params, profile, creep, said)``: :func:`pair_creep_source`, then the source's vehicle.
 
-    ``src`` None: the source of ``--profile`` (:func:`._profiles.read_source_from_args`).
+    ``src`` None: the source of ``--profile`` (:func:`._profiles.read_source_from_args`);
+    ``creep`` None: a command without a creep law.
     """
     from ._profiles import cli_names, given_from_args, max_amplitude_from_args, read_source_from_args, set_units_said
 

@@ -1,7 +1,7 @@
 """``--profile``: the options naming a profile source, read by :func:`dfhunt.geometry.profile_source`.
 
 Every wheelset command takes ``--profile`` (with ``--max-amplitude`` and ``--profile-unit``)
-and gets from :func:`source_from_args` the vehicle, the profile and the sentences to print:
+and gets from :func:`._pair_creep.source_from_args` the vehicle, the profile and the sentences to print:
 the profile source's reading and what it implies (a wheel-rail pair's ``r0`` and ``l``) live
 in :mod:`dfhunt.geometry.sources`, so every command and Python give the same numbers.  Like
 :mod:`._common` this module imports nothing heavy at module level.
@@ -16,7 +16,7 @@ if TYPE_CHECKING:  # annotations only; never imported at run time
 
 __all__ = [
     "DEFAULT_PROFILE", "PAIR_Y_GRID_MM", "PROFILE_HELP", "PAIR_SETUP_HELP",
-    "add_profile_options", "add_profile_unit_option", "cli_names", "given_from_args", "source_from_args",
+    "add_profile_options", "add_profile_unit_option", "cli_names", "given_from_args",
     "load_checked_profile", "read_source_from_args", "finer_pair_profiles", "length_text",
     "max_amplitude_from_args", "set_units_said",
 ]
@@ -142,24 +142,6 @@ def cli_names():
 def given_from_args(args) -> set:
     """The parameter names ``--set`` gives explicitly (their values win over a source's)."""
     return {item.split("=", 1)[0].strip() for item in getattr(args, "overrides", ())}
-
-
-def source_from_args(args, params: WheelsetParameters, varied=()):
-    """``(params, profile, said)`` of ``--profile``: the vehicle with what the source implies.
-
-    A wheel-rail pair's ``r0`` and ``l`` (its contact set-up's) and, under
-    ``--creep-coefficients pair`` (the default of every command that takes it), its creep
-    coefficients ``f_L``, ``f_T`` (:func:`._pair_creep.pair_creep_source`) replace the preset's
-    unless ``--set`` gives them or ``varied`` (``study --vary``) names them; ``said`` holds one
-    sentence per assumption, for the output (:meth:`~dfhunt.geometry.ProfileSource.vehicle`).
-    """
-    from ._pair_creep import pair_creep_source
-
-    src = read_source_from_args(args, params)
-    src, _, creep_said = pair_creep_source(args, src, params, None, varied)
-    params, said = src.vehicle(params, given=given_from_args(args), varied=varied, names=cli_names())
-    return (params, src.profile, said + creep_said + max_amplitude_from_args(args, params.units)[1]
-            + set_units_said(args, params.units))
 
 
 def read_source_from_args(args, params: WheelsetParameters):
