@@ -144,3 +144,52 @@ def test_fleet_rows_carry_the_patch_either_way(tmp_path):
     assert own["hopf_speed"] != pre["hopf_speed"]
     with pytest.raises(ValueError, match="creep_coefficients"):
         assess_fleet(paths, "uic60", workers=1, creep_coefficients="kalker")
+
+
+def test_linear_on_a_bogie_puts_the_pairs_creep_on_every_wheelset(capsys):
+    """linear --preset cooperrider-dytsi on a pair: f11, f22 of the pair (Kalker at y = 0 under the
+    bogie's axle load W, N) on every wheelset, as the vehicle route given them by hand."""
+    from dfhunt.geometry import get_profile
+    from dfhunt.vehicle import get_vehicle, vehicle_linear_cross_check
+
+    pair = "wheel=s1002,rail=uic60"
+    code, out, err = run(["linear", "--preset", "cooperrider-dytsi", "--profile", pair, "--json"], capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    bogie = get_vehicle("cooperrider-dytsi")
+    g = contact_geometry(load_profile("s1002"), load_profile("uic60"), [0.0])
+    pc = pair_creep_coefficients(g, bogie.parameters["W"])
+    assert pc.two_point and d["parameters"]["f11"] == pc.f11 and d["parameters"]["f22"] == pc.f22
+    by_hand = bogie.replace(r0=0.46, l=0.75, f11=pc.f11, f22=pc.f22)
+    r = vehicle_linear_cross_check(by_hand, profile=get_profile(pair, "m"))["eigenvalues"]
+    assert d["critical_speed"] == pytest.approx(r.critical_speed, rel=1e-10)
+    assert any("f11, f22 on every wheelset" in s for s in d["assumptions"])
+    code, out, _ = run(["linear", "--preset", "cooperrider-dytsi", "--profile", pair, "--json",
+                        "--creep-coefficients", "preset"], capsys)
+    assert json.loads(out)["parameters"]["f11"] == bogie.parameters["f11"]  # DYTSI's 23.49 MN
+
+
+@pytest.mark.parametrize("argv", [
+    ["limit-cycles", "--speed", "90", "--json"],
+    ["orbit", "--speed", "60", "--json"],  # below the Hopf speed: a short run
+    ["bifurcation", "--conicity-df", "sidf", "--out", "{tmp}"],
+])
+def test_every_command_on_a_pair_states_its_creep(argv, capsys, tmp_path):
+    for which in ("pair", "preset"):
+        args = [a.replace("{tmp}", str(tmp_path / which)) for a in argv]
+        code, out, err = run(args + ["--profile", WORN, "--creep-coefficients", which], capsys)
+        assert code == 0, err
+        said = "creep coefficients of the pair worn-high-mileage on uic60" in out
+        assert said == (which == "pair")
+
+
+def test_saturated_creep_takes_the_pairs_normal_load(capsys):
+    """With a saturating creep law the Coulomb limit's N is the pair's normal load per wheel (both
+    patches' on a two-point contact), in lbf."""
+    code, out, err = run(["limit-cycles", "--profile", "wheel=s1002,rail=uic60", "--speed", "90",
+                          "--creep", "polach", "--json"], capsys)
+    assert code == 0, err
+    g = contact_geometry(load_profile("s1002"), load_profile("uic60"), [0.0])
+    pc = pair_creep_coefficients(g, get_preset("garg-base").W * LBF)
+    assert pc.two_point
+    assert f"{pc.normal_load / LBF:.6g}" in out
