@@ -223,6 +223,15 @@ def test_docs_table_quotes_the_patches():
                + f"{r['a_right']:.2f} × {r['b_right']:.2f} | {r['p0_right']:.0f} | "
                f"{r['f11_right'] / 1e6:.2f} | {r['f22_right'] / 1e6:.2f} |")
         assert row in text, row
+    # y = 0: a two-point contact, the tread patch with the wheel's sums, then the flange root's
+    r = contact_patches(contact_geometry(load_profile("s1002"), rail, [0.0]), 160e3).at(0.0)
+    row = ("| S1002/UIC60, 0 (tread) | " + f"{round(r['normal_load_right']):,}".replace(",", " ") + " | "
+           + f"{r['a_right']:.2f} × {r['b_right']:.2f} | {r['p0_right']:.0f} | "
+           f"{r['f11_right'] / 1e6:.2f} | {r['f22_right'] / 1e6:.2f} |")
+    assert row in text, row
+    row = ("| S1002/UIC60, 0 (flange root) | " + f"{round(r['second_normal_load_right']):,}".replace(",", " ")
+           + f" | {r['second_a_right']:.2f} × {r['second_b_right']:.2f} | {r['second_p0_right']:.0f} |")
+    assert row in text, row
 
 
 def test_pair_creep_coefficients_two_point_and_refused():
