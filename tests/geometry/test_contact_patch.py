@@ -158,7 +158,7 @@ def test_conformal_second_point_refused():
 def test_symmetry_and_vertical_balance(s1002, worn, W):
     """Left at +y is right at -y, every column; the two wheels' vertical loads (both points of a
     two-point contact) sum to the axle load at every y."""
-    from dfhunt.geometry.contact_patch import PATCH_QUANTITIES
+    from dfhunt.geometry.contact._patch import PATCH_QUANTITIES
 
     for g in (s1002, worn):
         p = contact_patches(g, W, E, NU)

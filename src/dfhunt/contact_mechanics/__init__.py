@@ -10,7 +10,7 @@
   load shared under one rigid approach, each point with its own Hertz patch.
 
 Everything here is in SI units (m, N, Pa) and knows nothing about railways beyond the names;
-:mod:`dfhunt.geometry.contact_patch` feeds it the curvatures and loads of a wheel-rail pair.
+:mod:`dfhunt.geometry.contact._patch` feeds it the curvatures and loads of a wheel-rail pair.
 """
 
 from .hertz import (

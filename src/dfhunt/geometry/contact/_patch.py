@@ -14,7 +14,7 @@ load, :func:`contact_patches` computes for each wheel and each ``y``
   the creep forces.  Hence ``N_R cos(gamma_R) + N_L cos(gamma_L) = W`` at every ``y``;
 * **Hertz's ellipse** (:func:`dfhunt.contact_mechanics.hertz_contact`) from the relative
   curvatures ``A = cos(gamma_w)/(2 r)``, ``B = (kappa_wheel - kappa_rail)/2``
-  (:mod:`dfhunt.geometry.contact_curvature`), wheel and rail of one material;
+  (:mod:`dfhunt.geometry.contact._curvature`), wheel and rail of one material;
 * **Kalker's creep coefficients** ``f11 = G a b C11``, ``f22 = G a b C22``,
   ``f23 = G (ab)^(3/2) C23`` (:func:`dfhunt.contact_mechanics.creep_coefficients`).
 
@@ -43,9 +43,9 @@ from typing import ClassVar, Mapping
 
 import numpy as np
 
-from .._validation import check_positive
-from ..results import RecordResult, TabularResult
-from ..units import length_factor
+from ..._validation import check_positive
+from ...results import RecordResult, TabularResult
+from ...units import length_factor
 
 __all__ = ["ContactPatches", "contact_patches", "NORMAL_LOAD_ASSUMPTION", "TWO_POINT_ASSUMPTION", "PATCH_COLUMNS",
            "PATCH_UNITS", "PairCreepCoefficients", "pair_creep_coefficients", "CREEP_COEFFICIENT_SOURCES",
@@ -154,14 +154,14 @@ class ContactPatches(TabularResult):
     def plot(self, quantity: str = "a", ax=None, **kwargs):
         """Plot a per-side quantity (``'a'``, ``'f11'``, ...) of both wheels against ``y``; see
         :func:`dfhunt.plotting.geometry.patch_plot`."""
-        from ..plotting.geometry import patch_plot
+        from ...plotting.geometry import patch_plot
 
         return patch_plot(self, quantity=quantity, ax=ax, **kwargs)
 
 
 def _hertz(A, B, N, E, nu):
     """Hertz's patch of curvatures ``A``, ``B`` (1/mm, NaN: none) under ``N`` (N): ``(h, finite)``."""
-    from ..contact_mechanics import hertz_contact
+    from ...contact_mechanics import hertz_contact
 
     per_m = length_factor("m", "mm")  # 1/mm -> 1/m
     finite = np.isfinite(A) & np.isfinite(B)
@@ -189,7 +189,7 @@ def _second(contact, side, W, E, nu, h1, gamma, ok1):
     (:func:`dfhunt.contact_mechanics.share_normal_load`); a competing point within reach whose gap
     is not convex there (or has no curvature) gives the row's reason instead.
     """
-    from ..contact_mechanics import share_normal_load
+    from ...contact_mechanics import share_normal_load
 
     mm = length_factor("m", "mm")
     sep = getattr(contact, f"second_gap_{side}")
@@ -218,7 +218,7 @@ def _second(contact, side, W, E, nu, h1, gamma, ok1):
 
 def _side(contact, side: str, W: float, E: float, nu: float):
     """Per-side columns (mm, N, MPa) and reasons of :func:`contact_patches`."""
-    from ..contact_mechanics import creep_coefficients
+    from ...contact_mechanics import creep_coefficients
 
     mm = length_factor("m", "mm")
     gamma = getattr(contact, f"contact_angle_{side}")
@@ -288,7 +288,7 @@ def contact_patches(contact, axle_load: float, youngs_modulus: float | None = No
     >>> [bool(v > 0) for v in p.second_normal_load_right]
     [False, True, False]
     """
-    from ..contact_mechanics import STEEL_POISSON, STEEL_YOUNGS_MODULUS, check_material
+    from ...contact_mechanics import STEEL_POISSON, STEEL_YOUNGS_MODULUS, check_material
 
     W = check_positive(axle_load, "axle_load", "N")
     E, nu = check_material(STEEL_YOUNGS_MODULUS if youngs_modulus is None else youngs_modulus,
