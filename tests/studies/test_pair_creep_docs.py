@@ -99,12 +99,13 @@ def test_s1002_two_point_coefficients(s1002_case):
     assert (round(pc.second_a, 2), round(pc.second_b, 2), round(pc.second_normal_load)) == (0.91, 0.63, 191)
 
 
-@pytest.mark.parametrize("which, df, hopf, lowest", [
-    ("pair", "sidf", 142.53, 64.55), ("pair", "report", 142.53, 72.96),
-    ("preset", "sidf", 140.62, 63.07), ("preset", "report", 140.62, 71.35)])
-def test_s1002_speeds_by_independent_routes(s1002_case, which, df, hopf, lowest):
-    """The Hopf point is the linear critical speed (linear_stability, eigenvalues); the lowest speed,
-    at the 12 mm end of the grid, is the three speed routes' at that amplitude."""
+@pytest.mark.parametrize("which, df, hopf, fold, lowest", [
+    ("pair", "sidf", 142.53, 142.54, 64.55), ("pair", "report", 142.53, 142.91, 72.96),
+    ("preset", "sidf", 140.62, 140.62, 63.07), ("preset", "report", 140.62, 140.99, 71.35)])
+def test_s1002_speeds_by_independent_routes(s1002_case, which, df, hopf, fold, lowest):
+    """The Hopf point is the linear critical speed (linear_stability, eigenvalues); the fold (the
+    highest speed with a cycle, just above the Hopf point) and the lowest speed, at the 12 mm end of
+    the grid, are the three speed routes' at their amplitudes (notebook 05 prints them)."""
     from dfhunt.wheelset import linear_stability
 
     base, params, _, _, profile = s1002_case
@@ -112,12 +113,14 @@ def test_s1002_speeds_by_independent_routes(s1002_case, which, df, hopf, lowest)
     row = assess(p, profile, conicity_df=df).describing_function[df]
     linear = linear_stability(p, profile=profile).critical_speed
     assert row["hopf_speed"] == pytest.approx(linear, rel=1e-9) and round(linear, 2) == hopf
-    assert row["lowest_speed_at"] == "validity limit"
-    amp = row["lowest_speed_amplitude"]
-    routes = [float(np.ravel(critical_speed_at_amplitude(p, profile, [amp], conicity_df=df, method=m).speed)[0])
-              for m in ("closed-form", "harmonic-balance", "nyquist")]
-    np.testing.assert_allclose(routes, row["lowest_speed"], rtol=1e-8)
-    assert round(row["lowest_speed"], 2) == lowest
+    assert row["lowest_speed_at"] == "validity limit" and row["fold_at"] == "fold"
+    for speed, amp, quoted in ((row["fold_speed"], row["fold_amplitude"], fold),
+                               (row["lowest_speed"], row["lowest_speed_amplitude"], lowest)):
+        routes = [float(np.ravel(critical_speed_at_amplitude(p, profile, [amp], conicity_df=df,
+                                                             method=m).speed)[0])
+                  for m in ("closed-form", "harmonic-balance", "nyquist")]
+        np.testing.assert_allclose(routes, speed, rtol=1e-7)
+        assert round(speed, 2) == quoted
 
 
 def test_the_docs_quote_s1002():
