@@ -55,17 +55,22 @@ def vehicle_overrides(args, vehicle) -> dict:
 
 def vehicle_source(args, vehicle):
     """``(vehicle, profile, said)``: ``--profile`` read in the vehicle's length unit; a pair's
-    ``r0`` and ``l`` replace every wheelset's (unless ``--set`` gives them)."""
+    ``r0``, ``l`` and (``--creep-coefficients pair``) ``f11``, ``f22`` replace every wheelset's
+    (unless ``--set`` gives them)."""
     from ..geometry.sources import profile_source
     from ._profiles import cli_names, max_amplitude_from_args
 
     ymax, ymax_said = max_amplitude_from_args(args, vehicle.units)
     src = profile_source(args.profile, vehicle.units.length, max_amplitude=ymax,
                          unit=getattr(args, "profile_unit", "mm"), names=cli_names())
+    from ._pair_creep import vehicle_pair_creep
+
     given = {item.split("=", 1)[0].strip() for item in args.overrides}
     implied = {k: getattr(src, k) for k in ("r0", "l") if getattr(src, k) is not None and k not in given}
+    creep, creep_said = vehicle_pair_creep(args, src, vehicle)
     said = list(src.assumptions) + [f"{k} = {v:.6g} {vehicle.units.length} on every wheelset, from the contact set-up of "
-            f"{src.text}" for k, v in implied.items()] + ymax_said
+            f"{src.text}" for k, v in implied.items()] + creep_said + ymax_said
+    implied.update(creep)
     if src.kind == "builtin":
         from ..wheelset.profile import BUILTIN_PROFILES
 
@@ -73,27 +78,7 @@ def vehicle_source(args, vehicle):
         if native != vehicle.units.length:
             said.append(f"profile {src.text} converted from {native} to {vehicle.units.length} "
                         f"(the vehicle's unit)")
-    if getattr(args, "creep_coefficients", None) == "pair" and getattr(src, "contact", None) is not None:
-        implied.update(_pair_creep(src, vehicle, given, said))
     return (vehicle.replace(**implied) if implied else vehicle), src.profile, said
-
-
-def _pair_creep(src, vehicle, given, said) -> dict:
-    """A pair's own Kalker coefficients at ``y = 0`` as every wheelset's ``f11``, ``f22`` (under the
-    vehicle's wheelset load ``W``), unless ``--set`` names them; said."""
-    from ..geometry import pair_creep_coefficients
-
-    newton = vehicle.units.factor_to_si({"force": 1})
-    pc = pair_creep_coefficients(src.contact, float(vehicle.parameters["W"]) * newton)
-    if not pc.valid:
-        raise ValueError(f"--creep-coefficients pair: the pair has no creep coefficients of its own "
-                         f"({' '.join(str(pc.reason).split())}); use --creep-coefficients preset")
-    out = {k: getattr(pc, k) / newton for k in ("f11", "f22") if k not in given}
-    if out:
-        said.append(", ".join(f"{k} = {v:.6g} {vehicle.units.force}" for k, v in out.items())
-                    + f" on every wheelset: the pair's own Kalker coefficients at y = 0 under W = "
-                    f"{vehicle.parameters['W']:.6g} {vehicle.units.force} (--creep-coefficients pair)")
-    return out
 
 
 def _flange(args, vehicle, profile) -> tuple:

@@ -11,6 +11,7 @@ from ._common import (
     parse_float,
     print_json,
 )
+from ._pair_creep import add_creep_coefficients_option
 from ._profiles import PAIR_SETUP_HELP, length_text
 
 DEFAULT_CONICITY = 0.05
@@ -43,6 +44,7 @@ def register(subparsers) -> None:
                         "5mm; not used by the "
                         "linearisation)")
     add_profile_unit_option(p)
+    add_creep_coefficients_option(p)
     p.add_argument("--method", choices=list(LINEAR_METHODS), default="eigenvalues",
                    help="route whose numbers are reported (default eigenvalues)")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
