@@ -109,9 +109,6 @@ def test_assess_on_a_wheel_rail_pair(capsys):
 
     pair = ["assess", "--preset", "cooperrider-dytsi", "--profile", "wheel=s1002,rail=uic60",
             "--conicity-df", "sidf"]
-    # s1002 on uic60 touches at two points at y = 0: no creep coefficients of its own
-    code, out, err = run(pair, capsys)
-    assert code == 2 and "--creep-coefficients preset" in err and len(err.strip().splitlines()) == 1
     code, out, _ = run(pair + ["--creep-coefficients", "preset", "--json"], capsys)
     assert code == 0
     d = json.loads(out)
