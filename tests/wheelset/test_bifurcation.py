@@ -168,15 +168,17 @@ def test_hopf_kind_is_undetermined_without_the_first_cycle(monkeypatch):
 
 
 def test_family_hopf_kind_is_undetermined_without_the_first_cycle(monkeypatch):
-    import dataclasses
-
     from dfhunt.wheelset import family_diagrams as fd
 
     fam = get_preset("garg-base").sweep(k_psi=[5e4, 1e5])
     prof = get_profile("garg-conical-new")
     Y = np.linspace(0.0, 0.185, 21)
     assert fd.bifurcation_family(fam, prof, amplitudes=Y).hopf_kind.tolist() == ["supercritical"] * 2
-    curve = fd.critical_speed_curve
-    monkeypatch.setattr(fd, "critical_speed_curve", lambda *a, **k: dataclasses.replace(
-        curve(*a, **k), valid=_without_first_cycle(curve(*a, **k).valid)))
+    columns = fd.closed_form_columns  # the family's closed form, chunk by chunk
+
+    def without_first_cycle(*a, **k):
+        cols = columns(*a, **k)
+        return {**cols, "valid": _without_first_cycle(cols["valid"])}
+
+    monkeypatch.setattr(fd, "closed_form_columns", without_first_cycle)
     assert fd.bifurcation_family(fam, prof, amplitudes=Y).hopf_kind.tolist() == ["undetermined"] * 2

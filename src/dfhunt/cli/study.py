@@ -32,8 +32,6 @@ from ._common import (
 
 #: Columns of the text table.
 TABLE_KEYS = ("hopf_speed", "fold_speed", "fold_amplitude", "lowest_speed", "lowest_speed_at")
-#: Most members one call computes (the closed form handles many more; the other routes loop).
-MAX_MEMBERS = 100_000
 
 
 def register(subparsers) -> None:
@@ -133,10 +131,12 @@ def run(args) -> int:
         raise ValueError(f"--vary lists are zipped, so they need equal lengths; got {lengths} "
                          "(use --grid for their product)")
     size = int(np.prod(list(lengths.values()))) if args.grid else next(iter(lengths.values()))
-    if size > MAX_MEMBERS:
-        raise ValueError(f"--vary gives {size} parameter sets; at most {MAX_MEMBERS} per call")
     converted = {}  # the units given on the command line, stated in the output
     amps, amp_unit = quantity_option(args.amplitudes or None, "--amplitudes", parse_amplitudes)
+    from ..wheelset.quasilinear import DEFAULT_AMPLITUDE_POINTS, check_diagram_size
+
+    # the one size limit of the diagrams (MAX_DIAGRAM_POINTS), in the options' words
+    check_diagram_size(size, DEFAULT_AMPLITUDE_POINTS if amps is None else np.size(amps), cli=True)
     if amps is not None:
         amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params, converted)
         said = said + ([units_note(converted)] if converted else [])

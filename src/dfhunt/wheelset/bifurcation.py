@@ -140,7 +140,9 @@ def bifurcation_diagram(params, profile=None, *, conicity_df=None,
     valid = np.asarray(valid, dtype=bool) & np.isfinite(V)
     V = np.where(valid, V, np.nan)
     W = np.where(valid, W, np.nan)
-    reason = np.asarray(reason).astype(str)
+    reason = np.asarray(reason)
+    if reason.dtype != object:  # (the closed form's shared strings are kept: bounded memory)
+        reason = reason.astype(str)
     f = diagram_features(Y, V[None, :], W[None, :], valid[None, :],
                          lambda y, members: route(problem, y)[:2], reason=reason[None, :],
                          saturated=not creep.is_linear, units=fold_units(L, T))

@@ -44,19 +44,36 @@ def _sqrt_or_nan(x):
         return np.sqrt(np.asarray(x, dtype=float))
 
 
-def _reasons(shape, checks) -> np.ndarray:
-    """The ``reason`` strings of ``(mask, text)`` checks: texts of the failed checks joined by '; '.
-
-    Built from a bit code per entry, so that only the combinations that occur are formatted.
-    """
+def _reason_code(shape, checks) -> np.ndarray:
+    """The bit code (uint8) of ``(mask, text)`` checks: bit ``i`` set where check ``i`` failed."""
     code = np.zeros(shape, dtype=np.uint8)  # up to 8 checks
     for bit, (mask, _) in enumerate(checks):
         code |= np.broadcast_to(mask, shape).astype(np.uint8) << np.uint8(bit)
-    present = np.flatnonzero(np.bincount(code.ravel(), minlength=1 << len(checks)))
-    table = [""] * (1 << len(checks))
+    return code
+
+
+def reason_labels(checks) -> tuple:
+    """The lookup table of :func:`_reason_code`: entry ``c`` joins the texts of the bits of ``c``
+    with '; ' (``''``: every check passed)."""
+    return tuple("; ".join(text for bit, (_, text) in enumerate(checks) if c >> bit & 1)
+                 for c in range(1 << len(checks)))
+
+
+def decode_reasons(code, labels) -> np.ndarray:
+    """``labels[code]`` as an object array: eight bytes a row, each string stored once."""
+    table = np.empty(len(labels), dtype=object)
+    table[:] = list(labels)
+    return table[np.asarray(code)]
+
+
+def _reasons(code, labels) -> np.ndarray:
+    """The ``reason`` strings of a bit code: only the combinations that occur are formatted into
+    the unicode array (its width is the longest of them)."""
+    present = np.flatnonzero(np.bincount(code.ravel(), minlength=len(labels)))
+    table = [""] * len(labels)
     for c in present:
-        table[c] = "; ".join(text for bit, (_, text) in enumerate(checks) if c >> bit & 1)
-    return np.array(table)[code] if code.size else np.full(shape, "")
+        table[c] = labels[c]
+    return np.array(table)[code] if code.size else np.full(code.shape, "")
 
 
 def hunting_condition(params: WheelsetParameters, conicity, lateral_stiffness=0.0,
@@ -187,7 +204,8 @@ def closed_form_speed(p: WheelsetParameters, profile, Y, conicity_df, lateral_bl
     return hc["critical_speed"], hc["frequency"]
 
 
-def closed_form_columns(p: WheelsetParameters, profile, Y, conicity_df, lateral_blocks) -> dict:
+def closed_form_columns(p: WheelsetParameters, profile, Y, conicity_df, lateral_blocks, *,
+                        coded: bool = False) -> dict:
     """Every column of the computational scheme, with plain broadcasting of ``p`` against ``Y``.
 
     :func:`critical_speed_curve` aligns a family against the amplitude axis first
@@ -205,6 +223,10 @@ def closed_form_columns(p: WheelsetParameters, profile, Y, conicity_df, lateral_
         Amplitudes ``Y1`` (length), >= 0.
     conicity_df : str or ConicityDF
     lateral_blocks : sequence of blocks
+    coded : bool, default False
+        ``reason`` as ``(code, labels)``: a uint8 array of the broadcast shape and the tuple of
+        strings it indexes (``labels[0] == ''``), instead of the unicode array (one byte a row
+        instead of four a character: the bounded-memory families).
 
     Returns
     -------
@@ -224,19 +246,13 @@ def closed_form_columns(p: WheelsetParameters, profile, Y, conicity_df, lateral_
         xi_L = np.sqrt((Y / beta) ** 2 + psi**2)
         F_g = profile.gravitational_force(Y, p.W, p.l)
 
-    L = p.units.length
-    reason = _reasons(shape, [
-        (~profile.in_domain(Y), f"outside the profile's validity interval |y| <= {profile.max_amplitude:g} {L}"),
-        (~(alpha_e > 0), "effective conicity <= 0: beta_e undefined"),
-        (hc["w_psi2"] < 0, "negative squared frequency omega_psi_e^2 (K_a* > k_psi)"),
-        (hc["w_g2"] < 0, "negative squared frequency omega_g^2 (k_y + K_g* < 0)"),
-        (~(hc["w_k2"] > 0), "negative squared frequency omega_k^2: no stability boundary"),
-    ])
+    checks = _reason_checks(p, profile, Y, alpha_e, hc)
+    code = _reason_code(shape, checks)
     computed = (alpha_e, beta, K_g, extra, K_a, hc["critical_speed"], hc["omega_k"], hc["frequency"], psi,
                 xi_T, xi_L, F_g)
     finite = np.logical_and.reduce([_broadcast(np.isfinite(np.asarray(a, dtype=float)), shape) for a in computed])
-    reason = np.where((reason == "") & ~finite, "a quantity overflowed at this amplitude (non-finite result)",
-                      reason)
+    # a non-finite result where every check passed: the last bit, alone
+    code |= ((code == 0) & ~finite).astype(np.uint8) << np.uint8(len(checks) - 1)
 
     def full(x):
         return _broadcast(np.asarray(x), shape)
@@ -249,9 +265,30 @@ def closed_form_columns(p: WheelsetParameters, profile, Y, conicity_df, lateral_
         psi=psi, xi_T=xi_T, F_cT=p.f_T * xi_T, xi_L=xi_L, F_cL=p.f_L * xi_L, F_g=F_g,
     )
     cols = {k: full(v) for k, v in cols.items()}
-    cols["valid"] = reason == ""
-    cols["reason"] = reason
+    cols["valid"] = code == 0
+    if coded:  # the bit code and its lookup table instead of the strings (bounded memory)
+        cols["reason"] = (code, reason_labels(checks))
+    else:
+        cols["reason"] = _reasons(code, reason_labels(checks))
     return cols
+
+
+#: The reason of a row whose numbers overflowed though every check passed.
+OVERFLOW_REASON = "a quantity overflowed at this amplitude (non-finite result)"
+
+
+def _reason_checks(p, profile, Y, alpha_e, hc) -> list:
+    """The ``(mask, text)`` checks of a closed-form row, in bit order; the last is the overflow,
+    set apart by :func:`closed_form_columns` (its mask here is nowhere)."""
+    L = p.units.length
+    return [
+        (~profile.in_domain(Y), f"outside the profile's validity interval |y| <= {profile.max_amplitude:g} {L}"),
+        (~(alpha_e > 0), "effective conicity <= 0: beta_e undefined"),
+        (hc["w_psi2"] < 0, "negative squared frequency omega_psi_e^2 (K_a* > k_psi)"),
+        (hc["w_g2"] < 0, "negative squared frequency omega_g^2 (k_y + K_g* < 0)"),
+        (~(hc["w_k2"] > 0), "negative squared frequency omega_k^2: no stability boundary"),
+        (False, OVERFLOW_REASON),
+    ]
 
 
 @dataclass(frozen=True, repr=False)

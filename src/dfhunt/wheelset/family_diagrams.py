@@ -34,12 +34,12 @@ import numpy as np
 
 from .._validation import check_kwargs
 from ..results import TabularResult, describe_blocks, to_jsonable
-from .closed_form import closed_form_speed, critical_speed_curve
+from .closed_form import closed_form_columns, closed_form_speed, decode_reasons
 from .creep import LINEAR_CREEP
 from .diagram import BifurcationDiagram, DiagramSpeeds, diagram_features, fold_units
 from .model import HuntingModel, as_hunting_model
 from .parameters import WheelsetParameters
-from .quasilinear import check_diagram_size
+from .quasilinear import check_diagram_size, member_chunks
 from .verdict import regime_ranges
 
 __all__ = ["BifurcationFamily", "bifurcation_family", "highest_speed"]
@@ -59,7 +59,13 @@ class BifurcationFamily(TabularResult):
         ``V(Y)`` (length/time) and the cycle frequency (rad/time); NaN where invalid.
     stable, valid : ndarray of bool, shape S + (n,)
     branch : ndarray of int, shape S + (n,)
-    reason : ndarray of str, shape S + (n,)
+        The smallest integer type that holds ``n`` (int16 up to 32,767 amplitudes).
+    reason : ndarray of str (object), shape S + (n,)
+        Property: ``reason_labels[reason_code]``, made on access (eight bytes a row, the
+        strings shared); ``member(i).reason`` decodes one row.
+    reason_code : ndarray of uint8, shape S + (n,)
+        The rows' reasons as codes into ``reason_labels`` (0: valid, ``''``): one byte a row.
+    reason_labels : tuple of str
     hopf_speed, hopf_frequency : ndarray, shape S
         ``V(0)`` (length/time) and its frequency (rad/time): the linear critical speed
         of the profile with its zero-amplitude gravitational stiffnesses.
@@ -95,7 +101,8 @@ class BifurcationFamily(TabularResult):
     stable: np.ndarray = field(repr=False)
     branch: np.ndarray = field(repr=False)
     valid: np.ndarray = field(repr=False)
-    reason: np.ndarray = field(repr=False)
+    reason_code: np.ndarray = field(repr=False)
+    reason_labels: tuple = field(repr=False)
     hopf_speed: np.ndarray = field(repr=False)
     hopf_frequency: np.ndarray = field(repr=False)
     hopf_kind: np.ndarray = field(repr=False)
@@ -128,6 +135,11 @@ class BifurcationFamily(TabularResult):
     def shape(self) -> tuple:
         """The family's shape."""
         return self.params.shape
+
+    @property
+    def reason(self) -> np.ndarray:
+        """The rows' reasons (object array of shared str, shape ``S + (n,)``): ``''`` where valid."""
+        return decode_reasons(self.reason_code, self.reason_labels)
 
     def __len__(self):
         return self.params.size
@@ -163,7 +175,8 @@ class BifurcationFamily(TabularResult):
                  if k not in self.params.varied and not k.startswith("fold_")}
         d = BifurcationDiagram(
             amplitude=self.amplitude, speed=f("speed"), frequency=f("frequency"),
-            stable=f("stable"), branch=f("branch"), valid=f("valid"), reason=f("reason"),
+            stable=f("stable"), branch=f("branch").astype(int), valid=f("valid"),
+            reason=decode_reasons(f("reason_code"), self.reason_labels),
             hopf_speed=float(f("hopf_speed")), hopf_frequency=float(f("hopf_frequency")),
             hopf_kind=str(f("hopf_kind")), folds=self.folds[flat],
             lowest_speed=float(f("lowest_speed")),
@@ -260,22 +273,19 @@ def bifurcation_family(params, profile=None, *, conicity_df=None,
     S, n = params.shape, Y.size
     F = params.size
     check_diagram_size(F, n)  # bounded memory (issue 24.5): refused before computing
-    curve = critical_speed_curve(params, profile, Y, conicity_df=df, lateral_blocks=blocks)
-    V = np.array(curve.V_cr, dtype=float).reshape(F, n)
-    W = np.array(curve.frequency, dtype=float).reshape(F, n)
-    valid = np.asarray(curve.valid, dtype=bool).reshape(F, n) & np.isfinite(V)
-    reason = np.asarray(curve.reason).astype(str).reshape(F, n)
-    V = np.where(valid, V, np.nan)
-    W = np.where(valid, W, np.nan)
     flat_params = params.take(np.arange(F)) if params.is_family else params
-
-    def speed_at(y, members):  # the lean evaluation: V and frequency only (the refinement's)
-        p = flat_params.take(members) if params.is_family else params
-        return closed_form_speed(p, profile, np.asarray(y, dtype=float), df, blocks)
-
-    speed_at.elementwise = True  # each entry its own amplitude's: the kernel may batch them
-
-    f = diagram_features(Y, V, W, valid, speed_at, units=fold_units(L, T))
+    rows = _FamilyRows(F, n)
+    f = {"folds": [], "speeds": []}
+    for lo, hi in member_chunks(F, n):  # bounded memory: the closed form's columns of a chunk
+        part = flat_params.take(np.arange(lo, hi)) if params.is_family else params
+        g = _chunk_diagrams(part, profile, Y, df, blocks, units=fold_units(L, T))
+        rows.fill(lo, hi, g)
+        f["folds"].extend(g["folds"])
+        f["speeds"].append(g["speeds"])
+    f["speeds"] = DiagramSpeeds(**{k: np.concatenate([np.atleast_1d(getattr(s, k)) for s in f["speeds"]])
+                                   for k in DiagramSpeeds.__dataclass_fields__})
+    V, W, valid = rows.speed, rows.frequency, rows.valid
+    f["stable"], f["branch"] = rows.stable, rows.branch
     sp = f["speeds"]
     units = {"amplitude": L, "speed": f"{L}/{T}", "frequency": f"rad/{T}", "stable": "",
              "branch": "", "valid": "", "reason": "", "hopf_speed": f"{L}/{T}",
@@ -286,7 +296,8 @@ def bifurcation_family(params, profile=None, *, conicity_df=None,
     rs = lambda a: a.reshape(S + a.shape[1:])  # noqa: E731
     return BifurcationFamily(
         amplitude=Y, speed=rs(V), frequency=rs(W), stable=rs(f["stable"]), branch=rs(f["branch"]),
-        valid=rs(valid), reason=rs(reason), hopf_speed=rs(sp.hopf_speed),
+        valid=rs(valid), reason_code=rs(rows.reason_code), reason_labels=rows.reason_labels,
+        hopf_speed=rs(sp.hopf_speed),
         hopf_frequency=rs(sp.hopf_frequency), hopf_kind=rs(sp.hopf_kind),
         fold_speed=rs(sp.fold_speed), fold_amplitude=rs(sp.fold_amplitude),
         fold_frequency=rs(sp.fold_frequency), fold_at=rs(sp.fold_at), lowest_speed=rs(sp.lowest_speed),
@@ -294,6 +305,47 @@ def bifurcation_family(params, profile=None, *, conicity_df=None,
         folds=tuple(tuple(m) for m in f["folds"]), method="closed-form", conicity_df=df.name,
         params=params, profile=profile, lateral_blocks=blocks, units=units, model=model,
     )
+
+
+class _FamilyRows:
+    """The per-row arrays of a family of ``F`` members and ``n`` amplitudes, filled chunk by chunk."""
+
+    def __init__(self, F: int, n: int):
+        self.speed, self.frequency = np.empty((F, n)), np.empty((F, n))
+        self.stable, self.valid = np.empty((F, n), dtype=bool), np.empty((F, n), dtype=bool)
+        self.branch = np.empty((F, n), dtype=np.int16 if n <= np.iinfo(np.int16).max else np.int32)
+        self.reason_code = np.empty((F, n), dtype=np.uint8)
+        self.reason_labels = ()
+
+    def fill(self, lo: int, hi: int, g: dict) -> None:
+        for name in ("speed", "frequency", "stable", "valid", "branch", "reason_code"):
+            getattr(self, name)[lo:hi] = g[name]
+        self.reason_labels = g["reason_labels"]  # the same table for every chunk
+
+
+def _chunk_diagrams(p, profile, Y, df, blocks, *, units) -> dict:
+    """The rows and features of the members ``p`` (a 1-D family or one set): the closed form's
+    columns of all of them at once, then :func:`diagram_features`."""
+    cols = closed_form_columns(p.expand_dims(1), profile, Y, df, blocks, coded=True)
+    size = p.size if p.is_family else 1
+    V = np.array(cols["V_cr"], dtype=float).reshape(size, Y.size)
+    W = np.array(cols["frequency"], dtype=float).reshape(size, Y.size)
+    valid = np.asarray(cols["valid"], dtype=bool).reshape(size, Y.size) & np.isfinite(V)
+    code, labels = cols["reason"]
+    del cols
+    V = np.where(valid, V, np.nan)
+    W = np.where(valid, W, np.nan)
+
+    def speed_at(y, members):  # the lean evaluation: V and frequency only (the refinement's)
+        q = p.take(members) if p.is_family else p
+        return closed_form_speed(q, profile, np.asarray(y, dtype=float), df, blocks)
+
+    speed_at.elementwise = True  # each entry its own amplitude's: the kernel may batch them
+
+    g = diagram_features(Y, V, W, valid, speed_at, units=units)
+    g.update(speed=V, frequency=W, valid=valid, reason_code=np.reshape(code, (size, Y.size)),
+             reason_labels=labels)
+    return g
 
 
 def highest_speed(diagram) -> tuple[float, float, float, str]:

@@ -29,34 +29,55 @@ from .parameters import WheelsetParameters, check_params
 from .plant import Wheelset
 from .report_df import DEFAULT_CONICITY_DF, effective_conicity, get_conicity_df, series_stiffness
 
-__all__ = ["QuasiLinearWheelset", "DEFAULT_AMPLITUDE_POINTS", "default_amplitude_grid"]
+__all__ = ["QuasiLinearWheelset", "DEFAULT_AMPLITUDE_POINTS", "default_amplitude_grid",
+           "MAX_DIAGRAM_POINTS", "MAX_DIAGRAM_AMPLITUDES"]
 
 #: Number of points of the default amplitude grid over the profile's validity interval.
 DEFAULT_AMPLITUDE_POINTS = 2001
-#: Most amplitude points one call computes: a diagram's amplitudes, or a family's members times
-#: amplitudes.  A point costs about 0.65 kB at its peak (the diagram's columns, their reasons
-#: and the closed form's intermediates), so the limit keeps a call within about 300 MB above the
-#: imports (``tests/fuzz/test_fuzz_memory.py`` measures it in a subprocess).
-MAX_DIAGRAM_POINTS = 400_000
+#: Most rows (members x amplitudes) one diagram or family keeps: the one size limit of the
+#: diagrams, the parameter studies and ``dfhunt study``.  The closed form computes them in
+#: chunks of :data:`CHUNK_POINTS`, so what is kept is what costs: a family row about 20 bytes
+#: (speed, frequency, flags, a 2-byte branch and a 1-byte reason code), 2001 amplitudes of 6,000
+#: members within 300 MB above the imports; a single diagram keeps more per row (its grid,
+#: 8-byte branch and reason references, and the features' differences of the whole row), so it
+#: takes at most :data:`MAX_DIAGRAM_AMPLITUDES` amplitudes.  ``tests/fuzz/test_fuzz_memory.py``
+#: measures both in a subprocess.
+MAX_DIAGRAM_POINTS = 12_000_000
+#: Most amplitudes of one diagram (an eighth of :data:`MAX_DIAGRAM_POINTS`, for the row cost above).
+MAX_DIAGRAM_AMPLITUDES = MAX_DIAGRAM_POINTS // 8
+#: Rows (members x amplitudes) the closed form evaluates at once: its ~25 intermediate columns
+#: of a chunk take about 15 MB.
+CHUNK_POINTS = 65_536
 
 
-def check_diagram_size(members: int, points: int) -> None:
-    """``ValueError`` if ``members`` diagrams of ``points`` amplitudes exceed :data:`MAX_DIAGRAM_POINTS`."""
+def member_chunks(members: int, points: int, size: int = CHUNK_POINTS):
+    """``(lo, hi)`` slices of ``members`` members of ``points`` rows each, ``size`` rows a chunk
+    (at least one member)."""
+    step = max(1, int(size) // max(1, int(points)))
+    return [(lo, min(lo + step, int(members))) for lo in range(0, int(members), step)]
+
+
+def check_diagram_size(members: int, points: int, *, cli: bool = False) -> None:
+    """``ValueError`` if ``members`` diagrams of ``points`` amplitudes exceed the size limits
+    (:data:`MAX_DIAGRAM_POINTS`, :data:`MAX_DIAGRAM_AMPLITUDES`); ``cli``: in the options' words."""
     total = int(members) * int(points)
+    amps = "--amplitudes START:STOP:STEP" if cli else "`amplitudes`"
+    if int(points) > MAX_DIAGRAM_AMPLITUDES:
+        raise ValueError(
+            f"{amps}: {int(points):,} amplitudes are more than {MAX_DIAGRAM_AMPLITUDES:,} per "
+            f"diagram (a diagram row costs about 170 bytes at the peak: within 300 MB); "
+            f"the default grid has {DEFAULT_AMPLITUDE_POINTS} and a finer one changes a fold "
+            "speed only in its last digits: give fewer amplitudes.")
     if total <= MAX_DIAGRAM_POINTS:
         return
-    if members == 1:
-        raise ValueError(
-            f"`amplitudes`: {points:,} points are more than {MAX_DIAGRAM_POINTS:,} per diagram (about "
-            "0.65 kB each at the peak); the default grid has "
-            f"{DEFAULT_AMPLITUDE_POINTS} and a finer one changes a fold speed only in its last "
-            "digits: give fewer points (CLI: --amplitudes).")
     fit = max(1, MAX_DIAGRAM_POINTS // int(points))
+    vary = "--vary values (or a smaller --grid)" if cli else "parameter values"
+    split = "run several studies" if cli else "split the study (params.take(...))"
     raise ValueError(
-        f"{members:,} parameter sets x {points:,} amplitudes = {total:,} points, more than "
-        f"{MAX_DIAGRAM_POINTS:,} per call (about 0.65 kB each at the peak): give at most {fit:,} "
-        f"values at {points:,} amplitudes, or a coarser amplitude grid (`amplitudes`, CLI "
-        "--amplitudes START:STOP:STEP), or split the study.")
+        f"{int(members):,} parameter sets x {int(points):,} amplitudes = {total:,} rows, more than "
+        f"the {MAX_DIAGRAM_POINTS:,} a study keeps (about 20 bytes each, within 300 MB): give at "
+        f"most {fit:,} {vary} at {int(points):,} amplitudes, a coarser amplitude grid ({amps}), "
+        f"or {split}.")
 
 
 def default_amplitude_grid(profile, points: int = DEFAULT_AMPLITUDE_POINTS) -> np.ndarray:
@@ -222,7 +243,7 @@ class QuasiLinearWheelset:
         if amplitudes is None:
             return default_amplitude_grid(self.profile)
         L = self.params.units.length
-        if np.size(amplitudes) > MAX_DIAGRAM_POINTS:  # before anything the size of it is made
+        if np.size(amplitudes) > MAX_DIAGRAM_AMPLITUDES:  # before anything the size of it is made
             check_diagram_size(1, np.size(amplitudes))
         Y = np.unique(as_amplitudes(amplitudes, "amplitudes", L).ravel())
         if Y.size < 2:

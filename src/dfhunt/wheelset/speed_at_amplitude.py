@@ -29,7 +29,7 @@ import numpy as np
 from .._validation import as_amplitudes, check_choice, check_kwargs
 from ..engine.roots import bracketed_roots, newton2
 from ..results import TabularResult, describe_blocks
-from .closed_form import critical_speed_curve
+from .closed_form import closed_form_columns, critical_speed_curve, decode_reasons
 from .creep import describe_creep
 from .creep_balance import creep_speed_route
 from .model import as_hunting_model
@@ -90,9 +90,25 @@ def _speed_brackets(problem: QuasiLinearWheelset, Y: np.ndarray):
 
 
 def _speed_closed_form(problem, Y):
-    c = critical_speed_curve(problem.params, problem.profile, Y, conicity_df=problem.conicity_df,
-                             lateral_blocks=problem.lateral_blocks)
-    return c.V_cr, c.frequency, c.valid, c.reason
+    """The closed form in chunks of amplitudes (bounded memory); the reasons as an object array
+    of shared strings (:func:`~dfhunt.wheelset.closed_form.decode_reasons`)."""
+    from .quasilinear import CHUNK_POINTS
+
+    p, Y = problem.params, np.asarray(Y, dtype=float)
+    if Y.ndim != 1 or p.is_family:  # a grid of another shape: all at once
+        c = critical_speed_curve(p, problem.profile, Y, conicity_df=problem.conicity_df,
+                                 lateral_blocks=problem.lateral_blocks)
+        return c.V_cr, c.frequency, c.valid, c.reason
+    V, W = np.empty(Y.shape), np.empty(Y.shape)
+    valid, code, labels = np.empty(Y.shape, dtype=bool), np.empty(Y.shape, dtype=np.uint8), ()
+    for lo in range(0, Y.size, CHUNK_POINTS):
+        y = as_amplitudes(Y[lo:lo + CHUNK_POINTS], "amplitudes", p.units.length)
+        cols = closed_form_columns(p, problem.profile, y, problem.conicity_df, problem.lateral_blocks,
+                                   coded=True)
+        sl = slice(lo, lo + y.size)
+        V[sl], W[sl], valid[sl] = cols["V_cr"], cols["frequency"], cols["valid"]
+        code[sl], labels = cols["reason"]
+    return V, W, valid, decode_reasons(code, labels)
 
 
 def _flag_missing(problem, Y, V, W):
