@@ -17,6 +17,7 @@ import shutil
 import stat
 import subprocess
 import sys
+import time
 import uuid
 
 import pytest
@@ -186,6 +187,54 @@ def test_a_lock_left_by_a_dead_run_is_taken_over(tmp_path):
     path.write_text(json.dumps({"pid": 1, "host": "another-machine"}) + "\n")
     with pytest.raises(OSError, match="another-machine.*delete the lock file"):
         RunLock.acquire(path)
+
+
+TAKEOVER = """
+import json, os, sys, time
+from dfhunt.studies import journal
+alive = journal._pid_alive
+path, go, index = sys.argv[1], float(sys.argv[2]), int(sys.argv[3])
+
+def slow_alive(pid):  # widen the window between judging the lock stale and unlinking it,
+    time.sleep(0.3 + 0.3 * index)  # run 0 first: the others judged the same stale file
+    return alive(pid)
+
+journal._pid_alive = slow_alive
+time.sleep(max(0.0, go - time.time()))
+try:
+    lock = journal.RunLock.acquire(path)
+except OSError as exc:
+    print("refused", exc)
+else:
+    print("took", json.loads(open(path).read())["pid"] == os.getpid())
+    time.sleep(1.5)
+    lock.release()
+"""
+
+
+@pytest.mark.parametrize("runs", [2, 3])
+def test_two_runs_finding_the_same_stale_lock_do_not_both_take_it(tmp_path, runs):
+    """Concurrent takeovers of one stale lock: exactly one run takes it, the others are told
+    another run is writing (the takeover holds the stale file's flock; the new lock appears
+    complete and locked, by a hard link)."""
+    import socket
+
+    dead = int(subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                              capture_output=True, text=True, check=True).stdout)
+    for round_ in range(2):
+        path = tmp_path / f"r{round_}.csv.lock"
+        path.write_text(json.dumps({"pid": dead, "host": socket.gethostname(), "started": 0}) + "\n")
+        go = time.time() + 1.5  # every run starts its takeover at the same moment
+        procs = [subprocess.Popen([sys.executable, "-c", TAKEOVER, str(path), repr(go), str(i)],
+                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                 for i in range(runs)]
+        outs = [p.communicate(timeout=60) for p in procs]
+        assert all(p.returncode == 0 for p in procs), outs
+        lines = [o.strip() for o, _ in outs]
+        assert sorted(x.split()[0] for x in lines) == ["refused"] * (runs - 1) + ["took"], lines
+        assert "took True" in lines
+        assert all("another run" in x for x in lines if x.startswith("refused")), lines
+        assert not path.exists() and os.listdir(tmp_path) == [], os.listdir(tmp_path)
 
 
 def test_a_file_created_at_out_during_the_run_is_not_overwritten(fleet, tmp_path):

@@ -411,39 +411,90 @@ class RunLock:
 
     @classmethod
     def acquire(cls, path) -> "RunLock":
-        """Take the lock at ``path`` (module docstring); ``OSError`` naming the live owner."""
+        """Take the lock at ``path`` (module docstring); ``OSError`` naming the live owner.
+
+        The lock file appears complete and already ``flock``-ed: it is written and locked under
+        a private name, then hard-linked to ``path`` (``os.link`` fails if ``path`` exists), so
+        no other run ever sees it unlocked.  A stale lock is taken over under its own
+        ``flock``: only the run that holds it may unlink it, and only while ``path`` is still
+        that file, so two runs finding the same stale lock cannot both take it.
+        """
         path = Path(path)
         me = {"pid": os.getpid(), "host": socket.gethostname(), "started": round(time.time(), 3)}
-        for _ in range(3):
+        for _ in range(5):
+            fh, tmp = cls._private_lock(path, me)
             try:
-                fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+                os.link(tmp, path)
             except FileExistsError:
+                cls._discard(fh, tmp)
                 cls._clear_stale(path, me["host"])
                 continue
-            fh = os.fdopen(fd, "w", encoding="utf-8")
-            if fcntl is not None:
-                fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
-            fh.write(json.dumps(me) + "\n")
-            fh.flush()
+            except OSError:
+                cls._discard(fh, tmp)
+                raise
+            os.unlink(tmp)
             return cls(path, fh)
         raise OSError(f"could not take the lock {str(path)!r}; another run keeps creating it.")
 
     @staticmethod
-    def _clear_stale(path: Path, host: str) -> None:
-        owner = _read_owner(path)
-        if _locked_by_other(path) or (owner.get("host") == host and _pid_alive(owner.get("pid"))
-                                      and owner.get("pid") != os.getpid()):
-            raise OSError(f"another run ({_owner_text(owner) or 'owner unknown'}) is writing "
-                          f"{str(path)[:-len(RunLock.SUFFIX)]!r} now; wait for it to finish or stop "
-                          "it first.")
-        if owner.get("host") not in (None, host):
-            raise OSError(f"{str(path)!r} says a run ({_owner_text(owner)}) is writing "
-                          f"{str(path)[:-len(RunLock.SUFFIX)]!r}; its liveness cannot be checked from "
-                          f"host {host}. If that run is gone, delete the lock file and rerun.")
+    def _private_lock(path: Path, me: dict):
+        """A new lock file under a private name beside ``path``: written, flushed and ``flock``-ed."""
+        tmp = path.with_name(f".{path.name}.{me['pid']}.{os.urandom(4).hex()}.tmp")
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        fh = os.fdopen(fd, "w", encoding="utf-8")
+        if fcntl is not None:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        fh.write(json.dumps(me) + "\n")
+        fh.flush()
+        return fh, tmp
+
+    @staticmethod
+    def _discard(fh, tmp) -> None:
         try:
-            path.unlink()
+            os.unlink(tmp)
         except FileNotFoundError:
             pass
+        fh.close()
+
+    @staticmethod
+    def _clear_stale(path: Path, host: str) -> None:
+        """Unlink the lock at ``path`` if its run is gone, holding that file's ``flock`` meanwhile;
+        ``OSError`` naming a live owner (or one on another host)."""
+        try:
+            fh = open(path, "rb")
+        except FileNotFoundError:
+            return  # released meanwhile: take it
+        with fh:
+            if fcntl is not None:
+                try:
+                    fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+                except OSError:
+                    owner = _read_owner(path)
+                    raise OSError(f"another run ({_owner_text(owner) or 'owner unknown'}) is writing "
+                                  f"{str(path)[:-len(RunLock.SUFFIX)]!r} now; wait for it to finish or "
+                                  "stop it first.") from None
+            owner = _read_owner(path)
+            if not RunLock._same_file(path, fh):
+                return  # replaced meanwhile (taken over by another run): judge the new one
+            if owner.get("host") == host and _pid_alive(owner.get("pid")) and owner.get("pid") != os.getpid():
+                raise OSError(f"another run ({_owner_text(owner)}) is writing "
+                              f"{str(path)[:-len(RunLock.SUFFIX)]!r} now; wait for it to finish or stop "
+                              "it first.")
+            if owner.get("host") not in (None, host):
+                raise OSError(f"{str(path)!r} says a run ({_owner_text(owner)}) is writing "
+                              f"{str(path)[:-len(RunLock.SUFFIX)]!r}; its liveness cannot be checked from "
+                              f"host {host}. If that run is gone, delete the lock file and rerun.")
+            if RunLock._same_file(path, fh):  # still the stale file, and ours alone (its flock)
+                path.unlink()
+
+    @staticmethod
+    def _same_file(path: Path, fh) -> bool:
+        try:
+            now = os.stat(path)
+        except FileNotFoundError:
+            return False
+        ours = os.fstat(fh.fileno())
+        return (now.st_dev, now.st_ino) == (ours.st_dev, ours.st_ino)
 
     def release(self) -> None:
         """Delete the lock file (if it is still this run's) and release the ``flock``."""
