@@ -12,10 +12,43 @@ import os
 import stat
 import tempfile
 
-__all__ = ["atomic_write", "check_output_file", "write_text_safely", "rename_no_clobber"]
+__all__ = ["atomic_write", "check_output_file", "write_text_safely", "rename_no_clobber", "naming_path",
+           "check_output_parent"]
 
 
-def atomic_write(path, writer, *, overwrite: bool = False, binary: bool = False) -> str:
+_NAMED_BY_DFHUNT = "(choose another path)"
+
+
+@contextlib.contextmanager
+def naming_path(path, option: str | None = None, what: str = "write"):
+    """Inside the block, an operating-system error names ``path`` — the user's output — instead
+    of the staging file, lock or temporary name it happened on (``/proc/.x.csv.a2nw.part``).
+
+    An ``OSError`` with an ``strerror`` (one the system raised, not one of dfhunt's own
+    messages) is raised again as the same type, ``"cannot write OPTION 'PATH': STRERROR
+    (...)"``, with its ``errno`` kept.
+
+    Examples
+    --------
+    >>> with naming_path("/proc/x.csv", "--output"):
+    ...     open("/proc/.x.csv.tmp", "w")
+    Traceback (most recent call last):
+    ...
+    FileNotFoundError: cannot write --output '/proc/x.csv': No such file or directory (choose another path)
+    """
+    try:
+        yield
+    except OSError as exc:
+        if not exc.strerror or _NAMED_BY_DFHUNT in str(exc):  # dfhunt's own words, or said already
+            raise
+        name = f"{option} {os.fspath(path)!r}" if option else repr(os.fspath(path))
+        new = type(exc)(f"cannot {what} {name}: {exc.strerror} {_NAMED_BY_DFHUNT}")
+        new.errno = exc.errno
+        raise new from None
+
+
+def atomic_write(path, writer, *, overwrite: bool = False, binary: bool = False,
+                 option: str | None = None) -> str:
     """Write a file atomically: ``writer(fh)`` fills a temporary file that becomes ``path`` when complete.
 
     The temporary file (``.<name>.<random>.part``) is in the same directory as
@@ -37,6 +70,9 @@ def atomic_write(path, writer, *, overwrite: bool = False, binary: bool = False)
         Replace an existing file.
     binary : bool, default False
         Open the temporary file in binary mode (figures).
+    option : str, optional
+        The CLI option naming ``path``, for an operating-system error (:func:`naming_path`: the
+        error names ``path``, never the temporary file).
 
     Returns
     -------
@@ -58,6 +94,11 @@ def atomic_write(path, writer, *, overwrite: bool = False, binary: bool = False)
     """
     path = os.fspath(path)
     check_output_file(path, overwrite=overwrite)
+    with naming_path(path, option):  # not the temporary file's name
+        return _atomic_write(path, writer, overwrite, binary)
+
+
+def _atomic_write(path: str, writer, overwrite: bool, binary: bool) -> str:
     directory, name = os.path.split(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".part", dir=directory)
     try:
@@ -156,6 +197,24 @@ def check_output_file(path, *, overwrite: bool = False, inputs=(), option: str |
     if st is not None and not overwrite:
         raise FileExistsError(f"{name} exists; refusing to overwrite it. Pass {force} or choose "
                               "another path.")
+    check_output_parent(path, option)
+    return path
+
+
+def check_output_parent(path, option: str | None = None) -> str:
+    """The one rule of where an output may go, files and directories alike: the directory that
+    will hold it must exist — dfhunt creates the output itself (a ``--out DIR`` included), never
+    missing parents.  ``FileNotFoundError`` naming it (and ``option``) otherwise; returns ``path``.
+
+    Examples
+    --------
+    >>> check_output_parent("/nonexistent/out", "--out")
+    Traceback (most recent call last):
+    ...
+    FileNotFoundError: cannot write --out '/nonexistent/out': its directory '/nonexistent' does not exist; create it first or choose another path.
+    """
+    path = os.fspath(path)
+    name = f"{option} {path!r}" if option else repr(path)
     directory = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(directory):
         raise FileNotFoundError(f"cannot write {name}: its directory {directory!r} does not exist; "

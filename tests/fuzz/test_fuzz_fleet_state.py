@@ -377,3 +377,53 @@ def test_fleet_synth_refuses_an_absurd_count_and_leaves_no_folder(fz, tmp_path):
     code, o, err = fz.run(["fleet", "synth", "--count", "100000000", "--out", str(out)])
     fz.check(code, o, err)
     assert code == 2 and "more than 1,000,000 profiles" in err and not out.exists()
+
+
+def test_a_fleet_whose_every_row_failed_says_so_and_keeps_the_rows(tmp_path):
+    """Exit status 1 with one line, the results kept; reasons in the user's words, not Python's."""
+    from .conftest import run_cli
+
+    wheels = tmp_path / "wheels"
+    wheels.mkdir()
+    (wheels / "empty.prw").write_text("")
+    (wheels / "binary.prw").write_bytes(b"\xff\xfe\x00 not a profile")
+    out = tmp_path / "r.csv"
+    code, stdout, err = run_cli(["fleet", "--wheels", str(wheels), "--rail", "uic60", "--out", str(out),
+                                 "--workers", "1", "--quiet"])
+    assert code == 1 and len(err.splitlines()) == 1, err
+    assert err.startswith("dfhunt: error: every one of the 2 profile(s) failed") and str(out) in err
+    assert "--resume" in err and "2 failed" in stdout
+    from dfhunt.studies import read_fleet_results
+
+    rows = read_fleet_results(out).rows()
+    assert [r["status"] for r in rows] == ["failed", "failed"]
+    for r in rows:
+        assert not r["reason"].split(":")[0].endswith(("Error", "Exception")), r["reason"]
+        assert "empty.prw" in r["reason"] or "binary.prw" in r["reason"], r["reason"]
+
+
+def test_a_fleet_with_one_row_ok_exits_0(fleet, tmp_path):
+    from .conftest import run_cli
+
+    wheels, rail = fleet
+    (wheels / "zz_broken.prw").write_text("")
+    code, stdout, err = run_cli(["fleet", "--wheels", str(wheels), "--rail", str(rail), "--out",
+                                 str(tmp_path / "r.csv"), "--workers", "1", "--quiet",
+                                 "--amplitudes", str(AMPLITUDES)])
+    assert code == 0 and err == "", err
+    assert stdout.startswith("3 profiles: ") and ": 0 ok" not in stdout, stdout
+
+
+@pytest.mark.parametrize("exc, words", [
+    (ValueError("w.prw: no points"), "w.prw: no points"),
+    (FileNotFoundError(2, "No such file or directory", "/data/w.prw"),
+     "cannot read '/data/w.prw': No such file or directory"),
+    (MemoryError(), "out of memory"),
+    (type("KilledWorker", (Exception,), {})("Attempted to run task ... on 3 different workers"),
+     "every worker process that ran this profile died"),
+    (KeyError("hopf_speed"), "internal error (KeyError: 'hopf_speed'); please report it"),
+])
+def test_a_failed_rows_reason_is_in_the_users_words(exc, words):
+    from dfhunt.studies.fleet_profile import failure_reason
+
+    assert failure_reason(exc).startswith(words), failure_reason(exc)

@@ -63,6 +63,7 @@ def check_outcome(code, root, out, state, sentinels, expected: set, force: bool)
             assert names <= {"user-data.csv"}, f"a refused command wrote {names}"
     else:
         assert state != "plain-file"
+        assert state != "missing-parent", "an output below a missing directory was written"
         assert not (state == "dir-with-user-file" and not force), "a non-empty --out was written without --force"
         names = set(os.listdir(out)) - {"user-data.csv"}
         assert names == expected, names
@@ -125,3 +126,55 @@ def test_curve_output_file(fz, workdir, exists, force, fmt, amps, name):
         assert stdout == "" and target is not None and target.stat().st_size > 0
         if fmt == "csv":
             fz.check_csv(target.read_text())
+
+
+# -- one rule for where an output may go (issue 24, lead's check items 5 and 6) -----------------
+import errno  # noqa: E402
+
+import pytest  # noqa: E402
+
+MISSING_PARENT = [  # every kind of output a command writes, below a missing directory
+    ("report", "--out {p}"), ("study --vary k_psi=5e4,1e5", "--out {p}"),
+    ("bifurcation", "--out {p}"), ("assess", "--out {p}"),
+    ("curve", "--output {p}"), ("fleet synth --count 2", "--out {p}"),
+]
+
+
+@pytest.mark.parametrize("command, option", MISSING_PARENT)
+def test_an_output_below_a_missing_directory_is_refused_by_every_command(fz, workdir, command, option):
+    """Directory outputs are created, never their parents, as for files: one rule everywhere."""
+    root = workdir / uuid.uuid4().hex
+    root.mkdir()
+    target = root / "a" / "b" / "out"
+    code, out, err = fz.run(f"{command} {option.format(p=target)}")
+    assert code == 2 and len(err.splitlines()) == 1, err
+    assert repr(str(root / "a" / "b")) in err and "does not exist" in err, err
+    assert option.split()[0] in err, err  # the option, in the CLI's words
+    assert os.listdir(root) == [], os.listdir(root)
+
+
+@pytest.mark.parametrize("command, option, suffix", [
+    ("curve", "--output", "x.csv"), ("report", "--out", "rep"), ("study --vary k_psi=5e4,1e5", "--out", "st"),
+    ("fleet synth --count 2", "--out", "syn")])
+def test_an_operating_system_error_names_the_users_path_not_a_staging_file(fz, command, option, suffix):
+    target = f"/proc/{uuid.uuid4().hex}-{suffix}"  # /proc takes no new file: ENOENT on creating one
+    code, out, err = fz.run(f"{command} {option} {target}")
+    assert code == 2 and len(err.splitlines()) == 1, err
+    assert repr(target) in err and "[Errno" not in err and ".part" not in err, err
+    assert "partial" not in err and ".tmp" not in err, err
+
+
+def test_a_full_disk_names_the_file_being_written(monkeypatch, tmp_path):
+    """``ENOSPC`` while writing the temporary file: the error names the user's file."""
+    from dfhunt.results import write_text_safely
+
+    def full(fh):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    from dfhunt import _files
+
+    target = tmp_path / "big.csv"
+    with pytest.raises(OSError, match=r"cannot write '.*big\.csv': No space left on device") as info:
+        _files.atomic_write(target, full)
+    assert info.value.errno == errno.ENOSPC and os.listdir(tmp_path) == []
+    assert write_text_safely(target, "ok\n") == str(target)

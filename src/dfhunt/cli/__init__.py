@@ -18,6 +18,8 @@ Exit statuses and what goes to standard error (:func:`main`):
   division by zero first, the line names the first one as the likely cause;
 * 1 — an unexpected exception, i.e. a bug in dfhunt: one line ``dfhunt: internal
   error: <Type>: <message> (please report this ...)``, with the same numerical cause;
+  also ``dfhunt fleet`` when every row failed: its summary and results are written, and one
+  line ``dfhunt: error: every one of the N profile(s) failed (first, ...)``;
 * 130 — interrupted (SIGINT / Ctrl-C) at any moment after start-up, imports
   included: one line ``dfhunt: interrupted``, no traceback;
 * 141 — the reader of standard output went away (``dfhunt curve | head``): quietly.
@@ -141,7 +143,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="dfhunt",
         description="Describing-function analysis of wheelset hunting (Garg's report and beyond).",
         epilog="Exit status: 0 success, 2 user error (one line on stderr), 1 internal error "
-               "(DFHUNT_DEBUG=1 shows the traceback), 130 interrupted.",
+               "(DFHUNT_DEBUG=1 shows the traceback) or a fleet whose every row failed (one line; "
+               "the rows are kept), 130 interrupted.",
     )
     parser.add_argument("--version", action="version", version=f"dfhunt {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_OneLineParser)

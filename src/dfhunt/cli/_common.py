@@ -290,7 +290,7 @@ def emit_result(result, args, note: str, table_columns, table_hook=None, json_ex
             fh.write(piece)
 
     if args.output is not None:
-        atomic_write(args.output, write, overwrite=args.force)
+        atomic_write(args.output, write, overwrite=args.force, option="--output")
         print(f"wrote {args.output}", file=sys.stderr)
     else:
         write(sys.stdout)

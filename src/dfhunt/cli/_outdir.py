@@ -91,6 +91,13 @@ class OutputDirectory:
         self.written: list[Path] = []
         if self.path.exists() and not self.path.is_dir():
             raise CLIError(f"{option} {str(self.path)!r} exists and is not a directory; choose a directory")
+        if not self.path.exists():  # the one rule of outputs: DIR is created, never its parents
+            from .._files import check_output_parent
+
+            try:
+                check_output_parent(self.path, option)
+            except FileNotFoundError as exc:
+                raise CLIError(str(exc)) from None
         if self.path.is_dir() and not self.force and self._entries():
             raise CLIError(
                 f"output directory {str(self.path)!r} is not empty; refusing to write into it "
@@ -122,10 +129,13 @@ class OutputDirectory:
         :attr:`written`); an exception (``KeyboardInterrupt`` included) removes the
         staging directory and leaves :attr:`path` as it was.
         """
-        stage = Path(tempfile.mkdtemp(prefix=f"{STAGING_PREFIX}{os.getpid()}-", dir=self._stage_parent()))
+        from .._files import naming_path
+
+        with naming_path(self.path, self.option):  # not the staging directory's name
+            stage = Path(tempfile.mkdtemp(prefix=f"{STAGING_PREFIX}{os.getpid()}-", dir=self._stage_parent()))
         try:
             yield stage
-            with _sigint_held():
+            with _sigint_held(), naming_path(self.path, self.option):
                 self._commit(stage)
         except BaseException:
             shutil.rmtree(stage, ignore_errors=True)
@@ -134,7 +144,6 @@ class OutputDirectory:
     def _commit(self, stage: Path) -> None:
         names = sorted(os.listdir(stage))
         if not self.path.exists():
-            self.path.parent.mkdir(parents=True, exist_ok=True)
             os.chmod(stage, 0o777 & ~_umask())  # mkdtemp made it private (0700)
             os.rename(stage, self.path)
         else:

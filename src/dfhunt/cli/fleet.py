@@ -95,8 +95,11 @@ def register(subparsers) -> None:
 
 
 def run_synth(args) -> int:
+    from .._files import check_output_parent
     from ..studies.synth import synthetic_fleet
 
+    if not os.path.exists(args.synth_out):  # the one rule of outputs, in the option's words
+        check_output_parent(args.synth_out, "--out")
     paths = synthetic_fleet(args.count, args.seed, args.synth_out, overwrite=args.synth_force)
     print(f"wrote {len(paths)} profiles and manifest.json to {args.synth_out}")
     return 0
@@ -197,7 +200,20 @@ def run(args) -> int:
         finally:
             plt.close(h.figure)
         print(f"histograms: {args.plot}")
-    return 0
+    return _all_failed_status(result, args.out)
+
+
+def _all_failed_status(result, out) -> int:
+    """0, or 1 with one line on stderr when every row failed (the rows are kept in ``out``)."""
+    s = result.summary(worst=0)
+    if s["profiles"] == 0 or s["ok"] > 0:
+        return 0
+    first = next(r for r in result.rows() if r["status"] != "ok")
+    why = first["reason"] if first["profile"] in first["reason"] else f"{first['profile']}: {first['reason']}"
+    print(f"dfhunt: error: every one of the {s['profiles']} profile(s) failed (first: {why}); the "
+          f"rows and their reasons are in {out}: fix the inputs and rerun with --resume",
+          file=sys.stderr)
+    return 1
 
 
 def _check_plot(args) -> None:

@@ -256,15 +256,18 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     rail_inputs = [rail] if isinstance(rail, (str, os.PathLike)) and os.path.isfile(rail) else []
     for target in (out, jpath, lpath):  # regular files or none, no input (existence: below)
         check_output_file(target, overwrite=True, inputs=[*rail_inputs, *paths])
+    from .._files import naming_path
     from .journal import RunLock
 
-    lock = RunLock.acquire(lpath)
+    with naming_path(out, "the results file"):  # not the lock's private name
+        lock = RunLock.acquire(lpath)
     try:
         digests = {p: file_digest(p) for p in paths}
         header = {"dfhunt_version": __version__, "settings": settings.to_dict(),
                   "rail_sha256": profile_digest(rail_profile)}
         target = _target_state(out)
-        journal = _open_journal(jpath, out, header, resume, overwrite)
+        with naming_path(out, "the results file"):
+            journal = _open_journal(jpath, out, header, resume, overwrite)
         try:
             _check_unchanged_inputs(journal, paths, digests)
             result = _run_fleet(paths, skipped, rail_profile, settings, journal, digests,

@@ -189,11 +189,30 @@ def blank_row(path) -> dict:
 
 
 def failed_row(path, exc: BaseException) -> dict:
-    """The ``failed`` row of ``path``, ``reason`` naming the error type and its message."""
-    msg = " ".join(str(exc).split())
+    """The ``failed`` row of ``path``, ``reason`` the error in the user's words (:func:`failure_reason`)."""
     row = blank_row(path)
-    row.update(status="failed", reason=f"{type(exc).__name__}: {msg}" if msg else type(exc).__name__)
+    row.update(status="failed", reason=failure_reason(exc))
     return row
+
+
+def failure_reason(exc: BaseException) -> str:
+    """Why a profile failed, in the user's words: the message of an error that is the input's
+    (``ValueError``, ``OSError`` — the system's text and the file, without its class name), what a
+    killed worker or a lack of memory means, and only for anything else (a dfhunt bug) the
+    error's class beside ``internal error``."""
+    msg = " ".join(str(exc).split())
+    name = type(exc).__name__
+    if name == "KilledWorker":  # distributed's: every worker that ran the task died
+        return ("every worker process that ran this profile died (killed, or out of memory); "
+                "resume to compute it again")
+    if isinstance(exc, MemoryError):
+        return "out of memory while assessing this profile"
+    if isinstance(exc, OSError) and exc.strerror:
+        where = f"cannot read {exc.filename!r}: " if exc.filename else ""
+        return f"{where}{exc.strerror}"
+    if isinstance(exc, (ValueError, OSError)) and msg:
+        return msg
+    return f"internal error ({name}{': ' + msg if msg else ''}); please report it with the file"
 
 
 def no_hopf_note(reason: str, profile, conicity_df: str, conicity_3mm) -> str:

@@ -343,10 +343,15 @@ def synthetic_fleet(count: int, seed: int, out, *, prefix: str = "wheel",
     if manifest.exists() and not overwrite:
         raise FileExistsError(f"{str(manifest)!r} exists: {str(out)!r} already holds a synthetic "
                               "fleet; choose another directory or pass overwrite=True (CLI: --force).")
+    from .._files import check_output_parent, naming_path
+
+    created = not out.exists()
+    if created:  # the one rule of outputs: the directory is created, never its parents
+        check_output_parent(out)
     wears = draw_wear(count, seed)
     base = _base_s1002()
-    created = not out.exists()
-    out.mkdir(parents=True, exist_ok=True)
+    with naming_path(out, what="create the fleet directory"):
+        out.mkdir(exist_ok=True)
     try:
         return _write_fleet(out, base, wears, seed, prefix, overwrite, manifest, __version__)
     except BaseException:
