@@ -26,6 +26,7 @@ from hypothesis import strategies as st
 
 from dfhunt.studies import fleet as fleet_mod
 from dfhunt.studies.fleet import FleetProgress, assess_fleet
+from dfhunt.studies.fleet_results import read_fleet_results
 from dfhunt.studies.journal import JournalMismatch, RunLock
 from dfhunt.studies.synth import synthetic_fleet
 
@@ -427,3 +428,63 @@ def test_a_failed_rows_reason_is_in_the_users_words(exc, words):
     from dfhunt.studies.fleet_profile import failure_reason
 
     assert failure_reason(exc).startswith(words), failure_reason(exc)
+
+
+# -- Ctrl-C on the embedded Dask cluster (issue 24.7) ------------------------------------------
+@pytest.fixture(scope="module")
+def eight_wheels(tmp_path_factory):
+    d = tmp_path_factory.mktemp("ctrl-c") / "w"
+    synthetic_fleet(8, 11, d)
+    return d
+
+
+def _fleet_in_its_own_group(wheels, out):
+    """``dfhunt fleet`` on two Dask workers in a new process group: a SIGINT to the group is what
+    a terminal's Ctrl-C sends (to the command and every worker process it started)."""
+    import signal
+
+    cmd = [sys.executable, "-m", "dfhunt.cli", "fleet", "--wheels", str(wheels), "--rail", "uic60",
+           "--out", str(out), "--amplitudes", str(AMPLITUDES), "--workers", "2"]
+    env = {**os.environ, "PYTHONWARNINGS": "ignore"}
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True, env=env)
+    return proc, lambda: os.killpg(proc.pid, signal.SIGINT)
+
+
+def _not_progress(err: str) -> list:
+    return [ln for ln in err.splitlines() if not ln.startswith("fleet: ")]
+
+
+def test_ctrl_c_mid_run_on_the_cluster_is_one_line_and_the_journal_resumes(eight_wheels, tmp_path):
+    out = tmp_path / "r.csv"
+    journal = tmp_path / "r.csv.journal"
+    proc, ctrl_c = _fleet_in_its_own_group(eight_wheels, out)
+    deadline = time.monotonic() + 180
+    while time.monotonic() < deadline and proc.poll() is None:
+        if journal.exists() and len(journal.read_text().splitlines()) >= 2:  # header + a row
+            break
+        time.sleep(0.05)
+    assert proc.poll() is None, "the run ended before it could be interrupted"
+    ctrl_c()
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert _not_progress(err) == [f"dfhunt: interrupted; the finished rows are journaled in {journal} — "
+                                  "rerun the same command with --resume to continue"], err
+    assert journal.exists() and not out.exists()
+    done = len(journal.read_text().splitlines()) - 1
+    rerun = subprocess.run(proc.args + ["--resume"], capture_output=True, text=True, timeout=300)
+    assert rerun.returncode == 0, rerun.stderr
+    assert f"({done} from the journal)" in rerun.stderr and not journal.exists()
+    assert len(read_fleet_results(out).rows()) == 8
+
+
+def test_ctrl_c_while_the_cluster_starts_is_one_line_and_never_lost(eight_wheels, tmp_path):
+    """A Ctrl-C during the imports or the cluster's start is held, not ignored: the run stops."""
+    out = tmp_path / "r.csv"
+    proc, ctrl_c = _fleet_in_its_own_group(eight_wheels, out)
+    time.sleep(2.5)
+    ctrl_c()
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert len(_not_progress(err)) == 1 and _not_progress(err)[0].startswith("dfhunt: interrupted"), err
+    assert not out.exists()

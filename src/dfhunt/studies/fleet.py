@@ -28,6 +28,7 @@ files are :mod:`~dfhunt.studies.fleet_results`.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import time
@@ -499,6 +500,36 @@ def _usable_cores() -> int:
         return os.cpu_count() or 1
 
 
+@contextlib.contextmanager
+def _sigint_blocked_for_the_cluster():
+    """Block SIGINT in this thread while the embedded cluster starts (issue 24.7).
+
+    The threads the cluster creates meanwhile (its event loop) inherit the blocked signal, and
+    so do the worker processes its nannies spawn from that loop, now or when they restart one
+    (a signal mask survives fork and exec): a Ctrl-C, which the terminal sends to the whole
+    process group, then reaches this process alone — one line, exit 130 — which closes the
+    cluster, instead of every worker printing a traceback and the nannies logging its death.
+    The disposition of SIGINT is left alone, so a Ctrl-C during the start is held pending and
+    delivered here when the block ends: it is never discarded.  (An earlier attempt ignored
+    SIGINT during the start instead, and a Ctrl-C then was lost.)
+    """
+    import signal
+    import threading
+    from multiprocessing import resource_tracker
+
+    if not hasattr(signal, "pthread_sigmask") or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    # multiprocessing starts its resource tracker at the first spawn and unblocks SIGINT in the
+    # thread that spawned (the cluster's loop); started now, before the block, it is left alone
+    resource_tracker.ensure_running()
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+
+
 def _batches(pending, workers: int) -> list[list[str]]:
     """``pending`` cut into consecutive batches of at most :data:`TASK_BATCH` profiles, and
     small enough that every one of ``workers`` gets at least four of them (load balance)."""
@@ -527,12 +558,13 @@ def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers)
             if scheduler is not None:
                 client = own_client = Client(scheduler)
             else:
-                own_cluster = LocalCluster(n_workers=workers or _usable_cores(),
-                                           threads_per_worker=1, processes=True,
-                                           dashboard_address=None, silence_logs=logging.ERROR,
-                                           # no dashboard; the scheduler's HTTP server on any free port
-                                           scheduler_kwargs={"dashboard_address": ":0"})
-                client = own_client = Client(own_cluster)
+                with _sigint_blocked_for_the_cluster():  # a Ctrl-C reaches this process only
+                    own_cluster = LocalCluster(n_workers=workers or _usable_cores(),
+                                               threads_per_worker=1, processes=True,
+                                               dashboard_address=None, silence_logs=logging.CRITICAL,
+                                               # no dashboard; the scheduler's HTTP server on any free port
+                                               scheduler_kwargs={"dashboard_address": ":0"})
+                    client = own_client = Client(own_cluster)
         rail_f, settings_f = client.scatter([rail, settings], broadcast=True, hash=False)
         futures = {}
         for batch in _batches(pending, sum(client.nthreads().values())):

@@ -231,9 +231,11 @@ class Journal:
         k = row[self.key]
         if k in self.rows and not supersede:
             return False
+        # counted first: a Ctrl-C during the write (its fsync, say) must not leave a journaled
+        # row uncounted, or the run would think it journaled nothing and delete the journal
+        self._appended += 1
         _write_line(self._fh, row)
         self.rows[k] = row
-        self._appended += 1
         return True
 
     def close(self) -> None:
