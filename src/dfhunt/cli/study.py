@@ -135,8 +135,17 @@ def run(args) -> int:
     amps, amp_unit = quantity_option(args.amplitudes or None, "--amplitudes", parse_amplitudes)
     from ..wheelset.quasilinear import DEFAULT_AMPLITUDE_POINTS, check_diagram_size
 
-    # the one size limit of the diagrams (MAX_DIAGRAM_POINTS), in the options' words
-    check_diagram_size(size, DEFAULT_AMPLITUDE_POINTS if amps is None else np.size(amps), cli=True)
+    # the one size limit of the curves a study keeps (MAX_DIAGRAM_POINTS), in the options' words;
+    # a closed-form table of speeds has none (computed in chunks), but --out writes every curve
+    looped = method != "closed-form" or not creep.is_linear
+    try:
+        check_diagram_size(size, DEFAULT_AMPLITUDE_POINTS if amps is None else np.size(amps), cli=True,
+                           curves=bool(args.out) or looped)
+    except ValueError as exc:
+        if args.out and not looped and "rows" in str(exc):
+            raise ValueError(f"--out writes every curve: {exc} Without --out the table of speeds "
+                             "has no such limit.") from None
+        raise
     if amps is not None:
         amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params, converted)
         said = said + ([units_note(converted)] if converted else [])

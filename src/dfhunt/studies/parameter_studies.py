@@ -46,7 +46,7 @@ from ..wheelset.model import HuntingModel
 from ..wheelset.parameters import GRAVITY_FT_S2
 from .checks import hopf_check, linear_routes_check
 
-__all__ = ["ParameterStudy", "parameter_study", "ReportStudy", "REPORT_STUDIES", "report_study",
+__all__ = ["ParameterStudy", "parameter_study", "SpeedsOnlyFamily", "ReportStudy", "REPORT_STUDIES", "report_study",
            "ROW_KEYS", "diagram_row", "BALANCE_END_AT", "BALANCE_END_KEYS"]
 
 #: The keys :func:`diagram_row` adds for a member whose balance ends inside the validity.
@@ -107,9 +107,12 @@ class ParameterStudy(TabularResult):
         Product of the values (True) or zipped values (False).
     amplitude : ndarray, shape (n,)
         Amplitude grid ``Y1`` (length), from 0.
-    speed : ndarray, shape S + (n,)
-        ``V_cr(Y1)`` of every member (length/time); NaN where invalid.
-    stable, valid : ndarray of bool, shape S + (n,)
+    speed : ndarray, shape S + (n,), or None
+        ``V_cr(Y1)`` of every member (length/time); NaN where invalid.  None for a closed-form
+        study of more rows than :data:`~dfhunt.wheelset.quasilinear.MAX_DIAGRAM_POINTS`: it keeps
+        every member's speeds (the table) but no curves (``diagrams`` is a
+        :class:`SpeedsOnlyFamily`; :meth:`diagram` computes one).
+    stable, valid : ndarray of bool, shape S + (n,), or None
     hopf_speed, fold_speed, fold_amplitude, lowest_speed, lowest_speed_amplitude : ndarray, shape S
         See the module docstring (length/time, length).
     hopf_kind, fold_at, lowest_speed_at : ndarray of str, shape S
@@ -199,7 +202,18 @@ class ParameterStudy(TabularResult):
     def curves_to_csv(self, path=None, *, overwrite: bool = False) -> str:
         """The family of ``V_cr(Y1)`` curves as CSV: one row per (member, amplitude), with the
         varied values, ``amplitude``, ``speed``, ``stable`` and ``valid``."""
+        self._require_curves("curves_to_csv()")
         return _StudyCurves(self).to_csv(path, overwrite=overwrite)
+
+    def _require_curves(self, what: str) -> None:
+        if self.speed is None:
+            from ..wheelset.quasilinear import MAX_DIAGRAM_POINTS
+
+            raise ValueError(
+                f"{what}: this study of {self.params.size:,} members x {self.amplitude.size:,} amplitudes "
+                f"keeps its speeds only (more rows than the {MAX_DIAGRAM_POINTS:,} whose curves a study "
+                "keeps); study.diagram(i) computes one member's curve, or give fewer values or a "
+                "coarser amplitude grid (`amplitudes`).")
 
     def to_dict(self) -> dict:
         """``{"rows": [...], "units": {...}, "varied", "grid", "conicity_df", "method", ...}``."""
@@ -233,6 +247,7 @@ class ParameterStudy(TabularResult):
         see :func:`dfhunt.plotting.studies.study_family_plot`."""
         from ..plotting.studies import study_family_plot
 
+        self._require_curves("plot()")
         return study_family_plot(self, ax=ax, **kwargs)
 
     def plot_peaks(self, ax=None, **kwargs):
@@ -262,6 +277,63 @@ class _StudyCurves(TabularResult):
     @property
     def units(self):
         return self.study.units
+
+
+@dataclass(frozen=True, repr=False)
+class SpeedsOnlyFamily:
+    """The closed-form diagrams of a family too large to keep its curves (more rows than
+    :data:`~dfhunt.wheelset.quasilinear.MAX_DIAGRAM_POINTS`): every member's speeds and folds,
+    computed in chunks of :data:`SPEEDS_CHUNK_POINTS` rows whose curves are dropped;
+    :meth:`member` computes one member's full diagram again (the same numbers: the family's
+    ``member(i)`` is ``bifurcation_diagram(params[i])``, bit for bit).
+
+    Attributes
+    ----------
+    amplitude : ndarray
+        The amplitude grid (length).
+    speeds : DiagramSpeeds
+        Of the family's shape.
+    folds : tuple of tuple of Fold
+        Every member's folds (flat C order).
+    model : HuntingModel
+    method : str
+    """
+
+    amplitude: np.ndarray
+    speeds: DiagramSpeeds
+    folds: tuple
+    model: HuntingModel
+    method: str
+
+    @classmethod
+    def compute(cls, model: HuntingModel, method: str, amplitudes) -> "SpeedsOnlyFamily":
+        from ..wheelset import quasilinear
+
+        fam = model.params
+        flat = fam.take(np.arange(fam.size))
+        speeds, folds, amplitude = [], [], None
+        n = model.member((0,) * len(fam.shape)).quasilinear().amplitude_grid(amplitudes).size
+        size = min(SPEEDS_CHUNK_POINTS, quasilinear.MAX_DIAGRAM_POINTS)  # a family keeps that many
+        for lo, hi in quasilinear.member_chunks(fam.size, n, size):
+            part = model.replace(params=flat.take(np.arange(lo, hi)))
+            d = FAMILY_METHODS[method](part, amplitudes=amplitudes)
+            speeds.append(d.speeds)
+            folds.extend(d.folds)
+            amplitude = d.amplitude
+            del d  # the chunk's curves
+        joined = {k: np.concatenate([np.atleast_1d(getattr(x, k)) for x in speeds]).reshape(fam.shape)
+                  for k in DiagramSpeeds.__dataclass_fields__}
+        return cls(amplitude, DiagramSpeeds(**joined), tuple(folds), model, method)
+
+    def member(self, index):
+        """The full diagram of one member (computed now)."""
+        idx = np.unravel_index(int(index), self.model.params.shape) if isinstance(
+            index, (int, np.integer)) else index
+        return FAMILY_METHODS[self.method](self.model.member(idx), amplitudes=self.amplitude).member(())
+
+
+#: Rows (members x amplitudes) computed at once by :class:`SpeedsOnlyFamily` (about 20 MB).
+SPEEDS_CHUNK_POINTS = 1_000_000
 
 
 def _family(params: WheelsetParameters, vary, grid: bool) -> tuple[WheelsetParameters, tuple]:
@@ -348,15 +420,22 @@ def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = 
     if method is not None:
         check_choice(method, SPEED_METHODS, "method")
     fam, varied = _family(params, vary, grid)
-    from ..wheelset.quasilinear import DEFAULT_AMPLITUDE_POINTS, check_diagram_size
+    from ..wheelset.quasilinear import DEFAULT_AMPLITUDE_POINTS, MAX_DIAGRAM_POINTS, check_diagram_size
 
-    # bounded memory (issue 24.5): the members' diagrams together, refused before computing
-    check_diagram_size(fam.size, DEFAULT_AMPLITUDE_POINTS if amplitudes is None else np.size(amplitudes))
+    points = DEFAULT_AMPLITUDE_POINTS if amplitudes is None else np.size(amplitudes)
     model = HuntingModel(fam, profile, lateral_blocks, creep, conicity_df)
     method, creep, blocks = model.diagram_method(method), model.creep, model.lateral_blocks
+    closed = method in FAMILY_METHODS and creep.is_linear
+    # bounded memory (issue 24.5): the curves a study keeps, refused before computing; a closed-form
+    # study beyond them keeps its speeds only (SpeedsOnlyFamily), computed in chunks
+    check_diagram_size(fam.size, points, curves=not closed)
     linear = linear_routes_check(model)  # refuses members the routes disagree on
     S = fam.shape
-    if method in FAMILY_METHODS and creep.is_linear:
+    if closed and fam.size * int(points) > MAX_DIAGRAM_POINTS:
+        d = SpeedsOnlyFamily.compute(model, method, amplitudes)
+        arrays = {k: getattr(d.speeds, k) for k in ROW_KEYS}
+        amplitude, speed, stable, valid, diagrams = d.amplitude, None, None, None, d
+    elif closed:
         d = FAMILY_METHODS[method](model, amplitudes=amplitudes)
         arrays = {k: getattr(d, k) for k in ROW_KEYS}
         amplitude, speed, stable, valid = d.amplitude, d.speed, d.stable, d.valid

@@ -30,7 +30,7 @@ from .plant import Wheelset
 from .report_df import DEFAULT_CONICITY_DF, effective_conicity, get_conicity_df, series_stiffness
 
 __all__ = ["QuasiLinearWheelset", "DEFAULT_AMPLITUDE_POINTS", "default_amplitude_grid",
-           "MAX_DIAGRAM_POINTS", "MAX_DIAGRAM_AMPLITUDES"]
+           "MAX_DIAGRAM_POINTS", "MAX_DIAGRAM_AMPLITUDES", "MAX_STUDY_MEMBERS"]
 
 #: Number of points of the default amplitude grid over the profile's validity interval.
 DEFAULT_AMPLITUDE_POINTS = 2001
@@ -45,6 +45,10 @@ DEFAULT_AMPLITUDE_POINTS = 2001
 MAX_DIAGRAM_POINTS = 12_000_000
 #: Most amplitudes of one diagram (an eighth of :data:`MAX_DIAGRAM_POINTS`, for the row cost above).
 MAX_DIAGRAM_AMPLITUDES = MAX_DIAGRAM_POINTS // 8
+#: Most members of one parameter study, with or without its curves: a closed-form study beyond
+#: :data:`MAX_DIAGRAM_POINTS` rows keeps every member's speeds and folds only (computed in
+#: chunks), a few kB a member through ``dfhunt study`` (20,001 members: 245 MB above the imports).
+MAX_STUDY_MEMBERS = 20_000
 #: Rows (members x amplitudes) the closed form evaluates at once: its ~25 intermediate columns
 #: of a chunk take about 15 MB.
 CHUNK_POINTS = 65_536
@@ -57,11 +61,19 @@ def member_chunks(members: int, points: int, size: int = CHUNK_POINTS):
     return [(lo, min(lo + step, int(members))) for lo in range(0, int(members), step)]
 
 
-def check_diagram_size(members: int, points: int, *, cli: bool = False) -> None:
+def check_diagram_size(members: int, points: int, *, cli: bool = False, curves: bool = True) -> None:
     """``ValueError`` if ``members`` diagrams of ``points`` amplitudes exceed the size limits
-    (:data:`MAX_DIAGRAM_POINTS`, :data:`MAX_DIAGRAM_AMPLITUDES`); ``cli``: in the options' words."""
+    (:data:`MAX_DIAGRAM_AMPLITUDES`, :data:`MAX_STUDY_MEMBERS` and, when their ``curves`` are
+    kept, :data:`MAX_DIAGRAM_POINTS`); ``cli``: in the options' words."""
     total = int(members) * int(points)
     amps = "--amplitudes START:STOP:STEP" if cli else "`amplitudes`"
+    if int(members) > MAX_STUDY_MEMBERS:
+        raise ValueError(
+            f"{'--vary gives' if cli else '`vary` gives'} {int(members):,} parameter sets, more than "
+            f"the {MAX_STUDY_MEMBERS:,} of one study (MAX_STUDY_MEMBERS, within 300 MB): give fewer "
+            f"values{' or a smaller --grid' if cli else ''}, or run several studies.")
+    if not curves:
+        total = int(points)
     if int(points) > MAX_DIAGRAM_AMPLITUDES:
         raise ValueError(
             f"{amps}: {int(points):,} amplitudes are more than {MAX_DIAGRAM_AMPLITUDES:,} per "
