@@ -24,11 +24,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dfhunt.studies import fleet as fleet_mod
+from dfhunt.studies.fleet import _run as fleet_mod
 from dfhunt.studies.fleet import FleetProgress, assess_fleet
-from dfhunt.studies.fleet_results import read_fleet_results
-from dfhunt.studies.journal import JournalMismatch, RunLock
-from dfhunt.studies.synth import synthetic_fleet
+from dfhunt.studies.fleet._journal import JournalMismatch, RunLock
+from dfhunt.studies.fleet._results import read_fleet_results
+from dfhunt.studies.fleet._synth import synthetic_fleet
 
 FUZZ = settings.get_profile("dfhunt-fuzz")
 AMPLITUDES = 21
@@ -192,7 +192,7 @@ def test_a_lock_left_by_a_dead_run_is_taken_over(tmp_path):
 
 TAKEOVER = """
 import json, os, sys, time
-from dfhunt.studies import journal
+from dfhunt.studies.fleet import _journal as journal
 alive = journal._pid_alive
 path, go, index = sys.argv[1], float(sys.argv[2]), int(sys.argv[3])
 
@@ -319,7 +319,7 @@ def test_a_damaged_journal_is_refused_naming_the_line(fz, interrupted, kind):
                           max_leaves=6))
 @settings(FUZZ, max_examples=40)
 def test_any_json_line_in_a_journal_is_a_row_or_a_refusal(tmp_path_factory, value):
-    from dfhunt.studies.journal import Journal
+    from dfhunt.studies.fleet._journal import Journal
 
     path = tmp_path_factory.mktemp("j") / "r.csv.journal"
     Journal.create(path, {"a": 1}).close()
@@ -425,7 +425,7 @@ def test_a_fleet_with_one_row_ok_exits_0(fleet, tmp_path):
     (KeyError("hopf_speed"), "internal error (KeyError: 'hopf_speed'); please report it"),
 ])
 def test_a_failed_rows_reason_is_in_the_users_words(exc, words):
-    from dfhunt.studies.fleet_profile import failure_reason
+    from dfhunt.studies.fleet._profile import failure_reason
 
     assert failure_reason(exc).startswith(words), failure_reason(exc)
 

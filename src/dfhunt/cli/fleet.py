@@ -96,7 +96,7 @@ def register(subparsers) -> None:
 
 def run_synth(args) -> int:
     from .._files import check_output_parent
-    from ..studies.synth import synthetic_fleet
+    from ..studies.fleet._synth import synthetic_fleet
 
     if not os.path.exists(args.synth_out):  # the one rule of outputs, in the option's words
         check_output_parent(args.synth_out, "--out")
