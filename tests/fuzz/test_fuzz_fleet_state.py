@@ -17,6 +17,7 @@ import shutil
 import stat
 import subprocess
 import sys
+import time
 import uuid
 
 import pytest
@@ -26,6 +27,7 @@ from hypothesis import strategies as st
 from dfhunt.studies.fleet import _run as fleet_mod
 from dfhunt.studies.fleet import FleetProgress, assess_fleet
 from dfhunt.studies.fleet._journal import JournalMismatch, RunLock
+from dfhunt.studies.fleet._results import read_fleet_results
 from dfhunt.studies.fleet._synth import synthetic_fleet
 
 FUZZ = settings.get_profile("dfhunt-fuzz")
@@ -188,6 +190,54 @@ def test_a_lock_left_by_a_dead_run_is_taken_over(tmp_path):
         RunLock.acquire(path)
 
 
+TAKEOVER = """
+import json, os, sys, time
+from dfhunt.studies.fleet import _journal as journal
+alive = journal._pid_alive
+path, go, index = sys.argv[1], float(sys.argv[2]), int(sys.argv[3])
+
+def slow_alive(pid):  # widen the window between judging the lock stale and unlinking it,
+    time.sleep(0.3 + 0.3 * index)  # run 0 first: the others judged the same stale file
+    return alive(pid)
+
+journal._pid_alive = slow_alive
+time.sleep(max(0.0, go - time.time()))
+try:
+    lock = journal.RunLock.acquire(path)
+except OSError as exc:
+    print("refused", exc)
+else:
+    print("took", json.loads(open(path).read())["pid"] == os.getpid())
+    time.sleep(1.5)
+    lock.release()
+"""
+
+
+@pytest.mark.parametrize("runs", [2, 3])
+def test_two_runs_finding_the_same_stale_lock_do_not_both_take_it(tmp_path, runs):
+    """Concurrent takeovers of one stale lock: exactly one run takes it, the others are told
+    another run is writing (the takeover holds the stale file's flock; the new lock appears
+    complete and locked, by a hard link)."""
+    import socket
+
+    dead = int(subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                              capture_output=True, text=True, check=True).stdout)
+    for round_ in range(2):
+        path = tmp_path / f"r{round_}.csv.lock"
+        path.write_text(json.dumps({"pid": dead, "host": socket.gethostname(), "started": 0}) + "\n")
+        go = time.time() + 1.5  # every run starts its takeover at the same moment
+        procs = [subprocess.Popen([sys.executable, "-c", TAKEOVER, str(path), repr(go), str(i)],
+                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                 for i in range(runs)]
+        outs = [p.communicate(timeout=60) for p in procs]
+        assert all(p.returncode == 0 for p in procs), outs
+        lines = [o.strip() for o, _ in outs]
+        assert sorted(x.split()[0] for x in lines) == ["refused"] * (runs - 1) + ["took"], lines
+        assert "took True" in lines
+        assert all("another run" in x for x in lines if x.startswith("refused")), lines
+        assert not path.exists() and os.listdir(tmp_path) == [], os.listdir(tmp_path)
+
+
 def test_a_file_created_at_out_during_the_run_is_not_overwritten(fleet, tmp_path):
     wheels, rail = fleet
     out = tmp_path / "r.csv"
@@ -328,3 +378,115 @@ def test_fleet_synth_refuses_an_absurd_count_and_leaves_no_folder(fz, tmp_path):
     code, o, err = fz.run(["fleet", "synth", "--count", "100000000", "--out", str(out)])
     fz.check(code, o, err)
     assert code == 2 and "more than 1,000,000 profiles" in err and not out.exists()
+
+
+def test_a_fleet_whose_every_row_failed_says_so_and_keeps_the_rows(tmp_path):
+    """Exit status 1 with one line, the results kept; reasons in the user's words, not Python's."""
+    from .conftest import run_cli
+
+    wheels = tmp_path / "wheels"
+    wheels.mkdir()
+    (wheels / "empty.prw").write_text("")
+    (wheels / "binary.prw").write_bytes(b"\xff\xfe\x00 not a profile")
+    out = tmp_path / "r.csv"
+    code, stdout, err = run_cli(["fleet", "--wheels", str(wheels), "--rail", "uic60", "--out", str(out),
+                                 "--workers", "1", "--quiet"])
+    assert code == 1 and len(err.splitlines()) == 1, err
+    assert err.startswith("dfhunt: error: every one of the 2 profile(s) failed") and str(out) in err
+    assert "--resume" in err and "2 failed" in stdout
+    from dfhunt.studies import read_fleet_results
+
+    rows = read_fleet_results(out).rows()
+    assert [r["status"] for r in rows] == ["failed", "failed"]
+    for r in rows:
+        assert not r["reason"].split(":")[0].endswith(("Error", "Exception")), r["reason"]
+        assert "empty.prw" in r["reason"] or "binary.prw" in r["reason"], r["reason"]
+
+
+def test_a_fleet_with_one_row_ok_exits_0(fleet, tmp_path):
+    from .conftest import run_cli
+
+    wheels, rail = fleet
+    (wheels / "zz_broken.prw").write_text("")
+    code, stdout, err = run_cli(["fleet", "--wheels", str(wheels), "--rail", str(rail), "--out",
+                                 str(tmp_path / "r.csv"), "--workers", "1", "--quiet",
+                                 "--amplitudes", str(AMPLITUDES)])
+    assert code == 0 and err == "", err
+    assert stdout.startswith("3 profiles: ") and ": 0 ok" not in stdout, stdout
+
+
+@pytest.mark.parametrize("exc, words", [
+    (ValueError("w.prw: no points"), "w.prw: no points"),
+    (FileNotFoundError(2, "No such file or directory", "/data/w.prw"),
+     "cannot read '/data/w.prw': No such file or directory"),
+    (MemoryError(), "out of memory"),
+    (type("KilledWorker", (Exception,), {})("Attempted to run task ... on 3 different workers"),
+     "every worker process that ran this profile died"),
+    (KeyError("hopf_speed"), "internal error (KeyError: 'hopf_speed'); please report it"),
+])
+def test_a_failed_rows_reason_is_in_the_users_words(exc, words):
+    from dfhunt.studies.fleet._profile import failure_reason
+
+    assert failure_reason(exc).startswith(words), failure_reason(exc)
+
+
+# -- Ctrl-C on the embedded Dask cluster (issue 24.7) ------------------------------------------
+@pytest.fixture(scope="module")
+def eight_wheels(tmp_path_factory):
+    d = tmp_path_factory.mktemp("ctrl-c") / "w"
+    synthetic_fleet(8, 11, d)
+    return d
+
+
+def _fleet_in_its_own_group(wheels, out):
+    """``dfhunt fleet`` on two Dask workers in a new process group: a SIGINT to the group is what
+    a terminal's Ctrl-C sends (to the command and every worker process it started)."""
+    import signal
+
+    cmd = [sys.executable, "-m", "dfhunt.cli", "fleet", "--wheels", str(wheels), "--rail", "uic60",
+           "--out", str(out), "--amplitudes", str(AMPLITUDES), "--workers", "2"]
+    env = {**os.environ, "PYTHONWARNINGS": "ignore"}
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True, env=env)
+    return proc, lambda: os.killpg(proc.pid, signal.SIGINT)
+
+
+def _not_progress(err: str) -> list:
+    return [ln for ln in err.splitlines() if not ln.startswith("fleet: ")]
+
+
+def test_ctrl_c_mid_run_on_the_cluster_is_one_line_and_the_journal_resumes(eight_wheels, tmp_path):
+    out = tmp_path / "r.csv"
+    journal = tmp_path / "r.csv.journal"
+    proc, ctrl_c = _fleet_in_its_own_group(eight_wheels, out)
+    deadline = time.monotonic() + 180
+    while time.monotonic() < deadline and proc.poll() is None:
+        if journal.exists() and len(journal.read_text().splitlines()) >= 2:  # header + a row
+            break
+        time.sleep(0.05)
+    assert proc.poll() is None, "the run ended before it could be interrupted"
+    ctrl_c()
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert _not_progress(err) == [f"dfhunt: interrupted; the finished rows are journaled in {journal} — "
+                                  "rerun the same command with --resume to continue"], err
+    assert journal.exists() and not out.exists()
+    done = len(journal.read_text().splitlines()) - 1
+    rerun = subprocess.run(proc.args + ["--resume"], capture_output=True, text=True, timeout=300)
+    assert rerun.returncode == 0, rerun.stderr
+    # the journaled rows are kept (ok) or computed again (failed): either way the resume says so
+    assert ("from the journal" in rerun.stderr or f"{done} failed retried" in rerun.stderr), rerun.stderr
+    assert not journal.exists()
+    assert len(read_fleet_results(out).rows()) == 8
+
+
+def test_ctrl_c_while_the_cluster_starts_is_one_line_and_never_lost(eight_wheels, tmp_path):
+    """A Ctrl-C during the imports or the cluster's start is held, not ignored: the run stops."""
+    out = tmp_path / "r.csv"
+    proc, ctrl_c = _fleet_in_its_own_group(eight_wheels, out)
+    time.sleep(2.5)
+    ctrl_c()
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert len(_not_progress(err)) == 1 and _not_progress(err)[0].startswith("dfhunt: interrupted"), err
+    assert not out.exists()
