@@ -67,7 +67,7 @@ def register(subparsers) -> None:
                    help="write family.png, peaks.png, study.csv, curves.csv and study.json into DIR")
     p.add_argument("--force", action="store_true",
                    help="write into a non-empty DIR, replacing files of the same names")
-    p.set_defaults(func=run)
+    p.set_defaults(func=run_any)
 
 
 def parse_vary(items, params) -> dict:
@@ -110,11 +110,16 @@ def _with_creep_line(text: str, note: str) -> str:
     return text[:cut] + f"# creep: {note}\n" + text[cut:]
 
 
-def run(args) -> int:
-    if args.preset in VEHICLE_PRESETS:  # the vehicle's harmonic balance, member by member
+def run_any(args) -> int:
+    """``dfhunt study``: a vehicle preset's harmonic balance member by member, else :func:`run`."""
+    if args.preset in VEHICLE_PRESETS:
         from ._vehicle_df import run_study
 
         return run_study(args)
+    return run(args)
+
+
+def run(args) -> int:
     check_creep_option(args)  # a malformed --creep is refused before the model layers load
     import numpy as np
 
