@@ -70,3 +70,34 @@ def test_other_commands_say_vehicles_are_linear_only(capsys):
     assert code == 2
     err = capsys.readouterr().err
     assert "vehicle preset" in err and "dfhunt linear" in err and len(err.strip().splitlines()) == 1
+
+
+ORBIT_ARGS = ["orbit", "--preset", "cooperrider-dytsi", "--profile", "poly:0,0.1,0,2000",
+              "--max-amplitude", "0.012", "--flange", "0.0091:1.4656e7"]
+
+
+def test_orbit_on_the_bogie_shoots_from_the_df_cycle(capsys):
+    """At 50 m/s the first-harmonic diagram has one (unstable) cycle; the exact orbit shot from it
+    is unstable, lies within 1 % of it and is a converged periodic orbit (trivial multiplier 1)."""
+    from dfhunt.cli._vehicle_df import vehicle_model_from_args  # noqa: F401 (the CLI's own model path)
+    from dfhunt.nonlinearities import deadband_spring
+    from dfhunt.vehicle import get_vehicle, vehicle_bifurcation_diagram
+    from dfhunt.wheelset import PolynomialProfile
+
+    code, out, err = run(ORBIT_ARGS + ["--speed", "50", "--json"], capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["vehicle"] == "cooperrider-dytsi" and d["guesses_from"] == "sidf" and not d["failures"]
+    (orbit,) = d["orbits"]
+    prof = PolynomialProfile((0.0, 0.1, 0.0, 2000.0), (-0.012, 0.012), "m")
+    fl = (deadband_spring(0.0091, 1.4656e7, units={"input": "m", "output": "N"}),)
+    (cycle,) = vehicle_bifurcation_diagram(get_vehicle("cooperrider-dytsi"), prof, lateral_blocks=fl,
+                                           conicity_df="sidf").cycles_at(50.0)
+    assert orbit["amplitudes"]["y_1"] == pytest.approx(cycle["amplitude"], rel=0.01)
+    assert orbit["stable"] is False and cycle["stable"] is False
+    assert orbit["trivial_multiplier_error"] < 1e-6 and orbit["units"]["speed"] == "m/s"
+
+
+def test_orbit_branch_on_a_vehicle_points_to_assess_exact(capsys):
+    code, _, err = run(ORBIT_ARGS + ["--speed", "50", "--branch", "40:55"], capsys)
+    assert code == 2 and "assess --exact" in err and len(err.strip().splitlines()) == 1

@@ -15,7 +15,7 @@ import sys
 from ._common import parse_float, print_json
 
 __all__ = ["vehicle_overrides", "vehicle_source", "vehicle_model_from_args", "run_limit_cycles", "run_bifurcation", "run_assess", "run_study",
-           "refuse_unsupported"]
+           "run_orbit", "refuse_unsupported"]
 
 
 def refuse_unsupported(args, command: str) -> None:
@@ -470,3 +470,60 @@ def _write_study(study, data, out_dir) -> None:
             plt.close(fig)
     for p in out_dir.written:
         print(f"wrote {p}", file=sys.stderr)
+
+
+def run_orbit(args) -> int:
+    """``dfhunt orbit --preset VEHICLE --speed V``: the exact periodic orbits of the vehicle at ``V``,
+    shot from every cycle of its describing-function diagram (``sidf`` unless ``--conicity-df``
+    names one), with their Floquet stability and every wheelset's and the frame's amplitude."""
+    refuse_unsupported(args, "orbit")
+    if getattr(args, "branch", None):
+        raise ValueError(f"--branch: a vehicle's exact branch ({args.preset}) is followed from its Hopf "
+                         "point by `dfhunt assess --exact`; leave --branch out")
+    from ._common import SPEED, split_unit, unit_factor
+    from ..vehicle import vehicle_periodic_orbit
+
+    number, unit = split_unit(args.speed)
+    speed = parse_float(number, "--speed")
+    model, said = vehicle_model_from_args(args)
+    speed *= unit_factor(unit, "--speed", SPEED, model)
+    if not speed > 0:
+        raise ValueError(f"--speed must be > 0; got {args.speed!r}")
+    variant = "sidf" if args.conicity_df in (None, "both") else args.conicity_df
+    from ..vehicle import vehicle_bifurcation_diagram
+
+    d = vehicle_bifurcation_diagram(model, conicity_df=variant)
+    orbits, failures = [], []
+    for c in d.cycles_at(speed):
+        try:
+            orbits.append(vehicle_periodic_orbit(model.vehicle, list(model.profiles), speed,
+                                                 guess=c["amplitude"], lateral_blocks=model.lateral_blocks,
+                                                 creep=model.creep))
+        except ValueError as exc:
+            failures.append(str(exc))
+    return _print_orbits(args, model, speed, variant, orbits, failures, said)
+
+
+def _print_orbits(args, model, speed, variant, orbits, failures, said) -> int:
+    L, T = model.units.length, model.units.time
+    if args.json:
+        print_json({"vehicle": model.vehicle.name, "speed": speed, "guesses_from": variant,
+                    "orbits": [o.to_dict() for o in orbits], "failures": failures,
+                    "assumptions": said})
+        return 0
+    print(f"# {len(orbits)} exact orbit(s) of {model.vehicle.name} at V = {speed:g} {L}/{T} "
+          f"({speed * _kmh(model):.1f} km/h), shot from the {variant} describing-function cycles "
+          "(rigid track)")
+    for s in said:
+        print(f"# {s}")
+    if not orbits and not failures:
+        print("# the describing function predicts no cycle at this speed: no guess to shoot from")
+    for o in orbits:
+        amps = ", ".join(f"{q} {1e3 * a:.4g} mm" if L == "m" else f"{q} {a:.4g} {L}"
+                         for q, a in o.amplitudes.items() if q.startswith("y_"))
+        print(f"{'stable' if o.stable else 'unstable'} orbit, {o.frequency:.5g} rad/{T} "
+              f"(max |mu| {o.max_multiplier:.4g}, trivial multiplier error "
+              f"{o.trivial_multiplier_error:.1e}): {amps}")
+    for f in failures:
+        print(f"# no orbit: {f}")
+    return 0

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import sys
 
+from ._choices import VEHICLE_PRESETS
 from ._common import (
     add_conicity_df_option,
     add_creep_option,
@@ -41,7 +42,7 @@ def register(subparsers) -> None:
                     "at speed V, by shooting with Floquet multipliers, started from the "
                     "describing-function limit cycles. The time-domain model has no series track "
                     "spring: k_track is taken as inf.")
-    add_model_options(p)
+    add_model_options(p, vehicles=True)
     add_profile_options(p)
     add_creep_coefficients_option(p)
     add_flange_option(p)
@@ -105,6 +106,10 @@ def _branch_verdict(params, profile, blocks, br) -> dict:
 
 
 def run(args) -> int:
+    if args.preset in VEHICLE_PRESETS:  # the vehicle's exact orbits from its DF cycles
+        from ._vehicle_df import run_orbit
+
+        return run_orbit(args)
     # option values first: a malformed number is refused before the model layers are imported
     speeds, speed_unit = quantity_option(args.speed, "--speed", parse_range)
     if speeds.size > MAX_ORBIT_SPEEDS:
