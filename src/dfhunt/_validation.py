@@ -1,17 +1,41 @@
 """Argument validation shared by every public function.
 
-Errors say what is wrong, why, and how to fix it, and name the parameter.
+Errors say what is wrong, why, and how to fix it, and name the parameter.  numpy is imported
+inside the functions that need it, so that the command line can read its numbers with
+:func:`parse_number` before any heavy module loads.
 """
 
 from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from ._names import did_you_mean, match_name
 
-__all__ = ["as_amplitudes", "check_positive", "check_finite", "check_kwargs", "check_choice", "check_int"]
+__all__ = ["parse_number", "as_amplitudes", "check_positive", "check_finite", "check_kwargs", "check_choice", "check_int"]
+
+
+def parse_number(text, name: str) -> float:
+    """A float from ``text`` (``inf`` allowed, NaN refused), the error naming ``name``.
+
+    The one reader of a number typed by a user (a CLI option's value, a ``poly:``/``cone:``
+    coefficient); imports nothing heavy, so the command line can use it before numpy loads.
+
+    Examples
+    --------
+    >>> parse_number("1e-3", "--speed")
+    0.001
+    >>> parse_number("fast", "--speed")
+    Traceback (most recent call last):
+    ...
+    ValueError: --speed: 'fast' is not a number
+    """
+    try:
+        v = float(text)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: {text!r} is not a number") from None
+    if math.isnan(v):
+        raise ValueError(f"{name}: NaN is not allowed")
+    return v
 
 
 def as_amplitudes(amplitude, name: str = "amplitude", unit: str = "", *, allow_zero: bool = True):
@@ -22,6 +46,8 @@ def as_amplitudes(amplitude, name: str = "amplitude", unit: str = "", *, allow_z
     ValueError
         If any entry is negative, NaN or infinite (or zero when ``allow_zero`` is False).
     """
+    import numpy as np
+
     arr = np.asarray(amplitude, dtype=float)
     tiny = np.finfo(float).tiny
     if arr.size and allow_zero and arr.min() >= tiny and arr.max() < math.inf:
@@ -51,6 +77,8 @@ def as_amplitudes(amplitude, name: str = "amplitude", unit: str = "", *, allow_z
 
 def _refuse_bool(value, name: str, what: str, u: str) -> None:
     """Booleans are ints to Python, never physical numbers: ``replace(m=True)`` is a slip."""
+    import numpy as np
+
     if isinstance(value, (bool, np.bool_)):
         raise ValueError(f"`{name}` must be {what}{u}; got the boolean {value!r}.")
 
@@ -148,6 +176,8 @@ def check_int(value, name: str, *, minimum: int = 1) -> int:
     ...
     ValueError: `maxiter` must be an integer >= 1; got 0.
     """
+    import numpy as np
+
     ok = isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
     if not ok and isinstance(value, (float, np.floating)) and math.isfinite(value) and value == int(value):
         value, ok = int(value), True

@@ -16,7 +16,8 @@ from dataclasses import dataclass
 from typing import Mapping
 
 __all__ = ["UnitSystem", "US_CUSTOMARY", "SI", "MM_N_KG_S", "UNIT_SYSTEMS", "get_unit_system",
-           "LENGTH_UNITS", "length_factor", "OTHER_UNITS", "quantity_factor"]
+           "LENGTH_UNITS", "length_factor", "OTHER_UNITS", "quantity_factor",
+           "unit_dimension"]
 
 #: Base dimensions understood by :class:`UnitSystem`.
 BASE_DIMENSIONS = ("mass", "force", "length", "time")
@@ -221,3 +222,22 @@ def quantity_factor(unit: str, dimension: Mapping[str, int], system: UnitSystem)
     if dim != want:
         raise ValueError(f"unit {unit!r} is not a unit of {system.unit(want)}")
     return size / system.factor_to_si(want)
+
+
+def unit_dimension(unit: str) -> dict:
+    """The dimension of a unit written as text (``'N s/m'`` -> ``{'force': 1, 'length': -1,
+    'time': 1}``): for a table that gives its parameters' units as text.
+
+    Raises
+    ------
+    ValueError
+        For an unknown unit symbol, naming it and the known ones.
+
+    Examples
+    --------
+    >>> unit_dimension("kg m^2")
+    {'mass': 1, 'length': 2}
+    >>> unit_dimension("km/h")
+    {'length': 1, 'time': -1}
+    """
+    return _parse_unit(unit)[0]

@@ -295,3 +295,40 @@ def test_bifurcation_amplitudes_in_mm_equal_the_grid_in_ft(tmp_path, capsys):
                                                                      rel=1e-9)
     assert a["converted"]["--amplitudes"]["factor"] == pytest.approx(MM_TO_FT, rel=1e-14)
     assert "units: --amplitudes given in mm, converted to ft" in out
+
+
+def test_vehicle_set_with_a_unit_equals_the_value_converted_by_hand(capsys):
+    # the vehicle's --set goes through the wheelset's parser: units after the value, stated
+    lbf_ft_to_n_m = 4.4482216152605 / 0.3048
+    code, out_unit, err = run(["linear", "--preset", "cooperrider-dytsi", "--set", "k1=2e5lbf/ft", "--json"],
+                              capsys)
+    assert code == 0, err
+    code, out_si, err = run(["linear", "--preset", "cooperrider-dytsi", "--set",
+                             f"k1={2e5 * lbf_ft_to_n_m!r}", "--json"], capsys)
+    assert code == 0, err
+    a, b = json.loads(out_unit), json.loads(out_si)
+    assert a["parameters"]["k1"] == pytest.approx(2e5 * lbf_ft_to_n_m, rel=1e-14)
+    assert a["critical_speed"] == pytest.approx(b["critical_speed"], rel=1e-12)
+    assert any(s.startswith("units: --set k1=2e5lbf/ft = ") for s in a["assumptions"])
+    code, out, err = run(["linear", "--preset", "cooperrider-dytsi", "--set", "k1=2e5s"], capsys)
+    assert code == 2 and err.count("\n") == 1 and "--set k1" in err and "N/m" in err
+
+
+def test_set_value_in_the_other_unit_system_is_warned_of(capsys):
+    # r0 = 1.5 ft on garg-base; 457.2 is 1.5 ft in mm (1.5 * 304.8): a warning naming the unit
+    assert get_preset("garg-base").r0 == 1.5
+    code, out, err = run(["linear", "--set", "r0=457.2"], capsys)
+    assert code == 0
+    assert "--set r0=457.2 is 304.8 times the preset's 1.5 ft" in err and "'r0=457.2mm'" in err
+    code, out, err = run(["linear", "--set", "r0=457.2mm"], capsys)
+    assert code == 0 and "times the preset's" not in err
+    code, out, err = run(["linear", "--set", "r0=2"], capsys)    # an ordinary change: no hint
+    assert code == 0 and "times the preset's" not in err
+    # the SI vehicle: r0 given in ft (1.5 ft = 0.4572 m against the preset's 0.4249 m)
+    code, out, err = run(["linear", "--preset", "cooperrider-dytsi", "--set", "r0=1.5"], capsys)
+    assert code == 0 and "if it is in ft, write --set 'r0=1.5ft' (= 0.4572 m)" in err
+
+
+def test_set_names_a_near_miss(capsys):
+    code, out, err = run(["linear", "--set", "k_yy=1"], capsys)
+    assert code == 2 and "did you mean 'k_y'?" in err and err.count("\n") == 1

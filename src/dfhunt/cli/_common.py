@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ._choices import CONICITY_DF_VARIANTS, PRESETS, VEHICLE_PRESETS
-from ._numbers import MAX_RANGE_POINTS, parse_amplitudes, parse_float, parse_range, split_unit
+from ._numbers import MAX_RANGE_POINTS, parse_amplitudes, parse_assignment, parse_float, parse_range, split_unit
 from ._outdir import OutputDirectory
 from ._profiles import (
     DEFAULT_PROFILE,
@@ -35,7 +35,7 @@ __all__ = [
     "add_conicity_df_option", "add_creep_option", "check_creep_option", "creep_from_args",
     "creep_parameters_message",
     "add_output_options", "check_output_option", "emit_result", "OutputDirectory",
-    "add_model_options", "overrides_from_args", "params_from_args", "parse_range", "parse_amplitudes", "MAX_RANGE_POINTS",
+    "add_model_options", "overrides_from_args", "other_unit_hint", "params_from_args", "parse_range", "parse_amplitudes", "MAX_RANGE_POINTS",
     "add_profile_options", "add_profile_unit_option", "source_from_args",
     "print_json", "print_table", "parse_float", "add_flange_option", "flange_from_args",
     "load_checked_profile", "unit_factor", "quantity_option", "units_note", "speed_text", "split_unit", "SPEED", "LENGTH",
@@ -53,7 +53,8 @@ def add_model_options(parser, *, vehicles: bool = False) -> None:
                         type=lambda text: preset_name(text, vehicles=vehicles),
                         help=f"parameter preset ({', '.join(names)}; default {DEFAULT_PRESET})")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
-                        help="override a parameter in the preset's units, e.g. --set k_y=2e4 or "
+                        help="override a parameter, in the preset's units or with a unit after the "
+                             "value (converted and stated), e.g. --set k_y=2e4, --set k_y=5e4N/m or "
                              "--set k_track=inf (repeatable)")
 
 
@@ -128,25 +129,75 @@ def preset_name(text: str, *, vehicles: bool = False) -> str:
     return name
 
 
-def overrides_from_args(args) -> dict:
-    """``args.overrides`` (``--set NAME=VALUE`` items) as ``{name: value}``, names checked."""
-    from ..wheelset.parameters import WheelsetParameters, get_preset
+def overrides_from_args(args, vehicle=None) -> dict:
+    """``args.overrides`` (``--set NAME=VALUE[unit]`` items) as ``{name: value}`` in the preset's
+    units: names checked, a unit after the value converted (:func:`unit_factor`), and a value
+    that looks like the other unit system's (``--set r0=457.2`` on a ft preset) warned of.
 
-    changes = {}
-    for item in args.overrides:
-        if "=" not in item:
-            raise ValueError(f"--set expects NAME=VALUE; got {item!r}")
-        name, value = (s.strip() for s in item.split("=", 1))
-        if name not in WheelsetParameters.DIMENSIONS:
-            raise ValueError(
-                f"--set: unknown parameter {name!r}; available: {', '.join(WheelsetParameters.DIMENSIONS)}"
-            )
-        number, unit = split_unit(value)
-        changes[name] = parse_float(number, f"--set {name}")
-        if unit:
-            changes[name] *= unit_factor(unit, f"--set {name}", WheelsetParameters.DIMENSIONS[name],
-                                         get_preset(args.preset))
-    return changes
+    The parameters are those of the wheelset preset ``args.preset`` or, with ``vehicle``, the
+    vehicle's (SI, units from :data:`dfhunt.vehicle.COOPERRIDER_UNITS`)."""
+    if vehicle is None:
+        from ..wheelset.parameters import WheelsetParameters, get_preset
+
+        params = get_preset(args.preset)
+        dims = WheelsetParameters.DIMENSIONS
+        values = {k: getattr(params, k, None) for k in dims}
+        unknown = "unknown parameter {name!r}"
+    else:
+        from ._profiles import vehicle_dimensions
+
+        params, values, dims = vehicle, dict(vehicle.parameters), vehicle_dimensions(vehicle)
+        unknown = f"vehicle {vehicle.name!r} has no parameter {{name!r}}"
+    return {name: value for name, value in (_override(item, dims, values, params, unknown)
+                                            for item in args.overrides)}
+
+
+def _override(item: str, dims, values, params, unknown: str) -> tuple:
+    """``(name, value)`` of one ``--set NAME=VALUE[unit]``, in ``params``' units."""
+    from .._names import did_you_mean
+
+    name, v, unit, _ = parse_assignment(item)
+    if name not in dims:
+        raise ValueError(f"--set: {unknown.format(name=name)}{did_you_mean(name, list(dims))}; "
+                         f"available: {', '.join(dims)}")
+    if unit:
+        return name, v * unit_factor(unit, f"--set {name}", dims[name], params)
+    hint = other_unit_hint(name, v, values.get(name), dims[name], params.units)
+    if hint:
+        import warnings
+
+        warnings.warn(hint, UserWarning, stacklevel=2)
+    return name, v
+
+
+#: A ``--set`` value is said to look like another unit system's when it is at least this factor
+#: away from the preset's value and within :data:`OTHER_UNIT_MATCH` of a conversion factor.
+OTHER_UNIT_AWAY = 2.0
+OTHER_UNIT_MATCH = 1.25
+
+
+def other_unit_hint(name: str, value: float, current, dimension, units) -> str:
+    """A sentence when ``value`` (given in ``units``) is about a unit conversion away from the
+    preset's ``current`` value, e.g. ``r0 = 457.2`` on a ft preset whose ``r0`` is 1.5 ft
+    (457.2 mm); ``''`` otherwise.  A warning, never a refusal: an unusual value may be meant."""
+    import math
+
+    from ..units import UNIT_SYSTEMS
+
+    if not dimension or not isinstance(current, (int, float)) or not current or not value \
+            or not (math.isfinite(value) and math.isfinite(current)):
+        return ""
+    ratio = abs(value / current)
+    if 1 / OTHER_UNIT_AWAY < ratio < OTHER_UNIT_AWAY:
+        return ""
+    for other in UNIT_SYSTEMS.values():
+        g = units.factor_to_si(dimension) / other.factor_to_si(dimension)  # ours * g = other's
+        if abs(math.log(g)) > math.log(OTHER_UNIT_AWAY) and abs(math.log(ratio / g)) < math.log(OTHER_UNIT_MATCH):
+            there, here = other.unit(dimension), units.unit(dimension)
+            return (f"--set {name}={value:g} is {ratio:.4g} times the preset's {current:g} {here}, "
+                    f"about the factor from {here} to {there} ({g:.4g}); if it is in {there}, write "
+                    f"--set '{name}={value:g}{there}' (= {value / g:.6g} {here})")
+    return ""
 
 
 def params_from_args(args) -> WheelsetParameters:

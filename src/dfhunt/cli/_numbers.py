@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:  # annotations only; never imported at run time
     import numpy as np
 
-__all__ = ["split_unit", "parse_float", "parse_range", "parse_amplitudes", "MAX_RANGE_POINTS", "MAX_MAGNITUDE",
+__all__ = ["split_unit", "parse_float", "parse_assignment", "parse_range", "parse_amplitudes", "MAX_RANGE_POINTS", "MAX_MAGNITUDE",
            "MIN_MAGNITUDE"]
 
 
@@ -35,14 +35,23 @@ def split_unit(text: str) -> tuple[str, str]:
 
 
 def parse_float(text: str, name: str) -> float:
-    """A finite float from ``text`` (``inf`` allowed), with an error naming ``name``."""
-    try:
-        v = float(text)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: {text!r} is not a number") from None
-    if math.isnan(v):
-        raise ValueError(f"{name}: NaN is not allowed")
-    return v
+    """One number typed on the command line (``inf`` allowed, NaN refused), the error naming
+    ``name``: :func:`dfhunt._validation.parse_number`, the one reader of a user's number (shared
+    with the profile sources), imported here so that this module loads nothing at import."""
+    from .._validation import parse_number
+
+    return parse_number(text, name)
+
+
+def parse_assignment(item: str, option: str = "--set") -> tuple:
+    """``(name, value, unit, text)`` of ``NAME=VALUE[unit]`` (``'k_y=5e4N/m'`` ->
+    ``('k_y', 50000.0, 'N/m', '5e4N/m')``): the one reader of ``--set`` items; the caller checks
+    the name and converts the unit."""
+    if "=" not in item:
+        raise ValueError(f"{option} expects NAME=VALUE; got {item!r}")
+    name, text = (s.strip() for s in item.split("=", 1))
+    number, unit = split_unit(text)
+    return name, parse_float(number, f"{option} {name}"), unit, text
 
 
 #: Most points of a ``START:STOP:STEP`` range or comma list (counted from the numbers, before

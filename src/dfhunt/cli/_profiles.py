@@ -18,7 +18,7 @@ __all__ = [
     "DEFAULT_PROFILE", "PAIR_Y_GRID_MM", "PROFILE_HELP", "PAIR_SETUP_HELP",
     "add_profile_options", "add_profile_unit_option", "cli_names", "given_from_args", "source_from_args",
     "load_checked_profile", "read_source_from_args", "finer_pair_profiles", "length_text",
-    "max_amplitude_from_args", "set_units_said",
+    "max_amplitude_from_args", "set_units_said", "vehicle_dimensions",
 ]
 
 DEFAULT_PROFILE = "garg-conical-new"
@@ -106,28 +106,39 @@ def max_amplitude_from_args(args, units) -> tuple:
                        f"x {f:.6g})"]
 
 
-def set_units_said(args, units) -> list:
+def set_units_said(args, units, dimensions=None) -> list:
     """One sentence per ``--set NAME=VALUE`` given with a unit (``k_y=5e4N/m``), stating the
     value it became in ``units`` (for the output; the conversion itself is
-    :func:`._common.overrides_from_args`')."""
+    :func:`._common.overrides_from_args`'). ``dimensions``: of the parameters (default the
+    wheelset's, :attr:`WheelsetParameters.DIMENSIONS`; a vehicle's from :func:`vehicle_dimensions`)."""
     from ..units import quantity_factor
-    from ..wheelset.parameters import WheelsetParameters
-    from ._numbers import split_unit
+    from ._numbers import parse_assignment
 
+    if dimensions is None:
+        from ..wheelset.parameters import WheelsetParameters
+
+        dimensions = WheelsetParameters.DIMENSIONS
     said = []
     for item in getattr(args, "overrides", ()) or ():
-        name, _, value = (t.strip() for t in item.partition("="))
-        number, unit = split_unit(value)
-        if not unit or name not in WheelsetParameters.DIMENSIONS:
-            continue
-        dim = WheelsetParameters.DIMENSIONS[name]
         try:
-            f = quantity_factor(unit, dim, units)
-            v = float(number) * f
+            name, number, unit, value = parse_assignment(item)
+            if not unit or name not in dimensions:
+                continue
+            f = quantity_factor(unit, dimensions[name], units)
         except ValueError:  # refused, with its message, where the value is read
             continue
-        said.append(f"units: --set {name}={value} = {v:.6g} {units.unit(dim)} (given in {unit}, x {f:.6g})")
+        dim = dimensions[name]
+        said.append(f"units: --set {name}={value} = {number * f:.6g} {units.unit(dim)} (given in {unit}, x {f:.6g})")
     return said
+
+
+def vehicle_dimensions(vehicle) -> dict:
+    """``{name: dimension}`` of a vehicle's parameters, from their units
+    (:data:`dfhunt.vehicle.COOPERRIDER_UNITS`; dimensionless when a unit is not listed)."""
+    from ..units import unit_dimension
+    from ..vehicle import COOPERRIDER_UNITS
+
+    return {k: unit_dimension(COOPERRIDER_UNITS[k]) if COOPERRIDER_UNITS.get(k) else {} for k in vehicle.parameters}
 
 
 def cli_names():

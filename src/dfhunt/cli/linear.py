@@ -7,11 +7,12 @@ from ._common import (
     PROFILE_HELP,
     add_model_options,
     add_profile_unit_option,
+    overrides_from_args,
     params_from_args,
     parse_float,
     print_json,
 )
-from ._profiles import PAIR_SETUP_HELP, length_text
+from ._profiles import PAIR_SETUP_HELP, length_text, set_units_said, vehicle_dimensions
 
 DEFAULT_CONICITY = 0.05
 
@@ -67,7 +68,7 @@ def run(args) -> int:
         results, _ = linear_cross_check(params, profile=profile)
     else:
         results, _ = linear_cross_check(params, alpha)
-        said = []
+        said = set_units_said(args, params.units)
     r = results[args.method]
     if args.json:
         data = r.to_dict()
@@ -97,20 +98,6 @@ def run(args) -> int:
         print("(the other linear model: `dfhunt linear --profile cone:ALPHA` adds the cone's own "
               "gravitational stiffnesses K_g, K_a)")
     return 0
-
-
-def _vehicle_overrides(args, vehicle) -> dict:
-    """``--set NAME=VALUE`` on a vehicle preset: names among its parameters (SI)."""
-    changes = {}
-    for item in args.overrides:
-        if "=" not in item:
-            raise ValueError(f"--set expects NAME=VALUE; got {item!r}")
-        name, value = (s.strip() for s in item.split("=", 1))
-        if name not in vehicle.parameters:
-            raise ValueError(f"--set: vehicle {vehicle.name!r} has no parameter {name!r}; available: "
-                             f"{', '.join(vehicle.parameters)}")
-        changes[name] = parse_float(value, f"--set {name}")
-    return changes
 
 
 def _vehicle_source(args, vehicle):
@@ -148,11 +135,12 @@ def _run_vehicle(args) -> int:
     from ..vehicle import get_vehicle, vehicle_linear_cross_check
 
     vehicle = get_vehicle(args.preset)
-    changes = _vehicle_overrides(args, vehicle)
+    changes = overrides_from_args(args, vehicle)
     vehicle = vehicle.replace(**changes) if changes else vehicle
-    said = []
+    said = set_units_said(args, vehicle.units, vehicle_dimensions(vehicle))
     if args.profile is not None:
-        vehicle, profile, said = _vehicle_source(args, vehicle)
+        vehicle, profile, source_said = _vehicle_source(args, vehicle)
+        said = source_said + said
         results = vehicle_linear_cross_check(vehicle, profile=profile)
     else:
         results = vehicle_linear_cross_check(vehicle, alpha)

@@ -37,6 +37,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping
 
+from .._validation import parse_number
+
 __all__ = [
     "ProfileSource", "SourceNames", "PYTHON_NAMES", "profile_source", "pair_source", "get_profile",
     "setup_radius_and_gauge", "load_checked_profile", "load_json_file", "restrict_validity",
@@ -404,24 +406,14 @@ def _pair_from_text(text: str, length_unit: str, unit: str, names: SourceNames) 
 
 
 # -- polynomials --------------------------------------------------------------------------
-def _number(text: str, what: str) -> float:
-    """A float from ``text`` (``inf`` allowed, NaN refused), the error naming ``what``."""
-    try:
-        v = float(text)
-    except (TypeError, ValueError):
-        raise ValueError(f"{what}: {text!r} is not a number") from None
-    if math.isnan(v):
-        raise ValueError(f"{what}: NaN is not allowed")
-    return v
-
-
 def _poly_coefficients(text: str, names: SourceNames) -> tuple:
     fields = text[5:].split(",")
     empty = [f"a{i}" for i, c in enumerate(fields) if not c.strip()]
     if empty:
         raise ValueError(f"{names.source} {_short(text)}: empty coefficient {', '.join(empty)}; give "
                          "every coefficient a0,a1,... (0 for a missing power)")
-    coeffs = [_number(c.strip(), f"{names.source} poly:") for c in fields]
+    coeffs = [parse_number(c.strip(), f"{names.source} {_short(text)}: coefficient a{i}")
+              for i, c in enumerate(fields)]
     if len(coeffs) < 2:
         raise ValueError(f"{names.source} poly: needs at least a0,a1")
     if not all(math.isfinite(c) for c in coeffs):
@@ -520,7 +512,7 @@ def _builtin_source(text: str, length_unit: str, lim: float, names: SourceNames)
 
 
 def _validity_limit(max_amplitude, names: SourceNames) -> float:
-    lim = math.inf if max_amplitude is None else _number(str(max_amplitude), names.max_amplitude)
+    lim = math.inf if max_amplitude is None else parse_number(str(max_amplitude), names.max_amplitude)
     if not lim > 0:
         raise ValueError(f"{names.max_amplitude} must be > 0; got {lim}")
     return lim
@@ -573,7 +565,7 @@ def profile_source(source, length_unit: str = "ft", *, max_amplitude=None, unit:
     if text.startswith("cone:") and not is_file:
         from ..wheelset.profile import PolynomialProfile
 
-        alpha = _number(text[5:], f"{names.source} cone:ALPHA")
+        alpha = parse_number(text[5:], f"{names.source} cone:ALPHA")
         return ProfileSource(text, "cone", PolynomialProfile.cone(alpha, max_amplitude=lim,
                                                                   length_unit=length_unit, name=text))
     if text.startswith("poly:") and not is_file:
