@@ -332,3 +332,40 @@ def test_set_value_in_the_other_unit_system_is_warned_of(capsys):
 def test_set_names_a_near_miss(capsys):
     code, out, err = run(["linear", "--set", "k_yy=1"], capsys)
     assert code == 2 and "did you mean 'k_y'?" in err and err.count("\n") == 1
+
+
+def _table(out):
+    """The numeric rows of a text table (after the '#' note, the header and the units row)."""
+    lines = [ln for ln in out.splitlines() if not ln.startswith("#")][2:]
+    return [ln.split() for ln in lines]
+
+
+def test_contact_lengths_and_load_with_units_equal_the_run_in_mm_and_n(capsys):
+    # 1 m = 1000 mm, 1 kN = 1000 N: the run with units equals the run with the numbers in mm, N
+    code, out_unit, err = run(["contact", "--wheel", "s1002", "--rail", "uic60", "--y", "-0.003:0.003:0.001m",
+                               "--gauge", "1.4351m", "--wheel-radius", "0.45m", "--load", "150kN"], capsys)
+    assert code == 0, err
+    code, out_mm, err = run(["contact", "--wheel", "s1002", "--rail", "uic60", "--y", "-3:3:1",
+                             "--gauge", "1435.1", "--wheel-radius", "450", "--load", "150000"], capsys)
+    assert code == 0, err
+    a, b = _table(out_unit), _table(out_mm)
+    assert len(a) == len(b) == 7
+    for ra, rb in zip(a, b):
+        assert [float(x) for x in ra[:8]] == pytest.approx([float(x) for x in rb[:8]], rel=1e-12, abs=1e-12)
+    for text in ("--y given in m, converted to mm (x 1000)", "--gauge given in m, converted to mm (x 1000)",
+                 "--wheel-radius given in m, converted to mm", "--load given in kN, converted to N (x 1000)"):
+        assert text in out_unit
+    assert "units:" not in out_mm
+    code, out, err = run(["contact", "--wheel", "s1002", "--rail", "uic60", "--gauge", "1.435kg"], capsys)
+    assert code == 2 and err.count("\n") == 1 and "--gauge" in err
+
+
+def test_conicity_y_in_metres_equals_the_grid_in_mm(capsys):
+    code, out_m, err = run(["conicity", "--wheel", "s1002", "--rail", "uic60", "--y", "-0.01:0.01:0.0001m",
+                            "--amplitudes", "2:4:1"], capsys)
+    assert code == 0, err
+    code, out_mm, err = run(["conicity", "--wheel", "s1002", "--rail", "uic60", "--y", "-10:10:0.1",
+                             "--amplitudes", "2:4:1"], capsys)
+    assert code == 0, err
+    assert [float(r[1]) for r in _table(out_m)] == pytest.approx([float(r[1]) for r in _table(out_mm)], rel=1e-9)
+    assert "--y given in m, converted to mm (x 1000)" in out_m

@@ -79,6 +79,8 @@ def unit_factor(unit: str, option: str, dimension, params, record: dict | None =
     except ValueError as exc:
         raise ValueError(f"{option}: {exc}") from None
     to = params.units.unit(dimension)
+    if unit.replace(" ", "") == to.replace(" ", ""):
+        return f  # the unit the command computes in: nothing converted, nothing to say
     print(f"dfhunt: {option}: {unit} converted to {to} (x {f:.6g})", file=sys.stderr)
     if record is not None:
         record[option] = {"from": unit, "to": to, "factor": f}

@@ -73,15 +73,17 @@ def _geometry(args, params, creep):
     """``(params, profile, creep, assumptions)`` of a ``--wheel/--rail`` pair
     (:func:`~dfhunt.geometry.pair_source`; its creep coefficients: :mod:`._pair_creep`)."""
     from ..geometry.sources import pair_source
-    from ._common import parse_range
-    from .contact import pair_from_args
+    from ._common import MAX_RANGE_POINTS, units_note
+    from .contact import lateral_grid, pair_from_args
 
     if not (args.wheel and args.rail):
         raise ValueError("--wheel and --rail go together (a wheel profile on a rail profile)")
-    y = parse_range(args.y, "--y")
-    src = pair_source(**pair_from_args(args), y=y, length_unit=params.units.length)
+    converted = {}  # units given after --y or the set-up's lengths, converted to mm and stated
+    y = lateral_grid(args.y, "--y", converted, max_points=MAX_RANGE_POINTS)
+    src = pair_source(**pair_from_args(args, converted), y=y, length_unit=params.units.length)
     params, profile, creep, setup_said = vehicle_from_args(args, src, params, creep)
-    return params, profile, creep, ["geometry: " + src.assumptions[0]] + setup_said
+    return params, profile, creep, (["geometry: " + src.assumptions[0]] + setup_said
+                                    + ([units_note(converted)] if converted else []))
 
 
 def run(args) -> int:
@@ -180,12 +182,16 @@ def _finer_tables(args, params):
     if args.wheel:
         import numpy as np
 
-        from ..geometry.sources import pair_source
-        from ._common import parse_range
-        from .contact import pair_from_args
+        import contextlib
+        import io
 
-        y = parse_range(args.y, "--y")
-        kw = pair_from_args(args)
+        from ..geometry.sources import pair_source
+        from ._common import MAX_RANGE_POINTS
+        from .contact import lateral_grid, pair_from_args
+
+        with contextlib.redirect_stderr(io.StringIO()):  # the conversions were stated once already
+            y = lateral_grid(args.y, "--y", max_points=MAX_RANGE_POINTS)
+            kw = pair_from_args(args)
         return [pair_source(**kw, y=np.linspace(y[0], y[-1], (y.size - 1) * f + 1),
                             length_unit=params.units.length).profile for f in REFINEMENTS]
     finer = finer_pair_profiles(args, params)

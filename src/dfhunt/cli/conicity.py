@@ -6,9 +6,9 @@ import dataclasses
 import re
 
 from ._choices import CONICITY_METHODS
-from ._common import (LENGTH, add_output_options, check_output_option, emit_result, parse_amplitudes, parse_range,
-                      quantity_option, unit_factor, units_note)
-from .contact import MAX_CONTACT_POINTS, add_geometry_options, contact_from_args
+from ._common import (LENGTH, add_output_options, check_output_option, emit_result, parse_amplitudes,
+                      quantity_option, units_note)
+from .contact import add_geometry_options, contact_from_args, geometry_factor, lateral_grid
 from . import CLIError
 
 DEFAULT_AMPLITUDES = "1:7.5:0.1"
@@ -46,14 +46,9 @@ def run(args) -> int:
     import numpy as np
 
     amps, amp_unit = quantity_option(args.amplitudes, "--amplitudes", parse_amplitudes)
-    converted = {}  # a unit given after the amplitudes, converted to mm and stated in the output
-    if amp_unit:
-        from types import SimpleNamespace
-
-        from ..units import MM_N_KG_S
-
-        # the EN 15302 amplitudes are in mm whatever the preset: convert to the mm system
-        amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, SimpleNamespace(units=MM_N_KG_S), converted)
+    converted = {}  # the units given on the command line, converted to mm and stated in the output
+    # the EN 15302 amplitudes are in mm whatever the preset: convert to the mm system
+    amps = amps * geometry_factor(amp_unit, "--amplitudes", LENGTH, converted)
     if args.y is not None and args.delta_r:
         raise CLIError("--y applies to --wheel/--rail input; a --delta-r table brings its own grid")
     if args.delta_r and (args.wheel or args.rail):
@@ -71,8 +66,8 @@ def run(args) -> int:
         source = f"Delta_r table {args.delta_r}"
         kw = {}
     elif args.wheel and args.rail:
-        g = contact_from_args(args, parse_range(CONTACT_Y if args.y is None else args.y, "--y",
-                                                max_points=MAX_CONTACT_POINTS))
+        g = contact_from_args(args, lateral_grid(CONTACT_Y if args.y is None else args.y, "--y", converted),
+                              converted)
         table = g.delta_r_table()
         source = f"contact of {g.wheel_right} on {g.rail_right} (gauge {g.setup.gauge:g} mm)"
         kw = {"r0": 0.5 * (g.setup.radius_right + g.setup.radius_left),

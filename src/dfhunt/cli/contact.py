@@ -7,6 +7,7 @@ import re
 
 from ._choices import CONTACT_SETUP_DEFAULTS, LATERAL_REFERENCES
 from ._common import (
+    LENGTH,
     add_output_options,
     add_profile_unit_option,
     check_output_option,
@@ -14,6 +15,9 @@ from ._common import (
     load_checked_profile,
     parse_float,
     parse_range,
+    quantity_option,
+    unit_factor,
+    units_note,
 )
 
 DEFAULT_Y = "-8:8:0.1"
@@ -68,14 +72,15 @@ def add_geometry_options(p, *, wheel_required: bool = True) -> None:
                         "file found in another frame is refused without it")
     p.add_argument("--drop-duplicates", action="store_true", help="drop repeated profile points")
     g = p.add_argument_group("contact set-up (defaults: EN 15302 reference set-up)")
-    g.add_argument("--gauge", type=float, default=CONTACT_SETUP_DEFAULTS["gauge"], help="track gauge [mm] (default %(default)s)")
-    g.add_argument("--gauge-depth", type=float, default=CONTACT_SETUP_DEFAULTS["gauge_depth"],
+    g.add_argument("--gauge", default=CONTACT_SETUP_DEFAULTS["gauge"],
+                   help="track gauge [mm, or a unit after the value: 1.435m] (default %(default)s)")
+    g.add_argument("--gauge-depth", default=CONTACT_SETUP_DEFAULTS["gauge_depth"],
                    help="depth of the gauge points below the top of rail [mm] (default %(default)s)")
-    g.add_argument("--flange-back-spacing", type=float, default=CONTACT_SETUP_DEFAULTS["flange_back_spacing"],
+    g.add_argument("--flange-back-spacing", default=CONTACT_SETUP_DEFAULTS["flange_back_spacing"],
                    help="distance between the flange backs [mm] (default %(default)s)")
-    g.add_argument("--wheel-radius", type=float, default=CONTACT_SETUP_DEFAULTS["radius_right"],
+    g.add_argument("--wheel-radius", default=CONTACT_SETUP_DEFAULTS["radius_right"],
                    help="wheel radius on the measuring circle, both wheels [mm] (default %(default)s)")
-    g.add_argument("--left-wheel-radius", type=float, default=None,
+    g.add_argument("--left-wheel-radius", default=None,
                    help="left wheel radius if different [mm]")
     g.add_argument("--rail-inclination", default="0",
                    help="cant added to the rail data: 1:40 or an angle in rad; 0 takes the data as "
@@ -87,14 +92,44 @@ def add_geometry_options(p, *, wheel_required: bool = True) -> None:
     g.add_argument("--knife-edge", action="store_true", help="knife-edge rails (the report's assumption)")
 
 
-def pair_from_args(args) -> dict:
+# The contact computation works in EN 15302's units (mm, N): an option's value with another unit
+# after it (``--gauge 1.435m``, ``--load 160kN``) is converted to them.
+def geometry_factor(unit: str, option: str, dimension, converted: dict | None = None) -> float:
+    """Factor from ``unit`` to the contact computation's unit of ``dimension`` (mm, N), the
+    conversion stated on stderr and recorded in ``converted``; 1 without a unit."""
+    from types import SimpleNamespace
+
+    from ..units import MM_N_KG_S
+
+    return unit_factor(unit, option, dimension, SimpleNamespace(units=MM_N_KG_S), converted)
+
+
+def geometry_value(value, option: str, dimension=LENGTH, converted: dict | None = None):
+    """An option's number in mm (or N): ``value`` is a default number or the text typed, with an
+    optional unit after it (``'1.435m'``); ``None`` stays ``None``."""
+    if value is None or not isinstance(value, str):
+        return value
+    number, unit = quantity_option(value, option, parse_float)
+    return number * geometry_factor(unit, option, dimension, converted)
+
+
+def lateral_grid(text: str, option: str = "--y", converted: dict | None = None, *,
+                 max_points: int = MAX_CONTACT_POINTS):
+    """The lateral displacements of ``--y`` in mm (``START:STOP:STEP`` or a list, an optional
+    unit after it: ``-0.008:0.008:0.0001m``)."""
+    y, unit = quantity_option(text, option, lambda t, o: parse_range(t, o, max_points=max_points))
+    return y * geometry_factor(unit, option, LENGTH, converted)
+
+
+def pair_from_args(args, converted: dict | None = None) -> dict:
     """The wheels, rails and contact set-up named in ``args``: keyword arguments of
     :func:`~dfhunt.geometry.contact_geometry` and :func:`~dfhunt.geometry.pair_source`
     (``wheel``, ``rail``, ``left_wheel``, ``left_rail``, ``setup``).
 
     A wheel found in another frame than dfhunt's (mirrored, origin not on the measuring circle;
     :func:`dfhunt.geometry.frame.check_frame`) is refused naming ``--normalize-wheel``; with it,
-    the normalisation is recorded in the profile's ``notes``.
+    the normalisation is recorded in the profile's ``notes``.  The set-up's lengths may carry a
+    unit (``--gauge 1.435m``), converted to mm and recorded in ``converted``.
     """
     from ..geometry import ContactSetup
 
@@ -110,10 +145,12 @@ def pair_from_args(args) -> dict:
             return load_profile(source, kind="rail", **kw)
         return load_checked_profile(source, "rail", option, **kw)
 
+    mm = {k: geometry_value(getattr(args, k), "--" + k.replace("_", "-"), LENGTH, converted)
+          for k in ("gauge", "gauge_depth", "flange_back_spacing", "wheel_radius", "left_wheel_radius")}
     setup = ContactSetup(
-        gauge=args.gauge, gauge_depth=args.gauge_depth, flange_back_spacing=args.flange_back_spacing,
-        radius_right=args.wheel_radius,
-        radius_left=args.wheel_radius if args.left_wheel_radius is None else args.left_wheel_radius,
+        gauge=mm["gauge"], gauge_depth=mm["gauge_depth"], flange_back_spacing=mm["flange_back_spacing"],
+        radius_right=mm["wheel_radius"],
+        radius_left=mm["wheel_radius"] if mm["left_wheel_radius"] is None else mm["left_wheel_radius"],
         rail_inclination=parse_inclination(args.rail_inclination), roll=args.roll,
         knife_edge=args.knife_edge, lateral_reference=args.lateral_reference,
     )
@@ -124,12 +161,12 @@ def pair_from_args(args) -> dict:
             "setup": setup}
 
 
-def contact_from_args(args, y=None):
+def contact_from_args(args, y=None, converted: dict | None = None):
     """The ContactGeometry of the files (or built-in names) and set-up named in ``args``
     (:func:`pair_from_args`) on ``y`` (mm; default that of :func:`~dfhunt.geometry.contact_geometry`)."""
     from ..geometry.contact import DEFAULT_Y_GRID, contact_geometry
 
-    pair = pair_from_args(args)
+    pair = pair_from_args(args, converted)
     return contact_geometry(pair.pop("wheel"), pair.pop("rail"), DEFAULT_Y_GRID if y is None else y, **pair)
 
 
@@ -144,7 +181,8 @@ def register(subparsers) -> None:
     # (argparse's own matcher accepts only plain negative numbers; no option here looks like one)
     p._negative_number_matcher = re.compile(r"^-\d|^-\.\d")
     p.add_argument("--y", default=DEFAULT_Y, metavar="START:STOP:STEP",
-                   help=f"lateral displacements [mm], STOP included, or a comma list (default {DEFAULT_Y})")
+                   help=f"lateral displacements [mm, or a unit after the range: -0.008:0.008:0.0001m], "
+                        f"STOP included, or a comma list (default {DEFAULT_Y})")
     add_load_options(p)
     add_output_options(p)
     p.set_defaults(func=run)
@@ -154,7 +192,7 @@ def add_load_options(p) -> None:
     """``--load`` (axle load, N) and the material of wheel and rail."""
     g = p.add_argument_group("contact patches (Hertz, Kalker's creep coefficients)")
     g.add_argument("--load", metavar="W", default=None,
-                   help="axle load [N]: adds each wheel's normal load, Hertz's semi-axes a (rolling "
+                   help="axle load [N, or a unit after the value: 160kN]: adds each wheel's normal load, Hertz's semi-axes a (rolling "
                         "direction) and b, maximum pressure p0 and Kalker's creep coefficients f11, "
                         "f22, f23 to the table")
     g.add_argument("--youngs-modulus", metavar="E", default=None,
@@ -165,13 +203,13 @@ def add_load_options(p) -> None:
                         f"{STEEL_DEFAULTS[1]:g})")
 
 
-def _load_args(args):
+def _load_args(args, converted: dict | None = None):
     """``(W, E, nu)`` from ``--load``, ``--youngs-modulus``, ``--poisson``, each checked (one line)."""
     if args.load is None:
         if args.youngs_modulus is not None or args.poisson is not None:
             raise ValueError("--youngs-modulus and --poisson need --load W (the axle load, N)")
         return None
-    W = parse_float(args.load, "--load")
+    W = geometry_value(args.load, "--load", {"force": 1}, converted)
     if not (math.isfinite(W) and W > 0):
         raise ValueError(f"--load must be a finite axle load > 0 in N (e.g. 160e3); got {args.load}")
     E = STEEL_DEFAULTS[0] if args.youngs_modulus is None else parse_float(args.youngs_modulus,
@@ -189,13 +227,15 @@ def _load_args(args):
 
 def run(args) -> int:
     check_output_option(args)
-    y = parse_range(args.y, "--y", max_points=MAX_CONTACT_POINTS)
-    load = _load_args(args)
-    g = contact_from_args(args, y)
+    converted = {}  # the units given on the command line, stated in the output
+    y = lateral_grid(args.y, "--y", converted)
+    load = _load_args(args, converted)
+    g = contact_from_args(args, y, converted)
     jumps = ", ".join(f"{j['side']} {j['y_from']:g}->{j['y_to']:g} mm" for j in g.jumps) or "none"
     note = (f"wheel {g.wheel_right}/{g.wheel_left} on rail {g.rail_right}; gauge {g.setup.gauge:g} mm; "
             f"roll {'on' if g.setup.roll else 'off'}; knife edge {'on' if g.setup.knife_edge else 'off'}; "
-            f"contact-point jumps: {jumps}" + "".join(f"; {n}" for n in g.notes))
+            f"contact-point jumps: {jumps}" + "".join(f"; {n}" for n in g.notes)
+            + (f"; {units_note(converted)}" if converted else ""))
     if load is None:
         emit_result(g, args, note, CONTACT_COLUMNS)
         return 0
