@@ -270,7 +270,7 @@ def test_parquet_carries_units_settings_and_version(serial, wheel_dir, tmp_path)
     meta = {k.decode(): v.decode() for k, v in schema.metadata.items()}
     units = json.loads(meta["dfhunt.units"])
     assert units["lowest_speed"] == "ft/s" and units["fold_amplitude"] == "ft"
-    assert units["conicity_3mm"] == ""
+    assert units["conicity_3mm"] == "1"  # dimensionless, written 1 as in every conicity table
     assert schema.field("hopf_speed").metadata[b"unit"] == b"ft/s"
     settings = json.loads(meta["dfhunt.settings"])
     assert settings["conicity_df"] == "sidf" and settings["rail"] == RAIL
@@ -283,7 +283,7 @@ def test_parquet_carries_units_settings_and_version(serial, wheel_dir, tmp_path)
 def test_csv_has_units_line_then_provenance(serial):
     res, path = serial
     lines = path.read_text().splitlines()
-    assert lines[0].startswith("# units: profile=, status=, reason=, conicity_3mm=, hopf_speed=ft/s")
+    assert lines[0].startswith("# units: profile=, status=, reason=, conicity_3mm=1, hopf_speed=ft/s")
     assert lines[1].startswith("# dfhunt: ")
     assert json.loads(lines[2][len("# settings: "):])["conicity_df"] == "sidf"
     inputs = json.loads(lines[3][len("# inputs: "):])  # what a resumption compares (issue 24.1)
@@ -320,6 +320,10 @@ def test_summary_counts_and_worst_first(serial):
     text = res.summary_text(worst=3)
     assert f"{N_WORN + 2} profiles: {N_WORN} ok, 2 failed" in text
     assert "lowest_speed [ft/s]" in text and expected[0]["profile"] in text
+    # each of the lowest rows in ft/s and in km/h (1 ft/s = 0.3048 * 3.6 km/h, by definition)
+    for r in expected:
+        v = r["lowest_speed"]
+        assert f"{v:10.2f} ft/s ({v * 0.3048 * 3.6:6.1f} km/h)  conicity_3mm {r['conicity_3mm']:.3f}" in text
 
 
 def test_fleet_histograms(serial):

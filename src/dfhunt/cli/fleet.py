@@ -115,17 +115,6 @@ def _amplitudes(text, params, converted: dict):
     return amps * unit_factor(unit, "--amplitudes", LENGTH, params, converted)
 
 
-def _speed_kmh_line(result, params) -> str:
-    """The summary's lowest_speed distribution in km/h (the summary gives it in the preset's unit)."""
-    from ._common import SPEED
-
-    d = result.summary(0)["lowest_speed"]
-    if d["count"] == 0:
-        return ""
-    k = params.units.factor_to_si(SPEED) * 3.6
-    return "lowest_speed [km/h]: " + "  ".join(f"{q} {d[q] * k:.1f}" for q in ("min", "p05", "median", "p95", "max"))
-
-
 #: Why ``dfhunt fleet --creep`` is refused, and what to use instead.
 NO_CREEP = ("--creep is not an option of fleet: its rows are linear-creep assessments (the closed form "
             "of the describing function, which assumes constant creep coefficients); for "
@@ -178,10 +167,7 @@ def run(args) -> int:
         return 130
     if bar is not None:
         bar.close()
-    print(result.summary_text())
-    kmh = _speed_kmh_line(result, params)
-    if kmh:
-        print(kmh)
+    print(result.summary_text())  # speeds in the preset's unit and in km/h
     if converted:
         print(units_note(converted))
     print(f"results: {args.out}")

@@ -126,7 +126,7 @@ class FleetSettings:
         """Units of the result columns."""
         L, T = self.params.units.length, self.params.units.time
         speed = f"{L}/{T}"
-        return {"profile": "", "status": "", "reason": "", "conicity_3mm": "",
+        return {"profile": "", "status": "", "reason": "", "conicity_3mm": "1",
                 "hopf_speed": speed, "hopf_kind": "", "fold_speed": speed, "fold_amplitude": L,
                 "fold_at": "", "lowest_speed": speed, "lowest_speed_amplitude": L, "lowest_speed_at": "",
                 "max_amplitude": L, "f11": "N", "f22": "N", "a": "mm", "b": "mm", "normal_load": "N"}

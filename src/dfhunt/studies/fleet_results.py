@@ -217,6 +217,7 @@ class FleetResult(TabularResult):
         if s["kept_failed"]:
             lines.append(f"kept {s['kept_failed']} failed row(s) of the earlier run without retrying "
                          "them (--keep-failed; resume without it to compute them again)")
+        kmh = _kmh_factor(u)
         for name, unit, fmt in (("conicity_3mm", "", "{:.3f}"), ("lowest_speed", u, "{:.1f}")):
             d = s[name]
             label = f"{name}" + (f" [{unit}]" if unit else "")
@@ -226,12 +227,16 @@ class FleetResult(TabularResult):
             lines.append(f"{label}: " + "  ".join(f"{k} {fmt.format(d[k])}" for k in
                                                   ("min", "p05", "median", "p95", "max"))
                          + f"  (n = {d['count']})")
+            if name == "lowest_speed" and kmh:
+                lines.append("lowest_speed [km/h]: " + "  ".join(f"{k} {d[k] * kmh:.1f}" for k in
+                                                                 ("min", "p05", "median", "p95", "max")))
         if s["worst"]:
             lines.append(f"the {len(s['worst'])} lowest lowest_speed (lowest speed with a limit "
-                         "cycle inside the validity):")
+                         "cycle inside the validity; conicity_3mm is EN 15302's at 3 mm):")
             for r in s["worst"]:
-                lines.append(f"  {r['lowest_speed']:10.2f} {u}  conicity {r['conicity_3mm']:.3f}  "
-                             f"{r['profile']}")
+                v = r["lowest_speed"]
+                lines.append(f"  {v:10.2f} {u}" + (f" ({v * kmh:6.1f} km/h)" if kmh else "")
+                             + f"  conicity_3mm {r['conicity_3mm']:.3f}  {r['profile']}")
         failed = [r for r in self.rows() if r["status"] != "ok"]
         if failed:
             lines.append(f"failed ({len(failed)}), first: {failed[0]['profile']}: {failed[0]['reason']}")
@@ -404,3 +409,13 @@ def _check_csv_rows(path, rows, first_line: int) -> None:
             raise ValueError(f"{str(path)!r}: line {first_line + i} {problem}; the file is damaged. "
                              "Restore it, or delete that line (its profile is computed again on "
                              "resumption).")
+
+
+def _kmh_factor(unit: str) -> float:
+    """Factor from the speed ``unit`` of a table (``'ft/s'``) to km/h; 0 when it is not a speed."""
+    from ..units import SI, quantity_factor
+
+    try:
+        return quantity_factor(unit, {"length": 1, "time": -1}, SI) * 3.6
+    except ValueError:
+        return 0.0
