@@ -11,8 +11,9 @@ import contextlib
 import os
 import stat
 import tempfile
+from pathlib import Path
 
-__all__ = ["atomic_write", "check_output_file", "write_text_safely", "rename_no_clobber"]
+__all__ = ["atomic_write", "check_output_file", "input_file_problem", "write_text_safely", "rename_no_clobber"]
 
 
 def atomic_write(path, writer, *, overwrite: bool = False, binary: bool = False) -> str:
@@ -85,6 +86,33 @@ def _kind_of(mode: int) -> str:
         if test(mode):
             return what
     return "not a regular file"
+
+
+def input_file_problem(path) -> str:
+    """Why ``path``, named as an input file, cannot be read as one: ``'is a directory, ...'``,
+    a broken symbolic link (naming its target), a device, FIFO or socket; ``''`` when it is a
+    regular file or nothing is there (the caller says "not found", or reads a built-in name).
+
+    Examples
+    --------
+    >>> input_file_problem("/")
+    'is a directory, not a file; name a file inside it'
+    >>> input_file_problem("/no/such/file.txt")
+    ''
+    """
+    try:
+        p = Path(path)
+        if p.is_symlink() and not p.exists():
+            return (f"is a symbolic link to {os.readlink(p)!r}, which does not exist; point it at "
+                    "a file")
+        if not p.exists() or p.is_file():
+            return ""
+        mode = p.stat().st_mode
+    except (OSError, ValueError):  # a name the system cannot look up names nothing
+        return ""
+    if stat.S_ISDIR(mode):
+        return "is a directory, not a file; name a file inside it"
+    return f"is {_kind_of(mode)}, not a regular file; name a file"
 
 
 def check_output_file(path, *, overwrite: bool = False, inputs=(), option: str | None = None) -> str:

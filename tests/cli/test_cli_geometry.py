@@ -296,3 +296,18 @@ def test_a_single_profile_file_is_not_a_pair(capsys):
     for name in ("en15302-r-uic519-a", "s1002"):
         code, _, err = run(["curve", "--profile", str(profile_data_path(name))], capsys)
         assert code == 2 and "--profile wheel=FILE,rail=FILE" in err
+
+
+def test_conicity_reads_y_and_delta_r_of_a_contact_table(tmp_path, capsys):
+    # what `dfhunt contact` writes (CSV or its text table) is a Delta_r table for `conicity`:
+    # the same numbers as the conicity computed from the profiles on the same grid
+    for fmt, name in (("csv", "c.csv"), ("table", "c.txt")):
+        assert main(["contact", "--wheel", "s1002", "--rail", "uic60", "--y", "-8:8:0.1", "--format", fmt,
+                     "--output", str(tmp_path / name)]) == 0
+    capsys.readouterr()
+    outs = []
+    for args in (["--delta-r", str(tmp_path / "c.csv")], ["--delta-r", str(tmp_path / "c.txt")],
+                 ["--wheel", "s1002", "--rail", "uic60", "--y", "-8:8:0.1"]):
+        assert main(["conicity", *args, "--amplitudes", "2:4:1", "--format", "json"]) == 0
+        outs.append(json.loads(capsys.readouterr().out)["columns"]["conicity"])
+    assert outs[0] == pytest.approx(outs[2], rel=1e-9) and outs[1] == pytest.approx(outs[2], rel=1e-5)

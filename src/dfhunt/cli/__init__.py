@@ -36,7 +36,8 @@ import sys
 
 from ._wording import cli_wording, parser_options
 
-__all__ = ["main", "CLIError", "COMMAND_MODULES", "build_parser", "USER_ERRORS", "REPORT_BUGS_TO"]
+__all__ = ["main", "CLIError", "COMMAND_MODULES", "build_parser", "USER_ERRORS", "REPORT_BUGS_TO",
+           "say_on_success"]
 
 #: Sub-command modules of :mod:`dfhunt.cli`, in the order ``--help`` lists them.
 COMMAND_MODULES = (
@@ -79,6 +80,8 @@ USER_ERRORS = (CLIError, ValueError, FileExistsError, OSError)
 
 #: Attribute of the parsed namespace naming the deepest (sub-)command parser that ran.
 _PROG_ATTR = "_dfhunt_prog"
+#: ... and the ``--options`` that parser knows (for "did you mean" on a misspelt one).
+_OPTIONS_ATTR = "_dfhunt_options"
 
 
 class _OneLineParser(argparse.ArgumentParser):
@@ -88,6 +91,13 @@ class _OneLineParser(argparse.ArgumentParser):
     sub-command without the program name (``fleet synth: the following arguments ...``), and
     nothing for the top level: one prefix, never ``dfhunt: error: dfhunt: ...``.
     """
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)  # unambiguous prefixes stay accepted (argparse's default)
+        # a value starting with "-" and a digit, "." or "inf" is a value, not an option:
+        # --speed -1e5, --y -8:8:0.1, --conicity -inf (argparse's own matcher takes only plain
+        # negative numbers; no option of dfhunt looks like one)
+        self._negative_number_matcher = re.compile(r"^-\d|^-\.\d|^-inf")
 
     def error(self, message):  # noqa: D401 - argparse API
         raise CLIError(_usage_error(self.prog, message))
@@ -115,15 +125,36 @@ class _OneLineParser(argparse.ArgumentParser):
         namespace, extras = super().parse_known_args(args, namespace)
         if not hasattr(namespace, _PROG_ATTR):
             setattr(namespace, _PROG_ATTR, self.prog)
+            setattr(namespace, _OPTIONS_ATTR, [o for o in self._option_string_actions if o.startswith("--")])
         return namespace, extras
 
     def parse_args(self, args=None, namespace=None):
         namespace, extras = self.parse_known_args(args, namespace)
         if extras:
             prog = getattr(namespace, _PROG_ATTR, self.prog)
-            raise CLIError(_usage_error(prog, f"unrecognized arguments: {' '.join(extras)}"))
+            raise CLIError(_usage_error(prog, f"unrecognized arguments: {' '.join(extras)}"
+                                              + _near_options(extras, getattr(namespace, _OPTIONS_ATTR, []))))
         delattr(namespace, _PROG_ATTR)
+        delattr(namespace, _OPTIONS_ATTR)
         return namespace
+
+
+def _near_options(extras, options) -> str:
+    """`` (did you mean --x?)`` for the first unrecognized ``--option`` that is a near miss (or
+    an abbreviation) of one of ``options``; ``''`` otherwise."""
+    from .._names import did_you_mean
+
+    for word in extras:
+        name = word.split("=", 1)[0]
+        if not name.startswith("--"):
+            continue
+        starts = [o for o in options if o.startswith(name)]
+        if len(starts) == 1:
+            return f" (did you mean {starts[0]}?)"
+        near = did_you_mean(name, options)
+        if near:
+            return near.replace("'", "")
+    return ""
 
 
 def _usage_error(prog: str, message: str) -> str:
@@ -205,17 +236,31 @@ def _numerical_cause(caught) -> str:
     return ""
 
 
+#: Lines a command asked to say on stderr once it has succeeded (:func:`say_on_success`).
+_PENDING: list = []
+
+
+def say_on_success(text: str) -> None:
+    """Say ``dfhunt: TEXT`` on stderr when the running command succeeds (e.g. a unit converted):
+    a command that fails says its one error line and nothing else."""
+    _PENDING.append(text)
+
+
 def _run_command(args, caught: list) -> int:
-    """Run the parsed command, recording its warnings into ``caught``; print them on success."""
+    """Run the parsed command, recording its warnings into ``caught``; print them (and the lines
+    of :func:`say_on_success`) on success."""
     import warnings
 
+    _PENDING.clear()
     with warnings.catch_warnings(record=True) as recorded:
         try:
             status = args.func(args)
             sys.stdout.flush()  # a closed pipe shows here, inside main, not at interpreter exit
         finally:
             caught.extend(recorded)
-    for line in _warning_lines(caught, args):
+            said = list(dict.fromkeys(_PENDING))
+            _PENDING.clear()
+    for line in said + _warning_lines(caught, args):
         _say(line)
     return 0 if status is None else int(status)
 

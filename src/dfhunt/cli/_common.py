@@ -65,7 +65,8 @@ LENGTH = {"length": 1}
 
 def unit_factor(unit: str, option: str, dimension, params, record: dict | None = None) -> float:
     """Factor from ``unit`` (given after an option's value, e.g. ``--speed 200km/h``) to the
-    preset's unit of ``dimension``, with the conversion stated on stderr; 1 without a unit.
+    preset's unit of ``dimension``, with the conversion stated on stderr once the command has
+    succeeded; 1 without a unit.
 
     With ``record`` (a dict), the conversion is also stored there as
     ``record[option] = {"from": unit, "to": preset unit, "factor": f}`` so that the command
@@ -81,7 +82,9 @@ def unit_factor(unit: str, option: str, dimension, params, record: dict | None =
     to = params.units.unit(dimension)
     if unit.replace(" ", "") == to.replace(" ", ""):
         return f  # the unit the command computes in: nothing converted, nothing to say
-    print(f"dfhunt: {option}: {unit} converted to {to} (x {f:.6g})", file=sys.stderr)
+    from . import say_on_success
+
+    say_on_success(f"{option}: {unit} converted to {to} (x {f:.6g})")
     if record is not None:
         record[option] = {"from": unit, "to": to, "factor": f}
     return f

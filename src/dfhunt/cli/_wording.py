@@ -7,8 +7,9 @@ message for the command line, in one place, rather than every message knowing bo
 
 * ``<python> (CLI: <option>)`` -> ``<option>`` when ``<python>`` is an argument
   (``name=value``, ``name()``, ``without name``); else ``(<option>)``;
+* ``(<python>, CLI: <option>)`` -> ``(<option>)``;
 * ``name='value'`` / ``name=True`` -> ``--name value`` / ``--name`` when the command
-  line has that option (``options``).
+  line has that option (``options``); so does an argument quoted as ```name```.
 """
 
 from __future__ import annotations
@@ -19,6 +20,8 @@ __all__ = ["cli_wording", "parser_options"]
 
 _WITH_CLI = re.compile(r"(?:\b[\w.]+(?:=\S+|\(\))|\bwithout \w+) \(CLI: ([^)]*)\)")
 _CLI_ONLY = re.compile(r"\(CLI: ([^)]*)\)")
+_BOTH_INSIDE = re.compile(r"\((?:[\w.]+=[^,)\s]+|[\w.]+\(\)), CLI: ([^)]*)\)")
+_QUOTED = re.compile(r"`([a-z][a-z0-9_]*)`")
 _ARGUMENT = re.compile(r"\b([a-z][a-z0-9_]*)=(?:'([^']*)'|\"([^\"]*)\"|(True)\b)")
 
 
@@ -43,8 +46,14 @@ def cli_wording(message: str, options=frozenset()) -> str:
     'use --method harmonic-balance (or linear creep).'
     >>> cli_wording("give the profile a validity (CLI: --max-amplitude).")
     'give the profile a validity (--max-amplitude).'
+    >>> cli_wording("Resume it (resume=True, CLI: --resume) or delete it.", {"--resume"})
+    'Resume it (--resume) or delete it.'
+    >>> cli_wording("`speed` must be > 0 (ft/s); got -1.0.", {"--speed"})
+    '--speed must be > 0 (ft/s); got -1.0.'
     """
-    text = _CLI_ONLY.sub(r"(\1)", _WITH_CLI.sub(r"\1", message))
+    text = _CLI_ONLY.sub(r"(\1)", _WITH_CLI.sub(r"\1", _BOTH_INSIDE.sub(r"(\1)", message)))
+    text = _QUOTED.sub(lambda m: f"--{m.group(1).replace('_', '-')}"
+                       if f"--{m.group(1).replace('_', '-')}" in options else m.group(0), text)
 
     def option(m):
         opt = "--" + m.group(1).replace("_", "-")

@@ -182,16 +182,12 @@ def _finer_tables(args, params):
     if args.wheel:
         import numpy as np
 
-        import contextlib
-        import io
-
         from ..geometry.sources import pair_source
         from ._common import MAX_RANGE_POINTS
         from .contact import lateral_grid, pair_from_args
 
-        with contextlib.redirect_stderr(io.StringIO()):  # the conversions were stated once already
-            y = lateral_grid(args.y, "--y", max_points=MAX_RANGE_POINTS)
-            kw = pair_from_args(args)
+        y = lateral_grid(args.y, "--y", max_points=MAX_RANGE_POINTS)  # conversions said once
+        kw = pair_from_args(args)
         return [pair_source(**kw, y=np.linspace(y[0], y[-1], (y.size - 1) * f + 1),
                             length_unit=params.units.length).profile for f in REFINEMENTS]
     finer = finer_pair_profiles(args, params)

@@ -42,6 +42,7 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
+from .._files import input_file_problem
 from .._names import did_you_mean, match_name
 from .._validation import check_choice
 from .frame import check_frame
@@ -238,6 +239,9 @@ def load_profile(source, *, kind: str | None = None, unit: str = "mm",
                 f"{text!r} is a built-in {entry.kind} profile; a {kind} is needed here "
                 f"(built-in {kind}s: {', '.join(available_profile_data(kind))}).")
         return get_profile_data(text, duplicates=duplicates)
+    why = input_file_problem(path)
+    if why:
+        raise ValueError(f"profile {text!r} {why}.")
     looks_like_name = path.suffix == "" and path.parent == Path(".")
     hint = (f"built-in {kind + ' ' if kind else ''}profiles: "
             f"{', '.join(available_profile_data(kind))}")

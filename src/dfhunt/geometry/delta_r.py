@@ -122,7 +122,9 @@ def read_delta_r_table(path, *, unit: str = "mm", name: str | None = None) -> De
 
     ``#`` lines are comments; one non-numeric header line (e.g. ``y_mm,delta_r_mm``)
     is skipped; separators may be commas, semicolons or whitespace — the format of
-    the EN 15302 reference files.
+    the EN 15302 reference files.  A table with more columns whose header names ``y`` and
+    ``delta_r`` (the CSV or text table ``dfhunt contact`` writes) gives those two columns, on
+    the rows its ``valid`` column marks valid.
 
     Raises
     ------
@@ -141,10 +143,10 @@ def read_delta_r_table(path, *, unit: str = "mm", name: str | None = None) -> De
         t = re.search(r"^\s*type\s*=\s*([01])", text, re.M)
         kind = {"0": "rail", "1": "wheel"}.get(t.group(1) if t else "", "wheel or rail")
         raise NotADeltaRTable(path, f"it looks like a {kind} profile (SIMPACK header and point blocks)")
-    rows = []
+    rows = _named_columns(text, path)
     header_seen = False
     num = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
-    for lineno, raw in enumerate(text.splitlines(), 1):
+    for lineno, raw in enumerate(() if rows else text.splitlines(), 1):
         line = raw.strip()
         if not line or line.startswith("#"):
             continue
@@ -171,6 +173,41 @@ def read_delta_r_table(path, *, unit: str = "mm", name: str | None = None) -> De
                          f"several mm (the amplitudes of interest are 1 .. 10 mm): the numbers look "
                          "like metres; pass unit='m'.")
     return DeltaRTable(arr[:, 0] * f, arr[:, 1] * f, "mm", name if name is not None else path.stem)
+
+
+#: Words of a ``valid`` column that mark a row as valid (CSV ``true``, the text table's ``yes``).
+_VALID_WORDS = {"true", "yes", "1"}
+
+
+def _named_columns(text: str, path) -> list:
+    """``[(y, delta_r), ...]`` from a table whose header names its columns, among them ``y`` and
+    ``delta_r`` (what ``dfhunt contact`` writes, as CSV or as its text table): the rows whose
+    ``valid`` column (if any) says so; ``[]`` when the file is no such table."""
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip() and not ln.strip().startswith("#")]
+    if not lines:
+        return []
+    comma = "," in lines[0]
+    split = (lambda ln: [p.strip() for p in ln.split(",")]) if comma else str.split
+    head = split(lines[0])
+    if len(head) <= 2 or "y" not in head or "delta_r" not in head:
+        return []
+    iy, idr = head.index("y"), head.index("delta_r")
+    iv = head.index("valid") if "valid" in head else None
+    rows = []
+    for k, line in enumerate(lines[1:], 2):
+        parts = split(line)
+        if not comma and parts and parts[0].startswith("["):
+            continue  # the text table's units row
+        try:
+            y, dr = float(parts[iy]), float(parts[idr])
+        except (IndexError, ValueError):
+            raise ValueError(f"{path}: data row {k} has no numbers in its y and delta_r columns: "
+                             f"{line[:60]!r}.") from None
+        if (iv is None or (len(parts) > iv and parts[iv].lower() in _VALID_WORDS)) and dr == dr:
+            rows.append((y, dr))
+    if not rows:
+        raise ValueError(f"{path}: a table with columns y and delta_r, but no valid row.")
+    return rows
 
 
 class NotADeltaRTable(ValueError):

@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping
 
+from .._files import input_file_problem
 from .._validation import parse_number
 
 __all__ = [
@@ -579,6 +580,9 @@ def profile_source(source, length_unit: str = "ft", *, max_amplitude=None, unit:
         if lim != math.inf:
             raise ValueError(_table_refusal(names))
         return _pair_from_text(text, length_unit, unit, names)
+    why = input_file_problem(text)
+    if why:
+        raise ValueError(f"{names.source}: {text!r} {why}")
     if Path(text).suffix.lower() in _FILE_SUFFIXES:
         raise ValueError(f"{names.source}: file {text!r} not found")
     return _builtin_source(text, length_unit, lim, names)

@@ -8,6 +8,8 @@ import os
 
 import numpy as np
 
+from .._files import input_file_problem
+
 __all__ = ["expand_wheel_paths", "wheel_inputs", "input_digest", "file_digest", "profile_digest",
            "file_id", "PROFILE_SUFFIXES"]
 
@@ -62,8 +64,9 @@ def wheel_inputs(wheels, *, exclude=()) -> tuple[list[str], list[tuple[str, str]
             return [os.path.join(w, n) for n in names], False
         found = sorted(glob.glob(w))
         if not any(os.path.isfile(p) for p in found):
-            raise ValueError(f"wheels: {w!r} is no file or directory and matches no file as a "
-                             "glob pattern; check the path.")
+            why = input_file_problem(w)  # a broken link, a device: say so
+            raise ValueError(f"`wheels`: {w!r} " + (f"{why}." if why else "is no file or directory "
+                             "and matches no file as a glob pattern; check the path."))
         return found, False
 
     for w in wheels:
