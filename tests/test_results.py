@@ -613,3 +613,23 @@ def test_setting_names_preset_profile_and_flange():
     series = flange_contact(0.1, 2e5, 1e6, params=params)
     assert describe_setting(blocks=[series]).endswith(", in series with 1e+06 lbf/ft")
     assert describe_setting(blocks=[np.tanh]) == "tanh"
+
+
+def test_a_tuple_of_records_prints_its_numbers_with_units():
+    # bifurcation_diagram(...).folds and .cycles print each record on one line with units (issue 23)
+    from dfhunt.results import Records
+    from dfhunt.wheelset import bifurcation_diagram, get_preset, get_profile, hunting_limit_cycles
+
+    p, prof = get_preset("garg-base"), get_profile("garg-conical-new")
+    d = bifurcation_diagram(p, prof)
+    assert isinstance(d.folds, Records) and d.folds == tuple(d.folds)
+    f = d.folds[0]
+    text = repr(d.folds)
+    assert text.startswith("(Fold(amplitude=") and text.endswith(",)") and "\n" not in text
+    assert f"speed={f.speed:.6g} ft/s" in text and f"amplitude={f.amplitude:.6g} ft" in text
+    assert "resolved=None" not in text  # an unchecked fold says nothing of its resolution
+    h = hunting_limit_cycles(p, prof, 183.0)
+    lines = repr(h.cycles).splitlines()
+    assert len(lines) == len(h.cycles) == 2 and all(len(ln) <= 101 for ln in lines)
+    assert f"amplitude={h.cycles[0].amplitude:.6g} ft" in lines[0]
+    assert f"centre_critical_speed={h.centre_critical_speed:.6g} ft/s" in repr(h)

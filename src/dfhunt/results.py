@@ -40,7 +40,7 @@ from ._repr_text import (  # noqa: F401 (REPR_* are public here)
 )
 
 __all__ = [
-    "Result", "RecordResult", "TabularResult", "ResultCollection", "to_jsonable",
+    "Result", "RecordResult", "Records", "TabularResult", "ResultCollection", "to_jsonable",
     "write_text_safely", "atomic_write", "check_output_file", "describe_blocks", "describe_block", "describe_setting", "require_pandas",
     "REPR_MAX_LINES", "REPR_WIDTH",
 ]
@@ -161,6 +161,13 @@ class Result:
 
     #: Why the result has no ``plot()`` (None: it has one).
     no_plot_reason: ClassVar[str | None] = None
+
+    def __post_init__(self):
+        # a field holding records (folds, cycles) is a Records tuple, so that it prints short
+        for f in dataclasses.fields(self) if dataclasses.is_dataclass(self) else ():
+            v = getattr(self, f.name)
+            if type(v) is tuple and v and all(isinstance(r, RecordResult) for r in v):
+                object.__setattr__(self, f.name, Records(v))
     #: What ``repr`` calls a row of the table.
     _row_noun: ClassVar[str] = "rows"
     #: Columns whose range ``repr`` shows (empty: the first numeric column with a unit).
@@ -321,6 +328,26 @@ class Result:
                             items, self._repr_rows())
 
 
+class Records(tuple):
+    """A tuple of records (a diagram's folds, the cycles at a speed) whose ``repr`` is short:
+    one line per record with its numbers and units, at most :data:`REPR_MAX_LINES` lines.
+
+    Everything else is the tuple's: ``Records(x) == tuple(x)``, indexing, iteration.
+    """
+
+    __slots__ = ()
+
+    def __repr__(self) -> str:
+        if not self:
+            return "()"
+        lines = [repr(r) if not isinstance(r, RecordResult) else r.repr_line() for r in self]
+        if len(lines) > REPR_MAX_LINES:
+            lines = lines[:REPR_MAX_LINES - 1] + [f"... ({len(lines) - REPR_MAX_LINES + 1} more)"]
+        return "(" + ",\n ".join(lines) + ("," if len(self) == 1 else "") + ")"
+
+    __str__ = __repr__
+
+
 class RecordResult(Result):
     """Mixin for small frozen dataclass records (one cycle, one fold): ``to_dict()`` of all
     fields; the table is one row of the scalar fields."""
@@ -345,11 +372,26 @@ class RecordResult(Result):
         return None
 
     def _repr_fields(self) -> list[tuple[str, Any]]:
-        """Every field of the record except ``units``, private ones and nested results
-        (a record *is* its numbers: they are all shown)."""
+        """Every field of the record except ``units``, private ones, nested results and optional
+        fields left at an empty default (``None``, ``''``: e.g. a fold not checked for
+        resolution); a record *is* its numbers: they are all shown."""
         return [(f.name, getattr(self, f.name)) for f in dataclasses.fields(self)
                 if f.repr and f.name != "units" and not f.name.startswith("_")
-                and not isinstance(getattr(self, f.name), Result)]
+                and not isinstance(getattr(self, f.name), Result)
+                and not (f.default in (None, "") and getattr(self, f.name) == f.default)]
+
+    def repr_line(self) -> str:
+        """``Name(field=value unit, ...)`` on one line of at most :data:`REPR_WIDTH` characters
+        (the fields that fit, then ``...``): a record inside :class:`Records`."""
+        units = self._repr_units()
+        items = [f"{k}={format_value(v, units.get(k, ''))}" for k, v in self._repr_fields()]
+        line = f"{type(self).__name__}("
+        for i, it in enumerate(items):
+            piece = (", " if i else "") + it
+            if len(line) + len(piece) + 1 > REPR_WIDTH - 5:
+                return line + ", ...)"
+            line += piece
+        return line + ")"
 
 
 class TabularResult(Result):

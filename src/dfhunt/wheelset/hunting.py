@@ -400,7 +400,8 @@ def hunting_limit_cycles(params, profile=None, speed: float | None = None, *,
     return HuntingLimitCycles(
         cycles=cycles, speed=V, method=method, conicity_df=problem.conicity_df.name,
         amplitude_range=(float(Y[0]), float(Y[-1])), params=p, profile=profile,
-        lateral_blocks=problem.lateral_blocks, units=units, model=problem, creep=creep,
-        centre_stable=said["centre_stable"], regime=said["regime"], verdict=said["verdict"],
+        lateral_blocks=problem.lateral_blocks, units={**units, "centre_critical_speed": f"{L}/{T}",
+                                                      "amplitude_range": L},
+        model=problem, creep=creep, centre_stable=said["centre_stable"], regime=said["regime"], verdict=said["verdict"],
         centre_critical_speed=said["critical_speed"],
     )
