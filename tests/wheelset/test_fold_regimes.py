@@ -109,3 +109,45 @@ def test_marking_every_fold_resolved_or_unchecked_changes_nothing():
         assert regime_ranges(ok) == d.regimes
         assert d.regimes_note == ok.regimes_note == ""
         assert "regimes_note" not in d.to_dict()
+
+
+# -- the Hopf speed of a table (issue 23: it moved with the grid, unflagged) --------------------
+def _smoothed_jump_tables(h, lam=0.05, jump=0.002, width=0.004, n=(1, 2, 4)):
+    """Delta_r = 2 lam y + J tanh(y / w): a contact jump smoothed over w, on grids h/k. The table's
+    secant slope at 0, 2 lam + J tanh(h/w)/h, tends to 2 lam + J/w like h^2: a Hopf speed that
+    moves with the grid but converges."""
+    return [_table(lambda y: 2 * lam * y + jump * np.tanh(y / width), h / k) for k in n]
+
+
+def test_a_tables_hopf_speed_that_moves_with_the_grid_is_flagged_with_its_limit():
+    p = get_preset("garg-base")
+    base, *finer = _smoothed_jump_tables(0.001)  # h = w/4: the moves contract by 1/4
+    d = bifurcation_diagram(p, base, amplitudes=AMPLITUDES)
+    checked = check_fold_resolution(d, finer)
+    assert checked.hopf_resolved is False and "moves with the table's grid" in checked.hopf_resolution
+    # the limit h -> 0, independently: the same function on a grid 32x finer than the finest
+    fine = _smoothed_jump_tables(0.001 / 128, n=(1,))[0]
+    limit = bifurcation_diagram(p, fine, amplitudes=AMPLITUDES).hopf_speed
+    assert abs(d.hopf_speed - limit) > 1e-3 * limit              # the base table is off ...
+    assert checked.hopf_speed_refined == pytest.approx(limit, rel=2e-4)  # ... the extrapolation is not
+    assert checked.to_dict()["hopf_resolved"] is False
+    assert "not resolved by the contact table: it moves" in diagram_text(checked, p, "")
+
+
+def test_a_smooth_tables_hopf_speed_is_resolved_and_unflagged():
+    # the report polynomial tabulated: the secant slope at 0 is exact to O(h^2 a3), far below 1e-3
+    prof = get_profile("garg-conical-new")
+    tables = [_table(prof.delta_r, s, half=0.185) for s in (0.002, 0.001, 0.0005)]
+    d = check_fold_resolution(bifurcation_diagram(get_preset("garg-base"), tables[0], amplitudes=AMPLITUDES),
+                              tables[1:])
+    assert d.hopf_resolved is True and d.hopf_resolution == ""
+    assert "not resolved by the contact table: it" not in diagram_text(d, get_preset("garg-base"), "")
+
+
+def test_a_jump_at_the_centre_gives_no_converging_hopf_speed():
+    # Delta_r = 2 lam y + J sign(y): the secant slope 2 lam + J/h grows without bound as h -> 0
+    p = get_preset("garg-base")
+    tables = [_table(lambda y: 0.1 * y + 0.001 * np.sign(y), s) for s in (0.004, 0.002, 0.001)]
+    d = check_fold_resolution(bifurcation_diagram(p, tables[0], amplitudes=AMPLITUDES), tables[1:])
+    assert d.hopf_resolved is False and "does not converge" in d.hopf_resolution
+    assert np.isnan(d.hopf_speed_refined)

@@ -122,14 +122,14 @@ def run(args) -> int:
         diagrams.append(bifurcation_diagram(params, profile, conicity_df=v, method=args.method,
                                             amplitudes=amps, speeds=speeds, lateral_blocks=blocks,
                                             creep=creep))
-    finer = finer_pair_profiles(args, params) if any(d.folds for d in diagrams) else None
+    finer = finer_pair_profiles(args, params)  # the folds and the Hopf point of a pair's table
     if finer is not None:
         # a fold of the pair's table is a finding only if finer tables of the pair keep it
         from ..wheelset.fold_check import check_fold_resolution
 
-        print("dfhunt bifurcation: testing the folds on the pair's contact tables 2x and 4x finer ...",
-              file=sys.stderr)
-        diagrams = [check_fold_resolution(d, finer) if d.folds else d for d in diagrams]
+        print("dfhunt bifurcation: testing the folds and the Hopf point on the pair's contact tables "
+              "2x and 4x finer ...", file=sys.stderr)
+        diagrams = [check_fold_resolution(d, finer) for d in diagrams]
     # each diagram's Hopf speed V(0) against the eigenvalue route's critical speed
     checks = {d.conicity_df: hopf_check(linear, d.hopf_speed, params) for d in diagrams}
     summary_text = _summary_text(diagrams, checks, describe_blocks(blocks), creep, said, converted)

@@ -29,6 +29,12 @@ not resolved, with the first failing test as its reason:
 
 The tolerances are relative to the table's own grid step, so the test is the
 same in any length unit.
+
+The **Hopf speed** of a table rests on its slope at ``y = 0`` (the centred conicity), which
+a contact jump near the centre makes a property of the grid: :func:`classify_hopf` calls it
+resolved when it moves by at most :data:`SPEED_RTOL` on both refinements; otherwise, when the
+moves contract (by at most :data:`CONTRACTION`, like a fold's test 3), the value the tables
+converge to is extrapolated geometrically from the three, and else it is not resolved at all.
 """
 
 from __future__ import annotations
@@ -36,7 +42,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["REFINEMENTS", "GRID_STEPS", "MOVE_STEPS", "SPEED_RTOL", "CONTRACTION",
-           "table_grid_step", "classify_folds"]
+           "table_grid_step", "classify_folds", "classify_hopf"]
 
 #: Refinement factors of the table's grid step used to test a fold (h/2, h/4).
 REFINEMENTS = (2, 4)
@@ -148,3 +154,50 @@ def classify_folds(levels, steps, *, hopf_speed=np.nan, length_unit="", speed_un
             continue
         out.append((True, f"resolved: persists and converges ({fine})"))
     return out
+
+
+def classify_hopf(speeds, steps, *, speed_unit: str = "", length_unit: str = "") -> tuple:
+    """``(resolved, reason, refined)`` of a table's Hopf speed from its value on the base table
+    and on the finer ones (module docstring).
+
+    Parameters
+    ----------
+    speeds : sequence of float
+        Hopf speed (length/time) on the base table, then on each finer table (NaN: none).
+    steps : sequence of float
+        Grid step of each table (length), decreasing.
+
+    Returns
+    -------
+    resolved : bool or None
+        None when the base table has no Hopf point.
+    reason : str
+        The speeds on every table and what they show ('' when resolved).
+    refined : float
+        The extrapolated limit when the speeds move but converge, else NaN.
+
+    Examples
+    --------
+    >>> round(float(classify_hopf([140.622, 140.901, 140.969], [0.1, 0.05, 0.025])[2]), 2)
+    140.99
+    >>> classify_hopf([184.1, 184.1, 184.1], [0.1, 0.05, 0.025])
+    (True, '', nan)
+    """
+    v = np.asarray(speeds, dtype=float)
+    if v.size < 3 or not np.isfinite(v[0]):
+        return None, "", np.nan
+    on = ", ".join(f"{x:.2f}" for x in v)
+    grid = ", ".join(f"{h:.3g}" for h in steps)
+    said = f"{on} {speed_unit} on grid steps {grid} {length_unit}"
+    if not np.all(np.isfinite(v)):
+        return False, f"it does not persist on the finer tables ({said})", np.nan
+    d = np.diff(v)
+    if np.all(np.abs(d) <= SPEED_RTOL * abs(v[0])):
+        return True, "", np.nan
+    r = d[-1] / d[-2] if d[-2] else np.inf
+    if 0 <= r <= CONTRACTION:
+        refined = v[-1] + d[-1] * r / (1 - r)
+        return False, (f"it moves with the table's grid ({said}), converging to about "
+                       f"{refined:.2f} {speed_unit} (extrapolated)"), refined
+    return False, (f"it does not converge as the table is refined ({said}): the centred "
+                   "conicity is a property of the grid (a contact jump near y = 0?)"), np.nan

@@ -206,6 +206,8 @@ class StabilityAssessment(ModelParts, Result):
         ``assumptions``, ``meaning``, ``units``, ``checks`` (and ``hopf_note`` when there is no
         linear critical speed: why)."""
         extra = {"hopf_note": self.hopf_note} if self.hopf_note else {}
+        if self.hopf_resolution:
+            extra.update(hopf_resolution=self.hopf_resolution, hopf_speed_refined=self.hopf_speed_refined)
         return to_jsonable({
             "hopf_speed": self.hopf_speed, "hopf_frequency": self.hopf_frequency, **extra,
             "hopf_kind": self.hopf_kind, "describing_function": dict(self.describing_function),
@@ -217,6 +219,21 @@ class StabilityAssessment(ModelParts, Result):
             "checks": dict(self.checks), "creep": describe_creep(self.creep),
             **({"fold_check": self.fold_check} if self.fold_check else {}),
         })
+
+    @property
+    def hopf_resolution(self) -> str:
+        """Why the contact table does not resolve the Hopf speed (it moves on finer tables:
+        :func:`~dfhunt.geometry.fold_resolution.classify_hopf`), ``''`` when it does or was not
+        checked (:attr:`fold_check`)."""
+        d = next(iter(self.diagrams.values()), None) if self.diagrams else None
+        return d.hopf_resolution if d is not None and d.hopf_resolved is False else ""
+
+    @property
+    def hopf_speed_refined(self) -> float:
+        """The Hopf speed the finer tables converge to (length/time) when :attr:`hopf_resolution`
+        says it moves but converges; NaN otherwise."""
+        d = next(iter(self.diagrams.values()), None) if self.diagrams else None
+        return float(d.hopf_speed_refined) if d is not None and d.hopf_resolved is False else math.nan
 
     def summary(self, width: int = 100) -> str:
         """The assessment on one screen (plain text, lines of at most ``width`` characters)."""
@@ -241,6 +258,9 @@ class StabilityAssessment(ModelParts, Result):
         else:
             out.append(f"linear critical speed (Hopf, Y1 -> 0): {self.hopf_speed:.3f} {u}"
                        f"{in_kmh(self.hopf_speed)} at {self.hopf_frequency:.3f} rad/{T}, {self.hopf_kind}")
+            if self.hopf_resolution:
+                out.append(wrap(f"{UNRESOLVED_MARK} the Hopf speed is not resolved by the contact table: "
+                                f"{self.hopf_resolution}", "", "  "))
             kind = KIND_MEANINGS.get(self.hopf_kind, "")
             first = next(iter(self.describing_function.values()))
             if self.hopf_kind == "supercritical" and first["fold_at"] == "fold":
@@ -551,7 +571,7 @@ def _checked_folds(diagrams, profile, finer_profiles):
     from ..wheelset.fold_check import check_fold_resolution
 
     finer = tuple(finer_profiles)
-    checked = {v: check_fold_resolution(d, finer) if d.folds else d for v, d in diagrams.items()}
+    checked = {v: check_fold_resolution(d, finer) for v, d in diagrams.items()}  # folds and Hopf point
     steps = ", ".join(f"{table_grid_step(p):.3g}" for p in (profile, *finer))
     return checked, (f"checked: each fold followed through the tables of grid steps {steps} "
                      f"{profile.length_unit} (docs/geometry.md)")

@@ -143,7 +143,9 @@ def diagram_text(d, params, creep_note: str) -> str:
         folds = (folds or "none resolved") + (
             f" (and {len(unresolved)} not resolved by the contact table, at "
             f"{', '.join(f'{f.speed:.2f}' for f in unresolved)} {L}/{T}: summary.json says why)")
-    out.append(f"{d.conicity_df}: Hopf {d.hopf_speed:.4f} {L}/{T}{_kmh(d.hopf_speed, U)} ({d.hopf_kind}); "
+    out.append(f"{d.conicity_df}: Hopf {d.hopf_speed:.4f} {L}/{T}{_kmh(d.hopf_speed, U)} ({d.hopf_kind}"
+               + (f"; not resolved by the contact table: {d.hopf_resolution}" if d.hopf_resolved is False else "")
+               + "); "
                f"folds: {folds or 'none'}; lowest speed with a limit cycle {d.lowest_speed:.4f} {L}/{T}"
                f"{_kmh(d.lowest_speed, U)} "
                f"({d.lowest_speed_at}, Y = {d.lowest_speed_amplitude:.5g} {L}); {creep_note}")

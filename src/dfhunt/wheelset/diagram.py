@@ -27,6 +27,7 @@ members:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import ClassVar, Mapping
 
@@ -152,6 +153,16 @@ class BifurcationDiagram(ModelParts, TabularResult):
     speeds : DiagramSpeeds
         The diagram's speeds (Hopf, fold, lowest), each with its amplitude and where it lies:
         :func:`diagram_features`, the one rule of what a fold speed is.
+    hopf_resolved : bool or None
+        On a tabulated profile, whether the table's grid resolves the Hopf speed (it rests on
+        the table's slope at ``y = 0``; set by
+        :func:`dfhunt.wheelset.fold_check.check_fold_resolution`,
+        :func:`dfhunt.geometry.fold_resolution.classify_hopf`); None: not checked.
+    hopf_resolution : str
+        Why, with the Hopf speed on every table (empty when not checked).
+    hopf_speed_refined : float
+        The Hopf speed the finer tables converge to (length/time, extrapolated from the three
+        tables) when the check found it moving but converging; NaN otherwise.
     balance_end : dict or None
         Where a saturated-creep harmonic balance stops finding cycles inside the profile's
         validity (property; ``to_dict()["balance_end"]``): ``{"amplitude"`` (length),
@@ -181,6 +192,9 @@ class BifurcationDiagram(ModelParts, TabularResult):
     units: Mapping[str, str] = field(default_factory=dict)
     regimes: tuple = ()
     speeds: DiagramSpeeds = field(default=None, repr=False, compare=False)
+    hopf_resolved: bool | None = field(default=None, repr=False)
+    hopf_resolution: str = field(default="", repr=False)
+    hopf_speed_refined: float = field(default=math.nan, repr=False)
 
     _columns: ClassVar[tuple[str, ...]] = (
         "amplitude", "speed", "frequency", "stable", "branch", "valid", "reason",
@@ -247,6 +261,9 @@ class BifurcationDiagram(ModelParts, TabularResult):
 
     def _metadata(self):
         note = {"regimes_note": self.regimes_note} if self.unresolved_folds else {}
+        if self.hopf_resolved is not None:  # checked against finer tables (fold_check)
+            note.update(hopf_resolved=self.hopf_resolved, hopf_resolution=self.hopf_resolution,
+                        hopf_speed_refined=to_jsonable(self.hopf_speed_refined))
         return {
             "hopf_speed": to_jsonable(self.hopf_speed), "hopf_frequency": to_jsonable(self.hopf_frequency),
             "hopf_kind": self.hopf_kind, "folds": [f.to_dict() for f in self.folds],

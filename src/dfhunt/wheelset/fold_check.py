@@ -1,4 +1,4 @@
-"""Flag the folds of a bifurcation diagram that its tabulated profile does not resolve.
+"""Flag the folds (and the Hopf speed) of a bifurcation diagram that its tabulated profile does not resolve.
 
 The criterion is :mod:`dfhunt.geometry.fold_resolution`; this module recomputes
 the diagram on finer tables of the same pair and sets each fold's ``resolved``
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from ..geometry.fold_resolution import classify_folds, table_grid_step
+from ..geometry.fold_resolution import classify_folds, classify_hopf, table_grid_step
 from .verdict import regime_ranges
 
 __all__ = ["check_fold_resolution"]
@@ -34,7 +34,8 @@ def check_fold_resolution(diagram, finer_profiles):
     Returns
     -------
     BifurcationDiagram
-        A copy whose ``folds`` carry ``resolved`` and ``resolution`` (the reason, with the
+        A copy whose Hopf speed is flagged (``hopf_resolved``, ``hopf_resolution`` and, when it
+        moves but converges, ``hopf_speed_refined``), whose ``folds`` carry ``resolved`` and ``resolution`` (the reason, with the
         fold's speed and amplitude on every table), whose ``regimes`` are built from the
         resolved folds only and whose ``speed_table`` rows inside an ``'unresolved'`` range
         have ``"resolved"``: True where every finer table gives the same regime at that
@@ -49,6 +50,7 @@ def check_fold_resolution(diagram, finer_profiles):
                          f"({diagram.profile.length_unit}); got units {sorted(map(str, units))}.")
     steps = [table_grid_step(p) for p in profiles]
     levels = [[(f.amplitude, f.speed, f.kind) for f in diagram.folds]]
+    hopf = [diagram.hopf_speed]
     speeds = [row["speed"] for row in diagram.speed_table] or None
     finer_regimes = []  # per finer table, the regime at each tabulated speed
     for p in finer_profiles:
@@ -57,13 +59,17 @@ def check_fold_resolution(diagram, finer_profiles):
                                 lateral_blocks=diagram.lateral_blocks, creep=diagram.creep,
                                 speeds=speeds)
         levels.append([(f.amplitude, f.speed, f.kind) for f in d.folds])
+        hopf.append(d.hopf_speed)
         finer_regimes.append([row["regime"] for row in d.speed_table])
     flags = classify_folds(levels, steps, hopf_speed=diagram.hopf_speed,
                            length_unit=diagram.units.get("amplitude", ""),
                            speed_unit=diagram.units.get("speed", ""))
     folds = tuple(dataclasses.replace(f, resolved=ok, resolution=why)
                   for f, (ok, why) in zip(diagram.folds, flags))
-    checked = dataclasses.replace(diagram, folds=folds)
+    ok, why, refined = classify_hopf(hopf, steps, speed_unit=diagram.units.get("speed", ""),
+                                     length_unit=diagram.units.get("amplitude", ""))
+    checked = dataclasses.replace(diagram, folds=folds, hopf_resolved=ok, hopf_resolution=why,
+                                  hopf_speed_refined=refined)
     regimes = regime_ranges(checked)
     return dataclasses.replace(checked, regimes=regimes,
                                speed_table=_flag_rows(checked.speed_table, regimes, checked.units,
