@@ -9,9 +9,13 @@
 * ``overlap``: two visible labels whose boxes intersect: point labels of any axes, the axes
   titles, the figure's suptitle, and the legends' boxes against the labels;
 * ``not drawn``: a legend entry whose artist draws nothing inside the axes' view (invisible,
-  no line and no marker, or no finite point within the limits).
+  no line and no marker, or no finite point within the limits);
+* ``crossed``: a point label (gid :data:`LABEL_GID`: Hopf points, folds, cycles) whose box a
+  line of its axes (solid, dashed or dotted; not the labels' leaders) passes through;
+* ``unlabelled``: an inset (a child axes with ticks) without an axis label on an axis that
+  has tick labels.
 
-It checks geometry only: a label may still sit on a line; that is for the eye.
+It checks geometry only: a label beside a line may still be misread; that is for the eye.
 """
 
 from __future__ import annotations
@@ -23,6 +27,9 @@ import numpy as np
 NONE_STYLES = (None, "None", "none", "", " ")
 #: = dfhunt.plotting.studies.MARGIN_LABEL_GID
 MARGIN_GID = "dfhunt-margin-label"
+#: = dfhunt.plotting.labels.LABEL_GID and LEADER_GID
+LABEL_GID = "dfhunt-label"
+LEADER_GID = "dfhunt-label-leader"
 
 
 def _box(t):
@@ -32,9 +39,17 @@ def _box(t):
     return Text.get_window_extent(t)
 
 
-def _texts(fig):
+def _all_axes(fig):
+    """The figure's axes and their insets (``child_axes``, which ``fig.axes`` leaves out)."""
     out = []
     for ax in fig.axes:
+        out += [ax] + [c for c in ax.child_axes if c.get_visible()]
+    return out
+
+
+def _texts(fig):
+    out = []
+    for ax in _all_axes(fig):
         for t in ax.texts:
             if t.get_visible() and t.get_text().strip():
                 out.append((ax, t))
@@ -104,4 +119,37 @@ def figure_problems(fig, *, tol: float = 1.0) -> list[str]:
         for h, lab in zip(handles, labels):
             if not _drawn(h, ax):
                 problems.append(f"not drawn: legend entry {lab!r}")
-    return problems
+    return problems + _crossed(texts) + _unlabelled_insets(fig)
+
+
+def _crossed(texts) -> list[str]:
+    """``crossed``: point labels through whose box a line of their axes runs."""
+    out = []
+    for ax, t in texts:
+        if t.get_gid() != LABEL_GID:
+            continue
+        box = _box(t)
+        for ln in ax.lines:
+            if (not ln.get_visible() or ln.get_gid() == LEADER_GID
+                    or ln.get_linestyle() in NONE_STYLES or ln.get_linewidth() <= 0):
+                continue
+            path = ln.get_transform().transform_path(ln.get_path())
+            if path.intersects_bbox(box, filled=False):
+                out.append(f"crossed: {t.get_text()!r} by the line {ln.get_label()!r}")
+                break
+    return out
+
+
+def _unlabelled_insets(fig) -> list[str]:
+    """``unlabelled``: an inset whose ticks carry numbers but whose axis has no label."""
+    out = []
+    for ax in fig.axes:
+        for child in ax.child_axes:
+            if not child.get_visible():
+                continue
+            for name, axis, label in (("x", child.xaxis, child.get_xlabel()),
+                                      ("y", child.yaxis, child.get_ylabel())):
+                ticks = [t for t in axis.get_ticklabels() if t.get_visible() and t.get_text()]
+                if ticks and not label.strip():
+                    out.append(f"unlabelled: an inset's {name} axis has numbers but no label")
+    return out

@@ -68,6 +68,45 @@ def test_a_legend_entry_that_draws_nothing_is_found():
         "not drawn: legend entry 'off the view'"]
 
 
+def test_a_point_label_crossed_by_a_dotted_line_is_found_and_a_leader_is_not():
+    from dfhunt.plotting.labels import point_label, repel_labels
+
+    fig, ax = _axes()
+    ax.axvline(5.5, ls=":", label="lowest")
+    point_label(ax, (5, 5), "a long label across the line", offset=(2, 2))
+    p = figure_problems(fig)
+    assert p == ["crossed: 'a long label across the line' by the line 'lowest'"]
+    fig, ax = _axes()
+    ax.plot([0, 10], [5, 5], ls="--")
+    for k in range(4):  # labels pushed away from their points get leaders, which cross nothing
+        point_label(ax, (1 + k * 0.01, 5), f"label {k}", offset=(3, 3))
+    repel_labels(ax)
+    assert not [q for q in figure_problems(fig) if q.startswith("crossed")]
+
+
+def test_an_inset_without_axis_labels_is_found():
+    fig, ax = _axes()
+    inset = ax.inset_axes((0.5, 0.5, 0.4, 0.4))
+    inset.plot([1, 2], [1, 2])
+    assert figure_problems(fig) == ["unlabelled: an inset's x axis has numbers but no label",
+                                    "unlabelled: an inset's y axis has numbers but no label"]
+    inset.set_xlabel("V [ft/s]")
+    inset.set_ylabel("Y [ft]")
+    assert figure_problems(fig) == []
+
+
+def test_the_nyquist_picture_states_its_units():
+    from dfhunt.wheelset import get_preset, get_profile, hunting_limit_cycles
+
+    h = hunting_limit_cycles(get_preset("garg-base"), get_profile("garg-conical-new"), 183.5).plot()
+    assert figure_problems(h.figure) == []
+    legend = [t.get_text() for t in h.legend.get_texts()]
+    assert any("ticks: A in ft" in t for t in legend) and any("A=0.05702 ft" in t for t in legend)
+    texts = [t.get_text() for t in h.axes[0, 0].texts if t.get_visible()]
+    assert any("ft\nω=" in t and "rad/s" in t for t in texts)
+    assert "[1]" in h.axes[0, 0].get_xlabel()
+
+
 RESULTS_TESTS = _load(HERE.parent / "test_results.py", "dfhunt_test_results")
 PLOTTED = [n for n in RESULTS_TESTS.NAMES if RESULTS_TESTS.RESULTS[n].no_plot_reason is None]
 

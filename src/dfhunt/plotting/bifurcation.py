@@ -132,10 +132,11 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
     # the inset's artists stay off the handle (its lines are those of ``ax``): ax.child_axes
     _, zoomed = _hunting_zoom(ax, diagram, c, kwargs, annotate)
     if annotate:
-        for x, y, text, offset, ha in marks:
+        for x, y, text, offset, ha, *more in marks:
             if zoomed and (x, y) in zoomed:
                 continue  # labelled in the hunting-region inset
-            lines.append(point_label(ax, (x, y), text, offset=offset, ha=ha, fontsize=8, color=c))
+            lines.append(point_label(ax, (x, y), text, offset=offset, ha=ha, fontsize=8, color=c,
+                                     **(more[0] if more else {})))
         repel_labels(ax)
     return PlotHandle(lines, ax, fig, legend)
 
@@ -179,7 +180,9 @@ def _clearance_lines(ax, diagram, L):
 
 def _mark_points(ax, diagram, c, lab, S, lines):
     """Draw the Hopf point, the folds (those of a table's grid hollow) and the lowest speed;
-    returns their labels ``(x, y, text, offset, alignment)``; the artists go to ``lines``."""
+    returns their labels ``(x, y, text, offset, alignment[, annotate keywords])``; the artists go
+    to ``lines``.  The lowest speed's label runs up its dotted line (rotated), so that it crosses
+    no other speed's line."""
     marks = []
     low, at = diagram.lowest_speed, diagram.lowest_speed_at
     is_low = " = lowest speed"  # the lowest speed at the Hopf point or a fold: one label
@@ -203,8 +206,9 @@ def _mark_points(ax, diagram, c, lab, S, lines):
     if np.isfinite(low):
         lines.append(ax.axvline(low, color=c, lw=0.7, ls=":"))
         if at not in ("hopf", "fold"):
-            marks.append((low, diagram.lowest_speed_amplitude, f"lowest {low:.2f} {S} ({at})",
-                          (5, -12), "left"))
+            # the label names the dotted line, which spans the height: at its foot, clear of
+            # the large-amplitude branches that start at this speed
+            marks.append((low, 0.0, f"lowest {low:.2f} {S} ({at})", (3, 4), "left", {"rotation": 90}))
     return marks
 
 
@@ -301,6 +305,8 @@ def _hunting_zoom(ax, diagram, color, kwargs, annotate):
     inset.set_xlim(lo - pad, hi + 6 * pad)  # room for the fold labels right of the folds
     inset.set_ylim(-0.08 * 1.6 * top, 1.6 * top)
     inset.tick_params(labelsize=6)
+    inset.set_xlabel(f"V [{S}]", fontsize=6, labelpad=1)
+    inset.set_ylabel(f"Y [{diagram.units.get('amplitude', '')}]", fontsize=6, labelpad=1)
     inset.set_title(f"hunting region {lo:.1f}\u2013{hi:.1f} {diagram.units.get('speed', '')}",
                     fontsize=7)
     inset.grid(alpha=0.3)

@@ -44,6 +44,7 @@ DUPLICATE_TOLERANCE = 1.0
 _OFFSETS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()   # label -> its own offset (points)
 _LEADERS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()   # label -> its leader line
 _HIDDEN: "weakref.WeakSet" = weakref.WeakSet()                         # duplicates hidden here
+_FAR: "weakref.WeakSet" = weakref.WeakSet()                            # placed PLACE_FAR away
 
 
 def point_label(ax, xy, text: str, *, offset=(4.0, 4.0), **kwargs):
@@ -129,16 +130,21 @@ def _cost(ax, bbox, obstacles) -> int:
 def place_label(ax, label, obstacles=None) -> None:
     """Put ``label`` on the side of its point where it is inside ``ax`` and crosses the fewest
     lines, markers and the legend: its own offset first, then mirrored left/right, up/down,
-    then the same :data:`PLACE_FAR` times further up or down."""
+    then the same :data:`PLACE_FAR` times further up or down, sideways, or both, then centred
+    above or below it (a label placed that far gets a leader line to its point)."""
     obstacles = _obstacles(ax) if obstacles is None else obstacles
     ox, oy = _OFFSETS.get(label, label.xyann)
     ha = label.get_ha()
     flip = {"left": "right", "right": "left", "center": "center"}
     best = None
     sides = ((1, 1), (-1, 1), (1, -1), (-1, -1))
-    for k, (sx, sy) in enumerate(sides + tuple((a, PLACE_FAR * b) for a, b in sides)):
+    candidates = (sides + tuple((a, PLACE_FAR * b) for a, b in sides)
+                  + tuple((PLACE_FAR * a, b) for a, b in sides)
+                  + tuple((PLACE_FAR * a, PLACE_FAR * b) for a, b in sides))
+    candidates += ((0, PLACE_FAR), (0, -PLACE_FAR), (0, 2 * PLACE_FAR), (0, -2 * PLACE_FAR))  # centred
+    for k, (sx, sy) in enumerate(candidates):
         label.xyann = (sx * ox, sy * oy)
-        label.set_ha(ha if sx > 0 else flip.get(ha, ha))
+        label.set_ha("center" if sx == 0 else ha if sx > 0 else flip.get(ha, ha))
         label.set_va("baseline" if sy > 0 else "top")
         cost = _cost(ax, label.get_window_extent(), obstacles)
         if best is None or cost < best[0]:
@@ -149,6 +155,10 @@ def place_label(ax, label, obstacles=None) -> None:
     label.set_ha(best[3])
     label.set_va(best[4])
     _OFFSETS[label] = best[2]
+    if best[1] >= len(sides):  # moved away from its point: a leader shows which point it names
+        _FAR.add(label)
+    else:
+        _FAR.discard(label)
 
 
 def repel_labels(ax, labels=None, *, spacing: float = LABEL_SPACING, place: bool = True) -> list:
@@ -208,7 +218,7 @@ def repel_labels(ax, labels=None, *, spacing: float = LABEL_SPACING, place: bool
         ox, oy = _OFFSETS.get(a, a.xyann)
         dy = float(s) * points_per_pixel
         a.xyann = (ox, oy + dy)
-        _leader(ax, a, abs(dy) > LEADER_MIN_SHIFT)
+        _leader(ax, a, abs(dy) > LEADER_MIN_SHIFT or a in _FAR)
     for a in labels:
         if a not in keep:
             _leader(ax, a, False)

@@ -59,6 +59,10 @@ def nyquist_plot(loci, ax=None, *, amplitude_ticks: int = 6, label_cycles: bool 
     """
     fig, ax = get_axes(ax)
     A = loci.amplitude
+    units = getattr(loci, "units", None) or {}
+    # a unit symbol ('ft', 'rad/s'), not a description ('block input': the block's own unit)
+    ua, uw = (f" {units[k]}" if units.get(k) not in (None, "", "1") and " " not in units[k] else ""
+              for k in ("amplitude", "omega"))
     responses = list(loci.cycle_response)
     L_all = loci.minus_inverse_N
     lines = []
@@ -82,7 +86,7 @@ def nyquist_plot(loci, ax=None, *, amplitude_ticks: int = 6, label_cycles: bool 
 
     for a, G in zip(loci.plant_amplitude, loci.G):
         G = clipped(G)
-        lab = "G(jω)" if not np.isfinite(a) else f"G(jω; A={a:.4g})"
+        lab = "G(jω)" if not np.isfinite(a) else f"G(jω; A={a:.4g}{ua})"
         (ln,) = ax.plot(G.real, G.imag, label=lab, **kwargs)
         (ln2,) = ax.plot(G.real, -G.imag, ls="--", color=ln.get_color(), lw=0.8)
         lines += [ln, ln2]
@@ -92,7 +96,8 @@ def nyquist_plot(loci, ax=None, *, amplitude_ticks: int = 6, label_cycles: bool 
 
     for wf, L in zip(loci.locus_frequency, L_all):
         L = clipped(L)
-        lab = "−1/N(A)" if not np.isfinite(wf) else f"−1/N(A, ω={wf:.4g})"
+        lab = "−1/N(A)" if not np.isfinite(wf) else f"−1/N(A, ω={wf:.4g}{uw})"
+        lab += f", ticks: A in{ua}" if ua else ""
         (ln,) = ax.plot(L.real, L.imag, color="C3", label=lab)
         lines.append(ln)
         good = np.nonzero(np.isfinite(L))[0]
@@ -119,15 +124,15 @@ def nyquist_plot(loci, ax=None, *, amplitude_ticks: int = 6, label_cycles: bool 
                          zorder=5)
         if label_cycles:
             lines.append(point_label(ax, (z.real, z.imag),
-                                     f"A={a:.5g}\nω={wc:.5g}\n{'stable' if stable else 'unstable'}",
+                                     f"A={a:.5g}{ua}\nω={wc:.5g}{uw}\n{'stable' if stable else 'unstable'}",
                                      offset=(6, 6), fontsize=8))
     lines += ax.plot([-1], [0], "+", color="r")
     lines.append(ax.axhline(0, color="0.7", lw=0.5))
     lines.append(ax.axvline(0, color="0.7", lw=0.5))
     ax.set_xlim(view[0], view[1])
     ax.set_ylim(view[2], view[3])
-    ax.set_xlabel("Re")
-    ax.set_ylabel("Im")
+    ax.set_xlabel("Re G(jω), Re −1/N [1]")
+    ax.set_ylabel("Im G(jω), Im −1/N [1]")
     ax.set_title(title if title is not None else "Nyquist plot and −1/N locus", fontsize=10)
     legend = ax.legend(loc="best", fontsize=8)
     repel_labels(ax)
