@@ -148,5 +148,9 @@ def test_flange_diagram_labels_never_overlap_and_the_title_names_the_flange():
     assert "flange: clearance 0.03 ft, k_f 200000 lbf/ft" in title.replace("\n", " ")
     # the lowest speed is a fold here (the flange branch appears there): one label says both
     assert [d.lowest_speed_at for d in diagrams] == ["fold", "fold"]
-    lowest = [t.get_text() for t in managed_labels(ax) if "lowest" in t.get_text()]
-    assert lowest == [f"fold {d.lowest_speed:.2f} ft/s = lowest speed" for d in diagrams]
+    # the Hopf point and those folds lie within 2.2 ft/s of each other (124.46 .. 126.56 ft/s):
+    # they are drawn and labelled in the inset near the Hopf point (its axis gives the unit)
+    (inset,) = ax.child_axes
+    assert "V [ft/s]" == inset.get_xlabel() and "near the Hopf point" in inset.get_title()
+    lowest = [t.get_text() for a in (ax, inset) for t in managed_labels(a) if "lowest" in t.get_text()]
+    assert lowest == [f"fold {d.lowest_speed:.2f}\n= lowest" for d in diagrams]

@@ -247,17 +247,22 @@ def _secondary_amplitude_axis(ax, diagram, L):
 ZOOM_FRACTION = 0.08
 #: Candidate places of the inset (axes fraction: x0, y0, width, height), first free one used.
 ZOOM_PLACES = ((0.1, 0.1, 0.36, 0.4), (0.5, 0.1, 0.36, 0.4), (0.1, 0.52, 0.36, 0.4),
-               (0.5, 0.52, 0.36, 0.4), (0.3, 0.3, 0.36, 0.4))
+               (0.5, 0.52, 0.36, 0.4), (0.3, 0.3, 0.36, 0.4), (0.08, 0.56, 0.28, 0.36),
+               (0.64, 0.56, 0.28, 0.36), (0.36, 0.56, 0.28, 0.36), (0.1, 0.5, 0.2, 0.36))
 
 
 def _hunting_range(diagram):
-    """``(hopf, fold speed, fold amplitude)`` of a hunting region bounded by a fold that is
-    not flagged unresolved, or None."""
-    ups = [f for f in diagram.folds if f.kind == "maximum" and getattr(f, "resolved", None) is not False
-           and np.isfinite(diagram.hopf_speed) and f.speed > diagram.hopf_speed]
-    if diagram.hopf_kind != "supercritical" or not ups:
+    """``(hopf, fold speed, fold amplitude)`` of the region next to the Hopf point bounded by
+    the first fold (not flagged unresolved): above a supercritical Hopf point its maximum (the
+    hunting region), below a subcritical one its minimum (where the stable centre and cycles
+    coexist, the Law & Brand flange case); None without one."""
+    kind, above = {"supercritical": ("maximum", True), "subcritical": ("minimum", False)}.get(
+        diagram.hopf_kind, (None, None))
+    near = [f for f in diagram.folds if f.kind == kind and getattr(f, "resolved", None) is not False
+            and np.isfinite(diagram.hopf_speed) and (f.speed > diagram.hopf_speed) == above]
+    if not near:
         return None
-    f = min(ups, key=lambda g: g.amplitude)
+    f = min(near, key=lambda g: g.amplitude)
     return diagram.hopf_speed, f.speed, f.amplitude
 
 
@@ -272,8 +277,8 @@ def _hunting_zoom(ax, diagram, color, kwargs, annotate):
     if rng is not None:
         store["items"].append((diagram, color, rng, kwargs))
     ax.dfhunt_zoom = store
-    lo = min(r[0] for _, _, r, _ in store["items"])
-    hi = max(r[1] for _, _, r, _ in store["items"])
+    lo = min(min(r[:2]) for _, _, r, _ in store["items"])
+    hi = max(max(r[:2]) for _, _, r, _ in store["items"])
     x0, x1 = ax.get_xlim()
     if hi - lo >= ZOOM_FRACTION * (x1 - x0):
         return [], set()
@@ -295,20 +300,24 @@ def _hunting_zoom(ax, diagram, color, kwargs, annotate):
         drawn += inset.plot([v1], [a1], "s", color=c, ms=4)
         top = max(top, a1)
         zoomed |= {(v0, 0.0), (v1, a1)}
-    if annotate:
+    if annotate:  # the unit is the inset's axis label: short labels fit the small axes
         for d, c, (v0, v1, a1), kw in store["items"]:
-            drawn.append(point_label(inset, (v0, 0.0), f"Hopf {v0:.2f} {S}", offset=(5, 4),
+            drawn.append(point_label(inset, (v0, 0.0), f"Hopf {v0:.2f}", offset=(5, 4),
                                      ha="left", fontsize=7, color=c))
-            drawn.append(point_label(inset, (v1, a1), f"fold {v1:.2f} {S}", offset=(5, 2),
+            tag = "\n= lowest" if d.lowest_speed == v1 else ""
+            drawn.append(point_label(inset, (v1, a1), f"fold {v1:.2f}{tag}", offset=(5, 2),
                                      ha="left", fontsize=7, color=c))
     pad = 0.2 * (hi - lo)
-    inset.set_xlim(lo - pad, hi + 6 * pad)  # room for the fold labels right of the folds
+    if all(r[1] > r[0] for _, _, r, _ in store["items"]):
+        inset.set_xlim(lo - pad, hi + 6 * pad)  # room for the fold labels right of the folds
+    else:  # folds below the Hopf point: room on both sides
+        inset.set_xlim(lo - 3 * pad, hi + 3 * pad)
     inset.set_ylim(-0.08 * 1.6 * top, 1.6 * top)
     inset.tick_params(labelsize=6)
     inset.set_xlabel(f"V [{S}]", fontsize=6, labelpad=1)
     inset.set_ylabel(f"Y [{diagram.units.get('amplitude', '')}]", fontsize=6, labelpad=1)
-    inset.set_title(f"hunting region {lo:.1f}\u2013{hi:.1f} {diagram.units.get('speed', '')}",
-                    fontsize=7)
+    what = "hunting region" if all(r[1] > r[0] for _, _, r, _ in store["items"]) else "near the Hopf point"
+    inset.set_title(f"{what} {lo:.1f}\u2013{hi:.1f} {diagram.units.get('speed', '')}", fontsize=7)
     inset.grid(alpha=0.3)
     if annotate:
         repel_labels(inset)
