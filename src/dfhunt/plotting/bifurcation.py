@@ -189,6 +189,10 @@ def _mark_points(ax, diagram, c, lab, S, lines):
     if np.isfinite(diagram.hopf_speed):
         lines += ax.plot([diagram.hopf_speed], [0.0], "o", color=c, mfc="white")
         tag = is_low if at == "hopf" and low == diagram.hopf_speed else ""
+        if getattr(diagram, "hopf_resolved", None) is False:  # moves with the table's grid
+            refined = getattr(diagram, "hopf_speed_refined", np.nan)
+            tag += ("\n(table's grid; finer tables: about " f"{refined:.2f})" if np.isfinite(refined)
+                    else "\n(not resolved by the table)")
         marks.append((diagram.hopf_speed, 0.0, f"Hopf {diagram.hopf_speed:.2f} {S}{tag}", (-6, 6),
                       "right"))
     unresolved = [f for f in diagram.folds if getattr(f, "resolved", None) is False]
