@@ -260,7 +260,7 @@ def test_subnormal_mass_is_refused_without_numpy_warnings(capsys):
 
 def test_tiny_speed_is_refused_naming_speed(capsys):
     err = refused(capsys, "limit-cycles", "--speed", "1e-300", "--method", "nyquist")
-    assert err.startswith("dfhunt: error: `speed` = 1e-300 ft/s is too small")
+    assert err.startswith("dfhunt: error: --speed 1e-300 ft/s is too small")  # the option, not `speed`
 
 
 def test_simpack_unit_factor_that_overflows(capsys, tmp_path):
@@ -274,12 +274,12 @@ def test_simpack_unit_factor_that_overflows(capsys, tmp_path):
 
 def test_gauge_beyond_any_wheelset(capsys):
     err = refused(capsys, "contact", "--wheel", "s1002", "--rail", "uic60", "--gauge", "1e308")
-    assert "`gauge` = 1e+308 mm" in err
+    assert "--gauge 1e+308 mm" in err  # the option (was the Python name `gauge`)
 
 
 def test_conicity_1e308_names_the_conicity(capsys):
     err = refused(capsys, "linear", "--conicity", "1e308")
-    assert err.startswith("dfhunt: error: `conicity` = 1e+308 is too large")
+    assert err.startswith("dfhunt: error: --conicity 1e+308 is too large")  # the option, not `conicity`
 
 
 def test_bifurcation_prints_no_progress_before_a_refusal(capsys, tmp_path):

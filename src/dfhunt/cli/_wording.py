@@ -21,7 +21,7 @@ __all__ = ["cli_wording", "parser_options"]
 _WITH_CLI = re.compile(r"(?:\b[\w.]+(?:=\S+|\(\))|\bwithout \w+) \(CLI: ([^)]*)\)")
 _CLI_ONLY = re.compile(r"\(CLI: ([^)]*)\)")
 _BOTH_INSIDE = re.compile(r"\((?:[\w.]+=[^,)\s]+|[\w.]+\(\)), CLI: ([^)]*)\)")
-_QUOTED = re.compile(r"`([a-z][a-z0-9_]*)`")
+_QUOTED = re.compile(r"`([a-z][a-z0-9_]*)`(?: = )?")
 _ARGUMENT = re.compile(r"\b([a-z][a-z0-9_]*)=(?:'([^']*)'|\"([^\"]*)\"|(True)\b)")
 
 
@@ -50,10 +50,15 @@ def cli_wording(message: str, options=frozenset()) -> str:
     'Resume it (--resume) or delete it.'
     >>> cli_wording("`speed` must be > 0 (ft/s); got -1.0.", {"--speed"})
     '--speed must be > 0 (ft/s); got -1.0.'
+    >>> cli_wording("`speed` = 1e-300 ft/s is too small", {"--speed"})
+    '--speed 1e-300 ft/s is too small'
     """
     text = _CLI_ONLY.sub(r"(\1)", _WITH_CLI.sub(r"\1", _BOTH_INSIDE.sub(r"(\1)", message)))
-    text = _QUOTED.sub(lambda m: f"--{m.group(1).replace('_', '-')}"
-                       if f"--{m.group(1).replace('_', '-')}" in options else m.group(0), text)
+    def quoted(m):
+        opt = f"--{m.group(1).replace('_', '-')}"
+        return opt + (" " if m.group(0).endswith(" = ") else "") if opt in options else m.group(0)
+
+    text = _QUOTED.sub(quoted, text)
 
     def option(m):
         opt = "--" + m.group(1).replace("_", "-")
