@@ -8,7 +8,7 @@ import os
 
 import numpy as np
 
-from .._files import input_file_problem
+from ..._files import input_file_problem
 
 __all__ = ["expand_wheel_paths", "wheel_inputs", "input_digest", "file_digest", "profile_digest",
            "file_id", "PROFILE_SUFFIXES"]

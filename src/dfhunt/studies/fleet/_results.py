@@ -11,8 +11,8 @@ from typing import ClassVar, Mapping
 
 import numpy as np
 
-from ..results import TabularResult
-from .fleet_profile import COLUMNS, PATCH_FIELDS, STRING_COLUMNS
+from ...results import TabularResult
+from ._profile import COLUMNS, PATCH_FIELDS, STRING_COLUMNS
 
 __all__ = ["FleetResult", "read_fleet_results", "import_optional", "result_suffix",
            "RESULT_SUFFIXES", "FLEET_EXTRA"]
@@ -35,7 +35,7 @@ def import_optional(module: str, what: str):
 
 @dataclass(frozen=True, repr=False)
 class FleetResult(TabularResult):
-    """Rows of a fleet assessment, one per wheel profile (:mod:`~dfhunt.studies.fleet_profile`).
+    """Rows of a fleet assessment, one per wheel profile (:mod:`~dfhunt.studies.fleet._profile`).
 
     Attributes
     ----------
@@ -44,7 +44,7 @@ class FleetResult(TabularResult):
     conicity_3mm : ndarray
         EN 15302 equivalent conicity at 3 mm (dimensionless).
     hopf_speed, fold_speed, lowest_speed : ndarray
-        Speeds (preset length/time, e.g. ft/s), see :mod:`~dfhunt.studies.fleet_profile`.
+        Speeds (preset length/time, e.g. ft/s), see :mod:`~dfhunt.studies.fleet._profile`.
     hopf_kind : ndarray of str
         ``'supercritical'``, ``'subcritical'`` or ``'none'``.
     fold_amplitude, lowest_speed_amplitude, max_amplitude : ndarray
@@ -115,7 +115,7 @@ class FleetResult(TabularResult):
     def speeds(self):
         """The rows' speeds as one :class:`~dfhunt.wheelset.diagram.DiagramSpeeds` (one entry per
         profile; the frequencies and balance ends are not recorded in a fleet row: NaN)."""
-        from ..wheelset.diagram import DiagramSpeeds
+        from ...wheelset.diagram import DiagramSpeeds
 
         none = np.full(self.hopf_speed.shape, np.nan)
         text = lambda a: np.asarray(a).astype(str)  # noqa: E731
@@ -207,49 +207,15 @@ class FleetResult(TabularResult):
         }
 
     def summary_text(self, worst: int = 10) -> str:
-        """:meth:`summary` as a few lines of text."""
-        s = self.summary(worst)
-        u = self.units.get("lowest_speed", "")
-        lines = [f"{s['profiles']} profiles: {s['ok']} ok, {s['failed']} failed"]
-        if s["retried"]:
-            lines.append(f"retried {s['retried']} failed row(s) of the earlier run: "
-                         f"{s['recovered']} now ok, {s['retried'] - s['recovered']} failed again")
-        if s["kept_failed"]:
-            lines.append(f"kept {s['kept_failed']} failed row(s) of the earlier run without retrying "
-                         "them (--keep-failed; resume without it to compute them again)")
-        kmh = _kmh_factor(u)
-        for name, unit, fmt in (("conicity_3mm", "", "{:.3f}"), ("lowest_speed", u, "{:.1f}")):
-            d = s[name]
-            label = f"{name}" + (f" [{unit}]" if unit else "")
-            if d["count"] == 0:
-                lines.append(f"{label}: no values")
-                continue
-            lines.append(f"{label}: " + "  ".join(f"{k} {fmt.format(d[k])}" for k in
-                                                  ("min", "p05", "median", "p95", "max"))
-                         + f"  (n = {d['count']})")
-            if name == "lowest_speed" and kmh:
-                lines.append("lowest_speed [km/h]: " + "  ".join(f"{k} {d[k] * kmh:.1f}" for k in
-                                                                 ("min", "p05", "median", "p95", "max")))
-        if s["worst"]:
-            lines.append(f"the {len(s['worst'])} lowest lowest_speed (lowest speed with a limit "
-                         "cycle inside the validity; conicity_3mm is EN 15302's at 3 mm):")
-            for r in s["worst"]:
-                v = r["lowest_speed"]
-                lines.append(f"  {v:10.2f} {u}" + (f" ({v * kmh:6.1f} km/h)" if kmh else "")
-                             + f"  conicity_3mm {r['conicity_3mm']:.3f}  {r['profile']}")
-        failed = [r for r in self.rows() if r["status"] != "ok"]
-        if failed:
-            lines.append(f"failed ({len(failed)}), first: {failed[0]['profile']}: {failed[0]['reason']}")
-        if self.skipped:
-            lines.append(f"skipped {len(self.skipped)} file(s) of the wheel directories: "
-                         + "; ".join(self.skipped[:3])
-                         + (f"; and {len(self.skipped) - 3} more" if len(self.skipped) > 3 else ""))
-        return "\n".join(lines)
+        """:meth:`summary` as a few lines of text (:func:`dfhunt.studies.formatting.fleet_text`)."""
+        from ..formatting import fleet_text
+
+        return fleet_text(self, worst)
 
     def plot(self, axes=None, **kwargs):
         """Histograms of ``conicity_3mm`` and ``lowest_speed``; see
         :func:`dfhunt.plotting.fleet.fleet_histograms`."""
-        from ..plotting.fleet import fleet_histograms
+        from ...plotting.fleet import fleet_histograms
 
         return fleet_histograms(self, axes=axes, **kwargs)
 
@@ -296,10 +262,10 @@ class FleetResult(TabularResult):
     def write(self, path, *, overwrite: bool = False) -> str:
         """Write the results file ``path`` in the format of its suffix (:data:`RESULT_SUFFIXES`:
         :meth:`to_parquet` or :meth:`results_csv`), atomically (through a temporary file)."""
-        from ..results import write_text_safely
+        from ...results import write_text_safely
 
         suffix = result_suffix(path)
-        from .._files import check_output_file, rename_no_clobber
+        from ..._files import check_output_file, rename_no_clobber
 
         path = Path(path)
         check_output_file(path, overwrite=overwrite)
@@ -410,12 +376,3 @@ def _check_csv_rows(path, rows, first_line: int) -> None:
                              "Restore it, or delete that line (its profile is computed again on "
                              "resumption).")
 
-
-def _kmh_factor(unit: str) -> float:
-    """Factor from the speed ``unit`` of a table (``'ft/s'``) to km/h; 0 when it is not a speed."""
-    from ..units import SI, quantity_factor
-
-    try:
-        return quantity_factor(unit, {"length": 1, "time": -1}, SI) * 3.6
-    except ValueError:
-        return 0.0
