@@ -7,7 +7,6 @@ from ._common import (
     PROFILE_HELP,
     add_model_options,
     add_profile_unit_option,
-    overrides_from_args,
     params_from_args,
     parse_float,
     print_json,
@@ -102,34 +101,6 @@ def run(args) -> int:
     return 0
 
 
-def _vehicle_source(args, vehicle):
-    """``(vehicle, profile, said)``: ``--profile`` read in the vehicle's length unit; a pair's
-    ``r0``, ``l`` and (``--creep-coefficients pair``) ``f11``, ``f22`` replace every wheelset's
-    (unless ``--set`` gives them)."""
-    from ..geometry.sources import profile_source
-    from ._profiles import cli_names, max_amplitude_from_args
-
-    ymax, ymax_said = max_amplitude_from_args(args, vehicle.units)
-    src = profile_source(args.profile, vehicle.units.length, max_amplitude=ymax,
-                         unit=getattr(args, "profile_unit", "mm"), names=cli_names())
-    from ._pair_creep import vehicle_pair_creep
-
-    given = {item.split("=", 1)[0].strip() for item in args.overrides}
-    implied = {k: getattr(src, k) for k in ("r0", "l") if getattr(src, k) is not None and k not in given}
-    creep, creep_said = vehicle_pair_creep(args, src, vehicle)
-    said = list(src.assumptions) + [f"{k} = {v:.6g} {vehicle.units.length} on every wheelset, from the contact set-up of "
-            f"{src.text}" for k, v in implied.items()] + creep_said + ymax_said
-    implied.update(creep)
-    if src.kind == "builtin":
-        from ..wheelset.profile import BUILTIN_PROFILES
-
-        native = BUILTIN_PROFILES[src.text].length_unit
-        if native != vehicle.units.length:
-            said.append(f"profile {src.text} converted from {native} to {vehicle.units.length} "
-                        f"(the vehicle's unit)")
-    return (vehicle.replace(**implied) if implied else vehicle), src.profile, said
-
-
 def _run_vehicle(args) -> int:
     """``dfhunt linear --preset VEHICLE``: the cone or the profile on every wheelset."""
     if args.method == "closed-form":
@@ -140,13 +111,14 @@ def _run_vehicle(args) -> int:
         alpha = parse_float(args.conicity if args.conicity is not None else str(DEFAULT_CONICITY),
                             "--conicity")
     from ..vehicle import get_vehicle, vehicle_linear_cross_check
+    from ._vehicle_df import vehicle_overrides, vehicle_source
 
     vehicle = get_vehicle(args.preset)
-    changes = overrides_from_args(args, vehicle)
+    changes = vehicle_overrides(args, vehicle)
     vehicle = vehicle.replace(**changes) if changes else vehicle
     said = set_units_said(args, vehicle.units, vehicle_dimensions(vehicle))
     if args.profile is not None:
-        vehicle, profile, source_said = _vehicle_source(args, vehicle)
+        vehicle, profile, source_said = vehicle_source(args, vehicle)
         said = source_said + said
         results = vehicle_linear_cross_check(vehicle, profile=profile)
     else:

@@ -8,7 +8,7 @@ from __future__ import annotations
 import sys
 import time
 
-from ._choices import SPEED_METHODS
+from ._choices import SPEED_METHODS, VEHICLE_PRESETS
 from ._pair_creep import add_creep_coefficients_option, vehicle_from_args
 from ._common import (
     add_conicity_df_option,
@@ -44,7 +44,7 @@ def register(subparsers) -> None:
                     "fold_amplitude: the refined fold, the highest speed with a limit cycle) and "
                     "the lowest speed with a limit cycle inside the profile's validity. --out DIR "
                     "writes the family plot, the peak plot and CSVs (report Figures 6-4 to 6-7).")
-    add_model_options(p)
+    add_model_options(p, vehicles=True)
     add_profile_options(p)
     add_flange_option(p)
     add_conicity_df_option(p, default="report")
@@ -67,7 +67,7 @@ def register(subparsers) -> None:
                    help="write family.png, peaks.png, study.csv, curves.csv and study.json into DIR")
     p.add_argument("--force", action="store_true",
                    help="write into a non-empty DIR, replacing files of the same names")
-    p.set_defaults(func=run)
+    p.set_defaults(func=run_any)
 
 
 def parse_vary(items, params) -> dict:
@@ -108,6 +108,15 @@ def _with_creep_line(text: str, note: str) -> str:
     """A result's CSV with ``# creep: NOTE`` after its ``# units:`` line."""
     cut = text.index("\n") + 1
     return text[:cut] + f"# creep: {note}\n" + text[cut:]
+
+
+def run_any(args) -> int:
+    """``dfhunt study``: a vehicle preset's harmonic balance member by member, else :func:`run`."""
+    if args.preset in VEHICLE_PRESETS:
+        from ._vehicle_df import run_study
+
+        return run_study(args)
+    return run(args)
 
 
 def run(args) -> int:
