@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import sys
 
-from ._common import parse_float, print_json
+from ._common import overrides_from_args, parse_float, print_json
 
 __all__ = ["vehicle_overrides", "vehicle_source", "vehicle_model_from_args", "run_limit_cycles", "run_bifurcation", "run_assess", "run_study",
            "run_orbit", "refuse_unsupported"]
@@ -40,17 +40,9 @@ def refuse_unsupported(args, command: str) -> None:
 
 
 def vehicle_overrides(args, vehicle) -> dict:
-    """``--set NAME=VALUE`` on a vehicle preset: names among its parameters (SI)."""
-    changes = {}
-    for item in args.overrides:
-        if "=" not in item:
-            raise ValueError(f"--set expects NAME=VALUE; got {item!r}")
-        name, value = (s.strip() for s in item.split("=", 1))
-        if name not in vehicle.parameters:
-            raise ValueError(f"--set: vehicle {vehicle.name!r} has no parameter {name!r}; available: "
-                             f"{', '.join(vehicle.parameters)}")
-        changes[name] = parse_float(value, f"--set {name}")
-    return changes
+    """``--set NAME=VALUE[unit]`` on a vehicle preset: names among its parameters, in SI or with
+    a unit converted (the wheelset's parser, :func:`._common.overrides_from_args`)."""
+    return overrides_from_args(args, vehicle)
 
 
 def vehicle_source(args, vehicle):

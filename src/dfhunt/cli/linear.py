@@ -12,7 +12,7 @@ from ._common import (
     print_json,
 )
 from ._pair_creep import add_creep_coefficients_option
-from ._profiles import PAIR_SETUP_HELP, length_text
+from ._profiles import PAIR_SETUP_HELP, length_text, set_units_said, vehicle_dimensions
 
 DEFAULT_CONICITY = 0.05
 
@@ -69,7 +69,7 @@ def run(args) -> int:
         results, _ = linear_cross_check(params, profile=profile)
     else:
         results, _ = linear_cross_check(params, alpha)
-        said = []
+        said = set_units_said(args, params.units)
     r = results[args.method]
     if args.json:
         data = r.to_dict()
@@ -116,9 +116,10 @@ def _run_vehicle(args) -> int:
     vehicle = get_vehicle(args.preset)
     changes = vehicle_overrides(args, vehicle)
     vehicle = vehicle.replace(**changes) if changes else vehicle
-    said = []
+    said = set_units_said(args, vehicle.units, vehicle_dimensions(vehicle))
     if args.profile is not None:
-        vehicle, profile, said = vehicle_source(args, vehicle)
+        vehicle, profile, source_said = vehicle_source(args, vehicle)
+        said = source_said + said
         results = vehicle_linear_cross_check(vehicle, profile=profile)
     else:
         results = vehicle_linear_cross_check(vehicle, alpha)

@@ -132,10 +132,11 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
     # the inset's artists stay off the handle (its lines are those of ``ax``): ax.child_axes
     _, zoomed = _hunting_zoom(ax, diagram, c, kwargs, annotate)
     if annotate:
-        for x, y, text, offset, ha in marks:
+        for x, y, text, offset, ha, *more in marks:
             if zoomed and (x, y) in zoomed:
                 continue  # labelled in the hunting-region inset
-            lines.append(point_label(ax, (x, y), text, offset=offset, ha=ha, fontsize=8, color=c))
+            lines.append(point_label(ax, (x, y), text, offset=offset, ha=ha, fontsize=8, color=c,
+                                     **(more[0] if more else {})))
         repel_labels(ax)
     return PlotHandle(lines, ax, fig, legend)
 
@@ -179,13 +180,19 @@ def _clearance_lines(ax, diagram, L):
 
 def _mark_points(ax, diagram, c, lab, S, lines):
     """Draw the Hopf point, the folds (those of a table's grid hollow) and the lowest speed;
-    returns their labels ``(x, y, text, offset, alignment)``; the artists go to ``lines``."""
+    returns their labels ``(x, y, text, offset, alignment[, annotate keywords])``; the artists go
+    to ``lines``.  The lowest speed's label runs up its dotted line (rotated), so that it crosses
+    no other speed's line."""
     marks = []
     low, at = diagram.lowest_speed, diagram.lowest_speed_at
     is_low = " = lowest speed"  # the lowest speed at the Hopf point or a fold: one label
     if np.isfinite(diagram.hopf_speed):
         lines += ax.plot([diagram.hopf_speed], [0.0], "o", color=c, mfc="white")
         tag = is_low if at == "hopf" and low == diagram.hopf_speed else ""
+        if getattr(diagram, "hopf_resolved", None) is False:  # moves with the table's grid
+            refined = getattr(diagram, "hopf_speed_refined", np.nan)
+            tag += ("\n(table's grid; finer tables: about " f"{refined:.2f})" if np.isfinite(refined)
+                    else "\n(not resolved by the table)")
         marks.append((diagram.hopf_speed, 0.0, f"Hopf {diagram.hopf_speed:.2f} {S}{tag}", (-6, 6),
                       "right"))
     unresolved = [f for f in diagram.folds if getattr(f, "resolved", None) is False]
@@ -203,8 +210,9 @@ def _mark_points(ax, diagram, c, lab, S, lines):
     if np.isfinite(low):
         lines.append(ax.axvline(low, color=c, lw=0.7, ls=":"))
         if at not in ("hopf", "fold"):
-            marks.append((low, diagram.lowest_speed_amplitude, f"lowest {low:.2f} {S} ({at})",
-                          (5, -12), "left"))
+            # the label names the dotted line, which spans the height: at its foot, clear of
+            # the large-amplitude branches that start at this speed
+            marks.append((low, 0.0, f"lowest {low:.2f} {S} ({at})", (3, 4), "left", {"rotation": 90}))
     return marks
 
 
@@ -243,17 +251,22 @@ def _secondary_amplitude_axis(ax, diagram, L):
 ZOOM_FRACTION = 0.08
 #: Candidate places of the inset (axes fraction: x0, y0, width, height), first free one used.
 ZOOM_PLACES = ((0.1, 0.1, 0.36, 0.4), (0.5, 0.1, 0.36, 0.4), (0.1, 0.52, 0.36, 0.4),
-               (0.5, 0.52, 0.36, 0.4), (0.3, 0.3, 0.36, 0.4))
+               (0.5, 0.52, 0.36, 0.4), (0.3, 0.3, 0.36, 0.4), (0.08, 0.56, 0.28, 0.36),
+               (0.64, 0.56, 0.28, 0.36), (0.36, 0.56, 0.28, 0.36), (0.1, 0.5, 0.2, 0.36))
 
 
 def _hunting_range(diagram):
-    """``(hopf, fold speed, fold amplitude)`` of a hunting region bounded by a fold that is
-    not flagged unresolved, or None."""
-    ups = [f for f in diagram.folds if f.kind == "maximum" and getattr(f, "resolved", None) is not False
-           and np.isfinite(diagram.hopf_speed) and f.speed > diagram.hopf_speed]
-    if diagram.hopf_kind != "supercritical" or not ups:
+    """``(hopf, fold speed, fold amplitude)`` of the region next to the Hopf point bounded by
+    the first fold (not flagged unresolved): above a supercritical Hopf point its maximum (the
+    hunting region), below a subcritical one its minimum (where the stable centre and cycles
+    coexist, the Law & Brand flange case); None without one."""
+    kind, above = {"supercritical": ("maximum", True), "subcritical": ("minimum", False)}.get(
+        diagram.hopf_kind, (None, None))
+    near = [f for f in diagram.folds if f.kind == kind and getattr(f, "resolved", None) is not False
+            and np.isfinite(diagram.hopf_speed) and (f.speed > diagram.hopf_speed) == above]
+    if not near:
         return None
-    f = min(ups, key=lambda g: g.amplitude)
+    f = min(near, key=lambda g: g.amplitude)
     return diagram.hopf_speed, f.speed, f.amplitude
 
 
@@ -268,8 +281,8 @@ def _hunting_zoom(ax, diagram, color, kwargs, annotate):
     if rng is not None:
         store["items"].append((diagram, color, rng, kwargs))
     ax.dfhunt_zoom = store
-    lo = min(r[0] for _, _, r, _ in store["items"])
-    hi = max(r[1] for _, _, r, _ in store["items"])
+    lo = min(min(r[:2]) for _, _, r, _ in store["items"])
+    hi = max(max(r[:2]) for _, _, r, _ in store["items"])
     x0, x1 = ax.get_xlim()
     if hi - lo >= ZOOM_FRACTION * (x1 - x0):
         return [], set()
@@ -291,18 +304,24 @@ def _hunting_zoom(ax, diagram, color, kwargs, annotate):
         drawn += inset.plot([v1], [a1], "s", color=c, ms=4)
         top = max(top, a1)
         zoomed |= {(v0, 0.0), (v1, a1)}
-    if annotate:
+    if annotate:  # the unit is the inset's axis label: short labels fit the small axes
         for d, c, (v0, v1, a1), kw in store["items"]:
-            drawn.append(point_label(inset, (v0, 0.0), f"Hopf {v0:.2f} {S}", offset=(5, 4),
+            drawn.append(point_label(inset, (v0, 0.0), f"Hopf {v0:.2f}", offset=(5, 4),
                                      ha="left", fontsize=7, color=c))
-            drawn.append(point_label(inset, (v1, a1), f"fold {v1:.2f} {S}", offset=(5, 2),
+            tag = "\n= lowest" if d.lowest_speed == v1 else ""
+            drawn.append(point_label(inset, (v1, a1), f"fold {v1:.2f}{tag}", offset=(5, 2),
                                      ha="left", fontsize=7, color=c))
     pad = 0.2 * (hi - lo)
-    inset.set_xlim(lo - pad, hi + 6 * pad)  # room for the fold labels right of the folds
+    if all(r[1] > r[0] for _, _, r, _ in store["items"]):
+        inset.set_xlim(lo - pad, hi + 6 * pad)  # room for the fold labels right of the folds
+    else:  # folds below the Hopf point: room on both sides
+        inset.set_xlim(lo - 3 * pad, hi + 3 * pad)
     inset.set_ylim(-0.08 * 1.6 * top, 1.6 * top)
     inset.tick_params(labelsize=6)
-    inset.set_title(f"hunting region {lo:.1f}\u2013{hi:.1f} {diagram.units.get('speed', '')}",
-                    fontsize=7)
+    inset.set_xlabel(f"V [{S}]", fontsize=6, labelpad=1)
+    inset.set_ylabel(f"Y [{diagram.units.get('amplitude', '')}]", fontsize=6, labelpad=1)
+    what = "hunting region" if all(r[1] > r[0] for _, _, r, _ in store["items"]) else "near the Hopf point"
+    inset.set_title(f"{what} {lo:.1f}\u2013{hi:.1f} {diagram.units.get('speed', '')}", fontsize=7)
     inset.grid(alpha=0.3)
     if annotate:
         repel_labels(inset)

@@ -174,7 +174,9 @@ def diagram_text(d, params, creep_note: str) -> str:
         folds = (folds or "none resolved") + (
             f" (and {len(unresolved)} not resolved by the contact table, at "
             f"{', '.join(f'{f.speed:.2f}' for f in unresolved)} {L}/{T}: summary.json says why)")
-    out.append(f"{d.conicity_df}: Hopf {d.hopf_speed:.4f} {L}/{T}{_kmh(d.hopf_speed, U)} ({d.hopf_kind}); "
+    out.append(f"{d.conicity_df}: Hopf {d.hopf_speed:.4f} {L}/{T}{_kmh(d.hopf_speed, U)} ({d.hopf_kind}"
+               + (f"; not resolved by the contact table: {d.hopf_resolution}" if d.hopf_resolved is False else "")
+               + "); "
                f"folds: {folds or 'none'}; lowest speed with a limit cycle {d.lowest_speed:.4f} {L}/{T}"
                f"{_kmh(d.lowest_speed, U)} "
                f"({d.lowest_speed_at}, Y = {d.lowest_speed_amplitude:.5g} {L}); {creep_note}")
@@ -221,6 +223,9 @@ def assessment_text(a, width: int = 100) -> str:
     else:
         out.append(f"linear critical speed (Hopf, Y1 -> 0): {a.hopf_speed:.3f} {u}"
                    f"{in_kmh(a.hopf_speed)} at {a.hopf_frequency:.3f} rad/{T}, {a.hopf_kind}")
+        if a.hopf_resolution:
+            out.append(wrap(f"{UNRESOLVED_MARK} the Hopf speed is not resolved by the contact table: "
+                            f"{a.hopf_resolution}", "", "  "))
         kind = KIND_MEANINGS.get(a.hopf_kind, "")
         first = next(iter(a.describing_function.values()))
         if a.hopf_kind == "supercritical" and first["fold_at"] == "fold":
@@ -304,6 +309,7 @@ def fleet_text(result, worst: int = 10) -> str:
     if s["kept_failed"]:
         lines.append(f"kept {s['kept_failed']} failed row(s) of the earlier run without retrying "
                      "them (--keep-failed; resume without it to compute them again)")
+    kmh = _speed_to_kmh(u)
     for name, unit, fmt in (("conicity_3mm", "", "{:.3f}"), ("lowest_speed", u, "{:.1f}")):
         d = s[name]
         label = f"{name}" + (f" [{unit}]" if unit else "")
@@ -313,12 +319,16 @@ def fleet_text(result, worst: int = 10) -> str:
         lines.append(f"{label}: " + "  ".join(f"{k} {fmt.format(d[k])}" for k in
                                               ("min", "p05", "median", "p95", "max"))
                      + f"  (n = {d['count']})")
+        if name == "lowest_speed" and kmh:
+            lines.append("lowest_speed [km/h]: " + "  ".join(f"{k} {d[k] * kmh:.1f}" for k in
+                                                             ("min", "p05", "median", "p95", "max")))
     if s["worst"]:
         lines.append(f"the {len(s['worst'])} lowest lowest_speed (lowest speed with a limit "
-                     "cycle inside the validity):")
+                     "cycle inside the validity; conicity_3mm is EN 15302's at 3 mm):")
         for r in s["worst"]:
-            lines.append(f"  {r['lowest_speed']:10.2f} {u}  conicity {r['conicity_3mm']:.3f}  "
-                         f"{r['profile']}")
+            v = r["lowest_speed"]
+            lines.append(f"  {v:10.2f} {u}" + (f" ({v * kmh:6.1f} km/h)" if kmh else "")
+                         + f"  conicity_3mm {r['conicity_3mm']:.3f}  {r['profile']}")
     failed = [r for r in result.rows() if r["status"] != "ok"]
     if failed:
         lines.append(f"failed ({len(failed)}), first: {failed[0]['profile']}: {failed[0]['reason']}")
@@ -327,3 +337,13 @@ def fleet_text(result, worst: int = 10) -> str:
                      + "; ".join(result.skipped[:3])
                      + (f"; and {len(result.skipped) - 3} more" if len(result.skipped) > 3 else ""))
     return "\n".join(lines)
+
+
+def _speed_to_kmh(unit: str) -> float:
+    """Factor from the speed ``unit`` of a table (``'ft/s'``) to km/h; 0 when it is not a speed."""
+    from ..units import SI, quantity_factor
+
+    try:
+        return quantity_factor(unit, {"length": 1, "time": -1}, SI) * 3.6
+    except ValueError:
+        return 0.0

@@ -375,3 +375,4 @@ def _check_csv_rows(path, rows, first_line: int) -> None:
             raise ValueError(f"{str(path)!r}: line {first_line + i} {problem}; the file is damaged. "
                              "Restore it, or delete that line (its profile is computed again on "
                              "resumption).")
+
