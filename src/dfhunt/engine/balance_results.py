@@ -32,6 +32,10 @@ class BalanceSolution(TabularResult):
         ``sigma``: 0 on a limit cycle; the perturbed balance's growth rate otherwise (1/time).
     growth_slope : ndarray
         ``d sigma/dY`` at fixed ``p`` (1/(time amplitude)): < 0 stable (module docstring).
+    parameter_slope : ndarray
+        ``dp/dY`` along the balance at ``sigma = 0`` (parameter unit per amplitude unit), from
+        the converged Jacobian by the implicit function theorem; NaN where not valid and in a
+        perturbed balance (fixed ``p``).
     stable : ndarray of bool
     valid : ndarray of bool
     reason : ndarray of str
@@ -50,6 +54,7 @@ class BalanceSolution(TabularResult):
     frequency: np.ndarray
     growth_rate: np.ndarray
     growth_slope: np.ndarray
+    parameter_slope: np.ndarray
     stable: np.ndarray
     valid: np.ndarray
     reason: np.ndarray
@@ -62,7 +67,8 @@ class BalanceSolution(TabularResult):
         "a balance is the raw per-amplitude solution; the results built on it plot it "
         "(e.g. a BifurcationDiagram with creep saturation)")
     _columns: ClassVar[tuple[str, ...]] = ("amplitude", "parameter", "frequency", "growth_rate",
-                                           "growth_slope", "stable", "valid", "reason", "residual")
+                                           "growth_slope", "parameter_slope", "stable", "valid", "reason",
+                                           "residual")
 
     def _metadata(self):
         return {"states": to_jsonable(self.states), "map_input": to_jsonable(self.map_input)}

@@ -75,7 +75,8 @@ __all__ = [
     "VectorLoop", "balance_at_amplitudes", "balance_at_parameter",
     "perturbed_balance", "HOMOTOPY_STEPS", "HOMOTOPY_XTOL", "HOMOTOPY_ACCEPT", "BALANCE_NEWTON_MAXITER",
     "BALANCE_NEWTON_PATIENCE", "BALANCE_NEWTON_GIVE_UP", "BALANCE_NEWTON_XTOL", "BALANCE_NEWTON_MAX_STEP",
-    "BALANCE_FD_REL_STEP", "BALANCE_ACCEPT_RESIDUAL", "WARM_START_ACCEPT",
+    "BALANCE_FD_REL_STEP", "BALANCE_ACCEPT_RESIDUAL", "WARM_START_ACCEPT", "BEYOND_BALANCE_END_REASON",
+    "CONTINUATION_NEWTON_MAXITER",
 ]
 
 #: Steps of the homotopy from the linearized map to the map (lambda = 1/steps, ..., 1).
@@ -267,8 +268,13 @@ def _scale_of(name, st, yscale):
 
 
 def _newton(loop, st, free, lam, yscale, active=None, maxiter=BALANCE_NEWTON_MAXITER, xtol=BALANCE_NEWTON_XTOL,
-            accept=BALANCE_ACCEPT_RESIDUAL):
-    """Vectorized Newton on the balance in ``free`` and ``Z``; returns (state, converged, residual)."""
+            accept=BALANCE_ACCEPT_RESIDUAL, derivatives=False):
+    """Vectorized Newton on the balance in ``free`` and ``Z``; returns (state, converged, residual).
+
+    With ``derivatives`` (``free = ("omega", "p")``, ``lam = 1``), also ``(slope, tangent)`` of
+    :func:`_derivatives` from the Jacobian of each row's last iteration (the point one step,
+    below ``xtol``, before the converged one): no further evaluation of the map.
+    """
     st = {k: np.array(v, dtype=complex if k == "Z" else float) for k, v in st.items()}
     N = st["Y"].size
     n = st["Z"].shape[1]
@@ -276,12 +282,20 @@ def _newton(loop, st, free, lam, yscale, active=None, maxiter=BALANCE_NEWTON_MAX
     todo = np.ones(N, bool) if active is None else np.array(active, bool)
     done = np.zeros(N, bool)
     res = np.full(N, np.inf)
+    if derivatives:
+        slope, tangent = np.full(N, np.nan), np.full((N, 2 * n), np.nan)
     for it in range(maxiter):
         rows = np.nonzero(todo & ~done)[0]
         if rows.size == 0:
             break
         sub = {k: v[rows] for k, v in st.items()}
-        r, J, rel = _jacobian(loop, sub, free, lam, yscale)
+        if derivatives:
+            r, J, rel, rhs = _jacobian(loop, sub, ("sigma",) + tuple(free), lam, yscale, extra="Y")
+            slope[rows] = _solve_rows(np.delete(J, 2, axis=2), rhs)[:, 0]
+            J = J[:, :, 1:]
+            tangent[rows] = _solve_rows(J, rhs)
+        else:
+            r, J, rel = _jacobian(loop, sub, free, lam, yscale)
         res[rows] = rel
         ok = np.all(np.isfinite(J), axis=(1, 2)) & np.all(np.isfinite(r), axis=1)
         with np.errstate(all="ignore"):
@@ -316,6 +330,8 @@ def _newton(loop, st, free, lam, yscale, active=None, maxiter=BALANCE_NEWTON_MAX
         sub = {k: v[idx] for k, v in st.items()}
         R, scale = _residual(loop, sub["sigma"], sub["omega"], sub["p"], sub["Y"], sub["Z"], lam)
         res[idx] = np.linalg.norm(R, axis=1) / np.where(scale > 0, scale, 1.0)
+    if derivatives:
+        return st, done & (res <= accept), res, (slope, tangent)
     return st, done & (res <= accept), res
 
 
@@ -372,13 +388,37 @@ def _growth_slope(loop, st, yscale):
     return dz[:, 0]
 
 
-def _solution(st, valid, reason, res, slope):
+def _solve_rows(J, rhs):
+    """``-J^{-1} rhs`` row by row (NaN rows where ``J`` is singular)."""
+    with np.errstate(all="ignore"):
+        try:
+            return -np.linalg.solve(J, rhs[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            return np.stack([_safe_solve(Ji, -ri) for Ji, ri in zip(J, rhs)])
+
+
+def _derivatives(loop, st, yscale):
+    """``d sigma/dY`` at fixed ``p`` and the tangent ``d(omega, p, Z')/dY`` along ``sigma = 0``.
+
+    Both by the implicit function theorem from one Jacobian of the residual at the converged
+    point: columns ``(sigma, omega, p, Z')`` and ``dR/dY``.  The growth slope is
+    :func:`_growth_slope` (the same columns, the same solve); the tangent drops the ``sigma``
+    column instead of ``p``.  Returns ``(slope, tangent)``, ``tangent`` of shape
+    ``(N, 2 + 2 (n - 1))`` in the unknowns of :func:`_newton` with ``free = ("omega", "p")``.
+    """
+    r, J, _, rhs = _jacobian(loop, st, ("sigma", "omega", "p"), 1.0, yscale, extra="Y")
+    slope = _solve_rows(np.delete(J, 2, axis=2), rhs)[:, 0]
+    return slope, _solve_rows(J[:, :, 1:], rhs)
+
+
+def _solution(st, valid, reason, res, slope, parameter_slope=None):
     Y, p = st["Y"], st["p"]
     nan = np.where(valid, 1.0, np.nan)
     Z = st["Z"]
+    dp = np.full(Y.shape, np.nan) if parameter_slope is None else parameter_slope * nan
     return BalanceSolution(
         amplitude=Y.copy(), parameter=p * nan, frequency=st["omega"] * nan, growth_rate=st["sigma"] * nan,
-        growth_slope=slope * nan, stable=valid & (slope < 0), valid=valid,
+        growth_slope=slope * nan, parameter_slope=dp, stable=valid & (slope < 0), valid=valid,
         reason=np.asarray(reason).astype(str), residual=res, states=Y[:, None] * Z * nan[:, None],
         map_input=np.zeros((Y.size, 0), complex), units={})
 
@@ -450,7 +490,8 @@ def balance_at_parameter(loop: VectorLoop, parameter: float, amplitudes) -> Bala
     return BalanceCycles(cycles=tuple(cycles), parameter=float(parameter), growth=grow)
 
 
-def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid, *, start=None) -> BalanceSolution:
+def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid, *, start=None,
+                          stride=None) -> BalanceSolution:
     """The parameter ``p(Y)`` and frequency at which a cycle of amplitude ``Y`` exists (vectorized).
 
     Parameters
@@ -468,11 +509,20 @@ def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid, *, start
         linear interpolation, on the map itself (continuation, no homotopy); it is kept
         when Newton converges near the interpolated start (:data:`WARM_START_ACCEPT`),
         else it is solved from the linearized loop as without ``start``.
+    stride : int, optional
+        Continuation along increasing ``amplitudes`` (:func:`_continued_balance`): one
+        amplitude in ``stride`` solved first (recursively, the coarsest level from the
+        linearized loop), the others started between their two solved neighbours from the
+        cubic through their values and tangents.  An amplitude whose two neighbours both
+        have no balance is not solved: it lies beyond the end of the continued branch
+        (:data:`BEYOND_BALANCE_END_REASON`).  Not with ``start``.  Default: every amplitude
+        solved from the linearized loop (or from ``start``).
 
     Returns
     -------
     BalanceSolution
-        ``growth_rate`` 0, ``stable`` from ``d sigma/dY < 0`` at fixed ``p``.
+        ``growth_rate`` 0, ``stable`` from ``d sigma/dY < 0`` at fixed ``p``,
+        ``parameter_slope`` ``dp/dY`` by the implicit function theorem.
     """
     Y = as_amplitudes(amplitudes, "amplitudes").ravel()
     N = Y.size
@@ -480,6 +530,9 @@ def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid, *, start
     G = np.broadcast_to(G, (N, G.shape[-1])) if G.ndim == 1 else G
     if G.shape[0] != N or G.shape[1] < 2:
         raise ValueError(f"`parameter_grid` must have shape (m,) or ({N}, m) with m >= 2; got {G.shape}.")
+    if stride is not None:
+        _check_stride(stride, start, Y)
+        return _continued_balance(loop, Y, G, int(stride))
     conv, res = np.zeros(N, bool), np.full(N, np.inf)
     reason = np.full(N, "", dtype=object)
     pieces = []
@@ -499,10 +552,11 @@ def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid, *, start
             st[k][rows] = v
     valid = conv & (st["omega"] > 0)
     reason = np.where(valid, "", reason)
-    slope = np.full(N, np.nan)
+    slope, dp = np.full(N, np.nan), np.full(N, np.nan)
     if valid.any():
-        slope[valid] = _growth_slope(loop, {k: v[valid] for k, v in st.items()}, loop.amplitude_scale)
-    return _with_map_input(loop, _solution(st, valid, reason, res, slope))
+        slope[valid], tangent = _derivatives(loop, {k: v[valid] for k, v in st.items()}, loop.amplitude_scale)
+        dp[valid] = tangent[:, 1]
+    return _with_map_input(loop, _solution(st, valid, reason, res, slope, dp))
 
 
 def _balance_from_linearization(loop, Y, G):
@@ -569,3 +623,211 @@ def _warm_started(loop, start, Y):
     for k, (g, step) in guess.items():  # within the neighbours' difference, or WARM_START_ACCEPT
         near &= np.abs(st[k] - g) <= np.maximum(WARM_START_ACCEPT * np.abs(g), step)
     return rows, st, conv & near & np.all(np.isfinite(Z[i]) & np.isfinite(Z[i + 1]), axis=1), res
+
+
+#: Newton iterations allowed from the tangent of the branch's last row (:func:`_continued_balance`):
+#: Newton converges in 2-4 from there (and a row given up on is retried from a nearer one); a row beyond the end of a branch running off to
+#: ``p -> inf`` would only walk on by :data:`BALANCE_NEWTON_MAX_STEP` per iteration.
+CONTINUATION_NEWTON_MAXITER = 8
+
+#: The reason of a row not solved by the continuation (:func:`_continued_balance`).
+BEYOND_BALANCE_END_REASON = (
+    "no harmonic balance: none at the amplitudes on either side of this one on the coarser grid of the "
+    "continuation, so it lies beyond the end of the branch continued from the smallest amplitude")
+
+
+def _check_stride(stride, start, Y):
+    if isinstance(stride, bool) or int(stride) != stride or stride < 2:
+        raise ValueError(f"`stride` must be an integer >= 2 (one amplitude in `stride` solved first); got {stride!r}.")
+    if start is not None:
+        raise ValueError("`stride` (continuation along the amplitudes) and `start` (a solution to start from) "
+                         "exclude each other; give one.")
+    if Y.size > 1 and not np.all(np.diff(Y) > 0):
+        raise ValueError("`amplitudes` must be strictly increasing for the continuation (`stride`); sort them "
+                         "or leave `stride` out.")
+
+
+def _levels(N, stride):
+    """Nested row sets, finest first: each the previous one's every ``stride``-th row and its last."""
+    levels = [np.arange(N)]
+    while levels[-1].size >= 2 * stride:
+        rows = levels[-1]
+        levels.append(np.unique(np.r_[rows[::stride], rows[-1]]))
+    return levels
+
+
+class _Branch:
+    """The rows of a continued balance: unknowns, tangents and the status of every amplitude."""
+
+    def __init__(self, loop, Y, G):
+        N, n = Y.size, loop.evaluate(1.0, Y[:1])[0].shape[-1]
+        self.loop, self.Y, self.G = loop, Y, G
+        self.st = {"sigma": np.zeros(N), "omega": np.ones(N), "p": np.ones(N), "Y": Y.copy(),
+                   "Z": np.ones((N, n), complex)}
+        self.keep = [j for j in range(n) if j != loop.amplitude_index]
+        self.tangent = np.zeros((N, 2 + 2 * len(self.keep)))
+        self.valid, self.res = np.zeros(N, bool), np.full(N, np.inf)
+        self.slope = np.full(N, np.nan)
+        self.reason = np.full(N, BEYOND_BALANCE_END_REASON, dtype=object)
+
+    def store(self, rows, st, conv, res, reason="", derivatives=None):
+        """Keep the solved rows (``st`` restricted to ``rows``) and their derivatives.
+
+        ``derivatives``: :func:`_derivatives` of the converged rows already computed.
+        """
+        for k, v in st.items():
+            self.st[k][rows] = v
+        ok = conv & (st["omega"] > 0)
+        self.valid[rows], self.res[rows] = ok, res
+        self.reason[rows] = np.where(ok, "", reason)
+        good = rows[ok]
+        if good.size and derivatives is not None:
+            self.slope[good], self.tangent[good] = derivatives[0][ok], derivatives[1][ok]
+        elif good.size:
+            self.slope[good], self.tangent[good] = _derivatives(
+                self.loop, {k: v[good] for k, v in self.st.items()}, self.loop.amplitude_scale)
+
+    def cold(self, rows):
+        """Rows solved from the linearized loop (the route without continuation)."""
+        if rows.size:
+            st, conv, res, why = _balance_from_linearization(self.loop, self.Y[rows], self.G[rows])
+            self.store(rows, st, conv, res, why)
+
+    def _dZ(self, rows):
+        nk = len(self.keep)
+        dZ = np.zeros((rows.size, self.st["Z"].shape[1]), complex)
+        dZ[:, self.keep] = self.tangent[rows, 2:2 + nk] + 1j * self.tangent[rows, 2 + nk:]
+        return dZ
+
+    def _newton_from(self, rows, guess, spread):
+        """Newton from ``guess`` at ``rows``; keeps the results near it (within ``spread`` or
+        :data:`WARM_START_ACCEPT`, as ``start``).  Returns (converged but not near, not converged)."""
+        guess = {"sigma": np.zeros(rows.size), "Y": self.Y[rows].copy(), **guess}
+        guess["Z"][:, self.loop.amplitude_index] = 1.0
+        sol, conv, res, (slope, tan) = _newton(self.loop, guess, ("omega", "p"), 1.0, self.loop.amplitude_scale,
+                                               derivatives=True)
+        near = np.ones(rows.size, bool)
+        for k in ("p", "omega"):
+            g = guess[k]
+            near &= np.abs(sol[k] - g) <= np.maximum(WARM_START_ACCEPT * np.abs(g), spread[k])
+        ok = conv & near & (sol["omega"] > 0)
+        self.store(rows[ok], {k: v[ok] for k, v in sol.items()}, conv[ok], res[ok],
+                   derivatives=(slope[ok], tan[ok]))
+        return rows[conv & ~ok], rows[~conv]
+
+    def warm(self, rows, lo, hi):
+        """Rows between the solved ``lo`` and ``hi``: Newton from the cubic Hermite predictor.
+
+        Returns the rows whose Newton result is not accepted (to be solved cold).
+        """
+        Y, st, T = self.Y, self.st, self.tangent
+        h = Y[hi] - Y[lo]
+        f = (Y[rows] - Y[lo]) / h
+        f2, f3 = f * f, f * f * f
+        w = [2 * f3 - 3 * f2 + 1, (f3 - 2 * f2 + f) * h, 3 * f2 - 2 * f3, (f3 - f2) * h]  # Hermite basis
+
+        def cubic(q0, q1, d0, d1):
+            sh = (-1,) + (1,) * (q0.ndim - 1)
+            return sum(c.reshape(sh) * q for c, q in zip(w, (q0, d0, q1, d1)))
+
+        guess = {}
+        for k, j in (("omega", 0), ("p", 1)):
+            q0, q1 = st[k][lo], st[k][hi]
+            g = cubic(q0, q1, T[lo, j], T[hi, j])
+            # a cubic leaving the sign of its ends (steep tangents near the end of a branch
+            # overshoot) is not trusted: the linear interpolation instead
+            wild = ~np.isfinite(g) | (g * q0 <= 0) | (g * q1 <= 0)
+            guess[k] = np.where(wild, (1 - f) * q0 + f * q1, g)
+        guess["Z"] = cubic(st["Z"][lo], st["Z"][hi], self._dZ(lo), self._dZ(hi))
+        far, failed = self._newton_from(rows, guess, {k: np.abs(st[k][hi] - st[k][lo]) for k in ("p", "omega")})
+        return np.r_[far, failed]
+
+    def extend(self, rows, anchor):
+        """Rows beyond the branch's last solved row ``anchor``: Newton from its tangent.
+
+        A converged row is kept when it is near the prediction (as :meth:`warm`) or when the
+        secant from the anchor lies between the tangents at both ends (in ``p`` and ``omega``:
+        the same branch, its slope monotone in between; a branch growing faster than its
+        tangent, e.g. towards ``p -> inf``, passes).  A row where Newton does not converge lies
+        beyond the end of the continued branch (:data:`BEYOND_BALANCE_END_REASON`).  Returns
+        the converged rows not kept (to be solved cold).
+        """
+        dY = self.Y[rows] - self.Y[anchor]
+        st, T = self.st, self.tangent
+        guess = {"sigma": np.zeros(rows.size), "Y": self.Y[rows].copy(), "Z": st["Z"][anchor] + dY[:, None] * self._dZ(anchor)}
+        for k, j in (("omega", 0), ("p", 1)):
+            a = st[k][anchor]
+            rate = dY * T[anchor, j] / a
+            # growing away from 0: linear in 1/q, exact to first order and for q ~ 1/(Y_end - Y)
+            # towards the end of a branch with q -> inf; else linear in q, never flipping its sign
+            g = np.where((rate > 0) & (rate < 0.5), a / (1.0 - np.clip(rate, 0.0, 0.5)), a * (1.0 + rate))
+            guess[k] = np.where(np.isfinite(g) & (g * a > 0), g, a)
+        sol, conv, res = _newton(self.loop, guess, ("omega", "p"), 1.0, self.loop.amplitude_scale,
+                                 maxiter=CONTINUATION_NEWTON_MAXITER)
+        ok = np.nonzero(conv & (sol["omega"] > 0))[0]
+        if not ok.size:
+            return rows[:0]
+        sub = {k: v[ok] for k, v in sol.items()}
+        slope, tan = _derivatives(self.loop, sub, self.loop.amplitude_scale)
+        keep = np.ones(ok.size, bool)
+        for k, j in (("omega", 0), ("p", 1)):
+            g, a = guess[k][ok], st[k][anchor[ok]]
+            secant = (sub[k] - a) / dY[ok]
+            lo, hi = np.minimum(T[anchor[ok], j], tan[:, j]), np.maximum(T[anchor[ok], j], tan[:, j])
+            near = np.abs(sub[k] - g) <= np.maximum(WARM_START_ACCEPT * np.abs(g), np.abs(g - a))
+            keep &= near | ((secant >= lo) & (secant <= hi))
+        self.store(rows[ok[keep]], {k: v[keep] for k, v in sub.items()}, conv[ok[keep]], res[ok[keep]],
+                   derivatives=(slope[keep], tan[keep]))
+        return rows[ok[~keep]]
+
+
+def _continue_edges(b, rows):
+    """Continue the branch on ``rows`` (one level) from each valid row into an invalid neighbour.
+
+    Waves, each vectorized over every edge of the valid rows: a row not valid next to a valid
+    one is extended from it (:meth:`_Branch.extend`), once from each side, until no wave adds
+    a row.  A row given up on a coarser level, farther from its anchor, is so retried from
+    its nearest solved neighbour.
+    """
+    tried = np.zeros((rows.size, 2), bool)  # extended from the left / from the right neighbour
+    while True:
+        v = b.valid[rows]
+        left = np.r_[False, v[:-1] & ~v[1:]] & ~tried[:, 0]
+        right = np.r_[~v[:-1] & v[1:], False] & ~tried[:, 1]
+        cand = np.nonzero(left | right)[0]
+        if not cand.size:
+            return
+        from_left = left[cand]
+        tried[cand[from_left], 0] = True
+        tried[cand[~from_left], 1] = True
+        anchor = rows[np.where(from_left, cand - 1, cand + 1)]
+        b.cold(np.sort(b.extend(rows[cand], anchor)))
+
+
+def _continued_balance(loop, Y, G, stride):
+    """:func:`balance_at_amplitudes` by continuation along increasing amplitudes (its ``stride``).
+
+    The coarsest level of :func:`_levels` is solved from the linearized loop.  On each finer
+    level a new row lies between two rows of the coarser one: both valid, Newton from the
+    cubic through their values and tangents; one valid (the edge of the branch), Newton from
+    the valid one's tangent, and a row where it does not converge is beyond the branch's end;
+    neither valid, not solved: no branch reaches it from the rows around it (both
+    :data:`BEYOND_BALANCE_END_REASON`).  Then the level's edges are continued row by row
+    (:func:`_continue_edges`).  A Newton result away from its prediction (another branch) is
+    solved cold, as without continuation.
+    """
+    b = _Branch(loop, Y, G)
+    levels = _levels(Y.size, stride)
+    b.cold(levels[-1])
+    for coarse, fine in zip(levels[:0:-1], levels[-2::-1]):
+        new = np.setdiff1d(fine, coarse, assume_unique=True)
+        j = np.searchsorted(coarse, new)
+        lo, hi = coarse[j - 1], coarse[j]
+        both, one = b.valid[lo] & b.valid[hi], b.valid[lo] != b.valid[hi]
+        rejected = b.warm(new[both], lo[both], hi[both]) if both.any() else new[:0]
+        if one.any():
+            rejected = np.r_[rejected, b.extend(new[one], np.where(b.valid[lo], lo, hi)[one])]
+        b.cold(np.sort(rejected))
+        _continue_edges(b, fine)
+    sol = _solution(b.st, b.valid, np.asarray(b.reason).astype(str), b.res, b.slope, b.tangent[:, 1])
+    return _with_map_input(loop, sol)

@@ -39,7 +39,7 @@ from .resolve import resolve_map
 from .rules import gauss_legendre_01
 
 __all__ = ["VectorMap", "RadialMap", "DiagonalMap", "FunctionMap", "GRADING_RATIO", "MAX_GRADING_LEVELS",
-           "RADIAL_NODES", "RADIAL_SUBSEGMENTS", "FUNCTION_MAP_SEGMENTS", "FUNCTION_MAP_NODES",
+           "RADIAL_NODES", "RADIAL_SUBSEGMENTS", "RESOLVE_SPAN_FACTOR", "FUNCTION_MAP_SEGMENTS", "FUNCTION_MAP_NODES",
            "DIAGONAL_FD_REL_STEP"]
 
 #: Ratio of consecutive graded segments towards the minimum of ``|v|`` on a thin ellipse.
@@ -51,6 +51,8 @@ MAX_GRADING_LEVELS = 24
 #: for Polach's law, 1e-15 against adaptive quadrature for Shen-Hedrick-Elkins.
 RADIAL_NODES = 20
 RADIAL_SUBSEGMENTS = 2
+#: A radial law is resolved up to this multiple of the largest radius asked for (then reused).
+RESOLVE_SPAN_FACTOR = 2.0
 #: Segments and Gauss nodes per segment over the cycle for a generic (smooth) map.
 FUNCTION_MAP_SEGMENTS = 16
 FUNCTION_MAP_NODES = 20
@@ -186,6 +188,21 @@ class RadialMap(VectorMap):
     def _radial(self, r):
         return np.asarray(self._rho(r), dtype=float)
 
+    def _levels(self, top):
+        """The non-smooth radii in ``[0, top]`` or beyond: declared breakpoints and the kinks found.
+
+        The radial law is resolved once (:func:`~dfhunt.engine.resolve.resolve_map`) on
+        ``[0, RESOLVE_SPAN_FACTOR * top]`` and again only when a larger ``top`` is asked for: the
+        balance evaluates the first harmonic at every Newton iteration, on nearly the same radii.
+        """
+        known = getattr(self, "_resolved", None)
+        if known is None or top > known[0]:
+            span = RESOLVE_SPAN_FACTOR * top
+            res = resolve_map(lambda x: np.sign(x) * self._radial(np.abs(x)), 0.0, span, seeds=self._bp)
+            known = (span, np.unique(np.concatenate([res.singular, np.asarray(self._bp, dtype=float)])))
+            self._resolved = known
+        return known[1]
+
     def _ratio(self, r):
         if self._ratio_fn is not None:
             return np.asarray(self._ratio_fn(r), dtype=float)
@@ -228,10 +245,7 @@ class RadialMap(VectorMap):
         c1, c2 = c1[live], c2[live]
         rmin = np.sqrt(np.maximum(c0 - R, 0.0))
         theta_max = 0.5 * np.arctan2(c2, c1)
-        res = resolve_map(lambda x: np.sign(x) * self._radial(np.abs(x)), 0.0, float(rmax.max()),
-                          seeds=self._bp)
-        # the non-smooth radii: declared breakpoints and the kinks the resolution found
-        levels = np.unique(np.concatenate([res.singular, np.asarray(self._bp, dtype=float)]))
+        levels = self._levels(float(rmax.max()))
         levels = levels[(levels > 0) & (levels < rmax.max())]
         # angles (from theta_max, in [0, pi)) where |v| crosses each level: |v|^2 = c0 + R cos(2 t)
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -258,40 +272,44 @@ class RadialMap(VectorMap):
         rel = np.sort(np.concatenate([rel, np.broadcast_to(extra, (rel.shape[0], extra.size))], axis=1),
                       axis=1)
         h = np.diff(rel, axis=1)
-        n = RADIAL_NODES
-        u, w = gauss_legendre_01(n)
-        # only the non-empty (cycle, segment) pairs are evaluated, all at once
+        u, w = gauss_legendre_01(RADIAL_NODES)
+        # only the non-empty (cycle, segment) pairs are evaluated, all at once; np.nonzero lists
+        # them row by row, so each live cycle's nodes are one contiguous run of the flat arrays
         row, seg = np.nonzero(h > 0)
         hh = h[row, seg]
-        t = (theta_max[row] + rel[row, seg])[:, None] + hh[:, None] * u  # (pairs, n)
-        wt = (2.0 / np.pi) * hh[:, None] * w                              # weights of (2/pi) int_0^pi
+        t = ((theta_max[row] + rel[row, seg])[:, None] + hh[:, None] * u).ravel()  # (pairs * n,)
+        wt = ((2.0 / np.pi) * hh[:, None] * w).ravel()                             # weights of (2/pi) int_0^pi
+        first = np.searchsorted(row, np.arange(a.shape[0])) * RADIAL_NODES       # each cycle's first node
         c, s = np.cos(t), np.sin(t)
-        v = a[row][:, None, :] * c[..., None] - b[row][:, None, :] * s[..., None]
-        r = np.sqrt(np.sum(v * v, axis=-1))
+        v = [a[row, i].repeat(RADIAL_NODES) * c - b[row, i].repeat(RADIAL_NODES) * s for i in range(k)]
+        r2 = v[0] * v[0]
+        for vi in v[1:]:
+            r2 = r2 + vi * vi
+        r = np.sqrt(r2)
         eps = self._ratio(r)
-        e = (c - 1j * s) * wt
-        M = a.shape[0]
         live_rows = np.nonzero(live)[0]
-        pair_phi = np.matmul((eps * e)[:, None, :], v.astype(complex))[:, 0, :]
-        out = np.zeros((M, k), dtype=complex)
-        np.add.at(out, row, pair_phi)
-        phi[live_rows] = out
+        wc, ws = wt * c, wt * s
+
+        def total(f):  # sum of a node quantity over each cycle's nodes
+            return np.add.reduceat(f, first)
+
+        for i in range(k):  # the (few) channels: Phi_i = int eps v_i (cos - j sin)
+            ev = eps * v[i]
+            phi[live_rows, i] = total(ev * wc) - 1j * total(ev * ws)
         if not jacobian:
             return phi
-        slope = self._slope(r)
+        # J = eps I + (S' - eps) n n^T; dPhi/dRe V_l = int J[:, l] cos e, dPhi/dIm V_l = -int J[:, l] sin e
         with np.errstate(invalid="ignore", divide="ignore"):
-            nvec = np.where(r[..., None] > 0, v / r[..., None], 0.0)
-        g = slope - eps
-        # J = eps I + g n n^T;  dPhi/dRe V_j = int J[:, j] cos e,  dPhi/dIm V_j = -int J[:, j] sin e
-        q = np.stack([c * e, -s * e], axis=-1)                            # (pairs, n, 2)
-        diag = np.einsum("pn,pnq->pq", eps, q)                             # (pairs, 2)
-        nn = (nvec[..., :, None] * nvec[..., None, :]).reshape(r.shape + (k * k,)).astype(complex)
-        gq = np.swapaxes(g[..., None] * q, 1, 2)                           # (pairs, 2, n)
-        outer = np.matmul(gq, nn).reshape(-1, 2, k, k)                     # (pairs, 2, k, k)
-        outer = outer + diag[:, :, None, None] * I
-        acc = np.zeros((M, 2, k, k), dtype=complex)
-        np.add.at(acc, row, outer)
-        jac[live_rows] = np.concatenate([acc[:, 0], acc[:, 1]], axis=-1)
+            G = np.where(r > 0, (self._slope(r) - eps) / r2, 0.0)
+        wcc, wcs, wss = wc * c, wc * s, ws * s
+        for i in range(k):
+            Gv = G * v[i]
+            for l in range(i, k):
+                F = Gv * v[l] + eps if l == i else Gv * v[l]
+                cc, cs, ss = total(F * wcc), total(F * wcs), total(F * wss)
+                for x, y in ((i, l), (l, i)) if l != i else ((i, i),):
+                    jac[live_rows, x, y] = cc - 1j * cs
+                    jac[live_rows, x, k + y] = -cs + 1j * ss
         return phi, jac
 
     def to_dict(self):

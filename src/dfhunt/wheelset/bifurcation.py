@@ -141,8 +141,8 @@ def bifurcation_diagram(params, profile=None, *, conicity_df=None,
     V = np.where(valid, V, np.nan)
     W = np.where(valid, W, np.nan)
     reason = np.asarray(reason).astype(str)
-    f = diagram_features(Y, V[None, :], W[None, :], valid[None, :],
-                         lambda y, members: route(problem, y)[:2], reason=reason[None, :],
+    f = diagram_features(Y, V[None, :], W[None, :], valid[None, :], _speed_at(route, problem),
+                         reason=reason[None, :],
                          saturated=not creep.is_linear, units=fold_units(L, T))
     sp = f["speeds"][0]
     units = {"amplitude": L, "speed": f"{L}/{T}", "frequency": f"rad/{T}", "stable": "",
@@ -160,6 +160,20 @@ def bifurcation_diagram(params, profile=None, *, conicity_df=None,
     )
     return dataclasses.replace(d, regimes=regime_ranges(d),
                                speed_table=_with_verdicts(d, Y[valid][-1] if valid.any() else 0.0))
+
+
+def _speed_at(route, problem):
+    """``speed_at(y, members)`` of :func:`~dfhunt.wheelset.diagram.diagram_features` for one diagram.
+
+    A route with a ``slope(problem, Y)`` (``dV/dY`` from its converged Jacobian, e.g. the
+    saturated-creep balance) passes it on, so that the folds are refined on it.
+    """
+    def speed_at(y, members):
+        return route(problem, y)[:2]
+
+    if hasattr(route, "slope"):
+        speed_at.slope = lambda y, members: route.slope(problem, y)
+    return speed_at
 
 
 def model_diagram(model, amplitudes=None):

@@ -32,8 +32,9 @@ from .plant import Wheelset
 __all__ = ["creep_loop", "creep_hunting_route", "creep_speed_route", "creep_saturation_map", "peak_modulus",
            "REFUSED_ROUTES", "CONTINUATION_STRIDE"]
 
-#: On an increasing amplitude grid, one amplitude in this many is solved from the linearized loop
-#: (homotopy); the others are continued from the two solved around them.
+#: On an increasing amplitude grid, one amplitude in this many is solved first (recursively: the
+#: coarsest level from the linearized loop, by homotopy); the others are continued from the two
+#: solved around them (``stride`` of :func:`dfhunt.engine.vector_balance.balance_at_amplitudes`).
 CONTINUATION_STRIDE = 8
 
 #: The route of ``V(Y)`` and of the cycles with creep saturation: the vector harmonic balance.
@@ -166,17 +167,22 @@ def creep_speed_route(creep, bracket_factors):
 
     ``bracket_factors`` (increasing, 1) times ``beta_e sqrt(k_psi / C)`` is the speed grid on
     which the linearized loop's loss of stability is bracketed (as in
-    :mod:`dfhunt.wheelset.speed_at_amplitude`).  The route remembers its largest call on
-    increasing amplitudes (the diagram's grid): amplitudes between two of its valid rows are
-    continued from them (``start`` of :func:`~dfhunt.engine.vector_balance.balance_at_amplitudes`)
-    instead of a fresh homotopy, which makes the fold refinement and speed tables cheap.
+    :mod:`dfhunt.wheelset.speed_at_amplitude`).  Increasing amplitudes (the diagram's grid) are
+    continued along the branch (``stride`` :data:`CONTINUATION_STRIDE` of
+    :func:`~dfhunt.engine.vector_balance.balance_at_amplitudes`); the route remembers its largest
+    such call, and later amplitudes between two of its valid rows (fold refinement, speed
+    tables) are continued from them (``start``) instead of a fresh homotopy.
+
+    The route's ``slope(problem, Y)`` is ``dV/dY`` (length/time per length) at the same
+    amplitudes, from the converged Jacobian (implicit function theorem); NaN where the route's
+    row is not valid.
     """
     factors = np.asarray(bracket_factors, dtype=float)
     # the loop of the last problem, and the largest increasing-amplitude solution found with it
     # (the diagram's grid): later amplitudes inside it (fold refinement, speed tables) start from it
     memo = {"problem": None, "loop": None, "start": None}
 
-    def route(problem, Y):
+    def solve(problem, Y):
         p = problem.params
         Y = np.asarray(Y, dtype=float).ravel()
         if memo["problem"] is not problem:
@@ -188,12 +194,10 @@ def creep_speed_route(creep, bracket_factors):
         grid = np.where(np.isfinite(scale), scale, 1.0)[:, None] * factors[None, :]
         start = memo["start"]
         increasing = Y.size > 2 and bool(np.all(np.diff(Y) > 0))
-        if start is None and increasing and Y.size >= 2 * CONTINUATION_STRIDE:
-            # every CONTINUATION_STRIDE-th amplitude (and the last) from the linearized loop, the others
-            # continued from the two around them
-            coarse = np.unique(np.r_[np.arange(0, Y.size, CONTINUATION_STRIDE), Y.size - 1])
-            start = balance_at_amplitudes(memo["loop"], Y[coarse], grid[coarse])
-        sol = balance_at_amplitudes(memo["loop"], Y, grid, start=start)
+        if start is None and increasing:
+            sol = balance_at_amplitudes(memo["loop"], Y, grid, stride=CONTINUATION_STRIDE)
+        else:
+            sol = balance_at_amplitudes(memo["loop"], Y, grid, start=start)
         if increasing and (memo["start"] is None or Y.size > memo["start"].amplitude.size):
             memo["start"] = sol
         inside = np.asarray(problem.profile.in_domain(Y), dtype=bool)
@@ -201,9 +205,17 @@ def creep_speed_route(creep, bracket_factors):
         reason = np.where(valid, "", np.where(inside, np.where(
             sol.reason != "", sol.reason, "no stability boundary of the quasi-linear system at this amplitude"),
             "outside the profile's validity interval"))
-        return (np.where(valid, sol.parameter, np.nan), np.where(valid, sol.frequency, np.nan), valid,
-                reason.astype(str))
+        return sol, valid, reason.astype(str)
 
+    def route(problem, Y):
+        sol, valid, reason = solve(problem, Y)
+        return (np.where(valid, sol.parameter, np.nan), np.where(valid, sol.frequency, np.nan), valid, reason)
+
+    def slope(problem, Y):
+        sol, valid, _ = solve(problem, Y)
+        return np.where(valid, sol.parameter_slope, np.nan)
+
+    route.slope = slope
     return route
 
 

@@ -391,6 +391,8 @@ def _refined_folds(Y, dV, speed_at):
 
         def deriv(y, idx):
             m = fm[idx]
+            if hasattr(speed_at, "slope"):  # dV/dY from the route itself (e.g. its converged Jacobian)
+                return speed_at.slope(y, m)
             if getattr(speed_at, "elementwise", False):  # both sides in one evaluation
                 v = speed_at(np.concatenate([y + h, y - h]), np.concatenate([m, m]))[0]
                 return (v[:m.size] - v[m.size:]) / (2 * h)
@@ -434,7 +436,8 @@ def diagram_features(Y, V, W, valid, speed_at, *, reason=None, saturated: bool =
         The route at amplitudes ``y`` of members ``members`` (1-D arrays of equal length).
         With an attribute ``elementwise = True`` (each entry depends on its own amplitude only,
         as in the closed form) the fold refinement evaluates both sides of its central
-        difference in one call.
+        difference in one call; with an attribute ``slope(y, members) -> dV/dY`` the folds are
+        refined as roots of that derivative instead of the central difference.
     reason : ndarray of str, shape (F, n), optional
         The rows' reasons, to tell a balance end from the validity limit.
     saturated : bool, default False
