@@ -267,3 +267,46 @@ def test_balance_continued_from_a_coarser_solution_is_the_exact_curve(monkeypatc
     sol = balance_at_amplitudes(_textbook_loop(), A, grid, start=bad)
     np.testing.assert_allclose(sol.parameter, 6.0 / saturation_gain(A, 1.0), rtol=1e-11)
     assert sum(cold_rows) == A.size
+
+
+def test_parameter_slope_is_the_exact_derivative_of_the_parameter_curve():
+    # K(A) = 6 / N(A): dK/dA = -6 N'(A) / N(A)^2, N' by hand (_saturation_gain_slope)
+    A = np.array([1.5, 3.0, 10.0])
+    sol = balance_at_amplitudes(_textbook_loop(), A, np.geomspace(0.1, 1e3, 41))
+    N = saturation_gain(A, 1.0)
+    np.testing.assert_allclose(sol.parameter_slope, -6.0 * _saturation_gain_slope(A) / N**2, rtol=1e-7)
+    # below the saturation point N = 1: the curve is flat
+    flat = balance_at_amplitudes(_textbook_loop(), np.array([0.3, 0.7]), np.geomspace(0.1, 1e3, 41))
+    np.testing.assert_allclose(flat.parameter_slope, 0.0, atol=1e-7)
+
+
+def test_continuation_along_the_amplitudes_is_the_exact_curve_with_one_cold_level(monkeypatch):
+    import dfhunt.engine.vector_balance as vb
+
+    A = np.linspace(0.0, 12.0, 101)
+    grid = np.geomspace(0.1, 1e3, 41)
+    cold_rows = []
+    real = vb._balance_from_linearization
+    monkeypatch.setattr(vb, "_balance_from_linearization",
+                        lambda loop, Y, G: cold_rows.append(Y.size) or real(loop, Y, G))
+    sol = balance_at_amplitudes(_textbook_loop(), A, grid, stride=4)
+    assert sol.valid.all()
+    np.testing.assert_allclose(sol.parameter, 6.0 / saturation_gain(A, 1.0), rtol=1e-11)
+    np.testing.assert_allclose(sol.frequency, math.sqrt(2.0), rtol=1e-12)
+    sat = A > 1.05   # the kink of N at A = 1: its one-sided derivatives differ
+    N = saturation_gain(A[sat], 1.0)
+    np.testing.assert_allclose(sol.parameter_slope[sat], -6.0 * _saturation_gain_slope(A[sat]) / N**2, rtol=1e-6)
+    assert cold_rows == [vb._levels(A.size, 4)[-1].size]   # only the coarsest level from the linearized loop
+    assert cold_rows[0] < 8
+
+
+def test_continuation_options_are_checked():
+    grid = np.geomspace(0.1, 1e3, 41)
+    A = np.linspace(0.0, 3.0, 20)
+    with pytest.raises(ValueError, match="`stride` must be an integer >= 2"):
+        balance_at_amplitudes(_textbook_loop(), A, grid, stride=1)
+    with pytest.raises(ValueError, match="strictly increasing"):
+        balance_at_amplitudes(_textbook_loop(), A[::-1], grid, stride=4)
+    coarse = balance_at_amplitudes(_textbook_loop(), A[::4], grid)
+    with pytest.raises(ValueError, match="exclude each other"):
+        balance_at_amplitudes(_textbook_loop(), A, grid, stride=4, start=coarse)

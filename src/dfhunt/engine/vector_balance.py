@@ -109,7 +109,8 @@ class VectorLoop:
     Attributes
     ----------
     matrices : callable ``(p, Y) -> (A, B, C)``
-        Vectorized: ``p`` and ``Y`` are 1-D arrays of one length ``N`` (or broadcastable);
+        Vectorized row by row (row ``i`` from ``p[i]``, ``Y[i]`` only): ``p`` and ``Y`` are 1-D
+        arrays of one length ``N`` (or broadcastable);
         ``A`` is ``(N, n, n)`` (or ``(n, n)``), ``B`` ``(N, n, k)``, ``C`` ``(N, k, n)``;
         ``B`` and ``C`` may be None without a vector map.
     phi : VectorMap or None
@@ -214,8 +215,10 @@ def _chain_column(loop, st, name, lam, yscale, parts):
     up, dn = dict(st), dict(st)
     up[name] = x + h
     dn[name] = np.where(lo_ok, x - h, x)
-    Au, Bu, Cu = loop.evaluate(up["p"], up["Y"])
-    Ad, Bd, Cd = loop.evaluate(dn["p"], dn["Y"])
+    N = x.size
+    # both sides in one evaluation of the (row-wise) matrices
+    (Au, Ad), (Bu, Bd), (Cu, Cd) = ((M[:N], M[N:]) for M in loop.evaluate(np.r_[up["p"], dn["p"]],
+                                                                          np.r_[up["Y"], dn["Y"]]))
     w = np.where(lo_ok, 2 * h, h)[:, None, None]
     Z = st["Z"]
     col = -np.einsum("nij,nj->ni", (Au - Ad) / w, Z)
@@ -536,11 +539,13 @@ def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid, *, start
     conv, res = np.zeros(N, bool), np.full(N, np.inf)
     reason = np.full(N, "", dtype=object)
     pieces = []
+    slope, dp, known = np.full(N, np.nan), np.full(N, np.nan), np.zeros(N, bool)
     warm = _warm_started(loop, start, Y)
     if warm is not None:
-        rows, sw, cw, rw = warm
+        rows, sw, cw, rw, (gw, tw) = warm
         pieces.append((rows[cw], {k: v[cw] for k, v in sw.items()}))
         conv[rows[cw]], res[rows[cw]] = True, rw[cw]
+        slope[rows[cw]], dp[rows[cw]], known[rows[cw]] = gw[cw], tw[cw, 1], True
     cold = np.nonzero(~conv)[0]
     if cold.size or N == 0:  # (no rows: as without `start`)
         sc, cc, rc, why = _balance_from_linearization(loop, Y[cold], G[cold])
@@ -552,10 +557,10 @@ def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid, *, start
             st[k][rows] = v
     valid = conv & (st["omega"] > 0)
     reason = np.where(valid, "", reason)
-    slope, dp = np.full(N, np.nan), np.full(N, np.nan)
-    if valid.any():
-        slope[valid], tangent = _derivatives(loop, {k: v[valid] for k, v in st.items()}, loop.amplitude_scale)
-        dp[valid] = tangent[:, 1]
+    todo = valid & ~known
+    if todo.any():
+        slope[todo], tangent = _derivatives(loop, {k: v[todo] for k, v in st.items()}, loop.amplitude_scale)
+        dp[todo] = tangent[:, 1]
     return _with_map_input(loop, _solution(st, valid, reason, res, slope, dp))
 
 
@@ -594,8 +599,9 @@ WARM_START_ACCEPT = 1e-2
 def _warm_started(loop, start, Y):
     """Rows of ``Y`` between two valid rows of ``start``, solved by Newton from their interpolation.
 
-    Returns None without such rows, else ``(rows, state, converged, residual)`` where
-    ``converged`` already includes the :data:`WARM_START_ACCEPT` check.
+    Returns None without such rows, else ``(rows, state, converged, residual, (slope, tangent))``
+    where ``converged`` already includes the :data:`WARM_START_ACCEPT` check and the derivatives
+    are those of :func:`_newton`.
     """
     if start is None:
         return None
@@ -618,11 +624,11 @@ def _warm_started(loop, start, Y):
           "Y": Y[rows].copy(), "Z": (1 - f)[:, None] * Z[i] + f[:, None] * Z[i + 1]}
     guess = {k: (st[k].copy(), np.abs(v[i + 1] - v[i]))
              for k, v in (("p", start.parameter), ("omega", start.frequency))}
-    st, conv, res = _newton(loop, st, ("omega", "p"), 1.0, loop.amplitude_scale)
+    st, conv, res, derivs = _newton(loop, st, ("omega", "p"), 1.0, loop.amplitude_scale, derivatives=True)
     near = np.ones(rows.size, bool)
     for k, (g, step) in guess.items():  # within the neighbours' difference, or WARM_START_ACCEPT
         near &= np.abs(st[k] - g) <= np.maximum(WARM_START_ACCEPT * np.abs(g), step)
-    return rows, st, conv & near & np.all(np.isfinite(Z[i]) & np.isfinite(Z[i + 1]), axis=1), res
+    return rows, st, conv & near & np.all(np.isfinite(Z[i]) & np.isfinite(Z[i + 1]), axis=1), res, derivs
 
 
 #: Newton iterations allowed from the tangent of the branch's last row (:func:`_continued_balance`):

@@ -162,7 +162,7 @@ def creep_hunting_route(creep):
     return route
 
 
-def creep_speed_route(creep, bracket_factors):
+def creep_speed_route(creep, bracket_factors, *, continuation: bool = True):
     """A speed-at-amplitude route ``(problem, Y) -> (V, omega, valid, reason)`` with saturated creep.
 
     ``bracket_factors`` (increasing, 1) times ``beta_e sqrt(k_psi / C)`` is the speed grid on
@@ -176,6 +176,10 @@ def creep_speed_route(creep, bracket_factors):
     The route's ``slope(problem, Y)`` is ``dV/dY`` (length/time per length) at the same
     amplitudes, from the converged Jacobian (implicit function theorem); NaN where the route's
     row is not valid.
+
+    ``continuation=False`` is the route before issue 22, kept as the reference of the tests and
+    benchmarks: every amplitude from the linearized loop (a homotopy each, also beyond the end
+    of the balance), no ``slope`` (the folds refined on central differences of two solves).
     """
     factors = np.asarray(bracket_factors, dtype=float)
     # the loop of the last problem, and the largest increasing-amplitude solution found with it
@@ -194,7 +198,9 @@ def creep_speed_route(creep, bracket_factors):
         grid = np.where(np.isfinite(scale), scale, 1.0)[:, None] * factors[None, :]
         start = memo["start"]
         increasing = Y.size > 2 and bool(np.all(np.diff(Y) > 0))
-        if start is None and increasing:
+        if not continuation:
+            sol = balance_at_amplitudes(memo["loop"], Y, grid)
+        elif start is None and increasing:
             sol = balance_at_amplitudes(memo["loop"], Y, grid, stride=CONTINUATION_STRIDE)
         else:
             sol = balance_at_amplitudes(memo["loop"], Y, grid, start=start)
@@ -215,7 +221,8 @@ def creep_speed_route(creep, bracket_factors):
         sol, valid, _ = solve(problem, Y)
         return np.where(valid, sol.parameter_slope, np.nan)
 
-    route.slope = slope
+    if continuation:
+        route.slope = slope
     return route
 
 
