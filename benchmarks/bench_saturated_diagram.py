@@ -2,18 +2,23 @@
 
 garg-base on the new conical wheel, Shen-Hedrick-Elkins creep with mu = 0.3 (what
 ``dfhunt bifurcation --creep she:0.3`` computes, once per conicity describing function), and
-Polach's law with mu = 0.15.  Side by side in one run, best of ``--repeats``:
+Polach's law with mu = 0.15.  Side by side in one run, best of ``--repeats``, wall time and the
+process's CPU time (the machine is shared: the CPU time is what an idle machine would take):
 
-* **continued** — the route as shipped: one amplitude in ``CONTINUATION_STRIDE`` from the
-  linearized loop (homotopy), the others continued from their neighbours, the fold refinement
-  started from the grid's solution;
-* **fresh** — every call of the route solves every amplitude from the linearized loop (the
-  route before issue 22: ``start`` dropped, no coarse stage); the same Newton columns;
+* **continued** — the route as shipped (issue 22): the balance continued along the amplitudes
+  (``stride`` of :func:`dfhunt.engine.vector_balance.balance_at_amplitudes`: one amplitude in
+  ``CONTINUATION_STRIDE`` first, recursively, the others by Newton from the cubic through their
+  neighbours' values and tangents, rows beyond the end of the branch not solved), the folds
+  refined on ``dV/dY`` from the converged Jacobian;
+* **fresh** — the route before issue 22 (``creep_speed_route(..., continuation=False)``): every
+  amplitude from the linearized loop (a homotopy each, also beyond the balance's end), the folds
+  on central differences of two solves;
 * **closed form** — the linear-creep diagram on the same grid, the yardstick of issue 22.
 
 Recorded with the times: the largest relative difference of the speeds, frequencies, fold
-speeds and fold amplitudes between continued and fresh, and whether valid/reason agree row by
-row (target: unchanged to 1e-8).  Target (issue 22): <= 1 s per diagram on this machine.
+speeds and fold amplitudes between continued and fresh, and whether valid/stable agree row by
+row (target: unchanged to 1e-8; the reasons of the rows beyond the end differ by design).
+Target (issue 22): <= 1 s per diagram on this machine.
 
 Run:  python benchmarks/bench_saturated_diagram.py [--repeats N] [--out FILE [--force] | --update]
 """
@@ -24,6 +29,7 @@ import json
 import os
 import platform
 import sys
+import time
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -32,7 +38,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _timing import best_time, output_parser, parse_args, write_results  # noqa: E402
 
-from dfhunt.wheelset import bifurcation_diagram, get_preset, get_profile  # noqa: E402
+from dfhunt.wheelset import bifurcation, bifurcation_diagram, get_preset, get_profile  # noqa: E402
 from dfhunt.wheelset import creep_balance  # noqa: E402
 
 CASES = (("she:0.3", "sidf"), ("she:0.3", "report"), ("polach:0.15", "sidf"))
@@ -41,14 +47,23 @@ REPEATS = 2
 
 @contextmanager
 def fresh_homotopies():
-    """The route without continuation: no coarse stage, ``start`` dropped on every call."""
-    real, stride = creep_balance.balance_at_amplitudes, creep_balance.CONTINUATION_STRIDE
-    creep_balance.balance_at_amplitudes = lambda loop, Y, grid, start=None: real(loop, Y, grid)
-    creep_balance.CONTINUATION_STRIDE = sys.maxsize // 4
+    """The route before issue 22 inside :func:`bifurcation_diagram` (``continuation=False``)."""
+    real = bifurcation.creep_speed_route
+    bifurcation.creep_speed_route = lambda creep, factors: real(creep, factors, continuation=False)
     try:
         yield
     finally:
-        creep_balance.balance_at_amplitudes, creep_balance.CONTINUATION_STRIDE = real, stride
+        bifurcation.creep_speed_route = real
+
+
+def best_times(fn, repeats):
+    """Best wall and best CPU time (s) of ``repeats`` runs, and the last result."""
+    wall, cpu, out = np.inf, np.inf, None
+    for _ in range(repeats):
+        c = time.process_time()
+        w, out = best_time(fn, 1)
+        wall, cpu = min(wall, w), min(cpu, time.process_time() - c)
+    return wall, cpu, out
 
 
 def _rel(a, b):
@@ -61,8 +76,10 @@ def agreement(new, old) -> dict:
     same_folds = len(new.folds) == len(old.folds)
     return {
         "valid_identical": bool(np.array_equal(new.valid, old.valid)),
-        "reason_identical": bool(np.array_equal(new.reason, old.reason)),
+        "reason_identical_where_valid_or_outside_the_end": bool(np.array_equal(
+            new.reason[new.valid | old.valid], old.reason[new.valid | old.valid])),
         "stable_identical": bool(np.array_equal(new.stable, old.stable)),
+        "valid_rows": [int(new.valid.sum()), int(old.valid.sum())],
         "speed_max_rel": _rel(new.speed, old.speed), "frequency_max_rel": _rel(new.frequency, old.frequency),
         "folds": [len(new.folds), len(old.folds)],
         "fold_speed_max_rel": _rel([f.speed for f in new.folds], [f.speed for f in old.folds]) if same_folds else None,
@@ -80,19 +97,21 @@ def main(argv=None) -> int:
     load = os.getloadavg()[0]
     out = {"python": sys.version.split()[0], "machine": platform.machine(), "cpus": os.cpu_count(),
            "amplitudes": 2001, "continuation_stride": creep_balance.CONTINUATION_STRIDE, "cases": {}}
-    t_cf, _ = best_time(lambda: bifurcation_diagram(params, profile, conicity_df="sidf"), args.repeats)
+    t_cf, c_cf, _ = best_times(lambda: bifurcation_diagram(params, profile, conicity_df="sidf"), args.repeats)
     for creep, cdf in CASES:
         run = lambda: bifurcation_diagram(params, profile, conicity_df=cdf, creep=creep)  # noqa: E731
-        t_new, new = best_time(run, args.repeats)
+        t_new, c_new, new = best_times(run, args.repeats)
         with fresh_homotopies():
-            t_old, old = best_time(run, args.repeats)
+            t_old, c_old, old = best_times(run, args.repeats)
         row = {"continued_s": t_new, "fresh_s": t_old, "closed_form_linear_creep_s": t_cf,
-               "speed_up": t_old / t_new, "over_closed_form": t_new / t_cf, **agreement(new, old)}
+               "continued_cpu_s": c_new, "fresh_cpu_s": c_old, "closed_form_linear_creep_cpu_s": c_cf,
+               "speed_up": t_old / t_new, "speed_up_cpu": c_old / c_new, "over_closed_form": t_new / t_cf,
+               **agreement(new, old)}
         out["cases"][f"{creep} {cdf}"] = row
-        print(f"{creep:12s} {cdf:6s}: continued {t_new:6.2f} s, fresh {t_old:6.2f} s (x{t_old / t_new:.1f}); "
-              f"closed form {1e3 * t_cf:.0f} ms; speeds within {row['speed_max_rel']:.1e}, folds "
-              f"{row['fold_speed_max_rel']}/{row['fold_amplitude_max_rel']}, valid same {row['valid_identical']}, "
-              f"reason same {row['reason_identical']}", flush=True)
+        print(f"{creep:12s} {cdf:6s}: continued {t_new:5.2f} s ({c_new:5.2f} s CPU), fresh {t_old:5.2f} s "
+              f"({c_old:5.2f} s CPU), x{t_old / t_new:.1f}; closed form {1e3 * t_cf:.0f} ms; speeds within "
+              f"{row['speed_max_rel']:.1e}, folds {row['fold_speed_max_rel']}/{row['fold_amplitude_max_rel']}, "
+              f"valid same {row['valid_identical']}, stable same {row['stable_identical']}", flush=True)
     out["load_average_1min"] = {"before": load, "after": os.getloadavg()[0]}
     write_results(args, json.dumps(out, indent=2) + "\n")
     return 0
