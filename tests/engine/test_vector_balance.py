@@ -13,6 +13,7 @@ import warnings
 
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
@@ -310,3 +311,15 @@ def test_continuation_options_are_checked():
     coarse = balance_at_amplitudes(_textbook_loop(), A[::4], grid)
     with pytest.raises(ValueError, match="exclude each other"):
         balance_at_amplitudes(_textbook_loop(), A, grid, stride=4, start=coarse)
+
+
+@settings(max_examples=15, deadline=None)
+@given(stride=st.integers(2, 12), n=st.integers(3, 80), top=st.floats(1.5, 20.0))
+def test_any_stride_continues_onto_the_same_curve_as_fresh_homotopies(stride, n, top):
+    # the continuation is a way of starting Newton: whatever the nesting, the rows are the balance's
+    A = np.linspace(0.0, top, n)
+    grid = np.geomspace(0.1, 1e3, 41)
+    sol = balance_at_amplitudes(_textbook_loop(), A, grid, stride=stride)
+    assert sol.valid.all()
+    np.testing.assert_allclose(sol.parameter, 6.0 / saturation_gain(A, 1.0), rtol=1e-10)
+    np.testing.assert_allclose(sol.frequency, math.sqrt(2.0), rtol=1e-11)
