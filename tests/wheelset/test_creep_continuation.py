@@ -87,3 +87,36 @@ def test_rows_beyond_the_end_cost_no_homotopy(pair):
     levels = vector_balance._levels(Y.size, CONTINUATION_STRIDE)
     assert cold and cold[0] == levels[-1].size
     assert sum(cold) < 2 * CONTINUATION_STRIDE
+
+
+def _trapezoid_residual(loop, law, V, W, Y, X, n=2**14):
+    """Relative residual of the balance with the creep map's first harmonic by the trapezoidal rule."""
+    A, B, C = (M[0] for M in loop.evaluate(V, Y))
+    v = C @ X
+    th = np.arange(n) * 2 * np.pi / n
+    vt = np.real(v[None, :] * np.exp(1j * th)[:, None])
+    phi = (vt * law.ratio(np.linalg.norm(vt, axis=1))[:, None] * np.exp(-1j * th)[:, None]).sum(0) * (2 / n)
+    R = (1j * W * np.eye(4) - A) @ X - B @ phi
+    return np.linalg.norm(R) / (np.linalg.norm(W * X) + np.linalg.norm(A @ X) + np.linalg.norm(B @ phi))
+
+
+def test_rows_the_continuation_adds_at_the_end_of_the_branch_are_balances():
+    # she:0.05: the homotopy of the route before misses the last row before V -> inf; the
+    # continuation reaches it.  It is a balance: checked with an independent first harmonic.
+    from dfhunt.wheelset.creep_balance import creep_loop
+
+    model = as_hunting_model(BASE, CONICAL, creep="she:0.05", conicity_df="sidf")
+    problem = model.quasilinear()
+    Y = problem.amplitude_grid(None)
+    new = creep_speed_route(model.creep, SPEED_BRACKET_FACTORS).balance(problem, Y)
+    _, _, old, _ = creep_speed_route(model.creep, SPEED_BRACKET_FACTORS, continuation=False)(problem, Y)
+    k = int(np.flatnonzero(old)[-1])
+    assert np.all(new.valid[old])                               # no row lost
+    extra = np.flatnonzero(new.valid & ~old)
+    assert 1 <= extra.size <= 2 and np.array_equal(extra, k + 1 + np.arange(extra.size))
+    assert not new.valid[extra[-1] + 1:].any()
+    assert np.all(new.parameter[extra] > new.parameter[k])      # still climbing towards V -> inf
+    loop, law = creep_loop(problem, model.creep), model.creep.law
+    for r in np.r_[k, extra]:
+        res = _trapezoid_residual(loop, law, new.parameter[r], new.frequency[r], Y[r], new.states[r])
+        assert res < 1e-12   # (a 1e-8 change of the frequency gives 4e-9)

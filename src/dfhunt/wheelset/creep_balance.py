@@ -177,6 +177,9 @@ def creep_speed_route(creep, bracket_factors, *, continuation: bool = True):
     amplitudes, from the converged Jacobian (implicit function theorem); NaN where the route's
     row is not valid.
 
+    The route's ``balance(problem, Y)`` is the :class:`~dfhunt.engine.balance_results.BalanceSolution`
+    behind its rows (speed as the parameter).
+
     ``continuation=False`` is the route before issue 22, kept as the reference of the tests and
     benchmarks: every amplitude from the linearized loop (a homotopy each, also beyond the end
     of the balance), no ``slope`` (the folds refined on central differences of two solves).
@@ -221,6 +224,7 @@ def creep_speed_route(creep, bracket_factors, *, continuation: bool = True):
         sol, valid, _ = solve(problem, Y)
         return np.where(valid, sol.parameter_slope, np.nan)
 
+    route.balance = lambda problem, Y: solve(problem, Y)[0]
     if continuation:
         route.slope = slope
     return route
