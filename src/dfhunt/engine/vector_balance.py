@@ -516,10 +516,11 @@ def balance_at_amplitudes(loop: VectorLoop, amplitudes, parameter_grid, *, start
         Continuation along increasing ``amplitudes`` (:func:`_continued_balance`): one
         amplitude in ``stride`` solved first (recursively, the coarsest level from the
         linearized loop), the others started between their two solved neighbours from the
-        cubic through their values and tangents.  An amplitude whose two neighbours both
-        have no balance is not solved: it lies beyond the end of the continued branch
-        (:data:`BEYOND_BALANCE_END_REASON`).  Not with ``start``.  Default: every amplitude
-        solved from the linearized loop (or from ``start``).
+        cubic through their values and tangents; past the last solved row, row by row from
+        its tangent.  Where that Newton does not converge, and at an amplitude whose two
+        neighbours both have no balance, the continued branch has ended
+        (:data:`BEYOND_BALANCE_END_REASON`, no homotopy tried).  Not with ``start``.
+        Default: every amplitude solved from the linearized loop (or from ``start``).
 
     Returns
     -------
@@ -632,19 +633,22 @@ def _warm_started(loop, start, Y):
 
 
 #: Newton iterations allowed from the tangent of the branch's last row (:func:`_continued_balance`):
-#: Newton converges in 2-4 from there (and a row given up on is retried from a nearer one); a row beyond the end of a branch running off to
-#: ``p -> inf`` would only walk on by :data:`BALANCE_NEWTON_MAX_STEP` per iteration.
+#: Newton converges in 2-4 from there (and a row given up on is retried from a nearer one); a row
+#: beyond the end of a branch running off to ``p -> inf`` would only walk on by
+#: :data:`BALANCE_NEWTON_MAX_STEP` per iteration.
 CONTINUATION_NEWTON_MAXITER = 8
 
 #: The reason of a row not solved by the continuation (:func:`_continued_balance`).
 BEYOND_BALANCE_END_REASON = (
-    "no harmonic balance: none at the amplitudes on either side of this one on the coarser grid of the "
-    "continuation, so it lies beyond the end of the branch continued from the smallest amplitude")
+    "no harmonic balance: beyond the end of the branch continued from the smallest amplitude (Newton "
+    "from the branch's last cycle does not converge; with a saturating map a cycle of this amplitude "
+    "may exist at no parameter)")
 
 
 def _check_stride(stride, start, Y):
     if isinstance(stride, bool) or int(stride) != stride or stride < 2:
-        raise ValueError(f"`stride` must be an integer >= 2 (one amplitude in `stride` solved first); got {stride!r}.")
+        raise ValueError(
+            f"`stride` must be an integer >= 2 (one amplitude in `stride` solved first); got {stride!r}.")
     if start is not None:
         raise ValueError("`stride` (continuation along the amplitudes) and `start` (a solution to start from) "
                          "exclude each other; give one.")
@@ -760,7 +764,8 @@ class _Branch:
         """
         dY = self.Y[rows] - self.Y[anchor]
         st, T = self.st, self.tangent
-        guess = {"sigma": np.zeros(rows.size), "Y": self.Y[rows].copy(), "Z": st["Z"][anchor] + dY[:, None] * self._dZ(anchor)}
+        guess = {"sigma": np.zeros(rows.size), "Y": self.Y[rows].copy(),
+                 "Z": st["Z"][anchor] + dY[:, None] * self._dZ(anchor)}
         for k, j in (("omega", 0), ("p", 1)):
             a = st[k][anchor]
             rate = dY * T[anchor, j] / a
