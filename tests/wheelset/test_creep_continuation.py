@@ -16,7 +16,7 @@ import pytest
 from dfhunt.engine import vector_balance
 from dfhunt.wheelset import get_preset, get_profile
 from dfhunt.wheelset.bifurcation import _speed_at
-from dfhunt.wheelset.creep_balance import CONTINUATION_STRIDE, creep_speed_route
+from dfhunt.wheelset.creep._balance import CONTINUATION_STRIDE, creep_speed_route
 from dfhunt.wheelset.diagram import diagram_features
 from dfhunt.wheelset.model import as_hunting_model
 from dfhunt.wheelset.speed_at_amplitude import SPEED_BRACKET_FACTORS
@@ -103,7 +103,7 @@ def _trapezoid_residual(loop, law, V, W, Y, X, n=2**14):
 def test_rows_the_continuation_adds_at_the_end_of_the_branch_are_balances():
     # she:0.05: the homotopy of the route before misses the last row before V -> inf; the
     # continuation reaches it.  It is a balance: checked with an independent first harmonic.
-    from dfhunt.wheelset.creep_balance import creep_loop
+    from dfhunt.wheelset.creep._balance import creep_loop
 
     model = as_hunting_model(BASE, CONICAL, creep="she:0.05", conicity_df="sidf")
     problem = model.quasilinear()
