@@ -56,12 +56,22 @@ def test_contact_without_load_unchanged(capsys):
     assert code == 0 and "a_right" not in out and "curvature" not in out
 
 
-def test_contact_two_point_row_flagged(capsys):
+def test_contact_two_point_row_shared(capsys):
+    """S1002/UIC60 at y = 0 is a two-point contact: two patches per wheel, their loads' vertical
+    components W/2, the sharing stated (multi-Hertzian; tests/geometry/test_contact_patch.py
+    checks the split against Hertz's own approaches)."""
     code, out, _ = run(["contact", "--wheel", "s1002", "--rail", "uic60", "--y", "0", "--load", "160e3",
                         "--format", "json"], capsys)
     d = json.loads(out)
-    assert d["columns"]["patch_valid"] == [False] and d["columns"]["f11_right"] == [None]
-    assert "two-point contact" in d["columns"]["patch_reason"][0]
+    c = d["columns"]
+    assert code == 0 and c["patch_valid"] == [True] and c["f11_right"][0] > 0
+    assert c["second_normal_load_right"][0] > 0 and c["second_a_left"][0] > 0
+    g = contact_geometry(load_profile("s1002"), load_profile("uic60"), [0.0])
+    vertical = (c["normal_load_right"][0] * math.cos(g.contact_angle_right[0])
+                + c["second_normal_load_right"][0] * math.cos(g.contact_angle2_right[0]))
+    assert vertical == pytest.approx(80e3, rel=1e-12)
+    assert any("two-point contact (multi-Hertzian" in t for t in d["assumptions"])
+    assert d["units"]["second_a_right"] == "mm" and d["units"]["second_f23_left"] == "N m"
 
 
 @pytest.mark.parametrize("extra, words", [
@@ -101,10 +111,18 @@ def test_assess_set_keeps_its_value(capsys):
     assert code == 0 and "f_L = 300000" in said and "f_L from --set" in said
 
 
-def test_assess_two_point_pair_refused_one_line(capsys):
-    code, out, err = run(["assess", "--profile", "wheel=s1002,rail=uic60"], capsys)
-    assert code == 2 and not out and len(err.strip().splitlines()) == 1
-    assert "two-point contact" in err and "--creep-coefficients preset" in err
+def test_assess_two_point_pair_uses_both_patches(capsys):
+    """S1002/UIC60 (a two-point contact at y = 0) gets its own, finite creep coefficients: the sums
+    of its two patches' (was refused)."""
+    code, out, err = run(["assess", "--profile", "wheel=s1002,rail=uic60", "--conicity-df", "sidf",
+                          "--json"], capsys)
+    assert code == 0, err
+    said = " ".join(json.loads(out)["assumptions"])
+    g = contact_geometry(load_profile("s1002"), load_profile("uic60"), [0.0])
+    pc = pair_creep_coefficients(g, get_preset("garg-base").W * LBF)
+    assert pc.valid and pc.two_point and math.isfinite(pc.f11)
+    assert f"f_L = {pc.f22 / LBF:g}, f_T = {pc.f11 / LBF:g} lbf" in said
+    assert "two patches per wheel" in said
 
 
 def test_study_pair(capsys):
@@ -116,8 +134,8 @@ def test_fleet_rows_carry_the_patch_either_way(tmp_path):
     from dfhunt.studies import assess_fleet, synthetic_fleet
 
     paths = synthetic_fleet(1, 3, tmp_path)
-    pre = assess_fleet(paths, "uic60", amplitudes=21, workers=1).rows()[0]
-    own = assess_fleet(paths, "uic60", amplitudes=21, workers=1, creep_coefficients="pair").rows()[0]
+    pre = assess_fleet(paths, "uic60", amplitudes=21, workers=1, creep_coefficients="preset").rows()[0]
+    own = assess_fleet(paths, "uic60", amplitudes=21, workers=1).rows()[0]  # 'pair', as dfhunt fleet
     for k in ("f11", "f22", "a", "b", "normal_load"):
         assert pre[k] == own[k] and pre[k] > 0
     g = contact_geometry(load_profile(paths[0]), load_profile("uic60"), [0.0])
@@ -126,3 +144,52 @@ def test_fleet_rows_carry_the_patch_either_way(tmp_path):
     assert own["hopf_speed"] != pre["hopf_speed"]
     with pytest.raises(ValueError, match="creep_coefficients"):
         assess_fleet(paths, "uic60", workers=1, creep_coefficients="kalker")
+
+
+def test_linear_on_a_bogie_puts_the_pairs_creep_on_every_wheelset(capsys):
+    """linear --preset cooperrider-dytsi on a pair: f11, f22 of the pair (Kalker at y = 0 under the
+    bogie's axle load W, N) on every wheelset, as the vehicle route given them by hand."""
+    from dfhunt.geometry import get_profile
+    from dfhunt.vehicle import get_vehicle, vehicle_linear_cross_check
+
+    pair = "wheel=s1002,rail=uic60"
+    code, out, err = run(["linear", "--preset", "cooperrider-dytsi", "--profile", pair, "--json"], capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    bogie = get_vehicle("cooperrider-dytsi")
+    g = contact_geometry(load_profile("s1002"), load_profile("uic60"), [0.0])
+    pc = pair_creep_coefficients(g, bogie.parameters["W"])
+    assert pc.two_point and d["parameters"]["f11"] == pc.f11 and d["parameters"]["f22"] == pc.f22
+    by_hand = bogie.replace(r0=0.46, l=0.75, f11=pc.f11, f22=pc.f22)
+    r = vehicle_linear_cross_check(by_hand, profile=get_profile(pair, "m"))["eigenvalues"]
+    assert d["critical_speed"] == pytest.approx(r.critical_speed, rel=1e-10)
+    assert any("f11, f22 on every wheelset" in s for s in d["assumptions"])
+    code, out, _ = run(["linear", "--preset", "cooperrider-dytsi", "--profile", pair, "--json",
+                        "--creep-coefficients", "preset"], capsys)
+    assert json.loads(out)["parameters"]["f11"] == bogie.parameters["f11"]  # DYTSI's 23.49 MN
+
+
+@pytest.mark.parametrize("argv", [
+    ["limit-cycles", "--speed", "90", "--json"],
+    ["orbit", "--speed", "60", "--json"],  # below the Hopf speed: a short run
+    ["bifurcation", "--conicity-df", "sidf", "--out", "{tmp}"],
+])
+def test_every_command_on_a_pair_states_its_creep(argv, capsys, tmp_path):
+    for which in ("pair", "preset"):
+        args = [a.replace("{tmp}", str(tmp_path / which)) for a in argv]
+        code, out, err = run(args + ["--profile", WORN, "--creep-coefficients", which], capsys)
+        assert code == 0, err
+        said = "creep coefficients of the pair worn-high-mileage on uic60" in out
+        assert said == (which == "pair")
+
+
+def test_saturated_creep_takes_the_pairs_normal_load(capsys):
+    """With a saturating creep law the Coulomb limit's N is the pair's normal load per wheel (both
+    patches' on a two-point contact), in lbf."""
+    code, out, err = run(["limit-cycles", "--profile", "wheel=s1002,rail=uic60", "--speed", "90",
+                          "--creep", "polach", "--json"], capsys)
+    assert code == 0, err
+    g = contact_geometry(load_profile("s1002"), load_profile("uic60"), [0.0])
+    pc = pair_creep_coefficients(g, get_preset("garg-base").W * LBF)
+    assert pc.two_point
+    assert f"{pc.normal_load / LBF:.6g}" in out

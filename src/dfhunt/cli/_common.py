@@ -25,8 +25,8 @@ from ._profiles import (
     add_profile_options,
     add_profile_unit_option,
     load_checked_profile,
-    source_from_args,
 )
+from ._pair_creep import source_from_args
 
 if TYPE_CHECKING:  # annotations only; never imported at run time
     from ..wheelset.parameters import WheelsetParameters
@@ -121,7 +121,8 @@ def preset_name(text: str, *, vehicles: bool = False) -> str:
     name = match_name(text, names)
     if name is None:
         vehicle = match_name(text, VEHICLE_PRESETS)
-        why = (f" ({vehicle} is a vehicle preset: only `dfhunt linear` takes vehicles so far)"
+        why = (f" ({vehicle} is a vehicle preset: `dfhunt linear`, `limit-cycles`, `bifurcation`, "
+               "`assess`, `study` and `fleet` take vehicles so far)"
                if vehicle else "")
         raise argparse.ArgumentTypeError(
             f"unknown preset {text!r}{did_you_mean(text, names)}; available: {', '.join(names)}{why}")
@@ -290,7 +291,7 @@ def emit_result(result, args, note: str, table_columns, table_hook=None, json_ex
             fh.write(piece)
 
     if args.output is not None:
-        atomic_write(args.output, write, overwrite=args.force)
+        atomic_write(args.output, write, overwrite=args.force, option="--output")
         print(f"wrote {args.output}", file=sys.stderr)
     else:
         write(sys.stdout)

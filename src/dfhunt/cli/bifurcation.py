@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import sys
 
-from ._choices import SPEED_METHODS
+from ._choices import SPEED_METHODS, VEHICLE_PRESETS
 from ._common import (
     OutputDirectory,
     add_conicity_df_option,
@@ -20,12 +20,12 @@ from ._common import (
     parse_amplitudes,
     parse_range,
     quantity_option,
-    source_from_args,
     unit_factor,
     units_note,
     LENGTH,
     SPEED,
 )
+from ._pair_creep import add_creep_coefficients_option, vehicle_from_args
 from ._profiles import finer_pair_profiles
 
 
@@ -36,8 +36,9 @@ def register(subparsers) -> None:
                     "the linear critical speed (Hopf), the folds and the lowest speed with a limit "
                     "cycle inside the profile's validity interval. Writes bifurcation.png, "
                     "branches_<variant>.csv and summary.json into --out DIR.")
-    add_model_options(p)
+    add_model_options(p, vehicles=True)
     add_profile_options(p)
+    add_creep_coefficients_option(p)
     add_flange_option(p)
     p.add_argument("--method", choices=tuple(SPEED_METHODS), default=None,
                    help="route for the speed at each amplitude (default closed-form; harmonic-balance "
@@ -79,6 +80,10 @@ def _summary_text(diagrams, checks, blocks: list, creep, said: list, converted: 
 
 
 def run(args) -> int:
+    if args.preset in VEHICLE_PRESETS:  # the vehicle's harmonic balance
+        from ._vehicle_df import run_bifurcation
+
+        return run_bifurcation(args)
     # option values first: a malformed number is refused before the model layers are imported
     amps, amp_unit = quantity_option(args.amplitudes or None, "--amplitudes", parse_amplitudes)
     speeds, speed_unit = quantity_option(args.speeds or None, "--speeds",
@@ -102,8 +107,8 @@ def run(args) -> int:
         speeds = speeds * unit_factor(speed_unit, "--speeds", SPEED, params, converted)
     if amps is not None:
         amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params, converted)
-    params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
     creep = creep_from_args(args)
+    params, profile, creep, said = vehicle_from_args(args, None, params, creep)  # a pair's r0, l, creep
     variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)
     blocks = flange_from_args(args, params, profile)
     if speeds is not None:

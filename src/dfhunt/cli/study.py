@@ -8,7 +8,7 @@ from __future__ import annotations
 import sys
 import time
 
-from ._choices import SPEED_METHODS
+from ._choices import SPEED_METHODS, VEHICLE_PRESETS
 from ._pair_creep import add_creep_coefficients_option, vehicle_from_args
 from ._common import (
     add_conicity_df_option,
@@ -32,8 +32,6 @@ from ._common import (
 
 #: Columns of the text table.
 TABLE_KEYS = ("hopf_speed", "fold_speed", "fold_amplitude", "lowest_speed", "lowest_speed_at")
-#: Most members one call computes (the closed form handles many more; the other routes loop).
-MAX_MEMBERS = 100_000
 
 
 def register(subparsers) -> None:
@@ -46,7 +44,7 @@ def register(subparsers) -> None:
                     "fold_amplitude: the refined fold, the highest speed with a limit cycle) and "
                     "the lowest speed with a limit cycle inside the profile's validity. --out DIR "
                     "writes the family plot, the peak plot and CSVs (report Figures 6-4 to 6-7).")
-    add_model_options(p)
+    add_model_options(p, vehicles=True)
     add_profile_options(p)
     add_flange_option(p)
     add_conicity_df_option(p, default="report")
@@ -69,7 +67,7 @@ def register(subparsers) -> None:
                    help="write family.png, peaks.png, study.csv, curves.csv and study.json into DIR")
     p.add_argument("--force", action="store_true",
                    help="write into a non-empty DIR, replacing files of the same names")
-    p.set_defaults(func=run)
+    p.set_defaults(func=run_any)
 
 
 def parse_vary(items, params) -> dict:
@@ -112,6 +110,15 @@ def _with_creep_line(text: str, note: str) -> str:
     return text[:cut] + f"# creep: {note}\n" + text[cut:]
 
 
+def run_any(args) -> int:
+    """``dfhunt study``: a vehicle preset's harmonic balance member by member, else :func:`run`."""
+    if args.preset in VEHICLE_PRESETS:
+        from ._vehicle_df import run_study
+
+        return run_study(args)
+    return run(args)
+
+
 def run(args) -> int:
     check_creep_option(args)  # a malformed --creep is refused before the model layers load
     import numpy as np
@@ -133,10 +140,21 @@ def run(args) -> int:
         raise ValueError(f"--vary lists are zipped, so they need equal lengths; got {lengths} "
                          "(use --grid for their product)")
     size = int(np.prod(list(lengths.values()))) if args.grid else next(iter(lengths.values()))
-    if size > MAX_MEMBERS:
-        raise ValueError(f"--vary gives {size} parameter sets; at most {MAX_MEMBERS} per call")
     converted = {}  # the units given on the command line, stated in the output
     amps, amp_unit = quantity_option(args.amplitudes or None, "--amplitudes", parse_amplitudes)
+    from ..wheelset.quasilinear import DEFAULT_AMPLITUDE_POINTS, check_diagram_size
+
+    # the one size limit of the curves a study keeps (MAX_DIAGRAM_POINTS), in the options' words;
+    # a closed-form table of speeds has none (computed in chunks), but --out writes every curve
+    looped = method != "closed-form" or not creep.is_linear
+    try:
+        check_diagram_size(size, DEFAULT_AMPLITUDE_POINTS if amps is None else np.size(amps), cli=True,
+                           curves=bool(args.out) or looped)
+    except ValueError as exc:
+        if args.out and not looped and "rows" in str(exc):
+            raise ValueError(f"--out writes every curve: {exc} Without --out the table of speeds "
+                             "has no such limit.") from None
+        raise
     if amps is not None:
         amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params, converted)
         said = said + ([units_note(converted)] if converted else [])

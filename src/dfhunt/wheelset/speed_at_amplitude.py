@@ -29,10 +29,10 @@ import numpy as np
 from .._validation import as_amplitudes, check_choice, check_kwargs
 from ..engine.roots import bracketed_roots, newton2
 from ..results import TabularResult, describe_blocks
-from .closed_form import critical_speed_curve
+from .closed_form import closed_form_columns, critical_speed_curve, decode_reasons
 from .creep import describe_creep
 from .creep._balance import creep_speed_route
-from .model import as_hunting_model
+from .model import ModelParts, as_hunting_model
 from .linear import hurwitz_frequency, hurwitz_margin
 from .parameters import WheelsetParameters
 from .plant import Wheelset
@@ -90,9 +90,25 @@ def _speed_brackets(problem: QuasiLinearWheelset, Y: np.ndarray):
 
 
 def _speed_closed_form(problem, Y):
-    c = critical_speed_curve(problem.params, problem.profile, Y, conicity_df=problem.conicity_df,
-                             lateral_blocks=problem.lateral_blocks)
-    return c.V_cr, c.frequency, c.valid, c.reason
+    """The closed form in chunks of amplitudes (bounded memory); the reasons as an object array
+    of shared strings (:func:`~dfhunt.wheelset.closed_form.decode_reasons`)."""
+    from .quasilinear import CHUNK_POINTS
+
+    p, Y = problem.params, np.asarray(Y, dtype=float)
+    if Y.ndim != 1 or p.is_family:  # a grid of another shape: all at once
+        c = critical_speed_curve(p, problem.profile, Y, conicity_df=problem.conicity_df,
+                                 lateral_blocks=problem.lateral_blocks)
+        return c.V_cr, c.frequency, c.valid, c.reason
+    V, W = np.empty(Y.shape), np.empty(Y.shape)
+    valid, code, labels = np.empty(Y.shape, dtype=bool), np.empty(Y.shape, dtype=np.uint8), ()
+    for lo in range(0, Y.size, CHUNK_POINTS):
+        y = as_amplitudes(Y[lo:lo + CHUNK_POINTS], "amplitudes", p.units.length)
+        cols = closed_form_columns(p, problem.profile, y, problem.conicity_df, problem.lateral_blocks,
+                                   coded=True)
+        sl = slice(lo, lo + y.size)
+        V[sl], W[sl], valid[sl] = cols["V_cr"], cols["frequency"], cols["valid"]
+        code[sl], labels = cols["reason"]
+    return V, W, valid, decode_reasons(code, labels)
 
 
 def _flag_missing(problem, Y, V, W):
@@ -150,7 +166,7 @@ SPEED_METHODS: dict[str, Callable] = {
 
 
 @dataclass(frozen=True, repr=False)
-class CriticalSpeedAtAmplitude(TabularResult):
+class CriticalSpeedAtAmplitude(ModelParts, TabularResult):
     """Result of :func:`critical_speed_at_amplitude`: the speed of a cycle of each amplitude.
 
     Every array has the shape of the amplitudes passed in; the table
@@ -172,11 +188,10 @@ class CriticalSpeedAtAmplitude(TabularResult):
         Route (a key of :data:`SPEED_METHODS`).
     conicity_df : str
         Name of the conicity describing function (errata item 5).
-    params, profile, lateral_blocks
-        Inputs, for the record.
+    model : HuntingModel
+        The model of the speeds (:class:`~dfhunt.wheelset.model.HuntingModel`); its ``params``,
+        ``profile``, ``lateral_blocks`` and ``creep`` are properties of the result.
     units : Mapping[str, str]
-    creep : CreepModel or None
-        Creep law and friction coefficient (None: linear creep).
     """
 
     amplitude: np.ndarray
@@ -186,11 +201,8 @@ class CriticalSpeedAtAmplitude(TabularResult):
     reason: np.ndarray
     method: str
     conicity_df: str
-    params: WheelsetParameters = field(repr=False)
-    profile: object = field(repr=False)
-    lateral_blocks: tuple = field(default=(), repr=False)
+    model: object = field(repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
-    creep: object = field(default=None, repr=False)
 
     _columns: ClassVar[tuple[str, ...]] = ("amplitude", "speed", "frequency", "valid", "reason")
 
@@ -273,7 +285,6 @@ def critical_speed_at_amplitude(params, profile=None, amplitudes=None, *,
     return CriticalSpeedAtAmplitude(
         amplitude=Y, speed=V.reshape(shape), frequency=W.reshape(shape),
         valid=np.asarray(valid).reshape(shape), reason=np.asarray(reason).astype(str).reshape(shape),
-        method=method, conicity_df=problem.conicity_df.name, params=params, profile=profile,
-        lateral_blocks=problem.lateral_blocks, creep=creep,
+        method=method, conicity_df=problem.conicity_df.name, model=model,
         units={"amplitude": L, "speed": f"{L}/{T}", "frequency": f"rad/{T}", "valid": "", "reason": ""},
     )
