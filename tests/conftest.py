@@ -45,3 +45,25 @@ def en15302_reference(data_dir):
         ref = np.loadtxt(d / f"en15302_{case}_conicity.csv", delimiter=",", comments="#", skiprows=2)
         out[case] = (table, ref[:, 0], ref[:, 1])
     return out
+
+
+@pytest.fixture(scope="session")
+def law_brand_flange_orbits_200():
+    """The Law & Brand wheelset's two exact flange orbits at 200 ft/s (``a3 = 2.5344``).
+
+    ``(cycles, orbits)``: the SIDF limit cycles of :func:`hunting_limit_cycles` (stable, then
+    unstable) and the exact periodic orbits shot from each at the default tolerances
+    (0.0456 ft stable, 0.2173 ft unstable).  Each costs seconds (the flange's kinks slow the
+    integrator): computed once, shared by ``tests/studies/test_law_brand.py`` and
+    ``tests/wheelset/test_orbit_minimal_period.py``.  Frozen results: no test can alter them.
+    """
+    from dfhunt.studies.law_brand import law_brand_profile
+    from dfhunt.wheelset.flange import flange_contact
+    from dfhunt.wheelset.hunting import hunting_limit_cycles
+    from dfhunt.wheelset.orbits import periodic_orbit
+    from dfhunt.wheelset.parameters import get_preset
+
+    params, prof = get_preset("law-brand"), law_brand_profile(2.5344)
+    fl = (flange_contact(0.03, 2e5, params=params),)
+    cycles = hunting_limit_cycles(params, prof, 200.0, conicity_df="sidf", lateral_blocks=fl)
+    return cycles, tuple(periodic_orbit(params, prof, 200.0, guess=c, lateral_blocks=fl) for c in cycles)

@@ -109,9 +109,23 @@ def test_orbit_with_flange(capsys):
     assert eigen_speed(o["amplitude"], "sidf") == pytest.approx(150.0, rel=5e-3)
 
 
-def test_report_with_flange(capsys, tmp_path):
-    out_dir = tmp_path / "rep"
-    code, out, _ = run(["report", *MODEL, "--out", str(out_dir)], capsys)
+@pytest.fixture(scope="module")
+def flange_report(tmp_path_factory):
+    """``dfhunt report`` of the flanged model, run once for the module: (status, stdout, out dir).
+
+    Two tests read it (the printed report and curve CSV; the summary JSON's flange record), so
+    it is run in-process once with its output captured here, not once per test."""
+    import contextlib
+
+    out_dir = tmp_path_factory.mktemp("flange") / "rep"
+    buf, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(err):
+        code = main(["report", *MODEL, "--out", str(out_dir)])
+    return code, buf.getvalue(), out_dir
+
+
+def test_report_with_flange(flange_report):
+    code, out, out_dir = flange_report
     assert code == 0
     assert f"clearance {DELTA:g} ft, stiffness {KF:g} lbf/ft" in out
     rows = _csv_rows((out_dir / "curve_sidf.csv").read_text())
@@ -156,11 +170,14 @@ def test_bad_flange_values_exit_2_with_one_line(command, value, text, capsys, tm
     (["bifurcation", "--conicity-df", "sidf", "--out", "{tmp}"], "summary.json"),
     (["report", "--out", "{tmp}"], "summary.json"),
 ])
-def test_json_outputs_record_the_flange(argv, file, capsys, tmp_path):
-    argv = [a.replace("{tmp}", str(tmp_path / "o")) for a in argv]
-    code, out, _ = run(argv + MODEL, capsys)
+def test_json_outputs_record_the_flange(argv, file, capsys, tmp_path, request):
+    if argv[0] == "report":   # the same run as test_report_with_flange's (module fixture)
+        code, out, out_dir = request.getfixturevalue("flange_report")
+    else:
+        out_dir = tmp_path / "o"
+        code, out, _ = run([a.replace("{tmp}", str(out_dir)) for a in argv] + MODEL, capsys)
     assert code == 0
-    text = out if file is None else (tmp_path / "o" / file).read_text()
+    text = out if file is None else (out_dir / file).read_text()
     assert str(DELTA) in text and ("flange" in text or "deadband" in text)
     import json
 

@@ -3,7 +3,8 @@
 A small synthetic fleet (six worn S1002 wheels, a file that is no profile and a rail file
 among the wheels) runs serially, on an embedded LocalCluster, through a scheduler address and
 a Client, with a worker killed mid-run and with an interruption and a resumption.  The cluster
-is started once for the module (two single-threaded worker processes, no dashboard).
+is the session's (``dask_cluster`` in ``conftest.py``: two single-threaded worker processes,
+no dashboard), shared with the other cluster tests.
 """
 
 from __future__ import annotations
@@ -62,15 +63,10 @@ def serial(wheel_dir, tmp_path_factory):
     return res, out
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    distributed = pytest.importorskip("dask.distributed")
-    import logging
-
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None, silence_logs=logging.ERROR,
-                                  scheduler_kwargs={"dashboard_address": ":0"}) as lc:
-        yield lc
+@pytest.fixture()
+def cluster(dask_cluster):
+    """The session's LocalCluster (``tests/studies/conftest.py``): one for every cluster test."""
+    return dask_cluster
 
 
 # -- the per-profile assessment ----------------------------------------------------------

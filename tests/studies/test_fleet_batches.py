@@ -43,16 +43,10 @@ def wheels(tmp_path_factory):
     return d
 
 
-@pytest.fixture(scope="module")
-def client():
-    distributed = pytest.importorskip("dask.distributed")
-    import logging
-
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None, silence_logs=logging.ERROR,
-                                  scheduler_kwargs={"dashboard_address": ":0"}) as lc:
-        with distributed.Client(lc) as c:
-            yield c
+@pytest.fixture()
+def client(dask_client):
+    """The session's Dask client (``tests/studies/conftest.py``): one cluster for every cluster test."""
+    return dask_client
 
 
 @pytest.fixture()

@@ -158,12 +158,19 @@ def test_study_rows_and_branches(study):
 
 
 # -- stability labels against Floquet multipliers -------------------------------------------------
-def test_df_stability_labels_agree_with_floquet_multipliers(params, fl):
-    prof = law_brand_profile(2.5344)
-    cycles = hunting_limit_cycles(params, prof, 200.0, conicity_df="sidf", lateral_blocks=[fl])
+@pytest.fixture(scope="module")
+def orbits200(law_brand_flange_orbits_200):
+    """The SIDF cycles at 200 ft/s on a3 = 2.5344 and the exact orbits shot from them (at the
+    default shooting tolerances, tighter than ``ORB``): ``tests/conftest.py``, shared with
+    ``tests/wheelset/test_orbit_minimal_period.py``.  The stable one is the cycle the
+    simulations below converge to, the unstable one the threshold between return and climb."""
+    return law_brand_flange_orbits_200
+
+
+def test_df_stability_labels_agree_with_floquet_multipliers(orbits200):
+    cycles, orbits = orbits200
     assert [c.stable for c in cycles] == [True, False]
-    for c in cycles:
-        o = periodic_orbit(params, prof, 200.0, guess=c, lateral_blocks=[fl], **ORB)
+    for c, o in zip(cycles, orbits):
         assert o.trivial_multiplier_error < 1e-6
         assert o.stable == c.stable
         assert (o.max_nontrivial_modulus < 1) == c.stable
@@ -185,9 +192,11 @@ def test_cone_flange_cycle_is_floquet_stable(params, fl):
 
 # -- time domain ------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def exact_stable(params, fl):
-    prof = law_brand_profile(2.5344)
-    return periodic_orbit(params, prof, 200.0, guess=(0.0457, 22.2), lateral_blocks=[fl], **ORB)
+def exact_stable(orbits200):
+    """The stable exact flange orbit at 200 ft/s (0.0457 ft, 22.2 rad/s)."""
+    o = orbits200[1][0]                      # shot from the stable SIDF cycle
+    assert o.amplitude == pytest.approx(0.0457, abs=5e-4)
+    return o
 
 
 @pytest.mark.parametrize("y0, t_end", [(0.01, 7.0), (0.15, 6.0)])
@@ -199,10 +208,10 @@ def test_simulation_converges_to_the_stable_flange_cycle(params, fl, exact_stabl
     assert s.final_amplitude == pytest.approx(exact_stable.amplitude, rel=1e-3)
 
 
-def test_the_unstable_flange_orbit_separates_return_from_climb(params, fl):
+def test_the_unstable_flange_orbit_separates_return_from_climb(params, fl, orbits200):
     """Just inside (0.21 ft) and just outside (0.225 ft) the exact unstable orbit (0.2173 ft)."""
     prof = law_brand_profile(2.5344)
-    unstable = periodic_orbit(params, prof, 200.0, guess=(0.2216, 36.15), lateral_blocks=[fl], **ORB)
+    unstable = orbits200[1][1]                # shot from the unstable SIDF cycle
     assert not unstable.stable and 0.21 < unstable.amplitude < 0.225
     kw = dict(lateral_blocks=[fl], rtol=1e-7, atol=1e-10, samples=201)
     inside = simulate(params, prof, 200.0, {"y": 0.21}, 4.0, **kw)

@@ -56,16 +56,20 @@ def test_garg_base_guess_at_half_the_frequency():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("bad_guess,good_guess,k", [
-    ((0.22, 18.0), (0.22, 36.1), 2),     # next to the unstable flange cycle, half its frequency
-    ((0.05, 11.1), (0.045, 22.2), 2),    # the stable flange-contact cycle at half its frequency
+@pytest.mark.parametrize("bad_guess,good,k", [
+    ((0.22, 18.0), 1, 2),     # next to the unstable flange cycle, half its frequency
+    ((0.05, 11.1), 0, 2),     # the stable flange-contact cycle at half its frequency
 ])
-def test_law_brand_flange_guesses_at_a_fraction_of_the_frequency(bad_guess, good_guess, k):
+def test_law_brand_flange_guesses_at_a_fraction_of_the_frequency(bad_guess, good, k,
+                                                                 law_brand_flange_orbits_200):
     p = get_preset("law-brand")
     prof = law_brand_profile(2.5344)
     fl = (flange_contact(0.03, 2e5, params=p),)
     bad = dfhunt.periodic_orbit(p, prof, 200.0, guess=bad_guess, lateral_blocks=fl)
-    good = dfhunt.periodic_orbit(p, prof, 200.0, guess=good_guess, lateral_blocks=fl)
+    # the reference: the same orbit shot from a guess at the right frequency (the SIDF cycle;
+    # 0.2173 ft at 35.44 rad/s unstable, 0.0456 ft at 22.19 rad/s stable), at the same default
+    # tolerances, computed once for the session (tests/conftest.py)
+    good = law_brand_flange_orbits_200[1][good]
     _same_orbit(bad, good, k)
-    if good_guess[1] > 30:  # the unstable cycle: the reported 35.44 rad/s, not 17.72
+    if good.frequency > 30:  # the unstable cycle: the reported 35.44 rad/s, not 17.72
         assert bad.frequency == pytest.approx(35.44, abs=5e-3) and not bad.stable
