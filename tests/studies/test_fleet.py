@@ -3,7 +3,7 @@
 A small synthetic fleet (six worn S1002 wheels, a file that is no profile and a rail file
 among the wheels) runs serially, on an embedded LocalCluster, through a scheduler address and
 a Client, with a worker killed mid-run and with an interruption and a resumption.  The cluster
-is the session's (``dask_cluster`` in ``conftest.py``: two single-threaded worker processes,
+is the session's (``dask_cluster`` in ``conftest.py``, closed after its last test: two worker processes,
 no dashboard), shared with the other cluster tests.
 """
 

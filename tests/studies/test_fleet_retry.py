@@ -270,16 +270,15 @@ def test_create_with_rows_is_whole_or_nothing(tmp_path, monkeypatch):
         assert again.rows["x"] == {"profile": "x", "v": 0.1} and again.rows["y"]["v"] != again.rows["y"]["v"]
 
 
-def test_retry_on_a_local_cluster(fleet, tmp_path, dask_client):
-    """On a Dask cluster (the session's, ``conftest.py``; the embedded one that ``workers=2``
-    starts is the same engine, tested in ``test_fleet.py``): the retried row runs on a worker;
-    progress counts one computed row."""
+def test_retry_on_a_local_cluster(fleet, tmp_path):
+    """The default engine: the retried row runs on a worker; progress counts one computed row."""
+    pytest.importorskip("dask.distributed")
     out = tmp_path / "r.parquet"
     broken = str(fleet / "broken.prw")
     first = run(fleet, out)                                      # serial; the same rows (test_fleet)
     repair(fleet)
     seen = []
-    res = assess_fleet(fleet, RAIL, out=out, amplitudes=AMPLITUDES, client=dask_client, resume=True,
+    res = assess_fleet(fleet, RAIL, out=out, amplitudes=AMPLITUDES, workers=2, resume=True,
                        progress=seen.append)
     assert [(p.done, p.resumed, p.retried, p.recovered) for p in seen] == [(3, 3, 1, 0), (4, 3, 1, 1)]
     rows = by_profile(res)
