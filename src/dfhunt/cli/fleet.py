@@ -46,7 +46,7 @@ def register(subparsers) -> None:
                         "glob patterns (quote them)")
     p.add_argument("--rail", metavar="NAME_OR_FILE",
                    help="rail profile: a built-in name (e.g. uic60) or a file (an existing file wins)")
-    add_model_options(p)
+    add_model_options(p, vehicles=True)
     add_conicity_df_option(p, default="sidf")
     p.add_argument("--amplitudes", metavar="N|START:STOP:STEP",
                    help="amplitude grid of the bifurcation diagram: N points over each profile's "
@@ -95,8 +95,11 @@ def register(subparsers) -> None:
 
 
 def run_synth(args) -> int:
+    from .._files import check_output_parent
     from ..studies.fleet._synth import synthetic_fleet
 
+    if not os.path.exists(args.synth_out):  # the one rule of outputs, in the option's words
+        check_output_parent(args.synth_out, "--out")
     paths = synthetic_fleet(args.count, args.seed, args.synth_out, overwrite=args.synth_force)
     print(f"wrote {len(paths)} profiles and manifest.json to {args.synth_out}")
     return 0
@@ -151,14 +154,24 @@ def run(args) -> int:
     from ..wheelset.parameters import get_preset
     from ._common import overrides_from_args, units_note
 
-    params = get_preset(args.preset)
+    from ._choices import VEHICLE_PRESETS
+
+    if args.preset in VEHICLE_PRESETS:  # every wheelset of the vehicle on each measured wheel
+        from ..vehicle import get_vehicle
+        from ._vehicle_df import vehicle_overrides
+
+        params = get_vehicle(args.preset)
+        overrides = vehicle_overrides(args, params)
+    else:
+        params = get_preset(args.preset)
+        overrides = overrides_from_args(args)
     converted = {}  # the units given on the command line, stated in the output
     amplitudes = _amplitudes(args.amplitudes, params, converted)
     bar = None if args.quiet else ProgressBar(sys.stderr)
     try:
         result = assess_fleet(
             args.wheels, args.rail, out=args.out, params=args.preset,
-            overrides=overrides_from_args(args), conicity_df=args.conicity_df,
+            overrides=overrides, conicity_df=args.conicity_df,
             amplitudes=amplitudes, workers=args.workers,
             scheduler=args.scheduler, resume=args.resume, retry_failed=not args.keep_failed,
             overwrite=args.force, force_workers=args.force_workers, progress=bar,
@@ -197,7 +210,20 @@ def run(args) -> int:
         finally:
             plt.close(h.figure)
         print(f"histograms: {args.plot}")
-    return 0
+    return _all_failed_status(result, args.out)
+
+
+def _all_failed_status(result, out) -> int:
+    """0, or 1 with one line on stderr when every row failed (the rows are kept in ``out``)."""
+    s = result.summary(worst=0)
+    if s["profiles"] == 0 or s["ok"] > 0:
+        return 0
+    first = next(r for r in result.rows() if r["status"] != "ok")
+    why = first["reason"] if first["profile"] in first["reason"] else f"{first['profile']}: {first['reason']}"
+    print(f"dfhunt: error: every one of the {s['profiles']} profile(s) failed (first: {why}); the "
+          f"rows and their reasons are in {out}: fix the inputs and rerun with --resume",
+          file=sys.stderr)
+    return 1
 
 
 def _check_plot(args) -> None:

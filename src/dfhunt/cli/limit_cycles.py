@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from ._choices import HUNTING_METHODS
+from ._choices import HUNTING_METHODS, VEHICLE_PRESETS
 from ._common import (
     add_conicity_df_option,
     add_creep_option,
@@ -19,7 +19,6 @@ from ._common import (
     parse_float,
     print_json,
     print_table,
-    source_from_args,
     LENGTH,
     SPEED,
     speed_text,
@@ -27,6 +26,7 @@ from ._common import (
     unit_factor,
     units_note,
 )
+from ._pair_creep import add_creep_coefficients_option, vehicle_from_args
 
 #: Columns of the ``limit-cycles`` table (one row per cycle), in order.
 LIMIT_CYCLE_COLUMNS = ("amplitude", "frequency", "stable", "yaw_amplitude", "wavelength",
@@ -41,8 +41,9 @@ def register(subparsers) -> None:
                     "rounding: the report's closed-form V_cr(Y) inverted, the multi-block harmonic "
                     "balance det(jwI - A(Y, V)) = 0, or the Nyquist intersection of the conicity "
                     "loop with -1/alpha_e*(Y).")
-    add_model_options(p)
+    add_model_options(p, vehicles=True)
     add_profile_options(p)
+    add_creep_coefficients_option(p)
     add_flange_option(p)
     p.add_argument("--speed", required=True, metavar="V",
                    help="forward speed in the preset's units (length/time)")
@@ -59,6 +60,10 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
+    if args.preset in VEHICLE_PRESETS:  # the vehicle's harmonic balance
+        from ._vehicle_df import run_limit_cycles
+
+        return run_limit_cycles(args)
     # option values first: a malformed number is refused before the model layers are imported
     speed_number, speed_unit = split_unit(args.speed)
     speed = parse_float(speed_number, "--speed")
@@ -73,9 +78,9 @@ def run(args) -> int:
     speed *= unit_factor(speed_unit, "--speed", SPEED, params, converted)
     if amps is not None:
         amps = amps * unit_factor(amp_unit, "--amplitudes", LENGTH, params, converted)
-    params, profile, said = source_from_args(args, params)  # a pair's r0 and l, said
-    said = said + ([units_note(converted)] if converted else [])
     creep = creep_from_args(args)
+    params, profile, creep, said = vehicle_from_args(args, None, params, creep)  # a pair's r0, l, creep
+    said = said + ([units_note(converted)] if converted else [])
     blocks = flange_from_args(args, params, profile)
     # the centre's linear critical speed is stated below: refused when the linear routes disagree
     linear_routes_check(params, profile, blocks)

@@ -65,21 +65,24 @@ from .parameter_studies import (
     REPORT_STUDIES,
     ROW_KEYS,
     ParameterStudy,
+    SpeedsOnlyFamily,
     ReportStudy,
     parameter_study,
     report_study,
 )
+from .vehicle_study import VehicleParameterStudy, vehicle_parameter_study
 
 __all__ = [
     "LAW_BRAND_A1", "LAW_BRAND_A3", "LAW_BRAND_CLEARANCE", "LAW_BRAND_FLANGE_STIFFNESS",
     "LAW_BRAND_MAX_AMPLITUDE", "FlangeCase", "FlangeStudy", "flange_branch_speeds", "flange_study",
     "law_brand_profile", "FlangeBranchComparison", "compare_flange_branch", "exact_flange_branch",
     "flange_branch_accuracy",
-    "REPORT_STUDIES", "ROW_KEYS", "ParameterStudy", "ReportStudy", "parameter_study", "report_study",
+    "REPORT_STUDIES", "ROW_KEYS", "ParameterStudy", "SpeedsOnlyFamily", "ReportStudy", "parameter_study", "report_study",
     "CONCLUSIONS", "ConclusionTable", "report_conclusions",
     "StabilityAssessment", "assess", "params_for_contact",
     "ExactSpeeds", "exact_fold", "exact_speeds",
     "assess_fleet", "FleetProgress", "expand_wheel_paths", "FleetSettings", "assess_profile",
     "fleet_settings", "FleetResult", "read_fleet_results", "WearParameters", "synthetic_fleet",
     "worn_s1002", "ReportReproduction", "reproduce_report",
+    "VehicleParameterStudy", "vehicle_parameter_study",
 ]

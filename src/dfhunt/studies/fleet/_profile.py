@@ -76,7 +76,7 @@ class FleetSettings:
         preset's length unit starting at 0.
     setup : ContactSetup
         Contact set-up (mm).
-    creep_coefficients : {'pair', 'preset'}
+    creep_coefficients : {'pair', 'preset'}, default 'pair'
         ``'pair'``: each wheel's own Kalker coefficients at ``y = 0`` replace ``f_L``, ``f_T``
         (:func:`dfhunt.geometry.with_pair_creep_coefficients`; unless ``overrides`` name them; a
         wheel whose centred contact has no Hertz patch gives a ``failed`` row); ``'preset'``:
@@ -91,7 +91,7 @@ class FleetSettings:
     conicity_df: str = "sidf"
     amplitudes: object = None
     setup: object = None
-    creep_coefficients: str = "preset"
+    creep_coefficients: str = "pair"
 
     def model(self):
         """The :class:`WheelsetParameters` a profile is assessed with: ``r0`` and ``l`` of the
@@ -112,14 +112,20 @@ class FleetSettings:
     def to_dict(self) -> dict:
         """JSON-safe record of the settings (what the journal and the results file carry)."""
         m = self.model()
+        vehicle = not hasattr(self.params, "to_dict")  # a Vehicle: its name and parameter table
         return {
-            "rail": self.rail, "params": self.params.to_dict(),
+            "rail": self.rail,
+            "params": ({"vehicle": self.params.name, **dict(self.params.parameters)} if vehicle
+                       else self.params.to_dict()),
             "overrides": {k: v for k, v in self.overrides}, "conicity_df": self.conicity_df,
             "amplitudes": (self.amplitudes if not isinstance(self.amplitudes, tuple)
                            else list(self.amplitudes)),
             "setup": self.setup.to_dict(), "contact_y_mm": list(CONTACT_Y_MM),
-            "r0_used": m.r0, "l_used": m.l, "creep_coefficients": self.creep_coefficients,
-            "method": "dfhunt.studies.assess (describing function, closed form) on the contact table",
+            "r0_used": m.parameters["r0"] if vehicle else m.r0,
+            "l_used": m.parameters["l"] if vehicle else m.l, "creep_coefficients": self.creep_coefficients,
+            "method": ("dfhunt.vehicle.vehicle_bifurcation_diagram (harmonic balance, every wheelset on "
+                       "the contact table)" if vehicle else
+                       "dfhunt.studies.assess (describing function, closed form) on the contact table"),
         }
 
     def units(self) -> dict:
@@ -133,7 +139,7 @@ class FleetSettings:
 
 
 def fleet_settings(rail, params="garg-base", overrides=None, conicity_df: str = "sidf",
-                   amplitudes=None, setup=None, creep_coefficients: str = "preset") -> FleetSettings:
+                   amplitudes=None, setup=None, creep_coefficients: str = "pair") -> FleetSettings:
     """Validated :class:`FleetSettings` (the arguments as in :func:`~dfhunt.studies.assess_fleet`).
 
     Raises
@@ -146,15 +152,18 @@ def fleet_settings(rail, params="garg-base", overrides=None, conicity_df: str = 
     from ...wheelset.parameters import WheelsetParameters, get_preset
     from ...wheelset.report_df import CONICITY_DFS
 
+    from ...vehicle import VEHICLE_PRESETS, Vehicle, get_vehicle
+
     if isinstance(params, str):
-        params = get_preset(params)
-    if not isinstance(params, WheelsetParameters):
-        raise ValueError(f"`params` must be a preset name or WheelsetParameters; got {type(params).__name__}.")
+        params = get_vehicle(params) if params in VEHICLE_PRESETS else get_preset(params)
+    if not isinstance(params, (WheelsetParameters, Vehicle)):
+        raise ValueError(f"`params` must be a preset name, WheelsetParameters or a Vehicle; got "
+                         f"{type(params).__name__}.")
     ov = dict(overrides or {})
-    unknown = [k for k in ov if k not in WheelsetParameters.DIMENSIONS]
+    names = params.parameters if isinstance(params, Vehicle) else WheelsetParameters.DIMENSIONS
+    unknown = [k for k in ov if k not in names]
     if unknown:
-        raise ValueError(f"`overrides`: unknown parameter(s) {unknown}; available: "
-                         f"{', '.join(WheelsetParameters.DIMENSIONS)}.")
+        raise ValueError(f"`overrides`: unknown parameter(s) {unknown}; available: {', '.join(names)}.")
     params.replace(**ov)  # validates the values
     check_choice(conicity_df, CONICITY_DFS, "conicity_df")
     from ...geometry import CREEP_COEFFICIENT_SOURCES
@@ -189,11 +198,30 @@ def blank_row(path) -> dict:
 
 
 def failed_row(path, exc: BaseException) -> dict:
-    """The ``failed`` row of ``path``, ``reason`` naming the error type and its message."""
-    msg = " ".join(str(exc).split())
+    """The ``failed`` row of ``path``, ``reason`` the error in the user's words (:func:`failure_reason`)."""
     row = blank_row(path)
-    row.update(status="failed", reason=f"{type(exc).__name__}: {msg}" if msg else type(exc).__name__)
+    row.update(status="failed", reason=failure_reason(exc))
     return row
+
+
+def failure_reason(exc: BaseException) -> str:
+    """Why a profile failed, in the user's words: the message of an error that is the input's
+    (``ValueError``, ``OSError`` — the system's text and the file, without its class name), what a
+    killed worker or a lack of memory means, and only for anything else (a dfhunt bug) the
+    error's class beside ``internal error``."""
+    msg = " ".join(str(exc).split())
+    name = type(exc).__name__
+    if name == "KilledWorker":  # distributed's: every worker that ran the task died
+        return ("every worker process that ran this profile died (killed, or out of memory); "
+                "resume to compute it again")
+    if isinstance(exc, MemoryError):
+        return "out of memory while assessing this profile"
+    if isinstance(exc, OSError) and exc.strerror:
+        where = f"cannot read {exc.filename!r}: " if exc.filename else ""
+        return f"{where}{exc.strerror}"
+    if isinstance(exc, (ValueError, OSError)) and msg:
+        return msg
+    return f"internal error ({name}{': ' + msg if msg else ''}); please report it with the file"
 
 
 def no_hopf_note(reason: str, profile, conicity_df: str, conicity_3mm) -> str:
@@ -234,6 +262,8 @@ def assess_profile(path, rail, settings: FleetSettings) -> dict:
     try:
         wheel = read_profile(path, kind="wheel")
         source = pair_source(wheel, rail, setup=settings.setup, length_unit=settings.params.units.length)
+        if hasattr(settings.params, "wheelsets"):  # a vehicle: every wheelset on this wheel
+            return _vehicle_row(row, source, settings)
         source = _with_pair_creep(source, settings, row)
         params = source.vehicle(settings.params)[0].replace(**dict(settings.overrides))
         profile = source.profile
@@ -273,3 +303,48 @@ def _with_pair_creep(source, settings: FleetSettings, row: dict):
     if settings.creep_coefficients == "preset":
         return source
     return with_pair_creep_coefficients(source, params)[0]  # raises without a Hertz patch at y = 0
+
+
+def _vehicle_row(row: dict, source, settings: FleetSettings) -> dict:
+    """The row of a vehicle (``settings.params`` a :class:`~dfhunt.vehicle.Vehicle`): every
+    wheelset on the pair's contact table, ``r0`` and ``l`` of its set-up (unless overridden), the
+    pair's creep coefficients with ``creep_coefficients='pair'``; the speeds of the vehicle's
+    harmonic-balance diagram (:func:`~dfhunt.vehicle.vehicle_bifurcation_diagram`).  No Hopf
+    point (centred conicity <= 0): NaN speeds in an ``ok`` row, as a wheelset's."""
+    from types import SimpleNamespace
+
+    from ...geometry import pair_creep_coefficients
+    from ...vehicle import VehicleHuntingModel, vehicle_bifurcation_diagram
+    from ..assessment import equivalent_conicity_3mm
+
+    vehicle, ov = settings.params, dict(settings.overrides)
+    newton = vehicle.units.factor_to_si({"force": 1})
+    pc = pair_creep_coefficients(source.contact, float(vehicle.replace(**ov).parameters["W"]) * newton)
+    row.update({k: getattr(pc, k) for k in PATCH_FIELDS})
+    implied = {k: getattr(source, k) for k in ("r0", "l") if getattr(source, k) is not None}
+    if settings.creep_coefficients == "pair":
+        if not pc.valid:  # a failed row, as a wheelset's without a Hertz patch at y = 0
+            raise ValueError(f"the pair has no creep coefficients of its own ({pc.reason}); use "
+                             "creep_coefficients='preset'")
+        implied.update(f11=pc.f11 / newton, f22=pc.f22 / newton)
+    model = VehicleHuntingModel(vehicle.replace(**{**implied, **ov}), source.profile,
+                                conicity_df=settings.conicity_df)
+    lead = model.vehicle.wheelsets[0]  # EN 15302 with the leading wheelset's r0 and l
+    conicity, why = equivalent_conicity_3mm(source.profile, SimpleNamespace(
+        r0=lead.r0, l=lead.l, units=model.vehicle.units))
+    notes = [] if conicity is not None else [f"conicity_3mm: {why}"]
+    row["conicity_3mm"] = conicity if conicity is not None else math.nan
+    row["max_amplitude"] = float(source.profile.max_amplitude)
+    if not np.all(model.gains(0.0)[0] > 0):
+        row.update(hopf_kind="none", fold_at="none", lowest_speed_at="none")
+        row["reason"] = "; ".join(notes + [no_hopf_note("", source.profile, settings.conicity_df,
+                                                        conicity)])
+        return row
+    d = vehicle_bifurcation_diagram(model, amplitudes=settings.amplitude_grid(source.profile))
+    row.update(d.speeds.row())
+    if not math.isfinite(row["lowest_speed"]):
+        notes.append("no limit cycle inside the validity interval")
+    if d.speeds.fold_at == "balance end":
+        notes.append("the continuation in the leading wheelset's amplitude ends inside the validity")
+    row["reason"] = "; ".join(notes)
+    return row

@@ -28,6 +28,7 @@ files are :mod:`~dfhunt.studies.fleet._results`.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import time
@@ -122,7 +123,7 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
                  conicity_df: str = "sidf", amplitudes=None, setup=None, client=None,
                  workers: int | None = None, scheduler: str | None = None, resume: bool = False,
                  retry_failed: bool = True, overwrite: bool = False, force_workers: bool = False,
-                 progress: Callable | None = None, rail_name=None, creep_coefficients: str = "preset",
+                 progress: Callable | None = None, rail_name=None, creep_coefficients: str = "pair",
                  **kwargs) -> FleetResult:
     """Assess every wheel profile against ``rail``: one row per profile, in parallel, resumable.
 
@@ -166,10 +167,11 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
         is ``out``.  Its ``ok`` rows are kept (not recomputed), its ``failed`` rows computed
         again (see ``retry_failed``), the profiles it has no row for computed; the results
         hold each profile once, with its latest row.
-    creep_coefficients : {'preset', 'pair'}, default 'preset'
+    creep_coefficients : {'pair', 'preset'}, default 'pair'
         ``'pair'``: each wheel's own Kalker creep coefficients at ``y = 0`` (``f_T = f11``,
-        ``f_L = f22``; :class:`FleetSettings`); the columns ``f11``, ``f22``, ``a``, ``b``,
-        ``normal_load`` hold them either way (``dfhunt fleet`` defaults to ``'pair'``).
+        ``f_L = f22``, both patches' on a two-point contact; :class:`FleetSettings`), as
+        ``dfhunt fleet``; ``'preset'``: the parameters' ``f_L``, ``f_T``.  The columns ``f11``,
+        ``f22``, ``a``, ``b``, ``normal_load`` hold the pair's either way.
     retry_failed : bool, default True
         With ``resume``: compute the earlier run's ``failed`` rows again (after fixing a file
         or the cause).  ``False`` keeps them as they are, reasons included.
@@ -256,15 +258,18 @@ def assess_fleet(wheels, rail, *, out=None, params="garg-base", overrides=None,
     rail_inputs = [rail] if isinstance(rail, (str, os.PathLike)) and os.path.isfile(rail) else []
     for target in (out, jpath, lpath):  # regular files or none, no input (existence: below)
         check_output_file(target, overwrite=True, inputs=[*rail_inputs, *paths])
+    from ..._files import naming_path
     from ._journal import RunLock
 
-    lock = RunLock.acquire(lpath)
+    with naming_path(out, "the results file"):  # not the lock's private name
+        lock = RunLock.acquire(lpath)
     try:
         digests = {p: file_digest(p) for p in paths}
         header = {"dfhunt_version": __version__, "settings": settings.to_dict(),
                   "rail_sha256": profile_digest(rail_profile)}
         target = _target_state(out)
-        journal = _open_journal(jpath, out, header, resume, overwrite)
+        with naming_path(out, "the results file"):
+            journal = _open_journal(jpath, out, header, resume, overwrite)
         try:
             _check_unchanged_inputs(journal, paths, digests)
             result = _run_fleet(paths, skipped, rail_profile, settings, journal, digests,
@@ -496,6 +501,36 @@ def _usable_cores() -> int:
         return os.cpu_count() or 1
 
 
+@contextlib.contextmanager
+def _sigint_blocked_for_the_cluster():
+    """Block SIGINT in this thread while the embedded cluster starts (issue 24.7).
+
+    The threads the cluster creates meanwhile (its event loop) inherit the blocked signal, and
+    so do the worker processes its nannies spawn from that loop, now or when they restart one
+    (a signal mask survives fork and exec): a Ctrl-C, which the terminal sends to the whole
+    process group, then reaches this process alone — one line, exit 130 — which closes the
+    cluster, instead of every worker printing a traceback and the nannies logging its death.
+    The disposition of SIGINT is left alone, so a Ctrl-C during the start is held pending and
+    delivered here when the block ends: it is never discarded.  (An earlier attempt ignored
+    SIGINT during the start instead, and a Ctrl-C then was lost.)
+    """
+    import signal
+    import threading
+    from multiprocessing import resource_tracker
+
+    if not hasattr(signal, "pthread_sigmask") or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    # multiprocessing starts its resource tracker at the first spawn and unblocks SIGINT in the
+    # thread that spawned (the cluster's loop); started now, before the block, it is left alone
+    resource_tracker.ensure_running()
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+
+
 def _batches(pending, workers: int) -> list[list[str]]:
     """``pending`` cut into consecutive batches of at most :data:`TASK_BATCH` profiles, and
     small enough that every one of ``workers`` gets at least four of them (load balance)."""
@@ -524,12 +559,13 @@ def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers)
             if scheduler is not None:
                 client = own_client = Client(scheduler)
             else:
-                own_cluster = LocalCluster(n_workers=workers or _usable_cores(),
-                                           threads_per_worker=1, processes=True,
-                                           dashboard_address=None, silence_logs=logging.ERROR,
-                                           # no dashboard; the scheduler's HTTP server on any free port
-                                           scheduler_kwargs={"dashboard_address": ":0"})
-                client = own_client = Client(own_cluster)
+                with _sigint_blocked_for_the_cluster():  # a Ctrl-C reaches this process only
+                    own_cluster = LocalCluster(n_workers=workers or _usable_cores(),
+                                               threads_per_worker=1, processes=True,
+                                               dashboard_address=None, silence_logs=logging.CRITICAL,
+                                               # no dashboard; the scheduler's HTTP server on any free port
+                                               scheduler_kwargs={"dashboard_address": ":0"})
+                    client = own_client = Client(own_cluster)
         rail_f, settings_f = client.scatter([rail, settings], broadcast=True, hash=False)
         futures = {}
         for batch in _batches(pending, sum(client.nthreads().values())):
