@@ -92,18 +92,26 @@ def test_without_dask_one_line_says_what_to_install(wheels, tmp_path, capsys, mo
     assert err.count("\n") == 1 and "pip install 'dfhunt[fleet]'" in err
 
 
-def test_ctrl_c_then_resume(wheels, api_rows, tmp_path):
+#: Amplitudes of the Ctrl-C test: rows slow enough (a few tenths of a second each) that the
+#: SIGINT sent after the second row reaches the run before the fifth (at 21 amplitudes a row
+#: takes tens of milliseconds and the whole fleet could end between two polls).
+SLOW_AMPLITUDES = "2001"
+
+
+def test_ctrl_c_then_resume(wheels, tmp_path):
     """SIGINT to a running ``dfhunt fleet``; the rerun with --resume computes only the rest."""
+    api_rows = canonical(assess_fleet(wheels, RAIL, amplitudes=int(SLOW_AMPLITUDES), workers=1,
+                                      creep_coefficients="pair").rows())
     out = tmp_path / "r.parquet"
     journal = tmp_path / "r.parquet.journal"
     cmd = [sys.executable, "-m", "dfhunt.cli", "fleet", "--wheels", str(wheels), "--rail", RAIL,
-           "--out", str(out), "--amplitudes", AMPLITUDES, "--workers", "1"]
+           "--out", str(out), "--amplitudes", SLOW_AMPLITUDES, "--workers", "1"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:
         if journal.exists() and len(journal.read_text().splitlines()) >= 3:   # header + 2 rows
             break
-        time.sleep(0.05)
+        time.sleep(0.01)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err

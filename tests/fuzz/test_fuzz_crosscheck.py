@@ -51,6 +51,15 @@ def prepare(workdir, state: str, fz):
 def check_refused_then_rerun(fz, root, out, state, sentinels, refused_argv, good_argv, files):
     """``refused_argv`` exits 2 writing nothing; ``good_argv`` (the values dropped) then writes ``files``."""
     force = ["--force"] if state == "dir-with-user-file" else []
+    if state == "missing-parent":
+        # a missing parent directory is refused before anything is computed, both runs alike
+        for argv in (refused_argv, good_argv):
+            code, stdout, err = fz.run(argv + force)
+            fz.check(code, stdout, err, root=root)
+            assert code == 2 and "does not exist" in err and "--out" in err, err
+            assert not out.exists() and not (root / "a").exists()
+        sentinels.check()
+        return
     code, stdout, err = fz.run(refused_argv + force)
     fz.check(code, stdout, err, root=root)
     assert code == 2, err

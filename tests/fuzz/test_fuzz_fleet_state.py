@@ -306,7 +306,7 @@ def test_a_damaged_journal_is_refused_naming_the_line(fz, interrupted, kind):
     before = journal.read_bytes()
     code, o, err = fz.run(["fleet", "--wheels", str(wheels), "--rail", str(rail), "--out", str(out),
                            "--workers", "1", "--amplitudes", str(AMPLITUDES), "--resume",
-                           "--creep-coefficients", "preset"])  # the Python default of the first run
+                           "--creep-coefficients", "pair"])  # the Python default of the first run (the CLI's too)
     fz.check(code, o, err)
     line = 2 if kind in ("missing field", "string for a number") else 3
     assert code == 2 and str(journal) in err and f"line {line}" in err, err
@@ -341,7 +341,7 @@ def test_a_results_file_truncated_mid_row_is_refused_naming_the_line(fz, fleet, 
     out.write_text(cut)
     code, o, err = fz.run(["fleet", "--wheels", str(wheels), "--rail", str(rail), "--out", str(out),
                            "--workers", "1", "--amplitudes", str(AMPLITUDES), "--resume",
-                           "--creep-coefficients", "preset"])  # the Python default of the first run
+                           "--creep-coefficients", "pair"])  # the Python default of the first run (the CLI's too)
     fz.check(code, o, err)
     n_lines = cut.count("\n") + 1
     assert code == 2 and f"line {n_lines}" in err and "truncated" in err, err
