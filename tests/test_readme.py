@@ -26,8 +26,8 @@ def test_two_commands_are_the_ones_ci_runs():
     assert any("dfhunt report" in c for c in cmds)
     test_cmd = next(c for c in cmds if "pytest" in c)
     ci = (README.parent / ".ci" / "run").read_text()
-    assert "-m pytest --nbmake tests notebooks" in test_cmd
-    assert "-m pytest --nbmake tests notebooks" in ci
+    assert "-m pytest -n auto --dist loadfile --nbmake tests notebooks" in test_cmd
+    assert "-m pytest -n auto --dist loadfile --nbmake tests notebooks" in ci
 
 
 def console_blocks(text):

@@ -128,3 +128,29 @@ def test_sigint_at_any_moment_of_a_report(tmp_path):
             _, err = proc.communicate(timeout=600)
             assert proc.returncode == 0, err
             assert len(list(out.iterdir())) == REPORT_FILES
+
+
+SWALLOWED = """
+import sys, time, weakref
+from dfhunt import cli
+cli._redeliver_swallowed_interrupts()
+class A: pass
+def callback(_):
+    raise KeyboardInterrupt     # what a Ctrl-C landing inside a weakref callback does
+a = A(); r = weakref.ref(a, callback)
+try:
+    del a
+    for _ in range(2000):
+        time.sleep(0.001)
+    print("lost")
+except KeyboardInterrupt:
+    print("delivered")
+"""
+
+
+def test_a_ctrl_c_swallowed_by_a_callback_is_delivered_again():
+    """The traceback ``test_sigint_at_any_moment_of_a_report`` met once: a SIGINT inside a weakref
+    callback is 'ignored' by Python (traceback, interrupt lost); the dfhunt process re-delivers it."""
+    res = subprocess.run([sys.executable, "-c", SWALLOWED], capture_output=True, text=True, timeout=60)
+    assert res.stdout.strip() == "delivered", res.stderr
+    assert "Exception ignored" not in res.stderr and "Traceback" not in res.stderr

@@ -293,10 +293,41 @@ def main(argv=None) -> int:
         0 on success, 2 for a user error, 1 for an internal error, 130 when
         interrupted, 141 when standard output was closed (see the module docstring).
     """
+    if argv is None:
+        _redeliver_swallowed_interrupts()
     status = _main(argv)
     if argv is None:
         _ignore_late_interrupts()
     return status
+
+
+#: Delay (s) before a swallowed Ctrl-C is delivered again to the main thread.
+REDELIVER_DELAY = 0.02
+
+
+def _redeliver_swallowed_interrupts() -> None:
+    """A Ctrl-C that lands inside a callback Python cannot raise from (a weakref callback, a
+    ``__del__``) is "ignored" with a traceback on stderr and lost; delivered again to the main
+    thread it ends the command like any other Ctrl-C (one line, exit status 130).
+
+    Only for the ``dfhunt`` process itself, as :func:`_ignore_late_interrupts`.
+    """
+    import _thread
+    import threading
+
+    default = sys.unraisablehook
+
+    def hook(unraisable):
+        if unraisable.exc_type is not None and issubclass(unraisable.exc_type, KeyboardInterrupt):
+            # from another thread, a moment later: raised in the main thread at once, the
+            # interrupt would land in this hook (and be swallowed again)
+            timer = threading.Timer(REDELIVER_DELAY, _thread.interrupt_main)
+            timer.daemon = True
+            timer.start()
+            return
+        default(unraisable)
+
+    sys.unraisablehook = hook
 
 
 def _ignore_late_interrupts() -> None:
