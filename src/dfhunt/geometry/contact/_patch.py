@@ -473,7 +473,7 @@ def pair_creep_coefficients(contact, axle_load: float, youngs_modulus: float | N
 
 
 def with_pair_creep_coefficients(source, params, youngs_modulus: float | None = None,
-                                 poisson: float | None = None):
+                                 poisson: float | None = None, *, coefficients=None):
     """``(source, coefficients)``: a wheel-rail pair's :class:`~dfhunt.geometry.ProfileSource`
     implying its own creep coefficients, and the :class:`PairCreepCoefficients` they come from.
 
@@ -482,12 +482,15 @@ def with_pair_creep_coefficients(source, params, youngs_modulus: float | None = 
     :meth:`~dfhunt.geometry.ProfileSource.vehicle` then applies them like ``r0`` and ``l`` (a
     value given explicitly is kept).  Raises ``ValueError`` when the centred contact has no
     Hertz patch (a two-point or conformal contact) or the source is not a pair.
+    ``coefficients``: the pair's :class:`PairCreepCoefficients` at ``params.W`` when the caller has
+    them already (they are not computed again; Hertz's patches are most of a fleet row's cost).
     """
     if getattr(source, "contact", None) is None:
         raise ValueError(f"{getattr(source, 'text', source)!r} is not a wheel-rail pair: only a pair's "
                          "contact gives creep coefficients; use the preset's.")
     per = params.units.factor_to_si({"force": 1})  # N per force unit
-    pc = pair_creep_coefficients(source.contact, float(params.W) * per, youngs_modulus, poisson)
+    pc = coefficients if coefficients is not None else pair_creep_coefficients(
+        source.contact, float(params.W) * per, youngs_modulus, poisson)
     pc.to_params(params)  # refuses a centred contact without a Hertz patch, saying why
     return source.with_creep_coefficients({"f_T": pc.f11 / per, "f_L": pc.f22 / per},
                                           pc.statement()), pc

@@ -302,7 +302,8 @@ def _with_pair_creep(source, settings: FleetSettings, row: dict):
     row.update({k: getattr(pc, k) for k in PATCH_FIELDS})
     if settings.creep_coefficients == "preset":
         return source
-    return with_pair_creep_coefficients(source, params)[0]  # raises without a Hertz patch at y = 0
+    # raises without a Hertz patch at y = 0; the coefficients of the row, not computed twice
+    return with_pair_creep_coefficients(source, params, coefficients=pc)[0]
 
 
 def _vehicle_row(row: dict, source, settings: FleetSettings) -> dict:
