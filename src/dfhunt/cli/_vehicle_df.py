@@ -332,17 +332,25 @@ def _write(args, stem, diagrams, data, out_dir=None):
         print(f"wrote {p}", file=sys.stderr)
 
 
-def run_limit_cycles(args) -> int:
-    """``dfhunt limit-cycles --preset VEHICLE --speed V``: every cycle of the diagram at ``V``."""
-    refuse_unsupported(args, "limit-cycles")
+def _model_and_speed(args):
+    """``(model, said, speed)``: the vehicle model of the options and ``--speed`` (a unit allowed)
+    in its units, > 0."""
     from ._common import SPEED, split_unit, unit_factor
 
     number, unit = split_unit(args.speed)
-    speed = parse_float(number, "--speed")
+    speed = parse_float(number, "--speed")  # a malformed number is refused before the model
     model, said = vehicle_model_from_args(args)
     speed *= unit_factor(unit, "--speed", SPEED, model)
     if not speed > 0:
         raise ValueError(f"--speed must be > 0; got {args.speed!r}")
+    return model, said, speed
+
+
+def run_limit_cycles(args) -> int:
+    """``dfhunt limit-cycles --preset VEHICLE --speed V``: every cycle of the diagram at ``V``."""
+    refuse_unsupported(args, "limit-cycles")
+
+    model, said, speed = _model_and_speed(args)
     (d,) = _diagrams(args, model)
     cycles = d.cycles_at(speed)
     L, T = model.units.length, model.units.time
@@ -472,15 +480,9 @@ def run_orbit(args) -> int:
     if getattr(args, "branch", None):
         raise ValueError(f"--branch: a vehicle's exact branch ({args.preset}) is followed from its Hopf "
                          "point by `dfhunt assess --exact`; leave --branch out")
-    from ._common import SPEED, split_unit, unit_factor
     from ..vehicle import vehicle_periodic_orbit
 
-    number, unit = split_unit(args.speed)
-    speed = parse_float(number, "--speed")
-    model, said = vehicle_model_from_args(args)
-    speed *= unit_factor(unit, "--speed", SPEED, model)
-    if not speed > 0:
-        raise ValueError(f"--speed must be > 0; got {args.speed!r}")
+    model, said, speed = _model_and_speed(args)
     variant = "sidf" if args.conicity_df in (None, "both") else args.conicity_df
     from ..vehicle import vehicle_bifurcation_diagram
 

@@ -44,6 +44,27 @@ def per_wheelset(value, n: int, what: str) -> tuple:
     return items
 
 
+def profiles_per_wheelset(profiles, vehicle: Vehicle) -> tuple:
+    """One profile for every wheelset, or one each, checked to be in the vehicle's length unit."""
+    n = vehicle.n_wheelsets
+    items = tuple(profiles) if isinstance(profiles, (list, tuple)) else (profiles,)
+    if len(items) == 1:
+        items = items * n
+    if len(items) != n:
+        raise ValueError(f"`profiles` takes one profile for every wheelset or one per wheelset "
+                         f"({n} for {vehicle.name!r}); got {len(items)}.")
+    L = vehicle.units.length
+    for w, prof in zip(vehicle.wheelsets, items):
+        if not hasattr(prof, "length_unit"):
+            raise TypeError(f"`profiles`: wheelset {w.name} needs a wheel-rail profile (e.g. "
+                            f"PolynomialProfile(...)); got {type(prof).__name__}.")
+        if prof.length_unit != L:
+            raise ValueError(f"profile {getattr(prof, 'name', '')!r} of wheelset {w.name} is in "
+                             f"{prof.length_unit!r}, the vehicle {vehicle.name!r} in {L!r}: convert it "
+                             f"with profile.to_length_unit({L!r}).")
+    return items
+
+
 def _blocks_per_wheelset(lateral_blocks, n: int) -> tuple:
     """Lateral blocks: a flat sequence applies to every wheelset; a list of ``n`` sequences, one each."""
     blocks = tuple(lateral_blocks)
@@ -83,13 +104,7 @@ class VehicleEquations:
             raise TypeError(f"`vehicle` must be a Vehicle; got {type(vehicle).__name__}.")
         n = vehicle.n_wheelsets
         self.vehicle = vehicle
-        self.profiles = per_wheelset(profile, n, "profile")
-        L = vehicle.units.length
-        for prof in self.profiles:
-            if getattr(prof, "length_unit", None) != L:
-                raise ValueError(
-                    f"profile {getattr(prof, 'name', '')!r} is in {getattr(prof, 'length_unit', '?')!r}, "
-                    f"the vehicle in {L!r}: convert it with profile.to_length_unit({L!r}).")
+        self.profiles = profiles_per_wheelset(profile, vehicle)
         self.lateral_blocks = _blocks_per_wheelset(lateral_blocks, n)
         self.creep = creep if isinstance(creep, CreepModel) else creep_model(creep)
         self._m = vehicle.mass_vector

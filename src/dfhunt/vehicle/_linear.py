@@ -28,6 +28,7 @@ from ..engine.roots import grouped_bracketed_roots
 from ..engine.routh import routh_crossing_frequency, routh_margin
 from ..results import RecordResult, to_jsonable
 from ._assembly import Vehicle
+from ._equations import per_wheelset
 
 __all__ = ["VehicleLinearStability", "vehicle_linear_stability", "vehicle_linear_cross_check",
            "VEHICLE_LINEAR_METHODS", "VEHICLE_SPEED_GRID", "vehicle_profile_linearisation", "VEHICLE_ROUTES_RTOL", "spectral_abscissa"]
@@ -176,14 +177,6 @@ def _mode_shape(vehicle, vec):
     return {q: complex(v / ref) for q, v in zip(vehicle.coordinates, vec)}
 
 
-def _per_wheelset(value, n: int, what: str) -> tuple:
-    items = tuple(value) if isinstance(value, (list, tuple)) else (value,) * n
-    if len(items) != n:
-        raise ValueError(f"`{what}` takes one for every wheelset or one per wheelset ({n}); got "
-                         f"{len(items)}.")
-    return items
-
-
 def _each_wheelset(value, n: int, what: str) -> np.ndarray:
     """``value`` as one finite number per wheelset (a scalar applies to all), or ``ValueError``."""
     try:
@@ -219,7 +212,7 @@ def vehicle_profile_linearisation(vehicle: Vehicle, profile, lateral_blocks=()) 
     """
     from ..wheelset.report_df import series_stiffness
 
-    profiles = _per_wheelset(profile, vehicle.n_wheelsets, "profile")
+    profiles = per_wheelset(profile, vehicle.n_wheelsets, "profile")
     out = []
     for w, prof in zip(vehicle.wheelsets, profiles):
         if getattr(prof, "length_unit", None) != vehicle.units.length:

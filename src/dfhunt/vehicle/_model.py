@@ -25,28 +25,9 @@ import numpy as np
 
 from .._validation import as_amplitudes
 from ._assembly import WHEELSET_INPUTS, Vehicle
+from ._equations import profiles_per_wheelset
 
 __all__ = ["VehicleHuntingModel", "as_vehicle_model"]
-
-
-def _per_wheelset_profiles(profiles, vehicle: Vehicle) -> tuple:
-    n = vehicle.n_wheelsets
-    items = tuple(profiles) if isinstance(profiles, (list, tuple)) else (profiles,)
-    if len(items) == 1:
-        items = items * n
-    if len(items) != n:
-        raise ValueError(f"`profiles` takes one profile for every wheelset or one per wheelset "
-                         f"({n} for {vehicle.name!r}); got {len(items)}.")
-    L = vehicle.units.length
-    for w, prof in zip(vehicle.wheelsets, items):
-        if not hasattr(prof, "length_unit"):
-            raise TypeError(f"`profiles`: wheelset {w.name} needs a wheel-rail profile (e.g. "
-                            f"PolynomialProfile(...)); got {type(prof).__name__}.")
-        if prof.length_unit != L:
-            raise ValueError(f"profile {getattr(prof, 'name', '')!r} of wheelset {w.name} is in "
-                             f"{prof.length_unit!r}, the vehicle {vehicle.name!r} in {L!r}: convert it "
-                             f"with profile.to_length_unit({L!r}).")
-    return items
 
 
 def _per_wheelset_blocks(blocks, n: int) -> tuple:
@@ -124,7 +105,7 @@ class VehicleHuntingModel:
             raise TypeError(f"`vehicle` must be a Vehicle (dfhunt.vehicle.get_vehicle); got "
                             f"{type(self.vehicle).__name__}.")
         n = self.vehicle.n_wheelsets
-        object.__setattr__(self, "profiles", _per_wheelset_profiles(self.profiles, self.vehicle))
+        object.__setattr__(self, "profiles", profiles_per_wheelset(self.profiles, self.vehicle))
         object.__setattr__(self, "lateral_blocks", _per_wheelset_blocks(self.lateral_blocks, n))
         creep = self.creep if isinstance(self.creep, CreepModel) else creep_model(self.creep)
         if not creep.is_linear:
