@@ -11,7 +11,9 @@
 * ``not drawn``: a legend entry whose artist draws nothing inside the axes' view (invisible,
   no line and no marker, or no finite point within the limits);
 * ``crossed``: a point label (gid :data:`LABEL_GID`: Hopf points, folds, cycles) whose box a
-  line of its axes (solid, dashed or dotted; not the labels' leaders) passes through;
+  line of its axes (solid, dashed or dotted; not the labels' leaders) passes through or
+  touches (within :data:`TOUCH` pixels), or a leader line that runs through another label;
+* ``covers``: a point label whose box covers a marker of its axes (a fold's square, a point);
 * ``unlabelled``: an inset (a child axes with ticks) without an axis label on an axis that
   has tick labels.
 
@@ -30,6 +32,8 @@ MARGIN_GID = "dfhunt-margin-label"
 #: = dfhunt.plotting.labels.LABEL_GID and LEADER_GID
 LABEL_GID = "dfhunt-label"
 LEADER_GID = "dfhunt-label-leader"
+#: A line closer than this to a label's box (display pixels) touches it.
+TOUCH = 1.0
 
 
 def _box(t):
@@ -123,20 +127,41 @@ def figure_problems(fig, *, tol: float = 1.0) -> list[str]:
 
 
 def _crossed(texts) -> list[str]:
-    """``crossed``: point labels through whose box a line of their axes runs."""
+    """``crossed`` and ``covers``: point labels through whose box (padded by :data:`TOUCH`) a
+    line of their axes runs, leaders through another label, labels on a marker."""
+    from matplotlib.transforms import Bbox
+
     out = []
-    for ax, t in texts:
-        if t.get_gid() != LABEL_GID:
-            continue
-        box = _box(t)
+    labels = [(ax, t) for ax, t in texts if t.get_gid() == LABEL_GID]
+    for ax, t in labels:
+        b = _box(t)
+        box = Bbox.from_extents(b.x0 - TOUCH, b.y0 - TOUCH, b.x1 + TOUCH, b.y1 + TOUCH)
         for ln in ax.lines:
-            if (not ln.get_visible() or ln.get_gid() == LEADER_GID
-                    or ln.get_linestyle() in NONE_STYLES or ln.get_linewidth() <= 0):
+            if not ln.get_visible() or ln.get_gid() == LEADER_GID:
                 continue
-            path = ln.get_transform().transform_path(ln.get_path())
-            if path.intersects_bbox(box, filled=False):
-                out.append(f"crossed: {t.get_text()!r} by the line {ln.get_label()!r}")
-                break
+            if ln.get_linestyle() not in NONE_STYLES and ln.get_linewidth() > 0:
+                path = ln.get_transform().transform_path(ln.get_path())
+                if path.intersects_bbox(box, filled=False):
+                    out.append(f"crossed: {t.get_text()!r} by the line {ln.get_label()!r}")
+                    break
+        for ln in ax.lines:
+            if ln.get_visible() and ln.get_marker() not in NONE_STYLES:
+                xy = ln.get_transform().transform(ln.get_xydata())
+                if np.any((xy[:, 0] > b.x0) & (xy[:, 0] < b.x1) & (xy[:, 1] > b.y0) & (xy[:, 1] < b.y1)):
+                    out.append(f"covers: {t.get_text()!r} covers a marker of {ln.get_label()!r}")
+                    break
+    for ax in {id(a): a for a, _ in labels}.values():
+        for leader in ax.texts:
+            if leader.get_gid() != LEADER_GID or not leader.get_visible():
+                continue
+            seg = leader.arrow_patch.get_path() if leader.arrow_patch is not None else None
+            if seg is None:
+                continue
+            seg = leader.arrow_patch.get_transform().transform_path(seg)
+            for a, t in labels:
+                own = tuple(leader.xy) == tuple(t.xy) and tuple(leader.xyann) == tuple(t.xyann)
+                if a is ax and t.get_visible() and not own and seg.intersects_bbox(_box(t), filled=False):
+                    out.append(f"crossed: {t.get_text()!r} by a leader line")
     return out
 
 

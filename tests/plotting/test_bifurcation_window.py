@@ -40,7 +40,7 @@ def test_a_saturated_balance_end_does_not_squash_the_speed_axis():
     speeds = [s for d in diagrams for s in [d.hopf_speed, d.lowest_speed] + [f.speed for f in d.folds]]
     assert all(d.balance_end["speed"] > hi for d in diagrams)
     assert lo < min(speeds) and max(speeds) < hi < 1.2 * max(speeds)
-    texts = [t.get_text() for t in ax.texts]
+    texts = [t.get_text().replace("\n", " ") for t in ax.texts]
     assert sum("where the balance ends (grid-dependent)" in t for t in texts) == 2
     plt.close(fig)
     fig, ax = plt.subplots()

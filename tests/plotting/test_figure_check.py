@@ -144,3 +144,65 @@ def test_unresolved_folds_are_drawn_unlabelled_and_listed_in_the_legend():
     assert not any("fold" in t for t in texts)
     assert any("folds of the table's grid (not resolved)" in t.get_text()
                for t in h.legend.get_texts())
+
+
+def test_a_label_touching_a_line_on_a_marker_or_under_a_leader_is_found():
+    from dfhunt.plotting.labels import LEADER_GID, point_label
+
+    fig, ax = _axes()
+    lab = point_label(ax, (2, 5), "touching", offset=(4, 4))
+    fig.draw_without_rendering()
+    b = lab.get_window_extent()
+    y = ax.transData.inverted().transform((0, b.y0 - 0.5))[1]  # half a pixel below its box
+    ax.axhline(y, label="under")
+    ax.plot([7], [7], "s", label="a fold")
+    point_label(ax, (7, 7), "on the fold", offset=(-10, -3))
+    lead = ax.annotate("", (6, 1), xytext=(9, 4), arrowprops=dict(arrowstyle="-"))
+    lead.set_gid(LEADER_GID)
+    point_label(ax, (7.2, 2.2), "under a leader", offset=(0, 0))
+    p = figure_problems(fig)
+    assert len(p) == 3, p
+    assert "crossed: 'touching' by the line 'under'" in p
+    assert "covers: 'on the fold' covers a marker of 'a fold'" in p
+    assert "crossed: 'under a leader' by a leader line" in p
+
+
+def _cli_figures(monkeypatch, args):
+    """The figures a CLI command saves, each with the figure check's findings at save time."""
+    from dfhunt.cli import main
+    from dfhunt.plotting import handle
+
+    found = []
+    orig = handle.PlotHandle.savefig
+
+    def savefig(self, path, *a, **k):
+        found.append((Path(path).name, figure_problems(self.figure)))
+        return orig(self, path, *a, **k)
+
+    monkeypatch.setattr(handle.PlotHandle, "savefig", savefig)
+    assert main(args) == 0
+    return found
+
+
+LAW_BRAND = ["--preset", "law-brand", "--profile", "poly:0,0.05,0,2.5344", "--max-amplitude", "0.3",
+             "--flange", "0.03:2e5"]
+
+
+@pytest.mark.parametrize("args", [
+    # docs/flange.md's command and the issue's narrower window (folds 255.98 / 268.76 ft/s
+    # beyond it): the fold labels were crossed by the other diagram's branch
+    ["bifurcation", *LAW_BRAND, "--speeds", "100:300:50"],
+    ["bifurcation", *LAW_BRAND, "--speeds", "150:250:50"],
+    # notebook 08: the saturated balance's end label and the lowest speed beside a speed marker
+    ["bifurcation", "--creep", "she:0.3", "--set", "k_track=inf", "--conicity-df", "sidf",
+     "--amplitudes", "0:0.185:0.00125", "--speeds", "179.5,183,186"],
+    # the pair: the lowest-speed labels run up their dotted lines among the branches
+    ["bifurcation", "--profile", "wheel=s1002,rail=uic60"],
+    ["bifurcation", "--profile", "wheel=s1002,rail=uic60", "--creep-coefficients", "preset"],
+    ["assess", "--profile", "wheel=s1002,rail=uic60"],
+    ["assess", "--profile", "wheel=s1002,rail=uic60", "--creep-coefficients", "preset"],
+], ids=["law-brand-docs", "law-brand-150-250", "nb08-she0.3", "pair", "pair-preset-creep",
+        "assess-pair", "assess-pair-preset-creep"])
+def test_the_cli_figures_pass_the_figure_check(monkeypatch, tmp_path, capsys, args):
+    found = _cli_figures(monkeypatch, [*args, "--out", str(tmp_path / "out")])
+    assert found and all(p == [] for _, p in found), found

@@ -13,6 +13,7 @@ import pytest  # noqa: E402
 from dfhunt.plotting.labels import (  # noqa: E402
     LABEL_SPACING,
     LEADER_GID,
+    LEADER_MIN_DISTANCE,
     managed_labels,
     point_label,
     repel_labels,
@@ -86,11 +87,29 @@ def test_labels_apart_stay_put_and_moved_ones_get_a_leader():
     repel_labels(ax)
     assert [t.xyann for t in far] == [(4.0, 4.0), (4.0, 4.0)]
     assert not [t for t in ax.texts if t.get_gid() == LEADER_GID]
-    for k in range(4):
-        point_label(ax, (5, 5), f"pile {k}")
+    # four labels of one point fit its four sides; the other four are placed further away
+    # and each of those gets a leader to the point
+    pile = [point_label(ax, (5, 5), f"pile {k}") for k in range(8)]
     repel_labels(ax)
     assert overlapping(ax) == []
-    assert len([t for t in ax.texts if t.get_gid() == LEADER_GID]) >= 2
+    px = ax.transData.transform((5, 5))
+    far = [t for t in pile if _distance_pt(ax, t, px) > LEADER_MIN_DISTANCE]
+    leaders = [t for t in ax.texts if t.get_gid() == LEADER_GID]
+    assert len(far) >= 4 and len(leaders) == len(far)
+    assert {tuple(np.round(a.xyann, 6)) for a in leaders} == {tuple(np.round(t.xyann, 6)) for t in far}
+
+
+def _distance_pt(ax, t, p):
+    b = boxes_of(ax, t)
+    d = np.hypot(max(b.x0 - p[0], 0, p[0] - b.x1), max(b.y0 - p[1], 0, p[1] - b.y1))
+    return d * 72.0 / ax.figure.dpi
+
+
+def boxes_of(ax, t):
+    from matplotlib.text import Text
+
+    t.update_positions(ax.figure.canvas.get_renderer())
+    return Text.get_window_extent(t, ax.figure.canvas.get_renderer())
 
 
 def test_identical_labels_of_one_point_are_drawn_once():

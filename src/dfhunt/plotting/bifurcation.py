@@ -218,7 +218,7 @@ def _mark_points(ax, diagram, c, lab, S, lines):
 
 def _balance_end_text(end, S):
     """The label of a saturated balance's end beyond the axis (short: it must fit the axes)."""
-    return f"goes on to {end['speed']:.0f} {S},\nwhere the balance ends (grid-dependent) \u2192"
+    return f"goes on to {end['speed']:.0f} {S},\nwhere the balance ends\n(grid-dependent) \u2192"
 
 
 def source_length_unit(profile) -> str | None:

@@ -1,22 +1,20 @@
-"""Point labels that never overlap: a small deterministic label repel.
+"""Point labels that never overlap and keep off the lines: a small deterministic label placer.
 
-A plot labels a point (a Hopf point, a fold, a limit cycle) with
-:func:`point_label`; after drawing, :func:`repel_labels` moves the labels of an
-axes apart vertically: sorted by height, each label that overlaps one placed
-below it (their horizontal extents intersect and their vertical gap is below
-``spacing``, a fraction of the axes height) is pushed up just above it; labels
-pushed past the top of the axes are then placed downwards from the top the same
-way.  Identical labels of one point (two diagrams sharing their Hopf point)
-are drawn once.  A label moved further than :data:`LEADER_MIN_SHIFT` from its
-place gets a thin leader line to its point.  The result depends only on the
-labels and the axes, so a figure is reproducible; calling :func:`repel_labels`
-again (another diagram drawn on the same axes) starts from the labels' own
-offsets.
-
-Before the repel, each label picks the side of its point (its own offset, or
-mirrored left/right and up/down: :func:`place_label`) that keeps it inside the
-axes and off the lines, markers and legend drawn there; of the sides that do,
-the first in that order.
+A plot labels a point (a Hopf point, a fold, a limit cycle) with :func:`point_label`; after
+drawing, :func:`repel_labels` places the labels of an axes one after the other
+(:func:`place_label`): each takes the first of its places (:data:`CANDIDATES`: its own offset,
+mirrored left/right and up/down, then further away, nearest first) that keeps it inside the
+axes and off the labels placed before it, the legend, the insets, the other texts, the lines
+(within :data:`LINE_PAD` pixels: touching counts) and the markers; where no place is free, the
+one that touches least.  Labels that still overlap (a crowd no place separates) are then moved
+apart vertically: sorted by height, each label that overlaps one placed below it (their
+horizontal extents intersect and their vertical gap is below ``spacing``, a fraction of the
+axes height) is pushed up just above it; labels pushed past the top of the axes are placed
+downwards from the top the same way.  Identical labels of one point (two diagrams sharing
+their Hopf point) are drawn once.  A label placed away from its point, or moved further than
+:data:`LEADER_MIN_SHIFT`, gets a thin leader line to its point.  The result depends only on
+the labels and the axes, so a figure is reproducible; calling :func:`repel_labels` again
+(another diagram drawn on the same axes) starts from the labels' own offsets.
 """
 
 from __future__ import annotations
@@ -26,7 +24,7 @@ import weakref
 import numpy as np
 
 __all__ = ["point_label", "repel_labels", "managed_labels", "place_label", "LABEL_GID",
-           "LABEL_SPACING", "LEADER_MIN_SHIFT"]
+           "LABEL_SPACING", "LEADER_MIN_SHIFT", "LEADER_MIN_DISTANCE", "LINE_PAD", "CANDIDATES"]
 
 #: ``gid`` of the labels :func:`repel_labels` manages.
 LABEL_GID = "dfhunt-label"
@@ -36,15 +34,19 @@ LEADER_GID = "dfhunt-label-leader"
 LABEL_SPACING = 0.01
 #: A label moved further than this from its own offset gets a leader line (points).
 LEADER_MIN_SHIFT = 6.0
-#: :func:`place_label` tries the label's vertical offset this many times further, if nearer fails.
-PLACE_FAR = 3.0
+#: A label moved away from its point gets a leader only if its box is further than this (points).
+LEADER_MIN_DISTANCE = 10.0
+#: A line this close to a label's box (display pixels) touches it: :func:`place_label` avoids it.
+LINE_PAD = 2.0
 #: Two labels with the same text closer than this (display pixels) are the same label.
 DUPLICATE_TOLERANCE = 1.0
 
 _OFFSETS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()   # label -> its own offset (points)
 _LEADERS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()   # label -> its leader line
 _HIDDEN: "weakref.WeakSet" = weakref.WeakSet()                         # duplicates hidden here
-_FAR: "weakref.WeakSet" = weakref.WeakSet()                            # placed PLACE_FAR away
+_FAR: "weakref.WeakSet" = weakref.WeakSet()                            # placed away from their point
+_OWN: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()       # label -> offset asked for
+_OWN_HA: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()    # label -> alignment asked for
 
 
 def point_label(ax, xy, text: str, *, offset=(4.0, 4.0), **kwargs):
@@ -56,7 +58,8 @@ def point_label(ax, xy, text: str, *, offset=(4.0, 4.0), **kwargs):
     kwargs.setdefault("fontsize", 8)
     ann = ax.annotate(text, xy, xytext=tuple(offset), textcoords="offset points", **kwargs)
     ann.set_gid(LABEL_GID)
-    _OFFSETS[ann] = (float(offset[0]), float(offset[1]))
+    _OFFSETS[ann] = _OWN[ann] = (float(offset[0]), float(offset[1]))
+    _OWN_HA[ann] = ann.get_ha()
     return ann
 
 
@@ -97,12 +100,12 @@ def _sweep(boxes, order, gap, direction, cap=None):
 
 def _obstacles(ax):
     """Display-space paths of the lines of ``ax`` (not the labels' leaders), the points of its
-    markers, and the boxes of its legend and insets."""
+    markers, and the boxes of its legend, insets and other texts (not the managed labels)."""
     paths, points = [], []
     for ln in ax.lines:
         if not ln.get_visible() or ln.get_gid() == LEADER_GID:
             continue
-        if ln.get_linestyle() not in ("None", "", " ", "none"):
+        if ln.get_linestyle() not in ("None", "", " ", "none") and ln.get_linewidth() > 0:
             paths.append(ln.get_transform().transform_path(ln.get_path()))
         if ln.get_marker() not in (None, "None", "", " ", "none"):
             xy = ln.get_transform().transform(ln.get_xydata())
@@ -110,59 +113,160 @@ def _obstacles(ax):
     legend = ax.get_legend()
     boxes = [legend.get_window_extent()] if legend is not None and legend.get_visible() else []
     boxes += [child.get_tightbbox() for child in ax.child_axes if child.get_visible()]  # insets
+    boxes += [_text_box(t) for t in ax.texts
+              if t.get_visible() and t.get_gid() not in (LABEL_GID, LEADER_GID) and t.get_text().strip()]
     return paths, (np.concatenate(points) if points else np.empty((0, 2))), boxes
 
 
-def _cost(ax, bbox, obstacles) -> int:
-    """How badly a label box sits: outside the axes (worst), on the legend, on lines/markers."""
+def _text_box(t):
+    """The text's own box (an annotation's ``get_window_extent`` includes its arrow), at its
+    current offset."""
+    from matplotlib.text import Annotation, Text
+
+    renderer = t.figure.canvas.get_renderer()
+    if isinstance(t, Annotation):
+        t.update_positions(renderer)
+    return Text.get_window_extent(t, renderer)
+
+
+def _padded(bbox, pad):
+    from matplotlib.transforms import Bbox
+
+    return Bbox.from_extents(bbox.x0 - pad, bbox.y0 - pad, bbox.x1 + pad, bbox.y1 + pad)
+
+
+def _leader_segment(ax, xy, bbox):
+    """The display segment a leader would draw: from the point ``xy`` (data) to the label's box."""
+    from matplotlib.path import Path
+
+    px, py = ax.transData.transform(xy)
+    qx, qy = min(max(px, bbox.x0), bbox.x1), min(max(py, bbox.y0), bbox.y1)
+    return Path([[px, py], [qx, qy]])
+
+
+def _cost(ax, bbox, obstacles, placed=()) -> int:
+    """How badly a label box sits: outside the axes (worst), on another label, the legend or an
+    inset, then on lines and markers (within :data:`LINE_PAD` pixels: a line touching a label
+    is as bad as one crossing it)."""
     paths, points, boxes = obstacles
     ab = ax.bbox
-    cost = 100 * int(bbox.x0 < ab.x0 or bbox.x1 > ab.x1 or bbox.y0 < ab.y0 or bbox.y1 > ab.y1)
-    cost += 10 * sum(int(bbox.overlaps(b)) for b in boxes)
-    cost += sum(int(p.intersects_bbox(bbox, filled=False)) for p in paths)
+    cost = 1000 * int(bbox.x0 < ab.x0 or bbox.x1 > ab.x1 or bbox.y0 < ab.y0 or bbox.y1 > ab.y1)
+    cost += 100 * sum(int(bbox.overlaps(b)) for b in list(boxes) + list(placed))
+    near = _padded(bbox, LINE_PAD)
+    cost += 10 * sum(int(p.intersects_bbox(near, filled=False)) for p in paths)
     if points.size:
-        pad = 3.0  # markers are a few pixels wide
-        cost += int(np.count_nonzero((points[:, 0] > bbox.x0 - pad) & (points[:, 0] < bbox.x1 + pad)
-                                     & (points[:, 1] > bbox.y0 - pad) & (points[:, 1] < bbox.y1 + pad)))
+        pad = 4.0  # markers are a few pixels wide
+        cost += 10 * int(np.count_nonzero((points[:, 0] > bbox.x0 - pad) & (points[:, 0] < bbox.x1 + pad)
+                                          & (points[:, 1] > bbox.y0 - pad) & (points[:, 1] < bbox.y1 + pad)))
     return cost
 
 
-def place_label(ax, label, obstacles=None) -> None:
-    """Put ``label`` on the side of its point where it is inside ``ax`` and crosses the fewest
-    lines, markers and the legend: its own offset first, then mirrored left/right, up/down,
-    then the same :data:`PLACE_FAR` times further up or down, sideways, or both, then centred
-    above or below it (a label placed that far gets a leader line to its point)."""
+def _candidates():
+    """Offsets tried after a label's own four sides: a grid of :data:`PLACE_STEP` points out to
+    :data:`PLACE_RADIUS` around its point, nearest first (ties in a fixed order)."""
+    n = int(PLACE_RADIUS // PLACE_STEP)
+    k = np.arange(-n, n + 1) * PLACE_STEP
+    dx, dy = (a.ravel() for a in np.meshgrid(k, k))
+    r = np.hypot(dx, dy)
+    keep = (r > 0) & (r <= PLACE_RADIUS)
+    order = np.lexsort((dx[keep], -dy[keep], r[keep]))
+    return tuple(zip(dx[keep][order].tolist(), dy[keep][order].tolist()))
+
+
+#: Step and reach (points) of the grid of places :func:`place_label` tries beyond the four sides.
+PLACE_STEP = 6.0
+PLACE_RADIUS = 120.0
+CANDIDATES = _candidates()
+
+
+def _markers_on(segment, points, pad: float = 6.0) -> int:
+    """How many marker ``points`` (display) a leader ``segment`` passes within ``pad`` pixels of,
+    not counting the label's own point (its start)."""
+    if not points.size:
+        return 0
+    a, b = np.asarray(segment[0], float), np.asarray(segment[1], float)
+    d = b - a
+    t = np.clip(((points - a) @ d) / max(float(d @ d), 1e-12), 0.0, 1.0)
+    dist = np.hypot(*(points - (a + t[:, None] * d)).T)
+    own = np.hypot(*(points - a).T) <= pad
+    return int(np.count_nonzero((dist < pad) & ~own))
+
+
+def _alignment(ha, dx, dy, flip=False):
+    """Alignment of a label offset ``(dx, dy)`` from its point: away from the point."""
+    if dx == 0:
+        h = "center"
+    elif flip:
+        h = {"left": "right", "right": "left"}.get(ha, ha) if dx < 0 else ha
+    else:
+        h = "left" if dx > 0 else "right"
+    return h, ("center" if dy == 0 else "baseline" if dy > 0 else "top")
+
+
+def place_label(ax, label, obstacles=None, placed=()) -> None:
+    """Put ``label`` where it is inside ``ax`` and overlaps neither the boxes ``placed`` (the
+    labels placed before it) nor the legend, insets, other texts, lines and markers: its own
+    offset, mirrored left/right and up/down, then the places of :data:`CANDIDATES` (nearest
+    first); the first that touches nothing, else the one that touches least (a label placed
+    away from its point gets a leader line to it)."""
+    from matplotlib.transforms import Affine2D
+
     obstacles = _obstacles(ax) if obstacles is None else obstacles
-    ox, oy = _OFFSETS.get(label, label.xyann)
-    ha = label.get_ha()
-    flip = {"left": "right", "right": "left", "center": "center"}
+    ox, oy = _OWN.get(label, _OFFSETS.get(label, label.xyann))
+    ha = _OWN_HA.setdefault(label, label.get_ha())
+    sides = [(sx * ox, sy * oy) for sx, sy in ((1, 1), (-1, 1), (1, -1), (-1, -1))]
+    base = {}  # (ha, va) -> the label's box at offset (0, 0)
+    px = ax.figure.dpi / 72.0
     best = None
-    sides = ((1, 1), (-1, 1), (1, -1), (-1, -1))
-    candidates = (sides + tuple((a, PLACE_FAR * b) for a, b in sides)
-                  + tuple((PLACE_FAR * a, b) for a, b in sides)
-                  + tuple((PLACE_FAR * a, PLACE_FAR * b) for a, b in sides))
-    candidates += ((0, PLACE_FAR), (0, -PLACE_FAR), (0, 2 * PLACE_FAR), (0, -2 * PLACE_FAR))  # centred
-    for k, (sx, sy) in enumerate(candidates):
-        label.xyann = (sx * ox, sy * oy)
-        label.set_ha("center" if sx == 0 else ha if sx > 0 else flip.get(ha, ha))
-        label.set_va("baseline" if sy > 0 else "top")
-        cost = _cost(ax, label.get_window_extent(), obstacles)
+    for k, (dx, dy) in enumerate(sides + list(CANDIDATES)):
+        al = _alignment(ha, dx, dy, flip=k < 4)
+        if al not in base:
+            label.xyann = (0.0, 0.0)
+            label.set_ha(al[0])
+            label.set_va(al[1])
+            base[al] = _text_box(label)
+        box = base[al].transformed(Affine2D().translate(dx * px, dy * px))
+        cost = _cost(ax, box, obstacles, placed)
+        if best is not None and cost >= best[0]:
+            continue
+        if k >= 4:
+            leader = _leader_segment(ax, label.xy, box)
+            cost += 100 * sum(int(leader.intersects_bbox(b, filled=False)) for b in placed)
+            cost += 10 * _markers_on(leader.vertices, obstacles[1])
         if best is None or cost < best[0]:
-            best = (cost, k, label.xyann, label.get_ha(), label.get_va())
+            best = (cost, k, (float(dx), float(dy)), al)
         if cost == 0:
             break
     label.xyann = best[2]
-    label.set_ha(best[3])
-    label.set_va(best[4])
+    label.set_ha(best[3][0])
+    label.set_va(best[3][1])
     _OFFSETS[label] = best[2]
-    if best[1] >= len(sides):  # moved away from its point: a leader shows which point it names
+    if best[1] >= 4:  # moved away from its point: a leader shows which point it names
         _FAR.add(label)
     else:
         _FAR.discard(label)
 
 
+def _duplicates(labels) -> list:
+    """Hide the labels that repeat an earlier label's text at the same point; returns the rest."""
+    keep, seen = [], []
+    for a in labels:
+        if not a.get_visible():
+            continue
+        p = a.axes.transData.transform(a.xy)
+        if any(a.get_text() == t and abs(p[0] - q[0]) + abs(p[1] - q[1]) <= DUPLICATE_TOLERANCE
+               for t, q in seen):
+            a.set_visible(False)
+            _HIDDEN.add(a)
+            continue
+        seen.append((a.get_text(), p))
+        keep.append(a)
+    return keep
+
+
 def repel_labels(ax, labels=None, *, spacing: float = LABEL_SPACING, place: bool = True) -> list:
-    """Move the labels of ``ax`` vertically so that no two overlap; returns the visible ones.
+    """Place the labels of ``ax`` so that none overlaps another, the legend or a line; returns
+    the visible ones.
 
     Parameters
     ----------
@@ -174,8 +278,9 @@ def repel_labels(ax, labels=None, *, spacing: float = LABEL_SPACING, place: bool
     spacing : float, default :data:`LABEL_SPACING`
         Smallest vertical gap between two labels (fraction of the axes height).
     place : bool, default True
-        First put each label on the side of its point that keeps it inside the axes and off
-        the lines and legend (:func:`place_label`).
+        First put each label, in turn, where it is inside the axes and off the labels placed
+        before it, the lines and the legend (:func:`place_label`); then any labels that still
+        overlap are moved apart vertically.
     """
     labels = managed_labels(ax) if labels is None else list(labels)
     ax.get_xlim(), ax.get_ylim()  # bring the limits up to date: they place the labels
@@ -185,27 +290,23 @@ def repel_labels(ax, labels=None, *, spacing: float = LABEL_SPACING, place: bool
         if a in _HIDDEN:
             a.set_visible(True)
             _HIDDEN.discard(a)
-        a.xyann = _OFFSETS.get(a, a.xyann)
+        _OWN.setdefault(a, _OFFSETS.get(a, a.xyann))
+        a.xyann = _OWN[a]
+        if a in _OWN_HA:
+            a.set_ha(_OWN_HA[a])
+        _OFFSETS[a] = _OWN[a]
+        _FAR.discard(a)
+    for a in labels:  # leaders of an earlier call are not obstacles of this one
+        _leader(ax, a, False)
+    keep = _duplicates(labels)
+    gap = spacing * ax.bbox.height
     if place:
         obstacles = _obstacles(ax)
-        for a in labels:
-            if a.get_visible():
-                place_label(ax, a, obstacles)
-    keep, seen = [], []
-    for a in labels:
-        if not a.get_visible():
-            continue
-        b = a.get_window_extent()
-        dup = any(a.get_text() == t and abs(b.x0 - c.x0) + abs(b.y0 - c.y0) <= DUPLICATE_TOLERANCE
-                  for t, c in seen)
-        if dup:
-            a.set_visible(False)
-            _HIDDEN.add(a)
-            continue
-        seen.append((a.get_text(), b))
-        keep.append(a)
-    boxes = [(b.x0, b.x1, b.y0, b.y1) for _, b in seen]
-    gap = spacing * ax.bbox.height
+        placed = []
+        for a in keep:
+            place_label(ax, a, obstacles, placed)
+            placed.append(_padded(_text_box(a), gap / 2))
+    boxes = [(b.x0, b.x1, b.y0, b.y1) for b in (_text_box(a) for a in keep)]
     up = sorted(range(len(keep)), key=lambda i: (boxes[i][2], boxes[i][0], i))
     shift = _sweep(boxes, up, gap, +1)
     top = ax.bbox.y1
@@ -218,11 +319,16 @@ def repel_labels(ax, labels=None, *, spacing: float = LABEL_SPACING, place: bool
         ox, oy = _OFFSETS.get(a, a.xyann)
         dy = float(s) * points_per_pixel
         a.xyann = (ox, oy + dy)
-        _leader(ax, a, abs(dy) > LEADER_MIN_SHIFT or a in _FAR)
-    for a in labels:
-        if a not in keep:
-            _leader(ax, a, False)
+        moved = abs(dy) > LEADER_MIN_SHIFT or a in _FAR
+        _leader(ax, a, moved and _distance(ax, a) * points_per_pixel > LEADER_MIN_DISTANCE)
     return keep
+
+
+def _distance(ax, label) -> float:
+    """Display distance (pixels) from a label's point to its box."""
+    box = _text_box(label)
+    px, py = ax.transData.transform(label.xy)
+    return float(np.hypot(max(box.x0 - px, 0.0, px - box.x1), max(box.y0 - py, 0.0, py - box.y1)))
 
 
 def _leader(ax, label, wanted: bool) -> None:
