@@ -100,6 +100,38 @@ def test_row_matches_the_pipeline_done_by_hand(wheel_dir, serial):
     assert row["max_amplitude"] == pytest.approx(min(-lo, hi) / 304.8, rel=1e-12)
 
 
+def test_a_worn_wheel_with_a_contact_jump_at_the_centre_is_flagged_in_its_row(wheel_dir):
+    """wheel_0003 (seed 2024) jumps from the tread to the flange root within 0.3 mm of y = 0:
+    its contact table's centred slope gives Delta_r'(0)/2 > 1, beyond a 45-degree contact.
+    That is the measured profile's, not a user's typo: the row's reason flags it (with the
+    value, read here off the table's central difference) and no worker warns; a conicity the
+    user gives (3.5) still warns."""
+    import warnings
+
+    from dfhunt.studies.fleet._profile import IMPLAUSIBLE_CONICITY
+    from dfhunt.wheelset import linear_stability
+    from dfhunt.wheelset.plausibility import ImplausibleValueWarning
+
+    path = str(wheel_dir / "wheel_0003.prw")
+    g = contact_geometry(read_profile(path), get_profile_data(RAIL), np.round(np.arange(-120, 121) * 0.1, 10))
+    assert any(abs(j["y_from"]) < 0.5 for j in g.jumps)              # the jump near the centre
+    i0 = int(np.flatnonzero(g.y == 0.0)[0])
+    slope = (g.delta_r[i0 + 1] - g.delta_r[i0 - 1]) / (g.y[i0 + 1] - g.y[i0 - 1])  # mm/mm
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ImplausibleValueWarning)
+        row = assess_profile(path, get_profile_data(RAIL), fleet_settings(RAIL, amplitudes=AMPLITUDES))
+    assert row["status"] == "ok" and np.isfinite(row["hopf_speed"])
+    note = next(n for n in row["reason"].split("; ") if n.startswith(IMPLAUSIBLE_CONICITY))
+    value = float(note.split("= ")[1].split()[0])
+    assert value > 1.0 and value == pytest.approx(slope / 2, rel=0.05)
+    # a wheel without such a jump carries no flag
+    plain = assess_profile(str(wheel_dir / "wheel_0001.prw"), get_profile_data(RAIL),
+                           fleet_settings(RAIL, amplitudes=AMPLITUDES))
+    assert IMPLAUSIBLE_CONICITY not in plain["reason"]
+    with pytest.warns(ImplausibleValueWarning, match=r"conicity = 3\.5 is far outside"):
+        linear_stability(get_preset("garg-base"), 3.5)
+
+
 def test_failures_are_rows_and_the_batch_goes_on(serial, wheel_dir):
     res = serial[0]
     by = {r["profile"]: r for r in res.rows()}

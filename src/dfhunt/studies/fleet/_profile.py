@@ -24,7 +24,9 @@ fleet gives the same rows however it runs:
    ``max_amplitude`` (the validity of the contact table).
 
 A value that does not exist for a profile (no Hopf point, conicity undefined at 3 mm) is NaN
-in an ``ok`` row and ``reason`` says why.  :func:`assess_profile` never raises: an unreadable
+in an ``ok`` row and ``reason`` says why; a centred effective conicity beyond a wheel's
+physical range (a contact jump near ``y = 0`` of a worn wheel) is flagged there too
+(:data:`IMPLAUSIBLE_CONICITY`), its speeds kept.  :func:`assess_profile` never raises: an unreadable
 file, a rail file among the wheels, a contact or an analysis that fails give a ``failed`` row
 with the error in ``reason``.
 """
@@ -40,7 +42,7 @@ from ..._validation import check_choice
 from ...geometry.sources import PAIR_Y_GRID_MM
 
 __all__ = ["FleetSettings", "fleet_settings", "assess_profile", "blank_row", "failed_row", "COLUMNS",
-           "STRING_COLUMNS", "CONTACT_Y_MM"]
+           "STRING_COLUMNS", "CONTACT_Y_MM", "IMPLAUSIBLE_CONICITY", "implausible_conicity_note"]
 
 #: Lateral displacements of the contact computation (mm): ``(start, stop, step)``, stop
 #: included — the grid of a wheel-rail pair in ``dfhunt assess``, so both give the same answer.
@@ -237,6 +239,27 @@ def no_hopf_note(reason: str, profile, conicity_df: str, conicity_3mm) -> str:
     return text + ")"
 
 
+#: The start of a row's ``reason`` note for a centred conicity beyond a wheel's physical range.
+IMPLAUSIBLE_CONICITY = "implausible centred conicity"
+
+
+def implausible_conicity_note(profile, conicity_df: str) -> str | None:
+    """The row's note when the profile's centred effective conicity (``Delta_r'(0)/2``, which
+    sets the Hopf speed) exceeds a wheel's physical range
+    (:data:`~dfhunt.wheelset.plausibility.PHYSICAL_LIMITS`), else None.  A worn wheel whose
+    contact point jumps near ``y = 0`` gives such a slope in its contact table: a property of
+    the measured profile, flagged in the row rather than warned of by the worker."""
+    from ...wheelset.plausibility import PHYSICAL_LIMITS
+
+    centred = float(profile.conicity_df(np.zeros(1), conicity_df)[0])
+    limit = PHYSICAL_LIMITS["conicity"]
+    if not centred > limit:
+        return None
+    return (f"{IMPLAUSIBLE_CONICITY} Delta_r'(0)/2 = {centred:.3g} > {limit:g} (beyond a 45-degree "
+            "slope: the contact point jumps near y = 0 in the pair's table); the Hopf speed is the "
+            "model's arithmetic on that slope, not a prediction")
+
+
 def assess_profile(path, rail, settings: FleetSettings) -> dict:
     """One row of the fleet: the assessment of the wheel profile at ``path`` (module docstring).
 
@@ -276,6 +299,9 @@ def assess_profile(path, rail, settings: FleetSettings) -> dict:
         else:
             row["conicity_3mm"] = conicity
         row["max_amplitude"] = a.geometry["max_amplitude"]
+        flag = implausible_conicity_note(profile, settings.conicity_df)
+        if flag:
+            notes.append(flag)
         for key in ("hopf_speed", "hopf_kind", "fold_speed", "fold_amplitude", "fold_at",
                     "lowest_speed", "lowest_speed_amplitude", "lowest_speed_at"):
             row[key] = r[key]
@@ -334,6 +360,9 @@ def _vehicle_row(row: dict, source, settings: FleetSettings) -> dict:
     conicity, why = equivalent_conicity_3mm(source.profile, SimpleNamespace(
         r0=lead.r0, l=lead.l, units=model.vehicle.units))
     notes = [] if conicity is not None else [f"conicity_3mm: {why}"]
+    flag = implausible_conicity_note(source.profile, settings.conicity_df)
+    if flag:
+        notes.append(flag)
     row["conicity_3mm"] = conicity if conicity is not None else math.nan
     row["max_amplitude"] = float(source.profile.max_amplitude)
     if not np.all(model.gains(0.0)[0] > 0):
