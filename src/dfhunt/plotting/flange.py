@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from .handle import PlotHandle, axes_grid
+from .labels import point_label, repel_labels
 
 __all__ = ["flange_study_plot", "flange_accuracy_plot"]
 
@@ -93,13 +94,15 @@ def flange_study_plot(study, kind: str = "bifurcation", ax=None, *, exact=None, 
             if c.flange and math.isfinite(c.contact_speed):
                 arts += a.plot([c.contact_speed], [c.contact_amplitude], "^", color=col, ms=6)
                 arts += a.plot([c.climb_speed], [c.climb_amplitude], "v", color=col, ms=6)
-                if annotate:
-                    arts.append(a.annotate(f"lost {c.climb_speed:.1f}", (c.climb_speed, c.climb_amplitude),
-                                           textcoords="offset points", xytext=(-50, 6), fontsize=7,
-                                           color=col))
+                if annotate:  # placed with the other labels, off the lines (repel_labels below)
+                    arts.append(point_label(a, (c.climb_speed, c.climb_amplitude),
+                                            f"lost {c.climb_speed:.1f} {S}", offset=(-5, 4), ha="right",
+                                            fontsize=7, color=col))
         if kind == "bifurcation":
-            arts.append(a.axhline(study.clearance, color="k", lw=0.7, ls=":"))
-            arts.append(a.axhline(study.max_amplitude, color="k", lw=0.7, ls="-."))
+            arts.append(a.axhline(study.clearance, color="k", lw=0.7, ls=":",
+                                  label=f"flange clearance {study.clearance:g} {L}"))
+            arts.append(a.axhline(study.max_amplitude, color="k", lw=0.7, ls="-.",
+                                  label=f"validity limit {study.max_amplitude:g} {L} (flange climb)"))
             if exact is not None and a3 in exact:
                 t = exact[a3]
                 for flag, mfc, name in ((True, "k", "exact, Floquet-stable"),
@@ -114,12 +117,15 @@ def flange_study_plot(study, kind: str = "bifurcation", ax=None, *, exact=None, 
             a.set_xlabel(f"speed V [{S}]")
             a.set_ylabel(f"limit-cycle amplitude Y [{L}]")
         else:
-            arts.append(a.axvline(study.clearance, color="k", lw=0.7, ls=":"))
+            arts.append(a.axvline(study.clearance, color="k", lw=0.7, ls=":",
+                                  label=f"flange clearance {study.clearance:g} {L}"))
             a.set_xlabel(f"amplitude Y1 [{L}]")
             a.set_ylabel(f"critical speed V_cr [{S}]")
         a.set_title(f"a3 = {a3:g} ft^-2 (flange clearance {study.clearance:g} {L}, "
                     f"k_f {study.stiffness:g} {study.units.get('stiffness', 'lbf/ft')})", fontsize=9)
         a.legend(fontsize="x-small", loc="best")
+        if annotate and kind == "bifurcation":
+            repel_labels(a)
         lines.append(arts)
     return PlotHandle(lines, grid, fig)
 
@@ -169,7 +175,7 @@ def flange_accuracy_plot(tables, ax=None, *, figsize=None) -> PlotHandle:
     axes[1].set_ylabel("frequency error [%]")
     axes[1].set_xlabel(f"speed V [{S}]")
     axes[0].set_title("Describing function along the flange branch", fontsize=9)
-    legend = axes[0].legend(fontsize="xx-small", ncol=2)
+    legend = axes[0].legend(fontsize="x-small", ncol=2)
     return PlotHandle(lines, grid, fig, legend)
 
 

@@ -110,10 +110,11 @@ def contact_plot(contacts, quantity: str = "delta_r", ax=None, *, labels=None, r
         v = np.where(c.valid, getattr(c, quantity), np.nan)
         lines.append(ax.plot(c.y, v, label=lab, **kwargs))
         if mark_jumps:
-            for j in c.jumps:
-                if j["side"] == "right":
-                    ax.axvline(0.5 * (j["y_from"] + j["y_to"]), ls=":", lw=0.8,
-                               color=lines[-1][0].get_color())
+            right = [j for j in c.jumps if j["side"] == "right"]
+            for k, j in enumerate(right):  # one legend entry says what the dotted lines are
+                ax.axvline(0.5 * (j["y_from"] + j["y_to"]), ls=":", lw=0.8,
+                           color=lines[-1][0].get_color(),
+                           label=f"{lab}: contact-point jumps (right wheel)" if k == 0 else None)
     if reference is not None:
         lines.append(ax.plot(reference[0], reference[1], ".", ms=3, color="k", label=reference_label))
     unit = contacts[0].units.get(quantity, "")

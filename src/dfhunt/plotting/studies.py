@@ -135,7 +135,9 @@ def _finish_family(ax, units, title):
     key = [Line2D([], [], color="0.3", ls="-"), Line2D([], [], color="0.3", ls="--"),
            Line2D([], [], color="0.3", ls="none", marker="o", ms=4)]
     key_labels = ["solid: stable cycles", "dashed: unstable cycles", "dot: fold (peak speed)"]
-    ax.legend(key + handles, key_labels + labels, fontsize="x-small", loc="best")
+    # below the axes: inside, a legend of one entry per member covers the curves wherever it goes
+    ax.legend(key + handles, key_labels + labels, fontsize="x-small", loc="upper center",
+              bbox_to_anchor=(0.5, -0.12), ncol=3, frameon=False)
 
 
 def study_family_plot(study, ax=None, **kwargs) -> PlotHandle:

@@ -45,7 +45,9 @@ def simulation_plot(simulations, ax=None, *, labels=None, show_limits: bool = Tr
     s0 = sims[0]
     if show_limits and math.isfinite(s0.max_amplitude):
         for sgn in (1, -1):
-            axes[0].axhline(sgn * s0.max_amplitude, color="0.5", ls=":", lw=1)
+            axes[0].axhline(sgn * s0.max_amplitude, color="0.5", ls=":", lw=1,
+                            label=f"validity limit \u00b1{s0.max_amplitude:.4g} {s0.units['y']}"
+                            if sgn > 0 else None)
     axes[0].set_ylabel(f"lateral y [{s0.units['y']}]")
     axes[1].set_ylabel(f"yaw psi [{s0.units['psi']}]")
     axes[1].set_xlabel(f"time t [{s0.units['t']}]")
