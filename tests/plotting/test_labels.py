@@ -173,3 +173,22 @@ def test_flange_diagram_labels_never_overlap_and_the_title_names_the_flange():
     assert "V [ft/s]" == inset.get_xlabel() and "near the Hopf point" in inset.get_title()
     lowest = [t.get_text() for a in (ax, inset) for t in managed_labels(a) if "lowest" in t.get_text()]
     assert lowest == [f"fold {d.lowest_speed:.2f}\n= lowest" for d in diagrams]
+
+
+def test_a_best_legend_is_pinned_where_the_labels_were_placed_around_it():
+    """matplotlib places a loc='best' legend again at every draw, blind to the labels (and after
+    a layout change elsewhere): repel_labels pins it where it was when the labels avoided it."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot([0, 10], [0, 10], label="a line")
+    ax.set_xlim(0, 10)
+    ax.set_ylim(0, 10)
+    legend = ax.legend(loc="best")
+    before = legend.get_window_extent().transformed(ax.transAxes.inverted())
+    lab = point_label(ax, (8, 1.5), "a label near the legend", offset=(-4, 4), ha="right")
+    repel_labels(ax)
+    fig.set_size_inches(8, 3)  # a new layout: a 'best' legend would move
+    fig.draw_without_rendering()
+    after = legend.get_window_extent().transformed(ax.transAxes.inverted())
+    assert legend._get_loc() != 0
+    assert np.allclose([after.x0, after.y0], [before.x0, before.y0], atol=0.02)
+    assert not boxes_of(ax, lab).overlaps(legend.get_window_extent())

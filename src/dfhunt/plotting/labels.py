@@ -298,6 +298,7 @@ def repel_labels(ax, labels=None, *, spacing: float = LABEL_SPACING, place: bool
         _FAR.discard(a)
     for a in labels:  # leaders of an earlier call are not obstacles of this one
         _leader(ax, a, False)
+    _freeze_legend(ax)
     keep = _duplicates(labels)
     gap = spacing * ax.bbox.height
     if place:
@@ -322,6 +323,21 @@ def repel_labels(ax, labels=None, *, spacing: float = LABEL_SPACING, place: bool
         moved = abs(dy) > LEADER_MIN_SHIFT or a in _FAR
         _leader(ax, a, moved and _distance(ax, a) * points_per_pixel > LEADER_MIN_DISTANCE)
     return keep
+
+
+def _freeze_legend(ax) -> None:
+    """Pin a legend at ``loc='best'`` where it is now: matplotlib places such a legend again at
+    draw time, without regard to the labels placed around it, and may put it on one."""
+    legend = ax.get_legend()
+    if legend is None or not legend.get_visible() or legend._get_loc() != 0:  # 0: 'best'
+        return
+    was = legend.get_window_extent()
+    to_axes = ax.transAxes.inverted()
+    legend.set_loc("lower left")
+    legend.set_bbox_to_anchor(tuple(to_axes.transform((was.x0, was.y0))), transform=ax.transAxes)
+    now = legend.get_window_extent()  # the same place, less the legend's border pad
+    x, y = to_axes.transform((2 * was.x0 - now.x0, 2 * was.y0 - now.y0))
+    legend.set_bbox_to_anchor((x, y), transform=ax.transAxes)
 
 
 def _distance(ax, label) -> float:
