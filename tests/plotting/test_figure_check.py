@@ -169,17 +169,18 @@ def test_a_label_touching_a_line_on_a_marker_or_under_a_leader_is_found():
 
 def _cli_figures(monkeypatch, args):
     """The figures a CLI command saves, each with the figure check's findings at save time."""
+    from matplotlib.figure import Figure
+
     from dfhunt.cli import main
-    from dfhunt.plotting import handle
 
     found = []
-    orig = handle.PlotHandle.savefig
+    orig = Figure.savefig
 
-    def savefig(self, path, *a, **k):
-        found.append((Path(path).name, figure_problems(self.figure)))
-        return orig(self, path, *a, **k)
+    def savefig(self, fname, *a, **k):  # as saved: after any layout the command made
+        found.append((getattr(fname, "name", str(fname)), figure_problems(self)))
+        return orig(self, fname, *a, **k)
 
-    monkeypatch.setattr(handle.PlotHandle, "savefig", savefig)
+    monkeypatch.setattr(Figure, "savefig", savefig)
     assert main(args) == 0
     return found
 
@@ -201,8 +202,29 @@ LAW_BRAND = ["--preset", "law-brand", "--profile", "poly:0,0.05,0,2.5344", "--ma
     ["bifurcation", "--profile", "wheel=s1002,rail=uic60", "--creep-coefficients", "preset"],
     ["assess", "--profile", "wheel=s1002,rail=uic60"],
     ["assess", "--profile", "wheel=s1002,rail=uic60", "--creep-coefficients", "preset"],
+    # a vehicle's two panels: tight_layout after plotting moved the branches under the labels
+    ["bifurcation", "--preset", "cooperrider-dytsi"],
 ], ids=["law-brand-docs", "law-brand-150-250", "nb08-she0.3", "pair", "pair-preset-creep",
-        "assess-pair", "assess-pair-preset-creep"])
+        "assess-pair", "assess-pair-preset-creep", "vehicle"])
 def test_the_cli_figures_pass_the_figure_check(monkeypatch, tmp_path, capsys, args):
+    """Every figure the command saves, checked as saved (the CLI writes PNGs through
+    matplotlib's Figure.savefig, after its own layout)."""
     found = _cli_figures(monkeypatch, [*args, "--out", str(tmp_path / "out")])
     assert found and all(p == [] for _, p in found), found
+
+
+def test_a_figure_resized_after_plotting_is_saved_with_its_labels_placed_again(tmp_path):
+    """PlotHandle.savefig places the labels again for the layout as it is when saved."""
+    from dfhunt.studies import law_brand_profile
+    from dfhunt.wheelset import bifurcation_diagram, flange_contact, get_preset
+
+    params = get_preset("law-brand")
+    fl = flange_contact(0.03, 2e5, params=params)
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for v in ("report", "sidf"):
+        h = bifurcation_diagram(params, law_brand_profile(2.5344), conicity_df=v,
+                                lateral_blocks=[fl]).plot(ax=ax)
+    fig.set_size_inches(9, 4)  # after plotting: the labels sat where the lines now run
+    moved = figure_problems(fig)
+    h.savefig(tmp_path / "f.png")
+    assert moved and figure_problems(fig) == []

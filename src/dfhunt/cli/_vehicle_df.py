@@ -310,6 +310,7 @@ def _write(args, stem, diagrams, data, out_dir=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from ..plotting.labels import refresh_labels
     from ..results import to_jsonable, write_text_safely
     from ._common import OutputDirectory
 
@@ -325,6 +326,7 @@ def _write(args, stem, diagrams, data, out_dir=None):
                 d.plot(ax=ax)
                 ax.set_title(f"{ax.get_title()}\n({d.conicity_df} conicity DF)", fontsize=9)
             fig.tight_layout()
+            refresh_labels(fig)  # the layout moved the lines under the labels placed before it
             fig.savefig(stage / f"{stem}.png")
         finally:
             plt.close(fig)

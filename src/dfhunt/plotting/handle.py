@@ -96,7 +96,9 @@ class PlotHandle(control.ControlPlot):
         """Save the figure to ``path`` atomically, replacing an existing image as matplotlib does.
 
         ``dpi`` defaults to :data:`SAVEFIG_DPI` and ``bbox_inches`` to ``'tight'``; other
-        keywords go to :meth:`matplotlib.figure.Figure.savefig`.  The image is written under
+        keywords go to :meth:`matplotlib.figure.Figure.savefig`.  Point labels are placed again
+        for the figure's layout as it is now (:func:`~dfhunt.plotting.labels.refresh_labels`).
+        The image is written under
         a temporary name beside ``path`` and renamed when complete
         (:func:`dfhunt.results.atomic_write`), so an interrupted save leaves no truncated
         file; the format is ``format=`` or the file name's suffix.  Returns ``path``.
@@ -108,7 +110,9 @@ class PlotHandle(control.ControlPlot):
         never replaced (``ValueError``, :func:`dfhunt.results.check_output_file`).
         """
         from ..results import atomic_write
+        from .labels import refresh_labels
 
+        refresh_labels(self.figure)  # for the layout as it is now (a tight_layout, a new size)
         kwargs.setdefault("dpi", SAVEFIG_DPI)
         kwargs.setdefault("bbox_inches", "tight")
         fmt = kwargs.pop("format", None) or os.path.splitext(os.fspath(path))[1][1:].lower() or None

@@ -23,7 +23,7 @@ import weakref
 
 import numpy as np
 
-__all__ = ["point_label", "repel_labels", "managed_labels", "place_label", "LABEL_GID",
+__all__ = ["point_label", "repel_labels", "refresh_labels", "managed_labels", "place_label", "LABEL_GID",
            "LABEL_SPACING", "LEADER_MIN_SHIFT", "LEADER_MIN_DISTANCE", "LINE_PAD", "CANDIDATES"]
 
 #: ``gid`` of the labels :func:`repel_labels` manages.
@@ -323,6 +323,16 @@ def repel_labels(ax, labels=None, *, spacing: float = LABEL_SPACING, place: bool
         moved = abs(dy) > LEADER_MIN_SHIFT or a in _FAR
         _leader(ax, a, moved and _distance(ax, a) * points_per_pixel > LEADER_MIN_DISTANCE)
     return keep
+
+
+def refresh_labels(fig) -> None:
+    """Place the labels of every axes of ``fig`` (and of their insets) again, for the figure's
+    current layout: a ``tight_layout``, a new size or a longer title after plotting moves the
+    lines under labels placed in offset points (:func:`repel_labels`, idempotent)."""
+    for ax in fig.axes:
+        for a in (ax, *ax.child_axes):
+            if managed_labels(a):
+                repel_labels(a)
 
 
 def _freeze_legend(ax) -> None:
