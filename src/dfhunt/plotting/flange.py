@@ -123,11 +123,18 @@ def flange_study_plot(study, kind: str = "bifurcation", ax=None, *, exact=None, 
             a.set_ylabel(f"critical speed V_cr [{S}]")
         a.set_title(f"a3 = {a3:g} ft^-2 (flange clearance {study.clearance:g} {L}, "
                     f"k_f {study.stiffness:g} {study.units.get('stiffness', 'lbf/ft')})", fontsize=9)
-        a.legend(fontsize="x-small", loc="best")
         if annotate and kind == "bifurcation":
             repel_labels(a)
         lines.append(arts)
-    return PlotHandle(lines, grid, fig)
+    # one legend for all panels, below them: inside, a legend of eight entries covers branches
+    # (and exact orbits) wherever it goes
+    entries = {}
+    for a in axes:
+        for handle, name in zip(*a.get_legend_handles_labels()):
+            entries.setdefault(name, handle)
+    legend = fig.legend(list(entries.values()), list(entries), loc="upper center", bbox_to_anchor=(0.5, 0.0),
+                        ncol=4, fontsize="small", frameon=False)
+    return PlotHandle(lines, grid, fig, legend)
 
 
 def flange_accuracy_plot(tables, ax=None, *, figsize=None) -> PlotHandle:
