@@ -247,3 +247,18 @@ def test_yaw_amplitude_and_phase_are_the_mode_shape():
         assert c.yaw_amplitude == pytest.approx(abs(q) * c.amplitude, rel=1e-9)
         assert c.yaw_phase == pytest.approx(np.angle(q), abs=1e-9)
     assert r.to_dict()["units"]["yaw_amplitude"] == "rad"
+
+
+def test_limit_cycles_carry_their_model():
+    """The cycles carry the model they were computed from (conicity DF included); its
+    quasi-linear system is the one the Nyquist picture uses."""
+    from dfhunt.wheelset.model import HuntingModel
+
+    p, prof = get_preset("garg-base"), get_profile("garg-conical-new")
+    r = hunting_limit_cycles(p, prof, 150.0, conicity_df="sidf")
+    assert isinstance(r.model, HuntingModel)
+    assert r.params is p and r.profile is prof and r.model.conicity_df.name == "sidf"
+    assert r.nyquist_problem()[0] is not None
+    again = hunting_limit_cycles(r.model, speed=150.0)
+    assert again.model is r.model
+    np.testing.assert_array_equal(again.amplitude, r.amplitude)

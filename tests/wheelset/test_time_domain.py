@@ -176,3 +176,19 @@ def test_yaw_stiffness_maps_agree_where_hypothesis_found_a_gap():
     y = -0.179413
     ka = profile_maps(PROF, P.W, P.l)(y)[4]
     assert ka == pytest.approx(float(PROF.yaw_gravitational_stiffness(y, P.W, P.l)), rel=1e-10, abs=1.2e-8)
+
+
+def test_simulation_carries_its_model():
+    """The result holds the one model it integrated; the model's own route gives the same motion."""
+    from dfhunt.wheelset.model import HuntingModel
+
+    s = simulate(P, PROF, 150.0, {"y": 0.02}, 0.5, creep="she:0.3")
+    m = s.model
+    assert isinstance(m, HuntingModel)
+    assert m.params is P and m.profile is PROF and s.params is P and s.creep is m.creep
+    assert s.creep.label == m.creep.label and not s.creep.is_linear
+    again = simulate(m, None, 150.0, {"y": 0.02}, 0.5)
+    assert again.model is m
+    np.testing.assert_array_equal(again.y, s.y)
+    with pytest.raises(ValueError, match="not both"):
+        simulate(m, PROF, 150.0, {"y": 0.02}, 0.5)

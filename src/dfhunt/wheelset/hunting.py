@@ -60,8 +60,8 @@ from ..results import RecordResult, ResultCollection, describe_blocks, to_jsonab
 from .closed_form import critical_speed_curve
 from .creep import describe_creep
 from .creep._balance import creep_hunting_route
-from .model import HuntingModel, as_hunting_model
-from .parameters import WheelsetParameters, check_params
+from .model import HuntingModel, ModelParts, as_hunting_model
+from .parameters import check_params
 from .quasilinear import QuasiLinearWheelset
 from .verdict import cycles_verdict, saturation_caveat
 
@@ -123,7 +123,7 @@ class HuntingCycle(RecordResult):
 
 
 @dataclass(frozen=True, repr=False)
-class HuntingLimitCycles(ResultCollection):
+class HuntingLimitCycles(ModelParts, ResultCollection):
     """Result of :func:`hunting_limit_cycles`: every cycle at one speed, sorted by amplitude.
 
     A sequence of :class:`HuntingCycle` (``len``, ``result[i]``, iteration) whose
@@ -141,14 +141,14 @@ class HuntingLimitCycles(ResultCollection):
         Name of the conicity describing function (errata item 5).
     amplitude_range : (float, float)
         Searched amplitude interval (length).
-    params, profile, lateral_blocks
-        Inputs, for the record (and for :meth:`plot`).
+    model : HuntingModel
+        What was solved (:class:`~dfhunt.wheelset.model.HuntingModel`, with the conicity DF
+        of the cycles); ``params``, ``profile``, ``lateral_blocks`` and ``creep`` (the creep law
+        and friction coefficient) are its fields (properties of the result), and its
+        quasi-linear system (:meth:`~dfhunt.wheelset.model.HuntingModel.quasilinear`) gives
+        :meth:`nyquist_problem`.
     units : Mapping[str, str]
         Unit of every column and scalar.
-    model : QuasiLinearWheelset
-        The quasi-linear model solved (for :meth:`nyquist_problem`).
-    creep : CreepModel or None
-        Creep law and friction coefficient (None: linear creep).
     centre_stable : bool or None
         Linear stability of the centred wheelset at this speed (the profile
         linearised with its zero-amplitude ``K_g``, ``K_a``;
@@ -166,12 +166,8 @@ class HuntingLimitCycles(ResultCollection):
     method: str
     conicity_df: str
     amplitude_range: tuple
-    params: WheelsetParameters = field(repr=False)
-    profile: object = field(repr=False)
-    lateral_blocks: tuple = field(default=(), repr=False)
+    model: HuntingModel = field(repr=False)
     units: Mapping[str, str] = field(default_factory=dict)
-    model: QuasiLinearWheelset = field(default=None, repr=False, compare=False)
-    creep: object = field(default=None, repr=False)
     centre_stable: bool | None = None
     regime: str = ""
     verdict: str = ""
@@ -182,7 +178,7 @@ class HuntingLimitCycles(ResultCollection):
         :func:`dfhunt.plotting.nyquist.hunting_nyquist_plot`."""
         from ..plotting.nyquist import hunting_nyquist_plot
 
-        if self.creep is not None and not self.creep.is_linear:
+        if not self.creep.is_linear:
             raise ValueError(
                 "the Nyquist picture has one SISO block in the loop and cannot show creep saturation "
                 f"({self.creep.label}); plot bifurcation_diagram(..., creep=...) instead.")
@@ -191,8 +187,7 @@ class HuntingLimitCycles(ResultCollection):
 
     def nyquist_problem(self):
         """``(plant, block, amplitudes)`` of the Nyquist route at this speed (for plotting)."""
-        prob = self.model or QuasiLinearWheelset(self.params, self.profile, self.conicity_df,
-                                                 self.lateral_blocks)
+        prob = self.model.quasilinear()
         lo, hi = self.amplitude_range
         return (prob.nyquist_plant(self.speed), prob.conicity_block(),
                 np.linspace(lo, hi, NYQUIST_PLOT_AMPLITUDES))
@@ -399,9 +394,8 @@ def hunting_limit_cycles(params, profile=None, speed: float | None = None, *,
         said["verdict"] = f"{said['verdict']} {caveat}"
     return HuntingLimitCycles(
         cycles=cycles, speed=V, method=method, conicity_df=problem.conicity_df.name,
-        amplitude_range=(float(Y[0]), float(Y[-1])), params=p, profile=profile,
-        lateral_blocks=problem.lateral_blocks, units={**units, "centre_critical_speed": f"{L}/{T}",
-                                                      "amplitude_range": L},
-        model=problem, creep=creep, centre_stable=said["centre_stable"], regime=said["regime"], verdict=said["verdict"],
+        amplitude_range=(float(Y[0]), float(Y[-1])), model=model,
+        units={**units, "centre_critical_speed": f"{L}/{T}", "amplitude_range": L},
+        centre_stable=said["centre_stable"], regime=said["regime"], verdict=said["verdict"],
         centre_critical_speed=said["critical_speed"],
     )

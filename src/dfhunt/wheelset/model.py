@@ -19,7 +19,7 @@ built), and gives the derived views the analyses use:
   (:class:`~dfhunt.wheelset.quasilinear.QuasiLinearWheelset`);
 * :meth:`HuntingModel.plant` — the linear plant (:class:`~dfhunt.wheelset.plant.Wheelset`);
 * :meth:`HuntingModel.equations` — the nonlinear equations of motion
-  (:class:`~dfhunt.wheelset.time_domain.WheelsetEquations`, with the creep law);
+  (:class:`~dfhunt.wheelset.equations.WheelsetEquations`, with the creep law);
 * :meth:`HuntingModel.diagram_method` — *the* place where "closed form with linear creep,
   harmonic balance with saturated creep" is decided.
 
@@ -227,19 +227,11 @@ class HuntingModel:
 
     def equations(self):
         """The nonlinear equations of motion with this model's creep law
-        (:class:`~dfhunt.wheelset.time_domain.WheelsetEquations`; ``k_track`` is not in them)."""
-        from .time_domain import WheelsetEquations
+        (:class:`~dfhunt.wheelset.equations.WheelsetEquations`; ``k_track`` is not in them)."""
+        from .equations import WheelsetEquations
 
         return self.cached("equations", lambda: WheelsetEquations(
             self.params, self.profile, self.lateral_blocks, self.creep))
-
-    def simulate(self, speed: float, initial_state, t_span, **kwargs):
-        """:func:`~dfhunt.wheelset.time_domain.simulate` of this model's equations (its lateral
-        blocks and creep law); ``kwargs`` are the integration options."""
-        from .time_domain import simulate
-
-        return simulate(self.params, self.profile, speed, initial_state, t_span,
-                        lateral_blocks=self.lateral_blocks, creep=self.creep, **kwargs)
 
     def diagram_method(self, method: str | None = None) -> str:
         """The route of ``V(Y)``: ``method``, or by default the closed form with linear creep and the
