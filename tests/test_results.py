@@ -386,7 +386,15 @@ def _report():
     return reproduce_report(amplitudes=[0.005, 0.05, 0.1])
 
 
+def _bifurcation_analysis():
+    from dfhunt.studies import bifurcation_analysis
+    from dfhunt.wheelset.model import HuntingModel
+
+    return bifurcation_analysis(HuntingModel(*_base()), amplitudes=np.linspace(0.0, 0.18, 61))
+
+
 EXAMPLES = {
+    "BifurcationAnalysis": _bifurcation_analysis,
     "VehicleLinearStability": _vehicle_linear,
     "VehicleBifurcationDiagram": _vehicle_diagram,
     "VehicleParameterStudy": _vehicle_study,

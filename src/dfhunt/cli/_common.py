@@ -102,11 +102,13 @@ def quantity_option(text: str | None, option: str, parse):
 
 
 def units_note(record: dict) -> str:
-    """One ``units:`` sentence stating every conversion of ``record`` (``''`` for none)."""
+    """One ``units:`` sentence stating every conversion of ``record`` (``''`` for none):
+    :func:`dfhunt.studies.formatting.units_note` (imported here only when there is one)."""
     if not record:
         return ""
-    return "units: " + ", ".join(f"{opt} given in {c['from']}, converted to {c['to']} (x {c['factor']:.6g})"
-                                 for opt, c in record.items())
+    from ..studies.formatting import units_note as note
+
+    return note(record)
 
 
 def speed_text(v: float, params) -> str:

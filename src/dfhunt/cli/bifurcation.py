@@ -21,7 +21,6 @@ from ._common import (
     parse_range,
     quantity_option,
     unit_factor,
-    units_note,
     LENGTH,
     SPEED,
 )
@@ -62,23 +61,6 @@ def register(subparsers) -> None:
 MAX_SPEEDS = 10_000
 
 
-def _summary_text(diagrams, checks, blocks: list, creep, said: list, converted: dict) -> str:
-    """summary.json: each diagram (without its columns) with its Hopf check, the lateral blocks,
-    the creep model, the assumptions and the units converted from the command line."""
-    from ..results import to_jsonable
-
-    summary = {d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}
-    for d in diagrams:
-        summary[d.conicity_df]["checks"] = checks[d.conicity_df]
-    summary["lateral_blocks"] = blocks
-    summary["creep"] = creep.to_dict()
-    if said:
-        summary["assumptions"] = said
-    if converted:
-        summary["converted"] = converted
-    return json.dumps(to_jsonable(summary), indent=2, allow_nan=False) + "\n"
-
-
 def run(args) -> int:
     if args.preset in VEHICLE_PRESETS:  # the vehicle's harmonic balance
         from ._vehicle_df import run_bifurcation
@@ -94,10 +76,10 @@ def run(args) -> int:
 
     if speeds is not None and np.any(speeds <= 0):
         raise ValueError(f"--speeds: speeds must be > 0; got {args.speeds!r}")
-    from ..results import describe_blocks, write_text_safely
-    from ..studies.formatting import diagram_text
-    from ..studies.checks import hopf_check, linear_routes_check
-    from ..wheelset import bifurcation_diagram
+    from ..results import write_text_safely
+    from ..studies.bifurcation import bifurcation_analysis
+    from ..studies.formatting import bifurcation_text
+    from ..wheelset.model import HuntingModel
     from ..wheelset.quasilinear import QuasiLinearWheelset
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
 
@@ -118,27 +100,20 @@ def run(args) -> int:
     if grid[0] != 0.0:
         raise ValueError(f"--amplitudes must start at 0 ({params.units.length}) so that the diagram "
                          f"contains the Hopf point; got {grid[0]:g}")
-    # no diagram of a model whose linear routes disagree (refused before the progress lines)
-    linear = linear_routes_check(params, profile, blocks)
-    diagrams = []
-    for v in variants:
-        print(f"dfhunt bifurcation: {v} conicity DF ({args.method or 'default route'}; {creep.note}) ...",
-              file=sys.stderr)
-        diagrams.append(bifurcation_diagram(params, profile, conicity_df=v, method=args.method,
-                                            amplitudes=amps, speeds=speeds, lateral_blocks=blocks,
-                                            creep=creep))
-    finer = finer_pair_profiles(args, params)  # the folds and the Hopf point of a pair's table
-    if finer is not None:
-        # a fold of the pair's table is a finding only if finer tables of the pair keep it
-        from ..wheelset.fold_check import check_fold_resolution
+    model = HuntingModel(params, profile, blocks, creep)  # resolved and checked once, passed down
 
-        print("dfhunt bifurcation: testing the folds and the Hopf point on the pair's contact tables "
-              "2x and 4x finer ...", file=sys.stderr)
-        diagrams = [check_fold_resolution(d, finer) for d in diagrams]
-    # each diagram's Hopf speed V(0) against the eigenvalue route's critical speed
-    checks = {d.conicity_df: hopf_check(linear, d.hopf_speed, params) for d in diagrams}
-    summary_text = _summary_text(diagrams, checks, describe_blocks(blocks), creep, said, converted)
+    def progress(stage, variant):
+        if stage == "diagram":
+            print(f"dfhunt bifurcation: {variant} conicity DF ({args.method or 'default route'}; "
+                  f"{creep.note}) ...", file=sys.stderr)
+        else:
+            print("dfhunt bifurcation: testing the folds and the Hopf point on the pair's contact "
+                  "tables 2x and 4x finer ...", file=sys.stderr)
 
+    a = bifurcation_analysis(model, args.conicity_df, method=args.method, amplitudes=amps,
+                             speeds=speeds, finer_profiles=finer_pair_profiles(args, params),
+                             assumptions=said, converted=converted, progress=progress)
+    summary_text = json.dumps(a.to_dict(), indent=2, allow_nan=False) + "\n"
     import matplotlib
 
     matplotlib.use("Agg")
@@ -146,30 +121,15 @@ def run(args) -> int:
 
     # every file goes into a staging directory, moved into --out only when all are complete
     with out_dir.writing() as stage:
-        for d in diagrams:
-            # saturated creep: the law under the units line, as in the study CSVs (linear creep,
-            # the report's model, keeps the files as they were)
-            text = d.to_csv()
-            if not creep.is_linear:
-                cut = text.index("\n") + 1
-                text = text[:cut] + f"# creep: {creep.note}\n" + text[cut:]
-            write_text_safely(stage / f"branches_{d.conicity_df}.csv", text)
+        for d in a.diagrams:
+            write_text_safely(stage / f"branches_{d.conicity_df}.csv", a.branches_csv(d.conicity_df))
         write_text_safely(stage / "summary.json", summary_text)
-        fig, ax = plt.subplots(figsize=(7, 5))
+        h = a.plot()
         try:
-            for d in diagrams:
-                h = d.plot(ax=ax)
-            if not creep.is_linear:
-                ax.set_title(f"{ax.get_title()} ({creep.note})".strip(), fontsize=9)
             h.savefig(stage / "bifurcation.png")
         finally:
-            plt.close(fig)
-    for sentence in said:
-        print(f"assumes: {sentence}")
-    if converted:
-        print(units_note(converted))
-    for d in diagrams:
-        print(diagram_text(d, params, creep.note))
+            plt.close(h.figure)
+    print(bifurcation_text(a))
     for p in out_dir.written:
         print(f"wrote {p}", file=sys.stderr)
     return 0

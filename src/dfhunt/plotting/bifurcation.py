@@ -9,7 +9,7 @@ import numpy as np
 from .handle import PlotHandle, get_axes, wrap_title
 from .labels import point_label, repel_labels
 
-__all__ = ["bifurcation_plot", "BIFURCATION_TITLE"]
+__all__ = ["bifurcation_plot", "bifurcation_analysis_plot", "BIFURCATION_TITLE"]
 
 #: Title of a bifurcation diagram, followed by the diagram's setting (preset, profile, flange).
 BIFURCATION_TITLE = "Hunting limit cycles"
@@ -139,6 +139,32 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
                                      **(more[0] if more else {})))
         repel_labels(ax)
     return PlotHandle(lines, ax, fig, legend)
+
+
+def bifurcation_analysis_plot(analysis, ax=None, **kwargs):
+    """Draw every diagram of a :class:`~dfhunt.studies.bifurcation.BifurcationAnalysis`
+    on one axes (:func:`bifurcation_plot` each, in order); with saturated creep the law is
+    added to the title.
+
+    Parameters
+    ----------
+    analysis : BifurcationAnalysis
+    ax : matplotlib Axes, optional
+        Default: a new 7 x 5 in figure.
+    **kwargs
+        Passed to :func:`bifurcation_plot` for every diagram.
+
+    Returns
+    -------
+    PlotHandle
+        ``axes`` shape ``(1, 1)``; the artists of every diagram.
+    """
+    fig, ax = get_axes(ax, figsize=(7, 5))
+    handles = [bifurcation_plot(d, ax=ax, **kwargs) for d in analysis.diagrams]
+    creep = analysis.creep
+    if not creep.is_linear:
+        ax.set_title(f"{ax.get_title()} ({creep.note})".strip(), fontsize=9)
+    return PlotHandle([h.artists() for h in handles], ax, fig, handles[-1].legend)
 
 
 #: A window from the diagram's tabulated speeds is widened by this fraction beyond the Hopf point

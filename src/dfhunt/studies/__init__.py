@@ -20,6 +20,8 @@ study's own assumptions documented where they are made:
   (serial, on a local Dask cluster or on a user's one), resumable; one row per profile
   (:func:`assess_profile`), the result and its files (:class:`FleetResult`), and a synthetic
   fleet of worn S1002 wheels for tests, notebooks and benchmarks (:func:`synthetic_fleet`);
+* :mod:`.bifurcation` — the bifurcation diagrams of one model by each conicity
+  describing function, checked (:func:`bifurcation_analysis`, ``dfhunt bifurcation``);
 * :mod:`.reproduction` — the report's analysis (Sections 3, 4, Appendix C) as one result,
   :func:`reproduce_report` (``dfhunt report``); :mod:`.formatting` — the text summaries.
 
@@ -27,6 +29,7 @@ Dask and pyarrow are imported only when a fleet runs on a cluster or writes Parq
 """
 
 from .assessment import StabilityAssessment, assess, params_for_contact
+from .bifurcation import BifurcationAnalysis, bifurcation_analysis
 from .conclusions import CONCLUSIONS, ConclusionTable, report_conclusions
 from .exact import ExactSpeeds, exact_fold, exact_speeds
 from .law_brand import (
@@ -85,4 +88,5 @@ __all__ = [
     "fleet_settings", "FleetResult", "read_fleet_results", "WearParameters", "synthetic_fleet",
     "worn_s1002", "ReportReproduction", "reproduce_report",
     "VehicleParameterStudy", "vehicle_parameter_study",
+    "BifurcationAnalysis", "bifurcation_analysis",
 ]

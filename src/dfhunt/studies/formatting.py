@@ -5,23 +5,26 @@ The results compute; this module only writes their numbers as text (no numerics)
 
 * :func:`report_text` — :class:`~dfhunt.studies.reproduction.ReportReproduction`
   (``dfhunt report``);
-* :func:`diagram_text` — one bifurcation diagram (``dfhunt bifurcation``);
+* :func:`diagram_text` — one bifurcation diagram, and :func:`bifurcation_text` — a
+  :class:`~dfhunt.studies.BifurcationAnalysis` (``dfhunt bifurcation``);
 * :func:`assessment_text` — :class:`~dfhunt.studies.StabilityAssessment` (``dfhunt assess``);
 * :func:`fleet_text` — :class:`~dfhunt.studies.FleetResult` (``dfhunt fleet``);
-* :func:`profile_validity_note` — the sentence every command prints about a profile's validity.
+* :func:`profile_validity_note` — the sentence every command prints about a profile's validity;
+* :func:`units_note` — the sentence stating the units a caller gave and how they were converted.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Mapping
 
 import numpy as np
 
 from ..units import LENGTH_UNITS, length_factor
 from ..wheelset.diagram import BALANCE_END_AT
 
-__all__ = ["report_text", "diagram_text", "profile_validity_note", "assessment_text", "fleet_text",
-           "KIND_MEANINGS", "UNRESOLVED_MARK"]
+__all__ = ["report_text", "diagram_text", "bifurcation_text", "profile_validity_note", "units_note",
+           "assessment_text", "fleet_text", "KIND_MEANINGS", "UNRESOLVED_MARK"]
 
 _TO_MM = {u: length_factor(u, "mm") for u in LENGTH_UNITS}
 #: km/h per unit of speed, for the summary (1 m/s = 3.6 km/h).
@@ -197,6 +200,25 @@ def diagram_text(d, params, creep_note: str) -> str:
     for row in d.speed_table:
         out.append(f"  V = {row['speed']:g} {L}/{T}{_kmh(row['speed'], U)}: {row['verdict']}")
     return "\n".join(out)
+
+
+def bifurcation_text(a) -> str:
+    """What ``dfhunt bifurcation`` prints about a :class:`~dfhunt.studies.BifurcationAnalysis`:
+    its assumptions, the units converted, then :func:`diagram_text` of every diagram."""
+    lines = [f"assumes: {sentence}" for sentence in a.assumptions]
+    if a.converted:
+        lines.append(units_note(a.converted))
+    lines += [diagram_text(d, a.params, a.creep.note) for d in a.diagrams]
+    return "\n".join(lines)
+
+
+def units_note(record: Mapping) -> str:
+    """One ``units:`` sentence stating every conversion of ``record`` (``''`` for none): option
+    or argument name -> ``{"from": unit, "to": unit, "factor": float}``."""
+    if not record:
+        return ""
+    return "units: " + ", ".join(f"{opt} given in {c['from']}, converted to {c['to']} (x {c['factor']:.6g})"
+                                 for opt, c in record.items())
 
 
 def assessment_text(a, width: int = 100) -> str:
