@@ -393,8 +393,16 @@ def _bifurcation_analysis():
     return bifurcation_analysis(HuntingModel(*_base()), amplitudes=np.linspace(0.0, 0.18, 61))
 
 
+def _orbit_analysis():
+    from dfhunt.studies import orbit_analysis
+    from dfhunt.wheelset.model import HuntingModel
+
+    return orbit_analysis(HuntingModel(*_base()), 150.0, conicity_df="sidf")
+
+
 EXAMPLES = {
     "BifurcationAnalysis": _bifurcation_analysis,
+    "OrbitAnalysis": _orbit_analysis,
     "VehicleLinearStability": _vehicle_linear,
     "VehicleBifurcationDiagram": _vehicle_diagram,
     "VehicleParameterStudy": _vehicle_study,

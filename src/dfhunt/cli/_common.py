@@ -226,28 +226,11 @@ def print_json(data, stream=None) -> None:
 
 
 def print_table(columns: dict, units: dict, stream=None, *, floatfmt: str = "{:.6g}") -> None:
-    """Print columns as an aligned text table with a units row."""
-    import numpy as np
+    """Print columns as an aligned text table with a units row
+    (:func:`dfhunt.studies.formatting.table_text`)."""
+    from ..studies.formatting import table_text
 
-    stream = stream or sys.stdout
-    names = list(columns)
-    rows = []
-    n = len(next(iter(columns.values()))) if columns else 0
-    for i in range(n):
-        row = []
-        for k in names:
-            v = columns[k][i]
-            if isinstance(v, (bool, np.bool_)):
-                row.append("yes" if v else "no")
-            elif isinstance(v, (float, np.floating)):
-                row.append(floatfmt.format(float(v)))
-            else:
-                row.append(str(v))
-        rows.append(row)
-    head = [names, [f"[{units.get(k, '')}]" if units.get(k) else "" for k in names]]
-    widths = [max(len(r[j]) for r in head + rows) for j in range(len(names))]
-    for r in head + rows:
-        stream.write("  ".join(c.rjust(w) for c, w in zip(r, widths)).rstrip() + "\n")
+    (stream or sys.stdout).write(table_text(columns, units, floatfmt=floatfmt))
 
 
 def add_flange_option(parser) -> None:

@@ -7,7 +7,7 @@ import numpy as np
 from .handle import PlotHandle, axes_grid, get_axes, one_or_many, wrap_title
 
 __all__ = ["orbit_plot", "orbits_plot", "branch_plot", "accuracy_plot", "periodic_orbit_plot", "by_stability",
-           "orbit_branch_plot", "STABILITY_STYLE"]
+           "orbit_branch_plot", "STABILITY_STYLE", "orbit_analysis_plot"]
 
 #: Line style of stable / unstable cycles (the bifurcation-diagram convention).
 STABILITY_STYLE = {True: "-", False: "--"}
@@ -170,6 +170,19 @@ def orbits_plot(result, ax=None, **kwargs) -> PlotHandle:
         ax.set_title(f"no periodic orbit at V = {result.speed:g}")
         return PlotHandle([], ax, fig)
     return orbit_plot(list(result.orbits), ax=ax, **kwargs)
+
+
+def orbit_analysis_plot(analysis, ax=None, **kwargs) -> PlotHandle:
+    """An :class:`~dfhunt.studies.orbits.OrbitAnalysis`: its branch (amplitude against speed,
+    :meth:`SpeedBranch.plot`) when it followed one, else its orbits in the ``(y, psi)`` plane
+    (:func:`orbit_plot`); an empty axes saying so when it found none."""
+    if analysis.branch is not None:
+        return analysis.branch.plot(ax=ax, **kwargs)
+    if not analysis.orbits:
+        fig, ax = get_axes(ax)
+        ax.set_title("no periodic orbit at V = " + ", ".join(f"{v:g}" for v in analysis.speeds))
+        return PlotHandle([], ax, fig)
+    return orbit_plot(list(analysis.orbits), ax=ax, **kwargs)
 
 
 def branch_plot(branches, ax=None, *, predictions=None, labels=None, **kwargs) -> PlotHandle:

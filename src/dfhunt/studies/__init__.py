@@ -22,6 +22,8 @@ study's own assumptions documented where they are made:
   fleet of worn S1002 wheels for tests, notebooks and benchmarks (:func:`synthetic_fleet`);
 * :mod:`.bifurcation` — the bifurcation diagrams of one model by each conicity
   describing function, checked (:func:`bifurcation_analysis`, ``dfhunt bifurcation``);
+* :mod:`.orbits` — exact orbits of one model at some speeds or along their branch, with the
+  verdicts (:func:`orbit_analysis`, ``dfhunt orbit``);
 * :mod:`.reproduction` — the report's analysis (Sections 3, 4, Appendix C) as one result,
   :func:`reproduce_report` (``dfhunt report``); :mod:`.formatting` — the text summaries.
 
@@ -30,6 +32,7 @@ Dask and pyarrow are imported only when a fleet runs on a cluster or writes Parq
 
 from .assessment import StabilityAssessment, assess, params_for_contact
 from .bifurcation import BifurcationAnalysis, bifurcation_analysis
+from .orbits import ORBIT_COLUMNS, OrbitAnalysis, orbit_analysis
 from .conclusions import CONCLUSIONS, ConclusionTable, report_conclusions
 from .exact import ExactSpeeds, exact_fold, exact_speeds
 from .law_brand import (
@@ -88,5 +91,5 @@ __all__ = [
     "fleet_settings", "FleetResult", "read_fleet_results", "WearParameters", "synthetic_fleet",
     "worn_s1002", "ReportReproduction", "reproduce_report",
     "VehicleParameterStudy", "vehicle_parameter_study",
-    "BifurcationAnalysis", "bifurcation_analysis",
+    "BifurcationAnalysis", "bifurcation_analysis", "OrbitAnalysis", "orbit_analysis", "ORBIT_COLUMNS",
 ]

@@ -7,6 +7,8 @@ The results compute; this module only writes their numbers as text (no numerics)
   (``dfhunt report``);
 * :func:`diagram_text` — one bifurcation diagram, and :func:`bifurcation_text` — a
   :class:`~dfhunt.studies.BifurcationAnalysis` (``dfhunt bifurcation``);
+* :func:`orbit_text` — an :class:`~dfhunt.studies.OrbitAnalysis` (``dfhunt orbit``);
+* :func:`table_text` — columns as an aligned text table with a units row;
 * :func:`assessment_text` — :class:`~dfhunt.studies.StabilityAssessment` (``dfhunt assess``);
 * :func:`fleet_text` — :class:`~dfhunt.studies.FleetResult` (``dfhunt fleet``);
 * :func:`profile_validity_note` — the sentence every command prints about a profile's validity;
@@ -23,7 +25,8 @@ import numpy as np
 from ..units import LENGTH_UNITS, length_factor
 from ..wheelset.diagram import BALANCE_END_AT
 
-__all__ = ["report_text", "diagram_text", "bifurcation_text", "profile_validity_note", "units_note",
+__all__ = ["report_text", "diagram_text", "bifurcation_text", "orbit_text", "table_text",
+           "profile_validity_note", "units_note",
            "assessment_text", "fleet_text", "KIND_MEANINGS", "UNRESOLVED_MARK"]
 
 _TO_MM = {u: length_factor(u, "mm") for u in LENGTH_UNITS}
@@ -210,6 +213,61 @@ def bifurcation_text(a) -> str:
         lines.append(units_note(a.converted))
     lines += [diagram_text(d, a.params, a.creep.note) for d in a.diagrams]
     return "\n".join(lines)
+
+
+def orbit_text(a) -> str:
+    """What ``dfhunt orbit`` prints about an :class:`~dfhunt.studies.OrbitAnalysis`: a heading
+    with the note, the orbits' table (the speed in km/h too), the verdict at each speed (or
+    along the branch), the guesses that failed and why a branch ended."""
+    L, T = a.params.units.length, a.params.units.time
+    source = ("both describing functions" if a.conicity_df == "both"
+              else f"the '{a.conicity_df}' describing function")
+    out = [f"# {len(a.orbits)} periodic orbit(s); {a.note}; started from {source}\n"]
+    if a.orbits:
+        cols = {k: [getattr(o, k) for o in a.orbits] for k in a.columns()}
+        units = dict(a.orbits[0].units)
+        kmh = _kmh_factor(a.params.units)  # the speed in km/h too (the text table only)
+        cols = {"speed": cols["speed"], "speed_km_h": [v * kmh for v in cols["speed"]],
+                **{k: v for k, v in cols.items() if k != "speed"}}
+        units["speed_km_h"] = "km/h"
+        out.append(table_text(cols, units))
+    for v in a.verdicts:
+        centre = "stable" if v["centre_stable"] else "unstable"
+        vc = v["centre_critical_speed"]
+        crit = (f"linear critical speed {vc:.3f} {L}/{T}" if vc == vc
+                else "no linear critical speed: centred conicity <= 0")
+        si = a.params.units.factor_to_si({"length": 1, "time": -1})
+        speed = f"{v['speed']:g} {a.params.units.unit({'length': 1, 'time': -1})} ({v['speed'] * si * 3.6:.1f} km/h)"
+        out.append(f"# V = {speed}: centred wheelset linearly {centre} ({crit}, "
+                   f"rigid track); verdict: {v['verdict']}\n")
+    if a.branch_verdict is not None:
+        out.append(f"# {a.branch_verdict['verdict']}\n")
+    out += [f"# not converged: {f}\n" for f in a.failures]
+    if a.branch is not None:
+        out += [f"# continuation ended: {r}\n" for r in a.branch.stop_reasons]
+    return "".join(out)
+
+
+def table_text(columns: Mapping, units: Mapping, *, floatfmt: str = "{:.6g}") -> str:
+    """Columns as an aligned text table: names, a ``[unit]`` row, then the rows (booleans as
+    yes/no, floats with ``floatfmt``); every line ends with a newline."""
+    names = list(columns)
+    rows = []
+    n = len(next(iter(columns.values()))) if columns else 0
+    for i in range(n):
+        row = []
+        for k in names:
+            v = columns[k][i]
+            if isinstance(v, (bool, np.bool_)):
+                row.append("yes" if v else "no")
+            elif isinstance(v, (float, np.floating)):
+                row.append(floatfmt.format(float(v)))
+            else:
+                row.append(str(v))
+        rows.append(row)
+    head = [names, [f"[{units.get(k, '')}]" if units.get(k) else "" for k in names]]
+    widths = [max(len(r[j]) for r in head + rows) for j in range(len(names))]
+    return "".join("  ".join(c.rjust(w) for c, w in zip(r, widths)).rstrip() + "\n" for r in head + rows)
 
 
 def units_note(record: Mapping) -> str:
