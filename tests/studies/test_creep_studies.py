@@ -244,3 +244,17 @@ def test_plot_titles_name_the_creep_law(she03):
         h = draw()
         assert "creep she:0.3" in h.axes[0, 0].get_title()
         plt.close(h.figure)
+
+
+def test_study_started_once_after_the_checks_and_assumptions_kept():
+    calls = []
+    said, conv = ["r0 from the set-up"], {"--amplitudes": {"from": "mm", "to": "ft", "factor": 0.00328084}}
+    s = parameter_study(BASE, CONICAL, {"k_y": [2e4, 5e4]}, conicity_df="sidf", creep="she:0.3",
+                        amplitudes=AMPS[::5], started=lambda n: calls.append(("started", n)),
+                        progress=lambda done, total: calls.append((done, total)),
+                        assumptions=said, converted=conv)
+    assert calls == [("started", 2), (1, 2), (2, 2)]
+    d = s.to_dict()
+    assert list(d)[-2:] == ["assumptions", "converted"] and d["assumptions"] == said and d["converted"] == conv
+    closed = parameter_study(BASE, CONICAL, {"k_y": [2e4, 5e4]}, started=lambda n: calls.append(n))
+    assert "assumptions" not in closed.to_dict() and len(calls) == 3  # no loop, no start

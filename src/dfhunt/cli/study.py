@@ -22,16 +22,12 @@ from ._common import (
     params_from_args,
     parse_float,
     print_json,
-    print_table,
     quantity_option,
     unit_factor,
     units_note,
     LENGTH,
-    SPEED,
 )
 
-#: Columns of the text table.
-TABLE_KEYS = ("hopf_speed", "fold_speed", "fold_amplitude", "lowest_speed", "lowest_speed_at")
 
 
 def register(subparsers) -> None:
@@ -104,12 +100,6 @@ def parse_vary(items, params) -> dict:
     return out
 
 
-def _with_creep_line(text: str, note: str) -> str:
-    """A result's CSV with ``# creep: NOTE`` after its ``# units:`` line."""
-    cut = text.index("\n") + 1
-    return text[:cut] + f"# creep: {note}\n" + text[cut:]
-
-
 def run_any(args) -> int:
     """``dfhunt study``: a vehicle preset's harmonic balance member by member, else :func:`run`."""
     if args.preset in VEHICLE_PRESETS:
@@ -160,86 +150,63 @@ def run(args) -> int:
         said = said + ([units_note(converted)] if converted else [])
     blocks = flange_from_args(args, params, profile)
     out_dir = OutputDirectory(args.out, args.force) if args.out else None  # checked now, written at the end
-    progress = None
-    if (method != "closed-form" or not creep.is_linear) and size > 1:
-        from ..studies.checks import linear_routes_check
+    progress = started = None
+    if looped and size > 1:
+        clock = {}
 
-        # refuse members the linear routes disagree on before announcing the long loop
-        linear_routes_check(params.grid(**vary) if args.grid else params.sweep(**vary), profile, blocks)
-        print(f"dfhunt study: {size} bifurcation diagrams by {method} ({creep.note}) ...", file=sys.stderr,
-              flush=True)
-        start = time.monotonic()
+        def started(total):  # after the checks: a refusal is one line, before any progress line
+            print(f"dfhunt study: {total} bifurcation diagrams by {method} ({creep.note}) ...",
+                  file=sys.stderr, flush=True)
+            clock["start"] = time.monotonic()
 
         def progress(done, total):
-            print(f"dfhunt study: member {done}/{total} done ({time.monotonic() - start:.1f} s elapsed)",
-                  file=sys.stderr, flush=True)
+            print(f"dfhunt study: member {done}/{total} done "
+                  f"({time.monotonic() - clock['start']:.1f} s elapsed)", file=sys.stderr, flush=True)
 
     study = parameter_study(params, profile, vary, grid=args.grid, conicity_df=args.conicity_df,
                             method=method, amplitudes=amps, lateral_blocks=blocks, creep=creep,
-                            progress=progress)
+                            progress=progress, started=started, assumptions=said, converted=converted)
     data = study.to_dict()
-    if said:
-        data["assumptions"] = said
-    if converted:
-        data["converted"] = converted
     if out_dir is not None:
-        import json
-
-        import matplotlib
-
-        from ..results import to_jsonable, write_text_safely
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        # every file goes into a staging directory, moved into --out only when all are complete
-        with out_dir.writing() as stage:
-            if not creep.law.saturates:
-                study.to_csv(stage / "study.csv")
-                study.curves_to_csv(stage / "curves.csv")
-            else:  # the creep model goes under the units line
-                write_text_safely(stage / "study.csv", _with_creep_line(study.to_csv(), creep.note))
-                write_text_safely(stage / "curves.csv", _with_creep_line(study.curves_to_csv(), creep.note))
-            write_text_safely(stage / "study.json",
-                              json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n")
-            for name, draw in (("family.png", study.plot), ("peaks.png", study.plot_peaks)):
-                fig, ax = plt.subplots(figsize=(7.5, 5))
-                try:
-                    draw(ax=ax).savefig(stage / name)
-                finally:
-                    plt.close(fig)
-        for path in out_dir.written:
-            print(f"wrote {path}", file=sys.stderr)
+        _write(study, data, out_dir)
     if args.json:
         print_json(data)
         return 0
-    _print_text(study, params, profile, args, method, creep, said)
+    from ..studies.formatting import study_text
+
+    sys.stdout.write(study_text(study))
     return 0
 
 
-def _print_text(study, params, profile, args, method, creep, said) -> None:
-    """The text output of ``study``: a heading, the assumptions, the table (speeds also in
-    km/h) and each member's balance-end note."""
-    import numpy as np
+def _write(study, data, out_dir) -> None:
+    """study.csv, curves.csv (with saturated creep the law under the units line), study.json,
+    family.png and peaks.png into ``--out``, all or none."""
+    import json
 
-    from ..studies.parameter_studies import ROW_KEYS
+    import matplotlib
 
-    L, T = params.units.length, params.units.time
-    print(f"# {len(study)} wheelset(s) of {params.name or 'custom'} on {getattr(profile, 'name', '')}, "
-          f"{args.conicity_df} conicity DF, {method}" + (f", {creep.note}" if creep.law.saturates else "")
-          + f"; speeds in {L}/{T}, amplitudes in {L}")
-    for sentence in said:
-        print(f"# {sentence}")
-    cols = {n: np.ravel(study.values(n)) for n in study.varied}
-    # with saturated creep, where the fold speed is (or why there is none: 'balance end')
-    keys = TABLE_KEYS if not creep.law.saturates else TABLE_KEYS[:3] + ("fold_at",) + TABLE_KEYS[3:]
-    cols.update({k: np.ravel(getattr(study, k)) for k in keys})
-    units = {k: study.units.get(k, "") for k in list(cols) + list(ROW_KEYS)}
-    kmh = params.units.factor_to_si(SPEED) * 3.6  # the speeds in km/h too, after the columns
-    for k in ("hopf_speed", "fold_speed", "lowest_speed"):  # (the text table only)
-        cols[f"{k}_km_h"], units[f"{k}_km_h"] = np.asarray(cols[k], dtype=float) * kmh, "km/h"
-    print_table(cols, units)
-    for row in study.rows:  # a harmonic balance that stopped short of the validity says so
-        if "balance_end_amplitude" in row:
-            values = ", ".join(f"{n}={v:g}" for n, v in row["values"].items())
-            print(f"# {values}: {row['balance_end_note']}")
+    from ..results import to_jsonable, write_text_safely
+    from ..studies.formatting import with_creep_line
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    creep = study.creep
+    # every file goes into a staging directory, moved into --out only when all are complete
+    with out_dir.writing() as stage:
+        if not creep.law.saturates:
+            study.to_csv(stage / "study.csv")
+            study.curves_to_csv(stage / "curves.csv")
+        else:  # the creep model goes under the units line
+            write_text_safely(stage / "study.csv", with_creep_line(study.to_csv(), creep.note))
+            write_text_safely(stage / "curves.csv", with_creep_line(study.curves_to_csv(), creep.note))
+        write_text_safely(stage / "study.json",
+                          json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n")
+        for name, draw in (("family.png", study.plot), ("peaks.png", study.plot_peaks)):
+            fig, ax = plt.subplots(figsize=(7.5, 5))
+            try:
+                draw(ax=ax).savefig(stage / name)
+            finally:
+                plt.close(fig)
+    for path in out_dir.written:
+        print(f"wrote {path}", file=sys.stderr)

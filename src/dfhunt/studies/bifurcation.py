@@ -78,12 +78,11 @@ class BifurcationAnalysis(ModelParts, Result):
     def branches_csv(self, conicity_df: str) -> str:
         """The diagram's branches as CSV (:meth:`BifurcationDiagram.to_csv`), with saturated creep
         the law on a ``# creep:`` line under the units line (``branches_<df>.csv``)."""
+        from .formatting import with_creep_line
+
         (d,) = [d for d in self.diagrams if d.conicity_df == conicity_df]
         text = d.to_csv()
-        if not self.creep.is_linear:
-            cut = text.index("\n") + 1
-            text = text[:cut] + f"# creep: {self.creep.note}\n" + text[cut:]
-        return text
+        return text if self.creep.is_linear else with_creep_line(text, self.creep.note)
 
     def to_dict(self) -> dict:
         """JSON-safe (``summary.json``): per conicity DF the diagram without its columns and its

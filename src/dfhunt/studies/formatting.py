@@ -8,6 +8,8 @@ The results compute; this module only writes their numbers as text (no numerics)
 * :func:`diagram_text` — one bifurcation diagram, and :func:`bifurcation_text` — a
   :class:`~dfhunt.studies.BifurcationAnalysis` (``dfhunt bifurcation``);
 * :func:`orbit_text` — an :class:`~dfhunt.studies.OrbitAnalysis` (``dfhunt orbit``);
+* :func:`study_text` — a :class:`~dfhunt.studies.ParameterStudy` (``dfhunt study``);
+* :func:`with_creep_line` — a CSV with its saturated creep law under the units line;
 * :func:`table_text` — columns as an aligned text table with a units row;
 * :func:`assessment_text` — :class:`~dfhunt.studies.StabilityAssessment` (``dfhunt assess``);
 * :func:`fleet_text` — :class:`~dfhunt.studies.FleetResult` (``dfhunt fleet``);
@@ -25,7 +27,8 @@ import numpy as np
 from ..units import LENGTH_UNITS, length_factor
 from ..wheelset.diagram import BALANCE_END_AT
 
-__all__ = ["report_text", "diagram_text", "bifurcation_text", "orbit_text", "table_text",
+__all__ = ["report_text", "diagram_text", "bifurcation_text", "orbit_text", "study_text", "with_creep_line",
+           "table_text",
            "profile_validity_note", "units_note",
            "assessment_text", "fleet_text", "KIND_MEANINGS", "UNRESOLVED_MARK"]
 
@@ -246,6 +249,46 @@ def orbit_text(a) -> str:
     if a.branch is not None:
         out += [f"# continuation ended: {r}\n" for r in a.branch.stop_reasons]
     return "".join(out)
+
+
+#: Columns of the ``dfhunt study`` text table (after the varied values).
+STUDY_TABLE_KEYS = ("hopf_speed", "fold_speed", "fold_amplitude", "lowest_speed", "lowest_speed_at")
+
+
+def study_text(study) -> str:
+    """What ``dfhunt study`` prints about a :class:`~dfhunt.studies.ParameterStudy`: a heading,
+    its assumptions, the table (the speeds also in km/h; with saturated creep where the fold
+    speed is) and each member's balance-end note."""
+    from .parameter_studies import ROW_KEYS
+
+    params, creep = study.params, study.creep
+    saturates = creep is not None and creep.law.saturates
+    L, T = params.units.length, params.units.time
+    out = [f"# {len(study)} wheelset(s) of {params.name or 'custom'} on {getattr(study.profile, 'name', '')}, "
+           f"{study.conicity_df} conicity DF, {study.method}" + (f", {creep.note}" if saturates else "")
+           + f"; speeds in {L}/{T}, amplitudes in {L}\n"]
+    out += [f"# {sentence}\n" for sentence in study.assumptions]
+    cols = {n: np.ravel(study.values(n)) for n in study.varied}
+    # with saturated creep, where the fold speed is (or why there is none: 'balance end')
+    keys = STUDY_TABLE_KEYS if not saturates else STUDY_TABLE_KEYS[:3] + ("fold_at",) + STUDY_TABLE_KEYS[3:]
+    cols.update({k: np.ravel(getattr(study, k)) for k in keys})
+    units = {k: study.units.get(k, "") for k in list(cols) + list(ROW_KEYS)}
+    kmh = _kmh_factor(params.units)  # the speeds in km/h too, after the columns (the text table only)
+    for k in ("hopf_speed", "fold_speed", "lowest_speed"):
+        cols[f"{k}_km_h"], units[f"{k}_km_h"] = np.asarray(cols[k], dtype=float) * kmh, "km/h"
+    out.append(table_text(cols, units))
+    for row in study.rows:  # a harmonic balance that stopped short of the validity says so
+        if "balance_end_amplitude" in row:
+            values = ", ".join(f"{n}={v:g}" for n, v in row["values"].items())
+            out.append(f"# {values}: {row['balance_end_note']}\n")
+    return "".join(out)
+
+
+def with_creep_line(text: str, note: str) -> str:
+    """A result's CSV ``text`` with ``# creep: <note>`` (a saturated creep law's
+    :attr:`~dfhunt.wheelset.creep.CreepModel.note`) after its ``# units:`` line."""
+    cut = text.index("\n") + 1
+    return text[:cut] + f"# creep: {note}\n" + text[cut:]
 
 
 def table_text(columns: Mapping, units: Mapping, *, floatfmt: str = "{:.6g}") -> str:

@@ -128,6 +128,10 @@ class ParameterStudy(TabularResult):
     creep : CreepModel or None
         Creep law and friction coefficient (None: linear creep, the report's model);
         ``to_dict()["creep"]`` is :func:`~dfhunt.wheelset.creep.describe_creep` of it.
+    assumptions : tuple of str
+        What the caller assumed (``to_dict()["assumptions"]`` when any).
+    converted : Mapping[str, dict]
+        Units the caller converted (``to_dict()["converted"]`` when any).
     """
 
     params: WheelsetParameters = field(repr=False)
@@ -153,6 +157,8 @@ class ParameterStudy(TabularResult):
     units: Mapping[str, str] = field(default_factory=dict)
     checks: Mapping[str, dict] = field(default_factory=dict, repr=False)
     creep: object = field(default=None, repr=False)
+    assumptions: tuple = field(default=(), repr=False)
+    converted: Mapping[str, dict] = field(default_factory=dict, repr=False)
 
     @property
     def shape(self) -> tuple:
@@ -224,6 +230,8 @@ class ParameterStudy(TabularResult):
             "profile": self.profile.to_dict() if hasattr(self.profile, "to_dict") else str(self.profile),
             "lateral_blocks": describe_blocks(self.lateral_blocks), "checks": to_jsonable(dict(self.checks)),
             "creep": describe_creep(self.creep),
+            **({"assumptions": list(self.assumptions)} if self.assumptions else {}),
+            **({"converted": dict(self.converted)} if self.converted else {}),
         }
 
     @property
@@ -352,7 +360,7 @@ def _family(params: WheelsetParameters, vary, grid: bool) -> tuple[WheelsetParam
 def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = None, *,
                     grid: bool = False, conicity_df="report", method: str | None = None,
                     amplitudes=None, lateral_blocks=(), creep=None, progress=None,
-                    **kwargs) -> ParameterStudy:
+                    started=None, assumptions=(), converted=None, **kwargs) -> ParameterStudy:
     """The critical-speed curve and its speeds for every value of one or more parameters.
 
     Parameters
@@ -387,6 +395,14 @@ def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = 
         seconds each) and its speeds come from :func:`diagram_row`.
     progress : callable ``progress(done, total)``, optional
         Called after each member of a looped route (``done`` of ``total`` members).
+    started : callable ``started(total)``, optional
+        Called once before the first member of a looped route, after the checks (a refusal
+        comes before it).
+    assumptions : sequence of str, optional
+        What the caller assumed (e.g. a pair's ``r0``, ``l``), kept on the result and in
+        ``to_dict()`` when given.
+    converted : Mapping[str, dict], optional
+        Units the caller converted (``{name: {"from", "to", "factor"}}``), kept likewise.
 
     Returns
     -------
@@ -443,6 +459,8 @@ def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = 
     else:
         members = []
         total = fam.size
+        if started is not None:
+            started(total)
         for idx, _ in fam.members():  # a loop is acceptable off the closed form
             members.append(bifurcation_diagram(model.member(idx), method=method, amplitudes=amplitudes))
             if progress is not None:
@@ -469,7 +487,7 @@ def parameter_study(params: WheelsetParameters, profile, vary: Mapping | None = 
         params=fam, varied=varied, grid=bool(grid), amplitude=amplitude, speed=speed,
         stable=stable, valid=valid, **arrays, conicity_df=conicity_df, method=method,
         profile=profile, lateral_blocks=blocks, diagrams=diagrams, units=units, checks=checks,
-        creep=creep,
+        creep=creep, assumptions=tuple(assumptions), converted=dict(converted or {}),
     )
 
 
