@@ -167,3 +167,16 @@ def test_exact_column_of_the_report_case():
     # a second Floquet multiplier is 1 at the fold (saddle-node of cycles)
     mu = np.sort(np.abs(a.exact_result.fold.floquet_multipliers))
     assert mu[-2] == pytest.approx(1.0, abs=1e-4)
+
+
+def test_started_after_the_checks_before_the_first_diagram():
+    from dfhunt.wheelset import get_preset, get_profile
+
+    calls = []
+    assess(get_preset("garg-base"), get_profile("garg-conical-new"), conicity_df="sidf",
+           started=lambda: calls.append("started"),
+           progress_df=lambda name, seconds: calls.append((name, seconds is None)))
+    assert calls == ["started", ("sidf", True), ("sidf", False)]
+    with pytest.raises(ValueError, match="validity interval"):  # a refusal comes before it
+        assess(get_preset("garg-base"), PolynomialProfile.cone(0.05), started=lambda: calls.append("again"))
+    assert "again" not in calls

@@ -93,9 +93,10 @@ def run(args) -> int:
 
         return run_assess(args)
     check_creep_option(args)  # a malformed --creep is refused before the model layers load
-    import math
+    import time
 
     from ..studies.assessment import assess
+    from ..studies.formatting import assessment_text
     from ..wheelset.model import HuntingModel
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
     from ._common import DEFAULT_PROFILE, OutputDirectory
@@ -118,36 +119,28 @@ def run(args) -> int:
     variants = CONICITY_DF_VARIANTS if args.conicity_df == "both" else (args.conicity_df,)
     out_dir = OutputDirectory(args.out, args.force) if args.out else None  # checked before computing
     L, T = params.units.length, params.units.time
-    progress = None
-    if not creep.is_linear or args.exact:
-        from ..studies.checks import linear_routes_check
+    clock = {}
 
-        # a refusal is one line on stderr: the linear routes are checked before any progress line
-        # (kept on the model: assess does not compute them again)
-        linear_routes_check(model)
-    progress_df = None
-    if not creep.is_linear:
-        import time
-
-        print(f"dfhunt assess: {len(variants)} harmonic-balance diagram(s) ({creep.note}); seconds to "
-              "minutes each (minutes on a contact table) ...", file=sys.stderr, flush=True)
-        start = time.monotonic()
-
-        def progress_df(name, seconds):
-            base, _, tail = name.partition(" (")  # "sidf" or "sidf (rigid track)"
-            what = f"the {base} DF diagram" + (f" ({tail}" if tail else "")
-            state = "started" if seconds is None else f"done in {seconds:.1f} s"
-            print(f"dfhunt assess: {what} {state} ({time.monotonic() - start:.1f} s elapsed)",
+    def started():  # after the checks: a refusal is one line, before any progress line
+        if not creep.is_linear:
+            print(f"dfhunt assess: {len(variants)} harmonic-balance diagram(s) ({creep.note}); seconds "
+                  "to minutes each (minutes on a contact table) ...", file=sys.stderr, flush=True)
+        if args.exact:
+            print("dfhunt assess: following the exact orbit branch (k_track = inf) ...",
                   file=sys.stderr, flush=True)
-    if args.exact:
-        print("dfhunt assess: following the exact orbit branch (k_track = inf) ...", file=sys.stderr,
-              flush=True)
+        clock["start"] = time.monotonic()
 
-        progress = _orbit_progress(float(profile.max_amplitude), L, T)
+    def progress_df(name, seconds):
+        base, _, tail = name.partition(" (")  # "sidf" or "sidf (rigid track)"
+        what = f"the {base} DF diagram" + (f" ({tail}" if tail else "")
+        state = "started" if seconds is None else f"done in {seconds:.1f} s"
+        print(f"dfhunt assess: {what} {state} ({time.monotonic() - clock['start']:.1f} s elapsed)",
+              file=sys.stderr, flush=True)
 
-    finer = _finer_tables(args, params)
+    progress = _orbit_progress(float(profile.max_amplitude), L, T) if args.exact else None
     a = assess(model, conicity_df=variants, exact=args.exact, assumptions=said, progress=progress,
-               progress_df=progress_df, finer_profiles=finer)
+               progress_df=None if creep.is_linear else progress_df,
+               finer_profiles=_finer_tables(args, params), started=started)
     data = a.to_dict()
     if out_dir is not None:
         import json
@@ -172,7 +165,7 @@ def run(args) -> int:
     if args.json:
         print_json(data)
     else:
-        print(a.summary())
+        print(assessment_text(a))
     return 0
 
 

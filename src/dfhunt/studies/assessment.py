@@ -285,7 +285,7 @@ def equivalent_conicity_3mm(profile, params):
 
 def assess(params, profile=None, *, conicity_df=("report", "sidf"),
            exact: bool = False, amplitudes=None, lateral_blocks=(), assumptions=(),
-           progress=None, creep=None, progress_df=None, finer_profiles=None,
+           progress=None, creep=None, progress_df=None, finer_profiles=None, started=None,
            **kwargs) -> StabilityAssessment:
     """The stability assessment of a wheelset on a profile (module docstring).
 
@@ -327,6 +327,9 @@ def assess(params, profile=None, *, conicity_df=("report", "sidf"),
         (:func:`~dfhunt.wheelset.fold_check.check_fold_resolution`, about twice the time of
         the diagrams); without them a table's folds are reported unchecked, with how to
         check them (:attr:`StabilityAssessment.fold_check`).
+    started : callable ``started()``, optional
+        Called once after the checks (the validity, the linear routes), before the first
+        diagram: a refusal comes before it (the CLI announces the long computations there).
 
     Returns
     -------
@@ -360,6 +363,8 @@ def assess(params, profile=None, *, conicity_df=("report", "sidf"),
     ymax = model.require_validity("the assessment needs the profile's validity interval (the lowest "
                                   "speed is defined inside it)")
     linear = linear_routes_check(model)  # refuses ill-conditioned parameters (once per model)
+    if started is not None:
+        started()
 
     def diagram(m, d, what=""):  # model_diagram, announced to progress_df before and after
         if progress_df is not None:
