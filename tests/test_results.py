@@ -692,3 +692,25 @@ def test_a_tuple_of_records_prints_its_numbers_with_units():
     assert len(lines) == len(h.cycles) == 2 and all(len(ln) <= 101 for ln in lines)
     assert f"amplitude={h.cycles[0].amplitude:.6g} ft" in lines[0]
     assert f"centre_critical_speed={h.centre_critical_speed:.6g} ft/s" in repr(h)
+
+
+def test_the_speed_fields_are_declared_once():
+    """The eight speed fields of a diagram are SpeedFields' (one declaration); every result that
+    reports them derives from it and keeps its table's order (a vehicle's name first)."""
+    from dfhunt.results import SPEED_KEYS, SpeedFields
+    from dfhunt.wheelset.diagram import ROW_KEYS, DiagramSpeeds
+
+    assert ROW_KEYS == SPEED_KEYS == tuple(f.name for f in dataclasses.fields(SpeedFields))
+    assert issubclass(DiagramSpeeds, SpeedFields)
+    for name in ("FleetResult", "ParameterStudy", "VehicleParameterStudy", "ExactSpeeds",
+                 "VehicleExactSpeeds"):
+        cls = RESULTS[name]
+        assert issubclass(cls, SpeedFields), name
+        assert not set(cls.__dict__.get("__annotations__", {})) & set(SPEED_KEYS), name
+        row = example(name).speed_row()
+        assert list(row) == list(SPEED_KEYS)
+        assert all(k in example(name).columns() for k in SPEED_KEYS), name
+    v = example("VehicleExactSpeeds")
+    assert list(v.to_dict())[:2] == ["vehicle", "hopf_speed"] and list(v.columns())[:2] == ["vehicle", "hopf_speed"]
+    units = SpeedFields.speed_units("ft", "s")
+    assert list(units) == list(SPEED_KEYS) and units["fold_amplitude"] == "ft" and units["lowest_speed"] == "ft/s"

@@ -30,6 +30,7 @@ import csv
 import dataclasses
 import io
 import math
+from dataclasses import dataclass
 from typing import Any, ClassVar, Mapping
 
 import numpy as np
@@ -42,7 +43,7 @@ from ._repr_text import (  # noqa: F401 (REPR_* are public here)
 __all__ = [
     "Result", "RecordResult", "Records", "TabularResult", "ResultCollection", "to_jsonable",
     "write_text_safely", "atomic_write", "check_output_file", "describe_blocks", "describe_block", "describe_setting", "require_pandas",
-    "REPR_MAX_LINES", "REPR_WIDTH",
+    "REPR_MAX_LINES", "REPR_WIDTH", "SpeedFields", "SPEED_KEYS",
 ]
 
 
@@ -328,6 +329,60 @@ class Result:
                             items, self._repr_rows())
 
 
+#: The speeds of a hunting diagram as one row, in the order of every table that holds them (a
+#: study's rows, an assessment's columns, a fleet's row): the fields of :class:`SpeedFields`.
+SPEED_KEYS = ("hopf_speed", "hopf_kind", "fold_speed", "fold_amplitude", "fold_at", "lowest_speed",
+              "lowest_speed_amplitude", "lowest_speed_at")
+
+
+@dataclass(frozen=True, repr=False, eq=False)
+class SpeedFields:
+    """The speed summary of a hunting diagram: the one declaration of its eight fields.
+
+    The results that report a diagram's speeds (a parameter study, a fleet, the exact speeds of
+    a wheelset or a vehicle, ...) derive from it, so that the names, their meaning and their
+    units are written once; the fields come first in the result's dataclass fields (its
+    ``to_dict``, table and ``repr`` order them as before where the result orders them itself).
+    Scalars for one diagram, arrays (one entry per member, profile, ...) for many.
+
+    Attributes
+    ----------
+    hopf_speed : float or ndarray
+        Linear critical speed ``V(0)`` (length/time); NaN without a Hopf point.
+    hopf_kind : str or ndarray of str
+        ``'supercritical'``, ``'subcritical'``, ``'undetermined'`` or ``'none'``.
+    fold_speed, fold_amplitude : float or ndarray
+        The highest speed with a limit cycle inside the validity (length/time) and its
+        amplitude (length).
+    fold_at : str or ndarray of str
+        Where it lies: ``'fold'``, ``'hopf'``, ``'validity limit'``, ``'balance end'`` or ``'none'``.
+    lowest_speed, lowest_speed_amplitude : float or ndarray
+        The lowest speed with a limit cycle inside the validity (length/time), its amplitude.
+    lowest_speed_at : str or ndarray of str
+        ``'hopf'``, ``'fold'``, ``'validity limit'`` or ``'none'``.
+    """
+
+    hopf_speed: Any
+    hopf_kind: Any
+    fold_speed: Any
+    fold_amplitude: Any
+    fold_at: Any
+    lowest_speed: Any
+    lowest_speed_amplitude: Any
+    lowest_speed_at: Any
+
+    @staticmethod
+    def speed_units(length: str, time: str) -> dict:
+        """The unit of every field (:data:`SPEED_KEYS` order): speeds ``length/time``, amplitudes
+        ``length``, the ``*_kind`` and ``*_at`` words ``''``."""
+        return {k: f"{length}/{time}" if k.endswith("_speed") else length if k.endswith("_amplitude")
+                else "" for k in SPEED_KEYS}
+
+    def speed_row(self) -> dict:
+        """The eight fields as a dict in :data:`SPEED_KEYS` order."""
+        return {k: getattr(self, k) for k in SPEED_KEYS}
+
+
 class Records(tuple):
     """A tuple of records (a diagram's folds, the cycles at a speed) whose ``repr`` is short:
     one line per record with its numbers and units, at most :data:`REPR_MAX_LINES` lines.
@@ -354,15 +409,23 @@ class RecordResult(Result):
 
     no_plot_reason: ClassVar[str | None] = (
         "a single record (one row of a result's table): plot the result it belongs to")
+    #: Fields put before the others (those of a base such as :class:`SpeedFields` come first).
+    _first_fields: ClassVar[tuple[str, ...]] = ()
+
+    def _ordered_fields(self) -> list:
+        """The dataclass fields, :attr:`_first_fields` first, then in declaration order."""
+        fs = dataclasses.fields(self)
+        return ([f for n in self._first_fields for f in fs if f.name == n]
+                + [f for f in fs if f.name not in self._first_fields])
 
     def to_dict(self) -> dict:
         """JSON-safe dictionary of every field (complex split into real/imag)."""
-        return {f.name: to_jsonable(getattr(self, f.name)) for f in dataclasses.fields(self)}
+        return {f.name: to_jsonable(getattr(self, f.name)) for f in self._ordered_fields()}
 
     def columns(self) -> dict[str, np.ndarray]:
         """One row: every scalar field (number, bool, str, None), in field order."""
         out = {}
-        for f in dataclasses.fields(self):
+        for f in self._ordered_fields():
             v = getattr(self, f.name)
             if v is None or isinstance(v, (bool, int, float, complex, str, np.generic)):
                 out[f.name] = np.array([np.nan if v is None else v])
@@ -375,7 +438,7 @@ class RecordResult(Result):
         """Every field of the record except ``units``, private ones, nested results and optional
         fields left at an empty default (``None``, ``''``: e.g. a fold not checked for
         resolution); a record *is* its numbers: they are all shown."""
-        return [(f.name, getattr(self, f.name)) for f in dataclasses.fields(self)
+        return [(f.name, getattr(self, f.name)) for f in self._ordered_fields()
                 if f.repr and f.name != "units" and not f.name.startswith("_")
                 and not isinstance(getattr(self, f.name), Result)
                 and not (f.default in (None, "") and getattr(self, f.name) == f.default)]

@@ -38,7 +38,7 @@ from typing import Callable, ClassVar
 import numpy as np
 
 from .._validation import check_kwargs
-from ..results import RecordResult
+from ..results import RecordResult, SpeedFields
 from ..wheelset import fold_orbit, orbit_branch
 from ..wheelset.bifurcation import model_diagram
 from ..wheelset.model import ModelParts, as_hunting_model
@@ -59,7 +59,7 @@ BRANCH_SPEED_RANGE = (0.5, 1.05)
 
 
 @dataclass(frozen=True, repr=False)
-class ExactSpeeds(ModelParts, RecordResult):
+class ExactSpeeds(SpeedFields, ModelParts, RecordResult):
     """The assessment's speeds from exact periodic orbits (``k_track = inf``).
 
     Attributes
@@ -88,14 +88,6 @@ class ExactSpeeds(ModelParts, RecordResult):
         (``to_dict()["creep"]`` is :func:`~dfhunt.wheelset.creep.describe_creep` of the creep).
     """
 
-    hopf_speed: float
-    hopf_kind: str
-    fold_speed: float
-    fold_amplitude: float
-    fold_at: str
-    lowest_speed: float
-    lowest_speed_amplitude: float
-    lowest_speed_at: str
     orbits: int
     note: str = field(repr=False)
     branch: object = field(default=None, repr=False, compare=False)

@@ -31,7 +31,7 @@ from typing import ClassVar, Mapping
 import numpy as np
 
 from .._validation import check_choice, check_kwargs
-from ..results import TabularResult, describe_blocks, to_jsonable
+from ..results import SpeedFields, TabularResult, describe_blocks, to_jsonable
 from ..wheelset import (
     FAMILY_METHODS,
     SPEED_METHODS,
@@ -89,7 +89,7 @@ def diagram_row(diagram) -> dict:
 
 
 @dataclass(frozen=True, repr=False)
-class ParameterStudy(TabularResult):
+class ParameterStudy(SpeedFields, TabularResult):
     """Result of :func:`parameter_study`: one bifurcation diagram per parameter value.
 
     Per-member arrays have the family's shape ``S`` (``(n,)`` for zipped values,
@@ -141,14 +141,6 @@ class ParameterStudy(TabularResult):
     speed: np.ndarray = field(repr=False)
     stable: np.ndarray = field(repr=False)
     valid: np.ndarray = field(repr=False)
-    hopf_speed: np.ndarray
-    hopf_kind: np.ndarray
-    fold_speed: np.ndarray
-    fold_amplitude: np.ndarray
-    fold_at: np.ndarray
-    lowest_speed: np.ndarray
-    lowest_speed_amplitude: np.ndarray
-    lowest_speed_at: np.ndarray
     conicity_df: str
     method: str
     profile: object = field(repr=False)

@@ -13,17 +13,17 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, field
-from typing import ClassVar, Mapping
+from typing import Mapping
 
 import numpy as np
 
-from ..results import TabularResult, to_jsonable
+from ..results import SpeedFields, TabularResult, to_jsonable
 
 __all__ = ["VehicleParameterStudy", "vehicle_parameter_study"]
 
 
 @dataclass(frozen=True, repr=False)
-class VehicleParameterStudy(TabularResult):
+class VehicleParameterStudy(SpeedFields, TabularResult):
     """Result of :func:`vehicle_parameter_study`: one diagram per set of parameter values.
 
     Attributes
@@ -47,19 +47,8 @@ class VehicleParameterStudy(TabularResult):
     varied: tuple
     grid: bool
     values: Mapping = field(repr=False)
-    hopf_speed: np.ndarray
-    hopf_kind: np.ndarray
-    fold_speed: np.ndarray
-    fold_amplitude: np.ndarray
-    fold_at: np.ndarray
-    lowest_speed: np.ndarray
-    lowest_speed_amplitude: np.ndarray
-    lowest_speed_at: np.ndarray
     diagrams: tuple = field(repr=False, compare=False)
     units: Mapping = field(default_factory=dict)
-
-    _speed_keys: ClassVar[tuple] = ("hopf_speed", "hopf_kind", "fold_speed", "fold_amplitude", "fold_at",
-                                    "lowest_speed", "lowest_speed_amplitude", "lowest_speed_at")
 
     def __len__(self):
         return len(self.diagrams)
@@ -67,7 +56,7 @@ class VehicleParameterStudy(TabularResult):
     def columns(self) -> dict:
         """The varied values, then the diagram's speeds, one row per member."""
         out = {k: np.asarray(v) for k, v in self.values.items()}
-        out.update({k: np.asarray(getattr(self, k)) for k in self._speed_keys})
+        out.update({k: np.asarray(v) for k, v in self.speed_row().items()})
         return out
 
     def _metadata(self):

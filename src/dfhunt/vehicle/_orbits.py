@@ -32,7 +32,7 @@ import numpy as np
 from ..engine.periodic import (DEFAULT_ATOL, DEFAULT_RTOL, ORBIT_SAMPLES, PeriodicOrbit,
                                continue_periodic_orbits, shoot_periodic_orbit,
                                shoot_with_free_parameter)
-from ..results import RecordResult, TabularResult, to_jsonable
+from ..results import RecordResult, SpeedFields, TabularResult, to_jsonable
 from ._assembly import Vehicle
 from ._equations import VehicleEquations
 
@@ -462,7 +462,7 @@ def _validity_orbit(vehicle, eq, near: VehicleOrbit | None, limits):
 
 
 @dataclass(frozen=True, repr=False)
-class VehicleExactSpeeds(RecordResult):
+class VehicleExactSpeeds(SpeedFields, RecordResult):
     """The assessment's speeds of a vehicle from its exact orbits (rigid track).
 
     Attributes
@@ -492,23 +492,16 @@ class VehicleExactSpeeds(RecordResult):
     """
 
     vehicle: str
-    hopf_speed: float
-    hopf_kind: str
-    fold_speed: float
-    fold_amplitude: float
-    fold_at: str
-    lowest_speed: float
-    lowest_speed_amplitude: float
-    lowest_speed_at: str
     complete: bool
     end: str
     branch: VehicleOrbitBranch = field(default=None, repr=False, compare=False)
     units: Mapping = field(default_factory=dict)
 
     no_plot_reason = None
+    _first_fields = ("vehicle",)  # then the speed fields (SpeedFields), as its tables had them
 
     def to_dict(self) -> dict:
-        out = {f.name: to_jsonable(getattr(self, f.name)) for f in dataclasses.fields(self)
+        out = {f.name: to_jsonable(getattr(self, f.name)) for f in self._ordered_fields()
                if f.name not in ("branch", "units")}
         out["units"] = dict(self.units)
         return out

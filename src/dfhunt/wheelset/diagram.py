@@ -34,7 +34,7 @@ from typing import ClassVar, Mapping
 import numpy as np
 
 from ..engine.roots import BRACKET_MAXITER, grouped_bracketed_roots
-from ..results import RecordResult, TabularResult, describe_blocks, to_jsonable
+from ..results import SPEED_KEYS, RecordResult, SpeedFields, TabularResult, describe_blocks, to_jsonable
 from .creep import describe_creep
 from .model import HuntingModel, ModelParts
 from .parameters import WheelsetParameters
@@ -289,8 +289,7 @@ class BifurcationDiagram(ModelParts, TabularResult):
 
 #: The speeds of a diagram as one row (a study's rows, an assessment's columns, a fleet's row),
 #: in the order of its tables: :meth:`DiagramSpeeds.row`.
-ROW_KEYS = ("hopf_speed", "hopf_kind", "fold_speed", "fold_amplitude", "fold_at", "lowest_speed",
-            "lowest_speed_amplitude", "lowest_speed_at")
+ROW_KEYS = SPEED_KEYS  # the fields of SpeedFields
 #: ``fold_at`` of a saturated-creep diagram whose stable branch rises to where its harmonic
 #: balance ends (no maximum): its fold speed is NaN (module docstring).
 BALANCE_END_AT = "balance end"
@@ -299,7 +298,7 @@ _AT = np.array(["hopf", "fold", "validity limit", "none"])
 
 
 @dataclass(frozen=True, eq=False)
-class DiagramSpeeds:
+class DiagramSpeeds(SpeedFields):
     """The speeds of one bifurcation diagram (scalars) or of a family of them (arrays of its shape).
 
     Attributes
@@ -322,16 +321,8 @@ class DiagramSpeeds:
         latter grid-dependent); NaN where it does not.
     """
 
-    hopf_speed: object
     hopf_frequency: object
-    hopf_kind: object
-    fold_speed: object
-    fold_amplitude: object
     fold_frequency: object
-    fold_at: object
-    lowest_speed: object
-    lowest_speed_amplitude: object
-    lowest_speed_at: object
     balance_end_amplitude: object
     balance_end_speed: object
 
@@ -363,8 +354,8 @@ class DiagramSpeeds:
         return cls(**out)
 
     def row(self) -> dict:
-        """:data:`ROW_KEYS` of a single diagram's speeds (floats and str)."""
-        return {k: getattr(self, k) for k in ROW_KEYS}
+        """:data:`ROW_KEYS` of a single diagram's speeds (floats and str): :meth:`speed_row`."""
+        return self.speed_row()
 
 
 def _pick(member, speed, amplitude, frequency, at, order, n, largest):

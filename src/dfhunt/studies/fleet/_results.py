@@ -11,7 +11,7 @@ from typing import ClassVar, Mapping
 
 import numpy as np
 
-from ...results import TabularResult
+from ...results import SpeedFields, TabularResult
 from ._profile import COLUMNS, PATCH_FIELDS, STRING_COLUMNS
 
 __all__ = ["FleetResult", "read_fleet_results", "import_optional", "result_suffix",
@@ -34,7 +34,7 @@ def import_optional(module: str, what: str):
 
 
 @dataclass(frozen=True, repr=False)
-class FleetResult(TabularResult):
+class FleetResult(SpeedFields, TabularResult):
     """Rows of a fleet assessment, one per wheel profile (:mod:`~dfhunt.studies.fleet._profile`).
 
     Attributes
@@ -86,14 +86,6 @@ class FleetResult(TabularResult):
     status: np.ndarray
     reason: np.ndarray
     conicity_3mm: np.ndarray
-    hopf_speed: np.ndarray
-    hopf_kind: np.ndarray
-    fold_speed: np.ndarray
-    fold_amplitude: np.ndarray
-    fold_at: np.ndarray
-    lowest_speed: np.ndarray
-    lowest_speed_amplitude: np.ndarray
-    lowest_speed_at: np.ndarray
     max_amplitude: np.ndarray
     f11: np.ndarray
     f22: np.ndarray
