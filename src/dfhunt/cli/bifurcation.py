@@ -80,7 +80,6 @@ def run(args) -> int:
     from ..studies.bifurcation import bifurcation_analysis
     from ..studies.formatting import bifurcation_text
     from ..wheelset.model import HuntingModel
-    from ..wheelset.quasilinear import QuasiLinearWheelset
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
 
     params = params_from_args(args)
@@ -95,12 +94,12 @@ def run(args) -> int:
     blocks = flange_from_args(args, params, profile)
     if speeds is not None:
         params.check_scales(speed=speeds, speed_name="--speeds")
+    model = HuntingModel(params, profile, blocks, creep)  # resolved and checked once, passed down
     # the grid is checked before the progress lines start (the diagram checks it again)
-    grid = QuasiLinearWheelset(params, profile, variants[0], blocks).amplitude_grid(amps)
+    grid = model.with_conicity_df(variants[0]).quasilinear().amplitude_grid(amps)
     if grid[0] != 0.0:
         raise ValueError(f"--amplitudes must start at 0 ({params.units.length}) so that the diagram "
                          f"contains the Hopf point; got {grid[0]:g}")
-    model = HuntingModel(params, profile, blocks, creep)  # resolved and checked once, passed down
 
     def progress(stage, variant):
         if stage == "diagram":
