@@ -143,8 +143,9 @@ def test_model_checks_and_protocol():
         VehicleHuntingModel(bogie, get_profile("garg-conical-new"))
     with pytest.raises(ValueError, match="one per wheelset"):
         VehicleHuntingModel(bogie, (POLY, POLY, POLY))
-    with pytest.raises(ValueError, match="linear creep only"):
-        VehicleHuntingModel(bogie, POLY, creep="she:0.3")
+    assert VehicleHuntingModel(bogie, POLY, creep="she:0.3").creep.label == "she:0.3"
+    with pytest.raises(ValueError, match="creep"):
+        VehicleHuntingModel(bogie, POLY, creep="no-such-law:0.3")
     with pytest.raises(ValueError, match="MIMO"):
         vehicle_bifurcation_diagram(bogie, POLY, method="nyquist")
     with pytest.raises(ValueError, match="quartic"):

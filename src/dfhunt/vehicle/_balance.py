@@ -30,6 +30,8 @@ import math
 
 import numpy as np
 
+from ._saturation import CreepSaturation
+
 __all__ = ["CONTINUATION_BLOCK", "BALANCE_XTOL", "BALANCE_RESIDUAL", "HOPF_MODE_FLOOR"]
 
 #: Largest block of amplitudes solved at once in the continuation.
@@ -54,7 +56,7 @@ DF_REL_STEP = 1e-7
 HOPF_MODE_FLOOR = 1e-6
 
 
-class _Balance:
+class VehicleBalance:
     """The residual and Jacobian of the balance for one model (module docstring)."""
 
     def __init__(self, model):
@@ -70,13 +72,18 @@ class _Balance:
         self.yaw_gain = np.array([2.0 * p.f11 * p.l / p.r0 for p in w])
         self.Cs = v.suspension[1]
         self.h = DF_REL_STEP * model.amplitude_scale
+        self.creep = CreepSaturation(model) if not model.creep.is_linear else None
 
     def amplitudes(self, Y1, Q):
-        """Every wheelset's amplitude ``Y_1 |Q_{y_i}|`` (length), shape ``(N, wheelsets)``."""
-        return Y1[:, None] * np.abs(Q[:, self.iy])
+        """Every wheelset's amplitude ``|Y_1| |Q_{y_i}|`` (length), shape ``(N, wheelsets)`` (a
+        Newton step of the arclength continuation may take ``Y_1`` through 0: the balance is even)."""
+        return np.abs(Y1)[:, None] * np.abs(Q[:, self.iy])
 
-    def residual(self, Y1, V, W, Q, jacobian=True):
-        model, n = self.model, self.n
+    def residual(self, Y1, V, W, Q, jacobian=True, amplitude_column=False):
+        """``R = D Q`` (plus the creep saturation's part), its scale and, with ``jacobian``, the
+        real Jacobian in ``(V, omega, Re Q', Im Q')`` -- with ``amplitude_column`` in ``(Y_1, V,
+        omega, Re Q', Im Q')`` (the pseudo-arclength continuation's unknowns)."""
+        model = self.model
         amps = self.amplitudes(Y1, Q)
         gains = model.gains(amps)
         # a row outside the DFs' domain (NaN gains, e.g. beyond a contact table) or with a
@@ -90,13 +97,17 @@ class _Balance:
         Wc = W[:, None, None]
         D = -Wc**2 * np.diag(m) + 1j * Wc * C + K
         R = np.einsum("nij,nj->ni", D, Q)
-        R[bad] = np.nan
         scale = np.linalg.norm(D, axis=(-2, -1)) * np.linalg.norm(Q, axis=-1)
+        sat = None
+        if self.creep is not None:
+            sat = self.creep.terms(self, Y1, V, W, Q, gains[0], jacobian)
+            R = R + sat[0]
+        R[bad] = np.nan
         if not jacobian:
             return R, scale
         cols = [1j * W[:, None] * np.einsum("nij,nj->ni", -(C - self.Cs) / V[:, None, None], Q),
                 np.einsum("nij,nj->ni", -2.0 * W[:, None, None] * np.diag(m) + 1j * C, Q)]
-        dK = self._gain_slopes(amps, gains, Q)  # (N, wheelsets, n): d(K Q)/dY_i
+        dK, da = self._gain_slopes(amps, gains, Q)  # (N, wheelsets, n): d(K Q)/dY_i; d alpha/dY_i
         res, ims = [], []
         for k in self.free:  # the few coordinates: real and imaginary part of each
             base = D[:, :, k]
@@ -112,15 +123,22 @@ class _Balance:
                 im = im + dK[:, i] * (Y1 * ui)[:, None]
             res.append(re)
             ims.append(im)
-        Jc = np.stack(cols + res + ims, axis=-1)  # (N, n, 2n) complex residual per real unknown
+        lead = []
+        if amplitude_column:  # d(K Q)/dY_1 through every Y_i = Y_1 |Q_{y_i}|
+            lead = [np.einsum("nwj,nw->nj", dK, np.abs(Q[:, self.iy]))]
+        Jc = np.stack(lead + cols + res + ims, axis=-1)  # (N, n, columns) complex residual per real unknown
+        if sat is not None:
+            Jc = Jc + self.creep.columns(self, Y1, V, W, Q, gains[0], da, sat[1], amplitude_column)
         J = np.concatenate([Jc.real, Jc.imag], axis=1)
         return R, scale, J
 
     def _gain_slopes(self, amps, gains, Q):
-        """``d(K Q)/dY_i`` of every wheelset: forward differences of its describing functions from
-        the gains already evaluated (the Jacobian's accuracy only sets Newton's rate)."""
+        """``d(K Q)/dY_i`` of every wheelset, and ``d alpha_i/dY_i``: forward differences of its
+        describing functions from the gains already evaluated (the Jacobian's accuracy only sets
+        Newton's rate)."""
         N, nw = amps.shape
         out = np.zeros((N, nw, self.n), dtype=complex)
+        slopes = np.zeros((N, nw))
         h = self.h
         for i in range(nw):  # a few wheelsets
             up = self.model.wheelset_gains(i, amps[:, i] + h)
@@ -128,7 +146,8 @@ class _Balance:
             qy, qp = Q[:, self.iy[i]], Q[:, self.ip[i]]
             out[:, i, self.iy[i]] = dkg * qy
             out[:, i, self.ip[i]] = self.yaw_gain[i] * da * qy - dka * qp
-        return out
+            slopes[:, i] = da
+        return out, slopes
 
     def pack(self, V, W, Q):
         F = Q[:, self.free]
@@ -203,7 +222,7 @@ def hopf_start(model):
         raise ValueError(f"vehicle {v.name!r} on this profile has no Hopf point ({lin.kind}); the "
                          "describing-function branch starts at one.")
     shape = np.array([lin.mode_shape[q] for q in v.coordinates])
-    bal = _Balance(model)
+    bal = VehicleBalance(model)
     ys = np.abs(shape[bal.iy])
     if ys[0] < HOPF_MODE_FLOOR * ys.max():
         raise ValueError(
@@ -217,7 +236,7 @@ def hopf_start(model):
 def continuation(model, Y):
     """``V, omega, Q, converged`` along the increasing amplitudes ``Y`` (length, ``Y[0] = 0``
     allowed) from the Hopf point (module docstring)."""
-    bal = _Balance(model)
+    bal = VehicleBalance(model)
     N = Y.size
     V, W = np.full(N, np.nan), np.full(N, np.nan)
     Q = np.full((N, bal.n), np.nan, dtype=complex)
@@ -261,7 +280,7 @@ def _continuous(V, predicted):
 
 def solve_at(model, Y, grid_Y, grid_u):
     """``V, omega, Q, converged`` at any amplitudes ``Y``, warm-started from a solved grid."""
-    bal = _Balance(model)
+    bal = VehicleBalance(model)
     ok = np.all(np.isfinite(grid_u), axis=1)
     gy, gu = grid_Y[ok], grid_u[ok]
     guess = np.stack([np.interp(Y, gy, gu[:, c]) for c in range(gu.shape[1])], axis=1)
@@ -270,7 +289,7 @@ def solve_at(model, Y, grid_Y, grid_u):
 
 def packed(model, V, W, Q):
     """The unknowns of the balance as one real array per row (``solve_at``'s grid)."""
-    return _Balance(model).pack(V, W, Q)
+    return VehicleBalance(model).pack(V, W, Q)
 
 
 def other_modes_stable(model, Y1, V, W, Q):
@@ -282,7 +301,7 @@ def other_modes_stable(model, Y1, V, W, Q):
     mode at rounding of zero is another mode at its own boundary (e.g. a second identical
     wheelset at the Hopf point), not unstable.
     """
-    bal = _Balance(model)
+    bal = VehicleBalance(model)
     ok = np.isfinite(V)
     out = np.zeros(V.shape, dtype=bool)
     if not ok.any():

@@ -21,6 +21,7 @@ the closed form is the single wheelset's quartic.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import ClassVar, Mapping
@@ -29,7 +30,8 @@ import numpy as np
 
 from .._validation import as_amplitudes
 from ..results import TabularResult, describe_blocks, to_jsonable
-from ._balance import continuation, mode_dict, other_modes_stable, packed, solve_at
+from ._arclength import HOPF_END_REASON, chord_lengths, follow_branch, solve_on_branch
+from ._balance import continuation, mode_dict, other_modes_stable
 from ._model import VehicleHuntingModel, as_vehicle_model
 
 __all__ = ["VehicleBifurcationDiagram", "vehicle_bifurcation_diagram", "VEHICLE_DIAGRAM_METHODS"]
@@ -172,24 +174,31 @@ class VehicleBifurcationDiagram(TabularResult):
         out = [{"speed": float(v), "cycles": []} for v in S]
         if not pair.size:
             return tuple({"speed": r["speed"], "cycles": ()} for r in out)
-        model, Y = self.model, self.amplitude
-        grid = packed(model, V, self.frequency, self.mode)
+        model = self.model
+        s, solve = self._branch()
         target = S[sk]
 
-        def f(y):
-            v, _, _, good = solve_at(model, y, Y, grid)
+        def f(x):
+            _, v, _, _, _, good = solve(x)
             return np.where(good, v, np.nan) - target
 
-        y = bracketed_roots(f, Y[pair], Y[pair + 1], d[sk, pair], d[sk, pair + 1])
-        _, w, q, good = solve_at(model, y, Y, grid)
-        # the slope rule on the bracket, unless another mode is unstable at either end
+        x = bracketed_roots(f, s[pair], s[pair + 1], d[sk, pair], d[sk, pair + 1])
+        y, _, w, q, _, good = solve(x)
+        # the slope rule on the bracket (dV/ds > 0 along the branch), unless another mode is
+        # unstable at either end
         other = self.reason == OTHER_MODE_REASON
         stable = (V[pair + 1] > V[pair]) & ~other[pair] & ~other[pair + 1]
-        for k in np.flatnonzero(good):  # bookkeeping over the cycles found (amplitude order)
+        for k in np.flatnonzero(good):  # bookkeeping over the cycles found (row order)
             out[sk[k]]["cycles"].append({"amplitude": float(y[k]), "frequency": float(w[k]),
                                          "stable": bool(stable[k]),
                                          "mode": mode_dict(model.vehicle, y[k], q[k])})
-        return tuple({"speed": r["speed"], "cycles": tuple(r["cycles"])} for r in out)
+        return tuple({"speed": r["speed"], "cycles": tuple(sorted(r["cycles"], key=lambda c: c["amplitude"]))}
+                     for r in out)
+
+    def _branch(self):
+        """``(s, solve)``: the rows' arclength (:func:`~dfhunt.vehicle._arclength.chord_lengths`) and
+        ``solve(s) -> (Y_1, V, omega, Q, dV/ds, converged)`` on the valid rows' branch."""
+        return branch_solver(self.model, self.amplitude, self.speed, self.frequency, self.mode, self.valid)
 
     def _metadata(self):
         v = self.vehicle
@@ -245,13 +254,13 @@ def _amplitude_grid(model, amplitudes):
     return Y
 
 
-def _row_validity(model, Y, V, Q, conv):
+def _row_validity(model, Y, V, Q, conv, why):
     """``valid`` and ``reason`` of every row: converged and every wheelset inside its validity."""
     from ..wheelset.diagram import OUTSIDE_VALIDITY_REASON
 
     iy = [model.vehicle.coordinates.index(f"y_{w.name}") for w in model.vehicle.wheelsets]
     L = model.units.length
-    reason = np.where(conv, "", LOST_REASON).astype(object)
+    reason = np.where(conv, "", np.where(why != "", why, LOST_REASON)).astype(object)
     valid = conv.copy()
     for w, prof, k in zip(model.vehicle.wheelsets, model.profiles, iy):  # a few wheelsets
         amp = Y * np.abs(Q[:, k])
@@ -268,6 +277,39 @@ def _row_validity(model, Y, V, Q, conv):
             reason[after & valid] = reason[first_bad[0]]
             valid &= ~after
     return valid, reason.astype(str)
+
+
+def _branch_rows(model, Y):
+    """``Y_1, V, omega, Q, converged, why`` of the branch's rows: the continuation on the grid ``Y``
+    and, where it stops inside the validity (a turning point in ``Y_1``), the pseudo-arclength
+    continuation beyond (:func:`~dfhunt.vehicle._arclength.follow_branch`) instead of the grid's
+    remaining rows."""
+    V, W, Q, conv = continuation(model, Y)
+    why = np.full(Y.size, "", dtype=object)
+    k = int(np.argmin(conv)) if not conv.all() else Y.size
+    if k == Y.size or k < 2:
+        return Y, V, W, Q, conv, why.astype(str)
+    limits = np.array([p.max_amplitude for p in model.profiles])
+    iy = [model.vehicle.coordinates.index(f"y_{w.name}") for w in model.vehicle.wheelsets]
+    if np.any(Y[k - 1] * np.abs(Q[k - 1, iy]) > limits):  # already beyond the validity: no turning point needed
+        return Y, V, W, Q, conv, why.astype(str)
+    ty, tv, tw, tq, tc, twhy = follow_branch(model, Y[:k], V[:k], W[:k], Q[:k], V[0], W[0])
+    return (np.r_[Y[:k], ty], np.r_[V[:k], tv], np.r_[W[:k], tw], np.concatenate([Q[:k], tq]),
+            np.r_[conv[:k], tc], np.concatenate([why[:k].astype(str), twhy]))
+
+
+def branch_solver(model, Y1, V, W, Q, valid):
+    """``(s, solve)`` of a diagram's rows: their arclength ``s`` and ``solve(s) -> (Y_1, V, omega, Q,
+    dV/ds, converged)`` anywhere between two valid rows (:mod:`dfhunt.vehicle._arclength`)."""
+    v0, w0 = V[0], W[0]
+    s, X = chord_lengths(model, np.where(valid, Y1, np.nan), np.where(valid, V, np.nan),
+                         np.where(valid, W, np.nan), np.where(valid[:, None], Q, np.nan), v0, w0)
+    gs, gx = s[valid], X[valid]
+
+    def solve(x):
+        return solve_on_branch(model, x, gs, gx, v0, w0)
+
+    return s, solve
 
 
 def vehicle_bifurcation_diagram(vehicle, profile=None, *, amplitudes=None, lateral_blocks=(),
@@ -311,54 +353,83 @@ def vehicle_bifurcation_diagram(vehicle, profile=None, *, amplitudes=None, later
         raise ValueError(f"`method` must be one of {', '.join(VEHICLE_DIAGRAM_METHODS)}; got {method!r}.")
     model = as_vehicle_model(vehicle, profile, lateral_blocks=lateral_blocks, creep=creep,
                              conicity_df=conicity_df)
-    Y = _amplitude_grid(model, amplitudes)
-    V, W, Q, conv = continuation(model, Y)
-    valid, reason = _row_validity(model, Y, V, Q, conv)
+    Y, V, W, Q, conv, why = _branch_rows(model, _amplitude_grid(model, amplitudes))
+    valid, reason = _row_validity(model, Y, V, Q, conv, why)
     V, W = np.where(valid, V, np.nan), np.where(valid, W, np.nan)
-    grid = packed(model, V, W, Q)
+    s, solve = branch_solver(model, Y, V, W, Q, valid)
 
-    def speed_at(y, members):
-        v, w, _, ok = solve_at(model, y, Y, grid)
+    def speed_at(x, members):
+        _, v, w, _, _, ok = solve(x)
         return np.where(ok, v, np.nan), np.where(ok, w, np.nan)
 
+    def slope(x, members):
+        *_, dv, ok = solve(x)
+        return np.where(ok, dv, np.nan)
+
+    speed_at.slope = slope
     L, T = model.units.length, model.units.time
-    # the continuation in Y_1 may end inside the validity (a balance end: not a speed)
-    f = diagram_features(Y, V[None], W[None], valid[None], speed_at, reason=reason[None],
-                         saturated=True, units=fold_units(L, T))
+    # the features along the branch's arclength s (a balance end inside the validity: not a speed)
+    # a branch back at zero amplitude ends at a Hopf point (a speed), any other end inside the
+    # validity is a balance end (not a speed)
+    hopf_end = bool(np.any(reason == HOPF_END_REASON))
+    f = diagram_features(s, V[None], W[None], valid[None], speed_at, reason=reason[None],
+                         saturated=not hopf_end, units=fold_units(L, T))
     others = other_modes_stable(model, Y, V, W, Q)
     stable = f["stable"][0] & others
     reason = np.where(valid & ~others, OTHER_MODE_REASON, reason)
     sp = f["speeds"][0]
+    if hopf_end:  # the last valid row is the other Hopf point, not the validity limit
+        sp = dataclasses.replace(sp, **{k: "hopf" for k in ("fold_at", "lowest_speed_at")
+                                        if getattr(sp, k) == "validity limit"})
+    folds, sp, fold_modes = _on_amplitudes(model, s, Y, valid, solve, tuple(f["folds"][0]), sp)
     units = {"amplitude": L, "speed": f"{L}/{T}", "frequency": f"rad/{T}", "stable": "", "branch": "",
              "valid": "", "reason": "", "hopf_speed": f"{L}/{T}", "hopf_frequency": f"rad/{T}",
              "lowest_speed": f"{L}/{T}", "lowest_speed_amplitude": L}
     for q in model.vehicle.coordinates:
         units[f"amplitude_{q}"] = L if q.startswith("y_") else "rad"
         units[f"phase_{q}"] = "deg"
+    if valid[0]:
+        fold_modes["hopf"] = mode_dict(model.vehicle, 1.0, Q[0])
     return VehicleBifurcationDiagram(
         amplitude=Y, speed=V, frequency=W, stable=stable, branch=_branches(valid, stable),
         valid=valid, reason=reason, mode=np.where(valid[:, None], Q, np.nan), hopf_speed=sp.hopf_speed,
-        hopf_frequency=sp.hopf_frequency, hopf_kind=sp.hopf_kind, folds=tuple(f["folds"][0]),
+        hopf_frequency=sp.hopf_frequency, hopf_kind=sp.hopf_kind, folds=folds,
         lowest_speed=sp.lowest_speed, lowest_speed_amplitude=sp.lowest_speed_amplitude,
         lowest_speed_at=sp.lowest_speed_at, method=method, conicity_df=model.conicity_df.name,
-        model=model, units=units, speeds=sp,
-        modes_at=_modes_at(model, Y, grid, sp, Q[0] if valid[0] else None))
+        model=model, units=units, speeds=sp, modes_at=fold_modes)
+
+
+def _on_amplitudes(model, s, Y, valid, solve, folds, sp):
+    """The folds and speeds with their arclengths turned into ``Y_1`` (length), and the mode shapes
+    at the fold and lowest speeds.  A row's own arclength gives its own ``Y_1``; a refined one is
+    solved on the branch."""
+    gs, gy = s[valid], Y[valid]
+    keys = [("fold", sp.fold_amplitude), ("lowest", sp.lowest_speed_amplitude)]
+    want = np.array([f.amplitude for f in folds] + [x for _, x in keys] + [sp.balance_end_amplitude], dtype=float)
+    fin = np.isfinite(want)
+    y = np.full(want.shape, np.nan)
+    q = np.full((want.size, len(model.vehicle.coordinates)), np.nan, dtype=complex)
+    if fin.any():
+        y1, _, _, qq, _, ok = solve(want[fin])
+        y[fin], q[fin] = np.where(ok, y1, np.nan), qq
+        j = np.clip(np.searchsorted(gs, want[fin]), 0, max(gs.size - 1, 0))
+        exact = gs.size > 0
+        if exact:
+            at_row = gs[j] == want[fin]
+            y[np.flatnonzero(fin)[at_row]] = gy[j[at_row]]
+    n = len(folds)
+    folds = tuple(dataclasses.replace(f, amplitude=float(a)) for f, a in zip(folds, y[:n]))
+    sp = dataclasses.replace(sp, fold_amplitude=float(y[n]), lowest_speed_amplitude=float(y[n + 1]),
+                             balance_end_amplitude=float(y[n + 2]))
+    modes = {}
+    for k, (key, _) in enumerate(keys):  # the fold and the lowest speed
+        a = y[n + k]
+        if math.isfinite(a) and a > 0 and np.all(np.isfinite(q[n + k])):
+            modes[key] = mode_dict(model.vehicle, a, q[n + k])
+    return folds, sp, modes
 
 
 def _branches(valid, stable):
     """Branch index of every row (maximal runs of valid rows of one stability), -1 if invalid."""
     starts = valid & np.concatenate([[True], ~valid[:-1] | (stable[1:] != stable[:-1])])
     return np.where(valid, np.cumsum(starts) - 1, -1)
-
-
-def _modes_at(model, Y, grid, sp, hopf_mode) -> dict:
-    """Mode shapes (every coordinate's amplitude and phase) at the Hopf point, fold and lowest speed."""
-    out = {}
-    if hopf_mode is not None:
-        out["hopf"] = mode_dict(model.vehicle, 1.0, hopf_mode)
-    for key, y in (("fold", sp.fold_amplitude), ("lowest", sp.lowest_speed_amplitude)):
-        if math.isfinite(y) and y > 0:
-            _, _, q, ok = solve_at(model, np.array([y]), Y, grid)
-            if ok[0]:
-                out[key] = mode_dict(model.vehicle, y, q[0])
-    return out

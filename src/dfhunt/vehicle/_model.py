@@ -70,7 +70,9 @@ class VehicleHuntingModel:
         wheelset, a sequence of tuples gives each wheelset its own; stored as one tuple per
         wheelset.
     creep : CreepModel or spec, optional
-        Linear creep (the default) only, for now.
+        The creep law of every wheelset (``"she:0.3"``, :func:`~dfhunt.wheelset.creep.creep_model`),
+        each saturating at its own ``mu W/2`` and amplitude in the harmonic balance
+        (:mod:`dfhunt.vehicle._saturation`); default linear creep (the report's).
     conicity_df : str or ConicityDF, default 'report'
         Stored resolved (:func:`~dfhunt.wheelset.report_df.get_conicity_df`).
 
@@ -78,7 +80,7 @@ class VehicleHuntingModel:
     ------
     TypeError, ValueError
         Not a vehicle, a profile in another length unit, the wrong number of profiles or
-        blocks, a saturated creep law (the messages say how to fix them).
+        blocks, an unknown creep law (the messages say how to fix them).
 
     Examples
     --------
@@ -108,9 +110,6 @@ class VehicleHuntingModel:
         object.__setattr__(self, "profiles", profiles_per_wheelset(self.profiles, self.vehicle))
         object.__setattr__(self, "lateral_blocks", _per_wheelset_blocks(self.lateral_blocks, n))
         creep = self.creep if isinstance(self.creep, CreepModel) else creep_model(self.creep)
-        if not creep.is_linear:
-            raise ValueError(f"creep {creep.label}: the vehicle's harmonic balance has linear creep "
-                             "only so far; leave the creep law out (linear creep, the report's).")
         object.__setattr__(self, "creep", creep)
         object.__setattr__(self, "conicity_df", get_conicity_df(
             DEFAULT_CONICITY_DF if self.conicity_df is None else self.conicity_df))
