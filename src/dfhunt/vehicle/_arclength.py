@@ -41,7 +41,7 @@ __all__ = ["ARCLENGTH_SPEED_FACTOR", "ARCLENGTH_MAX_ROWS", "ARCLENGTH_BLOCK", "f
            "TURNED_REASON", "HOPF_END_REASON"]
 
 #: The branch is not followed beyond this multiple of the Hopf speed.
-ARCLENGTH_SPEED_FACTOR = 10.0
+ARCLENGTH_SPEED_FACTOR = 3.0
 #: Largest number of arclength rows after the ``Y_1`` grid.
 ARCLENGTH_MAX_ROWS = 4000
 #: Largest block of arclength rows solved at once.

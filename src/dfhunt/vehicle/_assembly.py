@@ -246,7 +246,12 @@ class Vehicle:
 
         Arguments as :meth:`matrices`; states as :attr:`state_names`.
         """
-        m, C, K = self.matrices(speed, conicity, lateral_stiffness, yaw_stiffness)
+        return self.first_order(*self.matrices(speed, conicity, lateral_stiffness, yaw_stiffness))
+
+    @staticmethod
+    def first_order(m, C, K):
+        """The state matrix of ``diag(m) q'' + C q' + K q = 0`` in the interleaved states
+        (:attr:`state_names`): ``m`` of shape ``(n,)``, ``C``, ``K`` of shape ``batch + (n, n)``."""
         n = m.size
         A = np.zeros(C.shape[:-2] + (2 * n, 2 * n))
         A[..., 2 * np.arange(n), 2 * np.arange(n) + 1] = 1.0

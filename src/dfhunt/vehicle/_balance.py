@@ -299,14 +299,21 @@ def other_modes_stable(model, Y1, V, W, Q):
     The slope rule of the diagram's stability (``dV/dY_1 > 0``) presumes it; a row where another
     mode of the quasi-linear vehicle is unstable holds an unstable cycle whatever the slope.  A
     mode at rounding of zero is another mode at its own boundary (e.g. a second identical
-    wheelset at the Hopf point), not unstable.
+    wheelset at the Hopf point), not unstable.  With saturated creep ``A`` has each wheelset's
+    creep forces at their equivalent gain on the cycle
+    (:meth:`~dfhunt.vehicle._saturation.CreepSaturation.equivalent_gains`).
     """
     bal = VehicleBalance(model)
     ok = np.isfinite(V)
     out = np.zeros(V.shape, dtype=bool)
     if not ok.any():
         return out
-    ev = np.linalg.eigvals(model.state_matrix(V[ok], bal.amplitudes(Y1[ok], Q[ok])))
+    amps = bal.amplitudes(Y1[ok], Q[ok])
+    if bal.creep is None:
+        A = model.state_matrix(V[ok], amps)
+    else:
+        A = bal.creep.state_matrix(bal, Y1[ok], V[ok], W[ok], Q[ok], model.gains(amps))
+    ev = np.linalg.eigvals(A)
     rows = np.arange(ev.shape[0])
     others = np.ones(ev.shape, dtype=bool)
     for sign in (1.0, -1.0):  # drop the cycle's pair: the eigenvalues nearest +j omega, -j omega

@@ -134,3 +134,28 @@ class CreepSaturation:
             gy = gy + np.where(pos[:, None, None], explicit, 0.0)
             G = np.concatenate([gy[:, None], G], axis=1)
         return np.moveaxis(self._into(bal, G), 1, 2)
+
+    def equivalent_gains(self, bal, Y1, V, W, Q, alpha):
+        """Each wheelset's equivalent creep gain on the cycle, ``Re(U^H Phi) / |U|^2`` (1; ``S'(0)``
+        for a wheelset at rest), shape ``(N, wheelsets)``: the least-squares scalar gain of its
+        saturation's first harmonic, the vector analogue of a SISO describing function."""
+        U = self.inputs(bal, V, W, Q, alpha)
+        phi, _ = self.harmonic(Y1, U, False)
+        den = np.sum(np.abs(U) ** 2, axis=-1)
+        num = np.sum(np.conj(U) * phi, axis=-1).real
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(den > 0, num / np.where(den > 0, den, 1.0), self.s0)
+
+    def state_matrix(self, bal, Y1, V, W, Q, gains):
+        """``A`` of the quasi-linear vehicle with every wheelset's creep forces scaled by its
+        :meth:`equivalent_gains` (the other modes' test of the diagram's stability)."""
+        eps = self.equivalent_gains(bal, Y1, V, W, Q, gains[0])
+        m, C, K = bal.vehicle.matrices(V, *gains)
+        cut = 1.0 - eps
+        Vw = V[:, None]
+        iy, ip = bal.iy, bal.ip
+        C[:, iy, iy] -= cut * 2.0 * self.f22 / Vw
+        C[:, ip, ip] -= cut * 2.0 * self.f11 * self.l**2 / Vw
+        K[:, iy, ip] += cut * 2.0 * self.f22
+        K[:, ip, iy] -= cut * 2.0 * self.f11 * self.l * gains[0] / self.r0
+        return bal.vehicle.first_order(m, C, K)
