@@ -77,8 +77,11 @@ ORBIT_ARGS = ["orbit", "--preset", "cooperrider-dytsi", "--profile", "poly:0,0.1
 
 
 def test_orbit_on_the_bogie_shoots_from_the_df_cycle(capsys):
-    """At 50 m/s the first-harmonic diagram has one (unstable) cycle; the exact orbit shot from it
-    is unstable, lies within 1 % of it and is a converged periodic orbit (trivial multiplier 1)."""
+    """At 50 m/s the first-harmonic diagram has two cycles: the unstable one growing from the Hopf
+    point and the stable one against the flange (on the branch followed past its turning point in
+    Y_1; before, the continuation stopped short of it and only the first was found).  The exact
+    orbit shot from each has its stability (Floquet), lies within 1 % of it (measured 0.6 %) and is
+    a converged periodic orbit (trivial multiplier 1)."""
     from dfhunt.cli._vehicle_df import vehicle_model_from_args  # noqa: F401 (the CLI's own model path)
     from dfhunt.nonlinearities import deadband_spring
     from dfhunt.vehicle import get_vehicle, vehicle_bifurcation_diagram
@@ -88,14 +91,15 @@ def test_orbit_on_the_bogie_shoots_from_the_df_cycle(capsys):
     assert code == 0, err
     d = json.loads(out)
     assert d["vehicle"] == "cooperrider-dytsi" and d["guesses_from"] == "sidf" and not d["failures"]
-    (orbit,) = d["orbits"]
     prof = PolynomialProfile((0.0, 0.1, 0.0, 2000.0), (-0.012, 0.012), "m")
     fl = (deadband_spring(0.0091, 1.4656e7, units={"input": "m", "output": "N"}),)
-    (cycle,) = vehicle_bifurcation_diagram(get_vehicle("cooperrider-dytsi"), prof, lateral_blocks=fl,
-                                           conicity_df="sidf").cycles_at(50.0)
-    assert orbit["amplitudes"]["y_1"] == pytest.approx(cycle["amplitude"], rel=0.01)
-    assert orbit["stable"] is False and cycle["stable"] is False
-    assert orbit["trivial_multiplier_error"] < 1e-6 and orbit["units"]["speed"] == "m/s"
+    cycles = vehicle_bifurcation_diagram(get_vehicle("cooperrider-dytsi"), prof, lateral_blocks=fl,
+                                         conicity_df="sidf").cycles_at(50.0)
+    assert len(d["orbits"]) == len(cycles) == 2 and [c["stable"] for c in cycles] == [False, True]
+    for orbit, cycle in zip(d["orbits"], cycles):
+        assert orbit["amplitudes"]["y_1"] == pytest.approx(cycle["amplitude"], rel=0.01)
+        assert orbit["stable"] is cycle["stable"]
+        assert orbit["trivial_multiplier_error"] < 1e-6 and orbit["units"]["speed"] == "m/s"
 
 
 def test_orbit_branch_on_a_vehicle_points_to_assess_exact(capsys):

@@ -75,7 +75,7 @@ def test_bifurcation_writes_the_files(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("args, words", [
-    (["assess", *BOGIE, "--creep", "she:0.3"], "linear creep only"),
+    (["assess", *BOGIE, "--creep", "she:0:3"], "--creep"),
     (["limit-cycles", *BOGIE, "--speed", "40", "--method", "nyquist"], "MIMO"),
     (["limit-cycles", *BOGIE, "--speed", "40", "--set", "k_y=1"], "has no parameter 'k_y'"),
     (["assess", "--preset", "cooperrider-dytsi", "--profile", "poly:0,0.1,0,2000"], "--max-amplitude"),
@@ -88,6 +88,27 @@ def test_vehicle_refusals_are_one_line(args, words, capsys):
     code, out, err = run(args, capsys)
     assert code == 2 and out == ""
     assert words in err and len(err.strip().splitlines()) == 1
+
+
+def test_assess_with_saturated_creep_on_the_bogie(capsys):
+    """--creep she:0.3 saturates every wheelset's creep forces: the command prints the Python API's
+    saturated diagram (each wheelset at its own amplitude) and says so; the Hopf speed is the linear
+    one (S'(0) = 1: the profile-linearised bogie's eigenvalue route)."""
+    code, out, _ = run(["assess", *BOGIE, *FLANGE, "--conicity-df", "report", "--creep", "she:0.3",
+                        "--json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    (r,) = d["describing_function"]
+    lin = vehicle_linear_stability(get_vehicle("cooperrider-dytsi"), profile=POLY)
+    assert r["hopf_speed"] == pytest.approx(lin.critical_speed, rel=1e-9)
+    from dfhunt.nonlinearities import deadband_spring
+
+    fl = deadband_spring(0.0091, 1.4656e7, units={"input": "m", "output": "N"})
+    ref = vehicle_bifurcation_diagram(get_vehicle("cooperrider-dytsi"), POLY, lateral_blocks=(fl,),
+                                      creep="she:0.3", conicity_df="report")
+    assert r["lowest"]["speed"] == pytest.approx(ref.lowest_speed, rel=1e-12)
+    assert r["hopf_kind"] == ref.hopf_kind and r["fold"]["at"] == ref.speeds.fold_at
+    assert any("she" in s and "own amplitude" in s for s in d["assumptions"])
 
 
 def test_study_varies_a_bogie_parameter(tmp_path, capsys):

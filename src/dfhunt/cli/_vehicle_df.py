@@ -2,8 +2,9 @@
 
 ``--profile`` and ``--flange`` apply to every wheelset (Python gives each its own); ``--set``
 names the vehicle's parameters (SI).  Outputs name the vehicle and report the amplitude of every
-wheelset and of the frame in the preset's units.  What a vehicle does not have yet is refused in
-one line: saturated creep, the Nyquist and closed-form routes, a wheel-rail pair's
+wheelset and of the frame in the preset's units; ``--creep LAW:MU`` saturates every wheelset's
+creep forces (each at its own amplitude).  What a vehicle does not have yet is refused in
+one line: the Nyquist and closed-form routes, a wheel-rail pair's
 ``--wheel/--rail`` (``--profile wheel=W,rail=R`` works) and ``--check-folds``.  ``assess
 --exact`` adds the exact speeds of :func:`~dfhunt.vehicle.vehicle_exact_speeds` (minutes).
 """
@@ -20,10 +21,6 @@ __all__ = ["vehicle_overrides", "vehicle_source", "vehicle_model_from_args", "ru
 
 def refuse_unsupported(args, command: str) -> None:
     """``ValueError`` (one line) for the options a vehicle does not take yet (module docstring)."""
-    creep = getattr(args, "creep", None)
-    if creep not in (None, "", "linear"):
-        raise ValueError(f"--creep {creep}: a vehicle ({args.preset}) has linear creep only so far; "
-                         "leave --creep out")
     method = getattr(args, "method", None)
     if method not in (None, "harmonic-balance"):
         why = ("the Nyquist / -1/N route needs a SISO loop and a vehicle's loop is MIMO (every "
@@ -110,7 +107,13 @@ def vehicle_model_from_args(args):
     if hasattr(profile, "y_grid"):  # a contact table: its folds are not tested on finer tables here
         said = said + ["the folds of a contact table are not tested against finer tables on a "
                        "vehicle yet: a fold at a tiny amplitude may be the table's grid, not the pair's"]
-    return VehicleHuntingModel(vehicle, profile, blocks), said
+    from ._common import creep_from_args
+
+    creep = creep_from_args(args)
+    if not creep.is_linear:
+        said = said + [f"{creep.note}: every wheelset's creep forces saturate at its own mu W/2, "
+                       "each at its own amplitude in the harmonic balance"]
+    return VehicleHuntingModel(vehicle, profile, blocks, creep), said
 
 
 def _grid(args, model):
@@ -190,8 +193,9 @@ def _kmh(model) -> float:
 def _speed_line(name, v, at, model) -> str:
     u = f"{model.units.length}/{model.units.time}"
     if v != v:
-        return f"  {name:<14} none ({at}: the continuation in the leading wheelset's amplitude ends " \
-               "inside the validity before a maximum)"
+        return f"  {name:<14} none ({at}: the harmonic balance ends inside the validity before a " \
+               "maximum; the branch was followed through its turning points in the leading wheelset's " \
+               "amplitude)"
     return f"  {name:<14} {v:.3f} {u} ({v * _kmh(model):.2f} km/h, at the {at})"
 
 
