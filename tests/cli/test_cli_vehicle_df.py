@@ -138,7 +138,21 @@ def test_assess_on_a_wheel_rail_pair(capsys):
     lin = vehicle_linear_stability(bogie, profile=src.profile)
     (r,) = d["describing_function"]
     assert r["hopf_speed"] == pytest.approx(lin.critical_speed, rel=1e-9)
-    assert any("not tested against finer tables" in s for s in d["assumptions"])
+    # --check-folds is on by default on a pair (as for the wheelset): every fold followed through
+    # the pair's tables 2x and 4x finer and flagged; a fold within the table's first grid steps that
+    # moves under refinement is not resolved, and says so
+    assert any("folds checked" in s for s in d["assumptions"])
+    assert r["folds"] and all(f["resolved"] in (True, False) for f in r["folds"])
+    for f in r["folds"]:
+        if f["resolved"] is False:
+            assert "finer" in f["resolution"]
+    if r["lowest"]["at"] == "fold":
+        assert r["lowest"]["resolved"] in (True, False)
+    code, out, _ = run(pair + ["--creep-coefficients", "preset", "--no-check-folds", "--json"], capsys)
+    d = json.loads(out)
+    (r0,) = d["describing_function"]
+    assert all(f["resolved"] is None for f in r0["folds"]) and r0["hopf_speed"] == r["hopf_speed"]
+    assert any("not checked against finer tables" in s for s in d["assumptions"])
 
 
 def test_pair_creep_coefficients_on_every_wheelset(capsys):

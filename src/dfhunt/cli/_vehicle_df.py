@@ -5,7 +5,8 @@ names the vehicle's parameters (SI).  Outputs name the vehicle and report the am
 wheelset and of the frame in the preset's units; ``--creep LAW:MU`` saturates every wheelset's
 creep forces (each at its own amplitude).  What a vehicle does not have yet is refused in
 one line: the Nyquist and closed-form routes, a wheel-rail pair's
-``--wheel/--rail`` (``--profile wheel=W,rail=R`` works) and ``--check-folds``.  ``assess
+``--wheel/--rail`` (``--profile wheel=W,rail=R`` works).  ``assess --check-folds`` (the default
+on a pair) tests the folds on the pair's contact tables 2x and 4x finer.  ``assess
 --exact`` adds the exact speeds of :func:`~dfhunt.vehicle.vehicle_exact_speeds` (minutes).
 """
 
@@ -31,9 +32,6 @@ def refuse_unsupported(args, command: str) -> None:
     if getattr(args, "wheel", None) or getattr(args, "rail", None):
         raise ValueError(f"--wheel/--rail: give a vehicle ({args.preset}) its profile with --profile "
                          "(e.g. --profile wheel=W,rail=R)")
-    if getattr(args, "check_folds", None):
-        raise ValueError(f"--check-folds: the fold-resolution test on finer contact tables is not "
-                         f"there for a vehicle ({args.preset}) yet; leave --check-folds out")
 
 
 def vehicle_overrides(args, vehicle) -> dict:
@@ -104,9 +102,6 @@ def vehicle_model_from_args(args):
                          "limit (its amplitude grid and the lowest speed are defined inside it); add "
                          "--max-amplitude YMAX")
     blocks = _flange(args, vehicle, profile)
-    if hasattr(profile, "y_grid"):  # a contact table: its folds are not tested on finer tables here
-        said = said + ["the folds of a contact table are not tested against finer tables on a "
-                       "vehicle yet: a fold at a tiny amplitude may be the table's grid, not the pair's"]
     from ._common import creep_from_args
 
     creep = creep_from_args(args)
@@ -165,14 +160,59 @@ def _diagrams(args, model):
 
 
 def _point(diagram, key: str) -> dict:
-    """A speed of the diagram with every coordinate's amplitude there (``modes_at``)."""
+    """A speed of the diagram with every coordinate's amplitude there (``modes_at``) and, at a fold,
+    whether the contact table resolves it (None: not checked)."""
     sp = diagram.speeds
     at = {"fold": (sp.fold_speed, sp.fold_amplitude, sp.fold_at),
           "lowest": (sp.lowest_speed, sp.lowest_speed_amplitude, sp.lowest_speed_at)}[key]
     mode = diagram.modes_at.get(key, {})
+    fold = _fold_of(diagram, at[0], at[1]) if at[2] == "fold" else None
     return {"speed": at[0], "amplitude_y_1": at[1], "at": at[2],
             "amplitudes": {q: a for q, (a, _) in mode.items()},
-            "phases_deg": {q: p for q, (_, p) in mode.items()}}
+            "phases_deg": {q: p for q, (_, p) in mode.items()},
+            "resolved": None if fold is None else fold.resolved,
+            "resolution": "" if fold is None else fold.resolution}
+
+
+def _fold_of(diagram, speed, amplitude):
+    """The diagram's fold at ``speed`` and ``amplitude`` (the nearest), or None without folds."""
+    if not diagram.folds:
+        return None
+    return min(diagram.folds, key=lambda f: (abs(f.speed - speed), abs(f.amplitude - amplitude)))
+
+
+def _finer_tables(args, model):
+    """The pair's contact tables 2x and 4x finer for ``--check-folds`` (default on for a pair), or
+    None (``--no-check-folds``, or no pair); ``--check-folds`` on anything but a pair is refused."""
+    from ._profiles import finer_pair_profiles
+
+    if getattr(args, "check_folds", None) is False:
+        return None
+    finer = finer_pair_profiles(args, model.vehicle)
+    if finer is None and getattr(args, "check_folds", None):
+        raise ValueError(f"--check-folds recomputes a wheel-rail pair's contact on finer grids; "
+                         f"--profile {args.profile} is no pair (give --profile wheel=W,rail=R, or drop "
+                         "--check-folds)")
+    return finer
+
+
+def _checked(args, model, diagrams, said):
+    """``(diagrams, said)``: on a contact table, the folds checked on finer tables (or said not to be)."""
+    if not hasattr(model.profiles[0], "y_grid"):
+        return diagrams, said
+    finer = _finer_tables(args, model)
+    if finer is None:
+        return diagrams, said + ["the folds of the contact table are not checked against finer tables "
+                                 "(--no-check-folds): a fold at a tiny amplitude may be the table's grid"]
+    from ..geometry.fold_resolution import table_grid_step
+    from ..vehicle import vehicle_fold_check
+
+    amps = _grid(args, model)
+    checked = [vehicle_fold_check(d, finer, amplitudes=amps) for d in diagrams]
+    steps = ", ".join(f"{table_grid_step(p):.3g}" for p in (model.profiles[0], *finer))
+    return checked, said + [f"folds checked: each followed through the contact tables of grid steps {steps} "
+                            f"{model.units.length} on every wheelset (a fold the grid does not resolve is "
+                            "flagged resolved = false, with the reason)"]
 
 
 def _speeds_record(d) -> dict:
@@ -180,6 +220,7 @@ def _speeds_record(d) -> dict:
     return {"conicity_df": d.conicity_df, "hopf_speed": d.hopf_speed,
             "hopf_frequency": d.hopf_frequency, "hopf_kind": d.hopf_kind,
             "hopf_mode": {q: {"ratio": a, "phase_deg": p} for q, (a, p) in d.modes_at.get("hopf", {}).items()},
+            "hopf_resolved": d.hopf_resolved, "hopf_resolution": d.hopf_resolution,
             "fold": _point(d, "fold"), "lowest": _point(d, "lowest"),
             "folds": [f.to_dict() for f in d.folds],
             "units": {"speed": f"{T.length}/{T.time}", "frequency": f"rad/{T.time}",
@@ -205,6 +246,12 @@ def _modes_text(mode: dict, model) -> str:
                      if q.startswith("y_"))
 
 
+def _unresolved(diagram, key) -> str:
+    """`` -- NOT resolved by the contact table: why`` for a speed at a fold the table does not resolve."""
+    p = _point(diagram, key)
+    return f" -- NOT resolved by the contact table: {p['resolution']}" if p["resolved"] is False else ""
+
+
 def _summary(model, diagrams, said) -> str:
     u = f"{model.units.length}/{model.units.time}"
     v = model.vehicle
@@ -217,10 +264,11 @@ def _summary(model, diagrams, said) -> str:
         lines.append(f"{d.conicity_df} conicity DF (harmonic balance, each wheelset at its own amplitude):")
         lines.append(f"  Hopf speed     {d.hopf_speed:.3f} {u} ({d.hopf_speed * _kmh(model):.2f} km/h), "
                      f"{d.hopf_kind}, {d.hopf_frequency:.4g} rad/{model.units.time}")
-        lines.append(_speed_line("fold speed", sp.fold_speed, sp.fold_at, model))
+        lines.append(_speed_line("fold speed", sp.fold_speed, sp.fold_at, model) + _unresolved(d, "fold"))
         if "fold" in d.modes_at:
             lines.append(f"    amplitudes there: {_modes_text(d.modes_at['fold'], model)}")
-        lines.append(_speed_line("lowest speed", sp.lowest_speed, sp.lowest_speed_at, model))
+        lines.append(_speed_line("lowest speed", sp.lowest_speed, sp.lowest_speed_at, model)
+                     + _unresolved(d, "lowest"))
         if "lowest" in d.modes_at:
             lines.append(f"    amplitudes there: {_modes_text(d.modes_at['lowest'], model)}")
     return "\n".join(lines)
@@ -230,7 +278,13 @@ def run_assess(args) -> int:
     """``dfhunt assess --preset VEHICLE``: Hopf speed and kind, fold and lowest speeds (DF)."""
     refuse_unsupported(args, "assess")
     model, said = vehicle_model_from_args(args)
-    diagrams = _diagrams(args, model)
+    if hasattr(model.profiles[0], "y_grid"):
+        _finer_tables(args, model)  # a refused --check-folds before any diagram
+    elif getattr(args, "check_folds", None):
+        raise ValueError(f"--check-folds recomputes a wheel-rail pair's contact on finer grids; "
+                         f"--profile {args.profile} is no pair (give --profile wheel=W,rail=R, or drop "
+                         "--check-folds)")
+    diagrams, said = _checked(args, model, _diagrams(args, model), said)
     exact = _exact(model) if getattr(args, "exact", False) else None
     data = {"vehicle": model.vehicle.name, "order": model.order, "wheelsets": model.wheelsets,
             "profile": model.profiles[0].to_dict(), "lateral_blocks": diagrams[0].to_dict()["lateral_blocks"][0],

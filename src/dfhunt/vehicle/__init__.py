@@ -8,8 +8,9 @@ gains; the plant is a :class:`control.StateSpace` with named inputs per wheelset
 (``delta_r_half_1``, ``F_g_2``, ...).  Linear stability of any order:
 :func:`vehicle_linear_stability` (eigenvalues or Routh-Hurwitz, cross-checked by
 :func:`vehicle_linear_cross_check`).  The describing-function side: :class:`VehicleHuntingModel`
-(every wheelset's profile and blocks at its own amplitude) and the harmonic-balance diagram
-:func:`vehicle_bifurcation_diagram`.
+(every wheelset's profile, blocks and creep saturation at its own amplitude), the harmonic-balance
+diagram :func:`vehicle_bifurcation_diagram` (followed through its turning points in the leading
+wheelset's amplitude) and, on a contact table, :func:`vehicle_fold_check`.
 """
 
 from ._assembly import WHEELSET_INPUTS, Vehicle
@@ -18,6 +19,7 @@ from ._linear import (VEHICLE_LINEAR_METHODS, VEHICLE_ROUTES_RTOL, VEHICLE_SPEED
                       VehicleLinearStability, spectral_abscissa, vehicle_linear_cross_check,
                       vehicle_linear_stability, vehicle_profile_linearisation)
 from ._diagram import VEHICLE_DIAGRAM_METHODS, VehicleBifurcationDiagram, vehicle_bifurcation_diagram
+from ._fold_check import vehicle_fold_check
 from ._model import VehicleHuntingModel, as_vehicle_model
 from ._orbits import (VEHICLE_BRANCH_POINTS, VEHICLE_START_FRACTION, VehicleExactSpeeds, VehicleOrbit,
                       VehicleOrbitBranch, rigid_track_vehicle, vehicle_exact_speeds, vehicle_orbit_branch,
@@ -34,7 +36,7 @@ __all__ = [
     "VehicleLinearStability", "vehicle_linear_stability", "vehicle_linear_cross_check", "vehicle_profile_linearisation",
     "VEHICLE_LINEAR_METHODS", "VEHICLE_SPEED_GRID", "VEHICLE_ROUTES_RTOL", "spectral_abscissa",
     "VehicleHuntingModel", "as_vehicle_model", "VehicleBifurcationDiagram",
-    "vehicle_bifurcation_diagram", "VEHICLE_DIAGRAM_METHODS",
+    "vehicle_bifurcation_diagram", "VEHICLE_DIAGRAM_METHODS", "vehicle_fold_check",
     "VehicleEquations", "VehicleSimulation", "vehicle_simulate", "VehicleOrbit", "VehicleOrbitBranch",
     "VehicleExactSpeeds", "vehicle_periodic_orbit", "vehicle_orbit_branch", "vehicle_exact_speeds",
     "rigid_track_vehicle", "VEHICLE_START_FRACTION", "VEHICLE_BRANCH_POINTS",

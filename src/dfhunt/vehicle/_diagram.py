@@ -73,6 +73,10 @@ class VehicleBifurcationDiagram(TabularResult):
     modes_at : Mapping[str, Mapping[str, tuple]]
         ``'hopf'``, ``'fold'``, ``'lowest'`` -> ``{coordinate: (amplitude, phase in degrees)}``
         of the cycle there (length or rad; the Hopf point's amplitudes are per unit ``Y_1``).
+    hopf_resolved, hopf_resolution, hopf_speed_refined
+        On a contact table checked against finer ones (:func:`~dfhunt.vehicle.vehicle_fold_check`):
+        whether the table resolves the Hopf speed, why not, and the speed the finer tables converge
+        to (length/time); None, '' and NaN unchecked.  The folds' ``resolved`` likewise.
     method, conicity_df : str
     model : VehicleHuntingModel
     units : Mapping[str, str]
@@ -99,6 +103,9 @@ class VehicleBifurcationDiagram(TabularResult):
     units: Mapping[str, str] = field(default_factory=dict)
     speeds: object = field(default=None, repr=False, compare=False)
     modes_at: Mapping = field(default_factory=dict, repr=False)
+    hopf_resolved: object = field(default=None, repr=False)
+    hopf_resolution: str = field(default="", repr=False)
+    hopf_speed_refined: float = field(default=math.nan, repr=False)
 
     _columns: ClassVar[tuple[str, ...]] = (
         "amplitude", "speed", "frequency", "stable", "branch", "valid", "reason")
@@ -210,6 +217,8 @@ class VehicleBifurcationDiagram(TabularResult):
             "lowest_speed_amplitude": to_jsonable(self.lowest_speed_amplitude),
             "lowest_speed_at": self.lowest_speed_at, "method": self.method,
             "conicity_df": self.conicity_df, "speeds": to_jsonable(self.speeds.row()),
+            "hopf_resolved": self.hopf_resolved, "hopf_resolution": self.hopf_resolution,
+            "hopf_speed_refined": to_jsonable(self.hopf_speed_refined),
             "modes_at": to_jsonable({k: {q: {"amplitude": a, "phase_deg": p} for q, (a, p) in m.items()}
                                      for k, m in self.modes_at.items()}),
             "parameters": dict(v.parameters),
