@@ -4,13 +4,17 @@ The Cooperrider bogie (``cooperrider-dytsi``, 14 states) on ``poly:0,0.1,0,2000`
 12 mm), what ``dfhunt bifurcation --preset cooperrider-dytsi`` computes once per conicity DF,
 side by side in one run, best of ``--repeats``:
 
-* **bogie + flange** -- with the flange deadband ``0.0091:1.4656e7`` on both wheelsets;
+* **bogie + flange** -- with the flange deadband ``0.0091:1.4656e7`` on both wheelsets (the branch
+  turns back in ``Y_1`` against the flange and is followed in pseudo-arclength to its end);
+* **bogie + flange, she:0.3** -- the same with Shen-Hedrick-Elkins creep saturation on every
+  wheelset (each at its own amplitude; a quadrature of the creep law per row and wheelset);
 * **bogie** -- without the flange; **roll-locked** -- the 6-coordinate bogie, no flange;
 * **one-wheelset vehicle** -- ``wheelset_vehicle(garg-base)`` on garg-conical-new through the
   vehicle's balance, against **wheelset closed form** (the report's quartic on the same grid),
   the yardstick; their largest relative speed difference is recorded (target: 1e-9).
 
-Target (issue 20): the bogie's diagram in under 2 s on this 2-core machine.
+Target (issue 20): the bogie's diagram in under 2 s on this 2-core machine (linear creep; the
+saturated case is recorded beside it).
 
 Run:  python benchmarks/bench_vehicle_diagram.py [--repeats N] [--out FILE [--force] | --update]
 """
@@ -53,6 +57,8 @@ def main(argv=None) -> int:
     bogie, locked = get_vehicle("cooperrider-dytsi"), get_vehicle("cooperrider-dytsi-roll-locked")
     cases = {
         "bogie + flange": lambda: vehicle_bifurcation_diagram(bogie, poly, lateral_blocks=(flange,)),
+        "bogie + flange, she:0.3": lambda: vehicle_bifurcation_diagram(bogie, poly, lateral_blocks=(flange,),
+                                                                      creep="she:0.3"),
         "bogie": lambda: vehicle_bifurcation_diagram(bogie, poly),
         "roll-locked": lambda: vehicle_bifurcation_diagram(locked, poly),
     }
@@ -63,7 +69,7 @@ def main(argv=None) -> int:
     for name, fn in cases.items():
         t, d = best_time(fn, args.repeats)
         out["cases"][name] = {"seconds": t, "within_target": t < TARGET_S, **_record(d)}
-        print(f"{name:>16}: {t:.3f} s  Hopf {d.hopf_speed:.4f} m/s, lowest {d.lowest_speed:.4f} m/s")
+        print(f"{name:>24}: {t:.3f} s  Hopf {d.hopf_speed:.4f} m/s, lowest {d.lowest_speed:.4f} m/s")
     p, prof = get_preset("garg-base"), get_profile("garg-conical-new")
     one = wheelset_vehicle(p)
     t_v, dv = best_time(lambda: vehicle_bifurcation_diagram(one, prof), args.repeats)
