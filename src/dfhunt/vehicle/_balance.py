@@ -21,7 +21,10 @@ linear eigenproblem of the profile-linearised vehicle (started from
 :func:`~dfhunt.vehicle.vehicle_linear_stability`); then blocks of amplitudes of doubling size
 (at most :data:`CONTINUATION_BLOCK`) are solved at once, each warm-started by extrapolating the
 last solved amplitudes (halved where a row does not converge) -- the loop is over blocks, not
-amplitudes.
+amplitudes.  Where the branch turns back in ``Y_1`` this continuation stops; the branch goes on in
+pseudo-arclength (:mod:`dfhunt.vehicle._arclength`, with the residual's ``Y_1`` column).  With
+saturated creep each wheelset's creep forces enter through its own radial map at its own input
+(:mod:`dfhunt.vehicle._saturation`).
 """
 
 from __future__ import annotations

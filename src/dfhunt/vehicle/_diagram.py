@@ -1,12 +1,18 @@
 """The vehicle's describing-function bifurcation diagram: ``V(Y_1)`` with every body's amplitude.
 
 :func:`vehicle_bifurcation_diagram` follows the harmonic balance of :mod:`._balance` along
-an amplitude grid of the leading wheelset (``Y_1`` from 0: the Hopf point), and reads the
-diagram's features off ``V(Y_1)`` with the wheelset's one kernel
-(:func:`~dfhunt.wheelset.diagram.diagram_features`): stability by the slope rule (``dV/dY_1 >
-0``: stable), the folds refined on the balance itself, the Hopf point and its kind, the fold
-and lowest speeds (:class:`~dfhunt.wheelset.diagram.DiagramSpeeds`,
-:class:`~dfhunt.wheelset.diagram.Fold`, the wheelset's records).  The slope rule presumes every
+an amplitude grid of the leading wheelset (``Y_1`` from 0: the Hopf point) and, where the branch
+turns back in ``Y_1`` inside the validity, on in pseudo-arclength (:mod:`._arclength`): the rows
+follow the branch (the grid's up to the turning point, then the arclength steps, ``Y_1`` no longer
+increasing).  The diagram's features are read off ``V(s)`` along the branch's arclength ``s``
+with the wheelset's one kernel (:func:`~dfhunt.wheelset.diagram.diagram_features`): stability by
+the slope rule (``dV/ds > 0``: stable; ``dV/dY_1 > 0`` where ``Y_1`` rises), the folds as roots of
+``dV/ds`` refined on the balance itself, the Hopf point and its kind, the fold and lowest speeds
+(:class:`~dfhunt.wheelset.diagram.DiagramSpeeds`, :class:`~dfhunt.wheelset.diagram.Fold`, the
+wheelset's records, their amplitudes turned back into ``Y_1``).  A branch that returns to
+``Y_1 = 0`` ends at another Hopf point of the centred vehicle, a speed of the diagram
+(``'hopf'``); any other end inside the validity is a balance end.  Saturated creep
+(:mod:`._saturation`) is each wheelset's own block at its own amplitude.  The slope rule presumes every
 other mode of the quasi-linear vehicle stable; a row where another mode is unstable holds an
 unstable cycle whatever the slope (it is marked so, with the reason).
 
@@ -58,7 +64,8 @@ class VehicleBifurcationDiagram(TabularResult):
     Attributes
     ----------
     amplitude : ndarray
-        The leading wheelset's lateral amplitude ``Y_1`` (length), the continuation parameter.
+        The leading wheelset's lateral amplitude ``Y_1`` (length) of each row, the rows in order
+        along the branch (the amplitude grid up to a turning point in ``Y_1``, then arclength).
     speed, frequency : ndarray
         ``V(Y_1)`` (length/time) and the cycle's frequency (rad/time); NaN where not valid.
     stable, branch, valid, reason : ndarray
