@@ -136,3 +136,22 @@ def test_folds_after_turning_points_are_extrema_of_the_speed():
         else:
             assert f.speed <= V[near].min() + 1e-9 * f.speed
         assert abs(f.speed - V[near[0]]) < 1e-3 * f.speed
+
+
+def test_saturated_df_cycle_against_the_exact_orbit():
+    """The saturated-creep bogie (she:0.3 on both wheelsets, no flange) at 50 m/s: the sidf
+    describing-function cycle against the exact periodic orbit of the saturated nonlinear equations
+    (VehicleEquations: each wheelset's creep forces saturated at its own creepages, shot with
+    Floquet multipliers; no describing function).  The first-harmonic error on this unstable branch
+    is the tolerance: within 1 % in Y_1 (measured -0.40 %) as for linear creep (notebook 10), the
+    frequency within 0.2 % (measured 0.04 %), both unstable."""
+    from dfhunt.vehicle import vehicle_periodic_orbit
+
+    bogie = get_vehicle("cooperrider-dytsi")
+    d = vehicle_bifurcation_diagram(bogie, POLY, creep="she:0.3", conicity_df="sidf",
+                                    amplitudes=np.linspace(0.0, 0.012, 241))
+    (cycle,) = d.cycles_at(50.0)
+    orbit = vehicle_periodic_orbit(bogie, POLY, 50.0, guess=cycle["amplitude"], creep="she:0.3")
+    assert cycle["amplitude"] == pytest.approx(orbit.amplitude, rel=0.01)
+    assert cycle["frequency"] == pytest.approx(orbit.frequency, rel=0.002)
+    assert cycle["stable"] is False and orbit.stable is False
