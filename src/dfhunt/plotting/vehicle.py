@@ -71,10 +71,10 @@ def vehicle_bifurcation_plot(diagram, ax=None, *, coordinates=None, annotate: bo
         lines += ax.plot([low], [diagram.lowest_speed_amplitude], "v", color=c, ms=5)
         marks.append((low, diagram.lowest_speed_amplitude, f"lowest {low:.2f} {S}", (6, -10), "left"))
     end_v = float(getattr(diagram.speeds, "balance_end_speed", np.nan))
-    if np.isfinite(end_v):  # the continuation in Y_1 stops inside the validity: say where
+    if np.isfinite(end_v):  # the balance ends inside the validity (not a speed): say where
         end_y = float(diagram.speeds.balance_end_amplitude)
         lines += ax.plot([end_v], [end_y], ">", color=c, ms=5)
-        marks.append((end_v, end_y, f"continuation in Y_1 ends {end_v:.2f} {S}", (-6, 8), "right"))
+        marks.append((end_v, end_y, f"balance ends {end_v:.2f} {S}", (-6, 8), "right"))
     for b in diagram.lateral_blocks:
         clearance = getattr(b, "clearance", None)
         if clearance is not None and np.isfinite(clearance):
