@@ -231,8 +231,10 @@ def _kmh(model) -> float:
     return model.units.factor_to_si({"length": 1, "time": -1}) * 3.6
 
 
-def _speed_line(name, v, at, model) -> str:
+def _speed_line(name, v, at, model, hopf_speed=None) -> str:
     u = f"{model.units.length}/{model.units.time}"
+    if at == "hopf" and hopf_speed is not None and v == v and v != hopf_speed:
+        at = "other Hopf point, where the branch returns to zero amplitude"
     if v != v:
         return f"  {name:<14} none ({at}: the harmonic balance ends inside the validity before a " \
                "maximum; the branch was followed through its turning points in the leading wheelset's " \
@@ -264,10 +266,11 @@ def _summary(model, diagrams, said) -> str:
         lines.append(f"{d.conicity_df} conicity DF (harmonic balance, each wheelset at its own amplitude):")
         lines.append(f"  Hopf speed     {d.hopf_speed:.3f} {u} ({d.hopf_speed * _kmh(model):.2f} km/h), "
                      f"{d.hopf_kind}, {d.hopf_frequency:.4g} rad/{model.units.time}")
-        lines.append(_speed_line("fold speed", sp.fold_speed, sp.fold_at, model) + _unresolved(d, "fold"))
+        lines.append(_speed_line("fold speed", sp.fold_speed, sp.fold_at, model, d.hopf_speed)
+                     + _unresolved(d, "fold"))
         if "fold" in d.modes_at:
             lines.append(f"    amplitudes there: {_modes_text(d.modes_at['fold'], model)}")
-        lines.append(_speed_line("lowest speed", sp.lowest_speed, sp.lowest_speed_at, model)
+        lines.append(_speed_line("lowest speed", sp.lowest_speed, sp.lowest_speed_at, model, d.hopf_speed)
                      + _unresolved(d, "lowest"))
         if "lowest" in d.modes_at:
             lines.append(f"    amplitudes there: {_modes_text(d.modes_at['lowest'], model)}")
