@@ -155,3 +155,42 @@ def test_saturated_df_cycle_against_the_exact_orbit():
     assert cycle["amplitude"] == pytest.approx(orbit.amplitude, rel=0.01)
     assert cycle["frequency"] == pytest.approx(orbit.frequency, rel=0.002)
     assert cycle["stable"] is False and orbit.stable is False
+
+
+def _growth_rate(model, V, Y1, w, ratio):
+    """The perturbed balance at fixed speed by eigenvalues only: the growth rate ``Re lambda`` of the
+    eigenvalue of A(V, Y) nearest ``j w``, the trailing wheelset's amplitude iterated to the fixed
+    point ``Y_2 = Y_1 |v_y2 / v_y1|`` of its eigenvector."""
+    st = model.vehicle.state_names
+    i1, i2 = st.index("y_1"), st.index("y_2")
+    for _ in range(300):
+        ev, vec = np.linalg.eig(model.state_matrix(V, np.array([Y1, Y1 * ratio])))
+        k = np.argmin(np.abs(ev - 1j * w))
+        new = abs(vec[i2, k] / vec[i1, k])
+        if abs(new - ratio) < 1e-14:
+            break
+        ratio = new
+    return ev[k].real
+
+
+def test_stability_does_not_change_at_the_turning_point(flanged):
+    """Through the turning point in Y_1 the slope rule along the branch (dV/ds > 0) keeps the cycles
+    stable while dV/dY_1 changes sign.  Checked against the growth rate itself on both sides of the
+    turn: at a fixed speed a cycle is stable when a slightly larger amplitude decays, d sigma/dY_1
+    < 0, with sigma the growth rate of the quasi-linear bogie's mode at each wheelset's own
+    amplitude (eigenvalues and a fixed-point iteration: not the balance's Newton).  (Elsewhere the
+    two first-harmonic criteria may differ -- between the flange clearance and the minimum fold the
+    growth rate's slope says stable where the slope rule, and the exact orbits' Floquet
+    multipliers of notebook 10, say unstable -- so only the turn is tested here.)"""
+    d = flanged
+    top = int(np.nanargmax(np.where(d.valid, d.amplitude, np.nan)))
+    rows = [top - 12, top - 4, top + 2, top + 6]
+    assert d.amplitude[top + 6] < d.amplitude[top + 2] < d.amplitude[top]   # after the turn Y_1 falls
+    assert d.amplitude[top - 12] < d.amplitude[top - 4] < d.amplitude[top]  # before it Y_1 rises
+    assert np.all(np.diff(d.speed[top - 12:top + 7]) > 0) and np.all(d.stable[rows])
+    for k in rows:
+        Y1, V, w = d.amplitude[k], d.speed[k], d.frequency[k]
+        r = d.coordinate_amplitude("y_2")[k] / Y1
+        assert abs(_growth_rate(d.model, V, Y1, w, r)) < 1e-9 * w  # the row is a cycle
+        slope = _growth_rate(d.model, V, Y1 * 1.001, w, r) - _growth_rate(d.model, V, Y1 * 0.999, w, r)
+        assert slope < 0, (k, Y1, V, slope)

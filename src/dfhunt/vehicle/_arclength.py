@@ -189,7 +189,7 @@ def follow_branch(model, Y1, V, W, Q, v0, w0):
             m = max(1, take)
     X = np.array(rows).reshape(-1, xs.shape[1])
     if reason == HOPF_END_REASON:  # back at zero amplitude: the other Hopf point, solved at Y_1 = 0
-        X, reason = _hopf_end(S, X if X.size else xs[1:])
+        X, reason = _hopf_end(S, X, xs[1])
     y1, v, w, q = S.parts(X)
     conv = np.ones(X.shape[0], dtype=bool)
     why = np.full(X.shape[0], "", dtype=object)
@@ -200,10 +200,11 @@ def follow_branch(model, Y1, V, W, Q, v0, w0):
     return y1, v, w, q, conv, why.astype(str)
 
 
-def _hopf_end(S, X):
+def _hopf_end(S, X, before):
     """The rows with the Hopf point where the branch returns to ``Y_1 = 0`` appended (the balance at
-    ``Y_1 = 0``, Newton from the last row: the centred vehicle's eigenproblem), and the reason."""
-    _, V, W, Q = S.parts(X[-1:])
+    ``Y_1 = 0``, Newton from the last row, or ``before`` without one: the centred vehicle's
+    eigenproblem), and the reason."""
+    _, V, W, Q = S.parts(X[-1:] if X.shape[0] else before[None])
     v, w, q, ok = S.bal.newton(np.zeros(1), V, W, Q)
     if not ok[0]:
         return X, TURNED_REASON
