@@ -551,7 +551,7 @@ def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers)
     import_optional("dask.distributed", "the distributed engine")
     import logging
 
-    from dask.distributed import Client, LocalCluster, as_completed
+    from dask.distributed import Client, LocalCluster
 
     own_cluster = own_client = None
     try:
@@ -566,31 +566,71 @@ def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers)
                                                # no dashboard; the scheduler's HTTP server on any free port
                                                scheduler_kwargs={"dashboard_address": ":0"})
                     client = own_client = Client(own_cluster)
-        rail_f, settings_f = client.scatter([rail, settings], broadcast=True, hash=False)
-        futures = {}
-        for batch in _batches(pending, sum(client.nthreads().values())):
-            fut = client.submit(_assess_batch, batch, rail_f, settings_f, pure=False)
-            futures[fut.key] = (fut, batch)
-        try:
-            done = as_completed([f for f, _ in futures.values()])
-            for fut in done:
-                batch = futures[fut.key][1]
-                try:
-                    rows = fut.result()
-                except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the rows record it
-                    rows = [failed_row(path, exc) for path in batch] if len(batch) == 1 else []
-                    for path in batch if len(batch) > 1 else ():  # one by one, so that one
-                        one = client.submit(_assess_batch, [path], rail_f, settings_f, pure=False)
-                        futures[one.key] = (one, [path])  # profile's failure is its own row
-                        done.add(one)
-                fut.release()
-                for row in rows:
-                    on_row(row)
-        except BaseException:
-            client.cancel([f for f, _ in futures.values()])
-            raise
+        _submit_and_collect(pending, rail, settings, on_row, client)
+    except KeyboardInterrupt:
+        if own_cluster is not None:  # our own scheduler, in this process: its echo is ours
+            _drop_scheduler_echoes()
+        raise
     finally:
         if own_client is not None:
             own_client.close()
         if own_cluster is not None:
             own_cluster.close()
+
+
+def _drop_scheduler_echoes() -> None:
+    """A Ctrl-C that stops the run in the middle of a call to the embedded scheduler (e.g. the
+    scatter) leaves the scheduler's handler of that call failing as the cluster closes under it;
+    asyncio reports such a task's error when the task is collected, as a traceback on stderr
+    ("Task exception was never retrieved").  It is the interrupt's echo, not news — the run ends
+    with its one line (issue 24) — so asyncio's log drops, from now on, the errors raised inside
+    ``distributed``; every other asyncio record still gets through.
+    """
+    import logging
+
+    log = logging.getLogger("asyncio")
+    if not any(isinstance(f, _SchedulerEcho) for f in log.filters):
+        log.addFilter(_SchedulerEcho())
+
+
+class _SchedulerEcho:
+    """Logging filter: false (drop) for a record whose exception was raised inside
+    ``distributed`` (see :func:`_drop_scheduler_echoes`)."""
+
+    def filter(self, record) -> bool:
+        import traceback
+
+        exc = record.exc_info[1] if record.exc_info else None
+        if exc is None:
+            return True
+        frames = traceback.extract_tb(exc.__traceback__)
+        return not any(f"{os.sep}distributed{os.sep}" in frame.filename for frame in frames)
+
+
+def _submit_and_collect(pending, rail, settings, on_row, client) -> None:
+    """The body of :func:`_run_on_dask` once ``client`` is connected."""
+    from dask.distributed import as_completed
+
+    rail_f, settings_f = client.scatter([rail, settings], broadcast=True, hash=False)
+    futures = {}
+    for batch in _batches(pending, sum(client.nthreads().values())):
+        fut = client.submit(_assess_batch, batch, rail_f, settings_f, pure=False)
+        futures[fut.key] = (fut, batch)
+    try:
+        done = as_completed([f for f, _ in futures.values()])
+        for fut in done:
+            batch = futures[fut.key][1]
+            try:
+                rows = fut.result()
+            except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the rows record it
+                rows = [failed_row(path, exc) for path in batch] if len(batch) == 1 else []
+                for path in batch if len(batch) > 1 else ():  # one by one, so that one
+                    one = client.submit(_assess_batch, [path], rail_f, settings_f, pure=False)
+                    futures[one.key] = (one, [path])  # profile's failure is its own row
+                    done.add(one)
+            fut.release()
+            for row in rows:
+                on_row(row)
+    except BaseException:
+        client.cancel([f for f, _ in futures.values()])
+        raise
