@@ -583,14 +583,16 @@ def _drop_scheduler_echoes() -> None:
     scatter) leaves the scheduler's handler of that call failing as the cluster closes under it;
     asyncio reports such a task's error when the task is collected, as a traceback on stderr
     ("Task exception was never retrieved").  It is the interrupt's echo, not news — the run ends
-    with its one line (issue 24) — so asyncio's log drops, from now on, the errors raised inside
-    ``distributed``; every other asyncio record still gets through.
+    with its one line (issue 24) — so the logs of asyncio and tornado (the loops ``distributed``
+    runs on) drop, from now on, the errors raised inside ``distributed``; every other record of
+    theirs still gets through.
     """
     import logging
 
-    log = logging.getLogger("asyncio")
-    if not any(isinstance(f, _SchedulerEcho) for f in log.filters):
-        log.addFilter(_SchedulerEcho())
+    for name in ("asyncio", "tornado.application"):  # the loops distributed runs on
+        log = logging.getLogger(name)
+        if not any(isinstance(f, _SchedulerEcho) for f in log.filters):
+            log.addFilter(_SchedulerEcho())
 
 
 class _SchedulerEcho:
