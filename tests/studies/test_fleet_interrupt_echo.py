@@ -83,7 +83,8 @@ def test_an_interrupt_in_the_scatter_closes_and_silences_the_echo(monkeypatch, a
     exc = _raised_in(fleet_mod.os.sep.join(["", "site-packages", "distributed", "core.py"]))
     asyncio_log.error("Task exception was never retrieved", exc_info=(type(exc), exc, exc.__traceback__))
     asyncio_log.error("an asyncio error of the user's own")
-    logging.getLogger("tornado.application").error("Exception in callback", exc_info=(type(exc), exc, exc.__traceback__))
+    logging.getLogger("tornado.application").error("Exception in callback",
+                                                   exc_info=(type(exc), exc, exc.__traceback__))
     logged = [r.getMessage() for r in caplog.records if r.name in ("asyncio", "tornado.application")]
     assert logged == ["an asyncio error of the user's own"]
 
