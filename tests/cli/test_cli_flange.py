@@ -140,7 +140,7 @@ BAD = [
     ("a:2e5", "not a number"),
     ("-0.03:2e5", "clearance"),
     ("0.03:0", "stiffness"),
-    ("0.03:2e5:-1", "series_stiffness"),
+    ("0.03:2e5:-1", "the series stiffness must be a finite number > 0"),
     ("0.03:2e5:1:2", "CLEARANCE:STIFFNESS"),
 ]
 COMMANDS = {

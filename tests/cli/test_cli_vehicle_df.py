@@ -80,6 +80,8 @@ def test_bifurcation_writes_the_files(tmp_path, capsys):
     (["limit-cycles", *BOGIE, "--speed", "40", "--set", "k_y=1"], "has no parameter 'k_y'"),
     (["assess", "--preset", "cooperrider-dytsi", "--profile", "poly:0,0.1,0,2000"], "--max-amplitude"),
     (["assess", *BOGIE, "--flange", "0.02:1e7"], "could never touch"),
+    (["assess", *BOGIE, "--flange=-0.0091:1.4656e7"], "--flange -0.0091:1.4656e7: the clearance must be a "
+                                                      "finite number > 0 (m)"),
     (["assess", *BOGIE, "--check-folds"], "--check-folds"),
     (["limit-cycles", *BOGIE, "--speed", "40", "--amplitudes", "0:0.013:0.001"], "beyond the profile's validity"),
     (["limit-cycles", *BOGIE, "--speed", "40", "--amplitudes", "0.001:0.01:0.001"], "must start at 0"),

@@ -76,6 +76,18 @@ def test_cli_flange_errors(bad, match, capsys):
     assert code == 2 and match in err and err.count("\n") == 1
 
 
+@pytest.mark.parametrize("bad, words", [
+    ("-0.03:2e5", "--flange -0.03:2e5: the clearance must be a finite number > 0 (ft); got -0.03"),
+    ("0.03:inf", "--flange 0.03:inf: the stiffness must be a finite number > 0 (lbf/ft); got inf"),
+    ("0.03:2e5:0", "--flange 0.03:2e5:0: the series stiffness must be a finite number > 0 (lbf/ft); got 0"),
+])
+def test_cli_flange_errors_name_the_option_and_its_units(bad, words, capsys):
+    """In the CLI's language: the option and which of its numbers, never the Python argument."""
+    code = main(["assess", f"--flange={bad}"])
+    _, err = capsys.readouterr()
+    assert code == 2 and err == f"dfhunt: error: {words}\n"
+
+
 def test_cli_flange_beyond_validity_refused(capsys):
     code = main(["curve", "--preset", "law-brand", "--profile", "poly:0,0.05,0,2.5", "--max-amplitude", "0.3",
                  "--flange", "0.5:2e5"])

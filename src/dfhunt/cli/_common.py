@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import io
 import json
+import math
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -256,11 +257,13 @@ def add_flange_option(parser) -> None:
                              ":SERIES for a track stiffness in series, e.g. --flange 0.03:2e5")
 
 
-def flange_from_args(args, params, profile=None) -> tuple:
-    """The lateral blocks named by ``--flange`` (empty tuple without the option).
+def flange_values(args, units, profile=None) -> tuple:
+    """``--flange CLEARANCE:STIFFNESS[:SERIES]`` read and checked: the numbers (empty tuple without
+    the option), in ``units`` (the preset's or the vehicle's unit system: its ``length`` and
+    ``force`` name the units in the messages).
 
-    A clearance at or beyond the profile's validity limit is refused: the flange
-    could never touch, which is certainly not what was meant.
+    Every number must be finite and > 0, and a clearance at or beyond the profile's validity
+    limit is refused: the flange could never touch, which is certainly not what was meant.
     """
     text = getattr(args, "flange", None)
     if text is None:
@@ -272,12 +275,26 @@ def flange_from_args(args, params, profile=None) -> tuple:
     if len(parts) not in (2, 3):
         raise ValueError(f"--flange expects CLEARANCE:STIFFNESS[:SERIES]; got {text!r}")
     values = [parse_float(p, "--flange") for p in parts]
+    length, stiffness = units.length, f"{units.force}/{units.length}"
+    for name, unit, v in zip(("clearance", "stiffness", "series stiffness"),
+                             (length, stiffness, stiffness), values):
+        if not (math.isfinite(v) and v > 0):
+            raise ValueError(f"--flange {text}: the {name} must be a finite number > 0 ({unit}); got {v:g}")
     if profile is not None and values[0] >= profile.max_amplitude:
         raise ValueError(
-            f"--flange: clearance {values[0]:g} {params.units.length} is not inside the profile's "
-            f"validity interval |y| <= {profile.max_amplitude:g} {params.units.length}, so the flange "
+            f"--flange: clearance {values[0]:g} {length} is not inside the profile's "
+            f"validity interval |y| <= {profile.max_amplitude:g} {length}, so the flange "
             "could never touch; use a smaller clearance or a profile valid further out"
         )
+    return tuple(values)
+
+
+def flange_from_args(args, params, profile=None) -> tuple:
+    """The lateral blocks named by ``--flange`` (empty tuple without the option), read by
+    :func:`flange_values` in the preset's units."""
+    values = flange_values(args, params.units, profile)
+    if not values:
+        return ()
     from ..wheelset.flange import flange_contact
 
     return (flange_contact(*values, params=params),)

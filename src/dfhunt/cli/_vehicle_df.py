@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import sys
 
-from ._common import overrides_from_args, parse_float, print_json
+from ._common import flange_values, overrides_from_args, parse_float, print_json
 
 __all__ = ["vehicle_overrides", "vehicle_source", "vehicle_model_from_args", "run_limit_cycles", "run_bifurcation", "run_assess", "run_study",
            "run_orbit", "refuse_unsupported"]
@@ -75,18 +75,10 @@ def vehicle_source(args, vehicle):
 
 def _flange(args, vehicle, profile) -> tuple:
     """``--flange CLEARANCE:STIFFNESS[:SERIES]`` in the vehicle's units, for every wheelset."""
-    text = getattr(args, "flange", None)
-    if text is None:
-        return ()
-    parts = text.split(":")
-    if len(parts) not in (2, 3) or not text.strip():
-        raise ValueError(f"--flange expects CLEARANCE:STIFFNESS[:SERIES]; got {text!r}")
-    values = [parse_float(p, "--flange") for p in parts]
     L = vehicle.units.length
-    if values[0] >= profile.max_amplitude:
-        raise ValueError(f"--flange: clearance {values[0]:g} {L} is not inside the profile's validity "
-                         f"interval |y| <= {profile.max_amplitude:g} {L}, so the flange could never "
-                         "touch; use a smaller clearance or a profile valid further out")
+    values = flange_values(args, vehicle.units, profile)
+    if not values:
+        return ()
     from ..nonlinearities import deadband_spring
 
     return (deadband_spring(*values, units={"input": L, "output": vehicle.units.force}),)
