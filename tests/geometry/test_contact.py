@@ -579,3 +579,21 @@ def test_symmetric_pair_shares_one_search_with_the_same_numbers(y):
         a, b = getattr(shared, f.name), getattr(apart, f.name)
         if isinstance(a, np.ndarray):
             assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), f.name
+
+
+def test_names_and_files_are_read_as_the_profile_they_name(tmp_path):
+    """``contact_geometry('s1002', 'uic60')`` is the contact of the built-in profiles (a file path
+    reads the file); a profile of the wrong kind or an object that is none is refused by name."""
+    from dfhunt.geometry import get_profile_data, profile_data_path
+
+    y = [-3.0, 0.0, 2.5]
+    by_data = contact_geometry(get_profile_data("s1002"), get_profile_data("uic60"), y)
+    by_name = contact_geometry("s1002", "uic60", y)
+    by_file = contact_geometry(profile_data_path("s1002"), "uic60", y)
+    for g in (by_name, by_file):
+        assert np.array_equal(g.delta_r, by_data.delta_r)
+        assert np.array_equal(g.contact_angle_right, by_data.contact_angle_right)
+    with pytest.raises(ValueError, match="a wheel is needed"):
+        contact_geometry("uic60", "uic60", y)
+    with pytest.raises(TypeError, match="`left_rail` must be a ProfileData, a built-in profile name or a file"):
+        contact_geometry("s1002", "uic60", y, left_rail=60)

@@ -305,6 +305,21 @@ def _solve_sides(right, left, y_axle, phi):
     return tuple(v[inverse[:n]] for v in both), tuple(v[inverse[n:]] for v in both)
 
 
+def _profile_argument(value, kind: str, name: str):
+    """``value`` as a :class:`ProfileData`: a built-in name or a file read as a ``kind`` profile;
+    ``None`` and profiles pass; anything else is refused with what is accepted."""
+    import os
+
+    if value is None or isinstance(value, ProfileData):
+        return value
+    if isinstance(value, (str, os.PathLike)):
+        from ..builtin import load_profile
+
+        return load_profile(value, kind=kind)
+    raise TypeError(f"`{name}` must be a ProfileData, a built-in profile name or a file path; got "
+                    f"{type(value).__name__}.")
+
+
 def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
                      left_wheel: ProfileData | None = None, left_rail: ProfileData | None = None,
                      setup: ContactSetup | None = None, **kwargs) -> ContactGeometry:
@@ -312,16 +327,17 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
 
     Parameters
     ----------
-    wheel : ProfileData
+    wheel : ProfileData, str or path-like
         Right wheel profile (and the left one unless ``left_wheel`` is given),
-        in the frame of :mod:`dfhunt.geometry.profiles`.
-    rail : ProfileData or None
-        Right rail profile (and the left one unless ``left_rail`` is given);
-        ignored (may be None) with ``knife_edge=True``.
+        in the frame of :mod:`dfhunt.geometry.profiles`; a built-in name (``'s1002'``) or a
+        file is read by :func:`~dfhunt.geometry.load_profile`.
+    rail : ProfileData, str, path-like or None
+        Right rail profile (and the left one unless ``left_rail`` is given), read like
+        ``wheel``; ignored (may be None) with ``knife_edge=True``.
     y : array_like, optional
         Lateral displacements (mm), 1-D, increasing; default :data:`DEFAULT_Y_GRID`.
-    left_wheel, left_rail : ProfileData, optional
-        Profiles of the left side, each in its own local frame (flange towards
+    left_wheel, left_rail : ProfileData, str or path-like, optional
+        Profiles of the left side (read like ``wheel``), each in its own local frame (flange towards
         the track centre at negative ``y``): a mirror image is not needed.
     setup : ContactSetup, optional
         Default :data:`EN15302_SETUP`.  Keyword arguments named like its fields
@@ -361,6 +377,9 @@ def contact_geometry(wheel: ProfileData, rail: ProfileData, y=None, *,
         raise ValueError("`y` must be finite (mm).")
     if yq.size > 1 and np.any(np.diff(yq) <= 0):
         raise ValueError("`y` must be strictly increasing (mm); sort it and drop duplicates.")
+    wheel, rail = _profile_argument(wheel, "wheel", "wheel"), _profile_argument(rail, "rail", "rail")
+    left_wheel = _profile_argument(left_wheel, "wheel", "left_wheel")
+    left_rail = _profile_argument(left_rail, "rail", "left_rail")
     cache: dict = {}  # splines and gauge points shared by the two sides
     right = ContactSide(wheel, rail, setup, setup.radius_right, cache)
     # a symmetric pair (the same wheel and rail and radius both sides): the left wheel at
