@@ -143,30 +143,35 @@ def run(args) -> int:
                finer_profiles=_finer_tables(args, params), started=started)
     data = a.to_dict()
     if out_dir is not None:
-        import json
-
-        from ..results import to_jsonable, write_text_safely
-
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        with out_dir.writing() as stage:  # both files appear in --out together, or neither
-            write_text_safely(stage / "assessment.json",
-                              json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n")
-            h = a.plot()
-            try:
-                h.savefig(stage / "assessment.png")
-            finally:
-                plt.close(h.figure)
-        for p in out_dir.written:
-            print(f"wrote {p}", file=sys.stderr)
+        _write(a, data, out_dir)
     if args.json:
         print_json(data)
     else:
         print(assessment_text(a))
     return 0
+
+
+def _write(a, data, out_dir) -> None:
+    """assessment.json and assessment.png into ``--out``: both, or neither."""
+    import json
+
+    import matplotlib
+
+    from ..results import to_jsonable, write_text_safely
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    with out_dir.writing() as stage:  # both files appear in --out together, or neither
+        write_text_safely(stage / "assessment.json",
+                          json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n")
+        h = a.plot()
+        try:
+            h.savefig(stage / "assessment.png")
+        finally:
+            plt.close(h.figure)
+    for p in out_dir.written:
+        print(f"wrote {p}", file=sys.stderr)
 
 
 def _finer_tables(args, params):
