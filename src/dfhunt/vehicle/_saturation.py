@@ -95,7 +95,7 @@ class CreepSaturation:
 
     def columns(self, bal, Y1, V, W, Q, alpha, dalpha, parts, amplitude_column):
         """The creep part of the Jacobian's complex columns, ``(N, n, columns)`` in the order of
-        :meth:`VehicleBalance.residual` (``Y_1`` first with ``amplitude_column``)."""
+        :meth:`~dfhunt.vehicle._balance.VehicleBalance.residual` (``Y_1`` first with ``amplitude_column``)."""
         U, phi, jac = parts
         N, nw = U.shape[:2]
         qy, qp = Q[:, bal.iy], Q[:, bal.ip]
