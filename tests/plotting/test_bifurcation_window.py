@@ -20,6 +20,8 @@ def test_single_speed_window():
     lo, hi = ax.get_xlim()
     v = d.speed[d.valid]
     assert lo < v.min() and hi > 200.0 and lo < hi
+    # the marked speed says what it is
+    assert "requested speed 200 ft/s" in [t.get_text() for t in h.legend.get_texts()]
 
 
 def test_a_saturated_balance_end_does_not_squash_the_speed_axis():

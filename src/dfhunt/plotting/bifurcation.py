@@ -104,7 +104,15 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
         lo, hi = float(min(window)), float(max(window))
         if hi - lo <= SINGLE_SPEED_PAD * max(abs(hi), 1.0):
             # one speed: show the whole diagram together with that speed, marked
-            ax.axvline(lo, color="gray", ls=":", lw=1)
+            # the asked speeds, named in the legend (once per axes): a line, or a light band
+            # that labels may sit on
+            name = None if getattr(ax, "dfhunt_window_marked", False) else (
+                f"requested speed {lo:g} {S}" if hi == lo else f"requested speeds {lo:g}\u2013{hi:g} {S}")
+            if hi == lo:
+                ax.axvline(lo, color="gray", ls=":", lw=1, label=name)
+            else:
+                ax.axvspan(lo, hi, color="0.9", zorder=0, label=name)
+            ax.dfhunt_window_marked = True
             v = diagram.speed[diagram.valid]
             if end is not None:
                 # not up to the grid-dependent end of a saturated balance: the speeds that mean
