@@ -107,3 +107,88 @@ def test_near_circle_first_order(eps):
     a0 = h.a[1]
     assert h.a[0] / a0 - 1 == pytest.approx(eps / 2, rel=1e-3)
     assert h.b[0] / a0 - 1 == pytest.approx(-eps / 6, rel=1e-3)
+
+
+# -- the eccentricity equation and its inversion (issue 22: Newton instead of 64 bisection steps) --
+
+def _k(ratio):
+    """The semi-axis ratio ``k = n / m`` of the public coefficients."""
+    m, n, _ = hertz_coefficients(ratio)
+    return np.asarray(n / m)
+
+
+def _legendre_ratio(k):
+    """The eccentricity equation's right-hand side by Legendre's K, E (the form before Carlson's)."""
+    from scipy.special import ellipe, ellipkm1
+
+    q = k * k
+    K, E = ellipkm1(q), ellipe(1.0 - q)
+    return q * (K - E) / (E - q * K)
+
+
+def test_eccentricity_ratio_against_legendre_where_well_conditioned():
+    # away from the circle (no cancellation in K - E) the two forms agree to rounding
+    from dfhunt.contact_mechanics import eccentricity_ratio
+
+    k = np.linspace(0.02, 0.9, 45)
+    assert np.max(np.abs(eccentricity_ratio(k) / _legendre_ratio(k) - 1)) < 1e-13
+
+
+def test_eccentricity_ratio_limits():
+    from dfhunt.contact_mechanics import eccentricity_ratio
+
+    # the slender limit k^2 (ln(4/k) - 1), relative error O(k^2 ln k); the form before gave NaN
+    # below k ~ 1.5e-8 (1 - k^2 rounds to 1) and lost digits of k^2 well before
+    k = np.array([1e-6, 1e-9, 1e-30, 1e-100])
+    assert np.allclose(eccentricity_ratio(k) / (k * k * (np.log(4 / k) - 1)), 1, rtol=1e-10, atol=0)
+    # near the circle, the series of K - E and E - k^2 K (m = 1 - k^2; truncated at relative
+    # O(0.15 m^3) < 2e-16 here): k^2 (1/2 + 3m/16 + 15m^2/128) / (1/2 + m/16 + 3m^2/128)
+    k = np.sqrt(1 - np.array([1e-12, 1e-9, 1e-7, 1e-5]))
+    m = 1 - k * k
+    series = (1 - m) * (0.5 + m * (3 / 16 + m * 15 / 128)) / (0.5 + m * (1 / 16 + m * 3 / 128))
+    assert np.allclose(eccentricity_ratio(k), series, rtol=1e-15, atol=0)
+    assert float(eccentricity_ratio(1.0)) == 1.0
+
+
+RATIOS = np.concatenate([np.logspace(-190, -1, 96), np.linspace(0.1, 0.99, 60),
+                         1 - np.logspace(-15, -2, 40)])
+
+
+def test_axis_ratio_against_brentq():
+    # an independent solver of the same equation, to its tightest tolerance
+    from scipy.optimize import brentq
+
+    from dfhunt.contact_mechanics import eccentricity_ratio
+
+    def root(x):
+        return math.exp(brentq(lambda s: math.log(float(eccentricity_ratio(math.exp(s)))) - math.log(x),
+                               math.log(1e-100), 0.0, xtol=1e-15, rtol=8.9e-16))
+
+    ref = np.array([root(x) for x in RATIOS])
+    assert np.max(np.abs(_k(RATIOS) / ref - 1)) < 1e-12
+
+
+def test_axis_ratio_equals_the_bisection_before():
+    # the 64-step bisection on log k of Legendre's form (the code before issue 22's change), where
+    # that form is good to 1e-14 (it carried up to 5e-12 of cancellation near the circle and of
+    # lost k^2 digits for slender ellipses, which the new form does not)
+    ratio = np.linspace(1e-3, 0.99, 80)
+    lo, hi = np.full(ratio.shape, math.log(1e-12)), np.zeros(ratio.shape)
+    for _ in range(64):
+        mid = 0.5 * (lo + hi)
+        below = _legendre_ratio(np.exp(mid)) < ratio
+        lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+    assert np.max(np.abs(_k(ratio) / np.exp(0.5 * (lo + hi)) - 1)) < 1e-12
+
+
+def test_axis_ratio_floor_and_one():
+    k = _k(np.array([1.0, 1e-250]))
+    assert k[0] == 1.0 and k[1] == pytest.approx(1e-100, rel=1e-12)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.floats(1e-30, 1.0), min_size=2, max_size=6))
+def test_axis_ratio_of_an_element_does_not_depend_on_the_others(ratios):
+    together = _k(np.array(ratios))
+    alone = np.array([float(_k(x)) for x in ratios])
+    assert np.array_equal(together, alone)

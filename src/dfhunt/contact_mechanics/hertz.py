@@ -15,7 +15,13 @@ root of the *eccentricity equation*
     \\frac{A_{\\min}}{A_{\\max}} = \\frac{k^2\\,(K - E)}{E - k^2 K}
 
 (``A_min``, ``A_max`` the smaller and larger of ``A``, ``B``; the major axis lies along the
-smaller curvature), found here by a vectorized bisection on ``log k`` to rounding.  Then, with
+smaller curvature).  Its right-hand side is evaluated without cancellation as a ratio of
+Carlson's symmetric integrals, ``R_D(0, k^2, 1) / R_D(0, 1, k^2)`` (from ``K - E = (m/3)
+R_D(0, k^2, 1)`` and ``E - k^2 K = (m k^2/3) R_D(0, 1, k^2)``, DLMF 19.25.1), accurate from the
+circle to the slenderest ellipse, and the equation is solved by a vectorized, bracketed Newton
+iteration on ``log k`` from Greenwood's approximation ``k ~ (A_min/A_max)^(2/3)``, with the
+exact slope ``d log r / d log k = 2 - (k^2 - r^2) / (r (1 - k^2))`` (from Legendre's derivatives
+of ``K`` and ``E``, DLMF 19.4.1): 2 to 4 steps to rounding.  Then, with
 ``E* = E_Y / (2 (1 - nu^2))`` the contact modulus of two bodies of Young's modulus ``E_Y`` and
 Poisson's ratio ``nu``, ``c = sqrt(a b)`` and ``rho = 2 / (A + B)``,
 
@@ -58,12 +64,21 @@ STEEL_POISSON = 0.28
 YOUNGS_MODULUS_RANGE = (1e6, 1.5e12)
 #: Poisson's ratios accepted: Kalker's table covers 0 .. 0.5 (an isotropic solid has at most 0.5).
 POISSON_RANGE = (0.0, 0.5)
-#: Bisection steps on ``log k`` (bracket ``[log 1e-12, 0]``): 2^-64 of 27.6 is far below rounding.
-ECCENTRICITY_BISECTION_STEPS = 64
-#: Below this squared eccentricity the eccentricity equation uses its series (no cancellation).
-SERIES_BELOW = 1e-4
-#: Smallest semi-axis ratio ``k`` searched (a curvature ratio of ~1e-17 and below).
-MIN_AXIS_RATIO = 1e-12
+#: Smallest semi-axis ratio ``k`` returned: a curvature ratio below :data:`MIN_CURVATURE_RATIO`
+#: (about 2.3e-198) gives this ``k``.
+MIN_AXIS_RATIO = 1e-100
+#: ``A_min / A_max`` of the ellipse of axis ratio :data:`MIN_AXIS_RATIO`: ``k^2 (ln(4/k) - 1)``,
+#: the slender limit of the eccentricity equation (exact to rounding there, relative O(k^2 ln k)).
+MIN_CURVATURE_RATIO = MIN_AXIS_RATIO ** 2 * (math.log(4.0 / MIN_AXIS_RATIO) - 1.0)
+#: The Newton iteration stops when its step on ``log k`` is below this (the next step, quadratic,
+#: would be below 1e-20).
+NEWTON_STEP_TOLERANCE = 1e-11
+#: Below this squared eccentricity the slope uses its circle limit 3/2 (its formula cancels there);
+#: the iteration stays convergent (linearly, by a factor O(m) per step).
+SLOPE_CIRCLE_BELOW = 1e-6
+#: Newton steps allowed; the iteration takes 2 to 4 (a bracket keeps every step inside the root's
+#: interval, halving it when a Newton step would leave it).
+MAX_NEWTON_STEPS = 60
 
 
 def check_material(youngs_modulus, poisson) -> tuple[float, float]:
@@ -90,31 +105,50 @@ def check_material(youngs_modulus, poisson) -> tuple[float, float]:
 def eccentricity_ratio(k):
     """``A_min / A_max`` of an ellipse of semi-axis ratio ``k = minor/major`` in (0, 1] (any shape).
 
-    The right-hand side of the eccentricity equation (module docstring); 1 at ``k = 1``.
+    The right-hand side of the eccentricity equation (module docstring), as
+    ``R_D(0, k^2, 1) / R_D(0, 1, k^2)`` (no cancellation near the circle, no loss of ``k^2`` in
+    ``1 - k^2`` for a slender ellipse); 1 at ``k = 1``.
     """
-    from scipy.special import ellipe, ellipk
+    from scipy.special import elliprd
 
-    k = np.asarray(k, dtype=float)
-    m = 1.0 - k * k
-    K, E = ellipk(m), ellipe(m)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        r = k * k * (K - E) / (E - k * k * K)
-    # near the circle K - E and E - k^2 K cancel (relative error ~ 1e-16 / m): their series,
-    # (pi/2) (m/2 + 3 m^2/16 + ...) and (pi/2) (m/2 + m^2/16 + ...), truncated at O(m^3) < 1e-12
-    near = (1.0 - m) * (0.5 + m * (3.0 / 16.0 + m * 15.0 / 128.0)) / (0.5 + m * (1.0 / 16.0 + m * 3.0 / 128.0))
-    return np.where(m <= 0.0, 1.0, np.where(m < SERIES_BELOW, near, r))
+    q = np.square(np.asarray(k, dtype=float))
+    return elliprd(0.0, q, 1.0) / elliprd(0.0, 1.0, q)
 
 
 def _axis_ratio(ratio):
-    """``k`` with ``eccentricity_ratio(k) = ratio`` for ``ratio`` in (0, 1], by bisection on ``log k``."""
-    lo = np.full(np.shape(ratio), math.log(MIN_AXIS_RATIO))
-    hi = np.zeros(np.shape(ratio))
-    for _ in range(ECCENTRICITY_BISECTION_STEPS):  # eccentricity_ratio rises with k
-        mid = 0.5 * (lo + hi)
-        below = eccentricity_ratio(np.exp(mid)) < ratio
-        lo = np.where(below, mid, lo)
-        hi = np.where(below, hi, mid)
-    return np.where(ratio >= 1.0, 1.0, np.exp(0.5 * (lo + hi)))
+    """``k`` with ``eccentricity_ratio(k) = ratio`` for ``ratio`` in (0, 1]: a bracketed Newton
+    iteration on ``s = log k`` from Greenwood's ``k = ratio^(2/3)`` (module docstring).
+
+    Every element iterates on its own (a converged one is frozen), so its ``k`` does not depend on
+    the other elements of the call.
+    """
+    from scipy.special import elliprd
+
+    ratio = np.asarray(ratio, dtype=float)
+    free = (ratio < 1.0) & (ratio > MIN_CURVATURE_RATIO)
+    target = np.log(np.where(free, ratio, 1.0))
+    lo, hi = np.full(ratio.shape, math.log(MIN_AXIS_RATIO)), np.zeros(ratio.shape)
+    s = np.maximum(target / 1.5, lo)
+    active = free
+    for _ in range(MAX_NEWTON_STEPS):
+        q = np.exp(2.0 * s)
+        r = elliprd(0.0, q, 1.0) / elliprd(0.0, 1.0, q)
+        m = 1.0 - q
+        with np.errstate(invalid="ignore", divide="ignore"):
+            slope = np.where(m > SLOPE_CIRCLE_BELOW, 2.0 - (q - r * r) / (r * m), 1.5)
+        g = np.log(r) - target  # log r rises with s
+        lo, hi = np.where(g < 0.0, s, lo), np.where(g > 0.0, s, hi)
+        new = s - g / slope
+        new = np.where((new > lo) & (new < hi), new, 0.5 * (lo + hi))
+        step = np.abs(new - s)
+        s = np.where(active, new, s)
+        active = active & (step > NEWTON_STEP_TOLERANCE) & (g != 0.0)
+        if not active.any():
+            break
+    else:  # pragma: no cover - the bracket shrinks at every step
+        raise RuntimeError(f"the eccentricity equation did not converge for ratio = "
+                           f"{ratio[active][0]!r} in {MAX_NEWTON_STEPS} steps")
+    return np.where(ratio >= 1.0, 1.0, np.where(free, np.exp(s), MIN_AXIS_RATIO))
 
 
 @dataclass(frozen=True, repr=False)
@@ -238,10 +272,10 @@ def hertz_contact(A, B, normal_load, youngs_modulus: float = STEEL_YOUNGS_MODULU
     ok = reason == ""
     Ao, Bo = np.where(ok, A_, 1.0), np.where(ok, B_, 1.0)
     k = _axis_ratio(np.minimum(Ao, Bo) / np.maximum(Ao, Bo))
-    from scipy.special import ellipe, ellipk
+    from scipy.special import ellipe, ellipkm1
 
     m = 1.0 - k * k
-    Kk, Ek = ellipk(m), ellipe(m)
+    Kk, Ek = ellipkm1(k * k), ellipe(m)
     e_star = E / (2.0 * (1.0 - nu * nu))
     rho = 2.0 / (Ao + Bo)
     c = np.cbrt(3.0 * N * rho * Ek / (4.0 * math.pi * e_star * np.sqrt(k)))
@@ -273,7 +307,7 @@ def hertz_coefficients(ratio):
     >>> round(float(m), 12), round(float(n), 12), round(float(r), 12)
     (1.0, 1.0, 1.0)
     """
-    from scipy.special import ellipe, ellipk
+    from scipy.special import ellipe, ellipkm1
 
     ratio = np.asarray(ratio, dtype=float)
     if np.any(~(ratio > 0) | (ratio > 1)):
@@ -281,4 +315,4 @@ def hertz_coefficients(ratio):
     k = _axis_ratio(ratio)
     mm = 1.0 - k * k
     m = np.cbrt(2.0 * ellipe(mm) / (math.pi * k * k))
-    return m, k * m, 2.0 * ellipk(mm) / (math.pi * m)
+    return m, k * m, 2.0 * ellipkm1(k * k) / (math.pi * m)
