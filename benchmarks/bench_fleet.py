@@ -2,9 +2,10 @@
 
 1. stages — for a worn S1002 on UIC60: wall time (best of 3) of reading the profile, the
    contact geometry (the grid of a fleet row), the EN 15302 conicity at 3 mm and the
-   describing-function assessment (:func:`dfhunt.studies.assess`, one conicity DF);
+   describing-function assessment (:func:`dfhunt.studies.assess`, one conicity DF), and of the
+   whole fleet row (best of 5; with the pair's own creep coefficients);
 2. cluster — ``assess_fleet(..., client=client)`` on ``--count`` synthetic worn S1002 wheels
-   (default 2000) on a ``LocalCluster`` of 2 single-threaded worker processes (the tasks are
+   (default 1000) on a ``LocalCluster`` of 2 single-threaded worker processes (the tasks are
    batches of profiles, :data:`dfhunt.studies.fleet.TASK_BATCH`): the cluster's start-up
    (workers up, dfhunt imported on each), the wall time of the fleet and profiles per second
    excluding the start-up, the resident memory of each worker after the run;
@@ -15,10 +16,14 @@
 
 The cluster and the serial runs alternate over :data:`CHUNKS` slices of the fleet, so that on
 a shared machine both see the same load; the load average, the CPU time of the workers (per
-profile, with the 10,000-profile time it implies on two idle cores) and of this process (the
-client: scheduling, collecting rows) are recorded.  Exit status 1 if the rows differ.
+profile) and of this process during the cluster's slices (the client and the LocalCluster's
+scheduler, threads of this process sharing the two cores with the workers: submitting tasks,
+collecting rows) are recorded, with the 10,000-profile time they imply on two idle cores,
+``start-up + 10,000 (worker CPU + client CPU per profile) / 2``.  Exit status 1 if the rows
+differ.
 
 Run:  python benchmarks/bench_fleet.py [--count N] [--serial-count N] [--out PATH | --update]
+      (the issue's target, 10,000 profiles: --count 10000)
 """
 
 from __future__ import annotations
@@ -39,7 +44,7 @@ import dfhunt
 from dfhunt.geometry import contact_geometry, get_profile_data, read_profile
 from dfhunt.studies import assess, assess_fleet, synthetic_fleet, worn_s1002
 from dfhunt.studies.fleet import TASK_BATCH
-from dfhunt.studies.fleet._profile import CONTACT_Y_MM, fleet_settings
+from dfhunt.studies.fleet._profile import CONTACT_Y_MM, assess_profile, fleet_settings
 from dfhunt.studies.fleet._synth import write_simpack_profile
 
 RAIL = "uic60"                                   # built-in: UIC60 as installed (1:40)
@@ -57,6 +62,8 @@ def stages(amplitudes) -> dict:
     with tempfile.TemporaryDirectory() as d:
         path = write_simpack_profile(worn_s1002(), Path(d) / "s1002.prw")
         t_read, wheel = best_time(lambda: read_profile(path), 3)
+        assess_profile(str(path), rail, fleet_settings(RAIL))  # warm up
+        t_row, _ = best_time(lambda: assess_profile(str(path), rail, fleet_settings(RAIL)), 5)
     lo, hi, step = CONTACT_Y_MM
     y = np.round(lo + step * np.arange(int(round((hi - lo) / step)) + 1), 10)
     t_contact, g = best_time(lambda: contact_geometry(wheel, rail, y), 3)
@@ -66,27 +73,30 @@ def stages(amplitudes) -> dict:
     t_df, _ = best_time(lambda: assess(params, prof, conicity_df="sidf",
                                        amplitudes=settings.amplitude_grid(prof)), 3)
     return {"read": t_read, "contact_geometry": t_contact, "conicity_3mm": t_con,
-            "assess_describing_function": t_df, "total": t_read + t_contact + t_con + t_df}
+            "assess_describing_function": t_df, "total": t_read + t_contact + t_con + t_df,
+            "fleet_row_end_to_end_best_of_5": t_row}
 
 
 def run(wheels, n_serial, client):
     """Cluster rows of ``wheels`` and serial rows of the first ``n_serial``, alternating slices."""
-    serial_rows, par_rows, t_serial, t_par = [], [], 0.0, 0.0
+    serial_rows, par_rows, t_serial, t_par, cpu_par = [], [], 0.0, 0.0, 0.0
     for k in range(CHUNKS):
         part = wheels[k * len(wheels) // CHUNKS:(k + 1) * len(wheels) // CHUNKS]
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         par_rows += assess_fleet(part, RAIL, client=client).rows()
         t_par += time.perf_counter() - t
+        cpu_par += time.process_time() - c  # the client and the scheduler (threads of this process)
         sp = wheels[k * n_serial // CHUNKS:(k + 1) * n_serial // CHUNKS]
         t = time.perf_counter()
         serial_rows += assess_fleet(sp, RAIL, workers=1).rows()
         t_serial += time.perf_counter() - t
-    return serial_rows, par_rows, t_serial, t_par
+    return serial_rows, par_rows, t_serial, t_par, cpu_par
 
 
 def main(argv=None) -> int:
     ap = output_parser("fleet", __doc__.splitlines()[0])
-    ap.add_argument("--count", type=int, default=2000, help="profiles on the cluster (default 2000)")
+    ap.add_argument("--count", type=int, default=1000,
+                    help="profiles on the cluster (default 1000; the issue's target: 10000)")
     ap.add_argument("--serial-count", type=int, default=200,
                     help="of them, assessed serially too (default 200)")
     args = parse_args(ap, argv)
@@ -114,7 +124,7 @@ def main(argv=None) -> int:
         t_start = time.perf_counter() - t
         try:
             cpu_w0 = client.run(time.process_time)
-            serial_rows, par_rows, t_serial, t_par = run(wheels, args.serial_count, client)
+            serial_rows, par_rows, t_serial, t_par, cpu_client = run(wheels, args.serial_count, client)
             cpu_w = sum(v - cpu_w0[k] for k, v in client.run(time.process_time).items())
             rss = client.run(lambda: __import__("psutil").Process().memory_info().rss)
         finally:
@@ -127,6 +137,7 @@ def main(argv=None) -> int:
     out.update({
         "cluster": {"startup_s": t_start, "seconds": t_par, "profiles_per_s": rate_p,
                     "worker_cpu_s": cpu_w, "worker_cpu_ms_per_profile": 1e3 * cpu_w / args.count,
+                    "client_cpu_s": cpu_client, "client_cpu_ms_per_profile": 1e3 * cpu_client / args.count,
                     "failed": sum(r["status"] != "ok" for r in par_rows),
                     "worker_rss_MiB": sorted(v / 2 ** 20 for v in rss.values())},
         "serial": {"seconds": t_serial, "profiles_per_s": rate_s},
@@ -137,7 +148,10 @@ def main(argv=None) -> int:
             "serial": EXTRAPOLATE_TO / rate_s / 60,
             "cluster": (t_start + EXTRAPOLATE_TO / rate_p) / 60,
             # the workers' CPU time per profile on two idle cores, plus the measured start-up
-            "cluster_from_worker_cpu": (t_start + EXTRAPOLATE_TO * cpu_w / args.count / WORKERS) / 60},
+            "cluster_from_worker_cpu": (t_start + EXTRAPOLATE_TO * cpu_w / args.count / WORKERS) / 60,
+            # the same with the client's and the scheduler's CPU, which share the two cores
+            "cluster_from_all_cpu": (t_start + EXTRAPOLATE_TO * (cpu_w + cpu_client) / args.count
+                                     / WORKERS) / 60},
         "load_average_at_end": os.getloadavg()[0],
     })
     text = json.dumps(out, indent=2)
