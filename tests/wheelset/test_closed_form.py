@@ -231,3 +231,25 @@ def test_finding_K_g_at_0015(printed, curve):
     np.testing.assert_allclose(curve.K_g[tread], printed["KG_STAR"][tread], rtol=3e-5)
     i = int(np.argmin(np.abs(Y - 0.015)))
     assert abs(curve.K_g[i] / printed["KG_STAR"][i] - 1) > 5e-4
+
+
+@pytest.mark.parametrize("profile", ["garg-conical-new", "tabulated"])
+def test_lean_speed_is_the_columns_bit_for_bit(profile):
+    # what the fold refinement evaluates (closed_form_speed: two of the hunting condition's
+    # entries) is the V_cr and frequency of the full columns, to the last bit
+    from dfhunt.geometry import contact_geometry, get_profile_data
+    from dfhunt.wheelset.closed_form import closed_form_columns, closed_form_speed
+
+    p = get_preset("garg-base")
+    if profile == "tabulated":
+        g = contact_geometry(get_profile_data("s1002"), get_profile_data("uic60"),
+                             np.round(np.arange(-60, 61) * 0.1, 10))
+        prof = g.to_profile().to_length_unit(p.units.length)
+    else:
+        prof = get_profile(profile)
+    Y = np.linspace(0.0, 0.9 * prof.max_amplitude, 37)
+    V, w = closed_form_speed(p, prof, Y, "sidf", ())
+    cols = closed_form_columns(p, prof, Y, "sidf", ())
+    np.testing.assert_array_equal(V, cols["V_cr"])
+    np.testing.assert_array_equal(w, cols["frequency"])
+    assert np.isfinite(V).sum() > 10

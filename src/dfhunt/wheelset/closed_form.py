@@ -110,7 +110,12 @@ def hunting_condition(params: WheelsetParameters, conicity, lateral_stiffness=0.
     >>> round(float(hc["critical_speed"]), 3), round(float(hc["frequency"]), 3)
     (184.16, 21.146)
     """
-    p = params
+    return _hunting_terms(params, conicity, lateral_stiffness, yaw_stiffness)
+
+
+def _hunting_terms(p, conicity, lateral_stiffness, yaw_stiffness, keys=None) -> dict:
+    """:func:`hunting_condition`'s entries, or only those named in ``keys`` (the others are
+    computed but not broadcast: the fold refinement asks for two of thirteen)."""
     alpha = np.asarray(conicity, dtype=float)
     kg = np.asarray(lateral_stiffness, dtype=float)
     ka = np.asarray(yaw_stiffness, dtype=float)
@@ -142,7 +147,7 @@ def hunting_condition(params: WheelsetParameters, conicity, lateral_stiffness=0.
         "w_g2": w_g2, "w_k2": w_k2, "omega_k": omega_k, "critical_speed": V,
         "frequency": freq, "X": X, "S": S, "Z": Z,
     }
-    return {k: _broadcast(v, shape) for k, v in out.items()}
+    return {k: _broadcast(v, shape) for k, v in out.items() if keys is None or k in keys}
 
 
 def _broadcast(x, shape):
@@ -193,14 +198,15 @@ def _profile_dfs(p, profile, Y, conicity_df):
             _gravity_df(profile, "yaw_gravitational_stiffness_df", Y, p.W, p.l))
 
 
-def _scheme(p, profile, Y, conicity_df, lateral_blocks):
-    """The describing functions at ``Y`` and the hunting condition on them (errstate is the caller's)."""
+def _scheme(p, profile, Y, conicity_df, lateral_blocks, keys=None):
+    """The describing functions at ``Y`` and the hunting condition on them (errstate is the
+    caller's; ``keys``: only those entries of the condition)."""
     alpha_e, K_g, K_a = _profile_dfs(p, profile, Y, conicity_df)
     K_g = _series(K_g, p.k_track)
     extra = np.zeros_like(Y)
     for blk in lateral_blocks:
         extra = extra + np.real(np.asarray(blk.describing_function(Y)))
-    return alpha_e, K_g, extra, K_a, hunting_condition(p, alpha_e, K_g + extra, K_a)
+    return alpha_e, K_g, extra, K_a, _hunting_terms(p, alpha_e, K_g + extra, K_a, keys)
 
 
 def closed_form_speed(p: WheelsetParameters, profile, Y, conicity_df, lateral_blocks):
@@ -211,7 +217,7 @@ def closed_form_speed(p: WheelsetParameters, profile, Y, conicity_df, lateral_bl
     Arguments as for :func:`closed_form_columns`; entries are raw (invalid rows unflagged).
     """
     with np.errstate(all="ignore"):
-        hc = _scheme(p, profile, Y, conicity_df, lateral_blocks)[-1]
+        hc = _scheme(p, profile, Y, conicity_df, lateral_blocks, ("critical_speed", "frequency"))[-1]
     return hc["critical_speed"], hc["frequency"]
 
 
