@@ -6,10 +6,12 @@ lowest speed), ``--rows`` times per round in a fresh process after one warm-up r
 checkout and by ``--base`` (a source tree holding ``src/dfhunt`` and ``nonlinearities``, e.g. an
 earlier commit: ``git archive COMMIT src nonlinearities | tar -x -C DIR``), the two alternating
 over ``--rounds`` rounds so that on a shared machine both see the same load.  Per tree: the
-minimum, quartile and median CPU time of a row over all rounds, and the ratio of the medians;
-the load average at start and end.
+minimum, quartile and median CPU time of a row over all rounds, the minimum and median wall
+time, and the ratios of the medians; the load average at start and end; ``--label`` (what the
+base is, e.g. its commit).
 
-Run:  python benchmarks/bench_before_after.py --base DIR [--rounds N] [--rows N] [--out PATH | --update]
+Run:  python benchmarks/bench_before_after.py --base DIR [--label TEXT] [--rounds N] [--rows N]
+      [--out PATH | --update]
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from pathlib import Path
 import numpy as np
 from _timing import output_parser, parse_args, write_results
 
-#: The child's code: one row ``rows`` times, its CPU times (s) as JSON on stdout.
+#: The child's code: one row ``rows`` times, its ``[CPU, wall]`` times (s) as JSON on stdout.
 CHILD = r"""
 import json, sys, tempfile, time
 from pathlib import Path
@@ -43,15 +45,15 @@ with tempfile.TemporaryDirectory() as d:
     assess_profile(path, rail, settings)
     out = []
     for _ in range(int(sys.argv[1])):
-        c = time.process_time()
+        c, w = time.process_time(), time.perf_counter()
         assess_profile(path, rail, settings)
-        out.append(time.process_time() - c)
+        out.append([time.process_time() - c, time.perf_counter() - w])
 print(json.dumps(out))
 """
 
 
 def rows(tree: Path | None, n: int) -> list:
-    """CPU times (s) of ``n`` rows in a fresh process importing dfhunt from ``tree`` (None: this one)."""
+    """``[CPU, wall]`` times (s) of ``n`` rows in a fresh process importing dfhunt from ``tree`` (None: this one)."""
     env = dict(os.environ, MPLBACKEND="Agg", PYTHONWARNINGS="ignore")
     if tree is not None:
         env["PYTHONPATH"] = os.pathsep.join([str(tree / "src"), str(tree)])
@@ -65,8 +67,10 @@ def rows(tree: Path | None, n: int) -> list:
 
 def summary(ts) -> dict:
     ms = 1e3 * np.asarray(ts)
-    return {"rows": int(ms.size), "cpu_ms_min": float(ms.min()),
-            "cpu_ms_p25": float(np.percentile(ms, 25)), "cpu_ms_median": float(np.median(ms))}
+    cpu, wall = ms[:, 0], ms[:, 1]
+    return {"rows": int(cpu.size), "cpu_ms_min": float(cpu.min()),
+            "cpu_ms_p25": float(np.percentile(cpu, 25)), "cpu_ms_median": float(np.median(cpu)),
+            "wall_ms_min": float(wall.min()), "wall_ms_median": float(np.median(wall))}
 
 
 def main(argv=None) -> int:
@@ -74,18 +78,20 @@ def main(argv=None) -> int:
     parser.add_argument("--base", type=Path, required=True, help="source tree to compare with")
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--rows", type=int, default=40, help="rows per round and tree (default 40)")
+    parser.add_argument("--label", default="", help="what --base is (e.g. its commit), recorded")
     args = parse_args(parser, argv)
     if not (args.base / "src" / "dfhunt").is_dir():
         parser.error(f"--base {args.base} holds no src/dfhunt; extract a commit's src and nonlinearities there")
     if args.rounds < 1 or args.rows < 1:
         parser.error("--rounds and --rows must be >= 1")
-    out = {"base": str(args.base), "load_average_at_start": os.getloadavg()[0]}
+    out = {"base": str(args.base), "base_label": args.label, "load_average_at_start": os.getloadavg()[0]}
     times = {"base": [], "this": []}
     for _ in range(args.rounds):
         times["base"] += rows(args.base.resolve(), args.rows)
         times["this"] += rows(None, args.rows)
     out.update({k: summary(v) for k, v in times.items()})
     out["median_ratio_this_over_base"] = out["this"]["cpu_ms_median"] / out["base"]["cpu_ms_median"]
+    out["wall_median_ratio_this_over_base"] = out["this"]["wall_ms_median"] / out["base"]["wall_ms_median"]
     out["load_average_at_end"] = os.getloadavg()[0]
     text = json.dumps(out, indent=2)
     print(text)
