@@ -418,9 +418,13 @@ def _refined_folds(Y, dV, speed_at):
         lo, hi = Y[fk - 1], Y[fk + 1]
         lo = np.maximum(lo, h)
         every = np.arange(fm.size)
-        yf = grouped_bracketed_roots(deriv, lo, hi, deriv(lo, every), deriv(hi, every),
-                                     xtol_rel=DIAGRAM_FOLD_XTOL_REL, maxiter=BRACKET_MAXITER,
-                                     groups=fm)
+        if getattr(speed_at, "elementwise", False) and not hasattr(speed_at, "slope"):  # one call
+            ends = deriv(np.concatenate([lo, hi]), np.concatenate([every, every]))
+            flo, fhi = ends[:fm.size], ends[fm.size:]
+        else:
+            flo, fhi = deriv(lo, every), deriv(hi, every)
+        yf = grouped_bracketed_roots(deriv, lo, hi, flo, fhi, xtol_rel=DIAGRAM_FOLD_XTOL_REL,
+                                     maxiter=BRACKET_MAXITER, groups=fm)
         vf, wf = speed_at(yf, fm)
     return fm, yf, vf, wf, dV[fm, fk - 1] > 0
 
