@@ -5,7 +5,8 @@
    describing-function assessment (:func:`dfhunt.studies.assess`, one conicity DF), and of the
    whole fleet row (best of 5; with the pair's own creep coefficients);
 2. cluster — ``assess_fleet(..., client=client)`` on ``--count`` synthetic worn S1002 wheels
-   (default 1000) on a ``LocalCluster`` of 2 single-threaded worker processes (the tasks are
+   (default 1000) on the ``LocalCluster`` ``assess_fleet`` embeds, 2 single-threaded worker
+   processes (:func:`dfhunt.studies.fleet._run.embedded_cluster`; the tasks are
    batches of profiles, :data:`dfhunt.studies.fleet.TASK_BATCH`): the cluster's start-up
    (workers up, dfhunt imported on each), the wall time of the fleet and profiles per second
    excluding the start-up, the resident memory of each worker after the run;
@@ -45,6 +46,7 @@ from dfhunt.geometry import contact_geometry, get_profile_data, read_profile
 from dfhunt.studies import assess, assess_fleet, synthetic_fleet, worn_s1002
 from dfhunt.studies.fleet import TASK_BATCH
 from dfhunt.studies.fleet._profile import CONTACT_Y_MM, assess_profile, fleet_settings
+from dfhunt.studies.fleet._run import embedded_cluster
 from dfhunt.studies.fleet._synth import write_simpack_profile
 
 RAIL = "uic60"                                   # built-in: UIC60 as installed (1:40)
@@ -103,7 +105,7 @@ def main(argv=None) -> int:
     if not 1 <= args.serial_count <= args.count:
         ap.error("--serial-count must be between 1 and --count")
 
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
 
     out = {"python": sys.version.split()[0], "machine": platform.machine(),
            "cpus": os.cpu_count(), "dfhunt": dfhunt.__version__, "count": args.count,
@@ -116,9 +118,7 @@ def main(argv=None) -> int:
         wheels = synthetic_fleet(args.count, SEED, Path(d) / "w")
         out["fleet_written_s"] = time.perf_counter() - t
         t = time.perf_counter()
-        cluster = LocalCluster(n_workers=WORKERS, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR,
-                               scheduler_kwargs={"dashboard_address": ":0"})
+        cluster = embedded_cluster(WORKERS, logging.ERROR)  # assess_fleet's own cluster
         client = Client(cluster)
         client.run(lambda: __import__("dfhunt.studies.fleet") and None)
         t_start = time.perf_counter() - t

@@ -90,3 +90,29 @@ def test_a_killed_worker_loses_no_row_of_its_batch(wheels, client, batches_of_th
     assert marker.exists()
     assert sorted(res.profile) == sorted(expand_wheel_paths(wheels))   # every row, once
     assert int(sum(res.ok)) == 7                                        # none failed by the kill
+
+
+def test_embedded_cluster_workers_without_the_malloc_trim_threshold(monkeypatch):
+    # Dask's nannies set MALLOC_TRIM_THRESHOLD_=65536 in the workers, which freezes glibc's
+    # dynamic mmap threshold (a row took 12-16 % more CPU); the embedded cluster drops it,
+    # keeps Dask's other variables, and leaves the user's configuration as it was
+    import logging
+
+    import dask
+    import dask.distributed
+
+    key = "distributed.nanny.pre-spawn-environ"
+    before = dict(dask.config.get(key))
+    seen = {}
+
+    def cluster(**kw):
+        seen.update(environ=dict(dask.config.get(key)), kw=kw)
+        return "the cluster"
+
+    monkeypatch.setattr(dask.distributed, "LocalCluster", cluster)
+    assert fleet_mod.embedded_cluster(3, logging.CRITICAL) == "the cluster"
+    assert seen["environ"] == {k: v for k, v in before.items() if k != "MALLOC_TRIM_THRESHOLD_"}
+    assert "MALLOC_TRIM_THRESHOLD_" not in seen["environ"]
+    assert seen["kw"]["n_workers"] == 3 and seen["kw"]["threads_per_worker"] == 1
+    assert seen["kw"]["processes"] is True
+    assert dict(dask.config.get(key)) == before

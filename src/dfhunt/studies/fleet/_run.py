@@ -58,6 +58,13 @@ MAX_FORCED_WORKERS = 16
 #: of 16 keeps the scheduler's few milliseconds per task small against it (see
 #: :func:`_batches`, which makes smaller batches when there are few profiles per worker).
 TASK_BATCH = 16
+#: Variables of Dask's ``distributed.nanny.pre-spawn-environ`` the embedded cluster's workers
+#: do not get: glibc's ``MALLOC_TRIM_THRESHOLD_`` (Dask sets 65536 to hand freed memory back
+#: early), which also freezes malloc's dynamic mmap threshold, so that every numpy temporary
+#: above 128 kB is a fresh mmap: a fleet row took 12-16 % more CPU under it (measured in one
+#: process with and without the variable, 35.5-37.3 against 41.2-41.5 ms; a worker's memory
+#: stays bounded, ``benchmarks/bench_fleet.py`` records it).
+WORKER_ENVIRON_DROPPED = ("MALLOC_TRIM_THRESHOLD_",)
 
 
 def read_rail(rail):
@@ -543,6 +550,21 @@ def _assess_batch(paths, rail, settings) -> list[dict]:
     return [assess_profile(p, rail, settings) for p in paths]
 
 
+def embedded_cluster(workers: int, silence_logs: int):
+    """The embedded ``LocalCluster``: ``workers`` single-threaded worker processes, no dashboard
+    (the scheduler's HTTP server on any free port), without :data:`WORKER_ENVIRON_DROPPED`."""
+    import dask
+    from dask.distributed import LocalCluster
+
+    key = "distributed.nanny.pre-spawn-environ"
+    environ = {k: v for k, v in (dask.config.get(key, None) or {}).items()
+               if k not in WORKER_ENVIRON_DROPPED}
+    with dask.config.set({key: environ}):  # read when the workers' nannies start, below
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                            dashboard_address=None, silence_logs=silence_logs,
+                            scheduler_kwargs={"dashboard_address": ":0"})
+
+
 def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers):
     """Submit the profiles in batches (:func:`_batches`); hand each row to ``on_row`` the
     moment its batch completes.  A batch that fails (its worker died: ``assess_profile``
@@ -551,7 +573,7 @@ def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers)
     import_optional("dask.distributed", "the distributed engine")
     import logging
 
-    from dask.distributed import Client, LocalCluster, as_completed
+    from dask.distributed import Client, as_completed
 
     own_cluster = own_client = None
     try:
@@ -560,11 +582,7 @@ def _run_on_dask(pending, rail, settings, on_row, *, client, scheduler, workers)
                 client = own_client = Client(scheduler)
             else:
                 with _sigint_blocked_for_the_cluster():  # a Ctrl-C reaches this process only
-                    own_cluster = LocalCluster(n_workers=workers or _usable_cores(),
-                                               threads_per_worker=1, processes=True,
-                                               dashboard_address=None, silence_logs=logging.CRITICAL,
-                                               # no dashboard; the scheduler's HTTP server on any free port
-                                               scheduler_kwargs={"dashboard_address": ":0"})
+                    own_cluster = embedded_cluster(workers or _usable_cores(), logging.CRITICAL)
                     client = own_client = Client(own_cluster)
         rail_f, settings_f = client.scatter([rail, settings], broadcast=True, hash=False)
         futures = {}
