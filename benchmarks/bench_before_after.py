@@ -8,10 +8,11 @@ earlier commit: ``git archive COMMIT src nonlinearities | tar -x -C DIR``), the 
 over ``--rounds`` rounds so that on a shared machine both see the same load.  Per tree: the
 minimum, quartile and median CPU time of a row over all rounds, the minimum and median wall
 time, and the ratios of the medians; the load average at start and end; ``--label`` (what the
-base is, e.g. its commit).
+base is, e.g. its commit); and the agreement of the two trees' rows of ``--agree`` synthetic
+wheels for both conicity describing functions (largest relative difference per column).
 
 Run:  python benchmarks/bench_before_after.py --base DIR [--label TEXT] [--rounds N] [--rows N]
-      [--out PATH | --update]
+      [--agree N] [--out PATH | --update]
 """
 
 from __future__ import annotations
@@ -52,17 +53,55 @@ print(json.dumps(out))
 """
 
 
-def rows(tree: Path | None, n: int) -> list:
-    """``[CPU, wall]`` times (s) of ``n`` rows in a fresh process importing dfhunt from ``tree`` (None: this one)."""
+#: The agreement child: the rows of ``argv[1]`` synthetic wheels (seed 5) for both conicity
+#: describing functions, as JSON on stdout (their file names for the paths).
+AGREE_CHILD = r"""
+import json, sys, tempfile
+from pathlib import Path
+from dfhunt.geometry import get_profile_data
+from dfhunt.studies import synthetic_fleet
+from dfhunt.studies.fleet._profile import assess_profile, fleet_settings
+rail, out = get_profile_data("uic60"), []
+with tempfile.TemporaryDirectory() as d:
+    wheels = synthetic_fleet(int(sys.argv[1]), 5, Path(d) / "w")
+    for cdf in ("sidf", "report"):
+        settings = fleet_settings("uic60", conicity_df=cdf)
+        out += [dict(assess_profile(w, rail, settings), profile=Path(w).name) for w in wheels]
+print(json.dumps(out))
+"""
+
+
+def _child(code: str, tree: Path | None, arg: int):
+    """The JSON a child prints last, run in a fresh process importing dfhunt from ``tree``."""
     env = dict(os.environ, MPLBACKEND="Agg", PYTHONWARNINGS="ignore")
     if tree is not None:
         env["PYTHONPATH"] = os.pathsep.join([str(tree / "src"), str(tree)])
-    proc = subprocess.run([sys.executable, "-c", CHILD, str(n)], capture_output=True, text=True,
+    proc = subprocess.run([sys.executable, "-c", code, str(arg)], capture_output=True, text=True,
                           env=env, cwd=tree or Path(__file__).resolve().parent)
     if proc.returncode:
         raise SystemExit(f"bench_before_after: the row failed in {tree or 'this checkout'}: "
                          f"{proc.stderr.strip()[-300:]}")
     return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def rows(tree: Path | None, n: int) -> list:
+    """``[CPU, wall]`` times (s) of ``n`` rows in a fresh process importing dfhunt from ``tree`` (None: this one)."""
+    return _child(CHILD, tree, n)
+
+
+def agreement(base: Path, n: int) -> dict:
+    """Per numeric column the largest relative difference between the two trees' rows of ``n``
+    synthetic wheels (both conicity DFs), and whether the text columns are identical."""
+    a, b = _child(AGREE_CHILD, None, n), _child(AGREE_CHILD, base, n)
+    worst, same_text = {}, True
+    for x, y in zip(a, b):
+        for k, v in x.items():
+            if isinstance(v, str) or v is None or isinstance(v, bool):
+                same_text &= v == y.get(k)
+            elif np.isfinite(v) or np.isfinite(y[k]):
+                worst[k] = max(worst.get(k, 0.0), abs(v - y[k]) / abs(y[k]) if y[k] else abs(v))
+    return {"wheels": n, "rows": len(a), "same_rows": len(a) == len(b),
+            "max_relative_difference": worst, "text_columns_identical": bool(same_text)}
 
 
 def summary(ts) -> dict:
@@ -79,6 +118,8 @@ def main(argv=None) -> int:
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--rows", type=int, default=40, help="rows per round and tree (default 40)")
     parser.add_argument("--label", default="", help="what --base is (e.g. its commit), recorded")
+    parser.add_argument("--agree", type=int, default=6,
+                        help="synthetic wheels whose rows both trees compute (default 6; 0: none)")
     args = parse_args(parser, argv)
     if not (args.base / "src" / "dfhunt").is_dir():
         parser.error(f"--base {args.base} holds no src/dfhunt; extract a commit's src and nonlinearities there")
@@ -92,6 +133,8 @@ def main(argv=None) -> int:
     out.update({k: summary(v) for k, v in times.items()})
     out["median_ratio_this_over_base"] = out["this"]["cpu_ms_median"] / out["base"]["cpu_ms_median"]
     out["wall_median_ratio_this_over_base"] = out["this"]["wall_ms_median"] / out["base"]["wall_ms_median"]
+    if args.agree > 0:
+        out["agreement"] = agreement(args.base.resolve(), args.agree)
     out["load_average_at_end"] = os.getloadavg()[0]
     text = json.dumps(out, indent=2)
     print(text)
