@@ -11,7 +11,7 @@
    relative difference per numeric column, and whether the text columns are identical;
 3. pieces — the three describing functions at 2001 amplitudes (exact vs engine), and one
    evaluation of the fold refinement (``closed_form_speed``, what the refinement evaluates)
-   against the full column set (``closed_form_columns``) at two amplitudes.
+   against the full column set (``closed_form_columns``) at two amplitudes, new ones each call.
 
 The machine is shared: the load average is recorded at start and end, CPU time beside wall time.
 
@@ -156,10 +156,13 @@ def pieces() -> dict:
                     q.yaw_gravitational_stiffness_df(Y, p.W, p.l))
         out[f"three_dfs_2001_amplitudes_{r}_ms"] = median_ms(three, 5 if r == "engine" else 21)
     df = get_conicity_df("sidf")
-    y2 = np.array([0.01, 0.02])
-    out["refinement_evaluation_lean_ms"] = median_ms(lambda: closed_form_speed(p, base, y2, df, ()), 201)
+    # new amplitudes at every call, as in the refinement (the profile keeps the segment basis of
+    # the last amplitudes it was asked for, which a repeated pair would measure instead)
+    pairs = iter(np.array([0.01, 0.02]) * (1.0 + 1e-7 * k) for k in range(1, 10_000))
+    out["refinement_evaluation_lean_ms"] = median_ms(
+        lambda: closed_form_speed(p, base, next(pairs), df, ()), 201)
     out["refinement_evaluation_full_columns_ms"] = median_ms(
-        lambda: closed_form_columns(p, base, y2, df, ()), 201)
+        lambda: closed_form_columns(p, base, next(pairs), df, ()), 201)
     return out
 
 
