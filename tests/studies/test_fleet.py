@@ -83,8 +83,11 @@ def test_row_matches_the_pipeline_done_by_hand(wheel_dir, serial):
     pc = pair_creep_coefficients(g, params.W * params.units.factor_to_si({"force": 1}))
     params, _ = pc.to_params(params)
     prof = g.to_profile().to_length_unit("ft")
-    d = bifurcation_diagram(params, prof, conicity_df="sidf",
-                            amplitudes=np.linspace(0, prof.max_amplitude, AMPLITUDES))
+    from dfhunt.wheelset.plausibility import ImplausibleValueWarning
+
+    with pytest.warns(ImplausibleValueWarning, match="conicity"):  # by hand, the warning is the flag
+        d = bifurcation_diagram(params, prof, conicity_df="sidf",
+                                amplitudes=np.linspace(0, prof.max_amplitude, AMPLITUDES))
     assert row["status"] == "ok"
     assert row["conicity_3mm"] == pytest.approx(g.equivalent_conicity([3.0]).conicity[0], rel=1e-12)
     assert (row["hopf_speed"], row["hopf_kind"]) == (d.hopf_speed, d.hopf_kind)
@@ -402,3 +405,27 @@ def test_dask_and_pyarrow_are_imported_lazily():
             "if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_the_same_worn_pair_assessed_alone_still_warns(wheel_dir):
+    """Outside a fleet row nothing carries the flag but the warning: ``assess`` (and so
+    ``dfhunt assess --wheel``) of the wheel with the jump warns of its centred conicity; the
+    fleet row's guard drops that one warning only, and lets any other through."""
+    import warnings
+
+    from dfhunt.geometry import pair_source
+    from dfhunt.studies import assess
+    from dfhunt.studies.fleet._profile import conicity_flagged_not_warned
+    from dfhunt.wheelset.plausibility import ImplausibleValueWarning
+
+    source = pair_source(read_profile(str(wheel_dir / "wheel_0003.prw")), get_profile_data(RAIL))
+    params = source.vehicle(get_preset("garg-base"))[0]
+    with pytest.warns(ImplausibleValueWarning, match="conicity"):
+        assess(params, source.profile, amplitudes=np.linspace(0, source.profile.max_amplitude, 21))
+    with warnings.catch_warnings(record=True) as shown:
+        warnings.simplefilter("always")
+        with conicity_flagged_not_warned():
+            warnings.warn(ImplausibleValueWarning("conicity = 3.5 ...", "conicity", "conicity"))
+            warnings.warn(ImplausibleValueWarning("speed = 1e9 ...", "speed", "speed"))
+            warnings.warn("another warning")
+    assert [str(w.message) for w in shown] == ["speed = 1e9 ...", "another warning"]

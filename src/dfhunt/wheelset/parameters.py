@@ -173,7 +173,7 @@ class WheelsetParameters:
 
     # -- derived quantities: the range in which the routes compute (:mod:`.scales`) ----------
     def check_scales(self, *, speed=None, conicity=None, speed_name: str = "speed",
-                     conicity_name: str = "conicity", plausibility: bool = True) -> None:
+                     conicity_name: str = "conicity") -> None:
         """Check every derived quantity of :data:`~dfhunt.wheelset.scales.DERIVED_SCALES` against
         :data:`~dfhunt.wheelset.scales.SCALE_LIMITS` (and the ``speed`` and ``conicity`` when given);
         see :func:`dfhunt.wheelset.scales.check_scales`.
@@ -187,8 +187,7 @@ class WheelsetParameters:
         ...
         ValueError: `l` = 1e+200 ft is too large: ... l must lie in [3.00e-17, 3.00e+13] ft.
         """
-        check_scales(self, speed=speed, conicity=conicity, speed_name=speed_name, conicity_name=conicity_name,
-                     plausibility=plausibility)
+        check_scales(self, speed=speed, conicity=conicity, speed_name=speed_name, conicity_name=conicity_name)
 
     def speed_range(self) -> tuple[float, float]:
         """``(lo, hi)`` speeds (length/time) at which every derived quantity is in range."""

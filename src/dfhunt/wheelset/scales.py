@@ -93,7 +93,7 @@ def _feasible(var: str, logs: dict) -> tuple:
     return lo, hi
 
 def check_scales(params, *, speed=None, conicity=None, speed_name: str = "speed",
-                 conicity_name: str = "conicity", plausibility: bool = True) -> None:
+                 conicity_name: str = "conicity") -> None:
     """Check that every derived quantity of :data:`DERIVED_SCALES` is in :data:`SCALE_LIMITS`.
 
     The quantities are products of powers of the parameters (and of the speed
@@ -108,11 +108,6 @@ def check_scales(params, *, speed=None, conicity=None, speed_name: str = "speed"
         Speeds (length/time) the model will be evaluated at; their extremes are checked.
     conicity : float or array_like, optional
         Conicities (1).
-    plausibility : bool, default True
-        Also warn of a speed or conicity far outside a wheelset's physical range
-        (:func:`~dfhunt.wheelset.plausibility.warn_if_implausible`): for values the user gave.
-        False for values derived from a profile (a contact table's centred conicity), which
-        the caller flags in its own result instead.
 
     Raises
     ------
@@ -167,9 +162,8 @@ def check_scales(params, *, speed=None, conicity=None, speed_name: str = "speed"
             count = int(np.sum(excess > 0))
             lq = np.broadcast_to(lq, full)
             _refuse(params, qname, meaning, float(lq[worst]), exps, member, labels, count)
-    if plausibility:
-        warn_if_implausible(params, speed=speed, conicity=conicity, speed_name=speed_name,
-                            conicity_name=conicity_name)
+    warn_if_implausible(params, speed=speed, conicity=conicity, speed_name=speed_name,
+                        conicity_name=conicity_name)
 
 def _refuse(params, qname, meaning, lq, exps, logs, labels, count=0):
     """The error for a derived quantity out of range: its value and the culprit's working range."""

@@ -32,7 +32,9 @@ with the error in ``reason``.
 """
 from __future__ import annotations
 
+import contextlib
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -260,6 +262,22 @@ def implausible_conicity_note(profile, conicity_df: str) -> str | None:
             "model's arithmetic on that slope, not a prediction")
 
 
+@contextlib.contextmanager
+def conicity_flagged_not_warned():
+    """Inside: the :class:`~dfhunt.wheelset.plausibility.ImplausibleValueWarning` of a centred
+    conicity is not shown (the row flags it instead, :func:`implausible_conicity_note`); every
+    other warning is shown as usual.  A single ``dfhunt assess`` of the same pair still warns:
+    there, the warning is the flag."""
+    from ...wheelset.plausibility import ImplausibleValueWarning
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        yield
+    for w in caught:
+        if not (issubclass(w.category, ImplausibleValueWarning) and w.message.quantity == "conicity"):
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno, source=w.source)
+
+
 def assess_profile(path, rail, settings: FleetSettings) -> dict:
     """One row of the fleet: the assessment of the wheel profile at ``path`` (module docstring).
 
@@ -290,8 +308,9 @@ def assess_profile(path, rail, settings: FleetSettings) -> dict:
         source = _with_pair_creep(source, settings, row)
         params = source.vehicle(settings.params)[0].replace(**dict(settings.overrides))
         profile = source.profile
-        a = assess(params, profile, conicity_df=settings.conicity_df,
-                   amplitudes=settings.amplitude_grid(profile))
+        with conicity_flagged_not_warned():
+            a = assess(params, profile, conicity_df=settings.conicity_df,
+                       amplitudes=settings.amplitude_grid(profile))
         r = a.describing_function[settings.conicity_df]
         conicity = a.geometry["equivalent_conicity_3mm"]
         if conicity is None:
@@ -370,7 +389,8 @@ def _vehicle_row(row: dict, source, settings: FleetSettings) -> dict:
         row["reason"] = "; ".join(notes + [no_hopf_note("", source.profile, settings.conicity_df,
                                                         conicity)])
         return row
-    d = vehicle_bifurcation_diagram(model, amplitudes=settings.amplitude_grid(source.profile))
+    with conicity_flagged_not_warned():
+        d = vehicle_bifurcation_diagram(model, amplitudes=settings.amplitude_grid(source.profile))
     row.update(d.speeds.row())
     if not math.isfinite(row["lowest_speed"]):
         notes.append("no limit cycle inside the validity interval")

@@ -446,10 +446,7 @@ def linear_stability(params: WheelsetParameters, conicity=None, *, profile=None,
             ka = check_finite(yaw_stiffness, "yaw_stiffness", params.unit_of("k_psi"))
         model = "section-3-cone" if np.all(np.asarray(kg) == 0.0) and np.all(np.asarray(ka) == 0.0) \
             else "quasi-linear"
-    # a profile's centred conicity is the contact table's, not a value the user typed: refused
-    # when no route can compute with it, never warned of (a contact jump at y = 0 gives a
-    # conicity > 1; results that use it, such as a fleet row, flag it in their own reason)
-    params.check_scales(conicity=alpha, plausibility=profile is None)
+    params.check_scales(conicity=alpha)
     route = check_choice(method, LINEAR_METHODS, "method")
     V, omega = (np.asarray(x, dtype=float) for x in route(params, alpha, kg, ka))
     with np.errstate(invalid="ignore", divide="ignore"):
