@@ -136,41 +136,21 @@ def _speeds(args, model):
     return speeds
 
 
+def _conicity_df(args) -> str:
+    return getattr(args, "conicity_df", None) or "report"
+
+
 def _variants(args) -> tuple:
     from ..wheelset.report_df import CONICITY_DF_VARIANTS
 
-    v = getattr(args, "conicity_df", None) or "report"
+    v = _conicity_df(args)
     return CONICITY_DF_VARIANTS if v == "both" else (v,)
 
 
-def _diagrams(args, model):
-    from ..vehicle import vehicle_bifurcation_diagram
-
-    amps = _grid(args, model)
-    return [vehicle_bifurcation_diagram(model.replace(conicity_df=v), amplitudes=amps)
-            for v in _variants(args)]
-
-
-def _point(diagram, key: str) -> dict:
-    """A speed of the diagram with every coordinate's amplitude there (``modes_at``) and, at a fold,
-    whether the contact table resolves it (None: not checked)."""
-    sp = diagram.speeds
-    at = {"fold": (sp.fold_speed, sp.fold_amplitude, sp.fold_at),
-          "lowest": (sp.lowest_speed, sp.lowest_speed_amplitude, sp.lowest_speed_at)}[key]
-    mode = diagram.modes_at.get(key, {})
-    fold = _fold_of(diagram, at[0], at[1]) if at[2] == "fold" else None
-    return {"speed": at[0], "amplitude_y_1": at[1], "at": at[2],
-            "amplitudes": {q: a for q, (a, _) in mode.items()},
-            "phases_deg": {q: p for q, (_, p) in mode.items()},
-            "resolved": None if fold is None else fold.resolved,
-            "resolution": "" if fold is None else fold.resolution}
-
-
-def _fold_of(diagram, speed, amplitude):
-    """The diagram's fold at ``speed`` and ``amplitude`` (the nearest), or None without folds."""
-    if not diagram.folds:
-        return None
-    return min(diagram.folds, key=lambda f: (abs(f.speed - speed), abs(f.amplitude - amplitude)))
+def _no_pair(args) -> ValueError:
+    return ValueError(f"--check-folds recomputes a wheel-rail pair's contact on finer grids; "
+                      f"--profile {args.profile} is no pair (give --profile wheel=W,rail=R, or drop "
+                      "--check-folds)")
 
 
 def _finer_tables(args, model):
@@ -182,178 +162,86 @@ def _finer_tables(args, model):
         return None
     finer = finer_pair_profiles(args, model.vehicle)
     if finer is None and getattr(args, "check_folds", None):
-        raise ValueError(f"--check-folds recomputes a wheel-rail pair's contact on finer grids; "
-                         f"--profile {args.profile} is no pair (give --profile wheel=W,rail=R, or drop "
-                         "--check-folds)")
+        raise _no_pair(args)
     return finer
 
 
-def _checked(args, model, diagrams, said):
-    """``(diagrams, said)``: on a contact table, the folds checked on finer tables (or said not to be)."""
+def _fold_tables(args, model, said) -> tuple:
+    """``(finer, said)``: on a contact table the finer tables (or the sentence that its folds are
+    not checked); elsewhere ``--check-folds`` is refused, before any diagram."""
     if not hasattr(model.profiles[0], "y_grid"):
-        return diagrams, said
+        if getattr(args, "check_folds", None):
+            raise _no_pair(args)
+        return None, said
     finer = _finer_tables(args, model)
     if finer is None:
-        return diagrams, said + ["the folds of the contact table are not checked against finer tables "
-                                 "(--no-check-folds): a fold at a tiny amplitude may be the table's grid"]
-    from ..geometry.fold_resolution import table_grid_step
-    from ..vehicle import vehicle_fold_check
-
-    amps = _grid(args, model)
-    checked = [vehicle_fold_check(d, finer, amplitudes=amps) for d in diagrams]
-    steps = ", ".join(f"{table_grid_step(p):.3g}" for p in (model.profiles[0], *finer))
-    return checked, said + [f"folds checked: each followed through the contact tables of grid steps {steps} "
-                            f"{model.units.length} on every wheelset (a fold the grid does not resolve is "
-                            "flagged resolved = false, with the reason)"]
+        said = said + ["the folds of the contact table are not checked against finer tables "
+                       "(--no-check-folds): a fold at a tiny amplitude may be the table's grid"]
+    return finer, said
 
 
-def _speeds_record(d) -> dict:
-    T = d.model.units
-    return {"conicity_df": d.conicity_df, "hopf_speed": d.hopf_speed,
-            "hopf_frequency": d.hopf_frequency, "hopf_kind": d.hopf_kind,
-            "hopf_mode": {q: {"ratio": a, "phase_deg": p} for q, (a, p) in d.modes_at.get("hopf", {}).items()},
-            "hopf_resolved": d.hopf_resolved, "hopf_resolution": d.hopf_resolution,
-            "fold": _point(d, "fold"), "lowest": _point(d, "lowest"),
-            "folds": [f.to_dict() for f in d.folds],
-            "units": {"speed": f"{T.length}/{T.time}", "frequency": f"rad/{T.time}",
-                      "amplitude": T.length, "yaw and roll amplitudes": "rad", "phase": "deg"}}
+def _exact_progress(model):
+    """The progress lines of ``--exact`` on stderr: the branch announced, then one per orbit."""
+    import time
 
+    L, T = model.units.length, model.units.time
+    start = []
 
-def _kmh(model) -> float:
-    return model.units.factor_to_si({"length": 1, "time": -1}) * 3.6
-
-
-def _speed_line(name, v, at, model, hopf_speed=None) -> str:
-    u = f"{model.units.length}/{model.units.time}"
-    if at == "hopf" and hopf_speed is not None and v == v and v != hopf_speed:
-        at = "other Hopf point, where the branch returns to zero amplitude"
-    if v != v:
-        return f"  {name:<14} none ({at}: the harmonic balance ends inside the validity before a " \
-               "maximum; the branch was followed through its turning points in the leading wheelset's " \
-               "amplitude)"
-    return f"  {name:<14} {v:.3f} {u} ({v * _kmh(model):.2f} km/h, at the {at})"
-
-
-def _modes_text(mode: dict, model) -> str:
-    L = model.units.length
-    return ", ".join(f"{q} {a:.4g} {L if q.startswith('y_') else 'rad'}" for q, (a, _) in mode.items()
-                     if q.startswith("y_"))
-
-
-def _unresolved(diagram, key) -> str:
-    """`` -- NOT resolved by the contact table: why`` for a speed at a fold the table does not resolve."""
-    p = _point(diagram, key)
-    return f" -- NOT resolved by the contact table: {p['resolution']}" if p["resolved"] is False else ""
-
-
-def _summary(model, diagrams, said) -> str:
-    u = f"{model.units.length}/{model.units.time}"
-    v = model.vehicle
-    shown = diagrams[0].model if len(diagrams) == 1 else model
-    lines = [f"vehicle: {v.name} ({v.units.name} units, {v.order} states, {v.n_wheelsets} wheelsets), "
-             f"{repr(shown)}"]
-    lines += [f"assumes: {s}" for s in said]
-    for d in diagrams:
-        sp = d.speeds
-        lines.append(f"{d.conicity_df} conicity DF (harmonic balance, each wheelset at its own amplitude):")
-        lines.append(f"  Hopf speed     {d.hopf_speed:.3f} {u} ({d.hopf_speed * _kmh(model):.2f} km/h), "
-                     f"{d.hopf_kind}, {d.hopf_frequency:.4g} rad/{model.units.time}")
-        lines.append(_speed_line("fold speed", sp.fold_speed, sp.fold_at, model, d.hopf_speed)
-                     + _unresolved(d, "fold"))
-        if "fold" in d.modes_at:
-            lines.append(f"    amplitudes there: {_modes_text(d.modes_at['fold'], model)}")
-        lines.append(_speed_line("lowest speed", sp.lowest_speed, sp.lowest_speed_at, model, d.hopf_speed)
-                     + _unresolved(d, "lowest"))
-        if "lowest" in d.modes_at:
-            lines.append(f"    amplitudes there: {_modes_text(d.modes_at['lowest'], model)}")
-    return "\n".join(lines)
+    def progress(stage, info):
+        if stage == "exact":
+            print(f"dfhunt assess: following the exact orbit branch of {model.vehicle.name} (k_track = inf; "
+                  "minutes: each orbit integrates the monodromy matrix) ...", file=sys.stderr, flush=True)
+            start.append(time.monotonic())
+            return
+        count, orbit = info
+        y = orbit.amplitudes.get(orbit.lead, float("nan"))
+        print(f"dfhunt assess: exact orbit {count}: V = {orbit.speed:.6g} {L}/{T}, {orbit.lead} "
+              f"{y:.5g} {L} ({time.monotonic() - start[0]:.0f} s)", file=sys.stderr, flush=True)
+    return progress
 
 
 def run_assess(args) -> int:
     """``dfhunt assess --preset VEHICLE``: Hopf speed and kind, fold and lowest speeds (DF)."""
     refuse_unsupported(args, "assess")
+    from ..studies.formatting import vehicle_analysis_text, vehicle_exact_text
+    from ..studies.vehicle_analysis import vehicle_analysis
+
     model, said = vehicle_model_from_args(args)
-    if hasattr(model.profiles[0], "y_grid"):
-        _finer_tables(args, model)  # a refused --check-folds before any diagram
-    elif getattr(args, "check_folds", None):
-        raise ValueError(f"--check-folds recomputes a wheel-rail pair's contact on finer grids; "
-                         f"--profile {args.profile} is no pair (give --profile wheel=W,rail=R, or drop "
-                         "--check-folds)")
-    diagrams, said = _checked(args, model, _diagrams(args, model), said)
-    exact = _exact(model) if getattr(args, "exact", False) else None
-    data = {"vehicle": model.vehicle.name, "order": model.order, "wheelsets": model.wheelsets,
-            "profile": model.profiles[0].to_dict(), "lateral_blocks": diagrams[0].to_dict()["lateral_blocks"][0],
-            "describing_function": [_speeds_record(d) for d in diagrams],
-            "exact": None if exact is None else exact.to_dict(), "assumptions": said}
+    finer, said = _fold_tables(args, model, said)
+    a = vehicle_analysis(model, _conicity_df(args), amplitudes=_grid(args, model), finer_profiles=finer,
+                         exact=getattr(args, "exact", False), assumptions=said,
+                         progress=_exact_progress(model))
     if getattr(args, "out", None):
-        _write(args, "assessment", diagrams, data)
+        _write(args, "assessment", a, a.to_dict())
     if args.json:
-        print_json(data)
+        print_json(a.to_dict())
     else:
-        print(_summary(model, diagrams, said))
-        if exact is not None:
-            print(_exact_text(exact, model))
+        print(vehicle_analysis_text(a))
+        if a.exact is not None:
+            print(vehicle_exact_text(a))
     return 0
-
-
-def _exact(model):
-    """The exact speeds of the vehicle (:func:`~dfhunt.vehicle.vehicle_exact_speeds`: the exact orbit
-    branch from the Hopf point, rigid track), one progress line per orbit on stderr."""
-    import time
-
-    from ..vehicle import vehicle_exact_speeds
-
-    L, T = model.units.length, model.units.time
-    print(f"dfhunt assess: following the exact orbit branch of {model.vehicle.name} (k_track = inf; "
-          "minutes: each orbit integrates the monodromy matrix) ...", file=sys.stderr, flush=True)
-    start = time.monotonic()
-
-    def progress(count, orbit):
-        y = orbit.amplitudes.get(orbit.lead, float("nan"))
-        print(f"dfhunt assess: exact orbit {count}: V = {orbit.speed:.6g} {L}/{T}, {orbit.lead} "
-              f"{y:.5g} {L} ({time.monotonic() - start:.0f} s)", file=sys.stderr, flush=True)
-
-    return vehicle_exact_speeds(model.vehicle, list(model.profiles), lateral_blocks=model.lateral_blocks,
-                                creep=model.creep, progress=progress)
-
-
-def _exact_text(exact, model) -> str:
-    u = f"{model.units.length}/{model.units.time}"
-    return "\n".join([
-        "exact periodic orbits (rigid track, no describing function):",
-        f"  Hopf speed     {exact.hopf_speed:.3f} {u}, {exact.hopf_kind}",
-        f"  fold speed     {exact.fold_speed:.3f} {u} (at the {exact.fold_at}, y_1 "
-        f"{exact.fold_amplitude:.4g} {model.units.length})",
-        f"  lowest speed   {exact.lowest_speed:.3f} {u} (at the {exact.lowest_speed_at}, y_1 "
-        f"{exact.lowest_speed_amplitude:.4g} {model.units.length})"])
 
 
 def run_bifurcation(args) -> int:
     """``dfhunt bifurcation --preset VEHICLE``: the diagram (PNG), its rows (CSV) and summary.json."""
     refuse_unsupported(args, "bifurcation")
+    from ..studies.formatting import vehicle_analysis_text
+    from ..studies.vehicle_analysis import vehicle_analysis
     from ._common import OutputDirectory
 
     out_dir = OutputDirectory(args.out, args.force)
     model, said = vehicle_model_from_args(args)
-    _grid(args, model)  # a bad grid is refused before the progress line
+    amplitudes = _grid(args, model)  # a bad grid is refused before the progress line
     print(f"dfhunt bifurcation: {model.vehicle.name}, {' and '.join(_variants(args))} conicity DF "
           "(harmonic balance) ...", file=sys.stderr)
     speeds = _speeds(args, model)
-    diagrams = _diagrams(args, model)
-    data = {"vehicle": model.vehicle.name, "assumptions": said,
-            **{d.conicity_df: {k: v for k, v in d.to_dict().items() if k != "columns"} for d in diagrams}}
-    if speeds is not None:  # every cycle at each requested speed, with each body's amplitude
-        for d in diagrams:
-            data[d.conicity_df]["speed_table"] = [
-                {"speed": r["speed"], "cycles": [dict(c, mode={q: {"amplitude": a, "phase_deg": p}
-                                                                for q, (a, p) in c["mode"].items()})
-                                                  for c in r["cycles"]]} for r in d.speed_table(speeds)]
-    _write(args, "bifurcation", diagrams, data, out_dir=out_dir)
-    print(_summary(model, diagrams, said))
+    a = vehicle_analysis(model, _conicity_df(args), amplitudes=amplitudes, assumptions=said)
+    _write(args, "bifurcation", a, a.diagram_summary(speeds), out_dir=out_dir)
+    print(vehicle_analysis_text(a))
     return 0
 
 
-def _write(args, stem, diagrams, data, out_dir=None):
+def _write(args, stem, analysis, data, out_dir=None):
     """``<stem>.png``, ``branches_<variant>.csv`` and ``<stem>.json`` (bifurcation: summary.json)
     into ``--out``, all or none."""
     import json
@@ -363,23 +251,17 @@ def _write(args, stem, diagrams, data, out_dir=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..plotting.labels import refresh_labels
     from ..results import to_jsonable, write_text_safely
     from ._common import OutputDirectory
 
     out_dir = out_dir or OutputDirectory(args.out, args.force)
     with out_dir.writing() as stage:
-        for d in diagrams:
-            write_text_safely(stage / f"branches_{d.conicity_df}.csv", d.to_csv())
+        for d in analysis.diagrams:
+            write_text_safely(stage / f"branches_{d.conicity_df}.csv", analysis.branches_csv(d.conicity_df))
         name = "summary.json" if stem == "bifurcation" else f"{stem}.json"
         write_text_safely(stage / name, json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n")
-        fig, axes = plt.subplots(1, len(diagrams), figsize=(6.5 * len(diagrams), 5.5), squeeze=False)
+        fig = analysis.plot()
         try:
-            for d, ax in zip(diagrams, axes[0]):
-                d.plot(ax=ax)
-                ax.set_title(f"{ax.get_title()}\n({d.conicity_df} conicity DF)", fontsize=9)
-            fig.tight_layout()
-            refresh_labels(fig)  # the layout moved the lines under the labels placed before it
             fig.savefig(stage / f"{stem}.png")
         finally:
             plt.close(fig)
@@ -404,32 +286,16 @@ def _model_and_speed(args):
 def run_limit_cycles(args) -> int:
     """``dfhunt limit-cycles --preset VEHICLE --speed V``: every cycle of the diagram at ``V``."""
     refuse_unsupported(args, "limit-cycles")
+    from ..studies.formatting import vehicle_cycles_text
+    from ..studies.vehicle_analysis import vehicle_limit_cycles
 
     model, said, speed = _model_and_speed(args)
-    (d,) = _diagrams(args, model)
-    cycles = d.cycles_at(speed)
-    L, T = model.units.length, model.units.time
-    import numpy as np
-
-    # the centred vehicle's own eigenvalues at this speed (profile linearised on every wheelset)
-    centre_stable = bool(np.max(np.linalg.eigvals(model.state_matrix(speed)).real) < 0)
-    centre = "stable" if centre_stable else "unstable"
+    r = vehicle_limit_cycles(model, speed, conicity_df=_conicity_df(args), amplitudes=_grid(args, model),
+                             assumptions=said)
     if args.json:
-        print_json({"vehicle": model.vehicle.name, "speed": speed, "conicity_df": d.conicity_df,
-                    "centre_stable": centre_stable, "hopf_speed": d.hopf_speed,
-                    "cycles": list(cycles), "assumptions": said,
-                    "units": {"speed": f"{L}/{T}", "amplitude": L, "frequency": f"rad/{T}",
-                              "mode": f"{L} (y_*) or rad (psi_*, phi_*); phase in deg"}})
+        print_json(r.to_dict())
         return 0
-    print(f"# {len(cycles)} limit cycle(s) of {model.vehicle.name} at V = {speed:g} {L}/{T} "
-          f"({speed * _kmh(model):.1f} km/h), harmonic balance, {d.conicity_df} conicity DF")
-    print(f"# centred vehicle: linearly {centre} (linear critical speed = Hopf speed "
-          f"{d.hopf_speed:.3f} {L}/{T}, the profile linearised at y = 0 on every wheelset)")
-    for s in said:
-        print(f"# {s}")
-    for c in cycles:
-        print(f"Y_1 = {c['amplitude']:.6g} {L}, {c['frequency']:.5g} rad/{T}, "
-              f"{'stable' if c['stable'] else 'unstable'}; {_modes_text(c['mode'], model)}")
+    sys.stdout.write(vehicle_cycles_text(r))
     return 0
 
 
@@ -493,15 +359,9 @@ def run_study(args) -> int:
     if args.json:
         print_json(data)
         return 0
-    from ._common import print_table
+    from ..studies.formatting import vehicle_study_text
 
-    u = f"{model.units.length}/{model.units.time}"
-    print(f"# {len(study)} diagram(s) of {model.vehicle.name} on {model.profiles[0].name}, "
-          f"{model.conicity_df.name} conicity DF, harmonic balance; speeds in {u}, amplitudes "
-          f"(leading wheelset) in {model.units.length}")
-    for s in said:
-        print(f"# {s}")
-    print_table(study.columns(), study.units)
+    sys.stdout.write(vehicle_study_text(study, model, said))
     return 0
 
 
@@ -535,44 +395,14 @@ def run_orbit(args) -> int:
     if getattr(args, "branch", None):
         raise ValueError(f"--branch: a vehicle's exact branch ({args.preset}) is followed from its Hopf "
                          "point by `dfhunt assess --exact`; leave --branch out")
-    from ..vehicle import vehicle_periodic_orbit
+    from ..studies.formatting import vehicle_orbits_text
+    from ..studies.vehicle_analysis import vehicle_orbit_analysis
 
     model, said, speed = _model_and_speed(args)
     variant = "sidf" if args.conicity_df in (None, "both") else args.conicity_df
-    from ..vehicle import vehicle_bifurcation_diagram
-
-    d = vehicle_bifurcation_diagram(model, conicity_df=variant)
-    orbits, failures = [], []
-    for c in d.cycles_at(speed):
-        try:
-            orbits.append(vehicle_periodic_orbit(model.vehicle, list(model.profiles), speed,
-                                                 guess=c["amplitude"], lateral_blocks=model.lateral_blocks,
-                                                 creep=model.creep))
-        except ValueError as exc:
-            failures.append(str(exc))
-    return _print_orbits(args, model, speed, variant, orbits, failures, said)
-
-
-def _print_orbits(args, model, speed, variant, orbits, failures, said) -> int:
-    L, T = model.units.length, model.units.time
+    r = vehicle_orbit_analysis(model, speed, conicity_df=variant, assumptions=said)
     if args.json:
-        print_json({"vehicle": model.vehicle.name, "speed": speed, "guesses_from": variant,
-                    "orbits": [o.to_dict() for o in orbits], "failures": failures,
-                    "assumptions": said})
+        print_json(r.to_dict())
         return 0
-    print(f"# {len(orbits)} exact orbit(s) of {model.vehicle.name} at V = {speed:g} {L}/{T} "
-          f"({speed * _kmh(model):.1f} km/h), shot from the {variant} describing-function cycles "
-          "(rigid track)")
-    for s in said:
-        print(f"# {s}")
-    if not orbits and not failures:
-        print("# the describing function predicts no cycle at this speed: no guess to shoot from")
-    for o in orbits:
-        amps = ", ".join(f"{q} {1e3 * a:.4g} mm" if L == "m" else f"{q} {a:.4g} {L}"
-                         for q, a in o.amplitudes.items() if q.startswith("y_"))
-        print(f"{'stable' if o.stable else 'unstable'} orbit, {o.frequency:.5g} rad/{T} "
-              f"(max |mu| {o.max_multiplier:.4g}, trivial multiplier error "
-              f"{o.trivial_multiplier_error:.1e}): {amps}")
-    for f in failures:
-        print(f"# no orbit: {f}")
+    sys.stdout.write(vehicle_orbits_text(r))
     return 0

@@ -30,7 +30,9 @@ from ..wheelset.diagram import BALANCE_END_AT
 __all__ = ["report_text", "diagram_text", "bifurcation_text", "orbit_text", "study_text", "with_creep_line",
            "table_text",
            "profile_validity_note", "units_note",
-           "assessment_text", "fleet_text", "KIND_MEANINGS", "UNRESOLVED_MARK"]
+           "assessment_text", "fleet_text", "KIND_MEANINGS", "UNRESOLVED_MARK",
+           "vehicle_analysis_text", "vehicle_exact_text", "vehicle_cycles_text", "vehicle_orbits_text",
+           "vehicle_study_text"]
 
 _TO_MM = {u: length_factor(u, "mm") for u in LENGTH_UNITS}
 #: km/h per unit of speed, for the summary (1 m/s = 3.6 km/h).
@@ -470,3 +472,123 @@ def _speed_to_kmh(unit: str) -> float:
         return quantity_factor(unit, {"length": 1, "time": -1}, SI) * 3.6
     except ValueError:
         return 0.0
+
+
+# -- a vehicle preset's describing-function commands (dfhunt.studies.vehicle_analysis) ----------
+
+def _vehicle_speed_line(name, v, at, model, hopf_speed=None) -> str:
+    """One speed of a vehicle diagram: the value, in km/h, and where it sits."""
+    u = f"{model.units.length}/{model.units.time}"
+    if at == "hopf" and hopf_speed is not None and v == v and v != hopf_speed:
+        at = "other Hopf point, where the branch returns to zero amplitude"
+    if v != v:
+        return f"  {name:<14} none ({at}: the harmonic balance ends inside the validity before a " \
+               "maximum; the branch was followed through its turning points in the leading wheelset's " \
+               "amplitude)"
+    return f"  {name:<14} {v:.3f} {u} ({v * _kmh_factor(model.units):.2f} km/h, at the {at})"
+
+
+def _vehicle_modes(mode: dict, model) -> str:
+    """The lateral amplitudes of every wheelset and the frame (``y_*``), in the vehicle's unit."""
+    L = model.units.length
+    return ", ".join(f"{q} {a:.4g} {L if q.startswith('y_') else 'rad'}" for q, (a, _) in mode.items()
+                     if q.startswith("y_"))
+
+
+def _vehicle_unresolved(a, d, key) -> str:
+    """`` -- NOT resolved by the contact table: why`` for a speed at a fold the table does not resolve."""
+    p = a.point(d.conicity_df, key)
+    return f" -- NOT resolved by the contact table: {p['resolution']}" if p["resolved"] is False else ""
+
+
+def vehicle_analysis_text(a) -> str:
+    """What ``dfhunt assess`` / ``bifurcation`` print about a
+    :class:`~dfhunt.studies.vehicle_analysis.VehicleAnalysis`: the vehicle and model, the
+    assumptions, then per conicity DF the Hopf, fold and lowest speeds with the amplitudes there
+    (the exact speeds are :func:`vehicle_exact_text`)."""
+    model = a.model
+    u = f"{model.units.length}/{model.units.time}"
+    v = model.vehicle
+    shown = a.diagrams[0].model if len(a.diagrams) == 1 else model
+    lines = [f"vehicle: {v.name} ({v.units.name} units, {v.order} states, {v.n_wheelsets} wheelsets), "
+             f"{repr(shown)}"]
+    lines += [f"assumes: {s}" for s in a.assumptions]
+    kmh = _kmh_factor(model.units)
+    for d in a.diagrams:
+        sp = d.speeds
+        lines.append(f"{d.conicity_df} conicity DF (harmonic balance, each wheelset at its own amplitude):")
+        lines.append(f"  Hopf speed     {d.hopf_speed:.3f} {u} ({d.hopf_speed * kmh:.2f} km/h), "
+                     f"{d.hopf_kind}, {d.hopf_frequency:.4g} rad/{model.units.time}")
+        for name, key, (speed, at) in (("fold speed", "fold", (sp.fold_speed, sp.fold_at)),
+                                       ("lowest speed", "lowest", (sp.lowest_speed, sp.lowest_speed_at))):
+            lines.append(_vehicle_speed_line(name, speed, at, model, d.hopf_speed)
+                         + _vehicle_unresolved(a, d, key))
+            if key in d.modes_at:
+                lines.append(f"    amplitudes there: {_vehicle_modes(d.modes_at[key], model)}")
+    return "\n".join(lines)
+
+
+def vehicle_exact_text(a) -> str:
+    """The exact speeds of a :class:`~dfhunt.studies.vehicle_analysis.VehicleAnalysis` (rigid
+    track): Hopf speed and kind, fold and lowest speeds with the leading wheelset's amplitude."""
+    exact, L = a.exact, a.model.units.length
+    u = f"{L}/{a.model.units.time}"
+    return "\n".join([
+        "exact periodic orbits (rigid track, no describing function):",
+        f"  Hopf speed     {exact.hopf_speed:.3f} {u}, {exact.hopf_kind}",
+        f"  fold speed     {exact.fold_speed:.3f} {u} (at the {exact.fold_at}, y_1 "
+        f"{exact.fold_amplitude:.4g} {L})",
+        f"  lowest speed   {exact.lowest_speed:.3f} {u} (at the {exact.lowest_speed_at}, y_1 "
+        f"{exact.lowest_speed_amplitude:.4g} {L})"])
+
+
+def vehicle_cycles_text(r) -> str:
+    """What ``dfhunt limit-cycles`` prints about a
+    :class:`~dfhunt.studies.vehicle_analysis.VehicleLimitCycles`: a heading, the centre's linear
+    stability, the assumptions and one line per cycle."""
+    model, d = r.model, r.diagram
+    L, T = model.units.length, model.units.time
+    centre = "stable" if r.centre_stable else "unstable"
+    lines = [f"# {len(r.cycles)} limit cycle(s) of {model.vehicle.name} at V = {r.speed:g} {L}/{T} "
+             f"({r.speed * _kmh_factor(model.units):.1f} km/h), harmonic balance, {d.conicity_df} conicity DF",
+             f"# centred vehicle: linearly {centre} (linear critical speed = Hopf speed "
+             f"{d.hopf_speed:.3f} {L}/{T}, the profile linearised at y = 0 on every wheelset)"]
+    lines += [f"# {s}" for s in r.assumptions]
+    lines += [f"Y_1 = {c['amplitude']:.6g} {L}, {c['frequency']:.5g} rad/{T}, "
+              f"{'stable' if c['stable'] else 'unstable'}; {_vehicle_modes(c['mode'], model)}"
+              for c in r.cycles]
+    return "".join(line + "\n" for line in lines)
+
+
+def vehicle_orbits_text(r) -> str:
+    """What ``dfhunt orbit`` prints about a
+    :class:`~dfhunt.studies.vehicle_analysis.VehicleOrbitAnalysis`: a heading, the assumptions,
+    one line per orbit (its Floquet stability and every lateral amplitude, mm on an SI vehicle)
+    and why each other guess found no orbit."""
+    model = r.model
+    L, T = model.units.length, model.units.time
+    lines = [f"# {len(r.orbits)} exact orbit(s) of {model.vehicle.name} at V = {r.speed:g} {L}/{T} "
+             f"({r.speed * _kmh_factor(model.units):.1f} km/h), shot from the {r.guesses_from} "
+             "describing-function cycles (rigid track)"]
+    lines += [f"# {s}" for s in r.assumptions]
+    if not r.orbits and not r.failures:
+        lines.append("# the describing function predicts no cycle at this speed: no guess to shoot from")
+    for o in r.orbits:
+        amps = ", ".join(f"{q} {1e3 * a:.4g} mm" if L == "m" else f"{q} {a:.4g} {L}"
+                         for q, a in o.amplitudes.items() if q.startswith("y_"))
+        lines.append(f"{'stable' if o.stable else 'unstable'} orbit, {o.frequency:.5g} rad/{T} "
+                     f"(max |mu| {o.max_multiplier:.4g}, trivial multiplier error "
+                     f"{o.trivial_multiplier_error:.1e}): {amps}")
+    lines += [f"# no orbit: {f}" for f in r.failures]
+    return "".join(line + "\n" for line in lines)
+
+
+def vehicle_study_text(study, model, assumptions=()) -> str:
+    """What ``dfhunt study`` prints about a :class:`~dfhunt.studies.VehicleParameterStudy` of
+    ``model``: a heading with the units, the assumptions and the table (:func:`table_text`)."""
+    u = f"{model.units.length}/{model.units.time}"
+    lines = [f"# {len(study)} diagram(s) of {model.vehicle.name} on {model.profiles[0].name}, "
+             f"{model.conicity_df.name} conicity DF, harmonic balance; speeds in {u}, amplitudes "
+             f"(leading wheelset) in {model.units.length}"]
+    lines += [f"# {s}" for s in assumptions]
+    return "".join(line + "\n" for line in lines) + table_text(study.columns(), study.units)
