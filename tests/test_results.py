@@ -400,7 +400,39 @@ def _orbit_analysis():
     return orbit_analysis(HuntingModel(*_base()), 150.0, conicity_df="sidf")
 
 
+def _vehicle_analysis():
+    from dfhunt.studies import vehicle_analysis
+
+    return vehicle_analysis(_vehicle_model(), "both", amplitudes=np.linspace(0.0, 0.012, 41))
+
+
+def _vehicle_limit_cycles():
+    from dfhunt.studies import vehicle_limit_cycles
+
+    # 60 m/s: between the lowest speed (about 44 m/s) and the Hopf speed (about 71 m/s)
+    return vehicle_limit_cycles(_vehicle_model(), 60.0, amplitudes=np.linspace(0.0, 0.012, 41))
+
+
+def _vehicle_orbit_analysis():
+    from dfhunt.studies import VehicleOrbitAnalysis
+
+    # the shooting costs seconds: the example holds the orbit of _vehicle_exact's branch
+    orbit = _vehicle_exact().branch.orbits[-1]
+    return VehicleOrbitAnalysis(speed=orbit.speed, guesses_from="sidf", orbits=(orbit,),
+                                failures=("collapsed onto the equilibrium",), model=_wheelset_vehicle_model())
+
+
+def _wheelset_vehicle_model():
+    from dfhunt.vehicle import VehicleHuntingModel, wheelset_vehicle
+    from dfhunt.wheelset import get_preset, get_profile
+
+    return VehicleHuntingModel(wheelset_vehicle(get_preset("garg-base")), get_profile("garg-conical-new"))
+
+
 EXAMPLES = {
+    "VehicleAnalysis": _vehicle_analysis,
+    "VehicleLimitCycles": _vehicle_limit_cycles,
+    "VehicleOrbitAnalysis": _vehicle_orbit_analysis,
     "BifurcationAnalysis": _bifurcation_analysis,
     "OrbitAnalysis": _orbit_analysis,
     "VehicleLinearStability": _vehicle_linear,

@@ -260,7 +260,7 @@ def _write(args, stem, analysis, data, out_dir=None):
             write_text_safely(stage / f"branches_{d.conicity_df}.csv", analysis.branches_csv(d.conicity_df))
         name = "summary.json" if stem == "bifurcation" else f"{stem}.json"
         write_text_safely(stage / name, json.dumps(to_jsonable(data), indent=2, allow_nan=False) + "\n")
-        fig = analysis.plot()
+        fig = analysis.plot().figure
         try:
             fig.savefig(stage / f"{stem}.png")
         finally:

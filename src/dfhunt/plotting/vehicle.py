@@ -9,7 +9,8 @@ from .handle import PlotHandle, get_axes, wrap_title
 from .labels import point_label, repel_labels
 from .orbits import by_stability
 
-__all__ = ["vehicle_bifurcation_plot", "vehicle_study_plot", "vehicle_orbit_plot", "vehicle_branch_plot"]
+__all__ = ["vehicle_bifurcation_plot", "vehicle_study_plot", "vehicle_orbit_plot", "vehicle_branch_plot",
+           "vehicle_analysis_plot"]
 
 #: Title of a vehicle's diagram, followed by its setting (vehicle, profile, flange).
 VEHICLE_BIFURCATION_TITLE = "Hunting limit cycles of a vehicle"
@@ -173,3 +174,35 @@ def vehicle_branch_plot(branch, ax=None, **kwargs) -> PlotHandle:
     ax.set_title(f"{branch.vehicle}: exact orbits (Floquet stability)", fontsize=10)
     legend = ax.legend(fontsize="small")
     return PlotHandle([[lines]], np.array([[ax]]), fig, legend)
+
+
+def vehicle_analysis_plot(analysis, fig=None) -> PlotHandle:
+    """One panel per diagram of a :class:`~dfhunt.studies.VehicleAnalysis`
+    (:func:`vehicle_bifurcation_plot`), each titled with its conicity describing function.
+
+    Parameters
+    ----------
+    analysis : VehicleAnalysis
+    fig : matplotlib Figure, optional
+        An empty figure to draw on (default a new one, 6.5 x 5.5 in per panel).
+
+    Returns
+    -------
+    PlotHandle
+        ``axes[0, k]``: the k-th diagram.
+    """
+    import matplotlib.pyplot as plt
+
+    from .labels import refresh_labels
+
+    n = len(analysis.diagrams)
+    if fig is None:
+        fig = plt.figure(figsize=(6.5 * n, 5.5))
+    axes = fig.subplots(1, n, squeeze=False)
+    lines = []
+    for d, ax in zip(analysis.diagrams, axes[0]):
+        lines.append(d.plot(ax=ax).artists())
+        ax.set_title(f"{ax.get_title()}\n({d.conicity_df} conicity DF)", fontsize=9)
+    fig.tight_layout()
+    refresh_labels(fig)  # the layout moved the lines under the labels placed before it
+    return PlotHandle(lines, axes, fig)

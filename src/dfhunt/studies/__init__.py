@@ -25,7 +25,10 @@ study's own assumptions documented where they are made:
 * :mod:`.orbits` — exact orbits of one model at some speeds or along their branch, with the
   verdicts (:func:`orbit_analysis`, ``dfhunt orbit``);
 * :mod:`.reproduction` — the report's analysis (Sections 3, 4, Appendix C) as one result,
-  :func:`reproduce_report` (``dfhunt report``); :mod:`.formatting` — the text summaries.
+  :func:`reproduce_report` (``dfhunt report``); :mod:`.formatting` — the text summaries;
+* :mod:`.vehicle_study` — a vehicle's diagram for every value of its parameters; and
+  :mod:`.vehicle_analysis` — what the describing-function commands compute on a vehicle preset
+  (:func:`vehicle_analysis`, :func:`vehicle_limit_cycles`, :func:`vehicle_orbit_analysis`).
 
 Dask and pyarrow are imported only when a fleet runs on a cluster or writes Parquet.
 """
@@ -77,6 +80,14 @@ from .parameter_studies import (
     report_study,
 )
 from .vehicle_study import VehicleParameterStudy, vehicle_parameter_study
+from .vehicle_analysis import (
+    VehicleAnalysis,
+    VehicleLimitCycles,
+    VehicleOrbitAnalysis,
+    vehicle_analysis,
+    vehicle_limit_cycles,
+    vehicle_orbit_analysis,
+)
 
 __all__ = [
     "LAW_BRAND_A1", "LAW_BRAND_A3", "LAW_BRAND_CLEARANCE", "LAW_BRAND_FLANGE_STIFFNESS",
@@ -91,5 +102,7 @@ __all__ = [
     "fleet_settings", "FleetResult", "read_fleet_results", "WearParameters", "synthetic_fleet",
     "worn_s1002", "ReportReproduction", "reproduce_report",
     "VehicleParameterStudy", "vehicle_parameter_study",
+    "VehicleAnalysis", "vehicle_analysis", "VehicleLimitCycles", "vehicle_limit_cycles",
+    "VehicleOrbitAnalysis", "vehicle_orbit_analysis",
     "BifurcationAnalysis", "bifurcation_analysis", "OrbitAnalysis", "orbit_analysis", "ORBIT_COLUMNS",
 ]

@@ -39,6 +39,12 @@ def _fold_of(diagram, speed, amplitude):
     return min(diagram.folds, key=lambda f: (abs(f.speed - speed), abs(f.amplitude - amplitude)))
 
 
+def _setting(model) -> str:
+    from ..results import describe_setting
+
+    return " / ".join([model.vehicle.name, describe_setting(None, model.profiles[0], model.lateral_blocks[0])])
+
+
 def _speed_units(model) -> dict:
     L, T = model.units.length, model.units.time
     return {"conicity_df": "", **{k: (f"{L}/{T}" if k.endswith("_speed") else
@@ -71,7 +77,8 @@ class VehicleAnalysis(Result):
 
     @property
     def setting(self) -> str:
-        return repr(self.model)
+        """``'vehicle / profile / blocks'`` of the leading wheelset (plots use it as their title)."""
+        return _setting(self.model)
 
     @property
     def units(self) -> dict:
@@ -146,22 +153,11 @@ class VehicleAnalysis(Result):
         return d.to_csv()
 
     def plot(self, fig=None):
-        """One panel per diagram (:meth:`VehicleBifurcationDiagram.plot`), each titled with its
-        conicity DF; returns the figure (a new one unless ``fig`` is given, empty)."""
-        import matplotlib.pyplot as plt
+        """One panel per diagram, each titled with its conicity DF
+        (:func:`dfhunt.plotting.vehicle.vehicle_analysis_plot`)."""
+        from ..plotting.vehicle import vehicle_analysis_plot
 
-        from ..plotting.labels import refresh_labels
-
-        n = len(self.diagrams)
-        if fig is None:
-            fig = plt.figure(figsize=(6.5 * n, 5.5))
-        axes = fig.subplots(1, n, squeeze=False)
-        for d, ax in zip(self.diagrams, axes[0]):
-            d.plot(ax=ax)
-            ax.set_title(f"{ax.get_title()}\n({d.conicity_df} conicity DF)", fontsize=9)
-        fig.tight_layout()
-        refresh_labels(fig)  # the layout moved the lines under the labels placed before it
-        return fig
+        return vehicle_analysis_plot(self, fig=fig)
 
 
 def _variants(conicity_df) -> tuple:
@@ -265,7 +261,8 @@ class VehicleLimitCycles(TabularResult):
 
     @property
     def setting(self) -> str:
-        return repr(self.model)
+        """``'vehicle / profile / blocks'`` of the leading wheelset (plots use it as their title)."""
+        return _setting(self.model)
 
     @property
     def units(self) -> dict:
@@ -290,9 +287,12 @@ class VehicleLimitCycles(TabularResult):
 
     def plot(self, ax=None, **kwargs):
         """The diagram (:meth:`VehicleBifurcationDiagram.plot`) with the speed marked."""
+        from ..plotting import PlotHandle
+
         handle = self.diagram.plot(ax=ax, **kwargs)
-        np.atleast_2d(handle.axes)[0, 0].axvline(self.speed, color="0.4", ls=":", lw=1.0, label=f"V = {self.speed:g}")
-        return handle
+        ax = handle.axes[0, 0]
+        mark = ax.axvline(self.speed, color="0.4", ls=":", lw=1.0, label=f"V = {self.speed:g}")
+        return PlotHandle([handle.artists(), mark], handle.axes, handle.figure, handle.legend)
 
 
 def vehicle_limit_cycles(model, speed: float, *, conicity_df: str = "report", amplitudes=None,
@@ -355,7 +355,8 @@ class VehicleOrbitAnalysis(TabularResult):
 
     @property
     def setting(self) -> str:
-        return repr(self.model)
+        """``'vehicle / profile / blocks'`` of the leading wheelset (plots use it as their title)."""
+        return _setting(self.model)
 
     @property
     def units(self) -> dict:
