@@ -204,7 +204,7 @@ def run_assess(args) -> int:
     """``dfhunt assess --preset VEHICLE``: Hopf speed and kind, fold and lowest speeds (DF)."""
     refuse_unsupported(args, "assess")
     from ..studies.formatting import vehicle_analysis_text, vehicle_exact_text
-    from ..studies.vehicle_analysis import vehicle_analysis
+    from ..studies.vehicle_analyses import vehicle_analysis
 
     model, said = vehicle_model_from_args(args)
     finer, said = _fold_tables(args, model, said)
@@ -226,7 +226,7 @@ def run_bifurcation(args) -> int:
     """``dfhunt bifurcation --preset VEHICLE``: the diagram (PNG), its rows (CSV) and summary.json."""
     refuse_unsupported(args, "bifurcation")
     from ..studies.formatting import vehicle_analysis_text
-    from ..studies.vehicle_analysis import vehicle_analysis
+    from ..studies.vehicle_analyses import vehicle_analysis
     from ._common import OutputDirectory
 
     out_dir = OutputDirectory(args.out, args.force)
@@ -287,7 +287,7 @@ def run_limit_cycles(args) -> int:
     """``dfhunt limit-cycles --preset VEHICLE --speed V``: every cycle of the diagram at ``V``."""
     refuse_unsupported(args, "limit-cycles")
     from ..studies.formatting import vehicle_cycles_text
-    from ..studies.vehicle_analysis import vehicle_limit_cycles
+    from ..studies.vehicle_analyses import vehicle_limit_cycles
 
     model, said, speed = _model_and_speed(args)
     r = vehicle_limit_cycles(model, speed, conicity_df=_conicity_df(args), amplitudes=_grid(args, model),
@@ -396,7 +396,7 @@ def run_orbit(args) -> int:
         raise ValueError(f"--branch: a vehicle's exact branch ({args.preset}) is followed from its Hopf "
                          "point by `dfhunt assess --exact`; leave --branch out")
     from ..studies.formatting import vehicle_orbits_text
-    from ..studies.vehicle_analysis import vehicle_orbit_analysis
+    from ..studies.vehicle_analyses import vehicle_orbit_analysis
 
     model, said, speed = _model_and_speed(args)
     variant = "sidf" if args.conicity_df in (None, "both") else args.conicity_df

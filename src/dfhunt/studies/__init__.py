@@ -27,7 +27,7 @@ study's own assumptions documented where they are made:
 * :mod:`.reproduction` — the report's analysis (Sections 3, 4, Appendix C) as one result,
   :func:`reproduce_report` (``dfhunt report``); :mod:`.formatting` — the text summaries;
 * :mod:`.vehicle_study` — a vehicle's diagram for every value of its parameters; and
-  :mod:`.vehicle_analysis` — what the describing-function commands compute on a vehicle preset
+  :mod:`.vehicle_analyses` — what the describing-function commands compute on a vehicle preset
   (:func:`vehicle_analysis`, :func:`vehicle_limit_cycles`, :func:`vehicle_orbit_analysis`).
 
 Dask and pyarrow are imported only when a fleet runs on a cluster or writes Parquet.
@@ -80,7 +80,7 @@ from .parameter_studies import (
     report_study,
 )
 from .vehicle_study import VehicleParameterStudy, vehicle_parameter_study
-from .vehicle_analysis import (
+from .vehicle_analyses import (
     VehicleAnalysis,
     VehicleLimitCycles,
     VehicleOrbitAnalysis,

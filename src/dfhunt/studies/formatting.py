@@ -474,7 +474,7 @@ def _speed_to_kmh(unit: str) -> float:
         return 0.0
 
 
-# -- a vehicle preset's describing-function commands (dfhunt.studies.vehicle_analysis) ----------
+# -- a vehicle preset's describing-function commands (dfhunt.studies.vehicle_analyses) ----------
 
 def _vehicle_speed_line(name, v, at, model, hopf_speed=None) -> str:
     """One speed of a vehicle diagram: the value, in km/h, and where it sits."""
@@ -503,7 +503,7 @@ def _vehicle_unresolved(a, d, key) -> str:
 
 def vehicle_analysis_text(a) -> str:
     """What ``dfhunt assess`` / ``bifurcation`` print about a
-    :class:`~dfhunt.studies.vehicle_analysis.VehicleAnalysis`: the vehicle and model, the
+    :class:`~dfhunt.studies.vehicle_analyses.VehicleAnalysis`: the vehicle and model, the
     assumptions, then per conicity DF the Hopf, fold and lowest speeds with the amplitudes there
     (the exact speeds are :func:`vehicle_exact_text`)."""
     model = a.model
@@ -529,7 +529,7 @@ def vehicle_analysis_text(a) -> str:
 
 
 def vehicle_exact_text(a) -> str:
-    """The exact speeds of a :class:`~dfhunt.studies.vehicle_analysis.VehicleAnalysis` (rigid
+    """The exact speeds of a :class:`~dfhunt.studies.vehicle_analyses.VehicleAnalysis` (rigid
     track): Hopf speed and kind, fold and lowest speeds with the leading wheelset's amplitude."""
     exact, L = a.exact, a.model.units.length
     u = f"{L}/{a.model.units.time}"
@@ -544,7 +544,7 @@ def vehicle_exact_text(a) -> str:
 
 def vehicle_cycles_text(r) -> str:
     """What ``dfhunt limit-cycles`` prints about a
-    :class:`~dfhunt.studies.vehicle_analysis.VehicleLimitCycles`: a heading, the centre's linear
+    :class:`~dfhunt.studies.vehicle_analyses.VehicleLimitCycles`: a heading, the centre's linear
     stability, the assumptions and one line per cycle."""
     model, d = r.model, r.diagram
     L, T = model.units.length, model.units.time
@@ -562,7 +562,7 @@ def vehicle_cycles_text(r) -> str:
 
 def vehicle_orbits_text(r) -> str:
     """What ``dfhunt orbit`` prints about a
-    :class:`~dfhunt.studies.vehicle_analysis.VehicleOrbitAnalysis`: a heading, the assumptions,
+    :class:`~dfhunt.studies.vehicle_analyses.VehicleOrbitAnalysis`: a heading, the assumptions,
     one line per orbit (its Floquet stability and every lateral amplitude, mm on an SI vehicle)
     and why each other guess found no orbit."""
     model = r.model

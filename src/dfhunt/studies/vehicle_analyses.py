@@ -148,7 +148,7 @@ class VehicleAnalysis(Result):
         return data
 
     def branches_csv(self, conicity_df: str) -> str:
-        """The branches of one diagram as CSV (:meth:`VehicleBifurcationDiagram.to_csv`)."""
+        """The branches of one diagram as CSV (:meth:`~dfhunt.vehicle.VehicleBifurcationDiagram.to_csv`)."""
         (d,) = [d for d in self.diagrams if d.conicity_df == conicity_df]
         return d.to_csv()
 
@@ -286,7 +286,7 @@ class VehicleLimitCycles(TabularResult):
                           "mode": f"{L} (y_*) or rad (psi_*, phi_*); phase in deg"}}
 
     def plot(self, ax=None, **kwargs):
-        """The diagram (:meth:`VehicleBifurcationDiagram.plot`) with the speed marked."""
+        """The diagram (:meth:`~dfhunt.vehicle.VehicleBifurcationDiagram.plot`) with the speed marked."""
         from ..plotting import PlotHandle
 
         handle = self.diagram.plot(ax=ax, **kwargs)
