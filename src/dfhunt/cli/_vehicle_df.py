@@ -8,6 +8,12 @@ one line: the Nyquist and closed-form routes, a wheel-rail pair's
 ``--wheel/--rail`` (``--profile wheel=W,rail=R`` works).  ``assess --check-folds`` (the default
 on a pair) tests the folds on the pair's contact tables 2x and 4x finer.  ``assess
 --exact`` adds the exact speeds of :func:`~dfhunt.vehicle.vehicle_exact_speeds` (minutes).
+
+Each command parses its options into a :class:`~dfhunt.vehicle.VehicleHuntingModel`, calls one
+public function of :mod:`dfhunt.studies` (:func:`~dfhunt.studies.vehicle_analysis`,
+:func:`~dfhunt.studies.vehicle_limit_cycles`, :func:`~dfhunt.studies.vehicle_orbit_analysis`,
+:func:`~dfhunt.studies.vehicle_parameter_study`) and prints its text
+(:mod:`dfhunt.studies.formatting`) or writes its files.
 """
 
 from __future__ import annotations

@@ -20,11 +20,10 @@ and roll in rad.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Mapping
 
 import numpy as np
 
-from ..results import Result, TabularResult, to_jsonable
+from ..results import Result, TabularResult
 from ..wheelset.diagram import ROW_KEYS
 from ..wheelset.report_df import CONICITY_DF_VARIANTS
 
