@@ -245,3 +245,129 @@ def test_both_methods_share_the_driver_bookkeeping(method):
     br = continue_periodic_orbits(f, orb, 0.25, step=0.05, method=method,
                                   stop=lambda o: "far enough" if o.parameter > 0.4 else None)
     assert br.stop_reason == "far enough" and br.parameters[-2] <= 0.4 < br.parameters[-1]
+
+
+# -- economies: fused variational equations, kinks, contraction stop, tangent from the orbit ----
+def _deadband_oscillator(d, k):
+    """``x'' + x + k dz(x) = 0`` with the dead zone ``dz`` of half-width ``d``: conservative, so
+    every amplitude is a periodic orbit, its period in closed form (below)."""
+    def f(t, x):
+        return np.array([x[1], -x[0] - k * (x[0] - np.clip(x[0], -d, d))])
+
+    def jac(t, x):
+        return np.array([[0.0, 1.0], [-1.0 - (k if abs(x[0]) > d else 0.0), 0.0]])
+
+    return f, jac
+
+
+def _deadband_period(d, k, v0):
+    """Inside ``|x| < d``: ``x = v0 sin t`` to ``x = d``; outside: a rotation of frequency
+    ``sqrt(1 + k)`` about ``x_c = k d / (1 + k)`` to the turning point; four such quarters."""
+    t1 = math.asin(d / v0)
+    v1 = v0 * math.cos(t1)
+    w2, xc = math.sqrt(1.0 + k), k * d / (1.0 + k)
+    phi = math.atan2((d - xc) * w2, v1)
+    return 4.0 * (t1 + (math.pi / 2 - phi) / w2)
+
+
+class _Kinks:
+    """``x^2 - d^2``, and (with ``locking``) the dead zone locked on its piece: ``lock`` the protocol
+    of :func:`dfhunt.engine.periodic.flow.integrate_switching`."""
+
+    def __init__(self, d, k, locking):
+        self.d, self.k, self.locking, self.side = d, k, locking, None
+
+    def __call__(self, x):
+        return np.array([x[0] ** 2 - self.d ** 2])
+
+    def lock(self, side):
+        self.side = None if side is None or not self.locking else float(side[0])
+
+    def field(self, t, x):  # the dead zone on its locked piece (its tangent beyond the kink)
+        outside = abs(x[0]) > self.d if self.side in (None, 0.0) else self.side > 0
+        k = self.k if outside else 0.0
+        return np.array([x[1], -x[0] - k * (x[0] - math.copysign(self.d, x[0]))])
+
+
+@pytest.mark.parametrize("locking", [False, True])
+def test_integration_restarted_on_the_kinks_returns_after_the_exact_period(locking):
+    from dfhunt.engine.periodic.flow import integrate_switching
+
+    d, k, v0 = 0.6, 3.0, 1.0
+    T = _deadband_period(d, k, v0)
+    kinks = _Kinks(d, k, locking)
+    sol = integrate_switching(kinks.field, np.array([0.0, v0]), T, kinks, method="DOP853",
+                              rtol=1e-10, atol=1e-12, dense=True, lock=kinks.lock)
+    assert sol.status == 0 and len(sol.switch_times) == 4  # |x| = d four times a period
+    np.testing.assert_allclose(sol.y[:, -1], [0.0, v0], atol=1e-9)
+    # the kinks are where the exact solution crosses |x| = d: x = v0 sin t inside
+    assert sol.switch_times[0] == pytest.approx(math.asin(d / v0), abs=1e-9)
+    np.testing.assert_allclose(sol.sol(sol.switch_times[0] / 2)[0], v0 * math.sin(sol.switch_times[0] / 2),
+                               atol=1e-9)
+    assert kinks.side is None  # unlocked at the end
+
+
+@pytest.mark.parametrize("locking", [False, True])
+def test_monodromy_across_kinks_has_the_conservative_multipliers(locking):
+    from dfhunt.engine.periodic.flow import integrate_variational, make_jacobian
+
+    d, k, v0 = 0.6, 3.0, 1.0
+    f, jac = _deadband_oscillator(d, k)
+    kinks = _Kinks(d, k, locking)
+    T = _deadband_period(d, k, v0)
+    xT, M, _, sol = integrate_variational(kinks.field, make_jacobian(f, jac, switches=kinks),
+                                          np.array([0.0, v0]), T, (), rtol=1e-10, atol=1e-12,
+                                          method="DOP853")
+    assert len(sol.switch_times) == 4
+    np.testing.assert_allclose(xT, [0.0, v0], atol=1e-9)
+    # area preserving (det M = 1) and a family of orbits through x0 (both multipliers 1)
+    assert np.linalg.det(M) == pytest.approx(1.0, abs=1e-8)
+    assert np.trace(M) == pytest.approx(2.0, abs=1e-7)
+    # the flow along the orbit is its own direction: M f(x0) = f(x(T)) = f(x0)
+    np.testing.assert_allclose(M @ f(0, np.array([0.0, v0])), f(0, xT), atol=1e-8)
+
+
+def test_contraction_stop_gives_the_same_orbit_with_fewer_iterations():
+    mu, w = 0.25, 2.0
+    kw = dict(args=(mu, w), jac=hopf_jac)
+    ref = shoot_periodic_orbit(hopf, [0.6, 0.02], 3.0, **kw)
+    fast = shoot_periodic_orbit(hopf, [0.6, 0.02], 3.0, contraction_stop=True, **kw)
+    assert fast.converged and fast.iterations < ref.iterations
+    assert fast.max_abs(0) == pytest.approx(0.5, rel=1e-10)  # the exact orbit r = sqrt(mu)
+    np.testing.assert_allclose(fast.initial_state, ref.initial_state, atol=1e-9)
+
+
+def test_fused_variational_and_economies_follow_the_exact_quintic_branch():
+    mu0 = -0.16
+
+    def jac(t, x, mu, w=1.5):
+        r2 = x[0] ** 2 + x[1] ** 2
+        g, dg = mu + r2 - r2 * r2, 1.0 - 2.0 * r2
+        return np.array([[g + 2 * x[0] ** 2 * dg, -w + 2 * x[0] * x[1] * dg],
+                         [w + 2 * x[0] * x[1] * dg, g + 2 * x[1] ** 2 * dg]])
+
+    def dmu(t, x, mu):
+        return np.array([x[0], x[1]])
+
+    calls = []
+
+    def variational(t, z, mu):  # the engine's layout: x, Phi row by row, then s
+        calls.append(z.size)
+        x, J = z[:2], jac(t, z[:2], mu)
+        out = np.concatenate([quintic(t, x, mu), (J @ z[2:6].reshape(2, 2)).ravel()])
+        return np.concatenate([out, J @ z[6:] + dmu(t, x, mu)]) if z.size > 6 else out
+
+    orb = shoot_periodic_orbit(quintic, [math.sqrt(0.8), 0.0], 4.2, args=(mu0,), jac=jac)
+    kw = dict(step=0.05, direction=[-1.0, 0.0, 0.0, 0.0], max_points=60, jac=jac,
+              parameter_derivative=dmu, stop=lambda o: "small" if o.max_abs(0) ** 2 < 0.15 else None)
+    ref = continue_periodic_orbits(quintic, orb, mu0, **kw)
+    fast = continue_periodic_orbits(quintic, orb, mu0, variational=variational, contraction_stop=True,
+                                    tangent_from_orbit=True, **kw)
+    assert calls and set(calls) <= {6, 8}  # every integration went through the fused call
+    r2 = np.array([o.max_abs(0) ** 2 for o in fast.orbits])
+    assert np.allclose(fast.parameters, r2 ** 2 - r2, atol=1e-8)  # on the exact branch
+    assert r2.max() >= 0.8 - 1e-9 and r2.min() < 0.2
+    # fewer Newton iterations let the step grow sooner: the same branch, sampled no more densely
+    assert len(fast) <= len(ref) and fast.parameters.min() == pytest.approx(-0.25, abs=5e-3)
+    for o in fast.orbits:
+        assert o.trivial_multiplier_error < 1e-8

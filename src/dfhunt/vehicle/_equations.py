@@ -32,7 +32,7 @@ from ..wheelset.creep import CreepModel, creep_model
 from ..wheelset.time_domain import lateral_block_maps, profile_maps, profile_terms, saturated_creep_forces
 from ._assembly import Vehicle
 
-__all__ = ["VehicleEquations", "per_wheelset"]
+__all__ = ["VehicleEquations", "per_wheelset", "blocks_per_wheelset"]
 
 
 def per_wheelset(value, n: int, what: str) -> tuple:
@@ -65,7 +65,7 @@ def profiles_per_wheelset(profiles, vehicle: Vehicle) -> tuple:
     return items
 
 
-def _blocks_per_wheelset(lateral_blocks, n: int) -> tuple:
+def blocks_per_wheelset(lateral_blocks, n: int) -> tuple:
     """Lateral blocks: a flat sequence applies to every wheelset; a list of ``n`` sequences, one each."""
     blocks = tuple(lateral_blocks)
     if blocks and all(isinstance(b, (list, tuple)) for b in blocks):
@@ -105,7 +105,7 @@ class VehicleEquations:
         n = vehicle.n_wheelsets
         self.vehicle = vehicle
         self.profiles = profiles_per_wheelset(profile, vehicle)
-        self.lateral_blocks = _blocks_per_wheelset(lateral_blocks, n)
+        self.lateral_blocks = blocks_per_wheelset(lateral_blocks, n)
         self.creep = creep if isinstance(creep, CreepModel) else creep_model(creep)
         self._m = vehicle.mass_vector
         self._Ks, self._Cs = vehicle.suspension
@@ -117,6 +117,9 @@ class VehicleEquations:
                 0.5 * w.load if self.creep.normal_force is None else self.creep.normal_force)
             self._wheelsets.append((int(iy[k]), int(ip[k]), w, profile_maps(prof, w.load, w.l),
                                     lateral_block_maps(blocks, scale), mu_n))
+        self._fast = None if not self.creep.is_linear else self._fast_layout()
+        self._linear_at = (None, None, None)
+        self._kinks = _Kinks(self)
 
     @property
     def order(self) -> int:
@@ -168,6 +171,113 @@ class VehicleEquations:
                 dq[ip, ip] -= ka
         return f, dq, dqd
 
+    # -- kinks ---------------------------------------------------------------------------------
+    @property
+    def switches(self):
+        """The kinks of the lateral blocks (:class:`_Kinks`: switching functions, and the piece of
+        each block the fast :meth:`variational` is locked on), or None if no block declares
+        breakpoints."""
+        return self._kinks if self._kinks.size and self._fast is not None else None
+
+    def switching_functions(self, x, speed=None):
+        """``y_i^2 - b^2`` for every breakpoint ``|y| = b > 0`` of every lateral block of every
+        wheelset (length^2): their zeros are the kinks of :meth:`rhs`."""
+        return self._kinks(x, speed)
+
+    # -- the variational equations in one call ------------------------------------------------
+    def _fast_layout(self) -> dict:
+        """Index arrays and constants of the vectorized linear-creep terms; wheelsets sharing a
+        profile, load, gauge and blocks are evaluated together (one call of their maps)."""
+        iy = np.array([w[0] for w in self._wheelsets])
+        ip = np.array([w[1] for w in self._wheelsets])
+        groups = {}
+        for k, (_, _, w, maps, blocks, _) in enumerate(self._wheelsets):
+            key = (id(self.profiles[k]), w.load, w.l, tuple(id(b) for b in self.lateral_blocks[k]))
+            groups.setdefault(key, (maps, blocks, []))[2].append(k)
+        n_w = len(self._wheelsets)
+        whole = len(groups) == 1
+        kc = np.array([2.0 * w.f11 * w.l / w.r0 for _, _, w, *_ in self._wheelsets])
+        return {"ry": 2 * iy + 1, "rp": 2 * ip + 1, "cy": 2 * iy, "cp": 2 * ip, "kc": kc,
+                "my": self._m[iy], "mp": self._m[ip], "n_w": n_w,
+                "groups": [(maps, blocks, slice(None) if whole else np.array(idx))
+                           for maps, blocks, idx in groups.values()]}
+
+    def _profile_arrays(self, y):
+        """``(Delta_r/2, slope, F_g + sum F_k, slope, K_a, slope)`` of every wheelset at its ``y``."""
+        groups = self._fast["groups"]
+        out = None if len(groups) == 1 else [np.empty(self._fast["n_w"]) for _ in range(6)]
+        for maps, blocks, idx in groups:
+            yk = y[idx]
+            terms = list(maps.terms(yk))
+            for blk in blocks:
+                f, df = blk.terms(yk)
+                terms[2] = terms[2] + f
+                terms[3] = terms[3] + df
+            if out is None:
+                return terms
+            for o, v in zip(out, terms):
+                o[idx] = v
+        return out
+
+    def _linear_matrices(self, V):
+        """``(A0, B)``: the state matrix without the profile terms and its derivative ``dA0/dV``
+        (linear creep: the right-hand side is ``A0 x`` plus terms in the ``y_i``, ``psi_i``)."""
+        if self._linear_at[0] == V:
+            return self._linear_at[1:]
+        n = self.vehicle.order // 2
+        dq, dqd = np.zeros((n, n)), np.zeros((n, n))
+        for iy, ip, w, *_ in self._wheelsets:
+            dq[iy, ip] -= 2.0 * w.f22
+            dqd[iy, iy] += 2.0 * w.f22 / V
+            dqd[ip, ip] += 2.0 * w.f11 * w.l**2 / V
+        A = np.zeros((2 * n, 2 * n))
+        A[2 * np.arange(n), 2 * np.arange(n) + 1] = 1.0
+        A[1::2, 0::2] = -(self._Ks + dq) / self._m[:, None]
+        A[1::2, 1::2] = -(self._Cs + dqd) / self._m[:, None]
+        B = np.zeros((2 * n, 2 * n))
+        B[1::2, 1::2] = dqd / (V * self._m[:, None])
+        self._linear_at = (V, A, B)
+        return A, B
+
+    def variational(self, t, z, speed):
+        """``dz/dt`` of the variational equations, ``z = (x, Phi.ravel(), s)`` (``s`` optional):
+        ``(rhs, J Phi, J s + d rhs/dV)`` in one call — the layout of
+        :func:`dfhunt.engine.periodic.flow.integrate_variational`.  With linear creep the
+        speed-dependent linear part is one matrix product and every wheelset's profile and
+        lateral-block terms are evaluated together; with saturated creep :meth:`jacobian`'s terms
+        are computed once for all three parts."""
+        n = self.vehicle.order
+        x = z[:n]
+        Phi = z[n:n + n * n].reshape(n, n)
+        s = z[n + n * n:] if z.size > n + n * n else None
+        out = np.empty_like(z)
+        if self._fast is None:
+            J = self.jacobian(t, x, speed)
+            out[:n] = self.rhs(t, x, speed)
+            out[n:n + n * n] = (J @ Phi).ravel()
+            if s is not None:
+                out[n + n * n:] = J @ s + self.speed_derivative(t, x, speed)
+            return out
+        fast = self._fast
+        A, B = self._linear_matrices(speed)
+        ry, rp, cy, cp, my, mp, kc = (fast[k] for k in ("ry", "rp", "cy", "cp", "my", "mp", "kc"))
+        psi = x[cp]
+        c, dc, fg, dfg, ka, dka = self._profile_arrays(x[cy])
+        if self._kinks.side is not None:
+            fg, dfg = self._kinks.locked(x, fg, dfg)
+        f = A @ x
+        f[ry] -= fg / my
+        f[rp] -= (kc * c - ka * psi) / mp
+        out[:n] = f
+        J = A.copy()
+        J[ry, cy] -= dfg / my
+        J[rp, cy] -= (kc * dc - dka * psi) / mp
+        J[rp, cp] += ka / mp
+        np.matmul(J, Phi, out=out[n:n + n * n].reshape(n, n))
+        if s is not None:
+            out[n + n * n:] = J @ s + B @ x
+        return out
+
     def rhs(self, t, x, speed):
         """``dx/dt`` at state ``x`` (order,) and speed ``V`` (length/time)."""
         q, qd = x[0::2], x[1::2]
@@ -195,3 +305,60 @@ class VehicleEquations:
         out = np.zeros(x.size)
         out[1::2] = (dqd @ qd) / (speed * self._m)
         return out
+
+
+#: Relative offset from a breakpoint at which :class:`_Kinks` reads a piece's one-sided slope.
+KINK_SLOPE_OFFSET = 1e-9
+
+
+class _Kinks:
+    """The breakpoints ``|y_i| = b`` of every wheelset's lateral blocks as switching functions
+    ``y_i^2 - b^2``, and the piece each is locked on during an integration segment.
+
+    :func:`dfhunt.engine.periodic.flow.integrate_switching` locks every block on the piece its
+    segment starts in (:meth:`lock`): the fast :meth:`VehicleEquations.variational` then evaluates
+    a block beyond its breakpoint by the locked piece's tangent at the breakpoint (exact for a
+    piecewise-linear spring such as the flange deadband), so the vector field of a segment is
+    smooth and a step across the kink is accurate; the integration restarts on the kink.
+    """
+
+    def __init__(self, eq: VehicleEquations):
+        rows = []
+        for k, (ws, blocks) in enumerate(zip(eq._wheelsets, eq.lateral_blocks)):
+            for blk, lat in zip(blocks, ws[4]):
+                for b in np.ravel(getattr(blk, "breakpoints", ())):
+                    if b > 0:  # a kink at y = 0 is no piece boundary of |y|
+                        rows.append((2 * ws[0], k, lat, float(b)))
+        self._rows = rows
+        self.index = np.array([r[0] for r in rows], dtype=int)
+        self.b2 = np.array([r[3] ** 2 for r in rows])
+        self.size = len(rows)
+        self.side = None
+
+    def __call__(self, x, speed=None):
+        y = x[self.index]
+        return y * y - self.b2
+
+    def lock(self, side):
+        """Lock every block on the side ``sign(y^2 - b^2)`` of each breakpoint (``0``: not locked);
+        ``None`` unlocks all."""
+        self.side = None if side is None else np.array(side, dtype=float)
+
+    def locked(self, x, fg, dfg):
+        """``F_g + sum F_k`` and its slope with every block on its locked piece (length unit)."""
+        now = np.sign(self(x))
+        off = np.flatnonzero((now != self.side) & (self.side != 0))
+        if off.size == 0:
+            return fg, dfg
+        fg, dfg = fg.copy(), dfg.copy()
+        for r in off:
+            i, k, lat, b = self._rows[r]
+            y = float(x[i])
+            yc = math.copysign(b, y)
+            inner = yc * (1.0 + self.side[r] * KINK_SLOPE_OFFSET)  # on the locked side of b
+            f0, _ = lat.terms(np.array([yc]))
+            _, slope = lat.terms(np.array([inner]))
+            f_now, df_now = lat.terms(np.array([y]))
+            fg[k] += f0[0] + slope[0] * (y - yc) - f_now[0]
+            dfg[k] += slope[0] - df_now[0]
+        return fg, dfg

@@ -28,7 +28,7 @@ from ..engine.roots import grouped_bracketed_roots
 from ..engine.routh import routh_crossing_frequency, routh_margin
 from ..results import RecordResult, to_jsonable
 from ._assembly import Vehicle
-from ._equations import per_wheelset
+from ._equations import blocks_per_wheelset, per_wheelset
 
 __all__ = ["VehicleLinearStability", "vehicle_linear_stability", "vehicle_linear_cross_check",
            "VEHICLE_LINEAR_METHODS", "VEHICLE_SPEED_GRID", "vehicle_profile_linearisation", "VEHICLE_ROUTES_RTOL", "spectral_abscissa"]
@@ -200,8 +200,9 @@ def vehicle_profile_linearisation(vehicle: Vehicle, profile, lateral_blocks=()) 
         One profile for every wheelset, or one per wheelset (the profile protocol of
         :mod:`dfhunt.wheelset.profile`), in the vehicle's length unit.
     lateral_blocks : sequence, default ()
-        Extra lateral blocks of every wheelset (e.g. the flange deadband spring), linearised
-        at zero amplitude.
+        Extra lateral blocks of every wheelset (e.g. the flange deadband spring), or one
+        sequence per wheelset (as :class:`~dfhunt.vehicle.VehicleEquations` takes them), each
+        wheelset's linearised at zero amplitude.
 
     Returns
     -------
@@ -213,8 +214,9 @@ def vehicle_profile_linearisation(vehicle: Vehicle, profile, lateral_blocks=()) 
     from ..wheelset.report_df import series_stiffness
 
     profiles = per_wheelset(profile, vehicle.n_wheelsets, "profile")
+    blocks_each = blocks_per_wheelset(lateral_blocks, vehicle.n_wheelsets)
     out = []
-    for w, prof in zip(vehicle.wheelsets, profiles):
+    for w, prof, blocks in zip(vehicle.wheelsets, profiles, blocks_each):
         if getattr(prof, "length_unit", None) != vehicle.units.length:
             raise ValueError(
                 f"profile {getattr(prof, 'name', '')!r} is in {getattr(prof, 'length_unit', '?')!r}, "
@@ -223,7 +225,7 @@ def vehicle_profile_linearisation(vehicle: Vehicle, profile, lateral_blocks=()) 
         alpha = float(np.asarray(prof.conicity_df(0.0)))
         kg = float(series_stiffness(float(np.asarray(prof.gravitational_stiffness_df(0.0, w.load, w.l))),
                                     w.k_track))
-        kg += sum(float(np.real(np.asarray(b.describing_function(0.0)))) for b in lateral_blocks)
+        kg += sum(float(np.real(np.asarray(b.describing_function(0.0)))) for b in blocks)
         ka = float(np.asarray(prof.yaw_gravitational_stiffness_df(0.0, w.load, w.l)))
         out.append((alpha, kg, ka))
     return tuple(np.array(x) for x in zip(*out))

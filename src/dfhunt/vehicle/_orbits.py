@@ -62,6 +62,12 @@ EXTREMUM_AMPLITUDE_RTOL = 1e-4
 VEHICLE_VALIDITY_MARGIN = 1e-6
 
 
+def _fast(eq: VehicleEquations) -> dict:
+    """The engine's economies for the vehicle's equations: the variational equations in one
+    vectorized call and Newton ended on its contraction estimate (the orbit within ``xtol``)."""
+    return {"variational": eq.variational, "contraction_stop": True}
+
+
 def rigid_track_vehicle(vehicle: Vehicle) -> Vehicle:
     """The vehicle with every wheelset's ``k_track = inf`` (the time domain's model)."""
     if all(math.isinf(w.k_track) for w in vehicle.wheelsets):
@@ -276,7 +282,7 @@ def vehicle_periodic_orbit(vehicle: Vehicle, profile, speed: float, *, guess, la
         x, T, label = g.initial_state, g.period, f"critical mode at y_1 = {Y:g} {vehicle.units.length}"
     j = int(eq.lateral_state_indices()[0])
     try:
-        orbit = shoot_periodic_orbit(eq.rhs, x, T, args=(V,), jac=eq.jacobian, phase_index=j,
+        orbit = shoot_periodic_orbit(eq.rhs, x, T, args=(V,), jac=eq.jacobian, **_fast(eq), phase_index=j,
                                      rtol=rtol, atol=atol, max_iterations=max_iterations)
         why = _rejection(eq, orbit)
     except ValueError as exc:
@@ -360,7 +366,7 @@ def _start_orbit(vehicle, eq, hopf, amplitude):
     c = np.zeros(n + 2)
     c[seed.phase_index] = 1.0
     orbit = shoot_with_free_parameter(eq.rhs, seed, hopf.critical_speed, c, amplitude,
-                                      jac=eq.jacobian, parameter_derivative=eq.speed_derivative)
+                                      jac=eq.jacobian, **_fast(eq), parameter_derivative=eq.speed_derivative)
     why = _rejection(eq, orbit)
     if why:
         raise ValueError(f"the exact branch of {vehicle.name!r} could not be started at the Hopf "
@@ -402,7 +408,7 @@ def vehicle_orbit_branch(vehicle: Vehicle, profile, *, lateral_blocks=(), creep=
     if not np.all(np.isfinite(limits)):
         raise ValueError("every wheelset's profile needs a finite validity limit (max_amplitude): the "
                          "branch is followed up to it.")
-    hopf = vehicle_linear_stability(vehicle, profile=eq.profiles, lateral_blocks=eq.lateral_blocks[0])
+    hopf = vehicle_linear_stability(vehicle, profile=eq.profiles, lateral_blocks=eq.lateral_blocks)
     if not (hopf.kind == "hopf" and math.isfinite(hopf.critical_speed)):
         raise ValueError(f"the profile-linearised vehicle {vehicle.name!r} has no Hopf point "
                          f"({hopf.kind}): there is no branch of hunting orbits to follow.")
@@ -427,11 +433,11 @@ def vehicle_orbit_branch(vehicle: Vehicle, profile, *, lateral_blocks=(), creep=
     smax = np.max(np.abs(first.states), axis=1)
     scales = np.concatenate([np.maximum(smax * (float(np.min(limits)) / Y0), 1e-12),
                              [first.period, Vh]])
-    branch = continue_periodic_orbits(eq.rhs, first, first.parameter, step=step, jac=eq.jacobian,
+    branch = continue_periodic_orbits(eq.rhs, first, first.parameter, step=step, jac=eq.jacobian, **_fast(eq),
                                       scales=scales,
                                       parameter_derivative=eq.speed_derivative, max_points=max_points,
                                       stop=stop, direction=direction, progress=cb,
-                                      max_step=VEHICLE_BRANCH_MAX_STEP)
+                                      max_step=VEHICLE_BRANCH_MAX_STEP, tangent_from_orbit=True)
     orbits = [VehicleOrbit.from_orbit(vehicle, o, o.parameter, "continuation") for o in branch.orbits
               if not _rejection(eq, o)]
     end = branch.stop_reason
@@ -451,7 +457,7 @@ def _validity_orbit(vehicle, eq, near: VehicleOrbit | None, limits):
     c[o.phase_index] = 1.0
     target = (1.0 - VEHICLE_VALIDITY_MARGIN) * limits[0] * np.sign(o.initial_state[o.phase_index])
     try:
-        end = shoot_with_free_parameter(eq.rhs, o, near.speed, c, target, jac=eq.jacobian,
+        end = shoot_with_free_parameter(eq.rhs, o, near.speed, c, target, jac=eq.jacobian, **_fast(eq),
                                         parameter_derivative=eq.speed_derivative)
     except ValueError:
         return None
@@ -524,7 +530,7 @@ def _orbit_at_amplitude(eq, near: VehicleOrbit, amplitude: float) -> PeriodicOrb
     c = np.zeros(o.initial_state.size + 2)
     c[o.phase_index] = 1.0
     target = amplitude * np.sign(o.initial_state[o.phase_index])
-    found = shoot_with_free_parameter(eq.rhs, o, near.speed, c, target, jac=eq.jacobian,
+    found = shoot_with_free_parameter(eq.rhs, o, near.speed, c, target, jac=eq.jacobian, **_fast(eq),
                                       parameter_derivative=eq.speed_derivative)
     if not found.converged:
         raise ValueError(found.reason)
@@ -569,7 +575,7 @@ def vehicle_exact_speeds(vehicle: Vehicle, profile, *, lateral_blocks=(), creep=
 
     rigid = rigid_track_vehicle(vehicle)
     eq = VehicleEquations(rigid, profile, lateral_blocks, creep)
-    hopf = vehicle_linear_stability(rigid, profile=eq.profiles, lateral_blocks=eq.lateral_blocks[0])
+    hopf = vehicle_linear_stability(rigid, profile=eq.profiles, lateral_blocks=eq.lateral_blocks)
     branch = vehicle_orbit_branch(vehicle, profile, lateral_blocks=lateral_blocks, creep=creep,
                                   max_points=max_points, progress=progress)
     Vh = hopf.critical_speed

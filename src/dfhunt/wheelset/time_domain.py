@@ -107,6 +107,13 @@ class _PolynomialMaps:
         v = pw @ self._C.T
         return v[..., 0], v[..., 1], v[..., 2]
 
+    def terms(self, y):
+        """``(Delta_r/2, slope, F_g, slope, K_a, slope)`` at every point of a 1-D array ``y``."""
+        pw = np.asarray(y, dtype=float)[:, None] ** self._powers
+        v = pw @ self._C.T
+        d = pw[:, :-1] @ self._D.T
+        return v[:, 0], d[:, 0], v[:, 1], d[:, 1], v[:, 2], d[:, 2]
+
 
 def _five_point(fn, y, h):
     """Value and 4th-order central-difference slope of a vectorized map at scalar ``y``."""
@@ -114,6 +121,13 @@ def _five_point(fn, y, h):
     f = np.asarray(fn(pts), dtype=float)
     slope = (8.0 * (f[1] - f[2]) - (f[3] - f[4])) / (12.0 * h)
     return float(f[0]), float(slope)
+
+
+def _five_point_array(fn, y, h):
+    """:func:`_five_point` at every point of a 1-D array ``y`` (one call of ``fn``)."""
+    pts = y[None, :] + h * np.array([0.0, 1.0, -1.0, 2.0, -2.0])[:, None]
+    f = np.asarray(fn(pts.ravel()), dtype=float).reshape(pts.shape)
+    return f[0], (8.0 * (f[1] - f[2]) - (f[3] - f[4])) / (12.0 * h)
 
 
 class _GenericMaps:
@@ -134,6 +148,13 @@ class _GenericMaps:
 
     def values(self, y):
         return tuple(np.asarray(fn(y), dtype=float) for fn in self._maps)
+
+    def terms(self, y):
+        """``(Delta_r/2, slope, F_g, slope, K_a, slope)`` at every point of a 1-D array ``y``."""
+        out = []
+        for fn in self._maps:
+            out.extend(_five_point_array(fn, np.asarray(y, dtype=float), self._h))
+        return tuple(out)
 
 
 def profile_maps(profile, W: float, l: float):
@@ -183,6 +204,14 @@ class _LateralBlock:
             return float(np.asarray(self._value(np.array([y])))[0]), float(
                 np.asarray(self._deriv(np.array([y])))[0])
         return _five_point(self.block, y, self._h)
+
+    def terms(self, y):
+        """``(force, slope)`` at every point of a 1-D array ``y`` (one call of the block each)."""
+        y = np.asarray(y, dtype=float)
+        if callable(self._deriv):
+            return (np.asarray(self._value(y), dtype=float).reshape(y.shape),
+                    np.asarray(self._deriv(y), dtype=float).reshape(y.shape))
+        return _five_point_array(self.block, y, self._h)
 
 
 def lateral_block_maps(blocks, scale: float) -> tuple:

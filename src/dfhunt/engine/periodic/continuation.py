@@ -96,6 +96,8 @@ class _Settings:
     method: str
     max_iterations: int
     xtol: float
+    contraction_stop: bool = False
+    tangent_from_orbit: bool = False
 
 
 def _phase_at(cfg: _Settings, orbit):
@@ -108,7 +110,7 @@ def _correct_at(cfg: _Settings, x, T, p, phase) -> NewtonResult:
     """Newton correction of ``(x0, T)`` at the fixed parameter ``p``."""
     res = shooting_newton(cfg.fun, cfg.jacf, x, T, (p,) + cfg.args, phase=phase, rtol=cfg.rtol,
                           atol=cfg.atol, method=cfg.method, max_iterations=cfg.max_iterations,
-                          xtol=cfg.xtol)
+                          xtol=cfg.xtol, contraction_stop=cfg.contraction_stop)
     return res._replace(p=p)
 
 
@@ -116,7 +118,8 @@ def _orbit_at(cfg: _Settings, res: NewtonResult, phase) -> PeriodicOrbit:
     """The converged orbit of a correction."""
     return orbit_from(cfg.fun, cfg.jacf, res.x, res.T, (res.p,) + cfg.args, rtol=cfg.rtol,
                       atol=cfg.atol, method=cfg.method, parameter=res.p, converged=True, reason="",
-                      iterations=res.iterations, residual=res.residual, phase=phase)
+                      iterations=res.iterations, residual=res.residual, phase=phase,
+                      dfdp=cfg.dfdp if cfg.tangent_from_orbit else None)
 
 
 def _tangent(cfg: _Settings, orbit, scales, previous=None):
@@ -124,8 +127,12 @@ def _tangent(cfg: _Settings, orbit, scales, previous=None):
     n = orbit.initial_state.size
     x, T, p = orbit.initial_state, orbit.period, orbit.parameter
     a = (p,) + cfg.args
-    xT, M, s, _ = integrate_variational(cfg.fun, cfg.jacf, x, T, a, rtol=cfg.rtol, atol=cfg.atol,
-                                        method=cfg.method, dfdp=cfg.dfdp)
+    flow = getattr(orbit, "_flow", None)
+    if flow is not None and flow[2] is not None:  # integrated with the orbit itself
+        xT, M, s = flow
+    else:
+        xT, M, s, _ = integrate_variational(cfg.fun, cfg.jacf, x, T, a, rtol=cfg.rtol,
+                                            atol=cfg.atol, method=cfg.method, dfdp=cfg.dfdp)
     fT = np.asarray(cfg.fun(0.0, xT, *a))
     A = np.zeros((n + 1, n + 2))
     A[:n, :n] = M - np.eye(n)
@@ -212,7 +219,8 @@ class _PseudoArclength:
             cfg.fun, cfg.jacf, pred[:-2], pred[-2], cfg.args, phase=phase,
             rtol=cfg.rtol, atol=cfg.atol, method=cfg.method,
             max_iterations=min(cfg.max_iterations, ARCLENGTH_MAX_ITERATIONS),
-            xtol=cfg.xtol, p=pred[-1], tangent=t, anchor=pred, scales=scales, dfdp=cfg.dfdp)
+            xtol=cfg.xtol, p=pred[-1], tangent=t, anchor=pred, scales=scales, dfdp=cfg.dfdp,
+            contraction_stop=cfg.contraction_stop)
         return res, phase
 
     def land(self, cur, res, phase):
@@ -288,7 +296,9 @@ def continue_periodic_orbits(fun, orbit: PeriodicOrbit, parameter: float, *, sto
                              max_points: int = DEFAULT_MAX_POINTS, min_step: float | None = None,
                              max_step: float | None = None, stop=None, progress=None,
                              max_iterations: int = NEWTON_MAX_ITERATIONS, xtol=None,
-                             direction=None, **kwargs) -> OrbitBranch:
+                             direction=None, variational=None, switches=None,
+                             contraction_stop: bool = False, tangent_from_orbit: bool = False,
+                             **kwargs) -> OrbitBranch:
     """Follow a family of periodic orbits of ``x' = fun(t, x, p, *args)`` in the parameter ``p``.
 
     Parameters
@@ -323,6 +333,20 @@ def continue_periodic_orbits(fun, orbit: PeriodicOrbit, parameter: float, *, sto
         ``(x0, T, p)``, scaled) has a positive dot product with it.  Default:
         towards ``stop_parameter``, else increasing ``p``.  ``'natural'`` uses
         the sign of its last entry.
+    variational : callable ``variational(t, z, p, *args) -> dz/dt``, optional
+        The variational equations (with the parameter sensitivity when ``z`` holds it) in one
+        call, consistent with ``fun``, ``jac`` and ``parameter_derivative``
+        (:func:`~dfhunt.engine.periodic.shoot_periodic_orbit`).
+    switches : callable ``switches(x, p, *args) -> (m,)``, optional
+        Where ``fun`` has kinks (:func:`~dfhunt.engine.periodic.shoot_periodic_orbit`).
+    contraction_stop : bool, default False
+        End each correction on Newton's contraction estimate instead of a confirming
+        iteration (:func:`~dfhunt.engine.periodic.shooting.shooting_newton`): one integration
+        fewer per orbit, the orbit within ``xtol`` all the same.
+    tangent_from_orbit : bool, default False
+        Integrate the parameter sensitivity with each orbit's monodromy and take the next
+        tangent from that integration (one integration fewer per orbit; the sensitivity then
+        also takes part in the orbit's step-size control).
 
     Returns
     -------
@@ -346,7 +370,7 @@ def continue_periodic_orbits(fun, orbit: PeriodicOrbit, parameter: float, *, sto
     step = check_positive(step, "step")
     p0 = float(parameter)
     orbit = dataclasses.replace(orbit, parameter=p0)
-    jacf = make_jacobian(fun, jac)
+    jacf = make_jacobian(fun, jac, variational, switches)
     dfdp = make_parameter_derivative(fun, parameter_derivative)
     if traversal_count(orbit) > 1:
         # a start orbit traversed k times is reduced to its minimal period first
@@ -366,7 +390,8 @@ def continue_periodic_orbits(fun, orbit: PeriodicOrbit, parameter: float, *, sto
         raise ValueError(f"`scales` must hold n + 2 = {n + 2} positive numbers (x0, T, p); got {scales}.")
     cfg = _Settings(fun, jacf, dfdp, tuple(args), orbit.phase_index, orbit.phase_condition,
                     orbit.rtol, orbit.atol, DEFAULT_METHOD, max_iterations,
-                    NEWTON_XTOL_FACTOR * orbit.rtol if xtol is None else float(xtol))
+                    NEWTON_XTOL_FACTOR * orbit.rtol if xtol is None else float(xtol),
+                    bool(contraction_stop), bool(tangent_from_orbit))
     min_step = step * DEFAULT_MIN_STEP_FRACTION if min_step is None else float(min_step)
     max_step = step * DEFAULT_MAX_STEP_FACTOR if max_step is None else float(max_step)
     if direction is not None:

@@ -20,6 +20,7 @@ __all__ = [
     "monodromy_matrix",
     "floquet_multipliers",
     "integrate_variational",
+    "integrate_switching",
     "make_jacobian",
     "make_parameter_derivative",
     "IntegrationFailure",
@@ -59,21 +60,35 @@ def _fd_jacobian(fun, t, x, args):
 
 
 class _Derivative:
-    """A derivative callable, remembering whether it is a finite-difference approximation."""
+    """A derivative callable, remembering whether it is a finite-difference approximation
+    (and, for a Jacobian, the system's fused variational right-hand side, if it has one)."""
 
-    def __init__(self, func, finite_difference):
+    def __init__(self, func, finite_difference, variational=None, switches=None):
         self._func = func
         self.finite_difference = finite_difference
+        self.variational = variational
+        self.switches = switches
 
     def __call__(self, t, x, *args):
         return self._func(t, x, *args)
 
 
-def make_jacobian(fun, jac):
-    """``jac`` as a derivative callable ``(t, x, *args) -> (n, n)``; central differences if None."""
+def make_jacobian(fun, jac, variational=None, switches=None):
+    """``jac`` as a derivative callable ``(t, x, *args) -> (n, n)``; central differences if None.
+
+    ``variational``, optional: ``variational(t, z, *args) -> dz/dt``, the right-hand side of the
+    variational equations in one call (layout of :func:`integrate_variational`), consistent with
+    ``fun``, ``jac`` and the parameter derivative; it needs ``jac``.  ``switches``, optional:
+    ``switches(x, *args) -> (m,)``, the switching functions of :func:`integrate_switching` (where
+    ``fun`` has kinks); the integrations of the orbit then stop and restart on them.
+    """
     if jac is None:
-        return _Derivative(lambda t, x, *args: _fd_jacobian(fun, t, x, args), True)
-    return _Derivative(lambda t, x, *args: np.asarray(jac(t, x, *args), dtype=float), False)
+        if variational is not None:
+            raise ValueError("`variational` needs the Jacobian `jac` it is consistent with.")
+        return _Derivative(lambda t, x, *args: _fd_jacobian(fun, t, x, args), True,
+                           switches=switches)
+    return _Derivative(lambda t, x, *args: np.asarray(jac(t, x, *args), dtype=float), False,
+                       variational, switches)
 
 
 def make_parameter_derivative(fun, dfdp):
@@ -95,12 +110,17 @@ def integrate_variational(fun, jacf, x0, T, args, *, rtol, atol, method, dfdp=No
                           dense=False, max_step=math.inf):
     """Integrate x, Phi (and the parameter sensitivity s if ``dfdp``) over [0, T].
 
+    The integrated vector is ``z = (x, Phi.ravel(), s)`` (``Phi`` row by row); when ``jacf``
+    carries the system's fused ``variational`` right-hand side (:func:`make_jacobian`) it
+    gives ``dz/dt`` in one call, else ``fun``, ``jacf`` and ``dfdp`` are called in turn.
+
     Returns ``(xT, M, s, sol)``: the state at ``T``, the monodromy matrix, the sensitivity
     (None without ``dfdp``) and :func:`scipy.integrate.solve_ivp`'s solution; raises
     :class:`IntegrationFailure` when the integration fails.
     """
     n = x0.size
     with_p = dfdp is not None
+    fused = getattr(jacf, "variational", None)
 
     def rhs(t, z):
         x = z[:n]
@@ -113,6 +133,8 @@ def integrate_variational(fun, jacf, x0, T, args, *, rtol, atol, method, dfdp=No
             out[n + n * n:] = J @ z[n + n * n:] + dfdp(t, x, *args)
         return out
 
+    if fused is not None:
+        rhs = lambda t, z: fused(t, z, *args)  # noqa: E731
     z0 = np.concatenate([x0, np.eye(n).ravel(), np.zeros(n) if with_p else np.zeros(0)])
     # Tolerances: the orbit states at (rtol, atol); Phi and s (O(1) per unit seed) at rtol, or at
     # the finite-difference noise floor when a derivative is approximated.
@@ -124,8 +146,14 @@ def integrate_variational(fun, jacf, x0, T, args, *, rtol, atol, method, dfdp=No
     rtol_vec = np.concatenate([np.full(n, rtol), np.full(z0.size - n, var_tol)])
     from scipy.integrate import solve_ivp  # here, not at import: scipy.integrate takes ~1 s to import
 
-    sol = solve_ivp(rhs, (0.0, T), z0, method=method, rtol=rtol_vec, atol=atol_vec,
-                    dense_output=dense, max_step=max_step)
+    switches = getattr(jacf, "switches", None)
+    if switches is not None:
+        sol = integrate_switching(rhs, z0, T, lambda z: switches(z[:n], *args), method=method,
+                                  rtol=rtol_vec, atol=atol_vec, dense=dense, max_step=max_step,
+                                  lock=getattr(switches, "lock", None))
+    else:
+        sol = solve_ivp(rhs, (0.0, T), z0, method=method, rtol=rtol_vec, atol=atol_vec,
+                        dense_output=dense, max_step=max_step)
     if sol.status != 0:
         raise IntegrationFailure(sol.message)
     zT = sol.y[:, -1]
@@ -133,6 +161,100 @@ def integrate_variational(fun, jacf, x0, T, args, *, rtol, atol, method, dfdp=No
     M = zT[n:n + n * n].reshape(n, n)
     s = zT[n + n * n:] if with_p else None
     return xT, M, s, sol
+
+
+class _PiecewiseSolution:
+    """What :func:`integrate_switching` returns: the attributes of ``solve_ivp``'s result it uses."""
+
+    def __init__(self, t, y, sol, nfev, status, message, switch_times):
+        self.t, self.y, self.sol, self.nfev = t, y, sol, nfev
+        self.status, self.message, self.switch_times = status, message, switch_times
+
+
+def _first_crossing(solver, g_of, k_list):
+    """The earliest root in the last step of the switching functions ``k_list`` (Brent on the
+    step's dense output), and that switch."""
+    from scipy.optimize import brentq
+
+    dense = solver.dense_output()
+    a, b = solver.t_old, solver.t
+    tol = 4.0 * np.finfo(float).eps * max(abs(a), abs(b), 1.0)
+    roots = [(brentq(lambda t, k=k: g_of(dense(t))[k], a, b, xtol=tol, rtol=4 * np.finfo(float).eps), k)
+             for k in k_list]
+    t_star, k = min(roots)
+    return t_star, k, dense
+
+
+def integrate_switching(rhs, z0, T, switches, *, method, rtol, atol, dense=False, max_step=math.inf,
+                        lock=None):
+    """Integrate ``z' = rhs(t, z)`` over ``[0, T]``, restarting the solver where a switching
+    function changes sign.
+
+    ``switches(z) -> (m,)`` are smooth functions whose zeros are where ``rhs`` is not smooth
+    (e.g. ``y^2 - b^2`` at the breakpoints ``|y| = b`` of a piecewise-linear spring): a
+    high-order step across a kink is accurate only when tiny, so the solver is stopped on the
+    kink (Brent on its dense output) and restarted there, with its last step size.  The vector
+    field must be continuous across the kink: the flow and its variational equations continue
+    without a jump (no saltation).  ``lock(side)``, optional, is told before every segment on which
+    side ``sign(switches)`` each kink is (``lock(None)`` at the end): a system that then extends
+    each smooth piece across its kink (e.g. a piecewise-linear spring by the tangent of its locked
+    piece) lets the step across the kink be accepted without shrinking, and the restart is exact.
+
+    Returns an object with ``t`` (the step ends), ``y`` (the states there, one column each), ``sol``
+    (the dense output over ``[0, T]`` if ``dense``), ``nfev``, ``status`` (0 or -1), ``message``
+    and ``switch_times``.
+    """
+    import scipy.integrate as integrate
+
+    cls = getattr(integrate, method)
+    side = np.sign(switches(z0))
+    lock = lock or (lambda side: None)
+    lock(side)
+    try:
+        return _segments(cls, rhs, z0, T, switches, side, lock, rtol=rtol, atol=atol, dense=dense,
+                         max_step=max_step)
+    finally:
+        lock(None)
+
+
+def _segments(cls, rhs, z0, T, switches, side, lock, *, rtol, atol, dense, max_step):
+    """The loop of :func:`integrate_switching`: step, and restart on the first kink crossed."""
+    from scipy.integrate import OdeSolution
+
+    solver = cls(rhs, 0.0, z0, T, rtol=rtol, atol=atol, max_step=max_step)
+    ts, ys, interpolants, crossings, nfev = [0.0], [z0], [], [], 0
+    while solver.status == "running":
+        message = solver.step()
+        if solver.status == "failed":
+            return _PiecewiseSolution(np.array(ts), np.array(ys).T, None, nfev + solver.nfev, -1,
+                                      message, tuple(crossings))
+        now = np.sign(switches(solver.y))
+        if np.any(side == 0):
+            side = np.where(side == 0, now, side)
+            lock(side)
+        changed = np.flatnonzero((now != side) & (now != 0))
+        if changed.size == 0:
+            ts.append(solver.t)
+            ys.append(solver.y)
+            if dense:
+                interpolants.append(solver.dense_output())
+            continue
+        t_star, k, step_dense = _first_crossing(solver, switches, changed)
+        z_star = step_dense(t_star)
+        side[k] = -side[k]
+        lock(side)
+        crossings.append(t_star)
+        ts.append(t_star)
+        ys.append(z_star)
+        interpolants.append(step_dense)
+        nfev += solver.nfev
+        if T - t_star <= 4.0 * np.finfo(float).eps * max(T, 1.0):
+            break
+        h = min(solver.step_size, T - t_star)
+        solver = cls(rhs, t_star, z_star, T, rtol=rtol, atol=atol, max_step=max_step, first_step=h)
+    nfev += solver.nfev
+    sol = OdeSolution(np.array(ts), interpolants) if dense else None
+    return _PiecewiseSolution(np.array(ts), np.array(ys).T, sol, nfev, 0, "", tuple(crossings))
 
 
 class IntegrationFailure(RuntimeError):

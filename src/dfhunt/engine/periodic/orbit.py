@@ -106,6 +106,10 @@ class PeriodicOrbit(Result):
     atol: float
     period_reduced_from: float | None = None
     _solution: object = field(default=None, repr=False, compare=False)
+    #: ``(x(T), monodromy, parameter sensitivity)`` of the orbit's own integration when it was
+    #: integrated with the sensitivity (:func:`~dfhunt.engine.periodic.shooting.orbit_from` with
+    #: ``dfdp``): the continuation's next tangent without integrating again.
+    _flow: object = field(default=None, repr=False, compare=False)
 
     @property
     def frequency(self) -> float:

@@ -49,6 +49,7 @@ __all__ = [
     "BACKTRACK_GROWTH",
     "BACKTRACK_MAX_HALVINGS",
     "COLLAPSE_FRACTION",
+    "CONTRACTION_MAX",
 ]
 
 #: Newton stops when the scaled correction is below this multiple of ``rtol``.
@@ -61,6 +62,9 @@ BACKTRACK_GROWTH = 2.0
 BACKTRACK_MAX_HALVINGS = 6
 #: A Newton solution whose state norm fell below this fraction of the guess is the equilibrium.
 COLLAPSE_FRACTION = 1e-6
+#: Largest contraction ``|delta_k| / |delta_k-1|`` for which ``contraction_stop`` trusts its
+#: estimate of the remaining error (:func:`shooting_newton`).
+CONTRACTION_MAX = 0.5
 
 
 class NewtonResult(NamedTuple):
@@ -80,10 +84,13 @@ def _scale(x, atol, rtol):
 
 
 def orbit_from(fun, jacf, x0, T, args, *, rtol, atol, method, parameter, converged, reason,
-                iterations, residual, phase):
-    """The :class:`PeriodicOrbit` through ``x0`` with period ``T``: monodromy, multipliers, samples."""
-    xT, M, _, sol = integrate_variational(fun, jacf, x0, T, args, rtol=rtol, atol=atol,
-                                          method=method, dense=True)
+                iterations, residual, phase, dfdp=None):
+    """The :class:`PeriodicOrbit` through ``x0`` with period ``T``: monodromy, multipliers, samples.
+
+    With ``dfdp`` the parameter sensitivity is integrated too and kept (``_flow``), for the next
+    tangent of a continuation."""
+    xT, M, s, sol = integrate_variational(fun, jacf, x0, T, args, rtol=rtol, atol=atol,
+                                          method=method, dense=True, dfdp=dfdp)
     n = x0.size
     t = np.linspace(0.0, T, ORBIT_SAMPLES)
     states = sol.sol(t)[:n]
@@ -94,7 +101,7 @@ def orbit_from(fun, jacf, x0, T, args, *, rtol, atol, method, parameter, converg
         parameter=None if parameter is None else float(parameter), converged=converged,
         reason=reason, iterations=iterations, residual=float(residual), phase_index=phase.index,
         phase_condition=phase.name,
-        rtol=rtol, atol=atol, _solution=dense,
+        rtol=rtol, atol=atol, _solution=dense, _flow=None if dfdp is None else (xT, M, s),
     )
 
 
@@ -125,8 +132,19 @@ def _newton_system(fun, jacf, x, T, p, args, *, phase, rtol, atol, method, arcle
     return R, A, sc
 
 
+def _contraction_done(step, previous, xtol) -> bool:
+    """Newton's contraction ``theta = |delta_k| / |delta_k-1|`` says the iterate just taken is
+    within ``xtol`` of the solution: ``theta / (1 - theta) |delta_k| <= xtol`` with ``theta < 1/2``
+    (Deuflhard's a-posteriori estimate), so the confirming iteration can be skipped."""
+    if previous is None or not previous > 0:
+        return False
+    theta = step / previous
+    return theta < CONTRACTION_MAX and theta / (1.0 - theta) * step <= xtol
+
+
 def shooting_newton(fun, jacf, x, T, args, *, phase, rtol, atol, method, max_iterations, xtol,
-                    p=None, tangent=None, anchor=None, scales=None, dfdp=None) -> NewtonResult:
+                    p=None, tangent=None, anchor=None, scales=None, dfdp=None,
+                    contraction_stop=False) -> NewtonResult:
     """Damped Newton iteration for (x0, T) at fixed args, or (x0, T, p) on an arclength hyperplane.
 
     With ``tangent`` (and ``anchor``, ``scales``, ``dfdp``, ``p``) the parameter is
@@ -135,7 +153,9 @@ def shooting_newton(fun, jacf, x, T, args, *, phase, rtol, atol, method, max_ite
 
     A step whose residual grows by more than :data:`BACKTRACK_GROWTH` (or whose
     integration fails, or whose period is <= 0) is halved, up to
-    :data:`BACKTRACK_MAX_HALVINGS` times.
+    :data:`BACKTRACK_MAX_HALVINGS` times.  With ``contraction_stop`` an undamped iteration also
+    ends Newton's method when its contraction estimate puts the new iterate within ``xtol``
+    (:func:`_contraction_done`): one integration fewer than confirming it.
 
     Returns a :class:`NewtonResult` ``(x, T, p, iterations, residual, converged, reason)``.
     """
@@ -149,6 +169,7 @@ def shooting_newton(fun, jacf, x, T, args, *, phase, rtol, atol, method, max_ite
     halvings = 0
     resid = math.inf
     step = math.inf
+    previous = None  # the last undamped correction (contraction estimate)
     for it in range(1, max_iterations + 1):
         bad = None
         if not T > 0:
@@ -178,6 +199,7 @@ def shooting_newton(fun, jacf, x, T, args, *, phase, rtol, atol, method, max_ite
             delta = np.linalg.lstsq(A, -R, rcond=None)[0]
         resid = float(np.max(np.abs(R[:n + 1])))
         base = (x, T, p, delta, float(np.max(np.abs(R))))
+        undamped = lam == 1.0  # x was reached by the whole previous correction
         lam, halvings = 1.0, 0
         x = x + delta[:n]
         T = T + delta[n]
@@ -188,15 +210,17 @@ def shooting_newton(fun, jacf, x, T, args, *, phase, rtol, atol, method, max_ite
             step = max(float(np.max(np.abs(delta[:n]))) / sc, abs(delta[n]) / abs(T))
         if float(np.max(np.abs(x))) < COLLAPSE_FRACTION * x0_norm:
             return NewtonResult(x, T, p, it, resid, False, "collapsed onto the equilibrium")
-        if step <= xtol and T > 0:
+        if (step <= xtol or (contraction_stop and undamped and _contraction_done(step, previous, xtol))) \
+                and T > 0:
             return NewtonResult(x, T, p, it, resid, True, "")
+        previous = step  # applied in full (a damped retry starts from base, undamped False)
     return NewtonResult(x, T, p, max_iterations, resid, False, (
         f"Newton's method did not converge in {max_iterations} iterations "
         f"(last scaled correction {step:.2e})"))
 
 
 def shoot_fixed(fun, jacf, x, T, args, *, phase, rtol, atol, method, max_iterations, xtol,
-                parameter=None) -> PeriodicOrbit:
+                parameter=None, contraction_stop=False) -> PeriodicOrbit:
     """Newton's method for ``(x0, T)`` at fixed ``args``, and the :class:`PeriodicOrbit` it ends on.
 
     ``converged`` False with a ``reason`` if Newton failed; raises ValueError when
@@ -205,7 +229,8 @@ def shoot_fixed(fun, jacf, x, T, args, *, phase, rtol, atol, method, max_iterati
     """
     x, T, _, it, resid, ok, reason = shooting_newton(fun, jacf, x, T, args, phase=phase,
                                                      rtol=rtol, atol=atol, method=method,
-                                                     max_iterations=max_iterations, xtol=xtol)
+                                                     max_iterations=max_iterations, xtol=xtol,
+                                                     contraction_stop=contraction_stop)
     if not (T > 0 and np.all(np.isfinite(x))):
         raise ValueError(f"shooting failed: {reason}; start from a better guess.")
     try:
@@ -223,7 +248,8 @@ def shoot_periodic_orbit(fun, initial_state, period, *, args=(), jac=None, phase
                          phase_condition: str = "extremum",
                          rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
                          method: str = DEFAULT_METHOD, max_iterations: int = NEWTON_MAX_ITERATIONS,
-                         xtol: float | None = None, **kwargs) -> PeriodicOrbit:
+                         xtol: float | None = None, variational=None, switches=None,
+                         contraction_stop: bool = False, **kwargs) -> PeriodicOrbit:
     """A periodic orbit of ``x' = fun(t, x, *args)`` by single shooting with unknown period.
 
     Parameters
@@ -254,6 +280,17 @@ def shoot_periodic_orbit(fun, initial_state, period, *, args=(), jac=None, phase
         Newton iterations allowed.
     xtol : float, optional
         Convergence threshold on the scaled Newton correction (default ``100 rtol``).
+    variational : callable ``variational(t, z, *args) -> dz/dt``, optional
+        The variational equations' right-hand side in one call, ``z = (x, Phi.ravel())``
+        (and ``s`` with a free parameter; :func:`dfhunt.engine.periodic.flow.integrate_variational`),
+        consistent with ``fun`` and ``jac`` (which it needs): a faster route to the same monodromy.
+    switches : callable ``switches(x, *args) -> (m,)``, optional
+        Smooth functions whose zeros are the kinks of a continuous, piecewise-smooth ``fun`` (a
+        deadband spring's ``y^2 - b^2``): every integration stops and restarts on them
+        (:func:`dfhunt.engine.periodic.flow.integrate_switching`) instead of shrinking its steps.
+    contraction_stop : bool, default False
+        End Newton's method on its contraction estimate instead of a confirming iteration
+        (:func:`shooting_newton`; one integration fewer, the orbit within ``xtol`` all the same).
 
     Returns
     -------
@@ -294,11 +331,11 @@ def shoot_periodic_orbit(fun, initial_state, period, *, args=(), jac=None, phase
     if not 0 <= phase_index < n:
         raise ValueError(f"`phase_index` must be in [0, {n}); got {phase_index}.")
     args = tuple(args)
-    jacf = make_jacobian(fun, jac)
+    jacf = make_jacobian(fun, jac, variational, switches)
     phase = make_phase(phase_condition, fun, jacf, phase_index, x, args)
     xtol = NEWTON_XTOL_FACTOR * rtol if xtol is None else float(xtol)
     opts = dict(phase=phase, rtol=rtol, atol=atol, method=method, max_iterations=max_iterations,
-                xtol=xtol, parameter=None)
+                xtol=xtol, parameter=None, contraction_stop=contraction_stop)
     orbit = shoot_fixed(fun, jacf, x, T, args, **opts)
     if not orbit.converged:
         return orbit
@@ -308,6 +345,7 @@ def shoot_periodic_orbit(fun, initial_state, period, *, args=(), jac=None, phase
 def shoot_with_free_parameter(fun, orbit: PeriodicOrbit, parameter: float, constraint, value: float,
                               *, args=(), jac=None, parameter_derivative=None,
                               max_iterations: int = NEWTON_MAX_ITERATIONS, xtol=None,
+                              variational=None, switches=None, contraction_stop: bool = False,
                               **kwargs) -> PeriodicOrbit:
     """A periodic orbit of ``x' = fun(t, x, p, *args)`` with the parameter ``p`` unknown.
 
@@ -325,7 +363,7 @@ def shoot_with_free_parameter(fun, orbit: PeriodicOrbit, parameter: float, const
         The parameter value of ``orbit`` (the guess for ``p``).
     constraint : array_like of n + 2 floats
     value : float
-    args, jac, parameter_derivative, max_iterations, xtol
+    args, jac, parameter_derivative, max_iterations, xtol, variational, switches, contraction_stop
         As in :func:`dfhunt.engine.periodic.continue_periodic_orbits`.
 
     Returns
@@ -357,7 +395,7 @@ def shoot_with_free_parameter(fun, orbit: PeriodicOrbit, parameter: float, const
         )
     norm = float(np.linalg.norm(c))
     c = c / norm
-    jacf = make_jacobian(fun, jac)
+    jacf = make_jacobian(fun, jac, variational, switches)
     dfdp = make_parameter_derivative(fun, parameter_derivative)
     args = tuple(args)
     p0 = float(parameter)
@@ -372,7 +410,8 @@ def shoot_with_free_parameter(fun, orbit: PeriodicOrbit, parameter: float, const
     x, T, p, it, resid, ok, reason = shooting_newton(
         fun, jacf, orbit.initial_state.copy(), orbit.period, args, phase=phase, rtol=orbit.rtol,
         atol=orbit.atol, method=DEFAULT_METHOD, max_iterations=max_iterations, xtol=xtol, p=p0,
-        tangent=c * scales, anchor=anchor, scales=scales, dfdp=dfdp)
+        tangent=c * scales, anchor=anchor, scales=scales, dfdp=dfdp,
+        contraction_stop=contraction_stop)
     if not (T > 0 and np.all(np.isfinite(x)) and math.isfinite(p)):
         raise ValueError(f"shooting failed: {reason}; start from a nearer orbit.")
     try:
