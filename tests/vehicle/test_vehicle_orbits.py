@@ -166,3 +166,91 @@ def test_bad_input_is_refused_by_name():
         vehicle_simulate(v, BOGIE_PROFILE, 50.0, {"y_3": 0.001}, 1.0)
     with pytest.raises(ValueError, match="guess"):
         vehicle_periodic_orbit(v, BOGIE_PROFILE, 50.0, guess=-1.0)
+
+
+# -- the fast route of the exact orbits: fused variational equations, kinks locked on their piece --
+def _blocks_each():
+    """Different blocks on the two wheelsets: the flange on both, a linear spring on wheelset 2."""
+    from dfhunt.nonlinearities import polynomial
+
+    fl = flange_contact(0.0091, 1.4656e7)
+    return ((fl,), (fl, polynomial((0.0, 2.0e5))))
+
+
+@pytest.mark.parametrize("creep", [None, "she:0.3"])
+@pytest.mark.parametrize("blocks", ["flange", "each"])
+def test_fused_variational_equations_are_rhs_jacobian_and_speed_derivative(creep, blocks):
+    v = rigid_track_vehicle(get_vehicle("cooperrider-dytsi"))
+    lateral = (flange_contact(0.0091, 1.4656e7),) if blocks == "flange" else _blocks_each()
+    eq = VehicleEquations(v, BOGIE_PROFILE, lateral, creep)
+    n, V = v.order, 45.0
+    rng = np.random.default_rng(11)
+    for _ in range(4):  # inside and beyond the flange clearance
+        x = rng.normal(size=n) * np.tile([0.008, 0.1], n // 2)
+        Phi, s = rng.normal(size=(n, n)), rng.normal(size=n)
+        J = eq.jacobian(0, x, V)
+        want = np.concatenate([eq.rhs(0, x, V), (J @ Phi).ravel(), J @ s + eq.speed_derivative(0, x, V)])
+        got = eq.variational(0, np.concatenate([x, Phi.ravel(), s]), V)
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
+        np.testing.assert_allclose(eq.variational(0, np.concatenate([x, Phi.ravel()]), V), want[:n + n * n],
+                                   rtol=1e-12, atol=1e-12 * np.abs(want).max())
+
+
+def test_a_locked_flange_is_the_tangent_of_its_piece():
+    v = rigid_track_vehicle(get_vehicle("cooperrider-dytsi"))
+    c, k = 0.0091, 1.4656e7
+    eq = VehicleEquations(v, BOGIE_PROFILE, (flange_contact(c, k),))
+    kinks = eq.switches
+    iy = eq.lateral_state_indices()
+    x = np.zeros(v.order)
+    x[iy] = [0.0095, -0.0085]  # wheelset 1 in contact, wheelset 2 not
+    np.testing.assert_allclose(kinks(x), x[iy] ** 2 - c ** 2)
+    free = eq.variational(0, np.concatenate([x, np.eye(v.order).ravel()]), 40.0)
+    kinks.lock([-1.0, 1.0])  # wheelset 1 held on the free piece, wheelset 2 on the contact piece
+    held = eq.variational(0, np.concatenate([x, np.eye(v.order).ravel()]), 40.0)
+    kinks.lock(None)
+    m = eq.vehicle.mass_vector[iy // 2]
+    # the flange force k (y - c) is removed on wheelset 1, the contact line k (y + c) added on 2
+    np.testing.assert_allclose((held - free)[iy + 1], [k * (0.0095 - c) / m[0], -k * (-0.0085 + c) / m[1]],
+                               rtol=1e-9)
+    Jh = held[v.order:].reshape(v.order, v.order) - free[v.order:].reshape(v.order, v.order)
+    np.testing.assert_allclose(Jh[iy + 1, iy], [k / m[0], -k / m[1]], rtol=1e-6)
+
+
+def test_one_wheelset_vehicle_in_flange_contact_has_the_wheelsets_orbit():
+    # the vehicle's route restarts on the flange's kinks; the wheelset's steps across them
+    p, prof = _garg()
+    fl = flange_contact(0.11, 1e5)
+    ref = periodic_orbit(p, prof, 150.0, conicity_df="sidf", lateral_blocks=(fl,))
+    assert ref.amplitude > 0.11  # in contact
+    o = vehicle_periodic_orbit(wheelset_vehicle(p), prof, 150.0, guess=ref.amplitude, lateral_blocks=(fl,))
+    assert o.amplitude == pytest.approx(ref.amplitude, rel=1e-9)
+    assert o.period == pytest.approx(ref.period, rel=1e-9)
+    assert o.max_multiplier == pytest.approx(np.max(np.abs(ref.floquet_multipliers[1:])), rel=1e-6)
+    assert o.trivial_multiplier_error < 1e-8
+
+
+def test_branch_hopf_point_linearises_every_wheelsets_own_blocks():
+    # wheelset 2 carries a linear spring: its K_g grows by the spring's slope, wheelset 1's does not
+    from dfhunt.vehicle import vehicle_linear_stability
+
+    v = rigid_track_vehicle(get_vehicle("cooperrider-dytsi"))
+    blocks = _blocks_each()
+    w = v.wheelsets[0]
+    kg = float(BOGIE_PROFILE.gravitational_stiffness_df(0.0, w.load, w.l))
+    ka = float(BOGIE_PROFILE.yaw_gravitational_stiffness_df(0.0, w.load, w.l))
+    gains = (0.1, np.array([kg, kg + 2.0e5]), ka)
+
+    def growth(V):  # the spectral abscissa of the state matrix assembled with those gains
+        return np.max(np.linalg.eigvals(v.state_matrix(V, *gains)).real)
+
+    from scipy.optimize import brentq
+
+    expected = brentq(growth, 20.0, 150.0, xtol=1e-12)
+    e = vehicle_exact_speeds(v, BOGIE_PROFILE, lateral_blocks=blocks, max_points=3)
+    assert e.hopf_speed == pytest.approx(expected, rel=1e-9)
+    lead = vehicle_linear_stability(v, profile=BOGIE_PROFILE, lateral_blocks=blocks[0]).critical_speed
+    assert abs(lead / expected - 1) > 1e-3  # the leading wheelset's blocks for both would differ
+    first = e.branch.orbits[0]  # a small orbit (2 % of the validity) starts at the Hopf point
+    assert first.speed == pytest.approx(expected, rel=2e-3)
+    assert first.trivial_multiplier_error < 1e-8

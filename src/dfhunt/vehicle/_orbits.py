@@ -64,8 +64,10 @@ VEHICLE_VALIDITY_MARGIN = 1e-6
 
 def _fast(eq: VehicleEquations) -> dict:
     """The engine's economies for the vehicle's equations: the variational equations in one
-    vectorized call and Newton ended on its contraction estimate (the orbit within ``xtol``)."""
-    return {"variational": eq.variational, "contraction_stop": True}
+    vectorized call, every integration restarted on the lateral blocks' kinks (the flange) with
+    each block locked on its piece, and Newton ended on its contraction estimate (the orbit
+    within ``xtol`` all the same)."""
+    return {"variational": eq.variational, "switches": eq.switches, "contraction_stop": True}
 
 
 def rigid_track_vehicle(vehicle: Vehicle) -> Vehicle:
