@@ -197,10 +197,14 @@ class VehicleEquations:
         n_w = len(self._wheelsets)
         whole = len(groups) == 1
         kc = np.array([2.0 * w.f11 * w.l / w.r0 for _, _, w, *_ in self._wheelsets])
-        return {"ry": 2 * iy + 1, "rp": 2 * ip + 1, "cy": 2 * iy, "cp": 2 * ip, "kc": kc,
-                "my": self._m[iy], "mp": self._m[ip], "n_w": n_w,
-                "groups": [(maps, blocks, slice(None) if whole else np.array(idx))
-                           for maps, blocks, idx in groups.values()]}
+        n = self.vehicle.order
+        ry, rp, cy, cp = 2 * iy + 1, 2 * ip + 1, 2 * iy, 2 * ip
+        return {"cy": cy, "cp": cp, "rows": np.concatenate([ry, rp]),
+                # flat indices of the Jacobian's entries (y_i'', y_i), (psi_i'', y_i), (psi_i'', psi_i)
+                "entries": np.concatenate([ry * n + cy, rp * n + cy, rp * n + cp]),
+                "inv_my": 1.0 / self._m[iy], "inv_mp": 1.0 / self._m[ip], "kc_mp": kc / self._m[ip],
+                "n_w": n_w, "groups": [(maps, blocks, slice(None) if whole else np.array(idx))
+                                       for maps, blocks, idx in groups.values()]}
 
     def _profile_arrays(self, y):
         """``(Delta_r/2, slope, F_g + sum F_k, slope, K_a, slope)`` of every wheelset at its ``y``."""
@@ -260,19 +264,18 @@ class VehicleEquations:
             return out
         fast = self._fast
         A, B = self._linear_matrices(speed)
-        ry, rp, cy, cp, my, mp, kc = (fast[k] for k in ("ry", "rp", "cy", "cp", "my", "mp", "kc"))
-        psi = x[cp]
-        c, dc, fg, dfg, ka, dka = self._profile_arrays(x[cy])
+        psi = x[fast["cp"]]
+        c, dc, fg, dfg, ka, dka = self._profile_arrays(x[fast["cy"]])
         if self._kinks.side is not None:
             fg, dfg = self._kinks.locked(x, fg, dfg)
+        inv_my, inv_mp, kc_mp = fast["inv_my"], fast["inv_mp"], fast["kc_mp"]
+        ka_mp = ka * inv_mp
         f = A @ x
-        f[ry] -= fg / my
-        f[rp] -= (kc * c - ka * psi) / mp
+        f[fast["rows"]] -= np.concatenate([fg * inv_my, kc_mp * c - ka_mp * psi])
         out[:n] = f
-        J = A.copy()
-        J[ry, cy] -= dfg / my
-        J[rp, cy] -= (kc * dc - dka * psi) / mp
-        J[rp, cp] += ka / mp
+        J = A.ravel().copy()
+        J[fast["entries"]] += np.concatenate([-dfg * inv_my, (dka * psi) * inv_mp - kc_mp * dc, ka_mp])
+        J = J.reshape(n, n)
         np.matmul(J, Phi, out=out[n:n + n * n].reshape(n, n))
         if s is not None:
             out[n + n * n:] = J @ s + B @ x
@@ -343,11 +346,16 @@ class _Kinks:
         """Lock every block on the side ``sign(y^2 - b^2)`` of each breakpoint (``0``: not locked);
         ``None`` unlocks all."""
         self.side = None if side is None else np.array(side, dtype=float)
+        if side is not None:
+            self._outside, self._free = self.side > 0, self.side == 0
 
     def locked(self, x, fg, dfg):
         """``F_g + sum F_k`` and its slope with every block on its locked piece (length unit)."""
-        now = np.sign(self(x))
-        off = np.flatnonzero((now != self.side) & (self.side != 0))
+        y = x[self.index]
+        off = (y * y > self.b2) != self._outside
+        if not off.any():
+            return fg, dfg
+        off = np.flatnonzero(off & ~self._free)
         if off.size == 0:
             return fg, dfg
         fg, dfg = fg.copy(), dfg.copy()

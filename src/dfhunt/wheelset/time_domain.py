@@ -206,12 +206,11 @@ class _LateralBlock:
         return _five_point(self.block, y, self._h)
 
     def terms(self, y):
-        """``(force, slope)`` at every point of a 1-D array ``y`` (one call of the block each)."""
-        y = np.asarray(y, dtype=float)
+        """``(force, slope)`` at every point of a 1-D float array ``y`` (one call of the block each;
+        a vectorized block keeps the shape)."""
         if callable(self._deriv):
-            return (np.asarray(self._value(y), dtype=float).reshape(y.shape),
-                    np.asarray(self._deriv(y), dtype=float).reshape(y.shape))
-        return _five_point_array(self.block, y, self._h)
+            return self._value(y), self._deriv(y)
+        return _five_point_array(self.block, np.asarray(y, dtype=float), self._h)
 
 
 def lateral_block_maps(blocks, scale: float) -> tuple:
