@@ -59,13 +59,15 @@ def _speeds(e) -> dict:
 def _continue(eq, start, n, economies: bool):
     """``n`` orbits continued from ``start`` (a VehicleOrbit) by one route; wall time and speeds."""
     o = start.orbit
-    scales = np.concatenate([np.maximum(np.max(np.abs(o.states), axis=1), 1e-12), [o.period, o.parameter]])
+    scales = np.concatenate([np.maximum(np.max(np.abs(o.states), axis=1), 1e-12),
+                             [o.period, o.parameter]])
     direction = np.zeros(o.initial_state.size + 2)
     direction[o.phase_index] = math.copysign(1.0, o.initial_state[o.phase_index])
     extra = dict(**_fast(eq), tangent_from_orbit=True) if economies else {}
     t = time.perf_counter()
-    branch = continue_periodic_orbits(eq.rhs, o, o.parameter, step=VEHICLE_BRANCH_MAX_STEP, jac=eq.jacobian,
-                                      parameter_derivative=eq.speed_derivative, scales=scales,
+    branch = continue_periodic_orbits(eq.rhs, o, o.parameter, step=VEHICLE_BRANCH_MAX_STEP,
+                                      jac=eq.jacobian, parameter_derivative=eq.speed_derivative,
+                                      scales=scales,
                                       direction=direction, max_points=n + 1,
                                       max_step=VEHICLE_BRANCH_MAX_STEP, **extra)
     return time.perf_counter() - t, branch.parameters[1:]
@@ -81,10 +83,12 @@ def main(argv=None) -> int:
     bogie = get_vehicle("cooperrider-dytsi")
     out = {"python": platform.python_version(), "machine": platform.machine(), "cpus": os.cpu_count(),
            "load_average_1min": os.getloadavg()[0], "profile": poly.name, "flange": "0.0091:1.4656e7"}
-    t_df, d = best_time(lambda: vehicle_bifurcation_diagram(bogie, poly, lateral_blocks=(flange,)), args.repeats)
+    t_df, d = best_time(lambda: vehicle_bifurcation_diagram(bogie, poly, lateral_blocks=(flange,)),
+                        args.repeats)
     sp = d.speeds.row()
-    out["describing_function"] = {"seconds": t_df, "amplitudes": int(d.valid.size), **{
-        k: sp[k] for k in ("hopf_speed", "hopf_kind", "fold_speed", "fold_at", "lowest_speed", "lowest_speed_at")}}
+    keys = ("hopf_speed", "hopf_kind", "fold_speed", "fold_at", "lowest_speed", "lowest_speed_at")
+    out["describing_function"] = {"seconds": t_df, "amplitudes": int(d.valid.size),
+                                  **{k: sp[k] for k in keys}}
     print(f"describing-function diagram: {t_df:.3f} s")
     t0, c0 = time.perf_counter(), time.process_time()
     e = vehicle_exact_speeds(bogie, poly, lateral_blocks=(flange,))

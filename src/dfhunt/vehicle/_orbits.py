@@ -18,6 +18,12 @@ eigenvector scaled to a small amplitude of the leading wheelset, with the speed 
 (:func:`dfhunt.engine.periodic.shoot_with_free_parameter`): so no describing function enters the
 ground truth.  As for the wheelset, the time domain has no series track spring: the Hopf speed is
 that of the rigid-track vehicle.
+
+Every shooting uses the engine's economies (:func:`_fast`): the variational equations in one
+vectorized call (:meth:`VehicleEquations.variational`), the integrations restarted on the lateral
+blocks' kinks with each block held on its piece (:attr:`VehicleEquations.switches`), Newton ended
+on its contraction estimate and, along the branch, the next tangent from the orbit's own
+integration (``docs/vehicles.md``, *Cost*).
 """
 
 from __future__ import annotations
@@ -284,8 +290,8 @@ def vehicle_periodic_orbit(vehicle: Vehicle, profile, speed: float, *, guess, la
         x, T, label = g.initial_state, g.period, f"critical mode at y_1 = {Y:g} {vehicle.units.length}"
     j = int(eq.lateral_state_indices()[0])
     try:
-        orbit = shoot_periodic_orbit(eq.rhs, x, T, args=(V,), jac=eq.jacobian, **_fast(eq), phase_index=j,
-                                     rtol=rtol, atol=atol, max_iterations=max_iterations)
+        orbit = shoot_periodic_orbit(eq.rhs, x, T, args=(V,), jac=eq.jacobian, **_fast(eq),
+                                     phase_index=j, rtol=rtol, atol=atol, max_iterations=max_iterations)
         why = _rejection(eq, orbit)
     except ValueError as exc:
         why = str(exc).rstrip(".")
@@ -435,8 +441,8 @@ def vehicle_orbit_branch(vehicle: Vehicle, profile, *, lateral_blocks=(), creep=
     smax = np.max(np.abs(first.states), axis=1)
     scales = np.concatenate([np.maximum(smax * (float(np.min(limits)) / Y0), 1e-12),
                              [first.period, Vh]])
-    branch = continue_periodic_orbits(eq.rhs, first, first.parameter, step=step, jac=eq.jacobian, **_fast(eq),
-                                      scales=scales,
+    branch = continue_periodic_orbits(eq.rhs, first, first.parameter, step=step, jac=eq.jacobian,
+                                      scales=scales, **_fast(eq),
                                       parameter_derivative=eq.speed_derivative, max_points=max_points,
                                       stop=stop, direction=direction, progress=cb,
                                       max_step=VEHICLE_BRANCH_MAX_STEP, tangent_from_orbit=True)
