@@ -179,8 +179,14 @@ def _first_crossing(solver, g_of, k_list):
     dense = solver.dense_output()
     a, b = solver.t_old, solver.t
     tol = 4.0 * np.finfo(float).eps * max(abs(a), abs(b), 1.0)
-    roots = [(brentq(lambda t, k=k: g_of(dense(t))[k], a, b, xtol=tol, rtol=4 * np.finfo(float).eps), k)
-             for k in k_list]
+    ga, gb = g_of(dense(a)), g_of(dense(b))
+    roots = []
+    for k in k_list:
+        if ga[k] * gb[k] > 0:  # the sign changed within rounding of the step's end
+            roots.append((b, k))
+            continue
+        roots.append((brentq(lambda t, k=k: g_of(dense(t))[k], a, b, xtol=tol,
+                             rtol=4 * np.finfo(float).eps), k))
     t_star, k = min(roots)
     return t_star, k, dense
 
@@ -249,10 +255,11 @@ def _segments(cls, rhs, z0, T, switches, side, lock, *, rtol, atol, dense, max_s
         interpolants.append(step_dense)
         nfev += solver.nfev
         if T - t_star <= 4.0 * np.finfo(float).eps * max(T, 1.0):
+            solver = None
             break
         h = min(solver.step_size, T - t_star)
         solver = cls(rhs, t_star, z_star, T, rtol=rtol, atol=atol, max_step=max_step, first_step=h)
-    nfev += solver.nfev
+    nfev += 0 if solver is None else solver.nfev
     sol = OdeSolution(np.array(ts), interpolants) if dense else None
     return _PiecewiseSolution(np.array(ts), np.array(ys).T, sol, nfev, 0, "", tuple(crossings))
 
