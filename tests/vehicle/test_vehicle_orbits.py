@@ -254,3 +254,22 @@ def test_branch_hopf_point_linearises_every_wheelsets_own_blocks():
     first = e.branch.orbits[0]  # a small orbit (2 % of the validity) starts at the Hopf point
     assert first.speed == pytest.approx(expected, rel=2e-3)
     assert first.trivial_multiplier_error < 1e-8
+
+
+def test_a_branch_back_at_the_equilibrium_ends_at_the_second_hopf_point():
+    # the flanged bogie's exact branch returns to small orbits near 101 m/s (docs/vehicles.md), where
+    # the centred bogie's critical mode restabilises: the eigenvalues' second crossing, found here
+    # from the state matrix assembled with the profile's centred gains
+    from scipy.optimize import brentq
+
+    from dfhunt.vehicle._orbits import _return_hopf
+
+    v = rigid_track_vehicle(get_vehicle("cooperrider-dytsi"))
+    w = v.wheelsets[0]
+    gains = (0.1, float(BOGIE_PROFILE.gravitational_stiffness_df(0.0, w.load, w.l)),
+             float(BOGIE_PROFILE.yaw_gravitational_stiffness_df(0.0, w.load, w.l)))
+    second = brentq(lambda V: np.max(np.linalg.eigvals(v.state_matrix(V, *gains)).real), 90.0, 110.0,
+                    xtol=1e-12)
+    eq = VehicleEquations(v, BOGIE_PROFILE, (flange_contact(0.0091, 1.4656e7),))
+    assert _return_hopf(v, eq, 100.926) == pytest.approx(second, rel=1e-10)
+    assert math.isnan(_return_hopf(v, eq, 80.0))  # no crossing within 5 %

@@ -48,8 +48,15 @@ __all__ = ["VehicleOrbit", "VehicleOrbitBranch", "VehicleExactSpeeds", "vehicle_
 
 #: The branch starts at this fraction of the smallest validity limit of the wheelsets (length).
 VEHICLE_START_FRACTION = 0.02
-#: Largest number of orbits of a branch.
-VEHICLE_BRANCH_POINTS = 120
+#: Largest number of orbits of a branch (the bogie of ``docs/vehicles.md`` needs 122 from its Hopf
+#: point, through the flange, back to the equilibrium at its second Hopf point).
+VEHICLE_BRANCH_POINTS = 160
+#: Why a branch ended that came back to the equilibrium: its leading wheelset's amplitude fell
+#: below the branch's start (after growing past twice it), near a Hopf point of the centred vehicle.
+RETURN_REASON = ("the branch returned to the equilibrium (y_1 below the branch's start "
+                 "amplitude), at a Hopf point of the centred vehicle")
+#: Relative speed window around the last orbit searched for that Hopf point.
+RETURN_HOPF_WINDOW = 0.05
 #: First pseudo-arclength step of the branch (scaled units, :func:`continue_periodic_orbits`).
 VEHICLE_BRANCH_STEP = 0.04
 #: Largest pseudo-arclength step of the branch (scaled units: the states scaled to the smallest
@@ -426,12 +433,18 @@ def vehicle_orbit_branch(vehicle: Vehicle, profile, *, lateral_blocks=(), creep=
     j = first.phase_index
     lo, hi = VEHICLE_SPEED_RANGE
 
+    peak = [Y0]
+
     def stop(o):
         why = _rejection(eq, o)
         if why:
             return why
         if not lo * Vh <= o.parameter <= hi * Vh:
             return f"the speed left {lo:g} .. {hi:g} x the Hopf speed"
+        amp = o.max_abs(j)
+        peak[0] = max(peak[0], amp)
+        if peak[0] > 2.0 * Y0 and amp < Y0:
+            return RETURN_REASON
         return None
 
     n = first.initial_state.size
@@ -491,14 +504,17 @@ class VehicleExactSpeeds(RecordResult):
         Highest speed with a cycle (length/time) and the leading wheelset's amplitude there
         (length).
     fold_at : str
-        ``'fold'`` (an interior maximum of the branch, from the quadratic through the three
-        orbits around it), ``'hopf'`` or ``'validity limit'`` (an end of the branch).
+        ``'fold'`` (an interior maximum of the branch, an exact orbit found by a bounded search
+        over the amplitude), ``'hopf'`` (an end at a Hopf point: the branch's first, or the one a
+        branch that came back to the equilibrium ends at, :data:`RETURN_REASON`, amplitude 0),
+        ``'validity limit'`` or ``'end of branch'`` (an incomplete branch's last orbit).
     lowest_speed, lowest_speed_amplitude : float
         Lowest speed with a cycle inside the validity (length/time) and its amplitude.
     lowest_speed_at : str
-        ``'hopf'``, ``'fold'`` (an interior minimum, quadratic) or ``'validity limit'``.
+        ``'hopf'``, ``'fold'`` (an interior minimum), ``'validity limit'`` or ``'end of branch'``.
     complete : bool
-        The branch reached the leading wheelset's validity limit (else the speeds hold for the
+        The branch reached the leading wheelset's validity limit or came back to the equilibrium
+        at a Hopf point (else the speeds hold for the
         part followed; ``end`` says why it stopped).
     end : str
     branch : VehicleOrbitBranch
@@ -567,6 +583,25 @@ def _refine_extremum(vehicle, eq, orbits, k: int, highest: bool):
     return VehicleOrbit.from_orbit(vehicle, o, o.parameter, "speed extremum (Brent over y_1)")
 
 
+def _return_hopf(vehicle: Vehicle, eq: VehicleEquations, speed: float) -> float:
+    """The Hopf point of the profile-linearised centred vehicle nearest to ``speed`` (within
+    :data:`RETURN_HOPF_WINDOW`): where a branch that came back to the equilibrium ends; NaN if
+    the spectral abscissa of :meth:`Vehicle.state_matrix` does not cross zero there."""
+    from scipy.optimize import brentq
+
+    from ._linear import spectral_abscissa, vehicle_profile_linearisation
+
+    gains = vehicle_profile_linearisation(vehicle, eq.profiles, eq.lateral_blocks)
+    grid = speed * (1.0 + np.linspace(-RETURN_HOPF_WINDOW, RETURN_HOPF_WINDOW, 81))
+    g = spectral_abscissa(vehicle, grid, *gains)
+    cross = np.flatnonzero(np.sign(g[:-1]) != np.sign(g[1:]))
+    if cross.size == 0:
+        return math.nan
+    i = int(cross[np.argmin(np.abs(grid[cross] - speed))])
+    return float(brentq(lambda v: float(spectral_abscissa(vehicle, v, *gains)), grid[i], grid[i + 1],
+                        xtol=1e-13 * speed))
+
+
 def vehicle_exact_speeds(vehicle: Vehicle, profile, *, lateral_blocks=(), creep=None,
                          max_points: int = VEHICLE_BRANCH_POINTS, progress=None) -> VehicleExactSpeeds:
     """Hopf speed and kind, fold and lowest speeds of a vehicle from its exact orbit branch.
@@ -592,16 +627,21 @@ def vehicle_exact_speeds(vehicle: Vehicle, profile, *, lateral_blocks=(), creep=
     first = branch.orbits[0]
     kind = ("supercritical" if first.speed > Vh and first.stable else
             "subcritical" if first.speed < Vh and not first.stable else "undetermined")
-    complete = bool(branch.orbits) and branch.orbits[-1].guess == "validity limit"
+    returned = branch.end == RETURN_REASON and math.isfinite(
+        end_hopf := _return_hopf(rigid, eq, branch.orbits[-1].speed))
+    if returned:  # the branch ends on the Hopf point it came back to, at zero amplitude
+        V, A = np.append(V, end_hopf), np.append(A, 0.0)
+    complete = returned or (bool(branch.orbits) and branch.orbits[-1].guess == "validity limit")
     speeds = {}
     orbits = branch.orbits
     for name, pick in (("fold", np.argmax), ("lowest_speed", np.argmin)):
         k = int(pick(V))
-        if 0 < k < V.size - 1 and k - 2 >= 0:
+        if 2 <= k <= len(orbits) - 1:  # an interior extremum: orbits k - 2 .. k around it
             o = _refine_extremum(rigid, eq, orbits, k - 1, name == "fold")
             speeds[name] = (o.speed, o.amplitude, "fold")
         else:
-            speeds[name] = (float(V[k]), float(A[k]), "hopf" if k == 0 else
+            at_hopf = k == 0 or (returned and k == V.size - 1)
+            speeds[name] = (float(V[k]), float(A[k]), "hopf" if at_hopf else
                             "validity limit" if complete else "end of branch")
     L, T = rigid.units.length, rigid.units.time
     return VehicleExactSpeeds(
