@@ -436,15 +436,15 @@ def vehicle_orbit_branch(vehicle: Vehicle, profile, *, lateral_blocks=(), creep=
     peak = [Y0]
 
     def stop(o):
+        amp = o.max_abs(j)
+        if o.converged and peak[0] > 2.0 * Y0 and amp < Y0:  # back (or collapsed) to the centre
+            return RETURN_REASON
         why = _rejection(eq, o)
         if why:
             return why
         if not lo * Vh <= o.parameter <= hi * Vh:
             return f"the speed left {lo:g} .. {hi:g} x the Hopf speed"
-        amp = o.max_abs(j)
         peak[0] = max(peak[0], amp)
-        if peak[0] > 2.0 * Y0 and amp < Y0:
-            return RETURN_REASON
         return None
 
     n = first.initial_state.size
