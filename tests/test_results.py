@@ -386,7 +386,23 @@ def _report():
     return reproduce_report(amplitudes=[0.005, 0.05, 0.1])
 
 
+def _bifurcation_analysis():
+    from dfhunt.studies import bifurcation_analysis
+    from dfhunt.wheelset.model import HuntingModel
+
+    return bifurcation_analysis(HuntingModel(*_base()), amplitudes=np.linspace(0.0, 0.18, 61))
+
+
+def _orbit_analysis():
+    from dfhunt.studies import orbit_analysis
+    from dfhunt.wheelset.model import HuntingModel
+
+    return orbit_analysis(HuntingModel(*_base()), 150.0, conicity_df="sidf")
+
+
 EXAMPLES = {
+    "BifurcationAnalysis": _bifurcation_analysis,
+    "OrbitAnalysis": _orbit_analysis,
     "VehicleLinearStability": _vehicle_linear,
     "VehicleBifurcationDiagram": _vehicle_diagram,
     "VehicleParameterStudy": _vehicle_study,
@@ -676,3 +692,25 @@ def test_a_tuple_of_records_prints_its_numbers_with_units():
     assert len(lines) == len(h.cycles) == 2 and all(len(ln) <= 101 for ln in lines)
     assert f"amplitude={h.cycles[0].amplitude:.6g} ft" in lines[0]
     assert f"centre_critical_speed={h.centre_critical_speed:.6g} ft/s" in repr(h)
+
+
+def test_the_speed_fields_are_declared_once():
+    """The eight speed fields of a diagram are SpeedFields' (one declaration); every result that
+    reports them derives from it and keeps its table's order (a vehicle's name first)."""
+    from dfhunt.results import SPEED_KEYS, SpeedFields
+    from dfhunt.wheelset.diagram import ROW_KEYS, DiagramSpeeds
+
+    assert ROW_KEYS == SPEED_KEYS == tuple(f.name for f in dataclasses.fields(SpeedFields))
+    assert issubclass(DiagramSpeeds, SpeedFields)
+    for name in ("FleetResult", "ParameterStudy", "VehicleParameterStudy", "ExactSpeeds",
+                 "VehicleExactSpeeds"):
+        cls = RESULTS[name]
+        assert issubclass(cls, SpeedFields), name
+        assert not set(cls.__dict__.get("__annotations__", {})) & set(SPEED_KEYS), name
+        row = example(name).speed_row()
+        assert list(row) == list(SPEED_KEYS)
+        assert all(k in example(name).columns() for k in SPEED_KEYS), name
+    v = example("VehicleExactSpeeds")
+    assert list(v.to_dict())[:2] == ["vehicle", "hopf_speed"] and list(v.columns())[:2] == ["vehicle", "hopf_speed"]
+    units = SpeedFields.speed_units("ft", "s")
+    assert list(units) == list(SPEED_KEYS) and units["fold_amplitude"] == "ft" and units["lowest_speed"] == "ft/s"

@@ -13,6 +13,7 @@ import pytest  # noqa: E402
 from dfhunt.plotting.labels import (  # noqa: E402
     LABEL_SPACING,
     LEADER_GID,
+    LEADER_MIN_DISTANCE,
     managed_labels,
     point_label,
     repel_labels,
@@ -86,11 +87,29 @@ def test_labels_apart_stay_put_and_moved_ones_get_a_leader():
     repel_labels(ax)
     assert [t.xyann for t in far] == [(4.0, 4.0), (4.0, 4.0)]
     assert not [t for t in ax.texts if t.get_gid() == LEADER_GID]
-    for k in range(4):
-        point_label(ax, (5, 5), f"pile {k}")
+    # four labels of one point fit its four sides; the other four are placed further away
+    # and each of those gets a leader to the point
+    pile = [point_label(ax, (5, 5), f"pile {k}") for k in range(8)]
     repel_labels(ax)
     assert overlapping(ax) == []
-    assert len([t for t in ax.texts if t.get_gid() == LEADER_GID]) >= 2
+    px = ax.transData.transform((5, 5))
+    far = [t for t in pile if _distance_pt(ax, t, px) > LEADER_MIN_DISTANCE]
+    leaders = [t for t in ax.texts if t.get_gid() == LEADER_GID]
+    assert len(far) >= 4 and len(leaders) == len(far)
+    assert {tuple(np.round(a.xyann, 6)) for a in leaders} == {tuple(np.round(t.xyann, 6)) for t in far}
+
+
+def _distance_pt(ax, t, p):
+    b = boxes_of(ax, t)
+    d = np.hypot(max(b.x0 - p[0], 0, p[0] - b.x1), max(b.y0 - p[1], 0, p[1] - b.y1))
+    return d * 72.0 / ax.figure.dpi
+
+
+def boxes_of(ax, t):
+    from matplotlib.text import Text
+
+    t.update_positions(ax.figure.canvas.get_renderer())
+    return Text.get_window_extent(t, ax.figure.canvas.get_renderer())
 
 
 def test_identical_labels_of_one_point_are_drawn_once():
@@ -154,3 +173,22 @@ def test_flange_diagram_labels_never_overlap_and_the_title_names_the_flange():
     assert "V [ft/s]" == inset.get_xlabel() and "near the Hopf point" in inset.get_title()
     lowest = [t.get_text() for a in (ax, inset) for t in managed_labels(a) if "lowest" in t.get_text()]
     assert lowest == [f"fold {d.lowest_speed:.2f}\n= lowest" for d in diagrams]
+
+
+def test_a_best_legend_is_pinned_where_the_labels_were_placed_around_it():
+    """matplotlib places a loc='best' legend again at every draw, blind to the labels (and after
+    a layout change elsewhere): repel_labels pins it where it was when the labels avoided it."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot([0, 10], [0, 10], label="a line")
+    ax.set_xlim(0, 10)
+    ax.set_ylim(0, 10)
+    legend = ax.legend(loc="best")
+    before = legend.get_window_extent().transformed(ax.transAxes.inverted())
+    lab = point_label(ax, (8, 1.5), "a label near the legend", offset=(-4, 4), ha="right")
+    repel_labels(ax)
+    fig.set_size_inches(8, 3)  # a new layout: a 'best' legend would move
+    fig.draw_without_rendering()
+    after = legend.get_window_extent().transformed(ax.transAxes.inverted())
+    assert legend._get_loc() != 0
+    assert np.allclose([after.x0, after.y0], [before.x0, before.y0], atol=0.02)
+    assert not boxes_of(ax, lab).overlaps(legend.get_window_extent())

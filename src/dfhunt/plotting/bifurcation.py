@@ -9,7 +9,7 @@ import numpy as np
 from .handle import PlotHandle, get_axes, wrap_title
 from .labels import point_label, repel_labels
 
-__all__ = ["bifurcation_plot", "BIFURCATION_TITLE"]
+__all__ = ["bifurcation_plot", "bifurcation_analysis_plot", "BIFURCATION_TITLE"]
 
 #: Title of a bifurcation diagram, followed by the diagram's setting (preset, profile, flange).
 BIFURCATION_TITLE = "Hunting limit cycles"
@@ -104,7 +104,15 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
         lo, hi = float(min(window)), float(max(window))
         if hi - lo <= SINGLE_SPEED_PAD * max(abs(hi), 1.0):
             # one speed: show the whole diagram together with that speed, marked
-            ax.axvline(lo, color="gray", ls=":", lw=1)
+            # the asked speeds, named in the legend (once per axes): a line, or a light band
+            # that labels may sit on
+            name = None if getattr(ax, "dfhunt_window_marked", False) else (
+                f"requested speed {lo:g} {S}" if hi == lo else f"requested speeds {lo:g}\u2013{hi:g} {S}")
+            if hi == lo:
+                ax.axvline(lo, color="gray", ls=":", lw=1, label=name)
+            else:
+                ax.axvspan(lo, hi, color="0.9", zorder=0, label=name)
+            ax.dfhunt_window_marked = True
             v = diagram.speed[diagram.valid]
             if end is not None:
                 # not up to the grid-dependent end of a saturated balance: the speeds that mean
@@ -139,6 +147,32 @@ def bifurcation_plot(diagram, ax=None, *, label: str | None = None, color=None, 
                                      **(more[0] if more else {})))
         repel_labels(ax)
     return PlotHandle(lines, ax, fig, legend)
+
+
+def bifurcation_analysis_plot(analysis, ax=None, **kwargs):
+    """Draw every diagram of a :class:`~dfhunt.studies.bifurcation.BifurcationAnalysis`
+    on one axes (:func:`bifurcation_plot` each, in order); with saturated creep the law is
+    added to the title.
+
+    Parameters
+    ----------
+    analysis : BifurcationAnalysis
+    ax : matplotlib Axes, optional
+        Default: a new 7 x 5 in figure.
+    **kwargs
+        Passed to :func:`bifurcation_plot` for every diagram.
+
+    Returns
+    -------
+    PlotHandle
+        ``axes`` shape ``(1, 1)``; the artists of every diagram.
+    """
+    fig, ax = get_axes(ax, figsize=(7, 5))
+    handles = [bifurcation_plot(d, ax=ax, **kwargs) for d in analysis.diagrams]
+    creep = analysis.creep
+    if not creep.is_linear:
+        ax.set_title(f"{ax.get_title()} ({creep.note})".strip(), fontsize=9)
+    return PlotHandle([h.artists() for h in handles], ax, fig, handles[-1].legend)
 
 
 #: A window from the diagram's tabulated speeds is widened by this fraction beyond the Hopf point
@@ -218,7 +252,7 @@ def _mark_points(ax, diagram, c, lab, S, lines):
 
 def _balance_end_text(end, S):
     """The label of a saturated balance's end beyond the axis (short: it must fit the axes)."""
-    return f"goes on to {end['speed']:.0f} {S},\nwhere the balance ends (grid-dependent) \u2192"
+    return f"goes on to {end['speed']:.0f} {S},\nwhere the balance ends\n(grid-dependent) \u2192"
 
 
 def source_length_unit(profile) -> str | None:

@@ -5,23 +5,32 @@ The results compute; this module only writes their numbers as text (no numerics)
 
 * :func:`report_text` — :class:`~dfhunt.studies.reproduction.ReportReproduction`
   (``dfhunt report``);
-* :func:`diagram_text` — one bifurcation diagram (``dfhunt bifurcation``);
+* :func:`diagram_text` — one bifurcation diagram, and :func:`bifurcation_text` — a
+  :class:`~dfhunt.studies.BifurcationAnalysis` (``dfhunt bifurcation``);
+* :func:`orbit_text` — an :class:`~dfhunt.studies.OrbitAnalysis` (``dfhunt orbit``);
+* :func:`study_text` — a :class:`~dfhunt.studies.ParameterStudy` (``dfhunt study``);
+* :func:`with_creep_line` — a CSV with its saturated creep law under the units line;
+* :func:`table_text` — columns as an aligned text table with a units row;
 * :func:`assessment_text` — :class:`~dfhunt.studies.StabilityAssessment` (``dfhunt assess``);
 * :func:`fleet_text` — :class:`~dfhunt.studies.FleetResult` (``dfhunt fleet``);
-* :func:`profile_validity_note` — the sentence every command prints about a profile's validity.
+* :func:`profile_validity_note` — the sentence every command prints about a profile's validity;
+* :func:`units_note` — the sentence stating the units a caller gave and how they were converted.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Mapping
 
 import numpy as np
 
 from ..units import LENGTH_UNITS, length_factor
 from ..wheelset.diagram import BALANCE_END_AT
 
-__all__ = ["report_text", "diagram_text", "profile_validity_note", "assessment_text", "fleet_text",
-           "KIND_MEANINGS", "UNRESOLVED_MARK"]
+__all__ = ["report_text", "diagram_text", "bifurcation_text", "orbit_text", "study_text", "with_creep_line",
+           "table_text",
+           "profile_validity_note", "units_note",
+           "assessment_text", "fleet_text", "KIND_MEANINGS", "UNRESOLVED_MARK"]
 
 _TO_MM = {u: length_factor(u, "mm") for u in LENGTH_UNITS}
 #: km/h per unit of speed, for the summary (1 m/s = 3.6 km/h).
@@ -197,6 +206,120 @@ def diagram_text(d, params, creep_note: str) -> str:
     for row in d.speed_table:
         out.append(f"  V = {row['speed']:g} {L}/{T}{_kmh(row['speed'], U)}: {row['verdict']}")
     return "\n".join(out)
+
+
+def bifurcation_text(a) -> str:
+    """What ``dfhunt bifurcation`` prints about a :class:`~dfhunt.studies.BifurcationAnalysis`:
+    its assumptions, the units converted, then :func:`diagram_text` of every diagram."""
+    lines = [f"assumes: {sentence}" for sentence in a.assumptions]
+    if a.converted:
+        lines.append(units_note(a.converted))
+    lines += [diagram_text(d, a.params, a.creep.note) for d in a.diagrams]
+    return "\n".join(lines)
+
+
+def orbit_text(a) -> str:
+    """What ``dfhunt orbit`` prints about an :class:`~dfhunt.studies.OrbitAnalysis`: a heading
+    with the note, the orbits' table (the speed in km/h too), the verdict at each speed (or
+    along the branch), the guesses that failed and why a branch ended."""
+    L, T = a.params.units.length, a.params.units.time
+    source = ("both describing functions" if a.conicity_df == "both"
+              else f"the '{a.conicity_df}' describing function")
+    out = [f"# {len(a.orbits)} periodic orbit(s); {a.note}; started from {source}\n"]
+    if a.orbits:
+        cols = {k: [getattr(o, k) for o in a.orbits] for k in a.columns()}
+        units = dict(a.orbits[0].units)
+        kmh = _kmh_factor(a.params.units)  # the speed in km/h too (the text table only)
+        cols = {"speed": cols["speed"], "speed_km_h": [v * kmh for v in cols["speed"]],
+                **{k: v for k, v in cols.items() if k != "speed"}}
+        units["speed_km_h"] = "km/h"
+        out.append(table_text(cols, units))
+    for v in a.verdicts:
+        centre = "stable" if v["centre_stable"] else "unstable"
+        vc = v["centre_critical_speed"]
+        crit = (f"linear critical speed {vc:.3f} {L}/{T}" if vc == vc
+                else "no linear critical speed: centred conicity <= 0")
+        si = a.params.units.factor_to_si({"length": 1, "time": -1})
+        speed = f"{v['speed']:g} {a.params.units.unit({'length': 1, 'time': -1})} ({v['speed'] * si * 3.6:.1f} km/h)"
+        out.append(f"# V = {speed}: centred wheelset linearly {centre} ({crit}, "
+                   f"rigid track); verdict: {v['verdict']}\n")
+    if a.branch_verdict is not None:
+        out.append(f"# {a.branch_verdict['verdict']}\n")
+    out += [f"# not converged: {f}\n" for f in a.failures]
+    if a.branch is not None:
+        out += [f"# continuation ended: {r}\n" for r in a.branch.stop_reasons]
+    return "".join(out)
+
+
+#: Columns of the ``dfhunt study`` text table (after the varied values).
+STUDY_TABLE_KEYS = ("hopf_speed", "fold_speed", "fold_amplitude", "lowest_speed", "lowest_speed_at")
+
+
+def study_text(study) -> str:
+    """What ``dfhunt study`` prints about a :class:`~dfhunt.studies.ParameterStudy`: a heading,
+    its assumptions, the table (the speeds also in km/h; with saturated creep where the fold
+    speed is) and each member's balance-end note."""
+    from .parameter_studies import ROW_KEYS
+
+    params, creep = study.params, study.creep
+    saturates = creep is not None and creep.law.saturates
+    L, T = params.units.length, params.units.time
+    out = [f"# {len(study)} wheelset(s) of {params.name or 'custom'} on {getattr(study.profile, 'name', '')}, "
+           f"{study.conicity_df} conicity DF, {study.method}" + (f", {creep.note}" if saturates else "")
+           + f"; speeds in {L}/{T}, amplitudes in {L}\n"]
+    out += [f"# {sentence}\n" for sentence in study.assumptions]
+    cols = {n: np.ravel(study.values(n)) for n in study.varied}
+    # with saturated creep, where the fold speed is (or why there is none: 'balance end')
+    keys = STUDY_TABLE_KEYS if not saturates else STUDY_TABLE_KEYS[:3] + ("fold_at",) + STUDY_TABLE_KEYS[3:]
+    cols.update({k: np.ravel(getattr(study, k)) for k in keys})
+    units = {k: study.units.get(k, "") for k in list(cols) + list(ROW_KEYS)}
+    kmh = _kmh_factor(params.units)  # the speeds in km/h too, after the columns (the text table only)
+    for k in ("hopf_speed", "fold_speed", "lowest_speed"):
+        cols[f"{k}_km_h"], units[f"{k}_km_h"] = np.asarray(cols[k], dtype=float) * kmh, "km/h"
+    out.append(table_text(cols, units))
+    for row in study.rows:  # a harmonic balance that stopped short of the validity says so
+        if "balance_end_amplitude" in row:
+            values = ", ".join(f"{n}={v:g}" for n, v in row["values"].items())
+            out.append(f"# {values}: {row['balance_end_note']}\n")
+    return "".join(out)
+
+
+def with_creep_line(text: str, note: str) -> str:
+    """A result's CSV ``text`` with ``# creep: <note>`` (a saturated creep law's
+    :attr:`~dfhunt.wheelset.creep.CreepModel.note`) after its ``# units:`` line."""
+    cut = text.index("\n") + 1
+    return text[:cut] + f"# creep: {note}\n" + text[cut:]
+
+
+def table_text(columns: Mapping, units: Mapping, *, floatfmt: str = "{:.6g}") -> str:
+    """Columns as an aligned text table: names, a ``[unit]`` row, then the rows (booleans as
+    yes/no, floats with ``floatfmt``); every line ends with a newline."""
+    names = list(columns)
+    rows = []
+    n = len(next(iter(columns.values()))) if columns else 0
+    for i in range(n):
+        row = []
+        for k in names:
+            v = columns[k][i]
+            if isinstance(v, (bool, np.bool_)):
+                row.append("yes" if v else "no")
+            elif isinstance(v, (float, np.floating)):
+                row.append(floatfmt.format(float(v)))
+            else:
+                row.append(str(v))
+        rows.append(row)
+    head = [names, [f"[{units.get(k, '')}]" if units.get(k) else "" for k in names]]
+    widths = [max(len(r[j]) for r in head + rows) for j in range(len(names))]
+    return "".join("  ".join(c.rjust(w) for c, w in zip(r, widths)).rstrip() + "\n" for r in head + rows)
+
+
+def units_note(record: Mapping) -> str:
+    """One ``units:`` sentence stating every conversion of ``record`` (``''`` for none): option
+    or argument name -> ``{"from": unit, "to": unit, "factor": float}``."""
+    if not record:
+        return ""
+    return "units: " + ", ".join(f"{opt} given in {c['from']}, converted to {c['to']} (x {c['factor']:.6g})"
+                                 for opt, c in record.items())
 
 
 def assessment_text(a, width: int = 100) -> str:
