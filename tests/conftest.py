@@ -67,3 +67,31 @@ def law_brand_flange_orbits_200():
     fl = (flange_contact(0.03, 2e5, params=params),)
     cycles = hunting_limit_cycles(params, prof, 200.0, conicity_df="sidf", lateral_blocks=fl)
     return cycles, tuple(periodic_orbit(params, prof, 200.0, guess=c, lateral_blocks=fl) for c in cycles)
+
+
+class _ProtocolOnly:
+    """A profile seen through the profile protocol only (no coefficients, no ``delta_r_slope``):
+    code given it takes the generic route of any profile (slopes by differences)."""
+
+    def __init__(self, prof, name=None):
+        self._p = prof
+        self.name, self.length_unit, self.max_amplitude = name or prof.name, prof.length_unit, prof.max_amplitude
+
+    def conicity_map(self, y):
+        return self._p.conicity_map(y)
+
+    def gravitational_force(self, y, W, l):
+        return self._p.gravitational_force(y, W, l)
+
+    def yaw_gravitational_stiffness(self, y, W, l):
+        return self._p.yaw_gravitational_stiffness(y, W, l)
+
+    def to_dict(self):
+        return self._p.to_dict()
+
+
+@pytest.fixture(scope="session")
+def protocol_only():
+    """The class wrapping a profile so that only the profile protocol shows (session scope: usable
+    with hypothesis)."""
+    return _ProtocolOnly

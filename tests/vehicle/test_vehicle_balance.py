@@ -176,7 +176,7 @@ def test_diagram_result_protocol():
     assert np.all(d.coordinate_amplitude("y_2")[d.valid] <= 0.012)
 
 
-def test_cycles_are_fixed_points_of_the_quasi_linear_eigenproblem():
+def test_cycles_are_fixed_points_of_the_quasi_linear_eigenproblem(rows_solve_the_eigenproblem):
     """At every valid row, the quasi-linear bogie at the wheelsets' own amplitudes has the
     eigenvalue j omega (eigenvalues, an independent route), and its eigenvector gives back the
     amplitude ratios Y_2 / Y_1 of the row."""
@@ -184,16 +184,7 @@ def test_cycles_are_fixed_points_of_the_quasi_linear_eigenproblem():
     fl = flange_contact(0.0091, 1.4656e7, params=_alone(bogie.parameters))
     d = vehicle_bifurcation_diagram(bogie, POLY, lateral_blocks=(fl,), amplitudes=GRID)
     rows = np.flatnonzero(d.valid)[1::20]
-    Y = np.stack([d.coordinate_amplitude("y_1"), d.coordinate_amplitude("y_2")], -1)[rows]
-    ev, vec = np.linalg.eig(d.model.state_matrix(d.speed[rows], Y))
-    k = np.argmin(np.abs(ev - 1j * d.frequency[rows, None]), axis=-1)
-    lam = ev[np.arange(rows.size), k]
-    np.testing.assert_allclose(lam.imag, d.frequency[rows], rtol=1e-9)
-    assert np.all(np.abs(lam.real) < 1e-9 * d.frequency[rows])
-    states = bogie.state_names
-    v = vec[np.arange(rows.size), :, k]
-    ratio = np.abs(v[:, states.index("y_2")] / v[:, states.index("y_1")])
-    np.testing.assert_allclose(ratio, Y[:, 1] / Y[:, 0], rtol=1e-8)
+    rows_solve_the_eigenproblem(d, rows)
 
 
 def test_vehicle_study_members_against_the_linear_route():

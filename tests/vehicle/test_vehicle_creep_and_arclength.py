@@ -71,7 +71,7 @@ def flanged():
     return vehicle_bifurcation_diagram(get_vehicle("cooperrider-dytsi"), POLY, lateral_blocks=(FLANGE,))
 
 
-def test_branch_is_followed_through_its_turning_point_in_y1(flanged):
+def test_branch_is_followed_through_its_turning_point_in_y1(flanged, rows_solve_the_eigenproblem):
     """Against the flange the leading wheelset's amplitude turns back (about 11.38 mm) while the
     speed keeps rising: the branch goes on past it and returns to zero amplitude; every row of
     it, before and after the turn, is a fixed point of the quasi-linear eigenproblem (an
@@ -83,16 +83,7 @@ def test_branch_is_followed_through_its_turning_point_in_y1(flanged):
     assert y[-1] == 0.0 and np.all(np.diff(y[top:]) < 0)
     rows = np.flatnonzero(d.valid & (d.amplitude > 0))[::37]
     assert np.any(rows > np.flatnonzero(d.valid)[top])
-    Y = np.stack([d.coordinate_amplitude("y_1"), d.coordinate_amplitude("y_2")], -1)[rows]
-    ev, vec = np.linalg.eig(d.model.state_matrix(d.speed[rows], Y))
-    k = np.argmin(np.abs(ev - 1j * d.frequency[rows, None]), axis=-1)
-    lam = ev[np.arange(rows.size), k]
-    np.testing.assert_allclose(lam.imag, d.frequency[rows], rtol=1e-9)
-    assert np.all(np.abs(lam.real) < 1e-9 * d.frequency[rows])
-    states = d.vehicle.state_names
-    v = vec[np.arange(rows.size), :, k]
-    ratio = np.abs(v[:, states.index("y_2")] / v[:, states.index("y_1")])
-    np.testing.assert_allclose(ratio, Y[:, 1] / Y[:, 0], rtol=1e-8)
+    rows_solve_the_eigenproblem(d, rows)
 
 
 def test_branch_end_is_the_restabilisation_of_the_linear_vehicle(flanged):

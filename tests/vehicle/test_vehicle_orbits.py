@@ -275,27 +275,9 @@ def test_a_branch_back_at_the_equilibrium_ends_at_the_second_hopf_point():
     assert math.isnan(_return_hopf(v, eq, 80.0))  # no crossing within 5 %
 
 
-class _ProtocolOnly:
-    """The polynomial profile seen through the profile protocol only (no coefficients): the maps
-    of any profile, slopes by differences (``dfhunt.wheelset.time_domain.profile_maps``)."""
-
-    def __init__(self, prof):
-        self._p = prof
-        self.length_unit, self.max_amplitude, self.name = prof.length_unit, prof.max_amplitude, "protocol"
-
-    def conicity_map(self, y):
-        return self._p.conicity_map(y)
-
-    def gravitational_force(self, y, W, l):
-        return self._p.gravitational_force(y, W, l)
-
-    def yaw_gravitational_stiffness(self, y, W, l):
-        return self._p.yaw_gravitational_stiffness(y, W, l)
-
-
-def test_fused_variational_equations_of_a_protocol_only_profile():
+def test_fused_variational_equations_of_a_protocol_only_profile(protocol_only):
     v = rigid_track_vehicle(get_vehicle("cooperrider-dytsi"))
-    eq = VehicleEquations(v, [_ProtocolOnly(BOGIE_PROFILE), BOGIE_PROFILE], (flange_contact(0.0091, 1.4656e7),))
+    eq = VehicleEquations(v, [protocol_only(BOGIE_PROFILE, 'protocol'), BOGIE_PROFILE], (flange_contact(0.0091, 1.4656e7),))
     assert len(eq._fast["groups"]) == 2  # the two wheelsets' maps evaluated apart
     n, V = v.order, 45.0
     x = np.random.default_rng(5).normal(size=n) * np.tile([0.008, 0.1], n // 2)

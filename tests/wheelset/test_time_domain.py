@@ -34,26 +34,6 @@ def cone_matrix(params, alpha, V):
     return Wheelset(params).state_matrix(V, alpha, Kg, Ka)
 
 
-class _Hidden:
-    """The profile protocol only (no coefficients): forces the generic map path."""
-
-    def __init__(self, prof):
-        self._p = prof
-        self.name, self.length_unit, self.max_amplitude = prof.name, prof.length_unit, prof.max_amplitude
-
-    def conicity_map(self, y):
-        return self._p.conicity_map(y)
-
-    def gravitational_force(self, y, W, l):
-        return self._p.gravitational_force(y, W, l)
-
-    def yaw_gravitational_stiffness(self, y, W, l):
-        return self._p.yaw_gravitational_stiffness(y, W, l)
-
-    def to_dict(self):
-        return self._p.to_dict()
-
-
 @pytest.mark.parametrize("V", [60.0, 150.0, 250.0])
 def test_cone_equations_equal_the_plant_state_matrix(V):
     alpha = 0.05
@@ -78,7 +58,7 @@ def test_cone_simulation_is_the_matrix_exponential():
 
 @settings(max_examples=25, deadline=None)
 @given(st.floats(-0.185, 0.185))
-def test_polynomial_maps_equal_the_profile_protocol(y):
+def test_polynomial_maps_equal_the_profile_protocol(protocol_only, y):
     maps = profile_maps(PROF, P.W, P.l)
     c, dc, fg, dfg, ka, dka = maps(y)
     assert c == pytest.approx(float(PROF.conicity_map(y)), rel=1e-10, abs=1e-14)
@@ -88,7 +68,7 @@ def test_polynomial_maps_equal_the_profile_protocol(y):
     assert ka == pytest.approx(float(PROF.yaw_gravitational_stiffness(y, P.W, P.l)), rel=1e-10, abs=1.2e-8)
     # slope of Delta_r/2 from the profile's own derivative
     assert dc == pytest.approx(0.5 * float(PROF.delta_r_slope(y)), rel=1e-9, abs=1e-12)
-    generic = profile_maps(_Hidden(PROF), P.W, P.l)(y)
+    generic = profile_maps(protocol_only(PROF), P.W, P.l)(y)
     assert generic == pytest.approx((c, dc, fg, dfg, ka, dka), rel=1e-6, abs=1e-6)
 
 
