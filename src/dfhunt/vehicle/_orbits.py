@@ -18,6 +18,12 @@ eigenvector scaled to a small amplitude of the leading wheelset, with the speed 
 (:func:`dfhunt.engine.periodic.shoot_with_free_parameter`): so no describing function enters the
 ground truth.  As for the wheelset, the time domain has no series track spring: the Hopf speed is
 that of the rigid-track vehicle.
+
+Every shooting uses the engine's economies (:func:`_fast`): the variational equations in one
+vectorized call (:meth:`VehicleEquations.variational`), the integrations restarted on the lateral
+blocks' kinks with each block held on its piece (:attr:`VehicleEquations.switches`), Newton ended
+on its contraction estimate and, along the branch, the next tangent from the orbit's own
+integration (``docs/vehicles.md``, *Cost*).
 """
 
 from __future__ import annotations
@@ -42,8 +48,15 @@ __all__ = ["VehicleOrbit", "VehicleOrbitBranch", "VehicleExactSpeeds", "vehicle_
 
 #: The branch starts at this fraction of the smallest validity limit of the wheelsets (length).
 VEHICLE_START_FRACTION = 0.02
-#: Largest number of orbits of a branch.
-VEHICLE_BRANCH_POINTS = 120
+#: Largest number of orbits of a branch (the bogie of ``docs/vehicles.md`` needs 122 from its Hopf
+#: point, through the flange, back to the equilibrium at its second Hopf point).
+VEHICLE_BRANCH_POINTS = 160
+#: Why a branch ended that came back to the equilibrium: its leading wheelset's amplitude fell
+#: below the branch's start (after growing past twice it), near a Hopf point of the centred vehicle.
+RETURN_REASON = ("the branch returned to the equilibrium (y_1 below the branch's start "
+                 "amplitude), at a Hopf point of the centred vehicle")
+#: Relative speed window around the last orbit searched for that Hopf point.
+RETURN_HOPF_WINDOW = 0.05
 #: First pseudo-arclength step of the branch (scaled units, :func:`continue_periodic_orbits`).
 VEHICLE_BRANCH_STEP = 0.04
 #: Largest pseudo-arclength step of the branch (scaled units: the states scaled to the smallest
@@ -60,6 +73,14 @@ VEHICLE_BRANCH_ATOL = 1e-12
 EXTREMUM_AMPLITUDE_RTOL = 1e-4
 #: The end orbit of the branch is shot at ``(1 - margin)`` times the validity limit.
 VEHICLE_VALIDITY_MARGIN = 1e-6
+
+
+def _fast(eq: VehicleEquations) -> dict:
+    """The engine's economies for the vehicle's equations: the variational equations in one
+    vectorized call, every integration restarted on the lateral blocks' kinks (the flange) with
+    each block locked on its piece, and Newton ended on its contraction estimate (the orbit
+    within ``xtol`` all the same)."""
+    return {"variational": eq.variational, "switches": eq.switches, "contraction_stop": True}
 
 
 def rigid_track_vehicle(vehicle: Vehicle) -> Vehicle:
@@ -276,8 +297,8 @@ def vehicle_periodic_orbit(vehicle: Vehicle, profile, speed: float, *, guess, la
         x, T, label = g.initial_state, g.period, f"critical mode at y_1 = {Y:g} {vehicle.units.length}"
     j = int(eq.lateral_state_indices()[0])
     try:
-        orbit = shoot_periodic_orbit(eq.rhs, x, T, args=(V,), jac=eq.jacobian, phase_index=j,
-                                     rtol=rtol, atol=atol, max_iterations=max_iterations)
+        orbit = shoot_periodic_orbit(eq.rhs, x, T, args=(V,), jac=eq.jacobian, **_fast(eq),
+                                     phase_index=j, rtol=rtol, atol=atol, max_iterations=max_iterations)
         why = _rejection(eq, orbit)
     except ValueError as exc:
         why = str(exc).rstrip(".")
@@ -360,7 +381,7 @@ def _start_orbit(vehicle, eq, hopf, amplitude):
     c = np.zeros(n + 2)
     c[seed.phase_index] = 1.0
     orbit = shoot_with_free_parameter(eq.rhs, seed, hopf.critical_speed, c, amplitude,
-                                      jac=eq.jacobian, parameter_derivative=eq.speed_derivative)
+                                      jac=eq.jacobian, **_fast(eq), parameter_derivative=eq.speed_derivative)
     why = _rejection(eq, orbit)
     if why:
         raise ValueError(f"the exact branch of {vehicle.name!r} could not be started at the Hopf "
@@ -402,7 +423,7 @@ def vehicle_orbit_branch(vehicle: Vehicle, profile, *, lateral_blocks=(), creep=
     if not np.all(np.isfinite(limits)):
         raise ValueError("every wheelset's profile needs a finite validity limit (max_amplitude): the "
                          "branch is followed up to it.")
-    hopf = vehicle_linear_stability(vehicle, profile=eq.profiles, lateral_blocks=eq.lateral_blocks[0])
+    hopf = vehicle_linear_stability(vehicle, profile=eq.profiles, lateral_blocks=eq.lateral_blocks)
     if not (hopf.kind == "hopf" and math.isfinite(hopf.critical_speed)):
         raise ValueError(f"the profile-linearised vehicle {vehicle.name!r} has no Hopf point "
                          f"({hopf.kind}): there is no branch of hunting orbits to follow.")
@@ -412,12 +433,18 @@ def vehicle_orbit_branch(vehicle: Vehicle, profile, *, lateral_blocks=(), creep=
     j = first.phase_index
     lo, hi = VEHICLE_SPEED_RANGE
 
+    peak = [Y0]
+
     def stop(o):
+        amp = o.max_abs(j)
+        if o.converged and peak[0] > 2.0 * Y0 and amp < Y0:  # back (or collapsed) to the centre
+            return RETURN_REASON
         why = _rejection(eq, o)
         if why:
             return why
         if not lo * Vh <= o.parameter <= hi * Vh:
             return f"the speed left {lo:g} .. {hi:g} x the Hopf speed"
+        peak[0] = max(peak[0], amp)
         return None
 
     n = first.initial_state.size
@@ -428,10 +455,10 @@ def vehicle_orbit_branch(vehicle: Vehicle, profile, *, lateral_blocks=(), creep=
     scales = np.concatenate([np.maximum(smax * (float(np.min(limits)) / Y0), 1e-12),
                              [first.period, Vh]])
     branch = continue_periodic_orbits(eq.rhs, first, first.parameter, step=step, jac=eq.jacobian,
-                                      scales=scales,
+                                      scales=scales, **_fast(eq),
                                       parameter_derivative=eq.speed_derivative, max_points=max_points,
                                       stop=stop, direction=direction, progress=cb,
-                                      max_step=VEHICLE_BRANCH_MAX_STEP)
+                                      max_step=VEHICLE_BRANCH_MAX_STEP, tangent_from_orbit=True)
     orbits = [VehicleOrbit.from_orbit(vehicle, o, o.parameter, "continuation") for o in branch.orbits
               if not _rejection(eq, o)]
     end = branch.stop_reason
@@ -451,7 +478,7 @@ def _validity_orbit(vehicle, eq, near: VehicleOrbit | None, limits):
     c[o.phase_index] = 1.0
     target = (1.0 - VEHICLE_VALIDITY_MARGIN) * limits[0] * np.sign(o.initial_state[o.phase_index])
     try:
-        end = shoot_with_free_parameter(eq.rhs, o, near.speed, c, target, jac=eq.jacobian,
+        end = shoot_with_free_parameter(eq.rhs, o, near.speed, c, target, jac=eq.jacobian, **_fast(eq),
                                         parameter_derivative=eq.speed_derivative)
     except ValueError:
         return None
@@ -477,14 +504,17 @@ class VehicleExactSpeeds(SpeedFields, RecordResult):
         Highest speed with a cycle (length/time) and the leading wheelset's amplitude there
         (length).
     fold_at : str
-        ``'fold'`` (an interior maximum of the branch, from the quadratic through the three
-        orbits around it), ``'hopf'`` or ``'validity limit'`` (an end of the branch).
+        ``'fold'`` (an interior maximum of the branch, an exact orbit found by a bounded search
+        over the amplitude), ``'hopf'`` (an end at a Hopf point: the branch's first, or the one a
+        branch that came back to the equilibrium ends at, :data:`RETURN_REASON`, amplitude 0),
+        ``'validity limit'`` or ``'end of branch'`` (an incomplete branch's last orbit).
     lowest_speed, lowest_speed_amplitude : float
         Lowest speed with a cycle inside the validity (length/time) and its amplitude.
     lowest_speed_at : str
-        ``'hopf'``, ``'fold'`` (an interior minimum, quadratic) or ``'validity limit'``.
+        ``'hopf'``, ``'fold'`` (an interior minimum), ``'validity limit'`` or ``'end of branch'``.
     complete : bool
-        The branch reached the leading wheelset's validity limit (else the speeds hold for the
+        The branch reached the leading wheelset's validity limit or came back to the equilibrium
+        at a Hopf point (else the speeds hold for the
         part followed; ``end`` says why it stopped).
     end : str
     branch : VehicleOrbitBranch
@@ -517,7 +547,7 @@ def _orbit_at_amplitude(eq, near: VehicleOrbit, amplitude: float) -> PeriodicOrb
     c = np.zeros(o.initial_state.size + 2)
     c[o.phase_index] = 1.0
     target = amplitude * np.sign(o.initial_state[o.phase_index])
-    found = shoot_with_free_parameter(eq.rhs, o, near.speed, c, target, jac=eq.jacobian,
+    found = shoot_with_free_parameter(eq.rhs, o, near.speed, c, target, jac=eq.jacobian, **_fast(eq),
                                       parameter_derivative=eq.speed_derivative)
     if not found.converged:
         raise ValueError(found.reason)
@@ -546,6 +576,25 @@ def _refine_extremum(vehicle, eq, orbits, k: int, highest: bool):
     return VehicleOrbit.from_orbit(vehicle, o, o.parameter, "speed extremum (Brent over y_1)")
 
 
+def _return_hopf(vehicle: Vehicle, eq: VehicleEquations, speed: float) -> float:
+    """The Hopf point of the profile-linearised centred vehicle nearest to ``speed`` (within
+    :data:`RETURN_HOPF_WINDOW`): where a branch that came back to the equilibrium ends; NaN if
+    the spectral abscissa of :meth:`Vehicle.state_matrix` does not cross zero there."""
+    from scipy.optimize import brentq
+
+    from ._linear import spectral_abscissa, vehicle_profile_linearisation
+
+    gains = vehicle_profile_linearisation(vehicle, eq.profiles, eq.lateral_blocks)
+    grid = speed * (1.0 + np.linspace(-RETURN_HOPF_WINDOW, RETURN_HOPF_WINDOW, 81))
+    g = spectral_abscissa(vehicle, grid, *gains)
+    cross = np.flatnonzero(np.sign(g[:-1]) != np.sign(g[1:]))
+    if cross.size == 0:
+        return math.nan
+    i = int(cross[np.argmin(np.abs(grid[cross] - speed))])
+    return float(brentq(lambda v: float(spectral_abscissa(vehicle, v, *gains)), grid[i], grid[i + 1],
+                        xtol=1e-13 * speed))
+
+
 def vehicle_exact_speeds(vehicle: Vehicle, profile, *, lateral_blocks=(), creep=None,
                          max_points: int = VEHICLE_BRANCH_POINTS, progress=None) -> VehicleExactSpeeds:
     """Hopf speed and kind, fold and lowest speeds of a vehicle from its exact orbit branch.
@@ -562,7 +611,7 @@ def vehicle_exact_speeds(vehicle: Vehicle, profile, *, lateral_blocks=(), creep=
 
     rigid = rigid_track_vehicle(vehicle)
     eq = VehicleEquations(rigid, profile, lateral_blocks, creep)
-    hopf = vehicle_linear_stability(rigid, profile=eq.profiles, lateral_blocks=eq.lateral_blocks[0])
+    hopf = vehicle_linear_stability(rigid, profile=eq.profiles, lateral_blocks=eq.lateral_blocks)
     branch = vehicle_orbit_branch(vehicle, profile, lateral_blocks=lateral_blocks, creep=creep,
                                   max_points=max_points, progress=progress)
     Vh = hopf.critical_speed
@@ -571,16 +620,21 @@ def vehicle_exact_speeds(vehicle: Vehicle, profile, *, lateral_blocks=(), creep=
     first = branch.orbits[0]
     kind = ("supercritical" if first.speed > Vh and first.stable else
             "subcritical" if first.speed < Vh and not first.stable else "undetermined")
-    complete = bool(branch.orbits) and branch.orbits[-1].guess == "validity limit"
+    returned = branch.end == RETURN_REASON and math.isfinite(
+        end_hopf := _return_hopf(rigid, eq, branch.orbits[-1].speed))
+    if returned:  # the branch ends on the Hopf point it came back to, at zero amplitude
+        V, A = np.append(V, end_hopf), np.append(A, 0.0)
+    complete = returned or (bool(branch.orbits) and branch.orbits[-1].guess == "validity limit")
     speeds = {}
     orbits = branch.orbits
     for name, pick in (("fold", np.argmax), ("lowest_speed", np.argmin)):
         k = int(pick(V))
-        if 0 < k < V.size - 1 and k - 2 >= 0:
+        if 2 <= k <= len(orbits) - 1:  # an interior extremum: orbits k - 2 .. k around it
             o = _refine_extremum(rigid, eq, orbits, k - 1, name == "fold")
             speeds[name] = (o.speed, o.amplitude, "fold")
         else:
-            speeds[name] = (float(V[k]), float(A[k]), "hopf" if k == 0 else
+            at_hopf = k == 0 or (returned and k == V.size - 1)
+            speeds[name] = (float(V[k]), float(A[k]), "hopf" if at_hopf else
                             "validity limit" if complete else "end of branch")
     L, T = rigid.units.length, rigid.units.time
     return VehicleExactSpeeds(
