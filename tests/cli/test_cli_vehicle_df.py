@@ -229,3 +229,22 @@ def test_assess_exact_passes_the_model_to_the_exact_speeds(capsys, monkeypatch):
     assert [len(b) for b in seen["blocks"]] == [1, 1] and seen["linear"]
     code, out, _ = run(["assess", *BOGIE, *FLANGE, "--conicity-df", "report", "--exact"], capsys)
     assert "exact periodic orbits" in out and "58.000 m/s" in out
+
+
+def test_the_cli_prints_what_the_python_function_returns(capsys):
+    """The thin CLI: ``assess --json`` on the bogie is ``vehicle_analysis(...).to_dict()`` of the
+    same model, and ``limit-cycles`` prints ``vehicle_cycles_text`` of ``vehicle_limit_cycles``."""
+    from dfhunt.results import to_jsonable
+    from dfhunt.studies import vehicle_analysis, vehicle_limit_cycles
+    from dfhunt.studies.formatting import vehicle_cycles_text
+    from dfhunt.vehicle import VehicleHuntingModel
+
+    poly = PolynomialProfile(POLY.coefficients, (-0.012, 0.012), "m", "poly:0,0.1,0,2000")
+    model = VehicleHuntingModel(get_vehicle("cooperrider-dytsi"), poly)
+    code, out, _ = run(["assess", *BOGIE, "--conicity-df", "both", "--json"], capsys)
+    assert code == 0
+    cli = json.loads(out)
+    said = tuple(cli["assumptions"])  # what the CLI read into its options, in words
+    assert cli == json.loads(json.dumps(to_jsonable(vehicle_analysis(model, "both", assumptions=said).to_dict())))
+    code, out, _ = run(["limit-cycles", *BOGIE, "--speed", "50"], capsys)
+    assert code == 0 and out == vehicle_cycles_text(vehicle_limit_cycles(model, 50.0, assumptions=said))
