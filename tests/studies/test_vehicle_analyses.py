@@ -100,6 +100,11 @@ def test_a_speed_must_be_positive(model, call):
         call(model, -1.0)
 
 
+def test_finer_tables_on_a_polynomial_are_refused(model):
+    with pytest.raises(ValueError, match="`finer_profiles` recheck the folds of a contact table"):
+        vehicle_analysis(model, finer_profiles=(model.profiles[0],))
+
+
 def test_a_wheelset_model_is_refused_with_its_type():
     from dfhunt.wheelset import get_preset, get_profile
     from dfhunt.wheelset.model import HuntingModel

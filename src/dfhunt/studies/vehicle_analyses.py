@@ -203,7 +203,7 @@ def vehicle_analysis(model, conicity_df: str = "report", *, amplitudes=None, fin
         diagram's.
     finer_profiles : sequence of profiles, optional
         The pair's contact table computed finer (2x, 4x) for every wheelset: a fold they do not
-        keep is flagged unresolved (only on a contact table; None: not checked).
+        keep is flagged unresolved (None: not checked).  Only on a contact table.
     exact : bool, default False
         Also follow the exact orbit branch from the Hopf point (rigid track; minutes).
     assumptions : sequence of str, optional
@@ -215,6 +215,11 @@ def vehicle_analysis(model, conicity_df: str = "report", *, amplitudes=None, fin
     Returns
     -------
     VehicleAnalysis
+
+    Raises
+    ------
+    ValueError
+        ``finer_profiles`` on a profile that is no contact table; the diagram's own refusals.
     """
     from ..vehicle import VehicleHuntingModel, vehicle_bifurcation_diagram
 
@@ -222,8 +227,11 @@ def vehicle_analysis(model, conicity_df: str = "report", *, amplitudes=None, fin
         raise TypeError(f"`model` must be a VehicleHuntingModel; got {type(model).__name__}.")
     diagrams = [vehicle_bifurcation_diagram(model.replace(conicity_df=v), amplitudes=amplitudes)
                 for v in _variants(conicity_df)]
+    if finer_profiles is not None and not hasattr(model.profiles[0], "y_grid"):
+        raise ValueError(f"`finer_profiles` recheck the folds of a contact table (a wheel-rail pair); "
+                         f"the model's profile {model.profiles[0].name!r} is none: leave them out.")
     said = list(assumptions)
-    if finer_profiles is not None and hasattr(model.profiles[0], "y_grid"):
+    if finer_profiles is not None:
         diagrams, checked = _fold_checked(model, diagrams, finer_profiles, amplitudes)
         said += checked
     return VehicleAnalysis(diagrams=tuple(diagrams), model=model,
@@ -346,8 +354,8 @@ class VehicleOrbitAnalysis(TabularResult):
     speed: float
     guesses_from: str
     orbits: tuple = field(repr=False)
+    model: object = field(repr=False)
     failures: tuple = field(default=(), repr=False)
-    model: object = field(default=None, repr=False)
     assumptions: tuple = field(default=(), repr=False)
 
     _row_noun = "orbits"
