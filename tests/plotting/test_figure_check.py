@@ -228,3 +228,15 @@ def test_a_figure_resized_after_plotting_is_saved_with_its_labels_placed_again(t
     moved = figure_problems(fig)
     h.savefig(tmp_path / "f.png")
     assert moved and figure_problems(fig) == []
+
+
+def test_the_vehicle_branch_marks_each_computed_orbit(tmp_path):
+    """The exact branch's curves join its orbits; a dot marks each one (where the continuation
+    actually computed), one legend entry says how many."""
+    branch = RESULTS_TESTS.example("VehicleOrbitBranch")
+    h = branch.plot()
+    dots = [ln for ln in h.axes[0, 0].get_lines() if ln.get_marker() == "."]
+    assert dots and all(len(ln.get_xdata()) == len(branch.orbits) for ln in dots)
+    np.testing.assert_array_equal(dots[0].get_xdata(), branch.speeds)
+    assert f"{len(branch.orbits)} orbits computed" in [t.get_text() for t in h.legend.get_texts()]
+    assert figure_problems(h.figure) == []

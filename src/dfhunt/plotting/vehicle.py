@@ -151,7 +151,8 @@ def vehicle_branch_plot(branch, ax=None, **kwargs) -> PlotHandle:
     """Each lateral amplitude of a :class:`~dfhunt.vehicle.VehicleOrbitBranch` against speed.
 
     Solid where the orbits are stable, dashed where unstable (the bifurcation-diagram
-    convention); one colour per lateral coordinate (leading wheelset first).
+    convention), a dot at each computed orbit; one colour per lateral coordinate (leading
+    wheelset first).
 
     Returns
     -------
@@ -168,6 +169,8 @@ def vehicle_branch_plot(branch, ax=None, **kwargs) -> PlotHandle:
     for i, (k, q) in enumerate(order):
         amp = np.array([o.amplitudes[q] for o in branch.orbits])
         lines += by_stability(ax, V, amp, stable, label=f"max |{q}|", color=f"C{i}", **kwargs)
+        # the computed orbits themselves: the curves join them, the dots say where they are
+        ax.plot(V, amp, ".", color=f"C{i}", ms=3, label=f"{len(V)} orbits computed" if i == 0 else None)
     ax.set_xlabel(f"speed V [{branch.units['speed']}]")
     ax.set_ylabel(f"amplitude [{branch.units['amplitude_' + first.lead]}]")
     ax.set_title(f"{branch.vehicle}: exact orbits (Floquet stability)", fontsize=10)
