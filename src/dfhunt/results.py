@@ -43,7 +43,7 @@ from ._repr_text import (  # noqa: F401 (REPR_* are public here)
 __all__ = [
     "Result", "RecordResult", "Records", "TabularResult", "ResultCollection", "to_jsonable",
     "write_text_safely", "atomic_write", "check_output_file", "describe_blocks", "describe_block", "describe_setting", "require_pandas",
-    "REPR_MAX_LINES", "REPR_WIDTH", "SpeedFields", "SPEED_KEYS",
+    "REPR_MAX_LINES", "REPR_WIDTH", "SpeedFields", "SPEED_KEYS", "speed_table", "speed_table_units",
 ]
 
 
@@ -381,6 +381,24 @@ class SpeedFields:
     def speed_row(self) -> dict:
         """The eight fields as a dict in :data:`SPEED_KEYS` order."""
         return {k: getattr(self, k) for k in SPEED_KEYS}
+
+
+def speed_table(diagrams) -> dict:
+    """One row per diagram of ``diagrams`` (each with ``conicity_df`` and ``speeds.row()``): the
+    ``conicity_df`` column and the :data:`SPEED_KEYS` columns (floats, or words for the
+    ``*_kind`` and ``*_at`` ones) — the speed table of an analysis by several describing functions.
+    """
+    rows = [d.speeds.row() for d in diagrams]
+    out = {"conicity_df": np.array([d.conicity_df for d in diagrams])}
+    for k in SPEED_KEYS:
+        values = [r[k] for r in rows]
+        out[k] = np.array(values, dtype=object if isinstance(values[0], str) else float)
+    return out
+
+
+def speed_table_units(length: str, time: str) -> dict:
+    """The units of :func:`speed_table`'s columns."""
+    return {"conicity_df": "", **SpeedFields.speed_units(length, time)}
 
 
 class Records(tuple):

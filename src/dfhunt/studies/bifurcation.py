@@ -19,8 +19,7 @@ from typing import Mapping
 
 import numpy as np
 
-from ..results import Result, describe_blocks, to_jsonable
-from ..wheelset.diagram import ROW_KEYS
+from ..results import Result, describe_blocks, speed_table, speed_table_units, to_jsonable
 from ..wheelset.model import HuntingModel, ModelParts
 from ..wheelset.report_df import CONICITY_DF_VARIANTS
 
@@ -62,18 +61,11 @@ class BifurcationAnalysis(ModelParts, Result):
     @property
     def units(self) -> dict:
         """Units of the speed table (:meth:`columns`)."""
-        L, T = self.params.units.length, self.params.units.time
-        return {"conicity_df": "", **{k: (f"{L}/{T}" if k.endswith("_speed") else
-                                          L if k.endswith("_amplitude") else "") for k in ROW_KEYS}}
+        return speed_table_units(self.params.units.length, self.params.units.time)
 
     def columns(self) -> dict:
-        """One row per conicity DF: its name and the diagram's speeds (:data:`ROW_KEYS`)."""
-        rows = [d.speeds.row() for d in self.diagrams]
-        out = {"conicity_df": np.array([d.conicity_df for d in self.diagrams])}
-        for k in ROW_KEYS:
-            values = [r[k] for r in rows]
-            out[k] = np.array(values, dtype=object if isinstance(values[0], str) else float)
-        return out
+        """One row per conicity DF: its name and its speeds (:func:`~dfhunt.results.speed_table`)."""
+        return speed_table(self.diagrams)
 
     def branches_csv(self, conicity_df: str) -> str:
         """The diagram's branches as CSV (:meth:`BifurcationDiagram.to_csv`), with saturated creep

@@ -23,8 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..results import Result, TabularResult
-from ..wheelset.diagram import ROW_KEYS
+from ..results import Result, TabularResult, speed_table, speed_table_units
 from ..wheelset.report_df import CONICITY_DF_VARIANTS
 
 __all__ = ["VehicleAnalysis", "vehicle_analysis", "VehicleLimitCycles", "vehicle_limit_cycles",
@@ -38,20 +37,24 @@ def _fold_of(diagram, speed, amplitude):
     return min(diagram.folds, key=lambda f: (abs(f.speed - speed), abs(f.amplitude - amplitude)))
 
 
-def _setting(model) -> str:
-    from ..results import describe_setting
+class _OnVehicle:
+    """The ``setting`` of a result that carries its ``model`` (a :class:`~dfhunt.vehicle.VehicleHuntingModel`)."""
 
-    return " / ".join([model.vehicle.name, describe_setting(None, model.profiles[0], model.lateral_blocks[0])])
+    @property
+    def setting(self) -> str:
+        """``'vehicle / profile / blocks'`` of the leading wheelset (plots use it as their title)."""
+        from ..results import describe_setting
+
+        m = self.model
+        return " / ".join([m.vehicle.name, describe_setting(None, m.profiles[0], m.lateral_blocks[0])])
 
 
 def _speed_units(model) -> dict:
-    L, T = model.units.length, model.units.time
-    return {"conicity_df": "", **{k: (f"{L}/{T}" if k.endswith("_speed") else
-                                      L if k.endswith("_amplitude") else "") for k in ROW_KEYS}}
+    return speed_table_units(model.units.length, model.units.time)
 
 
 @dataclass(frozen=True, repr=False)
-class VehicleAnalysis(Result):
+class VehicleAnalysis(_OnVehicle, Result):
     """Result of :func:`vehicle_analysis`: one vehicle diagram per conicity describing function.
 
     Attributes
@@ -75,23 +78,13 @@ class VehicleAnalysis(Result):
     _repr_span_columns = ("hopf_speed", "lowest_speed")
 
     @property
-    def setting(self) -> str:
-        """``'vehicle / profile / blocks'`` of the leading wheelset (plots use it as their title)."""
-        return _setting(self.model)
-
-    @property
     def units(self) -> dict:
         """Units of the speed table (:meth:`columns`)."""
         return _speed_units(self.model)
 
     def columns(self) -> dict:
-        """One row per conicity DF: its name and the diagram's speeds (:data:`ROW_KEYS`)."""
-        rows = [d.speeds.row() for d in self.diagrams]
-        out = {"conicity_df": np.array([d.conicity_df for d in self.diagrams])}
-        for k in ROW_KEYS:
-            values = [r[k] for r in rows]
-            out[k] = np.array(values, dtype=object if isinstance(values[0], str) else float)
-        return out
+        """One row per conicity DF: its name and its speeds (:func:`~dfhunt.results.speed_table`)."""
+        return speed_table(self.diagrams)
 
     def point(self, conicity_df: str, key: str) -> dict:
         """The fold (``key='fold'``) or lowest speed (``'lowest'``) of one diagram: speed, the
@@ -240,7 +233,7 @@ def vehicle_analysis(model, conicity_df: str = "report", *, amplitudes=None, fin
 
 
 @dataclass(frozen=True, repr=False)
-class VehicleLimitCycles(TabularResult):
+class VehicleLimitCycles(_OnVehicle, TabularResult):
     """Result of :func:`vehicle_limit_cycles`: every cycle of a vehicle's diagram at one speed.
 
     Attributes
@@ -265,11 +258,6 @@ class VehicleLimitCycles(TabularResult):
     assumptions: tuple = field(default=(), repr=False)
 
     _row_noun = "cycles"
-
-    @property
-    def setting(self) -> str:
-        """``'vehicle / profile / blocks'`` of the leading wheelset (plots use it as their title)."""
-        return _setting(self.model)
 
     @property
     def units(self) -> dict:
@@ -334,7 +322,7 @@ def vehicle_limit_cycles(model, speed: float, *, conicity_df: str = "report", am
 
 
 @dataclass(frozen=True, repr=False)
-class VehicleOrbitAnalysis(TabularResult):
+class VehicleOrbitAnalysis(_OnVehicle, TabularResult):
     """Result of :func:`vehicle_orbit_analysis`: the exact orbits of a vehicle at one speed.
 
     Attributes
@@ -359,11 +347,6 @@ class VehicleOrbitAnalysis(TabularResult):
     assumptions: tuple = field(default=(), repr=False)
 
     _row_noun = "orbits"
-
-    @property
-    def setting(self) -> str:
-        """``'vehicle / profile / blocks'`` of the leading wheelset (plots use it as their title)."""
-        return _setting(self.model)
 
     @property
     def units(self) -> dict:
