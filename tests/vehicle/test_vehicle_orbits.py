@@ -286,3 +286,23 @@ def test_fused_variational_equations_of_a_protocol_only_profile(protocol_only):
     want = np.concatenate([eq.rhs(0, x, V), (J @ Phi).ravel()])
     got = eq.variational(0, np.concatenate([x, Phi.ravel()]), V)
     np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
+
+
+def test_only_blocks_with_one_symmetric_kink_and_an_analytic_slope_are_locked():
+    """The kink lock evaluates a block beyond its breakpoint by the tangent of the locked piece;
+    that is exact only with an analytic slope (differences straddle the kink: a tabulated dead
+    zone locked inside read 24.46 instead of 48.92 m/s^2 in review) and one kink per side."""
+    from dfhunt.engine.block import FunctionBlock
+    from dfhunt.vehicle._equations import _single_symmetric_kink
+
+    assert _single_symmetric_kink(flange_contact(0.0091, 1.4656e7)) == 0.0091
+    clip = FunctionBlock(lambda x: np.clip(x, -1, 1), name="sat", breakpoints=[1.0])
+    assert _single_symmetric_kink(clip) is None                       # slope by differences
+
+    class _Sloped(FunctionBlock):
+        def derivative(self, x):
+            return np.where(np.abs(x) < 1.0, 1.0, 0.0)
+
+    assert _single_symmetric_kink(_Sloped(lambda x: np.clip(x, -1, 1), name="s", breakpoints=[1.0])) == 1.0
+    assert _single_symmetric_kink(_Sloped(lambda x: x, name="b", breakpoints=[0.5, 1.0])) is None  # two
+    assert _single_symmetric_kink(_Sloped(lambda x: x, name="c", breakpoints=[0.0, 1.0])) == 1.0

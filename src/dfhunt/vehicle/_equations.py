@@ -314,6 +314,22 @@ class VehicleEquations:
 KINK_SLOPE_OFFSET = 1e-9
 
 
+def _single_symmetric_kink(block) -> float | None:
+    """The ``b > 0`` of a block whose only non-smooth points are ``|y| = b`` and whose slope is
+    analytic (a ``derivative``), else None: the blocks :class:`_Kinks` locks exactly.
+
+    A block without a ``derivative`` has its slope by differences, whose step would straddle the
+    kink (the "one-sided" slope would average both pieces); one with several kinks per side needs
+    more than one lock per block.  Such blocks are integrated
+    without switching (correct, with smaller steps across their kinks).
+    """
+    if not callable(getattr(block, "derivative", None)):
+        return None
+    # breakpoints are |y| of the non-smooth points (Block.breakpoints); 0 is no piece boundary of |y|
+    kinks = {float(b) for b in np.ravel(getattr(block, "breakpoints", ())) if b > 0}
+    return kinks.pop() if len(kinks) == 1 else None
+
+
 class _Kinks:
     """The breakpoints ``|y_i| = b`` of every wheelset's lateral blocks as switching functions
     ``y_i^2 - b^2``, and the piece each is locked on during an integration segment.
@@ -329,9 +345,9 @@ class _Kinks:
         rows = []
         for k, (ws, blocks) in enumerate(zip(eq._wheelsets, eq.lateral_blocks)):
             for blk, lat in zip(blocks, ws[4]):
-                for b in np.ravel(getattr(blk, "breakpoints", ())):
-                    if b > 0:  # a kink at y = 0 is no piece boundary of |y|
-                        rows.append((2 * ws[0], k, lat, float(b)))
+                b = _single_symmetric_kink(blk)
+                if b is not None:
+                    rows.append((2 * ws[0], k, lat, b))
         self._rows = rows
         self.index = np.array([r[0] for r in rows], dtype=int)
         self.b2 = np.array([r[3] ** 2 for r in rows])
