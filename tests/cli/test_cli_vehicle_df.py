@@ -150,6 +150,14 @@ def test_assess_on_a_wheel_rail_pair(capsys):
             assert "finer" in f["resolution"]
     if r["lowest"]["at"] == "fold":
         assert r["lowest"]["resolved"] in (True, False)
+    # the text flags every speed the JSON flags: never an unresolved speed as a plain number
+    code, text, _ = run(pair + ["--creep-coefficients", "preset"], capsys)
+    hopf_line = next(ln for ln in text.splitlines() if ln.strip().startswith("Hopf speed"))
+    assert ("NOT resolved" in hopf_line) == (r["hopf_resolved"] is False)
+    for key, name in (("fold", "fold speed"), ("lowest", "lowest speed")):
+        line = next(ln for ln in text.splitlines() if ln.strip().startswith(name))
+        flagged = r[key]["resolved"] is False or (r[key]["at"] == "hopf" and r["hopf_resolved"] is False)
+        assert ("NOT resolved" in line) == flagged, line
     code, out, _ = run(pair + ["--creep-coefficients", "preset", "--no-check-folds", "--json"], capsys)
     d = json.loads(out)
     (r0,) = d["describing_function"]

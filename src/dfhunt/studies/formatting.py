@@ -498,7 +498,11 @@ def _vehicle_modes(mode: dict, model) -> str:
 def _vehicle_unresolved(a, d, key) -> str:
     """`` -- NOT resolved by the contact table: why`` for a speed at a fold the table does not resolve."""
     p = a.point(d.conicity_df, key)
-    return f" -- NOT resolved by the contact table: {p['resolution']}" if p["resolved"] is False else ""
+    if p["resolved"] is False:
+        return f" -- NOT resolved by the contact table: {p['resolution']}"
+    if p["at"] == "hopf" and d.hopf_resolved is False:  # it is the Hopf speed, flagged above
+        return " -- NOT resolved by the contact table (it is the Hopf speed)"
+    return ""
 
 
 def vehicle_analysis_text(a) -> str:
@@ -518,7 +522,9 @@ def vehicle_analysis_text(a) -> str:
         sp = d.speeds
         lines.append(f"{d.conicity_df} conicity DF (harmonic balance, each wheelset at its own amplitude):")
         lines.append(f"  Hopf speed     {d.hopf_speed:.3f} {u} ({d.hopf_speed * kmh:.2f} km/h), "
-                     f"{d.hopf_kind}, {d.hopf_frequency:.4g} rad/{model.units.time}")
+                     f"{d.hopf_kind}, {d.hopf_frequency:.4g} rad/{model.units.time}"
+                     + (f" -- NOT resolved by the contact table: {d.hopf_resolution}"
+                        if d.hopf_resolved is False else ""))
         for name, key, (speed, at) in (("fold speed", "fold", (sp.fold_speed, sp.fold_at)),
                                        ("lowest speed", "lowest", (sp.lowest_speed, sp.lowest_speed_at))):
             lines.append(_vehicle_speed_line(name, speed, at, model, d.hopf_speed)
