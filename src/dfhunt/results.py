@@ -355,11 +355,13 @@ class SpeedFields:
         The highest speed with a limit cycle inside the validity (length/time) and its
         amplitude (length).
     fold_at : str or ndarray of str
-        Where it lies: ``'fold'``, ``'hopf'``, ``'validity limit'``, ``'balance end'`` or ``'none'``.
+        Where it lies: ``'fold'``, ``'hopf'``, ``'validity limit'``, ``'balance end'``, ``'end of
+        branch'`` (an exact branch stopped before its end) or ``'none'``.
     lowest_speed, lowest_speed_amplitude : float or ndarray
         The lowest speed with a limit cycle inside the validity (length/time), its amplitude.
     lowest_speed_at : str or ndarray of str
-        ``'hopf'``, ``'fold'``, ``'validity limit'`` or ``'none'``.
+        ``'hopf'``, ``'fold'``, ``'validity limit'``, ``'balance end'``, ``'end of branch'`` or
+        ``'none'``.
     """
 
     hopf_speed: Any
@@ -388,6 +390,8 @@ def speed_table(diagrams) -> dict:
     ``conicity_df`` column and the :data:`SPEED_KEYS` columns (floats, or words for the
     ``*_kind`` and ``*_at`` ones) — the speed table of an analysis by several describing functions.
     """
+    if not diagrams:
+        raise ValueError("`diagrams` is empty: a speed table needs at least one diagram.")
     rows = [d.speeds.row() for d in diagrams]
     out = {"conicity_df": np.array([d.conicity_df for d in diagrams])}
     for k in SPEED_KEYS:

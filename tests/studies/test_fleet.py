@@ -429,3 +429,9 @@ def test_the_same_worn_pair_assessed_alone_still_warns(wheel_dir):
             warnings.warn(ImplausibleValueWarning("speed = 1e9 ...", "speed", "speed"))
             warnings.warn("another warning")
     assert [str(w.message) for w in shown] == ["speed = 1e9 ...", "another warning"]
+    with warnings.catch_warnings(record=True) as shown:  # a row that fails keeps its warnings
+        warnings.simplefilter("always")
+        with pytest.raises(RuntimeError), conicity_flagged_not_warned():
+            warnings.warn("said before the failure")
+            raise RuntimeError("the row fails")
+    assert [str(w.message) for w in shown] == ["said before the failure"]

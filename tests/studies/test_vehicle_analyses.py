@@ -124,3 +124,25 @@ def test_the_figure_has_one_panel_per_diagram(analysis):
     finally:
         plt.close(h.figure)
     assert isinstance(analysis, VehicleAnalysis)
+
+
+@pytest.mark.parametrize("call", ["analysis", "limit-cycles"])
+def test_a_hopf_speed_the_eigenvalues_contradict_is_refused(model, critical, call, monkeypatch):
+    """The diagram starts at its Hopf point; if the eigenvalues of the same vehicle linearised at
+    y = 0 put the critical speed elsewhere (here: a linear route made to answer 1 % higher), no
+    speed is reported."""
+    import types
+
+    import dfhunt.vehicle as vehicle
+
+    real = vehicle.vehicle_linear_stability
+
+    def shifted(*args, **kwargs):
+        return types.SimpleNamespace(critical_speed=1.01 * real(*args, **kwargs).critical_speed)
+
+    monkeypatch.setattr(vehicle, "vehicle_linear_stability", shifted)
+    with pytest.raises(ValueError, match=r"Hopf speed 70\.\d+ m/s disagrees with the linear critical speed 71\.\d+ m/s"):
+        if call == "analysis":
+            vehicle_analysis(model, "sidf", amplitudes=AMPS)
+        else:
+            vehicle_limit_cycles(model, 0.9 * critical, amplitudes=AMPS)

@@ -19,6 +19,8 @@ and roll in rad.
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -47,6 +49,32 @@ class _OnVehicle:
 
         m = self.model
         return " / ".join([m.vehicle.name, describe_setting(None, m.profiles[0], m.lateral_blocks[0])])
+
+
+def _check_hopf_against_linear(model, diagrams) -> None:
+    """Refuse diagrams whose Hopf speed contradicts the eigenvalues of the same vehicle linearised
+    at ``y = 0`` (:func:`~dfhunt.vehicle.vehicle_linear_stability` with every wheelset's profile and
+    lateral blocks) by more than :data:`~dfhunt.studies.checks.HOPF_LINEAR_RTOL`, or where one
+    route has a Hopf point and the other none: the diagram's speeds would rest on a start the
+    linear route denies (the wheelset's :func:`~dfhunt.studies.checks.hopf_check`)."""
+    from ..vehicle import vehicle_linear_stability
+    from .checks import HOPF_LINEAR_RTOL
+
+    try:
+        lin = float(vehicle_linear_stability(model.vehicle, profile=model.profiles,
+                                             lateral_blocks=model.lateral_blocks).critical_speed)
+    except ValueError:  # no crossing to find (e.g. a negative centred conicity)
+        lin = math.nan
+    u = f"{model.units.length}/{model.units.time}"
+    for d in diagrams:
+        H = float(d.hopf_speed)
+        both, neither = math.isfinite(H) and math.isfinite(lin), not (math.isfinite(H) or math.isfinite(lin))
+        if neither or (both and abs(H / lin - 1.0) <= HOPF_LINEAR_RTOL):
+            continue
+        raise ValueError(f"the {d.conicity_df} diagram's Hopf speed {H:.6g} {u} disagrees with the "
+                         f"linear critical speed {lin:.6g} {u} of the same vehicle linearised at y = 0 "
+                         f"(eigenvalues; more than {HOPF_LINEAR_RTOL:g} apart): no speed is reported; "
+                         "check the profile near y = 0 and the lateral blocks at zero amplitude")
 
 
 def _speed_units(model) -> dict:
@@ -212,7 +240,9 @@ def vehicle_analysis(model, conicity_df: str = "report", *, amplitudes=None, fin
     Raises
     ------
     ValueError
-        ``finer_profiles`` on a profile that is no contact table; the diagram's own refusals.
+        ``finer_profiles`` on a profile that is no contact table; a diagram whose Hopf speed
+        contradicts the eigenvalues of the vehicle linearised at ``y = 0``; the diagram's own
+        refusals.
     """
     from ..vehicle import VehicleHuntingModel, vehicle_bifurcation_diagram
 
@@ -220,6 +250,7 @@ def vehicle_analysis(model, conicity_df: str = "report", *, amplitudes=None, fin
         raise TypeError(f"`model` must be a VehicleHuntingModel; got {type(model).__name__}.")
     diagrams = [vehicle_bifurcation_diagram(model.replace(conicity_df=v), amplitudes=amplitudes)
                 for v in _variants(conicity_df)]
+    _check_hopf_against_linear(model, diagrams)
     if finer_profiles is not None and not hasattr(model.profiles[0], "y_grid"):
         raise ValueError(f"`finer_profiles` recheck the folds of a contact table (a wheel-rail pair); "
                          f"the model's profile {model.profiles[0].name!r} is none: leave them out.")
@@ -315,6 +346,7 @@ def vehicle_limit_cycles(model, speed: float, *, conicity_df: str = "report", am
     if not speed > 0:
         raise ValueError(f"`speed` must be > 0; got {speed!r}.")
     d = vehicle_bifurcation_diagram(model.replace(conicity_df=conicity_df), amplitudes=amplitudes)
+    _check_hopf_against_linear(model, [d])
     centre_stable = bool(np.max(np.linalg.eigvals(model.state_matrix(speed)).real) < 0)
     return VehicleLimitCycles(speed=float(speed), centre_stable=centre_stable,
                               cycles=tuple(d.cycles_at(speed)), diagram=d, model=model,

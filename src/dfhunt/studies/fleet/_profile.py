@@ -270,12 +270,14 @@ def conicity_flagged_not_warned():
     there, the warning is the flag."""
     from ...wheelset.plausibility import ImplausibleValueWarning
 
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        yield
-    for w in caught:
-        if not (issubclass(w.category, ImplausibleValueWarning) and w.message.quantity == "conicity"):
-            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno, source=w.source)
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            yield
+    finally:  # also when the body raises: its warnings are not lost with it
+        for w in caught:
+            if not (issubclass(w.category, ImplausibleValueWarning) and w.message.quantity == "conicity"):
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno, source=w.source)
 
 
 def assess_profile(path, rail, settings: FleetSettings) -> dict:
