@@ -369,7 +369,9 @@ def continue_periodic_orbits(fun, orbit: PeriodicOrbit, parameter: float, *, sto
         raise ValueError(f"`orbit` must be converged to start a continuation; it is not ({orbit.reason}).")
     step = check_positive(step, "step")
     p0 = float(parameter)
-    orbit = dataclasses.replace(orbit, parameter=p0)
+    # a flow kept from the orbit's own integration is the tangent's only at that parameter
+    kept = orbit._flow if orbit.parameter is not None and float(orbit.parameter) == p0 else None
+    orbit = dataclasses.replace(orbit, parameter=p0, _flow=kept)
     jacf = make_jacobian(fun, jac, variational, switches)
     dfdp = make_parameter_derivative(fun, parameter_derivative)
     if traversal_count(orbit) > 1:
