@@ -13,6 +13,8 @@ The path written is printed last.
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import sys
 import tempfile
 import time
@@ -95,3 +97,11 @@ def write_results(args: argparse.Namespace, text: str) -> Path:
     note = "" if args.update else f" (recorded benchmarks/results/{name}.json unchanged; --update rewrites it)"
     print(f"wrote {path}{note}")
     return path
+
+
+def print_and_write(args: argparse.Namespace, out: dict) -> Path:
+    """Record the load average at the end in ``out``, print it as JSON and :func:`write_results` it."""
+    out["load_average_at_end"] = os.getloadavg()[0]
+    text = json.dumps(out, indent=2)
+    print(text)
+    return write_results(args, text + "\n")

@@ -24,7 +24,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from _timing import output_parser, parse_args, write_results
+from _timing import output_parser, parse_args, print_and_write
 
 #: The child's code: one row ``rows`` times, its ``[CPU, wall]`` times (s) as JSON on stdout.
 CHILD = r"""
@@ -135,10 +135,7 @@ def main(argv=None) -> int:
     out["wall_median_ratio_this_over_base"] = out["this"]["wall_ms_median"] / out["base"]["wall_ms_median"]
     if args.agree > 0:
         out["agreement"] = agreement(args.base.resolve(), args.agree)
-    out["load_average_at_end"] = os.getloadavg()[0]
-    text = json.dumps(out, indent=2)
-    print(text)
-    write_results(args, text + "\n")
+    print_and_write(args, out)
     return 0
 
 

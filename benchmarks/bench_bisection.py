@@ -21,14 +21,13 @@ Run:  python benchmarks/bench_bisection.py [--repeats N] [--out PATH | --update]
 from __future__ import annotations
 
 import itertools
-import json
 import os
 import platform
 import sys
 import time
 
 import numpy as np
-from _timing import output_parser, parse_args, write_results
+from _timing import output_parser, parse_args, print_and_write
 
 import dfhunt
 from dfhunt.studies import assess
@@ -99,10 +98,7 @@ def main(argv=None) -> int:
                                 "cost_vs_describing_function_max": max(cost)}
     out["describing_function_relative_to_exact"] = {
         v: out["describing_function"]["lowest_speed"][v] / v_exact - 1.0 for v in ("report", "sidf")}
-    out["load_average_at_end"] = os.getloadavg()[0]
-    text = json.dumps(out, indent=2)
-    print(text)
-    write_results(args, text + "\n")
+    print_and_write(args, out)
     return 0
 
 

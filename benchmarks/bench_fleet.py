@@ -39,7 +39,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from _timing import best_time, output_parser, parse_args, write_results
+from _timing import best_time, output_parser, parse_args, print_and_write
 
 import dfhunt
 from dfhunt.geometry import contact_geometry, get_profile_data, read_profile
@@ -152,11 +152,8 @@ def main(argv=None) -> int:
             # the same with the client's and the scheduler's CPU, which share the two cores
             "cluster_from_all_cpu": (t_start + EXTRAPOLATE_TO * (cpu_w + cpu_client) / args.count
                                      / WORKERS) / 60},
-        "load_average_at_end": os.getloadavg()[0],
     })
-    text = json.dumps(out, indent=2)
-    print(text)
-    write_results(args, text + "\n")
+    print_and_write(args, out)
     return 0 if same else 1
 
 

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-import json
 import math
 import os
 import platform
@@ -32,7 +31,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from _timing import output_parser, parse_args, write_results
+from _timing import output_parser, parse_args, print_and_write
 
 import dfhunt
 from dfhunt.geometry import TabulatedProfile, contact_geometry, get_profile_data, read_profile
@@ -177,10 +176,7 @@ def main(argv=None) -> int:
     out["one_profile"] = end_to_end(args.repeats)
     out["agreement"] = agreement(args.count)
     out["pieces"] = pieces()
-    out["load_average_at_end"] = os.getloadavg()[0]
-    text = json.dumps(out, indent=2)
-    print(text)
-    write_results(args, text + "\n")
+    print_and_write(args, out)
     return 0
 
 
