@@ -27,11 +27,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..wheelset.linear import (
-    CROSS_CHECK_NAMED_MEMBERS,
     LINEAR_METHODS,
     LINEAR_ROUTES_RTOL,
     linear_cross_check,
-    member_label,
+    named_members,
     profile_linearisation,
 )
 from ..wheelset.model import HuntingModel
@@ -234,9 +233,7 @@ def _hopf_disagreement(params, H, Vl, rel, unit) -> str:
         return (f"the Hopf speed of the diagram disagrees with the linear critical speed ({pair(())}; "
                 f"relative difference {float(rel):.1e}, {tail}")
     bad = np.argwhere(~(rel <= HOPF_LINEAR_RTOL))
-    named = "; ".join(f"{member_label(params, tuple(int(i) for i in b))}: {pair(tuple(b))}"
-                      for b in bad[:CROSS_CHECK_NAMED_MEMBERS])
-    more = f" and {len(bad) - CROSS_CHECK_NAMED_MEMBERS} more" if len(bad) > CROSS_CHECK_NAMED_MEMBERS else ""
     return (f"the Hopf speeds of the diagrams disagree with the linear critical speeds for {len(bad)} of "
-            f"{H.size} members ({named}{more}; relative difference up to {float(np.max(rel)):.1e}, {tail}; "
+            f"{H.size} members ({named_members(params, bad, pair)}; relative difference up to "
+            f"{float(np.max(rel)):.1e}, {tail}; "
             "drop those values from the family")

@@ -26,6 +26,7 @@ from ._stability import (
     linear_routes_spread,
     linear_stability,
     member_label,
+    named_members,
     profile_linearisation,
     spectral_abscissa,
 )

@@ -69,7 +69,7 @@ from ..report_df import series_stiffness
 __all__ = ["LinearStability", "linear_stability", "LINEAR_METHODS", "LINEAR_MODELS", "spectral_abscissa",
            "hurwitz_stable", "hurwitz_margin", "hurwitz_frequency", "profile_linearisation",
            "linear_cross_check", "LINEAR_ROUTES_RTOL", "linear_routes_spread", "member_label",
-           "CROSS_CHECK_NAMED_MEMBERS"]
+           "named_members", "CROSS_CHECK_NAMED_MEMBERS"]
 
 #: The linear models a :class:`LinearStability` can describe: key -> what it is.
 LINEAR_MODELS = {
@@ -523,6 +523,16 @@ def member_label(params: WheelsetParameters, index) -> str:
         or f"member {tuple(int(i) for i in index)}"
 
 
+def named_members(params: WheelsetParameters, bad, describe) -> str:
+    """``"k_y = 2000: <describe(index)>; ... and 4 more"``: the first
+    :data:`CROSS_CHECK_NAMED_MEMBERS` family members of ``bad`` (indices, worst first) named by
+    :func:`member_label`, for a refusal's message."""
+    named = "; ".join(f"{member_label(params, tuple(int(i) for i in b))}: {describe(tuple(b))}"
+                      for b in bad[:CROSS_CHECK_NAMED_MEMBERS])
+    extra = len(bad) - CROSS_CHECK_NAMED_MEMBERS
+    return named + (f" and {extra} more" if extra > 0 else "")
+
+
 def linear_cross_check(params: WheelsetParameters, conicity=None, *, rtol: float = LINEAR_ROUTES_RTOL,
                        **kwargs):
     """Every route of :data:`LINEAR_METHODS`, refused unless their critical speeds agree to ``rtol``.
@@ -577,9 +587,7 @@ def _disagreement(params, results, each, rtol) -> str:
                 f"{float(each):.1e}, {tail}")
     bad = np.argwhere(~(each <= rtol))  # the worst first
     bad = bad[np.argsort(-np.nan_to_num(each[tuple(bad.T)], nan=np.inf), kind="stable")]
-    named = "; ".join(f"{member_label(params, tuple(int(i) for i in b))}: {answers(tuple(b))}"
-                      for b in bad[:CROSS_CHECK_NAMED_MEMBERS])
-    more = f" and {len(bad) - CROSS_CHECK_NAMED_MEMBERS} more" if len(bad) > CROSS_CHECK_NAMED_MEMBERS else ""
-    return (f"the linear-stability routes disagree for {len(bad)} of {each.size} members ({named}{more}; "
+    return (f"the linear-stability routes disagree for {len(bad)} of {each.size} members "
+            f"({named_members(params, bad, answers)}; "
             f"relative spread up to {float(np.nanmax(np.where(np.isnan(each), np.inf, each))):.1e}, {tail}; "
             "drop those values from the family")
